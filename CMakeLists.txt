@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(gmi VERSION 0.1.0 DESCRIPTION "Geostatistical motion interpolation" LANGUAGES CXX)
+
+option(GMI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GMI_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(GMI_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+# Compile options every gmi target shares (a target, not global flags).
+add_library(gmi_options INTERFACE)
+add_library(gmi::options ALIAS gmi_options)
+target_compile_features(gmi_options INTERFACE cxx_std_20)
+target_compile_options(gmi_options INTERFACE -Wall -Wextra -Wpedantic)
+if(GMI_SANITIZE)
+  target_compile_options(gmi_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                               -fno-sanitize-recover=undefined)
+  target_link_options(gmi_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+include(cmake/GmiModule.cmake)
+
+add_subdirectory(src)
+add_subdirectory(apps/gmi)
+
+if(GMI_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+if(GMI_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,6 @@
+# The gmi executable. One cmd_*.cpp per command family; list new ones here.
+add_executable(gmi
+  main.cpp
+  cmd_bvh.cpp
+)
+target_link_libraries(gmi PRIVATE gmi::options gmi::gmi CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,0 +1,6 @@
+# Google Benchmark programs, one per module; bench/run.sh runs them all (make bench).
+foreach(module bvh motion align geostat interp eval)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

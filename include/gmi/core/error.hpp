@@ -1,0 +1,27 @@
+#pragma once
+// gmi::Error: the one exception type for user-facing failures (bad file, bad setting, singular
+// system). Its message says what went wrong, where (file:line, clip, field) and, when there is one,
+// a hint. Internal invariants are assertions, not Errors.
+
+#include <stdexcept>
+#include <string>
+
+namespace gmi {
+
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& message) : std::runtime_error(message) {}
+};
+
+// Builds "where: what (hint: ...)". Any part may be empty.
+std::string format_error(const std::string& where, const std::string& what,
+                         const std::string& hint = {});
+
+// Throws Error(format_error(where, what, hint)).
+[[noreturn]] void fail(const std::string& where, const std::string& what,
+                       const std::string& hint = {});
+
+// "file:line" for messages; line <= 0 gives just the file.
+std::string at(const std::string& file, long line = 0);
+
+}  // namespace gmi

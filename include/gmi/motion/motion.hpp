@@ -1,0 +1,52 @@
+#pragma once
+// Motion: a skeleton's local joint transforms over time, and forward kinematics.
+// Storage is frame-major: the value for frame f, joint j is at index f * joints + j.
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "gmi/math/rotation.hpp"
+#include "gmi/motion/skeleton.hpp"
+
+namespace gmi {
+
+struct Motion {
+  std::shared_ptr<const Skeleton> skeleton;
+  double frame_time = 1.0 / 30.0;  // seconds per frame
+  int frames = 0;
+  // Local translation of every joint (its offset when it has no position channels), file units.
+  std::vector<Vec3> translations;  // frames * joints
+  // Local rotation of every joint (identity when it has no rotation channels), unit quaternions.
+  std::vector<Quat> rotations;     // frames * joints
+
+  int joints() const { return skeleton ? skeleton->size() : 0; }
+  double fps() const { return 1.0 / frame_time; }
+  Vec3& translation(int f, int j) { return translations[static_cast<std::size_t>(f) * joints() + j]; }
+  const Vec3& translation(int f, int j) const { return translations[static_cast<std::size_t>(f) * joints() + j]; }
+  Quat& rotation(int f, int j) { return rotations[static_cast<std::size_t>(f) * joints() + j]; }
+  const Quat& rotation(int f, int j) const { return rotations[static_cast<std::size_t>(f) * joints() + j]; }
+  // A motion of `frames` frames in the rest pose (offsets, identity rotations).
+  static Motion rest(std::shared_ptr<const Skeleton> skeleton, int frames, double frame_time);
+};
+
+// Forward kinematics of one frame. Inputs: `local_t`, `local_r` of skeleton.size() entries.
+// Outputs: global positions (and rotations, when global_r is not null) of every joint, same size.
+// Allocates nothing.
+void forward_kinematics(const Skeleton& skeleton, const Vec3* local_t, const Quat* local_r,
+                        Vec3* global_p, Quat* global_r = nullptr);
+
+// Global joint positions of every frame: frames x (3 * joints), row f = [x0 y0 z0 x1 y1 z1 ...].
+Eigen::MatrixXd joint_positions(const Motion& motion);
+// Global positions of one frame, joints x 3.
+Eigen::MatrixX3d joint_positions(const Motion& motion, int frame);
+
+// Frames [first, last) of a motion (0 <= first < last <= frames).
+Motion slice(const Motion& motion, int first, int last);
+// The pose at fractional frame `t` in [0, frames-1]: translations lerped, rotations slerped
+// between floor(t) and ceil(t). Exact at integer t. Writes joints() entries to each output.
+void sample_pose(const Motion& motion, double t, Vec3* local_t, Quat* local_r);
+// Resamples to a new frame time (slerp), keeping the duration: frames' = round((frames-1) * old/new) + 1.
+Motion resample(const Motion& motion, double new_frame_time);
+
+}  // namespace gmi

@@ -1,0 +1,16 @@
+# Modules in dependency order: core -> math -> bvh -> motion -> align; geostat (core only);
+# interp uses both sides; eval uses interp. Each module's own CMakeLists.txt declares its target.
+foreach(module core math bvh motion align geostat interp eval)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+
+# libgmi: the one library the CLI, the server, the tests and the benchmarks use.
+add_library(gmi_all INTERFACE)
+add_library(gmi::gmi ALIAS gmi_all)
+foreach(module core math bvh motion align geostat interp eval)
+  if(TARGET gmi_${module})
+    target_link_libraries(gmi_all INTERFACE gmi::${module})
+  endif()
+endforeach()

@@ -1,0 +1,13 @@
+# Shared test helpers: paths to the repo's fixtures and to ../shared (data, oracle).
+add_library(gmi_test_common INTERFACE)
+target_include_directories(gmi_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_compile_definitions(gmi_test_common INTERFACE
+  GMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GMI_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  GMI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+foreach(module core math bvh motion align geostat interp eval cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

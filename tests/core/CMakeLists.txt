@@ -1,0 +1,1 @@
+gmi_test(NAME gmi_core_tests SOURCES io_test.cpp DEPS gmi::core)
