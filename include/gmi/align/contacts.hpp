@@ -1,0 +1,90 @@
+#pragma once
+// Foot contacts, gait segmentation and contact keyframes (METHOD.md 4 and 9).
+//
+// A frame is a contact frame of a foot joint when the joint is within `height` of its lowest height
+// in the clip and moves slower than `speed` horizontally (central differences, one-sided at the clip
+// ends). Hysteresis: a contact starts on a frame meeting both thresholds and continues while the
+// looser thresholds height * (1 + hysteresis) and speed * (1 + hysteresis) hold; runs separated by at
+// most `max_gap` frames are merged, runs shorter than `min_frames` dropped.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gmi/align/dtw.hpp"
+#include "gmi/motion/motion.hpp"
+
+namespace gmi::align {
+
+struct ContactSettings {
+  double height = 8.0;       // above the joint's lowest height in the clip, file units (default 8 cm)
+  double speed = 30.0;       // horizontal speed, file units per second (default 30 cm/s)
+  double hysteresis = 0.25;  // relative loosening of both thresholds inside a contact (default 0.25)
+  int max_gap = 2;           // frames: shorter gaps between two runs are closed (default 2)
+  int min_frames = 3;        // frames: shorter runs are dropped (default 3)
+  void validate(const std::string& where = "contacts") const;  // names the bad field
+};
+
+// A contact run: frames [start, end).
+struct ContactRun {
+  int start = 0;
+  int end = 0;
+  int length() const { return end - start; }
+};
+
+// Contact runs of joint `foot` in time order. May be empty.
+std::vector<ContactRun> detect_contacts(const Motion& motion, int foot,
+                                        const ContactSettings& settings = {});
+// The frames where a real touchdown happens: starts of runs that begin after frame 0 (a run already
+// in progress at frame 0 has no observed start).
+std::vector<int> contact_starts(const std::vector<ContactRun>& runs);
+
+// Left and right foot joints guessed from names: Foot_L / Foot_R, LeftFoot / RightFoot, LeftAnkle,
+// lfoot / rfoot, L_Foot, ... (case-insensitive; "foot" preferred over "ankle", then "toe").
+struct FootJoints {
+  int left = -1;
+  int right = -1;
+};
+std::optional<FootJoints> guess_feet(const Skeleton& skeleton);
+// "left"/"right"/"l"/"r" -> the guessed foot, or else a joint name; throws gmi::Error naming the
+// skeleton's candidate joints when nothing matches.
+int resolve_foot(const Skeleton& skeleton, const std::string& foot_or_joint);
+
+struct SegmentSettings {
+  int strides = 2;              // K: gait cycles in the window (default 2)
+  double start_speed = 40.0;    // body-root horizontal speed that marks "moving", units/s (default 40)
+  ContactSettings contacts;     // contact detection for the chosen foot
+  void validate(const std::string& where = "segment") const;
+};
+
+// A gait window [first, last] (inclusive: the last frame is the K-th following touchdown of the same
+// foot, so both ends are in the same phase; slice(motion, first, last + 1) cuts it).
+struct GaitWindow {
+  int first = 0;
+  int last = 0;
+  int moving_frame = 0;              // first frame with body-root speed > start_speed
+  std::vector<ContactRun> contacts;  // of the chosen foot, whole clip
+  int frames() const { return last - first + 1; }
+};
+
+// The window starting at the first touchdown of `foot` at or after the body starts moving and
+// ending at the strides-th following touchdown. Throws gmi::Error naming the clip, the foot joint
+// and the thresholds when the foot has no contact, when the body never reaches start_speed, or when
+// fewer than strides + 1 touchdowns follow.
+GaitWindow find_gait_window(const Motion& motion, int foot, const SegmentSettings& settings = {},
+                            const std::string& name = "<clip>");
+// slice(motion, window.first, window.last + 1).
+Motion cut(const Motion& motion, const GaitWindow& window);
+
+// Keyframe correspondences for DTW from two clips' touchdowns: for each foot (the same joint index in
+// both clips), every reference touchdown r is matched to the sample touchdown nearest its uniformly
+// scaled time r (Ts-1)/(Tr-1), at most `tolerance` of the sample length away (default 0.15), one to
+// one and in order. The pairs of all feet are merged, sorted, and those that would break strict
+// increase (in both frames) or need a slope outside [1/(max_run+1), max_run+1] from the previous kept
+// pair are dropped. End cells are not included.
+std::vector<Keyframe> contact_keyframes(const Motion& reference, const Motion& sample,
+                                        const std::vector<int>& feet,
+                                        const ContactSettings& settings = {}, int max_run = 3,
+                                        double tolerance = 0.15);
+
+}  // namespace gmi::align
