@@ -2,6 +2,7 @@
 // BVH document <-> Motion, and file helpers.
 
 #include <filesystem>
+#include <optional>
 
 #include "gmi/bvh/document.hpp"
 #include "gmi/motion/motion.hpp"

@@ -23,8 +23,11 @@ struct SkeletonJoint {
   Vec3 offset{0, 0, 0};     // rest translation from the parent, file units
   bool has_end_site = false;
   Vec3 end_site{0, 0, 0};
-  // Channel layout for BVH output: position channels (in order) and the Euler order of the
-  // rotation channels; has_rotation = false for joints without rotation channels.
+  // Channel layout for BVH output: the joint's full CHANNELS list in file order (positions and
+  // rotations). has_position / has_rotation say whether any position / rotation channel is
+  // listed; rotation_order is the order of the listed rotation channels, completed with the
+  // missing axes in X, Y, Z order when fewer than 3 are listed (those angles are written as
+  // nothing, so such a joint can only carry rotations about its listed axes).
   std::vector<bvh::ChannelType> channels;
   bool has_position = false;
   bool has_rotation = false;
@@ -34,6 +37,7 @@ struct SkeletonJoint {
 class Skeleton {
  public:
   Skeleton() = default;
+  // Throws gmi::Error when a parent does not precede its child, or two joints share a name.
   explicit Skeleton(std::vector<SkeletonJoint> joints, UpAxis up = UpAxis::Y);
 
   int size() const { return static_cast<int>(joints_.size()); }

@@ -1,0 +1,1 @@
+gmi_module(NAME math SOURCES rotation.cpp DEPS gmi::core Eigen3::Eigen)

@@ -1,0 +1,222 @@
+#include "gmi/math/rotation.hpp"
+
+#include <array>
+#include <cmath>
+#include <numbers>
+
+namespace gmi {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDegToRad = kPi / 180.0;
+constexpr double kRadToDeg = 180.0 / kPi;
+
+// Axis indices of each order, outermost first.
+constexpr std::array<std::array<int, 3>, 6> kAxes = {{
+    {0, 1, 2},  // XYZ
+    {0, 2, 1},  // XZY
+    {1, 0, 2},  // YXZ
+    {1, 2, 0},  // YZX
+    {2, 0, 1},  // ZXY
+    {2, 1, 0},  // ZYX
+}};
+
+const std::array<int, 3>& axes_of(EulerOrder order) { return kAxes[static_cast<int>(order)]; }
+
+// +1 when (i, j, k) is a cyclic permutation of (0, 1, 2), -1 otherwise.
+int parity(const std::array<int, 3>& a) { return ((a[1] - a[0] + 3) % 3 == 1) ? 1 : -1; }
+
+Quat axis_quat(int axis, double angle_rad) {
+  const double h = 0.5 * angle_rad;
+  Quat q(std::cos(h), 0, 0, 0);
+  q.vec()[axis] = std::sin(h);
+  return q;
+}
+
+// Angle (radians) of a rotation assumed to be about coordinate axis `axis` only.
+double angle_about(const Quat& q, int axis) { return 2.0 * std::atan2(q.vec()[axis], q.w()); }
+
+// x + 360 k nearest `hint` (degrees).
+double wrap_near(double x, double hint) {
+  return x + 360.0 * std::round((hint - x) / 360.0);
+}
+
+double squared_distance(const Vec3& a, const Vec3& b) { return (a - b).squaredNorm(); }
+
+}  // namespace
+
+std::string_view to_string(EulerOrder order) {
+  static constexpr std::array<std::string_view, 6> names = {"XYZ", "XZY", "YXZ",
+                                                            "YZX", "ZXY", "ZYX"};
+  return names[static_cast<int>(order)];
+}
+
+std::optional<EulerOrder> parse_euler_order(std::string_view text) {
+  for (int i = 0; i < 6; ++i) {
+    const auto order = static_cast<EulerOrder>(i);
+    if (text == to_string(order)) return order;
+  }
+  return std::nullopt;
+}
+
+int euler_axis(EulerOrder order, int i) { return axes_of(order)[i]; }
+
+Quat euler_to_quat(const Vec3& angles_deg, EulerOrder order) {
+  const auto& a = axes_of(order);
+  Quat q = axis_quat(a[0], angles_deg[0] * kDegToRad) * axis_quat(a[1], angles_deg[1] * kDegToRad) *
+           axis_quat(a[2], angles_deg[2] * kDegToRad);
+  return q.normalized();
+}
+
+Mat3 euler_to_matrix(const Vec3& angles_deg, EulerOrder order) {
+  const auto& a = axes_of(order);
+  Mat3 m = Eigen::AngleAxisd(angles_deg[0] * kDegToRad, Vec3::Unit(a[0])).toRotationMatrix() *
+           Eigen::AngleAxisd(angles_deg[1] * kDegToRad, Vec3::Unit(a[1])).toRotationMatrix() *
+           Eigen::AngleAxisd(angles_deg[2] * kDegToRad, Vec3::Unit(a[2])).toRotationMatrix();
+  return m;
+}
+
+// R = R_i(a) R_j(b) R_k(c) with (i, j, k) the order's axes and s its parity. Then
+// R(i,k) = s sin b, R(j,k) = -s sin a cos b, R(k,k) = cos a cos b, R(i,j) = -s cos b sin c,
+// R(i,i) = cos b cos c. At gimbal lock (cos b = 0) c is set to 0 and a read from column j:
+// R(k,j) = s sin a, R(j,j) = cos a.
+Vec3 quat_to_euler(const Quat& q, EulerOrder order) {
+  const auto& ax = axes_of(order);
+  const int i = ax[0], j = ax[1], k = ax[2];
+  const double s = parity(ax);
+  const Mat3 r = q.normalized().toRotationMatrix();
+  const double cb = std::hypot(r(i, i), r(i, j));
+  const double b = std::atan2(s * r(i, k), cb);
+  double a, c;
+  if (cb > 1e-12) {
+    a = std::atan2(-s * r(j, k), r(k, k));
+    c = std::atan2(-s * r(i, j), r(i, i));
+  } else {
+    a = std::atan2(s * r(k, j), r(j, j));
+    c = 0.0;
+  }
+  return Vec3(a, b, c) * kRadToDeg;
+}
+
+Vec3 quat_to_euler_near(const Quat& q, EulerOrder order, const Vec3& hint_deg) {
+  const auto& ax = axes_of(order);
+  const Vec3 e = quat_to_euler(q, order);
+  const Mat3 r = q.normalized().toRotationMatrix();
+  const double cb = std::hypot(r(ax[0], ax[0]), r(ax[0], ax[1]));
+  if (cb < 1e-7) {
+    // Gimbal lock: only a +- c is determined. Keep the hint's last angle and solve the first one
+    // exactly: R_i(a) = q * (R_j(b) R_k(c))^-1.
+    const double b = e[1];
+    const double c = hint_deg[2];
+    const Quat rest = axis_quat(ax[1], b * kDegToRad) * axis_quat(ax[2], c * kDegToRad);
+    const double a = angle_about(q.normalized() * rest.conjugate(), ax[0]) * kRadToDeg;
+    return Vec3(wrap_near(a, hint_deg[0]), wrap_near(b, hint_deg[1]), c);
+  }
+  // The two triples of a rotation: (a, b, c) and (a + 180, 180 - b, c + 180), each angle up to
+  // multiples of 360.
+  const Vec3 e2(e[0] + 180.0, 180.0 - e[1], e[2] + 180.0);
+  Vec3 best;
+  double best_d = INFINITY;
+  for (const Vec3& cand : {e, e2}) {
+    Vec3 w(wrap_near(cand[0], hint_deg[0]), wrap_near(cand[1], hint_deg[1]),
+           wrap_near(cand[2], hint_deg[2]));
+    const double d = squared_distance(w, hint_deg);
+    if (d < best_d) {
+      best_d = d;
+      best = w;
+    }
+  }
+  return best;
+}
+
+Vec3 log_map(const Quat& q_in) {
+  Quat q = q_in.normalized();
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  const Vec3 v = q.vec();
+  const double s = v.norm();
+  if (s < 1e-8) {
+    // angle / sin(angle/2) -> 2 / w as the angle -> 0 (relative error below 1e-16 here).
+    return v * (2.0 / q.w());
+  }
+  const double angle = 2.0 * std::atan2(s, q.w());
+  return v * (angle / s);
+}
+
+Vec3 log_map_near(const Quat& q, const Vec3& hint) {
+  const Vec3 v = log_map(q);
+  const double angle = v.norm();
+  Vec3 axis;
+  if (angle < 1e-12) {
+    // Identity: representatives are 2 pi k n for any unit n; the one along the hint is nearest.
+    const double hn = hint.norm();
+    if (hn < 1e-12) return v;
+    axis = hint / hn;
+  } else {
+    axis = v / angle;
+  }
+  // Representatives: axis * (angle + 2 pi k), k integer (k < 0 gives the antipodal branch).
+  const double p = hint.dot(axis);
+  const double k0 = std::round((p - angle) / (2.0 * kPi));
+  Vec3 best = v;
+  double best_d = INFINITY;
+  for (double k = k0 - 1; k <= k0 + 1; k += 1) {
+    const Vec3 cand = axis * (angle + 2.0 * kPi * k);
+    const double d = (cand - hint).squaredNorm();
+    if (d < best_d) {
+      best_d = d;
+      best = cand;
+    }
+  }
+  return best;
+}
+
+Quat exp_map(const Vec3& v) {
+  const double angle = v.norm();
+  if (angle < 1e-8) {
+    // sin(x/2)/x ~ 1/2 - x^2/48, cos(x/2) ~ 1 - x^2/8.
+    const double a2 = angle * angle;
+    Quat q(1.0 - a2 / 8.0, 0, 0, 0);
+    q.vec() = v * (0.5 - a2 / 48.0);
+    return q.normalized();
+  }
+  const double h = 0.5 * angle;
+  Quat q(std::cos(h), 0, 0, 0);
+  q.vec() = v * (std::sin(h) / angle);
+  return q;
+}
+
+Quat slerp(const Quat& a, const Quat& b_in, double t) {
+  Quat b = b_in;
+  double d = a.dot(b);
+  if (d < 0) {
+    b.coeffs() = -b.coeffs();
+    d = -d;
+  }
+  if (d > 1.0 - 1e-10) {
+    // Nearly equal: linear interpolation is exact to rounding.
+    Quat q;
+    q.coeffs() = a.coeffs() + t * (b.coeffs() - a.coeffs());
+    return q.normalized();
+  }
+  const double theta = std::acos(std::min(1.0, d));
+  const double s = std::sin(theta);
+  const double wa = std::sin((1.0 - t) * theta) / s;
+  const double wb = std::sin(t * theta) / s;
+  Quat q;
+  q.coeffs() = wa * a.coeffs() + wb * b.coeffs();
+  return q.normalized();
+}
+
+Quat yaw_rotation(double angle, const Vec3& up) {
+  return Quat(Eigen::AngleAxisd(angle, up.normalized()));
+}
+
+double heading_angle(const Quat& q, const Vec3& up, const Vec3& forward) {
+  const Vec3 f = q * forward;
+  const Vec3 floor = f - f.dot(up) * up;
+  if (floor.squaredNorm() < 1e-24) return 0.0;  // forward points straight up or down
+  const double h = std::atan2(forward.cross(floor).dot(up), forward.dot(floor));
+  return h <= -kPi ? kPi : h;
+}
+
+}  // namespace gmi
