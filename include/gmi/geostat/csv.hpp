@@ -1,0 +1,36 @@
+#pragma once
+// Small CSV reader for scattered data in the oracle's format: one header line of column names
+// (any names, e.g. "c1,c2,value" or "x,y"), then one row of numbers per point, comma-separated,
+// numbers as C/R/Python print them (repr, %.17g, inf/nan refused). Blank lines are skipped; a
+// trailing "\r" is tolerated. Errors name file:line.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace gmi::geostat {
+
+struct NumericTable {
+  std::vector<std::string> names;  // header names, one per column
+  Eigen::MatrixXd data;            // rows x columns
+};
+
+// Parses CSV text; `source` names it in messages (a path). Throws gmi::Error "source:line: ..." for
+// a missing header (first line numeric), empty or repeated names, ragged rows, non-numbers,
+// no data rows.
+NumericTable parse_csv(const std::string& text, const std::string& source);
+NumericTable read_csv(const std::filesystem::path& path);
+
+struct PointData {
+  Eigen::MatrixXd points;  // N x D
+  Eigen::VectorXd values;  // N (empty when read without values)
+  std::vector<std::string> names;
+};
+
+// "c1..cD,value": the last column is the value, D >= 1.
+PointData read_points_csv(const std::filesystem::path& path);
+// "c1..cD" with D == expected_dim (if > 0), else throws naming file:1.
+Eigen::MatrixXd read_queries_csv(const std::filesystem::path& path, Eigen::Index expected_dim = 0);
+
+}  // namespace gmi::geostat

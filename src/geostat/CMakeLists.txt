@@ -1,0 +1,3 @@
+gmi_module(NAME geostat
+  SOURCES trend.cpp variogram.cpp model.cpp fit.cpp kriging.cpp cv.cpp csv.cpp
+  DEPS gmi::core Eigen3::Eigen)

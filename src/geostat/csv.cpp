@@ -1,0 +1,124 @@
+#include "gmi/geostat/csv.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <set>
+#include <string_view>
+
+#include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
+
+namespace gmi::geostat {
+
+namespace {
+
+std::vector<std::string> split(std::string_view line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    std::string_view f = line.substr(start, comma == std::string_view::npos ? line.npos : comma - start);
+    while (!f.empty() && (f.front() == ' ' || f.front() == '\t')) f.remove_prefix(1);
+    while (!f.empty() && (f.back() == ' ' || f.back() == '\t')) f.remove_suffix(1);
+    if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = f.substr(1, f.size() - 2);
+    out.emplace_back(f);
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+bool parse_number(const std::string& s, double& out) {
+  if (s.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size()) return false;
+  if (errno == ERANGE && std::abs(out) > 1) return false;  // overflow (underflow to 0 is fine)
+  return std::isfinite(out);
+}
+
+}  // namespace
+
+NumericTable parse_csv(const std::string& text, const std::string& source) {
+  NumericTable t;
+  std::vector<std::vector<double>> rows;
+  long line_no = 0;
+  std::size_t pos = 0;
+  bool have_header = false;
+  while (pos <= text.size()) {
+    std::size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) nl = text.size();
+    std::string_view line(text.data() + pos, nl - pos);
+    pos = nl + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.find_first_not_of(" \t") == std::string_view::npos) {
+      if (pos > text.size()) break;
+      continue;
+    }
+    const std::vector<std::string> fields = split(line);
+    if (!have_header) {
+      double dummy;
+      bool all_numeric = true;
+      for (const auto& f : fields) all_numeric = all_numeric && parse_number(f, dummy);
+      if (all_numeric)
+        fail(at(source, line_no), "missing header: the first line holds numbers, not column names",
+             "add a header line such as c1,c2,value");
+      std::set<std::string> seen;
+      for (std::size_t k = 0; k < fields.size(); ++k) {
+        if (fields[k].empty())
+          fail(at(source, line_no), "empty column name in header (column " + std::to_string(k + 1) + ")");
+        if (!seen.insert(fields[k]).second)
+          fail(at(source, line_no), "repeated column name '" + fields[k] + "' in header");
+      }
+      t.names = fields;
+      have_header = true;
+      continue;
+    }
+    if (fields.size() != t.names.size())
+      fail(at(source, line_no), "ragged row: " + std::to_string(fields.size()) + " fields, the header has " +
+                                    std::to_string(t.names.size()));
+    std::vector<double> row(fields.size());
+    for (std::size_t k = 0; k < fields.size(); ++k)
+      if (!parse_number(fields[k], row[k]))
+        fail(at(source, line_no), "not a finite number in column '" + t.names[k] + "': '" + fields[k] + "'");
+    rows.push_back(std::move(row));
+  }
+  if (!have_header) fail(source, "empty file: no header and no data", "expected a header line such as c1,c2,value");
+  if (rows.empty()) fail(source, "no data rows after the header");
+  t.data.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(t.names.size()));
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (std::size_t k = 0; k < rows[i].size(); ++k)
+      t.data(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = rows[i][k];
+  return t;
+}
+
+NumericTable read_csv(const std::filesystem::path& path) {
+  return parse_csv(read_file(path), path.string());
+}
+
+PointData read_points_csv(const std::filesystem::path& path) {
+  NumericTable t = read_csv(path);
+  if (t.names.size() < 2)
+    fail(at(path.string(), 1), "wrong header: need at least 2 columns (c1..cD,value), got " +
+                                   std::to_string(t.names.size()));
+  PointData p;
+  const Eigen::Index d = t.data.cols() - 1;
+  p.points = t.data.leftCols(d);
+  p.values = t.data.col(d);
+  p.names = std::move(t.names);
+  return p;
+}
+
+Eigen::MatrixXd read_queries_csv(const std::filesystem::path& path, Eigen::Index expected_dim) {
+  NumericTable t = read_csv(path);
+  if (expected_dim > 0 && t.data.cols() != expected_dim)
+    fail(at(path.string(), 1), "wrong header: " + std::to_string(t.data.cols()) +
+                                   " columns, the points have D = " + std::to_string(expected_dim),
+         "a query file has the coordinate columns c1..cD only, no value");
+  return t.data;
+}
+
+}  // namespace gmi::geostat

@@ -1,0 +1,234 @@
+#include "gmi/geostat/kriging.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "gmi/core/error.hpp"
+
+namespace gmi::geostat {
+
+namespace {
+
+std::string sci(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
+}  // namespace
+
+void check_distinct(const Eigen::Ref<const Eigen::MatrixXd>& points, const char* where) {
+  const Eigen::Index n = points.rows();
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = i + 1; j < n; ++j)
+      if ((points.row(i).array() == points.row(j).array()).all())
+        fail(where,
+             "duplicate points: rows " + std::to_string(i) + " and " + std::to_string(j) +
+                 " (0-based) have the same coordinates, so the kriging system is singular",
+             "remove or merge one of them");
+}
+
+KrigingWorkspace::KrigingWorkspace(const KrigingSystem& system)
+    : rhs(system.size() + system.drift_terms()),
+      solution(system.size() + system.drift_terms()),
+      n_(system.size()) {
+  rhs.setZero();
+  solution.setZero();
+}
+
+KrigingSystem::KrigingSystem(const Eigen::Ref<const Eigen::MatrixXd>& points,
+                             const VariogramModel& model, const KrigingSettings& settings)
+    : points_(points), model_(model), settings_(settings) {
+  const char* where = "kriging system";
+  model_.validate();
+  const Eigen::Index n = points_.rows(), d = points_.cols();
+  if (d < 1) fail(where, "points have no coordinates (D = 0)");
+  if (!points_.allFinite()) fail(where, "points contain a non-finite coordinate");
+  p_ = settings_.form == KrigingForm::universal ? d + 1 : 1;
+  if (settings_.form == KrigingForm::universal && n < d + 2)
+    fail(where, "universal kriging in " + std::to_string(d) + " dimensions needs N >= D + 2 = " +
+                    std::to_string(d + 2) + " samples, got " + std::to_string(n));
+  if (n < 2) fail(where, "need at least 2 samples, got " + std::to_string(n));
+  check_distinct(points_, where);
+  pt_ = points_.transpose();
+  const Eigen::Index m = n + p_;
+  k_.setZero(m, m);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = i + 1; j < n; ++j) {
+      double s = 0;
+      for (Eigen::Index a = 0; a < d; ++a) {
+        const double t = pt_(a, i) - pt_(a, j);
+        s += t * t;
+      }
+      k_(i, j) = k_(j, i) = model_.evaluate(std::sqrt(s));
+    }
+  k_.block(0, n, n, 1).setOnes();
+  k_.block(n, 0, 1, n).setOnes();
+  if (settings_.form == KrigingForm::universal) {
+    k_.block(0, n + 1, n, d) = points_;
+    k_.block(n + 1, 0, d, n) = points_.transpose();
+  }
+  lu_.compute(k_);
+  rcond_ = lu_.rcond();
+  if (!(rcond_ >= settings_.min_rcond))
+    fail(where,
+         "the kriging matrix is numerically singular (reciprocal condition number " + sci(rcond_) +
+             " < " + sci(settings_.min_rcond) + ", model " + model_.name() + " theta " +
+             sci(model_.theta0) + "," + sci(model_.theta1) + "," + sci(model_.theta2) + ")",
+         "add a nugget, shorten the range, or remove nearly coincident samples");
+}
+
+void KrigingSystem::gamma_star(const Eigen::Ref<const Eigen::VectorXd>& query,
+                               Eigen::Ref<Eigen::VectorXd> out) const {
+  const Eigen::Index n = size(), d = dim();
+  eigen_assert(query.size() == d && out.size() == n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double* c = pt_.col(i).data();
+    double s = 0;
+    for (Eigen::Index a = 0; a < d; ++a) {
+      const double t = c[a] - query[a];
+      s += t * t;
+    }
+    out[i] = model_.evaluate(std::sqrt(s));
+  }
+}
+
+Eigen::MatrixXd KrigingSystem::dual(const Eigen::Ref<const Eigen::MatrixXd>& values) const {
+  Eigen::MatrixXd alpha(size() + p_, values.cols());
+  dual(values, alpha);
+  return alpha;
+}
+
+void KrigingSystem::dual(const Eigen::Ref<const Eigen::MatrixXd>& values,
+                         Eigen::Ref<Eigen::MatrixXd> alpha) const {
+  if (values.rows() != size() || alpha.rows() != size() + p_ || alpha.cols() != values.cols())
+    fail("kriging dual", "wrong sizes: values " + std::to_string(values.rows()) + "x" +
+                             std::to_string(values.cols()) + ", alpha " +
+                             std::to_string(alpha.rows()) + "x" + std::to_string(alpha.cols()) +
+                             " (expected N x M and (N + P) x M with N = " +
+                             std::to_string(size()) + ", P = " + std::to_string(p_) + ")");
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(size() + p_, values.cols());
+  rhs.topRows(size()) = values;
+  alpha = lu_.solve(rhs);
+}
+
+void KrigingSystem::predict_dual(const Eigen::Ref<const Eigen::VectorXd>& query,
+                                 const Eigen::Ref<const Eigen::VectorXd>& gamma_star,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& alpha,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& trend_coefficients,
+                                 Eigen::Ref<Eigen::VectorXd> out) const {
+  const Eigen::Index n = size(), d = dim();
+  eigen_assert(alpha.rows() == n + p_ && out.size() == alpha.cols());
+  out.noalias() = alpha.topRows(n).transpose() * gamma_star;
+  out += alpha.row(n).transpose();
+  if (p_ > 1) out.noalias() += alpha.middleRows(n + 1, d).transpose() * query;
+  if (trend_coefficients.size() > 0) {
+    out += trend_coefficients.row(0).transpose();
+    out.noalias() += trend_coefficients.bottomRows(d).transpose() * query;
+  }
+}
+
+void KrigingSystem::solve(const Eigen::Ref<const Eigen::VectorXd>& query,
+                          const Eigen::Ref<const Eigen::VectorXd>& gamma_star,
+                          KrigingWorkspace& ws) const {
+  const Eigen::Index n = size();
+  if (ws.rhs.size() != n + p_) {  // first use of a default-constructed workspace
+    ws.rhs.resize(n + p_);
+    ws.solution.resize(n + p_);
+  }
+  ws.n_ = n;
+  ws.rhs.head(n) = gamma_star;
+  ws.rhs[n] = 1;
+  if (p_ > 1) ws.rhs.tail(p_ - 1) = query;
+  ws.solution = lu_.solve(ws.rhs);
+}
+
+double KrigingSystem::variance(const Eigen::Ref<const Eigen::VectorXd>& query,
+                               const KrigingWorkspace& ws) const {
+  const Eigen::Index n = size();
+  double v = ws.solution.head(n).dot(ws.rhs.head(n)) + ws.solution[n];
+  if (p_ > 1) v += ws.solution.tail(p_ - 1).dot(query);
+  return v;
+}
+
+void KrigingSystem::predict_weights(const Eigen::Ref<const Eigen::VectorXd>& query,
+                                    const KrigingWorkspace& ws,
+                                    const Eigen::Ref<const Eigen::MatrixXd>& values,
+                                    const Eigen::Ref<const Eigen::MatrixXd>& trend_coefficients,
+                                    Eigen::Ref<Eigen::VectorXd> out) const {
+  const Eigen::Index n = size(), d = dim();
+  eigen_assert(values.rows() == n && out.size() == values.cols());
+  out.noalias() = values.transpose() * ws.solution.head(n);
+  if (trend_coefficients.size() > 0) {
+    out += trend_coefficients.row(0).transpose();
+    out.noalias() += trend_coefficients.bottomRows(d).transpose() * query;
+  }
+}
+
+KrigingEstimate KrigingSystem::estimate(const Eigen::Ref<const Eigen::VectorXd>& query,
+                                        const Eigen::Ref<const Eigen::VectorXd>& values) const {
+  if (query.size() != dim())
+    fail("kriging", "query has " + std::to_string(query.size()) + " coordinates, expected " +
+                        std::to_string(dim()));
+  if (values.size() != size())
+    fail("kriging", "expected " + std::to_string(size()) + " values, got " +
+                        std::to_string(values.size()));
+  KrigingWorkspace ws(*this);
+  Eigen::VectorXd g(size());
+  gamma_star(query, g);
+  solve(query, g, ws);
+  KrigingEstimate e;
+  e.weights = ws.weights();
+  e.multipliers = ws.multipliers();
+  e.prediction = e.weights.dot(values);
+  e.variance = variance(query, ws);
+  e.reliability = reliability(e.variance, model_);
+  return e;
+}
+
+void KrigingSystem::predict_batch(const Eigen::Ref<const Eigen::MatrixXd>& queries,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& alpha,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& trend_coefficients,
+                                  Eigen::Ref<Eigen::MatrixXd> out) const {
+  if (queries.cols() != dim() || out.rows() != queries.rows() || out.cols() != alpha.cols() ||
+      alpha.rows() != size() + p_)
+    fail("kriging batch", "wrong sizes: queries " + std::to_string(queries.rows()) + "x" +
+                              std::to_string(queries.cols()) + ", alpha " +
+                              std::to_string(alpha.rows()) + "x" + std::to_string(alpha.cols()) +
+                              ", out " + std::to_string(out.rows()) + "x" +
+                              std::to_string(out.cols()));
+  Eigen::VectorXd g(size()), q(dim()), o(alpha.cols());
+  for (Eigen::Index k = 0; k < queries.rows(); ++k) {
+    q = queries.row(k).transpose();
+    gamma_star(q, g);
+    predict_dual(q, g, alpha, trend_coefficients, o);
+    out.row(k) = o.transpose();
+  }
+}
+
+void KrigingSystem::variance_batch(const Eigen::Ref<const Eigen::MatrixXd>& queries,
+                                   Eigen::Ref<Eigen::VectorXd> variance_out,
+                                   Eigen::Ref<Eigen::VectorXd> reliability_out) const {
+  if (queries.cols() != dim() || variance_out.size() != queries.rows() ||
+      reliability_out.size() != queries.rows())
+    fail("kriging batch", "wrong sizes for variance_batch");
+  KrigingWorkspace ws(*this);
+  Eigen::VectorXd g(size()), q(dim());
+  for (Eigen::Index k = 0; k < queries.rows(); ++k) {
+    q = queries.row(k).transpose();
+    gamma_star(q, g);
+    solve(q, g, ws);
+    variance_out[k] = variance(q, ws);
+    reliability_out[k] = reliability(variance_out[k], model_);
+  }
+}
+
+double reliability(double variance, const VariogramModel& model) {
+  const double sill = model.sill();
+  if (!(sill > 0)) return variance <= 0 ? 1.0 : 0.0;
+  return 1.0 - std::min(1.0, std::max(0.0, variance) / sill);
+}
+
+}  // namespace gmi::geostat
