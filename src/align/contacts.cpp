@@ -1,0 +1,284 @@
+#include "gmi/align/contacts.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "gmi/align/root.hpp"
+#include "gmi/core/error.hpp"
+#include "internal.hpp"
+
+namespace gmi::align {
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+std::string thresholds(const ContactSettings& s) {
+  return "height within " + num(s.height) + " units of its lowest, horizontal speed below " +
+         num(s.speed) + " units/s, hysteresis " + num(s.hysteresis) + ", min " +
+         std::to_string(s.min_frames) + " frames";
+}
+
+// Horizontal speed (units/s) of a point track, central differences, one-sided at the ends.
+std::vector<double> floor_speeds(const std::vector<Vec3>& p, UpAxis up, double frame_time) {
+  const int T = static_cast<int>(p.size());
+  std::vector<double> v(p.size(), 0.0);
+  if (T < 2) return v;
+  for (int f = 0; f < T; ++f) {
+    const int a = std::max(f - 1, 0), b = std::min(f + 1, T - 1);
+    const double d = (detail::floor_of(p[b], up) - detail::floor_of(p[a], up)).norm();
+    v[f] = d / ((b - a) * frame_time);
+  }
+  return v;
+}
+
+std::vector<Vec3> track(const Motion& m, int joint) {
+  const auto g = global_transforms(m, joint);
+  std::vector<Vec3> p(g.size());
+  for (std::size_t f = 0; f < g.size(); ++f) p[f] = g[f].position;
+  return p;
+}
+
+std::string lower_alnum(const std::string& s) {
+  std::string out;
+  for (char c : s)
+    if (std::isalnum(static_cast<unsigned char>(c)))
+      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+std::string lower(const std::string& s) {
+  std::string out = s;
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+// Side of a joint name: 'l', 'r' or 0.
+char side_of(const std::string& name) {
+  const std::string n = lower(name);
+  const std::string a = lower_alnum(name);
+  auto ends = [&](const char* suf) {
+    const std::string s = suf;
+    return n.size() >= s.size() && n.compare(n.size() - s.size(), s.size(), s) == 0;
+  };
+  if (a.find("left") != std::string::npos) return 'l';
+  if (a.find("right") != std::string::npos) return 'r';
+  if (ends("_l") || ends(".l") || ends("-l") || n.rfind("l_", 0) == 0 || n.rfind("l.", 0) == 0) return 'l';
+  if (ends("_r") || ends(".r") || ends("-r") || n.rfind("r_", 0) == 0 || n.rfind("r.", 0) == 0) return 'r';
+  // lfoot, rankle, ltoe: a one-letter prefix before a foot word.
+  for (const char* w : {"foot", "ankle", "toe"}) {
+    if (a.size() > 1 && a.compare(1, std::string(w).size(), w) == 0) {
+      if (a[0] == 'l') return 'l';
+      if (a[0] == 'r') return 'r';
+    }
+  }
+  return 0;
+}
+
+// 0 = foot, 1 = ankle, 2 = toe, -1 = not a foot joint.
+int foot_rank(const std::string& name) {
+  const std::string a = lower_alnum(name);
+  if (a.find("foot") != std::string::npos) return 0;
+  if (a.find("ankle") != std::string::npos) return 1;
+  if (a.find("toe") != std::string::npos) return 2;
+  return -1;
+}
+
+}  // namespace
+
+void ContactSettings::validate(const std::string& where) const {
+  if (!(height > 0) || !std::isfinite(height))
+    fail(where, "height = " + num(height) + " is invalid", "use > 0 (default 8 cm)");
+  if (!(speed > 0) || !std::isfinite(speed))
+    fail(where, "speed = " + num(speed) + " is invalid", "use > 0 (default 30 cm/s)");
+  if (!(hysteresis >= 0) || !std::isfinite(hysteresis))
+    fail(where, "hysteresis = " + num(hysteresis) + " is invalid", "use >= 0 (default 0.25)");
+  if (max_gap < 0) fail(where, "max_gap = " + std::to_string(max_gap) + " is invalid", "use >= 0");
+  if (min_frames < 1)
+    fail(where, "min_frames = " + std::to_string(min_frames) + " is invalid", "use >= 1");
+}
+
+std::vector<ContactRun> detect_contacts(const Motion& motion, int foot,
+                                        const ContactSettings& settings) {
+  settings.validate();
+  if (!motion.skeleton || foot < 0 || foot >= motion.joints())
+    fail("contacts", "foot joint index " + std::to_string(foot) + " out of range");
+  if (motion.frames == 0) return {};
+  const UpAxis up = motion.skeleton->up();
+  const std::vector<Vec3> p = track(motion, foot);
+  const std::vector<double> v = floor_speeds(p, up, motion.frame_time);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Vec3& x : p) lowest = std::min(lowest, detail::height_of(x, up));
+
+  const double h_in = settings.height, v_in = settings.speed;
+  const double h_stay = h_in * (1 + settings.hysteresis), v_stay = v_in * (1 + settings.hysteresis);
+  std::vector<ContactRun> runs;
+  bool in = false;
+  for (int f = 0; f < motion.frames; ++f) {
+    const double h = detail::height_of(p[f], up) - lowest;
+    if (!in && h <= h_in && v[f] <= v_in) {
+      in = true;
+      runs.push_back({f, f + 1});
+    } else if (in && h <= h_stay && v[f] <= v_stay) {
+      runs.back().end = f + 1;
+    } else {
+      in = false;
+    }
+  }
+  std::vector<ContactRun> merged;
+  for (const ContactRun& r : runs) {
+    if (!merged.empty() && r.start - merged.back().end <= settings.max_gap)
+      merged.back().end = r.end;
+    else
+      merged.push_back(r);
+  }
+  std::vector<ContactRun> out;
+  for (const ContactRun& r : merged)
+    if (r.length() >= settings.min_frames) out.push_back(r);
+  return out;
+}
+
+std::vector<int> contact_starts(const std::vector<ContactRun>& runs) {
+  std::vector<int> s;
+  for (const ContactRun& r : runs)
+    if (r.start > 0) s.push_back(r.start);
+  return s;
+}
+
+std::optional<FootJoints> guess_feet(const Skeleton& skeleton) {
+  FootJoints f;
+  int best_l = 99, best_r = 99;
+  for (int j = 0; j < skeleton.size(); ++j) {
+    const std::string& name = skeleton.joint(j).name;
+    const int rank = foot_rank(name);
+    if (rank < 0) continue;
+    const char side = side_of(name);
+    if (side == 'l' && rank < best_l) best_l = rank, f.left = j;
+    if (side == 'r' && rank < best_r) best_r = rank, f.right = j;
+  }
+  if (f.left < 0 || f.right < 0) return std::nullopt;
+  return f;
+}
+
+int resolve_foot(const Skeleton& skeleton, const std::string& foot_or_joint) {
+  const std::string k = lower(foot_or_joint);
+  const bool left = k == "left" || k == "l", right = k == "right" || k == "r";
+  if (left || right) {
+    const auto feet = guess_feet(skeleton);
+    if (!feet) {
+      std::string names;
+      for (const auto& j : skeleton.joints()) names += (names.empty() ? "" : ", ") + j.name;
+      fail("foot '" + foot_or_joint + "'",
+           "cannot guess the left and right foot joints from the joint names",
+           "name the joint (--foot-joint); joints: " + names);
+    }
+    return left ? feet->left : feet->right;
+  }
+  return skeleton.index(foot_or_joint);
+}
+
+void SegmentSettings::validate(const std::string& where) const {
+  if (strides < 1) fail(where, "strides = " + std::to_string(strides) + " is invalid", "use >= 1 (default 2)");
+  if (!(start_speed >= 0) || !std::isfinite(start_speed))
+    fail(where, "start_speed = " + num(start_speed) + " is invalid", "use >= 0 (default 40 cm/s)");
+  contacts.validate(where + ": contacts");
+}
+
+GaitWindow find_gait_window(const Motion& motion, int foot, const SegmentSettings& settings,
+                            const std::string& name) {
+  settings.validate(name + ": segment");
+  if (!motion.skeleton || foot < 0 || foot >= motion.joints())
+    fail(name, "foot joint index " + std::to_string(foot) + " out of range");
+  const std::string foot_name = motion.skeleton->joint(foot).name;
+  if (motion.frames < 3)
+    fail(name, "clip too short to segment: " + std::to_string(motion.frames) + " frames");
+
+  GaitWindow w;
+  const int root = body_root(motion);
+  const std::vector<Vec3> rp = track(motion, root);
+  const std::vector<double> rv = floor_speeds(rp, motion.skeleton->up(), motion.frame_time);
+  w.moving_frame = -1;
+  for (int f = 0; f < motion.frames; ++f)
+    if (rv[f] > settings.start_speed) {
+      w.moving_frame = f;
+      break;
+    }
+  if (w.moving_frame < 0)
+    fail(name, "the body root '" + motion.skeleton->joint(root).name + "' never moves faster than " +
+                   num(settings.start_speed) + " units/s (fastest " +
+                   num(*std::max_element(rv.begin(), rv.end())) + ")",
+         "lower start_speed or give an explicit frame range");
+
+  w.contacts = detect_contacts(motion, foot, settings.contacts);
+  if (w.contacts.empty())
+    fail(name, "no contact found for foot '" + foot_name + "' (" + thresholds(settings.contacts) + ")",
+         "check the foot joint (--foot-joint) or loosen the thresholds");
+  std::vector<int> starts;
+  for (int s : contact_starts(w.contacts))
+    if (s >= w.moving_frame) starts.push_back(s);
+  if (static_cast<int>(starts.size()) < settings.strides + 1)
+    fail(name, "only " + std::to_string(starts.size()) + " touchdowns of foot '" + foot_name +
+                   "' after the body starts moving at frame " + std::to_string(w.moving_frame) +
+                   ", need " + std::to_string(settings.strides + 1) + " for " +
+                   std::to_string(settings.strides) + " strides (" + thresholds(settings.contacts) +
+                   ")",
+         "use fewer strides or an explicit frame range");
+  w.first = starts[0];
+  w.last = starts[settings.strides];
+  return w;
+}
+
+Motion cut(const Motion& motion, const GaitWindow& window) {
+  return slice(motion, window.first, window.last + 1);
+}
+
+std::vector<Keyframe> contact_keyframes(const Motion& reference, const Motion& sample,
+                                        const std::vector<int>& feet,
+                                        const ContactSettings& settings, int max_run,
+                                        double tolerance) {
+  const int Tr = reference.frames, Ts = sample.frames;
+  if (Tr < 2 || Ts < 2) return {};
+  const double scale = static_cast<double>(Ts - 1) / (Tr - 1);
+  std::vector<Keyframe> pairs;
+  for (int foot : feet) {
+    const std::vector<int> rs = contact_starts(detect_contacts(reference, foot, settings));
+    const std::vector<int> ss = contact_starts(detect_contacts(sample, foot, settings));
+    std::size_t next = 0;  // first sample touchdown still free
+    for (int r : rs) {
+      const double target = r * scale;
+      std::size_t best = ss.size();
+      double best_d = tolerance * (Ts - 1);
+      for (std::size_t k = next; k < ss.size(); ++k) {
+        const double d = std::abs(ss[k] - target);
+        if (d <= best_d) best_d = d, best = k;
+      }
+      if (best < ss.size()) {
+        pairs.push_back({r, ss[best]});
+        next = best + 1;
+      }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  const double L1 = max_run + 1.0;
+  auto slope_ok = [&](const Keyframe& a, const Keyframe& b) {
+    const double dr = b.first - a.first, ds = b.second - a.second;
+    return dr > 0 && ds > 0 && ds <= L1 * dr && dr <= L1 * ds;
+  };
+  std::vector<Keyframe> kept;
+  Keyframe prev{0, 0};
+  const Keyframe end{Tr - 1, Ts - 1};
+  for (const Keyframe& k : pairs) {
+    if (k.first >= Tr - 1 || k.second >= Ts - 1) continue;
+    if (slope_ok(prev, k)) kept.push_back(k), prev = k;
+  }
+  while (!kept.empty() && !slope_ok(kept.back(), end)) kept.pop_back();
+  return kept;
+}
+
+}  // namespace gmi::align

@@ -1,0 +1,278 @@
+#include "gmi/align/dtw.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "gmi/core/error.hpp"
+
+namespace gmi::align {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string cell(const Keyframe& k) {
+  std::string s(1, '(');  // built by appends: GCC 12 warns falsely (-Wrestrict) on "(" + string
+  s.append(std::to_string(k.first)).append(", ").append(std::to_string(k.second)).append(")");
+  return s;
+}
+
+// Necessary condition for a path from a to b with runs of at most L: with d diagonal steps and
+// runs of at most L between and around them, the longer side is at most d + L (d + 1).
+bool segment_feasible(const Keyframe& a, const Keyframe& b, int L) {
+  const long dr = b.first - a.first, ds = b.second - a.second;
+  if (dr < 0 || ds < 0) return false;
+  const long lo = std::min(dr, ds), hi = std::max(dr, ds);
+  return hi - lo <= static_cast<long>(L) * (lo + 1);
+}
+
+}  // namespace
+
+void DtwSettings::validate(int ref_frames, int sample_frames) const {
+  if (max_run < 1)
+    fail("dtw", "max_run = " + std::to_string(max_run) + " is invalid", "use >= 1 (default 3)");
+  if (ref_frames < 1 || sample_frames < 1)
+    fail("dtw", "empty cost matrix (" + std::to_string(ref_frames) + " x " +
+                    std::to_string(sample_frames) + ")");
+  Keyframe prev{-1, -1};
+  for (const Keyframe& k : keyframes) {
+    if (k.first < 0 || k.first >= ref_frames || k.second < 0 || k.second >= sample_frames)
+      fail("dtw", "keyframe " + cell(k) + " outside the " + std::to_string(ref_frames) + " x " +
+                      std::to_string(sample_frames) + " frames");
+    if (k.first <= prev.first || k.second <= prev.second)
+      fail("dtw", "keyframe " + cell(k) + " does not follow " + cell(prev) +
+                      " in both frames", "keyframes must be strictly increasing in both clips");
+    prev = k;
+  }
+}
+
+WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& settings,
+             const std::string& where) {
+  const int Tr = static_cast<int>(cost.rows()), Ts = static_cast<int>(cost.cols());
+  settings.validate(Tr, Ts);
+  const int L = settings.max_run;
+
+  // Keyframes as a per-row band [lo(i), hi(i)]: a monotone path passes (kr, ks) iff it never visits
+  // a cell with i < kr, j >= ks or with i >= kr, j < ks.
+  std::vector<Keyframe> keys{{0, 0}};
+  for (const Keyframe& k : settings.keyframes)
+    if (k != Keyframe{0, 0} && k != Keyframe{Tr - 1, Ts - 1}) keys.push_back(k);
+  keys.push_back({Tr - 1, Ts - 1});
+  for (std::size_t n = 1; n < keys.size(); ++n)
+    if (!segment_feasible(keys[n - 1], keys[n], L))
+      fail(where, "no warp path from " + cell(keys[n - 1]) + " to " + cell(keys[n]) +
+                      " with at most " + std::to_string(L) + " consecutive steps in one direction",
+           n == keys.size() - 1 && keys.size() == 2
+               ? "the clips' lengths (" + std::to_string(Tr) + " and " + std::to_string(Ts) +
+                     " frames) differ too much; cut them to comparable windows or raise max_run"
+               : "drop or move that keyframe, or raise max_run");
+  // Interior keyframes only: the start and end cells are every path's first and last anyway.
+  std::vector<int> lo(Tr, 0), hi(Tr, Ts - 1);
+  for (std::size_t n = 1; n + 1 < keys.size(); ++n)
+    for (int i = 0; i < Tr; ++i) {
+      if (i < keys[n].first) hi[i] = std::min(hi[i], keys[n].second - 1);
+      else lo[i] = std::max(lo[i], keys[n].second);
+    }
+
+  // States: 0 = arrived diagonally (or start), 1..L = r horizontal steps in a row,
+  // L+1..2L = r vertical steps in a row.
+  const int S = 2 * L + 1;
+  const std::size_t N = static_cast<std::size_t>(Tr) * Ts * S;
+  std::vector<double> D(N, kInf);
+  std::vector<std::int8_t> from(N, -1);
+  auto at = [&](int i, int j, int s) { return (static_cast<std::size_t>(i) * Ts + j) * S + s; };
+
+  for (int i = 0; i < Tr; ++i) {
+    for (int j = lo[i]; j <= hi[i]; ++j) {
+      const double c = cost(i, j);
+      if (i == 0 && j == 0) {
+        D[at(0, 0, 0)] = c;
+        continue;
+      }
+      if (i > 0 && j > 0) {  // diagonal from any state
+        double best = kInf;
+        int arg = -1;
+        for (int s = 0; s < S; ++s) {
+          const double v = D[at(i - 1, j - 1, s)];
+          if (v < best) best = v, arg = s;
+        }
+        if (arg >= 0) D[at(i, j, 0)] = best + c, from[at(i, j, 0)] = static_cast<std::int8_t>(arg);
+      }
+      if (i > 0) {  // horizontal: from (i-1, j)
+        double best = D[at(i - 1, j, 0)];
+        int arg = best < kInf ? 0 : -1;
+        for (int s = L + 1; s < S; ++s) {
+          const double v = D[at(i - 1, j, s)];
+          if (v < best) best = v, arg = s;
+        }
+        if (arg >= 0) D[at(i, j, 1)] = best + c, from[at(i, j, 1)] = static_cast<std::int8_t>(arg);
+        for (int r = 2; r <= L; ++r) {
+          const double v = D[at(i - 1, j, r - 1)];
+          if (v < kInf) D[at(i, j, r)] = v + c, from[at(i, j, r)] = static_cast<std::int8_t>(r - 1);
+        }
+      }
+      if (j > 0) {  // vertical: from (i, j-1)
+        double best = D[at(i, j - 1, 0)];
+        int arg = best < kInf ? 0 : -1;
+        for (int s = 1; s <= L; ++s) {
+          const double v = D[at(i, j - 1, s)];
+          if (v < best) best = v, arg = s;
+        }
+        if (arg >= 0)
+          D[at(i, j, L + 1)] = best + c, from[at(i, j, L + 1)] = static_cast<std::int8_t>(arg);
+        for (int r = 2; r <= L; ++r) {
+          const double v = D[at(i, j - 1, L + r - 1)];
+          if (v < kInf)
+            D[at(i, j, L + r)] = v + c, from[at(i, j, L + r)] = static_cast<std::int8_t>(L + r - 1);
+        }
+      }
+    }
+  }
+
+  double best = kInf;
+  int state = -1;
+  for (int s = 0; s < S; ++s)
+    if (D[at(Tr - 1, Ts - 1, s)] < best) best = D[at(Tr - 1, Ts - 1, s)], state = s;
+  if (state < 0 || !std::isfinite(best))
+    fail(where, "no warp path satisfies the constraints (" + std::to_string(Tr) + " x " +
+                    std::to_string(Ts) + " frames, max_run " + std::to_string(L) + ", " +
+                    std::to_string(settings.keyframes.size()) + " keyframes)",
+         "check the cost matrix is finite, and the keyframes' spacing");
+
+  WarpPath path;
+  path.cost = best;
+  int i = Tr - 1, j = Ts - 1;
+  while (true) {
+    path.cells.push_back({i, j});
+    if (i == 0 && j == 0) break;
+    const int prev = from[at(i, j, state)];
+    assert(prev >= 0);
+    if (state == 0) --i, --j;
+    else if (state <= L) --i;
+    else --j;
+    state = prev;
+  }
+  std::reverse(path.cells.begin(), path.cells.end());
+  return path;
+}
+
+bool check_path(const WarpPath& path, int ref_frames, int sample_frames,
+                const DtwSettings& settings, std::string* why) {
+  auto bad = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  const auto& c = path.cells;
+  if (c.empty()) return bad("empty path");
+  if (c.front() != Keyframe{0, 0}) return bad("does not start at (0, 0) but at " + cell(c.front()));
+  if (c.back() != Keyframe{ref_frames - 1, sample_frames - 1})
+    return bad("does not end at " + cell({ref_frames - 1, sample_frames - 1}) + " but at " +
+               cell(c.back()));
+  int run_h = 0, run_v = 0;
+  for (std::size_t n = 1; n < c.size(); ++n) {
+    const int di = c[n].first - c[n - 1].first, dj = c[n].second - c[n - 1].second;
+    if (di == 1 && dj == 1) {
+      run_h = run_v = 0;
+    } else if (di == 1 && dj == 0) {
+      run_v = 0;
+      if (++run_h > settings.max_run)
+        return bad("more than " + std::to_string(settings.max_run) +
+                   " horizontal steps in a row, ending at " + cell(c[n]));
+    } else if (di == 0 && dj == 1) {
+      run_h = 0;
+      if (++run_v > settings.max_run)
+        return bad("more than " + std::to_string(settings.max_run) +
+                   " vertical steps in a row, ending at " + cell(c[n]));
+    } else {
+      return bad("invalid step from " + cell(c[n - 1]) + " to " + cell(c[n]));
+    }
+  }
+  for (const Keyframe& k : settings.keyframes)
+    if (std::find(c.begin(), c.end(), k) == c.end()) return bad("misses keyframe " + cell(k));
+  return true;
+}
+
+Warp::Warp(std::vector<double> values) : values_(std::move(values)) {
+  if (values_.size() < 2)
+    fail("warp", "needs at least 2 reference frames, got " + std::to_string(values_.size()));
+  for (std::size_t t = 1; t < values_.size(); ++t)
+    if (!(values_[t] > values_[t - 1]))
+      fail("warp", "not strictly increasing at frame " + std::to_string(t) + ": " +
+                       std::to_string(values_[t - 1]) + " then " + std::to_string(values_[t]));
+}
+
+Warp Warp::from_path(const WarpPath& path, int ref_frames, int sample_frames) {
+  if (ref_frames < 2 || sample_frames < 2)
+    fail("warp", "clips need at least 2 frames each (" + std::to_string(ref_frames) + " and " +
+                     std::to_string(sample_frames) + ")");
+  std::vector<double> sum(ref_frames, 0.0);
+  std::vector<int> count(ref_frames, 0);
+  for (const Keyframe& k : path.cells) {
+    if (k.first < 0 || k.first >= ref_frames || k.second < 0 || k.second >= sample_frames)
+      fail("warp", "path cell " + cell(k) + " outside " + std::to_string(ref_frames) + " x " +
+                       std::to_string(sample_frames));
+    sum[k.first] += k.second;
+    ++count[k.first];
+  }
+  std::vector<double> a(ref_frames);
+  for (int t = 0; t < ref_frames; ++t) {
+    if (count[t] == 0) fail("warp", "path skips reference frame " + std::to_string(t));
+    a[t] = sum[t] / count[t];
+  }
+  const double end = sample_frames - 1;
+  const double eps = std::min(0.1, end / (ref_frames - 1) / 4.0);
+  a.front() = 0.0;
+  a.back() = end;
+  for (int t = 1; t < ref_frames - 1; ++t) a[t] = std::max(a[t], a[t - 1] + eps);
+  for (int t = ref_frames - 2; t >= 1; --t) a[t] = std::min(a[t], a[t + 1] - eps);
+  return Warp(std::move(a));
+}
+
+Warp Warp::uniform(int ref_frames, int sample_frames) {
+  if (ref_frames < 2 || sample_frames < 2)
+    fail("warp", "clips need at least 2 frames each (" + std::to_string(ref_frames) + " and " +
+                     std::to_string(sample_frames) + ")");
+  std::vector<double> a(ref_frames);
+  const double slope = static_cast<double>(sample_frames - 1) / (ref_frames - 1);
+  for (int t = 0; t < ref_frames; ++t) a[t] = t * slope;
+  a.back() = sample_frames - 1;
+  return Warp(std::move(a));
+}
+
+double Warp::operator()(double t) const {
+  assert(!values_.empty());
+  const double T = static_cast<double>(values_.size() - 1);
+  t = std::clamp(t, 0.0, T);
+  const std::size_t i = std::min(static_cast<std::size_t>(t), values_.size() - 2);
+  const double u = t - static_cast<double>(i);
+  return values_[i] + u * (values_[i + 1] - values_[i]);
+}
+
+double Warp::inverse(double s) const {
+  assert(!values_.empty());
+  s = std::clamp(s, values_.front(), values_.back());
+  auto it = std::upper_bound(values_.begin(), values_.end(), s);
+  std::size_t i = it == values_.begin() ? 0 : static_cast<std::size_t>(it - values_.begin()) - 1;
+  i = std::min(i, values_.size() - 2);
+  return static_cast<double>(i) + (s - values_[i]) / (values_[i + 1] - values_[i]);
+}
+
+std::vector<double> Warp::increments() const {
+  std::vector<double> d(values_.size() - 1);
+  for (std::size_t t = 1; t < values_.size(); ++t) d[t - 1] = values_[t] - values_[t - 1];
+  return d;
+}
+
+double Warp::min_slope() const {
+  const auto d = increments();
+  return *std::min_element(d.begin(), d.end());
+}
+
+double Warp::max_slope() const {
+  const auto d = increments();
+  return *std::max_element(d.begin(), d.end());
+}
+
+}  // namespace gmi::align
