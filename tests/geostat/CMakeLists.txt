@@ -1,0 +1,4 @@
+gmi_test(NAME gmi_geostat_tests
+  SOURCES oracle_test.cpp
+  DEPS gmi::geostat nlohmann_json::nlohmann_json
+  LABELS geostat)
