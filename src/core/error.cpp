@@ -5,9 +5,10 @@ namespace gmi {
 std::string format_error(const std::string& where, const std::string& what,
                          const std::string& hint) {
   std::string m;
-  if (!where.empty()) m += where + ": ";
-  m += what;
-  if (!hint.empty()) m += " (hint: " + hint + ")";
+  m.reserve(where.size() + what.size() + hint.size() + 16);
+  if (!where.empty()) m.append(where).append(": ");
+  m.append(what);
+  if (!hint.empty()) m.append(" (hint: ").append(hint).append(")");
   return m;
 }
 
@@ -17,7 +18,9 @@ void fail(const std::string& where, const std::string& what, const std::string& 
 
 std::string at(const std::string& file, long line) {
   if (line <= 0) return file;
-  return file + ":" + std::to_string(line);
+  std::string s = file;
+  s.append(":").append(std::to_string(line));
+  return s;
 }
 
 }  // namespace gmi

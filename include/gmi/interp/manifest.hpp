@@ -1,0 +1,83 @@
+#pragma once
+// The manifest: a TOML file naming the clips of one motion family and how their control vectors are
+// obtained. docs/manifest-reference.toml shows every key with its default. Paths in the manifest are
+// relative to it; every error names the manifest's file:line or the clip.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gmi/motion/skeleton.hpp"
+
+namespace gmi {
+
+enum class Mode { PerPose, PerElement, Rbf };
+std::string_view to_string(Mode mode);
+std::optional<Mode> parse_mode(std::string_view text);  // "per-pose", "per-element", "rbf"
+
+// How a motion's achieved control vector is measured.
+enum class ExtractorKind { Explicit, EndEffector, RootDisplacement, HeadingChange, MeanSpeed };
+std::string_view to_string(ExtractorKind kind);
+std::optional<ExtractorKind> parse_extractor(std::string_view text);
+
+struct ExtractorSettings {
+  ExtractorKind kind = ExtractorKind::Explicit;
+  std::string joint;  // end-effector joint (EndEffector only)
+  int frame = -1;     // frame of the end-effector measurement; -1 = last frame
+  // Number of control values this extractor yields (2, 2, 1, 1; 0 for Explicit).
+  int dimension() const;
+};
+
+struct AlignmentSettings {
+  int window = 5;              // pose-distance window, frames (odd, >= 1)
+  int max_run = 3;             // DTW: at most this many consecutive steps in one direction (>= 1)
+  bool gait = false;           // segment clips and use foot contacts as DTW keyframes
+  std::string foot_left;       // foot joints for contacts; "" = guessed from joint names
+  std::string foot_right;
+  std::string segment_foot = "left";  // "left" or "right"
+  int strides = 2;             // gait window length, strides (>= 1)
+  double contact_height = 8.0; // contact: within this height of the joint's lowest, file units
+  double contact_speed = 30.0; // ... and slower than this horizontally, file units per second
+};
+
+struct VariogramOptions {
+  int bins = 10;                    // N_I, >= 2
+  std::optional<double> p;          // nullopt = "auto" (leave-one-out among p_candidates)
+  std::vector<double> p_candidates{0.0, 0.5, 1.0, 1.5, 2.0};
+  int representative_frame = -1;    // frame used to choose p; -1 = largest residual variance
+};
+
+struct ManifestClip {
+  std::string name;                        // default: the file's stem
+  std::filesystem::path file;              // absolute (resolved against the manifest's folder)
+  std::optional<std::vector<double>> control;  // in the axes' units; nullopt = measure
+  std::optional<std::pair<int, int>> frames;   // [first, last) or nullopt
+  int line = 0;                            // manifest line of this [[clip]], for messages
+};
+
+struct Manifest {
+  std::filesystem::path path;        // the manifest file ("" when parsed from a string)
+  std::string text;                  // the manifest's text, embedded in models for provenance
+  std::string name;
+  UpAxis up = UpAxis::Y;
+  Mode mode = Mode::PerPose;
+  std::string reference;             // "" = nearest the centroid
+  std::vector<std::string> axes;
+  std::vector<std::string> units;    // same size as axes ("" when not given)
+  std::vector<double> scales;        // empty = sample standard deviations
+  ExtractorSettings extractor;
+  AlignmentSettings alignment;
+  VariogramOptions variogram;
+  std::vector<ManifestClip> clips;
+
+  int dimension() const { return static_cast<int>(axes.size()); }
+  // Checks the settings; throws gmi::Error naming the bad field.
+  void validate() const;
+};
+
+// Parses manifest text; `source` is its path (for messages and for resolving clip paths).
+Manifest parse_manifest(const std::string& text, const std::filesystem::path& source);
+Manifest load_manifest(const std::filesystem::path& path);
+
+}  // namespace gmi

@@ -1,0 +1,49 @@
+#pragma once
+// SampleSet: the validated, time-aligned samples of one family, ready for ModelBuilder. Preparing it
+// (load, segment, canonicalize, measure controls, choose the reference, align, build pose vectors)
+// is the expensive offline part; a SampleSet can then build many models (modes, subsets for
+// leave-one-out and sample reduction) without aligning again.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gmi/align/dtw.hpp"
+#include "gmi/core/progress.hpp"
+#include "gmi/interp/manifest.hpp"
+#include "gmi/motion/motion.hpp"
+
+namespace gmi {
+
+struct SampleSet {
+  Manifest manifest;
+  std::shared_ptr<const Skeleton> skeleton;
+  std::vector<std::string> names;      // N
+  std::vector<Motion> clips;           // N: canonical, cut to their windows, own timing
+  Eigen::MatrixXd controls;            // N x D, axes' units
+  Eigen::VectorXd scales;              // D: divisor per axis (manifest, or sample std. dev.)
+  int reference = 0;
+  int body_root = 0;
+  std::vector<int> rotation_joints;    // body root first, then every joint below it with rotations
+  std::vector<align::Warp> warps;      // N: reference frame -> sample frame
+  std::vector<Motion> aligned;         // N: resampled on the reference timeline (T frames)
+  // Per aligned frame t (T entries): N x C pose vectors (Model's channel layout).
+  std::vector<Eigen::MatrixXd> values;
+  // Per aligned frame t: N pose distances d_p(q_i(t), q_ref(0)), the per-pose kernel's scalar.
+  std::vector<Eigen::VectorXd> pose_scalar;
+
+  int size() const { return static_cast<int>(names.size()); }
+  int frames() const { return static_cast<int>(values.size()); }
+  int channels() const { return 5 + 3 * static_cast<int>(rotation_joints.size()); }
+  // Mean pose distance per frame of the samples to the reference before (uniform time
+  // normalisation) and after alignment, averaged over the samples other than the reference.
+  double mean_distance_before = 0, mean_distance_after = 0;
+};
+
+// Prepares the samples of a manifest. Throws gmi::Error naming the manifest line or the clip for a
+// missing or unreadable clip, mixed skeletons, wrong control sizes, duplicate control vectors,
+// too few samples for the dimension, a constant control axis, a failed segmentation or alignment.
+SampleSet prepare_samples(const Manifest& manifest, Progress& progress);
+
+}  // namespace gmi

@@ -1,0 +1,84 @@
+#pragma once
+// Synthesizer: a per-caller workspace over a shared, immutable Model (pinocchio's Model/Data split).
+// It owns every scratch buffer, so once constructed a frame costs no allocation; use one
+// Synthesizer per thread. METHOD.md 7 (synthesis), 8 and 10 (reliability).
+//
+// Two timelines: aligned frames t = 0..model.frames()-1 (the reference's), and output frames
+// s = 0..output_frames()-1 at the reference frame rate, where output frame s shows the pose at
+// aligned time A^{-1}(s), A(t) = sum of the predicted increments dA.
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "gmi/align/root.hpp"
+#include "gmi/interp/model.hpp"
+
+namespace gmi {
+
+class Synthesizer {
+ public:
+  explicit Synthesizer(std::shared_ptr<const Model> model);
+
+  const Model& model() const { return *model_; }
+
+  // Sets the control vector (axes' units, D entries) and predicts the timing of every aligned frame.
+  // Throws gmi::Error for a wrong size or non-finite value (no bounds check: see
+  // Model::check_control). No allocation.
+  void set_control(const Eigen::Ref<const Eigen::VectorXd>& c);
+  const Eigen::VectorXd& control() const { return c_; }
+
+  // Output length and the warp, after set_control.
+  int output_frames() const { return output_frames_; }
+  // A(t) for aligned frame t (sample frames), and A^{-1}(s) for an output frame (fractional t).
+  double warp(int t) const { return a_[t]; }
+  double aligned_time(double s) const;
+
+  // Pose vector at aligned frame t (model.channels() entries; layout in model.hpp).
+  void pose_vector(int t, Eigen::Ref<Eigen::VectorXd> out);
+  // Local transforms (joints entries each) of the canonical pose at aligned frame t.
+  void aligned_pose(int t, Vec3* local_t, Quat* local_r);
+  // Local transforms of the canonical pose at output frame s (0 <= s < output_frames()): the two
+  // neighbouring aligned poses, blended (lerp translations, slerp rotations). No allocation.
+  void pose_at(int s, Vec3* local_t, Quat* local_r);
+
+  // The whole motion for c, placed at `start` (floor position and heading of the body root at
+  // frame 0; default the origin, heading 0).
+  Motion synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,
+                    const align::FloorPlacement& start = {});
+
+  // Kernel weights b(c) at aligned frame t (N entries) from the frame's reliability kernel (the
+  // per-pose kernel). Sum to 1.
+  void weights(int t, Eigen::Ref<Eigen::VectorXd> b);
+  // Kriging variance at aligned frame t (reliability kernel), and nu_t = variance / sill.
+  double variance(int t);
+  // rho(c) = 1 - min(1, max(0, mean_t nu_t)) (METHOD.md 10), and per frame 1 - min(1, max(0, nu_t)).
+  double reliability();
+  void reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out);
+
+ private:
+  void kernel(const KernelGroup& g, double* k) const;  // k: N + 1 entries, k[N] = 1
+  void kernel(const geostat::VariogramModel& v, double* k) const;
+  void predict(int t, int first, int count, Eigen::Ref<Eigen::VectorXd> out);
+  int cached_slot(int t);
+
+  std::shared_ptr<const Model> model_;
+  int n_ = 0, d_ = 0, c_count_ = 0, joints_ = 0;
+  Eigen::VectorXd c_, u1_;         // control; [1; u]
+  Eigen::VectorXd dist_, logdist_; // |u - u_i| and its log (time-invariant per query)
+  Eigen::VectorXd rbf_;            // RBF basis values (time-invariant per query), N + 1
+  Eigen::VectorXd k_, tmp_, q_;    // kernel vector (N + 1), scratch (N + 1), pose vector (C)
+  Eigen::VectorXd a_;              // A(t), T entries
+  int output_frames_ = 0;
+  // Reference data derived once.
+  std::vector<Quat> ref_tilt_;     // T
+  Quat above_r_ = Quat::Identity();  // global transform of the body root's parent (static)
+  Vec3 above_t_{0, 0, 0};
+  // Two cached aligned poses for pose_at.
+  int slot_t_[2] = {-1, -1};
+  int next_slot_ = 0;
+  std::vector<Vec3> slot_lt_[2];
+  std::vector<Quat> slot_lr_[2];
+};
+
+}  // namespace gmi

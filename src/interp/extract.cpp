@@ -1,0 +1,65 @@
+#include "gmi/interp/extract.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "gmi/align/root.hpp"
+#include "gmi/core/error.hpp"
+
+namespace gmi {
+
+Eigen::VectorXd extract_control(const Motion& motion, const ExtractorSettings& settings,
+                                int body_root, const std::string& name) {
+  const Skeleton& sk = *motion.skeleton;
+  const Vec3 up = up_vector(sk.up());
+  if (motion.frames < 1) fail(name, "motion has no frames");
+  const auto states = align::root_states(motion, body_root);
+  const double h0 = states(0, 3);
+  // The frame-0 heading frame: forward axis turned by the body root's heading, left = up x forward.
+  const Vec3 fwd = yaw_rotation(h0, up) * forward_vector(sk.up());
+  const Vec3 left = up.cross(fwd);
+  auto floor3 = [&](int f) {
+    // Floor coordinates back to 3D: (x, z) for Y-up, (x, y) for Z-up.
+    return sk.up() == UpAxis::Y ? Vec3(states(f, 0), 0, states(f, 1))
+                                : Vec3(states(f, 0), states(f, 1), 0);
+  };
+  Eigen::VectorXd out(settings.dimension());
+  switch (settings.kind) {
+    case ExtractorKind::Explicit:
+      fail(name, "the explicit extractor measures nothing",
+           "set [control] extractor to measure achieved parameters");
+    case ExtractorKind::EndEffector: {
+      auto j = sk.find(settings.joint);
+      if (!j) fail(name, "end-effector joint '" + settings.joint + "' is not in the skeleton");
+      int f = settings.frame < 0 ? motion.frames + settings.frame : settings.frame;
+      if (f < 0 || f >= motion.frames)
+        fail(name, "end-effector frame " + std::to_string(settings.frame) + " is outside the " +
+                       std::to_string(motion.frames) + " frames");
+      Eigen::MatrixX3d p = joint_positions(motion, f);
+      Eigen::MatrixX3d p0 = joint_positions(motion, 0);
+      Vec3 d = p.row(*j).transpose() - p0.row(body_root).transpose();
+      double angle = std::atan2(d.dot(left), d.dot(fwd)) * 180.0 / std::numbers::pi;
+      if (angle < -90) angle += 360;
+      out << angle, p.row(*j).dot(up);
+      return out;
+    }
+    case ExtractorKind::RootDisplacement: {
+      Vec3 d = floor3(motion.frames - 1) - floor3(0);
+      out << d.dot(fwd), d.dot(left);
+      return out;
+    }
+    case ExtractorKind::HeadingChange:
+      out << (states(motion.frames - 1, 3) - h0) * 180.0 / std::numbers::pi;
+      return out;
+    case ExtractorKind::MeanSpeed: {
+      double length = 0;
+      for (int f = 1; f < motion.frames; ++f) length += (floor3(f) - floor3(f - 1)).norm();
+      double duration = std::max(1, motion.frames - 1) * motion.frame_time;
+      out << length / duration;
+      return out;
+    }
+  }
+  return out;
+}
+
+}  // namespace gmi

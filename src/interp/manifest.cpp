@@ -1,0 +1,328 @@
+#include "gmi/interp/manifest.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
+
+namespace gmi {
+namespace fs = std::filesystem;
+
+std::string_view to_string(Mode mode) {
+  switch (mode) {
+    case Mode::PerPose: return "per-pose";
+    case Mode::PerElement: return "per-element";
+    case Mode::Rbf: return "rbf";
+  }
+  return "?";
+}
+
+std::optional<Mode> parse_mode(std::string_view t) {
+  if (t == "per-pose") return Mode::PerPose;
+  if (t == "per-element") return Mode::PerElement;
+  if (t == "rbf") return Mode::Rbf;
+  return std::nullopt;
+}
+
+std::string_view to_string(ExtractorKind k) {
+  switch (k) {
+    case ExtractorKind::Explicit: return "explicit";
+    case ExtractorKind::EndEffector: return "end-effector";
+    case ExtractorKind::RootDisplacement: return "root-displacement";
+    case ExtractorKind::HeadingChange: return "heading-change";
+    case ExtractorKind::MeanSpeed: return "mean-speed";
+  }
+  return "?";
+}
+
+std::optional<ExtractorKind> parse_extractor(std::string_view t) {
+  if (t == "explicit") return ExtractorKind::Explicit;
+  if (t == "end-effector") return ExtractorKind::EndEffector;
+  if (t == "root-displacement") return ExtractorKind::RootDisplacement;
+  if (t == "heading-change") return ExtractorKind::HeadingChange;
+  if (t == "mean-speed") return ExtractorKind::MeanSpeed;
+  return std::nullopt;
+}
+
+int ExtractorSettings::dimension() const {
+  switch (kind) {
+    case ExtractorKind::Explicit: return 0;
+    case ExtractorKind::EndEffector: return 2;
+    case ExtractorKind::RootDisplacement: return 2;
+    case ExtractorKind::HeadingChange: return 1;
+    case ExtractorKind::MeanSpeed: return 1;
+  }
+  return 0;
+}
+
+namespace {
+
+// Reads typed values out of a toml table, with errors that name file:line and the key.
+class Reader {
+ public:
+  Reader(const fs::path& file) : file_(file.empty() ? std::string("<manifest>") : file.string()) {}
+
+  std::string where(const toml::node& n) const { return at(file_, n.source().begin.line); }
+  std::string where(const toml::table& t, const std::string& key) const {
+    if (auto* n = t.get(key)) return where(*n);
+    return at(file_, t.source().begin.line);
+  }
+
+  void only_keys(const toml::table& t, const std::set<std::string>& allowed,
+                 const std::string& section) const {
+    for (auto&& [k, v] : t) {
+      std::string key(k.str());
+      if (!allowed.count(key)) {
+        std::string list;
+        for (auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(where(v), "unknown key '" + key + "' in " + section, "known keys: " + list);
+      }
+    }
+  }
+
+  std::optional<std::string> string(const toml::table& t, const std::string& key) const {
+    auto* n = t.get(key);
+    if (!n) return std::nullopt;
+    if (auto s = n->value<std::string>()) return *s;
+    fail(where(*n), "'" + key + "' must be a string");
+  }
+  std::optional<double> number(const toml::table& t, const std::string& key) const {
+    auto* n = t.get(key);
+    if (!n) return std::nullopt;
+    if (n->is_integer() || n->is_floating_point()) return n->value<double>();
+    fail(where(*n), "'" + key + "' must be a number");
+  }
+  std::optional<long> integer(const toml::table& t, const std::string& key) const {
+    auto* n = t.get(key);
+    if (!n) return std::nullopt;
+    if (n->is_integer()) return n->value<long>();
+    fail(where(*n), "'" + key + "' must be a whole number");
+  }
+  std::optional<bool> boolean(const toml::table& t, const std::string& key) const {
+    auto* n = t.get(key);
+    if (!n) return std::nullopt;
+    if (n->is_boolean()) return n->value<bool>();
+    fail(where(*n), "'" + key + "' must be true or false");
+  }
+  std::optional<std::vector<double>> numbers(const toml::table& t, const std::string& key) const {
+    auto* n = t.get(key);
+    if (!n) return std::nullopt;
+    auto* a = n->as_array();
+    if (!a) fail(where(*n), "'" + key + "' must be an array of numbers");
+    std::vector<double> out;
+    for (auto& e : *a) {
+      if (!(e.is_integer() || e.is_floating_point()))
+        fail(where(e), "'" + key + "' must hold only numbers");
+      double v = *e.value<double>();
+      if (!std::isfinite(v)) fail(where(e), "'" + key + "' holds a non-finite number");
+      out.push_back(v);
+    }
+    return out;
+  }
+  std::optional<std::vector<std::string>> strings(const toml::table& t,
+                                                  const std::string& key) const {
+    auto* n = t.get(key);
+    if (!n) return std::nullopt;
+    auto* a = n->as_array();
+    if (!a) fail(where(*n), "'" + key + "' must be an array of strings");
+    std::vector<std::string> out;
+    for (auto& e : *a) {
+      auto s = e.value<std::string>();
+      if (!s) fail(where(e), "'" + key + "' must hold only strings");
+      out.push_back(*s);
+    }
+    return out;
+  }
+  const toml::table* table(const toml::table& t, const std::string& key) const {
+    auto* n = t.get(key);
+    if (!n) return nullptr;
+    if (auto* tt = n->as_table()) return tt;
+    fail(where(*n), "'" + key + "' must be a table ([" + key + "])");
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace
+
+Manifest parse_manifest(const std::string& text, const fs::path& source) {
+  Manifest m;
+  m.path = source;
+  m.text = text;
+  Reader r(source);
+  toml::table root;
+  try {
+    root = toml::parse(text, source.string());
+  } catch (const toml::parse_error& e) {
+    fail(at(r.file(), e.source().begin.line), std::string("not valid TOML: ") +
+                                                  std::string(e.description()));
+  }
+  r.only_keys(root, {"name", "up", "mode", "reference", "control", "alignment", "variogram", "clip"},
+              "the manifest");
+
+  m.name = r.string(root, "name").value_or(source.empty() ? "family" : source.stem().string());
+  if (auto up = r.string(root, "up")) {
+    if (*up == "Y" || *up == "y") m.up = UpAxis::Y;
+    else if (*up == "Z" || *up == "z") m.up = UpAxis::Z;
+    else fail(r.where(root, "up"), "'up' must be \"Y\" or \"Z\", not \"" + *up + "\"");
+  }
+  if (auto mode = r.string(root, "mode")) {
+    auto parsed = parse_mode(*mode);
+    if (!parsed)
+      fail(r.where(root, "mode"), "unknown mode \"" + *mode + "\"",
+           "use \"per-pose\", \"per-element\" or \"rbf\"");
+    m.mode = *parsed;
+  }
+  m.reference = r.string(root, "reference").value_or("");
+
+  const toml::table* control = r.table(root, "control");
+  if (!control) fail(at(r.file(), 1), "missing [control] table", "it must list the axes");
+  r.only_keys(*control, {"axes", "units", "scales", "extractor", "joint", "frame"}, "[control]");
+  auto axes = r.strings(*control, "axes");
+  if (!axes || axes->empty())
+    fail(r.where(*control, "axes"), "[control] needs 'axes', a non-empty list of axis names");
+  m.axes = *axes;
+  m.units = r.strings(*control, "units").value_or(std::vector<std::string>(m.axes.size()));
+  if (m.units.size() != m.axes.size())
+    fail(r.where(*control, "units"), "'units' has " + std::to_string(m.units.size()) +
+                                         " entries but 'axes' has " +
+                                         std::to_string(m.axes.size()));
+  m.scales = r.numbers(*control, "scales").value_or(std::vector<double>{});
+  if (!m.scales.empty() && m.scales.size() != m.axes.size())
+    fail(r.where(*control, "scales"), "'scales' has " + std::to_string(m.scales.size()) +
+                                          " entries but 'axes' has " +
+                                          std::to_string(m.axes.size()),
+         "give one scale per axis, or leave it out to use standard deviations");
+  for (double s : m.scales)
+    if (!(s > 0)) fail(r.where(*control, "scales"), "every scale must be > 0");
+  if (auto ex = r.string(*control, "extractor")) {
+    auto k = parse_extractor(*ex);
+    if (!k)
+      fail(r.where(*control, "extractor"), "unknown extractor \"" + *ex + "\"",
+           "use explicit, end-effector, root-displacement, heading-change or mean-speed");
+    m.extractor.kind = *k;
+  }
+  m.extractor.joint = r.string(*control, "joint").value_or("");
+  m.extractor.frame = static_cast<int>(r.integer(*control, "frame").value_or(-1));
+  if (m.extractor.kind == ExtractorKind::EndEffector && m.extractor.joint.empty())
+    fail(r.where(*control, "extractor"), "the end-effector extractor needs 'joint'");
+  if (m.extractor.kind != ExtractorKind::Explicit &&
+      m.extractor.dimension() != static_cast<int>(m.axes.size()))
+    fail(r.where(*control, "extractor"),
+         "extractor \"" + std::string(to_string(m.extractor.kind)) + "\" measures " +
+             std::to_string(m.extractor.dimension()) + " value(s) but 'axes' has " +
+             std::to_string(m.axes.size()));
+
+  if (const toml::table* al = r.table(root, "alignment")) {
+    r.only_keys(*al, {"window", "max_run", "gait", "foot_left", "foot_right", "segment_foot",
+                      "strides", "contact_height", "contact_speed"},
+                "[alignment]");
+    auto& a = m.alignment;
+    a.window = static_cast<int>(r.integer(*al, "window").value_or(a.window));
+    a.max_run = static_cast<int>(r.integer(*al, "max_run").value_or(a.max_run));
+    a.gait = r.boolean(*al, "gait").value_or(a.gait);
+    a.foot_left = r.string(*al, "foot_left").value_or("");
+    a.foot_right = r.string(*al, "foot_right").value_or("");
+    a.segment_foot = r.string(*al, "segment_foot").value_or(a.segment_foot);
+    a.strides = static_cast<int>(r.integer(*al, "strides").value_or(a.strides));
+    a.contact_height = r.number(*al, "contact_height").value_or(a.contact_height);
+    a.contact_speed = r.number(*al, "contact_speed").value_or(a.contact_speed);
+    if (a.window < 1 || a.window % 2 == 0)
+      fail(r.where(*al, "window"), "'window' must be an odd number >= 1");
+    if (a.max_run < 1) fail(r.where(*al, "max_run"), "'max_run' must be >= 1");
+    if (a.segment_foot != "left" && a.segment_foot != "right")
+      fail(r.where(*al, "segment_foot"), "'segment_foot' must be \"left\" or \"right\"");
+    if (a.strides < 1) fail(r.where(*al, "strides"), "'strides' must be >= 1");
+    if (!(a.contact_height > 0)) fail(r.where(*al, "contact_height"), "must be > 0");
+    if (!(a.contact_speed > 0)) fail(r.where(*al, "contact_speed"), "must be > 0");
+  }
+
+  if (const toml::table* vg = r.table(root, "variogram")) {
+    r.only_keys(*vg, {"bins", "p", "representative_frame"}, "[variogram]");
+    auto& v = m.variogram;
+    v.bins = static_cast<int>(r.integer(*vg, "bins").value_or(v.bins));
+    if (v.bins < 2) fail(r.where(*vg, "bins"), "'bins' must be >= 2");
+    if (auto* pn = vg->get("p")) {
+      if (auto s = pn->value<std::string>()) {
+        if (*s != "auto") fail(r.where(*pn), "'p' must be \"auto\" or a number in [0, 2]");
+      } else if (pn->is_integer() || pn->is_floating_point()) {
+        double p = *pn->value<double>();
+        if (!(p >= 0 && p <= 2))
+          fail(r.where(*pn), "'p' must be in [0, 2] (0 = spherical, else stable)");
+        v.p = p;
+      } else {
+        fail(r.where(*pn), "'p' must be \"auto\" or a number in [0, 2]");
+      }
+    }
+    v.representative_frame =
+        static_cast<int>(r.integer(*vg, "representative_frame").value_or(-1));
+  }
+
+  auto* clips_node = root.get("clip");
+  if (!clips_node) fail(at(r.file(), 1), "no [[clip]] entries", "list one [[clip]] per sample");
+  auto* clips = clips_node->as_array();
+  if (!clips) fail(r.where(*clips_node), "'clip' must be an array of tables ([[clip]])");
+  const fs::path folder = source.empty() ? fs::current_path() : fs::absolute(source).parent_path();
+  std::set<std::string> names;
+  for (auto& node : *clips) {
+    auto* t = node.as_table();
+    if (!t) fail(r.where(node), "each [[clip]] must be a table");
+    r.only_keys(*t, {"name", "file", "control", "frames"}, "[[clip]]");
+    ManifestClip c;
+    c.line = static_cast<int>(t->source().begin.line);
+    auto file = r.string(*t, "file");
+    if (!file || file->empty()) fail(r.where(node), "[[clip]] without 'file'");
+    c.file = fs::path(*file).is_absolute() ? fs::path(*file) : folder / *file;
+    c.name = r.string(*t, "name").value_or(fs::path(*file).stem().string());
+    if (!names.insert(c.name).second)
+      fail(r.where(node), "duplicate clip name '" + c.name + "'");
+    if (auto ctl = r.numbers(*t, "control")) {
+      if (ctl->size() != m.axes.size())
+        fail(r.where(*t, "control"),
+             "clip '" + c.name + "': 'control' has " + std::to_string(ctl->size()) +
+                 " values but there are " + std::to_string(m.axes.size()) + " axes");
+      c.control = *ctl;
+    } else if (m.extractor.kind == ExtractorKind::Explicit) {
+      fail(r.where(node), "clip '" + c.name + "' has no 'control'",
+           "give control = [...] or set [control] extractor to measure it");
+    }
+    if (auto fr = r.numbers(*t, "frames")) {
+      if (!fr->empty()) {
+        if (fr->size() != 2 || (*fr)[0] < 0 || (*fr)[1] <= (*fr)[0])
+          fail(r.where(*t, "frames"), "clip '" + c.name + "': 'frames' must be [first, last) "
+                                      "with 0 <= first < last");
+        c.frames = std::make_pair(static_cast<int>((*fr)[0]), static_cast<int>((*fr)[1]));
+      }
+    }
+    m.clips.push_back(std::move(c));
+  }
+  if (!m.reference.empty() && !names.count(m.reference))
+    fail(r.where(root, "reference"), "reference clip '" + m.reference + "' is not a [[clip]] name");
+  m.validate();
+  return m;
+}
+
+void Manifest::validate() const {
+  const std::string where = path.empty() ? std::string("<manifest>") : path.string();
+  const int d = dimension();
+  if (d < 1) fail(where, "no control axes");
+  const int n = static_cast<int>(clips.size());
+  if (n < d + 2)
+    fail(where,
+         std::to_string(n) + " clip(s) for " + std::to_string(d) +
+             " control axes: the linear trend needs at least D + 2 = " + std::to_string(d + 2),
+         "add samples or remove axes");
+}
+
+Manifest load_manifest(const fs::path& path) {
+  return parse_manifest(read_file(path), path);
+}
+
+}  // namespace gmi

@@ -1,0 +1,362 @@
+// Model file: "GMIMODEL" magic (8 bytes), u32 format version, u64 payload size, u64 FNV-1a checksum
+// of the payload, payload. Numbers are little-endian as the machine writes them (x86-64 and ARM64
+// alike); a file from a big-endian machine is refused by the magic/version check.
+
+#include <cmath>
+#include <cstring>
+
+#include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
+#include "gmi/interp/model.hpp"
+
+namespace gmi {
+namespace {
+
+constexpr char kMagic[8] = {'G', 'M', 'I', 'M', 'O', 'D', 'E', 'L'};
+
+std::uint64_t fnv1a(const char* data, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+class Writer {
+ public:
+  template <typename T>
+  void pod(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    buf_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  void i32(int v) { pod<std::int32_t>(v); }
+  void f64(double v) { pod<double>(v); }
+  void str(const std::string& s) {
+    pod<std::uint64_t>(s.size());
+    buf_.append(s);
+  }
+  void strings(const std::vector<std::string>& v) {
+    pod<std::uint64_t>(v.size());
+    for (auto& s : v) str(s);
+  }
+  void ints(const std::vector<int>& v) {
+    pod<std::uint64_t>(v.size());
+    for (int x : v) i32(x);
+  }
+  void mat(const Eigen::MatrixXd& m) {
+    pod<std::int64_t>(m.rows());
+    pod<std::int64_t>(m.cols());
+    buf_.append(reinterpret_cast<const char*>(m.data()), sizeof(double) * m.size());
+  }
+  void vec(const Eigen::VectorXd& v) { mat(v); }
+  void v3(const Vec3& v) { f64(v.x()), f64(v.y()), f64(v.z()); }
+  void q(const Quat& v) { f64(v.w()), f64(v.x()), f64(v.y()), f64(v.z()); }
+  void vario(const geostat::VariogramModel& m) {
+    i32(static_cast<int>(m.type));
+    f64(m.p), f64(m.theta0), f64(m.theta1), f64(m.theta2);
+  }
+  std::string& bytes() { return buf_; }
+
+ private:
+  std::string buf_;
+};
+
+class Reader {
+ public:
+  Reader(const std::string& bytes, std::size_t begin, std::string source)
+      : b_(bytes), pos_(begin), source_(std::move(source)) {}
+  template <typename T>
+  T pod() {
+    if (pos_ + sizeof(T) > b_.size()) damaged("ends early");
+    T v;
+    std::memcpy(&v, b_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  int i32() { return pod<std::int32_t>(); }
+  double f64() { return pod<double>(); }
+  std::uint64_t count(std::uint64_t limit = 1ull << 32) {
+    auto n = pod<std::uint64_t>();
+    if (n > limit || n > b_.size()) damaged("holds an impossible size");
+    return n;
+  }
+  std::string str() {
+    auto n = count();
+    if (pos_ + n > b_.size()) damaged("ends early");
+    std::string s = b_.substr(pos_, n);
+    pos_ += n;
+    return s;
+  }
+  std::vector<std::string> strings() {
+    std::vector<std::string> v(count());
+    for (auto& s : v) s = str();
+    return v;
+  }
+  std::vector<int> ints() {
+    std::vector<int> v(count());
+    for (auto& x : v) x = i32();
+    return v;
+  }
+  Eigen::MatrixXd mat() {
+    auto r = pod<std::int64_t>(), c = pod<std::int64_t>();
+    if (r < 0 || c < 0 || static_cast<std::uint64_t>(r) * c * 8 > b_.size() - pos_)
+      damaged("holds an impossible matrix size");
+    Eigen::MatrixXd m(r, c);
+    std::memcpy(m.data(), b_.data() + pos_, sizeof(double) * m.size());
+    pos_ += sizeof(double) * m.size();
+    return m;
+  }
+  Eigen::VectorXd vec() {
+    Eigen::MatrixXd m = mat();
+    if (m.cols() != 1 && m.size() != 0) damaged("holds a matrix where a vector belongs");
+    return Eigen::Map<Eigen::VectorXd>(m.data(), m.size());
+  }
+  Vec3 v3() {
+    double x = f64(), y = f64(), z = f64();
+    return {x, y, z};
+  }
+  Quat q() {
+    double w = f64(), x = f64(), y = f64(), z = f64();
+    return Quat(w, x, y, z);
+  }
+  geostat::VariogramModel vario() {
+    geostat::VariogramModel m;
+    int t = i32();
+    if (t < 0 || t > 2) damaged("holds an unknown variogram type");
+    m.type = static_cast<geostat::ModelType>(t);
+    m.p = f64(), m.theta0 = f64(), m.theta1 = f64(), m.theta2 = f64();
+    return m;
+  }
+  bool at_end() const { return pos_ == b_.size(); }
+  [[noreturn]] void damaged(const std::string& what) const {
+    fail(source_, "damaged model file: its content " + what,
+         "rebuild it with 'gmi build MANIFEST.toml -o MODEL.gmi'");
+  }
+
+ private:
+  const std::string& b_;
+  std::size_t pos_;
+  std::string source_;
+};
+
+void write_skeleton(Writer& w, const Skeleton& s) {
+  w.i32(s.up() == UpAxis::Y ? 0 : 1);
+  w.i32(s.size());
+  for (auto& j : s.joints()) {
+    w.str(j.name);
+    w.i32(j.parent);
+    w.v3(j.offset);
+    w.i32(j.has_end_site);
+    w.v3(j.end_site);
+    w.i32(static_cast<int>(j.channels.size()));
+    for (auto c : j.channels) w.i32(static_cast<int>(c));
+    w.i32(j.has_position);
+    w.i32(j.has_rotation);
+    w.i32(static_cast<int>(j.rotation_order));
+  }
+}
+
+std::shared_ptr<const Skeleton> read_skeleton(Reader& r) {
+  UpAxis up = r.i32() == 0 ? UpAxis::Y : UpAxis::Z;
+  int n = r.i32();
+  if (n <= 0 || n > 100000) r.damaged("holds an impossible joint count");
+  std::vector<SkeletonJoint> joints(n);
+  for (int i = 0; i < n; ++i) {
+    auto& j = joints[i];
+    j.name = r.str();
+    j.parent = r.i32();
+    if (j.parent >= i || j.parent < -1 || (i > 0 && j.parent < 0))
+      r.damaged("holds an invalid joint parent");
+    j.offset = r.v3();
+    j.has_end_site = r.i32() != 0;
+    j.end_site = r.v3();
+    int nc = r.i32();
+    if (nc < 0 || nc > 6) r.damaged("holds an invalid channel count");
+    for (int c = 0; c < nc; ++c) {
+      int t = r.i32();
+      if (t < 0 || t > 5) r.damaged("holds an invalid channel type");
+      j.channels.push_back(static_cast<bvh::ChannelType>(t));
+    }
+    j.has_position = r.i32() != 0;
+    j.has_rotation = r.i32() != 0;
+    int o = r.i32();
+    if (o < 0 || o > 5) r.damaged("holds an invalid rotation order");
+    j.rotation_order = static_cast<EulerOrder>(o);
+  }
+  return std::make_shared<const Skeleton>(std::move(joints), up);
+}
+
+}  // namespace
+
+std::string Model::serialize() const {
+  Writer w;
+  w.str(name);
+  w.str(manifest_text);
+  w.i32(static_cast<int>(mode));
+  w.i32(static_cast<int>(extractor.kind));
+  w.str(extractor.joint);
+  w.i32(extractor.frame);
+  w.i32(alignment.window), w.i32(alignment.max_run), w.i32(alignment.gait);
+  w.str(alignment.foot_left), w.str(alignment.foot_right), w.str(alignment.segment_foot);
+  w.i32(alignment.strides), w.f64(alignment.contact_height), w.f64(alignment.contact_speed);
+  w.f64(p);
+  w.strings(axes), w.strings(units), w.strings(sample_names);
+  w.mat(controls), w.vec(scales), w.vec(lower), w.vec(upper), w.vec(rbf_radius);
+  w.i32(reference);
+  write_skeleton(w, *skeleton);
+  w.i32(body_root);
+  w.ints(rotation_joints);
+  w.f64(frame_time);
+  w.i32(reference_motion.frames);
+  w.f64(reference_motion.frame_time);
+  for (auto& t : reference_motion.translations) w.v3(t);
+  for (auto& q : reference_motion.rotations) w.q(q);
+  w.pod<std::uint64_t>(frame_models.size());
+  for (auto& f : frame_models) {
+    w.pod<std::uint64_t>(f.groups.size());
+    for (auto& g : f.groups) {
+      w.i32(static_cast<int>(g.kind)), w.i32(g.first_channel), w.i32(g.channels);
+      w.vario(g.variogram);
+      w.mat(g.trend), w.mat(g.alpha);
+      w.i32(g.trend_exact);
+    }
+    w.vario(f.reliability_variogram);
+    w.mat(f.k_inverse);
+  }
+  std::string payload = std::move(w.bytes());
+  std::string out(kMagic, 8);
+  std::uint32_t version = kModelFormatVersion;
+  std::uint64_t size = payload.size(), sum = fnv1a(payload.data(), payload.size());
+  out.append(reinterpret_cast<const char*>(&version), 4);
+  out.append(reinterpret_cast<const char*>(&size), 8);
+  out.append(reinterpret_cast<const char*>(&sum), 8);
+  out += payload;
+  return out;
+}
+
+std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std::string& source) {
+  const std::size_t header = 8 + 4 + 8 + 8;
+  if (b.size() < 8 || std::memcmp(b.data(), kMagic, 8) != 0)
+    fail(source, "not a gmi model file (no GMIMODEL magic)",
+         "build one with 'gmi build MANIFEST.toml -o MODEL.gmi'");
+  if (b.size() < header) fail(source, "truncated model file (header incomplete)");
+  std::uint32_t version;
+  std::uint64_t size, sum;
+  std::memcpy(&version, b.data() + 8, 4);
+  std::memcpy(&size, b.data() + 12, 8);
+  std::memcpy(&sum, b.data() + 20, 8);
+  if (version != kModelFormatVersion)
+    fail(source, "model file format version " + std::to_string(version) + ", this gmi reads " +
+                     std::to_string(kModelFormatVersion),
+         "rebuild the model with this gmi");
+  if (b.size() - header != size)
+    fail(source, "truncated or padded model file: payload is " + std::to_string(b.size() - header) +
+                     " bytes, header says " + std::to_string(size));
+  if (fnv1a(b.data() + header, size) != sum)
+    fail(source, "damaged model file: checksum mismatch", "rebuild it or copy it again");
+
+  auto m = std::make_shared<Model>();
+  Reader r(b, header, source);
+  m->name = r.str();
+  m->manifest_text = r.str();
+  int mode = r.i32();
+  if (mode < 0 || mode > 2) r.damaged("holds an unknown mode");
+  m->mode = static_cast<Mode>(mode);
+  int ek = r.i32();
+  if (ek < 0 || ek > 4) r.damaged("holds an unknown extractor");
+  m->extractor.kind = static_cast<ExtractorKind>(ek);
+  m->extractor.joint = r.str();
+  m->extractor.frame = r.i32();
+  m->alignment.window = r.i32(), m->alignment.max_run = r.i32(), m->alignment.gait = r.i32() != 0;
+  m->alignment.foot_left = r.str(), m->alignment.foot_right = r.str();
+  m->alignment.segment_foot = r.str();
+  m->alignment.strides = r.i32(), m->alignment.contact_height = r.f64();
+  m->alignment.contact_speed = r.f64();
+  m->p = r.f64();
+  m->axes = r.strings(), m->units = r.strings(), m->sample_names = r.strings();
+  m->controls = r.mat(), m->scales = r.vec(), m->lower = r.vec(), m->upper = r.vec();
+  m->rbf_radius = r.vec();
+  m->reference = r.i32();
+  m->skeleton = read_skeleton(r);
+  m->body_root = r.i32();
+  m->rotation_joints = r.ints();
+  m->frame_time = r.f64();
+  Motion& ref = m->reference_motion;
+  ref.skeleton = m->skeleton;
+  ref.frames = r.i32();
+  ref.frame_time = r.f64();
+  const int J = m->skeleton->size();
+  if (ref.frames < 1 || static_cast<std::uint64_t>(ref.frames) * J * 56 > b.size())
+    r.damaged("holds an impossible frame count");
+  ref.translations.resize(static_cast<std::size_t>(ref.frames) * J);
+  ref.rotations.resize(ref.translations.size());
+  for (auto& t : ref.translations) t = r.v3();
+  for (auto& q : ref.rotations) q = r.q();
+  auto nf = r.count();
+  m->frame_models.resize(nf);
+  for (auto& f : m->frame_models) {
+    f.groups.resize(r.count(1 << 20));
+    for (auto& g : f.groups) {
+      int kind = r.i32();
+      if (kind < 0 || kind > 1) r.damaged("holds an unknown kernel kind");
+      g.kind = static_cast<KernelGroup::Kind>(kind);
+      g.first_channel = r.i32(), g.channels = r.i32();
+      g.variogram = r.vario();
+      g.trend = r.mat(), g.alpha = r.mat();
+      g.trend_exact = r.i32() != 0;
+    }
+    f.reliability_variogram = r.vario();
+    f.k_inverse = r.mat();
+  }
+  if (!r.at_end()) r.damaged("has trailing bytes");
+  // Consistency of shapes: a file that passed the checksum but was written wrongly is still refused.
+  const int N = m->samples(), D = m->dimension(), C = m->channels();
+  if (N < 1 || D < 1 || m->scales.size() != D || m->lower.size() != D || m->upper.size() != D ||
+      static_cast<int>(m->sample_names.size()) != N || m->frames() != ref.frames ||
+      m->reference < 0 || m->reference >= N || m->body_root < 0 || m->body_root >= J)
+    r.damaged("is inconsistent (sizes disagree)");
+  for (auto& f : m->frame_models) {
+    int covered = 0;
+    for (auto& g : f.groups) {
+      if (g.first_channel != covered || g.channels < 1 || g.trend.rows() != D + 1 ||
+          g.trend.cols() != g.channels || g.alpha.rows() != N + 1 || g.alpha.cols() != g.channels)
+        r.damaged("is inconsistent (kernel group shapes)");
+      covered += g.channels;
+    }
+    if (covered != C || f.k_inverse.rows() != N + 1 || f.k_inverse.cols() != N + 1)
+      r.damaged("is inconsistent (channels per frame)");
+  }
+  return m;
+}
+
+void Model::save(const std::filesystem::path& path) const {
+  write_file_atomic(path, serialize());
+}
+
+std::shared_ptr<const Model> Model::load(const std::filesystem::path& path) {
+  return deserialize(read_file(path), path.string());
+}
+
+Eigen::VectorXd Model::normalize(const Eigen::Ref<const Eigen::VectorXd>& c) const {
+  return c.cwiseQuotient(scales);
+}
+
+double Model::check_control(const Eigen::Ref<const Eigen::VectorXd>& c) const {
+  if (c.size() != dimension()) {
+    std::string names;
+    for (auto& a : axes) names += (names.empty() ? "" : ",") + a;
+    fail("control vector", "has " + std::to_string(c.size()) + " value(s), the model has " +
+                               std::to_string(dimension()) + " axes (" + names + ")");
+  }
+  double excess = 0;
+  for (int d = 0; d < dimension(); ++d) {
+    if (!std::isfinite(c[d])) fail("control vector", "axis '" + axes[d] + "' is not finite");
+    double range = std::max(upper[d] - lower[d], 1e-12);
+    double out = std::max(lower[d] - c[d], c[d] - upper[d]);
+    excess = std::max(excess, out / range);
+  }
+  return excess;
+}
+
+}  // namespace gmi

@@ -1,0 +1,219 @@
+#include "gmi/interp/sample_set.hpp"
+
+#include <cmath>
+#include <set>
+
+#include "gmi/align/align.hpp"
+#include "gmi/align/root.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/interp/extract.hpp"
+#include "gmi/motion/bvh_io.hpp"
+
+namespace gmi {
+
+namespace {
+
+std::string clip_where(const Manifest& m, const ManifestClip& c) {
+  return at(m.path.empty() ? std::string("<manifest>") : m.path.string(), c.line) + ": clip '" +
+         c.name + "'";
+}
+
+// Joints strictly above `joint` (its ancestors).
+std::set<int> ancestors(const Skeleton& sk, int joint) {
+  std::set<int> out;
+  for (int p = sk.parent(joint); p >= 0; p = sk.parent(p)) out.insert(p);
+  return out;
+}
+
+}  // namespace
+
+SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
+  manifest.validate();
+  SampleSet s;
+  s.manifest = manifest;
+  const int N = static_cast<int>(manifest.clips.size());
+  const int D = manifest.dimension();
+  const std::string mwhere = manifest.path.empty() ? "<manifest>" : manifest.path.string();
+
+  // 1. Load, check skeletons, cut windows.
+  progress.stage("loading clips", N);
+  std::vector<Motion> raw;
+  for (int i = 0; i < N; ++i) {
+    const auto& c = manifest.clips[i];
+    Motion m;
+    try {
+      m = load_bvh(c.file, manifest.up);
+    } catch (const Error& e) {
+      fail(clip_where(manifest, c), std::string("cannot load: ") + e.what());
+    }
+    if (!raw.empty()) {
+      std::string why;
+      if (!raw[0].skeleton->same_topology(*m.skeleton, &why))
+        fail(clip_where(manifest, c),
+             "skeleton differs from clip '" + manifest.clips[0].name + "': " + why,
+             "all samples of a family must share one skeleton");
+      m.skeleton = raw[0].skeleton;  // one shared skeleton (topology checked)
+    }
+    if (c.frames) {
+      auto [a, b] = *c.frames;
+      if (b > m.frames)
+        fail(clip_where(manifest, c), "frames [" + std::to_string(a) + ", " + std::to_string(b) +
+                                          ") exceed the clip's " + std::to_string(m.frames) +
+                                          " frames");
+      m = slice(m, a, b);
+    } else if (manifest.alignment.gait) {
+      align::SegmentSettings seg;
+      seg.strides = manifest.alignment.strides;
+      seg.contacts.height = manifest.alignment.contact_height;
+      seg.contacts.speed = manifest.alignment.contact_speed;
+      const std::string& foot_name = manifest.alignment.segment_foot == "left"
+                                         ? manifest.alignment.foot_left
+                                         : manifest.alignment.foot_right;
+      int foot = align::resolve_foot(*m.skeleton,
+                                     foot_name.empty() ? manifest.alignment.segment_foot : foot_name);
+      auto w = align::find_gait_window(m, foot, seg, c.name);
+      m = align::cut(m, w);
+    }
+    raw.push_back(std::move(m));
+    s.names.push_back(c.name);
+    progress.step(i + 1);
+  }
+  s.skeleton = raw[0].skeleton;
+  progress.finish(std::to_string(N) + " clips, " + std::to_string(s.skeleton->size()) + " joints");
+
+  // 2. Canonicalize; body root from the first clip (the same skeleton moves the same joints).
+  s.body_root = align::body_root(raw[0]);
+  for (auto& m : raw) s.clips.push_back(align::canonicalize(m, s.body_root));
+
+  // 3. Control vectors.
+  s.controls.resize(N, D);
+  for (int i = 0; i < N; ++i) {
+    const auto& c = manifest.clips[i];
+    if (c.control) {
+      for (int d = 0; d < D; ++d) s.controls(i, d) = (*c.control)[d];
+    } else {
+      s.controls.row(i) =
+          extract_control(s.clips[i], manifest.extractor, s.body_root, clip_where(manifest, c))
+              .transpose();
+    }
+  }
+  for (int i = 0; i < N; ++i)
+    for (int j = i + 1; j < N; ++j)
+      if ((s.controls.row(i) - s.controls.row(j)).norm() == 0)
+        fail(mwhere, "clips '" + s.names[i] + "' and '" + s.names[j] +
+                         "' have the same control vector",
+             "kriging needs distinct control vectors: remove one or change its control");
+  // Scales: manifest, else the sample standard deviation of each axis.
+  s.scales.resize(D);
+  for (int d = 0; d < D; ++d) {
+    if (!manifest.scales.empty()) {
+      s.scales[d] = manifest.scales[d];
+      continue;
+    }
+    double mean = s.controls.col(d).mean();
+    double var = (s.controls.col(d).array() - mean).square().sum() / std::max(1, N - 1);
+    if (!(var > 0))
+      fail(mwhere, "control axis '" + manifest.axes[d] + "' has the same value in every clip",
+           "drop the axis or vary it across samples");
+    s.scales[d] = std::sqrt(var);
+  }
+
+  // 4. Reference.
+  if (!manifest.reference.empty()) {
+    for (int i = 0; i < N; ++i)
+      if (s.names[i] == manifest.reference) s.reference = i;
+  } else {
+    Eigen::RowVectorXd centroid = s.controls.colwise().mean();
+    double best = INFINITY;
+    for (int i = 0; i < N; ++i) {
+      double d = ((s.controls.row(i) - centroid).array() / s.scales.transpose().array())
+                     .matrix().squaredNorm();
+      if (d < best) best = d, s.reference = i;
+    }
+  }
+  const Motion& ref = s.clips[s.reference];
+
+  // Rotation joints: the body root (its tilt) first, then every joint with rotation channels that
+  // is not an ancestor of the body root (those are static by the body root's definition).
+  const auto above = ancestors(*s.skeleton, s.body_root);
+  s.rotation_joints.push_back(s.body_root);
+  for (int j = 0; j < s.skeleton->size(); ++j)
+    if (j != s.body_root && !above.count(j) && s.skeleton->joint(j).has_rotation)
+      s.rotation_joints.push_back(j);
+
+  // 5. Align every sample to the reference.
+  align::AlignSettings as;
+  as.distance.window = manifest.alignment.window;
+  as.dtw.max_run = manifest.alignment.max_run;
+  if (manifest.alignment.gait) {
+    int l = align::resolve_foot(*s.skeleton, manifest.alignment.foot_left.empty()
+                                                 ? "left" : manifest.alignment.foot_left);
+    int r = align::resolve_foot(*s.skeleton, manifest.alignment.foot_right.empty()
+                                                 ? "right" : manifest.alignment.foot_right);
+    as.contact_feet = {l, r};
+    as.contacts.height = manifest.alignment.contact_height;
+    as.contacts.speed = manifest.alignment.contact_speed;
+  }
+  const int T = ref.frames;
+  if (T < 2) fail(clip_where(manifest, manifest.clips[s.reference]), "reference has < 2 frames");
+  progress.stage("aligning to '" + s.names[s.reference] + "'", N);
+  align::PoseFeatures ref_features(ref, as.distance, s.names[s.reference]);
+  double before = 0, after = 0;
+  for (int i = 0; i < N; ++i) {
+    if (i == s.reference) {
+      std::vector<double> id(T);
+      for (int t = 0; t < T; ++t) id[t] = t;
+      s.warps.emplace_back(std::move(id));
+      s.aligned.push_back(ref);
+    } else {
+      auto a = align::align(ref_features, ref, s.clips[i], as, s.names[s.reference], s.names[i]);
+      before += a.mean_distance_before;
+      after += a.mean_distance_after;
+      s.aligned.push_back(align::resample_along(s.clips[i], a.warp));
+      s.warps.push_back(std::move(a.warp));
+    }
+    progress.step(i + 1);
+  }
+  if (N > 1) {
+    s.mean_distance_before = before / (N - 1);
+    s.mean_distance_after = after / (N - 1);
+  }
+  progress.finish("mean pose distance per frame " + std::to_string(s.mean_distance_before) +
+                  " -> " + std::to_string(s.mean_distance_after));
+
+  // 6. Pose vectors and the per-pose scalar.
+  const int C = s.channels();
+  s.values.assign(T, Eigen::MatrixXd::Zero(N, C));
+  s.pose_scalar.assign(T, Eigen::VectorXd::Zero(N));
+  const Vec3 up = up_vector(s.skeleton->up());
+  auto ref_global = align::global_transforms(ref, s.body_root);
+  for (int i = 0; i < N; ++i) {
+    const Motion& q = s.aligned[i];
+    auto states = align::root_states(q, s.body_root);
+    auto g = align::global_transforms(q, s.body_root);
+    auto inc = s.warps[i].increments();
+    align::PoseFeatures features(q, as.distance, s.names[i]);
+    for (int t = 0; t < T; ++t) {
+      auto row = s.values[t].row(i);
+      for (int k = 0; k < 4; ++k) row[k] = states(t, k);
+      for (std::size_t k = 0; k < s.rotation_joints.size(); ++k) {
+        const int j = s.rotation_joints[k];
+        Quat r, rr;
+        if (j == s.body_root) {
+          r = align::tilt_of(g[t].rotation, up);
+          rr = align::tilt_of(ref_global[t].rotation, up);
+        } else {
+          r = q.rotation(t, j);
+          rr = ref.rotation(t, j);
+        }
+        Vec3 v = log_map(rr.conjugate() * r);
+        row.segment<3>(4 + 3 * k) = v.transpose();
+      }
+      row[C - 1] = t == 0 ? 0.0 : inc[t - 1];
+      s.pose_scalar[t][i] = align::pose_distance(features, t, ref_features, 0);
+    }
+  }
+  return s;
+}
+
+}  // namespace gmi

@@ -1,0 +1,266 @@
+#include "gmi/interp/synthesizer.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "gmi/core/error.hpp"
+#include "gmi/interp/builder.hpp"
+
+namespace gmi {
+
+namespace {
+// Smallest aligned-time increment a prediction may give (sample frames per reference frame): the
+// warp must stay strictly increasing.
+constexpr double kMinIncrement = 0.05;
+}  // namespace
+
+Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(model)) {
+  const Model& m = *model_;
+  n_ = m.samples();
+  d_ = m.dimension();
+  c_count_ = m.channels();
+  joints_ = m.skeleton->size();
+  c_ = Eigen::VectorXd::Zero(d_);
+  u1_ = Eigen::VectorXd::Zero(d_ + 1);
+  u1_[0] = 1;
+  dist_ = Eigen::VectorXd::Zero(n_);
+  logdist_ = Eigen::VectorXd::Zero(n_);
+  rbf_ = Eigen::VectorXd::Ones(n_ + 1);
+  k_ = Eigen::VectorXd::Ones(n_ + 1);
+  tmp_ = Eigen::VectorXd::Zero(n_ + 1);
+  q_ = Eigen::VectorXd::Zero(c_count_);
+  a_ = Eigen::VectorXd::Zero(m.frames());
+  for (int s = 0; s < 2; ++s) {
+    slot_lt_[s].resize(joints_);
+    slot_lr_[s].resize(joints_);
+  }
+  // Reference tilt per frame and the static transform above the body root.
+  const Motion& ref = m.reference_motion;
+  const Vec3 up = up_vector(m.skeleton->up());
+  auto g = align::global_transforms(ref, m.body_root);
+  ref_tilt_.resize(ref.frames);
+  for (int t = 0; t < ref.frames; ++t) ref_tilt_[t] = align::tilt_of(g[t].rotation, up);
+  const int parent = m.skeleton->parent(m.body_root);
+  if (parent >= 0) {
+    auto pg = align::global_transforms(ref, parent);
+    above_r_ = pg[0].rotation;
+    above_t_ = pg[0].position;
+  }
+  set_control(m.controls.row(m.reference).transpose());
+}
+
+void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) {
+  const Model& m = *model_;
+  if (c.size() != d_)
+    fail("control vector", "has " + std::to_string(c.size()) + " value(s), the model has " +
+                               std::to_string(d_) + " axes");
+  for (int d = 0; d < d_; ++d)
+    if (!std::isfinite(c[d])) fail("control vector", "axis '" + m.axes[d] + "' is not finite");
+  c_ = c;
+  for (int d = 0; d < d_; ++d) u1_[d + 1] = c[d] / m.scales[d];
+  for (int i = 0; i < n_; ++i) {
+    double s = 0;
+    for (int d = 0; d < d_; ++d) {
+      double e = u1_[d + 1] - m.controls(i, d) / m.scales[d];
+      s += e * e;
+    }
+    dist_[i] = std::sqrt(s);
+    logdist_[i] = dist_[i] > 0 ? std::log(dist_[i]) : 0.0;
+    rbf_[i] = rbf_basis(dist_[i], m.rbf_radius[i]);
+  }
+  // Timing: A(0) = 0, A(t) = A(t-1) + max(dA(t), kMinIncrement).
+  const int T = m.frames();
+  const int tc = m.timing_channel();
+  a_[0] = 0;
+  for (int t = 1; t < T; ++t) {
+    predict(t, tc, 1, q_.segment(tc, 1));
+    a_[t] = a_[t - 1] + std::max(q_[tc], kMinIncrement);
+  }
+  output_frames_ = static_cast<int>(std::floor(a_[T - 1] + 1e-9)) + 1;
+  slot_t_[0] = slot_t_[1] = -1;
+}
+
+double Synthesizer::aligned_time(double s) const {
+  const int T = static_cast<int>(a_.size());
+  if (s <= 0) return 0;
+  if (s >= a_[T - 1]) return T - 1;
+  const double* begin = a_.data();
+  const double* it = std::upper_bound(begin, begin + T, s);  // first A(t) > s
+  int t1 = static_cast<int>(it - begin);
+  int t0 = t1 - 1;
+  return t0 + (s - a_[t0]) / (a_[t1] - a_[t0]);
+}
+
+void Synthesizer::kernel(const geostat::VariogramModel& v, double* k) const {
+  using geostat::ModelType;
+  const double t0 = v.theta0, t1 = v.theta1, r = v.theta2;
+  switch (v.type) {
+    case ModelType::spherical:
+      for (int i = 0; i < n_; ++i) {
+        const double h = dist_[i];
+        if (h <= 0) {
+          k[i] = 0;
+        } else if (h >= r) {
+          k[i] = t0 + t1;
+        } else {
+          const double x = h / r;
+          k[i] = t0 + t1 * (1.5 * x - 0.5 * x * x * x);
+        }
+      }
+      break;
+    case ModelType::stable: {
+      const double p = v.p, logr = std::log(r);
+      for (int i = 0; i < n_; ++i) {
+        const double h = dist_[i];
+        if (h <= 0) {
+          k[i] = 0;
+        } else if (p == 1.0) {
+          k[i] = t0 + t1 * (1 - std::exp(-h / r));
+        } else if (p == 2.0) {
+          const double x = h / r;
+          k[i] = t0 + t1 * (1 - std::exp(-x * x));
+        } else {
+          k[i] = t0 + t1 * (1 - std::exp(-std::exp(p * (logdist_[i] - logr))));
+        }
+      }
+      break;
+    }
+    case ModelType::linear:
+      for (int i = 0; i < n_; ++i) k[i] = dist_[i] > 0 ? t0 + t1 * dist_[i] / r : 0.0;
+      break;
+  }
+  k[n_] = 1;
+}
+
+void Synthesizer::kernel(const KernelGroup& g, double* k) const {
+  if (g.kind == KernelGroup::Kind::Rbf) {
+    std::copy(rbf_.data(), rbf_.data() + n_ + 1, k);
+    k[n_] = 0;  // alpha's last row is zero for RBF; keep the product exact
+    return;
+  }
+  kernel(g.variogram, k);
+}
+
+void Synthesizer::predict(int t, int first, int count, Eigen::Ref<Eigen::VectorXd> out) {
+  const FrameModel& fm = model_->frame_models[t];
+  const int last = first + count;
+  for (const KernelGroup& g : fm.groups) {
+    const int a = std::max(first, g.first_channel);
+    const int b = std::min(last, g.first_channel + g.channels);
+    if (a >= b) continue;
+    const int ga = a - g.first_channel, n = b - a;
+    auto dst = out.segment(a - first, n);
+    dst.noalias() = g.trend.middleCols(ga, n).transpose() * u1_;
+    if (!g.trend_exact) {
+      kernel(g, k_.data());
+      dst.noalias() += g.alpha.middleCols(ga, n).transpose() * k_;
+    }
+  }
+}
+
+void Synthesizer::pose_vector(int t, Eigen::Ref<Eigen::VectorXd> out) {
+  predict(t, 0, c_count_, out);
+}
+
+void Synthesizer::aligned_pose(int t, Vec3* lt, Quat* lr) {
+  const Model& m = *model_;
+  const Motion& ref = m.reference_motion;
+  pose_vector(t, q_);
+  for (int j = 0; j < joints_; ++j) {
+    lt[j] = ref.translation(t, j);
+    lr[j] = ref.rotation(t, j);
+  }
+  const Vec3 up = up_vector(m.skeleton->up());
+  Quat tilt = ref_tilt_[t];
+  for (std::size_t k = 0; k < m.rotation_joints.size(); ++k) {
+    const int j = m.rotation_joints[k];
+    const Quat e = exp_map(q_.segment<3>(4 + 3 * k));
+    if (j == m.body_root)
+      tilt = (ref_tilt_[t] * e).normalized();
+    else
+      lr[j] = (ref.rotation(t, j) * e).normalized();
+  }
+  // Body root: global transform from the root state, then local against the static parent.
+  const Quat global_r = (yaw_rotation(q_[3], up) * tilt).normalized();
+  const Vec3 global_p = m.skeleton->up() == UpAxis::Y ? Vec3(q_[0], q_[2], q_[1])
+                                                      : Vec3(q_[0], q_[1], q_[2]);
+  const Quat inv = above_r_.conjugate();
+  lr[m.body_root] = (inv * global_r).normalized();
+  lt[m.body_root] = inv * (global_p - above_t_);
+}
+
+int Synthesizer::cached_slot(int t) {
+  for (int s = 0; s < 2; ++s)
+    if (slot_t_[s] == t) return s;
+  const int s = next_slot_;
+  next_slot_ = 1 - next_slot_;
+  aligned_pose(t, slot_lt_[s].data(), slot_lr_[s].data());
+  slot_t_[s] = t;
+  return s;
+}
+
+void Synthesizer::pose_at(int s, Vec3* lt, Quat* lr) {
+  const int T = model_->frames();
+  const double t = aligned_time(s);
+  int t0 = std::clamp(static_cast<int>(std::floor(t)), 0, T - 1);
+  int t1 = std::min(t0 + 1, T - 1);
+  const double w = t - t0;
+  const int s0 = cached_slot(t0);
+  if (w <= 1e-12 || t1 == t0) {
+    std::copy(slot_lt_[s0].begin(), slot_lt_[s0].end(), lt);
+    std::copy(slot_lr_[s0].begin(), slot_lr_[s0].end(), lr);
+    return;
+  }
+  const int s1 = cached_slot(t1);
+  for (int j = 0; j < joints_; ++j) {
+    lt[j] = (1 - w) * slot_lt_[s0][j] + w * slot_lt_[s1][j];
+    lr[j] = slerp(slot_lr_[s0][j], slot_lr_[s1][j], w);
+  }
+}
+
+Motion Synthesizer::synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,
+                               const align::FloorPlacement& start) {
+  set_control(c);
+  Motion out = Motion::rest(model_->skeleton, output_frames_, model_->frame_time);
+  for (int s = 0; s < output_frames_; ++s)
+    pose_at(s, &out.translations[static_cast<std::size_t>(s) * joints_],
+            &out.rotations[static_cast<std::size_t>(s) * joints_]);
+  if (start.floor.isZero() && start.heading == 0) return out;
+  // Canonical frame 0 has the body root over the origin with zero heading; move it to `start`.
+  return align::place(out, start);
+}
+
+void Synthesizer::weights(int t, Eigen::Ref<Eigen::VectorXd> b) {
+  const FrameModel& fm = model_->frame_models[t];
+  kernel(fm.reliability_variogram, k_.data());
+  tmp_.noalias() = fm.k_inverse * k_;
+  b = tmp_.head(n_);
+}
+
+double Synthesizer::variance(int t) {
+  const FrameModel& fm = model_->frame_models[t];
+  kernel(fm.reliability_variogram, k_.data());
+  tmp_.noalias() = fm.k_inverse * k_;
+  return std::max(0.0, tmp_.dot(k_));
+}
+
+void Synthesizer::reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out) {
+  const int T = model_->frames();
+  for (int t = 0; t < T; ++t) {
+    const double sill = model_->frame_models[t].reliability_variogram.sill();
+    const double nu = sill > 0 ? variance(t) / sill : 0.0;
+    out[t] = 1 - std::min(1.0, std::max(0.0, nu));
+  }
+}
+
+double Synthesizer::reliability() {
+  const int T = model_->frames();
+  double sum = 0;
+  for (int t = 0; t < T; ++t) {
+    const double sill = model_->frame_models[t].reliability_variogram.sill();
+    sum += sill > 0 ? variance(t) / sill : 0.0;
+  }
+  return 1 - std::min(1.0, std::max(0.0, sum / T));
+}
+
+}  // namespace gmi
