@@ -2,5 +2,7 @@
 add_executable(gmi
   main.cpp
   cmd_bvh.cpp
+  cmd_geostat.cpp
+  cmd_model.cpp
 )
 target_link_libraries(gmi PRIVATE gmi::options gmi::gmi CLI11::CLI11 nlohmann_json::nlohmann_json)

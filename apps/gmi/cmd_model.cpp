@@ -1,0 +1,274 @@
+// gmi build / synth / weights / model: the interpolator's commands. Parsing, printing and files
+// only; the work is in gmi::interp.
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "commands.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/core/progress.hpp"
+#include "gmi/interp/builder.hpp"
+#include "gmi/interp/manifest.hpp"
+#include "gmi/interp/synthesizer.hpp"
+#include "gmi/motion/bvh_io.hpp"
+
+namespace gmi::cli {
+
+// "210,40" -> {210, 40}; `what` names the option in errors.
+Eigen::VectorXd parse_vector(const std::string& text, const std::string& what) {
+  std::vector<double> v;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    std::size_t end = text.find(',', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string item = text.substr(pos, end - pos);
+    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
+    while (!item.empty() && item.back() == ' ') item.pop_back();
+    double x = 0;
+    auto [p, ec] = std::from_chars(item.data(), item.data() + item.size(), x);
+    if (item.empty() || ec != std::errc() || p != item.data() + item.size() || !std::isfinite(x))
+      fail(what, "'" + text + "' is not a comma-separated list of numbers",
+           "write it like 210,40");
+    v.push_back(x);
+    pos = end + 1;
+  }
+  return Eigen::Map<Eigen::VectorXd>(v.data(), v.size());
+}
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+std::string axes_text(const Model& m) {
+  std::string s;
+  for (int d = 0; d < m.dimension(); ++d) {
+    s += (d ? ", " : "") + m.axes[d];
+    if (!m.units[d].empty()) s += " [" + m.units[d] + "]";
+  }
+  return s;
+}
+
+// Loads a model and checks a control vector against it (size, bounds). Returns the excess.
+void check_at(const Model& m, const Eigen::VectorXd& c, bool allow_extrapolation, double margin) {
+  const double excess = m.check_control(c);
+  if (excess > margin) {
+    std::ostringstream os;
+    os << "--at is outside the samples' bounds by " << excess * 100
+       << "% of an axis's range (allowed " << margin * 100 << "%); bounds:";
+    for (int d = 0; d < m.dimension(); ++d)
+      os << " " << m.axes[d] << " [" << m.lower[d] << ", " << m.upper[d] << "]";
+    if (!allow_extrapolation)
+      fail("--at", os.str(), "pass --allow-extrapolation to synthesize anyway (reliability drops)");
+    std::fprintf(stderr, "warning: %s\n", os.str().c_str());
+  }
+}
+
+void register_build(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "build",
+      "Build a model from a manifest: align the clips, fit the kriging systems of every frame.\n\n"
+      "Example:\n  gmi build examples/reach/reach.toml -o reach.gmi\n"
+      "  gmi build walk.toml -o walk-rbf.gmi --mode rbf");
+  auto manifest = std::make_shared<std::string>();
+  auto output = std::make_shared<std::string>();
+  auto mode = std::make_shared<std::string>();
+  auto p = std::make_shared<std::string>();
+  auto quiet = std::make_shared<bool>(false);
+  cmd->add_option("MANIFEST", *manifest, "manifest (TOML), see docs/manifest-reference.toml")
+      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", *output, "model file to write (written atomically)")->required();
+  cmd->add_option("--mode", *mode, "override the manifest's mode: per-pose, per-element, rbf")
+      ->check(CLI::IsMember({"per-pose", "per-element", "rbf"}));
+  cmd->add_option("--p", *p, "override the variogram exponent: auto, or 0 (spherical) .. 2");
+  cmd->add_flag("-q,--quiet", *quiet, "no progress output");
+  cmd->callback([=] {
+    TerminalProgress progress(*quiet);
+    Manifest m = load_manifest(*manifest);
+    BuildSettings settings = BuildSettings::from(m);
+    if (!mode->empty()) settings.mode = *parse_mode(*mode);
+    if (!p->empty()) {
+      if (*p == "auto") {
+        settings.variogram.p.reset();
+      } else {
+        double v = parse_vector(*p, "--p")[0];
+        if (!(v >= 0 && v <= 2)) fail("--p", "must be auto or a number in [0, 2]");
+        settings.variogram.p = v;
+      }
+    }
+    SampleSet samples = prepare_samples(m, progress);
+    BuildReport report;
+    auto model = build_model(samples, settings, progress, &report);
+    model->save(*output);
+    if (!*quiet)
+      std::printf("wrote %s: %d samples, %d frames, %d channels, mode %s, p = %g (%.1f ms per frame)\n",
+                  output->c_str(), model->samples(), model->frames(), model->channels(),
+                  std::string(to_string(model->mode)).c_str(), model->p,
+                  1000 * report.seconds / std::max(1, model->frames()));
+  });
+}
+
+void register_synth(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "synth",
+      "Synthesize a motion for a control vector and write it as BVH (the samples' skeleton and\n"
+      "channel layout). Prints the motion's reliability rho (1 at a sample, toward 0 where the\n"
+      "samples say little).\n\n"
+      "Example:\n  gmi synth reach.gmi --at 120,90 -o reach-120-90.bvh\n"
+      "  gmi synth walk.gmi --at 230,-40 --start 100,0 --heading 90 -o turn.bvh");
+  auto model_path = std::make_shared<std::string>();
+  auto at = std::make_shared<std::string>();
+  auto start = std::make_shared<std::string>();
+  auto heading = std::make_shared<double>(0);
+  auto output = std::make_shared<std::string>();
+  auto allow = std::make_shared<bool>(false);
+  auto margin = std::make_shared<double>(0.05);
+  cmd->add_option("MODEL", *model_path, "model file from 'gmi build'")->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--at", *at, "control vector in the manifest's units, comma-separated")
+      ->required();
+  cmd->add_option("-o,--output", *output, "BVH file to write (atomically)")->required();
+  cmd->add_option("--start", *start, "start floor position of the body root, e.g. 100,0");
+  cmd->add_option("--heading", *heading, "start heading in degrees (about the up axis)");
+  cmd->add_flag("--allow-extrapolation", *allow, "synthesize outside the bounds (with a warning)");
+  cmd->add_option("--margin", *margin,
+                  "allowed excess outside the bounds, as a fraction of each axis's range")
+      ->capture_default_str();
+  cmd->callback([=] {
+    auto model = Model::load(*model_path);
+    Eigen::VectorXd c = parse_vector(*at, "--at");
+    check_at(*model, c, *allow, *margin);
+    align::FloorPlacement place;
+    if (!start->empty()) {
+      Eigen::VectorXd s = parse_vector(*start, "--start");
+      if (s.size() != 2) fail("--start", "needs two floor coordinates, e.g. 100,0");
+      place.floor = s;
+    }
+    place.heading = *heading * std::numbers::pi / 180.0;
+    Synthesizer synth(model);
+    Motion motion = synth.synthesize(c, place);
+    save_bvh(motion, *output);
+    std::printf("wrote %s: %d frames at %g fps, reliability rho = %.4f\n", output->c_str(),
+                motion.frames, motion.fps(), synth.reliability());
+  });
+}
+
+void register_weights(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "weights",
+      "Print the kernel weights b(c) of every sample per aligned frame, and the reliability.\n"
+      "Weights come from the frame's per-pose kriging kernel and sum to 1.\n\n"
+      "Example:\n  gmi weights reach.gmi --at 120,90\n  gmi weights reach.gmi --at 120,90 --frame 40 --csv");
+  auto model_path = std::make_shared<std::string>();
+  auto at = std::make_shared<std::string>();
+  auto frame = std::make_shared<int>(-1);
+  auto csv = std::make_shared<bool>(false);
+  cmd->add_option("MODEL", *model_path, "model file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--at", *at, "control vector, comma-separated")->required();
+  cmd->add_option("--frame", *frame, "only this aligned frame (default: every frame)");
+  cmd->add_flag("--csv", *csv, "CSV: frame,rho_t,<one column per sample>");
+  cmd->callback([=] {
+    auto model = Model::load(*model_path);
+    Eigen::VectorXd c = parse_vector(*at, "--at");
+    model->check_control(c);
+    Synthesizer synth(model);
+    synth.set_control(c);
+    const int T = model->frames(), N = model->samples();
+    if (*frame >= T) fail("--frame", "must be < " + std::to_string(T));
+    Eigen::VectorXd b(N), rho(T);
+    synth.reliability_per_frame(rho);
+    std::printf(*csv ? "frame,rho" : "%5s %6s", "frame", "rho_t");
+    for (auto& n : model->sample_names) std::printf(*csv ? ",%s" : " %8.8s", n.c_str());
+    std::printf("\n");
+    for (int t = (*frame >= 0 ? *frame : 0); t < (*frame >= 0 ? *frame + 1 : T); ++t) {
+      synth.weights(t, b);
+      std::printf(*csv ? "%d,%.6f" : "%5d %6.3f", t, rho[t]);
+      for (int i = 0; i < N; ++i) std::printf(*csv ? ",%.6f" : " %8.4f", b[i]);
+      std::printf("\n");
+    }
+    if (!*csv) std::printf("reliability rho = %.4f (mean over frames)\n", synth.reliability());
+  });
+}
+
+void register_model_info(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "model",
+      "Summarize a model: samples and bounds, mode, p, and the fitted variogram theta over time.\n\n"
+      "Example:\n  gmi model reach.gmi\n  gmi model reach.gmi --json");
+  auto model_path = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false);
+  cmd->add_option("MODEL", *model_path, "model file")->required()->check(CLI::ExistingFile);
+  cmd->add_flag("--json", *as_json, "machine-readable output");
+  cmd->callback([=] {
+    auto m = Model::load(*model_path);
+    const int T = m->frames();
+    if (*as_json) {
+      json j;
+      j["name"] = m->name;
+      j["mode"] = std::string(to_string(m->mode));
+      j["p"] = m->p;
+      j["samples"] = m->samples();
+      j["frames"] = T;
+      j["channels"] = m->channels();
+      j["frame_time"] = m->frame_time;
+      j["reference"] = m->sample_names[m->reference];
+      j["axes"] = m->axes;
+      j["units"] = m->units;
+      for (int d = 0; d < m->dimension(); ++d) {
+        j["lower"].push_back(m->lower[d]);
+        j["upper"].push_back(m->upper[d]);
+        j["scales"].push_back(m->scales[d]);
+      }
+      for (int i = 0; i < m->samples(); ++i) {
+        json s;
+        s["name"] = m->sample_names[i];
+        for (int d = 0; d < m->dimension(); ++d) s["control"].push_back(m->controls(i, d));
+        j["sample_list"].push_back(s);
+      }
+      for (int t = 0; t < T; ++t) {
+        const auto& v = m->frame_models[t].reliability_variogram;
+        j["variogram"].push_back({{"frame", t}, {"model", v.name()}, {"theta0", v.theta0},
+                                  {"theta1", v.theta1}, {"theta2", v.theta2}});
+      }
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::printf("model '%s': mode %s, p = %g, %d samples, %d aligned frames (%.3g s at %g fps), "
+                "%d channels\n",
+                m->name.c_str(), std::string(to_string(m->mode)).c_str(), m->p, m->samples(), T,
+                (T - 1) * m->frame_time, 1 / m->frame_time, m->channels());
+    std::printf("control axes: %s\n", axes_text(*m).c_str());
+    for (int d = 0; d < m->dimension(); ++d)
+      std::printf("  %-10s bounds [%g, %g], scale %g\n", m->axes[d].c_str(), m->lower[d],
+                  m->upper[d], m->scales[d]);
+    std::printf("reference: %s\nsamples:\n", m->sample_names[m->reference].c_str());
+    for (int i = 0; i < m->samples(); ++i) {
+      std::printf("  %-28s", m->sample_names[i].c_str());
+      for (int d = 0; d < m->dimension(); ++d) std::printf(" %10.3f", m->controls(i, d));
+      std::printf("\n");
+    }
+    std::printf("per-pose variogram over time (every %d frames): frame theta0 theta1 theta2\n",
+                std::max(1, T / 10));
+    for (int t = 0; t < T; t += std::max(1, T / 10)) {
+      const auto& v = m->frame_models[t].reliability_variogram;
+      std::printf("  %5d %-6s %12.5g %12.5g %10.4g\n", t, v.name().c_str(), v.theta0, v.theta1,
+                  v.theta2);
+    }
+  });
+}
+
+}  // namespace
+
+void register_model(CLI::App& app) {
+  register_build(app);
+  register_synth(app);
+  register_weights(app);
+  register_model_info(app);
+}
+
+}  // namespace gmi::cli
