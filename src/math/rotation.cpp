@@ -87,15 +87,17 @@ Vec3 quat_to_euler(const Quat& q, EulerOrder order) {
   const Mat3 r = q.normalized().toRotationMatrix();
   const double cb = std::hypot(r(i, i), r(i, j));
   const double b = std::atan2(s * r(i, k), cb);
-  double a, c;
-  if (cb > 1e-12) {
-    a = std::atan2(-s * r(j, k), r(k, k));
-    c = std::atan2(-s * r(i, j), r(i, i));
-  } else {
-    a = std::atan2(s * r(k, j), r(j, j));
-    c = 0.0;
+  if (cb <= 1e-12) {
+    const double a = std::atan2(s * r(k, j), r(j, j));
+    return Vec3(a, b, 0.0) * kRadToDeg;
   }
-  return Vec3(a, b, c) * kRadToDeg;
+  const double a = std::atan2(-s * r(j, k), r(k, k));
+  // c from the residual rotation R_k(c) = (R_i(a) R_j(b))^-1 R rather than from R(i,j), R(i,i):
+  // near gimbal lock a is poorly conditioned and this lets c absorb its error, so the triple
+  // still reproduces R to rounding.
+  const Quat residual = (axis_quat(i, a) * axis_quat(j, b)).conjugate() * q.normalized();
+  const double c = angle_about(residual, k);
+  return Vec3(a, b, std::remainder(c, 2.0 * kPi)) * kRadToDeg;
 }
 
 Vec3 quat_to_euler_near(const Quat& q, EulerOrder order, const Vec3& hint_deg) {
