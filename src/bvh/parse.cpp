@@ -19,9 +19,12 @@ constexpr int kMaxDepth = 1000;  // deeper nesting is rejected instead of overfl
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
 std::string quoted(std::string_view s) {
-  constexpr std::size_t kMax = 40;
-  if (s.size() > kMax) return "'" + std::string(s.substr(0, kMax)) + "...'";
-  return "'" + std::string(s) + "'";
+  constexpr std::size_t kMax = 40;  // longer tokens are cut, so one bad line cannot flood a message
+  std::string r(1, '\'');
+  r.append(s.substr(0, kMax));
+  if (s.size() > kMax) r.append("...");
+  r.push_back('\'');
+  return r;
 }
 
 class Parser {
@@ -74,7 +77,15 @@ class Parser {
     skip_ws();
     const std::size_t start = pos_;
     while (pos_ < text_.size() && !is_space(text_[pos_]) && text_[pos_] != '\n') ++pos_;
+    if (start == text_.size()) return {{}, last_line()};
     return {text_.substr(start, pos_ - start), line_};
+  }
+
+  // Number of the last line (a final line end does not start a new line); 1 for empty text.
+  long last_line() const {
+    long n = 1;
+    for (std::size_t i = 0; i + 1 < text_.size(); ++i) n += text_[i] == '\n' ? 1 : 0;
+    return n;
   }
 
   // The rest of the current line without surrounding blanks (the line end is not consumed).

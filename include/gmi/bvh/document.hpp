@@ -49,7 +49,7 @@ struct Document {
 // joint name, a `Frames:` count that disagrees with the frame lines, a non-number, NaN or inf.
 // Accepts tabs, CRLF/LF mixes, trailing spaces, blank lines, scientific notation, numbers such as
 // ".0083333" or "+1.5", 0 to 6 channels per joint in any order. Each non-blank line after
-// `Frame Time:` is one frame.
+// `Frame Time:` is one frame; messages count frames from 0 and lines from 1.
 Document parse(std::string_view text, const std::string& source = "<bvh>");
 Document read(const std::filesystem::path& path);
 
