@@ -68,13 +68,22 @@ WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& s
                ? "the clips' lengths (" + std::to_string(Tr) + " and " + std::to_string(Ts) +
                      " frames) differ too much; cut them to comparable windows or raise max_run"
                : "drop or move that keyframe, or raise max_run");
-  // Interior keyframes only: the start and end cells are every path's first and last anyway.
+  // Interior keyframes only (the start and end cells are on every path). A monotone path passes
+  // (kr, ks) iff it visits no cell with i < kr, j > ks or with i > kr, j < ks, and takes neither
+  // diagonal step (kr-1, ks) -> (kr, ks+1) nor (kr, ks-1) -> (kr+1, ks), which jump past it.
   std::vector<int> lo(Tr, 0), hi(Tr, Ts - 1);
-  for (std::size_t n = 1; n + 1 < keys.size(); ++n)
-    for (int i = 0; i < Tr; ++i) {
-      if (i < keys[n].first) hi[i] = std::min(hi[i], keys[n].second - 1);
-      else lo[i] = std::max(lo[i], keys[n].second);
-    }
+  std::vector<std::vector<int>> no_diagonal_into(Tr);
+  for (std::size_t n = 1; n + 1 < keys.size(); ++n) {
+    const auto [kr, ks] = keys[n];
+    for (int i = 0; i < kr; ++i) hi[i] = std::min(hi[i], ks);
+    for (int i = kr + 1; i < Tr; ++i) lo[i] = std::max(lo[i], ks);
+    no_diagonal_into[kr].push_back(ks + 1);
+    if (kr + 1 < Tr) no_diagonal_into[kr + 1].push_back(ks);
+  }
+  auto diagonal_allowed = [&](int i, int j) {
+    const auto& v = no_diagonal_into[i];
+    return std::find(v.begin(), v.end(), j) == v.end();
+  };
 
   // States: 0 = arrived diagonally (or start), 1..L = r horizontal steps in a row,
   // L+1..2L = r vertical steps in a row.
@@ -91,7 +100,7 @@ WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& s
         D[at(0, 0, 0)] = c;
         continue;
       }
-      if (i > 0 && j > 0) {  // diagonal from any state
+      if (i > 0 && j > 0 && diagonal_allowed(i, j)) {  // diagonal from any state
         double best = kInf;
         int arg = -1;
         for (int s = 0; s < S; ++s) {
@@ -207,19 +216,42 @@ Warp Warp::from_path(const WarpPath& path, int ref_frames, int sample_frames) {
   if (ref_frames < 2 || sample_frames < 2)
     fail("warp", "clips need at least 2 frames each (" + std::to_string(ref_frames) + " and " +
                      std::to_string(sample_frames) + ")");
-  std::vector<double> sum(ref_frames, 0.0);
-  std::vector<int> count(ref_frames, 0);
-  for (const Keyframe& k : path.cells) {
+  for (const Keyframe& k : path.cells)
     if (k.first < 0 || k.first >= ref_frames || k.second < 0 || k.second >= sample_frames)
       fail("warp", "path cell " + cell(k) + " outside " + std::to_string(ref_frames) + " x " +
                        std::to_string(sample_frames));
-    sum[k.first] += k.second;
-    ++count[k.first];
+  const int n = static_cast<int>(path.cells.size());
+  if (n < 2 || path.cells.front() != Keyframe{0, 0} ||
+      path.cells.back() != Keyframe{ref_frames - 1, sample_frames - 1})
+    fail("warp", "path does not run from (0, 0) to the end cell");
+  // Smooth the path's cells by a centred moving average along the path (5 cells, shrinking
+  // symmetrically at the ends so both corners stay put). Both window ends move forward with k, so
+  // the smoothed points stay monotone in both coordinates; a run of horizontal steps becomes a
+  // shallow slope instead of a stall.
+  std::vector<double> pi(n), pj(n), ci(n + 1, 0.0), cj(n + 1, 0.0);
+  for (int k = 0; k < n; ++k) {
+    ci[k + 1] = ci[k] + path.cells[k].first;
+    cj[k + 1] = cj[k] + path.cells[k].second;
   }
+  for (int k = 0; k < n; ++k) {
+    const int h = std::min({2, k, n - 1 - k});
+    pi[k] = (ci[k + h + 1] - ci[k - h]) / (2 * h + 1);
+    pj[k] = (cj[k + h + 1] - cj[k - h]) / (2 * h + 1);
+  }
+  // A(t) on the smoothed polyline: the mean of its points exactly at t, else linear interpolation.
   std::vector<double> a(ref_frames);
   for (int t = 0; t < ref_frames; ++t) {
-    if (count[t] == 0) fail("warp", "path skips reference frame " + std::to_string(t));
-    a[t] = sum[t] / count[t];
+    const auto k1 = std::lower_bound(pi.begin(), pi.end(), static_cast<double>(t)) - pi.begin();
+    const auto k2 = std::upper_bound(pi.begin(), pi.end(), static_cast<double>(t)) - pi.begin();
+    if (k1 < k2) {
+      double sj = 0;
+      for (auto k = k1; k < k2; ++k) sj += pj[k];
+      a[t] = sj / static_cast<double>(k2 - k1);
+    } else {
+      assert(k1 > 0 && k1 < n);
+      const double u = (t - pi[k1 - 1]) / (pi[k1] - pi[k1 - 1]);
+      a[t] = pj[k1 - 1] + u * (pj[k1] - pj[k1 - 1]);
+    }
   }
   const double end = sample_frames - 1;
   const double eps = std::min(0.1, end / (ref_frames - 1) / 4.0);

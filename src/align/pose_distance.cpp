@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 
+#include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
 
 namespace gmi::align {
@@ -41,9 +42,21 @@ PoseFeatures::PoseFeatures(const Motion& motion, const PoseDistanceSettings& set
   window_ = settings.window;
   up_ = motion.skeleton->up();
 
-  // Weights normalised to sum 1 over the window's joints x window points.
-  weights_.assign(static_cast<std::size_t>(joints_), 1.0);
-  if (!settings.joint_weights.empty()) weights_ = settings.joint_weights;
+  // Default weights: 1 for the body root and its descendants, 0 for the joints above it (a static
+  // ROOT such as Bandai's joint_Root stays at the file origin while the body walks away: it would
+  // measure where the clips were captured, not their poses). Normalised to sum 1 over the window's
+  // joints x window points.
+  if (!settings.joint_weights.empty()) {
+    weights_ = settings.joint_weights;
+  } else {
+    weights_.assign(static_cast<std::size_t>(joints_), 0.0);
+    const int root = body_root(motion);
+    for (int j = 0; j < joints_; ++j) {
+      int k = j;
+      while (k > root) k = motion.skeleton->parent(k);
+      if (k == root) weights_[j] = 1.0;
+    }
+  }
   double total = 0;
   for (double w : weights_) total += w;
   for (double& w : weights_) w /= total * window_;
@@ -128,11 +141,13 @@ double closed_form(const PoseFeatures& a, int fa, const PoseFeatures& b, int fb,
 }
 
 void check_pair(const PoseFeatures& a, const PoseFeatures& b) {
-  if (a.joints() != b.joints() || a.window() != b.window() || a.up() != b.up())
+  if (a.joints() != b.joints() || a.window() != b.window() || a.up() != b.up() ||
+      a.weights() != b.weights())
     fail("pose distance", "features of different skeletons or settings: " +
                               std::to_string(a.joints()) + " vs " + std::to_string(b.joints()) +
                               " joints, window " + std::to_string(a.window()) + " vs " +
-                              std::to_string(b.window()));
+                              std::to_string(b.window()) + (a.weights() != b.weights() ? ", different joint weights" : ""),
+         "clips whose body roots differ need explicit joint_weights");
 }
 
 }  // namespace

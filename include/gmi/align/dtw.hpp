@@ -52,9 +52,13 @@ class Warp {
   Warp() = default;
   // values[t] = A(t), t = 0..T-1, T >= 2, strictly increasing. Throws gmi::Error otherwise.
   explicit Warp(std::vector<double> values);
-  // From a DTW path: A(t) = mean of the sample frames the path matches to reference frame t, pinned
-  // to 0 and sample_frames-1 at the ends, then made strictly increasing with a minimum increment of
-  // min(0.1, slope/4) frames (slope = (sample_frames-1)/(ref_frames-1)) by a forward-backward pass.
+  // From a DTW path: the path's cells are smoothed by a centred 5-cell moving average along the path
+  // (shrinking at the ends, so the corners stay fixed and monotonicity is kept; a run of horizontal
+  // steps becomes a shallow slope instead of a stall); A(t) is that polyline at reference frame t
+  // (the mean of its points at t where it is vertical), pinned to 0 and sample_frames-1 at the ends,
+  // then made strictly increasing with a minimum increment of min(0.1, slope/4) frames
+  // (slope = (sample_frames-1)/(ref_frames-1)) by a forward-backward pass. Throws gmi::Error for a
+  // path that does not run from (0, 0) to the end cell.
   static Warp from_path(const WarpPath& path, int ref_frames, int sample_frames);
   // The uniform time normalisation A(t) = t (sample_frames-1)/(ref_frames-1).
   static Warp uniform(int ref_frames, int sample_frames);

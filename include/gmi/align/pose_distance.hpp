@@ -21,7 +21,9 @@ namespace gmi::align {
 
 struct PoseDistanceSettings {
   int window = 5;  // frames per window, odd, >= 1 (default 5)
-  // One weight >= 0 per joint (skeleton order), not all zero; empty = 1 for every joint (default).
+  // One weight >= 0 per joint (skeleton order), not all zero. Empty (default): 1 for the body root
+  // (root.hpp) and every joint below it, 0 for the joints above it (a static ROOT like Bandai's
+  // joint_Root stays at the capture origin and would measure where a clip was recorded).
   std::vector<double> joint_weights;
   // Throws gmi::Error naming the bad field ("window", "joint_weights") for a skeleton of `joints`
   // joints; `where` names the clip or option for the message.
@@ -63,7 +65,8 @@ class PoseFeatures {
   std::vector<double> sum_sq_, sum_e1_, sum_e2_;
 };
 
-// d_p between frame fa of clip a and frame fb of clip b (same joint count and settings; asserted).
+// d_p between frame fa of clip a and frame fb of clip b. Both features must come from the same
+// skeleton and settings (same weights); otherwise gmi::Error.
 double pose_distance(const PoseFeatures& a, int fa, const PoseFeatures& b, int fb);
 
 // The optimal floor transform that maps clip b's window at fb onto clip a's window at fa:

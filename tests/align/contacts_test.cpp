@@ -1,0 +1,179 @@
+#include <gtest/gtest.h>
+
+#include <gmock/gmock.h>
+
+#include <algorithm>
+
+#include "align_test_util.hpp"
+#include "gmi/align/contacts.hpp"
+#include "gmi/align/root.hpp"
+#include "gmi/core/error.hpp"
+
+namespace gmi::align {
+namespace {
+
+using gmi::test::bandai;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+std::shared_ptr<const Skeleton> named(const std::vector<std::string>& names) {
+  std::vector<SkeletonJoint> js;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    SkeletonJoint j;
+    j.name = names[i];
+    j.parent = i == 0 ? -1 : 0;
+    js.push_back(j);
+  }
+  return std::make_shared<const Skeleton>(js);
+}
+
+TEST(Feet, GuessedFromNames) {
+  const auto b = guess_feet(*bandai("dataset-2_walk_normal_007.bvh").skeleton);
+  ASSERT_TRUE(b);
+  const Skeleton& s = *bandai("dataset-2_walk_normal_007.bvh").skeleton;
+  EXPECT_EQ(s.joint(b->left).name, "Foot_L");
+  EXPECT_EQ(s.joint(b->right).name, "Foot_R");
+  struct Case {
+    std::vector<std::string> names;
+    std::string left, right;
+  };
+  for (const Case& c : std::vector<Case>{
+           {{"Hips", "LeftUpLeg", "LeftFoot", "LeftToeBase", "RightFoot", "RightToeBase"}, "LeftFoot", "RightFoot"},
+           {{"Hips", "LeftHip", "LeftKnee", "LeftAnkle", "LeftToe", "RightAnkle", "RightToe"}, "LeftAnkle", "RightAnkle"},
+           {{"root", "lfemur", "ltibia", "lfoot", "ltoes", "rfoot", "rtoes"}, "lfoot", "rfoot"},
+           {{"pelvis", "L_Hip", "L_Foot", "R_Hip", "R_Foot"}, "L_Foot", "R_Foot"},
+           {{"Hips", "toe.L", "toe.R"}, "toe.L", "toe.R"}}) {
+    const auto sk = named(c.names);
+    const auto f = guess_feet(*sk);
+    ASSERT_TRUE(f) << c.left;
+    EXPECT_EQ(sk->joint(f->left).name, c.left);
+    EXPECT_EQ(sk->joint(f->right).name, c.right);
+  }
+  EXPECT_FALSE(guess_feet(*named({"Hips", "Spine", "Head"})));
+}
+
+TEST(Feet, ResolveFootByWordOrJointName) {
+  const Skeleton& s = *bandai("dataset-2_walk_normal_007.bvh").skeleton;
+  EXPECT_EQ(resolve_foot(s, "left"), s.index("Foot_L"));
+  EXPECT_EQ(resolve_foot(s, "R"), s.index("Foot_R"));
+  EXPECT_EQ(resolve_foot(s, "Toes_L"), s.index("Toes_L"));
+  EXPECT_THROW(resolve_foot(s, "LeftFoot"), Error);
+  EXPECT_THAT([] { resolve_foot(*named({"Hips", "Spine"}), "left"); },
+              ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("cannot guess"), HasSubstr("Spine"))));
+}
+
+TEST(Contacts, RealWalkAlternatesFeet) {
+  const Motion& m = bandai("dataset-2_walk_normal_007.bvh");
+  const auto feet = *guess_feet(*m.skeleton);
+  const auto l = detect_contacts(m, feet.left), r = detect_contacts(m, feet.right);
+  ASSERT_GE(l.size(), 6u);
+  ASSERT_GE(r.size(), 6u);
+  // Stance lasts about half a second; one gait cycle is about 32 frames at this speed.
+  for (std::size_t k = 1; k + 1 < l.size(); ++k) {
+    EXPECT_GE(l[k].length(), 8);
+    EXPECT_LE(l[k].length(), 25);
+    EXPECT_NEAR(l[k].start - l[k - 1].start, 32, 5);
+  }
+  // Each left touchdown is followed by a right one before the next left one.
+  const auto ls = contact_starts(l), rs = contact_starts(r);
+  for (std::size_t k = 0; k + 1 < ls.size(); ++k) {
+    const auto between = std::count_if(rs.begin(), rs.end(), [&](int x) { return x > ls[k] && x < ls[k + 1]; });
+    EXPECT_EQ(between, 1) << ls[k];
+  }
+}
+
+// A two-joint clip whose foot height follows `h` (cm) and stays still on the floor plane.
+Motion foot_track(const std::vector<double>& h) {
+  std::vector<SkeletonJoint> js(2);
+  js[0].name = "Root";
+  js[1].name = "Foot_L";
+  js[1].parent = 0;
+  Motion m = Motion::rest(std::make_shared<const Skeleton>(js), static_cast<int>(h.size()), 1.0 / 30);
+  for (int f = 0; f < m.frames; ++f) m.translation(f, 1) = Vec3(0, h[f], 0);
+  return m;
+}
+
+TEST(Contacts, HysteresisKeepsANoisyContactWhole) {
+  // Height hovering around the 8 cm threshold inside one contact.
+  const Motion m = foot_track({20, 20, 0, 7.5, 8.5, 7.5, 9.0, 7.0, 8.8, 6, 20, 20, 20});
+  const auto runs = detect_contacts(m, 1);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].start, 2);
+  EXPECT_EQ(runs[0].end, 10);
+  ContactSettings strict;
+  strict.hysteresis = 0;
+  strict.max_gap = 0;
+  strict.min_frames = 1;
+  EXPECT_EQ(detect_contacts(m, 1, strict).size(), 4u);  // without hysteresis it splits
+}
+
+TEST(Contacts, ShortDipsAreDropped) {
+  const Motion m = foot_track({20, 20, 0, 20, 20, 20, 0, 0, 0, 0, 20, 20});
+  const auto runs = detect_contacts(m, 1);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].start, 6);
+  EXPECT_EQ(runs[0].end, 10);
+}
+
+TEST(Contacts, SpeedThresholdSeparatesSlidingFromStance) {
+  // On the floor but moving 60 cm/s: not a contact.
+  Motion m = foot_track(std::vector<double>(20, 0.0));
+  for (int f = 0; f < m.frames; ++f) m.translation(f, 1).x() = f < 10 ? 0.0 : 2.0 * (f - 10);
+  const auto runs = detect_contacts(m, 1);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].start, 0);
+  EXPECT_EQ(runs[0].end, 11);  // frame 10's central difference is 30 cm/s, inside the looser bound
+}
+
+TEST(Segment, WindowStartsAtALeftTouchdownAndSpansTwoStrides) {
+  const Motion& m = bandai("dataset-2_walk_normal_001.bvh");  // starts from standing
+  const int left = resolve_foot(*m.skeleton, "left");
+  const GaitWindow w = find_gait_window(m, left, {}, "walk_normal_001");
+  const auto starts = contact_starts(w.contacts);
+  const auto it = std::find(starts.begin(), starts.end(), w.first);
+  ASSERT_NE(it, starts.end());
+  ASSERT_LT(it + 2, starts.end());
+  EXPECT_EQ(*(it + 2), w.last);
+  EXPECT_GE(w.first, w.moving_frame);
+  EXPECT_GT(w.moving_frame, 0);  // standing start: the hips are slow at first
+  EXPECT_NEAR(w.frames(), 67, 5);
+  const Motion c = cut(m, w);
+  EXPECT_EQ(c.frames, w.frames());
+}
+
+TEST(Segment, NoContactNamesTheFootAndThresholds) {
+  const Motion& m = bandai("dataset-2_walk_normal_007.bvh");
+  const int head = m.skeleton->index("Head");  // never slow: walks at about 1.2 m/s
+  EXPECT_THAT([&] { find_gait_window(m, head, {}, "walk_normal_007.bvh"); },
+              ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("walk_normal_007.bvh"),
+                                                    HasSubstr("no contact found for foot 'Head'"),
+                                                    HasSubstr("within 8 units"),
+                                                    HasSubstr("below 30 units/s"))));
+}
+
+TEST(Segment, TooFewStridesIsAnError) {
+  const Motion& m = bandai("dataset-2_walk-turn-right_normal_001.bvh");  // 100 frames
+  SegmentSettings s;
+  s.strides = 5;
+  EXPECT_THAT([&] { find_gait_window(m, resolve_foot(*m.skeleton, "left"), s, "turn_right_001"); },
+              ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("touchdowns of foot 'Foot_L'"),
+                                                    HasSubstr("need 6 for 5 strides"))));
+}
+
+TEST(Segment, StandingClipNeverMoves) {
+  const Motion m = foot_track(std::vector<double>(40, 0.0));
+  EXPECT_THAT([&] { find_gait_window(m, 1, {}, "still.bvh"); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("never moves faster than 40")));
+}
+
+TEST(Segment, InvalidSettingsNameTheField) {
+  SegmentSettings s;
+  s.strides = 0;
+  EXPECT_THAT([&] { s.validate(); }, ::testing::ThrowsMessage<Error>(HasSubstr("strides = 0")));
+  s.strides = 2;
+  s.contacts.height = -1;
+  EXPECT_THAT([&] { s.validate(); }, ::testing::ThrowsMessage<Error>(HasSubstr("height = -1")));
+}
+
+}  // namespace
+}  // namespace gmi::align
