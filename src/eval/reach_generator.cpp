@@ -54,6 +54,7 @@ constexpr double kThigh = 40.5, kShin = 40.0;
 constexpr double kAnkleHeight = 8.0;      // planted ankle above the floor
 const Vec3 kToeOffset{0, -5.5, 13.5};     // ankle -> toe base
 constexpr double kUpperArm = 30.0, kForeArm = 27.0;
+constexpr double kTurnArm = 25.0;  // cm of hand travel per radian of body turn, for the duration
 
 std::shared_ptr<const Skeleton> make_skeleton() {
   using bvh::ChannelType;
@@ -570,7 +571,10 @@ Motion reach_motion(const ReachSettings& settings, double turn_deg, double heigh
   build_body(sk, plan.start, lt.data(), lr.data());
   const Vec3 hand_start = global_position(sk, lt.data(), lr.data(), kRHand, gp);
   const Vec3 target = reach_target(settings.radius, turn_deg, height_cm);
-  const double distance = (target - hand_start).norm();
+  // The hand's travel: the straight line to the target plus the arc the body's turn adds (the
+  // chest's yaw times kTurnArm).
+  const double chest_yaw = plan.final.pelvis_yaw + plan.final.spine_yaw;
+  const double distance = (target - hand_start).norm() + kTurnArm * std::abs(chest_yaw);
   const int move = std::max(
       10, static_cast<int>(std::lround(settings.base_frames + settings.frames_per_cm * distance)) +
               perf.move_frames);
@@ -579,13 +583,13 @@ Motion reach_motion(const ReachSettings& settings, double turn_deg, double heigh
 
   Motion m = Motion::rest(skp, frames, settings.frame_time);
   // Stepping turn of the feet: `pairs` steps of each foot, alternating (the leading foot first),
-  // each turning the foot by feet / pairs about the start root's vertical axis, in [0.05, 0.9]
+  // each turning the foot by feet / pairs about the start root's vertical axis, in [0.05, 0.95]
   // of the move.
   const double feet = plan.final.feet[0].yaw;
   const int pairs = std::max(1, static_cast<int>(std::ceil(std::abs(feet) / (80 * kDeg))));
   const double per_step = feet / pairs;
-  const double step_width = 0.85 / (2 * pairs);
-  const double lift_height = 6.0 * (1 - std::exp(-std::abs(per_step) / (15 * kDeg)));
+  const double step_width = 0.9 / (2 * pairs);
+  const double lift_height = 4.0 * (1 - std::exp(-std::abs(per_step) / (15 * kDeg)));
   const int leading = feet >= 0 ? 0 : 1;  // turning left (toward +X): the left foot leads
   const auto& w = perf.wobble;
   for (int f = 0; f < frames; ++f) {
@@ -598,7 +602,7 @@ Motion reach_motion(const ReachSettings& settings, double turn_deg, double heigh
       for (int i = 0; i < pairs; ++i) {
         const int slot = 2 * i + (k == leading ? 0 : 1);
         const double us = (u - 0.05 - slot * step_width) / step_width;
-        turned += per_step * min_jerk(us);
+        turned += per_step * min_jerk((us - 0.1) / 0.8);  // lifted first, set down last
         if (us > 0 && us < 1) lift = std::sin(pi * us);
       }
       b.feet[k].toe = rot_y(turned) * plan.start.feet[k].toe;
