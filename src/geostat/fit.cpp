@@ -218,6 +218,9 @@ FitResult fit_variogram(const EmpiricalVariogram& v, ModelType type, double p,
   const double first_gamma = pb.gamma.front() / gmax;
   const double nuggets[] = {0, 0.5 * first_gamma, 0.3};
   Run best{Eigen::Vector3d::Zero(), std::numeric_limits<double>::infinity(), 0};
+  // Starts stop early (relative gain 1e-10); the polish from the best one uses the full tolerance.
+  FitSettings start_settings = settings;
+  start_settings.relative_tolerance = std::max(settings.relative_tolerance, 1e-10);
   for (double x2 : ranges)
     for (double x0 : nuggets) {
       Eigen::Vector3d x(0, 1, std::max(pb.lo[2], std::min(pb.hi[2], x2)));
@@ -233,7 +236,7 @@ FitResult fit_variogram(const EmpiricalVariogram& v, ModelType type, double p,
       const double x1 = sa > 0 ? saa / sa : 1;
       x[0] = x0;
       x[1] = std::max(x1 - x0, pb.lo[1]);
-      const Run run = lm(pb, x, settings);
+      const Run run = lm(pb, x, start_settings);
       ++res.starts;
       if (run.q < best.q) best = run;
     }

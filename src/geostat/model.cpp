@@ -7,6 +7,20 @@
 
 namespace gmi::geostat {
 
+namespace {
+
+// x^p for x > 0, with the exponents the paper uses computed without pow() (same value to an ulp,
+// several times faster in the kriging inner loops).
+inline double stable_power(double x, double p) {
+  if (p == 1) return x;
+  if (p == 2) return x * x;
+  if (p == 1.5) return x * std::sqrt(x);
+  if (p == 0.5) return std::sqrt(x);
+  return std::pow(x, p);
+}
+
+}  // namespace
+
 VariogramModel VariogramModel::from_p(double p, double theta0, double theta1, double theta2) {
   VariogramModel m;
   m.type = p == 0 ? ModelType::spherical : ModelType::stable;
@@ -35,7 +49,7 @@ double VariogramModel::evaluate(double h) const {
       return theta0 + theta1 * (1.5 * x - 0.5 * x * x * x);
     }
     case ModelType::stable:
-      return theta0 + theta1 * -std::expm1(-std::pow(h / theta2, p));
+      return theta0 + theta1 * -std::expm1(-stable_power(h / theta2, p));
     case ModelType::linear:
       return theta0 + theta1 * h / theta2;
   }
@@ -52,7 +66,7 @@ std::array<double, 3> VariogramModel::gradient(double h) const {
       return {1, 1.5 * x - 0.5 * x * x * x, theta1 * (-1.5 * x + 1.5 * x * x * x) / theta2};
     }
     case ModelType::stable: {
-      const double u = std::pow(h / theta2, p);
+      const double u = stable_power(h / theta2, p);
       const double e = std::exp(-u);
       return {1, -std::expm1(-u), -theta1 * e * p * u / theta2};
     }
