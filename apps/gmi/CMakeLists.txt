@@ -2,6 +2,7 @@
 add_executable(gmi
   main.cpp
   cmd_bvh.cpp
+  cmd_generate.cpp
   cmd_geostat.cpp
   cmd_model.cpp
 )

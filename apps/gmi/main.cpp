@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "gmi 0.1.0");
   gmi::cli::register_info_convert(app);
+  gmi::cli::register_generate(app);
   gmi::cli::register_geostat(app);
   gmi::cli::register_model(app);
   try {
