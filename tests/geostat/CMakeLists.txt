@@ -46,3 +46,16 @@ if(TARGET gmi)
   gmi_geostat_cli(usage_error 2 "model"
                   geostat fit ${oracle_2d}/points.csv --model gaussian)
 endif()
+
+# Allocation-free query path: the kriging sources compiled into the test with Eigen's runtime
+# malloc check (and assertions on, also in Release).
+gmi_test(NAME gmi_geostat_alloc_tests
+  SOURCES alloc_test.cpp
+          ${PROJECT_SOURCE_DIR}/src/geostat/kriging.cpp
+          ${PROJECT_SOURCE_DIR}/src/geostat/model.cpp
+          ${PROJECT_SOURCE_DIR}/src/geostat/trend.cpp
+          ${PROJECT_SOURCE_DIR}/src/geostat/variogram.cpp
+  DEPS gmi::core Eigen3::Eigen
+  LABELS geostat)
+target_compile_definitions(gmi_geostat_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(gmi_geostat_alloc_tests PRIVATE -UNDEBUG)
