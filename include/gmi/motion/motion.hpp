@@ -32,7 +32,9 @@ struct Motion {
 
 // Forward kinematics of one frame. Inputs: `local_t`, `local_r` of skeleton.size() entries.
 // Outputs: global positions (and rotations, when global_r is not null) of every joint, same size.
-// Allocates nothing.
+// global = parent_global * (translate(local_t) * rotate(local_r)). Allocates nothing when
+// global_r is given; without it a per-thread scratch buffer is grown on the first call for a
+// skeleton of that size, and never again.
 void forward_kinematics(const Skeleton& skeleton, const Vec3* local_t, const Quat* local_r,
                         Vec3* global_p, Quat* global_r = nullptr);
 
@@ -41,12 +43,15 @@ Eigen::MatrixXd joint_positions(const Motion& motion);
 // Global positions of one frame, joints x 3.
 Eigen::MatrixX3d joint_positions(const Motion& motion, int frame);
 
-// Frames [first, last) of a motion (0 <= first < last <= frames).
+// Frames [first, last) of a motion (0 <= first < last <= frames, else gmi::Error). Shares the skeleton.
 Motion slice(const Motion& motion, int first, int last);
 // The pose at fractional frame `t` in [0, frames-1]: translations lerped, rotations slerped
-// between floor(t) and ceil(t). Exact at integer t. Writes joints() entries to each output.
+// between floor(t) and ceil(t). Exact at integer t; t outside the range (or NaN) is clamped to
+// the nearest end. Writes joints() entries to each output. Throws gmi::Error for 0 frames.
 void sample_pose(const Motion& motion, double t, Vec3* local_t, Quat* local_r);
-// Resamples to a new frame time (slerp), keeping the duration: frames' = round((frames-1) * old/new) + 1.
+// Resamples to a new frame time (slerp), keeping the duration: frames' = round((frames-1) * old/new) + 1;
+// output frame k is the pose at source frame k * new/old (clamped, so when rounding up the last
+// frame holds the source's last pose). Throws gmi::Error for new_frame_time <= 0 or 0 frames.
 Motion resample(const Motion& motion, double new_frame_time);
 
 }  // namespace gmi
