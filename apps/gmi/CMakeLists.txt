@@ -5,5 +5,7 @@ add_executable(gmi
   cmd_generate.cpp
   cmd_geostat.cpp
   cmd_model.cpp
+  cmd_demo.cpp
+  cmd_align.cpp
 )
 target_link_libraries(gmi PRIVATE gmi::options gmi::gmi CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -232,8 +232,9 @@ void register_model_info(CLI::App& app) {
       }
       for (int t = 0; t < T; ++t) {
         const auto& v = m->frame_models[t].reliability_variogram;
-        j["variogram"].push_back({{"frame", t}, {"model", v.name()}, {"theta0", v.theta0},
-                                  {"theta1", v.theta1}, {"theta2", v.theta2}});
+        const double sill = m->frame_models[t].reliability_sill / v.sill();
+        j["variogram"].push_back({{"frame", t}, {"model", v.name()}, {"theta0", v.theta0 * sill},
+                                  {"theta1", v.theta1 * sill}, {"theta2", v.theta2}});
       }
       std::cout << j.dump(2) << "\n";
       return;
@@ -256,8 +257,9 @@ void register_model_info(CLI::App& app) {
                 std::max(1, T / 10));
     for (int t = 0; t < T; t += std::max(1, T / 10)) {
       const auto& v = m->frame_models[t].reliability_variogram;
-      std::printf("  %5d %-6s %12.5g %12.5g %10.4g\n", t, v.name().c_str(), v.theta0, v.theta1,
-                  v.theta2);
+      const double sill = m->frame_models[t].reliability_sill / v.sill();
+      std::printf("  %5d %-6s %12.5g %12.5g %10.4g\n", t, v.name().c_str(), v.theta0 * sill,
+                  v.theta1 * sill, v.theta2);
     }
   });
 }

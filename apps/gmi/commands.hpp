@@ -3,6 +3,8 @@
 // parsing of files and options, calls the library, prints; no algorithm lives in apps/.
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Core>
+#include <string>
 
 namespace gmi::cli {
 
@@ -11,5 +13,12 @@ void register_generate(CLI::App& app);  // gmi generate reach            (cmd_ge
 void register_geostat(CLI::App& app);  // gmi geostat variogram|fit|krige|cv  (cmd_geostat.cpp)
 
 void register_model(CLI::App& app);  // gmi build, synth, weights, model  (cmd_model.cpp)
+
+void register_demo(CLI::App& app);  // gmi demo                         (cmd_demo.cpp)
+
+void register_align(CLI::App& app);  // gmi align, contacts, segment     (cmd_align.cpp)
+
+// "210,40" -> (210, 40); throws gmi::Error naming `what` for anything else.
+Eigen::VectorXd parse_vector(const std::string& text, const std::string& what);
 
 }  // namespace gmi::cli

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   gmi::cli::register_generate(app);
   gmi::cli::register_geostat(app);
   gmi::cli::register_model(app);
+  gmi::cli::register_demo(app);
+  gmi::cli::register_align(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -49,15 +49,23 @@ geostat::FitResult fit_scalar(const Context& cx, const Eigen::Ref<const Eigen::V
   return fit;
 }
 
-// A kriging system for `model`; a numerically singular one (a smooth model with no nugget at
-// close samples) is regularized with a nugget of 1e-6 of the sill and counted.
+// A kriging system for `model` scaled to unit sill: the weights and predictions are those of the
+// fitted model (the bordered system is equivalent up to scaling the Lagrange row), the variance is
+// nu = sigma^2 / sill directly, and the matrix is well scaled whatever the values' unit (a sill of
+// 1e7 cm^4 next to the border's ones would look singular). A numerically singular one (a smooth
+// model with no nugget at close samples) is regularized with a nugget of 1e-6 and counted.
 KrigingSystem make_system(const Context& cx, VariogramModel model) {
   ++cx.report.systems;
+  const double sill = model.sill();
+  if (sill > 0) {
+    model.theta0 /= sill;
+    model.theta1 /= sill;
+  }
   try {
     return KrigingSystem(cx.u, model);
   } catch (const Error&) {
     ++cx.report.nugget_retries;
-    model.theta0 += 1e-6 * std::max(model.sill(), 1e-300);
+    model.theta0 += 1e-6;
     return KrigingSystem(cx.u, model);
   }
 }
@@ -88,6 +96,7 @@ KernelGroup kriging_group(const Context& cx, int first, const Eigen::MatrixXd& c
   auto fit = fit_scalar(cx, scalar_resid);
   KrigingSystem sys = make_system(cx, fit.model);
   g.variogram = sys.model();
+  g.sill = fit.model.sill();
   g.alpha = sys.dual(resid);
   return g;
 }
@@ -208,6 +217,7 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
     auto rel_fit = fit_scalar(cx, scalar_resid);
     KrigingSystem rel = make_system(cx, rel_fit.model);
     fm.reliability_variogram = rel.model();
+    fm.reliability_sill = rel_fit.model.sill();
     fm.k_inverse = rel.matrix().inverse();
 
     switch (settings.mode) {
@@ -221,6 +231,7 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
         g.channels = R3;
         g.trend = coefs.middleCols(4, R3);
         g.variogram = rel.model();
+        g.sill = fm.reliability_sill;
         if (residuals_zero(resid.middleCols(4, R3), values.middleCols(4, R3),
                            settings.exact_tolerance)) {
           g.trend_exact = true;

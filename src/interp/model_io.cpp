@@ -218,10 +218,12 @@ std::string Model::serialize() const {
     for (auto& g : f.groups) {
       w.i32(static_cast<int>(g.kind)), w.i32(g.first_channel), w.i32(g.channels);
       w.vario(g.variogram);
+      w.f64(g.sill);
       w.mat(g.trend), w.mat(g.alpha);
       w.i32(g.trend_exact);
     }
     w.vario(f.reliability_variogram);
+    w.f64(f.reliability_sill);
     w.mat(f.k_inverse);
   }
   std::string payload = std::move(w.bytes());
@@ -303,10 +305,12 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
       g.kind = static_cast<KernelGroup::Kind>(kind);
       g.first_channel = r.i32(), g.channels = r.i32();
       g.variogram = r.vario();
+      g.sill = r.f64();
       g.trend = r.mat(), g.alpha = r.mat();
       g.trend_exact = r.i32() != 0;
     }
     f.reliability_variogram = r.vario();
+    f.reliability_sill = r.f64();
     f.k_inverse = r.mat();
   }
   if (!r.at_end()) r.damaged("has trailing bytes");

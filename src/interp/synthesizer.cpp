@@ -76,12 +76,18 @@ void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) {
     predict(t, tc, 1, q_.segment(tc, 1));
     a_[t] = a_[t - 1] + std::max(q_[tc], kMinIncrement);
   }
-  output_frames_ = static_cast<int>(std::floor(a_[T - 1] + 1e-9)) + 1;
+  // The output has round(A(T-1)) + 1 frames and its last frame shows aligned frame T-1 exactly:
+  // output frame s is at warped time s * A(T-1) / (frames - 1), a uniform stretch of less than half
+  // a frame over the motion. Dropping the fractional last frame instead would lose up to a frame
+  // of travel (4 cm of a 1.2 m/s walk at 30 fps), so spatial constraints at the end would be missed.
+  output_frames_ = std::max(2, static_cast<int>(std::lround(a_[T - 1])) + 1);
+  output_scale_ = a_[T - 1] / (output_frames_ - 1);
   slot_t_[0] = slot_t_[1] = -1;
 }
 
 double Synthesizer::aligned_time(double s) const {
   const int T = static_cast<int>(a_.size());
+  s *= output_scale_;
   if (s <= 0) return 0;
   if (s >= a_[T - 1]) return T - 1;
   const double* begin = a_.data();
@@ -239,27 +245,26 @@ void Synthesizer::weights(int t, Eigen::Ref<Eigen::VectorXd> b) {
 
 double Synthesizer::variance(int t) {
   const FrameModel& fm = model_->frame_models[t];
+  return nu(t) * fm.reliability_sill;
+}
+
+double Synthesizer::nu(int t) {
+  // The reliability kernel is scaled to unit sill: [k; 1] . K^-1 [k; 1] is sigma^2 / sill.
+  const FrameModel& fm = model_->frame_models[t];
   kernel(fm.reliability_variogram, k_.data());
   tmp_.noalias() = fm.k_inverse * k_;
-  return std::max(0.0, tmp_.dot(k_));
+  return std::max(0.0, tmp_.dot(k_)) / fm.reliability_variogram.sill();
 }
 
 void Synthesizer::reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out) {
   const int T = model_->frames();
-  for (int t = 0; t < T; ++t) {
-    const double sill = model_->frame_models[t].reliability_variogram.sill();
-    const double nu = sill > 0 ? variance(t) / sill : 0.0;
-    out[t] = 1 - std::min(1.0, std::max(0.0, nu));
-  }
+  for (int t = 0; t < T; ++t) out[t] = 1 - std::min(1.0, nu(t));
 }
 
 double Synthesizer::reliability() {
   const int T = model_->frames();
   double sum = 0;
-  for (int t = 0; t < T; ++t) {
-    const double sill = model_->frame_models[t].reliability_variogram.sill();
-    sum += sill > 0 ? variance(t) / sill : 0.0;
-  }
+  for (int t = 0; t < T; ++t) sum += nu(t);
   return 1 - std::min(1.0, std::max(0.0, sum / T));
 }
 

@@ -30,7 +30,10 @@ struct KernelGroup {
   Kind kind = Kind::Kriging;
   int first_channel = 0;
   int channels = 0;
-  geostat::VariogramModel variogram;  // Kriging only
+  // Kriging only: the kernel's variogram, scaled to unit sill (theta0 + theta1 = 1; the fitted
+  // model's sill is `sill`). The weights are those of the fitted model.
+  geostat::VariogramModel variogram;
+  double sill = 1;
   Eigen::MatrixXd trend;              // (D + 1) x channels
   Eigen::MatrixXd alpha;              // (N + 1) x channels; all zero when the trend is exact
   bool trend_exact = false;           // residuals ~0: the kriging term is skipped
@@ -41,7 +44,9 @@ struct FrameModel {
   // The frame's reliability kernel: the pose-distance variogram (the per-pose blending kernel) and
   // the inverse of its bordered kriging matrix, (N + 1) x (N + 1). Gives weights b(c) and the
   // kriging variance in every mode.
+  // Scaled to unit sill like KernelGroup::variogram (so the variance is nu_t); fitted sill below.
   geostat::VariogramModel reliability_variogram;
+  double reliability_sill = 1;
   Eigen::MatrixXd k_inverse;
 };
 
@@ -99,6 +104,6 @@ class Model {
   static std::shared_ptr<const Model> deserialize(const std::string& bytes, const std::string& source);
 };
 
-inline constexpr std::uint32_t kModelFormatVersion = 1;
+inline constexpr std::uint32_t kModelFormatVersion = 2;
 
 }  // namespace gmi

@@ -5,7 +5,10 @@
 //
 // Two timelines: aligned frames t = 0..model.frames()-1 (the reference's), and output frames
 // s = 0..output_frames()-1 at the reference frame rate, where output frame s shows the pose at
-// aligned time A^{-1}(s), A(t) = sum of the predicted increments dA.
+// aligned time A^{-1}(s * A(T-1) / (output_frames() - 1)), A(t) = sum of the predicted increments
+// dA: the output has round(A(T-1)) + 1 frames, its first and last frames are aligned frames 0 and
+// T-1 exactly (at a sample, A(T-1) is the sample's own frame count less one and nothing is
+// stretched).
 
 #include <Eigen/Core>
 #include <memory>
@@ -30,7 +33,7 @@ class Synthesizer {
 
   // Output length and the warp, after set_control.
   int output_frames() const { return output_frames_; }
-  // A(t) for aligned frame t (sample frames), and A^{-1}(s) for an output frame (fractional t).
+  // A(t) for aligned frame t (sample frames), and the aligned time (fractional t) of output frame s.
   double warp(int t) const { return a_[t]; }
   double aligned_time(double s) const;
 
@@ -50,8 +53,10 @@ class Synthesizer {
   // Kernel weights b(c) at aligned frame t (N entries) from the frame's reliability kernel (the
   // per-pose kernel). Sum to 1.
   void weights(int t, Eigen::Ref<Eigen::VectorXd> b);
-  // Kriging variance at aligned frame t (reliability kernel), and nu_t = variance / sill.
+  // Kriging variance at aligned frame t (reliability kernel, the pose-distance scalar's units
+  // squared), and nu_t = variance / sill (>= 0).
   double variance(int t);
+  double nu(int t);
   // rho(c) = 1 - min(1, max(0, mean_t nu_t)) (METHOD.md 10), and per frame 1 - min(1, max(0, nu_t)).
   double reliability();
   void reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out);
@@ -70,6 +75,7 @@ class Synthesizer {
   Eigen::VectorXd k_, tmp_, q_;    // kernel vector (N + 1), scratch (N + 1), pose vector (C)
   Eigen::VectorXd a_;              // A(t), T entries
   int output_frames_ = 0;
+  double output_scale_ = 1;        // warped time per output frame, A(T-1) / (output_frames - 1)
   // Reference data derived once.
   std::vector<Quat> ref_tilt_;     // T
   Quat above_r_ = Quat::Identity();  // global transform of the body root's parent (static)

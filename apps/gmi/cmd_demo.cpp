@@ -1,0 +1,69 @@
+// gmi demo: the main job end to end on the built-in reaching family (or, with --walk, on the real
+// walking clips). Parsing and printing only; the work is in gmi::eval.
+
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/core/progress.hpp"
+#include "gmi/eval/demo.hpp"
+
+namespace gmi::cli {
+
+void register_demo(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "demo",
+      "Run the whole method on a built-in example family with known ground truth: generate 16\n"
+      "reaching clips (turn 0..220 deg, height 0..200 cm), build per-pose, per-element and rbf\n"
+      "models, synthesize 500 random targets and tabulate the hand-target error within\n"
+      "reliability regions (the paper's Table 1). With --walk, run leave-one-out on the 26 real\n"
+      "Bandai walking clips instead (joint error, displacement error, foot sliding).\n\n"
+      "Examples:\n  gmi demo\n  gmi demo --out /tmp/demo --evaluations 2000\n"
+      "  gmi demo --walk --data ../shared/data/mocap/bandai-namco-research-motiondataset");
+  auto out = std::make_shared<std::string>();
+  auto samples = std::make_shared<int>(16);
+  auto seed = std::make_shared<std::uint64_t>(1);
+  auto evaluations = std::make_shared<int>(500);
+  auto walk = std::make_shared<bool>(false);
+  auto data = std::make_shared<std::string>(
+      "../shared/data/mocap/bandai-namco-research-motiondataset");
+  auto quiet = std::make_shared<bool>(false);
+  cmd->add_option("-o,--out", *out, "output folder (default out/demo, out/demo-walk with --walk)");
+  cmd->add_option("--samples", *samples, "reaching clips to generate")
+      ->capture_default_str()->check(CLI::Range(5, 400));
+  cmd->add_option("--seed", *seed, "family and evaluation seed")->capture_default_str();
+  cmd->add_option("--evaluations", *evaluations, "random control vectors S")
+      ->capture_default_str()->check(CLI::Range(1, 100000));
+  cmd->add_flag("--walk", *walk, "leave-one-out on the real walking family instead");
+  cmd->add_option("--data", *data, "folder with the Bandai walking clips (for --walk)")
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", *quiet, "no progress output");
+  cmd->callback([=] {
+    TerminalProgress progress(*quiet);
+    if (*walk) {
+      eval::WalkDemoSettings s;
+      s.data = *data;
+      if (!out->empty()) s.out = *out;
+      if (!std::filesystem::is_directory(s.data))
+        fail(s.data.string(), "no such folder", "pass --data DIR with the Bandai walking clips");
+      auto r = eval::run_walk_demo(s, progress);
+      std::printf("\n%s\ntable: %s and %s\nmanifest: %s\n", r.table.c_str(),
+                  r.table_md.c_str(), r.table_csv.c_str(), r.manifest.c_str());
+      return;
+    }
+    eval::ReachDemoSettings s;
+    if (!out->empty()) s.out = *out;
+    s.samples = *samples;
+    s.seed = *seed;
+    s.evaluations = *evaluations;
+    auto r = eval::run_reach_demo(s, progress);
+    std::printf("\n%s\n", r.table.c_str());
+    std::printf("clips and manifest: %s\nmodels: %s\nsynthesized motions (%zu BVH): %s\n"
+                "table: %s and %s\n",
+                r.manifest.c_str(), (s.out / "models").c_str(), r.synthesized.size(),
+                (s.out / "synth").c_str(), r.table_md.c_str(), r.table_csv.c_str());
+  });
+}
+
+}  // namespace gmi::cli

@@ -1,0 +1,64 @@
+#pragma once
+// The main job end to end (gmi demo): the procedural reaching family with its Table-1 style
+// evaluation, and the real walking family with its leave-one-out table. Both write their outputs
+// (clips, manifest, models, synthesized BVHs, table.md, table.csv) into a folder.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "gmi/core/progress.hpp"
+#include "gmi/eval/evaluate.hpp"
+
+namespace gmi::eval {
+
+struct ReachDemoSettings {
+  std::filesystem::path out = "out/demo";  // output folder (created)
+  int samples = 16;                        // clips in the family
+  std::uint64_t seed = 1;                  // family and evaluation seed
+  int evaluations = 500;                   // S: random control vectors
+  std::vector<double> thresholds{0.9, 0.8, 0.7, 0.0};  // rho regions (0 = all)
+};
+
+struct ModeRow {
+  Mode mode = Mode::PerPose;
+  AccuracyResult accuracy;
+  double build_ms_per_frame = 0;
+  double p = 0;
+};
+
+struct ReachDemoResult {
+  std::vector<ModeRow> rows;
+  Eigen::VectorXd rho;                   // S
+  std::filesystem::path table_md, table_csv, manifest;
+  std::vector<std::filesystem::path> synthesized;  // BVHs written
+  std::string table;                     // the markdown table
+};
+
+ReachDemoResult run_reach_demo(const ReachDemoSettings& settings, Progress& progress);
+
+struct WalkDemoSettings {
+  std::filesystem::path data;              // folder with the Bandai walking clips
+  std::filesystem::path out = "out/demo-walk";
+};
+
+struct WalkModeRow {
+  LooResult loo;
+};
+
+struct WalkDemoResult {
+  std::vector<WalkModeRow> rows;
+  FootSliding captured;
+  double distance_before = 0, distance_after = 0;
+  std::filesystem::path table_md, table_csv, manifest;
+  std::string table;
+};
+
+// The 26 `normal` walks (straight, turning left, turning right) of the Bandai dataset: manifest
+// with gait segmentation (two strides from a left-foot contact), control = floor displacement of the
+// root; leave-one-out for every mode, with foot sliding against the captured clips'.
+// Throws gmi::Error naming the folder when clips are missing.
+std::string walk_manifest_text(const std::filesystem::path& data);
+WalkDemoResult run_walk_demo(const WalkDemoSettings& settings, Progress& progress);
+
+}  // namespace gmi::eval

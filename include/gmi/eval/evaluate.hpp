@@ -1,0 +1,82 @@
+#pragma once
+// Evaluation of models (METHOD.md 9): control accuracy over random control vectors (the paper's
+// Table 1), leave-one-out on a sample set (Fig. 6), with foot sliding and timings.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gmi/core/progress.hpp"
+#include "gmi/eval/foot_sliding.hpp"
+#include "gmi/interp/builder.hpp"
+#include "gmi/interp/model.hpp"
+#include "gmi/interp/sample_set.hpp"
+
+namespace gmi {
+
+// S control vectors uniform inside the model's bounds (S x D), from a seeded generator.
+Eigen::MatrixXd uniform_controls(const Model& model, int count, std::uint64_t seed);
+
+// Reliability rho(c) of each row of `controls` (S x D).
+Eigen::VectorXd reliabilities(std::shared_ptr<const Model> model, const Eigen::MatrixXd& controls);
+
+struct AccuracyRegion {
+  double threshold = 0;  // rho >= threshold (0: every query)
+  int count = 0;         // queries in the region
+  double max_error = 0;  // MAX ||c - c_hat|| (axes' units)
+  double rmse = 0;       // sqrt(mean ||c - c_hat||^2)
+};
+
+struct AccuracyResult {
+  std::vector<AccuracyRegion> regions;  // one per threshold, in the order given
+  Eigen::VectorXd errors;               // S: ||c - c_hat||
+  Eigen::MatrixXd achieved;             // S x D: c_hat
+  double pearson = 0;                   // correlation of errors with rho
+  double synth_seconds_per_frame = 0;   // mean synthesis time per output frame
+};
+
+// Synthesizes every control vector (S x D), measures c_hat with the model's extractor, and
+// summarizes the errors within the regions rho >= thresholds (rho: S entries). Throws gmi::Error
+// when the model's extractor is explicit (nothing can be measured).
+AccuracyResult control_accuracy(std::shared_ptr<const Model> model, const Eigen::MatrixXd& controls,
+                                const Eigen::VectorXd& rho, const std::vector<double>& thresholds,
+                                Progress& progress);
+
+// Pearson's correlation of two equally long vectors (0 when either is constant).
+double pearson(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+
+struct LooSample {
+  std::string name;
+  double joint_error = 0;    // mean joint-position error over aligned frames and joints, file units
+  double pose_error = 0;     // the same with each pose's body-root floor position and heading removed
+  double control_error = 0;  // ||c - c_hat|| of the synthesized motion (0 if not measurable)
+  double rho = 0;            // reliability at c of the model without the sample
+  FootSliding sliding;       // of the synthesized motion
+};
+
+struct LooResult {
+  Mode mode = Mode::PerPose;
+  double p = 0;
+  std::vector<LooSample> samples;
+  double mean_joint_error = 0;
+  double mean_pose_error = 0;
+  double max_control_error = 0;
+  double mean_control_error = 0;
+  double sliding_per_contact = 0;   // synthesized motions, pooled over all contacts
+  double build_seconds_per_frame = 0;
+  double synth_seconds_per_frame = 0;
+};
+
+// Drops each sample in turn, builds from the others (p fixed to `settings.variogram.p`, or chosen
+// once on the full set when auto), synthesizes at its control vector and compares. Feet for foot
+// sliding: `feet` (joint indices); empty = no sliding measured.
+LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
+                        const std::vector<int>& feet, const FootSlidingSettings& sliding,
+                        Progress& progress);
+
+// The captured samples' own foot sliding (their canonical windows), pooled over all contacts.
+FootSliding captured_sliding(const SampleSet& samples, const std::vector<int>& feet,
+                             const FootSlidingSettings& sliding);
+
+}  // namespace gmi

@@ -1,0 +1,195 @@
+#include "gmi/eval/demo.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+
+#include "gmi/align/contacts.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
+#include "gmi/eval/reach_generator.hpp"
+#include "gmi/interp/synthesizer.hpp"
+#include "gmi/motion/bvh_io.hpp"
+
+namespace gmi::eval {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+const Mode kModes[] = {Mode::PerPose, Mode::PerElement, Mode::Rbf};
+
+}  // namespace
+
+ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
+  ReachDemoResult out;
+  ReachSettings rs;
+  rs.samples = s.samples;
+  rs.seed = s.seed;
+  progress.stage("generating the reaching family", 0);
+  ReachFamily family = write_reach_family(s.out / "reach", rs);
+  progress.finish(std::to_string(family.clips.size()) + " clips in " +
+                  (s.out / "reach").string());
+  out.manifest = family.manifest;
+  Manifest manifest = load_manifest(family.manifest);
+  SampleSet samples = prepare_samples(manifest, progress);
+
+  std::vector<std::shared_ptr<Model>> models;
+  for (Mode mode : kModes) {
+    BuildSettings bs = BuildSettings::from(manifest);
+    bs.mode = mode;
+    BuildReport rep;
+    auto model = build_model(samples, bs, progress, &rep);
+    model->save(s.out / "models" / ("reach-" + std::string(to_string(mode)) + ".gmi"));
+    ModeRow row;
+    row.mode = mode;
+    row.p = rep.p;
+    row.build_ms_per_frame = 1000 * rep.seconds / std::max(1, model->frames());
+    out.rows.push_back(row);
+    models.push_back(model);
+  }
+
+  const Eigen::MatrixXd controls = uniform_controls(*models[0], s.evaluations, s.seed);
+  out.rho = reliabilities(models[0], controls);
+  for (std::size_t k = 0; k < models.size(); ++k)
+    out.rows[k].accuracy = control_accuracy(models[k], controls, out.rho, s.thresholds, progress);
+
+  // A few synthesized motions to look at: the centre of the range and two unseen corners.
+  Synthesizer syn(models[0]);
+  const Model& m0 = *models[0];
+  std::vector<Eigen::Vector2d> show = {0.5 * (m0.lower + m0.upper),
+                                       Eigen::Vector2d(0.25 * m0.upper[0], 0.75 * m0.upper[1]),
+                                       Eigen::Vector2d(0.8 * m0.upper[0], 0.3 * m0.upper[1])};
+  for (auto& c : show) {
+    for (std::size_t k = 0; k < models.size(); ++k) {
+      Synthesizer sk(models[k]);
+      Motion motion = sk.synthesize(c);
+      fs::path file = s.out / "synth" /
+                      ("reach-" + std::string(to_string(models[k]->mode)) + "-" +
+                       fmt("%.0f", c[0]) + "-" + fmt("%.0f", c[1]) + ".bvh");
+      save_bvh(motion, file);
+      out.synthesized.push_back(file);
+    }
+  }
+
+  // The table (markdown and CSV).
+  std::ostringstream md, csv;
+  md << "| mode | region | n | MAX | RMSE | build ms/frame | synth us/frame |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  csv << "mode,rho_min,n,max,rmse,build_ms_per_frame,synth_us_per_frame,pearson_error_rho,p\n";
+  for (auto& row : out.rows) {
+    for (auto& g : row.accuracy.regions) {
+      std::string region = g.threshold > 0 ? "rho >= " + fmt("%.1f", g.threshold) : "all";
+      md << "| " << to_string(row.mode) << " | " << region << " | " << g.count << " | "
+         << fmt("%.2f", g.max_error) << " | " << fmt("%.2f", g.rmse) << " | "
+         << fmt("%.2f", row.build_ms_per_frame) << " | "
+         << fmt("%.1f", 1e6 * row.accuracy.synth_seconds_per_frame) << " |\n";
+      csv << to_string(row.mode) << "," << g.threshold << "," << g.count << ","
+          << fmt("%.6g", g.max_error) << "," << fmt("%.6g", g.rmse) << ","
+          << fmt("%.6g", row.build_ms_per_frame) << ","
+          << fmt("%.6g", 1e6 * row.accuracy.synth_seconds_per_frame) << ","
+          << fmt("%.6g", row.accuracy.pearson) << "," << row.p << "\n";
+    }
+  }
+  md << "\nErrors are ||c - c_hat|| in control units (turn deg, height cm) of the right hand at the "
+        "last frame, over "
+     << s.evaluations << " control vectors uniform in the bounds; rho from the per-pose model.\n"
+     << "Pearson correlation of error with rho:";
+  for (auto& row : out.rows)
+    md << " " << to_string(row.mode) << " " << fmt("%.2f", row.accuracy.pearson) << ";";
+  md << "\n";
+  out.table = md.str();
+  out.table_md = s.out / "table.md";
+  out.table_csv = s.out / "table.csv";
+  write_file_atomic(out.table_md, out.table);
+  write_file_atomic(out.table_csv, csv.str());
+  return out;
+}
+
+std::string walk_manifest_text(const fs::path& data) {
+  static const char* kClips[] = {
+      "dataset-2_walk_normal_001", "dataset-2_walk_normal_004", "dataset-2_walk_normal_007",
+      "dataset-2_walk_normal_013", "dataset-2_walk_normal_017", "dataset-2_walk_normal_022",
+      "dataset-2_walk-turn-left_normal_001", "dataset-2_walk-turn-left_normal_006",
+      "dataset-2_walk-turn-left_normal_012", "dataset-2_walk-turn-left_normal_013",
+      "dataset-2_walk-turn-left_normal_018", "dataset-2_walk-turn-left_normal_020",
+      "dataset-2_walk-turn-left_normal_024", "dataset-2_walk-turn-left_normal_031",
+      "dataset-2_walk-turn-left_normal_033", "dataset-2_walk-turn-left_normal_034",
+      "dataset-2_walk-turn-right_normal_001", "dataset-2_walk-turn-right_normal_005",
+      "dataset-2_walk-turn-right_normal_009", "dataset-2_walk-turn-right_normal_010",
+      "dataset-2_walk-turn-right_normal_013", "dataset-2_walk-turn-right_normal_021",
+      "dataset-2_walk-turn-right_normal_025", "dataset-2_walk-turn-right_normal_026",
+      "dataset-2_walk-turn-right_normal_033", "dataset-2_walk-turn-right_normal_034"};
+  std::ostringstream t;
+  t << "# The 26 'normal' walks of the Bandai Namco Research Motion Dataset (CC BY-NC 4.0):\n"
+       "# two strides from a left-foot contact, control = floor displacement of the root.\n"
+       "name = \"walk\"\nmode = \"per-pose\"\n\n[control]\naxes = [\"forward\", \"left\"]\n"
+       "units = [\"cm\", \"cm\"]\nextractor = \"root-displacement\"\n\n[alignment]\ngait = true\n";
+  for (const char* c : kClips) {
+    fs::path f = fs::absolute(data / (std::string(c) + ".bvh"));
+    if (!fs::exists(f))
+      fail(data.string(), "walking clip " + std::string(c) + ".bvh is missing",
+           "pass --data with the Bandai Namco Research Motion Dataset clips");
+    t << "\n[[clip]]\nname = \"" << c << "\"\nfile = \"" << f.string() << "\"\n";
+  }
+  return t.str();
+}
+
+WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
+  WalkDemoResult out;
+  out.manifest = s.out / "walk.toml";
+  write_file_atomic(out.manifest, walk_manifest_text(s.data));
+  Manifest manifest = load_manifest(out.manifest);
+  SampleSet samples = prepare_samples(manifest, progress);
+  out.distance_before = samples.mean_distance_before;
+  out.distance_after = samples.mean_distance_after;
+  const int left = align::resolve_foot(*samples.skeleton, "left");
+  const int right = align::resolve_foot(*samples.skeleton, "right");
+  const std::vector<int> feet{left, right};
+  FootSlidingSettings fss;
+  out.captured = captured_sliding(samples, feet, fss);
+  for (Mode mode : kModes) {
+    BuildSettings bs = BuildSettings::from(manifest);
+    bs.mode = mode;
+    WalkModeRow row;
+    row.loo = leave_one_out(samples, bs, feet, fss, progress);
+    out.rows.push_back(row);
+  }
+  std::ostringstream md, csv;
+  md << "| mode | LOO joint error cm (global / root-relative) | displacement error cm (mean / max) | foot sliding cm/contact "
+        "| captured cm/contact | build ms/frame | synth us/frame |\n|---|---|---|---|---|---|---|\n";
+  csv << "mode,loo_joint_error_cm,loo_pose_error_cm,displacement_error_mean_cm,displacement_error_max_cm,"
+         "sliding_cm_per_contact,captured_cm_per_contact,build_ms_per_frame,synth_us_per_frame,p\n";
+  for (auto& r : out.rows) {
+    const auto& l = r.loo;
+    md << "| " << to_string(l.mode) << " | " << fmt("%.2f", l.mean_joint_error) << " / "
+       << fmt("%.2f", l.mean_pose_error) << " | "
+       << fmt("%.2f", l.mean_control_error) << " / " << fmt("%.2f", l.max_control_error) << " | "
+       << fmt("%.2f", l.sliding_per_contact) << " | " << fmt("%.2f", out.captured.per_contact())
+       << " | " << fmt("%.2f", 1000 * l.build_seconds_per_frame) << " | "
+       << fmt("%.1f", 1e6 * l.synth_seconds_per_frame) << " |\n";
+    csv << to_string(l.mode) << "," << l.mean_joint_error << "," << l.mean_pose_error << ","
+        << l.mean_control_error << ","
+        << l.max_control_error << "," << l.sliding_per_contact << ","
+        << out.captured.per_contact() << "," << 1000 * l.build_seconds_per_frame << ","
+        << 1e6 * l.synth_seconds_per_frame << "," << l.p << "\n";
+  }
+  md << "\nLeave-one-out over " << samples.size()
+     << " clips: each is dropped, the model rebuilt from the others, a motion synthesized at its "
+        "control vector. Mean pose distance per frame to the reference: "
+     << fmt("%.1f", out.distance_before) << " (uniform time) -> " << fmt("%.1f", out.distance_after)
+     << " (DTW) cm^2.\n";
+  out.table = md.str();
+  out.table_md = s.out / "table.md";
+  out.table_csv = s.out / "table.csv";
+  write_file_atomic(out.table_md, out.table);
+  write_file_atomic(out.table_csv, csv.str());
+  return out;
+}
+
+}  // namespace gmi::eval

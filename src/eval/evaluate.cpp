@@ -1,0 +1,190 @@
+#include "gmi/eval/evaluate.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "gmi/align/root.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/interp/extract.hpp"
+#include "gmi/interp/synthesizer.hpp"
+
+namespace gmi {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+}  // namespace
+
+Eigen::MatrixXd uniform_controls(const Model& model, int count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Eigen::MatrixXd c(count, model.dimension());
+  for (int s = 0; s < count; ++s)
+    for (int d = 0; d < model.dimension(); ++d)
+      c(s, d) = model.lower[d] + unit(rng) * (model.upper[d] - model.lower[d]);
+  return c;
+}
+
+Eigen::VectorXd reliabilities(std::shared_ptr<const Model> model, const Eigen::MatrixXd& controls) {
+  Synthesizer syn(std::move(model));
+  Eigen::VectorXd rho(controls.rows());
+  for (Eigen::Index s = 0; s < controls.rows(); ++s) {
+    syn.set_control(controls.row(s).transpose());
+    rho[s] = syn.reliability();
+  }
+  return rho;
+}
+
+double pearson(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  if (a.size() != b.size() || a.size() < 2) return 0;
+  const Eigen::ArrayXd x = a.array() - a.mean(), y = b.array() - b.mean();
+  const double sx = std::sqrt((x * x).sum()), sy = std::sqrt((y * y).sum());
+  if (sx == 0 || sy == 0) return 0;
+  return (x * y).sum() / (sx * sy);
+}
+
+AccuracyResult control_accuracy(std::shared_ptr<const Model> model, const Eigen::MatrixXd& controls,
+                                const Eigen::VectorXd& rho, const std::vector<double>& thresholds,
+                                Progress& progress) {
+  if (model->extractor.kind == ExtractorKind::Explicit)
+    fail("model '" + model->name + "'", "its manifest's extractor is explicit: achieved control "
+                                        "vectors cannot be measured");
+  const int S = static_cast<int>(controls.rows());
+  AccuracyResult r;
+  r.errors.resize(S);
+  r.achieved.resize(S, model->dimension());
+  Synthesizer syn(model);
+  double synth_time = 0;
+  long frames = 0;
+  progress.stage(std::string("evaluating ") + std::string(to_string(model->mode)), S);
+  for (int s = 0; s < S; ++s) {
+    auto t0 = Clock::now();
+    Motion m = syn.synthesize(controls.row(s).transpose());
+    synth_time += seconds_since(t0);
+    frames += m.frames;
+    Eigen::VectorXd ch = extract_control(m, model->extractor, model->body_root, "synthesized");
+    r.achieved.row(s) = ch.transpose();
+    r.errors[s] = (ch - controls.row(s).transpose()).norm();
+    progress.step(s + 1);
+  }
+  r.synth_seconds_per_frame = frames ? synth_time / frames : 0;
+  for (double th : thresholds) {
+    AccuracyRegion g;
+    g.threshold = th;
+    double sq = 0;
+    for (int s = 0; s < S; ++s) {
+      if (rho[s] < th) continue;
+      ++g.count;
+      g.max_error = std::max(g.max_error, r.errors[s]);
+      sq += r.errors[s] * r.errors[s];
+    }
+    g.rmse = g.count ? std::sqrt(sq / g.count) : 0;
+    r.regions.push_back(g);
+  }
+  r.pearson = pearson(r.errors, rho);
+  progress.finish("done");
+  return r;
+}
+
+FootSliding captured_sliding(const SampleSet& samples, const std::vector<int>& feet,
+                             const FootSlidingSettings& sliding) {
+  FootSliding total;
+  for (const Motion& m : samples.clips) {
+    FootSliding f = foot_sliding(m, feet, sliding);
+    total.contacts += f.contacts;
+    total.travel += f.travel;
+  }
+  return total;
+}
+
+LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
+                        const std::vector<int>& feet, const FootSlidingSettings& sliding,
+                        Progress& progress) {
+  LooResult out;
+  out.mode = settings.mode;
+  const int N = samples.size();
+  SilentProgress quiet;
+  if (!settings.variogram.p) {
+    settings.subset.clear();
+    BuildReport rep;
+    build_model(samples, settings, quiet, &rep);
+    settings.variogram.p = rep.p;
+  }
+  out.p = *settings.variogram.p;
+  const bool measurable = samples.manifest.extractor.kind != ExtractorKind::Explicit;
+  const int J = samples.skeleton->size();
+  std::vector<Vec3> lt(J), gp(J), tp(J);
+  std::vector<Quat> lr(J), gr(J), tr(J);
+  FootSliding pooled;
+  double build_time = 0, synth_time = 0;
+  long build_frames = 0, synth_frames = 0;
+  progress.stage(std::string("leave-one-out, ") + std::string(to_string(settings.mode)), N);
+  for (int x = 0; x < N; ++x) {
+    settings.subset.clear();
+    for (int i = 0; i < N; ++i)
+      if (i != x) settings.subset.push_back(i);
+    BuildReport rep;
+    auto model = build_model(samples, settings, quiet, &rep);
+    build_time += rep.seconds;
+    build_frames += model->frames();
+    Synthesizer syn(model);
+    const Eigen::VectorXd c = samples.controls.row(x).transpose();
+    syn.set_control(c);
+    LooSample row;
+    row.name = samples.names[x];
+    row.rho = syn.reliability();
+    // Joint-position error on the aligned timeline against the sample's own aligned poses.
+    // Global error, and the pose error with each pose's body-root floor position and heading
+    // removed (the shape of the pose, whatever its place on the floor).
+    const Motion& truth = samples.aligned[x];
+    const Vec3 up = up_vector(samples.skeleton->up());
+    const int b = samples.body_root;
+    double err = 0, pose_err = 0;
+    for (int t = 0; t < model->frames(); ++t) {
+      syn.aligned_pose(t, lt.data(), lr.data());
+      forward_kinematics(*samples.skeleton, lt.data(), lr.data(), gp.data(), gr.data());
+      forward_kinematics(*samples.skeleton, &truth.translations[static_cast<std::size_t>(t) * J],
+                         &truth.rotations[static_cast<std::size_t>(t) * J], tp.data(), tr.data());
+      const Quat ys = yaw_rotation(-align::heading_of(gr[b], up), up);
+      const Quat yt = yaw_rotation(-align::heading_of(tr[b], up), up);
+      const Vec3 os = gp[b] - gp[b].dot(up) * up, ot = tp[b] - tp[b].dot(up) * up;
+      for (int j = 0; j < J; ++j) {
+        err += (gp[j] - tp[j]).norm();
+        pose_err += (ys * (gp[j] - os) - yt * (tp[j] - ot)).norm();
+      }
+    }
+    row.joint_error = err / (static_cast<double>(model->frames()) * J);
+    row.pose_error = pose_err / (static_cast<double>(model->frames()) * J);
+    auto t0 = Clock::now();
+    Motion m = syn.synthesize(c);
+    synth_time += seconds_since(t0);
+    synth_frames += m.frames;
+    if (measurable) {
+      Eigen::VectorXd ch = extract_control(m, model->extractor, model->body_root, row.name);
+      row.control_error = (ch - c).norm();
+    }
+    if (!feet.empty()) {
+      row.sliding = foot_sliding(m, feet, sliding);
+      pooled.contacts += row.sliding.contacts;
+      pooled.travel += row.sliding.travel;
+    }
+    out.samples.push_back(row);
+    progress.step(x + 1);
+  }
+  for (auto& s : out.samples) {
+    out.mean_joint_error += s.joint_error / N;
+    out.mean_pose_error += s.pose_error / N;
+    out.mean_control_error += s.control_error / N;
+    out.max_control_error = std::max(out.max_control_error, s.control_error);
+  }
+  out.sliding_per_contact = pooled.per_contact();
+  out.build_seconds_per_frame = build_frames ? build_time / build_frames : 0;
+  out.synth_seconds_per_frame = synth_frames ? synth_time / synth_frames : 0;
+  progress.finish("mean joint error " + std::to_string(out.mean_joint_error));
+  return out;
+}
+
+}  // namespace gmi

@@ -1,0 +1,77 @@
+// The interpolator on the 26 real Bandai `normal` walks (two strides from a left-foot contact,
+// control = floor displacement of the root): leave-one-out accuracy of per-pose against rbf, the
+// achieved displacement, and foot sliding against the captured clips' own.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "gmi/align/contacts.hpp"
+#include "gmi/core/io.hpp"
+#include "gmi/eval/demo.hpp"
+#include "gmi/eval/evaluate.hpp"
+#include "gmi/interp/synthesizer.hpp"
+#include "test_paths.hpp"
+
+namespace {
+
+const gmi::SampleSet& walks() {
+  static gmi::SampleSet s = [] {
+    auto data = gmi::test::mocap("bandai-namco-research-motiondataset");
+    auto path = std::filesystem::temp_directory_path() / "gmi_walk_test" / "walk.toml";
+    gmi::write_file_atomic(path, gmi::eval::walk_manifest_text(data));
+    gmi::SilentProgress quiet;
+    return gmi::prepare_samples(gmi::load_manifest(path), quiet);
+  }();
+  return s;
+}
+
+std::vector<int> feet() {
+  return {gmi::align::resolve_foot(*walks().skeleton, "left"),
+          gmi::align::resolve_foot(*walks().skeleton, "right")};
+}
+
+}  // namespace
+
+TEST(Walk, EverySampleIsReproducedAndTheTableHolds) {
+  const auto& s = walks();
+  ASSERT_EQ(s.size(), 26);
+  gmi::SilentProgress quiet;
+  gmi::BuildSettings bs = gmi::BuildSettings::from(s.manifest);
+  auto model = gmi::build_model(s, bs, quiet);
+  gmi::Synthesizer syn(model);
+  Eigen::VectorXd q(model->channels());
+  for (int i = 0; i < s.size(); ++i) {
+    syn.set_control(s.controls.row(i).transpose());
+    for (int t = 0; t < model->frames(); t += 5) {
+      syn.pose_vector(t, q);
+      ASSERT_LT((q - s.values[t].row(i).transpose()).cwiseAbs().maxCoeff(), 1e-6) << s.names[i];
+    }
+    EXPECT_NEAR(syn.reliability(), 1.0, 1e-9);
+  }
+}
+
+TEST(Walk, LeaveOneOutPerPoseBeatsRbfAndHitsTheDisplacement) {
+  const auto& s = walks();
+  gmi::SilentProgress quiet;
+  gmi::FootSlidingSettings fss;
+  gmi::BuildSettings bs = gmi::BuildSettings::from(s.manifest);
+  bs.mode = gmi::Mode::PerPose;
+  auto pose = gmi::leave_one_out(s, bs, feet(), fss, quiet);
+  bs.mode = gmi::Mode::Rbf;
+  auto rbf = gmi::leave_one_out(s, bs, feet(), fss, quiet);
+  const auto captured = gmi::captured_sliding(s, feet(), fss);
+  std::printf("LOO mean joint error: per-pose %.3f cm, rbf %.3f cm\n", pose.mean_joint_error,
+              rbf.mean_joint_error);
+  std::printf("displacement error max: per-pose %.3f cm, rbf %.3f cm\n", pose.max_control_error,
+              rbf.max_control_error);
+  std::printf("foot sliding per contact: captured %.3f cm, per-pose %.3f cm, rbf %.3f cm\n",
+              captured.per_contact(), pose.sliding_per_contact, rbf.sliding_per_contact);
+  EXPECT_LT(pose.mean_joint_error, rbf.mean_joint_error);
+  EXPECT_LT(pose.max_control_error, 2.0) << "every synthesized motion within 2 cm of its displacement";
+  EXPECT_GT(captured.contacts, 50);
+  EXPECT_GT(captured.per_contact(), 1.0);
+  EXPECT_LT(captured.per_contact(), 4.0);
+  EXPECT_LT(pose.sliding_per_contact, captured.per_contact() + 0.3)
+      << "per-pose may add at most 0.3 cm of sliding per contact";
+}

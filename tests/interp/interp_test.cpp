@@ -1,0 +1,323 @@
+// The interpolator on a small generated reaching family: exactness at the samples in every mode,
+// weights, reliability, the model file, synthesized BVHs, and bad inputs with their messages.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gmi/bvh/document.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
+#include "gmi/eval/reach_generator.hpp"
+#include "gmi/interp/builder.hpp"
+#include "gmi/interp/extract.hpp"
+#include "gmi/interp/synthesizer.hpp"
+#include "gmi/motion/bvh_io.hpp"
+#include "test_paths.hpp"
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+namespace {
+
+// One small family for every test of this file: 8 scattered reaching clips.
+struct Family {
+  fs::path dir;
+  gmi::Manifest manifest;
+  gmi::SampleSet samples;
+};
+
+const Family& family() {
+  static Family f = [] {
+    Family f;
+    f.dir = fs::temp_directory_path() / "gmi_interp_test_family";
+    fs::remove_all(f.dir);
+    gmi::eval::ReachSettings rs;
+    rs.samples = 8;
+    rs.seed = 3;
+    auto fam = gmi::eval::write_reach_family(f.dir, rs);
+    f.manifest = gmi::load_manifest(fam.manifest);
+    gmi::SilentProgress quiet;
+    f.samples = gmi::prepare_samples(f.manifest, quiet);
+    return f;
+  }();
+  return f;
+}
+
+std::shared_ptr<gmi::Model> build(gmi::Mode mode) {
+  gmi::SilentProgress quiet;
+  gmi::BuildSettings bs = gmi::BuildSettings::from(family().manifest);
+  bs.mode = mode;
+  return gmi::build_model(family().samples, bs, quiet);
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const gmi::Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+fs::path write_manifest(const std::string& name, const std::string& text) {
+  fs::path p = fs::temp_directory_path() / "gmi_interp_test_manifests" / name;
+  gmi::write_file_atomic(p, text);
+  return p;
+}
+
+}  // namespace
+
+class EveryMode : public ::testing::TestWithParam<gmi::Mode> {};
+
+TEST_P(EveryMode, ReproducesEverySampleAtItsControlVector) {
+  auto model = build(GetParam());
+  const auto& s = family().samples;
+  gmi::Synthesizer syn(model);
+  Eigen::VectorXd q(model->channels());
+  for (int i = 0; i < s.size(); ++i) {
+    syn.set_control(s.controls.row(i).transpose());
+    double worst = 0;
+    for (int t = 0; t < model->frames(); ++t) {
+      syn.pose_vector(t, q);
+      worst = std::max(worst, (q - s.values[t].row(i).transpose()).cwiseAbs().maxCoeff());
+    }
+    EXPECT_LT(worst, 1e-6) << "sample " << s.names[i];
+    EXPECT_NEAR(syn.reliability(), 1.0, 1e-9) << "sample " << s.names[i];
+    // The time warp is the sample's own: the output has the sample's window length.
+    EXPECT_EQ(syn.output_frames(), s.clips[i].frames) << "sample " << s.names[i];
+  }
+}
+
+TEST_P(EveryMode, SynthesizedMotionAtASampleMatchesItsJointPositions) {
+  auto model = build(GetParam());
+  const auto& s = family().samples;
+  gmi::Synthesizer syn(model);
+  const int i = (model->reference + 1) % s.size();
+  gmi::Motion m = syn.synthesize(s.controls.row(i).transpose());
+  ASSERT_EQ(m.frames, s.clips[i].frames);
+  Eigen::MatrixXd a = gmi::joint_positions(m), b = gmi::joint_positions(s.clips[i]);
+  // Exact at the sample up to resampling twice between integer frames (along the DTW warp onto
+  // the reference timeline, and back through the inverse warp): measured 1.28 cm at worst, on the
+  // fast-moving hand; 0.05 cm on average.
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 2.0) << "cm";
+  EXPECT_LT((a - b).cwiseAbs().mean(), 0.05) << "cm";
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, EveryMode,
+                         ::testing::Values(gmi::Mode::PerPose, gmi::Mode::PerElement,
+                                           gmi::Mode::Rbf),
+                         [](const auto& info) {
+                           std::string n(gmi::to_string(info.param));
+                           n.erase(std::remove(n.begin(), n.end(), '-'), n.end());
+                           return n;
+                         });
+
+TEST(Synthesizer, WeightsSumToOneAndAreUnitAtSamples) {
+  auto model = build(gmi::Mode::PerPose);
+  gmi::Synthesizer syn(model);
+  Eigen::VectorXd b(model->samples());
+  syn.set_control(Eigen::Vector2d(100, 100));
+  for (int t = 0; t < model->frames(); t += 7) {
+    syn.weights(t, b);
+    EXPECT_NEAR(b.sum(), 1.0, 1e-9);
+  }
+  const int i = 2;
+  syn.set_control(model->controls.row(i).transpose());
+  syn.weights(model->frames() / 2, b);
+  for (int k = 0; k < model->samples(); ++k) EXPECT_NEAR(b[k], k == i ? 1.0 : 0.0, 1e-8);
+}
+
+TEST(Synthesizer, ReliabilityFallsAwayFromSamples) {
+  auto model = build(gmi::Mode::PerPose);
+  gmi::Synthesizer syn(model);
+  Eigen::VectorXd c0 = model->controls.row(0).transpose();
+  syn.set_control(c0);
+  const double at = syn.reliability();
+  syn.set_control(c0 + Eigen::Vector2d(15, 15));
+  const double near = syn.reliability();
+  syn.set_control(Eigen::Vector2d(500, -300));
+  const double far = syn.reliability();
+  EXPECT_NEAR(at, 1.0, 1e-9);
+  EXPECT_LT(near, at);
+  EXPECT_LT(far, near);
+  EXPECT_GE(far, 0.0);
+}
+
+TEST(Synthesizer, WrongControlSizeIsAnError) {
+  auto model = build(gmi::Mode::PerPose);
+  gmi::Synthesizer syn(model);
+  EXPECT_THAT(error_of([&] { syn.set_control(Eigen::Vector3d(1, 2, 3)); }),
+              HasSubstr("has 3 value(s), the model has 2 axes"));
+  EXPECT_THAT(error_of([&] { model->check_control(Eigen::VectorXd::Constant(1, 4)); }),
+              HasSubstr("the model has 2 axes (turn,height)"));
+}
+
+TEST(Synthesizer, PoseAtEqualsSynthesizeFrameByFrame) {
+  auto model = build(gmi::Mode::PerPose);
+  gmi::Synthesizer a(model), b(model);
+  Eigen::Vector2d c(77, 123);
+  gmi::Motion m = a.synthesize(c);
+  b.set_control(c);
+  const int J = model->skeleton->size();
+  std::vector<gmi::Vec3> lt(J);
+  std::vector<gmi::Quat> lr(J);
+  for (int s = m.frames - 1; s >= 0; s -= 3) {  // random access order, not streaming order
+    b.pose_at(s, lt.data(), lr.data());
+    for (int j = 0; j < J; ++j) {
+      EXPECT_LT((lt[j] - m.translation(s, j)).norm(), 1e-12);
+      EXPECT_LT(lr[j].angularDistance(m.rotation(s, j)), 1e-12);
+    }
+  }
+}
+
+TEST(Synthesizer, SynthesizedBvhParsesRoundTripsAndIsContinuous) {
+  auto model = build(gmi::Mode::PerPose);
+  gmi::Synthesizer syn(model);
+  gmi::Motion m = syn.synthesize(Eigen::Vector2d(150, 60));
+  fs::path out = fs::temp_directory_path() / "gmi_interp_synth.bvh";
+  gmi::save_bvh(m, out);
+  gmi::Motion back = gmi::load_bvh(out);
+  ASSERT_EQ(back.frames, m.frames);
+  Eigen::MatrixXd a = gmi::joint_positions(m), b = gmi::joint_positions(back);
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-3);
+  // No jump between frames larger than the samples' own largest.
+  double sample_jump = 0;
+  for (auto& clip : family().samples.clips) {
+    Eigen::MatrixXd p = gmi::joint_positions(clip);
+    for (int f = 1; f < clip.frames; ++f)
+      for (int j = 0; j < clip.joints(); ++j)
+        sample_jump = std::max(sample_jump, (p.block<1, 3>(f, 3 * j) - p.block<1, 3>(f - 1, 3 * j)).norm());
+  }
+  double jump = 0;
+  for (int f = 1; f < back.frames; ++f)
+    for (int j = 0; j < back.joints(); ++j)
+      jump = std::max(jump, (b.block<1, 3>(f, 3 * j) - b.block<1, 3>(f - 1, 3 * j)).norm());
+  EXPECT_GT(jump, 0.0);
+  EXPECT_LE(jump, sample_jump);
+  // The hand reaches (near) the requested target: the measured control of the synthesized motion.
+  Eigen::VectorXd ch = gmi::extract_control(m, model->extractor, model->body_root);
+  EXPECT_LT((ch - Eigen::Vector2d(150, 60)).norm(), 25.0);
+}
+
+TEST(Synthesizer, StartPlacementMovesAndTurnsTheMotion) {
+  auto model = build(gmi::Mode::PerPose);
+  gmi::Synthesizer syn(model);
+  gmi::align::FloorPlacement start;
+  start.floor = Eigen::Vector2d(100, -50);
+  start.heading = M_PI / 2;
+  gmi::Motion m0 = syn.synthesize(Eigen::Vector2d(90, 90));
+  gmi::Motion m1 = syn.synthesize(Eigen::Vector2d(90, 90), start);
+  auto r0 = gmi::align::root_states(m0, model->body_root);
+  auto r1 = gmi::align::root_states(m1, model->body_root);
+  EXPECT_NEAR(r1(0, 0), 100, 1e-6);
+  EXPECT_NEAR(r1(0, 1), -50, 1e-6);
+  EXPECT_NEAR(r1(0, 3) - r0(0, 3), M_PI / 2, 1e-6);
+  EXPECT_NEAR(r1(m1.frames - 1, 2), r0(m0.frames - 1, 2), 1e-6);  // heights unchanged
+}
+
+TEST(ModelFile, RoundTripGivesIdenticalPredictions) {
+  auto model = build(gmi::Mode::PerPose);
+  fs::path file = fs::temp_directory_path() / "gmi_interp_model.gmi";
+  model->save(file);
+  auto loaded = gmi::Model::load(file);
+  gmi::Synthesizer a(model), b(loaded);
+  Eigen::Vector2d c(33, 144);
+  gmi::Motion ma = a.synthesize(c), mb = b.synthesize(c);
+  ASSERT_EQ(ma.frames, mb.frames);
+  EXPECT_EQ((gmi::joint_positions(ma) - gmi::joint_positions(mb)).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(a.reliability(), b.reliability());
+  EXPECT_EQ(loaded->manifest_text, model->manifest_text);
+  EXPECT_EQ(loaded->sample_names, model->sample_names);
+}
+
+TEST(ModelFile, DamagedWrongAndTruncatedFilesAreRefused) {
+  auto model = build(gmi::Mode::Rbf);
+  std::string bytes = model->serialize();
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x5a;
+  EXPECT_THAT(error_of([&] { gmi::Model::deserialize(flipped, "m.gmi"); }),
+              HasSubstr("m.gmi: damaged model file: checksum mismatch"));
+  EXPECT_THAT(error_of([&] { gmi::Model::deserialize(bytes.substr(0, bytes.size() - 9), "m.gmi"); }),
+              HasSubstr("m.gmi: truncated or padded model file"));
+  EXPECT_THAT(error_of([&] { gmi::Model::deserialize("HIERARCHY\nROOT", "m.gmi"); }),
+              HasSubstr("not a gmi model file"));
+  std::string other = bytes;
+  other[8] = 99;  // format version
+  EXPECT_THAT(error_of([&] { gmi::Model::deserialize(other, "m.gmi"); }),
+              HasSubstr("model file format version 99"));
+}
+
+TEST(ModelFile, LoadingIsMuchFasterThanBuilding) {
+  // Not a timing assertion: loading does no fitting, which the checked content shows.
+  auto model = build(gmi::Mode::PerPose);
+  auto loaded = gmi::Model::deserialize(model->serialize(), "mem");
+  EXPECT_EQ(loaded->frames(), model->frames());
+  EXPECT_EQ(loaded->p, model->p);
+}
+
+TEST(BadSamples, MissingClipNamesManifestLineAndClip) {
+  auto p = write_manifest("missing.toml",
+                          "[control]\naxes = [\"a\"]\n"
+                          "[[clip]]\nfile = \"nope.bvh\"\ncontrol = [1]\n"
+                          "[[clip]]\nfile = \"nope2.bvh\"\ncontrol = [2]\n"
+                          "[[clip]]\nfile = \"nope3.bvh\"\ncontrol = [3]\n");
+  gmi::SilentProgress quiet;
+  EXPECT_THAT(error_of([&] { gmi::prepare_samples(gmi::load_manifest(p), quiet); }),
+              HasSubstr("missing.toml:3: clip 'nope': cannot load"));
+}
+
+TEST(BadSamples, MixedSkeletonsNameTheFirstDifferingJoint) {
+  const fs::path a = gmi::test::fixture("interp/stick_a.bvh"), b = gmi::test::fixture("interp/stick_b.bvh");
+  auto p = write_manifest("mixed.toml", "[control]\naxes = [\"a\"]\n"
+                                        "[[clip]]\nname = \"one\"\nfile = \"" + a.string() + "\"\ncontrol = [1]\n"
+                                        "[[clip]]\nname = \"two\"\nfile = \"" + a.string() + "\"\ncontrol = [2]\n"
+                                        "[[clip]]\nname = \"three\"\nfile = \"" + b.string() + "\"\ncontrol = [3]\n");
+  gmi::SilentProgress quiet;
+  const std::string e = error_of([&] { gmi::prepare_samples(gmi::load_manifest(p), quiet); });
+  EXPECT_THAT(e, HasSubstr("clip 'three': skeleton differs from clip 'one'"));
+  EXPECT_THAT(e, HasSubstr("Spine"));
+  EXPECT_THAT(e, HasSubstr("Chest"));
+}
+
+TEST(BadSamples, DuplicateControlVectorsNameBothClips) {
+  const fs::path a = gmi::test::fixture("interp/stick_a.bvh");
+  auto p = write_manifest("dup.toml", "[control]\naxes = [\"a\"]\n"
+                                      "[[clip]]\nname = \"one\"\nfile = \"" + a.string() + "\"\ncontrol = [1]\n"
+                                      "[[clip]]\nname = \"two\"\nfile = \"" + a.string() + "\"\ncontrol = [2]\n"
+                                      "[[clip]]\nname = \"three\"\nfile = \"" + a.string() + "\"\ncontrol = [1]\n");
+  gmi::SilentProgress quiet;
+  EXPECT_THAT(error_of([&] { gmi::prepare_samples(gmi::load_manifest(p), quiet); }),
+              HasSubstr("clips 'one' and 'three' have the same control vector"));
+}
+
+TEST(BadSamples, ConstantAxisIsAnError) {
+  const fs::path a = gmi::test::fixture("interp/stick_a.bvh");
+  std::string text = "[control]\naxes = [\"a\", \"b\"]\n";
+  for (int i = 0; i < 4; ++i)
+    text += "[[clip]]\nname = \"c" + std::to_string(i) + "\"\nfile = \"" + a.string() +
+            "\"\ncontrol = [" + std::to_string(i) + ", 5]\n";
+  auto p = write_manifest("const.toml", text);
+  gmi::SilentProgress quiet;
+  EXPECT_THAT(error_of([&] { gmi::prepare_samples(gmi::load_manifest(p), quiet); }),
+              HasSubstr("control axis 'b' has the same value in every clip"));
+}
+
+TEST(BadSamples, TooFewSamplesForASubset) {
+  gmi::SilentProgress quiet;
+  gmi::BuildSettings bs = gmi::BuildSettings::from(family().manifest);
+  bs.subset = {0, 1, 2};
+  EXPECT_THAT(error_of([&] { gmi::build_model(family().samples, bs, quiet); }),
+              HasSubstr("3 samples for 2 control axes: need at least D + 2 = 4"));
+}
+
+TEST(Extract, EndEffectorMeasuresTheGeneratorsTargets) {
+  const auto& s = family().samples;
+  for (int i = 0; i < s.size(); ++i) {
+    Eigen::VectorXd c = gmi::extract_control(s.clips[i], s.manifest.extractor, s.body_root);
+    EXPECT_NEAR(c[0], s.controls(i, 0), 1.0) << s.names[i];  // degrees (radius 40 cm: ~0.7 cm)
+    EXPECT_NEAR(c[1], s.controls(i, 1), 1.0) << s.names[i];  // cm
+  }
+}

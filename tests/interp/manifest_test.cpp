@@ -1,0 +1,122 @@
+// Manifest parsing: every way a manifest can be wrong gives an error naming the file:line and field.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "gmi/core/error.hpp"
+#include "gmi/interp/manifest.hpp"
+
+using ::testing::HasSubstr;
+
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    gmi::parse_manifest(text, "/tmp/m.toml");
+  } catch (const gmi::Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+const char* kHead = "[control]\naxes = [\"a\", \"b\"]\n";
+std::string clips(int n, const char* extra = "") {
+  std::string s;
+  for (int i = 0; i < n; ++i)
+    s += "[[clip]]\nfile = \"c" + std::to_string(i) + ".bvh\"\ncontrol = [" + std::to_string(i) +
+         ", " + std::to_string(i * i) + "]\n" + extra;
+  return s;
+}
+
+}  // namespace
+
+TEST(Manifest, ParsesDefaultsAndResolvesPaths) {
+  auto m = gmi::parse_manifest(std::string(kHead) + clips(4), "/data/fam/m.toml");
+  EXPECT_EQ(m.name, "m");
+  EXPECT_EQ(m.mode, gmi::Mode::PerPose);
+  EXPECT_EQ(m.dimension(), 2);
+  ASSERT_EQ(m.clips.size(), 4u);
+  EXPECT_EQ(m.clips[2].name, "c2");
+  EXPECT_EQ(m.clips[2].file, std::filesystem::path("/data/fam/c2.bvh"));
+  EXPECT_EQ((*m.clips[3].control)[1], 9.0);
+  EXPECT_EQ(m.clips[1].line, 6);
+  EXPECT_FALSE(m.variogram.p.has_value());
+  EXPECT_EQ(m.alignment.window, 5);
+}
+
+TEST(Manifest, ReadsEverySection) {
+  auto m = gmi::parse_manifest(
+      "name = \"walk\"\nup = \"Z\"\nmode = \"rbf\"\nreference = \"c1\"\n"
+      "[control]\naxes = [\"f\", \"l\"]\nunits = [\"cm\", \"cm\"]\nscales = [2, 3]\n"
+      "extractor = \"root-displacement\"\n"
+      "[alignment]\nwindow = 7\nmax_run = 2\ngait = true\nstrides = 3\n"
+      "[variogram]\nbins = 12\np = 1.5\n" + clips(4),
+      "/x/walk.toml");
+  EXPECT_EQ(m.up, gmi::UpAxis::Z);
+  EXPECT_EQ(m.mode, gmi::Mode::Rbf);
+  EXPECT_EQ(m.reference, "c1");
+  EXPECT_EQ(m.scales, (std::vector<double>{2, 3}));
+  EXPECT_EQ(m.extractor.kind, gmi::ExtractorKind::RootDisplacement);
+  EXPECT_EQ(m.alignment.window, 7);
+  EXPECT_EQ(m.alignment.max_run, 2);
+  EXPECT_TRUE(m.alignment.gait);
+  EXPECT_EQ(m.alignment.strides, 3);
+  EXPECT_EQ(m.variogram.bins, 12);
+  EXPECT_EQ(*m.variogram.p, 1.5);
+}
+
+TEST(Manifest, UnknownKeyNamesLineAndKey) {
+  EXPECT_THAT(error_of(std::string(kHead) + "extracter = \"x\"\n" + clips(4)),
+              HasSubstr("/tmp/m.toml:3: unknown key 'extracter' in [control]"));
+}
+
+TEST(Manifest, NotToml) {
+  EXPECT_THAT(error_of("[control\naxes = 1\n"), HasSubstr("/tmp/m.toml:1: not valid TOML"));
+}
+
+TEST(Manifest, MissingControlTable) {
+  EXPECT_THAT(error_of(clips(4)), HasSubstr("missing [control] table"));
+}
+
+TEST(Manifest, WrongControlVectorSize) {
+  std::string text = std::string(kHead) + clips(3) + "[[clip]]\nfile = \"x.bvh\"\ncontrol = [1]\n";
+  EXPECT_THAT(error_of(text), HasSubstr("/tmp/m.toml:14: clip 'x': 'control' has 1 values but there are 2 axes"));
+}
+
+TEST(Manifest, TooFewSamplesForTheDimension) {
+  EXPECT_THAT(error_of(std::string(kHead) + clips(3)),
+              HasSubstr("3 clip(s) for 2 control axes: the linear trend needs at least D + 2 = 4"));
+}
+
+TEST(Manifest, MissingControlWithExplicitExtractor) {
+  std::string text = std::string(kHead) + clips(3) + "[[clip]]\nfile = \"x.bvh\"\n";
+  EXPECT_THAT(error_of(text), HasSubstr("clip 'x' has no 'control'"));
+}
+
+TEST(Manifest, DuplicateClipName) {
+  std::string text = std::string(kHead) + clips(4) + "[[clip]]\nfile = \"c1.bvh\"\ncontrol = [9, 9]\n";
+  EXPECT_THAT(error_of(text), HasSubstr("duplicate clip name 'c1'"));
+}
+
+TEST(Manifest, BadModeAndExtractorAndP) {
+  EXPECT_THAT(error_of("mode = \"kriging\"\n" + std::string(kHead) + clips(4)),
+              HasSubstr("/tmp/m.toml:1: unknown mode \"kriging\""));
+  EXPECT_THAT(error_of(std::string(kHead) + "extractor = \"end-effector\"\n" + clips(4)),
+              HasSubstr("the end-effector extractor needs 'joint'"));
+  EXPECT_THAT(error_of(std::string(kHead) + "extractor = \"mean-speed\"\n" + clips(4)),
+              HasSubstr("measures 1 value(s) but 'axes' has 2"));
+  EXPECT_THAT(error_of(std::string(kHead) + clips(4) + "[variogram]\np = 3\n"),
+              HasSubstr("'p' must be in [0, 2]"));
+}
+
+TEST(Manifest, ReferenceMustBeAClip) {
+  EXPECT_THAT(error_of("reference = \"nope\"\n" + std::string(kHead) + clips(4)),
+              HasSubstr("reference clip 'nope' is not a [[clip]] name"));
+}
+
+TEST(Manifest, AlignmentFieldsAreChecked) {
+  EXPECT_THAT(error_of(std::string(kHead) + clips(4) + "[alignment]\nwindow = 4\n"),
+              HasSubstr("'window' must be an odd number >= 1"));
+  EXPECT_THAT(error_of(std::string(kHead) + clips(4) + "[alignment]\nsegment_foot = \"middle\"\n"),
+              HasSubstr("'segment_foot' must be \"left\" or \"right\""));
+}
