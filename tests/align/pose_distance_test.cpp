@@ -58,12 +58,13 @@ double brute_force(const Motion& a, int fa, const Motion& b, int fb, int window,
     return s / wsum;
   }
   double best = 1e300, bt = 0;
-  for (int i = 0; i < 3600; ++i) {
-    const double th = -std::numbers::pi + i * 2 * std::numbers::pi / 3600;
+  // The cost is c0 - c1 cos(theta - phi) in theta: a 1-degree grid brackets its minimum.
+  for (int i = 0; i < 360; ++i) {
+    const double th = -std::numbers::pi + i * 2 * std::numbers::pi / 360;
     const double c = cost(th);
     if (c < best) best = c, bt = th;
   }
-  double lo = bt - 0.002, hi = bt + 0.002;
+  double lo = bt - 0.02, hi = bt + 0.02;
   for (int it = 0; it < 100; ++it) {
     const double m1 = lo + (hi - lo) * 0.382, m2 = lo + (hi - lo) * 0.618;
     if (cost(m1) < cost(m2)) hi = m2;

@@ -1,0 +1,237 @@
+// gmi align (time-align a clip to a reference), gmi contacts (foot contacts of a clip) and
+// gmi segment (cut a gait clip to K strides starting at a touchdown). Parsing, printing and files
+// only; the work is in gmi::align.
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "gmi/align/align.hpp"
+#include "gmi/align/contacts.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
+#include "gmi/motion/bvh_io.hpp"
+
+namespace gmi::cli {
+namespace {
+
+struct ContactOptions {
+  double height = 8.0, speed = 30.0;
+  void add(CLI::App* c) {
+    c->add_option("--contact-height", height,
+                  "Contact: height above the foot's lowest in the clip, file units")
+        ->capture_default_str();
+    c->add_option("--contact-speed", speed, "Contact: horizontal speed below, file units/s")
+        ->capture_default_str();
+  }
+  align::ContactSettings settings() const {
+    align::ContactSettings s;
+    s.height = height;
+    s.speed = speed;
+    return s;
+  }
+};
+
+// Foot joints to use: --foot-joint names, else the left and right feet guessed from the names.
+std::vector<int> feet_of(const Motion& m, const std::vector<std::string>& names,
+                         const std::string& file) {
+  std::vector<int> feet;
+  for (const auto& n : names) feet.push_back(align::resolve_foot(*m.skeleton, n));
+  if (feet.empty()) {
+    const auto g = align::guess_feet(*m.skeleton);
+    if (!g)
+      fail(file, "cannot guess the foot joints from the joint names",
+           "name them with --foot-joint (e.g. --foot-joint Foot_L --foot-joint Foot_R)");
+    feet = {g->left, g->right};
+  }
+  return feet;
+}
+
+std::string runs_text(const std::vector<align::ContactRun>& runs) {
+  std::string t;
+  for (const auto& r : runs) {
+    if (!t.empty()) t += ' ';
+    t.append(1, '[').append(std::to_string(r.start)).append(1, ',');
+    t.append(std::to_string(r.end)).append(1, ')');
+  }
+  return t.empty() ? "(none)" : t;
+}
+
+void print_contacts(const Motion& m, const std::vector<int>& feet,
+                    const align::ContactSettings& cs, bool csv) {
+  if (csv) std::printf("foot,start,end,frames\n");
+  for (int f : feet) {
+    const auto runs = align::detect_contacts(m, f, cs);
+    const std::string& name = m.skeleton->joint(f).name;
+    if (csv) {
+      for (const auto& r : runs) std::printf("%s,%d,%d,%d\n", name.c_str(), r.start, r.end, r.length());
+    } else {
+      std::printf("%-12s %zu contacts: %s\n", name.c_str(), runs.size(), runs_text(runs).c_str());
+    }
+  }
+}
+
+void register_align_command(CLI::App& app) {
+  auto* c = app.add_subcommand("align", "Time-align a clip to a reference clip (pose distance + DTW)");
+  c->footer(
+      "Prints the warp statistics: length ratio, min/max slope of A(t), and the mean pose distance\n"
+      "per reference frame before (uniform time normalisation) and after alignment.\n\n"
+      "Example:\n"
+      "  gmi align ref.bvh walk.bvh -o walk_aligned.bvh --path path.csv --contact-keyframes");
+  auto ref = std::make_shared<std::string>();
+  auto clip = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto path_csv = std::make_shared<std::string>();
+  auto window = std::make_shared<int>(5);
+  auto max_run = std::make_shared<int>(3);
+  auto contact_keys = std::make_shared<bool>(false);
+  auto foot_joints = std::make_shared<std::vector<std::string>>();
+  auto co = std::make_shared<ContactOptions>();
+  c->add_option("REF.bvh", *ref, "Reference clip")->required()->check(CLI::ExistingFile);
+  c->add_option("CLIP.bvh", *clip, "Clip to align")->required()->check(CLI::ExistingFile);
+  c->add_option("-o,--output", *out, "Write the clip resampled on the reference timeline (BVH)");
+  c->add_option("--path", *path_csv, "Write the DTW path and the warp (CSV)");
+  c->add_option("--window", *window, "Pose-distance window, frames (odd)")->capture_default_str();
+  c->add_option("--max-run", *max_run, "Most consecutive horizontal/vertical DTW steps (L)")
+      ->capture_default_str();
+  c->add_flag("--contact-keyframes", *contact_keys,
+              "Force the feet's touchdowns to correspond (matched in order)");
+  c->add_option("--foot-joint", *foot_joints,
+                "Foot joint for --contact-keyframes (repeatable; default: guessed left/right)");
+  co->add(c);
+  c->callback([=] {
+    const Motion r = load_bvh(*ref), s = load_bvh(*clip);
+    align::AlignSettings st;
+    st.distance.window = *window;
+    st.dtw.max_run = *max_run;
+    st.contacts = co->settings();
+    if (*contact_keys) st.contact_feet = feet_of(r, *foot_joints, *ref);
+    const align::Alignment a = align::align(r, s, st, *ref, *clip);
+    std::printf("reference     %s: %d frames\n", ref->c_str(), r.frames);
+    std::printf("clip          %s: %d frames\n", clip->c_str(), s.frames);
+    std::printf("length ratio  %.4f (clip / reference, in frame intervals)\n", a.length_ratio);
+    std::printf("slope A'(t)   min %.3f  max %.3f (sample frames per reference frame)\n",
+                a.warp.min_slope(), a.warp.max_slope());
+    std::printf("path          %zu cells, cost %.6g; %zu keyframes\n", a.path.cells.size(),
+                a.path.cost, a.keyframes.size());
+    std::printf("pose distance mean per frame: before %.4g (RMS %.3g), after %.4g (RMS %.3g) "
+                "file units^2\n",
+                a.mean_distance_before, std::sqrt(a.mean_distance_before), a.mean_distance_after,
+                std::sqrt(a.mean_distance_after));
+    if (!path_csv->empty()) {
+      std::ostringstream os;
+      os << "ref_frame,sample_frame\n";
+      for (const auto& [i, j] : a.path.cells) os << i << "," << j << "\n";
+      os << "\nref_frame,warp,increment\n";
+      const auto inc = a.warp.increments();
+      os.precision(10);
+      for (int t = 0; t < a.warp.frames(); ++t)
+        os << t << "," << a.warp.values()[t] << "," << (t == 0 ? 0.0 : inc[t - 1]) << "\n";
+      write_file_atomic(*path_csv, os.str());
+      std::printf("wrote %s\n", path_csv->c_str());
+    }
+    if (!out->empty()) {
+      save_bvh(align::resample_along(s, a.warp), *out);
+      std::printf("wrote %s (%d frames)\n", out->c_str(), a.warp.frames());
+    }
+  });
+}
+
+void register_contacts_command(CLI::App& app) {
+  auto* c = app.add_subcommand("contacts", "Foot contacts of a clip (height and speed thresholds)");
+  c->footer(
+      "Contact runs are [start, end) frame ranges. A frame is a contact frame when the foot joint\n"
+      "is within --contact-height of its lowest height in the clip and slower than\n"
+      "--contact-speed horizontally (hysteresis 0.25, gaps <= 2 frames closed, runs < 3 dropped).\n\n"
+      "Example:\n"
+      "  gmi contacts walk.bvh --csv > contacts.csv\n"
+      "  gmi contacts walk.bvh --foot-joint Toes_L --foot-joint Toes_R");
+  auto clip = std::make_shared<std::string>();
+  auto csv = std::make_shared<bool>(false);
+  auto foot_joints = std::make_shared<std::vector<std::string>>();
+  auto co = std::make_shared<ContactOptions>();
+  c->add_option("CLIP.bvh", *clip, "Clip")->required()->check(CLI::ExistingFile);
+  c->add_flag("--csv", *csv, "Print CSV (foot,start,end,frames)");
+  c->add_option("--foot-joint", *foot_joints,
+                "Foot joint (repeatable; 'left'/'right' or a joint name; default: guessed feet)");
+  co->add(c);
+  c->callback([=] {
+    const Motion m = load_bvh(*clip);
+    const auto feet = feet_of(m, *foot_joints, *clip);
+    if (!*csv) std::printf("%s: %d frames at %.4g fps\n", clip->c_str(), m.frames, m.fps());
+    print_contacts(m, feet, co->settings(), *csv);
+  });
+}
+
+void register_segment_command(CLI::App& app) {
+  auto* c = app.add_subcommand("segment", "Cut a gait clip to K strides starting at a touchdown");
+  c->footer(
+      "The window starts at the first touchdown of the chosen foot after the body root moves\n"
+      "faster than --start-speed, and ends at the K-th following touchdown of the same foot\n"
+      "(inclusive), so both ends are in the same phase. --frames A:B cuts an explicit range.\n\n"
+      "Example:\n"
+      "  gmi segment walk.bvh --foot left --strides 2 -o walk_2strides.bvh\n"
+      "  gmi segment walk.bvh --frames 10:76 -o walk_cut.bvh");
+  auto clip = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto foot = std::make_shared<std::string>("left");
+  auto foot_joint = std::make_shared<std::string>();
+  auto strides = std::make_shared<int>(2);
+  auto start_speed = std::make_shared<double>(40.0);
+  auto frames = std::make_shared<std::string>();
+  auto co = std::make_shared<ContactOptions>();
+  c->add_option("CLIP.bvh", *clip, "Gait clip")->required()->check(CLI::ExistingFile);
+  c->add_option("-o,--output", *out, "Write the window (BVH)");
+  c->add_option("--foot", *foot, "left or right (feet guessed from joint names)")
+      ->capture_default_str();
+  c->add_option("--foot-joint", *foot_joint, "Foot joint name (overrides --foot)");
+  c->add_option("--strides", *strides, "Gait cycles in the window (K)")->capture_default_str();
+  c->add_option("--start-speed", *start_speed, "Body-root speed that marks moving, units/s")
+      ->capture_default_str();
+  c->add_option("--frames", *frames, "Explicit range FIRST:LAST (inclusive) instead of detection");
+  co->add(c);
+  c->callback([=] {
+    const Motion m = load_bvh(*clip);
+    int first = 0, last = 0;
+    if (!frames->empty()) {
+      const auto colon = frames->find(':');
+      int a = -1, b = -1;
+      if (colon == std::string::npos ||
+          std::sscanf(frames->c_str(), "%d:%d", &a, &b) != 2 || a < 0 || b <= a || b >= m.frames)
+        fail("--frames " + *frames, "expected FIRST:LAST with 0 <= FIRST < LAST <= " +
+                                        std::to_string(m.frames - 1));
+      first = a, last = b;
+    } else {
+      const int f = align::resolve_foot(*m.skeleton, foot_joint->empty() ? *foot : *foot_joint);
+      align::SegmentSettings st;
+      st.strides = *strides;
+      st.start_speed = *start_speed;
+      st.contacts = co->settings();
+      print_contacts(m, feet_of(m, {}, *clip), st.contacts, false);
+      const align::GaitWindow w = align::find_gait_window(m, f, st, *clip);
+      std::printf("moving from frame %d; window [%d, %d] (%d frames, %d strides of %s)\n",
+                  w.moving_frame, w.first, w.last, w.frames(), *strides,
+                  m.skeleton->joint(f).name.c_str());
+      first = w.first, last = w.last;
+    }
+    if (!out->empty()) {
+      save_bvh(slice(m, first, last + 1), *out);
+      std::printf("wrote %s (frames %d..%d)\n", out->c_str(), first, last);
+    }
+  });
+}
+
+}  // namespace
+
+void register_align(CLI::App& app) {
+  register_align_command(app);
+  register_contacts_command(app);
+  register_segment_command(app);
+}
+
+}  // namespace gmi::cli
