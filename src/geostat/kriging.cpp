@@ -53,6 +53,9 @@ KrigingSystem::KrigingSystem(const Eigen::Ref<const Eigen::MatrixXd>& points,
   if (n < 2) fail(where, "need at least 2 samples, got " + std::to_string(n));
   check_distinct(points_, where);
   pt_ = points_.transpose();
+  // The variogram block is stored divided by the model's sill, so that K is well scaled (and its
+  // condition number meaningful) whatever the unit of the values; solve() and dual() undo it.
+  scale_ = model_.sill() > 0 ? model_.sill() : 1.0;
   const Eigen::Index m = n + p_;
   k_.setZero(m, m);
   for (Eigen::Index i = 0; i < n; ++i)
@@ -62,7 +65,7 @@ KrigingSystem::KrigingSystem(const Eigen::Ref<const Eigen::MatrixXd>& points,
         const double t = pt_(a, i) - pt_(a, j);
         s += t * t;
       }
-      k_(i, j) = k_(j, i) = model_.evaluate(std::sqrt(s));
+      k_(i, j) = k_(j, i) = model_.evaluate(std::sqrt(s)) / scale_;
     }
   k_.block(0, n, n, 1).setOnes();
   k_.block(n, 0, 1, n).setOnes();
@@ -112,6 +115,7 @@ void KrigingSystem::dual(const Eigen::Ref<const Eigen::MatrixXd>& values,
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(size() + p_, values.cols());
   rhs.topRows(size()) = values;
   alpha = lu_.solve(rhs);
+  alpha.topRows(size()) /= scale_;
 }
 
 void KrigingSystem::predict_dual(const Eigen::Ref<const Eigen::VectorXd>& query,
@@ -139,16 +143,17 @@ void KrigingSystem::solve(const Eigen::Ref<const Eigen::VectorXd>& query,
     ws.solution.resize(n + p_);
   }
   ws.n_ = n;
-  ws.rhs.head(n) = gamma_star;
+  ws.rhs.head(n) = gamma_star / scale_;
   ws.rhs[n] = 1;
   if (p_ > 1) ws.rhs.tail(p_ - 1) = query;
   ws.solution = lu_.solve(ws.rhs);
+  ws.solution.tail(p_) *= scale_;
 }
 
 double KrigingSystem::variance(const Eigen::Ref<const Eigen::VectorXd>& query,
                                const KrigingWorkspace& ws) const {
   const Eigen::Index n = size();
-  double v = ws.solution.head(n).dot(ws.rhs.head(n)) + ws.solution[n];
+  double v = scale_ * ws.solution.head(n).dot(ws.rhs.head(n)) + ws.solution[n];
   if (p_ > 1) v += ws.solution.tail(p_ - 1).dot(query);
   return v;
 }

@@ -242,9 +242,19 @@ TEST(GeostatOracle, ConditionNumbersAreOfTheOraclesOrder) {
       for (const auto& s : result["loo_summary"]) {
         if (s["model"].get<std::string>() != f.name) continue;
         const gg::KrigingSystem ok(c.points.points, f.model);
+        // The oracle's matrix is unscaled; ours holds Gamma / sill. Undo that to compare.
+        Eigen::MatrixXd k = ok.matrix();
+        const Eigen::Index n = ok.size();
+        k.topLeftCorner(n, n) *= ok.sill_scale();
+        const double unscaled = Eigen::PartialPivLU<Eigen::MatrixXd>(k).rcond();
         const double ref = s["rcond_ok"].get<double>();
-        EXPECT_GT(ok.rcond(), ref / 10) << f.name;
-        EXPECT_LT(ok.rcond(), ref * 10) << f.name;
+        EXPECT_GT(unscaled, ref / 10) << f.name;
+        EXPECT_LT(unscaled, ref * 10) << f.name;
+        // The scaled condition number does not depend on the unit of the values.
+        auto big = f.model;
+        big.theta0 *= 1e7;
+        big.theta1 *= 1e7;
+        EXPECT_NEAR(gg::KrigingSystem(c.points.points, big).rcond(), ok.rcond(), 1e-12 * ok.rcond());
       }
     }
   }

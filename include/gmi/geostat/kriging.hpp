@@ -44,7 +44,7 @@ class KrigingSystem;
 struct KrigingWorkspace {
   KrigingWorkspace() = default;
   explicit KrigingWorkspace(const KrigingSystem& system);
-  Eigen::VectorXd rhs;       // [gamma*; f(c)]
+  Eigen::VectorXd rhs;       // [gamma* / sill_scale; f(c)]
   Eigen::VectorXd solution;  // [b; lambda or mu]
   // Views into solution after KrigingSystem::solve.
   Eigen::Ref<const Eigen::VectorXd> weights() const { return solution.head(n_); }
@@ -78,9 +78,12 @@ class KrigingSystem {
   KrigingForm form() const { return settings_.form; }
   const VariogramModel& model() const { return model_; }
   const Eigen::MatrixXd& points() const { return points_; }
-  // The bordered matrix K, (N + P) x (N + P).
+  // The bordered matrix K as factored, (N + P) x (N + P), with its variogram block Gamma divided by
+  // sill_scale() (so that its condition number does not depend on the unit of the values).
   const Eigen::MatrixXd& matrix() const { return k_; }
-  // Reciprocal condition number (1-norm, LU-based estimate) of K.
+  // theta0 + theta1 of the model (1 if that is 0).
+  double sill_scale() const { return scale_; }
+  // Reciprocal condition number (1-norm, LU-based estimate) of the scaled K.
   double rcond() const { return rcond_; }
 
   // gamma*(c): query D entries, out N entries. No allocation.
@@ -135,6 +138,7 @@ class KrigingSystem {
   Eigen::MatrixXd k_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   double rcond_ = 0;
+  double scale_ = 1;
 };
 
 // rho = 1 - min(1, max(0, variance) / sill) with sill = model.sill() (METHOD.md 10). A model with
