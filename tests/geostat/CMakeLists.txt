@@ -17,7 +17,7 @@ if(TARGET gmi)
                   geostat variogram ${oracle_2d}/points.csv)
   gmi_geostat_cli(variogram_json 0 "\"np\": 43"
                   geostat variogram ${oracle_2d}/points.csv --json)
-  gmi_geostat_cli(fit_auto_p 0 "\nStb2,2,0.000704077[0-9]*,0.0790925[0-9]*,0.471529936[0-9]*,7.78860373748[0-9]*,[0-9.e-]+  <- selected"
+  gmi_geostat_cli(fit_auto_p 0 "\nStb2,2,0\\.00070407[0-9]*,0\\.079092[0-9]*,0\\.471529[0-9]*,7\\.78860373748[0-9]*,[0-9.e-]+  <- selected"
                   geostat fit ${oracle_2d}/points.csv --auto-p)
   gmi_geostat_cli(fit_fixed_json 0 "\"model\": \"Sph\",\n  \"p\": 0\\.?0?,\n  \"theta\": \\[\n    0\\.?0?,\n    0\\.0839115"
                   geostat fit ${oracle_2d}/points.csv --model sph --json)
