@@ -136,7 +136,7 @@ double closed_form(const PoseFeatures& a, int fa, const PoseFeatures& b, int fb,
   if (cc) *cc = c;
   if (sc) *sc = s;
   const double d = a.window_sum_sq()[fa] + b.window_sum_sq()[fb] - 2.0 * x.y -
-                   (a1 * a1 + a2 * a2) - (b1 * b1 + b2 * b2) - 2.0 * std::hypot(c, s);
+                   (a1 * a1 + a2 * a2) - (b1 * b1 + b2 * b2) - 2.0 * std::sqrt(c * c + s * s);
   return std::max(d, 0.0);  // rounding can leave about -1e-12 for identical windows
 }
 
@@ -198,22 +198,38 @@ Eigen::MatrixXd pose_distance_matrix(const PoseFeatures& a, const PoseFeatures& 
       B12(f, 2 * j + 1) = p[1];
       B3(f, j) = p[2];
     }
-  const Eigen::MatrixXd C = A12 * B12.transpose();
-  const Eigen::MatrixXd S = A21 * B12.transpose();
-  const Eigen::MatrixXd Y = A3 * B3.transpose();
+  // Transposed products (Tb x Ta, column-major): for a fixed frame of a, the cross sums with every
+  // frame of b are one contiguous column.
+  const Eigen::MatrixXd Ct = B12 * A12.transpose();
+  const Eigen::MatrixXd St = B12 * A21.transpose();
+  const Eigen::MatrixXd Yt = B3 * A3.transpose();
 
   Eigen::MatrixXd D(Ta, Tb);
-  std::vector<int> wa(W), wb(W);
+  std::vector<double> xc(Tb), xs(Tb), xy(Tb);
+  std::vector<int> wb(static_cast<std::size_t>(Tb) * W);
+  for (int j = 0; j < Tb; ++j)
+    for (int k = 0; k < W; ++k) wb[static_cast<std::size_t>(k) * Tb + j] = b.window_frame(j, k);
   for (int i = 0; i < Ta; ++i) {
-    for (int k = 0; k < W; ++k) wa[k] = a.window_frame(i, k);
+    std::fill(xc.begin(), xc.end(), 0.0);
+    std::fill(xs.begin(), xs.end(), 0.0);
+    std::fill(xy.begin(), xy.end(), 0.0);
+    for (int k = 0; k < W; ++k) {
+      const int ia = a.window_frame(i, k);
+      const double* c = Ct.col(ia).data();
+      const double* sn = St.col(ia).data();
+      const double* y = Yt.col(ia).data();
+      const int* jb = &wb[static_cast<std::size_t>(k) * Tb];
+      for (int j = 0; j < Tb; ++j) {
+        xc[j] += c[jb[j]];
+        xs[j] += sn[jb[j]];
+        xy[j] += y[jb[j]];
+      }
+    }
     for (int j = 0; j < Tb; ++j) {
       Cross x;
-      for (int k = 0; k < W; ++k) {
-        const int jb = b.window_frame(j, k);
-        x.c += C(wa[k], jb);
-        x.s += S(wa[k], jb);
-        x.y += Y(wa[k], jb);
-      }
+      x.c = xc[j];
+      x.s = xs[j];
+      x.y = xy[j];
       D(i, j) = closed_form(a, i, b, j, x);
     }
   }
