@@ -462,5 +462,9 @@ TEST(ReachGenerator, SixteenSampleFamilyIsFast) {
     (void)gmi::eval::reach_motion(s, c.turn_deg, c.height, c.noise_seed);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(seconds, 1.0);
+#ifdef NDEBUG
+  EXPECT_LT(seconds, 1.0);  // optimized build: well under a second (about 0.01 s measured)
+#else
+  EXPECT_LT(seconds, 10.0);  // debug / sanitizer builds run about 100 times slower
+#endif
 }

@@ -11,14 +11,17 @@
 // angle), `height` above the floor (y = 0). The end-effector extractor of the manifest measures the
 // same numbers (reach_achieved() is that measurement).
 //
-// Motion (gmi choices): minimum-jerk progress over 40 + 0.35 * d frames (d: straight-line distance
-// in cm from the start hand position to the target), then a hold at the target. The chest turns
-// by about 20 + 0.85 * turn degrees; up to about 70 degrees of it is pelvis and spine twist, the
-// rest is taken by two stepping turns of the feet (left foot, then right foot, lifted, never
-// sliding). Low targets lower the hips (knee bend, legs solved by two-bone IK with the feet on
-// the floor) and bend pelvis and spine forward; high targets raise the heels (tiptoe) and the
-// clavicle; a lean of the spine toward the target is added when the shoulder would otherwise be
-// too far; the arm is solved by analytic two-bone IK with the elbow swung down, out and back.
+// Motion (gmi choices): minimum-jerk progress over 40 + 0.35 * d frames (d in cm: the straight
+// line from the start hand position to the target plus 25 cm per radian of body turn), then a
+// hold at the target (10 frames). The chest turns by turn + 20 degrees (low targets: the target a
+// little right of the chest's forward axis) up to turn + 75 degrees (high targets: the right
+// shoulder toward the target); up to about 70 degrees of it is pelvis and spine twist, the rest
+// is taken by stepping turns of the feet about the start root's vertical axis (alternating
+// steps, the left foot first, each foot lifted before it moves: no sliding). Low targets lower
+// the hips (knee bend; legs solved by two-bone IK with the feet on the floor) and bend pelvis and
+// spine toward the target; high targets raise the heels (tiptoe) and the clavicle; a lean of the
+// spine toward the target is added when the shoulder would otherwise be too far; the arm is
+// solved by analytic two-bone IK with the elbow swung down, out and back.
 // Noise (seeded): a static variation of the final posture (body yaw, bends, hips height, elbow
 // swivel, head, left arm), smooth low-amplitude wobble of most joints during the move (zero at the
 // first and last move frame), per-clip timing (duration +-3 frames, hold +-2, progress curve
