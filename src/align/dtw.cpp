@@ -89,52 +89,59 @@ WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& s
   // L+1..2L = r vertical steps in a row.
   const int S = 2 * L + 1;
   const std::size_t N = static_cast<std::size_t>(Tr) * Ts * S;
-  std::vector<double> D(N, kInf);
+  // Accumulated costs of the current and the previous row only; predecessors for every cell (one
+  // byte per state), so memory is Tr x Ts x (2L+1) bytes.
+  std::vector<double> D(static_cast<std::size_t>(2) * Ts * S, kInf);
   std::vector<std::int8_t> from(N, -1);
   auto at = [&](int i, int j, int s) { return (static_cast<std::size_t>(i) * Ts + j) * S + s; };
+  auto row = [&](int i, int j, int s) {
+    return (static_cast<std::size_t>(i & 1) * Ts + j) * S + s;
+  };
 
   for (int i = 0; i < Tr; ++i) {
+    std::fill(D.begin() + static_cast<std::ptrdiff_t>(row(i, 0, 0)),
+              D.begin() + static_cast<std::ptrdiff_t>(row(i, 0, 0) + static_cast<std::size_t>(Ts) * S), kInf);
     for (int j = lo[i]; j <= hi[i]; ++j) {
       const double c = cost(i, j);
       if (i == 0 && j == 0) {
-        D[at(0, 0, 0)] = c;
+        D[row(0, 0, 0)] = c;
         continue;
       }
       if (i > 0 && j > 0 && diagonal_allowed(i, j)) {  // diagonal from any state
         double best = kInf;
         int arg = -1;
         for (int s = 0; s < S; ++s) {
-          const double v = D[at(i - 1, j - 1, s)];
+          const double v = D[row(i - 1, j - 1, s)];
           if (v < best) best = v, arg = s;
         }
-        if (arg >= 0) D[at(i, j, 0)] = best + c, from[at(i, j, 0)] = static_cast<std::int8_t>(arg);
+        if (arg >= 0) D[row(i, j, 0)] = best + c, from[at(i, j, 0)] = static_cast<std::int8_t>(arg);
       }
       if (i > 0) {  // horizontal: from (i-1, j)
-        double best = D[at(i - 1, j, 0)];
+        double best = D[row(i - 1, j, 0)];
         int arg = best < kInf ? 0 : -1;
         for (int s = L + 1; s < S; ++s) {
-          const double v = D[at(i - 1, j, s)];
+          const double v = D[row(i - 1, j, s)];
           if (v < best) best = v, arg = s;
         }
-        if (arg >= 0) D[at(i, j, 1)] = best + c, from[at(i, j, 1)] = static_cast<std::int8_t>(arg);
+        if (arg >= 0) D[row(i, j, 1)] = best + c, from[at(i, j, 1)] = static_cast<std::int8_t>(arg);
         for (int r = 2; r <= L; ++r) {
-          const double v = D[at(i - 1, j, r - 1)];
-          if (v < kInf) D[at(i, j, r)] = v + c, from[at(i, j, r)] = static_cast<std::int8_t>(r - 1);
+          const double v = D[row(i - 1, j, r - 1)];
+          if (v < kInf) D[row(i, j, r)] = v + c, from[at(i, j, r)] = static_cast<std::int8_t>(r - 1);
         }
       }
       if (j > 0) {  // vertical: from (i, j-1)
-        double best = D[at(i, j - 1, 0)];
+        double best = D[row(i, j - 1, 0)];
         int arg = best < kInf ? 0 : -1;
         for (int s = 1; s <= L; ++s) {
-          const double v = D[at(i, j - 1, s)];
+          const double v = D[row(i, j - 1, s)];
           if (v < best) best = v, arg = s;
         }
         if (arg >= 0)
-          D[at(i, j, L + 1)] = best + c, from[at(i, j, L + 1)] = static_cast<std::int8_t>(arg);
+          D[row(i, j, L + 1)] = best + c, from[at(i, j, L + 1)] = static_cast<std::int8_t>(arg);
         for (int r = 2; r <= L; ++r) {
-          const double v = D[at(i, j - 1, L + r - 1)];
+          const double v = D[row(i, j - 1, L + r - 1)];
           if (v < kInf)
-            D[at(i, j, L + r)] = v + c, from[at(i, j, L + r)] = static_cast<std::int8_t>(L + r - 1);
+            D[row(i, j, L + r)] = v + c, from[at(i, j, L + r)] = static_cast<std::int8_t>(L + r - 1);
         }
       }
     }
@@ -143,7 +150,7 @@ WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& s
   double best = kInf;
   int state = -1;
   for (int s = 0; s < S; ++s)
-    if (D[at(Tr - 1, Ts - 1, s)] < best) best = D[at(Tr - 1, Ts - 1, s)], state = s;
+    if (D[row(Tr - 1, Ts - 1, s)] < best) best = D[row(Tr - 1, Ts - 1, s)], state = s;
   if (state < 0 || !std::isfinite(best))
     fail(where, "no warp path satisfies the constraints (" + std::to_string(Tr) + " x " +
                     std::to_string(Ts) + " frames, max_run " + std::to_string(L) + ", " +
