@@ -62,7 +62,8 @@ void register_generate(CLI::App& app) {
   auto* cmd = gen->add_subcommand(
       "reach",
       "The reaching family of the paper's section 5.1: from a standing pose the right hand\n"
-      "reaches a target given by a turning angle (0..220 deg, positive toward +X, the body turning\n"
+      "reaches a target given by a turning angle (0..220 deg, positive toward +X, the body "
+      "turning\n"
       "as needed) and a height (0..200 cm) at 40 cm from the start root's vertical axis. Writes\n"
       "one BVH per sample (cm, Y up, 30 fps) and the manifest <dir>/reach.toml (end-effector\n"
       "control of the joint RightHand at the last frame). Every clip ends with the hand on its\n"

@@ -47,12 +47,12 @@ enum J : int {
 };
 
 // Lengths (cm) of the rest skeleton.
-constexpr double kHipsHeight = 95.0;      // Hips above the floor at frame 0
-constexpr double kHipJointDrop = 7.0;     // hip joints below the Hips joint
-constexpr double kHipJointWidth = 9.0;    // hip joints beside the Hips joint
+constexpr double kHipsHeight = 95.0;    // Hips above the floor at frame 0
+constexpr double kHipJointDrop = 7.0;   // hip joints below the Hips joint
+constexpr double kHipJointWidth = 9.0;  // hip joints beside the Hips joint
 constexpr double kThigh = 40.5, kShin = 40.0;
-constexpr double kAnkleHeight = 8.0;      // planted ankle above the floor
-const Vec3 kToeOffset{0, -5.5, 13.5};     // ankle -> toe base
+constexpr double kAnkleHeight = 8.0;   // planted ankle above the floor
+const Vec3 kToeOffset{0, -5.5, 13.5};  // ankle -> toe base
 constexpr double kUpperArm = 30.0, kForeArm = 27.0;
 constexpr double kTurnArm = 25.0;  // cm of hand travel per radian of body turn, for the duration
 
@@ -112,12 +112,22 @@ std::shared_ptr<const Skeleton> make_skeleton() {
 // ---------------------------------------------------------------------------------------------
 // Small math
 
-Quat axis_angle(double angle, const Vec3& axis) { return Quat(Eigen::AngleAxisd(angle, axis)); }
-Quat rot_x(double a) { return axis_angle(a, Vec3::UnitX()); }
-Quat rot_y(double a) { return axis_angle(a, Vec3::UnitY()); }
-Quat rot_z(double a) { return axis_angle(a, Vec3::UnitZ()); }
+Quat axis_angle(double angle, const Vec3& axis) {
+  return Quat(Eigen::AngleAxisd(angle, axis));
+}
+Quat rot_x(double a) {
+  return axis_angle(a, Vec3::UnitX());
+}
+Quat rot_y(double a) {
+  return axis_angle(a, Vec3::UnitY());
+}
+Quat rot_z(double a) {
+  return axis_angle(a, Vec3::UnitZ());
+}
 
-double clamp01(double x) { return std::clamp(x, 0.0, 1.0); }
+double clamp01(double x) {
+  return std::clamp(x, 0.0, 1.0);
+}
 double smoothstep(double x) {
   x = clamp01(x);
   return x * x * (3 - 2 * x);
@@ -138,7 +148,7 @@ struct Rng {
     return z ^ (z >> 31);
   }
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
-  double symmetric() { return 2 * uniform() - 1; }                               // [-1, 1)
+  double symmetric() { return 2 * uniform() - 1; }                            // [-1, 1)
 };
 
 // Rotation whose columns are the images of the local axes.
@@ -177,10 +187,10 @@ TwoBone two_bone(const Vec3& s, const Vec3& t, double l1, double l2, const Vec3&
 // Body state: the few numbers a frame's pose is built from (angles in radians, lengths in cm).
 
 struct FootState {
-  Vec3 toe{0, 0, 0};     // toe base position on the floor plan (y = its planted height)
-  double yaw = 0;        // heading of the foot
-  double tiptoe = 0;     // heel raise: pitch of the foot about the toe base
-  double lift = 0;       // height of the whole foot above its planted position (stepping)
+  Vec3 toe{0, 0, 0};  // toe base position on the floor plan (y = its planted height)
+  double yaw = 0;     // heading of the foot
+  double tiptoe = 0;  // heel raise: pitch of the foot about the toe base
+  double lift = 0;    // height of the whole foot above its planted position (stepping)
 };
 
 struct BodyState {
@@ -227,11 +237,13 @@ BodyState standing_state() {
   }
   return b;
 }
-const Quat kRightArmHanging = rot_z(80 * kDeg);   // right upper arm, local, start pose
-const Quat kRightElbowHanging = rot_y(10 * kDeg); // right forearm, local, start pose
+const Quat kRightArmHanging = rot_z(80 * kDeg);    // right upper arm, local, start pose
+const Quat kRightElbowHanging = rot_y(10 * kDeg);  // right forearm, local, start pose
 
 // Global rotation of the foot (yaw, then the heel raise) and the toe base position.
-Quat foot_rotation(const FootState& f) { return rot_y(f.yaw) * rot_x(f.tiptoe); }
+Quat foot_rotation(const FootState& f) {
+  return rot_y(f.yaw) * rot_x(f.tiptoe);
+}
 
 // Writes the local rotations and the root translation of every joint except the right arm chain
 // (RightArm, RightForeArm, RightHand; left as they are). Legs are solved so the feet are where
@@ -308,22 +320,40 @@ Wobble make_wobble(Rng& rng, double amplitude) {
 }
 
 enum WobbleChannel {
-  kWPelvisYaw, kWPelvisPitch, kWPelvisRoll, kWHipsX, kWHipsY, kWHipsZ,
-  kWSpineYaw, kWSpinePitch, kWSpineRoll, kWNeckYaw, kWNeckPitch, kWClav,
-  kWLeftDown, kWLeftForward, kWLeftElbow, kWArmX, kWArmY, kWArmZ, kWElbow, kWHandX, kWHandZ,
+  kWPelvisYaw,
+  kWPelvisPitch,
+  kWPelvisRoll,
+  kWHipsX,
+  kWHipsY,
+  kWHipsZ,
+  kWSpineYaw,
+  kWSpinePitch,
+  kWSpineRoll,
+  kWNeckYaw,
+  kWNeckPitch,
+  kWClav,
+  kWLeftDown,
+  kWLeftForward,
+  kWLeftElbow,
+  kWArmX,
+  kWArmY,
+  kWArmZ,
+  kWElbow,
+  kWHandX,
+  kWHandZ,
   kWobbleCount
 };
 
 // All random numbers of one performance, drawn in a fixed order.
 struct Performance {
   // Static variation of the final posture.
-  double chest_yaw = 0;        // rad
-  double pelvis_share = 0;     // added to the pelvis share of the twist
-  double spine_bend = 0;       // rad
-  double hips_drop = 0;        // cm
-  double tiptoe = 0;           // rad
-  double clavicle = 0;         // rad
-  double swivel = 0;           // rad, elbow swivel about the shoulder-wrist line
+  double chest_yaw = 0;     // rad
+  double pelvis_share = 0;  // added to the pelvis share of the twist
+  double spine_bend = 0;    // rad
+  double hips_drop = 0;     // cm
+  double tiptoe = 0;        // rad
+  double clavicle = 0;      // rad
+  double swivel = 0;        // rad, elbow swivel about the shoulder-wrist line
   double head_yaw = 0, head_pitch = 0;
   double left_arm = 0;
   // Timing.
@@ -352,9 +382,9 @@ Performance draw_performance(std::uint64_t seed, double scale) {
   p.body_exponent = std::clamp(p.body_exponent, 0.6, 1.6);
   p.arm_exponent = std::clamp(p.arm_exponent, 0.6, 1.6);
   const double amp[kWobbleCount] = {
-      1.5 * kDeg, 1.0 * kDeg, 1.0 * kDeg, 0.5, 0.4, 0.5,         // pelvis, hips (cm)
-      2.0 * kDeg, 2.0 * kDeg, 1.5 * kDeg, 3.0 * kDeg, 3.0 * kDeg, // spine, neck
-      2.0 * kDeg, 4.0 * kDeg, 4.0 * kDeg, 4.0 * kDeg,             // clavicle, left arm
+      1.5 * kDeg, 1.0 * kDeg, 1.0 * kDeg, 0.5,        0.4,        0.5,  // pelvis, hips (cm)
+      2.0 * kDeg, 2.0 * kDeg, 1.5 * kDeg, 3.0 * kDeg, 3.0 * kDeg,       // spine, neck
+      2.0 * kDeg, 4.0 * kDeg, 4.0 * kDeg, 4.0 * kDeg,                   // clavicle, left arm
       3.0 * kDeg, 3.0 * kDeg, 3.0 * kDeg, 3.0 * kDeg, 4.0 * kDeg, 4.0 * kDeg};  // right arm
   for (int i = 0; i < kWobbleCount; ++i) p.wobble[i] = make_wobble(rng, scale * amp[i]);
   return p;
@@ -394,7 +424,7 @@ Plan plan_reach(const Skeleton& sk, double radius, double turn_deg, double heigh
   const Vec3 target = reach_target(radius, turn_deg, height);
   const double turn = turn_deg * kDeg;
   const double low = std::pow(clamp01((90 - height) / 90), 1.5);  // 1 at the floor, 0 above 90
-  const double high = smoothstep((height - 130) / 70);             // 0 below 130, 1 at 200
+  const double high = smoothstep((height - 130) / 70);            // 0 below 130, 1 at 200
 
   BodyState& b = plan.final;
   b = plan.start;
@@ -454,8 +484,9 @@ Plan plan_reach(const Skeleton& sk, double radius, double turn_deg, double heigh
       lo = a;
     }
     if (hi < 0)
-      fail("reach_motion", "target (turn " + std::to_string(turn_deg) + " deg, height " +
-                               std::to_string(height) + " cm) is out of the body's reach",
+      fail("reach_motion",
+           "target (turn " + std::to_string(turn_deg) + " deg, height " + std::to_string(height) +
+               " cm) is out of the body's reach",
            "keep turn in [-60, 240], height in [0, 200] and radius in [30, 45]");
     for (int it = 0; it < 40; ++it) {
       const double mid = 0.5 * (lo + hi);
@@ -499,9 +530,12 @@ Plan plan_reach(const Skeleton& sk, double radius, double turn_deg, double heigh
 
 std::string_view to_string(ReachLayout layout) {
   switch (layout) {
-    case ReachLayout::scattered: return "scattered";
-    case ReachLayout::grid: return "grid";
-    case ReachLayout::random: return "random";
+    case ReachLayout::scattered:
+      return "scattered";
+    case ReachLayout::grid:
+      return "grid";
+    case ReachLayout::random:
+      return "random";
   }
   return "?";
 }
@@ -553,8 +587,9 @@ Motion reach_motion(const ReachSettings& settings, double turn_deg, double heigh
                     std::optional<std::uint64_t> noise_seed) {
   settings.validate();
   if (!(turn_deg >= -60 && turn_deg <= 240 && height_cm >= 0 && height_cm <= 200))
-    fail("reach_motion", "target (turn " + std::to_string(turn_deg) + " deg, height " +
-                             std::to_string(height_cm) + " cm) is outside the generator's range",
+    fail("reach_motion",
+         "target (turn " + std::to_string(turn_deg) + " deg, height " + std::to_string(height_cm) +
+             " cm) is outside the generator's range",
          "turn in [-60, 240] deg, height in [0, 200] cm");
   const std::shared_ptr<const Skeleton> skp = reach_skeleton();
   const Skeleton& sk = *skp;
@@ -631,12 +666,11 @@ Motion reach_motion(const ReachSettings& settings, double turn_deg, double heigh
     Vec3* t = &m.translation(f, 0);
     Quat* r = &m.rotation(f, 0);
     build_body(sk, b, t, r);
-    r[kRArm] = (slerp(plan.arm_start.upper, plan.arm_final.upper, s_arm) *
-                rot_x(w[kWArmX](u)) * rot_y(w[kWArmY](u)) * rot_z(w[kWArmZ](u)))
+    r[kRArm] = (slerp(plan.arm_start.upper, plan.arm_final.upper, s_arm) * rot_x(w[kWArmX](u)) *
+                rot_y(w[kWArmY](u)) * rot_z(w[kWArmZ](u)))
                    .normalized();
-    r[kRForeArm] =
-        (slerp(plan.arm_start.fore, plan.arm_final.fore, s_arm) * rot_y(w[kWElbow](u)))
-            .normalized();
+    r[kRForeArm] = (slerp(plan.arm_start.fore, plan.arm_final.fore, s_arm) * rot_y(w[kWElbow](u)))
+                       .normalized();
     r[kRHand] = (slerp(plan.arm_start.hand, plan.arm_final.hand, s_arm) * rot_x(w[kWHandX](u)) *
                  rot_z(w[kWHandZ](u)))
                     .normalized();
@@ -649,9 +683,8 @@ ReachControl end_effector_control(const Motion& motion, int joint, int frame) {
     fail("end_effector_control", "the motion has no frames");
   if (frame < 0) frame += motion.frames;
   if (frame < 0 || frame >= motion.frames)
-    fail("end_effector_control",
-         "frame " + std::to_string(frame) + " out of range [0, " + std::to_string(motion.frames) +
-             ")");
+    fail("end_effector_control", "frame " + std::to_string(frame) + " out of range [0, " +
+                                     std::to_string(motion.frames) + ")");
   if (joint < 0 || joint >= motion.joints())
     fail("end_effector_control", "joint index " + std::to_string(joint) + " out of range");
   const Skeleton& sk = *motion.skeleton;
@@ -717,8 +750,8 @@ Eigen::MatrixX2d reach_layout(const ReachSettings& settings) {
           const double x = rng.uniform(), y = rng.uniform();
           double nearest = 1e300;
           for (int j = 0; j < i; ++j)
-            nearest = std::min(nearest, (unit(j, 0) - x) * (unit(j, 0) - x) +
-                                            (unit(j, 1) - y) * (unit(j, 1) - y));
+            nearest = std::min(
+                nearest, (unit(j, 0) - x) * (unit(j, 0) - x) + (unit(j, 1) - y) * (unit(j, 1) - y));
           if (nearest > best) {
             best = nearest;
             bx = x;
@@ -776,8 +809,8 @@ std::string reach_manifest_text(const ReachSettings& settings,
                 settings.height_max);
   o << buf;
   o << "# layout = " << to_string(settings.layout) << ", seed = " << settings.seed
-    << ", noise = " << (settings.noise ? "true" : "false") << ", noise_scale = "
-    << settings.noise_scale << "\n\n";
+    << ", noise = " << (settings.noise ? "true" : "false")
+    << ", noise_scale = " << settings.noise_scale << "\n\n";
   o << "name = \"" << settings.name << "\"\n";
   o << "up = \"Y\"\n";
   o << "mode = \"per-pose\"\n\n";

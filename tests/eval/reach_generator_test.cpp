@@ -5,13 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <toml++/toml.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <set>
 #include <string>
-#include <toml++/toml.h>
 
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
@@ -46,7 +46,9 @@ Vec3 position(const Eigen::MatrixXd& p, int frame, int joint) {
   return p.block<1, 3>(frame, 3 * joint).transpose();
 }
 
-int joint_index(const std::string& name) { return gmi::eval::reach_skeleton()->index(name); }
+int joint_index(const std::string& name) {
+  return gmi::eval::reach_skeleton()->index(name);
+}
 
 // The 16-sample family of seed 1, generated in memory once.
 struct Family {
@@ -71,10 +73,10 @@ TEST(ReachSkeleton, HumanoidWithUsualNamesAndChannels) {
   const auto sk = gmi::eval::reach_skeleton();
   ASSERT_EQ(sk->size(), 22);
   for (const char* name :
-       {"Hips", "Spine", "Spine1", "Spine2", "Neck", "Head", "LeftShoulder", "LeftArm",
-        "LeftForeArm", "LeftHand", "RightShoulder", "RightArm", "RightForeArm", "RightHand",
-        "LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase", "RightUpLeg", "RightLeg", "RightFoot",
-        "RightToeBase"})
+       {"Hips",         "Spine",     "Spine1",      "Spine2",      "Neck",          "Head",
+        "LeftShoulder", "LeftArm",   "LeftForeArm", "LeftHand",    "RightShoulder", "RightArm",
+        "RightForeArm", "RightHand", "LeftUpLeg",   "LeftLeg",     "LeftFoot",      "LeftToeBase",
+        "RightUpLeg",   "RightLeg",  "RightFoot",   "RightToeBase"})
     EXPECT_TRUE(sk->find(name).has_value()) << name;
   EXPECT_EQ(sk->joint(0).name, "Hips");
   EXPECT_EQ(sk->joint(0).channels.size(), 6u);
@@ -103,8 +105,8 @@ TEST(ReachGenerator, HandEndsOnTargetAcrossTheRange) {
   double worst = 0;
   for (double turn : {0.0, 55.0, 110.0, 165.0, 220.0})
     for (double height : {0.0, 40.0, 80.0, 120.0, 160.0, 200.0})
-      for (std::optional<std::uint64_t> seed : {std::optional<std::uint64_t>{},
-                                                std::optional<std::uint64_t>{7}}) {
+      for (std::optional<std::uint64_t> seed :
+           {std::optional<std::uint64_t>{}, std::optional<std::uint64_t>{7}}) {
         const Motion m = gmi::eval::reach_motion(s, turn, height, seed);
         const Eigen::MatrixX3d p = gmi::joint_positions(m, m.frames - 1);
         const Vec3 hand = p.row(joint_index("RightHand")).transpose();
@@ -225,9 +227,9 @@ TEST(ReachGenerator, JointPositionsAreContinuous) {
       for (int j = 0; j < m.joints(); ++j) {
         max_step = std::max(max_step, (position(p, f, j) - position(p, f - 1, j)).norm());
         if (f >= 2)
-          max_accel = std::max(max_accel, (position(p, f, j) - 2 * position(p, f - 1, j) +
-                                           position(p, f - 2, j))
-                                              .norm());
+          max_accel = std::max(
+              max_accel,
+              (position(p, f, j) - 2 * position(p, f - 1, j) + position(p, f - 2, j)).norm());
       }
   }
   EXPECT_LT(max_step, 9.0);
@@ -321,7 +323,8 @@ TEST(ReachLayouts, ScatteredSixteenCoversTheRange) {
     for (int i = 0; i < 16; ++i) {
       turns.insert(std::lround(c(i, 0) * 1000));
       for (int j = i + 1; j < 16; ++j)
-        nearest = std::min(nearest, std::hypot((c(i, 0) - c(j, 0)) / 220, (c(i, 1) - c(j, 1)) / 200));
+        nearest =
+            std::min(nearest, std::hypot((c(i, 0) - c(j, 0)) / 220, (c(i, 1) - c(j, 1)) / 200));
     }
     EXPECT_GT(nearest, 0.12) << seed;
     EXPECT_GT(turns.size(), 8u);
@@ -407,7 +410,8 @@ TEST(ReachControl, EndEffectorConventionOfTheManifest) {
   EXPECT_NEAR(angle_at(-50, 50), -45, 1e-9);
   EXPECT_NEAR(gmi::eval::end_effector_control(m, hand, 1).height, rest_hand.y(), 1e-9);
   // A frame-0 heading of +90 degrees makes the body's forward +X: a hand at +X is at 0.
-  for (int f = 0; f < 2; ++f) m.rotation(f, 0) = gmi::yaw_rotation(std::numbers::pi / 2, Vec3::UnitY());
+  for (int f = 0; f < 2; ++f)
+    m.rotation(f, 0) = gmi::yaw_rotation(std::numbers::pi / 2, Vec3::UnitY());
   const Vec3 h0 = gmi::joint_positions(m, 0).row(hand).transpose();
   m.translation(1, 0) = Vec3(0, 95, 0) + Vec3(60, 0, 0) - Vec3(h0.x(), 0, h0.z());
   EXPECT_NEAR(gmi::eval::end_effector_control(m, hand, 1).turn_deg, 0, 1e-9);

@@ -56,29 +56,29 @@ std::string_view to_string(ReachLayout layout);
 std::optional<ReachLayout> parse_reach_layout(std::string_view text);
 
 struct ReachSettings {
-  int samples = 16;                        // number of clips wanted, 1..1000 (grid may round it)
+  int samples = 16;  // number of clips wanted, 1..1000 (grid may round it)
   ReachLayout layout = ReachLayout::scattered;
-  std::uint64_t seed = 1;                  // layout (scattered, random) and per-clip noise seeds
-  bool noise = true;                       // false: every clip is its noise-free ground truth
-  double noise_scale = 1.0;                // multiplies every noise amplitude, >= 0 (default 1)
-  double radius = 40.0;                    // cm, horizontal distance of the targets from the root's
-                                           // start vertical axis, in [30, 45]
-  double turn_min = 0.0, turn_max = 220.0;        // deg, within [-60, 240], min < max
-  double height_min = 0.0, height_max = 200.0;    // cm, within [0, 200], min < max
-  double frame_time = 1.0 / 30.0;          // s per frame, in (0, 0.1]
-  int base_frames = 40;                    // move frames at zero distance, >= 10
-  double frames_per_cm = 0.35;             // extra move frames per cm of hand travel, >= 0
-  int hold_frames = 10;                    // frames held at the target after the move, >= 3
-  std::string name = "reach";              // family name: manifest "reach.toml", clips
-                                           // "reach_00.bvh" ...; letters, digits, '_' or '-'
+  std::uint64_t seed = 1;    // layout (scattered, random) and per-clip noise seeds
+  bool noise = true;         // false: every clip is its noise-free ground truth
+  double noise_scale = 1.0;  // multiplies every noise amplitude, >= 0 (default 1)
+  double radius = 40.0;      // cm, horizontal distance of the targets from the root's
+                             // start vertical axis, in [30, 45]
+  double turn_min = 0.0, turn_max = 220.0;      // deg, within [-60, 240], min < max
+  double height_min = 0.0, height_max = 200.0;  // cm, within [0, 200], min < max
+  double frame_time = 1.0 / 30.0;               // s per frame, in (0, 0.1]
+  int base_frames = 40;                         // move frames at zero distance, >= 10
+  double frames_per_cm = 0.35;                  // extra move frames per cm of hand travel, >= 0
+  int hold_frames = 10;                         // frames held at the target after the move, >= 3
+  std::string name = "reach";                   // family name: manifest "reach.toml", clips
+                                                // "reach_00.bvh" ...; letters, digits, '_' or '-'
   // Throws gmi::Error naming the first bad field, its value and the allowed range.
   void validate() const;
 };
 
 // The humanoid: 22 joints, Hips root with channels Xposition Yposition Zposition Zrotation
-// Xrotation Yrotation, every other joint Zrotation Xrotation Yrotation; End Sites on Head, hands and
-// toes. Rest pose: T-pose facing +Z, left side +X, head top at 170 cm, Hips at 95 cm. Shared: every
-// call returns the same object.
+// Xrotation Yrotation, every other joint Zrotation Xrotation Yrotation; End Sites on Head, hands
+// and toes. Rest pose: T-pose facing +Z, left side +X, head top at 170 cm, Hips at 95 cm. Shared:
+// every call returns the same object.
 std::shared_ptr<const Skeleton> reach_skeleton();
 
 // Target position (cm, world) of control (turn deg, height cm) for this radius.
@@ -114,14 +114,14 @@ Eigen::MatrixX2d reach_layout(const ReachSettings& settings);
 std::uint64_t reach_clip_seed(std::uint64_t family_seed, int index);
 
 struct ReachClip {
-  std::string name;                   // "reach_00"
-  std::filesystem::path file;         // absolute or as given: dir / "reach_00.bvh"
-  double turn_deg = 0, height = 0;    // requested control (the target)
+  std::string name;                 // "reach_00"
+  std::filesystem::path file;       // absolute or as given: dir / "reach_00.bvh"
+  double turn_deg = 0, height = 0;  // requested control (the target)
   int frames = 0;
   std::optional<std::uint64_t> noise_seed;
 };
 struct ReachFamily {
-  std::filesystem::path manifest;     // dir / "<name>.toml"
+  std::filesystem::path manifest;  // dir / "<name>.toml"
   std::vector<ReachClip> clips;
 };
 
