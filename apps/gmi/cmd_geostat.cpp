@@ -80,18 +80,19 @@ void add_common(CLI::App* cmd, Common& c) {
 
 // How the model is chosen: given theta, a fixed exponent, or leave-one-out over candidates.
 struct ModelChoice {
-  std::string model;       // "", "sph", "stable"
-  double p = -1;           // < 0: not given
+  std::string model;  // "", "sph", "stable"
+  double p = -1;      // < 0: not given
   bool auto_p = false;
   std::string candidates = "0,0.5,1,1.5,2";
-  std::string theta;       // "a,b,c" or empty
+  std::string theta;  // "a,b,c" or empty
 };
 
 void add_model_options(CLI::App* cmd, ModelChoice& m, bool with_theta) {
   cmd->add_option("--model", m.model, "Model family: sph (spherical) or stable")
       ->check(CLI::IsMember({"sph", "stable"}));
-  cmd->add_option("--p", m.p, "Exponent: 0 spherical, 0 < p <= 2 stable (default with --model "
-                              "stable: 1.5)")
+  cmd->add_option("--p", m.p,
+                  "Exponent: 0 spherical, 0 < p <= 2 stable (default with --model "
+                  "stable: 1.5)")
       ->check(CLI::Range(0.0, 2.0));
   cmd->add_flag("--auto-p", m.auto_p,
                 "Choose p by leave-one-out cross-validation (two-step, trend refitted per fold); "
@@ -99,9 +100,10 @@ void add_model_options(CLI::App* cmd, ModelChoice& m, bool with_theta) {
   cmd->add_option("--candidates", m.candidates, "Exponents tried by --auto-p")
       ->default_val("0,0.5,1,1.5,2");
   if (with_theta)
-    cmd->add_option("--theta", m.theta,
-                    "Use these theta0,theta1,theta2 (nugget, partial sill, range) instead of fitting; "
-                    "needs --model or --p");
+    cmd->add_option(
+        "--theta", m.theta,
+        "Use these theta0,theta1,theta2 (nugget, partial sill, range) instead of fitting; "
+        "needs --model or --p");
 }
 
 struct Chosen {
@@ -128,9 +130,11 @@ Chosen choose(const gg::PointData& data, const gg::EmpiricalVariogram& v, const 
   const bool fixed = !m.model.empty() || m.p >= 0;
   if (m.auto_p && fixed) fail("--auto-p", "cannot be combined with --model or --p");
   if (!m.theta.empty()) {
-    if (!fixed) fail("--theta", "needs the model family", "add --model sph or --model stable --p 1.5");
+    if (!fixed)
+      fail("--theta", "needs the model family", "add --model sph or --model stable --p 1.5");
     const auto t = parse_list(m.theta, "--theta");
-    if (t.size() != 3) fail("--theta", "expected 3 numbers theta0,theta1,theta2, got " + std::to_string(t.size()));
+    if (t.size() != 3)
+      fail("--theta", "expected 3 numbers theta0,theta1,theta2, got " + std::to_string(t.size()));
     out.fit.model = gg::VariogramModel::from_p(exponent_of(m), t[0], t[1], t[2]);
     out.fit.model.validate();
     out.fit.objective = gg::cressie_objective(v, out.fit.model);
@@ -166,7 +170,8 @@ json model_json(const gg::FitResult& f) {
 }
 
 std::string model_text(const gg::VariogramModel& m) {
-  return m.name() + " theta0=" + num(m.theta0) + " theta1=" + num(m.theta1) + " theta2=" + num(m.theta2);
+  return m.name() + " theta0=" + num(m.theta0) + " theta1=" + num(m.theta1) +
+         " theta2=" + num(m.theta2);
 }
 
 struct Prepared {
@@ -199,21 +204,26 @@ void run_variogram(const Common& c) {
     j["bins"] = json::array();
     for (std::size_t u = 0; u < v.count.size(); ++u) {
       const auto b = static_cast<Eigen::Index>(u);
-      j["bins"].push_back({{"u", u + 1}, {"lower", v.h_step * static_cast<double>(u)},
-                           {"upper", v.h_step * static_cast<double>(u + 1)}, {"center", v.center[b]},
-                           {"np", v.count[u]}, {"mean_dist", v.mean_distance[b]}, {"gamma", v.gamma[b]}});
+      j["bins"].push_back({{"u", u + 1},
+                           {"lower", v.h_step * static_cast<double>(u)},
+                           {"upper", v.h_step * static_cast<double>(u + 1)},
+                           {"center", v.center[b]},
+                           {"np", v.count[u]},
+                           {"mean_dist", v.mean_distance[b]},
+                           {"gamma", v.gamma[b]}});
     }
     std::cout << j.dump(2) << "\n";
     return;
   }
-  std::cout << "# n=" << p.data.points.rows() << " D=" << p.data.points.cols() << " h_max=" << num(v.h_max)
-            << " h_step=" << num(v.h_step) << " estimator=" << c.estimator << "\n";
+  std::cout << "# n=" << p.data.points.rows() << " D=" << p.data.points.cols()
+            << " h_max=" << num(v.h_max) << " h_step=" << num(v.h_step)
+            << " estimator=" << c.estimator << "\n";
   std::cout << "u,lower,upper,center,np,mean_dist,gamma\n";
   for (std::size_t u = 0; u < v.count.size(); ++u) {
     const auto b = static_cast<Eigen::Index>(u);
     std::cout << u + 1 << "," << num(v.h_step * static_cast<double>(u)) << ","
-              << num(v.h_step * static_cast<double>(u + 1)) << "," << num(v.center[b]) << "," << v.count[u]
-              << "," << (v.count[u] ? num(v.mean_distance[b]) : "NA") << ","
+              << num(v.h_step * static_cast<double>(u + 1)) << "," << num(v.center[b]) << ","
+              << v.count[u] << "," << (v.count[u] ? num(v.mean_distance[b]) : "NA") << ","
               << (v.count[u] ? num(v.gamma[b]) : "NA") << "\n";
   }
 }
@@ -225,7 +235,8 @@ void run_fit(const Common& c, const ModelChoice& m) {
   const auto box = gg::FitBox::for_variogram(p.variogram);
   if (c.json) {
     json j = model_json(ch.fit);
-    j["box"] = {{box.lower[0], box.upper[0]}, {box.lower[1], box.upper[1]}, {box.lower[2], box.upper[2]}};
+    j["box"] = {
+        {box.lower[0], box.upper[0]}, {box.lower[1], box.upper[1]}, {box.lower[2], box.upper[2]}};
     if (ch.selection) {
       j["candidates"] = json::array();
       for (std::size_t k = 0; k < ch.selection->fits.size(); ++k) {
@@ -242,10 +253,10 @@ void run_fit(const Common& c, const ModelChoice& m) {
     std::cout << "model,p,theta0,theta1,theta2,cressie_objective,loo_rmse_twostep_refit\n";
     for (std::size_t k = 0; k < ch.selection->fits.size(); ++k) {
       const auto& f = ch.selection->fits[k];
-      std::cout << f.model.name() << "," << num(f.model.exponent()) << "," << num(f.model.theta0) << ","
-                << num(f.model.theta1) << "," << num(f.model.theta2) << "," << num(f.objective) << ","
-                << num(ch.selection->loo[k].rmse) << (k == ch.selection->best ? "  <- selected" : "")
-                << "\n";
+      std::cout << f.model.name() << "," << num(f.model.exponent()) << "," << num(f.model.theta0)
+                << "," << num(f.model.theta1) << "," << num(f.model.theta2) << ","
+                << num(f.objective) << "," << num(ch.selection->loo[k].rmse)
+                << (k == ch.selection->best ? "  <- selected" : "") << "\n";
     }
   } else {
     std::cout << model_text(ch.fit.model) << " Q=" << num(ch.fit.objective) << "\n";
@@ -270,8 +281,8 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
   j["rcond"] = sys.rcond();
   j["queries"] = json::array();
   if (!c.json) {
-    std::cout << "# " << (universal ? "universal" : "two-step") << " kriging, " << model_text(ch.fit.model)
-              << ", rcond=" << num(sys.rcond()) << "\n";
+    std::cout << "# " << (universal ? "universal" : "two-step") << " kriging, "
+              << model_text(ch.fit.model) << ", rcond=" << num(sys.rcond()) << "\n";
     std::cout << "k";
     for (Eigen::Index a = 0; a < q.cols(); ++a) std::cout << ",c" << a + 1;
     std::cout << (universal ? "" : ",trend") << ",prediction,variance,reliability";
@@ -311,7 +322,8 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
     for (Eigen::Index a = 0; a < x.size(); ++a) std::cout << "," << num(x[a]);
     if (!universal) std::cout << "," << num(trend);
     std::cout << "," << num(pred) << "," << num(var) << "," << num(rho);
-    for (Eigen::Index a = 0; a < sys.drift_terms(); ++a) std::cout << "," << num(ws.multipliers()[a]);
+    for (Eigen::Index a = 0; a < sys.drift_terms(); ++a)
+      std::cout << "," << num(ws.multipliers()[a]);
     if (weights)
       for (Eigen::Index i = 0; i < sys.size(); ++i) std::cout << "," << num(ws.weights()[i]);
     std::cout << "\n";
@@ -324,7 +336,8 @@ void run_cv(const Common& c, const ModelChoice& m, const std::string& variant) {
   const Chosen ch = choose(p.data, p.variogram, m, c);
   warn(ch.fit);
   std::vector<std::pair<std::string, gg::LooVariant>> variants;
-  if (variant == "refit" || variant == "all") variants.push_back({"twostep_refit", gg::LooVariant::two_step_refit});
+  if (variant == "refit" || variant == "all")
+    variants.push_back({"twostep_refit", gg::LooVariant::two_step_refit});
   if (variant == "fixed" || variant == "all")
     variants.push_back({"twostep_fixedtrend", gg::LooVariant::two_step_fixed_trend});
   if (variant == "uk" || variant == "all") variants.push_back({"uk", gg::LooVariant::universal});
@@ -336,10 +349,13 @@ void run_cv(const Common& c, const ModelChoice& m, const std::string& variant) {
     j["model"] = model_json(ch.fit);
     for (std::size_t k = 0; k < variants.size(); ++k) {
       const auto& r = res[k];
-      j[variants[k].first] = {{"rmse", r.rmse},
-                              {"prediction", std::vector<double>(r.prediction.data(), r.prediction.data() + r.prediction.size())},
-                              {"error", std::vector<double>(r.error.data(), r.error.data() + r.error.size())},
-                              {"variance", std::vector<double>(r.variance.data(), r.variance.data() + r.variance.size())}};
+      j[variants[k].first] = {
+          {"rmse", r.rmse},
+          {"prediction",
+           std::vector<double>(r.prediction.data(), r.prediction.data() + r.prediction.size())},
+          {"error", std::vector<double>(r.error.data(), r.error.data() + r.error.size())},
+          {"variance",
+           std::vector<double>(r.variance.data(), r.variance.data() + r.variance.size())}};
     }
     std::cout << j.dump(2) << "\n";
     return;
@@ -348,11 +364,14 @@ void run_cv(const Common& c, const ModelChoice& m, const std::string& variant) {
   for (std::size_t k = 0; k < variants.size(); ++k)
     std::cout << "# rmse_" << variants[k].first << "=" << num(res[k].rmse) << "\n";
   std::cout << "i,observed";
-  for (const auto& [name, v] : variants) std::cout << "," << name << "_pred," << name << "_err," << name << "_var";
+  for (const auto& [name, v] : variants)
+    std::cout << "," << name << "_pred," << name << "_err," << name << "_var";
   std::cout << "\n";
   for (Eigen::Index i = 0; i < p.data.values.size(); ++i) {
     std::cout << i + 1 << "," << num(p.data.values[i]);
-    for (const auto& r : res) std::cout << "," << num(r.prediction[i]) << "," << num(r.error[i]) << "," << num(r.variance[i]);
+    for (const auto& r : res)
+      std::cout << "," << num(r.prediction[i]) << "," << num(r.error[i]) << ","
+                << num(r.variance[i]);
     std::cout << "\n";
   }
 }
@@ -360,11 +379,12 @@ void run_cv(const Common& c, const ModelChoice& m, const std::string& variant) {
 }  // namespace
 
 void register_geostat(CLI::App& app) {
-  auto* geo = app.add_subcommand(
-      "geostat",
-      "Geostatistics on scattered data in R^D (any D): variogram, model fit, kriging, cross-validation.\n"
-      "Input CSV: header c1,...,cD,value (any names), one row per point. The trend is a least-squares\n"
-      "hyperplane; the variogram is of its residuals.");
+  auto* geo = app.add_subcommand("geostat",
+                                 "Geostatistics on scattered data in R^D (any D): variogram, model "
+                                 "fit, kriging, cross-validation.\n"
+                                 "Input CSV: header c1,...,cD,value (any names), one row per "
+                                 "point. The trend is a least-squares\n"
+                                 "hyperplane; the variogram is of its residuals.");
   geo->require_subcommand(1);
 
   struct State {
@@ -375,17 +395,18 @@ void register_geostat(CLI::App& app) {
   };
   auto st = std::make_shared<State>();
 
-  auto* var = geo->add_subcommand("variogram",
-                                  "Experimental variogram of the trend residuals (gstat's upper-inclusive bins).\n"
-                                  "Example: gmi geostat variogram points.csv --json");
+  auto* var = geo->add_subcommand(
+      "variogram",
+      "Experimental variogram of the trend residuals (gstat's upper-inclusive bins).\n"
+      "Example: gmi geostat variogram points.csv --json");
   add_common(var, st->common);
   var->callback([st] { run_variogram(st->common); });
 
-  auto* fit = geo->add_subcommand(
-      "fit",
-      "Fit a variogram model by Cressie's weighted criterion; with --auto-p choose p by leave-one-out.\n"
-      "Example: gmi geostat fit points.csv --model stable --p 1.5\n"
-      "         gmi geostat fit points.csv --auto-p --json");
+  auto* fit = geo->add_subcommand("fit",
+                                  "Fit a variogram model by Cressie's weighted criterion; with "
+                                  "--auto-p choose p by leave-one-out.\n"
+                                  "Example: gmi geostat fit points.csv --model stable --p 1.5\n"
+                                  "         gmi geostat fit points.csv --auto-p --json");
   add_common(fit, st->common);
   add_model_options(fit, st->model, false);
   fit->callback([st] { run_fit(st->common, st->model); });
@@ -393,17 +414,23 @@ void register_geostat(CLI::App& app) {
   auto* krige = geo->add_subcommand(
       "krige",
       "Predict at query points: prediction, kriging variance, reliability (and weights).\n"
-      "Example: gmi geostat krige points.csv --query q.csv --model sph --theta 0,0.08,1.2 --weights");
+      "Example: gmi geostat krige points.csv --query q.csv --model sph --theta 0,0.08,1.2 "
+      "--weights");
   add_common(krige, st->common);
   add_model_options(krige, st->model, true);
-  krige->add_option("--query", st->query, "Query points: header c1,...,cD")->required()->check(CLI::ExistingFile);
-  krige->add_flag("--universal", st->universal, "Textbook universal kriging (drift in the system) instead of two-step");
+  krige->add_option("--query", st->query, "Query points: header c1,...,cD")
+      ->required()
+      ->check(CLI::ExistingFile);
+  krige->add_flag("--universal", st->universal,
+                  "Textbook universal kriging (drift in the system) instead of two-step");
   krige->add_flag("--weights", st->weights, "Also print the kriging weights");
-  krige->callback([st] { run_krige(st->common, st->model, st->query, st->universal, st->weights); });
+  krige->callback(
+      [st] { run_krige(st->common, st->model, st->query, st->universal, st->weights); });
 
   auto* cv = geo->add_subcommand(
       "cv",
-      "Leave-one-out cross-validation with theta fixed: two-step (trend refitted or fixed) and universal.\n"
+      "Leave-one-out cross-validation with theta fixed: two-step (trend refitted or fixed) and "
+      "universal.\n"
       "Example: gmi geostat cv points.csv --model stable --p 2 --variant refit");
   add_common(cv, st->common);
   add_model_options(cv, st->model, true);

@@ -90,7 +90,12 @@ void BM_DualCoefficients(benchmark::State& state) {  // alpha for M = 75 channel
     benchmark::DoNotOptimize(alpha.data());
   }
 }
-BENCHMARK(BM_DualCoefficients)->Arg(16)->Arg(69)->Arg(256)->Arg(1024)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DualCoefficients)
+    ->Arg(16)
+    ->Arg(69)
+    ->Arg(256)
+    ->Arg(1024)
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_PredictDual(benchmark::State& state) {  // one query, M = 75 channels, trend included
   const Data d = make(state.range(0), kM, 256);
@@ -145,7 +150,12 @@ void BM_VarianceAndReliability(benchmark::State& state) {  // one query: b, sigm
     benchmark::DoNotOptimize(rho);
   }
 }
-BENCHMARK(BM_VarianceAndReliability)->Arg(16)->Arg(69)->Arg(256)->Arg(1024)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_VarianceAndReliability)
+    ->Arg(16)
+    ->Arg(69)
+    ->Arg(256)
+    ->Arg(1024)
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_Batch10000(benchmark::State& state) {  // 10,000 queries, M = 75, dual form
   const Data d = make(state.range(0), kM, 10000);

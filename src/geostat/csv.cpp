@@ -18,7 +18,8 @@ std::vector<std::string> split(std::string_view line) {
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
-    std::string_view f = line.substr(start, comma == std::string_view::npos ? line.npos : comma - start);
+    std::string_view f =
+        line.substr(start, comma == std::string_view::npos ? line.npos : comma - start);
     while (!f.empty() && (f.front() == ' ' || f.front() == '\t')) f.remove_prefix(1);
     while (!f.empty() && (f.back() == ' ' || f.back() == '\t')) f.remove_suffix(1);
     if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = f.substr(1, f.size() - 2);
@@ -69,7 +70,8 @@ NumericTable parse_csv(const std::string& text, const std::string& source) {
       std::set<std::string> seen;
       for (std::size_t k = 0; k < fields.size(); ++k) {
         if (fields[k].empty())
-          fail(at(source, line_no), "empty column name in header (column " + std::to_string(k + 1) + ")");
+          fail(at(source, line_no),
+               "empty column name in header (column " + std::to_string(k + 1) + ")");
         if (!seen.insert(fields[k]).second)
           fail(at(source, line_no), "repeated column name '" + fields[k] + "' in header");
       }
@@ -78,15 +80,17 @@ NumericTable parse_csv(const std::string& text, const std::string& source) {
       continue;
     }
     if (fields.size() != t.names.size())
-      fail(at(source, line_no), "ragged row: " + std::to_string(fields.size()) + " fields, the header has " +
-                                    std::to_string(t.names.size()));
+      fail(at(source, line_no), "ragged row: " + std::to_string(fields.size()) +
+                                    " fields, the header has " + std::to_string(t.names.size()));
     std::vector<double> row(fields.size());
     for (std::size_t k = 0; k < fields.size(); ++k)
       if (!parse_number(fields[k], row[k]))
-        fail(at(source, line_no), "not a finite number in column '" + t.names[k] + "': '" + fields[k] + "'");
+        fail(at(source, line_no),
+             "not a finite number in column '" + t.names[k] + "': '" + fields[k] + "'");
     rows.push_back(std::move(row));
   }
-  if (!have_header) fail(source, "empty file: no header and no data", "expected a header line such as c1,c2,value");
+  if (!have_header)
+    fail(source, "empty file: no header and no data", "expected a header line such as c1,c2,value");
   if (rows.empty()) fail(source, "no data rows after the header");
   t.data.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(t.names.size()));
   for (std::size_t i = 0; i < rows.size(); ++i)
@@ -115,8 +119,9 @@ PointData read_points_csv(const std::filesystem::path& path) {
 Eigen::MatrixXd read_queries_csv(const std::filesystem::path& path, Eigen::Index expected_dim) {
   NumericTable t = read_csv(path);
   if (expected_dim > 0 && t.data.cols() != expected_dim)
-    fail(at(path.string(), 1), "wrong header: " + std::to_string(t.data.cols()) +
-                                   " columns, the points have D = " + std::to_string(expected_dim),
+    fail(at(path.string(), 1),
+         "wrong header: " + std::to_string(t.data.cols()) +
+             " columns, the points have D = " + std::to_string(expected_dim),
          "a query file has the coordinate columns c1..cD only, no value");
   return t.data;
 }

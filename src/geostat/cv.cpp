@@ -23,17 +23,16 @@ M without_row(const M& a, Eigen::Index skip) {
 }  // namespace
 
 LooResult leave_one_out(const Eigen::Ref<const Eigen::MatrixXd>& points,
-                        const Eigen::Ref<const Eigen::VectorXd>& values, const VariogramModel& model,
-                        LooVariant variant) {
+                        const Eigen::Ref<const Eigen::VectorXd>& values,
+                        const VariogramModel& model, LooVariant variant) {
   const Eigen::Index n = points.rows(), d = points.cols();
   if (values.size() != n)
-    fail("leave-one-out", "expected " + std::to_string(n) + " values, got " +
-                              std::to_string(values.size()));
-  if (variant != LooVariant::two_step_fixed_trend && n < d + 3)
     fail("leave-one-out",
-         "too few samples: each fold keeps N - 1 = " + std::to_string(n - 1) +
-             " points, a linear trend in " + std::to_string(d) + " dimensions needs " +
-             std::to_string(d + 2));
+         "expected " + std::to_string(n) + " values, got " + std::to_string(values.size()));
+  if (variant != LooVariant::two_step_fixed_trend && n < d + 3)
+    fail("leave-one-out", "too few samples: each fold keeps N - 1 = " + std::to_string(n - 1) +
+                              " points, a linear trend in " + std::to_string(d) +
+                              " dimensions needs " + std::to_string(d + 2));
   check_distinct(points, "leave-one-out");
   const Eigen::MatrixXd pts = points;
   const Eigen::MatrixXd vals = values;
@@ -94,7 +93,8 @@ LooResult leave_one_out(const Eigen::Ref<const Eigen::MatrixXd>& points,
 PSelection select_p(const Eigen::Ref<const Eigen::MatrixXd>& points,
                     const Eigen::Ref<const Eigen::VectorXd>& values,
                     const PSelectionSettings& settings) {
-  if (settings.candidates.empty()) fail("p selection: candidates", "the list of exponents is empty");
+  if (settings.candidates.empty())
+    fail("p selection: candidates", "the list of exponents is empty");
   for (double p : settings.candidates)
     if (!(p >= 0 && p <= 2))
       fail("p selection: candidates", "exponent " + std::to_string(p) + " outside [0, 2]",

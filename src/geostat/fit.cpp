@@ -26,8 +26,7 @@ FitBox FitBox::for_variogram(const EmpiricalVariogram& v) {
 void FitSettings::validate() const {
   if (max_iterations < 1)
     fail("fit settings: max_iterations", "must be >= 1, got " + std::to_string(max_iterations));
-  if (!(relative_tolerance >= 0))
-    fail("fit settings: relative_tolerance", "must be >= 0");
+  if (!(relative_tolerance >= 0)) fail("fit settings: relative_tolerance", "must be >= 0");
 }
 
 double cressie_objective(const EmpiricalVariogram& v, const VariogramModel& m) {
@@ -63,7 +62,8 @@ struct Problem {
     m.theta2 = x[2] * H;
     return m;
   }
-  // Residuals r (bins) and Jacobian J (bins x 3) at x; returns Q = |r|^2 (inf if a model value is 0).
+  // Residuals r (bins) and Jacobian J (bins x 3) at x; returns Q = |r|^2 (inf if a model value is
+  // 0).
   double eval(const Eigen::Vector3d& x, Eigen::VectorXd& r, Eigen::MatrixXd* J) const {
     const VariogramModel m = model(x);
     const Eigen::Index nb = static_cast<Eigen::Index>(h.size());
@@ -178,8 +178,8 @@ FitResult fit_variogram(const EmpiricalVariogram& v, ModelType type, double p,
     res.model.theta1 = 1;
     for (std::size_t u = 0; u < v.count.size(); ++u)
       if (v.count[u] > 0 && v.gamma[static_cast<Eigen::Index>(u)] > 0)
-        res.model.theta1 =
-            v.gamma[static_cast<Eigen::Index>(u)] * v.h_max / v.center[static_cast<Eigen::Index>(u)];
+        res.model.theta1 = v.gamma[static_cast<Eigen::Index>(u)] * v.h_max /
+                           v.center[static_cast<Eigen::Index>(u)];
     res.flat = gmax == 0;
     res.warning = "the experimental variogram has " + std::to_string(nonempty) +
                   " non-empty bin(s), fewer than 2: fell back to a linear variogram model";

@@ -110,8 +110,8 @@ void KrigingSystem::dual(const Eigen::Ref<const Eigen::MatrixXd>& values,
     fail("kriging dual", "wrong sizes: values " + std::to_string(values.rows()) + "x" +
                              std::to_string(values.cols()) + ", alpha " +
                              std::to_string(alpha.rows()) + "x" + std::to_string(alpha.cols()) +
-                             " (expected N x M and (N + P) x M with N = " +
-                             std::to_string(size()) + ", P = " + std::to_string(p_) + ")");
+                             " (expected N x M and (N + P) x M with N = " + std::to_string(size()) +
+                             ", P = " + std::to_string(p_) + ")");
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(size() + p_, values.cols());
   rhs.topRows(size()) = values;
   alpha = lu_.solve(rhs);
@@ -178,8 +178,8 @@ KrigingEstimate KrigingSystem::estimate(const Eigen::Ref<const Eigen::VectorXd>&
     fail("kriging", "query has " + std::to_string(query.size()) + " coordinates, expected " +
                         std::to_string(dim()));
   if (values.size() != size())
-    fail("kriging", "expected " + std::to_string(size()) + " values, got " +
-                        std::to_string(values.size()));
+    fail("kriging",
+         "expected " + std::to_string(size()) + " values, got " + std::to_string(values.size()));
   KrigingWorkspace ws(*this);
   Eigen::VectorXd g(size());
   gamma_star(query, g);

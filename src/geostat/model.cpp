@@ -33,9 +33,12 @@ VariogramModel VariogramModel::from_p(double p, double theta0, double theta1, do
 
 double VariogramModel::exponent() const {
   switch (type) {
-    case ModelType::spherical: return 0;
-    case ModelType::stable: return p;
-    case ModelType::linear: return -1;
+    case ModelType::spherical:
+      return 0;
+    case ModelType::stable:
+      return p;
+    case ModelType::linear:
+      return -1;
   }
   return 0;
 }
@@ -78,8 +81,10 @@ std::array<double, 3> VariogramModel::gradient(double h) const {
 
 std::string VariogramModel::name() const {
   switch (type) {
-    case ModelType::spherical: return "Sph";
-    case ModelType::linear: return "Lin";
+    case ModelType::spherical:
+      return "Sph";
+    case ModelType::linear:
+      return "Lin";
     case ModelType::stable: {
       std::ostringstream s;
       s << "Stb" << p;
@@ -91,7 +96,8 @@ std::string VariogramModel::name() const {
 
 void VariogramModel::validate() const {
   const char* where = "variogram model";
-  if (!std::isfinite(theta0) || !std::isfinite(theta1) || !std::isfinite(theta2) || !std::isfinite(p))
+  if (!std::isfinite(theta0) || !std::isfinite(theta1) || !std::isfinite(theta2) ||
+      !std::isfinite(p))
     fail(where, "non-finite parameter (theta0 " + std::to_string(theta0) + ", theta1 " +
                     std::to_string(theta1) + ", theta2 " + std::to_string(theta2) + ")");
   if (theta0 < 0) fail(where, "theta0 (nugget) must be >= 0, got " + std::to_string(theta0));

@@ -39,12 +39,12 @@ void TrendDesign::fit(const Eigen::Ref<const Eigen::MatrixXd>& values,
   if (values.rows() != size() || coefficients.rows() != dim() + 1 ||
       coefficients.cols() != values.cols() || residuals.rows() != size() ||
       residuals.cols() != values.cols())
-    fail("geostat trend", "wrong buffer sizes: values " + std::to_string(values.rows()) + "x" +
-                              std::to_string(values.cols()) + ", coefficients " +
-                              std::to_string(coefficients.rows()) + "x" +
-                              std::to_string(coefficients.cols()) + ", residuals " +
-                              std::to_string(residuals.rows()) + "x" +
-                              std::to_string(residuals.cols()) + " (expected N x M, (D+1) x M, N x M)");
+    fail("geostat trend",
+         "wrong buffer sizes: values " + std::to_string(values.rows()) + "x" +
+             std::to_string(values.cols()) + ", coefficients " +
+             std::to_string(coefficients.rows()) + "x" + std::to_string(coefficients.cols()) +
+             ", residuals " + std::to_string(residuals.rows()) + "x" +
+             std::to_string(residuals.cols()) + " (expected N x M, (D+1) x M, N x M)");
   coefficients = qr_.solve(values);
   residuals = values;
   residuals.noalias() -= design_ * coefficients;
@@ -57,7 +57,8 @@ Eigen::MatrixXd TrendDesign::residuals(const Eigen::Ref<const Eigen::MatrixXd>& 
 }
 
 void evaluate_trend(const Eigen::Ref<const Eigen::MatrixXd>& coefficients,
-                    const Eigen::Ref<const Eigen::VectorXd>& query, Eigen::Ref<Eigen::VectorXd> out) {
+                    const Eigen::Ref<const Eigen::VectorXd>& query,
+                    Eigen::Ref<Eigen::VectorXd> out) {
   const Eigen::Index d = coefficients.rows() - 1;
   out = coefficients.row(0).transpose();
   out.noalias() += coefficients.bottomRows(d).transpose() * query;

@@ -12,7 +12,9 @@ using ::testing::HasSubstr;
 
 namespace {
 
-std::string path(const std::string& name) { return gmi::test::fixture("geostat/" + name).string(); }
+std::string path(const std::string& name) {
+  return gmi::test::fixture("geostat/" + name).string();
+}
 
 template <class F>
 std::string error_of(F&& f) {
@@ -64,7 +66,8 @@ TEST(GeostatCsv, MissingHeader) {
 }
 
 TEST(GeostatCsv, EmptyFile) {
-  EXPECT_THAT(error_of([] { gg::read_points_csv(path("empty.csv")); }), HasSubstr("empty.csv: empty file"));
+  EXPECT_THAT(error_of([] { gg::read_points_csv(path("empty.csv")); }),
+              HasSubstr("empty.csv: empty file"));
 }
 
 TEST(GeostatCsv, HeaderOnly) {

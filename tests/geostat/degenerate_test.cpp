@@ -132,7 +132,8 @@ TEST(GeostatDegenerate, InvalidModelsNameTheField) {
   const Eigen::MatrixXd p = grid(3);
   auto bad = kModel;
   bad.theta0 = -1;
-  EXPECT_THAT(error_of([&] { gg::KrigingSystem(p, bad); }), HasSubstr("theta0 (nugget) must be >= 0"));
+  EXPECT_THAT(error_of([&] { gg::KrigingSystem(p, bad); }),
+              HasSubstr("theta0 (nugget) must be >= 0"));
   bad = kModel;
   bad.theta2 = 0;
   EXPECT_THAT(error_of([&] { bad.validate(); }), HasSubstr("theta2 (range) must be > 0"));

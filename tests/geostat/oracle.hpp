@@ -1,6 +1,6 @@
 #pragma once
-// Reading the gstat oracle (../shared/oracle/cases/<case>/): points, queries and the reference CSVs,
-// which mix text columns (model, method, note) with numbers printed by %.17g.
+// Reading the gstat oracle (../shared/oracle/cases/<case>/): points, queries and the reference
+// CSVs, which mix text columns (model, method, note) with numbers printed by %.17g.
 
 #include <Eigen/Core>
 #include <filesystem>

@@ -22,9 +22,9 @@ namespace {
 // |a - b| <= rel |b| + abs.
 ::testing::AssertionResult near(double a, double b, double rel, double abs = 0) {
   if (std::abs(a - b) <= rel * std::abs(b) + abs) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "got " << a << ", expected " << b << " (diff "
-                                       << std::abs(a - b) << ", relative "
-                                       << std::abs(a - b) / std::abs(b) << ")";
+  return ::testing::AssertionFailure()
+         << "got " << a << ", expected " << b << " (diff " << std::abs(a - b) << ", relative "
+         << std::abs(a - b) / std::abs(b) << ")";
 }
 
 // 1e-8 relative, with an absolute floor of 1e-8 times the column's scale for values near zero.
@@ -205,8 +205,8 @@ TEST(GeostatOracle, LeaveOneOutAllThreeVariants) {
                                            gg::LooVariant::two_step_refit);
       const auto fixed = gg::leave_one_out(c.points.points, c.points.values, f.model,
                                            gg::LooVariant::two_step_fixed_trend);
-      const auto uk = gg::leave_one_out(c.points.points, c.points.values, f.model,
-                                        gg::LooVariant::universal);
+      const auto uk =
+          gg::leave_one_out(c.points.points, c.points.values, f.model, gg::LooVariant::universal);
       ASSERT_EQ(ref.rows.size(), static_cast<std::size_t>(c.points.points.rows()));
       for (std::size_t i = 0; i < ref.rows.size(); ++i) {
         SCOPED_TRACE("sample " + std::to_string(i + 1));
@@ -254,7 +254,8 @@ TEST(GeostatOracle, ConditionNumbersAreOfTheOraclesOrder) {
         auto big = f.model;
         big.theta0 *= 1e7;
         big.theta1 *= 1e7;
-        EXPECT_NEAR(gg::KrigingSystem(c.points.points, big).rcond(), ok.rcond(), 1e-12 * ok.rcond());
+        EXPECT_NEAR(gg::KrigingSystem(c.points.points, big).rcond(), ok.rcond(),
+                    1e-12 * ok.rcond());
       }
     }
   }
@@ -267,6 +268,7 @@ TEST(GeostatOracle, SelectedExponentMatches) {
     const auto result = nlohmann::json::parse(js);
     const auto sel = gg::select_p(c.points.points, c.points.values);
     ASSERT_EQ(sel.fits.size(), 5u);
-    EXPECT_EQ(sel.best_fit().model.name(), result["selected_by_loo_twostep_refit"].get<std::string>());
+    EXPECT_EQ(sel.best_fit().model.name(),
+              result["selected_by_loo_twostep_refit"].get<std::string>());
   }
 }

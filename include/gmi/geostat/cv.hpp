@@ -28,22 +28,23 @@ struct LooResult {
 // points: N x D, one row per sample; values: N entries. theta fixed in every fold. Needs
 // N >= D + 3 for the refit variant and universal (each fold keeps N - 1 >= D + 2 points).
 LooResult leave_one_out(const Eigen::Ref<const Eigen::MatrixXd>& points,
-                        const Eigen::Ref<const Eigen::VectorXd>& values, const VariogramModel& model,
+                        const Eigen::Ref<const Eigen::VectorXd>& values,
+                        const VariogramModel& model,
                         LooVariant variant = LooVariant::two_step_refit);
 
 struct PSelectionSettings {
   std::vector<double> candidates = {0, 0.5, 1, 1.5, 2};  // exponents; 0 = spherical
   VariogramSettings variogram;
   FitSettings fit;
-  LooVariant variant = LooVariant::two_step_refit;       // criterion: smallest LOO SSE
+  LooVariant variant = LooVariant::two_step_refit;  // criterion: smallest LOO SSE
 };
 
 struct PSelection {
   std::vector<double> candidates;
-  std::vector<FitResult> fits;    // per candidate, fitted to the full-data residual variogram
-  std::vector<LooResult> loo;     // per candidate, with that fit's theta
-  std::size_t best = 0;           // index of the smallest SSE (the first on ties)
-  EmpiricalVariogram variogram;   // of the full-data trend residuals
+  std::vector<FitResult> fits;   // per candidate, fitted to the full-data residual variogram
+  std::vector<LooResult> loo;    // per candidate, with that fit's theta
+  std::size_t best = 0;          // index of the smallest SSE (the first on ties)
+  EmpiricalVariogram variogram;  // of the full-data trend residuals
   const FitResult& best_fit() const { return fits[best]; }
 };
 

@@ -23,7 +23,7 @@ struct FitBox {
 };
 
 struct FitSettings {
-  int max_iterations = 2000;       // per start, Levenberg-Marquardt iterations
+  int max_iterations = 2000;          // per start, Levenberg-Marquardt iterations
   double relative_tolerance = 1e-15;  // stop when Q improves by less than this, relatively
   // Throws gmi::Error naming the bad field.
   void validate() const;
@@ -31,9 +31,9 @@ struct FitSettings {
 
 struct FitResult {
   VariogramModel model;
-  double objective = 0;          // Q at model (0 for the flat and fallback cases)
-  int starts = 0;                // starts run
-  int iterations = 0;            // iterations of the winning start
+  double objective = 0;  // Q at model (0 for the flat and fallback cases)
+  int starts = 0;        // starts run
+  int iterations = 0;    // iterations of the winning start
   // Fewer than 2 non-empty bins: the model is linear (theta0 = 0, theta2 = h_max, theta1 from the
   // non-empty bin, or from all pairs when none) and `warning` says so.
   bool linear_fallback = false;
@@ -41,7 +41,7 @@ struct FitResult {
   // requested type with theta = (0, 1, h_max / 2) (any positive scale gives the same weights and
   // reliability; kriging of zero residuals adds zero).
   bool flat = false;
-  std::string warning;           // empty unless linear_fallback or flat
+  std::string warning;  // empty unless linear_fallback or flat
 };
 
 // Q(theta) as above (over non-empty bins; bins where the model is 0 give +infinity).

@@ -5,7 +5,8 @@
 //  - ordinary (the paper's two-step, default): the trend is removed first (TrendDesign) and the
 //    residuals are kriged with K = [[Gamma, 1], [1^T, 0]]; [b; lambda] = K^-1 [gamma*(c); 1];
 //    weights sum to 1; variance b . gamma* + lambda.
-//  - universal (textbook, gstat's krige with a linear drift): K = [[Gamma, F], [F^T, 0]], F = [1 C];
+//  - universal (textbook, gstat's krige with a linear drift): K = [[Gamma, F], [F^T, 0]], F = [1
+//  C];
 //    [b; mu] = K^-1 [gamma*(c); f(c)], f(c) = (1, c); the weights also reproduce the linear trend;
 //    the values are kriged directly (no trend removed); variance b . gamma* + mu . f(c).
 // Gamma_ij = gamma(||c_i - c_j||) (0 on the diagonal), gamma*(c)_i = gamma(||c_i - c||).
@@ -48,7 +49,9 @@ struct KrigingWorkspace {
   Eigen::VectorXd solution;  // [b; lambda or mu]
   // Views into solution after KrigingSystem::solve.
   Eigen::Ref<const Eigen::VectorXd> weights() const { return solution.head(n_); }
-  Eigen::Ref<const Eigen::VectorXd> multipliers() const { return solution.tail(solution.size() - n_); }
+  Eigen::Ref<const Eigen::VectorXd> multipliers() const {
+    return solution.tail(solution.size() - n_);
+  }
 
  private:
   friend class KrigingSystem;
@@ -57,9 +60,9 @@ struct KrigingWorkspace {
 
 // One query's full answer (allocating convenience; see KrigingSystem::estimate).
 struct KrigingEstimate {
-  double prediction = 0;    // kriged part only (ordinary: the residual; universal: the value)
-  double variance = 0;      // kriging variance sigma_E^2, may be ~ -1e-16 at samples
-  double reliability = 1;   // rho = 1 - min(1, max(0, variance) / (theta0 + theta1))
+  double prediction = 0;        // kriged part only (ordinary: the residual; universal: the value)
+  double variance = 0;          // kriging variance sigma_E^2, may be ~ -1e-16 at samples
+  double reliability = 1;       // rho = 1 - min(1, max(0, variance) / (theta0 + theta1))
   Eigen::VectorXd weights;      // b, N entries
   Eigen::VectorXd multipliers;  // lambda (1) or mu (D + 1)
 };
@@ -87,11 +90,13 @@ class KrigingSystem {
   double rcond() const { return rcond_; }
 
   // gamma*(c): query D entries, out N entries. No allocation.
-  void gamma_star(const Eigen::Ref<const Eigen::VectorXd>& query, Eigen::Ref<Eigen::VectorXd> out) const;
+  void gamma_star(const Eigen::Ref<const Eigen::VectorXd>& query,
+                  Eigen::Ref<Eigen::VectorXd> out) const;
 
   // Dual coefficients: values N x M (one column per channel) -> alpha (N + P) x M.
   Eigen::MatrixXd dual(const Eigen::Ref<const Eigen::MatrixXd>& values) const;
-  void dual(const Eigen::Ref<const Eigen::MatrixXd>& values, Eigen::Ref<Eigen::MatrixXd> alpha) const;
+  void dual(const Eigen::Ref<const Eigen::MatrixXd>& values,
+            Eigen::Ref<Eigen::MatrixXd> alpha) const;
 
   // out (M) = [gamma*; f(query)] . alpha, plus the trend m(query) when trend_coefficients
   // ((D + 1) x M, from TrendDesign::fit) is non-empty (ordinary form). gamma_star: N entries from
@@ -127,7 +132,8 @@ class KrigingSystem {
                      Eigen::Ref<Eigen::MatrixXd> out) const;
   // Batch variances and reliabilities: queries Q x D, variance and reliability Q entries.
   void variance_batch(const Eigen::Ref<const Eigen::MatrixXd>& queries,
-                      Eigen::Ref<Eigen::VectorXd> variance, Eigen::Ref<Eigen::VectorXd> reliability) const;
+                      Eigen::Ref<Eigen::VectorXd> variance,
+                      Eigen::Ref<Eigen::VectorXd> reliability) const;
 
  private:
   Eigen::MatrixXd points_;

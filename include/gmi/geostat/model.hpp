@@ -17,10 +17,10 @@ enum class ModelType { spherical, stable, linear };
 
 struct VariogramModel {
   ModelType type = ModelType::stable;
-  double p = 1.5;        // stable exponent, 0 < p <= 2 (ignored by spherical and linear)
-  double theta0 = 0;     // nugget, >= 0, same unit as the values squared
-  double theta1 = 1;     // partial sill, >= 0, same unit as the values squared
-  double theta2 = 1;     // range, > 0, same unit as the points
+  double p = 1.5;     // stable exponent, 0 < p <= 2 (ignored by spherical and linear)
+  double theta0 = 0;  // nugget, >= 0, same unit as the values squared
+  double theta1 = 1;  // partial sill, >= 0, same unit as the values squared
+  double theta2 = 1;  // range, > 0, same unit as the points
 
   // The model for the paper's exponent p: p == 0 gives spherical, 0 < p <= 2 stable.
   static VariogramModel from_p(double p, double theta0, double theta1, double theta2);

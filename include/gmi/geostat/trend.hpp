@@ -27,8 +27,8 @@ class TrendDesign {
 
   // Same, writing the coefficients ((D + 1) x M) and the residuals r = values - X * coefficients
   // (N x M) into caller-sized buffers.
-  void fit(const Eigen::Ref<const Eigen::MatrixXd>& values, Eigen::Ref<Eigen::MatrixXd> coefficients,
-           Eigen::Ref<Eigen::MatrixXd> residuals) const;
+  void fit(const Eigen::Ref<const Eigen::MatrixXd>& values,
+           Eigen::Ref<Eigen::MatrixXd> coefficients, Eigen::Ref<Eigen::MatrixXd> residuals) const;
 
   // Residuals only (N x M).
   Eigen::MatrixXd residuals(const Eigen::Ref<const Eigen::MatrixXd>& values) const;
@@ -41,6 +41,7 @@ class TrendDesign {
 // m(c) for M channels: coefficients (D + 1) x M as returned by TrendDesign::fit, query: D entries,
 // out: M entries. No allocation.
 void evaluate_trend(const Eigen::Ref<const Eigen::MatrixXd>& coefficients,
-                    const Eigen::Ref<const Eigen::VectorXd>& query, Eigen::Ref<Eigen::VectorXd> out);
+                    const Eigen::Ref<const Eigen::VectorXd>& query,
+                    Eigen::Ref<Eigen::VectorXd> out);
 
 }  // namespace gmi::geostat

@@ -27,14 +27,14 @@ struct VariogramSettings {
 // One experimental variogram. Vectors have one entry per bin (all N_I bins, empty ones included:
 // count 0, gamma and mean_distance 0).
 struct EmpiricalVariogram {
-  double h_max = 0;                  // largest pairwise distance of the points
-  double h_step = 0;                 // bin width h_max / (2 N_I)
-  Eigen::VectorXd center;            // (u - 1/2) h_step, u = 1..N_I: where the fit evaluates models
-  Eigen::VectorXd mean_distance;     // mean pair distance in the bin (0 when empty)
-  Eigen::VectorXd gamma;             // the estimate (0 when empty)
-  std::vector<std::int64_t> count;   // pairs in the bin, n_u
+  double h_max = 0;                 // largest pairwise distance of the points
+  double h_step = 0;                // bin width h_max / (2 N_I)
+  Eigen::VectorXd center;           // (u - 1/2) h_step, u = 1..N_I: where the fit evaluates models
+  Eigen::VectorXd mean_distance;    // mean pair distance in the bin (0 when empty)
+  Eigen::VectorXd gamma;            // the estimate (0 when empty)
+  std::vector<std::int64_t> count;  // pairs in the bin, n_u
   int nonempty_bins() const;
-  double max_gamma() const;          // over non-empty bins (0 if none)
+  double max_gamma() const;  // over non-empty bins (0 if none)
 };
 
 // Pair distances and bin assignment of a fixed point set, computed once; compute() then costs one
@@ -42,7 +42,8 @@ struct EmpiricalVariogram {
 class PairBinning {
  public:
   // points: N x D, one row per sample, N >= 2. Distances are Euclidean.
-  PairBinning(const Eigen::Ref<const Eigen::MatrixXd>& points, const VariogramSettings& settings = {});
+  PairBinning(const Eigen::Ref<const Eigen::MatrixXd>& points,
+              const VariogramSettings& settings = {});
 
   Eigen::Index size() const { return n_; }
   double h_max() const { return h_max_; }
@@ -63,9 +64,10 @@ class PairBinning {
   Eigen::Index n_ = 0;
   double h_max_ = 0, h_step_ = 0;
   VariogramSettings settings_;
-  std::vector<Pair> pairs_;              // binned pairs, sorted by bin
-  std::vector<std::size_t> bin_begin_;   // pairs_ of bin u (0-based) are [bin_begin_[u], bin_begin_[u+1])
-  Eigen::VectorXd mean_distance_;        // per bin
+  std::vector<Pair> pairs_;  // binned pairs, sorted by bin
+  std::vector<std::size_t>
+      bin_begin_;                  // pairs_ of bin u (0-based) are [bin_begin_[u], bin_begin_[u+1])
+  Eigen::VectorXd mean_distance_;  // per bin
   std::int64_t duplicate_pairs_ = 0;
 };
 
