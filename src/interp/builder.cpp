@@ -18,6 +18,8 @@ BuildSettings BuildSettings::from(const Manifest& manifest) {
   BuildSettings s;
   s.mode = manifest.mode;
   s.variogram = manifest.variogram;
+  s.root_kernel = manifest.root_per_element ? RootKernel::PerElement : RootKernel::Pose;
+  s.p_criterion = manifest.variogram.p_from_scalar ? PCriterion::Scalar : PCriterion::PoseChannels;
   return s;
 }
 
@@ -177,11 +179,45 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
         if (v > best) best = v, rep = t;
       }
     }
-    geostat::PSelectionSettings ps;
-    ps.candidates = settings.variogram.p_candidates;
-    ps.variogram = vs;
-    auto sel = geostat::select_p(u, subset_scalar(rep), ps);
-    m.p = sel.candidates[sel.best];
+    if (settings.p_criterion == PCriterion::Scalar) {
+      geostat::PSelectionSettings ps;
+      ps.candidates = settings.variogram.p_candidates;
+      ps.variogram = vs;
+      auto sel = geostat::select_p(u, subset_scalar(rep), ps);
+      m.p = sel.candidates[sel.best];
+    } else {
+      // Leave-one-out of what the kernel predicts: every rotation channel, blended with the
+      // kernel fitted to the pose-distance scalar's residuals at that frame (trend refitted per
+      // fold), summed over the representative frame and up to 16 frames spread over the motion
+      // (one frame alone is a noisy judge). The smallest summed squared error (radians^2) wins.
+      std::vector<int> judge{rep};
+      const int step = std::max(1, T / 16);
+      for (int t = step / 2; t < T; t += step)
+        if (t != rep) judge.push_back(t);
+      std::vector<double> sse(settings.variogram.p_candidates.size(), 0.0);
+      for (int t : judge) {
+        const Eigen::MatrixXd values = subset_values(t);
+        const geostat::EmpiricalVariogram ev = binning.compute(design.residuals(subset_scalar(t)));
+        for (std::size_t k = 0; k < sse.size(); ++k) {
+          try {
+            geostat::VariogramModel model =
+                geostat::fit_variogram(ev, settings.variogram.p_candidates[k]).model;
+            const double sill = model.sill();
+            if (sill > 0) model.theta0 /= sill, model.theta1 /= sill;
+            for (int c = 4; c < C - 1; ++c) {
+              if (values.col(c).cwiseAbs().maxCoeff() == 0) continue;
+              sse[k] += geostat::leave_one_out(u, values.col(c), model,
+                                               geostat::LooVariant::two_step_refit).sse;
+            }
+          } catch (const Error&) {
+            // A candidate whose folds are numerically singular is not chosen.
+            sse[k] = std::numeric_limits<double>::infinity();
+          }
+        }
+      }
+      const auto best = std::min_element(sse.begin(), sse.end()) - sse.begin();
+      m.p = settings.variogram.p_candidates[best];
+    }
   }
   report.p = m.p;
   Context cx{u, binning, m.p, report, progress};
@@ -222,22 +258,28 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
 
     switch (settings.mode) {
       case Mode::PerPose: {
-        for (int c = 0; c < 4; ++c)
-          fm.groups.push_back(kriging_group(cx, c, coefs.col(c), resid.col(c), values.col(c),
-                                            resid.col(c), settings.exact_tolerance));
+        // The pose kernel blends the rotations, and the root variables too unless the paper's
+        // per-element root is asked for; dA is always kriged per-element.
+        const bool root_on_pose = settings.root_kernel == RootKernel::Pose;
+        if (!root_on_pose)
+          for (int c = 0; c < 4; ++c)
+            fm.groups.push_back(kriging_group(cx, c, coefs.col(c), resid.col(c), values.col(c),
+                                              resid.col(c), settings.exact_tolerance));
+        const int first = root_on_pose ? 0 : 4;
+        const int count = root_on_pose ? C - 1 : R3;
         KernelGroup g;
         g.kind = KernelGroup::Kind::Kriging;
-        g.first_channel = 4;
-        g.channels = R3;
-        g.trend = coefs.middleCols(4, R3);
+        g.first_channel = first;
+        g.channels = count;
+        g.trend = coefs.middleCols(first, count);
         g.variogram = rel.model();
         g.sill = fm.reliability_sill;
-        if (residuals_zero(resid.middleCols(4, R3), values.middleCols(4, R3),
+        if (residuals_zero(resid.middleCols(first, count), values.middleCols(first, count),
                            settings.exact_tolerance)) {
           g.trend_exact = true;
-          g.alpha = Eigen::MatrixXd::Zero(N + 1, R3);
+          g.alpha = Eigen::MatrixXd::Zero(N + 1, count);
         } else {
-          g.alpha = rel.dual(resid.middleCols(4, R3));
+          g.alpha = rel.dual(resid.middleCols(first, count));
         }
         fm.groups.push_back(std::move(g));
         fm.groups.push_back(kriging_group(cx, C - 1, coefs.col(C - 1), resid.col(C - 1),

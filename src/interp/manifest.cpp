@@ -164,7 +164,8 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
     fail(at(r.file(), e.source().begin.line), std::string("not valid TOML: ") +
                                                   std::string(e.description()));
   }
-  r.only_keys(root, {"name", "up", "mode", "reference", "control", "alignment", "variogram", "clip"},
+  r.only_keys(root, {"name", "up", "mode", "root_kernel", "reference", "control", "alignment",
+                     "variogram", "clip"},
               "the manifest");
 
   m.name = r.string(root, "name").value_or(source.empty() ? "family" : source.stem().string());
@@ -179,6 +180,11 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
       fail(r.where(root, "mode"), "unknown mode \"" + *mode + "\"",
            "use \"per-pose\", \"per-element\" or \"rbf\"");
     m.mode = *parsed;
+  }
+  if (auto rk = r.string(root, "root_kernel")) {
+    if (*rk != "pose" && *rk != "per-element")
+      fail(r.where(root, "root_kernel"), "'root_kernel' must be \"pose\" or \"per-element\"");
+    m.root_per_element = *rk == "per-element";
   }
   m.reference = r.string(root, "reference").value_or("");
 
@@ -245,7 +251,7 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
   }
 
   if (const toml::table* vg = r.table(root, "variogram")) {
-    r.only_keys(*vg, {"bins", "p", "representative_frame"}, "[variogram]");
+    r.only_keys(*vg, {"bins", "p", "representative_frame", "p_criterion"}, "[variogram]");
     auto& v = m.variogram;
     v.bins = static_cast<int>(r.integer(*vg, "bins").value_or(v.bins));
     if (v.bins < 2) fail(r.where(*vg, "bins"), "'bins' must be >= 2");
@@ -263,6 +269,12 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
     }
     v.representative_frame =
         static_cast<int>(r.integer(*vg, "representative_frame").value_or(-1));
+    if (auto pc = r.string(*vg, "p_criterion")) {
+      if (*pc != "pose-channels" && *pc != "scalar")
+        fail(r.where(*vg, "p_criterion"),
+             "'p_criterion' must be \"pose-channels\" or \"scalar\"");
+      v.p_from_scalar = *pc == "scalar";
+    }
   }
 
   auto* clips_node = root.get("clip");

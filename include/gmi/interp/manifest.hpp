@@ -46,6 +46,8 @@ struct VariogramOptions {
   std::optional<double> p;          // nullopt = "auto" (leave-one-out among p_candidates)
   std::vector<double> p_candidates{0.0, 0.5, 1.0, 1.5, 2.0};
   int representative_frame = -1;    // frame used to choose p; -1 = largest residual variance
+  bool p_from_scalar = false;       // choose p by the pose-distance scalar's own LOO (METHOD.md 5
+                                    // literally) instead of the rotation channels' (default)
 };
 
 struct ManifestClip {
@@ -62,6 +64,7 @@ struct Manifest {
   std::string name;
   UpAxis up = UpAxis::Y;
   Mode mode = Mode::PerPose;
+  bool root_per_element = false;     // per-pose: krige root variables per-element (the paper's)
   std::string reference;             // "" = nearest the centroid
   std::vector<std::string> axes;
   std::vector<std::string> units;    // same size as axes ("" when not given)

@@ -1,0 +1,172 @@
+// Interpolator benchmarks (issue 5): per-frame synthesis for each mode and N in {16, 69, 256, 1024}
+// at dim(q) = 76 (a 24-joint skeleton: 4 root variables + 72 rotation channels, plus dA), build time
+// per frame at N = 69, and the floor kernel measured in the same run: N distance evaluations plus an
+// (N + 1) x 76 dense dot product, the least work any blend must do per frame.
+//
+// Data: random smooth values of the real sizes (no alignment is benchmarked here; bench/align does
+// that on real clips). Run: build/release/bench/interp/gmi_bench_interp
+
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <random>
+
+#include "gmi/interp/builder.hpp"
+#include "gmi/interp/synthesizer.hpp"
+
+namespace {
+
+constexpr int kJoints = 24;
+constexpr int kFrames = 8;  // aligned frames per model (per-frame costs do not depend on it)
+
+// A sample set of N samples in D = 2 with smooth random pose vectors (values vary with c and t).
+gmi::SampleSet random_samples(int n, int frames) {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(0, 1);
+  gmi::SampleSet s;
+  s.manifest.name = "bench";
+  s.manifest.axes = {"a", "b"};
+  s.manifest.units = {"", ""};
+  std::vector<gmi::SkeletonJoint> joints(kJoints);
+  for (int j = 0; j < kJoints; ++j) {
+    joints[j].name = "j" + std::to_string(j);
+    joints[j].parent = j - 1;
+    joints[j].offset = gmi::Vec3(0, j ? 5 : 0, 0);
+    joints[j].has_rotation = true;
+    joints[j].has_position = j == 0;
+  }
+  s.skeleton = std::make_shared<const gmi::Skeleton>(joints);
+  s.controls.resize(n, 2);
+  for (int i = 0; i < n; ++i) s.controls.row(i) << u(rng) * 200, u(rng) * 200;
+  s.scales = Eigen::Vector2d(60, 60);
+  for (int i = 0; i < n; ++i) s.names.push_back("s" + std::to_string(i));
+  s.reference = 0;
+  s.body_root = 0;
+  for (int j = 0; j < kJoints; ++j) s.rotation_joints.push_back(j);
+  s.clips.push_back(gmi::Motion::rest(s.skeleton, frames, 1.0 / 30));
+  const int C = s.channels();
+  Eigen::MatrixXd phase = Eigen::MatrixXd::Random(C, 3);
+  for (int t = 0; t < frames; ++t) {
+    Eigen::MatrixXd v(n, C);
+    Eigen::VectorXd d(n);
+    for (int i = 0; i < n; ++i) {
+      const double a = s.controls(i, 0) / 60, b = s.controls(i, 1) / 60;
+      for (int c = 0; c < C; ++c)
+        v(i, c) = 0.3 * std::sin(a * (1 + phase(c, 0)) + t * 0.1) * std::cos(b * (1 + phase(c, 1))) +
+                  0.05 * phase(c, 2) * a;
+      v(i, C - 1) = 1.0 + 0.1 * std::sin(a + b + t * 0.2);
+      d[i] = v.row(i).head(C - 1).squaredNorm();
+    }
+    s.values.push_back(v);
+    s.pose_scalar.push_back(d);
+  }
+  return s;
+}
+
+std::shared_ptr<gmi::Model> model_for(gmi::Mode mode, int n) {
+  static std::map<std::pair<int, int>, std::shared_ptr<gmi::Model>> cache;
+  auto key = std::make_pair(static_cast<int>(mode), n);
+  if (auto it = cache.find(key); it != cache.end()) return it->second;
+  gmi::SilentProgress quiet;
+  gmi::BuildSettings bs;
+  bs.mode = mode;
+  bs.variogram.p = 1.0;  // fixed: p selection is benchmarked with the build
+  auto m = gmi::build_model(random_samples(n, kFrames), bs, quiet);
+  cache[key] = m;
+  return m;
+}
+
+// One frame's pose vector (every channel), the runtime kernel of each mode.
+void BM_SynthFrame(benchmark::State& state, gmi::Mode mode) {
+  const int n = static_cast<int>(state.range(0));
+  gmi::Synthesizer syn(model_for(mode, n));
+  Eigen::VectorXd q(syn.model().channels());
+  syn.set_control(Eigen::Vector2d(77, 123));
+  int t = 0;
+  for (auto _ : state) {
+    syn.pose_vector(t, q);
+    benchmark::DoNotOptimize(q.data());
+    t = (t + 1) % kFrames;
+  }
+  state.counters["N"] = n;
+  state.counters["dim_q"] = syn.model().channels() - 1;
+  state.SetLabel(std::string(gmi::to_string(mode)));
+}
+
+// A whole motion: set_control (timing of every frame) and every output frame's pose, per frame.
+void BM_SynthMotionPerFrame(benchmark::State& state, gmi::Mode mode) {
+  const int n = static_cast<int>(state.range(0));
+  auto model = model_for(mode, n);
+  gmi::Synthesizer syn(model);
+  const int J = model->skeleton->size();
+  std::vector<gmi::Vec3> lt(J);
+  std::vector<gmi::Quat> lr(J);
+  long frames = 0;
+  for (auto _ : state) {
+    syn.set_control(Eigen::Vector2d(77, 123));
+    for (int s = 0; s < syn.output_frames(); ++s) syn.pose_at(s, lt.data(), lr.data());
+    benchmark::DoNotOptimize(lr.data());
+    frames += syn.output_frames();
+  }
+  state.counters["per_frame_us"] =
+      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate |
+                                                          benchmark::Counter::kInvert);
+  state.counters["N"] = n;
+  state.SetLabel(std::string(gmi::to_string(mode)));
+}
+
+// The floor: N distances in D = 2 and an (N + 1) x 76 dot product.
+void BM_FloorKernel(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int m = 76;
+  Eigen::MatrixXd pts = Eigen::MatrixXd::Random(n, 2);
+  Eigen::MatrixXd alpha = Eigen::MatrixXd::Random(n + 1, m);
+  Eigen::VectorXd k(n + 1), out(m);
+  Eigen::Vector2d c(0.3, -0.2);
+  for (auto _ : state) {
+    for (int i = 0; i < n; ++i) k[i] = (pts.row(i).transpose() - c).norm();
+    k[n] = 1;
+    out.noalias() = alpha.transpose() * k;
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["N"] = n;
+}
+
+void BM_BuildPerFrame(benchmark::State& state, gmi::Mode mode) {
+  const int n = static_cast<int>(state.range(0));
+  gmi::SampleSet s = random_samples(n, kFrames);
+  gmi::SilentProgress quiet;
+  gmi::BuildSettings bs;
+  bs.mode = mode;
+  bs.variogram.p = 1.0;
+  for (auto _ : state) benchmark::DoNotOptimize(gmi::build_model(s, bs, quiet));
+  state.counters["per_frame_ms"] = benchmark::Counter(
+      static_cast<double>(kFrames) * 1000, benchmark::Counter::kIsIterationInvariantRate |
+                                               benchmark::Counter::kInvert);
+  state.SetLabel(std::string(gmi::to_string(mode)) + ", p fixed");
+}
+
+void BM_BuildPerFrameAutoP(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  gmi::SampleSet s = random_samples(n, kFrames);
+  gmi::SilentProgress quiet;
+  gmi::BuildSettings bs;
+  for (auto _ : state) benchmark::DoNotOptimize(gmi::build_model(s, bs, quiet));
+  state.counters["per_frame_ms"] = benchmark::Counter(
+      static_cast<double>(kFrames) * 1000, benchmark::Counter::kIsIterationInvariantRate |
+                                               benchmark::Counter::kInvert);
+  state.SetLabel("per-pose, p by leave-one-out");
+}
+
+}  // namespace
+
+BENCHMARK(BM_FloorKernel)->Arg(16)->Arg(69)->Arg(256)->Arg(1024);
+BENCHMARK_CAPTURE(BM_SynthFrame, per_pose, gmi::Mode::PerPose)->Arg(16)->Arg(69)->Arg(256)->Arg(1024);
+BENCHMARK_CAPTURE(BM_SynthFrame, rbf, gmi::Mode::Rbf)->Arg(16)->Arg(69)->Arg(256)->Arg(1024);
+BENCHMARK_CAPTURE(BM_SynthFrame, per_element, gmi::Mode::PerElement)->Arg(16)->Arg(69)->Arg(256);
+BENCHMARK_CAPTURE(BM_SynthMotionPerFrame, per_pose, gmi::Mode::PerPose)->Arg(16)->Arg(69);
+BENCHMARK_CAPTURE(BM_SynthMotionPerFrame, rbf, gmi::Mode::Rbf)->Arg(16)->Arg(69);
+BENCHMARK_CAPTURE(BM_BuildPerFrame, per_pose, gmi::Mode::PerPose)->Arg(69)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BuildPerFrame, rbf, gmi::Mode::Rbf)->Arg(69)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BuildPerFrameAutoP)->Arg(69)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
