@@ -34,8 +34,8 @@ int travelling_joint(const Eigen::MatrixXd& positions, int joints) {
 struct Summary {
   Eigen::Vector3d box_min{0, 0, 0}, box_max{0, 0, 0};
   int travel_joint = 0;
-  double floor_path = 0;                 // path length projected on the floor, file units
-  Eigen::Vector3d displacement{0, 0, 0}; // last frame minus first frame, file units
+  double floor_path = 0;                  // path length projected on the floor, file units
+  Eigen::Vector3d displacement{0, 0, 0};  // last frame minus first frame, file units
 };
 
 Summary summarize(const Motion& m) {
@@ -53,11 +53,14 @@ Summary summarize(const Motion& m) {
   s.travel_joint = travelling_joint(p, n);
   const Vec3 up = up_vector(m.skeleton->up());
   for (int f = 1; f < m.frames; ++f) {
-    Vec3 d = (p.block<1, 3>(f, 3 * s.travel_joint) - p.block<1, 3>(f - 1, 3 * s.travel_joint)).transpose();
+    Vec3 d = (p.block<1, 3>(f, 3 * s.travel_joint) - p.block<1, 3>(f - 1, 3 * s.travel_joint))
+                 .transpose();
     d -= d.dot(up) * up;
     s.floor_path += d.norm();
   }
-  s.displacement = (p.block<1, 3>(m.frames - 1, 3 * s.travel_joint) - p.block<1, 3>(0, 3 * s.travel_joint)).transpose();
+  s.displacement =
+      (p.block<1, 3>(m.frames - 1, 3 * s.travel_joint) - p.block<1, 3>(0, 3 * s.travel_joint))
+          .transpose();
   return s;
 }
 
@@ -77,9 +80,13 @@ std::string fmt(double v, int digits = 6) {
   return s.str();
 }
 
-std::string fmt3(const Eigen::Vector3d& v) { return "(" + fmt(v[0]) + ", " + fmt(v[1]) + ", " + fmt(v[2]) + ")"; }
+std::string fmt3(const Eigen::Vector3d& v) {
+  return "(" + fmt(v[0]) + ", " + fmt(v[1]) + ", " + fmt(v[2]) + ")";
+}
 
-json vec_json(const Eigen::Vector3d& v) { return json::array({v[0], v[1], v[2]}); }
+json vec_json(const Eigen::Vector3d& v) {
+  return json::array({v[0], v[1], v[2]});
+}
 
 void run_info(const std::string& file, bool as_json, const std::string& up_text) {
   const UpAxis up = up_text == "Z" ? UpAxis::Z : UpAxis::Y;
@@ -111,10 +118,12 @@ void run_info(const std::string& file, bool as_json, const std::string& up_text)
                         {"floor_distance", floor_disp.norm()}};
     json joints = json::array();
     for (const auto& bj : doc.joints) {
-      json jj{{"name", bj.name},
-              {"parent", bj.parent < 0 ? json(nullptr) : json(doc.joints[static_cast<std::size_t>(bj.parent)].name)},
-              {"offset", vec_json(bj.offset)},
-              {"channels", json::array()}};
+      json jj{
+          {"name", bj.name},
+          {"parent", bj.parent < 0 ? json(nullptr)
+                                   : json(doc.joints[static_cast<std::size_t>(bj.parent)].name)},
+          {"offset", vec_json(bj.offset)},
+          {"channels", json::array()}};
       for (auto c : bj.channels) jj["channels"].push_back(std::string(bvh::to_string(c)));
       if (bj.has_end_site) jj["end_site"] = vec_json(bj.end_site);
       joints.push_back(std::move(jj));
@@ -125,10 +134,11 @@ void run_info(const std::string& file, bool as_json, const std::string& up_text)
   }
 
   std::cout << "file:        " << file << "\n"
-            << "joints:      " << doc.joints.size() << " (+ " << end_sites << " end sites), " << doc.channel_count()
-            << " channels\n"
-            << "frames:      " << doc.frame_count() << " at " << fmt(1.0 / doc.frame_time) << " fps (frame time "
-            << fmt(doc.frame_time) << " s), duration " << fmt(duration, 5) << " s\n"
+            << "joints:      " << doc.joints.size() << " (+ " << end_sites << " end sites), "
+            << doc.channel_count() << " channels\n"
+            << "frames:      " << doc.frame_count() << " at " << fmt(1.0 / doc.frame_time)
+            << " fps (frame time " << fmt(doc.frame_time) << " s), duration " << fmt(duration, 5)
+            << " s\n"
             << "bounding box of all joints over all frames (file units, up " << up_text << "):\n"
             << "             min " << fmt3(s.box_min) << "  max " << fmt3(s.box_max) << "  size "
             << fmt3(s.box_max - s.box_min) << "\n"
@@ -155,7 +165,8 @@ std::pair<int, int> parse_range(const std::string& text) {
     int v = 0;
     const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
     if (r.ec != std::errc() || r.ptr != s.data() + s.size() || v < 0)
-      throw CLI::ValidationError("--frames", "'" + text + "' is not A:B with whole numbers A, B >= 0");
+      throw CLI::ValidationError("--frames",
+                                 "'" + text + "' is not A:B with whole numbers A, B >= 0");
     return v;
   };
   if (colon == std::string::npos)
@@ -178,8 +189,9 @@ void run_convert(const ConvertArgs& a) {
     auto [first, last] = parse_range(a.frames);
     if (last < 0) last = m.frames;
     if (first >= last || last > m.frames)
-      fail(a.in, "--frames " + a.frames + " selects [" + std::to_string(first) + ", " + std::to_string(last) +
-                     ") but the file has " + std::to_string(m.frames) + " frames",
+      fail(a.in,
+           "--frames " + a.frames + " selects [" + std::to_string(first) + ", " +
+               std::to_string(last) + ") but the file has " + std::to_string(m.frames) + " frames",
            "0 <= A < B <= " + std::to_string(m.frames) + ", B exclusive");
     m = slice(m, first, last);
   }
@@ -195,8 +207,10 @@ void run_convert(const ConvertArgs& a) {
 
 void register_info_convert(CLI::App& app) {
   {
-    auto* cmd = app.add_subcommand("info", "Describe a BVH file: joint tree, channels, frames, frame rate, duration,\n"
-                                           "bounding box of the motion and how far the root travels.");
+    auto* cmd = app.add_subcommand(
+        "info",
+        "Describe a BVH file: joint tree, channels, frames, frame rate, duration,\n"
+        "bounding box of the motion and how far the root travels.");
     auto file = std::make_shared<std::string>();
     auto as_json = std::make_shared<bool>(false);
     auto up = std::make_shared<std::string>("Y");
@@ -212,16 +226,20 @@ void register_info_convert(CLI::App& app) {
     cmd->callback([file, as_json, up] { run_info(*file, *as_json, *up); });
   }
   {
-    auto* cmd = app.add_subcommand("convert", "Rewrite a BVH file, optionally in another Euler rotation order, at another\n"
-                                              "frame rate (rotations slerped, positions interpolated linearly) and/or\n"
-                                              "for a range of frames. The output is written atomically.");
+    auto* cmd = app.add_subcommand(
+        "convert",
+        "Rewrite a BVH file, optionally in another Euler rotation order, at another\n"
+        "frame rate (rotations slerped, positions interpolated linearly) and/or\n"
+        "for a range of frames. The output is written atomically.");
     auto a = std::make_shared<ConvertArgs>();
     cmd->add_option("input", a->in, "BVH file to read")->required();
     cmd->add_option("output", a->out, "BVH file to write (replaced atomically)")->required();
-    cmd->add_option("--rotation-order", a->rotation_order,
-                    "Euler order of every rotated joint in the output (default: the input's own, per joint)")
+    cmd->add_option(
+           "--rotation-order", a->rotation_order,
+           "Euler order of every rotated joint in the output (default: the input's own, per joint)")
         ->check(CLI::IsMember({"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"}));
-    cmd->add_option("--fps", a->fps, "Output frame rate in frames per second (default: the input's)")
+    cmd->add_option("--fps", a->fps,
+                    "Output frame rate in frames per second (default: the input's)")
         ->check(CLI::Validator(
             [](std::string& v) {
               double x = 0;
@@ -231,9 +249,10 @@ void register_info_convert(CLI::App& app) {
               return "expected a positive number of frames per second, got '" + v + "'";
             },
             "FPS>0"));
-    cmd->add_option("--frames", a->frames,
-                    "Frames A:B of the input to keep, 0-based, B exclusive; A: or :B for open ends.\n"
-                    "Applied before --fps.");
+    cmd->add_option(
+        "--frames", a->frames,
+        "Frames A:B of the input to keep, 0-based, B exclusive; A: or :B for open ends.\n"
+        "Applied before --fps.");
     cmd->add_option("--precision", a->precision, "Significant digits of every number written")
         ->check(CLI::Range(1, 17))
         ->capture_default_str();

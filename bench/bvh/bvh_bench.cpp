@@ -54,7 +54,8 @@ void BM_BvhParseLargest(benchmark::State& state) {
     gmi::bvh::Document doc = gmi::bvh::parse(text, name);
     benchmark::DoNotOptimize(doc.frames.data());
   }
-  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(text.size()));
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) *
+                          static_cast<int64_t>(text.size()));
   state.SetLabel(name + " (" + std::to_string(text.size() / 1024) + " KiB)");
 }
 BENCHMARK(BM_BvhParseLargest)->Unit(benchmark::kMillisecond);
@@ -116,8 +117,12 @@ void fk_per_frame(benchmark::State& state, const char* rel) {
   state.counters["joints"] = m.joints();
   state.SetLabel(std::string(rel) + ", items = frames");
 }
-void BM_FkPerFrameBandai(benchmark::State& state) { fk_per_frame(state, kBandai); }
-void BM_FkPerFrameCmu(benchmark::State& state) { fk_per_frame(state, kCmu); }
+void BM_FkPerFrameBandai(benchmark::State& state) {
+  fk_per_frame(state, kBandai);
+}
+void BM_FkPerFrameCmu(benchmark::State& state) {
+  fk_per_frame(state, kCmu);
+}
 BENCHMARK(BM_FkPerFrameBandai);
 BENCHMARK(BM_FkPerFrameCmu);
 
@@ -137,8 +142,12 @@ void joint_positions_clip(benchmark::State& state, const char* rel) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * m.frames);
   state.SetLabel(std::string(rel) + ", items = frames");
 }
-void BM_JointPositionsClipBandai(benchmark::State& state) { joint_positions_clip(state, kBandai); }
-void BM_JointPositionsClipCmu(benchmark::State& state) { joint_positions_clip(state, kCmu); }
+void BM_JointPositionsClipBandai(benchmark::State& state) {
+  joint_positions_clip(state, kBandai);
+}
+void BM_JointPositionsClipCmu(benchmark::State& state) {
+  joint_positions_clip(state, kCmu);
+}
 BENCHMARK(BM_JointPositionsClipBandai)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_JointPositionsClipCmu)->Unit(benchmark::kMicrosecond);
 

@@ -5,8 +5,8 @@
 namespace gmi::bvh {
 
 std::string_view to_string(ChannelType c) {
-  static constexpr std::array<std::string_view, 6> names = {
-      "Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
+  static constexpr std::array<std::string_view, 6> names = {"Xposition", "Yposition", "Zposition",
+                                                            "Xrotation", "Yrotation", "Zrotation"};
   return names[static_cast<int>(c)];
 }
 
@@ -26,8 +26,12 @@ std::optional<ChannelType> parse_channel(std::string_view text) {
   return std::nullopt;
 }
 
-bool is_position(ChannelType c) { return static_cast<int>(c) < 3; }
-int channel_axis(ChannelType c) { return static_cast<int>(c) % 3; }
+bool is_position(ChannelType c) {
+  return static_cast<int>(c) < 3;
+}
+int channel_axis(ChannelType c) {
+  return static_cast<int>(c) % 3;
+}
 
 int Document::channel_count() const {
   int n = 0;

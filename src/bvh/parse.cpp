@@ -16,7 +16,9 @@ namespace {
 
 constexpr int kMaxDepth = 1000;  // deeper nesting is rejected instead of overflowing the stack
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
 
 std::string quoted(std::string_view s) {
   constexpr std::size_t kMax = 40;  // longer tokens are cut, so one bad line cannot flood a message
@@ -151,7 +153,8 @@ class Parser {
     doc.joints.emplace_back();
     doc.joints[index].name = std::string(name);
     doc.joints[index].parent = parent;
-    const std::string ctx = "in joint " + quoted(name) + " (line " + std::to_string(open_line) + ")";
+    const std::string ctx =
+        "in joint " + quoted(name) + " (line " + std::to_string(open_line) + ")";
     if (!brace_on_line) expect("{", "after the joint name " + ctx);
 
     bool have_offset = false, have_channels = false;
@@ -235,13 +238,15 @@ class Parser {
     }
 
     const Token frames_kw = token();
-    if (frames_kw.text != "Frames:") error(frames_kw.line, found(frames_kw) + " after MOTION", "'Frames: N'");
+    if (frames_kw.text != "Frames:")
+      error(frames_kw.line, found(frames_kw) + " after MOTION", "'Frames: N'");
     const Token n = token();
     long long declared = -1;
     const auto r = std::from_chars(n.text.data(), n.text.data() + n.text.size(), declared);
     if (n.text.empty() || r.ec != std::errc() || r.ptr != n.text.data() + n.text.size() ||
         declared < 0 || declared > 100'000'000)
-      error(n.line, found(n) + " as the frame count", "a whole number from 0 to 100000000 after 'Frames:'");
+      error(n.line, found(n) + " as the frame count",
+            "a whole number from 0 to 100000000 after 'Frames:'");
     const long frames_line = n.line;
 
     const Token frame_kw = token();
@@ -250,15 +255,18 @@ class Parser {
       error(frame_kw.line, found(frame_kw) + " after the frame count", "'Frame Time: seconds'");
     const Token t = token();
     doc.frame_time = number(t, "seconds per frame after 'Frame Time:'");
-    if (!(doc.frame_time > 0)) error(t.line, "frame time " + quoted(t.text), "a positive number of seconds");
+    if (!(doc.frame_time > 0))
+      error(t.line, "frame time " + quoted(t.text), "a positive number of seconds");
     const std::string_view tail = rest_of_line();
-    if (!tail.empty()) error(t.line, "found " + quoted(tail) + " after the frame time", "end of line");
+    if (!tail.empty())
+      error(t.line, "found " + quoted(tail) + " after the frame time", "end of line");
 
     // No row can be shorter than 2 bytes per channel, which bounds the rows a file can hold even
     // when 'Frames:' lies.
     const std::size_t remaining = text_.size() - pos_;
     long long rows = declared;
-    if (channels > 0) rows = std::min<long long>(declared, static_cast<long long>(remaining / (2 * channels)) + 1);
+    if (channels > 0)
+      rows = std::min<long long>(declared, static_cast<long long>(remaining / (2 * channels)) + 1);
     doc.frames.resize(static_cast<Eigen::Index>(rows), channels);
 
     long long frame = 0;
@@ -269,14 +277,16 @@ class Parser {
       ++line_;
     }
     while (p < end) {
-      const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+      const char* eol =
+          static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
       if (!eol) eol = end;
       const long line = line_;
       while (p < eol && is_space(*p)) ++p;
       if (p < eol) {
         if (frame >= declared)
-          error(line, "frame line " + std::to_string(frame + 1) + " but 'Frames: " +
-                          std::to_string(declared) + "' (line " + std::to_string(frames_line) + ")",
+          error(line,
+                "frame line " + std::to_string(frame + 1) + " but 'Frames: " +
+                    std::to_string(declared) + "' (line " + std::to_string(frames_line) + ")",
                 "exactly " + std::to_string(declared) + " frame lines");
         double* row = doc.frames.data() + frame * channels;
         int col = 0;
@@ -284,25 +294,29 @@ class Parser {
           const char* b = p;
           while (p < eol && !is_space(*p)) ++p;
           if (col >= channels) {
-            error(line, "frame " + std::to_string(frame) + " has " + std::to_string(count_numbers(b, eol) + col) +
-                            " numbers",
+            error(line,
+                  "frame " + std::to_string(frame) + " has " +
+                      std::to_string(count_numbers(b, eol) + col) + " numbers",
                   std::to_string(channels) + " (one per channel)");
           }
           double v;
           if (!parse_double(b, p, v))
-            error(line, "found " + quoted(std::string_view(b, static_cast<std::size_t>(p - b))) + " in frame " +
-                            std::to_string(frame) + ", channel " + channel_name(doc, col),
+            error(line,
+                  "found " + quoted(std::string_view(b, static_cast<std::size_t>(p - b))) +
+                      " in frame " + std::to_string(frame) + ", channel " + channel_name(doc, col),
                   "a number");
           if (!std::isfinite(v))
-            error(line, "found " + quoted(std::string_view(b, static_cast<std::size_t>(p - b))) + " in frame " +
-                            std::to_string(frame) + ", channel " + channel_name(doc, col),
+            error(line,
+                  "found " + quoted(std::string_view(b, static_cast<std::size_t>(p - b))) +
+                      " in frame " + std::to_string(frame) + ", channel " + channel_name(doc, col),
                   "a finite number, not NaN or inf");
           row[col++] = v;
           while (p < eol && is_space(*p)) ++p;
         }
         if (col < channels)
-          error(line, "frame " + std::to_string(frame) + " has " + std::to_string(col) + " numbers" +
-                          (eol == end ? " (file truncated?)" : ""),
+          error(line,
+                "frame " + std::to_string(frame) + " has " + std::to_string(col) + " numbers" +
+                    (eol == end ? " (file truncated?)" : ""),
                 std::to_string(channels) + " (one per channel)");
         ++frame;
       }
@@ -313,8 +327,9 @@ class Parser {
       }
     }
     if (frame != declared)
-      error(frames_line, "'Frames: " + std::to_string(declared) + "' but the file has " +
-                             std::to_string(frame) + " frame lines (file truncated?)",
+      error(frames_line,
+            "'Frames: " + std::to_string(declared) + "' but the file has " + std::to_string(frame) +
+                " frame lines (file truncated?)",
             "the frame count to match the data");
   }
 

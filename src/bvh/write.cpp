@@ -83,32 +83,42 @@ struct Writer {
 
 std::string write(const Document& doc, const WriteOptions& options) {
   if (options.precision < 1 || options.precision > 17)
-    fail("bvh write", "precision " + std::to_string(options.precision), "1 to 17 significant digits");
+    fail("bvh write", "precision " + std::to_string(options.precision),
+         "1 to 17 significant digits");
   if (doc.joints.empty()) fail("bvh write", "document has no joints");
   const int n = static_cast<int>(doc.joints.size());
   if (doc.frames.cols() != doc.channel_count())
-    fail("bvh write", "frame table has " + std::to_string(doc.frames.cols()) + " columns but the joints have " +
-                          std::to_string(doc.channel_count()) + " channels");
-  Writer w{doc, options.precision, std::vector<std::vector<int>>(static_cast<std::size_t>(n)), {}, {}};
+    fail("bvh write", "frame table has " + std::to_string(doc.frames.cols()) +
+                          " columns but the joints have " + std::to_string(doc.channel_count()) +
+                          " channels");
+  Writer w{
+      doc, options.precision, std::vector<std::vector<int>>(static_cast<std::size_t>(n)), {}, {}};
   int root = -1;
   for (int j = 0; j < n; ++j) {
     const Joint& jt = doc.joints[static_cast<std::size_t>(j)];
     if (jt.parent < 0) {
-      if (root >= 0) fail("bvh write", "joints '" + doc.joints[static_cast<std::size_t>(root)].name + "' and '" + jt.name + "' are both roots", "one ROOT");
+      if (root >= 0)
+        fail("bvh write",
+             "joints '" + doc.joints[static_cast<std::size_t>(root)].name + "' and '" + jt.name +
+                 "' are both roots",
+             "one ROOT");
       root = j;
     } else if (jt.parent >= j) {
-      fail("bvh write", "joint '" + jt.name + "' comes before its parent", "parents before children");
+      fail("bvh write", "joint '" + jt.name + "' comes before its parent",
+           "parents before children");
     } else {
       w.children[static_cast<std::size_t>(jt.parent)].push_back(j);
     }
-    if (jt.first_channel < 0 || jt.first_channel + static_cast<long>(jt.channels.size()) > doc.frames.cols())
-      fail("bvh write", "joint '" + jt.name + "' has first_channel " + std::to_string(jt.first_channel) +
-                            " outside the frame table");
+    if (jt.first_channel < 0 ||
+        jt.first_channel + static_cast<long>(jt.channels.size()) > doc.frames.cols())
+      fail("bvh write", "joint '" + jt.name + "' has first_channel " +
+                            std::to_string(jt.first_channel) + " outside the frame table");
   }
   if (root < 0) fail("bvh write", "no root joint");
 
   const Eigen::Index frames = doc.frames.rows();
-  w.out.reserve(static_cast<std::size_t>(4096 + frames * doc.frames.cols() * (options.precision + 4)));
+  w.out.reserve(
+      static_cast<std::size_t>(4096 + frames * doc.frames.cols() * (options.precision + 4)));
   w.out += "HIERARCHY\n";
   w.joint(root, 0);
   w.out += "MOTION\nFrames: ";
@@ -123,7 +133,8 @@ std::string write(const Document& doc, const WriteOptions& options) {
       for (std::size_t k = 0; k < jt.channels.size(); ++k) {
         if (!first) w.out += ' ';
         first = false;
-        append_number(w.out, doc.frames(f, jt.first_channel + static_cast<Eigen::Index>(k)), options.precision);
+        append_number(w.out, doc.frames(f, jt.first_channel + static_cast<Eigen::Index>(k)),
+                      options.precision);
       }
     }
     w.out += '\n';

@@ -21,10 +21,14 @@ constexpr std::array<std::array<int, 3>, 6> kAxes = {{
     {2, 1, 0},  // ZYX
 }};
 
-const std::array<int, 3>& axes_of(EulerOrder order) { return kAxes[static_cast<int>(order)]; }
+const std::array<int, 3>& axes_of(EulerOrder order) {
+  return kAxes[static_cast<int>(order)];
+}
 
 // +1 when (i, j, k) is a cyclic permutation of (0, 1, 2), -1 otherwise.
-int parity(const std::array<int, 3>& a) { return ((a[1] - a[0] + 3) % 3 == 1) ? 1 : -1; }
+int parity(const std::array<int, 3>& a) {
+  return ((a[1] - a[0] + 3) % 3 == 1) ? 1 : -1;
+}
 
 Quat axis_quat(int axis, double angle_rad) {
   const double h = 0.5 * angle_rad;
@@ -34,14 +38,18 @@ Quat axis_quat(int axis, double angle_rad) {
 }
 
 // Angle (radians) of a rotation assumed to be about coordinate axis `axis` only.
-double angle_about(const Quat& q, int axis) { return 2.0 * std::atan2(q.vec()[axis], q.w()); }
+double angle_about(const Quat& q, int axis) {
+  return 2.0 * std::atan2(q.vec()[axis], q.w());
+}
 
 // x + 360 k nearest `hint` (degrees).
 double wrap_near(double x, double hint) {
   return x + 360.0 * std::round((hint - x) / 360.0);
 }
 
-double squared_distance(const Vec3& a, const Vec3& b) { return (a - b).squaredNorm(); }
+double squared_distance(const Vec3& a, const Vec3& b) {
+  return (a - b).squaredNorm();
+}
 
 }  // namespace
 
@@ -59,7 +67,9 @@ std::optional<EulerOrder> parse_euler_order(std::string_view text) {
   return std::nullopt;
 }
 
-int euler_axis(EulerOrder order, int i) { return axes_of(order)[i]; }
+int euler_axis(EulerOrder order, int i) {
+  return axes_of(order)[i];
+}
 
 Quat euler_to_quat(const Vec3& angles_deg, EulerOrder order) {
   const auto& a = axes_of(order);

@@ -20,7 +20,8 @@ EulerOrder completed_order(const std::vector<int>& listed) {
   }
   for (int i = 0; i < 6; ++i) {
     const auto o = static_cast<EulerOrder>(i);
-    if (euler_axis(o, 0) == axes[0] && euler_axis(o, 1) == axes[1] && euler_axis(o, 2) == axes[2]) return o;
+    if (euler_axis(o, 0) == axes[0] && euler_axis(o, 1) == axes[1] && euler_axis(o, 2) == axes[2])
+      return o;
   }
   return EulerOrder::ZXY;  // unreachable: every permutation is one of the six orders
 }
@@ -107,7 +108,8 @@ bvh::Document motion_to_bvh(const Motion& motion, const MotionWriteOptions& opti
       for (bvh::ChannelType c : sj.channels)
         if (bvh::is_position(c)) bj.channels.push_back(c);
       for (int i = 0; i < 3; ++i)
-        bj.channels.push_back(static_cast<bvh::ChannelType>(3 + euler_axis(*options.rotation_order, i)));
+        bj.channels.push_back(
+            static_cast<bvh::ChannelType>(3 + euler_axis(*options.rotation_order, i)));
     } else {
       bj.channels = sj.channels;
     }
@@ -142,9 +144,12 @@ bvh::Document motion_to_bvh(const Motion& motion, const MotionWriteOptions& opti
   return doc;
 }
 
-Motion load_bvh(const std::filesystem::path& path, UpAxis up) { return motion_from_bvh(bvh::read(path), up); }
+Motion load_bvh(const std::filesystem::path& path, UpAxis up) {
+  return motion_from_bvh(bvh::read(path), up);
+}
 
-void save_bvh(const Motion& motion, const std::filesystem::path& path, const MotionWriteOptions& options) {
+void save_bvh(const Motion& motion, const std::filesystem::path& path,
+              const MotionWriteOptions& options) {
   bvh::write(motion_to_bvh(motion, options), path, bvh::WriteOptions{options.precision});
 }
 

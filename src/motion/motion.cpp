@@ -11,7 +11,8 @@ Motion Motion::rest(std::shared_ptr<const Skeleton> skeleton, int frames, double
   if (!skeleton) fail("Motion::rest", "no skeleton");
   if (frames < 0) fail("Motion::rest", "frames = " + std::to_string(frames), "frames >= 0");
   if (!(frame_time > 0) || !std::isfinite(frame_time))
-    fail("Motion::rest", "frame_time = " + std::to_string(frame_time), "a positive number of seconds");
+    fail("Motion::rest", "frame_time = " + std::to_string(frame_time),
+         "a positive number of seconds");
   Motion m;
   m.skeleton = std::move(skeleton);
   m.frame_time = frame_time;
@@ -24,8 +25,8 @@ Motion Motion::rest(std::shared_ptr<const Skeleton> skeleton, int frames, double
   return m;
 }
 
-void forward_kinematics(const Skeleton& skeleton, const Vec3* local_t, const Quat* local_r, Vec3* global_p,
-                        Quat* global_r) {
+void forward_kinematics(const Skeleton& skeleton, const Vec3* local_t, const Quat* local_r,
+                        Vec3* global_p, Quat* global_r) {
   const int n = skeleton.size();
   // Parents' global rotations are needed even when the caller does not want them: keep a
   // per-thread buffer that only grows.
@@ -52,18 +53,22 @@ Eigen::MatrixXd joint_positions(const Motion& motion) {
   Eigen::MatrixXd out(motion.frames, 3 * n);
   std::vector<Vec3> p(static_cast<std::size_t>(n));
   for (int f = 0; f < motion.frames; ++f) {
-    forward_kinematics(*motion.skeleton, &motion.translation(f, 0), &motion.rotation(f, 0), p.data());
-    for (int j = 0; j < n; ++j) out.block<1, 3>(f, 3 * j) = p[static_cast<std::size_t>(j)].transpose();
+    forward_kinematics(*motion.skeleton, &motion.translation(f, 0), &motion.rotation(f, 0),
+                       p.data());
+    for (int j = 0; j < n; ++j)
+      out.block<1, 3>(f, 3 * j) = p[static_cast<std::size_t>(j)].transpose();
   }
   return out;
 }
 
 Eigen::MatrixX3d joint_positions(const Motion& motion, int frame) {
   if (frame < 0 || frame >= motion.frames)
-    fail("joint_positions", "frame " + std::to_string(frame), "0 <= frame < " + std::to_string(motion.frames));
+    fail("joint_positions", "frame " + std::to_string(frame),
+         "0 <= frame < " + std::to_string(motion.frames));
   const int n = motion.joints();
   std::vector<Vec3> p(static_cast<std::size_t>(n));
-  forward_kinematics(*motion.skeleton, &motion.translation(frame, 0), &motion.rotation(frame, 0), p.data());
+  forward_kinematics(*motion.skeleton, &motion.translation(frame, 0), &motion.rotation(frame, 0),
+                     p.data());
   Eigen::MatrixX3d out(n, 3);
   for (int j = 0; j < n; ++j) out.row(j) = p[static_cast<std::size_t>(j)].transpose();
   return out;
@@ -107,11 +112,13 @@ void sample_pose(const Motion& motion, double t, Vec3* local_t, Quat* local_r) {
 
 Motion resample(const Motion& motion, double new_frame_time) {
   if (!(new_frame_time > 0) || !std::isfinite(new_frame_time))
-    fail("resample", "new frame time " + std::to_string(new_frame_time), "a positive number of seconds");
+    fail("resample", "new frame time " + std::to_string(new_frame_time),
+         "a positive number of seconds");
   if (motion.frames <= 0) fail("resample", "motion has no frames");
   const double ratio = motion.frame_time / new_frame_time;
   const long frames = std::lround((motion.frames - 1) * ratio) + 1;
-  if (frames > 100'000'000) fail("resample", std::to_string(frames) + " frames", "at most 100000000");
+  if (frames > 100'000'000)
+    fail("resample", std::to_string(frames) + " frames", "at most 100000000");
   Motion m;
   m.skeleton = motion.skeleton;
   m.frame_time = new_frame_time;

@@ -6,16 +6,23 @@
 
 namespace gmi {
 
-Vec3 up_vector(UpAxis up) { return up == UpAxis::Y ? Vec3::UnitY() : Vec3::UnitZ(); }
-Vec3 forward_vector(UpAxis up) { return up == UpAxis::Y ? Vec3::UnitZ() : Vec3::UnitY(); }
+Vec3 up_vector(UpAxis up) {
+  return up == UpAxis::Y ? Vec3::UnitY() : Vec3::UnitZ();
+}
+Vec3 forward_vector(UpAxis up) {
+  return up == UpAxis::Y ? Vec3::UnitZ() : Vec3::UnitY();
+}
 
-Skeleton::Skeleton(std::vector<SkeletonJoint> joints, UpAxis up) : joints_(std::move(joints)), up_(up) {
+Skeleton::Skeleton(std::vector<SkeletonJoint> joints, UpAxis up)
+    : joints_(std::move(joints)), up_(up) {
   std::unordered_map<std::string, int> seen;
   for (int i = 0; i < size(); ++i) {
     const SkeletonJoint& j = joints_[static_cast<std::size_t>(i)];
     if (j.parent >= i || j.parent < -1)
-      fail("skeleton", "joint " + std::to_string(i) + " '" + j.name + "' has parent " + std::to_string(j.parent),
-           "parents precede children (-1 for a root)");
+      fail(
+          "skeleton",
+          "joint " + std::to_string(i) + " '" + j.name + "' has parent " + std::to_string(j.parent),
+          "parents precede children (-1 for a root)");
     auto [it, inserted] = seen.emplace(j.name, i);
     if (!inserted)
       fail("skeleton", "joints " + std::to_string(it->second) + " and " + std::to_string(i) +
@@ -53,16 +60,17 @@ bool Skeleton::same_topology(const Skeleton& other, std::string* why) const {
         return p < 0 ? std::string("(none)") : "'" + s.joint(p).name + "'";
       };
       if (why)
-        *why = "joint " + std::to_string(i) + " '" + a.name + "': parent " + pname(*this, a.parent) + " vs " +
-               pname(other, b.parent);
+        *why = "joint " + std::to_string(i) + " '" + a.name + "': parent " +
+               pname(*this, a.parent) + " vs " + pname(other, b.parent);
       return false;
     }
   }
   if (size() != other.size()) {
     if (why) {
       const bool mine = size() > other.size();
-      *why = "joint " + std::to_string(n) + ": '" + (mine ? joints_[static_cast<std::size_t>(n)].name : "(none)") +
-             "' vs '" + (mine ? "(none)" : other.joints_[static_cast<std::size_t>(n)].name) + "' (" +
+      *why = "joint " + std::to_string(n) + ": '" +
+             (mine ? joints_[static_cast<std::size_t>(n)].name : "(none)") + "' vs '" +
+             (mine ? "(none)" : other.joints_[static_cast<std::size_t>(n)].name) + "' (" +
              std::to_string(size()) + " vs " + std::to_string(other.size()) + " joints)";
     }
     return false;

@@ -1,6 +1,7 @@
 // Every real BVH file under ../shared/data/mocap: it parses, its frame and joint counts match
 // index.csv, and parse -> write -> parse keeps the hierarchy and every number to the printed
-// precision (6 significant digits). A missing ../shared fails these tests (gmi::test::mocap throws).
+// precision (6 significant digits). A missing ../shared fails these tests (gmi::test::mocap
+// throws).
 
 #include <gtest/gtest.h>
 
@@ -90,7 +91,8 @@ TEST(BvhMocap, EveryFileParsesAndMatchesIndex) {
 }
 
 TEST(BvhMocap, KnownLayouts) {
-  const auto bandai = gmi::bvh::read(gmi::test::mocap("bandai-namco-research-motiondataset/dataset-2_walk_normal_001.bvh"));
+  const auto bandai = gmi::bvh::read(
+      gmi::test::mocap("bandai-namco-research-motiondataset/dataset-2_walk_normal_001.bvh"));
   EXPECT_EQ(bandai.joints[0].name, "joint_Root");
   EXPECT_EQ(bandai.channel_count(), 22 * 6);
   int end_sites = 0;
@@ -134,7 +136,8 @@ TEST(BvhMocap, RoundTripToPrintedPrecision) {
     ASSERT_EQ(a.frames.cols(), b.frames.cols());
     long bad = 0;
     for (Eigen::Index r = 0; r < a.frames.rows(); ++r)
-      for (Eigen::Index c = 0; c < a.frames.cols(); ++c) bad += !close(a.frames(r, c), b.frames(r, c));
+      for (Eigen::Index c = 0; c < a.frames.cols(); ++c)
+        bad += !close(a.frames(r, c), b.frames(r, c));
     EXPECT_EQ(bad, 0);
     EXPECT_EQ(gmi::bvh::write(b), text) << "a second write changes nothing";
   }

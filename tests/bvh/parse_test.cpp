@@ -27,7 +27,8 @@ TEST(BvhParse, MinimalFileExactContent) {
   ASSERT_EQ(doc.joints[0].channels.size(), 6u);
   EXPECT_EQ(doc.joints[0].channels[3], ChannelType::Zrotation);
   EXPECT_EQ(doc.joints[1].channels,
-            (std::vector<ChannelType>{ChannelType::Zrotation, ChannelType::Xrotation, ChannelType::Yrotation}));
+            (std::vector<ChannelType>{ChannelType::Zrotation, ChannelType::Xrotation,
+                                      ChannelType::Yrotation}));
   EXPECT_EQ(doc.joints[0].first_channel, 0);
   EXPECT_EQ(doc.joints[1].first_channel, 6);
   EXPECT_EQ(doc.channel_count(), 9);
@@ -56,7 +57,8 @@ TEST(BvhParse, RealToolQuirks) {
   EXPECT_EQ(doc.joints[2].end_site, Eigen::Vector3d(0, 2.5, 0));
   EXPECT_TRUE(doc.joints[1].channels.empty());
   EXPECT_EQ(doc.joints[0].channels[3], ChannelType::Xposition);
-  EXPECT_EQ(doc.joints[2].channels, (std::vector<ChannelType>{ChannelType::Xrotation, ChannelType::Zrotation}));
+  EXPECT_EQ(doc.joints[2].channels,
+            (std::vector<ChannelType>{ChannelType::Xrotation, ChannelType::Zrotation}));
   EXPECT_EQ(doc.joints[2].first_channel, 6);
   EXPECT_DOUBLE_EQ(doc.frame_time, 0.0083333);
   ASSERT_EQ(doc.frame_count(), 3);
@@ -72,7 +74,9 @@ TEST(BvhParse, ParseFromMemoryNamesTheSource) {
     gmi::bvh::parse("HIERARCHY\nROOT a\n{\n", "memory.bvh");
     FAIL() << "expected an error";
   } catch (const gmi::Error& e) {
-    EXPECT_EQ(std::string(e.what()), "memory.bvh:3: unexpected end of file in joint 'a' (line 2) (file truncated?); expected '}'");
+    EXPECT_EQ(std::string(e.what()),
+              "memory.bvh:3: unexpected end of file in joint 'a' (line 2) (file truncated?); "
+              "expected '}'");
   }
 }
 
@@ -108,7 +112,8 @@ TEST_P(BvhParseError, MessageNamesFileLineAndExpectation) {
     const std::string msg = e.what();
     const std::string prefix = path.string() + ":" + std::to_string(c.line) + ": ";
     EXPECT_EQ(msg.rfind(prefix, 0), 0u) << "message: " << msg << "\nexpected prefix: " << prefix;
-    for (const auto& part : c.parts) EXPECT_NE(msg.find(part), std::string::npos) << "message: " << msg << "\nmissing: " << part;
+    for (const auto& part : c.parts)
+      EXPECT_NE(msg.find(part), std::string::npos) << "message: " << msg << "\nmissing: " << part;
     EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line";
   }
 }
@@ -118,27 +123,68 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadFile{"err_empty.bvh", 1, {"empty file", "expected HIERARCHY"}},
         BadFile{"err_no_hierarchy.bvh", 1, {"found 'ROOT'", "expected HIERARCHY"}},
-        BadFile{"err_truncated_hierarchy.bvh", 8, {"unexpected end of file in joint 'Chest'", "truncated", "expected '}'"}},
-        BadFile{"err_truncated_frame.bvh", 20, {"frame 1 has 4 numbers (file truncated?)", "expected 9 (one per channel)"}},
-        BadFile{"err_too_few_numbers.bvh", 20, {"frame 1 has 8 numbers", "expected 9 (one per channel)"}},
-        BadFile{"err_too_many_numbers.bvh", 19, {"frame 0 has 10 numbers", "expected 9 (one per channel)"}},
-        BadFile{"err_unknown_channel.bvh", 9, {"unknown channel 'Wrotation' in joint 'Chest'", "expected one of Xposition Yposition Zposition Xrotation Yrotation Zrotation"}},
-        BadFile{"err_duplicate_joint.bvh", 10, {"duplicate joint name 'Hips'", "first used at line 2"}},
-        BadFile{"err_frames_more_than_data.bvh", 17, {"'Frames: 3' but the file has 2 frame lines", "expected the frame count to match the data"}},
-        BadFile{"err_frames_fewer_than_data.bvh", 20, {"frame line 2 but 'Frames: 1' (line 17)", "expected exactly 1 frame lines"}},
-        BadFile{"err_frames_negative.bvh", 17, {"found '-2' as the frame count", "expected a whole number"}},
-        BadFile{"err_non_number_frame.bvh", 20, {"found 'abc' in frame 1, channel Hips.Zposition", "expected a number"}},
-        BadFile{"err_non_number_offset.bvh", 8, {"found 'ten'", "expected a number (OFFSET y of joint 'Chest')"}},
-        BadFile{"err_nan.bvh", 19, {"found 'nan' in frame 0, channel Hips.Zrotation", "expected a finite number, not NaN or inf"}},
-        BadFile{"err_inf_offset.bvh", 12, {"found 'inf'", "expected a finite number (End Site OFFSET y in joint 'Chest'"}},
-        BadFile{"err_overflow.bvh", 20, {"found '1e999' in frame 1, channel Chest.Yrotation", "expected a finite number"}},
-        BadFile{"err_channel_count.bvh", 9, {"found '7' as the channel count in joint 'Chest'", "expected an integer from 0 to 6"}},
-        BadFile{"err_channel_twice.bvh", 9, {"channel Zrotation listed twice in joint 'Chest'", "expected each channel at most once"}},
+        BadFile{"err_truncated_hierarchy.bvh",
+                8,
+                {"unexpected end of file in joint 'Chest'", "truncated", "expected '}'"}},
+        BadFile{"err_truncated_frame.bvh",
+                20,
+                {"frame 1 has 4 numbers (file truncated?)", "expected 9 (one per channel)"}},
+        BadFile{"err_too_few_numbers.bvh",
+                20,
+                {"frame 1 has 8 numbers", "expected 9 (one per channel)"}},
+        BadFile{"err_too_many_numbers.bvh",
+                19,
+                {"frame 0 has 10 numbers", "expected 9 (one per channel)"}},
+        BadFile{"err_unknown_channel.bvh",
+                9,
+                {"unknown channel 'Wrotation' in joint 'Chest'",
+                 "expected one of Xposition Yposition Zposition Xrotation Yrotation Zrotation"}},
+        BadFile{
+            "err_duplicate_joint.bvh", 10, {"duplicate joint name 'Hips'", "first used at line 2"}},
+        BadFile{"err_frames_more_than_data.bvh",
+                17,
+                {"'Frames: 3' but the file has 2 frame lines",
+                 "expected the frame count to match the data"}},
+        BadFile{"err_frames_fewer_than_data.bvh",
+                20,
+                {"frame line 2 but 'Frames: 1' (line 17)", "expected exactly 1 frame lines"}},
+        BadFile{"err_frames_negative.bvh",
+                17,
+                {"found '-2' as the frame count", "expected a whole number"}},
+        BadFile{"err_non_number_frame.bvh",
+                20,
+                {"found 'abc' in frame 1, channel Hips.Zposition", "expected a number"}},
+        BadFile{"err_non_number_offset.bvh",
+                8,
+                {"found 'ten'", "expected a number (OFFSET y of joint 'Chest')"}},
+        BadFile{"err_nan.bvh",
+                19,
+                {"found 'nan' in frame 0, channel Hips.Zrotation",
+                 "expected a finite number, not NaN or inf"}},
+        BadFile{"err_inf_offset.bvh",
+                12,
+                {"found 'inf'", "expected a finite number (End Site OFFSET y in joint 'Chest'"}},
+        BadFile{"err_overflow.bvh",
+                20,
+                {"found '1e999' in frame 1, channel Chest.Yrotation", "expected a finite number"}},
+        BadFile{
+            "err_channel_count.bvh",
+            9,
+            {"found '7' as the channel count in joint 'Chest'", "expected an integer from 0 to 6"}},
+        BadFile{"err_channel_twice.bvh",
+                9,
+                {"channel Zrotation listed twice in joint 'Chest'",
+                 "expected each channel at most once"}},
         BadFile{"err_missing_motion.bvh", 15, {"unexpected end of file", "expected MOTION"}},
-        BadFile{"err_bad_frame_time.bvh", 18, {"frame time '0'", "expected a positive number of seconds"}},
-        BadFile{"err_missing_offset.bvh", 13, {"joint 'Chest' has no OFFSET", "expected OFFSET x y z"}},
+        BadFile{"err_bad_frame_time.bvh",
+                18,
+                {"frame time '0'", "expected a positive number of seconds"}},
+        BadFile{
+            "err_missing_offset.bvh", 13, {"joint 'Chest' has no OFFSET", "expected OFFSET x y z"}},
         BadFile{"err_two_roots.bvh", 16, {"a second ROOT", "expected MOTION"}},
-        BadFile{"err_missing_brace.bvh", 7, {"found 'OFFSET' after the joint name in joint 'Chest' (line 6)", "expected '{'"}}),
+        BadFile{"err_missing_brace.bvh",
+                7,
+                {"found 'OFFSET' after the joint name in joint 'Chest' (line 6)", "expected '{'"}}),
     [](const ::testing::TestParamInfo<BadFile>& info) {
       std::string n = info.param.file;
       n = n.substr(0, n.size() - 4);
@@ -167,7 +213,8 @@ TEST(BvhParse, LyingFrameCountDoesNotAllocateIt) {
     FAIL();
   } catch (const gmi::Error& e) {
     EXPECT_EQ(std::string(e.what()),
-              "lie.bvh:8: 'Frames: 100000000' but the file has 1 frame lines (file truncated?); expected the "
+              "lie.bvh:8: 'Frames: 100000000' but the file has 1 frame lines (file truncated?); "
+              "expected the "
               "frame count to match the data");
   }
 }

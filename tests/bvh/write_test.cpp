@@ -72,7 +72,9 @@ TEST(BvhWrite, InconsistentDocumentIsRefusedAndNothingIsWritten) {
     gmi::bvh::write(doc, dir / "out.bvh");
     FAIL();
   } catch (const gmi::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("frame table has 8 columns but the joints have 9 channels"), std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("frame table has 8 columns but the joints have 9 channels"),
+        std::string::npos)
         << e.what();
   }
   EXPECT_FALSE(fs::exists(dir / "out.bvh"));

@@ -27,9 +27,15 @@ Mat3 elementary(char axis, double deg) {
   const double c = std::cos(deg * kDeg), s = std::sin(deg * kDeg);
   Mat3 m;
   switch (axis) {
-    case 'X': m << 1, 0, 0, 0, c, -s, 0, s, c; break;
-    case 'Y': m << c, 0, s, 0, 1, 0, -s, 0, c; break;
-    default: m << c, -s, 0, s, c, 0, 0, 0, 1; break;
+    case 'X':
+      m << 1, 0, 0, 0, c, -s, 0, s, c;
+      break;
+    case 'Y':
+      m << c, 0, s, 0, 1, 0, -s, 0, c;
+      break;
+    default:
+      m << c, -s, 0, s, c, 0, 0, 0, 1;
+      break;
   }
   return m;
 }
@@ -40,7 +46,9 @@ Mat3 composed(const Vec3& deg, EulerOrder order) {
   return elementary(name[0], deg[0]) * elementary(name[1], deg[1]) * elementary(name[2], deg[2]);
 }
 
-double matrix_error(const Mat3& a, const Mat3& b) { return (a - b).cwiseAbs().maxCoeff(); }
+double matrix_error(const Mat3& a, const Mat3& b) {
+  return (a - b).cwiseAbs().maxCoeff();
+}
 
 // Rotation angle (radians) between two unit quaternions.
 double angle_between(const Quat& a, const Quat& b) {
@@ -92,7 +100,8 @@ TEST(Euler, QuatToEulerRecoversPrincipalAngles) {
     for (int n = 0; n < 2000; ++n) {
       const Vec3 a(outer(rng), middle(rng), outer(rng));
       const Vec3 back = gmi::quat_to_euler(gmi::euler_to_quat(a, o), o);
-      ASSERT_LT((back - a).cwiseAbs().maxCoeff(), 1e-9) << gmi::to_string(o) << " " << a.transpose();
+      ASSERT_LT((back - a).cwiseAbs().maxCoeff(), 1e-9)
+          << gmi::to_string(o) << " " << a.transpose();
     }
   }
 }
@@ -115,8 +124,8 @@ TEST(Euler, QuatToEulerReproducesAnyRotationWithMiddleInRange) {
 TEST(Euler, GimbalLockAndNearIt) {
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> outer(-179.0, 179.0);
-  const double middles[] = {90.0, -90.0, 90.0 - 1e-9, -90.0 + 1e-9, 90.0 - 1e-6, -90.0 + 1e-6,
-                            90.0 - 1e-3, 89.9, -89.99};
+  const double middles[] = {90.0,         -90.0,       90.0 - 1e-9, -90.0 + 1e-9, 90.0 - 1e-6,
+                            -90.0 + 1e-6, 90.0 - 1e-3, 89.9,        -89.99};
   for (EulerOrder o : kOrders) {
     for (double b : middles) {
       for (int n = 0; n < 200; ++n) {
@@ -164,7 +173,8 @@ TEST(Euler, NearStaysContinuousThroughGimbalLock) {
       const Vec3 a(10 + 2.0 * t, 80 + 0.5 * t, -30 + 1.5 * t);  // middle = 90 exactly at t = 20
       const Quat q = gmi::euler_to_quat(a, o);
       const Vec3 got = gmi::quat_to_euler_near(q, o, hint);
-      ASSERT_LT(matrix_error(composed(got, o), composed(a, o)), 1e-7) << gmi::to_string(o) << " t=" << t;
+      ASSERT_LT(matrix_error(composed(got, o), composed(a, o)), 1e-7)
+          << gmi::to_string(o) << " t=" << t;
       if (t > 0) {
         ASSERT_LT((got - hint).cwiseAbs().maxCoeff(), 5.0) << gmi::to_string(o) << " t=" << t;
       }
@@ -274,7 +284,8 @@ TEST(Slerp, EndpointsMidpointShorterArcAndConstantSpeed) {
   EXPECT_LT(angle_between(gmi::slerp(a, mb, 0.3), gmi::slerp(a, b, 0.3)), 1e-12);
   // Nearly identical inputs.
   const Quat c(Eigen::AngleAxisd(0.4 + 1e-9, axis));
-  EXPECT_LT(angle_between(gmi::slerp(a, c, 0.5), Quat(Eigen::AngleAxisd(0.4 + 0.5e-9, axis))), 1e-14);
+  EXPECT_LT(angle_between(gmi::slerp(a, c, 0.5), Quat(Eigen::AngleAxisd(0.4 + 0.5e-9, axis))),
+            1e-14);
   // Rotations 170 degrees apart about different axes: constant angular speed.
   const Quat p(Eigen::AngleAxisd(0.0, Vec3::UnitX()));
   const Quat r(Eigen::AngleAxisd(170 * kDeg, Vec3(1, 1, 0).normalized()));
@@ -294,7 +305,9 @@ TEST(Heading, YawRotationHeadingRoundTrip) {
   // Yaw about Y by +90 degrees turns +Z (forward) towards +X.
   EXPECT_LT((gmi::yaw_rotation(kPi / 2, up) * fwd - Vec3::UnitX()).norm(), 1e-15);
   // Z up, Y forward.
-  EXPECT_NEAR(gmi::heading_angle(gmi::yaw_rotation(0.7, Vec3::UnitZ()), Vec3::UnitZ(), Vec3::UnitY()), 0.7, 1e-12);
+  EXPECT_NEAR(
+      gmi::heading_angle(gmi::yaw_rotation(0.7, Vec3::UnitZ()), Vec3::UnitZ(), Vec3::UnitY()), 0.7,
+      1e-12);
   // Forward pointing straight up: no heading, defined as 0.
   EXPECT_EQ(gmi::heading_angle(Quat(Eigen::AngleAxisd(-kPi / 2, Vec3::UnitX())), up, fwd), 0.0);
 }

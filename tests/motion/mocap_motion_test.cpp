@@ -38,7 +38,8 @@ double height(const Eigen::MatrixXd& p) {
 }
 
 gmi::Motion round_trip(const gmi::Motion& m, const gmi::MotionWriteOptions& opt) {
-  const std::string text = gmi::bvh::write(gmi::motion_to_bvh(m, opt), gmi::bvh::WriteOptions{opt.precision});
+  const std::string text =
+      gmi::bvh::write(gmi::motion_to_bvh(m, opt), gmi::bvh::WriteOptions{opt.precision});
   return gmi::motion_from_bvh(gmi::bvh::parse(text, "round trip"));
 }
 
@@ -73,7 +74,8 @@ TEST(MotionMocap, SaveAndLoadThroughAFile) {
 }
 
 TEST(MotionMocap, BandaiStaticRootTranslationOnHipsChannelsEqualOffsets) {
-  const gmi::Motion m = gmi::load_bvh(gmi::test::mocap("bandai-namco-research-motiondataset/dataset-2_walk_normal_001.bvh"));
+  const gmi::Motion m = gmi::load_bvh(
+      gmi::test::mocap("bandai-namco-research-motiondataset/dataset-2_walk_normal_001.bvh"));
   const auto& sk = *m.skeleton;
   ASSERT_EQ(sk.size(), 22);
   ASSERT_EQ(m.frames, 273);
@@ -97,7 +99,8 @@ TEST(MotionMocap, BandaiStaticRootTranslationOnHipsChannelsEqualOffsets) {
 }
 
 TEST(MotionMocap, BandaiCycleClipMovesTheRootInstead) {
-  const gmi::Motion m = gmi::load_bvh(gmi::test::mocap("bandai-namco-research-motiondataset/dataset-1_walk_normal_002.bvh"));
+  const gmi::Motion m = gmi::load_bvh(
+      gmi::test::mocap("bandai-namco-research-motiondataset/dataset-1_walk_normal_002.bvh"));
   const int root = m.skeleton->index("joint_Root");
   ASSERT_EQ(m.frames, 31);
   EXPECT_NEAR(m.translation(m.frames - 1, root).z() - m.translation(0, root).z(), 157.6, 0.5);
@@ -138,7 +141,8 @@ TEST(MotionMocap, ResampleCmuTo30FpsMatchesEveryFourthFrame) {
   EXPECT_EQ(r.frames, 689);
   const Eigen::MatrixXd p = gmi::joint_positions(m), q = gmi::joint_positions(r);
   double e = 0;
-  for (int f = 0; f < r.frames - 1; ++f) e = std::max(e, (q.row(f) - p.row(4 * f)).cwiseAbs().maxCoeff());
+  for (int f = 0; f < r.frames - 1; ++f)
+    e = std::max(e, (q.row(f) - p.row(4 * f)).cwiseAbs().maxCoeff());
   EXPECT_LT(e, 1e-9);
   EXPECT_LT((q.row(688) - p.row(2751)).cwiseAbs().maxCoeff(), 1e-9);
   // Upsampling to 240 fps: every second frame is an original one, the others lie between.
@@ -147,7 +151,8 @@ TEST(MotionMocap, ResampleCmuTo30FpsMatchesEveryFourthFrame) {
   const Eigen::MatrixXd pu = gmi::joint_positions(u);
   EXPECT_LT((pu.row(200) - p.row(100)).cwiseAbs().maxCoeff(), 1e-9);
   const double gap = (p.row(101) - p.row(100)).cwiseAbs().maxCoeff();
-  EXPECT_LT((pu.row(201) - 0.5 * (p.row(100) + p.row(101))).cwiseAbs().maxCoeff(), 0.05 * gap + 1e-9);
+  EXPECT_LT((pu.row(201) - 0.5 * (p.row(100) + p.row(101))).cwiseAbs().maxCoeff(),
+            0.05 * gap + 1e-9);
 }
 
 }  // namespace

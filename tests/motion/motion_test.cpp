@@ -24,11 +24,14 @@ double angle_between(const Quat& a, const Quat& b) {
   return 2.0 * std::asin(std::min(1.0, (a.conjugate() * b).vec().norm()));
 }
 
-gmi::Motion parse_motion(const std::string& text) { return gmi::motion_from_bvh(gmi::bvh::parse(text, "test.bvh")); }
+gmi::Motion parse_motion(const std::string& text) {
+  return gmi::motion_from_bvh(gmi::bvh::parse(text, "test.bvh"));
+}
 
 // Root with 6 channels, a child with 3 rotations, a grandchild without channels.
 const char* kChain =
-    "HIERARCHY\nROOT root\n{\n OFFSET 100 100 100\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+    "HIERARCHY\nROOT root\n{\n OFFSET 100 100 100\n CHANNELS 6 Xposition Yposition Zposition "
+    "Zrotation Xrotation Yrotation\n"
     " JOINT a\n {\n  OFFSET 1 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n"
     "  JOINT b\n  {\n   OFFSET 0 2 0\n   End Site\n   {\n    OFFSET 0 0 3\n   }\n  }\n }\n}\n"
     "MOTION\nFrames: 3\nFrame Time: 0.5\n"
@@ -46,7 +49,8 @@ TEST(Motion, ChannelsReplaceOffsetsAndRotationsCompose) {
   EXPECT_EQ(m.translation(0, 0), Vec3(1, 2, 3));
   EXPECT_EQ(m.translation(0, 1), Vec3(1, 0, 0));
   EXPECT_EQ(m.translation(2, 2), Vec3(0, 2, 0));
-  EXPECT_LT(angle_between(m.rotation(0, 0), Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()))), 1e-15);
+  EXPECT_LT(angle_between(m.rotation(0, 0), Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()))),
+            1e-15);
   EXPECT_LT(angle_between(m.rotation(0, 2), Quat::Identity()), 1e-15);
   const auto& sk = *m.skeleton;
   EXPECT_TRUE(sk.joint(0).has_position);
@@ -119,7 +123,8 @@ TEST(Motion, WriteWithAnotherRotationOrderKeepsThePoses) {
     EXPECT_EQ(doc.joints[0].channels[0], gmi::bvh::ChannelType::Xposition);
     EXPECT_TRUE(doc.joints[2].channels.empty());
     const gmi::Motion back = gmi::motion_from_bvh(gmi::bvh::parse(gmi::bvh::write(doc, {12})));
-    EXPECT_LT((gmi::joint_positions(back) - gmi::joint_positions(m)).cwiseAbs().maxCoeff(), 1e-9) << name;
+    EXPECT_LT((gmi::joint_positions(back) - gmi::joint_positions(m)).cwiseAbs().maxCoeff(), 1e-9)
+        << name;
     EXPECT_EQ(back.skeleton->joint(1).rotation_order, order);
   }
 }
@@ -135,7 +140,8 @@ TEST(Motion, EulerCurvesWrittenContinuously) {
   j.rotation_order = gmi::EulerOrder::ZXY;
   auto sk = std::make_shared<const gmi::Skeleton>(std::vector<gmi::SkeletonJoint>{j});
   gmi::Motion m = gmi::Motion::rest(sk, 25, 1.0 / 30);
-  for (int f = 0; f < 25; ++f) m.rotation(f, 0) = Quat(Eigen::AngleAxisd(f * 30.0 * kPi / 180, Vec3::UnitY()));
+  for (int f = 0; f < 25; ++f)
+    m.rotation(f, 0) = Quat(Eigen::AngleAxisd(f * 30.0 * kPi / 180, Vec3::UnitY()));
   const auto doc = gmi::motion_to_bvh(m);
   for (int f = 0; f < 25; ++f) {
     EXPECT_NEAR(doc.frames(f, 2), 30.0 * f, 1e-9) << f;
@@ -180,7 +186,8 @@ TEST(Motion, SamplePoseSliceResample) {
   ASSERT_EQ(up.frames, 5);
   EXPECT_DOUBLE_EQ(up.frame_time, 0.25);
   EXPECT_EQ(up.translation(4, 0), m.translation(2, 0));
-  EXPECT_LT(angle_between(up.rotation(1, 1), Quat(Eigen::AngleAxisd(kPi / 4, Vec3::UnitZ()))), 1e-14);
+  EXPECT_LT(angle_between(up.rotation(1, 1), Quat(Eigen::AngleAxisd(kPi / 4, Vec3::UnitZ()))),
+            1e-14);
   // Halving it: round((3-1)/2)+1 = 2 frames, the first and the last.
   const gmi::Motion down = gmi::resample(m, 1.0);
   ASSERT_EQ(down.frames, 2);
@@ -258,7 +265,8 @@ TEST(Motion, SaveIsAtomicAndLoadNamesTheFile) {
     gmi::load_bvh(gmi::test::fixture("bvh/err_too_few_numbers.bvh"));
     FAIL();
   } catch (const gmi::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("err_too_few_numbers.bvh:20: frame 1 has 8 numbers"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("err_too_few_numbers.bvh:20: frame 1 has 8 numbers"),
+              std::string::npos);
   }
 }
 

@@ -24,12 +24,12 @@ int channel_axis(ChannelType c);
 
 struct Joint {
   std::string name;
-  int parent = -1;                   // index into Document::joints, -1 for the ROOT
-  Eigen::Vector3d offset{0, 0, 0};   // OFFSET, in file units
-  std::vector<ChannelType> channels; // CHANNELS in file order (0 to 6)
+  int parent = -1;                    // index into Document::joints, -1 for the ROOT
+  Eigen::Vector3d offset{0, 0, 0};    // OFFSET, in file units
+  std::vector<ChannelType> channels;  // CHANNELS in file order (0 to 6)
   bool has_end_site = false;
-  Eigen::Vector3d end_site{0, 0, 0}; // End Site OFFSET, when has_end_site
-  int first_channel = 0;             // column of this joint's first channel in Document::frames
+  Eigen::Vector3d end_site{0, 0, 0};  // End Site OFFSET, when has_end_site
+  int first_channel = 0;              // column of this joint's first channel in Document::frames
 };
 
 struct Document {
@@ -61,6 +61,7 @@ struct WriteOptions {
 // gmi::Error when the document is inconsistent (frames.cols() != channel_count(), bad parent).
 std::string write(const Document& doc, const WriteOptions& options = {});
 // Atomic: writes a temporary file, then renames it over `path`.
-void write(const Document& doc, const std::filesystem::path& path, const WriteOptions& options = {});
+void write(const Document& doc, const std::filesystem::path& path,
+           const WriteOptions& options = {});
 
 }  // namespace gmi::bvh

@@ -18,14 +18,20 @@ struct Motion {
   // Local translation of every joint (its offset when it has no position channels), file units.
   std::vector<Vec3> translations;  // frames * joints
   // Local rotation of every joint (identity when it has no rotation channels), unit quaternions.
-  std::vector<Quat> rotations;     // frames * joints
+  std::vector<Quat> rotations;  // frames * joints
 
   int joints() const { return skeleton ? skeleton->size() : 0; }
   double fps() const { return 1.0 / frame_time; }
-  Vec3& translation(int f, int j) { return translations[static_cast<std::size_t>(f) * joints() + j]; }
-  const Vec3& translation(int f, int j) const { return translations[static_cast<std::size_t>(f) * joints() + j]; }
+  Vec3& translation(int f, int j) {
+    return translations[static_cast<std::size_t>(f) * joints() + j];
+  }
+  const Vec3& translation(int f, int j) const {
+    return translations[static_cast<std::size_t>(f) * joints() + j];
+  }
   Quat& rotation(int f, int j) { return rotations[static_cast<std::size_t>(f) * joints() + j]; }
-  const Quat& rotation(int f, int j) const { return rotations[static_cast<std::size_t>(f) * joints() + j]; }
+  const Quat& rotation(int f, int j) const {
+    return rotations[static_cast<std::size_t>(f) * joints() + j];
+  }
   // A motion of `frames` frames in the rest pose (offsets, identity rotations).
   static Motion rest(std::shared_ptr<const Skeleton> skeleton, int frames, double frame_time);
 };
@@ -43,15 +49,17 @@ Eigen::MatrixXd joint_positions(const Motion& motion);
 // Global positions of one frame, joints x 3.
 Eigen::MatrixX3d joint_positions(const Motion& motion, int frame);
 
-// Frames [first, last) of a motion (0 <= first < last <= frames, else gmi::Error). Shares the skeleton.
+// Frames [first, last) of a motion (0 <= first < last <= frames, else gmi::Error). Shares the
+// skeleton.
 Motion slice(const Motion& motion, int first, int last);
 // The pose at fractional frame `t` in [0, frames-1]: translations lerped, rotations slerped
 // between floor(t) and ceil(t). Exact at integer t; t outside the range (or NaN) is clamped to
 // the nearest end. Writes joints() entries to each output. Throws gmi::Error for 0 frames.
 void sample_pose(const Motion& motion, double t, Vec3* local_t, Quat* local_r);
-// Resamples to a new frame time (slerp), keeping the duration: frames' = round((frames-1) * old/new) + 1;
-// output frame k is the pose at source frame k * new/old (clamped, so when rounding up the last
-// frame holds the source's last pose). Throws gmi::Error for new_frame_time <= 0 or 0 frames.
+// Resamples to a new frame time (slerp), keeping the duration: frames' = round((frames-1) *
+// old/new) + 1; output frame k is the pose at source frame k * new/old (clamped, so when rounding
+// up the last frame holds the source's last pose). Throws gmi::Error for new_frame_time <= 0 or 0
+// frames.
 Motion resample(const Motion& motion, double new_frame_time);
 
 }  // namespace gmi

@@ -19,8 +19,8 @@ Vec3 forward_vector(UpAxis up);
 
 struct SkeletonJoint {
   std::string name;
-  int parent = -1;          // -1 for the root; parents always precede children
-  Vec3 offset{0, 0, 0};     // rest translation from the parent, file units
+  int parent = -1;       // -1 for the root; parents always precede children
+  Vec3 offset{0, 0, 0};  // rest translation from the parent, file units
   bool has_end_site = false;
   Vec3 end_site{0, 0, 0};
   // Channel layout for BVH output: the joint's full CHANNELS list in file order (positions and
