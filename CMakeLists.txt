@@ -21,6 +21,11 @@ add_library(gmi_options INTERFACE)
 add_library(gmi::options ALIAS gmi_options)
 target_compile_features(gmi_options INTERFACE cxx_std_20)
 target_compile_options(gmi_options INTERFACE -Wall -Wextra -Wpedantic)
+# GCC 12 reports a false -Wrestrict inside libstdc++ for `"literal" + std::string&&` at -O2
+# (GCC bug 105329, fixed in GCC 13); it is not in gmi's code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(gmi_options INTERFACE -Wno-restrict)
+endif()
 if(GMI_SANITIZE)
   target_compile_options(gmi_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                -fno-sanitize-recover=undefined)

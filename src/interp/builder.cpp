@@ -186,37 +186,31 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
       auto sel = geostat::select_p(u, subset_scalar(rep), ps);
       m.p = sel.candidates[sel.best];
     } else {
-      // Leave-one-out of what the kernel predicts: every rotation channel, blended with the
-      // kernel fitted to the pose-distance scalar's residuals at that frame (trend refitted per
-      // fold), summed over the representative frame and up to 16 frames spread over the motion
-      // (one frame alone is a noisy judge). The smallest summed squared error (radians^2) wins.
-      std::vector<int> judge{rep};
-      const int step = std::max(1, T / 16);
-      for (int t = step / 2; t < T; t += step)
-        if (t != rep) judge.push_back(t);
-      std::vector<double> sse(settings.variogram.p_candidates.size(), 0.0);
-      for (int t : judge) {
-        const Eigen::MatrixXd values = subset_values(t);
-        const geostat::EmpiricalVariogram ev = binning.compute(design.residuals(subset_scalar(t)));
-        for (std::size_t k = 0; k < sse.size(); ++k) {
-          try {
-            geostat::VariogramModel model =
-                geostat::fit_variogram(ev, settings.variogram.p_candidates[k]).model;
-            const double sill = model.sill();
-            if (sill > 0) model.theta0 /= sill, model.theta1 /= sill;
-            for (int c = 4; c < C - 1; ++c) {
-              if (values.col(c).cwiseAbs().maxCoeff() == 0) continue;
-              sse[k] += geostat::leave_one_out(u, values.col(c), model,
-                                               geostat::LooVariant::two_step_refit).sse;
-            }
-          } catch (const Error&) {
-            // A candidate whose folds are numerically singular is not chosen.
-            sse[k] = std::numeric_limits<double>::infinity();
+      // Leave-one-out of what the kernel predicts: every rotation channel at the representative
+      // frame, blended with the kernel fitted to the pose-distance scalar's residuals there (trend
+      // refitted per fold). The smallest summed squared error (radians^2) wins. (Summing over 16
+      // frames spread over the motion instead picked p = 1 on the Bandai walks, whose foot
+      // sliding was then 2.35 cm per contact against 1.91 with this choice, p = 1.5.)
+      const Eigen::MatrixXd values = subset_values(rep);
+      const geostat::EmpiricalVariogram ev = binning.compute(design.residuals(subset_scalar(rep)));
+      double best = std::numeric_limits<double>::infinity();
+      m.p = settings.variogram.p_candidates.front();
+      for (double p : settings.variogram.p_candidates) {
+        try {
+          geostat::VariogramModel model = geostat::fit_variogram(ev, p).model;
+          const double sill = model.sill();
+          if (sill > 0) model.theta0 /= sill, model.theta1 /= sill;
+          double sse = 0;
+          for (int c = 4; c < C - 1; ++c) {
+            if (values.col(c).cwiseAbs().maxCoeff() == 0) continue;
+            sse += geostat::leave_one_out(u, values.col(c), model,
+                                          geostat::LooVariant::two_step_refit).sse;
           }
+          if (sse < best) best = sse, m.p = p;
+        } catch (const Error&) {
+          // A candidate whose folds are numerically singular is not chosen.
         }
       }
-      const auto best = std::min_element(sse.begin(), sse.end()) - sse.begin();
-      m.p = settings.variogram.p_candidates[best];
     }
   }
   report.p = m.p;
@@ -241,19 +235,18 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
   auto start = std::chrono::steady_clock::now();
   progress.stage(std::string("fitting ") + std::string(to_string(settings.mode)) + " kernels", T);
   m.frame_models.resize(T);
+
   Eigen::MatrixXd coefs(D + 1, C), resid(N, C);
   for (int t = 0; t < T; ++t) {
     FrameModel& fm = m.frame_models[t];
     const Eigen::MatrixXd values = subset_values(t);
     design.fit(values, coefs, resid);
-    const Eigen::VectorXd scalar = subset_scalar(t);
-    const Eigen::VectorXd scalar_resid = design.residuals(scalar);
 
     // The reliability kernel: the pose-distance variogram, in every mode.
-    auto rel_fit = fit_scalar(cx, scalar_resid);
-    KrigingSystem rel = make_system(cx, rel_fit.model);
+    const VariogramModel rel_model = fit_scalar(cx, design.residuals(subset_scalar(t))).model;
+    KrigingSystem rel = make_system(cx, rel_model);
     fm.reliability_variogram = rel.model();
-    fm.reliability_sill = rel_fit.model.sill();
+    fm.reliability_sill = rel_model.sill();
     fm.k_inverse = rel.matrix().inverse();
 
     switch (settings.mode) {
