@@ -62,14 +62,15 @@ std::string runs_text(const std::vector<align::ContactRun>& runs) {
   return t.empty() ? "(none)" : t;
 }
 
-void print_contacts(const Motion& m, const std::vector<int>& feet,
-                    const align::ContactSettings& cs, bool csv) {
+void print_contacts(const Motion& m, const std::vector<int>& feet, const align::ContactSettings& cs,
+                    bool csv) {
   if (csv) std::printf("foot,start,end,frames\n");
   for (int f : feet) {
     const auto runs = align::detect_contacts(m, f, cs);
     const std::string& name = m.skeleton->joint(f).name;
     if (csv) {
-      for (const auto& r : runs) std::printf("%s,%d,%d,%d\n", name.c_str(), r.start, r.end, r.length());
+      for (const auto& r : runs)
+        std::printf("%s,%d,%d,%d\n", name.c_str(), r.start, r.end, r.length());
     } else {
       std::printf("%-12s %zu contacts: %s\n", name.c_str(), runs.size(), runs_text(runs).c_str());
     }
@@ -77,9 +78,11 @@ void print_contacts(const Motion& m, const std::vector<int>& feet,
 }
 
 void register_align_command(CLI::App& app) {
-  auto* c = app.add_subcommand("align", "Time-align a clip to a reference clip (pose distance + DTW)");
+  auto* c =
+      app.add_subcommand("align", "Time-align a clip to a reference clip (pose distance + DTW)");
   c->footer(
-      "Prints the warp statistics: length ratio, min/max slope of A(t), and the mean pose distance\n"
+      "Prints the warp statistics: length ratio, min/max slope of A(t), and the mean pose "
+      "distance\n"
       "per reference frame before (uniform time normalisation) and after alignment.\n\n"
       "Example:\n"
       "  gmi align ref.bvh walk.bvh -o walk_aligned.bvh --path path.csv --contact-keyframes");
@@ -119,10 +122,11 @@ void register_align_command(CLI::App& app) {
                 a.warp.min_slope(), a.warp.max_slope());
     std::printf("path          %zu cells, cost %.6g; %zu keyframes\n", a.path.cells.size(),
                 a.path.cost, a.keyframes.size());
-    std::printf("pose distance mean per frame: before %.4g (RMS %.3g), after %.4g (RMS %.3g) "
-                "file units^2\n",
-                a.mean_distance_before, std::sqrt(a.mean_distance_before), a.mean_distance_after,
-                std::sqrt(a.mean_distance_after));
+    std::printf(
+        "pose distance mean per frame: before %.4g (RMS %.3g), after %.4g (RMS %.3g) "
+        "file units^2\n",
+        a.mean_distance_before, std::sqrt(a.mean_distance_before), a.mean_distance_after,
+        std::sqrt(a.mean_distance_after));
     if (!path_csv->empty()) {
       std::ostringstream os;
       os << "ref_frame,sample_frame\n";
@@ -147,7 +151,8 @@ void register_contacts_command(CLI::App& app) {
   c->footer(
       "Contact runs are [start, end) frame ranges. A frame is a contact frame when the foot joint\n"
       "is within --contact-height of its lowest height in the clip and slower than\n"
-      "--contact-speed horizontally (hysteresis 0.25, gaps <= 2 frames closed, runs < 3 dropped).\n\n"
+      "--contact-speed horizontally (hysteresis 0.25, gaps <= 2 frames closed, runs < 3 "
+      "dropped).\n\n"
       "Example:\n"
       "  gmi contacts walk.bvh --csv > contacts.csv\n"
       "  gmi contacts walk.bvh --foot-joint Toes_L --foot-joint Toes_R");
@@ -201,10 +206,10 @@ void register_segment_command(CLI::App& app) {
     if (!frames->empty()) {
       const auto colon = frames->find(':');
       int a = -1, b = -1;
-      if (colon == std::string::npos ||
-          std::sscanf(frames->c_str(), "%d:%d", &a, &b) != 2 || a < 0 || b <= a || b >= m.frames)
-        fail("--frames " + *frames, "expected FIRST:LAST with 0 <= FIRST < LAST <= " +
-                                        std::to_string(m.frames - 1));
+      if (colon == std::string::npos || std::sscanf(frames->c_str(), "%d:%d", &a, &b) != 2 ||
+          a < 0 || b <= a || b >= m.frames)
+        fail("--frames " + *frames,
+             "expected FIRST:LAST with 0 <= FIRST < LAST <= " + std::to_string(m.frames - 1));
       first = a, last = b;
     } else {
       const int f = align::resolve_foot(*m.skeleton, foot_joint->empty() ? *foot : *foot_joint);

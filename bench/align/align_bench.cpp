@@ -1,7 +1,8 @@
 // Benchmarks of the align module on real clips (Bandai, 22 joints, 30 fps):
 //  - the pose-distance cost matrix of two 300-frame clips (closed form; GEMM-based matrix and the
 //    per-pair loop for comparison), and constrained DTW on it;
-//  - one whole alignment (features, matrix, DTW, warp, before/after distances) of two 300-frame clips;
+//  - one whole alignment (features, matrix, DTW, warp, before/after distances) of two 300-frame
+//  clips;
 //  - segmenting the 26 group-A `normal` walks to two strides and aligning them to a reference.
 
 #include <benchmark/benchmark.h>
@@ -117,7 +118,8 @@ void BM_AlignGroupA26(benchmark::State& state) {
   const auto& clips = group_a_clips();
   const auto feet = *align::guess_feet(*clips[0].skeleton);
   std::vector<Motion> cuts;
-  for (const Motion& m : clips) cuts.push_back(align::cut(m, align::find_gait_window(m, feet.left)));
+  for (const Motion& m : clips)
+    cuts.push_back(align::cut(m, align::find_gait_window(m, feet.left)));
   const Motion& ref = cuts[23];  // dataset-2_walk_normal_013
   align::AlignSettings st;
   st.contact_feet = {feet.left, feet.right};

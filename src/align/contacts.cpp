@@ -69,8 +69,10 @@ char side_of(const std::string& name) {
   };
   if (a.find("left") != std::string::npos) return 'l';
   if (a.find("right") != std::string::npos) return 'r';
-  if (ends("_l") || ends(".l") || ends("-l") || n.rfind("l_", 0) == 0 || n.rfind("l.", 0) == 0) return 'l';
-  if (ends("_r") || ends(".r") || ends("-r") || n.rfind("r_", 0) == 0 || n.rfind("r.", 0) == 0) return 'r';
+  if (ends("_l") || ends(".l") || ends("-l") || n.rfind("l_", 0) == 0 || n.rfind("l.", 0) == 0)
+    return 'l';
+  if (ends("_r") || ends(".r") || ends("-r") || n.rfind("r_", 0) == 0 || n.rfind("r.", 0) == 0)
+    return 'r';
   // lfoot, rankle, ltoe: a one-letter prefix before a foot word.
   for (const char* w : {"foot", "ankle", "toe"}) {
     if (a.size() > 1 && a.compare(1, std::string(w).size(), w) == 0) {
@@ -184,7 +186,8 @@ int resolve_foot(const Skeleton& skeleton, const std::string& foot_or_joint) {
 }
 
 void SegmentSettings::validate(const std::string& where) const {
-  if (strides < 1) fail(where, "strides = " + std::to_string(strides) + " is invalid", "use >= 1 (default 2)");
+  if (strides < 1)
+    fail(where, "strides = " + std::to_string(strides) + " is invalid", "use >= 1 (default 2)");
   if (!(start_speed >= 0) || !std::isfinite(start_speed))
     fail(where, "start_speed = " + num(start_speed) + " is invalid", "use >= 0 (default 40 cm/s)");
   contacts.validate(where + ": contacts");
@@ -210,24 +213,26 @@ GaitWindow find_gait_window(const Motion& motion, int foot, const SegmentSetting
       break;
     }
   if (w.moving_frame < 0)
-    fail(name, "the body root '" + motion.skeleton->joint(root).name + "' never moves faster than " +
-                   num(settings.start_speed) + " units/s (fastest " +
-                   num(*std::max_element(rv.begin(), rv.end())) + ")",
+    fail(name,
+         "the body root '" + motion.skeleton->joint(root).name + "' never moves faster than " +
+             num(settings.start_speed) + " units/s (fastest " +
+             num(*std::max_element(rv.begin(), rv.end())) + ")",
          "lower start_speed or give an explicit frame range");
 
   w.contacts = detect_contacts(motion, foot, settings.contacts);
   if (w.contacts.empty())
-    fail(name, "no contact found for foot '" + foot_name + "' (" + thresholds(settings.contacts) + ")",
+    fail(name,
+         "no contact found for foot '" + foot_name + "' (" + thresholds(settings.contacts) + ")",
          "check the foot joint (--foot-joint) or loosen the thresholds");
   std::vector<int> starts;
   for (int s : contact_starts(w.contacts))
     if (s >= w.moving_frame) starts.push_back(s);
   if (static_cast<int>(starts.size()) < settings.strides + 1)
-    fail(name, "only " + std::to_string(starts.size()) + " touchdowns of foot '" + foot_name +
-                   "' after the body starts moving at frame " + std::to_string(w.moving_frame) +
-                   ", need " + std::to_string(settings.strides + 1) + " for " +
-                   std::to_string(settings.strides) + " strides (" + thresholds(settings.contacts) +
-                   ")",
+    fail(name,
+         "only " + std::to_string(starts.size()) + " touchdowns of foot '" + foot_name +
+             "' after the body starts moving at frame " + std::to_string(w.moving_frame) +
+             ", need " + std::to_string(settings.strides + 1) + " for " +
+             std::to_string(settings.strides) + " strides (" + thresholds(settings.contacts) + ")",
          "use fewer strides or an explicit frame range");
   w.first = starts[0];
   w.last = starts[settings.strides];

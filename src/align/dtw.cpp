@@ -42,8 +42,8 @@ void DtwSettings::validate(int ref_frames, int sample_frames) const {
       fail("dtw", "keyframe " + cell(k) + " outside the " + std::to_string(ref_frames) + " x " +
                       std::to_string(sample_frames) + " frames");
     if (k.first <= prev.first || k.second <= prev.second)
-      fail("dtw", "keyframe " + cell(k) + " does not follow " + cell(prev) +
-                      " in both frames", "keyframes must be strictly increasing in both clips");
+      fail("dtw", "keyframe " + cell(k) + " does not follow " + cell(prev) + " in both frames",
+           "keyframes must be strictly increasing in both clips");
     prev = k;
   }
 }
@@ -62,8 +62,9 @@ WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& s
   keys.push_back({Tr - 1, Ts - 1});
   for (std::size_t n = 1; n < keys.size(); ++n)
     if (!segment_feasible(keys[n - 1], keys[n], L))
-      fail(where, "no warp path from " + cell(keys[n - 1]) + " to " + cell(keys[n]) +
-                      " with at most " + std::to_string(L) + " consecutive steps in one direction",
+      fail(where,
+           "no warp path from " + cell(keys[n - 1]) + " to " + cell(keys[n]) + " with at most " +
+               std::to_string(L) + " consecutive steps in one direction",
            n == keys.size() - 1 && keys.size() == 2
                ? "the clips' lengths (" + std::to_string(Tr) + " and " + std::to_string(Ts) +
                      " frames) differ too much; cut them to comparable windows or raise max_run"
@@ -99,8 +100,10 @@ WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& s
   };
 
   for (int i = 0; i < Tr; ++i) {
-    std::fill(D.begin() + static_cast<std::ptrdiff_t>(row(i, 0, 0)),
-              D.begin() + static_cast<std::ptrdiff_t>(row(i, 0, 0) + static_cast<std::size_t>(Ts) * S), kInf);
+    std::fill(
+        D.begin() + static_cast<std::ptrdiff_t>(row(i, 0, 0)),
+        D.begin() + static_cast<std::ptrdiff_t>(row(i, 0, 0) + static_cast<std::size_t>(Ts) * S),
+        kInf);
     for (int j = lo[i]; j <= hi[i]; ++j) {
       const double c = cost(i, j);
       if (i == 0 && j == 0) {
@@ -126,7 +129,8 @@ WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& s
         if (arg >= 0) D[row(i, j, 1)] = best + c, from[at(i, j, 1)] = static_cast<std::int8_t>(arg);
         for (int r = 2; r <= L; ++r) {
           const double v = D[row(i - 1, j, r - 1)];
-          if (v < kInf) D[row(i, j, r)] = v + c, from[at(i, j, r)] = static_cast<std::int8_t>(r - 1);
+          if (v < kInf)
+            D[row(i, j, r)] = v + c, from[at(i, j, r)] = static_cast<std::int8_t>(r - 1);
         }
       }
       if (j > 0) {  // vertical: from (i, j-1)
@@ -141,7 +145,8 @@ WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& s
         for (int r = 2; r <= L; ++r) {
           const double v = D[row(i, j - 1, L + r - 1)];
           if (v < kInf)
-            D[row(i, j, L + r)] = v + c, from[at(i, j, L + r)] = static_cast<std::int8_t>(L + r - 1);
+            D[row(i, j, L + r)] = v + c,
+                            from[at(i, j, L + r)] = static_cast<std::int8_t>(L + r - 1);
         }
       }
     }
@@ -152,9 +157,10 @@ WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& s
   for (int s = 0; s < S; ++s)
     if (D[row(Tr - 1, Ts - 1, s)] < best) best = D[row(Tr - 1, Ts - 1, s)], state = s;
   if (state < 0 || !std::isfinite(best))
-    fail(where, "no warp path satisfies the constraints (" + std::to_string(Tr) + " x " +
-                    std::to_string(Ts) + " frames, max_run " + std::to_string(L) + ", " +
-                    std::to_string(settings.keyframes.size()) + " keyframes)",
+    fail(where,
+         "no warp path satisfies the constraints (" + std::to_string(Tr) + " x " +
+             std::to_string(Ts) + " frames, max_run " + std::to_string(L) + ", " +
+             std::to_string(settings.keyframes.size()) + " keyframes)",
          "check the cost matrix is finite, and the keyframes' spacing");
 
   WarpPath path;
@@ -165,9 +171,12 @@ WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& s
     if (i == 0 && j == 0) break;
     const int prev = from[at(i, j, state)];
     assert(prev >= 0);
-    if (state == 0) --i, --j;
-    else if (state <= L) --i;
-    else --j;
+    if (state == 0)
+      --i, --j;
+    else if (state <= L)
+      --i;
+    else
+      --j;
     state = prev;
   }
   std::reverse(path.cells.begin(), path.cells.end());

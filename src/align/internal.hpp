@@ -15,6 +15,8 @@ inline Eigen::Vector2d floor_of(const Vec3& p, UpAxis up) {
 inline Vec3 from_floor(const Eigen::Vector2d& floor, double height, UpAxis up) {
   return up == UpAxis::Y ? Vec3(floor.x(), height, floor.y()) : Vec3(floor.x(), floor.y(), height);
 }
-inline double height_of(const Vec3& p, UpAxis up) { return up == UpAxis::Y ? p.y() : p.z(); }
+inline double height_of(const Vec3& p, UpAxis up) {
+  return up == UpAxis::Y ? p.y() : p.z();
+}
 
 }  // namespace gmi::align::detail

@@ -21,11 +21,13 @@ void PoseDistanceSettings::validate(int joints, const std::string& where) const 
     for (std::size_t j = 0; j < joint_weights.size(); ++j) {
       const double w = joint_weights[j];
       if (!(w >= 0) || !std::isfinite(w))
-        fail(where, "joint_weights[" + std::to_string(j) + "] = " + std::to_string(w) +
-                        " is invalid", "weights must be finite and >= 0");
+        fail(where,
+             "joint_weights[" + std::to_string(j) + "] = " + std::to_string(w) + " is invalid",
+             "weights must be finite and >= 0");
       total += w;
     }
-    if (total <= 0) fail(where, "joint_weights are all zero", "give at least one joint a weight > 0");
+    if (total <= 0)
+      fail(where, "joint_weights are all zero", "give at least one joint a weight > 0");
   }
 }
 
@@ -34,8 +36,9 @@ PoseFeatures::PoseFeatures(const Motion& motion, const PoseDistanceSettings& set
   if (!motion.skeleton || motion.joints() == 0) fail(name, "clip has no skeleton");
   settings.validate(motion.joints(), name + ": pose distance");
   if (motion.frames < settings.window)
-    fail(name, "clip too short for the pose-distance window: " + std::to_string(motion.frames) +
-                   " frames, window " + std::to_string(settings.window) + " frames",
+    fail(name,
+         "clip too short for the pose-distance window: " + std::to_string(motion.frames) +
+             " frames, window " + std::to_string(settings.window) + " frames",
          "use a longer clip or a smaller window");
   frames_ = motion.frames;
   joints_ = motion.joints();
@@ -135,18 +138,19 @@ double closed_form(const PoseFeatures& a, int fa, const PoseFeatures& b, int fb,
   const double s = x.s - (a2 * b1 - a1 * b2);
   if (cc) *cc = c;
   if (sc) *sc = s;
-  const double d = a.window_sum_sq()[fa] + b.window_sum_sq()[fb] - 2.0 * x.y -
-                   (a1 * a1 + a2 * a2) - (b1 * b1 + b2 * b2) - 2.0 * std::sqrt(c * c + s * s);
+  const double d = a.window_sum_sq()[fa] + b.window_sum_sq()[fb] - 2.0 * x.y - (a1 * a1 + a2 * a2) -
+                   (b1 * b1 + b2 * b2) - 2.0 * std::sqrt(c * c + s * s);
   return std::max(d, 0.0);  // rounding can leave about -1e-12 for identical windows
 }
 
 void check_pair(const PoseFeatures& a, const PoseFeatures& b) {
   if (a.joints() != b.joints() || a.window() != b.window() || a.up() != b.up() ||
       a.weights() != b.weights())
-    fail("pose distance", "features of different skeletons or settings: " +
-                              std::to_string(a.joints()) + " vs " + std::to_string(b.joints()) +
-                              " joints, window " + std::to_string(a.window()) + " vs " +
-                              std::to_string(b.window()) + (a.weights() != b.weights() ? ", different joint weights" : ""),
+    fail("pose distance",
+         "features of different skeletons or settings: " + std::to_string(a.joints()) + " vs " +
+             std::to_string(b.joints()) + " joints, window " + std::to_string(a.window()) + " vs " +
+             std::to_string(b.window()) +
+             (a.weights() != b.weights() ? ", different joint weights" : ""),
          "clips whose body roots differ need explicit joint_weights");
 }
 
@@ -187,7 +191,7 @@ Eigen::MatrixXd pose_distance_matrix(const PoseFeatures& a, const PoseFeatures& 
       const double w = a.weights()[j];
       A12(f, 2 * j) = w * p[0];
       A12(f, 2 * j + 1) = w * p[1];
-      A21(f, 2 * j) = w * p[1];  // pairs with b1
+      A21(f, 2 * j) = w * p[1];       // pairs with b1
       A21(f, 2 * j + 1) = -w * p[0];  // pairs with b2
       A3(f, j) = w * p[2];
     }
@@ -248,8 +252,9 @@ double pose_distance(const Motion& a, int fa, const Motion& b, int fb,
 
 double mean_frame_distance(const PoseFeatures& a, const PoseFeatures& b) {
   if (a.frames() != b.frames())
-    fail("mean pose distance", "clips have " + std::to_string(a.frames()) + " and " +
-                                   std::to_string(b.frames()) + " frames",
+    fail("mean pose distance",
+         "clips have " + std::to_string(a.frames()) + " and " + std::to_string(b.frames()) +
+             " frames",
          "align them to one timeline first");
   double sum = 0;
   for (int t = 0; t < a.frames(); ++t) sum += pose_distance(a, t, b, t);

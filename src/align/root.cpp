@@ -22,7 +22,9 @@ double wrap_angle(double a) {
   return a;
 }
 
-Quat yaw(double angle, const Vec3& up) { return Quat(Eigen::AngleAxisd(angle, up)); }
+Quat yaw(double angle, const Vec3& up) {
+  return Quat(Eigen::AngleAxisd(angle, up));
+}
 
 // Ancestors of `joint` from the ROOT down to the joint itself.
 std::vector<int> chain_to(const Skeleton& skeleton, int joint) {
@@ -99,7 +101,9 @@ Eigen::MatrixX4d root_states(const Motion& motion, int joint) {
   return s;
 }
 
-Eigen::MatrixX4d root_states(const Motion& motion) { return root_states(motion, body_root(motion)); }
+Eigen::MatrixX4d root_states(const Motion& motion) {
+  return root_states(motion, body_root(motion));
+}
 
 RootState root_state(const Eigen::MatrixX4d& states, int frame) {
   assert(frame >= 0 && frame < states.rows());
@@ -118,9 +122,12 @@ std::vector<Quat> root_tilts(const Motion& motion, int joint) {
   return out;
 }
 
-std::vector<Quat> root_tilts(const Motion& motion) { return root_tilts(motion, body_root(motion)); }
+std::vector<Quat> root_tilts(const Motion& motion) {
+  return root_tilts(motion, body_root(motion));
+}
 
-void set_root_state(Motion& motion, int frame, int joint, const RootState& state, const Quat& tilt) {
+void set_root_state(Motion& motion, int frame, int joint, const RootState& state,
+                    const Quat& tilt) {
   check_joint(motion, joint, "set_root_state");
   assert(frame >= 0 && frame < motion.frames);
   const UpAxis upa = motion.skeleton->up();

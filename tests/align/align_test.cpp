@@ -35,7 +35,9 @@ TEST(Resample, HalfwayIsSlerpAndLerp) {
   const Motion& m = bandai("dataset-2_walk_normal_013.bvh");
   const Motion r = resample_along(m, Warp({0.5, 1.0, 10.5}));
   const int hips = m.skeleton->index("Hips"), knee = m.skeleton->index("LowerLeg_L");
-  EXPECT_LT((r.translation(0, hips) - 0.5 * (m.translation(0, hips) + m.translation(1, hips))).norm(), 1e-12);
+  EXPECT_LT(
+      (r.translation(0, hips) - 0.5 * (m.translation(0, hips) + m.translation(1, hips))).norm(),
+      1e-12);
   const Quat half = m.rotation(10, knee).slerp(0.5, m.rotation(11, knee));
   EXPECT_NEAR(std::abs(r.rotation(2, knee).dot(half)), 1.0, 1e-12);
 }
@@ -58,8 +60,9 @@ TEST(Align, DifferentSkeletonsNameTheFirstDifferingJoint) {
 TEST(Align, ClipTooShortForTheWindow) {
   const Motion& a = bandai("dataset-2_walk_normal_013.bvh");
   const Motion b = slice(bandai("dataset-2_walk_normal_007.bvh"), 0, 4);
-  EXPECT_THAT([&] { align(a, b, {}, "ref.bvh", "tiny.bvh"); },
-              ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("tiny.bvh"), HasSubstr("too short"))));
+  EXPECT_THAT(
+      [&] { align(a, b, {}, "ref.bvh", "tiny.bvh"); },
+      ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("tiny.bvh"), HasSubstr("too short"))));
 }
 
 // Real data acceptance: the 26 `normal` walks of group A, each cut to two strides starting at a
@@ -110,16 +113,17 @@ TEST(Align, GroupANormalWalksTwoStrides) {
   for (std::size_t i = 0; i < cuts.size(); ++i) {
     const Alignment a = align(rf, ref, cuts[i], st, ref_name, names[i]);
     const Alignment f = align(rf, ref, cuts[i], free_settings, ref_name, names[i]);
-    std::printf("[ group A ] %-42s %3d fr  slope %.2f..%.2f  keys %zu  before %6.1f  after %6.1f"
-                "  (no keys %6.1f)\n",
-                names[i].c_str(), cuts[i].frames, a.warp.min_slope(), a.warp.max_slope(),
-                a.keyframes.size(), a.mean_distance_before, a.mean_distance_after,
-                f.mean_distance_after);
+    std::printf(
+        "[ group A ] %-42s %3d fr  slope %.2f..%.2f  keys %zu  before %6.1f  after %6.1f"
+        "  (no keys %6.1f)\n",
+        names[i].c_str(), cuts[i].frames, a.warp.min_slope(), a.warp.max_slope(),
+        a.keyframes.size(), a.mean_distance_before, a.mean_distance_after, f.mean_distance_after);
     DtwSettings check;
     check.keyframes = a.keyframes;
     std::string why;
     EXPECT_TRUE(check_path(a.path, ref.frames, cuts[i].frames, check, &why)) << names[i] << why;
-    EXPECT_GE(a.keyframes.size(), 2u) << names[i];  // at least a right and the middle left touchdown
+    EXPECT_GE(a.keyframes.size(), 2u)
+        << names[i];  // at least a right and the middle left touchdown
     for (const Keyframe& k : a.keyframes) EXPECT_NEAR(a.warp(k.first), k.second, 1.0) << names[i];
     EXPECT_GT(a.warp.min_slope(), 0.0);
     // Forcing the touchdowns together may cost a little pose distance on a clip, never much.
@@ -135,9 +139,10 @@ TEST(Align, GroupANormalWalksTwoStrides) {
   before /= cuts.size();
   after /= cuts.size();
   after_free /= cuts.size();
-  std::printf("[ group A ] mean over 26 clips: before %.2f cm^2 (RMS %.2f cm), after %.2f cm^2 "
-              "(RMS %.2f cm); without contact keyframes after %.2f cm^2 (RMS %.2f cm)\n",
-              before, std::sqrt(before), after, std::sqrt(after), after_free, std::sqrt(after_free));
+  std::printf(
+      "[ group A ] mean over 26 clips: before %.2f cm^2 (RMS %.2f cm), after %.2f cm^2 "
+      "(RMS %.2f cm); without contact keyframes after %.2f cm^2 (RMS %.2f cm)\n",
+      before, std::sqrt(before), after, std::sqrt(after), after_free, std::sqrt(after_free));
   EXPECT_LT(after, 0.85 * before);
   // The unconstrained path fits poses at least as well (its optimum is over path cells, not over
   // resampled frames, hence the small slack).

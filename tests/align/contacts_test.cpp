@@ -38,8 +38,12 @@ TEST(Feet, GuessedFromNames) {
     std::string left, right;
   };
   for (const Case& c : std::vector<Case>{
-           {{"Hips", "LeftUpLeg", "LeftFoot", "LeftToeBase", "RightFoot", "RightToeBase"}, "LeftFoot", "RightFoot"},
-           {{"Hips", "LeftHip", "LeftKnee", "LeftAnkle", "LeftToe", "RightAnkle", "RightToe"}, "LeftAnkle", "RightAnkle"},
+           {{"Hips", "LeftUpLeg", "LeftFoot", "LeftToeBase", "RightFoot", "RightToeBase"},
+            "LeftFoot",
+            "RightFoot"},
+           {{"Hips", "LeftHip", "LeftKnee", "LeftAnkle", "LeftToe", "RightAnkle", "RightToe"},
+            "LeftAnkle",
+            "RightAnkle"},
            {{"root", "lfemur", "ltibia", "lfoot", "ltoes", "rfoot", "rtoes"}, "lfoot", "rfoot"},
            {{"pelvis", "L_Hip", "L_Foot", "R_Hip", "R_Foot"}, "L_Foot", "R_Foot"},
            {{"Hips", "toe.L", "toe.R"}, "toe.L", "toe.R"}}) {
@@ -58,8 +62,11 @@ TEST(Feet, ResolveFootByWordOrJointName) {
   EXPECT_EQ(resolve_foot(s, "R"), s.index("Foot_R"));
   EXPECT_EQ(resolve_foot(s, "Toes_L"), s.index("Toes_L"));
   EXPECT_THROW(resolve_foot(s, "LeftFoot"), Error);
-  EXPECT_THAT([] { resolve_foot(*named({"Hips", "Spine"}), "left"); },
-              ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("cannot guess"), HasSubstr("Spine"))));
+  EXPECT_THAT(
+      [] {
+        resolve_foot(*named({"Hips", "Spine"}), "left");
+      },
+      ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("cannot guess"), HasSubstr("Spine"))));
 }
 
 TEST(Contacts, RealWalkAlternatesFeet) {
@@ -77,7 +84,8 @@ TEST(Contacts, RealWalkAlternatesFeet) {
   // Each left touchdown is followed by a right one before the next left one.
   const auto ls = contact_starts(l), rs = contact_starts(r);
   for (std::size_t k = 0; k + 1 < ls.size(); ++k) {
-    const auto between = std::count_if(rs.begin(), rs.end(), [&](int x) { return x > ls[k] && x < ls[k + 1]; });
+    const auto between =
+        std::count_if(rs.begin(), rs.end(), [&](int x) { return x > ls[k] && x < ls[k + 1]; });
     EXPECT_EQ(between, 1) << ls[k];
   }
 }
@@ -88,7 +96,8 @@ Motion foot_track(const std::vector<double>& h) {
   js[0].name = "Root";
   js[1].name = "Foot_L";
   js[1].parent = 0;
-  Motion m = Motion::rest(std::make_shared<const Skeleton>(js), static_cast<int>(h.size()), 1.0 / 30);
+  Motion m =
+      Motion::rest(std::make_shared<const Skeleton>(js), static_cast<int>(h.size()), 1.0 / 30);
   for (int f = 0; f < m.frames; ++f) m.translation(f, 1) = Vec3(0, h[f], 0);
   return m;
 }
@@ -145,10 +154,9 @@ TEST(Segment, NoContactNamesTheFootAndThresholds) {
   const Motion& m = bandai("dataset-2_walk_normal_007.bvh");
   const int head = m.skeleton->index("Head");  // never slow: walks at about 1.2 m/s
   EXPECT_THAT([&] { find_gait_window(m, head, {}, "walk_normal_007.bvh"); },
-              ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("walk_normal_007.bvh"),
-                                                    HasSubstr("no contact found for foot 'Head'"),
-                                                    HasSubstr("within 8 units"),
-                                                    HasSubstr("below 30 units/s"))));
+              ::testing::ThrowsMessage<Error>(AllOf(
+                  HasSubstr("walk_normal_007.bvh"), HasSubstr("no contact found for foot 'Head'"),
+                  HasSubstr("within 8 units"), HasSubstr("below 30 units/s"))));
 }
 
 TEST(Segment, TooFewStridesIsAnError) {

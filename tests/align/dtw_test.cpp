@@ -22,7 +22,8 @@ double brute_force_cost(const Eigen::MatrixXd& c, int L, const std::vector<Keyfr
   const int R = static_cast<int>(c.rows()), S = static_cast<int>(c.cols());
   double best = std::numeric_limits<double>::infinity();
   std::vector<Keyframe> cells;
-  std::function<void(int, int, int, int, double)> go = [&](int i, int j, int dir, int run, double acc) {
+  std::function<void(int, int, int, int, double)> go = [&](int i, int j, int dir, int run,
+                                                           double acc) {
     cells.push_back({i, j});
     acc += c(i, j);
     if (i == R - 1 && j == S - 1) {
@@ -137,7 +138,8 @@ TEST(Dtw, BadKeyframesAreErrors) {
   const Eigen::MatrixXd c = random_cost(30, 30, 4);
   DtwSettings st;
   st.keyframes = {{10, 10}, {9, 20}};
-  EXPECT_THAT([&] { dtw(c, st); }, ::testing::ThrowsMessage<Error>(HasSubstr("strictly increasing")));
+  EXPECT_THAT([&] { dtw(c, st); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("strictly increasing")));
   st.keyframes = {{10, 40}};
   EXPECT_THAT([&] { dtw(c, st); }, ::testing::ThrowsMessage<Error>(HasSubstr("outside")));
   st.keyframes = {{2, 20}};  // 20 sample frames in 2 reference frames: slope far beyond L+1
@@ -179,7 +181,8 @@ TEST(Dtw, RecoversAKnownWarpOfARealClip) {
   std::vector<double> w(Ts);
   for (int u = 0; u < Ts; ++u) {
     const double x = static_cast<double>(u) / (Ts - 1);
-    w[u] = (m.frames - 1) * (x + 0.35 * std::sin(2 * std::numbers::pi * x) / (2 * std::numbers::pi));
+    w[u] =
+        (m.frames - 1) * (x + 0.35 * std::sin(2 * std::numbers::pi * x) / (2 * std::numbers::pi));
   }
   const Warp truth(w);
   const Motion s = resample_along(m, truth);

@@ -16,8 +16,12 @@ using gmi::test::bandai;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-const Motion& clip_a() { return bandai("dataset-2_walk_normal_007.bvh"); }
-const Motion& clip_b() { return bandai("dataset-2_walk-turn-left_normal_024.bvh"); }
+const Motion& clip_a() {
+  return bandai("dataset-2_walk_normal_007.bvh");
+}
+const Motion& clip_b() {
+  return bandai("dataset-2_walk-turn-left_normal_024.bvh");
+}
 
 // Independent oracle: the weighted mean squared distance of the two windows after rotating b by
 // theta about Y and translating its weighted centroid onto a's, minimised over a fine grid of
@@ -67,8 +71,10 @@ double brute_force(const Motion& a, int fa, const Motion& b, int fb, int window,
   double lo = bt - 0.02, hi = bt + 0.02;
   for (int it = 0; it < 100; ++it) {
     const double m1 = lo + (hi - lo) * 0.382, m2 = lo + (hi - lo) * 0.618;
-    if (cost(m1) < cost(m2)) hi = m2;
-    else lo = m1;
+    if (cost(m1) < cost(m2))
+      hi = m2;
+    else
+      lo = m1;
   }
   return std::min(best, cost(0.5 * (lo + hi)));
 }
@@ -119,7 +125,8 @@ TEST(PoseDistance, WeightsAndWindowMatchOracle) {
 TEST(PoseDistance, InvariantToFloorTranslationAndRotation) {
   const PoseFeatures a(clip_a(), {}), b(clip_b(), {});
   const Eigen::MatrixXd D = pose_distance_matrix(a, b);
-  for (auto [x, z, h] : {std::tuple{350.0, -120.0, 1.3}, {-2000.0, 45.0, -2.9}, {0.0, 0.0, 3.14159}}) {
+  for (auto [x, z, h] :
+       {std::tuple{350.0, -120.0, 1.3}, {-2000.0, 45.0, -2.9}, {0.0, 0.0, 3.14159}}) {
     FloorPlacement p;
     p.floor = Eigen::Vector2d(x, z);
     p.heading = h;
@@ -163,8 +170,8 @@ TEST(PoseDistance, InvalidSettingsNameTheField) {
   EXPECT_THAT([&] { s.validate(22); }, ::testing::ThrowsMessage<Error>(HasSubstr("window = 4")));
   s.window = 5;
   s.joint_weights = {1.0, 2.0};
-  EXPECT_THAT([&] { s.validate(22); },
-              ::testing::ThrowsMessage<Error>(HasSubstr("joint_weights has 2 entries, expected 22")));
+  EXPECT_THAT([&] { s.validate(22); }, ::testing::ThrowsMessage<Error>(
+                                           HasSubstr("joint_weights has 2 entries, expected 22")));
   s.joint_weights.assign(22, 0.0);
   EXPECT_THAT([&] { s.validate(22); }, ::testing::ThrowsMessage<Error>(HasSubstr("all zero")));
   s.joint_weights[3] = -1;

@@ -11,7 +11,9 @@ namespace {
 
 using gmi::test::bandai;
 
-Vec3 up_y() { return Vec3(0, 1, 0); }
+Vec3 up_y() {
+  return Vec3(0, 1, 0);
+}
 
 TEST(BodyRoot, BandaiIsHips) {
   const Motion& m = bandai("dataset-2_walk_normal_007.bvh");
@@ -58,7 +60,9 @@ TEST(RootState, HeadingIsUnwrappedAndFollowsTheTurn) {
     if (f > 0) {
       EXPECT_LT(std::abs(s(f, 3) - s(f - 1, 3)), 0.2) << f;
     }
-    EXPECT_NEAR((s(f, 3) - s(0, 3)) * 180 / std::numbers::pi, (hip - hip0) * 180 / std::numbers::pi, 15.0) << f;
+    EXPECT_NEAR((s(f, 3) - s(0, 3)) * 180 / std::numbers::pi, (hip - hip0) * 180 / std::numbers::pi,
+                15.0)
+        << f;
   }
   const double turn = (s(m.frames - 1, 3) - s(0, 3)) * 180 / std::numbers::pi;
   EXPECT_GT(turn, 200.0);  // past pi: the unwrapping works

@@ -4,8 +4,8 @@
 //
 // Typical use by the interpolator, per sample i of a gait family:
 //   auto w  = align::find_gait_window(clip, foot_left, seg, name);     // same phase at frame 0
-//   auto mi = align::canonicalize(align::cut(clip, w));                // floor origin, zero heading
-//   auto a  = align::align(reference, mi, settings, "ref", name);      // warp + distances
+//   auto mi = align::canonicalize(align::cut(clip, w));                // floor origin, zero
+//   heading auto a  = align::align(reference, mi, settings, "ref", name);      // warp + distances
 //   auto qi = align::resample_along(mi, a.warp);                       // reference timeline
 //   auto rs = align::root_states(qi, root); auto tilt = align::root_tilts(qi, root);
 //   auto dA = a.warp.increments();
@@ -37,14 +37,14 @@ struct AlignSettings {
   // Add contact_keyframes() of these feet (joint indices) to dtw.keyframes; empty = none (default).
   // For gait families the interpolator passes both feet.
   std::vector<int> contact_feet;
-  ContactSettings contacts;       // used when contact_feet is not empty
+  ContactSettings contacts;  // used when contact_feet is not empty
 };
 
 struct Alignment {
   WarpPath path;
-  Warp warp;                      // reference frame -> sample frame
+  Warp warp;                        // reference frame -> sample frame
   std::vector<Keyframe> keyframes;  // the keyframes the path was forced through
-  double length_ratio = 0;        // (sample frames - 1) / (reference frames - 1)
+  double length_ratio = 0;          // (sample frames - 1) / (reference frames - 1)
   // Mean pose distance per reference frame, d_p(ref t, sample at A(t)) averaged over t, for the
   // uniform time normalisation (before) and for the DTW warp (after). File units squared.
   double mean_distance_before = 0;

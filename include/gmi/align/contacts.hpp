@@ -2,10 +2,10 @@
 // Foot contacts, gait segmentation and contact keyframes (METHOD.md 4 and 9).
 //
 // A frame is a contact frame of a foot joint when the joint is within `height` of its lowest height
-// in the clip and moves slower than `speed` horizontally (central differences, one-sided at the clip
-// ends). Hysteresis: a contact starts on a frame meeting both thresholds and continues while the
-// looser thresholds height * (1 + hysteresis) and speed * (1 + hysteresis) hold; runs separated by at
-// most `max_gap` frames are merged, runs shorter than `min_frames` dropped.
+// in the clip and moves slower than `speed` horizontally (central differences, one-sided at the
+// clip ends). Hysteresis: a contact starts on a frame meeting both thresholds and continues while
+// the looser thresholds height * (1 + hysteresis) and speed * (1 + hysteresis) hold; runs separated
+// by at most `max_gap` frames are merged, runs shorter than `min_frames` dropped.
 
 #include <optional>
 #include <string>
@@ -17,11 +17,12 @@
 namespace gmi::align {
 
 struct ContactSettings {
-  double height = 8.0;       // above the joint's lowest height in the clip, file units (default 8 cm)
-  double speed = 30.0;       // horizontal speed, file units per second (default 30 cm/s)
-  double hysteresis = 0.25;  // relative loosening of both thresholds inside a contact (default 0.25)
-  int max_gap = 2;           // frames: shorter gaps between two runs are closed (default 2)
-  int min_frames = 3;        // frames: shorter runs are dropped (default 3)
+  double height = 8.0;  // above the joint's lowest height in the clip, file units (default 8 cm)
+  double speed = 30.0;  // horizontal speed, file units per second (default 30 cm/s)
+  double hysteresis =
+      0.25;            // relative loosening of both thresholds inside a contact (default 0.25)
+  int max_gap = 2;     // frames: shorter gaps between two runs are closed (default 2)
+  int min_frames = 3;  // frames: shorter runs are dropped (default 3)
   void validate(const std::string& where = "contacts") const;  // names the bad field
 };
 
@@ -51,14 +52,15 @@ std::optional<FootJoints> guess_feet(const Skeleton& skeleton);
 int resolve_foot(const Skeleton& skeleton, const std::string& foot_or_joint);
 
 struct SegmentSettings {
-  int strides = 2;              // K: gait cycles in the window (default 2)
-  double start_speed = 40.0;    // body-root horizontal speed that marks "moving", units/s (default 40)
-  ContactSettings contacts;     // contact detection for the chosen foot
+  int strides = 2;  // K: gait cycles in the window (default 2)
+  double start_speed =
+      40.0;                  // body-root horizontal speed that marks "moving", units/s (default 40)
+  ContactSettings contacts;  // contact detection for the chosen foot
   void validate(const std::string& where = "segment") const;
 };
 
-// A gait window [first, last] (inclusive: the last frame is the K-th following touchdown of the same
-// foot, so both ends are in the same phase; slice(motion, first, last + 1) cuts it).
+// A gait window [first, last] (inclusive: the last frame is the K-th following touchdown of the
+// same foot, so both ends are in the same phase; slice(motion, first, last + 1) cuts it).
 struct GaitWindow {
   int first = 0;
   int last = 0;
@@ -76,12 +78,12 @@ GaitWindow find_gait_window(const Motion& motion, int foot, const SegmentSetting
 // slice(motion, window.first, window.last + 1).
 Motion cut(const Motion& motion, const GaitWindow& window);
 
-// Keyframe correspondences for DTW from two clips' touchdowns: for each foot (the same joint index in
-// both clips), every reference touchdown r is matched to the sample touchdown nearest its uniformly
-// scaled time r (Ts-1)/(Tr-1), at most `tolerance` of the sample length away (default 0.15), one to
-// one and in order. The pairs of all feet are merged, sorted, and those that would break strict
-// increase (in both frames) or need a slope outside [1/(max_run+1), max_run+1] from the previous kept
-// pair are dropped. End cells are not included.
+// Keyframe correspondences for DTW from two clips' touchdowns: for each foot (the same joint index
+// in both clips), every reference touchdown r is matched to the sample touchdown nearest its
+// uniformly scaled time r (Ts-1)/(Tr-1), at most `tolerance` of the sample length away (default
+// 0.15), one to one and in order. The pairs of all feet are merged, sorted, and those that would
+// break strict increase (in both frames) or need a slope outside [1/(max_run+1), max_run+1] from
+// the previous kept pair are dropped. End cells are not included.
 std::vector<Keyframe> contact_keyframes(const Motion& reference, const Motion& sample,
                                         const std::vector<int>& feet,
                                         const ContactSettings& settings = {}, int max_run = 3,

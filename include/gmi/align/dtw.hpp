@@ -2,8 +2,8 @@
 // Dynamic time warping with the registration-curve constraints of Kovar and Gleicher 2003
 // (METHOD.md 4), and the warp curve A(t) built from its path.
 //
-// A path is a list of cells (i, j): i a frame of the reference, j a frame of the sample. It starts at
-// (0, 0), ends at (ref_frames-1, sample_frames-1) and moves by steps (1, 1) (diagonal), (1, 0)
+// A path is a list of cells (i, j): i a frame of the reference, j a frame of the sample. It starts
+// at (0, 0), ends at (ref_frames-1, sample_frames-1) and moves by steps (1, 1) (diagonal), (1, 0)
 // ("horizontal": the reference advances, the sample holds) or (0, 1) ("vertical"). At most
 // `max_run` consecutive steps go in one non-diagonal direction. Its cost is the sum of the cost
 // matrix over its cells.
@@ -34,8 +34,8 @@ struct WarpPath {
 
 // Optimal constrained path through `cost` (ref_frames x sample_frames, entries >= 0, finite).
 // Throws gmi::Error when no path satisfies the constraints (lengths too different for max_run, or
-// keyframes too close for the slopes allowed), naming the keyframe or the lengths. `where` names the
-// clip pair in errors.
+// keyframes too close for the slopes allowed), naming the keyframe or the lengths. `where` names
+// the clip pair in errors.
 WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& settings = {},
              const std::string& where = "dtw");
 
@@ -44,21 +44,21 @@ WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& s
 bool check_path(const WarpPath& path, int ref_frames, int sample_frames,
                 const DtwSettings& settings, std::string* why = nullptr);
 
-// A continuous, strictly increasing warp A: reference frame t in [0, T-1] -> fractional frame of the
-// sample, piecewise linear between its values at integer t. A(0) = 0 and A(T-1) = sample_frames - 1
-// for warps built from a path.
+// A continuous, strictly increasing warp A: reference frame t in [0, T-1] -> fractional frame of
+// the sample, piecewise linear between its values at integer t. A(0) = 0 and A(T-1) = sample_frames
+// - 1 for warps built from a path.
 class Warp {
  public:
   Warp() = default;
   // values[t] = A(t), t = 0..T-1, T >= 2, strictly increasing. Throws gmi::Error otherwise.
   explicit Warp(std::vector<double> values);
-  // From a DTW path: the path's cells are smoothed by a centred 5-cell moving average along the path
-  // (shrinking at the ends, so the corners stay fixed and monotonicity is kept; a run of horizontal
-  // steps becomes a shallow slope instead of a stall); A(t) is that polyline at reference frame t
-  // (the mean of its points at t where it is vertical), pinned to 0 and sample_frames-1 at the ends,
-  // then made strictly increasing with a minimum increment of min(0.1, slope/4) frames
-  // (slope = (sample_frames-1)/(ref_frames-1)) by a forward-backward pass. Throws gmi::Error for a
-  // path that does not run from (0, 0) to the end cell.
+  // From a DTW path: the path's cells are smoothed by a centred 5-cell moving average along the
+  // path (shrinking at the ends, so the corners stay fixed and monotonicity is kept; a run of
+  // horizontal steps becomes a shallow slope instead of a stall); A(t) is that polyline at
+  // reference frame t (the mean of its points at t where it is vertical), pinned to 0 and
+  // sample_frames-1 at the ends, then made strictly increasing with a minimum increment of min(0.1,
+  // slope/4) frames (slope = (sample_frames-1)/(ref_frames-1)) by a forward-backward pass. Throws
+  // gmi::Error for a path that does not run from (0, 0) to the end cell.
   static Warp from_path(const WarpPath& path, int ref_frames, int sample_frames);
   // The uniform time normalisation A(t) = t (sample_frames-1)/(ref_frames-1).
   static Warp uniform(int ref_frames, int sample_frames);

@@ -31,12 +31,13 @@ struct PoseDistanceSettings {
 };
 
 // Precomputed joint positions of one clip plus the per-window sums the closed form needs, so one
-// pose pair costs O(window * joints). Immutable once built; cheap to share read-only across threads.
+// pose pair costs O(window * joints). Immutable once built; cheap to share read-only across
+// threads.
 class PoseFeatures {
  public:
   PoseFeatures() = default;
-  // `name` names the clip in errors. Throws gmi::Error when settings are invalid for the skeleton or
-  // the clip has fewer frames than the window ("clip too short for the window").
+  // `name` names the clip in errors. Throws gmi::Error when settings are invalid for the skeleton
+  // or the clip has fewer frames than the window ("clip too short for the window").
   PoseFeatures(const Motion& motion, const PoseDistanceSettings& settings,
                const std::string& name = "<clip>");
 
@@ -72,8 +73,8 @@ double pose_distance(const PoseFeatures& a, int fa, const PoseFeatures& b, int f
 // The optimal floor transform that maps clip b's window at fb onto clip a's window at fa:
 // p_a ~ yaw(heading) * p_b + floor translation, and the distance it achieves (= pose_distance).
 struct FloorFit {
-  double heading = 0;                       // radians about the up axis
-  Eigen::Vector2d floor{0, 0};              // floor coordinates as in RootState: (x, z) for Y-up
+  double heading = 0;           // radians about the up axis
+  Eigen::Vector2d floor{0, 0};  // floor coordinates as in RootState: (x, z) for Y-up
   double distance = 0;
   static FloorFit compute(const PoseFeatures& a, int fa, const PoseFeatures& b, int fb);
 };

@@ -32,11 +32,12 @@ struct RootTransform {
   Vec3 position{0, 0, 0};
   Quat rotation = Quat::Identity();
 };
-// Global transform of joint `joint` at every frame (frames entries). Costs forward kinematics of the
-// chain from the ROOT to `joint` only.
+// Global transform of joint `joint` at every frame (frames entries). Costs forward kinematics of
+// the chain from the ROOT to `joint` only.
 std::vector<RootTransform> global_transforms(const Motion& motion, int joint);
 
-// Swing-twist split about `up`: heading (radians, in (-pi, pi]) and tilt with q = yaw(heading) * tilt.
+// Swing-twist split about `up`: heading (radians, in (-pi, pi]) and tilt with q = yaw(heading) *
+// tilt.
 double heading_of(const Quat& q, const Vec3& up);
 Quat tilt_of(const Quat& q, const Vec3& up);
 
@@ -48,8 +49,8 @@ struct RootState {
 };
 
 // Root states of the body root `joint` (default: body_root(motion)) at every frame: frames x 4
-// matrix, row f = [floor0, floor1, height, heading]. The heading is unwrapped over the clip, starting
-// in (-pi, pi] at frame 0.
+// matrix, row f = [floor0, floor1, height, heading]. The heading is unwrapped over the clip,
+// starting in (-pi, pi] at frame 0.
 Eigen::MatrixX4d root_states(const Motion& motion, int joint);
 Eigen::MatrixX4d root_states(const Motion& motion);
 RootState root_state(const Eigen::MatrixX4d& states, int frame);
