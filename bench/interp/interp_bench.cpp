@@ -108,7 +108,7 @@ void BM_SynthMotionPerFrame(benchmark::State& state, gmi::Mode mode) {
     benchmark::DoNotOptimize(lr.data());
     frames += syn.output_frames();
   }
-  state.counters["per_frame_us"] =
+  state.counters["per_frame"] =
       benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate |
                                                           benchmark::Counter::kInvert);
   state.counters["N"] = n;
@@ -140,8 +140,8 @@ void BM_BuildPerFrame(benchmark::State& state, gmi::Mode mode) {
   bs.mode = mode;
   bs.variogram.p = 1.0;
   for (auto _ : state) benchmark::DoNotOptimize(gmi::build_model(s, bs, quiet));
-  state.counters["per_frame_ms"] = benchmark::Counter(
-      static_cast<double>(kFrames) * 1000, benchmark::Counter::kIsIterationInvariantRate |
+  state.counters["per_frame"] = benchmark::Counter(
+      static_cast<double>(kFrames), benchmark::Counter::kIsIterationInvariantRate |
                                                benchmark::Counter::kInvert);
   state.SetLabel(std::string(gmi::to_string(mode)) + ", p fixed");
 }
@@ -152,8 +152,8 @@ void BM_BuildPerFrameAutoP(benchmark::State& state) {
   gmi::SilentProgress quiet;
   gmi::BuildSettings bs;
   for (auto _ : state) benchmark::DoNotOptimize(gmi::build_model(s, bs, quiet));
-  state.counters["per_frame_ms"] = benchmark::Counter(
-      static_cast<double>(kFrames) * 1000, benchmark::Counter::kIsIterationInvariantRate |
+  state.counters["per_frame"] = benchmark::Counter(
+      static_cast<double>(kFrames), benchmark::Counter::kIsIterationInvariantRate |
                                                benchmark::Counter::kInvert);
   state.SetLabel("per-pose, p by leave-one-out");
 }

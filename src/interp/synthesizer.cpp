@@ -58,6 +58,7 @@ void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) {
     if (!std::isfinite(c[d])) fail("control vector", "axis '" + m.axes[d] + "' is not finite");
   c_ = c;
   for (int d = 0; d < d_; ++d) u1_[d + 1] = c[d] / m.scales[d];
+  zero_index_ = -1;
   for (int i = 0; i < n_; ++i) {
     double s = 0;
     for (int d = 0; d < d_; ++d) {
@@ -66,6 +67,7 @@ void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) {
     }
     dist_[i] = std::sqrt(s);
     logdist_[i] = dist_[i] > 0 ? std::log(dist_[i]) : 0.0;
+    if (dist_[i] == 0) zero_index_ = i;
     rbf_[i] = rbf_basis(dist_[i], m.rbf_radius[i]);
   }
   // Timing: A(0) = 0, A(t) = A(t-1) + max(dA(t), kMinIncrement).
@@ -98,43 +100,35 @@ double Synthesizer::aligned_time(double s) const {
 }
 
 void Synthesizer::kernel(const geostat::VariogramModel& v, double* k) const {
+  // Coefficient-wise Eigen expressions (vectorized exp, no temporaries): the per-frame cost of a
+  // blend is dominated by these N model evaluations.
   using geostat::ModelType;
-  const double t0 = v.theta0, t1 = v.theta1, r = v.theta2;
+  Eigen::Map<Eigen::ArrayXd> out(k, n_);
+  const double t0 = v.theta0, t1 = v.theta1, inv_r = 1.0 / v.theta2;
+  const auto x = dist_.array() * inv_r;
   switch (v.type) {
-    case ModelType::spherical:
-      for (int i = 0; i < n_; ++i) {
-        const double h = dist_[i];
-        if (h <= 0) {
-          k[i] = 0;
-        } else if (h >= r) {
-          k[i] = t0 + t1;
-        } else {
-          const double x = h / r;
-          k[i] = t0 + t1 * (1.5 * x - 0.5 * x * x * x);
-        }
-      }
-      break;
-    case ModelType::stable: {
-      const double p = v.p, logr = std::log(r);
-      for (int i = 0; i < n_; ++i) {
-        const double h = dist_[i];
-        if (h <= 0) {
-          k[i] = 0;
-        } else if (p == 1.0) {
-          k[i] = t0 + t1 * (1 - std::exp(-h / r));
-        } else if (p == 2.0) {
-          const double x = h / r;
-          k[i] = t0 + t1 * (1 - std::exp(-x * x));
-        } else {
-          k[i] = t0 + t1 * (1 - std::exp(-std::exp(p * (logdist_[i] - logr))));
-        }
-      }
+    case ModelType::spherical: {
+      const auto y = x.min(1.0);
+      out = t0 + t1 * (1.5 * y - 0.5 * y * y * y);
       break;
     }
+    case ModelType::stable:
+      if (v.p == 1.0)
+        out = t0 + t1 * (1.0 - (-x).exp());
+      else if (v.p == 2.0)
+        out = t0 + t1 * (1.0 - (-x.square()).exp());
+      else if (v.p == 0.5)
+        out = t0 + t1 * (1.0 - (-x.sqrt()).exp());
+      else if (v.p == 1.5)
+        out = t0 + t1 * (1.0 - (-(x * x.sqrt())).exp());
+      else
+        out = t0 + t1 * (1.0 - (-(v.p * (logdist_.array() + std::log(inv_r))).exp()).exp());
+      break;
     case ModelType::linear:
-      for (int i = 0; i < n_; ++i) k[i] = dist_[i] > 0 ? t0 + t1 * dist_[i] / r : 0.0;
+      out = t0 + t1 * x;
       break;
   }
+  if (zero_index_ >= 0) k[zero_index_] = 0;  // gamma(0) = 0: the query is on a sample
   k[n_] = 1;
 }
 

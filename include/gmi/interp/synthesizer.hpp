@@ -71,6 +71,7 @@ class Synthesizer {
   int n_ = 0, d_ = 0, c_count_ = 0, joints_ = 0;
   Eigen::VectorXd c_, u1_;         // control; [1; u]
   Eigen::VectorXd dist_, logdist_; // |u - u_i| and its log (time-invariant per query)
+  int zero_index_ = -1;            // the sample the query coincides with, or -1
   Eigen::VectorXd rbf_;            // RBF basis values (time-invariant per query), N + 1
   Eigen::VectorXd k_, tmp_, q_;    // kernel vector (N + 1), scratch (N + 1), pose vector (C)
   Eigen::VectorXd a_;              // A(t), T entries
