@@ -29,6 +29,10 @@ void register_demo(CLI::App& app) {
   auto data = std::make_shared<std::string>(
       "../shared/data/mocap/bandai-namco-research-motiondataset");
   auto quiet = std::make_shared<bool>(false);
+  auto p = std::make_shared<double>(-1);
+  cmd->add_option("--p", *p, "variogram exponent for the reaching models: 0 (spherical) .. 2; "
+                             "default: chosen by leave-one-out")
+      ->check(CLI::Range(0.0, 2.0));
   cmd->add_option("-o,--out", *out, "output folder (default out/demo, out/demo-walk with --walk)");
   cmd->add_option("--samples", *samples, "reaching clips to generate")
       ->capture_default_str()->check(CLI::Range(5, 400));
@@ -57,6 +61,7 @@ void register_demo(CLI::App& app) {
     s.samples = *samples;
     s.seed = *seed;
     s.evaluations = *evaluations;
+    if (*p >= 0) s.p = *p;
     auto r = eval::run_reach_demo(s, progress);
     std::printf("\n%s\n", r.table.c_str());
     std::printf("clips and manifest: %s\nmodels: %s\nsynthesized motions (%zu BVH): %s\n"

@@ -43,6 +43,7 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
   for (Mode mode : kModes) {
     BuildSettings bs = BuildSettings::from(manifest);
     bs.mode = mode;
+    if (s.p) bs.variogram.p = *s.p;
     BuildReport rep;
     auto model = build_model(samples, bs, progress, &rep);
     model->save(s.out / "models" / ("reach-" + std::string(to_string(mode)) + ".gmi"));

@@ -4,6 +4,7 @@
 // (clips, manifest, models, synthesized BVHs, table.md, table.csv) into a folder.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@ struct ReachDemoSettings {
   std::uint64_t seed = 1;                  // family and evaluation seed
   int evaluations = 500;                   // S: random control vectors
   std::vector<double> thresholds{0.9, 0.8, 0.7, 0.0};  // rho regions (0 = all)
+  std::optional<double> p;                 // variogram exponent; nullopt = the manifest's (auto)
 };
 
 struct ModeRow {
