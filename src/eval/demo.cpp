@@ -61,7 +61,6 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
     out.rows[k].accuracy = control_accuracy(models[k], controls, out.rho, s.thresholds, progress);
 
   // A few synthesized motions to look at: the centre of the range and two unseen corners.
-  Synthesizer syn(models[0]);
   const Model& m0 = *models[0];
   std::vector<Eigen::Vector2d> show = {0.5 * (m0.lower + m0.upper),
                                        Eigen::Vector2d(0.25 * m0.upper[0], 0.75 * m0.upper[1]),

@@ -28,3 +28,6 @@ if(TARGET gmi)
   set_tests_properties(cli.generate_reach_help PROPERTIES LABELS "eval;cli"
     PASS_REGULAR_EXPRESSION "Example:.*gmi generate reach --samples 16 --layout scattered --seed 1 -o")
 endif()
+
+# Ground truth of the demo family against a per-pose synthesis at unseen targets.
+gmi_test(NAME gmi_ground_truth_tests SOURCES ground_truth_test.cpp DEPS gmi::eval LABELS eval)

@@ -18,7 +18,7 @@ namespace {
 const gmi::SampleSet& walks() {
   static gmi::SampleSet s = [] {
     auto data = gmi::test::mocap("bandai-namco-research-motiondataset");
-    auto path = std::filesystem::temp_directory_path() / "gmi_walk_test" / "walk.toml";
+    auto path = gmi::test::scratch("walk") / "walk.toml";
     gmi::write_file_atomic(path, gmi::eval::walk_manifest_text(data));
     gmi::SilentProgress quiet;
     return gmi::prepare_samples(gmi::load_manifest(path), quiet);

@@ -32,7 +32,7 @@ struct Family {
 const Family& family() {
   static Family f = [] {
     Family f;
-    f.dir = fs::temp_directory_path() / "gmi_interp_test_family";
+    f.dir = gmi::test::scratch("interp_family");
     fs::remove_all(f.dir);
     gmi::eval::ReachSettings rs;
     rs.samples = 8;
@@ -63,7 +63,7 @@ std::string error_of(const std::function<void()>& f) {
 }
 
 fs::path write_manifest(const std::string& name, const std::string& text) {
-  fs::path p = fs::temp_directory_path() / "gmi_interp_test_manifests" / name;
+  fs::path p = gmi::test::scratch("interp_manifests") / name;
   gmi::write_file_atomic(p, text);
   return p;
 }
@@ -177,7 +177,7 @@ TEST(Synthesizer, SynthesizedBvhParsesRoundTripsAndIsContinuous) {
   auto model = build(gmi::Mode::PerPose);
   gmi::Synthesizer syn(model);
   gmi::Motion m = syn.synthesize(Eigen::Vector2d(150, 60));
-  fs::path out = fs::temp_directory_path() / "gmi_interp_synth.bvh";
+  fs::path out = gmi::test::scratch("interp_synth") / "synth.bvh";
   gmi::save_bvh(m, out);
   gmi::Motion back = gmi::load_bvh(out);
   ASSERT_EQ(back.frames, m.frames);
@@ -220,7 +220,7 @@ TEST(Synthesizer, StartPlacementMovesAndTurnsTheMotion) {
 
 TEST(ModelFile, RoundTripGivesIdenticalPredictions) {
   auto model = build(gmi::Mode::PerPose);
-  fs::path file = fs::temp_directory_path() / "gmi_interp_model.gmi";
+  fs::path file = gmi::test::scratch("interp_model") / "model.gmi";
   model->save(file);
   auto loaded = gmi::Model::load(file);
   gmi::Synthesizer a(model), b(loaded);
