@@ -1,7 +1,8 @@
 gmi_test(NAME gmi_eval_tests SOURCES reach_generator_test.cpp
   DEPS gmi::eval tomlplusplus::tomlplusplus LABELS eval)
 # Real-data regression on the Bandai walks: Release only (label slow; the sanitizer run skips it).
-gmi_test(NAME gmi_walk_tests SOURCES walk_test.cpp DEPS gmi::eval LABELS "eval;slow")
+# One label only: gtest_discover_tests would read a second one as a property name.
+gmi_test(NAME gmi_walk_tests SOURCES walk_test.cpp DEPS gmi::eval LABELS slow)
 
 # gmi generate reach through the real executable: files written, exit code 0 (CHECKS_OK is printed
 # only when every check passed: PASS_REGULAR_EXPRESSION alone ignores the exit code); a bad
