@@ -59,13 +59,13 @@ void check_at(const Model& m, const Eigen::VectorXd& c, bool allow_extrapolation
   const double excess = m.check_control(c);
   if (excess > margin) {
     std::ostringstream os;
-    os << "--at is outside the samples' bounds by " << excess * 100
+    os << "outside the samples' bounds by " << excess * 100
        << "% of an axis's range (allowed " << margin * 100 << "%); bounds:";
     for (int d = 0; d < m.dimension(); ++d)
       os << " " << m.axes[d] << " [" << m.lower[d] << ", " << m.upper[d] << "]";
     if (!allow_extrapolation)
       fail("--at", os.str(), "pass --allow-extrapolation to synthesize anyway (reliability drops)");
-    std::fprintf(stderr, "warning: %s\n", os.str().c_str());
+    std::fprintf(stderr, "warning: --at is %s\n", os.str().c_str());
   }
 }
 
