@@ -26,19 +26,22 @@ void register_demo(CLI::App& app) {
   auto seed = std::make_shared<std::uint64_t>(1);
   auto evaluations = std::make_shared<int>(500);
   auto walk = std::make_shared<bool>(false);
-  auto data = std::make_shared<std::string>(
-      "../shared/data/mocap/bandai-namco-research-motiondataset");
+  auto data =
+      std::make_shared<std::string>("../shared/data/mocap/bandai-namco-research-motiondataset");
   auto quiet = std::make_shared<bool>(false);
   auto p = std::make_shared<double>(-1);
-  cmd->add_option("--p", *p, "variogram exponent for the reaching models: 0 (spherical) .. 2; "
-                             "default: chosen by leave-one-out")
+  cmd->add_option("--p", *p,
+                  "variogram exponent for the reaching models: 0 (spherical) .. 2; "
+                  "default: chosen by leave-one-out")
       ->check(CLI::Range(0.0, 2.0));
   cmd->add_option("-o,--out", *out, "output folder (default out/demo, out/demo-walk with --walk)");
   cmd->add_option("--samples", *samples, "reaching clips to generate")
-      ->capture_default_str()->check(CLI::Range(5, 400));
+      ->capture_default_str()
+      ->check(CLI::Range(5, 400));
   cmd->add_option("--seed", *seed, "family and evaluation seed")->capture_default_str();
   cmd->add_option("--evaluations", *evaluations, "random control vectors S")
-      ->capture_default_str()->check(CLI::Range(1, 100000));
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   cmd->add_flag("--walk", *walk, "leave-one-out on the real walking family instead");
   cmd->add_option("--data", *data, "folder with the Bandai walking clips (for --walk)")
       ->capture_default_str();
@@ -52,8 +55,8 @@ void register_demo(CLI::App& app) {
       if (!std::filesystem::is_directory(s.data))
         fail(s.data.string(), "no such folder", "pass --data DIR with the Bandai walking clips");
       auto r = eval::run_walk_demo(s, progress);
-      std::printf("\n%s\ntable: %s and %s\nmanifest: %s\n", r.table.c_str(),
-                  r.table_md.c_str(), r.table_csv.c_str(), r.manifest.c_str());
+      std::printf("\n%s\ntable: %s and %s\nmanifest: %s\n", r.table.c_str(), r.table_md.c_str(),
+                  r.table_csv.c_str(), r.manifest.c_str());
       return;
     }
     eval::ReachDemoSettings s;
@@ -64,10 +67,11 @@ void register_demo(CLI::App& app) {
     if (*p >= 0) s.p = *p;
     auto r = eval::run_reach_demo(s, progress);
     std::printf("\n%s\n", r.table.c_str());
-    std::printf("clips and manifest: %s\nmodels: %s\nsynthesized motions (%zu BVH): %s\n"
-                "table: %s and %s\n",
-                r.manifest.c_str(), (s.out / "models").c_str(), r.synthesized.size(),
-                (s.out / "synth").c_str(), r.table_md.c_str(), r.table_csv.c_str());
+    std::printf(
+        "clips and manifest: %s\nmodels: %s\nsynthesized motions (%zu BVH): %s\n"
+        "table: %s and %s\n",
+        r.manifest.c_str(), (s.out / "models").c_str(), r.synthesized.size(),
+        (s.out / "synth").c_str(), r.table_md.c_str(), r.table_csv.c_str());
   });
 }
 

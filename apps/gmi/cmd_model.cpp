@@ -33,8 +33,7 @@ Eigen::VectorXd parse_vector(const std::string& text, const std::string& what) {
     double x = 0;
     auto [p, ec] = std::from_chars(item.data(), item.data() + item.size(), x);
     if (item.empty() || ec != std::errc() || p != item.data() + item.size() || !std::isfinite(x))
-      fail(what, "'" + text + "' is not a comma-separated list of numbers",
-           "write it like 210,40");
+      fail(what, "'" + text + "' is not a comma-separated list of numbers", "write it like 210,40");
     v.push_back(x);
     pos = end + 1;
   }
@@ -59,8 +58,8 @@ void check_at(const Model& m, const Eigen::VectorXd& c, bool allow_extrapolation
   const double excess = m.check_control(c);
   if (excess > margin) {
     std::ostringstream os;
-    os << "outside the samples' bounds by " << excess * 100
-       << "% of an axis's range (allowed " << margin * 100 << "%); bounds:";
+    os << "outside the samples' bounds by " << excess * 100 << "% of an axis's range (allowed "
+       << margin * 100 << "%); bounds:";
     for (int d = 0; d < m.dimension(); ++d)
       os << " " << m.axes[d] << " [" << m.lower[d] << ", " << m.upper[d] << "]";
     if (!allow_extrapolation)
@@ -81,7 +80,8 @@ void register_build(CLI::App& app) {
   auto p = std::make_shared<std::string>();
   auto quiet = std::make_shared<bool>(false);
   cmd->add_option("MANIFEST", *manifest, "manifest (TOML), see docs/manifest-reference.toml")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", *output, "model file to write (written atomically)")->required();
   cmd->add_option("--mode", *mode, "override the manifest's mode: per-pose, per-element, rbf")
       ->check(CLI::IsMember({"per-pose", "per-element", "rbf"}));
@@ -106,10 +106,11 @@ void register_build(CLI::App& app) {
     auto model = build_model(samples, settings, progress, &report);
     model->save(*output);
     if (!*quiet)
-      std::printf("wrote %s: %d samples, %d frames, %d channels, mode %s, p = %g (%.1f ms per frame)\n",
-                  output->c_str(), model->samples(), model->frames(), model->channels(),
-                  std::string(to_string(model->mode)).c_str(), model->p,
-                  1000 * report.seconds / std::max(1, model->frames()));
+      std::printf(
+          "wrote %s: %d samples, %d frames, %d channels, mode %s, p = %g (%.1f ms per frame)\n",
+          output->c_str(), model->samples(), model->frames(), model->channels(),
+          std::string(to_string(model->mode)).c_str(), model->p,
+          1000 * report.seconds / std::max(1, model->frames()));
   });
 }
 
@@ -128,7 +129,8 @@ void register_synth(CLI::App& app) {
   auto output = std::make_shared<std::string>();
   auto allow = std::make_shared<bool>(false);
   auto margin = std::make_shared<double>(0.05);
-  cmd->add_option("MODEL", *model_path, "model file from 'gmi build'")->required()
+  cmd->add_option("MODEL", *model_path, "model file from 'gmi build'")
+      ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--at", *at, "control vector in the manifest's units, comma-separated")
       ->required();
@@ -163,7 +165,8 @@ void register_weights(CLI::App& app) {
       "weights",
       "Print the kernel weights b(c) of every sample per aligned frame, and the reliability.\n"
       "Weights come from the frame's per-pose kriging kernel and sum to 1.\n\n"
-      "Example:\n  gmi weights reach.gmi --at 120,90\n  gmi weights reach.gmi --at 120,90 --frame 40 --csv");
+      "Example:\n  gmi weights reach.gmi --at 120,90\n  gmi weights reach.gmi --at 120,90 --frame "
+      "40 --csv");
   auto model_path = std::make_shared<std::string>();
   auto at = std::make_shared<std::string>();
   auto frame = std::make_shared<int>(-1);
@@ -196,10 +199,10 @@ void register_weights(CLI::App& app) {
 }
 
 void register_model_info(CLI::App& app) {
-  auto* cmd = app.add_subcommand(
-      "model",
-      "Summarize a model: samples and bounds, mode, p, and the fitted variogram theta over time.\n\n"
-      "Example:\n  gmi model reach.gmi\n  gmi model reach.gmi --json");
+  auto* cmd = app.add_subcommand("model",
+                                 "Summarize a model: samples and bounds, mode, p, and the fitted "
+                                 "variogram theta over time.\n\n"
+                                 "Example:\n  gmi model reach.gmi\n  gmi model reach.gmi --json");
   auto model_path = std::make_shared<std::string>();
   auto as_json = std::make_shared<bool>(false);
   cmd->add_option("MODEL", *model_path, "model file")->required()->check(CLI::ExistingFile);
@@ -233,16 +236,20 @@ void register_model_info(CLI::App& app) {
       for (int t = 0; t < T; ++t) {
         const auto& v = m->frame_models[t].reliability_variogram;
         const double sill = m->frame_models[t].reliability_sill / v.sill();
-        j["variogram"].push_back({{"frame", t}, {"model", v.name()}, {"theta0", v.theta0 * sill},
-                                  {"theta1", v.theta1 * sill}, {"theta2", v.theta2}});
+        j["variogram"].push_back({{"frame", t},
+                                  {"model", v.name()},
+                                  {"theta0", v.theta0 * sill},
+                                  {"theta1", v.theta1 * sill},
+                                  {"theta2", v.theta2}});
       }
       std::cout << j.dump(2) << "\n";
       return;
     }
-    std::printf("model '%s': mode %s, p = %g, %d samples, %d aligned frames (%.3g s at %g fps), "
-                "%d channels\n",
-                m->name.c_str(), std::string(to_string(m->mode)).c_str(), m->p, m->samples(), T,
-                (T - 1) * m->frame_time, 1 / m->frame_time, m->channels());
+    std::printf(
+        "model '%s': mode %s, p = %g, %d samples, %d aligned frames (%.3g s at %g fps), "
+        "%d channels\n",
+        m->name.c_str(), std::string(to_string(m->mode)).c_str(), m->p, m->samples(), T,
+        (T - 1) * m->frame_time, 1 / m->frame_time, m->channels());
     std::printf("control axes: %s\n", axes_text(*m).c_str());
     for (int d = 0; d < m->dimension(); ++d)
       std::printf("  %-10s bounds [%g, %g], scale %g\n", m->axes[d].c_str(), m->lower[d],

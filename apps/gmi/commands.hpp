@@ -9,8 +9,8 @@
 namespace gmi::cli {
 
 void register_info_convert(CLI::App& app);  // gmi info, gmi convert        (cmd_bvh.cpp)
-void register_generate(CLI::App& app);  // gmi generate reach            (cmd_generate.cpp)
-void register_geostat(CLI::App& app);  // gmi geostat variogram|fit|krige|cv  (cmd_geostat.cpp)
+void register_generate(CLI::App& app);      // gmi generate reach            (cmd_generate.cpp)
+void register_geostat(CLI::App& app);       // gmi geostat variogram|fit|krige|cv  (cmd_geostat.cpp)
 
 void register_model(CLI::App& app);  // gmi build, synth, weights, model  (cmd_model.cpp)
 

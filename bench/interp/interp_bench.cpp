@@ -1,7 +1,7 @@
 // Interpolator benchmarks (issue 5): per-frame synthesis for each mode and N in {16, 69, 256, 1024}
-// at dim(q) = 76 (a 24-joint skeleton: 4 root variables + 72 rotation channels, plus dA), build time
-// per frame at N = 69, and the floor kernel measured in the same run: N distance evaluations plus an
-// (N + 1) x 76 dense dot product, the least work any blend must do per frame.
+// at dim(q) = 76 (a 24-joint skeleton: 4 root variables + 72 rotation channels, plus dA), build
+// time per frame at N = 69, and the floor kernel measured in the same run: N distance evaluations
+// plus an (N + 1) x 76 dense dot product, the least work any blend must do per frame.
 //
 // Data: random smooth values of the real sizes (no alignment is benchmarked here; bench/align does
 // that on real clips). Run: build/release/bench/interp/gmi_bench_interp
@@ -52,8 +52,9 @@ gmi::SampleSet random_samples(int n, int frames) {
     for (int i = 0; i < n; ++i) {
       const double a = s.controls(i, 0) / 60, b = s.controls(i, 1) / 60;
       for (int c = 0; c < C; ++c)
-        v(i, c) = 0.3 * std::sin(a * (1 + phase(c, 0)) + t * 0.1) * std::cos(b * (1 + phase(c, 1))) +
-                  0.05 * phase(c, 2) * a;
+        v(i, c) =
+            0.3 * std::sin(a * (1 + phase(c, 0)) + t * 0.1) * std::cos(b * (1 + phase(c, 1))) +
+            0.05 * phase(c, 2) * a;
       v(i, C - 1) = 1.0 + 0.1 * std::sin(a + b + t * 0.2);
       d[i] = v.row(i).head(C - 1).squaredNorm();
     }
@@ -108,9 +109,8 @@ void BM_SynthMotionPerFrame(benchmark::State& state, gmi::Mode mode) {
     benchmark::DoNotOptimize(lr.data());
     frames += syn.output_frames();
   }
-  state.counters["per_frame"] =
-      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate |
-                                                          benchmark::Counter::kInvert);
+  state.counters["per_frame"] = benchmark::Counter(
+      static_cast<double>(frames), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["N"] = n;
   state.SetLabel(std::string(gmi::to_string(mode)));
 }
@@ -141,8 +141,8 @@ void BM_BuildPerFrame(benchmark::State& state, gmi::Mode mode) {
   bs.variogram.p = 1.0;
   for (auto _ : state) benchmark::DoNotOptimize(gmi::build_model(s, bs, quiet));
   state.counters["per_frame"] = benchmark::Counter(
-      static_cast<double>(kFrames), benchmark::Counter::kIsIterationInvariantRate |
-                                               benchmark::Counter::kInvert);
+      static_cast<double>(kFrames),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.SetLabel(std::string(gmi::to_string(mode)) + ", p fixed");
 }
 
@@ -153,20 +153,26 @@ void BM_BuildPerFrameAutoP(benchmark::State& state) {
   gmi::BuildSettings bs;
   for (auto _ : state) benchmark::DoNotOptimize(gmi::build_model(s, bs, quiet));
   state.counters["per_frame"] = benchmark::Counter(
-      static_cast<double>(kFrames), benchmark::Counter::kIsIterationInvariantRate |
-                                               benchmark::Counter::kInvert);
+      static_cast<double>(kFrames),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.SetLabel("per-pose, p by leave-one-out");
 }
 
 }  // namespace
 
 BENCHMARK(BM_FloorKernel)->Arg(16)->Arg(69)->Arg(256)->Arg(1024);
-BENCHMARK_CAPTURE(BM_SynthFrame, per_pose, gmi::Mode::PerPose)->Arg(16)->Arg(69)->Arg(256)->Arg(1024);
+BENCHMARK_CAPTURE(BM_SynthFrame, per_pose, gmi::Mode::PerPose)
+    ->Arg(16)
+    ->Arg(69)
+    ->Arg(256)
+    ->Arg(1024);
 BENCHMARK_CAPTURE(BM_SynthFrame, rbf, gmi::Mode::Rbf)->Arg(16)->Arg(69)->Arg(256)->Arg(1024);
 BENCHMARK_CAPTURE(BM_SynthFrame, per_element, gmi::Mode::PerElement)->Arg(16)->Arg(69)->Arg(256);
 BENCHMARK_CAPTURE(BM_SynthMotionPerFrame, per_pose, gmi::Mode::PerPose)->Arg(16)->Arg(69);
 BENCHMARK_CAPTURE(BM_SynthMotionPerFrame, rbf, gmi::Mode::Rbf)->Arg(16)->Arg(69);
-BENCHMARK_CAPTURE(BM_BuildPerFrame, per_pose, gmi::Mode::PerPose)->Arg(69)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BuildPerFrame, per_pose, gmi::Mode::PerPose)
+    ->Arg(69)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BuildPerFrame, rbf, gmi::Mode::Rbf)->Arg(69)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BuildPerFrameAutoP)->Arg(69)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -60,8 +60,8 @@ void write_file_atomic(const fs::path& path, const std::function<void(std::ostre
 }
 
 void write_file_atomic(const fs::path& path, std::string_view content) {
-  write_file_atomic(path, [&](std::ostream& out) { out.write(content.data(), content.size()); },
-                    true);
+  write_file_atomic(
+      path, [&](std::ostream& out) { out.write(content.data(), content.size()); }, true);
 }
 
 }  // namespace gmi

@@ -33,8 +33,7 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
   rs.seed = s.seed;
   progress.stage("generating the reaching family", 0);
   ReachFamily family = write_reach_family(s.out / "reach", rs);
-  progress.finish(std::to_string(family.clips.size()) + " clips in " +
-                  (s.out / "reach").string());
+  progress.finish(std::to_string(family.clips.size()) + " clips in " + (s.out / "reach").string());
   out.manifest = family.manifest;
   Manifest manifest = load_manifest(family.manifest);
   SampleSet samples = prepare_samples(manifest, progress);
@@ -96,7 +95,8 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
           << fmt("%.6g", row.accuracy.pearson) << "," << row.p << "\n";
     }
   }
-  md << "\nErrors are ||c - c_hat|| in control units (turn deg, height cm) of the right hand at the "
+  md << "\nErrors are ||c - c_hat|| in control units (turn deg, height cm) of the right hand at "
+        "the "
         "last frame, over "
      << s.evaluations << " control vectors uniform in the bounds; rho from the per-pose model.\n"
      << "Pearson correlation of error with rho:";
@@ -112,19 +112,32 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
 }
 
 std::string walk_manifest_text(const fs::path& data) {
-  static const char* kClips[] = {
-      "dataset-2_walk_normal_001", "dataset-2_walk_normal_004", "dataset-2_walk_normal_007",
-      "dataset-2_walk_normal_013", "dataset-2_walk_normal_017", "dataset-2_walk_normal_022",
-      "dataset-2_walk-turn-left_normal_001", "dataset-2_walk-turn-left_normal_006",
-      "dataset-2_walk-turn-left_normal_012", "dataset-2_walk-turn-left_normal_013",
-      "dataset-2_walk-turn-left_normal_018", "dataset-2_walk-turn-left_normal_020",
-      "dataset-2_walk-turn-left_normal_024", "dataset-2_walk-turn-left_normal_031",
-      "dataset-2_walk-turn-left_normal_033", "dataset-2_walk-turn-left_normal_034",
-      "dataset-2_walk-turn-right_normal_001", "dataset-2_walk-turn-right_normal_005",
-      "dataset-2_walk-turn-right_normal_009", "dataset-2_walk-turn-right_normal_010",
-      "dataset-2_walk-turn-right_normal_013", "dataset-2_walk-turn-right_normal_021",
-      "dataset-2_walk-turn-right_normal_025", "dataset-2_walk-turn-right_normal_026",
-      "dataset-2_walk-turn-right_normal_033", "dataset-2_walk-turn-right_normal_034"};
+  static const char* kClips[] = {"dataset-2_walk_normal_001",
+                                 "dataset-2_walk_normal_004",
+                                 "dataset-2_walk_normal_007",
+                                 "dataset-2_walk_normal_013",
+                                 "dataset-2_walk_normal_017",
+                                 "dataset-2_walk_normal_022",
+                                 "dataset-2_walk-turn-left_normal_001",
+                                 "dataset-2_walk-turn-left_normal_006",
+                                 "dataset-2_walk-turn-left_normal_012",
+                                 "dataset-2_walk-turn-left_normal_013",
+                                 "dataset-2_walk-turn-left_normal_018",
+                                 "dataset-2_walk-turn-left_normal_020",
+                                 "dataset-2_walk-turn-left_normal_024",
+                                 "dataset-2_walk-turn-left_normal_031",
+                                 "dataset-2_walk-turn-left_normal_033",
+                                 "dataset-2_walk-turn-left_normal_034",
+                                 "dataset-2_walk-turn-right_normal_001",
+                                 "dataset-2_walk-turn-right_normal_005",
+                                 "dataset-2_walk-turn-right_normal_009",
+                                 "dataset-2_walk-turn-right_normal_010",
+                                 "dataset-2_walk-turn-right_normal_013",
+                                 "dataset-2_walk-turn-right_normal_021",
+                                 "dataset-2_walk-turn-right_normal_025",
+                                 "dataset-2_walk-turn-right_normal_026",
+                                 "dataset-2_walk-turn-right_normal_033",
+                                 "dataset-2_walk-turn-right_normal_034"};
   std::ostringstream t;
   t << "# The 26 'normal' walks of the Bandai Namco Research Motion Dataset (CC BY-NC 4.0):\n"
        "# two strides from a left-foot contact, control = floor displacement of the root.\n"
@@ -161,21 +174,23 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
     out.rows.push_back(row);
   }
   std::ostringstream md, csv;
-  md << "| mode | LOO joint error cm (global / root-relative) | displacement error cm (mean / max) | foot sliding cm/contact "
-        "| captured cm/contact | build ms/frame | synth us/frame |\n|---|---|---|---|---|---|---|\n";
-  csv << "mode,loo_joint_error_cm,loo_pose_error_cm,displacement_error_mean_cm,displacement_error_max_cm,"
+  md << "| mode | LOO joint error cm (global / root-relative) | displacement error cm (mean / max) "
+        "| foot sliding cm/contact "
+        "| captured cm/contact | build ms/frame | synth us/frame "
+        "|\n|---|---|---|---|---|---|---|\n";
+  csv << "mode,loo_joint_error_cm,loo_pose_error_cm,displacement_error_mean_cm,displacement_error_"
+         "max_cm,"
          "sliding_cm_per_contact,captured_cm_per_contact,build_ms_per_frame,synth_us_per_frame,p\n";
   for (auto& r : out.rows) {
     const auto& l = r.loo;
     md << "| " << to_string(l.mode) << " | " << fmt("%.2f", l.mean_joint_error) << " / "
-       << fmt("%.2f", l.mean_pose_error) << " | "
-       << fmt("%.2f", l.mean_control_error) << " / " << fmt("%.2f", l.max_control_error) << " | "
-       << fmt("%.2f", l.sliding_per_contact) << " | " << fmt("%.2f", out.captured.per_contact())
-       << " | " << fmt("%.2f", 1000 * l.build_seconds_per_frame) << " | "
+       << fmt("%.2f", l.mean_pose_error) << " | " << fmt("%.2f", l.mean_control_error) << " / "
+       << fmt("%.2f", l.max_control_error) << " | " << fmt("%.2f", l.sliding_per_contact) << " | "
+       << fmt("%.2f", out.captured.per_contact()) << " | "
+       << fmt("%.2f", 1000 * l.build_seconds_per_frame) << " | "
        << fmt("%.1f", 1e6 * l.synth_seconds_per_frame) << " |\n";
     csv << to_string(l.mode) << "," << l.mean_joint_error << "," << l.mean_pose_error << ","
-        << l.mean_control_error << ","
-        << l.max_control_error << "," << l.sliding_per_contact << ","
+        << l.mean_control_error << "," << l.max_control_error << "," << l.sliding_per_contact << ","
         << out.captured.per_contact() << "," << 1000 * l.build_seconds_per_frame << ","
         << 1e6 * l.synth_seconds_per_frame << "," << l.p << "\n";
   }

@@ -50,8 +50,9 @@ AccuracyResult control_accuracy(std::shared_ptr<const Model> model, const Eigen:
                                 const Eigen::VectorXd& rho, const std::vector<double>& thresholds,
                                 Progress& progress) {
   if (model->extractor.kind == ExtractorKind::Explicit)
-    fail("model '" + model->name + "'", "its manifest's extractor is explicit: achieved control "
-                                        "vectors cannot be measured");
+    fail("model '" + model->name + "'",
+         "its manifest's extractor is explicit: achieved control "
+         "vectors cannot be measured");
   const int S = static_cast<int>(controls.rows());
   AccuracyResult r;
   r.errors.resize(S);

@@ -36,7 +36,7 @@ using geostat::KrigingSystem;
 using geostat::VariogramModel;
 
 struct Context {
-  const Eigen::MatrixXd& u;             // N x D normalized controls
+  const Eigen::MatrixXd& u;  // N x D normalized controls
   const geostat::PairBinning& binning;
   double p;
   BuildReport& report;
@@ -117,9 +117,9 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
   const int C = s.channels();
   const int R3 = C - 5;
   if (N < D + 2)
-    fail(s.manifest.path.string(), std::to_string(N) + " samples for " + std::to_string(D) +
-                                       " control axes: need at least D + 2 = " +
-                                       std::to_string(D + 2));
+    fail(s.manifest.path.string(),
+         std::to_string(N) + " samples for " + std::to_string(D) +
+             " control axes: need at least D + 2 = " + std::to_string(D + 2));
 
   auto model = std::make_shared<Model>();
   Model& m = *model;
@@ -203,8 +203,9 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
           double sse = 0;
           for (int c = 4; c < C - 1; ++c) {
             if (values.col(c).cwiseAbs().maxCoeff() == 0) continue;
-            sse += geostat::leave_one_out(u, values.col(c), model,
-                                          geostat::LooVariant::two_step_refit).sse;
+            sse +=
+                geostat::leave_one_out(u, values.col(c), model, geostat::LooVariant::two_step_refit)
+                    .sse;
           }
           if (sse < best) best = sse, m.p = p;
         } catch (const Error&) {
@@ -228,7 +229,8 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
   if (settings.mode == Mode::Rbf) {
     Eigen::MatrixXd phi(N, N);
     for (int i = 0; i < N; ++i)
-      for (int j = 0; j < N; ++j) phi(i, j) = rbf_basis((u.row(i) - u.row(j)).norm(), m.rbf_radius[j]);
+      for (int j = 0; j < N; ++j)
+        phi(i, j) = rbf_basis((u.row(i) - u.row(j)).norm(), m.rbf_radius[j]);
     rbf_lu.compute(phi);
   }
 

@@ -14,9 +14,12 @@ namespace fs = std::filesystem;
 
 std::string_view to_string(Mode mode) {
   switch (mode) {
-    case Mode::PerPose: return "per-pose";
-    case Mode::PerElement: return "per-element";
-    case Mode::Rbf: return "rbf";
+    case Mode::PerPose:
+      return "per-pose";
+    case Mode::PerElement:
+      return "per-element";
+    case Mode::Rbf:
+      return "rbf";
   }
   return "?";
 }
@@ -30,11 +33,16 @@ std::optional<Mode> parse_mode(std::string_view t) {
 
 std::string_view to_string(ExtractorKind k) {
   switch (k) {
-    case ExtractorKind::Explicit: return "explicit";
-    case ExtractorKind::EndEffector: return "end-effector";
-    case ExtractorKind::RootDisplacement: return "root-displacement";
-    case ExtractorKind::HeadingChange: return "heading-change";
-    case ExtractorKind::MeanSpeed: return "mean-speed";
+    case ExtractorKind::Explicit:
+      return "explicit";
+    case ExtractorKind::EndEffector:
+      return "end-effector";
+    case ExtractorKind::RootDisplacement:
+      return "root-displacement";
+    case ExtractorKind::HeadingChange:
+      return "heading-change";
+    case ExtractorKind::MeanSpeed:
+      return "mean-speed";
   }
   return "?";
 }
@@ -50,11 +58,16 @@ std::optional<ExtractorKind> parse_extractor(std::string_view t) {
 
 int ExtractorSettings::dimension() const {
   switch (kind) {
-    case ExtractorKind::Explicit: return 0;
-    case ExtractorKind::EndEffector: return 2;
-    case ExtractorKind::RootDisplacement: return 2;
-    case ExtractorKind::HeadingChange: return 1;
-    case ExtractorKind::MeanSpeed: return 1;
+    case ExtractorKind::Explicit:
+      return 0;
+    case ExtractorKind::EndEffector:
+      return 2;
+    case ExtractorKind::RootDisplacement:
+      return 2;
+    case ExtractorKind::HeadingChange:
+      return 1;
+    case ExtractorKind::MeanSpeed:
+      return 1;
   }
   return 0;
 }
@@ -161,18 +174,22 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
   try {
     root = toml::parse(text, source.string());
   } catch (const toml::parse_error& e) {
-    fail(at(r.file(), e.source().begin.line), std::string("not valid TOML: ") +
-                                                  std::string(e.description()));
+    fail(at(r.file(), e.source().begin.line),
+         std::string("not valid TOML: ") + std::string(e.description()));
   }
-  r.only_keys(root, {"name", "up", "mode", "root_kernel", "reference", "control", "alignment",
-                     "variogram", "clip"},
+  r.only_keys(root,
+              {"name", "up", "mode", "root_kernel", "reference", "control", "alignment",
+               "variogram", "clip"},
               "the manifest");
 
   m.name = r.string(root, "name").value_or(source.empty() ? "family" : source.stem().string());
   if (auto up = r.string(root, "up")) {
-    if (*up == "Y" || *up == "y") m.up = UpAxis::Y;
-    else if (*up == "Z" || *up == "z") m.up = UpAxis::Z;
-    else fail(r.where(root, "up"), "'up' must be \"Y\" or \"Z\", not \"" + *up + "\"");
+    if (*up == "Y" || *up == "y")
+      m.up = UpAxis::Y;
+    else if (*up == "Z" || *up == "z")
+      m.up = UpAxis::Z;
+    else
+      fail(r.where(root, "up"), "'up' must be \"Y\" or \"Z\", not \"" + *up + "\"");
   }
   if (auto mode = r.string(root, "mode")) {
     auto parsed = parse_mode(*mode);
@@ -202,9 +219,9 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
                                          std::to_string(m.axes.size()));
   m.scales = r.numbers(*control, "scales").value_or(std::vector<double>{});
   if (!m.scales.empty() && m.scales.size() != m.axes.size())
-    fail(r.where(*control, "scales"), "'scales' has " + std::to_string(m.scales.size()) +
-                                          " entries but 'axes' has " +
-                                          std::to_string(m.axes.size()),
+    fail(r.where(*control, "scales"),
+         "'scales' has " + std::to_string(m.scales.size()) + " entries but 'axes' has " +
+             std::to_string(m.axes.size()),
          "give one scale per axis, or leave it out to use standard deviations");
   for (double s : m.scales)
     if (!(s > 0)) fail(r.where(*control, "scales"), "every scale must be > 0");
@@ -227,8 +244,9 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
              std::to_string(m.axes.size()));
 
   if (const toml::table* al = r.table(root, "alignment")) {
-    r.only_keys(*al, {"window", "max_run", "gait", "foot_left", "foot_right", "segment_foot",
-                      "strides", "contact_height", "contact_speed"},
+    r.only_keys(*al,
+                {"window", "max_run", "gait", "foot_left", "foot_right", "segment_foot", "strides",
+                 "contact_height", "contact_speed"},
                 "[alignment]");
     auto& a = m.alignment;
     a.window = static_cast<int>(r.integer(*al, "window").value_or(a.window));
@@ -267,12 +285,10 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
         fail(r.where(*pn), "'p' must be \"auto\" or a number in [0, 2]");
       }
     }
-    v.representative_frame =
-        static_cast<int>(r.integer(*vg, "representative_frame").value_or(-1));
+    v.representative_frame = static_cast<int>(r.integer(*vg, "representative_frame").value_or(-1));
     if (auto pc = r.string(*vg, "p_criterion")) {
       if (*pc != "pose-channels" && *pc != "scalar")
-        fail(r.where(*vg, "p_criterion"),
-             "'p_criterion' must be \"pose-channels\" or \"scalar\"");
+        fail(r.where(*vg, "p_criterion"), "'p_criterion' must be \"pose-channels\" or \"scalar\"");
       v.p_from_scalar = *pc == "scalar";
     }
   }
@@ -293,13 +309,12 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
     if (!file || file->empty()) fail(r.where(node), "[[clip]] without 'file'");
     c.file = fs::path(*file).is_absolute() ? fs::path(*file) : folder / *file;
     c.name = r.string(*t, "name").value_or(fs::path(*file).stem().string());
-    if (!names.insert(c.name).second)
-      fail(r.where(node), "duplicate clip name '" + c.name + "'");
+    if (!names.insert(c.name).second) fail(r.where(node), "duplicate clip name '" + c.name + "'");
     if (auto ctl = r.numbers(*t, "control")) {
       if (ctl->size() != m.axes.size())
-        fail(r.where(*t, "control"),
-             "clip '" + c.name + "': 'control' has " + std::to_string(ctl->size()) +
-                 " values but there are " + std::to_string(m.axes.size()) + " axes");
+        fail(r.where(*t, "control"), "clip '" + c.name + "': 'control' has " +
+                                         std::to_string(ctl->size()) + " values but there are " +
+                                         std::to_string(m.axes.size()) + " axes");
       c.control = *ctl;
     } else if (m.extractor.kind == ExtractorKind::Explicit) {
       fail(r.where(node), "clip '" + c.name + "' has no 'control'",
@@ -308,8 +323,9 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
     if (auto fr = r.numbers(*t, "frames")) {
       if (!fr->empty()) {
         if (fr->size() != 2 || (*fr)[0] < 0 || (*fr)[1] <= (*fr)[0])
-          fail(r.where(*t, "frames"), "clip '" + c.name + "': 'frames' must be [first, last) "
-                                      "with 0 <= first < last");
+          fail(r.where(*t, "frames"), "clip '" + c.name +
+                                          "': 'frames' must be [first, last) "
+                                          "with 0 <= first < last");
         c.frames = std::make_pair(static_cast<int>((*fr)[0]), static_cast<int>((*fr)[1]));
       }
     }

@@ -249,8 +249,9 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
   std::memcpy(&size, b.data() + 12, 8);
   std::memcpy(&sum, b.data() + 20, 8);
   if (version != kModelFormatVersion)
-    fail(source, "model file format version " + std::to_string(version) + ", this gmi reads " +
-                     std::to_string(kModelFormatVersion),
+    fail(source,
+         "model file format version " + std::to_string(version) + ", this gmi reads " +
+             std::to_string(kModelFormatVersion),
          "rebuild the model with this gmi");
   if (b.size() - header != size)
     fail(source, "truncated or padded model file: payload is " + std::to_string(b.size() - header) +
@@ -314,7 +315,8 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
     f.k_inverse = r.mat();
   }
   if (!r.at_end()) r.damaged("has trailing bytes");
-  // Consistency of shapes: a file that passed the checksum but was written wrongly is still refused.
+  // Consistency of shapes: a file that passed the checksum but was written wrongly is still
+  // refused.
   const int N = m->samples(), D = m->dimension(), C = m->channels();
   if (N < 1 || D < 1 || m->scales.size() != D || m->lower.size() != D || m->upper.size() != D ||
       static_cast<int>(m->sample_names.size()) != N || m->frames() != ref.frames ||

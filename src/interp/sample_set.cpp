@@ -69,8 +69,8 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
       const std::string& foot_name = manifest.alignment.segment_foot == "left"
                                          ? manifest.alignment.foot_left
                                          : manifest.alignment.foot_right;
-      int foot = align::resolve_foot(*m.skeleton,
-                                     foot_name.empty() ? manifest.alignment.segment_foot : foot_name);
+      int foot = align::resolve_foot(
+          *m.skeleton, foot_name.empty() ? manifest.alignment.segment_foot : foot_name);
       auto w = align::find_gait_window(m, foot, seg, c.name);
       m = align::cut(m, w);
     }
@@ -100,8 +100,8 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
   for (int i = 0; i < N; ++i)
     for (int j = i + 1; j < N; ++j)
       if ((s.controls.row(i) - s.controls.row(j)).norm() == 0)
-        fail(mwhere, "clips '" + s.names[i] + "' and '" + s.names[j] +
-                         "' have the same control vector",
+        fail(mwhere,
+             "clips '" + s.names[i] + "' and '" + s.names[j] + "' have the same control vector",
              "kriging needs distinct control vectors: remove one or change its control");
   // Scales: manifest, else the sample standard deviation of each axis.
   s.scales.resize(D);
@@ -127,7 +127,8 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
     double best = INFINITY;
     for (int i = 0; i < N; ++i) {
       double d = ((s.controls.row(i) - centroid).array() / s.scales.transpose().array())
-                     .matrix().squaredNorm();
+                     .matrix()
+                     .squaredNorm();
       if (d < best) best = d, s.reference = i;
     }
   }
@@ -146,10 +147,11 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
   as.distance.window = manifest.alignment.window;
   as.dtw.max_run = manifest.alignment.max_run;
   if (manifest.alignment.gait) {
-    int l = align::resolve_foot(*s.skeleton, manifest.alignment.foot_left.empty()
-                                                 ? "left" : manifest.alignment.foot_left);
+    int l = align::resolve_foot(
+        *s.skeleton, manifest.alignment.foot_left.empty() ? "left" : manifest.alignment.foot_left);
     int r = align::resolve_foot(*s.skeleton, manifest.alignment.foot_right.empty()
-                                                 ? "right" : manifest.alignment.foot_right);
+                                                 ? "right"
+                                                 : manifest.alignment.foot_right);
     as.contact_feet = {l, r};
     as.contacts.height = manifest.alignment.contact_height;
     as.contacts.speed = manifest.alignment.contact_speed;

@@ -81,7 +81,8 @@ void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) {
   // The output has round(A(T-1)) + 1 frames and its last frame shows aligned frame T-1 exactly:
   // output frame s is at warped time s * A(T-1) / (frames - 1), a uniform stretch of less than half
   // a frame over the motion. Dropping the fractional last frame instead would lose up to a frame
-  // of travel (4 cm of a 1.2 m/s walk at 30 fps), so spatial constraints at the end would be missed.
+  // of travel (4 cm of a 1.2 m/s walk at 30 fps), so spatial constraints at the end would be
+  // missed.
   output_frames_ = std::max(2, static_cast<int>(std::lround(a_[T - 1])) + 1);
   output_scale_ = a_[T - 1] / (output_frames_ - 1);
   slot_t_[0] = slot_t_[1] = -1;
@@ -182,8 +183,8 @@ void Synthesizer::aligned_pose(int t, Vec3* lt, Quat* lr) {
   }
   // Body root: global transform from the root state, then local against the static parent.
   const Quat global_r = (yaw_rotation(q_[3], up) * tilt).normalized();
-  const Vec3 global_p = m.skeleton->up() == UpAxis::Y ? Vec3(q_[0], q_[2], q_[1])
-                                                      : Vec3(q_[0], q_[1], q_[2]);
+  const Vec3 global_p =
+      m.skeleton->up() == UpAxis::Y ? Vec3(q_[0], q_[2], q_[1]) : Vec3(q_[0], q_[1], q_[2]);
   const Quat inv = above_r_.conjugate();
   lr[m.body_root] = (inv * global_r).normalized();
   lt[m.body_root] = inv * (global_p - above_t_);

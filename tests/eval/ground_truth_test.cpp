@@ -29,8 +29,10 @@ TEST(GroundTruth, PerPoseSynthesisAtUnseenTargetsIsNearTheNoiseFreeMotion) {
   for (auto& c : targets) {
     gmi::Motion truth = gmi::eval::reach_motion(rs, c[0], c[1], std::nullopt);
     gmi::Motion synth = syn.synthesize(Eigen::Vector2d(c[0], c[1]));
-    const Eigen::Vector3d p_truth = gmi::joint_positions(truth, truth.frames - 1).row(hand).transpose();
-    const Eigen::Vector3d p_synth = gmi::joint_positions(synth, synth.frames - 1).row(hand).transpose();
+    const Eigen::Vector3d p_truth =
+        gmi::joint_positions(truth, truth.frames - 1).row(hand).transpose();
+    const Eigen::Vector3d p_synth =
+        gmi::joint_positions(synth, synth.frames - 1).row(hand).transpose();
     const double e = (p_truth - p_synth).norm();
     worst = std::max(worst, e);
     sum += e;

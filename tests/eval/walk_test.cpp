@@ -68,7 +68,8 @@ TEST(Walk, LeaveOneOutPerPoseBeatsRbfAndHitsTheDisplacement) {
   std::printf("foot sliding per contact: captured %.3f cm, per-pose %.3f cm, rbf %.3f cm\n",
               captured.per_contact(), pose.sliding_per_contact, rbf.sliding_per_contact);
   EXPECT_LT(pose.mean_joint_error, rbf.mean_joint_error);
-  EXPECT_LT(pose.max_control_error, 2.0) << "every synthesized motion within 2 cm of its displacement";
+  EXPECT_LT(pose.max_control_error, 2.0)
+      << "every synthesized motion within 2 cm of its displacement";
   EXPECT_GT(captured.contacts, 50);
   EXPECT_GT(captured.per_contact(), 1.0);
   EXPECT_LT(captured.per_contact(), 4.0);

@@ -189,7 +189,8 @@ TEST(Synthesizer, SynthesizedBvhParsesRoundTripsAndIsContinuous) {
     Eigen::MatrixXd p = gmi::joint_positions(clip);
     for (int f = 1; f < clip.frames; ++f)
       for (int j = 0; j < clip.joints(); ++j)
-        sample_jump = std::max(sample_jump, (p.block<1, 3>(f, 3 * j) - p.block<1, 3>(f - 1, 3 * j)).norm());
+        sample_jump =
+            std::max(sample_jump, (p.block<1, 3>(f, 3 * j) - p.block<1, 3>(f - 1, 3 * j)).norm());
   }
   double jump = 0;
   for (int f = 1; f < back.frames; ++f)
@@ -240,8 +241,9 @@ TEST(ModelFile, DamagedWrongAndTruncatedFilesAreRefused) {
   flipped[bytes.size() / 2] ^= 0x5a;
   EXPECT_THAT(error_of([&] { gmi::Model::deserialize(flipped, "m.gmi"); }),
               HasSubstr("m.gmi: damaged model file: checksum mismatch"));
-  EXPECT_THAT(error_of([&] { gmi::Model::deserialize(bytes.substr(0, bytes.size() - 9), "m.gmi"); }),
-              HasSubstr("m.gmi: truncated or padded model file"));
+  EXPECT_THAT(
+      error_of([&] { gmi::Model::deserialize(bytes.substr(0, bytes.size() - 9), "m.gmi"); }),
+      HasSubstr("m.gmi: truncated or padded model file"));
   EXPECT_THAT(error_of([&] { gmi::Model::deserialize("HIERARCHY\nROOT", "m.gmi"); }),
               HasSubstr("not a gmi model file"));
   std::string other = bytes;
@@ -270,11 +272,18 @@ TEST(BadSamples, MissingClipNamesManifestLineAndClip) {
 }
 
 TEST(BadSamples, MixedSkeletonsNameTheFirstDifferingJoint) {
-  const fs::path a = gmi::test::fixture("interp/stick_a.bvh"), b = gmi::test::fixture("interp/stick_b.bvh");
-  auto p = write_manifest("mixed.toml", "[control]\naxes = [\"a\"]\n"
-                                        "[[clip]]\nname = \"one\"\nfile = \"" + a.string() + "\"\ncontrol = [1]\n"
-                                        "[[clip]]\nname = \"two\"\nfile = \"" + a.string() + "\"\ncontrol = [2]\n"
-                                        "[[clip]]\nname = \"three\"\nfile = \"" + b.string() + "\"\ncontrol = [3]\n");
+  const fs::path a = gmi::test::fixture("interp/stick_a.bvh"),
+                 b = gmi::test::fixture("interp/stick_b.bvh");
+  auto p = write_manifest("mixed.toml",
+                          "[control]\naxes = [\"a\"]\n"
+                          "[[clip]]\nname = \"one\"\nfile = \"" +
+                              a.string() +
+                              "\"\ncontrol = [1]\n"
+                              "[[clip]]\nname = \"two\"\nfile = \"" +
+                              a.string() +
+                              "\"\ncontrol = [2]\n"
+                              "[[clip]]\nname = \"three\"\nfile = \"" +
+                              b.string() + "\"\ncontrol = [3]\n");
   gmi::SilentProgress quiet;
   const std::string e = error_of([&] { gmi::prepare_samples(gmi::load_manifest(p), quiet); });
   EXPECT_THAT(e, HasSubstr("clip 'three': skeleton differs from clip 'one'"));
@@ -284,10 +293,16 @@ TEST(BadSamples, MixedSkeletonsNameTheFirstDifferingJoint) {
 
 TEST(BadSamples, DuplicateControlVectorsNameBothClips) {
   const fs::path a = gmi::test::fixture("interp/stick_a.bvh");
-  auto p = write_manifest("dup.toml", "[control]\naxes = [\"a\"]\n"
-                                      "[[clip]]\nname = \"one\"\nfile = \"" + a.string() + "\"\ncontrol = [1]\n"
-                                      "[[clip]]\nname = \"two\"\nfile = \"" + a.string() + "\"\ncontrol = [2]\n"
-                                      "[[clip]]\nname = \"three\"\nfile = \"" + a.string() + "\"\ncontrol = [1]\n");
+  auto p = write_manifest("dup.toml",
+                          "[control]\naxes = [\"a\"]\n"
+                          "[[clip]]\nname = \"one\"\nfile = \"" +
+                              a.string() +
+                              "\"\ncontrol = [1]\n"
+                              "[[clip]]\nname = \"two\"\nfile = \"" +
+                              a.string() +
+                              "\"\ncontrol = [2]\n"
+                              "[[clip]]\nname = \"three\"\nfile = \"" +
+                              a.string() + "\"\ncontrol = [1]\n");
   gmi::SilentProgress quiet;
   EXPECT_THAT(error_of([&] { gmi::prepare_samples(gmi::load_manifest(p), quiet); }),
               HasSubstr("clips 'one' and 'three' have the same control vector"));

@@ -1,4 +1,5 @@
-// Manifest parsing: every way a manifest can be wrong gives an error naming the file:line and field.
+// Manifest parsing: every way a manifest can be wrong gives an error naming the file:line and
+// field.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -50,7 +51,8 @@ TEST(Manifest, ReadsEverySection) {
       "[control]\naxes = [\"f\", \"l\"]\nunits = [\"cm\", \"cm\"]\nscales = [2, 3]\n"
       "extractor = \"root-displacement\"\n"
       "[alignment]\nwindow = 7\nmax_run = 2\ngait = true\nstrides = 3\n"
-      "[variogram]\nbins = 12\np = 1.5\n" + clips(4),
+      "[variogram]\nbins = 12\np = 1.5\n" +
+          clips(4),
       "/x/walk.toml");
   EXPECT_EQ(m.up, gmi::UpAxis::Z);
   EXPECT_EQ(m.mode, gmi::Mode::Rbf);
@@ -80,7 +82,8 @@ TEST(Manifest, MissingControlTable) {
 
 TEST(Manifest, WrongControlVectorSize) {
   std::string text = std::string(kHead) + clips(3) + "[[clip]]\nfile = \"x.bvh\"\ncontrol = [1]\n";
-  EXPECT_THAT(error_of(text), HasSubstr("/tmp/m.toml:14: clip 'x': 'control' has 1 values but there are 2 axes"));
+  EXPECT_THAT(error_of(text),
+              HasSubstr("/tmp/m.toml:14: clip 'x': 'control' has 1 values but there are 2 axes"));
 }
 
 TEST(Manifest, TooFewSamplesForTheDimension) {
@@ -94,7 +97,8 @@ TEST(Manifest, MissingControlWithExplicitExtractor) {
 }
 
 TEST(Manifest, DuplicateClipName) {
-  std::string text = std::string(kHead) + clips(4) + "[[clip]]\nfile = \"c1.bvh\"\ncontrol = [9, 9]\n";
+  std::string text =
+      std::string(kHead) + clips(4) + "[[clip]]\nfile = \"c1.bvh\"\ncontrol = [9, 9]\n";
   EXPECT_THAT(error_of(text), HasSubstr("duplicate clip name 'c1'"));
 }
 

@@ -14,12 +14,12 @@
 namespace gmi::eval {
 
 struct ReachDemoSettings {
-  std::filesystem::path out = "out/demo";  // output folder (created)
-  int samples = 16;                        // clips in the family
-  std::uint64_t seed = 1;                  // family and evaluation seed
-  int evaluations = 500;                   // S: random control vectors
+  std::filesystem::path out = "out/demo";              // output folder (created)
+  int samples = 16;                                    // clips in the family
+  std::uint64_t seed = 1;                              // family and evaluation seed
+  int evaluations = 500;                               // S: random control vectors
   std::vector<double> thresholds{0.9, 0.8, 0.7, 0.0};  // rho regions (0 = all)
-  std::optional<double> p;                 // variogram exponent; nullopt = the manifest's (auto)
+  std::optional<double> p;  // variogram exponent; nullopt = the manifest's (auto)
 };
 
 struct ModeRow {
@@ -31,16 +31,16 @@ struct ModeRow {
 
 struct ReachDemoResult {
   std::vector<ModeRow> rows;
-  Eigen::VectorXd rho;                   // S
+  Eigen::VectorXd rho;  // S
   std::filesystem::path table_md, table_csv, manifest;
   std::vector<std::filesystem::path> synthesized;  // BVHs written
-  std::string table;                     // the markdown table
+  std::string table;                               // the markdown table
 };
 
 ReachDemoResult run_reach_demo(const ReachDemoSettings& settings, Progress& progress);
 
 struct WalkDemoSettings {
-  std::filesystem::path data;              // folder with the Bandai walking clips
+  std::filesystem::path data;  // folder with the Bandai walking clips
   std::filesystem::path out = "out/demo-walk";
 };
 
@@ -57,9 +57,9 @@ struct WalkDemoResult {
 };
 
 // The 26 `normal` walks (straight, turning left, turning right) of the Bandai dataset: manifest
-// with gait segmentation (two strides from a left-foot contact), control = floor displacement of the
-// root; leave-one-out for every mode, with foot sliding against the captured clips'.
-// Throws gmi::Error naming the folder when clips are missing.
+// with gait segmentation (two strides from a left-foot contact), control = floor displacement of
+// the root; leave-one-out for every mode, with foot sliding against the captured clips'. Throws
+// gmi::Error naming the folder when clips are missing.
 std::string walk_manifest_text(const std::filesystem::path& data);
 WalkDemoResult run_walk_demo(const WalkDemoSettings& settings, Progress& progress);
 

@@ -48,8 +48,8 @@ double pearson(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 
 struct LooSample {
   std::string name;
-  double joint_error = 0;    // mean joint-position error over aligned frames and joints, file units
-  double pose_error = 0;     // the same with each pose's body-root floor position and heading removed
+  double joint_error = 0;  // mean joint-position error over aligned frames and joints, file units
+  double pose_error = 0;   // the same with each pose's body-root floor position and heading removed
   double control_error = 0;  // ||c - c_hat|| of the synthesized motion (0 if not measurable)
   double rho = 0;            // reliability at c of the model without the sample
   FootSliding sliding;       // of the synthesized motion
@@ -63,7 +63,7 @@ struct LooResult {
   double mean_pose_error = 0;
   double max_control_error = 0;
   double mean_control_error = 0;
-  double sliding_per_contact = 0;   // synthesized motions, pooled over all contacts
+  double sliding_per_contact = 0;  // synthesized motions, pooled over all contacts
   double build_seconds_per_frame = 0;
   double synth_seconds_per_frame = 0;
 };

@@ -29,8 +29,8 @@ enum class RootKernel { Pose, PerElement };
 enum class PCriterion { PoseChannels, Scalar };
 
 struct BuildSettings {
-  Mode mode = Mode::PerPose;       // interpolation mode
-  VariogramOptions variogram;      // bins, p ("auto" = leave-one-out), representative frame
+  Mode mode = Mode::PerPose;   // interpolation mode
+  VariogramOptions variogram;  // bins, p ("auto" = leave-one-out), representative frame
   // Samples to use (indices into the SampleSet); empty = all. Leave-one-out and sample reduction
   // build from subsets of one aligned SampleSet.
   std::vector<int> subset;
@@ -46,11 +46,11 @@ struct BuildSettings {
 
 // Statistics of a build, for progress lines and benchmarks.
 struct BuildReport {
-  double p = 0;                 // the exponent used
-  int systems = 0;              // kriging systems factored
-  int linear_fallbacks = 0;     // variograms with < 2 non-empty bins
-  int nugget_retries = 0;       // systems regularized with a tiny nugget after a singular fit
-  double seconds = 0;           // wall time of the per-frame stage
+  double p = 0;              // the exponent used
+  int systems = 0;           // kriging systems factored
+  int linear_fallbacks = 0;  // variograms with < 2 non-empty bins
+  int nugget_retries = 0;    // systems regularized with a tiny nugget after a singular fit
+  double seconds = 0;        // wall time of the per-frame stage
 };
 
 std::shared_ptr<Model> build_model(const SampleSet& samples, const BuildSettings& settings,

@@ -1,7 +1,7 @@
 #pragma once
 // The manifest: a TOML file naming the clips of one motion family and how their control vectors are
-// obtained. docs/manifest-reference.toml shows every key with its default. Paths in the manifest are
-// relative to it; every error names the manifest's file:line or the clip.
+// obtained. docs/manifest-reference.toml shows every key with its default. Paths in the manifest
+// are relative to it; every error names the manifest's file:line or the clip.
 
 #include <filesystem>
 #include <optional>
@@ -30,45 +30,45 @@ struct ExtractorSettings {
 };
 
 struct AlignmentSettings {
-  int window = 5;              // pose-distance window, frames (odd, >= 1)
-  int max_run = 3;             // DTW: at most this many consecutive steps in one direction (>= 1)
-  bool gait = false;           // segment clips and use foot contacts as DTW keyframes
-  std::string foot_left;       // foot joints for contacts; "" = guessed from joint names
+  int window = 5;         // pose-distance window, frames (odd, >= 1)
+  int max_run = 3;        // DTW: at most this many consecutive steps in one direction (>= 1)
+  bool gait = false;      // segment clips and use foot contacts as DTW keyframes
+  std::string foot_left;  // foot joints for contacts; "" = guessed from joint names
   std::string foot_right;
   std::string segment_foot = "left";  // "left" or "right"
-  int strides = 2;             // gait window length, strides (>= 1)
-  double contact_height = 8.0; // contact: within this height of the joint's lowest, file units
-  double contact_speed = 30.0; // ... and slower than this horizontally, file units per second
+  int strides = 2;                    // gait window length, strides (>= 1)
+  double contact_height = 8.0;  // contact: within this height of the joint's lowest, file units
+  double contact_speed = 30.0;  // ... and slower than this horizontally, file units per second
 };
 
 struct VariogramOptions {
-  int bins = 10;                    // N_I, >= 2
-  std::optional<double> p;          // nullopt = "auto" (leave-one-out among p_candidates)
+  int bins = 10;            // N_I, >= 2
+  std::optional<double> p;  // nullopt = "auto" (leave-one-out among p_candidates)
   std::vector<double> p_candidates{0.0, 0.5, 1.0, 1.5, 2.0};
-  int representative_frame = -1;    // frame used to choose p; -1 = largest residual variance
-  bool p_from_scalar = false;       // choose p by the pose-distance scalar's own LOO (METHOD.md 5
-                                    // literally) instead of the rotation channels' (default)
+  int representative_frame = -1;  // frame used to choose p; -1 = largest residual variance
+  bool p_from_scalar = false;     // choose p by the pose-distance scalar's own LOO (METHOD.md 5
+                                  // literally) instead of the rotation channels' (default)
 };
 
 struct ManifestClip {
-  std::string name;                        // default: the file's stem
-  std::filesystem::path file;              // absolute (resolved against the manifest's folder)
+  std::string name;                            // default: the file's stem
+  std::filesystem::path file;                  // absolute (resolved against the manifest's folder)
   std::optional<std::vector<double>> control;  // in the axes' units; nullopt = measure
   std::optional<std::pair<int, int>> frames;   // [first, last) or nullopt
-  int line = 0;                            // manifest line of this [[clip]], for messages
+  int line = 0;                                // manifest line of this [[clip]], for messages
 };
 
 struct Manifest {
-  std::filesystem::path path;        // the manifest file ("" when parsed from a string)
-  std::string text;                  // the manifest's text, embedded in models for provenance
+  std::filesystem::path path;  // the manifest file ("" when parsed from a string)
+  std::string text;            // the manifest's text, embedded in models for provenance
   std::string name;
   UpAxis up = UpAxis::Y;
   Mode mode = Mode::PerPose;
-  bool root_per_element = false;     // per-pose: krige root variables per-element (the paper's)
-  std::string reference;             // "" = nearest the centroid
+  bool root_per_element = false;  // per-pose: krige root variables per-element (the paper's)
+  std::string reference;          // "" = nearest the centroid
   std::vector<std::string> axes;
-  std::vector<std::string> units;    // same size as axes ("" when not given)
-  std::vector<double> scales;        // empty = sample standard deviations
+  std::vector<std::string> units;  // same size as axes ("" when not given)
+  std::vector<double> scales;      // empty = sample standard deviations
   ExtractorSettings extractor;
   AlignmentSettings alignment;
   VariogramOptions variogram;

@@ -1,7 +1,8 @@
 #pragma once
 // Model: the immutable result of ModelBuilder — everything a Synthesizer needs to produce a motion
 // for any control vector, and everything the tools (weights, reliability, variograms per frame)
-// ask about. Shareable across threads (read-only); saved to and loaded from a versioned binary file.
+// ask about. Shareable across threads (read-only); saved to and loaded from a versioned binary
+// file.
 //
 // Pose vector layout (METHOD.md 2), per aligned frame t = 0..frames()-1, channels() entries:
 //   [0, 4)              root state of the body root: floor0, floor1, height, heading (radians)
@@ -34,13 +35,13 @@ struct KernelGroup {
   // model's sill is `sill`). The weights are those of the fitted model.
   geostat::VariogramModel variogram;
   double sill = 1;
-  Eigen::MatrixXd trend;              // (D + 1) x channels
-  Eigen::MatrixXd alpha;              // (N + 1) x channels; all zero when the trend is exact
-  bool trend_exact = false;           // residuals ~0: the kriging term is skipped
+  Eigen::MatrixXd trend;     // (D + 1) x channels
+  Eigen::MatrixXd alpha;     // (N + 1) x channels; all zero when the trend is exact
+  bool trend_exact = false;  // residuals ~0: the kriging term is skipped
 };
 
 struct FrameModel {
-  std::vector<KernelGroup> groups;    // together they cover every channel once
+  std::vector<KernelGroup> groups;  // together they cover every channel once
   // The frame's reliability kernel: the pose-distance variogram (the per-pose blending kernel) and
   // the inverse of its bordered kriging matrix, (N + 1) x (N + 1). Gives weights b(c) and the
   // kriging variance in every mode.
@@ -54,26 +55,26 @@ class Model {
  public:
   // --- provenance and settings
   std::string name;
-  std::string manifest_text;          // the manifest, embedded for provenance
+  std::string manifest_text;  // the manifest, embedded for provenance
   Mode mode = Mode::PerPose;
   ExtractorSettings extractor;
   AlignmentSettings alignment;
-  double p = 1.5;                     // variogram exponent chosen once (0 = spherical)
+  double p = 1.5;  // variogram exponent chosen once (0 = spherical)
 
   // --- control space (N samples, D axes)
   std::vector<std::string> axes, units;
   std::vector<std::string> sample_names;  // N
-  Eigen::MatrixXd controls;           // N x D, in the axes' units
-  Eigen::VectorXd scales;             // D: u = c / scales
-  Eigen::VectorXd lower, upper;       // D: bounds of the samples' controls (axes' units)
-  Eigen::VectorXd rbf_radius;         // N: RBF support radius per sample (normalized units)
-  int reference = 0;                  // index of the reference sample
+  Eigen::MatrixXd controls;               // N x D, in the axes' units
+  Eigen::VectorXd scales;                 // D: u = c / scales
+  Eigen::VectorXd lower, upper;           // D: bounds of the samples' controls (axes' units)
+  Eigen::VectorXd rbf_radius;             // N: RBF support radius per sample (normalized units)
+  int reference = 0;                      // index of the reference sample
 
   // --- skeleton and reference motion
   std::shared_ptr<const Skeleton> skeleton;
-  int body_root = 0;                  // joint index of the body root
-  std::vector<int> rotation_joints;   // R joints whose rotations are channels (body root first)
-  double frame_time = 1.0 / 30.0;     // seconds per frame
+  int body_root = 0;                 // joint index of the body root
+  std::vector<int> rotation_joints;  // R joints whose rotations are channels (body root first)
+  double frame_time = 1.0 / 30.0;    // seconds per frame
   // The reference clip, canonical and cut to its window: supplies R_ref(t) and every joint's
   // translation; frames() frames.
   Motion reference_motion;
@@ -101,7 +102,8 @@ class Model {
   static std::shared_ptr<const Model> load(const std::filesystem::path& path);
   // In-memory forms of the same (for tests).
   std::string serialize() const;
-  static std::shared_ptr<const Model> deserialize(const std::string& bytes, const std::string& source);
+  static std::shared_ptr<const Model> deserialize(const std::string& bytes,
+                                                  const std::string& source);
 };
 
 inline constexpr std::uint32_t kModelFormatVersion = 2;

@@ -1,8 +1,8 @@
 #pragma once
-// SampleSet: the validated, time-aligned samples of one family, ready for ModelBuilder. Preparing it
-// (load, segment, canonicalize, measure controls, choose the reference, align, build pose vectors)
-// is the expensive offline part; a SampleSet can then build many models (modes, subsets for
-// leave-one-out and sample reduction) without aligning again.
+// SampleSet: the validated, time-aligned samples of one family, ready for ModelBuilder. Preparing
+// it (load, segment, canonicalize, measure controls, choose the reference, align, build pose
+// vectors) is the expensive offline part; a SampleSet can then build many models (modes, subsets
+// for leave-one-out and sample reduction) without aligning again.
 
 #include <Eigen/Core>
 #include <memory>
@@ -19,15 +19,15 @@ namespace gmi {
 struct SampleSet {
   Manifest manifest;
   std::shared_ptr<const Skeleton> skeleton;
-  std::vector<std::string> names;      // N
-  std::vector<Motion> clips;           // N: canonical, cut to their windows, own timing
-  Eigen::MatrixXd controls;            // N x D, axes' units
-  Eigen::VectorXd scales;              // D: divisor per axis (manifest, or sample std. dev.)
+  std::vector<std::string> names;  // N
+  std::vector<Motion> clips;       // N: canonical, cut to their windows, own timing
+  Eigen::MatrixXd controls;        // N x D, axes' units
+  Eigen::VectorXd scales;          // D: divisor per axis (manifest, or sample std. dev.)
   int reference = 0;
   int body_root = 0;
-  std::vector<int> rotation_joints;    // body root first, then every joint below it with rotations
-  std::vector<align::Warp> warps;      // N: reference frame -> sample frame
-  std::vector<Motion> aligned;         // N: resampled on the reference timeline (T frames)
+  std::vector<int> rotation_joints;  // body root first, then every joint below it with rotations
+  std::vector<align::Warp> warps;    // N: reference frame -> sample frame
+  std::vector<Motion> aligned;       // N: resampled on the reference timeline (T frames)
   // Per aligned frame t (T entries): N x C pose vectors (Model's channel layout).
   std::vector<Eigen::MatrixXd> values;
   // Per aligned frame t: N pose distances d_p(q_i(t), q_ref(0)), the per-pose kernel's scalar.

@@ -1,6 +1,6 @@
 #pragma once
-// Synthesizer: a per-caller workspace over a shared, immutable Model (pinocchio's Model/Data split).
-// It owns every scratch buffer, so once constructed a frame costs no allocation; use one
+// Synthesizer: a per-caller workspace over a shared, immutable Model (pinocchio's Model/Data
+// split). It owns every scratch buffer, so once constructed a frame costs no allocation; use one
 // Synthesizer per thread. METHOD.md 7 (synthesis), 8 and 10 (reliability).
 //
 // Two timelines: aligned frames t = 0..model.frames()-1 (the reference's), and output frames
@@ -25,15 +25,16 @@ class Synthesizer {
 
   const Model& model() const { return *model_; }
 
-  // Sets the control vector (axes' units, D entries) and predicts the timing of every aligned frame.
-  // Throws gmi::Error for a wrong size or non-finite value (no bounds check: see
+  // Sets the control vector (axes' units, D entries) and predicts the timing of every aligned
+  // frame. Throws gmi::Error for a wrong size or non-finite value (no bounds check: see
   // Model::check_control). No allocation.
   void set_control(const Eigen::Ref<const Eigen::VectorXd>& c);
   const Eigen::VectorXd& control() const { return c_; }
 
   // Output length and the warp, after set_control.
   int output_frames() const { return output_frames_; }
-  // A(t) for aligned frame t (sample frames), and the aligned time (fractional t) of output frame s.
+  // A(t) for aligned frame t (sample frames), and the aligned time (fractional t) of output frame
+  // s.
   double warp(int t) const { return a_[t]; }
   double aligned_time(double s) const;
 
@@ -57,7 +58,8 @@ class Synthesizer {
   // squared), and nu_t = variance / sill (>= 0).
   double variance(int t);
   double nu(int t);
-  // rho(c) = 1 - min(1, max(0, mean_t nu_t)) (METHOD.md 10), and per frame 1 - min(1, max(0, nu_t)).
+  // rho(c) = 1 - min(1, max(0, mean_t nu_t)) (METHOD.md 10), and per frame 1 - min(1, max(0,
+  // nu_t)).
   double reliability();
   void reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out);
 
@@ -69,16 +71,16 @@ class Synthesizer {
 
   std::shared_ptr<const Model> model_;
   int n_ = 0, d_ = 0, c_count_ = 0, joints_ = 0;
-  Eigen::VectorXd c_, u1_;         // control; [1; u]
-  Eigen::VectorXd dist_, logdist_; // |u - u_i| and its log (time-invariant per query)
-  int zero_index_ = -1;            // the sample the query coincides with, or -1
-  Eigen::VectorXd rbf_;            // RBF basis values (time-invariant per query), N + 1
-  Eigen::VectorXd k_, tmp_, q_;    // kernel vector (N + 1), scratch (N + 1), pose vector (C)
-  Eigen::VectorXd a_;              // A(t), T entries
+  Eigen::VectorXd c_, u1_;          // control; [1; u]
+  Eigen::VectorXd dist_, logdist_;  // |u - u_i| and its log (time-invariant per query)
+  int zero_index_ = -1;             // the sample the query coincides with, or -1
+  Eigen::VectorXd rbf_;             // RBF basis values (time-invariant per query), N + 1
+  Eigen::VectorXd k_, tmp_, q_;     // kernel vector (N + 1), scratch (N + 1), pose vector (C)
+  Eigen::VectorXd a_;               // A(t), T entries
   int output_frames_ = 0;
-  double output_scale_ = 1;        // warped time per output frame, A(T-1) / (output_frames - 1)
+  double output_scale_ = 1;  // warped time per output frame, A(T-1) / (output_frames - 1)
   // Reference data derived once.
-  std::vector<Quat> ref_tilt_;     // T
+  std::vector<Quat> ref_tilt_;       // T
   Quat above_r_ = Quat::Identity();  // global transform of the body root's parent (static)
   Vec3 above_t_{0, 0, 0};
   // Two cached aligned poses for pose_at.
