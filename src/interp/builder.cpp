@@ -78,28 +78,27 @@ bool residuals_zero(const Eigen::Ref<const Eigen::MatrixXd>& r,
   return r.cwiseAbs().maxCoeff() <= tol * scale;
 }
 
-// One kriging group over channels [first, first + count) with its own variogram of `scalar`.
-KernelGroup kriging_group(const Context& cx, int first, const Eigen::MatrixXd& coefs,
-                          const Eigen::MatrixXd& resid, const Eigen::MatrixXd& values,
-                          const Eigen::Ref<const Eigen::VectorXd>& scalar_resid, double tol) {
-  const int count = static_cast<int>(resid.cols());
+// Channel c kriged on its own (per-element): its residuals' variogram, system and dual
+// coefficients. coefs: (D + 1) x C, resid and values: N x C.
+KernelGroup channel_group(const Context& cx, int c, const Eigen::MatrixXd& coefs,
+                          const Eigen::MatrixXd& resid, const Eigen::MatrixXd& values, double tol) {
   KernelGroup g;
   g.kind = KernelGroup::Kind::Kriging;
-  g.first_channel = first;
-  g.channels = count;
-  g.trend = coefs;
+  g.first_channel = c;
+  g.channels = 1;
+  g.trend = coefs.col(c);
   const Eigen::Index N = cx.u.rows();
-  if (residuals_zero(resid, values, tol)) {
+  if (residuals_zero(resid.col(c), values.col(c), tol)) {
     g.trend_exact = true;
     g.variogram = VariogramModel::from_p(cx.p, 0, 1, 1);
-    g.alpha = Eigen::MatrixXd::Zero(N + 1, count);
+    g.alpha = Eigen::MatrixXd::Zero(N + 1, 1);
     return g;
   }
-  auto fit = fit_scalar(cx, scalar_resid);
+  auto fit = fit_scalar(cx, resid.col(c));
   KrigingSystem sys = make_system(cx, fit.model);
   g.variogram = sys.model();
   g.sill = fit.model.sill();
-  g.alpha = sys.dual(resid);
+  g.alpha = sys.dual(resid.col(c));
   return g;
 }
 
@@ -258,8 +257,8 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
         const bool root_on_pose = settings.root_kernel == RootKernel::Pose;
         if (!root_on_pose)
           for (int c = 0; c < 4; ++c)
-            fm.groups.push_back(kriging_group(cx, c, coefs.col(c), resid.col(c), values.col(c),
-                                              resid.col(c), settings.exact_tolerance));
+            fm.groups.push_back(
+                channel_group(cx, c, coefs, resid, values, settings.exact_tolerance));
         const int first = root_on_pose ? 0 : 4;
         const int count = root_on_pose ? C - 1 : R3;
         KernelGroup g;
@@ -277,15 +276,13 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
           g.alpha = rel.dual(resid.middleCols(first, count));
         }
         fm.groups.push_back(std::move(g));
-        fm.groups.push_back(kriging_group(cx, C - 1, coefs.col(C - 1), resid.col(C - 1),
-                                          values.col(C - 1), resid.col(C - 1),
-                                          settings.exact_tolerance));
+        fm.groups.push_back(
+            channel_group(cx, C - 1, coefs, resid, values, settings.exact_tolerance));
         break;
       }
       case Mode::PerElement:
         for (int c = 0; c < C; ++c)
-          fm.groups.push_back(kriging_group(cx, c, coefs.col(c), resid.col(c), values.col(c),
-                                            resid.col(c), settings.exact_tolerance));
+          fm.groups.push_back(channel_group(cx, c, coefs, resid, values, settings.exact_tolerance));
         break;
       case Mode::Rbf: {
         KernelGroup g;

@@ -344,10 +344,6 @@ std::shared_ptr<const Model> Model::load(const std::filesystem::path& path) {
   return deserialize(read_file(path), path.string());
 }
 
-Eigen::VectorXd Model::normalize(const Eigen::Ref<const Eigen::VectorXd>& c) const {
-  return c.cwiseQuotient(scales);
-}
-
 double Model::check_control(const Eigen::Ref<const Eigen::VectorXd>& c) const {
   if (c.size() != dimension()) {
     std::string names;

@@ -88,8 +88,6 @@ class Model {
   int channels() const { return 5 + 3 * static_cast<int>(rotation_joints.size()); }
   int timing_channel() const { return channels() - 1; }
 
-  // Normalized control vector u = c / scales. c: D entries.
-  Eigen::VectorXd normalize(const Eigen::Ref<const Eigen::VectorXd>& c) const;
   // Throws gmi::Error when c has the wrong size or is not finite. Returns the largest excess
   // outside the bounds relative to the axis's range (0 inside).
   double check_control(const Eigen::Ref<const Eigen::VectorXd>& c) const;
