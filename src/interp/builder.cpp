@@ -1,8 +1,10 @@
 #include "gmi/interp/builder.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 #include "gmi/core/error.hpp"
@@ -11,6 +13,8 @@
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/geostat/trend.hpp"
 #include "gmi/geostat/variogram.hpp"
+#include "gmi/interp/extract.hpp"
+#include "gmi/interp/synthesizer.hpp"
 
 namespace gmi {
 
@@ -19,7 +23,10 @@ BuildSettings BuildSettings::from(const Manifest& manifest) {
   s.mode = manifest.mode;
   s.variogram = manifest.variogram;
   s.root_kernel = manifest.root_per_element ? RootKernel::PerElement : RootKernel::Pose;
-  s.p_criterion = manifest.variogram.p_from_scalar ? PCriterion::Scalar : PCriterion::PoseChannels;
+  if (manifest.variogram.p_from_scalar) {
+    s.p_criterion = PCriterion::Scalar;
+    s.pairwise_kernel = false;
+  }
   return s;
 }
 
@@ -102,6 +109,43 @@ KernelGroup channel_group(const Context& cx, int c, const Eigen::MatrixXd& coefs
   return g;
 }
 
+// What the extractor constrains, as a point in space where it has one: an end effector's position
+// (file units, canonical frame) at its frame; otherwise the extracted control vector. The end
+// effector's turning angle and height leave its distance from the vertical axis free, so its 3D
+// position is the stricter judge.
+Eigen::VectorXd constraint_point(const Motion& m, const ExtractorSettings& e, int body_root) {
+  if (e.kind == ExtractorKind::EndEffector) {
+    if (auto j = m.skeleton->find(e.joint)) {
+      const int f = e.frame < 0 ? m.frames + e.frame : e.frame;
+      if (f >= 0 && f < m.frames) return joint_positions(m, f).row(*j).transpose();
+    }
+  }
+  return extract_control(m, e, body_root, "leave-one-out");
+}
+
+// Root-mean-square leave-one-out control error with exponent p over `folds` (indices into rows):
+// each left out, the model rebuilt from the other rows, the motion synthesized at its control
+// vector and measured with the manifest's extractor (controls' units).
+double control_loo_error(const SampleSet& s, BuildSettings settings, const std::vector<int>& rows,
+                         const std::vector<int>& folds, double p) {
+  SilentProgress quiet;
+  settings.variogram.p = p;
+  double sse = 0;
+  for (int x : folds) {
+    settings.subset.clear();
+    for (int k = 0; k < static_cast<int>(rows.size()); ++k)
+      if (k != x) settings.subset.push_back(rows[k]);
+    std::shared_ptr<const Model> model = build_model(s, settings, quiet);
+    Synthesizer syn(model);
+    const Eigen::VectorXd c = s.controls.row(rows[x]).transpose();
+    const Motion m = syn.synthesize(c);
+    sse += (constraint_point(m, s.manifest.extractor, s.body_root) -
+            constraint_point(s.clips[rows[x]], s.manifest.extractor, s.body_root))
+               .squaredNorm();
+  }
+  return folds.empty() ? 0 : std::sqrt(sse / static_cast<double>(folds.size()));
+}
+
 }  // namespace
 
 std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& settings,
@@ -165,6 +209,27 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
     return v;
   };
 
+  // Body joint positions per aligned frame (N x 3J, canonical, file units): the pairwise kernel's
+  // features.
+  std::vector<Eigen::MatrixXd> features;
+  if (settings.pairwise_kernel || settings.p_criterion == PCriterion::Positions ||
+      settings.p_criterion == PCriterion::Control) {
+    std::vector<int> body;
+    for (int j = 0; j < s.skeleton->size(); ++j) {
+      int a = j;
+      while (a >= 0 && a != s.body_root) a = s.skeleton->parent(a);
+      if (a == s.body_root) body.push_back(j);
+    }
+    features.assign(T, Eigen::MatrixXd(N, 3 * body.size()));
+    for (int k = 0; k < N; ++k) {
+      const Motion& q = s.aligned[rows[k]];
+      for (int t = 0; t < T; ++t) {
+        Eigen::MatrixX3d p = joint_positions(q, t);
+        for (std::size_t b = 0; b < body.size(); ++b)
+          features[t].block<1, 3>(k, 3 * b) = p.row(body[b]);
+      }
+    }
+  }
   // p: given, or chosen once by leave-one-out at the representative frame (largest residual
   // variance of the pose-distance scalar unless the manifest names a frame).
   if (settings.variogram.p) {
@@ -178,7 +243,41 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
         if (v > best) best = v, rep = t;
       }
     }
-    if (settings.p_criterion == PCriterion::Scalar) {
+    bool by_positions = settings.p_criterion == PCriterion::Positions;
+    std::vector<bool> inside(N, true);
+    if (settings.loo_inside_only) {
+      inside = inside_hull_of_others(u);
+      if (std::count(inside.begin(), inside.end(), true) < 3) inside.assign(N, true);
+    }
+    if (settings.p_criterion == PCriterion::Control) {
+      by_positions = true;
+      if (s.manifest.extractor.kind != ExtractorKind::Explicit) {
+        std::vector<int> folds;
+        for (int k = 0; k < N; ++k)
+          if (inside[k]) folds.push_back(k);
+        double best = std::numeric_limits<double>::infinity(), worst = 0;
+        for (double p : settings.variogram.p_candidates) {
+          const double e = control_loo_error(s, settings, rows, folds, p);
+          report.p_scores.emplace_back(p, e);
+          if (e < best) best = e, m.p = p;
+          worst = std::max(worst, e);
+        }
+        // Uninformative: within 1% of each other, or all below 1e-6 of the axes' scales.
+        by_positions = !(worst > 1.01 * best + 1e-6 * s.scales.mean());
+        if (by_positions) report.p_scores.clear();
+      }
+    }
+    if (by_positions) {
+      double best = std::numeric_limits<double>::infinity();
+      for (double p : settings.variogram.p_candidates) {
+        auto kernels = fit_pose_kernels(u, features, p, settings.pose_kernel);
+        const double e = loo_feature_error(u, features, kernels, inside);
+        report.p_scores.emplace_back(p, e);
+        if (e < best) best = e, m.p = p;
+      }
+    } else if (settings.p_criterion == PCriterion::Control) {
+      // chosen above
+    } else if (settings.p_criterion == PCriterion::Scalar) {
       geostat::PSelectionSettings ps;
       ps.candidates = settings.variogram.p_candidates;
       ps.variogram = vs;
@@ -237,6 +336,9 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
   progress.stage(std::string("fitting ") + std::string(to_string(settings.mode)) + " kernels", T);
   m.frame_models.resize(T);
 
+  std::vector<PoseKernel> pose_kernels;
+  if (settings.pairwise_kernel)
+    pose_kernels = fit_pose_kernels(u, features, m.p, settings.pose_kernel);
   Eigen::MatrixXd coefs(D + 1, C), resid(N, C);
   for (int t = 0; t < T; ++t) {
     FrameModel& fm = m.frame_models[t];
@@ -244,10 +346,12 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
     design.fit(values, coefs, resid);
 
     // The reliability kernel: the pose-distance variogram, in every mode.
-    const VariogramModel rel_model = fit_scalar(cx, design.residuals(subset_scalar(t))).model;
+    const VariogramModel rel_model = settings.pairwise_kernel
+                                         ? pose_kernels[t].model
+                                         : fit_scalar(cx, design.residuals(subset_scalar(t))).model;
     KrigingSystem rel = make_system(cx, rel_model);
     fm.reliability_variogram = rel.model();
-    fm.reliability_sill = rel_model.sill();
+    fm.reliability_sill = settings.pairwise_kernel ? pose_kernels[t].sill : rel_model.sill();
     fm.k_inverse = rel.matrix().inverse();
 
     switch (settings.mode) {
@@ -260,7 +364,7 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
             fm.groups.push_back(
                 channel_group(cx, c, coefs, resid, values, settings.exact_tolerance));
         const int first = root_on_pose ? 0 : 4;
-        const int count = root_on_pose ? C - 1 : R3;
+        const int count = (root_on_pose ? C - 1 : R3) + (settings.timing_on_pose ? 1 : 0);
         KernelGroup g;
         g.kind = KernelGroup::Kind::Kriging;
         g.first_channel = first;
@@ -276,8 +380,9 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
           g.alpha = rel.dual(resid.middleCols(first, count));
         }
         fm.groups.push_back(std::move(g));
-        fm.groups.push_back(
-            channel_group(cx, C - 1, coefs, resid, values, settings.exact_tolerance));
+        if (!settings.timing_on_pose)
+          fm.groups.push_back(
+              channel_group(cx, C - 1, coefs, resid, values, settings.exact_tolerance));
         break;
       }
       case Mode::PerElement:

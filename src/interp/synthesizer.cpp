@@ -244,6 +244,9 @@ double Synthesizer::variance(int t) {
 }
 
 double Synthesizer::nu(int t) {
+  // At a sample kriging is exact: the variance is 0 (the product below would give ~1e-16 of
+  // cancellation, whose square root would show as 1e-8 in rho).
+  if (zero_index_ >= 0) return 0;
   // The reliability kernel is scaled to unit sill: [k; 1] . K^-1 [k; 1] is sigma^2 / sill.
   const FrameModel& fm = model_->frame_models[t];
   kernel(fm.reliability_variogram, k_.data());
@@ -253,14 +256,23 @@ double Synthesizer::nu(int t) {
 
 void Synthesizer::reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out) {
   const int T = model_->frames();
-  for (int t = 0; t < T; ++t) out[t] = 1 - std::min(1.0, nu(t));
+  for (int t = 0; t < T; ++t) out[t] = 1 - std::min(1.0, std::sqrt(nu(t)));
 }
 
 double Synthesizer::reliability() {
-  const int T = model_->frames();
-  double sum = 0;
-  for (int t = 0; t < T; ++t) sum += nu(t);
-  return 1 - std::min(1.0, std::max(0.0, sum / T));
+  // rho = 1 - sqrt(sum_t sigma_t^2 / sum_t sill_t) (docs/method.md, "Reliability"): one minus the
+  // motion's root-mean-square kriging standard error over its root-mean-square prior standard
+  // deviation. Frames where every sample agrees (small sill) weigh little.
+  const Model& m = *model_;
+  const int T = m.frames();
+  double var = 0, sill = 0;
+  for (int t = 0; t < T; ++t) {
+    const double s = m.frame_models[t].reliability_sill;
+    var += s * nu(t);
+    sill += s;
+  }
+  if (!(sill > 0)) return 1;
+  return 1 - std::min(1.0, std::sqrt(std::max(0.0, var / sill)));
 }
 
 }  // namespace gmi

@@ -9,6 +9,7 @@
 
 #include "gmi/core/progress.hpp"
 #include "gmi/interp/model.hpp"
+#include "gmi/interp/pose_kernel.hpp"
 #include "gmi/interp/sample_set.hpp"
 
 namespace gmi {
@@ -26,7 +27,13 @@ enum class RootKernel { Pose, PerElement };
 //     family the scalar's own LOO picks p = 2, whose runaway Gaussian kernel gives 3.5x the hand
 //     error of p = 1.
 //   Scalar: the LOO error of the pose-distance scalar itself (METHOD.md 5 read literally).
-enum class PCriterion { PoseChannels, Scalar };
+//   Control: the leave-one-out error of the control vector measured on the synthesized motion by
+//     the family's extractor (what the user asked for), over the samples inside the convex hull of
+//     the others; when the extractor is explicit, or the criterion cannot tell the candidates
+//     apart (within 1%: e.g. a root displacement that the trend reproduces exactly), Positions.
+//   Positions: the leave-one-out error of the body joint positions over all frames, over the
+//     samples inside the hull of the others.
+enum class PCriterion { PoseChannels, Scalar, Positions, Control };
 
 struct BuildSettings {
   Mode mode = Mode::PerPose;   // interpolation mode
@@ -39,7 +46,15 @@ struct BuildSettings {
   // per-pose mode: the kernel of the four root variables (dA is always per-element).
   RootKernel root_kernel = RootKernel::Pose;
   // How p is chosen when the manifest says "auto".
-  PCriterion p_criterion = PCriterion::PoseChannels;
+  PCriterion p_criterion = PCriterion::Control;
+  // per-pose kernel from pairs of samples' residual joint positions (pose_kernel.hpp), or from the
+  // paper's scalar (false).
+  bool pairwise_kernel = true;
+  PoseKernelSettings pose_kernel;
+  // per-pose mode: the time increments dA on the pose kernel too (false: per-element).
+  bool timing_on_pose = true;
+  // Choosing p: score only the samples inside the convex hull of the others (default false: all).
+  bool loo_inside_only = false;
   // Settings from the manifest.
   static BuildSettings from(const Manifest& manifest);
 };
@@ -51,6 +66,8 @@ struct BuildReport {
   int linear_fallbacks = 0;  // variograms with < 2 non-empty bins
   int nugget_retries = 0;    // systems regularized with a tiny nugget after a singular fit
   double seconds = 0;        // wall time of the per-frame stage
+  // (p, leave-one-out score) of every candidate when p was chosen automatically.
+  std::vector<std::pair<double, double>> p_scores;
 };
 
 std::shared_ptr<Model> build_model(const SampleSet& samples, const BuildSettings& settings,

@@ -1,0 +1,71 @@
+#pragma once
+// Offline: the per-pose kernel of every aligned frame (docs/method.md, "The per-pose kernel").
+//
+// The paper fits the per-pose kernel's variogram to one scalar per sample, the pose distance of
+// q_i(t) to one reference pose. gmi's default instead measures every pair of samples directly:
+// the squared distance between their trend residuals in body joint positions,
+//   D_ij(t)^2 = (1 / J) sum over body joints k of || r_ik(t) - r_jk(t) ||^2    (cm^2)
+// where r_ik(t) is joint k's canonical position in sample i at aligned frame t minus its linear
+// trend in c. gamma(h) = E[D^2] / 2 is the multivariate variogram of the residual pose (the sum of
+// the per-coordinate variograms), whose fitted shape gives the weights that blend every channel.
+// Experimental variograms of neighbouring frames are pooled (a triangular window), so the kernel
+// changes smoothly over time, and the fitted shape has no nugget by default: a nugget makes kriging
+// discontinuous at the samples (the prediction and the variance jump within a hair of a sample).
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "gmi/geostat/model.hpp"
+
+namespace gmi {
+
+struct PoseKernelSettings {
+  // Frames on each side of t whose pair variograms are pooled into frame t's, with triangular
+  // weights (1 at t, falling to 0 at half_width + 1). Default 4; 0 = frame t alone.
+  int pool_half_width = 4;
+  // Fit a nugget (theta0). Default false: the kernel is continuous at the samples.
+  bool nugget = false;
+  // Number of equal bins over (0, h_max / 2]. Default 10 (the paper's N_I).
+  int bins = 10;
+  // Experiments: > 0 forces the range theta2 (normalized control units) at every frame.
+  double fixed_range = 0;
+  // Upper bound of the range search, in multiples of h_max. Default 1 (the METHOD box).
+  double range_cap = 1;
+};
+
+// One frame's fitted kernel: `model` scaled to unit sill, `sill` the fitted sill (cm^2).
+struct PoseKernel {
+  geostat::VariogramModel model;
+  double sill = 0;
+};
+
+// u: N x D normalized control vectors. features[t]: N x F body joint positions at aligned frame t
+// (F = 3 J, cm). p: the exponent (0 spherical, 0 < p <= 2 stable). Returns one kernel per frame.
+std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>& u,
+                                         const std::vector<Eigen::MatrixXd>& features, double p,
+                                         const PoseKernelSettings& settings);
+
+// Weighted least-squares fit of gamma(h) = theta0 + theta1 f(h / theta2) to bin estimates gamma_u
+// at centres h_u with weights n_u / gamma_u^2 (relative errors): theta2 by a log-spaced search
+// refined by golden section inside [h_min, h_hi], theta0 and theta1 >= 0 in closed form for each
+// theta2. theta0 is 0 unless `nugget`. Returns the model (not scaled).
+geostat::VariogramModel fit_shape(const Eigen::Ref<const Eigen::VectorXd>& centers,
+                                  const Eigen::Ref<const Eigen::VectorXd>& gamma,
+                                  const Eigen::Ref<const Eigen::VectorXd>& counts, double p,
+                                  double h_min, double h_hi, bool nugget);
+
+// Leave-one-out error of the kernels on the features: for every frame t and sample i, the trend
+// refitted on the N - 1 others, their residuals kriged with kernels[t] at u_i, against features[t]
+// row i. Returns the mean over frames and samples of the root-mean-square joint error (cm).
+// Only the samples with include[i] (all when empty) are left out and scored.
+double loo_feature_error(const Eigen::Ref<const Eigen::MatrixXd>& u,
+                         const std::vector<Eigen::MatrixXd>& features,
+                         const std::vector<PoseKernel>& kernels,
+                         const std::vector<bool>& include = {});
+
+// Whether each row of u (N x D) lies inside the convex hull of the other rows (distance to it below
+// `tolerance` times the largest pairwise distance), by Frank-Wolfe iterations on the distance.
+std::vector<bool> inside_hull_of_others(const Eigen::Ref<const Eigen::MatrixXd>& u,
+                                        double tolerance = 1e-3);
+
+}  // namespace gmi
