@@ -47,8 +47,8 @@ using json = nlohmann::ordered_json;
 std::string axes_text(const Model& m) {
   std::string s;
   for (int d = 0; d < m.dimension(); ++d) {
-    s += (d ? ", " : "") + m.axes[d];
-    if (!m.units[d].empty()) s += " [" + m.units[d] + "]";
+    s += (d ? ", " : "") + m.axes()[d];
+    if (!m.units()[d].empty()) s += " [" + m.units()[d] + "]";
   }
   return s;
 }
@@ -61,7 +61,7 @@ void check_at(const Model& m, const Eigen::VectorXd& c, bool allow_extrapolation
     os << "outside the samples' bounds by " << excess * 100 << "% of an axis's range (allowed "
        << margin * 100 << "%); bounds:";
     for (int d = 0; d < m.dimension(); ++d)
-      os << " " << m.axes[d] << " [" << m.lower[d] << ", " << m.upper[d] << "]";
+      os << " " << m.axes()[d] << " [" << m.lower()[d] << ", " << m.upper()[d] << "]";
     if (!allow_extrapolation)
       fail("--at", os.str(), "pass --allow-extrapolation to synthesize anyway (reliability drops)");
     std::fprintf(stderr, "warning: --at is %s\n", os.str().c_str());
@@ -109,7 +109,7 @@ void register_build(CLI::App& app) {
       std::printf(
           "wrote %s: %d samples, %d frames, %d channels, mode %s, p = %g (%.1f ms per frame)\n",
           output->c_str(), model->samples(), model->frames(), model->channels(),
-          std::string(to_string(model->mode)).c_str(), model->p,
+          std::string(to_string(model->mode())).c_str(), model->p(),
           1000 * report.seconds / std::max(1, model->frames()));
   });
 }
@@ -186,7 +186,7 @@ void register_weights(CLI::App& app) {
     Eigen::VectorXd b(N), rho(T);
     synth.reliability_per_frame(rho);
     std::printf(*csv ? "frame,rho" : "%5s %6s", "frame", "rho_t");
-    for (auto& n : model->sample_names) std::printf(*csv ? ",%s" : " %8.8s", n.c_str());
+    for (auto& n : model->sample_names()) std::printf(*csv ? ",%s" : " %8.8s", n.c_str());
     std::printf("\n");
     for (int t = (*frame >= 0 ? *frame : 0); t < (*frame >= 0 ? *frame + 1 : T); ++t) {
       synth.weights(t, b);
@@ -212,30 +212,30 @@ void register_model_info(CLI::App& app) {
     const int T = m->frames();
     if (*as_json) {
       json j;
-      j["name"] = m->name;
-      j["mode"] = std::string(to_string(m->mode));
-      j["p"] = m->p;
+      j["name"] = m->name();
+      j["mode"] = std::string(to_string(m->mode()));
+      j["p"] = m->p();
       j["samples"] = m->samples();
       j["frames"] = T;
       j["channels"] = m->channels();
-      j["frame_time"] = m->frame_time;
-      j["reference"] = m->sample_names[m->reference];
-      j["axes"] = m->axes;
-      j["units"] = m->units;
+      j["frame_time"] = m->frame_time();
+      j["reference"] = m->sample_names()[m->reference()];
+      j["axes"] = m->axes();
+      j["units"] = m->units();
       for (int d = 0; d < m->dimension(); ++d) {
-        j["lower"].push_back(m->lower[d]);
-        j["upper"].push_back(m->upper[d]);
-        j["scales"].push_back(m->scales[d]);
+        j["lower"].push_back(m->lower()[d]);
+        j["upper"].push_back(m->upper()[d]);
+        j["scales"].push_back(m->scales()[d]);
       }
       for (int i = 0; i < m->samples(); ++i) {
         json s;
-        s["name"] = m->sample_names[i];
-        for (int d = 0; d < m->dimension(); ++d) s["control"].push_back(m->controls(i, d));
+        s["name"] = m->sample_names()[i];
+        for (int d = 0; d < m->dimension(); ++d) s["control"].push_back(m->controls()(i, d));
         j["sample_list"].push_back(s);
       }
       for (int t = 0; t < T; ++t) {
-        const auto& v = m->frame_models[t].reliability_variogram;
-        const double sill = m->frame_models[t].reliability_sill / v.sill();
+        const auto& v = m->frame(t).reliability_variogram;
+        const double sill = m->frame(t).reliability_sill / v.sill();
         j["variogram"].push_back({{"frame", t},
                                   {"model", v.name()},
                                   {"theta0", v.theta0 * sill},
@@ -248,23 +248,23 @@ void register_model_info(CLI::App& app) {
     std::printf(
         "model '%s': mode %s, p = %g, %d samples, %d aligned frames (%.3g s at %g fps), "
         "%d channels\n",
-        m->name.c_str(), std::string(to_string(m->mode)).c_str(), m->p, m->samples(), T,
-        (T - 1) * m->frame_time, 1 / m->frame_time, m->channels());
+        m->name().c_str(), std::string(to_string(m->mode())).c_str(), m->p(), m->samples(), T,
+        (T - 1) * m->frame_time(), 1 / m->frame_time(), m->channels());
     std::printf("control axes: %s\n", axes_text(*m).c_str());
     for (int d = 0; d < m->dimension(); ++d)
-      std::printf("  %-10s bounds [%g, %g], scale %g\n", m->axes[d].c_str(), m->lower[d],
-                  m->upper[d], m->scales[d]);
-    std::printf("reference: %s\nsamples:\n", m->sample_names[m->reference].c_str());
+      std::printf("  %-10s bounds [%g, %g], scale %g\n", m->axes()[d].c_str(), m->lower()[d],
+                  m->upper()[d], m->scales()[d]);
+    std::printf("reference: %s\nsamples:\n", m->sample_names()[m->reference()].c_str());
     for (int i = 0; i < m->samples(); ++i) {
-      std::printf("  %-28s", m->sample_names[i].c_str());
-      for (int d = 0; d < m->dimension(); ++d) std::printf(" %10.3f", m->controls(i, d));
+      std::printf("  %-28s", m->sample_names()[i].c_str());
+      for (int d = 0; d < m->dimension(); ++d) std::printf(" %10.3f", m->controls()(i, d));
       std::printf("\n");
     }
     std::printf("per-pose variogram over time (every %d frames): frame theta0 theta1 theta2\n",
                 std::max(1, T / 10));
     for (int t = 0; t < T; t += std::max(1, T / 10)) {
-      const auto& v = m->frame_models[t].reliability_variogram;
-      const double sill = m->frame_models[t].reliability_sill / v.sill();
+      const auto& v = m->frame(t).reliability_variogram;
+      const double sill = m->frame(t).reliability_sill / v.sill();
       std::printf("  %5d %-6s %12.5g %12.5g %10.4g\n", t, v.name().c_str(), v.theta0 * sill,
                   v.theta1 * sill, v.theta2);
     }

@@ -44,7 +44,8 @@ gmi::SampleSet random_samples(int n, int frames) {
   s.body_root = 0;
   for (int j = 0; j < kJoints; ++j) s.rotation_joints.push_back(j);
   s.clips.push_back(gmi::Motion::rest(s.skeleton, frames, 1.0 / 30));
-  const int C = s.channels();
+  const gmi::PoseLayout layout = s.layout();
+  const int C = layout.channels();
   Eigen::MatrixXd phase = Eigen::MatrixXd::Random(C, 3);
   for (int t = 0; t < frames; ++t) {
     Eigen::MatrixXd v(n, C);
@@ -55,8 +56,8 @@ gmi::SampleSet random_samples(int n, int frames) {
         v(i, c) =
             0.3 * std::sin(a * (1 + phase(c, 0)) + t * 0.1) * std::cos(b * (1 + phase(c, 1))) +
             0.05 * phase(c, 2) * a;
-      v(i, C - 1) = 1.0 + 0.1 * std::sin(a + b + t * 0.2);
-      d[i] = v.row(i).head(C - 1).squaredNorm();
+      v(i, layout.timing()) = 1.0 + 0.1 * std::sin(a + b + t * 0.2);
+      d[i] = v.row(i).head(layout.timing()).squaredNorm();
     }
     s.values.push_back(v);
     s.pose_scalar.push_back(d);
@@ -64,8 +65,8 @@ gmi::SampleSet random_samples(int n, int frames) {
   return s;
 }
 
-std::shared_ptr<gmi::Model> model_for(gmi::Mode mode, int n) {
-  static std::map<std::pair<int, int>, std::shared_ptr<gmi::Model>> cache;
+std::shared_ptr<const gmi::Model> model_for(gmi::Mode mode, int n) {
+  static std::map<std::pair<int, int>, std::shared_ptr<const gmi::Model>> cache;
   auto key = std::make_pair(static_cast<int>(mode), n);
   if (auto it = cache.find(key); it != cache.end()) return it->second;
   gmi::SilentProgress quiet;
@@ -90,7 +91,7 @@ void BM_SynthFrame(benchmark::State& state, gmi::Mode mode) {
     t = (t + 1) % kFrames;
   }
   state.counters["N"] = n;
-  state.counters["dim_q"] = syn.model().channels() - 1;
+  state.counters["dim_q"] = syn.model().layout().timing();  // channels less the timing channel
   state.SetLabel(std::string(gmi::to_string(mode)));
 }
 
@@ -99,7 +100,7 @@ void BM_SynthMotionPerFrame(benchmark::State& state, gmi::Mode mode) {
   const int n = static_cast<int>(state.range(0));
   auto model = model_for(mode, n);
   gmi::Synthesizer syn(model);
-  const int J = model->skeleton->size();
+  const int J = model->skeleton()->size();
   std::vector<gmi::Vec3> lt(J);
   std::vector<gmi::Quat> lr(J);
   long frames = 0;

@@ -38,7 +38,7 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
   Manifest manifest = load_manifest(family.manifest);
   SampleSet samples = prepare_samples(manifest, progress);
 
-  std::vector<std::shared_ptr<Model>> models;
+  std::vector<std::shared_ptr<const Model>> models;
   for (Mode mode : kModes) {
     BuildSettings bs = BuildSettings::from(manifest);
     bs.mode = mode;
@@ -61,15 +61,15 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
 
   // A few synthesized motions to look at: the centre of the range and two unseen corners.
   const Model& m0 = *models[0];
-  std::vector<Eigen::Vector2d> show = {0.5 * (m0.lower + m0.upper),
-                                       Eigen::Vector2d(0.25 * m0.upper[0], 0.75 * m0.upper[1]),
-                                       Eigen::Vector2d(0.8 * m0.upper[0], 0.3 * m0.upper[1])};
+  std::vector<Eigen::Vector2d> show = {0.5 * (m0.lower() + m0.upper()),
+                                       Eigen::Vector2d(0.25 * m0.upper()[0], 0.75 * m0.upper()[1]),
+                                       Eigen::Vector2d(0.8 * m0.upper()[0], 0.3 * m0.upper()[1])};
   for (auto& c : show) {
     for (std::size_t k = 0; k < models.size(); ++k) {
       Synthesizer sk(models[k]);
       Motion motion = sk.synthesize(c);
       fs::path file = s.out / "synth" /
-                      ("reach-" + std::string(to_string(models[k]->mode)) + "-" +
+                      ("reach-" + std::string(to_string(models[k]->mode())) + "-" +
                        fmt("%.0f", c[0]) + "-" + fmt("%.0f", c[1]) + ".bvh");
       save_bvh(motion, file);
       out.synthesized.push_back(file);

@@ -24,7 +24,7 @@ Eigen::MatrixXd uniform_controls(const Model& model, int count, std::uint64_t se
   Eigen::MatrixXd c(count, model.dimension());
   for (int s = 0; s < count; ++s)
     for (int d = 0; d < model.dimension(); ++d)
-      c(s, d) = model.lower[d] + unit(rng) * (model.upper[d] - model.lower[d]);
+      c(s, d) = model.lower()[d] + unit(rng) * (model.upper()[d] - model.lower()[d]);
   return c;
 }
 
@@ -49,8 +49,8 @@ double pearson(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 AccuracyResult control_accuracy(std::shared_ptr<const Model> model, const Eigen::MatrixXd& controls,
                                 const Eigen::VectorXd& rho, const std::vector<double>& thresholds,
                                 Progress& progress) {
-  if (model->extractor.kind == ExtractorKind::Explicit)
-    fail("model '" + model->name + "'",
+  if (model->extractor().kind == ExtractorKind::Explicit)
+    fail("model '" + model->name() + "'",
          "its manifest's extractor is explicit: achieved control "
          "vectors cannot be measured");
   const int S = static_cast<int>(controls.rows());
@@ -60,13 +60,13 @@ AccuracyResult control_accuracy(std::shared_ptr<const Model> model, const Eigen:
   Synthesizer syn(model);
   double synth_time = 0;
   long frames = 0;
-  progress.stage(std::string("evaluating ") + std::string(to_string(model->mode)), S);
+  progress.stage(std::string("evaluating ") + std::string(to_string(model->mode())), S);
   for (int s = 0; s < S; ++s) {
     auto t0 = Clock::now();
     Motion m = syn.synthesize(controls.row(s).transpose());
     synth_time += seconds_since(t0);
     frames += m.frames;
-    Eigen::VectorXd ch = extract_control(m, model->extractor, model->body_root, "synthesized");
+    Eigen::VectorXd ch = extract_control(m, model->extractor(), model->body_root(), "synthesized");
     r.achieved.row(s) = ch.transpose();
     r.errors[s] = (ch - controls.row(s).transpose()).norm();
     progress.step(s + 1);
@@ -164,7 +164,7 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
     synth_time += seconds_since(t0);
     synth_frames += m.frames;
     if (measurable) {
-      Eigen::VectorXd ch = extract_control(m, model->extractor, model->body_root, row.name);
+      Eigen::VectorXd ch = extract_control(m, model->extractor(), model->body_root(), row.name);
       row.control_error = (ch - c).norm();
     }
     if (!feet.empty()) {

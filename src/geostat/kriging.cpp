@@ -58,15 +58,13 @@ KrigingSystem::KrigingSystem(const Eigen::Ref<const Eigen::MatrixXd>& points,
   scale_ = model_.sill() > 0 ? model_.sill() : 1.0;
   const Eigen::Index m = n + p_;
   k_.setZero(m, m);
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = i + 1; j < n; ++j) {
-      double s = 0;
-      for (Eigen::Index a = 0; a < d; ++a) {
-        const double t = pt_(a, i) - pt_(a, j);
-        s += t * t;
-      }
-      k_(i, j) = k_(j, i) = model_.evaluate(std::sqrt(s)) / scale_;
-    }
+  // Gamma from the pairwise distances in one vectorized evaluation (zero diagonal: gamma(0) = 0).
+  Eigen::MatrixXd gamma(n, n);
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = 0; i < n; ++i) gamma(i, j) = (pt_.col(i) - pt_.col(j)).norm();
+  Eigen::Map<Eigen::ArrayXd> g(gamma.data(), n * n);
+  model_.evaluate(g, g);
+  k_.topLeftCorner(n, n) = gamma / scale_;
   k_.block(0, n, n, 1).setOnes();
   k_.block(n, 0, 1, n).setOnes();
   if (settings_.form == KrigingForm::universal) {
@@ -94,8 +92,9 @@ void KrigingSystem::gamma_star(const Eigen::Ref<const Eigen::VectorXd>& query,
       const double t = c[a] - query[a];
       s += t * t;
     }
-    out[i] = model_.evaluate(std::sqrt(s));
+    out[i] = std::sqrt(s);
   }
+  model_.evaluate(out.array(), out.array());
 }
 
 Eigen::MatrixXd KrigingSystem::dual(const Eigen::Ref<const Eigen::MatrixXd>& values) const {
@@ -230,10 +229,14 @@ void KrigingSystem::variance_batch(const Eigen::Ref<const Eigen::MatrixXd>& quer
   }
 }
 
+double reliability(double nu) {
+  return 1.0 - std::min(1.0, std::max(0.0, nu));
+}
+
 double reliability(double variance, const VariogramModel& model) {
   const double sill = model.sill();
   if (!(sill > 0)) return variance <= 0 ? 1.0 : 0.0;
-  return 1.0 - std::min(1.0, std::max(0.0, variance) / sill);
+  return reliability(variance / sill);
 }
 
 }  // namespace gmi::geostat

@@ -7,20 +7,6 @@
 
 namespace gmi::geostat {
 
-namespace {
-
-// x^p for x > 0, with the exponents the paper uses computed without pow() (same value to an ulp,
-// several times faster in the kriging inner loops).
-inline double stable_power(double x, double p) {
-  if (p == 1) return x;
-  if (p == 2) return x * x;
-  if (p == 1.5) return x * std::sqrt(x);
-  if (p == 0.5) return std::sqrt(x);
-  return std::pow(x, p);
-}
-
-}  // namespace
-
 VariogramModel VariogramModel::from_p(double p, double theta0, double theta1, double theta2) {
   VariogramModel m;
   m.type = p == 0 ? ModelType::spherical : ModelType::stable;
@@ -43,20 +29,41 @@ double VariogramModel::exponent() const {
   return 0;
 }
 
-double VariogramModel::evaluate(double h) const {
-  if (h <= 0) return 0;
+void VariogramModel::evaluate(const Eigen::Ref<const Eigen::ArrayXd>& h,
+                              Eigen::Ref<Eigen::ArrayXd> out) const {
+  eigen_assert(h.size() == out.size());
+  // Coefficient-wise expressions, evaluated in one vectorized pass without temporaries.
+  const auto x = h * (1.0 / theta2);
+  const auto on_sample = h <= 0.0;
   switch (type) {
     case ModelType::spherical: {
-      if (h >= theta2) return theta0 + theta1;
-      const double x = h / theta2;
-      return theta0 + theta1 * (1.5 * x - 0.5 * x * x * x);
+      const auto y = x.min(1.0);
+      out = on_sample.select(0.0, theta0 + theta1 * (1.5 * y - 0.5 * y * y * y));
+      return;
     }
     case ModelType::stable:
-      return theta0 + theta1 * -std::expm1(-stable_power(h / theta2, p));
+      // The paper's exponents without pow() (one vectorized exp); others through exp(p log x).
+      if (p == 1.0)
+        out = on_sample.select(0.0, theta0 + theta1 * (1.0 - (-x).exp()));
+      else if (p == 2.0)
+        out = on_sample.select(0.0, theta0 + theta1 * (1.0 - (-x.square()).exp()));
+      else if (p == 0.5)
+        out = on_sample.select(0.0, theta0 + theta1 * (1.0 - (-x.sqrt()).exp()));
+      else if (p == 1.5)
+        out = on_sample.select(0.0, theta0 + theta1 * (1.0 - (-(x * x.sqrt())).exp()));
+      else
+        out = on_sample.select(0.0, theta0 + theta1 * (1.0 - (-(p * x.log()).exp()).exp()));
+      return;
     case ModelType::linear:
-      return theta0 + theta1 * h / theta2;
+      out = on_sample.select(0.0, theta0 + theta1 * x);
+      return;
   }
-  return 0;
+}
+
+double VariogramModel::evaluate(double h) const {
+  double out = 0;
+  evaluate(Eigen::Map<const Eigen::ArrayXd>(&h, 1), Eigen::Map<Eigen::ArrayXd>(&out, 1));
+  return out;
 }
 
 std::array<double, 3> VariogramModel::gradient(double h) const {
@@ -69,9 +76,12 @@ std::array<double, 3> VariogramModel::gradient(double h) const {
       return {1, 1.5 * x - 0.5 * x * x * x, theta1 * (-1.5 * x + 1.5 * x * x * x) / theta2};
     }
     case ModelType::stable: {
-      const double u = stable_power(h / theta2, p);
-      const double e = std::exp(-u);
-      return {1, -std::expm1(-u), -theta1 * e * p * u / theta2};
+      // The shape (gamma - theta0) / theta1 from evaluate() itself; u = (h / theta2)^p from it
+      // as -log(1 - shape) would lose digits, so u is formed directly.
+      const VariogramModel unit{type, p, 0, 1, theta2};
+      const double shape = unit.evaluate(h);
+      const double u = std::pow(h / theta2, p);
+      return {1, shape, -theta1 * std::exp(-u) * p * u / theta2};
     }
     case ModelType::linear:
       return {1, h / theta2, -theta1 * h / (theta2 * theta2)};

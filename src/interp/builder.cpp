@@ -11,6 +11,7 @@
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/geostat/trend.hpp"
 #include "gmi/geostat/variogram.hpp"
+#include "gmi/interp/rbf.hpp"
 
 namespace gmi {
 
@@ -21,13 +22,6 @@ BuildSettings BuildSettings::from(const Manifest& manifest) {
   s.root_kernel = manifest.root_per_element ? RootKernel::PerElement : RootKernel::Pose;
   s.p_criterion = manifest.variogram.p_from_scalar ? PCriterion::Scalar : PCriterion::PoseChannels;
   return s;
-}
-
-double rbf_basis(double d, double r) {
-  const double x = d / r;
-  if (x < 0.5) return 2.0 / 3.0 - 4 * x * x + 4 * x * x * x;
-  if (x < 1.0) return 4.0 / 3.0 * (1 - x) * (1 - x) * (1 - x);
-  return 0.0;
 }
 
 namespace {
@@ -102,165 +96,240 @@ KernelGroup channel_group(const Context& cx, int c, const Eigen::MatrixXd& coefs
   return g;
 }
 
-}  // namespace
+// The samples a model is built from (settings.subset of a SampleSet) and the designs every stage
+// shares: normalized controls, the trend design and the pair binning.
+struct Subset {
+  Subset(const SampleSet& s, const BuildSettings& settings, const Eigen::MatrixXd& points)
+      : samples(s), rows(settings.subset), u(points), design(u), binning(u, variogram(settings)) {}
 
-std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& settings,
-                                   Progress& progress, BuildReport* report_out) {
-  BuildReport report;
+  static geostat::VariogramSettings variogram(const BuildSettings& settings) {
+    geostat::VariogramSettings vs;
+    vs.bins = settings.variogram.bins;
+    return vs;
+  }
+  int size() const { return static_cast<int>(rows.size()); }
+  // N x C pose vectors of the subset at aligned frame t.
+  Eigen::MatrixXd values(int t) const {
+    Eigen::MatrixXd v(size(), samples.channels());
+    for (int k = 0; k < size(); ++k) v.row(k) = samples.values[t].row(rows[k]);
+    return v;
+  }
+  // N pose-distance scalars of the subset at aligned frame t.
+  Eigen::VectorXd scalar(int t) const {
+    Eigen::VectorXd v(size());
+    for (int k = 0; k < size(); ++k) v[k] = samples.pose_scalar[t][rows[k]];
+    return v;
+  }
+
+  const SampleSet& samples;
+  const std::vector<int>& rows;  // indices into samples, N
+  const Eigen::MatrixXd& u;      // N x D normalized controls
+  geostat::TrendDesign design;
+  geostat::PairBinning binning;
+};
+
+// settings.subset, or every sample when it is empty; checks N >= D + 2.
+std::vector<int> subset_rows(const SampleSet& s, const BuildSettings& settings) {
   std::vector<int> rows = settings.subset;
   if (rows.empty())
     for (int i = 0; i < s.size(); ++i) rows.push_back(i);
   const int N = static_cast<int>(rows.size());
   const int D = static_cast<int>(s.controls.cols());
-  const int T = s.frames();
-  const int C = s.channels();
-  const int R3 = C - 5;
   if (N < D + 2)
     fail(s.manifest.path.string(),
          std::to_string(N) + " samples for " + std::to_string(D) +
              " control axes: need at least D + 2 = " + std::to_string(D + 2));
+  return rows;
+}
 
-  auto model = std::make_shared<Model>();
-  Model& m = *model;
-  m.name = s.manifest.name;
-  m.manifest_text = s.manifest.text;
-  m.mode = settings.mode;
-  m.extractor = s.manifest.extractor;
-  m.alignment = s.manifest.alignment;
-  m.axes = s.manifest.axes;
-  m.units = s.manifest.units;
-  m.controls.resize(N, D);
-  for (int k = 0; k < N; ++k) {
-    m.sample_names.push_back(s.names[rows[k]]);
-    m.controls.row(k) = s.controls.row(rows[k]);
-  }
-  m.scales = s.scales;
-  m.lower = m.controls.colwise().minCoeff().transpose();
-  m.upper = m.controls.colwise().maxCoeff().transpose();
-  // The reference stays the SampleSet's (all samples are aligned to it); when it is left out of the
-  // subset, the model keeps its timeline and rotation frame but not its values.
-  m.reference = 0;
-  for (int k = 0; k < N; ++k)
-    if (rows[k] == s.reference) m.reference = k;
-  m.skeleton = s.skeleton;
-  m.body_root = s.body_root;
-  m.rotation_joints = s.rotation_joints;
-  m.reference_motion = s.clips[s.reference];
-  m.frame_time = m.reference_motion.frame_time;
+// The subset's normalized control vectors, N x D.
+Eigen::MatrixXd normalized_controls(const SampleSet& s, const std::vector<int>& rows) {
+  Eigen::MatrixXd c(rows.size(), s.controls.cols());
+  for (std::size_t k = 0; k < rows.size(); ++k) c.row(k) = s.controls.row(rows[k]);
+  return c.array().rowwise() / s.scales.transpose().array();
+}
 
-  const Eigen::MatrixXd u = m.controls.array().rowwise() / m.scales.transpose().array();
-  geostat::TrendDesign design(u);
-  geostat::VariogramSettings vs;
-  vs.bins = settings.variogram.bins;
-  geostat::PairBinning binning(u, vs);
-
-  auto subset_values = [&](int t) {
-    Eigen::MatrixXd v(N, C);
-    for (int k = 0; k < N; ++k) v.row(k) = s.values[t].row(rows[k]);
-    return v;
-  };
-  auto subset_scalar = [&](int t) {
-    Eigen::VectorXd v(N);
-    for (int k = 0; k < N; ++k) v[k] = s.pose_scalar[t][rows[k]];
-    return v;
-  };
-
-  // p: given, or chosen once by leave-one-out at the representative frame (largest residual
-  // variance of the pose-distance scalar unless the manifest names a frame).
-  if (settings.variogram.p) {
-    m.p = *settings.variogram.p;
-  } else {
-    int rep = settings.variogram.representative_frame;
-    if (rep < 0 || rep >= T) {
-      double best = -1;
-      for (int t = 0; t < T; ++t) {
-        double v = design.residuals(subset_scalar(t)).squaredNorm();
-        if (v > best) best = v, rep = t;
-      }
-    }
-    if (settings.p_criterion == PCriterion::Scalar) {
-      geostat::PSelectionSettings ps;
-      ps.candidates = settings.variogram.p_candidates;
-      ps.variogram = vs;
-      auto sel = geostat::select_p(u, subset_scalar(rep), ps);
-      m.p = sel.candidates[sel.best];
-    } else {
-      // Leave-one-out of what the kernel predicts: every rotation channel at the representative
-      // frame, blended with the kernel fitted to the pose-distance scalar's residuals there (trend
-      // refitted per fold). The smallest summed squared error (radians^2) wins. (Summing over 16
-      // frames spread over the motion instead picked p = 1 on the Bandai walks, whose foot
-      // sliding was then 2.35 cm per contact against 1.91 with this choice, p = 1.5.)
-      const Eigen::MatrixXd values = subset_values(rep);
-      const geostat::EmpiricalVariogram ev = binning.compute(design.residuals(subset_scalar(rep)));
-      double best = std::numeric_limits<double>::infinity();
-      m.p = settings.variogram.p_candidates.front();
-      for (double p : settings.variogram.p_candidates) {
-        try {
-          geostat::VariogramModel model = geostat::fit_variogram(ev, p).model;
-          const double sill = model.sill();
-          if (sill > 0) model.theta0 /= sill, model.theta1 /= sill;
-          double sse = 0;
-          for (int c = 4; c < C - 1; ++c) {
-            if (values.col(c).cwiseAbs().maxCoeff() == 0) continue;
-            sse +=
-                geostat::leave_one_out(u, values.col(c), model, geostat::LooVariant::two_step_refit)
-                    .sse;
-          }
-          if (sse < best) best = sse, m.p = p;
-        } catch (const Error&) {
-          // A candidate whose folds are numerically singular is not chosen.
-        }
-      }
+// p chosen by leave-one-out at the representative frame (largest residual variance of the
+// pose-distance scalar unless the settings name a frame).
+double choose_p(const Subset& sub, const BuildSettings& settings) {
+  if (settings.variogram.p) return *settings.variogram.p;
+  const int T = sub.samples.frames();
+  const PoseLayout layout = sub.samples.layout();
+  int rep = settings.variogram.representative_frame;
+  if (rep < 0 || rep >= T) {
+    double best = -1;
+    for (int t = 0; t < T; ++t) {
+      double v = sub.design.residuals(sub.scalar(t)).squaredNorm();
+      if (v > best) best = v, rep = t;
     }
   }
-  report.p = m.p;
-  Context cx{u, binning, m.p, report, progress};
-
-  // RBF support radii (Rose et al.): twice the distance to the nearest other sample.
-  m.rbf_radius.resize(N);
-  for (int i = 0; i < N; ++i) {
-    double nearest = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < N; ++j)
-      if (j != i) nearest = std::min(nearest, (u.row(i) - u.row(j)).norm());
-    m.rbf_radius[i] = 2 * nearest;
+  if (settings.p_criterion == PCriterion::Scalar) {
+    geostat::PSelectionSettings ps;
+    ps.candidates = settings.variogram.p_candidates;
+    ps.variogram = Subset::variogram(settings);
+    auto sel = geostat::select_p(sub.u, sub.scalar(rep), ps);
+    return sel.candidates[sel.best];
   }
-  Eigen::PartialPivLU<Eigen::MatrixXd> rbf_lu;
-  if (settings.mode == Mode::Rbf) {
-    Eigen::MatrixXd phi(N, N);
-    for (int i = 0; i < N; ++i)
+  // Leave-one-out of what the kernel predicts: every rotation channel at the representative
+  // frame, blended with the kernel fitted to the pose-distance scalar's residuals there (trend
+  // refitted per fold). The smallest summed squared error (radians^2) wins. (Summing over 16
+  // frames spread over the motion instead picked p = 1 on the Bandai walks, whose foot
+  // sliding was then 2.35 cm per contact against 1.91 with this choice, p = 1.5.)
+  const Eigen::MatrixXd values = sub.values(rep);
+  const geostat::EmpiricalVariogram ev = sub.binning.compute(sub.design.residuals(sub.scalar(rep)));
+  double best = std::numeric_limits<double>::infinity();
+  double chosen = settings.variogram.p_candidates.front();
+  for (double p : settings.variogram.p_candidates) {
+    try {
+      geostat::VariogramModel model = geostat::fit_variogram(ev, p).model;
+      const double sill = model.sill();
+      if (sill > 0) model.theta0 /= sill, model.theta1 /= sill;
+      double sse = 0;
+      for (int c = layout.first_rotation(); c < layout.timing(); ++c) {
+        if (values.col(c).cwiseAbs().maxCoeff() == 0) continue;
+        sse +=
+            geostat::leave_one_out(sub.u, values.col(c), model, geostat::LooVariant::two_step_refit)
+                .sse;
+      }
+      if (sse < best) best = sse, chosen = p;
+    } catch (const Error&) {
+      // A candidate whose folds are numerically singular is not chosen.
+    }
+  }
+  return chosen;
+}
+
+}  // namespace
+
+double choose_p(const SampleSet& samples, const BuildSettings& settings) {
+  const std::vector<int> rows = subset_rows(samples, settings);
+  const Eigen::MatrixXd u = normalized_controls(samples, rows);
+  BuildSettings all = settings;
+  all.subset = rows;
+  return choose_p(Subset(samples, all, u), all);
+}
+
+// Assembles a Model from a SampleSet: the one writer of a Model besides the loader.
+class ModelBuilder {
+ public:
+  ModelBuilder(const SampleSet& s, const BuildSettings& settings, Progress& progress)
+      : s_(s), settings_(settings), progress_(progress), rows_(subset_rows(s, settings)) {}
+
+  std::shared_ptr<const Model> build(BuildReport* report_out) {
+    set_up_controls();
+    BuildSettings subset_settings = settings_;
+    subset_settings.subset = rows_;
+    const Subset sub(s_, subset_settings, m_->points_);
+    m_->p_ = choose_p(sub, settings_);
+    report_.p = m_->p_;
+    set_up_rbf(sub.u);
+    const int T = s_.frames();
+    Context cx{sub.u, sub.binning, m_->p_, report_, progress_};
+    auto start = std::chrono::steady_clock::now();
+    progress_.stage(std::string("fitting ") + std::string(to_string(settings_.mode)) + " kernels",
+                    T);
+    m_->frame_models_.resize(T);
+    for (int t = 0; t < T; ++t) {
+      m_->frame_models_[t] = fit_frame(cx, sub, t);
+      progress_.step(t + 1);
+    }
+    report_.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    progress_.finish(std::to_string(T) + " frames, p = " + std::to_string(m_->p_) + ", " +
+                     std::to_string(report_.systems) + " kriging systems");
+    if (report_.linear_fallbacks)
+      progress_.warn(std::to_string(report_.linear_fallbacks) +
+                     " variogram(s) had fewer than 2 non-empty bins: fell back to a linear model");
+    if (report_.nugget_retries)
+      progress_.warn(std::to_string(report_.nugget_retries) +
+                     " kriging system(s) were numerically singular: regularized with a nugget of "
+                     "1e-6 of the sill");
+    if (report_out) *report_out = report_;
+    return m_;
+  }
+
+ private:
+  // Provenance, control space, skeleton and reference motion.
+  void set_up_controls() {
+    Model& m = *m_;
+    const int N = static_cast<int>(rows_.size());
+    const int D = static_cast<int>(s_.controls.cols());
+    m.name_ = s_.manifest.name;
+    m.manifest_text_ = s_.manifest.text;
+    m.mode_ = settings_.mode;
+    m.extractor_ = s_.manifest.extractor;
+    m.axes_ = s_.manifest.axes;
+    m.units_ = s_.manifest.units;
+    m.controls_.resize(N, D);
+    for (int k = 0; k < N; ++k) {
+      m.sample_names_.push_back(s_.names[rows_[k]]);
+      m.controls_.row(k) = s_.controls.row(rows_[k]);
+    }
+    m.scales_ = s_.scales;
+    m.lower_ = m.controls_.colwise().minCoeff().transpose();
+    m.upper_ = m.controls_.colwise().maxCoeff().transpose();
+    // The reference stays the SampleSet's (all samples are aligned to it); when it is left out of
+    // the subset, the model keeps its timeline and rotation frame but not its values.
+    m.reference_ = 0;
+    for (int k = 0; k < N; ++k)
+      if (rows_[k] == s_.reference) m.reference_ = k;
+    m.skeleton_ = s_.skeleton;
+    m.body_root_ = s_.body_root;
+    m.rotation_joints_ = s_.rotation_joints;
+    m.reference_motion_ = s_.clips[s_.reference];
+    m.frame_time_ = m.reference_motion_.frame_time;
+    m.finish();
+  }
+
+  // RBF support radii (Rose et al.): twice the distance to the nearest other sample; in rbf mode
+  // the factored N x N basis matrix.
+  void set_up_rbf(const Eigen::MatrixXd& u) {
+    const int N = static_cast<int>(u.rows());
+    Eigen::VectorXd& radius = m_->rbf_radius_;
+    radius.resize(N);
+    for (int i = 0; i < N; ++i) {
+      double nearest = std::numeric_limits<double>::infinity();
       for (int j = 0; j < N; ++j)
-        phi(i, j) = rbf_basis((u.row(i) - u.row(j)).norm(), m.rbf_radius[j]);
-    rbf_lu.compute(phi);
+        if (j != i) nearest = std::min(nearest, (u.row(i) - u.row(j)).norm());
+      radius[i] = 2 * nearest;
+    }
+    if (settings_.mode == Mode::Rbf) {
+      Eigen::MatrixXd phi(N, N);
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j < N; ++j) phi(i, j) = rbf_basis((u.row(i) - u.row(j)).norm(), radius[j]);
+      rbf_lu_.compute(phi);
+    }
   }
 
-  auto start = std::chrono::steady_clock::now();
-  progress.stage(std::string("fitting ") + std::string(to_string(settings.mode)) + " kernels", T);
-  m.frame_models.resize(T);
-
-  Eigen::MatrixXd coefs(D + 1, C), resid(N, C);
-  for (int t = 0; t < T; ++t) {
-    FrameModel& fm = m.frame_models[t];
-    const Eigen::MatrixXd values = subset_values(t);
-    design.fit(values, coefs, resid);
+  // Aligned frame t: the trend of every channel, the reliability kernel and the mode's kernels.
+  FrameModel fit_frame(const Context& cx, const Subset& sub, int t) {
+    const int N = sub.size();
+    const int D = static_cast<int>(sub.u.cols());
+    const PoseLayout layout = s_.layout();
+    const int C = layout.channels();
+    const double tol = settings_.exact_tolerance;
+    FrameModel fm;
+    const Eigen::MatrixXd values = sub.values(t);
+    Eigen::MatrixXd coefs(D + 1, C), resid(N, C);
+    sub.design.fit(values, coefs, resid);
 
     // The reliability kernel: the pose-distance variogram, in every mode.
-    const VariogramModel rel_model = fit_scalar(cx, design.residuals(subset_scalar(t))).model;
+    const VariogramModel rel_model = fit_scalar(cx, sub.design.residuals(sub.scalar(t))).model;
     KrigingSystem rel = make_system(cx, rel_model);
     fm.reliability_variogram = rel.model();
     fm.reliability_sill = rel_model.sill();
     fm.k_inverse = rel.matrix().inverse();
 
-    switch (settings.mode) {
+    switch (settings_.mode) {
       case Mode::PerPose: {
         // The pose kernel blends the rotations, and the root variables too unless the paper's
         // per-element root is asked for; dA is always kriged per-element.
-        const bool root_on_pose = settings.root_kernel == RootKernel::Pose;
+        const bool root_on_pose = settings_.root_kernel == RootKernel::Pose;
         if (!root_on_pose)
-          for (int c = 0; c < 4; ++c)
-            fm.groups.push_back(
-                channel_group(cx, c, coefs, resid, values, settings.exact_tolerance));
-        const int first = root_on_pose ? 0 : 4;
-        const int count = root_on_pose ? C - 1 : R3;
+          for (int c = 0; c < PoseLayout::kRootChannels; ++c)
+            fm.groups.push_back(channel_group(cx, c, coefs, resid, values, tol));
+        const int first = root_on_pose ? 0 : layout.first_rotation();
+        const int count = layout.timing() - first;
         KernelGroup g;
         g.kind = KernelGroup::Kind::Kriging;
         g.first_channel = first;
@@ -268,21 +337,19 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
         g.trend = coefs.middleCols(first, count);
         g.variogram = rel.model();
         g.sill = fm.reliability_sill;
-        if (residuals_zero(resid.middleCols(first, count), values.middleCols(first, count),
-                           settings.exact_tolerance)) {
+        if (residuals_zero(resid.middleCols(first, count), values.middleCols(first, count), tol)) {
           g.trend_exact = true;
           g.alpha = Eigen::MatrixXd::Zero(N + 1, count);
         } else {
           g.alpha = rel.dual(resid.middleCols(first, count));
         }
         fm.groups.push_back(std::move(g));
-        fm.groups.push_back(
-            channel_group(cx, C - 1, coefs, resid, values, settings.exact_tolerance));
+        fm.groups.push_back(channel_group(cx, layout.timing(), coefs, resid, values, tol));
         break;
       }
       case Mode::PerElement:
         for (int c = 0; c < C; ++c)
-          fm.groups.push_back(channel_group(cx, c, coefs, resid, values, settings.exact_tolerance));
+          fm.groups.push_back(channel_group(cx, c, coefs, resid, values, tol));
         break;
       case Mode::Rbf: {
         KernelGroup g;
@@ -291,25 +358,26 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
         g.channels = C;
         g.trend = coefs;
         g.alpha = Eigen::MatrixXd::Zero(N + 1, C);
-        g.alpha.topRows(N) = rbf_lu.solve(resid);
+        g.alpha.topRows(N) = rbf_lu_.solve(resid);
         fm.groups.push_back(std::move(g));
         break;
       }
     }
-    progress.step(t + 1);
+    return fm;
   }
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  progress.finish(std::to_string(T) + " frames, p = " + std::to_string(m.p) + ", " +
-                  std::to_string(report.systems) + " kriging systems");
-  if (report.linear_fallbacks)
-    progress.warn(std::to_string(report.linear_fallbacks) +
-                  " variogram(s) had fewer than 2 non-empty bins: fell back to a linear model");
-  if (report.nugget_retries)
-    progress.warn(std::to_string(report.nugget_retries) +
-                  " kriging system(s) were numerically singular: regularized with a nugget of "
-                  "1e-6 of the sill");
-  if (report_out) *report_out = report;
-  return model;
+
+  const SampleSet& s_;
+  const BuildSettings& settings_;
+  Progress& progress_;
+  std::vector<int> rows_;
+  std::shared_ptr<Model> m_{new Model};
+  BuildReport report_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> rbf_lu_;
+};
+
+std::shared_ptr<const Model> build_model(const SampleSet& s, const BuildSettings& settings,
+                                         Progress& progress, BuildReport* report) {
+  return ModelBuilder(s, settings, progress).build(report);
 }
 
 }  // namespace gmi

@@ -12,66 +12,6 @@
 namespace gmi {
 namespace fs = std::filesystem;
 
-std::string_view to_string(Mode mode) {
-  switch (mode) {
-    case Mode::PerPose:
-      return "per-pose";
-    case Mode::PerElement:
-      return "per-element";
-    case Mode::Rbf:
-      return "rbf";
-  }
-  return "?";
-}
-
-std::optional<Mode> parse_mode(std::string_view t) {
-  if (t == "per-pose") return Mode::PerPose;
-  if (t == "per-element") return Mode::PerElement;
-  if (t == "rbf") return Mode::Rbf;
-  return std::nullopt;
-}
-
-std::string_view to_string(ExtractorKind k) {
-  switch (k) {
-    case ExtractorKind::Explicit:
-      return "explicit";
-    case ExtractorKind::EndEffector:
-      return "end-effector";
-    case ExtractorKind::RootDisplacement:
-      return "root-displacement";
-    case ExtractorKind::HeadingChange:
-      return "heading-change";
-    case ExtractorKind::MeanSpeed:
-      return "mean-speed";
-  }
-  return "?";
-}
-
-std::optional<ExtractorKind> parse_extractor(std::string_view t) {
-  if (t == "explicit") return ExtractorKind::Explicit;
-  if (t == "end-effector") return ExtractorKind::EndEffector;
-  if (t == "root-displacement") return ExtractorKind::RootDisplacement;
-  if (t == "heading-change") return ExtractorKind::HeadingChange;
-  if (t == "mean-speed") return ExtractorKind::MeanSpeed;
-  return std::nullopt;
-}
-
-int ExtractorSettings::dimension() const {
-  switch (kind) {
-    case ExtractorKind::Explicit:
-      return 0;
-    case ExtractorKind::EndEffector:
-      return 2;
-    case ExtractorKind::RootDisplacement:
-      return 2;
-    case ExtractorKind::HeadingChange:
-      return 1;
-    case ExtractorKind::MeanSpeed:
-      return 1;
-  }
-  return 0;
-}
-
 namespace {
 
 // Reads typed values out of a toml table, with errors that name file:line and the key.

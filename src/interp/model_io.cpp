@@ -191,29 +191,26 @@ std::shared_ptr<const Skeleton> read_skeleton(Reader& r) {
 
 std::string Model::serialize() const {
   Writer w;
-  w.str(name);
-  w.str(manifest_text);
-  w.i32(static_cast<int>(mode));
-  w.i32(static_cast<int>(extractor.kind));
-  w.str(extractor.joint);
-  w.i32(extractor.frame);
-  w.i32(alignment.window), w.i32(alignment.max_run), w.i32(alignment.gait);
-  w.str(alignment.foot_left), w.str(alignment.foot_right), w.str(alignment.segment_foot);
-  w.i32(alignment.strides), w.f64(alignment.contact_height), w.f64(alignment.contact_speed);
-  w.f64(p);
-  w.strings(axes), w.strings(units), w.strings(sample_names);
-  w.mat(controls), w.vec(scales), w.vec(lower), w.vec(upper), w.vec(rbf_radius);
-  w.i32(reference);
-  write_skeleton(w, *skeleton);
-  w.i32(body_root);
-  w.ints(rotation_joints);
-  w.f64(frame_time);
-  w.i32(reference_motion.frames);
-  w.f64(reference_motion.frame_time);
-  for (auto& t : reference_motion.translations) w.v3(t);
-  for (auto& q : reference_motion.rotations) w.q(q);
-  w.pod<std::uint64_t>(frame_models.size());
-  for (auto& f : frame_models) {
+  w.str(name_);
+  w.str(manifest_text_);
+  w.i32(static_cast<int>(mode_));
+  w.i32(static_cast<int>(extractor_.kind));
+  w.str(extractor_.joint);
+  w.i32(extractor_.frame);
+  w.f64(p_);
+  w.strings(axes_), w.strings(units_), w.strings(sample_names_);
+  w.mat(controls_), w.vec(scales_), w.vec(lower_), w.vec(upper_), w.vec(rbf_radius_);
+  w.i32(reference_);
+  write_skeleton(w, *skeleton_);
+  w.i32(body_root_);
+  w.ints(rotation_joints_);
+  w.f64(frame_time_);
+  w.i32(reference_motion_.frames);
+  w.f64(reference_motion_.frame_time);
+  for (auto& t : reference_motion_.translations) w.v3(t);
+  for (auto& q : reference_motion_.rotations) w.q(q);
+  w.pod<std::uint64_t>(frame_models_.size());
+  for (auto& f : frame_models_) {
     w.pod<std::uint64_t>(f.groups.size());
     for (auto& g : f.groups) {
       w.i32(static_cast<int>(g.kind)), w.i32(g.first_channel), w.i32(g.channels);
@@ -259,37 +256,32 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
   if (fnv1a(b.data() + header, size) != sum)
     fail(source, "damaged model file: checksum mismatch", "rebuild it or copy it again");
 
-  auto m = std::make_shared<Model>();
+  std::shared_ptr<Model> m(new Model);
   Reader r(b, header, source);
-  m->name = r.str();
-  m->manifest_text = r.str();
+  m->name_ = r.str();
+  m->manifest_text_ = r.str();
   int mode = r.i32();
   if (mode < 0 || mode > 2) r.damaged("holds an unknown mode");
-  m->mode = static_cast<Mode>(mode);
+  m->mode_ = static_cast<Mode>(mode);
   int ek = r.i32();
   if (ek < 0 || ek > 4) r.damaged("holds an unknown extractor");
-  m->extractor.kind = static_cast<ExtractorKind>(ek);
-  m->extractor.joint = r.str();
-  m->extractor.frame = r.i32();
-  m->alignment.window = r.i32(), m->alignment.max_run = r.i32(), m->alignment.gait = r.i32() != 0;
-  m->alignment.foot_left = r.str(), m->alignment.foot_right = r.str();
-  m->alignment.segment_foot = r.str();
-  m->alignment.strides = r.i32(), m->alignment.contact_height = r.f64();
-  m->alignment.contact_speed = r.f64();
-  m->p = r.f64();
-  m->axes = r.strings(), m->units = r.strings(), m->sample_names = r.strings();
-  m->controls = r.mat(), m->scales = r.vec(), m->lower = r.vec(), m->upper = r.vec();
-  m->rbf_radius = r.vec();
-  m->reference = r.i32();
-  m->skeleton = read_skeleton(r);
-  m->body_root = r.i32();
-  m->rotation_joints = r.ints();
-  m->frame_time = r.f64();
-  Motion& ref = m->reference_motion;
-  ref.skeleton = m->skeleton;
+  m->extractor_.kind = static_cast<ExtractorKind>(ek);
+  m->extractor_.joint = r.str();
+  m->extractor_.frame = r.i32();
+  m->p_ = r.f64();
+  m->axes_ = r.strings(), m->units_ = r.strings(), m->sample_names_ = r.strings();
+  m->controls_ = r.mat(), m->scales_ = r.vec(), m->lower_ = r.vec(), m->upper_ = r.vec();
+  m->rbf_radius_ = r.vec();
+  m->reference_ = r.i32();
+  m->skeleton_ = read_skeleton(r);
+  m->body_root_ = r.i32();
+  m->rotation_joints_ = r.ints();
+  m->frame_time_ = r.f64();
+  Motion& ref = m->reference_motion_;
+  ref.skeleton = m->skeleton_;
   ref.frames = r.i32();
   ref.frame_time = r.f64();
-  const int J = m->skeleton->size();
+  const int J = m->skeleton_->size();
   if (ref.frames < 1 || static_cast<std::uint64_t>(ref.frames) * J * 56 > b.size())
     r.damaged("holds an impossible frame count");
   ref.translations.resize(static_cast<std::size_t>(ref.frames) * J);
@@ -297,8 +289,8 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
   for (auto& t : ref.translations) t = r.v3();
   for (auto& q : ref.rotations) q = r.q();
   auto nf = r.count();
-  m->frame_models.resize(nf);
-  for (auto& f : m->frame_models) {
+  m->frame_models_.resize(nf);
+  for (auto& f : m->frame_models_) {
     f.groups.resize(r.count(1 << 20));
     for (auto& g : f.groups) {
       int kind = r.i32();
@@ -318,11 +310,15 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
   // Consistency of shapes: a file that passed the checksum but was written wrongly is still
   // refused.
   const int N = m->samples(), D = m->dimension(), C = m->channels();
-  if (N < 1 || D < 1 || m->scales.size() != D || m->lower.size() != D || m->upper.size() != D ||
-      static_cast<int>(m->sample_names.size()) != N || m->frames() != ref.frames ||
-      m->reference < 0 || m->reference >= N || m->body_root < 0 || m->body_root >= J)
+  if (N < 1 || D < 1 || m->scales_.size() != D || m->lower_.size() != D || m->upper_.size() != D ||
+      static_cast<int>(m->sample_names_.size()) != N || m->frames() != ref.frames ||
+      m->rbf_radius_.size() != N || m->reference_ < 0 || m->reference_ >= N || m->body_root_ < 0 ||
+      m->body_root_ >= J)
     r.damaged("is inconsistent (sizes disagree)");
-  for (auto& f : m->frame_models) {
+  for (int j : m->rotation_joints_)
+    if (j < 0 || j >= J) r.damaged("is inconsistent (rotation joint out of range)");
+  if (!(m->scales_.array() > 0).all()) r.damaged("is inconsistent (non-positive scale)");
+  for (auto& f : m->frame_models_) {
     int covered = 0;
     for (auto& g : f.groups) {
       if (g.first_channel != covered || g.channels < 1 || g.trend.rows() != D + 1 ||
@@ -333,7 +329,12 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
     if (covered != C || f.k_inverse.rows() != N + 1 || f.k_inverse.cols() != N + 1)
       r.damaged("is inconsistent (channels per frame)");
   }
+  m->finish();
   return m;
+}
+
+void Model::finish() {
+  points_ = controls_.array().rowwise() / scales_.transpose().array();
 }
 
 void Model::save(const std::filesystem::path& path) const {
@@ -347,15 +348,15 @@ std::shared_ptr<const Model> Model::load(const std::filesystem::path& path) {
 double Model::check_control(const Eigen::Ref<const Eigen::VectorXd>& c) const {
   if (c.size() != dimension()) {
     std::string names;
-    for (auto& a : axes) names += (names.empty() ? "" : ",") + a;
+    for (auto& a : axes_) names += (names.empty() ? "" : ",") + a;
     fail("control vector", "has " + std::to_string(c.size()) + " value(s), the model has " +
                                std::to_string(dimension()) + " axes (" + names + ")");
   }
   double excess = 0;
   for (int d = 0; d < dimension(); ++d) {
-    if (!std::isfinite(c[d])) fail("control vector", "axis '" + axes[d] + "' is not finite");
-    double range = std::max(upper[d] - lower[d], 1e-12);
-    double out = std::max(lower[d] - c[d], c[d] - upper[d]);
+    if (!std::isfinite(c[d])) fail("control vector", "axis '" + axes_[d] + "' is not finite");
+    double range = std::max(upper_[d] - lower_[d], 1e-12);
+    double out = std::max(lower_[d] - c[d], c[d] - upper_[d]);
     excess = std::max(excess, out / range);
   }
   return excess;

@@ -184,8 +184,8 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
                   " -> " + std::to_string(s.mean_distance_after));
 
   // 6. Pose vectors and the per-pose scalar.
-  const int C = s.channels();
-  s.values.assign(T, Eigen::MatrixXd::Zero(N, C));
+  const PoseLayout layout = s.layout();
+  s.values.assign(T, Eigen::MatrixXd::Zero(N, layout.channels()));
   s.pose_scalar.assign(T, Eigen::VectorXd::Zero(N));
   const Vec3 up = up_vector(s.skeleton->up());
   auto ref_global = align::global_transforms(ref, s.body_root);
@@ -197,7 +197,7 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
     align::PoseFeatures features(q, as.distance, s.names[i]);
     for (int t = 0; t < T; ++t) {
       auto row = s.values[t].row(i);
-      for (int k = 0; k < 4; ++k) row[k] = states(t, k);
+      for (int k = 0; k < PoseLayout::kRootChannels; ++k) row[k] = states(t, k);
       for (std::size_t k = 0; k < s.rotation_joints.size(); ++k) {
         const int j = s.rotation_joints[k];
         Quat r, rr;
@@ -209,9 +209,9 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
           rr = ref.rotation(t, j);
         }
         Vec3 v = log_map(rr.conjugate() * r);
-        row.segment<3>(4 + 3 * k) = v.transpose();
+        row.segment<3>(layout.rotation(static_cast<int>(k))) = v.transpose();
       }
-      row[C - 1] = t == 0 ? 0.0 : inc[t - 1];
+      row[layout.timing()] = t == 0 ? 0.0 : inc[t - 1];
       s.pose_scalar[t][i] = align::pose_distance(features, t, ref_features, 0);
     }
   }

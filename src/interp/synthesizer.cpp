@@ -4,7 +4,8 @@
 #include <cmath>
 
 #include "gmi/core/error.hpp"
-#include "gmi/interp/builder.hpp"
+#include "gmi/geostat/kriging.hpp"
+#include "gmi/interp/rbf.hpp"
 
 namespace gmi {
 
@@ -19,12 +20,12 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
   n_ = m.samples();
   d_ = m.dimension();
   c_count_ = m.channels();
-  joints_ = m.skeleton->size();
+  joints_ = m.skeleton()->size();
   c_ = Eigen::VectorXd::Zero(d_);
   u1_ = Eigen::VectorXd::Zero(d_ + 1);
   u1_[0] = 1;
+  points_t_ = m.points().transpose();
   dist_ = Eigen::VectorXd::Zero(n_);
-  logdist_ = Eigen::VectorXd::Zero(n_);
   rbf_ = Eigen::VectorXd::Ones(n_ + 1);
   k_ = Eigen::VectorXd::Ones(n_ + 1);
   tmp_ = Eigen::VectorXd::Zero(n_ + 1);
@@ -35,18 +36,18 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
     slot_lr_[s].resize(joints_);
   }
   // Reference tilt per frame and the static transform above the body root.
-  const Motion& ref = m.reference_motion;
-  const Vec3 up = up_vector(m.skeleton->up());
-  auto g = align::global_transforms(ref, m.body_root);
+  const Motion& ref = m.reference_motion();
+  const Vec3 up = up_vector(m.skeleton()->up());
+  auto g = align::global_transforms(ref, m.body_root());
   ref_tilt_.resize(ref.frames);
   for (int t = 0; t < ref.frames; ++t) ref_tilt_[t] = align::tilt_of(g[t].rotation, up);
-  const int parent = m.skeleton->parent(m.body_root);
+  const int parent = m.skeleton()->parent(m.body_root());
   if (parent >= 0) {
     auto pg = align::global_transforms(ref, parent);
     above_r_ = pg[0].rotation;
     above_t_ = pg[0].position;
   }
-  set_control(m.controls.row(m.reference).transpose());
+  set_control(m.controls().row(m.reference()).transpose());
 }
 
 void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) {
@@ -55,24 +56,23 @@ void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) {
     fail("control vector", "has " + std::to_string(c.size()) + " value(s), the model has " +
                                std::to_string(d_) + " axes");
   for (int d = 0; d < d_; ++d)
-    if (!std::isfinite(c[d])) fail("control vector", "axis '" + m.axes[d] + "' is not finite");
+    if (!std::isfinite(c[d])) fail("control vector", "axis '" + m.axes()[d] + "' is not finite");
   c_ = c;
-  for (int d = 0; d < d_; ++d) u1_[d + 1] = c[d] / m.scales[d];
-  zero_index_ = -1;
+  // u = c / scales (the samples' u_i are the model's points, normalized once).
+  for (int d = 0; d < d_; ++d) u1_[d + 1] = c[d] / m.scales()[d];
   for (int i = 0; i < n_; ++i) {
+    const double* ui = points_t_.col(i).data();
     double s = 0;
     for (int d = 0; d < d_; ++d) {
-      double e = u1_[d + 1] - m.controls(i, d) / m.scales[d];
+      const double e = u1_[d + 1] - ui[d];
       s += e * e;
     }
     dist_[i] = std::sqrt(s);
-    logdist_[i] = dist_[i] > 0 ? std::log(dist_[i]) : 0.0;
-    if (dist_[i] == 0) zero_index_ = i;
-    rbf_[i] = rbf_basis(dist_[i], m.rbf_radius[i]);
+    rbf_[i] = rbf_basis(dist_[i], m.rbf_radius()[i]);
   }
   // Timing: A(0) = 0, A(t) = A(t-1) + max(dA(t), kMinIncrement).
   const int T = m.frames();
-  const int tc = m.timing_channel();
+  const int tc = m.layout().timing();
   a_[0] = 0;
   for (int t = 1; t < T; ++t) {
     predict(t, tc, 1, q_.segment(tc, 1));
@@ -101,35 +101,9 @@ double Synthesizer::aligned_time(double s) const {
 }
 
 void Synthesizer::kernel(const geostat::VariogramModel& v, double* k) const {
-  // Coefficient-wise Eigen expressions (vectorized exp, no temporaries): the per-frame cost of a
-  // blend is dominated by these N model evaluations.
-  using geostat::ModelType;
-  Eigen::Map<Eigen::ArrayXd> out(k, n_);
-  const double t0 = v.theta0, t1 = v.theta1, inv_r = 1.0 / v.theta2;
-  const auto x = dist_.array() * inv_r;
-  switch (v.type) {
-    case ModelType::spherical: {
-      const auto y = x.min(1.0);
-      out = t0 + t1 * (1.5 * y - 0.5 * y * y * y);
-      break;
-    }
-    case ModelType::stable:
-      if (v.p == 1.0)
-        out = t0 + t1 * (1.0 - (-x).exp());
-      else if (v.p == 2.0)
-        out = t0 + t1 * (1.0 - (-x.square()).exp());
-      else if (v.p == 0.5)
-        out = t0 + t1 * (1.0 - (-x.sqrt()).exp());
-      else if (v.p == 1.5)
-        out = t0 + t1 * (1.0 - (-(x * x.sqrt())).exp());
-      else
-        out = t0 + t1 * (1.0 - (-(v.p * (logdist_.array() + std::log(inv_r))).exp()).exp());
-      break;
-    case ModelType::linear:
-      out = t0 + t1 * x;
-      break;
-  }
-  if (zero_index_ >= 0) k[zero_index_] = 0;  // gamma(0) = 0: the query is on a sample
+  // The per-frame cost of a blend is dominated by these N model evaluations (geostat's one
+  // vectorized evaluation over the query's cached distances; gamma(0) = 0 on a sample).
+  v.evaluate(dist_.array(), Eigen::Map<Eigen::ArrayXd>(k, n_));
   k[n_] = 1;
 }
 
@@ -143,7 +117,7 @@ void Synthesizer::kernel(const KernelGroup& g, double* k) const {
 }
 
 void Synthesizer::predict(int t, int first, int count, Eigen::Ref<Eigen::VectorXd> out) {
-  const FrameModel& fm = model_->frame_models[t];
+  const FrameModel& fm = model_->frame(t);
   const int last = first + count;
   for (const KernelGroup& g : fm.groups) {
     const int a = std::max(first, g.first_channel);
@@ -165,29 +139,33 @@ void Synthesizer::pose_vector(int t, Eigen::Ref<Eigen::VectorXd> out) {
 
 void Synthesizer::aligned_pose(int t, Vec3* lt, Quat* lr) {
   const Model& m = *model_;
-  const Motion& ref = m.reference_motion;
+  const Motion& ref = m.reference_motion();
+  const PoseLayout layout = m.layout();
+  const int body_root = m.body_root();
   pose_vector(t, q_);
   for (int j = 0; j < joints_; ++j) {
     lt[j] = ref.translation(t, j);
     lr[j] = ref.rotation(t, j);
   }
-  const Vec3 up = up_vector(m.skeleton->up());
+  const Vec3 up = up_vector(m.skeleton()->up());
   Quat tilt = ref_tilt_[t];
-  for (std::size_t k = 0; k < m.rotation_joints.size(); ++k) {
-    const int j = m.rotation_joints[k];
-    const Quat e = exp_map(q_.segment<3>(4 + 3 * k));
-    if (j == m.body_root)
+  for (int k = 0; k < layout.rotation_joints(); ++k) {
+    const int j = m.rotation_joints()[static_cast<std::size_t>(k)];
+    const Quat e = exp_map(q_.segment<3>(layout.rotation(k)));
+    if (j == body_root)
       tilt = (ref_tilt_[t] * e).normalized();
     else
       lr[j] = (ref.rotation(t, j) * e).normalized();
   }
   // Body root: global transform from the root state, then local against the static parent.
-  const Quat global_r = (yaw_rotation(q_[3], up) * tilt).normalized();
+  const Quat global_r = (yaw_rotation(q_[PoseLayout::kHeading], up) * tilt).normalized();
+  const double f0 = q_[PoseLayout::kFloor0], f1 = q_[PoseLayout::kFloor1];
+  const double height = q_[PoseLayout::kHeight];
   const Vec3 global_p =
-      m.skeleton->up() == UpAxis::Y ? Vec3(q_[0], q_[2], q_[1]) : Vec3(q_[0], q_[1], q_[2]);
+      m.skeleton()->up() == UpAxis::Y ? Vec3(f0, height, f1) : Vec3(f0, f1, height);
   const Quat inv = above_r_.conjugate();
-  lr[m.body_root] = (inv * global_r).normalized();
-  lt[m.body_root] = inv * (global_p - above_t_);
+  lr[body_root] = (inv * global_r).normalized();
+  lt[body_root] = inv * (global_p - above_t_);
 }
 
 int Synthesizer::cached_slot(int t) {
@@ -222,7 +200,7 @@ void Synthesizer::pose_at(int s, Vec3* lt, Quat* lr) {
 Motion Synthesizer::synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,
                                const align::FloorPlacement& start) {
   set_control(c);
-  Motion out = Motion::rest(model_->skeleton, output_frames_, model_->frame_time);
+  Motion out = Motion::rest(model_->skeleton(), output_frames_, model_->frame_time());
   for (int s = 0; s < output_frames_; ++s)
     pose_at(s, &out.translations[static_cast<std::size_t>(s) * joints_],
             &out.rotations[static_cast<std::size_t>(s) * joints_]);
@@ -232,20 +210,20 @@ Motion Synthesizer::synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,
 }
 
 void Synthesizer::weights(int t, Eigen::Ref<Eigen::VectorXd> b) {
-  const FrameModel& fm = model_->frame_models[t];
+  const FrameModel& fm = model_->frame(t);
   kernel(fm.reliability_variogram, k_.data());
   tmp_.noalias() = fm.k_inverse * k_;
   b = tmp_.head(n_);
 }
 
 double Synthesizer::variance(int t) {
-  const FrameModel& fm = model_->frame_models[t];
+  const FrameModel& fm = model_->frame(t);
   return nu(t) * fm.reliability_sill;
 }
 
 double Synthesizer::nu(int t) {
   // The reliability kernel is scaled to unit sill: [k; 1] . K^-1 [k; 1] is sigma^2 / sill.
-  const FrameModel& fm = model_->frame_models[t];
+  const FrameModel& fm = model_->frame(t);
   kernel(fm.reliability_variogram, k_.data());
   tmp_.noalias() = fm.k_inverse * k_;
   return std::max(0.0, tmp_.dot(k_)) / fm.reliability_variogram.sill();
@@ -253,14 +231,14 @@ double Synthesizer::nu(int t) {
 
 void Synthesizer::reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out) {
   const int T = model_->frames();
-  for (int t = 0; t < T; ++t) out[t] = 1 - std::min(1.0, nu(t));
+  for (int t = 0; t < T; ++t) out[t] = geostat::reliability(nu(t));
 }
 
 double Synthesizer::reliability() {
   const int T = model_->frames();
   double sum = 0;
   for (int t = 0; t < T; ++t) sum += nu(t);
-  return 1 - std::min(1.0, std::max(0.0, sum / T));
+  return geostat::reliability(sum / T);
 }
 
 }  // namespace gmi

@@ -21,7 +21,7 @@ TEST(GroundTruth, PerPoseSynthesisAtUnseenTargetsIsNearTheNoiseFreeMotion) {
   auto model = gmi::build_model(gmi::prepare_samples(manifest, quiet),
                                 gmi::BuildSettings::from(manifest), quiet);
   gmi::Synthesizer syn(model);
-  const int hand = model->skeleton->index(std::string(gmi::eval::reach_hand_joint));
+  const int hand = model->skeleton()->index(std::string(gmi::eval::reach_hand_joint));
   // Unseen targets spread over the range (none is a sample: the scattered layout's corners and
   // maximin points do not fall on these).
   const double targets[][2] = {{60, 60}, {110, 100}, {160, 40}, {40, 160}, {190, 150}};

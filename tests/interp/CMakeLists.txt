@@ -16,3 +16,16 @@ if(TARGET gmi)
   set_tests_properties(cli.interp.errors PROPERTIES LABELS cli
     PASS_REGULAR_EXPRESSION "gmi: error: --at: outside the samples' bounds by [0-9.]+% .*allow-extrapolation.*exit=1.*has 3 value\\(s\\), the model has 2 axes \\(turn,height\\).*exit=1.*bad.gmi: truncated model file.*exit=1.*NOTHING_WRITTEN")
 endif()
+
+# Allocation-free per-frame synthesis: the runtime sources compiled into the test with Eigen's
+# runtime malloc check (and assertions on, also in Release); the model is built by the library.
+gmi_test(NAME gmi_interp_alloc_tests
+  SOURCES synth_alloc_test.cpp
+          ${PROJECT_SOURCE_DIR}/src/interp/synthesizer.cpp
+          ${PROJECT_SOURCE_DIR}/src/interp/rbf.cpp
+          ${PROJECT_SOURCE_DIR}/src/math/rotation.cpp
+          ${PROJECT_SOURCE_DIR}/src/geostat/model.cpp
+          ${PROJECT_SOURCE_DIR}/src/geostat/kriging.cpp
+  DEPS gmi::interp LABELS interp)
+target_compile_definitions(gmi_interp_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(gmi_interp_alloc_tests PRIVATE -UNDEBUG)

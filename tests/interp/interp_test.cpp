@@ -46,7 +46,7 @@ const Family& family() {
   return f;
 }
 
-std::shared_ptr<gmi::Model> build(gmi::Mode mode) {
+std::shared_ptr<const gmi::Model> build(gmi::Mode mode) {
   gmi::SilentProgress quiet;
   gmi::BuildSettings bs = gmi::BuildSettings::from(family().manifest);
   bs.mode = mode;
@@ -95,7 +95,7 @@ TEST_P(EveryMode, SynthesizedMotionAtASampleMatchesItsJointPositions) {
   auto model = build(GetParam());
   const auto& s = family().samples;
   gmi::Synthesizer syn(model);
-  const int i = (model->reference + 1) % s.size();
+  const int i = (model->reference() + 1) % s.size();
   gmi::Motion m = syn.synthesize(s.controls.row(i).transpose());
   ASSERT_EQ(m.frames, s.clips[i].frames);
   Eigen::MatrixXd a = gmi::joint_positions(m), b = gmi::joint_positions(s.clips[i]);
@@ -125,7 +125,7 @@ TEST(Synthesizer, WeightsSumToOneAndAreUnitAtSamples) {
     EXPECT_NEAR(b.sum(), 1.0, 1e-9);
   }
   const int i = 2;
-  syn.set_control(model->controls.row(i).transpose());
+  syn.set_control(model->controls().row(i).transpose());
   syn.weights(model->frames() / 2, b);
   for (int k = 0; k < model->samples(); ++k) EXPECT_NEAR(b[k], k == i ? 1.0 : 0.0, 1e-8);
 }
@@ -133,7 +133,7 @@ TEST(Synthesizer, WeightsSumToOneAndAreUnitAtSamples) {
 TEST(Synthesizer, ReliabilityFallsAwayFromSamples) {
   auto model = build(gmi::Mode::PerPose);
   gmi::Synthesizer syn(model);
-  Eigen::VectorXd c0 = model->controls.row(0).transpose();
+  Eigen::VectorXd c0 = model->controls().row(0).transpose();
   syn.set_control(c0);
   const double at = syn.reliability();
   syn.set_control(c0 + Eigen::Vector2d(15, 15));
@@ -161,7 +161,7 @@ TEST(Synthesizer, PoseAtEqualsSynthesizeFrameByFrame) {
   Eigen::Vector2d c(77, 123);
   gmi::Motion m = a.synthesize(c);
   b.set_control(c);
-  const int J = model->skeleton->size();
+  const int J = model->skeleton()->size();
   std::vector<gmi::Vec3> lt(J);
   std::vector<gmi::Quat> lr(J);
   for (int s = m.frames - 1; s >= 0; s -= 3) {  // random access order, not streaming order
@@ -199,7 +199,7 @@ TEST(Synthesizer, SynthesizedBvhParsesRoundTripsAndIsContinuous) {
   EXPECT_GT(jump, 0.0);
   EXPECT_LE(jump, sample_jump);
   // The hand reaches (near) the requested target: the measured control of the synthesized motion.
-  Eigen::VectorXd ch = gmi::extract_control(m, model->extractor, model->body_root);
+  Eigen::VectorXd ch = gmi::extract_control(m, model->extractor(), model->body_root());
   EXPECT_LT((ch - Eigen::Vector2d(150, 60)).norm(), 25.0);
 }
 
@@ -211,8 +211,8 @@ TEST(Synthesizer, StartPlacementMovesAndTurnsTheMotion) {
   start.heading = M_PI / 2;
   gmi::Motion m0 = syn.synthesize(Eigen::Vector2d(90, 90));
   gmi::Motion m1 = syn.synthesize(Eigen::Vector2d(90, 90), start);
-  auto r0 = gmi::align::root_states(m0, model->body_root);
-  auto r1 = gmi::align::root_states(m1, model->body_root);
+  auto r0 = gmi::align::root_states(m0, model->body_root());
+  auto r1 = gmi::align::root_states(m1, model->body_root());
   EXPECT_NEAR(r1(0, 0), 100, 1e-6);
   EXPECT_NEAR(r1(0, 1), -50, 1e-6);
   EXPECT_NEAR(r1(0, 3) - r0(0, 3), M_PI / 2, 1e-6);
@@ -230,8 +230,8 @@ TEST(ModelFile, RoundTripGivesIdenticalPredictions) {
   ASSERT_EQ(ma.frames, mb.frames);
   EXPECT_EQ((gmi::joint_positions(ma) - gmi::joint_positions(mb)).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(a.reliability(), b.reliability());
-  EXPECT_EQ(loaded->manifest_text, model->manifest_text);
-  EXPECT_EQ(loaded->sample_names, model->sample_names);
+  EXPECT_EQ(loaded->manifest_text(), model->manifest_text());
+  EXPECT_EQ(loaded->sample_names(), model->sample_names());
 }
 
 TEST(ModelFile, DamagedWrongAndTruncatedFilesAreRefused) {
@@ -257,7 +257,7 @@ TEST(ModelFile, LoadingIsMuchFasterThanBuilding) {
   auto model = build(gmi::Mode::PerPose);
   auto loaded = gmi::Model::deserialize(model->serialize(), "mem");
   EXPECT_EQ(loaded->frames(), model->frames());
-  EXPECT_EQ(loaded->p, model->p);
+  EXPECT_EQ(loaded->p(), model->p());
 }
 
 TEST(BadSamples, MissingClipNamesManifestLineAndClip) {

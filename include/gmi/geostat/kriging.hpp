@@ -147,8 +147,12 @@ class KrigingSystem {
   double scale_ = 1;
 };
 
-// rho = 1 - min(1, max(0, variance) / sill) with sill = model.sill() (METHOD.md 10). A model with
-// zero sill gives 1 for variance <= 0 and 0 otherwise.
+// The reliability of a normalized kriging variance nu = sigma^2 / sill: rho = 1 - min(1, max(0,
+// nu)) (METHOD.md 10), in [0, 1]. The one formula for rho: the Synthesizer applies it to nu_t and
+// to the mean of nu_t over the frames.
+double reliability(double nu);
+// reliability(variance / model.sill()). A model with zero sill gives 1 for variance <= 0 and 0
+// otherwise.
 double reliability(double variance, const VariogramModel& model);
 
 // Throws gmi::Error naming the first two identical rows (0-based) of points (N x D), with `where`

@@ -7,7 +7,14 @@
 //   linear (fallback when a variogram has fewer than 2 non-empty bins): theta0 + theta1 h / theta2
 //                      (no sill; theta0 + theta1 is its value at h = theta2).
 // Plain fields, so a model can be saved and loaded as it is.
+//
+// One evaluation serves every user (the kriging matrix, gamma*, the variance, rho, the fit and the
+// synthesizer's per-frame kernels): the array form below, vectorized by Eigen. The scalar form is
+// that same code on one entry. Stable models are computed as 1 - exp(-(h/theta2)^p): Eigen
+// vectorizes exp but not expm1 for doubles, and the absolute error (at most an ulp of the sill) is
+// what the kriging systems see (their border holds ones, so entries are compared with the sill).
 
+#include <Eigen/Core>
 #include <array>
 #include <string>
 
@@ -27,9 +34,12 @@ struct VariogramModel {
   // 0 for spherical, p for stable, -1 for linear.
   double exponent() const;
 
-  // gamma(h), h >= 0 (h == 0 gives 0).
+  // gamma(h), h >= 0 (h <= 0 gives 0). No allocation.
   double operator()(double h) const { return evaluate(h); }
   double evaluate(double h) const;
+  // out_k = gamma(h_k) for every entry (h >= 0; entries <= 0 give 0, so the nugget never shows at
+  // a sample). h and out have the same size and may be the same array. No allocation.
+  void evaluate(const Eigen::Ref<const Eigen::ArrayXd>& h, Eigen::Ref<Eigen::ArrayXd> out) const;
   // d gamma(h) / d (theta0, theta1, theta2), h > 0 (all 0 at h == 0).
   std::array<double, 3> gradient(double h) const;
   // theta0 + theta1: the sill of spherical/stable, the error of a prediction that knows nothing.

@@ -1,7 +1,9 @@
 #pragma once
-// ModelBuilder: SampleSet -> immutable Model (METHOD.md 5-6). Per aligned frame: linear trend of
-// every channel (one factored design for all), the experimental variogram and fitted model of the
-// kernel's scalar, the factored kriging system and its dual coefficients.
+// The offline builder: SampleSet -> immutable Model (METHOD.md 5-6). build_model runs its stages
+// (choose p once; set up the RBF support; fit every aligned frame: linear trend of every channel
+// with one factored design for all, the experimental variogram and fitted model of the kernel's
+// scalar, the factored kriging system and its dual coefficients) through ModelBuilder, the class
+// in builder.cpp that alone writes a Model's private data besides the loader.
 
 #include <memory>
 #include <optional>
@@ -53,11 +55,12 @@ struct BuildReport {
   double seconds = 0;        // wall time of the per-frame stage
 };
 
-std::shared_ptr<Model> build_model(const SampleSet& samples, const BuildSettings& settings,
-                                   Progress& progress, BuildReport* report = nullptr);
+std::shared_ptr<const Model> build_model(const SampleSet& samples, const BuildSettings& settings,
+                                         Progress& progress, BuildReport* report = nullptr);
 
-// The uniform cubic B-spline of the RBF baseline (Rose et al. 1998), support radius r: B(d / r)
-// with B(x) = 2/3 - 4x^2 + 4x^3 for x < 1/2, (4/3)(1 - x)^3 for 1/2 <= x < 1, 0 beyond.
-double rbf_basis(double d, double r);
+// The variogram exponent build_model uses for these samples (settings.subset, or all): the
+// settings' p when given, else the leave-one-out choice among the candidates at the representative
+// frame (settings.p_criterion). Throws gmi::Error like build_model for too few samples.
+double choose_p(const SampleSet& samples, const BuildSettings& settings);
 
 }  // namespace gmi

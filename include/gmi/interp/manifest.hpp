@@ -8,26 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "gmi/interp/extractor_settings.hpp"
+#include "gmi/interp/mode.hpp"
 #include "gmi/motion/skeleton.hpp"
 
 namespace gmi {
-
-enum class Mode { PerPose, PerElement, Rbf };
-std::string_view to_string(Mode mode);
-std::optional<Mode> parse_mode(std::string_view text);  // "per-pose", "per-element", "rbf"
-
-// How a motion's achieved control vector is measured.
-enum class ExtractorKind { Explicit, EndEffector, RootDisplacement, HeadingChange, MeanSpeed };
-std::string_view to_string(ExtractorKind kind);
-std::optional<ExtractorKind> parse_extractor(std::string_view text);
-
-struct ExtractorSettings {
-  ExtractorKind kind = ExtractorKind::Explicit;
-  std::string joint;  // end-effector joint (EndEffector only)
-  int frame = -1;     // frame of the end-effector measurement; -1 = last frame
-  // Number of control values this extractor yields (2, 2, 1, 1; 0 for Explicit).
-  int dimension() const;
-};
 
 struct AlignmentSettings {
   int window = 5;         // pose-distance window, frames (odd, >= 1)

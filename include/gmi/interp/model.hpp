@@ -1,24 +1,24 @@
 #pragma once
-// Model: the immutable result of ModelBuilder — everything a Synthesizer needs to produce a motion
-// for any control vector, and everything the tools (weights, reliability, variograms per frame)
-// ask about. Shareable across threads (read-only); saved to and loaded from a versioned binary
-// file.
+// Model: the immutable runtime object (ozz-animation's runtime/offline split): everything a
+// Synthesizer needs to produce a motion for any control vector, and everything the tools (weights,
+// reliability, variograms per frame) ask about. Its data are private with const accessors; only
+// the offline builder (build_model in builder.hpp, through its ModelBuilder) and the loader
+// (Model::load / deserialize) create one, and both hand it out as shared_ptr<const Model>, so it is
+// shareable across threads as it is. Saved to and loaded from a versioned binary file.
 //
-// Pose vector layout (METHOD.md 2), per aligned frame t = 0..frames()-1, channels() entries:
-//   [0, 4)              root state of the body root: floor0, floor1, height, heading (radians)
-//   [4, 4 + 3R)         rotation vectors (radians) of the R rotation joints, relative to the
-//                       reference's rotation of that joint at frame t: R = R_ref(t) * exp(v).
-//                       For the body root the rotation is its tilt (heading removed).
-//   [4 + 3R]            time increment dA(t) = A(t) - A(t-1) in sample frames (0 at t = 0).
+// Channels per aligned frame: PoseLayout (pose_layout.hpp).
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "gmi/geostat/model.hpp"
-#include "gmi/interp/manifest.hpp"
+#include "gmi/interp/extractor_settings.hpp"
+#include "gmi/interp/mode.hpp"
+#include "gmi/interp/pose_layout.hpp"
 #include "gmi/motion/motion.hpp"
 
 namespace gmi {
@@ -51,42 +51,50 @@ struct FrameModel {
   Eigen::MatrixXd k_inverse;
 };
 
+class ModelBuilder;  // the builder's assembler (builder.cpp): the one writer besides the loader
+
 class Model {
  public:
   // --- provenance and settings
-  std::string name;
-  std::string manifest_text;  // the manifest, embedded for provenance
-  Mode mode = Mode::PerPose;
-  ExtractorSettings extractor;
-  AlignmentSettings alignment;
-  double p = 1.5;  // variogram exponent chosen once (0 = spherical)
+  const std::string& name() const { return name_; }
+  const std::string& manifest_text() const { return manifest_text_; }  // embedded for provenance
+  Mode mode() const { return mode_; }
+  // How synthesized motions are measured, as the samples were.
+  const ExtractorSettings& extractor() const { return extractor_; }
+  double p() const { return p_; }  // variogram exponent chosen once (0 = spherical)
 
   // --- control space (N samples, D axes)
-  std::vector<std::string> axes, units;
-  std::vector<std::string> sample_names;  // N
-  Eigen::MatrixXd controls;               // N x D, in the axes' units
-  Eigen::VectorXd scales;                 // D: u = c / scales
-  Eigen::VectorXd lower, upper;           // D: bounds of the samples' controls (axes' units)
-  Eigen::VectorXd rbf_radius;             // N: RBF support radius per sample (normalized units)
-  int reference = 0;                      // index of the reference sample
+  const std::vector<std::string>& axes() const { return axes_; }    // D
+  const std::vector<std::string>& units() const { return units_; }  // D ("" when not given)
+  const std::vector<std::string>& sample_names() const { return sample_names_; }  // N
+  const Eigen::MatrixXd& controls() const { return controls_; }  // N x D, in the axes' units
+  const Eigen::VectorXd& scales() const { return scales_; }      // D: u = c / scales
+  // N x D: the samples' normalized control vectors u_i = c_i / scales, computed once.
+  const Eigen::MatrixXd& points() const { return points_; }
+  const Eigen::VectorXd& lower() const { return lower_; }  // D: bounds of the samples' controls
+  const Eigen::VectorXd& upper() const { return upper_; }  //    (axes' units)
+  // N: RBF support radius per sample (normalized units).
+  const Eigen::VectorXd& rbf_radius() const { return rbf_radius_; }
+  int reference() const { return reference_; }  // index of the reference sample
 
   // --- skeleton and reference motion
-  std::shared_ptr<const Skeleton> skeleton;
-  int body_root = 0;                 // joint index of the body root
-  std::vector<int> rotation_joints;  // R joints whose rotations are channels (body root first)
-  double frame_time = 1.0 / 30.0;    // seconds per frame
+  const std::shared_ptr<const Skeleton>& skeleton() const { return skeleton_; }
+  int body_root() const { return body_root_; }  // joint index of the body root
+  // R joints whose rotations are channels (body root first).
+  const std::vector<int>& rotation_joints() const { return rotation_joints_; }
+  double frame_time() const { return frame_time_; }  // seconds per frame
   // The reference clip, canonical and cut to its window: supplies R_ref(t) and every joint's
   // translation; frames() frames.
-  Motion reference_motion;
+  const Motion& reference_motion() const { return reference_motion_; }
 
-  // --- per aligned frame
-  std::vector<FrameModel> frame_models;
+  // --- per aligned frame t, 0 <= t < frames()
+  const FrameModel& frame(int t) const { return frame_models_[static_cast<std::size_t>(t)]; }
 
-  int samples() const { return static_cast<int>(controls.rows()); }
-  int dimension() const { return static_cast<int>(controls.cols()); }
-  int frames() const { return static_cast<int>(frame_models.size()); }
-  int channels() const { return 5 + 3 * static_cast<int>(rotation_joints.size()); }
-  int timing_channel() const { return channels() - 1; }
+  int samples() const { return static_cast<int>(controls_.rows()); }
+  int dimension() const { return static_cast<int>(controls_.cols()); }
+  int frames() const { return static_cast<int>(frame_models_.size()); }
+  PoseLayout layout() const { return PoseLayout(static_cast<int>(rotation_joints_.size())); }
+  int channels() const { return layout().channels(); }
 
   // Throws gmi::Error when c has the wrong size or is not finite. Returns the largest excess
   // outside the bounds relative to the axis's range (0 inside).
@@ -102,8 +110,35 @@ class Model {
   std::string serialize() const;
   static std::shared_ptr<const Model> deserialize(const std::string& bytes,
                                                   const std::string& source);
+
+ private:
+  friend class ModelBuilder;
+  Model() = default;
+  // Derives what is computed once from the stored fields (points_); called by both writers.
+  void finish();
+
+  std::string name_;
+  std::string manifest_text_;
+  Mode mode_ = Mode::PerPose;
+  ExtractorSettings extractor_;
+  double p_ = 1.5;
+  std::vector<std::string> axes_, units_;
+  std::vector<std::string> sample_names_;
+  Eigen::MatrixXd controls_;
+  Eigen::VectorXd scales_;
+  Eigen::MatrixXd points_;
+  Eigen::VectorXd lower_, upper_;
+  Eigen::VectorXd rbf_radius_;
+  int reference_ = 0;
+  std::shared_ptr<const Skeleton> skeleton_;
+  int body_root_ = 0;
+  std::vector<int> rotation_joints_;
+  double frame_time_ = 1.0 / 30.0;
+  Motion reference_motion_;
+  std::vector<FrameModel> frame_models_;
 };
 
-inline constexpr std::uint32_t kModelFormatVersion = 2;
+// Version 3: the alignment settings are no longer stored (nothing reads them at runtime).
+inline constexpr std::uint32_t kModelFormatVersion = 3;
 
 }  // namespace gmi

@@ -1,8 +1,8 @@
 #pragma once
-// SampleSet: the validated, time-aligned samples of one family, ready for ModelBuilder. Preparing
-// it (load, segment, canonicalize, measure controls, choose the reference, align, build pose
-// vectors) is the expensive offline part; a SampleSet can then build many models (modes, subsets
-// for leave-one-out and sample reduction) without aligning again.
+// SampleSet: the validated, time-aligned samples of one family, ready for the builder
+// (builder.hpp). Preparing it (load, segment, canonicalize, measure controls, choose the reference,
+// align, build pose vectors) is the expensive offline part; a SampleSet can then build many models
+// (modes, subsets for leave-one-out and sample reduction) without aligning again.
 
 #include <Eigen/Core>
 #include <memory>
@@ -12,6 +12,7 @@
 #include "gmi/align/dtw.hpp"
 #include "gmi/core/progress.hpp"
 #include "gmi/interp/manifest.hpp"
+#include "gmi/interp/pose_layout.hpp"
 #include "gmi/motion/motion.hpp"
 
 namespace gmi {
@@ -28,14 +29,15 @@ struct SampleSet {
   std::vector<int> rotation_joints;  // body root first, then every joint below it with rotations
   std::vector<align::Warp> warps;    // N: reference frame -> sample frame
   std::vector<Motion> aligned;       // N: resampled on the reference timeline (T frames)
-  // Per aligned frame t (T entries): N x C pose vectors (Model's channel layout).
+  // Per aligned frame t (T entries): N x C pose vectors (layout()).
   std::vector<Eigen::MatrixXd> values;
   // Per aligned frame t: N pose distances d_p(q_i(t), q_ref(0)), the per-pose kernel's scalar.
   std::vector<Eigen::VectorXd> pose_scalar;
 
   int size() const { return static_cast<int>(names.size()); }
   int frames() const { return static_cast<int>(values.size()); }
-  int channels() const { return 5 + 3 * static_cast<int>(rotation_joints.size()); }
+  PoseLayout layout() const { return PoseLayout(static_cast<int>(rotation_joints.size())); }
+  int channels() const { return layout().channels(); }
   // Mean pose distance per frame of the samples to the reference before (uniform time
   // normalisation) and after alignment, averaged over the samples other than the reference.
   double mean_distance_before = 0, mean_distance_after = 0;

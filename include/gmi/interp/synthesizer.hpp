@@ -38,7 +38,7 @@ class Synthesizer {
   double warp(int t) const { return a_[t]; }
   double aligned_time(double s) const;
 
-  // Pose vector at aligned frame t (model.channels() entries; layout in model.hpp).
+  // Pose vector at aligned frame t (model.channels() entries; model.layout()).
   void pose_vector(int t, Eigen::Ref<Eigen::VectorXd> out);
   // Local transforms (joints entries each) of the canonical pose at aligned frame t.
   void aligned_pose(int t, Vec3* local_t, Quat* local_r);
@@ -71,12 +71,12 @@ class Synthesizer {
 
   std::shared_ptr<const Model> model_;
   int n_ = 0, d_ = 0, c_count_ = 0, joints_ = 0;
-  Eigen::VectorXd c_, u1_;          // control; [1; u]
-  Eigen::VectorXd dist_, logdist_;  // |u - u_i| and its log (time-invariant per query)
-  int zero_index_ = -1;             // the sample the query coincides with, or -1
-  Eigen::VectorXd rbf_;             // RBF basis values (time-invariant per query), N + 1
-  Eigen::VectorXd k_, tmp_, q_;     // kernel vector (N + 1), scratch (N + 1), pose vector (C)
-  Eigen::VectorXd a_;               // A(t), T entries
+  Eigen::VectorXd c_, u1_;       // control; [1; u]
+  Eigen::MatrixXd points_t_;     // D x N: the model's u_i, one column per sample
+  Eigen::VectorXd dist_;         // |u - u_i| (time-invariant per query), N
+  Eigen::VectorXd rbf_;          // RBF basis values (time-invariant per query), N + 1
+  Eigen::VectorXd k_, tmp_, q_;  // kernel vector (N + 1), scratch (N + 1), pose vector (C)
+  Eigen::VectorXd a_;            // A(t), T entries
   int output_frames_ = 0;
   double output_scale_ = 1;  // warped time per output frame, A(T-1) / (output_frames - 1)
   // Reference data derived once.
