@@ -173,7 +173,10 @@ TEST(GeostatOracle, TwoStepAndUniversalKrigingAtQueries) {
         EXPECT_TRUE(near(var, q.num(row, "twostep_var"), kTol, 1e-14));
         EXPECT_TRUE(near(ws.multipliers()[0], q.num(row, "lagrange_mu"), kTol, 1e-14));
         EXPECT_TRUE(near(ws.weights().sum(), q.num(row, "sum_w"), 1e-12));
-        EXPECT_TRUE(near(gg::reliability(var, f.model), q.num(row, "rho_proposal"), kTol, 1e-12));
+        // The oracle's rho_proposal is METHOD 10's variance form 1 - var / sill; gmi's rho is its
+        // standard-deviation form 1 - sqrt(var / sill) (docs/method.md, "Reliability").
+        EXPECT_TRUE(near(gg::reliability(var, f.model),
+                         1 - std::sqrt(std::max(0.0, 1 - q.num(row, "rho_proposal"))), kTol, 1e-12));
         // Dual form gives the same two-step prediction.
         ok.predict_dual(x, g, alpha, coef, out);
         EXPECT_TRUE(near(out[0], q.num(row, "twostep_pred"), kTol, 1e-12));

@@ -281,7 +281,9 @@ TEST(GeostatKriging, ReliabilityDefinition) {
   const auto m = gg::VariogramModel::from_p(1, 0.1, 0.3, 1);
   EXPECT_EQ(gg::reliability(0, m), 1.0);
   EXPECT_EQ(gg::reliability(-1e-32, m), 1.0);
-  EXPECT_DOUBLE_EQ(gg::reliability(0.1, m), 0.75);
+  EXPECT_DOUBLE_EQ(gg::reliability(0.1, m), 0.5);     // 1 - sqrt(0.1 / 0.4)
+  EXPECT_DOUBLE_EQ(gg::reliability(0.004, m), 0.9);   // 1 - sqrt(0.01)
+  EXPECT_EQ(gg::reliability(1e-14, m), 1.0);          // rounding of a zero variance
   EXPECT_EQ(gg::reliability(0.4, m), 0.0);
   EXPECT_EQ(gg::reliability(5, m), 0.0);
 }

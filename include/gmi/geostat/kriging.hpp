@@ -62,7 +62,7 @@ struct KrigingWorkspace {
 struct KrigingEstimate {
   double prediction = 0;        // kriged part only (ordinary: the residual; universal: the value)
   double variance = 0;          // kriging variance sigma_E^2, may be ~ -1e-16 at samples
-  double reliability = 1;       // rho = 1 - min(1, max(0, variance) / (theta0 + theta1))
+  double reliability = 1;       // rho = 1 - min(1, sqrt(max(0, variance) / (theta0 + theta1)))
   Eigen::VectorXd weights;      // b, N entries
   Eigen::VectorXd multipliers;  // lambda (1) or mu (D + 1)
 };
@@ -147,8 +147,13 @@ class KrigingSystem {
   double scale_ = 1;
 };
 
-// rho = 1 - min(1, max(0, variance) / sill) with sill = model.sill() (METHOD.md 10). A model with
-// zero sill gives 1 for variance <= 0 and 0 otherwise.
+// The reliability of a normalized kriging variance nu = sigma^2 / sill: rho = 1 - min(1,
+// sqrt(max(0, nu))), one minus the kriging standard error in units of the prior standard deviation
+// (docs/method.md, "Reliability"): 1 at a sample, 0 where kriging knows no more than the mean.
+// nu <= 1e-13 (the rounding of a zero variance) gives exactly 1.
+double reliability(double nu);
+// reliability(variance / model.sill()). A model with zero sill gives 1 for variance <= 0 and 0
+// otherwise.
 double reliability(double variance, const VariogramModel& model);
 
 // Throws gmi::Error naming the first two identical rows (0-based) of points (N x D), with `where`

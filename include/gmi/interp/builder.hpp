@@ -1,10 +1,13 @@
 #pragma once
-// ModelBuilder: SampleSet -> immutable Model (METHOD.md 5-6). Per aligned frame: linear trend of
-// every channel (one factored design for all), the experimental variogram and fitted model of the
-// kernel's scalar, the factored kriging system and its dual coefficients.
+// The offline builder: SampleSet -> immutable Model (METHOD.md 5-6). build_model runs its stages
+// (choose p once; set up the RBF support; fit every aligned frame: linear trend of every channel
+// with one factored design for all, the experimental variogram and fitted model of the kernel's
+// scalar, the factored kriging system and its dual coefficients) through ModelBuilder, the class
+// in builder.cpp that alone writes a Model's private data besides the loader.
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "gmi/core/progress.hpp"
@@ -21,18 +24,19 @@ namespace gmi {
 //     contact against 1.81 with the pose kernel, captured clips 1.98).
 //   PerElement: each root variable its own variogram and kernel (METHOD.md 6, the paper's).
 enum class RootKernel { Pose, PerElement };
-// How p is chosen by leave-one-out at the representative frame.
-//   PoseChannels (gmi default): the summed LOO error of every rotation channel blended with the
-//     kernel fitted to the pose-distance residuals (what the kernel is used for). On the reaching
-//     family the scalar's own LOO picks p = 2, whose runaway Gaussian kernel gives 3.5x the hand
-//     error of p = 1.
-//   Scalar: the LOO error of the pose-distance scalar itself (METHOD.md 5 read literally).
-//   Control: the leave-one-out error of the control vector measured on the synthesized motion by
-//     the family's extractor (what the user asked for), over the samples inside the convex hull of
-//     the others; when the extractor is explicit, or the criterion cannot tell the candidates
-//     apart (within 1%: e.g. a root displacement that the trend reproduces exactly), Positions.
-//   Positions: the leave-one-out error of the body joint positions over all frames, over the
-//     samples inside the hull of the others.
+// How p is chosen when the manifest says "auto" (docs/method.md, "Choosing p").
+//   Control (gmi default, with the pairwise kernel): leave-one-out of what the user controls. Each
+//     sample is left out, the model rebuilt from the others (p fixed to the candidate), the motion
+//     synthesized at its control vector, and the extractor's constraint compared with the
+//     sample's: the end effector's 3D position at its frame (its turning angle and height alone
+//     leave the distance from the vertical axis free), otherwise the extracted control vector.
+//     When the extractor is explicit, or the scores cannot tell the candidates apart (within 1%,
+//     e.g. a root displacement the linear trend reproduces exactly), Positions decides.
+//   Positions: leave-one-out (closed trend refit per fold) of the body joint positions at every
+//     frame with the pairwise kernels of the candidate.
+//   PoseChannels (wave 1): the summed leave-one-out error of every rotation channel at the
+//     representative frame, blended with the kernel fitted to the pose-distance scalar.
+//   Scalar: the leave-one-out error of the pose-distance scalar itself (METHOD 5 read literally).
 enum class PCriterion { PoseChannels, Scalar, Positions, Control };
 
 struct BuildSettings {
@@ -43,15 +47,16 @@ struct BuildSettings {
   std::vector<int> subset;
   // Relative threshold under which a channel's residuals count as zero (the trend is exact).
   double exact_tolerance = 1e-12;
-  // per-pose mode: the kernel of the four root variables (dA is always per-element).
+  // per-pose mode: the kernel of the four root variables.
   RootKernel root_kernel = RootKernel::Pose;
   // How p is chosen when the manifest says "auto".
   PCriterion p_criterion = PCriterion::Control;
-  // per-pose kernel from pairs of samples' residual joint positions (pose_kernel.hpp), or from the
-  // paper's scalar (false).
+  // per-pose mode: the kernel from pairs of samples' residual body joint positions, pooled over
+  // neighbouring frames (pose_kernel.hpp; default), or from the paper's scalar (false).
   bool pairwise_kernel = true;
   PoseKernelSettings pose_kernel;
-  // per-pose mode: the time increments dA on the pose kernel too (false: per-element).
+  // per-pose mode: the time increments dA on the pose kernel too (default), so that one set of
+  // weights blends the whole pose and its timing; false: dA per-element (METHOD 6).
   bool timing_on_pose = true;
   // Choosing p: score only the samples inside the convex hull of the others (default false: all).
   bool loo_inside_only = false;
@@ -68,13 +73,17 @@ struct BuildReport {
   double seconds = 0;        // wall time of the per-frame stage
   // (p, leave-one-out score) of every candidate when p was chosen automatically.
   std::vector<std::pair<double, double>> p_scores;
+  // Which leave-one-out scored them: "constraint" (the extractor's constraint, file units) or
+  // "positions" (body joint positions, file units); empty for the other criteria.
+  std::string p_criterion;
 };
 
-std::shared_ptr<Model> build_model(const SampleSet& samples, const BuildSettings& settings,
-                                   Progress& progress, BuildReport* report = nullptr);
+std::shared_ptr<const Model> build_model(const SampleSet& samples, const BuildSettings& settings,
+                                         Progress& progress, BuildReport* report = nullptr);
 
-// The uniform cubic B-spline of the RBF baseline (Rose et al. 1998), support radius r: B(d / r)
-// with B(x) = 2/3 - 4x^2 + 4x^3 for x < 1/2, (4/3)(1 - x)^3 for 1/2 <= x < 1, 0 beyond.
-double rbf_basis(double d, double r);
+// The variogram exponent build_model uses for these samples (settings.subset, or all): the
+// settings' p when given, else the leave-one-out choice among the candidates at the representative
+// frame (settings.p_criterion). Throws gmi::Error like build_model for too few samples.
+double choose_p(const SampleSet& samples, const BuildSettings& settings);
 
 }  // namespace gmi

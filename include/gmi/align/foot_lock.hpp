@@ -1,0 +1,30 @@
+#pragma once
+// Foot locking: removes the foot sliding that blending joint rotations leaves (docs/method.md,
+// "Foot contacts of synthesized motions"). Blending the samples' root states and joint rotations
+// with one set of weights keeps a planted foot near its place but not on it (forward kinematics is
+// not linear in the rotations), so a synthesized foot drifts while it should stand.
+//
+// For every contact run of a foot joint, detected on the motion itself (contacts.hpp), the foot is
+// held at the run's mean floor position (its height is left as synthesized, so it still rolls),
+// with smoothstep ease-in and ease-out over `blend_frames` frames on each side, by analytic
+// two-bone IK of its leg (hip = the foot's grandparent, knee = its parent, which keep their bone
+// lengths; the knee bends in its own plane). The foot keeps its global orientation; nothing above
+// the hip moves.
+
+#include <vector>
+
+#include "gmi/align/contacts.hpp"
+#include "gmi/motion/motion.hpp"
+
+namespace gmi::align {
+
+struct FootLockSettings {
+  ContactSettings contacts;  // contact detection on the motion (defaults: 8 cm, 30 cm/s)
+  int blend_frames = 4;      // ease-in/out frames on each side of a contact run, >= 0 (default 4)
+};
+
+// Locks every contact run of each foot joint in `feet` (joint indices whose parent and grandparent
+// exist). Returns the number of runs locked. A foot without a grandparent is skipped.
+int lock_feet(Motion& motion, const std::vector<int>& feet, const FootLockSettings& settings = {});
+
+}  // namespace gmi::align
