@@ -18,19 +18,48 @@ TrendDesign::TrendDesign(const Eigen::Ref<const Eigen::MatrixXd>& points) {
   design_.resize(n, d + 1);
   design_.col(0).setOnes();
   design_.rightCols(d) = points;
-  qr_.compute(design_);
+  // Centre each coordinate on its mid-range and divide by its half-range (computed as halves, so
+  // that neither overflows near 1e308). A coordinate with zero range is left as it is: its column
+  // is then a multiple of the ones column and the rank test below names it.
+  centre_.resize(d);
+  spread_.resize(d);
+  for (Eigen::Index a = 0; a < d; ++a) {
+    const double lo = points.col(a).minCoeff() / 2, hi = points.col(a).maxCoeff() / 2;
+    centre_[a] = lo + hi;
+    spread_[a] = hi - lo > 0 ? hi - lo : 1;
+  }
+  centred_.resize(n, d + 1);
+  centred_.col(0).setOnes();
+  for (Eigen::Index a = 0; a < d; ++a)
+    centred_.col(a + 1) = (points.col(a).array() - centre_[a]) / spread_[a];
+  qr_.compute(centred_);
   if (qr_.rank() < d + 1)
     fail("geostat trend",
          "the design matrix [1 C] has rank " + std::to_string(qr_.rank()) + " < D + 1 = " +
-             std::to_string(d + 1) + ": the points lie on a lower-dimensional plane",
+             std::to_string(d + 1) + " (after centring and scaling each coordinate)" +
+             ": the points lie on a lower-dimensional plane",
          "drop a redundant control dimension");
+}
+
+void TrendDesign::to_original_units(Eigen::Ref<Eigen::MatrixXd> coefficients) const {
+  // m(c) = b_0 + sum_a b_a (c_a - centre_a) / spread_a = l_0 + l . c.
+  const Eigen::Index d = dim();
+  for (Eigen::Index a = 0; a < d; ++a) coefficients.row(a + 1) /= spread_[a];
+  for (Eigen::Index a = 0; a < d; ++a)
+    coefficients.row(0) -= centre_[a] * coefficients.row(a + 1);
+}
+
+Eigen::MatrixXd TrendDesign::orthonormal_basis() const {
+  return qr_.householderQ() * Eigen::MatrixXd::Identity(size(), dim() + 1);
 }
 
 Eigen::MatrixXd TrendDesign::fit(const Eigen::Ref<const Eigen::MatrixXd>& values) const {
   if (values.rows() != size())
     fail("geostat trend", "wrong number of value rows: expected " + std::to_string(size()) +
                               ", got " + std::to_string(values.rows()));
-  return qr_.solve(values);
+  Eigen::MatrixXd coefficients = qr_.solve(values);
+  to_original_units(coefficients);
+  return coefficients;
 }
 
 void TrendDesign::fit(const Eigen::Ref<const Eigen::MatrixXd>& values,
@@ -47,7 +76,8 @@ void TrendDesign::fit(const Eigen::Ref<const Eigen::MatrixXd>& values,
              std::to_string(residuals.cols()) + " (expected N x M, (D+1) x M, N x M)");
   coefficients = qr_.solve(values);
   residuals = values;
-  residuals.noalias() -= design_ * coefficients;
+  residuals.noalias() -= centred_ * coefficients;  // in the centred basis: no cancellation
+  to_original_units(coefficients);
 }
 
 Eigen::MatrixXd TrendDesign::residuals(const Eigen::Ref<const Eigen::MatrixXd>& values) const {
