@@ -1,6 +1,12 @@
 // gmi geostat variogram | fit | krige | cv: a small gstat of our own on scattered data in R^D.
 // Parsing, printing and file handling only; the work is in gmi::geostat.
+//
+// Output: plain CSV on stdout (one header line, then rows; read.csv and pandas read it as it is),
+// numbers in the shortest form that reads back to the same double (std::to_chars); the model
+// summary goes to stderr as "# ..." lines. --json prints one JSON document on stdout instead.
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -12,6 +18,7 @@
 
 #include "commands.hpp"
 #include "gmi/core/error.hpp"
+#include "gmi/core/progress.hpp"
 #include "gmi/geostat/csv.hpp"
 #include "gmi/geostat/cv.hpp"
 #include "gmi/geostat/fit.hpp"
@@ -25,10 +32,31 @@ namespace {
 namespace gg = gmi::geostat;
 using json = nlohmann::ordered_json;
 
+// Appends the shortest decimal that reads back to v exactly (-0 as 0).
+void put(std::string& out, double v) {
+  if (v == 0) v = 0;
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
 std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  std::string s;
+  put(s, v);
+  return s;
+}
+
+// Refuses to print a non-finite number (the output would not read back as data).
+void check_finite(double v, const std::string& what) {
+  if (!std::isfinite(v))
+    fail("geostat", what + " is not finite (" + num(v) + ")",
+         "the values or coordinates are too large or too close together for double precision; "
+         "rescale them");
+}
+
+void print_stdout(const std::string& text) {
+  std::fwrite(text.data(), 1, text.size(), stdout);
+  std::fflush(stdout);
 }
 
 std::vector<double> parse_list(const std::string& text, const std::string& option) {
@@ -67,9 +95,11 @@ void add_common(CLI::App* cmd, Common& c) {
   cmd->add_option("POINTS.csv", c.points, "Samples: header c1,...,cD,value, one row per point")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--bins", c.bins, "Number of variogram bins over (0, h_max/2]")
+  cmd->add_option("--bins", c.bins,
+                  "Number of variogram bins over (0, h_max/2], 1 to " +
+                      std::to_string(gg::VariogramSettings::kMaxBins))
       ->default_val(10)
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, gg::VariogramSettings::kMaxBins));
   cmd->add_option("--estimator", c.estimator,
                   "cressie (Cressie-Hawkins, 3-term constant), cressie-gstat (gstat's 2-term), "
                   "matheron")
@@ -127,6 +157,7 @@ double exponent_of(const ModelChoice& m) {
 Chosen choose(const gg::PointData& data, const gg::EmpiricalVariogram& v, const ModelChoice& m,
               const Common& c) {
   Chosen out;
+  if (std::isnan(m.p)) fail("--p", "not a number: nan", "give 0 (spherical) or 0 < p <= 2");
   const bool fixed = !m.model.empty() || m.p >= 0;
   if (m.auto_p && fixed) fail("--auto-p", "cannot be combined with --model or --p");
   if (!m.theta.empty()) {
@@ -148,7 +179,13 @@ Chosen choose(const gg::PointData& data, const gg::EmpiricalVariogram& v, const 
   gg::PSelectionSettings s;
   s.candidates = parse_list(m.candidates, "--candidates");
   s.variogram = c.variogram();
-  out.selection = std::make_unique<gg::PSelection>(gg::select_p(data.points, data.values, s));
+  // Progress only where it takes long enough to matter (each candidate costs ~N^3 flops).
+  SilentProgress silent;
+  TerminalProgress terminal;
+  Progress& progress =
+      data.points.rows() >= 1000 ? static_cast<Progress&>(terminal) : static_cast<Progress&>(silent);
+  out.selection =
+      std::make_unique<gg::PSelection>(gg::select_p(data.points, data.values, s, progress));
   out.fit = out.selection->best_fit();
   return out;
 }
@@ -215,17 +252,20 @@ void run_variogram(const Common& c) {
     std::cout << j.dump(2) << "\n";
     return;
   }
-  std::cout << "# n=" << p.data.points.rows() << " D=" << p.data.points.cols()
-            << " h_max=" << num(v.h_max) << " h_step=" << num(v.h_step)
-            << " estimator=" << c.estimator << "\n";
-  std::cout << "u,lower,upper,center,np,mean_dist,gamma\n";
+  std::fprintf(stderr, "# n=%lld D=%lld h_max=%s h_step=%s estimator=%s\n",
+               static_cast<long long>(p.data.points.rows()),
+               static_cast<long long>(p.data.points.cols()), num(v.h_max).c_str(),
+               num(v.h_step).c_str(), c.estimator.c_str());
+  std::string out = "u,lower,upper,center,np,mean_dist,gamma\n";
   for (std::size_t u = 0; u < v.count.size(); ++u) {
     const auto b = static_cast<Eigen::Index>(u);
-    std::cout << u + 1 << "," << num(v.h_step * static_cast<double>(u)) << ","
-              << num(v.h_step * static_cast<double>(u + 1)) << "," << num(v.center[b]) << ","
-              << v.count[u] << "," << (v.count[u] ? num(v.mean_distance[b]) : "NA") << ","
-              << (v.count[u] ? num(v.gamma[b]) : "NA") << "\n";
+    check_finite(v.gamma[b], "the semivariance of bin " + std::to_string(u + 1));
+    out += std::to_string(u + 1) + "," + num(v.h_step * static_cast<double>(u)) + "," +
+           num(v.h_step * static_cast<double>(u + 1)) + "," + num(v.center[b]) + "," +
+           std::to_string(v.count[u]) + "," + (v.count[u] ? num(v.mean_distance[b]) : "NA") + "," +
+           (v.count[u] ? num(v.gamma[b]) : "NA") + "\n";
   }
+  print_stdout(out);
 }
 
 void run_fit(const Common& c, const ModelChoice& m) {
@@ -249,18 +289,23 @@ void run_fit(const Common& c, const ModelChoice& m) {
     std::cout << j.dump(2) << "\n";
     return;
   }
+  std::string out = "model,p,theta0,theta1,theta2,cressie_objective";
+  if (ch.selection) out += ",loo_rmse_twostep_refit,selected";
+  out += "\n";
+  auto row = [&](const gg::FitResult& f) {
+    out += f.model.name() + "," + num(f.model.exponent()) + "," + num(f.model.theta0) + "," +
+           num(f.model.theta1) + "," + num(f.model.theta2) + "," + num(f.objective);
+  };
   if (ch.selection) {
-    std::cout << "model,p,theta0,theta1,theta2,cressie_objective,loo_rmse_twostep_refit\n";
     for (std::size_t k = 0; k < ch.selection->fits.size(); ++k) {
-      const auto& f = ch.selection->fits[k];
-      std::cout << f.model.name() << "," << num(f.model.exponent()) << "," << num(f.model.theta0)
-                << "," << num(f.model.theta1) << "," << num(f.model.theta2) << ","
-                << num(f.objective) << "," << num(ch.selection->loo[k].rmse)
-                << (k == ch.selection->best ? "  <- selected" : "") << "\n";
+      row(ch.selection->fits[k]);
+      out += "," + num(ch.selection->loo[k].rmse) + (k == ch.selection->best ? ",1\n" : ",0\n");
     }
   } else {
-    std::cout << model_text(ch.fit.model) << " Q=" << num(ch.fit.objective) << "\n";
+    row(ch.fit);
+    out += "\n";
   }
+  print_stdout(out);
 }
 
 void run_krige(const Common& c, const ModelChoice& m, const std::string& query_path, bool universal,
@@ -272,63 +317,104 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
   gg::KrigingSettings ks;
   ks.form = universal ? gg::KrigingForm::universal : gg::KrigingForm::ordinary;
   const gg::KrigingSystem sys(p.data.points, ch.fit.model, ks);
-  const Eigen::VectorXd& v = universal ? p.data.values : Eigen::VectorXd(p.resid.col(0));
-  gg::KrigingWorkspace ws(sys);
-  Eigen::VectorXd g(sys.size()), t(1);
-  json j;
-  j["form"] = universal ? "universal" : "two-step";
-  j["model"] = model_json(ch.fit);
-  j["rcond"] = sys.rcond();
-  j["queries"] = json::array();
-  if (!c.json) {
-    std::cout << "# " << (universal ? "universal" : "two-step") << " kriging, "
-              << model_text(ch.fit.model) << ", rcond=" << num(sys.rcond()) << "\n";
-    std::cout << "k";
-    for (Eigen::Index a = 0; a < q.cols(); ++a) std::cout << ",c" << a + 1;
-    std::cout << (universal ? "" : ",trend") << ",prediction,variance,reliability";
-    for (Eigen::Index a = 0; a < sys.drift_terms(); ++a) std::cout << ",lagrange" << a;
+  const Eigen::VectorXd v = universal ? p.data.values : Eigen::VectorXd(p.resid.col(0));
+  const Eigen::Index n = sys.size(), np = n + sys.drift_terms(), nq = q.rows(), d = q.cols();
+  const char* form = universal ? "universal" : "two-step";
+  std::fprintf(stderr, "# %s kriging, %s, rcond=%s\n", form, model_text(ch.fit.model).c_str(),
+               num(sys.rcond()).c_str());
+
+  std::string out;
+  if (c.json) {
+    json head;
+    head["form"] = form;
+    head["model"] = model_json(ch.fit);
+    head["rcond"] = sys.rcond();
+    std::string h = head.dump();
+    h.pop_back();  // reopen the object for the query array
+    out = h + ",\"queries\":[";
+  } else {
+    out = "k";
+    for (Eigen::Index a = 0; a < d; ++a) out += ",c" + std::to_string(a + 1);
+    out += universal ? "" : ",trend";
+    out += ",prediction,variance,reliability";
+    for (Eigen::Index a = 0; a < sys.drift_terms(); ++a) out += ",lagrange" + std::to_string(a);
     if (weights)
-      for (Eigen::Index i = 0; i < sys.size(); ++i) std::cout << ",w" << i + 1;
-    std::cout << "\n";
+      for (Eigen::Index i = 0; i < n; ++i) out += ",w" + std::to_string(i + 1);
+    out += "\n";
   }
-  for (Eigen::Index k = 0; k < q.rows(); ++k) {
-    const Eigen::VectorXd x = q.row(k).transpose();
-    sys.gamma_star(x, g);
-    sys.solve(x, g, ws);
-    double trend = 0;
+  // Queries in blocks: one gamma* matrix and one solve with the block's right-hand sides each,
+  // the block's buffer bounded to about 2^22 numbers.
+  const Eigen::Index block = std::clamp<Eigen::Index>((Eigen::Index{1} << 22) / np, 16, 4096);
+  const double work = static_cast<double>(np) * static_cast<double>(np) * static_cast<double>(nq);
+  SilentProgress silent;
+  TerminalProgress terminal;
+  Progress& progress = work > 4e9 ? static_cast<Progress&>(terminal) : static_cast<Progress&>(silent);
+  progress.stage("kriging " + std::to_string(nq) + " queries", static_cast<std::size_t>(nq));
+  Eigen::MatrixXd sol;
+  Eigen::VectorXd var, trend, pred;
+  for (Eigen::Index k0 = 0; k0 < nq; k0 += block) {
+    const Eigen::Index b = std::min(block, nq - k0);
+    const auto qb = q.middleRows(k0, b);
+    sol.resize(np, b);
+    var.resize(b);
+    sys.solve_batch(qb, sol, var);
+    pred = sol.topRows(n).transpose() * v;
+    trend.setZero(b);
     if (!universal) {
-      gg::evaluate_trend(p.coef, x, t);
-      trend = t[0];
+      trend = qb * p.coef.bottomRows(d).col(0);
+      trend.array() += p.coef(0, 0);
+      pred += trend;
     }
-    const double pred = trend + ws.weights().dot(v);
-    const double var = sys.variance(x, ws);
-    const double rho = gg::reliability(var, ch.fit.model);
-    if (c.json) {
-      json e{{"k", k + 1}, {"c", std::vector<double>(x.data(), x.data() + x.size())}};
-      if (!universal) e["trend"] = trend;
-      e["prediction"] = pred;
-      e["variance"] = var;
-      e["reliability"] = rho;
-      const Eigen::VectorXd mu = ws.multipliers();
-      e["lagrange"] = std::vector<double>(mu.data(), mu.data() + mu.size());
-      if (weights) {
-        const Eigen::VectorXd w = ws.weights();
-        e["weights"] = std::vector<double>(w.data(), w.data() + w.size());
+    for (Eigen::Index j = 0; j < b; ++j) {
+      const Eigen::Index k = k0 + j;
+      const double rho = gg::reliability(var[j], ch.fit.model);
+      check_finite(pred[j], "the prediction at query " + std::to_string(k + 1));
+      check_finite(var[j], "the kriging variance at query " + std::to_string(k + 1));
+      if (c.json) {
+        out += k == 0 ? "\n{\"k\":" : ",\n{\"k\":";
+        out += std::to_string(k + 1) + ",\"c\":[";
+        for (Eigen::Index a = 0; a < d; ++a) {
+          if (a) out += ',';
+          put(out, q(k, a));
+        }
+        out += "]";
+        if (!universal) out += ",\"trend\":", put(out, trend[j]);
+        out += ",\"prediction\":", put(out, pred[j]);
+        out += ",\"variance\":", put(out, var[j]);
+        out += ",\"reliability\":", put(out, rho);
+        out += ",\"lagrange\":[";
+        for (Eigen::Index a = n; a < np; ++a) {
+          if (a > n) out += ',';
+          put(out, sol(a, j));
+        }
+        out += "]";
+        if (weights) {
+          out += ",\"weights\":[";
+          for (Eigen::Index i = 0; i < n; ++i) {
+            if (i) out += ',';
+            put(out, sol(i, j));
+          }
+          out += "]";
+        }
+        out += "}";
+        continue;
       }
-      j["queries"].push_back(e);
-      continue;
+      out += std::to_string(k + 1);
+      for (Eigen::Index a = 0; a < d; ++a) out += ',', put(out, q(k, a));
+      if (!universal) out += ',', put(out, trend[j]);
+      out += ',', put(out, pred[j]);
+      out += ',', put(out, var[j]);
+      out += ',', put(out, rho);
+      for (Eigen::Index a = n; a < np; ++a) out += ',', put(out, sol(a, j));
+      if (weights)
+        for (Eigen::Index i = 0; i < n; ++i) out += ',', put(out, sol(i, j));
+      out += '\n';
     }
-    std::cout << k + 1;
-    for (Eigen::Index a = 0; a < x.size(); ++a) std::cout << "," << num(x[a]);
-    if (!universal) std::cout << "," << num(trend);
-    std::cout << "," << num(pred) << "," << num(var) << "," << num(rho);
-    for (Eigen::Index a = 0; a < sys.drift_terms(); ++a)
-      std::cout << "," << num(ws.multipliers()[a]);
-    if (weights)
-      for (Eigen::Index i = 0; i < sys.size(); ++i) std::cout << "," << num(ws.weights()[i]);
-    std::cout << "\n";
+    progress.step(static_cast<std::size_t>(k0 + b));
   }
-  if (c.json) std::cout << j.dump(2) << "\n";
+  progress.finish();
+  if (c.json) out += "\n]}\n";
+  print_stdout(out);
 }
 
 void run_cv(const Common& c, const ModelChoice& m, const std::string& variant) {
@@ -341,9 +427,18 @@ void run_cv(const Common& c, const ModelChoice& m, const std::string& variant) {
   if (variant == "fixed" || variant == "all")
     variants.push_back({"twostep_fixedtrend", gg::LooVariant::two_step_fixed_trend});
   if (variant == "uk" || variant == "all") variants.push_back({"uk", gg::LooVariant::universal});
+  // One factorization for every variant (closed-form leave-one-out).
+  const gg::LooSystem loo(p.data.points, ch.fit.model);
   std::vector<gg::LooResult> res;
-  for (const auto& [name, v] : variants)
-    res.push_back(gg::leave_one_out(p.data.points, p.data.values, ch.fit.model, v));
+  for (const auto& [name, v] : variants) {
+    res.push_back(loo.run(p.data.values, v));
+    for (Eigen::Index i = 0; i < p.data.values.size(); ++i) {
+      check_finite(res.back().prediction[i], "the " + name + " prediction of sample " +
+                                                 std::to_string(i + 1));
+      check_finite(res.back().variance[i],
+                   "the " + name + " variance of sample " + std::to_string(i + 1));
+    }
+  }
   if (c.json) {
     json j;
     j["model"] = model_json(ch.fit);
@@ -357,23 +452,27 @@ void run_cv(const Common& c, const ModelChoice& m, const std::string& variant) {
           {"variance",
            std::vector<double>(r.variance.data(), r.variance.data() + r.variance.size())}};
     }
-    std::cout << j.dump(2) << "\n";
+    print_stdout(j.dump(2) + "\n");
     return;
   }
-  std::cout << "# " << model_text(ch.fit.model) << "\n";
+  std::fprintf(stderr, "# %s\n", model_text(ch.fit.model).c_str());
   for (std::size_t k = 0; k < variants.size(); ++k)
-    std::cout << "# rmse_" << variants[k].first << "=" << num(res[k].rmse) << "\n";
-  std::cout << "i,observed";
+    std::fprintf(stderr, "# rmse_%s=%s\n", variants[k].first.c_str(), num(res[k].rmse).c_str());
+  std::string out = "i,observed";
   for (const auto& [name, v] : variants)
-    std::cout << "," << name << "_pred," << name << "_err," << name << "_var";
-  std::cout << "\n";
+    out += "," + name + "_pred," + name + "_err," + name + "_var";
+  out += "\n";
   for (Eigen::Index i = 0; i < p.data.values.size(); ++i) {
-    std::cout << i + 1 << "," << num(p.data.values[i]);
-    for (const auto& r : res)
-      std::cout << "," << num(r.prediction[i]) << "," << num(r.error[i]) << ","
-                << num(r.variance[i]);
-    std::cout << "\n";
+    out += std::to_string(i + 1) + ",";
+    put(out, p.data.values[i]);
+    for (const auto& r : res) {
+      out += ',', put(out, r.prediction[i]);
+      out += ',', put(out, r.error[i]);
+      out += ',', put(out, r.variance[i]);
+    }
+    out += '\n';
   }
+  print_stdout(out);
 }
 
 }  // namespace

@@ -1,8 +1,10 @@
 #include "gmi/geostat/csv.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <algorithm>
 #include <set>
 #include <string_view>
 
@@ -40,11 +42,24 @@ bool parse_number(const std::string& s, double& out) {
   return std::isfinite(out);
 }
 
+// One data field: trimmed of blanks and of one pair of double quotes, then read by from_chars
+// (shortest and exact); anything from_chars does not take as a whole (a leading '+', hex, an
+// underflow) goes to parse_number, so both accept the same numbers.
+bool parse_field(std::string_view f, double& out) {
+  while (!f.empty() && (f.front() == ' ' || f.front() == '\t')) f.remove_prefix(1);
+  while (!f.empty() && (f.back() == ' ' || f.back() == '\t')) f.remove_suffix(1);
+  if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = f.substr(1, f.size() - 2);
+  const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), out);
+  if (ec == std::errc() && end == f.data() + f.size()) return std::isfinite(out);
+  return parse_number(std::string(f), out);
+}
+
 }  // namespace
 
 NumericTable parse_csv(const std::string& text, const std::string& source) {
   NumericTable t;
-  std::vector<std::vector<double>> rows;
+  std::vector<double> values;  // row-major
+  std::size_t nrows = 0;
   long line_no = 0;
   std::size_t pos = 0;
   bool have_header = false;
@@ -59,8 +74,8 @@ NumericTable parse_csv(const std::string& text, const std::string& source) {
       if (pos > text.size()) break;
       continue;
     }
-    const std::vector<std::string> fields = split(line);
     if (!have_header) {
+      const std::vector<std::string> fields = split(line);
       double dummy;
       bool all_numeric = true;
       for (const auto& f : fields) all_numeric = all_numeric && parse_number(f, dummy);
@@ -79,23 +94,48 @@ NumericTable parse_csv(const std::string& text, const std::string& source) {
       have_header = true;
       continue;
     }
-    if (fields.size() != t.names.size())
-      fail(at(source, line_no), "ragged row: " + std::to_string(fields.size()) +
-                                    " fields, the header has " + std::to_string(t.names.size()));
-    std::vector<double> row(fields.size());
-    for (std::size_t k = 0; k < fields.size(); ++k)
-      if (!parse_number(fields[k], row[k]))
-        fail(at(source, line_no),
-             "not a finite number in column '" + t.names[k] + "': '" + fields[k] + "'");
-    rows.push_back(std::move(row));
+    // Data row: fields straight from the text, no per-field strings.
+    const std::size_t ncol = t.names.size();
+    std::size_t k = 0, start = 0;
+    while (true) {
+      const std::size_t comma = line.find(',', start);
+      const std::string_view f =
+          line.substr(start, comma == std::string_view::npos ? line.npos : comma - start);
+      if (k < ncol) {
+        double v = 0;
+        if (!parse_field(f, v)) {
+          std::string shown(f);
+          while (!shown.empty() && (shown.front() == ' ' || shown.front() == '\t'))
+            shown.erase(0, 1);
+          while (!shown.empty() && (shown.back() == ' ' || shown.back() == '\t')) shown.pop_back();
+          if (shown.size() >= 2 && shown.front() == '"' && shown.back() == '"')
+            shown = shown.substr(1, shown.size() - 2);
+          // A ragged row is reported as such, before any bad number in it.
+          const std::size_t nfields =
+              static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+          if (nfields != ncol)
+            fail(at(source, line_no), "ragged row: " + std::to_string(nfields) +
+                                          " fields, the header has " + std::to_string(ncol));
+          fail(at(source, line_no),
+               "not a finite number in column '" + t.names[k] + "': '" + shown + "'");
+        }
+        values.push_back(v);
+      }
+      ++k;
+      if (comma == std::string_view::npos) break;
+      start = comma + 1;
+    }
+    if (k != ncol)
+      fail(at(source, line_no), "ragged row: " + std::to_string(k) + " fields, the header has " +
+                                    std::to_string(ncol));
+    ++nrows;
   }
   if (!have_header)
     fail(source, "empty file: no header and no data", "expected a header line such as c1,c2,value");
-  if (rows.empty()) fail(source, "no data rows after the header");
-  t.data.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(t.names.size()));
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    for (std::size_t k = 0; k < rows[i].size(); ++k)
-      t.data(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = rows[i][k];
+  if (nrows == 0) fail(source, "no data rows after the header");
+  const auto ncol = static_cast<Eigen::Index>(t.names.size());
+  t.data = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      values.data(), static_cast<Eigen::Index>(nrows), ncol);
   return t;
 }
 

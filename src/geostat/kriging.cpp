@@ -213,6 +213,36 @@ void KrigingSystem::predict_batch(const Eigen::Ref<const Eigen::MatrixXd>& queri
   }
 }
 
+void KrigingSystem::solve_batch(const Eigen::Ref<const Eigen::MatrixXd>& queries,
+                                Eigen::Ref<Eigen::MatrixXd> solution,
+                                Eigen::Ref<Eigen::VectorXd> variance_out) const {
+  const Eigen::Index n = size(), q = queries.rows();
+  if (queries.cols() != dim() || solution.rows() != n + p_ || solution.cols() != q ||
+      variance_out.size() != q)
+    fail("kriging batch", "wrong sizes: queries " + std::to_string(q) + "x" +
+                              std::to_string(queries.cols()) + ", solution " +
+                              std::to_string(solution.rows()) + "x" +
+                              std::to_string(solution.cols()) + ", variance " +
+                              std::to_string(variance_out.size()) +
+                              " (expected Q x D, (N + P) x Q, Q)");
+  Eigen::MatrixXd rhs(n + p_, q);
+  Eigen::VectorXd g(n), x(dim());
+  for (Eigen::Index k = 0; k < q; ++k) {
+    x = queries.row(k).transpose();
+    gamma_star(x, g);
+    rhs.col(k).head(n) = g / scale_;
+    rhs(n, k) = 1;
+    if (p_ > 1) rhs.col(k).tail(p_ - 1) = x;
+  }
+  solution = lu_.solve(rhs);
+  solution.bottomRows(p_) *= scale_;
+  // b . gamma* + multipliers . f = scale (b . gamma* / scale) + multipliers . f.
+  variance_out =
+      (scale_ * solution.topRows(n).cwiseProduct(rhs.topRows(n)).colwise().sum() +
+       solution.bottomRows(p_).cwiseProduct(rhs.bottomRows(p_)).colwise().sum())
+          .transpose();
+}
+
 void KrigingSystem::variance_batch(const Eigen::Ref<const Eigen::MatrixXd>& queries,
                                    Eigen::Ref<Eigen::VectorXd> variance_out,
                                    Eigen::Ref<Eigen::VectorXd> reliability_out) const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -9,8 +10,20 @@
 
 namespace gmi::geostat {
 
+namespace {
+
+std::string sci(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
+}  // namespace
+
 void VariogramSettings::validate() const {
-  if (bins < 1) fail("variogram settings: bins", "must be >= 1, got " + std::to_string(bins));
+  if (bins < 1 || bins > kMaxBins)
+    fail("variogram settings: bins",
+         "must be between 1 and " + std::to_string(kMaxBins) + ", got " + std::to_string(bins));
 }
 
 int EmpiricalVariogram::nonempty_bins() const {
@@ -91,6 +104,17 @@ void PairBinning::compute(const Eigen::Ref<const Eigen::VectorXd>& residuals,
     fail("variogram", "wrong number of residuals: expected " + std::to_string(n_) + ", got " +
                           std::to_string(residuals.size()));
   const int nb = settings_.bins;
+  // Residuals are used as r * 2^-2k, with 2^2k near max |r|: exact, and squared differences stay
+  // in range; the estimates are scaled back by 2^4k at the end (exact unless out of range).
+  const double rmax = residuals.cwiseAbs().maxCoeff();
+  if (!std::isfinite(rmax)) fail("variogram", "the residuals contain a non-finite value");
+  int k2 = 0;
+  if (rmax > 0) {
+    std::frexp(rmax, &k2);
+    k2 = k2 / 2 * 2;  // even: sqrt of the scale is a power of 2 too
+    if (k2 > -64 && k2 < 64) k2 = 0;  // ordinary magnitudes: no scaling at all
+  }
+  const double f = std::ldexp(1.0, -k2);
   out.h_max = h_max_;
   out.h_step = h_step_;
   out.center.resize(nb);
@@ -112,22 +136,27 @@ void PairBinning::compute(const Eigen::Ref<const Eigen::VectorXd>& residuals,
     switch (settings_.estimator) {
       case VariogramEstimator::matheron:
         for (std::size_t k = lo; k < hi; ++k) {
-          const double d = residuals[pairs_[k].i] - residuals[pairs_[k].j];
+          const double d = residuals[pairs_[k].i] * f - residuals[pairs_[k].j] * f;
           s += d * d;
         }
-        out.gamma[b] = s / nd / 2;
+        out.gamma[b] = std::ldexp(s / nd / 2, 2 * k2);
         break;
       case VariogramEstimator::cressie_hawkins:
       case VariogramEstimator::cressie_hawkins_gstat: {
         for (std::size_t k = lo; k < hi; ++k)
-          s += std::sqrt(std::abs(residuals[pairs_[k].i] - residuals[pairs_[k].j]));
+          s += std::sqrt(std::abs(residuals[pairs_[k].i] * f - residuals[pairs_[k].j] * f));
         const double a = s / nd;
         double c = 0.457 + 0.494 / nd;
         if (settings_.estimator == VariogramEstimator::cressie_hawkins) c += 0.045 / (nd * nd);
-        out.gamma[b] = 0.5 * (a * a) * (a * a) / c;
+        out.gamma[b] = std::ldexp(0.5 * (a * a) * (a * a) / c, 2 * k2);
         break;
       }
     }
+    if (!std::isfinite(out.gamma[b]))
+      fail("variogram",
+           "the semivariance of bin " + std::to_string(b + 1) +
+               " overflows a double (residuals up to " + sci(rmax) + ")",
+           "divide the values by a constant (a variogram scales with the values squared)");
   }
 }
 

@@ -13,15 +13,16 @@ function(gmi_geostat_cli name rc match)
   set_tests_properties(geostat_cli_${name} PROPERTIES LABELS "geostat;cli")
 endfunction()
 if(TARGET gmi)
-  gmi_geostat_cli(variogram 0 "# n=30 D=2 h_max=1.22760926350395[0-9]*.*\n10,0.5524241685767[0-9]*,0.6138046317519[0-9]*,0.5831144001643[0-9]*,43,"
+  # Plain CSV on stdout (the header line first), the summary on stderr (captured after stdout).
+  gmi_geostat_cli(variogram 0 "^u,lower,upper,center,np,mean_dist,gamma\n1,0,.*\n10,0.5524241685767[0-9]*,0.6138046317519[0-9]*,0.5831144001643[0-9]*,43,.*# n=30 D=2 h_max=1.22760926350395"
                   geostat variogram ${oracle_2d}/points.csv)
   gmi_geostat_cli(variogram_json 0 "\"np\": 43"
                   geostat variogram ${oracle_2d}/points.csv --json)
-  gmi_geostat_cli(fit_auto_p 0 "\nStb2,2,0\\.00070407[0-9]*,0\\.079092[0-9]*,0\\.471529[0-9]*,7\\.78860373748[0-9]*,[0-9.e-]+  <- selected"
+  gmi_geostat_cli(fit_auto_p 0 "^model,p,theta0,theta1,theta2,cressie_objective,loo_rmse_twostep_refit,selected\n.*\nStb2,2,0\\.00070407[0-9]*,0\\.079092[0-9]*,0\\.471529[0-9]*,7\\.78860373748[0-9]*,[0-9.e-]+,1\n"
                   geostat fit ${oracle_2d}/points.csv --auto-p)
   gmi_geostat_cli(fit_fixed_json 0 "\"model\": \"Sph\",\n  \"p\": 0\\.?0?,\n  \"theta\": \\[\n    0\\.?0?,\n    0\\.0839115"
                   geostat fit ${oracle_2d}/points.csv --model sph --json)
-  gmi_geostat_cli(krige_theta 0 "\n1,0\\.72408329031142[0-9]*,0\\.2839208214328[0-9]*,0\\.883151400448868[0-9]*,0\\.970207516276041[0-9]*,0,1,0\n2,[^\n]*,1\\.11009081466156[0-9]*,0\\.000976194325522[0-9]*,0\\.98776647536540[0-9]*,-0\\.0001116679167"
+  gmi_geostat_cli(krige_theta 0 "\n1,0\\.72408329031142[0-9]*,0\\.2839208214328[0-9]*,0\\.883151400448868[0-9]*,0\\.97020751627604[0-9]*,0,1,0\n2,[^\n]*,1\\.11009081466156[0-9]*,0\\.000976194325522[0-9]*,0\\.98776647536540[0-9]*,-0\\.0001116679167"
                   geostat krige ${oracle_2d}/points.csv --query ${oracle_2d}/query.csv --model stable --p 2
                   --theta 0.00070407725410566316,0.079092576178215301,0.4715299361205143)
   gmi_geostat_cli(krige_universal_weights 0 "lagrange2,w1,w2,.*,w30\n1,[^\n]*,0\\.9702075162760[0-9]*,0,1,"

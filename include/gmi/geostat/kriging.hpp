@@ -130,6 +130,12 @@ class KrigingSystem {
                      const Eigen::Ref<const Eigen::MatrixXd>& alpha,
                      const Eigen::Ref<const Eigen::MatrixXd>& trend_coefficients,
                      Eigen::Ref<Eigen::MatrixXd> out) const;
+  // Batch solve: queries Q x D (one row per query) -> solution (N + P) x Q, column k holding
+  // [b; multipliers] of query k as solve() gives them, and variance (Q entries). One gamma* matrix
+  // and one LU solve with Q right-hand sides (a matrix product) for the whole batch; the caller
+  // splits a large batch into blocks to bound the (N + P) x Q buffer.
+  void solve_batch(const Eigen::Ref<const Eigen::MatrixXd>& queries,
+                   Eigen::Ref<Eigen::MatrixXd> solution, Eigen::Ref<Eigen::VectorXd> variance) const;
   // Batch variances and reliabilities: queries Q x D, variance and reliability Q entries.
   void variance_batch(const Eigen::Ref<const Eigen::MatrixXd>& queries,
                       Eigen::Ref<Eigen::VectorXd> variance,

@@ -18,7 +18,8 @@ enum class VariogramEstimator {
 };
 
 struct VariogramSettings {
-  int bins = 10;  // N_I, number of bins over (0, h_max / 2]; >= 1
+  static constexpr int kMaxBins = 10000;  // the largest N_I accepted
+  int bins = 10;  // N_I, number of bins over (0, h_max / 2]; 1 <= bins <= kMaxBins
   VariogramEstimator estimator = VariogramEstimator::cressie_hawkins;
   // Throws gmi::Error naming the bad field.
   void validate() const;
@@ -52,7 +53,10 @@ class PairBinning {
   // Number of pairs at distance 0 (duplicate points), which are never binned.
   std::int64_t duplicate_pairs() const { return duplicate_pairs_; }
 
-  // residuals: N entries (one scalar per point).
+  // residuals: N entries (one scalar per point), finite. The pair differences are formed in a unit
+  // scaled by a power of 4 (exact), so residuals up to 1e308 neither overflow nor change the result
+  // by a bit; throws gmi::Error when a semivariance itself (about the residuals squared) exceeds the
+  // double range (residuals beyond about 1e154).
   EmpiricalVariogram compute(const Eigen::Ref<const Eigen::VectorXd>& residuals) const;
   // Same, reusing out's storage (no allocation once out has N_I bins).
   void compute(const Eigen::Ref<const Eigen::VectorXd>& residuals, EmpiricalVariogram& out) const;
