@@ -343,8 +343,10 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
     out += "\n";
   }
   // Queries in blocks: one gamma* matrix and one solve with the block's right-hand sides each,
-  // the block's buffer bounded to about 2^22 numbers.
-  const Eigen::Index block = std::clamp<Eigen::Index>((Eigen::Index{1} << 22) / np, 16, 4096);
+  // the block's buffers (about 2^14 numbers) kept in cache.
+  const Eigen::Index block = std::clamp<Eigen::Index>((Eigen::Index{1} << 14) / np, 16, 256);
+  out.reserve(out.size() + static_cast<std::size_t>(nq) *
+                               static_cast<std::size_t>(d + 5 + (np - n) + (weights ? n : 0)) * 24);
   const double work = static_cast<double>(np) * static_cast<double>(np) * static_cast<double>(nq);
   SilentProgress silent;
   TerminalProgress terminal;

@@ -1,5 +1,5 @@
 gmi_test(NAME gmi_geostat_tests
-  SOURCES oracle_test.cpp properties_test.cpp degenerate_test.cpp csv_test.cpp loo_test.cpp
+  SOURCES oracle_test.cpp properties_test.cpp degenerate_test.cpp csv_test.cpp loo_test.cpp hostile_test.cpp
   DEPS gmi::geostat nlohmann_json::nlohmann_json
   LABELS geostat)
 
@@ -44,6 +44,16 @@ if(TARGET gmi)
                   geostat krige ${geodata}/duplicate.csv --query ${geodata}/query.csv --model sph --theta 0,1,1)
   gmi_geostat_cli(bad_theta 1 "--theta: expected 3 numbers theta0,theta1,theta2, got 2"
                   geostat krige ${oracle_2d}/points.csv --query ${oracle_2d}/query.csv --p 1 --theta 1,2)
+  # Issue 12: bounded counts said plainly, NaN options refused, huge values refused not printed as
+  # inf, a shifted square is not degenerate.
+  gmi_geostat_cli(bins_zero 2 "--bins: Value 0 not in range 1 to 10000"
+                  geostat variogram ${oracle_2d}/points.csv --bins 0)
+  gmi_geostat_cli(p_nan 1 "^gmi: error: --p: not a number"
+                  geostat fit ${oracle_2d}/points.csv --p nan)
+  gmi_geostat_cli(huge_values 1 "^gmi: error: variogram: the semivariance of bin [0-9]+ overflows a double"
+                  geostat variogram ${geodata}/huge_values.csv)
+  gmi_geostat_cli(shifted_square 0 "^model,p,theta0,theta1,theta2,cressie_objective\n"
+                  geostat fit ${geodata}/shifted_1e8.csv --model stable --p 1.5)
   gmi_geostat_cli(usage_error 2 "model"
                   geostat fit ${oracle_2d}/points.csv --model gaussian)
 endif()
