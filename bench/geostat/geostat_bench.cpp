@@ -1,12 +1,16 @@
 // Benchmarks of the geostatistics core on random data of the interpolator's sizes: N samples in
 // D = 2 control dimensions, M = 75 channels (the paper's DOF).
-//   fit of one channel (N = 69), factorization for N in {16, 69, 256, 1024}, one query's prediction
-//   of M = 75 channels in dual and in weight form, 10,000 queries in batch.
+//   fit of one channel (N = 69, every p), factorization for N in {16, 69, 256, 1024}, one query's
+//   prediction of M = 75 channels in dual and in weight form, 10,000 queries in batch (predictions
+//   only, and weights with variances as gmi geostat krige computes them), leave-one-out in closed
+//   form for N up to 2000.
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <random>
 
+#include "gmi/geostat/cv.hpp"
 #include "gmi/geostat/fit.hpp"
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/geostat/trend.hpp"
@@ -56,6 +60,53 @@ void BM_FitOneChannel(benchmark::State& state) {  // variogram fit only, N = 69,
   }
 }
 BENCHMARK(BM_FitOneChannel)->Unit(benchmark::kMicrosecond);
+
+void BM_FitVariogram(benchmark::State& state) {  // fit_variogram at N = 69, p = range(0) / 10
+  const double p = static_cast<double>(state.range(0)) / 10;
+  const Data d = make(69, 1, 0);
+  const gg::TrendDesign design(d.points);
+  const auto v = gg::PairBinning(d.points).compute(design.residuals(d.values).col(0));
+  for (auto _ : state) {
+    auto f = gg::fit_variogram(v, p);
+    benchmark::DoNotOptimize(f.objective);
+  }
+  state.counters["N"] = 69;
+  state.counters["p"] = p;
+}
+BENCHMARK(BM_FitVariogram)->Arg(0)->Arg(5)->Arg(10)->Arg(15)->Arg(20)->Unit(benchmark::kMicrosecond);
+
+// Leave-one-out of one channel, all N folds, in closed form (one factorization), two-step with
+// the trend refitted per fold: what each candidate of the choice of p costs.
+void BM_LeaveOneOut(benchmark::State& state) {
+  const Data d = make(state.range(0), 1, 0);
+  for (auto _ : state) {
+    auto r = gg::leave_one_out(d.points, d.values.col(0), kModel, gg::LooVariant::two_step_refit);
+    benchmark::DoNotOptimize(r.sse);
+  }
+  state.counters["N"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_LeaveOneOut)->Arg(69)->Arg(256)->Arg(1024)->Arg(2000)->Unit(benchmark::kMillisecond);
+
+// 10,000 queries at N = 60 as gmi geostat krige computes them: weights, Lagrange multipliers and
+// variance of every query (solve_batch in blocks of 256), and the predictions from the weights.
+void BM_KrigeBatch10000(benchmark::State& state) {
+  const Eigen::Index n = state.range(0), nq = 10000, block = 256;
+  const Data d = make(n, 1, nq);
+  const gg::KrigingSystem sys(d.points, kModel);
+  Eigen::MatrixXd sol(n + 1, block);
+  Eigen::VectorXd var(block), pred(nq);
+  for (auto _ : state) {
+    for (Eigen::Index k0 = 0; k0 < nq; k0 += block) {
+      const Eigen::Index b = std::min(block, nq - k0);
+      sys.solve_batch(d.queries.middleRows(k0, b), sol.leftCols(b), var.head(b));
+      pred.segment(k0, b).noalias() = sol.topLeftCorner(n, b).transpose() * d.values.col(0);
+    }
+    benchmark::DoNotOptimize(pred.data());
+  }
+  state.SetItemsProcessed(state.iterations() * nq);
+  state.counters["N"] = static_cast<double>(n);
+}
+BENCHMARK(BM_KrigeBatch10000)->Arg(60)->Arg(256)->Unit(benchmark::kMillisecond);
 
 void BM_FrameOneChannel(benchmark::State& state) {  // residuals + variogram + fit, N = 69
   const Data d = make(69, 1, 0);
