@@ -182,8 +182,8 @@ Chosen choose(const gg::PointData& data, const gg::EmpiricalVariogram& v, const 
   // Progress only where it takes long enough to matter (each candidate costs ~N^3 flops).
   SilentProgress silent;
   TerminalProgress terminal;
-  Progress& progress =
-      data.points.rows() >= 1000 ? static_cast<Progress&>(terminal) : static_cast<Progress&>(silent);
+  Progress& progress = data.points.rows() >= 1000 ? static_cast<Progress&>(terminal)
+                                                  : static_cast<Progress&>(silent);
   out.selection =
       std::make_unique<gg::PSelection>(gg::select_p(data.points, data.values, s, progress));
   out.fit = out.selection->best_fit();
@@ -350,7 +350,8 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
   const double work = static_cast<double>(np) * static_cast<double>(np) * static_cast<double>(nq);
   SilentProgress silent;
   TerminalProgress terminal;
-  Progress& progress = work > 4e9 ? static_cast<Progress&>(terminal) : static_cast<Progress&>(silent);
+  Progress& progress =
+      work > 4e9 ? static_cast<Progress&>(terminal) : static_cast<Progress&>(silent);
   progress.stage("kriging " + std::to_string(nq) + " queries", static_cast<std::size_t>(nq));
   Eigen::MatrixXd sol;
   Eigen::VectorXd var, trend, pred;
@@ -435,8 +436,8 @@ void run_cv(const Common& c, const ModelChoice& m, const std::string& variant) {
   for (const auto& [name, v] : variants) {
     res.push_back(loo.run(p.data.values, v));
     for (Eigen::Index i = 0; i < p.data.values.size(); ++i) {
-      check_finite(res.back().prediction[i], "the " + name + " prediction of sample " +
-                                                 std::to_string(i + 1));
+      check_finite(res.back().prediction[i],
+                   "the " + name + " prediction of sample " + std::to_string(i + 1));
       check_finite(res.back().variance[i],
                    "the " + name + " variance of sample " + std::to_string(i + 1));
     }

@@ -73,7 +73,13 @@ void BM_FitVariogram(benchmark::State& state) {  // fit_variogram at N = 69, p =
   state.counters["N"] = 69;
   state.counters["p"] = p;
 }
-BENCHMARK(BM_FitVariogram)->Arg(0)->Arg(5)->Arg(10)->Arg(15)->Arg(20)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FitVariogram)
+    ->Arg(0)
+    ->Arg(5)
+    ->Arg(10)
+    ->Arg(15)
+    ->Arg(20)
+    ->Unit(benchmark::kMicrosecond);
 
 // Leave-one-out of one channel, all N folds, in closed form (one factorization), two-step with
 // the trend refitted per fold: what each candidate of the choice of p costs.

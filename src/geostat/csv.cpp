@@ -1,10 +1,10 @@
 #include "gmi/geostat/csv.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
-#include <algorithm>
 #include <set>
 #include <string_view>
 
@@ -126,8 +126,8 @@ NumericTable parse_csv(const std::string& text, const std::string& source) {
       start = comma + 1;
     }
     if (k != ncol)
-      fail(at(source, line_no), "ragged row: " + std::to_string(k) + " fields, the header has " +
-                                    std::to_string(ncol));
+      fail(at(source, line_no),
+           "ragged row: " + std::to_string(k) + " fields, the header has " + std::to_string(ncol));
     ++nrows;
   }
   if (!have_header)

@@ -52,10 +52,10 @@ struct LooSystem::Impl {
   Eigen::Index n = 0, d = 0;
   double scale = 1;
   std::optional<TrendDesign> trend;
-  Eigen::MatrixXd q;          // N x (D + 1), orthonormal basis of [1 C]
-  Eigen::VectorXd leverage;   // h_ii = |q_i|^2
-  Eigen::VectorXd bhat;       // (B_NN H)_ii of the ordinary system, H = q q^T
-  Eigen::VectorXd bdiag[2];   // (B_NN)_ii per drift
+  Eigen::MatrixXd q;                    // N x (D + 1), orthonormal basis of [1 C]
+  Eigen::VectorXd leverage;             // h_ii = |q_i|^2
+  Eigen::VectorXd bhat;                 // (B_NN H)_ii of the ordinary system, H = q q^T
+  Eigen::VectorXd bdiag[2];             // (B_NN)_ii per drift
   Eigen::Index bad_fold[2] = {-1, -1};  // first fold whose B_ii is not negative (singular fold)
   // Cholesky form: B_NN y = -(M^-1 y - W S^-1 W^T y), M = L L^T, W = M^-1 F, S = F^T W.
   bool cholesky = false;
@@ -162,7 +162,9 @@ LooSystem::~LooSystem() = default;
 LooSystem::LooSystem(LooSystem&&) noexcept = default;
 LooSystem& LooSystem::operator=(LooSystem&&) noexcept = default;
 
-Eigen::Index LooSystem::size() const { return impl_->n; }
+Eigen::Index LooSystem::size() const {
+  return impl_->n;
+}
 
 Eigen::MatrixXd LooSystem::errors(const Eigen::Ref<const Eigen::MatrixXd>& values,
                                   LooVariant variant) const {
@@ -182,15 +184,15 @@ Eigen::MatrixXd LooSystem::errors(const Eigen::Ref<const Eigen::MatrixXd>& value
   if (variant != LooVariant::two_step_fixed_trend)
     for (Eigen::Index i = 0; i < n; ++i)
       if (!(1 - s.leverage[i] > 1e-12))
-        fail(where, "without sample " + std::to_string(i + 1) +
-                        " the other points lie on a lower-dimensional plane (the fold's trend "
-                        "design loses rank)",
+        fail(where,
+             "without sample " + std::to_string(i + 1) +
+                 " the other points lie on a lower-dimensional plane (the fold's trend "
+                 "design loses rank)",
              "use the fixed-trend variant, or add samples off that plane");
   const Eigen::MatrixXd r = s.trend->residuals(values);
   Eigen::MatrixXd e = s.apply(drift, r);
   if (variant == LooVariant::two_step_refit)
-    for (Eigen::Index i = 0; i < n; ++i)
-      e.row(i) += (s.bhat[i] / (1 - s.leverage[i])) * r.row(i);
+    for (Eigen::Index i = 0; i < n; ++i) e.row(i) += (s.bhat[i] / (1 - s.leverage[i])) * r.row(i);
   for (Eigen::Index i = 0; i < n; ++i) e.row(i) /= s.bdiag[drift][i];
   return e;
 }

@@ -219,12 +219,11 @@ void KrigingSystem::solve_batch(const Eigen::Ref<const Eigen::MatrixXd>& queries
   const Eigen::Index n = size(), q = queries.rows();
   if (queries.cols() != dim() || solution.rows() != n + p_ || solution.cols() != q ||
       variance_out.size() != q)
-    fail("kriging batch", "wrong sizes: queries " + std::to_string(q) + "x" +
-                              std::to_string(queries.cols()) + ", solution " +
-                              std::to_string(solution.rows()) + "x" +
-                              std::to_string(solution.cols()) + ", variance " +
-                              std::to_string(variance_out.size()) +
-                              " (expected Q x D, (N + P) x Q, Q)");
+    fail("kriging batch",
+         "wrong sizes: queries " + std::to_string(q) + "x" + std::to_string(queries.cols()) +
+             ", solution " + std::to_string(solution.rows()) + "x" +
+             std::to_string(solution.cols()) + ", variance " + std::to_string(variance_out.size()) +
+             " (expected Q x D, (N + P) x Q, Q)");
   Eigen::MatrixXd rhs(n + p_, q);
   Eigen::VectorXd g(n), x(dim());
   for (Eigen::Index k = 0; k < q; ++k) {
@@ -237,10 +236,9 @@ void KrigingSystem::solve_batch(const Eigen::Ref<const Eigen::MatrixXd>& queries
   solution = lu_.solve(rhs);
   solution.bottomRows(p_) *= scale_;
   // b . gamma* + multipliers . f = scale (b . gamma* / scale) + multipliers . f.
-  variance_out =
-      (scale_ * solution.topRows(n).cwiseProduct(rhs.topRows(n)).colwise().sum() +
-       solution.bottomRows(p_).cwiseProduct(rhs.bottomRows(p_)).colwise().sum())
-          .transpose();
+  variance_out = (scale_ * solution.topRows(n).cwiseProduct(rhs.topRows(n)).colwise().sum() +
+                  solution.bottomRows(p_).cwiseProduct(rhs.bottomRows(p_)).colwise().sum())
+                     .transpose();
 }
 
 void KrigingSystem::variance_batch(const Eigen::Ref<const Eigen::MatrixXd>& queries,

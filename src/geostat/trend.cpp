@@ -45,8 +45,7 @@ void TrendDesign::to_original_units(Eigen::Ref<Eigen::MatrixXd> coefficients) co
   // m(c) = b_0 + sum_a b_a (c_a - centre_a) / spread_a = l_0 + l . c.
   const Eigen::Index d = dim();
   for (Eigen::Index a = 0; a < d; ++a) coefficients.row(a + 1) /= spread_[a];
-  for (Eigen::Index a = 0; a < d; ++a)
-    coefficients.row(0) -= centre_[a] * coefficients.row(a + 1);
+  for (Eigen::Index a = 0; a < d; ++a) coefficients.row(0) -= centre_[a] * coefficients.row(a + 1);
 }
 
 Eigen::MatrixXd TrendDesign::orthonormal_basis() const {

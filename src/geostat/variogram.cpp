@@ -111,7 +111,7 @@ void PairBinning::compute(const Eigen::Ref<const Eigen::VectorXd>& residuals,
   int k2 = 0;
   if (rmax > 0) {
     std::frexp(rmax, &k2);
-    k2 = k2 / 2 * 2;  // even: sqrt of the scale is a power of 2 too
+    k2 = k2 / 2 * 2;                  // even: sqrt of the scale is a power of 2 too
     if (k2 > -64 && k2 < 64) k2 = 0;  // ordinary magnitudes: no scaling at all
   }
   const double f = std::ldexp(1.0, -k2);

@@ -40,8 +40,8 @@ Eigen::MatrixXd grid(int k, double scale = 1, double offset = 0) {
 // The trend of m(c) = 3 + 2 c1 - 5 c2 plus a small non-planar part, fitted from points p and
 // compared with the fit of the same values at the unshifted, unit-scale points.
 void expect_same_fit_as_unit_square(const Eigen::MatrixXd& p, const Eigen::MatrixXd& unit) {
-  const Eigen::VectorXd z = 3 + 2 * unit.col(0).array() - 5 * unit.col(1).array() +
-                            0.1 * (4 * unit.col(0).array()).sin();
+  const Eigen::VectorXd z =
+      3 + 2 * unit.col(0).array() - 5 * unit.col(1).array() + 0.1 * (4 * unit.col(0).array()).sin();
   const gg::TrendDesign design(p);
   const gg::TrendDesign reference(unit);
   const Eigen::MatrixXd r = design.residuals(z), r_ref = reference.residuals(z);

@@ -96,8 +96,8 @@ Case random_case(const std::string& name, Eigen::Index n, Eigen::Index d,
   for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index a = 0; a < d; ++a) c.points(i, a) = offset + u(rng);
     const auto x = c.points.row(i).array() - offset;
-    c.values[i] = 2 + 0.7 * x(0) - 0.3 * x(d - 1) + std::sin(4 * x(0)) * std::cos(3 * x(d - 1)) +
-                  noise(rng);
+    c.values[i] =
+        2 + 0.7 * x(0) - 0.3 * x(d - 1) + std::sin(4 * x(0)) * std::cos(3 * x(d - 1)) + noise(rng);
   }
   return c;
 }
@@ -112,14 +112,15 @@ std::vector<Case> cases() {
       // Large enough for the blocked triangular inverse to recurse.
       random_case("stable1_2d_n100", 100, 2, gg::VariogramModel::from_p(1, 0.005, 0.1, 0.3)),
       // A linear model has no sill: the LU form rather than the Cholesky one.
-      random_case("linear_2d", 30, 2, [] {
-        gg::VariogramModel m;
-        m.type = gg::ModelType::linear;
-        m.theta0 = 0.01;
-        m.theta1 = 0.5;
-        m.theta2 = 1.4;
-        return m;
-      }()),
+      random_case("linear_2d", 30, 2,
+                  [] {
+                    gg::VariogramModel m;
+                    m.type = gg::ModelType::linear;
+                    m.theta0 = 0.01;
+                    m.theta1 = 0.5;
+                    m.theta2 = 1.4;
+                    return m;
+                  }()),
       // Points far from the origin: the trend is fitted in a centred basis.
       random_case("shifted_2d", 30, 2, gg::VariogramModel::from_p(1.5, 0.002, 0.1, 0.4), 1e4),
   };
@@ -200,7 +201,8 @@ TEST(GeostatLoo, ARankLosingFoldIsRefusedWhereTheBruteForceWouldBe) {
     gg::leave_one_out(p, z, model, gg::LooVariant::two_step_refit);
     ADD_FAILURE() << "no error";
   } catch (const gmi::Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("without sample 9 the other points lie on a lower-dimensional"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("without sample 9 the other points lie on a lower-dimensional"));
   }
   EXPECT_THROW(brute_force(p, z, model, gg::LooVariant::two_step_refit), gmi::Error);
   // The fixed-trend variant keeps the full-data trend and is defined.

@@ -6,17 +6,18 @@
 // matrix K = [[Gamma, F], [F^T, 0]] of all N samples, the fold without sample i predicts
 // z_i - (B [z; 0])_i / B_ii with the kriging variance -1 / B_ii, because K without row and column i
 // is the fold's system and its right-hand side at c_i is column i of K. The two-step variant with
-// the trend refitted per fold adds the fold's trend change, a rank-one down-date of the least-squares
-// fit (beta_-i = beta - (X^T X)^-1 x_i r_i / (1 - h_ii)), which gives (ordinary B, hat H = X X^+)
+// the trend refitted per fold adds the fold's trend change, a rank-one down-date of the
+// least-squares fit (beta_-i = beta - (X^T X)^-1 x_i r_i / (1 - h_ii)), which gives (ordinary B,
+// hat H = X X^+)
 //   error_i = ((B r)_i + (B H)_ii r_i / (1 - h_ii)) / B_ii,   r the full-data trend residuals.
 // Each is exact: the results equal the fold-by-fold ones to rounding.
 //
 // B's variogram block is the same for any bordering F of the same column space, and for a model
 // with a sill it equals minus that of the covariance form [[-M, F], [F^T, 0]], M = 1 1^T - Gamma /
 // sill (positive definite), so the work is one Cholesky factorization of M and the inverse of its
-// triangular factor: about (2/3) N^3 flops for all three variants together (N = 2000: about a second
-// on one core). Models without a sill, or an M that is not numerically positive definite, use an LU
-// factorization of K itself (about 3 N^3 flops per drift).
+// triangular factor: about (2/3) N^3 flops for all three variants together (N = 2000: about a
+// second on one core). Models without a sill, or an M that is not numerically positive definite,
+// use an LU factorization of K itself (about 3 N^3 flops per drift).
 
 #include <Eigen/Core>
 #include <memory>

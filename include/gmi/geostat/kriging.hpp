@@ -135,7 +135,8 @@ class KrigingSystem {
   // and one LU solve with Q right-hand sides (a matrix product) for the whole batch; the caller
   // splits a large batch into blocks to bound the (N + P) x Q buffer.
   void solve_batch(const Eigen::Ref<const Eigen::MatrixXd>& queries,
-                   Eigen::Ref<Eigen::MatrixXd> solution, Eigen::Ref<Eigen::VectorXd> variance) const;
+                   Eigen::Ref<Eigen::MatrixXd> solution,
+                   Eigen::Ref<Eigen::VectorXd> variance) const;
   // Batch variances and reliabilities: queries Q x D, variance and reliability Q entries.
   void variance_batch(const Eigen::Ref<const Eigen::MatrixXd>& queries,
                       Eigen::Ref<Eigen::VectorXd> variance,

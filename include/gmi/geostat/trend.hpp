@@ -2,9 +2,9 @@
 // Linear trend (METHOD.md 5, [3.3]): the hyperplane m(c) = l_0 + l . c fitted by least squares.
 // The design matrix X = [1 C] depends only on the points, so it is factored once and reused for any
 // number of value channels (and, in the interpolator, for every frame). The factored matrix is the
-// centred and scaled design [1 (C - centre) / spread] (same column space, same least-squares fit), so
-// that points far from the origin (a unit square shifted by 1e8), nearly equal controls (1e15 + i)
-// or tiny or huge units (1e-308, 1e308) are not mistaken for a rank-deficient design.
+// centred and scaled design [1 (C - centre) / spread] (same column space, same least-squares fit),
+// so that points far from the origin (a unit square shifted by 1e8), nearly equal controls (1e15 +
+// i) or tiny or huge units (1e-308, 1e308) are not mistaken for a rank-deficient design.
 
 #include <Eigen/Core>
 #include <Eigen/QR>
@@ -45,9 +45,9 @@ class TrendDesign {
   // Coefficients of the centred basis ((D + 1) x M, in place) -> of [1 C].
   void to_original_units(Eigen::Ref<Eigen::MatrixXd> coefficients) const;
 
-  Eigen::MatrixXd design_;            // [1 C]
-  Eigen::RowVectorXd centre_, spread_;  // per coordinate: mid-range and half-range
-  Eigen::MatrixXd centred_;           // [1 (C - centre) / spread], N x (D + 1)
+  Eigen::MatrixXd design_;                          // [1 C]
+  Eigen::RowVectorXd centre_, spread_;              // per coordinate: mid-range and half-range
+  Eigen::MatrixXd centred_;                         // [1 (C - centre) / spread], N x (D + 1)
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_;  // of centred_
 };
 

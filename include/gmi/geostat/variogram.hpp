@@ -55,8 +55,8 @@ class PairBinning {
 
   // residuals: N entries (one scalar per point), finite. The pair differences are formed in a unit
   // scaled by a power of 4 (exact), so residuals up to 1e308 neither overflow nor change the result
-  // by a bit; throws gmi::Error when a semivariance itself (about the residuals squared) exceeds the
-  // double range (residuals beyond about 1e154).
+  // by a bit; throws gmi::Error when a semivariance itself (about the residuals squared) exceeds
+  // the double range (residuals beyond about 1e154).
   EmpiricalVariogram compute(const Eigen::Ref<const Eigen::VectorXd>& residuals) const;
   // Same, reusing out's storage (no allocation once out has N_I bins).
   void compute(const Eigen::Ref<const Eigen::VectorXd>& residuals, EmpiricalVariogram& out) const;
