@@ -1,0 +1,104 @@
+// Foot locking of synthesized motions (align/foot_lock.hpp) on a real Bandai walk: during every
+// contact run the foot stands still on the floor, nothing above the hips moves, the feet keep
+// their global orientation, and a foot that was already planted stays where it was.
+
+#include <gtest/gtest.h>
+
+#include "align_test_util.hpp"
+#include "gmi/align/contacts.hpp"
+#include "gmi/align/foot_lock.hpp"
+
+namespace gmi {
+namespace {
+
+// Horizontal travel of joint j over frames [a, b) (file units).
+double travel(const Eigen::MatrixXd& P, int j, int a, int b, const Vec3& up) {
+  double sum = 0;
+  for (int f = a + 1; f < b; ++f) {
+    Vec3 d = (P.block<1, 3>(f, 3 * j) - P.block<1, 3>(f - 1, 3 * j)).transpose();
+    sum += (d - d.dot(up) * up).norm();
+  }
+  return sum;
+}
+
+// A slid version of a captured walk: every frame's lower legs turned a little more each frame, so
+// that planted feet drift (what blending rotations does to them).
+Motion with_drift(const Motion& m, int knee, double radians_per_frame) {
+  Motion out = m;
+  for (int f = 0; f < m.frames; ++f) {
+    Quat& q = out.rotations[static_cast<std::size_t>(f) * m.skeleton->size() + knee];
+    q = (q * Quat(Eigen::AngleAxisd(radians_per_frame * std::sin(0.37 * f), Vec3::UnitX())))
+            .normalized();
+  }
+  return out;
+}
+
+TEST(FootLock, ContactsStandStillAndTheUpperBodyDoesNotMove) {
+  const Motion& walk = test::bandai("dataset-2_walk_normal_001.bvh");
+  const Skeleton& sk = *walk.skeleton;
+  const Vec3 up = up_vector(sk.up());
+  const int left = align::resolve_foot(sk, "left"), right = align::resolve_foot(sk, "right");
+  Motion slid = with_drift(walk, sk.parent(left), 0.05);
+  slid = with_drift(slid, sk.parent(right), -0.04);
+  const Eigen::MatrixXd before = joint_positions(slid);
+  Motion locked = slid;
+  align::FootLockSettings settings;
+  const int runs = align::lock_feet(locked, {left, right}, settings);
+  EXPECT_GE(runs, 4);
+  const Eigen::MatrixXd after = joint_positions(locked);
+  double slid_travel = 0, locked_travel = 0;
+  int frames = 0;
+  for (int foot : {left, right}) {
+    for (const auto& r : align::detect_contacts(slid, foot, settings.contacts)) {
+      slid_travel += travel(before, foot, r.start, r.end, up);
+      locked_travel += travel(after, foot, r.start, r.end, up);
+      frames += r.length();
+    }
+  }
+  ASSERT_GT(frames, 20);
+  EXPECT_GT(slid_travel, 5.0);  // the drift made the feet slide
+  EXPECT_LT(locked_travel, 1e-6 * frames + 1e-3);
+  // Joints that are not in a leg below the hips keep their positions; the feet keep their global
+  // orientation.
+  std::vector<bool> leg(sk.size(), false);
+  for (int foot : {left, right})
+    for (int j = 0; j < sk.size(); ++j)
+      for (int a = j; a >= 0; a = sk.parent(a))
+        if (a == sk.parent(sk.parent(foot)) && j != a) leg[j] = true;
+  std::vector<Vec3> gp(sk.size()), gp2(sk.size());
+  std::vector<Quat> gr(sk.size()), gr2(sk.size());
+  for (int f = 0; f < walk.frames; ++f) {
+    const std::size_t o = static_cast<std::size_t>(f) * sk.size();
+    forward_kinematics(sk, &slid.translations[o], &slid.rotations[o], gp.data(), gr.data());
+    forward_kinematics(sk, &locked.translations[o], &locked.rotations[o], gp2.data(), gr2.data());
+    for (int j = 0; j < sk.size(); ++j)
+      if (!leg[j]) ASSERT_LT((gp[j] - gp2[j]).norm(), 1e-9) << sk.joint(j).name << " frame " << f;
+    for (int foot : {left, right}) EXPECT_LT(gr[foot].angularDistance(gr2[foot]), 1e-9);
+  }
+}
+
+TEST(FootLock, ACapturedWalkIsBarelyChanged) {
+  // The capture's own feet roll about 2 cm per contact; locking holds them at the run's mean floor
+  // position, so no joint moves by more than that.
+  const Motion& walk = test::bandai("dataset-2_walk_normal_004.bvh");
+  const Skeleton& sk = *walk.skeleton;
+  Motion locked = walk;
+  align::lock_feet(locked, {align::resolve_foot(sk, "left"), align::resolve_foot(sk, "right")});
+  const Eigen::MatrixXd a = joint_positions(walk), b = joint_positions(locked);
+  double worst = 0;
+  for (int f = 0; f < walk.frames; ++f)
+    for (int j = 0; j < sk.size(); ++j)
+      worst = std::max(worst, (a.block<1, 3>(f, 3 * j) - b.block<1, 3>(f, 3 * j)).norm());
+  EXPECT_LT(worst, 6.0);
+  EXPECT_GT(worst, 0.0);
+}
+
+TEST(FootLock, AFootWithoutAHipIsSkipped) {
+  const Motion& walk = test::bandai("dataset-2_walk_normal_001.bvh");
+  Motion m = walk;
+  EXPECT_EQ(align::lock_feet(m, {0}), 0);  // the root has no parent
+  EXPECT_EQ(joint_positions(m), joint_positions(walk));
+}
+
+}  // namespace
+}  // namespace gmi

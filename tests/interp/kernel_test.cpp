@@ -1,0 +1,133 @@
+// The per-pose kernel (pose_kernel.hpp) and the reliability it gives (docs/method.md): the shape
+// fit recovers an analytic variogram, the kernel has no jump at a sample, and rho is 1 at a sample
+// and falls monotonically along a ray leaving it.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "gmi/eval/reach_generator.hpp"
+#include "gmi/interp/builder.hpp"
+#include "gmi/interp/pose_kernel.hpp"
+#include "gmi/interp/synthesizer.hpp"
+#include "test_paths.hpp"
+
+namespace {
+
+// The demo's family (16 scattered reaching clips, seed 1), prepared once per process, and a
+// per-pose model with the default (pairwise) kernel and p fixed to 1.
+struct Fixture {
+  gmi::SampleSet samples;
+  std::shared_ptr<const gmi::Model> model;
+};
+
+const Fixture& fixture() {
+  static const Fixture f = [] {
+    Fixture x;
+    const std::filesystem::path dir = gmi::test::scratch("kernel_family");
+    std::filesystem::remove_all(dir);
+    gmi::eval::ReachSettings rs;
+    auto fam = gmi::eval::write_reach_family(dir, rs);
+    gmi::SilentProgress quiet;
+    gmi::Manifest manifest = gmi::load_manifest(fam.manifest);
+    x.samples = gmi::prepare_samples(manifest, quiet);
+    gmi::BuildSettings bs = gmi::BuildSettings::from(manifest);
+    bs.variogram.p = 1.0;
+    x.model = gmi::build_model(x.samples, bs, quiet);
+    return x;
+  }();
+  return f;
+}
+
+TEST(PoseKernel, ShapeFitRecoversAnAnalyticVariogram) {
+  for (double p : {0.0, 0.5, 1.0, 1.5, 2.0}) {
+    const auto truth = gmi::geostat::VariogramModel::from_p(p, 0, 3.0, 0.8);
+    Eigen::VectorXd h(10), g(10), n = Eigen::VectorXd::Constant(10, 7.0);
+    for (int u = 0; u < 10; ++u) {
+      h[u] = 0.1 * (u + 0.5);
+      g[u] = truth(h[u]);
+    }
+    const auto fit = gmi::fit_shape(h, g, n, p, 0.01, 2.0, false);
+    EXPECT_NEAR(fit.theta0, 0, 1e-12) << "p = " << p;
+    EXPECT_NEAR(fit.theta1, 3.0, 3e-3) << "p = " << p;
+    EXPECT_NEAR(fit.theta2, 0.8, 1e-3) << "p = " << p;
+    // With a nugget allowed, a pure nugget-plus-sill curve gives its nugget back.
+    const auto with_nugget = gmi::geostat::VariogramModel::from_p(p, 0.5, 2.5, 0.8);
+    for (int u = 0; u < 10; ++u) g[u] = with_nugget(h[u]);
+    const auto fit2 = gmi::fit_shape(h, g, n, p, 0.01, 2.0, true);
+    EXPECT_NEAR(fit2.theta0, 0.5, 5e-3) << "p = " << p;
+    EXPECT_NEAR(fit2.theta2, 0.8, 5e-3) << "p = " << p;
+  }
+}
+
+TEST(PoseKernel, KernelsAreNuggetFreeAndChangeSmoothlyOverTime) {
+  const gmi::Model& m = *fixture().model;
+  double worst_step = 0;
+  for (int t = 0; t < m.frames(); ++t) {
+    const auto& v = m.frame(t).reliability_variogram;
+    EXPECT_EQ(v.theta0, 0) << "frame " << t;
+    EXPECT_NEAR(v.sill(), 1, 1e-12) << "frame " << t;
+    if (t > 0)
+      worst_step = std::max(
+          worst_step, std::abs(std::log(v.theta2 / m.frame(t - 1).reliability_variogram.theta2)));
+  }
+  // Pooled over +-4 frames, the range changes by less than 30% from one frame to the next.
+  EXPECT_LT(worst_step, std::log(1.3));
+}
+
+TEST(Reliability, OneAtASampleAndNoJumpWithinAHair) {
+  const auto& f = fixture();
+  gmi::Synthesizer syn(f.model);
+  Eigen::VectorXd q(f.model->channels()), q_hair(f.model->channels());
+  for (int i = 0; i < f.model->samples(); ++i) {
+    const Eigen::VectorXd c = f.model->controls().row(i).transpose();
+    syn.set_control(c);
+    EXPECT_EQ(syn.reliability(), 1.0);
+    const int t = f.model->frames() - 1;
+    syn.pose_vector(t, q);
+    // The control vector as a user would type it: rounded to 6 decimals (at most 5e-7 away).
+    Eigen::VectorXd hair = c;
+    for (int d = 0; d < hair.size(); ++d) hair[d] = std::round(hair[d] * 1e6) / 1e6 + 4e-7;
+    syn.set_control(hair);
+    EXPECT_GT(syn.reliability(), 0.999) << f.model->sample_names()[i];
+    syn.pose_vector(t, q_hair);
+    EXPECT_LT((q - q_hair).cwiseAbs().maxCoeff(), 1e-4) << f.model->sample_names()[i];
+  }
+}
+
+TEST(Reliability, FallsMonotonicallyAlongARayLeavingASample) {
+  const auto& f = fixture();
+  const gmi::Model& m = *f.model;
+  gmi::Synthesizer syn(f.model);
+  const Eigen::RowVectorXd centroid = m.controls().colwise().mean();
+  int rays = 0;
+  for (int i = 0; i < m.samples(); ++i) {
+    // Outward from the centroid of the samples, up to half the way to the nearest other sample.
+    const Eigen::RowVectorXd ci = m.controls().row(i);
+    Eigen::RowVectorXd dir = (ci - centroid).array() / m.scales().transpose().array();
+    if (dir.norm() < 1e-9) continue;
+    dir.normalize();
+    double nearest = INFINITY;
+    for (int j = 0; j < m.samples(); ++j)
+      if (j != i)
+        nearest = std::min(
+            nearest,
+            ((m.controls().row(j) - ci).array() / m.scales().transpose().array()).matrix().norm());
+    double previous = 1.0;
+    for (int k = 1; k <= 20; ++k) {
+      const double h = 0.5 * nearest * k / 20;
+      const Eigen::VectorXd c =
+          (ci.array() + h * dir.array() * m.scales().transpose().array()).transpose();
+      syn.set_control(c);
+      const double rho = syn.reliability();
+      EXPECT_LT(rho, previous) << m.sample_names()[i] << " step " << k;
+      previous = rho;
+    }
+    EXPECT_LT(previous, 0.999);
+    ++rays;
+  }
+  EXPECT_GE(rays, 10);
+}
+
+}  // namespace
