@@ -12,6 +12,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
@@ -19,17 +20,6 @@ namespace gmi::cli {
 namespace {
 
 using json = nlohmann::ordered_json;
-
-// The joint whose global position describes where the body goes: the first joint, in file order,
-// whose global position changes over the motion (Bandai files keep a static ROOT and move Hips);
-// the ROOT when nothing moves.
-int travelling_joint(const Eigen::MatrixXd& positions, int joints) {
-  for (int j = 0; j < joints; ++j) {
-    const auto col = positions.middleCols(3 * j, 3);
-    if (col.rows() > 0 && (col.rowwise() - col.row(0)).cwiseAbs().maxCoeff() > 1e-9) return j;
-  }
-  return 0;
-}
 
 struct Summary {
   Eigen::Vector3d box_min{0, 0, 0}, box_max{0, 0, 0};
@@ -50,7 +40,7 @@ Summary summarize(const Motion& m) {
       s.box_min[k] = std::min(s.box_min[k], p.col(3 * j + k).minCoeff());
       s.box_max[k] = std::max(s.box_max[k], p.col(3 * j + k).maxCoeff());
     }
-  s.travel_joint = travelling_joint(p, n);
+  s.travel_joint = align::body_root(m);  // the joint whose position is where the body goes
   const Vec3 up = up_vector(m.skeleton->up());
   for (int f = 1; f < m.frames; ++f) {
     Vec3 d = (p.block<1, 3>(f, 3 * s.travel_joint) - p.block<1, 3>(f - 1, 3 * s.travel_joint))

@@ -20,6 +20,7 @@ void register_demo(CLI::App& app) {
       "reliability regions (the paper's Table 1). With --walk, run leave-one-out on the 26 real\n"
       "Bandai walking clips instead (joint error, displacement error, foot sliding).\n\n"
       "Examples:\n  gmi demo\n  gmi demo --out /tmp/demo --evaluations 2000\n"
+      "  gmi demo --out /tmp/demo-sph --p sph\n"
       "  gmi demo --walk --data ../shared/data/mocap/bandai-namco-research-motiondataset");
   auto out = std::make_shared<std::string>();
   auto samples = std::make_shared<int>(16);
@@ -29,11 +30,10 @@ void register_demo(CLI::App& app) {
   auto data =
       std::make_shared<std::string>("../shared/data/mocap/bandai-namco-research-motiondataset");
   auto quiet = std::make_shared<bool>(false);
-  auto p = std::make_shared<double>(-1);
-  cmd->add_option("--p", *p,
-                  "variogram exponent for the reaching models: 0 (spherical) .. 2; "
-                  "default: chosen by leave-one-out")
-      ->check(CLI::Range(0.0, 2.0));
+  auto p = std::make_shared<std::string>("auto");
+  cmd->add_option("--p", *p, std::string("reaching models' ") + kShapeChoiceHelp)
+      ->capture_default_str()
+      ->check(shape_choice_check());
   cmd->add_option("-o,--out", *out, "output folder (default out/demo, out/demo-walk with --walk)");
   cmd->add_option("--samples", *samples, "reaching clips to generate")
       ->capture_default_str()
@@ -64,7 +64,7 @@ void register_demo(CLI::App& app) {
     s.samples = *samples;
     s.seed = *seed;
     s.evaluations = *evaluations;
-    if (*p >= 0) s.p = *p;
+    s.p = geostat::ShapeChoice::parse(*p, "--p");
     auto r = eval::run_reach_demo(s, progress);
     std::printf("\n%s\n", r.table.c_str());
     std::printf(

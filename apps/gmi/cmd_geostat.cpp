@@ -80,73 +80,67 @@ void add_common(CLI::App* cmd, Common& c) {
 
 // How the model is chosen: given theta, a fixed exponent, or leave-one-out over candidates.
 struct ModelChoice {
-  std::string model;  // "", "sph", "stable"
-  double p = -1;      // < 0: not given
-  bool auto_p = false;
-  std::string candidates = "0,0.5,1,1.5,2";
+  std::string p = "auto";  // gg::ShapeChoice::parse: auto | sph | a stable exponent in (0, 2]
+  std::string candidates = "sph,0.5,1,1.5,2";
   std::string theta;  // "a,b,c" or empty
 };
 
 void add_model_options(CLI::App* cmd, ModelChoice& m, bool with_theta) {
-  cmd->add_option("--model", m.model, "Model family: sph (spherical) or stable")
-      ->check(CLI::IsMember({"sph", "stable"}));
   cmd->add_option("--p", m.p,
-                  "Exponent: 0 spherical, 0 < p <= 2 stable (default with --model "
-                  "stable: 1.5)")
-      ->check(CLI::Range(0.0, 2.0));
-  cmd->add_flag("--auto-p", m.auto_p,
-                "Choose p by leave-one-out cross-validation (two-step, trend refitted per fold); "
-                "the default when neither --model nor --p is given");
-  cmd->add_option("--candidates", m.candidates, "Exponents tried by --auto-p")
-      ->default_val("0,0.5,1,1.5,2");
+                  std::string(kShapeChoiceHelp) +
+                      "; auto chooses by leave-one-out cross-validation (two-step, trend "
+                      "refitted per fold)")
+      ->capture_default_str()
+      ->check(shape_choice_check());
+  cmd->add_option("--candidates", m.candidates, "Exponents tried by --p auto (sph or (0, 2])")
+      ->capture_default_str();
   if (with_theta)
     cmd->add_option(
         "--theta", m.theta,
         "Use these theta0,theta1,theta2 (nugget, partial sill, range) instead of fitting; "
-        "needs --model or --p");
+        "needs a fixed --p");
 }
 
 struct Chosen {
   gg::FitResult fit;
   bool fitted = true;
-  std::unique_ptr<gg::PSelection> selection;  // when --auto-p ran
+  std::unique_ptr<gg::PSelection> selection;  // when --p auto ran
 };
 
-double exponent_of(const ModelChoice& m) {
-  if (m.model == "sph") {
-    if (m.p > 0) fail("--p", "--model sph takes no exponent (it is p = 0)");
-    return 0;
+// "sph,0.5,1" -> shapes, each read by gg::VariogramShape::parse.
+std::vector<gg::VariogramShape> parse_shapes(const std::string& text, const std::string& option) {
+  std::vector<gg::VariogramShape> out;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    std::size_t end = text.find(',', pos);
+    if (end == std::string::npos) end = text.size();
+    out.push_back(gg::VariogramShape::parse(text.substr(pos, end - pos), option));
+    pos = end + 1;
   }
-  if (m.model == "stable") {
-    if (m.p == 0) fail("--p", "the stable model needs 0 < p <= 2", "use --model sph for p = 0");
-    return m.p < 0 ? 1.5 : m.p;
-  }
-  return m.p;
+  return out;
 }
 
 Chosen choose(const gg::PointData& data, const gg::EmpiricalVariogram& v, const ModelChoice& m,
               const Common& c) {
   Chosen out;
-  const bool fixed = !m.model.empty() || m.p >= 0;
-  if (m.auto_p && fixed) fail("--auto-p", "cannot be combined with --model or --p");
+  const gg::ShapeChoice choice = gg::ShapeChoice::parse(m.p, "--p");
   if (!m.theta.empty()) {
-    if (!fixed)
-      fail("--theta", "needs the model family", "add --model sph or --model stable --p 1.5");
+    if (choice.is_auto()) fail("--theta", "needs a fixed exponent", "add --p sph or --p 1.5");
     const auto t = parse_list(m.theta, "--theta");
     if (t.size() != 3)
       fail("--theta", "expected 3 numbers theta0,theta1,theta2, got " + std::to_string(t.size()));
-    out.fit.model = gg::VariogramModel::from_p(exponent_of(m), t[0], t[1], t[2]);
+    out.fit.model = gg::VariogramModel::from(*choice.fixed, t[0], t[1], t[2]);
     out.fit.model.validate();
     out.fit.objective = gg::cressie_objective(v, out.fit.model);
     out.fitted = false;
     return out;
   }
-  if (fixed) {
-    out.fit = gg::fit_variogram(v, exponent_of(m));
+  if (choice.fixed) {
+    out.fit = gg::fit_variogram(v, *choice.fixed);
     return out;
   }
   gg::PSelectionSettings s;
-  s.candidates = parse_list(m.candidates, "--candidates");
+  s.candidates = parse_shapes(m.candidates, "--candidates");
   s.variogram = c.variogram();
   out.selection = std::make_unique<gg::PSelection>(gg::select_p(data.points, data.values, s));
   out.fit = out.selection->best_fit();
@@ -404,9 +398,10 @@ void register_geostat(CLI::App& app) {
 
   auto* fit = geo->add_subcommand("fit",
                                   "Fit a variogram model by Cressie's weighted criterion; with "
-                                  "--auto-p choose p by leave-one-out.\n"
-                                  "Example: gmi geostat fit points.csv --model stable --p 1.5\n"
-                                  "         gmi geostat fit points.csv --auto-p --json");
+                                  "--p auto (the default) choose p by leave-one-out.\n"
+                                  "Example: gmi geostat fit points.csv --p 1.5\n"
+                                  "         gmi geostat fit points.csv --p sph\n"
+                                  "         gmi geostat fit points.csv --p auto --json");
   add_common(fit, st->common);
   add_model_options(fit, st->model, false);
   fit->callback([st] { run_fit(st->common, st->model); });
@@ -414,7 +409,7 @@ void register_geostat(CLI::App& app) {
   auto* krige = geo->add_subcommand(
       "krige",
       "Predict at query points: prediction, kriging variance, reliability (and weights).\n"
-      "Example: gmi geostat krige points.csv --query q.csv --model sph --theta 0,0.08,1.2 "
+      "Example: gmi geostat krige points.csv --query q.csv --p sph --theta 0,0.08,1.2 "
       "--weights");
   add_common(krige, st->common);
   add_model_options(krige, st->model, true);
@@ -431,7 +426,7 @@ void register_geostat(CLI::App& app) {
       "cv",
       "Leave-one-out cross-validation with theta fixed: two-step (trend refitted or fixed) and "
       "universal.\n"
-      "Example: gmi geostat cv points.csv --model stable --p 2 --variant refit");
+      "Example: gmi geostat cv points.csv --p 2 --variant refit");
   add_common(cv, st->common);
   add_model_options(cv, st->model, true);
   cv->add_option("--variant", st->variant, "refit, fixed, uk or all")

@@ -40,6 +40,19 @@ Eigen::VectorXd parse_vector(const std::string& text, const std::string& what) {
   return Eigen::Map<Eigen::VectorXd>(v.data(), v.size());
 }
 
+CLI::Validator shape_choice_check() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          geostat::ShapeChoice::parse(text, "--p");
+        } catch (const Error& e) {
+          return e.what();
+        }
+        return {};
+      },
+      "auto|sph|P", "variogram exponent");
+}
+
 namespace {
 
 using json = nlohmann::ordered_json;
@@ -53,7 +66,9 @@ std::string axes_text(const Model& m) {
   return s;
 }
 
-// Loads a model and checks a control vector against it (size, bounds). Returns the excess.
+// Checks a control vector against the model: size and finiteness (gmi::Error), then the samples'
+// bounds. Outside them by more than `margin` (a fraction of an axis's range) is an error unless
+// allow_extrapolation, which turns it into a warning on stderr.
 void check_at(const Model& m, const Eigen::VectorXd& c, bool allow_extrapolation, double margin) {
   const double excess = m.check_control(c);
   if (excess > margin) {
@@ -72,8 +87,9 @@ void register_build(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "build",
       "Build a model from a manifest: align the clips, fit the kriging systems of every frame.\n\n"
-      "Example:\n  gmi build examples/reach/reach.toml -o reach.gmi\n"
-      "  gmi build walk.toml -o walk-rbf.gmi --mode rbf");
+      "Examples:\n  gmi generate reach -o fam && gmi build fam/reach.toml -o reach.gmi\n"
+      "  gmi build fam/reach.toml -o reach-rbf.gmi --mode rbf\n"
+      "  gmi build fam/reach.toml -o reach-sph.gmi --p sph");
   auto manifest = std::make_shared<std::string>();
   auto output = std::make_shared<std::string>();
   auto mode = std::make_shared<std::string>();
@@ -85,31 +101,24 @@ void register_build(CLI::App& app) {
   cmd->add_option("-o,--output", *output, "model file to write (written atomically)")->required();
   cmd->add_option("--mode", *mode, "override the manifest's mode: per-pose, per-element, rbf")
       ->check(CLI::IsMember({"per-pose", "per-element", "rbf"}));
-  cmd->add_option("--p", *p, "override the variogram exponent: auto, or 0 (spherical) .. 2");
+  cmd->add_option("--p", *p, std::string("override the manifest's ") + kShapeChoiceHelp)
+      ->check(shape_choice_check());
   cmd->add_flag("-q,--quiet", *quiet, "no progress output");
   cmd->callback([=] {
     TerminalProgress progress(*quiet);
     Manifest m = load_manifest(*manifest);
     BuildSettings settings = BuildSettings::from(m);
     if (!mode->empty()) settings.mode = *parse_mode(*mode);
-    if (!p->empty()) {
-      if (*p == "auto") {
-        settings.variogram.p.reset();
-      } else {
-        double v = parse_vector(*p, "--p")[0];
-        if (!(v >= 0 && v <= 2)) fail("--p", "must be auto or a number in [0, 2]");
-        settings.variogram.p = v;
-      }
-    }
+    if (!p->empty()) settings.variogram.p = geostat::ShapeChoice::parse(*p, "--p");
     SampleSet samples = prepare_samples(m, progress);
     BuildReport report;
     auto model = build_model(samples, settings, progress, &report);
     model->save(*output);
     if (!*quiet)
       std::printf(
-          "wrote %s: %d samples, %d frames, %d channels, mode %s, p = %g (%.1f ms per frame)\n",
+          "wrote %s: %d samples, %d frames, %d channels, mode %s, p = %s (%.1f ms per frame)\n",
           output->c_str(), model->samples(), model->frames(), model->channels(),
-          std::string(to_string(model->mode())).c_str(), model->p(),
+          std::string(to_string(model->mode())).c_str(), model->shape().name().c_str(),
           1000 * report.seconds / std::max(1, model->frames()));
   });
 }
@@ -214,7 +223,7 @@ void register_model_info(CLI::App& app) {
       json j;
       j["name"] = m->name();
       j["mode"] = std::string(to_string(m->mode()));
-      j["p"] = m->p();
+      j["p"] = m->shape().name();
       j["samples"] = m->samples();
       j["frames"] = T;
       j["channels"] = m->channels();
@@ -246,10 +255,10 @@ void register_model_info(CLI::App& app) {
       return;
     }
     std::printf(
-        "model '%s': mode %s, p = %g, %d samples, %d aligned frames (%.3g s at %g fps), "
+        "model '%s': mode %s, p = %s, %d samples, %d aligned frames (%.3g s at %g fps), "
         "%d channels\n",
-        m->name().c_str(), std::string(to_string(m->mode())).c_str(), m->p(), m->samples(), T,
-        (T - 1) * m->frame_time(), 1 / m->frame_time(), m->channels());
+        m->name().c_str(), std::string(to_string(m->mode())).c_str(), m->shape().name().c_str(),
+        m->samples(), T, (T - 1) * m->frame_time(), 1 / m->frame_time(), m->channels());
     std::printf("control axes: %s\n", axes_text(*m).c_str());
     for (int d = 0; d < m->dimension(); ++d)
       std::printf("  %-10s bounds [%g, %g], scale %g\n", m->axes()[d].c_str(), m->lower()[d],

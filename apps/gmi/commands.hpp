@@ -21,4 +21,12 @@ void register_align(CLI::App& app);  // gmi align, contacts, segment     (cmd_al
 // "210,40" -> (210, 40); throws gmi::Error naming `what` for anything else.
 Eigen::VectorXd parse_vector(const std::string& text, const std::string& what);
 
+// The variogram exponent option, one vocabulary on every command (gmi build, demo, geostat):
+// auto | sph | a stable exponent in (0, 2] (geostat::ShapeChoice::parse, which the manifest key
+// `p` uses too). A bad value is a usage error (exit 2).
+inline constexpr const char* kShapeChoiceHelp =
+    "variogram exponent: auto (leave-one-out among sph, 0.5, 1, 1.5, 2), sph (spherical), or a "
+    "stable exponent in (0, 2] such as 0.5, 1, 1.5, 2";
+CLI::Validator shape_choice_check();
+
 }  // namespace gmi::cli

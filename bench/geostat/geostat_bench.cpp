@@ -44,14 +44,15 @@ Data make(Eigen::Index n, Eigen::Index m, Eigen::Index q, unsigned seed = 7) {
 }
 
 // A well-posed model for any N here (a small nugget keeps the large systems conditioned).
-const gg::VariogramModel kModel = gg::VariogramModel::from_p(1.5, 0.001, 0.05, 0.4);
+const gg::VariogramModel kModel =
+    gg::VariogramModel::from(gg::VariogramShape::stable(1.5), 0.001, 0.05, 0.4);
 
 void BM_FitOneChannel(benchmark::State& state) {  // variogram fit only, N = 69, D = 2
   const Data d = make(69, 1, 0);
   const gg::TrendDesign design(d.points);
   const auto v = gg::PairBinning(d.points).compute(design.residuals(d.values).col(0));
   for (auto _ : state) {
-    auto f = gg::fit_variogram(v, 1.5);
+    auto f = gg::fit_variogram(v, gg::VariogramShape::stable(1.5));
     benchmark::DoNotOptimize(f.objective);
   }
 }
@@ -66,7 +67,7 @@ void BM_FrameOneChannel(benchmark::State& state) {  // residuals + variogram + f
   for (auto _ : state) {
     design.fit(d.values, coef, r);
     bins.compute(r.col(0), v);
-    auto f = gg::fit_variogram(v, 1.5);
+    auto f = gg::fit_variogram(v, gg::VariogramShape::stable(1.5));
     benchmark::DoNotOptimize(f.objective);
   }
 }

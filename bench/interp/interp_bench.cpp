@@ -72,7 +72,8 @@ std::shared_ptr<const gmi::Model> model_for(gmi::Mode mode, int n) {
   gmi::SilentProgress quiet;
   gmi::BuildSettings bs;
   bs.mode = mode;
-  bs.variogram.p = 1.0;  // fixed: p selection is benchmarked with the build
+  bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(
+      1.0);  // fixed: p selection is benchmarked with the build
   auto m = gmi::build_model(random_samples(n, kFrames), bs, quiet);
   cache[key] = m;
   return m;
@@ -139,7 +140,7 @@ void BM_BuildPerFrame(benchmark::State& state, gmi::Mode mode) {
   gmi::SilentProgress quiet;
   gmi::BuildSettings bs;
   bs.mode = mode;
-  bs.variogram.p = 1.0;
+  bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.0);
   for (auto _ : state) benchmark::DoNotOptimize(gmi::build_model(s, bs, quiet));
   state.counters["per_frame"] = benchmark::Counter(
       static_cast<double>(kFrames),

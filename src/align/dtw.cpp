@@ -54,8 +54,8 @@ WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& s
   settings.validate(Tr, Ts);
   const int L = settings.max_run;
 
-  // Keyframes as a per-row band [lo(i), hi(i)]: a monotone path passes (kr, ks) iff it never visits
-  // a cell with i < kr, j >= ks or with i >= kr, j < ks.
+  // Keyframes: the path runs from (0, 0) through every interior keyframe to (Tr - 1, Ts - 1); each
+  // segment between consecutive keyframes must be reachable with runs of at most L steps.
   std::vector<Keyframe> keys{{0, 0}};
   for (const Keyframe& k : settings.keyframes)
     if (k != Keyframe{0, 0} && k != Keyframe{Tr - 1, Ts - 1}) keys.push_back(k);

@@ -42,13 +42,13 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
   for (Mode mode : kModes) {
     BuildSettings bs = BuildSettings::from(manifest);
     bs.mode = mode;
-    if (s.p) bs.variogram.p = *s.p;
+    if (!s.p.is_auto()) bs.variogram.p = s.p;
     BuildReport rep;
     auto model = build_model(samples, bs, progress, &rep);
     model->save(s.out / "models" / ("reach-" + std::string(to_string(mode)) + ".gmi"));
     ModeRow row;
     row.mode = mode;
-    row.p = rep.p;
+    row.p = rep.shape;
     row.build_ms_per_frame = 1000 * rep.seconds / std::max(1, model->frames());
     out.rows.push_back(row);
     models.push_back(model);
@@ -92,7 +92,7 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
           << fmt("%.6g", g.max_error) << "," << fmt("%.6g", g.rmse) << ","
           << fmt("%.6g", row.build_ms_per_frame) << ","
           << fmt("%.6g", 1e6 * row.accuracy.synth_seconds_per_frame) << ","
-          << fmt("%.6g", row.accuracy.pearson) << "," << row.p << "\n";
+          << fmt("%.6g", row.accuracy.pearson) << "," << row.p.name() << "\n";
     }
   }
   md << "\nErrors are ||c - c_hat|| in control units (turn deg, height cm) of the right hand at "
@@ -192,7 +192,7 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
     csv << to_string(l.mode) << "," << l.mean_joint_error << "," << l.mean_pose_error << ","
         << l.mean_control_error << "," << l.max_control_error << "," << l.sliding_per_contact << ","
         << out.captured.per_contact() << "," << 1000 * l.build_seconds_per_frame << ","
-        << 1e6 * l.synth_seconds_per_frame << "," << l.p << "\n";
+        << 1e6 * l.synth_seconds_per_frame << "," << l.p.name() << "\n";
   }
   md << "\nLeave-one-out over " << samples.size()
      << " clips: each is dropped, the model rebuilt from the others, a motion synthesized at its "

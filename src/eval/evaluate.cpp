@@ -108,13 +108,11 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
   out.mode = settings.mode;
   const int N = samples.size();
   SilentProgress quiet;
-  if (!settings.variogram.p) {
+  if (settings.variogram.p.is_auto()) {
     settings.subset.clear();
-    BuildReport rep;
-    build_model(samples, settings, quiet, &rep);
-    settings.variogram.p = rep.p;
+    settings.variogram.p.fixed = choose_p(samples, settings);
   }
-  out.p = *settings.variogram.p;
+  out.p = *settings.variogram.p.fixed;
   const bool measurable = samples.manifest.extractor.kind != ExtractorKind::Explicit;
   const int J = samples.skeleton->size();
   std::vector<Vec3> lt(J), gp(J), tp(J);

@@ -95,17 +95,14 @@ PSelection select_p(const Eigen::Ref<const Eigen::MatrixXd>& points,
                     const PSelectionSettings& settings) {
   if (settings.candidates.empty())
     fail("p selection: candidates", "the list of exponents is empty");
-  for (double p : settings.candidates)
-    if (!(p >= 0 && p <= 2))
-      fail("p selection: candidates", "exponent " + std::to_string(p) + " outside [0, 2]",
-           "0 is the spherical model, 0 < p <= 2 the stable model");
+  for (const VariogramShape& shape : settings.candidates) shape.validate("p selection: candidates");
   const TrendDesign design(points);
   const Eigen::MatrixXd r = design.residuals(values);
   PSelection sel;
   sel.candidates = settings.candidates;
   sel.variogram = PairBinning(points, settings.variogram).compute(r.col(0));
-  for (double p : settings.candidates) {
-    sel.fits.push_back(fit_variogram(sel.variogram, p, settings.fit));
+  for (const VariogramShape& shape : settings.candidates) {
+    sel.fits.push_back(fit_variogram(sel.variogram, shape, settings.fit));
     sel.loo.push_back(leave_one_out(points, values, sel.fits.back().model, settings.variant));
     if (sel.loo.back().sse < sel.loo[sel.best].sse) sel.best = sel.loo.size() - 1;
   }

@@ -252,9 +252,10 @@ FitResult fit_variogram(const EmpiricalVariogram& v, ModelType type, double p,
   return res;
 }
 
-FitResult fit_variogram(const EmpiricalVariogram& v, double p, const FitSettings& settings) {
-  if (p == 0) return fit_variogram(v, ModelType::spherical, 0, settings);
-  return fit_variogram(v, ModelType::stable, p, settings);
+FitResult fit_variogram(const EmpiricalVariogram& v, const VariogramShape& shape,
+                        const FitSettings& settings) {
+  shape.validate("variogram fit");
+  return fit_variogram(v, shape.type, shape.p, settings);
 }
 
 }  // namespace gmi::geostat

@@ -1,20 +1,81 @@
 #include "gmi/geostat/model.hpp"
 
 #include <cmath>
+#include <exception>
 #include <sstream>
+#include <string>
 
 #include "gmi/core/error.hpp"
 
 namespace gmi::geostat {
 
-VariogramModel VariogramModel::from_p(double p, double theta0, double theta1, double theta2) {
+VariogramShape VariogramShape::parse(std::string_view text, const std::string& where) {
+  const std::string t(text);
+  const char* hint = "use sph, or a stable exponent in (0, 2]: 0.5, 1, 1.5, 2";
+  if (t == "sph") return spherical();
+  double p = 0;
+  std::size_t used = 0;
+  try {
+    p = std::stod(t, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != t.size()) fail(where, "'" + t + "' is not a variogram exponent", hint);
+  const VariogramShape s = stable(p);
+  s.validate(where);
+  return s;
+}
+
+std::string VariogramShape::name() const {
+  if (type == ModelType::spherical) return "sph";
+  std::ostringstream s;
+  s << p;
+  return s.str();
+}
+
+void VariogramShape::validate(const std::string& where) const {
+  if (type == ModelType::spherical) return;
+  if (type != ModelType::stable)
+    fail(where, "the linear model is the fitter's fallback, not a shape to choose",
+         "use sph, or a stable exponent in (0, 2]");
+  if (!(p > 0 && p <= 2))
+    fail(where, "the stable exponent p must be in (0, 2], got " + VariogramShape{type, p}.name(),
+         "use sph for the spherical model");
+}
+
+const std::vector<VariogramShape>& default_shape_candidates() {
+  static const std::vector<VariogramShape> candidates = {
+      VariogramShape::spherical(), VariogramShape::stable(0.5), VariogramShape::stable(1.0),
+      VariogramShape::stable(1.5), VariogramShape::stable(2.0)};
+  return candidates;
+}
+
+ShapeChoice ShapeChoice::parse(std::string_view text, const std::string& where) {
+  if (text == "auto") return {};
+  return {VariogramShape::parse(text, where)};
+}
+
+VariogramModel VariogramModel::from(const VariogramShape& shape, double theta0, double theta1,
+                                    double theta2) {
   VariogramModel m;
-  m.type = p == 0 ? ModelType::spherical : ModelType::stable;
-  m.p = p;
+  m.type = shape.type;
+  m.p = shape.type == ModelType::stable ? shape.p : 0;
   m.theta0 = theta0;
   m.theta1 = theta1;
   m.theta2 = theta2;
   return m;
+}
+
+VariogramShape VariogramModel::shape() const {
+  switch (type) {
+    case ModelType::spherical:
+      return VariogramShape::spherical();
+    case ModelType::stable:
+      return VariogramShape::stable(p);
+    case ModelType::linear:
+      return VariogramShape::stable(1);
+  }
+  return {};
 }
 
 double VariogramModel::exponent() const {
@@ -113,9 +174,7 @@ void VariogramModel::validate() const {
   if (theta0 < 0) fail(where, "theta0 (nugget) must be >= 0, got " + std::to_string(theta0));
   if (theta1 < 0) fail(where, "theta1 (partial sill) must be >= 0, got " + std::to_string(theta1));
   if (theta2 <= 0) fail(where, "theta2 (range) must be > 0, got " + std::to_string(theta2));
-  if (type == ModelType::stable && !(p > 0 && p <= 2))
-    fail(where, "p must be in (0, 2] for the stable model, got " + std::to_string(p),
-         "use p = 0 for the spherical model");
+  if (type == ModelType::stable) VariogramShape{type, p}.validate(where);
 }
 
 }  // namespace gmi::geostat

@@ -32,15 +32,16 @@ using geostat::VariogramModel;
 struct Context {
   const Eigen::MatrixXd& u;  // N x D normalized controls
   const geostat::PairBinning& binning;
-  double p;
+  geostat::VariogramShape shape;  // the exponent chosen once
   BuildReport& report;
   Progress& progress;
 };
 
-// Fits a model of exponent p to the residual vector r; flat residuals give the fitter's flat model.
+// Fits a model of the chosen shape to the residual vector r; flat residuals give the fitter's flat
+// model.
 geostat::FitResult fit_scalar(const Context& cx, const Eigen::Ref<const Eigen::VectorXd>& r) {
   geostat::EmpiricalVariogram ev = cx.binning.compute(r);
-  geostat::FitResult fit = geostat::fit_variogram(ev, cx.p);
+  geostat::FitResult fit = geostat::fit_variogram(ev, cx.shape);
   if (fit.linear_fallback) ++cx.report.linear_fallbacks;
   return fit;
 }
@@ -84,7 +85,7 @@ KernelGroup channel_group(const Context& cx, int c, const Eigen::MatrixXd& coefs
   const Eigen::Index N = cx.u.rows();
   if (residuals_zero(resid.col(c), values.col(c), tol)) {
     g.trend_exact = true;
-    g.variogram = VariogramModel::from_p(cx.p, 0, 1, 1);
+    g.variogram = VariogramModel::from(cx.shape, 0, 1, 1);
     g.alpha = Eigen::MatrixXd::Zero(N + 1, 1);
     return g;
   }
@@ -151,8 +152,8 @@ Eigen::MatrixXd normalized_controls(const SampleSet& s, const std::vector<int>& 
 
 // p chosen by leave-one-out at the representative frame (largest residual variance of the
 // pose-distance scalar unless the settings name a frame).
-double choose_p(const Subset& sub, const BuildSettings& settings) {
-  if (settings.variogram.p) return *settings.variogram.p;
+geostat::VariogramShape choose_p(const Subset& sub, const BuildSettings& settings) {
+  if (settings.variogram.p.fixed) return *settings.variogram.p.fixed;
   const int T = sub.samples.frames();
   const PoseLayout layout = sub.samples.layout();
   int rep = settings.variogram.representative_frame;
@@ -178,10 +179,10 @@ double choose_p(const Subset& sub, const BuildSettings& settings) {
   const Eigen::MatrixXd values = sub.values(rep);
   const geostat::EmpiricalVariogram ev = sub.binning.compute(sub.design.residuals(sub.scalar(rep)));
   double best = std::numeric_limits<double>::infinity();
-  double chosen = settings.variogram.p_candidates.front();
-  for (double p : settings.variogram.p_candidates) {
+  geostat::VariogramShape chosen = settings.variogram.p_candidates.front();
+  for (const geostat::VariogramShape& shape : settings.variogram.p_candidates) {
     try {
-      geostat::VariogramModel model = geostat::fit_variogram(ev, p).model;
+      geostat::VariogramModel model = geostat::fit_variogram(ev, shape).model;
       const double sill = model.sill();
       if (sill > 0) model.theta0 /= sill, model.theta1 /= sill;
       double sse = 0;
@@ -191,7 +192,7 @@ double choose_p(const Subset& sub, const BuildSettings& settings) {
             geostat::leave_one_out(sub.u, values.col(c), model, geostat::LooVariant::two_step_refit)
                 .sse;
       }
-      if (sse < best) best = sse, chosen = p;
+      if (sse < best) best = sse, chosen = shape;
     } catch (const Error&) {
       // A candidate whose folds are numerically singular is not chosen.
     }
@@ -201,7 +202,7 @@ double choose_p(const Subset& sub, const BuildSettings& settings) {
 
 }  // namespace
 
-double choose_p(const SampleSet& samples, const BuildSettings& settings) {
+geostat::VariogramShape choose_p(const SampleSet& samples, const BuildSettings& settings) {
   const std::vector<int> rows = subset_rows(samples, settings);
   const Eigen::MatrixXd u = normalized_controls(samples, rows);
   BuildSettings all = settings;
@@ -220,11 +221,11 @@ class ModelBuilder {
     BuildSettings subset_settings = settings_;
     subset_settings.subset = rows_;
     const Subset sub(s_, subset_settings, m_->points_);
-    m_->p_ = choose_p(sub, settings_);
-    report_.p = m_->p_;
+    m_->shape_ = choose_p(sub, settings_);
+    report_.shape = m_->shape_;
     set_up_rbf(sub.u);
     const int T = s_.frames();
-    Context cx{sub.u, sub.binning, m_->p_, report_, progress_};
+    Context cx{sub.u, sub.binning, m_->shape_, report_, progress_};
     auto start = std::chrono::steady_clock::now();
     progress_.stage(std::string("fitting ") + std::string(to_string(settings_.mode)) + " kernels",
                     T);
@@ -235,7 +236,7 @@ class ModelBuilder {
     }
     report_.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    progress_.finish(std::to_string(T) + " frames, p = " + std::to_string(m_->p_) + ", " +
+    progress_.finish(std::to_string(T) + " frames, p = " + m_->shape_.name() + ", " +
                      std::to_string(report_.systems) + " kriging systems");
     if (report_.linear_fallbacks)
       progress_.warn(std::to_string(report_.linear_fallbacks) +

@@ -214,16 +214,19 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
     v.bins = static_cast<int>(r.integer(*vg, "bins").value_or(v.bins));
     if (v.bins < 2) fail(r.where(*vg, "bins"), "'bins' must be >= 2");
     if (auto* pn = vg->get("p")) {
+      // A string ("auto", "sph", "1.5") or a number (1.5), read by the one parser of the exponent.
+      std::string text;
       if (auto s = pn->value<std::string>()) {
-        if (*s != "auto") fail(r.where(*pn), "'p' must be \"auto\" or a number in [0, 2]");
+        text = *s;
       } else if (pn->is_integer() || pn->is_floating_point()) {
-        double p = *pn->value<double>();
-        if (!(p >= 0 && p <= 2))
-          fail(r.where(*pn), "'p' must be in [0, 2] (0 = spherical, else stable)");
-        v.p = p;
+        std::ostringstream os;
+        os.precision(17);
+        os << *pn->value<double>();
+        text = os.str();
       } else {
-        fail(r.where(*pn), "'p' must be \"auto\" or a number in [0, 2]");
+        fail(r.where(*pn), "'p' must be \"auto\", \"sph\" or a number in (0, 2]");
       }
+      v.p = geostat::ShapeChoice::parse(text, r.where(*pn) + ": 'p'");
     }
     v.representative_frame = static_cast<int>(r.integer(*vg, "representative_frame").value_or(-1));
     if (auto pc = r.string(*vg, "p_criterion")) {

@@ -197,7 +197,7 @@ std::string Model::serialize() const {
   w.i32(static_cast<int>(extractor_.kind));
   w.str(extractor_.joint);
   w.i32(extractor_.frame);
-  w.f64(p_);
+  w.i32(static_cast<int>(shape_.type)), w.f64(shape_.p);
   w.strings(axes_), w.strings(units_), w.strings(sample_names_);
   w.mat(controls_), w.vec(scales_), w.vec(lower_), w.vec(upper_), w.vec(rbf_radius_);
   w.i32(reference_);
@@ -268,7 +268,15 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
   m->extractor_.kind = static_cast<ExtractorKind>(ek);
   m->extractor_.joint = r.str();
   m->extractor_.frame = r.i32();
-  m->p_ = r.f64();
+  const int shape_type = r.i32();
+  if (shape_type < 0 || shape_type > 1) r.damaged("holds an unknown variogram shape");
+  m->shape_.type = static_cast<geostat::ModelType>(shape_type);
+  m->shape_.p = r.f64();
+  try {
+    m->shape_.validate();
+  } catch (const Error&) {
+    r.damaged("holds an invalid variogram exponent");
+  }
   m->axes_ = r.strings(), m->units_ = r.strings(), m->sample_names_ = r.strings();
   m->controls_ = r.mat(), m->scales_ = r.vec(), m->lower_ = r.vec(), m->upper_ = r.vec();
   m->rbf_radius_ = r.vec();

@@ -25,17 +25,10 @@ std::set<int> ancestors(const Skeleton& sk, int joint) {
   return out;
 }
 
-}  // namespace
-
-SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
-  manifest.validate();
-  SampleSet s;
-  s.manifest = manifest;
+// 1. Loads every clip, checks that they share one skeleton and cuts their windows (the manifest's
+// frames, or a gait window). Fills s.names and s.skeleton; returns the clips as loaded.
+std::vector<Motion> load_clips(const Manifest& manifest, SampleSet& s, Progress& progress) {
   const int N = static_cast<int>(manifest.clips.size());
-  const int D = manifest.dimension();
-  const std::string mwhere = manifest.path.empty() ? "<manifest>" : manifest.path.string();
-
-  // 1. Load, check skeletons, cut windows.
   progress.stage("loading clips", N);
   std::vector<Motion> raw;
   for (int i = 0; i < N; ++i) {
@@ -81,11 +74,22 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
   s.skeleton = raw[0].skeleton;
   progress.finish(std::to_string(N) + " clips, " + std::to_string(s.skeleton->size()) + " joints");
 
-  // 2. Canonicalize; body root from the first clip (the same skeleton moves the same joints).
-  s.body_root = align::body_root(raw[0]);
-  for (auto& m : raw) s.clips.push_back(align::canonicalize(m, s.body_root));
+  return raw;
+}
 
-  // 3. Control vectors.
+// 2. Canonicalizes every clip; the body root from the first clip (the same skeleton moves the same
+// joints).
+void canonicalize_clips(const std::vector<Motion>& raw, SampleSet& s) {
+  s.body_root = align::body_root(raw[0]);
+  for (const auto& m : raw) s.clips.push_back(align::canonicalize(m, s.body_root));
+}
+
+// 3. Control vectors (the manifest's, or measured by its extractor), checked distinct, and the
+// scales per axis.
+void measure_controls(const Manifest& manifest, SampleSet& s) {
+  const int N = static_cast<int>(manifest.clips.size());
+  const int D = manifest.dimension();
+  const std::string mwhere = manifest.path.empty() ? "<manifest>" : manifest.path.string();
   s.controls.resize(N, D);
   for (int i = 0; i < N; ++i) {
     const auto& c = manifest.clips[i];
@@ -117,8 +121,13 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
            "drop the axis or vary it across samples");
     s.scales[d] = std::sqrt(var);
   }
+}
 
-  // 4. Reference.
+// 4. The reference (the manifest's, else the sample nearest the centroid in normalized units) and
+// the rotation joints: the body root (its tilt) first, then every joint with rotation channels that
+// is not an ancestor of the body root (those are static by the body root's definition).
+void choose_reference(const Manifest& manifest, SampleSet& s) {
+  const int N = static_cast<int>(manifest.clips.size());
   if (!manifest.reference.empty()) {
     for (int i = 0; i < N; ++i)
       if (s.names[i] == manifest.reference) s.reference = i;
@@ -132,17 +141,15 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
       if (d < best) best = d, s.reference = i;
     }
   }
-  const Motion& ref = s.clips[s.reference];
-
-  // Rotation joints: the body root (its tilt) first, then every joint with rotation channels that
-  // is not an ancestor of the body root (those are static by the body root's definition).
   const auto above = ancestors(*s.skeleton, s.body_root);
   s.rotation_joints.push_back(s.body_root);
   for (int j = 0; j < s.skeleton->size(); ++j)
     if (j != s.body_root && !above.count(j) && s.skeleton->joint(j).has_rotation)
       s.rotation_joints.push_back(j);
+}
 
-  // 5. Align every sample to the reference.
+// The alignment settings of the manifest (pose-distance window, DTW run length, gait contacts).
+align::AlignSettings align_settings(const Manifest& manifest, const SampleSet& s) {
   align::AlignSettings as;
   as.distance.window = manifest.alignment.window;
   as.dtw.max_run = manifest.alignment.max_run;
@@ -156,10 +163,16 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
     as.contacts.height = manifest.alignment.contact_height;
     as.contacts.speed = manifest.alignment.contact_speed;
   }
+  return as;
+}
+
+// 5. Aligns every sample to the reference: warps, resampled clips and the mean pose distances.
+void align_to_reference(const align::PoseFeatures& ref_features, const align::AlignSettings& as,
+                        SampleSet& s, Progress& progress) {
+  const int N = s.size();
+  const Motion& ref = s.clips[s.reference];
   const int T = ref.frames;
-  if (T < 2) fail(clip_where(manifest, manifest.clips[s.reference]), "reference has < 2 frames");
   progress.stage("aligning to '" + s.names[s.reference] + "'", N);
-  align::PoseFeatures ref_features(ref, as.distance, s.names[s.reference]);
   double before = 0, after = 0;
   for (int i = 0; i < N; ++i) {
     if (i == s.reference) {
@@ -182,8 +195,14 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
   }
   progress.finish("mean pose distance per frame " + std::to_string(s.mean_distance_before) +
                   " -> " + std::to_string(s.mean_distance_after));
+}
 
-  // 6. Pose vectors and the per-pose scalar.
+// 6. Pose vectors (PoseLayout) and the per-pose scalar of every sample at every aligned frame.
+void pose_vectors(const align::PoseFeatures& ref_features, const align::AlignSettings& as,
+                  SampleSet& s) {
+  const int N = s.size();
+  const Motion& ref = s.clips[s.reference];
+  const int T = ref.frames;
   const PoseLayout layout = s.layout();
   s.values.assign(T, Eigen::MatrixXd::Zero(N, layout.channels()));
   s.pose_scalar.assign(T, Eigen::VectorXd::Zero(N));
@@ -215,6 +234,25 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
       s.pose_scalar[t][i] = align::pose_distance(features, t, ref_features, 0);
     }
   }
+}
+
+}  // namespace
+
+SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
+  manifest.validate();
+  SampleSet s;
+  s.manifest = manifest;
+  const std::vector<Motion> raw = load_clips(manifest, s, progress);
+  canonicalize_clips(raw, s);
+  measure_controls(manifest, s);
+  choose_reference(manifest, s);
+  const align::AlignSettings as = align_settings(manifest, s);
+  const Motion& ref = s.clips[s.reference];
+  if (ref.frames < 2)
+    fail(clip_where(manifest, manifest.clips[s.reference]), "reference has < 2 frames");
+  const align::PoseFeatures ref_features(ref, as.distance, s.names[s.reference]);
+  align_to_reference(ref_features, as, s, progress);
+  pose_vectors(ref_features, as, s);
   return s;
 }
 

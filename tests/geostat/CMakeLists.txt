@@ -18,17 +18,17 @@ if(TARGET gmi)
   gmi_geostat_cli(variogram_json 0 "\"np\": 43"
                   geostat variogram ${oracle_2d}/points.csv --json)
   gmi_geostat_cli(fit_auto_p 0 "\nStb2,2,0\\.00070407[0-9]*,0\\.079092[0-9]*,0\\.471529[0-9]*,7\\.78860373748[0-9]*,[0-9.e-]+  <- selected"
-                  geostat fit ${oracle_2d}/points.csv --auto-p)
+                  geostat fit ${oracle_2d}/points.csv --p auto)
   gmi_geostat_cli(fit_fixed_json 0 "\"model\": \"Sph\",\n  \"p\": 0\\.?0?,\n  \"theta\": \\[\n    0\\.?0?,\n    0\\.0839115"
-                  geostat fit ${oracle_2d}/points.csv --model sph --json)
+                  geostat fit ${oracle_2d}/points.csv --p sph --json)
   gmi_geostat_cli(krige_theta 0 "\n1,0\\.72408329031142[0-9]*,0\\.2839208214328[0-9]*,0\\.883151400448868[0-9]*,0\\.970207516276041[0-9]*,0,1,0\n2,[^\n]*,1\\.11009081466156[0-9]*,0\\.000976194325522[0-9]*,0\\.98776647536540[0-9]*,-0\\.0001116679167"
-                  geostat krige ${oracle_2d}/points.csv --query ${oracle_2d}/query.csv --model stable --p 2
+                  geostat krige ${oracle_2d}/points.csv --query ${oracle_2d}/query.csv --p 2
                   --theta 0.00070407725410566316,0.079092576178215301,0.4715299361205143)
   gmi_geostat_cli(krige_universal_weights 0 "lagrange2,w1,w2,.*,w30\n1,[^\n]*,0\\.9702075162760[0-9]*,0,1,"
                   geostat krige ${oracle_2d}/points.csv --query ${oracle_2d}/query.csv --universal --weights
-                  --model sph --theta 0,0.083911501266901875,1.2276092635039564)
+                  --p sph --theta 0,0.083911501266901875,1.2276092635039564)
   gmi_geostat_cli(cv 0 "rmse_twostep_refit=0\\.074936661363[0-9]*\n# rmse_twostep_fixedtrend=0\\.07278772365[0-9]*\n# rmse_uk=0\\.07208350030[0-9]*"
-                  geostat cv ${oracle_2d}/points.csv --model sph --theta 0,0.083911501266901875,1.2276092635039564)
+                  geostat cv ${oracle_2d}/points.csv --p sph --theta 0,0.083911501266901875,1.2276092635039564)
   gmi_geostat_cli(help_has_examples 0 "Example: gmi geostat krige points.csv --query q.csv"
                   geostat krige --help)
   gmi_geostat_cli(bad_csv_ragged 1 "^gmi: error: [^\n]*ragged\\.csv:4: ragged row: 2 fields, the header has 3\n$"
@@ -40,11 +40,13 @@ if(TARGET gmi)
   gmi_geostat_cli(bad_query_dim 1 "query_wrong_dim\\.csv:1: wrong header: 1 columns, the points have D = 2"
                   geostat krige ${oracle_2d}/points.csv --query ${geodata}/query_wrong_dim.csv)
   gmi_geostat_cli(duplicate_points 1 "duplicate points: rows 0 and 4 \\(0-based\\)"
-                  geostat krige ${geodata}/duplicate.csv --query ${geodata}/query.csv --model sph --theta 0,1,1)
+                  geostat krige ${geodata}/duplicate.csv --query ${geodata}/query.csv --p sph --theta 0,1,1)
   gmi_geostat_cli(bad_theta 1 "--theta: expected 3 numbers theta0,theta1,theta2, got 2"
                   geostat krige ${oracle_2d}/points.csv --query ${oracle_2d}/query.csv --p 1 --theta 1,2)
-  gmi_geostat_cli(usage_error 2 "model"
-                  geostat fit ${oracle_2d}/points.csv --model gaussian)
+  gmi_geostat_cli(usage_error 2 "'gaussian' is not a variogram exponent"
+                  geostat fit ${oracle_2d}/points.csv --p gaussian)
+  gmi_geostat_cli(usage_error_p_zero 2 "p must be in .0, 2.*use sph for the spherical model"
+                  geostat fit ${oracle_2d}/points.csv --p 0)
 endif()
 
 # Allocation-free query path: the kriging sources compiled into the test with Eigen's runtime

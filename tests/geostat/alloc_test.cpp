@@ -44,7 +44,8 @@ TEST(GeostatNoAlloc, QueryPathAllocatesNothing) {
   for (const auto form : {gg::KrigingForm::ordinary, gg::KrigingForm::universal}) {
     gg::KrigingSettings s;
     s.form = form;
-    const gg::KrigingSystem sys(pts, gg::VariogramModel::from_p(1.5, 0.001, 0.05, 0.5), s);
+    const gg::KrigingSystem sys(
+        pts, gg::VariogramModel::from(gg::VariogramShape::stable(1.5), 0.001, 0.05, 0.5), s);
     const bool uk = form == gg::KrigingForm::universal;
     const Eigen::MatrixXd& channel_values = uk ? vals : r;
     const Eigen::MatrixXd no_trend(0, 0);

@@ -34,7 +34,8 @@ Eigen::MatrixXd grid(int k) {  // k x k points in [0, 1]^2
   return p;
 }
 
-const gg::VariogramModel kModel = gg::VariogramModel::from_p(1, 0, 1, 0.5);
+const gg::VariogramModel kModel =
+    gg::VariogramModel::from(gg::VariogramShape::stable(1), 0, 1, 0.5);
 
 }  // namespace
 
@@ -78,13 +79,14 @@ TEST(GeostatDegenerate, AllEqualValuesGiveAFlatDefinedResult) {
   EXPECT_GE(v.nonempty_bins(), 2);
   EXPECT_LT(v.max_gamma(), 1e-20);
   // Exactly zero residuals: flat fit, unit scale, no NaN.
-  const auto fit = gg::fit_variogram(gg::empirical_variogram(p, Eigen::VectorXd::Zero(16)), 1.5);
+  const auto fit = gg::fit_variogram(gg::empirical_variogram(p, Eigen::VectorXd::Zero(16)),
+                                     gg::VariogramShape::stable(1.5));
   EXPECT_TRUE(fit.flat);
   EXPECT_THAT(fit.warning, HasSubstr("trend is exact"));
   EXPECT_EQ(fit.model.theta1, 1.0);
   EXPECT_FALSE(fit.linear_fallback);
   // Round-off residuals (~1e-16) fit without NaN too.
-  const auto fit2 = gg::fit_variogram(v, 1.5);
+  const auto fit2 = gg::fit_variogram(v, gg::VariogramShape::stable(1.5));
   EXPECT_TRUE(std::isfinite(fit2.objective));
   EXPECT_TRUE(std::isfinite(fit2.model.theta1));
   const gg::KrigingSystem sys(p, fit.model);
@@ -107,7 +109,7 @@ TEST(GeostatDegenerate, FewerThanTwoNonEmptyBinsFallsBackToLinear) {
   const Eigen::VectorXd r = (Eigen::VectorXd(4) << 0.1, -0.2, 0.3, 0.0).finished();
   const auto v = gg::empirical_variogram(p, r);
   EXPECT_EQ(v.nonempty_bins(), 1);
-  const auto fit = gg::fit_variogram(v, 1.0);
+  const auto fit = gg::fit_variogram(v, gg::VariogramShape::stable(1.0));
   EXPECT_TRUE(fit.linear_fallback);
   EXPECT_EQ(fit.model.type, gg::ModelType::linear);
   EXPECT_THAT(fit.warning, HasSubstr("fewer than 2: fell back to a linear variogram model"));
@@ -122,7 +124,7 @@ TEST(GeostatDegenerate, FewerThanTwoNonEmptyBinsFallsBackToLinear) {
 TEST(GeostatDegenerate, NumericallySingularSystemIsRefusedWithItsConditionNumber) {
   Eigen::MatrixXd p = grid(4);
   p(5, 0) += 1e-9;  // nearly coincident with nothing, but a Gaussian model with a long range
-  const auto gau = gg::VariogramModel::from_p(2, 0, 1, 50);
+  const auto gau = gg::VariogramModel::from(gg::VariogramShape::stable(2), 0, 1, 50);
   const std::string m = error_of([&] { gg::KrigingSystem(p, gau); });
   EXPECT_THAT(m, HasSubstr("numerically singular (reciprocal condition number"));
   EXPECT_THAT(m, HasSubstr("Stb2"));
@@ -156,9 +158,9 @@ TEST(GeostatDegenerate, BadSettingsAndSizesNameTheField) {
   ps.candidates = {};
   EXPECT_THAT(error_of([&] { gg::select_p(grid(3), Eigen::VectorXd::Zero(9), ps); }),
               HasSubstr("list of exponents is empty"));
-  ps.candidates = {2.5};
+  ps.candidates = {gg::VariogramShape::stable(2.5)};
   EXPECT_THAT(error_of([&] { gg::select_p(grid(3), Eigen::VectorXd::Zero(9), ps); }),
-              HasSubstr("outside [0, 2]"));
+              HasSubstr("must be in (0, 2], got 2.5"));
   const gg::KrigingSystem sys(grid(3), kModel);
   Eigen::MatrixXd alpha(5, 1);
   EXPECT_THAT(error_of([&] { sys.dual(Eigen::MatrixXd::Zero(9, 1), alpha); }),
@@ -167,4 +169,27 @@ TEST(GeostatDegenerate, BadSettingsAndSizesNameTheField) {
               HasSubstr("query has 3 coordinates, expected 2"));
   EXPECT_THAT(error_of([&] { gg::PairBinning(Eigen::MatrixXd::Zero(1, 2)); }),
               HasSubstr("need at least 2 points"));
+}
+
+// The one vocabulary of the exponent: "sph" or a stable p in (0, 2]; name() reads back; "auto"
+// only as a choice.
+TEST(GeostatModel, ShapeParsing) {
+  EXPECT_EQ(gg::VariogramShape::parse("sph", "--p"), gg::VariogramShape::spherical());
+  EXPECT_EQ(gg::VariogramShape::parse("1.5", "--p"), gg::VariogramShape::stable(1.5));
+  EXPECT_EQ(gg::VariogramShape::parse("2", "--p"), gg::VariogramShape::stable(2));
+  for (const auto& s : gg::default_shape_candidates())
+    EXPECT_EQ(gg::VariogramShape::parse(s.name(), "x"), s);
+  EXPECT_TRUE(gg::ShapeChoice::parse("auto", "--p").is_auto());
+  EXPECT_EQ(*gg::ShapeChoice::parse("0.5", "--p").fixed, gg::VariogramShape::stable(0.5));
+  EXPECT_EQ(gg::ShapeChoice::parse("sph", "--p").name(), "sph");
+  EXPECT_THAT(error_of([] { gg::VariogramShape::parse("0", "--p"); }),
+              HasSubstr("--p: the stable exponent p must be in (0, 2], got 0"));
+  EXPECT_THAT(error_of([] { gg::VariogramShape::parse("2.5", "--p"); }),
+              HasSubstr("must be in (0, 2], got 2.5"));
+  EXPECT_THAT(error_of([] { gg::VariogramShape::parse("1,2", "--p"); }),
+              HasSubstr("'1,2' is not a variogram exponent"));
+  EXPECT_THAT(error_of([] { gg::VariogramShape::parse("auto", "--p"); }),
+              HasSubstr("'auto' is not a variogram exponent"));
+  EXPECT_THAT(error_of([] { gg::ShapeChoice::parse("gaussian", "k"); }),
+              HasSubstr("'gaussian' is not a variogram exponent"));
 }

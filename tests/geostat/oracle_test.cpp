@@ -42,8 +42,11 @@ std::vector<Fitted> direct_fits(const OracleCase& c) {
   for (std::size_t r : fits.where("method", "direct_cressie1985")) {
     Fitted f;
     f.name = fits.rows[r].at("model");
-    f.model = gg::VariogramModel::from_p(fits.num(r, "p"), fits.num(r, "theta0"),
-                                         fits.num(r, "theta1"), fits.num(r, "theta2"));
+    // The oracle's "p" column: 0 for the spherical model, the stable exponent otherwise.
+    const double p = fits.num(r, "p");
+    const auto shape = p == 0 ? gg::VariogramShape::spherical() : gg::VariogramShape::stable(p);
+    f.model = gg::VariogramModel::from(shape, fits.num(r, "theta0"), fits.num(r, "theta1"),
+                                       fits.num(r, "theta2"));
     f.q_oracle = fits.num(r, "cressie_objective");
     out.push_back(f);
   }
@@ -120,7 +123,7 @@ TEST(GeostatOracle, FitReachesOracleObjectiveInTheSameBox) {
     const auto box = gg::FitBox::for_variogram(v);
     for (const auto& f : direct_fits(c)) {
       SCOPED_TRACE(f.name);
-      const auto fit = gg::fit_variogram(v, f.model.exponent());
+      const auto fit = gg::fit_variogram(v, f.model.shape());
       EXPECT_FALSE(fit.linear_fallback);
       EXPECT_FALSE(fit.flat);
       EXPECT_LE(fit.objective, f.q_oracle * (1 + 1e-8))

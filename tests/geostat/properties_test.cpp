@@ -39,9 +39,9 @@ Data make_data(Eigen::Index n, Eigen::Index d, Eigen::Index m, unsigned seed) {
 
 std::vector<gg::VariogramModel> models() {
   std::vector<gg::VariogramModel> out;
-  for (double p : {0.0, 0.5, 1.0, 1.5, 2.0}) {
-    out.push_back(gg::VariogramModel::from_p(p, 0, 0.08, 0.6));
-    out.push_back(gg::VariogramModel::from_p(p, 0.01, 0.05, 0.3));
+  for (const gg::VariogramShape& shape : gg::default_shape_candidates()) {
+    out.push_back(gg::VariogramModel::from(shape, 0, 0.08, 0.6));
+    out.push_back(gg::VariogramModel::from(shape, 0.01, 0.05, 0.3));
   }
   gg::VariogramModel lin;
   lin.type = gg::ModelType::linear;
@@ -111,12 +111,14 @@ TEST(GeostatModel, AnalyticDerivativesMatchFiniteDifferences) {
   }
 }
 
-TEST(GeostatModel, NamesAndFromP) {
-  EXPECT_EQ(gg::VariogramModel::from_p(0, 0, 1, 1).name(), "Sph");
-  EXPECT_EQ(gg::VariogramModel::from_p(1.5, 0, 1, 1).name(), "Stb1.5");
-  EXPECT_EQ(gg::VariogramModel::from_p(2, 0, 1, 1).name(), "Stb2");
-  EXPECT_EQ(gg::VariogramModel::from_p(0, 0, 1, 1).type, gg::ModelType::spherical);
-  EXPECT_EQ(gg::VariogramModel::from_p(0.5, 0, 1, 1).exponent(), 0.5);
+TEST(GeostatModel, NamesAndShapes) {
+  const auto sph = gg::VariogramShape::spherical();
+  EXPECT_EQ(gg::VariogramModel::from(sph, 0, 1, 1).name(), "Sph");
+  EXPECT_EQ(gg::VariogramModel::from(gg::VariogramShape::stable(1.5), 0, 1, 1).name(), "Stb1.5");
+  EXPECT_EQ(gg::VariogramModel::from(gg::VariogramShape::stable(2), 0, 1, 1).name(), "Stb2");
+  EXPECT_EQ(gg::VariogramModel::from(sph, 0, 1, 1).type, gg::ModelType::spherical);
+  EXPECT_EQ(gg::VariogramModel::from(gg::VariogramShape::stable(0.5), 0, 1, 1).exponent(), 0.5);
+  EXPECT_EQ(gg::VariogramModel::from(sph, 0, 1, 1).shape(), sph);
 }
 
 TEST(GeostatTrend, ReproducesAHyperplaneAndSharesTheFactorization) {
@@ -167,8 +169,8 @@ TEST(GeostatVariogram, ReusedBinningEqualsFreshAndIgnoresConstantShift) {
 }
 
 TEST(GeostatFit, RecoversAModelFromItsOwnVariogram) {
-  for (double p : {0.0, 0.5, 1.0, 1.5, 2.0}) {
-    SCOPED_TRACE(p);
+  for (const gg::VariogramShape& shape : gg::default_shape_candidates()) {
+    SCOPED_TRACE(shape.name());
     gg::EmpiricalVariogram v;
     v.h_max = 2;
     v.h_step = 0.1;
@@ -176,14 +178,14 @@ TEST(GeostatFit, RecoversAModelFromItsOwnVariogram) {
     v.gamma.resize(10);
     v.mean_distance.resize(10);
     v.count.assign(10, 0);
-    const auto truth = gg::VariogramModel::from_p(p, 0.01, 0.2, 0.7);
+    const auto truth = gg::VariogramModel::from(shape, 0.01, 0.2, 0.7);
     for (int u = 0; u < 10; ++u) {
       v.center[u] = 0.1 * (u + 0.5);
       v.mean_distance[u] = v.center[u];
       v.count[static_cast<std::size_t>(u)] = 5 + 3 * u;
       v.gamma[u] = truth.evaluate(v.center[u]);
     }
-    const auto fit = gg::fit_variogram(v, p);
+    const auto fit = gg::fit_variogram(v, shape);
     EXPECT_LT(fit.objective, 1e-14);
     EXPECT_NEAR(fit.model.theta0, truth.theta0, 1e-6);
     EXPECT_NEAR(fit.model.theta1, truth.theta1, 1e-6);
@@ -278,7 +280,7 @@ TEST(GeostatKriging, DualFormEqualsWeightFormForManyChannels) {
 }
 
 TEST(GeostatKriging, ReliabilityDefinition) {
-  const auto m = gg::VariogramModel::from_p(1, 0.1, 0.3, 1);
+  const auto m = gg::VariogramModel::from(gg::VariogramShape::stable(1), 0.1, 0.3, 1);
   EXPECT_EQ(gg::reliability(0, m), 1.0);
   EXPECT_EQ(gg::reliability(-1e-32, m), 1.0);
   EXPECT_DOUBLE_EQ(gg::reliability(0.1, m), 0.75);
@@ -289,7 +291,7 @@ TEST(GeostatKriging, ReliabilityDefinition) {
 TEST(GeostatCv, SelectPHonoursAUserList) {
   const Data x = make_data(30, 2, 1, 8);
   gg::PSelectionSettings s;
-  s.candidates = {1.0, 2.0};
+  s.candidates = {gg::VariogramShape::stable(1), gg::VariogramShape::stable(2)};
   const auto sel = gg::select_p(x.points, x.values.col(0), s);
   ASSERT_EQ(sel.fits.size(), 2u);
   ASSERT_EQ(sel.loo.size(), 2u);

@@ -257,7 +257,7 @@ TEST(ModelFile, LoadingIsMuchFasterThanBuilding) {
   auto model = build(gmi::Mode::PerPose);
   auto loaded = gmi::Model::deserialize(model->serialize(), "mem");
   EXPECT_EQ(loaded->frames(), model->frames());
-  EXPECT_EQ(loaded->p(), model->p());
+  EXPECT_EQ(loaded->shape(), model->shape());
 }
 
 TEST(BadSamples, MissingClipNamesManifestLineAndClip) {

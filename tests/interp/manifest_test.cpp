@@ -41,7 +41,7 @@ TEST(Manifest, ParsesDefaultsAndResolvesPaths) {
   EXPECT_EQ(m.clips[2].file, std::filesystem::path("/data/fam/c2.bvh"));
   EXPECT_EQ((*m.clips[3].control)[1], 9.0);
   EXPECT_EQ(m.clips[1].line, 6);
-  EXPECT_FALSE(m.variogram.p.has_value());
+  EXPECT_TRUE(m.variogram.p.is_auto());
   EXPECT_EQ(m.alignment.window, 5);
 }
 
@@ -64,7 +64,7 @@ TEST(Manifest, ReadsEverySection) {
   EXPECT_TRUE(m.alignment.gait);
   EXPECT_EQ(m.alignment.strides, 3);
   EXPECT_EQ(m.variogram.bins, 12);
-  EXPECT_EQ(*m.variogram.p, 1.5);
+  EXPECT_EQ(*m.variogram.p.fixed, gmi::geostat::VariogramShape::stable(1.5));
 }
 
 TEST(Manifest, UnknownKeyNamesLineAndKey) {
@@ -110,7 +110,15 @@ TEST(Manifest, BadModeAndExtractorAndP) {
   EXPECT_THAT(error_of(std::string(kHead) + "extractor = \"mean-speed\"\n" + clips(4)),
               HasSubstr("measures 1 value(s) but 'axes' has 2"));
   EXPECT_THAT(error_of(std::string(kHead) + clips(4) + "[variogram]\np = 3\n"),
-              HasSubstr("'p' must be in [0, 2]"));
+              HasSubstr("'p': the stable exponent p must be in (0, 2], got 3"));
+  EXPECT_THAT(error_of(std::string(kHead) + clips(4) + "[variogram]\np = 0\n"),
+              HasSubstr("use sph for the spherical model"));
+  EXPECT_THAT(error_of(std::string(kHead) + clips(4) + "[variogram]\np = \"gauss\"\n"),
+              HasSubstr("'gauss' is not a variogram exponent"));
+  EXPECT_EQ(
+      gmi::parse_manifest(std::string(kHead) + clips(4) + "[variogram]\np = \"sph\"\n", "/x/m.toml")
+          .variogram.p.fixed,
+      gmi::geostat::VariogramShape::spherical());
 }
 
 TEST(Manifest, ReferenceMustBeAClip) {

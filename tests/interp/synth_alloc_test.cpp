@@ -80,7 +80,7 @@ TEST_P(SynthesizerNoAlloc, PerFramePathAllocatesNothing) {
   gmi::SilentProgress quiet;
   gmi::BuildSettings bs;
   bs.mode = GetParam();
-  bs.variogram.p = 1.5;
+  bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.5);
   const auto model = gmi::build_model(s, bs, quiet);
   gmi::Synthesizer syn(model);
   const int N = model->samples(), T = model->frames(), C = model->channels();

@@ -19,14 +19,14 @@ struct ReachDemoSettings {
   std::uint64_t seed = 1;                              // family and evaluation seed
   int evaluations = 500;                               // S: random control vectors
   std::vector<double> thresholds{0.9, 0.8, 0.7, 0.0};  // rho regions (0 = all)
-  std::optional<double> p;  // variogram exponent; nullopt = the manifest's (auto)
+  geostat::ShapeChoice p;  // variogram exponent; auto = the manifest's (auto)
 };
 
 struct ModeRow {
   Mode mode = Mode::PerPose;
   AccuracyResult accuracy;
   double build_ms_per_frame = 0;
-  double p = 0;
+  geostat::VariogramShape p;
 };
 
 struct ReachDemoResult {

@@ -57,7 +57,7 @@ struct LooSample {
 
 struct LooResult {
   Mode mode = Mode::PerPose;
-  double p = 0;
+  geostat::VariogramShape p;  // the exponent every fold used
   std::vector<LooSample> samples;
   double mean_joint_error = 0;
   double mean_pose_error = 0;

@@ -33,14 +33,14 @@ LooResult leave_one_out(const Eigen::Ref<const Eigen::MatrixXd>& points,
                         LooVariant variant = LooVariant::two_step_refit);
 
 struct PSelectionSettings {
-  std::vector<double> candidates = {0, 0.5, 1, 1.5, 2};  // exponents; 0 = spherical
+  std::vector<VariogramShape> candidates = default_shape_candidates();
   VariogramSettings variogram;
   FitSettings fit;
   LooVariant variant = LooVariant::two_step_refit;  // criterion: smallest LOO SSE
 };
 
 struct PSelection {
-  std::vector<double> candidates;
+  std::vector<VariogramShape> candidates;
   std::vector<FitResult> fits;   // per candidate, fitted to the full-data residual variogram
   std::vector<LooResult> loo;    // per candidate, with that fit's theta
   std::size_t best = 0;          // index of the smallest SSE (the first on ties)

@@ -51,8 +51,8 @@ double cressie_objective(const EmpiricalVariogram& variogram, const VariogramMod
 // FitBox::for_variogram(variogram). Needs variogram.h_max > 0.
 FitResult fit_variogram(const EmpiricalVariogram& variogram, ModelType type, double p,
                         const FitSettings& settings = {});
-// Same with the paper's exponent: p == 0 spherical, 0 < p <= 2 stable.
-FitResult fit_variogram(const EmpiricalVariogram& variogram, double p,
+// Same for a shape (validated).
+FitResult fit_variogram(const EmpiricalVariogram& variogram, const VariogramShape& shape,
                         const FitSettings& settings = {});
 
 }  // namespace gmi::geostat

@@ -16,11 +16,46 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace gmi::geostat {
 
 enum class ModelType { spherical, stable, linear };
+
+// A variogram family and its exponent: a model's shape without its parameters theta. gmi's one
+// encoding of "the variogram exponent p" (spherical or stable with 0 < p <= 2; the linear model is
+// only the fitter's fallback and has no shape of its own here).
+struct VariogramShape {
+  ModelType type = ModelType::stable;
+  double p = 1.5;  // stable exponent, 0 < p <= 2; 0 for spherical
+
+  static VariogramShape spherical() { return {ModelType::spherical, 0}; }
+  static VariogramShape stable(double p) { return {ModelType::stable, p}; }
+  // The one vocabulary of the exponent (manifest key `p`, --p of every command): "sph", or a
+  // stable exponent in (0, 2] such as "0.5", "1", "1.5", "2". Throws gmi::Error at `where`.
+  static VariogramShape parse(std::string_view text, const std::string& where);
+  // "sph" or the exponent ("1.5"): parse(name()) gives the shape back.
+  std::string name() const;
+  // The one range check: spherical, or stable with 0 < p <= 2 (gmi::Error naming `where`).
+  void validate(const std::string& where = "variogram shape") const;
+  bool operator==(const VariogramShape& o) const { return type == o.type && p == o.p; }
+};
+
+// The shapes that leave-one-out chooses among by default ("auto"): sph, 0.5, 1, 1.5, 2.
+const std::vector<VariogramShape>& default_shape_candidates();
+
+// A shape chosen by the user: fixed, or "auto" (leave-one-out among candidates).
+struct ShapeChoice {
+  std::optional<VariogramShape> fixed;  // nullopt = auto
+  bool is_auto() const { return !fixed; }
+  // "auto", "sph" or the exponent.
+  std::string name() const { return fixed ? fixed->name() : "auto"; }
+  // "auto" or VariogramShape::parse(text). Throws gmi::Error at `where`.
+  static ShapeChoice parse(std::string_view text, const std::string& where);
+};
 
 struct VariogramModel {
   ModelType type = ModelType::stable;
@@ -29,9 +64,13 @@ struct VariogramModel {
   double theta1 = 1;  // partial sill, >= 0, same unit as the values squared
   double theta2 = 1;  // range, > 0, same unit as the points
 
-  // The model for the paper's exponent p: p == 0 gives spherical, 0 < p <= 2 stable.
-  static VariogramModel from_p(double p, double theta0, double theta1, double theta2);
-  // 0 for spherical, p for stable, -1 for linear.
+  // The model of a shape with these parameters.
+  static VariogramModel from(const VariogramShape& shape, double theta0, double theta1,
+                             double theta2);
+  // Its shape (a linear model's shape reads as stable p = 1; it has none of its own).
+  VariogramShape shape() const;
+  // The oracle's numeric "p" column (gstat CSV files, gmi geostat output): 0 for spherical, p for
+  // stable, -1 for linear. For reading and writing those files only.
   double exponent() const;
 
   // gamma(h), h >= 0 (h <= 0 gives 0). No allocation.
@@ -47,8 +86,8 @@ struct VariogramModel {
 
   // "Sph", "Stb1.5", "Lin" (the oracle's model names).
   std::string name() const;
-  // Throws gmi::Error naming the bad field (negative nugget/sill, non-positive range, p outside
-  // (0, 2] for stable, non-finite numbers).
+  // Throws gmi::Error naming the bad field (negative nugget/sill, non-positive range, a shape that
+  // fails VariogramShape::validate, non-finite numbers).
   void validate() const;
 };
 

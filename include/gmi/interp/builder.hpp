@@ -32,7 +32,7 @@ enum class PCriterion { PoseChannels, Scalar };
 
 struct BuildSettings {
   Mode mode = Mode::PerPose;   // interpolation mode
-  VariogramOptions variogram;  // bins, p ("auto" = leave-one-out), representative frame
+  VariogramOptions variogram;  // bins, p (auto = leave-one-out), representative frame
   // Samples to use (indices into the SampleSet); empty = all. Leave-one-out and sample reduction
   // build from subsets of one aligned SampleSet.
   std::vector<int> subset;
@@ -40,7 +40,7 @@ struct BuildSettings {
   double exact_tolerance = 1e-12;
   // per-pose mode: the kernel of the four root variables (dA is always per-element).
   RootKernel root_kernel = RootKernel::Pose;
-  // How p is chosen when the manifest says "auto".
+  // How p is chosen when it is auto.
   PCriterion p_criterion = PCriterion::PoseChannels;
   // Settings from the manifest.
   static BuildSettings from(const Manifest& manifest);
@@ -48,11 +48,11 @@ struct BuildSettings {
 
 // Statistics of a build, for progress lines and benchmarks.
 struct BuildReport {
-  double p = 0;              // the exponent used
-  int systems = 0;           // kriging systems factored
-  int linear_fallbacks = 0;  // variograms with < 2 non-empty bins
-  int nugget_retries = 0;    // systems regularized with a tiny nugget after a singular fit
-  double seconds = 0;        // wall time of the per-frame stage
+  geostat::VariogramShape shape;  // the exponent used
+  int systems = 0;                // kriging systems factored
+  int linear_fallbacks = 0;       // variograms with < 2 non-empty bins
+  int nugget_retries = 0;         // systems regularized with a tiny nugget after a singular fit
+  double seconds = 0;             // wall time of the per-frame stage
 };
 
 std::shared_ptr<const Model> build_model(const SampleSet& samples, const BuildSettings& settings,
@@ -61,6 +61,6 @@ std::shared_ptr<const Model> build_model(const SampleSet& samples, const BuildSe
 // The variogram exponent build_model uses for these samples (settings.subset, or all): the
 // settings' p when given, else the leave-one-out choice among the candidates at the representative
 // frame (settings.p_criterion). Throws gmi::Error like build_model for too few samples.
-double choose_p(const SampleSet& samples, const BuildSettings& settings);
+geostat::VariogramShape choose_p(const SampleSet& samples, const BuildSettings& settings);
 
 }  // namespace gmi

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "gmi/geostat/model.hpp"
 #include "gmi/interp/extractor_settings.hpp"
 #include "gmi/interp/mode.hpp"
 #include "gmi/motion/skeleton.hpp"
@@ -27,9 +28,11 @@ struct AlignmentSettings {
 };
 
 struct VariogramOptions {
-  int bins = 10;            // N_I, >= 2
-  std::optional<double> p;  // nullopt = "auto" (leave-one-out among p_candidates)
-  std::vector<double> p_candidates{0.0, 0.5, 1.0, 1.5, 2.0};
+  int bins = 10;  // N_I, >= 2
+  // The variogram exponent: fixed, or auto (leave-one-out among p_candidates). Manifest key `p`:
+  // "auto" (default), "sph", or a stable exponent in (0, 2] (geostat::ShapeChoice::parse).
+  geostat::ShapeChoice p;
+  std::vector<geostat::VariogramShape> p_candidates = geostat::default_shape_candidates();
   int representative_frame = -1;  // frame used to choose p; -1 = largest residual variance
   bool p_from_scalar = false;     // choose p by the pose-distance scalar's own LOO (METHOD.md 5
                                   // literally) instead of the rotation channels' (default)

@@ -61,7 +61,8 @@ class Model {
   Mode mode() const { return mode_; }
   // How synthesized motions are measured, as the samples were.
   const ExtractorSettings& extractor() const { return extractor_; }
-  double p() const { return p_; }  // variogram exponent chosen once (0 = spherical)
+  // The variogram exponent chosen once for every kernel of the model.
+  const geostat::VariogramShape& shape() const { return shape_; }
 
   // --- control space (N samples, D axes)
   const std::vector<std::string>& axes() const { return axes_; }    // D
@@ -121,7 +122,7 @@ class Model {
   std::string manifest_text_;
   Mode mode_ = Mode::PerPose;
   ExtractorSettings extractor_;
-  double p_ = 1.5;
+  geostat::VariogramShape shape_;
   std::vector<std::string> axes_, units_;
   std::vector<std::string> sample_names_;
   Eigen::MatrixXd controls_;
@@ -138,7 +139,8 @@ class Model {
   std::vector<FrameModel> frame_models_;
 };
 
-// Version 3: the alignment settings are no longer stored (nothing reads them at runtime).
+// Version 3: the alignment settings are no longer stored (nothing reads them at runtime); the
+// exponent is a shape (family, p).
 inline constexpr std::uint32_t kModelFormatVersion = 3;
 
 }  // namespace gmi
