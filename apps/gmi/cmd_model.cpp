@@ -44,7 +44,7 @@ CLI::Validator shape_choice_check() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
         try {
-          geostat::ShapeChoice::parse(text, "--p");
+          geostat::ShapeChoice::parse(text, "");  // CLI11 names the option
         } catch (const Error& e) {
           return e.what();
         }
