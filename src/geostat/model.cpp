@@ -133,8 +133,10 @@ std::array<double, 3> VariogramModel::gradient(double h) const {
     case ModelType::spherical: {
       if (h >= theta2) return {1, 1, 0};
       const double x = h / theta2;
-      // d/dtheta2 of 1.5 x - 0.5 x^3 with dx/dtheta2 = -x / theta2.
-      return {1, 1.5 * x - 0.5 * x * x * x, theta1 * (-1.5 * x + 1.5 * x * x * x) / theta2};
+      // d/dtheta1 is the shape (gamma - theta0) / theta1, from evaluate() itself; d/dtheta2 of
+      // 1.5 x - 0.5 x^3 with dx/dtheta2 = -x / theta2.
+      const VariogramModel unit{type, p, 0, 1, theta2};
+      return {1, unit.evaluate(h), theta1 * (-1.5 * x + 1.5 * x * x * x) / theta2};
     }
     case ModelType::stable: {
       // The shape (gamma - theta0) / theta1 from evaluate() itself; u = (h / theta2)^p from it

@@ -1,7 +1,9 @@
 #pragma once
 // Synthesizer: a per-caller workspace over a shared, immutable Model (pinocchio's Model/Data
-// split). It owns every scratch buffer, so once constructed a frame costs no allocation; use one
-// Synthesizer per thread. METHOD.md 7 (synthesis), 8 and 10 (reliability).
+// split). It owns every scratch buffer, so once constructed a frame costs no allocation
+// (tests/interp/synth_alloc_test.cpp checks set_control, pose_vector, pose_at, weights, nu and the
+// reliability under Eigen's malloc guard); use one Synthesizer per thread. METHOD.md 7 (synthesis),
+// 8 and 10 (reliability).
 //
 // Two timelines: aligned frames t = 0..model.frames()-1 (the reference's), and output frames
 // s = 0..output_frames()-1 at the reference frame rate, where output frame s shows the pose at
