@@ -39,15 +39,16 @@ using geostat::VariogramModel;
 struct Context {
   const Eigen::MatrixXd& u;  // N x D normalized controls
   const geostat::PairBinning& binning;
-  double p;
+  geostat::VariogramShape shape;  // the exponent chosen once
   BuildReport& report;
   Progress& progress;
 };
 
-// Fits a model of exponent p to the residual vector r; flat residuals give the fitter's flat model.
+// Fits a model of the chosen shape to the residual vector r; flat residuals give the fitter's flat
+// model.
 geostat::FitResult fit_scalar(const Context& cx, const Eigen::Ref<const Eigen::VectorXd>& r) {
   geostat::EmpiricalVariogram ev = cx.binning.compute(r);
-  geostat::FitResult fit = geostat::fit_variogram(ev, cx.p);
+  geostat::FitResult fit = geostat::fit_variogram(ev, cx.shape);
   if (fit.linear_fallback) ++cx.report.linear_fallbacks;
   return fit;
 }
@@ -91,7 +92,7 @@ KernelGroup channel_group(const Context& cx, int c, const Eigen::MatrixXd& coefs
   const Eigen::Index N = cx.u.rows();
   if (residuals_zero(resid.col(c), values.col(c), tol)) {
     g.trend_exact = true;
-    g.variogram = VariogramModel::from_p(cx.p, 0, 1, 1);
+    g.variogram = VariogramModel::from(cx.shape, 0, 1, 1);
     g.alpha = Eigen::MatrixXd::Zero(N + 1, 1);
     return g;
   }
@@ -181,8 +182,6 @@ Eigen::MatrixXd normalized_controls(const SampleSet& s, const std::vector<int>& 
   return c.array().rowwise() / s.scales.transpose().array();
 }
 
-// p chosen by leave-one-out at the representative frame (largest residual variance of the
-// pose-distance scalar unless the settings name a frame).
 // What the extractor constrains, as a point in space where it has one: an end effector's position
 // (file units, canonical frame) at its frame; otherwise the extracted control vector. The end
 // effector's turning angle and height leave its distance from the vertical axis free, so its 3D
@@ -197,14 +196,14 @@ Eigen::VectorXd constraint_point(const Motion& m, const ExtractorSettings& e, in
   return extract_control(m, e, body_root, "leave-one-out");
 }
 
-// Root-mean-square leave-one-out error of the extractor's constraint with exponent p over `folds`
-// (indices into sub.rows): each left out, the model rebuilt from the others, the motion
+// Root-mean-square leave-one-out error of the extractor's constraint with the candidate shape over
+// `folds` (indices into sub.rows): each left out, the model rebuilt from the others, the motion
 // synthesized at its control vector and its constraint_point compared with the sample's.
 double constraint_loo_error(const Subset& sub, BuildSettings settings,
-                            const std::vector<int>& folds, double p) {
+                            const std::vector<int>& folds, const geostat::VariogramShape& shape) {
   SilentProgress quiet;
   const SampleSet& s = sub.samples;
-  settings.variogram.p = p;
+  settings.variogram.p.fixed = shape;
   double sse = 0;
   for (int x : folds) {
     settings.subset.clear();
@@ -220,8 +219,9 @@ double constraint_loo_error(const Subset& sub, BuildSettings settings,
   return folds.empty() ? 0 : std::sqrt(sse / static_cast<double>(folds.size()));
 }
 
-// p for the pairwise kernel (PCriterion::Control and Positions; see builder.hpp).
-double choose_p_pairwise(const Subset& sub, const BuildSettings& settings, BuildReport* report) {
+// The shape for the pairwise kernel (PCriterion::Control and Positions; see builder.hpp).
+geostat::VariogramShape choose_p_pairwise(const Subset& sub, const BuildSettings& settings,
+                                          BuildReport* report) {
   const int N = sub.size();
   const auto& candidates = settings.variogram.p_candidates;
   std::vector<bool> inside(N, true);
@@ -236,10 +236,8 @@ double choose_p_pairwise(const Subset& sub, const BuildSettings& settings, Build
   bool informative = false;
   if (settings.p_criterion == PCriterion::Control &&
       sub.samples.manifest.extractor.kind != ExtractorKind::Explicit) {
-    BuildSettings fixed = settings;
-    fixed.p_criterion = PCriterion::Positions;  // never recurse into this criterion
     for (std::size_t k = 0; k < candidates.size(); ++k)
-      score[k] = constraint_loo_error(sub, fixed, folds, candidates[k]);
+      score[k] = constraint_loo_error(sub, settings, folds, candidates[k]);
     const double best = *std::min_element(score.begin(), score.end());
     const double worst = *std::max_element(score.begin(), score.end());
     // Uninformative: within 1% of each other, or all below 1e-6 of the axes' scales (e.g. a root
@@ -249,10 +247,9 @@ double choose_p_pairwise(const Subset& sub, const BuildSettings& settings, Build
   if (!informative) {
     const auto features = sub.body_positions();
     for (std::size_t k = 0; k < candidates.size(); ++k)
-      score[k] = loo_feature_error(sub.u, features,
-                                   fit_pose_kernels(sub.u, features, candidates[k],
-                                                    settings.pose_kernel),
-                                   inside);
+      score[k] = loo_feature_error(
+          sub.u, features, fit_pose_kernels(sub.u, features, candidates[k], settings.pose_kernel),
+          inside);
   }
   if (report) {
     report->p_scores.clear();
@@ -263,12 +260,15 @@ double choose_p_pairwise(const Subset& sub, const BuildSettings& settings, Build
   return candidates[std::min_element(score.begin(), score.end()) - score.begin()];
 }
 
-double choose_p(const Subset& sub, const BuildSettings& settings, BuildReport* report = nullptr) {
-  if (!settings.variogram.p && settings.pairwise_kernel &&
-      (settings.p_criterion == PCriterion::Control ||
-       settings.p_criterion == PCriterion::Positions))
+// The shape: fixed, or chosen by leave-one-out (PCriterion; the wave-1 criteria at the
+// representative frame: largest residual variance of the pose-distance scalar unless the settings
+// name a frame).
+geostat::VariogramShape choose_p(const Subset& sub, const BuildSettings& settings,
+                                 BuildReport* report = nullptr) {
+  if (settings.variogram.p.fixed) return *settings.variogram.p.fixed;
+  if (settings.pairwise_kernel && (settings.p_criterion == PCriterion::Control ||
+                                   settings.p_criterion == PCriterion::Positions))
     return choose_p_pairwise(sub, settings, report);
-  if (settings.variogram.p) return *settings.variogram.p;
   const int T = sub.samples.frames();
   const PoseLayout layout = sub.samples.layout();
   int rep = settings.variogram.representative_frame;
@@ -294,10 +294,10 @@ double choose_p(const Subset& sub, const BuildSettings& settings, BuildReport* r
   const Eigen::MatrixXd values = sub.values(rep);
   const geostat::EmpiricalVariogram ev = sub.binning.compute(sub.design.residuals(sub.scalar(rep)));
   double best = std::numeric_limits<double>::infinity();
-  double chosen = settings.variogram.p_candidates.front();
-  for (double p : settings.variogram.p_candidates) {
+  geostat::VariogramShape chosen = settings.variogram.p_candidates.front();
+  for (const geostat::VariogramShape& shape : settings.variogram.p_candidates) {
     try {
-      geostat::VariogramModel model = geostat::fit_variogram(ev, p).model;
+      geostat::VariogramModel model = geostat::fit_variogram(ev, shape).model;
       const double sill = model.sill();
       if (sill > 0) model.theta0 /= sill, model.theta1 /= sill;
       double sse = 0;
@@ -307,7 +307,7 @@ double choose_p(const Subset& sub, const BuildSettings& settings, BuildReport* r
             geostat::leave_one_out(sub.u, values.col(c), model, geostat::LooVariant::two_step_refit)
                 .sse;
       }
-      if (sse < best) best = sse, chosen = p;
+      if (sse < best) best = sse, chosen = shape;
     } catch (const Error&) {
       // A candidate whose folds are numerically singular is not chosen.
     }
@@ -317,7 +317,7 @@ double choose_p(const Subset& sub, const BuildSettings& settings, BuildReport* r
 
 }  // namespace
 
-double choose_p(const SampleSet& samples, const BuildSettings& settings) {
+geostat::VariogramShape choose_p(const SampleSet& samples, const BuildSettings& settings) {
   const std::vector<int> rows = subset_rows(samples, settings);
   const Eigen::MatrixXd u = normalized_controls(samples, rows);
   BuildSettings all = settings;
@@ -336,13 +336,14 @@ class ModelBuilder {
     BuildSettings subset_settings = settings_;
     subset_settings.subset = rows_;
     const Subset sub(s_, subset_settings, m_->points_);
-    m_->p_ = choose_p(sub, settings_, &report_);
-    report_.p = m_->p_;
+    m_->shape_ = choose_p(sub, settings_, &report_);
+    report_.shape = m_->shape_;
     set_up_rbf(sub.u);
     const int T = s_.frames();
-    Context cx{sub.u, sub.binning, m_->p_, report_, progress_};
+    Context cx{sub.u, sub.binning, m_->shape_, report_, progress_};
     if (settings_.mode == Mode::PerPose && settings_.pairwise_kernel)
-      pose_kernels_ = fit_pose_kernels(sub.u, sub.body_positions(), m_->p_, settings_.pose_kernel);
+      pose_kernels_ =
+          fit_pose_kernels(sub.u, sub.body_positions(), m_->shape_, settings_.pose_kernel);
     auto start = std::chrono::steady_clock::now();
     progress_.stage(std::string("fitting ") + std::string(to_string(settings_.mode)) + " kernels",
                     T);
@@ -353,7 +354,7 @@ class ModelBuilder {
     }
     report_.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    progress_.finish(std::to_string(T) + " frames, p = " + std::to_string(m_->p_) + ", " +
+    progress_.finish(std::to_string(T) + " frames, p = " + m_->shape_.name() + ", " +
                      std::to_string(report_.systems) + " kriging systems");
     if (report_.linear_fallbacks)
       progress_.warn(std::to_string(report_.linear_fallbacks) +

@@ -14,15 +14,6 @@ namespace gmi {
 
 namespace {
 
-// Unit-sill shape f(h / theta2) of the model family: gamma = theta0 + theta1 f.
-double shape(double p, double x) {
-  if (p == 0) {
-    const double y = std::min(x, 1.0);
-    return 1.5 * y - 0.5 * y * y * y;
-  }
-  return -std::expm1(-std::pow(x, p));
-}
-
 struct LinearFit {
   double theta0 = 0, theta1 = 0, loss = std::numeric_limits<double>::infinity();
 };
@@ -56,23 +47,25 @@ LinearFit fit_linear(const Eigen::VectorXd& f, const Eigen::VectorXd& g, const E
 
 geostat::VariogramModel fit_shape(const Eigen::Ref<const Eigen::VectorXd>& centers,
                                   const Eigen::Ref<const Eigen::VectorXd>& gamma,
-                                  const Eigen::Ref<const Eigen::VectorXd>& counts, double p,
-                                  double h_min, double h_hi, bool nugget) {
+                                  const Eigen::Ref<const Eigen::VectorXd>& counts,
+                                  const geostat::VariogramShape& shape, double h_min, double h_hi,
+                                  bool nugget) {
   // Non-empty bins with a positive estimate.
   std::vector<Eigen::Index> keep;
   for (Eigen::Index k = 0; k < gamma.size(); ++k)
     if (counts[k] > 0 && gamma[k] > 0) keep.push_back(k);
   const auto B = static_cast<Eigen::Index>(keep.size());
-  if (B == 0) return geostat::VariogramModel::from_p(p, 0, 1, h_hi);
+  if (B == 0) return geostat::VariogramModel::from(shape, 0, 1, h_hi);
   Eigen::VectorXd h(B), g(B), w(B), f(B);
   for (Eigen::Index b = 0; b < B; ++b) {
     h[b] = centers[keep[b]];
     g[b] = gamma[keep[b]];
     w[b] = counts[keep[b]] / (g[b] * g[b]);
   }
+  // f: the unit-sill, nugget-free model of range exp(lr) at the bin centres (the one kernel
+  // evaluation of geostat).
   auto eval = [&](double lr) {
-    const double r = std::exp(lr);
-    for (Eigen::Index b = 0; b < B; ++b) f[b] = shape(p, h[b] / r);
+    geostat::VariogramModel::from(shape, 0, 1, std::exp(lr)).evaluate(h.array(), f.array());
     return fit_linear(f, g, w, nugget);
   };
   const double lo = std::log(h_min), hi = std::log(h_hi);
@@ -100,11 +93,12 @@ geostat::VariogramModel fit_shape(const Eigen::Ref<const Eigen::VectorXd>& cente
   if (eval(lr).loss > best) lr = best_lr;
   LinearFit lf = eval(lr);
   if (!(lf.theta1 > 0)) lf.theta1 = std::max(lf.theta0, g.maxCoeff()), lf.theta0 = 0;
-  return geostat::VariogramModel::from_p(p, lf.theta0, lf.theta1, std::exp(lr));
+  return geostat::VariogramModel::from(shape, lf.theta0, lf.theta1, std::exp(lr));
 }
 
 std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>& u,
-                                         const std::vector<Eigen::MatrixXd>& features, double p,
+                                         const std::vector<Eigen::MatrixXd>& features,
+                                         const geostat::VariogramShape& shape,
                                          const PoseKernelSettings& settings) {
   const Eigen::Index N = u.rows();
   const int T = static_cast<int>(features.size());
@@ -153,9 +147,9 @@ std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>
     }
     g /= wsum;
     geostat::VariogramModel m = settings.fixed_range > 0
-                                    ? fit_shape(centers, g, counts, p, settings.fixed_range,
+                                    ? fit_shape(centers, g, counts, shape, settings.fixed_range,
                                                 settings.fixed_range * 1.0000001, settings.nugget)
-                                    : fit_shape(centers, g, counts, p, h_step / 10,
+                                    : fit_shape(centers, g, counts, shape, h_step / 10,
                                                 settings.range_cap * h_max, settings.nugget);
     PoseKernel k;
     k.sill = m.sill();
@@ -163,7 +157,7 @@ std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>
       m.theta0 /= k.sill;
       m.theta1 /= k.sill;
     } else {
-      m = geostat::VariogramModel::from_p(p, 0, 1, h_max / 2);
+      m = geostat::VariogramModel::from(shape, 0, 1, h_max / 2);
     }
     k.model = m;
     out[t] = k;

@@ -80,7 +80,7 @@ TEST_P(SynthesizerNoAlloc, PerFramePathAllocatesNothing) {
   gmi::SilentProgress quiet;
   gmi::BuildSettings bs;
   bs.mode = GetParam();
-  bs.variogram.p = 1.5;
+  bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.5);
   bs.pairwise_kernel = false;  // these samples have no aligned motions to measure poses on
   const auto model = gmi::build_model(s, bs, quiet);
   gmi::Synthesizer syn(model);

@@ -24,16 +24,16 @@ namespace gmi {
 //     contact against 1.81 with the pose kernel, captured clips 1.98).
 //   PerElement: each root variable its own variogram and kernel (METHOD.md 6, the paper's).
 enum class RootKernel { Pose, PerElement };
-// How p is chosen when the manifest says "auto" (docs/method.md, "Choosing p").
+// How p is chosen when it is auto (docs/method.md, "Choosing p").
 //   Control (gmi default, with the pairwise kernel): leave-one-out of what the user controls. Each
-//     sample is left out, the model rebuilt from the others (p fixed to the candidate), the motion
+//     sample is left out, the model rebuilt from the others (the candidate shape fixed), the motion
 //     synthesized at its control vector, and the extractor's constraint compared with the
 //     sample's: the end effector's 3D position at its frame (its turning angle and height alone
 //     leave the distance from the vertical axis free), otherwise the extracted control vector.
 //     When the extractor is explicit, or the scores cannot tell the candidates apart (within 1%,
 //     e.g. a root displacement the linear trend reproduces exactly), Positions decides.
-//   Positions: leave-one-out (closed trend refit per fold) of the body joint positions at every
-//     frame with the pairwise kernels of the candidate.
+//   Positions: leave-one-out (trend refitted per fold) of the body joint positions at every frame
+//     with the candidate's pairwise kernels.
 //   PoseChannels (wave 1): the summed leave-one-out error of every rotation channel at the
 //     representative frame, blended with the kernel fitted to the pose-distance scalar.
 //   Scalar: the leave-one-out error of the pose-distance scalar itself (METHOD 5 read literally).
@@ -41,7 +41,7 @@ enum class PCriterion { PoseChannels, Scalar, Positions, Control };
 
 struct BuildSettings {
   Mode mode = Mode::PerPose;   // interpolation mode
-  VariogramOptions variogram;  // bins, p ("auto" = leave-one-out), representative frame
+  VariogramOptions variogram;  // bins, p (auto = leave-one-out), representative frame
   // Samples to use (indices into the SampleSet); empty = all. Leave-one-out and sample reduction
   // build from subsets of one aligned SampleSet.
   std::vector<int> subset;
@@ -49,7 +49,7 @@ struct BuildSettings {
   double exact_tolerance = 1e-12;
   // per-pose mode: the kernel of the four root variables.
   RootKernel root_kernel = RootKernel::Pose;
-  // How p is chosen when the manifest says "auto".
+  // How p is chosen when it is auto.
   PCriterion p_criterion = PCriterion::Control;
   // per-pose mode: the kernel from pairs of samples' residual body joint positions, pooled over
   // neighbouring frames (pose_kernel.hpp; default), or from the paper's scalar (false).
@@ -66,15 +66,15 @@ struct BuildSettings {
 
 // Statistics of a build, for progress lines and benchmarks.
 struct BuildReport {
-  double p = 0;              // the exponent used
-  int systems = 0;           // kriging systems factored
-  int linear_fallbacks = 0;  // variograms with < 2 non-empty bins
-  int nugget_retries = 0;    // systems regularized with a tiny nugget after a singular fit
-  double seconds = 0;        // wall time of the per-frame stage
-  // (p, leave-one-out score) of every candidate when p was chosen automatically.
-  std::vector<std::pair<double, double>> p_scores;
+  geostat::VariogramShape shape;  // the exponent used
+  int systems = 0;                // kriging systems factored
+  int linear_fallbacks = 0;       // variograms with < 2 non-empty bins
+  int nugget_retries = 0;         // systems regularized with a tiny nugget after a singular fit
+  double seconds = 0;             // wall time of the per-frame stage
+  // (shape, leave-one-out score) of every candidate when the pairwise kernel's shape was chosen.
+  std::vector<std::pair<geostat::VariogramShape, double>> p_scores;
   // Which leave-one-out scored them: "constraint" (the extractor's constraint, file units) or
-  // "positions" (body joint positions, file units); empty for the other criteria.
+  // "positions" (body joint positions, file units); empty otherwise.
   std::string p_criterion;
 };
 
@@ -84,6 +84,6 @@ std::shared_ptr<const Model> build_model(const SampleSet& samples, const BuildSe
 // The variogram exponent build_model uses for these samples (settings.subset, or all): the
 // settings' p when given, else the leave-one-out choice among the candidates at the representative
 // frame (settings.p_criterion). Throws gmi::Error like build_model for too few samples.
-double choose_p(const SampleSet& samples, const BuildSettings& settings);
+geostat::VariogramShape choose_p(const SampleSet& samples, const BuildSettings& settings);
 
 }  // namespace gmi

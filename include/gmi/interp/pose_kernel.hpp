@@ -40,9 +40,10 @@ struct PoseKernel {
 };
 
 // u: N x D normalized control vectors. features[t]: N x F body joint positions at aligned frame t
-// (F = 3 J, cm). p: the exponent (0 spherical, 0 < p <= 2 stable). Returns one kernel per frame.
+// (F = 3 J, cm). shape: the model family and exponent. Returns one kernel per frame.
 std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>& u,
-                                         const std::vector<Eigen::MatrixXd>& features, double p,
+                                         const std::vector<Eigen::MatrixXd>& features,
+                                         const geostat::VariogramShape& shape,
                                          const PoseKernelSettings& settings);
 
 // Weighted least-squares fit of gamma(h) = theta0 + theta1 f(h / theta2) to bin estimates gamma_u
@@ -51,8 +52,9 @@ std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>
 // theta2. theta0 is 0 unless `nugget`. Returns the model (not scaled).
 geostat::VariogramModel fit_shape(const Eigen::Ref<const Eigen::VectorXd>& centers,
                                   const Eigen::Ref<const Eigen::VectorXd>& gamma,
-                                  const Eigen::Ref<const Eigen::VectorXd>& counts, double p,
-                                  double h_min, double h_hi, bool nugget);
+                                  const Eigen::Ref<const Eigen::VectorXd>& counts,
+                                  const geostat::VariogramShape& shape, double h_min, double h_hi,
+                                  bool nugget);
 
 // Leave-one-out error of the kernels on the features: for every frame t and sample i, the trend
 // refitted on the N - 1 others, their residuals kriged with kernels[t] at u_i, against features[t]
