@@ -1,3 +1,3 @@
 gmi_module(NAME align
-  SOURCES root.cpp pose_distance.cpp dtw.cpp contacts.cpp align.cpp
+  SOURCES root.cpp facing.cpp pose_distance.cpp dtw.cpp contacts.cpp align.cpp
   DEPS gmi::motion)

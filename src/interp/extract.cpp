@@ -3,20 +3,23 @@
 #include <cmath>
 #include <numbers>
 
+#include "gmi/align/facing.hpp"
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
 
 namespace gmi {
 
 Eigen::VectorXd extract_control(const Motion& motion, const ExtractorSettings& settings,
-                                int body_root, const std::string& name) {
+                                int body_root, const std::string& name, int gait_strides) {
   const Skeleton& sk = *motion.skeleton;
   const Vec3 up = up_vector(sk.up());
   if (motion.frames < 1) fail(name, "motion has no frames");
   const auto states = align::root_states(motion, body_root);
   const double h0 = states(0, 3);
-  // The frame-0 heading frame: forward axis turned by the body root's heading, left = up x forward.
-  const Vec3 fwd = yaw_rotation(h0, up) * forward_vector(sk.up());
+  // The control frame: forward axis turned by the window's heading, left = up x forward.
+  const double frame_heading =
+      gait_strides > 0 ? align::window_heading(motion, body_root, gait_strides) : h0;
+  const Vec3 fwd = yaw_rotation(frame_heading, up) * forward_vector(sk.up());
   const Vec3 left = up.cross(fwd);
   auto floor3 = [&](int f) {
     // Floor coordinates back to 3D: (x, z) for Y-up, (x, y) for Z-up.

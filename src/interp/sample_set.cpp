@@ -4,6 +4,7 @@
 #include <set>
 
 #include "gmi/align/align.hpp"
+#include "gmi/align/facing.hpp"
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/interp/extract.hpp"
@@ -81,9 +82,11 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
   s.skeleton = raw[0].skeleton;
   progress.finish(std::to_string(N) + " clips, " + std::to_string(s.skeleton->size()) + " joints");
 
-  // 2. Canonicalize; body root from the first clip (the same skeleton moves the same joints).
+  // 2. Canonicalize to each window's control frame (facing heading for gait windows, see
+  // align/facing.hpp); body root from the first clip (the same skeleton moves the same joints).
   s.body_root = align::body_root(raw[0]);
-  for (auto& m : raw) s.clips.push_back(align::canonicalize(m, s.body_root));
+  const int gait_strides = gait_strides_of(manifest.alignment);
+  for (auto& m : raw) s.clips.push_back(align::canonicalize_window(m, s.body_root, gait_strides));
 
   // 3. Control vectors.
   s.controls.resize(N, D);
@@ -92,9 +95,9 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
     if (c.control) {
       for (int d = 0; d < D; ++d) s.controls(i, d) = (*c.control)[d];
     } else {
-      s.controls.row(i) =
-          extract_control(s.clips[i], manifest.extractor, s.body_root, clip_where(manifest, c))
-              .transpose();
+      s.controls.row(i) = extract_control(s.clips[i], manifest.extractor, s.body_root,
+                                          clip_where(manifest, c), gait_strides)
+                              .transpose();
     }
   }
   for (int i = 0; i < N; ++i)

@@ -10,9 +10,22 @@
 namespace gmi {
 
 // Measures `settings` on a motion whose body root is joint `body_root`. The motion need not be
-// canonical: every extractor is expressed in the body root's frame-0 floor placement. Throws
+// canonical: every extractor is expressed in the window's control frame (align/facing.hpp), which
+// the extractor computes from the motion itself: the body root's frame-0 floor position, and its
+// facing heading (mean over the first stride) for a gait window of gait_strides >= 1 strides, its
+// frame-0 heading for gait_strides = 0. Root displacement is (forward, left) in that frame; the
+// end effector's turn is measured from that frame's forward axis. Heading change is the body
+// root's heading at the last frame minus at frame 0: for a gait window both ends are in the same
+// phase, so the pelvis swing cancels and it is the change of the facing direction. Throws
 // gmi::Error (naming `name`) for the explicit extractor, a missing joint or a frame out of range.
 Eigen::VectorXd extract_control(const Motion& motion, const ExtractorSettings& settings,
-                                int body_root, const std::string& name = "<motion>");
+                                int body_root, const std::string& name = "<motion>",
+                                int gait_strides = 0);
+
+// The gait_strides argument for a family with these alignment settings: strides when the clips
+// are gait windows, else 0.
+inline int gait_strides_of(const AlignmentSettings& alignment) {
+  return alignment.gait ? alignment.strides : 0;
+}
 
 }  // namespace gmi
