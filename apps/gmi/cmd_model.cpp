@@ -83,8 +83,10 @@ void register_build(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", *output, "model file to write (written atomically)")->required();
-  cmd->add_option("--mode", *mode, "override the manifest's mode: per-pose, per-element, rbf")
-      ->check(CLI::IsMember({"per-pose", "per-element", "rbf"}));
+  cmd->add_option("--mode", *mode,
+                  "override the manifest's mode: per-pose, per-element, rbf, or the baselines "
+                  "trend, blend-space")
+      ->check(CLI::IsMember({"per-pose", "per-element", "rbf", "trend", "blend-space"}));
   cmd->add_option("--p", *p, "override the variogram exponent: auto, or 0 (spherical) .. 2");
   cmd->add_flag("-q,--quiet", *quiet, "no progress output");
   cmd->callback([=] {

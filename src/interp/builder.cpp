@@ -11,6 +11,7 @@
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/geostat/trend.hpp"
 #include "gmi/geostat/variogram.hpp"
+#include "gmi/interp/blend_space.hpp"
 
 namespace gmi {
 
@@ -233,6 +234,9 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
     rbf_lu.compute(phi);
   }
 
+  // blend-space: the Delaunay simplices of the normalized controls, once.
+  if (settings.mode == Mode::BlendSpace) m.blend_simplices = delaunay_simplices(u);
+
   auto start = std::chrono::steady_clock::now();
   progress.stage(std::string("fitting ") + std::string(to_string(settings.mode)) + " kernels", T);
   m.frame_models.resize(T);
@@ -292,6 +296,32 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
         g.trend = coefs;
         g.alpha = Eigen::MatrixXd::Zero(N + 1, C);
         g.alpha.topRows(N) = rbf_lu.solve(resid);
+        fm.groups.push_back(std::move(g));
+        break;
+      }
+      case Mode::Trend: {
+        // Baseline: the frame's linear trend of every channel, nothing kriged.
+        KernelGroup g;
+        g.kind = KernelGroup::Kind::Kriging;
+        g.first_channel = 0;
+        g.channels = C;
+        g.variogram = rel.model();
+        g.sill = fm.reliability_sill;
+        g.trend = coefs;
+        g.alpha = Eigen::MatrixXd::Zero(N + 1, C);
+        g.trend_exact = true;
+        fm.groups.push_back(std::move(g));
+        break;
+      }
+      case Mode::BlendSpace: {
+        // Baseline: the samples' pose vectors blended with the query's blend-space weights.
+        KernelGroup g;
+        g.kind = KernelGroup::Kind::Blend;
+        g.first_channel = 0;
+        g.channels = C;
+        g.trend = Eigen::MatrixXd::Zero(D + 1, C);
+        g.alpha = Eigen::MatrixXd::Zero(N + 1, C);
+        g.alpha.topRows(N) = values;
         fm.groups.push_back(std::move(g));
         break;
       }

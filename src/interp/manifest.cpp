@@ -20,6 +20,10 @@ std::string_view to_string(Mode mode) {
       return "per-element";
     case Mode::Rbf:
       return "rbf";
+    case Mode::Trend:
+      return "trend";
+    case Mode::BlendSpace:
+      return "blend-space";
   }
   return "?";
 }
@@ -28,6 +32,8 @@ std::optional<Mode> parse_mode(std::string_view t) {
   if (t == "per-pose") return Mode::PerPose;
   if (t == "per-element") return Mode::PerElement;
   if (t == "rbf") return Mode::Rbf;
+  if (t == "trend") return Mode::Trend;
+  if (t == "blend-space") return Mode::BlendSpace;
   return std::nullopt;
 }
 
@@ -195,7 +201,7 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
     auto parsed = parse_mode(*mode);
     if (!parsed)
       fail(r.where(root, "mode"), "unknown mode \"" + *mode + "\"",
-           "use \"per-pose\", \"per-element\" or \"rbf\"");
+           "use \"per-pose\", \"per-element\", \"rbf\", \"trend\" or \"blend-space\"");
     m.mode = *parsed;
   }
   if (auto rk = r.string(root, "root_kernel")) {

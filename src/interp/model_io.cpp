@@ -2,6 +2,7 @@
 // of the payload, payload. Numbers are little-endian as the machine writes them (x86-64 and ARM64
 // alike); a file from a big-endian machine is refused by the magic/version check.
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -203,6 +204,7 @@ std::string Model::serialize() const {
   w.f64(p);
   w.strings(axes), w.strings(units), w.strings(sample_names);
   w.mat(controls), w.vec(scales), w.vec(lower), w.vec(upper), w.vec(rbf_radius);
+  w.ints(blend_simplices);
   w.i32(reference);
   write_skeleton(w, *skeleton);
   w.i32(body_root);
@@ -264,7 +266,7 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
   m->name = r.str();
   m->manifest_text = r.str();
   int mode = r.i32();
-  if (mode < 0 || mode > 2) r.damaged("holds an unknown mode");
+  if (mode < 0 || mode > 4) r.damaged("holds an unknown mode");
   m->mode = static_cast<Mode>(mode);
   int ek = r.i32();
   if (ek < 0 || ek > 4) r.damaged("holds an unknown extractor");
@@ -280,6 +282,7 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
   m->axes = r.strings(), m->units = r.strings(), m->sample_names = r.strings();
   m->controls = r.mat(), m->scales = r.vec(), m->lower = r.vec(), m->upper = r.vec();
   m->rbf_radius = r.vec();
+  m->blend_simplices = r.ints();
   m->reference = r.i32();
   m->skeleton = read_skeleton(r);
   m->body_root = r.i32();
@@ -302,7 +305,7 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
     f.groups.resize(r.count(1 << 20));
     for (auto& g : f.groups) {
       int kind = r.i32();
-      if (kind < 0 || kind > 1) r.damaged("holds an unknown kernel kind");
+      if (kind < 0 || kind > 2) r.damaged("holds an unknown kernel kind");
       g.kind = static_cast<KernelGroup::Kind>(kind);
       g.first_channel = r.i32(), g.channels = r.i32();
       g.variogram = r.vario();
@@ -322,6 +325,11 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
       static_cast<int>(m->sample_names.size()) != N || m->frames() != ref.frames ||
       m->reference < 0 || m->reference >= N || m->body_root < 0 || m->body_root >= J)
     r.damaged("is inconsistent (sizes disagree)");
+  if (m->blend_simplices.size() % static_cast<std::size_t>(D + 1) != 0 ||
+      std::any_of(m->blend_simplices.begin(), m->blend_simplices.end(),
+                  [N](int i) { return i < 0 || i >= N; }) ||
+      (m->mode == Mode::BlendSpace && m->blend_simplices.empty()))
+    r.damaged("is inconsistent (blend-space simplices)");
   for (auto& f : m->frame_models) {
     int covered = 0;
     for (auto& g : f.groups) {

@@ -26,6 +26,10 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
   dist_ = Eigen::VectorXd::Zero(n_);
   logdist_ = Eigen::VectorXd::Zero(n_);
   rbf_ = Eigen::VectorXd::Ones(n_ + 1);
+  blend_ = Eigen::VectorXd::Zero(n_ + 1);
+  if (m.mode == Mode::BlendSpace)
+    blend_space_ = BlendSpaceWeights(m.controls.array().rowwise() / m.scales.transpose().array(),
+                                     m.blend_simplices);
   k_ = Eigen::VectorXd::Ones(n_ + 1);
   tmp_ = Eigen::VectorXd::Zero(n_ + 1);
   q_ = Eigen::VectorXd::Zero(c_count_);
@@ -70,6 +74,7 @@ void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) {
     if (dist_[i] == 0) zero_index_ = i;
     rbf_[i] = rbf_basis(dist_[i], m.rbf_radius[i]);
   }
+  if (m.mode == Mode::BlendSpace) blend_space_.weights(u1_.tail(d_), blend_.head(n_));
   // Timing: A(0) = 0, A(t) = A(t-1) + max(dA(t), kMinIncrement).
   const int T = m.frames();
   const int tc = m.timing_channel();
@@ -134,6 +139,11 @@ void Synthesizer::kernel(const geostat::VariogramModel& v, double* k) const {
 }
 
 void Synthesizer::kernel(const KernelGroup& g, double* k) const {
+  if (g.kind == KernelGroup::Kind::Blend) {
+    std::copy(blend_.data(), blend_.data() + n_ + 1, k);
+    k[n_] = 0;  // alpha's last row is zero
+    return;
+  }
   if (g.kind == KernelGroup::Kind::Rbf) {
     std::copy(rbf_.data(), rbf_.data() + n_ + 1, k);
     k[n_] = 0;  // alpha's last row is zero for RBF; keep the product exact

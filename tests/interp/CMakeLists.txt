@@ -1,4 +1,4 @@
-gmi_test(NAME gmi_interp_tests SOURCES manifest_test.cpp interp_test.cpp
+gmi_test(NAME gmi_interp_tests SOURCES manifest_test.cpp interp_test.cpp baselines_test.cpp
   DEPS gmi::interp gmi::eval LABELS interp)
 
 # The interpolator's commands through the real executable: build, model, synth, weights, and their

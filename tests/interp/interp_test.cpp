@@ -108,7 +108,7 @@ TEST_P(EveryMode, SynthesizedMotionAtASampleMatchesItsJointPositions) {
 
 INSTANTIATE_TEST_SUITE_P(Modes, EveryMode,
                          ::testing::Values(gmi::Mode::PerPose, gmi::Mode::PerElement,
-                                           gmi::Mode::Rbf),
+                                           gmi::Mode::Rbf, gmi::Mode::BlendSpace),
                          [](const auto& info) {
                            std::string n(gmi::to_string(info.param));
                            n.erase(std::remove(n.begin(), n.end(), '-'), n.end());

@@ -12,9 +12,14 @@
 
 namespace gmi {
 
-enum class Mode { PerPose, PerElement, Rbf };
+// Interpolation modes. The kriging modes (per-pose, per-element) and three baselines built from the
+// same aligned samples: rbf (Rose et al.: linear trend + cubic B-spline RBF), trend (the linear
+// trend alone) and blend-space (barycentric weights of the Delaunay simplex of the query, nearest
+// sample outside the hull; interp/blend_space.hpp).
+enum class Mode { PerPose, PerElement, Rbf, Trend, BlendSpace };
 std::string_view to_string(Mode mode);
-std::optional<Mode> parse_mode(std::string_view text);  // "per-pose", "per-element", "rbf"
+// "per-pose", "per-element", "rbf", "trend", "blend-space"
+std::optional<Mode> parse_mode(std::string_view text);
 
 // How a motion's achieved control vector is measured.
 enum class ExtractorKind { Explicit, EndEffector, RootDisplacement, HeadingChange, MeanSpeed };

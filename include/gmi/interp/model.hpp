@@ -27,7 +27,9 @@ namespace gmi {
 //   s(c) = trend^T [1; u] + alpha^T [k(u); 1],  u = normalized control vector,
 // with k(u)_i = gamma(|u - u_i|) for kriging (dual form, METHOD.md 5) and the RBF basis for rbf.
 struct KernelGroup {
-  enum class Kind : int { Kriging = 0, Rbf = 1 };
+  // Blend (blend-space mode): trend all zero, alpha's first N rows the samples' values at this
+  // frame and its last row zero; the kernel vector is the blend-space weights of the query.
+  enum class Kind : int { Kriging = 0, Rbf = 1, Blend = 2 };
   Kind kind = Kind::Kriging;
   int first_channel = 0;
   int channels = 0;
@@ -68,7 +70,10 @@ class Model {
   Eigen::VectorXd scales;                 // D: u = c / scales
   Eigen::VectorXd lower, upper;           // D: bounds of the samples' controls (axes' units)
   Eigen::VectorXd rbf_radius;             // N: RBF support radius per sample (normalized units)
-  int reference = 0;                      // index of the reference sample
+  // blend-space mode: Delaunay simplices of the normalized controls, D + 1 sample indices each,
+  // flattened (interp/blend_space.hpp); empty in the other modes.
+  std::vector<int> blend_simplices;
+  int reference = 0;  // index of the reference sample
 
   // --- skeleton and reference motion
   std::shared_ptr<const Skeleton> skeleton;
@@ -104,6 +109,6 @@ class Model {
                                                   const std::string& source);
 };
 
-inline constexpr std::uint32_t kModelFormatVersion = 2;
+inline constexpr std::uint32_t kModelFormatVersion = 3;
 
 }  // namespace gmi

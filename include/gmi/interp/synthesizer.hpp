@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "gmi/align/root.hpp"
+#include "gmi/interp/blend_space.hpp"
 #include "gmi/interp/model.hpp"
 
 namespace gmi {
@@ -75,6 +76,8 @@ class Synthesizer {
   Eigen::VectorXd dist_, logdist_;  // |u - u_i| and its log (time-invariant per query)
   int zero_index_ = -1;             // the sample the query coincides with, or -1
   Eigen::VectorXd rbf_;             // RBF basis values (time-invariant per query), N + 1
+  BlendSpaceWeights blend_space_;   // blend-space mode only
+  Eigen::VectorXd blend_;           // blend-space weights (time-invariant per query), N + 1
   Eigen::VectorXd k_, tmp_, q_;     // kernel vector (N + 1), scratch (N + 1), pose vector (C)
   Eigen::VectorXd a_;               // A(t), T entries
   int output_frames_ = 0;
