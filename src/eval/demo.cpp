@@ -22,7 +22,8 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-const Mode kModes[] = {Mode::PerPose, Mode::PerElement, Mode::Rbf};
+// Every table has the kriging modes and the three baselines built from the same aligned samples.
+const Mode kModes[] = {Mode::PerPose, Mode::PerElement, Mode::Rbf, Mode::Trend, Mode::BlendSpace};
 
 }  // namespace
 
@@ -174,29 +175,36 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
     out.rows.push_back(row);
   }
   std::ostringstream md, csv;
-  md << "| mode | LOO joint error cm (global / root-relative) | displacement error cm (mean / max) "
-        "| foot sliding cm/contact "
-        "| captured cm/contact | build ms/frame | synth us/frame "
-        "|\n|---|---|---|---|---|---|---|\n";
-  csv << "mode,loo_joint_error_cm,loo_pose_error_cm,displacement_error_mean_cm,displacement_error_"
-         "max_cm,"
-         "sliding_cm_per_contact,captured_cm_per_contact,build_ms_per_frame,synth_us_per_frame,p\n";
+  md << "| mode | pose error cm | jitter / capture's (mean / max) | displacement error cm "
+        "(mean / max) | foot sliding cm/contact | captured cm/contact | build ms/frame | synth "
+        "us/frame |\n|---|---|---|---|---|---|---|---|\n";
+  csv << "mode,pose_error_cm,jitter_ratio_mean,jitter_ratio_max,displacement_error_mean_cm,"
+         "displacement_error_max_cm,sliding_cm_per_contact,captured_cm_per_contact,"
+         "aligned_joint_error_cm,build_ms_per_frame,synth_us_per_frame,p\n";
   for (auto& r : out.rows) {
     const auto& l = r.loo;
-    md << "| " << to_string(l.mode) << " | " << fmt("%.2f", l.mean_joint_error) << " / "
-       << fmt("%.2f", l.mean_pose_error) << " | " << fmt("%.2f", l.mean_control_error) << " / "
-       << fmt("%.2f", l.max_control_error) << " | " << fmt("%.2f", l.sliding_per_contact) << " | "
-       << fmt("%.2f", out.captured.per_contact()) << " | "
-       << fmt("%.2f", 1000 * l.build_seconds_per_frame) << " | "
+    md << "| " << to_string(l.mode) << " | " << fmt("%.2f", l.mean_pose_error) << " | "
+       << fmt("%.2f", l.mean_jitter) << " / " << fmt("%.2f", l.max_jitter) << " | "
+       << fmt("%.2f", l.mean_control_error) << " / " << fmt("%.2f", l.max_control_error) << " | "
+       << fmt("%.2f", l.sliding_per_contact) << " | " << fmt("%.2f", out.captured.per_contact())
+       << " | " << fmt("%.2f", 1000 * l.build_seconds_per_frame) << " | "
        << fmt("%.1f", 1e6 * l.synth_seconds_per_frame) << " |\n";
-    csv << to_string(l.mode) << "," << l.mean_joint_error << "," << l.mean_pose_error << ","
-        << l.mean_control_error << "," << l.max_control_error << "," << l.sliding_per_contact << ","
-        << out.captured.per_contact() << "," << 1000 * l.build_seconds_per_frame << ","
-        << 1e6 * l.synth_seconds_per_frame << "," << l.p << "\n";
+    csv << to_string(l.mode) << "," << l.mean_pose_error << "," << l.mean_jitter << ","
+        << l.max_jitter << "," << l.mean_control_error << "," << l.max_control_error << ","
+        << l.sliding_per_contact << "," << out.captured.per_contact() << "," << l.mean_joint_error
+        << "," << 1000 * l.build_seconds_per_frame << "," << 1e6 * l.synth_seconds_per_frame << ","
+        << l.p << "\n";
   }
   md << "\nLeave-one-out over " << samples.size()
-     << " clips: each is dropped, the model rebuilt from the others, a motion synthesized at its "
-        "control vector. Mean pose distance per frame to the reference: "
+     << " clips: each is dropped, the model rebuilt from the others (the same aligned samples for "
+        "every mode), a motion synthesized at its control vector and compared with the captured "
+        "window. Pose error: mean position error of the body joints (the body root and below; "
+        "joint_Root excluded), both motions in their facing frame (heading averaged over the "
+        "first stride, docs/facing-frame.md), the synthesized one resampled uniformly to the "
+        "captured length, each frame's body-root floor position removed. Jitter: mean |second "
+        "difference| of the body joints' positions, synthesized over captured (1 = as smooth). "
+        "Displacement error: ||c - c_hat|| of the root displacement in the facing frame. Mean pose "
+        "distance per frame to the reference: "
      << fmt("%.1f", out.distance_before) << " (uniform time) -> " << fmt("%.1f", out.distance_after)
      << " (DTW) cm^2.\n";
   out.table = md.str();

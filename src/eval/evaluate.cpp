@@ -6,6 +6,7 @@
 
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
+#include "gmi/eval/motion_metrics.hpp"
 #include "gmi/interp/extract.hpp"
 #include "gmi/interp/synthesizer.hpp"
 
@@ -66,7 +67,8 @@ AccuracyResult control_accuracy(std::shared_ptr<const Model> model, const Eigen:
     Motion m = syn.synthesize(controls.row(s).transpose());
     synth_time += seconds_since(t0);
     frames += m.frames;
-    Eigen::VectorXd ch = extract_control(m, model->extractor, model->body_root, "synthesized");
+    Eigen::VectorXd ch = extract_control(m, model->extractor, model->body_root, "synthesized",
+                                         gait_strides_of(model->alignment));
     r.achieved.row(s) = ch.transpose();
     r.errors[s] = (ch - controls.row(s).transpose()).norm();
     progress.step(s + 1);
@@ -119,6 +121,9 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
   const int J = samples.skeleton->size();
   std::vector<Vec3> lt(J), gp(J), tp(J);
   std::vector<Quat> lr(J), gr(J), tr(J);
+  const std::vector<int> body = body_joints(*samples.skeleton, samples.body_root);
+  PoseErrorSettings pes;
+  pes.gait_strides = gait_strides_of(samples.manifest.alignment);
   FootSliding pooled;
   double build_time = 0, synth_time = 0;
   long build_frames = 0, synth_frames = 0;
@@ -140,31 +145,30 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
     // Joint-position error on the aligned timeline against the sample's own aligned poses.
     // Global error, and the pose error with each pose's body-root floor position and heading
     // removed (the shape of the pose, whatever its place on the floor).
+    // Global position error of the body joints on the aligned timeline.
     const Motion& truth = samples.aligned[x];
-    const Vec3 up = up_vector(samples.skeleton->up());
-    const int b = samples.body_root;
-    double err = 0, pose_err = 0;
+    double err = 0;
     for (int t = 0; t < model->frames(); ++t) {
       syn.aligned_pose(t, lt.data(), lr.data());
       forward_kinematics(*samples.skeleton, lt.data(), lr.data(), gp.data(), gr.data());
       forward_kinematics(*samples.skeleton, &truth.translations[static_cast<std::size_t>(t) * J],
                          &truth.rotations[static_cast<std::size_t>(t) * J], tp.data(), tr.data());
-      const Quat ys = yaw_rotation(-align::heading_of(gr[b], up), up);
-      const Quat yt = yaw_rotation(-align::heading_of(tr[b], up), up);
-      const Vec3 os = gp[b] - gp[b].dot(up) * up, ot = tp[b] - tp[b].dot(up) * up;
-      for (int j = 0; j < J; ++j) {
-        err += (gp[j] - tp[j]).norm();
-        pose_err += (ys * (gp[j] - os) - yt * (tp[j] - ot)).norm();
-      }
+      for (int j : body) err += (gp[j] - tp[j]).norm();
     }
-    row.joint_error = err / (static_cast<double>(model->frames()) * J);
-    row.pose_error = pose_err / (static_cast<double>(model->frames()) * J);
+    row.joint_error =
+        err / (static_cast<double>(model->frames()) * static_cast<double>(body.size()));
     auto t0 = Clock::now();
     Motion m = syn.synthesize(c);
     synth_time += seconds_since(t0);
     synth_frames += m.frames;
+    // The synthesized motion against the captured window, as a viewer would compare them.
+    const Motion& captured = samples.clips[x];
+    row.pose_error = pose_error(m, captured, samples.body_root, pes);
+    const double captured_jitter = jitter(captured, samples.body_root);
+    row.jitter = captured_jitter > 0 ? jitter(m, samples.body_root) / captured_jitter : 0.0;
     if (measurable) {
-      Eigen::VectorXd ch = extract_control(m, model->extractor, model->body_root, row.name);
+      Eigen::VectorXd ch =
+          extract_control(m, model->extractor, model->body_root, row.name, pes.gait_strides);
       row.control_error = (ch - c).norm();
     }
     if (!feet.empty()) {
@@ -178,13 +182,15 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
   for (auto& s : out.samples) {
     out.mean_joint_error += s.joint_error / N;
     out.mean_pose_error += s.pose_error / N;
+    out.mean_jitter += s.jitter / N;
+    out.max_jitter = std::max(out.max_jitter, s.jitter);
     out.mean_control_error += s.control_error / N;
     out.max_control_error = std::max(out.max_control_error, s.control_error);
   }
   out.sliding_per_contact = pooled.per_contact();
   out.build_seconds_per_frame = build_frames ? build_time / build_frames : 0;
   out.synth_seconds_per_frame = synth_frames ? synth_time / synth_frames : 0;
-  progress.finish("mean joint error " + std::to_string(out.mean_joint_error));
+  progress.finish("mean pose error " + std::to_string(out.mean_pose_error));
   return out;
 }
 

@@ -30,5 +30,8 @@ if(TARGET gmi)
     PASS_REGULAR_EXPRESSION "Example:.*gmi generate reach --samples 16 --layout scattered --seed 1 -o")
 endif()
 
+# Pose error, jitter and body joints (eval/motion_metrics.hpp) on a real walk and the generator.
+gmi_test(NAME gmi_metrics_tests SOURCES motion_metrics_test.cpp DEPS gmi::eval LABELS eval)
+
 # Ground truth of the demo family against a per-pose synthesis at unseen targets.
 gmi_test(NAME gmi_ground_truth_tests SOURCES ground_truth_test.cpp DEPS gmi::eval LABELS eval)

@@ -48,9 +48,16 @@ double pearson(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 
 struct LooSample {
   std::string name;
-  double joint_error = 0;  // mean joint-position error over aligned frames and joints, file units
-  double pose_error = 0;   // the same with each pose's body-root floor position and heading removed
-  double control_error = 0;  // ||c - c_hat|| of the synthesized motion (0 if not measurable)
+  // Mean global position error of the body joints (motion_metrics.hpp) on the aligned timeline,
+  // against the sample's own aligned poses, file units.
+  double joint_error = 0;
+  // pose_error() of the synthesized motion against the captured clip (its canonical window):
+  // body joints, both in their own control frame, resampled to the clip's length, floor position
+  // removed per frame; file units.
+  double pose_error = 0;
+  double jitter = 0;         // jitter() of the synthesized motion over the captured clip's
+  double control_error = 0;  // ||c - c_hat|| of the synthesized motion (0 if not measurable);
+                             // for a root-displacement family, in the facing frame
   double rho = 0;            // reliability at c of the model without the sample
   FootSliding sliding;       // of the synthesized motion
 };
@@ -61,6 +68,8 @@ struct LooResult {
   std::vector<LooSample> samples;
   double mean_joint_error = 0;
   double mean_pose_error = 0;
+  double mean_jitter = 0;  // mean over the samples of the jitter ratio (1 = as smooth)
+  double max_jitter = 0;
   double max_control_error = 0;
   double mean_control_error = 0;
   double sliding_per_contact = 0;  // synthesized motions, pooled over all contacts

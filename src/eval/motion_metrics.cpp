@@ -1,0 +1,92 @@
+#include "gmi/eval/motion_metrics.hpp"
+
+#include <cmath>
+
+#include "gmi/align/facing.hpp"
+#include "gmi/core/error.hpp"
+
+namespace gmi {
+
+std::vector<int> body_joints(const Skeleton& skeleton, int body_root) {
+  // Hierarchy order puts every parent before its children: one pass marks the subtree.
+  std::vector<char> in(static_cast<std::size_t>(skeleton.size()), 0);
+  std::vector<int> out;
+  for (int j = 0; j < skeleton.size(); ++j) {
+    const int p = skeleton.parent(j);
+    if (j == body_root || (p >= 0 && in[static_cast<std::size_t>(p)])) {
+      in[static_cast<std::size_t>(j)] = 1;
+      out.push_back(j);
+    }
+  }
+  return out;
+}
+
+Motion resample_frames(const Motion& motion, int frames) {
+  if (motion.frames < 1) fail("resample_frames", "the motion has no frames");
+  if (frames < 1)
+    fail("resample_frames", "needs at least 1 output frame, got " + std::to_string(frames));
+  const double step = frames > 1 ? static_cast<double>(motion.frames - 1) / (frames - 1) : 0.0;
+  Motion out = Motion::rest(motion.skeleton, frames, motion.frame_time * (frames > 1 ? step : 1.0));
+  const auto J = static_cast<std::size_t>(motion.joints());
+  for (int k = 0; k < frames; ++k)
+    sample_pose(motion, k == frames - 1 ? motion.frames - 1 : k * step, &out.translations[k * J],
+                &out.rotations[k * J]);
+  return out;
+}
+
+namespace {
+
+// Global positions of the body joints per frame, each frame's body-root floor position removed.
+std::vector<Vec3> floor_relative_positions(const Motion& m, int body_root,
+                                           const std::vector<int>& body) {
+  const auto J = static_cast<std::size_t>(m.joints());
+  const Vec3 up = up_vector(m.skeleton->up());
+  std::vector<Vec3> g(J), out;
+  out.reserve(static_cast<std::size_t>(m.frames) * body.size());
+  for (int f = 0; f < m.frames; ++f) {
+    forward_kinematics(*m.skeleton, &m.translations[f * J], &m.rotations[f * J], g.data());
+    const Vec3 root = g[static_cast<std::size_t>(body_root)];
+    const Vec3 floor = root - root.dot(up) * up;
+    for (int j : body) out.push_back(g[static_cast<std::size_t>(j)] - floor);
+  }
+  return out;
+}
+
+}  // namespace
+
+double pose_error(const Motion& synthesized, const Motion& captured, int body_root,
+                  const PoseErrorSettings& settings) {
+  if (synthesized.frames < 1 || captured.frames < 1)
+    fail("pose_error", "both motions need at least one frame");
+  const Motion c = align::canonicalize_window(captured, body_root, settings.gait_strides);
+  const Motion s = resample_frames(
+      align::canonicalize_window(synthesized, body_root, settings.gait_strides), captured.frames);
+  const std::vector<int> body = body_joints(*captured.skeleton, body_root);
+  const auto ps = floor_relative_positions(s, body_root, body);
+  const auto pc = floor_relative_positions(c, body_root, body);
+  double sum = 0;
+  for (std::size_t k = 0; k < pc.size(); ++k) sum += (ps[k] - pc[k]).norm();
+  return sum / static_cast<double>(pc.size());
+}
+
+double jitter(const Motion& motion, int body_root) {
+  if (motion.frames < 3) return 0;
+  const std::vector<int> body = body_joints(*motion.skeleton, body_root);
+  const auto J = static_cast<std::size_t>(motion.joints());
+  std::vector<Vec3> g(J);
+  std::vector<Vec3> p(static_cast<std::size_t>(motion.frames) * body.size());
+  for (int f = 0; f < motion.frames; ++f) {
+    forward_kinematics(*motion.skeleton, &motion.translations[f * J], &motion.rotations[f * J],
+                       g.data());
+    for (std::size_t k = 0; k < body.size(); ++k)
+      p[f * body.size() + k] = g[static_cast<std::size_t>(body[k])];
+  }
+  double sum = 0;
+  const std::size_t B = body.size();
+  for (int f = 1; f + 1 < motion.frames; ++f)
+    for (std::size_t k = 0; k < B; ++k)
+      sum += (p[(f + 1) * B + k] - 2 * p[f * B + k] + p[(f - 1) * B + k]).norm();
+  return sum / (static_cast<double>(motion.frames - 2) * static_cast<double>(B));
+}
+
+}  // namespace gmi

@@ -1,0 +1,146 @@
+// Pose error and jitter (eval/motion_metrics.hpp): analytic cases on a real Bandai walk, and the
+// jitter of synthesized motions at the samples against the samples' own.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "gmi/align/contacts.hpp"
+#include "gmi/align/facing.hpp"
+#include "gmi/eval/motion_metrics.hpp"
+#include "gmi/eval/reach_generator.hpp"
+#include "gmi/interp/builder.hpp"
+#include "gmi/interp/synthesizer.hpp"
+#include "gmi/motion/bvh_io.hpp"
+#include "test_paths.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Two strides of a straight Bandai walk from its first left touchdown.
+const gmi::Motion& walk_window() {
+  static gmi::Motion w = [] {
+    gmi::Motion m = gmi::load_bvh(
+        gmi::test::mocap("bandai-namco-research-motiondataset/dataset-2_walk_normal_007.bvh"));
+    const int left = gmi::align::resolve_foot(*m.skeleton, "left");
+    auto win = gmi::align::find_gait_window(m, left);
+    return gmi::align::cut(m, win);
+  }();
+  return w;
+}
+
+int hips(const gmi::Motion& m) {
+  return gmi::align::body_root(m);
+}
+
+}  // namespace
+
+TEST(BodyJoints, BandaiBodyIsHipsAndBelowNotJointRoot) {
+  const gmi::Motion& w = walk_window();
+  const auto body = gmi::body_joints(*w.skeleton, hips(w));
+  EXPECT_EQ(w.skeleton->joint(body.front()).name, "Hips");
+  EXPECT_EQ(static_cast<int>(body.size()), w.skeleton->size() - 1);
+  for (int j : body) EXPECT_NE(w.skeleton->joint(j).name, "joint_Root");
+}
+
+TEST(PoseError, ZeroAgainstItselfAndTheOffsetAgainstAnOffsetCopy) {
+  const gmi::Motion& w = walk_window();
+  const int b = hips(w);
+  gmi::PoseErrorSettings gait;
+  gait.gait_strides = 2;
+  EXPECT_NEAR(gmi::pose_error(w, w, b, gait), 0.0, 1e-9);
+  // Placed elsewhere on the floor and turned: the same pose, error 0 (each in its facing frame).
+  gmi::align::FloorPlacement p;
+  p.floor = Eigen::Vector2d(250, -120);
+  p.heading = 1.1;
+  EXPECT_NEAR(gmi::pose_error(gmi::align::place(w, p), w, b, gait), 0.0, 1e-9);
+  // Every body joint 5 cm higher: error 5 cm.
+  gmi::Motion up = w;
+  for (int f = 0; f < up.frames; ++f) up.translation(f, b).y() += 5.0;
+  EXPECT_NEAR(gmi::pose_error(up, w, b, gait), 5.0, 1e-9);
+  // joint_Root moved far away (as in a synthesized clip): not part of the body, error 0.
+  gmi::Motion far = w;
+  ASSERT_LT(far.skeleton->parent(b), b);
+  const int root = far.skeleton->parent(b);
+  for (int f = 0; f < far.frames; ++f) {
+    // Move joint_Root by 460 cm and the Hips back by as much: the body stays where it was.
+    far.translation(f, root) += gmi::Vec3(460, 0, 0);
+    far.translation(f, b) -= far.rotation(f, root).conjugate() * gmi::Vec3(460, 0, 0);
+  }
+  EXPECT_NEAR(gmi::pose_error(far, w, b, gait), 0.0, 1e-9);
+}
+
+TEST(PoseError, SynthesizedLengthIsResampledToTheCapturedWindow) {
+  const gmi::Motion& w = walk_window();
+  const int b = hips(w);
+  // The same motion with 1.5x the frames: resampled back, close to the original (slerp between
+  // frames of a 30 fps capture; a few millimetres).
+  const gmi::Motion longer = gmi::resample_frames(w, (w.frames - 1) * 3 / 2 + 1);
+  EXPECT_EQ(longer.frames, (w.frames - 1) * 3 / 2 + 1);
+  const double e = gmi::pose_error(longer, w, b, {2});
+  std::printf("pose error after resampling 1.5x and back: %.4f cm\n", e);
+  EXPECT_GT(e, 0.0);
+  EXPECT_LT(e, 0.5);
+}
+
+TEST(Jitter, SecondDifferenceOfAConstantAccelerationAndOfAUniformMotion) {
+  const gmi::Motion& w = walk_window();
+  const int b = hips(w);
+  // Every frame the pose of frame 0, the body root at x = a f^2 / 2: second difference a.
+  gmi::Motion m = w;
+  for (int f = 0; f < m.frames; ++f)
+    for (int j = 0; j < m.joints(); ++j) {
+      m.translation(f, j) = w.translation(0, j);
+      m.rotation(f, j) = w.rotation(0, j);
+    }
+  gmi::Motion uniform = m, accelerating = m;
+  for (int f = 0; f < m.frames; ++f) {
+    uniform.translation(f, b) +=
+        w.rotation(0, w.skeleton->parent(b)).conjugate() * gmi::Vec3(3.0 * f, 0, 0);
+    accelerating.translation(f, b) +=
+        w.rotation(0, w.skeleton->parent(b)).conjugate() * gmi::Vec3(0.7 * f * f / 2, 0, 0);
+  }
+  EXPECT_NEAR(gmi::jitter(m, b), 0.0, 1e-12);
+  EXPECT_NEAR(gmi::jitter(uniform, b), 0.0, 1e-9);
+  EXPECT_NEAR(gmi::jitter(accelerating, b), 0.7, 1e-9);
+  EXPECT_GT(gmi::jitter(w, b), 0.0);
+}
+
+TEST(Jitter, SynthesizedAtASampleIsThatSamplesJitter) {
+  // At a sample the per-pose and rbf kernels reproduce the sample's pose vectors (1e-6, see the
+  // interp tests), so both modes give one and the same motion there: the same jitter to 1e-6,
+  // whatever the kernel does elsewhere. Against the captured clip the synthesized motion differs
+  // by the two resamplings (along the DTW warp onto the reference timeline, and back by lerp /
+  // slerp between aligned frames, which puts small kinks in the joint paths): measured on this
+  // family, the jitter ratio at the samples is 0.96 to 1.06 (worst 1.056); asserted within 0.08.
+  fs::path dir = gmi::test::scratch("metrics_family");
+  fs::remove_all(dir);
+  gmi::eval::ReachSettings rs;
+  rs.samples = 8;
+  rs.seed = 3;
+  auto fam = gmi::eval::write_reach_family(dir, rs);
+  gmi::SilentProgress quiet;
+  const gmi::SampleSet s = gmi::prepare_samples(gmi::load_manifest(fam.manifest), quiet);
+  std::vector<std::vector<double>> ratios;
+  for (gmi::Mode mode : {gmi::Mode::PerPose, gmi::Mode::Rbf}) {
+    gmi::BuildSettings bs = gmi::BuildSettings::from(s.manifest);
+    bs.mode = mode;
+    auto model = gmi::build_model(s, bs, quiet);
+    gmi::Synthesizer syn(model);
+    ratios.emplace_back();
+    for (int i = 0; i < s.size(); ++i) {
+      const gmi::Motion m = syn.synthesize(s.controls.row(i).transpose());
+      const double js = gmi::jitter(m, s.body_root), jc = gmi::jitter(s.clips[i], s.body_root);
+      ASSERT_GT(jc, 0.0);
+      ratios.back().push_back(js / jc);
+      std::printf("%s %s: jitter ratio %.4f\n", std::string(gmi::to_string(mode)).c_str(),
+                  s.names[i].c_str(), js / jc);
+      EXPECT_NEAR(js / jc, 1.0, 0.08) << gmi::to_string(mode) << " " << s.names[i];
+      EXPECT_LT(gmi::pose_error(m, s.clips[i], s.body_root), 0.1) << s.names[i];
+    }
+  }
+  for (int i = 0; i < s.size(); ++i)
+    EXPECT_NEAR(ratios[0][i], ratios[1][i], 1e-6) << "per-pose and rbf at " << s.names[i];
+}
