@@ -138,7 +138,10 @@ void register_synth(CLI::App& app) {
       ->required();
   cmd->add_option("-o,--output", *output, "BVH file to write (atomically)")->required();
   cmd->add_option("--start", *start, "start floor position of the body root, e.g. 100,0");
-  cmd->add_option("--heading", *heading, "start heading in degrees (about the up axis)");
+  cmd->add_option(
+      "--heading", *heading,
+      "start heading in degrees about the up axis: where the character faces (gait models: its "
+      "travel over the first stride, docs/facing-frame.md), else the body root's at frame 0");
   cmd->add_flag("--allow-extrapolation", *allow, "synthesize outside the bounds (with a warning)");
   cmd->add_option("--margin", *margin,
                   "allowed excess outside the bounds, as a fraction of each axis's range")

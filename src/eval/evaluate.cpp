@@ -142,10 +142,8 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
     LooSample row;
     row.name = samples.names[x];
     row.rho = syn.reliability();
-    // Joint-position error on the aligned timeline against the sample's own aligned poses.
-    // Global error, and the pose error with each pose's body-root floor position and heading
-    // removed (the shape of the pose, whatever its place on the floor).
-    // Global position error of the body joints on the aligned timeline.
+    // Global position error of the body joints on the aligned timeline, against the sample's own
+    // aligned poses.
     const Motion& truth = samples.aligned[x];
     double err = 0;
     for (int t = 0; t < model->frames(); ++t) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gmi/align/facing.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/interp/builder.hpp"
 
@@ -236,9 +237,14 @@ Motion Synthesizer::synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,
   for (int s = 0; s < output_frames_; ++s)
     pose_at(s, &out.translations[static_cast<std::size_t>(s) * joints_],
             &out.rotations[static_cast<std::size_t>(s) * joints_]);
-  if (start.floor.isZero() && start.heading == 0) return out;
-  // Canonical frame 0 has the body root over the origin with zero heading; move it to `start`.
-  return align::place(out, start);
+  // Canonical frame 0 has the body root over the origin; its control frame's heading is zero for
+  // the samples and close to it for a blend of them. Gait models: the facing heading measured on
+  // the motion itself (align/facing.hpp) is made exactly start.heading.
+  align::FloorPlacement placement = start;
+  if (model_->alignment.gait)
+    placement.heading -= align::window_heading(out, model_->body_root, model_->alignment.strides);
+  if (placement.floor.isZero() && placement.heading == 0) return out;
+  return align::place(out, placement);
 }
 
 void Synthesizer::weights(int t, Eigen::Ref<Eigen::VectorXd> b) {

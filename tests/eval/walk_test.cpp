@@ -7,9 +7,11 @@
 #include <cstdio>
 
 #include "gmi/align/contacts.hpp"
+#include "gmi/align/facing.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/eval/demo.hpp"
 #include "gmi/eval/evaluate.hpp"
+#include "gmi/interp/extract.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "test_paths.hpp"
 
@@ -75,4 +77,31 @@ TEST(Walk, LeaveOneOutPerPoseBeatsRbfAndHitsTheDisplacement) {
   EXPECT_LT(captured.per_contact(), 4.0);
   EXPECT_LT(pose.sliding_per_contact, captured.per_contact() + 0.3)
       << "per-pose may add at most 0.3 cm of sliding per contact";
+}
+
+TEST(Walk, StartHeadingIsTheFacingHeadingOfTheSynthesizedWalk) {
+  // gmi synth --heading: the synthesized walk faces the requested heading, measured on the motion
+  // itself (travel over its first stride, align/facing.hpp), and starts at the requested floor
+  // position; its displacement in its own facing frame does not depend on the placement.
+  const auto& s = walks();
+  gmi::SilentProgress quiet;
+  gmi::BuildSettings bs = gmi::BuildSettings::from(s.manifest);
+  bs.variogram.p = 1.0;
+  auto model = gmi::build_model(s, bs, quiet);
+  gmi::Synthesizer syn(model);
+  const Eigen::Vector2d c(230, -40);
+  gmi::align::FloorPlacement start;
+  start.floor = Eigen::Vector2d(100, 0);
+  start.heading = 1.2;
+  const gmi::Motion placed = syn.synthesize(c, start);
+  const gmi::Motion origin = syn.synthesize(c);
+  EXPECT_NEAR(gmi::align::window_heading(placed, model->body_root, 2), 1.2, 1e-9);
+  EXPECT_NEAR(gmi::align::window_heading(origin, model->body_root, 2), 0.0, 1e-9);
+  const auto p0 = gmi::align::placement_at(placed, model->body_root, 0);
+  EXPECT_NEAR((p0.floor - start.floor).norm(), 0.0, 1e-9);
+  const Eigen::VectorXd a =
+      gmi::extract_control(placed, model->extractor, model->body_root, "placed", 2);
+  const Eigen::VectorXd b =
+      gmi::extract_control(origin, model->extractor, model->body_root, "origin", 2);
+  EXPECT_LT((a - b).norm(), 1e-9);
 }

@@ -47,8 +47,10 @@ class Synthesizer {
   // neighbouring aligned poses, blended (lerp translations, slerp rotations). No allocation.
   void pose_at(int s, Vec3* local_t, Quat* local_r);
 
-  // The whole motion for c, placed at `start` (floor position and heading of the body root at
-  // frame 0; default the origin, heading 0).
+  // The whole motion for c, placed at `start`: the body root's floor position at frame 0, and the
+  // heading of the motion's control frame (align/facing.hpp): for a gait model the facing heading
+  // measured on the synthesized motion itself, else the body root's frame-0 heading. Default the
+  // origin, heading 0.
   Motion synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,
                     const align::FloorPlacement& start = {});
 
