@@ -99,8 +99,10 @@ void register_build(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", *output, "model file to write (written atomically)")->required();
-  cmd->add_option("--mode", *mode, "override the manifest's mode: per-pose, per-element, rbf")
-      ->check(CLI::IsMember({"per-pose", "per-element", "rbf"}));
+  cmd->add_option("--mode", *mode,
+                  "override the manifest's mode: per-pose, per-element, rbf, or the baselines "
+                  "trend, blend-space")
+      ->check(CLI::IsMember({"per-pose", "per-element", "rbf", "trend", "blend-space"}));
   cmd->add_option("--p", *p, std::string("override the manifest's ") + kShapeChoiceHelp)
       ->check(shape_choice_check());
   cmd->add_flag("-q,--quiet", *quiet, "no progress output");
@@ -145,7 +147,10 @@ void register_synth(CLI::App& app) {
       ->required();
   cmd->add_option("-o,--output", *output, "BVH file to write (atomically)")->required();
   cmd->add_option("--start", *start, "start floor position of the body root, e.g. 100,0");
-  cmd->add_option("--heading", *heading, "start heading in degrees (about the up axis)");
+  cmd->add_option(
+      "--heading", *heading,
+      "start heading in degrees about the up axis: where the character faces (gait models: its "
+      "travel over the first stride, docs/facing-frame.md), else the body root's at frame 0");
   cmd->add_flag("--allow-extrapolation", *allow, "synthesize outside the bounds (with a warning)");
   cmd->add_option("--margin", *margin,
                   "allowed excess outside the bounds, as a fraction of each axis's range")

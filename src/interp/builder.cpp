@@ -16,6 +16,7 @@
 #include "gmi/interp/pose_kernel.hpp"
 #include "gmi/interp/rbf.hpp"
 #include "gmi/interp/synthesizer.hpp"
+#include "gmi/interp/blend_space.hpp"
 
 namespace gmi {
 
@@ -339,6 +340,8 @@ class ModelBuilder {
     m_->shape_ = choose_p(sub, settings_, &report_);
     report_.shape = m_->shape_;
     set_up_rbf(sub.u);
+    // blend-space: the Delaunay simplices of the normalized controls, once.
+    if (settings_.mode == Mode::BlendSpace) m_->blend_simplices_ = delaunay_simplices(sub.u);
     const int T = s_.frames();
     Context cx{sub.u, sub.binning, m_->shape_, report_, progress_};
     if (settings_.mode == Mode::PerPose && settings_.pairwise_kernel)
@@ -475,6 +478,32 @@ class ModelBuilder {
         for (int c = 0; c < C; ++c)
           fm.groups.push_back(channel_group(cx, c, coefs, resid, values, tol));
         break;
+      case Mode::Trend: {
+        // Baseline: the frame's linear trend of every channel, nothing kriged.
+        KernelGroup g;
+        g.kind = KernelGroup::Kind::Kriging;
+        g.first_channel = 0;
+        g.channels = C;
+        g.variogram = rel.model();
+        g.sill = fm.reliability_sill;
+        g.trend = coefs;
+        g.alpha = Eigen::MatrixXd::Zero(N + 1, C);
+        g.trend_exact = true;
+        fm.groups.push_back(std::move(g));
+        break;
+      }
+      case Mode::BlendSpace: {
+        // Baseline: the samples' pose vectors blended with the query's blend-space weights.
+        KernelGroup g;
+        g.kind = KernelGroup::Kind::Blend;
+        g.first_channel = 0;
+        g.channels = C;
+        g.trend = Eigen::MatrixXd::Zero(D + 1, C);
+        g.alpha = Eigen::MatrixXd::Zero(N + 1, C);
+        g.alpha.topRows(N) = values;
+        fm.groups.push_back(std::move(g));
+        break;
+      }
       case Mode::Rbf: {
         KernelGroup g;
         g.kind = KernelGroup::Kind::Rbf;
@@ -483,6 +512,32 @@ class ModelBuilder {
         g.trend = coefs;
         g.alpha = Eigen::MatrixXd::Zero(N + 1, C);
         g.alpha.topRows(N) = rbf_lu_.solve(resid);
+        fm.groups.push_back(std::move(g));
+        break;
+      }
+      case Mode::Trend: {
+        // Baseline: the frame's linear trend of every channel, nothing kriged.
+        KernelGroup g;
+        g.kind = KernelGroup::Kind::Kriging;
+        g.first_channel = 0;
+        g.channels = C;
+        g.variogram = rel.model();
+        g.sill = fm.reliability_sill;
+        g.trend = coefs;
+        g.alpha = Eigen::MatrixXd::Zero(N + 1, C);
+        g.trend_exact = true;
+        fm.groups.push_back(std::move(g));
+        break;
+      }
+      case Mode::BlendSpace: {
+        // Baseline: the samples' pose vectors blended with the query's blend-space weights.
+        KernelGroup g;
+        g.kind = KernelGroup::Kind::Blend;
+        g.first_channel = 0;
+        g.channels = C;
+        g.trend = Eigen::MatrixXd::Zero(D + 1, C);
+        g.alpha = Eigen::MatrixXd::Zero(N + 1, C);
+        g.alpha.topRows(N) = values;
         fm.groups.push_back(std::move(g));
         break;
       }

@@ -135,7 +135,7 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
     auto parsed = parse_mode(*mode);
     if (!parsed)
       fail(r.where(root, "mode"), "unknown mode \"" + *mode + "\"",
-           "use \"per-pose\", \"per-element\" or \"rbf\"");
+           "use \"per-pose\", \"per-element\", \"rbf\", \"trend\" or \"blend-space\"");
     m.mode = *parsed;
   }
   if (auto rk = r.string(root, "root_kernel")) {

@@ -2,6 +2,7 @@
 // of the payload, payload. Numbers are little-endian as the machine writes them (x86-64 and ARM64
 // alike); a file from a big-endian machine is refused by the magic/version check.
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -197,9 +198,11 @@ std::string Model::serialize() const {
   w.i32(static_cast<int>(extractor_.kind));
   w.str(extractor_.joint);
   w.i32(extractor_.frame);
+  w.i32(extractor_.gait_strides);
   w.i32(static_cast<int>(shape_.type)), w.f64(shape_.p);
   w.strings(axes_), w.strings(units_), w.strings(sample_names_);
   w.mat(controls_), w.vec(scales_), w.vec(lower_), w.vec(upper_), w.vec(rbf_radius_);
+  w.ints(blend_simplices_);
   w.i32(reference_);
   write_skeleton(w, *skeleton_);
   w.i32(body_root_);
@@ -261,13 +264,16 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
   m->name_ = r.str();
   m->manifest_text_ = r.str();
   int mode = r.i32();
-  if (mode < 0 || mode > 2) r.damaged("holds an unknown mode");
+  if (mode < 0 || mode > 4) r.damaged("holds an unknown mode");
   m->mode_ = static_cast<Mode>(mode);
   int ek = r.i32();
   if (ek < 0 || ek > 4) r.damaged("holds an unknown extractor");
   m->extractor_.kind = static_cast<ExtractorKind>(ek);
   m->extractor_.joint = r.str();
   m->extractor_.frame = r.i32();
+  m->extractor_.gait_strides = r.i32();
+  if (m->extractor_.gait_strides < 0 || m->extractor_.gait_strides > 1000)
+    r.damaged("holds an invalid stride count");
   const int shape_type = r.i32();
   if (shape_type < 0 || shape_type > 1) r.damaged("holds an unknown variogram shape");
   m->shape_.type = static_cast<geostat::ModelType>(shape_type);
@@ -280,6 +286,7 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
   m->axes_ = r.strings(), m->units_ = r.strings(), m->sample_names_ = r.strings();
   m->controls_ = r.mat(), m->scales_ = r.vec(), m->lower_ = r.vec(), m->upper_ = r.vec();
   m->rbf_radius_ = r.vec();
+  m->blend_simplices_ = r.ints();
   m->reference_ = r.i32();
   m->skeleton_ = read_skeleton(r);
   m->body_root_ = r.i32();
@@ -302,7 +309,7 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
     f.groups.resize(r.count(1 << 20));
     for (auto& g : f.groups) {
       int kind = r.i32();
-      if (kind < 0 || kind > 1) r.damaged("holds an unknown kernel kind");
+      if (kind < 0 || kind > 2) r.damaged("holds an unknown kernel kind");
       g.kind = static_cast<KernelGroup::Kind>(kind);
       g.first_channel = r.i32(), g.channels = r.i32();
       g.variogram = r.vario();
@@ -326,6 +333,15 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
   for (int j : m->rotation_joints_)
     if (j < 0 || j >= J) r.damaged("is inconsistent (rotation joint out of range)");
   if (!(m->scales_.array() > 0).all()) r.damaged("is inconsistent (non-positive scale)");
+  {
+    const auto D = m->controls_.cols();
+    const auto N = m->controls_.rows();
+    const auto& bs = m->blend_simplices_;
+    if (bs.size() % static_cast<std::size_t>(D + 1) != 0 ||
+        std::any_of(bs.begin(), bs.end(), [N](int i) { return i < 0 || i >= N; }) ||
+        (m->mode_ == Mode::BlendSpace && bs.empty()))
+      r.damaged("is inconsistent (blend-space simplices)");
+  }
   for (auto& f : m->frame_models_) {
     int covered = 0;
     for (auto& g : f.groups) {

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "gmi/align/align.hpp"
+#include "gmi/align/facing.hpp"
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/interp/extract.hpp"
@@ -77,11 +78,13 @@ std::vector<Motion> load_clips(const Manifest& manifest, SampleSet& s, Progress&
   return raw;
 }
 
-// 2. Canonicalizes every clip; the body root from the first clip (the same skeleton moves the same
-// joints).
+// 2. Canonicalizes every clip to its window's control frame (the facing heading for gait windows,
+// align/facing.hpp); the body root from the first clip (the same skeleton moves the same joints).
 void canonicalize_clips(const std::vector<Motion>& raw, SampleSet& s) {
   s.body_root = align::body_root(raw[0]);
-  for (const auto& m : raw) s.clips.push_back(align::canonicalize(m, s.body_root));
+  const int gait_strides = s.manifest.extractor.gait_strides;
+  for (const auto& m : raw)
+    s.clips.push_back(align::canonicalize_window(m, s.body_root, gait_strides));
 }
 
 // 3. Control vectors (the manifest's, or measured by its extractor), checked distinct, and the
@@ -96,9 +99,9 @@ void measure_controls(const Manifest& manifest, SampleSet& s) {
     if (c.control) {
       for (int d = 0; d < D; ++d) s.controls(i, d) = (*c.control)[d];
     } else {
-      s.controls.row(i) =
-          extract_control(s.clips[i], manifest.extractor, s.body_root, clip_where(manifest, c))
-              .transpose();
+      s.controls.row(i) = extract_control(s.clips[i], s.manifest.extractor, s.body_root,
+                                          clip_where(manifest, c))
+                              .transpose();
     }
   }
   for (int i = 0; i < N; ++i)
@@ -242,6 +245,9 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
   manifest.validate();
   SampleSet s;
   s.manifest = manifest;
+  // The extractor measures in the window's control frame, which for gait windows needs their
+  // stride count (kept in the model with the extractor, for synthesized motions).
+  s.manifest.extractor.gait_strides = gait_strides_of(manifest.alignment);
   const std::vector<Motion> raw = load_clips(manifest, s, progress);
   canonicalize_clips(raw, s);
   measure_controls(manifest, s);

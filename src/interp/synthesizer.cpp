@@ -5,6 +5,7 @@
 
 #include "gmi/align/contacts.hpp"
 #include "gmi/align/foot_lock.hpp"
+#include "gmi/align/facing.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/interp/rbf.hpp"
@@ -31,6 +32,8 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
   points_t_ = m.points().transpose();
   dist_ = Eigen::VectorXd::Zero(n_);
   rbf_ = Eigen::VectorXd::Ones(n_ + 1);
+  blend_ = Eigen::VectorXd::Zero(n_ + 1);
+  if (m.mode() == Mode::BlendSpace) blend_space_ = BlendSpaceWeights(m.points(), m.blend_simplices());
   k_ = Eigen::VectorXd::Ones(n_ + 1);
   tmp_ = Eigen::VectorXd::Zero(n_ + 1);
   q_ = Eigen::VectorXd::Zero(c_count_);
@@ -76,6 +79,7 @@ void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) {
     if (s == 0) zero_index_ = i;
     rbf_[i] = rbf_basis(dist_[i], m.rbf_radius()[i]);
   }
+  if (m.mode() == Mode::BlendSpace) blend_space_.weights(u1_.tail(d_), blend_.head(n_));
   // Timing: A(0) = 0, A(t) = A(t-1) + max(dA(t), kMinIncrement).
   const int T = m.frames();
   const int tc = m.layout().timing();
@@ -114,6 +118,11 @@ void Synthesizer::kernel(const geostat::VariogramModel& v, double* k) const {
 }
 
 void Synthesizer::kernel(const KernelGroup& g, double* k) const {
+  if (g.kind == KernelGroup::Kind::Blend) {
+    std::copy(blend_.data(), blend_.data() + n_ + 1, k);
+    k[n_] = 0;  // alpha's last row is zero
+    return;
+  }
   if (g.kind == KernelGroup::Kind::Rbf) {
     std::copy(rbf_.data(), rbf_.data() + n_ + 1, k);
     k[n_] = 0;  // alpha's last row is zero for RBF; keep the product exact
@@ -211,9 +220,14 @@ Motion Synthesizer::synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,
     pose_at(s, &out.translations[static_cast<std::size_t>(s) * joints_],
             &out.rotations[static_cast<std::size_t>(s) * joints_]);
   if (foot_lock()) align::lock_feet(out, feet_);
-  if (start.floor.isZero() && start.heading == 0) return out;
-  // Canonical frame 0 has the body root over the origin with zero heading; move it to `start`.
-  return align::place(out, start);
+  // Canonical frame 0 has the body root over the origin; its control frame's heading is zero for
+  // the samples and close to it for a blend of them. Gait models: the facing heading measured on
+  // the motion itself (align/facing.hpp) is made exactly start.heading.
+  align::FloorPlacement placement = start;
+  const int strides = model_->extractor().gait_strides;
+  if (strides > 0) placement.heading -= align::window_heading(out, model_->body_root(), strides);
+  if (placement.floor.isZero() && placement.heading == 0) return out;
+  return align::place(out, placement);
 }
 
 void Synthesizer::weights(int t, Eigen::Ref<Eigen::VectorXd> b) {

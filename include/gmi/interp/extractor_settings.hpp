@@ -19,6 +19,10 @@ struct ExtractorSettings {
   ExtractorKind kind = ExtractorKind::Explicit;
   std::string joint;  // end-effector joint (EndEffector only)
   int frame = -1;     // frame of the end-effector measurement; -1 = last frame
+  // The clips are gait windows of this many strides (0: not gait). The control frame's heading is
+  // then the facing heading over the first stride (align/facing.hpp), else the frame-0 heading.
+  // Set from the manifest's [alignment] (gait, strides) when the samples are prepared.
+  int gait_strides = 0;
   // Number of control values this extractor yields (2, 2, 1, 1; 0 for Explicit).
   int dimension() const;
 };

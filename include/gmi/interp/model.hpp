@@ -27,7 +27,9 @@ namespace gmi {
 //   s(c) = trend^T [1; u] + alpha^T [k(u); 1],  u = normalized control vector,
 // with k(u)_i = gamma(|u - u_i|) for kriging (dual form, METHOD.md 5) and the RBF basis for rbf.
 struct KernelGroup {
-  enum class Kind : int { Kriging = 0, Rbf = 1 };
+  // Blend (blend-space mode): trend all zero, alpha's first N rows the samples' values at this
+  // frame and its last row zero; the kernel vector is the blend-space weights of the query.
+  enum class Kind : int { Kriging = 0, Rbf = 1, Blend = 2 };
   Kind kind = Kind::Kriging;
   int first_channel = 0;
   int channels = 0;
@@ -77,6 +79,9 @@ class Model {
   // N: RBF support radius per sample (normalized units).
   const Eigen::VectorXd& rbf_radius() const { return rbf_radius_; }
   int reference() const { return reference_; }  // index of the reference sample
+  // blend-space mode: Delaunay simplices of the normalized controls, D + 1 sample indices each,
+  // flattened (interp/blend_space.hpp); empty in the other modes.
+  const std::vector<int>& blend_simplices() const { return blend_simplices_; }
 
   // --- skeleton and reference motion
   const std::shared_ptr<const Skeleton>& skeleton() const { return skeleton_; }
@@ -130,6 +135,7 @@ class Model {
   Eigen::MatrixXd points_;
   Eigen::VectorXd lower_, upper_;
   Eigen::VectorXd rbf_radius_;
+  std::vector<int> blend_simplices_;
   int reference_ = 0;
   std::shared_ptr<const Skeleton> skeleton_;
   int body_root_ = 0;
@@ -139,8 +145,8 @@ class Model {
   std::vector<FrameModel> frame_models_;
 };
 
-// Version 3: the alignment settings are no longer stored (nothing reads them at runtime); the
-// exponent is a shape (family, p).
-inline constexpr std::uint32_t kModelFormatVersion = 3;
+// Version 4: the alignment settings are no longer stored (nothing reads them at runtime); the
+// exponent is a shape (family, p); blend-space models keep their Delaunay simplices.
+inline constexpr std::uint32_t kModelFormatVersion = 4;
 
 }  // namespace gmi

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "gmi/align/root.hpp"
+#include "gmi/interp/blend_space.hpp"
 #include "gmi/interp/model.hpp"
 
 namespace gmi {
@@ -48,10 +49,12 @@ class Synthesizer {
   // neighbouring aligned poses, blended (lerp translations, slerp rotations). No allocation.
   void pose_at(int s, Vec3* local_t, Quat* local_r);
 
-  // The whole motion for c, placed at `start` (floor position and heading of the body root at
-  // frame 0; default the origin, heading 0). Its feet are locked during their contacts
-  // (align/foot_lock.hpp) when the skeleton's feet can be named and foot locking is on (the
-  // default); pose_at streams the blend as it is.
+  // The whole motion for c, placed at `start`: the body root's floor position at frame 0, and the
+  // heading of the motion's control frame (align/facing.hpp): for a gait model the facing heading
+  // measured on the synthesized motion itself, else the body root's frame-0 heading. Default the
+  // origin, heading 0. Its feet are locked during their contacts (align/foot_lock.hpp) when the
+  // skeleton's feet can be named and foot locking is on (the default); pose_at streams the blend
+  // as it is.
   Motion synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,
                     const align::FloorPlacement& start = {});
   // Foot locking in synthesize: on by default; off gives the raw blend.
@@ -78,15 +81,17 @@ class Synthesizer {
 
   std::shared_ptr<const Model> model_;
   int n_ = 0, d_ = 0, c_count_ = 0, joints_ = 0;
-  Eigen::VectorXd c_, u1_;       // control; [1; u]
-  Eigen::MatrixXd points_t_;     // D x N: the model's u_i, one column per sample
-  Eigen::VectorXd dist_;         // |u - u_i| (time-invariant per query), N
-  int zero_index_ = -1;          // the sample the query coincides with, or -1
-  std::vector<int> feet_;        // foot joints for foot locking (empty: none could be named)
+  Eigen::VectorXd c_, u1_;         // control; [1; u]
+  Eigen::MatrixXd points_t_;       // D x N: the model's u_i, one column per sample
+  Eigen::VectorXd dist_;           // |u - u_i| (time-invariant per query), N
+  int zero_index_ = -1;            // the sample the query coincides with, or -1
+  std::vector<int> feet_;          // foot joints for foot locking (empty: none could be named)
   bool foot_lock_ = true;
-  Eigen::VectorXd rbf_;          // RBF basis values (time-invariant per query), N + 1
-  Eigen::VectorXd k_, tmp_, q_;  // kernel vector (N + 1), scratch (N + 1), pose vector (C)
-  Eigen::VectorXd a_;            // A(t), T entries
+  Eigen::VectorXd rbf_;            // RBF basis values (time-invariant per query), N + 1
+  BlendSpaceWeights blend_space_;  // blend-space mode only
+  Eigen::VectorXd blend_;          // blend-space weights (time-invariant per query), N + 1
+  Eigen::VectorXd k_, tmp_, q_;    // kernel vector (N + 1), scratch (N + 1), pose vector (C)
+  Eigen::VectorXd a_;              // A(t), T entries
   int output_frames_ = 0;
   double output_scale_ = 1;  // warped time per output frame, A(T-1) / (output_frames - 1)
   // Reference data derived once.
