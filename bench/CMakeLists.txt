@@ -1,5 +1,5 @@
 # Google Benchmark programs, one per module; bench/run.sh runs them all (make bench).
-foreach(module bvh motion align geostat interp eval)
+foreach(module bvh motion align geostat interp gen eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,5 +1,5 @@
 // gmi generate reach: writes the procedural reaching family (BVH clips + manifest) into a folder.
-// Parsing and printing only; the generator is gmi::eval (reach_generator.hpp).
+// Parsing and printing only; the generator is gmi::gen (gmi/gen/family.hpp).
 
 #include <chrono>
 #include <cstdio>
@@ -9,7 +9,7 @@
 
 #include "commands.hpp"
 #include "gmi/core/error.hpp"
-#include "gmi/eval/reach_generator.hpp"
+#include "gmi/gen/family.hpp"
 
 namespace gmi::cli {
 namespace {
@@ -26,16 +26,16 @@ struct GenerateArgs {
 };
 
 void run_generate_reach(const GenerateArgs& a) {
-  eval::ReachSettings s;
+  gen::ReachSettings s;
   s.samples = a.samples;
-  s.layout = *eval::parse_reach_layout(a.layout);  // checked by CLI11
+  s.layout = *gen::parse_reach_layout(a.layout);  // checked by CLI11
   s.seed = a.seed;
   s.noise = !a.no_noise;
   s.noise_scale = a.noise_scale;
   s.radius = a.radius;
   s.validate();
   const auto t0 = std::chrono::steady_clock::now();
-  const eval::ReachFamily family = eval::write_reach_family(a.output, s);
+  const gen::ReachFamily family = gen::write_reach_family(a.output, s);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!a.quiet) {
@@ -47,7 +47,7 @@ void run_generate_reach(const GenerateArgs& a) {
   std::printf("wrote %zu clips (%s layout, seed %llu, %s) and the manifest %s in %.2f s\n",
               family.clips.size(), a.layout.c_str(), static_cast<unsigned long long>(a.seed),
               s.noise ? "with noise" : "noise-free", family.manifest.string().c_str(), seconds);
-  if (s.layout == eval::ReachLayout::grid && static_cast<int>(family.clips.size()) != a.samples)
+  if (s.layout == gen::ReachLayout::grid && static_cast<int>(family.clips.size()) != a.samples)
     std::printf("note: the grid layout rounds --samples %d to the nearest rectangular grid (%zu)\n",
                 a.samples, family.clips.size());
 }

@@ -1,1 +1,1 @@
-gmi_module(NAME eval SOURCES reach_generator.cpp foot_sliding.cpp evaluate.cpp demo.cpp DEPS gmi::motion gmi::interp)
+gmi_module(NAME eval SOURCES foot_sliding.cpp evaluate.cpp demo.cpp DEPS gmi::motion gmi::interp gmi::gen)

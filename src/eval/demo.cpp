@@ -7,7 +7,8 @@
 #include "gmi/align/contacts.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
-#include "gmi/eval/reach_generator.hpp"
+#include "gmi/gen/family.hpp"
+#include "gmi/interp/manifest_writer.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
@@ -28,11 +29,11 @@ const Mode kModes[] = {Mode::PerPose, Mode::PerElement, Mode::Rbf};
 
 ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
   ReachDemoResult out;
-  ReachSettings rs;
+  gen::ReachSettings rs;
   rs.samples = s.samples;
   rs.seed = s.seed;
   progress.stage("generating the reaching family", 0);
-  ReachFamily family = write_reach_family(s.out / "reach", rs);
+  gen::ReachFamily family = gen::write_reach_family(s.out / "reach", rs);
   progress.finish(std::to_string(family.clips.size()) + " clips in " + (s.out / "reach").string());
   out.manifest = family.manifest;
   Manifest manifest = load_manifest(family.manifest);
@@ -138,19 +139,28 @@ std::string walk_manifest_text(const fs::path& data) {
                                  "dataset-2_walk-turn-right_normal_026",
                                  "dataset-2_walk-turn-right_normal_033",
                                  "dataset-2_walk-turn-right_normal_034"};
-  std::ostringstream t;
-  t << "# The 26 'normal' walks of the Bandai Namco Research Motion Dataset (CC BY-NC 4.0):\n"
-       "# two strides from a left-foot contact, control = floor displacement of the root.\n"
-       "name = \"walk\"\nmode = \"per-pose\"\n\n[control]\naxes = [\"forward\", \"left\"]\n"
-       "units = [\"cm\", \"cm\"]\nextractor = \"root-displacement\"\n\n[alignment]\ngait = true\n";
+  Manifest m;
+  m.name = "walk";
+  m.mode = Mode::PerPose;
+  m.axes = {"forward", "left"};
+  m.units = {"cm", "cm"};
+  m.extractor.kind = ExtractorKind::RootDisplacement;
+  m.alignment.gait = true;
   for (const char* c : kClips) {
     fs::path f = fs::absolute(data / (std::string(c) + ".bvh"));
     if (!fs::exists(f))
       fail(data.string(), "walking clip " + std::string(c) + ".bvh is missing",
            "pass --data with the Bandai Namco Research Motion Dataset clips");
-    t << "\n[[clip]]\nname = \"" << c << "\"\nfile = \"" << f.string() << "\"\n";
+    ManifestClip clip;
+    clip.name = c;
+    clip.file = f;
+    m.clips.push_back(std::move(clip));
   }
-  return t.str();
+  return manifest_text(
+      m,
+      "The 26 'normal' walks of the Bandai Namco Research Motion Dataset (CC BY-NC "
+      "4.0):\ntwo strides from a left-foot contact, control = floor displacement "
+      "of the root.");
 }
 
 WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {

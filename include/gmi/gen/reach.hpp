@@ -26,20 +26,20 @@
 // swivel, head, left arm), smooth low-amplitude wobble of most joints during the move (zero at the
 // first and last move frame), per-clip timing (duration +-3 frames, hold +-2, progress curve
 // exponents). The arm IK is solved after the noise, so the final hand stays exactly on target.
+//
+// Module gmi::gen (below eval; uses motion): this header is the body and its motion; family.hpp
+// lays out and writes whole families; random.hpp is the portable random stream every draw uses.
 
-#include <Eigen/Core>
 #include <cstdint>
-#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
-#include <vector>
 
 #include "gmi/motion/motion.hpp"
 #include "gmi/motion/skeleton.hpp"
 
-namespace gmi::eval {
+namespace gmi::gen {
 
 // The right hand joint of reach_skeleton(): the end effector of the family (wrist position).
 inline constexpr std::string_view reach_hand_joint = "RightHand";
@@ -105,35 +105,4 @@ ReachControl end_effector_control(const Motion& motion, int joint, int frame = -
 // end_effector_control of the right hand at the last frame.
 ReachControl reach_achieved(const Motion& motion);
 
-// Control vectors of the sample layout: samples x 2, row i = (turn deg, height cm). The row count
-// equals settings.samples except for the grid layout (nearest rectangular grid). Deterministic for
-// settings.seed.
-Eigen::MatrixX2d reach_layout(const ReachSettings& settings);
-
-// Noise seed of clip `index` of a family with this seed (a hash of both).
-std::uint64_t reach_clip_seed(std::uint64_t family_seed, int index);
-
-struct ReachClip {
-  std::string name;                 // "reach_00"
-  std::filesystem::path file;       // absolute or as given: dir / "reach_00.bvh"
-  double turn_deg = 0, height = 0;  // requested control (the target)
-  int frames = 0;
-  std::optional<std::uint64_t> noise_seed;
-};
-struct ReachFamily {
-  std::filesystem::path manifest;  // dir / "<name>.toml"
-  std::vector<ReachClip> clips;
-};
-
-// The clips of the family without writing anything: names, files (relative to `dir`), controls
-// and seeds (frames = 0 until generated).
-std::vector<ReachClip> reach_family_clips(const std::filesystem::path& dir,
-                                          const ReachSettings& settings);
-// Manifest text (docs/manifest-reference.toml format) for these clips; file paths are written
-// relative to the manifest's folder (their file names).
-std::string reach_manifest_text(const ReachSettings& settings, const std::vector<ReachClip>& clips);
-// Generates every clip, writes one BVH per clip and the manifest into `dir` (created when
-// missing), each file atomically. Returns what it wrote.
-ReachFamily write_reach_family(const std::filesystem::path& dir, const ReachSettings& settings);
-
-}  // namespace gmi::eval
+}  // namespace gmi::gen
