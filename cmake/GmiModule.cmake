@@ -12,11 +12,46 @@ function(gmi_module)
 endfunction()
 
 # gmi_test(NAME <name> SOURCES <files...> DEPS <targets...> [LABELS <labels...>])
-# One GoogleTest executable; its tests are discovered into CTest. Tests get two paths:
-# GMI_SOURCE_DIR (the repo) and GMI_SHARED_DIR (../shared beside the repo: data and oracle).
+# One GoogleTest executable, registered as ONE CTest test that runs the whole binary in one
+# process: suite-level fixtures (a generated family, a built model) are built once per binary, not
+# once per test. `ctest --output-on-failure` prints the binary's output, whose end lists every
+# failed test; run one test with `<binary> --gtest_filter=Suite.Name`. Tests get three paths:
+# GMI_SOURCE_DIR (the repo), GMI_SHARED_DIR (../shared beside the repo: data and oracle) and
+# GMI_TEST_DATA (tests/data).
 function(gmi_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE gmi::options gmi_test_common ${T_DEPS} GTest::gtest_main GTest::gmock)
-  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME} --gtest_color=no)
+  set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+# gmi_cli_test(NAME <name> ARGS <arg...> [RC <code>] [STDOUT_RE <re^^re...>] [STDERR_RE <...>]
+#              [OUTPUT_RE <...>] [STDERR_ONE_LINE] [STDOUT_EMPTY] [CLEAN <dir>]
+#              [EXISTS <path...>] [ABSENT <path...>] [LABELS <label...>] [PROPERTIES <...>])
+# The one way a test runs the gmi executable: once, through tests/cli/run_cli.cmake, checking
+# its exit code (RC, default 0) and output. ARGS is a list; an element may itself hold several
+# arguments separated by "^^". Each *_RE is one or more CMake regexes separated by "^^", each of
+# which must match stdout, stderr, or both concatenated (OUTPUT_RE). STDERR_ONE_LINE: stderr is
+# exactly one line; STDOUT_EMPTY: nothing on stdout. CLEAN: a folder removed before the run.
+# EXISTS: paths that must exist after the run; ABSENT: paths removed before the run that must not
+# exist after it (nothing half-written on failure). Labels: "cli" plus LABELS. PROPERTIES go to
+# set_tests_properties (e.g. FIXTURES_SETUP / FIXTURES_REQUIRED to chain commands).
+function(gmi_cli_test)
+  cmake_parse_arguments(C "STDERR_ONE_LINE;STDOUT_EMPTY"
+                        "NAME;RC;STDOUT_RE;STDERR_RE;OUTPUT_RE;CLEAN"
+                        "ARGS;EXISTS;ABSENT;LABELS;PROPERTIES" ${ARGN})
+  if(NOT DEFINED C_RC)
+    set(C_RC 0)
+  endif()
+  list(JOIN C_ARGS "^^" args)
+  list(JOIN C_EXISTS "^^" exists)
+  list(JOIN C_ABSENT "^^" absent)
+  add_test(NAME ${C_NAME}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gmi> "-DARGS=${args}" -DRC=${C_RC}
+                   "-DSTDOUT_RE=${C_STDOUT_RE}" "-DSTDERR_RE=${C_STDERR_RE}"
+                   "-DOUTPUT_RE=${C_OUTPUT_RE}" -DSTDERR_ONE_LINE=${C_STDERR_ONE_LINE}
+                   -DSTDOUT_EMPTY=${C_STDOUT_EMPTY} "-DCLEAN=${C_CLEAN}" "-DEXISTS=${exists}"
+                   "-DABSENT=${absent}" -P ${PROJECT_SOURCE_DIR}/tests/cli/run_cli.cmake)
+  set_tests_properties(${C_NAME} PROPERTIES LABELS "cli;${C_LABELS}" ${C_PROPERTIES})
 endfunction()

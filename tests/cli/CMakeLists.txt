@@ -5,17 +5,7 @@ set(GMI_BVH_FIXTURES ${PROJECT_SOURCE_DIR}/tests/data/bvh)
 set(GMI_CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
 file(MAKE_DIRECTORY ${GMI_CLI_OUT})
 
-# gmi_cli_test(NAME <name> ARGS <a^^b> RC <code> [STDOUT_RE <re^^re>] [STDERR_RE ...]
-#              [STDERR_ONE_LINE] [STDOUT_EMPTY] [ABSENT <path>] [PROPERTIES ...])
-function(gmi_cli_test)
-  cmake_parse_arguments(C "STDERR_ONE_LINE;STDOUT_EMPTY" "NAME;ARGS;RC;STDOUT_RE;STDERR_RE;ABSENT" "PROPERTIES" ${ARGN})
-  add_test(NAME ${C_NAME}
-           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gmi> "-DARGS=${C_ARGS}" -DRC=${C_RC}
-                   "-DSTDOUT_RE=${C_STDOUT_RE}" "-DSTDERR_RE=${C_STDERR_RE}"
-                   -DSTDERR_ONE_LINE=${C_STDERR_ONE_LINE} -DSTDOUT_EMPTY=${C_STDOUT_EMPTY}
-                   "-DABSENT=${C_ABSENT}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
-  set_tests_properties(${C_NAME} PROPERTIES LABELS cli ${C_PROPERTIES})
-endfunction()
+# gmi_cli_test: cmake/GmiModule.cmake.
 
 set(bandai ${GMI_MOCAP}/bandai-namco-research-motiondataset/dataset-2_walk_normal_001.bvh)
 set(cmu ${GMI_MOCAP}/cmu-via-bvh11/131_01.bvh)

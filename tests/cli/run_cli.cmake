@@ -1,22 +1,31 @@
-# Runs the gmi executable once and checks its exit code and output. Used by tests/cli/CMakeLists.txt:
+# Runs the gmi executable once and checks its exit code and output: the script behind
+# gmi_cli_test() (cmake/GmiModule.cmake), the one way the tests run the CLI.
 #   cmake -DEXE=<gmi> -DARGS=a^^b -DRC=<expected exit code> [-DSTDOUT_RE=re1^^re2] [-DSTDERR_RE=...]
-#         [-DSTDERR_ONE_LINE=ON] [-DSTDOUT_EMPTY=ON] [-DABSENT=<path that must not exist after>]
-#         -P run_cli.cmake
-# Lists use "^^" as separator (";" would be split by add_test). Regexes are CMake regexes.
+#         [-DOUTPUT_RE=...] [-DSTDERR_ONE_LINE=ON] [-DSTDOUT_EMPTY=ON] [-DCLEAN=<dir>]
+#         [-DEXISTS=p1^^p2] [-DABSENT=p1^^p2] -P run_cli.cmake
+# Lists use "^^" as separator (";" would be split by add_test). Regexes are CMake regexes;
+# OUTPUT_RE is matched against stdout followed by stderr.
 string(REPLACE "^^" ";" args "${ARGS}")
-if(ABSENT)
-  file(REMOVE "${ABSENT}")
+string(REPLACE "^^" ";" exists "${EXISTS}")
+string(REPLACE "^^" ";" absent "${ABSENT}")
+if(CLEAN)
+  file(REMOVE_RECURSE "${CLEAN}")
 endif()
+foreach(path IN LISTS absent)
+  file(REMOVE_RECURSE "${path}")
+endforeach()
 execute_process(COMMAND "${EXE}" ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(report "command: ${EXE} ${args}\nexit code: ${rc}\n--- stdout:\n${out}\n--- stderr:\n${err}")
 if(NOT "${rc}" STREQUAL "${RC}")
   message(FATAL_ERROR "expected exit code ${RC}\n${report}")
 endif()
-foreach(stream STDOUT STDERR)
+foreach(stream STDOUT STDERR OUTPUT)
   if(stream STREQUAL "STDOUT")
     set(text "${out}")
-  else()
+  elseif(stream STREQUAL "STDERR")
     set(text "${err}")
+  else()
+    set(text "${out}${err}")
   endif()
   if(${stream}_RE)
     string(REPLACE "^^" ";" res "${${stream}_RE}")
@@ -37,6 +46,13 @@ endif()
 if(STDOUT_EMPTY AND NOT out STREQUAL "")
   message(FATAL_ERROR "stdout must be empty\n${report}")
 endif()
-if(ABSENT AND EXISTS "${ABSENT}")
-  message(FATAL_ERROR "${ABSENT} must not exist after a failed command\n${report}")
-endif()
+foreach(path IN LISTS exists)
+  if(NOT EXISTS "${path}")
+    message(FATAL_ERROR "${path} must exist after the command\n${report}")
+  endif()
+endforeach()
+foreach(path IN LISTS absent)
+  if(EXISTS "${path}")
+    message(FATAL_ERROR "${path} must not exist after the command\n${report}")
+  endif()
+endforeach()

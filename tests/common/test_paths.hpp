@@ -18,14 +18,56 @@ inline std::filesystem::path fixture(const std::string& name) {
   return std::filesystem::path(GMI_TEST_DATA) / name;
 }
 
-// A scratch folder private to this test process (ctest runs test processes in parallel, so two
-// processes must never share one): <tmp>/gmi_test_<pid>/<name>, created.
+// The scratch root of this test process, <tmp>/gmi_test_<pid> (ctest runs test processes in
+// parallel, so two processes never share one). Created on first use (emptied first: a stale
+// folder of an earlier process with the same pid is removed) and removed with everything in it
+// when the process exits normally.
+class ScratchRoot {
+ public:
+  static const std::filesystem::path& path() {
+    static const ScratchRoot root;
+    return root.path_;
+  }
+  ScratchRoot(const ScratchRoot&) = delete;
+  ScratchRoot& operator=(const ScratchRoot&) = delete;
+  ~ScratchRoot() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+
+ private:
+  ScratchRoot()
+      : path_(std::filesystem::temp_directory_path() / ("gmi_test_" + std::to_string(::getpid()))) {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+    std::filesystem::create_directories(path_);
+  }
+  std::filesystem::path path_;
+};
+
+// A scratch folder of this test process: <tmp>/gmi_test_<pid>/<name>, created (it may hold files
+// of an earlier test of the same process that used the same name). Removed with the root at exit.
 inline std::filesystem::path scratch(const std::string& name) {
-  std::filesystem::path p =
-      std::filesystem::temp_directory_path() / ("gmi_test_" + std::to_string(::getpid())) / name;
+  std::filesystem::path p = ScratchRoot::path() / name;
   std::filesystem::create_directories(p);
   return p;
 }
+
+// A fresh, empty scratch folder for one test, removed with its content when the object goes out
+// of scope: <tmp>/gmi_test_<pid>/<name>.
+struct ScratchDir {
+  const std::filesystem::path path;
+  explicit ScratchDir(const std::string& name) : path(ScratchRoot::path() / name) {
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
 
 // ../shared/<sub>; throws (failing the test) if that folder does not exist.
 inline std::filesystem::path shared(const std::string& sub = {}) {

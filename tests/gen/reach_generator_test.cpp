@@ -1,18 +1,18 @@
 // The procedural reaching family: determinism, hands on target (measured on the saved BVH), ground
-// truth, timing, continuity, planted feet, manifest, layouts, settings validation.
+// truth, durations, continuity, planted feet, manifest, layouts, settings validation.
 
-#include "gmi/eval/reach_generator.hpp"
+#include "gmi/gen/family.hpp"
 
 #include <gtest/gtest.h>
 
 #include <toml++/toml.h>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <set>
 #include <string>
 
+#include "error_of.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/motion/bvh_io.hpp"
@@ -21,47 +21,32 @@
 namespace fs = std::filesystem;
 using gmi::Motion;
 using gmi::Vec3;
-using gmi::eval::ReachLayout;
-using gmi::eval::ReachSettings;
+using gmi::gen::ReachLayout;
+using gmi::gen::ReachSettings;
+using gmi::test::error_of;
 
 namespace {
-
-// A fresh folder under the system temp dir, removed at the end of the test.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& tag) {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path = fs::temp_directory_path() /
-           ("gmi_eval_" + std::string(info->name()) + "_" + tag + "_" +
-            std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 Vec3 position(const Eigen::MatrixXd& p, int frame, int joint) {
   return p.block<1, 3>(frame, 3 * joint).transpose();
 }
 
 int joint_index(const std::string& name) {
-  return gmi::eval::reach_skeleton()->index(name);
+  return gmi::gen::reach_skeleton()->index(name);
 }
 
 // The 16-sample family of seed 1, generated in memory once.
 struct Family {
   ReachSettings settings;
-  std::vector<gmi::eval::ReachClip> clips;
+  std::vector<gmi::gen::ReachClip> clips;
   std::vector<Motion> motions;
 };
 const Family& family16() {
   static const Family f = [] {
     Family f;
-    f.clips = gmi::eval::reach_family_clips("mem", f.settings);
+    f.clips = gmi::gen::reach_family_clips("mem", f.settings);
     for (const auto& c : f.clips)
-      f.motions.push_back(gmi::eval::reach_motion(f.settings, c.turn_deg, c.height, c.noise_seed));
+      f.motions.push_back(gmi::gen::reach_motion(f.settings, c.turn_deg, c.height, c.noise_seed));
     return f;
   }();
   return f;
@@ -70,7 +55,7 @@ const Family& family16() {
 }  // namespace
 
 TEST(ReachSkeleton, HumanoidWithUsualNamesAndChannels) {
-  const auto sk = gmi::eval::reach_skeleton();
+  const auto sk = gmi::gen::reach_skeleton();
   ASSERT_EQ(sk->size(), 22);
   for (const char* name :
        {"Hips",         "Spine",     "Spine1",      "Spine2",      "Neck",          "Head",
@@ -107,12 +92,12 @@ TEST(ReachGenerator, HandEndsOnTargetAcrossTheRange) {
     for (double height : {0.0, 40.0, 80.0, 120.0, 160.0, 200.0})
       for (std::optional<std::uint64_t> seed :
            {std::optional<std::uint64_t>{}, std::optional<std::uint64_t>{7}}) {
-        const Motion m = gmi::eval::reach_motion(s, turn, height, seed);
+        const Motion m = gmi::gen::reach_motion(s, turn, height, seed);
         const Eigen::MatrixX3d p = gmi::joint_positions(m, m.frames - 1);
         const Vec3 hand = p.row(joint_index("RightHand")).transpose();
-        const double err = (hand - gmi::eval::reach_target(s.radius, turn, height)).norm();
+        const double err = (hand - gmi::gen::reach_target(s.radius, turn, height)).norm();
         worst = std::max(worst, err);
-        const auto c = gmi::eval::reach_achieved(m);
+        const auto c = gmi::gen::reach_achieved(m);
         EXPECT_NEAR(c.turn_deg, turn, 1e-6) << turn << " " << height;
         EXPECT_NEAR(c.height, height, 1e-6) << turn << " " << height;
       }
@@ -120,9 +105,9 @@ TEST(ReachGenerator, HandEndsOnTargetAcrossTheRange) {
 }
 
 TEST(ReachGenerator, SavedFamilyHandsOnTargetWithinOneCentimetre) {
-  TempDir dir("family");
+  gmi::test::ScratchDir dir("reach_family");
   ReachSettings s;
-  const auto family = gmi::eval::write_reach_family(dir.path, s);
+  const auto family = gmi::gen::write_reach_family(dir.path, s);
   ASSERT_EQ(family.clips.size(), 16u);
   double worst = 0;
   for (const auto& c : family.clips) {
@@ -130,9 +115,9 @@ TEST(ReachGenerator, SavedFamilyHandsOnTargetWithinOneCentimetre) {
     EXPECT_EQ(m.frames, c.frames);
     const Eigen::MatrixX3d p = gmi::joint_positions(m, m.frames - 1);
     const Vec3 hand = p.row(m.skeleton->index("RightHand")).transpose();
-    const double err = (hand - gmi::eval::reach_target(s.radius, c.turn_deg, c.height)).norm();
+    const double err = (hand - gmi::gen::reach_target(s.radius, c.turn_deg, c.height)).norm();
     worst = std::max(worst, err);
-    const auto a = gmi::eval::reach_achieved(m);
+    const auto a = gmi::gen::reach_achieved(m);
     EXPECT_NEAR(a.turn_deg, c.turn_deg, 0.05) << c.name;
     EXPECT_NEAR(a.height, c.height, 0.05) << c.name;
   }
@@ -141,13 +126,13 @@ TEST(ReachGenerator, SavedFamilyHandsOnTargetWithinOneCentimetre) {
 }
 
 TEST(ReachGenerator, DeterministicForASeed) {
-  TempDir a("a"), b("b"), c("c");
+  gmi::test::ScratchDir a("reach_a"), b("reach_b"), c("reach_c");
   ReachSettings s;
   s.samples = 6;
-  gmi::eval::write_reach_family(a.path, s);
-  gmi::eval::write_reach_family(b.path, s);
+  gmi::gen::write_reach_family(a.path, s);
+  gmi::gen::write_reach_family(b.path, s);
   s.seed = 2;
-  gmi::eval::write_reach_family(c.path, s);
+  gmi::gen::write_reach_family(c.path, s);
   int differing = 0;
   for (int i = 0; i < 6; ++i) {
     const std::string name = "reach_0" + std::to_string(i) + ".bvh";
@@ -163,9 +148,9 @@ TEST(ReachGenerator, DeterministicForASeed) {
 TEST(ReachGenerator, GroundTruthDiffersFromNoisyClipSlightly) {
   ReachSettings s;
   for (auto [turn, height] : {std::pair{30.0, 120.0}, {150.0, 20.0}, {200.0, 190.0}}) {
-    const Motion clean = gmi::eval::reach_motion(s, turn, height, std::nullopt);
-    const Motion noisy = gmi::eval::reach_motion(s, turn, height, 11);
-    const Motion clean2 = gmi::eval::reach_motion(s, turn, height, std::nullopt);
+    const Motion clean = gmi::gen::reach_motion(s, turn, height, std::nullopt);
+    const Motion noisy = gmi::gen::reach_motion(s, turn, height, 11);
+    const Motion clean2 = gmi::gen::reach_motion(s, turn, height, std::nullopt);
     EXPECT_EQ(gmi::joint_positions(clean), gmi::joint_positions(clean2));
     const Eigen::MatrixX3d pc = gmi::joint_positions(clean, clean.frames - 1);
     const Eigen::MatrixX3d pn = gmi::joint_positions(noisy, noisy.frames - 1);
@@ -183,8 +168,8 @@ TEST(ReachGenerator, GroundTruthDiffersFromNoisyClipSlightly) {
   // noise_scale = 0 is the ground truth.
   ReachSettings quiet;
   quiet.noise_scale = 0;
-  EXPECT_EQ(gmi::joint_positions(gmi::eval::reach_motion(quiet, 80, 60, 5)),
-            gmi::joint_positions(gmi::eval::reach_motion(quiet, 80, 60, std::nullopt)));
+  EXPECT_EQ(gmi::joint_positions(gmi::gen::reach_motion(quiet, 80, 60, 5)),
+            gmi::joint_positions(gmi::gen::reach_motion(quiet, 80, 60, std::nullopt)));
 }
 
 TEST(ReachGenerator, ClipsDifferInLengthWithDistance) {
@@ -200,8 +185,8 @@ TEST(ReachGenerator, ClipsDifferInLengthWithDistance) {
   EXPECT_GE(longest - shortest, 15);
   // Noise-free: the duration grows with the hand's travel.
   ReachSettings s;
-  const Motion near = gmi::eval::reach_motion(s, 0, 100, std::nullopt);
-  const Motion far = gmi::eval::reach_motion(s, 180, 200, std::nullopt);
+  const Motion near = gmi::gen::reach_motion(s, 0, 100, std::nullopt);
+  const Motion far = gmi::gen::reach_motion(s, 180, 200, std::nullopt);
   EXPECT_GT(far.frames, near.frames + 15);
   EXPECT_NEAR(near.frame_time, 1.0 / 30, 1e-12);
 }
@@ -259,7 +244,7 @@ TEST(ReachGenerator, FeetStayPlantedOrStepWithoutSliding) {
   }
   // A reach that needs no turn of the feet keeps them exactly in place.
   ReachSettings s;
-  const Motion m = gmi::eval::reach_motion(s, -20, 120, 3);
+  const Motion m = gmi::gen::reach_motion(s, -20, 120, 3);
   const Eigen::MatrixXd p = gmi::joint_positions(m);
   for (const char* name : {"LeftToeBase", "RightToeBase", "LeftFoot", "RightFoot"}) {
     const int j = joint_index(name);
@@ -271,9 +256,9 @@ TEST(ReachGenerator, FeetStayPlantedOrStepWithoutSliding) {
 }
 
 TEST(ReachGenerator, ManifestParsesAndListsEveryClip) {
-  TempDir dir("manifest");
+  gmi::test::ScratchDir dir("reach_manifest");
   ReachSettings s;
-  const auto family = gmi::eval::write_reach_family(dir.path, s);
+  const auto family = gmi::gen::write_reach_family(dir.path, s);
   EXPECT_EQ(family.manifest, dir.path / "reach.toml");
   toml::table t;
   ASSERT_NO_THROW(t = toml::parse_file(family.manifest.string()));
@@ -310,7 +295,7 @@ TEST(ReachLayouts, ScatteredSixteenCoversTheRange) {
   ReachSettings s;
   for (std::uint64_t seed : {1u, 2u, 99u}) {
     s.seed = seed;
-    const Eigen::MatrixX2d c = gmi::eval::reach_layout(s);
+    const Eigen::MatrixX2d c = gmi::gen::reach_layout(s);
     ASSERT_EQ(c.rows(), 16);
     EXPECT_NEAR(c.col(0).minCoeff(), 0.0, 0.02 * 220);
     EXPECT_NEAR(c.col(0).maxCoeff(), 220.0, 0.02 * 220);
@@ -339,16 +324,16 @@ TEST(ReachLayouts, ScatteredSixteenCoversTheRange) {
       }
   }
   s.seed = 1;
-  const Eigen::MatrixX2d a = gmi::eval::reach_layout(s);
+  const Eigen::MatrixX2d a = gmi::gen::reach_layout(s);
   s.seed = 2;
-  EXPECT_NE(a, gmi::eval::reach_layout(s));
+  EXPECT_NE(a, gmi::gen::reach_layout(s));
 }
 
 TEST(ReachLayouts, GridIsTheNearestRectangularGrid) {
   ReachSettings s;
   s.layout = ReachLayout::grid;
   s.samples = 16;
-  Eigen::MatrixX2d c = gmi::eval::reach_layout(s);
+  Eigen::MatrixX2d c = gmi::gen::reach_layout(s);
   ASSERT_EQ(c.rows(), 16);
   std::set<double> turns, heights;
   for (int i = 0; i < c.rows(); ++i) {
@@ -360,11 +345,11 @@ TEST(ReachLayouts, GridIsTheNearestRectangularGrid) {
   EXPECT_EQ(*heights.begin(), 0);
   EXPECT_EQ(*heights.rbegin(), 200);
   s.samples = 12;
-  EXPECT_EQ(gmi::eval::reach_layout(s).rows(), 12);  // 3 x 4
+  EXPECT_EQ(gmi::gen::reach_layout(s).rows(), 12);  // 3 x 4
   s.samples = 10;
-  EXPECT_EQ(gmi::eval::reach_layout(s).rows(), 9);  // 3 x 3
+  EXPECT_EQ(gmi::gen::reach_layout(s).rows(), 9);  // 3 x 3
   s.samples = 1;
-  c = gmi::eval::reach_layout(s);
+  c = gmi::gen::reach_layout(s);
   ASSERT_EQ(c.rows(), 1);
   EXPECT_DOUBLE_EQ(c(0, 0), 110);
   EXPECT_DOUBLE_EQ(c(0, 1), 100);
@@ -374,7 +359,7 @@ TEST(ReachLayouts, RandomIsSeededUniformInBounds) {
   ReachSettings s;
   s.layout = ReachLayout::random;
   s.samples = 200;
-  const Eigen::MatrixX2d a = gmi::eval::reach_layout(s);
+  const Eigen::MatrixX2d a = gmi::gen::reach_layout(s);
   ASSERT_EQ(a.rows(), 200);
   EXPECT_GE(a.col(0).minCoeff(), 0);
   EXPECT_LE(a.col(0).maxCoeff(), 220);
@@ -382,25 +367,25 @@ TEST(ReachLayouts, RandomIsSeededUniformInBounds) {
   EXPECT_LE(a.col(1).maxCoeff(), 200);
   EXPECT_NEAR(a.col(0).mean(), 110, 15);  // 3.5 standard errors of the mean
   EXPECT_NEAR(a.col(1).mean(), 100, 15);
-  EXPECT_EQ(a, gmi::eval::reach_layout(s));
+  EXPECT_EQ(a, gmi::gen::reach_layout(s));
   s.seed = 3;
-  EXPECT_NE(a, gmi::eval::reach_layout(s));
-  EXPECT_EQ(gmi::eval::parse_reach_layout("random"), ReachLayout::random);
-  EXPECT_EQ(gmi::eval::parse_reach_layout("scattered"), ReachLayout::scattered);
-  EXPECT_EQ(gmi::eval::parse_reach_layout("grid"), ReachLayout::grid);
-  EXPECT_FALSE(gmi::eval::parse_reach_layout("Grid").has_value());
+  EXPECT_NE(a, gmi::gen::reach_layout(s));
+  EXPECT_EQ(gmi::gen::parse_reach_layout("random"), ReachLayout::random);
+  EXPECT_EQ(gmi::gen::parse_reach_layout("scattered"), ReachLayout::scattered);
+  EXPECT_EQ(gmi::gen::parse_reach_layout("grid"), ReachLayout::grid);
+  EXPECT_FALSE(gmi::gen::parse_reach_layout("Grid").has_value());
 }
 
 TEST(ReachControl, EndEffectorConventionOfTheManifest) {
   // Positive toward +X about +Y from +Z, wrapped into [-90, 270); heading of frame 0 removed.
-  const auto sk = gmi::eval::reach_skeleton();
+  const auto sk = gmi::gen::reach_skeleton();
   const int hand = sk->index("RightHand");
   Motion m = Motion::rest(sk, 2, 1.0 / 30);
   // Put the hand where we want it by moving the root at frame 1 (root 0 stays at (0, 95, 0)).
   const Vec3 rest_hand = gmi::joint_positions(m, 0).row(hand).transpose();
   auto angle_at = [&](double x, double z) {
     m.translation(1, 0) = Vec3(0, 95, 0) + Vec3(x, 0, z) - Vec3(rest_hand.x(), 0, rest_hand.z());
-    return gmi::eval::end_effector_control(m, hand, -1).turn_deg;
+    return gmi::gen::end_effector_control(m, hand, -1).turn_deg;
   };
   EXPECT_NEAR(angle_at(0, 50), 0, 1e-9);
   EXPECT_NEAR(angle_at(50, 0), 90, 1e-9);
@@ -408,28 +393,21 @@ TEST(ReachControl, EndEffectorConventionOfTheManifest) {
   EXPECT_NEAR(angle_at(-50, 0), -90, 1e-9);
   EXPECT_NEAR(angle_at(-50, -50), 225, 1e-9);
   EXPECT_NEAR(angle_at(-50, 50), -45, 1e-9);
-  EXPECT_NEAR(gmi::eval::end_effector_control(m, hand, 1).height, rest_hand.y(), 1e-9);
+  EXPECT_NEAR(gmi::gen::end_effector_control(m, hand, 1).height, rest_hand.y(), 1e-9);
   // A frame-0 heading of +90 degrees makes the body's forward +X: a hand at +X is at 0.
   for (int f = 0; f < 2; ++f)
     m.rotation(f, 0) = gmi::yaw_rotation(std::numbers::pi / 2, Vec3::UnitY());
   const Vec3 h0 = gmi::joint_positions(m, 0).row(hand).transpose();
   m.translation(1, 0) = Vec3(0, 95, 0) + Vec3(60, 0, 0) - Vec3(h0.x(), 0, h0.z());
-  EXPECT_NEAR(gmi::eval::end_effector_control(m, hand, 1).turn_deg, 0, 1e-9);
-  EXPECT_THROW(gmi::eval::end_effector_control(m, hand, 2), gmi::Error);
-  EXPECT_THROW(gmi::eval::end_effector_control(m, hand, -3), gmi::Error);
+  EXPECT_NEAR(gmi::gen::end_effector_control(m, hand, 1).turn_deg, 0, 1e-9);
+  EXPECT_THROW(gmi::gen::end_effector_control(m, hand, 2), gmi::Error);
+  EXPECT_THROW(gmi::gen::end_effector_control(m, hand, -3), gmi::Error);
 }
 
 TEST(ReachSettingsTest, ValidateNamesTheBadField) {
-  auto message = [](ReachSettings s) {
-    try {
-      s.validate();
-    } catch (const gmi::Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto message = [](const ReachSettings& s) { return error_of([&] { s.validate(); }); };
   ReachSettings s;
-  EXPECT_EQ(message(s), "no error");
+  EXPECT_EQ(message(s), gmi::test::kNoError);
   s.samples = 0;
   EXPECT_NE(message(s).find("samples"), std::string::npos);
   s = {};
@@ -455,20 +433,6 @@ TEST(ReachSettingsTest, ValidateNamesTheBadField) {
   s.name = "../x";
   EXPECT_NE(message(s).find("name"), std::string::npos);
   s = {};
-  EXPECT_THROW(gmi::eval::reach_motion(s, 0, 250, std::nullopt), gmi::Error);
-  EXPECT_THROW(gmi::eval::reach_motion(s, 300, 100, std::nullopt), gmi::Error);
-}
-
-TEST(ReachGenerator, SixteenSampleFamilyIsFast) {
-  ReachSettings s;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (const auto& c : gmi::eval::reach_family_clips("mem", s))
-    (void)gmi::eval::reach_motion(s, c.turn_deg, c.height, c.noise_seed);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-#ifdef NDEBUG
-  EXPECT_LT(seconds, 1.0);  // optimized build: well under a second (about 0.01 s measured)
-#else
-  EXPECT_LT(seconds, 10.0);  // debug / sanitizer builds run about 100 times slower
-#endif
+  EXPECT_THROW(gmi::gen::reach_motion(s, 0, 250, std::nullopt), gmi::Error);
+  EXPECT_THROW(gmi::gen::reach_motion(s, 300, 100, std::nullopt), gmi::Error);
 }

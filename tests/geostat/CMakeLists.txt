@@ -3,48 +3,58 @@ gmi_test(NAME gmi_geostat_tests
   DEPS gmi::geostat nlohmann_json::nlohmann_json
   LABELS geostat)
 
-# The CLI through CTest: results on an oracle case and the error messages for bad input.
+# The CLI through CTest: results on an oracle case and the error messages for bad input. The
+# regex comes last: an unbalanced "[" in it would swallow the arguments after it.
 set(oracle_2d ${PROJECT_SOURCE_DIR}/../shared/oracle/cases/case2d_a)
 set(geodata ${PROJECT_SOURCE_DIR}/tests/data/geostat)
-function(gmi_geostat_cli name rc match)
-  add_test(NAME geostat_cli_${name}
-           COMMAND ${CMAKE_COMMAND} -DGMI=$<TARGET_FILE:gmi> "-DARGS=${ARGN}" -DRC=${rc}
-                   "-DMATCH=${match}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
-  set_tests_properties(geostat_cli_${name} PROPERTIES LABELS "geostat;cli")
-endfunction()
 if(TARGET gmi)
-  gmi_geostat_cli(variogram 0 "# n=30 D=2 h_max=1.22760926350395[0-9]*.*\n10,0.5524241685767[0-9]*,0.6138046317519[0-9]*,0.5831144001643[0-9]*,43,"
-                  geostat variogram ${oracle_2d}/points.csv)
-  gmi_geostat_cli(variogram_json 0 "\"np\": 43"
-                  geostat variogram ${oracle_2d}/points.csv --json)
-  gmi_geostat_cli(fit_auto_p 0 "\nStb2,2,0\\.00070407[0-9]*,0\\.079092[0-9]*,0\\.471529[0-9]*,7\\.78860373748[0-9]*,[0-9.e-]+  <- selected"
-                  geostat fit ${oracle_2d}/points.csv --auto-p)
-  gmi_geostat_cli(fit_fixed_json 0 "\"model\": \"Sph\",\n  \"p\": 0\\.?0?,\n  \"theta\": \\[\n    0\\.?0?,\n    0\\.0839115"
-                  geostat fit ${oracle_2d}/points.csv --model sph --json)
-  gmi_geostat_cli(krige_theta 0 "\n1,0\\.72408329031142[0-9]*,0\\.2839208214328[0-9]*,0\\.883151400448868[0-9]*,0\\.970207516276041[0-9]*,0,1,0\n2,[^\n]*,1\\.11009081466156[0-9]*,0\\.000976194325522[0-9]*,0\\.98776647536540[0-9]*,-0\\.0001116679167"
-                  geostat krige ${oracle_2d}/points.csv --query ${oracle_2d}/query.csv --model stable --p 2
-                  --theta 0.00070407725410566316,0.079092576178215301,0.4715299361205143)
-  gmi_geostat_cli(krige_universal_weights 0 "lagrange2,w1,w2,.*,w30\n1,[^\n]*,0\\.9702075162760[0-9]*,0,1,"
-                  geostat krige ${oracle_2d}/points.csv --query ${oracle_2d}/query.csv --universal --weights
-                  --model sph --theta 0,0.083911501266901875,1.2276092635039564)
-  gmi_geostat_cli(cv 0 "rmse_twostep_refit=0\\.074936661363[0-9]*\n# rmse_twostep_fixedtrend=0\\.07278772365[0-9]*\n# rmse_uk=0\\.07208350030[0-9]*"
-                  geostat cv ${oracle_2d}/points.csv --model sph --theta 0,0.083911501266901875,1.2276092635039564)
-  gmi_geostat_cli(help_has_examples 0 "Example: gmi geostat krige points.csv --query q.csv"
-                  geostat krige --help)
-  gmi_geostat_cli(bad_csv_ragged 1 "^gmi: error: [^\n]*ragged\\.csv:4: ragged row: 2 fields, the header has 3\n$"
-                  geostat variogram ${geodata}/ragged.csv)
-  gmi_geostat_cli(bad_csv_number 1 "not_a_number\\.csv:3: not a finite number in column 'value': 'abc'"
-                  geostat fit ${geodata}/not_a_number.csv)
-  gmi_geostat_cli(bad_csv_no_header 1 "no_header\\.csv:1: missing header"
-                  geostat cv ${geodata}/no_header.csv)
-  gmi_geostat_cli(bad_query_dim 1 "query_wrong_dim\\.csv:1: wrong header: 1 columns, the points have D = 2"
-                  geostat krige ${oracle_2d}/points.csv --query ${geodata}/query_wrong_dim.csv)
-  gmi_geostat_cli(duplicate_points 1 "duplicate points: rows 0 and 4 \\(0-based\\)"
-                  geostat krige ${geodata}/duplicate.csv --query ${geodata}/query.csv --model sph --theta 0,1,1)
-  gmi_geostat_cli(bad_theta 1 "--theta: expected 3 numbers theta0,theta1,theta2, got 2"
-                  geostat krige ${oracle_2d}/points.csv --query ${oracle_2d}/query.csv --p 1 --theta 1,2)
-  gmi_geostat_cli(usage_error 2 "model"
-                  geostat fit ${oracle_2d}/points.csv --model gaussian)
+  gmi_cli_test(NAME geostat_cli_variogram LABELS geostat RC 0
+               ARGS geostat variogram ${oracle_2d}/points.csv
+               OUTPUT_RE "# n=30 D=2 h_max=1.22760926350395[0-9]*.*\n10,0.5524241685767[0-9]*,0.6138046317519[0-9]*,0.5831144001643[0-9]*,43,")
+  gmi_cli_test(NAME geostat_cli_variogram_json LABELS geostat RC 0
+               ARGS geostat variogram ${oracle_2d}/points.csv --json
+               OUTPUT_RE "\"np\": 43")
+  gmi_cli_test(NAME geostat_cli_fit_auto_p LABELS geostat RC 0
+               ARGS geostat fit ${oracle_2d}/points.csv --auto-p
+               OUTPUT_RE "\nStb2,2,0\\.00070407[0-9]*,0\\.079092[0-9]*,0\\.471529[0-9]*,7\\.78860373748[0-9]*,[0-9.e-]+  <- selected")
+  gmi_cli_test(NAME geostat_cli_fit_fixed_json LABELS geostat RC 0
+               ARGS geostat fit ${oracle_2d}/points.csv --model sph --json
+               OUTPUT_RE "\"model\": \"Sph\",\n  \"p\": 0\\.?0?,\n  \"theta\": \\[\n    0\\.?0?,\n    0\\.0839115")
+  gmi_cli_test(NAME geostat_cli_krige_theta LABELS geostat RC 0
+               ARGS geostat krige ${oracle_2d}/points.csv --query ${oracle_2d}/query.csv --model stable --p 2
+                    --theta 0.00070407725410566316,0.079092576178215301,0.4715299361205143
+               OUTPUT_RE "\n1,0\\.72408329031142[0-9]*,0\\.2839208214328[0-9]*,0\\.883151400448868[0-9]*,0\\.970207516276041[0-9]*,0,1,0\n2,[^\n]*,1\\.11009081466156[0-9]*,0\\.000976194325522[0-9]*,0\\.98776647536540[0-9]*,-0\\.0001116679167")
+  gmi_cli_test(NAME geostat_cli_krige_universal_weights LABELS geostat RC 0
+               ARGS geostat krige ${oracle_2d}/points.csv --query ${oracle_2d}/query.csv --universal --weights
+                    --model sph --theta 0,0.083911501266901875,1.2276092635039564
+               OUTPUT_RE "lagrange2,w1,w2,.*,w30\n1,[^\n]*,0\\.9702075162760[0-9]*,0,1,")
+  gmi_cli_test(NAME geostat_cli_cv LABELS geostat RC 0
+               ARGS geostat cv ${oracle_2d}/points.csv --model sph --theta 0,0.083911501266901875,1.2276092635039564
+               OUTPUT_RE "rmse_twostep_refit=0\\.074936661363[0-9]*\n# rmse_twostep_fixedtrend=0\\.07278772365[0-9]*\n# rmse_uk=0\\.07208350030[0-9]*")
+  gmi_cli_test(NAME geostat_cli_help_has_examples LABELS geostat RC 0
+               ARGS geostat krige --help
+               OUTPUT_RE "Example: gmi geostat krige points.csv --query q.csv")
+  gmi_cli_test(NAME geostat_cli_bad_csv_ragged LABELS geostat RC 1
+               ARGS geostat variogram ${geodata}/ragged.csv
+               OUTPUT_RE "^gmi: error: [^\n]*ragged\\.csv:4: ragged row: 2 fields, the header has 3\n$")
+  gmi_cli_test(NAME geostat_cli_bad_csv_number LABELS geostat RC 1
+               ARGS geostat fit ${geodata}/not_a_number.csv
+               OUTPUT_RE "not_a_number\\.csv:3: not a finite number in column 'value': 'abc'")
+  gmi_cli_test(NAME geostat_cli_bad_csv_no_header LABELS geostat RC 1
+               ARGS geostat cv ${geodata}/no_header.csv
+               OUTPUT_RE "no_header\\.csv:1: missing header")
+  gmi_cli_test(NAME geostat_cli_bad_query_dim LABELS geostat RC 1
+               ARGS geostat krige ${oracle_2d}/points.csv --query ${geodata}/query_wrong_dim.csv
+               OUTPUT_RE "query_wrong_dim\\.csv:1: wrong header: 1 columns, the points have D = 2")
+  gmi_cli_test(NAME geostat_cli_duplicate_points LABELS geostat RC 1
+               ARGS geostat krige ${geodata}/duplicate.csv --query ${geodata}/query.csv --model sph --theta 0,1,1
+               OUTPUT_RE "duplicate points: rows 0 and 4 \\(0-based\\)")
+  gmi_cli_test(NAME geostat_cli_bad_theta LABELS geostat RC 1
+               ARGS geostat krige ${oracle_2d}/points.csv --query ${oracle_2d}/query.csv --p 1 --theta 1,2
+               OUTPUT_RE "--theta: expected 3 numbers theta0,theta1,theta2, got 2")
+  gmi_cli_test(NAME geostat_cli_usage_error LABELS geostat RC 2
+               ARGS geostat fit ${oracle_2d}/points.csv --model gaussian
+               OUTPUT_RE "model")
 endif()
 
 # Allocation-free query path: the kriging sources compiled into the test with Eigen's runtime

@@ -3,27 +3,19 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "error_of.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/geostat/csv.hpp"
 #include "test_paths.hpp"
 
 namespace gg = gmi::geostat;
+using gmi::test::error_of;
 using ::testing::HasSubstr;
 
 namespace {
 
 std::string path(const std::string& name) {
   return gmi::test::fixture("geostat/" + name).string();
-}
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const gmi::Error& e) {
-    return e.what();
-  }
-  return "(no gmi::Error thrown)";
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "error_of.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/geostat/cv.hpp"
 #include "gmi/geostat/fit.hpp"
@@ -13,19 +14,10 @@
 #include "gmi/geostat/variogram.hpp"
 
 namespace gg = gmi::geostat;
+using gmi::test::error_of;
 using ::testing::HasSubstr;
 
 namespace {
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const gmi::Error& e) {
-    return e.what();
-  }
-  return "(no gmi::Error thrown)";
-}
 
 Eigen::MatrixXd grid(int k) {  // k x k points in [0, 1]^2
   Eigen::MatrixXd p(k * k, 2);

@@ -1,18 +1,39 @@
-gmi_test(NAME gmi_interp_tests SOURCES manifest_test.cpp interp_test.cpp
-  DEPS gmi::interp gmi::eval LABELS interp)
+gmi_test(NAME gmi_interp_tests SOURCES manifest_test.cpp manifest_writer_test.cpp interp_test.cpp
+  DEPS gmi::interp gmi::gen LABELS interp)
 
 # The interpolator's commands through the real executable: build, model, synth, weights, and their
 # errors (out of bounds, wrong dimension, damaged model file), each with its exit code and message.
 if(TARGET gmi)
   set(_d ${CMAKE_CURRENT_BINARY_DIR}/cli_interp)
-  add_test(NAME cli.interp.build_synth_weights_model
-    COMMAND sh -c "rm -rf \"$1\" && \"$0\" generate reach --samples 8 --seed 2 -q -o \"$1/fam\" && \"$0\" build \"$1/fam/reach.toml\" -o \"$1/m.gmi\" -q && \"$0\" model \"$1/m.gmi\" && \"$0\" synth \"$1/m.gmi\" --at 100,80 -o \"$1/s.bvh\" && \"$0\" info \"$1/s.bvh\" > /dev/null && \"$0\" weights \"$1/m.gmi\" --at 100,80 --frame 10 --csv && echo CHECKS_OK"
-            $<TARGET_FILE:gmi> ${_d}/ok)
-  set_tests_properties(cli.interp.build_synth_weights_model PROPERTIES LABELS cli
-    PASS_REGULAR_EXPRESSION "model 'reach': mode per-pose.*wrote .*s.bvh: [0-9]+ frames at 30 fps, reliability rho = 0\\.[0-9]+.*frame,rho,reach_00.*\n10,[0-9.]+,.*CHECKS_OK")
-  add_test(NAME cli.interp.errors
-    COMMAND sh -c "rm -rf \"$1\" && \"$0\" generate reach --samples 8 --seed 2 -q -o \"$1/fam\" && \"$0\" build \"$1/fam/reach.toml\" -o \"$1/m.gmi\" -q || exit 9; \"$0\" synth \"$1/m.gmi\" --at 400,80 -o \"$1/x.bvh\" 2>&1; echo \"exit=$?\"; \"$0\" synth \"$1/m.gmi\" --at 1,2,3 -o \"$1/x.bvh\" 2>&1; echo \"exit=$?\"; printf 'GMIMODELxx' > \"$1/bad.gmi\"; \"$0\" model \"$1/bad.gmi\" 2>&1; echo \"exit=$?\"; test ! -e \"$1/x.bvh\" && echo NOTHING_WRITTEN"
-            $<TARGET_FILE:gmi> ${_d}/err)
-  set_tests_properties(cli.interp.errors PROPERTIES LABELS cli
-    PASS_REGULAR_EXPRESSION "gmi: error: --at: outside the samples' bounds by [0-9.]+% .*allow-extrapolation.*exit=1.*has 3 value\\(s\\), the model has 2 axes \\(turn,height\\).*exit=1.*bad.gmi: truncated model file.*exit=1.*NOTHING_WRITTEN")
+  gmi_cli_test(NAME cli.interp.generate ARGS generate reach --samples 8 --seed 2 -q -o ${_d}/fam
+               CLEAN ${_d} EXISTS ${_d}/fam/reach.toml
+               PROPERTIES FIXTURES_SETUP cli_interp_family)
+  gmi_cli_test(NAME cli.interp.build ARGS build ${_d}/fam/reach.toml -o ${_d}/m.gmi -q
+               EXISTS ${_d}/m.gmi
+               PROPERTIES FIXTURES_REQUIRED cli_interp_family FIXTURES_SETUP cli_interp_model)
+  gmi_cli_test(NAME cli.interp.model ARGS model ${_d}/m.gmi
+               STDOUT_RE "model 'reach': mode per-pose"
+               PROPERTIES FIXTURES_REQUIRED cli_interp_model)
+  gmi_cli_test(NAME cli.interp.synth ARGS synth ${_d}/m.gmi --at 100,80 -o ${_d}/s.bvh
+               STDOUT_RE "wrote [^\n]*s.bvh: [0-9]+ frames at 30 fps, reliability rho = 0\\.[0-9]+"
+               EXISTS ${_d}/s.bvh
+               PROPERTIES FIXTURES_REQUIRED cli_interp_model FIXTURES_SETUP cli_interp_synth)
+  gmi_cli_test(NAME cli.interp.synth_info ARGS info ${_d}/s.bvh
+               PROPERTIES FIXTURES_REQUIRED cli_interp_synth)
+  gmi_cli_test(NAME cli.interp.weights ARGS weights ${_d}/m.gmi --at 100,80 --frame 10 --csv
+               STDOUT_RE "frame,rho,reach_00[^\n]*\n10,[0-9.]+,"
+               PROPERTIES FIXTURES_REQUIRED cli_interp_model)
+  # Errors: exit 1, the message, nothing written.
+  gmi_cli_test(NAME cli.interp.synth_out_of_bounds ARGS synth ${_d}/m.gmi --at 400,80 -o ${_d}/x.bvh
+               RC 1 STDERR_ONE_LINE ABSENT ${_d}/x.bvh
+               STDERR_RE "gmi: error: --at: outside the samples' bounds by [0-9.]+% [^\n]*allow-extrapolation"
+               PROPERTIES FIXTURES_REQUIRED cli_interp_model)
+  gmi_cli_test(NAME cli.interp.synth_wrong_dimension ARGS synth ${_d}/m.gmi --at 1,2,3 -o ${_d}/x3.bvh
+               RC 1 STDERR_ONE_LINE ABSENT ${_d}/x3.bvh
+               STDERR_RE "has 3 value\\(s\\), the model has 2 axes \\(turn,height\\)"
+               PROPERTIES FIXTURES_REQUIRED cli_interp_model)
+  gmi_cli_test(NAME cli.build.help ARGS build --help
+               STDOUT_RE "Example:^^gmi generate reach -o fam && gmi build fam/reach.toml -o reach.gmi")
+  gmi_cli_test(NAME cli.interp.truncated_model ARGS model ${PROJECT_SOURCE_DIR}/tests/data/interp/truncated.gmi
+               RC 1 STDERR_ONE_LINE STDERR_RE "truncated.gmi: truncated model file")
 endif()

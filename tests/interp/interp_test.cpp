@@ -6,11 +6,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
+#include "error_of.hpp"
 #include "gmi/bvh/document.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
-#include "gmi/eval/reach_generator.hpp"
+#include "gmi/gen/family.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/extract.hpp"
 #include "gmi/interp/synthesizer.hpp"
@@ -18,48 +20,74 @@
 #include "test_paths.hpp"
 
 namespace fs = std::filesystem;
+using gmi::test::error_of;
 using ::testing::HasSubstr;
 
 namespace {
 
-// One small family for every test of this file: 8 scattered reaching clips.
+// The generated families of this file's tests, each generated and aligned once per test process.
 struct Family {
   fs::path dir;
   gmi::Manifest manifest;
   gmi::SampleSet samples;
 };
 
+Family make_family(const std::string& name, const gmi::gen::ReachSettings& rs) {
+  Family f;
+  f.dir = gmi::test::scratch(name);
+  fs::remove_all(f.dir);
+  auto fam = gmi::gen::write_reach_family(f.dir, rs);
+  f.manifest = gmi::load_manifest(fam.manifest);
+  gmi::SilentProgress quiet;
+  f.samples = gmi::prepare_samples(f.manifest, quiet);
+  return f;
+}
+
+// The family of every test: 8 scattered reaching clips (about 100 frames each).
 const Family& family() {
-  static Family f = [] {
-    Family f;
-    f.dir = gmi::test::scratch("interp_family");
-    fs::remove_all(f.dir);
-    gmi::eval::ReachSettings rs;
+  static const Family f = [] {
+    gmi::gen::ReachSettings rs;
     rs.samples = 8;
     rs.seed = 3;
-    auto fam = gmi::eval::write_reach_family(f.dir, rs);
-    f.manifest = gmi::load_manifest(fam.manifest);
-    gmi::SilentProgress quiet;
-    f.samples = gmi::prepare_samples(f.manifest, quiet);
-    return f;
+    return make_family("interp_family", rs);
   }();
   return f;
 }
 
-std::shared_ptr<gmi::Model> build(gmi::Mode mode) {
-  gmi::SilentProgress quiet;
-  gmi::BuildSettings bs = gmi::BuildSettings::from(family().manifest);
-  bs.mode = mode;
-  return gmi::build_model(family().samples, bs, quiet);
+// A short family for per-element mode, whose build fits a variogram and a kriging system per
+// channel and frame (about 30 times the per-pose build): 6 scattered clips, seed 3, of about 30
+// frames (fast reaches, a short hold).
+const Family& short_family() {
+  static const Family f = [] {
+    gmi::gen::ReachSettings rs;
+    rs.samples = 6;
+    rs.seed = 3;
+    rs.base_frames = 12;
+    rs.frames_per_cm = 0.08;
+    rs.hold_frames = 3;
+    return make_family("interp_short_family", rs);
+  }();
+  return f;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const gmi::Error& e) {
-    return e.what();
+// The family the EveryMode tests of `mode` use.
+const Family& family_of(gmi::Mode mode) {
+  return mode == gmi::Mode::PerElement ? short_family() : family();
+}
+
+// The model of family_of(mode) in `mode`, built once per test process and shared by the tests
+// (they only read it).
+std::shared_ptr<gmi::Model> build(gmi::Mode mode) {
+  static std::map<gmi::Mode, std::shared_ptr<gmi::Model>> built;
+  std::shared_ptr<gmi::Model>& model = built[mode];
+  if (!model) {
+    gmi::SilentProgress quiet;
+    const Family& f = family_of(mode);
+    gmi::BuildSettings bs = gmi::BuildSettings::from(f.manifest);
+    bs.mode = mode;
+    model = gmi::build_model(f.samples, bs, quiet);
   }
-  return "no error";
+  return model;
 }
 
 fs::path write_manifest(const std::string& name, const std::string& text) {
@@ -74,7 +102,7 @@ class EveryMode : public ::testing::TestWithParam<gmi::Mode> {};
 
 TEST_P(EveryMode, ReproducesEverySampleAtItsControlVector) {
   auto model = build(GetParam());
-  const auto& s = family().samples;
+  const auto& s = family_of(GetParam()).samples;
   gmi::Synthesizer syn(model);
   Eigen::VectorXd q(model->channels());
   for (int i = 0; i < s.size(); ++i) {
@@ -93,7 +121,7 @@ TEST_P(EveryMode, ReproducesEverySampleAtItsControlVector) {
 
 TEST_P(EveryMode, SynthesizedMotionAtASampleMatchesItsJointPositions) {
   auto model = build(GetParam());
-  const auto& s = family().samples;
+  const auto& s = family_of(GetParam()).samples;
   gmi::Synthesizer syn(model);
   const int i = (model->reference + 1) % s.size();
   gmi::Motion m = syn.synthesize(s.controls.row(i).transpose());
@@ -252,8 +280,8 @@ TEST(ModelFile, DamagedWrongAndTruncatedFilesAreRefused) {
               HasSubstr("model file format version 99"));
 }
 
-TEST(ModelFile, LoadingIsMuchFasterThanBuilding) {
-  // Not a timing assertion: loading does no fitting, which the checked content shows.
+TEST(ModelFile, DeserializedModelKeepsFramesAndChosenP) {
+  // A model read back from its bytes has the built model's frames and variogram exponent.
   auto model = build(gmi::Mode::PerPose);
   auto loaded = gmi::Model::deserialize(model->serialize(), "mem");
   EXPECT_EQ(loaded->frames(), model->frames());

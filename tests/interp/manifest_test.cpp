@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "error_of.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/interp/manifest.hpp"
 
@@ -11,13 +12,9 @@ using ::testing::HasSubstr;
 
 namespace {
 
-std::string error_of(const std::string& text) {
-  try {
-    gmi::parse_manifest(text, "/tmp/m.toml");
-  } catch (const gmi::Error& e) {
-    return e.what();
-  }
-  return "no error";
+// The error of parsing `text` as the manifest /tmp/m.toml.
+std::string parse_error(const std::string& text) {
+  return gmi::test::error_of([&] { gmi::parse_manifest(text, "/tmp/m.toml"); });
 }
 
 const char* kHead = "[control]\naxes = [\"a\", \"b\"]\n";
@@ -68,59 +65,60 @@ TEST(Manifest, ReadsEverySection) {
 }
 
 TEST(Manifest, UnknownKeyNamesLineAndKey) {
-  EXPECT_THAT(error_of(std::string(kHead) + "extracter = \"x\"\n" + clips(4)),
+  EXPECT_THAT(parse_error(std::string(kHead) + "extracter = \"x\"\n" + clips(4)),
               HasSubstr("/tmp/m.toml:3: unknown key 'extracter' in [control]"));
 }
 
 TEST(Manifest, NotToml) {
-  EXPECT_THAT(error_of("[control\naxes = 1\n"), HasSubstr("/tmp/m.toml:1: not valid TOML"));
+  EXPECT_THAT(parse_error("[control\naxes = 1\n"), HasSubstr("/tmp/m.toml:1: not valid TOML"));
 }
 
 TEST(Manifest, MissingControlTable) {
-  EXPECT_THAT(error_of(clips(4)), HasSubstr("missing [control] table"));
+  EXPECT_THAT(parse_error(clips(4)), HasSubstr("missing [control] table"));
 }
 
 TEST(Manifest, WrongControlVectorSize) {
   std::string text = std::string(kHead) + clips(3) + "[[clip]]\nfile = \"x.bvh\"\ncontrol = [1]\n";
-  EXPECT_THAT(error_of(text),
+  EXPECT_THAT(parse_error(text),
               HasSubstr("/tmp/m.toml:14: clip 'x': 'control' has 1 values but there are 2 axes"));
 }
 
 TEST(Manifest, TooFewSamplesForTheDimension) {
-  EXPECT_THAT(error_of(std::string(kHead) + clips(3)),
+  EXPECT_THAT(parse_error(std::string(kHead) + clips(3)),
               HasSubstr("3 clip(s) for 2 control axes: the linear trend needs at least D + 2 = 4"));
 }
 
 TEST(Manifest, MissingControlWithExplicitExtractor) {
   std::string text = std::string(kHead) + clips(3) + "[[clip]]\nfile = \"x.bvh\"\n";
-  EXPECT_THAT(error_of(text), HasSubstr("clip 'x' has no 'control'"));
+  EXPECT_THAT(parse_error(text), HasSubstr("clip 'x' has no 'control'"));
 }
 
 TEST(Manifest, DuplicateClipName) {
   std::string text =
       std::string(kHead) + clips(4) + "[[clip]]\nfile = \"c1.bvh\"\ncontrol = [9, 9]\n";
-  EXPECT_THAT(error_of(text), HasSubstr("duplicate clip name 'c1'"));
+  EXPECT_THAT(parse_error(text), HasSubstr("duplicate clip name 'c1'"));
 }
 
 TEST(Manifest, BadModeAndExtractorAndP) {
-  EXPECT_THAT(error_of("mode = \"kriging\"\n" + std::string(kHead) + clips(4)),
+  EXPECT_THAT(parse_error("mode = \"kriging\"\n" + std::string(kHead) + clips(4)),
               HasSubstr("/tmp/m.toml:1: unknown mode \"kriging\""));
-  EXPECT_THAT(error_of(std::string(kHead) + "extractor = \"end-effector\"\n" + clips(4)),
+  EXPECT_THAT(parse_error(std::string(kHead) + "extractor = \"end-effector\"\n" + clips(4)),
               HasSubstr("the end-effector extractor needs 'joint'"));
-  EXPECT_THAT(error_of(std::string(kHead) + "extractor = \"mean-speed\"\n" + clips(4)),
+  EXPECT_THAT(parse_error(std::string(kHead) + "extractor = \"mean-speed\"\n" + clips(4)),
               HasSubstr("measures 1 value(s) but 'axes' has 2"));
-  EXPECT_THAT(error_of(std::string(kHead) + clips(4) + "[variogram]\np = 3\n"),
+  EXPECT_THAT(parse_error(std::string(kHead) + clips(4) + "[variogram]\np = 3\n"),
               HasSubstr("'p' must be in [0, 2]"));
 }
 
 TEST(Manifest, ReferenceMustBeAClip) {
-  EXPECT_THAT(error_of("reference = \"nope\"\n" + std::string(kHead) + clips(4)),
+  EXPECT_THAT(parse_error("reference = \"nope\"\n" + std::string(kHead) + clips(4)),
               HasSubstr("reference clip 'nope' is not a [[clip]] name"));
 }
 
 TEST(Manifest, AlignmentFieldsAreChecked) {
-  EXPECT_THAT(error_of(std::string(kHead) + clips(4) + "[alignment]\nwindow = 4\n"),
+  EXPECT_THAT(parse_error(std::string(kHead) + clips(4) + "[alignment]\nwindow = 4\n"),
               HasSubstr("'window' must be an odd number >= 1"));
-  EXPECT_THAT(error_of(std::string(kHead) + clips(4) + "[alignment]\nsegment_foot = \"middle\"\n"),
-              HasSubstr("'segment_foot' must be \"left\" or \"right\""));
+  EXPECT_THAT(
+      parse_error(std::string(kHead) + clips(4) + "[alignment]\nsegment_foot = \"middle\"\n"),
+      HasSubstr("'segment_foot' must be \"left\" or \"right\""));
 }
