@@ -2,10 +2,10 @@
 
 #include <chrono>
 #include <cmath>
-#include <random>
 
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
+#include "gmi/gen/random.hpp"
 #include "gmi/interp/extract.hpp"
 #include "gmi/interp/synthesizer.hpp"
 
@@ -19,12 +19,11 @@ double seconds_since(Clock::time_point t0) {
 }  // namespace
 
 Eigen::MatrixXd uniform_controls(const Model& model, int count, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  gen::SplitMix64 rng{seed};  // portable: the same targets with every standard library
   Eigen::MatrixXd c(count, model.dimension());
   for (int s = 0; s < count; ++s)
     for (int d = 0; d < model.dimension(); ++d)
-      c(s, d) = model.lower[d] + unit(rng) * (model.upper[d] - model.lower[d]);
+      c(s, d) = model.lower[d] + rng.uniform() * (model.upper[d] - model.lower[d]);
   return c;
 }
 

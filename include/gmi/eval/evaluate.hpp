@@ -1,6 +1,6 @@
 #pragma once
-// Evaluation of models (METHOD.md 9): control accuracy over random control vectors (the paper's
-// Table 1), leave-one-out on a sample set (Fig. 6), with foot sliding and timings.
+// Evaluation of models (docs/method.md 9): control accuracy over random control vectors (the
+// paper's Table 1), leave-one-out on a sample set (Fig. 6), with foot sliding and timings.
 
 #include <Eigen/Core>
 #include <memory>
@@ -15,7 +15,8 @@
 
 namespace gmi {
 
-// S control vectors uniform inside the model's bounds (S x D), from a seeded generator.
+// S control vectors uniform inside the model's bounds (S x D), drawn from gen::SplitMix64 seeded
+// with `seed` (portable: the same vectors with every compiler and standard library).
 Eigen::MatrixXd uniform_controls(const Model& model, int count, std::uint64_t seed);
 
 // Reliability rho(c) of each row of `controls` (S x D).
