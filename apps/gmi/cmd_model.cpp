@@ -72,7 +72,7 @@ void register_build(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "build",
       "Build a model from a manifest: align the clips, fit the kriging systems of every frame.\n\n"
-      "Example:\n  gmi build examples/reach/reach.toml -o reach.gmi\n"
+      "Example:\n  gmi generate reach -o fam && gmi build fam/reach.toml -o reach.gmi\n"
       "  gmi build walk.toml -o walk-rbf.gmi --mode rbf");
   auto manifest = std::make_shared<std::string>();
   auto output = std::make_shared<std::string>();

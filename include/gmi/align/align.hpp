@@ -1,6 +1,6 @@
 #pragma once
-// Time alignment of a sample clip to a reference clip (METHOD.md 4): pose distance cost matrix,
-// constrained DTW, warp A(t), and resampling of the sample onto the reference timeline.
+// Time alignment of a sample clip to a reference clip (docs/method.md 4): pose distance cost
+// matrix, constrained DTW, warp A(t), and resampling of the sample onto the reference timeline.
 //
 // Typical use by the interpolator, per sample i of a gait family:
 //   auto w  = align::find_gait_window(clip, foot_left, seg, name);     // same phase at frame 0

@@ -1,5 +1,5 @@
 #pragma once
-// Foot contacts, gait segmentation and contact keyframes (METHOD.md 4 and 9).
+// Foot contacts, gait segmentation and contact keyframes (docs/method.md 4 and 9).
 //
 // A frame is a contact frame of a foot joint when the joint is within `height` of its lowest height
 // in the clip and moves slower than `speed` horizontally (central differences, one-sided at the

@@ -1,6 +1,6 @@
 #pragma once
 // Dynamic time warping with the registration-curve constraints of Kovar and Gleicher 2003
-// (METHOD.md 4), and the warp curve A(t) built from its path.
+// (docs/method.md 4), and the warp curve A(t) built from its path.
 //
 // A path is a list of cells (i, j): i a frame of the reference, j a frame of the sample. It starts
 // at (0, 0), ends at (ref_frames-1, sample_frames-1) and moves by steps (1, 1) (diagonal), (1, 0)

@@ -1,7 +1,7 @@
 #pragma once
-// Pose distance d_p of Kovar, Gleicher and Pighin 2002 (METHOD.md 3): joint positions of a short
-// window of frames centred on each of two poses, compared after the rotation about the up axis and
-// the floor translation that minimise their weighted squared distance (closed form).
+// Pose distance d_p of Kovar, Gleicher and Pighin 2002 (docs/method.md 3): joint positions of a
+// short window of frames centred on each of two poses, compared after the rotation about the up
+// axis and the floor translation that minimise their weighted squared distance (closed form).
 //
 // gmi choice for the scale: the joint weights are normalised so that they sum to 1 over the
 // window's points (joints x window frames), so d_p is a weighted MEAN of squared distances in file

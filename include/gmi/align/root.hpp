@@ -1,8 +1,8 @@
 #pragma once
-// Root canonicalization (METHOD.md 2): the "body root" joint, its global transform per frame split
-// into a heading (rotation about the up axis, unwrapped over time) and a tilt, the four root-state
-// variables (floor position, height, heading) and the rigid floor transforms that move a clip to
-// the floor origin with zero heading and back to a chosen start position and heading.
+// Root canonicalization (docs/method.md 2): the "body root" joint, its global transform per frame
+// split into a heading (rotation about the up axis, unwrapped over time) and a tilt, the four
+// root-state variables (floor position, height, heading) and the rigid floor transforms that move a
+// clip to the floor origin with zero heading and back to a chosen start position and heading.
 //
 // Conventions. Floor coordinates are (x, z) for a Y-up skeleton and (x, y) for a Z-up one, in file
 // units; height is the up coordinate. Heading is in radians, positive counter-clockwise seen from

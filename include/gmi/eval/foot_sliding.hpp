@@ -1,10 +1,10 @@
 #pragma once
-// Foot sliding (METHOD.md 9): how far a foot joint travels horizontally while it should be planted.
-// A contact frame of a foot joint is one where the joint is within `height` of its lowest height in
-// the motion and moves slower than `speed` horizontally (central differences, one-sided at the
-// ends); consecutive contact frames form a contact run; the run's travel is the joint's horizontal
-// path length over it. Always report it beside the captured samples' own figure measured the same
-// way.
+// Foot sliding (docs/method.md 9): how far a foot joint travels horizontally while it should be
+// planted. A contact frame of a foot joint is one where the joint is within `height` of its lowest
+// height in the motion and moves slower than `speed` horizontally (central differences, one-sided
+// at the ends); consecutive contact frames form a contact run; the run's travel is the joint's
+// horizontal path length over it. Always report it beside the captured samples' own figure measured
+// the same way.
 
 #include <vector>
 

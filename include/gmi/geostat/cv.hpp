@@ -1,6 +1,6 @@
 #pragma once
 // Leave-one-out cross-validation with a fixed variogram model, and the choice of the stable
-// exponent p by it (METHOD.md 5).
+// exponent p by it (docs/method.md 5).
 
 #include <Eigen/Core>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 // Fitting a variogram model to an experimental variogram by Cressie's (1985) weighted criterion
-// (METHOD.md 5): theta minimizes
+// (docs/method.md 5): theta minimizes
 //   Q(theta) = sum over non-empty bins u of n_u (gamma_u / gamma(h_u; theta) - 1)^2
 // at the bin centres h_u, inside the box
 //   theta0 in [0, max gamma_u], theta1 in [1e-8 max gamma_u, 10 max gamma_u],
@@ -18,7 +18,7 @@ namespace gmi::geostat {
 struct FitBox {
   double lower[3] = {0, 0, 0};  // theta0, theta1, theta2
   double upper[3] = {0, 0, 0};
-  // The box of METHOD.md 5 for this variogram.
+  // The box of docs/method.md 5 for this variogram.
   static FitBox for_variogram(const EmpiricalVariogram& variogram);
 };
 

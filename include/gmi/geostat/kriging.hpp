@@ -1,5 +1,5 @@
 #pragma once
-// Kriging with a fixed variogram model (METHOD.md 5 and 10).
+// Kriging with a fixed variogram model (docs/method.md 5 and 10).
 //
 // Two forms share one class:
 //  - ordinary (the paper's two-step, default): the trend is removed first (TrendDesign) and the
@@ -147,8 +147,8 @@ class KrigingSystem {
   double scale_ = 1;
 };
 
-// rho = 1 - min(1, max(0, variance) / sill) with sill = model.sill() (METHOD.md 10). A model with
-// zero sill gives 1 for variance <= 0 and 0 otherwise.
+// rho = 1 - min(1, max(0, variance) / sill) with sill = model.sill() (docs/method.md 10). A model
+// with zero sill gives 1 for variance <= 0 and 0 otherwise.
 double reliability(double variance, const VariogramModel& model);
 
 // Throws gmi::Error naming the first two identical rows (0-based) of points (N x D), with `where`

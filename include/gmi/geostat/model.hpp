@@ -1,5 +1,5 @@
 #pragma once
-// Variogram models (METHOD.md 5, [4.2]). gamma(0) = 0 always; for h > 0:
+// Variogram models (docs/method.md 5, [4.2]). gamma(0) = 0 always; for h > 0:
 //   spherical (p = 0): theta0 + theta1 (3h/(2 theta2) - h^3/(2 theta2^3)) for h <= theta2,
 //                      theta0 + theta1 beyond;
 //   stable (0 < p <= 2): theta0 + theta1 (1 - exp(-(h/theta2)^p))  (gstat's "Exc"; p = 1 is "Exp",

@@ -1,7 +1,7 @@
 #pragma once
-// Linear trend (METHOD.md 5, [3.3]): the hyperplane m(c) = l_0 + l . c fitted by least squares.
-// The design matrix X = [1 C] depends only on the points, so it is factored once and reused for any
-// number of value channels (and, in the interpolator, for every frame).
+// Linear trend (docs/method.md 5, [3.3]): the hyperplane m(c) = l_0 + l . c fitted by least
+// squares. The design matrix X = [1 C] depends only on the points, so it is factored once and
+// reused for any number of value channels (and, in the interpolator, for every frame).
 
 #include <Eigen/Core>
 #include <Eigen/QR>

@@ -1,8 +1,9 @@
 #pragma once
-// Experimental (empirical) variogram of scalar residuals at points in R^D (METHOD.md 5, [4.1]).
-// Pairs i < j with 0 < h_ij <= h_max / 2 (h_max: the largest pairwise distance) fall into N_I equal
-// bins of width h_step = h_max / (2 N_I), with gstat's upper-inclusive rule: bin u (1-based) holds
-// (u - 1) h_step < h <= u h_step. Pairs at h = 0 (duplicate points) are never binned.
+// Experimental (empirical) variogram of scalar residuals at points in R^D (docs/method.md 5,
+// [4.1]). Pairs i < j with 0 < h_ij <= h_max / 2 (h_max: the largest pairwise distance) fall into
+// N_I equal bins of width h_step = h_max / (2 N_I), with gstat's upper-inclusive rule: bin u
+// (1-based) holds (u - 1) h_step < h <= u h_step. Pairs at h = 0 (duplicate points) are never
+// binned.
 
 #include <Eigen/Core>
 #include <cstdint>

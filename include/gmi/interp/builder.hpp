@@ -1,7 +1,7 @@
 #pragma once
-// ModelBuilder: SampleSet -> immutable Model (METHOD.md 5-6). Per aligned frame: linear trend of
-// every channel (one factored design for all), the experimental variogram and fitted model of the
-// kernel's scalar, the factored kriging system and its dual coefficients.
+// ModelBuilder: SampleSet -> immutable Model (docs/method.md 5-6). Per aligned frame: linear trend
+// of every channel (one factored design for all), the experimental variogram and fitted model of
+// the kernel's scalar, the factored kriging system and its dual coefficients.
 
 #include <memory>
 #include <optional>
@@ -18,14 +18,14 @@ namespace gmi {
 //     root and the legs keeps a planted foot's world position one fixed blend of the samples'
 //     planted feet; with separate weights it slides (Bandai walks, leave-one-out: 3.34 cm per
 //     contact against 1.81 with the pose kernel, captured clips 1.98).
-//   PerElement: each root variable its own variogram and kernel (METHOD.md 6, the paper's).
+//   PerElement: each root variable its own variogram and kernel (docs/method.md 6, the paper's).
 enum class RootKernel { Pose, PerElement };
 // How p is chosen by leave-one-out at the representative frame.
 //   PoseChannels (gmi default): the summed LOO error of every rotation channel blended with the
 //     kernel fitted to the pose-distance residuals (what the kernel is used for). On the reaching
 //     family the scalar's own LOO picks p = 2, whose runaway Gaussian kernel gives 3.5x the hand
 //     error of p = 1.
-//   Scalar: the LOO error of the pose-distance scalar itself (METHOD.md 5 read literally).
+//   Scalar: the LOO error of the pose-distance scalar itself (docs/method.md 5 read literally).
 enum class PCriterion { PoseChannels, Scalar };
 
 struct BuildSettings {

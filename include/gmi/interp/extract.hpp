@@ -1,6 +1,7 @@
 #pragma once
-// Control-vector extractors (METHOD.md 1): the parameters a motion achieves, measured the same way
-// for the samples and for synthesized motions. See docs/manifest-reference.toml for definitions.
+// Control-vector extractors (docs/method.md 1): the parameters a motion achieves, measured the same
+// way for the samples and for synthesized motions. See docs/manifest-reference.toml for
+// definitions.
 
 #include <Eigen/Core>
 

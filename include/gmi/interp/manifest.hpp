@@ -46,8 +46,8 @@ struct VariogramOptions {
   std::optional<double> p;  // nullopt = "auto" (leave-one-out among p_candidates)
   std::vector<double> p_candidates{0.0, 0.5, 1.0, 1.5, 2.0};
   int representative_frame = -1;  // frame used to choose p; -1 = largest residual variance
-  bool p_from_scalar = false;     // choose p by the pose-distance scalar's own LOO (METHOD.md 5
-                                  // literally) instead of the rotation channels' (default)
+  bool p_from_scalar = false;  // choose p by the pose-distance scalar's own LOO (docs/method.md 5
+                               // literally) instead of the rotation channels' (default)
 };
 
 struct ManifestClip {

@@ -4,7 +4,7 @@
 // ask about. Shareable across threads (read-only); saved to and loaded from a versioned binary
 // file.
 //
-// Pose vector layout (METHOD.md 2), per aligned frame t = 0..frames()-1, channels() entries:
+// Pose vector layout (docs/method.md 2), per aligned frame t = 0..frames()-1, channels() entries:
 //   [0, 4)              root state of the body root: floor0, floor1, height, heading (radians)
 //   [4, 4 + 3R)         rotation vectors (radians) of the R rotation joints, relative to the
 //                       reference's rotation of that joint at frame t: R = R_ref(t) * exp(v).
@@ -25,7 +25,8 @@ namespace gmi {
 
 // One kernel applied to a contiguous range of channels at one frame:
 //   s(c) = trend^T [1; u] + alpha^T [k(u); 1],  u = normalized control vector,
-// with k(u)_i = gamma(|u - u_i|) for kriging (dual form, METHOD.md 5) and the RBF basis for rbf.
+// with k(u)_i = gamma(|u - u_i|) for kriging (dual form, docs/method.md 5) and the RBF basis for
+// rbf.
 struct KernelGroup {
   enum class Kind : int { Kriging = 0, Rbf = 1 };
   Kind kind = Kind::Kriging;

@@ -1,7 +1,7 @@
 #pragma once
 // Synthesizer: a per-caller workspace over a shared, immutable Model (pinocchio's Model/Data
 // split). It owns every scratch buffer, so once constructed a frame costs no allocation; use one
-// Synthesizer per thread. METHOD.md 7 (synthesis), 8 and 10 (reliability).
+// Synthesizer per thread. docs/method.md 7 (synthesis), 8 and 10 (reliability).
 //
 // Two timelines: aligned frames t = 0..model.frames()-1 (the reference's), and output frames
 // s = 0..output_frames()-1 at the reference frame rate, where output frame s shows the pose at
@@ -58,7 +58,7 @@ class Synthesizer {
   // squared), and nu_t = variance / sill (>= 0).
   double variance(int t);
   double nu(int t);
-  // rho(c) = 1 - min(1, max(0, mean_t nu_t)) (METHOD.md 10), and per frame 1 - min(1, max(0,
+  // rho(c) = 1 - min(1, max(0, mean_t nu_t)) (docs/method.md 10), and per frame 1 - min(1, max(0,
   // nu_t)).
   double reliability();
   void reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out);
