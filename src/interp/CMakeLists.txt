@@ -1,4 +1,4 @@
 gmi_module(NAME interp
-  SOURCES mode.cpp extractor_settings.cpp rbf.cpp manifest.cpp extract.cpp sample_set.cpp
-          pose_kernel.cpp builder.cpp blend_space.cpp model_io.cpp synthesizer.cpp
+  SOURCES mode.cpp extractor_settings.cpp rbf.cpp manifest.cpp manifest_writer.cpp extract.cpp
+          sample_set.cpp pose_kernel.cpp builder.cpp blend_space.cpp model_io.cpp synthesizer.cpp
   DEPS gmi::align gmi::geostat tomlplusplus::tomlplusplus Qhull::qhull_r)

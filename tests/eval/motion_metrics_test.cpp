@@ -9,7 +9,8 @@
 #include "gmi/align/contacts.hpp"
 #include "gmi/align/facing.hpp"
 #include "gmi/eval/motion_metrics.hpp"
-#include "gmi/eval/reach_generator.hpp"
+#include "gmi/gen/family.hpp"
+#include "gmi/gen/reach.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
@@ -117,10 +118,10 @@ TEST(Jitter, SynthesizedAtASampleIsThatSamplesJitter) {
   // family, the jitter ratio at the samples is 0.96 to 1.06 (worst 1.056); asserted within 0.08.
   fs::path dir = gmi::test::scratch("metrics_family");
   fs::remove_all(dir);
-  gmi::eval::ReachSettings rs;
+  gmi::gen::ReachSettings rs;
   rs.samples = 8;
   rs.seed = 3;
-  auto fam = gmi::eval::write_reach_family(dir, rs);
+  auto fam = gmi::gen::write_reach_family(dir, rs);
   gmi::SilentProgress quiet;
   const gmi::SampleSet s = gmi::prepare_samples(gmi::load_manifest(fam.manifest), quiet);
   std::vector<std::vector<double>> ratios;

@@ -8,7 +8,8 @@
 #include <random>
 
 #include "gmi/core/error.hpp"
-#include "gmi/eval/reach_generator.hpp"
+#include "gmi/gen/family.hpp"
+#include "gmi/gen/reach.hpp"
 #include "gmi/interp/blend_space.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/synthesizer.hpp"
@@ -31,10 +32,10 @@ const gmi::SampleSet& samples() {
   static gmi::SampleSet s = [] {
     fs::path dir = gmi::test::scratch("baselines_family");
     fs::remove_all(dir);
-    gmi::eval::ReachSettings rs;
+    gmi::gen::ReachSettings rs;
     rs.samples = 9;
     rs.seed = 5;
-    auto fam = gmi::eval::write_reach_family(dir, rs);
+    auto fam = gmi::gen::write_reach_family(dir, rs);
     gmi::SilentProgress quiet;
     return gmi::prepare_samples(gmi::load_manifest(fam.manifest), quiet);
   }();

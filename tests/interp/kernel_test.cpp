@@ -7,7 +7,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "gmi/eval/reach_generator.hpp"
+#include "gmi/gen/family.hpp"
+#include "gmi/gen/reach.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/pose_kernel.hpp"
 #include "gmi/interp/synthesizer.hpp"
@@ -27,8 +28,8 @@ const Fixture& fixture() {
     Fixture x;
     const std::filesystem::path dir = gmi::test::scratch("kernel_family");
     std::filesystem::remove_all(dir);
-    gmi::eval::ReachSettings rs;
-    auto fam = gmi::eval::write_reach_family(dir, rs);
+    gmi::gen::ReachSettings rs;
+    auto fam = gmi::gen::write_reach_family(dir, rs);
     gmi::SilentProgress quiet;
     gmi::Manifest manifest = gmi::load_manifest(fam.manifest);
     x.samples = gmi::prepare_samples(manifest, quiet);

@@ -1,6 +1,6 @@
 #pragma once
 // Leave-one-out cross-validation with a fixed variogram model, and the choice of the stable
-// exponent p by it (METHOD.md 5).
+// exponent p by it (docs/method.md 5).
 //
 // The N folds cost one factorization (Dubrule 1983): with B the inverse of the bordered kriging
 // matrix K = [[Gamma, F], [F^T, 0]] of all N samples, the fold without sample i predicts

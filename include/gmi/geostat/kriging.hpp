@@ -1,5 +1,5 @@
 #pragma once
-// Kriging with a fixed variogram model (METHOD.md 5 and 10).
+// Kriging with a fixed variogram model (docs/method.md 5 and 10).
 //
 // Two forms share one class:
 //  - ordinary (the paper's two-step, default): the trend is removed first (TrendDesign) and the

@@ -1,5 +1,5 @@
 #pragma once
-// Linear trend (METHOD.md 5, [3.3]): the hyperplane m(c) = l_0 + l . c fitted by least squares.
+// Linear trend (docs/method.md 5, [3.3]): the hyperplane m(c) = l_0 + l . c fitted by least squares.
 // The design matrix X = [1 C] depends only on the points, so it is factored once and reused for any
 // number of value channels (and, in the interpolator, for every frame). The factored matrix is the
 // centred and scaled design [1 (C - centre) / spread] (same column space, same least-squares fit),

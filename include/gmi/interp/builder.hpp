@@ -1,5 +1,5 @@
 #pragma once
-// The offline builder: SampleSet -> immutable Model (METHOD.md 5-6). build_model runs its stages
+// The offline builder: SampleSet -> immutable Model (docs/method.md 5-6). build_model runs its stages
 // (choose p once; set up the RBF support; fit every aligned frame: linear trend of every channel
 // with one factored design for all, the experimental variogram and fitted model of the kernel's
 // scalar, the factored kriging system and its dual coefficients) through ModelBuilder, the class
@@ -22,7 +22,7 @@ namespace gmi {
 //     root and the legs keeps a planted foot's world position one fixed blend of the samples'
 //     planted feet; with separate weights it slides (Bandai walks, leave-one-out: 3.34 cm per
 //     contact against 1.81 with the pose kernel, captured clips 1.98).
-//   PerElement: each root variable its own variogram and kernel (METHOD.md 6, the paper's).
+//   PerElement: each root variable its own variogram and kernel (docs/method.md 6, the paper's).
 enum class RootKernel { Pose, PerElement };
 // How p is chosen when it is auto (docs/method.md, "Choosing p").
 //   Control (gmi default, with the pairwise kernel): leave-one-out of what the user controls. Each
@@ -36,7 +36,7 @@ enum class RootKernel { Pose, PerElement };
 //     with the candidate's pairwise kernels.
 //   PoseChannels (wave 1): the summed leave-one-out error of every rotation channel at the
 //     representative frame, blended with the kernel fitted to the pose-distance scalar.
-//   Scalar: the leave-one-out error of the pose-distance scalar itself (METHOD 5 read literally).
+//   Scalar: the leave-one-out error of the pose-distance scalar itself (docs/method.md 5 read literally).
 enum class PCriterion { PoseChannels, Scalar, Positions, Control };
 
 struct BuildSettings {
@@ -56,7 +56,7 @@ struct BuildSettings {
   bool pairwise_kernel = true;
   PoseKernelSettings pose_kernel;
   // per-pose mode: the time increments dA on the pose kernel too (default), so that one set of
-  // weights blends the whole pose and its timing; false: dA per-element (METHOD 6).
+  // weights blends the whole pose and its timing; false: dA per-element (docs/method.md 6).
   bool timing_on_pose = true;
   // Choosing p: score only the samples inside the convex hull of the others (default false: all).
   bool loo_inside_only = false;

@@ -34,8 +34,8 @@ struct VariogramOptions {
   geostat::ShapeChoice p;
   std::vector<geostat::VariogramShape> p_candidates = geostat::default_shape_candidates();
   int representative_frame = -1;  // frame used to choose p; -1 = largest residual variance
-  bool p_from_scalar = false;     // choose p by the pose-distance scalar's own LOO (METHOD.md 5
-                                  // literally) instead of the rotation channels' (default)
+  bool p_from_scalar = false;  // choose p by the pose-distance scalar's own LOO (docs/method.md 5
+                               // literally) instead of the rotation channels' (default)
 };
 
 struct ManifestClip {

@@ -1,5 +1,5 @@
 #pragma once
-// The interpolation mode of a model (METHOD.md 6): which kernel blends which channels.
+// The interpolation mode of a model (docs/method.md 6): which kernel blends which channels.
 //   PerPose: one kernel (the pose-distance variogram) for every rotation channel (and, by default,
 //     the root variables).
 //   PerElement: each channel its own variogram and kernel (the paper's per-element kriging).

@@ -25,7 +25,8 @@ namespace gmi {
 
 // One kernel applied to a contiguous range of channels at one frame:
 //   s(c) = trend^T [1; u] + alpha^T [k(u); 1],  u = normalized control vector,
-// with k(u)_i = gamma(|u - u_i|) for kriging (dual form, METHOD.md 5) and the RBF basis for rbf.
+// with k(u)_i = gamma(|u - u_i|) for kriging (dual form, docs/method.md 5) and the RBF basis for
+// rbf.
 struct KernelGroup {
   // Blend (blend-space mode): trend all zero, alpha's first N rows the samples' values at this
   // frame and its last row zero; the kernel vector is the blend-space weights of the query.

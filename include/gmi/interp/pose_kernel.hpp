@@ -29,7 +29,7 @@ struct PoseKernelSettings {
   int bins = 10;
   // Experiments: > 0 forces the range theta2 (normalized control units) at every frame.
   double fixed_range = 0;
-  // Upper bound of the range search, in multiples of h_max. Default 1 (the METHOD box).
+  // Upper bound of the range search, in multiples of h_max. Default 1 (the box of docs/method.md 5).
   double range_cap = 1;
 };
 

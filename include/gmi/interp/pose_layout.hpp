@@ -1,5 +1,5 @@
 #pragma once
-// The pose vector's channel layout (METHOD.md 2): per aligned frame, one vector of channels()
+// The pose vector's channel layout (docs/method.md 2): per aligned frame, one vector of channels()
 // entries for R rotation joints (the body root first):
 //   [0, 4)              root state of the body root: floor0, floor1, height (file units), heading
 //                       (radians), as align::root_states gives them
