@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "gmi/core/error.hpp"
+#include "gmi/core/limits.hpp"
 
 namespace gmi::align {
 namespace {
@@ -31,11 +32,23 @@ bool segment_feasible(const Keyframe& a, const Keyframe& b, int L) {
 }  // namespace
 
 void DtwSettings::validate(int ref_frames, int sample_frames) const {
-  if (max_run < 1)
-    fail("dtw", "max_run = " + std::to_string(max_run) + " is invalid", "use >= 1 (default 3)");
+  if (max_run < 1 || max_run > limits::kMaxRun)
+    fail("dtw", "max_run = " + std::to_string(max_run) + " is invalid",
+         "use 1 to " + std::to_string(limits::kMaxRun) + " (default 3)");
   if (ref_frames < 1 || sample_frames < 1)
     fail("dtw", "empty cost matrix (" + std::to_string(ref_frames) + " x " +
                     std::to_string(sample_frames) + ")");
+  // The predecessor table holds one byte per cell and state.
+  const std::uint64_t bytes = static_cast<std::uint64_t>(ref_frames) *
+                              static_cast<std::uint64_t>(sample_frames) *
+                              static_cast<std::uint64_t>(2 * max_run + 1);
+  if (bytes > limits::kMaxDtwBytes)
+    fail("dtw",
+         std::to_string(ref_frames) + " x " + std::to_string(sample_frames) +
+             " frames with max_run " + std::to_string(max_run) + " need " +
+             std::to_string(bytes >> 20) + " MiB of path table, more than gmi allows (" +
+             std::to_string(limits::kMaxDtwBytes >> 20) + " MiB)",
+         "cut the clips to shorter windows, resample them to a lower frame rate, or lower max_run");
   Keyframe prev{-1, -1};
   for (const Keyframe& k : keyframes) {
     if (k.first < 0 || k.first >= ref_frames || k.second < 0 || k.second >= sample_frames)

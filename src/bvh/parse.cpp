@@ -10,6 +10,7 @@
 #include "gmi/bvh/document.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/core/limits.hpp"
 
 namespace gmi::bvh {
 namespace {
@@ -23,7 +24,15 @@ bool is_space(char c) {
 std::string quoted(std::string_view s) {
   constexpr std::size_t kMax = 40;  // longer tokens are cut, so one bad line cannot flood a message
   std::string r(1, '\'');
-  r.append(s.substr(0, kMax));
+  for (unsigned char c : s.substr(0, kMax)) {
+    if (c < 0x20 || c == 0x7f) {  // control bytes (NUL would cut the message) shown as \xNN
+      static const char* hex = "0123456789abcdef";
+      r.append("\\x").push_back(hex[c >> 4]);
+      r.push_back(hex[c & 15]);
+    } else {
+      r.push_back(static_cast<char>(c));
+    }
+  }
   if (s.size() > kMax) r.append("...");
   r.push_back('\'');
   return r;
@@ -255,8 +264,9 @@ class Parser {
       error(frame_kw.line, found(frame_kw) + " after the frame count", "'Frame Time: seconds'");
     const Token t = token();
     doc.frame_time = number(t, "seconds per frame after 'Frame Time:'");
-    if (!(doc.frame_time > 0))
-      error(t.line, "frame time " + quoted(t.text), "a positive number of seconds");
+    if (!(doc.frame_time >= limits::kMinFrameTime && doc.frame_time <= limits::kMaxFrameTime))
+      error(t.line, "frame time " + quoted(t.text),
+            "a positive number of seconds, 0.00001 to 60 (100000 fps to one frame a minute)");
     const std::string_view tail = rest_of_line();
     if (!tail.empty())
       error(t.line, "found " + quoted(tail) + " after the frame time", "end of line");

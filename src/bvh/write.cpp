@@ -1,4 +1,5 @@
 #include <charconv>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -115,6 +116,18 @@ std::string write(const Document& doc, const WriteOptions& options) {
                             std::to_string(jt.first_channel) + " outside the frame table");
   }
   if (root < 0) fail("bvh write", "no root joint");
+  // A file gmi writes must read back: no NaN or inf anywhere (the parser refuses them).
+  if (!(doc.frame_time > 0) || !std::isfinite(doc.frame_time))
+    fail("bvh write", "frame time " + std::to_string(doc.frame_time) + " is not a positive number");
+  for (const Joint& jt : doc.joints)
+    if (!jt.offset.allFinite() || !jt.end_site.allFinite())
+      fail("bvh write", "joint '" + jt.name + "' has a non-finite OFFSET");
+  if (!doc.frames.allFinite()) {
+    Eigen::Index bad = 0;
+    while (bad + 1 < doc.frames.rows() && doc.frames.row(bad).allFinite()) ++bad;
+    fail("bvh write", "frame " + std::to_string(bad) + " holds a non-finite number (NaN or inf)",
+         "the motion was computed from non-finite input");
+  }
 
   const Eigen::Index frames = doc.frames.rows();
   w.out.reserve(

@@ -3,14 +3,22 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <sstream>
 
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/core/limits.hpp"
 
 namespace gmi {
 namespace fs = std::filesystem;
+
+namespace {
+// Largest pose-distance window and gait window the manifest accepts (frames, strides).
+constexpr long kMaxWindow = 999;
+constexpr long kMaxStrides = 1000;
+}  // namespace
 
 std::string_view to_string(Mode mode) {
   switch (mode) {
@@ -74,7 +82,9 @@ int ExtractorSettings::dimension() const {
 
 namespace {
 
-// Reads typed values out of a toml table, with errors that name file:line and the key.
+// Reads typed values out of a toml table, with errors that name file:line and the key. Whole
+// numbers are range-checked before they are narrowed; strings may not hold NUL bytes (a file name
+// "a.bvh\0.txt" would silently open "a.bvh").
 class Reader {
  public:
   Reader(const fs::path& file) : file_(file.empty() ? std::string("<manifest>") : file.string()) {}
@@ -92,7 +102,7 @@ class Reader {
       if (!allowed.count(key)) {
         std::string list;
         for (auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(where(v), "unknown key '" + key + "' in " + section, "known keys: " + list);
+        fail(where(v), "unknown key '" + printable(key) + "' in " + section, "known keys: " + list);
       }
     }
   }
@@ -100,20 +110,39 @@ class Reader {
   std::optional<std::string> string(const toml::table& t, const std::string& key) const {
     auto* n = t.get(key);
     if (!n) return std::nullopt;
-    if (auto s = n->value<std::string>()) return *s;
+    if (auto s = n->value<std::string>()) return no_nul(*n, key, *s);
     fail(where(*n), "'" + key + "' must be a string");
   }
+  // A finite number (integer or floating point).
   std::optional<double> number(const toml::table& t, const std::string& key) const {
     auto* n = t.get(key);
     if (!n) return std::nullopt;
-    if (n->is_integer() || n->is_floating_point()) return n->value<double>();
-    fail(where(*n), "'" + key + "' must be a number");
+    if (!(n->is_integer() || n->is_floating_point()))
+      fail(where(*n), "'" + key + "' must be a number");
+    const double v = *n->value<double>();
+    if (!std::isfinite(v)) fail(where(*n), "'" + key + "' must be a finite number, not nan or inf");
+    return v;
   }
-  std::optional<long> integer(const toml::table& t, const std::string& key) const {
+  // A number > 0; `fallback` when the key is absent.
+  double positive(const toml::table& t, const std::string& key, double fallback) const {
+    const double v = number(t, key).value_or(fallback);
+    if (!(v > 0)) fail(where(t, key), "'" + key + "' must be > 0");
+    return v;
+  }
+  // A whole number in [lo, hi]; `fallback` when the key is absent.
+  int integer(const toml::table& t, const std::string& key, long lo, long hi, int fallback) const {
     auto* n = t.get(key);
-    if (!n) return std::nullopt;
-    if (n->is_integer()) return n->value<long>();
-    fail(where(*n), "'" + key + "' must be a whole number");
+    if (!n) return fallback;
+    return whole(*n, "'" + key + "'", lo, hi);
+  }
+  // One TOML integer in [lo, hi] (`what` names it in messages).
+  int whole(const toml::node& n, const std::string& what, long lo, long hi) const {
+    if (!n.is_integer()) fail(where(n), what + " must be a whole number");
+    const std::int64_t v = *n.value<std::int64_t>();
+    if (v < lo || v > hi)
+      fail(where(n), what + " = " + std::to_string(v) + " is out of range",
+           "use a whole number from " + std::to_string(lo) + " to " + std::to_string(hi));
+    return static_cast<int>(v);
   }
   std::optional<bool> boolean(const toml::table& t, const std::string& key) const {
     auto* n = t.get(key);
@@ -146,7 +175,7 @@ class Reader {
     for (auto& e : *a) {
       auto s = e.value<std::string>();
       if (!s) fail(where(e), "'" + key + "' must hold only strings");
-      out.push_back(*s);
+      out.push_back(no_nul(e, key, *s));
     }
     return out;
   }
@@ -160,28 +189,33 @@ class Reader {
   const std::string& file() const { return file_; }
 
  private:
+  const std::string& no_nul(const toml::node& n, const std::string& key,
+                            const std::string& s) const {
+    if (s.find('\0') != std::string::npos)
+      fail(where(n), "'" + key + "' holds a NUL byte (\\u0000)", "remove it");
+    return s;
+  }
+  // A key for a message: control bytes shown as \xNN.
+  static std::string printable(const std::string& s) {
+    std::string r;
+    for (unsigned char c : s) {
+      if (c < 0x20 || c == 0x7f) {
+        static const char* hex = "0123456789abcdef";
+        r += "\\x";
+        r += hex[c >> 4];
+        r += hex[c & 15];
+      } else {
+        r += static_cast<char>(c);
+      }
+    }
+    return r;
+  }
+
   std::string file_;
 };
 
-}  // namespace
-
-Manifest parse_manifest(const std::string& text, const fs::path& source) {
-  Manifest m;
-  m.path = source;
-  m.text = text;
-  Reader r(source);
-  toml::table root;
-  try {
-    root = toml::parse(text, source.string());
-  } catch (const toml::parse_error& e) {
-    fail(at(r.file(), e.source().begin.line),
-         std::string("not valid TOML: ") + std::string(e.description()));
-  }
-  r.only_keys(root,
-              {"name", "up", "mode", "root_kernel", "reference", "control", "alignment",
-               "variogram", "clip"},
-              "the manifest");
-
+// The top-level keys: name, up, mode, root_kernel, reference.
+void read_top_level(const Reader& r, const toml::table& root, const fs::path& source, Manifest& m) {
   m.name = r.string(root, "name").value_or(source.empty() ? "family" : source.stem().string());
   if (auto up = r.string(root, "up")) {
     if (*up == "Y" || *up == "y")
@@ -204,7 +238,10 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
     m.root_per_element = *rk == "per-element";
   }
   m.reference = r.string(root, "reference").value_or("");
+}
 
+// [control]: axes, units, scales, extractor, joint, frame.
+void read_control(const Reader& r, const toml::table& root, Manifest& m) {
   const toml::table* control = r.table(root, "control");
   if (!control) fail(at(r.file(), 1), "missing [control] table", "it must list the axes");
   r.only_keys(*control, {"axes", "units", "scales", "extractor", "joint", "frame"}, "[control]");
@@ -233,7 +270,7 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
     m.extractor.kind = *k;
   }
   m.extractor.joint = r.string(*control, "joint").value_or("");
-  m.extractor.frame = static_cast<int>(r.integer(*control, "frame").value_or(-1));
+  m.extractor.frame = r.integer(*control, "frame", -1, limits::kMaxFrames - 1, -1);
   if (m.extractor.kind == ExtractorKind::EndEffector && m.extractor.joint.empty())
     fail(r.where(*control, "extractor"), "the end-effector extractor needs 'joint'");
   if (m.extractor.kind != ExtractorKind::Explicit &&
@@ -242,97 +279,136 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
          "extractor \"" + std::string(to_string(m.extractor.kind)) + "\" measures " +
              std::to_string(m.extractor.dimension()) + " value(s) but 'axes' has " +
              std::to_string(m.axes.size()));
+}
 
-  if (const toml::table* al = r.table(root, "alignment")) {
-    r.only_keys(*al,
-                {"window", "max_run", "gait", "foot_left", "foot_right", "segment_foot", "strides",
-                 "contact_height", "contact_speed"},
-                "[alignment]");
-    auto& a = m.alignment;
-    a.window = static_cast<int>(r.integer(*al, "window").value_or(a.window));
-    a.max_run = static_cast<int>(r.integer(*al, "max_run").value_or(a.max_run));
-    a.gait = r.boolean(*al, "gait").value_or(a.gait);
-    a.foot_left = r.string(*al, "foot_left").value_or("");
-    a.foot_right = r.string(*al, "foot_right").value_or("");
-    a.segment_foot = r.string(*al, "segment_foot").value_or(a.segment_foot);
-    a.strides = static_cast<int>(r.integer(*al, "strides").value_or(a.strides));
-    a.contact_height = r.number(*al, "contact_height").value_or(a.contact_height);
-    a.contact_speed = r.number(*al, "contact_speed").value_or(a.contact_speed);
-    if (a.window < 1 || a.window % 2 == 0)
-      fail(r.where(*al, "window"), "'window' must be an odd number >= 1");
-    if (a.max_run < 1) fail(r.where(*al, "max_run"), "'max_run' must be >= 1");
-    if (a.segment_foot != "left" && a.segment_foot != "right")
-      fail(r.where(*al, "segment_foot"), "'segment_foot' must be \"left\" or \"right\"");
-    if (a.strides < 1) fail(r.where(*al, "strides"), "'strides' must be >= 1");
-    if (!(a.contact_height > 0)) fail(r.where(*al, "contact_height"), "must be > 0");
-    if (!(a.contact_speed > 0)) fail(r.where(*al, "contact_speed"), "must be > 0");
-  }
+// [alignment]: DTW and gait settings.
+void read_alignment(const Reader& r, const toml::table& root, AlignmentSettings& a) {
+  const toml::table* al = r.table(root, "alignment");
+  if (!al) return;
+  r.only_keys(*al,
+              {"window", "max_run", "gait", "foot_left", "foot_right", "segment_foot", "strides",
+               "contact_height", "contact_speed"},
+              "[alignment]");
+  a.window = r.integer(*al, "window", 1, kMaxWindow, a.window);
+  if (a.window % 2 == 0) fail(r.where(*al, "window"), "'window' must be an odd number >= 1");
+  a.max_run = r.integer(*al, "max_run", 1, limits::kMaxRun, a.max_run);
+  a.gait = r.boolean(*al, "gait").value_or(a.gait);
+  a.foot_left = r.string(*al, "foot_left").value_or("");
+  a.foot_right = r.string(*al, "foot_right").value_or("");
+  a.segment_foot = r.string(*al, "segment_foot").value_or(a.segment_foot);
+  if (a.segment_foot != "left" && a.segment_foot != "right")
+    fail(r.where(*al, "segment_foot"), "'segment_foot' must be \"left\" or \"right\"");
+  a.strides = r.integer(*al, "strides", 1, kMaxStrides, a.strides);
+  a.contact_height = r.positive(*al, "contact_height", a.contact_height);
+  a.contact_speed = r.positive(*al, "contact_speed", a.contact_speed);
+}
 
-  if (const toml::table* vg = r.table(root, "variogram")) {
-    r.only_keys(*vg, {"bins", "p", "representative_frame", "p_criterion"}, "[variogram]");
-    auto& v = m.variogram;
-    v.bins = static_cast<int>(r.integer(*vg, "bins").value_or(v.bins));
-    if (v.bins < 2) fail(r.where(*vg, "bins"), "'bins' must be >= 2");
-    if (auto* pn = vg->get("p")) {
-      if (auto s = pn->value<std::string>()) {
-        if (*s != "auto") fail(r.where(*pn), "'p' must be \"auto\" or a number in [0, 2]");
-      } else if (pn->is_integer() || pn->is_floating_point()) {
-        double p = *pn->value<double>();
-        if (!(p >= 0 && p <= 2))
-          fail(r.where(*pn), "'p' must be in [0, 2] (0 = spherical, else stable)");
-        v.p = p;
-      } else {
-        fail(r.where(*pn), "'p' must be \"auto\" or a number in [0, 2]");
-      }
-    }
-    v.representative_frame = static_cast<int>(r.integer(*vg, "representative_frame").value_or(-1));
-    if (auto pc = r.string(*vg, "p_criterion")) {
-      if (*pc != "pose-channels" && *pc != "scalar")
-        fail(r.where(*vg, "p_criterion"), "'p_criterion' must be \"pose-channels\" or \"scalar\"");
-      v.p_from_scalar = *pc == "scalar";
+// [variogram]: bins, p, representative_frame, p_criterion.
+void read_variogram(const Reader& r, const toml::table& root, VariogramOptions& v) {
+  const toml::table* vg = r.table(root, "variogram");
+  if (!vg) return;
+  r.only_keys(*vg, {"bins", "p", "representative_frame", "p_criterion"}, "[variogram]");
+  v.bins = r.integer(*vg, "bins", 2, limits::kMaxBins, v.bins);
+  if (auto* pn = vg->get("p")) {
+    if (auto s = pn->value<std::string>()) {
+      if (*s != "auto") fail(r.where(*pn), "'p' must be \"auto\" or a number in [0, 2]");
+    } else if (pn->is_integer() || pn->is_floating_point()) {
+      double p = *pn->value<double>();
+      if (!(p >= 0 && p <= 2))
+        fail(r.where(*pn), "'p' must be in [0, 2] (0 = spherical, else stable)");
+      v.p = p;
+    } else {
+      fail(r.where(*pn), "'p' must be \"auto\" or a number in [0, 2]");
     }
   }
+  v.representative_frame = r.integer(*vg, "representative_frame", -1, limits::kMaxFrames - 1, -1);
+  if (auto pc = r.string(*vg, "p_criterion")) {
+    if (*pc != "pose-channels" && *pc != "scalar")
+      fail(r.where(*vg, "p_criterion"), "'p_criterion' must be \"pose-channels\" or \"scalar\"");
+    v.p_from_scalar = *pc == "scalar";
+  }
+}
 
+// One [[clip]]: name, file, control, frames.
+ManifestClip read_clip(const Reader& r, const toml::node& node, const fs::path& folder,
+                       const Manifest& m, std::set<std::string>& names) {
+  auto* t = node.as_table();
+  if (!t) fail(r.where(node), "each [[clip]] must be a table");
+  r.only_keys(*t, {"name", "file", "control", "frames"}, "[[clip]]");
+  ManifestClip c;
+  c.line = static_cast<int>(t->source().begin.line);
+  auto file = r.string(*t, "file");
+  if (!file || file->empty()) fail(r.where(node), "[[clip]] without 'file'");
+  c.file = fs::path(*file).is_absolute() ? fs::path(*file) : folder / *file;
+  c.name = r.string(*t, "name").value_or(fs::path(*file).stem().string());
+  if (!names.insert(c.name).second) fail(r.where(node), "duplicate clip name '" + c.name + "'");
+  if (auto ctl = r.numbers(*t, "control")) {
+    if (ctl->size() != m.axes.size())
+      fail(r.where(*t, "control"), "clip '" + c.name + "': 'control' has " +
+                                       std::to_string(ctl->size()) + " values but there are " +
+                                       std::to_string(m.axes.size()) + " axes");
+    c.control = *ctl;
+  } else if (m.extractor.kind == ExtractorKind::Explicit) {
+    fail(r.where(node), "clip '" + c.name + "' has no 'control'",
+         "give control = [...] or set [control] extractor to measure it");
+  }
+  if (auto* fr = t->get("frames")) {
+    const std::string what = "clip '" + c.name + "': 'frames'";
+    auto* a = fr->as_array();
+    if (!a) fail(r.where(*fr), what + " must be [first, last), two whole numbers");
+    if (!a->empty()) {
+      if (a->size() != 2)
+        fail(r.where(*fr), what + " must be [first, last) with 0 <= first < last");
+      const int first = r.whole(*a->get(0), what + " first", 0, limits::kMaxFrames - 1);
+      const int last = r.whole(*a->get(1), what + " last", 1, limits::kMaxFrames);
+      if (last <= first) fail(r.where(*fr), what + " must be [first, last) with 0 <= first < last");
+      c.frames = std::make_pair(first, last);
+    }
+  }
+  return c;
+}
+
+// [[clip]] array: every clip, paths resolved against the manifest's folder.
+void read_clips(const Reader& r, const toml::table& root, const fs::path& source, Manifest& m) {
   auto* clips_node = root.get("clip");
   if (!clips_node) fail(at(r.file(), 1), "no [[clip]] entries", "list one [[clip]] per sample");
   auto* clips = clips_node->as_array();
   if (!clips) fail(r.where(*clips_node), "'clip' must be an array of tables ([[clip]])");
+  if (static_cast<long>(clips->size()) > limits::kMaxSamples)
+    fail(r.where(*clips_node),
+         std::to_string(clips->size()) + " clips; gmi builds models of at most " +
+             std::to_string(limits::kMaxSamples) + " samples",
+         "reduce the samples");
   const fs::path folder = source.empty() ? fs::current_path() : fs::absolute(source).parent_path();
   std::set<std::string> names;
-  for (auto& node : *clips) {
-    auto* t = node.as_table();
-    if (!t) fail(r.where(node), "each [[clip]] must be a table");
-    r.only_keys(*t, {"name", "file", "control", "frames"}, "[[clip]]");
-    ManifestClip c;
-    c.line = static_cast<int>(t->source().begin.line);
-    auto file = r.string(*t, "file");
-    if (!file || file->empty()) fail(r.where(node), "[[clip]] without 'file'");
-    c.file = fs::path(*file).is_absolute() ? fs::path(*file) : folder / *file;
-    c.name = r.string(*t, "name").value_or(fs::path(*file).stem().string());
-    if (!names.insert(c.name).second) fail(r.where(node), "duplicate clip name '" + c.name + "'");
-    if (auto ctl = r.numbers(*t, "control")) {
-      if (ctl->size() != m.axes.size())
-        fail(r.where(*t, "control"), "clip '" + c.name + "': 'control' has " +
-                                         std::to_string(ctl->size()) + " values but there are " +
-                                         std::to_string(m.axes.size()) + " axes");
-      c.control = *ctl;
-    } else if (m.extractor.kind == ExtractorKind::Explicit) {
-      fail(r.where(node), "clip '" + c.name + "' has no 'control'",
-           "give control = [...] or set [control] extractor to measure it");
-    }
-    if (auto fr = r.numbers(*t, "frames")) {
-      if (!fr->empty()) {
-        if (fr->size() != 2 || (*fr)[0] < 0 || (*fr)[1] <= (*fr)[0])
-          fail(r.where(*t, "frames"), "clip '" + c.name +
-                                          "': 'frames' must be [first, last) "
-                                          "with 0 <= first < last");
-        c.frames = std::make_pair(static_cast<int>((*fr)[0]), static_cast<int>((*fr)[1]));
-      }
-    }
-    m.clips.push_back(std::move(c));
-  }
+  for (auto& node : *clips) m.clips.push_back(read_clip(r, node, folder, m, names));
   if (!m.reference.empty() && !names.count(m.reference))
     fail(r.where(root, "reference"), "reference clip '" + m.reference + "' is not a [[clip]] name");
+}
+
+}  // namespace
+
+Manifest parse_manifest(const std::string& text, const fs::path& source) {
+  Manifest m;
+  m.path = source;
+  m.text = text;
+  Reader r(source);
+  toml::table root;
+  try {
+    root = toml::parse(text, source.string());
+  } catch (const toml::parse_error& e) {
+    fail(at(r.file(), e.source().begin.line),
+         std::string("not valid TOML: ") + std::string(e.description()));
+  }
+  r.only_keys(root,
+              {"name", "up", "mode", "root_kernel", "reference", "control", "alignment",
+               "variogram", "clip"},
+              "the manifest");
+  read_top_level(r, root, source, m);
+  read_control(r, root, m);
+  read_alignment(r, root, m.alignment);
+  read_variogram(r, root, m.variogram);
+  read_clips(r, root, source, m);
   m.validate();
   return m;
 }

@@ -75,7 +75,12 @@ class Reader {
     return v;
   }
   int i32() { return pod<std::int32_t>(); }
-  double f64() { return pod<double>(); }
+  // Every number a model holds is finite: a NaN or inf would flow into every synthesized frame.
+  double f64() {
+    const double v = pod<double>();
+    if (!std::isfinite(v)) damaged("holds a non-finite number");
+    return v;
+  }
   std::uint64_t count(std::uint64_t limit = 1ull << 32) {
     auto n = pod<std::uint64_t>();
     if (n > limit || n > b_.size()) damaged("holds an impossible size");
@@ -98,13 +103,16 @@ class Reader {
     for (auto& x : v) x = i32();
     return v;
   }
+  // rows x cols doubles; 0 rows or 0 columns is an empty matrix (no bytes follow).
   Eigen::MatrixXd mat() {
-    auto r = pod<std::int64_t>(), c = pod<std::int64_t>();
-    if (r < 0 || c < 0 || static_cast<std::uint64_t>(r) * c * 8 > b_.size() - pos_)
+    const auto r = pod<std::int64_t>(), c = pod<std::int64_t>();
+    const std::uint64_t left = (b_.size() - pos_) / sizeof(double);
+    if (r < 0 || c < 0 || (c > 0 && static_cast<std::uint64_t>(r) > left / c))
       damaged("holds an impossible matrix size");
     Eigen::MatrixXd m(r, c);
-    std::memcpy(m.data(), b_.data() + pos_, sizeof(double) * m.size());
-    pos_ += sizeof(double) * m.size();
+    if (m.size() > 0) std::memcpy(m.data(), b_.data() + pos_, sizeof(double) * m.size());
+    pos_ += sizeof(double) * static_cast<std::size_t>(m.size());
+    if (!m.allFinite()) damaged("holds a non-finite number");
     return m;
   }
   Eigen::VectorXd vec() {
@@ -322,6 +330,11 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
       static_cast<int>(m->sample_names.size()) != N || m->frames() != ref.frames ||
       m->reference < 0 || m->reference >= N || m->body_root < 0 || m->body_root >= J)
     r.damaged("is inconsistent (sizes disagree)");
+  if (!(m->frame_time > 0) || !(ref.frame_time > 0) || m->frames() < 2 ||
+      (m->scales.array() <= 0).any() || (m->upper.array() < m->lower.array()).any())
+    r.damaged("is inconsistent (frame time, scales or bounds)");
+  for (int j : m->rotation_joints)
+    if (j < 0 || j >= J) r.damaged("is inconsistent (rotation joints)");
   for (auto& f : m->frame_models) {
     int covered = 0;
     for (auto& g : f.groups) {

@@ -59,6 +59,7 @@ Motion motion_from_bvh(const bvh::Document& doc, UpAxis up) {
     joints.push_back(std::move(j));
   }
 
+  check_motion_size("BVH document", doc.frame_count(), static_cast<int>(doc.joints.size()));
   Motion m;
   m.skeleton = std::make_shared<const Skeleton>(std::move(joints), up);
   m.frame_time = doc.frame_time;
@@ -145,7 +146,12 @@ bvh::Document motion_to_bvh(const Motion& motion, const MotionWriteOptions& opti
 }
 
 Motion load_bvh(const std::filesystem::path& path, UpAxis up) {
-  return motion_from_bvh(bvh::read(path), up);
+  const bvh::Document doc = bvh::read(path);
+  try {
+    return motion_from_bvh(doc, up);
+  } catch (const Error& e) {
+    fail(path.string(), e.what());
+  }
 }
 
 void save_bvh(const Motion& motion, const std::filesystem::path& path,

@@ -1,15 +1,32 @@
 #include "gmi/motion/motion.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "gmi/core/error.hpp"
+#include "gmi/core/limits.hpp"
 
 namespace gmi {
+
+void check_motion_size(const std::string& where, double frames, int joints) {
+  const double poses = frames * std::max(joints, 1);
+  if (!(frames <= static_cast<double>(limits::kMaxFrames)) ||
+      !(poses <= static_cast<double>(limits::kMaxJointFrames))) {
+    std::ostringstream what;
+    what.precision(6);
+    what << frames << " frames of " << joints << " joints";
+    fail(where, what.str() + " is more than gmi holds in memory",
+         "at most " + std::to_string(limits::kMaxJointFrames) + " joint poses (frames x joints)" +
+             " and " + std::to_string(limits::kMaxFrames) + " frames");
+  }
+}
 
 Motion Motion::rest(std::shared_ptr<const Skeleton> skeleton, int frames, double frame_time) {
   if (!skeleton) fail("Motion::rest", "no skeleton");
   if (frames < 0) fail("Motion::rest", "frames = " + std::to_string(frames), "frames >= 0");
+  check_motion_size("Motion::rest", frames, skeleton->size());
   if (!(frame_time > 0) || !std::isfinite(frame_time))
     fail("Motion::rest", "frame_time = " + std::to_string(frame_time),
          "a positive number of seconds");
@@ -111,14 +128,15 @@ void sample_pose(const Motion& motion, double t, Vec3* local_t, Quat* local_r) {
 }
 
 Motion resample(const Motion& motion, double new_frame_time) {
-  if (!(new_frame_time > 0) || !std::isfinite(new_frame_time))
-    fail("resample", "new frame time " + std::to_string(new_frame_time),
-         "a positive number of seconds");
+  if (!(new_frame_time >= limits::kMinFrameTime && new_frame_time <= limits::kMaxFrameTime))
+    fail("resample", "new frame time " + std::to_string(new_frame_time) + " s",
+         "a positive number of seconds, 0.00001 to 60 (100000 fps to one frame a minute)");
   if (motion.frames <= 0) fail("resample", "motion has no frames");
   const double ratio = motion.frame_time / new_frame_time;
-  const long frames = std::lround((motion.frames - 1) * ratio) + 1;
-  if (frames > 100'000'000)
-    fail("resample", std::to_string(frames) + " frames", "at most 100000000");
+  // Checked as a double first: a huge ratio would overflow the integer conversion.
+  const double wanted = std::round((motion.frames - 1) * ratio) + 1;
+  check_motion_size("resample", wanted, motion.joints());
+  const long frames = std::lround(wanted);
   Motion m;
   m.skeleton = motion.skeleton;
   m.frame_time = new_frame_time;

@@ -19,7 +19,7 @@ namespace gmi::align {
 using Keyframe = std::pair<int, int>;
 
 struct DtwSettings {
-  int max_run = 3;  // L: most consecutive horizontal or vertical steps, >= 1 (default 3)
+  int max_run = 3;  // L: most consecutive horizontal or vertical steps, 1..limits::kMaxRun (63)
   // Hard constraints, strictly increasing in both frames; (0,0) and the end cell are implied and
   // may be listed. Default none.
   std::vector<Keyframe> keyframes;

@@ -46,7 +46,8 @@ struct Document {
 // Parses BVH text. `source` names the text in errors (usually the file path). Throws gmi::Error
 // with "source:line: what; expected ..." for any malformed input: a truncated file, a frame line
 // with too few or too many numbers (the message names the frame), an unknown channel, a duplicate
-// joint name, a `Frames:` count that disagrees with the frame lines, a non-number, NaN or inf.
+// joint name, a `Frames:` count that disagrees with the frame lines, a non-number, NaN or inf, a
+// `Frame Time:` outside 0.00001 to 60 seconds. Control bytes in quoted tokens are shown as \xNN.
 // Accepts tabs, CRLF/LF mixes, trailing spaces, blank lines, scientific notation, numbers such as
 // ".0083333" or "+1.5", 0 to 6 channels per joint in any order. Each non-blank line after
 // `Frame Time:` is one frame; messages count frames from 0 and lines from 1.

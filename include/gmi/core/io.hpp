@@ -1,25 +1,48 @@
 #pragma once
-// Whole-file reading and atomic writing. A write goes to a temporary file beside the target and is
-// renamed over it only when complete, so a failure never leaves a half-written file behind.
+// Whole-file reading and atomic writing.
+//
+// Reading accepts regular files only (not folders, devices, FIFOs or sockets: /dev/zero would never
+// end) of at most kMaxInputBytes, so no input can make a reader allocate without bound.
+//
+// A write goes to a temporary file beside the target and is renamed over it only when complete, so
+// a failure never leaves a half-written file behind. The temporary file is also removed when the
+// process gets SIGINT or SIGTERM during the write, and folders the write created are removed again
+// when it fails. A target that exists and is not a regular file (a device such as /dev/null or
+// /dev/full, a FIFO) is written directly, never replaced; a folder is refused.
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace gmi {
 
-// Reads a whole file. Throws Error naming the path when it cannot be opened or read.
-std::string read_file(const std::filesystem::path& path);
+// Largest file any gmi reader accepts, bytes (256 MiB: about 60 times the longest clip of the CMU
+// and Bandai data sets).
+inline constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{256} << 20;
+
+// Reads a whole regular file of at most `max_bytes`. Throws Error naming the path when it cannot be
+// opened or read, is not a regular file, or is larger.
+std::string read_file(const std::filesystem::path& path, std::uintmax_t max_bytes = kMaxInputBytes);
 
 // Writes `content` to `path` atomically (temporary file in the same folder, then rename).
-// Creates missing parent folders. Throws Error naming the path on failure; the target is untouched.
+// Creates missing parent folders. Throws Error naming the path on failure; the target is untouched
+// and no folder created by this call is left behind.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
 
 // Same, but the content is produced by `writer` into a stream; if `writer` throws, the temporary
 // file is removed and the exception propagates.
 void write_file_atomic(const std::filesystem::path& path,
                        const std::function<void(std::ostream&)>& writer, bool binary = false);
+
+// Throws Error when `output` names the same existing file as one of `inputs` (after following
+// links), so a command never overwrites what it reads. `option` names the output in the message
+// (e.g. "-o").
+void check_output_is_not_input(const std::filesystem::path& output,
+                               const std::vector<std::filesystem::path>& inputs,
+                               const std::string& option = "-o");
 
 }  // namespace gmi

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "gmi/math/rotation.hpp"
@@ -36,6 +37,11 @@ struct Motion {
   static Motion rest(std::shared_ptr<const Skeleton> skeleton, int frames, double frame_time);
 };
 
+// Throws gmi::Error (naming `where`) when a motion of `frames` x `joints` poses would exceed
+// limits::kMaxFrames or limits::kMaxJointFrames; `frames` is a double so that a size computed from
+// user numbers is checked before it is converted (NaN is refused too).
+void check_motion_size(const std::string& where, double frames, int joints);
+
 // Forward kinematics of one frame. Inputs: `local_t`, `local_r` of skeleton.size() entries.
 // Outputs: global positions (and rotations, when global_r is not null) of every joint, same size.
 // global = parent_global * (translate(local_t) * rotate(local_r)). Allocates nothing when
@@ -58,8 +64,8 @@ Motion slice(const Motion& motion, int first, int last);
 void sample_pose(const Motion& motion, double t, Vec3* local_t, Quat* local_r);
 // Resamples to a new frame time (slerp), keeping the duration: frames' = round((frames-1) *
 // old/new) + 1; output frame k is the pose at source frame k * new/old (clamped, so when rounding
-// up the last frame holds the source's last pose). Throws gmi::Error for new_frame_time <= 0 or 0
-// frames.
+// up the last frame holds the source's last pose). Throws gmi::Error for new_frame_time <= 0, 0
+// frames, or a result larger than check_motion_size allows (e.g. --fps 1e7).
 Motion resample(const Motion& motion, double new_frame_time);
 
 }  // namespace gmi
