@@ -15,6 +15,7 @@
 #include "gmi/align/contacts.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/core/limits.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
 namespace gmi::cli {
@@ -99,8 +100,11 @@ void register_align_command(CLI::App& app) {
   c->add_option("CLIP.bvh", *clip, "Clip to align")->required()->check(CLI::ExistingFile);
   c->add_option("-o,--output", *out, "Write the clip resampled on the reference timeline (BVH)");
   c->add_option("--path", *path_csv, "Write the DTW path and the warp (CSV)");
-  c->add_option("--window", *window, "Pose-distance window, frames (odd)")->capture_default_str();
+  c->add_option("--window", *window, "Pose-distance window, frames (odd)")
+      ->check(CLI::Range(1, 999))
+      ->capture_default_str();
   c->add_option("--max-run", *max_run, "Most consecutive horizontal/vertical DTW steps (L)")
+      ->check(CLI::Range(1, static_cast<int>(limits::kMaxRun)))
       ->capture_default_str();
   c->add_flag("--contact-keyframes", *contact_keys,
               "Force the feet's touchdowns to correspond (matched in order)");
@@ -108,6 +112,8 @@ void register_align_command(CLI::App& app) {
                 "Foot joint for --contact-keyframes (repeatable; default: guessed left/right)");
   co->add(c);
   c->callback([=] {
+    for (const std::string* o : {out.get(), path_csv.get()})
+      if (!o->empty()) check_output_is_not_input(*o, {*ref, *clip}, *o == *out ? "-o" : "--path");
     const Motion r = load_bvh(*ref), s = load_bvh(*clip);
     align::AlignSettings st;
     st.distance.window = *window;
@@ -195,12 +201,15 @@ void register_segment_command(CLI::App& app) {
   c->add_option("--foot", *foot, "left or right (feet guessed from joint names)")
       ->capture_default_str();
   c->add_option("--foot-joint", *foot_joint, "Foot joint name (overrides --foot)");
-  c->add_option("--strides", *strides, "Gait cycles in the window (K)")->capture_default_str();
+  c->add_option("--strides", *strides, "Gait cycles in the window (K)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   c->add_option("--start-speed", *start_speed, "Body-root speed that marks moving, units/s")
       ->capture_default_str();
   c->add_option("--frames", *frames, "Explicit range FIRST:LAST (inclusive) instead of detection");
   co->add(c);
   c->callback([=] {
+    if (!out->empty()) check_output_is_not_input(*out, {*clip});
     const Motion m = load_bvh(*clip);
     int first = 0, last = 0;
     if (!frames->empty()) {

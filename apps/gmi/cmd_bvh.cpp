@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
 namespace gmi::cli {
@@ -129,7 +130,8 @@ void run_info(const std::string& file, bool as_json, const std::string& up_text)
       joints.push_back(std::move(jj));
     }
     j["joints"] = std::move(joints);
-    std::cout << j.dump(2) << "\n";
+    // Joint names are bytes: invalid UTF-8 is replaced by U+FFFD instead of failing the dump.
+    std::cout << j.dump(2, ' ', false, json::error_handler_t::replace) << "\n";
     return;
   }
 
@@ -184,6 +186,7 @@ struct ConvertArgs {
 };
 
 void run_convert(const ConvertArgs& a) {
+  check_output_is_not_input(a.out, {a.in}, "output");
   Motion m = load_bvh(a.in);
   if (!a.frames.empty()) {
     auto [first, last] = parse_range(a.frames);

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
 #include "gmi/core/progress.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
@@ -43,6 +44,19 @@ Eigen::VectorXd parse_vector(const std::string& text, const std::string& what) {
 namespace {
 
 using json = nlohmann::ordered_json;
+
+// Refuses nan, inf and anything that is not one number (CLI11 would read "nan" as a double).
+CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](std::string& v) {
+        double x = 0;
+        const auto r = std::from_chars(v.data(), v.data() + v.size(), x);
+        if (r.ec == std::errc() && r.ptr == v.data() + v.size() && std::isfinite(x))
+          return std::string();
+        return "expected a finite number, got '" + v + "'";
+      },
+      "FINITE");
+}
 
 std::string axes_text(const Model& m) {
   std::string s;
@@ -90,14 +104,20 @@ void register_build(CLI::App& app) {
   cmd->callback([=] {
     TerminalProgress progress(*quiet);
     Manifest m = load_manifest(*manifest);
+    std::vector<std::filesystem::path> inputs{*manifest};
+    for (const auto& c : m.clips) inputs.push_back(c.file);
+    check_output_is_not_input(*output, inputs);
     BuildSettings settings = BuildSettings::from(m);
     if (!mode->empty()) settings.mode = *parse_mode(*mode);
     if (!p->empty()) {
       if (*p == "auto") {
         settings.variogram.p.reset();
       } else {
-        double v = parse_vector(*p, "--p")[0];
-        if (!(v >= 0 && v <= 2)) fail("--p", "must be auto or a number in [0, 2]");
+        double v = 0;
+        const auto [end, ec] = std::from_chars(p->data(), p->data() + p->size(), v);
+        if (ec != std::errc() || end != p->data() + p->size() || !(v >= 0 && v <= 2))
+          fail("--p", "'" + *p + "' is not auto or a number in [0, 2]",
+               "write it like --p 1.5 (0 = spherical) or --p auto");
         settings.variogram.p = v;
       }
     }
@@ -136,12 +156,16 @@ void register_synth(CLI::App& app) {
       ->required();
   cmd->add_option("-o,--output", *output, "BVH file to write (atomically)")->required();
   cmd->add_option("--start", *start, "start floor position of the body root, e.g. 100,0");
-  cmd->add_option("--heading", *heading, "start heading in degrees (about the up axis)");
+  cmd->add_option("--heading", *heading, "start heading in degrees (about the up axis)")
+      ->check(finite_number());
   cmd->add_flag("--allow-extrapolation", *allow, "synthesize outside the bounds (with a warning)");
   cmd->add_option("--margin", *margin,
                   "allowed excess outside the bounds, as a fraction of each axis's range")
+      ->check(finite_number())
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->callback([=] {
+    check_output_is_not_input(*output, {*model_path});
     auto model = Model::load(*model_path);
     Eigen::VectorXd c = parse_vector(*at, "--at");
     check_at(*model, c, *allow, *margin);
@@ -151,9 +175,15 @@ void register_synth(CLI::App& app) {
       if (s.size() != 2) fail("--start", "needs two floor coordinates, e.g. 100,0");
       place.floor = s;
     }
-    place.heading = *heading * std::numbers::pi / 180.0;
+    // Reduced to (-180, 180] first (exactly), so a huge heading such as 1e308 stays finite.
+    place.heading = std::remainder(*heading, 360.0) * std::numbers::pi / 180.0;
     Synthesizer synth(model);
     Motion motion = synth.synthesize(c, place);
+    if (synth.length_clamped())
+      std::fprintf(stderr,
+                   "warning: the predicted length (%.4g frames) is outside 1/3 to 3 times the "
+                   "samples' lengths: clamped to %d frames\n",
+                   synth.predicted_length() + 1, motion.frames);
     save_bvh(motion, *output);
     std::printf("wrote %s: %d frames at %g fps, reliability rho = %.4f\n", output->c_str(),
                 motion.frames, motion.fps(), synth.reliability());
@@ -173,7 +203,8 @@ void register_weights(CLI::App& app) {
   auto csv = std::make_shared<bool>(false);
   cmd->add_option("MODEL", *model_path, "model file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--at", *at, "control vector, comma-separated")->required();
-  cmd->add_option("--frame", *frame, "only this aligned frame (default: every frame)");
+  cmd->add_option("--frame", *frame, "only this aligned frame (default: every frame)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--csv", *csv, "CSV: frame,rho_t,<one column per sample>");
   cmd->callback([=] {
     auto model = Model::load(*model_path);
@@ -242,7 +273,7 @@ void register_model_info(CLI::App& app) {
                                   {"theta1", v.theta1 * sill},
                                   {"theta2", v.theta2}});
       }
-      std::cout << j.dump(2) << "\n";
+      std::cout << j.dump(2, ' ', false, json::error_handler_t::replace) << "\n";
       return;
     }
     std::printf(

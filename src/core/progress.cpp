@@ -43,7 +43,8 @@ void TerminalProgress::finish(const std::string& summary) {
 }
 
 void TerminalProgress::warn(const std::string& message) {
-  if (tty_ && !quiet_) std::fprintf(stderr, "\r\033[K");
+  if (quiet_) return;
+  if (tty_) std::fprintf(stderr, "\r\033[K");
   std::fprintf(stderr, "warning: %s\n", message.c_str());
   std::fflush(stderr);
 }

@@ -171,7 +171,12 @@ std::shared_ptr<Model> build_model(const SampleSet& s, const BuildSettings& sett
     m.p = *settings.variogram.p;
   } else {
     int rep = settings.variogram.representative_frame;
-    if (rep < 0 || rep >= T) {
+    if (rep >= T)
+      fail(s.manifest.path.string(),
+           "[variogram] representative_frame = " + std::to_string(rep) +
+               " is not an aligned frame (the model has " + std::to_string(T) + ")",
+           "use 0 to " + std::to_string(T - 1) + ", or leave it out");
+    if (rep < 0) {
       double best = -1;
       for (int t = 0; t < T; ++t) {
         double v = design.residuals(subset_scalar(t)).squaredNorm();

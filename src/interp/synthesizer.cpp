@@ -5,6 +5,7 @@
 
 #include "gmi/core/error.hpp"
 #include "gmi/interp/builder.hpp"
+#include "gmi/interp/length_bound.hpp"
 
 namespace gmi {
 
@@ -46,6 +47,13 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
     above_r_ = pg[0].rotation;
     above_t_ = pg[0].position;
   }
+  // The samples' own lengths bound every prediction's (length_bound.hpp).
+  Eigen::VectorXd lengths(n_);
+  for (int i = 0; i < n_; ++i) {
+    set_control(m.controls.row(i).transpose());
+    lengths[i] = a_[m.frames() - 1];
+  }
+  length_bound_ = length_bound(lengths);
   set_control(m.controls.row(m.reference).transpose());
 }
 
@@ -78,6 +86,8 @@ void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) {
     predict(t, tc, 1, q_.segment(tc, 1));
     a_[t] = a_[t - 1] + std::max(q_[tc], kMinIncrement);
   }
+  predicted_length_ = a_[T - 1];
+  length_clamped_ = clamp_length(a_, length_bound_);
   // The output has round(A(T-1)) + 1 frames and its last frame shows aligned frame T-1 exactly:
   // output frame s is at warped time s * A(T-1) / (frames - 1), a uniform stretch of less than half
   // a frame over the motion. Dropping the fractional last frame instead would lose up to a frame

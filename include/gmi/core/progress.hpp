@@ -1,7 +1,7 @@
 #pragma once
 // Progress reporting for long work. Library code reports through a Progress reference; the CLI
 // decides where it goes (a terminal line that redraws, plain lines when stderr is not a terminal,
-// nothing with --quiet).
+// nothing, not even warnings, with --quiet).
 
 #include <cstddef>
 #include <string>
@@ -17,7 +17,7 @@ class Progress {
   virtual void step(std::size_t done) = 0;
   // Ends the current stage, with an optional one-line summary.
   virtual void finish(const std::string& summary = {}) = 0;
-  // A warning the user should see even when progress is quiet.
+  // A warning the user should see (silent under --quiet, like everything else on stderr).
   virtual void warn(const std::string& message) = 0;
 };
 
@@ -36,7 +36,7 @@ class SilentProgress final : public Progress {
 };
 
 // Writes to stderr: redraws one line per stage on a terminal, prints stage summaries otherwise.
-// quiet = true prints only warnings.
+// quiet = true prints nothing, warnings included (errors still reach stderr through the CLI).
 class TerminalProgress final : public Progress {
  public:
   explicit TerminalProgress(bool quiet = false);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "gmi/align/root.hpp"
+#include "gmi/interp/length_bound.hpp"
 #include "gmi/interp/model.hpp"
 
 namespace gmi {
@@ -37,6 +38,10 @@ class Synthesizer {
   // s.
   double warp(int t) const { return a_[t]; }
   double aligned_time(double s) const;
+  // A(T-1) as predicted by the last set_control, and whether it was outside the bound of
+  // length_bound.hpp (1/3 to 3 times the samples' lengths), so that the warp was rescaled into it.
+  double predicted_length() const { return predicted_length_; }
+  bool length_clamped() const { return length_clamped_; }
 
   // Pose vector at aligned frame t (model.channels() entries; layout in model.hpp).
   void pose_vector(int t, Eigen::Ref<Eigen::VectorXd> out);
@@ -78,6 +83,9 @@ class Synthesizer {
   Eigen::VectorXd k_, tmp_, q_;     // kernel vector (N + 1), scratch (N + 1), pose vector (C)
   Eigen::VectorXd a_;               // A(t), T entries
   int output_frames_ = 0;
+  LengthBound length_bound_;     // from the samples' lengths (set in the constructor)
+  double predicted_length_ = 0;  // A(T-1) before clamping
+  bool length_clamped_ = false;
   double output_scale_ = 1;  // warped time per output frame, A(T-1) / (output_frames - 1)
   // Reference data derived once.
   std::vector<Quat> ref_tilt_;       // T
