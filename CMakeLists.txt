@@ -4,6 +4,7 @@ project(gmi VERSION 0.1.0 DESCRIPTION "Geostatistical motion interpolation" LANG
 option(GMI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GMI_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GMI_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(GMI_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; see 'make fuzz')" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -32,10 +33,22 @@ if(GMI_SANITIZE)
   target_link_options(gmi_options INTERFACE -fsanitize=address,undefined)
 endif()
 
+if(GMI_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GMI_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  target_compile_options(gmi_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                               -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(gmi_options INTERFACE -fsanitize=address,undefined)
+endif()
+
 include(cmake/GmiModule.cmake)
 
 add_subdirectory(src)
 add_subdirectory(apps/gmi)
+if(GMI_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(GMI_BUILD_TESTS)
   enable_testing()

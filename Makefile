@@ -4,10 +4,12 @@
 JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
 RELEASE := build/release
 ASAN    := build/asan
+FUZZ    := build/fuzz
+FUZZ_SECONDS ?= 60
 GMI     := $(RELEASE)/apps/gmi/gmi
 CMAKE_GEN := $(shell command -v ninja >/dev/null 2>&1 && echo "-G Ninja")
 
-.PHONY: all deps release asan demo test test-release test-asan bench format clean
+.PHONY: all deps release asan demo test test-release test-asan bench fuzz fuzz-build format clean
 
 all: release
 
@@ -19,6 +21,12 @@ $(RELEASE)/CMakeCache.txt: | deps
 
 $(ASAN)/CMakeCache.txt: | deps
 	cmake -S . -B $(ASAN) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Debug -DGMI_SANITIZE=ON -DGMI_BUILD_BENCH=OFF
+
+# libFuzzer harnesses (fuzz/): a separate clang build, not part of 'make test' (which replays the
+# committed corpus tests/data/fuzz through the ordinary test binaries).
+$(FUZZ)/CMakeCache.txt: | deps
+	cmake -S . -B $(FUZZ) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+	  -DGMI_FUZZ=ON -DGMI_BUILD_TESTS=OFF -DGMI_BUILD_BENCH=OFF
 
 release: deps $(RELEASE)/CMakeCache.txt
 	cmake --build $(RELEASE) -j $(JOBS)
@@ -37,6 +45,13 @@ test-asan: asan
 	  ctest --test-dir $(ASAN) --output-on-failure -j $(JOBS) -LE slow
 
 test: test-release test-asan
+
+fuzz-build: deps $(FUZZ)/CMakeCache.txt
+	cmake --build $(FUZZ) -j $(JOBS) --target fuzz_bvh fuzz_manifest fuzz_model fuzz_csv
+
+# Runs each harness FUZZ_SECONDS (default 60); crashes land in build/fuzz/crashes/<reader>/.
+fuzz: fuzz-build
+	bash fuzz/run.sh $(FUZZ) $(FUZZ_SECONDS)
 
 bench: release
 	bash bench/run.sh $(RELEASE)

@@ -1,6 +1,12 @@
 gmi_test(NAME gmi_interp_tests SOURCES manifest_test.cpp interp_test.cpp
   DEPS gmi::interp gmi::eval LABELS interp)
 
+# Hostile input (manifests, model files, extrapolation) and the fuzz corpus replayed through the
+# readers (tests/data/fuzz/<reader>/: every file must be read or refused with gmi::Error).
+gmi_test(NAME gmi_hostile_tests SOURCES hostile_test.cpp ../fuzz/replay_test.cpp
+  DEPS gmi::interp LABELS interp)
+target_include_directories(gmi_hostile_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+
 # The interpolator's commands through the real executable: build, model, synth, weights, and their
 # errors (out of bounds, wrong dimension, damaged model file), each with its exit code and message.
 if(TARGET gmi)

@@ -1,0 +1,8 @@
+# libFuzzer harnesses, one per reader of untrusted bytes (configured only with -DGMI_FUZZ=ON and
+# clang; 'make fuzz' builds them in build/fuzz and runs each). The libraries are instrumented with
+# -fsanitize=fuzzer-no-link plus ASan/UBSan by the GMI_FUZZ block of the top CMakeLists.txt.
+foreach(reader bvh manifest model csv)
+  add_executable(fuzz_${reader} fuzz_${reader}.cpp)
+  target_link_libraries(fuzz_${reader} PRIVATE gmi::options gmi::interp gmi::geostat gmi::motion)
+  target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer)
+endforeach()

@@ -1,0 +1,262 @@
+// Hostile manifests, model files and control vectors: every count a user can write is bounded and
+// named with file:line, a model holding a NaN or an empty matrix is refused, and an extrapolated
+// synthesis keeps a bounded length.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "feed.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
+#include "gmi/core/progress.hpp"
+#include "gmi/interp/builder.hpp"
+#include "gmi/interp/manifest.hpp"
+#include "gmi/interp/synthesizer.hpp"
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const gmi::Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+std::string manifest_error(const std::string& text) {
+  return error_of([&] { gmi::parse_manifest(text, "/tmp/m.toml"); });
+}
+
+const char* kHead = "[control]\naxes = [\"a\", \"b\"]\n";  // lines 1-2
+std::string clips(int n) {
+  std::string s;
+  for (int i = 0; i < n; ++i)
+    s += "[[clip]]\nfile = \"c" + std::to_string(i) + ".bvh\"\ncontrol = [" + std::to_string(i) +
+         ", " + std::to_string(i * i) + "]\n";
+  return s;
+}
+// Lines 3-14 are four clips; a table appended after them starts at line 15.
+std::string with(const std::string& table) {
+  return std::string(kHead) + clips(4) + table;
+}
+
+// A one-axis family of five stick clips of 20, 24, ..., 36 frames (control a = 0, 10, ..., 40),
+// written by a few lines of code into a private folder.
+struct StickFamily {
+  fs::path dir;
+  gmi::Manifest manifest;
+  gmi::SampleSet samples;
+  std::shared_ptr<const gmi::Model> model;
+};
+
+std::string stick_clip(int frames, double amplitude) {
+  std::string s =
+      "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition "
+      "Zrotation Xrotation Yrotation\n  JOINT Spine\n  {\n    OFFSET 0 10 0\n    CHANNELS 3 "
+      "Zrotation Xrotation Yrotation\n    End Site\n    {\n      OFFSET 0 10 0\n    }\n  }\n}\n"
+      "MOTION\nFrames: " +
+      std::to_string(frames) + "\nFrame Time: 0.0333333\n";
+  for (int f = 0; f < frames; ++f) {
+    const double u = static_cast<double>(f) / (frames - 1);
+    s += std::to_string(2.0 * f) + " 90 0 0 0 0 " +
+         std::to_string(amplitude * std::sin(3.14159265 * u)) + " " +
+         std::to_string(0.3 * amplitude * u) + " 0\n";
+  }
+  return s;
+}
+
+const StickFamily& sticks(const std::string& variogram = "") {
+  static std::map<std::string, StickFamily> families;
+  auto it = families.find(variogram);
+  if (it != families.end()) return it->second;
+  StickFamily f;
+  f.dir = fs::temp_directory_path() / ("gmi_hostile_sticks_" + std::to_string(::getpid()) + "_" +
+                                       std::to_string(families.size()));
+  fs::remove_all(f.dir);
+  std::string m = "name = \"sticks\"\n[control]\naxes = [\"a\"]\n" + variogram;
+  for (int i = 0; i < 5; ++i) {
+    const std::string name = "s" + std::to_string(i) + ".bvh";
+    gmi::write_file_atomic(f.dir / name, stick_clip(20 + 4 * i, 10.0 + 8.0 * i));
+    m += "[[clip]]\nfile = \"" + name + "\"\ncontrol = [" + std::to_string(10 * i) + "]\n";
+  }
+  gmi::write_file_atomic(f.dir / "sticks.toml", m);
+  f.manifest = gmi::load_manifest(f.dir / "sticks.toml");
+  gmi::SilentProgress quiet;
+  f.samples = gmi::prepare_samples(f.manifest, quiet);
+  if (variogram.empty())
+    f.model = gmi::build_model(f.samples, gmi::BuildSettings::from(f.manifest), quiet);
+  return families.emplace(variogram, std::move(f)).first->second;
+}
+
+struct Cleanup {
+  ~Cleanup() {
+    std::error_code ec;
+    for (int k = 0; k < 4; ++k)
+      fs::remove_all(
+          fs::temp_directory_path() /
+              ("gmi_hostile_sticks_" + std::to_string(::getpid()) + "_" + std::to_string(k)),
+          ec);
+  }
+} cleanup_at_exit;
+
+}  // namespace
+
+// --- Manifest integers wrap no more -------------------------------------------------------------
+
+TEST(HostileManifest, WindowBeyondIntIsRefusedNotWrapped) {
+  // 4294967297 used to become 1.
+  EXPECT_THAT(manifest_error(with("[alignment]\nwindow = 4294967297\n")),
+              HasSubstr("/tmp/m.toml:16: 'window' = 4294967297 is out of range (hint: use a whole "
+                        "number from 1 to 999)"));
+}
+
+TEST(HostileManifest, ExtractorFrameBeyondIntIsRefusedNotWrapped) {
+  // 4294967295 used to become -1 (the last frame).
+  EXPECT_THAT(manifest_error("[control]\naxes = [\"a\", \"b\"]\nframe = 4294967295\n" + clips(4)),
+              HasSubstr("/tmp/m.toml:3: 'frame' = 4294967295 is out of range"));
+}
+
+TEST(HostileManifest, BinsAreBounded) {
+  // 4294967298 used to become 2; 100000000 took 4-5 GB.
+  EXPECT_THAT(manifest_error(with("[variogram]\nbins = 4294967298\n")),
+              HasSubstr("/tmp/m.toml:16: 'bins' = 4294967298 is out of range (hint: use a whole "
+                        "number from 2 to 1000)"));
+  EXPECT_THAT(manifest_error(with("[variogram]\nbins = 100000000\n")),
+              HasSubstr("/tmp/m.toml:16: 'bins' = 100000000 is out of range"));
+  EXPECT_EQ(gmi::parse_manifest(with("[variogram]\nbins = 1000\n"), "/tmp/m.toml").variogram.bins,
+            1000);
+}
+
+TEST(HostileManifest, MaxRunAndStridesAreBounded) {
+  EXPECT_THAT(manifest_error(with("[alignment]\nmax_run = 1073741824\n")),
+              HasSubstr("/tmp/m.toml:16: 'max_run' = 1073741824 is out of range (hint: use a "
+                        "whole number from 1 to 63)"));
+  EXPECT_THAT(manifest_error(with("[alignment]\nmax_run = 99999999\n")),
+              HasSubstr("'max_run' = 99999999 is out of range"));
+  EXPECT_THAT(manifest_error(with("[alignment]\nstrides = -4294967295\n")),
+              HasSubstr("/tmp/m.toml:16: 'strides' = -4294967295 is out of range"));
+}
+
+TEST(HostileManifest, FramesMustBeWholeNumbersInRange) {
+  // [0.5, 3.5] used to be truncated to [0, 3]; [0, 1e300] said "slice: frames [0, -2147483648)".
+  const std::string head = std::string(kHead) + clips(3) + "[[clip]]\nfile = \"x.bvh\"\n";
+  EXPECT_THAT(manifest_error(head + "control = [9, 9]\nframes = [0.5, 3.5]\n"),
+              HasSubstr("/tmp/m.toml:15: clip 'x': 'frames' first must be a whole number"));
+  EXPECT_THAT(manifest_error(head + "control = [9, 9]\nframes = [0, 1e300]\n"),
+              HasSubstr("/tmp/m.toml:15: clip 'x': 'frames' last must be a whole number"));
+  EXPECT_THAT(manifest_error(head + "control = [9, 9]\nframes = [0, 4294967296]\n"),
+              HasSubstr("/tmp/m.toml:15: clip 'x': 'frames' last = 4294967296 is out of range"));
+  EXPECT_THAT(manifest_error(head + "control = [9, 9]\nframes = [5, 5]\n"),
+              HasSubstr("/tmp/m.toml:15: clip 'x': 'frames' must be [first, last) with 0 <= first "
+                        "< last"));
+  const auto m = gmi::parse_manifest(head + "control = [9, 9]\nframes = [2, 7]\n", "/tmp/m.toml");
+  EXPECT_EQ(*m.clips[3].frames, std::make_pair(2, 7));
+}
+
+TEST(HostileManifest, NulByteInAStringIsRefused) {
+  // "reach_00.bvh\u0000.txt" used to load reach_00.bvh.
+  EXPECT_THAT(manifest_error(std::string(kHead) + clips(3) +
+                             "[[clip]]\nfile = \"reach_00.bvh\\u0000.txt\"\ncontrol = [9, 9]\n"),
+              HasSubstr("/tmp/m.toml:13: 'file' holds a NUL byte"));
+  EXPECT_THAT(manifest_error("[control]\naxes = [\"a\\u0000\", \"b\"]\n" + clips(4)),
+              HasSubstr("/tmp/m.toml:2: 'axes' holds a NUL byte"));
+}
+
+TEST(HostileManifest, ContactThresholdsNameTheirKey) {
+  // contact_height = nan said "must be > 0" without the key.
+  EXPECT_THAT(manifest_error(with("[alignment]\ncontact_height = nan\n")),
+              HasSubstr("/tmp/m.toml:16: 'contact_height' must be a finite number"));
+  EXPECT_THAT(manifest_error(with("[alignment]\ncontact_speed = -1\n")),
+              HasSubstr("/tmp/m.toml:16: 'contact_speed' must be > 0"));
+}
+
+TEST(HostileManifest, RepresentativeFrameIsBounded) {
+  EXPECT_THAT(manifest_error(with("[variogram]\nrepresentative_frame = 4294967296\n")),
+              HasSubstr("/tmp/m.toml:16: 'representative_frame' = 4294967296 is out of range"));
+  EXPECT_THAT(manifest_error(with("[variogram]\nrepresentative_frame = -2\n")),
+              HasSubstr("'representative_frame' = -2 is out of range"));
+  // 99999 parses (the manifest does not know the frames) and the build refuses it by name.
+  const auto& f = sticks("[variogram]\nrepresentative_frame = 99999\n");
+  gmi::SilentProgress quiet;
+  EXPECT_THAT(
+      error_of([&] { gmi::build_model(f.samples, gmi::BuildSettings::from(f.manifest), quiet); }),
+      HasSubstr("sticks.toml: [variogram] representative_frame = 99999 is not an aligned frame"));
+}
+
+TEST(HostileManifest, TooManyClipsAreRefused) {
+  EXPECT_THAT(manifest_error(std::string(kHead) + clips(1001)),
+              HasSubstr("/tmp/m.toml:3: 1001 clips; gmi builds models of at most 1000 samples"));
+}
+
+// --- Model files ---------------------------------------------------------------------------------
+
+TEST(HostileModel, NonFiniteNumberIsRefusedOnLoad) {
+  // A checksum-valid model holding a NaN used to load, and synth wrote NaN.
+  const std::string bytes = sticks().model->serialize();
+  std::string payload = bytes.substr(28);
+  const double nan = std::nan("");
+  std::memcpy(payload.data() + payload.size() - 8, &nan, 8);  // last entry of the last K^-1
+  EXPECT_THAT(error_of([&] { gmi::Model::deserialize(gmi::fuzz::framed_model(payload), "m.gmi"); }),
+              HasSubstr("m.gmi: damaged model file: its content holds a non-finite number"));
+  EXPECT_NO_THROW(gmi::Model::deserialize(gmi::fuzz::framed_model(bytes.substr(28)), "m.gmi"));
+}
+
+TEST(HostileModel, EmptyMatrixIsReadWithoutTouchingNullAndRefused) {
+  // A 0-row matrix passed a null pointer to memcpy (UBSan). Replace the controls (5 x 1, after
+  // the sample names "s0".."s4") by a 0 x 1 matrix.
+  const std::string bytes = sticks().model->serialize();
+  std::string payload = bytes.substr(28);
+  const std::string last_name = std::string("\x02\0\0\0\0\0\0\0s4", 10);
+  const std::size_t at = payload.find(last_name);
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t mat = at + last_name.size();
+  std::int64_t rows = 0, cols = 0;
+  std::memcpy(&rows, payload.data() + mat, 8);
+  std::memcpy(&cols, payload.data() + mat + 8, 8);
+  ASSERT_EQ(rows, 5);
+  ASSERT_EQ(cols, 1);
+  const std::int64_t zero = 0;
+  payload.replace(mat, 16 + 5 * 8,
+                  std::string(reinterpret_cast<const char*>(&zero), 8) +
+                      std::string(reinterpret_cast<const char*>(&cols), 8));
+  EXPECT_THAT(error_of([&] { gmi::Model::deserialize(gmi::fuzz::framed_model(payload), "m.gmi"); }),
+              HasSubstr("m.gmi: damaged model file"));
+  // A matrix size whose byte count overflows 64 bits is refused, not allocated.
+  std::string huge = bytes.substr(28);
+  const std::int64_t big = std::int64_t{1} << 33;
+  std::memcpy(huge.data() + mat, &big, 8);
+  std::memcpy(huge.data() + mat + 8, &big, 8);
+  EXPECT_THAT(error_of([&] { gmi::Model::deserialize(gmi::fuzz::framed_model(huge), "m.gmi"); }),
+              HasSubstr("m.gmi: damaged model file: its content holds an impossible matrix size"));
+}
+
+// --- Synthesis far outside the samples -----------------------------------------------------------
+
+TEST(HostileSynth, ExtrapolatedLengthIsClampedAndSaysSo) {
+  // --at 1e7,1e7 gave 2.8 million frames, 1e8 bad_alloc, 1e10 two frames.
+  const auto& f = sticks();
+  gmi::Synthesizer synth(f.model);
+  // At a sample: the sample's own length, untouched.
+  synth.set_control(Eigen::VectorXd::Constant(1, 40.0));
+  EXPECT_FALSE(synth.length_clamped());
+  EXPECT_EQ(synth.output_frames(), 36);
+  // Shortest sample 20 frames (19 intervals), longest 36 (35): lengths stay in [19/3, 3 * 35].
+  for (double a : {1e4, 1e7, 1e8, 1e10, -1e4, -1e10, 1e300}) {
+    synth.set_control(Eigen::VectorXd::Constant(1, a));
+    EXPECT_TRUE(synth.length_clamped()) << a;
+    EXPECT_GE(synth.output_frames(), 7) << a;
+    EXPECT_LE(synth.output_frames(), 3 * 35 + 1) << a;
+    const gmi::Motion m = synth.synthesize(Eigen::VectorXd::Constant(1, a));
+    EXPECT_EQ(m.frames, synth.output_frames());
+    for (const auto& t : m.translations) ASSERT_TRUE(t.allFinite()) << a;
+  }
+}
