@@ -103,14 +103,19 @@ class Reader {
     for (auto& x : v) x = i32();
     return v;
   }
-  // rows x cols doubles; 0 rows or 0 columns is an empty matrix (no bytes follow).
+  // rows x cols doubles; 0 rows or 0 columns is an empty matrix (no bytes follow). Each side is
+  // at most kMaxSide (no model matrix is larger: N + 1 <= 1001 rows, 5 + 3 x joints columns), so an
+  // empty 0 x 2^40 matrix cannot make a loop over its columns either.
   Eigen::MatrixXd mat() {
+    constexpr std::int64_t kMaxSide = std::int64_t{1} << 24;
     const auto r = pod<std::int64_t>(), c = pod<std::int64_t>();
     const std::uint64_t left = (b_.size() - pos_) / sizeof(double);
-    if (r < 0 || c < 0 || (c > 0 && static_cast<std::uint64_t>(r) > left / c))
+    if (r < 0 || c < 0 || r > kMaxSide || c > kMaxSide ||
+        (c > 0 && static_cast<std::uint64_t>(r) > left / static_cast<std::uint64_t>(c)))
       damaged("holds an impossible matrix size");
     Eigen::MatrixXd m(r, c);
-    if (m.size() > 0) std::memcpy(m.data(), b_.data() + pos_, sizeof(double) * m.size());
+    if (m.size() == 0) return m;
+    std::memcpy(m.data(), b_.data() + pos_, sizeof(double) * static_cast<std::size_t>(m.size()));
     pos_ += sizeof(double) * static_cast<std::size_t>(m.size());
     if (!m.allFinite()) damaged("holds a non-finite number");
     return m;

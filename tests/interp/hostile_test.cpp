@@ -237,6 +237,14 @@ TEST(HostileModel, EmptyMatrixIsReadWithoutTouchingNullAndRefused) {
   std::memcpy(huge.data() + mat + 8, &big, 8);
   EXPECT_THAT(error_of([&] { gmi::Model::deserialize(gmi::fuzz::framed_model(huge), "m.gmi"); }),
               HasSubstr("m.gmi: damaged model file: its content holds an impossible matrix size"));
+  // Found by fuzz_model (tests/data/fuzz/model/timeout-empty-matrix-2e40-columns.payload): an
+  // empty 0 x 2^40 matrix passed the byte count and its finiteness check looped for minutes.
+  std::string wide = bytes.substr(28);
+  const std::int64_t wide_cols = std::int64_t{1} << 40;
+  std::memcpy(wide.data() + mat, &zero, 8);
+  std::memcpy(wide.data() + mat + 8, &wide_cols, 8);
+  EXPECT_THAT(error_of([&] { gmi::Model::deserialize(gmi::fuzz::framed_model(wide), "m.gmi"); }),
+              HasSubstr("m.gmi: damaged model file: its content holds an impossible matrix size"));
 }
 
 // --- Synthesis far outside the samples -----------------------------------------------------------
