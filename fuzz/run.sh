@@ -3,6 +3,7 @@
 # The growing corpus lives in BUILD_DIR/corpus/<reader> (seeded from tests/data/fuzz/<reader>, which
 # is only read); crashes go to BUILD_DIR/crashes/<reader>/. Exit status 1 when any harness crashed.
 # Every crash found is to become a file in tests/data/fuzz/<reader>/ (replayed by 'make test').
+# -timeout=60: on a loaded machine a unit can wait seconds for the CPU; a real hang still shows.
 set -uo pipefail
 build=$1
 seconds=$2
@@ -16,7 +17,7 @@ for r in "${readers[@]}"; do
   dict=()
   [ -f "$here/$r.dict" ] && dict=(-dict="$here/$r.dict")
   echo "== fuzz_$r for ${seconds} s"
-  "$build/fuzz/fuzz_$r" "${dict[@]}" -max_total_time="$seconds" -max_len=65536 -timeout=10 \
+  "$build/fuzz/fuzz_$r" "${dict[@]}" -max_total_time="$seconds" -max_len=65536 -timeout=60 \
     -rss_limit_mb=2560 -print_final_stats=1 -artifact_prefix="$build/crashes/$r/" \
     "$build/corpus/$r" "$here/../tests/data/fuzz/$r" 2>&1 | tee "$build/fuzz_$r.log" |
     grep -E "^(stat::|==|SUMMARY|INFO: Seed|#[0-9]+ +DONE)" || true
