@@ -21,7 +21,9 @@ for r in "${readers[@]}"; do
     -rss_limit_mb=2560 -print_final_stats=1 -artifact_prefix="$build/crashes/$r/" \
     "$build/corpus/$r" "$here/../tests/data/fuzz/$r" 2>&1 | tee "$build/fuzz_$r.log" |
     grep -E "^(stat::|==|SUMMARY|INFO: Seed|#[0-9]+ +DONE)" || true
-  if ls "$build/crashes/$r"/* >/dev/null 2>&1; then
+  # slow-unit-* files only mark the slowest input so far; crash-, leak-, timeout-, oom- are failures.
+  if ls "$build/crashes/$r"/crash-* "$build/crashes/$r"/leak-* "$build/crashes/$r"/timeout-* \
+    "$build/crashes/$r"/oom-* >/dev/null 2>&1; then
     echo "fuzz_$r: crash files in $build/crashes/$r" >&2
     status=1
   fi
