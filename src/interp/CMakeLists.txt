@@ -1,4 +1,5 @@
 gmi_module(NAME interp
   SOURCES mode.cpp extractor_settings.cpp rbf.cpp manifest.cpp manifest_writer.cpp extract.cpp
           sample_set.cpp pose_kernel.cpp builder.cpp blend_space.cpp model_io.cpp synthesizer.cpp
+          length_bound.cpp
   DEPS gmi::align gmi::geostat tomlplusplus::tomlplusplus Qhull::qhull_r)

@@ -25,10 +25,16 @@ BuildSettings BuildSettings::from(const Manifest& manifest) {
   s.mode = manifest.mode;
   s.variogram = manifest.variogram;
   s.root_kernel = manifest.root_per_element ? RootKernel::PerElement : RootKernel::Pose;
-  if (manifest.variogram.p_from_scalar) {
-    s.p_criterion = PCriterion::Scalar;
-    s.pairwise_kernel = false;
-  }
+  const VariogramOptions& v = manifest.variogram;
+  s.pairwise_kernel = !v.scalar_kernel && !v.p_from_scalar;
+  s.pose_kernel.pool_half_width = v.pool;
+  s.pose_kernel.nugget = v.nugget;
+  s.pose_kernel.bins = v.bins;
+  if (v.p_criterion == "positions") s.p_criterion = PCriterion::Positions;
+  if (v.p_criterion == "pose-channels") s.p_criterion = PCriterion::PoseChannels;
+  if (v.p_criterion == "scalar") s.p_criterion = PCriterion::Scalar;
+  if (!s.pairwise_kernel && s.p_criterion == PCriterion::Control)
+    s.p_criterion = PCriterion::PoseChannels;
   return s;
 }
 
@@ -273,7 +279,12 @@ geostat::VariogramShape choose_p(const Subset& sub, const BuildSettings& setting
   const int T = sub.samples.frames();
   const PoseLayout layout = sub.samples.layout();
   int rep = settings.variogram.representative_frame;
-  if (rep < 0 || rep >= T) {
+  if (rep >= T)
+    fail(sub.samples.manifest.path.string(),
+         "[variogram] representative_frame = " + std::to_string(rep) +
+             " is not an aligned frame (the model has " + std::to_string(T) + ")",
+         "use 0 to " + std::to_string(T - 1) + ", or leave it out");
+  if (rep < 0) {
     double best = -1;
     for (int t = 0; t < T; ++t) {
       double v = sub.design.residuals(sub.scalar(t)).squaredNorm();

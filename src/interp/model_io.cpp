@@ -76,7 +76,12 @@ class Reader {
     return v;
   }
   int i32() { return pod<std::int32_t>(); }
-  double f64() { return pod<double>(); }
+  // Every number a model holds is finite: a NaN or inf would flow into every synthesized frame.
+  double f64() {
+    const double v = pod<double>();
+    if (!std::isfinite(v)) damaged("holds a non-finite number");
+    return v;
+  }
   std::uint64_t count(std::uint64_t limit = 1ull << 32) {
     auto n = pod<std::uint64_t>();
     if (n > limit || n > b_.size()) damaged("holds an impossible size");
@@ -99,13 +104,21 @@ class Reader {
     for (auto& x : v) x = i32();
     return v;
   }
+  // rows x cols doubles; 0 rows or 0 columns is an empty matrix (no bytes follow). Each side is
+  // at most kMaxSide (no model matrix is larger: N + 1 <= 1001 rows, 5 + 3 x joints columns), so an
+  // empty 0 x 2^40 matrix cannot make a loop over its columns either.
   Eigen::MatrixXd mat() {
-    auto r = pod<std::int64_t>(), c = pod<std::int64_t>();
-    if (r < 0 || c < 0 || static_cast<std::uint64_t>(r) * c * 8 > b_.size() - pos_)
+    constexpr std::int64_t kMaxSide = std::int64_t{1} << 24;
+    const auto r = pod<std::int64_t>(), c = pod<std::int64_t>();
+    const std::uint64_t left = (b_.size() - pos_) / sizeof(double);
+    if (r < 0 || c < 0 || r > kMaxSide || c > kMaxSide ||
+        (c > 0 && static_cast<std::uint64_t>(r) > left / static_cast<std::uint64_t>(c)))
       damaged("holds an impossible matrix size");
     Eigen::MatrixXd m(r, c);
-    std::memcpy(m.data(), b_.data() + pos_, sizeof(double) * m.size());
-    pos_ += sizeof(double) * m.size();
+    if (m.size() == 0) return m;
+    std::memcpy(m.data(), b_.data() + pos_, sizeof(double) * static_cast<std::size_t>(m.size()));
+    pos_ += sizeof(double) * static_cast<std::size_t>(m.size());
+    if (!m.allFinite()) damaged("holds a non-finite number");
     return m;
   }
   Eigen::VectorXd vec() {
@@ -330,9 +343,11 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
       m->rbf_radius_.size() != N || m->reference_ < 0 || m->reference_ >= N || m->body_root_ < 0 ||
       m->body_root_ >= J)
     r.damaged("is inconsistent (sizes disagree)");
+  if (!(m->frame_time_ > 0) || !(ref.frame_time > 0) || m->frames() < 2 ||
+      (m->scales_.array() <= 0).any() || (m->upper_.array() < m->lower_.array()).any())
+    r.damaged("is inconsistent (frame time, scales or bounds)");
   for (int j : m->rotation_joints_)
-    if (j < 0 || j >= J) r.damaged("is inconsistent (rotation joint out of range)");
-  if (!(m->scales_.array() > 0).all()) r.damaged("is inconsistent (non-positive scale)");
+    if (j < 0 || j >= J) r.damaged("is inconsistent (rotation joints)");
   {
     const auto D = m->controls_.cols();
     const auto N = m->controls_.rows();

@@ -34,8 +34,14 @@ struct VariogramOptions {
   geostat::ShapeChoice p;
   std::vector<geostat::VariogramShape> p_candidates = geostat::default_shape_candidates();
   int representative_frame = -1;  // frame used to choose p; -1 = largest residual variance
-  bool p_from_scalar = false;  // choose p by the pose-distance scalar's own LOO (docs/method.md 5
-                               // literally) instead of the rotation channels' (default)
+  // How an auto p is chosen: "" (the default: "constraint"), "constraint", "positions",
+  // "pose-channels" (wave 1) or "scalar" (BuildSettings' PCriterion).
+  std::string p_criterion;
+  bool p_from_scalar = false;  // p_criterion = "scalar": the paper's scalar, kernel and criterion
+  // The per-pose kernel: pairwise residual joint positions (default) or the paper's scalar.
+  bool scalar_kernel = false;
+  int pool = 4;         // frames on each side pooled into the pairwise variogram (0 to 100)
+  bool nugget = false;  // fit a nugget to the pairwise variogram (default false)
 };
 
 struct ManifestClip {
