@@ -70,7 +70,7 @@ inline void feed_model(std::string_view payload) {
   }
   try {
     Synthesizer synth(model);
-    (void)synth.synthesize(model->controls.row(model->reference).transpose());
+    (void)synth.synthesize(model->controls().row(model->reference()).transpose());
   } catch (const Error&) {
   }
 }

@@ -82,7 +82,7 @@ std::string axes_text(const Model& m) {
 
 // Checks a control vector against the model: size and finiteness (gmi::Error), then the samples'
 // bounds. Outside them by more than `margin` (a fraction of an axis's range) is an error unless
-// allow_extrapolation, which turns it into a warning on stderr.
+// allow_extrapolation, which turns it into a warning on stderr; beyond 1e15 ranges it is refused.
 void check_at(const Model& m, const Eigen::VectorXd& c, bool allow_extrapolation, double margin) {
   const double excess = m.check_control(c);
   if (excess > margin) {
@@ -93,6 +93,10 @@ void check_at(const Model& m, const Eigen::VectorXd& c, bool allow_extrapolation
       os << " " << m.axes()[d] << " [" << m.lower()[d] << ", " << m.upper()[d] << "]";
     if (!allow_extrapolation)
       fail("--at", os.str(), "pass --allow-extrapolation to synthesize anyway (reliability drops)");
+    // Beyond 1e15 ranges a double cannot tell c from c plus the whole range of the samples.
+    if (excess > 1e15)
+      fail("--at", os.str() + ": too far to extrapolate",
+           "stay within 1e15 times each axis's range of the bounds");
     std::fprintf(stderr, "warning: --at is %s\n", os.str().c_str());
   }
 }
@@ -165,9 +169,9 @@ void register_synth(CLI::App& app) {
   cmd->add_option("-o,--output", *output, "BVH file to write (atomically)")->required();
   cmd->add_option("--start", *start, "start floor position of the body root, e.g. 100,0");
   cmd->add_option(
-      "--heading", *heading,
-      "start heading in degrees about the up axis: where the character faces (gait models: its "
-      "travel over the first stride, docs/facing-frame.md), else the body root's at frame 0")
+         "--heading", *heading,
+         "start heading in degrees about the up axis: where the character faces (gait models: its "
+         "travel over the first stride, docs/facing-frame.md), else the body root's at frame 0")
       ->check(finite_number());
   cmd->add_flag("--allow-extrapolation", *allow, "synthesize outside the bounds (with a warning)");
   cmd->add_option("--margin", *margin,

@@ -67,8 +67,9 @@ void BM_FitVariogram(benchmark::State& state) {  // fit_variogram at N = 69, p =
   const Data d = make(69, 1, 0);
   const gg::TrendDesign design(d.points);
   const auto v = gg::PairBinning(d.points).compute(design.residuals(d.values).col(0));
+  const gg::VariogramShape shape = p == 0 ? gg::VariogramShape::spherical() : gg::VariogramShape::stable(p);
   for (auto _ : state) {
-    auto f = gg::fit_variogram(v, p);
+    auto f = gg::fit_variogram(v, shape);
     benchmark::DoNotOptimize(f.objective);
   }
   state.counters["N"] = 69;

@@ -12,11 +12,11 @@
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/geostat/trend.hpp"
 #include "gmi/geostat/variogram.hpp"
+#include "gmi/interp/blend_space.hpp"
 #include "gmi/interp/extract.hpp"
 #include "gmi/interp/pose_kernel.hpp"
 #include "gmi/interp/rbf.hpp"
 #include "gmi/interp/synthesizer.hpp"
-#include "gmi/interp/blend_space.hpp"
 
 namespace gmi {
 
@@ -273,6 +273,13 @@ geostat::VariogramShape choose_p_pairwise(const Subset& sub, const BuildSettings
 geostat::VariogramShape choose_p(const Subset& sub, const BuildSettings& settings,
                                  BuildReport* report = nullptr) {
   if (settings.variogram.p.fixed) return *settings.variogram.p.fixed;
+  if (settings.variogram.representative_frame >= sub.samples.frames())
+    fail(sub.samples.manifest.path.string(),
+         "[variogram] representative_frame = " +
+             std::to_string(settings.variogram.representative_frame) +
+             " is not an aligned frame (the model has " + std::to_string(sub.samples.frames()) +
+             ")",
+         "use 0 to " + std::to_string(sub.samples.frames() - 1) + ", or leave it out");
   if (settings.pairwise_kernel && (settings.p_criterion == PCriterion::Control ||
                                    settings.p_criterion == PCriterion::Positions))
     return choose_p_pairwise(sub, settings, report);
@@ -523,32 +530,6 @@ class ModelBuilder {
         g.trend = coefs;
         g.alpha = Eigen::MatrixXd::Zero(N + 1, C);
         g.alpha.topRows(N) = rbf_lu_.solve(resid);
-        fm.groups.push_back(std::move(g));
-        break;
-      }
-      case Mode::Trend: {
-        // Baseline: the frame's linear trend of every channel, nothing kriged.
-        KernelGroup g;
-        g.kind = KernelGroup::Kind::Kriging;
-        g.first_channel = 0;
-        g.channels = C;
-        g.variogram = rel.model();
-        g.sill = fm.reliability_sill;
-        g.trend = coefs;
-        g.alpha = Eigen::MatrixXd::Zero(N + 1, C);
-        g.trend_exact = true;
-        fm.groups.push_back(std::move(g));
-        break;
-      }
-      case Mode::BlendSpace: {
-        // Baseline: the samples' pose vectors blended with the query's blend-space weights.
-        KernelGroup g;
-        g.kind = KernelGroup::Kind::Blend;
-        g.first_channel = 0;
-        g.channels = C;
-        g.trend = Eigen::MatrixXd::Zero(D + 1, C);
-        g.alpha = Eigen::MatrixXd::Zero(N + 1, C);
-        g.alpha.topRows(N) = values;
         fm.groups.push_back(std::move(g));
         break;
       }

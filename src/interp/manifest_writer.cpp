@@ -66,11 +66,17 @@ toml::table variogram_table(const VariogramOptions& v) {
   const VariogramOptions def;
   toml::table t;
   if (v.bins != def.bins) t.insert("bins", v.bins);
-  if (v.p) t.insert("p", *v.p);
+  if (v.p.fixed) t.insert("p", v.p.name());
   if (v.representative_frame != def.representative_frame)
     t.insert("representative_frame", v.representative_frame);
-  if (v.p_from_scalar != def.p_from_scalar)
-    t.insert("p_criterion", v.p_from_scalar ? "scalar" : "pose-channels");
+  if (!v.p_criterion.empty())
+    t.insert("p_criterion", v.p_criterion);
+  else if (v.p_from_scalar)
+    t.insert("p_criterion", "scalar");
+  if (v.scalar_kernel != def.scalar_kernel)
+    t.insert("kernel", v.scalar_kernel ? "scalar" : "pairwise");
+  if (v.pool != def.pool) t.insert("pool", v.pool);
+  if (v.nugget != def.nugget) t.insert("nugget", v.nugget);
   return t;
 }
 

@@ -162,6 +162,24 @@ std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>
     k.model = m;
     out[t] = k;
   }
+  // The ranges regularized over time: log theta2 averaged over a triangular window of twice the
+  // pooling width, each frame weighted by its sill, so that frames where the samples hardly differ
+  // (a still start: tiny sill, a variogram with no structure) borrow the range of the frames that
+  // carry the motion, and the kernel weights change smoothly from frame to frame.
+  if (settings.fixed_range <= 0 && settings.smooth_ranges) {
+    const int W = 2 * (w + 1);
+    std::vector<double> lr(T);
+    for (int t = 0; t < T; ++t) lr[t] = std::log(out[t].model.theta2);
+    for (int t = 0; t < T; ++t) {
+      double num = 0, den = 0;
+      for (int s = std::max(0, t - W); s <= std::min(T - 1, t + W); ++s) {
+        const double ws = (1.0 - std::abs(s - t) / (W + 1.0)) * out[s].sill;
+        num += ws * lr[s];
+        den += ws;
+      }
+      if (den > 0) out[t].model.theta2 = std::exp(num / den);
+    }
+  }
   return out;
 }
 

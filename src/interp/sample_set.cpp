@@ -99,9 +99,9 @@ void measure_controls(const Manifest& manifest, SampleSet& s) {
     if (c.control) {
       for (int d = 0; d < D; ++d) s.controls(i, d) = (*c.control)[d];
     } else {
-      s.controls.row(i) = extract_control(s.clips[i], s.manifest.extractor, s.body_root,
-                                          clip_where(manifest, c))
-                              .transpose();
+      s.controls.row(i) =
+          extract_control(s.clips[i], s.manifest.extractor, s.body_root, clip_where(manifest, c))
+              .transpose();
     }
   }
   for (int i = 0; i < N; ++i)

@@ -4,12 +4,12 @@
 #include <cmath>
 
 #include "gmi/align/contacts.hpp"
-#include "gmi/align/foot_lock.hpp"
 #include "gmi/align/facing.hpp"
+#include "gmi/align/foot_lock.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/geostat/kriging.hpp"
-#include "gmi/interp/rbf.hpp"
 #include "gmi/interp/length_bound.hpp"
+#include "gmi/interp/rbf.hpp"
 
 namespace gmi {
 
@@ -25,8 +25,10 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
   d_ = m.dimension();
   c_count_ = m.channels();
   joints_ = m.skeleton()->size();
-  if (auto feet = align::guess_feet(*m.skeleton()))
-    if (feet->left >= 0 && feet->right >= 0) feet_ = {feet->left, feet->right};
+  // Foot locking for gait models (their feet plant and lift in every sample).
+  if (m.extractor().gait_strides > 0)
+    if (auto feet = align::guess_feet(*m.skeleton()))
+      if (feet->left >= 0 && feet->right >= 0) feet_ = {feet->left, feet->right};
   c_ = Eigen::VectorXd::Zero(d_);
   u1_ = Eigen::VectorXd::Zero(d_ + 1);
   u1_[0] = 1;
@@ -34,7 +36,8 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
   dist_ = Eigen::VectorXd::Zero(n_);
   rbf_ = Eigen::VectorXd::Ones(n_ + 1);
   blend_ = Eigen::VectorXd::Zero(n_ + 1);
-  if (m.mode() == Mode::BlendSpace) blend_space_ = BlendSpaceWeights(m.points(), m.blend_simplices());
+  if (m.mode() == Mode::BlendSpace)
+    blend_space_ = BlendSpaceWeights(m.points(), m.blend_simplices());
   k_ = Eigen::VectorXd::Ones(n_ + 1);
   tmp_ = Eigen::VectorXd::Zero(n_ + 1);
   q_ = Eigen::VectorXd::Zero(c_count_);

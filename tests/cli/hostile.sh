@@ -69,9 +69,9 @@ case $case in
       n=$(sed -n 's/.*: \([0-9]*\) frames at.*/\1/p' "$out/so")
       [ "$n" -ge 3 ] && [ "$n" -le 37 ] || bad "$n frames at $a (samples have 6 to 12)"
     done
-    # So far out that the prediction itself overflows: refused, nothing written (never NaN).
+    # So far out that nothing sensible can be predicted: refused, nothing written (never NaN).
     rm -f "$out/x.bvh"; run 1 synth "$out/m.gmi" --at 1e300 --allow-extrapolation -o "$out/x.bvh"
-    has se "non-finite"; [ -e "$out/x.bvh" ] && bad "written"; true ;;
+    has se "too far to extrapolate"; [ -e "$out/x.bvh" ] && bad "written"; true ;;
   weights_frame)  # --frame -1 printed every frame
     sticks
     run 2 weights "$out/m.gmi" --at 10 --frame -1; has se "frame"
@@ -79,13 +79,13 @@ case $case in
     [ "$(wc -l < "$out/so")" = 2 ] || bad "expected a header and one frame: $(cat "$out/so")" ;;
   build_p_hint)  # hinted "write it like 210,40"
     sticks
-    run 1 build "$out/fam/sticks.toml" -o "$out/p.gmi" --p abc
-    has se "'abc' is not auto or a number in \[0, 2\]"; has se "--p 1.5"; one_line
+    run 2 build "$out/fam/sticks.toml" -o "$out/p.gmi" --p abc
+    has se "'abc' is not a variogram exponent"; has se "use sph"; one_line
     grep -q "210,40" "$out/se" && bad "vector hint"; true ;;
   quiet_is_quiet)  # warnings printed under -q
     cp -r "$data/interp/sticks" "$out/fam"
-    run 0 build "$out/fam/sticks.toml" -o "$out/q.gmi"; has se "warning"
-    run 0 build "$out/fam/sticks.toml" -o "$out/q.gmi" -q
+    run 0 build "$out/fam/sticks.toml" -o "$out/q.gmi" --mode per-element; has se "warning"
+    run 0 build "$out/fam/sticks.toml" -o "$out/q.gmi" --mode per-element -q
     [ -s "$out/se" ] && bad "stderr under -q: $(cat "$out/se")"; true ;;
   info_json_utf8)  # "[json.exception.type_error.316] invalid UTF-8 byte"
     run 0 info "$data/bvh/valid_latin1_name.bvh" --json

@@ -86,7 +86,7 @@ TEST(Walk, StartHeadingIsTheFacingHeadingOfTheSynthesizedWalk) {
   const auto& s = walks();
   gmi::SilentProgress quiet;
   gmi::BuildSettings bs = gmi::BuildSettings::from(s.manifest);
-  bs.variogram.p = 1.0;
+  bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.0);
   auto model = gmi::build_model(s, bs, quiet);
   gmi::Synthesizer syn(model);
   const Eigen::Vector2d c(230, -40);
@@ -95,13 +95,13 @@ TEST(Walk, StartHeadingIsTheFacingHeadingOfTheSynthesizedWalk) {
   start.heading = 1.2;
   const gmi::Motion placed = syn.synthesize(c, start);
   const gmi::Motion origin = syn.synthesize(c);
-  EXPECT_NEAR(gmi::align::window_heading(placed, model->body_root, 2), 1.2, 1e-9);
-  EXPECT_NEAR(gmi::align::window_heading(origin, model->body_root, 2), 0.0, 1e-9);
-  const auto p0 = gmi::align::placement_at(placed, model->body_root, 0);
+  EXPECT_NEAR(gmi::align::window_heading(placed, model->body_root(), 2), 1.2, 1e-9);
+  EXPECT_NEAR(gmi::align::window_heading(origin, model->body_root(), 2), 0.0, 1e-9);
+  const auto p0 = gmi::align::placement_at(placed, model->body_root(), 0);
   EXPECT_NEAR((p0.floor - start.floor).norm(), 0.0, 1e-9);
   const Eigen::VectorXd a =
-      gmi::extract_control(placed, model->extractor, model->body_root, "placed", 2);
+      gmi::extract_control(placed, model->extractor(), model->body_root(), "placed");
   const Eigen::VectorXd b =
-      gmi::extract_control(origin, model->extractor, model->body_root, "origin", 2);
+      gmi::extract_control(origin, model->extractor(), model->body_root(), "origin");
   EXPECT_LT((a - b).norm(), 1e-9);
 }

@@ -56,9 +56,9 @@ if(TARGET gmi)
   gmi_cli_test(NAME geostat_cli_bins_zero LABELS geostat RC 2
                ARGS geostat variogram ${oracle_2d}/points.csv --bins 0
                OUTPUT_RE "--bins: Value 0 not in range 1 to 10000")
-  gmi_cli_test(NAME geostat_cli_p_nan LABELS geostat RC 1
+  gmi_cli_test(NAME geostat_cli_p_nan LABELS geostat RC 2
                ARGS geostat fit ${oracle_2d}/points.csv --p nan
-               OUTPUT_RE "^gmi: error: --p: ")
+               OUTPUT_RE "^gmi: --p: the stable exponent p must be in \\(0, 2\\], got nan")
   gmi_cli_test(NAME geostat_cli_huge_values LABELS geostat RC 1
                ARGS geostat variogram ${geodata}/huge_values.csv
                OUTPUT_RE "^gmi: error: variogram: the semivariance of bin [0-9]+ overflows a double")

@@ -18,6 +18,14 @@ using ::testing::HasSubstr;
 
 namespace {
 
+// The model of the paper's exponent p (0 = spherical, else stable) with these parameters.
+gg::VariogramModel model_p(double p, double theta0, double theta1, double theta2) {
+  return gg::VariogramModel::from(
+      p == 0 ? gg::VariogramShape::spherical() : gg::VariogramShape::stable(p), theta0, theta1,
+      theta2);
+}
+
+
 // All rows but `skip`.
 template <class M>
 M without_row(const M& a, Eigen::Index skip) {
@@ -104,13 +112,13 @@ Case random_case(const std::string& name, Eigen::Index n, Eigen::Index d,
 
 std::vector<Case> cases() {
   return {
-      random_case("stable1.5_nugget_2d", 40, 2, gg::VariogramModel::from_p(1.5, 0.002, 0.1, 0.4)),
-      random_case("spherical_3d", 45, 3, gg::VariogramModel::from_p(0, 0.01, 0.2, 0.8)),
-      random_case("exponential_1d", 25, 1, gg::VariogramModel::from_p(1, 0, 0.3, 0.3)),
-      random_case("gaussian_nugget_2d", 35, 2, gg::VariogramModel::from_p(2, 0.01, 0.2, 0.3)),
-      random_case("stable0.5_4d", 60, 4, gg::VariogramModel::from_p(0.5, 0, 1, 2)),
+      random_case("stable1.5_nugget_2d", 40, 2, model_p(1.5, 0.002, 0.1, 0.4)),
+      random_case("spherical_3d", 45, 3, model_p(0, 0.01, 0.2, 0.8)),
+      random_case("exponential_1d", 25, 1, model_p(1, 0, 0.3, 0.3)),
+      random_case("gaussian_nugget_2d", 35, 2, model_p(2, 0.01, 0.2, 0.3)),
+      random_case("stable0.5_4d", 60, 4, model_p(0.5, 0, 1, 2)),
       // Large enough for the blocked triangular inverse to recurse.
-      random_case("stable1_2d_n100", 100, 2, gg::VariogramModel::from_p(1, 0.005, 0.1, 0.3)),
+      random_case("stable1_2d_n100", 100, 2, model_p(1, 0.005, 0.1, 0.3)),
       // A linear model has no sill: the LU form rather than the Cholesky one.
       random_case("linear_2d", 30, 2,
                   [] {
@@ -122,7 +130,7 @@ std::vector<Case> cases() {
                     return m;
                   }()),
       // Points far from the origin: the trend is fitted in a centred basis.
-      random_case("shifted_2d", 30, 2, gg::VariogramModel::from_p(1.5, 0.002, 0.1, 0.4), 1e4),
+      random_case("shifted_2d", 30, 2, model_p(1.5, 0.002, 0.1, 0.4), 1e4),
   };
 }
 
@@ -196,7 +204,7 @@ TEST(GeostatLoo, ARankLosingFoldIsRefusedWhereTheBruteForceWouldBe) {
   p.row(8) << 0.5, 1;
   Eigen::VectorXd z = p.col(0) + p.col(1);
   z[3] += 0.1;
-  const auto model = gg::VariogramModel::from_p(1, 0.01, 1, 0.5);
+  const auto model = model_p(1, 0.01, 1, 0.5);
   try {
     gg::leave_one_out(p, z, model, gg::LooVariant::two_step_refit);
     ADD_FAILURE() << "no error";

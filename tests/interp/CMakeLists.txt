@@ -40,7 +40,7 @@ if(TARGET gmi)
                STDERR_RE "has 3 value\\(s\\), the model has 2 axes \\(turn,height\\)"
                PROPERTIES FIXTURES_REQUIRED cli_interp_model)
   gmi_cli_test(NAME cli.build.help ARGS build --help
-               STDOUT_RE "Example:^^gmi generate reach -o fam && gmi build fam/reach.toml -o reach.gmi")
+               STDOUT_RE "Examples:^^gmi generate reach -o fam && gmi build fam/reach.toml -o reach.gmi")
   gmi_cli_test(NAME cli.interp.truncated_model ARGS model ${PROJECT_SOURCE_DIR}/tests/data/interp/truncated.gmi
                RC 1 STDERR_ONE_LINE STDERR_RE "truncated.gmi: truncated model file")
 endif()

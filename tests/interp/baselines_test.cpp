@@ -42,11 +42,11 @@ const gmi::SampleSet& samples() {
   return s;
 }
 
-std::shared_ptr<gmi::Model> build(gmi::Mode mode) {
+std::shared_ptr<const gmi::Model> build(gmi::Mode mode) {
   gmi::SilentProgress quiet;
   gmi::BuildSettings bs = gmi::BuildSettings::from(samples().manifest);
   bs.mode = mode;
-  bs.variogram.p = 1.0;  // the baselines do not use it; fixed to skip the choice
+  bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.0);  // the baselines do not use it; fixed to skip the choice
   return gmi::build_model(samples(), bs, quiet);
 }
 
@@ -128,34 +128,34 @@ TEST(BlendSpaceMode, BlendsTheSamplesPoseVectorsWithBarycentricWeights) {
   auto model = build(gmi::Mode::BlendSpace);
   const auto& s = samples();
   const int D = model->dimension(), N = model->samples();
-  ASSERT_FALSE(model->blend_simplices.empty());
-  const Eigen::MatrixXd u = model->controls.array().rowwise() / model->scales.transpose().array();
+  ASSERT_FALSE(model->blend_simplices().empty());
+  const Eigen::MatrixXd u = model->controls().array().rowwise() / model->scales().transpose().array();
   gmi::Synthesizer syn(model);
   Eigen::VectorXd q(model->channels());
   // The centroid of every simplex: weights 1/3 on its corners, independent of any search.
-  for (std::size_t k = 0; k + D < model->blend_simplices.size(); k += D + 1) {
+  for (std::size_t k = 0; k + D < model->blend_simplices().size(); k += D + 1) {
     Eigen::VectorXd centre = Eigen::VectorXd::Zero(D);
-    for (int v = 0; v <= D; ++v) centre += u.row(model->blend_simplices[k + v]).transpose();
+    for (int v = 0; v <= D; ++v) centre += u.row(model->blend_simplices()[k + v]).transpose();
     centre /= D + 1;
-    syn.set_control(centre.cwiseProduct(model->scales));
+    syn.set_control(centre.cwiseProduct(model->scales()));
     for (int t = 0; t < model->frames(); t += 9) {
       syn.pose_vector(t, q);
       Eigen::VectorXd expected = Eigen::VectorXd::Zero(model->channels());
       for (int v = 0; v <= D; ++v)
-        expected += s.values[t].row(model->blend_simplices[k + v]).transpose() / (D + 1);
+        expected += s.values[t].row(model->blend_simplices()[k + v]).transpose() / (D + 1);
       EXPECT_LT((q - expected).cwiseAbs().maxCoeff(), 1e-9) << "simplex " << k / (D + 1);
     }
   }
   // Exact at every sample.
   for (int i = 0; i < N; ++i) {
-    syn.set_control(model->controls.row(i).transpose());
+    syn.set_control(model->controls().row(i).transpose());
     syn.pose_vector(model->frames() / 2, q);
     EXPECT_LT((q - s.values[model->frames() / 2].row(i).transpose()).cwiseAbs().maxCoeff(), 1e-12);
   }
   // The model file keeps the simplices.
   auto loaded = gmi::Model::deserialize(model->serialize(), "mem");
-  EXPECT_EQ(loaded->blend_simplices, model->blend_simplices);
-  EXPECT_EQ(loaded->mode, gmi::Mode::BlendSpace);
+  EXPECT_EQ(loaded->blend_simplices(), model->blend_simplices());
+  EXPECT_EQ(loaded->mode(), gmi::Mode::BlendSpace);
 }
 
 TEST(TrendMode, EqualsTheLeastSquaresPlane) {
@@ -164,13 +164,13 @@ TEST(TrendMode, EqualsTheLeastSquaresPlane) {
   const int N = model->samples(), D = model->dimension();
   Eigen::MatrixXd X(N, D + 1);
   X.col(0).setOnes();
-  X.rightCols(D) = model->controls.array().rowwise() / model->scales.transpose().array();
+  X.rightCols(D) = model->controls().array().rowwise() / model->scales().transpose().array();
   gmi::Synthesizer syn(model);
   Eigen::VectorXd q(model->channels());
   const Eigen::Vector2d c(70, 130);
   syn.set_control(c);
   Eigen::VectorXd x(D + 1);
-  x << 1, c[0] / model->scales[0], c[1] / model->scales[1];
+  x << 1, c[0] / model->scales()[0], c[1] / model->scales()[1];
   for (int t = 0; t < model->frames(); t += 5) {
     // Normal equations solved independently of the model's QR.
     const Eigen::MatrixXd beta = (X.transpose() * X).ldlt().solve(X.transpose() * s.values[t]);

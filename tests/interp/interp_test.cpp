@@ -77,9 +77,9 @@ const Family& family_of(gmi::Mode mode) {
 
 // The model of family_of(mode) in `mode`, built once per test process and shared by the tests
 // (they only read it).
-std::shared_ptr<gmi::Model> build(gmi::Mode mode) {
-  static std::map<gmi::Mode, std::shared_ptr<gmi::Model>> built;
-  std::shared_ptr<gmi::Model>& model = built[mode];
+std::shared_ptr<const gmi::Model> build(gmi::Mode mode) {
+  static std::map<gmi::Mode, std::shared_ptr<const gmi::Model>> built;
+  std::shared_ptr<const gmi::Model>& model = built[mode];
   if (!model) {
     gmi::SilentProgress quiet;
     const Family& f = family_of(mode);
@@ -123,7 +123,10 @@ TEST_P(EveryMode, SynthesizedMotionAtASampleMatchesItsJointPositions) {
   auto model = build(GetParam());
   const auto& s = family_of(GetParam()).samples;
   gmi::Synthesizer syn(model);
-  const int i = (model->reference + 1) % s.size();
+  const int i = (model->reference() + 1) % s.size();
+  // The raw blend: foot locking (on by default) would replace the sample's own foot roll during
+  // its contacts by a planted foot (align/foot_lock.hpp, tested there).
+  syn.set_foot_lock(false);
   gmi::Motion m = syn.synthesize(s.controls.row(i).transpose());
   ASSERT_EQ(m.frames, s.clips[i].frames);
   Eigen::MatrixXd a = gmi::joint_positions(m), b = gmi::joint_positions(s.clips[i]);
@@ -153,7 +156,7 @@ TEST(Synthesizer, WeightsSumToOneAndAreUnitAtSamples) {
     EXPECT_NEAR(b.sum(), 1.0, 1e-9);
   }
   const int i = 2;
-  syn.set_control(model->controls.row(i).transpose());
+  syn.set_control(model->controls().row(i).transpose());
   syn.weights(model->frames() / 2, b);
   for (int k = 0; k < model->samples(); ++k) EXPECT_NEAR(b[k], k == i ? 1.0 : 0.0, 1e-8);
 }
@@ -161,7 +164,7 @@ TEST(Synthesizer, WeightsSumToOneAndAreUnitAtSamples) {
 TEST(Synthesizer, ReliabilityFallsAwayFromSamples) {
   auto model = build(gmi::Mode::PerPose);
   gmi::Synthesizer syn(model);
-  Eigen::VectorXd c0 = model->controls.row(0).transpose();
+  Eigen::VectorXd c0 = model->controls().row(0).transpose();
   syn.set_control(c0);
   const double at = syn.reliability();
   syn.set_control(c0 + Eigen::Vector2d(15, 15));
@@ -187,9 +190,11 @@ TEST(Synthesizer, PoseAtEqualsSynthesizeFrameByFrame) {
   auto model = build(gmi::Mode::PerPose);
   gmi::Synthesizer a(model), b(model);
   Eigen::Vector2d c(77, 123);
+  // pose_at streams the blend; synthesize also locks the feet unless asked not to.
+  a.set_foot_lock(false);
   gmi::Motion m = a.synthesize(c);
   b.set_control(c);
-  const int J = model->skeleton->size();
+  const int J = model->skeleton()->size();
   std::vector<gmi::Vec3> lt(J);
   std::vector<gmi::Quat> lr(J);
   for (int s = m.frames - 1; s >= 0; s -= 3) {  // random access order, not streaming order
@@ -227,7 +232,7 @@ TEST(Synthesizer, SynthesizedBvhParsesRoundTripsAndIsContinuous) {
   EXPECT_GT(jump, 0.0);
   EXPECT_LE(jump, sample_jump);
   // The hand reaches (near) the requested target: the measured control of the synthesized motion.
-  Eigen::VectorXd ch = gmi::extract_control(m, model->extractor, model->body_root);
+  Eigen::VectorXd ch = gmi::extract_control(m, model->extractor(), model->body_root());
   EXPECT_LT((ch - Eigen::Vector2d(150, 60)).norm(), 25.0);
 }
 
@@ -239,8 +244,8 @@ TEST(Synthesizer, StartPlacementMovesAndTurnsTheMotion) {
   start.heading = M_PI / 2;
   gmi::Motion m0 = syn.synthesize(Eigen::Vector2d(90, 90));
   gmi::Motion m1 = syn.synthesize(Eigen::Vector2d(90, 90), start);
-  auto r0 = gmi::align::root_states(m0, model->body_root);
-  auto r1 = gmi::align::root_states(m1, model->body_root);
+  auto r0 = gmi::align::root_states(m0, model->body_root());
+  auto r1 = gmi::align::root_states(m1, model->body_root());
   EXPECT_NEAR(r1(0, 0), 100, 1e-6);
   EXPECT_NEAR(r1(0, 1), -50, 1e-6);
   EXPECT_NEAR(r1(0, 3) - r0(0, 3), M_PI / 2, 1e-6);
@@ -258,8 +263,8 @@ TEST(ModelFile, RoundTripGivesIdenticalPredictions) {
   ASSERT_EQ(ma.frames, mb.frames);
   EXPECT_EQ((gmi::joint_positions(ma) - gmi::joint_positions(mb)).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(a.reliability(), b.reliability());
-  EXPECT_EQ(loaded->manifest_text, model->manifest_text);
-  EXPECT_EQ(loaded->sample_names, model->sample_names);
+  EXPECT_EQ(loaded->manifest_text(), model->manifest_text());
+  EXPECT_EQ(loaded->sample_names(), model->sample_names());
 }
 
 TEST(ModelFile, DamagedWrongAndTruncatedFilesAreRefused) {
@@ -285,7 +290,7 @@ TEST(ModelFile, DeserializedModelKeepsFramesAndChosenP) {
   auto model = build(gmi::Mode::PerPose);
   auto loaded = gmi::Model::deserialize(model->serialize(), "mem");
   EXPECT_EQ(loaded->frames(), model->frames());
-  EXPECT_EQ(loaded->p, model->p);
+  EXPECT_EQ(loaded->shape(), model->shape());
 }
 
 TEST(BadSamples, MissingClipNamesManifestLineAndClip) {

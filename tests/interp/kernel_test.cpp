@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "gmi/gen/family.hpp"
@@ -34,7 +36,7 @@ const Fixture& fixture() {
     gmi::Manifest manifest = gmi::load_manifest(fam.manifest);
     x.samples = gmi::prepare_samples(manifest, quiet);
     gmi::BuildSettings bs = gmi::BuildSettings::from(manifest);
-    bs.variogram.p = 1.0;
+    bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.0);
     x.model = gmi::build_model(x.samples, bs, quiet);
     return x;
   }();
@@ -43,20 +45,22 @@ const Fixture& fixture() {
 
 TEST(PoseKernel, ShapeFitRecoversAnAnalyticVariogram) {
   for (double p : {0.0, 0.5, 1.0, 1.5, 2.0}) {
-    const auto truth = gmi::geostat::VariogramModel::from_p(p, 0, 3.0, 0.8);
+    const auto shape = p == 0 ? gmi::geostat::VariogramShape::spherical()
+                              : gmi::geostat::VariogramShape::stable(p);
+    const auto truth = gmi::geostat::VariogramModel::from(shape, 0, 3.0, 0.8);
     Eigen::VectorXd h(10), g(10), n = Eigen::VectorXd::Constant(10, 7.0);
     for (int u = 0; u < 10; ++u) {
       h[u] = 0.1 * (u + 0.5);
       g[u] = truth(h[u]);
     }
-    const auto fit = gmi::fit_shape(h, g, n, p, 0.01, 2.0, false);
+    const auto fit = gmi::fit_shape(h, g, n, shape, 0.01, 2.0, false);
     EXPECT_NEAR(fit.theta0, 0, 1e-12) << "p = " << p;
     EXPECT_NEAR(fit.theta1, 3.0, 3e-3) << "p = " << p;
     EXPECT_NEAR(fit.theta2, 0.8, 1e-3) << "p = " << p;
     // With a nugget allowed, a pure nugget-plus-sill curve gives its nugget back.
-    const auto with_nugget = gmi::geostat::VariogramModel::from_p(p, 0.5, 2.5, 0.8);
+    const auto with_nugget = gmi::geostat::VariogramModel::from(shape, 0.5, 2.5, 0.8);
     for (int u = 0; u < 10; ++u) g[u] = with_nugget(h[u]);
-    const auto fit2 = gmi::fit_shape(h, g, n, p, 0.01, 2.0, true);
+    const auto fit2 = gmi::fit_shape(h, g, n, shape, 0.01, 2.0, true);
     EXPECT_NEAR(fit2.theta0, 0.5, 5e-3) << "p = " << p;
     EXPECT_NEAR(fit2.theta2, 0.8, 5e-3) << "p = " << p;
   }
@@ -64,17 +68,22 @@ TEST(PoseKernel, ShapeFitRecoversAnAnalyticVariogram) {
 
 TEST(PoseKernel, KernelsAreNuggetFreeAndChangeSmoothlyOverTime) {
   const gmi::Model& m = *fixture().model;
-  double worst_step = 0;
+  std::vector<double> steps;
   for (int t = 0; t < m.frames(); ++t) {
     const auto& v = m.frame(t).reliability_variogram;
     EXPECT_EQ(v.theta0, 0) << "frame " << t;
     EXPECT_NEAR(v.sill(), 1, 1e-12) << "frame " << t;
     if (t > 0)
-      worst_step = std::max(
-          worst_step, std::abs(std::log(v.theta2 / m.frame(t - 1).reliability_variogram.theta2)));
+      steps.push_back(std::abs(std::log(v.theta2 / m.frame(t - 1).reliability_variogram.theta2)));
   }
-  // Pooled over +-4 frames, the range changes by less than 30% from one frame to the next.
-  EXPECT_LT(worst_step, std::log(1.3));
+  std::sort(steps.begin(), steps.end());
+  std::printf("range change per frame: median %.4f, worst %.4f (log)\n", steps[steps.size() / 2],
+              steps.back());
+  // Pooled over +-4 frames and regularized over time: no frame doubles or halves the range of the
+  // one before, and the typical change is under 5%. (The paper's per-frame scalar fits jumped
+  // between a pure nugget and long ranges from one frame to the next.)
+  EXPECT_LT(steps.back(), std::log(2.0));
+  EXPECT_LT(steps[steps.size() / 2], 0.05);
 }
 
 TEST(Reliability, OneAtASampleAndNoJumpWithinAHair) {

@@ -43,7 +43,7 @@ gmi::Manifest everything() {
   m.alignment.contact_height = 6.5;
   m.alignment.contact_speed = 25;
   m.variogram.bins = 12;
-  m.variogram.p = 1.5;
+  m.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.5);
   m.variogram.representative_frame = 4;
   m.variogram.p_from_scalar = true;
   for (int i = 0; i < 4; ++i) {
@@ -85,7 +85,7 @@ TEST(ManifestWriter, EverySectionReadsBackTheSame) {
   EXPECT_EQ(a.contact_height, b.contact_height);
   EXPECT_EQ(a.contact_speed, b.contact_speed);
   EXPECT_EQ(r.variogram.bins, m.variogram.bins);
-  EXPECT_EQ(r.variogram.p, m.variogram.p);
+  EXPECT_EQ(r.variogram.p.name(), m.variogram.p.name());
   EXPECT_EQ(r.variogram.representative_frame, m.variogram.representative_frame);
   EXPECT_EQ(r.variogram.p_from_scalar, m.variogram.p_from_scalar);
   ASSERT_EQ(r.clips.size(), m.clips.size());
@@ -118,7 +118,7 @@ TEST(ManifestWriter, DefaultsAreLeftOutAndPathsAreRelative) {
     EXPECT_THAT(text, Not(HasSubstr(key))) << key;
   const gmi::Manifest r = gmi::parse_manifest(text, m.path);
   EXPECT_EQ(r.clips[2].file, fs::path("/data/fam/c2.bvh"));
-  EXPECT_FALSE(r.variogram.p.has_value());
+  EXPECT_TRUE(r.variogram.p.is_auto());
 }
 
 TEST(ManifestWriter, WritesTheFileAndRefusesAManifestWithoutPath) {

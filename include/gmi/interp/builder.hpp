@@ -1,9 +1,9 @@
 #pragma once
-// The offline builder: SampleSet -> immutable Model (docs/method.md 5-6). build_model runs its stages
-// (choose p once; set up the RBF support; fit every aligned frame: linear trend of every channel
-// with one factored design for all, the experimental variogram and fitted model of the kernel's
-// scalar, the factored kriging system and its dual coefficients) through ModelBuilder, the class
-// in builder.cpp that alone writes a Model's private data besides the loader.
+// The offline builder: SampleSet -> immutable Model (docs/method.md 5-6). build_model runs its
+// stages (choose p once; set up the RBF support; fit every aligned frame: linear trend of every
+// channel with one factored design for all, the experimental variogram and fitted model of the
+// kernel's scalar, the factored kriging system and its dual coefficients) through ModelBuilder, the
+// class in builder.cpp that alone writes a Model's private data besides the loader.
 
 #include <memory>
 #include <optional>
@@ -36,7 +36,8 @@ enum class RootKernel { Pose, PerElement };
 //     with the candidate's pairwise kernels.
 //   PoseChannels (wave 1): the summed leave-one-out error of every rotation channel at the
 //     representative frame, blended with the kernel fitted to the pose-distance scalar.
-//   Scalar: the leave-one-out error of the pose-distance scalar itself (docs/method.md 5 read literally).
+//   Scalar: the leave-one-out error of the pose-distance scalar itself (docs/method.md 5 read
+//   literally).
 enum class PCriterion { PoseChannels, Scalar, Positions, Control };
 
 struct BuildSettings {

@@ -14,10 +14,10 @@ namespace gmi {
 // canonical: every extractor is expressed in the window's control frame (align/facing.hpp), which
 // the extractor computes from the motion itself: the body root's frame-0 floor position, and its
 // facing heading over the first stride for a gait window (settings.gait_strides >= 1 strides), its
-// frame-0 heading for settings.gait_strides = 0. Root displacement is (forward, left) in that frame; the
-// end effector's turn is measured from that frame's forward axis. Heading change is the body
-// root's heading at the last frame minus at frame 0: for a gait window both ends are in the same
-// phase, so the pelvis swing cancels and it is the change of the facing direction. Throws
+// frame-0 heading for settings.gait_strides = 0. Root displacement is (forward, left) in that
+// frame; the end effector's turn is measured from that frame's forward axis. Heading change is the
+// body root's heading at the last frame minus at frame 0: for a gait window both ends are in the
+// same phase, so the pelvis swing cancels and it is the change of the facing direction. Throws
 // gmi::Error (naming `name`) for the explicit extractor, a missing joint or a frame out of range.
 Eigen::VectorXd extract_control(const Motion& motion, const ExtractorSettings& settings,
                                 int body_root, const std::string& name = "<motion>");

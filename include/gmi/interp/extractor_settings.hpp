@@ -1,6 +1,6 @@
 #pragma once
-// How a motion's achieved control vector is measured (docs/method.md 1): the settings a Model keeps so
-// that synthesized motions are measured the same way as the samples. The measuring itself is in
+// How a motion's achieved control vector is measured (docs/method.md 1): the settings a Model keeps
+// so that synthesized motions are measured the same way as the samples. The measuring itself is in
 // extract.hpp; the manifest keys are in docs/manifest-reference.toml.
 
 #include <optional>

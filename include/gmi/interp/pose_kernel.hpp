@@ -23,13 +23,17 @@ struct PoseKernelSettings {
   // Frames on each side of t whose pair variograms are pooled into frame t's, with triangular
   // weights (1 at t, falling to 0 at half_width + 1). Default 4; 0 = frame t alone.
   int pool_half_width = 4;
+  // Regularize the fitted ranges over time (a sill-weighted mean of log theta2 over +-2 (pool +
+  // 1) frames). Default true.
+  bool smooth_ranges = true;
   // Fit a nugget (theta0). Default false: the kernel is continuous at the samples.
   bool nugget = false;
   // Number of equal bins over (0, h_max / 2]. Default 10 (the paper's N_I).
   int bins = 10;
   // Experiments: > 0 forces the range theta2 (normalized control units) at every frame.
   double fixed_range = 0;
-  // Upper bound of the range search, in multiples of h_max. Default 1 (the box of docs/method.md 5).
+  // Upper bound of the range search, in multiples of h_max. Default 1 (the box of docs/method.md
+  // 5).
   double range_cap = 1;
 };
 

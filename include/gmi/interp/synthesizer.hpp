@@ -2,8 +2,8 @@
 // Synthesizer: a per-caller workspace over a shared, immutable Model (pinocchio's Model/Data
 // split). It owns every scratch buffer, so once constructed a frame costs no allocation
 // (tests/interp/synth_alloc_test.cpp checks set_control, pose_vector, pose_at, weights, nu and the
-// reliability under Eigen's malloc guard); use one Synthesizer per thread. docs/method.md 7 (synthesis),
-// 8 and 10 (reliability).
+// reliability under Eigen's malloc guard); use one Synthesizer per thread. docs/method.md 7
+// (synthesis), 8 and 10 (reliability).
 //
 // Two timelines: aligned frames t = 0..model.frames()-1 (the reference's), and output frames
 // s = 0..output_frames()-1 at the reference frame rate, where output frame s shows the pose at
@@ -57,9 +57,9 @@ class Synthesizer {
   // The whole motion for c, placed at `start`: the body root's floor position at frame 0, and the
   // heading of the motion's control frame (align/facing.hpp): for a gait model the facing heading
   // measured on the synthesized motion itself, else the body root's frame-0 heading. Default the
-  // origin, heading 0. Its feet are locked during their contacts (align/foot_lock.hpp) when the
-  // skeleton's feet can be named and foot locking is on (the default); pose_at streams the blend
-  // as it is.
+  // origin, heading 0. For a gait model, its feet are locked during their contacts
+  // (align/foot_lock.hpp) when the skeleton's feet can be named and foot locking is on (the
+  // default); pose_at streams the blend as it is.
   Motion synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,
                     const align::FloorPlacement& start = {});
   // Foot locking in synthesize: on by default; off gives the raw blend.
@@ -86,11 +86,11 @@ class Synthesizer {
 
   std::shared_ptr<const Model> model_;
   int n_ = 0, d_ = 0, c_count_ = 0, joints_ = 0;
-  Eigen::VectorXd c_, u1_;         // control; [1; u]
-  Eigen::MatrixXd points_t_;       // D x N: the model's u_i, one column per sample
-  Eigen::VectorXd dist_;           // |u - u_i| (time-invariant per query), N
-  int zero_index_ = -1;            // the sample the query coincides with, or -1
-  std::vector<int> feet_;          // foot joints for foot locking (empty: none could be named)
+  Eigen::VectorXd c_, u1_;    // control; [1; u]
+  Eigen::MatrixXd points_t_;  // D x N: the model's u_i, one column per sample
+  Eigen::VectorXd dist_;      // |u - u_i| (time-invariant per query), N
+  int zero_index_ = -1;       // the sample the query coincides with, or -1
+  std::vector<int> feet_;     // foot joints for foot locking (empty: none could be named)
   bool foot_lock_ = true;
   Eigen::VectorXd rbf_;            // RBF basis values (time-invariant per query), N + 1
   BlendSpaceWeights blend_space_;  // blend-space mode only
