@@ -280,8 +280,10 @@ geostat::VariogramShape choose_p(const Subset& sub, const BuildSettings& setting
              " is not an aligned frame (the model has " + std::to_string(sub.samples.frames()) +
              ")",
          "use 0 to " + std::to_string(sub.samples.frames() - 1) + ", or leave it out");
-  if (settings.pairwise_kernel && (settings.p_criterion == PCriterion::Control ||
-                                   settings.p_criterion == PCriterion::Positions))
+  // The pairwise criteria judge the per-pose kernel; the other modes keep the wave-1 criterion.
+  if (settings.mode == Mode::PerPose && settings.pairwise_kernel &&
+      (settings.p_criterion == PCriterion::Control ||
+       settings.p_criterion == PCriterion::Positions))
     return choose_p_pairwise(sub, settings, report);
   const int T = sub.samples.frames();
   const PoseLayout layout = sub.samples.layout();
