@@ -6,6 +6,7 @@
 
 #include "error_of.hpp"
 #include "gmi/core/error.hpp"
+#include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
 
 using ::testing::HasSubstr;
@@ -129,4 +130,32 @@ TEST(Manifest, AlignmentFieldsAreChecked) {
   EXPECT_THAT(
       parse_error(std::string(kHead) + clips(4) + "[alignment]\nsegment_foot = \"middle\"\n"),
       HasSubstr("'segment_foot' must be \"left\" or \"right\""));
+}
+
+TEST(Manifest, PerPoseKernelKeys) {
+  const auto m = gmi::parse_manifest(std::string(kHead) + clips(4) +
+                                         "[variogram]\nkernel = \"scalar\"\npool = 2\nnugget = "
+                                         "true\np_criterion = \"positions\"\n",
+                                     "/x/m.toml");
+  EXPECT_TRUE(m.variogram.scalar_kernel);
+  EXPECT_EQ(m.variogram.pool, 2);
+  EXPECT_TRUE(m.variogram.nugget);
+  EXPECT_EQ(m.variogram.p_criterion, "positions");
+  const gmi::BuildSettings bs = gmi::BuildSettings::from(m);
+  EXPECT_FALSE(bs.pairwise_kernel);
+  EXPECT_EQ(bs.pose_kernel.pool_half_width, 2);
+  EXPECT_EQ(bs.p_criterion, gmi::PCriterion::Positions);
+  EXPECT_THAT(parse_error(std::string(kHead) + clips(4) + "[variogram]\nkernel = \"gauss\"\n"),
+              HasSubstr("'kernel' must be \"pairwise\" or \"scalar\""));
+  EXPECT_THAT(parse_error(std::string(kHead) + clips(4) + "[variogram]\npool = 101\n"),
+              HasSubstr("pool"));
+  EXPECT_THAT(parse_error(std::string(kHead) + clips(4) + "[variogram]\nnugget = 1\n"),
+              HasSubstr("'nugget' must be true or false"));
+  // Defaults: the pairwise kernel, pooled over +-4 frames, no nugget, p by the constraint.
+  const gmi::BuildSettings d =
+      gmi::BuildSettings::from(gmi::parse_manifest(std::string(kHead) + clips(4), "/x/m.toml"));
+  EXPECT_TRUE(d.pairwise_kernel);
+  EXPECT_EQ(d.pose_kernel.pool_half_width, 4);
+  EXPECT_FALSE(d.pose_kernel.nugget);
+  EXPECT_EQ(d.p_criterion, gmi::PCriterion::Control);
 }
