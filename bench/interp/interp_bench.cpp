@@ -74,6 +74,9 @@ std::shared_ptr<const gmi::Model> model_for(gmi::Mode mode, int n) {
   bs.mode = mode;
   bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(
       1.0);  // fixed: p selection is benchmarked with the build
+  // Random pose vectors have no motions to measure joint positions on: the scalar kernel. The
+  // per-frame synthesis path is the same for either kernel.
+  bs.pairwise_kernel = false;
   auto m = gmi::build_model(random_samples(n, kFrames), bs, quiet);
   cache[key] = m;
   return m;
@@ -141,6 +144,7 @@ void BM_BuildPerFrame(benchmark::State& state, gmi::Mode mode) {
   gmi::BuildSettings bs;
   bs.mode = mode;
   bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.0);
+  bs.pairwise_kernel = false;  // random pose vectors: no motions for the pairwise kernel
   for (auto _ : state) benchmark::DoNotOptimize(gmi::build_model(s, bs, quiet));
   state.counters["per_frame"] = benchmark::Counter(
       static_cast<double>(kFrames),
@@ -153,11 +157,13 @@ void BM_BuildPerFrameAutoP(benchmark::State& state) {
   gmi::SampleSet s = random_samples(n, kFrames);
   gmi::SilentProgress quiet;
   gmi::BuildSettings bs;
+  bs.pairwise_kernel = false;  // random pose vectors: no motions for the pairwise kernel
+  bs.p_criterion = gmi::PCriterion::PoseChannels;
   for (auto _ : state) benchmark::DoNotOptimize(gmi::build_model(s, bs, quiet));
   state.counters["per_frame"] = benchmark::Counter(
       static_cast<double>(kFrames),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.SetLabel("per-pose, p by leave-one-out");
+  state.SetLabel("per-pose (scalar kernel), p by leave-one-out");
 }
 
 }  // namespace
