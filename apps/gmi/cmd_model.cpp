@@ -240,7 +240,7 @@ void register_weights(CLI::App& app) {
       for (int i = 0; i < N; ++i) std::printf(*csv ? ",%.6f" : " %8.4f", b[i]);
       std::printf("\n");
     }
-    if (!*csv) std::printf("reliability rho = %.4f (mean over frames)\n", synth.reliability());
+    if (!*csv) std::printf("reliability rho = %.4f (of the whole motion, docs/method.md 10)\n", synth.reliability());
   });
 }
 
