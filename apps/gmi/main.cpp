@@ -10,26 +10,6 @@
 #include "commands.hpp"
 #include "gmi/core/error.hpp"
 
-namespace {
-
-// A message on one line: control bytes (newlines, escapes, NUL) shown as \xNN.
-std::string printable(const std::string& s) {
-  std::string r;
-  for (unsigned char c : s) {
-    if (c < 0x20 || c == 0x7f) {
-      static const char* hex = "0123456789abcdef";
-      r += "\\x";
-      r += hex[c >> 4];
-      r += hex[c & 15];
-    } else {
-      r += static_cast<char>(c);
-    }
-  }
-  return r;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{
       "gmi - geostatistical motion interpolation.\n"
@@ -57,7 +37,7 @@ int main(int argc, char** argv) {
     }
     if (!known) {
       std::fprintf(stderr, "gmi: unknown command '%s'; the commands are: %s (see 'gmi --help')\n",
-                   printable(word).c_str(), names.c_str());
+                   gmi::printable(word).c_str(), names.c_str());
       return 2;
     }
   }
@@ -74,14 +54,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "gmi: %s (see 'gmi --help')\n", e.what());
     return 2;
   } catch (const gmi::Error& e) {
-    std::fprintf(stderr, "gmi: error: %s\n", printable(e.what()).c_str());
+    std::fprintf(stderr, "gmi: error: %s\n", gmi::printable(e.what()).c_str());
     return 1;
   } catch (const std::bad_alloc&) {
     // Sizes a user's numbers drive are checked before allocating; this is the machine's limit.
     std::fprintf(stderr, "gmi: error: out of memory (the input needs more memory than is free)\n");
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "gmi: error: %s\n", printable(e.what()).c_str());
+    std::fprintf(stderr, "gmi: error: %s\n", gmi::printable(e.what()).c_str());
     return 1;
   }
   return 0;

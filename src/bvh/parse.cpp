@@ -23,16 +23,8 @@ bool is_space(char c) {
 
 std::string quoted(std::string_view s) {
   constexpr std::size_t kMax = 40;  // longer tokens are cut, so one bad line cannot flood a message
-  std::string r(1, '\'');
-  for (unsigned char c : s.substr(0, kMax)) {
-    if (c < 0x20 || c == 0x7f) {  // control bytes (NUL would cut the message) shown as \xNN
-      static const char* hex = "0123456789abcdef";
-      r.append("\\x").push_back(hex[c >> 4]);
-      r.push_back(hex[c & 15]);
-    } else {
-      r.push_back(static_cast<char>(c));
-    }
-  }
+  // Control bytes (a NUL would cut the message) shown as \xNN.
+  std::string r = "'" + printable(s.substr(0, kMax));
   if (s.size() > kMax) r.append("...");
   r.push_back('\'');
   return r;

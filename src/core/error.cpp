@@ -16,6 +16,22 @@ void fail(const std::string& where, const std::string& what, const std::string& 
   throw Error(format_error(where, what, hint));
 }
 
+std::string printable(std::string_view s) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string r;
+  r.reserve(s.size());
+  for (unsigned char c : s) {
+    if (c < 0x20 || c == 0x7f) {
+      r += "\\x";
+      r += kHex[c >> 4];
+      r += kHex[c & 15];
+    } else {
+      r += static_cast<char>(c);
+    }
+  }
+  return r;
+}
+
 std::string at(const std::string& file, long line) {
   if (line <= 0) return file;
   std::string s = file;

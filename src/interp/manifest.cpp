@@ -135,21 +135,6 @@ class Reader {
       fail(where(n), "'" + key + "' holds a NUL byte (\\u0000)", "remove it");
     return s;
   }
-  // A key for a message: control bytes shown as \xNN.
-  static std::string printable(const std::string& s) {
-    std::string r;
-    for (unsigned char c : s) {
-      if (c < 0x20 || c == 0x7f) {
-        static const char* hex = "0123456789abcdef";
-        r += "\\x";
-        r += hex[c >> 4];
-        r += hex[c & 15];
-      } else {
-        r += static_cast<char>(c);
-      }
-    }
-    return r;
-  }
 
   std::string file_;
 };

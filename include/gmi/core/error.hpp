@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace gmi {
 
@@ -20,6 +21,10 @@ std::string format_error(const std::string& where, const std::string& what,
 // Throws Error(format_error(where, what, hint)).
 [[noreturn]] void fail(const std::string& where, const std::string& what,
                        const std::string& hint = {});
+
+// Text for a one-line message: control bytes (newline, escape, NUL, DEL) shown as \xNN, every
+// other byte as it is.
+std::string printable(std::string_view s);
 
 // "file:line" for messages; line <= 0 gives just the file.
 std::string at(const std::string& file, long line = 0);
