@@ -50,6 +50,20 @@ void check_joint(const Motion& m, int joint, const char* what) {
 
 }  // namespace
 
+std::vector<int> body_joints(const Skeleton& skeleton, int body_root) {
+  // Hierarchy order puts every parent before its children: one pass marks the subtree.
+  std::vector<char> in(static_cast<std::size_t>(skeleton.size()), 0);
+  std::vector<int> out;
+  for (int j = 0; j < skeleton.size(); ++j) {
+    const int p = skeleton.parent(j);
+    if (j == body_root || (p >= 0 && in[static_cast<std::size_t>(p)])) {
+      in[static_cast<std::size_t>(j)] = 1;
+      out.push_back(j);
+    }
+  }
+  return out;
+}
+
 int body_root(const Motion& motion, double tolerance) {
   const int J = motion.joints();
   for (int j = 0; j < J; ++j) {

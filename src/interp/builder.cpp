@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/geostat/cv.hpp"
 #include "gmi/geostat/fit.hpp"
@@ -141,13 +142,7 @@ struct Subset {
     if (samples.aligned.size() != static_cast<std::size_t>(samples.size()))
       fail(samples.manifest.path.string(), "the pairwise per-pose kernel needs the aligned motions",
            "prepare the samples with prepare_samples, or use the scalar kernel");
-    const Skeleton& sk = *samples.skeleton;
-    std::vector<int> body;
-    for (int j = 0; j < sk.size(); ++j) {
-      int a = j;
-      while (a >= 0 && a != samples.body_root) a = sk.parent(a);
-      if (a == samples.body_root) body.push_back(j);
-    }
+    const std::vector<int> body = align::body_joints(*samples.skeleton, samples.body_root);
     const int T = samples.frames();
     std::vector<Eigen::MatrixXd> f(T, Eigen::MatrixXd(size(), 3 * body.size()));
     for (int k = 0; k < size(); ++k) {

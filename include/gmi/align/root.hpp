@@ -27,6 +27,11 @@ namespace gmi::align {
 // ROOT moves: the ROOT. A clip where nothing moves (or of one frame) gives joint 0.
 int body_root(const Motion& motion, double tolerance = 1e-6);
 
+// The body: `body_root` and every joint below it, in hierarchy order (what pose errors and the
+// per-pose kernel measure; joints above the body root, such as Bandai's static joint_Root, are not
+// the body).
+std::vector<int> body_joints(const Skeleton& skeleton, int body_root);
+
 // Global transform of one joint at one frame.
 struct RootTransform {
   Vec3 position{0, 0, 0};

@@ -9,12 +9,13 @@
 
 #include <vector>
 
+#include "gmi/align/root.hpp"
 #include "gmi/motion/motion.hpp"
 
 namespace gmi {
 
-// The body root `body_root` and every joint below it, in hierarchy order.
-std::vector<int> body_joints(const Skeleton& skeleton, int body_root);
+// The body joints: align::body_joints (align/root.hpp).
+using align::body_joints;
 
 // `motion` resampled uniformly to `frames` frames over the same span: output frame k shows source
 // time k * (motion.frames - 1) / (frames - 1) (lerped translations, slerped rotations), so the
