@@ -71,8 +71,11 @@ TEST(FootLock, ContactsStandStillAndTheUpperBodyDoesNotMove) {
     const std::size_t o = static_cast<std::size_t>(f) * sk.size();
     forward_kinematics(sk, &slid.translations[o], &slid.rotations[o], gp.data(), gr.data());
     forward_kinematics(sk, &locked.translations[o], &locked.rotations[o], gp2.data(), gr2.data());
-    for (int j = 0; j < sk.size(); ++j)
-      if (!leg[j]) ASSERT_LT((gp[j] - gp2[j]).norm(), 1e-9) << sk.joint(j).name << " frame " << f;
+    for (int j = 0; j < sk.size(); ++j) {
+      if (!leg[j]) {
+        ASSERT_LT((gp[j] - gp2[j]).norm(), 1e-9) << sk.joint(j).name << " frame " << f;
+      }
+    }
     for (int foot : {left, right}) EXPECT_LT(gr[foot].angularDistance(gr2[foot]), 1e-9);
   }
 }
