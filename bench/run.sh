@@ -52,7 +52,8 @@ def ratio(a, b):
     return None if a is None or b is None or b == 0 else a / b
 
 print()
-print("Synthesis, one frame's pose vector (us CPU)")
+print("Synthesis, one frame's pose vector after set_control (us CPU; per-pose reuses the kernel")
+print("that set_control evaluated for the timing: see the whole-motion table below)")
 print(f"{'N':>6} {'per-pose':>10} {'rbf':>10} {'floor':>10} {'pose/rbf':>9} {'pose/floor':>10} {'per-elem':>10}")
 for n in (16, 69, 256, 1024):
     pp = cpu(f"BM_SynthFrame/per_pose/{n}", "us")
@@ -63,6 +64,18 @@ for n in (16, 69, 256, 1024):
         continue
     print(f"{n:>6} {fmt(pp):>10} {fmt(rb):>10} {fmt(fl):>10} {fmt(ratio(pp, rb)):>9} "
           f"{fmt(ratio(pp, fl)):>10} {fmt(pe):>10}")
+
+print()
+print("Synthesis, a whole motion (set_control and every frame's pose), per frame (us CPU)")
+print(f"{'N':>6} {'per-pose':>10} {'rbf':>10} {'floor':>10} {'pose/rbf':>9} {'pose/floor':>10}")
+for n in (16, 69, 256):
+    pp = counter(f"BM_SynthMotionPerFrame/per_pose/{n}", "per_frame", 1e6)
+    rb = counter(f"BM_SynthMotionPerFrame/rbf/{n}", "per_frame", 1e6)
+    fl = counter(f"BM_FloorMotionPerFrame/{n}", "per_frame", 1e6)
+    if pp is None and rb is None and fl is None:
+        continue
+    print(f"{n:>6} {fmt(pp):>10} {fmt(rb):>10} {fmt(fl):>10} {fmt(ratio(pp, rb)):>9} "
+          f"{fmt(ratio(pp, fl)):>10}")
 
 print()
 print("Build, per frame (ms; N = 69)")

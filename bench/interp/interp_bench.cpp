@@ -10,6 +10,8 @@
 
 #include <map>
 #include <random>
+#include <tuple>
+#include <vector>
 
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/synthesizer.hpp"
@@ -18,6 +20,9 @@ namespace {
 
 constexpr int kJoints = 24;
 constexpr int kFrames = 8;  // aligned frames per model (per-frame costs do not depend on it)
+// Aligned frames of the models of whole-motion synthesis (a two-stride walk has about 70): enough
+// that set_control's per-query work is spread as in real use.
+constexpr int kMotionFrames = 48;
 
 // A sample set of N samples in D = 2 with smooth random pose vectors (values vary with c and t).
 gmi::SampleSet random_samples(int n, int frames) {
@@ -65,9 +70,9 @@ gmi::SampleSet random_samples(int n, int frames) {
   return s;
 }
 
-std::shared_ptr<const gmi::Model> model_for(gmi::Mode mode, int n) {
-  static std::map<std::pair<int, int>, std::shared_ptr<const gmi::Model>> cache;
-  auto key = std::make_pair(static_cast<int>(mode), n);
+std::shared_ptr<const gmi::Model> model_for(gmi::Mode mode, int n, int frames = kFrames) {
+  static std::map<std::tuple<int, int, int>, std::shared_ptr<const gmi::Model>> cache;
+  auto key = std::make_tuple(static_cast<int>(mode), n, frames);
   if (auto it = cache.find(key); it != cache.end()) return it->second;
   gmi::SilentProgress quiet;
   gmi::BuildSettings bs;
@@ -77,7 +82,7 @@ std::shared_ptr<const gmi::Model> model_for(gmi::Mode mode, int n) {
   // Random pose vectors have no motions to measure joint positions on: the scalar kernel. The
   // per-frame synthesis path is the same for either kernel.
   bs.pairwise_kernel = false;
-  auto m = gmi::build_model(random_samples(n, kFrames), bs, quiet);
+  auto m = gmi::build_model(random_samples(n, frames), bs, quiet);
   cache[key] = m;
   return m;
 }
@@ -99,10 +104,14 @@ void BM_SynthFrame(benchmark::State& state, gmi::Mode mode) {
   state.SetLabel(std::string(gmi::to_string(mode)));
 }
 
-// A whole motion: set_control (timing of every frame) and every output frame's pose, per frame.
+// A whole motion: set_control (timing of every frame) and every output frame's pose, per frame:
+// what a user pays per frame. The per-pose kernel of each frame is evaluated once per query (in
+// set_control's timing predictions) and reused by the frame's pose, so BM_SynthFrame above, which
+// calls pose_vector after one set_control, shows only the per-frame product; this is the figure
+// to compare across modes.
 void BM_SynthMotionPerFrame(benchmark::State& state, gmi::Mode mode) {
   const int n = static_cast<int>(state.range(0));
-  auto model = model_for(mode, n);
+  auto model = model_for(mode, n, kMotionFrames);
   gmi::Synthesizer syn(model);
   const int J = model->skeleton()->size();
   std::vector<gmi::Vec3> lt(J);
@@ -134,6 +143,33 @@ void BM_FloorKernel(benchmark::State& state) {
     out.noalias() = alpha.transpose() * k;
     benchmark::DoNotOptimize(out.data());
   }
+  state.counters["N"] = n;
+}
+
+// The floor of a whole motion, per frame: N distances once per query, and per frame one
+// (N + 1) x 77 product (pose and timing channels) and the rotations' conversion to quaternions
+// (kJoints exp maps).
+void BM_FloorMotionPerFrame(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int m = 77;
+  Eigen::MatrixXd pts = Eigen::MatrixXd::Random(n, 2);
+  std::vector<Eigen::MatrixXd> alpha(kMotionFrames, Eigen::MatrixXd::Random(n + 1, m));
+  Eigen::VectorXd k(n + 1), out(m);
+  std::vector<gmi::Quat> lr(kJoints);
+  Eigen::Vector2d c(0.3, -0.2);
+  for (auto _ : state) {
+    for (int i = 0; i < n; ++i) k[i] = (pts.row(i).transpose() - c).norm();
+    k[n] = 1;
+    for (int t = 0; t < kMotionFrames; ++t) {
+      out.noalias() = alpha[t].transpose() * k;
+      for (int j = 0; j < kJoints; ++j)
+        lr[j] = gmi::exp_map(gmi::Vec3(out[4 + 3 * j], out[5 + 3 * j], out[6 + 3 * j]));
+      benchmark::DoNotOptimize(lr.data());
+    }
+  }
+  state.counters["per_frame"] = benchmark::Counter(
+      static_cast<double>(kMotionFrames),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["N"] = n;
 }
 
@@ -176,8 +212,9 @@ BENCHMARK_CAPTURE(BM_SynthFrame, per_pose, gmi::Mode::PerPose)
     ->Arg(1024);
 BENCHMARK_CAPTURE(BM_SynthFrame, rbf, gmi::Mode::Rbf)->Arg(16)->Arg(69)->Arg(256)->Arg(1024);
 BENCHMARK_CAPTURE(BM_SynthFrame, per_element, gmi::Mode::PerElement)->Arg(16)->Arg(69)->Arg(256);
-BENCHMARK_CAPTURE(BM_SynthMotionPerFrame, per_pose, gmi::Mode::PerPose)->Arg(16)->Arg(69);
-BENCHMARK_CAPTURE(BM_SynthMotionPerFrame, rbf, gmi::Mode::Rbf)->Arg(16)->Arg(69);
+BENCHMARK_CAPTURE(BM_SynthMotionPerFrame, per_pose, gmi::Mode::PerPose)->Arg(16)->Arg(69)->Arg(256);
+BENCHMARK_CAPTURE(BM_SynthMotionPerFrame, rbf, gmi::Mode::Rbf)->Arg(16)->Arg(69)->Arg(256);
+BENCHMARK(BM_FloorMotionPerFrame)->Arg(16)->Arg(69)->Arg(256);
 BENCHMARK_CAPTURE(BM_BuildPerFrame, per_pose, gmi::Mode::PerPose)
     ->Arg(69)
     ->Unit(benchmark::kMillisecond);

@@ -34,7 +34,7 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
   u1_[0] = 1;
   points_t_ = m.points().transpose();
   dist_ = Eigen::VectorXd::Zero(n_);
-  rbf_ = Eigen::VectorXd::Ones(n_ + 1);
+  rbf_ = Eigen::VectorXd::Zero(n_ + 1);  // entry N stays 0: alpha's last row is zero for RBF
   blend_ = Eigen::VectorXd::Zero(n_ + 1);
   if (m.mode() == Mode::BlendSpace)
     blend_space_ = BlendSpaceWeights(m.points(), m.blend_simplices());
@@ -42,6 +42,8 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
   tmp_ = Eigen::VectorXd::Zero(n_ + 1);
   q_ = Eigen::VectorXd::Zero(c_count_);
   a_ = Eigen::VectorXd::Zero(m.frames());
+  rel_k_ = Eigen::MatrixXd::Zero(n_ + 1, m.frames());
+  rel_stamp_.assign(static_cast<std::size_t>(m.frames()), 0);
   for (int s = 0; s < 2; ++s) {
     slot_lt_[s].resize(joints_);
     slot_lr_[s].resize(joints_);
@@ -76,6 +78,11 @@ void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) {
   for (int d = 0; d < d_; ++d)
     if (!std::isfinite(c[d])) fail("control vector", "axis '" + m.axes()[d] + "' is not finite");
   c_ = c;
+  // A new query: every cached reliability kernel is stale (stamps restart on wrap-around).
+  if (++stamp_ == 0) {
+    std::fill(rel_stamp_.begin(), rel_stamp_.end(), 0);
+    stamp_ = 1;
+  }
   // u = c / scales (the samples' u_i are the model's points, normalized once).
   for (int d = 0; d < d_; ++d) u1_[d + 1] = c[d] / m.scales()[d];
   zero_index_ = -1;
@@ -130,18 +137,22 @@ void Synthesizer::kernel(const geostat::VariogramModel& v, double* k) const {
   k[n_] = 1;
 }
 
-void Synthesizer::kernel(const KernelGroup& g, double* k) const {
-  if (g.kind == KernelGroup::Kind::Blend) {
-    std::copy(blend_.data(), blend_.data() + n_ + 1, k);
-    k[n_] = 0;  // alpha's last row is zero
-    return;
+const double* Synthesizer::reliability_kernel(int t) {
+  double* k = rel_k_.col(t).data();
+  if (rel_stamp_[static_cast<std::size_t>(t)] != stamp_) {
+    kernel(model_->frame(t).reliability_variogram, k);
+    rel_stamp_[static_cast<std::size_t>(t)] = stamp_;
   }
-  if (g.kind == KernelGroup::Kind::Rbf) {
-    std::copy(rbf_.data(), rbf_.data() + n_ + 1, k);
-    k[n_] = 0;  // alpha's last row is zero for RBF; keep the product exact
-    return;
-  }
-  kernel(g.variogram, k);
+  return k;
+}
+
+const double* Synthesizer::kernel(const KernelGroup& g, int t) {
+  // Blend and RBF: entry N is 0 (alpha's last row is zero there; the product stays exact).
+  if (g.kind == KernelGroup::Kind::Blend) return blend_.data();
+  if (g.kind == KernelGroup::Kind::Rbf) return rbf_.data();
+  if (g.variogram == model_->frame(t).reliability_variogram) return reliability_kernel(t);
+  kernel(g.variogram, k_.data());
+  return k_.data();
 }
 
 void Synthesizer::predict(int t, int first, int count, Eigen::Ref<Eigen::VectorXd> out) {
@@ -155,8 +166,8 @@ void Synthesizer::predict(int t, int first, int count, Eigen::Ref<Eigen::VectorX
     auto dst = out.segment(a - first, n);
     dst.noalias() = g.trend.middleCols(ga, n).transpose() * u1_;
     if (!g.trend_exact) {
-      kernel(g, k_.data());
-      dst.noalias() += g.alpha.middleCols(ga, n).transpose() * k_;
+      const Eigen::Map<const Eigen::VectorXd> k(kernel(g, t), n_ + 1);
+      dst.noalias() += g.alpha.middleCols(ga, n).transpose() * k;
     }
   }
 }
@@ -245,8 +256,8 @@ Motion Synthesizer::synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,
 
 void Synthesizer::weights(int t, Eigen::Ref<Eigen::VectorXd> b) {
   const FrameModel& fm = model_->frame(t);
-  kernel(fm.reliability_variogram, k_.data());
-  tmp_.noalias() = fm.k_inverse * k_;
+  const Eigen::Map<const Eigen::VectorXd> k(reliability_kernel(t), n_ + 1);
+  tmp_.noalias() = fm.k_inverse * k;
   b = tmp_.head(n_);
 }
 
@@ -261,9 +272,9 @@ double Synthesizer::nu(int t) {
   if (zero_index_ >= 0) return 0;
   // The reliability kernel is scaled to unit sill: [k; 1] . K^-1 [k; 1] is sigma^2 / sill.
   const FrameModel& fm = model_->frame(t);
-  kernel(fm.reliability_variogram, k_.data());
-  tmp_.noalias() = fm.k_inverse * k_;
-  return std::max(0.0, tmp_.dot(k_)) / fm.reliability_variogram.sill();
+  const Eigen::Map<const Eigen::VectorXd> k(reliability_kernel(t), n_ + 1);
+  tmp_.noalias() = fm.k_inverse * k;
+  return std::max(0.0, tmp_.dot(k)) / fm.reliability_variogram.sill();
 }
 
 void Synthesizer::reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out) {

@@ -83,6 +83,11 @@ struct VariogramModel {
   std::array<double, 3> gradient(double h) const;
   // theta0 + theta1: the sill of spherical/stable, the error of a prediction that knows nothing.
   double sill() const { return theta0 + theta1; }
+  // The same function of h: same type, exponent and parameters, compared exactly.
+  bool operator==(const VariogramModel& o) const {
+    return type == o.type && p == o.p && theta0 == o.theta0 && theta1 == o.theta1 &&
+           theta2 == o.theta2;
+  }
 
   // "Sph", "Stb1.5", "Lin" (the oracle's model names).
   std::string name() const;

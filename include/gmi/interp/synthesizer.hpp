@@ -13,6 +13,7 @@
 // stretched).
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -79,8 +80,14 @@ class Synthesizer {
   void reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out);
 
  private:
-  void kernel(const KernelGroup& g, double* k) const;  // k: N + 1 entries, k[N] = 1
-  void kernel(const geostat::VariogramModel& v, double* k) const;
+  // The kernel vector of group g at aligned frame t (N + 1 entries): the query's cached blend or
+  // RBF basis, the frame's cached reliability kernel when g blends with it (the per-pose group),
+  // else g's own kernel evaluated into k_.
+  const double* kernel(const KernelGroup& g, int t);
+  void kernel(const geostat::VariogramModel& v, double* k) const;  // k: N + 1 entries, k[N] = 1
+  // The reliability kernel [gamma_t(|u - u_i|); 1] of frame t, evaluated once per query: the
+  // timing predictions of set_control, the pose of every frame, weights and nu share it.
+  const double* reliability_kernel(int t);
   void predict(int t, int first, int count, Eigen::Ref<Eigen::VectorXd> out);
   int cached_slot(int t);
 
@@ -92,11 +99,14 @@ class Synthesizer {
   int zero_index_ = -1;       // the sample the query coincides with, or -1
   std::vector<int> feet_;     // foot joints for foot locking (empty: none could be named)
   bool foot_lock_ = true;
-  Eigen::VectorXd rbf_;            // RBF basis values (time-invariant per query), N + 1
-  BlendSpaceWeights blend_space_;  // blend-space mode only
-  Eigen::VectorXd blend_;          // blend-space weights (time-invariant per query), N + 1
-  Eigen::VectorXd k_, tmp_, q_;    // kernel vector (N + 1), scratch (N + 1), pose vector (C)
-  Eigen::VectorXd a_;              // A(t), T entries
+  Eigen::VectorXd rbf_;                   // RBF basis values (time-invariant per query), N + 1
+  BlendSpaceWeights blend_space_;         // blend-space mode only
+  Eigen::VectorXd blend_;                 // blend-space weights (time-invariant per query), N + 1
+  Eigen::VectorXd k_, tmp_, q_;           // kernel vector (N + 1), scratch (N + 1), pose vector (C)
+  Eigen::MatrixXd rel_k_;                 // (N + 1) x T: reliability kernels of the current query
+  std::vector<std::uint32_t> rel_stamp_;  // T: query stamp of each column of rel_k_
+  std::uint32_t stamp_ = 0;               // the current query's stamp (set_control)
+  Eigen::VectorXd a_;                     // A(t), T entries
   int output_frames_ = 0;
   LengthBound length_bound_;     // from the samples' lengths (set in the constructor)
   double predicted_length_ = 0;  // A(T-1) before clamping
