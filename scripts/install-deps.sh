@@ -3,7 +3,8 @@
 set -euo pipefail
 pkgs=(cmake make g++ ninja-build pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev
       libtomlplusplus-dev libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
-      libcpp-httplib-dev libqhull-dev clang)
+      libcpp-httplib-dev libqhull-dev clang
+      fonts-dejavu-core)  # plot text (gmi::plot asks fontconfig for DejaVu Sans)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

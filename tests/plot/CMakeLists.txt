@@ -1,0 +1,1 @@
+gmi_test(NAME gmi_plot_tests SOURCES plot_test.cpp DEPS gmi::plot)
