@@ -284,4 +284,70 @@ double Synthesizer::reliability() {
   return sill > 0 ? geostat::reliability(var / sill) : 1.0;
 }
 
+void Synthesizer::reliabilities(const Eigen::Ref<const Eigen::MatrixXd>& controls,
+                                Eigen::Ref<Eigen::VectorXd> out) {
+  // The same arithmetic as set_control's distances, nu(t) and reliability(), a batch of queries
+  // at a time (tests/interp/reliability_grid_test.cpp checks they agree): keep them in step.
+  const Model& m = *model_;
+  if (controls.cols() != d_)
+    fail("control vectors", "have " + std::to_string(controls.cols()) +
+                                " value(s) each, the model has " + std::to_string(d_) + " axes");
+  if (out.size() != controls.rows())
+    fail("reliabilities", "output has " + std::to_string(out.size()) + " entries for " +
+                              std::to_string(controls.rows()) + " control vectors");
+  for (Eigen::Index q = 0; q < controls.rows(); ++q)
+    for (int d = 0; d < d_; ++d)
+      if (!std::isfinite(controls(q, d)))
+        fail("control vector " + std::to_string(q), "axis '" + m.axes()[d] + "' is not finite");
+  const int T = m.frames();
+  constexpr Eigen::Index kBatch = 256;
+  Eigen::MatrixXd dist, gamma, k, ak;
+  Eigen::ArrayXd var, u;
+  std::vector<char> on_sample;
+  for (Eigen::Index first = 0; first < controls.rows(); first += kBatch) {
+    const Eigen::Index S = std::min(kBatch, controls.rows() - first);
+    dist.resize(n_, S);
+    on_sample.assign(static_cast<std::size_t>(S), 0);
+    u.resize(d_);
+    for (Eigen::Index q = 0; q < S; ++q) {
+      for (int d = 0; d < d_; ++d) u[d] = controls(first + q, d) / m.scales()[d];
+      for (int i = 0; i < n_; ++i) {
+        const double* ui = points_t_.col(i).data();
+        double s = 0;
+        for (int d = 0; d < d_; ++d) {
+          const double e = u[d] - ui[d];
+          s += e * e;
+        }
+        dist(i, q) = std::sqrt(s);
+        if (s == 0) on_sample[static_cast<std::size_t>(q)] = 1;
+      }
+    }
+    gamma.resize(n_, S);
+    k.resize(n_ + 1, S);
+    ak.resize(n_ + 1, S);
+    var = Eigen::ArrayXd::Zero(S);
+    double sill = 0;
+    for (int t = 0; t < T; ++t) {
+      const FrameModel& fm = m.frame(t);
+      fm.reliability_variogram.evaluate(Eigen::Map<const Eigen::ArrayXd>(dist.data(), dist.size()),
+                                        Eigen::Map<Eigen::ArrayXd>(gamma.data(), gamma.size()));
+      k.topRows(n_) = gamma;
+      k.row(n_).setOnes();
+      // k^T K^-1 k with K^-1 symmetric: twice the strictly upper part plus the diagonal, half
+      // the multiplications of the full product.
+      ak.noalias() = fm.k_inverse.triangularView<Eigen::StrictlyUpper>() * k;
+      const double vs = fm.reliability_variogram.sill();
+      for (Eigen::Index q = 0; q < S; ++q) {
+        const double form = 2 * ak.col(q).dot(k.col(q)) +
+                            (fm.k_inverse.diagonal().array() * k.col(q).array().square()).sum();
+        const double nu = on_sample[static_cast<std::size_t>(q)] ? 0.0 : std::max(0.0, form) / vs;
+        var[q] += fm.reliability_sill * nu;
+      }
+      sill += fm.reliability_sill;
+    }
+    for (Eigen::Index q = 0; q < S; ++q)
+      out[first + q] = sill > 0 ? geostat::reliability(var[q] / sill) : 1.0;
+  }
+}
+
 }  // namespace gmi

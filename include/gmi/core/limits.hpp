@@ -21,6 +21,8 @@ inline constexpr std::size_t kMaxJointFrames = std::size_t{1} << 24;
 inline constexpr long kMaxSamples = 1000;
 // Variogram distance bins.
 inline constexpr long kMaxBins = 1000;
+// Cells of one reliability grid (gmi map, the server's map): 2000 x 2000, 32 MB of doubles.
+inline constexpr long kMaxGridCells = 4'000'000;
 // DTW max_run (L): the path's state (2L+1 values) is stored in one signed byte per cell.
 inline constexpr long kMaxRun = 63;
 // DTW predecessor table, bytes (ref frames x sample frames x (2L+1)).

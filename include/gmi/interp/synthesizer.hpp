@@ -77,6 +77,13 @@ class Synthesizer {
   // nu_t)).
   double reliability();
   void reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out);
+  // rho(c) for each row of `controls` (S x D, axes' units) into `out` (S): the values
+  // set_control(row) then reliability() give, computed a batch of queries at a time so that each
+  // frame's kriging inverse is applied as one matrix product (several times faster for maps).
+  // Leaves the current control as it was. Allocates (a batch's kernel matrices). Throws gmi::Error
+  // for a wrong size or a non-finite value, before computing anything.
+  void reliabilities(const Eigen::Ref<const Eigen::MatrixXd>& controls,
+                     Eigen::Ref<Eigen::VectorXd> out);
 
  private:
   void kernel(const KernelGroup& g, double* k) const;  // k: N + 1 entries, k[N] = 1

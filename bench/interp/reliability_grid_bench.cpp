@@ -1,0 +1,66 @@
+// Reliability map benchmark (issue 13): interp::reliability_grid of 200 x 200 cells over the
+// generated reaching family at N = 69 (the demo's family with 69 samples, 101 aligned frames),
+// wall time (the grid runs on every core), beside one whole synthesize() of the same model.
+// Target: the 200 x 200 map in under 2 s.
+//
+// The family is generated and built once (about 30 s, in a temporary folder). Run:
+// build/release/bench/interp/gmi_bench_reliability_grid
+
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <thread>
+
+#include "gmi/gen/family.hpp"
+#include "gmi/interp/builder.hpp"
+#include "gmi/interp/reliability_grid.hpp"
+#include "gmi/interp/synthesizer.hpp"
+
+namespace {
+
+std::shared_ptr<const gmi::Model> reach69() {
+  static std::shared_ptr<const gmi::Model> model = [] {
+    const auto dir = std::filesystem::temp_directory_path() / "gmi_bench_reach69";
+    gmi::gen::ReachSettings rs;
+    rs.samples = 69;
+    const auto family = gmi::gen::write_reach_family(dir, rs);
+    gmi::SilentProgress quiet;
+    const gmi::Manifest manifest = gmi::load_manifest(family.manifest);
+    auto m = gmi::build_model(gmi::prepare_samples(manifest, quiet),
+                              gmi::BuildSettings::from(manifest), quiet);
+    std::filesystem::remove_all(dir);
+    return m;
+  }();
+  return model;
+}
+
+void BM_ReliabilityGrid(benchmark::State& state) {
+  auto model = reach69();
+  gmi::interp::GridSpec spec;
+  spec.nx = spec.ny = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(gmi::interp::reliability_grid(*model, spec));
+  state.counters["N"] = model->samples();
+  state.counters["frames"] = model->frames();
+  state.counters["threads"] = std::thread::hardware_concurrency();
+  state.SetLabel("wall time, reach family");
+}
+
+void BM_SynthesizeOne(benchmark::State& state) {
+  auto model = reach69();
+  gmi::Synthesizer syn(model);
+  const Eigen::VectorXd c = 0.5 * (model->lower() + model->upper());
+  for (auto _ : state) benchmark::DoNotOptimize(syn.synthesize(c));
+  state.counters["N"] = model->samples();
+  state.counters["frames"] = model->frames();
+  state.SetLabel("one whole motion, same model");
+}
+
+}  // namespace
+
+BENCHMARK(BM_ReliabilityGrid)
+    ->Arg(200)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK(BM_SynthesizeOne)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_MAIN();

@@ -1,0 +1,154 @@
+// Reliability tools on a small generated reaching family: the batched reliabilities against the
+// one-query path, the reliability grid (rho = 1 at the samples, lower between, its spec resolved
+// and checked), and the per-frame variogram views.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "error_of.hpp"
+#include "gmi/core/limits.hpp"
+#include "gmi/gen/family.hpp"
+#include "gmi/interp/builder.hpp"
+#include "gmi/interp/reliability_grid.hpp"
+#include "gmi/interp/synthesizer.hpp"
+#include "test_paths.hpp"
+
+namespace fs = std::filesystem;
+using gmi::test::error_of;
+using ::testing::HasSubstr;
+
+namespace {
+
+// 7 scattered reaching clips of about 30 frames (fast reaches, a short hold), per-pose mode with
+// the pairwise kernel, built once per test process.
+struct Fixture {
+  gmi::Manifest manifest;
+  gmi::SampleSet samples;
+  std::shared_ptr<const gmi::Model> model;
+};
+
+const Fixture& fixture() {
+  static const Fixture f = [] {
+    Fixture x;
+    gmi::gen::ReachSettings rs;
+    rs.samples = 7;
+    rs.seed = 5;
+    rs.base_frames = 12;
+    rs.frames_per_cm = 0.08;
+    rs.hold_frames = 3;
+    const fs::path dir = gmi::test::scratch("reliability_tools_family");
+    fs::remove_all(dir);
+    auto fam = gmi::gen::write_reach_family(dir, rs);
+    x.manifest = gmi::load_manifest(fam.manifest);
+    gmi::SilentProgress quiet;
+    x.samples = gmi::prepare_samples(x.manifest, quiet);
+    x.model = gmi::build_model(x.samples, gmi::BuildSettings::from(x.manifest), quiet);
+    return x;
+  }();
+  return f;
+}
+
+}  // namespace
+
+TEST(Reliabilities, BatchMatchesOneQueryAtATime) {
+  const auto& model = fixture().model;
+  gmi::Synthesizer syn(model);
+  // 300 queries (more than one batch): the samples themselves and points inside and beyond the
+  // bounds.
+  const int S = 300;
+  Eigen::MatrixXd c(S, 2);
+  for (int q = 0; q < S; ++q) {
+    if (q < model->samples()) {
+      c.row(q) = model->controls().row(q);
+    } else {
+      const double a = std::fmod(q * 0.618034, 1.0), b = std::fmod(q * 0.414214, 1.0);
+      c.row(q) << -20 + 260 * a, -20 + 240 * b;
+    }
+  }
+  Eigen::VectorXd batch(S);
+  syn.set_control(Eigen::Vector2d(50, 60));
+  syn.reliabilities(c, batch);
+  EXPECT_EQ(syn.control(), Eigen::Vector2d(50, 60));  // the current control is left alone
+  for (int q = 0; q < S; ++q) {
+    syn.set_control(c.row(q).transpose());
+    EXPECT_NEAR(batch[q], syn.reliability(), 1e-10) << q;
+  }
+  for (int i = 0; i < model->samples(); ++i) EXPECT_EQ(batch[i], 1.0) << "sample " << i;
+  Eigen::VectorXd wrong(S - 1);
+  EXPECT_THAT(error_of([&] { syn.reliabilities(c, wrong); }), HasSubstr("output has 299 entries"));
+  Eigen::MatrixXd bad = c;
+  bad(7, 1) = std::nan("");
+  EXPECT_THAT(error_of([&] { syn.reliabilities(bad, batch); }),
+              HasSubstr("control vector 7: axis 'height' is not finite"));
+}
+
+TEST(ReliabilityGrid, OneAtSamplesLowerBetweenAndTheSpecResolved) {
+  const gmi::Model& model = *fixture().model;
+  gmi::interp::GridSpec spec;
+  spec.nx = 41;
+  spec.ny = 37;
+  const auto g = gmi::interp::reliability_grid(model, spec);
+  // NaN ranges and the empty fixed vector resolved to the bounds and their midpoint.
+  EXPECT_EQ(g.spec.x_min, model.lower()[0]);
+  EXPECT_EQ(g.spec.x_max, model.upper()[0]);
+  EXPECT_EQ(g.spec.y_min, model.lower()[1]);
+  EXPECT_EQ(g.spec.y_max, model.upper()[1]);
+  ASSERT_EQ(g.spec.fixed.size(), 2);
+  EXPECT_DOUBLE_EQ(g.spec.fixed[0], 0.5 * (model.lower()[0] + model.upper()[0]));
+  ASSERT_EQ(g.rho.rows(), 37);
+  ASSERT_EQ(g.rho.cols(), 41);
+  ASSERT_EQ(g.xs.size(), 41);
+  ASSERT_EQ(g.ys.size(), 37);
+  EXPECT_NEAR(g.xs[0], g.spec.x_min + 0.5 * (g.spec.x_max - g.spec.x_min) / 41, 1e-12);
+  // Every cell is the library's rho at the cell centre; no cell centre is a sample, so all < 1,
+  // and some cell is far enough from every sample to be clearly lower.
+  gmi::Synthesizer syn(fixture().model);
+  for (int j = 0; j < 37; j += 6)
+    for (int i = 0; i < 41; i += 5) {
+      syn.set_control(Eigen::Vector2d(g.xs[i], g.ys[j]));
+      EXPECT_NEAR(g.rho(j, i), syn.reliability(), 1e-10) << i << "," << j;
+    }
+  EXPECT_LT(g.rho.maxCoeff(), 1.0);
+  EXPECT_GE(g.rho.minCoeff(), 0.0);
+  EXPECT_LT(g.rho.minCoeff(), 0.9);
+  // A grid whose cell centre falls on a sample (a 2 x 2 grid centred on it, cells 2 units wide)
+  // has rho = 1 exactly there.
+  const Eigen::VectorXd s0 = model.controls().row(3).transpose();
+  gmi::interp::GridSpec on;
+  on.nx = on.ny = 2;
+  on.x_min = s0[0] - 1;
+  on.x_max = s0[0] + 3;
+  on.y_min = s0[1] - 1;
+  on.y_max = s0[1] + 3;
+  const auto g2 = gmi::interp::reliability_grid(model, on);
+  ASSERT_EQ(g2.xs[0], s0[0]);
+  ASSERT_EQ(g2.ys[0], s0[1]);
+  EXPECT_EQ(g2.rho(0, 0), 1.0);
+  EXPECT_LT(g2.rho(1, 1), 1.0);
+}
+
+TEST(ReliabilityGrid, BadSpecsNameTheirField) {
+  const gmi::Model& model = *fixture().model;
+  auto err = [&](auto change) {
+    gmi::interp::GridSpec s;
+    s.nx = s.ny = 4;
+    change(s);
+    return error_of([&] { gmi::interp::reliability_grid(model, s); });
+  };
+  EXPECT_THAT(err([](auto& s) { s.axis_x = 2; }), HasSubstr("grid axis_x: axis 2 is not one of"));
+  EXPECT_THAT(err([](auto& s) { s.axis_y = -1; }), HasSubstr("grid axis_y: axis -1"));
+  EXPECT_THAT(err([](auto& s) { s.axis_y = 0; }), HasSubstr("both are axis 0"));
+  EXPECT_THAT(err([](auto& s) { s.fixed = Eigen::Vector3d(1, 2, 3); }),
+              HasSubstr("grid fixed: has 3 value(s), the model has 2 axes"));
+  EXPECT_THAT(err([](auto& s) { s.x_min = 5, s.x_max = 5; }),
+              HasSubstr("grid x_min, x_max: the range [5, 5] is empty"));
+  EXPECT_THAT(err([](auto& s) { s.y_max = INFINITY; }), HasSubstr("grid y_max: is not finite"));
+  EXPECT_THAT(err([](auto& s) { s.nx = 1; }), HasSubstr("grid nx: 1 cells; need at least 2"));
+  EXPECT_THAT(err([](auto& s) { s.ny = 0; }), HasSubstr("grid ny"));
+  EXPECT_THAT(
+      err([](auto& s) { s.nx = s.ny = 2001; }),
+      HasSubstr("2001 x 2001 cells; at most " + std::to_string(gmi::limits::kMaxGridCells)));
+}
