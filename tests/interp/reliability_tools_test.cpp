@@ -9,9 +9,12 @@
 #include <filesystem>
 
 #include "error_of.hpp"
+#include "gmi/align/root.hpp"
 #include "gmi/core/limits.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/builder.hpp"
+#include "gmi/interp/frame_variogram.hpp"
+#include "gmi/interp/kernel_series.hpp"
 #include "gmi/interp/reliability_grid.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "test_paths.hpp"
@@ -151,4 +154,74 @@ TEST(ReliabilityGrid, BadSpecsNameTheirField) {
   EXPECT_THAT(
       err([](auto& s) { s.nx = s.ny = 2001; }),
       HasSubstr("2001 x 2001 cells; at most " + std::to_string(gmi::limits::kMaxGridCells)));
+}
+
+TEST(KernelSeries, TheModelsKernelsInTheDataUnits) {
+  const gmi::Model& model = *fixture().model;
+  const auto s = gmi::interp::kernel_series(model);
+  const int T = model.frames();
+  ASSERT_EQ(s.theta2.size(), T);
+  EXPECT_EQ(s.family, "stable");
+  for (int t = 0; t < T; ++t) {
+    EXPECT_NEAR(s.sill[t], model.frame(t).reliability_sill, 1e-9 * s.sill[t]) << t;
+    EXPECT_EQ(s.theta2[t], model.frame(t).reliability_variogram.theta2);
+    EXPECT_EQ(s.p[t], model.shape().p);
+  }
+  // gamma(0) = 0, rising to the sill far beyond the range.
+  const int t = T / 2;
+  const Eigen::VectorXd g =
+      gmi::interp::fitted_variogram(model, t, Eigen::Vector3d(0, s.theta2[t], 1e6 * s.theta2[t]));
+  EXPECT_EQ(g[0], 0.0);
+  EXPECT_GT(g[1], 0.3 * s.sill[t]);
+  EXPECT_NEAR(g[2], s.sill[t], 1e-9 * s.sill[t]);
+  EXPECT_THAT(error_of([&] { gmi::interp::fitted_variogram(model, T, Eigen::Vector2d(0, 1)); }),
+              HasSubstr("frame " + std::to_string(T) + ": outside the model's aligned frames [0, " +
+                        std::to_string(T) + ")"));
+  EXPECT_THAT(error_of([&] { gmi::interp::check_frame(model, -1); }), HasSubstr("frame -1"));
+}
+
+TEST(FrameVariogram, PairCloudOfTheTrendResidualsAndThePooledBins) {
+  const Fixture& f = fixture();
+  const gmi::Model& model = *f.model;
+  const int N = model.samples(), t = model.frames() / 2;
+  const auto v = gmi::interp::frame_variogram(f.samples, model, t);
+  ASSERT_TRUE(v.pairwise);
+  ASSERT_EQ(v.pair_h.size(), N * (N - 1) / 2);
+  // Independent residuals: least squares of the body joint positions on [1, u].
+  const Eigen::MatrixXd& u = model.points();
+  Eigen::MatrixXd X(N, 3);
+  X << Eigen::VectorXd::Ones(N), u;
+  const std::vector<int> body = gmi::align::body_joints(*f.samples.skeleton, f.samples.body_root);
+  Eigen::MatrixXd F(N, 3 * body.size());
+  for (int i = 0; i < N; ++i) {
+    const Eigen::MatrixX3d p = gmi::joint_positions(f.samples.aligned[i], t);
+    for (std::size_t b = 0; b < body.size(); ++b) F.block<1, 3>(i, 3 * b) = p.row(body[b]);
+  }
+  const Eigen::MatrixXd R = F - X * X.colPivHouseholderQr().solve(F);
+  for (Eigen::Index k = 0; k < v.pair_h.size(); ++k) {
+    const int i = v.pair_i[k], j = v.pair_j[k];
+    EXPECT_NEAR(v.pair_h[k], (u.row(i) - u.row(j)).norm(), 1e-12);
+    const double expect = 0.5 * (R.row(i) - R.row(j)).squaredNorm() / body.size();
+    EXPECT_NEAR(v.pair_gamma[k], expect, 1e-8 * (1 + expect)) << i << "," << j;
+  }
+  // Bins: the pairs within (0, h_max / 2], and the fitted estimate pooled over t +- pool with
+  // triangular weights.
+  EXPECT_EQ(v.bin_count.sum(), (v.pair_h.array() <= v.h_max / 2 + 1e-12).count());
+  const int w = f.manifest.variogram.pool;
+  ASSERT_GT(w, 0);
+  Eigen::VectorXd pooled = Eigen::VectorXd::Zero(v.bin_gamma.size());
+  double wsum = 0;
+  for (int s = t - w; s <= t + w; ++s) {
+    const double ws = 1.0 - std::abs(s - t) / (w + 1.0);
+    pooled += ws * gmi::interp::frame_variogram(f.samples, model, s).bin_gamma;
+    wsum += ws;
+  }
+  EXPECT_TRUE(v.fitted_to.isApprox(pooled / wsum, 1e-10));
+  EXPECT_NEAR(v.fitted.sill(), model.frame(t).reliability_sill, 1e-9 * v.fitted.sill());
+  EXPECT_THAT(error_of([&] { gmi::interp::frame_variogram(f.samples, model, -3); }),
+              HasSubstr("frame -3: outside"));
+  gmi::SampleSet renamed = f.samples;
+  renamed.names[2] = "someone_else";
+  EXPECT_THAT(error_of([&] { gmi::interp::frame_variogram(renamed, model, t); }),
+              HasSubstr("is in the model but not in the prepared samples"));
 }
