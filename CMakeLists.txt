@@ -5,6 +5,7 @@ option(GMI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(GMI_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GMI_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GMI_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; see 'make fuzz')" OFF)
+option(GMI_PCH "A precompiled header (GoogleTest, Eigen) for the test binaries (faster builds)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Installs the Debian packages gmi needs, only those missing. Safe to run again.
+#   bash scripts/install-deps.sh [extra packages...]   (make fuzz adds clang)
 set -euo pipefail
 pkgs=(cmake make g++ ninja-build pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev
       libtomlplusplus-dev libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
-      libcpp-httplib-dev libqhull-dev clang
-      fonts-dejavu-core)  # plot text (gmi::plot asks fontconfig for DejaVu Sans)
+      libcpp-httplib-dev libqhull-dev
+      fonts-dejavu-core  # plot text (gmi::plot asks fontconfig for DejaVu Sans)
+      "$@")
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -9,3 +9,8 @@ add_executable(gmi
   cmd_align.cpp
 )
 target_link_libraries(gmi PRIVATE gmi::options gmi::gmi CLI11::CLI11 nlohmann_json::nlohmann_json)
+# CLI11 is header-only and instantiating it is most of each command file's compile time (a
+# precompiled header does not help: the cost is instantiation, not parsing): compile the command
+# files together, a few per translation unit. Names private to a command file live in its own
+# named namespace or in an anonymous one with names no other command file uses.
+set_target_properties(gmi PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)

@@ -75,7 +75,7 @@ endif()
 
 # Allocation-free query path: the kriging sources compiled into the test with Eigen's runtime
 # malloc check (and assertions on, also in Release).
-gmi_test(NAME gmi_geostat_alloc_tests
+gmi_test(NAME gmi_geostat_alloc_tests NO_PCH
   SOURCES alloc_test.cpp
           ${PROJECT_SOURCE_DIR}/src/geostat/kriging.cpp
           ${PROJECT_SOURCE_DIR}/src/geostat/model.cpp

@@ -47,7 +47,7 @@ endif()
 
 # Allocation-free per-frame synthesis: the runtime sources compiled into the test with Eigen's
 # runtime malloc check (and assertions on, also in Release); the model is built by the library.
-gmi_test(NAME gmi_interp_alloc_tests
+gmi_test(NAME gmi_interp_alloc_tests NO_PCH
   SOURCES synth_alloc_test.cpp
           ${PROJECT_SOURCE_DIR}/src/interp/synthesizer.cpp
           ${PROJECT_SOURCE_DIR}/src/interp/rbf.cpp
