@@ -3,6 +3,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -133,15 +134,23 @@ void register_build(CLI::App& app) {
     BuildSettings settings = BuildSettings::from(m);
     if (!mode->empty()) settings.mode = *parse_mode(*mode);
     if (!p->empty()) settings.variogram.p = geostat::ShapeChoice::parse(*p, "--p");
+    const auto start = std::chrono::steady_clock::now();
     SampleSet samples = prepare_samples(m, progress);
+    const double prepare_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     BuildReport report;
     auto model = build_model(samples, settings, progress, &report);
     model->save(*output);
+    const double total_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!*quiet)
       std::printf(
-          "wrote %s: %d samples, %d frames, %d channels, mode %s, p = %s (%.1f ms per frame)\n",
+          "wrote %s: %d samples, %d frames, %d channels, mode %s, p = %s\n"
+          "  %.2f s in all: reading and aligning %.2f s, choosing p %.2f s, kernels %.2f s "
+          "(%.2f ms per frame)\n",
           output->c_str(), model->samples(), model->frames(), model->channels(),
-          std::string(to_string(model->mode())).c_str(), model->shape().name().c_str(),
+          std::string(to_string(model->mode())).c_str(), model->shape().name().c_str(), total_s,
+          prepare_s, report.p_seconds, report.seconds,
           1000 * report.seconds / std::max(1, model->frames()));
   });
 }

@@ -352,7 +352,10 @@ class ModelBuilder {
     BuildSettings subset_settings = settings_;
     subset_settings.subset = rows_;
     const Subset sub(s_, subset_settings, m_->points_);
+    const auto p_start = std::chrono::steady_clock::now();
     m_->shape_ = choose_p(sub, settings_, &report_);
+    report_.p_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - p_start).count();
     report_.shape = m_->shape_;
     set_up_rbf(sub.u);
     // blend-space: the Delaunay simplices of the normalized controls, once.

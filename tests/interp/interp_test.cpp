@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -85,6 +86,9 @@ std::shared_ptr<const gmi::Model> build(gmi::Mode mode) {
     const Family& f = family_of(mode);
     gmi::BuildSettings bs = gmi::BuildSettings::from(f.manifest);
     bs.mode = mode;
+    // p fixed (the demo family's leave-one-out choice): choosing it rebuilds the model 5 N
+    // times, which ChoosingP below tests once on the short family.
+    bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.5);
     model = gmi::build_model(f.samples, bs, quiet);
   }
   return model;
@@ -291,6 +295,51 @@ TEST(ModelFile, DeserializedModelKeepsFramesAndChosenP) {
   auto loaded = gmi::Model::deserialize(model->serialize(), "mem");
   EXPECT_EQ(loaded->frames(), model->frames());
   EXPECT_EQ(loaded->shape(), model->shape());
+}
+
+TEST(ChoosingP, ConstraintLeaveOneOutScoresEveryCandidateAndKeepsTheBest) {
+  // p = auto on a per-pose model: each candidate scored by the leave-one-out error of the
+  // extractor's constraint (the hand's position at the reach frame, cm), the lowest chosen and
+  // reported, and the model built with it.
+  const Family& f = short_family();
+  gmi::SilentProgress quiet;
+  gmi::BuildSettings bs = gmi::BuildSettings::from(f.manifest);
+  bs.mode = gmi::Mode::PerPose;
+  ASSERT_FALSE(bs.variogram.p.fixed.has_value());
+  gmi::BuildReport report;
+  auto model = gmi::build_model(f.samples, bs, quiet, &report);
+  ASSERT_EQ(report.p_scores.size(), bs.variogram.p_candidates.size());
+  EXPECT_EQ(report.p_criterion, "constraint");
+  auto best = report.p_scores.front();
+  for (const auto& [shape, score] : report.p_scores) {
+    EXPECT_TRUE(std::isfinite(score) && score > 0) << shape.name() << ": " << score;
+    if (score < best.second) best = {shape, score};
+  }
+  EXPECT_EQ(model->shape(), best.first);
+  EXPECT_EQ(report.shape, best.first);
+  EXPECT_GT(report.p_seconds, 0);
+  // The scores are real errors (cm), not all alike, and better than knowing nothing: predicting
+  // each left-out hand by the mean of the other hands (6 scattered reaches, so each fold mostly
+  // extrapolates; the best candidate's error is about half that).
+  double worst = 0;
+  for (const auto& sc : report.p_scores) worst = std::max(worst, sc.second);
+  EXPECT_GT(worst, best.second);
+  const gmi::ExtractorSettings& e = f.manifest.extractor;
+  const int n = f.samples.size();
+  Eigen::MatrixXd hands(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const gmi::Motion& clip = f.samples.clips[static_cast<std::size_t>(i)];
+    const auto joint = clip.skeleton->find(e.joint);
+    ASSERT_TRUE(joint.has_value()) << e.joint;
+    hands.row(i) = gmi::joint_positions(clip, e.frame < 0 ? clip.frames + e.frame : e.frame)
+                       .row(*joint);
+  }
+  double sse = 0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::RowVector3d others = (hands.colwise().sum() - hands.row(i)) / (n - 1);
+    sse += (hands.row(i) - others).squaredNorm();
+  }
+  EXPECT_LT(best.second, std::sqrt(sse / n));
 }
 
 TEST(BadSamples, MissingClipNamesManifestLineAndClip) {
