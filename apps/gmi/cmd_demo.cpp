@@ -20,7 +20,7 @@ void register_demo(CLI::App& app) {
       "reliability regions (the paper's Table 1). With --walk, run leave-one-out on the 26 real\n"
       "Bandai walking clips instead (joint error, displacement error, foot sliding).\n\n"
       "Examples:\n  gmi demo\n  gmi demo --out /tmp/demo --evaluations 2000\n"
-      "  gmi demo --out /tmp/demo-sph --p sph\n"
+      "  gmi demo --out /tmp/demo-sph --p sph\n  gmi demo --out /tmp/demo-iso --isotropic\n"
       "  gmi demo --walk --data ../shared/data/mocap/bandai-namco-research-motiondataset");
   auto out = std::make_shared<std::string>();
   auto samples = std::make_shared<int>(16);
@@ -45,6 +45,10 @@ void register_demo(CLI::App& app) {
   cmd->add_flag("--walk", *walk, "leave-one-out on the real walking family instead");
   cmd->add_option("--data", *data, "folder with the Bandai walking clips (for --walk)")
       ->capture_default_str();
+  auto isotropic = std::make_shared<bool>(false);
+  cmd->add_flag("--isotropic", *isotropic,
+                "reaching per-pose model: keep the samples' standard deviations as distance "
+                "scales (no leave-one-out choice of the axis scales)");
   cmd->add_flag("-q,--quiet", *quiet, "no progress output");
   cmd->callback([=] {
     TerminalProgress progress(*quiet);
@@ -65,6 +69,7 @@ void register_demo(CLI::App& app) {
     s.seed = *seed;
     s.evaluations = *evaluations;
     s.p = geostat::ShapeChoice::parse(*p, "--p");
+    s.anisotropy = !*isotropic;
     auto r = eval::run_reach_demo(s, progress);
     std::printf("\n%s\n", r.table.c_str());
     std::printf(

@@ -45,12 +45,16 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
     BuildSettings bs = BuildSettings::from(manifest);
     bs.mode = mode;
     if (!s.p.is_auto()) bs.variogram.p = s.p;
+    // per-pose: the axis scales chosen with p by the constraint's leave-one-out (docs/method.md
+    // "Anisotropy"); the baselines keep the samples' standard deviations, as a user would.
+    if (mode == Mode::PerPose) bs.anisotropy = s.anisotropy;
     BuildReport rep;
     auto model = build_model(samples, bs, progress, &rep);
     model->save(s.out / "models" / ("reach-" + std::string(to_string(mode)) + ".gmi"));
     ModeRow row;
     row.mode = mode;
     row.p = rep.shape;
+    row.axis_factors = rep.axis_factors;
     row.build_ms_per_frame = 1000 * rep.seconds / std::max(1, model->frames());
     out.rows.push_back(row);
     models.push_back(model);
@@ -101,7 +105,13 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
         "the "
         "last frame, over "
      << s.evaluations << " control vectors uniform in the bounds; rho from the per-pose model.\n"
-     << "Pearson correlation of error with rho:";
+     << "Distance scales (standard deviation per axis times the factor):";
+  for (auto& row : out.rows) {
+    md << " " << to_string(row.mode) << " p = " << row.p.name() << ", factors";
+    for (double f : row.axis_factors) md << " " << fmt("%.2f", f);
+    md << ";";
+  }
+  md << "\nPearson correlation of error with rho:";
   for (auto& row : out.rows)
     md << " " << to_string(row.mode) << " " << fmt("%.2f", row.accuracy.pearson) << ";";
   md << "\n";

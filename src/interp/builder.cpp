@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
@@ -31,6 +32,7 @@ BuildSettings BuildSettings::from(const Manifest& manifest) {
   s.pose_kernel.pool_half_width = v.pool;
   s.pose_kernel.nugget = v.nugget;
   s.pose_kernel.bins = v.bins;
+  s.anisotropy = v.anisotropy;
   if (v.p_criterion == "positions") s.p_criterion = PCriterion::Positions;
   if (v.p_criterion == "pose-channels") s.p_criterion = PCriterion::PoseChannels;
   if (v.p_criterion == "scalar") s.p_criterion = PCriterion::Scalar;
@@ -177,11 +179,29 @@ std::vector<int> subset_rows(const SampleSet& s, const BuildSettings& settings) 
   return rows;
 }
 
+// The model's per-axis divisors: the samples' scales times the settings' axis factors (D).
+Eigen::VectorXd model_scales(const SampleSet& s, const BuildSettings& settings) {
+  Eigen::VectorXd scales = s.scales;
+  if (settings.axis_factors.empty()) return scales;
+  if (settings.axis_factors.size() != static_cast<std::size_t>(scales.size()))
+    fail(s.manifest.path.string(), std::to_string(settings.axis_factors.size()) +
+                                       " axis factor(s) for " + std::to_string(scales.size()) +
+                                       " control axes");
+  for (Eigen::Index d = 0; d < scales.size(); ++d) {
+    const double f = settings.axis_factors[static_cast<std::size_t>(d)];
+    if (!(f > 0) || !std::isfinite(f))
+      fail(s.manifest.path.string(), "axis factor " + std::to_string(d) + " must be positive");
+    scales[d] *= f;
+  }
+  return scales;
+}
+
 // The subset's normalized control vectors, N x D.
-Eigen::MatrixXd normalized_controls(const SampleSet& s, const std::vector<int>& rows) {
+Eigen::MatrixXd normalized_controls(const SampleSet& s, const std::vector<int>& rows,
+                                    const BuildSettings& settings) {
   Eigen::MatrixXd c(rows.size(), s.controls.cols());
   for (std::size_t k = 0; k < rows.size(); ++k) c.row(k) = s.controls.row(rows[k]);
-  return c.array().rowwise() / s.scales.transpose().array();
+  return c.array().rowwise() / model_scales(s, settings).transpose().array();
 }
 
 // What the extractor constrains, as a point in space where it has one: an end effector's position
@@ -262,6 +282,47 @@ geostat::VariogramShape choose_p_pairwise(const Subset& sub, const BuildSettings
   return candidates[std::min_element(score.begin(), score.end()) - score.begin()];
 }
 
+// Anisotropy (docs/method.md "Anisotropy"): axis factors and shape chosen together by the
+// constraint's leave-one-out. Axes 0..D-2 are searched one at a time (coordinate descent, one
+// pass) among settings.anisotropy_candidates, every shape candidate (or the fixed one) for each;
+// the last axis keeps its factor (scaling every axis alike only rescales the range, which the
+// kernel fit absorbs). Returns nullopt when the scores cannot tell the choices apart (within 1%,
+// as for p alone).
+struct AnisotropyChoice {
+  std::vector<double> factors;
+  geostat::VariogramShape shape;
+  double score = 0;
+};
+std::optional<AnisotropyChoice> choose_anisotropy(const Subset& sub, BuildSettings settings) {
+  const int D = static_cast<int>(sub.samples.controls.cols());
+  settings.anisotropy = false;
+  std::vector<double> factors =
+      settings.axis_factors.empty() ? std::vector<double>(D, 1.0) : settings.axis_factors;
+  std::vector<geostat::VariogramShape> shapes = settings.variogram.p_candidates;
+  if (settings.variogram.p.fixed) shapes = {*settings.variogram.p.fixed};
+  std::vector<int> folds(sub.size());
+  for (int k = 0; k < sub.size(); ++k) folds[k] = k;
+  AnisotropyChoice best;
+  best.score = std::numeric_limits<double>::infinity();
+  double worst = 0;
+  for (int d = 0; d + 1 < D; ++d) {
+    std::vector<double> chosen = factors;
+    for (double f : settings.anisotropy_candidates) {
+      std::vector<double> trial = factors;
+      trial[static_cast<std::size_t>(d)] *= f;
+      settings.axis_factors = trial;
+      for (const geostat::VariogramShape& shape : shapes) {
+        const double score = constraint_loo_error(sub, settings, folds, shape);
+        worst = std::max(worst, score);
+        if (score < best.score) best = {trial, shape, score}, chosen = trial;
+      }
+    }
+    factors = chosen;
+  }
+  if (!(worst > 1.01 * best.score + 1e-6 * sub.samples.scales.mean())) return std::nullopt;
+  return best;
+}
+
 // The shape: fixed, or chosen by leave-one-out (PCriterion; the wave-1 criteria at the
 // representative frame: largest residual variance of the pose-distance scalar unless the settings
 // name a frame).
@@ -335,7 +396,7 @@ geostat::VariogramShape choose_p(const Subset& sub, const BuildSettings& setting
 
 geostat::VariogramShape choose_p(const SampleSet& samples, const BuildSettings& settings) {
   const std::vector<int> rows = subset_rows(samples, settings);
-  const Eigen::MatrixXd u = normalized_controls(samples, rows);
+  const Eigen::MatrixXd u = normalized_controls(samples, rows, settings);
   BuildSettings all = settings;
   all.subset = rows;
   return choose_p(Subset(samples, all, u), all);
@@ -348,6 +409,9 @@ class ModelBuilder {
       : s_(s), settings_(settings), progress_(progress), rows_(subset_rows(s, settings)) {}
 
   std::shared_ptr<const Model> build(BuildReport* report_out) {
+    if (settings_.anisotropy) choose_axis_factors();
+    report_.axis_factors.assign(s_.controls.cols(), 1.0);
+    if (!settings_.axis_factors.empty()) report_.axis_factors = settings_.axis_factors;
     set_up_controls();
     BuildSettings subset_settings = settings_;
     subset_settings.subset = rows_;
@@ -359,9 +423,11 @@ class ModelBuilder {
     if (settings_.mode == Mode::BlendSpace) m_->blend_simplices_ = delaunay_simplices(sub.u);
     const int T = s_.frames();
     Context cx{sub.u, sub.binning, m_->shape_, report_, progress_};
-    if (settings_.mode == Mode::PerPose && settings_.pairwise_kernel)
-      pose_kernels_ =
-          fit_pose_kernels(sub.u, sub.body_positions(), m_->shape_, settings_.pose_kernel);
+    if (settings_.mode == Mode::PerPose && settings_.pairwise_kernel) {
+      PoseKernelSettings pk = settings_.pose_kernel;
+      if (settings_.pose_trend == PoseTrend::Constant) pk.detrend = false;
+      pose_kernels_ = fit_pose_kernels(sub.u, sub.body_positions(), m_->shape_, pk);
+    }
     auto start = std::chrono::steady_clock::now();
     progress_.stage(std::string("fitting ") + std::string(to_string(settings_.mode)) + " kernels",
                     T);
@@ -386,6 +452,31 @@ class ModelBuilder {
   }
 
  private:
+  // settings_.anisotropy: the axis factors and (when auto) the shape by the constraint's
+  // leave-one-out, for per-pose models with the pairwise kernel and a measurable constraint.
+  void choose_axis_factors() {
+    settings_.anisotropy = false;
+    if (settings_.mode != Mode::PerPose || !settings_.pairwise_kernel ||
+        s_.manifest.extractor.kind == ExtractorKind::Explicit || s_.controls.cols() < 2)
+      return;
+    BuildSettings all = settings_;
+    all.subset = rows_;
+    const Eigen::MatrixXd u = normalized_controls(s_, rows_, settings_);
+    progress_.stage("choosing the axis scales by leave-one-out", 0);
+    const std::optional<AnisotropyChoice> c = choose_anisotropy(Subset(s_, all, u), all);
+    if (!c) {
+      progress_.finish("the leave-one-out cannot tell them apart: isotropic");
+      return;
+    }
+    settings_.axis_factors = c->factors;
+    settings_.variogram.p.fixed = c->shape;
+    report_.anisotropy_score = c->score;
+    report_.p_criterion = "constraint (with the axis scales)";
+    std::string text;
+    for (double f : c->factors) text += (text.empty() ? "" : ", ") + std::to_string(f);
+    progress_.finish("axis factors " + text + ", p = " + c->shape.name());
+  }
+
   // Provenance, control space, skeleton and reference motion.
   void set_up_controls() {
     Model& m = *m_;
@@ -402,7 +493,7 @@ class ModelBuilder {
       m.sample_names_.push_back(s_.names[rows_[k]]);
       m.controls_.row(k) = s_.controls.row(rows_[k]);
     }
-    m.scales_ = s_.scales;
+    m.scales_ = model_scales(s_, settings_);
     m.lower_ = m.controls_.colwise().minCoeff().transpose();
     m.upper_ = m.controls_.colwise().maxCoeff().transpose();
     // The reference stays the SampleSet's (all samples are aligned to it); when it is left out of
@@ -481,6 +572,20 @@ class ModelBuilder {
         if (residuals_zero(resid.middleCols(first, count), values.middleCols(first, count), tol)) {
           g.trend_exact = true;
           g.alpha = Eigen::MatrixXd::Zero(N + 1, count);
+        } else if (settings_.pose_trend == PoseTrend::Constant) {
+          // Ordinary kriging of the values: no trend, the constant mean in the system's border.
+          g.trend.setZero();
+          g.alpha = rel.dual(values.middleCols(first, count));
+        } else if (settings_.pose_trend == PoseTrend::Universal) {
+          // The drift in the system: alpha = K_U^-1 [v; 0] = [a; beta], prediction
+          // gamma*(u) . a + [1 u] . beta; beta is stored as the trend, a with a zero border row.
+          geostat::KrigingSettings ks;
+          ks.form = geostat::KrigingForm::universal;
+          const geostat::KrigingSystem uk(cx.u, rel.model(), ks);
+          const Eigen::MatrixXd full = uk.dual(values.middleCols(first, count));
+          g.trend = full.bottomRows(D + 1);
+          g.alpha = Eigen::MatrixXd::Zero(N + 1, count);
+          g.alpha.topRows(N) = full.topRows(N);
         } else {
           g.alpha = rel.dual(resid.middleCols(first, count));
         }
@@ -535,7 +640,7 @@ class ModelBuilder {
   }
 
   const SampleSet& s_;
-  const BuildSettings& settings_;
+  BuildSettings settings_;  // a copy: the anisotropy search fixes the axis factors and p
   Progress& progress_;
   std::vector<int> rows_;
   std::shared_ptr<Model> m_{new Model};

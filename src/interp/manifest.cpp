@@ -228,11 +228,13 @@ void read_alignment(const Reader& r, const toml::table& root, AlignmentSettings&
   a.contact_speed = r.positive(*al, "contact_speed", a.contact_speed);
 }
 
-// [variogram]: bins, p, representative_frame, p_criterion, kernel, pool, nugget.
+// [variogram]: bins, p, representative_frame, p_criterion, kernel, pool, nugget, anisotropy.
 void read_variogram(const Reader& r, const toml::table& root, VariogramOptions& v) {
   const toml::table* vg = r.table(root, "variogram");
   if (!vg) return;
-  r.only_keys(*vg, {"bins", "p", "representative_frame", "p_criterion", "kernel", "pool", "nugget"},
+  r.only_keys(*vg,
+              {"bins", "p", "representative_frame", "p_criterion", "kernel", "pool", "nugget",
+               "anisotropy"},
               "[variogram]");
   v.bins = r.integer(*vg, "bins", 2, limits::kMaxBins, v.bins);
   if (auto* pn = vg->get("p")) {
@@ -267,6 +269,10 @@ void read_variogram(const Reader& r, const toml::table& root, VariogramOptions& 
   if (auto n = vg->get("nugget")) {
     if (!n->is_boolean()) fail(r.where(*n), "'nugget' must be true or false");
     v.nugget = *n->value<bool>();
+  }
+  if (auto a = vg->get("anisotropy")) {
+    if (!a->is_boolean()) fail(r.where(*a), "'anisotropy' must be true or false");
+    v.anisotropy = *a->value<bool>();
   }
 }
 

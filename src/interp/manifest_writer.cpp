@@ -77,6 +77,7 @@ toml::table variogram_table(const VariogramOptions& v) {
     t.insert("kernel", v.scalar_kernel ? "scalar" : "pairwise");
   if (v.pool != def.pool) t.insert("pool", v.pool);
   if (v.nugget != def.nugget) t.insert("nugget", v.nugget);
+  if (v.anisotropy != def.anisotropy) t.insert("anisotropy", v.anisotropy);
   return t;
 }
 

@@ -128,7 +128,8 @@ std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>
   Eigen::MatrixXd raw = Eigen::MatrixXd::Zero(nb, T);
   Eigen::VectorXd overall = Eigen::VectorXd::Zero(T);  // mean D^2 / 2 over all pairs
   for (int t = 0; t < T; ++t) {
-    const Eigen::MatrixXd r = design.residuals(features[t]);
+    const Eigen::MatrixXd r =
+        settings.detrend ? design.residuals(features[t]) : Eigen::MatrixXd(features[t]);
     const double joints = std::max<Eigen::Index>(1, r.cols() / 3);
     for (const Pair& pr : pairs)
       raw(pr.bin, t) += 0.5 * (r.row(pr.i) - r.row(pr.j)).squaredNorm() / joints;

@@ -141,3 +141,61 @@ TEST(Reliability, FallsMonotonicallyAlongARayLeavingASample) {
 }
 
 }  // namespace
+
+namespace {
+
+// A small, short reaching family (8 clips of about 13 frames) for the anisotropy search, which
+// builds N x 30 models: prepared once per process.
+const gmi::SampleSet& short_family() {
+  static const gmi::SampleSet s = [] {
+    const std::filesystem::path dir = gmi::test::scratch("anisotropy_family");
+    std::filesystem::remove_all(dir);
+    gmi::gen::ReachSettings rs;
+    rs.samples = 8;
+    rs.base_frames = 10;
+    rs.frames_per_cm = 0;
+    rs.hold_frames = 3;
+    auto fam = gmi::gen::write_reach_family(dir, rs);
+    gmi::SilentProgress quiet;
+    return gmi::prepare_samples(gmi::load_manifest(fam.manifest), quiet);
+  }();
+  return s;
+}
+
+}  // namespace
+
+TEST(Anisotropy, ChosenScalesAreTheModelsAndNeverScoreWorseThanIsotropic) {
+  const gmi::SampleSet& s = short_family();
+  gmi::SilentProgress quiet;
+  gmi::BuildSettings iso = gmi::BuildSettings::from(s.manifest);
+  gmi::BuildReport iso_report;
+  gmi::build_model(s, iso, quiet, &iso_report);
+  ASSERT_EQ(iso_report.p_criterion, "constraint");
+  double iso_best = INFINITY;
+  for (const auto& [shape, score] : iso_report.p_scores) iso_best = std::min(iso_best, score);
+
+  gmi::BuildSettings an = iso;
+  an.anisotropy = true;
+  gmi::BuildReport report;
+  const auto model = gmi::build_model(s, an, quiet, &report);
+  ASSERT_EQ(report.axis_factors.size(), 2u);
+  EXPECT_EQ(report.axis_factors[1], 1.0);  // the last axis is never searched
+  EXPECT_NE(std::find(an.anisotropy_candidates.begin(), an.anisotropy_candidates.end(),
+                      report.axis_factors[0]),
+            an.anisotropy_candidates.end());
+  // Factor 1 with every shape is among the choices: the search can only do as well or better.
+  EXPECT_GT(report.anisotropy_score, 0);
+  EXPECT_LE(report.anisotropy_score, iso_best * (1 + 1e-12));
+  for (int d = 0; d < 2; ++d)
+    EXPECT_DOUBLE_EQ(model->scales()[d], s.scales[d] * report.axis_factors[d]);
+  // Still exact at every sample.
+  gmi::Synthesizer syn(model);
+  const int t = model->frames() - 1;
+  Eigen::VectorXd q(model->channels());
+  for (int i = 0; i < s.size(); ++i) {
+    syn.set_control(s.controls.row(i).transpose());
+    syn.pose_vector(t, q);
+    EXPECT_LT((q - s.values[t].row(i).transpose()).cwiseAbs().maxCoeff(), 1e-8) << s.names[i];
+    EXPECT_EQ(syn.reliability(), 1.0);
+  }
+}

@@ -158,4 +158,14 @@ TEST(Manifest, PerPoseKernelKeys) {
   EXPECT_EQ(d.pose_kernel.pool_half_width, 4);
   EXPECT_FALSE(d.pose_kernel.nugget);
   EXPECT_EQ(d.p_criterion, gmi::PCriterion::Control);
+  EXPECT_FALSE(d.anisotropy);
+}
+
+TEST(Manifest, AnisotropyKey) {
+  const auto m = gmi::parse_manifest(
+      std::string(kHead) + clips(4) + "[variogram]\nanisotropy = true\n", "/x/m.toml");
+  EXPECT_TRUE(m.variogram.anisotropy);
+  EXPECT_TRUE(gmi::BuildSettings::from(m).anisotropy);
+  EXPECT_THAT(parse_error(std::string(kHead) + clips(4) + "[variogram]\nanisotropy = \"yes\"\n"),
+              HasSubstr("'anisotropy' must be true or false"));
 }

@@ -20,6 +20,9 @@ struct ReachDemoSettings {
   int evaluations = 500;                               // S: random control vectors
   std::vector<double> thresholds{0.9, 0.8, 0.7, 0.0};  // rho regions (0 = all)
   geostat::ShapeChoice p;  // variogram exponent; auto = the manifest's (auto)
+  // per-pose: choose the axis scales with p by the constraint's leave-one-out
+  // (BuildSettings::anisotropy). Default true.
+  bool anisotropy = true;
 };
 
 struct ModeRow {
@@ -27,6 +30,7 @@ struct ModeRow {
   AccuracyResult accuracy;
   double build_ms_per_frame = 0;
   geostat::VariogramShape p;
+  std::vector<double> axis_factors;  // D: the model's scales over the samples' (1 = isotropic)
 };
 
 struct ReachDemoResult {

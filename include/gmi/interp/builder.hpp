@@ -39,6 +39,14 @@ enum class RootKernel { Pose, PerElement };
 //   Scalar: the leave-one-out error of the pose-distance scalar itself (docs/method.md 5 read
 //   literally).
 enum class PCriterion { PoseChannels, Scalar, Positions, Control };
+// per-pose mode: how the pose kernel's channels treat the linear trend in u.
+//   TwoStep (the paper's, default): the trend fitted by least squares, its residuals kriged with
+//     weights that sum to 1 (docs/method.md 5).
+//   Universal: the textbook form, the linear drift inside the kriging system (weights that also
+//     reproduce linear functions of u; the drift estimated by generalized least squares).
+//   Constant: ordinary kriging of the values themselves (a constant unknown mean, no trend); the
+//     pairwise kernel's variogram is then that of the values, not of trend residuals.
+enum class PoseTrend { TwoStep, Universal, Constant };
 
 struct BuildSettings {
   Mode mode = Mode::PerPose;   // interpolation mode
@@ -56,9 +64,20 @@ struct BuildSettings {
   // neighbouring frames (pose_kernel.hpp; default), or from the paper's scalar (false).
   bool pairwise_kernel = true;
   PoseKernelSettings pose_kernel;
+  // per-pose mode: the trend of the channels the pose kernel blends.
+  PoseTrend pose_trend = PoseTrend::TwoStep;
   // per-pose mode: the time increments dA on the pose kernel too (default), so that one set of
   // weights blends the whole pose and its timing; false: dA per-element (docs/method.md 6).
   bool timing_on_pose = true;
+  // Anisotropy (docs/method.md "Anisotropy"): per-axis factors multiplying the samples' scales
+  // (the model's distances are |(c - c_i) / (scales * axis_factors)|); empty = all 1.
+  std::vector<double> axis_factors;
+  // per-pose mode, pairwise kernel: choose axis_factors (axes 0..D-2, one at a time, among
+  // anisotropy_candidates; the last axis keeps 1) jointly with p (when auto) by the constraint's
+  // leave-one-out (PCriterion::Control). Nothing changes when the extractor is explicit or the
+  // scores cannot tell the candidates apart (within 1%). Default false.
+  bool anisotropy = false;
+  std::vector<double> anisotropy_candidates{0.5, 0.75, 1, 1.5, 2, 3};
   // Choosing p: score only the samples inside the convex hull of the others (default false: all).
   bool loo_inside_only = false;
   // Settings from the manifest.
@@ -77,6 +96,10 @@ struct BuildReport {
   // Which leave-one-out scored them: "constraint" (the extractor's constraint, file units) or
   // "positions" (body joint positions, file units); empty otherwise.
   std::string p_criterion;
+  // The axis factors used (D entries; all 1 unless given or chosen) and, when chosen, the
+  // constraint's leave-one-out score of the choice.
+  std::vector<double> axis_factors;
+  double anisotropy_score = 0;
 };
 
 std::shared_ptr<const Model> build_model(const SampleSet& samples, const BuildSettings& settings,

@@ -42,6 +42,9 @@ struct VariogramOptions {
   bool scalar_kernel = false;
   int pool = 4;         // frames on each side pooled into the pairwise variogram (0 to 100)
   bool nugget = false;  // fit a nugget to the pairwise variogram (default false)
+  // per-pose, pairwise kernel: choose per-axis distance scales with p by leave-one-out of the
+  // constraint (BuildSettings::anisotropy; default false: N x 30 builds instead of N x 5).
+  bool anisotropy = false;
 };
 
 struct ManifestClip {

@@ -30,6 +30,9 @@ struct PoseKernelSettings {
   bool nugget = false;
   // Number of equal bins over (0, h_max / 2]. Default 10 (the paper's N_I).
   int bins = 10;
+  // Remove the features' linear trend in u before the pair distances (default true); false: the
+  // variogram of the features themselves (ordinary kriging, PoseTrend::Constant).
+  bool detrend = true;
   // Experiments: > 0 forces the range theta2 (normalized control units) at every frame.
   double fixed_range = 0;
   // Upper bound of the range search, in multiples of h_max. Default 1 (the box of docs/method.md
