@@ -49,7 +49,7 @@ geostat::VariogramModel fit_shape(const Eigen::Ref<const Eigen::VectorXd>& cente
                                   const Eigen::Ref<const Eigen::VectorXd>& gamma,
                                   const Eigen::Ref<const Eigen::VectorXd>& counts,
                                   const geostat::VariogramShape& shape, double h_min, double h_hi,
-                                  bool nugget) {
+                                  bool nugget, bool relative_weights) {
   // Non-empty bins with a positive estimate.
   std::vector<Eigen::Index> keep;
   for (Eigen::Index k = 0; k < gamma.size(); ++k)
@@ -60,7 +60,7 @@ geostat::VariogramModel fit_shape(const Eigen::Ref<const Eigen::VectorXd>& cente
   for (Eigen::Index b = 0; b < B; ++b) {
     h[b] = centers[keep[b]];
     g[b] = gamma[keep[b]];
-    w[b] = counts[keep[b]] / (g[b] * g[b]);
+    w[b] = relative_weights ? counts[keep[b]] / (g[b] * g[b]) : counts[keep[b]];
   }
   // f: the unit-sill, nugget-free model of range exp(lr) at the bin centres (the one kernel
   // evaluation of geostat).
@@ -147,11 +147,13 @@ std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>
       wsum += ws;
     }
     g /= wsum;
-    geostat::VariogramModel m = settings.fixed_range > 0
-                                    ? fit_shape(centers, g, counts, shape, settings.fixed_range,
-                                                settings.fixed_range * 1.0000001, settings.nugget)
-                                    : fit_shape(centers, g, counts, shape, h_step / 10,
-                                                settings.range_cap * h_max, settings.nugget);
+    geostat::VariogramModel m =
+        settings.fixed_range > 0
+            ? fit_shape(centers, g, counts, shape, settings.fixed_range,
+                        settings.fixed_range * 1.0000001, settings.nugget,
+                        settings.relative_weights)
+            : fit_shape(centers, g, counts, shape, h_step / 10, settings.range_cap * h_max,
+                        settings.nugget, settings.relative_weights);
     PoseKernel k;
     k.sill = m.sill();
     if (k.sill > 0) {

@@ -33,6 +33,9 @@ struct PoseKernelSettings {
   // Remove the features' linear trend in u before the pair distances (default true); false: the
   // variogram of the features themselves (ordinary kriging, PoseTrend::Constant).
   bool detrend = true;
+  // Weigh the fit's bins by n_u / gamma_u^2 (relative errors, default) or by n_u alone (false:
+  // absolute errors, which let the long-distance bins with the largest semivariances dominate).
+  bool relative_weights = true;
   // Experiments: > 0 forces the range theta2 (normalized control units) at every frame.
   double fixed_range = 0;
   // Upper bound of the range search, in multiples of h_max. Default 1 (the box of docs/method.md
@@ -54,14 +57,15 @@ std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>
                                          const PoseKernelSettings& settings);
 
 // Weighted least-squares fit of gamma(h) = theta0 + theta1 f(h / theta2) to bin estimates gamma_u
-// at centres h_u with weights n_u / gamma_u^2 (relative errors): theta2 by a log-spaced search
+// at centres h_u with weights n_u / gamma_u^2 (relative errors; n_u alone when !relative_weights,
+// absolute errors, for comparison): theta2 by a log-spaced search
 // refined by golden section inside [h_min, h_hi], theta0 and theta1 >= 0 in closed form for each
 // theta2. theta0 is 0 unless `nugget`. Returns the model (not scaled).
 geostat::VariogramModel fit_shape(const Eigen::Ref<const Eigen::VectorXd>& centers,
                                   const Eigen::Ref<const Eigen::VectorXd>& gamma,
                                   const Eigen::Ref<const Eigen::VectorXd>& counts,
                                   const geostat::VariogramShape& shape, double h_min, double h_hi,
-                                  bool nugget);
+                                  bool nugget, bool relative_weights = true);
 
 // Leave-one-out error of the kernels on the features: for every frame t and sample i, the trend
 // refitted on the N - 1 others, their residuals kriged with kernels[t] at u_i, against features[t]
