@@ -274,8 +274,8 @@ void render_axes(cairo_t* cr, const std::string& title, const std::string& xlabe
   }
   f.x = xr;
   f.y = yr;
-  const auto xticks = nice_ticks(xr.lo, xr.hi, std::max(2, static_cast<int>(f.width / 90)));
-  yticks = nice_ticks(yr.lo, yr.hi, std::max(2, static_cast<int>(f.height / 60)));
+  const auto xticks = nice_ticks(xr.lo, xr.hi, std::max(3, static_cast<int>(f.width / 80)));
+  yticks = nice_ticks(yr.lo, yr.hi, std::max(3, static_cast<int>(f.height / 45)));
 
   // --- background of the plot area, grid
   cairo_set_source_rgb(cr, 1, 1, 1);
@@ -391,9 +391,13 @@ void render_axes(cairo_t* cr, const std::string& title, const std::string& xlabe
       }
       for (std::size_t k = 0; k < l.scatter.labels.size() && k < l.x.size(); ++k) {
         if (!std::isfinite(l.x[k]) || !std::isfinite(l.y[k])) continue;
-        const double x = f.px(l.x[k]) + l.scatter.radius + 3, y = f.py(l.y[k]);
-        // A faint halo keeps the label readable on any background.
+        // Right of the dot, or left of it where the plot area ends; kept inside vertically.
         const auto sz = measure(cr, l.scatter.labels[k], l.scatter.label_size);
+        double x = f.px(l.x[k]) + l.scatter.radius + 3;
+        if (x + sz.width > f.left + f.width) x = f.px(l.x[k]) - l.scatter.radius - 3 - sz.width;
+        const double y = std::clamp(f.py(l.y[k]), f.top + 0.5 * sz.height + 1,
+                                    f.top + f.height - 0.5 * sz.height - 1);
+        // A faint halo keeps the label readable on any background.
         cairo_set_source_rgba(cr, 1, 1, 1, 0.6);
         cairo_rectangle(cr, x - 1, y - 0.5 * sz.height, sz.width + 2, sz.height);
         cairo_fill(cr);

@@ -1,0 +1,301 @@
+// gmi map / variogram: where a model can be trusted, as pictures and numbers. Parsing, printing
+// and files only; the work is in gmi::interp (grids, kernels) and gmi::eval (figures).
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "commands.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
+#include "gmi/core/progress.hpp"
+#include "gmi/eval/figures.hpp"
+#include "gmi/interp/frame_variogram.hpp"
+#include "gmi/interp/kernel_series.hpp"
+#include "gmi/interp/manifest.hpp"
+#include "gmi/interp/reliability_grid.hpp"
+
+namespace gmi::cli {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+// An axis by 0-based index or by name; `what` names the option.
+int parse_axis(const Model& m, std::string text, const std::string& what) {
+  while (!text.empty() && text.front() == ' ') text.erase(text.begin());
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  for (int d = 0; d < m.dimension(); ++d)
+    if (m.axes()[static_cast<std::size_t>(d)] == text) return d;
+  int a = -1;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), a);
+  std::string names;
+  for (int d = 0; d < m.dimension(); ++d)
+    names += (d ? ", " : "") + std::to_string(d) + " = " + m.axes()[static_cast<std::size_t>(d)];
+  if (r.ec != std::errc() || r.ptr != text.data() + text.size() || a < 0 || a >= m.dimension())
+    fail(what, "'" + text + "' is not an axis of the model", "the axes are " + names);
+  return a;
+}
+
+// Writes the figure when a path is given, and says so.
+void save_figure(const plot::Figure& fig, const std::string& path, const std::string& what) {
+  if (path.empty()) return;
+  fig.save(path);
+  std::fprintf(stderr, "wrote %s: %s\n", path.c_str(), what.c_str());
+}
+
+// Checks -o before any work: a .png or .svg that is not one of the inputs.
+void check_figure_path(const std::string& path, const std::vector<std::filesystem::path>& inputs) {
+  if (path.empty()) return;
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".png" && ext != ".svg")
+    fail("-o", "'" + path + "' is neither .png nor .svg",
+         "name the figure like map.png or map.svg");
+  check_output_is_not_input(path, inputs);
+}
+
+void register_map(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "map",
+      "Draw the reliability rho over a 2D slice of the control space (the paper's Fig. 8): where\n"
+      "the model can be trusted (rho near 1, yellow) and where the samples say little (dark).\n"
+      "The samples are the white dots; thin white lines are rho = 0.7, 0.8, 0.9. Axes beyond\n"
+      "the two drawn are fixed (default: the middle of their bounds). rho is 1 at a sample and\n"
+      "falls with the distance to the samples, as the model's per-pose variogram says.\n\n"
+      "Examples:\n"
+      "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
+      "  gmi map reach.gmi -o map.png\n"
+      "  gmi map reach.gmi --axes height,turn --resolution 100 -o map.svg\n"
+      "  gmi map reach.gmi --resolution 50 --csv > map.csv\n"
+      "  gmi map model3d.gmi --axes 0,1 --fix 2=0.5 -o slice.png");
+  auto model_path = std::make_shared<std::string>();
+  auto axes = std::make_shared<std::string>("0,1");
+  auto fix = std::make_shared<std::vector<std::string>>();
+  auto resolution = std::make_shared<int>(200);
+  auto output = std::make_shared<std::string>();
+  auto csv = std::make_shared<bool>(false);
+  auto xrange = std::make_shared<std::string>();
+  auto yrange = std::make_shared<std::string>();
+  auto labels = std::make_shared<std::string>("auto");
+  cmd->add_option("MODEL", *model_path, "model file from 'gmi build'")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--axes", *axes, "the two axes drawn, x then y: indices or names")
+      ->capture_default_str();
+  cmd->add_option("--fix", *fix,
+                  "AXIS=VALUE: hold another axis at VALUE (axes' units); repeat for each axis")
+      ->take_all();
+  cmd->add_option("--resolution", *resolution, "cells along each axis")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 2000));
+  cmd->add_option(
+      "--x-range", *xrange,
+      "LO,HI of the x axis (default: the samples' bounds and 4% of their range beyond)");
+  cmd->add_option("--y-range", *yrange, "LO,HI of the y axis (default: as for x)");
+  cmd->add_option("--labels", *labels,
+                  "name the samples' dots: auto (up to 40 samples with short names), on, off")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
+  cmd->add_option("-o,--output", *output, "figure to write: .png or .svg (atomically)");
+  cmd->add_flag("--csv", *csv, "print the grid as CSV on stdout: x,y,rho (one row per cell)");
+  cmd->callback([=] {
+    if (output->empty() && !*csv) fail("gmi map", "nothing to write", "pass -o MAP.png or --csv");
+    check_figure_path(*output, {*model_path});
+    auto model = Model::load(*model_path);
+    interp::GridSpec spec;
+    const Eigen::VectorXd none;
+    {
+      const auto comma = axes->find(',');
+      if (comma == std::string::npos)
+        fail("--axes", "'" + *axes + "' names one axis", "give two, like --axes 0,1");
+      spec.axis_x = parse_axis(*model, axes->substr(0, comma), "--axes");
+      spec.axis_y = parse_axis(*model, axes->substr(comma + 1), "--axes");
+    }
+    if (!fix->empty()) {
+      spec.fixed = 0.5 * (model->lower() + model->upper());
+      for (const std::string& f : *fix) {
+        const auto eq = f.find('=');
+        if (eq == std::string::npos)
+          fail("--fix", "'" + f + "' is not AXIS=VALUE", "e.g. --fix 2=0.5");
+        const int a = parse_axis(*model, f.substr(0, eq), "--fix");
+        if (a == spec.axis_x || a == spec.axis_y)
+          fail("--fix", "axis '" + model->axes()[a] + "' is drawn; fix another axis");
+        const Eigen::VectorXd v = parse_vector(f.substr(eq + 1), "--fix " + f.substr(0, eq));
+        if (v.size() != 1) fail("--fix", "'" + f + "' needs one value");
+        spec.fixed[a] = v[0];
+      }
+    }
+    auto range = [](const std::string& text, const char* what, double& lo, double& hi) {
+      if (text.empty()) return;
+      const Eigen::VectorXd v = parse_vector(text, what);
+      if (v.size() != 2 || !(v[0] < v[1]))
+        fail(what, "needs LO,HI with LO < HI, got '" + text + "'");
+      lo = v[0];
+      hi = v[1];
+    };
+    // Default: the samples' bounds and 4% beyond, so the samples on the bounds show whole.
+    auto pad = [&](int a, double& lo, double& hi) {
+      const double r = model->upper()[a] - model->lower()[a];
+      lo = model->lower()[a] - 0.04 * r;
+      hi = model->upper()[a] + 0.04 * r;
+    };
+    pad(spec.axis_x, spec.x_min, spec.x_max);
+    pad(spec.axis_y, spec.y_min, spec.y_max);
+    range(*xrange, "--x-range", spec.x_min, spec.x_max);
+    range(*yrange, "--y-range", spec.y_min, spec.y_max);
+    spec.nx = spec.ny = *resolution;
+    const auto grid = interp::reliability_grid(*model, spec);
+    if (*csv) {
+      std::printf("%s,%s,rho\n", model->axes()[spec.axis_x].c_str(),
+                  model->axes()[spec.axis_y].c_str());
+      for (int j = 0; j < spec.ny; ++j)
+        for (int i = 0; i < spec.nx; ++i)
+          std::printf("%.9g,%.9g,%.6f\n", grid.xs[i], grid.ys[j], grid.rho(j, i));
+    }
+    eval::MapFigureSettings fs;
+    fs.label_samples = *labels == "auto" ? -1 : (*labels == "on" ? 1 : 0);
+    if (!output->empty()) {
+      char what[160];
+      std::snprintf(what, sizeof what, "%d x %d cells, rho from %.3f to %.3f", spec.nx, spec.ny,
+                    grid.rho.minCoeff(), grid.rho.maxCoeff());
+      save_figure(eval::map_figure(*model, grid, fs), *output, what);
+    }
+  });
+}
+
+// The manifest a model was built from: --manifest when given (checked against the embedded text),
+// else the embedded text resolved against `folder_hint` (its clip paths are as written).
+Manifest manifest_of(const Model& model, const std::string& manifest_path) {
+  if (!manifest_path.empty()) {
+    Manifest m = load_manifest(manifest_path);
+    if (m.text != model.manifest_text())
+      std::fprintf(stderr,
+                   "warning: %s differs from the manifest embedded in the model; the pair cloud "
+                   "is measured on its clips\n",
+                   manifest_path.c_str());
+    return m;
+  }
+  return parse_manifest(model.manifest_text(), "");
+}
+
+void register_variogram(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "variogram",
+      "Draw a model's reliability (per-pose) kernel. With --frame: one aligned frame's\n"
+      "experimental variogram, every pair of samples as a grey dot (half the squared difference\n"
+      "of their trend residuals against their distance in the control space), the bin estimates,\n"
+      "and the fitted curve (the paper's Fig. 3); the pairs are measured again on the clips, so\n"
+      "the manifest's clips must be readable (--manifest MANIFEST, or the paths embedded in the\n"
+      "model when they are absolute). With --over-time: the fitted theta (sill, nugget, range,\n"
+      "exponent) against the frame (the paper's Fig. 10), from the model alone.\n\n"
+      "Examples:\n"
+      "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
+      "  gmi variogram reach.gmi --manifest fam/reach.toml --frame 40 -o v40.png\n"
+      "  gmi variogram reach.gmi --over-time -o theta.png\n"
+      "  gmi variogram reach.gmi --over-time --csv > theta.csv\n"
+      "  gmi variogram reach.gmi --manifest fam/reach.toml --frame 40 --json");
+  auto model_path = std::make_shared<std::string>();
+  auto manifest = std::make_shared<std::string>();
+  auto frame = std::make_shared<int>(-1);
+  auto over_time = std::make_shared<bool>(false);
+  auto output = std::make_shared<std::string>();
+  auto csv = std::make_shared<bool>(false);
+  auto as_json = std::make_shared<bool>(false);
+  auto quiet = std::make_shared<bool>(false);
+  cmd->add_option("MODEL", *model_path, "model file from 'gmi build'")
+      ->required()
+      ->check(CLI::ExistingFile);
+  auto* f = cmd->add_option("--frame", *frame, "aligned frame of the experimental variogram");
+  auto* o = cmd->add_flag("--over-time", *over_time, "theta against the frame instead");
+  f->excludes(o);
+  cmd->add_option("--manifest", *manifest, "the model's manifest (its clips give the pairs)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", *output, "figure to write: .png or .svg (atomically)");
+  cmd->add_flag("--csv", *csv, "numbers as CSV on stdout");
+  cmd->add_flag("--json", *as_json, "numbers as JSON on stdout");
+  cmd->add_flag("-q,--quiet", *quiet, "no progress output");
+  cmd->callback([=] {
+    if (*frame < 0 && !*over_time)
+      fail("gmi variogram", "choose what to draw", "pass --frame F or --over-time");
+    if (output->empty() && !*csv && !*as_json)
+      fail("gmi variogram", "nothing to write", "pass -o FIGURE.png, --csv or --json");
+    if (*csv && *as_json) fail("gmi variogram", "--csv and --json: choose one");
+    std::vector<std::filesystem::path> inputs{*model_path};
+    if (!manifest->empty()) inputs.push_back(*manifest);
+    check_figure_path(*output, inputs);
+    auto model = Model::load(*model_path);
+    if (*over_time) {
+      const auto s = interp::kernel_series(*model);
+      if (*csv) {
+        std::printf("frame,theta0,theta1,theta2,p,sill\n");
+        for (int t = 0; t < model->frames(); ++t)
+          std::printf("%d,%.9g,%.9g,%.9g,%g,%.9g\n", t, s.theta0[t], s.theta1[t], s.theta2[t],
+                      s.p[t], s.sill[t]);
+      } else if (*as_json) {
+        json j;
+        j["family"] = s.family;
+        for (int t = 0; t < model->frames(); ++t)
+          j["frames"].push_back({{"frame", t},
+                                 {"theta0", s.theta0[t]},
+                                 {"theta1", s.theta1[t]},
+                                 {"theta2", s.theta2[t]},
+                                 {"p", s.p[t]},
+                                 {"sill", s.sill[t]}});
+        std::cout << j.dump(2) << "\n";
+      }
+      save_figure(eval::kernel_series_figure(*model, s), *output,
+                  std::to_string(model->frames()) + " frames");
+      return;
+    }
+    interp::check_frame(*model, *frame);
+    TerminalProgress progress(*quiet);
+    const Manifest m = manifest_of(*model, *manifest);
+    const SampleSet samples = prepare_samples(m, progress);
+    const auto v = interp::frame_variogram(samples, *model, *frame);
+    if (*csv) {
+      std::printf("kind,i,j,h,gamma,count\n");
+      for (Eigen::Index k = 0; k < v.pair_h.size(); ++k)
+        std::printf("pair,%s,%s,%.9g,%.9g,\n", model->sample_names()[v.pair_i[k]].c_str(),
+                    model->sample_names()[v.pair_j[k]].c_str(), v.pair_h[k], v.pair_gamma[k]);
+      for (Eigen::Index b = 0; b < v.bin_center.size(); ++b)
+        std::printf("bin,,,%.9g,%.9g,%g\n", v.bin_center[b], v.bin_gamma[b], v.bin_count[b]);
+      for (Eigen::Index b = 0; b < v.bin_center.size(); ++b)
+        std::printf("fitted_to,,,%.9g,%.9g,%g\n", v.bin_center[b], v.fitted_to[b], v.bin_count[b]);
+    } else if (*as_json) {
+      json j;
+      j["frame"] = v.frame;
+      j["pairwise"] = v.pairwise;
+      j["h_max"] = v.h_max;
+      j["model"] = {{"name", v.fitted.name()},
+                    {"theta0", v.fitted.theta0},
+                    {"theta1", v.fitted.theta1},
+                    {"theta2", v.fitted.theta2}};
+      for (Eigen::Index b = 0; b < v.bin_center.size(); ++b)
+        j["bins"].push_back({{"h", v.bin_center[b]},
+                             {"count", v.bin_count[b]},
+                             {"gamma", v.bin_gamma[b]},
+                             {"fitted_to", v.fitted_to[b]}});
+      for (Eigen::Index k = 0; k < v.pair_h.size(); ++k)
+        j["pairs"].push_back({{"i", model->sample_names()[v.pair_i[k]]},
+                              {"j", model->sample_names()[v.pair_j[k]]},
+                              {"h", v.pair_h[k]},
+                              {"gamma", v.pair_gamma[k]}});
+      std::cout << j.dump(2) << "\n";
+    }
+    save_figure(eval::variogram_figure(*model, v), *output,
+                std::to_string(v.pair_h.size()) + " pairs at frame " + std::to_string(v.frame));
+  });
+}
+
+}  // namespace
+
+void register_reliability(CLI::App& app) {
+  register_map(app);
+  register_variogram(app);
+}
+
+}  // namespace gmi::cli

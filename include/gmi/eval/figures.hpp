@@ -1,0 +1,49 @@
+#pragma once
+// The reliability tools' figures (gmi map, gmi variogram, gmi eval): plain gmi::plot figures made
+// from the library's numbers, so the CLI and the server draw the same pictures.
+
+#include <string>
+
+#include "gmi/interp/frame_variogram.hpp"
+#include "gmi/interp/kernel_series.hpp"
+#include "gmi/interp/model.hpp"
+#include "gmi/interp/reliability_grid.hpp"
+#include "gmi/plot/plot.hpp"
+
+namespace gmi::eval {
+
+// An axis's label from the model: "turn [deg]" (the name alone when it has no unit).
+std::string axis_label(const Model& model, int axis);
+
+struct MapFigureSettings {
+  int width = 820, height = 680;  // pixels
+  // Label each sample's dot with its name: -1 = when the model has at most 40 samples whose names
+  // have at most 12 characters.
+  int label_samples = -1;
+  // Iso-lines of rho drawn over the map (white, thin); empty = none.
+  std::vector<double> rho_levels{0.7, 0.8, 0.9};
+  // Optional overlay: contours of a second grid (e.g. the control error) at its own cell
+  // centres, laid out as interp::ReliabilityGrid::rho over the same slice; empty = none.
+  Eigen::MatrixXd overlay;
+  std::vector<double> overlay_levels;
+  std::string overlay_label;  // legend entry of the overlay
+};
+
+// rho over the slice (viridis, 0 to 1, colour bar), the samples as dots (hollow when their
+// control differs from the slice's fixed values on another axis), rho iso-lines, axes named with
+// the model's names and units; the title names the model, its mode, N and the fixed values.
+plot::Figure map_figure(const Model& model, const interp::ReliabilityGrid& grid,
+                        const MapFigureSettings& settings = {});
+
+// The experimental variogram of one frame (Fig. 3): the pair cloud (grey dots), this frame's bin
+// estimates, the estimate the fit saw (pooled over frames), and the fitted model's curve; x in
+// normalized control units, y in the pose distance's units squared.
+plot::Figure variogram_figure(const Model& model, const interp::FrameVariogram& v, int width = 820,
+                              int height = 560);
+
+// The reliability kernel over time (Fig. 10): four panels, nugget theta0, partial sill theta1,
+// range theta2 and the exponent p, against the aligned frame.
+plot::Figure kernel_series_figure(const Model& model, const interp::KernelSeries& s,
+                                  int width = 900, int height = 640);
+
+}  // namespace gmi::eval

@@ -1,0 +1,191 @@
+#include "gmi/eval/figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "gmi/interp/mode.hpp"
+
+namespace gmi::eval {
+
+namespace {
+plot::LineOptions line_of(const plot::Color& color, const std::string& label = "",
+                          bool dashed = false) {
+  plot::LineOptions o;
+  o.color = color;
+  o.label = label;
+  o.dashed = dashed;
+  return o;
+}
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+}  // namespace
+
+std::string axis_label(const Model& model, int axis) {
+  const std::string& unit = model.units()[static_cast<std::size_t>(axis)];
+  return model.axes()[static_cast<std::size_t>(axis)] + (unit.empty() ? "" : " [" + unit + "]");
+}
+
+plot::Figure map_figure(const Model& model, const interp::ReliabilityGrid& grid,
+                        const MapFigureSettings& settings) {
+  const interp::GridSpec& s = grid.spec;
+  plot::Figure fig(settings.width, settings.height);
+  std::string fixed;
+  for (int d = 0; d < model.dimension(); ++d)
+    if (d != s.axis_x && d != s.axis_y)
+      fixed += (fixed.empty() ? ", " : " ") + model.axes()[d] + " = " + num(s.fixed[d]);
+  plot::Axes& ax = fig.axes();
+  ax.set_title("Reliability of '" + model.name() + "' (" + std::string(to_string(model.mode())) +
+               ", N = " + std::to_string(model.samples()) + fixed + ")");
+  ax.set_xlabel(axis_label(model, s.axis_x));
+  ax.set_ylabel(axis_label(model, s.axis_y));
+  ax.set_grid(false);
+  plot::HeatmapOptions h;
+  h.z_min = 0;
+  h.z_max = 1;
+  h.colorbar_label = "reliability rho";
+  const plot::Extent extent{s.x_min, s.x_max, s.y_min, s.y_max};
+  ax.heatmap(grid.rho, extent, h);
+  if (!settings.rho_levels.empty()) {
+    plot::LineOptions lo;
+    lo.color = plot::Color{1, 1, 1, 0.75};
+    lo.width = 1;
+    std::string levels;
+    for (double l : settings.rho_levels) levels += (levels.empty() ? "" : ", ") + num(l);
+    lo.label = "rho = " + levels;
+    ax.contour(grid.rho, extent, settings.rho_levels, lo);
+  }
+  if (settings.overlay.size() > 0 && !settings.overlay_levels.empty()) {
+    plot::LineOptions lo;
+    lo.color = plot::Color::hex(0xff5533);
+    lo.width = 1.6;
+    lo.dashed = true;
+    lo.label = settings.overlay_label;
+    ax.contour(settings.overlay, extent, settings.overlay_levels, lo);
+  }
+  // Samples: filled when on the slice (equal fixed values on every other axis), else hollow.
+  std::vector<double> xs_on, ys_on, xs_off, ys_off;
+  std::vector<std::string> names_on, names_off;
+  const bool label =
+      settings.label_samples < 0 ? model.samples() <= 40 : settings.label_samples > 0;
+  for (int i = 0; i < model.samples(); ++i) {
+    bool on = true;
+    for (int d = 0; d < model.dimension(); ++d)
+      if (d != s.axis_x && d != s.axis_y &&
+          std::abs(model.controls()(i, d) - s.fixed[d]) >
+              1e-9 * std::max(1.0, model.upper()[d] - model.lower()[d]))
+        on = false;
+    (on ? xs_on : xs_off).push_back(model.controls()(i, s.axis_x));
+    (on ? ys_on : ys_off).push_back(model.controls()(i, s.axis_y));
+    (on ? names_on : names_off).push_back(model.sample_names()[static_cast<std::size_t>(i)]);
+  }
+  plot::ScatterOptions so;
+  so.color = plot::Color::hex(0xffffff);
+  so.edge = plot::Color::hex(0x000000);
+  so.radius = 4;
+  so.label = "samples";
+  if (label) so.labels = names_on;
+  if (!xs_on.empty()) ax.scatter(xs_on, ys_on, so);
+  if (!xs_off.empty()) {
+    so.color = plot::Color{1, 1, 1, 0.15};
+    so.label = "samples off the slice";
+    so.labels = label ? names_off : std::vector<std::string>{};
+    ax.scatter(xs_off, ys_off, so);
+  }
+  ax.set_legend_corner(plot::Axes::Corner::BottomRight);
+  return fig;
+}
+
+plot::Figure variogram_figure(const Model& model, const interp::FrameVariogram& v, int width,
+                              int height) {
+  plot::Figure fig(width, height);
+  plot::Axes& ax = fig.axes();
+  const std::string what = v.pairwise ? "residual body-joint positions" : "pose-distance scalar";
+  ax.set_title("Variogram of '" + model.name() + "' at aligned frame " + std::to_string(v.frame) +
+               " (" + what + ", N = " + std::to_string(model.samples()) + ")");
+  ax.set_xlabel("distance h between control vectors (normalized units)");
+  ax.set_ylabel(v.pairwise ? "semivariance (file units^2 per joint)" : "semivariance");
+  plot::ScatterOptions cloud;
+  cloud.color = plot::Color{0.45, 0.45, 0.45, 0.45};
+  cloud.edge = plot::Color{0, 0, 0, 0};
+  cloud.radius = 2.2;
+  cloud.label = "pairs (" + std::to_string(v.pair_h.size()) + ")";
+  ax.scatter(std::vector<double>(v.pair_h.data(), v.pair_h.data() + v.pair_h.size()),
+             std::vector<double>(v.pair_gamma.data(), v.pair_gamma.data() + v.pair_gamma.size()),
+             cloud);
+  std::vector<double> bx, bg, bf;
+  for (Eigen::Index b = 0; b < v.bin_center.size(); ++b)
+    if (v.bin_count[b] > 0) {
+      bx.push_back(v.bin_center[b]);
+      bg.push_back(v.bin_gamma[b]);
+      bf.push_back(v.fitted_to[b]);
+    }
+  plot::ScatterOptions bins;
+  bins.color = plot::palette(0);
+  bins.radius = 5;
+  bins.label = "bin estimates (this frame)";
+  ax.scatter(bx, bg, bins);
+  if (v.pairwise) {
+    plot::LineOptions pooled;
+    pooled.color = plot::palette(1);
+    pooled.markers = true;
+    pooled.dashed = true;
+    pooled.label = "estimate fitted (pooled over frames)";
+    ax.line(bx, bf, pooled);
+  }
+  const double h_end = std::max(v.h_max, 1e-9);
+  const int n = 200;
+  Eigen::VectorXd h(n);
+  for (int k = 0; k < n; ++k) h[k] = h_end * k / (n - 1);
+  const Eigen::VectorXd g = interp::fitted_variogram(model, v.frame, h);
+  plot::LineOptions fit;
+  fit.color = plot::palette(3);
+  fit.width = 2.4;
+  fit.label = "fitted " + v.fitted.name() + ": theta0 " + num(v.fitted.theta0) + ", theta1 " +
+              num(v.fitted.theta1) + ", theta2 " + num(v.fitted.theta2);
+  ax.line(h, g, fit);
+  ax.set_legend_corner(plot::Axes::Corner::TopLeft);
+  return fig;
+}
+
+plot::Figure kernel_series_figure(const Model& model, const interp::KernelSeries& s, int width,
+                                  int height) {
+  plot::Figure fig(width, height, 2, 2);
+  fig.set_title("Reliability kernel of '" + model.name() + "' over time (" + s.family +
+                ", N = " + std::to_string(model.samples()) + ")");
+  const int T = static_cast<int>(s.sill.size());
+  std::vector<double> t(static_cast<std::size_t>(T));
+  for (int k = 0; k < T; ++k) t[static_cast<std::size_t>(k)] = k;
+  auto vec = [](const Eigen::VectorXd& v) {
+    return std::vector<double>(v.data(), v.data() + v.size());
+  };
+  auto& a = fig.axes(0, 0);
+  a.set_title("nugget theta0");
+  a.set_xlabel("aligned frame");
+  a.set_ylabel("file units^2");
+  a.line(t, vec(s.theta0), line_of(plot::palette(1)));
+  if (s.theta0.maxCoeff() <= 0) a.set_ylim(-1, 1);
+  auto& b = fig.axes(0, 1);
+  b.set_title("partial sill theta1");
+  b.set_xlabel("aligned frame");
+  b.set_ylabel("file units^2");
+  b.line(t, vec(s.theta1), line_of(plot::palette(0)));
+  auto& c = fig.axes(1, 0);
+  c.set_title("range theta2");
+  c.set_xlabel("aligned frame");
+  c.set_ylabel("normalized control units");
+  c.line(t, vec(s.theta2), line_of(plot::palette(2)));
+  auto& d = fig.axes(1, 1);
+  d.set_title("exponent p");
+  d.set_xlabel("aligned frame");
+  d.set_ylabel("p");
+  d.line(t, vec(s.p), line_of(plot::palette(3)));
+  d.set_ylim(0, 2.1);
+  return fig;
+}
+
+}  // namespace gmi::eval
