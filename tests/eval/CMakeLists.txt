@@ -4,3 +4,59 @@ gmi_test(NAME gmi_walk_tests SOURCES walk_test.cpp DEPS gmi::eval LABELS eval sl
 gmi_test(NAME gmi_ground_truth_tests SOURCES ground_truth_test.cpp DEPS gmi::interp gmi::gen LABELS eval)
 # Pose error, jitter and body joints (eval/motion_metrics.hpp) on a real walk and the generator.
 gmi_test(NAME gmi_metrics_tests SOURCES motion_metrics_test.cpp DEPS gmi::eval gmi::gen LABELS eval)
+
+# The reliability tools through the real executable (issue 13): gmi map and gmi variogram on a
+# small generated family, their figures, numbers and errors (exit 1, one line, nothing written).
+if(TARGET gmi)
+  set(_r ${CMAKE_CURRENT_BINARY_DIR}/cli_reliability)
+  gmi_cli_test(NAME cli.reliability.family
+               ARGS generate reach --samples 8 --seed 2 -q -o ${_r}/fam
+               CLEAN ${_r} EXISTS ${_r}/fam/reach.toml
+               PROPERTIES FIXTURES_SETUP cli_rel_family)
+  gmi_cli_test(NAME cli.reliability.build ARGS build ${_r}/fam/reach.toml -o ${_r}/m.gmi -q
+               EXISTS ${_r}/m.gmi
+               PROPERTIES FIXTURES_REQUIRED cli_rel_family FIXTURES_SETUP cli_rel_model)
+  gmi_cli_test(NAME cli.map.help ARGS map --help
+               STDOUT_RE "Example[s]*:^^gmi map reach.gmi -o map.png^^--fix^^--csv")
+  gmi_cli_test(NAME cli.map.png ARGS map ${_r}/m.gmi --resolution 40 -o ${_r}/map.png
+               STDERR_RE "wrote [^\n]*map.png: 40 x 40 cells, rho from 0\\.[0-9]+ to 0\\.[0-9]+"
+               EXISTS ${_r}/map.png PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.map.svg ARGS map ${_r}/m.gmi --axes height,turn --resolution 20 -o ${_r}/map.svg
+               EXISTS ${_r}/map.svg PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.map.csv ARGS map ${_r}/m.gmi --resolution 5 --x-range 0,220 --y-range 0,200 --csv
+               STDOUT_RE "^turn,height,rho\n22,20,0\\.[0-9]+\n66,20,"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.map.bad_axis ARGS map ${_r}/m.gmi --axes 0,5 -o ${_r}/never.png RC 1
+               STDERR_RE "^gmi: error: --axes: '5' is not an axis of the model [(]hint: the axes are 0 = turn, 1 = height[)]"
+               STDERR_ONE_LINE ABSENT ${_r}/never.png PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.map.same_axes ARGS map ${_r}/m.gmi --axes turn,0 -o ${_r}/never.png RC 1
+               STDERR_RE "grid axis_x, axis_y: both are axis 0" STDERR_ONE_LINE ABSENT ${_r}/never.png
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.map.bad_extension ARGS map ${_r}/m.gmi -o ${_r}/never.pdf RC 1
+               STDERR_RE "-o: '[^']*never.pdf' is neither .png nor .svg" STDERR_ONE_LINE
+               ABSENT ${_r}/never.pdf PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.map.bad_range ARGS map ${_r}/m.gmi --x-range 5,1 -o ${_r}/never.png RC 1
+               STDERR_RE "--x-range: needs LO,HI with LO < HI" STDERR_ONE_LINE
+               ABSENT ${_r}/never.png PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.variogram.help ARGS variogram --help
+               STDOUT_RE "Examples:^^gmi variogram reach.gmi --manifest fam/reach.toml --frame 40 -o v40.png^^--over-time")
+  gmi_cli_test(NAME cli.variogram.frame
+               ARGS variogram ${_r}/m.gmi --manifest ${_r}/fam/reach.toml --frame 10 -q -o ${_r}/v10.png
+               STDERR_RE "wrote [^\n]*v10.png: 28 pairs at frame 10"
+               EXISTS ${_r}/v10.png PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.variogram.json
+               ARGS variogram ${_r}/m.gmi --manifest ${_r}/fam/reach.toml --frame 10 -q --json
+               STDOUT_RE "\"frame\": 10,^^\"pairwise\": true^^\"theta2\": [0-9.e+-]+^^\"pairs\": .^^\"gamma\": "
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.variogram.over_time
+               ARGS variogram ${_r}/m.gmi --over-time --csv -o ${_r}/theta.svg
+               STDOUT_RE "^frame,theta0,theta1,theta2,p,sill\n0,0,[0-9.e+-]+,[0-9.e+-]+,"
+               EXISTS ${_r}/theta.svg PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.variogram.bad_frame
+               ARGS variogram ${_r}/m.gmi --manifest ${_r}/fam/reach.toml --frame 999 -o ${_r}/never.png RC 1
+               STDERR_RE "^gmi: error: frame 999: outside the model's aligned frames .0, [0-9]+[)]"
+               STDERR_ONE_LINE ABSENT ${_r}/never.png PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.variogram.nothing_to_draw ARGS variogram ${_r}/m.gmi -o ${_r}/never.png RC 1
+               STDERR_RE "pass --frame F or --over-time" STDERR_ONE_LINE ABSENT ${_r}/never.png
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+endif()
