@@ -47,16 +47,16 @@ plot::Figure map_figure(const Model& model, const interp::ReliabilityGrid& grid,
   plot::HeatmapOptions h;
   h.z_min = 0;
   h.z_max = 1;
-  h.colorbar_label = "reliability rho";
+  std::string levels;
+  for (double l : settings.rho_levels) levels += (levels.empty() ? "" : ", ") + num(l);
+  h.colorbar_label =
+      "reliability rho" + (levels.empty() ? std::string() : " (white lines at " + levels + ")");
   const plot::Extent extent{s.x_min, s.x_max, s.y_min, s.y_max};
   ax.heatmap(grid.rho, extent, h);
   if (!settings.rho_levels.empty()) {
     plot::LineOptions lo;
     lo.color = plot::Color{1, 1, 1, 0.75};
     lo.width = 1;
-    std::string levels;
-    for (double l : settings.rho_levels) levels += (levels.empty() ? "" : ", ") + num(l);
-    lo.label = "rho = " + levels;
     ax.contour(grid.rho, extent, settings.rho_levels, lo);
   }
   if (settings.overlay.size() > 0 && !settings.overlay_levels.empty()) {
@@ -96,7 +96,11 @@ plot::Figure map_figure(const Model& model, const interp::ReliabilityGrid& grid,
     so.labels = label ? names_off : std::vector<std::string>{};
     ax.scatter(xs_off, ys_off, so);
   }
-  ax.set_legend_corner(plot::Axes::Corner::BottomRight);
+  // The samples fill every corner of a typical map: no legend box over them (the colour bar
+  // names the lines; the overlay, when there is one, is named in the title).
+  ax.set_legend(false);
+  if (!settings.overlay_label.empty() && settings.overlay.size() > 0)
+    ax.set_title(model.name() + ": reliability and " + settings.overlay_label);
   return fig;
 }
 
