@@ -13,9 +13,12 @@
 #include "gmi/core/io.hpp"
 #include "gmi/core/progress.hpp"
 #include "gmi/eval/figures.hpp"
+#include "gmi/eval/reliability_tools.hpp"
+#include "gmi/interp/builder.hpp"
 #include "gmi/interp/frame_variogram.hpp"
 #include "gmi/interp/kernel_series.hpp"
 #include "gmi/interp/manifest.hpp"
+#include "gmi/interp/manifest_writer.hpp"
 #include "gmi/interp/reliability_grid.hpp"
 
 namespace gmi::cli {
@@ -291,11 +294,166 @@ void register_variogram(CLI::App& app) {
   });
 }
 
+void register_reduce(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "reduce",
+      "Greedy sample reduction (the paper's section 4.4): leave each sample out in turn, measure\n"
+      "the reliability rho at its own control vector with the others, drop the sample with the\n"
+      "highest rho (the one the others predict best), and repeat until that highest rho falls\n"
+      "below --tau; never fewer than D + 2 samples. Prints each step, writes the manifest of the\n"
+      "kept clips, and compares the joint error at the removed samples of the full set (each\n"
+      "left out alone) with the reduced set's. Builds about N^2 / 2 models: minutes for 69.\n\n"
+      "Examples:\n"
+      "  gmi generate reach -q --samples 16 -o fam\n"
+      "  gmi reduce fam/reach.toml --tau 0.85 -o fam/reduced.toml\n"
+      "  gmi reduce fam/reach.toml --tau 0.8 -o fam/reduced.toml --csv");
+  auto manifest = std::make_shared<std::string>();
+  auto tau = std::make_shared<double>(0.85);
+  auto output = std::make_shared<std::string>();
+  auto csv = std::make_shared<bool>(false);
+  auto quiet = std::make_shared<bool>(false);
+  cmd->add_option("MANIFEST", *manifest, "manifest (TOML) of the family")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--tau", *tau, "stop when the best candidate's rho is below tau, in (0, 1]")
+      ->capture_default_str();
+  cmd->add_option("-o,--output", *output, "reduced manifest to write (atomically)")->required();
+  cmd->add_flag("--csv", *csv, "the steps as CSV on stdout: step,removed,rho,remaining");
+  cmd->add_flag("-q,--quiet", *quiet, "no progress output");
+  cmd->callback([=] {
+    eval::ReductionSettings rs;
+    rs.tau = *tau;
+    rs.validate();
+    Manifest m = load_manifest(*manifest);
+    std::vector<std::filesystem::path> inputs{*manifest};
+    for (const auto& c : m.clips) inputs.push_back(c.file);
+    check_output_is_not_input(*output, inputs);
+    TerminalProgress progress(*quiet);
+    const SampleSet samples = prepare_samples(m, progress);
+    const auto r = eval::greedy_reduction(samples, BuildSettings::from(m), rs, progress);
+    if (*csv) {
+      std::printf("step,removed,rho,remaining,full_error,reduced_error\n");
+      for (std::size_t k = 0; k < r.steps.size(); ++k)
+        std::printf("%zu,%s,%.6f,%d,%.6g,%.6g\n", k + 1, r.steps[k].name.c_str(), r.steps[k].rho,
+                    r.steps[k].remaining, r.full_error[k], r.reduced_error[k]);
+    } else {
+      std::printf("%4s  %-36s %8s %9s %12s %12s\n", "step", "removed", "rho", "remaining",
+                  "error full", "error reduced");
+      for (std::size_t k = 0; k < r.steps.size(); ++k)
+        std::printf("%4zu  %-36s %8.4f %9d %12.4g %12.4g\n", k + 1, r.steps[k].name.c_str(),
+                    r.steps[k].rho, r.steps[k].remaining, r.full_error[k], r.reduced_error[k]);
+      if (r.stopped_at_minimum)
+        std::printf("stopped: D + 2 = %zu samples remain\n", r.kept.size());
+      else
+        std::printf("stopped: the best remaining candidate has rho = %.4f < tau = %g\n",
+                    r.stopped_at_rho, *tau);
+      std::printf("kept %zu of %d samples (p = %s)\n", r.kept.size(), samples.size(),
+                  r.p.name().c_str());
+      if (!r.steps.empty())
+        std::printf(
+            "joint error at the %zu removed samples (file units, mean): full set %.4g, reduced "
+            "set %.4g (%.2fx)\n",
+            r.steps.size(), r.mean_full_error, r.mean_reduced_error,
+            r.mean_full_error > 0 ? r.mean_reduced_error / r.mean_full_error : 0.0);
+    }
+    // The reduced manifest: the same settings, only the kept clips, written beside -o.
+    Manifest out = m;
+    out.clips.clear();
+    for (int k : r.kept) {
+      const std::string& name = samples.names[static_cast<std::size_t>(k)];
+      for (const auto& c : m.clips)
+        if (c.name == name) out.clips.push_back(c);
+    }
+    out.path = std::filesystem::absolute(*output);
+    char comment[200];
+    std::snprintf(comment, sizeof comment, "%zu of the %zu clips of %s kept by gmi reduce --tau %g",
+                  out.clips.size(), m.clips.size(),
+                  std::filesystem::path(*manifest).filename().c_str(), *tau);
+    write_manifest(out, comment);
+    std::fprintf(stderr, "wrote %s: %zu clips\n", output->c_str(), out.clips.size());
+  });
+}
+
+void register_suggest(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "suggest",
+      "Where to capture next: the control vectors inside the samples' bounds where the model's\n"
+      "reliability rho is lowest, each at least --separation from every sample and from the\n"
+      "others (default: half the samples' mean nearest-neighbour distance, in normalized units),\n"
+      "so the suggestions are spread over the gaps. Lowest rho first.\n\n"
+      "Examples:\n"
+      "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
+      "  gmi suggest reach.gmi --count 5\n"
+      "  gmi suggest reach.gmi --count 3 --json");
+  auto model_path = std::make_shared<std::string>();
+  auto count = std::make_shared<int>(5);
+  auto separation = std::make_shared<double>(0);
+  auto resolution = std::make_shared<int>(60);
+  auto csv = std::make_shared<bool>(false);
+  auto as_json = std::make_shared<bool>(false);
+  cmd->add_option("MODEL", *model_path, "model file from 'gmi build'")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--count", *count, "suggestions, 1 to 1000")->capture_default_str();
+  cmd->add_option("--separation", *separation,
+                  "smallest distance between suggestions and samples, normalized control units "
+                  "(0 = half the samples' mean nearest-neighbour distance)")
+      ->capture_default_str();
+  cmd->add_option("--resolution", *resolution, "candidate grid points per axis (D <= 3)")
+      ->capture_default_str();
+  cmd->add_flag("--csv", *csv, "CSV on stdout: rank,<axes>,rho");
+  cmd->add_flag("--json", *as_json, "JSON on stdout");
+  cmd->callback([=] {
+    auto model = Model::load(*model_path);
+    eval::SuggestSettings ss;
+    ss.count = *count;
+    ss.separation = *separation;
+    ss.resolution = *resolution;
+    const auto list = eval::suggest_captures(*model, ss);
+    const int D = model->dimension();
+    if (*as_json) {
+      json j = json::array();
+      for (const auto& s : list) {
+        json e;
+        for (int d = 0; d < D; ++d) e["control"].push_back(s.control[d]);
+        e["rho"] = s.rho;
+        j.push_back(e);
+      }
+      std::cout << json{{"axes", model->axes()}, {"suggestions", j}}.dump(2) << "\n";
+      return;
+    }
+    if (*csv) {
+      std::printf("rank");
+      for (int d = 0; d < D; ++d) std::printf(",%s", model->axes()[d].c_str());
+      std::printf(",rho\n");
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        std::printf("%zu", k + 1);
+        for (int d = 0; d < D; ++d) std::printf(",%.6g", list[k].control[d]);
+        std::printf(",%.6f\n", list[k].rho);
+      }
+      return;
+    }
+    std::printf("%4s", "rank");
+    for (int d = 0; d < D; ++d) std::printf(" %12s", eval::axis_label(*model, d).c_str());
+    std::printf(" %8s\n", "rho");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      std::printf("%4zu", k + 1);
+      for (int d = 0; d < D; ++d) std::printf(" %12.4g", list[k].control[d]);
+      std::printf(" %8.4f\n", list[k].rho);
+    }
+    if (static_cast<int>(list.size()) < *count)
+      std::printf("(only %zu candidates are far enough from the samples and each other)\n",
+                  list.size());
+  });
+}
+
 }  // namespace
 
 void register_reliability(CLI::App& app) {
   register_map(app);
   register_variogram(app);
+  register_reduce(app);
+  register_suggest(app);
 }
 
 }  // namespace gmi::cli

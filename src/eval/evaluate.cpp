@@ -101,6 +101,26 @@ FootSliding captured_sliding(const SampleSet& samples, const std::vector<int>& f
   return total;
 }
 
+double aligned_joint_error(const SampleSet& samples, std::shared_ptr<const Model> model,
+                           int sample) {
+  const int J = samples.skeleton->size();
+  std::vector<Vec3> lt(J), gp(J), tp(J);
+  std::vector<Quat> lr(J), gr(J), tr(J);
+  const std::vector<int> body = body_joints(*samples.skeleton, samples.body_root);
+  Synthesizer syn(model);
+  syn.set_control(samples.controls.row(sample).transpose());
+  const Motion& truth = samples.aligned[static_cast<std::size_t>(sample)];
+  double err = 0;
+  for (int t = 0; t < model->frames(); ++t) {
+    syn.aligned_pose(t, lt.data(), lr.data());
+    forward_kinematics(*samples.skeleton, lt.data(), lr.data(), gp.data(), gr.data());
+    forward_kinematics(*samples.skeleton, &truth.translations[static_cast<std::size_t>(t) * J],
+                       &truth.rotations[static_cast<std::size_t>(t) * J], tp.data(), tr.data());
+    for (int j : body) err += (gp[j] - tp[j]).norm();
+  }
+  return err / (static_cast<double>(model->frames()) * static_cast<double>(body.size()));
+}
+
 LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
                         const std::vector<int>& feet, const FootSlidingSettings& sliding,
                         Progress& progress) {
@@ -138,19 +158,7 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
     LooSample row;
     row.name = samples.names[x];
     row.rho = syn.reliability();
-    // Global position error of the body joints on the aligned timeline, against the sample's own
-    // aligned poses.
-    const Motion& truth = samples.aligned[x];
-    double err = 0;
-    for (int t = 0; t < model->frames(); ++t) {
-      syn.aligned_pose(t, lt.data(), lr.data());
-      forward_kinematics(*samples.skeleton, lt.data(), lr.data(), gp.data(), gr.data());
-      forward_kinematics(*samples.skeleton, &truth.translations[static_cast<std::size_t>(t) * J],
-                         &truth.rotations[static_cast<std::size_t>(t) * J], tp.data(), tr.data());
-      for (int j : body) err += (gp[j] - tp[j]).norm();
-    }
-    row.joint_error =
-        err / (static_cast<double>(model->frames()) * static_cast<double>(body.size()));
+    row.joint_error = aligned_joint_error(samples, model, x);
     auto t0 = Clock::now();
     Motion m = syn.synthesize(c);
     synth_time += seconds_since(t0);

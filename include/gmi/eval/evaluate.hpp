@@ -78,6 +78,13 @@ struct LooResult {
   double synth_seconds_per_frame = 0;
 };
 
+// Mean global position error of the body joints (motion_metrics.hpp) of `model` synthesized at
+// sample `sample`'s control vector, on the aligned timeline, against that sample's own aligned
+// poses (file units). The model must share the sample set's skeleton and aligned timeline (built
+// from `samples` or a subset of it).
+double aligned_joint_error(const SampleSet& samples, std::shared_ptr<const Model> model,
+                           int sample);
+
 // Drops each sample in turn, builds from the others (p fixed to `settings.variogram.p`, or chosen
 // once on the full set when auto), synthesizes at its control vector and compares. Feet for foot
 // sliding: `feet` (joint indices); empty = no sliding measured.
