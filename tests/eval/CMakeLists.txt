@@ -60,3 +60,23 @@ if(TARGET gmi)
                STDERR_RE "pass --frame F or --over-time" STDERR_ONE_LINE ABSENT ${_r}/never.png
                PROPERTIES FIXTURES_REQUIRED cli_rel_model)
 endif()
+# Greedy reduction, capture suggestions and the reliability figures on a small generated family.
+gmi_test(NAME gmi_reliability_tools_tests SOURCES reliability_tools_test.cpp DEPS gmi::eval gmi::gen LABELS eval)
+if(TARGET gmi)
+  set(_r ${CMAKE_CURRENT_BINARY_DIR}/cli_reliability)
+  gmi_cli_test(NAME cli.reduce.help ARGS reduce --help
+               STDOUT_RE "Examples:^^gmi reduce fam/reach.toml --tau 0.85 -o fam/reduced.toml")
+  gmi_cli_test(NAME cli.reduce.run ARGS reduce ${_r}/fam/reach.toml --tau 0.99 -q -o ${_r}/reduced.toml
+               STDOUT_RE "stopped: the best remaining candidate has rho = 0\\.[0-9]+ < tau = 0.99^^kept 8 of 8 samples"
+               EXISTS ${_r}/reduced.toml PROPERTIES FIXTURES_REQUIRED cli_rel_family)
+  gmi_cli_test(NAME cli.reduce.bad_tau ARGS reduce ${_r}/fam/reach.toml --tau 1.5 -o ${_r}/never.toml RC 1
+               STDERR_RE "^gmi: error: tau: 1.5[0-9]* is outside .0, 1." STDERR_ONE_LINE
+               ABSENT ${_r}/never.toml PROPERTIES FIXTURES_REQUIRED cli_rel_family)
+  gmi_cli_test(NAME cli.suggest.help ARGS suggest --help STDOUT_RE "Examples:^^gmi suggest reach.gmi --count 5")
+  gmi_cli_test(NAME cli.suggest.csv ARGS suggest ${_r}/m.gmi --count 3 --csv
+               STDOUT_RE "^rank,turn,height,rho\n1,[0-9.e+-]+,[0-9.e+-]+,0\\.[0-9]+\n2,[^\n]*\n3,"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.suggest.bad_count ARGS suggest ${_r}/m.gmi --count 0 RC 1
+               STDERR_RE "suggest count: 0[;] need 1 to 1000" STDERR_ONE_LINE
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+endif()
