@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "commands.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/core/progress.hpp"
+#include "gmi/eval/evaluate.hpp"
 #include "gmi/eval/figures.hpp"
 #include "gmi/eval/reliability_tools.hpp"
 #include "gmi/interp/builder.hpp"
@@ -20,6 +22,7 @@
 #include "gmi/interp/manifest.hpp"
 #include "gmi/interp/manifest_writer.hpp"
 #include "gmi/interp/reliability_grid.hpp"
+#include "gmi/interp/synthesizer.hpp"
 
 namespace gmi::cli {
 
@@ -447,11 +450,117 @@ void register_suggest(CLI::App& app) {
   });
 }
 
+void register_eval(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "eval",
+      "Evaluate a model on your own family. Control accuracy (the paper's Table 1): synthesize\n"
+      "--samples random control vectors inside the bounds, measure what each motion achieves with\n"
+      "the family's extractor, and tabulate MAX / RMSE of ||c - c_hat|| within rho >= 0.9, 0.8,\n"
+      "0.7 and over all, with Pearson's correlation of the error with rho. Given a MANIFEST, also\n"
+      "leave-one-out: each sample left out in turn, its body joint error per aligned frame (the\n"
+      "paper's Fig. 6 curves). --plots DIR writes error-vs-rho.png (and loo.png).\n\n"
+      "Examples:\n"
+      "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
+      "  gmi eval reach.gmi --samples 200\n"
+      "  gmi eval fam/reach.toml --samples 200 --plots fam/eval\n"
+      "  gmi eval reach.gmi --samples 100 --csv > targets.csv");
+  auto input = std::make_shared<std::string>();
+  auto count = std::make_shared<int>(500);
+  auto seed = std::make_shared<std::uint64_t>(1);
+  auto plots = std::make_shared<std::string>();
+  auto csv = std::make_shared<bool>(false);
+  auto quiet = std::make_shared<bool>(false);
+  cmd->add_option("INPUT", *input, "model file (.gmi) or manifest (.toml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--samples", *count, "random control vectors S")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--seed", *seed, "seed of the random control vectors")->capture_default_str();
+  cmd->add_option("--plots", *plots, "folder for the figures (created)");
+  cmd->add_flag("--csv", *csv, "per target CSV on stdout: <axes>,<achieved axes>,error,rho");
+  cmd->add_flag("-q,--quiet", *quiet, "no progress output");
+  cmd->callback([=] {
+    TerminalProgress progress(*quiet || *csv);
+    const bool is_manifest = std::filesystem::path(*input).extension() == ".toml";
+    std::shared_ptr<const Model> model;
+    std::optional<SampleSet> samples;
+    std::optional<Manifest> manifest;
+    if (is_manifest) {
+      manifest = load_manifest(*input);
+      samples = prepare_samples(*manifest, progress);
+      model = build_model(*samples, BuildSettings::from(*manifest), progress);
+    } else {
+      model = Model::load(*input);
+    }
+    const int D = model->dimension();
+    const std::vector<double> thresholds{0.9, 0.8, 0.7, 0.0};
+    if (model->extractor().kind != ExtractorKind::Explicit) {
+      const Eigen::MatrixXd c = uniform_controls(*model, *count, *seed);
+      Eigen::VectorXd rho(c.rows());
+      Synthesizer(model).reliabilities(c, rho);
+      const auto acc = control_accuracy(model, c, rho, thresholds, progress);
+      if (*csv) {
+        for (int d = 0; d < D; ++d) std::printf("%s,", model->axes()[d].c_str());
+        for (int d = 0; d < D; ++d) std::printf("%s_achieved,", model->axes()[d].c_str());
+        std::printf("error,rho\n");
+        for (Eigen::Index k = 0; k < c.rows(); ++k) {
+          for (int d = 0; d < D; ++d) std::printf("%.6g,", c(k, d));
+          for (int d = 0; d < D; ++d) std::printf("%.6g,", acc.achieved(k, d));
+          std::printf("%.6g,%.6f\n", acc.errors[k], rho[k]);
+        }
+      } else {
+        std::printf("control accuracy of '%s' (%s, N = %d) at %d random targets:\n",
+                    model->name().c_str(), std::string(to_string(model->mode())).c_str(),
+                    model->samples(), *count);
+        std::printf("| region | targets | MAX | RMSE |\n|---|---|---|---|\n");
+        for (const auto& r : acc.regions)
+          std::printf("| %s | %d | %.2f | %.2f |\n",
+                      r.threshold > 0
+                          ? ("rho >= " + std::to_string(r.threshold).substr(0, 3)).c_str()
+                          : "all",
+                      r.count, r.max_error, r.rmse);
+        std::printf("Pearson(error, rho) = %.2f; synthesis %.1f us per frame\n", acc.pearson,
+                    1e6 * acc.synth_seconds_per_frame);
+      }
+      if (!plots->empty())
+        save_figure(
+            eval::error_vs_rho_figure(rho, acc.errors,
+                                      "Control error against reliability ('" + model->name() +
+                                          "', " + std::to_string(*count) + " targets)",
+                                      ""),
+            (std::filesystem::path(*plots) / "error-vs-rho.png").string(),
+            std::to_string(*count) + " targets");
+    } else if (!is_manifest) {
+      fail(*input, "its extractor is explicit: nothing to measure on a synthesized motion",
+           "give the manifest for leave-one-out instead");
+    }
+    if (is_manifest) {
+      const auto loo = leave_one_out_curves(*samples, BuildSettings::from(*manifest), progress);
+      if (!*csv) {
+        std::printf("\nleave-one-out (p = %s): body joint error, file units\n",
+                    loo.p.name().c_str());
+        std::printf("| sample | mean | max over frames | rho |\n|---|---|---|---|\n");
+        for (int i = 0; i < samples->size(); ++i)
+          std::printf("| %s | %.3f | %.3f | %.3f |\n", loo.names[i].c_str(),
+                      loo.error.row(i).mean(), loo.error.row(i).maxCoeff(), loo.rho[i]);
+        std::printf("mean over samples and frames: %.3f\n", loo.error.mean());
+      }
+      if (!plots->empty())
+        save_figure(eval::loo_figure(loo, "Leave-one-out error per frame ('" + model->name() +
+                                              "', N = " + std::to_string(samples->size()) + ")"),
+                    (std::filesystem::path(*plots) / "loo.png").string(),
+                    std::to_string(samples->size()) + " curves");
+    }
+  });
+}
+
 }  // namespace
 
 void register_reliability(CLI::App& app) {
   register_map(app);
   register_variogram(app);
+  register_eval(app);
   register_reduce(app);
   register_suggest(app);
 }

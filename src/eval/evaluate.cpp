@@ -103,6 +103,38 @@ FootSliding captured_sliding(const SampleSet& samples, const std::vector<int>& f
 
 double aligned_joint_error(const SampleSet& samples, std::shared_ptr<const Model> model,
                            int sample) {
+  return aligned_joint_errors(samples, std::move(model), sample).mean();
+}
+
+LooCurves leave_one_out_curves(const SampleSet& samples, BuildSettings settings,
+                               Progress& progress) {
+  LooCurves out;
+  const int N = samples.size();
+  settings.subset.clear();
+  if (settings.variogram.p.is_auto()) settings.variogram.p.fixed = choose_p(samples, settings);
+  out.p = *settings.variogram.p.fixed;
+  out.names = samples.names;
+  out.error.resize(N, samples.frames());
+  out.rho.resize(N);
+  SilentProgress quiet;
+  progress.stage("leave-one-out curves", N);
+  for (int x = 0; x < N; ++x) {
+    settings.subset.clear();
+    for (int i = 0; i < N; ++i)
+      if (i != x) settings.subset.push_back(i);
+    auto model = build_model(samples, settings, quiet);
+    out.error.row(x) = aligned_joint_errors(samples, model, x).transpose();
+    Synthesizer syn(model);
+    syn.set_control(samples.controls.row(x).transpose());
+    out.rho[x] = syn.reliability();
+    progress.step(x + 1);
+  }
+  progress.finish("mean joint error " + std::to_string(out.error.mean()));
+  return out;
+}
+
+Eigen::VectorXd aligned_joint_errors(const SampleSet& samples, std::shared_ptr<const Model> model,
+                                     int sample) {
   const int J = samples.skeleton->size();
   std::vector<Vec3> lt(J), gp(J), tp(J);
   std::vector<Quat> lr(J), gr(J), tr(J);
@@ -110,15 +142,15 @@ double aligned_joint_error(const SampleSet& samples, std::shared_ptr<const Model
   Synthesizer syn(model);
   syn.set_control(samples.controls.row(sample).transpose());
   const Motion& truth = samples.aligned[static_cast<std::size_t>(sample)];
-  double err = 0;
+  Eigen::VectorXd err = Eigen::VectorXd::Zero(model->frames());
   for (int t = 0; t < model->frames(); ++t) {
     syn.aligned_pose(t, lt.data(), lr.data());
     forward_kinematics(*samples.skeleton, lt.data(), lr.data(), gp.data(), gr.data());
     forward_kinematics(*samples.skeleton, &truth.translations[static_cast<std::size_t>(t) * J],
                        &truth.rotations[static_cast<std::size_t>(t) * J], tp.data(), tr.data());
-    for (int j : body) err += (gp[j] - tp[j]).norm();
+    for (int j : body) err[t] += (gp[j] - tp[j]).norm();
   }
-  return err / (static_cast<double>(model->frames()) * static_cast<double>(body.size()));
+  return err / static_cast<double>(body.size());
 }
 
 LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,

@@ -192,4 +192,45 @@ plot::Figure kernel_series_figure(const Model& model, const interp::KernelSeries
   return fig;
 }
 
+plot::Figure loo_figure(const LooCurves& curves, const std::string& title, int width, int height) {
+  plot::Figure fig(width, height);
+  plot::Axes& ax = fig.axes();
+  ax.set_title(title);
+  ax.set_xlabel("aligned frame");
+  ax.set_ylabel("body joint position error (file units)");
+  const int N = static_cast<int>(curves.error.rows()), T = static_cast<int>(curves.error.cols());
+  std::vector<double> t(static_cast<std::size_t>(T));
+  for (int k = 0; k < T; ++k) t[static_cast<std::size_t>(k)] = k;
+  for (int i = 0; i < N; ++i) {
+    plot::LineOptions o;
+    o.width = 1.3;
+    if (N <= 10) o.label = curves.names[static_cast<std::size_t>(i)];
+    const Eigen::VectorXd row = curves.error.row(i).transpose();
+    ax.line(t, std::vector<double>(row.data(), row.data() + row.size()), o);
+  }
+  Eigen::VectorXd mean = curves.error.colwise().mean().transpose();
+  plot::LineOptions m = line_of(plot::Color::hex(0x000000), "mean over the samples");
+  m.width = 3;
+  ax.line(t, std::vector<double>(mean.data(), mean.data() + mean.size()), m);
+  ax.set_legend_corner(plot::Axes::Corner::TopLeft);
+  return fig;
+}
+
+plot::Figure error_vs_rho_figure(const Eigen::VectorXd& rho, const Eigen::VectorXd& error,
+                                 const std::string& title, const std::string& unit, int width,
+                                 int height) {
+  plot::Figure fig(width, height);
+  plot::Axes& ax = fig.axes();
+  ax.set_title(title);
+  ax.set_xlabel("reliability rho");
+  ax.set_ylabel("control error ||c - c_hat||" + (unit.empty() ? "" : " (" + unit + ")"));
+  plot::ScatterOptions o;
+  o.color = plot::Color{0.12, 0.47, 0.71, 0.6};
+  o.edge = plot::Color{0, 0, 0, 0};
+  o.radius = 3;
+  ax.scatter(std::vector<double>(rho.data(), rho.data() + rho.size()),
+             std::vector<double>(error.data(), error.data() + error.size()), o);
+  return fig;
+}
+
 }  // namespace gmi::eval

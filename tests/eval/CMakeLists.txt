@@ -80,3 +80,15 @@ if(TARGET gmi)
                STDERR_RE "suggest count: 0[;] need 1 to 1000" STDERR_ONE_LINE
                PROPERTIES FIXTURES_REQUIRED cli_rel_model)
 endif()
+if(TARGET gmi)
+  set(_r ${CMAKE_CURRENT_BINARY_DIR}/cli_reliability)
+  gmi_cli_test(NAME cli.eval.help ARGS eval --help
+               STDOUT_RE "Examples:^^gmi eval fam/reach.toml --samples 200 --plots fam/eval")
+  gmi_cli_test(NAME cli.eval.model ARGS eval ${_r}/m.gmi --samples 20 -q
+               STDOUT_RE "at 20 random targets^^[|] all [|] 20 [|] [0-9.]+ [|] [0-9.]+ [|]^^Pearson.error, rho. = -?[0-9.]+"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.eval.manifest ARGS eval ${_r}/fam/reach.toml --samples 10 -q --plots ${_r}/eval
+               STDOUT_RE "leave-one-out .p = [^)]+.: body joint error^^[|] reach_07 [|] [0-9.]+ [|]"
+               EXISTS ${_r}/eval/loo.png ${_r}/eval/error-vs-rho.png
+               PROPERTIES FIXTURES_REQUIRED cli_rel_family)
+endif()

@@ -84,6 +84,20 @@ struct LooResult {
 // from `samples` or a subset of it).
 double aligned_joint_error(const SampleSet& samples, std::shared_ptr<const Model> model,
                            int sample);
+// The same per aligned frame (model->frames() entries): the paper's Fig. 6 curve of one sample.
+Eigen::VectorXd aligned_joint_errors(const SampleSet& samples, std::shared_ptr<const Model> model,
+                                     int sample);
+
+// Leave-one-out curves: for every sample, the model of the others (`settings`, p chosen once on
+// the full set when auto) at its control vector.
+struct LooCurves {
+  geostat::VariogramShape p;
+  std::vector<std::string> names;  // N
+  Eigen::MatrixXd error;           // N x T: aligned_joint_errors per sample
+  Eigen::VectorXd rho;             // N: reliability at the sample of the model without it
+};
+LooCurves leave_one_out_curves(const SampleSet& samples, BuildSettings settings,
+                               Progress& progress);
 
 // Drops each sample in turn, builds from the others (p fixed to `settings.variogram.p`, or chosen
 // once on the full set when auto), synthesizes at its control vector and compares. Feet for foot

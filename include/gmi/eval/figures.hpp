@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "gmi/eval/evaluate.hpp"
 #include "gmi/interp/frame_variogram.hpp"
 #include "gmi/interp/kernel_series.hpp"
 #include "gmi/interp/model.hpp"
@@ -45,5 +46,14 @@ plot::Figure variogram_figure(const Model& model, const interp::FrameVariogram& 
 // range theta2 and the exponent p, against the aligned frame.
 plot::Figure kernel_series_figure(const Model& model, const interp::KernelSeries& s,
                                   int width = 900, int height = 640);
+
+// Leave-one-out error per aligned frame, one line per sample (Fig. 6); `title` names the family.
+plot::Figure loo_figure(const LooCurves& curves, const std::string& title, int width = 900,
+                        int height = 560);
+
+// Control error against rho for S random targets (the accuracy evaluation), one dot per target.
+plot::Figure error_vs_rho_figure(const Eigen::VectorXd& rho, const Eigen::VectorXd& error,
+                                 const std::string& title, const std::string& unit, int width = 760,
+                                 int height = 560);
 
 }  // namespace gmi::eval
