@@ -1,0 +1,3 @@
+# The suggest acceptance experiment (issue 13): not a timing benchmark, so not named gmi_bench_*.
+add_executable(gmi_experiment_suggest suggest_experiment.cpp)
+target_link_libraries(gmi_experiment_suggest PRIVATE gmi::options gmi::eval)
