@@ -49,7 +49,7 @@ case $case in
     run 1 convert "$valid" "$out/newdir/deeper/$long.bvh"
     [ -e "$out/newdir" ] && bad "newdir left behind"; true ;;
   unknown_command)  # said "A subcommand is required"
-    run 2 map; has se "unknown command 'map'; the commands are: info, convert,"; has se "synth"; one_line ;;
+    run 2 heatmap; has se "unknown command 'heatmap'; the commands are: info, convert,"; has se "synth"; one_line ;;
   synth_heading)  # nan/inf/1e308 wrote -nan into the BVH
     sticks
     for h in nan inf -inf; do run 2 synth "$out/m.gmi" --at 10 --heading "$h" -o "$out/h.bvh"; has se "heading"; done
