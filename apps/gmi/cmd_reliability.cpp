@@ -173,8 +173,9 @@ void register_map(CLI::App& app) {
   });
 }
 
-// The manifest a model was built from: --manifest when given (checked against the embedded text),
-// else the embedded text resolved against `folder_hint` (its clip paths are as written).
+// The manifest a model was built from: --manifest when given (compared with the embedded text: a
+// warning when they differ), else the embedded text, whose relative clip paths then resolve
+// against the current folder.
 Manifest manifest_of(const Model& model, const std::string& manifest_path) {
   if (!manifest_path.empty()) {
     Manifest m = load_manifest(manifest_path);
