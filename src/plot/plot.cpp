@@ -4,6 +4,7 @@
 
 #include <cairo-svg.h>
 #include <cairo.h>
+#include <fontconfig/fontconfig.h>
 
 #include <algorithm>
 #include <array>
@@ -11,8 +12,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <numbers>
 
 #include "gmi/core/error.hpp"
@@ -717,9 +720,18 @@ Axes& Figure::axes(int row, int col) {
 }
 
 namespace {
+// Cairo and fontconfig keep process-wide font caches; they are released at exit so that leak
+// checkers (the sanitizer build) see a clean process. Registered on the first render.
+void release_font_caches() {
+  cairo_debug_reset_static_data();
+  FcFini();
+}
+
 void render(cairo_t* cr, int width, int height, const std::string& title,
             const std::vector<Axes>& axes, int rows, int cols,
             const std::function<void(cairo_t*, const Axes&, double, double, double, double)>& one) {
+  static std::once_flag once;
+  std::call_once(once, [] { std::atexit(release_font_caches); });
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
