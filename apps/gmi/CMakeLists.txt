@@ -7,6 +7,7 @@ add_executable(gmi
   cmd_model.cpp
   cmd_demo.cpp
   cmd_align.cpp
+  cmd_reliability.cpp
 )
 target_link_libraries(gmi PRIVATE gmi::options gmi::gmi CLI11::CLI11 nlohmann_json::nlohmann_json)
 # CLI11 is header-only and instantiating it is most of each command file's compile time (a

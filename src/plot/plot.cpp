@@ -4,6 +4,7 @@
 
 #include <cairo-svg.h>
 #include <cairo.h>
+#include <fontconfig/fontconfig.h>
 
 #include <algorithm>
 #include <array>
@@ -11,8 +12,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <numbers>
 
 #include "gmi/core/error.hpp"
@@ -274,8 +277,8 @@ void render_axes(cairo_t* cr, const std::string& title, const std::string& xlabe
   }
   f.x = xr;
   f.y = yr;
-  const auto xticks = nice_ticks(xr.lo, xr.hi, std::max(2, static_cast<int>(f.width / 90)));
-  yticks = nice_ticks(yr.lo, yr.hi, std::max(2, static_cast<int>(f.height / 60)));
+  const auto xticks = nice_ticks(xr.lo, xr.hi, std::max(3, static_cast<int>(f.width / 80)));
+  yticks = nice_ticks(yr.lo, yr.hi, std::max(3, static_cast<int>(f.height / 45)));
 
   // --- background of the plot area, grid
   cairo_set_source_rgb(cr, 1, 1, 1);
@@ -391,9 +394,13 @@ void render_axes(cairo_t* cr, const std::string& title, const std::string& xlabe
       }
       for (std::size_t k = 0; k < l.scatter.labels.size() && k < l.x.size(); ++k) {
         if (!std::isfinite(l.x[k]) || !std::isfinite(l.y[k])) continue;
-        const double x = f.px(l.x[k]) + l.scatter.radius + 3, y = f.py(l.y[k]);
-        // A faint halo keeps the label readable on any background.
+        // Right of the dot, or left of it where the plot area ends; kept inside vertically.
         const auto sz = measure(cr, l.scatter.labels[k], l.scatter.label_size);
+        double x = f.px(l.x[k]) + l.scatter.radius + 3;
+        if (x + sz.width > f.left + f.width) x = f.px(l.x[k]) - l.scatter.radius - 3 - sz.width;
+        const double y = std::clamp(f.py(l.y[k]), f.top + 0.5 * sz.height + 1,
+                                    f.top + f.height - 0.5 * sz.height - 1);
+        // A faint halo keeps the label readable on any background.
         cairo_set_source_rgba(cr, 1, 1, 1, 0.6);
         cairo_rectangle(cr, x - 1, y - 0.5 * sz.height, sz.width + 2, sz.height);
         cairo_fill(cr);
@@ -713,9 +720,18 @@ Axes& Figure::axes(int row, int col) {
 }
 
 namespace {
+// Cairo and fontconfig keep process-wide font caches; they are released at exit so that leak
+// checkers (the sanitizer build) see a clean process. Registered on the first render.
+void release_font_caches() {
+  cairo_debug_reset_static_data();
+  FcFini();
+}
+
 void render(cairo_t* cr, int width, int height, const std::string& title,
             const std::vector<Axes>& axes, int rows, int cols,
             const std::function<void(cairo_t*, const Axes&, double, double, double, double)>& one) {
+  static std::once_flag once;
+  std::call_once(once, [] { std::atexit(release_font_caches); });
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);

@@ -1,0 +1,569 @@
+// gmi map / variogram: where a model can be trusted, as pictures and numbers. Parsing, printing
+// and files only; the work is in gmi::interp (grids, kernels) and gmi::eval (figures).
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "commands.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
+#include "gmi/core/progress.hpp"
+#include "gmi/eval/evaluate.hpp"
+#include "gmi/eval/figures.hpp"
+#include "gmi/eval/reliability_tools.hpp"
+#include "gmi/interp/builder.hpp"
+#include "gmi/interp/frame_variogram.hpp"
+#include "gmi/interp/kernel_series.hpp"
+#include "gmi/interp/manifest.hpp"
+#include "gmi/interp/manifest_writer.hpp"
+#include "gmi/interp/reliability_grid.hpp"
+#include "gmi/interp/synthesizer.hpp"
+
+namespace gmi::cli {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+// An axis by 0-based index or by name; `what` names the option.
+int parse_axis(const Model& m, std::string text, const std::string& what) {
+  while (!text.empty() && text.front() == ' ') text.erase(text.begin());
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  for (int d = 0; d < m.dimension(); ++d)
+    if (m.axes()[static_cast<std::size_t>(d)] == text) return d;
+  int a = -1;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), a);
+  std::string names;
+  for (int d = 0; d < m.dimension(); ++d)
+    names += (d ? ", " : "") + std::to_string(d) + " = " + m.axes()[static_cast<std::size_t>(d)];
+  if (r.ec != std::errc() || r.ptr != text.data() + text.size() || a < 0 || a >= m.dimension())
+    fail(what, "'" + text + "' is not an axis of the model", "the axes are " + names);
+  return a;
+}
+
+// Writes the figure when a path is given, and says so.
+void save_figure(const plot::Figure& fig, const std::string& path, const std::string& what) {
+  if (path.empty()) return;
+  fig.save(path);
+  std::fprintf(stderr, "wrote %s: %s\n", path.c_str(), what.c_str());
+}
+
+// Checks -o before any work: a .png or .svg that is not one of the inputs.
+void check_figure_path(const std::string& path, const std::vector<std::filesystem::path>& inputs) {
+  if (path.empty()) return;
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".png" && ext != ".svg")
+    fail("-o", "'" + path + "' is neither .png nor .svg",
+         "name the figure like map.png or map.svg");
+  check_output_is_not_input(path, inputs);
+}
+
+void register_map(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "map",
+      "Draw the reliability rho over a 2D slice of the control space (the paper's Fig. 8): where\n"
+      "the model can be trusted (rho near 1, yellow) and where the samples say little (dark).\n"
+      "The samples are the white dots; thin white lines are rho = 0.7, 0.8, 0.9. Axes beyond\n"
+      "the two drawn are fixed (default: the middle of their bounds). rho is 1 at a sample and\n"
+      "falls with the distance to the samples, as the model's per-pose variogram says.\n\n"
+      "Examples:\n"
+      "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
+      "  gmi map reach.gmi -o map.png\n"
+      "  gmi map reach.gmi --axes height,turn --resolution 100 -o map.svg\n"
+      "  gmi map reach.gmi --resolution 50 --csv > map.csv\n"
+      "  gmi map model3d.gmi --axes 0,1 --fix 2=0.5 -o slice.png");
+  auto model_path = std::make_shared<std::string>();
+  auto axes = std::make_shared<std::string>("0,1");
+  auto fix = std::make_shared<std::vector<std::string>>();
+  auto resolution = std::make_shared<int>(200);
+  auto output = std::make_shared<std::string>();
+  auto csv = std::make_shared<bool>(false);
+  auto xrange = std::make_shared<std::string>();
+  auto yrange = std::make_shared<std::string>();
+  auto labels = std::make_shared<std::string>("auto");
+  cmd->add_option("MODEL", *model_path, "model file from 'gmi build'")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--axes", *axes, "the two axes drawn, x then y: indices or names")
+      ->capture_default_str();
+  cmd->add_option("--fix", *fix,
+                  "AXIS=VALUE: hold another axis at VALUE (axes' units); repeat for each axis")
+      ->take_all();
+  cmd->add_option("--resolution", *resolution, "cells along each axis")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 2000));
+  cmd->add_option(
+      "--x-range", *xrange,
+      "LO,HI of the x axis (default: the samples' bounds and 4% of their range beyond)");
+  cmd->add_option("--y-range", *yrange, "LO,HI of the y axis (default: as for x)");
+  cmd->add_option("--labels", *labels,
+                  "name the samples' dots: auto (up to 40 samples with short names), on, off")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
+  cmd->add_option("-o,--output", *output, "figure to write: .png or .svg (atomically)");
+  cmd->add_flag("--csv", *csv, "print the grid as CSV on stdout: x,y,rho (one row per cell)");
+  cmd->callback([=] {
+    if (output->empty() && !*csv) fail("gmi map", "nothing to write", "pass -o MAP.png or --csv");
+    check_figure_path(*output, {*model_path});
+    auto model = Model::load(*model_path);
+    interp::GridSpec spec;
+    const Eigen::VectorXd none;
+    {
+      const auto comma = axes->find(',');
+      if (comma == std::string::npos)
+        fail("--axes", "'" + *axes + "' names one axis", "give two, like --axes 0,1");
+      spec.axis_x = parse_axis(*model, axes->substr(0, comma), "--axes");
+      spec.axis_y = parse_axis(*model, axes->substr(comma + 1), "--axes");
+    }
+    if (!fix->empty()) {
+      spec.fixed = 0.5 * (model->lower() + model->upper());
+      for (const std::string& f : *fix) {
+        const auto eq = f.find('=');
+        if (eq == std::string::npos)
+          fail("--fix", "'" + f + "' is not AXIS=VALUE", "e.g. --fix 2=0.5");
+        const int a = parse_axis(*model, f.substr(0, eq), "--fix");
+        if (a == spec.axis_x || a == spec.axis_y)
+          fail("--fix", "axis '" + model->axes()[a] + "' is drawn; fix another axis");
+        const Eigen::VectorXd v = parse_vector(f.substr(eq + 1), "--fix " + f.substr(0, eq));
+        if (v.size() != 1) fail("--fix", "'" + f + "' needs one value");
+        spec.fixed[a] = v[0];
+      }
+    }
+    auto range = [](const std::string& text, const char* what, double& lo, double& hi) {
+      if (text.empty()) return;
+      const Eigen::VectorXd v = parse_vector(text, what);
+      if (v.size() != 2 || !(v[0] < v[1]))
+        fail(what, "needs LO,HI with LO < HI, got '" + text + "'");
+      lo = v[0];
+      hi = v[1];
+    };
+    // Default: the samples' bounds and 4% beyond, so the samples on the bounds show whole.
+    auto pad = [&](int a, double& lo, double& hi) {
+      const double r = model->upper()[a] - model->lower()[a];
+      lo = model->lower()[a] - 0.04 * r;
+      hi = model->upper()[a] + 0.04 * r;
+    };
+    pad(spec.axis_x, spec.x_min, spec.x_max);
+    pad(spec.axis_y, spec.y_min, spec.y_max);
+    range(*xrange, "--x-range", spec.x_min, spec.x_max);
+    range(*yrange, "--y-range", spec.y_min, spec.y_max);
+    spec.nx = spec.ny = *resolution;
+    const auto grid = interp::reliability_grid(*model, spec);
+    if (*csv) {
+      std::printf("%s,%s,rho\n", model->axes()[spec.axis_x].c_str(),
+                  model->axes()[spec.axis_y].c_str());
+      for (int j = 0; j < spec.ny; ++j)
+        for (int i = 0; i < spec.nx; ++i)
+          std::printf("%.9g,%.9g,%.6f\n", grid.xs[i], grid.ys[j], grid.rho(j, i));
+    }
+    eval::MapFigureSettings fs;
+    fs.label_samples = *labels == "auto" ? -1 : (*labels == "on" ? 1 : 0);
+    if (!output->empty()) {
+      char what[160];
+      std::snprintf(what, sizeof what, "%d x %d cells, rho from %.3f to %.3f", spec.nx, spec.ny,
+                    grid.rho.minCoeff(), grid.rho.maxCoeff());
+      save_figure(eval::map_figure(*model, grid, fs), *output, what);
+    }
+  });
+}
+
+// The manifest a model was built from: --manifest when given (compared with the embedded text: a
+// warning when they differ), else the embedded text, whose relative clip paths then resolve
+// against the current folder.
+Manifest manifest_of(const Model& model, const std::string& manifest_path) {
+  if (!manifest_path.empty()) {
+    Manifest m = load_manifest(manifest_path);
+    if (m.text != model.manifest_text())
+      std::fprintf(stderr,
+                   "warning: %s differs from the manifest embedded in the model; the pair cloud "
+                   "is measured on its clips\n",
+                   manifest_path.c_str());
+    return m;
+  }
+  return parse_manifest(model.manifest_text(), "");
+}
+
+void register_variogram(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "variogram",
+      "Draw a model's reliability (per-pose) kernel. With --frame: one aligned frame's\n"
+      "experimental variogram, every pair of samples as a grey dot (half the squared difference\n"
+      "of their trend residuals against their distance in the control space), the bin estimates,\n"
+      "and the fitted curve (the paper's Fig. 3); the pairs are measured again on the clips, so\n"
+      "the manifest's clips must be readable (--manifest MANIFEST, or the paths embedded in the\n"
+      "model when they are absolute). With --over-time: the fitted theta (sill, nugget, range,\n"
+      "exponent) against the frame (the paper's Fig. 10), from the model alone.\n\n"
+      "Examples:\n"
+      "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
+      "  gmi variogram reach.gmi --manifest fam/reach.toml --frame 40 -o v40.png\n"
+      "  gmi variogram reach.gmi --over-time -o theta.png\n"
+      "  gmi variogram reach.gmi --over-time --csv > theta.csv\n"
+      "  gmi variogram reach.gmi --manifest fam/reach.toml --frame 40 --json");
+  auto model_path = std::make_shared<std::string>();
+  auto manifest = std::make_shared<std::string>();
+  auto frame = std::make_shared<int>(-1);
+  auto over_time = std::make_shared<bool>(false);
+  auto output = std::make_shared<std::string>();
+  auto csv = std::make_shared<bool>(false);
+  auto as_json = std::make_shared<bool>(false);
+  auto quiet = std::make_shared<bool>(false);
+  cmd->add_option("MODEL", *model_path, "model file from 'gmi build'")
+      ->required()
+      ->check(CLI::ExistingFile);
+  auto* f = cmd->add_option("--frame", *frame, "aligned frame of the experimental variogram");
+  auto* o = cmd->add_flag("--over-time", *over_time, "theta against the frame instead");
+  f->excludes(o);
+  cmd->add_option("--manifest", *manifest, "the model's manifest (its clips give the pairs)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", *output, "figure to write: .png or .svg (atomically)");
+  cmd->add_flag("--csv", *csv, "numbers as CSV on stdout");
+  cmd->add_flag("--json", *as_json, "numbers as JSON on stdout");
+  cmd->add_flag("-q,--quiet", *quiet, "no progress output");
+  cmd->callback([=] {
+    if (*frame < 0 && !*over_time)
+      fail("gmi variogram", "choose what to draw", "pass --frame F or --over-time");
+    if (output->empty() && !*csv && !*as_json)
+      fail("gmi variogram", "nothing to write", "pass -o FIGURE.png, --csv or --json");
+    if (*csv && *as_json) fail("gmi variogram", "--csv and --json: choose one");
+    std::vector<std::filesystem::path> inputs{*model_path};
+    if (!manifest->empty()) inputs.push_back(*manifest);
+    check_figure_path(*output, inputs);
+    auto model = Model::load(*model_path);
+    if (*over_time) {
+      const auto s = interp::kernel_series(*model);
+      if (*csv) {
+        std::printf("frame,theta0,theta1,theta2,p,sill\n");
+        for (int t = 0; t < model->frames(); ++t)
+          std::printf("%d,%.9g,%.9g,%.9g,%g,%.9g\n", t, s.theta0[t], s.theta1[t], s.theta2[t],
+                      s.p[t], s.sill[t]);
+      } else if (*as_json) {
+        json j;
+        j["family"] = s.family;
+        for (int t = 0; t < model->frames(); ++t)
+          j["frames"].push_back({{"frame", t},
+                                 {"theta0", s.theta0[t]},
+                                 {"theta1", s.theta1[t]},
+                                 {"theta2", s.theta2[t]},
+                                 {"p", s.p[t]},
+                                 {"sill", s.sill[t]}});
+        std::cout << j.dump(2) << "\n";
+      }
+      save_figure(eval::kernel_series_figure(*model, s), *output,
+                  std::to_string(model->frames()) + " frames");
+      return;
+    }
+    interp::check_frame(*model, *frame);
+    TerminalProgress progress(*quiet);
+    const Manifest m = manifest_of(*model, *manifest);
+    const SampleSet samples = prepare_samples(m, progress);
+    const auto v = interp::frame_variogram(samples, *model, *frame);
+    if (*csv) {
+      std::printf("kind,i,j,h,gamma,count\n");
+      for (Eigen::Index k = 0; k < v.pair_h.size(); ++k)
+        std::printf("pair,%s,%s,%.9g,%.9g,\n", model->sample_names()[v.pair_i[k]].c_str(),
+                    model->sample_names()[v.pair_j[k]].c_str(), v.pair_h[k], v.pair_gamma[k]);
+      for (Eigen::Index b = 0; b < v.bin_center.size(); ++b)
+        std::printf("bin,,,%.9g,%.9g,%g\n", v.bin_center[b], v.bin_gamma[b], v.bin_count[b]);
+      for (Eigen::Index b = 0; b < v.bin_center.size(); ++b)
+        std::printf("fitted_to,,,%.9g,%.9g,%g\n", v.bin_center[b], v.fitted_to[b], v.bin_count[b]);
+    } else if (*as_json) {
+      json j;
+      j["frame"] = v.frame;
+      j["pairwise"] = v.pairwise;
+      j["h_max"] = v.h_max;
+      j["model"] = {{"name", v.fitted.name()},
+                    {"theta0", v.fitted.theta0},
+                    {"theta1", v.fitted.theta1},
+                    {"theta2", v.fitted.theta2}};
+      for (Eigen::Index b = 0; b < v.bin_center.size(); ++b)
+        j["bins"].push_back({{"h", v.bin_center[b]},
+                             {"count", v.bin_count[b]},
+                             {"gamma", v.bin_gamma[b]},
+                             {"fitted_to", v.fitted_to[b]}});
+      for (Eigen::Index k = 0; k < v.pair_h.size(); ++k)
+        j["pairs"].push_back({{"i", model->sample_names()[v.pair_i[k]]},
+                              {"j", model->sample_names()[v.pair_j[k]]},
+                              {"h", v.pair_h[k]},
+                              {"gamma", v.pair_gamma[k]}});
+      std::cout << j.dump(2) << "\n";
+    }
+    save_figure(eval::variogram_figure(*model, v), *output,
+                std::to_string(v.pair_h.size()) + " pairs at frame " + std::to_string(v.frame));
+  });
+}
+
+void register_reduce(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "reduce",
+      "Greedy sample reduction (the paper's section 4.4): leave each sample out in turn, measure\n"
+      "the reliability rho at its own control vector with the others, drop the sample with the\n"
+      "highest rho (the one the others predict best), and repeat until that highest rho falls\n"
+      "below --tau; never fewer than D + 2 samples. Prints each step, writes the manifest of the\n"
+      "kept clips, and compares the joint error at the removed samples of the full set (each\n"
+      "left out alone) with the reduced set's. Builds about N^2 / 2 models: minutes for 69.\n\n"
+      "Examples:\n"
+      "  gmi generate reach -q --samples 16 -o fam\n"
+      "  gmi reduce fam/reach.toml --tau 0.85 -o fam/reduced.toml\n"
+      "  gmi reduce fam/reach.toml --tau 0.8 -o fam/reduced.toml --csv");
+  auto manifest = std::make_shared<std::string>();
+  auto tau = std::make_shared<double>(0.85);
+  auto output = std::make_shared<std::string>();
+  auto csv = std::make_shared<bool>(false);
+  auto quiet = std::make_shared<bool>(false);
+  cmd->add_option("MANIFEST", *manifest, "manifest (TOML) of the family")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--tau", *tau, "stop when the best candidate's rho is below tau, in (0, 1]")
+      ->capture_default_str();
+  cmd->add_option("-o,--output", *output, "reduced manifest to write (atomically)")->required();
+  cmd->add_flag("--csv", *csv, "the steps as CSV on stdout: step,removed,rho,remaining");
+  cmd->add_flag("-q,--quiet", *quiet, "no progress output");
+  cmd->callback([=] {
+    eval::ReductionSettings rs;
+    rs.tau = *tau;
+    rs.validate();
+    Manifest m = load_manifest(*manifest);
+    std::vector<std::filesystem::path> inputs{*manifest};
+    for (const auto& c : m.clips) inputs.push_back(c.file);
+    check_output_is_not_input(*output, inputs);
+    TerminalProgress progress(*quiet);
+    const SampleSet samples = prepare_samples(m, progress);
+    const auto r = eval::greedy_reduction(samples, BuildSettings::from(m), rs, progress);
+    if (*csv) {
+      std::printf("step,removed,rho,remaining,full_error,reduced_error\n");
+      for (std::size_t k = 0; k < r.steps.size(); ++k)
+        std::printf("%zu,%s,%.6f,%d,%.6g,%.6g\n", k + 1, r.steps[k].name.c_str(), r.steps[k].rho,
+                    r.steps[k].remaining, r.full_error[k], r.reduced_error[k]);
+    } else {
+      std::printf("%4s  %-36s %8s %9s %12s %12s\n", "step", "removed", "rho", "remaining",
+                  "error full", "error reduced");
+      for (std::size_t k = 0; k < r.steps.size(); ++k)
+        std::printf("%4zu  %-36s %8.4f %9d %12.4g %12.4g\n", k + 1, r.steps[k].name.c_str(),
+                    r.steps[k].rho, r.steps[k].remaining, r.full_error[k], r.reduced_error[k]);
+      if (r.stopped_at_minimum)
+        std::printf("stopped: D + 2 = %zu samples remain\n", r.kept.size());
+      else
+        std::printf("stopped: the best remaining candidate has rho = %.4f < tau = %g\n",
+                    r.stopped_at_rho, *tau);
+      std::printf("kept %zu of %d samples (p = %s)\n", r.kept.size(), samples.size(),
+                  r.p.name().c_str());
+      if (!r.steps.empty())
+        std::printf(
+            "joint error at the %zu removed samples (file units, mean): full set %.4g, reduced "
+            "set %.4g (%.2fx)\n",
+            r.steps.size(), r.mean_full_error, r.mean_reduced_error,
+            r.mean_full_error > 0 ? r.mean_reduced_error / r.mean_full_error : 0.0);
+    }
+    // The reduced manifest: the same settings, only the kept clips, written beside -o.
+    Manifest out = m;
+    out.clips.clear();
+    for (int k : r.kept) {
+      const std::string& name = samples.names[static_cast<std::size_t>(k)];
+      for (const auto& c : m.clips)
+        if (c.name == name) out.clips.push_back(c);
+    }
+    out.path = std::filesystem::absolute(*output);
+    char comment[200];
+    std::snprintf(comment, sizeof comment, "%zu of the %zu clips of %s kept by gmi reduce --tau %g",
+                  out.clips.size(), m.clips.size(),
+                  std::filesystem::path(*manifest).filename().c_str(), *tau);
+    write_manifest(out, comment);
+    std::fprintf(stderr, "wrote %s: %zu clips\n", output->c_str(), out.clips.size());
+  });
+}
+
+void register_suggest(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "suggest",
+      "Where to capture next: the control vectors inside the samples' bounds where the model's\n"
+      "reliability rho is lowest, each at least --separation from every sample and from the\n"
+      "others (default: half the samples' mean nearest-neighbour distance, in normalized units),\n"
+      "so the suggestions are spread over the gaps. Lowest rho first.\n\n"
+      "Examples:\n"
+      "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
+      "  gmi suggest reach.gmi --count 5\n"
+      "  gmi suggest reach.gmi --count 3 --json");
+  auto model_path = std::make_shared<std::string>();
+  auto count = std::make_shared<int>(5);
+  auto separation = std::make_shared<double>(0);
+  auto resolution = std::make_shared<int>(60);
+  auto csv = std::make_shared<bool>(false);
+  auto as_json = std::make_shared<bool>(false);
+  cmd->add_option("MODEL", *model_path, "model file from 'gmi build'")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--count", *count, "suggestions, 1 to 1000")->capture_default_str();
+  cmd->add_option("--separation", *separation,
+                  "smallest distance between suggestions and samples, normalized control units "
+                  "(0 = half the samples' mean nearest-neighbour distance)")
+      ->capture_default_str();
+  cmd->add_option("--resolution", *resolution, "candidate grid points per axis (D <= 3)")
+      ->capture_default_str();
+  cmd->add_flag("--csv", *csv, "CSV on stdout: rank,<axes>,rho");
+  cmd->add_flag("--json", *as_json, "JSON on stdout");
+  cmd->callback([=] {
+    auto model = Model::load(*model_path);
+    eval::SuggestSettings ss;
+    ss.count = *count;
+    ss.separation = *separation;
+    ss.resolution = *resolution;
+    const auto list = eval::suggest_captures(*model, ss);
+    const int D = model->dimension();
+    if (*as_json) {
+      json j = json::array();
+      for (const auto& s : list) {
+        json e;
+        for (int d = 0; d < D; ++d) e["control"].push_back(s.control[d]);
+        e["rho"] = s.rho;
+        j.push_back(e);
+      }
+      std::cout << json{{"axes", model->axes()}, {"suggestions", j}}.dump(2) << "\n";
+      return;
+    }
+    if (*csv) {
+      std::printf("rank");
+      for (int d = 0; d < D; ++d) std::printf(",%s", model->axes()[d].c_str());
+      std::printf(",rho\n");
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        std::printf("%zu", k + 1);
+        for (int d = 0; d < D; ++d) std::printf(",%.6g", list[k].control[d]);
+        std::printf(",%.6f\n", list[k].rho);
+      }
+      return;
+    }
+    std::printf("%4s", "rank");
+    for (int d = 0; d < D; ++d) std::printf(" %12s", eval::axis_label(*model, d).c_str());
+    std::printf(" %8s\n", "rho");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      std::printf("%4zu", k + 1);
+      for (int d = 0; d < D; ++d) std::printf(" %12.4g", list[k].control[d]);
+      std::printf(" %8.4f\n", list[k].rho);
+    }
+    if (static_cast<int>(list.size()) < *count)
+      std::printf("(only %zu candidates are far enough from the samples and each other)\n",
+                  list.size());
+  });
+}
+
+void register_eval(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "eval",
+      "Evaluate a model on your own family. Control accuracy (the paper's Table 1): synthesize\n"
+      "--samples random control vectors inside the bounds, measure what each motion achieves with\n"
+      "the family's extractor, and tabulate MAX / RMSE of ||c - c_hat|| within rho >= 0.9, 0.8,\n"
+      "0.7 and over all, with Pearson's correlation of the error with rho. Given a MANIFEST, also\n"
+      "leave-one-out: each sample left out in turn, its body joint error per aligned frame (the\n"
+      "paper's Fig. 6 curves). --plots DIR writes error-vs-rho.png (and loo.png).\n\n"
+      "Examples:\n"
+      "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
+      "  gmi eval reach.gmi --samples 200\n"
+      "  gmi eval fam/reach.toml --samples 200 --plots fam/eval\n"
+      "  gmi eval reach.gmi --samples 100 --csv > targets.csv");
+  auto input = std::make_shared<std::string>();
+  auto count = std::make_shared<int>(500);
+  auto seed = std::make_shared<std::uint64_t>(1);
+  auto plots = std::make_shared<std::string>();
+  auto csv = std::make_shared<bool>(false);
+  auto quiet = std::make_shared<bool>(false);
+  cmd->add_option("INPUT", *input, "model file (.gmi) or manifest (.toml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--samples", *count, "random control vectors S")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--seed", *seed, "seed of the random control vectors")->capture_default_str();
+  cmd->add_option("--plots", *plots, "folder for the figures (created)");
+  cmd->add_flag("--csv", *csv, "per target CSV on stdout: <axes>,<achieved axes>,error,rho");
+  cmd->add_flag("-q,--quiet", *quiet, "no progress output");
+  cmd->callback([=] {
+    TerminalProgress progress(*quiet || *csv);
+    const bool is_manifest = std::filesystem::path(*input).extension() == ".toml";
+    std::shared_ptr<const Model> model;
+    std::optional<SampleSet> samples;
+    std::optional<Manifest> manifest;
+    if (is_manifest) {
+      manifest = load_manifest(*input);
+      samples = prepare_samples(*manifest, progress);
+      model = build_model(*samples, BuildSettings::from(*manifest), progress);
+    } else {
+      model = Model::load(*input);
+    }
+    const int D = model->dimension();
+    const std::vector<double> thresholds{0.9, 0.8, 0.7, 0.0};
+    if (model->extractor().kind != ExtractorKind::Explicit) {
+      const Eigen::MatrixXd c = uniform_controls(*model, *count, *seed);
+      Eigen::VectorXd rho(c.rows());
+      Synthesizer(model).reliabilities(c, rho);
+      const auto acc = control_accuracy(model, c, rho, thresholds, progress);
+      if (*csv) {
+        for (int d = 0; d < D; ++d) std::printf("%s,", model->axes()[d].c_str());
+        for (int d = 0; d < D; ++d) std::printf("%s_achieved,", model->axes()[d].c_str());
+        std::printf("error,rho\n");
+        for (Eigen::Index k = 0; k < c.rows(); ++k) {
+          for (int d = 0; d < D; ++d) std::printf("%.6g,", c(k, d));
+          for (int d = 0; d < D; ++d) std::printf("%.6g,", acc.achieved(k, d));
+          std::printf("%.6g,%.6f\n", acc.errors[k], rho[k]);
+        }
+      } else {
+        std::printf("control accuracy of '%s' (%s, N = %d) at %d random targets:\n",
+                    model->name().c_str(), std::string(to_string(model->mode())).c_str(),
+                    model->samples(), *count);
+        std::printf("| region | targets | MAX | RMSE |\n|---|---|---|---|\n");
+        for (const auto& r : acc.regions)
+          std::printf("| %s | %d | %.2f | %.2f |\n",
+                      r.threshold > 0
+                          ? ("rho >= " + std::to_string(r.threshold).substr(0, 3)).c_str()
+                          : "all",
+                      r.count, r.max_error, r.rmse);
+        std::printf("Pearson(error, rho) = %.2f; synthesis %.1f us per frame\n", acc.pearson,
+                    1e6 * acc.synth_seconds_per_frame);
+      }
+      if (!plots->empty())
+        save_figure(
+            eval::error_vs_rho_figure(rho, acc.errors,
+                                      "Control error against reliability ('" + model->name() +
+                                          "', " + std::to_string(*count) + " targets)",
+                                      ""),
+            (std::filesystem::path(*plots) / "error-vs-rho.png").string(),
+            std::to_string(*count) + " targets");
+    } else if (!is_manifest) {
+      fail(*input, "its extractor is explicit: nothing to measure on a synthesized motion",
+           "give the manifest for leave-one-out instead");
+    }
+    if (is_manifest) {
+      const auto loo = leave_one_out_curves(*samples, BuildSettings::from(*manifest), progress);
+      if (!*csv) {
+        std::printf("\nleave-one-out (p = %s): body joint error, file units\n",
+                    loo.p.name().c_str());
+        std::printf("| sample | mean | max over frames | rho |\n|---|---|---|---|\n");
+        for (int i = 0; i < samples->size(); ++i)
+          std::printf("| %s | %.3f | %.3f | %.3f |\n", loo.names[i].c_str(),
+                      loo.error.row(i).mean(), loo.error.row(i).maxCoeff(), loo.rho[i]);
+        std::printf("mean over samples and frames: %.3f\n", loo.error.mean());
+      }
+      if (!plots->empty())
+        save_figure(eval::loo_figure(loo, "Leave-one-out error per frame ('" + model->name() +
+                                              "', N = " + std::to_string(samples->size()) + ")"),
+                    (std::filesystem::path(*plots) / "loo.png").string(),
+                    std::to_string(samples->size()) + " curves");
+    }
+  });
+}
+
+}  // namespace
+
+void register_reliability(CLI::App& app) {
+  register_map(app);
+  register_variogram(app);
+  register_eval(app);
+  register_reduce(app);
+  register_suggest(app);
+}
+
+}  // namespace gmi::cli
