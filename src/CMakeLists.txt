@@ -15,3 +15,7 @@ foreach(module core math bvh motion align geostat interp gen eval)
     target_link_libraries(gmi_all INTERFACE gmi::${module})
   endif()
 endforeach()
+
+# gmi serve's library (request handlers and HTTP layer; uses interp). Not part of gmi::gmi: only
+# the CLI and its tests link it (gmi::server).
+add_subdirectory(server)

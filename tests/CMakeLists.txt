@@ -11,3 +11,6 @@ foreach(module core math bvh motion align geostat interp gen eval cli)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# gmi serve (its module is outside gmi::gmi; src/CMakeLists.txt).
+add_subdirectory(server)

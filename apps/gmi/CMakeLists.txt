@@ -7,5 +7,9 @@ add_executable(gmi
   cmd_model.cpp
   cmd_demo.cpp
   cmd_align.cpp
+  cmd_serve.cpp
 )
 target_link_libraries(gmi PRIVATE gmi::options gmi::gmi CLI11::CLI11 nlohmann_json::nlohmann_json)
+# gmi serve: the server library, and the page's folder in the build tree (web/CMakeLists.txt).
+target_link_libraries(gmi PRIVATE gmi::server)
+target_compile_definitions(gmi PRIVATE GMI_WEB_DIR="${PROJECT_BINARY_DIR}/web")

@@ -1,0 +1,50 @@
+#pragma once
+// The HTTP layer of `gmi serve`: cpp-httplib (Debian's libcpp-httplib) moving requests to
+// Service::handle and its replies back, nothing more. Loopback by default.
+
+#include <memory>
+#include <string>
+
+#include "gmi/server/service.hpp"
+
+namespace gmi::server {
+
+struct HttpSettings {
+  std::string host = "127.0.0.1";  // address to listen on (default loopback only)
+  int port = 8080;                 // TCP port; 0 = any free port (see HttpServer::port)
+  int threads = 8;                 // request worker threads, 1..limits::kMaxThreads (default 8)
+  int read_timeout_s = 5;          // a client that sends nothing for this long is dropped (s)
+  int write_timeout_s = 5;         // a client that reads nothing for this long is dropped (s)
+  void validate() const;           // names the bad field
+};
+
+// True for 127.0.0.0/8, ::1 and "localhost".
+bool is_loopback(const std::string& host);
+
+class HttpServer {
+ public:
+  // Binds the socket (gmi::Error naming host and port when that fails); serves nothing until run().
+  HttpServer(std::shared_ptr<Service> service, const HttpSettings& settings);
+  ~HttpServer();
+  HttpServer(const HttpServer&) = delete;
+  HttpServer& operator=(const HttpServer&) = delete;
+
+  int port() const { return port_; }  // the bound port (the chosen one for port 0)
+  const std::string& host() const { return host_; }
+  // "http://127.0.0.1:8080/" (IPv6 hosts in brackets).
+  std::string url() const;
+  // Serves until stop() (from another thread). Returns at once after stop().
+  void run();
+  void stop();
+  // Serves until SIGINT or SIGTERM (both blocked in the calling thread and every thread it starts;
+  // call it before starting other threads), then stops and returns.
+  void run_until_interrupted();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string host_;
+  int port_ = 0;
+};
+
+}  // namespace gmi::server

@@ -1,0 +1,538 @@
+// gmi serve's request handlers: JSON in, JSON out (service.hpp).
+
+#include "gmi/server/service.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <new>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "gmi/align/contacts.hpp"
+#include "gmi/bvh/document.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
+#include "gmi/motion/bvh_io.hpp"
+#include "gmi/server/limits.hpp"
+
+namespace gmi::server {
+
+using json = nlohmann::ordered_json;
+
+namespace {
+
+// A bad request, turned into error_reply by handle().
+struct BadRequest {
+  int status;
+  std::string field, message, hint;
+};
+
+[[noreturn]] void bad(const std::string& field, const std::string& message,
+                      const std::string& hint = {}, int status = 400) {
+  throw BadRequest{status, field, message, hint};
+}
+
+Reply json_reply(const json& j, int status = 200) {
+  Reply r;
+  r.status = status;
+  r.body = j.dump(-1, ' ', false, json::error_handler_t::replace);
+  return r;
+}
+
+// Rounded to `step` (positions to 1e-3 file units, weights to 1e-4) so that the JSON stays short;
+// nlohmann writes the shortest text that reads back the same double.
+double rounded(double x, double step) {
+  return std::round(x / step) * step;
+}
+
+json vector_json(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+// The body as a JSON object whose keys are all among `allowed`.
+json parse_object(std::string_view body, std::initializer_list<std::string_view> allowed) {
+  if (body.size() > limits::kMaxBodyBytes)
+    bad("body", "request body of " + std::to_string(body.size()) + " bytes is too large",
+        "at most " + std::to_string(limits::kMaxBodyBytes) + " bytes", 413);
+  json j;
+  try {
+    j = json::parse(body.begin(), body.end());
+  } catch (const json::parse_error& e) {
+    bad("body", "malformed JSON at byte " + std::to_string(e.byte),
+        "send one JSON object, e.g. {\"control\": [120, 90]}");
+  } catch (const json::exception&) {  // e.g. a number too large for a double (1e400)
+    bad("body", "a number in the body is out of range",
+        "send finite numbers within the double range");
+  }
+  if (!j.is_object()) bad("body", "expected a JSON object, got " + std::string(j.type_name()));
+  for (const auto& [key, value] : j.items()) {
+    (void)value;
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      std::string names;
+      for (auto a : allowed) names += (names.empty() ? "" : ", ") + std::string(a);
+      bad(printable(key), "unknown field", "the fields are: " + names);
+    }
+  }
+  return j;
+}
+
+double finite_number(const json& v, const std::string& field) {
+  if (!v.is_number()) bad(field, "expected a number, got " + std::string(v.type_name()));
+  const double x = v.get<double>();
+  if (!std::isfinite(x)) bad(field, "not a finite number");
+  return x;
+}
+
+bool flag(const json& j, const char* key) {
+  if (!j.contains(key)) return false;
+  if (!j[key].is_boolean())
+    bad(key, "expected true or false, got " + std::string(j[key].type_name()));
+  return j[key].get<bool>();
+}
+
+long integer(const json& j, const char* key, long fallback, long lo, long hi) {
+  if (!j.contains(key)) return fallback;
+  const json& v = j[key];
+  if (!v.is_number()) bad(key, "expected an integer, got " + std::string(v.type_name()));
+  const double x = v.get<double>();
+  if (!std::isfinite(x) || x != std::floor(x)) bad(key, "expected an integer");
+  if (x < static_cast<double>(lo) || x > static_cast<double>(hi))
+    bad(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
+        key[0] == 'n' ? "a grid has at most " + std::to_string(limits::kMaxGridCells) + " cells"
+                      : std::string());
+  return static_cast<long>(x);
+}
+
+// A vector of exactly D finite numbers under `key` (D = the model's dimension).
+Eigen::VectorXd control_vector(const json& j, const char* key, const Model& model) {
+  if (!j.contains(key)) bad(key, "missing", "send the control vector, e.g. [120, 90]");
+  const json& a = j[key];
+  const int d = model.dimension();
+  if (!a.is_array()) bad(key, "expected an array of " + std::to_string(d) + " numbers");
+  if (static_cast<long>(a.size()) != d)
+    bad(key,
+        "wrong dimension: expected " + std::to_string(d) + " numbers, got " +
+            std::to_string(a.size()),
+        "one number per control axis");
+  Eigen::VectorXd c(d);
+  for (int i = 0; i < d; ++i)
+    c[i] = finite_number(a[static_cast<std::size_t>(i)],
+                         std::string(key) + "[" + std::to_string(i) + "]");
+  return c;
+}
+
+// The request's control vector, checked against the samples' bounds. Returns the excess
+// (Model::check_control).
+double checked_control(const json& j, const Model& model, Eigen::VectorXd& c) {
+  c = control_vector(j, "control", model);
+  const bool allow = flag(j, "allow_extrapolation");
+  const double excess = model.check_control(c);
+  const double margin = allow ? limits::kMaxExtrapolation : limits::kBoundsMargin;
+  if (excess > margin) {
+    std::ostringstream os;
+    os << "outside the samples' bounds by " << excess * 100 << "% of an axis's range (allowed "
+       << margin * 100 << "%); bounds:";
+    for (int d = 0; d < model.dimension(); ++d)
+      os << " " << model.axes()[d] << " [" << model.lower()[d] << ", " << model.upper()[d] << "]";
+    bad("control", os.str(),
+        allow ? "stay within one axis range of the bounds"
+              : "send \"allow_extrapolation\": true to go up to one axis range outside");
+  }
+  return excess;
+}
+
+// Weights (T x N, rounded) and rho of the synthesizer's current control.
+void add_weights(Synthesizer& s, json& out) {
+  const Model& m = s.model();
+  const int T = m.frames(), N = m.samples();
+  Eigen::VectorXd rho(T), b(N);
+  s.reliability_per_frame(rho);
+  out["rho"] = s.reliability();
+  json per_frame = json::array();
+  for (int t = 0; t < T; ++t) per_frame.push_back(rounded(rho[t], 1e-6));
+  out["rho_per_frame"] = std::move(per_frame);
+  json w = json::array();
+  for (int t = 0; t < T; ++t) {
+    s.weights(t, b);
+    json row = json::array();
+    for (int i = 0; i < N; ++i) row.push_back(rounded(b[i], 1e-4));
+    w.push_back(std::move(row));
+  }
+  out["weights"] = std::move(w);
+}
+
+std::string mime_type(const std::filesystem::path& p) {
+  const std::string e = p.extension().string();
+  if (e == ".html") return "text/html; charset=utf-8";
+  if (e == ".js" || e == ".mjs") return "text/javascript; charset=utf-8";
+  if (e == ".css") return "text/css; charset=utf-8";
+  if (e == ".json" || e == ".map") return "application/json";
+  if (e == ".png") return "image/png";
+  if (e == ".svg") return "image/svg+xml";
+  if (e == ".ico") return "image/x-icon";
+  if (e == ".txt") return "text/plain; charset=utf-8";
+  return "application/octet-stream";
+}
+
+int hex_digit(char ch) {
+  if (ch >= '0' && ch <= '9') return ch - '0';
+  if (ch >= 'a' && ch <= 'f') return ch - 'a' + 10;
+  if (ch >= 'A' && ch <= 'F') return ch - 'A' + 10;
+  return -1;
+}
+
+// Is `p` (canonical) inside `root` (canonical), component by component?
+bool inside(const std::filesystem::path& root, const std::filesystem::path& p) {
+  auto r = root.begin(), q = p.begin();
+  for (; r != root.end(); ++r, ++q)
+    if (q == p.end() || *r != *q) return false;
+  return true;
+}
+
+}  // namespace
+
+Reply error_reply(int status, const std::string& field, const std::string& message,
+                  const std::string& hint) {
+  json e;
+  e["field"] = field;
+  e["message"] = message;
+  e["hint"] = hint;
+  json j;
+  j["error"] = std::move(e);
+  return json_reply(j, status);
+}
+
+// --- SynthesizerPool
+
+SynthesizerPool::Lease::~Lease() {
+  if (!s_) return;
+  std::lock_guard<std::mutex> lock(pool_->mutex_);
+  pool_->free_.push_back(std::move(s_));
+}
+
+SynthesizerPool::Lease SynthesizerPool::acquire() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!free_.empty()) {
+      auto s = std::move(free_.back());
+      free_.pop_back();
+      return Lease(*this, std::move(s));
+    }
+    ++created_;
+  }
+  return Lease(*this, std::make_unique<Synthesizer>(model_));  // made outside the lock
+}
+
+int SynthesizerPool::created() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return created_;
+}
+
+// --- StaticFiles
+
+StaticFiles::StaticFiles(const std::filesystem::path& root) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(root, ec))
+    fail(root.string(), "no such folder", "pass --static DIR with the page's files (index.html)");
+  root_ = std::filesystem::canonical(root);
+}
+
+Reply StaticFiles::serve(std::string_view target) const {
+  const std::string shown = printable(target.substr(0, 200));
+  if (target.empty() || target.front() != '/')
+    return error_reply(400, "target", "'" + shown + "' is not an absolute path");
+  const std::size_t end = target.find_first_of("?#");
+  const std::string_view raw = target.substr(0, end);
+  // Percent-decoding, strict: a malformed escape or a decoded control byte is refused.
+  std::string path;
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    char ch = raw[i];
+    if (ch == '%') {
+      if (i + 2 >= raw.size())
+        return error_reply(400, "target", "'" + shown + "' has a truncated percent escape");
+      const int hi = hex_digit(raw[i + 1]), lo = hex_digit(raw[i + 2]);
+      if (hi < 0 || lo < 0)
+        return error_reply(400, "target", "'" + shown + "' has a malformed percent escape");
+      ch = static_cast<char>(hi * 16 + lo);
+      i += 2;
+    }
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
+      return error_reply(400, "target", "'" + shown + "' contains a control byte");
+    if (ch == '\\') return error_reply(400, "target", "'" + shown + "' contains a backslash");
+    path += ch;
+  }
+  // Segments: "." and ".." are refused (whether sent plainly or encoded); names starting with a dot
+  // are hidden.
+  std::filesystem::path rel;
+  std::size_t pos = 1;
+  while (pos <= path.size()) {
+    std::size_t slash = path.find('/', pos);
+    if (slash == std::string::npos) slash = path.size();
+    const std::string seg = path.substr(pos, slash - pos);
+    pos = slash + 1;
+    if (seg.empty()) continue;
+    if (seg == "." || seg == "..")
+      return error_reply(400, "target", "'" + shown + "' has a '" + seg + "' segment",
+                         "static files are served only from the page's folder");
+    if (seg.front() == '.') return error_reply(404, "target", "'" + shown + "' not found");
+    rel /= seg;
+  }
+  if (rel.empty()) rel = "index.html";
+  std::error_code ec;
+  std::filesystem::path file = std::filesystem::weakly_canonical(root_ / rel, ec);
+  if (ec || !inside(root_, file))
+    return error_reply(403, "target", "'" + shown + "' is outside the page's folder");
+  if (std::filesystem::is_directory(file, ec)) file /= "index.html";
+  if (!std::filesystem::is_regular_file(file, ec))
+    return error_reply(404, "target", "'" + shown + "' not found");
+  const auto size = std::filesystem::file_size(file, ec);
+  if (ec || size > limits::kMaxStaticFileBytes)
+    return error_reply(404, "target", "'" + shown + "' not found");
+  Reply r;
+  try {
+    r.body = read_file(file, limits::kMaxStaticFileBytes);
+  } catch (const Error&) {
+    return error_reply(404, "target", "'" + shown + "' not found");
+  }
+  r.content_type = mime_type(file);
+  r.headers.emplace_back("Cache-Control", "no-cache");
+  return r;
+}
+
+// --- Service
+
+Service::Service(std::shared_ptr<const Model> model,
+                 std::optional<std::filesystem::path> static_root)
+    : model_(std::move(model)), pool_(model_) {
+  if (static_root) static_.emplace(*static_root);
+  const Model& m = *model_;
+  json j;
+  j["name"] = m.name();
+  j["mode"] = std::string(to_string(m.mode()));
+  j["p"] = m.shape().name();
+  j["samples"] = m.samples();
+  j["dimension"] = m.dimension();
+  j["frames"] = m.frames();
+  j["frame_time"] = m.frame_time();
+  j["axes"] = m.axes();
+  j["units"] = m.units();
+  j["lower"] = vector_json(m.lower());
+  j["upper"] = vector_json(m.upper());
+  j["scales"] = vector_json(m.scales());
+  j["reference"] = m.reference();
+  json samples = json::array();
+  for (int i = 0; i < m.samples(); ++i) {
+    json s;
+    s["name"] = m.sample_names()[static_cast<std::size_t>(i)];
+    s["control"] = vector_json(m.controls().row(i).transpose());
+    samples.push_back(std::move(s));
+  }
+  j["sample_list"] = std::move(samples);
+  const Skeleton& sk = *m.skeleton();
+  json joints = json::array();
+  for (int i = 0; i < sk.size(); ++i)
+    joints.push_back({{"name", sk.joint(i).name}, {"parent", sk.parent(i)}});
+  json skel;
+  skel["joints"] = std::move(joints);
+  skel["body_root"] = m.body_root();
+  skel["up"] = sk.up() == UpAxis::Y ? "y" : "z";
+  if (auto feet = align::guess_feet(sk))
+    skel["feet"] = {{"left", feet->left}, {"right", feet->right}};
+  else
+    skel["feet"] = nullptr;
+  j["skeleton"] = std::move(skel);
+  j["limits"] = {{"body_bytes", limits::kMaxBodyBytes},
+                 {"grid_cells", limits::kMaxGridCells},
+                 {"grid_axis_cells", limits::kMaxGridAxisCells},
+                 {"bounds_margin", limits::kBoundsMargin},
+                 {"max_extrapolation", limits::kMaxExtrapolation}};
+  summary_ = j.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+Reply Service::model_summary() const {
+  Reply r;
+  r.body = summary_;
+  return r;
+}
+
+Reply Service::handle(std::string_view method, std::string_view target, std::string_view body) {
+  try {
+    if (target.size() > limits::kMaxTargetBytes)
+      return error_reply(414, "target", "request target too long",
+                         "at most " + std::to_string(limits::kMaxTargetBytes) + " bytes");
+    const std::string_view path = target.substr(0, target.find_first_of("?#"));
+    if (path.substr(0, 5) == "/api/" || path == "/api") {
+      struct Route {
+        std::string_view path, method;
+      };
+      static constexpr Route routes[] = {{"/api/model", "GET"},
+                                         {"/api/synthesize", "POST"},
+                                         {"/api/weights", "POST"},
+                                         {"/api/grid", "POST"},
+                                         {"/api/variogram", "POST"}};
+      for (const Route& r : routes) {
+        if (path != r.path) continue;
+        if (method != r.method && !(method == "HEAD" && r.method == "GET")) {
+          Reply e = error_reply(405, "method",
+                                std::string(r.path) + " takes " + std::string(r.method) + ", not " +
+                                    printable(method.substr(0, 20)));
+          e.headers.emplace_back("Allow", std::string(r.method));
+          return e;
+        }
+        if (path == "/api/model") return model_summary();
+        if (path == "/api/synthesize") return synthesize(body);
+        if (path == "/api/weights") return weights(body);
+        if (path == "/api/grid") return grid(body);
+        return variogram(body);
+      }
+      return error_reply(404, "target", "no API route '" + printable(path.substr(0, 200)) + "'",
+                         "routes: /api/model, /api/synthesize, /api/weights, /api/grid, "
+                         "/api/variogram");
+    }
+    if (method != "GET" && method != "HEAD")
+      return error_reply(405, "method", "static files take GET");
+    if (!static_)
+      return error_reply(404, "target", "no page folder is served", "gmi serve --static DIR");
+    return static_->serve(target);
+  } catch (const BadRequest& e) {
+    return error_reply(e.status, e.field, e.message, e.hint);
+  } catch (const Error& e) {
+    return error_reply(400, "request", e.what());
+  } catch (const std::bad_alloc&) {
+    return error_reply(503, "request", "out of memory");
+  } catch (const std::exception& e) {
+    return error_reply(500, "request", std::string("internal error: ") + e.what());
+  }
+}
+
+Reply Service::synthesize(std::string_view body) {
+  try {
+    const json j = parse_object(body, {"control", "bvh", "allow_extrapolation"});
+    Eigen::VectorXd c;
+    const double excess = checked_control(j, *model_, c);
+    const bool want_bvh = flag(j, "bvh");
+    auto s = pool_.acquire();
+    const Motion motion = s->synthesize(c);
+    if (motion.frames > limits::kMaxResponseFrames)
+      bad("control", "the synthesized motion has " + std::to_string(motion.frames) +
+                         " frames, more than " + std::to_string(limits::kMaxResponseFrames));
+    json out;
+    out["control"] = vector_json(c);
+    out["excess"] = excess;
+    out["frames"] = motion.frames;
+    out["frame_time"] = motion.frame_time;
+    out["joints"] = motion.joints();
+    out["length_clamped"] = s->length_clamped();
+    const Eigen::MatrixXd p = joint_positions(motion);  // frames x 3J
+    json positions = json::array();
+    for (Eigen::Index f = 0; f < p.rows(); ++f) {
+      json row = json::array();
+      for (Eigen::Index k = 0; k < p.cols(); ++k) row.push_back(rounded(p(f, k), 1e-3));
+      positions.push_back(std::move(row));
+    }
+    out["positions"] = std::move(positions);
+    json aligned = json::array();
+    for (int f = 0; f < motion.frames; ++f)
+      aligned.push_back(
+          std::clamp(static_cast<int>(std::lround(s->aligned_time(f))), 0, model_->frames() - 1));
+    out["aligned_frame"] = std::move(aligned);
+    json contacts = json::object();
+    if (auto feet = align::guess_feet(*motion.skeleton)) {
+      for (auto [side, joint] : {std::pair{"left", feet->left}, std::pair{"right", feet->right}}) {
+        json runs = json::array();
+        for (const auto& run : align::detect_contacts(motion, joint))
+          runs.push_back({run.start, run.end});
+        contacts[side] = {{"joint", joint}, {"runs", std::move(runs)}};
+      }
+    }
+    out["contacts"] = std::move(contacts);
+    add_weights(*s, out);
+    if (want_bvh) out["bvh"] = bvh::write(motion_to_bvh(motion));
+    return json_reply(out);
+  } catch (const BadRequest& e) {
+    return error_reply(e.status, e.field, e.message, e.hint);
+  } catch (const Error& e) {
+    return error_reply(400, "control", e.what());
+  }
+}
+
+Reply Service::weights(std::string_view body) {
+  try {
+    const json j = parse_object(body, {"control", "allow_extrapolation"});
+    Eigen::VectorXd c;
+    const double excess = checked_control(j, *model_, c);
+    auto s = pool_.acquire();
+    s->set_control(c);
+    json out;
+    out["control"] = vector_json(c);
+    out["excess"] = excess;
+    add_weights(*s, out);
+    return json_reply(out);
+  } catch (const BadRequest& e) {
+    return error_reply(e.status, e.field, e.message, e.hint);
+  } catch (const Error& e) {
+    return error_reply(400, "control", e.what());
+  }
+}
+
+Reply Service::variogram(std::string_view body) const {
+  try {
+    const json j = parse_object(body, {"frame", "points"});
+    const Model& m = *model_;
+    if (!j.contains("frame")) bad("frame", "missing", "an aligned frame in [0, frames)");
+    const int t = static_cast<int>(integer(j, "frame", 0, 0, m.frames() - 1));
+    const int points = static_cast<int>(integer(j, "points", 64, 2, 1000));
+    // The fitted per-pose variogram of frame t in the pose-distance scalar's units squared over
+    // the normalized control distance h = |u - u_i|; its curve out to the largest sample pair
+    // distance.
+    auto fitted = [&m](int frame) {
+      const FrameModel& fm = m.frame(frame);
+      const auto& v = fm.reliability_variogram;
+      return std::pair{v, fm.reliability_sill / v.sill()};
+    };
+    const auto [v, scale] = fitted(t);
+    double h_max = 0;
+    const Eigen::MatrixXd& u = m.points();
+    for (Eigen::Index a = 0; a < u.rows(); ++a)
+      for (Eigen::Index b = a + 1; b < u.rows(); ++b)
+        h_max = std::max(h_max, (u.row(a) - u.row(b)).norm());
+    json out;
+    out["frame"] = t;
+    out["model"] = v.name();
+    out["theta0"] = v.theta0 * scale;
+    out["theta1"] = v.theta1 * scale;
+    out["theta2"] = v.theta2;
+    out["h_max"] = h_max;
+    json h = json::array(), g = json::array();
+    for (int k = 0; k < points; ++k) {
+      const double x = h_max * k / (points - 1);
+      h.push_back(x);
+      g.push_back(v(x) * scale);
+    }
+    out["curve"] = {{"h", std::move(h)}, {"gamma", std::move(g)}};
+    json over_time = json::array();
+    for (int f = 0; f < m.frames(); ++f) {
+      const auto [vf, sf] = fitted(f);
+      over_time.push_back({vf.theta0 * sf, vf.theta1 * sf, vf.theta2});
+    }
+    out["theta_over_time"] = std::move(over_time);  // [theta0, theta1, theta2] per frame
+    return json_reply(out);
+  } catch (const BadRequest& e) {
+    return error_reply(e.status, e.field, e.message, e.hint);
+  }
+}
+
+Reply Service::grid(std::string_view body) const {
+  try {
+    parse_object(body,
+                 {"axis_x", "axis_y", "fixed", "nx", "ny", "x_min", "x_max", "y_min", "y_max"});
+    return error_reply(501, "grid", "the reliability grid is not in this build yet");
+  } catch (const BadRequest& e) {
+    return error_reply(e.status, e.field, e.message, e.hint);
+  }
+}
+
+}  // namespace gmi::server

@@ -1,0 +1,348 @@
+// gmi serve's request handlers without a socket (server/service.hpp): what the API returns agrees
+// with the library called directly (rho 1 and one-hot weights at a sample, positions equal to the
+// synthesizer's forward kinematics, the BVH reads back), and every bad request is a 4xx naming its
+// field. Static files: every traversal form is refused.
+
+#include "gmi/server/service.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "gmi/bvh/document.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/gen/family.hpp"
+#include "gmi/interp/builder.hpp"
+#include "gmi/interp/manifest.hpp"
+#include "gmi/server/limits.hpp"
+#include "test_paths.hpp"
+
+namespace {
+
+using json = nlohmann::json;
+using gmi::server::Reply;
+using gmi::server::Service;
+
+// A small reaching family (8 scattered clips, seed 3) built once per process.
+std::shared_ptr<const gmi::Model> model() {
+  static const std::shared_ptr<const gmi::Model> m = [] {
+    const std::filesystem::path dir = gmi::test::scratch("server_family");
+    gmi::gen::ReachSettings rs;
+    rs.samples = 8;
+    rs.seed = 3;
+    auto fam = gmi::gen::write_reach_family(dir, rs);
+    gmi::SilentProgress quiet;
+    gmi::Manifest manifest = gmi::load_manifest(fam.manifest);
+    gmi::SampleSet samples = gmi::prepare_samples(manifest, quiet);
+    gmi::BuildSettings bs = gmi::BuildSettings::from(manifest);
+    bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.5);
+    return gmi::build_model(samples, bs, quiet);
+  }();
+  return m;
+}
+
+Service& service() {
+  static Service s(model());
+  return s;
+}
+
+json body_of(const Reply& r) {
+  return json::parse(r.body);
+}
+
+std::string control_body(const Eigen::VectorXd& c, const std::string& extra = "") {
+  json j;
+  j["control"] = std::vector<double>(c.data(), c.data() + c.size());
+  std::string s = j.dump();
+  if (!extra.empty()) s = s.substr(0, s.size() - 1) + "," + extra + "}";
+  return s;
+}
+
+// The reply is `status` with a JSON error naming `field`.
+void expect_error(const Reply& r, int status, const std::string& field) {
+  EXPECT_EQ(r.status, status) << r.body;
+  ASSERT_EQ(r.content_type, "application/json");
+  const json j = json::parse(r.body);
+  ASSERT_TRUE(j.contains("error")) << r.body;
+  EXPECT_EQ(j["error"]["field"], field) << r.body;
+  EXPECT_FALSE(j["error"]["message"].get<std::string>().empty());
+}
+
+TEST(ServerApi, ModelSummaryNamesAxesBoundsAndSamples) {
+  const auto& m = *model();
+  const Reply r = service().handle("GET", "/api/model", "");
+  ASSERT_EQ(r.status, 200);
+  const json j = body_of(r);
+  EXPECT_EQ(j["samples"], m.samples());
+  EXPECT_EQ(j["dimension"], 2);
+  EXPECT_EQ(j["axes"], json({"turn", "height"}));
+  EXPECT_EQ(j["units"], json({"deg", "cm"}));
+  EXPECT_EQ(j["frames"], m.frames());
+  EXPECT_DOUBLE_EQ(j["frame_time"].get<double>(), m.frame_time());
+  ASSERT_EQ(j["sample_list"].size(), 8u);
+  for (int i = 0; i < m.samples(); ++i)
+    for (int d = 0; d < 2; ++d)
+      EXPECT_DOUBLE_EQ(j["sample_list"][i]["control"][d].get<double>(), m.controls()(i, d));
+  EXPECT_DOUBLE_EQ(j["upper"][0].get<double>(), m.upper()[0]);
+  EXPECT_EQ(j["skeleton"]["joints"].size(), static_cast<std::size_t>(m.skeleton()->size()));
+  EXPECT_EQ(j["skeleton"]["body_root"], m.body_root());
+  EXPECT_EQ(j["skeleton"]["up"], "y");
+  // HEAD is GET without a body (the HTTP layer drops it).
+  EXPECT_EQ(service().handle("HEAD", "/api/model", "").status, 200);
+}
+
+TEST(ServerApi, SynthesizeAtASampleGivesRhoOneAndOneHotWeights) {
+  const auto& m = *model();
+  for (int i : {0, 5}) {
+    const Eigen::VectorXd c = m.controls().row(i).transpose();
+    const Reply r = service().handle("POST", "/api/synthesize", control_body(c));
+    ASSERT_EQ(r.status, 200) << r.body;
+    const json j = body_of(r);
+    EXPECT_NEAR(j["rho"].get<double>(), 1.0, 1e-9) << "sample " << i;
+    for (const auto& row : j["weights"]) {
+      ASSERT_EQ(row.size(), 8u);
+      for (int k = 0; k < 8; ++k) EXPECT_NEAR(row[k].get<double>(), k == i ? 1.0 : 0.0, 1e-4);
+    }
+    EXPECT_EQ(j["rho_per_frame"].size(), static_cast<std::size_t>(m.frames()));
+  }
+}
+
+TEST(ServerApi, SynthesizePositionsAreTheSynthesizersForwardKinematics) {
+  const auto& m = *model();
+  const Eigen::Vector2d c(100, 60);
+  const Reply r = service().handle("POST", "/api/synthesize", control_body(c));
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json j = body_of(r);
+  gmi::Synthesizer s(model());
+  const gmi::Motion motion = s.synthesize(c);
+  const Eigen::MatrixXd p = gmi::joint_positions(motion);
+  ASSERT_EQ(j["frames"], motion.frames);
+  ASSERT_EQ(j["joints"], m.skeleton()->size());
+  ASSERT_EQ(j["positions"].size(), static_cast<std::size_t>(motion.frames));
+  for (int f = 0; f < motion.frames; f += 7)
+    for (Eigen::Index k = 0; k < p.cols(); ++k)
+      EXPECT_NEAR(j["positions"][f][k].get<double>(), p(f, k), 5e-4 + 1e-12);
+  EXPECT_NEAR(j["rho"].get<double>(), s.reliability(), 1e-12);
+  EXPECT_LT(j["rho"].get<double>(), 1.0);
+  Eigen::VectorXd b(m.samples());
+  s.weights(10, b);
+  for (int i = 0; i < m.samples(); ++i)
+    EXPECT_NEAR(j["weights"][10][i].get<double>(), b[i], 5e-5 + 1e-12);
+  // Output frame -> aligned frame: first and last are aligned frames 0 and T-1.
+  EXPECT_EQ(j["aligned_frame"][0], 0);
+  EXPECT_EQ(j["aligned_frame"].back(), m.frames() - 1);
+  EXPECT_FALSE(j.contains("bvh"));
+}
+
+TEST(ServerApi, WeightsAgreeWithSynthesize) {
+  const Eigen::Vector2d c(30, 150);
+  const json a = body_of(service().handle("POST", "/api/weights", control_body(c)));
+  const json b = body_of(service().handle("POST", "/api/synthesize", control_body(c)));
+  EXPECT_EQ(a["rho"], b["rho"]);
+  EXPECT_EQ(a["weights"], b["weights"]);
+  double sum = 0;
+  for (const auto& w : a["weights"][0]) sum += w.get<double>();
+  EXPECT_NEAR(sum, 1.0, 8 * 5e-5);
+}
+
+TEST(ServerApi, BvhOnRequestReadsBack) {
+  const Eigen::Vector2d c(150, 120);
+  const Reply r = service().handle("POST", "/api/synthesize", control_body(c, "\"bvh\": true"));
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json j = body_of(r);
+  const gmi::bvh::Document doc = gmi::bvh::parse(j["bvh"].get<std::string>(), "reply");
+  EXPECT_EQ(doc.frame_count(), j["frames"].get<int>());
+  EXPECT_EQ(doc.joints.size(), static_cast<std::size_t>(model()->skeleton()->size()));
+}
+
+TEST(ServerApi, ExtrapolationOnlyWhenAskedAndOnlyOneRangeOut) {
+  const Eigen::Vector2d near(230, 100);  // 10 deg past the 220 bound: 4.5% of the range
+  EXPECT_EQ(service().handle("POST", "/api/weights", control_body(near)).status, 200);
+  const Eigen::Vector2d out(330, 100);  // 50% out
+  expect_error(service().handle("POST", "/api/weights", control_body(out)), 400, "control");
+  const Reply r =
+      service().handle("POST", "/api/weights", control_body(out, "\"allow_extrapolation\": true"));
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_NEAR(body_of(r)["excess"].get<double>(), 0.5, 1e-9);
+  const Eigen::Vector2d far(1000, 100);
+  expect_error(
+      service().handle("POST", "/api/weights", control_body(far, "\"allow_extrapolation\": true")),
+      400, "control");
+}
+
+TEST(ServerApi, EveryBadBodyIsA4xxNamingItsField) {
+  Service& s = service();
+  for (const char* route : {"/api/synthesize", "/api/weights"}) {
+    SCOPED_TRACE(route);
+    expect_error(s.handle("POST", route, ""), 400, "body");
+    expect_error(s.handle("POST", route, "{\"control\": [120,"), 400, "body");
+    expect_error(s.handle("POST", route, "[120, 90]"), 400, "body");
+    expect_error(s.handle("POST", route, "\"x\""), 400, "body");
+    expect_error(s.handle("POST", route, "{\"control\": [NaN, 90]}"), 400, "body");
+    expect_error(s.handle("POST", route, "{\"control\": [1e400, 90]}"), 400, "body");
+    expect_error(s.handle("POST", route, "{}"), 400, "control");
+    expect_error(s.handle("POST", route, "{\"control\": 120}"), 400, "control");
+    expect_error(s.handle("POST", route, "{\"control\": [120]}"), 400, "control");
+    expect_error(s.handle("POST", route, "{\"control\": [120, 90, 1]}"), 400, "control");
+    expect_error(s.handle("POST", route, "{\"control\": [120, \"90\"]}"), 400, "control[1]");
+    expect_error(s.handle("POST", route, "{\"control\": [null, 90]}"), 400, "control[0]");
+    expect_error(s.handle("POST", route, "{\"control\": [true, 90]}"), 400, "control[0]");
+    expect_error(s.handle("POST", route, "{\"control\": [[1], 90]}"), 400, "control[0]");
+    expect_error(s.handle("POST", route, "{\"control\": [120, 90], \"contrl\": 1}"), 400, "contrl");
+    expect_error(s.handle("POST", route, "{\"control\": [120, 90], \"allow_extrapolation\": 1}"),
+                 400, "allow_extrapolation");
+    expect_error(s.handle("POST", route, std::string(gmi::server::limits::kMaxBodyBytes + 1, ' ')),
+                 413, "body");
+    // Deep nesting inside the size limit: refused, not a stack overflow.
+    const std::string deep =
+        "{\"control\": " + std::string(30000, '[') + std::string(30000, ']') + "}";
+    EXPECT_EQ(s.handle("POST", route, deep).status, 400);
+  }
+  expect_error(s.handle("POST", "/api/synthesize", "{\"control\": [120, 90], \"bvh\": \"yes\"}"),
+               400, "bvh");
+}
+
+TEST(ServerApi, VariogramOfAFrame) {
+  const auto& m = *model();
+  const Reply r = service().handle("POST", "/api/variogram", "{\"frame\": 12, \"points\": 5}");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json j = body_of(r);
+  const auto& fm = m.frame(12);
+  const double scale = fm.reliability_sill / fm.reliability_variogram.sill();
+  EXPECT_NEAR(j["theta1"].get<double>(), fm.reliability_variogram.theta1 * scale, 1e-15);
+  ASSERT_EQ(j["curve"]["gamma"].size(), 5u);
+  EXPECT_EQ(j["curve"]["gamma"][0].get<double>(), j["theta0"].get<double>() * 0);  // gamma(0) = 0
+  // Non-decreasing, at most the sill.
+  for (int k = 1; k < 5; ++k) {
+    EXPECT_GE(j["curve"]["gamma"][k].get<double>(), j["curve"]["gamma"][k - 1].get<double>());
+    EXPECT_LE(j["curve"]["gamma"][k].get<double>(),
+              (j["theta0"].get<double>() + j["theta1"].get<double>()) * (1 + 1e-12));
+  }
+  EXPECT_EQ(j["theta_over_time"].size(), static_cast<std::size_t>(m.frames()));
+  expect_error(service().handle("POST", "/api/variogram", "{}"), 400, "frame");
+  expect_error(service().handle("POST", "/api/variogram", "{\"frame\": -1}"), 400, "frame");
+  expect_error(
+      service().handle("POST", "/api/variogram", "{\"frame\": " + std::to_string(m.frames()) + "}"),
+      400, "frame");
+  expect_error(service().handle("POST", "/api/variogram", "{\"frame\": 1.5}"), 400, "frame");
+  expect_error(service().handle("POST", "/api/variogram", "{\"frame\": \"1\"}"), 400, "frame");
+  expect_error(service().handle("POST", "/api/variogram", "{\"frame\": 1, \"points\": 100000}"),
+               400, "points");
+}
+
+TEST(ServerApi, RoutingRefusesUnknownRoutesAndMethods) {
+  Service& s = service();
+  expect_error(s.handle("GET", "/api/nothing", ""), 404, "target");
+  expect_error(s.handle("GET", "/api", ""), 404, "target");
+  const Reply r = s.handle("GET", "/api/synthesize", "");
+  expect_error(r, 405, "method");
+  ASSERT_EQ(r.headers.size(), 1u);
+  EXPECT_EQ(r.headers[0], (std::pair<std::string, std::string>("Allow", "POST")));
+  expect_error(s.handle("DELETE", "/api/model", ""), 405, "method");
+  expect_error(s.handle("POST", "/index.html", ""), 405, "method");
+  // No page folder given: no static files at all.
+  expect_error(s.handle("GET", "/index.html", ""), 404, "target");
+  expect_error(s.handle("GET", "/api/model" + std::string(5000, 'x'), ""), 414, "target");
+}
+
+TEST(ServerApi, ConcurrentRequestsGetTheSameAnswersAsOneByOne) {
+  const std::vector<Eigen::Vector2d> cs = {{10, 10}, {200, 30}, {110, 190}, {60, 120}};
+  std::vector<json> expected;
+  for (const auto& c : cs)
+    expected.push_back(body_of(service().handle("POST", "/api/synthesize", control_body(c))));
+  std::vector<std::thread> threads;
+  std::vector<int> mismatches(6, 0);
+  for (int k = 0; k < 6; ++k)
+    threads.emplace_back([&, k] {
+      for (int n = 0; n < 8; ++n) {
+        const std::size_t i = static_cast<std::size_t>(k + n) % cs.size();
+        const json j = body_of(service().handle("POST", "/api/synthesize", control_body(cs[i])));
+        if (j != expected[i]) ++mismatches[static_cast<std::size_t>(k)];
+      }
+    });
+  for (auto& t : threads) t.join();
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(mismatches[static_cast<std::size_t>(k)], 0) << k;
+  EXPECT_LE(service().pool().created(), 7);  // one per concurrent caller at most
+}
+
+// A page folder with a file beside it (outside) that no target may reach.
+struct PageFolder {
+  gmi::test::ScratchDir dir{"server_static"};
+  std::filesystem::path page = dir.path / "page";
+  PageFolder() {
+    std::filesystem::create_directories(page / "sub");
+    std::ofstream(page / "index.html") << "<!doctype html><title>gmi</title>";
+    std::ofstream(page / "sub" / "app.js") << "export const x = 1;";
+    std::ofstream(page / ".hidden") << "hidden";
+    std::ofstream(page / "%2e%2e") << "a file with that literal name";
+    std::ofstream(dir.path / "secret.txt") << "SECRET";
+    std::filesystem::create_symlink(dir.path / "secret.txt", page / "link.txt");
+  }
+};
+
+TEST(ServerStatic, ServesThePagesFiles) {
+  PageFolder f;
+  Service s(model(), f.page);
+  Reply r = s.handle("GET", "/", "");
+  ASSERT_EQ(r.status, 200);
+  EXPECT_EQ(r.content_type, "text/html; charset=utf-8");
+  EXPECT_EQ(r.body, "<!doctype html><title>gmi</title>");
+  r = s.handle("GET", "/sub/app.js?v=2", "");
+  ASSERT_EQ(r.status, 200);
+  EXPECT_EQ(r.content_type, "text/javascript; charset=utf-8");
+  EXPECT_EQ(r.body, "export const x = 1;");
+  EXPECT_EQ(s.handle("GET", "/sub/app%2Ejs", "").body, "export const x = 1;");
+  EXPECT_EQ(s.handle("GET", "//sub//app.js", "").status, 200);
+  // Double encoding decodes once: a literal file name, not a parent folder.
+  EXPECT_EQ(s.handle("GET", "/%252e%252e", "").body, "a file with that literal name");
+  expect_error(s.handle("GET", "/missing.js", ""), 404, "target");
+  expect_error(s.handle("GET", "/sub/", ""), 404, "target");  // no sub/index.html
+  expect_error(s.handle("GET", "/.hidden", ""), 404, "target");
+}
+
+TEST(ServerStatic, RefusesEveryTraversal) {
+  PageFolder f;
+  Service s(model(), f.page);
+  for (const char* target : {"/../secret.txt",
+                             "/../../etc/passwd",
+                             "/sub/../../secret.txt",
+                             "/./index.html",
+                             "/%2e%2e/secret.txt",
+                             "/%2E%2E/secret.txt",
+                             "/.%2e/secret.txt",
+                             "/%2e%2e%2fsecret.txt",
+                             "/sub/..%2f..%2fsecret.txt",
+                             "/%2e%2e%2f%2e%2e%2fetc%2fpasswd",
+                             "/..\\secret.txt",
+                             "/%5c..%5csecret.txt",
+                             "/sub\\..\\..\\secret.txt",
+                             "/index.html%00.js",
+                             "/%0a",
+                             "/%zz",
+                             "/%2",
+                             "/%",
+                             "../secret.txt",
+                             "secret.txt",
+                             "http://host/../secret.txt",
+                             "",
+                             "*"}) {
+    SCOPED_TRACE(target);
+    const Reply r = s.handle("GET", target, "");
+    EXPECT_EQ(r.status, 400) << r.body;
+    EXPECT_EQ(r.body.find("SECRET"), std::string::npos);
+    EXPECT_EQ(r.body.find("root:"), std::string::npos);
+  }
+  // A link inside the folder that leads out of it.
+  const Reply r = s.handle("GET", "/link.txt", "");
+  expect_error(r, 403, "target");
+  EXPECT_EQ(r.body.find("SECRET"), std::string::npos);
+}
+
+TEST(ServerStatic, RootMustBeAFolder) {
+  EXPECT_THROW(Service(model(), std::filesystem::path("/nonexistent/page")), gmi::Error);
+}
+
+}  // namespace
