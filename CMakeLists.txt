@@ -65,3 +65,6 @@ if(GMI_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# The page of gmi serve and its browser tests (web/CMakeLists.txt; needs node and npm).
+add_subdirectory(web)

@@ -12,4 +12,4 @@ add_executable(gmi
 target_link_libraries(gmi PRIVATE gmi::options gmi::gmi CLI11::CLI11 nlohmann_json::nlohmann_json)
 # gmi serve: the server library, and the page's folder in the build tree (web/CMakeLists.txt).
 target_link_libraries(gmi PRIVATE gmi::server)
-target_compile_definitions(gmi PRIVATE GMI_WEB_DIR="${PROJECT_BINARY_DIR}/web")
+target_compile_definitions(gmi PRIVATE GMI_WEB_DIR="${PROJECT_BINARY_DIR}/page")

@@ -56,7 +56,7 @@ void register_serve(CLI::App& app) {
       if (page->empty() ||
           !std::filesystem::is_regular_file(std::filesystem::path(*page) / "index.html"))
         fail("--static", "'" + *page + "' has no index.html",
-             "build the page (cmake builds it into <build>/web), pass --static DIR, or --api-only");
+             "build the page (cmake builds it into <build>/page), pass --static DIR, or --api-only");
       root = *page;
     }
     auto service = std::make_shared<server::Service>(model, root);

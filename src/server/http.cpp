@@ -54,8 +54,11 @@ HttpServer::HttpServer(std::shared_ptr<Service> service, const HttpSettings& set
   s.set_payload_max_length(limits::kMaxBodyBytes);
   s.set_read_timeout(settings.read_timeout_s, 0);
   s.set_write_timeout(settings.write_timeout_s, 0);
-  s.set_keep_alive_timeout(5);
-  s.set_keep_alive_max_count(1000);
+  // cpp-httplib serves a keep-alive connection on one worker thread until it closes: with more
+  // clients than threads, a connection is closed after a few requests (its client reconnects at
+  // once on loopback) so that queued connections get a thread too.
+  s.set_keep_alive_timeout(2);
+  s.set_keep_alive_max_count(8);
   s.set_tcp_nodelay(true);
   Service* svc = impl_->service.get();
   auto handler = [svc](const httplib::Request& req, httplib::Response& res) {

@@ -164,12 +164,16 @@ void add_weights(Synthesizer& s, json& out) {
   out["weights"] = std::move(w);
 }
 
+// Content types. Every one the page needs at size (JSON, JavaScript) is written with a charset
+// parameter: cpp-httplib 0.11 compresses text/* and the exact "application/json" with brotli at its
+// highest quality when the client accepts it, which takes seconds for three.js and far longer than
+// sending it over loopback (docs/serve.md); with a parameter it sends the bytes as they are.
 std::string mime_type(const std::filesystem::path& p) {
   const std::string e = p.extension().string();
   if (e == ".html") return "text/html; charset=utf-8";
-  if (e == ".js" || e == ".mjs") return "text/javascript; charset=utf-8";
+  if (e == ".js" || e == ".mjs") return "application/javascript; charset=utf-8";
   if (e == ".css") return "text/css; charset=utf-8";
-  if (e == ".json" || e == ".map") return "application/json";
+  if (e == ".json" || e == ".map") return kJsonType;
   if (e == ".png") return "image/png";
   if (e == ".svg") return "image/svg+xml";
   if (e == ".ico") return "image/x-icon";

@@ -64,7 +64,7 @@ std::string control_body(const Eigen::VectorXd& c, const std::string& extra = ""
 // The reply is `status` with a JSON error naming `field`.
 void expect_error(const Reply& r, int status, const std::string& field) {
   EXPECT_EQ(r.status, status) << r.body;
-  ASSERT_EQ(r.content_type, "application/json");
+  ASSERT_EQ(r.content_type, gmi::server::kJsonType);
   const json j = json::parse(r.body);
   ASSERT_TRUE(j.contains("error")) << r.body;
   EXPECT_EQ(j["error"]["field"], field) << r.body;
@@ -292,7 +292,7 @@ TEST(ServerStatic, ServesThePagesFiles) {
   EXPECT_EQ(r.body, "<!doctype html><title>gmi</title>");
   r = s.handle("GET", "/sub/app.js?v=2", "");
   ASSERT_EQ(r.status, 200);
-  EXPECT_EQ(r.content_type, "text/javascript; charset=utf-8");
+  EXPECT_EQ(r.content_type, "application/javascript; charset=utf-8");
   EXPECT_EQ(r.body, "export const x = 1;");
   EXPECT_EQ(s.handle("GET", "/sub/app%2Ejs", "").body, "export const x = 1;");
   EXPECT_EQ(s.handle("GET", "//sub//app.js", "").status, 200);

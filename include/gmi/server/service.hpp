@@ -39,9 +39,12 @@
 
 namespace gmi::server {
 
+// The API's content type (with a charset parameter: see mime_type in service.cpp).
+inline constexpr const char* kJsonType = "application/json; charset=utf-8";
+
 struct Reply {
   int status = 200;
-  std::string content_type = "application/json";
+  std::string content_type = kJsonType;
   std::string body;
   // Extra headers (name, value), e.g. Content-Disposition of a BVH download.
   std::vector<std::pair<std::string, std::string>> headers;

@@ -1,0 +1,81 @@
+# The page of `gmi serve` (docs/serve.md): copied with three.js (from npm, installed by `npm ci`
+# into the build tree, never fetched at run time) into <build>/page, the folder `gmi serve` serves
+# by default. Browser tests (Playwright driving Debian's chromium headless) and the load test are
+# registered with CTest in the Release tree only (they test the page and the server's behaviour
+# under load; the sanitizer tree runs the server's own tests, tests/server).
+find_program(GMI_NPM npm)
+find_program(GMI_NODE node)
+if(NOT GMI_NPM OR NOT GMI_NODE)
+  message(WARNING "gmi: node/npm not found: the page of 'gmi serve' is not built (scripts/install-deps.sh installs them)")
+  return()
+endif()
+
+set(_node ${CMAKE_CURRENT_BINARY_DIR}/node)  # npm ci here: package.json, lock, node_modules, tests
+set(_page ${PROJECT_BINARY_DIR}/page)        # what gmi serve serves (nothing else in it)
+set(_stamp ${_node}/node_modules/.package-lock.json)
+add_custom_command(OUTPUT ${_stamp}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${_node}
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/package.json
+          ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json ${_node}
+  COMMAND ${GMI_NPM} ci --no-audit --no-fund --loglevel=error
+  WORKING_DIRECTORY ${_node}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json
+  COMMENT "npm ci (three.js, playwright-core) for the page of gmi serve")
+
+set(_outputs)
+foreach(f index.html app.js style.css)
+  add_custom_command(OUTPUT ${_page}/${f}
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${f} ${_page}/${f}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
+  list(APPEND _outputs ${_page}/${f})
+endforeach()
+# three.js: the module build and the orbit controls (imported through the page's import map).
+set(_three ${_node}/node_modules/three)
+foreach(pair "build/three.module.js:vendor/three.module.js" "build/three.core.js:vendor/three.core.js"
+             "examples/jsm/controls/OrbitControls.js:vendor/addons/controls/OrbitControls.js"
+             "LICENSE:vendor/three.LICENSE")
+  string(REPLACE ":" ";" pair ${pair})
+  list(GET pair 0 from)
+  list(GET pair 1 to)
+  add_custom_command(OUTPUT ${_page}/${to}
+    COMMAND ${CMAKE_COMMAND} -E copy ${_three}/${from} ${_page}/${to}
+    DEPENDS ${_stamp})
+  list(APPEND _outputs ${_page}/${to})
+endforeach()
+foreach(f e2e.mjs load.mjs common.mjs)
+  add_custom_command(OUTPUT ${_node}/tests/${f}
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/tests/${f} ${_node}/tests/${f}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/${f} ${_stamp})
+  list(APPEND _outputs ${_node}/tests/${f})
+endforeach()
+add_custom_target(gmi_web ALL DEPENDS ${_outputs})
+add_dependencies(gmi gmi_web)
+
+if(NOT GMI_BUILD_TESTS OR GMI_SANITIZE)
+  return()
+endif()
+find_program(GMI_CHROMIUM NAMES chromium chromium-browser)
+if(NOT GMI_CHROMIUM)
+  message(WARNING "gmi: chromium not found: the browser tests of gmi serve are not registered (scripts/install-deps.sh installs it)")
+endif()
+
+# A small model for the page (12 reaching clips; builds in about a second).
+set(_d ${CMAKE_CURRENT_BINARY_DIR}/test_model)
+gmi_cli_test(NAME web.model.generate LABELS web ARGS generate reach --samples 12 --seed 1 -q -o ${_d}/fam
+             CLEAN ${_d} EXISTS ${_d}/fam/reach.toml PROPERTIES FIXTURES_SETUP web_family)
+gmi_cli_test(NAME web.model.build LABELS web ARGS build ${_d}/fam/reach.toml -o ${_d}/reach.gmi -q
+             EXISTS ${_d}/reach.gmi
+             PROPERTIES FIXTURES_REQUIRED web_family FIXTURES_SETUP web_model)
+
+# The page in a real browser: slider, pad drag, BVH download, screenshot (<build>/web-artifacts).
+if(GMI_CHROMIUM)
+  add_test(NAME web.e2e
+    COMMAND ${GMI_NODE} ${_node}/tests/e2e.mjs --gmi $<TARGET_FILE:gmi> --model ${_d}/reach.gmi
+            --page ${_page} --chromium ${GMI_CHROMIUM} --out ${PROJECT_BINARY_DIR}/web-artifacts)
+  set_tests_properties(web.e2e PROPERTIES LABELS web FIXTURES_REQUIRED web_model TIMEOUT 120)
+endif()
+# Many concurrent synthesize requests for a few seconds: zero errors, p50/p99 printed.
+add_test(NAME web.load
+  COMMAND ${GMI_NODE} ${_node}/tests/load.mjs --gmi $<TARGET_FILE:gmi> --model ${_d}/reach.gmi
+          --seconds 3 --clients 16)
+set_tests_properties(web.load PROPERTIES LABELS web FIXTURES_REQUIRED web_model TIMEOUT 60)

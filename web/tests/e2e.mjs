@@ -1,0 +1,210 @@
+// The page of gmi serve in a real browser: Playwright (playwright-core) driving Debian's chromium
+// headless (--headless --no-sandbox --disable-gpu, a fresh user-data dir) against `gmi serve` on a
+// free loopback port. Moves a slider and drags on the pad and checks that the drawn pose and rho
+// are the API's for the page's control vector; downloads the BVH and parses it; measures the
+// input-to-pose latency (performance.now from the input event to the new pose rendered); saves a
+// screenshot. Exit 0 when every check holds.
+//   node e2e.mjs --gmi GMI --model M.gmi --page DIR --chromium /usr/bin/chromium --out DIR
+//                [--screenshot FILE] [--latency-moves 30]
+import { chromium } from 'playwright-core';
+import { mkdtempSync, mkdirSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { parseArgs, startServer, percentile, post } from './common.mjs';
+
+const args = parseArgs(process.argv.slice(2), ['gmi', 'model', 'page', 'chromium', 'out']);
+mkdirSync(args.out, { recursive: true });
+const moves = Number(args['latency-moves'] ?? 30);
+
+let failures = 0;
+function check(ok, what, detail = '') {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}${detail ? ': ' + detail : ''}`);
+  if (!ok) failures++;
+}
+const near = (a, b, tol) => Math.abs(a - b) <= tol;
+
+// A minimal BVH reader: the channel count from the hierarchy, then the frame table.
+function parseBvh(text) {
+  const lines = text.split(/\r?\n/);
+  let channels = 0, joints = 0, i = 0;
+  for (; i < lines.length && lines[i].trim() !== 'MOTION'; ++i) {
+    const t = lines[i].trim().split(/\s+/);
+    if (t[0] === 'CHANNELS') channels += Number(t[1]);
+    if (t[0] === 'ROOT' || t[0] === 'JOINT') joints++;
+  }
+  if (i === lines.length) throw new Error('no MOTION section');
+  const frames = Number(lines[i + 1].match(/^Frames:\s*(\d+)/)[1]);
+  const frameTime = Number(lines[i + 2].match(/^Frame Time:\s*([0-9.eE+-]+)/)[1]);
+  const rows = lines.slice(i + 3).filter((l) => l.trim() !== '').map((l) => l.trim().split(/\s+/).map(Number));
+  return { joints, channels, frames, frameTime, rows };
+}
+
+const server = await startServer(args.gmi, args.model, ['--static', args.page]);
+const userData = mkdtempSync(path.join(tmpdir(), 'gmi-e2e-chromium-'));
+let context;
+try {
+  context = await chromium.launchPersistentContext(userData, {
+    executablePath: args.chromium, headless: true, acceptDownloads: true,
+    viewport: { width: 1280, height: 800 },
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--enable-unsafe-swiftshader'],
+  });
+  const page = context.pages()[0] ?? await context.newPage();
+  const pageErrors = [];
+  page.on('pageerror', (e) => pageErrors.push(String(e)));
+  page.on('console', (m) => { if (m.type() === 'error') pageErrors.push(m.text()); });
+  // Nothing but the server: any other request (a CDN) is refused and counted.
+  const foreign = [];
+  await page.route('**/*', (route) => {
+    const u = route.request().url();
+    if (u.startsWith(server.url) || u.startsWith('blob:') || u.startsWith('data:')) return route.continue();
+    foreign.push(u);
+    return route.abort();
+  });
+
+  await page.goto(server.url);
+  await page.evaluate(() => window.gmi.ready);
+  const model = await page.evaluate(() => window.gmi.state.model);
+  check(model && model.samples > 0, 'page loaded the model', `${model.samples} samples, axes ${model.axes.join(', ')}`);
+  const webgl = await page.evaluate(() => !!document.querySelector('#view canvas').getContext('webgl2'));
+  check(webgl, 'WebGL canvas');
+  // Paused at 80% of the motion (the reach is under way; frame 0 is the same standing pose for
+  // every control). A new motion keeps the phase.
+  await page.evaluate(() => { window.gmi.setPlaying(false); window.gmi.showFrame(Math.round(0.8 * (window.gmi.state.motion.frames - 1))); });
+
+  // The pose drawn (joint spheres, scene coordinates) and the page's state.
+  const snapshot = () => page.evaluate(() => {
+    const s = window.gmi.state;
+    return { control: s.control.slice(), frame: s.frame, rho: s.motion.rho, rhoText: document.getElementById('rho').textContent,
+      level: document.getElementById('rho').dataset.level, drawn: window.gmi.drawnPose(), frames: s.motion.frames };
+  });
+  const waitIdle = () => page.waitForFunction(() => window.gmi.idle());
+
+  // The page shows what the API says for its control vector.
+  async function agreesWithApi(label, snap) {
+    const r = await post(server.url + 'api/synthesize', { control: snap.control });
+    check(r.status === 200, `${label}: API answers for the page's control`, JSON.stringify(snap.control));
+    check(near(snap.rho, r.json.rho, 1e-12) && snap.rhoText === r.json.rho.toFixed(3), `${label}: rho is the API's`,
+      `${snap.rhoText} vs ${r.json.rho}`);
+    const api = r.json.positions[snap.frame];
+    let worst = 0;
+    for (let k = 0; k < api.length; ++k) worst = Math.max(worst, Math.abs(api[k] - snap.drawn[k]));
+    check(snap.frames === r.json.frames && worst < 1e-3, `${label}: the drawn pose is the API's`,
+      `frame ${snap.frame}, largest joint difference ${worst.toExponential(2)}`);
+    return r.json;
+  }
+
+  const start = await snapshot();
+  await agreesWithApi('start', start);
+
+  // A slider: the first axis to 15% of its range.
+  const target = model.lower[0] + 0.15 * (model.upper[0] - model.lower[0]);
+  await page.locator('#sliders input[data-axis="0"]').fill(String(target));
+  await waitIdle();
+  const slid = await snapshot();
+  check(near(slid.control[0], target, (model.upper[0] - model.lower[0]) / 500), 'slider sets the control', `${slid.control[0]}`);
+  check(slid.rho !== start.rho, 'rho changes with the slider', `${start.rho.toFixed(4)} -> ${slid.rho.toFixed(4)}`);
+  let moved = 0;
+  for (let k = 0; k < start.drawn.length; ++k) moved = Math.max(moved, Math.abs(start.drawn[k] - slid.drawn[k]));
+  check(moved > 1, 'the pose changes with the slider', `largest joint move ${moved.toFixed(2)}`);
+  await agreesWithApi('slider', slid);
+
+  // Drag on the pad from near one corner to the middle of the opposite side.
+  await page.locator('#pad').scrollIntoViewIfNeeded();
+  let box = await page.locator('#pad').boundingBox();
+  const from = [box.x + 0.2 * box.width, box.y + 0.8 * box.height];
+  const to = [box.x + 0.75 * box.width, box.y + 0.3 * box.height];
+  await page.mouse.move(...from);
+  await page.mouse.down();
+  await page.mouse.move(...to, { steps: 12 });
+  await page.mouse.up();
+  await waitIdle();
+  const dragged = await snapshot();
+  const expected = await page.evaluate(([x, y]) => window.gmi.padToControl(x, y),
+    [(to[0] - box.x) * 300 / box.width, (to[1] - box.y) * 300 / box.height]);
+  const tolX = (model.upper[0] - model.lower[0]) / 150, tolY = (model.upper[1] - model.lower[1]) / 150;
+  check(near(dragged.control[0], expected[0], tolX) && near(dragged.control[1], expected[1], tolY),
+    'the pad drag sets both axes', `${dragged.control.map((x) => x.toFixed(2))} vs ${expected.map((x) => x.toFixed(2))}`);
+  check(dragged.rho !== slid.rho, 'rho changes with the drag', `${slid.rho.toFixed(4)} -> ${dragged.rho.toFixed(4)}`);
+  await agreesWithApi('pad', dragged);
+  const dragLatencies = await page.evaluate(() => window.gmi.state.latencies.slice());
+  check(dragLatencies.length >= 2, 'the drag re-synthesized live', `${dragLatencies.length} poses during the drag`);
+
+  // The reliability map under the pad: rho at the samples is 1 (bright), the map is not flat.
+  const map = await page.evaluate(() => window.gmi.state.grid && {
+    min: Math.min(...window.gmi.state.grid.rho.flat()), max: Math.max(...window.gmi.state.grid.rho.flat()) });
+  check(map && map.max > map.min && map.max <= 1 && map.min >= 0, 'reliability map drawn', map ? `rho ${map.min.toFixed(3)}..${map.max.toFixed(3)}` : 'none');
+
+  // Low rho is flagged: far outside the samples (extrapolation allowed through the API only) is
+  // not reachable from the page; the warning level follows rho's thresholds.
+  check(['good', 'fair', 'low'].includes(dragged.level), 'rho has a level colour', dragged.level);
+
+  // BVH download: parsed, and the same text as the API's for the page's control.
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download')]);
+  const file = path.join(args.out, 'download.bvh');
+  await download.saveAs(file);
+  const text = readFileSync(file, 'utf8');
+  const bvh = parseBvh(text);
+  const api = await post(server.url + 'api/synthesize', { control: dragged.control, bvh: true });
+  check(bvh.frames === api.json.frames && bvh.rows.length === bvh.frames && bvh.rows.every((r) => r.length === bvh.channels && r.every(Number.isFinite)),
+    'downloaded BVH parses', `${bvh.joints} joints, ${bvh.channels} channels, ${bvh.frames} frames at ${(1 / bvh.frameTime).toFixed(0)} fps`);
+  check(bvh.joints === model.skeleton.joints.length, 'BVH has the model skeleton');
+  check(text === api.json.bvh, 'downloaded BVH is the API\'s for that control');
+
+  // Playback: play advances frames, the scrub pauses and shows its frame.
+  await page.evaluate(() => window.gmi.setPlaying(true));
+  await page.waitForTimeout(400);
+  const playing = await page.evaluate(() => window.gmi.state.frame);
+  check(playing > 0, 'playback advances', `frame ${playing} after 0.4 s`);
+  await page.locator('#scrub').fill('5');
+  const scrubbed = await page.evaluate(() => ({ frame: window.gmi.state.frame, playing: window.gmi.state.playing }));
+  check(scrubbed.frame === 5 && !scrubbed.playing, 'scrub pauses and shows its frame', JSON.stringify(scrubbed));
+
+  // The nearest sample's motion, faded beside the synthesized one.
+  await page.locator('#ghost').check();
+  await page.waitForFunction(() => window.gmi.state.ghost.motion !== null);
+  const ghost = await page.evaluate(() => window.gmi.state.ghost.sample);
+  check(ghost >= 0, 'nearest sample drawn faded', model.sample_list[ghost]?.name);
+
+  // Input-to-pose latency: discrete pad clicks along a diagonal, each waited for; with playback
+  // paused (the pose is drawn once per input) and playing (rendering at the motion's frame rate
+  // competes with the request; headless chromium renders WebGL in software on the CPU).
+  async function measure(playing) {
+    await page.locator('#pad').scrollIntoViewIfNeeded();
+    box = await page.locator('#pad').boundingBox();
+    await page.evaluate((on) => {
+      const s = window.gmi.state;
+      window.gmi.setPlaying(on);
+      s.latencies.length = 0; s.fetchMs.length = 0; s.superseded = 0; s.inputs = 0;
+    }, playing);
+    for (let k = 0; k < moves; ++k) {
+      const f = (k + 0.5) / moves;
+      await page.mouse.click(box.x + (0.1 + 0.8 * f) * box.width, box.y + (0.15 + 0.7 * ((k * 7) % moves) / moves) * box.height);
+      await waitIdle();
+    }
+    const st = await page.evaluate(() => { const s = window.gmi.state; return { lat: s.latencies.slice(), fetch: s.fetchMs.slice(), superseded: s.superseded, render: s.renderMs, inputs: s.inputs }; });
+    const lat = st.lat.sort((a, b) => a - b), fetchMs = st.fetch.sort((a, b) => a - b);
+    console.log(`latency input->pose (ms), ${lat.length} pad inputs, N = ${model.samples}, playback ${playing ? 'on ' : 'off'}: ` +
+      `p50 ${percentile(lat, 0.5).toFixed(1)}, p90 ${percentile(lat, 0.9).toFixed(1)}, max ${lat[lat.length - 1].toFixed(1)}; ` +
+      `fetch+parse p50 ${percentile(fetchMs, 0.5).toFixed(1)}; last render call ${st.render.toFixed(1)}`);
+    check(st.inputs === moves && lat.length + st.superseded === moves, `every pad input produced a pose or was superseded (playback ${playing ? 'on' : 'off'})`,
+      `${lat.length} poses, ${st.superseded} superseded, ${st.inputs} inputs seen of ${moves} clicks`);
+  }
+  await measure(false);
+  await measure(true);
+
+  await page.evaluate(() => { window.gmi.setPlaying(false); window.gmi.showFrame(Math.floor(window.gmi.state.motion.frames * 0.8)); });
+  const shot = args.screenshot ?? path.join(args.out, 'gmi-serve.png');
+  await page.screenshot({ path: shot });
+  console.log(`screenshot: ${shot}`);
+  check(pageErrors.length === 0, 'no errors in the page', pageErrors.join(' | '));
+  check(foreign.length === 0, 'nothing requested outside the server', foreign.join(' '));
+} catch (e) {
+  check(false, 'browser test ran to the end', e.stack || String(e));
+} finally {
+  if (context) await context.close();
+  rmSync(userData, { recursive: true, force: true });
+  const code = await server.stop();
+  check(code === 0, 'gmi serve stops on SIGINT with exit code 0', String(code));
+}
+console.log(failures ? `${failures} check(s) failed` : 'all checks passed');
+process.exit(failures ? 1 : 0);
