@@ -9,7 +9,7 @@ FUZZ_SECONDS ?= 60
 GMI     := $(RELEASE)/apps/gmi/gmi
 CMAKE_GEN := $(shell command -v ninja >/dev/null 2>&1 && echo "-G Ninja")
 
-.PHONY: all deps release asan demo test test-release test-asan bench fuzz fuzz-build format clean
+.PHONY: all deps release asan demo test test-release test-asan bench fuzz fuzz-build format clean serve
 
 all: release
 
@@ -36,6 +36,17 @@ asan: deps $(ASAN)/CMakeCache.txt
 
 demo: release
 	$(GMI) demo
+
+# The page of gmi serve on the demo family at N = 69 (generated and built once into out/serve, about
+# half a minute), on http://127.0.0.1:$(PORT)/ until Ctrl-C.
+PORT ?= 8080
+SERVE := out/serve
+$(SERVE)/reach.gmi: | release
+	$(GMI) generate reach --samples 69 -q -o $(SERVE)/fam
+	$(GMI) build $(SERVE)/fam/reach.toml -o $@ -q
+
+serve: release $(SERVE)/reach.gmi
+	$(GMI) serve $(SERVE)/reach.gmi --port $(PORT)
 
 test-release: release
 	ctest --test-dir $(RELEASE) --output-on-failure -j $(JOBS)

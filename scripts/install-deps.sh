@@ -4,10 +4,17 @@ set -euo pipefail
 pkgs=(cmake make g++ ninja-build pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev
       libtomlplusplus-dev libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
       libcpp-httplib-dev libqhull-dev clang)
+# The page of gmi serve and its browser tests: chromium (driven headless by Playwright), and node
+# with npm for `npm ci` in web/ (three.js, playwright-core). A node already installed from
+# elsewhere (its own npm included) is used as it is.
+pkgs+=(chromium)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  missing+=(nodejs npm)
+fi
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0
 fi

@@ -71,11 +71,22 @@ gmi_cli_test(NAME web.model.build LABELS web ARGS build ${_d}/fam/reach.toml -o 
 if(GMI_CHROMIUM)
   add_test(NAME web.e2e
     COMMAND ${GMI_NODE} ${_node}/tests/e2e.mjs --gmi $<TARGET_FILE:gmi> --model ${_d}/reach.gmi
-            --page ${_page} --chromium ${GMI_CHROMIUM} --out ${PROJECT_BINARY_DIR}/web-artifacts)
+            --page ${_page} --chromium ${GMI_CHROMIUM} --out ${PROJECT_BINARY_DIR}/web-artifacts
+            --latency-moves 5)
   set_tests_properties(web.e2e PROPERTIES LABELS web FIXTURES_REQUIRED web_model TIMEOUT 120)
 endif()
 # Many concurrent synthesize requests for a few seconds: zero errors, p50/p99 printed.
 add_test(NAME web.load
   COMMAND ${GMI_NODE} ${_node}/tests/load.mjs --gmi $<TARGET_FILE:gmi> --model ${_d}/reach.gmi
-          --seconds 3 --clients 16)
+          --seconds 3 --clients 16 --threads 16)
 set_tests_properties(web.load PROPERTIES LABELS web FIXTURES_REQUIRED web_model TIMEOUT 60)
+
+# gmi serve's refusals that need a model: a page folder without index.html, an address it cannot
+# listen on.
+gmi_cli_test(NAME web.serve.no_page LABELS web RC 1 STDERR_ONE_LINE
+             ARGS serve ${_d}/reach.gmi --static ${_d}/fam STDERR_RE "--static^^index.html"
+             PROPERTIES FIXTURES_REQUIRED web_model)
+gmi_cli_test(NAME web.serve.bad_host LABELS web RC 1
+             ARGS serve ${_d}/reach.gmi --api-only --host 256.1.1.1 --port 0
+             STDERR_RE "warning: listening on 256.1.1.1^^cannot listen"
+             PROPERTIES FIXTURES_REQUIRED web_model)

@@ -55,8 +55,9 @@ void register_serve(CLI::App& app) {
     if (!*api_only) {
       if (page->empty() ||
           !std::filesystem::is_regular_file(std::filesystem::path(*page) / "index.html"))
-        fail("--static", "'" + *page + "' has no index.html",
-             "build the page (cmake builds it into <build>/page), pass --static DIR, or --api-only");
+        fail(
+            "--static", "'" + *page + "' has no index.html",
+            "build the page (cmake builds it into <build>/page), pass --static DIR, or --api-only");
       root = *page;
     }
     auto service = std::make_shared<server::Service>(model, root);

@@ -56,8 +56,9 @@ HttpServer::HttpServer(std::shared_ptr<Service> service, const HttpSettings& set
   s.set_write_timeout(settings.write_timeout_s, 0);
   // cpp-httplib serves a keep-alive connection on one worker thread until it closes: with more
   // clients than threads, a connection is closed after a few requests (its client reconnects at
-  // once on loopback) so that queued connections get a thread too.
-  s.set_keep_alive_timeout(2);
+  // once on loopback) so that queued connections get a thread too, and an idle one is closed after
+  // 1 s. Worker threads should still be at least the expected concurrent connections.
+  s.set_keep_alive_timeout(1);
   s.set_keep_alive_max_count(8);
   s.set_tcp_nodelay(true);
   Service* svc = impl_->service.get();

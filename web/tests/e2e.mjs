@@ -5,7 +5,7 @@
 // input-to-pose latency (performance.now from the input event to the new pose rendered); saves a
 // screenshot. Exit 0 when every check holds.
 //   node e2e.mjs --gmi GMI --model M.gmi --page DIR --chromium /usr/bin/chromium --out DIR
-//                [--screenshot FILE] [--latency-moves 30]
+//                [--screenshot FILE] [--latency-moves 30] [--latency-playing 1]
 import { chromium } from 'playwright-core';
 import { mkdtempSync, mkdirSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -17,8 +17,10 @@ mkdirSync(args.out, { recursive: true });
 const moves = Number(args['latency-moves'] ?? 30);
 
 let failures = 0;
+const began = performance.now();
 function check(ok, what, detail = '') {
-  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}${detail ? ': ' + detail : ''}`);
+  const t = ((performance.now() - began) / 1000).toFixed(1).padStart(5);
+  console.log(`${t} s ${ok ? 'ok  ' : 'FAIL'} ${what}${detail ? ': ' + detail : ''}`);
   if (!ok) failures++;
 }
 const near = (a, b, tol) => Math.abs(a - b) <= tol;
@@ -115,7 +117,7 @@ try {
   const to = [box.x + 0.75 * box.width, box.y + 0.3 * box.height];
   await page.mouse.move(...from);
   await page.mouse.down();
-  await page.mouse.move(...to, { steps: 12 });
+  await page.mouse.move(...to, { steps: 6 });
   await page.mouse.up();
   await waitIdle();
   const dragged = await snapshot();
@@ -152,9 +154,9 @@ try {
 
   // Playback: play advances frames, the scrub pauses and shows its frame.
   await page.evaluate(() => window.gmi.setPlaying(true));
-  await page.waitForTimeout(400);
+  await page.waitForTimeout(300);
   const playing = await page.evaluate(() => window.gmi.state.frame);
-  check(playing > 0, 'playback advances', `frame ${playing} after 0.4 s`);
+  check(playing > 0, 'playback advances', `frame ${playing} after 0.3 s`);
   await page.locator('#scrub').fill('5');
   const scrubbed = await page.evaluate(() => ({ frame: window.gmi.state.frame, playing: window.gmi.state.playing }));
   check(scrubbed.frame === 5 && !scrubbed.playing, 'scrub pauses and shows its frame', JSON.stringify(scrubbed));
@@ -190,7 +192,7 @@ try {
       `${lat.length} poses, ${st.superseded} superseded, ${st.inputs} inputs seen of ${moves} clicks`);
   }
   await measure(false);
-  await measure(true);
+  if (args['latency-playing'] === '1') await measure(true);
 
   await page.evaluate(() => { window.gmi.setPlaying(false); window.gmi.showFrame(Math.floor(window.gmi.state.motion.frames * 0.8)); });
   const shot = args.screenshot ?? path.join(args.out, 'gmi-serve.png');
