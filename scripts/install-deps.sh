@@ -3,7 +3,8 @@
 set -euo pipefail
 pkgs=(cmake make g++ ninja-build pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev
       libtomlplusplus-dev libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
-      libcpp-httplib-dev libqhull-dev clang)
+      libcpp-httplib-dev libqhull-dev clang
+      fonts-dejavu-core)  # plot text (gmi::plot asks fontconfig for DejaVu Sans)
 # The page of gmi serve and its browser tests: chromium (driven headless by Playwright), and node
 # with npm for `npm ci` in web/ (three.js, playwright-core). A node already installed from
 # elsewhere (its own npm included) is used as it is.
