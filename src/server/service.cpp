@@ -13,6 +13,8 @@
 #include "gmi/bvh/document.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/interp/kernel_series.hpp"
+#include "gmi/interp/reliability_grid.hpp"
 #include "gmi/motion/bvh_io.hpp"
 #include "gmi/server/limits.hpp"
 
@@ -489,53 +491,89 @@ Reply Service::variogram(std::string_view body) const {
     if (!j.contains("frame")) bad("frame", "missing", "an aligned frame in [0, frames)");
     const int t = static_cast<int>(integer(j, "frame", 0, 0, m.frames() - 1));
     const int points = static_cast<int>(integer(j, "points", 64, 2, 1000));
-    // The fitted per-pose variogram of frame t in the pose-distance scalar's units squared over
-    // the normalized control distance h = |u - u_i|; its curve out to the largest sample pair
-    // distance.
-    auto fitted = [&m](int frame) {
-      const FrameModel& fm = m.frame(frame);
-      const auto& v = fm.reliability_variogram;
-      return std::pair{v, fm.reliability_sill / v.sill()};
-    };
-    const auto [v, scale] = fitted(t);
+    // The fitted reliability (per-pose) kernel of frame t as the model stores it
+    // (interp/kernel_series.hpp): theta in the pose distance's units squared, h in normalized
+    // control units; its curve out to the largest sample pair distance.
+    const interp::KernelSeries k = interp::kernel_series(m);
     double h_max = 0;
     const Eigen::MatrixXd& u = m.points();
     for (Eigen::Index a = 0; a < u.rows(); ++a)
       for (Eigen::Index b = a + 1; b < u.rows(); ++b)
         h_max = std::max(h_max, (u.row(a) - u.row(b)).norm());
+    const Eigen::VectorXd h = Eigen::VectorXd::LinSpaced(points, 0.0, h_max);
     json out;
     out["frame"] = t;
-    out["model"] = v.name();
-    out["theta0"] = v.theta0 * scale;
-    out["theta1"] = v.theta1 * scale;
-    out["theta2"] = v.theta2;
+    out["model"] = m.frame(t).reliability_variogram.name();
+    out["family"] = k.family;
+    out["theta0"] = k.theta0[t];
+    out["theta1"] = k.theta1[t];
+    out["theta2"] = k.theta2[t];
+    out["sill"] = k.sill[t];
     out["h_max"] = h_max;
-    json h = json::array(), g = json::array();
-    for (int k = 0; k < points; ++k) {
-      const double x = h_max * k / (points - 1);
-      h.push_back(x);
-      g.push_back(v(x) * scale);
-    }
-    out["curve"] = {{"h", std::move(h)}, {"gamma", std::move(g)}};
+    out["curve"] = {{"h", vector_json(h)},
+                    {"gamma", vector_json(interp::fitted_variogram(m, t, h))}};
     json over_time = json::array();
-    for (int f = 0; f < m.frames(); ++f) {
-      const auto [vf, sf] = fitted(f);
-      over_time.push_back({vf.theta0 * sf, vf.theta1 * sf, vf.theta2});
-    }
+    for (int f = 0; f < m.frames(); ++f)
+      over_time.push_back({k.theta0[f], k.theta1[f], k.theta2[f]});
     out["theta_over_time"] = std::move(over_time);  // [theta0, theta1, theta2] per frame
     return json_reply(out);
   } catch (const BadRequest& e) {
     return error_reply(e.status, e.field, e.message, e.hint);
+  } catch (const Error& e) {
+    return error_reply(400, "frame", e.what());
   }
 }
 
 Reply Service::grid(std::string_view body) const {
   try {
-    parse_object(body,
-                 {"axis_x", "axis_y", "fixed", "nx", "ny", "x_min", "x_max", "y_min", "y_max"});
-    return error_reply(501, "grid", "the reliability grid is not in this build yet");
+    const json j = parse_object(
+        body, {"axis_x", "axis_y", "fixed", "nx", "ny", "x_min", "x_max", "y_min", "y_max"});
+    const Model& m = *model_;
+    const int d = m.dimension();
+    if (d < 2) bad("axis_y", "the model has one control axis: a map needs two");
+    interp::GridSpec spec;
+    spec.axis_x = static_cast<int>(integer(j, "axis_x", 0, 0, d - 1));
+    spec.axis_y = static_cast<int>(integer(j, "axis_y", 1, 0, d - 1));
+    if (spec.axis_x == spec.axis_y) bad("axis_y", "must differ from axis_x");
+    spec.nx = static_cast<int>(integer(j, "nx", 64, 2, limits::kMaxGridAxisCells));
+    spec.ny = static_cast<int>(integer(j, "ny", 64, 2, limits::kMaxGridAxisCells));
+    if (static_cast<long>(spec.nx) * spec.ny > limits::kMaxGridCells)
+      bad("nx", "nx * ny = " + std::to_string(static_cast<long>(spec.nx) * spec.ny) + " cells",
+          "a grid has at most " + std::to_string(limits::kMaxGridCells) + " cells");
+    if (j.contains("fixed")) spec.fixed = control_vector(j, "fixed", m);
+    // Ranges: the model's bounds unless given; at most one axis range outside them.
+    auto range = [&](const char* lo_key, const char* hi_key, int axis, double& lo, double& hi) {
+      const double a = m.lower()[axis], b = m.upper()[axis], w = b - a;
+      lo = j.contains(lo_key) ? finite_number(j[lo_key], lo_key) : a;
+      hi = j.contains(hi_key) ? finite_number(j[hi_key], hi_key) : b;
+      if (!(lo < hi)) bad(hi_key, "must be greater than " + std::string(lo_key));
+      const double reach = limits::kMaxExtrapolation * std::max(w, 1e-12);
+      if (lo < a - reach) bad(lo_key, "more than one axis range below the samples' bounds");
+      if (hi > b + reach) bad(hi_key, "more than one axis range above the samples' bounds");
+    };
+    range("x_min", "x_max", spec.axis_x, spec.x_min, spec.x_max);
+    range("y_min", "y_max", spec.axis_y, spec.y_min, spec.y_max);
+    const interp::ReliabilityGrid g = interp::reliability_grid(m, spec);
+    json out;
+    out["axis_x"] = g.spec.axis_x;
+    out["axis_y"] = g.spec.axis_y;
+    out["fixed"] = vector_json(g.spec.fixed);
+    out["x_range"] = {g.spec.x_min, g.spec.x_max};
+    out["y_range"] = {g.spec.y_min, g.spec.y_max};
+    out["xs"] = vector_json(g.xs);
+    out["ys"] = vector_json(g.ys);
+    json rho = json::array();
+    for (Eigen::Index r = 0; r < g.rho.rows(); ++r) {
+      json row = json::array();
+      for (Eigen::Index c = 0; c < g.rho.cols(); ++c) row.push_back(rounded(g.rho(r, c), 1e-4));
+      rho.push_back(std::move(row));
+    }
+    out["rho"] = std::move(rho);  // ny rows of nx: rho[j][i] at (xs[i], ys[j])
+    return json_reply(out);
   } catch (const BadRequest& e) {
     return error_reply(e.status, e.field, e.message, e.hint);
+  } catch (const Error& e) {
+    return error_reply(400, "grid", e.what());
   }
 }
 

@@ -233,6 +233,50 @@ TEST(ServerApi, VariogramOfAFrame) {
                400, "points");
 }
 
+TEST(ServerApi, GridIsTheLibrarysRhoAtEachCell) {
+  const Reply r = service().handle("POST", "/api/grid", "{\"nx\": 7, \"ny\": 5}");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json j = body_of(r);
+  ASSERT_EQ(j["xs"].size(), 7u);
+  ASSERT_EQ(j["ys"].size(), 5u);
+  ASSERT_EQ(j["rho"].size(), 5u);
+  gmi::Synthesizer s(model());
+  for (int y = 0; y < 5; ++y) {
+    ASSERT_EQ(j["rho"][y].size(), 7u);
+    for (int x = 0; x < 7; ++x) {
+      s.set_control(Eigen::Vector2d(j["xs"][x].get<double>(), j["ys"][y].get<double>()));
+      EXPECT_NEAR(j["rho"][y][x].get<double>(), s.reliability(), 5e-5 + 1e-12) << x << "," << y;
+    }
+  }
+  // Cell centres inside the bounds by default.
+  EXPECT_NEAR(j["xs"][0].get<double>(),
+              model()->lower()[0] + 0.5 * (model()->upper()[0] - model()->lower()[0]) / 7, 1e-9);
+  const Reply z = service().handle("POST", "/api/grid",
+                                   "{\"nx\": 3, \"ny\": 3, \"x_min\": -20, \"x_max\": 20}");
+  ASSERT_EQ(z.status, 200) << z.body;
+  EXPECT_NEAR(body_of(z)["xs"][1].get<double>(), 0.0, 1e-9);
+}
+
+TEST(ServerApi, BadGridsAreRefusedBeforeAnyWork) {
+  Service& s = service();
+  expect_error(s.handle("POST", "/api/grid", "{\"nx\": 1}"), 400, "nx");
+  expect_error(s.handle("POST", "/api/grid", "{\"nx\": 100000}"), 400, "nx");
+  expect_error(s.handle("POST", "/api/grid", "{\"nx\": 400, \"ny\": 400}"), 400, "nx");
+  expect_error(s.handle("POST", "/api/grid", "{\"ny\": 1e12}"), 400, "ny");
+  expect_error(s.handle("POST", "/api/grid", "{\"nx\": \"64\"}"), 400, "nx");
+  expect_error(s.handle("POST", "/api/grid", "{\"nx\": 10.5}"), 400, "nx");
+  expect_error(s.handle("POST", "/api/grid", "{\"axis_x\": 1, \"axis_y\": 1}"), 400, "axis_y");
+  expect_error(s.handle("POST", "/api/grid", "{\"axis_x\": 2}"), 400, "axis_x");
+  expect_error(s.handle("POST", "/api/grid", "{\"axis_y\": -1}"), 400, "axis_y");
+  expect_error(s.handle("POST", "/api/grid", "{\"fixed\": [1, 2, 3]}"), 400, "fixed");
+  expect_error(s.handle("POST", "/api/grid", "{\"fixed\": [1, null]}"), 400, "fixed[1]");
+  expect_error(s.handle("POST", "/api/grid", "{\"x_min\": 100, \"x_max\": 50}"), 400, "x_max");
+  expect_error(s.handle("POST", "/api/grid", "{\"x_min\": -1e9}"), 400, "x_min");
+  expect_error(s.handle("POST", "/api/grid", "{\"y_max\": 1e9}"), 400, "y_max");
+  expect_error(s.handle("POST", "/api/grid", "{\"y_min\": \"low\"}"), 400, "y_min");
+  expect_error(s.handle("POST", "/api/grid", "{\"nxx\": 5}"), 400, "nxx");
+}
+
 TEST(ServerApi, RoutingRefusesUnknownRoutesAndMethods) {
   Service& s = service();
   expect_error(s.handle("GET", "/api/nothing", ""), 404, "target");
