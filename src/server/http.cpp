@@ -59,7 +59,7 @@ HttpServer::HttpServer(std::shared_ptr<Service> service, const HttpSettings& set
   // once on loopback) so that queued connections get a thread too, and an idle one is closed after
   // 1 s. Worker threads should still be at least the expected concurrent connections.
   s.set_keep_alive_timeout(1);
-  s.set_keep_alive_max_count(8);
+  s.set_keep_alive_max_count(100);
   s.set_tcp_nodelay(true);
   Service* svc = impl_->service.get();
   auto handler = [svc](const httplib::Request& req, httplib::Response& res) {
