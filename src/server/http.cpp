@@ -31,6 +31,7 @@ bool is_loopback(const std::string& host) {
 struct HttpServer::Impl {
   std::shared_ptr<Service> service;
   httplib::Server server;
+  std::atomic<bool> entered{false}, finished{false}, stop_requested{false};
 };
 
 namespace {
@@ -108,11 +109,20 @@ std::string HttpServer::url() const {
   return "http://" + (v6 ? "[" + host_ + "]" : host_) + ":" + std::to_string(port_) + "/";
 }
 
+// httplib's stop() does nothing unless its loop is running, so a stop() that comes before run()
+// reached the loop would be lost: run() refuses to start after a stop(), and stop() waits for a
+// run() that has begun to be running (or to be done). Sequentially consistent atomics: of the two
+// threads at least one sees the other's flag.
 void HttpServer::run() {
-  impl_->server.listen_after_bind();
+  impl_->entered = true;
+  if (!impl_->stop_requested) impl_->server.listen_after_bind();
+  impl_->finished = true;
 }
 
 void HttpServer::stop() {
+  impl_->stop_requested = true;
+  while (impl_->entered && !impl_->finished && !impl_->server.is_running())
+    std::this_thread::yield();
   impl_->server.stop();
 }
 

@@ -192,6 +192,21 @@ TEST(ServerHttp, AStalledClientHoldsUpNobody) {
   ::close(b);
 }
 
+TEST(ServerHttp, StopBeforeRunIsNotLost) {
+  auto service = std::make_shared<gmi::server::Service>(small_model());
+  gmi::server::HttpSettings settings;
+  settings.port = 0;
+  gmi::server::HttpServer http(service, settings);
+  http.stop();
+  std::thread t([&] { http.run(); });  // returns at once instead of serving forever
+  t.join();
+  // And a server stopped right after its thread starts stops too.
+  gmi::server::HttpServer again(service, settings);
+  std::thread u([&] { again.run(); });
+  again.stop();
+  u.join();
+}
+
 TEST(ServerHttp, SettingsAreValidated) {
   gmi::server::HttpSettings s;
   s.threads = 0;

@@ -33,7 +33,7 @@ class HttpServer {
   const std::string& host() const { return host_; }
   // "http://127.0.0.1:8080/" (IPv6 hosts in brackets).
   std::string url() const;
-  // Serves until stop() (from another thread). Returns at once after stop().
+  // Serves until stop() (from another thread; a stop() before run() makes run() return at once).
   void run();
   void stop();
   // Serves until SIGINT or SIGTERM (both blocked in the calling thread and every thread it starts;
