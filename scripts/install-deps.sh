@@ -7,10 +7,17 @@ pkgs=(cmake make g++ ninja-build pkg-config libeigen3-dev libcli11-dev nlohmann-
       libcpp-httplib-dev libqhull-dev
       fonts-dejavu-core  # plot text (gmi::plot asks fontconfig for DejaVu Sans)
       "$@")
+# The page of gmi serve and its browser tests: chromium (driven headless by Playwright), and node
+# with npm for `npm ci` in web/ (three.js, playwright-core). A node already installed from
+# elsewhere (its own npm included) is used as it is.
+pkgs+=(chromium)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  missing+=(nodejs npm)
+fi
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0
 fi

@@ -8,8 +8,12 @@ add_executable(gmi
   cmd_demo.cpp
   cmd_align.cpp
   cmd_reliability.cpp
+  cmd_serve.cpp
 )
 target_link_libraries(gmi PRIVATE gmi::options gmi::gmi CLI11::CLI11 nlohmann_json::nlohmann_json)
+# gmi serve: the server library, and the page's folder in the build tree (web/CMakeLists.txt).
+target_link_libraries(gmi PRIVATE gmi::server)
+target_compile_definitions(gmi PRIVATE GMI_WEB_DIR="${PROJECT_BINARY_DIR}/page")
 # CLI11 is header-only and instantiating it is most of each command file's compile time (a
 # precompiled header does not help: the cost is instantiation, not parsing): compile the command
 # files together, a few per translation unit. Names private to a command file live in its own
