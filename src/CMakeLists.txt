@@ -1,7 +1,7 @@
 # Modules in dependency order: core -> math -> bvh -> motion -> align; geostat (core only);
 # interp uses both sides; gen (procedural example families) uses interp; eval uses gen and interp.
 # Each module's own CMakeLists.txt declares its target.
-foreach(module core math bvh motion align geostat interp gen eval)
+foreach(module core math bvh motion align geostat interp gen eval chain)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
@@ -10,7 +10,7 @@ endforeach()
 # libgmi: the one library the CLI, the server, the tests and the benchmarks use.
 add_library(gmi_all INTERFACE)
 add_library(gmi::gmi ALIAS gmi_all)
-foreach(module core math bvh motion align geostat interp gen eval)
+foreach(module core math bvh motion align geostat interp gen eval chain)
   if(TARGET gmi_${module})
     target_link_libraries(gmi_all INTERFACE gmi::${module})
   endif()

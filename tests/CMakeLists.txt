@@ -6,7 +6,7 @@ target_compile_definitions(gmi_test_common INTERFACE
   GMI_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   GMI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
-foreach(module core math bvh motion align geostat interp gen eval cli)
+foreach(module core math bvh motion align geostat interp gen eval chain cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -7,5 +7,6 @@ add_executable(gmi
   cmd_model.cpp
   cmd_demo.cpp
   cmd_align.cpp
+  cmd_chain.cpp
 )
 target_link_libraries(gmi PRIVATE gmi::options gmi::gmi CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -18,6 +18,8 @@ void register_demo(CLI::App& app);  // gmi demo                         (cmd_dem
 
 void register_align(CLI::App& app);  // gmi align, contacts, segment     (cmd_align.cpp)
 
+void register_chain(CLI::App& app);  // gmi chain                        (cmd_chain.cpp)
+
 // "210,40" -> (210, 40); throws gmi::Error naming `what` for anything else.
 Eigen::VectorXd parse_vector(const std::string& text, const std::string& what);
 

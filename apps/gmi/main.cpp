@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   gmi::cli::register_model(app);
   gmi::cli::register_demo(app);
   gmi::cli::register_align(app);
+  gmi::cli::register_chain(app);
   // An unknown first word is named, with the list of commands (CLI11 would only say that a
   // subcommand is required).
   if (argc > 1 && argv[1][0] != '-') {

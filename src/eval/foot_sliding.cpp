@@ -4,8 +4,12 @@
 
 namespace gmi {
 
-FootSliding foot_sliding(const Motion& motion, const std::vector<int>& feet,
-                         const FootSlidingSettings& settings) {
+namespace {
+
+// windows = nullptr: every run counts.
+FootSliding sliding(const Motion& motion, const std::vector<int>& feet,
+                    const FootSlidingSettings& settings,
+                    const std::vector<std::pair<int, int>>* windows) {
   FootSliding out;
   const int F = motion.frames;
   if (F < 2) return out;
@@ -30,7 +34,10 @@ FootSliding foot_sliding(const Motion& motion, const std::vector<int>& feet,
       }
       int e = f;
       while (e < F && contact[e]) ++e;
-      if (e - f >= settings.min_frames) {
+      bool counted = !windows;
+      if (windows)
+        for (const auto& [a, b] : *windows) counted = counted || (f < b && a < e);
+      if (e - f >= settings.min_frames && counted) {
         double travel = 0;
         for (int g = f + 1; g < e; ++g) travel += horizontal(pos(g) - pos(g - 1)).norm();
         out.travel += travel;
@@ -40,6 +47,19 @@ FootSliding foot_sliding(const Motion& motion, const std::vector<int>& feet,
     }
   }
   return out;
+}
+
+}  // namespace
+
+FootSliding foot_sliding(const Motion& motion, const std::vector<int>& feet,
+                         const FootSlidingSettings& settings) {
+  return sliding(motion, feet, settings, nullptr);
+}
+
+FootSliding foot_sliding(const Motion& motion, const std::vector<int>& feet,
+                         const FootSlidingSettings& settings,
+                         const std::vector<std::pair<int, int>>& windows) {
+  return sliding(motion, feet, settings, &windows);
 }
 
 }  // namespace gmi

@@ -6,6 +6,7 @@
 // horizontal path length over it. Always report it beside the captured samples' own figure measured
 // the same way.
 
+#include <utility>
 #include <vector>
 
 #include "gmi/motion/motion.hpp"
@@ -27,5 +28,10 @@ struct FootSliding {
 // feet: joint indices (e.g. both foot joints). Accumulates over the feet.
 FootSliding foot_sliding(const Motion& motion, const std::vector<int>& feet,
                          const FootSlidingSettings& settings = {});
+// The same, counting only the contact runs that overlap one of `windows` (frame ranges [first,
+// last)), e.g. the joins of a footstep chain.
+FootSliding foot_sliding(const Motion& motion, const std::vector<int>& feet,
+                         const FootSlidingSettings& settings,
+                         const std::vector<std::pair<int, int>>& windows);
 
 }  // namespace gmi

@@ -1,0 +1,111 @@
+// gmi chain: a walk of many steps from a gait model along a path (gmi::chain). Parsing, files and
+// printing only.
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "commands.hpp"
+#include "gmi/chain/chain.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
+#include "gmi/motion/bvh_io.hpp"
+
+namespace gmi::cli {
+
+void register_chain(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "chain",
+      "Chain two-stride segments of a gait model into a walk along a path (the paper's Fig. 1):\n"
+      "each segment starts where the previous one's last stride starts, facing its travel, and\n"
+      "the overlapping strides are blended with ease-in/out weights in the same gait phase\n"
+      "(docs/chain.md). PATH.csv is either 'forward,left' rows (each segment's two-stride\n"
+      "displacement in its own facing frame) or 'x,z' rows (a floor polyline, cut into\n"
+      "two-stride targets). Prints each segment's control and rho, and the foot sliding and\n"
+      "jitter at the joins and the distance from the path.\n\n"
+      "Examples:\n  gmi chain walk.gmi --path turns.csv -o walk.bvh\n"
+      "  gmi chain walk.gmi --path curve.csv -o curve.bvh --segments 8 --strict");
+  auto model_path = std::make_shared<std::string>();
+  auto path_file = std::make_shared<std::string>();
+  auto output = std::make_shared<std::string>();
+  auto start = std::make_shared<std::string>();
+  auto heading = std::make_shared<double>(0);
+  auto segments = std::make_shared<int>(0);
+  auto margin = std::make_shared<double>(0.05);
+  auto strict = std::make_shared<bool>(false);
+  auto no_lock = std::make_shared<bool>(false);
+  auto track = std::make_shared<std::string>();
+  cmd->add_option("MODEL", *model_path, "gait model file from 'gmi build'")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--path", *path_file, "path CSV: 'forward,left' or 'x,z' header, then rows")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", *output, "BVH file to write (atomically)")->required();
+  cmd->add_option("--start", *start,
+                  "displacement paths: the first segment's start floor position, e.g. 100,0");
+  cmd->add_option("--heading", *heading, "displacement paths: start heading, degrees")
+      ->check(CLI::Range(-360.0, 360.0));
+  cmd->add_option("--segments", *segments, "polyline paths: number of segments (0 = automatic)")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  cmd->add_option("--margin", *margin,
+                  "excess outside the samples' bounds (fraction of an axis's range) before a "
+                  "segment counts as extrapolated")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+  cmd->add_flag("--strict", *strict, "refuse extrapolated segments instead of warning");
+  cmd->add_flag("--no-foot-lock", *no_lock, "leave the feet as blended (no foot locking)");
+  cmd->add_option("--track", *track,
+                  "also write a CSV of the walk's track: per frame the body root's and both "
+                  "feet's positions, and the requested path");
+  cmd->callback([=] {
+    check_output_is_not_input(*output, {*model_path, *path_file});
+    auto model = Model::load(*model_path);
+    chain::Path path = chain::load_path(*path_file);
+    chain::ChainSettings s;
+    if (!start->empty()) {
+      Eigen::VectorXd p = parse_vector(*start, "--start");
+      if (p.size() != 2) fail("--start", "needs two floor coordinates, e.g. 100,0");
+      s.start.floor = p;
+    }
+    s.start.heading = *heading * std::numbers::pi / 180.0;
+    s.segments = *segments;
+    s.margin = *margin;
+    s.strict = *strict;
+    s.foot_lock = !*no_lock;
+    chain::ChainResult r = chain::chain_walk(model, path, s);
+    for (const auto& w : r.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const chain::ChainReport rep = chain::report(r, *model);
+    if (!track->empty()) {
+      check_output_is_not_input(*track, {*model_path, *path_file, *output});
+      write_file_atomic(*track, chain::track_csv(r, *model));
+    }
+    save_bvh(r.motion, *output);
+    std::printf("segment  forward     left    rho  frames\n");
+    for (std::size_t k = 0; k < r.segments.size(); ++k) {
+      const auto& g = r.segments[k];
+      std::printf("%7zu %8.1f %8.1f %6.3f %7d%s\n", k + 1, g.control[0], g.control[1], g.rho,
+                  g.frames, g.extrapolated ? "  extrapolated" : "");
+    }
+    std::printf(
+        "path: %.1f long; end %.2f from the requested end (%.2f per 1000); distance from the "
+        "path mean %.2f, max %.2f\n",
+        rep.path_length, rep.end_error,
+        rep.path_length > 0 ? 1000 * rep.end_error / rep.path_length : 0.0, rep.mean_path_distance,
+        rep.max_path_distance);
+    std::printf(
+        "foot sliding per contact: at the joins %.2f (%d contacts), whole chain %.2f, segments "
+        "alone %.2f\n",
+        rep.join_sliding, rep.join_contacts, rep.sliding, rep.segment_sliding);
+    std::printf(
+        "jitter: at the joins %.4f, segments alone %.4f, the model's captured reference %.4f "
+        "(at the joins / captured %.2f)\n",
+        rep.join_jitter, rep.segment_jitter, rep.reference_jitter,
+        rep.reference_jitter > 0 ? rep.join_jitter / rep.reference_jitter : 0.0);
+    std::printf("wrote %s: %d frames at %g fps, %zu segments\n", output->c_str(), r.motion.frames,
+                r.motion.fps(), r.segments.size());
+  });
+}
+
+}  // namespace gmi::cli

@@ -1,0 +1,115 @@
+#pragma once
+// Footstep chains (the paper's Fig. 1; docs/chain.md): a walk of many steps from a gait model whose
+// samples are windows of K >= 2 strides (the 26-walk model: K = 2, control = the window's floor
+// displacement (forward, left) in its facing frame, docs/facing-frame.md).
+//
+// Successive windows overlap by one stride, as the paper blends "the second half period of the
+// synthesized motion with the first half period of the following motion": segment k + 1 is placed
+// at segment k's control frame at the start of its LAST stride (the body root's floor position at
+// aligned stride boundary (K - 1) / K of the segment, and the direction of its floor travel over
+// that stride), so its first stride and segment k's last stride are in the same gait phase and
+// start at the same place, facing the same way. Over that overlap the two are blended with
+// ease-in/out (smoothstep) weights going from segment k to segment k + 1: the body root by its
+// global transform (floor position lerped, rotation slerped), every other joint by its local
+// rotation (slerp) and translation (lerp). The gait phase advances at the blended rate (1 - w) /
+// P_k + w / P_(k+1) per output frame (P: a segment's stride, frames), so timing is continuous
+// where a blend starts and ends. A chain of n segments walks (K - 1) n + 1 strides. With foot
+// locking on (the default) the chained walk's feet are then locked during their contacts
+// (align::lock_feet), which removes the sliding the blend of two planted feet would leave.
+//
+// Paths (load_path): a list of per-segment two-stride displacements (forward, left) in each
+// segment's own facing frame (open loop: each segment placed where the previous one leaves off), or
+// a polyline on the floor, cut into segments whose targets lie on it (closed loop: every segment
+// aims from where the chain actually is to the point K strides further along the polyline, the
+// last one at its end).
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gmi/align/root.hpp"
+#include "gmi/interp/model.hpp"
+#include "gmi/motion/motion.hpp"
+
+namespace gmi::chain {
+
+struct Path {
+  enum class Kind { Displacements, Polyline };
+  Kind kind = Kind::Displacements;
+  // Displacements: (forward, left) per segment, the model's control units (cm). Polyline: floor
+  // points, (x, z) for a Y-up skeleton, (x, y) for Z-up, file units.
+  std::vector<Eigen::Vector2d> rows;
+};
+
+// CSV text: '#' comments and blank lines skipped; the first other line is the header,
+// `forward,left` for displacements or `x,z` / `x,y` for a polyline; then one row of two finite
+// numbers per line. Throws gmi::Error naming `source`:line for anything else, and for an empty
+// list.
+Path parse_path(const std::string& text, const std::string& source);
+Path load_path(const std::filesystem::path& file);
+
+struct ChainSettings {
+  // Start of a displacement path: the first segment's control frame (floor position, heading in
+  // radians). A polyline starts at its first point facing its first stride.
+  align::FloorPlacement start;
+  // Polyline: number of segments; 0 = chosen so that the strides are closest to the samples' mean
+  // stride (mean |control| / K).
+  int segments = 0;
+  // Allowed excess of a segment's control outside the samples' bounds (a fraction of an axis's
+  // range, Model::check_control) before it is reported as extrapolated.
+  double margin = 0.05;
+  bool strict = false;    // an extrapolated segment is a gmi::Error instead of a warning
+  bool foot_lock = true;  // lock the chained walk's feet (and each segment's, as synthesize does)
+};
+
+struct SegmentReport {
+  Eigen::VectorXd control;      // (forward, left) requested of the segment
+  double rho = 0;               // its reliability
+  double excess = 0;            // Model::check_control: 0 inside the bounds
+  bool extrapolated = false;    // excess > margin
+  align::FloorPlacement start;  // its control frame in the world
+  int frames = 0;               // frames of the segment synthesized alone
+};
+
+struct ChainResult {
+  Motion motion;  // the chained walk
+  std::vector<SegmentReport> segments;
+  std::vector<Motion> segment_motions;     // each segment as synthesized, placed
+  std::vector<std::pair<int, int>> joins;  // output frames [first, last) of every blend
+  std::vector<Eigen::Vector2d> requested;  // the requested path, floor polyline
+  std::vector<std::string> warnings;       // one per extrapolated segment
+};
+
+// The chained walk along `path`. Throws gmi::Error when the model is not a gait model of K >= 2
+// strides with two control axes, when a polyline cannot be cut into two-stride targets (fewer than
+// two distinct points, or a path so short, or so many segments, that a target would be nearer than
+// half the shortest sample displacement), and with settings.strict for an extrapolated segment.
+ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
+                       const ChainSettings& settings = {});
+
+struct ChainReport {
+  double path_length = 0;         // the requested path's length, file units
+  double end_error = 0;           // |final body-root floor position - requested end|
+  double mean_path_distance = 0;  // body-root floor positions to the requested polyline
+  double max_path_distance = 0;
+  int join_contacts = 0;        // foot contact runs overlapping a join
+  double join_sliding = 0;      // their travel per contact, file units (eval/foot_sliding.hpp)
+  double sliding = 0;           // every contact of the chain, per contact
+  double segment_sliding = 0;   // the segments synthesized alone, per contact
+  double join_jitter = 0;       // eval's jitter over the join frames
+  double segment_jitter = 0;    // mean jitter of the segments alone
+  double reference_jitter = 0;  // jitter of the model's reference (a captured window)
+};
+
+// The chain's track as CSV: `kind,frame,x,y,z` rows, kind = root (the body root), left / right
+// (the guessed feet, when they can be named) per frame, then `path` rows (frame = point index) of
+// the requested path's floor points (up coordinate 0). Global positions, file units.
+std::string track_csv(const ChainResult& chain, const Model& model);
+
+// Measures a chain: feet by their guessed names (align::guess_feet; no sliding when none).
+ChainReport report(const ChainResult& chain, const Model& model);
+
+}  // namespace gmi::chain

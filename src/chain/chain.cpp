@@ -1,0 +1,468 @@
+#include "gmi/chain/chain.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "gmi/align/contacts.hpp"
+#include "gmi/align/facing.hpp"
+#include "gmi/align/foot_lock.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
+#include "gmi/eval/foot_sliding.hpp"
+#include "gmi/eval/motion_metrics.hpp"
+#include "gmi/interp/synthesizer.hpp"
+
+namespace gmi::chain {
+
+namespace {
+
+std::string trim(std::string s) {
+  const auto a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  const auto b = s.find_last_not_of(" \t\r");
+  return s.substr(a, b - a + 1);
+}
+
+bool parse_number(const std::string& text, double& out) {
+  const std::string t = trim(text);
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), out);
+  return !t.empty() && r.ec == std::errc() && r.ptr == t.data() + t.size() && std::isfinite(out);
+}
+
+}  // namespace
+
+Path parse_path(const std::string& text, const std::string& source) {
+  Path path;
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++number;
+    const std::string where = source + ":" + std::to_string(number);
+    line = trim(line);
+    if (line.empty() || line[0] == '#') continue;
+    const auto comma = line.find(',');
+    if (comma == std::string::npos || line.find(',', comma + 1) != std::string::npos)
+      fail(where, "expected two comma-separated fields, got '" + printable(line) + "'",
+           "rows are 'forward,left' displacements or 'x,z' floor points");
+    const std::string a = trim(line.substr(0, comma)), b = trim(line.substr(comma + 1));
+    if (!header) {
+      if (a == "forward" && b == "left")
+        path.kind = Path::Kind::Displacements;
+      else if (a == "x" && (b == "z" || b == "y"))
+        path.kind = Path::Kind::Polyline;
+      else
+        fail(where, "unknown header '" + printable(line) + "'",
+             "the first line is 'forward,left' (two-stride displacements) or 'x,z' / 'x,y' (a "
+             "floor polyline)");
+      header = true;
+      continue;
+    }
+    Eigen::Vector2d row;
+    if (!parse_number(a, row[0]) || !parse_number(b, row[1]))
+      fail(where, "expected two finite numbers, got '" + printable(line) + "'");
+    path.rows.push_back(row);
+  }
+  if (!header) fail(source, "no header line", "start with 'forward,left' or 'x,z'");
+  if (path.rows.empty()) fail(source, "the path has no rows");
+  return path;
+}
+
+Path load_path(const std::filesystem::path& file) {
+  return parse_path(read_file(file), file.string());
+}
+
+namespace {
+
+// Floor geometry of one up axis: floor coordinates <-> 3D, headings of floor directions.
+struct Floor {
+  UpAxis axis;
+  Vec3 up, fwd, left;
+  explicit Floor(UpAxis a)
+      : axis(a), up(up_vector(a)), fwd(forward_vector(a)), left(up.cross(forward_vector(a))) {}
+  Eigen::Vector2d of(const Vec3& p) const {
+    return axis == UpAxis::Y ? Eigen::Vector2d(p.x(), p.z()) : Eigen::Vector2d(p.x(), p.y());
+  }
+  Vec3 to3(const Eigen::Vector2d& f) const {
+    return axis == UpAxis::Y ? Vec3(f[0], 0, f[1]) : Vec3(f[0], f[1], 0);
+  }
+  // Heading (radians) that turns the forward axis onto floor direction d.
+  double heading(const Eigen::Vector2d& d) const {
+    const Vec3 v = to3(d);
+    return std::atan2(v.dot(left), v.dot(fwd));
+  }
+  // Floor vector of (forward, left) in a frame of heading h.
+  Eigen::Vector2d world(double h, const Eigen::Vector2d& local) const {
+    const Quat q = yaw_rotation(h, up);
+    return of(local[0] * (q * fwd) + local[1] * (q * left));
+  }
+  // (forward, left) of floor vector d in a frame of heading h.
+  Eigen::Vector2d local(double h, const Eigen::Vector2d& d) const {
+    const Quat q = yaw_rotation(h, up);
+    const Vec3 v = to3(d);
+    return {v.dot(q * fwd), v.dot(q * left)};
+  }
+};
+
+// A polyline with its cumulative arc length.
+struct Polyline {
+  std::vector<Eigen::Vector2d> p;
+  std::vector<double> s;  // arc length at each point
+  explicit Polyline(const std::vector<Eigen::Vector2d>& points) {
+    for (const auto& q : points)
+      if (p.empty() || (q - p.back()).norm() > 1e-9) p.push_back(q);
+    s.assign(p.size(), 0.0);
+    for (std::size_t i = 1; i < p.size(); ++i) s[i] = s[i - 1] + (p[i] - p[i - 1]).norm();
+  }
+  double length() const { return s.empty() ? 0 : s.back(); }
+  Eigen::Vector2d at(double a) const {
+    if (p.size() == 1 || a <= 0) return p.front();
+    if (a >= length()) return p.back();
+    const auto i = static_cast<std::size_t>(std::upper_bound(s.begin(), s.end(), a) - s.begin());
+    const double w = (a - s[i - 1]) / (s[i] - s[i - 1]);
+    return (1 - w) * p[i - 1] + w * p[i];
+  }
+  // Arc length of the point nearest q among arc lengths [lo, hi].
+  double project(const Eigen::Vector2d& q, double lo, double hi) const {
+    double best = lo, best_d = INFINITY;
+    for (std::size_t i = 1; i < p.size(); ++i) {
+      if (s[i] < lo || s[i - 1] > hi) continue;
+      const Eigen::Vector2d e = p[i] - p[i - 1];
+      double w = std::clamp((q - p[i - 1]).dot(e) / e.squaredNorm(), 0.0, 1.0);
+      double a = std::clamp(s[i - 1] + w * (s[i] - s[i - 1]), lo, hi);
+      const double d = (at(a) - q).norm();
+      if (d < best_d) best_d = d, best = a;
+    }
+    return best;
+  }
+  double distance(const Eigen::Vector2d& q) const {
+    if (p.size() == 1) return (q - p[0]).norm();
+    double best = INFINITY;
+    for (std::size_t i = 1; i < p.size(); ++i) {
+      const Eigen::Vector2d e = p[i] - p[i - 1];
+      const double w = std::clamp((q - p[i - 1]).dot(e) / e.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (p[i - 1] + w * e - q).norm());
+    }
+    return best;
+  }
+};
+
+// One pose of a motion at fractional frame t, with its body root's global transform.
+struct Pose {
+  std::vector<Vec3> lt, gp;
+  std::vector<Quat> lr, gr;
+  void at(const Motion& m, double t) {
+    const auto J = static_cast<std::size_t>(m.joints());
+    lt.resize(J), lr.resize(J), gp.resize(J), gr.resize(J);
+    sample_pose(m, t, lt.data(), lr.data());
+    forward_kinematics(*m.skeleton, lt.data(), lr.data(), gp.data(), gr.data());
+  }
+};
+
+// The control frame of a segment's last stride: the body root's floor position at frame `from`
+// and the direction of its floor travel from there to the last frame (the body root's heading
+// there when it hardly moves).
+align::FloorPlacement last_stride_frame(const Motion& m, int body_root, double from,
+                                        const Floor& floor) {
+  Pose a, b;
+  a.at(m, from);
+  b.at(m, m.frames - 1);
+  const Vec3 pa = a.gp[static_cast<std::size_t>(body_root)];
+  const Vec3 pb = b.gp[static_cast<std::size_t>(body_root)];
+  align::FloorPlacement f;
+  f.floor = floor.of(pa);
+  const Eigen::Vector2d d = floor.of(pb) - f.floor;
+  const double height = pa.dot(floor.up);
+  if (d.norm() > align::kMinTravel * std::abs(height))
+    f.heading = floor.heading(d);
+  else
+    f.heading = align::heading_of(a.gr[static_cast<std::size_t>(body_root)], floor.up);
+  return f;
+}
+
+// The planned path of a displacement list (arc geometry, docs/chain.md): each segment's K
+// strides on a circular arc whose window displacement is the control, the first stride's chord
+// being the frame's forward axis; the next frame at the start of the last stride.
+std::vector<Eigen::Vector2d> planned_path(const std::vector<Eigen::Vector2d>& controls, int K,
+                                          align::FloorPlacement g, const Floor& floor) {
+  std::vector<Eigen::Vector2d> pts{g.floor};
+  for (std::size_t k = 0; k < controls.size(); ++k) {
+    const Eigen::Vector2d& d = controls[k];
+    const double psi = std::atan2(d[1], d[0]);
+    const double tau = 2 * psi / (K - 1);  // turn per stride
+    Eigen::Vector2d sum(0, 0);
+    for (int j = 0; j < K; ++j) sum += Eigen::Vector2d(std::cos(j * tau), std::sin(j * tau));
+    const double chord = d.norm() / std::max(1e-12, sum.norm());
+    const bool last = k + 1 == controls.size();
+    Eigen::Vector2d local(0, 0);
+    for (int j = 0; j < (last ? K : K - 1); ++j) {
+      local += chord * Eigen::Vector2d(std::cos(j * tau), std::sin(j * tau));
+      pts.push_back(g.floor + floor.world(g.heading, local));
+    }
+    if (!last) {
+      g.floor = pts.back();
+      g.heading += (K - 1) * tau;
+    }
+  }
+  return pts;
+}
+
+}  // namespace
+
+ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
+                       const ChainSettings& settings) {
+  const Model& m = *model;
+  const int K = m.extractor().gait_strides;
+  if (K < 2 || m.dimension() != 2)
+    fail("chain", "model '" + m.name() + "' is not a gait model of two-stride windows",
+         "chain a model built with [alignment] gait = true, strides >= 2 and two control axes "
+         "(forward, left)");
+  if (m.extractor().kind != ExtractorKind::RootDisplacement)
+    fail("chain", "model '" + m.name() + "' is not controlled by its root displacement",
+         "chain a walk model with extractor = \"root-displacement\"");
+  if (settings.segments < 0) fail("chain", "the number of segments is negative");
+  const Floor floor(m.skeleton()->up());
+  const int body_root = m.body_root();
+  Synthesizer synth(model);
+  synth.set_foot_lock(settings.foot_lock);
+
+  ChainResult out;
+  // The samples' two-stride distances: the scale of a segment.
+  double mean_d = 0, min_d = INFINITY;
+  for (int i = 0; i < m.samples(); ++i) {
+    const double d = m.controls().row(i).norm();
+    mean_d += d / m.samples();
+    min_d = std::min(min_d, d);
+  }
+
+  auto add_segment = [&](const Eigen::Vector2d& c, const align::FloorPlacement& start) {
+    SegmentReport r;
+    r.control = c;
+    r.start = start;
+    r.excess = m.check_control(r.control);
+    r.extrapolated = r.excess > settings.margin;
+    const int index = static_cast<int>(out.segments.size());
+    if (r.extrapolated) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "segment %d (forward %.1f, left %.1f) is outside the samples' bounds by %.0f%% "
+                    "of an axis's range",
+                    index + 1, c[0], c[1], 100 * r.excess);
+      if (settings.strict)
+        fail("chain", buf, "follow a gentler path, or drop --strict to extrapolate");
+      out.warnings.push_back(buf);
+    }
+    out.segment_motions.push_back(synth.synthesize(r.control, start));
+    r.rho = synth.reliability();
+    r.frames = out.segment_motions.back().frames;
+    out.segments.push_back(r);
+  };
+  auto next_frame = [&]() {
+    const Motion& last = out.segment_motions.back();
+    const double L = last.frames - 1;
+    return last_stride_frame(last, body_root, L - L / K, floor);
+  };
+
+  if (path.kind == Path::Kind::Displacements) {
+    align::FloorPlacement f = settings.start;
+    for (std::size_t k = 0; k < path.rows.size(); ++k) {
+      if (k > 0) f = next_frame();
+      add_segment(path.rows[k], f);
+    }
+    out.requested = planned_path(path.rows, K, settings.start, floor);
+  } else {
+    const Polyline line(path.rows);
+    if (line.p.size() < 2)
+      fail("chain",
+           "the path has fewer than two distinct points: it cannot be cut into "
+           "two-stride targets");
+    const double length = line.length();
+    int n = settings.segments;
+    if (n == 0)
+      n = std::max(1, static_cast<int>(std::lround((length / (mean_d / K) - 1) / (K - 1))));
+    const double stride = length / ((K - 1) * n + 1);
+    if (K * stride < 0.5 * min_d) {
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "the path (%.1f long) cannot be cut into %d two-stride targets: each would be "
+                    "%.1f long, under half the shortest sample displacement (%.1f)",
+                    length, n, K * stride, min_d);
+      fail("chain", buf,
+           n > 1 ? "use fewer segments or a longer path" : "give a path at least that long");
+    }
+    align::FloorPlacement f;
+    f.floor = line.at(0);
+    f.heading = floor.heading(line.at(stride) - f.floor);
+    double a = 0;
+    for (int k = 0; k < n; ++k) {
+      if (k > 0) {
+        f = next_frame();
+        a = line.project(f.floor, a, a + 3 * K * stride);
+      }
+      const int remaining = (n - k) * (K - 1) + 1;  // strides still to walk
+      const double target = std::min(length, a + K * (length - a) / remaining);
+      add_segment(floor.local(f.heading, line.at(target) - f.floor), f);
+    }
+    out.requested = line.p;
+  }
+
+  // The chained timeline (chain.hpp): pure frames of a segment at rate 1, one blend per overlap.
+  const int N = static_cast<int>(out.segment_motions.size());
+  const auto J = static_cast<std::size_t>(m.skeleton()->size());
+  const Motion& first = out.segment_motions.front();
+  // Joints above the body root keep segment 0's frame-0 transforms; the body root is set in
+  // their frame from its global transform.
+  Pose ancestors;
+  ancestors.at(first, 0);
+  const std::size_t br = static_cast<std::size_t>(body_root);
+  const int parent = m.skeleton()->parent(body_root);
+  const Quat parent_r =
+      parent >= 0 ? ancestors.gr[static_cast<std::size_t>(parent)] : Quat::Identity();
+  const Vec3 parent_t =
+      parent >= 0 ? ancestors.gp[static_cast<std::size_t>(parent)] : Vec3(0, 0, 0);
+  std::vector<bool> above(J, false);
+  for (int j = parent; j >= 0; j = m.skeleton()->parent(j))
+    above[static_cast<std::size_t>(j)] = true;
+
+  std::vector<Vec3> lts;
+  std::vector<Quat> lrs;
+  Pose a, b;
+  auto emit = [&](int ka, double ta, int kb, double tb, double w) {
+    a.at(out.segment_motions[static_cast<std::size_t>(ka)], ta);
+    if (kb >= 0) b.at(out.segment_motions[static_cast<std::size_t>(kb)], tb);
+    Vec3 gp = a.gp[br];
+    Quat gr = a.gr[br];
+    if (kb >= 0) {
+      gp = (1 - w) * a.gp[br] + w * b.gp[br];
+      gr = slerp(a.gr[br], b.gr[br], w);
+    }
+    for (std::size_t j = 0; j < J; ++j) {
+      if (above[j]) {
+        lts.push_back(ancestors.lt[j]);
+        lrs.push_back(ancestors.lr[j]);
+      } else if (j == br) {
+        lts.push_back(parent_r.conjugate() * (gp - parent_t));
+        lrs.push_back((parent_r.conjugate() * gr).normalized());
+      } else if (kb >= 0) {
+        lts.push_back((1 - w) * a.lt[j] + w * b.lt[j]);
+        lrs.push_back(slerp(a.lr[j], b.lr[j], w));
+      } else {
+        lts.push_back(a.lt[j]);
+        lrs.push_back(a.lr[j]);
+      }
+    }
+  };
+  auto frames_of = [&](int k) { return out.segment_motions[static_cast<std::size_t>(k)].frames; };
+  int k = 0;
+  double t = 0;  // time in segment k, its frames
+  int count = 0;
+  for (;;) {
+    const double L = frames_of(k) - 1;
+    const double P = L / K;
+    if (k == N - 1) {
+      for (; t <= L - 0.5; t += 1) emit(k, t, -1, 0, 0), ++count;
+      emit(k, L, -1, 0, 0), ++count;
+      break;
+    }
+    const double e = L - P;  // start of the last stride
+    for (; t < e; t += 1) emit(k, t, -1, 0, 0), ++count;
+    const double Pn = static_cast<double>(frames_of(k + 1) - 1) / K;
+    double phase = (t - e) / P;
+    const int join_first = count;
+    while (phase < 1) {
+      const double w = phase * phase * (3 - 2 * phase);
+      emit(k, e + phase * P, k + 1, phase * Pn, w), ++count;
+      phase += (1 - w) / P + w / Pn;
+    }
+    out.joins.emplace_back(join_first, count);
+    t = Pn + (phase - 1) * Pn;
+    ++k;
+  }
+  check_motion_size("chain", count, m.skeleton()->size());
+  out.motion = Motion::rest(m.skeleton(), count, m.frame_time());
+  out.motion.translations = std::move(lts);
+  out.motion.rotations = std::move(lrs);
+  if (settings.foot_lock && N > 1)
+    if (auto feet = align::guess_feet(*m.skeleton()))
+      align::lock_feet(out.motion, {feet->left, feet->right});
+  return out;
+}
+
+ChainReport report(const ChainResult& chain, const Model& model) {
+  ChainReport r;
+  const Motion& motion = chain.motion;
+  const int body_root = model.body_root();
+  const Polyline requested(chain.requested);
+  r.path_length = requested.length();
+  const auto states = align::root_states(motion, body_root);
+  double sum = 0;
+  for (int f = 0; f < motion.frames; ++f) {
+    const double d = requested.distance(Eigen::Vector2d(states(f, 0), states(f, 1)));
+    sum += d;
+    r.max_path_distance = std::max(r.max_path_distance, d);
+  }
+  r.mean_path_distance = motion.frames ? sum / motion.frames : 0;
+  const int last = motion.frames - 1;
+  r.end_error = (Eigen::Vector2d(states(last, 0), states(last, 1)) - chain.requested.back()).norm();
+
+  if (auto feet = align::guess_feet(*model.skeleton())) {
+    const std::vector<int> f{feet->left, feet->right};
+    const FootSlidingSettings fss;
+    const FootSliding joins = foot_sliding(motion, f, fss, chain.joins);
+    r.join_contacts = joins.contacts;
+    r.join_sliding = joins.per_contact();
+    r.sliding = foot_sliding(motion, f, fss).per_contact();
+    FootSliding seg;
+    for (const Motion& s : chain.segment_motions) {
+      const FootSliding one = foot_sliding(s, f, fss);
+      seg.contacts += one.contacts;
+      seg.travel += one.travel;
+    }
+    r.segment_sliding = seg.per_contact();
+  }
+  double frames = 0, jsum = 0;
+  for (const auto& [a, b] : chain.joins) {
+    const int lo = std::max(0, a - 1), hi = std::min(motion.frames, b + 1);
+    if (hi - lo < 3) continue;
+    const double n = hi - lo - 2;
+    jsum += n * jitter(slice(motion, lo, hi), body_root);
+    frames += n;
+  }
+  r.join_jitter = frames > 0 ? jsum / frames : 0;
+  for (const Motion& s : chain.segment_motions)
+    r.segment_jitter += jitter(s, body_root) / static_cast<double>(chain.segment_motions.size());
+  r.reference_jitter = jitter(model.reference_motion(), body_root);
+  return r;
+}
+
+std::string track_csv(const ChainResult& chain, const Model& model) {
+  const Motion& m = chain.motion;
+  const Eigen::MatrixXd p = joint_positions(m);
+  std::vector<std::pair<const char*, int>> joints{{"root", model.body_root()}};
+  if (auto feet = align::guess_feet(*model.skeleton())) {
+    joints.emplace_back("left", feet->left);
+    joints.emplace_back("right", feet->right);
+  }
+  std::ostringstream os;
+  os << "kind,frame,x,y,z\n";
+  char buf[160];
+  for (const auto& [kind, j] : joints)
+    for (int f = 0; f < m.frames; ++f) {
+      std::snprintf(buf, sizeof buf, "%s,%d,%.4f,%.4f,%.4f\n", kind, f, p(f, 3 * j),
+                    p(f, 3 * j + 1), p(f, 3 * j + 2));
+      os << buf;
+    }
+  const Floor floor(m.skeleton->up());
+  for (std::size_t i = 0; i < chain.requested.size(); ++i) {
+    const Vec3 q = floor.to3(chain.requested[i]);
+    std::snprintf(buf, sizeof buf, "path,%zu,%.4f,%.4f,%.4f\n", i, q.x(), q.y(), q.z());
+    os << buf;
+  }
+  return os.str();
+}
+
+}  // namespace gmi::chain

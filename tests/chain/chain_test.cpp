@@ -1,0 +1,220 @@
+// gmi::chain on real walks: a model of 9 Bandai `normal` walks (two strides from a left-foot
+// contact, control = root displacement), built once for the binary.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gmi/align/root.hpp"
+#include "gmi/chain/chain.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
+#include "gmi/core/progress.hpp"
+#include "gmi/interp/builder.hpp"
+#include "gmi/interp/manifest_writer.hpp"
+#include "gmi/interp/synthesizer.hpp"
+#include "test_paths.hpp"
+
+namespace {
+
+class Chain : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    static const char* kClips[] = {"dataset-2_walk_normal_001",
+                                   "dataset-2_walk_normal_007",
+                                   "dataset-2_walk_normal_022",
+                                   "dataset-2_walk-turn-left_normal_001",
+                                   "dataset-2_walk-turn-left_normal_006",
+                                   "dataset-2_walk-turn-left_normal_018",
+                                   "dataset-2_walk-turn-right_normal_001",
+                                   "dataset-2_walk-turn-right_normal_021",
+                                   "dataset-2_walk-turn-right_normal_010"};
+    gmi::Manifest m;
+    m.name = "walk9";
+    m.axes = {"forward", "left"};
+    m.units = {"cm", "cm"};
+    m.extractor.kind = gmi::ExtractorKind::RootDisplacement;
+    m.alignment.gait = true;
+    const auto data = gmi::test::mocap("bandai-namco-research-motiondataset");
+    for (const char* c : kClips) {
+      gmi::ManifestClip clip;
+      clip.name = c;
+      clip.file = std::filesystem::absolute(data / (std::string(c) + ".bvh"));
+      m.clips.push_back(clip);
+    }
+    const auto path = gmi::test::scratch("chain") / "walk9.toml";
+    gmi::write_file_atomic(path, gmi::manifest_text(m, "9 walks"));
+    gmi::SilentProgress quiet;
+    const gmi::Manifest loaded = gmi::load_manifest(path);
+    const gmi::SampleSet samples = gmi::prepare_samples(loaded, quiet);
+    model_ = gmi::build_model(samples, gmi::BuildSettings::from(loaded), quiet);
+  }
+  static std::shared_ptr<const gmi::Model> model_;
+
+  static gmi::chain::Path displacements(std::vector<Eigen::Vector2d> rows) {
+    gmi::chain::Path p;
+    p.kind = gmi::chain::Path::Kind::Displacements;
+    p.rows = std::move(rows);
+    return p;
+  }
+  static gmi::chain::Path polyline(std::vector<Eigen::Vector2d> rows) {
+    gmi::chain::Path p;
+    p.kind = gmi::chain::Path::Kind::Polyline;
+    p.rows = std::move(rows);
+    return p;
+  }
+};
+std::shared_ptr<const gmi::Model> Chain::model_;
+
+// Body joints' global positions per frame.
+std::vector<std::vector<gmi::Vec3>> body_positions(const gmi::Motion& m, int body_root) {
+  const auto body = gmi::align::body_joints(*m.skeleton, body_root);
+  const Eigen::MatrixXd p = gmi::joint_positions(m);
+  std::vector<std::vector<gmi::Vec3>> out(static_cast<std::size_t>(m.frames));
+  for (int f = 0; f < m.frames; ++f)
+    for (int j : body) out[f].push_back(p.block<1, 3>(f, 3 * j).transpose());
+  return out;
+}
+
+// Mean |second difference| of the body joints at frame f (cm per frame^2).
+double acceleration(const std::vector<std::vector<gmi::Vec3>>& p, int f) {
+  double a = 0;
+  for (std::size_t k = 0; k < p[f].size(); ++k)
+    a += (p[f + 1][k] - 2 * p[f][k] + p[f - 1][k]).norm();
+  return a / static_cast<double>(p[f].size());
+}
+
+TEST_F(Chain, OneSegmentIsTheSegment) {
+  gmi::chain::ChainSettings s;
+  s.start.floor = Eigen::Vector2d(120, -40);
+  s.start.heading = 0.7;
+  const Eigen::Vector2d c(230, 30);
+  const auto chain = gmi::chain::chain_walk(model_, displacements({c}), s);
+  gmi::Synthesizer synth(model_);
+  const gmi::Motion seg = synth.synthesize(c, s.start);
+  ASSERT_EQ(chain.motion.frames, seg.frames);
+  EXPECT_TRUE(chain.joins.empty());
+  const Eigen::MatrixXd a = gmi::joint_positions(chain.motion), b = gmi::joint_positions(seg);
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_NEAR(chain.segments[0].rho, synth.reliability(), 1e-12);
+}
+
+TEST_F(Chain, JoinsAreContinuousInPositionAndVelocity) {
+  const auto path = displacements({{230, 0}, {220, 40}, {220, 40}, {215, -45}, {230, 0}});
+  gmi::chain::ChainSettings s;
+  s.foot_lock = false;  // the blend itself, not the foot locking after it
+  const auto chain = gmi::chain::chain_walk(model_, path, s);
+  ASSERT_EQ(chain.joins.size(), 4u);
+  const int br = model_->body_root();
+  const auto p = body_positions(chain.motion, br);
+  // The segments' own largest acceleration: the scale of a smooth walk.
+  double smooth = 0;
+  for (const auto& m : chain.segment_motions) {
+    const auto q = body_positions(m, br);
+    for (int f = 1; f + 1 < m.frames; ++f) smooth = std::max(smooth, acceleration(q, f));
+  }
+  double at_joins = 0;
+  for (const auto& [a, b] : chain.joins) {
+    for (int f : {a, b}) {
+      at_joins = std::max({at_joins, acceleration(p, f), acceleration(p, f - 1)});
+      // A jump in position or velocity at a blend's first or last frame would show as a second
+      // difference far above the walk's own.
+      EXPECT_LT(acceleration(p, f), smooth) << "frame " << f;
+      EXPECT_LT(acceleration(p, f - 1), smooth) << "frame " << f - 1;
+    }
+  }
+  // The same segments concatenated end to end without a blend do jump: the test can fail.
+  const auto& s0 = chain.segment_motions[0];
+  const auto q0 = body_positions(s0, br), q1 = body_positions(chain.segment_motions[1], br);
+  const int e = (s0.frames - 1) / 2;  // segment 1 starts at segment 0's last stride
+  double jump = 0;
+  for (std::size_t k = 0; k < q0[e].size(); ++k)
+    jump += ((q1[1][k] - q1[0][k]) - (q0[e][k] - q0[e - 1][k])).norm() / q0[e].size();
+  std::printf(
+      "largest mean acceleration of the segments %.3f, of the chain at the joins %.3f, a "
+      "concatenation's jump %.3f cm/frame^2\n",
+      smooth, at_joins, jump);
+  EXPECT_GT(jump, smooth);
+  // The chain starts with segment 0's first pose.
+  EXPECT_LT(
+      (gmi::joint_positions(chain.motion, 0) - gmi::joint_positions(s0, 0)).cwiseAbs().maxCoeff(),
+      1e-6);
+}
+
+TEST_F(Chain, PolylineReachesItsEnd) {
+  // A quarter circle of radius 300 cm to the left.
+  std::vector<Eigen::Vector2d> pts;
+  for (int i = 0; i <= 20; ++i) {
+    const double a = i / 20.0 * M_PI / 2;
+    pts.emplace_back(300 - 300 * std::cos(a), 300 * std::sin(a));
+  }
+  const auto chain = gmi::chain::chain_walk(model_, polyline(pts));
+  const auto rep = gmi::chain::report(chain, *model_);
+  std::printf("quarter circle: %zu segments, end error %.2f cm, path distance %.2f / %.2f cm\n",
+              chain.segments.size(), rep.end_error, rep.mean_path_distance, rep.max_path_distance);
+  EXPECT_GE(chain.segments.size(), 2u);
+  EXPECT_LT(rep.end_error, 5.0);
+  EXPECT_LT(rep.max_path_distance, 15.0);
+  for (const auto& g : chain.segments) {
+    EXPECT_GT(g.control[1], 0) << "every segment turns left";
+    EXPECT_GE(g.rho, 0);
+    EXPECT_LE(g.rho, 1);
+  }
+}
+
+TEST_F(Chain, PathsThatCannotBeCutAreRefused) {
+  auto message = [&](const gmi::chain::Path& p, int segments) {
+    gmi::chain::ChainSettings s;
+    s.segments = segments;
+    try {
+      gmi::chain::chain_walk(model_, p, s);
+    } catch (const gmi::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(polyline({{0, 0}, {0, 0}}), 0).find("fewer than two distinct points"),
+            std::string::npos);
+  EXPECT_NE(message(polyline({{0, 0}, {0, 60}}), 0).find("cannot be cut into 1 two-stride"),
+            std::string::npos);
+  EXPECT_NE(message(polyline({{0, 0}, {0, 500}}), 20).find("cannot be cut into 20 two-stride"),
+            std::string::npos);
+  EXPECT_EQ(message(polyline({{0, 0}, {0, 500}}), 0), "no error");
+}
+
+TEST_F(Chain, ExtrapolatedSegmentsWarnOrAreRefused) {
+  const auto path = displacements({{230, 0}, {400, 0}});
+  const auto chain = gmi::chain::chain_walk(model_, path);
+  ASSERT_EQ(chain.warnings.size(), 1u);
+  EXPECT_NE(chain.warnings[0].find("segment 2"), std::string::npos);
+  EXPECT_TRUE(chain.segments[1].extrapolated);
+  EXPECT_FALSE(chain.segments[0].extrapolated);
+  gmi::chain::ChainSettings s;
+  s.strict = true;
+  EXPECT_THROW(gmi::chain::chain_walk(model_, path, s), gmi::Error);
+}
+
+TEST(ChainPath, CsvFormsAndErrors) {
+  auto d = gmi::chain::parse_path("# turns\nforward,left\n230,0\n 220 , 30\n", "p.csv");
+  EXPECT_EQ(d.kind, gmi::chain::Path::Kind::Displacements);
+  ASSERT_EQ(d.rows.size(), 2u);
+  EXPECT_EQ(d.rows[1], Eigen::Vector2d(220, 30));
+  auto l = gmi::chain::parse_path("x,z\n0,0\n0,300\n", "p.csv");
+  EXPECT_EQ(l.kind, gmi::chain::Path::Kind::Polyline);
+  auto what = [](const std::string& text) {
+    try {
+      gmi::chain::parse_path(text, "p.csv");
+    } catch (const gmi::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(what("a,b\n1,2\n").find("p.csv:1: unknown header"), std::string::npos);
+  EXPECT_NE(what("forward,left\n1,nan\n").find("p.csv:2: expected two finite numbers"),
+            std::string::npos);
+  EXPECT_NE(what("forward,left\n1,2,3\n").find("p.csv:2: expected two comma-separated"),
+            std::string::npos);
+  EXPECT_NE(what("forward,left\n").find("no rows"), std::string::npos);
+}
+
+}  // namespace
