@@ -30,6 +30,8 @@ void register_demo(CLI::App& app) {
   auto data =
       std::make_shared<std::string>("../shared/data/mocap/bandai-namco-research-motiondataset");
   auto quiet = std::make_shared<bool>(false);
+  auto footprints = std::make_shared<bool>(false);
+  auto modes = std::make_shared<std::vector<std::string>>();
   auto p = std::make_shared<std::string>("auto");
   cmd->add_option("--p", *p, std::string("reaching models' ") + kShapeChoiceHelp)
       ->capture_default_str()
@@ -46,11 +48,19 @@ void register_demo(CLI::App& app) {
   cmd->add_option("--data", *data, "folder with the Bandai walking clips (for --walk)")
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", *quiet, "no progress output");
+  cmd->add_flag("--footprints", *footprints,
+                "with --walk: control = both feet's landing positions in the second stride (4D, "
+                "extractor \"footprints\") instead of the root displacement");
+  cmd->add_option("--modes", *modes, "with --walk: the modes to tabulate (default all five)")
+      ->check(CLI::IsMember({"per-pose", "per-element", "rbf", "trend", "blend-space"}))
+      ->delimiter(',');
   cmd->callback([=] {
     TerminalProgress progress(*quiet);
     if (*walk) {
       eval::WalkDemoSettings s;
       s.data = *data;
+      s.footprints = *footprints;
+      for (const auto& name : *modes) s.modes.push_back(*parse_mode(name));
       if (!out->empty()) s.out = *out;
       if (!std::filesystem::is_directory(s.data))
         fail(s.data.string(), "no such folder", "pass --data DIR with the Bandai walking clips");

@@ -113,7 +113,7 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
   return out;
 }
 
-std::string walk_manifest_text(const fs::path& data) {
+std::string walk_manifest_text(const fs::path& data, bool footprints) {
   static const char* kClips[] = {"dataset-2_walk_normal_001",
                                  "dataset-2_walk_normal_004",
                                  "dataset-2_walk_normal_007",
@@ -146,6 +146,12 @@ std::string walk_manifest_text(const fs::path& data) {
   m.axes = {"forward", "left"};
   m.units = {"cm", "cm"};
   m.extractor.kind = ExtractorKind::RootDisplacement;
+  if (footprints) {
+    m.name = "walk-footprints";
+    m.axes = {"left_forward", "left_left", "right_forward", "right_left"};
+    m.units = {"cm", "cm", "cm", "cm"};
+    m.extractor.kind = ExtractorKind::Footprints;
+  }
   m.alignment.gait = true;
   for (const char* c : kClips) {
     fs::path f = fs::absolute(data / (std::string(c) + ".bvh"));
@@ -158,16 +164,18 @@ std::string walk_manifest_text(const fs::path& data) {
     m.clips.push_back(std::move(clip));
   }
   return manifest_text(
-      m,
-      "The 26 'normal' walks of the Bandai Namco Research Motion Dataset (CC BY-NC "
-      "4.0):\ntwo strides from a left-foot contact, control = floor displacement "
-      "of the root.");
+      m, footprints ? "The 26 'normal' walks of the Bandai Namco Research Motion Dataset (CC BY-NC "
+                      "4.0):\ntwo strides from a left-foot contact, control = where the left and "
+                      "right feet land in the second stride\n(forward, left of the start frame)."
+                    : "The 26 'normal' walks of the Bandai Namco Research Motion Dataset (CC BY-NC "
+                      "4.0):\ntwo strides from a left-foot contact, control = floor displacement "
+                      "of the root.");
 }
 
 WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
   WalkDemoResult out;
   out.manifest = s.out / "walk.toml";
-  write_file_atomic(out.manifest, walk_manifest_text(s.data));
+  write_file_atomic(out.manifest, walk_manifest_text(s.data, s.footprints));
   Manifest manifest = load_manifest(out.manifest);
   SampleSet samples = prepare_samples(manifest, progress);
   out.distance_before = samples.mean_distance_before;
@@ -177,7 +185,9 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
   const std::vector<int> feet{left, right};
   FootSlidingSettings fss;
   out.captured = captured_sliding(samples, feet, fss);
-  for (Mode mode : kModes) {
+  const std::vector<Mode> modes =
+      s.modes.empty() ? std::vector<Mode>(std::begin(kModes), std::end(kModes)) : s.modes;
+  for (Mode mode : modes) {
     BuildSettings bs = BuildSettings::from(manifest);
     bs.mode = mode;
     WalkModeRow row;
@@ -185,7 +195,9 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
     out.rows.push_back(row);
   }
   std::ostringstream md, csv;
-  md << "| mode | pose error cm | jitter / capture's (mean / max) | displacement error cm "
+  md << "| mode | pose error cm | jitter / capture's (mean / max) | "
+     << (s.footprints ? "footprint" : "displacement")
+     << " error cm "
         "(mean / max) | foot sliding cm/contact | captured cm/contact | build ms/frame | synth "
         "us/frame |\n|---|---|---|---|---|---|---|---|\n";
   csv << "mode,pose_error_cm,jitter_ratio_mean,jitter_ratio_max,displacement_error_mean_cm,"
@@ -214,7 +226,9 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
         "uniformly to the "
         "captured length, each frame's body-root floor position removed. Jitter: mean |second "
         "difference| of the body joints' positions, synthesized over captured (1 = as smooth). "
-        "Displacement error: ||c - c_hat|| of the root displacement in the facing frame. Mean pose "
+        "Displacement error: ||c - c_hat|| of the root displacement in the facing frame (footprint "
+        "error: of the 4D footprints, both feet's landing positions in the second stride, "
+        "docs/manifest-reference.toml). Mean pose "
         "distance per frame to the reference: "
      << fmt("%.1f", out.distance_before) << " (uniform time) -> " << fmt("%.1f", out.distance_after)
      << " (DTW) cm^2.\n";

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "gmi/align/contacts.hpp"
 #include "gmi/align/facing.hpp"
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
@@ -55,6 +56,33 @@ Eigen::VectorXd extract_control(const Motion& motion, const ExtractorSettings& s
     case ExtractorKind::HeadingChange:
       out << (states(motion.frames - 1, 3) - h0) * 180.0 / std::numbers::pi;
       return out;
+    case ExtractorKind::Footprints: {
+      // Where each foot lands in the window's last stride (the second of a two-stride window):
+      // its first contact run starting later than a quarter stride into that stride (so not the
+      // segment foot's touchdown that starts the stride), else the last frame (the window ends
+      // on the segment foot's touchdown, whose run has not started in time to be detected).
+      const auto feet = align::guess_feet(sk);
+      if (!feet)
+        fail(name, "the footprints extractor cannot name the feet of this skeleton",
+             "name the foot joints like LeftFoot / RightFoot or Foot_L / Foot_R");
+      if (gait_strides < 1)
+        fail(name, "the footprints extractor needs gait windows", "set [alignment] gait = true");
+      const double last = motion.frames - 1;
+      const double stride = last / gait_strides;
+      const double from = last - 0.75 * stride;
+      const Eigen::MatrixXd p = joint_positions(motion);
+      int k = 0;
+      for (int foot : {feet->left, feet->right}) {
+        int frame = motion.frames - 1;
+        for (const auto& run : align::detect_contacts(motion, foot))
+          if (run.start > from && run.start < frame) frame = run.start;
+        const Vec3 q = p.block<1, 3>(frame, 3 * foot).transpose();
+        const Vec3 d = (q - q.dot(up) * up) - floor3(0);
+        out[k++] = d.dot(fwd);
+        out[k++] = d.dot(left);
+      }
+      return out;
+    }
     case ExtractorKind::MeanSpeed: {
       double length = 0;
       for (int f = 1; f < motion.frames; ++f) length += (floor3(f) - floor3(f - 1)).norm();

@@ -14,6 +14,8 @@ std::string_view to_string(ExtractorKind k) {
       return "heading-change";
     case ExtractorKind::MeanSpeed:
       return "mean-speed";
+    case ExtractorKind::Footprints:
+      return "footprints";
   }
   return "?";
 }
@@ -24,6 +26,7 @@ std::optional<ExtractorKind> parse_extractor(std::string_view t) {
   if (t == "root-displacement") return ExtractorKind::RootDisplacement;
   if (t == "heading-change") return ExtractorKind::HeadingChange;
   if (t == "mean-speed") return ExtractorKind::MeanSpeed;
+  if (t == "footprints") return ExtractorKind::Footprints;
   return std::nullopt;
 }
 
@@ -39,6 +42,8 @@ int ExtractorSettings::dimension() const {
       return 1;
     case ExtractorKind::MeanSpeed:
       return 1;
+    case ExtractorKind::Footprints:
+      return 4;
   }
   return 0;
 }

@@ -280,7 +280,8 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
   if (mode < 0 || mode > 4) r.damaged("holds an unknown mode");
   m->mode_ = static_cast<Mode>(mode);
   int ek = r.i32();
-  if (ek < 0 || ek > 4) r.damaged("holds an unknown extractor");
+  if (ek < 0 || ek > static_cast<int>(ExtractorKind::Footprints))
+    r.damaged("holds an unknown extractor");
   m->extractor_.kind = static_cast<ExtractorKind>(ek);
   m->extractor_.joint = r.str();
   m->extractor_.frame = r.i32();

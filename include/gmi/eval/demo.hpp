@@ -42,6 +42,11 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& settings, Progress& prog
 struct WalkDemoSettings {
   std::filesystem::path data;  // folder with the Bandai walking clips
   std::filesystem::path out = "out/demo-walk";
+  // Control = the footprints of the second stride (4D, extractor "footprints") instead of the
+  // root displacement.
+  bool footprints = false;
+  // Modes to tabulate; empty = all five.
+  std::vector<Mode> modes;
 };
 
 struct WalkModeRow {
@@ -60,7 +65,9 @@ struct WalkDemoResult {
 // with gait segmentation (two strides from a left-foot contact), control = floor displacement of
 // the root; leave-one-out for every mode, with foot sliding against the captured clips'. Throws
 // gmi::Error naming the folder when clips are missing.
-std::string walk_manifest_text(const std::filesystem::path& data);
+// footprints: control = the feet's landing positions in the second stride (4D, extractor
+// "footprints"), manifest name "walk-footprints".
+std::string walk_manifest_text(const std::filesystem::path& data, bool footprints = false);
 WalkDemoResult run_walk_demo(const WalkDemoSettings& settings, Progress& progress);
 
 }  // namespace gmi::eval

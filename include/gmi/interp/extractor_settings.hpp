@@ -9,8 +9,15 @@
 
 namespace gmi {
 
-enum class ExtractorKind { Explicit, EndEffector, RootDisplacement, HeadingChange, MeanSpeed };
-// "explicit", "end-effector", "root-displacement", "heading-change", "mean-speed".
+enum class ExtractorKind {
+  Explicit,
+  EndEffector,
+  RootDisplacement,
+  HeadingChange,
+  MeanSpeed,
+  Footprints
+};
+// "explicit", "end-effector", "root-displacement", "heading-change", "mean-speed", "footprints".
 std::string_view to_string(ExtractorKind kind);
 // The inverse of to_string; nullopt for any other text.
 std::optional<ExtractorKind> parse_extractor(std::string_view text);
@@ -23,7 +30,7 @@ struct ExtractorSettings {
   // then the facing heading over the first stride (align/facing.hpp), else the frame-0 heading.
   // Set from the manifest's [alignment] (gait, strides) when the samples are prepared.
   int gait_strides = 0;
-  // Number of control values this extractor yields (2, 2, 1, 1; 0 for Explicit).
+  // Number of control values this extractor yields (2, 2, 1, 1, 4; 0 for Explicit).
   int dimension() const;
 };
 
