@@ -31,6 +31,7 @@ void register_demo(CLI::App& app) {
       std::make_shared<std::string>("../shared/data/mocap/bandai-namco-research-motiondataset");
   auto quiet = std::make_shared<bool>(false);
   auto footprints = std::make_shared<bool>(false);
+  auto carry = std::make_shared<bool>(false);
   auto modes = std::make_shared<std::vector<std::string>>();
   auto p = std::make_shared<std::string>("auto");
   cmd->add_option("--p", *p, std::string("reaching models' ") + kShapeChoiceHelp)
@@ -48,6 +49,8 @@ void register_demo(CLI::App& app) {
   cmd->add_option("--data", *data, "folder with the Bandai walking clips (for --walk)")
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", *quiet, "no progress output");
+  cmd->add_flag("--carry", *carry,
+                "the carrying family instead (4D: pick and put positions; --samples default 40)");
   cmd->add_flag("--footprints", *footprints,
                 "with --walk: control = both feet's landing positions in the second stride (4D, "
                 "extractor \"footprints\") instead of the root displacement");
@@ -56,6 +59,17 @@ void register_demo(CLI::App& app) {
       ->delimiter(',');
   cmd->callback([=] {
     TerminalProgress progress(*quiet);
+    if (*carry) {
+      eval::CarryDemoSettings s;
+      if (!out->empty()) s.out = *out;
+      s.samples = cmd->count("--samples") ? *samples : 40;
+      s.seed = *seed;
+      s.evaluations = *evaluations;
+      auto r = eval::run_carry_demo(s, progress);
+      std::printf("\n%s\ntable: %s and %s\nmanifest: %s\n", r.table.c_str(), r.table_md.c_str(),
+                  r.table_csv.c_str(), r.manifest.c_str());
+      return;
+    }
     if (*walk) {
       eval::WalkDemoSettings s;
       s.data = *data;

@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "gmi/core/error.hpp"
+#include "gmi/gen/carry.hpp"
 #include "gmi/gen/family.hpp"
 
 namespace gmi::cli {
@@ -90,6 +91,52 @@ void register_generate(CLI::App& app) {
       "  gmi generate reach --samples 16 --layout scattered --seed 1 -o out/reach/\n"
       "  gmi build out/reach/reach.toml -o reach.gmi\n");
   cmd->callback([a] { run_generate_reach(*a); });
+
+  // gmi generate carry
+  auto ca = std::make_shared<GenerateArgs>();
+  ca->samples = 40;
+  auto* carry = gen->add_subcommand(
+      "carry",
+      "The carrying family (the paper's Fig. 11): both hands pick an object (30 cm wide, 40 cm\n"
+      "from the start root's vertical axis) up at (pick turn, pick height) and put it down at\n"
+      "(put turn, put height); turns in [-90, 90] deg, heights in [30, 150] cm: a 4D control\n"
+      "with ground truth (the hands are exactly on the grips at the pick and the put). Writes\n"
+      "one BVH per sample and the manifest <dir>/carry.toml (explicit controls).");
+  carry->add_option("-o,--output", ca->output, "Output folder (created when missing)")->required();
+  carry->add_option("--samples", ca->samples, "Number of clips (the 16 corners first)")
+      ->check(CLI::Range(6, 1000))
+      ->capture_default_str();
+  carry->add_option("--seed", ca->seed, "Seed of the layout and of every clip's noise")
+      ->capture_default_str();
+  carry->add_flag("--no-noise", ca->no_noise, "Write noise-free clips (the ground truth)");
+  carry->add_option("--noise-scale", ca->noise_scale, "Multiplies every noise amplitude")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  carry->add_flag("-q,--quiet", ca->quiet, "Print only the summary line");
+  carry->footer(
+      "Example:\n  gmi generate carry --samples 40 -o out/carry/\n"
+      "  gmi build out/carry/carry.toml -o carry.gmi\n");
+  carry->callback([ca] {
+    gen::CarrySettings s;
+    s.samples = ca->samples;
+    s.seed = ca->seed;
+    s.noise = !ca->no_noise;
+    s.noise_scale = ca->noise_scale;
+    s.validate();
+    const gen::CarryFamily family = gen::write_carry_family(ca->output, s);
+    if (!ca->quiet) {
+      std::printf("%-10s %9s %11s %8s %10s %10s\n", "clip", "pick_turn", "pick_height", "put_turn",
+                  "put_height", "pick_frame");
+      for (std::size_t i = 0; i < family.names.size(); ++i) {
+        const auto r = family.controls.row(static_cast<Eigen::Index>(i));
+        std::printf("%-10s %9.2f %11.2f %8.2f %10.2f %10d\n", family.names[i].c_str(), r[0], r[1],
+                    r[2], r[3], family.pick_frames[i]);
+      }
+    }
+    std::printf("wrote %zu clips (seed %llu, %s) and the manifest %s\n", family.names.size(),
+                static_cast<unsigned long long>(s.seed), s.noise ? "with noise" : "noise-free",
+                family.manifest.string().c_str());
+  });
 }
 
 }  // namespace gmi::cli

@@ -7,6 +7,7 @@
 #include "gmi/align/contacts.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/gen/carry.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/manifest_writer.hpp"
 #include "gmi/interp/synthesizer.hpp"
@@ -232,6 +233,106 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
         "distance per frame to the reference: "
      << fmt("%.1f", out.distance_before) << " (uniform time) -> " << fmt("%.1f", out.distance_after)
      << " (DTW) cm^2.\n";
+  out.table = md.str();
+  out.table_md = s.out / "table.md";
+  out.table_csv = s.out / "table.csv";
+  write_file_atomic(out.table_md, out.table);
+  write_file_atomic(out.table_csv, csv.str());
+  return out;
+}
+
+}  // namespace gmi::eval
+
+namespace gmi::eval {
+
+CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
+  CarryDemoResult out;
+  gen::CarrySettings cs;
+  cs.samples = s.samples;
+  cs.seed = s.seed;
+  progress.stage("generating the carrying family", 0);
+  const gen::CarryFamily family = gen::write_carry_family(s.out / "carry", cs);
+  progress.finish(std::to_string(family.names.size()) + " clips in " + (s.out / "carry").string());
+  out.manifest = family.manifest;
+  const Manifest manifest = load_manifest(family.manifest);
+  const SampleSet samples = prepare_samples(manifest, progress);
+
+  std::vector<std::shared_ptr<const Model>> models;
+  for (Mode mode : kModes) {
+    BuildSettings bs = BuildSettings::from(manifest);
+    bs.mode = mode;
+    BuildReport rep;
+    models.push_back(build_model(samples, bs, progress, &rep));
+    CarryModeRow row;
+    row.mode = mode;
+    row.p = rep.shape;
+    out.rows.push_back(row);
+  }
+  const Model& m0 = *models[0];
+  const auto ref = std::find(family.names.begin(), family.names.end(),
+                             m0.sample_names()[static_cast<std::size_t>(m0.reference())]);
+  out.pick_frame = family.pick_frames[static_cast<std::size_t>(ref - family.names.begin())];
+  const int T = m0.frames();
+  const Eigen::MatrixXd controls = uniform_controls(m0, s.evaluations, s.seed);
+  const Eigen::VectorXd rho = reliabilities(models[0], controls);
+  const Skeleton& sk = *m0.skeleton();
+  const int left = sk.index("LeftHand"), right = sk.index("RightHand");
+  const auto J = static_cast<std::size_t>(sk.size());
+  std::vector<Vec3> lt(J), gp(J);
+  std::vector<Quat> lr(J);
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    Synthesizer synth(models[k]);
+    Eigen::VectorXd errors(controls.rows());
+    for (int q = 0; q < controls.rows(); ++q) {
+      const Eigen::Vector4d c = controls.row(q).transpose();
+      synth.set_control(c);
+      const gen::CarryTargets g = gen::carry_targets(cs, c);
+      double sse = 0;
+      synth.aligned_pose(out.pick_frame, lt.data(), lr.data());
+      forward_kinematics(sk, lt.data(), lr.data(), gp.data());
+      sse += (gp[left] - g.pick_left).squaredNorm() + (gp[right] - g.pick_right).squaredNorm();
+      synth.aligned_pose(T - 1, lt.data(), lr.data());
+      forward_kinematics(sk, lt.data(), lr.data(), gp.data());
+      sse += (gp[left] - g.put_left).squaredNorm() + (gp[right] - g.put_right).squaredNorm();
+      errors[q] = std::sqrt(sse / 4);
+    }
+    CarryModeRow& row = out.rows[k];
+    row.pearson = pearson(errors, rho);
+    for (double th : s.thresholds) {
+      AccuracyRegion g;
+      g.threshold = th;
+      double sum = 0;
+      for (int q = 0; q < errors.size(); ++q) {
+        if (th > 0 && rho[q] < th) continue;
+        ++g.count;
+        g.max_error = std::max(g.max_error, errors[q]);
+        sum += errors[q] * errors[q];
+      }
+      g.rmse = g.count ? std::sqrt(sum / g.count) : 0;
+      row.regions.push_back(g);
+    }
+  }
+  std::ostringstream md, csv;
+  md << "| mode | region | n | MAX cm | RMSE cm | Pearson(error, rho) "
+        "|\n|---|---|---|---|---|---|\n";
+  csv << "mode,rho_min,n,max_cm,rmse_cm,pearson_error_rho,p\n";
+  for (const auto& row : out.rows)
+    for (const auto& g : row.regions) {
+      std::string region = g.threshold > 0 ? "rho >= " + fmt("%.1f", g.threshold) : "all";
+      md << "| " << to_string(row.mode) << " | " << region << " | " << g.count << " | "
+         << fmt("%.2f", g.max_error) << " | " << fmt("%.2f", g.rmse) << " | "
+         << fmt("%.2f", row.pearson) << " |\n";
+      csv << to_string(row.mode) << "," << g.threshold << "," << g.count << ","
+          << fmt("%.6g", g.max_error) << "," << fmt("%.6g", g.rmse) << ","
+          << fmt("%.6g", row.pearson) << "," << row.p.name() << "\n";
+    }
+  md << "\nErrors: per target, the root mean square over both hands (wrists) at the pick (aligned "
+        "frame "
+     << out.pick_frame
+     << ") and at the put (the last frame) of their distance from the ground-truth "
+        "grips, cm; "
+     << s.evaluations << " control vectors uniform in the bounds of " << samples.size()
+     << " clips; rho from the per-pose model.\n";
   out.table = md.str();
   out.table_md = s.out / "table.md";
   out.table_csv = s.out / "table.csv";

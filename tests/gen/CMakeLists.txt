@@ -1,4 +1,4 @@
-gmi_test(NAME gmi_gen_tests SOURCES reach_generator_test.cpp
+gmi_test(NAME gmi_gen_tests SOURCES reach_generator_test.cpp carry_test.cpp
   DEPS gmi::gen tomlplusplus::tomlplusplus LABELS gen)
 
 # gmi generate reach through the real executable: the files it writes (and no more), the clip it

@@ -71,3 +71,36 @@ std::string walk_manifest_text(const std::filesystem::path& data, bool footprint
 WalkDemoResult run_walk_demo(const WalkDemoSettings& settings, Progress& progress);
 
 }  // namespace gmi::eval
+
+namespace gmi::eval {
+
+// The carrying family (gen/carry.hpp) evaluated like the reaching family: for S control vectors
+// uniform in the bounds, each mode's motion at the pick (the reference clip's pick frame on the
+// aligned timeline) and put (the last aligned frame) against the ground-truth grips. Error of one
+// target: the root mean square, over both hands at the pick and at the put (four wrist
+// positions), of their distance from the grips, cm.
+struct CarryDemoSettings {
+  std::filesystem::path out = "out/demo-carry";  // output folder (created)
+  int samples = 40;
+  std::uint64_t seed = 1;
+  int evaluations = 500;
+  std::vector<double> thresholds{0.9, 0.8, 0.7, 0.0};
+};
+
+struct CarryModeRow {
+  Mode mode = Mode::PerPose;
+  std::vector<AccuracyRegion> regions;  // MAX / RMSE of the per-target errors (cm)
+  double pearson = 0;                   // Pearson(error, rho of the per-pose model)
+  geostat::VariogramShape p;
+};
+
+struct CarryDemoResult {
+  std::vector<CarryModeRow> rows;
+  int pick_frame = 0;  // aligned frame of the pick
+  std::filesystem::path manifest, table_md, table_csv;
+  std::string table;
+};
+
+CarryDemoResult run_carry_demo(const CarryDemoSettings& settings, Progress& progress);
+
+}  // namespace gmi::eval
