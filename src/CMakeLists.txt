@@ -1,5 +1,6 @@
 # Modules in dependency order: core -> math -> bvh -> motion -> align; geostat (core only);
 # interp uses both sides; gen (procedural example families) uses interp; eval uses gen and interp.
+# chain (footstep chains of a gait model) uses interp's runtime and eval's metrics.
 # Each module's own CMakeLists.txt declares its target.
 foreach(module core math bvh motion align geostat interp gen eval chain)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)

@@ -283,6 +283,7 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
   for (std::size_t k = 0; k < models.size(); ++k) {
     Synthesizer synth(models[k]);
     Eigen::VectorXd errors(controls.rows());
+    double pick_sse = 0, put_sse = 0;
     for (int q = 0; q < controls.rows(); ++q) {
       const Eigen::Vector4d c = controls.row(q).transpose();
       synth.set_control(c);
@@ -291,13 +292,19 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
       synth.aligned_pose(out.pick_frame, lt.data(), lr.data());
       forward_kinematics(sk, lt.data(), lr.data(), gp.data());
       sse += (gp[left] - g.pick_left).squaredNorm() + (gp[right] - g.pick_right).squaredNorm();
+      pick_sse += sse;
       synth.aligned_pose(T - 1, lt.data(), lr.data());
       forward_kinematics(sk, lt.data(), lr.data(), gp.data());
-      sse += (gp[left] - g.put_left).squaredNorm() + (gp[right] - g.put_right).squaredNorm();
+      const double put =
+          (gp[left] - g.put_left).squaredNorm() + (gp[right] - g.put_right).squaredNorm();
+      put_sse += put;
+      sse += put;
       errors[q] = std::sqrt(sse / 4);
     }
     CarryModeRow& row = out.rows[k];
     row.pearson = pearson(errors, rho);
+    row.pick_rmse = std::sqrt(pick_sse / (2.0 * static_cast<double>(controls.rows())));
+    row.put_rmse = std::sqrt(put_sse / (2.0 * static_cast<double>(controls.rows())));
     for (double th : s.thresholds) {
       AccuracyRegion g;
       g.threshold = th;
@@ -313,15 +320,16 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
     }
   }
   std::ostringstream md, csv;
-  md << "| mode | region | n | MAX cm | RMSE cm | Pearson(error, rho) "
-        "|\n|---|---|---|---|---|---|\n";
+  md << "| mode | region | n | MAX cm | RMSE cm | Pearson(error, rho) | RMSE at pick / put cm "
+        "(all) |\n|---|---|---|---|---|---|---|\n";
   csv << "mode,rho_min,n,max_cm,rmse_cm,pearson_error_rho,p\n";
   for (const auto& row : out.rows)
     for (const auto& g : row.regions) {
       std::string region = g.threshold > 0 ? "rho >= " + fmt("%.1f", g.threshold) : "all";
       md << "| " << to_string(row.mode) << " | " << region << " | " << g.count << " | "
          << fmt("%.2f", g.max_error) << " | " << fmt("%.2f", g.rmse) << " | "
-         << fmt("%.2f", row.pearson) << " |\n";
+         << fmt("%.2f", row.pearson) << " | " << fmt("%.2f", row.pick_rmse) << " / "
+         << fmt("%.2f", row.put_rmse) << " |\n";
       csv << to_string(row.mode) << "," << g.threshold << "," << g.count << ","
           << fmt("%.6g", g.max_error) << "," << fmt("%.6g", g.rmse) << ","
           << fmt("%.6g", row.pearson) << "," << row.p.name() << "\n";

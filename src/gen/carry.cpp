@@ -337,6 +337,10 @@ CarryFamily write_carry_family(const std::filesystem::path& dir, const CarrySett
   m.axes = {"pick_turn", "pick_height", "put_turn", "put_height"};
   m.units = {"deg", "cm", "deg", "cm"};
   m.extractor.kind = ExtractorKind::Explicit;
+  // Every clip has one timeline: DTW may leave the diagonal for one step at a time only (the
+  // samples' picks stay nearer one aligned frame: RMS pick error of the hands at the samples' own
+  // controls 7.9 cm with max_run = 1, 17.0 with 2, 20.2 with the default 3; seed 1, 40 clips).
+  m.alignment.max_run = 1;
   const int width = settings.samples > 100 ? 3 : 2;
   for (int i = 0; i < settings.samples; ++i) {
     char name[64];

@@ -91,6 +91,7 @@ struct CarryModeRow {
   Mode mode = Mode::PerPose;
   std::vector<AccuracyRegion> regions;  // MAX / RMSE of the per-target errors (cm)
   double pearson = 0;                   // Pearson(error, rho of the per-pose model)
+  double pick_rmse = 0, put_rmse = 0;   // RMSE of the hands at the pick alone, the put alone (cm)
   geostat::VariogramShape p;
 };
 

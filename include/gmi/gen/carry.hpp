@@ -16,7 +16,8 @@
 // stretched toward it); a final hold of `hold_frames` at the put. Every clip has this one timeline (no timing noise), so the pick and
 // the put are at the same frames in all of them: DTW on the pose distance alone (the manifest has
 // keyframes only for gait contacts) moved a distance-dependent pick by up to 20 frames, 15 cm of
-// RMSE at the pick.
+// RMSE at the pick. Even so DTW leaves some samples' picks off the reference's pick frame, less so
+// with max_run = 1, which the family's manifest sets.
 // The body posture for an object at (turn, height) is the reach planner's with the object in
 // front of the chest: chest turned to the object (the feet stepping by the part beyond ~70 deg
 // of pelvis and spine twist), hips lowered and trunk bent for low objects, a lean toward the object
@@ -78,7 +79,7 @@ struct CarryFamily {
   std::vector<int> pick_frames;    // per clip
 };
 // Writes one BVH per clip and the manifest (explicit controls, per-pose, axes pick_turn,
-// pick_height, put_turn, put_height) into `dir`.
+// pick_height, put_turn, put_height, [alignment] max_run = 1) into `dir`.
 CarryFamily write_carry_family(const std::filesystem::path& dir, const CarrySettings& settings);
 
 }  // namespace gmi::gen
