@@ -2,7 +2,7 @@
 # interp uses both sides; gen (procedural example families) uses interp; eval uses gen and interp.
 # chain (footstep chains of a gait model) uses interp's runtime and eval's metrics.
 # Each module's own CMakeLists.txt declares its target.
-foreach(module core math bvh motion align geostat interp gen eval chain)
+foreach(module core math bvh motion align geostat interp gen eval plot chain)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
@@ -11,7 +11,7 @@ endforeach()
 # libgmi: the one library the CLI, the server, the tests and the benchmarks use.
 add_library(gmi_all INTERFACE)
 add_library(gmi::gmi ALIAS gmi_all)
-foreach(module core math bvh motion align geostat interp gen eval chain)
+foreach(module core math bvh motion align geostat interp gen eval plot chain)
   if(TARGET gmi_${module})
     target_link_libraries(gmi_all INTERFACE gmi::${module})
   endif()
