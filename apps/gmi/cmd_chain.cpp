@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
 
 #include "commands.hpp"
@@ -35,6 +36,7 @@ void register_chain(CLI::App& app) {
   auto strict = std::make_shared<bool>(false);
   auto no_lock = std::make_shared<bool>(false);
   auto track = std::make_shared<std::string>();
+  auto plot_file = std::make_shared<std::string>();
   cmd->add_option("MODEL", *model_path, "gait model file from 'gmi build'")
       ->required()
       ->check(CLI::ExistingFile);
@@ -59,6 +61,9 @@ void register_chain(CLI::App& app) {
   cmd->add_option("--track", *track,
                   "also write a CSV of the walk's track: per frame the body root's and both "
                   "feet's positions, and the requested path");
+  cmd->add_option("--plot", *plot_file,
+                  "also draw a top view (PNG or SVG by the extension): the requested path, the "
+                  "body root's track and the footprints");
   cmd->callback([=] {
     check_output_is_not_input(*output, {*model_path, *path_file});
     auto model = Model::load(*model_path);
@@ -80,6 +85,12 @@ void register_chain(CLI::App& app) {
     if (!track->empty()) {
       check_output_is_not_input(*track, {*model_path, *path_file, *output});
       write_file_atomic(*track, chain::track_csv(r, *model));
+    }
+    if (!plot_file->empty()) {
+      check_output_is_not_input(*plot_file, {*model_path, *path_file, *output});
+      chain::save_plot(r, *model, *plot_file,
+                       "gmi chain: " + std::filesystem::path(*path_file).filename().string() +
+                           ", " + std::to_string(r.segments.size()) + " segments");
     }
     save_bvh(r.motion, *output);
     std::printf("segment  forward     left    rho  frames\n");

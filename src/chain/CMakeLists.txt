@@ -1,3 +1,4 @@
 # gmi::chain: footstep chains of a gait model (the paper's Fig. 1), on the runtime Model and
-# Synthesizer, align's facing frame and foot locking, and eval's motion metrics for its report.
-gmi_module(NAME chain SOURCES chain.cpp DEPS gmi::interp gmi::eval)
+# Synthesizer, align's facing frame and foot locking, eval's motion metrics for its report, and
+# plot for its picture.
+gmi_module(NAME chain SOURCES chain.cpp DEPS gmi::interp gmi::eval gmi::plot)

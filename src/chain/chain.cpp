@@ -14,6 +14,7 @@
 #include "gmi/eval/foot_sliding.hpp"
 #include "gmi/eval/motion_metrics.hpp"
 #include "gmi/interp/synthesizer.hpp"
+#include "gmi/plot/plot.hpp"
 
 namespace gmi::chain {
 
@@ -463,6 +464,79 @@ std::string track_csv(const ChainResult& chain, const Model& model) {
     os << buf;
   }
   return os.str();
+}
+
+Footprints footprints(const ChainResult& chain, const Model& model) {
+  Footprints out;
+  const auto feet = align::guess_feet(*model.skeleton());
+  if (!feet) return out;
+  const Motion& m = chain.motion;
+  const Floor floor(m.skeleton->up());
+  const Eigen::MatrixXd p = joint_positions(m);
+  for (int side = 0; side < 2; ++side) {
+    const int foot = side == 0 ? feet->left : feet->right;
+    for (const auto& run : align::detect_contacts(m, foot)) {
+      Eigen::Vector2d sum(0, 0);
+      for (int f = run.start; f < run.end; ++f)
+        sum += floor.of(p.block<1, 3>(f, 3 * foot).transpose());
+      (side == 0 ? out.left : out.right).push_back(sum / run.length());
+    }
+  }
+  return out;
+}
+
+void save_plot(const ChainResult& chain, const Model& model, const std::filesystem::path& file,
+               const std::string& title) {
+  const Motion& m = chain.motion;
+  const bool y_up = m.skeleton->up() == UpAxis::Y;
+  plot::Figure fig(900, 800);
+  plot::Axes& ax = fig.axes();
+  ax.set_title(title);
+  // Seen from above: (z, x) for Y-up (z x x = +y toward the viewer), (x, y) for Z-up.
+  ax.set_xlabel(y_up ? "z (file units)" : "x (file units)");
+  ax.set_ylabel(y_up ? "x (file units)" : "y (file units)");
+  ax.set_equal_aspect();
+  const int h = y_up ? 1 : 0, v = y_up ? 0 : 1;  // floor coordinates on the axes
+  auto split = [&](const std::vector<Eigen::Vector2d>& pts) {
+    std::pair<std::vector<double>, std::vector<double>> xy;
+    for (const auto& q : pts) xy.first.push_back(q[h]), xy.second.push_back(q[v]);
+    return xy;
+  };
+  const auto path = split(chain.requested);
+  plot::LineOptions req;
+  req.label = "requested path";
+  req.color = plot::Color::hex(0xb0b0b0);
+  req.width = 6;
+  ax.line(path.first, path.second, req);
+  const auto states = align::root_states(m, model.body_root());
+  std::vector<double> x, y;
+  for (int f = 0; f < m.frames; ++f) x.push_back(states(f, h)), y.push_back(states(f, v));
+  plot::LineOptions root;
+  root.label = "body root";
+  root.color = plot::Color::hex(0x202020);
+  root.width = 1.5;
+  ax.line(x, y, root);
+  const Footprints fp = footprints(chain, model);
+  const auto l = split(fp.left), r = split(fp.right);
+  plot::ScatterOptions ls, rs;
+  ls.label = "left foot contacts";
+  ls.color = plot::Color::hex(0x1f77b4);
+  rs.label = "right foot contacts";
+  rs.color = plot::Color::hex(0xd62728);
+  if (!l.first.empty()) ax.scatter(l.first, l.second, ls);
+  if (!r.first.empty()) ax.scatter(r.first, r.second, rs);
+  std::vector<double> jx, jy;
+  for (const auto& [a, b] : chain.joins) {
+    const int f = (a + b) / 2;
+    if (f < m.frames) jx.push_back(states(f, h)), jy.push_back(states(f, v));
+  }
+  plot::ScatterOptions js;
+  js.label = "join (mid-blend)";
+  js.color = plot::Color::hex(0x2ca02c);
+  js.radius = 3;
+  if (!jx.empty()) ax.scatter(jx, jy, js);
+  ax.set_legend_corner(plot::Axes::Corner::BottomRight);
+  fig.save(file);
 }
 
 }  // namespace gmi::chain

@@ -162,6 +162,26 @@ TEST_F(Chain, PolylineReachesItsEnd) {
   }
 }
 
+TEST_F(Chain, FootprintsAlternateAndThePictureIsWritten) {
+  const auto chain =
+      gmi::chain::chain_walk(model_, displacements({{230, 0}, {225, 30}, {225, 30}, {230, 0}}));
+  const auto fp = gmi::chain::footprints(chain, *model_);
+  // 5 strides from a left touchdown to a left touchdown: 6 left contacts, 5 right ones (a run
+  // cut by the clip's ends still counts), each a step apart.
+  EXPECT_GE(fp.left.size(), 5u);
+  EXPECT_GE(fp.right.size(), 4u);
+  for (std::size_t i = 1; i < fp.left.size(); ++i) {
+    const double stride = (fp.left[i] - fp.left[i - 1]).norm();
+    EXPECT_GT(stride, 80) << i;
+    EXPECT_LT(stride, 160) << i;
+  }
+  const auto file = gmi::test::scratch("chain") / "chain.png";
+  gmi::chain::save_plot(chain, *model_, file, "test chain");
+  const std::string bytes = gmi::read_file(file);
+  ASSERT_GT(bytes.size(), 1000u);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG");
+}
+
 TEST_F(Chain, PathsThatCannotBeCutAreRefused) {
   auto message = [&](const gmi::chain::Path& p, int segments) {
     gmi::chain::ChainSettings s;

@@ -109,6 +109,20 @@ struct ChainReport {
 // the requested path's floor points (up coordinate 0). Global positions, file units.
 std::string track_csv(const ChainResult& chain, const Model& model);
 
+// Where the feet stand: one floor point (the mean floor position of the foot joint over the run)
+// per contact run (align::detect_contacts, default thresholds) of each guessed foot, in time order.
+struct Footprints {
+  std::vector<Eigen::Vector2d> left, right;
+};
+Footprints footprints(const ChainResult& chain, const Model& model);
+
+// A top view of the chain as PNG or SVG (by the extension; gmi::plot): the requested path, the
+// body root's floor track and the footprints of both feet, equal aspect, floor coordinates in
+// file units, seen from above ((z, x) for a Y-up skeleton, (x, y) for Z-up). Throws gmi::Error
+// naming the path when it cannot be written.
+void save_plot(const ChainResult& chain, const Model& model, const std::filesystem::path& file,
+               const std::string& title);
+
 // Measures a chain: feet by their guessed names (align::guess_feet; no sliding when none).
 ChainReport report(const ChainResult& chain, const Model& model);
 
