@@ -15,3 +15,6 @@ if(TARGET gmi)
                STDERR_RE "gmi: error: chain: model 'reach' is not a gait model"
                PROPERTIES FIXTURES_REQUIRED cli_interp_model)
 endif()
+# The picture test draws text through Cairo: fontconfig's process-wide cache is not freed at exit.
+set_tests_properties(gmi_chain_tests PROPERTIES ENVIRONMENT
+                     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
