@@ -9,6 +9,7 @@ add_executable(gmi
   cmd_align.cpp
   cmd_reliability.cpp
   cmd_serve.cpp
+  cmd_chain.cpp
 )
 target_link_libraries(gmi PRIVATE gmi::options gmi::gmi CLI11::CLI11 nlohmann_json::nlohmann_json)
 # gmi serve: the server library, and the page's folder in the build tree (web/CMakeLists.txt).

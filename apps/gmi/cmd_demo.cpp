@@ -30,6 +30,9 @@ void register_demo(CLI::App& app) {
   auto data =
       std::make_shared<std::string>("../shared/data/mocap/bandai-namco-research-motiondataset");
   auto quiet = std::make_shared<bool>(false);
+  auto footprints = std::make_shared<bool>(false);
+  auto carry = std::make_shared<bool>(false);
+  auto modes = std::make_shared<std::vector<std::string>>();
   auto p = std::make_shared<std::string>("auto");
   cmd->add_option("--p", *p, std::string("reaching models' ") + kShapeChoiceHelp)
       ->capture_default_str()
@@ -50,11 +53,32 @@ void register_demo(CLI::App& app) {
                 "reaching per-pose model: keep the samples' standard deviations as distance "
                 "scales (no leave-one-out choice of the axis scales)");
   cmd->add_flag("-q,--quiet", *quiet, "no progress output");
+  cmd->add_flag("--carry", *carry,
+                "the carrying family instead (4D: pick and put positions; --samples default 40)");
+  cmd->add_flag("--footprints", *footprints,
+                "with --walk: control = both feet's landing positions in the second stride (4D, "
+                "extractor \"footprints\") instead of the root displacement");
+  cmd->add_option("--modes", *modes, "with --walk: the modes to tabulate (default all five)")
+      ->check(CLI::IsMember({"per-pose", "per-element", "rbf", "trend", "blend-space"}))
+      ->delimiter(',');
   cmd->callback([=] {
     TerminalProgress progress(*quiet);
+    if (*carry) {
+      eval::CarryDemoSettings s;
+      if (!out->empty()) s.out = *out;
+      s.samples = cmd->count("--samples") ? *samples : 40;
+      s.seed = *seed;
+      s.evaluations = *evaluations;
+      auto r = eval::run_carry_demo(s, progress);
+      std::printf("\n%s\ntable: %s and %s\nmanifest: %s\n", r.table.c_str(), r.table_md.c_str(),
+                  r.table_csv.c_str(), r.manifest.c_str());
+      return;
+    }
     if (*walk) {
       eval::WalkDemoSettings s;
       s.data = *data;
+      s.footprints = *footprints;
+      for (const auto& name : *modes) s.modes.push_back(*parse_mode(name));
       if (!out->empty()) s.out = *out;
       if (!std::filesystem::is_directory(s.data))
         fail(s.data.string(), "no such folder", "pass --data DIR with the Bandai walking clips");

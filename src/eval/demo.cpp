@@ -7,6 +7,7 @@
 #include "gmi/align/contacts.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/gen/carry.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/manifest_writer.hpp"
 #include "gmi/interp/synthesizer.hpp"
@@ -123,7 +124,7 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
   return out;
 }
 
-std::string walk_manifest_text(const fs::path& data) {
+std::string walk_manifest_text(const fs::path& data, bool footprints) {
   static const char* kClips[] = {"dataset-2_walk_normal_001",
                                  "dataset-2_walk_normal_004",
                                  "dataset-2_walk_normal_007",
@@ -156,6 +157,12 @@ std::string walk_manifest_text(const fs::path& data) {
   m.axes = {"forward", "left"};
   m.units = {"cm", "cm"};
   m.extractor.kind = ExtractorKind::RootDisplacement;
+  if (footprints) {
+    m.name = "walk-footprints";
+    m.axes = {"left_forward", "left_left", "right_forward", "right_left"};
+    m.units = {"cm", "cm", "cm", "cm"};
+    m.extractor.kind = ExtractorKind::Footprints;
+  }
   m.alignment.gait = true;
   for (const char* c : kClips) {
     fs::path f = fs::absolute(data / (std::string(c) + ".bvh"));
@@ -168,16 +175,18 @@ std::string walk_manifest_text(const fs::path& data) {
     m.clips.push_back(std::move(clip));
   }
   return manifest_text(
-      m,
-      "The 26 'normal' walks of the Bandai Namco Research Motion Dataset (CC BY-NC "
-      "4.0):\ntwo strides from a left-foot contact, control = floor displacement "
-      "of the root.");
+      m, footprints ? "The 26 'normal' walks of the Bandai Namco Research Motion Dataset (CC BY-NC "
+                      "4.0):\ntwo strides from a left-foot contact, control = where the left and "
+                      "right feet land in the second stride\n(forward, left of the start frame)."
+                    : "The 26 'normal' walks of the Bandai Namco Research Motion Dataset (CC BY-NC "
+                      "4.0):\ntwo strides from a left-foot contact, control = floor displacement "
+                      "of the root.");
 }
 
 WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
   WalkDemoResult out;
   out.manifest = s.out / "walk.toml";
-  write_file_atomic(out.manifest, walk_manifest_text(s.data));
+  write_file_atomic(out.manifest, walk_manifest_text(s.data, s.footprints));
   Manifest manifest = load_manifest(out.manifest);
   SampleSet samples = prepare_samples(manifest, progress);
   out.distance_before = samples.mean_distance_before;
@@ -187,7 +196,9 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
   const std::vector<int> feet{left, right};
   FootSlidingSettings fss;
   out.captured = captured_sliding(samples, feet, fss);
-  for (Mode mode : kModes) {
+  const std::vector<Mode> modes =
+      s.modes.empty() ? std::vector<Mode>(std::begin(kModes), std::end(kModes)) : s.modes;
+  for (Mode mode : modes) {
     BuildSettings bs = BuildSettings::from(manifest);
     bs.mode = mode;
     WalkModeRow row;
@@ -195,7 +206,9 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
     out.rows.push_back(row);
   }
   std::ostringstream md, csv;
-  md << "| mode | pose error cm | jitter / capture's (mean / max) | displacement error cm "
+  md << "| mode | pose error cm | jitter / capture's (mean / max) | "
+     << (s.footprints ? "footprint" : "displacement")
+     << " error cm "
         "(mean / max) | foot sliding cm/contact | captured cm/contact | build ms/frame | synth "
         "us/frame |\n|---|---|---|---|---|---|---|---|\n";
   csv << "mode,pose_error_cm,jitter_ratio_mean,jitter_ratio_max,displacement_error_mean_cm,"
@@ -224,10 +237,120 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
         "uniformly to the "
         "captured length, each frame's body-root floor position removed. Jitter: mean |second "
         "difference| of the body joints' positions, synthesized over captured (1 = as smooth). "
-        "Displacement error: ||c - c_hat|| of the root displacement in the facing frame. Mean pose "
+        "Displacement error: ||c - c_hat|| of the root displacement in the facing frame (footprint "
+        "error: of the 4D footprints, both feet's landing positions in the second stride, "
+        "docs/manifest-reference.toml). Mean pose "
         "distance per frame to the reference: "
      << fmt("%.1f", out.distance_before) << " (uniform time) -> " << fmt("%.1f", out.distance_after)
      << " (DTW) cm^2.\n";
+  out.table = md.str();
+  out.table_md = s.out / "table.md";
+  out.table_csv = s.out / "table.csv";
+  write_file_atomic(out.table_md, out.table);
+  write_file_atomic(out.table_csv, csv.str());
+  return out;
+}
+
+}  // namespace gmi::eval
+
+namespace gmi::eval {
+
+CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
+  CarryDemoResult out;
+  gen::CarrySettings cs;
+  cs.samples = s.samples;
+  cs.seed = s.seed;
+  progress.stage("generating the carrying family", 0);
+  const gen::CarryFamily family = gen::write_carry_family(s.out / "carry", cs);
+  progress.finish(std::to_string(family.names.size()) + " clips in " + (s.out / "carry").string());
+  out.manifest = family.manifest;
+  const Manifest manifest = load_manifest(family.manifest);
+  const SampleSet samples = prepare_samples(manifest, progress);
+
+  std::vector<std::shared_ptr<const Model>> models;
+  for (Mode mode : kModes) {
+    BuildSettings bs = BuildSettings::from(manifest);
+    bs.mode = mode;
+    BuildReport rep;
+    models.push_back(build_model(samples, bs, progress, &rep));
+    CarryModeRow row;
+    row.mode = mode;
+    row.p = rep.shape;
+    out.rows.push_back(row);
+  }
+  const Model& m0 = *models[0];
+  const auto ref = std::find(family.names.begin(), family.names.end(),
+                             m0.sample_names()[static_cast<std::size_t>(m0.reference())]);
+  out.pick_frame = family.pick_frames[static_cast<std::size_t>(ref - family.names.begin())];
+  const int T = m0.frames();
+  const Eigen::MatrixXd controls = uniform_controls(m0, s.evaluations, s.seed);
+  const Eigen::VectorXd rho = reliabilities(models[0], controls);
+  const Skeleton& sk = *m0.skeleton();
+  const int left = sk.index("LeftHand"), right = sk.index("RightHand");
+  const auto J = static_cast<std::size_t>(sk.size());
+  std::vector<Vec3> lt(J), gp(J);
+  std::vector<Quat> lr(J);
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    Synthesizer synth(models[k]);
+    Eigen::VectorXd errors(controls.rows());
+    double pick_sse = 0, put_sse = 0;
+    for (int q = 0; q < controls.rows(); ++q) {
+      const Eigen::Vector4d c = controls.row(q).transpose();
+      synth.set_control(c);
+      const gen::CarryTargets g = gen::carry_targets(cs, c);
+      double sse = 0;
+      synth.aligned_pose(out.pick_frame, lt.data(), lr.data());
+      forward_kinematics(sk, lt.data(), lr.data(), gp.data());
+      sse += (gp[left] - g.pick_left).squaredNorm() + (gp[right] - g.pick_right).squaredNorm();
+      pick_sse += sse;
+      synth.aligned_pose(T - 1, lt.data(), lr.data());
+      forward_kinematics(sk, lt.data(), lr.data(), gp.data());
+      const double put =
+          (gp[left] - g.put_left).squaredNorm() + (gp[right] - g.put_right).squaredNorm();
+      put_sse += put;
+      sse += put;
+      errors[q] = std::sqrt(sse / 4);
+    }
+    CarryModeRow& row = out.rows[k];
+    row.pearson = pearson(errors, rho);
+    row.pick_rmse = std::sqrt(pick_sse / (2.0 * static_cast<double>(controls.rows())));
+    row.put_rmse = std::sqrt(put_sse / (2.0 * static_cast<double>(controls.rows())));
+    for (double th : s.thresholds) {
+      AccuracyRegion g;
+      g.threshold = th;
+      double sum = 0;
+      for (int q = 0; q < errors.size(); ++q) {
+        if (th > 0 && rho[q] < th) continue;
+        ++g.count;
+        g.max_error = std::max(g.max_error, errors[q]);
+        sum += errors[q] * errors[q];
+      }
+      g.rmse = g.count ? std::sqrt(sum / g.count) : 0;
+      row.regions.push_back(g);
+    }
+  }
+  std::ostringstream md, csv;
+  md << "| mode | region | n | MAX cm | RMSE cm | Pearson(error, rho) | RMSE at pick / put cm "
+        "(all) |\n|---|---|---|---|---|---|---|\n";
+  csv << "mode,rho_min,n,max_cm,rmse_cm,pearson_error_rho,p\n";
+  for (const auto& row : out.rows)
+    for (const auto& g : row.regions) {
+      std::string region = g.threshold > 0 ? "rho >= " + fmt("%.1f", g.threshold) : "all";
+      md << "| " << to_string(row.mode) << " | " << region << " | " << g.count << " | "
+         << fmt("%.2f", g.max_error) << " | " << fmt("%.2f", g.rmse) << " | "
+         << fmt("%.2f", row.pearson) << " | " << fmt("%.2f", row.pick_rmse) << " / "
+         << fmt("%.2f", row.put_rmse) << " |\n";
+      csv << to_string(row.mode) << "," << g.threshold << "," << g.count << ","
+          << fmt("%.6g", g.max_error) << "," << fmt("%.6g", g.rmse) << ","
+          << fmt("%.6g", row.pearson) << "," << row.p.name() << "\n";
+    }
+  md << "\nErrors: per target, the root mean square over both hands (wrists) at the pick (aligned "
+        "frame "
+     << out.pick_frame
+     << ") and at the put (the last frame) of their distance from the ground-truth "
+        "grips, cm; "
+     << s.evaluations << " control vectors uniform in the bounds of " << samples.size()
+     << " clips; rho from the per-pose model.\n";
   out.table = md.str();
   out.table_md = s.out / "table.md";
   out.table_csv = s.out / "table.csv";
