@@ -29,12 +29,14 @@ target_compile_options(gmi_options INTERFACE -Wall -Wextra -Wpedantic)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(gmi_options INTERFACE -Wno-restrict)
 endif()
-# The sanitizer build (make asan) is a Debug build (assertions on, -g) optimized at -O1: an
-# unoptimized Eigen runs the tests about 10 times slower, and -O1 keeps ASan's reports exact.
+# The sanitizer build (make asan) is a Debug build (assertions on) optimized at -O1: an
+# unoptimized Eigen runs the tests about 10 times slower, and -O1 keeps ASan's reports exact. Debug
+# information at -g1 (functions, files and lines: all a sanitizer's stack trace shows) compiles
+# about a quarter faster than full -g (builder.cpp: 26.5 s against 36.6 s).
 if(GMI_SANITIZE)
   target_compile_options(gmi_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                -fno-sanitize-recover=undefined
-                                               $<$<CONFIG:Debug>:-O1>)
+                                               $<$<CONFIG:Debug>:-O1> $<$<CONFIG:Debug>:-g1>)
   target_link_options(gmi_options INTERFACE -fsanitize=address,undefined)
 endif()
 
