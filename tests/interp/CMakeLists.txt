@@ -18,6 +18,11 @@ if(TARGET gmi)
   gmi_cli_test(NAME cli.interp.build ARGS build ${_d}/fam/reach.toml -o ${_d}/m.gmi -q
                EXISTS ${_d}/m.gmi
                PROPERTIES FIXTURES_REQUIRED cli_interp_family FIXTURES_SETUP cli_interp_model)
+  # Without -q: the summary line and where the time went.
+  gmi_cli_test(NAME cli.interp.build_timing ARGS build ${_d}/fam/reach.toml -o ${_d}/m15.gmi --p 1.5
+               STDOUT_RE "wrote [^\n]*m15.gmi: 8 samples, [0-9]+ frames, [0-9]+ channels, mode per-pose, p = 1.5\n  [0-9.]+ s in all: reading and aligning [0-9.]+ s, choosing p 0\\.00 s, kernels [0-9.]+ s \\([0-9.]+ ms per frame\\)"
+               EXISTS ${_d}/m15.gmi
+               PROPERTIES FIXTURES_REQUIRED cli_interp_family)
   gmi_cli_test(NAME cli.interp.model ARGS model ${_d}/m.gmi
                STDOUT_RE "model 'reach': mode per-pose"
                PROPERTIES FIXTURES_REQUIRED cli_interp_model)
