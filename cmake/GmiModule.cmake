@@ -11,7 +11,7 @@ function(gmi_module)
   set_target_properties(gmi_${M_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# gmi_test(NAME <name> SOURCES <files...> DEPS <targets...> [LABELS <labels...>] [NO_PCH])
+# gmi_test(NAME <name> SOURCES <files...> DEPS <targets...> [LABELS <labels...>])
 # One GoogleTest executable, registered as ONE CTest test that runs the whole binary in one
 # process: suite-level fixtures (a generated family, a built model) are built once per binary, not
 # once per test. `ctest --output-on-failure` prints the binary's output, whose end lists every
@@ -19,13 +19,17 @@ endfunction()
 # GMI_SOURCE_DIR (the repo), GMI_SHARED_DIR (../shared beside the repo: data and oracle) and
 # GMI_TEST_DATA (tests/data).
 # Every test binary reuses one precompiled header of GoogleTest, GoogleMock and Eigen (parsing them
-# was most of a test file's compile time). NO_PCH: a binary that compiles with other macros for
-# those headers (EIGEN_RUNTIME_NO_MALLOC, -UNDEBUG) must not reuse it, and parses them itself.
+# was most of a test file's compile time), and compiles as one unity source (every file of the
+# binary in one translation unit: a test file's fixed cost, the precompiled header and GoogleTest's
+# code, is paid once per binary, about a third of the compile time of separate files). Test files
+# therefore keep their file-local helpers in distinctly named anonymous-namespace functions (or
+# a file-specific namespace). Failures still report each test file's own name and line.
 function(gmi_test)
-  cmake_parse_arguments(T "NO_PCH" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
+  set_target_properties(${T_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   target_link_libraries(${T_NAME} PRIVATE gmi::options gmi_test_common ${T_DEPS} GTest::gtest_main GTest::gmock)
-  if(NOT T_NO_PCH AND GMI_PCH)
+  if(GMI_PCH)
     if(NOT TARGET gmi_test_pch)
       add_library(gmi_test_pch OBJECT ${PROJECT_SOURCE_DIR}/cmake/pch.cpp)
       target_link_libraries(gmi_test_pch PRIVATE gmi::options GTest::gtest GTest::gmock Eigen3::Eigen)

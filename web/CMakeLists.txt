@@ -3,6 +3,10 @@
 # by default. Browser tests (Playwright driving Debian's chromium headless) and the load test are
 # registered with CTest in the Release tree only (they test the page and the server's behaviour
 # under load; the sanitizer tree runs the server's own tests, tests/server).
+# The sanitizer tree has no page (its tests are the server's own, which need none): no npm ci there.
+if(GMI_SANITIZE)
+  return()
+endif()
 find_program(GMI_NPM npm)
 find_program(GMI_NODE node)
 if(NOT GMI_NPM OR NOT GMI_NODE)
@@ -51,7 +55,7 @@ endforeach()
 add_custom_target(gmi_web ALL DEPENDS ${_outputs})
 add_dependencies(gmi gmi_web)
 
-if(NOT GMI_BUILD_TESTS OR GMI_SANITIZE)
+if(NOT GMI_BUILD_TESTS)
   return()
 endif()
 find_program(GMI_CHROMIUM NAMES chromium chromium-browser)

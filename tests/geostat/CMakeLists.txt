@@ -73,15 +73,12 @@ if(TARGET gmi)
                OUTPUT_RE "p must be in .0, 2.*use sph for the spherical model")
 endif()
 
-# Allocation-free query path: the kriging sources compiled into the test with Eigen's runtime
-# malloc check (and assertions on, also in Release).
-gmi_test(NAME gmi_geostat_alloc_tests NO_PCH
-  SOURCES alloc_test.cpp
-          ${PROJECT_SOURCE_DIR}/src/geostat/kriging.cpp
-          ${PROJECT_SOURCE_DIR}/src/geostat/model.cpp
-          ${PROJECT_SOURCE_DIR}/src/geostat/trend.cpp
-          ${PROJECT_SOURCE_DIR}/src/geostat/variogram.cpp
-  DEPS gmi::core Eigen3::Eigen
-  LABELS geostat)
-target_compile_definitions(gmi_geostat_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-target_compile_options(gmi_geostat_alloc_tests PRIVATE -UNDEBUG)
+# Allocation-free query path: every heap allocation inside the guarded region is counted
+# (tests/common/alloc_counter.cpp replaces malloc; not in the sanitizer tree, whose runtime does).
+if(NOT GMI_SANITIZE)
+  gmi_test(NAME gmi_geostat_alloc_tests
+    SOURCES alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
+    DEPS gmi::geostat LABELS geostat)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
+                              TARGET_DIRECTORY gmi_geostat_alloc_tests PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()

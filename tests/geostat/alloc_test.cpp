@@ -1,30 +1,29 @@
-// The query path allocates nothing: this executable compiles the kriging sources itself with
-// EIGEN_RUNTIME_NO_MALLOC (and assertions on), so any heap allocation by Eigen inside the guarded
-// region aborts the test.
+// The query path allocates nothing: this executable counts every heap allocation of the process
+// (tests/common/alloc_counter.hpp) inside the guarded region, and the count must be zero.
 
 #include <gtest/gtest.h>
 
 #include <random>
 
+#include "alloc_counter.hpp"
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/geostat/trend.hpp"
 #include "gmi/geostat/variogram.hpp"
 
 namespace gg = gmi::geostat;
 
-namespace {
-
-struct NoMalloc {
-  NoMalloc() { Eigen::internal::set_is_malloc_allowed(false); }
-  ~NoMalloc() { Eigen::internal::set_is_malloc_allowed(true); }
-};
-
-}  // namespace
-
-TEST(GeostatNoAlloc, MallocGuardIsActive) {
-  // Checks the guard itself: Eigen reports that allocation is currently forbidden.
-  NoMalloc guard;
-  EXPECT_FALSE(Eigen::internal::is_malloc_allowed());
+TEST(GeostatNoAlloc, CounterSeesEigenAllocations) {
+  // Checks the counter itself: a dynamic Eigen matrix and a kriging solve outside the workspace
+  // API allocate, and the guard counts them.
+  long counted = 0;
+  {
+    gmi::test::CountAllocations guard;
+    Eigen::MatrixXd a = Eigen::MatrixXd::Identity(30, 30) * 2.0;
+    Eigen::VectorXd x = a.ldlt().solve(Eigen::VectorXd::Ones(30));
+    counted = guard.count();
+    EXPECT_DOUBLE_EQ(x[7], 0.5);
+  }
+  EXPECT_GE(counted, 2);
 }
 
 TEST(GeostatNoAlloc, QueryPathAllocatesNothing) {
@@ -55,8 +54,9 @@ TEST(GeostatNoAlloc, QueryPathAllocatesNothing) {
     Eigen::VectorXd g(n), out(m), out2(m), t(m), q(d);
     q << 0.3, 0.6, 0.2;
     double var = 0, rho = 0;
+    long allocations = -1;
     {
-      NoMalloc guard;
+      gmi::test::CountAllocations guard;
       sys.gamma_star(q, g);
       sys.predict_dual(q, g, alpha, tc, out);
       sys.solve(q, g, ws);
@@ -65,7 +65,9 @@ TEST(GeostatNoAlloc, QueryPathAllocatesNothing) {
       sys.predict_weights(q, ws, channel_values, tc, out2);
       gg::evaluate_trend(coef, q, t);
       bins.compute(r.col(1), v);
+      allocations = guard.count();
     }
+    EXPECT_EQ(allocations, 0) << (uk ? "universal" : "ordinary");
     EXPECT_LT((out - out2).cwiseAbs().maxCoeff(), 1e-10);
     EXPECT_GT(var, 0);
     EXPECT_LT(rho, 1);

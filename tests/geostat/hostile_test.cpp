@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "error_of.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/geostat/cv.hpp"
 #include "gmi/geostat/trend.hpp"
@@ -14,21 +15,12 @@
 
 namespace gg = gmi::geostat;
 using ::testing::HasSubstr;
+using gmi::test::error_of;
 
 namespace {
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const gmi::Error& e) {
-    return e.what();
-  }
-  return "(no gmi::Error thrown)";
-}
-
 // k x k grid of the unit square, times `scale`, plus `offset`, jittered so no three are collinear.
-Eigen::MatrixXd grid(int k, double scale = 1, double offset = 0) {
+Eigen::MatrixXd hostile_grid(int k, double scale = 1, double offset = 0) {
   Eigen::MatrixXd p(k * k, 2);
   for (int i = 0; i < k; ++i)
     for (int j = 0; j < k; ++j)
@@ -52,7 +44,7 @@ void expect_same_fit_as_unit_square(const Eigen::MatrixXd& p, const Eigen::Matri
 }  // namespace
 
 TEST(GeostatHostile, UnitSquareShiftedBy1e8IsNotDegenerate) {
-  expect_same_fit_as_unit_square(grid(5, 1, 1e8), grid(5));
+  expect_same_fit_as_unit_square(hostile_grid(5, 1, 1e8), hostile_grid(5));
 }
 
 TEST(GeostatHostile, ControlsOf1e15PlusIAreNotDegenerate) {
@@ -68,8 +60,8 @@ TEST(GeostatHostile, ControlsOf1e15PlusIAreNotDegenerate) {
 
 TEST(GeostatHostile, ExtremeUnitsAreNotDegenerate) {
   // Controls divided by scales of 1e308 (down to subnormal numbers), and multiplied by 1e300.
-  expect_same_fit_as_unit_square(grid(5) / 1e308, grid(5));
-  expect_same_fit_as_unit_square(grid(5) * 1e300, grid(5));
+  expect_same_fit_as_unit_square(hostile_grid(5) / 1e308, hostile_grid(5));
+  expect_same_fit_as_unit_square(hostile_grid(5) * 1e300, hostile_grid(5));
 }
 
 TEST(GeostatHostile, ATrulyCollinearDesignIsStillRefused) {
@@ -79,7 +71,7 @@ TEST(GeostatHostile, ATrulyCollinearDesignIsStillRefused) {
 }
 
 TEST(GeostatHostile, HugeResidualsGiveTheExactlyScaledVariogram) {
-  const Eigen::MatrixXd p = grid(6);
+  const Eigen::MatrixXd p = hostile_grid(6);
   const Eigen::VectorXd r = (3 * p.col(0).array()).sin() * (2 * p.col(1).array()).cos();
   for (auto est : {gg::VariogramEstimator::cressie_hawkins, gg::VariogramEstimator::matheron}) {
     gg::VariogramSettings s;
@@ -99,7 +91,7 @@ TEST(GeostatHostile, HugeResidualsGiveTheExactlyScaledVariogram) {
 }
 
 TEST(GeostatHostile, ASemivarianceBeyondTheDoubleRangeIsRefused) {
-  const Eigen::MatrixXd p = grid(6);
+  const Eigen::MatrixXd p = hostile_grid(6);
   const Eigen::VectorXd r = 1e200 * (3 * p.col(0).array()).sin();
   EXPECT_THAT(error_of([&] { gg::empirical_variogram(p, r); }),
               HasSubstr("overflows a double (residuals up to 1e+200)"));
@@ -109,5 +101,5 @@ TEST(GeostatHostile, BinsAreBounded) {
   gg::VariogramSettings s;
   s.bins = 100000000;
   EXPECT_THAT(error_of([&] { s.validate(); }), HasSubstr("must be between 1 and 10000"));
-  EXPECT_THAT(error_of([&] { gg::PairBinning(grid(3), s); }), HasSubstr("bins"));
+  EXPECT_THAT(error_of([&] { gg::PairBinning(hostile_grid(3), s); }), HasSubstr("bins"));
 }

@@ -50,15 +50,13 @@ if(TARGET gmi)
                RC 1 STDERR_ONE_LINE STDERR_RE "truncated.gmi: truncated model file")
 endif()
 
-# Allocation-free per-frame synthesis: the runtime sources compiled into the test with Eigen's
-# runtime malloc check (and assertions on, also in Release); the model is built by the library.
-gmi_test(NAME gmi_interp_alloc_tests NO_PCH
-  SOURCES synth_alloc_test.cpp
-          ${PROJECT_SOURCE_DIR}/src/interp/synthesizer.cpp
-          ${PROJECT_SOURCE_DIR}/src/interp/rbf.cpp
-          ${PROJECT_SOURCE_DIR}/src/math/rotation.cpp
-          ${PROJECT_SOURCE_DIR}/src/geostat/model.cpp
-          ${PROJECT_SOURCE_DIR}/src/geostat/kriging.cpp
-  DEPS gmi::interp LABELS interp)
-target_compile_definitions(gmi_interp_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-target_compile_options(gmi_interp_alloc_tests PRIVATE -UNDEBUG)
+# Allocation-free per-frame synthesis: every heap allocation inside the guarded region is counted
+# (tests/common/alloc_counter.cpp replaces malloc; not in the sanitizer tree, whose runtime does);
+# the model is built by the library.
+if(NOT GMI_SANITIZE)
+  gmi_test(NAME gmi_interp_alloc_tests
+    SOURCES synth_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
+    DEPS gmi::interp LABELS interp)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
+                              TARGET_DIRECTORY gmi_interp_alloc_tests PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()

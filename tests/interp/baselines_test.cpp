@@ -42,7 +42,7 @@ const gmi::SampleSet& samples() {
   return s;
 }
 
-std::shared_ptr<const gmi::Model> build(gmi::Mode mode) {
+std::shared_ptr<const gmi::Model> build_baseline_model(gmi::Mode mode) {
   gmi::SilentProgress quiet;
   gmi::BuildSettings bs = gmi::BuildSettings::from(samples().manifest);
   bs.mode = mode;
@@ -125,7 +125,7 @@ TEST(BlendSpace, CollinearControlsAreAnError) {
 }
 
 TEST(BlendSpaceMode, BlendsTheSamplesPoseVectorsWithBarycentricWeights) {
-  auto model = build(gmi::Mode::BlendSpace);
+  auto model = build_baseline_model(gmi::Mode::BlendSpace);
   const auto& s = samples();
   const int D = model->dimension(), N = model->samples();
   ASSERT_FALSE(model->blend_simplices().empty());
@@ -159,7 +159,7 @@ TEST(BlendSpaceMode, BlendsTheSamplesPoseVectorsWithBarycentricWeights) {
 }
 
 TEST(TrendMode, EqualsTheLeastSquaresPlane) {
-  auto model = build(gmi::Mode::Trend);
+  auto model = build_baseline_model(gmi::Mode::Trend);
   const auto& s = samples();
   const int N = model->samples(), D = model->dimension();
   Eigen::MatrixXd X(N, D + 1);

@@ -146,7 +146,7 @@ namespace {
 
 // A small, short reaching family (8 clips of about 13 frames) for the anisotropy search, which
 // builds N x 30 models: prepared once per process.
-const gmi::SampleSet& short_family() {
+const gmi::SampleSet& kernel_short_family() {
   static const gmi::SampleSet s = [] {
     const std::filesystem::path dir = gmi::test::scratch("anisotropy_family");
     std::filesystem::remove_all(dir);
@@ -165,7 +165,7 @@ const gmi::SampleSet& short_family() {
 }  // namespace
 
 TEST(Anisotropy, ChosenScalesAreTheModelsAndNeverScoreWorseThanIsotropic) {
-  const gmi::SampleSet& s = short_family();
+  const gmi::SampleSet& s = kernel_short_family();
   gmi::SilentProgress quiet;
   gmi::BuildSettings iso = gmi::BuildSettings::from(s.manifest);
   gmi::BuildReport iso_report;

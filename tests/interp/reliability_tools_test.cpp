@@ -27,15 +27,15 @@ namespace {
 
 // 7 scattered reaching clips of about 30 frames (fast reaches, a short hold), per-pose mode with
 // the pairwise kernel, built once per test process.
-struct Fixture {
+struct ReliabilityFixture {
   gmi::Manifest manifest;
   gmi::SampleSet samples;
   std::shared_ptr<const gmi::Model> model;
 };
 
-const Fixture& fixture() {
-  static const Fixture f = [] {
-    Fixture x;
+const ReliabilityFixture& reliability_fixture() {
+  static const ReliabilityFixture f = [] {
+    ReliabilityFixture x;
     gmi::gen::ReachSettings rs;
     rs.samples = 7;
     rs.seed = 5;
@@ -57,7 +57,7 @@ const Fixture& fixture() {
 }  // namespace
 
 TEST(Reliabilities, BatchMatchesOneQueryAtATime) {
-  const auto& model = fixture().model;
+  const auto& model = reliability_fixture().model;
   gmi::Synthesizer syn(model);
   // 300 queries (more than one batch): the samples themselves and points inside and beyond the
   // bounds.
@@ -89,7 +89,7 @@ TEST(Reliabilities, BatchMatchesOneQueryAtATime) {
 }
 
 TEST(ReliabilityGrid, OneAtSamplesLowerBetweenAndTheSpecResolved) {
-  const gmi::Model& model = *fixture().model;
+  const gmi::Model& model = *reliability_fixture().model;
   gmi::interp::GridSpec spec;
   spec.nx = 41;
   spec.ny = 37;
@@ -108,7 +108,7 @@ TEST(ReliabilityGrid, OneAtSamplesLowerBetweenAndTheSpecResolved) {
   EXPECT_NEAR(g.xs[0], g.spec.x_min + 0.5 * (g.spec.x_max - g.spec.x_min) / 41, 1e-12);
   // Every cell is the library's rho at the cell centre; no cell centre is a sample, so all < 1,
   // and some cell is far enough from every sample to be clearly lower.
-  gmi::Synthesizer syn(fixture().model);
+  gmi::Synthesizer syn(reliability_fixture().model);
   for (int j = 0; j < 37; j += 6)
     for (int i = 0; i < 41; i += 5) {
       syn.set_control(Eigen::Vector2d(g.xs[i], g.ys[j]));
@@ -134,7 +134,7 @@ TEST(ReliabilityGrid, OneAtSamplesLowerBetweenAndTheSpecResolved) {
 }
 
 TEST(ReliabilityGrid, BadSpecsNameTheirField) {
-  const gmi::Model& model = *fixture().model;
+  const gmi::Model& model = *reliability_fixture().model;
   auto err = [&](auto change) {
     gmi::interp::GridSpec s;
     s.nx = s.ny = 4;
@@ -157,7 +157,7 @@ TEST(ReliabilityGrid, BadSpecsNameTheirField) {
 }
 
 TEST(KernelSeries, TheModelsKernelsInTheDataUnits) {
-  const gmi::Model& model = *fixture().model;
+  const gmi::Model& model = *reliability_fixture().model;
   const auto s = gmi::interp::kernel_series(model);
   const int T = model.frames();
   ASSERT_EQ(s.theta2.size(), T);
@@ -181,7 +181,7 @@ TEST(KernelSeries, TheModelsKernelsInTheDataUnits) {
 }
 
 TEST(FrameVariogram, PairCloudOfTheTrendResidualsAndThePooledBins) {
-  const Fixture& f = fixture();
+  const ReliabilityFixture& f = reliability_fixture();
   const gmi::Model& model = *f.model;
   const int N = model.samples(), t = model.frames() / 2;
   const auto v = gmi::interp::frame_variogram(f.samples, model, t);

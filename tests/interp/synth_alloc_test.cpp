@@ -1,7 +1,6 @@
 // The Synthesizer's per-frame path allocates nothing (its header's promise): this executable
-// compiles the synthesizer, the RBF basis, the rotation helpers and the geostat kernel sources
-// itself with EIGEN_RUNTIME_NO_MALLOC (and assertions on), so any heap allocation by Eigen inside
-// the guarded region aborts the test. The model is built (allocating) from a small in-memory
+// counts every heap allocation of the process (tests/common/alloc_counter.hpp: Eigen's, the
+// standard library's, gmi's) inside the guarded region, and the count must be zero. The model is built (allocating) from a small in-memory
 // sample set; the answers inside the guard are checked too (exactness at a sample, weights summing
 // to one, reliability in [0, 1]).
 
@@ -10,15 +9,11 @@
 #include <cmath>
 #include <vector>
 
+#include "alloc_counter.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/synthesizer.hpp"
 
 namespace {
-
-struct NoMalloc {
-  NoMalloc() { Eigen::internal::set_is_malloc_allowed(false); }
-  ~NoMalloc() { Eigen::internal::set_is_malloc_allowed(true); }
-};
 
 // N = 9 samples on a jittered 3 x 3 grid in D = 2, a chain of 5 rotating joints, 6 aligned frames,
 // smooth pose vectors that vary with the control vector and the frame.
@@ -70,9 +65,23 @@ class SynthesizerNoAlloc : public ::testing::TestWithParam<gmi::Mode> {};
 
 }  // namespace
 
-TEST(SynthesizerNoAllocGuard, GuardIsActive) {
-  NoMalloc guard;
-  EXPECT_FALSE(Eigen::internal::is_malloc_allowed());
+TEST(SynthesizerNoAllocGuard, CountsEveryKindOfAllocation) {
+  // The counter itself: Eigen's, std::vector's and std::string's allocations are all seen.
+  long eigen = 0, vec = 0, str = 0;
+  {
+    gmi::test::CountAllocations guard;
+    Eigen::MatrixXd m(40, 40);
+    m.setZero();
+    eigen = guard.count();
+    std::vector<double> v(1000, 1.0);
+    vec = guard.count() - eigen;
+    std::string text(500, 'x');
+    str = guard.count() - eigen - vec;
+    EXPECT_EQ(m.sum() + v[999] + text.size(), 501.0);
+  }
+  EXPECT_GE(eigen, 1);
+  EXPECT_GE(vec, 1);
+  EXPECT_GE(str, 1);
 }
 
 TEST_P(SynthesizerNoAlloc, PerFramePathAllocatesNothing) {
@@ -93,8 +102,9 @@ TEST_P(SynthesizerNoAlloc, PerFramePathAllocatesNothing) {
   std::vector<gmi::Quat> lr(J);
   double rho = -1, rho_on = -1, nu = -1, var = -1;
   int frames_between = 0;
+  long allocations = -1;
   {
-    NoMalloc guard;
+    gmi::test::CountAllocations guard;
     syn.set_control(between);
     frames_between = syn.output_frames();
     for (int t = 0; t < T; ++t) syn.pose_vector(t, q);
@@ -110,7 +120,9 @@ TEST_P(SynthesizerNoAlloc, PerFramePathAllocatesNothing) {
     syn.pose_vector(T / 2, q_on);
     syn.weights(T / 2, b_on);
     rho_on = syn.reliability();
+    allocations = guard.count();
   }
+  EXPECT_EQ(allocations, 0);
   EXPECT_GT(frames_between, 1);
   EXPECT_NEAR(b.sum(), 1.0, 1e-12);
   EXPECT_GT(nu, 0);
