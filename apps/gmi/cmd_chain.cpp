@@ -22,8 +22,12 @@ void register_chain(CLI::App& app) {
       "the overlapping strides are blended with ease-in/out weights in the same gait phase\n"
       "(docs/chain.md). PATH.csv is either 'forward,left' rows (each segment's two-stride\n"
       "displacement in its own facing frame) or 'x,z' rows (a floor polyline, cut into\n"
-      "two-stride targets). Prints each segment's control and rho, and the foot sliding and\n"
-      "jitter at the joins and the distance from the path.\n\n"
+      "two-stride targets). Both are followed in closed loop: each segment asks for the\n"
+      "displacement from where the chain actually is to its target on the path (--open-loop:\n"
+      "a displacement list's rows as written). Prints per segment the path's displacement,\n"
+      "the one requested of the model, the one achieved, rho and how far the segment's end is\n"
+      "from its target; for the whole the end error, the foot sliding and jitter at the joins\n"
+      "and the distance from the path.\n\n"
       "Examples:\n  gmi chain walk.gmi --path turns.csv -o walk.bvh\n"
       "  gmi chain walk.gmi --path curve.csv -o curve.bvh --segments 8 --strict");
   auto model_path = std::make_shared<std::string>();
@@ -35,6 +39,7 @@ void register_chain(CLI::App& app) {
   auto margin = std::make_shared<double>(0.05);
   auto strict = std::make_shared<bool>(false);
   auto no_lock = std::make_shared<bool>(false);
+  auto open_loop = std::make_shared<bool>(false);
   auto track = std::make_shared<std::string>();
   auto plot_file = std::make_shared<std::string>();
   cmd->add_option("MODEL", *model_path, "gait model file from 'gmi build'")
@@ -58,6 +63,9 @@ void register_chain(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--strict", *strict, "refuse extrapolated segments instead of warning");
   cmd->add_flag("--no-foot-lock", *no_lock, "leave the feet as blended (no foot locking)");
+  cmd->add_flag("--open-loop", *open_loop,
+                "displacement paths: request every row as written, without correcting for where "
+                "the previous segments actually ended");
   cmd->add_option("--track", *track,
                   "also write a CSV of the walk's track: per frame the body root's and both "
                   "feet's positions, and the requested path");
@@ -79,6 +87,7 @@ void register_chain(CLI::App& app) {
     s.margin = *margin;
     s.strict = *strict;
     s.foot_lock = !*no_lock;
+    s.closed_loop = !*open_loop;
     chain::ChainResult r = chain::chain_walk(model, path, s);
     for (const auto& w : r.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const chain::ChainReport rep = chain::report(r, *model);
@@ -93,11 +102,16 @@ void register_chain(CLI::App& app) {
                            ", " + std::to_string(r.segments.size()) + " segments");
     }
     save_bvh(r.motion, *output);
-    std::printf("segment  forward     left    rho  frames\n");
+    std::printf(
+        "segment     path (fwd, left)   requested (fwd, left)    achieved (fwd, left)   miss  "
+        "  rho frames  end-target\n");
     for (std::size_t k = 0; k < r.segments.size(); ++k) {
       const auto& g = r.segments[k];
-      std::printf("%7zu %8.1f %8.1f %6.3f %7d%s\n", k + 1, g.control[0], g.control[1], g.rho,
-                  g.frames, g.extrapolated ? "  extrapolated" : "");
+      std::printf("%7zu %9.1f %9.1f %11.1f %11.1f %11.1f %11.1f %6.2f %6.3f %6d %11.2f%s%s\n",
+                  k + 1, g.path_control[0], g.path_control[1], g.control[0], g.control[1],
+                  g.achieved[0], g.achieved[1], (g.achieved - g.control).norm(), g.rho, g.frames,
+                  (g.end - g.target).norm(), g.clamped ? "  clamped" : "",
+                  g.extrapolated ? "  extrapolated" : "");
     }
     std::printf(
         "path: %.1f long; end %.2f from the requested end (%.2f per 1000); distance from the "

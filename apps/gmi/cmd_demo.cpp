@@ -55,6 +55,10 @@ void register_demo(CLI::App& app) {
   cmd->add_flag("-q,--quiet", *quiet, "no progress output");
   cmd->add_flag("--carry", *carry,
                 "the carrying family instead (4D: pick and put positions; --samples default 40)");
+  auto no_keyframes = std::make_shared<bool>(false);
+  cmd->add_flag("--no-keyframes", *no_keyframes,
+                "with --carry: no per-clip pick/put keyframes (DTW on the pose distance alone, "
+                "max_run = 1; the family's first version)");
   cmd->add_flag("--footprints", *footprints,
                 "with --walk: control = both feet's landing positions in the second stride (4D, "
                 "extractor \"footprints\") instead of the root displacement");
@@ -69,6 +73,7 @@ void register_demo(CLI::App& app) {
       s.samples = cmd->count("--samples") ? *samples : 40;
       s.seed = *seed;
       s.evaluations = *evaluations;
+      s.keyframes = !*no_keyframes;
       auto r = eval::run_carry_demo(s, progress);
       std::printf("\n%s\ntable: %s and %s\nmanifest: %s\n", r.table.c_str(), r.table_md.c_str(),
                   r.table_csv.c_str(), r.manifest.c_str());

@@ -24,6 +24,7 @@ struct GenerateArgs {
   double radius = 40.0;
   std::string output;
   bool quiet = false;
+  bool no_keyframes = false;
 };
 
 void run_generate_reach(const GenerateArgs& a) {
@@ -101,7 +102,8 @@ void register_generate(CLI::App& app) {
       "from the start root's vertical axis) up at (pick turn, pick height) and put it down at\n"
       "(put turn, put height); turns in [-90, 90] deg, heights in [30, 150] cm: a 4D control\n"
       "with ground truth (the hands are exactly on the grips at the pick and the put). Writes\n"
-      "one BVH per sample and the manifest <dir>/carry.toml (explicit controls).");
+      "one BVH per sample and the manifest <dir>/carry.toml (explicit controls, and per clip\n"
+      "keyframes = [pick frame, put frame] that DTW maps onto the reference's).");
   carry->add_option("-o,--output", ca->output, "Output folder (created when missing)")->required();
   carry->add_option("--samples", ca->samples, "Number of clips (the 16 corners first)")
       ->check(CLI::Range(6, 1000))
@@ -112,6 +114,8 @@ void register_generate(CLI::App& app) {
   carry->add_option("--noise-scale", ca->noise_scale, "Multiplies every noise amplitude")
       ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();
+  carry->add_flag("--no-keyframes", ca->no_keyframes,
+                  "Write no per-clip keyframes (DTW on the pose distance alone, max_run = 1)");
   carry->add_flag("-q,--quiet", ca->quiet, "Print only the summary line");
   carry->footer(
       "Example:\n  gmi generate carry --samples 40 -o out/carry/\n"
@@ -122,15 +126,16 @@ void register_generate(CLI::App& app) {
     s.seed = ca->seed;
     s.noise = !ca->no_noise;
     s.noise_scale = ca->noise_scale;
+    s.keyframes = !ca->no_keyframes;
     s.validate();
     const gen::CarryFamily family = gen::write_carry_family(ca->output, s);
     if (!ca->quiet) {
-      std::printf("%-10s %9s %11s %8s %10s %10s\n", "clip", "pick_turn", "pick_height", "put_turn",
-                  "put_height", "pick_frame");
+      std::printf("%-10s %9s %11s %8s %10s %10s %9s\n", "clip", "pick_turn", "pick_height",
+                  "put_turn", "put_height", "pick_frame", "put_frame");
       for (std::size_t i = 0; i < family.names.size(); ++i) {
         const auto r = family.controls.row(static_cast<Eigen::Index>(i));
-        std::printf("%-10s %9.2f %11.2f %8.2f %10.2f %10d\n", family.names[i].c_str(), r[0], r[1],
-                    r[2], r[3], family.pick_frames[i]);
+        std::printf("%-10s %9.2f %11.2f %8.2f %10.2f %10d %9d\n", family.names[i].c_str(), r[0],
+                    r[1], r[2], r[3], family.pick_frames[i], family.put_frames[i]);
       }
     }
     std::printf("wrote %zu clips (seed %llu, %s) and the manifest %s\n", family.names.size(),

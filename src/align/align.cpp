@@ -64,7 +64,9 @@ Alignment align(const PoseFeatures& ref, const Motion& reference, const Motion& 
   Alignment a;
   a.keyframes = dtw_settings.keyframes;
   a.path = dtw(cost, dtw_settings, "aligning '" + sample_name + "' to '" + reference_name + "'");
-  a.warp = Warp::from_path(a.path, reference.frames, sample.frames);
+  // The explicit keyframes (a manifest's per-clip keyframes) are kept exactly by the warp; the
+  // contact keyframes of gait families only constrain the path.
+  a.warp = Warp::from_path(a.path, reference.frames, sample.frames, settings.dtw.keyframes);
   a.length_ratio = static_cast<double>(sample.frames - 1) / (reference.frames - 1);
   const Motion before = resample_along(sample, Warp::uniform(reference.frames, sample.frames));
   const Motion after = resample_along(sample, a.warp);

@@ -241,7 +241,8 @@ Warp::Warp(std::vector<double> values) : values_(std::move(values)) {
                        std::to_string(values_[t - 1]) + " then " + std::to_string(values_[t]));
 }
 
-Warp Warp::from_path(const WarpPath& path, int ref_frames, int sample_frames) {
+Warp Warp::from_path(const WarpPath& path, int ref_frames, int sample_frames,
+                     const std::vector<Keyframe>& pinned) {
   if (ref_frames < 2 || sample_frames < 2)
     fail("warp", "clips need at least 2 frames each (" + std::to_string(ref_frames) + " and " +
                      std::to_string(sample_frames) + ")");
@@ -257,13 +258,24 @@ Warp Warp::from_path(const WarpPath& path, int ref_frames, int sample_frames) {
   // symmetrically at the ends so both corners stay put). Both window ends move forward with k, so
   // the smoothed points stay monotone in both coordinates; a run of horizontal steps becomes a
   // shallow slope instead of a stall.
+  // Path indices the average does not cross: the corners and the pinned cells.
+  std::vector<int> stops{0};
+  for (const Keyframe& key : pinned) {
+    const auto it = std::find(path.cells.begin(), path.cells.end(), key);
+    if (it == path.cells.end()) fail("warp", "pinned cell " + cell(key) + " is not on the path");
+    stops.push_back(static_cast<int>(it - path.cells.begin()));
+  }
+  stops.push_back(n - 1);
+  std::sort(stops.begin(), stops.end());
   std::vector<double> pi(n), pj(n), ci(n + 1, 0.0), cj(n + 1, 0.0);
   for (int k = 0; k < n; ++k) {
     ci[k + 1] = ci[k] + path.cells[k].first;
     cj[k + 1] = cj[k] + path.cells[k].second;
   }
   for (int k = 0; k < n; ++k) {
-    const int h = std::min({2, k, n - 1 - k});
+    const auto next = std::lower_bound(stops.begin(), stops.end(), k);  // first stop >= k
+    const int after = *next, before = *next == k ? k : *(next - 1);
+    const int h = std::min({2, k - before, after - k});
     pi[k] = (ci[k + h + 1] - ci[k - h]) / (2 * h + 1);
     pj[k] = (cj[k + h + 1] - cj[k - h]) / (2 * h + 1);
   }
@@ -286,8 +298,17 @@ Warp Warp::from_path(const WarpPath& path, int ref_frames, int sample_frames) {
   const double eps = std::min(0.1, end / (ref_frames - 1) / 4.0);
   a.front() = 0.0;
   a.back() = end;
-  for (int t = 1; t < ref_frames - 1; ++t) a[t] = std::max(a[t], a[t - 1] + eps);
-  for (int t = ref_frames - 2; t >= 1; --t) a[t] = std::min(a[t], a[t + 1] - eps);
+  // The minimum increment moves the frames beside the pinned ones, never the pinned ones.
+  std::vector<char> fixed(static_cast<std::size_t>(ref_frames), 0);
+  fixed.front() = fixed.back() = 1;
+  for (const Keyframe& key : pinned) {
+    a[key.first] = key.second;
+    fixed[static_cast<std::size_t>(key.first)] = 1;
+  }
+  for (int t = 1; t < ref_frames - 1; ++t)
+    if (!fixed[static_cast<std::size_t>(t)]) a[t] = std::max(a[t], a[t - 1] + eps);
+  for (int t = ref_frames - 2; t >= 1; --t)
+    if (!fixed[static_cast<std::size_t>(t)]) a[t] = std::min(a[t], a[t + 1] - eps);
   return Warp(std::move(a));
 }
 

@@ -13,6 +13,7 @@
 #include "gmi/core/io.hpp"
 #include "gmi/eval/foot_sliding.hpp"
 #include "gmi/eval/motion_metrics.hpp"
+#include "gmi/interp/extract.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "gmi/plot/plot.hpp"
 
@@ -188,11 +189,14 @@ align::FloorPlacement last_stride_frame(const Motion& m, int body_root, double f
 // The planned path of a displacement list (arc geometry, docs/chain.md): each segment's K
 // strides on a circular arc whose window displacement is the control, the first stride's chord
 // being the frame's forward axis; the next frame at the start of the last stride.
+// `ends` receives every segment's planned window end: its planned frame plus its control.
 std::vector<Eigen::Vector2d> planned_path(const std::vector<Eigen::Vector2d>& controls, int K,
-                                          align::FloorPlacement g, const Floor& floor) {
+                                          align::FloorPlacement g, const Floor& floor,
+                                          std::vector<Eigen::Vector2d>* ends) {
   std::vector<Eigen::Vector2d> pts{g.floor};
   for (std::size_t k = 0; k < controls.size(); ++k) {
     const Eigen::Vector2d& d = controls[k];
+    if (ends) ends->push_back(g.floor + floor.world(g.heading, d));
     const double psi = std::atan2(d[1], d[0]);
     const double tau = 2 * psi / (K - 1);  // turn per stride
     Eigen::Vector2d sum(0, 0);
@@ -240,9 +244,24 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
     min_d = std::min(min_d, d);
   }
 
-  auto add_segment = [&](const Eigen::Vector2d& c, const align::FloorPlacement& start) {
+  // The samples' bounds widened, axis by axis, to include what the path itself asks: a
+  // closed-loop correction stays inside them.
+  auto keep_in_bounds = [&](const Eigen::Vector2d& c, const Eigen::Vector2d& asked, bool& cut) {
+    Eigen::Vector2d out = c;
+    for (int d = 0; d < 2; ++d) {
+      const double lo = std::min(m.lower()[d], asked[d]), hi = std::max(m.upper()[d], asked[d]);
+      out[d] = std::clamp(c[d], lo, hi);
+    }
+    cut = (out - c).norm() > 1e-9;
+    return out;
+  };
+  auto add_segment = [&](const Eigen::Vector2d& c, const Eigen::Vector2d& asked, bool cut,
+                         const Eigen::Vector2d& target, const align::FloorPlacement& start) {
     SegmentReport r;
     r.control = c;
+    r.path_control = asked;
+    r.clamped = cut;
+    r.target = target;
     r.start = start;
     r.excess = m.check_control(r.control);
     r.extrapolated = r.excess > settings.margin;
@@ -258,8 +277,13 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
       out.warnings.push_back(buf);
     }
     out.segment_motions.push_back(synth.synthesize(r.control, start));
+    const Motion& seg = out.segment_motions.back();
     r.rho = synth.reliability();
-    r.frames = out.segment_motions.back().frames;
+    r.frames = seg.frames;
+    r.achieved = extract_control(seg, m.extractor(), body_root, "segment");
+    Pose e;
+    e.at(seg, seg.frames - 1);
+    r.end = floor.of(e.gp[static_cast<std::size_t>(body_root)]);
     out.segments.push_back(r);
   };
   auto next_frame = [&]() {
@@ -269,12 +293,22 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
   };
 
   if (path.kind == Path::Kind::Displacements) {
+    std::vector<Eigen::Vector2d> ends;
+    out.requested = planned_path(path.rows, K, settings.start, floor, &ends);
     align::FloorPlacement f = settings.start;
     for (std::size_t k = 0; k < path.rows.size(); ++k) {
-      if (k > 0) f = next_frame();
-      add_segment(path.rows[k], f);
+      const Eigen::Vector2d& row = path.rows[k];
+      if (k == 0 || !settings.closed_loop) {  // the first segment starts on the plan
+        if (k > 0) f = next_frame();
+        add_segment(row, row, false, k == 0 ? ends[k] : f.floor + floor.world(f.heading, row), f);
+        continue;
+      }
+      // Closed loop: from where the chain is, the displacement to the planned window end.
+      f = next_frame();
+      bool cut = false;
+      const Eigen::Vector2d c = keep_in_bounds(floor.local(f.heading, ends[k] - f.floor), row, cut);
+      add_segment(c, row, cut, ends[k], f);
     }
-    out.requested = planned_path(path.rows, K, settings.start, floor);
   } else {
     const Polyline line(path.rows);
     if (line.p.size() < 2)
@@ -306,7 +340,8 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
       }
       const int remaining = (n - k) * (K - 1) + 1;  // strides still to walk
       const double target = std::min(length, a + K * (length - a) / remaining);
-      add_segment(floor.local(f.heading, line.at(target) - f.floor), f);
+      const Eigen::Vector2d c = floor.local(f.heading, line.at(target) - f.floor);
+      add_segment(c, c, false, line.at(target), f);
     }
     out.requested = line.p;
   }

@@ -1,6 +1,7 @@
 #include "gmi/eval/demo.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -260,6 +261,7 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
   gen::CarrySettings cs;
   cs.samples = s.samples;
   cs.seed = s.seed;
+  cs.keyframes = s.keyframes;
   progress.stage("generating the carrying family", 0);
   const gen::CarryFamily family = gen::write_carry_family(s.out / "carry", cs);
   progress.finish(std::to_string(family.names.size()) + " clips in " + (s.out / "carry").string());
@@ -281,7 +283,19 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
   const Model& m0 = *models[0];
   const auto ref = std::find(family.names.begin(), family.names.end(),
                              m0.sample_names()[static_cast<std::size_t>(m0.reference())]);
-  out.pick_frame = family.pick_frames[static_cast<std::size_t>(ref - family.names.begin())];
+  const auto ref_index = static_cast<std::size_t>(ref - family.names.begin());
+  out.pick_frame = family.pick_frames[ref_index];
+  out.put_frame = family.put_frames[ref_index];
+  // The samples' own pick and put frames on the aligned timeline (the cause of a blurred pick:
+  // a sample whose pick lands off the reference's contributes another phase there).
+  for (int i = 0; i < samples.size(); ++i) {
+    const auto f = std::find(family.names.begin(), family.names.end(),
+                             samples.names[static_cast<std::size_t>(i)]);
+    const auto fi = static_cast<std::size_t>(f - family.names.begin());
+    const align::Warp& w = samples.warps[static_cast<std::size_t>(i)];
+    out.pick_offsets.push_back(w.inverse(family.pick_frames[fi]) - out.pick_frame);
+    out.put_offsets.push_back(w.inverse(family.put_frames[fi]) - out.put_frame);
+  }
   const int T = m0.frames();
   const Eigen::MatrixXd controls = uniform_controls(m0, s.evaluations, s.seed);
   const Eigen::VectorXd rho = reliabilities(models[0], controls);
@@ -303,11 +317,13 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
       forward_kinematics(sk, lt.data(), lr.data(), gp.data());
       sse += (gp[left] - g.pick_left).squaredNorm() + (gp[right] - g.pick_right).squaredNorm();
       pick_sse += sse;
+      out.rows[k].pick_max = std::max(out.rows[k].pick_max, std::sqrt(sse / 2));
       synth.aligned_pose(T - 1, lt.data(), lr.data());
       forward_kinematics(sk, lt.data(), lr.data(), gp.data());
       const double put =
           (gp[left] - g.put_left).squaredNorm() + (gp[right] - g.put_right).squaredNorm();
       put_sse += put;
+      out.rows[k].put_max = std::max(out.rows[k].put_max, std::sqrt(put / 2));
       sse += put;
       errors[q] = std::sqrt(sse / 4);
     }
@@ -330,15 +346,16 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
     }
   }
   std::ostringstream md, csv;
-  md << "| mode | region | n | MAX cm | RMSE cm | Pearson(error, rho) | RMSE at pick / put cm "
-        "(all) |\n|---|---|---|---|---|---|---|\n";
+  md << "| mode | region | n | MAX cm | RMSE cm | Pearson(error, rho) | MAX at pick / put cm "
+        "(all) | RMSE at pick / put cm (all) |\n|---|---|---|---|---|---|---|---|\n";
   csv << "mode,rho_min,n,max_cm,rmse_cm,pearson_error_rho,p\n";
   for (const auto& row : out.rows)
     for (const auto& g : row.regions) {
       std::string region = g.threshold > 0 ? "rho >= " + fmt("%.1f", g.threshold) : "all";
       md << "| " << to_string(row.mode) << " | " << region << " | " << g.count << " | "
          << fmt("%.2f", g.max_error) << " | " << fmt("%.2f", g.rmse) << " | "
-         << fmt("%.2f", row.pearson) << " | " << fmt("%.2f", row.pick_rmse) << " / "
+         << fmt("%.2f", row.pearson) << " | " << fmt("%.2f", row.pick_max) << " / "
+         << fmt("%.2f", row.put_max) << " | " << fmt("%.2f", row.pick_rmse) << " / "
          << fmt("%.2f", row.put_rmse) << " |\n";
       csv << to_string(row.mode) << "," << g.threshold << "," << g.count << ","
           << fmt("%.6g", g.max_error) << "," << fmt("%.6g", g.rmse) << ","
@@ -351,6 +368,18 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
         "grips, cm; "
      << s.evaluations << " control vectors uniform in the bounds of " << samples.size()
      << " clips; rho from the per-pose model.\n";
+  auto offsets = [](const std::vector<double>& v) {
+    double sum = 0, worst = 0;
+    for (double x : v) sum += std::abs(x), worst = std::max(worst, std::abs(x));
+    return fmt("%.2f", v.empty() ? 0.0 : sum / static_cast<double>(v.size())) + " / " +
+           fmt("%.2f", worst);
+  };
+  md << "\nAlignment (" << (s.keyframes ? "DTW through the clips' pick and put keyframes"
+                                         : "DTW on the pose distance alone, max_run = " +
+                                               std::to_string(manifest.alignment.max_run))
+     << "): the samples' own pick and put frames land on the aligned timeline at mean / max "
+     << offsets(out.pick_offsets) << " frames from the reference's pick (" << out.pick_frame
+     << ") and " << offsets(out.put_offsets) << " from its put (" << out.put_frame << ").\n";
   out.table = md.str();
   out.table_md = s.out / "table.md";
   out.table_csv = s.out / "table.csv";

@@ -248,6 +248,7 @@ CarryMotion carry_motion(const CarrySettings& settings, const Eigen::Vector4d& c
 
   CarryMotion out;
   out.pick_frame = move1 + hold / 2;
+  out.put_frame = put_at;
   out.motion = Motion::rest(skp, frames, settings.frame_time);
   Motion& m = out.motion;
   for (int f = 0; f < frames; ++f) {
@@ -340,7 +341,9 @@ CarryFamily write_carry_family(const std::filesystem::path& dir, const CarrySett
   // Every clip has one timeline: DTW may leave the diagonal for one step at a time only (the
   // samples' picks stay nearer one aligned frame: RMS pick error of the hands at the samples' own
   // controls 7.9 cm with max_run = 1, 17.0 with 2, 20.2 with the default 3; seed 1, 40 clips).
-  m.alignment.max_run = 1;
+  // With keyframes (the pick and put frames of every clip mapped onto the reference's) DTW keeps
+  // its default max_run.
+  if (!settings.keyframes) m.alignment.max_run = 1;
   const int width = settings.samples > 100 ? 3 : 2;
   for (int i = 0; i < settings.samples; ++i) {
     char name[64];
@@ -354,10 +357,12 @@ CarryFamily write_carry_family(const std::filesystem::path& dir, const CarrySett
     clip.name = name;
     clip.file = dir / (std::string(name) + ".bvh");
     clip.control = std::vector<double>{c[0], c[1], c[2], c[3]};
+    if (settings.keyframes) clip.keyframes = {cm.pick_frame, cm.put_frame};
     save_bvh(cm.motion, clip.file);
     m.clips.push_back(clip);
     family.names.push_back(name);
     family.pick_frames.push_back(cm.pick_frame);
+    family.put_frames.push_back(cm.put_frame);
   }
   char comment[320];
   std::snprintf(comment, sizeof comment,

@@ -281,7 +281,7 @@ ManifestClip read_clip(const Reader& r, const toml::node& node, const fs::path& 
                        const Manifest& m, std::set<std::string>& names) {
   auto* t = node.as_table();
   if (!t) fail(r.where(node), "each [[clip]] must be a table");
-  r.only_keys(*t, {"name", "file", "control", "frames"}, "[[clip]]");
+  r.only_keys(*t, {"name", "file", "control", "frames", "keyframes"}, "[[clip]]");
   ManifestClip c;
   c.line = static_cast<int>(t->source().begin.line);
   auto file = r.string(*t, "file");
@@ -312,6 +312,25 @@ ManifestClip read_clip(const Reader& r, const toml::node& node, const fs::path& 
       c.frames = std::make_pair(first, last);
     }
   }
+  if (auto* kf = t->get("keyframes")) {
+    const std::string what = "clip '" + c.name + "': 'keyframes'";
+    auto* a = kf->as_array();
+    if (!a) fail(r.where(*kf), what + " must be an array of whole frame numbers");
+    if (!a->empty() && m.alignment.gait)
+      fail(r.where(*kf), what + " cannot be used with [alignment] gait = true",
+           "gait windows are aligned through their foot contacts; drop 'keyframes' or gait");
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      const int f = r.whole(*a->get(k), what + " element", 0, limits::kMaxFrames - 1);
+      if (!c.keyframes.empty() && f <= c.keyframes.back())
+        fail(r.where(*a->get(k)), what + " must be strictly increasing",
+             "list the clip's keyframes in time order, each once");
+      if (c.frames && (f < c.frames->first || f >= c.frames->second))
+        fail(r.where(*a->get(k)), what + " frame " + std::to_string(f) + " is outside 'frames' [" +
+                                      std::to_string(c.frames->first) + ", " +
+                                      std::to_string(c.frames->second) + ")");
+      c.keyframes.push_back(f);
+    }
+  }
   return c;
 }
 
@@ -329,6 +348,13 @@ void read_clips(const Reader& r, const toml::table& root, const fs::path& source
   const fs::path folder = source.empty() ? fs::current_path() : fs::absolute(source).parent_path();
   std::set<std::string> names;
   for (auto& node : *clips) m.clips.push_back(read_clip(r, node, folder, m, names));
+  for (std::size_t i = 1; i < m.clips.size(); ++i)
+    if (m.clips[i].keyframes.size() != m.clips[0].keyframes.size())
+      fail(at(r.file(), m.clips[i].line),
+           "clip '" + m.clips[i].name + "' has " + std::to_string(m.clips[i].keyframes.size()) +
+               " keyframes, clip '" + m.clips[0].name + "' has " +
+               std::to_string(m.clips[0].keyframes.size()),
+           "give every clip the same number of keyframes (they are matched by rank), or none");
   if (!m.reference.empty() && !names.count(m.reference))
     fail(r.where(root, "reference"), "reference clip '" + m.reference + "' is not a [[clip]] name");
 }

@@ -87,6 +87,11 @@ toml::table clip_table(const ManifestClip& c, const fs::path& manifest_path) {
   t.insert("file", clip_path(c.file, manifest_path));
   if (c.control) t.insert("control", numbers(*c.control));
   if (c.frames) t.insert("frames", toml::array{c.frames->first, c.frames->second});
+  if (!c.keyframes.empty()) {
+    toml::array k;
+    for (int f : c.keyframes) k.push_back(f);
+    t.insert("keyframes", k);
+  }
   return t;
 }
 

@@ -68,6 +68,15 @@ std::vector<Motion> load_clips(const Manifest& manifest, SampleSet& s, Progress&
       auto w = align::find_gait_window(m, foot, seg, c.name);
       m = align::cut(m, w);
     }
+    std::vector<int> keys;
+    const int first = c.frames ? c.frames->first : 0;
+    for (int f : c.keyframes) {
+      if (f - first >= m.frames)
+        fail(clip_where(manifest, c), "keyframe " + std::to_string(f) + " is beyond the clip's " +
+                                          std::to_string(first + m.frames) + " frames");
+      keys.push_back(f - first);
+    }
+    s.keyframes.push_back(std::move(keys));
     raw.push_back(std::move(m));
     s.names.push_back(c.name);
     progress.step(i + 1);
@@ -184,7 +193,17 @@ void align_to_reference(const align::PoseFeatures& ref_features, const align::Al
       s.warps.emplace_back(std::move(id));
       s.aligned.push_back(ref);
     } else {
-      auto a = align::align(ref_features, ref, s.clips[i], as, s.names[s.reference], s.names[i]);
+      align::AlignSettings ai = as;
+      // The manifest's keyframes, rank by rank (the corners are implied).
+      const auto& rk = s.keyframes[s.reference];
+      const auto& sk = s.keyframes[i];
+      const int last_s = s.clips[i].frames - 1;
+      for (std::size_t k = 0; k < rk.size(); ++k) {
+        const align::Keyframe key{rk[k], sk[k]};
+        if (key == align::Keyframe{0, 0} || key == align::Keyframe{T - 1, last_s}) continue;
+        ai.dtw.keyframes.push_back(key);
+      }
+      auto a = align::align(ref_features, ref, s.clips[i], ai, s.names[s.reference], s.names[i]);
       before += a.mean_distance_before;
       after += a.mean_distance_after;
       s.aligned.push_back(align::resample_along(s.clips[i], a.warp));

@@ -167,6 +167,26 @@ TEST(Warp, FromPathIsStrictlyIncreasingWithPinnedEnds) {
   }
 }
 
+TEST(Warp, PinnedKeyframesAreKeptExactly) {
+  for (unsigned seed = 0; seed < 20; ++seed) {
+    const int r = 40, s = 50;
+    DtwSettings st;
+    st.keyframes = {{12, 20}, {27, 33}};
+    const WarpPath p = dtw(random_cost(r, s, seed), st);
+    const Warp w = Warp::from_path(p, r, s, st.keyframes);
+    for (const auto& [i, j] : st.keyframes) EXPECT_NEAR(w(i), j, 1e-9) << "seed " << seed;
+    EXPECT_GT(w.min_slope(), 0.0);
+    // The same path unpinned: the moving average may leave a keyframe's cell; pinned, the warp
+    // away from the keyframes' 2-cell neighbourhoods is the same polyline.
+    const Warp u = Warp::from_path(p, r, s);
+    EXPECT_NEAR(w(5), u(5), 1e-9);
+    EXPECT_NEAR(w(35), u(35), 1e-9);
+  }
+  const WarpPath p = dtw(random_cost(20, 20, 3), {});
+  EXPECT_THAT([&] { Warp::from_path(p, 20, 20, {{5, 15}}); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("pinned cell (5, 15) is not on the path")));
+}
+
 TEST(Warp, RejectsNonIncreasingValues) {
   EXPECT_THROW(Warp({0.0, 1.0, 1.0, 2.0}), Error);
   EXPECT_THROW(Warp({0.0}), Error);

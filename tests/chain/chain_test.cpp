@@ -162,6 +162,46 @@ TEST_F(Chain, PolylineReachesItsEnd) {
   }
 }
 
+TEST_F(Chain, DisplacementListEndsWhereItIsAsked) {
+  // tests/data/chain/turns.csv: 8 two-stride displacements (straight, three left, straight, two
+  // right, straight), about 10 m. Open loop every segment asks for its row and the placement
+  // errors add up; closed loop every segment aims from where the chain is at its planned window
+  // end.
+  const auto path = gmi::chain::load_path(gmi::test::source_dir() / "tests/data/chain/turns.csv");
+  ASSERT_EQ(path.rows.size(), 8u);
+  gmi::chain::ChainSettings s;
+  const auto closed = gmi::chain::chain_walk(model_, path, s);
+  s.closed_loop = false;
+  const auto open = gmi::chain::chain_walk(model_, path, s);
+  const auto rc = gmi::chain::report(closed, *model_), ro = gmi::chain::report(open, *model_);
+  std::printf("turns.csv, %.0f cm: end error closed loop %.2f cm, open loop %.2f cm\n",
+              rc.path_length, rc.end_error, ro.end_error);
+  EXPECT_GT(rc.path_length, 950);
+  EXPECT_LT(rc.end_error, 5.0);  // target: 10 cm per 10 m
+  EXPECT_GT(ro.end_error, 4 * rc.end_error);
+  ASSERT_EQ(closed.segments.size(), 8u);
+  for (std::size_t k = 0; k < closed.segments.size(); ++k) {
+    const auto& g = closed.segments[k];
+    std::printf("  segment %zu: path %.1f, %.1f requested %.1f, %.1f achieved %.1f, %.1f; end %.2f "
+                "cm from its target\n",
+                k + 1, g.path_control[0], g.path_control[1], g.control[0], g.control[1],
+                g.achieved[0], g.achieved[1], (g.end - g.target).norm());
+    EXPECT_EQ(g.path_control, path.rows[k]);
+    // The model's own extractor on the segment: the displacement it was asked for, and the
+    // segment's end where it aimed.
+    EXPECT_LT((g.achieved - g.control).norm(), 2.0) << "segment " << k + 1;
+    EXPECT_LT((g.end - g.target).norm(), 2.0) << "segment " << k + 1;
+    for (int d = 0; d < 2; ++d) {  // corrections stay inside the samples' bounds
+      EXPECT_GE(g.control[d], std::min(model_->lower()[d], path.rows[k][d]) - 1e-9);
+      EXPECT_LE(g.control[d], std::max(model_->upper()[d], path.rows[k][d]) + 1e-9);
+    }
+    // Open loop asks for the row itself.
+    EXPECT_EQ(open.segments[k].control, open.segments[k].path_control);
+  }
+  // The final body-root position is the last segment's end.
+  EXPECT_NEAR(rc.end_error, (closed.segments.back().end - closed.requested.back()).norm(), 1.0);
+}
+
 TEST_F(Chain, FootprintsAlternateAndThePictureIsWritten) {
   const auto chain =
       gmi::chain::chain_walk(model_, displacements({{230, 0}, {225, 30}, {225, 30}, {230, 0}}));

@@ -169,3 +169,25 @@ TEST(Manifest, AnisotropyKey) {
   EXPECT_THAT(parse_error(std::string(kHead) + clips(4) + "[variogram]\nanisotropy = \"yes\"\n"),
               HasSubstr("'anisotropy' must be true or false"));
 }
+
+TEST(Manifest, KeyframesPerClip) {
+  auto m = gmi::parse_manifest(std::string(kHead) + clips(4, "keyframes = [10, 40]\n"),
+                               "/tmp/m.toml");
+  for (const auto& c : m.clips) EXPECT_EQ(c.keyframes, (std::vector<int>{10, 40}));
+  EXPECT_TRUE(gmi::parse_manifest(std::string(kHead) + clips(4), "/tmp/m.toml")
+                  .clips[0]
+                  .keyframes.empty());
+  // Not increasing, outside `frames`, a different count in one clip, with gait windows.
+  EXPECT_THAT(parse_error(std::string(kHead) + clips(4, "keyframes = [40, 40]\n")),
+              HasSubstr("clip 'c0': 'keyframes' must be strictly increasing"));
+  EXPECT_THAT(parse_error(std::string(kHead) + clips(4, "frames = [0, 30]\nkeyframes = [10, 40]\n")),
+              HasSubstr("clip 'c0': 'keyframes' frame 40 is outside 'frames' [0, 30)"));
+  EXPECT_THAT(parse_error(std::string(kHead) + clips(4, "keyframes = [-1]\n")),
+              HasSubstr("'keyframes' element = -1 is out of range"));
+  EXPECT_THAT(parse_error(std::string(kHead) + clips(4, "keyframes = [10, 40]\n") +
+                          "[[clip]]\nfile = \"x.bvh\"\ncontrol = [9, 9]\nkeyframes = [10]\n"),
+              HasSubstr("clip 'x' has 1 keyframes, clip 'c0' has 2"));
+  EXPECT_THAT(parse_error(std::string(kHead) + "[alignment]\ngait = true\n" +
+                          clips(4, "keyframes = [10]\n")),
+              HasSubstr("'keyframes' cannot be used with [alignment] gait = true"));
+}

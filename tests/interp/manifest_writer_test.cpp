@@ -132,3 +132,17 @@ TEST(ManifestWriter, WritesTheFileAndRefusesAManifestWithoutPath) {
   m.path.clear();
   EXPECT_THAT(gmi::test::error_of([&] { gmi::write_manifest(m); }), HasSubstr("has no path"));
 }
+
+TEST(ManifestWriter, KeyframesReadBack) {
+  gmi::Manifest m = everything();
+  m.alignment.gait = false;  // keyframes are for non-gait families
+  for (std::size_t i = 0; i < m.clips.size(); ++i)
+    m.clips[i].keyframes = {6 + static_cast<int>(i), 30};
+  const gmi::Manifest r = gmi::parse_manifest(gmi::manifest_text(m), m.path);
+  ASSERT_EQ(r.clips.size(), m.clips.size());
+  for (std::size_t i = 0; i < m.clips.size(); ++i)
+    EXPECT_EQ(r.clips[i].keyframes, m.clips[i].keyframes);
+  m.clips[1].keyframes.clear();
+  for (auto& c : m.clips) c.keyframes.clear();
+  EXPECT_THAT(gmi::manifest_text(m), Not(HasSubstr("keyframes")));
+}

@@ -33,7 +33,7 @@ Motion resample_along(const Motion& sample, const Warp& warp);
 
 struct AlignSettings {
   PoseDistanceSettings distance;  // d_p window and joint weights
-  DtwSettings dtw;                // max_run and explicit keyframes
+  DtwSettings dtw;                // max_run and explicit keyframes (the warp keeps these exactly)
   // Add contact_keyframes() of these feet (joint indices) to dtw.keyframes; empty = none (default).
   // For gait families the interpolator passes both feet.
   std::vector<int> contact_feet;

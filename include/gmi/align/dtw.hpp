@@ -59,7 +59,12 @@ class Warp {
   // sample_frames-1 at the ends, then made strictly increasing with a minimum increment of min(0.1,
   // slope/4) frames (slope = (sample_frames-1)/(ref_frames-1)) by a forward-backward pass. Throws
   // gmi::Error for a path that does not run from (0, 0) to the end cell.
-  static Warp from_path(const WarpPath& path, int ref_frames, int sample_frames);
+  // `pinned`: cells of the path (keyframes) the warp keeps exactly, as it keeps the corners: the
+  // moving average shrinks symmetrically at them (it never averages across one), and A(r) = s
+  // for each pinned cell (r, s) (up to the minimum increment). A pinned cell not on the path is
+  // a gmi::Error.
+  static Warp from_path(const WarpPath& path, int ref_frames, int sample_frames,
+                        const std::vector<Keyframe>& pinned = {});
   // The uniform time normalisation A(t) = t (sample_frames-1)/(ref_frames-1).
   static Warp uniform(int ref_frames, int sample_frames);
 

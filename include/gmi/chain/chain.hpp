@@ -18,10 +18,13 @@
 // (align::lock_feet), which removes the sliding the blend of two planted feet would leave.
 //
 // Paths (load_path): a list of per-segment two-stride displacements (forward, left) in each
-// segment's own facing frame (open loop: each segment placed where the previous one leaves off), or
-// a polyline on the floor, cut into segments whose targets lie on it (closed loop: every segment
-// aims from where the chain actually is to the point K strides further along the polyline, the
-// last one at its end).
+// segment's own facing frame, or a polyline on the floor, cut into segments whose targets lie on
+// it. Both are followed in closed loop: after each segment the chain measures where it actually
+// is (the next segment's control frame) and asks the next segment for the displacement, in that
+// frame, to its target point on the requested path: for a displacement list the planned end of
+// its window (the list's cumulative plan, docs/chain.md), for a polyline the point K strides
+// further along it (the last one its end). A displacement list can be walked open loop instead
+// (ChainSettings::closed_loop = false: every segment asks for its row as written).
 
 #include <Eigen/Core>
 #include <filesystem>
@@ -63,10 +66,24 @@ struct ChainSettings {
   double margin = 0.05;
   bool strict = false;    // an extrapolated segment is a gmi::Error instead of a warning
   bool foot_lock = true;  // lock the chained walk's feet (and each segment's, as synthesize does)
+  // Displacement list: each segment asks for the displacement from where the chain is to its
+  // planned window end (true, default), or for its row as written (false: open loop, the errors
+  // of the segments add up). A polyline is always followed in closed loop.
+  bool closed_loop = true;
 };
 
 struct SegmentReport {
-  Eigen::VectorXd control;      // (forward, left) requested of the segment
+  Eigen::VectorXd control;      // (forward, left) requested of the model for the segment
+  // What the path asked of the segment: its row for a displacement list; for a polyline the
+  // same as control. The closed-loop request differs from the row by the correction, kept
+  // inside the samples' bounds on every axis (or no further out than the row itself).
+  Eigen::VectorXd path_control;
+  bool clamped = false;         // the correction was cut back to the bounds
+  // The displacement the synthesized segment achieves: the model's own extractor on it (the root
+  // displacement in the segment's facing frame), control units.
+  Eigen::VectorXd achieved;
+  Eigen::Vector2d target{0, 0};  // the floor point the segment aims at (its window's requested end)
+  Eigen::Vector2d end{0, 0};     // the body root's floor position at the segment's last frame
   double rho = 0;               // its reliability
   double excess = 0;            // Model::check_control: 0 inside the bounds
   bool extrapolated = false;    // excess > margin

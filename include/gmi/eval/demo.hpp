@@ -89,6 +89,7 @@ struct CarryDemoSettings {
   std::uint64_t seed = 1;
   int evaluations = 500;
   std::vector<double> thresholds{0.9, 0.8, 0.7, 0.0};
+  bool keyframes = true;  // gen::CarrySettings::keyframes: the clips' pick and put as DTW keyframes
 };
 
 struct CarryModeRow {
@@ -96,12 +97,18 @@ struct CarryModeRow {
   std::vector<AccuracyRegion> regions;  // MAX / RMSE of the per-target errors (cm)
   double pearson = 0;                   // Pearson(error, rho of the per-pose model)
   double pick_rmse = 0, put_rmse = 0;   // RMSE of the hands at the pick alone, the put alone (cm)
+  // Largest over the targets of the root mean square of both hands at the pick, at the put (cm).
+  double pick_max = 0, put_max = 0;
   geostat::VariogramShape p;
 };
 
 struct CarryDemoResult {
   std::vector<CarryModeRow> rows;
   int pick_frame = 0;  // aligned frame of the pick
+  int put_frame = 0;   // aligned frame where the object arrives at the put (the reference's)
+  // Where the samples' own pick and put frames land on the aligned timeline: per sample
+  // A^-1(its frame) - the reference's frame (A the sample's warp), frames; the reference's are 0.
+  std::vector<double> pick_offsets, put_offsets;
   std::filesystem::path manifest, table_md, table_csv;
   std::string table;
 };

@@ -49,6 +49,10 @@ struct CarrySettings {
   double frame_time = 1.0 / 30.0;            // s, (0, 0.1]
   int hold_frames = 12;                      // grip and final hold, 3..1000
   int move_frames = 45;                      // approach and transport, 10..1000
+  // Write every clip's keyframes = [pick frame, put frame] into the manifest, so that DTW maps
+  // each sample's pick and put onto the reference's (true, default); false: DTW on the pose
+  // distance alone (the family's first version, [alignment] max_run = 1).
+  bool keyframes = true;
   std::string name = "carry";                // letters, digits, '_' or '-'
   void validate() const;                     // throws gmi::Error naming the bad field
 };
@@ -61,7 +65,8 @@ CarryTargets carry_targets(const CarrySettings& settings, const Eigen::Vector4d&
 
 struct CarryMotion {
   Motion motion;
-  int pick_frame = 0;  // middle of the grip hold; the put frame is the last
+  int pick_frame = 0;  // middle of the grip hold
+  int put_frame = 0;   // the object arrives at the put (start of the final hold, held to the end)
 };
 // The carrying motion for c; noise_seed = nullopt: the noise-free ground truth. Throws gmi::Error
 // for settings that fail validate() or a control outside the generator's ranges.
@@ -77,9 +82,11 @@ struct CarryFamily {
   std::vector<std::string> names;  // "carry_00", ...
   Eigen::MatrixXd controls;        // samples x 4
   std::vector<int> pick_frames;    // per clip
+  std::vector<int> put_frames;     // per clip
 };
 // Writes one BVH per clip and the manifest (explicit controls, per-pose, axes pick_turn,
-// pick_height, put_turn, put_height, [alignment] max_run = 1) into `dir`.
+// pick_height, put_turn, put_height; per clip keyframes = [pick, put] with settings.keyframes,
+// else [alignment] max_run = 1) into `dir`.
 CarryFamily write_carry_family(const std::filesystem::path& dir, const CarrySettings& settings);
 
 }  // namespace gmi::gen

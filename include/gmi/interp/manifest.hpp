@@ -52,6 +52,11 @@ struct ManifestClip {
   std::filesystem::path file;                  // absolute (resolved against the manifest's folder)
   std::optional<std::vector<double>> control;  // in the axes' units; nullopt = measure
   std::optional<std::pair<int, int>> frames;   // [first, last) or nullopt
+  // Keyframes: frames of the file (inside `frames` when given), strictly increasing, that DTW
+  // maps onto the reference clip's keyframes of the same rank (docs/method.md 4, "Keyframes").
+  // Either every clip has the same number of them or none has; not with alignment.gait (whose
+  // foot contacts are its keyframes). Empty: none.
+  std::vector<int> keyframes;
   int line = 0;                                // manifest line of this [[clip]], for messages
 };
 

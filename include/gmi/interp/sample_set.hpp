@@ -22,6 +22,9 @@ struct SampleSet {
   std::shared_ptr<const Skeleton> skeleton;
   std::vector<std::string> names;  // N
   std::vector<Motion> clips;       // N: canonical, cut to their windows, own timing
+  // N: the manifest's keyframes of each clip, frames of clips[i] (shifted by the window's first
+  // frame), all of one length K >= 0; DTW maps sample i's k-th onto the reference's k-th.
+  std::vector<std::vector<int>> keyframes;
   Eigen::MatrixXd controls;        // N x D, axes' units
   Eigen::VectorXd scales;          // D: divisor per axis (manifest, or sample std. dev.)
   int reference = 0;
