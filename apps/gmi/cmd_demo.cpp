@@ -74,6 +74,8 @@ void register_demo(CLI::App& app) {
       s.seed = *seed;
       s.evaluations = *evaluations;
       s.keyframes = !*no_keyframes;
+      s.p = geostat::ShapeChoice::parse(*p, "--p");
+      s.anisotropy = !*isotropic;
       auto r = eval::run_carry_demo(s, progress);
       std::printf("\n%s\ntable: %s and %s\nmanifest: %s\n", r.table.c_str(), r.table_md.c_str(),
                   r.table_csv.c_str(), r.manifest.c_str());

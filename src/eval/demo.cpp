@@ -273,11 +273,17 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
   for (Mode mode : kModes) {
     BuildSettings bs = BuildSettings::from(manifest);
     bs.mode = mode;
+    if (mode == Mode::PerPose) {
+      if (!s.p.is_auto()) bs.variogram.p = s.p;
+      bs.anisotropy = s.anisotropy;
+    }
     BuildReport rep;
     models.push_back(build_model(samples, bs, progress, &rep));
     CarryModeRow row;
     row.mode = mode;
     row.p = rep.shape;
+    row.pose_trend = rep.pose_trend;
+    row.trend_scores = rep.trend_scores;
     out.rows.push_back(row);
   }
   const Model& m0 = *models[0];
@@ -380,6 +386,22 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
      << "): the samples' own pick and put frames land on the aligned timeline at mean / max "
      << offsets(out.pick_offsets) << " frames from the reference's pick (" << out.pick_frame
      << ") and " << offsets(out.put_offsets) << " from its put (" << out.put_frame << ").\n";
+  const CarryModeRow& pp = out.rows.front();  // per-pose
+  md << "\nPer-pose model: pose trend " << (pp.pose_trend == PoseTrend::Constant ? "constant" : "two-step")
+     << ", p = " << pp.p.name();
+  if (!pp.trend_scores.empty()) {
+    md << ", chosen by the leave-one-out of the body joints at the keyframes (RMS cm; ";
+    for (PoseTrend t : {PoseTrend::TwoStep, PoseTrend::Constant}) {
+      double best = INFINITY;
+      std::string at;
+      for (const auto& [tt, sh, sc] : pp.trend_scores)
+        if (tt == t && sc < best) best = sc, at = sh.name();
+      md << (t == PoseTrend::TwoStep ? "two-step best " : "; constant best ") << fmt("%.2f", best)
+         << " at p = " << at;
+    }
+    md << ")";
+  }
+  md << ".\n";
   out.table = md.str();
   out.table_md = s.out / "table.md";
   out.table_csv = s.out / "table.csv";

@@ -344,6 +344,9 @@ CarryFamily write_carry_family(const std::filesystem::path& dir, const CarrySett
   // With keyframes (the pick and put frames of every clip mapped onto the reference's) DTW keeps
   // its default max_run.
   if (!settings.keyframes) m.alignment.max_run = 1;
+  // The per-pose model chooses its pose trend (two-step or constant) with p by the leave-one-out
+  // of its constraint, the poses at the keyframes (docs/method.md "The pose trend").
+  if (settings.keyframes) m.variogram.pose_trend = "auto";
   const int width = settings.samples > 100 ? 3 : 2;
   for (int i = 0; i < settings.samples; ++i) {
     char name[64];

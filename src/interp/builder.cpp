@@ -33,6 +33,9 @@ BuildSettings BuildSettings::from(const Manifest& manifest) {
   s.pose_kernel.nugget = v.nugget;
   s.pose_kernel.bins = v.bins;
   s.anisotropy = v.anisotropy;
+  if (v.pose_trend == "universal") s.pose_trend = PoseTrend::Universal;
+  if (v.pose_trend == "constant") s.pose_trend = PoseTrend::Constant;
+  s.choose_pose_trend = v.pose_trend == "auto";
   if (v.p_criterion == "positions") s.p_criterion = PCriterion::Positions;
   if (v.p_criterion == "pose-channels") s.p_criterion = PCriterion::PoseChannels;
   if (v.p_criterion == "scalar") s.p_criterion = PCriterion::Scalar;
@@ -218,6 +221,36 @@ Eigen::VectorXd constraint_point(const Motion& m, const ExtractorSettings& e, in
   return extract_control(m, e, body_root, "leave-one-out");
 }
 
+// An explicit family with keyframes (manifest `keyframes`): what it controls is the pose at its
+// keyframes (the carrying family: where the hands are at the pick and the put), so that is its
+// constraint.
+bool builder_keyframe_constraint(const SampleSet& s) {
+  return s.manifest.extractor.kind == ExtractorKind::Explicit && !s.keyframes.empty() &&
+         !s.keyframes[static_cast<std::size_t>(s.reference)].empty();
+}
+
+// Mean over the reference's keyframe frames and the body joints of the squared distance between
+// the synthesized aligned pose at control c and sample `row`'s aligned pose (file units^2).
+double builder_keyframe_error(const SampleSet& s, Synthesizer& syn, const Eigen::VectorXd& c, int row) {
+  const Skeleton& sk = *s.skeleton;
+  const auto J = static_cast<std::size_t>(sk.size());
+  std::vector<Vec3> lt(J), gp(J);
+  std::vector<Quat> lr(J);
+  const std::vector<int> body = align::body_joints(sk, s.body_root);
+  syn.set_control(c);
+  double sse = 0;
+  const auto& keys = s.keyframes[static_cast<std::size_t>(s.reference)];
+  for (int t : keys) {
+    syn.aligned_pose(t, lt.data(), lr.data());
+    forward_kinematics(sk, lt.data(), lr.data(), gp.data());
+    const Eigen::MatrixX3d truth = joint_positions(s.aligned[static_cast<std::size_t>(row)], t);
+    for (int j : body)
+      sse += (gp[static_cast<std::size_t>(j)] - truth.row(j).transpose()).squaredNorm() /
+             static_cast<double>(body.size() * keys.size());
+  }
+  return sse;
+}
+
 // Root-mean-square leave-one-out error of the extractor's constraint with the candidate shape over
 // `folds` (indices into sub.rows): each left out, the model rebuilt from the others, the motion
 // synthesized at its control vector and its constraint_point compared with the sample's.
@@ -233,6 +266,10 @@ double constraint_loo_error(const Subset& sub, BuildSettings settings,
       if (k != x) settings.subset.push_back(sub.rows[k]);
     Synthesizer syn(build_model(s, settings, quiet));
     const Eigen::VectorXd c = s.controls.row(sub.rows[x]).transpose();
+    if (builder_keyframe_constraint(s)) {
+      sse += builder_keyframe_error(s, syn, c, sub.rows[x]);
+      continue;
+    }
     const Motion m = syn.synthesize(c);
     sse += (constraint_point(m, s.manifest.extractor, s.body_root) -
             constraint_point(s.clips[sub.rows[x]], s.manifest.extractor, s.body_root))
@@ -257,7 +294,8 @@ geostat::VariogramShape choose_p_pairwise(const Subset& sub, const BuildSettings
   std::vector<double> score(candidates.size());
   bool informative = false;
   if (settings.p_criterion == PCriterion::Control &&
-      sub.samples.manifest.extractor.kind != ExtractorKind::Explicit) {
+      (sub.samples.manifest.extractor.kind != ExtractorKind::Explicit ||
+       builder_keyframe_constraint(sub.samples))) {
     for (std::size_t k = 0; k < candidates.size(); ++k)
       score[k] = constraint_loo_error(sub, settings, folds, candidates[k]);
     const double best = *std::min_element(score.begin(), score.end());
@@ -410,6 +448,8 @@ class ModelBuilder {
 
   std::shared_ptr<const Model> build(BuildReport* report_out) {
     if (settings_.anisotropy) choose_axis_factors();
+    if (settings_.choose_pose_trend) choose_trend();
+    report_.pose_trend = settings_.pose_trend;
     report_.axis_factors.assign(s_.controls.cols(), 1.0);
     if (!settings_.axis_factors.empty()) report_.axis_factors = settings_.axis_factors;
     set_up_controls();
@@ -478,6 +518,48 @@ class ModelBuilder {
     std::string text;
     for (double f : c->factors) text += (text.empty() ? "" : ", ") + std::to_string(f);
     progress_.finish("axis factors " + text + ", p = " + c->shape.name());
+  }
+
+  // settings_.choose_pose_trend: two-step or constant, with the shape when it is auto, by the
+  // constraint's leave-one-out over every sample (docs/method.md "The pose trend").
+  void choose_trend() {
+    settings_.choose_pose_trend = false;
+    if (settings_.mode != Mode::PerPose || !settings_.pairwise_kernel ||
+        settings_.p_criterion != PCriterion::Control ||
+        (s_.manifest.extractor.kind == ExtractorKind::Explicit &&
+         !builder_keyframe_constraint(s_)))
+      return;
+    BuildSettings all = settings_;
+    all.subset = rows_;
+    const Eigen::MatrixXd u = normalized_controls(s_, rows_, settings_);
+    const Subset sub(s_, all, u);
+    std::vector<geostat::VariogramShape> shapes = settings_.variogram.p_candidates;
+    if (settings_.variogram.p.fixed) shapes = {*settings_.variogram.p.fixed};
+    std::vector<int> folds(sub.size());
+    for (int k = 0; k < sub.size(); ++k) folds[k] = k;
+    progress_.stage("choosing the pose trend by leave-one-out", 0);
+    double best = std::numeric_limits<double>::infinity(), worst = 0;
+    PoseTrend trend = settings_.pose_trend;
+    geostat::VariogramShape shape = shapes.front();
+    for (PoseTrend t : {PoseTrend::TwoStep, PoseTrend::Constant}) {
+      all.pose_trend = t;
+      for (const geostat::VariogramShape& sh : shapes) {
+        const double score = constraint_loo_error(sub, all, folds, sh);
+        report_.trend_scores.emplace_back(t, sh, score);
+        worst = std::max(worst, score);
+        if (score < best) best = score, trend = t, shape = sh;
+      }
+    }
+    if (!(worst > 1.01 * best + 1e-6 * s_.scales.mean())) {
+      progress_.finish("the leave-one-out cannot tell them apart: keeping the trend");
+      return;
+    }
+    settings_.pose_trend = trend;
+    settings_.variogram.p.fixed = shape;
+    report_.p_criterion = "constraint (with the pose trend)";
+    progress_.finish(std::string("pose trend ") +
+                     (trend == PoseTrend::Constant ? "constant" : "two-step") +
+                     ", p = " + shape.name());
   }
 
   // Provenance, control space, skeleton and reference motion.

@@ -234,7 +234,7 @@ void read_variogram(const Reader& r, const toml::table& root, VariogramOptions& 
   if (!vg) return;
   r.only_keys(*vg,
               {"bins", "p", "representative_frame", "p_criterion", "kernel", "pool", "nugget",
-               "anisotropy"},
+               "anisotropy", "pose_trend"},
               "[variogram]");
   v.bins = r.integer(*vg, "bins", 2, limits::kMaxBins, v.bins);
   if (auto* pn = vg->get("p")) {
@@ -273,6 +273,12 @@ void read_variogram(const Reader& r, const toml::table& root, VariogramOptions& 
   if (auto a = vg->get("anisotropy")) {
     if (!a->is_boolean()) fail(r.where(*a), "'anisotropy' must be true or false");
     v.anisotropy = *a->value<bool>();
+  }
+  if (auto pt = r.string(*vg, "pose_trend")) {
+    if (*pt != "two-step" && *pt != "universal" && *pt != "constant" && *pt != "auto")
+      fail(r.where(*vg, "pose_trend"),
+           "'pose_trend' must be \"two-step\", \"universal\", \"constant\" or \"auto\"");
+    v.pose_trend = *pt == "two-step" ? "" : *pt;
   }
 }
 

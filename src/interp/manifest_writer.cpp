@@ -78,6 +78,7 @@ toml::table variogram_table(const VariogramOptions& v) {
   if (v.pool != def.pool) t.insert("pool", v.pool);
   if (v.nugget != def.nugget) t.insert("nugget", v.nugget);
   if (v.anisotropy != def.anisotropy) t.insert("anisotropy", v.anisotropy);
+  if (!v.pose_trend.empty()) t.insert("pose_trend", v.pose_trend);
   return t;
 }
 

@@ -12,6 +12,7 @@
 #include "gmi/gen/carry.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest_writer.hpp"
+#include "gmi/interp/synthesizer.hpp"
 #include "test_paths.hpp"
 
 namespace {
@@ -77,4 +78,48 @@ TEST(Keyframes, BeyondTheClipIsAnError) {
   gmi::SilentProgress quiet;
   const std::string e = gmi::test::error_of([&] { gmi::prepare_samples(m, quiet); });
   EXPECT_NE(e.find("keyframe 5000 is beyond the clip's"), std::string::npos) << e;
+}
+
+// An explicit family with keyframes has a constraint: its poses at the keyframes. With
+// `pose_trend = "auto"` the builder scores two-step and constant trends by that leave-one-out
+// and builds with the better one.
+TEST(Keyframes, PoseTrendChosenByTheKeyframeLeaveOneOut) {
+  const KeyframeFamily& f = keyframe_family();
+  EXPECT_EQ(f.manifest.variogram.pose_trend, "auto");  // what the carrying family writes
+  gmi::SilentProgress quiet;
+  const gmi::SampleSet samples = gmi::prepare_samples(f.manifest, quiet);
+  gmi::BuildSettings bs = gmi::BuildSettings::from(f.manifest);
+  ASSERT_TRUE(bs.choose_pose_trend);
+  bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.5);  // one shape: 2 x 10 builds
+  gmi::BuildReport rep;
+  const auto model = gmi::build_model(samples, bs, quiet, &rep);
+  ASSERT_EQ(rep.trend_scores.size(), 2u);
+  const auto& [t0, s0, e0] = rep.trend_scores[0];
+  const auto& [t1, s1, e1] = rep.trend_scores[1];
+  EXPECT_EQ(t0, gmi::PoseTrend::TwoStep);
+  EXPECT_EQ(t1, gmi::PoseTrend::Constant);
+  std::printf("keyframe leave-one-out: two-step %.2f cm, constant %.2f cm\n", e0, e1);
+  EXPECT_GT(e0, 0.1);  // a real error of left-out poses, cm
+  EXPECT_GT(e1, 0.1);
+  EXPECT_EQ(rep.pose_trend, e1 < e0 ? gmi::PoseTrend::Constant : gmi::PoseTrend::TwoStep);
+  EXPECT_EQ(rep.p_criterion, "constraint (with the pose trend)");
+  // The model is the one built with that trend given.
+  gmi::BuildSettings fixed = bs;
+  fixed.choose_pose_trend = false;
+  fixed.pose_trend = rep.pose_trend;
+  const auto again = gmi::build_model(samples, fixed, quiet);
+  gmi::Synthesizer a(model), b(again);
+  const Eigen::Vector4d c(10, 80, -30, 110);
+  const Eigen::MatrixXd pa = gmi::joint_positions(a.synthesize(c));
+  const Eigen::MatrixXd pb = gmi::joint_positions(b.synthesize(c));
+  ASSERT_EQ(pa.rows(), pb.rows());
+  EXPECT_LT((pa - pb).cwiseAbs().maxCoeff(), 1e-9);
+  // Without keyframes an explicit family has no constraint: nothing is chosen.
+  gmi::Manifest plain = f.manifest;
+  for (auto& clip : plain.clips) clip.keyframes.clear();
+  const gmi::SampleSet ps = gmi::prepare_samples(plain, quiet);
+  gmi::BuildReport none;
+  gmi::build_model(ps, bs, quiet, &none);
+  EXPECT_TRUE(none.trend_scores.empty());
+  EXPECT_EQ(none.pose_trend, gmi::PoseTrend::TwoStep);
 }

@@ -142,7 +142,9 @@ TEST(ManifestWriter, KeyframesReadBack) {
   ASSERT_EQ(r.clips.size(), m.clips.size());
   for (std::size_t i = 0; i < m.clips.size(); ++i)
     EXPECT_EQ(r.clips[i].keyframes, m.clips[i].keyframes);
-  m.clips[1].keyframes.clear();
   for (auto& c : m.clips) c.keyframes.clear();
   EXPECT_THAT(gmi::manifest_text(m), Not(HasSubstr("keyframes")));
+  EXPECT_THAT(gmi::manifest_text(m), Not(HasSubstr("pose_trend")));
+  m.variogram.pose_trend = "auto";
+  EXPECT_EQ(gmi::parse_manifest(gmi::manifest_text(m), m.path).variogram.pose_trend, "auto");
 }

@@ -6,10 +6,12 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "gmi/core/progress.hpp"
 #include "gmi/eval/evaluate.hpp"
+#include "gmi/interp/builder.hpp"
 
 namespace gmi::eval {
 
@@ -90,6 +92,8 @@ struct CarryDemoSettings {
   int evaluations = 500;
   std::vector<double> thresholds{0.9, 0.8, 0.7, 0.0};
   bool keyframes = true;  // gen::CarrySettings::keyframes: the clips' pick and put as DTW keyframes
+  geostat::ShapeChoice p;  // per-pose variogram exponent; auto = the manifest's (auto)
+  bool anisotropy = false;  // per-pose: BuildSettings::anisotropy
 };
 
 struct CarryModeRow {
@@ -99,6 +103,8 @@ struct CarryModeRow {
   double pick_rmse = 0, put_rmse = 0;   // RMSE of the hands at the pick alone, the put alone (cm)
   // Largest over the targets of the root mean square of both hands at the pick, at the put (cm).
   double pick_max = 0, put_max = 0;
+  PoseTrend pose_trend = PoseTrend::TwoStep;  // the per-pose model's (BuildReport::pose_trend)
+  std::vector<std::tuple<PoseTrend, geostat::VariogramShape, double>> trend_scores;
   geostat::VariogramShape p;
 };
 

@@ -14,10 +14,11 @@
 // height lerped) with both arms solved by two-bone IK on it at every frame (the lerped posture
 // may leave a grip up to about a centimetre out of an arm's reach mid-transport; the arm is then
 // stretched toward it); a final hold of `hold_frames` at the put. Every clip has this one timeline (no timing noise), so the pick and
-// the put are at the same frames in all of them: DTW on the pose distance alone (the manifest has
-// keyframes only for gait contacts) moved a distance-dependent pick by up to 20 frames, 15 cm of
-// RMSE at the pick. Even so DTW leaves some samples' picks off the reference's pick frame, less so
-// with max_run = 1, which the family's manifest sets.
+// the put are at the same frames in all of them; but DTW on the pose distance alone (max_run = 1)
+// left the samples' picks 6.4 frames on average, 20 at most, off the reference's pick on the
+// aligned timeline (40 clips, seed 1). The manifest therefore gives every clip keyframes =
+// [pick frame, put frame], which the alignment maps onto the reference's exactly
+// (CarrySettings::keyframes; docs/method.md 4).
 // The body posture for an object at (turn, height) is the reach planner's with the object in
 // front of the chest: chest turned to the object (the feet stepping by the part beyond ~70 deg
 // of pelvis and spine twist), hips lowered and trunk bent for low objects, a lean toward the object

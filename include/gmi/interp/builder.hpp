@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "gmi/core/progress.hpp"
@@ -78,6 +79,12 @@ struct BuildSettings {
   // scores cannot tell the candidates apart (within 1%). Default false.
   bool anisotropy = false;
   std::vector<double> anisotropy_candidates{0.5, 0.75, 1, 1.5, 2, 3};
+  // per-pose mode, pairwise kernel: choose pose_trend between TwoStep and Constant jointly with p
+  // (when auto) by the constraint's leave-one-out (PCriterion::Control; an explicit family's
+  // constraint is its poses at its keyframes, when it has them). Nothing changes when there is no
+  // measurable constraint or the scores cannot tell the choices apart (within 1%). Manifest
+  // `[variogram] pose_trend = "auto"`. Default false.
+  bool choose_pose_trend = false;
   // Choosing p: score only the samples inside the convex hull of the others (default false: all).
   bool loo_inside_only = false;
   // Settings from the manifest.
@@ -101,6 +108,10 @@ struct BuildReport {
   // constraint's leave-one-out score of the choice.
   std::vector<double> axis_factors;
   double anisotropy_score = 0;
+  // The pose trend used, and when it was chosen (choose_pose_trend) the constraint's
+  // leave-one-out score of each (trend, shape) tried: "two-step" or "constant", shape, score.
+  PoseTrend pose_trend = PoseTrend::TwoStep;
+  std::vector<std::tuple<PoseTrend, geostat::VariogramShape, double>> trend_scores;
 };
 
 std::shared_ptr<const Model> build_model(const SampleSet& samples, const BuildSettings& settings,
