@@ -7,7 +7,7 @@ gmi_test(NAME gmi_chain_tests SOURCES chain_test.cpp DEPS gmi::chain LABELS chai
 # model of tests/interp's CLI fixture) refused with one line, nothing written.
 if(TARGET gmi)
   gmi_cli_test(NAME cli.chain.help ARGS chain^^--help
-               STDOUT_RE "Chain two-stride segments^^--path^^--strict^^--segments")
+               STDOUT_RE "Chain two-stride segments^^--path^^--strict^^--segments^^--open-loop")
   set(_m ${PROJECT_BINARY_DIR}/tests/interp/cli_interp/m.gmi)
   set(_o ${CMAKE_CURRENT_BINARY_DIR}/never.bvh)
   gmi_cli_test(NAME cli.chain.not_gait ARGS chain^^${_m}^^--path^^${PROJECT_SOURCE_DIR}/tests/data/chain/s-curve.csv^^-o^^${_o}

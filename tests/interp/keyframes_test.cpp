@@ -123,3 +123,20 @@ TEST(Keyframes, PoseTrendChosenByTheKeyframeLeaveOneOut) {
   EXPECT_TRUE(none.trend_scores.empty());
   EXPECT_EQ(none.pose_trend, gmi::PoseTrend::TwoStep);
 }
+
+TEST(Keyframes, TheCarryingFamilyWritesThemUnlessAsked) {
+  gmi::gen::CarrySettings s;
+  s.samples = 6;
+  const auto with = gmi::gen::write_carry_family(gmi::test::scratch("carry-with"), s);
+  const gmi::Manifest a = gmi::load_manifest(with.manifest);
+  for (std::size_t i = 0; i < a.clips.size(); ++i)
+    EXPECT_EQ(a.clips[i].keyframes, (std::vector<int>{with.pick_frames[i], with.put_frames[i]}));
+  EXPECT_EQ(a.alignment.max_run, 3);
+  EXPECT_EQ(a.variogram.pose_trend, "auto");
+  s.keyframes = false;
+  const auto without = gmi::gen::write_carry_family(gmi::test::scratch("carry-without"), s);
+  const gmi::Manifest b = gmi::load_manifest(without.manifest);
+  for (const auto& c : b.clips) EXPECT_TRUE(c.keyframes.empty());
+  EXPECT_EQ(b.alignment.max_run, 1);
+  EXPECT_EQ(b.variogram.pose_trend, "");
+}
