@@ -202,6 +202,25 @@ TEST_F(Chain, DisplacementListEndsWhereItIsAsked) {
   EXPECT_NEAR(rc.end_error, (closed.segments.back().end - closed.requested.back()).norm(), 1.0);
 }
 
+TEST_F(Chain, ClosedLoopRequestsStayInsideTheBounds) {
+  // Rows at the samples' shortest forward displacement: the chain runs ahead of the plan, so the
+  // corrections would ask for less than any sample walks; they are cut back to the bound.
+  const double lo = model_->lower()[0];
+  const auto path = displacements({{lo, 0}, {lo, 0}, {lo, 0}, {lo, 0}});
+  const auto chain = gmi::chain::chain_walk(model_, path);
+  int clamped = 0;
+  for (const auto& g : chain.segments) {
+    EXPECT_GE(g.control[0], lo - 1e-9);
+    EXPECT_LE(g.control[0], model_->upper()[0] + 1e-9);
+    EXPECT_GE(g.control[1], model_->lower()[1] - 1e-9);
+    EXPECT_LE(g.control[1], model_->upper()[1] + 1e-9);
+    EXPECT_FALSE(g.extrapolated);
+    clamped += g.clamped;
+  }
+  EXPECT_GE(clamped, 1);
+  EXPECT_FALSE(chain.segments.front().clamped);  // the first segment asks for its row
+}
+
 TEST_F(Chain, FootprintsAlternateAndThePictureIsWritten) {
   const auto chain =
       gmi::chain::chain_walk(model_, displacements({{230, 0}, {225, 30}, {225, 30}, {230, 0}}));
