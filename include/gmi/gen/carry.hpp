@@ -86,8 +86,8 @@ struct CarryFamily {
   std::vector<int> put_frames;     // per clip
 };
 // Writes one BVH per clip and the manifest (explicit controls, per-pose, axes pick_turn,
-// pick_height, put_turn, put_height; per clip keyframes = [pick, put] with settings.keyframes,
-// else [alignment] max_run = 1) into `dir`.
+// pick_height, put_turn, put_height; with settings.keyframes per clip keyframes = [pick, put]
+// and [variogram] pose_trend = "auto", else [alignment] max_run = 1) into `dir`.
 CarryFamily write_carry_family(const std::filesystem::path& dir, const CarrySettings& settings);
 
 }  // namespace gmi::gen
