@@ -78,6 +78,7 @@ toml::table variogram_table(const VariogramOptions& v) {
   if (v.pool != def.pool) t.insert("pool", v.pool);
   if (v.nugget != def.nugget) t.insert("nugget", v.nugget);
   if (v.anisotropy != def.anisotropy) t.insert("anisotropy", v.anisotropy);
+  if (!v.pose_trend.empty()) t.insert("pose_trend", v.pose_trend);
   return t;
 }
 
@@ -87,6 +88,11 @@ toml::table clip_table(const ManifestClip& c, const fs::path& manifest_path) {
   t.insert("file", clip_path(c.file, manifest_path));
   if (c.control) t.insert("control", numbers(*c.control));
   if (c.frames) t.insert("frames", toml::array{c.frames->first, c.frames->second});
+  if (!c.keyframes.empty()) {
+    toml::array k;
+    for (int f : c.keyframes) k.push_back(f);
+    t.insert("keyframes", k);
+  }
   return t;
 }
 

@@ -45,6 +45,10 @@ struct VariogramOptions {
   // per-pose, pairwise kernel: choose per-axis distance scales with p by leave-one-out of the
   // constraint (BuildSettings::anisotropy; default false: N x 30 builds instead of N x 5).
   bool anisotropy = false;
+  // per-pose, pairwise kernel: the trend of the pose channels, "" or "two-step" (default),
+  // "universal", "constant" (ordinary kriging of the channels), or "auto" (two-step or constant,
+  // chosen with p by the constraint's leave-one-out; BuildSettings::choose_pose_trend).
+  std::string pose_trend;
 };
 
 struct ManifestClip {
@@ -52,6 +56,11 @@ struct ManifestClip {
   std::filesystem::path file;                  // absolute (resolved against the manifest's folder)
   std::optional<std::vector<double>> control;  // in the axes' units; nullopt = measure
   std::optional<std::pair<int, int>> frames;   // [first, last) or nullopt
+  // Keyframes: frames of the file (inside `frames` when given), strictly increasing, that DTW
+  // maps onto the reference clip's keyframes of the same rank (docs/method.md 4, "Keyframes").
+  // Either every clip has the same number of them or none has; not with alignment.gait (whose
+  // foot contacts are its keyframes). Empty: none.
+  std::vector<int> keyframes;
   int line = 0;                                // manifest line of this [[clip]], for messages
 };
 
