@@ -17,7 +17,8 @@ void register_demo(CLI::App& app) {
       "Run the whole method on a built-in example family with known ground truth: generate 16\n"
       "reaching clips (turn 0..220 deg, height 0..200 cm), build per-pose, per-element and rbf\n"
       "models, synthesize 500 random targets and tabulate the hand-target error within\n"
-      "reliability regions (the paper's Table 1). With --walk, run leave-one-out on the 26 real\n"
+      "reliability regions (the paper's Table 1), each mode plain and aimed ('+aim'), with the\n"
+      "hand's 3D distance from the noise-free truth. With --walk, run leave-one-out on the 26 real\n"
       "Bandai walking clips instead (joint error, displacement error, foot sliding).\n\n"
       "Examples:\n  gmi demo\n  gmi demo --out /tmp/demo --evaluations 2000\n"
       "  gmi demo --out /tmp/demo-sph --p sph\n  gmi demo --out /tmp/demo-iso --isotropic\n"
@@ -52,6 +53,10 @@ void register_demo(CLI::App& app) {
   cmd->add_flag("--isotropic", *isotropic,
                 "reaching per-pose model: keep the samples' standard deviations as distance "
                 "scales (no leave-one-out choice of the axis scales)");
+  auto no_aim = std::make_shared<bool>(false);
+  cmd->add_flag("--no-aim", *no_aim,
+                "reaching family: only the plain rows (by default every mode is tabulated plain and "
+                "aimed by constraint correction, '+aim', docs/method.md \"Aiming\")");
   cmd->add_flag("-q,--quiet", *quiet, "no progress output");
   cmd->add_flag("--carry", *carry,
                 "the carrying family instead (4D: pick and put positions; --samples default 40)");
@@ -94,6 +99,7 @@ void register_demo(CLI::App& app) {
     s.evaluations = *evaluations;
     s.p = geostat::ShapeChoice::parse(*p, "--p");
     s.anisotropy = !*isotropic;
+    if (*no_aim) s.aim.reset();
     auto r = eval::run_reach_demo(s, progress);
     std::printf("\n%s\n", r.table.c_str());
     std::printf(

@@ -17,6 +17,7 @@
 #include "gmi/core/progress.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
+#include "gmi/interp/aim.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
@@ -161,7 +162,12 @@ void register_synth(CLI::App& app) {
       "Synthesize a motion for a control vector and write it as BVH (the samples' skeleton and\n"
       "channel layout). Prints the motion's reliability rho (1 at a sample, toward 0 where the\n"
       "samples say little).\n\n"
+      "With --aim, the motion is aimed (docs/method.md \"Aiming\"): its achieved control c_hat\n"
+      "is measured with the model's extractor and the motion re-synthesized at a corrected\n"
+      "control (c + (c - c_hat), then secant steps) up to N times (default 4), keeping the\n"
+      "motion whose c_hat is nearest c; refused for an explicit extractor.\n\n"
       "Example:\n  gmi synth reach.gmi --at 120,90 -o reach-120-90.bvh\n"
+      "  gmi synth reach.gmi --at 120,90 --aim -o reach-120-90-aimed.bvh\n"
       "  gmi synth walk.gmi --at 230,-40 --start 100,0 --heading 90 -o turn.bvh");
   auto model_path = std::make_shared<std::string>();
   auto at = std::make_shared<std::string>();
@@ -183,6 +189,21 @@ void register_synth(CLI::App& app) {
          "travel over the first stride, docs/facing-frame.md), else the body root's at frame 0")
       ->check(finite_number());
   cmd->add_flag("--allow-extrapolation", *allow, "synthesize outside the bounds (with a warning)");
+  auto aim = std::make_shared<std::string>();
+  cmd->add_option("--aim", *aim,
+                  "aim the motion at the control vector by constraint correction, at most N "
+                  "corrections (--aim alone: 4; 0..100)")
+      ->expected(0, 1)
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            if (v.empty()) return std::string();
+            int n = -1;
+            const auto r = std::from_chars(v.data(), v.data() + v.size(), n);
+            if (r.ec == std::errc() && r.ptr == v.data() + v.size() && n >= 0 && n <= 100)
+              return std::string();
+            return "expected a whole number of corrections 0..100, got '" + v + "'";
+          },
+          "N"));
   cmd->add_option("--margin", *margin,
                   "allowed excess outside the bounds, as a fraction of each axis's range")
       ->check(finite_number())
@@ -202,7 +223,25 @@ void register_synth(CLI::App& app) {
     // Reduced to (-180, 180] first (exactly), so a huge heading such as 1e308 stays finite.
     place.heading = std::remainder(*heading, 360.0) * std::numbers::pi / 180.0;
     Synthesizer synth(model);
-    Motion motion = synth.synthesize(c, place);
+    Motion motion;
+    std::string aimed;
+    if (cmd->count("--aim")) {
+      interp::AimSettings as;
+      as.start = place;
+      if (!aim->empty()) as.max_iterations = std::stoi(*aim);
+      interp::AimResult a = interp::aim(synth, c, as);
+      motion = std::move(a.motion);
+      std::ostringstream os;
+      os << "aimed: " << a.syntheses << " motions synthesized, kept #" << a.best
+         << "; control used";
+      for (int d = 0; d < a.control.size(); ++d) os << (d ? "," : " ") << a.control[d];
+      os << ", achieved";
+      for (int d = 0; d < a.achieved.size(); ++d) os << (d ? "," : " ") << a.achieved[d];
+      os << " (miss " << a.error << " of the axes' ranges; plain " << a.plain_error << ")\n";
+      aimed = os.str();
+    } else {
+      motion = synth.synthesize(c, place);
+    }
     if (synth.length_clamped())
       std::fprintf(stderr,
                    "warning: the predicted length (%.4g frames) is outside 1/3 to 3 times the "
@@ -211,6 +250,7 @@ void register_synth(CLI::App& app) {
     save_bvh(motion, *output);
     std::printf("wrote %s: %d frames at %g fps, reliability rho = %.4f\n", output->c_str(),
                 motion.frames, motion.fps(), synth.reliability());
+    if (!aimed.empty()) std::printf("%s", aimed.c_str());
   });
 }
 

@@ -3,3 +3,6 @@ target_link_libraries(gmi_bench_interp PRIVATE gmi::options gmi::interp benchmar
 # The reliability map at N = 69 beside one synthesis (issue 13).
 add_executable(gmi_bench_reliability_grid reliability_grid_bench.cpp)
 target_link_libraries(gmi_bench_reliability_grid PRIVATE gmi::options gmi::interp gmi::gen benchmark::benchmark)
+# Aiming (constraint correction at synthesis) against one plain synthesis, per motion (issue 10).
+add_executable(gmi_bench_aim aim_bench.cpp)
+target_link_libraries(gmi_bench_aim PRIVATE gmi::options gmi::interp gmi::gen benchmark::benchmark)

@@ -63,8 +63,29 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
 
   const Eigen::MatrixXd controls = uniform_controls(*models[0], s.evaluations, s.seed);
   out.rho = reliabilities(models[0], controls);
+  // Ground truth: the hand of the noise-free motion of c ends exactly on reach_target(c) (the
+  // motion's start root at the origin, heading 0, as synthesize places it): the 3D distance sees
+  // radius errors too, which the (turn, height) control hides.
+  AccuracyOptions plain;
+  const int hand = models[0]->skeleton()->index(std::string(gen::reach_hand_joint));
+  plain.truth = [&rs, hand](const Motion& m, const Eigen::VectorXd& c) {
+    const Eigen::MatrixX3d p = joint_positions(m, m.frames - 1);
+    return (p.row(hand).transpose() - gen::reach_target(rs.radius, c[0], c[1])).norm();
+  };
   for (std::size_t k = 0; k < models.size(); ++k)
-    out.rows[k].accuracy = control_accuracy(models[k], controls, out.rho, s.thresholds, progress);
+    out.rows[k].accuracy = control_accuracy(models[k], controls, out.rho, s.thresholds, progress,
+                                            plain);
+  if (s.aim) {
+    AccuracyOptions aimed = plain;
+    aimed.aim = *s.aim;
+    const std::size_t plain_rows = out.rows.size();
+    for (std::size_t k = 0; k < plain_rows; ++k) {
+      ModeRow row = out.rows[k];
+      row.aimed = true;
+      row.accuracy = control_accuracy(models[k], controls, out.rho, s.thresholds, progress, aimed);
+      out.rows.push_back(row);
+    }
+  }
 
   // A few synthesized motions to look at: the centre of the range and two unseen corners.
   const Model& m0 = *models[0];
@@ -80,41 +101,68 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
                        fmt("%.0f", c[0]) + "-" + fmt("%.0f", c[1]) + ".bvh");
       save_bvh(motion, file);
       out.synthesized.push_back(file);
+      if (s.aim) {
+        fs::path aimed = file;
+        aimed.replace_extension(".aim.bvh");
+        save_bvh(interp::aim(sk, c, *s.aim).motion, aimed);
+        out.synthesized.push_back(aimed);
+      }
     }
   }
 
   // The table (markdown and CSV).
   std::ostringstream md, csv;
-  md << "| mode | region | n | MAX | RMSE | build ms/frame | synth us/frame |\n"
-     << "|---|---|---|---|---|---|---|\n";
-  csv << "mode,rho_min,n,max,rmse,build_ms_per_frame,synth_us_per_frame,pearson_error_rho,p\n";
+  md << "| mode | region | n | MAX | RMSE | hand 3D MAX cm | hand 3D RMSE cm | build ms/frame | "
+        "synth us/frame | us/target (motions) |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
+  csv << "mode,aimed,rho_min,n,max,rmse,hand_max_cm,hand_rmse_cm,build_ms_per_frame,"
+         "synth_us_per_frame,us_per_target,motions_per_target,pearson_error_rho,"
+         "pearson_hand_rho,p\n";
+  auto row_name = [](const ModeRow& row) {
+    return std::string(to_string(row.mode)) + (row.aimed ? "+aim" : "");
+  };
   for (auto& row : out.rows) {
     for (auto& g : row.accuracy.regions) {
       std::string region = g.threshold > 0 ? "rho >= " + fmt("%.1f", g.threshold) : "all";
-      md << "| " << to_string(row.mode) << " | " << region << " | " << g.count << " | "
+      md << "| " << row_name(row) << " | " << region << " | " << g.count << " | "
          << fmt("%.2f", g.max_error) << " | " << fmt("%.2f", g.rmse) << " | "
+         << fmt("%.2f", g.truth_max) << " | " << fmt("%.2f", g.truth_rmse) << " | "
          << fmt("%.2f", row.build_ms_per_frame) << " | "
-         << fmt("%.1f", 1e6 * row.accuracy.synth_seconds_per_frame) << " |\n";
-      csv << to_string(row.mode) << "," << g.threshold << "," << g.count << ","
-          << fmt("%.6g", g.max_error) << "," << fmt("%.6g", g.rmse) << ","
+         << fmt("%.1f", 1e6 * row.accuracy.synth_seconds_per_frame) << " | "
+         << fmt("%.0f", 1e6 * row.accuracy.seconds_per_query) << " ("
+         << fmt("%.2f", row.accuracy.mean_syntheses) << ") |\n";
+      csv << to_string(row.mode) << "," << (row.aimed ? 1 : 0) << "," << g.threshold << ","
+          << g.count << "," << fmt("%.6g", g.max_error) << "," << fmt("%.6g", g.rmse) << ","
+          << fmt("%.6g", g.truth_max) << "," << fmt("%.6g", g.truth_rmse) << ","
           << fmt("%.6g", row.build_ms_per_frame) << ","
           << fmt("%.6g", 1e6 * row.accuracy.synth_seconds_per_frame) << ","
-          << fmt("%.6g", row.accuracy.pearson) << "," << row.p.name() << "\n";
+          << fmt("%.6g", 1e6 * row.accuracy.seconds_per_query) << ","
+          << fmt("%.6g", row.accuracy.mean_syntheses) << ","
+          << fmt("%.6g", row.accuracy.pearson) << "," << fmt("%.6g", row.accuracy.truth_pearson)
+          << "," << row.p.name() << "\n";
     }
   }
   md << "\nErrors are ||c - c_hat|| in control units (turn deg, height cm) of the right hand at "
         "the "
         "last frame, over "
-     << s.evaluations << " control vectors uniform in the bounds; rho from the per-pose model.\n"
+     << s.evaluations << " control vectors uniform in the bounds; rho from the per-pose model. "
+     << "Hand 3D: distance of the right hand at the last frame from the noise-free truth "
+        "(the target point, radius "
+     << fmt("%g", rs.radius)
+     << " cm), cm. +aim: the motion aimed by constraint correction (docs/method.md "
+        "\"Aiming\"): re-synthesized at a corrected control until c_hat stops approaching c; "
+        "us/target: wall time per target including measuring, (motions synthesized per target).\n"
      << "Distance scales (standard deviation per axis times the factor):";
   for (auto& row : out.rows) {
+    if (row.aimed) continue;
     md << " " << to_string(row.mode) << " p = " << row.p.name() << ", factors";
     for (double f : row.axis_factors) md << " " << fmt("%.2f", f);
     md << ";";
   }
-  md << "\nPearson correlation of error with rho:";
+  md << "\nPearson correlation of error with rho (control error, hand 3D error):";
   for (auto& row : out.rows)
-    md << " " << to_string(row.mode) << " " << fmt("%.2f", row.accuracy.pearson) << ";";
+    md << " " << row_name(row) << " " << fmt("%.2f", row.accuracy.pearson) << ", "
+       << fmt("%.2f", row.accuracy.truth_pearson) << ";";
   md << "\n";
   out.table = md.str();
   out.table_md = s.out / "table.md";

@@ -7,6 +7,7 @@
 #include "gmi/core/error.hpp"
 #include "gmi/eval/motion_metrics.hpp"
 #include "gmi/gen/random.hpp"
+#include "gmi/interp/aim.hpp"
 #include "gmi/interp/extract.hpp"
 #include "gmi/interp/synthesizer.hpp"
 
@@ -48,7 +49,7 @@ double pearson(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 AccuracyResult control_accuracy(std::shared_ptr<const Model> model, const Eigen::MatrixXd& controls,
                                 const Eigen::VectorXd& rho, const std::vector<double>& thresholds,
-                                Progress& progress) {
+                                Progress& progress, const AccuracyOptions& options) {
   if (model->extractor().kind == ExtractorKind::Explicit)
     fail("model '" + model->name() + "'",
          "its manifest's extractor is explicit: achieved control "
@@ -57,35 +58,63 @@ AccuracyResult control_accuracy(std::shared_ptr<const Model> model, const Eigen:
   AccuracyResult r;
   r.errors.resize(S);
   r.achieved.resize(S, model->dimension());
+  r.used.resize(S, model->dimension());
+  if (options.truth) r.truth_errors.resize(S);
   Synthesizer syn(model);
-  double synth_time = 0;
-  long frames = 0;
-  progress.stage(std::string("evaluating ") + std::string(to_string(model->mode())), S);
+  double synth_time = 0, query_time = 0;
+  long frames = 0, syntheses = 0;
+  progress.stage(std::string("evaluating ") + std::string(to_string(model->mode())) +
+                     (options.aim ? " aimed" : ""),
+                 S);
   for (int s = 0; s < S; ++s) {
+    const Eigen::VectorXd c = controls.row(s).transpose();
     auto t0 = Clock::now();
-    Motion m = syn.synthesize(controls.row(s).transpose());
-    synth_time += seconds_since(t0);
-    frames += m.frames;
-    Eigen::VectorXd ch = extract_control(m, model->extractor(), model->body_root(), "synthesized");
+    Motion m;
+    Eigen::VectorXd ch;
+    if (options.aim) {
+      interp::AimResult a = interp::aim(syn, c, *options.aim);
+      query_time += seconds_since(t0);
+      syntheses += a.syntheses;
+      m = std::move(a.motion);
+      ch = a.achieved;
+      r.used.row(s) = a.control.transpose();
+    } else {
+      m = syn.synthesize(c);
+      synth_time += seconds_since(t0);
+      frames += m.frames;
+      ch = extract_control(m, model->extractor(), model->body_root(), "synthesized");
+      query_time += seconds_since(t0);
+      ++syntheses;
+      r.used.row(s) = c.transpose();
+    }
     r.achieved.row(s) = ch.transpose();
-    r.errors[s] = (ch - controls.row(s).transpose()).norm();
+    r.errors[s] = interp::control_difference(model->extractor(), ch, c).norm();
+    if (options.truth) r.truth_errors[s] = options.truth(m, c);
     progress.step(s + 1);
   }
   r.synth_seconds_per_frame = frames ? synth_time / frames : 0;
+  r.mean_syntheses = S ? static_cast<double>(syntheses) / S : 0;
+  r.seconds_per_query = S ? query_time / S : 0;
   for (double th : thresholds) {
     AccuracyRegion g;
     g.threshold = th;
-    double sq = 0;
+    double sq = 0, tsq = 0;
     for (int s = 0; s < S; ++s) {
       if (rho[s] < th) continue;
       ++g.count;
       g.max_error = std::max(g.max_error, r.errors[s]);
       sq += r.errors[s] * r.errors[s];
+      if (options.truth) {
+        g.truth_max = std::max(g.truth_max, r.truth_errors[s]);
+        tsq += r.truth_errors[s] * r.truth_errors[s];
+      }
     }
     g.rmse = g.count ? std::sqrt(sq / g.count) : 0;
+    g.truth_rmse = g.count ? std::sqrt(tsq / g.count) : 0;
     r.regions.push_back(g);
   }
   r.pearson = pearson(r.errors, rho);
+  if (options.truth) r.truth_pearson = pearson(r.truth_errors, rho);
   progress.finish("done");
   return r;
 }

@@ -1,5 +1,5 @@
 gmi_test(NAME gmi_interp_tests SOURCES manifest_test.cpp manifest_writer_test.cpp interp_test.cpp
-  kernel_test.cpp baselines_test.cpp reliability_tools_test.cpp footprints_test.cpp
+  kernel_test.cpp baselines_test.cpp reliability_tools_test.cpp footprints_test.cpp aim_test.cpp
   DEPS gmi::interp gmi::gen LABELS interp)
 
 # Hostile input (manifests, model files, extrapolation) and the fuzz corpus replayed through the
@@ -30,6 +30,10 @@ if(TARGET gmi)
                STDOUT_RE "wrote [^\n]*s.bvh: [0-9]+ frames at 30 fps, reliability rho = 0\\.[0-9]+"
                EXISTS ${_d}/s.bvh
                PROPERTIES FIXTURES_REQUIRED cli_interp_model FIXTURES_SETUP cli_interp_synth)
+  gmi_cli_test(NAME cli.interp.synth_aim ARGS synth ${_d}/m.gmi --at 100,80 --aim 3 -o ${_d}/s_aim.bvh
+               STDOUT_RE "reliability rho = 0\\.[0-9]+\naimed: [1-4] motions synthesized, kept #[0-3]; control used [-0-9.e]+,[-0-9.e]+, achieved [-0-9.e]+,[-0-9.e]+ \\(miss [-0-9.e]+ of the axes' ranges; plain [-0-9.e]+\\)"
+               EXISTS ${_d}/s_aim.bvh
+               PROPERTIES FIXTURES_REQUIRED cli_interp_model)
   gmi_cli_test(NAME cli.interp.synth_info ARGS info ${_d}/s.bvh
                PROPERTIES FIXTURES_REQUIRED cli_interp_synth)
   gmi_cli_test(NAME cli.interp.weights ARGS weights ${_d}/m.gmi --at 100,80 --frame 10 --csv

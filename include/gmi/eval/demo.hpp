@@ -23,10 +23,13 @@ struct ReachDemoSettings {
   // per-pose: choose the axis scales with p by the constraint's leave-one-out
   // (BuildSettings::anisotropy). Default true.
   bool anisotropy = true;
+  // Also tabulate every mode aimed (interp/aim.hpp) with these settings; nullopt = plain rows only.
+  std::optional<interp::AimSettings> aim = interp::AimSettings{};
 };
 
 struct ModeRow {
   Mode mode = Mode::PerPose;
+  bool aimed = false;  // the row's motions were aimed (ReachDemoSettings::aim)
   AccuracyResult accuracy;
   double build_ms_per_frame = 0;
   geostat::VariogramShape p;

@@ -3,12 +3,15 @@
 // paper's Table 1), leave-one-out on a sample set (Fig. 6), with foot sliding and timings.
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "gmi/core/progress.hpp"
 #include "gmi/eval/foot_sliding.hpp"
+#include "gmi/interp/aim.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/model.hpp"
 #include "gmi/interp/sample_set.hpp"
@@ -27,6 +30,8 @@ struct AccuracyRegion {
   int count = 0;         // queries in the region
   double max_error = 0;  // MAX ||c - c_hat|| (axes' units)
   double rmse = 0;       // sqrt(mean ||c - c_hat||^2)
+  // Of AccuracyOptions::truth's errors (0 without a judge).
+  double truth_max = 0, truth_rmse = 0;
 };
 
 struct AccuracyResult {
@@ -35,14 +40,30 @@ struct AccuracyResult {
   Eigen::MatrixXd achieved;             // S x D: c_hat
   double pearson = 0;                   // correlation of errors with rho
   double synth_seconds_per_frame = 0;   // mean synthesis time per output frame
+  // With AccuracyOptions::truth: its error per query (S), and Pearson of those with rho.
+  Eigen::VectorXd truth_errors;
+  double truth_pearson = 0;
+  // With AccuracyOptions::aim: mean motions synthesized per query, and the controls used (S x D).
+  double mean_syntheses = 1;
+  Eigen::MatrixXd used;
+  double seconds_per_query = 0;  // mean wall time per query (synthesis, aim and measuring)
+};
+
+struct AccuracyOptions {
+  // Aim every query (interp/aim.hpp) instead of synthesizing it once.
+  std::optional<interp::AimSettings> aim;
+  // A ground-truth judge: the error of the motion made for query `target` (e.g. the 3D distance
+  // of the hand from the noise-free truth of a generated family); empty = none.
+  std::function<double(const Motion& motion, const Eigen::VectorXd& target)> truth;
 };
 
 // Synthesizes every control vector (S x D), measures c_hat with the model's extractor, and
 // summarizes the errors within the regions rho >= thresholds (rho: S entries). Throws gmi::Error
-// when the model's extractor is explicit (nothing can be measured).
+// when the model's extractor is explicit (nothing can be measured). With options.aim each query
+// is aimed (its errors are the aimed motion's); with options.truth each motion is also judged.
 AccuracyResult control_accuracy(std::shared_ptr<const Model> model, const Eigen::MatrixXd& controls,
                                 const Eigen::VectorXd& rho, const std::vector<double>& thresholds,
-                                Progress& progress);
+                                Progress& progress, const AccuracyOptions& options = {});
 
 // Pearson's correlation of two equally long vectors (0 when either is constant).
 double pearson(const Eigen::VectorXd& a, const Eigen::VectorXd& b);

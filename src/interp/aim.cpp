@@ -1,0 +1,103 @@
+#include "gmi/interp/aim.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+
+#include "gmi/core/error.hpp"
+#include "gmi/interp/extract.hpp"
+
+namespace gmi::interp {
+
+bool aim_supported(const ExtractorSettings& extractor, std::string* why) {
+  if (extractor.kind == ExtractorKind::Explicit) {
+    if (why)
+      *why =
+          "the model's extractor is explicit: a synthesized motion's achieved control cannot be "
+          "measured, so there is nothing to correct";
+    return false;
+  }
+  return true;
+}
+
+Eigen::VectorXd control_difference(const ExtractorSettings& extractor, const Eigen::VectorXd& c_hat,
+                                   const Eigen::VectorXd& c) {
+  Eigen::VectorXd e = c_hat - c;
+  // The end-effector's turning angle is wrapped into [-90, 270): a target near the seam may be
+  // achieved on the other side of it.
+  if (extractor.kind == ExtractorKind::EndEffector && e.size() > 0)
+    e[0] = std::remainder(e[0], 360.0);
+  return e;
+}
+
+AimResult aim(Synthesizer& synth, const Eigen::VectorXd& target, const AimSettings& settings) {
+  const Model& model = synth.model();
+  std::string why;
+  if (!aim_supported(model.extractor(), &why))
+    fail("aim (model '" + model.name() + "')", why, "build the model with a measuring extractor");
+  if (settings.max_iterations < 0 || settings.max_iterations > 100)
+    fail("aim", "max_iterations " + std::to_string(settings.max_iterations) +
+                    " is outside 0..100");
+  if (!(settings.tolerance >= 0) || !std::isfinite(settings.tolerance))
+    fail("aim", "tolerance must be a finite number >= 0");
+  if (!(settings.max_excess >= 0) || !std::isfinite(settings.max_excess))
+    fail("aim", "max_excess must be a finite number >= 0");
+  model.check_control(target);  // size and finiteness
+  const int D = model.dimension();
+  Eigen::VectorXd range = model.upper() - model.lower();
+  for (int d = 0; d < D; ++d)
+    if (!(range[d] > 0)) range[d] = 1;
+  const Eigen::VectorXd lo = model.lower() - settings.max_excess * range;
+  const Eigen::VectorXd hi = model.upper() + settings.max_excess * range;
+
+  AimResult out;
+  // One iterate: synthesize at u, measure, return e in units of the ranges.
+  auto measure = [&](const Eigen::VectorXd& u, Motion& motion, Eigen::VectorXd& achieved) {
+    motion = synth.synthesize(u, settings.start);
+    achieved = extract_control(motion, model.extractor(), model.body_root(), "aimed motion");
+    ++out.syntheses;
+    return Eigen::VectorXd(
+        control_difference(model.extractor(), achieved, target).cwiseQuotient(range));
+  };
+  auto small = [&](const Eigen::VectorXd& e) {
+    return e.cwiseAbs().maxCoeff() <= settings.tolerance;
+  };
+
+  Eigen::VectorXd u = target;
+  out.control = u;
+  Eigen::VectorXd e = measure(u, out.motion, out.achieved);
+  out.plain_error = out.error = e.norm();
+  out.errors.push_back(out.error);
+  // Broyden's method on F(v) = e(range .* v), v = the control in units of the ranges: J_0 = I
+  // (the plain correction), then the rank-one secant update of each step.
+  Eigen::MatrixXd J = Eigen::MatrixXd::Identity(D, D);
+  Motion motion;
+  Eigen::VectorXd achieved;
+  for (int k = 0; k < settings.max_iterations && !small(e); ++k) {
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(J);
+    if (!lu.isInvertible()) break;
+    Eigen::VectorXd step = -lu.solve(e);  // in units of the ranges
+    Eigen::VectorXd u_next = (u + step.cwiseProduct(range)).cwiseMax(lo).cwiseMin(hi);
+    step = (u_next - u).cwiseQuotient(range);
+    if (step.norm() == 0) break;  // clamped in place: nothing more to try
+    Eigen::VectorXd e_next = measure(u_next, motion, achieved);
+    const double err = e_next.norm();
+    out.errors.push_back(err);
+    const bool shrank = err < (1 - 0.01) * e.norm();
+    if (err < out.error) {
+      out.error = err;
+      out.best = static_cast<int>(out.errors.size()) - 1;
+      out.motion = std::move(motion);
+      out.achieved = achieved;
+      out.control = u_next;
+    }
+    if (!shrank) break;
+    J += ((e_next - e) - J * step) * step.transpose() / step.squaredNorm();
+    u = u_next;
+    e = e_next;
+  }
+  // The synthesizer's control is the last iterate's; leave it at the kept one's.
+  if (out.best != static_cast<int>(out.errors.size()) - 1) synth.set_control(out.control);
+  return out;
+}
+
+}  // namespace gmi::interp
