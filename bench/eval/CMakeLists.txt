@@ -1,3 +1,6 @@
 # The suggest acceptance experiment (issue 13): not a timing benchmark, so not named gmi_bench_*.
 add_executable(gmi_experiment_suggest suggest_experiment.cpp)
 target_link_libraries(gmi_experiment_suggest PRIVATE gmi::options gmi::eval)
+# Issue 10: rho against the error after aiming, and one non-stationary term (not a timing benchmark).
+add_executable(gmi_experiment_aim_rho aim_rho_experiment.cpp)
+target_link_libraries(gmi_experiment_aim_rho PRIVATE gmi::options gmi::eval)

@@ -24,6 +24,9 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
+// Two decimals, or two significant digits below 0.1 (aimed control errors are ~1e-3).
+std::string fmt_small(double v) { return fmt(v >= 0.1 || v == 0 ? "%.2f" : "%.2g", v); }
+
 // Every table has the kriging modes and the three baselines built from the same aligned samples.
 const Mode kModes[] = {Mode::PerPose, Mode::PerElement, Mode::Rbf, Mode::Trend, Mode::BlendSpace};
 
@@ -125,10 +128,12 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
     for (auto& g : row.accuracy.regions) {
       std::string region = g.threshold > 0 ? "rho >= " + fmt("%.1f", g.threshold) : "all";
       md << "| " << row_name(row) << " | " << region << " | " << g.count << " | "
-         << fmt("%.2f", g.max_error) << " | " << fmt("%.2f", g.rmse) << " | "
+         << fmt_small(g.max_error) << " | " << fmt_small(g.rmse) << " | "
          << fmt("%.2f", g.truth_max) << " | " << fmt("%.2f", g.truth_rmse) << " | "
          << fmt("%.2f", row.build_ms_per_frame) << " | "
-         << fmt("%.1f", 1e6 * row.accuracy.synth_seconds_per_frame) << " | "
+         << (row.aimed ? std::string("-")
+                       : fmt("%.1f", 1e6 * row.accuracy.synth_seconds_per_frame))
+         << " | "
          << fmt("%.0f", 1e6 * row.accuracy.seconds_per_query) << " ("
          << fmt("%.2f", row.accuracy.mean_syntheses) << ") |\n";
       csv << to_string(row.mode) << "," << (row.aimed ? 1 : 0) << "," << g.threshold << ","
@@ -158,6 +163,12 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
     md << " " << to_string(row.mode) << " p = " << row.p.name() << ", factors";
     for (double f : row.axis_factors) md << " " << fmt("%.2f", f);
     md << ";";
+  }
+  if (s.aim) {
+    md << "\nAimed targets still missing by more than 0.1% of the axes' ranges:";
+    for (auto& row : out.rows)
+      if (row.aimed)
+        md << " " << row_name(row) << " " << row.accuracy.aim_misses << ";";
   }
   md << "\nPearson correlation of error with rho (control error, hand 3D error):";
   for (auto& row : out.rows)

@@ -75,6 +75,7 @@ AccuracyResult control_accuracy(std::shared_ptr<const Model> model, const Eigen:
       interp::AimResult a = interp::aim(syn, c, *options.aim);
       query_time += seconds_since(t0);
       syntheses += a.syntheses;
+      if (a.error > 1e-3) ++r.aim_misses;
       m = std::move(a.motion);
       ch = a.achieved;
       r.used.row(s) = a.control.transpose();

@@ -68,11 +68,14 @@ AimResult aim(Synthesizer& synth, const Eigen::VectorXd& target, const AimSettin
   out.plain_error = out.error = e.norm();
   out.errors.push_back(out.error);
   // Broyden's method on F(v) = e(range .* v), v = the control in units of the ranges: J_0 = I
-  // (the plain correction), then the rank-one secant update of each step.
+  // (the plain correction), then the rank-one secant update of every trial. A trial that does not
+  // shrink |e| by 1% is rejected (the next trial starts from the same control with the updated
+  // J, which has learned from it); two rejections in a row end the search.
   Eigen::MatrixXd J = Eigen::MatrixXd::Identity(D, D);
   Motion motion;
   Eigen::VectorXd achieved;
-  for (int k = 0; k < settings.max_iterations && !small(e); ++k) {
+  int rejected = 0;
+  for (int k = 0; k < settings.max_iterations && !small(e) && rejected < 2; ++k) {
     Eigen::FullPivLU<Eigen::MatrixXd> lu(J);
     if (!lu.isInvertible()) break;
     Eigen::VectorXd step = -lu.solve(e);  // in units of the ranges
@@ -82,7 +85,6 @@ AimResult aim(Synthesizer& synth, const Eigen::VectorXd& target, const AimSettin
     Eigen::VectorXd e_next = measure(u_next, motion, achieved);
     const double err = e_next.norm();
     out.errors.push_back(err);
-    const bool shrank = err < (1 - 0.01) * e.norm();
     if (err < out.error) {
       out.error = err;
       out.best = static_cast<int>(out.errors.size()) - 1;
@@ -90,10 +92,14 @@ AimResult aim(Synthesizer& synth, const Eigen::VectorXd& target, const AimSettin
       out.achieved = achieved;
       out.control = u_next;
     }
-    if (!shrank) break;
     J += ((e_next - e) - J * step) * step.transpose() / step.squaredNorm();
-    u = u_next;
-    e = e_next;
+    if (err < (1 - 0.01) * e.norm()) {
+      u = u_next;
+      e = e_next;
+      rejected = 0;
+    } else {
+      ++rejected;
+    }
   }
   // The synthesizer's control is the last iterate's; leave it at the kept one's.
   if (out.best != static_cast<int>(out.errors.size()) - 1) synth.set_control(out.control);

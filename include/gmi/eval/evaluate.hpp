@@ -45,6 +45,9 @@ struct AccuracyResult {
   double truth_pearson = 0;
   // With AccuracyOptions::aim: mean motions synthesized per query, and the controls used (S x D).
   double mean_syntheses = 1;
+  // Aimed queries whose kept iterate still misses by more than 1e-3 of the axes' ranges
+  // (AimResult::error): where aiming did not converge.
+  int aim_misses = 0;
   Eigen::MatrixXd used;
   double seconds_per_query = 0;  // mean wall time per query (synthesis, aim and measuring)
 };

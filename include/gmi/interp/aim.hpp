@@ -9,9 +9,11 @@
 //   u_{k+1} = u_k - J_k^{-1} e_k,  J_0 = I, J updated by Broyden's rule (a secant method: the first
 //   step is the plain correction c + (c - c_hat)),
 // and keeps the iterate with the smallest |e_k|, so that the result is never worse than the plain
-// synthesis (iterate 0). It stops when |e_k| <= tolerance, when |e_k| no longer shrinks (by 1%
-// of itself), or after max_iterations corrections. The control used may leave the bounds by up to
-// max_excess of each axis's range (it is clamped there; the model extrapolates).
+// synthesis (iterate 0). A trial that does not shrink |e| by 1% is rejected: J is still updated
+// from it and the next trial starts from the same control. It stops when every |e| entry is at
+// most `tolerance`, after two rejected trials in a row, or after max_iterations trials. The
+// control used may leave the bounds by up to max_excess of each axis's range (it is clamped
+// there; the model extrapolates).
 //
 // Works for every extractor that measures something: end-effector (turning angle differences
 // taken modulo 360 degrees), root displacement, heading change, mean speed, footprints. Refused
@@ -29,7 +31,7 @@
 namespace gmi::interp {
 
 struct AimSettings {
-  int max_iterations = 4;  // corrections after the plain synthesis, >= 0 (0 = plain)
+  int max_iterations = 4;  // trials (corrections) after the plain synthesis, 0..100 (0 = plain)
   // Stop when every |e| entry is at most this fraction of its axis's range (default 1e-5: 0.002
   // deg and 0.002 cm on the reaching family's 220 deg x 200 cm).
   double tolerance = 1e-5;
