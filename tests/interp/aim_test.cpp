@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "gmi/core/error.hpp"
 #include "gmi/gen/family.hpp"
@@ -37,18 +38,18 @@ const gmi::SampleSet& aim_samples() {
   return s;
 }
 
+// Built once per mode for the binary.
 std::shared_ptr<const gmi::Model> aim_model(gmi::Mode mode) {
+  static std::map<gmi::Mode, std::shared_ptr<const gmi::Model>> cache;
+  if (auto it = cache.find(mode); it != cache.end()) return it->second;
   gmi::SilentProgress quiet;
   gmi::BuildSettings bs = gmi::BuildSettings::from(aim_samples().manifest);
   bs.mode = mode;
   bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.5);  // fixed: skip the choice
-  return gmi::build_model(aim_samples(), bs, quiet);
+  return cache[mode] = gmi::build_model(aim_samples(), bs, quiet);
 }
 
-const std::shared_ptr<const gmi::Model>& per_pose() {
-  static auto m = aim_model(gmi::Mode::PerPose);
-  return m;
-}
+std::shared_ptr<const gmi::Model> per_pose() { return aim_model(gmi::Mode::PerPose); }
 
 gmi::Vec3 hand_at_end(const gmi::Motion& m) {
   const int hand = m.skeleton->index(std::string(gmi::gen::reach_hand_joint));
@@ -80,7 +81,7 @@ std::vector<Eigen::VectorXd> grid_targets(const gmi::Model& m) {
 }  // namespace
 
 TEST(Aim, ReducesTheControlErrorAndTheHandErrorOnTheReachingFamily) {
-  const auto& model = per_pose();
+  const auto model = per_pose();
   gmi::Synthesizer synth(model);
   double plain_sq = 0, aimed_sq = 0, plain_max = 0, aimed_max = 0, plain_hand = 0,
          aimed_hand = 0;
@@ -124,9 +125,13 @@ TEST(Aim, ReducesTheControlErrorAndTheHandErrorOnTheReachingFamily) {
 }
 
 TEST(Aim, AtASamplesControlReturnsThePlainMotionThatIsTheSample) {
-  const auto& model = per_pose();
-  gmi::Synthesizer synth(model);
-  for (int i = 0; i < model->samples(); ++i) {
+  // The modes whose kernels are exact at the samples (the trend alone is not; per-element is
+  // left out for its build time).
+  for (gmi::Mode mode : {gmi::Mode::PerPose, gmi::Mode::Rbf, gmi::Mode::BlendSpace}) {
+    SCOPED_TRACE(std::string(gmi::to_string(mode)));
+    const auto model = aim_model(mode);
+    gmi::Synthesizer synth(model);
+    for (int i = 0; i < model->samples(); ++i) {
     const Eigen::VectorXd c = model->controls().row(i).transpose();
     const gmi::Motion plain = synth.synthesize(c);
     const gmi::interp::AimResult a = gmi::interp::aim(synth, c);
@@ -137,11 +142,12 @@ TEST(Aim, AtASamplesControlReturnsThePlainMotionThatIsTheSample) {
     EXPECT_EQ(gmi::joint_positions(a.motion), gmi::joint_positions(plain)) << "sample " << i;
     // ... and that motion is the sample: its hand is on the sample's target.
     EXPECT_LT(hand_error(a.motion, c), 1e-3) << "sample " << i;
+    }
   }
 }
 
 TEST(Aim, ZeroIterationsIsThePlainSynthesis) {
-  const auto& model = per_pose();
+  const auto model = per_pose();
   gmi::Synthesizer synth(model);
   const Eigen::VectorXd c = grid_targets(*model)[5];
   const gmi::Motion plain = synth.synthesize(c);
