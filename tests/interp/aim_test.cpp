@@ -213,3 +213,22 @@ TEST(Aim, RefusesAnExplicitExtractorAndBadSettings) {
   EXPECT_THROW(gmi::interp::aim(good, c, bad), gmi::Error);
   EXPECT_THROW(gmi::interp::aim(good, Eigen::Vector3d(1, 2, 3)), gmi::Error);
 }
+
+TEST(Aim, ThePlacementMovesTheMotionNotTheCorrection) {
+  // The extractors measure in the motion's own control frame, so aiming a placed motion takes the
+  // same steps; only the motion is moved (as H15's chains place their segments).
+  const auto model = per_pose();
+  gmi::Synthesizer synth(model);
+  const Eigen::VectorXd c = grid_targets(*model)[7];
+  const gmi::interp::AimResult here = gmi::interp::aim(synth, c);
+  gmi::interp::AimSettings placed;
+  placed.start.floor = Eigen::Vector2d(120, -35);
+  placed.start.heading = 1.1;
+  const gmi::interp::AimResult there = gmi::interp::aim(synth, c, placed);
+  EXPECT_EQ(there.syntheses, here.syntheses);
+  EXPECT_LT((there.control - here.control).norm(), 1e-9);
+  EXPECT_LT((there.achieved - here.achieved).norm(), 1e-9);
+  const gmi::Vec3 a = hand_at_end(here.motion), b = hand_at_end(there.motion);
+  EXPECT_NEAR(std::hypot(b.x() - 120, b.z() + 35), std::hypot(a.x(), a.z()), 1e-6);
+  EXPECT_GT((a - b).norm(), 50);  // it did move
+}
