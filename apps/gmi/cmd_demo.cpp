@@ -15,13 +15,15 @@ void register_demo(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "demo",
       "Run the whole method on a built-in example family with known ground truth: generate 16\n"
-      "reaching clips (turn 0..220 deg, height 0..200 cm), build per-pose, per-element and rbf\n"
-      "models, synthesize 500 random targets and tabulate the hand-target error within\n"
-      "reliability regions (the paper's Table 1), each mode plain and aimed ('+aim'), with the\n"
-      "hand's 3D distance from the noise-free truth. With --walk, run leave-one-out on the 26 real\n"
-      "Bandai walking clips instead (joint error, displacement error, foot sliding).\n\n"
+      "reaching clips (turn 0..220 deg, height 0..200 cm), build per-pose, per-element, rbf,\n"
+      "trend and blend-space models, synthesize 500 random targets and tabulate the\n"
+      "hand-target error within reliability regions (the paper's Table 1), each mode plain and\n"
+      "aimed ('+aim'), with the hand's 3D distance from the noise-free truth. With --walk, run\n"
+      "leave-one-out on the 26 real Bandai walking clips instead (joint error, displacement\n"
+      "error, foot sliding).\n\n"
       "Examples:\n  gmi demo\n  gmi demo --out /tmp/demo --evaluations 2000\n"
       "  gmi demo --out /tmp/demo-sph --p sph\n  gmi demo --out /tmp/demo-iso --isotropic\n"
+      "  gmi demo --out /tmp/demo-plain --no-aim\n"
       "  gmi demo --walk --data ../shared/data/mocap/bandai-namco-research-motiondataset");
   auto out = std::make_shared<std::string>();
   auto samples = std::make_shared<int>(16);
