@@ -9,6 +9,7 @@
 
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
+#include "gmi/interp/aim.hpp"
 #include "gmi/geostat/cv.hpp"
 #include "gmi/geostat/fit.hpp"
 #include "gmi/geostat/kriging.hpp"
@@ -233,7 +234,7 @@ double constraint_loo_error(const Subset& sub, BuildSettings settings,
       if (k != x) settings.subset.push_back(sub.rows[k]);
     Synthesizer syn(build_model(s, settings, quiet));
     const Eigen::VectorXd c = s.controls.row(sub.rows[x]).transpose();
-    const Motion m = syn.synthesize(c);
+    const Motion m = settings.aim_loo ? interp::aim(syn, c).motion : syn.synthesize(c);
     sse += (constraint_point(m, s.manifest.extractor, s.body_root) -
             constraint_point(s.clips[sub.rows[x]], s.manifest.extractor, s.body_root))
                .squaredNorm();

@@ -80,6 +80,10 @@ struct BuildSettings {
   std::vector<double> anisotropy_candidates{0.5, 0.75, 1, 1.5, 2, 3};
   // Choosing p: score only the samples inside the convex hull of the others (default false: all).
   bool loo_inside_only = false;
+  // Choosing p and the axis factors by the constraint's leave-one-out: aim each left-out motion
+  // (interp/aim.hpp, default settings) before scoring it, so that the kernel is chosen for aimed
+  // use (docs/method.md "Aiming"). About 4x the syntheses of the choice. Default false.
+  bool aim_loo = false;
   // Settings from the manifest.
   static BuildSettings from(const Manifest& manifest);
 };
