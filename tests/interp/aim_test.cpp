@@ -9,11 +9,13 @@
 #include <map>
 
 #include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/gen/reach.hpp"
 #include "gmi/interp/aim.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/extract.hpp"
+#include "gmi/interp/manifest_writer.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "test_paths.hpp"
 
@@ -231,4 +233,53 @@ TEST(Aim, ThePlacementMovesTheMotionNotTheCorrection) {
   const gmi::Vec3 a = hand_at_end(here.motion), b = hand_at_end(there.motion);
   EXPECT_NEAR(std::hypot(b.x() - 120, b.z() + 35), std::hypot(a.x(), a.z()), 1e-6);
   EXPECT_GT((a - b).norm(), 50);  // it did move
+}
+
+TEST(Aim, GaitWindowsRootDisplacementOnRealWalks) {
+  // Six Bandai walks (two straight, two turning left, two right; two strides from a left-foot
+  // contact, control = root displacement in the facing frame): the gait extractor is aimed the
+  // same way, and the placed, foot-locked motion meets the displacement.
+  static const char* kWalks[] = {"dataset-2_walk_normal_001", "dataset-2_walk_normal_022",
+                                 "dataset-2_walk-turn-left_normal_001",
+                                 "dataset-2_walk-turn-left_normal_018",
+                                 "dataset-2_walk-turn-right_normal_001",
+                                 "dataset-2_walk-turn-right_normal_021"};
+  gmi::Manifest m;
+  m.name = "walk6";
+  m.axes = {"forward", "left"};
+  m.units = {"cm", "cm"};
+  m.extractor.kind = gmi::ExtractorKind::RootDisplacement;
+  m.alignment.gait = true;
+  const auto data = gmi::test::mocap("bandai-namco-research-motiondataset");
+  for (const char* c : kWalks) {
+    gmi::ManifestClip clip;
+    clip.name = c;
+    clip.file = fs::absolute(data / (std::string(c) + ".bvh"));
+    m.clips.push_back(clip);
+  }
+  const auto path = gmi::test::scratch("aim_walk") / "walk6.toml";
+  gmi::write_file_atomic(path, gmi::manifest_text(m, "6 walks"));
+  gmi::SilentProgress quiet;
+  const gmi::Manifest loaded = gmi::load_manifest(path);
+  gmi::BuildSettings bs = gmi::BuildSettings::from(loaded);
+  bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(0.5);  // the walks' choice
+  const auto model = gmi::build_model(gmi::prepare_samples(loaded, quiet), bs, quiet);
+  ASSERT_EQ(model->extractor().gait_strides, 2);
+  gmi::Synthesizer synth(model);
+  gmi::interp::AimSettings as;
+  as.start.floor = Eigen::Vector2d(300, -120);
+  as.start.heading = -0.7;
+  double plain = 0, aimed = 0;
+  for (const Eigen::VectorXd& c : grid_targets(*model)) {
+    const gmi::interp::AimResult a = gmi::interp::aim(synth, c, as);
+    const Eigen::VectorXd achieved =
+        gmi::extract_control(a.motion, model->extractor(), model->body_root());
+    ASSERT_LT((achieved - a.achieved).norm(), 1e-9);
+    plain = std::max(plain, a.plain_error);
+    aimed = std::max(aimed, a.error);
+  }
+  std::printf("walks: worst plain miss %.3g, aimed %.3g (of the axes' ranges)\n", plain, aimed);
+  // Measured: worst plain miss 0.026 of the ranges (about 3-5 cm), aimed 3.2e-6.
+  EXPECT_GT(plain, 1e-3);  // there is something to correct
+  EXPECT_LT(aimed, 1e-5);  // every target met within the tolerance
 }
