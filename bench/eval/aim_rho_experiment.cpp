@@ -104,7 +104,8 @@ int main(int argc, char** argv) {
     const Eigen::MatrixXd controls = gmi::uniform_controls(*model, 500, rs.seed);
     const int S = static_cast<int>(controls.rows());
     Eigen::VectorXd rho(S), rl_control(S), rl_hand(S), rl_aimed(S), ec(S), eh(S), ea(S), eac(S);
-    std::vector<gmi::interp::AimResult> worst;
+    double radial_sum = 0, radial_abs = 0, radial_high = 0;
+    int high = 0;
     gmi::Synthesizer syn(model);
     for (int s = 0; s < S; ++s) {
       const Eigen::VectorXd c = controls.row(s).transpose();
@@ -115,6 +116,20 @@ int main(int argc, char** argv) {
       rl_aimed[s] = rho_loo(syn, e2_aimed, rho[s]);
       gmi::interp::AimResult a = gmi::interp::aim(syn, c);
       const Errors aimed = judge(*model, a.motion, c, rs.radius);
+      {
+        // Signed radial miss of the aimed hand: its distance from the start root's vertical axis
+        // less the radius (positive: farther out than the target).
+        const int hand = model->skeleton()->index(std::string(gmi::gen::reach_hand_joint));
+        const gmi::Vec3 h =
+            gmi::joint_positions(a.motion, a.motion.frames - 1).row(hand).transpose();
+        const double r = std::hypot(h.x(), h.z()) - rs.radius;
+        radial_sum += r;
+        radial_abs += std::abs(r);
+        if (c[1] > 150) {
+          radial_high += r;
+          ++high;
+        }
+      }
       eac[s] = aimed.control;
       if (aimed.control > 0.1) {
         std::printf("  aim missed target %.2f,%.2f by %.3f: used %.2f,%.2f, achieved %.2f,%.2f, %d "
@@ -133,6 +148,9 @@ int main(int argc, char** argv) {
              std::to_string((r.array() >= 0.8).count()) + "/" +
              std::to_string((r.array() >= 0.7).count());
     };
+    std::printf("  per-pose aimed, signed radial miss of the hand: mean %.2f cm (mean |.| %.2f), "
+                "targets above 150 cm %.2f cm (%d)\n",
+                radial_sum / S, radial_abs / S, high ? radial_high / high : 0.0, high);
     std::printf("  aimed control error > 0.1 at %d of %d targets\n",
                 static_cast<int>((eac.array() > 0.1).count()), S);
     std::printf("%d | %.2f, %.2f, %.2f | %.2f, %.2f, %.2f | %s | %s\n", seed,
