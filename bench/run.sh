@@ -85,6 +85,15 @@ for label, name in (("per-pose, p fixed", "BM_BuildPerFrame/per_pose/69"),
     print(f"  {label:<30} {fmt(counter(name, 'per_frame', 1e3)):>8}")
 
 print()
+print("Aiming, one motion of the 16-clip reaching family (us CPU; plain = synthesize + measure)")
+for mode in ("per_pose", "rbf"):
+    pl = cpu(f"BM_PlainMotion/{mode}", "us")
+    am = cpu(f"BM_AimedMotion/{mode}", "us")
+    mo = counter(f"BM_AimedMotion/{mode}", "motions")
+    print(f"  {mode:<10} plain {fmt(pl):>8}  aimed {fmt(am):>8}  ratio {fmt(ratio(am, pl)):>6}"
+          f"  motions per aimed target {fmt(mo)}")
+
+print()
 print("BVH (largest file)")
 for label, name in (("parse MB/s", "BM_BvhParseLargest"), ("write MB/s", "BM_BvhWriteLargest")):
     print(f"  {label:<30} {fmt(counter(name, 'bytes_per_second', 1e-6)):>8}")
