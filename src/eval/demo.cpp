@@ -140,8 +140,9 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
           << g.count << "," << fmt("%.6g", g.max_error) << "," << fmt("%.6g", g.rmse) << ","
           << fmt("%.6g", g.truth_max) << "," << fmt("%.6g", g.truth_rmse) << ","
           << fmt("%.6g", row.build_ms_per_frame) << ","
-          << fmt("%.6g", 1e6 * row.accuracy.synth_seconds_per_frame) << ","
-          << fmt("%.6g", 1e6 * row.accuracy.seconds_per_query) << ","
+          << (row.aimed ? std::string()  // aimed: see us_per_target
+                        : fmt("%.6g", 1e6 * row.accuracy.synth_seconds_per_frame))
+          << "," << fmt("%.6g", 1e6 * row.accuracy.seconds_per_query) << ","
           << fmt("%.6g", row.accuracy.mean_syntheses) << ","
           << fmt("%.6g", row.accuracy.pearson) << "," << fmt("%.6g", row.accuracy.truth_pearson)
           << "," << row.p.name() << "\n";
