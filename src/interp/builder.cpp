@@ -9,6 +9,7 @@
 
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
+#include "gmi/interp/aim.hpp"
 #include "gmi/geostat/cv.hpp"
 #include "gmi/geostat/fit.hpp"
 #include "gmi/geostat/kriging.hpp"
@@ -270,7 +271,7 @@ double constraint_loo_error(const Subset& sub, BuildSettings settings,
       sse += builder_keyframe_error(s, syn, c, sub.rows[x]);
       continue;
     }
-    const Motion m = syn.synthesize(c);
+    const Motion m = settings.aim_loo ? interp::aim(syn, c).motion : syn.synthesize(c);
     sse += (constraint_point(m, s.manifest.extractor, s.body_root) -
             constraint_point(s.clips[sub.rows[x]], s.manifest.extractor, s.body_root))
                .squaredNorm();
