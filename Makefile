@@ -56,7 +56,12 @@ test-asan: asan
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN) --output-on-failure -j $(JOBS) -LE slow
 
-test: test-release test-asan
+# Both trees build side by side (each -j$(JOBS)): one tree's serial stretches (configuring, the
+# precompiled header, a module's last object before its dependents, the final links) leave a core
+# idle that the other tree's compiles fill. Then the Release tests, then the sanitizer tests.
+test:
+	$(MAKE) --no-print-directory -j2 release asan
+	$(MAKE) --no-print-directory test-release test-asan
 
 fuzz-build: deps $(FUZZ)/CMakeCache.txt
 	cmake --build $(FUZZ) -j $(JOBS) --target fuzz_bvh fuzz_manifest fuzz_model fuzz_csv

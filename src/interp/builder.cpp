@@ -635,7 +635,7 @@ class ModelBuilder {
     KrigingSystem rel = make_system(cx, rel_model);
     fm.reliability_variogram = rel.model();
     fm.reliability_sill = pairwise ? pose_kernels_[t].sill : rel_model.sill();
-    fm.k_inverse = rel.matrix().inverse();
+    fm.k_inverse = rel.inverse();
 
     switch (settings_.mode) {
       case Mode::PerPose: {

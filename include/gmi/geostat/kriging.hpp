@@ -84,6 +84,8 @@ class KrigingSystem {
   // The bordered matrix K as factored, (N + P) x (N + P), with its variogram block Gamma divided by
   // sill_scale() (so that its condition number does not depend on the unit of the values).
   const Eigen::MatrixXd& matrix() const { return k_; }
+  // K^-1 from the factorization the system already holds (no second factorization).
+  Eigen::MatrixXd inverse() const { return lu_.inverse(); }
   // theta0 + theta1 of the model (1 if that is 0).
   double sill_scale() const { return scale_; }
   // Reciprocal condition number (1-norm, LU-based estimate) of the scaled K.
