@@ -3,6 +3,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/core/progress.hpp"
+#include "gmi/eval/compare.hpp"
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/eval/figures.hpp"
 #include "gmi/eval/reliability_tools.hpp"
@@ -71,10 +73,15 @@ void register_map(CLI::App& app) {
       "the model can be trusted (rho near 1, yellow) and where the samples say little (dark).\n"
       "The samples are the white dots; thin white lines are rho = 0.7, 0.8, 0.9. Axes beyond\n"
       "the two drawn are fixed (default: the middle of their bounds). rho is 1 at a sample and\n"
-      "falls with the distance to the samples, as the model's per-pose variogram says.\n\n"
+      "falls with the distance to the samples, as the model's per-pose variogram says.\n"
+      "--error overlays dashed orange contours of the control error ||c - c_hat||: a motion is\n"
+      "synthesized at each cell of a coarser grid (--error-resolution) and measured with the\n"
+      "family's extractor (its axes' units; a family with an explicit extractor has none).\n\n"
       "Examples:\n"
       "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
       "  gmi map reach.gmi -o map.png\n"
+      "  gmi map reach.gmi --error -o map-error.png\n"
+      "  gmi map reach.gmi --error --error-levels 2,4,8 --error-resolution 40 -o map-error.png\n"
       "  gmi map reach.gmi --axes height,turn --resolution 100 -o map.svg\n"
       "  gmi map reach.gmi --resolution 50 --csv > map.csv\n"
       "  gmi map model3d.gmi --axes 0,1 --fix 2=0.5 -o slice.png");
@@ -87,9 +94,23 @@ void register_map(CLI::App& app) {
   auto xrange = std::make_shared<std::string>();
   auto yrange = std::make_shared<std::string>();
   auto labels = std::make_shared<std::string>("auto");
+  auto error = std::make_shared<bool>(false);
+  auto error_resolution = std::make_shared<int>(25);
+  auto error_levels = std::make_shared<std::string>();
+  auto quiet = std::make_shared<bool>(false);
   cmd->add_option("MODEL", *model_path, "model file from 'gmi build'")
       ->required()
       ->check(CLI::ExistingFile);
+  cmd->add_flag("--error", *error,
+                "overlay contours of the control error (one synthesis per cell of a coarser grid)");
+  cmd->add_option("--error-resolution", *error_resolution,
+                  "cells along each axis of the --error grid")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 200));
+  cmd->add_option("--error-levels", *error_levels,
+                  "contour levels of --error in the axes' units, e.g. 2,4,8 (default: the error's "
+                  "50th, 75th and 90th percentiles, two significant digits)");
+  cmd->add_flag("-q,--quiet", *quiet, "no progress output (--error)");
   cmd->add_option("--axes", *axes, "the two axes drawn, x then y: indices or names")
       ->capture_default_str();
   cmd->add_option("--fix", *fix,
@@ -107,11 +128,28 @@ void register_map(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   cmd->add_option("-o,--output", *output, "figure to write: .png or .svg (atomically)");
-  cmd->add_flag("--csv", *csv, "print the grid as CSV on stdout: x,y,rho (one row per cell)");
+  cmd->add_flag("--csv", *csv,
+                "print the grid as CSV on stdout: x,y,rho (one row per cell); with --error, the "
+                "error grid after it: x,y,error");
   cmd->callback([=] {
     if (output->empty() && !*csv) fail("gmi map", "nothing to write", "pass -o MAP.png or --csv");
+    if (!*error && !error_levels->empty())
+      fail("--error-levels", "given without --error", "add --error");
     check_figure_path(*output, {*model_path});
-    auto model = Model::load(*model_path);
+    std::vector<double> levels;
+    if (!error_levels->empty()) {
+      const Eigen::VectorXd v = parse_vector(*error_levels, "--error-levels");
+      for (Eigen::Index k = 0; k < v.size(); ++k) {
+        if (!(v[k] > 0) || (k > 0 && !(v[k] > v[k - 1])))
+          fail("--error-levels", "'" + *error_levels + "' is not ascending and positive",
+               "e.g. --error-levels 2,4,8");
+        levels.push_back(v[k]);
+      }
+    }
+    std::shared_ptr<const Model> model = Model::load(*model_path);
+    if (*error && model->extractor().kind == ExtractorKind::Explicit)
+      fail("--error", "the model's extractor is explicit: no control error to measure",
+           "give the family an extractor (docs/manifest-reference.toml), or drop --error");
     interp::GridSpec spec;
     const Eigen::VectorXd none;
     {
@@ -155,19 +193,56 @@ void register_map(CLI::App& app) {
     range(*yrange, "--y-range", spec.y_min, spec.y_max);
     spec.nx = spec.ny = *resolution;
     const auto grid = interp::reliability_grid(*model, spec);
+    std::optional<eval::ErrorGrid> errors;
+    if (*error) {
+      interp::GridSpec es = grid.spec;
+      es.nx = es.ny = *error_resolution;
+      TerminalProgress progress(*quiet);
+      errors = eval::control_error_grid(model, es, progress);
+      if (levels.empty()) levels = eval::error_levels(errors->error);
+    }
     if (*csv) {
       std::printf("%s,%s,rho\n", model->axes()[spec.axis_x].c_str(),
                   model->axes()[spec.axis_y].c_str());
       for (int j = 0; j < spec.ny; ++j)
         for (int i = 0; i < spec.nx; ++i)
           std::printf("%.9g,%.9g,%.6f\n", grid.xs[i], grid.ys[j], grid.rho(j, i));
+      if (errors) {
+        std::printf("%s,%s,error\n", model->axes()[spec.axis_x].c_str(),
+                    model->axes()[spec.axis_y].c_str());
+        for (Eigen::Index j = 0; j < errors->ys.size(); ++j)
+          for (Eigen::Index i = 0; i < errors->xs.size(); ++i)
+            std::printf("%.9g,%.9g,%.6g\n", errors->xs[i], errors->ys[j], errors->error(j, i));
+      }
     }
     eval::MapFigureSettings fs;
     fs.label_samples = *labels == "auto" ? -1 : (*labels == "on" ? 1 : 0);
+    if (errors) {
+      fs.overlay = errors->error;
+      fs.overlay_levels = levels;
+      // One unit when every axis has it, else "axes' units".
+      std::string unit = model->units().empty() ? "" : model->units()[0];
+      bool same = true;
+      for (const auto& u : model->units()) same = same && u == unit;
+      if (!same) unit = "axes' units";
+      std::string ls;
+      for (double l : levels) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%g", l);
+        ls += (ls.empty() ? "" : ", ") + std::string(b);
+      }
+      fs.overlay_label = "control error (orange, dashed: " + ls +
+                         (unit.empty() ? "" : " " + unit) + ")";
+    }
     if (!output->empty()) {
       char what[160];
       std::snprintf(what, sizeof what, "%d x %d cells, rho from %.3f to %.3f", spec.nx, spec.ny,
                     grid.rho.minCoeff(), grid.rho.maxCoeff());
+      if (errors) {
+        const std::size_t n = std::strlen(what);
+        std::snprintf(what + n, sizeof what - n, "; control error from %.3g to %.3g",
+                      errors->error.minCoeff(), errors->error.maxCoeff());
+      }
       save_figure(eval::map_figure(*model, grid, fs), *output, what);
     }
   });
@@ -381,31 +456,41 @@ void register_reduce(CLI::App& app) {
 void register_suggest(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "suggest",
-      "Where to capture next: the control vectors inside the samples' bounds where the model's\n"
-      "reliability rho is lowest, each at least --separation from every sample and from the\n"
-      "others (default: half the samples' mean nearest-neighbour distance, in normalized units),\n"
-      "so the suggestions are spread over the gaps. Lowest rho first.\n\n"
+      "Where to capture next: control vectors inside the samples' bounds, each at least\n"
+      "--separation from every sample and from the others (default: half the samples' mean\n"
+      "nearest-neighbour distance, in normalized units), best first. --criterion min-after (the\n"
+      "default) scores a candidate by the lowest rho over the bounds once a sample is added there\n"
+      "with the model's kernels held fixed (the kriging variance's own drop; ties go to the higher\n"
+      "mean), mean-after by the mean rho after, lowest by the lowest rho now. The columns\n"
+      "'min after' and 'mean after' are those predictions (a rebuilt model refits its variogram,\n"
+      "so its rho will differ somewhat).\n\n"
       "Examples:\n"
       "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
       "  gmi suggest reach.gmi --count 5\n"
-      "  gmi suggest reach.gmi --count 3 --json");
+      "  gmi suggest reach.gmi --count 3 --criterion mean-after --json\n"
+      "  gmi suggest reach.gmi --criterion lowest --resolution 100 --csv");
   auto model_path = std::make_shared<std::string>();
   auto count = std::make_shared<int>(5);
   auto separation = std::make_shared<double>(0);
   auto resolution = std::make_shared<int>(60);
   auto csv = std::make_shared<bool>(false);
   auto as_json = std::make_shared<bool>(false);
+  auto criterion = std::make_shared<std::string>("min-after");
   cmd->add_option("MODEL", *model_path, "model file from 'gmi build'")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--count", *count, "suggestions, 1 to 1000")->capture_default_str();
+  cmd->add_option("--criterion", *criterion, "min-after, mean-after or lowest (see above)")
+      ->check(CLI::IsMember({"min-after", "mean-after", "lowest"}))
+      ->capture_default_str();
   cmd->add_option("--separation", *separation,
                   "smallest distance between suggestions and samples, normalized control units "
                   "(0 = half the samples' mean nearest-neighbour distance)")
       ->capture_default_str();
-  cmd->add_option("--resolution", *resolution, "candidate grid points per axis (D <= 3)")
+  cmd->add_option("--resolution", *resolution,
+                  "--criterion lowest: candidate grid points per axis (D <= 3)")
       ->capture_default_str();
-  cmd->add_flag("--csv", *csv, "CSV on stdout: rank,<axes>,rho");
+  cmd->add_flag("--csv", *csv, "CSV on stdout: rank,<axes>,rho,min_after,mean_after");
   cmd->add_flag("--json", *as_json, "JSON on stdout");
   cmd->callback([=] {
     auto model = Model::load(*model_path);
@@ -413,6 +498,10 @@ void register_suggest(CLI::App& app) {
     ss.count = *count;
     ss.separation = *separation;
     ss.resolution = *resolution;
+    ss.criterion = *criterion == "lowest"       ? eval::SuggestCriterion::Lowest
+                   : *criterion == "mean-after" ? eval::SuggestCriterion::MeanAfter
+                                                : eval::SuggestCriterion::MinAfter;
+    const bool after = ss.criterion != eval::SuggestCriterion::Lowest;
     const auto list = eval::suggest_captures(*model, ss);
     const int D = model->dimension();
     if (*as_json) {
@@ -421,29 +510,39 @@ void register_suggest(CLI::App& app) {
         json e;
         for (int d = 0; d < D; ++d) e["control"].push_back(s.control[d]);
         e["rho"] = s.rho;
+        if (after) {
+          e["min_after"] = s.min_after;
+          e["mean_after"] = s.mean_after;
+        }
         j.push_back(e);
       }
-      std::cout << json{{"axes", model->axes()}, {"suggestions", j}}.dump(2) << "\n";
+      std::cout << json{{"axes", model->axes()}, {"criterion", *criterion}, {"suggestions", j}}
+                       .dump(2)
+                << "\n";
       return;
     }
     if (*csv) {
       std::printf("rank");
       for (int d = 0; d < D; ++d) std::printf(",%s", model->axes()[d].c_str());
-      std::printf(",rho\n");
+      std::printf(after ? ",rho,min_after,mean_after\n" : ",rho\n");
       for (std::size_t k = 0; k < list.size(); ++k) {
         std::printf("%zu", k + 1);
         for (int d = 0; d < D; ++d) std::printf(",%.6g", list[k].control[d]);
-        std::printf(",%.6f\n", list[k].rho);
+        std::printf(",%.6f", list[k].rho);
+        if (after) std::printf(",%.6f,%.6f", list[k].min_after, list[k].mean_after);
+        std::printf("\n");
       }
       return;
     }
     std::printf("%4s", "rank");
     for (int d = 0; d < D; ++d) std::printf(" %12s", eval::axis_label(*model, d).c_str());
-    std::printf(" %8s\n", "rho");
+    std::printf(after ? " %8s %10s %10s\n" : " %8s\n", "rho", "min after", "mean after");
     for (std::size_t k = 0; k < list.size(); ++k) {
       std::printf("%4zu", k + 1);
       for (int d = 0; d < D; ++d) std::printf(" %12.4g", list[k].control[d]);
-      std::printf(" %8.4f\n", list[k].rho);
+      std::printf(" %8.4f", list[k].rho);
+      if (after) std::printf(" %10.4f %10.4f", list[k].min_after, list[k].mean_after);
+      std::printf("\n");
     }
     if (static_cast<int>(list.size()) < *count)
       std::printf("(only %zu candidates are far enough from the samples and each other)\n",
@@ -459,11 +558,19 @@ void register_eval(CLI::App& app) {
       "the family's extractor, and tabulate MAX / RMSE of ||c - c_hat|| within rho >= 0.9, 0.8,\n"
       "0.7 and over all, with Pearson's correlation of the error with rho. Given a MANIFEST, also\n"
       "leave-one-out: each sample left out in turn, its body joint error per aligned frame (the\n"
-      "paper's Fig. 6 curves). --plots DIR writes error-vs-rho.png (and loo.png).\n\n"
+      "paper's Fig. 6 curves). --plots DIR writes error-vs-rho.png (and loo.png).\n"
+      "--compare builds every other mode and baseline (per-pose, per-element, rbf, trend,\n"
+      "blend-space) from the same aligned samples and tabulates them at the same targets, rho\n"
+      "from the first row's model (the manifest's mode): gmi demo's reaching table for your family.\n"
+      "Given a MODEL, --compare rebuilds every mode from its embedded manifest (its clips must be\n"
+      "readable: relative paths resolve against the current folder). With --csv, --compare prints\n"
+      "the table as CSV (mode,rho_min,n,max,rmse,build_ms_per_frame,synth_us_per_frame,\n"
+      "pearson_error_rho,p) instead of the targets.\n\n"
       "Examples:\n"
       "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
       "  gmi eval reach.gmi --samples 200\n"
       "  gmi eval fam/reach.toml --samples 200 --plots fam/eval\n"
+      "  gmi eval fam/reach.toml --samples 200 --compare\n"
       "  gmi eval reach.gmi --samples 100 --csv > targets.csv");
   auto input = std::make_shared<std::string>();
   auto count = std::make_shared<int>(500);
@@ -471,6 +578,9 @@ void register_eval(CLI::App& app) {
   auto plots = std::make_shared<std::string>();
   auto csv = std::make_shared<bool>(false);
   auto quiet = std::make_shared<bool>(false);
+  auto compare = std::make_shared<bool>(false);
+  cmd->add_flag("--compare", *compare,
+                "also every other mode and baseline, built from the same manifest");
   cmd->add_option("INPUT", *input, "model file (.gmi) or manifest (.toml)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -490,13 +600,50 @@ void register_eval(CLI::App& app) {
     if (is_manifest) {
       manifest = load_manifest(*input);
       samples = prepare_samples(*manifest, progress);
-      model = build_model(*samples, BuildSettings::from(*manifest), progress);
+      if (!*compare) model = build_model(*samples, BuildSettings::from(*manifest), progress);
     } else {
       model = Model::load(*input);
+      if (*compare) {
+        if (model->extractor().kind == ExtractorKind::Explicit)
+          fail(*input, "its extractor is explicit: the modes cannot be compared",
+               "give the family an extractor (docs/manifest-reference.toml)");
+        manifest = manifest_of(*model, "");
+        samples = prepare_samples(*manifest, progress);
+      }
+    }
+    const std::vector<double> thresholds{0.9, 0.8, 0.7, 0.0};
+    std::optional<eval::Comparison> cmp;
+    if (*compare) {
+      eval::CompareSettings cs;
+      cs.evaluations = *count;
+      cs.seed = *seed;
+      cs.thresholds = thresholds;
+      cmp = eval::compare_modes(*manifest, *samples, cs, progress);
+      model = cmp->models[0];
+      if (*csv) {
+        std::printf("%s", eval::comparison_table_csv(cmp->rows).c_str());
+      } else {
+        std::printf(
+            "control accuracy of every mode built from '%s' (N = %d) at %d random targets, rho "
+            "from the %s model:\n%s\n%s",
+            model->name().c_str(), model->samples(), *count,
+            std::string(to_string(model->mode())).c_str(),
+            eval::comparison_table_md(cmp->rows).c_str(),
+            eval::comparison_notes_md(cmp->rows).c_str());
+      }
     }
     const int D = model->dimension();
-    const std::vector<double> thresholds{0.9, 0.8, 0.7, 0.0};
-    if (model->extractor().kind != ExtractorKind::Explicit) {
+    if (cmp) {
+      if (!plots->empty())
+        save_figure(eval::error_vs_rho_figure(
+                        cmp->rho, cmp->rows[0].accuracy.errors,
+                        "Control error against reliability ('" + model->name() + "', " +
+                            std::string(to_string(model->mode())) + ", " +
+                            std::to_string(*count) + " targets)",
+                        ""),
+                    (std::filesystem::path(*plots) / "error-vs-rho.png").string(),
+                    std::to_string(*count) + " targets");
+    } else if (model->extractor().kind != ExtractorKind::Explicit) {
       const Eigen::MatrixXd c = uniform_controls(*model, *count, *seed);
       Eigen::VectorXd rho(c.rows());
       Synthesizer(model).reliabilities(c, rho);

@@ -1,15 +1,23 @@
 // Acceptance experiment of gmi suggest (issue 13): on the demo's reaching family (16 clips), does
 // adding the generator's motion at the first suggested control vector help more than adding one
-// at a random point? For each seed: the family, its per-pose model, the first suggestion and one
-// uniform random point inside the bounds; each point gets a new noisy clip from the generator (it
-// has ground truth for any target), the model is rebuilt with 17 clips, and both are scored by
-// the minimum rho over a 100 x 100 grid of the original bounds and by the control RMSE at 300
-// random targets. Prints one row per seed and the means. Not a timing benchmark (run.sh skips it).
-//   build/release/bench/eval/gmi_experiment_suggest [seeds, default 4]
+// at a random point? For each seed: the family, its per-pose model, the first suggestion of each
+// criterion (min-after, the default; mean-after; lowest, the wave-1 one) and one uniform random
+// point inside the bounds; each point gets a new noisy clip from the generator (it has ground
+// truth for any target) and the model is rebuilt with 17 clips. The rebuilt models keep the base
+// model's p, distance scales and reference clip (a capture adds a clip, it does not change the
+// build settings; with p auto, the scales from the samples' standard deviations and the reference
+// nearest the centroid, the extra clip changed all three and rho moved over the whole domain for
+// reasons other than the capture). Each arm is scored by the minimum rho over a 100 x 100 grid of
+// the original bounds (its rebuilt model; "held": the base model's kernels with the point added,
+// Synthesizer::reliabilities_after) and by the control RMSE at 300 random targets. Prints one row
+// per seed and the means. Not a timing benchmark (run.sh skips it).
+//   build/release/bench/eval/gmi_experiment_suggest [seeds, default 4] [first seed, default 1]
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/eval/reliability_tools.hpp"
@@ -24,18 +32,35 @@ namespace fs = std::filesystem;
 namespace {
 
 struct Score {
-  double min_rho = 0, rmse = 0;
+  double min_rho = 0, held_min_rho = 0, rmse = 0;
 };
 
-Score score(const std::shared_ptr<const gmi::Model>& m, const gmi::Model& base,
-            std::uint64_t seed) {
+gmi::interp::GridSpec grid_of(const gmi::Model& base) {
   gmi::interp::GridSpec g;
   g.nx = g.ny = 100;
   g.x_min = base.lower()[0], g.x_max = base.upper()[0];
   g.y_min = base.lower()[1], g.y_max = base.upper()[1];
+  return g;
+}
+
+Score score(const std::shared_ptr<const gmi::Model>& m, const std::shared_ptr<const gmi::Model>& base,
+            const Eigen::VectorXd* added, std::uint64_t seed) {
   Score s;
-  s.min_rho = gmi::interp::reliability_grid(*m, g).rho.minCoeff();
-  const Eigen::MatrixXd c = gmi::uniform_controls(base, 300, seed + 1000);
+  const auto grid = gmi::interp::reliability_grid(*m, grid_of(*base));
+  s.min_rho = grid.rho.minCoeff();
+  if (added) {
+    // The same grid, the base model's kernels, the point added.
+    Eigen::MatrixXd cells(grid.xs.size() * grid.ys.size(), 2);
+    for (Eigen::Index j = 0; j < grid.ys.size(); ++j)
+      for (Eigen::Index i = 0; i < grid.xs.size(); ++i)
+        cells.row(j * grid.xs.size() + i) << grid.xs[i], grid.ys[j];
+    Eigen::MatrixXd r(cells.rows(), 1);
+    gmi::Synthesizer(base).reliabilities_after(cells, added->transpose(), r);
+    s.held_min_rho = r.minCoeff();
+  } else {
+    s.held_min_rho = s.min_rho;
+  }
+  const Eigen::MatrixXd c = gmi::uniform_controls(*base, 300, seed + 1000);
   Eigen::VectorXd rho(c.rows());
   gmi::Synthesizer(m).reliabilities(c, rho);
   gmi::SilentProgress quiet;
@@ -43,21 +68,20 @@ Score score(const std::shared_ptr<const gmi::Model>& m, const gmi::Model& base,
   return s;
 }
 
-// The family's manifest with one more clip: the generator's noisy reach to c.
-std::shared_ptr<const gmi::Model> with_clip(const gmi::Manifest& m, const fs::path& dir,
-                                            const gmi::gen::ReachSettings& rs,
+// The family's manifest with one more clip (the generator's noisy reach to c), built with the
+// base model's p, scales and reference.
+std::shared_ptr<const gmi::Model> with_clip(gmi::Manifest m, const fs::path& dir, const gmi::gen::ReachSettings& rs,
                                             const Eigen::VectorXd& c, const std::string& name) {
   const fs::path file = dir / (name + ".bvh");
   gmi::save_bvh(gmi::gen::reach_motion(rs, c[0], c[1], gmi::gen::reach_clip_seed(rs.seed, 999)),
                 file);
-  gmi::Manifest plus = m;
   gmi::ManifestClip clip;
   clip.name = name;
   clip.file = fs::absolute(file);
-  plus.clips.push_back(clip);
-  plus.path = dir / (name + ".toml");
-  gmi::write_manifest(plus);
-  const gmi::Manifest loaded = gmi::load_manifest(plus.path);
+  m.clips.push_back(clip);
+  m.path = dir / (name + ".toml");
+  gmi::write_manifest(m);
+  const gmi::Manifest loaded = gmi::load_manifest(m.path);
   gmi::SilentProgress quiet;
   return gmi::build_model(gmi::prepare_samples(loaded, quiet), gmi::BuildSettings::from(loaded),
                           quiet);
@@ -67,38 +91,63 @@ std::shared_ptr<const gmi::Model> with_clip(const gmi::Manifest& m, const fs::pa
 
 int main(int argc, char** argv) {
   const int seeds = argc > 1 ? std::atoi(argv[1]) : 4;
+  const int first = argc > 2 ? std::atoi(argv[2]) : 1;
   const fs::path root = fs::temp_directory_path() / "gmi_experiment_suggest";
-  double sum[6] = {0, 0, 0, 0, 0, 0};
+  const char* arm_names[] = {"min-after", "mean-after", "lowest", "random"};
+  constexpr int kArms = 4;
+  double sum_base[3] = {0, 0, 0};
+  double sum[kArms][3] = {};
   std::printf(
-      "seed | base: min rho, RMSE | + suggested: min rho, RMSE | + random: min rho, RMSE\n");
-  for (int k = 1; k <= seeds; ++k) {
+      "seed | base: min rho, RMSE | per arm: min rho (rebuilt), min rho (held), RMSE at (turn, "
+      "height)\n");
+  for (int k = first; k < first + seeds; ++k) {
     gmi::gen::ReachSettings rs;
     rs.seed = static_cast<std::uint64_t>(k);
     const fs::path dir = root / std::to_string(k);
     fs::remove_all(dir);
     const auto fam = gmi::gen::write_reach_family(dir, rs);
-    const gmi::Manifest m = gmi::load_manifest(fam.manifest);
+    gmi::Manifest m = gmi::load_manifest(fam.manifest);
     gmi::SilentProgress quiet;
-    auto base =
-        gmi::build_model(gmi::prepare_samples(m, quiet), gmi::BuildSettings::from(m), quiet);
-    gmi::eval::SuggestSettings ss;
-    ss.count = 1;
-    const Eigen::VectorXd sug = gmi::eval::suggest_captures(*base, ss).at(0).control;
-    const Eigen::VectorXd rnd =
-        gmi::uniform_controls(*base, 1, 7919 * rs.seed + 13).row(0).transpose();
-    const Score b = score(base, *base, rs.seed);
-    const Score s = score(with_clip(m, dir, rs, sug, "suggested"), *base, rs.seed);
-    const Score r = score(with_clip(m, dir, rs, rnd, "random"), *base, rs.seed);
-    std::printf("%4d | %.3f, %.2f | %.3f, %.2f at (%.1f, %.1f) | %.3f, %.2f at (%.1f, %.1f)\n", k,
-                b.min_rho, b.rmse, s.min_rho, s.rmse, sug[0], sug[1], r.min_rho, r.rmse, rnd[0],
-                rnd[1]);
-    const double v[6] = {b.min_rho, b.rmse, s.min_rho, s.rmse, r.min_rho, r.rmse};
-    for (int i = 0; i < 6; ++i) sum[i] += v[i] / seeds;
+    gmi::BuildReport rep;
+    auto base = gmi::build_model(gmi::prepare_samples(m, quiet), gmi::BuildSettings::from(m),
+                                 quiet, &rep);
+    // The capture keeps the base model's build settings.
+    m.variogram.p.fixed = rep.shape;
+    m.scales.assign(base->scales().data(), base->scales().data() + base->scales().size());
+    m.reference = base->sample_names()[static_cast<std::size_t>(base->reference())];
+    std::vector<Eigen::VectorXd> points;
+    for (auto crit : {gmi::eval::SuggestCriterion::MinAfter, gmi::eval::SuggestCriterion::MeanAfter,
+                      gmi::eval::SuggestCriterion::Lowest}) {
+      gmi::eval::SuggestSettings ss;
+      ss.count = 1;
+      ss.criterion = crit;
+      points.push_back(gmi::eval::suggest_captures(*base, ss).at(0).control);
+    }
+    points.push_back(gmi::uniform_controls(*base, 1, 7919 * rs.seed + 13).row(0).transpose());
+    const Score b = score(base, base, nullptr, rs.seed);
+    std::printf("%4d | %.3f, %.2f (p = %s) |", k, b.min_rho, b.rmse, rep.shape.name().c_str());
+    sum_base[0] += b.min_rho / seeds;
+    sum_base[2] += b.rmse / seeds;
+    for (int a = 0; a < kArms; ++a) {
+      const Score s = score(with_clip(m, dir, rs, points[a], arm_names[a]), base, &points[a],
+                            rs.seed);
+      std::printf(" %s %.3f, %.3f, %.2f at (%.0f, %.0f) |", arm_names[a], s.min_rho,
+                  s.held_min_rho, s.rmse, points[a][0], points[a][1]);
+      sum[a][0] += s.min_rho / seeds;
+      sum[a][1] += s.held_min_rho / seeds;
+      sum[a][2] += s.rmse / seeds;
+    }
+    std::printf("\n");
+    std::fflush(stdout);
     fs::remove_all(dir);
   }
-  std::printf("mean | %.3f, %.2f | %.3f, %.2f | %.3f, %.2f\n", sum[0], sum[1], sum[2], sum[3],
-              sum[4], sum[5]);
-  std::printf("min rho raised by %.3f (suggested) vs %.3f (random); RMSE lowered by %.2f vs %.2f\n",
-              sum[2] - sum[0], sum[4] - sum[0], sum[1] - sum[3], sum[1] - sum[5]);
+  std::printf("mean over %d seeds: base min rho %.3f, RMSE %.3f\n", seeds, sum_base[0],
+              sum_base[2]);
+  for (int a = 0; a < kArms; ++a)
+    std::printf(
+        "  %-10s min rho %.3f (held %.3f): raised by %+.3f (held %+.3f); RMSE %.3f: lowered by "
+        "%+.3f\n",
+        arm_names[a], sum[a][0], sum[a][1], sum[a][0] - sum_base[0], sum[a][1] - sum_base[0],
+        sum[a][2], sum_base[2] - sum[a][2]);
   return 0;
 }

@@ -7,6 +7,7 @@
 #include "gmi/align/contacts.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/eval/compare.hpp"
 #include "gmi/gen/carry.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/manifest_writer.hpp"
@@ -24,9 +25,6 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-// Every table has the kriging modes and the three baselines built from the same aligned samples.
-const Mode kModes[] = {Mode::PerPose, Mode::PerElement, Mode::Rbf, Mode::Trend, Mode::BlendSpace};
-
 }  // namespace
 
 ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
@@ -41,30 +39,24 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
   Manifest manifest = load_manifest(family.manifest);
   SampleSet samples = prepare_samples(manifest, progress);
 
-  std::vector<std::shared_ptr<const Model>> models;
-  for (Mode mode : kModes) {
-    BuildSettings bs = BuildSettings::from(manifest);
-    bs.mode = mode;
-    if (!s.p.is_auto()) bs.variogram.p = s.p;
-    // per-pose: the axis scales chosen with p by the constraint's leave-one-out (docs/method.md
-    // "Anisotropy"); the baselines keep the samples' standard deviations, as a user would.
-    if (mode == Mode::PerPose) bs.anisotropy = s.anisotropy;
-    BuildReport rep;
-    auto model = build_model(samples, bs, progress, &rep);
-    model->save(s.out / "models" / ("reach-" + std::string(to_string(mode)) + ".gmi"));
-    ModeRow row;
-    row.mode = mode;
-    row.p = rep.shape;
-    row.axis_factors = rep.axis_factors;
-    row.build_ms_per_frame = 1000 * rep.seconds / std::max(1, model->frames());
-    out.rows.push_back(row);
-    models.push_back(model);
-  }
-
-  const Eigen::MatrixXd controls = uniform_controls(*models[0], s.evaluations, s.seed);
-  out.rho = reliabilities(models[0], controls);
-  for (std::size_t k = 0; k < models.size(); ++k)
-    out.rows[k].accuracy = control_accuracy(models[k], controls, out.rho, s.thresholds, progress);
+  // The evaluation is gmi eval --compare's (compare.hpp) on the generated family; the models are
+  // kept for gmi's other commands.
+  CompareSettings cs;
+  cs.modes = comparison_modes();
+  cs.evaluations = s.evaluations;
+  cs.seed = s.seed;
+  cs.thresholds = s.thresholds;
+  cs.p = s.p;
+  // per-pose: the axis scales chosen with p by the constraint's leave-one-out (docs/method.md
+  // "Anisotropy"); the baselines keep the samples' standard deviations, as a user would.
+  cs.per_pose_anisotropy = s.anisotropy;
+  cs.on_model = [&](const Model& model) {
+    model.save(s.out / "models" / ("reach-" + std::string(to_string(model.mode())) + ".gmi"));
+  };
+  Comparison cmp = compare_modes(manifest, samples, cs, progress);
+  out.rows = cmp.rows;
+  out.rho = cmp.rho;
+  const std::vector<std::shared_ptr<const Model>>& models = cmp.models;
 
   // A few synthesized motions to look at: the centre of the range and two unseen corners.
   const Model& m0 = *models[0];
@@ -84,43 +76,19 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
   }
 
   // The table (markdown and CSV).
-  std::ostringstream md, csv;
-  md << "| mode | region | n | MAX | RMSE | build ms/frame | synth us/frame |\n"
-     << "|---|---|---|---|---|---|---|\n";
-  csv << "mode,rho_min,n,max,rmse,build_ms_per_frame,synth_us_per_frame,pearson_error_rho,p\n";
-  for (auto& row : out.rows) {
-    for (auto& g : row.accuracy.regions) {
-      std::string region = g.threshold > 0 ? "rho >= " + fmt("%.1f", g.threshold) : "all";
-      md << "| " << to_string(row.mode) << " | " << region << " | " << g.count << " | "
-         << fmt("%.2f", g.max_error) << " | " << fmt("%.2f", g.rmse) << " | "
-         << fmt("%.2f", row.build_ms_per_frame) << " | "
-         << fmt("%.1f", 1e6 * row.accuracy.synth_seconds_per_frame) << " |\n";
-      csv << to_string(row.mode) << "," << g.threshold << "," << g.count << ","
-          << fmt("%.6g", g.max_error) << "," << fmt("%.6g", g.rmse) << ","
-          << fmt("%.6g", row.build_ms_per_frame) << ","
-          << fmt("%.6g", 1e6 * row.accuracy.synth_seconds_per_frame) << ","
-          << fmt("%.6g", row.accuracy.pearson) << "," << row.p.name() << "\n";
-    }
-  }
+  std::ostringstream md;
+  md << comparison_table_md(out.rows);
   md << "\nErrors are ||c - c_hat|| in control units (turn deg, height cm) of the right hand at "
         "the "
         "last frame, over "
      << s.evaluations << " control vectors uniform in the bounds; rho from the per-pose model.\n"
-     << "Distance scales (standard deviation per axis times the factor):";
-  for (auto& row : out.rows) {
-    md << " " << to_string(row.mode) << " p = " << row.p.name() << ", factors";
-    for (double f : row.axis_factors) md << " " << fmt("%.2f", f);
-    md << ";";
-  }
-  md << "\nPearson correlation of error with rho:";
-  for (auto& row : out.rows)
-    md << " " << to_string(row.mode) << " " << fmt("%.2f", row.accuracy.pearson) << ";";
-  md << "\n";
+     << comparison_notes_md(out.rows);
+  const std::string csv = comparison_table_csv(out.rows);
   out.table = md.str();
   out.table_md = s.out / "table.md";
   out.table_csv = s.out / "table.csv";
   write_file_atomic(out.table_md, out.table);
-  write_file_atomic(out.table_csv, csv.str());
+  write_file_atomic(out.table_csv, csv);
   return out;
 }
 
@@ -197,7 +165,7 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
   FootSlidingSettings fss;
   out.captured = captured_sliding(samples, feet, fss);
   const std::vector<Mode> modes =
-      s.modes.empty() ? std::vector<Mode>(std::begin(kModes), std::end(kModes)) : s.modes;
+      s.modes.empty() ? comparison_modes() : s.modes;
   for (Mode mode : modes) {
     BuildSettings bs = BuildSettings::from(manifest);
     bs.mode = mode;
@@ -268,7 +236,7 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
   const SampleSet samples = prepare_samples(manifest, progress);
 
   std::vector<std::shared_ptr<const Model>> models;
-  for (Mode mode : kModes) {
+  for (Mode mode : comparison_modes()) {
     BuildSettings bs = BuildSettings::from(manifest);
     bs.mode = mode;
     BuildReport rep;
@@ -315,19 +283,7 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
     row.pearson = pearson(errors, rho);
     row.pick_rmse = std::sqrt(pick_sse / (2.0 * static_cast<double>(controls.rows())));
     row.put_rmse = std::sqrt(put_sse / (2.0 * static_cast<double>(controls.rows())));
-    for (double th : s.thresholds) {
-      AccuracyRegion g;
-      g.threshold = th;
-      double sum = 0;
-      for (int q = 0; q < errors.size(); ++q) {
-        if (th > 0 && rho[q] < th) continue;
-        ++g.count;
-        g.max_error = std::max(g.max_error, errors[q]);
-        sum += errors[q] * errors[q];
-      }
-      g.rmse = g.count ? std::sqrt(sum / g.count) : 0;
-      row.regions.push_back(g);
-    }
+    row.regions = accuracy_regions(errors, rho, s.thresholds);
   }
   std::ostringstream md, csv;
   md << "| mode | region | n | MAX cm | RMSE cm | Pearson(error, rho) | RMSE at pick / put cm "

@@ -295,62 +295,81 @@ double Synthesizer::reliability() {
   return sill > 0 ? geostat::reliability(var / sill) : 1.0;
 }
 
+void Synthesizer::check_queries(const Eigen::Ref<const Eigen::MatrixXd>& controls,
+                                const char* what, const char* one) const {
+  const Model& m = *model_;
+  if (controls.cols() != d_)
+    fail(what, "have " + std::to_string(controls.cols()) + " value(s) each, the model has " +
+                   std::to_string(d_) + " axes");
+  for (Eigen::Index q = 0; q < controls.rows(); ++q)
+    for (int d = 0; d < d_; ++d)
+      if (!std::isfinite(controls(q, d)))
+        fail(std::string(one) + " " + std::to_string(q), "axis '" + m.axes()[d] + "' is not finite");
+}
+
+void Synthesizer::query_distances(const Eigen::Ref<const Eigen::MatrixXd>& controls,
+                                  Eigen::Index first, Eigen::Index count, Eigen::MatrixXd& dist,
+                                  std::vector<char>& on_sample) const {
+  // set_control's distances |u - u_i| (u = c / scales), one column per query.
+  const Model& m = *model_;
+  dist.resize(n_, count);
+  on_sample.assign(static_cast<std::size_t>(count), 0);
+  double u[16];
+  std::vector<double> big;
+  double* up = u;
+  if (d_ > 16) {
+    big.resize(static_cast<std::size_t>(d_));
+    up = big.data();
+  }
+  for (Eigen::Index q = 0; q < count; ++q) {
+    for (int d = 0; d < d_; ++d) up[d] = controls(first + q, d) / m.scales()[d];
+    for (int i = 0; i < n_; ++i) {
+      const double* ui = points_t_.col(i).data();
+      double s = 0;
+      for (int d = 0; d < d_; ++d) {
+        const double e = up[d] - ui[d];
+        s += e * e;
+      }
+      dist(i, q) = std::sqrt(s);
+      if (s == 0) on_sample[static_cast<std::size_t>(q)] = 1;
+    }
+  }
+}
+
 void Synthesizer::reliabilities(const Eigen::Ref<const Eigen::MatrixXd>& controls,
                                 Eigen::Ref<Eigen::VectorXd> out) {
   // The same arithmetic as set_control's distances, nu(t) and reliability(), a batch of queries
   // at a time (tests/interp/reliability_grid_test.cpp checks they agree): keep them in step.
   const Model& m = *model_;
-  if (controls.cols() != d_)
-    fail("control vectors", "have " + std::to_string(controls.cols()) +
-                                " value(s) each, the model has " + std::to_string(d_) + " axes");
+  check_queries(controls, "control vectors", "control vector");
   if (out.size() != controls.rows())
     fail("reliabilities", "output has " + std::to_string(out.size()) + " entries for " +
                               std::to_string(controls.rows()) + " control vectors");
-  for (Eigen::Index q = 0; q < controls.rows(); ++q)
-    for (int d = 0; d < d_; ++d)
-      if (!std::isfinite(controls(q, d)))
-        fail("control vector " + std::to_string(q), "axis '" + m.axes()[d] + "' is not finite");
   const int T = m.frames();
-  constexpr Eigen::Index kBatch = 256;
-  Eigen::MatrixXd dist, gamma, k, ak;
-  Eigen::ArrayXd var, u;
+  constexpr Eigen::Index kBatch = 128;
+  Eigen::MatrixXd dist, k, ak;
+  Eigen::ArrayXd var;
   std::vector<char> on_sample;
   for (Eigen::Index first = 0; first < controls.rows(); first += kBatch) {
     const Eigen::Index S = std::min(kBatch, controls.rows() - first);
-    dist.resize(n_, S);
-    on_sample.assign(static_cast<std::size_t>(S), 0);
-    u.resize(d_);
-    for (Eigen::Index q = 0; q < S; ++q) {
-      for (int d = 0; d < d_; ++d) u[d] = controls(first + q, d) / m.scales()[d];
-      for (int i = 0; i < n_; ++i) {
-        const double* ui = points_t_.col(i).data();
-        double s = 0;
-        for (int d = 0; d < d_; ++d) {
-          const double e = u[d] - ui[d];
-          s += e * e;
-        }
-        dist(i, q) = std::sqrt(s);
-        if (s == 0) on_sample[static_cast<std::size_t>(q)] = 1;
-      }
-    }
-    gamma.resize(n_, S);
+    query_distances(controls, first, S, dist, on_sample);
     k.resize(n_ + 1, S);
     ak.resize(n_ + 1, S);
     var = Eigen::ArrayXd::Zero(S);
     double sill = 0;
     for (int t = 0; t < T; ++t) {
       const FrameModel& fm = m.frame(t);
-      fm.reliability_variogram.evaluate(Eigen::Map<const Eigen::ArrayXd>(dist.data(), dist.size()),
-                                        Eigen::Map<Eigen::ArrayXd>(gamma.data(), gamma.size()));
-      k.topRows(n_) = gamma;
+      // [gamma_t(|u - u_i|); 1] for every query of the batch, one column each.
+      for (Eigen::Index q = 0; q < S; ++q)
+        fm.reliability_variogram.evaluate(dist.col(q).array(), k.col(q).head(n_).array());
       k.row(n_).setOnes();
       // k^T K^-1 k with K^-1 symmetric: twice the strictly upper part plus the diagonal, half
       // the multiplications of the full product.
       ak.noalias() = fm.k_inverse.triangularView<Eigen::StrictlyUpper>() * k;
       const double vs = fm.reliability_variogram.sill();
+      const auto& diag = fm.k_inverse.diagonal().array();
       for (Eigen::Index q = 0; q < S; ++q) {
-        const double form = 2 * ak.col(q).dot(k.col(q)) +
-                            (fm.k_inverse.diagonal().array() * k.col(q).array().square()).sum();
+        const double form = 2 * ak.col(q).dot(k.col(q)) + (diag * k.col(q).array().square()).sum();
         const double nu = on_sample[static_cast<std::size_t>(q)] ? 0.0 : std::max(0.0, form) / vs;
         var[q] += fm.reliability_sill * nu;
       }
@@ -359,6 +378,72 @@ void Synthesizer::reliabilities(const Eigen::Ref<const Eigen::MatrixXd>& control
     for (Eigen::Index q = 0; q < S; ++q)
       out[first + q] = sill > 0 ? geostat::reliability(var[q] / sill) : 1.0;
   }
+}
+
+void Synthesizer::reliabilities_after(const Eigen::Ref<const Eigen::MatrixXd>& controls,
+                                      const Eigen::Ref<const Eigen::MatrixXd>& extras,
+                                      Eigen::Ref<Eigen::MatrixXd> out) {
+  // Per frame, the kriging error covariance cov_t(c, x) = k_c^T K^-1 k_x - gamma_t(|u_c - u_x|)
+  // (the bordered system's variogram form: cov_t(c, c) is nu(t)'s numerator), and the variance
+  // with x as one more datum, sigma2_t(c) - cov_t(c, x)^2 / sigma2_t(x) (conditioning, exact
+  // for kriging when the kernel is held fixed); then rho as reliability() forms it.
+  const Model& m = *model_;
+  check_queries(controls, "control vectors", "control vector");
+  check_queries(extras, "added control vectors", "added control vector");
+  if (out.rows() != controls.rows() || out.cols() != extras.rows())
+    fail("reliabilities_after", "output is " + std::to_string(out.rows()) + " x " +
+                                    std::to_string(out.cols()) + " for " +
+                                    std::to_string(controls.rows()) + " control vectors and " +
+                                    std::to_string(extras.rows()) + " added");
+  const Eigen::Index S = controls.rows(), E = extras.rows();
+  Eigen::MatrixXd dist_c, dist_x, dist_cx(S, E);
+  std::vector<char> on_c, on_x;
+  query_distances(controls, 0, S, dist_c, on_c);
+  query_distances(extras, 0, E, dist_x, on_x);
+  for (Eigen::Index e = 0; e < E; ++e)
+    for (Eigen::Index q = 0; q < S; ++q) {
+      double s = 0;
+      for (int d = 0; d < d_; ++d) {
+        const double a = controls(q, d) / m.scales()[d] - extras(e, d) / m.scales()[d];
+        s += a * a;
+      }
+      dist_cx(q, e) = std::sqrt(s);
+    }
+  const int T = m.frames();
+  Eigen::MatrixXd kc(n_ + 1, S), kx(n_ + 1, E), wc(n_ + 1, S), wx(n_ + 1, E), cov(S, E), g(S, E);
+  Eigen::ArrayXd sc(S), sx(E);
+  Eigen::ArrayXXd var = Eigen::ArrayXXd::Zero(S, E);
+  double sill = 0;
+  for (int t = 0; t < T; ++t) {
+    const FrameModel& fm = m.frame(t);
+    const geostat::VariogramModel& v = fm.reliability_variogram;
+    for (Eigen::Index q = 0; q < S; ++q) v.evaluate(dist_c.col(q).array(), kc.col(q).head(n_).array());
+    for (Eigen::Index e = 0; e < E; ++e) v.evaluate(dist_x.col(e).array(), kx.col(e).head(n_).array());
+    kc.row(n_).setOnes();
+    kx.row(n_).setOnes();
+    v.evaluate(Eigen::Map<const Eigen::ArrayXd>(dist_cx.data(), dist_cx.size()),
+               Eigen::Map<Eigen::ArrayXd>(g.data(), g.size()));
+    wc.noalias() = fm.k_inverse * kc;
+    wx.noalias() = fm.k_inverse * kx;
+    cov.noalias() = kc.transpose() * wx;
+    cov -= g;
+    // sigma2_t / sill at the queries and the added points: 0 on a sample (exact kriging).
+    for (Eigen::Index q = 0; q < S; ++q)
+      sc[q] = on_c[static_cast<std::size_t>(q)] ? 0.0 : std::max(0.0, wc.col(q).dot(kc.col(q)));
+    for (Eigen::Index e = 0; e < E; ++e)
+      sx[e] = on_x[static_cast<std::size_t>(e)] ? 0.0 : std::max(0.0, wx.col(e).dot(kx.col(e)));
+    const double scale = fm.reliability_sill / v.sill();
+    for (Eigen::Index e = 0; e < E; ++e)
+      for (Eigen::Index q = 0; q < S; ++q) {
+        double s2 = sc[q];
+        if (sx[e] > 0) s2 = std::max(0.0, s2 - cov(q, e) * cov(q, e) / sx[e]);
+        var(q, e) += scale * s2;
+      }
+    sill += fm.reliability_sill;
+  }
+  for (Eigen::Index e = 0; e < E; ++e)
+    for (Eigen::Index q = 0; q < S; ++q)
+      out(q, e) = sill > 0 ? geostat::reliability(var(q, e) / sill) : 1.0;
 }
 
 }  // namespace gmi

@@ -4,9 +4,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "error_of.hpp"
+#include "gmi/eval/compare.hpp"
 #include "gmi/eval/figures.hpp"
 #include "gmi/eval/reliability_tools.hpp"
 #include "gmi/gen/family.hpp"
@@ -99,6 +102,7 @@ TEST(Reduction, GreedyStepsStopAtTauAndNeverBelowDPlus2) {
 TEST(Suggest, InsideTheBoundsLowestFirstAndApart) {
   const gmi::Model& model = *fixture().model;
   gmi::eval::SuggestSettings s;
+  s.criterion = gmi::eval::SuggestCriterion::Lowest;
   s.count = 4;
   s.resolution = 40;
   const auto list = gmi::eval::suggest_captures(model, s);
@@ -150,6 +154,143 @@ TEST(Suggest, InsideTheBoundsLowestFirstAndApart) {
   s.count = 0;
   EXPECT_THAT(error_of([&] { gmi::eval::suggest_captures(model, s); }),
               HasSubstr("suggest count: 0"));
+}
+
+// The default criterion: the candidate whose addition (kernels held) leaves the highest lowest rho
+// over the evaluation grid, by brute force over the same candidates with reliabilities_after.
+TEST(Suggest, MinAfterRaisesTheLowestRhoTheMost) {
+  const gmi::Model& model = *fixture().model;
+  gmi::eval::SuggestSettings s;
+  s.count = 3;
+  s.after_candidates = 12;
+  s.after_points = 10;
+  const auto list = gmi::eval::suggest_captures(model, s);
+  ASSERT_EQ(list.size(), 3u);
+  gmi::Synthesizer syn(fixture().model);
+  auto grid = [&](int n) {
+    Eigen::MatrixXd g(n * n, 2);
+    for (int k = 0; k < n * n; ++k)
+      for (int d = 0; d < 2; ++d)
+        g(k, d) = model.lower()[d] +
+                  (model.upper()[d] - model.lower()[d]) * (d ? k / n : k % n) / (n - 1.0);
+    return g;
+  };
+  const Eigen::MatrixXd cand = grid(12), points = grid(10);
+  Eigen::MatrixXd after(points.rows(), cand.rows());
+  syn.reliabilities_after(points, cand, after);
+  Eigen::VectorXd now(points.rows());
+  syn.reliabilities(points, now);
+  double best = -1;
+  for (int e = 0; e < cand.rows(); ++e) best = std::max(best, after.col(e).minCoeff());
+  // Within the 1e-3 band the mean decides; the first is at most a band below the best.
+  EXPECT_GE(list[0].min_after, best - 1e-3);
+  EXPECT_LE(list[0].min_after, best + 1e-12);
+  // This small family's rho is 0 over part of the bounds (saturated), so no single capture can
+  // raise its lowest rho; the mean decides and rises.
+  EXPECT_GE(list[0].min_after, now.minCoeff());
+  EXPECT_GT(list[0].mean_after, now.mean());
+  for (const auto& g : list) {
+    for (int d = 0; d < 2; ++d) {
+      EXPECT_GE(g.control[d], model.lower()[d]);
+      EXPECT_LE(g.control[d], model.upper()[d]);
+    }
+    EXPECT_GE(g.mean_after, g.min_after);
+    syn.set_control(g.control);
+    EXPECT_NEAR(g.rho, syn.reliability(), 1e-10);
+  }
+  s.criterion = gmi::eval::SuggestCriterion::MeanAfter;
+  const auto mean = gmi::eval::suggest_captures(model, s);
+  double best_mean = -1;
+  for (int e = 0; e < cand.rows(); ++e) best_mean = std::max(best_mean, after.col(e).mean());
+  ASSERT_FALSE(mean.empty());
+  EXPECT_LE(mean[0].mean_after, best_mean + 1e-12);
+  for (std::size_t k = 1; k < mean.size(); ++k) EXPECT_LE(mean[k].mean_after, mean[k - 1].mean_after);
+  s.after_points = 1;
+  EXPECT_THAT(error_of([&] { gmi::eval::suggest_captures(model, s); }),
+              HasSubstr("suggest after_points: 1; need 2 to 1000"));
+}
+
+// gmi map --error's grid: the control error of a synthesis at each cell centre, the same numbers
+// control_accuracy gives for those targets; and its default contour levels.
+TEST(ErrorGrid, ControlErrorAtTheCellCentres) {
+  const auto& model = fixture().model;
+  gmi::interp::GridSpec spec;
+  spec.nx = 4;
+  spec.ny = 3;
+  const auto resolved = gmi::interp::reliability_grid(*model, spec).spec;
+  gmi::SilentProgress quiet;
+  const auto g = gmi::eval::control_error_grid(model, resolved, quiet);
+  ASSERT_EQ(g.error.rows(), 3);
+  ASSERT_EQ(g.error.cols(), 4);
+  Eigen::MatrixXd c(1, 2);
+  c << g.xs[2], g.ys[1];
+  EXPECT_NEAR(g.xs[2], resolved.x_min + 2.5 * (resolved.x_max - resolved.x_min) / 4, 1e-12);
+  const auto acc = gmi::control_accuracy(model, c, Eigen::VectorXd::Ones(1), {0.0}, quiet);
+  EXPECT_DOUBLE_EQ(g.error(1, 2), acc.errors[0]);
+  EXPECT_GT(g.error.minCoeff(), 0);
+  Eigen::MatrixXd e(1, 10);
+  e << 1, 2, 3, 4, 5, 6, 7, 8, 9, 10.04;
+  // 50th, 75th, 90th percentiles by rank (round(q (n - 1))): 6, 8, 9 (entries 5, 7, 8).
+  EXPECT_EQ(gmi::eval::error_levels(e), (std::vector<double>{6, 8, 9}));
+  Eigen::MatrixXd f(1, 3);
+  f << 0.012345, 0.012346, 0.012347;
+  EXPECT_EQ(gmi::eval::error_levels(f).size(), 1u);  // equal after rounding: one level
+  EXPECT_NEAR(gmi::eval::error_levels(f)[0], 0.012, 1e-15);
+}
+
+// gmi eval --compare and gmi demo's table: every mode from the same samples at the same targets;
+// each row's numbers are those of that mode's own model evaluated alone at those targets.
+TEST(Compare, RowsAreTheSingleModeRuns) {
+  const Fixture& f = fixture();
+  gmi::SilentProgress quiet;
+  gmi::eval::CompareSettings cs;
+  cs.evaluations = 25;
+  cs.seed = 9;
+  // per-element (a kernel per channel) is the slow one to build; the CLI test has all five.
+  cs.modes = {gmi::Mode::PerPose, gmi::Mode::Rbf, gmi::Mode::Trend, gmi::Mode::BlendSpace};
+  cs.p.fixed = *f.settings.variogram.p.fixed;
+  int built = 0;
+  cs.on_model = [&](const gmi::Model&) { ++built; };
+  const auto cmp = gmi::eval::compare_modes(f.manifest, f.samples, cs, quiet);
+  ASSERT_EQ(cmp.rows.size(), 4u);
+  EXPECT_EQ(built, 4);
+  const Eigen::MatrixXd c = gmi::uniform_controls(*f.model, 25, 9);
+  EXPECT_EQ(cmp.controls, c);
+  for (std::size_t k = 0; k < cmp.rows.size(); ++k) {
+    gmi::BuildSettings b = f.settings;
+    b.mode = cmp.rows[k].mode;
+    auto alone = gmi::build_model(f.samples, b, quiet);
+    if (k == 0) {
+      EXPECT_EQ(cmp.rho, gmi::reliabilities(alone, c));
+    }
+    const auto acc = gmi::control_accuracy(alone, c, cmp.rho, cs.thresholds, quiet);
+    ASSERT_EQ(cmp.rows[k].accuracy.regions.size(), 4u);
+    EXPECT_EQ(cmp.rows[k].accuracy.errors, acc.errors) << k;
+    for (std::size_t r = 0; r < 4; ++r) {
+      EXPECT_EQ(cmp.rows[k].accuracy.regions[r].count, acc.regions[r].count);
+      EXPECT_EQ(cmp.rows[k].accuracy.regions[r].rmse, acc.regions[r].rmse);
+      EXPECT_EQ(cmp.rows[k].accuracy.regions[r].max_error, acc.regions[r].max_error);
+    }
+    EXPECT_EQ(cmp.rows[k].accuracy.regions[3].count, 25);  // "all"
+  }
+  const std::string md = gmi::eval::comparison_table_md(cmp.rows);
+  for (const char* m : {"per-pose", "rbf", "trend", "blend-space"})
+    EXPECT_THAT(md, HasSubstr(std::string("| ") + m + " | all | 25 | ")) << m;
+  const std::string csv = gmi::eval::comparison_table_csv(cmp.rows);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 4 * 4);
+  // The regions alone: rho >= threshold, MAX and RMSE of the errors inside.
+  const Eigen::Vector4d e(1, 2, 3, 4), rho(0.95, 0.5, 0.85, 0.1);
+  const auto g = gmi::eval::accuracy_regions(e, rho, {0.9, 0.8, 0.0});
+  EXPECT_EQ(g[0].count, 1);
+  EXPECT_EQ(g[0].max_error, 1);
+  EXPECT_EQ(g[1].count, 2);
+  EXPECT_DOUBLE_EQ(g[1].rmse, std::sqrt((1 + 9) / 2.0));
+  EXPECT_EQ(g[2].count, 4);
+  EXPECT_EQ(g[2].max_error, 4);
+  gmi::Manifest explicit_family = f.manifest;
+  explicit_family.extractor.kind = gmi::ExtractorKind::Explicit;
+  EXPECT_THAT(error_of([&] { gmi::eval::compare_modes(explicit_family, f.samples, cs, quiet); }),
+              HasSubstr("its extractor is explicit"));
 }
 
 TEST(Figures, MapVariogramAndKernelSeriesRender) {

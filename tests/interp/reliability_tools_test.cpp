@@ -12,6 +12,7 @@
 #include "gmi/align/root.hpp"
 #include "gmi/core/limits.hpp"
 #include "gmi/gen/family.hpp"
+#include "gmi/geostat/kriging.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/frame_variogram.hpp"
 #include "gmi/interp/kernel_series.hpp"
@@ -86,6 +87,60 @@ TEST(Reliabilities, BatchMatchesOneQueryAtATime) {
   bad(7, 1) = std::nan("");
   EXPECT_THAT(error_of([&] { syn.reliabilities(bad, batch); }),
               HasSubstr("control vector 7: axis 'height' is not finite"));
+}
+
+// rho with one more sample and the kernels held: against kriging systems built with the added
+// point (geostat), frame by frame, and its properties (1 at the added point, never lower than
+// now, unchanged when the point is a sample).
+TEST(Reliabilities, AfterAddingASampleMatchesTheEnlargedKrigingSystem) {
+  const auto& model = fixture().model;
+  gmi::Synthesizer syn(model);
+  // 40 queries spread over the bounds (a Kronecker sequence).
+  Eigen::MatrixXd c(40, 2);
+  for (int q = 0; q < 40; ++q)
+    for (int d = 0; d < 2; ++d) {
+      const double f = std::fmod(0.5 + q * (d ? 0.7548776662 : 0.5698402910), 1.0);
+      c(q, d) = model->lower()[d] + f * (model->upper()[d] - model->lower()[d]);
+    }
+  Eigen::MatrixXd extras(3, 2);
+  extras.row(0) = 0.5 * (model->lower() + model->upper()).transpose();
+  extras.row(1) = c.row(5);                 // one of the queries itself
+  extras.row(2) = model->controls().row(2);  // a sample
+  Eigen::MatrixXd after(c.rows(), extras.rows());
+  syn.reliabilities_after(c, extras, after);
+  Eigen::VectorXd now(c.rows());
+  syn.reliabilities(c, now);
+  const int T = model->frames(), N = model->samples();
+  for (int e = 0; e < 2; ++e) {
+    Eigen::MatrixXd points(N + 1, 2);
+    points.topRows(N) = model->points();
+    points.row(N) = extras.row(e).cwiseQuotient(model->scales().transpose());
+    Eigen::MatrixXd uq = c;
+    for (int q = 0; q < c.rows(); ++q) uq.row(q) = c.row(q).cwiseQuotient(model->scales().transpose());
+    Eigen::VectorXd var = Eigen::VectorXd::Zero(c.rows()), v(c.rows()), r(c.rows());
+    double sill = 0;
+    for (int t = 0; t < T; ++t) {
+      const auto& fm = model->frame(t);
+      gmi::geostat::KrigingSystem sys(points, fm.reliability_variogram);
+      sys.variance_batch(uq, v, r);
+      var += fm.reliability_sill * v.cwiseMax(0.0) / fm.reliability_variogram.sill();
+      sill += fm.reliability_sill;
+    }
+    for (int q = 0; q < c.rows(); ++q)
+      EXPECT_NEAR(after(q, e), gmi::geostat::reliability(var[q] / sill), 1e-7) << e << " " << q;
+  }
+  EXPECT_NEAR(after(5, 1), 1.0, 1e-6);  // the added point is known exactly
+  for (int q = 0; q < c.rows(); ++q) {
+    for (int e = 0; e < 3; ++e) EXPECT_GE(after(q, e), now[q] - 1e-12) << e << " " << q;
+    EXPECT_NEAR(after(q, 2), now[q], 1e-10) << q;  // adding a sample again changes nothing
+  }
+  Eigen::MatrixXd wrong(c.rows(), 2);
+  EXPECT_THAT(error_of([&] { syn.reliabilities_after(c, extras, wrong); }),
+              HasSubstr("output is 40 x 2 for 40 control vectors and 3 added"));
+  Eigen::MatrixXd bad = extras;
+  bad(1, 0) = std::nan("");
+  EXPECT_THAT(error_of([&] { syn.reliabilities_after(c, bad, after); }),
+              HasSubstr("added control vector 1: axis 'turn' is not finite"));
 }
 
 TEST(ReliabilityGrid, OneAtSamplesLowerBetweenAndTheSpecResolved) {

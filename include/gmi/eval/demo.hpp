@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gmi/core/progress.hpp"
+#include "gmi/eval/compare.hpp"
 #include "gmi/eval/evaluate.hpp"
 
 namespace gmi::eval {
@@ -23,14 +24,6 @@ struct ReachDemoSettings {
   // per-pose: choose the axis scales with p by the constraint's leave-one-out
   // (BuildSettings::anisotropy). Default true.
   bool anisotropy = true;
-};
-
-struct ModeRow {
-  Mode mode = Mode::PerPose;
-  AccuracyResult accuracy;
-  double build_ms_per_frame = 0;
-  geostat::VariogramShape p;
-  std::vector<double> axis_factors;  // D: the model's scales over the samples' (1 = isotropic)
 };
 
 struct ReachDemoResult {

@@ -5,19 +5,37 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "gmi/core/progress.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/model.hpp"
+#include "gmi/interp/reliability_grid.hpp"
 #include "gmi/interp/sample_set.hpp"
 
 namespace gmi::eval {
 
 // --- where to capture next
 
+// How a candidate is scored.
+//   MinAfter (default): the lowest rho over the bounds once a sample is added there, the kernels
+//     held as they are (Synthesizer::reliabilities_after on an evaluation grid); ties (within
+//     1e-3) go to the higher mean rho after. Aims at the worst part of the domain.
+//   MeanAfter: the mean rho over the bounds once a sample is added there (the integrated
+//     variance drop: the capture that helps the most targets).
+//   Lowest: the lowest rho now (where the model knows least; wave-1 behaviour). Cheapest, but a
+//     corner of the bounds is often lowest while helping few targets.
+enum class SuggestCriterion { MinAfter, MeanAfter, Lowest };
+
 struct SuggestSettings {
+  SuggestCriterion criterion = SuggestCriterion::MinAfter;
+  // MinAfter / MeanAfter: candidates and evaluation points per axis of regular grids over the
+  // bounds (after_candidates^D and after_points^D, each capped at 1024 points: random uniform
+  // points beyond). The cost is about T x candidates x points x N multiplications.
+  int after_candidates = 24;
+  int after_points = 20;
   int count = 5;  // suggestions wanted, 1 to 1000
   // Candidates: a regular grid of `resolution` points per axis over the bounds when that makes at
   // most 250,000 points (D <= 3 at the default), else `random_candidates` uniform points (seed).
@@ -35,12 +53,33 @@ struct SuggestSettings {
 struct Suggestion {
   Eigen::VectorXd control;  // D, axes' units, inside the bounds
   double rho = 0;           // the model's reliability there
+  // With a sample added there (kernels held): the lowest and the mean rho over the evaluation
+  // points of the bounds (MinAfter / MeanAfter only; NaN for Lowest).
+  double min_after = 0, mean_after = 0;
 };
 
-// The least reliable candidates inside the model's bounds, lowest rho first, each at least
-// `separation` from every sample and from every earlier suggestion. Fewer than `count` when the
-// candidates run out.
+// The best candidates inside the model's bounds by `criterion` (best first; Lowest: lowest rho
+// first), each at least `separation` from every sample and from every earlier suggestion. Fewer
+// than `count` when the candidates run out. Each suggestion is scored alone (the second is the
+// best candidate far enough from the first, not the best given the first).
 std::vector<Suggestion> suggest_captures(const Model& model, const SuggestSettings& settings);
+
+// --- the control error over a map's slice (gmi map --error)
+
+struct ErrorGrid {
+  Eigen::VectorXd xs, ys;  // cell centres, as interp::ReliabilityGrid's
+  Eigen::MatrixXd error;   // ny x nx: ||c - c_hat|| (axes' units) of the motion synthesized there
+};
+
+// The control error at the cell centres of `spec` (ranges and fixed values resolved, as
+// interp::ReliabilityGrid::spec; its nx, ny are this grid's): one synthesis per cell, measured
+// with the model's extractor. Throws gmi::Error when the extractor is explicit.
+ErrorGrid control_error_grid(std::shared_ptr<const Model> model, const interp::GridSpec& spec,
+                             Progress& progress);
+
+// Contour levels for an error grid: its 50th, 75th and 90th percentiles, each rounded to two
+// significant digits, ascending, duplicates dropped.
+std::vector<double> error_levels(const Eigen::MatrixXd& error);
 
 // --- greedy sample reduction
 

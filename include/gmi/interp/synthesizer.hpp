@@ -85,8 +85,26 @@ class Synthesizer {
   // for a wrong size or a non-finite value, before computing anything.
   void reliabilities(const Eigen::Ref<const Eigen::MatrixXd>& controls,
                      Eigen::Ref<Eigen::VectorXd> out);
+  // What rho would be with one more sample: out(q, e) is rho at controls.row(q) of this model
+  // with a sample added at extras.row(e) and every kernel held as it is (the kriging variance
+  // conditioned on the new point; no refit of the variogram, the scales or p). 1 at the added
+  // point, never below reliabilities() (up to rounding), equal to it when the point is a sample.
+  // Where to capture next (eval::suggest_captures) asks this. Allocates; throws gmi::Error for
+  // wrong sizes or non-finite values.
+  void reliabilities_after(const Eigen::Ref<const Eigen::MatrixXd>& controls,
+                           const Eigen::Ref<const Eigen::MatrixXd>& extras,
+                           Eigen::Ref<Eigen::MatrixXd> out);
 
  private:
+  // Size and finiteness of a batch of control vectors (`what` names them in errors, `one` a
+  // row of them).
+  void check_queries(const Eigen::Ref<const Eigen::MatrixXd>& controls, const char* what,
+                     const char* one) const;
+  // set_control's distances |u - u_i| of rows first..first+count-1 (N x count) and whether each
+  // coincides with a sample.
+  void query_distances(const Eigen::Ref<const Eigen::MatrixXd>& controls, Eigen::Index first,
+                       Eigen::Index count, Eigen::MatrixXd& dist,
+                       std::vector<char>& on_sample) const;
   // The kernel vector of group g at aligned frame t (N + 1 entries): the query's cached blend or
   // RBF basis, the frame's cached reliability kernel when g blends with it (the per-pose group),
   // else g's own kernel evaluated into k_.

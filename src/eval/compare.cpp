@@ -1,0 +1,130 @@
+#include "gmi/eval/compare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "gmi/core/error.hpp"
+
+namespace gmi::eval {
+
+namespace {
+
+std::string compare_fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string compare_region_name(double threshold) {
+  return threshold > 0 ? "rho >= " + compare_fmt("%.1f", threshold) : "all";
+}
+
+}  // namespace
+
+const std::vector<Mode>& comparison_modes() {
+  static const std::vector<Mode> modes{Mode::PerPose, Mode::PerElement, Mode::Rbf, Mode::Trend,
+                                       Mode::BlendSpace};
+  return modes;
+}
+
+std::vector<AccuracyRegion> accuracy_regions(const Eigen::VectorXd& errors,
+                                             const Eigen::VectorXd& rho,
+                                             const std::vector<double>& thresholds) {
+  std::vector<AccuracyRegion> out;
+  for (double th : thresholds) {
+    AccuracyRegion g;
+    g.threshold = th;
+    double sq = 0;
+    for (Eigen::Index s = 0; s < errors.size(); ++s) {
+      if (th > 0 && rho[s] < th) continue;
+      ++g.count;
+      g.max_error = std::max(g.max_error, errors[s]);
+      sq += errors[s] * errors[s];
+    }
+    g.rmse = g.count ? std::sqrt(sq / g.count) : 0;
+    out.push_back(g);
+  }
+  return out;
+}
+
+Comparison compare_modes(const Manifest& manifest, const SampleSet& samples,
+                         const CompareSettings& s, Progress& progress) {
+  if (manifest.extractor.kind == ExtractorKind::Explicit)
+    fail(manifest.path.string(),
+         "its extractor is explicit: the modes' achieved control vectors cannot be measured",
+         "give the family an extractor (docs/manifest-reference.toml) to compare the modes");
+  std::vector<Mode> modes = s.modes;
+  if (modes.empty()) {
+    modes.push_back(manifest.mode);
+    for (Mode m : comparison_modes())
+      if (m != manifest.mode) modes.push_back(m);
+  }
+  Comparison out;
+  for (Mode mode : modes) {
+    BuildSettings bs = BuildSettings::from(manifest);
+    bs.mode = mode;
+    if (!s.p.is_auto()) bs.variogram.p = s.p;
+    if (mode == Mode::PerPose && s.per_pose_anisotropy) bs.anisotropy = *s.per_pose_anisotropy;
+    BuildReport rep;
+    auto model = build_model(samples, bs, progress, &rep);
+    if (s.on_model) s.on_model(*model);
+    ModeRow row;
+    row.mode = mode;
+    row.p = rep.shape;
+    row.axis_factors = rep.axis_factors;
+    row.build_ms_per_frame = 1000 * rep.seconds / std::max(1, model->frames());
+    out.rows.push_back(row);
+    out.models.push_back(model);
+  }
+  out.controls = uniform_controls(*out.models[0], s.evaluations, s.seed);
+  out.rho = reliabilities(out.models[0], out.controls);
+  for (std::size_t k = 0; k < out.models.size(); ++k)
+    out.rows[k].accuracy =
+        control_accuracy(out.models[k], out.controls, out.rho, s.thresholds, progress);
+  return out;
+}
+
+std::string comparison_table_md(const std::vector<ModeRow>& rows) {
+  std::ostringstream md;
+  md << "| mode | region | n | MAX | RMSE | build ms/frame | synth us/frame |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const auto& row : rows)
+    for (const auto& g : row.accuracy.regions)
+      md << "| " << to_string(row.mode) << " | " << compare_region_name(g.threshold) << " | "
+         << g.count << " | " << compare_fmt("%.2f", g.max_error) << " | "
+         << compare_fmt("%.2f", g.rmse) << " | " << compare_fmt("%.2f", row.build_ms_per_frame)
+         << " | " << compare_fmt("%.1f", 1e6 * row.accuracy.synth_seconds_per_frame) << " |\n";
+  return md.str();
+}
+
+std::string comparison_table_csv(const std::vector<ModeRow>& rows) {
+  std::ostringstream csv;
+  csv << "mode,rho_min,n,max,rmse,build_ms_per_frame,synth_us_per_frame,pearson_error_rho,p\n";
+  for (const auto& row : rows)
+    for (const auto& g : row.accuracy.regions)
+      csv << to_string(row.mode) << "," << g.threshold << "," << g.count << ","
+          << compare_fmt("%.6g", g.max_error) << "," << compare_fmt("%.6g", g.rmse) << ","
+          << compare_fmt("%.6g", row.build_ms_per_frame) << ","
+          << compare_fmt("%.6g", 1e6 * row.accuracy.synth_seconds_per_frame) << ","
+          << compare_fmt("%.6g", row.accuracy.pearson) << "," << row.p.name() << "\n";
+  return csv.str();
+}
+
+std::string comparison_notes_md(const std::vector<ModeRow>& rows) {
+  std::ostringstream md;
+  md << "Distance scales (standard deviation per axis times the factor):";
+  for (const auto& row : rows) {
+    md << " " << to_string(row.mode) << " p = " << row.p.name() << ", factors";
+    for (double f : row.axis_factors) md << " " << compare_fmt("%.2f", f);
+    md << ";";
+  }
+  md << "\nPearson correlation of error with rho:";
+  for (const auto& row : rows)
+    md << " " << to_string(row.mode) << " " << compare_fmt("%.2f", row.accuracy.pearson) << ";";
+  md << "\n";
+  return md.str();
+}
+
+}  // namespace gmi::eval
