@@ -10,7 +10,8 @@
 // reasons other than the capture). Each arm is scored by the minimum rho over a 100 x 100 grid of
 // the original bounds (its rebuilt model; "held": the base model's kernels with the point added,
 // Synthesizer::reliabilities_after) and by the control RMSE at 300 random targets. Prints one row
-// per seed and the means. Not a timing benchmark (run.sh skips it).
+// per seed and the means, with each model's mean kernel range (theta2 over the frames): a refit
+// that lengthens the range raises rho everywhere. Not a timing benchmark (run.sh skips it).
 //   build/release/bench/eval/gmi_experiment_suggest [seeds, default 4] [first seed, default 1]
 
 #include <cstdio>
@@ -23,6 +24,7 @@
 #include "gmi/eval/reliability_tools.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/manifest_writer.hpp"
+#include "gmi/interp/kernel_series.hpp"
 #include "gmi/interp/reliability_grid.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
@@ -33,6 +35,7 @@ namespace {
 
 struct Score {
   double min_rho = 0, held_min_rho = 0, rmse = 0;
+  double range = 0;  // mean over frames of the reliability kernel's range theta2 (normalized units)
 };
 
 gmi::interp::GridSpec grid_of(const gmi::Model& base) {
@@ -46,6 +49,7 @@ gmi::interp::GridSpec grid_of(const gmi::Model& base) {
 Score score(const std::shared_ptr<const gmi::Model>& m, const std::shared_ptr<const gmi::Model>& base,
             const Eigen::VectorXd* added, std::uint64_t seed) {
   Score s;
+  s.range = gmi::interp::kernel_series(*m).theta2.mean();
   const auto grid = gmi::interp::reliability_grid(*m, grid_of(*base));
   s.min_rho = grid.rho.minCoeff();
   if (added) {
@@ -125,14 +129,15 @@ int main(int argc, char** argv) {
     }
     points.push_back(gmi::uniform_controls(*base, 1, 7919 * rs.seed + 13).row(0).transpose());
     const Score b = score(base, base, nullptr, rs.seed);
-    std::printf("%4d | %.3f, %.2f (p = %s) |", k, b.min_rho, b.rmse, rep.shape.name().c_str());
+    std::printf("%4d | %.3f, %.2f (p = %s, range %.2f) |", k, b.min_rho, b.rmse,
+                rep.shape.name().c_str(), b.range);
     sum_base[0] += b.min_rho / seeds;
     sum_base[2] += b.rmse / seeds;
     for (int a = 0; a < kArms; ++a) {
       const Score s = score(with_clip(m, dir, rs, points[a], arm_names[a]), base, &points[a],
                             rs.seed);
-      std::printf(" %s %.3f, %.3f, %.2f at (%.0f, %.0f) |", arm_names[a], s.min_rho,
-                  s.held_min_rho, s.rmse, points[a][0], points[a][1]);
+      std::printf(" %s %.3f, %.3f, %.2f at (%.0f, %.0f) range %.2f |", arm_names[a], s.min_rho,
+                  s.held_min_rho, s.rmse, points[a][0], points[a][1], s.range);
       sum[a][0] += s.min_rho / seeds;
       sum[a][1] += s.held_min_rho / seeds;
       sum[a][2] += s.rmse / seeds;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "gmi/core/error.hpp"
+#include "vector_exp.hpp"
 
 namespace gmi::geostat {
 
@@ -103,17 +104,26 @@ void VariogramModel::evaluate(const Eigen::Ref<const Eigen::ArrayXd>& h,
       return;
     }
     case ModelType::stable:
-      // The paper's exponents without pow() (one vectorized exp); others through exp(p log x).
+      // The paper's exponents without pow(); others through exp(p log x). The argument
+      // -(h / theta2)^p goes into `out`, then one batched exp (vector_exp.hpp: select() has no
+      // packet path in Eigen 3.4, so an .exp() inside it was a scalar libm call per entry, a
+      // third of a reliability map's time), then the model, 0 on the samples. `out` must not
+      // alias `h`.
+      eigen_assert(out.data() != h.data() || h.size() == 0);
       if (p == 1.0)
-        out = on_sample.select(0.0, theta0 + theta1 * (1.0 - (-x).exp()));
+        out = -x;
       else if (p == 2.0)
-        out = on_sample.select(0.0, theta0 + theta1 * (1.0 - (-x.square()).exp()));
+        out = -x.square();
       else if (p == 0.5)
-        out = on_sample.select(0.0, theta0 + theta1 * (1.0 - (-x.sqrt()).exp()));
+        out = -x.sqrt();
       else if (p == 1.5)
-        out = on_sample.select(0.0, theta0 + theta1 * (1.0 - (-(x * x.sqrt())).exp()));
+        out = -(x * x.sqrt());
       else
-        out = on_sample.select(0.0, theta0 + theta1 * (1.0 - (-(p * x.log()).exp()).exp()));
+        out = -(p * x.log()).exp();
+      detail::exp_inplace(out.data(), static_cast<std::size_t>(out.size()));
+      out = theta0 + theta1 * (1.0 - out);
+      for (Eigen::Index i = 0; i < h.size(); ++i)
+        if (h[i] <= 0.0) out[i] = 0.0;
       return;
     case ModelType::linear:
       out = on_sample.select(0.0, theta0 + theta1 * x);

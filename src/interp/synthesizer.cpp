@@ -10,6 +10,7 @@
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/interp/length_bound.hpp"
 #include "gmi/interp/rbf.hpp"
+#include "quadratic_forms.hpp"
 
 namespace gmi {
 
@@ -347,30 +348,53 @@ void Synthesizer::reliabilities(const Eigen::Ref<const Eigen::MatrixXd>& control
                               std::to_string(controls.rows()) + " control vectors");
   const int T = m.frames();
   constexpr Eigen::Index kBatch = 128;
-  Eigen::MatrixXd dist, k, ak;
+  // With AVX2 and FMA: the full forms k^T K^-1 k four queries at a time in padded buffers
+  // (quadratic_forms.hpp); else Eigen's product with the strictly upper part, in SSE2.
+  const bool fast = interp::detail::quadratic_forms_fast();
+  const Eigen::Index n1 = n_ + 1, n1p = (n1 + 7) / 8 * 8;
+  Eigen::MatrixXd dist, k, ak, mpad;
+  Eigen::VectorXd forms;
+  if (fast) {
+    mpad = Eigen::MatrixXd::Zero(n1p, n1p);
+    k = Eigen::MatrixXd::Zero(n1p, kBatch);
+    forms.resize(kBatch);
+  }
   Eigen::ArrayXd var;
   std::vector<char> on_sample;
   for (Eigen::Index first = 0; first < controls.rows(); first += kBatch) {
     const Eigen::Index S = std::min(kBatch, controls.rows() - first);
     query_distances(controls, first, S, dist, on_sample);
-    k.resize(n_ + 1, S);
-    ak.resize(n_ + 1, S);
+    if (!fast) {
+      k.resize(n1, S);
+      ak.resize(n1, S);
+    }
     var = Eigen::ArrayXd::Zero(S);
     double sill = 0;
     for (int t = 0; t < T; ++t) {
       const FrameModel& fm = m.frame(t);
       // [gamma_t(|u - u_i|); 1] for every query of the batch, one column each.
-      for (Eigen::Index q = 0; q < S; ++q)
-        fm.reliability_variogram.evaluate(dist.col(q).array(), k.col(q).head(n_).array());
-      k.row(n_).setOnes();
-      // k^T K^-1 k with K^-1 symmetric: twice the strictly upper part plus the diagonal, half
-      // the multiplications of the full product.
-      ak.noalias() = fm.k_inverse.triangularView<Eigen::StrictlyUpper>() * k;
-      const double vs = fm.reliability_variogram.sill();
-      const auto& diag = fm.k_inverse.diagonal().array();
       for (Eigen::Index q = 0; q < S; ++q) {
-        const double form = 2 * ak.col(q).dot(k.col(q)) + (diag * k.col(q).array().square()).sum();
-        const double nu = on_sample[static_cast<std::size_t>(q)] ? 0.0 : std::max(0.0, form) / vs;
+        fm.reliability_variogram.evaluate(dist.col(q).array(), k.col(q).head(n_).array());
+        k(n_, q) = 1;
+      }
+      const double vs = fm.reliability_variogram.sill();
+      if (fast) {
+        // Columns S..S4 hold an earlier batch's kernels: finite, their forms unused.
+        mpad.topLeftCorner(n1, n1) = fm.k_inverse;
+        const Eigen::Index s4 = (S + 3) / 4 * 4;
+        interp::detail::quadratic_forms_avx2(mpad.data(), n1p, k.data(), s4, forms.data());
+      } else {
+        // k^T K^-1 k with K^-1 symmetric: twice the strictly upper part plus the diagonal, half
+        // the multiplications of the full product.
+        ak.noalias() = fm.k_inverse.triangularView<Eigen::StrictlyUpper>() * k;
+        const auto& diag = fm.k_inverse.diagonal().array();
+        forms.resize(S);
+        for (Eigen::Index q = 0; q < S; ++q)
+          forms[q] = 2 * ak.col(q).dot(k.col(q)) + (diag * k.col(q).array().square()).sum();
+      }
+      for (Eigen::Index q = 0; q < S; ++q) {
+        const double nu =
+            on_sample[static_cast<std::size_t>(q)] ? 0.0 : std::max(0.0, forms[q]) / vs;
         var[q] += fm.reliability_sill * nu;
       }
       sill += fm.reliability_sill;

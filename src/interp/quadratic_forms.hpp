@@ -1,0 +1,19 @@
+#pragma once
+// Quadratic forms k_q^T M k_q of many kernel vectors at once (internal to gmi::interp): the
+// kriging variance of Synthesizer::reliabilities, the inner loop of a reliability map.
+
+#include <cstddef>
+
+namespace gmi::interp::detail {
+
+// True when quadratic_forms_avx2 may run: an x86-64 GCC/Clang build and a CPU with AVX2 and FMA
+// (checked once, at run time; the rest of gmi keeps the baseline instruction set).
+bool quadratic_forms_fast();
+
+// forms[q] = k_q^T M k_q for q < s4 (a multiple of 4). M: n1p x n1p column-major, symmetric,
+// n1p a multiple of 8, zero beyond the system's size; k: n1p x s4 column-major (column q = k_q,
+// zero beyond the system's size). Only when quadratic_forms_fast().
+void quadratic_forms_avx2(const double* m, std::ptrdiff_t n1p, const double* k, std::ptrdiff_t s4,
+                          double* forms);
+
+}  // namespace gmi::interp::detail
