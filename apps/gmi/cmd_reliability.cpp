@@ -74,9 +74,10 @@ void register_map(CLI::App& app) {
       "The samples are the white dots; thin white lines are rho = 0.7, 0.8, 0.9. Axes beyond\n"
       "the two drawn are fixed (default: the middle of their bounds). rho is 1 at a sample and\n"
       "falls with the distance to the samples, as the model's per-pose variogram says.\n"
-      "--error overlays dashed orange contours of the control error ||c - c_hat||: a motion is\n"
-      "synthesized at each cell of a coarser grid (--error-resolution) and measured with the\n"
-      "family's extractor (its axes' units; a family with an explicit extractor has none).\n\n"
+      "--error overlays dashed orange contours (thin to thick as the level rises) of the control\n"
+      "error ||c - c_hat||: a motion is synthesized at each cell of a coarser grid\n"
+      "(--error-resolution) and measured with the family's extractor (in the axes' units; a\n"
+      "family with an explicit extractor has none).\n\n"
       "Examples:\n"
       "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
       "  gmi map reach.gmi -o map.png\n"
@@ -220,19 +221,23 @@ void register_map(CLI::App& app) {
     if (errors) {
       fs.overlay = errors->error;
       fs.overlay_levels = levels;
-      // One unit when every axis has it, else "axes' units".
+      // One unit when every axis has it, else the axes' units in order ("deg, cm").
       std::string unit = model->units().empty() ? "" : model->units()[0];
       bool same = true;
       for (const auto& u : model->units()) same = same && u == unit;
-      if (!same) unit = "axes' units";
+      if (!same) {
+        unit.clear();
+        for (const auto& u : model->units()) unit += (unit.empty() ? "" : ", ") + u;
+        unit = "(" + unit + ")";
+      }
       std::string ls;
       for (double l : levels) {
         char b[32];
         std::snprintf(b, sizeof b, "%g", l);
         ls += (ls.empty() ? "" : ", ") + std::string(b);
       }
-      fs.overlay_label = "control error (orange, dashed: " + ls +
-                         (unit.empty() ? "" : " " + unit) + ")";
+      fs.overlay_label = "control error ||c - c_hat|| " + (unit.empty() ? "" : unit + " ") +
+                         "(orange, thin to thick: " + ls + ")";
     }
     if (!output->empty()) {
       char what[160];

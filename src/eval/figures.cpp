@@ -60,12 +60,15 @@ plot::Figure map_figure(const Model& model, const interp::ReliabilityGrid& grid,
     ax.contour(grid.rho, extent, settings.rho_levels, lo);
   }
   if (settings.overlay.size() > 0 && !settings.overlay_levels.empty()) {
-    plot::LineOptions lo;
-    lo.color = plot::Color::hex(0xff5533);
-    lo.width = 1.6;
-    lo.dashed = true;
-    lo.label = settings.overlay_label;
-    ax.contour(settings.overlay, extent, settings.overlay_levels, lo);
+    // One width per level, thin to thick as the level rises (the title lists them in order).
+    for (std::size_t l = 0; l < settings.overlay_levels.size(); ++l) {
+      plot::LineOptions lo;
+      lo.color = plot::Color::hex(0xff5533);
+      lo.width = 1.0 + 1.2 * static_cast<double>(l);
+      lo.dashed = true;
+      if (l == 0) lo.label = settings.overlay_label;
+      ax.contour(settings.overlay, extent, {settings.overlay_levels[l]}, lo);
+    }
   }
   // Samples: filled when on the slice (equal fixed values on every other axis), else hollow.
   std::vector<double> xs_on, ys_on, xs_off, ys_off;

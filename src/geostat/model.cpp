@@ -1,5 +1,6 @@
 #include "gmi/geostat/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <sstream>
@@ -103,28 +104,37 @@ void VariogramModel::evaluate(const Eigen::Ref<const Eigen::ArrayXd>& h,
       out = on_sample.select(0.0, theta0 + theta1 * (1.5 * y - 0.5 * y * y * y));
       return;
     }
-    case ModelType::stable:
-      // The paper's exponents without pow(); others through exp(p log x). The argument
-      // -(h / theta2)^p goes into `out`, then one batched exp (vector_exp.hpp: select() has no
+    case ModelType::stable: {
+      // The paper's exponents without pow(); others through exp(p log x). Per chunk of 256: the
+      // argument -(h / theta2)^p into `out`, one batched exp (vector_exp.hpp: select() has no
       // packet path in Eigen 3.4, so an .exp() inside it was a scalar libm call per entry, a
-      // third of a reliability map's time), then the model, 0 on the samples. `out` must not
-      // alias `h`.
-      eigen_assert(out.data() != h.data() || h.size() == 0);
-      if (p == 1.0)
-        out = -x;
-      else if (p == 2.0)
-        out = -x.square();
-      else if (p == 0.5)
-        out = -x.sqrt();
-      else if (p == 1.5)
-        out = -(x * x.sqrt());
-      else
-        out = -(p * x.log()).exp();
-      detail::exp_inplace(out.data(), static_cast<std::size_t>(out.size()));
-      out = theta0 + theta1 * (1.0 - out);
-      for (Eigen::Index i = 0; i < h.size(); ++i)
-        if (h[i] <= 0.0) out[i] = 0.0;
+      // third of a reliability map's time), the model, then 0 on the samples. h is copied to
+      // the stack first, so `out` may alias `h` (callers evaluate in place).
+      constexpr Eigen::Index kChunk = 256;
+      double hb[kChunk];
+      for (Eigen::Index i0 = 0; i0 < h.size(); i0 += kChunk) {
+        const Eigen::Index n = std::min(kChunk, h.size() - i0);
+        Eigen::Map<Eigen::ArrayXd> hc(hb, n);
+        hc = h.segment(i0, n);
+        auto o = out.segment(i0, n);
+        const auto xc = hc * (1.0 / theta2);
+        if (p == 1.0)
+          o = -xc;
+        else if (p == 2.0)
+          o = -xc.square();
+        else if (p == 0.5)
+          o = -xc.sqrt();
+        else if (p == 1.5)
+          o = -(xc * xc.sqrt());
+        else
+          o = -(p * xc.log()).exp();
+        detail::exp_inplace(o.data(), static_cast<std::size_t>(n));
+        o = theta0 + theta1 * (1.0 - o);
+        for (Eigen::Index k = 0; k < n; ++k)
+          if (hb[k] <= 0.0) o[k] = 0.0;
+      }
       return;
+    }
     case ModelType::linear:
       out = on_sample.select(0.0, theta0 + theta1 * x);
       return;

@@ -35,6 +35,18 @@ if(TARGET gmi)
   gmi_cli_test(NAME cli.map.bad_extension ARGS map ${_r}/m.gmi -o ${_r}/never.pdf RC 1
                STDERR_RE "-o: '[^']*never.pdf' is neither .png nor .svg" STDERR_ONE_LINE
                ABSENT ${_r}/never.pdf PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.map.error ARGS map ${_r}/m.gmi --resolution 30 --error --error-resolution 5 -q -o ${_r}/map-error.png
+               STDERR_RE "wrote [^\n]*map-error.png: 30 x 30 cells, rho from [0-9.]+ to [0-9.]+[;] control error from [0-9.e+-]+ to [0-9.e+-]+"
+               EXISTS ${_r}/map-error.png PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.map.error_csv ARGS map ${_r}/m.gmi --resolution 2 --error --error-resolution 2 --error-levels 1,2 -q --csv
+               STDOUT_RE "^turn,height,rho\n([^\n]+\n)+turn,height,error\n[0-9.e+-]+,[0-9.e+-]+,[0-9.e+-]+\n"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.map.error_bad_levels ARGS map ${_r}/m.gmi --error --error-levels 3,2 -o ${_r}/never.png RC 1
+               STDERR_RE "^gmi: error: --error-levels: '3,2' is not ascending and positive" STDERR_ONE_LINE
+               ABSENT ${_r}/never.png PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.map.error_levels_alone ARGS map ${_r}/m.gmi --error-levels 1,2 -o ${_r}/never.png RC 1
+               STDERR_RE "--error-levels: given without --error" STDERR_ONE_LINE
+               ABSENT ${_r}/never.png PROPERTIES FIXTURES_REQUIRED cli_rel_model)
   gmi_cli_test(NAME cli.map.bad_range ARGS map ${_r}/m.gmi --x-range 5,1 -o ${_r}/never.png RC 1
                STDERR_RE "--x-range: needs LO,HI with LO < HI" STDERR_ONE_LINE
                ABSENT ${_r}/never.png PROPERTIES FIXTURES_REQUIRED cli_rel_model)
@@ -74,7 +86,10 @@ if(TARGET gmi)
                ABSENT ${_r}/never.toml PROPERTIES FIXTURES_REQUIRED cli_rel_family)
   gmi_cli_test(NAME cli.suggest.help ARGS suggest --help STDOUT_RE "Examples:^^gmi suggest reach.gmi --count 5")
   gmi_cli_test(NAME cli.suggest.csv ARGS suggest ${_r}/m.gmi --count 3 --csv
-               STDOUT_RE "^rank,turn,height,rho\n1,[0-9.e+-]+,[0-9.e+-]+,0\\.[0-9]+\n2,[^\n]*\n3,"
+               STDOUT_RE "^rank,turn,height,rho,min_after,mean_after\n1,[0-9.e+-]+,[0-9.e+-]+,[01]\\.[0-9]+,[01]\\.[0-9]+,[01]\\.[0-9]+\n2,[^\n]*\n3,"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.suggest.lowest ARGS suggest ${_r}/m.gmi --count 3 --criterion lowest --csv
+               STDOUT_RE "^rank,turn,height,rho\n1,[0-9.e+-]+,[0-9.e+-]+,[01]\\.[0-9]+\n2,[^\n]*\n3,"
                PROPERTIES FIXTURES_REQUIRED cli_rel_model)
   gmi_cli_test(NAME cli.suggest.bad_count ARGS suggest ${_r}/m.gmi --count 0 RC 1
                STDERR_RE "suggest count: 0[;] need 1 to 1000" STDERR_ONE_LINE
@@ -86,6 +101,14 @@ if(TARGET gmi)
                STDOUT_RE "Examples:^^gmi eval fam/reach.toml --samples 200 --plots fam/eval")
   gmi_cli_test(NAME cli.eval.model ARGS eval ${_r}/m.gmi --samples 20 -q
                STDOUT_RE "at 20 random targets^^[|] all [|] 20 [|] [0-9.]+ [|] [0-9.]+ [|]^^Pearson.error, rho. = -?[0-9.]+"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  # Every mode from the same manifest at the same targets (the numbers' equality with single-mode
+  # runs: tests/eval/reliability_tools_test.cpp, Compare.RowsAreTheSingleModeRuns).
+  gmi_cli_test(NAME cli.eval.compare ARGS eval ${_r}/fam/reach.toml --samples 10 -q --compare
+               STDOUT_RE "at 10 random targets, rho from the per-pose model:^^[|] per-pose [|] all [|] 10 [|] [0-9.]+ [|] [0-9.]+ [|]^^[|] per-element [|] all [|] 10 [|]^^[|] rbf [|] all [|] 10 [|]^^[|] trend [|] all [|] 10 [|]^^[|] blend-space [|] all [|] 10 [|]^^Pearson correlation of error with rho: per-pose -?[0-9.]+[;]^^leave-one-out"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_family)
+  gmi_cli_test(NAME cli.eval.compare_model_relative_clips ARGS eval ${_r}/m.gmi --samples 10 -q --compare RC 1
+               STDERR_RE "clip 'reach_00': cannot load: [^\n]*reach_00.bvh" STDERR_ONE_LINE
                PROPERTIES FIXTURES_REQUIRED cli_rel_model)
   gmi_cli_test(NAME cli.eval.manifest ARGS eval ${_r}/fam/reach.toml --samples 10 -q --plots ${_r}/eval
                STDOUT_RE "leave-one-out .p = [^)]+.: body joint error^^[|] reach_07 [|] [0-9.]+ [|]"

@@ -81,6 +81,7 @@ gmi_test(NAME gmi_geostat_alloc_tests NO_PCH
           ${PROJECT_SOURCE_DIR}/src/geostat/model.cpp
           ${PROJECT_SOURCE_DIR}/src/geostat/trend.cpp
           ${PROJECT_SOURCE_DIR}/src/geostat/variogram.cpp
+          ${PROJECT_SOURCE_DIR}/src/geostat/vector_exp.cpp
   DEPS gmi::core Eigen3::Eigen
   LABELS geostat)
 target_compile_definitions(gmi_geostat_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)

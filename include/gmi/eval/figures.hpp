@@ -24,7 +24,8 @@ struct MapFigureSettings {
   // Iso-lines of rho drawn over the map (white, thin); empty = none.
   std::vector<double> rho_levels{0.7, 0.8, 0.9};
   // Optional overlay: contours of a second grid (e.g. the control error) at its own cell
-  // centres, laid out as interp::ReliabilityGrid::rho over the same slice; empty = none.
+  // centres, laid out as interp::ReliabilityGrid::rho over the same slice; empty = none. Dashed
+  // orange, one line width per level (thin to thick in the levels' order).
   Eigen::MatrixXd overlay;
   std::vector<double> overlay_levels;
   std::string overlay_label;  // legend entry of the overlay
