@@ -5,6 +5,7 @@
 
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
+#include "gmi/eval/compare.hpp"
 #include "gmi/eval/motion_metrics.hpp"
 #include "gmi/gen/random.hpp"
 #include "gmi/interp/extract.hpp"
@@ -72,19 +73,7 @@ AccuracyResult control_accuracy(std::shared_ptr<const Model> model, const Eigen:
     progress.step(s + 1);
   }
   r.synth_seconds_per_frame = frames ? synth_time / frames : 0;
-  for (double th : thresholds) {
-    AccuracyRegion g;
-    g.threshold = th;
-    double sq = 0;
-    for (int s = 0; s < S; ++s) {
-      if (rho[s] < th) continue;
-      ++g.count;
-      g.max_error = std::max(g.max_error, r.errors[s]);
-      sq += r.errors[s] * r.errors[s];
-    }
-    g.rmse = g.count ? std::sqrt(sq / g.count) : 0;
-    r.regions.push_back(g);
-  }
+  r.regions = eval::accuracy_regions(r.errors, rho, thresholds);
   r.pearson = pearson(r.errors, rho);
   progress.finish("done");
   return r;
