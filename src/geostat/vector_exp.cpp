@@ -1,6 +1,7 @@
 #include "vector_exp.hpp"
 
 #include <cmath>
+#include <cstdlib>
 
 #if defined(__x86_64__) && defined(__GLIBC__) && (defined(__GNUC__) || defined(__clang__))
 #define GMI_VECTOR_EXP_LIBMVEC 1
@@ -19,7 +20,8 @@ __attribute__((target("avx2,fma"))) void vector_exp_avx2(double* v, std::size_t 
 }
 
 bool vector_exp_has_avx2() {
-  static const bool yes = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  static const bool yes = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+                          std::getenv("GMI_NO_AVX2") == nullptr;
   return yes;
 }
 

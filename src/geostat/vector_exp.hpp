@@ -7,7 +7,8 @@ namespace gmi::geostat::detail {
 
 // v[i] = exp(v[i]) for i < n. On x86-64 glibc with AVX2 and FMA (checked at run time), blocks of
 // four go through glibc's vector exp (libmvec, _ZGVdN4v_exp: within 4 ulp; libm.so's linker
-// script links it as needed), the rest through std::exp; elsewhere std::exp throughout. Which
+// script links it as needed), the rest through std::exp; elsewhere, or with the environment
+// variable GMI_NO_AVX2 set, std::exp throughout. Which
 // entries take which path depends on n alone, so two arrays of equal length and values get
 // bit-identical results. About four times faster than a loop of std::exp on the development
 // machine (a reliability map evaluates about 10^8 of them).

@@ -1,5 +1,7 @@
 #include "quadratic_forms.hpp"
 
+#include <cstdlib>
+
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define GMI_QUADRATIC_FORMS_AVX2 1
 #include <immintrin.h>
@@ -10,7 +12,8 @@ namespace gmi::interp::detail {
 #ifdef GMI_QUADRATIC_FORMS_AVX2
 
 bool quadratic_forms_fast() {
-  static const bool yes = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  static const bool yes = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+                          std::getenv("GMI_NO_AVX2") == nullptr;
   return yes;
 }
 

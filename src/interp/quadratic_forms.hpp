@@ -6,8 +6,10 @@
 
 namespace gmi::interp::detail {
 
-// True when quadratic_forms_avx2 may run: an x86-64 GCC/Clang build and a CPU with AVX2 and FMA
-// (checked once, at run time; the rest of gmi keeps the baseline instruction set).
+// True when quadratic_forms_avx2 may run: an x86-64 GCC/Clang build, a CPU with AVX2 and FMA
+// (checked once, at run time; the rest of gmi keeps the baseline instruction set), and no
+// environment variable GMI_NO_AVX2 (set, it keeps the fallback: tests/interp runs the reliability
+// tests both ways).
 bool quadratic_forms_fast();
 
 // forms[q] = k_q^T M k_q for q < s4 (a multiple of 4). M: n1p x n1p column-major, symmetric,

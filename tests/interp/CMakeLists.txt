@@ -1,6 +1,11 @@
 gmi_test(NAME gmi_interp_tests SOURCES manifest_test.cpp manifest_writer_test.cpp interp_test.cpp
   kernel_test.cpp baselines_test.cpp reliability_tools_test.cpp footprints_test.cpp
   DEPS gmi::interp gmi::gen LABELS interp)
+# The reliability tests again on the baseline instruction set: GMI_NO_AVX2 keeps the fallbacks of
+# the AVX2 kernels (src/interp/quadratic_forms.cpp, src/geostat/vector_exp.cpp).
+add_test(NAME gmi_interp_tests_no_avx2
+         COMMAND gmi_interp_tests --gtest_color=no --gtest_filter=Reliabilit*)
+set_tests_properties(gmi_interp_tests_no_avx2 PROPERTIES LABELS interp ENVIRONMENT GMI_NO_AVX2=1)
 
 # Hostile input (manifests, model files, extrapolation) and the fuzz corpus replayed through the
 # readers (tests/data/fuzz/<reader>/: every file must be read or refused with gmi::Error).
