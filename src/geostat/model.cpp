@@ -110,9 +110,12 @@ void VariogramModel::evaluate(const Eigen::Ref<const Eigen::ArrayXd>& h,
       // packet path in Eigen 3.4, so an .exp() inside it was a scalar libm call per entry, a
       // third of a reliability map's time), the model, then 0 on the samples. h is copied to
       // the stack first, so `out` may alias `h` (callers evaluate in place).
+      // With AVX2, all but the last n % 4 entries in one pass (vector_exp.hpp); the rest here.
+      const Eigen::Index done = static_cast<Eigen::Index>(detail::stable_variogram_avx2(
+          h.data(), out.data(), static_cast<std::size_t>(h.size()), theta0, theta1, theta2, p));
       constexpr Eigen::Index kChunk = 256;
       double hb[kChunk];
-      for (Eigen::Index i0 = 0; i0 < h.size(); i0 += kChunk) {
+      for (Eigen::Index i0 = done; i0 < h.size(); i0 += kChunk) {
         const Eigen::Index n = std::min(kChunk, h.size() - i0);
         Eigen::Map<Eigen::ArrayXd> hc(hb, n);
         hc = h.segment(i0, n);

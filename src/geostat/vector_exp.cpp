@@ -25,8 +25,54 @@ bool vector_exp_has_avx2() {
   return yes;
 }
 
+__attribute__((target("avx2,fma"))) void vector_exp_stable_avx2(const double* h, double* out,
+                                                                std::size_t n4, double theta0,
+                                                                double theta1, double theta2,
+                                                                int kind) {
+  const __m256d inv = _mm256_set1_pd(1.0 / theta2), t0 = _mm256_set1_pd(theta0),
+                t1 = _mm256_set1_pd(theta1), one = _mm256_set1_pd(1.0),
+                zero = _mm256_setzero_pd();
+  for (std::size_t i = 0; i < n4; i += 4) {
+    const __m256d hv = _mm256_loadu_pd(h + i);
+    const __m256d x = _mm256_mul_pd(hv, inv);
+    __m256d a;
+    switch (kind) {
+      case 0:  // p = 0.5
+        a = _mm256_sqrt_pd(x);
+        break;
+      case 1:  // p = 1
+        a = x;
+        break;
+      case 2:  // p = 1.5
+        a = _mm256_mul_pd(x, _mm256_sqrt_pd(x));
+        break;
+      default:  // p = 2
+        a = _mm256_mul_pd(x, x);
+        break;
+    }
+    const __m256d e = _ZGVdN4v_exp(_mm256_sub_pd(zero, a));
+    const __m256d g = _mm256_add_pd(t0, _mm256_mul_pd(t1, _mm256_sub_pd(one, e)));
+    // 0 on a sample (h <= 0; a NaN h keeps the NaN, as the scalar path does).
+    _mm256_storeu_pd(out + i, _mm256_blendv_pd(g, zero, _mm256_cmp_pd(hv, zero, _CMP_LE_OQ)));
+  }
+}
+
 }  // namespace
 #endif
+
+std::size_t stable_variogram_avx2(const double* h, double* out, std::size_t n, double theta0,
+                                  double theta1, double theta2, double p) {
+#ifdef GMI_VECTOR_EXP_LIBMVEC
+  const int kind = p == 0.5 ? 0 : p == 1.0 ? 1 : p == 1.5 ? 2 : p == 2.0 ? 3 : -1;
+  if (kind < 0 || n < 4 || !vector_exp_has_avx2()) return 0;
+  const std::size_t n4 = n - n % 4;
+  vector_exp_stable_avx2(h, out, n4, theta0, theta1, theta2, kind);
+  return n4;
+#else
+  (void)h, (void)out, (void)n, (void)theta0, (void)theta1, (void)theta2, (void)p;
+  return 0;
+#endif
+}
 
 void exp_inplace(double* v, std::size_t n) {
   std::size_t i = 0;

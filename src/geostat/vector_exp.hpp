@@ -14,4 +14,11 @@ namespace gmi::geostat::detail {
 // machine (a reliability map evaluates about 10^8 of them).
 void exp_inplace(double* v, std::size_t n);
 
+// The stable model gamma(h) = theta0 + theta1 (1 - exp(-(h * (1 / theta2))^p)), 0 where h <= 0,
+// for p in {0.5, 1, 1.5, 2}, over the first n - n % 4 entries in one AVX2 pass (glibc's vector exp
+// as above); returns how many entries it wrote: that many, or 0 (no AVX2, another p, or
+// GMI_NO_AVX2), the caller computing the rest. out may alias h.
+std::size_t stable_variogram_avx2(const double* h, double* out, std::size_t n, double theta0,
+                                  double theta1, double theta2, double p);
+
 }  // namespace gmi::geostat::detail
