@@ -1,5 +1,6 @@
 gmi_test(NAME gmi_interp_tests SOURCES manifest_test.cpp manifest_writer_test.cpp interp_test.cpp
   kernel_test.cpp baselines_test.cpp reliability_tools_test.cpp footprints_test.cpp
+  keyframes_test.cpp aim_test.cpp
   DEPS gmi::interp gmi::gen LABELS interp)
 # The reliability tests again on the baseline instruction set: GMI_NO_AVX2 keeps the fallbacks of
 # the AVX2 kernels (src/interp/quadratic_forms.cpp, src/geostat/vector_exp.cpp).
@@ -35,6 +36,10 @@ if(TARGET gmi)
                STDOUT_RE "wrote [^\n]*s.bvh: [0-9]+ frames at 30 fps, reliability rho = 0\\.[0-9]+"
                EXISTS ${_d}/s.bvh
                PROPERTIES FIXTURES_REQUIRED cli_interp_model FIXTURES_SETUP cli_interp_synth)
+  gmi_cli_test(NAME cli.interp.synth_aim ARGS synth ${_d}/m.gmi --at 100,80 --aim 3 -o ${_d}/s_aim.bvh
+               STDOUT_RE "reliability rho = 0\\.[0-9]+\naimed: [1-4] motions synthesized, kept #[0-3]; control used [-0-9.e]+,[-0-9.e]+, achieved [-0-9.e]+,[-0-9.e]+ \\(miss [-0-9.e]+ of the axes' ranges; plain [-0-9.e]+\\)"
+               EXISTS ${_d}/s_aim.bvh
+               PROPERTIES FIXTURES_REQUIRED cli_interp_model)
   gmi_cli_test(NAME cli.interp.synth_info ARGS info ${_d}/s.bvh
                PROPERTIES FIXTURES_REQUIRED cli_interp_synth)
   gmi_cli_test(NAME cli.interp.weights ARGS weights ${_d}/m.gmi --at 100,80 --frame 10 --csv
@@ -55,15 +60,13 @@ if(TARGET gmi)
                RC 1 STDERR_ONE_LINE STDERR_RE "truncated.gmi: truncated model file")
 endif()
 
-# Allocation-free per-frame synthesis: the runtime sources compiled into the test with Eigen's
-# runtime malloc check (and assertions on, also in Release); the model is built by the library.
-gmi_test(NAME gmi_interp_alloc_tests NO_PCH
-  SOURCES synth_alloc_test.cpp
-          ${PROJECT_SOURCE_DIR}/src/interp/synthesizer.cpp
-          ${PROJECT_SOURCE_DIR}/src/interp/rbf.cpp
-          ${PROJECT_SOURCE_DIR}/src/math/rotation.cpp
-          ${PROJECT_SOURCE_DIR}/src/geostat/model.cpp
-          ${PROJECT_SOURCE_DIR}/src/geostat/kriging.cpp
-  DEPS gmi::interp LABELS interp)
-target_compile_definitions(gmi_interp_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-target_compile_options(gmi_interp_alloc_tests PRIVATE -UNDEBUG)
+# Allocation-free per-frame synthesis: every heap allocation inside the guarded region is counted
+# (tests/common/alloc_counter.cpp replaces malloc; not in the sanitizer tree, whose runtime does);
+# the model is built by the library.
+if(NOT GMI_SANITIZE)
+  gmi_test(NAME gmi_interp_alloc_tests
+    SOURCES synth_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
+    DEPS gmi::interp LABELS interp)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
+                              TARGET_DIRECTORY gmi_interp_alloc_tests PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()

@@ -13,6 +13,7 @@
 
 #include "gmi/core/progress.hpp"
 #include "gmi/eval/evaluate.hpp"
+#include "gmi/interp/aim.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/interp/sample_set.hpp"
@@ -25,6 +26,7 @@ const std::vector<Mode>& comparison_modes();
 
 struct ModeRow {
   Mode mode = Mode::PerPose;
+  bool aimed = false;  // the row's motions were aimed (ReachDemoSettings::aim)
   AccuracyResult accuracy;
   double build_ms_per_frame = 0;
   geostat::VariogramShape p;
@@ -43,6 +45,12 @@ struct CompareSettings {
   std::optional<bool> per_pose_anisotropy;
   // Called with each model as soon as it is built (gmi demo saves them).
   std::function<void(const Model&)> on_model;
+  // A ground-truth judge for every row (AccuracyOptions::truth; gmi demo: the hand's 3D distance
+  // from the generated family's noise-free target); its `aim` is not used.
+  AccuracyOptions accuracy;
+  // Also every mode aimed (interp/aim.hpp) with these settings: rows after the plain ones,
+  // ModeRow::aimed; nullopt = plain rows only.
+  std::optional<interp::AimSettings> aim;
 };
 
 struct Comparison {
@@ -58,17 +66,23 @@ struct Comparison {
 Comparison compare_modes(const Manifest& manifest, const SampleSet& samples,
                          const CompareSettings& settings, Progress& progress);
 
-// The comparison as a markdown table (mode, region, n, MAX, RMSE, build ms/frame, synth us/frame;
-// one line per mode and region) and as CSV (mode,rho_min,n,max,rmse,build_ms_per_frame,
-// synth_us_per_frame,pearson_error_rho,p).
-std::string comparison_table_md(const std::vector<ModeRow>& rows);
-std::string comparison_table_csv(const std::vector<ModeRow>& rows);
-// The lines under the table: each mode's p and axis factors, and Pearson(error, rho) per mode.
-std::string comparison_notes_md(const std::vector<ModeRow>& rows);
+// The comparison as a markdown table, one line per row and region: mode (+aim for aimed rows),
+// region, n, MAX, RMSE, with `truth` the judge's MAX and RMSE (hand 3D MAX cm, hand 3D RMSE cm),
+// build ms/frame, synth us/frame ("-" for aimed rows), us/target (motions per target); and as CSV
+// (mode,aimed,rho_min,n,max,rmse,hand_max_cm,hand_rmse_cm,build_ms_per_frame,synth_us_per_frame,
+// us_per_target,motions_per_target,pearson_error_rho,pearson_hand_rho,p; the hand columns empty
+// without `truth`, synth_us_per_frame empty for aimed rows).
+std::string comparison_table_md(const std::vector<ModeRow>& rows, bool truth = false);
+std::string comparison_table_csv(const std::vector<ModeRow>& rows, bool truth = false);
+// The lines under the table: each plain mode's p and axis factors, the aimed rows' misses (when
+// there are aimed rows), and Pearson(error, rho) per row (with `truth`: and of the judge's error).
+std::string comparison_notes_md(const std::vector<ModeRow>& rows, bool truth = false);
 
-// MAX / RMSE of `errors` within rho >= each threshold (0: all), in the thresholds' order.
+// MAX / RMSE of `errors` within rho >= each threshold (0: all), in the thresholds' order; of
+// `truth` too (AccuracyRegion::truth_max / truth_rmse) when it has as many entries.
 std::vector<AccuracyRegion> accuracy_regions(const Eigen::VectorXd& errors,
                                              const Eigen::VectorXd& rho,
-                                             const std::vector<double>& thresholds);
+                                             const std::vector<double>& thresholds,
+                                             const Eigen::VectorXd& truth = Eigen::VectorXd());
 
 }  // namespace gmi::eval

@@ -14,10 +14,11 @@
 // height lerped) with both arms solved by two-bone IK on it at every frame (the lerped posture
 // may leave a grip up to about a centimetre out of an arm's reach mid-transport; the arm is then
 // stretched toward it); a final hold of `hold_frames` at the put. Every clip has this one timeline (no timing noise), so the pick and
-// the put are at the same frames in all of them: DTW on the pose distance alone (the manifest has
-// keyframes only for gait contacts) moved a distance-dependent pick by up to 20 frames, 15 cm of
-// RMSE at the pick. Even so DTW leaves some samples' picks off the reference's pick frame, less so
-// with max_run = 1, which the family's manifest sets.
+// the put are at the same frames in all of them; but DTW on the pose distance alone (max_run = 1)
+// left the samples' picks 6.4 frames on average, 20 at most, off the reference's pick on the
+// aligned timeline (40 clips, seed 1). The manifest therefore gives every clip keyframes =
+// [pick frame, put frame], which the alignment maps onto the reference's exactly
+// (CarrySettings::keyframes; docs/method.md 4).
 // The body posture for an object at (turn, height) is the reach planner's with the object in
 // front of the chest: chest turned to the object (the feet stepping by the part beyond ~70 deg
 // of pelvis and spine twist), hips lowered and trunk bent for low objects, a lean toward the object
@@ -49,6 +50,10 @@ struct CarrySettings {
   double frame_time = 1.0 / 30.0;            // s, (0, 0.1]
   int hold_frames = 12;                      // grip and final hold, 3..1000
   int move_frames = 45;                      // approach and transport, 10..1000
+  // Write every clip's keyframes = [pick frame, put frame] into the manifest, so that DTW maps
+  // each sample's pick and put onto the reference's (true, default); false: DTW on the pose
+  // distance alone (the family's first version, [alignment] max_run = 1).
+  bool keyframes = true;
   std::string name = "carry";                // letters, digits, '_' or '-'
   void validate() const;                     // throws gmi::Error naming the bad field
 };
@@ -61,7 +66,8 @@ CarryTargets carry_targets(const CarrySettings& settings, const Eigen::Vector4d&
 
 struct CarryMotion {
   Motion motion;
-  int pick_frame = 0;  // middle of the grip hold; the put frame is the last
+  int pick_frame = 0;  // middle of the grip hold
+  int put_frame = 0;   // the object arrives at the put (start of the final hold, held to the end)
 };
 // The carrying motion for c; noise_seed = nullopt: the noise-free ground truth. Throws gmi::Error
 // for settings that fail validate() or a control outside the generator's ranges.
@@ -77,9 +83,11 @@ struct CarryFamily {
   std::vector<std::string> names;  // "carry_00", ...
   Eigen::MatrixXd controls;        // samples x 4
   std::vector<int> pick_frames;    // per clip
+  std::vector<int> put_frames;     // per clip
 };
 // Writes one BVH per clip and the manifest (explicit controls, per-pose, axes pick_turn,
-// pick_height, put_turn, put_height, [alignment] max_run = 1) into `dir`.
+// pick_height, put_turn, put_height; with settings.keyframes per clip keyframes = [pick, put]
+// and [variogram] pose_trend = "auto", else [alignment] max_run = 1) into `dir`.
 CarryFamily write_carry_family(const std::filesystem::path& dir, const CarrySettings& settings);
 
 }  // namespace gmi::gen
