@@ -8,6 +8,7 @@
 #include "gmi/align/contacts.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/eval/compare.hpp"
 #include "gmi/gen/carry.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/manifest_writer.hpp"
@@ -25,12 +26,6 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-// Two decimals, or two significant digits below 0.1 (aimed control errors are ~1e-3).
-std::string fmt_small(double v) { return fmt(v >= 0.1 || v == 0 ? "%.2f" : "%.2g", v); }
-
-// Every table has the kriging modes and the three baselines built from the same aligned samples.
-const Mode kModes[] = {Mode::PerPose, Mode::PerElement, Mode::Rbf, Mode::Trend, Mode::BlendSpace};
-
 }  // namespace
 
 ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
@@ -45,51 +40,33 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
   Manifest manifest = load_manifest(family.manifest);
   SampleSet samples = prepare_samples(manifest, progress);
 
-  std::vector<std::shared_ptr<const Model>> models;
-  for (Mode mode : kModes) {
-    BuildSettings bs = BuildSettings::from(manifest);
-    bs.mode = mode;
-    if (!s.p.is_auto()) bs.variogram.p = s.p;
-    // per-pose: the axis scales chosen with p by the constraint's leave-one-out (docs/method.md
-    // "Anisotropy"); the baselines keep the samples' standard deviations, as a user would.
-    if (mode == Mode::PerPose) bs.anisotropy = s.anisotropy;
-    BuildReport rep;
-    auto model = build_model(samples, bs, progress, &rep);
-    model->save(s.out / "models" / ("reach-" + std::string(to_string(mode)) + ".gmi"));
-    ModeRow row;
-    row.mode = mode;
-    row.p = rep.shape;
-    row.axis_factors = rep.axis_factors;
-    row.build_ms_per_frame = 1000 * rep.seconds / std::max(1, model->frames());
-    out.rows.push_back(row);
-    models.push_back(model);
-  }
-
-  const Eigen::MatrixXd controls = uniform_controls(*models[0], s.evaluations, s.seed);
-  out.rho = reliabilities(models[0], controls);
+  // The evaluation is gmi eval --compare's (compare.hpp) on the generated family; the models are
+  // kept for gmi's other commands.
+  CompareSettings cs;
+  cs.modes = comparison_modes();
+  cs.evaluations = s.evaluations;
+  cs.seed = s.seed;
+  cs.thresholds = s.thresholds;
+  cs.p = s.p;
+  // per-pose: the axis scales chosen with p by the constraint's leave-one-out (docs/method.md
+  // "Anisotropy"); the baselines keep the samples' standard deviations, as a user would.
+  cs.per_pose_anisotropy = s.anisotropy;
+  cs.on_model = [&](const Model& model) {
+    model.save(s.out / "models" / ("reach-" + std::string(to_string(model.mode())) + ".gmi"));
+  };
   // Ground truth: the hand of the noise-free motion of c ends exactly on reach_target(c) (the
   // motion's start root at the origin, heading 0, as synthesize places it): the 3D distance sees
   // radius errors too, which the (turn, height) control hides.
-  AccuracyOptions plain;
-  const int hand = models[0]->skeleton()->index(std::string(gen::reach_hand_joint));
-  plain.truth = [&rs, hand](const Motion& m, const Eigen::VectorXd& c) {
+  const int hand = samples.skeleton->index(std::string(gen::reach_hand_joint));
+  cs.accuracy.truth = [&rs, hand](const Motion& m, const Eigen::VectorXd& c) {
     const Eigen::MatrixX3d p = joint_positions(m, m.frames - 1);
     return (p.row(hand).transpose() - gen::reach_target(rs.radius, c[0], c[1])).norm();
   };
-  for (std::size_t k = 0; k < models.size(); ++k)
-    out.rows[k].accuracy = control_accuracy(models[k], controls, out.rho, s.thresholds, progress,
-                                            plain);
-  if (s.aim) {
-    AccuracyOptions aimed = plain;
-    aimed.aim = *s.aim;
-    const std::size_t plain_rows = out.rows.size();
-    for (std::size_t k = 0; k < plain_rows; ++k) {
-      ModeRow row = out.rows[k];
-      row.aimed = true;
-      row.accuracy = control_accuracy(models[k], controls, out.rho, s.thresholds, progress, aimed);
-      out.rows.push_back(row);
-    }
-  }
+  cs.aim = s.aim;
+  Comparison cmp = compare_modes(manifest, samples, cs, progress);
+  out.rows = cmp.rows;
+  out.rho = cmp.rho;
+  const std::vector<std::shared_ptr<const Model>>& models = cmp.models;
 
   // A few synthesized motions to look at: the centre of the range and two unseen corners.
   const Model& m0 = *models[0];
@@ -115,40 +92,8 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
   }
 
   // The table (markdown and CSV).
-  std::ostringstream md, csv;
-  md << "| mode | region | n | MAX | RMSE | hand 3D MAX cm | hand 3D RMSE cm | build ms/frame | "
-        "synth us/frame | us/target (motions) |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|\n";
-  csv << "mode,aimed,rho_min,n,max,rmse,hand_max_cm,hand_rmse_cm,build_ms_per_frame,"
-         "synth_us_per_frame,us_per_target,motions_per_target,pearson_error_rho,"
-         "pearson_hand_rho,p\n";
-  auto row_name = [](const ModeRow& row) {
-    return std::string(to_string(row.mode)) + (row.aimed ? "+aim" : "");
-  };
-  for (auto& row : out.rows) {
-    for (auto& g : row.accuracy.regions) {
-      std::string region = g.threshold > 0 ? "rho >= " + fmt("%.1f", g.threshold) : "all";
-      md << "| " << row_name(row) << " | " << region << " | " << g.count << " | "
-         << fmt_small(g.max_error) << " | " << fmt_small(g.rmse) << " | "
-         << fmt("%.2f", g.truth_max) << " | " << fmt("%.2f", g.truth_rmse) << " | "
-         << fmt("%.2f", row.build_ms_per_frame) << " | "
-         << (row.aimed ? std::string("-")
-                       : fmt("%.1f", 1e6 * row.accuracy.synth_seconds_per_frame))
-         << " | "
-         << fmt("%.0f", 1e6 * row.accuracy.seconds_per_query) << " ("
-         << fmt("%.2f", row.accuracy.mean_syntheses) << ") |\n";
-      csv << to_string(row.mode) << "," << (row.aimed ? 1 : 0) << "," << g.threshold << ","
-          << g.count << "," << fmt("%.6g", g.max_error) << "," << fmt("%.6g", g.rmse) << ","
-          << fmt("%.6g", g.truth_max) << "," << fmt("%.6g", g.truth_rmse) << ","
-          << fmt("%.6g", row.build_ms_per_frame) << ","
-          << (row.aimed ? std::string()  // aimed: see us_per_target
-                        : fmt("%.6g", 1e6 * row.accuracy.synth_seconds_per_frame))
-          << "," << fmt("%.6g", 1e6 * row.accuracy.seconds_per_query) << ","
-          << fmt("%.6g", row.accuracy.mean_syntheses) << ","
-          << fmt("%.6g", row.accuracy.pearson) << "," << fmt("%.6g", row.accuracy.truth_pearson)
-          << "," << row.p.name() << "\n";
-    }
-  }
+  std::ostringstream md;
+  md << comparison_table_md(out.rows, true);
   md << "\nErrors are ||c - c_hat|| in control units (turn deg, height cm) of the right hand at "
         "the "
         "last frame, over "
@@ -159,29 +104,13 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
      << " cm), cm. +aim: the motion aimed by constraint correction (docs/method.md "
         "\"Aiming\"): re-synthesized at a corrected control until c_hat stops approaching c; "
         "us/target: wall time per target including measuring, (motions synthesized per target).\n"
-     << "Distance scales (standard deviation per axis times the factor):";
-  for (auto& row : out.rows) {
-    if (row.aimed) continue;
-    md << " " << to_string(row.mode) << " p = " << row.p.name() << ", factors";
-    for (double f : row.axis_factors) md << " " << fmt("%.2f", f);
-    md << ";";
-  }
-  if (s.aim) {
-    md << "\nAimed targets still missing by more than 0.1% of the axes' ranges:";
-    for (auto& row : out.rows)
-      if (row.aimed)
-        md << " " << row_name(row) << " " << row.accuracy.aim_misses << ";";
-  }
-  md << "\nPearson correlation of error with rho (control error, hand 3D error):";
-  for (auto& row : out.rows)
-    md << " " << row_name(row) << " " << fmt("%.2f", row.accuracy.pearson) << ", "
-       << fmt("%.2f", row.accuracy.truth_pearson) << ";";
-  md << "\n";
+     << comparison_notes_md(out.rows, true);
+  const std::string csv = comparison_table_csv(out.rows, true);
   out.table = md.str();
   out.table_md = s.out / "table.md";
   out.table_csv = s.out / "table.csv";
   write_file_atomic(out.table_md, out.table);
-  write_file_atomic(out.table_csv, csv.str());
+  write_file_atomic(out.table_csv, csv);
   return out;
 }
 
@@ -258,7 +187,7 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
   FootSlidingSettings fss;
   out.captured = captured_sliding(samples, feet, fss);
   const std::vector<Mode> modes =
-      s.modes.empty() ? std::vector<Mode>(std::begin(kModes), std::end(kModes)) : s.modes;
+      s.modes.empty() ? comparison_modes() : s.modes;
   for (Mode mode : modes) {
     BuildSettings bs = BuildSettings::from(manifest);
     bs.mode = mode;
@@ -330,7 +259,7 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
   const SampleSet samples = prepare_samples(manifest, progress);
 
   std::vector<std::shared_ptr<const Model>> models;
-  for (Mode mode : kModes) {
+  for (Mode mode : comparison_modes()) {
     BuildSettings bs = BuildSettings::from(manifest);
     bs.mode = mode;
     if (mode == Mode::PerPose) {
@@ -397,19 +326,7 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
     row.pearson = pearson(errors, rho);
     row.pick_rmse = std::sqrt(pick_sse / (2.0 * static_cast<double>(controls.rows())));
     row.put_rmse = std::sqrt(put_sse / (2.0 * static_cast<double>(controls.rows())));
-    for (double th : s.thresholds) {
-      AccuracyRegion g;
-      g.threshold = th;
-      double sum = 0;
-      for (int q = 0; q < errors.size(); ++q) {
-        if (th > 0 && rho[q] < th) continue;
-        ++g.count;
-        g.max_error = std::max(g.max_error, errors[q]);
-        sum += errors[q] * errors[q];
-      }
-      g.rmse = g.count ? std::sqrt(sum / g.count) : 0;
-      row.regions.push_back(g);
-    }
+    row.regions = accuracy_regions(errors, rho, s.thresholds);
   }
   std::ostringstream md, csv;
   md << "| mode | region | n | MAX cm | RMSE cm | Pearson(error, rho) | MAX at pick / put cm "

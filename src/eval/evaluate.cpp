@@ -5,6 +5,7 @@
 
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
+#include "gmi/eval/compare.hpp"
 #include "gmi/eval/motion_metrics.hpp"
 #include "gmi/gen/random.hpp"
 #include "gmi/interp/aim.hpp"
@@ -96,24 +97,8 @@ AccuracyResult control_accuracy(std::shared_ptr<const Model> model, const Eigen:
   r.synth_seconds_per_frame = frames ? synth_time / frames : 0;
   r.mean_syntheses = S ? static_cast<double>(syntheses) / S : 0;
   r.seconds_per_query = S ? query_time / S : 0;
-  for (double th : thresholds) {
-    AccuracyRegion g;
-    g.threshold = th;
-    double sq = 0, tsq = 0;
-    for (int s = 0; s < S; ++s) {
-      if (rho[s] < th) continue;
-      ++g.count;
-      g.max_error = std::max(g.max_error, r.errors[s]);
-      sq += r.errors[s] * r.errors[s];
-      if (options.truth) {
-        g.truth_max = std::max(g.truth_max, r.truth_errors[s]);
-        tsq += r.truth_errors[s] * r.truth_errors[s];
-      }
-    }
-    g.rmse = g.count ? std::sqrt(sq / g.count) : 0;
-    g.truth_rmse = g.count ? std::sqrt(tsq / g.count) : 0;
-    r.regions.push_back(g);
-  }
+  r.regions = eval::accuracy_regions(r.errors, rho, thresholds,
+                                     options.truth ? r.truth_errors : Eigen::VectorXd());
   r.pearson = pearson(r.errors, rho);
   if (options.truth) r.truth_pearson = pearson(r.truth_errors, rho);
   progress.finish("done");

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gmi/core/progress.hpp"
+#include "gmi/eval/compare.hpp"
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/interp/builder.hpp"
 
@@ -27,15 +28,6 @@ struct ReachDemoSettings {
   bool anisotropy = true;
   // Also tabulate every mode aimed (interp/aim.hpp) with these settings; nullopt = plain rows only.
   std::optional<interp::AimSettings> aim = interp::AimSettings{};
-};
-
-struct ModeRow {
-  Mode mode = Mode::PerPose;
-  bool aimed = false;  // the row's motions were aimed (ReachDemoSettings::aim)
-  AccuracyResult accuracy;
-  double build_ms_per_frame = 0;
-  geostat::VariogramShape p;
-  std::vector<double> axis_factors;  // D: the model's scales over the samples' (1 = isotropic)
 };
 
 struct ReachDemoResult {
