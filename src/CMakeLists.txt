@@ -18,5 +18,5 @@ foreach(module core math bvh motion align geostat interp gen eval plot chain)
 endforeach()
 
 # gmi serve's library (request handlers and HTTP layer; uses interp). Not part of gmi::gmi: only
-# the CLI and its tests link it (gmi::server).
+# gmi-serve (the process gmi serve execs, apps/gmi) and its tests link it (gmi::server).
 add_subdirectory(server)

@@ -12,9 +12,15 @@ add_executable(gmi
   cmd_chain.cpp
 )
 target_link_libraries(gmi PRIVATE gmi::options gmi::gmi CLI11::CLI11 nlohmann_json::nlohmann_json)
-# gmi serve: the server library, and the page's folder in the build tree (web/CMakeLists.txt).
-target_link_libraries(gmi PRIVATE gmi::server)
+# gmi serve execs gmi-serve (next to gmi), which alone links the server library and its HTTP
+# library: the other commands' process start does not load them (cmd_serve.cpp). The page's folder
+# in the build tree (web/CMakeLists.txt).
 target_compile_definitions(gmi PRIVATE GMI_WEB_DIR="${PROJECT_BINARY_DIR}/page")
+add_executable(gmi-serve serve_main.cpp cmd_serve.cpp)
+target_link_libraries(gmi-serve PRIVATE gmi::options gmi::interp gmi::server CLI11::CLI11)
+target_compile_definitions(gmi-serve PRIVATE GMI_SERVE_IN_PROCESS
+                                             GMI_WEB_DIR="${PROJECT_BINARY_DIR}/page")
+add_dependencies(gmi gmi-serve)
 # CLI11 is header-only and instantiating it is most of each command file's compile time (a
 # precompiled header does not help: the cost is instantiation, not parsing): compile the command
 # files together, a few per translation unit. Names private to a command file live in its own

@@ -1,10 +1,23 @@
 // gmi serve: the model behind a JSON API and the interactive page (docs/serve.md). Parsing and
 // printing only; the handlers are gmi::server::Service, the HTTP layer gmi::server::HttpServer.
+//
+// Compiled twice. In gmi (GMI_SERVE_IN_PROCESS undefined) the command checks its options and then
+// execs gmi-serve, the executable next to gmi, with them: so gmi itself does not link the HTTP
+// library (cpp-httplib, OpenSSL, brotli), whose loading and initialisation cost every other command
+// about 2 ms of process start. In gmi-serve (serve_main.cpp, GMI_SERVE_IN_PROCESS defined) the same
+// options run the server.
 
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
+#ifndef GMI_SERVE_IN_PROCESS
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#endif
 
 #include "commands.hpp"
 #include "gmi/core/error.hpp"
@@ -16,6 +29,35 @@
 #endif
 
 namespace gmi::cli {
+
+#ifndef GMI_SERVE_IN_PROCESS
+namespace serve_detail {
+
+// gmi-serve in the directory of the running executable.
+std::filesystem::path serve_executable() {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) fail("serve", "cannot find the running executable (/proc/self/exe): " + ec.message());
+  return self.parent_path() / "gmi-serve";
+}
+
+[[noreturn]] void exec_serve(const std::vector<std::string>& args) {
+  const auto exe = serve_executable();
+  std::vector<char*> argv;
+  std::string name = exe.string();
+  argv.push_back(name.data());
+  std::vector<std::string> copy = args;
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  ::execv(name.c_str(), argv.data());
+  fail("serve", "cannot run " + name + ": " + std::strerror(errno),
+       "build the gmi-serve target (it sits next to gmi)");
+}
+
+}  // namespace serve_detail
+#endif
 
 void register_serve(CLI::App& app) {
   auto* cmd = app.add_subcommand(
@@ -50,6 +92,13 @@ void register_serve(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--api-only", *api_only, "serve the JSON API without the page");
   cmd->callback([=] {
+#ifndef GMI_SERVE_IN_PROCESS
+    std::vector<std::string> args = {*model_path,          "--port",   std::to_string(settings->port),
+                                     "--host",             settings->host, "--threads",
+                                     std::to_string(settings->threads), "--static", *page};
+    if (*api_only) args.push_back("--api-only");
+    serve_detail::exec_serve(args);
+#else
     auto model = Model::load(*model_path);
     std::optional<std::filesystem::path> root;
     if (!*api_only) {
@@ -72,6 +121,7 @@ void register_serve(CLI::App& app) {
     std::fflush(stdout);
     http.run_until_interrupted();
     std::printf("gmi serve: stopped\n");
+#endif
   });
 }
 
