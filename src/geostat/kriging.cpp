@@ -85,15 +85,13 @@ void KrigingSystem::gamma_star(const Eigen::Ref<const Eigen::VectorXd>& query,
                                Eigen::Ref<Eigen::VectorXd> out) const {
   const Eigen::Index n = size(), d = dim();
   eigen_assert(query.size() == d && out.size() == n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double* c = pt_.col(i).data();
-    double s = 0;
-    for (Eigen::Index a = 0; a < d; ++a) {
-      const double t = c[a] - query[a];
-      s += t * t;
-    }
-    out[i] = std::sqrt(s);
-  }
+  // Squared distances summed coordinate by coordinate (the same sums, in the same order, as a loop
+  // over a per sample), vectorized over the samples; sqrt is exact, so the distances do not depend
+  // on how this is evaluated.
+  out = (points_.col(0).array() - query[0]).square().matrix();
+  for (Eigen::Index a = 1; a < d; ++a)
+    out.array() += (points_.col(a).array() - query[a]).square();
+  out = out.cwiseSqrt();
   model_.evaluate(out.array(), out.array());
 }
 
@@ -224,11 +222,11 @@ void KrigingSystem::solve_batch(const Eigen::Ref<const Eigen::MatrixXd>& queries
              std::to_string(solution.cols()) + ", variance " + std::to_string(variance_out.size()) +
              " (expected Q x D, (N + P) x Q, Q)");
   Eigen::MatrixXd rhs(n + p_, q);
-  Eigen::VectorXd g(n), x(dim());
+  Eigen::VectorXd x(dim());
   for (Eigen::Index k = 0; k < q; ++k) {
     x = queries.row(k).transpose();
-    gamma_star(x, g);
-    rhs.col(k).head(n) = g / scale_;
+    gamma_star(x, rhs.col(k).head(n));
+    rhs.col(k).head(n) /= scale_;
     rhs(n, k) = 1;
     if (p_ > 1) rhs.col(k).tail(p_ - 1) = x;
   }
