@@ -6,17 +6,14 @@
 // summary goes to stderr as "# ..." lines. --json prints one JSON document on stdout instead.
 
 #include <algorithm>
-#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.hpp"
@@ -339,111 +336,81 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
     out += "\n";
   }
   // Queries in blocks: one gamma* matrix and one solve with the block's right-hand sides each,
-  // the block's buffers (about 2^14 numbers) kept in cache. A large batch is split into contiguous
-  // ranges, one per core (at most 8), each formatted into its own text; the texts are printed in
-  // order once every range succeeded, so the output is the same bytes as from one thread, and the
-  // error reported is the first query's that fails.
+  // the block's buffers (about 2^14 numbers) kept in cache.
   const Eigen::Index block = std::clamp<Eigen::Index>((Eigen::Index{1} << 14) / np, 16, 256);
-  const std::size_t row_chars =
-      static_cast<std::size_t>(d + 5 + (np - n) + (weights ? n : 0)) * 24;
+  out.reserve(out.size() + static_cast<std::size_t>(nq) *
+                               static_cast<std::size_t>(d + 5 + (np - n) + (weights ? n : 0)) * 24);
   const double work = static_cast<double>(np) * static_cast<double>(np) * static_cast<double>(nq);
   SilentProgress silent;
   TerminalProgress terminal;
   Progress& progress =
       work > 4e9 ? static_cast<Progress&>(terminal) : static_cast<Progress&>(silent);
   progress.stage("kriging " + std::to_string(nq) + " queries", static_cast<std::size_t>(nq));
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  // A thread only where it has at least 2048 queries and 10^7 multiply-adds to do.
-  const Eigen::Index parts = std::max<Eigen::Index>(
-      1, std::min<Eigen::Index>({static_cast<Eigen::Index>(std::min(hw, 8u)), nq / 2048,
-                                 static_cast<Eigen::Index>(work / 1e7)}));
-  std::vector<std::string> texts(static_cast<std::size_t>(parts));
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(parts));
-  std::atomic<std::size_t> done{0};
-  auto krige_range = [&](Eigen::Index part) {
-    const Eigen::Index begin = nq * part / parts, end = nq * (part + 1) / parts;
-    std::string& text = texts[static_cast<std::size_t>(part)];
-    try {
-      text.reserve(static_cast<std::size_t>(end - begin) * row_chars);
-      Eigen::MatrixXd sol;
-      Eigen::VectorXd var, trend, pred;
-      for (Eigen::Index k0 = begin; k0 < end; k0 += block) {
-        const Eigen::Index b = std::min(block, end - k0);
-        const auto qb = q.middleRows(k0, b);
-        sol.resize(np, b);
-        var.resize(b);
-        sys.solve_batch(qb, sol, var);
-        pred = sol.topRows(n).transpose() * v;
-        trend.setZero(b);
-        if (!universal) {
-          trend = qb * p.coef.bottomRows(d).col(0);
-          trend.array() += p.coef(0, 0);
-          pred += trend;
-        }
-        for (Eigen::Index j = 0; j < b; ++j) {
-          const Eigen::Index k = k0 + j;
-          const double rho = gg::reliability(var[j], ch.fit.model);
-          check_finite(pred[j], "the prediction at query " + std::to_string(k + 1));
-          check_finite(var[j], "the kriging variance at query " + std::to_string(k + 1));
-          if (c.json) {
-            text += k == 0 ? "\n{\"k\":" : ",\n{\"k\":";
-            text += std::to_string(k + 1) + ",\"c\":[";
-            for (Eigen::Index a = 0; a < d; ++a) {
-              if (a) text += ',';
-              put(text, q(k, a));
-            }
-            text += "]";
-            if (!universal) text += ",\"trend\":", put(text, trend[j]);
-            text += ",\"prediction\":", put(text, pred[j]);
-            text += ",\"variance\":", put(text, var[j]);
-            text += ",\"reliability\":", put(text, rho);
-            text += ",\"lagrange\":[";
-            for (Eigen::Index a = n; a < np; ++a) {
-              if (a > n) text += ',';
-              put(text, sol(a, j));
-            }
-            text += "]";
-            if (weights) {
-              text += ",\"weights\":[";
-              for (Eigen::Index i = 0; i < n; ++i) {
-                if (i) text += ',';
-                put(text, sol(i, j));
-              }
-              text += "]";
-            }
-            text += "}";
-            continue;
-          }
-          text += std::to_string(k + 1);
-          for (Eigen::Index a = 0; a < d; ++a) text += ',', put(text, q(k, a));
-          if (!universal) text += ',', put(text, trend[j]);
-          text += ',', put(text, pred[j]);
-          text += ',', put(text, var[j]);
-          text += ',', put(text, rho);
-          for (Eigen::Index a = n; a < np; ++a) text += ',', put(text, sol(a, j));
-          if (weights)
-            for (Eigen::Index i = 0; i < n; ++i) text += ',', put(text, sol(i, j));
-          text += '\n';
-        }
-        const std::size_t now = done += static_cast<std::size_t>(b);
-        if (part == 0) progress.step(now);  // the terminal is written from this thread only
-      }
-    } catch (...) {
-      errors[static_cast<std::size_t>(part)] = std::current_exception();
+  Eigen::MatrixXd sol;
+  Eigen::VectorXd var, trend, pred;
+  for (Eigen::Index k0 = 0; k0 < nq; k0 += block) {
+    const Eigen::Index b = std::min(block, nq - k0);
+    const auto qb = q.middleRows(k0, b);
+    sol.resize(np, b);
+    var.resize(b);
+    sys.solve_batch(qb, sol, var);
+    pred = sol.topRows(n).transpose() * v;
+    trend.setZero(b);
+    if (!universal) {
+      trend = qb * p.coef.bottomRows(d).col(0);
+      trend.array() += p.coef(0, 0);
+      pred += trend;
     }
-  };
-  std::vector<std::thread> threads;
-  for (Eigen::Index part = 1; part < parts; ++part) threads.emplace_back(krige_range, part);
-  krige_range(0);
-  for (auto& t : threads) t.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
-  progress.step(static_cast<std::size_t>(nq));
+    for (Eigen::Index j = 0; j < b; ++j) {
+      const Eigen::Index k = k0 + j;
+      const double rho = gg::reliability(var[j], ch.fit.model);
+      check_finite(pred[j], "the prediction at query " + std::to_string(k + 1));
+      check_finite(var[j], "the kriging variance at query " + std::to_string(k + 1));
+      if (c.json) {
+        out += k == 0 ? "\n{\"k\":" : ",\n{\"k\":";
+        out += std::to_string(k + 1) + ",\"c\":[";
+        for (Eigen::Index a = 0; a < d; ++a) {
+          if (a) out += ',';
+          put(out, q(k, a));
+        }
+        out += "]";
+        if (!universal) out += ",\"trend\":", put(out, trend[j]);
+        out += ",\"prediction\":", put(out, pred[j]);
+        out += ",\"variance\":", put(out, var[j]);
+        out += ",\"reliability\":", put(out, rho);
+        out += ",\"lagrange\":[";
+        for (Eigen::Index a = n; a < np; ++a) {
+          if (a > n) out += ',';
+          put(out, sol(a, j));
+        }
+        out += "]";
+        if (weights) {
+          out += ",\"weights\":[";
+          for (Eigen::Index i = 0; i < n; ++i) {
+            if (i) out += ',';
+            put(out, sol(i, j));
+          }
+          out += "]";
+        }
+        out += "}";
+        continue;
+      }
+      out += std::to_string(k + 1);
+      for (Eigen::Index a = 0; a < d; ++a) out += ',', put(out, q(k, a));
+      if (!universal) out += ',', put(out, trend[j]);
+      out += ',', put(out, pred[j]);
+      out += ',', put(out, var[j]);
+      out += ',', put(out, rho);
+      for (Eigen::Index a = n; a < np; ++a) out += ',', put(out, sol(a, j));
+      if (weights)
+        for (Eigen::Index i = 0; i < n; ++i) out += ',', put(out, sol(i, j));
+      out += '\n';
+    }
+    progress.step(static_cast<std::size_t>(k0 + b));
+  }
   progress.finish();
-  if (c.json) texts.back() += "\n]}\n";
-  std::fwrite(out.data(), 1, out.size(), stdout);
-  for (const auto& t : texts) std::fwrite(t.data(), 1, t.size(), stdout);
-  std::fflush(stdout);
+  if (c.json) out += "\n]}\n";
+  print_stdout(out);
 }
 
 void run_cv(const Common& c, const ModelChoice& m, const std::string& variant) {
