@@ -112,6 +112,11 @@ for n in (60, 256):
     v = cpu(f"BM_KrigeBatch10000/{n}", "ms")
     if v is not None:
         print(f"  {'krige 10,000 queries N=' + str(n):<30} {fmt(v):>8} ms  (weights + variance)")
+for n in (60, 256):
+    v = cpu(f"BM_KrigeBatch10000Cholesky/{n}", "ms")
+    if v is not None:
+        print(f"  {'  covariance form N=' + str(n):<30} {fmt(v):>8} ms  (candidate, not used;"
+              f" max diff pred {fmt(counter(f'BM_KrigeBatch10000Cholesky/{n}', 'dpred'))} x sill)")
 EOF
 elif command -v jq >/dev/null 2>&1; then
   echo
