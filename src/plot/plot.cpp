@@ -4,7 +4,6 @@
 
 #include <cairo-svg.h>
 #include <cairo.h>
-#include <dlfcn.h>
 #include <fontconfig/fontconfig.h>
 
 #include <algorithm>
@@ -18,150 +17,9 @@
 #include <memory>
 #include <mutex>
 #include <numbers>
-#include <string>
-#include <string_view>
 
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
-
-// Cairo and fontconfig are loaded on the first render (dlopen), not linked: linked, they and their
-// dependencies (X11, freetype, pixman, png, ...) cost every gmi command about 2 ms of process
-// start, and most commands draw nothing. The functions this file calls are listed once; below the
-// list each name stands for the loaded function, so the drawing code reads as plain Cairo.
-#define GMI_PLOT_DL_FUNCTIONS(X) \
-  X(cairo_arc) \
-  X(cairo_clip) \
-  X(cairo_create) \
-  X(cairo_debug_reset_static_data) \
-  X(cairo_destroy) \
-  X(cairo_fill) \
-  X(cairo_fill_preserve) \
-  X(cairo_font_extents) \
-  X(cairo_get_source) \
-  X(cairo_image_surface_create) \
-  X(cairo_image_surface_get_data) \
-  X(cairo_image_surface_get_stride) \
-  X(cairo_line_to) \
-  X(cairo_move_to) \
-  X(cairo_new_sub_path) \
-  X(cairo_paint) \
-  X(cairo_pattern_set_filter) \
-  X(cairo_rectangle) \
-  X(cairo_restore) \
-  X(cairo_rotate) \
-  X(cairo_save) \
-  X(cairo_scale) \
-  X(cairo_select_font_face) \
-  X(cairo_set_dash) \
-  X(cairo_set_font_size) \
-  X(cairo_set_line_cap) \
-  X(cairo_set_line_join) \
-  X(cairo_set_line_width) \
-  X(cairo_set_source_rgb) \
-  X(cairo_set_source_rgba) \
-  X(cairo_set_source_surface) \
-  X(cairo_show_text) \
-  X(cairo_status) \
-  X(cairo_status_to_string) \
-  X(cairo_stroke) \
-  X(cairo_surface_destroy) \
-  X(cairo_surface_finish) \
-  X(cairo_surface_flush) \
-  X(cairo_surface_mark_dirty) \
-  X(cairo_surface_status) \
-  X(cairo_surface_write_to_png_stream) \
-  X(cairo_svg_surface_create_for_stream) \
-  X(cairo_svg_surface_set_document_unit) \
-  X(cairo_text_extents) \
-  X(cairo_translate) \
-  X(FcFini)
-
-namespace gmi::plot::dl {
-
-struct Api {
-#define GMI_PLOT_DL_MEMBER(f) decltype(&::f) f = nullptr;
-  GMI_PLOT_DL_FUNCTIONS(GMI_PLOT_DL_MEMBER)
-#undef GMI_PLOT_DL_MEMBER
-};
-
-// Opens a library by soname (gmi::Error naming it and dlerror() when that fails).
-inline void* open_library(const char* soname) {
-  void* handle = ::dlopen(soname, RTLD_NOW | RTLD_LOCAL);
-  if (!handle) {
-    const char* why = ::dlerror();
-    fail("plot", std::string("cannot load ") + soname + " (" + (why ? why : "?") + ")",
-         "install Cairo (Debian: libcairo2) to write figures");
-  }
-  return handle;
-}
-
-// The loaded functions; the libraries stay loaded until exit. Thread-safe.
-inline const Api& api() {
-  static const Api loaded = [] {
-    Api a;
-    void* cairo = open_library("libcairo.so.2");
-    void* fc = open_library("libfontconfig.so.1");
-#define GMI_PLOT_DL_LOAD(f)                                                                   \
-  {                                                                                            \
-    void* sym = ::dlsym(std::string_view(#f).starts_with("Fc") ? fc : cairo, #f);              \
-    if (!sym) fail("plot", "the loaded Cairo or fontconfig has no " #f, "install libcairo2"); \
-    a.f = reinterpret_cast<decltype(a.f)>(sym);                                              \
-  }
-    GMI_PLOT_DL_FUNCTIONS(GMI_PLOT_DL_LOAD)
-#undef GMI_PLOT_DL_LOAD
-    return a;
-  }();
-  return loaded;
-}
-
-}  // namespace gmi::plot::dl
-
-#define cairo_arc (::gmi::plot::dl::api().cairo_arc)
-#define cairo_clip (::gmi::plot::dl::api().cairo_clip)
-#define cairo_create (::gmi::plot::dl::api().cairo_create)
-#define cairo_debug_reset_static_data (::gmi::plot::dl::api().cairo_debug_reset_static_data)
-#define cairo_destroy (::gmi::plot::dl::api().cairo_destroy)
-#define cairo_fill (::gmi::plot::dl::api().cairo_fill)
-#define cairo_fill_preserve (::gmi::plot::dl::api().cairo_fill_preserve)
-#define cairo_font_extents (::gmi::plot::dl::api().cairo_font_extents)
-#define cairo_get_source (::gmi::plot::dl::api().cairo_get_source)
-#define cairo_image_surface_create (::gmi::plot::dl::api().cairo_image_surface_create)
-#define cairo_image_surface_get_data (::gmi::plot::dl::api().cairo_image_surface_get_data)
-#define cairo_image_surface_get_stride (::gmi::plot::dl::api().cairo_image_surface_get_stride)
-#define cairo_line_to (::gmi::plot::dl::api().cairo_line_to)
-#define cairo_move_to (::gmi::plot::dl::api().cairo_move_to)
-#define cairo_new_sub_path (::gmi::plot::dl::api().cairo_new_sub_path)
-#define cairo_paint (::gmi::plot::dl::api().cairo_paint)
-#define cairo_pattern_set_filter (::gmi::plot::dl::api().cairo_pattern_set_filter)
-#define cairo_rectangle (::gmi::plot::dl::api().cairo_rectangle)
-#define cairo_restore (::gmi::plot::dl::api().cairo_restore)
-#define cairo_rotate (::gmi::plot::dl::api().cairo_rotate)
-#define cairo_save (::gmi::plot::dl::api().cairo_save)
-#define cairo_scale (::gmi::plot::dl::api().cairo_scale)
-#define cairo_select_font_face (::gmi::plot::dl::api().cairo_select_font_face)
-#define cairo_set_dash (::gmi::plot::dl::api().cairo_set_dash)
-#define cairo_set_font_size (::gmi::plot::dl::api().cairo_set_font_size)
-#define cairo_set_line_cap (::gmi::plot::dl::api().cairo_set_line_cap)
-#define cairo_set_line_join (::gmi::plot::dl::api().cairo_set_line_join)
-#define cairo_set_line_width (::gmi::plot::dl::api().cairo_set_line_width)
-#define cairo_set_source_rgb (::gmi::plot::dl::api().cairo_set_source_rgb)
-#define cairo_set_source_rgba (::gmi::plot::dl::api().cairo_set_source_rgba)
-#define cairo_set_source_surface (::gmi::plot::dl::api().cairo_set_source_surface)
-#define cairo_show_text (::gmi::plot::dl::api().cairo_show_text)
-#define cairo_status (::gmi::plot::dl::api().cairo_status)
-#define cairo_status_to_string (::gmi::plot::dl::api().cairo_status_to_string)
-#define cairo_stroke (::gmi::plot::dl::api().cairo_stroke)
-#define cairo_surface_destroy (::gmi::plot::dl::api().cairo_surface_destroy)
-#define cairo_surface_finish (::gmi::plot::dl::api().cairo_surface_finish)
-#define cairo_surface_flush (::gmi::plot::dl::api().cairo_surface_flush)
-#define cairo_surface_mark_dirty (::gmi::plot::dl::api().cairo_surface_mark_dirty)
-#define cairo_surface_status (::gmi::plot::dl::api().cairo_surface_status)
-#define cairo_surface_write_to_png_stream (::gmi::plot::dl::api().cairo_surface_write_to_png_stream)
-#define cairo_svg_surface_create_for_stream (::gmi::plot::dl::api().cairo_svg_surface_create_for_stream)
-#define cairo_svg_surface_set_document_unit (::gmi::plot::dl::api().cairo_svg_surface_set_document_unit)
-#define cairo_text_extents (::gmi::plot::dl::api().cairo_text_extents)
-#define cairo_translate (::gmi::plot::dl::api().cairo_translate)
-#define FcFini (::gmi::plot::dl::api().FcFini)
 
 namespace gmi::plot {
 
@@ -892,11 +750,11 @@ void render(cairo_t* cr, int width, int height, const std::string& title,
 
 std::string Figure::png() const {
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width_, height_);
-  std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> guard(surface,
-                                                                           cairo_surface_destroy);
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> guard(surface,
+                                                                           &cairo_surface_destroy);
   check(cairo_surface_status(surface), "cannot create the image");
   cairo_t* cr = cairo_create(surface);
-  std::unique_ptr<cairo_t, void (*)(cairo_t*)> cguard(cr, cairo_destroy);
+  std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cguard(cr, &cairo_destroy);
   render(cr, width_, height_, title_, axes_, rows_, cols_,
          [](cairo_t* c, const Axes& a, double x, double y, double w, double h) {
            render_axes(c, a.title_, a.xlabel_, a.ylabel_, a.xlim_, a.ylim_, a.equal_aspect_,
@@ -912,8 +770,8 @@ std::string Figure::svg() const {
   std::string out;
   {
     cairo_surface_t* surface = cairo_svg_surface_create_for_stream(append, &out, width_, height_);
-    std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> guard(
-        surface, cairo_surface_destroy);
+    std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> guard(
+        surface, &cairo_surface_destroy);
     check(cairo_surface_status(surface), "cannot create the SVG document");
     cairo_svg_surface_set_document_unit(surface, CAIRO_SVG_UNIT_PX);
     cairo_t* cr = cairo_create(surface);

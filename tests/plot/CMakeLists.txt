@@ -1,2 +1,1 @@
-# The test decodes the PNGs with Cairo itself (gmi::plot only loads it at run time).
-gmi_test(NAME gmi_plot_tests SOURCES plot_test.cpp DEPS gmi::plot PkgConfig::CAIRO)
+gmi_test(NAME gmi_plot_tests SOURCES plot_test.cpp DEPS gmi::plot)
