@@ -173,7 +173,9 @@ Eigen::MatrixXd LooSystem::errors(const Eigen::Ref<const Eigen::MatrixXd>& value
   const Eigen::Index n = s.n, d = s.d;
   if (values.rows() != n)
     fail(where, "expected " + std::to_string(n) + " values, got " + std::to_string(values.rows()));
-  if (variant != LooVariant::two_step_fixed_trend && n < d + 3)
+  const bool refit =
+      variant == LooVariant::two_step_refit || variant == LooVariant::universal;
+  if (refit && n < d + 3)
     fail(where, "too few samples: each fold keeps N - 1 = " + std::to_string(n - 1) +
                     " points, a linear trend in " + std::to_string(d) + " dimensions needs " +
                     std::to_string(d + 2));
@@ -181,7 +183,7 @@ Eigen::MatrixXd LooSystem::errors(const Eigen::Ref<const Eigen::MatrixXd>& value
   if (s.bad_fold[drift] >= 0)
     fail(where, "the kriging system without sample " + std::to_string(s.bad_fold[drift] + 1) +
                     " is singular");
-  if (variant != LooVariant::two_step_fixed_trend)
+  if (refit)
     for (Eigen::Index i = 0; i < n; ++i)
       if (!(1 - s.leverage[i] > 1e-12))
         fail(where,
@@ -189,7 +191,10 @@ Eigen::MatrixXd LooSystem::errors(const Eigen::Ref<const Eigen::MatrixXd>& value
                  " the other points lie on a lower-dimensional plane (the fold's trend "
                  "design loses rank)",
              "use the fixed-trend variant, or add samples off that plane");
-  const Eigen::MatrixXd r = s.trend->residuals(values);
+  // Ordinary kriging of the values: B's rows annihilate the constant, so any mean can be left in;
+  // the other variants krige the full-data trend residuals (universal: B annihilates the trend).
+  const Eigen::MatrixXd r =
+      variant == LooVariant::ordinary ? Eigen::MatrixXd(values) : s.trend->residuals(values);
   Eigen::MatrixXd e = s.apply(drift, r);
   if (variant == LooVariant::two_step_refit)
     for (Eigen::Index i = 0; i < n; ++i) e.row(i) += (s.bhat[i] / (1 - s.leverage[i])) * r.row(i);
@@ -220,7 +225,7 @@ LooResult leave_one_out(const Eigen::Ref<const Eigen::MatrixXd>& points,
   if (values.size() != n)
     fail("leave-one-out",
          "expected " + std::to_string(n) + " values, got " + std::to_string(values.size()));
-  if (variant != LooVariant::two_step_fixed_trend && n < d + 3)
+  if ((variant == LooVariant::two_step_refit || variant == LooVariant::universal) && n < d + 3)
     fail("leave-one-out", "too few samples: each fold keeps N - 1 = " + std::to_string(n - 1) +
                               " points, a linear trend in " + std::to_string(d) +
                               " dimensions needs " + std::to_string(d + 2));

@@ -279,9 +279,178 @@ double constraint_loo_error(const Subset& sub, BuildSettings settings,
   return folds.empty() ? 0 : std::sqrt(sse / static_cast<double>(folds.size()));
 }
 
+// The closed-form leave-one-out (BuildSettings::loo_fold_by_fold false; docs/method.md "Choosing
+// p"): per candidate the kernels fitted once on all N samples and held fixed, every sample's
+// leave-one-out pose vectors at the frames the criterion reads from one factorization per frame,
+// then the criterion of constraint_loo_error on them.
+namespace builder_loo {
+
+// A LooSystem for a unit-sill kernel; a numerically singular one is regularized with a nugget of
+// 1e-6 as make_system does.
+geostat::LooSystem factor(const Eigen::MatrixXd& u, VariogramModel model) {
+  try {
+    return geostat::LooSystem(u, model);
+  } catch (const Error&) {
+    model.theta0 += 1e-6;
+    return geostat::LooSystem(u, model);
+  }
+}
+
+// Whether the closed form serves these settings (the pose kernel blends every channel).
+bool applies(const BuildSettings& settings) {
+  return !settings.loo_fold_by_fold && !settings.aim_loo && settings.mode == Mode::PerPose &&
+         settings.pairwise_kernel && settings.root_kernel == RootKernel::Pose &&
+         settings.timing_on_pose;
+}
+
+class Engine {
+ public:
+  Engine(const SampleSet& s, const std::vector<int>& rows) : s_(s), rows_(rows) {}
+
+  // The body joint positions of the samples (the pairwise kernel's features), once.
+  const std::vector<Eigen::MatrixXd>& features(const Subset& sub) {
+    if (features_.empty()) features_ = sub.body_positions();
+    return features_;
+  }
+
+  // The normalized controls of the settings' axis factors (N x D).
+  Eigen::MatrixXd controls(const BuildSettings& settings) const {
+    return normalized_controls(s_, rows_, settings);
+  }
+
+  // The model's kernels for this shape (detrended features unless the pose trend is constant).
+  std::vector<PoseKernel> kernels(const Subset& sub, const Eigen::MatrixXd& u,
+                                  const BuildSettings& settings,
+                                  const geostat::VariogramShape& shape) {
+    if (!settings.pose_kernels.empty()) return settings.pose_kernels;
+    PoseKernelSettings pk = settings.pose_kernel;
+    if (settings.pose_trend == PoseTrend::Constant) pk.detrend = false;
+    return fit_pose_kernels(u, features(sub), shape, pk);
+  }
+
+  // N x C leave-one-out pose vectors at aligned frame t (kernel: unit sill).
+  Eigen::MatrixXd frame(const Eigen::MatrixXd& u, const geostat::TrendDesign& design,
+                        const BuildSettings& settings, const VariogramModel& kernel, int t) const {
+    Eigen::MatrixXd values(rows_.size(), s_.channels());
+    for (std::size_t k = 0; k < rows_.size(); ++k)
+      values.row(static_cast<Eigen::Index>(k)) = s_.values[t].row(rows_[k]);
+    geostat::LooVariant variant = geostat::LooVariant::two_step_refit;
+    // A trend that reproduces the channels exactly stays the model's (and every fold's) estimate.
+    if (!residuals_zero(design.residuals(values), values, settings.exact_tolerance)) {
+      if (settings.pose_trend == PoseTrend::Constant) variant = geostat::LooVariant::ordinary;
+      if (settings.pose_trend == PoseTrend::Universal) variant = geostat::LooVariant::universal;
+    }
+    return values - factor(u, kernel).errors(values, variant);
+  }
+
+  // A synthesizer over a model of these samples, to turn pose vectors into poses and motions (its
+  // kernels are not used: only the reference, the skeleton and the samples' lengths).
+  Synthesizer& decoder(const BuildSettings& settings, const geostat::VariogramShape& shape) {
+    if (!decoder_) {
+      BuildSettings d = settings;
+      d.anisotropy = false;
+      d.choose_pose_trend = false;
+      d.loo_fold_by_fold = true;
+      d.variogram.p.fixed = shape;
+      d.subset = rows_;
+      SilentProgress quiet;
+      decoder_.emplace(build_model(s_, d, quiet));
+    }
+    return *decoder_;
+  }
+
+  // constraint_loo_error in closed form.
+  double constraint_error(const Subset& sub, const BuildSettings& settings,
+                          const std::vector<int>& folds, const geostat::VariogramShape& shape) {
+    const ExtractorSettings& e = s_.manifest.extractor;
+    const Eigen::MatrixXd u = controls(settings);
+    const geostat::TrendDesign design(u);
+    const std::vector<PoseKernel> k = kernels(sub, u, settings, shape);
+    const int T = s_.frames();
+    Synthesizer& syn = decoder(settings, shape);
+    const Skeleton& sk = *s_.skeleton;
+    const auto J = static_cast<std::size_t>(sk.size());
+    std::vector<Vec3> lt(J), gp(J);
+    std::vector<Quat> lr(J);
+    auto pose_at = [&](int t, const Eigen::Ref<const Eigen::VectorXd>& q) {
+      syn.aligned_pose(t, q, lt.data(), lr.data());
+      forward_kinematics(sk, lt.data(), lr.data(), gp.data());
+    };
+    double sse = 0;
+    if (builder_keyframe_constraint(s_)) {
+      // builder_keyframe_error on the leave-one-out poses at the reference's keyframes.
+      const auto& keys = s_.keyframes[static_cast<std::size_t>(s_.reference)];
+      const std::vector<int> body = align::body_joints(sk, s_.body_root);
+      for (int t : keys) {
+        const Eigen::MatrixXd q = frame(u, design, settings, k[t].model, t);
+        for (int x : folds) {
+          pose_at(t, q.row(x).transpose());
+          const Eigen::MatrixX3d truth =
+              joint_positions(s_.aligned[static_cast<std::size_t>(rows_[x])], t);
+          for (int j : body)
+            sse += (gp[static_cast<std::size_t>(j)] - truth.row(j).transpose()).squaredNorm() /
+                   static_cast<double>(body.size() * keys.size());
+        }
+      }
+      return folds.empty() ? 0 : std::sqrt(sse / static_cast<double>(folds.size()));
+    }
+    // An end effector at the first or last frame of a motion without foot locking: the output's
+    // first and last frames are aligned frames 0 and T - 1 exactly, so that frame alone.
+    std::optional<int> joint;
+    if (e.kind == ExtractorKind::EndEffector && e.gait_strides == 0 &&
+        (e.frame == 0 || e.frame == -1))
+      joint = sk.find(e.joint);
+    if (joint) {
+      const int t = e.frame == 0 ? 0 : T - 1;
+      const Eigen::MatrixXd q = frame(u, design, settings, k[t].model, t);
+      for (int x : folds) {
+        pose_at(t, q.row(x).transpose());
+        sse += (gp[static_cast<std::size_t>(*joint)] -
+                constraint_point(s_.clips[rows_[x]], e, s_.body_root))
+                   .squaredNorm();
+      }
+      return folds.empty() ? 0 : std::sqrt(sse / static_cast<double>(folds.size()));
+    }
+    // Otherwise the whole motion of each fold's pose vectors.
+    std::vector<Eigen::MatrixXd> q(T);
+    for (int t = 0; t < T; ++t) q[t] = frame(u, design, settings, k[t].model, t);
+    Eigen::MatrixXd poses(s_.channels(), T);
+    for (int x : folds) {
+      for (int t = 0; t < T; ++t) poses.col(t) = q[t].row(x).transpose();
+      const Motion m = syn.synthesize_poses(poses);
+      sse += (constraint_point(m, e, s_.body_root) -
+              constraint_point(s_.clips[rows_[x]], e, s_.body_root))
+                 .squaredNorm();
+    }
+    return folds.empty() ? 0 : std::sqrt(sse / static_cast<double>(folds.size()));
+  }
+
+ private:
+  const SampleSet& s_;
+  std::vector<int> rows_;
+  std::vector<Eigen::MatrixXd> features_;
+  std::optional<Synthesizer> decoder_;
+};
+
+}  // namespace builder_loo
+
+// The constraint's leave-one-out score of a shape: closed form when it applies (engine given),
+// else fold by fold.
+double constraint_loo(builder_loo::Engine& engine, const Subset& sub, const BuildSettings& settings,
+                      const std::vector<int>& folds, const geostat::VariogramShape& shape) {
+  if (builder_loo::applies(settings)) {
+    try {
+      return engine.constraint_error(sub, settings, folds, shape);
+    } catch (const Error&) {
+      // A fold the closed form cannot take (a trend design that loses rank): fold by fold.
+    }
+  }
+  return constraint_loo_error(sub, settings, folds, shape);
+}
+
 // The shape for the pairwise kernel (PCriterion::Control and Positions; see builder.hpp).
 geostat::VariogramShape choose_p_pairwise(const Subset& sub, const BuildSettings& settings,
-                                          BuildReport* report) {
+                                          BuildReport* report, builder_loo::Engine& engine) {
   const int N = sub.size();
   const auto& candidates = settings.variogram.p_candidates;
   std::vector<bool> inside(N, true);
@@ -298,7 +467,7 @@ geostat::VariogramShape choose_p_pairwise(const Subset& sub, const BuildSettings
       (sub.samples.manifest.extractor.kind != ExtractorKind::Explicit ||
        builder_keyframe_constraint(sub.samples))) {
     for (std::size_t k = 0; k < candidates.size(); ++k)
-      score[k] = constraint_loo_error(sub, settings, folds, candidates[k]);
+      score[k] = constraint_loo(engine, sub, settings, folds, candidates[k]);
     const double best = *std::min_element(score.begin(), score.end());
     const double worst = *std::max_element(score.begin(), score.end());
     // Uninformative: within 1% of each other, or all below 1e-6 of the axes' scales (e.g. a root
@@ -306,11 +475,11 @@ geostat::VariogramShape choose_p_pairwise(const Subset& sub, const BuildSettings
     informative = worst > 1.01 * best + 1e-6 * sub.samples.scales.mean();
   }
   if (!informative) {
-    const auto features = sub.body_positions();
+    const auto& features = engine.features(sub);
     for (std::size_t k = 0; k < candidates.size(); ++k)
       score[k] = loo_feature_error(
           sub.u, features, fit_pose_kernels(sub.u, features, candidates[k], settings.pose_kernel),
-          inside);
+          inside, settings.loo_fold_by_fold);
   }
   if (report) {
     report->p_scores.clear();
@@ -332,7 +501,9 @@ struct AnisotropyChoice {
   geostat::VariogramShape shape;
   double score = 0;
 };
-std::optional<AnisotropyChoice> choose_anisotropy(const Subset& sub, BuildSettings settings) {
+std::optional<AnisotropyChoice> choose_anisotropy(const Subset& sub, BuildSettings settings,
+                                                  builder_loo::Engine& engine,
+                                                  BuildReport& report) {
   const int D = static_cast<int>(sub.samples.controls.cols());
   settings.anisotropy = false;
   std::vector<double> factors =
@@ -351,7 +522,8 @@ std::optional<AnisotropyChoice> choose_anisotropy(const Subset& sub, BuildSettin
       trial[static_cast<std::size_t>(d)] *= f;
       settings.axis_factors = trial;
       for (const geostat::VariogramShape& shape : shapes) {
-        const double score = constraint_loo_error(sub, settings, folds, shape);
+        const double score = constraint_loo(engine, sub, settings, folds, shape);
+        report.anisotropy_scores.emplace_back(trial, shape, score);
         worst = std::max(worst, score);
         if (score < best.score) best = {trial, shape, score}, chosen = trial;
       }
@@ -366,7 +538,8 @@ std::optional<AnisotropyChoice> choose_anisotropy(const Subset& sub, BuildSettin
 // representative frame: largest residual variance of the pose-distance scalar unless the settings
 // name a frame).
 geostat::VariogramShape choose_p(const Subset& sub, const BuildSettings& settings,
-                                 BuildReport* report = nullptr) {
+                                 BuildReport* report = nullptr,
+                                 builder_loo::Engine* engine = nullptr) {
   if (settings.variogram.p.fixed) return *settings.variogram.p.fixed;
   if (settings.variogram.representative_frame >= sub.samples.frames())
     fail(sub.samples.manifest.path.string(),
@@ -379,7 +552,11 @@ geostat::VariogramShape choose_p(const Subset& sub, const BuildSettings& setting
   if (settings.mode == Mode::PerPose && settings.pairwise_kernel &&
       (settings.p_criterion == PCriterion::Control ||
        settings.p_criterion == PCriterion::Positions))
-    return choose_p_pairwise(sub, settings, report);
+  {
+    std::optional<builder_loo::Engine> own;
+    if (!engine) engine = &own.emplace(sub.samples, sub.rows);
+    return choose_p_pairwise(sub, settings, report, *engine);
+  }
   const int T = sub.samples.frames();
   const PoseLayout layout = sub.samples.layout();
   int rep = settings.variogram.representative_frame;
@@ -416,13 +593,12 @@ geostat::VariogramShape choose_p(const Subset& sub, const BuildSettings& setting
       geostat::VariogramModel model = geostat::fit_variogram(ev, shape).model;
       const double sill = model.sill();
       if (sill > 0) model.theta0 /= sill, model.theta1 /= sill;
-      double sse = 0;
-      for (int c = layout.first_rotation(); c < layout.timing(); ++c) {
-        if (values.col(c).cwiseAbs().maxCoeff() == 0) continue;
-        sse +=
-            geostat::leave_one_out(sub.u, values.col(c), model, geostat::LooVariant::two_step_refit)
-                .sse;
-      }
+      // Every channel from one factorization (an all-zero channel adds nothing).
+      const Eigen::MatrixXd e =
+          geostat::LooSystem(sub.u, model)
+              .errors(values.middleCols(layout.first_rotation(), layout.rotation_channels()),
+                      geostat::LooVariant::two_step_refit);
+      const double sse = e.squaredNorm();
       if (sse < best) best = sse, chosen = shape;
     } catch (const Error&) {
       // A candidate whose folds are numerically singular is not chosen.
@@ -441,6 +617,26 @@ geostat::VariogramShape choose_p(const SampleSet& samples, const BuildSettings& 
   return choose_p(Subset(samples, all, u), all);
 }
 
+std::vector<Eigen::MatrixXd> loo_pose_vectors(const SampleSet& samples,
+                                              const BuildSettings& settings,
+                                              const geostat::VariogramShape& shape) {
+  BuildSettings all = settings;
+  all.loo_fold_by_fold = false;
+  all.aim_loo = false;
+  if (!builder_loo::applies(all))
+    fail("leave-one-out pose vectors",
+         "need the per-pose mode with the pairwise kernel, the root and dA on the pose kernel");
+  all.subset = subset_rows(samples, settings);
+  const Eigen::MatrixXd u = normalized_controls(samples, all.subset, all);
+  const Subset sub(samples, all, u);
+  builder_loo::Engine engine(samples, all.subset);
+  const std::vector<PoseKernel> k = engine.kernels(sub, u, all, shape);
+  std::vector<Eigen::MatrixXd> out(static_cast<std::size_t>(samples.frames()));
+  for (int t = 0; t < samples.frames(); ++t)
+    out[static_cast<std::size_t>(t)] = engine.frame(u, sub.design, all, k[t].model, t);
+  return out;
+}
+
 // Assembles a Model from a SampleSet: the one writer of a Model besides the loader.
 class ModelBuilder {
  public:
@@ -448,6 +644,7 @@ class ModelBuilder {
       : s_(s), settings_(settings), progress_(progress), rows_(subset_rows(s, settings)) {}
 
   std::shared_ptr<const Model> build(BuildReport* report_out) {
+    const auto loo_start = std::chrono::steady_clock::now();
     if (settings_.anisotropy) choose_axis_factors();
     if (settings_.choose_pose_trend) choose_trend();
     report_.pose_trend = settings_.pose_trend;
@@ -458,9 +655,10 @@ class ModelBuilder {
     subset_settings.subset = rows_;
     const Subset sub(s_, subset_settings, m_->points_);
     const auto p_start = std::chrono::steady_clock::now();
-    m_->shape_ = choose_p(sub, settings_, &report_);
-    report_.p_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - p_start).count();
+    m_->shape_ = choose_p(sub, settings_, &report_, &engine_);
+    const auto p_end = std::chrono::steady_clock::now();
+    report_.p_seconds = std::chrono::duration<double>(p_end - p_start).count();
+    report_.loo_seconds = std::chrono::duration<double>(p_end - loo_start).count();
     report_.shape = m_->shape_;
     set_up_rbf(sub.u);
     // blend-space: the Delaunay simplices of the normalized controls, once.
@@ -470,7 +668,15 @@ class ModelBuilder {
     if (settings_.mode == Mode::PerPose && settings_.pairwise_kernel) {
       PoseKernelSettings pk = settings_.pose_kernel;
       if (settings_.pose_trend == PoseTrend::Constant) pk.detrend = false;
-      pose_kernels_ = fit_pose_kernels(sub.u, sub.body_positions(), m_->shape_, pk);
+      if (!settings_.pose_kernels.empty()) {
+        if (settings_.pose_kernels.size() != static_cast<std::size_t>(s_.frames()))
+          fail(s_.manifest.path.string(), std::to_string(settings_.pose_kernels.size()) +
+                                              " pose kernels given for " +
+                                              std::to_string(s_.frames()) + " aligned frames");
+        pose_kernels_ = settings_.pose_kernels;
+      } else {
+        pose_kernels_ = fit_pose_kernels(sub.u, engine_.features(sub), m_->shape_, pk);
+      }
     }
     auto start = std::chrono::steady_clock::now();
     progress_.stage(std::string("fitting ") + std::string(to_string(settings_.mode)) + " kernels",
@@ -507,7 +713,8 @@ class ModelBuilder {
     all.subset = rows_;
     const Eigen::MatrixXd u = normalized_controls(s_, rows_, settings_);
     progress_.stage("choosing the axis scales by leave-one-out", 0);
-    const std::optional<AnisotropyChoice> c = choose_anisotropy(Subset(s_, all, u), all);
+    const std::optional<AnisotropyChoice> c =
+        choose_anisotropy(Subset(s_, all, u), all, engine_, report_);
     if (!c) {
       progress_.finish("the leave-one-out cannot tell them apart: isotropic");
       return;
@@ -545,7 +752,7 @@ class ModelBuilder {
     for (PoseTrend t : {PoseTrend::TwoStep, PoseTrend::Constant}) {
       all.pose_trend = t;
       for (const geostat::VariogramShape& sh : shapes) {
-        const double score = constraint_loo_error(sub, all, folds, sh);
+        const double score = constraint_loo(engine_, sub, all, folds, sh);
         report_.trend_scores.emplace_back(t, sh, score);
         worst = std::max(worst, score);
         if (score < best) best = score, trend = t, shape = sh;
@@ -733,6 +940,7 @@ class ModelBuilder {
   BuildReport report_;
   Eigen::PartialPivLU<Eigen::MatrixXd> rbf_lu_;
   std::vector<PoseKernel> pose_kernels_;  // per-pose mode with the pairwise kernel: per frame
+  builder_loo::Engine engine_{s_, rows_};  // the closed-form leave-one-out's shared parts
 };
 
 std::shared_ptr<const Model> build_model(const SampleSet& s, const BuildSettings& settings,

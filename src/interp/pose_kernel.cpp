@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "gmi/core/error.hpp"
+#include "gmi/geostat/cv.hpp"
 #include "gmi/geostat/trend.hpp"
 #include "gmi/geostat/variogram.hpp"
 
@@ -192,7 +193,8 @@ namespace gmi {
 
 double loo_feature_error(const Eigen::Ref<const Eigen::MatrixXd>& u,
                          const std::vector<Eigen::MatrixXd>& features,
-                         const std::vector<PoseKernel>& kernels, const std::vector<bool>& include) {
+                         const std::vector<PoseKernel>& kernels, const std::vector<bool>& include,
+                         bool fold_by_fold) {
   const Eigen::Index N = u.rows(), D = u.cols();
   const int T = static_cast<int>(features.size());
   double total = 0;
@@ -203,6 +205,21 @@ double loo_feature_error(const Eigen::Ref<const Eigen::MatrixXd>& u,
     const Eigen::MatrixXd& F = features[t];
     const geostat::VariogramModel& m = kernels[t].model;
     const double joints = std::max<Eigen::Index>(1, F.cols() / 3);
+    bool folds = fold_by_fold;
+    if (!folds) {
+      try {
+        // Every fold of the frame from one factorization (Dubrule; trend refitted per fold).
+        const Eigen::MatrixXd e = geostat::LooSystem(u, m).errors(F, geostat::LooVariant::two_step_refit);
+        for (Eigen::Index i = 0; i < N; ++i) {
+          if (!include.empty() && !include[i]) continue;
+          total += std::sqrt(e.row(i).squaredNorm() / joints);
+          ++count;
+        }
+      } catch (const Error&) {
+        folds = true;  // a singular fold: the frame fold by fold, as before
+      }
+    }
+    if (!folds) continue;
     for (Eigen::Index i = 0; i < N; ++i) {
       if (!include.empty() && !include[i]) continue;
       Eigen::MatrixXd Fi(N - 1, F.cols());

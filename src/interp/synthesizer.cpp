@@ -106,6 +106,11 @@ void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) {
     predict(t, tc, 1, q_.segment(tc, 1));
     a_[t] = a_[t - 1] + std::max(q_[tc], kMinIncrement);
   }
+  finish_timeline();
+}
+
+void Synthesizer::finish_timeline() {
+  const int T = model_->frames();
   predicted_length_ = a_[T - 1];
   length_clamped_ = clamp_length(a_, length_bound_);
   // The output has round(A(T-1)) + 1 frames and its last frame shows aligned frame T-1 exactly:
@@ -177,11 +182,17 @@ void Synthesizer::pose_vector(int t, Eigen::Ref<Eigen::VectorXd> out) {
 }
 
 void Synthesizer::aligned_pose(int t, Vec3* lt, Quat* lr) {
+  if (use_given_) return aligned_pose(t, given_.col(t), lt, lr);
+  pose_vector(t, q_);
+  aligned_pose(t, q_, lt, lr);
+}
+
+void Synthesizer::aligned_pose(int t, const Eigen::Ref<const Eigen::VectorXd>& q, Vec3* lt,
+                               Quat* lr) const {
   const Model& m = *model_;
   const Motion& ref = m.reference_motion();
   const PoseLayout layout = m.layout();
   const int body_root = m.body_root();
-  pose_vector(t, q_);
   for (int j = 0; j < joints_; ++j) {
     lt[j] = ref.translation(t, j);
     lr[j] = ref.rotation(t, j);
@@ -190,16 +201,16 @@ void Synthesizer::aligned_pose(int t, Vec3* lt, Quat* lr) {
   Quat tilt = ref_tilt_[t];
   for (int k = 0; k < layout.rotation_joints(); ++k) {
     const int j = m.rotation_joints()[static_cast<std::size_t>(k)];
-    const Quat e = exp_map(q_.segment<3>(layout.rotation(k)));
+    const Quat e = exp_map(q.segment<3>(layout.rotation(k)));
     if (j == body_root)
       tilt = (ref_tilt_[t] * e).normalized();
     else
       lr[j] = (ref.rotation(t, j) * e).normalized();
   }
   // Body root: global transform from the root state, then local against the static parent.
-  const Quat global_r = (yaw_rotation(q_[PoseLayout::kHeading], up) * tilt).normalized();
-  const double f0 = q_[PoseLayout::kFloor0], f1 = q_[PoseLayout::kFloor1];
-  const double height = q_[PoseLayout::kHeight];
+  const Quat global_r = (yaw_rotation(q[PoseLayout::kHeading], up) * tilt).normalized();
+  const double f0 = q[PoseLayout::kFloor0], f1 = q[PoseLayout::kFloor1];
+  const double height = q[PoseLayout::kHeight];
   const Vec3 global_p =
       m.skeleton()->up() == UpAxis::Y ? Vec3(f0, height, f1) : Vec3(f0, f1, height);
   const Quat inv = above_r_.conjugate();
@@ -239,6 +250,37 @@ void Synthesizer::pose_at(int s, Vec3* lt, Quat* lr) {
 Motion Synthesizer::synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,
                                const align::FloorPlacement& start) {
   set_control(c);
+  return render(start);
+}
+
+Motion Synthesizer::synthesize_poses(const Eigen::Ref<const Eigen::MatrixXd>& poses,
+                                     const align::FloorPlacement& start) {
+  const Model& m = *model_;
+  const int T = m.frames();
+  if (poses.rows() != c_count_ || poses.cols() != T)
+    fail("pose vectors", "are " + std::to_string(poses.rows()) + " x " +
+                             std::to_string(poses.cols()) + ", the model needs " +
+                             std::to_string(c_count_) + " x " + std::to_string(T));
+  given_ = poses;
+  use_given_ = true;
+  const int tc = m.layout().timing();
+  a_[0] = 0;
+  for (int t = 1; t < T; ++t) a_[t] = a_[t - 1] + std::max(given_(tc, t), kMinIncrement);
+  finish_timeline();
+  Motion out;
+  try {
+    out = render(start);
+  } catch (...) {
+    use_given_ = false;
+    set_control(Eigen::VectorXd(c_));
+    throw;
+  }
+  use_given_ = false;
+  set_control(Eigen::VectorXd(c_));  // the control's timeline and poses again
+  return out;
+}
+
+Motion Synthesizer::render(const align::FloorPlacement& start) {
   Motion out = Motion::rest(model_->skeleton(), output_frames_, model_->frame_time());
   for (int s = 0; s < output_frames_; ++s)
     pose_at(s, &out.translations[static_cast<std::size_t>(s) * joints_],

@@ -72,7 +72,8 @@ gg::LooResult brute_force(const Eigen::MatrixXd& pts, const Eigen::VectorXd& val
         pred = t[0] + e.prediction;
         break;
       }
-      case gg::LooVariant::universal: {
+      case gg::LooVariant::universal:
+      case gg::LooVariant::ordinary: {
         const Eigen::MatrixXd z = without_row(Eigen::MatrixXd(vals), i);
         e = system.estimate(q, z.col(0));
         pred = e.prediction;
@@ -148,7 +149,7 @@ std::vector<Case> cases() {
 
 const gg::LooVariant kVariants[] = {gg::LooVariant::two_step_refit,
                                     gg::LooVariant::two_step_fixed_trend,
-                                    gg::LooVariant::universal};
+                                    gg::LooVariant::universal, gg::LooVariant::ordinary};
 
 }  // namespace
 

@@ -34,6 +34,7 @@ enum class LooVariant {
   two_step_refit,        // trend refitted on the N - 1 others, ordinary kriging of their residuals
   two_step_fixed_trend,  // full-data trend residuals, ordinary kriging without point i
   universal,             // universal kriging without point i (gstat's krige.cv)
+  ordinary,              // ordinary kriging of the values themselves without point i (no trend)
 };
 
 struct LooResult {
@@ -63,7 +64,8 @@ class LooSystem {
   LooSystem& operator=(LooSystem&&) noexcept;
 
   Eigen::Index size() const;  // N
-  // values: N entries. Throws gmi::Error when the variant needs N >= D + 3 and has fewer, or
+  // values: N entries. Throws gmi::Error when a variant with a trend (refit, universal) needs
+  // N >= D + 3 and has fewer, or
   // when a fold is singular (its trend design loses rank without sample i, or its kriging system).
   LooResult run(const Eigen::Ref<const Eigen::VectorXd>& values, LooVariant variant) const;
   // Errors only (observed - prediction), values N x M -> N x M, one column per channel.

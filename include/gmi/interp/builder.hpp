@@ -91,6 +91,17 @@ struct BuildSettings {
   // (interp/aim.hpp, default settings) before scoring it, so that the kernel is chosen for aimed
   // use (docs/method.md "Aiming"). About 4x the syntheses of the choice. Default false.
   bool aim_loo = false;
+  // How the leave-one-out that chooses p, the axis factors and the pose trend is computed
+  // (docs/method.md "Choosing p"). Default false: in closed form, one model's kernels per candidate
+  // fitted on all samples and held fixed across the folds, every sample's leave-one-out pose
+  // vectors from one factorization per aligned frame (geostat::LooSystem), then the same criterion
+  // on them. true: fold by fold, N builds per candidate, each fold's kernels fitted on its N - 1
+  // samples (for comparison). aim_loo, RootKernel::PerElement and timing_on_pose = false always go
+  // fold by fold.
+  bool loo_fold_by_fold = false;
+  // Experiments and tests (per-pose mode, pairwise kernel): use these kernels, one per aligned
+  // frame, instead of fitting them.
+  std::vector<PoseKernel> pose_kernels;
   // Settings from the manifest.
   static BuildSettings from(const Manifest& manifest);
 };
@@ -116,6 +127,9 @@ struct BuildReport {
   // leave-one-out score of each (trend, shape) tried: "two-step" or "constant", shape, score.
   PoseTrend pose_trend = PoseTrend::TwoStep;
   std::vector<std::tuple<PoseTrend, geostat::VariogramShape, double>> trend_scores;
+  // When the axis factors were searched (anisotropy): every (factors, shape, score) tried.
+  std::vector<std::tuple<std::vector<double>, geostat::VariogramShape, double>> anisotropy_scores;
+  double loo_seconds = 0;  // wall time of every leave-one-out choice (axis factors, trend, p)
 };
 
 std::shared_ptr<const Model> build_model(const SampleSet& samples, const BuildSettings& settings,
@@ -125,5 +139,17 @@ std::shared_ptr<const Model> build_model(const SampleSet& samples, const BuildSe
 // settings' p when given, else the leave-one-out choice among the candidates at the representative
 // frame (settings.p_criterion). Throws gmi::Error like build_model for too few samples.
 geostat::VariogramShape choose_p(const SampleSet& samples, const BuildSettings& settings);
+
+// The closed-form leave-one-out pose vectors behind the choice of p (docs/method.md "Choosing p"):
+// the per-pose model with the pairwise kernel of `shape` on settings.subset (or all samples), with
+// the settings' axis factors and pose trend. Per aligned frame t an N x C matrix whose row k is
+// the pose vector predicted at sample k's control by the other N - 1 with the kernels fitted on
+// all N held fixed (settings.pose_kernels when given), the trend refitted per fold (two-step),
+// absent (constant) or in the system (universal): what building each fold with those kernels and
+// synthesizing its pose vectors gives, to rounding. Per-pose mode with the root and dA on the
+// pose kernel only; throws gmi::Error otherwise.
+std::vector<Eigen::MatrixXd> loo_pose_vectors(const SampleSet& samples,
+                                              const BuildSettings& settings,
+                                              const geostat::VariogramShape& shape);
 
 }  // namespace gmi

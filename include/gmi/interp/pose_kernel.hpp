@@ -70,11 +70,13 @@ geostat::VariogramModel fit_shape(const Eigen::Ref<const Eigen::VectorXd>& cente
 // Leave-one-out error of the kernels on the features: for every frame t and sample i, the trend
 // refitted on the N - 1 others, their residuals kriged with kernels[t] at u_i, against features[t]
 // row i. Returns the mean over frames and samples of the root-mean-square joint error (cm).
-// Only the samples with include[i] (all when empty) are left out and scored.
+// Only the samples with include[i] (all when empty) are left out and scored. Computed in closed
+// form (one geostat::LooSystem per frame, exact: the kernels are fixed anyway), or fold by fold
+// (one trend fit and kriging system per sample and frame) when fold_by_fold, for comparison.
 double loo_feature_error(const Eigen::Ref<const Eigen::MatrixXd>& u,
                          const std::vector<Eigen::MatrixXd>& features,
                          const std::vector<PoseKernel>& kernels,
-                         const std::vector<bool>& include = {});
+                         const std::vector<bool>& include = {}, bool fold_by_fold = false);
 
 // Whether each row of u (N x D) lies inside the convex hull of the other rows (distance to it below
 // `tolerance` times the largest pairwise distance), by Frank-Wolfe iterations on the distance.

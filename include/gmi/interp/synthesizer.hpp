@@ -51,6 +51,10 @@ class Synthesizer {
   void pose_vector(int t, Eigen::Ref<Eigen::VectorXd> out);
   // Local transforms (joints entries each) of the canonical pose at aligned frame t.
   void aligned_pose(int t, Vec3* local_t, Quat* local_r);
+  // The same for a given pose vector q (model.channels() entries) at aligned frame t: the pose
+  // that q stands for (e.g. a leave-one-out prediction). No allocation.
+  void aligned_pose(int t, const Eigen::Ref<const Eigen::VectorXd>& q, Vec3* local_t,
+                    Quat* local_r) const;
   // Local transforms of the canonical pose at output frame s (0 <= s < output_frames()): the two
   // neighbouring aligned poses, blended (lerp translations, slerp rotations). No allocation.
   void pose_at(int s, Vec3* local_t, Quat* local_r);
@@ -63,6 +67,12 @@ class Synthesizer {
   // default); pose_at streams the blend as it is.
   Motion synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,
                     const align::FloorPlacement& start = {});
+  // The motion whose aligned pose vectors are given (channels() x frames(), one column per aligned
+  // frame; e.g. leave-one-out predictions, builder.hpp): its timeline from their timing channel and
+  // the rest exactly as synthesize (resampling, foot locking, placement). The control and its
+  // predictions stay as they were. Allocates (a copy of the poses).
+  Motion synthesize_poses(const Eigen::Ref<const Eigen::MatrixXd>& poses,
+                          const align::FloorPlacement& start = {});
   // Foot locking in synthesize: on by default; off gives the raw blend.
   void set_foot_lock(bool on) { foot_lock_ = on; }
   bool foot_lock() const { return foot_lock_ && !feet_.empty(); }
@@ -96,6 +106,10 @@ class Synthesizer {
   // timing predictions of set_control, the pose of every frame, weights and nu share it.
   const double* reliability_kernel(int t);
   void predict(int t, int first, int count, Eigen::Ref<Eigen::VectorXd> out);
+  // After a_ holds A(t): the length bound, the output frame count and scale; drops cached poses.
+  void finish_timeline();
+  // The output motion of the current timeline and poses, placed at start (synthesize's tail).
+  Motion render(const align::FloorPlacement& start);
   int cached_slot(int t);
 
   std::shared_ptr<const Model> model_;
@@ -123,6 +137,9 @@ class Synthesizer {
   std::vector<Quat> ref_tilt_;       // T
   Quat above_r_ = Quat::Identity();  // global transform of the body root's parent (static)
   Vec3 above_t_{0, 0, 0};
+  // synthesize_poses: the given pose vectors (C x T) that aligned_pose reads while it runs.
+  Eigen::MatrixXd given_;
+  bool use_given_ = false;
   // Two cached aligned poses for pose_at.
   int slot_t_[2] = {-1, -1};
   int next_slot_ = 0;
