@@ -1,6 +1,6 @@
 gmi_test(NAME gmi_interp_tests SOURCES manifest_test.cpp manifest_writer_test.cpp interp_test.cpp
   kernel_test.cpp baselines_test.cpp reliability_tools_test.cpp footprints_test.cpp
-  keyframes_test.cpp aim_test.cpp
+  keyframes_test.cpp aim_test.cpp closed_loo_test.cpp
   DEPS gmi::interp gmi::gen LABELS interp)
 
 # Hostile input (manifests, model files, extrapolation) and the fuzz corpus replayed through the
