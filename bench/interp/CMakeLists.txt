@@ -1,5 +1,5 @@
 add_executable(gmi_bench_interp interp_bench.cpp)
-target_link_libraries(gmi_bench_interp PRIVATE gmi::options gmi::interp benchmark::benchmark)
+target_link_libraries(gmi_bench_interp PRIVATE gmi::options gmi::interp gmi::gen benchmark::benchmark)
 # The reliability map at N = 69 beside one synthesis (issue 13).
 add_executable(gmi_bench_reliability_grid reliability_grid_bench.cpp)
 target_link_libraries(gmi_bench_reliability_grid PRIVATE gmi::options gmi::interp gmi::gen benchmark::benchmark)

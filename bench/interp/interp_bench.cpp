@@ -8,12 +8,15 @@
 
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
 #include <map>
 #include <random>
 #include <tuple>
 #include <vector>
 
+#include "gmi/gen/family.hpp"
 #include "gmi/interp/builder.hpp"
+#include "gmi/interp/manifest.hpp"
 #include "gmi/interp/synthesizer.hpp"
 
 namespace {
@@ -202,8 +205,48 @@ void BM_BuildPerFrameAutoP(benchmark::State& state) {
   state.SetLabel("per-pose (scalar kernel), p by leave-one-out");
 }
 
+// The default choice of p (pairwise kernel, the constraint's leave-one-out: the hand's 3D position
+// at the last frame) on the reaching family of N generated clips (aligned once per binary), per
+// aligned frame of the model: closed form (default) or fold by fold (N builds per candidate), and
+// p fixed for reference.
+const gmi::SampleSet& reach_samples(int n) {
+  static std::map<int, gmi::SampleSet> cache;
+  if (auto it = cache.find(n); it != cache.end()) return it->second;
+  gmi::gen::ReachSettings rs;
+  rs.samples = n;
+  const auto dir = std::filesystem::temp_directory_path() / ("gmi-bench-reach-" + std::to_string(n));
+  const auto family = gmi::gen::write_reach_family(dir, rs);
+  gmi::SilentProgress quiet;
+  return cache[n] = gmi::prepare_samples(gmi::load_manifest(family.manifest), quiet);
+}
+
+void BM_BuildPerFrameReach(benchmark::State& state, int how) {
+  const gmi::SampleSet& s = reach_samples(static_cast<int>(state.range(0)));
+  gmi::SilentProgress quiet;
+  gmi::BuildSettings bs = gmi::BuildSettings::from(s.manifest);
+  if (how == 0) bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.5);
+  bs.loo_fold_by_fold = how == 2;
+  for (auto _ : state) benchmark::DoNotOptimize(gmi::build_model(s, bs, quiet));
+  state.counters["per_frame"] = benchmark::Counter(
+      static_cast<double>(s.frames()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["T"] = s.frames();
+  state.SetLabel(how == 0   ? "reach, pairwise kernel, p fixed"
+                 : how == 1 ? "reach, p by the constraint's closed-form leave-one-out"
+                            : "reach, p by the constraint's fold-by-fold leave-one-out");
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(BM_BuildPerFrameReach, p_fixed, 0)->Arg(69)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BuildPerFrameReach, auto_p_closed_form, 1)
+    ->Arg(69)
+    ->Unit(benchmark::kMillisecond);
+// About 30 s per iteration (5 x 69 builds): one.
+BENCHMARK_CAPTURE(BM_BuildPerFrameReach, auto_p_fold_by_fold, 2)
+    ->Arg(69)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FloorKernel)->Arg(16)->Arg(69)->Arg(256)->Arg(1024);
 BENCHMARK_CAPTURE(BM_SynthFrame, per_pose, gmi::Mode::PerPose)
     ->Arg(16)

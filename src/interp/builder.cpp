@@ -325,7 +325,20 @@ class Engine {
     if (!settings.pose_kernels.empty()) return settings.pose_kernels;
     PoseKernelSettings pk = settings.pose_kernel;
     if (settings.pose_trend == PoseTrend::Constant) pk.detrend = false;
-    return fit_pose_kernels(u, features(sub), shape, pk);
+    return fit_pose_kernels(variograms(sub, u, settings.axis_factors, pk), shape, pk);
+  }
+
+  // The experimental pose variograms of these controls (kept for the last few axis factors and
+  // settings: the shape candidates, the trend choice and the final build share them).
+  const PoseVariograms& variograms(const Subset& sub, const Eigen::MatrixXd& u,
+                                   const std::vector<double>& factors,
+                                   const PoseKernelSettings& pk) {
+    for (const auto& c : variograms_)
+      if (c.factors == factors && c.u == u && c.detrend == pk.detrend && c.bins == pk.bins)
+        return c.v;
+    if (variograms_.size() >= 4) variograms_.erase(variograms_.begin());
+    variograms_.push_back({factors, u, pk.detrend, pk.bins, pose_variograms(u, features(sub), pk)});
+    return variograms_.back().v;
   }
 
   // N x C leave-one-out pose vectors at aligned frame t (kernel: unit sill).
@@ -367,13 +380,15 @@ class Engine {
     const geostat::TrendDesign design(u);
     const std::vector<PoseKernel> k = kernels(sub, u, settings, shape);
     const int T = s_.frames();
-    Synthesizer& syn = decoder(settings, shape);
     const Skeleton& sk = *s_.skeleton;
     const auto J = static_cast<std::size_t>(sk.size());
     std::vector<Vec3> lt(J), gp(J);
     std::vector<Quat> lr(J);
+    if (!pose_decoder_)
+      pose_decoder_.emplace(s_.clips[static_cast<std::size_t>(s_.reference)], s_.body_root,
+                            s_.rotation_joints);
     auto pose_at = [&](int t, const Eigen::Ref<const Eigen::VectorXd>& q) {
-      syn.aligned_pose(t, q, lt.data(), lr.data());
+      pose_decoder_->decode(t, q, lt.data(), lr.data());
       forward_kinematics(sk, lt.data(), lr.data(), gp.data());
     };
     double sse = 0;
@@ -412,6 +427,7 @@ class Engine {
       return folds.empty() ? 0 : std::sqrt(sse / static_cast<double>(folds.size()));
     }
     // Otherwise the whole motion of each fold's pose vectors.
+    Synthesizer& syn = decoder(settings, shape);
     std::vector<Eigen::MatrixXd> q(T);
     for (int t = 0; t < T; ++t) q[t] = frame(u, design, settings, k[t].model, t);
     Eigen::MatrixXd poses(s_.channels(), T);
@@ -430,6 +446,15 @@ class Engine {
   std::vector<int> rows_;
   std::vector<Eigen::MatrixXd> features_;
   std::optional<Synthesizer> decoder_;
+  std::optional<PoseDecoder> pose_decoder_;
+  struct CachedVariograms {
+    std::vector<double> factors;
+    Eigen::MatrixXd u;
+    bool detrend;
+    int bins;
+    PoseVariograms v;
+  };
+  std::vector<CachedVariograms> variograms_;
 };
 
 }  // namespace builder_loo
@@ -476,10 +501,12 @@ geostat::VariogramShape choose_p_pairwise(const Subset& sub, const BuildSettings
   }
   if (!informative) {
     const auto& features = engine.features(sub);
+    const PoseVariograms& v =
+        engine.variograms(sub, sub.u, settings.axis_factors, settings.pose_kernel);
     for (std::size_t k = 0; k < candidates.size(); ++k)
-      score[k] = loo_feature_error(
-          sub.u, features, fit_pose_kernels(sub.u, features, candidates[k], settings.pose_kernel),
-          inside, settings.loo_fold_by_fold);
+      score[k] = loo_feature_error(sub.u, features,
+                                   fit_pose_kernels(v, candidates[k], settings.pose_kernel),
+                                   inside, settings.loo_fold_by_fold);
   }
   if (report) {
     report->p_scores.clear();
@@ -675,7 +702,8 @@ class ModelBuilder {
                                               std::to_string(s_.frames()) + " aligned frames");
         pose_kernels_ = settings_.pose_kernels;
       } else {
-        pose_kernels_ = fit_pose_kernels(sub.u, engine_.features(sub), m_->shape_, pk);
+        pose_kernels_ = fit_pose_kernels(
+            engine_.variograms(sub, sub.u, settings_.axis_factors, pk), m_->shape_, pk);
       }
     }
     auto start = std::chrono::steady_clock::now();

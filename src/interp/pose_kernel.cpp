@@ -101,6 +101,12 @@ std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>
                                          const std::vector<Eigen::MatrixXd>& features,
                                          const geostat::VariogramShape& shape,
                                          const PoseKernelSettings& settings) {
+  return fit_pose_kernels(pose_variograms(u, features, settings), shape, settings);
+}
+
+PoseVariograms pose_variograms(const Eigen::Ref<const Eigen::MatrixXd>& u,
+                               const std::vector<Eigen::MatrixXd>& features,
+                               const PoseKernelSettings& settings) {
   const Eigen::Index N = u.rows();
   const int T = static_cast<int>(features.size());
   const int nb = settings.bins;
@@ -137,6 +143,24 @@ std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>
     for (int b = 0; b < nb; ++b)
       if (counts[b] > 0) raw(b, t) /= counts[b];
   }
+  PoseVariograms v;
+  v.centers = std::move(centers);
+  v.counts = std::move(counts);
+  v.raw = std::move(raw);
+  v.h_max = h_max;
+  v.h_step = h_step;
+  return v;
+}
+
+std::vector<PoseKernel> fit_pose_kernels(const PoseVariograms& v,
+                                         const geostat::VariogramShape& shape,
+                                         const PoseKernelSettings& settings) {
+  const int T = static_cast<int>(v.raw.cols());
+  const int nb = static_cast<int>(v.raw.rows());
+  const Eigen::VectorXd& centers = v.centers;
+  const Eigen::VectorXd& counts = v.counts;
+  const Eigen::MatrixXd& raw = v.raw;
+  const double h_max = v.h_max, h_step = v.h_step;
   std::vector<PoseKernel> out(T);
   const int w = std::max(0, settings.pool_half_width);
   for (int t = 0; t < T; ++t) {

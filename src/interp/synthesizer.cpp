@@ -48,18 +48,7 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
     slot_lt_[s].resize(joints_);
     slot_lr_[s].resize(joints_);
   }
-  // Reference tilt per frame and the static transform above the body root.
-  const Motion& ref = m.reference_motion();
-  const Vec3 up = up_vector(m.skeleton()->up());
-  auto g = align::global_transforms(ref, m.body_root());
-  ref_tilt_.resize(ref.frames);
-  for (int t = 0; t < ref.frames; ++t) ref_tilt_[t] = align::tilt_of(g[t].rotation, up);
-  const int parent = m.skeleton()->parent(m.body_root());
-  if (parent >= 0) {
-    auto pg = align::global_transforms(ref, parent);
-    above_r_ = pg[0].rotation;
-    above_t_ = pg[0].position;
-  }
+  decoder_ = PoseDecoder(m.reference_motion(), m.body_root(), m.rotation_joints());
   // The samples' own lengths bound every prediction's (length_bound.hpp).
   Eigen::VectorXd lengths(n_);
   for (int i = 0; i < n_; ++i) {
@@ -189,18 +178,38 @@ void Synthesizer::aligned_pose(int t, Vec3* lt, Quat* lr) {
 
 void Synthesizer::aligned_pose(int t, const Eigen::Ref<const Eigen::VectorXd>& q, Vec3* lt,
                                Quat* lr) const {
-  const Model& m = *model_;
-  const Motion& ref = m.reference_motion();
-  const PoseLayout layout = m.layout();
-  const int body_root = m.body_root();
-  for (int j = 0; j < joints_; ++j) {
+  decoder_.decode(t, q, lt, lr);
+}
+
+PoseDecoder::PoseDecoder(const Motion& reference, int body_root, std::vector<int> rotation_joints)
+    : ref_(reference), body_root_(body_root), rotation_joints_(std::move(rotation_joints)) {
+  // Reference tilt per frame and the static transform above the body root.
+  const Vec3 up = up_vector(ref_.skeleton->up());
+  auto g = align::global_transforms(ref_, body_root_);
+  ref_tilt_.resize(ref_.frames);
+  for (int t = 0; t < ref_.frames; ++t) ref_tilt_[t] = align::tilt_of(g[t].rotation, up);
+  const int parent = ref_.skeleton->parent(body_root_);
+  if (parent >= 0) {
+    auto pg = align::global_transforms(ref_, parent);
+    above_r_ = pg[0].rotation;
+    above_t_ = pg[0].position;
+  }
+}
+
+void PoseDecoder::decode(int t, const Eigen::Ref<const Eigen::VectorXd>& q, Vec3* lt,
+                         Quat* lr) const {
+  const Motion& ref = ref_;
+  const PoseLayout layout(static_cast<int>(rotation_joints_.size()));
+  const int body_root = body_root_;
+  const int joints = ref.skeleton->size();
+  for (int j = 0; j < joints; ++j) {
     lt[j] = ref.translation(t, j);
     lr[j] = ref.rotation(t, j);
   }
-  const Vec3 up = up_vector(m.skeleton()->up());
+  const Vec3 up = up_vector(ref.skeleton->up());
   Quat tilt = ref_tilt_[t];
   for (int k = 0; k < layout.rotation_joints(); ++k) {
-    const int j = m.rotation_joints()[static_cast<std::size_t>(k)];
+    const int j = rotation_joints_[static_cast<std::size_t>(k)];
     const Quat e = exp_map(q.segment<3>(layout.rotation(k)));
     if (j == body_root)
       tilt = (ref_tilt_[t] * e).normalized();
@@ -212,7 +221,7 @@ void Synthesizer::aligned_pose(int t, const Eigen::Ref<const Eigen::VectorXd>& q
   const double f0 = q[PoseLayout::kFloor0], f1 = q[PoseLayout::kFloor1];
   const double height = q[PoseLayout::kHeight];
   const Vec3 global_p =
-      m.skeleton()->up() == UpAxis::Y ? Vec3(f0, height, f1) : Vec3(f0, f1, height);
+      ref.skeleton->up() == UpAxis::Y ? Vec3(f0, height, f1) : Vec3(f0, f1, height);
   const Quat inv = above_r_.conjugate();
   lr[body_root] = (inv * global_r).normalized();
   lt[body_root] = inv * (global_p - above_t_);

@@ -56,6 +56,22 @@ std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>
                                          const geostat::VariogramShape& shape,
                                          const PoseKernelSettings& settings);
 
+// The part of fit_pose_kernels that does not depend on the shape: the pair bins and every frame's
+// experimental variogram (settings' bins and detrend), so that several shapes are fitted to one
+// computation (the choice of p). fit_pose_kernels(u, features, shape, settings) ==
+// fit_pose_kernels(pose_variograms(u, features, settings), shape, settings).
+struct PoseVariograms {
+  Eigen::VectorXd centers, counts;  // bins
+  Eigen::MatrixXd raw;              // bins x T: mean D^2 / 2 per bin and frame
+  double h_max = 0, h_step = 0;
+};
+PoseVariograms pose_variograms(const Eigen::Ref<const Eigen::MatrixXd>& u,
+                               const std::vector<Eigen::MatrixXd>& features,
+                               const PoseKernelSettings& settings);
+std::vector<PoseKernel> fit_pose_kernels(const PoseVariograms& variograms,
+                                         const geostat::VariogramShape& shape,
+                                         const PoseKernelSettings& settings);
+
 // Weighted least-squares fit of gamma(h) = theta0 + theta1 f(h / theta2) to bin estimates gamma_u
 // at centres h_u with weights n_u / gamma_u^2 (relative errors; n_u alone when !relative_weights,
 // absolute errors, for comparison): theta2 by a log-spaced search

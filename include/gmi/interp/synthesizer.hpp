@@ -24,6 +24,30 @@
 
 namespace gmi {
 
+// The canonical pose a pose vector stands for at an aligned frame (pose_layout.hpp): the
+// reference's pose with the rotation channels applied and the body root placed from the root
+// state. Synthesizer::aligned_pose uses one; the closed-form leave-one-out of the builder decodes
+// its predictions with one without building a model. Immutable after construction.
+class PoseDecoder {
+ public:
+  PoseDecoder() = default;
+  // reference: the aligned frames' reference motion (canonical, T frames); rotation_joints: the
+  // pose vector's rotation joints (body root first).
+  PoseDecoder(const Motion& reference, int body_root, std::vector<int> rotation_joints);
+  // Local transforms (joints entries each) of q (channels entries) at aligned frame t. No
+  // allocation.
+  void decode(int t, const Eigen::Ref<const Eigen::VectorXd>& q, Vec3* local_t,
+              Quat* local_r) const;
+
+ private:
+  Motion ref_;
+  int body_root_ = 0;
+  std::vector<int> rotation_joints_;
+  std::vector<Quat> ref_tilt_;       // T
+  Quat above_r_ = Quat::Identity();  // global transform of the body root's parent (static)
+  Vec3 above_t_{0, 0, 0};
+};
+
 class Synthesizer {
  public:
   explicit Synthesizer(std::shared_ptr<const Model> model);
@@ -133,10 +157,7 @@ class Synthesizer {
   double predicted_length_ = 0;  // A(T-1) before clamping
   bool length_clamped_ = false;
   double output_scale_ = 1;  // warped time per output frame, A(T-1) / (output_frames - 1)
-  // Reference data derived once.
-  std::vector<Quat> ref_tilt_;       // T
-  Quat above_r_ = Quat::Identity();  // global transform of the body root's parent (static)
-  Vec3 above_t_{0, 0, 0};
+  PoseDecoder decoder_;  // the reference's poses, derived once
   // synthesize_poses: the given pose vectors (C x T) that aligned_pose reads while it runs.
   Eigen::MatrixXd given_;
   bool use_given_ = false;
