@@ -225,7 +225,7 @@ void BM_BuildPerFrameReach(benchmark::State& state, int how) {
   gmi::SilentProgress quiet;
   gmi::BuildSettings bs = gmi::BuildSettings::from(s.manifest);
   if (how == 0) bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.5);
-  bs.loo_fold_by_fold = how == 2;
+  bs.loo_method = how == 2 ? gmi::LooMethod::FoldByFold : gmi::LooMethod::ClosedForm;
   for (auto _ : state) benchmark::DoNotOptimize(gmi::build_model(s, bs, quiet));
   state.counters["per_frame"] = benchmark::Counter(
       static_cast<double>(s.frames()),

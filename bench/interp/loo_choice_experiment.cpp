@@ -1,10 +1,11 @@
 // Experiment of issue 11 (not a timing benchmark): does the closed-form leave-one-out
-// (BuildSettings::loo_fold_by_fold = false, the default; docs/method.md "Choosing p") choose what
+// (BuildSettings::loo_method = ClosedForm; docs/method.md "Choosing p") choose what
 // the fold-by-fold one chooses? For each family the per-pose model is built twice from the same
 // aligned samples, once each way, with the settings gmi uses for it, and both score tables are
 // printed with the wall time of the choice.
 //   reach S: the demo's reaching family (16 clips, seed S), as `gmi demo` builds it (anisotropy on:
-//            axis factor and p) and isotropic (p alone)
+//            axis factor and p) and isotropic (p alone); S x N (e.g. 1x69): N clips
+//   reach-iso S: the same, isotropic only
 //   carry S: the carrying family (40 clips, seed S): pose trend "auto" and p
 //   manifest PATH: any manifest (e.g. the walks of `gmi demo --walk`), its own settings
 //   build/dev/bench/interp/gmi_experiment_loo_choice reach 1 reach 2 reach 3 carry 1 \
@@ -49,7 +50,7 @@ struct Run {
 
 Run build(const gmi::SampleSet& samples, gmi::BuildSettings bs, bool folds) {
   gmi::SilentProgress quiet;
-  bs.loo_fold_by_fold = folds;
+  bs.loo_method = folds ? gmi::LooMethod::FoldByFold : gmi::LooMethod::ClosedForm;
   Run r;
   const auto t0 = std::chrono::steady_clock::now();
   gmi::build_model(samples, bs, quiet, &r.report);
@@ -118,15 +119,17 @@ int main(int argc, char** argv) {
   gmi::SilentProgress quiet;
   for (int a = 1; a + 1 < argc; a += 2) {
     const std::string kind = argv[a], arg = argv[a + 1];
-    if (kind == "reach") {
+    if (kind == "reach" || kind == "reach-iso") {
+      // S, or SxN for N clips (reach-iso: the isotropic build only).
       gmi::gen::ReachSettings rs;
       rs.seed = std::stoul(arg);
+      if (const auto x = arg.find('x'); x != std::string::npos) rs.samples = std::stoi(arg.substr(x + 1));
       const auto family = gmi::gen::write_reach_family(dir / ("reach-" + arg), rs);
       const gmi::Manifest manifest = gmi::load_manifest(family.manifest);
       const gmi::SampleSet samples = gmi::prepare_samples(manifest, quiet);
       gmi::BuildSettings bs = gmi::BuildSettings::from(manifest);
       bs.anisotropy = true;
-      compare("reach seed " + arg + ", anisotropic (gmi demo)", samples, bs);
+      if (kind == "reach") compare("reach seed " + arg + ", anisotropic (gmi demo)", samples, bs);
       bs.anisotropy = false;
       compare("reach seed " + arg + ", isotropic", samples, bs);
     } else if (kind == "carry") {

@@ -279,7 +279,7 @@ double constraint_loo_error(const Subset& sub, BuildSettings settings,
   return folds.empty() ? 0 : std::sqrt(sse / static_cast<double>(folds.size()));
 }
 
-// The closed-form leave-one-out (BuildSettings::loo_fold_by_fold false; docs/method.md "Choosing
+// The closed-form leave-one-out (BuildSettings::loo_method; docs/method.md "Choosing
 // p"): per candidate the kernels fitted once on all N samples and held fixed, every sample's
 // leave-one-out pose vectors at the frames the criterion reads from one factorization per frame,
 // then the criterion of constraint_loo_error on them.
@@ -296,9 +296,11 @@ geostat::LooSystem factor(const Eigen::MatrixXd& u, VariogramModel model) {
   }
 }
 
-// Whether the closed form serves these settings (the pose kernel blends every channel).
-bool applies(const BuildSettings& settings) {
-  return !settings.loo_fold_by_fold && !settings.aim_loo && settings.mode == Mode::PerPose &&
+// Whether the closed form serves these settings (the pose kernel blends every channel) and N.
+bool applies(const BuildSettings& settings, int samples) {
+  const bool closed = settings.loo_method == LooMethod::ClosedForm ||
+                      (settings.loo_method == LooMethod::Auto && samples >= kLooClosedFormMinSamples);
+  return closed && !settings.aim_loo && settings.mode == Mode::PerPose &&
          settings.pairwise_kernel && settings.root_kernel == RootKernel::Pose &&
          settings.timing_on_pose;
 }
@@ -363,7 +365,7 @@ class Engine {
       BuildSettings d = settings;
       d.anisotropy = false;
       d.choose_pose_trend = false;
-      d.loo_fold_by_fold = true;
+      d.loo_method = LooMethod::FoldByFold;
       d.variogram.p.fixed = shape;
       d.subset = rows_;
       SilentProgress quiet;
@@ -463,7 +465,7 @@ class Engine {
 // else fold by fold.
 double constraint_loo(builder_loo::Engine& engine, const Subset& sub, const BuildSettings& settings,
                       const std::vector<int>& folds, const geostat::VariogramShape& shape) {
-  if (builder_loo::applies(settings)) {
+  if (builder_loo::applies(settings, sub.size())) {
     try {
       return engine.constraint_error(sub, settings, folds, shape);
     } catch (const Error&) {
@@ -506,7 +508,7 @@ geostat::VariogramShape choose_p_pairwise(const Subset& sub, const BuildSettings
     for (std::size_t k = 0; k < candidates.size(); ++k)
       score[k] = loo_feature_error(sub.u, features,
                                    fit_pose_kernels(v, candidates[k], settings.pose_kernel),
-                                   inside, settings.loo_fold_by_fold);
+                                   inside, settings.loo_method == LooMethod::FoldByFold);
   }
   if (report) {
     report->p_scores.clear();
@@ -648,9 +650,9 @@ std::vector<Eigen::MatrixXd> loo_pose_vectors(const SampleSet& samples,
                                               const BuildSettings& settings,
                                               const geostat::VariogramShape& shape) {
   BuildSettings all = settings;
-  all.loo_fold_by_fold = false;
+  all.loo_method = LooMethod::ClosedForm;
   all.aim_loo = false;
-  if (!builder_loo::applies(all))
+  if (!builder_loo::applies(all, samples.size()))
     fail("leave-one-out pose vectors",
          "need the per-pose mode with the pairwise kernel, the root and dA on the pose kernel");
   all.subset = subset_rows(samples, settings);

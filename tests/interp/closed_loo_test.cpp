@@ -1,5 +1,5 @@
 // The closed-form leave-one-out behind the choice of p (builder.hpp loo_pose_vectors,
-// BuildSettings::loo_fold_by_fold; docs/method.md "Choosing p"): with the kernels held fixed its
+// BuildSettings::loo_method; docs/method.md "Choosing p"): with the kernels held fixed its
 // pose vectors are the fold-by-fold models' own, and on a small reaching family it chooses the p
 // the fold-by-fold criterion chooses.
 
@@ -87,8 +87,9 @@ TEST(ClosedLoo, ChoosesTheSamePAsFoldByFold) {
   gmi::SilentProgress quiet;
   gmi::BuildSettings bs = gmi::BuildSettings::from(s.manifest);  // p auto, the constraint's LOO
   gmi::BuildReport closed, folds;
+  bs.loo_method = gmi::LooMethod::ClosedForm;  // N = 10: Auto would go fold by fold
   gmi::build_model(s, bs, quiet, &closed);
-  bs.loo_fold_by_fold = true;
+  bs.loo_method = gmi::LooMethod::FoldByFold;
   gmi::build_model(s, bs, quiet, &folds);
   EXPECT_EQ(closed.p_criterion, "constraint");
   EXPECT_EQ(folds.p_criterion, "constraint");

@@ -49,6 +49,17 @@ enum class PCriterion { PoseChannels, Scalar, Positions, Control };
 //     pairwise kernel's variogram is then that of the values, not of trend residuals.
 enum class PoseTrend { TwoStep, Universal, Constant };
 
+// How the constraint's leave-one-out is computed (docs/method.md "Choosing p").
+//   ClosedForm: per candidate one model's kernels, fitted on all N samples, held fixed across the
+//     folds; every sample's leave-one-out pose vectors from one factorization per aligned frame
+//     (geostat::LooSystem), then the same criterion on them. About one build per candidate.
+//   FoldByFold: N builds per candidate, each fold's kernels fitted on its N - 1 samples.
+//   Auto (default): closed form from kLooClosedFormMinSamples samples, fold by fold below (where
+//     the kernels fitted with the left-out sample favour smooth kernels, measured at N = 16, and N
+//     builds are cheap).
+enum class LooMethod { Auto, ClosedForm, FoldByFold };
+inline constexpr int kLooClosedFormMinSamples = 24;
+
 struct BuildSettings {
   Mode mode = Mode::PerPose;   // interpolation mode
   VariogramOptions variogram;  // bins, p (auto = leave-one-out), representative frame
@@ -91,14 +102,10 @@ struct BuildSettings {
   // (interp/aim.hpp, default settings) before scoring it, so that the kernel is chosen for aimed
   // use (docs/method.md "Aiming"). About 4x the syntheses of the choice. Default false.
   bool aim_loo = false;
-  // How the leave-one-out that chooses p, the axis factors and the pose trend is computed
-  // (docs/method.md "Choosing p"). Default false: in closed form, one model's kernels per candidate
-  // fitted on all samples and held fixed across the folds, every sample's leave-one-out pose
-  // vectors from one factorization per aligned frame (geostat::LooSystem), then the same criterion
-  // on them. true: fold by fold, N builds per candidate, each fold's kernels fitted on its N - 1
-  // samples (for comparison). aim_loo, RootKernel::PerElement and timing_on_pose = false always go
-  // fold by fold.
-  bool loo_fold_by_fold = false;
+  // How the constraint's leave-one-out that chooses p, the axis factors and the pose trend is
+  // computed (docs/method.md "Choosing p", LooMethod). aim_loo, RootKernel::PerElement and
+  // timing_on_pose = false always go fold by fold.
+  LooMethod loo_method = LooMethod::Auto;
   // Experiments and tests (per-pose mode, pairwise kernel): use these kernels, one per aligned
   // frame, instead of fitting them.
   std::vector<PoseKernel> pose_kernels;
