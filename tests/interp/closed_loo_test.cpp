@@ -144,3 +144,31 @@ TEST(ClosedLoo, SynthesizingAControlsOwnPoseVectorsGivesItsMotion) {
   EXPECT_LT((gmi::joint_positions(a) - gmi::joint_positions(b)).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_THROW(syn.synthesize_poses(poses.leftCols(3)), gmi::Error);
 }
+
+// The whole criterion: with the kernels held fixed, the closed-form constraint scores equal the
+// fold-by-fold ones (the trend choice's table: two-step and constant at p = 1.5), both for an end
+// effector at the last frame (its aligned pose) and at the frame before it (the whole motion
+// made from the pose vectors by synthesize_poses).
+TEST(ClosedLoo, ConstraintScoresEqualFoldByFoldWithTheKernelsHeldFixed) {
+  gmi::SilentProgress quiet;
+  for (int frame : {-1, -2}) {
+    SCOPED_TRACE(frame);
+    gmi::SampleSet s = cloo_samples();
+    s.manifest.extractor.frame = frame;
+    gmi::BuildSettings bs = cloo_settings(1.5);
+    bs.pose_kernels = cloo_kernels(*gmi::build_model(s, bs, quiet));
+    bs.choose_pose_trend = true;
+    gmi::BuildReport closed, folds;
+    bs.loo_method = gmi::LooMethod::ClosedForm;
+    gmi::build_model(s, bs, quiet, &closed);
+    bs.loo_method = gmi::LooMethod::FoldByFold;
+    gmi::build_model(s, bs, quiet, &folds);
+    ASSERT_EQ(closed.trend_scores.size(), 2u);
+    ASSERT_EQ(folds.trend_scores.size(), 2u);
+    for (std::size_t k = 0; k < 2; ++k) {
+      const double a = std::get<2>(closed.trend_scores[k]), b = std::get<2>(folds.trend_scores[k]);
+      EXPECT_NEAR(a, b, 1e-9 * b) << "trend " << k;
+      EXPECT_GT(b, 1.0);  // cm
+    }
+  }
+}
