@@ -1,8 +1,11 @@
 add_executable(gmi_bench_interp interp_bench.cpp)
-target_link_libraries(gmi_bench_interp PRIVATE gmi::options gmi::interp benchmark::benchmark)
+target_link_libraries(gmi_bench_interp PRIVATE gmi::options gmi::interp gmi::gen benchmark::benchmark)
 # The reliability map at N = 69 beside one synthesis (issue 13).
 add_executable(gmi_bench_reliability_grid reliability_grid_bench.cpp)
 target_link_libraries(gmi_bench_reliability_grid PRIVATE gmi::options gmi::interp gmi::gen benchmark::benchmark)
 # Aiming (constraint correction at synthesis) against one plain synthesis, per motion (issue 10).
 add_executable(gmi_bench_aim aim_bench.cpp)
 target_link_libraries(gmi_bench_aim PRIVATE gmi::options gmi::interp gmi::gen benchmark::benchmark)
+# Issue 11: the closed-form leave-one-out's choices against the fold-by-fold ones (not timed).
+add_executable(gmi_experiment_loo_choice loo_choice_experiment.cpp)
+target_link_libraries(gmi_experiment_loo_choice PRIVATE gmi::options gmi::interp gmi::gen)

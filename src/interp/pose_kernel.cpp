@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "gmi/core/error.hpp"
+#include "gmi/geostat/cv.hpp"
 #include "gmi/geostat/trend.hpp"
 #include "gmi/geostat/variogram.hpp"
 
@@ -100,6 +101,12 @@ std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>
                                          const std::vector<Eigen::MatrixXd>& features,
                                          const geostat::VariogramShape& shape,
                                          const PoseKernelSettings& settings) {
+  return fit_pose_kernels(pose_variograms(u, features, settings), shape, settings);
+}
+
+PoseVariograms pose_variograms(const Eigen::Ref<const Eigen::MatrixXd>& u,
+                               const std::vector<Eigen::MatrixXd>& features,
+                               const PoseKernelSettings& settings) {
   const Eigen::Index N = u.rows();
   const int T = static_cast<int>(features.size());
   const int nb = settings.bins;
@@ -136,6 +143,24 @@ std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>
     for (int b = 0; b < nb; ++b)
       if (counts[b] > 0) raw(b, t) /= counts[b];
   }
+  PoseVariograms v;
+  v.centers = std::move(centers);
+  v.counts = std::move(counts);
+  v.raw = std::move(raw);
+  v.h_max = h_max;
+  v.h_step = h_step;
+  return v;
+}
+
+std::vector<PoseKernel> fit_pose_kernels(const PoseVariograms& v,
+                                         const geostat::VariogramShape& shape,
+                                         const PoseKernelSettings& settings) {
+  const int T = static_cast<int>(v.raw.cols());
+  const int nb = static_cast<int>(v.raw.rows());
+  const Eigen::VectorXd& centers = v.centers;
+  const Eigen::VectorXd& counts = v.counts;
+  const Eigen::MatrixXd& raw = v.raw;
+  const double h_max = v.h_max, h_step = v.h_step;
   std::vector<PoseKernel> out(T);
   const int w = std::max(0, settings.pool_half_width);
   for (int t = 0; t < T; ++t) {
@@ -192,7 +217,8 @@ namespace gmi {
 
 double loo_feature_error(const Eigen::Ref<const Eigen::MatrixXd>& u,
                          const std::vector<Eigen::MatrixXd>& features,
-                         const std::vector<PoseKernel>& kernels, const std::vector<bool>& include) {
+                         const std::vector<PoseKernel>& kernels, const std::vector<bool>& include,
+                         bool fold_by_fold) {
   const Eigen::Index N = u.rows(), D = u.cols();
   const int T = static_cast<int>(features.size());
   double total = 0;
@@ -203,6 +229,21 @@ double loo_feature_error(const Eigen::Ref<const Eigen::MatrixXd>& u,
     const Eigen::MatrixXd& F = features[t];
     const geostat::VariogramModel& m = kernels[t].model;
     const double joints = std::max<Eigen::Index>(1, F.cols() / 3);
+    bool folds = fold_by_fold;
+    if (!folds) {
+      try {
+        // Every fold of the frame from one factorization (Dubrule; trend refitted per fold).
+        const Eigen::MatrixXd e = geostat::LooSystem(u, m).errors(F, geostat::LooVariant::two_step_refit);
+        for (Eigen::Index i = 0; i < N; ++i) {
+          if (!include.empty() && !include[i]) continue;
+          total += std::sqrt(e.row(i).squaredNorm() / joints);
+          ++count;
+        }
+      } catch (const Error&) {
+        folds = true;  // a singular fold: the frame fold by fold, as before
+      }
+    }
+    if (!folds) continue;
     for (Eigen::Index i = 0; i < N; ++i) {
       if (!include.empty() && !include[i]) continue;
       Eigen::MatrixXd Fi(N - 1, F.cols());

@@ -49,6 +49,17 @@ enum class PCriterion { PoseChannels, Scalar, Positions, Control };
 //     pairwise kernel's variogram is then that of the values, not of trend residuals.
 enum class PoseTrend { TwoStep, Universal, Constant };
 
+// How the constraint's leave-one-out is computed (docs/method.md "Choosing p").
+//   ClosedForm: per candidate one model's kernels, fitted on all N samples, held fixed across the
+//     folds; every sample's leave-one-out pose vectors from one factorization per aligned frame
+//     (geostat::LooSystem), then the same criterion on them. About one build per candidate.
+//   FoldByFold: N builds per candidate, each fold's kernels fitted on its N - 1 samples.
+//   Auto (default): closed form from kLooClosedFormMinSamples samples, fold by fold below (where
+//     the kernels fitted with the left-out sample favour smooth kernels, measured at N = 16, and N
+//     builds are cheap).
+enum class LooMethod { Auto, ClosedForm, FoldByFold };
+inline constexpr int kLooClosedFormMinSamples = 24;
+
 struct BuildSettings {
   Mode mode = Mode::PerPose;   // interpolation mode
   VariogramOptions variogram;  // bins, p (auto = leave-one-out), representative frame
@@ -91,6 +102,13 @@ struct BuildSettings {
   // (interp/aim.hpp, default settings) before scoring it, so that the kernel is chosen for aimed
   // use (docs/method.md "Aiming"). About 4x the syntheses of the choice. Default false.
   bool aim_loo = false;
+  // How the constraint's leave-one-out that chooses p, the axis factors and the pose trend is
+  // computed (docs/method.md "Choosing p", LooMethod). aim_loo, RootKernel::PerElement and
+  // timing_on_pose = false always go fold by fold.
+  LooMethod loo_method = LooMethod::Auto;
+  // Experiments and tests (per-pose mode, pairwise kernel): use these kernels, one per aligned
+  // frame, instead of fitting them.
+  std::vector<PoseKernel> pose_kernels;
   // Settings from the manifest.
   static BuildSettings from(const Manifest& manifest);
 };
@@ -116,6 +134,9 @@ struct BuildReport {
   // leave-one-out score of each (trend, shape) tried: "two-step" or "constant", shape, score.
   PoseTrend pose_trend = PoseTrend::TwoStep;
   std::vector<std::tuple<PoseTrend, geostat::VariogramShape, double>> trend_scores;
+  // When the axis factors were searched (anisotropy): every (factors, shape, score) tried.
+  std::vector<std::tuple<std::vector<double>, geostat::VariogramShape, double>> anisotropy_scores;
+  double loo_seconds = 0;  // wall time of every leave-one-out choice (axis factors, trend, p)
 };
 
 std::shared_ptr<const Model> build_model(const SampleSet& samples, const BuildSettings& settings,
@@ -125,5 +146,17 @@ std::shared_ptr<const Model> build_model(const SampleSet& samples, const BuildSe
 // settings' p when given, else the leave-one-out choice among the candidates at the representative
 // frame (settings.p_criterion). Throws gmi::Error like build_model for too few samples.
 geostat::VariogramShape choose_p(const SampleSet& samples, const BuildSettings& settings);
+
+// The closed-form leave-one-out pose vectors behind the choice of p (docs/method.md "Choosing p"):
+// the per-pose model with the pairwise kernel of `shape` on settings.subset (or all samples), with
+// the settings' axis factors and pose trend. Per aligned frame t an N x C matrix whose row k is
+// the pose vector predicted at sample k's control by the other N - 1 with the kernels fitted on
+// all N held fixed (settings.pose_kernels when given), the trend refitted per fold (two-step),
+// absent (constant) or in the system (universal): what building each fold with those kernels and
+// synthesizing its pose vectors gives, to rounding. Per-pose mode with the root and dA on the
+// pose kernel only; throws gmi::Error otherwise.
+std::vector<Eigen::MatrixXd> loo_pose_vectors(const SampleSet& samples,
+                                              const BuildSettings& settings,
+                                              const geostat::VariogramShape& shape);
 
 }  // namespace gmi

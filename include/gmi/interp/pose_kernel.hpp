@@ -56,6 +56,22 @@ std::vector<PoseKernel> fit_pose_kernels(const Eigen::Ref<const Eigen::MatrixXd>
                                          const geostat::VariogramShape& shape,
                                          const PoseKernelSettings& settings);
 
+// The part of fit_pose_kernels that does not depend on the shape: the pair bins and every frame's
+// experimental variogram (settings' bins and detrend), so that several shapes are fitted to one
+// computation (the choice of p). fit_pose_kernels(u, features, shape, settings) ==
+// fit_pose_kernels(pose_variograms(u, features, settings), shape, settings).
+struct PoseVariograms {
+  Eigen::VectorXd centers, counts;  // bins
+  Eigen::MatrixXd raw;              // bins x T: mean D^2 / 2 per bin and frame
+  double h_max = 0, h_step = 0;
+};
+PoseVariograms pose_variograms(const Eigen::Ref<const Eigen::MatrixXd>& u,
+                               const std::vector<Eigen::MatrixXd>& features,
+                               const PoseKernelSettings& settings);
+std::vector<PoseKernel> fit_pose_kernels(const PoseVariograms& variograms,
+                                         const geostat::VariogramShape& shape,
+                                         const PoseKernelSettings& settings);
+
 // Weighted least-squares fit of gamma(h) = theta0 + theta1 f(h / theta2) to bin estimates gamma_u
 // at centres h_u with weights n_u / gamma_u^2 (relative errors; n_u alone when !relative_weights,
 // absolute errors, for comparison): theta2 by a log-spaced search
@@ -70,11 +86,13 @@ geostat::VariogramModel fit_shape(const Eigen::Ref<const Eigen::VectorXd>& cente
 // Leave-one-out error of the kernels on the features: for every frame t and sample i, the trend
 // refitted on the N - 1 others, their residuals kriged with kernels[t] at u_i, against features[t]
 // row i. Returns the mean over frames and samples of the root-mean-square joint error (cm).
-// Only the samples with include[i] (all when empty) are left out and scored.
+// Only the samples with include[i] (all when empty) are left out and scored. Computed in closed
+// form (one geostat::LooSystem per frame, exact: the kernels are fixed anyway), or fold by fold
+// (one trend fit and kriging system per sample and frame) when fold_by_fold, for comparison.
 double loo_feature_error(const Eigen::Ref<const Eigen::MatrixXd>& u,
                          const std::vector<Eigen::MatrixXd>& features,
                          const std::vector<PoseKernel>& kernels,
-                         const std::vector<bool>& include = {});
+                         const std::vector<bool>& include = {}, bool fold_by_fold = false);
 
 // Whether each row of u (N x D) lies inside the convex hull of the other rows (distance to it below
 // `tolerance` times the largest pairwise distance), by Frank-Wolfe iterations on the distance.
