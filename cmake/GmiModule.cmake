@@ -5,6 +5,10 @@
 function(gmi_module)
   cmake_parse_arguments(M "" "NAME" "SOURCES;DEPS" ${ARGN})
   add_library(gmi_${M_NAME} STATIC ${M_SOURCES})
+  # Unity batches of up to 6 sources: each batch parses the headers (Eigen above all) and
+  # instantiates the shared templates once, which a fresh build (make test, CI) pays for twice,
+  # Release and sanitizer. A module's files therefore keep their file-local names distinct.
+  set_target_properties(gmi_${M_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
   add_library(gmi::${M_NAME} ALIAS gmi_${M_NAME})
   target_include_directories(gmi_${M_NAME} PUBLIC ${PROJECT_SOURCE_DIR}/include)
   target_link_libraries(gmi_${M_NAME} PUBLIC gmi::options ${M_DEPS})

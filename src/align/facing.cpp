@@ -9,7 +9,7 @@ namespace gmi::align {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kFacingPi = 3.14159265358979323846;
 
 // Linear interpolation of column `c` of the root states at fractional frame x in [0, frames-1].
 double state_at(const Eigen::MatrixX4d& s, double x, int c) {
@@ -51,8 +51,8 @@ double window_heading(const Motion& motion, int joint, int gait_strides) {
   const Vec3 left = up.cross(fwd);
   double h = std::atan2(d.dot(left), d.dot(fwd));
   // On the branch of the pelvis heading; a gait that travels backwards faces against its travel.
-  h = pelvis + std::remainder(h - pelvis, 2 * kPi);
-  if (std::abs(h - pelvis) > kPi / 2) h += h > pelvis ? -kPi : kPi;
+  h = pelvis + std::remainder(h - pelvis, 2 * kFacingPi);
+  if (std::abs(h - pelvis) > kFacingPi / 2) h += h > pelvis ? -kFacingPi : kFacingPi;
   return h;
 }
 

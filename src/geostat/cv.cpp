@@ -1,3 +1,4 @@
+#include "format.hpp"
 #include "gmi/geostat/cv.hpp"
 
 #include <Eigen/Cholesky>
@@ -15,11 +16,6 @@ namespace gmi::geostat {
 
 namespace {
 
-std::string sci(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
 
 // Inverts the lower triangle of L in place (the strictly upper part is neither read nor written):
 // recursive 2 x 2 blocking, [[A, 0], [C, D]]^-1 = [[A^-1, 0], [-D^-1 C A^-1, D^-1]], so that the

@@ -1,3 +1,4 @@
+#include "format.hpp"
 #include "gmi/geostat/kriging.hpp"
 
 #include <algorithm>
@@ -11,11 +12,6 @@ namespace gmi::geostat {
 
 namespace {
 
-std::string sci(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
 
 }  // namespace
 

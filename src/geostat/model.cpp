@@ -110,7 +110,7 @@ void VariogramModel::evaluate(const Eigen::Ref<const Eigen::ArrayXd>& h,
       // packet path in Eigen 3.4, so an .exp() inside it was a scalar libm call per entry, a
       // third of a reliability map's time), the model, then 0 on the samples. h is copied to
       // the stack first, so `out` may alias `h` (callers evaluate in place).
-      // With AVX2, all but the last n % 4 entries in one pass (vector_exp.hpp); the rest here.
+      // With AVX2 every entry in one pass (vector_exp.hpp); otherwise all of them here.
       const Eigen::Index done = static_cast<Eigen::Index>(detail::stable_variogram_avx2(
           h.data(), out.data(), static_cast<std::size_t>(h.size()), theta0, theta1, theta2, p));
       constexpr Eigen::Index kChunk = 256;
@@ -129,8 +129,9 @@ void VariogramModel::evaluate(const Eigen::Ref<const Eigen::ArrayXd>& h,
           o = -xc.sqrt();
         else if (p == 1.5)
           o = -(xc * xc.sqrt());
-        else
-          o = -(p * xc.log()).exp();
+        else  // one libm pow per entry (Eigen's packet log/exp would differ from its scalar
+              // tail in the last bits, making a value depend on its place in the array)
+          for (Eigen::Index k = 0; k < n; ++k) o[k] = -std::pow(hb[k] * (1.0 / theta2), p);
         detail::exp_inplace(o.data(), static_cast<std::size_t>(n));
         o = theta0 + theta1 * (1.0 - o);
         for (Eigen::Index k = 0; k < n; ++k)

@@ -64,10 +64,19 @@ std::size_t stable_variogram_avx2(const double* h, double* out, std::size_t n, d
                                   double theta1, double theta2, double p) {
 #ifdef GMI_VECTOR_EXP_LIBMVEC
   const int kind = p == 0.5 ? 0 : p == 1.0 ? 1 : p == 1.5 ? 2 : p == 2.0 ? 3 : -1;
-  if (kind < 0 || n < 4 || !vector_exp_has_avx2()) return 0;
+  if (kind < 0 || n == 0 || !vector_exp_has_avx2()) return 0;
   const std::size_t n4 = n - n % 4;
   vector_exp_stable_avx2(h, out, n4, theta0, theta1, theta2, kind);
-  return n4;
+  if (n4 < n) {
+    // The last n % 4 entries through the same vector exp (padded), so that every entry's value
+    // depends on its h alone, not on its place in the array: a kriging matrix row and the
+    // gamma* of a query on that sample agree bit for bit, and the variance there is exactly 0.
+    double hb[4] = {0, 0, 0, 0}, ob[4];
+    for (std::size_t k = n4; k < n; ++k) hb[k - n4] = h[k];
+    vector_exp_stable_avx2(hb, ob, 4, theta0, theta1, theta2, kind);
+    for (std::size_t k = n4; k < n; ++k) out[k] = ob[k - n4];
+  }
+  return n;
 #else
   (void)h, (void)out, (void)n, (void)theta0, (void)theta1, (void)theta2, (void)p;
   return 0;
@@ -77,9 +86,17 @@ std::size_t stable_variogram_avx2(const double* h, double* out, std::size_t n, d
 void exp_inplace(double* v, std::size_t n) {
   std::size_t i = 0;
 #ifdef GMI_VECTOR_EXP_LIBMVEC
-  if (n >= 4 && vector_exp_has_avx2()) {
-    i = n - n % 4;
-    vector_exp_avx2(v, i);
+  if (n > 0 && vector_exp_has_avx2()) {
+    const std::size_t n4 = n - n % 4;
+    vector_exp_avx2(v, n4);
+    if (n4 < n) {  // the tail through the same vector exp (padded): a value's exp never depends
+                   // on its place in the array
+      double b[4] = {0, 0, 0, 0};
+      for (std::size_t k = n4; k < n; ++k) b[k - n4] = v[k];
+      vector_exp_avx2(b, 4);
+      for (std::size_t k = n4; k < n; ++k) v[k] = b[k - n4];
+    }
+    return;
   }
 #endif
   for (; i < n; ++i) v[i] = std::exp(v[i]);

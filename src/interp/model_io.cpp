@@ -24,7 +24,7 @@ std::uint64_t fnv1a(const char* data, std::size_t n) {
   return h;
 }
 
-class Writer {
+class ModelWriter {
  public:
   template <typename T>
   void pod(const T& v) {
@@ -63,9 +63,9 @@ class Writer {
   std::string buf_;
 };
 
-class Reader {
+class ModelReader {
  public:
-  Reader(const std::string& bytes, std::size_t begin, std::string source)
+  ModelReader(const std::string& bytes, std::size_t begin, std::string source)
       : b_(bytes), pos_(begin), source_(std::move(source)) {}
   template <typename T>
   T pod() {
@@ -154,7 +154,7 @@ class Reader {
   std::string source_;
 };
 
-void write_skeleton(Writer& w, const Skeleton& s) {
+void write_skeleton(ModelWriter& w, const Skeleton& s) {
   w.i32(s.up() == UpAxis::Y ? 0 : 1);
   w.i32(s.size());
   for (auto& j : s.joints()) {
@@ -171,7 +171,7 @@ void write_skeleton(Writer& w, const Skeleton& s) {
   }
 }
 
-std::shared_ptr<const Skeleton> read_skeleton(Reader& r) {
+std::shared_ptr<const Skeleton> read_skeleton(ModelReader& r) {
   UpAxis up = r.i32() == 0 ? UpAxis::Y : UpAxis::Z;
   int n = r.i32();
   if (n <= 0 || n > 100000) r.damaged("holds an impossible joint count");
@@ -204,7 +204,7 @@ std::shared_ptr<const Skeleton> read_skeleton(Reader& r) {
 }  // namespace
 
 std::string Model::serialize() const {
-  Writer w;
+  ModelWriter w;
   w.str(name_);
   w.str(manifest_text_);
   w.i32(static_cast<int>(mode_));
@@ -273,7 +273,7 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
     fail(source, "damaged model file: checksum mismatch", "rebuild it or copy it again");
 
   std::shared_ptr<Model> m(new Model);
-  Reader r(b, header, source);
+  ModelReader r(b, header, source);
   m->name_ = r.str();
   m->manifest_text_ = r.str();
   int mode = r.i32();

@@ -304,3 +304,28 @@ TEST(GeostatCv, SelectPHonoursAUserList) {
     EXPECT_NEAR(l.rmse, std::sqrt(l.error.squaredNorm() / 30), 1e-15);
   }
 }
+
+// A variogram value depends on its lag alone, not on where the lag sits in the array evaluated nor
+// on the array's length (the vectorized exp takes every entry, the tail padded): a kriging
+// matrix row and the gamma* of a query on that sample then agree bit for bit, so the variance
+// there is exactly 0.
+TEST(VariogramEvaluate, AValueDependsOnItsLagAloneNotItsPlace) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 2.0);
+  for (const double p : {0.5, 1.0, 1.5, 2.0, 1.3}) {
+    const auto model = gg::VariogramModel::from(gg::VariogramShape::stable(p), 0.01, 0.7, 0.4);
+    for (int n = 1; n <= 11; ++n) {
+      Eigen::ArrayXd h(n), out(n);
+      for (int i = 0; i < n; ++i) h[i] = u(rng);
+      h[n / 2] = 0.0;  // a sample: exactly 0
+      model.evaluate(h, out);
+      for (int i = 0; i < n; ++i) {
+        Eigen::ArrayXd one(1), one_out(1);
+        one[0] = h[i];
+        model.evaluate(one, one_out);
+        EXPECT_EQ(out[i], one_out[0]) << "p " << p << ", n " << n << ", entry " << i;
+      }
+      EXPECT_EQ(out[n / 2], 0.0);
+    }
+  }
+}
