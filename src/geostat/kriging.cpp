@@ -79,7 +79,8 @@ KrigingSystem::KrigingSystem(const Eigen::Ref<const Eigen::MatrixXd>& points,
 
 void KrigingSystem::gamma_star(const Eigen::Ref<const Eigen::VectorXd>& query,
                                Eigen::Ref<Eigen::VectorXd> out) const {
-  const Eigen::Index n = size(), d = dim();
+  [[maybe_unused]] const Eigen::Index n = size();
+  const Eigen::Index d = dim();
   eigen_assert(query.size() == d && out.size() == n);
   // Squared distances summed coordinate by coordinate (the same sums, in the same order, as a loop
   // over a per sample), vectorized over the samples; sqrt is exact, so the distances do not depend

@@ -279,10 +279,13 @@ double constraint_loo_error(const Subset& sub, BuildSettings settings,
   return folds.empty() ? 0 : std::sqrt(sse / static_cast<double>(folds.size()));
 }
 
+}  // namespace
+
 // The closed-form leave-one-out (BuildSettings::loo_method; docs/method.md "Choosing
 // p"): per candidate the kernels fitted once on all N samples and held fixed, every sample's
 // leave-one-out pose vectors at the frames the criterion reads from one factorization per frame,
-// then the criterion of constraint_loo_error on them.
+// then the criterion of constraint_loo_error on them. A named namespace: ModelBuilder holds an
+// Engine.
 namespace builder_loo {
 
 // A LooSystem for a unit-sill kernel; a numerically singular one is regularized with a nugget of
@@ -460,6 +463,8 @@ class Engine {
 };
 
 }  // namespace builder_loo
+
+namespace {
 
 // The constraint's leave-one-out score of a shape: closed form when it applies (engine given),
 // else fold by fold.

@@ -61,9 +61,10 @@ gmi::SampleSet small_samples() {
   return s;
 }
 
-class SynthesizerNoAlloc : public ::testing::TestWithParam<gmi::Mode> {};
-
 }  // namespace
+
+// Outside the anonymous namespace: TEST_P derives from it (and the binary is a unity build).
+class SynthesizerNoAlloc : public ::testing::TestWithParam<gmi::Mode> {};
 
 TEST(SynthesizerNoAllocGuard, CountsEveryKindOfAllocation) {
   // The counter itself: Eigen's, std::vector's and std::string's allocations are all seen.
