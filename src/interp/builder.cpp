@@ -699,6 +699,8 @@ class ModelBuilder {
     if (settings_.mode == Mode::BlendSpace) m_->blend_simplices_ = delaunay_simplices(sub.u);
     const int T = s_.frames();
     Context cx{sub.u, sub.binning, m_->shape_, report_, progress_};
+    // The kernels' time (report_.seconds): the pairwise pose kernels' fit and the per-frame stage.
+    auto start = std::chrono::steady_clock::now();
     if (settings_.mode == Mode::PerPose && settings_.pairwise_kernel) {
       PoseKernelSettings pk = settings_.pose_kernel;
       if (settings_.pose_trend == PoseTrend::Constant) pk.detrend = false;
@@ -713,7 +715,6 @@ class ModelBuilder {
             engine_.variograms(sub, sub.u, settings_.axis_factors, pk), m_->shape_, pk);
       }
     }
-    auto start = std::chrono::steady_clock::now();
     progress_.stage(std::string("fitting ") + std::string(to_string(settings_.mode)) + " kernels",
                     T);
     m_->frame_models_.resize(T);

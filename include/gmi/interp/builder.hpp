@@ -119,7 +119,7 @@ struct BuildReport {
   int systems = 0;                // kriging systems factored
   int linear_fallbacks = 0;       // variograms with < 2 non-empty bins
   int nugget_retries = 0;         // systems regularized with a tiny nugget after a singular fit
-  double seconds = 0;             // wall time of the per-frame stage
+  double seconds = 0;             // wall time of the kernels: pose kernels and per-frame stage
   double p_seconds = 0;           // wall time of the choice of p (0 when p is fixed)
   // (shape, leave-one-out score) of every candidate when the pairwise kernel's shape was chosen.
   std::vector<std::pair<geostat::VariogramShape, double>> p_scores;
