@@ -14,6 +14,7 @@
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
+#include "reach_family.hpp"
 #include "test_paths.hpp"
 
 namespace fs = std::filesystem;
@@ -116,14 +117,11 @@ TEST(Jitter, SynthesizedAtASampleIsThatSamplesJitter) {
   // by the two resamplings (along the DTW warp onto the reference timeline, and back by lerp /
   // slerp between aligned frames, which puts small kinks in the joint paths): measured on this
   // family, the jitter ratio at the samples is 0.96 to 1.06 (worst 1.056); asserted within 0.08.
-  fs::path dir = gmi::test::scratch("metrics_family");
-  fs::remove_all(dir);
   gmi::gen::ReachSettings rs;
   rs.samples = 8;
   rs.seed = 3;
-  auto fam = gmi::gen::write_reach_family(dir, rs);
+  const gmi::SampleSet s = gmi::test::reach_family_samples("metrics_family", rs);
   gmi::SilentProgress quiet;
-  const gmi::SampleSet s = gmi::prepare_samples(gmi::load_manifest(fam.manifest), quiet);
   std::vector<std::vector<double>> ratios;
   for (gmi::Mode mode : {gmi::Mode::PerPose, gmi::Mode::Rbf}) {
     gmi::BuildSettings bs = gmi::BuildSettings::from(s.manifest);

@@ -17,6 +17,7 @@
 #include "gmi/interp/extract.hpp"
 #include "gmi/interp/manifest_writer.hpp"
 #include "gmi/interp/synthesizer.hpp"
+#include "reach_family.hpp"
 #include "test_paths.hpp"
 
 namespace fs = std::filesystem;
@@ -28,14 +29,10 @@ constexpr double kRadius = 40.0;  // gen::ReachSettings' default radius
 
 const gmi::SampleSet& aim_samples() {
   static gmi::SampleSet s = [] {
-    fs::path dir = gmi::test::scratch("aim_family");
-    fs::remove_all(dir);
     gmi::gen::ReachSettings rs;
     rs.samples = 9;
     rs.seed = 5;
-    auto fam = gmi::gen::write_reach_family(dir, rs);
-    gmi::SilentProgress quiet;
-    return gmi::prepare_samples(gmi::load_manifest(fam.manifest), quiet);
+    return gmi::test::reach_family_samples("aim_family", rs);
   }();
   return s;
 }

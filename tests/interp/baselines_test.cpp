@@ -13,6 +13,7 @@
 #include "gmi/interp/blend_space.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/synthesizer.hpp"
+#include "reach_family.hpp"
 #include "test_paths.hpp"
 
 namespace fs = std::filesystem;
@@ -30,14 +31,10 @@ Eigen::MatrixXd square_with_centre() {
 
 const gmi::SampleSet& samples() {
   static gmi::SampleSet s = [] {
-    fs::path dir = gmi::test::scratch("baselines_family");
-    fs::remove_all(dir);
     gmi::gen::ReachSettings rs;
     rs.samples = 9;
     rs.seed = 5;
-    auto fam = gmi::gen::write_reach_family(dir, rs);
-    gmi::SilentProgress quiet;
-    return gmi::prepare_samples(gmi::load_manifest(fam.manifest), quiet);
+    return gmi::test::reach_family_samples("baselines_family", rs);
   }();
   return s;
 }

@@ -12,6 +12,7 @@
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/pose_kernel.hpp"
 #include "gmi/interp/synthesizer.hpp"
+#include "reach_family.hpp"
 #include "test_paths.hpp"
 
 namespace fs = std::filesystem;
@@ -20,14 +21,10 @@ namespace {
 
 const gmi::SampleSet& cloo_samples() {
   static gmi::SampleSet s = [] {
-    fs::path dir = gmi::test::scratch("closed_loo_family");
-    fs::remove_all(dir);
     gmi::gen::ReachSettings rs;
     rs.samples = 10;
     rs.seed = 3;
-    auto fam = gmi::gen::write_reach_family(dir, rs);
-    gmi::SilentProgress quiet;
-    return gmi::prepare_samples(gmi::load_manifest(fam.manifest), quiet);
+    return gmi::test::reach_family_samples("closed_loo_family", rs);
   }();
   return s;
 }

@@ -14,6 +14,7 @@
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/pose_kernel.hpp"
 #include "gmi/interp/synthesizer.hpp"
+#include "reach_family.hpp"
 #include "test_paths.hpp"
 
 namespace {
@@ -28,14 +29,9 @@ struct Fixture {
 const Fixture& fixture() {
   static const Fixture f = [] {
     Fixture x;
-    const std::filesystem::path dir = gmi::test::scratch("kernel_family");
-    std::filesystem::remove_all(dir);
-    gmi::gen::ReachSettings rs;
-    auto fam = gmi::gen::write_reach_family(dir, rs);
+    x.samples = gmi::test::reach_family_samples("kernel_family", gmi::gen::ReachSettings{});
     gmi::SilentProgress quiet;
-    gmi::Manifest manifest = gmi::load_manifest(fam.manifest);
-    x.samples = gmi::prepare_samples(manifest, quiet);
-    gmi::BuildSettings bs = gmi::BuildSettings::from(manifest);
+    gmi::BuildSettings bs = gmi::BuildSettings::from(x.samples.manifest);
     bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.0);
     x.model = gmi::build_model(x.samples, bs, quiet);
     return x;
@@ -148,16 +144,12 @@ namespace {
 // builds N x 30 models: prepared once per process.
 const gmi::SampleSet& kernel_short_family() {
   static const gmi::SampleSet s = [] {
-    const std::filesystem::path dir = gmi::test::scratch("anisotropy_family");
-    std::filesystem::remove_all(dir);
     gmi::gen::ReachSettings rs;
     rs.samples = 8;
     rs.base_frames = 10;
     rs.frames_per_cm = 0;
     rs.hold_frames = 3;
-    auto fam = gmi::gen::write_reach_family(dir, rs);
-    gmi::SilentProgress quiet;
-    return gmi::prepare_samples(gmi::load_manifest(fam.manifest), quiet);
+    return gmi::test::reach_family_samples("anisotropy_family", rs);
   }();
   return s;
 }

@@ -20,22 +20,21 @@
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/server/limits.hpp"
+#include "reach_family.hpp"
 #include "test_paths.hpp"
 
 namespace {
 
 std::shared_ptr<const gmi::Model> small_model() {
   static const std::shared_ptr<const gmi::Model> m = [] {
-    const std::filesystem::path dir = gmi::test::scratch("http_family");
     gmi::gen::ReachSettings rs;
     rs.samples = 6;
     rs.seed = 5;
-    auto fam = gmi::gen::write_reach_family(dir, rs);
+    const gmi::SampleSet samples = gmi::test::reach_family_samples("http_family", rs);
     gmi::SilentProgress quiet;
-    gmi::Manifest manifest = gmi::load_manifest(fam.manifest);
-    gmi::BuildSettings bs = gmi::BuildSettings::from(manifest);
+    gmi::BuildSettings bs = gmi::BuildSettings::from(samples.manifest);
     bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.5);
-    return gmi::build_model(gmi::prepare_samples(manifest, quiet), bs, quiet);
+    return gmi::build_model(samples, bs, quiet);
   }();
   return m;
 }

@@ -18,6 +18,7 @@
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/server/limits.hpp"
+#include "reach_family.hpp"
 #include "test_paths.hpp"
 
 namespace {
@@ -29,15 +30,12 @@ using gmi::server::Service;
 // A small reaching family (8 scattered clips, seed 3) built once per process.
 std::shared_ptr<const gmi::Model> model() {
   static const std::shared_ptr<const gmi::Model> m = [] {
-    const std::filesystem::path dir = gmi::test::scratch("server_family");
     gmi::gen::ReachSettings rs;
     rs.samples = 8;
     rs.seed = 3;
-    auto fam = gmi::gen::write_reach_family(dir, rs);
+    const gmi::SampleSet samples = gmi::test::reach_family_samples("server_family", rs);
     gmi::SilentProgress quiet;
-    gmi::Manifest manifest = gmi::load_manifest(fam.manifest);
-    gmi::SampleSet samples = gmi::prepare_samples(manifest, quiet);
-    gmi::BuildSettings bs = gmi::BuildSettings::from(manifest);
+    gmi::BuildSettings bs = gmi::BuildSettings::from(samples.manifest);
     bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.5);
     return gmi::build_model(samples, bs, quiet);
   }();
