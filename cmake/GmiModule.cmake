@@ -15,7 +15,7 @@ function(gmi_module)
   set_target_properties(gmi_${M_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# gmi_test(NAME <name> SOURCES <files...> DEPS <targets...> [LABELS <labels...>])
+# gmi_test(NAME <name> SOURCES <files...> DEPS <targets...> [LABELS <labels...>] [ALLOC_COUNTER])
 # One GoogleTest executable, registered as ONE CTest test that runs the whole binary in one
 # process: suite-level fixtures (a generated family, a built model) are built once per binary, not
 # once per test. `ctest --output-on-failure` prints the binary's output, whose end lists every
@@ -28,10 +28,24 @@ endfunction()
 # code, is paid once per binary, about a third of the compile time of separate files). Test files
 # therefore keep their file-local helpers in distinctly named anonymous-namespace functions (or
 # a file-specific namespace). Failures still report each test file's own name and line.
+# ALLOC_COUNTER: the binary counts heap allocations (tests/common/alloc_counter.hpp): the counter's
+# malloc replacement is compiled in (outside the unity source), and the binary is left out of a
+# sanitizer build, whose runtime replaces malloc itself.
 function(gmi_test)
-  cmake_parse_arguments(T "" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "ALLOC_COUNTER" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(T_ALLOC_COUNTER)
+    if(GMI_SANITIZE)
+      return()
+    endif()
+    set(counter ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp)
+    list(APPEND T_SOURCES ${counter})
+  endif()
   add_executable(${T_NAME} ${T_SOURCES})
   set_target_properties(${T_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  if(T_ALLOC_COUNTER)
+    set_source_files_properties(${counter} TARGET_DIRECTORY ${T_NAME}
+                                PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  endif()
   target_link_libraries(${T_NAME} PRIVATE gmi::options gmi_test_common ${T_DEPS} GTest::gtest_main GTest::gmock)
   if(GMI_PCH)
     if(NOT TARGET gmi_test_pch)

@@ -74,11 +74,6 @@ if(TARGET gmi)
 endif()
 
 # Allocation-free query path: every heap allocation inside the guarded region is counted
-# (tests/common/alloc_counter.cpp replaces malloc; not in the sanitizer tree, whose runtime does).
-if(NOT GMI_SANITIZE)
-  gmi_test(NAME gmi_geostat_alloc_tests
-    SOURCES alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
-    DEPS gmi::geostat LABELS geostat)
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
-                              TARGET_DIRECTORY gmi_geostat_alloc_tests PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-endif()
+# (ALLOC_COUNTER: Release tree only).
+gmi_test(NAME gmi_geostat_alloc_tests SOURCES alloc_test.cpp DEPS gmi::geostat LABELS geostat
+         ALLOC_COUNTER)

@@ -61,12 +61,6 @@ if(TARGET gmi)
 endif()
 
 # Allocation-free per-frame synthesis: every heap allocation inside the guarded region is counted
-# (tests/common/alloc_counter.cpp replaces malloc; not in the sanitizer tree, whose runtime does);
-# the model is built by the library.
-if(NOT GMI_SANITIZE)
-  gmi_test(NAME gmi_interp_alloc_tests
-    SOURCES synth_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
-    DEPS gmi::interp LABELS interp)
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
-                              TARGET_DIRECTORY gmi_interp_alloc_tests PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-endif()
+# (ALLOC_COUNTER: Release tree only); the model is built by the library.
+gmi_test(NAME gmi_interp_alloc_tests SOURCES synth_alloc_test.cpp DEPS gmi::interp LABELS interp
+         ALLOC_COUNTER)
