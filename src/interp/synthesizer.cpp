@@ -10,7 +10,7 @@
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/interp/length_bound.hpp"
 #include "gmi/interp/rbf.hpp"
-#include "quadratic_forms.hpp"
+#include "gmi/geostat/quadratic_forms.hpp"
 
 namespace gmi {
 
@@ -401,7 +401,7 @@ void Synthesizer::reliabilities(const Eigen::Ref<const Eigen::MatrixXd>& control
   constexpr Eigen::Index kBatch = 128;
   // With AVX2 and FMA: the full forms k^T K^-1 k four queries at a time in padded buffers
   // (quadratic_forms.hpp); else Eigen's product with the strictly upper part, in SSE2.
-  const bool fast = interp::detail::quadratic_forms_fast();
+  const bool fast = geostat::detail::quadratic_forms_fast();
   const Eigen::Index n1 = n_ + 1, n1p = (n1 + 7) / 8 * 8;
   Eigen::MatrixXd dist, k, ak, mpad;
   Eigen::VectorXd forms;
@@ -433,7 +433,7 @@ void Synthesizer::reliabilities(const Eigen::Ref<const Eigen::MatrixXd>& control
         // Columns S..S4 hold an earlier batch's kernels: finite, their forms unused.
         mpad.topLeftCorner(n1, n1) = fm.k_inverse;
         const Eigen::Index s4 = (S + 3) / 4 * 4;
-        interp::detail::quadratic_forms_avx2(mpad.data(), n1p, k.data(), s4, forms.data());
+        geostat::detail::quadratic_forms_avx2(mpad.data(), n1p, k.data(), s4, forms.data());
       } else {
         // k^T K^-1 k with K^-1 symmetric: twice the strictly upper part plus the diagonal, half
         // the multiplications of the full product.

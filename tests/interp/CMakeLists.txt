@@ -3,7 +3,7 @@ gmi_test(NAME gmi_interp_tests SOURCES manifest_test.cpp manifest_writer_test.cp
   keyframes_test.cpp aim_test.cpp closed_loo_test.cpp
   DEPS gmi::interp gmi::gen LABELS interp)
 # The reliability tests again on the baseline instruction set: GMI_NO_AVX2 keeps the fallbacks of
-# the AVX2 kernels (src/interp/quadratic_forms.cpp, src/geostat/vector_exp.cpp).
+# the AVX2 kernels (src/geostat/quadratic_forms.cpp, src/geostat/vector_exp.cpp).
 add_test(NAME gmi_interp_tests_no_avx2
          COMMAND gmi_interp_tests --gtest_color=no --gtest_filter=Reliabilit*)
 set_tests_properties(gmi_interp_tests_no_avx2 PROPERTIES LABELS interp ENVIRONMENT GMI_NO_AVX2=1)

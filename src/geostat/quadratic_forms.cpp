@@ -1,4 +1,4 @@
-#include "quadratic_forms.hpp"
+#include "gmi/geostat/quadratic_forms.hpp"
 
 #include <cstdlib>
 
@@ -7,7 +7,7 @@
 #include <immintrin.h>
 #endif
 
-namespace gmi::interp::detail {
+namespace gmi::geostat::detail {
 
 #ifdef GMI_QUADRATIC_FORMS_AVX2
 
@@ -72,12 +72,63 @@ __attribute__((target("avx2,fma"))) void quadratic_forms_avx2(const double* m, s
   }
 }
 
+// Four queries at a time; for each block of 8 rows i, y = L(i..i+7, 0..i+7) c over the columns
+// up to the block's last row (L lower triangular, zero above its diagonal), then
+// norms += y . y. Every stored entry of L is loaded once per 4 queries.
+__attribute__((target("avx2,fma"))) void lower_triangular_norms_avx2(const double* l,
+                                                                    std::ptrdiff_t n8,
+                                                                    const double* c,
+                                                                    std::ptrdiff_t s4,
+                                                                    double* norms) {
+  for (std::ptrdiff_t q = 0; q < s4; q += 4) {
+    const double* c0 = c + q * n8;
+    const double* c1 = c0 + n8;
+    const double* c2 = c1 + n8;
+    const double* c3 = c2 + n8;
+    __m256d f0 = _mm256_setzero_pd(), f1 = f0, f2 = f0, f3 = f0;
+    for (std::ptrdiff_t i = 0; i < n8; i += 8) {
+      __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0;
+      __m256d b0 = a0, b1 = a0, b2 = a0, b3 = a0;
+      const double* col = l + i;
+      for (std::ptrdiff_t j = 0; j < i + 8; ++j, col += n8) {
+        const __m256d m0 = _mm256_loadu_pd(col), m1 = _mm256_loadu_pd(col + 4);
+        __m256d x = _mm256_broadcast_sd(c0 + j);
+        a0 = _mm256_fmadd_pd(m0, x, a0);
+        b0 = _mm256_fmadd_pd(m1, x, b0);
+        x = _mm256_broadcast_sd(c1 + j);
+        a1 = _mm256_fmadd_pd(m0, x, a1);
+        b1 = _mm256_fmadd_pd(m1, x, b1);
+        x = _mm256_broadcast_sd(c2 + j);
+        a2 = _mm256_fmadd_pd(m0, x, a2);
+        b2 = _mm256_fmadd_pd(m1, x, b2);
+        x = _mm256_broadcast_sd(c3 + j);
+        a3 = _mm256_fmadd_pd(m0, x, a3);
+        b3 = _mm256_fmadd_pd(m1, x, b3);
+      }
+      f0 = _mm256_fmadd_pd(a0, a0, f0);
+      f0 = _mm256_fmadd_pd(b0, b0, f0);
+      f1 = _mm256_fmadd_pd(a1, a1, f1);
+      f1 = _mm256_fmadd_pd(b1, b1, f1);
+      f2 = _mm256_fmadd_pd(a2, a2, f2);
+      f2 = _mm256_fmadd_pd(b2, b2, f2);
+      f3 = _mm256_fmadd_pd(a3, a3, f3);
+      f3 = _mm256_fmadd_pd(b3, b3, f3);
+    }
+    norms[q] = quadratic_forms_hsum(f0);
+    norms[q + 1] = quadratic_forms_hsum(f1);
+    norms[q + 2] = quadratic_forms_hsum(f2);
+    norms[q + 3] = quadratic_forms_hsum(f3);
+  }
+}
+
 #else
 
 bool quadratic_forms_fast() { return false; }
 void quadratic_forms_avx2(const double*, std::ptrdiff_t, const double*, std::ptrdiff_t,
                           double*) {}
+void lower_triangular_norms_avx2(const double*, std::ptrdiff_t, const double*, std::ptrdiff_t,
+                                 double*) {}
 
 #endif
 
-}  // namespace gmi::interp::detail
+}  // namespace gmi::geostat::detail

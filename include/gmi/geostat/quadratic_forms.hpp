@@ -1,0 +1,30 @@
+#pragma once
+// Quadratic forms k_q^T M k_q of many kernel vectors at once, M = K^-1 of a kriging system: the
+// kriging variances of a query batch (geostat::KrigingBatch, `gmi geostat krige`) and of
+// Synthesizer::reliabilities (the inner loop of a reliability map). A detail shared by the two
+// modules, not an API.
+
+#include <cstddef>
+
+namespace gmi::geostat::detail {
+
+// True when quadratic_forms_avx2 may run: an x86-64 GCC/Clang build, a CPU with AVX2 and FMA
+// (checked once, at run time; the rest of gmi keeps the baseline instruction set), and no
+// environment variable GMI_NO_AVX2 (set, it keeps the fallback: tests/interp runs the reliability
+// tests both ways).
+bool quadratic_forms_fast();
+
+// forms[q] = k_q^T M k_q for q < s4 (a multiple of 4). M: n1p x n1p column-major, symmetric,
+// n1p a multiple of 8, zero beyond the system's size; k: n1p x s4 column-major (column q = k_q,
+// zero beyond the system's size). Only when quadratic_forms_fast().
+void quadratic_forms_avx2(const double* m, std::ptrdiff_t n1p, const double* k, std::ptrdiff_t s4,
+                          double* forms);
+
+// norms[q] = ||L c_q||^2 for q < s4 (a multiple of 4): L n8 x n8 column-major, lower triangular
+// (zero above the diagonal and beyond the system's size), n8 a multiple of 8; c: n8 x s4
+// column-major (zero beyond the system's size). With L = the inverse of a Cholesky factor,
+// c^T C^-1 c of many covariance vectors (KrigingBatch). Only when quadratic_forms_fast().
+void lower_triangular_norms_avx2(const double* l, std::ptrdiff_t n8, const double* c,
+                                 std::ptrdiff_t s4, double* norms);
+
+}  // namespace gmi::geostat::detail
