@@ -97,8 +97,9 @@ void BM_LeaveOneOut(benchmark::State& state) {
 }
 BENCHMARK(BM_LeaveOneOut)->Arg(69)->Arg(256)->Arg(1024)->Arg(2000)->Unit(benchmark::kMillisecond);
 
-// 10,000 queries at N = 60 as gmi geostat krige computes them: weights, Lagrange multipliers and
-// variance of every query (solve_batch in blocks of 256), and the predictions from the weights.
+// 10,000 queries at N = 60 by the weights: weights, Lagrange multipliers and variance of every
+// query (solve_batch in blocks of 256, what gmi geostat krige --weights adds), and the
+// predictions from the weights.
 void BM_KrigeBatch10000(benchmark::State& state) {
   const Eigen::Index n = state.range(0), nq = 10000, block = 256;
   const Data d = make(n, 1, nq);
@@ -117,6 +118,39 @@ void BM_KrigeBatch10000(benchmark::State& state) {
   state.counters["N"] = static_cast<double>(n);
 }
 BENCHMARK(BM_KrigeBatch10000)->Arg(60)->Arg(256)->Unit(benchmark::kMillisecond);
+
+// 10,000 queries as gmi geostat krige computes them (KrigingBatch: dual predictions and the
+// quadratic forms r^T K^-1 r, no solve per query), without and with the multipliers. Counters:
+// the largest differences from the LU solve (prediction and variance relative to the sill).
+void BM_KrigeBatch10000Forms(benchmark::State& state, bool with_multipliers) {
+  const Eigen::Index n = state.range(0), nq = 10000;
+  const Data d = make(n, 1, nq);
+  const gg::KrigingSystem sys(d.points, kModel);
+  const gg::KrigingBatch batch(sys, d.values.col(0));
+  Eigen::VectorXd pred(nq), var(nq);
+  Eigen::MatrixXd mult(with_multipliers ? 1 : 0, with_multipliers ? nq : 0);
+  for (auto _ : state) {
+    batch.run(d.queries, pred, var, mult);
+    benchmark::DoNotOptimize(pred.data());
+    benchmark::DoNotOptimize(var.data());
+  }
+  Eigen::MatrixXd sol(n + 1, nq);
+  Eigen::VectorXd lu_var(nq);
+  sys.solve_batch(d.queries, sol, lu_var);
+  const Eigen::VectorXd lu_pred = sol.topRows(n).transpose() * d.values.col(0);
+  const double sill = sys.sill_scale();
+  state.counters["dpred"] = (pred - lu_pred).cwiseAbs().maxCoeff() / sill;
+  state.counters["dvar"] = (var - lu_var).cwiseAbs().maxCoeff() / sill;
+  state.SetItemsProcessed(state.iterations() * nq);
+  state.counters["N"] = static_cast<double>(n);
+}
+BENCHMARK_CAPTURE(BM_KrigeBatch10000Forms, pred_var, false)
+    ->Arg(60)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_KrigeBatch10000Forms, with_multipliers, true)
+    ->Arg(60)
+    ->Unit(benchmark::kMillisecond);
 
 // Issue 11's candidate, not used by gmi (it changes the last digits): the same 10,000 queries with
 // the bounded model in covariance form, C = sill - Gamma factored by Cholesky once, so that each

@@ -1,12 +1,16 @@
 #include "format.hpp"
 #include "gmi/geostat/kriging.hpp"
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "gmi/core/error.hpp"
+#include "gmi/geostat/quadratic_forms.hpp"
 
 namespace gmi::geostat {
 
@@ -249,6 +253,126 @@ void KrigingSystem::variance_batch(const Eigen::Ref<const Eigen::MatrixXd>& quer
     solve(q, g, ws);
     variance_out[k] = variance(q, ws);
     reliability_out[k] = reliability(variance_out[k], model_);
+  }
+}
+
+KrigingBatch::KrigingBatch(const KrigingSystem& system,
+                           const Eigen::Ref<const Eigen::VectorXd>& values)
+    : system_(system), values_(values) {
+  const Eigen::Index n = system.size(), p = system.drift_terms(), d = system.dim();
+  if (values.size() != n)
+    fail("kriging batch",
+         "expected " + std::to_string(n) + " values, got " + std::to_string(values.size()));
+  if (system.model().type == ModelType::linear) return;  // no sill: the LU path
+  // The covariance form of the scaled system: Cs = 1 - Gamma / sill (ones on the diagonal).
+  const Eigen::MatrixXd cs = 1.0 - system.matrix().topLeftCorner(n, n).array();
+  const Eigen::LLT<Eigen::MatrixXd> llt(cs);
+  if (llt.info() != Eigen::Success) return;  // numerically not positive definite: the LU path
+  const Eigen::MatrixXd linv = llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n));
+  n8_ = (n + 7) / 8 * 8;
+  linv_ = Eigen::MatrixXd::Zero(n8_, n8_);
+  linv_.topLeftCorner(n, n) = linv.triangularView<Eigen::Lower>();
+  Eigen::MatrixXd f(n, p);
+  f.col(0).setOnes();
+  if (p > 1) f.rightCols(d) = system.points();
+  const Eigen::MatrixXd g = linv.triangularView<Eigen::Lower>() * f;  // L^-1 F
+  const Eigen::LLT<Eigen::MatrixXd> q(g.transpose() * g);          // F^T Cs^-1 F
+  if (q.info() != Eigen::Success) return;
+  q_inverse_ = q.solve(Eigen::MatrixXd::Identity(p, p));
+  h_ = g.transpose() * linv.triangularView<Eigen::Lower>();  // F^T Cs^-1, P x N
+  // The dual coefficients: beta the generalized least-squares drift, a = Cs^-1 (v - F beta).
+  const Eigen::VectorXd u = linv.triangularView<Eigen::Lower>() * values;
+  beta_ = q.solve(g.transpose() * u);
+  a_ = linv.triangularView<Eigen::Lower>().transpose() * (u - g * beta_);
+  covariance_form_ = true;
+}
+
+void KrigingBatch::run(const Eigen::Ref<const Eigen::MatrixXd>& queries,
+                       Eigen::Ref<Eigen::VectorXd> prediction, Eigen::Ref<Eigen::VectorXd> variance,
+                       Eigen::Ref<Eigen::MatrixXd> multipliers) const {
+  const KrigingSystem& sys = system_;
+  const Eigen::Index n = sys.size(), d = sys.dim(), p = sys.drift_terms(), nq = queries.rows();
+  const bool want_mult = multipliers.size() > 0;
+  if (queries.cols() != d || prediction.size() != nq || variance.size() != nq ||
+      (want_mult && (multipliers.rows() != p || multipliers.cols() != nq)))
+    fail("kriging batch",
+         "wrong sizes: queries " + std::to_string(nq) + "x" + std::to_string(queries.cols()) +
+             ", prediction " + std::to_string(prediction.size()) + ", variance " +
+             std::to_string(variance.size()) + ", multipliers " +
+             std::to_string(multipliers.rows()) + "x" + std::to_string(multipliers.cols()) +
+             " (expected Q x D, Q, Q, P x Q or 0 x 0)");
+  if (!covariance_form_) {
+    constexpr Eigen::Index kBlock = 128;
+    // The bordered system's LU, one solve with the block's right-hand sides.
+    Eigen::MatrixXd sol(n + p, kBlock);
+    for (Eigen::Index first = 0; first < nq; first += kBlock) {
+      const Eigen::Index b = std::min(kBlock, nq - first);
+      auto sb = sol.leftCols(b);
+      sys.solve_batch(queries.middleRows(first, b), sb, variance.segment(first, b));
+      prediction.segment(first, b).noalias() = sb.topRows(n).transpose() * values_;
+      if (want_mult) multipliers.middleCols(first, b) = sb.bottomRows(p);
+    }
+    return;
+  }
+  // Blocks of 32 queries: the block's buffers (N x 32 distances, n8 x 32 covariances) stay in
+  // the first-level cache.
+  constexpr Eigen::Index kBlock = 32;
+  const bool fast = detail::quadratic_forms_fast();
+  const double scale = sys.sill_scale();
+  const Eigen::MatrixXd& pts = sys.points();
+  // c = 1 - gamma* / sill of every query of a block, one padded column each (zero beyond N and,
+  // for the AVX2 kernel's groups of four, beyond the block's last query); fq = f(query).
+  Eigen::MatrixXd dist(n, kBlock), c = Eigen::MatrixXd::Zero(n8_, kBlock), fq(p, kBlock), w(p, kBlock),
+      qw(p, kBlock), lc;
+  Eigen::VectorXd norms(kBlock);
+  std::vector<Eigen::Index> on_sample(kBlock);
+  for (Eigen::Index first = 0; first < nq; first += kBlock) {
+    const Eigen::Index b = std::min(kBlock, nq - first);
+    for (Eigen::Index k = 0; k < b; ++k) {
+      auto col = dist.col(k);
+      col = (pts.col(0).array() - queries(first + k, 0)).square().matrix();
+      for (Eigen::Index a = 1; a < d; ++a)
+        col.array() += (pts.col(a).array() - queries(first + k, a)).square();
+      Eigen::Index i_min = -1;
+      if (col.minCoeff() == 0) col.minCoeff(&i_min);
+      on_sample[static_cast<std::size_t>(k)] = i_min;
+      fq(0, k) = 1;
+      if (p > 1) fq.col(k).tail(d) = queries.row(first + k).transpose();
+    }
+    // One vectorized variogram evaluation for the block's distances.
+    Eigen::Map<Eigen::ArrayXd> h(dist.data(), n * b);
+    h = h.sqrt();
+    sys.model().evaluate(h, h);
+    c.topLeftCorner(n, b) = 1.0 - dist.leftCols(b).array() / scale;
+    const Eigen::Index s4 = (b + 3) / 4 * 4;
+    if (fast) {
+      c.middleCols(b, s4 - b).setZero();
+      detail::lower_triangular_norms_avx2(linv_.data(), n8_, c.data(), s4, norms.data());
+    } else {
+      lc.noalias() = linv_.topLeftCorner(n, n).triangularView<Eigen::Lower>() * c.topLeftCorner(n, b);
+      norms.head(b) = lc.colwise().squaredNorm().transpose();
+    }
+    const auto cb = c.topLeftCorner(n, b);
+    // w = f - F^T Cs^-1 c; variance / sill = 1 - |L^-1 c|^2 + w^T Q^-1 w; multipliers sill Q^-1 w.
+    // P x N by N x 32 and P x P products: coefficient-wise (Eigen's blocked product would pack
+    // the operands for a handful of output rows).
+    w.leftCols(b) = fq.leftCols(b) - h_.lazyProduct(cb);
+    qw.leftCols(b) = q_inverse_.lazyProduct(w.leftCols(b));
+    for (Eigen::Index k = 0; k < b; ++k) {
+      const Eigen::Index at = on_sample[static_cast<std::size_t>(k)];
+      if (at >= 0) {
+        prediction[first + k] = values_[at];
+        variance[first + k] = 0;
+      } else {
+        prediction[first + k] = a_.dot(cb.col(k)) + beta_.dot(fq.col(k));
+        variance[first + k] = scale * (1.0 - norms[k] + w.col(k).dot(qw.col(k)));
+      }
+    }
+    if (want_mult) {
+      multipliers.middleCols(first, b) = scale * qw.leftCols(b);
+      for (Eigen::Index k = 0; k < b; ++k)
+        if (on_sample[static_cast<std::size_t>(k)] >= 0) multipliers.col(first + k).setZero();
+    }
   }
 }
 

@@ -278,3 +278,37 @@ TEST(GeostatOracle, SelectedExponentMatches) {
               result["selected_by_loo_twostep_refit"].get<std::string>());
   }
 }
+
+// The krige command's batch path (covariance form) on gstat's answers, both forms.
+TEST(GeostatOracle, BatchKrigingAtQueries) {
+  for (const auto& c : gmi::test::oracle_cases()) {
+    SCOPED_TRACE(c.name);
+    const gg::TrendDesign design(c.points.points);
+    Eigen::MatrixXd coef(design.dim() + 1, 1), r(design.size(), 1);
+    design.fit(c.points.values, coef, r);
+    for (const auto& f : direct_fits(c)) {
+      SCOPED_TRACE(f.name);
+      const auto q = read_text_table(c.dir / ("ref/query_" + f.name + ".csv"));
+      const gg::KrigingSystem ok(c.points.points, f.model);
+      gg::KrigingSettings uk_settings;
+      uk_settings.form = gg::KrigingForm::universal;
+      const gg::KrigingSystem uk(c.points.points, f.model, uk_settings);
+      const Eigen::Index nq = c.queries.rows();
+      Eigen::VectorXd pred(nq), var(nq), upred(nq), uvar(nq);
+      Eigen::MatrixXd mult(1, nq), none(0, 0);
+      const gg::KrigingBatch okb(ok, r.col(0)), ukb(uk, c.points.values);
+      EXPECT_TRUE(okb.covariance_form());
+      okb.run(c.queries, pred, var, mult);
+      ukb.run(c.queries, upred, uvar, none);
+      for (Eigen::Index k = 0; k < nq; ++k) {
+        SCOPED_TRACE("query " + std::to_string(k + 1));
+        const auto row = static_cast<std::size_t>(k);
+        EXPECT_TRUE(near(pred[k], q.num(row, "resid_pred"), kTol, 1e-12));
+        EXPECT_TRUE(near(var[k], q.num(row, "twostep_var"), kTol, 1e-14));
+        EXPECT_TRUE(near(mult(0, k), q.num(row, "lagrange_mu"), kTol, 1e-14));
+        EXPECT_TRUE(near(upred[k], q.num(row, "uk_pred"), kTol, 1e-12));
+        EXPECT_TRUE(near(uvar[k], q.num(row, "uk_var"), kTol, 1e-14));
+      }
+    }
+  }
+}

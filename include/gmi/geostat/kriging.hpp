@@ -156,6 +156,43 @@ class KrigingSystem {
   double scale_ = 1;
 };
 
+// Many queries against one system and one channel of values (the `gmi geostat krige` path),
+// without a solve of the bordered system per query. For a bounded model (spherical, stable) it
+// takes the covariance form of the same system, as gstat does: Cs = 1 - Gamma / sill = L L^T
+// (Cholesky, once), and per query, with c = 1 - gamma* / sill and f = f(query),
+//   variance / sill = 1 - |L^-1 c|^2 + w^T Q^-1 w,   w = f - F^T Cs^-1 c,   Q = F^T Cs^-1 F,
+//   multipliers = sill Q^-1 w,   prediction = c . a + f . beta   (beta = Q^-1 F^T Cs^-1 v, the
+// generalized least-squares drift; a = Cs^-1 (v - F beta)),
+// L^-1 held explicitly so that |L^-1 c|^2 is a triangular product (N^2 / 2 multiply-adds, four
+// queries at a time in AVX2 with FMA, quadratic_forms.hpp), half the work of the LU's two
+// triangular solves. The linear model (no sill), or a covariance matrix that is numerically not
+// positive definite, takes the bordered system's LU (solve_batch). A query that coincides with
+// a sample (distance exactly 0) gets the system's exact solution there: the sample's value,
+// variance 0, multipliers 0. The numbers agree with solve()/variance() to rounding (a few 1e-15
+// of the sill; tests/geostat), not bit for bit.
+class KrigingBatch {
+ public:
+  // values: N entries as for KrigingSystem::dual(). The system must outlive the batch.
+  KrigingBatch(const KrigingSystem& system, const Eigen::Ref<const Eigen::VectorXd>& values);
+
+  // queries Q x D; prediction and variance Q entries (the kriged part, as KrigingEstimate's);
+  // multipliers: P x Q, or 0 x 0 to skip them. Allocates its block buffers once per call.
+  void run(const Eigen::Ref<const Eigen::MatrixXd>& queries, Eigen::Ref<Eigen::VectorXd> prediction,
+           Eigen::Ref<Eigen::VectorXd> variance, Eigen::Ref<Eigen::MatrixXd> multipliers) const;
+  // False when the batch uses the LU (linear model, or Cs not positive definite).
+  bool covariance_form() const { return covariance_form_; }
+
+ private:
+  const KrigingSystem& system_;
+  Eigen::VectorXd values_;
+  bool covariance_form_ = false;
+  Eigen::Index n8_ = 0;
+  Eigen::MatrixXd linv_;       // L^-1, n8 x n8, zero above the diagonal and beyond N
+  Eigen::MatrixXd h_;          // F^T Cs^-1, P x N
+  Eigen::MatrixXd q_inverse_;  // (F^T Cs^-1 F)^-1, P x P
+  Eigen::VectorXd a_, beta_;   // dual coefficients
+};
+
 // The reliability of a normalized kriging variance nu = sigma^2 / sill: rho = 1 - min(1,
 // sqrt(max(0, nu))), one minus the kriging standard error in units of the prior standard deviation
 // (docs/method.md, "Reliability"): 1 at a sample, 0 where kriging knows no more than the mean.
