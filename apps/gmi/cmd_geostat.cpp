@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "commands.hpp"
@@ -37,6 +38,13 @@ void put(std::string& out, double v) {
   if (v == 0) v = 0;
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+// Appends the decimal digits of a non-negative index.
+void put_index(std::string& out, Eigen::Index k) {
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, k);
   out.append(buf, r.ptr);
 }
 
@@ -302,9 +310,10 @@ void run_fit(const Common& c, const ModelChoice& m) {
 }
 
 void run_krige(const Common& c, const ModelChoice& m, const std::string& query_path, bool universal,
-               bool weights) {
+               bool multipliers, bool weights) {
   const Prepared p = prepare(c);
-  const Eigen::MatrixXd q = gg::read_queries_csv(query_path, p.data.points.cols());
+  const gg::NumericTable query_table = gg::read_queries_table(query_path, p.data.points.cols());
+  const Eigen::MatrixXd& q = query_table.data;
   const Chosen ch = choose(p.data, p.variogram, m, c);
   warn(ch.fit);
   gg::KrigingSettings ks;
@@ -315,6 +324,7 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
   const char* form = universal ? "universal" : "two-step";
   std::fprintf(stderr, "# %s kriging, %s, rcond=%s\n", form, model_text(ch.fit.model).c_str(),
                num(sys.rcond()).c_str());
+  multipliers = multipliers || weights;  // the weights come with the rest of the solution
 
   std::string out;
   if (c.json) {
@@ -330,31 +340,43 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
     for (Eigen::Index a = 0; a < d; ++a) out += ",c" + std::to_string(a + 1);
     out += universal ? "" : ",trend";
     out += ",prediction,variance,reliability";
-    for (Eigen::Index a = 0; a < sys.drift_terms(); ++a) out += ",lagrange" + std::to_string(a);
+    if (multipliers)
+      for (Eigen::Index a = 0; a < sys.drift_terms(); ++a) out += ",lagrange" + std::to_string(a);
     if (weights)
       for (Eigen::Index i = 0; i < n; ++i) out += ",w" + std::to_string(i + 1);
     out += "\n";
   }
-  // Queries in blocks: one gamma* matrix and one solve with the block's right-hand sides each,
-  // the block's buffers (about 2^14 numbers) kept in cache.
+  // Predictions and variances of every query from K^-1 held explicitly (gg::KrigingBatch: a dual
+  // product and one quadratic form a query, no solve); the weights, when asked for, from one LU
+  // solve with a block of right-hand sides, the block's buffers (about 2^14 numbers) in cache.
   const Eigen::Index block = std::clamp<Eigen::Index>((Eigen::Index{1} << 14) / np, 16, 256);
   out.reserve(out.size() + static_cast<std::size_t>(nq) *
-                               static_cast<std::size_t>(d + 5 + (np - n) + (weights ? n : 0)) * 24);
+                               static_cast<std::size_t>(d + 5 + (multipliers ? np - n : 0) +
+                                                        (weights ? n : 0)) *
+                               24);
   const double work = static_cast<double>(np) * static_cast<double>(np) * static_cast<double>(nq);
   SilentProgress silent;
   TerminalProgress terminal;
   Progress& progress =
       work > 4e9 ? static_cast<Progress&>(terminal) : static_cast<Progress&>(silent);
   progress.stage("kriging " + std::to_string(nq) + " queries", static_cast<std::size_t>(nq));
+  const gg::KrigingBatch batch(sys, v);
+  Eigen::VectorXd pred_all(nq), var_all(nq);
+  Eigen::MatrixXd mult_all(multipliers ? np - n : 0, multipliers ? nq : 0);
+  batch.run(q, pred_all, var_all, mult_all);
   Eigen::MatrixXd sol;
-  Eigen::VectorXd var, trend, pred;
+  Eigen::VectorXd trend, pred, sol_var;
   for (Eigen::Index k0 = 0; k0 < nq; k0 += block) {
     const Eigen::Index b = std::min(block, nq - k0);
     const auto qb = q.middleRows(k0, b);
-    sol.resize(np, b);
-    var.resize(b);
-    sys.solve_batch(qb, sol, var);
-    pred = sol.topRows(n).transpose() * v;
+    pred = pred_all.segment(k0, b);
+    const auto var = var_all.segment(k0, b);
+    const auto mult = mult_all.middleCols(multipliers ? k0 : 0, multipliers ? b : 0);
+    if (weights) {
+      sol.resize(np, b);
+      sol_var.resize(b);
+      sys.solve_batch(qb, sol, sol_var);
+    }
     trend.setZero(b);
     if (!universal) {
       trend = qb * p.coef.bottomRows(d).col(0);
@@ -364,8 +386,10 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
     for (Eigen::Index j = 0; j < b; ++j) {
       const Eigen::Index k = k0 + j;
       const double rho = gg::reliability(var[j], ch.fit.model);
-      check_finite(pred[j], "the prediction at query " + std::to_string(k + 1));
-      check_finite(var[j], "the kriging variance at query " + std::to_string(k + 1));
+      if (!std::isfinite(pred[j]))
+        check_finite(pred[j], "the prediction at query " + std::to_string(k + 1));
+      if (!std::isfinite(var[j]))
+        check_finite(var[j], "the kriging variance at query " + std::to_string(k + 1));
       if (c.json) {
         out += k == 0 ? "\n{\"k\":" : ",\n{\"k\":";
         out += std::to_string(k + 1) + ",\"c\":[";
@@ -378,12 +402,14 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
         out += ",\"prediction\":", put(out, pred[j]);
         out += ",\"variance\":", put(out, var[j]);
         out += ",\"reliability\":", put(out, rho);
-        out += ",\"lagrange\":[";
-        for (Eigen::Index a = n; a < np; ++a) {
-          if (a > n) out += ',';
-          put(out, sol(a, j));
+        if (multipliers) {
+          out += ",\"lagrange\":[";
+          for (Eigen::Index a = 0; a < np - n; ++a) {
+            if (a) out += ',';
+            put(out, mult(a, j));
+          }
+          out += "]";
         }
-        out += "]";
         if (weights) {
           out += ",\"weights\":[";
           for (Eigen::Index i = 0; i < n; ++i) {
@@ -395,13 +421,22 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
         out += "}";
         continue;
       }
-      out += std::to_string(k + 1);
-      for (Eigen::Index a = 0; a < d; ++a) out += ',', put(out, q(k, a));
+      put_index(out, k + 1);
+      // The coordinates as the query file wrote them when the row is plain numbers (no blanks,
+      // quotes or hex), else each in the shortest form: either reads back to the same doubles.
+      if (const std::string_view row = query_table.row_text(k);
+          row.find_first_not_of("0123456789.eE+-,") == std::string_view::npos) {
+        out += ',';
+        out += row;
+      } else {
+        for (Eigen::Index a = 0; a < d; ++a) out += ',', put(out, q(k, a));
+      }
       if (!universal) out += ',', put(out, trend[j]);
       out += ',', put(out, pred[j]);
       out += ',', put(out, var[j]);
       out += ',', put(out, rho);
-      for (Eigen::Index a = n; a < np; ++a) out += ',', put(out, sol(a, j));
+      if (multipliers)
+        for (Eigen::Index a = 0; a < np - n; ++a) out += ',', put(out, mult(a, j));
       if (weights)
         for (Eigen::Index i = 0; i < n; ++i) out += ',', put(out, sol(i, j));
       out += '\n';
@@ -486,7 +521,7 @@ void register_geostat(CLI::App& app) {
     Common common;
     ModelChoice model;
     std::string query, variant = "all";
-    bool universal = false, weights = false;
+    bool universal = false, multipliers = false, weights = false;
   };
   auto st = std::make_shared<State>();
 
@@ -509,7 +544,8 @@ void register_geostat(CLI::App& app) {
 
   auto* krige = geo->add_subcommand(
       "krige",
-      "Predict at query points: prediction, kriging variance, reliability (and weights).\n"
+      "Predict at query points: prediction, kriging variance, reliability (and, on request, the\n"
+      "Lagrange multipliers and the weights).\n"
       "Example: gmi geostat krige points.csv --query q.csv --p sph --theta 0,0.08,1.2 "
       "--weights");
   add_common(krige, st->common);
@@ -519,9 +555,13 @@ void register_geostat(CLI::App& app) {
       ->check(CLI::ExistingFile);
   krige->add_flag("--universal", st->universal,
                   "Textbook universal kriging (drift in the system) instead of two-step");
-  krige->add_flag("--weights", st->weights, "Also print the kriging weights");
-  krige->callback(
-      [st] { run_krige(st->common, st->model, st->query, st->universal, st->weights); });
+  krige->add_flag("--multipliers", st->multipliers,
+                  "Also print the Lagrange multipliers of the drift (lagrange0..)");
+  krige->add_flag("--weights", st->weights,
+                  "Also print the kriging weights w1..wN (and the multipliers)");
+  krige->callback([st] {
+    run_krige(st->common, st->model, st->query, st->universal, st->multipliers, st->weights);
+  });
 
   auto* cv = geo->add_subcommand(
       "cv",

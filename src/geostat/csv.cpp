@@ -56,8 +56,10 @@ bool parse_field(std::string_view f, double& out) {
 
 }  // namespace
 
-NumericTable parse_csv(const std::string& text, const std::string& source) {
+NumericTable parse_csv(std::string text_in, const std::string& source) {
   NumericTable t;
+  t.text = std::move(text_in);
+  const std::string& text = t.text;
   std::vector<double> values;  // row-major
   std::size_t nrows = 0;
   long line_no = 0;
@@ -128,6 +130,8 @@ NumericTable parse_csv(const std::string& text, const std::string& source) {
     if (k != ncol)
       fail(at(source, line_no),
            "ragged row: " + std::to_string(k) + " fields, the header has " + std::to_string(ncol));
+    const auto begin = static_cast<std::size_t>(line.data() - text.data());
+    t.row_spans.emplace_back(begin, begin + line.size());
     ++nrows;
   }
   if (!have_header)
@@ -157,13 +161,17 @@ PointData read_points_csv(const std::filesystem::path& path) {
 }
 
 Eigen::MatrixXd read_queries_csv(const std::filesystem::path& path, Eigen::Index expected_dim) {
+  return read_queries_table(path, expected_dim).data;
+}
+
+NumericTable read_queries_table(const std::filesystem::path& path, Eigen::Index expected_dim) {
   NumericTable t = read_csv(path);
   if (expected_dim > 0 && t.data.cols() != expected_dim)
     fail(at(path.string(), 1),
          "wrong header: " + std::to_string(t.data.cols()) +
              " columns, the points have D = " + std::to_string(expected_dim),
          "a query file has the coordinate columns c1..cD only, no value");
-  return t.data;
+  return t;
 }
 
 }  // namespace gmi::geostat

@@ -1,7 +1,13 @@
 gmi_test(NAME gmi_geostat_tests
   SOURCES oracle_test.cpp properties_test.cpp degenerate_test.cpp csv_test.cpp loo_test.cpp hostile_test.cpp
+          batch_test.cpp
   DEPS gmi::geostat nlohmann_json::nlohmann_json
   LABELS geostat)
+# The batch kriging again on the baseline instruction set (GMI_NO_AVX2: the fallbacks of the AVX2
+# kernels, src/geostat/quadratic_forms.cpp and vector_exp.cpp).
+add_test(NAME gmi_geostat_tests_no_avx2
+         COMMAND gmi_geostat_tests --gtest_color=no --gtest_filter=KrigingBatch*:GeostatOracle.*Batch*)
+set_tests_properties(gmi_geostat_tests_no_avx2 PROPERTIES LABELS geostat ENVIRONMENT GMI_NO_AVX2=1)
 
 # The CLI through CTest: results on an oracle case and the error messages for bad input. The
 # regex comes last: an unbalanced "[" in it would swallow the arguments after it.
@@ -21,8 +27,13 @@ if(TARGET gmi)
   gmi_cli_test(NAME geostat_cli_fit_fixed_json LABELS geostat RC 0
                ARGS geostat fit ${oracle_2d}/points.csv --p sph --json
                OUTPUT_RE "\"model\": \"Sph\",\n  \"p\": 0\\.?0?,\n  \"theta\": \\[\n    0\\.?0?,\n    0\\.0839115")
-  gmi_cli_test(NAME geostat_cli_krige_theta LABELS geostat RC 0
+  # Default columns: no multipliers; the coordinates as the query file wrote them; exact at a
+  # sample (query 1 is sample 1).
+  gmi_cli_test(NAME geostat_cli_krige_columns LABELS geostat RC 0
                ARGS geostat krige ${oracle_2d}/points.csv --query ${oracle_2d}/query.csv --p 2 --theta 0.00070407725410566316,0.079092576178215301,0.4715299361205143
+               OUTPUT_RE "^k,c1,c2,trend,prediction,variance,reliability\n1,0\\.724083290311424,0\\.2839208214328035,0\\.883151400448868[0-9]*,0\\.97020751627604[0-9]*,0,1\n2,")
+  gmi_cli_test(NAME geostat_cli_krige_theta LABELS geostat RC 0
+               ARGS geostat krige ${oracle_2d}/points.csv --query ${oracle_2d}/query.csv --multipliers --p 2 --theta 0.00070407725410566316,0.079092576178215301,0.4715299361205143
                OUTPUT_RE "\n1,0\\.72408329031142[0-9]*,0\\.2839208214328[0-9]*,0\\.883151400448868[0-9]*,0\\.97020751627604[0-9]*,0,1,0\n2,[^\n]*,1\\.11009081466156[0-9]*,0\\.000976194325522[0-9]*,0\\.8893947350503[0-9]*,-0\\.0001116679167")
   gmi_cli_test(NAME geostat_cli_krige_universal_weights LABELS geostat RC 0
                ARGS geostat krige ${oracle_2d}/points.csv --query ${oracle_2d}/query.csv --universal --weights --p sph --theta 0,0.083911501266901875,1.2276092635039564

@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace gmi::geostat {
@@ -14,12 +16,20 @@ namespace gmi::geostat {
 struct NumericTable {
   std::vector<std::string> names;  // header names, one per column
   Eigen::MatrixXd data;            // rows x columns
+  // The text parsed, and where each data row stands in it (line end and a trailing "\r" left
+  // out): a command can give a row back exactly as the user wrote it.
+  std::string text;
+  std::vector<std::pair<std::size_t, std::size_t>> row_spans;  // [begin, end) offsets into text
+  std::string_view row_text(Eigen::Index row) const {
+    const auto& [b, e] = row_spans[static_cast<std::size_t>(row)];
+    return std::string_view(text).substr(b, e - b);
+  }
 };
 
 // Parses CSV text; `source` names it in messages (a path). Throws gmi::Error "source:line: ..." for
 // a missing header (first line numeric), empty or repeated names, ragged rows, non-numbers,
 // no data rows.
-NumericTable parse_csv(const std::string& text, const std::string& source);
+NumericTable parse_csv(std::string text, const std::string& source);
 NumericTable read_csv(const std::filesystem::path& path);
 
 struct PointData {
@@ -32,5 +42,7 @@ struct PointData {
 PointData read_points_csv(const std::filesystem::path& path);
 // "c1..cD" with D == expected_dim (if > 0), else throws naming file:1.
 Eigen::MatrixXd read_queries_csv(const std::filesystem::path& path, Eigen::Index expected_dim = 0);
+// The same, with the rows' text (NumericTable::row_text).
+NumericTable read_queries_table(const std::filesystem::path& path, Eigen::Index expected_dim = 0);
 
 }  // namespace gmi::geostat
