@@ -16,7 +16,10 @@
 // text is drawn as glyph outlines (Cairo's SVG surface); the figure's title is also the document's
 // <title>, so the file names what it shows.
 //
-// Nothing here knows about motions or models: callers hand in plain numbers.
+// Nothing here knows about motions or models: callers hand in plain numbers. The drawing itself
+// lives in a module of its own, libgmi_plot_cairo.so (the only part of gmi that links Cairo and
+// fontconfig), loaded on the first png(), svg() or save(): a process that draws nothing does not
+// load Cairo's twenty-odd libraries. A missing module is a gmi::Error naming where it looked.
 
 #include <Eigen/Core>
 #include <filesystem>
@@ -80,6 +83,7 @@ struct HeatmapOptions {
 };
 
 class Figure;
+struct Renderer;  // the drawing (src/plot/render_cairo.cpp)
 
 class Axes {
  public:
@@ -130,6 +134,7 @@ class Axes {
 
  private:
   friend class Figure;
+  friend struct Renderer;
   Color next_color() { return palette(color_index_++); }
 
   std::string title_, xlabel_, ylabel_;
@@ -161,6 +166,7 @@ class Figure {
   void save(const std::filesystem::path& path) const;
 
  private:
+  friend struct Renderer;
   int width_, height_, rows_, cols_;
   std::string title_;
   std::vector<Axes> axes_;
