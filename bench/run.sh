@@ -109,14 +109,16 @@ for n in (69, 256, 1024, 2000):
     if v is not None:
         print(f"  {'leave-one-out N=' + str(n) + ' (N folds)':<30} {fmt(v):>8} ms")
 for n in (60, 256):
+    v = cpu(f"BM_KrigeBatch10000Forms/pred_var/{n}", "ms")
+    if v is not None:
+        print(f"  {'krige 10,000 queries N=' + str(n):<30} {fmt(v):>8} ms  (prediction + variance,"
+              f" gmi geostat krige's path; max diff from the LU solve: variance"
+              f" {fmt(counter(f'BM_KrigeBatch10000Forms/pred_var/{n}', 'dvar'))} x sill)")
+for n in (60, 256):
     v = cpu(f"BM_KrigeBatch10000/{n}", "ms")
     if v is not None:
-        print(f"  {'krige 10,000 queries N=' + str(n):<30} {fmt(v):>8} ms  (weights + variance)")
-for n in (60, 256):
-    v = cpu(f"BM_KrigeBatch10000Cholesky/{n}", "ms")
-    if v is not None:
-        print(f"  {'  covariance form N=' + str(n):<30} {fmt(v):>8} ms  (candidate, not used;"
-              f" max diff pred {fmt(counter(f'BM_KrigeBatch10000Cholesky/{n}', 'dpred'))} x sill)")
+        print(f"  {'  by the weights N=' + str(n):<30} {fmt(v):>8} ms  (LU solve per query: weights,"
+              f" multipliers, variance; what --weights adds)")
 EOF
 elif command -v jq >/dev/null 2>&1; then
   echo

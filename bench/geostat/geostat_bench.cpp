@@ -7,8 +7,6 @@
 
 #include <benchmark/benchmark.h>
 
-#include <Eigen/Cholesky>
-
 #include <algorithm>
 #include <random>
 
@@ -152,58 +150,6 @@ BENCHMARK_CAPTURE(BM_KrigeBatch10000Forms, with_multipliers, true)
     ->Arg(60)
     ->Unit(benchmark::kMillisecond);
 
-// Issue 11's candidate, not used by gmi (it changes the last digits): the same 10,000 queries with
-// the bounded model in covariance form, C = sill - Gamma factored by Cholesky once, so that each
-// query costs one triangular solve z = L^-1 c (N^2 flops) instead of the LU's two (2 N^2):
-// multiplier r / (Z'Z) with Z = L^-1 1 and r = 1 - Z'z, variance sill (1 - |z|^2 + r^2 / Z'Z),
-// prediction z . L^-1 v + multiplier Z' L^-1 v. Counters: the largest differences from the LU
-// solve (prediction and variance relative to the sill, multiplier absolute).
-void BM_KrigeBatch10000Cholesky(benchmark::State& state) {
-  const Eigen::Index n = state.range(0), nq = 10000, block = 256;
-  const Data d = make(n, 1, nq);
-  const gg::KrigingSystem sys(d.points, kModel);
-  const double sill = sys.sill_scale();
-  const Eigen::MatrixXd cs = 1.0 - sys.matrix().topLeftCorner(n, n).array();  // C / sill
-  const Eigen::LLT<Eigen::MatrixXd> llt(cs);
-  const auto l = llt.matrixL();
-  const Eigen::VectorXd z1 = l.solve(Eigen::VectorXd::Ones(n));
-  const double m = z1.squaredNorm();
-  const Eigen::VectorXd u = l.solve(d.values.col(0));
-  const double t = z1.dot(u);
-  Eigen::MatrixXd zq(n, block);
-  Eigen::VectorXd g(n), x(kD), pred(nq), var(nq), mult(nq);
-  for (auto _ : state) {
-    for (Eigen::Index k0 = 0; k0 < nq; k0 += block) {
-      const Eigen::Index b = std::min(block, nq - k0);
-      for (Eigen::Index j = 0; j < b; ++j) {
-        x = d.queries.row(k0 + j).transpose();
-        sys.gamma_star(x, g);
-        zq.col(j) = 1.0 - g.array() / sill;
-      }
-      auto zb = zq.leftCols(b);
-      l.solveInPlace(zb);
-      const Eigen::RowVectorXd r = 1.0 - (z1.transpose() * zb).array();
-      const Eigen::RowVectorXd lam = r / m;
-      mult.segment(k0, b) = sill * lam.transpose();
-      var.segment(k0, b) =
-          (sill * (1.0 - zb.colwise().squaredNorm().array() + r.array() * lam.array()))
-              .transpose();
-      pred.segment(k0, b) = (u.transpose() * zb + t * lam).transpose();
-    }
-    benchmark::DoNotOptimize(pred.data());
-    benchmark::DoNotOptimize(var.data());
-  }
-  // The LU solve's answers for the comparison.
-  Eigen::MatrixXd sol(n + 1, nq);
-  Eigen::VectorXd lu_var(nq);
-  sys.solve_batch(d.queries, sol, lu_var);
-  const Eigen::VectorXd lu_pred = sol.topRows(n).transpose() * d.values.col(0);
-  state.counters["dpred"] = (pred - lu_pred).cwiseAbs().maxCoeff() / sill;
-  state.counters["dvar"] = (var - lu_var).cwiseAbs().maxCoeff() / sill;
-  state.counters["dmult"] = (mult - sol.row(n).transpose()).cwiseAbs().maxCoeff();
-  state.SetItemsProcessed(state.iterations() * nq);
-}
-BENCHMARK(BM_KrigeBatch10000Cholesky)->Arg(60)->Arg(256)->Unit(benchmark::kMillisecond);
 
 void BM_FrameOneChannel(benchmark::State& state) {  // residuals + variogram + fit, N = 69
   const Data d = make(69, 1, 0);
