@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "commands.hpp"
@@ -41,6 +42,15 @@ void put(std::string& out, double v) {
   out.append(buf, r.ptr);
 }
 
+// True when text holds only digits, signs, points, exponents and commas (a row of plain numbers).
+bool plain_numbers(std::string_view text) {
+  for (const char ch : text)
+    if (!((ch >= '0' && ch <= '9') || ch == '.' || ch == ',' || ch == '-' || ch == '+' ||
+          ch == 'e' || ch == 'E'))
+      return false;
+  return true;
+}
+
 // Appends the decimal digits of a non-negative index.
 void put_index(std::string& out, Eigen::Index k) {
   char buf[24];
@@ -60,6 +70,16 @@ void check_finite(double v, const std::string& what) {
     fail("geostat", what + " is not finite (" + num(v) + ")",
          "the values or coordinates are too large or too close together for double precision; "
          "rescale them");
+}
+
+// Refuses to print when any prediction or variance is not finite (naming the first such query).
+void check_all_finite(const Eigen::VectorXd& pred, const Eigen::VectorXd& var) {
+  for (Eigen::Index k = 0; k < pred.size(); ++k) {
+    if (!std::isfinite(pred[k]))
+      check_finite(pred[k], "the prediction at query " + std::to_string(k + 1));
+    if (!std::isfinite(var[k]))
+      check_finite(var[k], "the kriging variance at query " + std::to_string(k + 1));
+  }
 }
 
 void print_stdout(const std::string& text) {
@@ -346,14 +366,11 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
       for (Eigen::Index i = 0; i < n; ++i) out += ",w" + std::to_string(i + 1);
     out += "\n";
   }
-  // Predictions and variances of every query from K^-1 held explicitly (gg::KrigingBatch: a dual
-  // product and one quadratic form a query, no solve); the weights, when asked for, from one LU
-  // solve with a block of right-hand sides, the block's buffers (about 2^14 numbers) in cache.
+  // Predictions and variances of every query first (gg::KrigingBatch: the covariance form, one
+  // triangular product a query, no solve), all checked before anything is printed; the weights,
+  // when asked for, from one LU solve with a block of right-hand sides, the block's buffers
+  // (about 2^14 numbers) in cache.
   const Eigen::Index block = std::clamp<Eigen::Index>((Eigen::Index{1} << 14) / np, 16, 256);
-  out.reserve(out.size() + static_cast<std::size_t>(nq) *
-                               static_cast<std::size_t>(d + 5 + (multipliers ? np - n : 0) +
-                                                        (weights ? n : 0)) *
-                               24);
   const double work = static_cast<double>(np) * static_cast<double>(np) * static_cast<double>(nq);
   SilentProgress silent;
   TerminalProgress terminal;
@@ -363,85 +380,135 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
   const gg::KrigingBatch batch(sys, v);
   Eigen::VectorXd pred_all(nq), var_all(nq);
   Eigen::MatrixXd mult_all(multipliers ? np - n : 0, multipliers ? nq : 0);
-  batch.run(q, pred_all, var_all, mult_all);
-  Eigen::MatrixXd sol;
-  Eigen::VectorXd trend, pred, sol_var;
-  for (Eigen::Index k0 = 0; k0 < nq; k0 += block) {
-    const Eigen::Index b = std::min(block, nq - k0);
-    const auto qb = q.middleRows(k0, b);
-    pred = pred_all.segment(k0, b);
-    const auto var = var_all.segment(k0, b);
-    const auto mult = mult_all.middleCols(multipliers ? k0 : 0, multipliers ? b : 0);
-    if (weights) {
-      sol.resize(np, b);
-      sol_var.resize(b);
-      sys.solve_batch(qb, sol, sol_var);
-    }
-    trend.setZero(b);
-    if (!universal) {
-      trend = qb * p.coef.bottomRows(d).col(0);
-      trend.array() += p.coef(0, 0);
-      pred += trend;
-    }
-    for (Eigen::Index j = 0; j < b; ++j) {
-      const Eigen::Index k = k0 + j;
-      const double rho = gg::reliability(var[j], ch.fit.model);
-      if (!std::isfinite(pred[j]))
-        check_finite(pred[j], "the prediction at query " + std::to_string(k + 1));
-      if (!std::isfinite(var[j]))
-        check_finite(var[j], "the kriging variance at query " + std::to_string(k + 1));
-      if (c.json) {
-        out += k == 0 ? "\n{\"k\":" : ",\n{\"k\":";
-        out += std::to_string(k + 1) + ",\"c\":[";
-        for (Eigen::Index a = 0; a < d; ++a) {
-          if (a) out += ',';
-          put(out, q(k, a));
-        }
-        out += "]";
-        if (!universal) out += ",\"trend\":", put(out, trend[j]);
-        out += ",\"prediction\":", put(out, pred[j]);
-        out += ",\"variance\":", put(out, var[j]);
-        out += ",\"reliability\":", put(out, rho);
-        if (multipliers) {
-          out += ",\"lagrange\":[";
-          for (Eigen::Index a = 0; a < np - n; ++a) {
-            if (a) out += ',';
-            put(out, mult(a, j));
-          }
-          out += "]";
-        }
-        if (weights) {
-          out += ",\"weights\":[";
-          for (Eigen::Index i = 0; i < n; ++i) {
-            if (i) out += ',';
-            put(out, sol(i, j));
-          }
-          out += "]";
-        }
-        out += "}";
-        continue;
+  // Large batches without weights in parts on the machine's cores (up to 8), each part's rows
+  // computed and formatted by its thread, printed in order.
+  const auto cores = static_cast<Eigen::Index>(std::max(1U, std::thread::hardware_concurrency()));
+  const Eigen::Index parts =
+      weights ? 1 : std::clamp<Eigen::Index>(nq / 2048, 1, std::min<Eigen::Index>(cores, 8));
+  auto part_begin = [&](Eigen::Index i) { return nq * i / parts; };
+  auto compute = [&](Eigen::Index k0, Eigen::Index k1) {
+    auto mult = mult_all.middleCols(multipliers ? k0 : 0, multipliers ? k1 - k0 : 0);
+    batch.run(q.middleRows(k0, k1 - k0), pred_all.segment(k0, k1 - k0),
+              var_all.segment(k0, k1 - k0), mult);
+  };
+  // Rows k0..k1 appended to text; with chunk, printed whenever text passes 64 KiB (the whole
+  // output at 10,000 queries is over a megabyte: one buffer would cost its page faults).
+  constexpr std::size_t kChunk = std::size_t{1} << 16;
+  auto format = [&](Eigen::Index k_begin, Eigen::Index k_end, std::string& o, bool chunk) {
+    o.reserve(o.size() + 2 * kChunk);
+    Eigen::MatrixXd sol;
+    Eigen::VectorXd trend, pred, sol_var;
+    for (Eigen::Index k0 = k_begin; k0 < k_end; k0 += block) {
+      const Eigen::Index b = std::min(block, k_end - k0);
+      const auto qb = q.middleRows(k0, b);
+      pred = pred_all.segment(k0, b);
+      const auto var = var_all.segment(k0, b);
+      const auto mult = mult_all.middleCols(multipliers ? k0 : 0, multipliers ? b : 0);
+      if (weights) {
+        sol.resize(np, b);
+        sol_var.resize(b);
+        sys.solve_batch(qb, sol, sol_var);
       }
-      put_index(out, k + 1);
-      // The coordinates as the query file wrote them when the row is plain numbers (no blanks,
-      // quotes or hex), else each in the shortest form: either reads back to the same doubles.
-      if (const std::string_view row = query_table.row_text(k);
-          row.find_first_not_of("0123456789.eE+-,") == std::string_view::npos) {
-        out += ',';
-        out += row;
-      } else {
-        for (Eigen::Index a = 0; a < d; ++a) out += ',', put(out, q(k, a));
+      trend.setZero(b);
+      if (!universal) {
+        trend = qb * p.coef.bottomRows(d).col(0);
+        trend.array() += p.coef(0, 0);
+        pred += trend;
       }
-      if (!universal) out += ',', put(out, trend[j]);
-      out += ',', put(out, pred[j]);
-      out += ',', put(out, var[j]);
-      out += ',', put(out, rho);
-      if (multipliers)
-        for (Eigen::Index a = 0; a < np - n; ++a) out += ',', put(out, mult(a, j));
-      if (weights)
-        for (Eigen::Index i = 0; i < n; ++i) out += ',', put(out, sol(i, j));
-      out += '\n';
+      for (Eigen::Index j = 0; j < b; ++j) {
+        const Eigen::Index k = k0 + j;
+        const double rho = gg::reliability(var[j], ch.fit.model);
+        if (c.json) {
+          o += k == 0 ? "\n{\"k\":" : ",\n{\"k\":";
+          put_index(o, k + 1);
+          o += ",\"c\":[";
+          for (Eigen::Index a = 0; a < d; ++a) {
+            if (a) o += ',';
+            put(o, q(k, a));
+          }
+          o += "]";
+          if (!universal) o += ",\"trend\":", put(o, trend[j]);
+          o += ",\"prediction\":", put(o, pred[j]);
+          o += ",\"variance\":", put(o, var[j]);
+          o += ",\"reliability\":", put(o, rho);
+          if (multipliers) {
+            o += ",\"lagrange\":[";
+            for (Eigen::Index a = 0; a < np - n; ++a) {
+              if (a) o += ',';
+              put(o, mult(a, j));
+            }
+            o += "]";
+          }
+          if (weights) {
+            o += ",\"weights\":[";
+            for (Eigen::Index i = 0; i < n; ++i) {
+              if (i) o += ',';
+              put(o, sol(i, j));
+            }
+            o += "]";
+          }
+          o += "}";
+          continue;
+        }
+        put_index(o, k + 1);
+        // The coordinates as the query file wrote them when the row is plain numbers (no
+        // blanks, quotes or hex), else each in the shortest form: either reads back to the same
+        // doubles.
+        if (const std::string_view row = query_table.row_text(k); plain_numbers(row)) {
+          o += ',';
+          o += row;
+        } else {
+          for (Eigen::Index a = 0; a < d; ++a) o += ',', put(o, q(k, a));
+        }
+        if (!universal) o += ',', put(o, trend[j]);
+        o += ',', put(o, pred[j]);
+        o += ',', put(o, var[j]);
+        o += ',', put(o, rho);
+        if (multipliers)
+          for (Eigen::Index a = 0; a < np - n; ++a) o += ',', put(o, mult(a, j));
+        if (weights)
+          for (Eigen::Index i = 0; i < n; ++i) o += ',', put(o, sol(i, j));
+        o += '\n';
+      }
+      if (chunk && o.size() >= kChunk) {
+        print_stdout(o);
+        o.clear();
+      }
+      if (chunk) progress.step(static_cast<std::size_t>(k0 + b));
     }
-    progress.step(static_cast<std::size_t>(k0 + b));
+  };
+  if (parts == 1) {
+    compute(0, nq);
+    check_all_finite(pred_all, var_all);
+    format(0, nq, out, true);
+  } else {
+    // Each part's thread computes, then formats its rows; the main thread takes part 0.
+    std::vector<std::string> texts(static_cast<std::size_t>(parts));
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(parts));
+    auto work = [&](Eigen::Index i) {
+      try {
+        compute(part_begin(i), part_begin(i + 1));
+      } catch (...) {
+        errors[static_cast<std::size_t>(i)] = std::current_exception();
+      }
+    };
+    {
+      std::vector<std::jthread> pool;
+      for (Eigen::Index i = 1; i < parts; ++i) pool.emplace_back(work, i);
+      work(0);
+    }
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    check_all_finite(pred_all, var_all);
+    {
+      std::vector<std::jthread> pool;
+      for (Eigen::Index i = 1; i < parts; ++i)
+        pool.emplace_back([&, i] {
+          format(part_begin(i), part_begin(i + 1), texts[static_cast<std::size_t>(i)], false);
+        });
+      format(part_begin(0), part_begin(1), out, false);
+    }
+    for (Eigen::Index i = 1; i < parts; ++i) out += texts[static_cast<std::size_t>(i)];
   }
   progress.finish();
   if (c.json) out += "\n]}\n";

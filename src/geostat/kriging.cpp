@@ -259,7 +259,7 @@ void KrigingSystem::variance_batch(const Eigen::Ref<const Eigen::MatrixXd>& quer
 KrigingBatch::KrigingBatch(const KrigingSystem& system,
                            const Eigen::Ref<const Eigen::VectorXd>& values)
     : system_(system), values_(values) {
-  const Eigen::Index n = system.size(), p = system.drift_terms(), d = system.dim();
+  const Eigen::Index n = system.size(), p = system.drift_terms(), d = system.dim(), m = n + p;
   if (values.size() != n)
     fail("kriging batch",
          "expected " + std::to_string(n) + " values, got " + std::to_string(values.size()));
@@ -269,21 +269,33 @@ KrigingBatch::KrigingBatch(const KrigingSystem& system,
   const Eigen::LLT<Eigen::MatrixXd> llt(cs);
   if (llt.info() != Eigen::Success) return;  // numerically not positive definite: the LU path
   const Eigen::MatrixXd linv = llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n));
-  n8_ = (n + 7) / 8 * 8;
-  linv_ = Eigen::MatrixXd::Zero(n8_, n8_);
-  linv_.topLeftCorner(n, n) = linv.triangularView<Eigen::Lower>();
+  const auto lower = linv.triangularView<Eigen::Lower>();
   Eigen::MatrixXd f(n, p);
   f.col(0).setOnes();
   if (p > 1) f.rightCols(d) = system.points();
-  const Eigen::MatrixXd g = linv.triangularView<Eigen::Lower>() * f;  // L^-1 F
-  const Eigen::LLT<Eigen::MatrixXd> q(g.transpose() * g);          // F^T Cs^-1 F
+  const Eigen::MatrixXd g = lower * f;                       // L^-1 F
+  const Eigen::LLT<Eigen::MatrixXd> q(g.transpose() * g);  // Q = F^T Cs^-1 F = Lq Lq^T
   if (q.info() != Eigen::Success) return;
-  q_inverse_ = q.solve(Eigen::MatrixXd::Identity(p, p));
-  h_ = g.transpose() * linv.triangularView<Eigen::Lower>();  // F^T Cs^-1, P x N
-  // The dual coefficients: beta the generalized least-squares drift, a = Cs^-1 (v - F beta).
-  const Eigen::VectorXd u = linv.triangularView<Eigen::Lower>() * values;
-  beta_ = q.solve(g.transpose() * u);
-  a_ = linv.triangularView<Eigen::Lower>().transpose() * (u - g * beta_);
+  const Eigen::MatrixXd lq_inv = q.matrixL().solve(Eigen::MatrixXd::Identity(p, p));
+  const Eigen::MatrixXd h = g.transpose() * lower;  // F^T Cs^-1, P x N
+  // T [c; f] = [v; z]: v = L^-1 c, z = Lq^-1 (f - F^T Cs^-1 c); the variance is
+  // sill (1 - |v|^2 + |z|^2), the multipliers sill Lq^-T z.
+  m8_ = (m + 7) / 8 * 8;
+  t_ = Eigen::MatrixXd::Zero(m8_, m8_);
+  t_.topLeftCorner(n, n) = lower;
+  t_.block(n, 0, p, n) = -lq_inv * h;
+  t_.block(n, n, p, p) = lq_inv.triangularView<Eigen::Lower>();
+  sign_ = Eigen::VectorXd::Zero(m8_);
+  sign_.head(n).setConstant(-1);
+  sign_.segment(n, p).setConstant(1);
+  lq_inv_t_ = lq_inv.transpose();
+  // The dual coefficients [a; beta]: beta the generalized least-squares drift, a = Cs^-1 (v - F
+  // beta); the kriged part of a prediction is [c; f] . [a; beta].
+  const Eigen::VectorXd u = lower * values;
+  const Eigen::VectorXd beta = q.solve(g.transpose() * u);
+  dual_.resize(m);
+  dual_.head(n) = lower.transpose() * (u - g * beta);
+  dual_.tail(p) = beta;
   covariance_form_ = true;
 }
 
@@ -291,7 +303,8 @@ void KrigingBatch::run(const Eigen::Ref<const Eigen::MatrixXd>& queries,
                        Eigen::Ref<Eigen::VectorXd> prediction, Eigen::Ref<Eigen::VectorXd> variance,
                        Eigen::Ref<Eigen::MatrixXd> multipliers) const {
   const KrigingSystem& sys = system_;
-  const Eigen::Index n = sys.size(), d = sys.dim(), p = sys.drift_terms(), nq = queries.rows();
+  const Eigen::Index n = sys.size(), d = sys.dim(), p = sys.drift_terms(), m = n + p,
+                     nq = queries.rows();
   const bool want_mult = multipliers.size() > 0;
   if (queries.cols() != d || prediction.size() != nq || variance.size() != nq ||
       (want_mult && (multipliers.rows() != p || multipliers.cols() != nq)))
@@ -302,9 +315,9 @@ void KrigingBatch::run(const Eigen::Ref<const Eigen::MatrixXd>& queries,
              std::to_string(multipliers.rows()) + "x" + std::to_string(multipliers.cols()) +
              " (expected Q x D, Q, Q, P x Q or 0 x 0)");
   if (!covariance_form_) {
-    constexpr Eigen::Index kBlock = 128;
     // The bordered system's LU, one solve with the block's right-hand sides.
-    Eigen::MatrixXd sol(n + p, kBlock);
+    constexpr Eigen::Index kBlock = 128;
+    Eigen::MatrixXd sol(m, kBlock);
     for (Eigen::Index first = 0; first < nq; first += kBlock) {
       const Eigen::Index b = std::min(kBlock, nq - first);
       auto sb = sol.leftCols(b);
@@ -314,16 +327,15 @@ void KrigingBatch::run(const Eigen::Ref<const Eigen::MatrixXd>& queries,
     }
     return;
   }
-  // Blocks of 32 queries: the block's buffers (N x 32 distances, n8 x 32 covariances) stay in
-  // the first-level cache.
+  // Blocks of 32 queries: the block's buffers (N x 32 distances, m8 x 32 vectors) stay in the
+  // first-level cache.
   constexpr Eigen::Index kBlock = 32;
   const bool fast = detail::quadratic_forms_fast();
   const double scale = sys.sill_scale();
   const Eigen::MatrixXd& pts = sys.points();
-  // c = 1 - gamma* / sill of every query of a block, one padded column each (zero beyond N and,
-  // for the AVX2 kernel's groups of four, beyond the block's last query); fq = f(query).
-  Eigen::MatrixXd dist(n, kBlock), c = Eigen::MatrixXd::Zero(n8_, kBlock), fq(p, kBlock), w(p, kBlock),
-      qw(p, kBlock), lc;
+  // cf = [1 - gamma* / sill; f(query)] of every query of a block, one padded column each (zero
+  // beyond m and, for the AVX2 kernel's groups of four, beyond the block's last query).
+  Eigen::MatrixXd dist(n, kBlock), cf = Eigen::MatrixXd::Zero(m8_, kBlock), y, z;
   Eigen::VectorXd norms(kBlock);
   std::vector<Eigen::Index> on_sample(kBlock);
   for (Eigen::Index first = 0; first < nq; first += kBlock) {
@@ -336,40 +348,36 @@ void KrigingBatch::run(const Eigen::Ref<const Eigen::MatrixXd>& queries,
       Eigen::Index i_min = -1;
       if (col.minCoeff() == 0) col.minCoeff(&i_min);
       on_sample[static_cast<std::size_t>(k)] = i_min;
-      fq(0, k) = 1;
-      if (p > 1) fq.col(k).tail(d) = queries.row(first + k).transpose();
+      cf(n, k) = 1;
+      if (p > 1) cf.col(k).segment(n + 1, d) = queries.row(first + k).transpose();
     }
     // One vectorized variogram evaluation for the block's distances.
     Eigen::Map<Eigen::ArrayXd> h(dist.data(), n * b);
     h = h.sqrt();
     sys.model().evaluate(h, h);
-    c.topLeftCorner(n, b) = 1.0 - dist.leftCols(b).array() / scale;
+    cf.topLeftCorner(n, b) = 1.0 - dist.leftCols(b).array() * (1.0 / scale);
     const Eigen::Index s4 = (b + 3) / 4 * 4;
     if (fast) {
-      c.middleCols(b, s4 - b).setZero();
-      detail::lower_triangular_norms_avx2(linv_.data(), n8_, c.data(), s4, norms.data());
+      cf.middleCols(b, s4 - b).setZero();
+      detail::lower_triangular_norms_avx2(t_.data(), sign_.data(), m8_, cf.data(), s4,
+                                          norms.data());
     } else {
-      lc.noalias() = linv_.topLeftCorner(n, n).triangularView<Eigen::Lower>() * c.topLeftCorner(n, b);
-      norms.head(b) = lc.colwise().squaredNorm().transpose();
+      y.noalias() = t_.topLeftCorner(m, m).triangularView<Eigen::Lower>() * cf.topLeftCorner(m, b);
+      norms.head(b) = (y.array().square().colwise() * sign_.head(m).array()).colwise().sum().transpose();
     }
-    const auto cb = c.topLeftCorner(n, b);
-    // w = f - F^T Cs^-1 c; variance / sill = 1 - |L^-1 c|^2 + w^T Q^-1 w; multipliers sill Q^-1 w.
-    // P x N by N x 32 and P x P products: coefficient-wise (Eigen's blocked product would pack
-    // the operands for a handful of output rows).
-    w.leftCols(b) = fq.leftCols(b) - h_.lazyProduct(cb);
-    qw.leftCols(b) = q_inverse_.lazyProduct(w.leftCols(b));
     for (Eigen::Index k = 0; k < b; ++k) {
       const Eigen::Index at = on_sample[static_cast<std::size_t>(k)];
       if (at >= 0) {
         prediction[first + k] = values_[at];
         variance[first + k] = 0;
       } else {
-        prediction[first + k] = a_.dot(cb.col(k)) + beta_.dot(fq.col(k));
-        variance[first + k] = scale * (1.0 - norms[k] + w.col(k).dot(qw.col(k)));
+        prediction[first + k] = dual_.dot(cf.col(k).head(m));
+        variance[first + k] = scale * (1.0 + norms[k]);
       }
     }
     if (want_mult) {
-      multipliers.middleCols(first, b) = scale * qw.leftCols(b);
+      z.noalias() = t_.block(n, 0, p, m) * cf.topLeftCorner(m, b);
+      multipliers.middleCols(first, b).noalias() = scale * lq_inv_t_ * z;
       for (Eigen::Index k = 0; k < b; ++k)
         if (on_sample[static_cast<std::size_t>(k)] >= 0) multipliers.col(first + k).setZero();
     }

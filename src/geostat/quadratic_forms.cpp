@@ -74,8 +74,9 @@ __attribute__((target("avx2,fma"))) void quadratic_forms_avx2(const double* m, s
 
 // Four queries at a time; for each block of 8 rows i, y = L(i..i+7, 0..i+7) c over the columns
 // up to the block's last row (L lower triangular, zero above its diagonal), then
-// norms += y . y. Every stored entry of L is loaded once per 4 queries.
+// norms += sign(i..i+7) . y^2. Every stored entry of L is loaded once per 4 queries.
 __attribute__((target("avx2,fma"))) void lower_triangular_norms_avx2(const double* l,
+                                                                    const double* sign,
                                                                     std::ptrdiff_t n8,
                                                                     const double* c,
                                                                     std::ptrdiff_t s4,
@@ -105,14 +106,15 @@ __attribute__((target("avx2,fma"))) void lower_triangular_norms_avx2(const doubl
         a3 = _mm256_fmadd_pd(m0, x, a3);
         b3 = _mm256_fmadd_pd(m1, x, b3);
       }
-      f0 = _mm256_fmadd_pd(a0, a0, f0);
-      f0 = _mm256_fmadd_pd(b0, b0, f0);
-      f1 = _mm256_fmadd_pd(a1, a1, f1);
-      f1 = _mm256_fmadd_pd(b1, b1, f1);
-      f2 = _mm256_fmadd_pd(a2, a2, f2);
-      f2 = _mm256_fmadd_pd(b2, b2, f2);
-      f3 = _mm256_fmadd_pd(a3, a3, f3);
-      f3 = _mm256_fmadd_pd(b3, b3, f3);
+      const __m256d s0 = _mm256_loadu_pd(sign + i), s1 = _mm256_loadu_pd(sign + i + 4);
+      f0 = _mm256_fmadd_pd(_mm256_mul_pd(s0, a0), a0, f0);
+      f0 = _mm256_fmadd_pd(_mm256_mul_pd(s1, b0), b0, f0);
+      f1 = _mm256_fmadd_pd(_mm256_mul_pd(s0, a1), a1, f1);
+      f1 = _mm256_fmadd_pd(_mm256_mul_pd(s1, b1), b1, f1);
+      f2 = _mm256_fmadd_pd(_mm256_mul_pd(s0, a2), a2, f2);
+      f2 = _mm256_fmadd_pd(_mm256_mul_pd(s1, b2), b2, f2);
+      f3 = _mm256_fmadd_pd(_mm256_mul_pd(s0, a3), a3, f3);
+      f3 = _mm256_fmadd_pd(_mm256_mul_pd(s1, b3), b3, f3);
     }
     norms[q] = quadratic_forms_hsum(f0);
     norms[q + 1] = quadratic_forms_hsum(f1);
@@ -126,8 +128,8 @@ __attribute__((target("avx2,fma"))) void lower_triangular_norms_avx2(const doubl
 bool quadratic_forms_fast() { return false; }
 void quadratic_forms_avx2(const double*, std::ptrdiff_t, const double*, std::ptrdiff_t,
                           double*) {}
-void lower_triangular_norms_avx2(const double*, std::ptrdiff_t, const double*, std::ptrdiff_t,
-                                 double*) {}
+void lower_triangular_norms_avx2(const double*, const double*, std::ptrdiff_t, const double*,
+                                 std::ptrdiff_t, double*) {}
 
 #endif
 

@@ -163,9 +163,9 @@ class KrigingSystem {
 //   variance / sill = 1 - |L^-1 c|^2 + w^T Q^-1 w,   w = f - F^T Cs^-1 c,   Q = F^T Cs^-1 F,
 //   multipliers = sill Q^-1 w,   prediction = c . a + f . beta   (beta = Q^-1 F^T Cs^-1 v, the
 // generalized least-squares drift; a = Cs^-1 (v - F beta)),
-// L^-1 held explicitly so that |L^-1 c|^2 is a triangular product (N^2 / 2 multiply-adds, four
-// queries at a time in AVX2 with FMA, quadratic_forms.hpp), half the work of the LU's two
-// triangular solves. The linear model (no sill), or a covariance matrix that is numerically not
+// computed as one lower-triangular product T [c; f] = [L^-1 c; Lq^-1 w] (Q = Lq Lq^T) and its
+// signed squared norm: (N + P)^2 / 2 multiply-adds a query, four queries at a time in AVX2 with
+// FMA (quadratic_forms.hpp), a quarter of the work of the LU's two triangular solves. The linear model (no sill), or a covariance matrix that is numerically not
 // positive definite, takes the bordered system's LU (solve_batch). A query that coincides with
 // a sample (distance exactly 0) gets the system's exact solution there: the sample's value,
 // variance 0, multipliers 0. The numbers agree with solve()/variance() to rounding (a few 1e-15
@@ -186,11 +186,11 @@ class KrigingBatch {
   const KrigingSystem& system_;
   Eigen::VectorXd values_;
   bool covariance_form_ = false;
-  Eigen::Index n8_ = 0;
-  Eigen::MatrixXd linv_;       // L^-1, n8 x n8, zero above the diagonal and beyond N
-  Eigen::MatrixXd h_;          // F^T Cs^-1, P x N
-  Eigen::MatrixXd q_inverse_;  // (F^T Cs^-1 F)^-1, P x P
-  Eigen::VectorXd a_, beta_;   // dual coefficients
+  Eigen::Index m8_ = 0;        // N + P rounded up to a multiple of 8
+  Eigen::MatrixXd t_;          // T, m8 x m8 lower triangular: T [c; f] = [L^-1 c; z]
+  Eigen::VectorXd sign_;       // -1 on the first N rows, +1 on the next P, 0 beyond
+  Eigen::MatrixXd lq_inv_t_;   // Lq^-T, P x P: multipliers = sill Lq^-T z
+  Eigen::VectorXd dual_;       // [a; beta], N + P
 };
 
 // The reliability of a normalized kriging variance nu = sigma^2 / sill: rho = 1 - min(1,

@@ -20,11 +20,12 @@ bool quadratic_forms_fast();
 void quadratic_forms_avx2(const double* m, std::ptrdiff_t n1p, const double* k, std::ptrdiff_t s4,
                           double* forms);
 
-// norms[q] = ||L c_q||^2 for q < s4 (a multiple of 4): L n8 x n8 column-major, lower triangular
-// (zero above the diagonal and beyond the system's size), n8 a multiple of 8; c: n8 x s4
-// column-major (zero beyond the system's size). With L = the inverse of a Cholesky factor,
-// c^T C^-1 c of many covariance vectors (KrigingBatch). Only when quadratic_forms_fast().
-void lower_triangular_norms_avx2(const double* l, std::ptrdiff_t n8, const double* c,
-                                 std::ptrdiff_t s4, double* norms);
+// norms[q] = sum_i sign[i] (L c_q)_i^2 for q < s4 (a multiple of 4): L n8 x n8 column-major,
+// lower triangular (zero above the diagonal and beyond the system's size), n8 a multiple of 8;
+// sign: n8 entries (e.g. -1, +1, 0 for padding); c: n8 x s4 column-major (zero beyond the
+// system's size). KrigingBatch's variances (L: the covariance form's triangular transform).
+// Only when quadratic_forms_fast().
+void lower_triangular_norms_avx2(const double* l, const double* sign, std::ptrdiff_t n8,
+                                 const double* c, std::ptrdiff_t s4, double* norms);
 
 }  // namespace gmi::geostat::detail
