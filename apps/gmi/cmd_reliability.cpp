@@ -463,16 +463,29 @@ void register_suggest(CLI::App& app) {
       "suggest",
       "Where to capture next: control vectors inside the samples' bounds, each at least\n"
       "--separation from every sample and from the others (default: half the samples' mean\n"
-      "nearest-neighbour distance, in normalized units), best first. --criterion min-after (the\n"
-      "default) scores a candidate by the lowest rho over the bounds once a sample is added there\n"
-      "with the model's kernels held fixed (the kriging variance's own drop; ties go to the higher\n"
-      "mean), mean-after by the mean rho after, lowest by the lowest rho now. The columns\n"
-      "'min after' and 'mean after' are those predictions (a rebuilt model refits its variogram,\n"
-      "so its rho will differ somewhat).\n\n"
+      "nearest-neighbour distance, in normalized units), best first. Each candidate of a 24^D\n"
+      "grid (1024 uniform points when larger) is scored by what one more sample there would do\n"
+      "over a 20^D grid of the bounds (the same cap), with the model's kernels held fixed (the\n"
+      "kriging variance's own drop, nu -> nu_after):\n"
+      "  control-error (default): the lowest predicted RMS control error, mean of\n"
+      "    e^2 nu_after / nu, e = |c - c_hat| of the motion synthesized at c, measured with the\n"
+      "    family's extractor (the map of 'gmi map --error'); an explicit extractor cannot measure\n"
+      "    e and uses expected-error;\n"
+      "  expected-error: the variance weighted by the samples' standardized leave-one-out pose\n"
+      "    errors, spread by the kriging weights;\n"
+      "  integrated-variance: the lowest mean nu after; min-after: the highest lowest rho after\n"
+      "    (ties within 1e-3 to the higher mean); mean-after: the highest mean rho after;\n"
+      "  maximin: the farthest from every sample; lowest: the lowest rho now (candidates:\n"
+      "    --resolution per axis).\n"
+      "On the demo's reaching family only control-error lowered the rebuilt model's control RMSE\n"
+      "more than a capture at a random point (docs/method.md 8). The columns are the predictions\n"
+      "with the kernels held ('error after': the predicted RMS control error over the bounds,\n"
+      "the axes' units, nan for an explicit extractor); a rebuilt model refits its variogram,\n"
+      "so its rho will differ.\n\n"
       "Examples:\n"
       "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
       "  gmi suggest reach.gmi --count 5\n"
-      "  gmi suggest reach.gmi --count 3 --criterion mean-after --json\n"
+      "  gmi suggest reach.gmi --count 3 --criterion min-after --json\n"
       "  gmi suggest reach.gmi --criterion lowest --resolution 100 --csv");
   auto model_path = std::make_shared<std::string>();
   auto count = std::make_shared<int>(5);
@@ -480,13 +493,16 @@ void register_suggest(CLI::App& app) {
   auto resolution = std::make_shared<int>(60);
   auto csv = std::make_shared<bool>(false);
   auto as_json = std::make_shared<bool>(false);
-  auto criterion = std::make_shared<std::string>("min-after");
+  auto criterion = std::make_shared<std::string>("control-error");
   cmd->add_option("MODEL", *model_path, "model file from 'gmi build'")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--count", *count, "suggestions, 1 to 1000")->capture_default_str();
-  cmd->add_option("--criterion", *criterion, "min-after, mean-after or lowest (see above)")
-      ->check(CLI::IsMember({"min-after", "mean-after", "lowest"}))
+  cmd->add_option("--criterion", *criterion,
+                  "control-error, expected-error, integrated-variance, min-after, mean-after, "
+                  "maximin or lowest (see above)")
+      ->check(CLI::IsMember({"control-error", "expected-error", "integrated-variance", "min-after",
+                             "mean-after", "maximin", "lowest"}))
       ->capture_default_str();
   cmd->add_option("--separation", *separation,
                   "smallest distance between suggestions and samples, normalized control units "
@@ -495,7 +511,9 @@ void register_suggest(CLI::App& app) {
   cmd->add_option("--resolution", *resolution,
                   "--criterion lowest: candidate grid points per axis (D <= 3)")
       ->capture_default_str();
-  cmd->add_flag("--csv", *csv, "CSV on stdout: rank,<axes>,rho,min_after,mean_after");
+  cmd->add_flag("--csv", *csv,
+                "CSV on stdout: rank,<axes>,rho,min_after,mean_after,nu_after,error_after,loo_after,"
+                "distance");
   cmd->add_flag("--json", *as_json, "JSON on stdout");
   cmd->callback([=] {
     auto model = Model::load(*model_path);
@@ -503,9 +521,7 @@ void register_suggest(CLI::App& app) {
     ss.count = *count;
     ss.separation = *separation;
     ss.resolution = *resolution;
-    ss.criterion = *criterion == "lowest"       ? eval::SuggestCriterion::Lowest
-                   : *criterion == "mean-after" ? eval::SuggestCriterion::MeanAfter
-                                                : eval::SuggestCriterion::MinAfter;
+    ss.criterion = eval::parse_criterion(*criterion);
     const bool after = ss.criterion != eval::SuggestCriterion::Lowest;
     const auto list = eval::suggest_captures(*model, ss);
     const int D = model->dimension();
@@ -518,6 +534,10 @@ void register_suggest(CLI::App& app) {
         if (after) {
           e["min_after"] = s.min_after;
           e["mean_after"] = s.mean_after;
+          e["nu_after"] = s.nu_after;
+          if (std::isfinite(s.error_after)) e["error_after"] = s.error_after;
+          e["loo_after"] = s.loo_after;
+          e["distance"] = s.distance;
         }
         j.push_back(e);
       }
@@ -529,24 +549,30 @@ void register_suggest(CLI::App& app) {
     if (*csv) {
       std::printf("rank");
       for (int d = 0; d < D; ++d) std::printf(",%s", model->axes()[d].c_str());
-      std::printf(after ? ",rho,min_after,mean_after\n" : ",rho\n");
+      std::printf(after ? ",rho,min_after,mean_after,nu_after,error_after,loo_after,distance\n"
+                        : ",rho\n");
       for (std::size_t k = 0; k < list.size(); ++k) {
         std::printf("%zu", k + 1);
         for (int d = 0; d < D; ++d) std::printf(",%.6g", list[k].control[d]);
         std::printf(",%.6f", list[k].rho);
-        if (after) std::printf(",%.6f,%.6f", list[k].min_after, list[k].mean_after);
+        if (after)
+          std::printf(",%.6f,%.6f,%.6g,%.6g,%.6g,%.6g", list[k].min_after, list[k].mean_after,
+                      list[k].nu_after, list[k].error_after, list[k].loo_after, list[k].distance);
         std::printf("\n");
       }
       return;
     }
     std::printf("%4s", "rank");
     for (int d = 0; d < D; ++d) std::printf(" %12s", eval::axis_label(*model, d).c_str());
-    std::printf(after ? " %8s %10s %10s\n" : " %8s\n", "rho", "min after", "mean after");
+    std::printf(after ? " %8s %10s %10s %11s\n" : " %8s\n", "rho", "min after", "mean after",
+                "error after");
     for (std::size_t k = 0; k < list.size(); ++k) {
       std::printf("%4zu", k + 1);
       for (int d = 0; d < D; ++d) std::printf(" %12.4g", list[k].control[d]);
       std::printf(" %8.4f", list[k].rho);
-      if (after) std::printf(" %10.4f %10.4f", list[k].min_after, list[k].mean_after);
+      if (after)
+        std::printf(" %10.4f %10.4f %11.4g", list[k].min_after, list[k].mean_after,
+                    list[k].error_after);
       std::printf("\n");
     }
     if (static_cast<int>(list.size()) < *count)

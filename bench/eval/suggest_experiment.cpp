@@ -14,6 +14,8 @@
 // that lengthens the range raises rho everywhere. Not a timing benchmark (run.sh skips it).
 //   build/release/bench/eval/gmi_experiment_suggest [seeds, default 4] [first seed, default 1]
 
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -37,6 +39,15 @@ struct Score {
   double min_rho = 0, held_min_rho = 0, rmse = 0;
   double range = 0;  // mean over frames of the reliability kernel's range theta2 (normalized units)
 };
+
+double rmse_of(const std::shared_ptr<const gmi::Model>& m, const gmi::Model& base,
+               std::uint64_t seed) {
+  const Eigen::MatrixXd c = gmi::uniform_controls(base, 300, seed + 1000);
+  Eigen::VectorXd rho(c.rows());
+  gmi::Synthesizer(m).reliabilities(c, rho);
+  gmi::SilentProgress quiet;
+  return gmi::control_accuracy(m, c, rho, {0.0}, quiet).regions[0].rmse;
+}
 
 gmi::interp::GridSpec grid_of(const gmi::Model& base) {
   gmi::interp::GridSpec g;
@@ -64,18 +75,16 @@ Score score(const std::shared_ptr<const gmi::Model>& m, const std::shared_ptr<co
   } else {
     s.held_min_rho = s.min_rho;
   }
-  const Eigen::MatrixXd c = gmi::uniform_controls(*base, 300, seed + 1000);
-  Eigen::VectorXd rho(c.rows());
-  gmi::Synthesizer(m).reliabilities(c, rho);
-  gmi::SilentProgress quiet;
-  s.rmse = gmi::control_accuracy(m, c, rho, {0.0}, quiet).regions[0].rmse;
+  s.rmse = rmse_of(m, *base, seed);
   return s;
 }
 
 // The family's manifest with one more clip (the generator's noisy reach to c), built with the
-// base model's p, scales and reference.
+// base model's p, scales and reference; with `held`, also with the base model's kernels (no
+// variogram refit: what the capture's place alone does).
 std::shared_ptr<const gmi::Model> with_clip(gmi::Manifest m, const fs::path& dir, const gmi::gen::ReachSettings& rs,
-                                            const Eigen::VectorXd& c, const std::string& name) {
+                                            const Eigen::VectorXd& c, const std::string& name,
+                                            const gmi::Model* held = nullptr) {
   const fs::path file = dir / (name + ".bvh");
   gmi::save_bvh(gmi::gen::reach_motion(rs, c[0], c[1], gmi::gen::reach_clip_seed(rs.seed, 999)),
                 file);
@@ -87,9 +96,31 @@ std::shared_ptr<const gmi::Model> with_clip(gmi::Manifest m, const fs::path& dir
   gmi::write_manifest(m);
   const gmi::Manifest loaded = gmi::load_manifest(m.path);
   gmi::SilentProgress quiet;
-  return gmi::build_model(gmi::prepare_samples(loaded, quiet), gmi::BuildSettings::from(loaded),
-                          quiet);
+  gmi::BuildSettings bs = gmi::BuildSettings::from(loaded);
+  if (held) {
+    bs.pose_kernels.resize(static_cast<std::size_t>(held->frames()));
+    for (int t = 0; t < held->frames(); ++t)
+      bs.pose_kernels[static_cast<std::size_t>(t)] = {held->frame(t).reliability_variogram,
+                                                      held->frame(t).reliability_sill};
+  }
+  return gmi::build_model(gmi::prepare_samples(loaded, quiet), bs, quiet);
 }
+
+struct Stat {
+  std::vector<double> v;
+  double mean() const {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? 0 : s / static_cast<double>(v.size());
+  }
+  double se() const {
+    if (v.size() < 2) return 0;
+    const double m = mean();
+    double s = 0;
+    for (double x : v) s += (x - m) * (x - m);
+    return std::sqrt(s / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
+  }
+};
 
 }  // namespace
 
@@ -97,13 +128,23 @@ int main(int argc, char** argv) {
   const int seeds = argc > 1 ? std::atoi(argv[1]) : 4;
   const int first = argc > 2 ? std::atoi(argv[2]) : 1;
   const fs::path root = fs::temp_directory_path() / "gmi_experiment_suggest";
-  const char* arm_names[] = {"min-after", "mean-after", "lowest", "random"};
-  constexpr int kArms = 4;
-  double sum_base[3] = {0, 0, 0};
-  double sum[kArms][3] = {};
+  using gmi::eval::SuggestCriterion;
+  const std::vector<SuggestCriterion> criteria = {
+      SuggestCriterion::ExpectedError, SuggestCriterion::ControlError,
+      SuggestCriterion::IntegratedVariance,
+      SuggestCriterion::MinAfter,      SuggestCriterion::MeanAfter,
+      SuggestCriterion::Maximin,       SuggestCriterion::Lowest};
+  std::vector<std::string> arm_names;
+  for (auto c : criteria) arm_names.push_back(gmi::eval::criterion_name(c));
+  arm_names.push_back("random");
+  const std::size_t kArms = arm_names.size();
+  // Per arm, per seed: gains over the base (min rho rebuilt, min rho held, RMSE lowered rebuilt,
+  // RMSE lowered with the kernels held) and the same minus the random arm's.
+  std::vector<std::array<Stat, 4>> gain(kArms), vs_random(kArms);
+  std::vector<std::array<int, 4>> wins(kArms, {0, 0, 0, 0});
   std::printf(
-      "seed | base: min rho, RMSE | per arm: min rho (rebuilt), min rho (held), RMSE at (turn, "
-      "height)\n");
+      "seed | base: min rho, RMSE | per arm: min rho (rebuilt), min rho (held), RMSE (rebuilt), "
+      "RMSE (kernels held) at (turn, height), rebuilt range\n");
   for (int k = first; k < first + seeds; ++k) {
     gmi::gen::ReachSettings rs;
     rs.seed = static_cast<std::uint64_t>(k);
@@ -120,8 +161,7 @@ int main(int argc, char** argv) {
     m.scales.assign(base->scales().data(), base->scales().data() + base->scales().size());
     m.reference = base->sample_names()[static_cast<std::size_t>(base->reference())];
     std::vector<Eigen::VectorXd> points;
-    for (auto crit : {gmi::eval::SuggestCriterion::MinAfter, gmi::eval::SuggestCriterion::MeanAfter,
-                      gmi::eval::SuggestCriterion::Lowest}) {
+    for (auto crit : criteria) {
       gmi::eval::SuggestSettings ss;
       ss.count = 1;
       ss.criterion = crit;
@@ -131,28 +171,44 @@ int main(int argc, char** argv) {
     const Score b = score(base, base, nullptr, rs.seed);
     std::printf("%4d | %.3f, %.2f (p = %s, range %.2f) |", k, b.min_rho, b.rmse,
                 rep.shape.name().c_str(), b.range);
-    sum_base[0] += b.min_rho / seeds;
-    sum_base[2] += b.rmse / seeds;
-    for (int a = 0; a < kArms; ++a) {
+    std::vector<std::array<double, 4>> g(kArms);
+    for (std::size_t a = 0; a < kArms; ++a) {
       const Score s = score(with_clip(m, dir, rs, points[a], arm_names[a]), base, &points[a],
                             rs.seed);
-      std::printf(" %s %.3f, %.3f, %.2f at (%.0f, %.0f) range %.2f |", arm_names[a], s.min_rho,
-                  s.held_min_rho, s.rmse, points[a][0], points[a][1], s.range);
-      sum[a][0] += s.min_rho / seeds;
-      sum[a][1] += s.held_min_rho / seeds;
-      sum[a][2] += s.rmse / seeds;
+      const double held_rmse =
+          rmse_of(with_clip(m, dir, rs, points[a], arm_names[a] + "_held", base.get()), *base,
+                  rs.seed);
+      std::printf(" %s %.3f, %.3f, %.2f, %.2f at (%.0f, %.0f) %.2f |", arm_names[a].c_str(),
+                  s.min_rho, s.held_min_rho, s.rmse, held_rmse, points[a][0], points[a][1],
+                  s.range);
+      g[a] = {s.min_rho - b.min_rho, s.held_min_rho - b.min_rho, b.rmse - s.rmse,
+              b.rmse - held_rmse};
     }
+    for (std::size_t a = 0; a < kArms; ++a)
+      for (int q = 0; q < 4; ++q) {
+        gain[a][q].v.push_back(g[a][q]);
+        vs_random[a][q].v.push_back(g[a][q] - g[kArms - 1][q]);
+        if (g[a][q] > g[kArms - 1][q]) ++wins[a][q];
+      }
     std::printf("\n");
     std::fflush(stdout);
     fs::remove_all(dir);
   }
-  std::printf("mean over %d seeds: base min rho %.3f, RMSE %.3f\n", seeds, sum_base[0],
-              sum_base[2]);
-  for (int a = 0; a < kArms; ++a)
-    std::printf(
-        "  %-10s min rho %.3f (held %.3f): raised by %+.3f (held %+.3f); RMSE %.3f: lowered by "
-        "%+.3f\n",
-        arm_names[a], sum[a][0], sum[a][1], sum[a][0] - sum_base[0], sum[a][1] - sum_base[0],
-        sum[a][2], sum_base[2] - sum[a][2]);
+  std::printf(
+      "\nmean (standard error) over %d seeds from %d: gain over the base model; [minus random's "
+      "gain, seeds better than random]\n",
+      seeds, first);
+  std::printf("%-20s %-36s %-36s %-36s %-36s\n", "arm", "min rho raised (rebuilt)",
+              "min rho raised (held)", "RMSE lowered (rebuilt)", "RMSE lowered (kernels held)");
+  for (std::size_t a = 0; a < kArms; ++a) {
+    std::printf("%-20s", arm_names[a].c_str());
+    for (int q = 0; q < 4; ++q) {
+      char cell[96];
+      std::snprintf(cell, sizeof cell, "%+.3f (%.3f) [%+.3f (%.3f), %d]", gain[a][q].mean(),
+                    gain[a][q].se(), vs_random[a][q].mean(), vs_random[a][q].se(), wins[a][q]);
+      std::printf(" %-36s", cell);
+    }
+    std::printf("\n");
+  }
   return 0;
 }

@@ -6,6 +6,7 @@
 
 #include "gmi/core/error.hpp"
 #include "gmi/eval/evaluate.hpp"
+#include "gmi/geostat/kriging.hpp"
 #include "gmi/interp/synthesizer.hpp"
 
 namespace gmi::eval {
@@ -54,6 +55,89 @@ Eigen::MatrixXd suggest_grid(const Model& model, int per_axis, double cap, int r
 
 }  // namespace
 
+const char* criterion_name(SuggestCriterion c) {
+  switch (c) {
+    case SuggestCriterion::ExpectedError: return "expected-error";
+    case SuggestCriterion::ControlError: return "control-error";
+    case SuggestCriterion::IntegratedVariance: return "integrated-variance";
+    case SuggestCriterion::MinAfter: return "min-after";
+    case SuggestCriterion::MeanAfter: return "mean-after";
+    case SuggestCriterion::Maximin: return "maximin";
+    case SuggestCriterion::Lowest: return "lowest";
+  }
+  return "?";
+}
+
+SuggestCriterion parse_criterion(const std::string& name) {
+  for (auto c : {SuggestCriterion::ControlError, SuggestCriterion::ExpectedError,
+                 SuggestCriterion::IntegratedVariance,
+                 SuggestCriterion::MinAfter, SuggestCriterion::MeanAfter, SuggestCriterion::Maximin,
+                 SuggestCriterion::Lowest})
+    if (name == criterion_name(c)) return c;
+  fail("suggest criterion '" + name + "'", "is not one of the criteria",
+       "control-error, expected-error, integrated-variance, min-after, mean-after, maximin or lowest");
+}
+
+Eigen::VectorXd loo_error_factors(const Model& model) {
+  const int N = model.samples();
+  const Eigen::MatrixXd& u = model.points();
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(N);
+  Eigen::MatrixXd dist(N, N);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) dist(i, j) = (u.row(i) - u.row(j)).norm();
+  Eigen::MatrixXd own(N + 1, N + 1);
+  Eigen::ArrayXd column(N);
+  int frames = 0;
+  for (int t = 0; t < model.frames(); ++t) {
+    const FrameModel& fm = model.frame(t);
+    bool any = false;
+    for (const KernelGroup& g : fm.groups) {
+      if (g.kind != KernelGroup::Kind::Kriging || g.trend_exact || !(g.sill > 0)) continue;
+      const Eigen::MatrixXd* inv = &fm.k_inverse;
+      if (!(g.variogram == fm.reliability_variogram)) {
+        // The group's own bordered system [gamma(|u_i - u_j|) 1; 1^T 0], as alpha solves it.
+        Eigen::MatrixXd k(N + 1, N + 1);
+        for (int j = 0; j < N; ++j) {
+          g.variogram.evaluate(dist.col(j).array(), column);
+          k.col(j).head(N) = column.matrix();
+        }
+        k.row(N).setOnes();
+        k.col(N).setOnes();
+        k(N, N) = 0;
+        own = k.inverse();
+        inv = &own;
+      }
+      for (int i = 0; i < N; ++i) {
+        const double d = std::abs((*inv)(i, i));
+        if (!(d > 0)) continue;
+        // residual alpha_i / d squared over the variance sill / d.
+        z[i] += g.alpha.row(i).squaredNorm() / (d * g.sill);
+      }
+      any = true;
+    }
+    if (any) ++frames;
+  }
+  if (frames > 0) z /= frames;
+  return z;
+}
+
+Eigen::VectorXd error_factor(Synthesizer& syn, const Eigen::VectorXd& z,
+                             const Eigen::Ref<const Eigen::MatrixXd>& controls) {
+  const Model& m = syn.model();
+  Eigen::VectorXd f(controls.rows()), b(m.samples()), beta(m.samples());
+  for (Eigen::Index q = 0; q < controls.rows(); ++q) {
+    syn.set_control(controls.row(q).transpose());
+    beta.setZero();
+    for (int t = 0; t < m.frames(); ++t) {
+      syn.weights(t, b);
+      beta += b.cwiseAbs2();
+    }
+    const double total = beta.sum();
+    f[q] = total > 0 ? beta.dot(z) / total : 0.0;
+  }
+  return f;
+}
+
 std::vector<Suggestion> suggest_captures(const Model& model, const SuggestSettings& s) {
   s.validate();
   const bool after = s.criterion != SuggestCriterion::Lowest;
@@ -84,39 +168,84 @@ std::vector<Suggestion> suggest_captures(const Model& model, const SuggestSettin
   if (s.separation <= 0)
     sep_between =
         std::max(sep, ((model.upper() - model.lower()).cwiseQuotient(scales)).norm() / 6.0);
-  auto far_from_samples = [&](Eigen::Index k) {
+  Eigen::VectorXd distance(cand.rows());
+  for (Eigen::Index k = 0; k < cand.rows(); ++k) {
     const Eigen::RowVectorXd uk = cand.row(k).cwiseQuotient(scales.transpose());
+    distance[k] = INFINITY;
     for (Eigen::Index i = 0; i < u.rows(); ++i)
-      if ((u.row(i) - uk).norm() < sep) return false;
-    return true;
-  };
+      distance[k] = std::min(distance[k], (u.row(i) - uk).norm());
+  }
 
-  // Scores (higher = better) of the candidates far enough from the samples.
+  // Scores of the candidates far enough from the samples.
   std::vector<Eigen::Index> order;
   for (Eigen::Index k = 0; k < cand.rows(); ++k)
-    if (far_from_samples(k)) order.push_back(k);
+    if (distance[k] >= sep) order.push_back(k);
   Eigen::VectorXd min_after = Eigen::VectorXd::Constant(cand.rows(), NAN);
-  Eigen::VectorXd mean_after = min_after;
+  Eigen::VectorXd mean_after = min_after, nu_after = min_after, error_after = min_after;
+  Eigen::VectorXd loo_after = min_after;
+  const bool measured = model.extractor().kind != ExtractorKind::Explicit;
+  // ControlError without a measurable control error: ExpectedError.
+  const SuggestCriterion criterion = s.criterion == SuggestCriterion::ControlError && !measured
+                                         ? SuggestCriterion::ExpectedError
+                                         : s.criterion;
   if (after && !order.empty()) {
     const Eigen::MatrixXd points = suggest_grid(model, s.after_points, 1024, 1024, s.seed + 1);
     Eigen::MatrixXd extras(static_cast<Eigen::Index>(order.size()), model.dimension());
     for (std::size_t e = 0; e < order.size(); ++e) extras.row(static_cast<Eigen::Index>(e)) = cand.row(order[e]);
-    Eigen::MatrixXd r(points.rows(), extras.rows());
-    syn.reliabilities_after(points, extras, r);
+    Eigen::MatrixXd nu(points.rows(), extras.rows());
+    syn.nus_after(points, extras, nu);
+    // ExpectedError's weights: normalized to mean 1, so that loo_after is a weighted mean of nu
+    // (a model whose leave-one-out is exact everywhere weights every point alike).
+    Eigen::VectorXd f = error_factor(syn, loo_error_factors(model), points);
+    if (f.mean() > 0) f /= f.mean();
+    else f.setOnes();
+    // ControlError's: the measured control error now over nu now (the error per unit of
+    // variance, assumed to stay where it is while the variance drops); 0 on a sample.
+    Eigen::VectorXd g;
+    if (measured) {
+      SilentProgress quiet;
+      const auto acc =
+          control_accuracy(borrowed, points, Eigen::VectorXd::Zero(points.rows()), {0.0}, quiet);
+      Eigen::MatrixXd now(points.rows(), 1);
+      syn.nus_after(points, model.controls().row(0), now);  // a sample added: nu as it is
+      g.resize(points.rows());
+      for (Eigen::Index q = 0; q < points.rows(); ++q)
+        g[q] = now(q, 0) > 1e-12 ? acc.errors[q] * acc.errors[q] / now(q, 0) : 0.0;
+    }
+    const double n = static_cast<double>(points.rows());
     for (std::size_t e = 0; e < order.size(); ++e) {
-      min_after[order[e]] = r.col(static_cast<Eigen::Index>(e)).minCoeff();
-      mean_after[order[e]] = r.col(static_cast<Eigen::Index>(e)).mean();
+      const auto col = nu.col(static_cast<Eigen::Index>(e));
+      double lo = INFINITY, sum = 0;
+      for (Eigen::Index q = 0; q < col.size(); ++q) {
+        const double r = geostat::reliability(col[q]);
+        lo = std::min(lo, r);
+        sum += r;
+      }
+      const Eigen::Index k = order[e];
+      min_after[k] = lo;
+      mean_after[k] = sum / n;
+      nu_after[k] = col.mean();
+      loo_after[k] = col.dot(f) / n;
+      if (measured) error_after[k] = std::sqrt(col.dot(g) / n);
     }
   }
   // MinAfter: the lowest rho after in bands of 1e-3 (a comparator with a tolerance would not be
   // transitive), the mean after within a band.
   auto band = [&](Eigen::Index k) { return std::floor(min_after[k] / 1e-3); };
   std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
-    switch (s.criterion) {
+    switch (criterion) {
       case SuggestCriterion::Lowest:
         return rho[a] < rho[b];
       case SuggestCriterion::MeanAfter:
         return mean_after[a] > mean_after[b];
+      case SuggestCriterion::IntegratedVariance:
+        return nu_after[a] < nu_after[b];
+      case SuggestCriterion::ExpectedError:
+        return loo_after[a] < loo_after[b];
+      case SuggestCriterion::ControlError:
+        return error_after[a] < error_after[b];
+      case SuggestCriterion::Maximin:
+        return distance[a] > distance[b];
       case SuggestCriterion::MinAfter:
         if (band(a) != band(b)) return band(a) > band(b);
         return mean_after[a] > mean_after[b];
@@ -133,7 +262,8 @@ std::vector<Suggestion> suggest_captures(const Model& model, const SuggestSettin
       if (far) far = (t - uk).norm() >= sep_between;
     if (!far) continue;
     taken.push_back(uk);
-    out.push_back({cand.row(k).transpose(), rho[k], min_after[k], mean_after[k]});
+    out.push_back({cand.row(k).transpose(), rho[k], min_after[k], mean_after[k], nu_after[k],
+                   error_after[k], loo_after[k], distance[k]});
   }
   return out;
 }

@@ -458,6 +458,20 @@ void Synthesizer::reliabilities(const Eigen::Ref<const Eigen::MatrixXd>& control
 void Synthesizer::reliabilities_after(const Eigen::Ref<const Eigen::MatrixXd>& controls,
                                       const Eigen::Ref<const Eigen::MatrixXd>& extras,
                                       Eigen::Ref<Eigen::MatrixXd> out) {
+  check_queries(controls, "control vectors", "control vector");
+  check_queries(extras, "added control vectors", "added control vector");
+  if (out.rows() != controls.rows() || out.cols() != extras.rows())
+    fail("reliabilities_after", "output is " + std::to_string(out.rows()) + " x " +
+                                    std::to_string(out.cols()) + " for " +
+                                    std::to_string(controls.rows()) + " control vectors and " +
+                                    std::to_string(extras.rows()) + " added");
+  nus_after(controls, extras, out);
+  out = out.unaryExpr([](double nu) { return geostat::reliability(nu); });
+}
+
+void Synthesizer::nus_after(const Eigen::Ref<const Eigen::MatrixXd>& controls,
+                            const Eigen::Ref<const Eigen::MatrixXd>& extras,
+                            Eigen::Ref<Eigen::MatrixXd> out) {
   // Per frame, the kriging error covariance cov_t(c, x) = k_c^T K^-1 k_x - gamma_t(|u_c - u_x|)
   // (the bordered system's variogram form: cov_t(c, c) is nu(t)'s numerator), and the variance
   // with x as one more datum, sigma2_t(c) - cov_t(c, x)^2 / sigma2_t(x) (conditioning, exact
@@ -466,10 +480,9 @@ void Synthesizer::reliabilities_after(const Eigen::Ref<const Eigen::MatrixXd>& c
   check_queries(controls, "control vectors", "control vector");
   check_queries(extras, "added control vectors", "added control vector");
   if (out.rows() != controls.rows() || out.cols() != extras.rows())
-    fail("reliabilities_after", "output is " + std::to_string(out.rows()) + " x " +
-                                    std::to_string(out.cols()) + " for " +
-                                    std::to_string(controls.rows()) + " control vectors and " +
-                                    std::to_string(extras.rows()) + " added");
+    fail("nus_after", "output is " + std::to_string(out.rows()) + " x " +
+                          std::to_string(out.cols()) + " for " + std::to_string(controls.rows()) +
+                          " control vectors and " + std::to_string(extras.rows()) + " added");
   const Eigen::Index S = controls.rows(), E = extras.rows();
   Eigen::MatrixXd dist_c, dist_x, dist_cx(S, E);
   std::vector<char> on_c, on_x;
@@ -518,7 +531,7 @@ void Synthesizer::reliabilities_after(const Eigen::Ref<const Eigen::MatrixXd>& c
   }
   for (Eigen::Index e = 0; e < E; ++e)
     for (Eigen::Index q = 0; q < S; ++q)
-      out(q, e) = sill > 0 ? geostat::reliability(var(q, e) / sill) : 1.0;
+      out(q, e) = sill > 0 ? var(q, e) / sill : 0.0;
 }
 
 }  // namespace gmi

@@ -86,7 +86,7 @@ if(TARGET gmi)
                ABSENT ${_r}/never.toml PROPERTIES FIXTURES_REQUIRED cli_rel_family)
   gmi_cli_test(NAME cli.suggest.help ARGS suggest --help STDOUT_RE "Examples:^^gmi suggest reach.gmi --count 5")
   gmi_cli_test(NAME cli.suggest.csv ARGS suggest ${_r}/m.gmi --count 3 --csv
-               STDOUT_RE "^rank,turn,height,rho,min_after,mean_after\n1,[0-9.e+-]+,[0-9.e+-]+,[01]\\.[0-9]+,[01]\\.[0-9]+,[01]\\.[0-9]+\n2,[^\n]*\n3,"
+               STDOUT_RE "^rank,turn,height,rho,min_after,mean_after,nu_after,error_after,loo_after,distance\n1,[0-9.e+-]+,[0-9.e+-]+,[01]\\.[0-9]+,[01]\\.[0-9]+,[01]\\.[0-9]+,[0-9.e+-]+,[0-9.e+-]+,[0-9.e+-]+,[0-9.e+-]+\n2,[^\n]*\n3,"
                PROPERTIES FIXTURES_REQUIRED cli_rel_model)
   gmi_cli_test(NAME cli.suggest.lowest ARGS suggest ${_r}/m.gmi --count 3 --criterion lowest --csv
                STDOUT_RE "^rank,turn,height,rho\n1,[0-9.e+-]+,[0-9.e+-]+,[01]\\.[0-9]+\n2,[^\n]*\n3,"

@@ -12,7 +12,9 @@
 #include "gmi/eval/compare.hpp"
 #include "gmi/eval/figures.hpp"
 #include "gmi/eval/reliability_tools.hpp"
+#include "gmi/eval/evaluate.hpp"
 #include "gmi/gen/family.hpp"
+#include "gmi/geostat/kriging.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "test_paths.hpp"
 
@@ -161,6 +163,7 @@ TEST(Suggest, InsideTheBoundsLowestFirstAndApart) {
 TEST(Suggest, MinAfterRaisesTheLowestRhoTheMost) {
   const gmi::Model& model = *fixture().model;
   gmi::eval::SuggestSettings s;
+  s.criterion = gmi::eval::SuggestCriterion::MinAfter;
   s.count = 3;
   s.after_candidates = 12;
   s.after_points = 10;
@@ -208,6 +211,206 @@ TEST(Suggest, MinAfterRaisesTheLowestRhoTheMost) {
   s.after_points = 1;
   EXPECT_THAT(error_of([&] { gmi::eval::suggest_captures(model, s); }),
               HasSubstr("suggest after_points: 1; need 2 to 1000"));
+}
+
+namespace rt_suggest {
+
+// The regular n x n grid of the bounds the suggestions use (first axis fastest).
+Eigen::MatrixXd bounds_grid(const gmi::Model& model, int n) {
+  Eigen::MatrixXd g(n * n, 2);
+  for (int k = 0; k < n * n; ++k)
+    for (int d = 0; d < 2; ++d)
+      g(k, d) = model.lower()[d] +
+                (model.upper()[d] - model.lower()[d]) * (d ? k / n : k % n) / (n - 1.0);
+  return g;
+}
+
+// Distance (normalized units) from c to the nearest sample, and the default separation from the
+// samples: half their mean nearest-neighbour distance.
+double nearest_sample(const gmi::Model& model, const Eigen::VectorXd& c) {
+  double m = INFINITY;
+  for (int i = 0; i < model.samples(); ++i)
+    m = std::min(m, (c.cwiseQuotient(model.scales()).transpose() - model.points().row(i)).norm());
+  return m;
+}
+double default_separation(const gmi::Model& model) {
+  const Eigen::MatrixXd& u = model.points();
+  double nn = 0;
+  for (int i = 0; i < u.rows(); ++i) {
+    double m = INFINITY;
+    for (int j = 0; j < u.rows(); ++j)
+      if (j != i) m = std::min(m, (u.row(i) - u.row(j)).norm());
+    nn += m / static_cast<double>(u.rows());
+  }
+  return 0.5 * nn;
+}
+
+}  // namespace rt_suggest
+
+// nus_after is what reliabilities_after maps to rho, and adding a sample never raises nu.
+TEST(Suggest, NusAfterAreTheVariancesBehindRhoAfter) {
+  const gmi::Model& model = *fixture().model;
+  gmi::Synthesizer syn(fixture().model);
+  const Eigen::MatrixXd points = rt_suggest::bounds_grid(model, 7);
+  const Eigen::MatrixXd extras = rt_suggest::bounds_grid(model, 3);
+  Eigen::MatrixXd nu(points.rows(), extras.rows()), rho(points.rows(), extras.rows());
+  syn.nus_after(points, extras, nu);
+  syn.reliabilities_after(points, extras, rho);
+  Eigen::MatrixXd now(points.rows(), 1);
+  syn.nus_after(points, model.controls().row(3), now);  // a sample: nothing changes
+  Eigen::VectorXd rho_now(points.rows());
+  syn.reliabilities(points, rho_now);
+  for (Eigen::Index q = 0; q < points.rows(); ++q) {
+    EXPECT_NEAR(gmi::geostat::reliability(now(q, 0)), rho_now[q], 1e-9);
+    for (Eigen::Index e = 0; e < extras.rows(); ++e) {
+      EXPECT_NEAR(gmi::geostat::reliability(nu(q, e)), rho(q, e), 1e-12);
+      EXPECT_LE(nu(q, e), now(q, 0) + 1e-12);
+    }
+  }
+  // At the added point itself the variance is 0 (the corner of the bounds, points row 0).
+  EXPECT_NEAR(nu(0, 0), 0.0, 1e-9);
+}
+
+// loo_error_factors against explicit leave-one-out: per frame and kriging group, solve the
+// bordered system of the other N - 1 samples for sample i's residual (the residuals r solve
+// M alpha = [r; 0]) and its kriging variance, square the error and divide.
+TEST(Suggest, LooErrorFactorsAreTheExplicitLeaveOneOutErrors) {
+  const gmi::Model& model = *fixture().model;
+  const int N = model.samples();
+  const Eigen::MatrixXd& u = model.points();
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(N);
+  int frames = 0;
+  for (int t = 0; t < model.frames(); ++t) {
+    bool any = false;
+    for (const gmi::KernelGroup& g : model.frame(t).groups) {
+      if (g.kind != gmi::KernelGroup::Kind::Kriging || g.trend_exact || !(g.sill > 0)) continue;
+      any = true;
+      Eigen::MatrixXd m(N + 1, N + 1);
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j < N; ++j) m(i, j) = g.variogram.evaluate((u.row(i) - u.row(j)).norm());
+      m.row(N).setOnes();
+      m.col(N).setOnes();
+      m(N, N) = 0;
+      const Eigen::MatrixXd r = (m * g.alpha).topRows(N);  // N x channels
+      for (int i = 0; i < N; ++i) {
+        std::vector<int> keep;
+        for (int j = 0; j <= N; ++j)
+          if (j != i) keep.push_back(j);
+        Eigen::MatrixXd sub(N, N);
+        Eigen::VectorXd k(N);
+        for (int a = 0; a < N; ++a) {
+          k[a] = m(keep[static_cast<std::size_t>(a)], i);
+          for (int b = 0; b < N; ++b)
+            sub(a, b) = m(keep[static_cast<std::size_t>(a)], keep[static_cast<std::size_t>(b)]);
+        }
+        const Eigen::VectorXd w = sub.fullPivLu().solve(k);  // N - 1 weights and the multiplier
+        Eigen::RowVectorXd predicted = Eigen::RowVectorXd::Zero(r.cols());
+        for (int a = 0; a < N - 1; ++a) predicted += w[a] * r.row(keep[static_cast<std::size_t>(a)]);
+        const double variance = g.sill * w.dot(k);
+        ASSERT_GT(variance, 0);
+        z[i] += (r.row(i) - predicted).squaredNorm() / variance;
+      }
+    }
+    if (any) ++frames;
+  }
+  ASSERT_GT(frames, 0);
+  z /= frames;
+  const Eigen::VectorXd got = gmi::eval::loo_error_factors(model);
+  ASSERT_EQ(got.size(), N);
+  EXPECT_GT(z.minCoeff(), 0);
+  for (int i = 0; i < N; ++i) EXPECT_NEAR(got[i], z[i], 1e-7 * z[i]) << "sample " << i;
+  // Spread by the kriging weights: a sample's own weight is 1, so f is z_i there.
+  gmi::Synthesizer syn(fixture().model);
+  const Eigen::VectorXd f = gmi::eval::error_factor(syn, got, model.controls());
+  for (int i = 0; i < N; ++i) EXPECT_NEAR(f[i], got[i], 1e-9 * got[i]);
+}
+
+// The default criterion by brute force over the same candidates: the one with the lowest RMS of
+// e^2 nu_after / nu, e the measured control error of the model's motion at each evaluation point;
+// lower than the RMS control error now; the same list twice.
+TEST(Suggest, ControlErrorLowersThePredictedControlErrorTheMost) {
+  const gmi::Model& model = *fixture().model;
+  gmi::eval::SuggestSettings s;
+  ASSERT_EQ(s.criterion, gmi::eval::SuggestCriterion::ControlError);
+  s.count = 3;
+  s.after_candidates = 12;
+  s.after_points = 10;
+  const auto list = gmi::eval::suggest_captures(model, s);
+  ASSERT_EQ(list.size(), 3u);
+  const Eigen::MatrixXd cand = rt_suggest::bounds_grid(model, 12);
+  const Eigen::MatrixXd points = rt_suggest::bounds_grid(model, 10);
+  gmi::Synthesizer syn(fixture().model);
+  Eigen::MatrixXd after(points.rows(), cand.rows()), now(points.rows(), 1);
+  syn.nus_after(points, cand, after);
+  syn.nus_after(points, model.controls().row(0), now);
+  gmi::SilentProgress quiet;
+  const Eigen::VectorXd e =
+      gmi::control_accuracy(fixture().model, points, Eigen::VectorXd::Zero(points.rows()), {0.0},
+                            quiet)
+          .errors;
+  const double sep = rt_suggest::default_separation(model);
+  double best = INFINITY;
+  for (Eigen::Index c = 0; c < cand.rows(); ++c) {
+    if (rt_suggest::nearest_sample(model, cand.row(c).transpose()) < sep) continue;
+    double sum = 0;
+    for (Eigen::Index q = 0; q < points.rows(); ++q)
+      if (now(q, 0) > 1e-12) sum += e[q] * e[q] * after(q, c) / now(q, 0);
+    best = std::min(best, std::sqrt(sum / static_cast<double>(points.rows())));
+  }
+  EXPECT_NEAR(list[0].error_after, best, 1e-9 * best);
+  EXPECT_LT(list[0].error_after, std::sqrt(e.squaredNorm() / static_cast<double>(e.size())));
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    for (int d = 0; d < 2; ++d) {
+      EXPECT_GE(list[k].control[d], model.lower()[d]);
+      EXPECT_LE(list[k].control[d], model.upper()[d]);
+    }
+    EXPECT_GE(list[k].distance, sep);
+    EXPECT_NEAR(list[k].distance, rt_suggest::nearest_sample(model, list[k].control), 1e-12);
+    if (k > 0) {
+      EXPECT_GE(list[k].error_after, list[k - 1].error_after);
+    }
+  }
+  const auto again = gmi::eval::suggest_captures(model, s);
+  ASSERT_EQ(again.size(), list.size());
+  for (std::size_t k = 0; k < list.size(); ++k)
+    EXPECT_EQ(again[k].control, list[k].control);
+
+  // ExpectedError: the lowest mean of f nu_after, f = error_factor normalized to mean 1.
+  s.criterion = gmi::eval::SuggestCriterion::ExpectedError;
+  const auto loo = gmi::eval::suggest_captures(model, s);
+  ASSERT_FALSE(loo.empty());
+  Eigen::VectorXd f =
+      gmi::eval::error_factor(syn, gmi::eval::loo_error_factors(model), points);
+  f /= f.mean();
+  double best_loo = INFINITY;
+  for (Eigen::Index c = 0; c < cand.rows(); ++c)
+    if (rt_suggest::nearest_sample(model, cand.row(c).transpose()) >= sep)
+      best_loo = std::min(best_loo, after.col(c).dot(f) / static_cast<double>(points.rows()));
+  EXPECT_NEAR(loo[0].loo_after, best_loo, 1e-9 * best_loo);
+
+  // IntegratedVariance: the lowest mean nu after; Maximin: the farthest from every sample.
+  s.criterion = gmi::eval::SuggestCriterion::IntegratedVariance;
+  const auto imse = gmi::eval::suggest_captures(model, s);
+  s.criterion = gmi::eval::SuggestCriterion::Maximin;
+  const auto far = gmi::eval::suggest_captures(model, s);
+  ASSERT_FALSE(imse.empty());
+  ASSERT_FALSE(far.empty());
+  double best_nu = INFINITY, farthest = 0;
+  for (Eigen::Index c = 0; c < cand.rows(); ++c) {
+    const double d = rt_suggest::nearest_sample(model, cand.row(c).transpose());
+    farthest = std::max(farthest, d);
+    if (d >= sep) best_nu = std::min(best_nu, after.col(c).mean());
+  }
+  EXPECT_NEAR(imse[0].nu_after, best_nu, 1e-12);
+  EXPECT_NEAR(far[0].distance, farthest, 1e-12);
+
+  for (auto c : {gmi::eval::SuggestCriterion::ControlError, gmi::eval::SuggestCriterion::ExpectedError,
+                 gmi::eval::SuggestCriterion::IntegratedVariance,
+                 gmi::eval::SuggestCriterion::MinAfter, gmi::eval::SuggestCriterion::MeanAfter,
+                 gmi::eval::SuggestCriterion::Maximin, gmi::eval::SuggestCriterion::Lowest})
+    EXPECT_EQ(gmi::eval::parse_criterion(gmi::eval::criterion_name(c)), c);
+  EXPECT_THAT(error_of([] { gmi::eval::parse_criterion("best"); }),
+              HasSubstr("suggest criterion 'best'"));
 }
 
 // gmi map --error's grid: the control error of a synthesis at each cell centre, the same numbers

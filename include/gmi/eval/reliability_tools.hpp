@@ -14,24 +14,60 @@
 #include "gmi/interp/model.hpp"
 #include "gmi/interp/reliability_grid.hpp"
 #include "gmi/interp/sample_set.hpp"
+#include "gmi/interp/synthesizer.hpp"
 
 namespace gmi::eval {
 
 // --- where to capture next
 
-// How a candidate is scored.
-//   MinAfter (default): the lowest rho over the bounds once a sample is added there, the kernels
-//     held as they are (Synthesizer::reliabilities_after on an evaluation grid); ties (within
-//     1e-3) go to the higher mean rho after. Aims at the worst part of the domain.
-//   MeanAfter: the mean rho over the bounds once a sample is added there (the integrated
-//     variance drop: the capture that helps the most targets).
+// How a candidate is scored. Every criterion but Lowest scores the candidates of a regular grid
+// (after_candidates per axis) by what adding a sample there would do with the kernels held as
+// they are (Synthesizer::nus_after over an evaluation grid of after_points per axis); all of them
+// use the model alone (no ground truth).
+//   ControlError (default): the lowest predicted RMS control error over the bounds once a sample
+//     is added there: e(c)^2 nu_after(c) / nu(c) averaged over the evaluation points, e(c) =
+//     ||c - c_hat|| the control error of the motion the model synthesizes at c measured with the
+//     family's extractor (what `gmi map --error` draws), nu the relative kriging variance now and
+//     with the sample added. The error per unit of variance is assumed to stay where it is while
+//     the variance drops: a capture goes where the model errs and where it would learn the most.
+//     A model whose extractor is explicit cannot measure e; it uses ExpectedError instead.
+//   ExpectedError: the lowest mean of f(c) nu_after(c) over the bounds, f(c) the samples'
+//     standardized leave-one-out pose errors (loo_error_factors) spread by the squared kriging
+//     weights (error_factor), normalized to mean 1: the variance weighted by where the model's
+//     own leave-one-out says it errs more than its variance predicts.
+//   IntegratedVariance: the lowest mean relative kriging variance nu over the bounds once a sample
+//     is added there (the integrated mean squared error of sequential design).
+//   MinAfter: the lowest rho over the bounds once a sample is added there; ties (within 1e-3) go
+//     to the higher mean rho after. Aims at the worst part of the domain.
+//   MeanAfter: the mean rho over the bounds once a sample is added there.
+//   Maximin: the candidate farthest from every sample (normalized units): a baseline that knows
+//     only where the samples are.
 //   Lowest: the lowest rho now (where the model knows least; wave-1 behaviour). Cheapest, but a
 //     corner of the bounds is often lowest while helping few targets.
-enum class SuggestCriterion { MinAfter, MeanAfter, Lowest };
+// On the demo's reaching family (bench/eval/suggest_experiment.cpp, docs/method.md 8) only
+// ControlError lowered the control RMSE of the rebuilt model more than a capture at a random
+// point (on 21 of seeds 1-24); the variance-only criteria (MinAfter, Lowest, Maximin) raise the
+// lowest rho of the held kernels the most, but a capture at a random point lowered the rebuilt
+// model's RMSE more than any of them.
+enum class SuggestCriterion {
+  ControlError,
+  ExpectedError,
+  IntegratedVariance,
+  MinAfter,
+  MeanAfter,
+  Maximin,
+  Lowest
+};
+
+// The criterion's name on the command line ("control-error", "expected-error",
+// "integrated-variance", "min-after", "mean-after", "maximin", "lowest") and back; parse throws
+// gmi::Error listing the names.
+const char* criterion_name(SuggestCriterion c);
+SuggestCriterion parse_criterion(const std::string& name);
 
 struct SuggestSettings {
-  SuggestCriterion criterion = SuggestCriterion::MinAfter;
-  // MinAfter / MeanAfter: candidates and evaluation points per axis of regular grids over the
+  SuggestCriterion criterion = SuggestCriterion::ControlError;
+  // Every criterion but Lowest: candidates and evaluation points per axis of regular grids over the
   // bounds (after_candidates^D and after_points^D, each capped at 1024 points: random uniform
   // points beyond). The cost is about T x candidates x points x N multiplications.
   int after_candidates = 24;
@@ -53,10 +89,27 @@ struct SuggestSettings {
 struct Suggestion {
   Eigen::VectorXd control;  // D, axes' units, inside the bounds
   double rho = 0;           // the model's reliability there
-  // With a sample added there (kernels held): the lowest and the mean rho over the evaluation
-  // points of the bounds (MinAfter / MeanAfter only; NaN for Lowest).
-  double min_after = 0, mean_after = 0;
+  // With a sample added there (kernels held), over the evaluation points of the bounds: the
+  // lowest and the mean rho, the mean nu, ControlError's predicted RMS control error (the axes'
+  // units, as ||c - c_hat||; NaN when the extractor is explicit) and ExpectedError's mean f nu.
+  // All NaN for Lowest.
+  double min_after = 0, mean_after = 0, nu_after = 0, error_after = 0, loo_after = 0;
+  double distance = 0;  // to the nearest sample, normalized control units
 };
+
+// Per sample i, its standardized leave-one-out error: with the kernels held, the residual of
+// predicting sample i's channels from the others (closed form, alpha_i / (K^-1)_ii of each
+// kriging group's bordered system) squared, over its leave-one-out kriging variance
+// (sill / |(K^-1)_ii|), summed over the groups and averaged over the frames (N values, >= 0;
+// about the number of channels per group when the variance is calibrated). Zero for a model
+// without kriging groups (rbf, blend space).
+Eigen::VectorXd loo_error_factors(const Model& model);
+
+// f(c) for each row of `controls` (axes' units): sum_i beta_i(c) z_i, beta_i(c) the squared
+// kriging weights of the reliability kernel (summed over the frames) normalized to sum to 1, z
+// = loo_error_factors. f is z_i at sample i. Leaves `syn`'s control changed.
+Eigen::VectorXd error_factor(Synthesizer& syn, const Eigen::VectorXd& z,
+                             const Eigen::Ref<const Eigen::MatrixXd>& controls);
 
 // The best candidates inside the model's bounds by `criterion` (best first; Lowest: lowest rho
 // first), each at least `separation` from every sample and from every earlier suggestion. Fewer

@@ -128,6 +128,11 @@ class Synthesizer {
   void reliabilities_after(const Eigen::Ref<const Eigen::MatrixXd>& controls,
                            const Eigen::Ref<const Eigen::MatrixXd>& extras,
                            Eigen::Ref<Eigen::MatrixXd> out);
+  // The relative kriging variance that reliabilities_after maps to rho (rho =
+  // geostat::reliability(nu); nu = 0 at a sample and at the added point): the frames' variances
+  // with the point added, summed and divided by the frames' summed sills. Same sizes, same errors.
+  void nus_after(const Eigen::Ref<const Eigen::MatrixXd>& controls,
+                 const Eigen::Ref<const Eigen::MatrixXd>& extras, Eigen::Ref<Eigen::MatrixXd> out);
 
  private:
   // Size and finiteness of a batch of control vectors (`what` names them in errors, `one` a
