@@ -1,17 +1,23 @@
 // Acceptance experiment of gmi suggest (issue 13): on the demo's reaching family (16 clips), does
 // adding the generator's motion at the first suggested control vector help more than adding one
 // at a random point? For each seed: the family, its per-pose model, the first suggestion of each
-// criterion (min-after, the default; mean-after; lowest, the wave-1 one) and one uniform random
-// point inside the bounds; each point gets a new noisy clip from the generator (it has ground
-// truth for any target) and the model is rebuilt with 17 clips. The rebuilt models keep the base
-// model's p, distance scales and reference clip (a capture adds a clip, it does not change the
-// build settings; with p auto, the scales from the samples' standard deviations and the reference
-// nearest the centroid, the extra clip changed all three and rho moved over the whole domain for
-// reasons other than the capture). Each arm is scored by the minimum rho over a 100 x 100 grid of
-// the original bounds (its rebuilt model; "held": the base model's kernels with the point added,
-// Synthesizer::reliabilities_after) and by the control RMSE at 300 random targets. Prints one row
-// per seed and the means, with each model's mean kernel range (theta2 over the frames): a refit
-// that lengthens the range raises rho everywhere. Not a timing benchmark (run.sh skips it).
+// criterion (control-error, the default; expected-error; integrated-variance; min-after;
+// mean-after; maximin; lowest) and one uniform random point inside the bounds; each point gets a
+// new noisy clip from the generator (it has ground truth for any target) and the model is rebuilt
+// with 17 clips. The rebuilt models keep the base model's p, distance scales and reference clip (a
+// capture adds a clip, it does not change the build settings; with p auto, the scales from the
+// samples' standard deviations and the reference nearest the centroid, the extra clip changed all
+// three and rho moved over the whole domain for reasons other than the capture). Each arm is
+// scored by the minimum rho over a 100 x 100 grid of the original bounds (its rebuilt model;
+// "held": the base model's kernels with the point added, Synthesizer::reliabilities_after) and by
+// the control RMSE at 300 random targets, of the rebuilt model and of a model rebuilt with the
+// base model's kernels (BuildSettings::pose_kernels: what the capture's place does without the
+// variogram refit). Prints one row per seed (each arm's point and its rebuilt model's mean kernel
+// range theta2 over the frames: a refit that lengthens the range raises rho everywhere), then per
+// arm the mean gain over the base model with its standard error, the mean difference from the
+// random arm's gain with its standard error, and on how many seeds the arm beat random. Not a
+// timing benchmark (run.sh skips it). docs/method.md 8 quotes seeds 1-12 (chosen on), 13-24
+// (held out) and 25-48.
 //   build/release/bench/eval/gmi_experiment_suggest [seeds, default 4] [first seed, default 1]
 
 #include <array>
