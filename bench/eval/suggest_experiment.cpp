@@ -19,6 +19,8 @@
 // timing benchmark (run.sh skips it). docs/method.md 8 quotes seeds 1-12 (chosen on), 13-24
 // (held out) and 25-48.
 //   build/release/bench/eval/gmi_experiment_suggest [seeds, default 4] [first seed, default 1]
+// With KEEP set in the environment the families, the added clips and the arms' manifests stay in
+// $TMPDIR/gmi_experiment_suggest/<seed>/ (e.g. for `gmi map --error` on an arm's model).
 
 #include <array>
 #include <cmath>
@@ -198,7 +200,7 @@ int main(int argc, char** argv) {
       }
     std::printf("\n");
     std::fflush(stdout);
-    fs::remove_all(dir);
+    if (!std::getenv("KEEP")) fs::remove_all(dir);
   }
   std::printf(
       "\nmean (standard error) over %d seeds from %d: gain over the base model; [minus random's "
