@@ -108,8 +108,8 @@ class Synthesizer {
   // squared), and nu_t = variance / sill (>= 0).
   double variance(int t);
   double nu(int t);
-  // rho(c) = 1 - min(1, max(0, mean_t nu_t)) (docs/method.md 10), and per frame 1 - min(1, max(0,
-  // nu_t)).
+  // rho(c) = 1 - min(1, sqrt(sum_t sill_t nu_t / sum_t sill_t)) (docs/method.md 10), and per frame
+  // 1 - min(1, sqrt(nu_t)).
   double reliability();
   void reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out);
   // rho(c) for each row of `controls` (S x D, axes' units) into `out` (S): the values
