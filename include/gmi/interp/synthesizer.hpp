@@ -108,8 +108,8 @@ class Synthesizer {
   // squared), and nu_t = variance / sill (>= 0).
   double variance(int t);
   double nu(int t);
-  // rho(c) = 1 - min(1, max(0, mean_t nu_t)) (docs/method.md 10), and per frame 1 - min(1, max(0,
-  // nu_t)).
+  // rho(c) = 1 - min(1, sqrt(sum_t sill_t nu_t / sum_t sill_t)) (docs/method.md 10), and per frame
+  // 1 - min(1, sqrt(nu_t)).
   double reliability();
   void reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out);
   // rho(c) for each row of `controls` (S x D, axes' units) into `out` (S): the values
@@ -128,6 +128,11 @@ class Synthesizer {
   void reliabilities_after(const Eigen::Ref<const Eigen::MatrixXd>& controls,
                            const Eigen::Ref<const Eigen::MatrixXd>& extras,
                            Eigen::Ref<Eigen::MatrixXd> out);
+  // The relative kriging variance that reliabilities_after maps to rho (rho =
+  // geostat::reliability(nu); nu = 0 at a sample and at the added point): the frames' variances
+  // with the point added, summed and divided by the frames' summed sills. Same sizes, same errors.
+  void nus_after(const Eigen::Ref<const Eigen::MatrixXd>& controls,
+                 const Eigen::Ref<const Eigen::MatrixXd>& extras, Eigen::Ref<Eigen::MatrixXd> out);
 
  private:
   // Size and finiteness of a batch of control vectors (`what` names them in errors, `one` a
