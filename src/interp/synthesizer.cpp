@@ -159,7 +159,16 @@ void Synthesizer::predict(int t, int first, int count, Eigen::Ref<Eigen::VectorX
     if (a >= b) continue;
     const int ga = a - g.first_channel, n = b - a;
     auto dst = out.segment(a - first, n);
-    dst.noalias() = g.trend.middleCols(ga, n).transpose() * u1_;
+    if (n == 1) {
+      // One channel (set_control's timing): two dot products, not two matrix-vector calls.
+      double v = g.trend.col(ga).dot(u1_);
+      if (!g.trend_exact)
+        v += g.alpha.col(ga).dot(Eigen::Map<const Eigen::VectorXd>(kernel(g, t), n_ + 1));
+      dst[0] = v;
+      continue;
+    }
+    // The trend's inner dimension is D + 1 (a few): coefficient by coefficient, inlined.
+    dst.noalias() = g.trend.middleCols(ga, n).transpose().lazyProduct(u1_);
     if (!g.trend_exact) {
       const Eigen::Map<const Eigen::VectorXd> k(kernel(g, t), n_ + 1);
       dst.noalias() += g.alpha.middleCols(ga, n).transpose() * k;
@@ -184,6 +193,8 @@ void Synthesizer::aligned_pose(int t, const Eigen::Ref<const Eigen::VectorXd>& q
 
 PoseDecoder::PoseDecoder(const Motion& reference, int body_root, std::vector<int> rotation_joints)
     : ref_(reference), body_root_(body_root), rotation_joints_(std::move(rotation_joints)) {
+  // Unit to rounding, so that decode's products with the (unit) exp maps need no normalizing.
+  for (Quat& r : ref_.rotations) r.normalize();
   // Reference tilt per frame and the static transform above the body root.
   const Vec3 up = up_vector(ref_.skeleton->up());
   auto g = align::global_transforms(ref_, body_root_);
@@ -215,7 +226,7 @@ void PoseDecoder::decode(int t, const Eigen::Ref<const Eigen::VectorXd>& q, Vec3
     if (j == body_root)
       tilt = (ref_tilt_[t] * e).normalized();
     else
-      lr[j] = (ref.rotation(t, j) * e).normalized();
+      lr[j] = ref.rotation(t, j) * e;  // unit to a few 1e-16, as normalizing would leave it
   }
   // Body root: global transform from the root state, then local against the static parent.
   const Quat global_r = (yaw_rotation(q[PoseLayout::kHeading], up) * tilt).normalized();
@@ -251,10 +262,8 @@ void Synthesizer::pose_at(int s, Vec3* lt, Quat* lr) {
     return;
   }
   const int s1 = cached_slot(t1);
-  for (int j = 0; j < joints_; ++j) {
-    lt[j] = (1 - w) * slot_lt_[s0][j] + w * slot_lt_[s1][j];
-    lr[j] = slerp(slot_lr_[s0][j], slot_lr_[s1][j], w);
-  }
+  for (int j = 0; j < joints_; ++j) lt[j] = (1 - w) * slot_lt_[s0][j] + w * slot_lt_[s1][j];
+  slerp_batch(slot_lr_[s0].data(), slot_lr_[s1].data(), w, joints_, lr);
 }
 
 Motion Synthesizer::synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,

@@ -219,6 +219,33 @@ Quat slerp(const Quat& a, const Quat& b_in, double t) {
   return q.normalized();
 }
 
+void slerp_batch(const Quat* a, const Quat* b, double t, int n, Quat* out) {
+  for (int j = 0; j < n; ++j) {
+    Eigen::Vector4d bc = b[j].coeffs();
+    const Eigen::Vector4d& ac = a[j].coeffs();
+    double d = ac.dot(bc);
+    if (d < 0) {
+      bc = -bc;
+      d = -d;
+    }
+    if (d > 1.0 - 1e-10) {
+      // slerp's nearly-equal branch: the chord shortens q by up to 3e-11, normalized.
+      Quat q;
+      q.coeffs() = ac + t * (bc - ac);
+      out[j] = q.normalized();
+      continue;
+    }
+    // d <= 1 - 1e-10: 1 - d is exact (Sterbenz), so sin(theta) keeps full relative precision.
+    const double theta = std::acos(d);
+    const double s = std::sqrt((1.0 - d) * (1.0 + d));
+    const double st = std::sin(t * theta), ct = std::cos(t * theta);
+    const double wb = st / s;
+    const double wa = ct - d * wb;
+    // |wa a + wb b| = 1 exactly for unit a, b: rounding leaves a few 1e-16, as normalizing would.
+    out[j].coeffs() = wa * ac + wb * bc;
+  }
+}
+
 Quat yaw_rotation(double angle, const Vec3& up) {
   return Quat(Eigen::AngleAxisd(angle, up.normalized()));
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "gmi/math/rotation.hpp"
 
@@ -291,6 +292,42 @@ TEST(Slerp, EndpointsMidpointShorterArcAndConstantSpeed) {
   const Quat r(Eigen::AngleAxisd(170 * kDeg, Vec3(1, 1, 0).normalized()));
   for (double t : {0.2, 0.5, 0.7})
     EXPECT_NEAR(angle_between(p, gmi::slerp(p, r, t)), t * 170 * kDeg, 1e-12);
+}
+
+TEST(Slerp, BatchMatchesSlerpAndTheAnalyticArc) {
+  // b = a * rot(phi) about a random axis: slerp(a, b, t) = a * rot(t phi), for angles from 1e-9
+  // (the nearly-equal branch) through the branch's edge (1 - cos(phi / 2) ~ 1e-10) to 179 degrees,
+  // b given as -b half the time (the shorter arc), t inside [0, 1] and beyond it.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Quat> a, b, expect, got;
+  std::vector<double> phis = {1e-9, 1e-6, 2.8e-5, 2.83e-5, 2.9e-5, 1e-4, 1e-3, 0.01, 0.1,
+                              0.5,  1.0,  2.0,    3.0,     179 * kDeg};
+  for (double t : {0.0, 0.1, 0.37, 0.5, 0.9, 1.0, -0.25, 1.25}) {
+    a.clear(), b.clear(), expect.clear();
+    for (std::size_t i = 0; i < phis.size(); ++i) {
+      const Vec3 axis = Vec3(u(rng), u(rng), u(rng)).normalized();
+      const Quat qa = Quat(Eigen::AngleAxisd(3 * u(rng), Vec3(u(rng), u(rng), u(rng)).normalized()));
+      Quat qb = qa * Quat(Eigen::AngleAxisd(phis[i], axis));
+      if (i % 2) qb.coeffs() = -qb.coeffs();
+      a.push_back(qa);
+      b.push_back(qb);
+      expect.push_back(qa * Quat(Eigen::AngleAxisd(t * phis[i], axis)));
+    }
+    got.assign(a.size(), Quat::Identity());
+    gmi::slerp_batch(a.data(), b.data(), t, static_cast<int>(a.size()), got.data());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      Quat e = expect[i];
+      if (e.dot(got[i]) < 0) e.coeffs() = -e.coeffs();
+      EXPECT_LT((got[i].coeffs() - e.coeffs()).cwiseAbs().maxCoeff(), 2e-15) << phis[i] << " " << t;
+      EXPECT_LT((got[i].coeffs() - gmi::slerp(a[i], b[i], t).coeffs()).cwiseAbs().maxCoeff(), 1e-15)
+          << phis[i] << " " << t;
+      EXPECT_NEAR(got[i].norm(), 1.0, 1e-15);
+    }
+    // In place (out = a), as the header allows.
+    gmi::slerp_batch(a.data(), b.data(), t, static_cast<int>(a.size()), a.data());
+    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].coeffs(), got[i].coeffs());
+  }
 }
 
 TEST(Heading, YawRotationHeadingRoundTrip) {
