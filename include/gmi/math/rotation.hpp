@@ -46,9 +46,10 @@ Quat exp_map(const Vec3& v);
 
 // Spherical linear interpolation along the shorter arc; t in [0, 1] (others extrapolate).
 Quat slerp(const Quat& a, const Quat& b, double t);
-// out[j] = slerp(a[j], b[j], t) for j < n, to rounding (within 1e-15 per coefficient), at about
-// half the cost: one square root and one sincos per pair instead of three sines, from
-// sin((1 - t) theta) = sin(theta) cos(t theta) - cos(theta) sin(t theta). out may be a or b.
+// out[j] = slerp(a[j], b[j], t) for j < n and unit a[j], b[j], to rounding (within 1e-15 per
+// coefficient), for less: one square root and one sincos per pair instead of three sines, from
+// sin((1 - t) theta) = sin(theta) cos(t theta) - cos(theta) sin(t theta), and the arc's result not
+// renormalized (unit to a few 1e-16 for unit inputs; slerp normalizes any input). out may be a or b.
 void slerp_batch(const Quat* a, const Quat* b, double t, int n, Quat* out);
 
 // Rotation about the up axis (unit vector `up`, e.g. (0,1,0)) by `angle` radians.
