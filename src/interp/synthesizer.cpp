@@ -214,19 +214,22 @@ void PoseDecoder::decode(int t, const Eigen::Ref<const Eigen::VectorXd>& q, Vec3
   const PoseLayout layout(static_cast<int>(rotation_joints_.size()));
   const int body_root = body_root_;
   const int joints = ref.skeleton->size();
-  for (int j = 0; j < joints; ++j) {
-    lt[j] = ref.translation(t, j);
-    lr[j] = ref.rotation(t, j);
-  }
+  const std::size_t o = static_cast<std::size_t>(t) * joints;
+  const Vec3* ref_t = ref.translations.data() + o;
+  const Quat* ref_r = ref.rotations.data() + o;
+  std::copy(ref_t, ref_t + joints, lt);
+  std::copy(ref_r, ref_r + joints, lr);
   const Vec3 up = up_vector(ref.skeleton->up());
   Quat tilt = ref_tilt_[t];
+  const double* qd = q.data();
   for (int k = 0; k < layout.rotation_joints(); ++k) {
     const int j = rotation_joints_[static_cast<std::size_t>(k)];
-    const Quat e = exp_map(q.segment<3>(layout.rotation(k)));
+    const double* v = qd + layout.rotation(k);
+    const Quat e = exp_map(Vec3(v[0], v[1], v[2]));
     if (j == body_root)
       tilt = (ref_tilt_[t] * e).normalized();
     else
-      lr[j] = ref.rotation(t, j) * e;  // unit to a few 1e-16, as normalizing would leave it
+      lr[j] = ref_r[j] * e;  // unit to a few 1e-16, as normalizing would leave it
   }
   // Body root: global transform from the root state, then local against the static parent.
   const Quat global_r = (yaw_rotation(q[PoseLayout::kHeading], up) * tilt).normalized();
