@@ -1,8 +1,14 @@
 #include "gmi/math/rotation.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
+
+#if defined(__x86_64__) && defined(__GLIBC__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#endif
 
 namespace gmi {
 namespace {
@@ -219,30 +225,87 @@ Quat slerp(const Quat& a, const Quat& b_in, double t) {
   return q.normalized();
 }
 
+namespace slerp_detail {
+
+// st = sin(t theta), ct = cos(t theta), theta = acos(d), for 4 entries (slerp_batch's arcs).
+void arcs_scalar(const double* d, double t, double* st, double* ct) {
+  for (int i = 0; i < 4; ++i) {
+    const double theta = std::acos(d[i]);
+    st[i] = std::sin(t * theta);
+    ct[i] = std::cos(t * theta);
+  }
+}
+
+#if defined(__x86_64__) && defined(__GLIBC__) && (defined(__GNUC__) || defined(__clang__))
+#define GMI_SLERP_LIBMVEC 1
+extern "C" __attribute__((target("avx2,fma"))) __m256d _ZGVdN4v_acos(__m256d);
+extern "C" __attribute__((target("avx2,fma"))) __m256d _ZGVdN4v_sin(__m256d);
+extern "C" __attribute__((target("avx2,fma"))) __m256d _ZGVdN4v_cos(__m256d);
+
+// The same through glibc's vector math (libmvec, within 4 ulp like the scalar functions), when
+// the CPU has AVX2 and FMA and GMI_NO_AVX2 is unset (as geostat's vector exp): each lane's result
+// depends on its own d alone.
+__attribute__((target("avx2,fma"))) void arcs_avx2(const double* d, double t, double* st,
+                                                   double* ct) {
+  const __m256d x = _mm256_mul_pd(_mm256_set1_pd(t), _ZGVdN4v_acos(_mm256_loadu_pd(d)));
+  _mm256_storeu_pd(st, _ZGVdN4v_sin(x));
+  _mm256_storeu_pd(ct, _ZGVdN4v_cos(x));
+}
+
+bool use_avx2() {
+  static const bool yes = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+                          std::getenv("GMI_NO_AVX2") == nullptr;
+  return yes;
+}
+#endif
+
+void arcs(const double* d, double t, double* st, double* ct) {
+#ifdef GMI_SLERP_LIBMVEC
+  if (use_avx2()) return arcs_avx2(d, t, st, ct);
+#endif
+  arcs_scalar(d, t, st, ct);
+}
+
+}  // namespace slerp_detail
+
 void slerp_batch(const Quat* a, const Quat* b, double t, int n, Quat* out) {
-  for (int j = 0; j < n; ++j) {
-    Eigen::Vector4d bc = b[j].coeffs();
-    const Eigen::Vector4d& ac = a[j].coeffs();
-    double d = ac.dot(bc);
-    if (d < 0) {
-      bc = -bc;
-      d = -d;
+  // Four pairs at a time: their dots and shorter arcs, the four arcs' acos, sin and cos in one
+  // call, then the blends. Pairs on the nearly-equal branch (and the padding) take d = 0.5 in the
+  // call and are blended as slerp blends them.
+  for (int j0 = 0; j0 < n; j0 += 4) {
+    const int m = std::min(4, n - j0);
+    Eigen::Vector4d bc[4];
+    double d[4] = {0.5, 0.5, 0.5, 0.5}, st[4], ct[4];
+    bool near[4] = {true, true, true, true};
+    for (int i = 0; i < m; ++i) {
+      bc[i] = b[j0 + i].coeffs();
+      double di = a[j0 + i].coeffs().dot(bc[i]);
+      if (di < 0) {
+        bc[i] = -bc[i];
+        di = -di;
+      }
+      near[i] = di > 1.0 - 1e-10;
+      if (!near[i]) d[i] = di;
     }
-    if (d > 1.0 - 1e-10) {
-      // slerp's nearly-equal branch: the chord shortens q by up to 3e-11, normalized.
-      Quat q;
-      q.coeffs() = ac + t * (bc - ac);
-      out[j] = q.normalized();
-      continue;
+    slerp_detail::arcs(d, t, st, ct);
+    for (int i = 0; i < m; ++i) {
+      const Eigen::Vector4d& ac = a[j0 + i].coeffs();
+      Quat& o = out[j0 + i];
+      if (near[i]) {
+        // slerp's nearly-equal branch: the chord shortens q by up to 3e-11, normalized.
+        Quat q;
+        q.coeffs() = ac + t * (bc[i] - ac);
+        o = q.normalized();
+        continue;
+      }
+      // d <= 1 - 1e-10: 1 - d is exact (Sterbenz), so sin(theta) keeps full relative precision.
+      const double di = d[i];
+      const double s = std::sqrt((1.0 - di) * (1.0 + di));
+      const double wb = st[i] / s;
+      const double wa = ct[i] - di * wb;
+      // |wa a + wb b| = 1 exactly for unit a, b: rounding leaves a few 1e-16, as normalizing would.
+      o.coeffs() = wa * ac + wb * bc[i];
     }
-    // d <= 1 - 1e-10: 1 - d is exact (Sterbenz), so sin(theta) keeps full relative precision.
-    const double theta = std::acos(d);
-    const double s = std::sqrt((1.0 - d) * (1.0 + d));
-    const double st = std::sin(t * theta), ct = std::cos(t * theta);
-    const double wb = st / s;
-    const double wa = ct - d * wb;
-    // |wa a + wb b| = 1 exactly for unit a, b: rounding leaves a few 1e-16, as normalizing would.
-    out[j].coeffs() = wa * ac + wb * bc;
   }
 }
 

@@ -316,13 +316,16 @@ TEST(Slerp, BatchMatchesSlerpAndTheAnalyticArc) {
     }
     got.assign(a.size(), Quat::Identity());
     gmi::slerp_batch(a.data(), b.data(), t, static_cast<int>(a.size()), got.data());
+    // Extrapolation weighs the arc's ends by more than 1: its rounding too (measured on 200,000
+    // random pairs: 6.7e-16 inside [0, 1], 2.4e-15 for t in [-1.5, 1.5]).
+    const double tol = t >= 0 && t <= 1 ? 1e-15 : 5e-15;
     for (std::size_t i = 0; i < a.size(); ++i) {
       Quat e = expect[i];
       if (e.dot(got[i]) < 0) e.coeffs() = -e.coeffs();
-      EXPECT_LT((got[i].coeffs() - e.coeffs()).cwiseAbs().maxCoeff(), 2e-15) << phis[i] << " " << t;
-      EXPECT_LT((got[i].coeffs() - gmi::slerp(a[i], b[i], t).coeffs()).cwiseAbs().maxCoeff(), 1e-15)
+      EXPECT_LT((got[i].coeffs() - e.coeffs()).cwiseAbs().maxCoeff(), 2 * tol) << phis[i] << " " << t;
+      EXPECT_LT((got[i].coeffs() - gmi::slerp(a[i], b[i], t).coeffs()).cwiseAbs().maxCoeff(), tol)
           << phis[i] << " " << t;
-      EXPECT_NEAR(got[i].norm(), 1.0, 1e-15);
+      EXPECT_NEAR(got[i].norm(), 1.0, tol);
     }
     // In place (out = a), as the header allows.
     gmi::slerp_batch(a.data(), b.data(), t, static_cast<int>(a.size()), a.data());

@@ -47,7 +47,8 @@ Quat exp_map(const Vec3& v);
 // Spherical linear interpolation along the shorter arc; t in [0, 1] (others extrapolate).
 Quat slerp(const Quat& a, const Quat& b, double t);
 // out[j] = slerp(a[j], b[j], t) for j < n and unit a[j], b[j], to rounding (within 1e-15 per
-// coefficient), for less: one square root and one sincos per pair instead of three sines, from
+// coefficient for t in [0, 1], a few 1e-15 extrapolating), for less: per pair one acos, sin and cos (four pairs per call of glibc's vector
+// math on AVX2 CPUs unless GMI_NO_AVX2 is set) instead of acos and three sines, from
 // sin((1 - t) theta) = sin(theta) cos(t theta) - cos(theta) sin(t theta), and the arc's result not
 // renormalized (unit to a few 1e-16 for unit inputs; slerp normalizes any input). out may be a or b.
 void slerp_batch(const Quat* a, const Quat* b, double t, int n, Quat* out);
