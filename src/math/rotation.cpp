@@ -226,6 +226,7 @@ Quat slerp(const Quat& a, const Quat& b_in, double t) {
 }
 
 namespace slerp_detail {
+namespace {
 
 // st = sin(t theta), ct = cos(t theta), theta = acos(d), for 4 entries (slerp_batch's arcs).
 void arcs_scalar(const double* d, double t, double* st, double* ct) {
@@ -266,6 +267,7 @@ void arcs(const double* d, double t, double* st, double* ct) {
   arcs_scalar(d, t, st, ct);
 }
 
+}  // namespace
 }  // namespace slerp_detail
 
 void slerp_batch(const Quat* a, const Quat* b, double t, int n, Quat* out) {
