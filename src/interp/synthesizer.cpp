@@ -159,7 +159,16 @@ void Synthesizer::predict(int t, int first, int count, Eigen::Ref<Eigen::VectorX
     if (a >= b) continue;
     const int ga = a - g.first_channel, n = b - a;
     auto dst = out.segment(a - first, n);
-    dst.noalias() = g.trend.middleCols(ga, n).transpose() * u1_;
+    if (n == 1) {
+      // One channel (set_control's timing): two dot products, not two matrix-vector calls.
+      double v = g.trend.col(ga).dot(u1_);
+      if (!g.trend_exact)
+        v += g.alpha.col(ga).dot(Eigen::Map<const Eigen::VectorXd>(kernel(g, t), n_ + 1));
+      dst[0] = v;
+      continue;
+    }
+    // The trend's inner dimension is D + 1 (a few): coefficient by coefficient, inlined.
+    dst.noalias() = g.trend.middleCols(ga, n).transpose().lazyProduct(u1_);
     if (!g.trend_exact) {
       const Eigen::Map<const Eigen::VectorXd> k(kernel(g, t), n_ + 1);
       dst.noalias() += g.alpha.middleCols(ga, n).transpose() * k;
@@ -184,6 +193,8 @@ void Synthesizer::aligned_pose(int t, const Eigen::Ref<const Eigen::VectorXd>& q
 
 PoseDecoder::PoseDecoder(const Motion& reference, int body_root, std::vector<int> rotation_joints)
     : ref_(reference), body_root_(body_root), rotation_joints_(std::move(rotation_joints)) {
+  // Unit to rounding, so that decode's products with the (unit) exp maps need no normalizing.
+  for (Quat& r : ref_.rotations) r.normalize();
   // Reference tilt per frame and the static transform above the body root.
   const Vec3 up = up_vector(ref_.skeleton->up());
   auto g = align::global_transforms(ref_, body_root_);
@@ -203,19 +214,22 @@ void PoseDecoder::decode(int t, const Eigen::Ref<const Eigen::VectorXd>& q, Vec3
   const PoseLayout layout(static_cast<int>(rotation_joints_.size()));
   const int body_root = body_root_;
   const int joints = ref.skeleton->size();
-  for (int j = 0; j < joints; ++j) {
-    lt[j] = ref.translation(t, j);
-    lr[j] = ref.rotation(t, j);
-  }
+  const std::size_t o = static_cast<std::size_t>(t) * joints;
+  const Vec3* ref_t = ref.translations.data() + o;
+  const Quat* ref_r = ref.rotations.data() + o;
+  std::copy(ref_t, ref_t + joints, lt);
+  std::copy(ref_r, ref_r + joints, lr);
   const Vec3 up = up_vector(ref.skeleton->up());
   Quat tilt = ref_tilt_[t];
+  const double* qd = q.data();
   for (int k = 0; k < layout.rotation_joints(); ++k) {
     const int j = rotation_joints_[static_cast<std::size_t>(k)];
-    const Quat e = exp_map(q.segment<3>(layout.rotation(k)));
+    const double* v = qd + layout.rotation(k);
+    const Quat e = exp_map(Vec3(v[0], v[1], v[2]));
     if (j == body_root)
       tilt = (ref_tilt_[t] * e).normalized();
     else
-      lr[j] = (ref.rotation(t, j) * e).normalized();
+      lr[j] = ref_r[j] * e;  // unit to a few 1e-16, as normalizing would leave it
   }
   // Body root: global transform from the root state, then local against the static parent.
   const Quat global_r = (yaw_rotation(q[PoseLayout::kHeading], up) * tilt).normalized();
@@ -251,10 +265,8 @@ void Synthesizer::pose_at(int s, Vec3* lt, Quat* lr) {
     return;
   }
   const int s1 = cached_slot(t1);
-  for (int j = 0; j < joints_; ++j) {
-    lt[j] = (1 - w) * slot_lt_[s0][j] + w * slot_lt_[s1][j];
-    lr[j] = slerp(slot_lr_[s0][j], slot_lr_[s1][j], w);
-  }
+  for (int j = 0; j < joints_; ++j) lt[j] = (1 - w) * slot_lt_[s0][j] + w * slot_lt_[s1][j];
+  slerp_batch(slot_lr_[s0].data(), slot_lr_[s1].data(), w, joints_, lr);
 }
 
 Motion Synthesizer::synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,
