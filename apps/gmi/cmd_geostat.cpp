@@ -15,7 +15,6 @@
 #include <sstream>
 #include <string>
 #include <string_view>
-#include <thread>
 #include <vector>
 
 #include "commands.hpp"
@@ -380,12 +379,6 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
   const gg::KrigingBatch batch(sys, v);
   Eigen::VectorXd pred_all(nq), var_all(nq);
   Eigen::MatrixXd mult_all(multipliers ? np - n : 0, multipliers ? nq : 0);
-  // Large batches without weights in parts on the machine's cores (up to 8), each part's rows
-  // computed and formatted by its thread, printed in order.
-  const auto cores = static_cast<Eigen::Index>(std::max(1U, std::thread::hardware_concurrency()));
-  const Eigen::Index parts =
-      weights ? 1 : std::clamp<Eigen::Index>(nq / 2048, 1, std::min<Eigen::Index>(cores, 8));
-  auto part_begin = [&](Eigen::Index i) { return nq * i / parts; };
   auto compute = [&](Eigen::Index k0, Eigen::Index k1) {
     auto mult = mult_all.middleCols(multipliers ? k0 : 0, multipliers ? k1 - k0 : 0);
     batch.run(q.middleRows(k0, k1 - k0), pred_all.segment(k0, k1 - k0),
@@ -477,39 +470,11 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
       if (chunk) progress.step(static_cast<std::size_t>(k0 + b));
     }
   };
-  if (parts == 1) {
-    compute(0, nq);
-    check_all_finite(pred_all, var_all);
-    format(0, nq, out, true);
-  } else {
-    // Each part's thread computes, then formats its rows; the main thread takes part 0.
-    std::vector<std::string> texts(static_cast<std::size_t>(parts));
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(parts));
-    auto work = [&](Eigen::Index i) {
-      try {
-        compute(part_begin(i), part_begin(i + 1));
-      } catch (...) {
-        errors[static_cast<std::size_t>(i)] = std::current_exception();
-      }
-    };
-    {
-      std::vector<std::jthread> pool;
-      for (Eigen::Index i = 1; i < parts; ++i) pool.emplace_back(work, i);
-      work(0);
-    }
-    for (const auto& e : errors)
-      if (e) std::rethrow_exception(e);
-    check_all_finite(pred_all, var_all);
-    {
-      std::vector<std::jthread> pool;
-      for (Eigen::Index i = 1; i < parts; ++i)
-        pool.emplace_back([&, i] {
-          format(part_begin(i), part_begin(i + 1), texts[static_cast<std::size_t>(i)], false);
-        });
-      format(part_begin(0), part_begin(1), out, false);
-    }
-    for (Eigen::Index i = 1; i < parts; ++i) out += texts[static_cast<std::size_t>(i)];
-  }
+  // (Computing and formatting in parts on two threads was slower on the 2-core development
+  // machine, CPU and wall: one thread.)
+  compute(0, nq);
+  check_all_finite(pred_all, var_all);
+  format(0, nq, out, true);
   progress.finish();
   if (c.json) out += "\n]}\n";
   print_stdout(out);
