@@ -576,8 +576,10 @@ void register_geostat(CLI::App& app) {
 
   auto* krige = geo->add_subcommand(
       "krige",
-      "Predict at query points: prediction, kriging variance, reliability (and, on request, the\n"
-      "Lagrange multipliers and the weights).\n"
+      "Predict at query points. CSV columns: k, the query's coordinates (as the query file "
+      "wrote them),\ntrend (two-step only), prediction, variance, reliability; --multipliers "
+      "adds lagrange0..,\n--weights the multipliers and w1..wN. The model summary goes to "
+      "stderr.\n"
       "Example: gmi geostat krige points.csv --query q.csv --p sph --theta 0,0.08,1.2 "
       "--weights");
   add_common(krige, st->common);
