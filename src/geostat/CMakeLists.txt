@@ -1,4 +1,6 @@
+# Unity batches of 6 in this order: kriging.cpp (the heaviest Eigen code) opens the second batch,
+# so that the two batches compile side by side instead of one long first batch.
 gmi_module(NAME geostat
-  SOURCES trend.cpp variogram.cpp model.cpp fit.cpp kriging.cpp cv.cpp csv.cpp vector_exp.cpp
+  SOURCES trend.cpp variogram.cpp model.cpp fit.cpp cv.cpp csv.cpp kriging.cpp vector_exp.cpp
           quadratic_forms.cpp
   DEPS gmi::core Eigen3::Eigen)
