@@ -23,6 +23,29 @@ __attribute__((target("avx2,fma"))) double quadratic_forms_hsum(__m256d v) {
   const __m128d s = _mm_add_pd(lo, hi);
   return _mm_cvtsd_f64(_mm_add_sd(s, _mm_unpackhi_pd(s, s)));
 }
+
+// The kernels' shared inner loop: for one block of 8 rows of a column-major matrix (block: its
+// first row's entry in column 0, stride: the column length), the products of its columns
+// 0..j_end-1 with four vectors v[q]: a[q] holds rows 0..3 of the block's product with v[q],
+// b[q] rows 4..7. Each entry of the block is loaded once for the four vectors.
+struct QuadraticFormsRows {
+  __m256d a[4], b[4];
+};
+__attribute__((target("avx2,fma"))) inline QuadraticFormsRows quadratic_forms_rows(
+    const double* block, std::ptrdiff_t stride, std::ptrdiff_t j_end, const double* const v[4]) {
+  QuadraticFormsRows r;
+  for (int q = 0; q < 4; ++q) r.a[q] = r.b[q] = _mm256_setzero_pd();
+  const double* col = block;
+  for (std::ptrdiff_t j = 0; j < j_end; ++j, col += stride) {
+    const __m256d m0 = _mm256_loadu_pd(col), m1 = _mm256_loadu_pd(col + 4);
+    for (int q = 0; q < 4; ++q) {
+      const __m256d x = _mm256_broadcast_sd(v[q] + j);
+      r.a[q] = _mm256_fmadd_pd(m0, x, r.a[q]);
+      r.b[q] = _mm256_fmadd_pd(m1, x, r.b[q]);
+    }
+  }
+  return r;
+}
 }  // namespace
 
 // Four queries at a time; for each block of 8 rows i, y = M(i, :) k over every column j (8
@@ -32,43 +55,18 @@ __attribute__((target("avx2,fma"))) void quadratic_forms_avx2(const double* m, s
                                                              const double* k, std::ptrdiff_t s4,
                                                              double* forms) {
   for (std::ptrdiff_t q = 0; q < s4; q += 4) {
-    const double* k0 = k + q * n1p;
-    const double* k1 = k0 + n1p;
-    const double* k2 = k1 + n1p;
-    const double* k3 = k2 + n1p;
-    __m256d f0 = _mm256_setzero_pd(), f1 = f0, f2 = f0, f3 = f0;
+    const double* const v[4] = {k + q * n1p, k + (q + 1) * n1p, k + (q + 2) * n1p,
+                                k + (q + 3) * n1p};
+    __m256d f[4] = {_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd(),
+                    _mm256_setzero_pd()};
     for (std::ptrdiff_t i = 0; i < n1p; i += 8) {
-      __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0;
-      __m256d b0 = a0, b1 = a0, b2 = a0, b3 = a0;
-      const double* col = m + i;
-      for (std::ptrdiff_t j = 0; j < n1p; ++j, col += n1p) {
-        const __m256d m0 = _mm256_loadu_pd(col), m1 = _mm256_loadu_pd(col + 4);
-        __m256d x = _mm256_broadcast_sd(k0 + j);
-        a0 = _mm256_fmadd_pd(m0, x, a0);
-        b0 = _mm256_fmadd_pd(m1, x, b0);
-        x = _mm256_broadcast_sd(k1 + j);
-        a1 = _mm256_fmadd_pd(m0, x, a1);
-        b1 = _mm256_fmadd_pd(m1, x, b1);
-        x = _mm256_broadcast_sd(k2 + j);
-        a2 = _mm256_fmadd_pd(m0, x, a2);
-        b2 = _mm256_fmadd_pd(m1, x, b2);
-        x = _mm256_broadcast_sd(k3 + j);
-        a3 = _mm256_fmadd_pd(m0, x, a3);
-        b3 = _mm256_fmadd_pd(m1, x, b3);
+      const QuadraticFormsRows y = quadratic_forms_rows(m + i, n1p, n1p, v);
+      for (int r = 0; r < 4; ++r) {
+        f[r] = _mm256_fmadd_pd(y.a[r], _mm256_loadu_pd(v[r] + i), f[r]);
+        f[r] = _mm256_fmadd_pd(y.b[r], _mm256_loadu_pd(v[r] + i + 4), f[r]);
       }
-      f0 = _mm256_fmadd_pd(a0, _mm256_loadu_pd(k0 + i), f0);
-      f0 = _mm256_fmadd_pd(b0, _mm256_loadu_pd(k0 + i + 4), f0);
-      f1 = _mm256_fmadd_pd(a1, _mm256_loadu_pd(k1 + i), f1);
-      f1 = _mm256_fmadd_pd(b1, _mm256_loadu_pd(k1 + i + 4), f1);
-      f2 = _mm256_fmadd_pd(a2, _mm256_loadu_pd(k2 + i), f2);
-      f2 = _mm256_fmadd_pd(b2, _mm256_loadu_pd(k2 + i + 4), f2);
-      f3 = _mm256_fmadd_pd(a3, _mm256_loadu_pd(k3 + i), f3);
-      f3 = _mm256_fmadd_pd(b3, _mm256_loadu_pd(k3 + i + 4), f3);
     }
-    forms[q] = quadratic_forms_hsum(f0);
-    forms[q + 1] = quadratic_forms_hsum(f1);
-    forms[q + 2] = quadratic_forms_hsum(f2);
-    forms[q + 3] = quadratic_forms_hsum(f3);
+    for (int r = 0; r < 4; ++r) forms[q + r] = quadratic_forms_hsum(f[r]);
   }
 }
 
@@ -82,44 +80,18 @@ __attribute__((target("avx2,fma"))) void lower_triangular_norms_avx2(const doubl
                                                                     std::ptrdiff_t s4,
                                                                     double* norms) {
   for (std::ptrdiff_t q = 0; q < s4; q += 4) {
-    const double* c0 = c + q * n8;
-    const double* c1 = c0 + n8;
-    const double* c2 = c1 + n8;
-    const double* c3 = c2 + n8;
-    __m256d f0 = _mm256_setzero_pd(), f1 = f0, f2 = f0, f3 = f0;
+    const double* const v[4] = {c + q * n8, c + (q + 1) * n8, c + (q + 2) * n8, c + (q + 3) * n8};
+    __m256d f[4] = {_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd(),
+                    _mm256_setzero_pd()};
     for (std::ptrdiff_t i = 0; i < n8; i += 8) {
-      __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0;
-      __m256d b0 = a0, b1 = a0, b2 = a0, b3 = a0;
-      const double* col = l + i;
-      for (std::ptrdiff_t j = 0; j < i + 8; ++j, col += n8) {
-        const __m256d m0 = _mm256_loadu_pd(col), m1 = _mm256_loadu_pd(col + 4);
-        __m256d x = _mm256_broadcast_sd(c0 + j);
-        a0 = _mm256_fmadd_pd(m0, x, a0);
-        b0 = _mm256_fmadd_pd(m1, x, b0);
-        x = _mm256_broadcast_sd(c1 + j);
-        a1 = _mm256_fmadd_pd(m0, x, a1);
-        b1 = _mm256_fmadd_pd(m1, x, b1);
-        x = _mm256_broadcast_sd(c2 + j);
-        a2 = _mm256_fmadd_pd(m0, x, a2);
-        b2 = _mm256_fmadd_pd(m1, x, b2);
-        x = _mm256_broadcast_sd(c3 + j);
-        a3 = _mm256_fmadd_pd(m0, x, a3);
-        b3 = _mm256_fmadd_pd(m1, x, b3);
-      }
+      const QuadraticFormsRows y = quadratic_forms_rows(l + i, n8, i + 8, v);
       const __m256d s0 = _mm256_loadu_pd(sign + i), s1 = _mm256_loadu_pd(sign + i + 4);
-      f0 = _mm256_fmadd_pd(_mm256_mul_pd(s0, a0), a0, f0);
-      f0 = _mm256_fmadd_pd(_mm256_mul_pd(s1, b0), b0, f0);
-      f1 = _mm256_fmadd_pd(_mm256_mul_pd(s0, a1), a1, f1);
-      f1 = _mm256_fmadd_pd(_mm256_mul_pd(s1, b1), b1, f1);
-      f2 = _mm256_fmadd_pd(_mm256_mul_pd(s0, a2), a2, f2);
-      f2 = _mm256_fmadd_pd(_mm256_mul_pd(s1, b2), b2, f2);
-      f3 = _mm256_fmadd_pd(_mm256_mul_pd(s0, a3), a3, f3);
-      f3 = _mm256_fmadd_pd(_mm256_mul_pd(s1, b3), b3, f3);
+      for (int r = 0; r < 4; ++r) {
+        f[r] = _mm256_fmadd_pd(_mm256_mul_pd(s0, y.a[r]), y.a[r], f[r]);
+        f[r] = _mm256_fmadd_pd(_mm256_mul_pd(s1, y.b[r]), y.b[r], f[r]);
+      }
     }
-    norms[q] = quadratic_forms_hsum(f0);
-    norms[q + 1] = quadratic_forms_hsum(f1);
-    norms[q + 2] = quadratic_forms_hsum(f2);
-    norms[q + 3] = quadratic_forms_hsum(f3);
+    for (int r = 0; r < 4; ++r) norms[q + r] = quadratic_forms_hsum(f[r]);
   }
 }
 
