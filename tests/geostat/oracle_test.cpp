@@ -142,6 +142,7 @@ TEST(GeostatOracle, FitReachesOracleObjectiveInTheSameBox) {
   }
 }
 
+// Solve per query, dual form and the batch path of gmi geostat krige, on gstat's answers.
 TEST(GeostatOracle, TwoStepAndUniversalKrigingAtQueries) {
   for (const auto& c : gmi::test::oracle_cases()) {
     SCOPED_TRACE(c.name);
@@ -158,6 +159,14 @@ TEST(GeostatOracle, TwoStepAndUniversalKrigingAtQueries) {
       const gg::KrigingSystem uk(c.points.points, f.model, uk_settings);
       const Eigen::MatrixXd alpha = ok.dual(r);
       gg::KrigingWorkspace ws(ok), wsu(uk);
+      // The krige command's batch path (covariance form), every query at once.
+      const Eigen::Index nq = c.queries.rows();
+      Eigen::VectorXd bpred(nq), bvar(nq), bupred(nq), buvar(nq);
+      Eigen::MatrixXd bmult(1, nq), none(0, 0);
+      const gg::KrigingBatch okb(ok, r.col(0)), ukb(uk, c.points.values);
+      EXPECT_TRUE(okb.covariance_form());
+      okb.run(c.queries, bpred, bvar, bmult);
+      ukb.run(c.queries, bupred, buvar, none);
       Eigen::VectorXd g(ok.size()), t(1), out(1);
       ASSERT_EQ(q.rows.size(), static_cast<std::size_t>(c.queries.rows()));
       ASSERT_EQ(w.rows.size(), static_cast<std::size_t>(c.queries.rows() * ok.size()));
@@ -194,6 +203,11 @@ TEST(GeostatOracle, TwoStepAndUniversalKrigingAtQueries) {
         uk.solve(x, g, wsu);
         EXPECT_TRUE(near(wsu.weights().dot(c.points.values), q.num(row, "uk_pred"), kTol, 1e-12));
         EXPECT_TRUE(near(uk.variance(x, wsu), q.num(row, "uk_var"), kTol, 1e-14));
+        EXPECT_TRUE(near(bpred[k], q.num(row, "resid_pred"), kTol, 1e-12)) << "batch";
+        EXPECT_TRUE(near(bvar[k], q.num(row, "twostep_var"), kTol, 1e-14)) << "batch";
+        EXPECT_TRUE(near(bmult(0, k), q.num(row, "lagrange_mu"), kTol, 1e-14)) << "batch";
+        EXPECT_TRUE(near(bupred[k], q.num(row, "uk_pred"), kTol, 1e-12)) << "batch";
+        EXPECT_TRUE(near(buvar[k], q.num(row, "uk_var"), kTol, 1e-14)) << "batch";
       }
     }
   }
@@ -276,39 +290,5 @@ TEST(GeostatOracle, SelectedExponentMatches) {
     ASSERT_EQ(sel.fits.size(), 5u);
     EXPECT_EQ(sel.best_fit().model.name(),
               result["selected_by_loo_twostep_refit"].get<std::string>());
-  }
-}
-
-// The krige command's batch path (covariance form) on gstat's answers, both forms.
-TEST(GeostatOracle, BatchKrigingAtQueries) {
-  for (const auto& c : gmi::test::oracle_cases()) {
-    SCOPED_TRACE(c.name);
-    const gg::TrendDesign design(c.points.points);
-    Eigen::MatrixXd coef(design.dim() + 1, 1), r(design.size(), 1);
-    design.fit(c.points.values, coef, r);
-    for (const auto& f : direct_fits(c)) {
-      SCOPED_TRACE(f.name);
-      const auto q = read_text_table(c.dir / ("ref/query_" + f.name + ".csv"));
-      const gg::KrigingSystem ok(c.points.points, f.model);
-      gg::KrigingSettings uk_settings;
-      uk_settings.form = gg::KrigingForm::universal;
-      const gg::KrigingSystem uk(c.points.points, f.model, uk_settings);
-      const Eigen::Index nq = c.queries.rows();
-      Eigen::VectorXd pred(nq), var(nq), upred(nq), uvar(nq);
-      Eigen::MatrixXd mult(1, nq), none(0, 0);
-      const gg::KrigingBatch okb(ok, r.col(0)), ukb(uk, c.points.values);
-      EXPECT_TRUE(okb.covariance_form());
-      okb.run(c.queries, pred, var, mult);
-      ukb.run(c.queries, upred, uvar, none);
-      for (Eigen::Index k = 0; k < nq; ++k) {
-        SCOPED_TRACE("query " + std::to_string(k + 1));
-        const auto row = static_cast<std::size_t>(k);
-        EXPECT_TRUE(near(pred[k], q.num(row, "resid_pred"), kTol, 1e-12));
-        EXPECT_TRUE(near(var[k], q.num(row, "twostep_var"), kTol, 1e-14));
-        EXPECT_TRUE(near(mult(0, k), q.num(row, "lagrange_mu"), kTol, 1e-14));
-        EXPECT_TRUE(near(upred[k], q.num(row, "uk_pred"), kTol, 1e-12));
-        EXPECT_TRUE(near(uvar[k], q.num(row, "uk_var"), kTol, 1e-14));
-      }
-    }
   }
 }
