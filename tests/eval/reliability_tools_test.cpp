@@ -160,6 +160,20 @@ TEST(Suggest, InsideTheBoundsLowestFirstAndApart) {
 
 // The default criterion: the candidate whose addition (kernels held) leaves the highest lowest rho
 // over the evaluation grid, by brute force over the same candidates with reliabilities_after.
+namespace rt_suggest {
+
+// The regular n x n grid of the bounds the suggestions use (first axis fastest).
+Eigen::MatrixXd bounds_grid(const gmi::Model& model, int n) {
+  Eigen::MatrixXd g(n * n, 2);
+  for (int k = 0; k < n * n; ++k)
+    for (int d = 0; d < 2; ++d)
+      g(k, d) = model.lower()[d] +
+                (model.upper()[d] - model.lower()[d]) * (d ? k / n : k % n) / (n - 1.0);
+  return g;
+}
+
+}  // namespace rt_suggest
+
 TEST(Suggest, MinAfterRaisesTheLowestRhoTheMost) {
   const gmi::Model& model = *fixture().model;
   gmi::eval::SuggestSettings s;
@@ -170,15 +184,8 @@ TEST(Suggest, MinAfterRaisesTheLowestRhoTheMost) {
   const auto list = gmi::eval::suggest_captures(model, s);
   ASSERT_EQ(list.size(), 3u);
   gmi::Synthesizer syn(fixture().model);
-  auto grid = [&](int n) {
-    Eigen::MatrixXd g(n * n, 2);
-    for (int k = 0; k < n * n; ++k)
-      for (int d = 0; d < 2; ++d)
-        g(k, d) = model.lower()[d] +
-                  (model.upper()[d] - model.lower()[d]) * (d ? k / n : k % n) / (n - 1.0);
-    return g;
-  };
-  const Eigen::MatrixXd cand = grid(12), points = grid(10);
+  const Eigen::MatrixXd cand = rt_suggest::bounds_grid(model, 12),
+                        points = rt_suggest::bounds_grid(model, 10);
   Eigen::MatrixXd after(points.rows(), cand.rows());
   syn.reliabilities_after(points, cand, after);
   Eigen::VectorXd now(points.rows());
@@ -214,16 +221,6 @@ TEST(Suggest, MinAfterRaisesTheLowestRhoTheMost) {
 }
 
 namespace rt_suggest {
-
-// The regular n x n grid of the bounds the suggestions use (first axis fastest).
-Eigen::MatrixXd bounds_grid(const gmi::Model& model, int n) {
-  Eigen::MatrixXd g(n * n, 2);
-  for (int k = 0; k < n * n; ++k)
-    for (int d = 0; d < 2; ++d)
-      g(k, d) = model.lower()[d] +
-                (model.upper()[d] - model.lower()[d]) * (d ? k / n : k % n) / (n - 1.0);
-  return g;
-}
 
 // Distance (normalized units) from c to the nearest sample, and the default separation from the
 // samples: half their mean nearest-neighbour distance.
