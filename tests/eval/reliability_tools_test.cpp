@@ -101,6 +101,40 @@ TEST(Reduction, GreedyStepsStopAtTauAndNeverBelowDPlus2) {
   EXPECT_THAT(error_of([&] { bad.validate(); }), HasSubstr("outside (0, 1]"));
 }
 
+namespace rt_suggest {
+
+// The regular n x n grid of the bounds the suggestions use (first axis fastest).
+Eigen::MatrixXd bounds_grid(const gmi::Model& model, int n) {
+  Eigen::MatrixXd g(n * n, 2);
+  for (int k = 0; k < n * n; ++k)
+    for (int d = 0; d < 2; ++d)
+      g(k, d) = model.lower()[d] +
+                (model.upper()[d] - model.lower()[d]) * (d ? k / n : k % n) / (n - 1.0);
+  return g;
+}
+
+// Distance (normalized units) from c to the nearest sample, and the default separation from the
+// samples: half their mean nearest-neighbour distance.
+double nearest_sample(const gmi::Model& model, const Eigen::VectorXd& c) {
+  double m = INFINITY;
+  for (int i = 0; i < model.samples(); ++i)
+    m = std::min(m, (c.cwiseQuotient(model.scales()).transpose() - model.points().row(i)).norm());
+  return m;
+}
+double default_separation(const gmi::Model& model) {
+  const Eigen::MatrixXd& u = model.points();
+  double nn = 0;
+  for (int i = 0; i < u.rows(); ++i) {
+    double m = INFINITY;
+    for (int j = 0; j < u.rows(); ++j)
+      if (j != i) m = std::min(m, (u.row(i) - u.row(j)).norm());
+    nn += m / static_cast<double>(u.rows());
+  }
+  return 0.5 * nn;
+}
+
+}  // namespace rt_suggest
+
 TEST(Suggest, InsideTheBoundsLowestFirstAndApart) {
   const gmi::Model& model = *fixture().model;
   gmi::eval::SuggestSettings s;
@@ -125,24 +159,14 @@ TEST(Suggest, InsideTheBoundsLowestFirstAndApart) {
   // candidate grid that is as far from every sample has a lower rho.
   // Brute force over the same 40 x 40 grid of the bounds, with the default separation from the
   // samples (half their mean nearest-neighbour distance, normalized units).
-  const Eigen::MatrixXd& u = model.points();
-  double nn = 0;
-  for (int i = 0; i < u.rows(); ++i) {
-    double m = INFINITY;
-    for (int j = 0; j < u.rows(); ++j)
-      if (j != i) m = std::min(m, (u.row(i) - u.row(j)).norm());
-    nn += m / u.rows();
-  }
+  const double separation = rt_suggest::default_separation(model);
   double lowest = INFINITY;
   for (int a = 0; a < 40; ++a)
     for (int b = 0; b < 40; ++b) {
       Eigen::Vector2d c;
       for (int d = 0; d < 2; ++d)
         c[d] = model.lower()[d] + (model.upper()[d] - model.lower()[d]) * (d ? b : a) / 39.0;
-      bool far = true;
-      for (int i = 0; i < u.rows(); ++i)
-        far = far && (c.cwiseQuotient(model.scales()).transpose() - u.row(i)).norm() >= 0.5 * nn;
-      if (!far) continue;
+      if (rt_suggest::nearest_sample(model, c) < separation) continue;
       syn.set_control(c);
       lowest = std::min(lowest, syn.reliability());
     }
@@ -158,22 +182,9 @@ TEST(Suggest, InsideTheBoundsLowestFirstAndApart) {
               HasSubstr("suggest count: 0"));
 }
 
-// The default criterion: the candidate whose addition (kernels held) leaves the highest lowest rho
-// over the evaluation grid, by brute force over the same candidates with reliabilities_after.
-namespace rt_suggest {
 
-// The regular n x n grid of the bounds the suggestions use (first axis fastest).
-Eigen::MatrixXd bounds_grid(const gmi::Model& model, int n) {
-  Eigen::MatrixXd g(n * n, 2);
-  for (int k = 0; k < n * n; ++k)
-    for (int d = 0; d < 2; ++d)
-      g(k, d) = model.lower()[d] +
-                (model.upper()[d] - model.lower()[d]) * (d ? k / n : k % n) / (n - 1.0);
-  return g;
-}
-
-}  // namespace rt_suggest
-
+// min-after: the candidate whose addition (kernels held) leaves the highest lowest rho over the
+// evaluation grid, by brute force over the same candidates with reliabilities_after.
 TEST(Suggest, MinAfterRaisesTheLowestRhoTheMost) {
   const gmi::Model& model = *fixture().model;
   gmi::eval::SuggestSettings s;
@@ -219,30 +230,6 @@ TEST(Suggest, MinAfterRaisesTheLowestRhoTheMost) {
   EXPECT_THAT(error_of([&] { gmi::eval::suggest_captures(model, s); }),
               HasSubstr("suggest after_points: 1; need 2 to 1000"));
 }
-
-namespace rt_suggest {
-
-// Distance (normalized units) from c to the nearest sample, and the default separation from the
-// samples: half their mean nearest-neighbour distance.
-double nearest_sample(const gmi::Model& model, const Eigen::VectorXd& c) {
-  double m = INFINITY;
-  for (int i = 0; i < model.samples(); ++i)
-    m = std::min(m, (c.cwiseQuotient(model.scales()).transpose() - model.points().row(i)).norm());
-  return m;
-}
-double default_separation(const gmi::Model& model) {
-  const Eigen::MatrixXd& u = model.points();
-  double nn = 0;
-  for (int i = 0; i < u.rows(); ++i) {
-    double m = INFINITY;
-    for (int j = 0; j < u.rows(); ++j)
-      if (j != i) m = std::min(m, (u.row(i) - u.row(j)).norm());
-    nn += m / static_cast<double>(u.rows());
-  }
-  return 0.5 * nn;
-}
-
-}  // namespace rt_suggest
 
 // nus_after is what reliabilities_after maps to rho, and adding a sample never raises nu.
 TEST(Suggest, NusAfterAreTheVariancesBehindRhoAfter) {
