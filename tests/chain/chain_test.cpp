@@ -14,38 +14,25 @@
 #include "gmi/interp/manifest_writer.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "test_paths.hpp"
+#include "walk_family.hpp"
 
 namespace {
 
 class Chain : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    static const char* kClips[] = {"dataset-2_walk_normal_001",
-                                   "dataset-2_walk_normal_007",
-                                   "dataset-2_walk_normal_022",
-                                   "dataset-2_walk-turn-left_normal_001",
-                                   "dataset-2_walk-turn-left_normal_006",
-                                   "dataset-2_walk-turn-left_normal_018",
-                                   "dataset-2_walk-turn-right_normal_001",
-                                   "dataset-2_walk-turn-right_normal_021",
-                                   "dataset-2_walk-turn-right_normal_010"};
-    gmi::Manifest m;
-    m.name = "walk9";
-    m.axes = {"forward", "left"};
-    m.units = {"cm", "cm"};
-    m.extractor.kind = gmi::ExtractorKind::RootDisplacement;
-    m.alignment.gait = true;
-    const auto data = gmi::test::mocap("bandai-namco-research-motiondataset");
-    for (const char* c : kClips) {
-      gmi::ManifestClip clip;
-      clip.name = c;
-      clip.file = std::filesystem::absolute(data / (std::string(c) + ".bvh"));
-      m.clips.push_back(clip);
-    }
-    const auto path = gmi::test::scratch("chain") / "walk9.toml";
-    gmi::write_file_atomic(path, gmi::manifest_text(m, "9 walks"));
+    const gmi::Manifest loaded = gmi::test::bandai_walk_manifest(
+        "chain", "walk9",
+        {"dataset-2_walk_normal_001",
+         "dataset-2_walk_normal_007",
+         "dataset-2_walk_normal_022",
+         "dataset-2_walk-turn-left_normal_001",
+         "dataset-2_walk-turn-left_normal_006",
+         "dataset-2_walk-turn-left_normal_018",
+         "dataset-2_walk-turn-right_normal_001",
+         "dataset-2_walk-turn-right_normal_021",
+         "dataset-2_walk-turn-right_normal_010"});
     gmi::SilentProgress quiet;
-    const gmi::Manifest loaded = gmi::load_manifest(path);
     const gmi::SampleSet samples = gmi::prepare_samples(loaded, quiet);
     model_ = gmi::build_model(samples, gmi::BuildSettings::from(loaded), quiet);
   }

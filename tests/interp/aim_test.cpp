@@ -19,6 +19,7 @@
 #include "gmi/interp/synthesizer.hpp"
 #include "reach_family.hpp"
 #include "test_paths.hpp"
+#include "walk_family.hpp"
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
@@ -236,28 +237,15 @@ TEST(Aim, GaitWindowsRootDisplacementOnRealWalks) {
   // Six Bandai walks (two straight, two turning left, two right; two strides from a left-foot
   // contact, control = root displacement in the facing frame): the gait extractor is aimed the
   // same way, and the placed, foot-locked motion meets the displacement.
-  static const char* kWalks[] = {"dataset-2_walk_normal_001", "dataset-2_walk_normal_022",
-                                 "dataset-2_walk-turn-left_normal_001",
-                                 "dataset-2_walk-turn-left_normal_018",
-                                 "dataset-2_walk-turn-right_normal_001",
-                                 "dataset-2_walk-turn-right_normal_021"};
-  gmi::Manifest m;
-  m.name = "walk6";
-  m.axes = {"forward", "left"};
-  m.units = {"cm", "cm"};
-  m.extractor.kind = gmi::ExtractorKind::RootDisplacement;
-  m.alignment.gait = true;
-  const auto data = gmi::test::mocap("bandai-namco-research-motiondataset");
-  for (const char* c : kWalks) {
-    gmi::ManifestClip clip;
-    clip.name = c;
-    clip.file = fs::absolute(data / (std::string(c) + ".bvh"));
-    m.clips.push_back(clip);
-  }
-  const auto path = gmi::test::scratch("aim_walk") / "walk6.toml";
-  gmi::write_file_atomic(path, gmi::manifest_text(m, "6 walks"));
+  const gmi::Manifest loaded = gmi::test::bandai_walk_manifest(
+      "aim_walk", "walk6",
+      {"dataset-2_walk_normal_001",
+       "dataset-2_walk_normal_022",
+       "dataset-2_walk-turn-left_normal_001",
+       "dataset-2_walk-turn-left_normal_018",
+       "dataset-2_walk-turn-right_normal_001",
+       "dataset-2_walk-turn-right_normal_021"});
   gmi::SilentProgress quiet;
-  const gmi::Manifest loaded = gmi::load_manifest(path);
   gmi::BuildSettings bs = gmi::BuildSettings::from(loaded);
   bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(0.5);  // the walks' choice
   const auto model = gmi::build_model(gmi::prepare_samples(loaded, quiet), bs, quiet);
