@@ -4,10 +4,10 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
-#include <new>
 #include <string>
 
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "gmi/core/error.hpp"
 
 int main(int argc, char** argv) {
@@ -44,28 +44,5 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    // Usage errors: one line, exit code 2.
-    std::fprintf(stderr, "gmi: %s (see 'gmi --help')\n", e.what());
-    return 2;
-  } catch (const gmi::Error& e) {
-    std::fprintf(stderr, "gmi: error: %s\n", gmi::printable(e.what()).c_str());
-    return 1;
-  } catch (const std::bad_alloc&) {
-    // Sizes a user's numbers drive are checked before allocating; this is the machine's limit.
-    std::fprintf(stderr, "gmi: error: out of memory (the input needs more memory than is free)\n");
-    return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "gmi: error: %s\n", gmi::printable(e.what()).c_str());
-    return 1;
-  }
-  return 0;
+  return gmi::cli::parse_and_run(app, [&] { app.parse(argc, argv); }, "gmi --help");
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "gmi/core/error.hpp"
 
 int main(int argc, char** argv) {
@@ -19,16 +20,5 @@ int main(int argc, char** argv) {
   std::vector<std::string> args;
   for (int i = argc - 1; i >= 1; --i) args.emplace_back(argv[i]);
   args.emplace_back("serve");
-  try {
-    app.parse(args);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "gmi: %s (see 'gmi serve --help')\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "gmi: error: %s\n", gmi::printable(e.what()).c_str());
-    return 1;
-  }
-  return 0;
+  return gmi::cli::parse_and_run(app, [&] { app.parse(args); }, "gmi serve --help");
 }
