@@ -29,6 +29,7 @@
 #include "gmi/interp/aim.hpp"
 #include "gmi/interp/extract.hpp"
 #include "gmi/interp/synthesizer.hpp"
+#include "reach_family.hpp"
 
 namespace fs = std::filesystem;
 
@@ -74,11 +75,9 @@ int main(int argc, char** argv) {
     gmi::gen::ReachSettings rs;
     rs.samples = 16;
     rs.seed = static_cast<std::uint64_t>(seed);
-    const auto family = gmi::gen::write_reach_family(dir, rs);
+    const gmi::SampleSet samples = gmi::bench::reach_family_samples(dir, rs);
     gmi::SilentProgress quiet;
-    const gmi::Manifest manifest = gmi::load_manifest(family.manifest);
-    const gmi::SampleSet samples = gmi::prepare_samples(manifest, quiet);
-    gmi::BuildSettings bs = gmi::BuildSettings::from(manifest);
+    gmi::BuildSettings bs = gmi::BuildSettings::from(samples.manifest);
     bs.anisotropy = true;
     gmi::BuildReport rep;
     const auto model = gmi::build_model(samples, bs, quiet, &rep);
@@ -164,7 +163,7 @@ int main(int argc, char** argv) {
     for_aim.aim_loo = true;
     gmi::BuildReport rep_aim;
     const auto model_aim = gmi::build_model(samples, for_aim, quiet, &rep_aim);
-    gmi::BuildSettings rbf = gmi::BuildSettings::from(manifest);
+    gmi::BuildSettings rbf = gmi::BuildSettings::from(samples.manifest);
     rbf.mode = gmi::Mode::Rbf;
     const auto model_rbf = gmi::build_model(samples, rbf, quiet);
     Eigen::VectorXd e_aimloo(S), e_rbf(S);

@@ -18,6 +18,7 @@
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/extract.hpp"
 #include "gmi/interp/synthesizer.hpp"
+#include "reach_family.hpp"
 
 namespace {
 
@@ -27,13 +28,12 @@ std::shared_ptr<const gmi::Model> aim_bench_model(gmi::Mode mode) {
   const auto dir = std::filesystem::temp_directory_path() / "gmi_bench_aim_reach16";
   gmi::gen::ReachSettings rs;
   rs.samples = 16;
-  const auto family = gmi::gen::write_reach_family(dir, rs);
+  const gmi::SampleSet samples = gmi::bench::reach_family_samples(dir, rs);
   gmi::SilentProgress quiet;
-  const gmi::Manifest manifest = gmi::load_manifest(family.manifest);
-  gmi::BuildSettings bs = gmi::BuildSettings::from(manifest);
+  gmi::BuildSettings bs = gmi::BuildSettings::from(samples.manifest);
   bs.mode = mode;
   bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.5);  // the build is not measured
-  auto m = gmi::build_model(gmi::prepare_samples(manifest, quiet), bs, quiet);
+  auto m = gmi::build_model(samples, bs, quiet);
   std::filesystem::remove_all(dir);
   cache[static_cast<int>(mode)] = m;
   return m;

@@ -18,6 +18,7 @@
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/interp/synthesizer.hpp"
+#include "reach_family.hpp"
 
 namespace {
 
@@ -215,9 +216,7 @@ const gmi::SampleSet& reach_samples(int n) {
   gmi::gen::ReachSettings rs;
   rs.samples = n;
   const auto dir = std::filesystem::temp_directory_path() / ("gmi-bench-reach-" + std::to_string(n));
-  const auto family = gmi::gen::write_reach_family(dir, rs);
-  gmi::SilentProgress quiet;
-  return cache[n] = gmi::prepare_samples(gmi::load_manifest(family.manifest), quiet);
+  return cache[n] = gmi::bench::reach_family_samples(dir, rs);
 }
 
 void BM_BuildPerFrameReach(benchmark::State& state, int how) {

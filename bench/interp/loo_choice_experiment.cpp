@@ -22,6 +22,7 @@
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
+#include "reach_family.hpp"
 
 namespace fs = std::filesystem;
 
@@ -124,10 +125,8 @@ int main(int argc, char** argv) {
       gmi::gen::ReachSettings rs;
       rs.seed = std::stoul(arg);
       if (const auto x = arg.find('x'); x != std::string::npos) rs.samples = std::stoi(arg.substr(x + 1));
-      const auto family = gmi::gen::write_reach_family(dir / ("reach-" + arg), rs);
-      const gmi::Manifest manifest = gmi::load_manifest(family.manifest);
-      const gmi::SampleSet samples = gmi::prepare_samples(manifest, quiet);
-      gmi::BuildSettings bs = gmi::BuildSettings::from(manifest);
+      const gmi::SampleSet samples = gmi::bench::reach_family_samples(dir / ("reach-" + arg), rs);
+      gmi::BuildSettings bs = gmi::BuildSettings::from(samples.manifest);
       bs.anisotropy = true;
       if (kind == "reach") compare("reach seed " + arg + ", anisotropic (gmi demo)", samples, bs);
       bs.anisotropy = false;

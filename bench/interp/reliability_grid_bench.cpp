@@ -16,6 +16,7 @@
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/reliability_grid.hpp"
 #include "gmi/interp/synthesizer.hpp"
+#include "reach_family.hpp"
 
 namespace {
 
@@ -24,11 +25,9 @@ std::shared_ptr<const gmi::Model> reach69() {
     const auto dir = std::filesystem::temp_directory_path() / "gmi_bench_reach69";
     gmi::gen::ReachSettings rs;
     rs.samples = 69;
-    const auto family = gmi::gen::write_reach_family(dir, rs);
+    const gmi::SampleSet samples = gmi::bench::reach_family_samples(dir, rs);
     gmi::SilentProgress quiet;
-    const gmi::Manifest manifest = gmi::load_manifest(family.manifest);
-    auto m = gmi::build_model(gmi::prepare_samples(manifest, quiet),
-                              gmi::BuildSettings::from(manifest), quiet);
+    auto m = gmi::build_model(samples, gmi::BuildSettings::from(samples.manifest), quiet);
     std::filesystem::remove_all(dir);
     return m;
   }();
