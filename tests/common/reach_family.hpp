@@ -21,4 +21,15 @@ inline SampleSet reach_family_samples(const std::string& name, const gen::ReachS
   return prepare_samples(load_manifest(family.manifest), quiet);
 }
 
+// The small family several test files of one binary share (9 clips, seed 5), prepared once.
+inline const SampleSet& reach9_family_samples() {
+  static const SampleSet s = [] {
+    gen::ReachSettings rs;
+    rs.samples = 9;
+    rs.seed = 5;
+    return reach_family_samples("reach9_seed5", rs);
+  }();
+  return s;
+}
+
 }  // namespace gmi::test

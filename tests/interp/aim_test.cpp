@@ -28,15 +28,7 @@ namespace {
 
 constexpr double kRadius = 40.0;  // gen::ReachSettings' default radius
 
-const gmi::SampleSet& aim_samples() {
-  static gmi::SampleSet s = [] {
-    gmi::gen::ReachSettings rs;
-    rs.samples = 9;
-    rs.seed = 5;
-    return gmi::test::reach_family_samples("aim_family", rs);
-  }();
-  return s;
-}
+const gmi::SampleSet& aim_samples() { return gmi::test::reach9_family_samples(); }
 
 // Built once per mode for the binary.
 std::shared_ptr<const gmi::Model> aim_model(gmi::Mode mode) {

@@ -29,15 +29,7 @@ Eigen::MatrixXd square_with_centre() {
   return u;
 }
 
-const gmi::SampleSet& samples() {
-  static gmi::SampleSet s = [] {
-    gmi::gen::ReachSettings rs;
-    rs.samples = 9;
-    rs.seed = 5;
-    return gmi::test::reach_family_samples("baselines_family", rs);
-  }();
-  return s;
-}
+const gmi::SampleSet& samples() { return gmi::test::reach9_family_samples(); }
 
 std::shared_ptr<const gmi::Model> build_baseline_model(gmi::Mode mode) {
   gmi::SilentProgress quiet;
