@@ -25,8 +25,6 @@ namespace gmi::plot {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 // Matplotlib's viridis at t = k / 16, k = 0..16 (entries 0, 16, ..., 240, 255 of its 256 table).
 constexpr std::array<std::array<double, 3>, 17> kViridis{{
     {0.267004, 0.004874, 0.329415},
@@ -48,7 +46,7 @@ constexpr std::array<std::array<double, 3>, 17> kViridis{{
     {0.993248, 0.906157, 0.143936},
 }};
 
-// Viridis of NaN, and the heatmap's non-finite cells (render_cairo.cpp keeps the same grey).
+// Viridis of NaN: the grey of a missing value (the renderer draws non-finite heatmap cells so).
 const Color kMissing = Color::hex(0xbbbbbb);
 
 constexpr std::array<unsigned, 10> kPalette{0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd,

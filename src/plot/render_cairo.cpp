@@ -30,12 +30,10 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-
 constexpr double kTickFont = 12, kLabelFont = 13, kTitleFont = 15, kFigureTitleFont = 17;
 constexpr double kLegendFont = 11;
 const Color kInk = Color::hex(0x222222);
 const Color kGridInk{0, 0, 0, 0.09};
-const Color kMissing = Color::hex(0xbbbbbb);
 
 void set_color(cairo_t* cr, const Color& c) {
   cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a);
@@ -240,7 +238,8 @@ void render_axes(cairo_t* cr, const std::string& title, const std::string& xlabe
             data + static_cast<std::ptrdiff_t>(ny - 1 - j) * stride);
         for (int i = 0; i < nx; ++i) {
           const double v = l.z(j, i);
-          const Color c = std::isfinite(v) ? viridis((v - zr.lo) / (zr.hi - zr.lo)) : kMissing;
+          // A non-finite cell: viridis's grey of a missing value.
+          const Color c = viridis(std::isfinite(v) ? (v - zr.lo) / (zr.hi - zr.lo) : kNaN);
           auto byte = [](double u) {
             return static_cast<std::uint32_t>(std::lround(std::clamp(u, 0.0, 1.0) * 255));
           };
