@@ -379,102 +379,94 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
   const gg::KrigingBatch batch(sys, v);
   Eigen::VectorXd pred_all(nq), var_all(nq);
   Eigen::MatrixXd mult_all(multipliers ? np - n : 0, multipliers ? nq : 0);
-  auto compute = [&](Eigen::Index k0, Eigen::Index k1) {
-    auto mult = mult_all.middleCols(multipliers ? k0 : 0, multipliers ? k1 - k0 : 0);
-    batch.run(q.middleRows(k0, k1 - k0), pred_all.segment(k0, k1 - k0),
-              var_all.segment(k0, k1 - k0), mult);
-  };
-  // Rows k0..k1 appended to text; with chunk, printed whenever text passes 64 KiB (the whole
-  // output at 10,000 queries is over a megabyte: one buffer would cost its page faults).
-  constexpr std::size_t kChunk = std::size_t{1} << 16;
-  auto format = [&](Eigen::Index k_begin, Eigen::Index k_end, std::string& o, bool chunk) {
-    o.reserve(o.size() + 2 * kChunk);
-    Eigen::MatrixXd sol;
-    Eigen::VectorXd trend, pred, sol_var;
-    for (Eigen::Index k0 = k_begin; k0 < k_end; k0 += block) {
-      const Eigen::Index b = std::min(block, k_end - k0);
-      const auto qb = q.middleRows(k0, b);
-      pred = pred_all.segment(k0, b);
-      const auto var = var_all.segment(k0, b);
-      const auto mult = mult_all.middleCols(multipliers ? k0 : 0, multipliers ? b : 0);
-      if (weights) {
-        sol.resize(np, b);
-        sol_var.resize(b);
-        sys.solve_batch(qb, sol, sol_var);
-      }
-      trend.setZero(b);
-      if (!universal) {
-        trend = qb * p.coef.bottomRows(d).col(0);
-        trend.array() += p.coef(0, 0);
-        pred += trend;
-      }
-      for (Eigen::Index j = 0; j < b; ++j) {
-        const Eigen::Index k = k0 + j;
-        const double rho = gg::reliability(var[j], ch.fit.model);
-        if (c.json) {
-          o += k == 0 ? "\n{\"k\":" : ",\n{\"k\":";
-          put_index(o, k + 1);
-          o += ",\"c\":[";
-          for (Eigen::Index a = 0; a < d; ++a) {
-            if (a) o += ',';
-            put(o, q(k, a));
-          }
-          o += "]";
-          if (!universal) o += ",\"trend\":", put(o, trend[j]);
-          o += ",\"prediction\":", put(o, pred[j]);
-          o += ",\"variance\":", put(o, var[j]);
-          o += ",\"reliability\":", put(o, rho);
-          if (multipliers) {
-            o += ",\"lagrange\":[";
-            for (Eigen::Index a = 0; a < np - n; ++a) {
-              if (a) o += ',';
-              put(o, mult(a, j));
-            }
-            o += "]";
-          }
-          if (weights) {
-            o += ",\"weights\":[";
-            for (Eigen::Index i = 0; i < n; ++i) {
-              if (i) o += ',';
-              put(o, sol(i, j));
-            }
-            o += "]";
-          }
-          o += "}";
-          continue;
-        }
-        put_index(o, k + 1);
-        // The coordinates as the query file wrote them when the row is plain numbers (no
-        // blanks, quotes or hex), else each in the shortest form: either reads back to the same
-        // doubles.
-        if (const std::string_view row = query_table.row_text(k); plain_numbers(row)) {
-          o += ',';
-          o += row;
-        } else {
-          for (Eigen::Index a = 0; a < d; ++a) o += ',', put(o, q(k, a));
-        }
-        if (!universal) o += ',', put(o, trend[j]);
-        o += ',', put(o, pred[j]);
-        o += ',', put(o, var[j]);
-        o += ',', put(o, rho);
-        if (multipliers)
-          for (Eigen::Index a = 0; a < np - n; ++a) o += ',', put(o, mult(a, j));
-        if (weights)
-          for (Eigen::Index i = 0; i < n; ++i) o += ',', put(o, sol(i, j));
-        o += '\n';
-      }
-      if (chunk && o.size() >= kChunk) {
-        print_stdout(o);
-        o.clear();
-      }
-      if (chunk) progress.step(static_cast<std::size_t>(k0 + b));
-    }
-  };
   // (Computing and formatting in parts on two threads was slower on the 2-core development
   // machine, CPU and wall: one thread.)
-  compute(0, nq);
+  batch.run(q, pred_all, var_all, mult_all);
   check_all_finite(pred_all, var_all);
-  format(0, nq, out, true);
+  // The rows, printed whenever the text passes 64 KiB (the whole output at 10,000 queries is
+  // over a megabyte: one buffer would cost its page faults).
+  constexpr std::size_t kChunk = std::size_t{1} << 16;
+  out.reserve(out.size() + 2 * kChunk);
+  Eigen::MatrixXd sol;
+  Eigen::VectorXd trend, pred, sol_var;
+  for (Eigen::Index k0 = 0; k0 < nq; k0 += block) {
+    const Eigen::Index b = std::min(block, nq - k0);
+    const auto qb = q.middleRows(k0, b);
+    pred = pred_all.segment(k0, b);
+    const auto var = var_all.segment(k0, b);
+    const auto mult = mult_all.middleCols(multipliers ? k0 : 0, multipliers ? b : 0);
+    if (weights) {
+      sol.resize(np, b);
+      sol_var.resize(b);
+      sys.solve_batch(qb, sol, sol_var);
+    }
+    trend.setZero(b);
+    if (!universal) {
+      trend = qb * p.coef.bottomRows(d).col(0);
+      trend.array() += p.coef(0, 0);
+      pred += trend;
+    }
+    for (Eigen::Index j = 0; j < b; ++j) {
+      const Eigen::Index k = k0 + j;
+      const double rho = gg::reliability(var[j], ch.fit.model);
+      if (c.json) {
+        out += k == 0 ? "\n{\"k\":" : ",\n{\"k\":";
+        put_index(out, k + 1);
+        out += ",\"c\":[";
+        for (Eigen::Index a = 0; a < d; ++a) {
+          if (a) out += ',';
+          put(out, q(k, a));
+        }
+        out += "]";
+        if (!universal) out += ",\"trend\":", put(out, trend[j]);
+        out += ",\"prediction\":", put(out, pred[j]);
+        out += ",\"variance\":", put(out, var[j]);
+        out += ",\"reliability\":", put(out, rho);
+        if (multipliers) {
+          out += ",\"lagrange\":[";
+          for (Eigen::Index a = 0; a < np - n; ++a) {
+            if (a) out += ',';
+            put(out, mult(a, j));
+          }
+          out += "]";
+        }
+        if (weights) {
+          out += ",\"weights\":[";
+          for (Eigen::Index i = 0; i < n; ++i) {
+            if (i) out += ',';
+            put(out, sol(i, j));
+          }
+          out += "]";
+        }
+        out += "}";
+        continue;
+      }
+      put_index(out, k + 1);
+      // The coordinates as the query file wrote them when the row is plain numbers (no
+      // blanks, quotes or hex), else each in the shortest form: either reads back to the same
+      // doubles.
+      if (const std::string_view row = query_table.row_text(k); plain_numbers(row)) {
+        out += ',';
+        out += row;
+      } else {
+        for (Eigen::Index a = 0; a < d; ++a) out += ',', put(out, q(k, a));
+      }
+      if (!universal) out += ',', put(out, trend[j]);
+      out += ',', put(out, pred[j]);
+      out += ',', put(out, var[j]);
+      out += ',', put(out, rho);
+      if (multipliers)
+        for (Eigen::Index a = 0; a < np - n; ++a) out += ',', put(out, mult(a, j));
+      if (weights)
+        for (Eigen::Index i = 0; i < n; ++i) out += ',', put(out, sol(i, j));
+      out += '\n';
+    }
+    if (out.size() >= kChunk) {
+      print_stdout(out);
+      out.clear();
+    }
+    progress.step(static_cast<std::size_t>(k0 + b));
+  }
   progress.finish();
   if (c.json) out += "\n]}\n";
   print_stdout(out);
