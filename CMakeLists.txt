@@ -33,10 +33,19 @@ endif()
 # unoptimized Eigen runs the tests about 10 times slower, and -O1 keeps ASan's reports exact. Debug
 # information at -g1 (functions, files and lines: all a sanitizer's stack trace shows) compiles
 # about a quarter faster than full -g (builder.cpp: 26.5 s against 36.6 s).
+#
+# The executables' command files (target property GMI_ROLE app) are compiled at -O0 in the
+# sanitizer build, still instrumented: they parse options, call the library and print, so their
+# optimisation is most of their compile time (apps/gmi: 36 s against 55 s a batch) and none of the
+# tests' run time. Test code stays at -O1: a template instantiated both in a test and in a library
+# (Eigen's above all) is linked once, from the test's object when it comes first, so unoptimised
+# test code slows the library's own calls (gmi_interp_tests 71 s instead of 12).
+set(gmi_app_code "$<STREQUAL:$<TARGET_PROPERTY:GMI_ROLE>,app>")
 if(GMI_SANITIZE)
   target_compile_options(gmi_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                -fno-sanitize-recover=undefined
-                                               $<$<CONFIG:Debug>:-O1> $<$<CONFIG:Debug>:-g1>)
+                                               $<$<AND:$<CONFIG:Debug>,$<NOT:${gmi_app_code}>>:-O1>
+                                               $<$<CONFIG:Debug>:-g1>)
   target_link_options(gmi_options INTERFACE -fsanitize=address,undefined)
 endif()
 

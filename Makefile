@@ -70,7 +70,9 @@ fuzz-build: deps $(FUZZ)/CMakeCache.txt
 fuzz: fuzz-build
 	bash fuzz/run.sh $(FUZZ) $(FUZZ_SECONDS)
 
+# The benchmark and experiment programs are outside the default build (bench/CMakeLists.txt).
 bench: release
+	cmake --build $(RELEASE) -j $(JOBS) --target benches
 	bash bench/run.sh $(RELEASE)
 
 format:

@@ -103,8 +103,9 @@ if(TARGET gmi)
                STDOUT_RE "at 20 random targets^^[|] all [|] 20 [|] [0-9.]+ [|] [0-9.]+ [|]^^Pearson.error, rho. = -?[0-9.]+"
                PROPERTIES FIXTURES_REQUIRED cli_rel_model)
   # Every mode from the same manifest at the same targets (the numbers' equality with single-mode
-  # runs: tests/eval/reliability_tools_test.cpp, Compare.RowsAreTheSingleModeRuns).
-  gmi_cli_test(NAME cli.eval.compare ARGS eval ${_r}/fam/reach.toml --samples 10 -q --compare
+  # runs: tests/eval/reliability_tools_test.cpp, Compare.RowsAreTheSingleModeRuns). Label slow: it
+  # builds five models, 32 s in the sanitizer run, whose coverage of compare_modes is that test.
+  gmi_cli_test(NAME cli.eval.compare LABELS slow ARGS eval ${_r}/fam/reach.toml --samples 10 -q --compare
                STDOUT_RE "at 10 random targets, rho from the per-pose model:^^[|] per-pose [|] all [|] 10 [|] [0-9.]+ [|] [0-9.]+ [|]^^[|] per-element [|] all [|] 10 [|]^^[|] rbf [|] all [|] 10 [|]^^[|] trend [|] all [|] 10 [|]^^[|] blend-space [|] all [|] 10 [|]^^Pearson correlation of error with rho: per-pose -?[0-9.]+[;]^^leave-one-out"
                PROPERTIES FIXTURES_REQUIRED cli_rel_family)
   gmi_cli_test(NAME cli.eval.compare_model_relative_clips ARGS eval ${_r}/m.gmi --samples 10 -q --compare RC 1
