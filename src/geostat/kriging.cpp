@@ -338,22 +338,30 @@ void KrigingBatch::run(const Eigen::Ref<const Eigen::MatrixXd>& queries,
   Eigen::MatrixXd dist(n, kBlock), cf = Eigen::MatrixXd::Zero(m8_, kBlock), y, z;
   Eigen::VectorXd norms(kBlock);
   std::vector<Eigen::Index> on_sample(kBlock);
+  std::vector<double> qk(static_cast<std::size_t>(d));
   for (Eigen::Index first = 0; first < nq; first += kBlock) {
     const Eigen::Index b = std::min(kBlock, nq - first);
     for (Eigen::Index k = 0; k < b; ++k) {
       auto col = dist.col(k);
-      col = (pts.col(0).array() - queries(first + k, 0)).square().matrix();
-      for (Eigen::Index a = 1; a < d; ++a)
-        col.array() += (pts.col(a).array() - queries(first + k, a)).square();
-      Eigen::Index i_min = -1;
-      if (col.minCoeff() == 0) col.minCoeff(&i_min);
-      on_sample[static_cast<std::size_t>(k)] = i_min;
+      if (fast) {
+        // The distances in one AVX2 pass (the same doubles as the expression below).
+        for (Eigen::Index a = 0; a < d; ++a) qk[static_cast<std::size_t>(a)] = queries(first + k, a);
+        on_sample[static_cast<std::size_t>(k)] =
+            detail::sample_distances_avx2(pts.data(), n, d, qk.data(), col.data());
+      } else {
+        col = (pts.col(0).array() - queries(first + k, 0)).square().matrix();
+        for (Eigen::Index a = 1; a < d; ++a)
+          col.array() += (pts.col(a).array() - queries(first + k, a)).square();
+        Eigen::Index i_min = -1;
+        if (col.minCoeff() == 0) col.minCoeff(&i_min);
+        on_sample[static_cast<std::size_t>(k)] = i_min;
+        col = col.cwiseSqrt();
+      }
       cf(n, k) = 1;
       if (p > 1) cf.col(k).segment(n + 1, d) = queries.row(first + k).transpose();
     }
     // One vectorized variogram evaluation for the block's distances.
     Eigen::Map<Eigen::ArrayXd> h(dist.data(), n * b);
-    h = h.sqrt();
     sys.model().evaluate(h, h);
     cf.topLeftCorner(n, b) = 1.0 - dist.leftCols(b).array() * (1.0 / scale);
     const Eigen::Index s4 = (b + 3) / 4 * 4;

@@ -95,6 +95,40 @@ __attribute__((target("avx2,fma"))) void lower_triangular_norms_avx2(const doubl
   }
 }
 
+// h[i] = sqrt(sum_a (points[a n + i] - q[a])^2), the coordinates' squares summed in order a = 0, 1,
+// .. (the order of the Eigen loop of the fallback, so the distances agree bit for bit: no FMA in
+// this function's target, sqrt is exact). Returns the first i with h[i] == 0, or -1.
+__attribute__((target("avx2"))) std::ptrdiff_t sample_distances_avx2(const double* points,
+                                                                     std::ptrdiff_t n,
+                                                                     std::ptrdiff_t d,
+                                                                     const double* q, double* h) {
+  const std::ptrdiff_t n4 = n - n % 4;
+  const __m256d zero = _mm256_setzero_pd();
+  std::ptrdiff_t first = -1;
+  for (std::ptrdiff_t i = 0; i < n4; i += 4) {
+    __m256d t = _mm256_sub_pd(_mm256_loadu_pd(points + i), _mm256_set1_pd(q[0]));
+    __m256d s = _mm256_mul_pd(t, t);
+    for (std::ptrdiff_t a = 1; a < d; ++a) {
+      t = _mm256_sub_pd(_mm256_loadu_pd(points + a * n + i), _mm256_set1_pd(q[a]));
+      s = _mm256_add_pd(s, _mm256_mul_pd(t, t));
+    }
+    const int hit = _mm256_movemask_pd(_mm256_cmp_pd(s, zero, _CMP_EQ_OQ));
+    if (hit != 0 && first < 0) first = i + __builtin_ctz(static_cast<unsigned>(hit));
+    _mm256_storeu_pd(h + i, _mm256_sqrt_pd(s));
+  }
+  for (std::ptrdiff_t i = n4; i < n; ++i) {
+    double t = points[i] - q[0];
+    double s = t * t;
+    for (std::ptrdiff_t a = 1; a < d; ++a) {
+      t = points[a * n + i] - q[a];
+      s += t * t;
+    }
+    if (s == 0 && first < 0) first = i;
+    h[i] = __builtin_sqrt(s);
+  }
+  return first;
+}
+
 #else
 
 bool quadratic_forms_fast() { return false; }
@@ -102,6 +136,10 @@ void quadratic_forms_avx2(const double*, std::ptrdiff_t, const double*, std::ptr
                           double*) {}
 void lower_triangular_norms_avx2(const double*, const double*, std::ptrdiff_t, const double*,
                                  std::ptrdiff_t, double*) {}
+std::ptrdiff_t sample_distances_avx2(const double*, std::ptrdiff_t, std::ptrdiff_t, const double*,
+                                     double*) {
+  return -1;
+}
 
 #endif
 

@@ -28,4 +28,11 @@ void quadratic_forms_avx2(const double* m, std::ptrdiff_t n1p, const double* k, 
 void lower_triangular_norms_avx2(const double* l, const double* sign, std::ptrdiff_t n8,
                                  const double* c, std::ptrdiff_t s4, double* norms);
 
+// h[i] = |x_i - q| for the n samples x_i (points: n x d column-major) and the query q (d
+// coordinates), the squares summed coordinate by coordinate in order (the same doubles as the
+// Eigen expression of the fallback); returns the first i with h[i] == 0, or -1. KrigingBatch's
+// distances. Only when quadratic_forms_fast().
+std::ptrdiff_t sample_distances_avx2(const double* points, std::ptrdiff_t n, std::ptrdiff_t d,
+                                     const double* q, double* h);
+
 }  // namespace gmi::geostat::detail
