@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -85,6 +86,51 @@ void print_stdout(const std::string& text) {
   std::fwrite(text.data(), 1, text.size(), stdout);
   std::fflush(stdout);
 }
+
+// Text for stdout, written straight into a buffer and printed whenever it passes 64 KiB (the
+// rows of `krige`: the output at 10,000 queries is over a megabyte, and one string would cost its
+// page faults; std::string's appends cost more than the numbers' to_chars). room(n) before writing
+// up to n characters.
+class RowWriter {
+ public:
+  static constexpr std::size_t kChunk = std::size_t{1} << 16;
+  RowWriter() : buf_(2 * kChunk), end_(0) {}
+  void room(std::size_t n) {
+    if (end_ + n > buf_.size()) {
+      flush();
+      if (n > buf_.size()) buf_.resize(n);
+    }
+  }
+  void text(std::string_view t) {
+    room(t.size());
+    std::memcpy(buf_.data() + end_, t.data(), t.size());
+    end_ += t.size();
+  }
+  void ch(char c) { buf_[end_++] = c; }  // after room()
+  void number(double v) {                // after room(kNumber)
+    if (v == 0) v = 0;
+    end_ = static_cast<std::size_t>(
+        std::to_chars(buf_.data() + end_, buf_.data() + end_ + kNumber, v).ptr - buf_.data());
+  }
+  void index(Eigen::Index k) {  // after room(kNumber)
+    end_ = static_cast<std::size_t>(
+        std::to_chars(buf_.data() + end_, buf_.data() + end_ + kNumber, k).ptr - buf_.data());
+  }
+  // Prints what is buffered when it passes kChunk.
+  void maybe_flush() {
+    if (end_ >= kChunk) flush();
+  }
+  void flush() {
+    std::fwrite(buf_.data(), 1, end_, stdout);
+    std::fflush(stdout);
+    end_ = 0;
+  }
+  static constexpr std::size_t kNumber = 32;  // the longest shortest double is 24 characters
+
+ private:
+  std::vector<char> buf_;
+  std::size_t end_;
+};
 
 std::vector<double> parse_list(const std::string& text, const std::string& option) {
   std::vector<double> out;
@@ -385,8 +431,14 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
   check_all_finite(pred_all, var_all);
   // The rows, printed whenever the text passes 64 KiB (the whole output at 10,000 queries is
   // over a megabyte: one buffer would cost its page faults).
-  constexpr std::size_t kChunk = std::size_t{1} << 16;
-  out.reserve(out.size() + 2 * kChunk);
+  constexpr std::size_t kChunk = RowWriter::kChunk;
+  RowWriter rows;  // the CSV output (--json builds its text in `out`)
+  if (c.json) {
+    out.reserve(out.size() + 2 * kChunk);
+  } else {
+    rows.text(out);
+    out.clear();
+  }
   Eigen::MatrixXd sol;
   Eigen::VectorXd trend, pred, sol_var;
   for (Eigen::Index k0 = 0; k0 < nq; k0 += block) {
@@ -441,35 +493,45 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
         out += "}";
         continue;
       }
-      put_index(out, k + 1);
       // The coordinates as the query file wrote them when the row is plain numbers (no
       // blanks, quotes or hex), else each in the shortest form: either reads back to the same
       // doubles.
-      if (const std::string_view row = query_table.row_text(k); plain_numbers(row)) {
-        out += ',';
-        out += row;
+      const std::string_view row = query_table.row_text(k);
+      const bool as_written = plain_numbers(row);
+      const std::size_t fields = static_cast<std::size_t>(
+          5 + (as_written ? 0 : d) + (multipliers ? np - n : 0) + (weights ? n : 0));
+      rows.room(row.size() + 1 + fields * (RowWriter::kNumber + 1));
+      rows.index(k + 1);
+      if (as_written) {
+        rows.ch(',');
+        rows.text(row);
       } else {
-        for (Eigen::Index a = 0; a < d; ++a) out += ',', put(out, q(k, a));
+        for (Eigen::Index a = 0; a < d; ++a) rows.ch(','), rows.number(q(k, a));
       }
-      if (!universal) out += ',', put(out, trend[j]);
-      out += ',', put(out, pred[j]);
-      out += ',', put(out, var[j]);
-      out += ',', put(out, rho);
+      if (!universal) rows.ch(','), rows.number(trend[j]);
+      rows.ch(','), rows.number(pred[j]);
+      rows.ch(','), rows.number(var[j]);
+      rows.ch(','), rows.number(rho);
       if (multipliers)
-        for (Eigen::Index a = 0; a < np - n; ++a) out += ',', put(out, mult(a, j));
+        for (Eigen::Index a = 0; a < np - n; ++a) rows.ch(','), rows.number(mult(a, j));
       if (weights)
-        for (Eigen::Index i = 0; i < n; ++i) out += ',', put(out, sol(i, j));
-      out += '\n';
+        for (Eigen::Index i = 0; i < n; ++i) rows.ch(','), rows.number(sol(i, j));
+      rows.ch('\n');
     }
-    if (out.size() >= kChunk) {
+    if (c.json && out.size() >= kChunk) {
       print_stdout(out);
       out.clear();
     }
+    rows.maybe_flush();
     progress.step(static_cast<std::size_t>(k0 + b));
   }
   progress.finish();
-  if (c.json) out += "\n]}\n";
-  print_stdout(out);
+  if (c.json) {
+    out += "\n]}\n";
+    print_stdout(out);
+  } else {
+    rows.flush();
+  }
 }
 
 void run_cv(const Common& c, const ModelChoice& m, const std::string& variant) {

@@ -94,6 +94,13 @@ NumericTable parse_csv(std::string text_in, const std::string& source) {
       }
       t.names = fields;
       have_header = true;
+      // Room for every row at once (a query file of 10,000 rows would otherwise grow the
+      // buffers a dozen times, copying them each time).
+      const auto lines = static_cast<std::size_t>(
+          std::count(text.begin() + static_cast<std::ptrdiff_t>(std::min(pos, text.size())),
+                     text.end(), '\n')) + 1;
+      values.reserve(lines * fields.size());
+      t.row_spans.reserve(lines);
       continue;
     }
     // Data row: fields straight from the text, no per-field strings.
