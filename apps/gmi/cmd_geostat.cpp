@@ -43,12 +43,16 @@ void put(std::string& out, double v) {
 }
 
 // True when text holds only digits, signs, points, exponents and commas (a row of plain numbers).
+// (No early exit: the compiler vectorizes the loop, which runs on every row of `krige`.)
 bool plain_numbers(std::string_view text) {
-  for (const char ch : text)
-    if (!((ch >= '0' && ch <= '9') || ch == '.' || ch == ',' || ch == '-' || ch == '+' ||
-          ch == 'e' || ch == 'E'))
-      return false;
-  return true;
+  unsigned bad = 0;
+  for (const char c : text) {
+    const auto ch = static_cast<unsigned char>(c);
+    bad |= static_cast<unsigned>(
+        !(static_cast<unsigned char>(ch - '0') <= 9 || ch == '.' || ch == ',' || ch == '-' ||
+          ch == '+' || ch == 'e' || ch == 'E'));
+  }
+  return bad == 0;
 }
 
 // Appends the decimal digits of a non-negative index.
@@ -87,49 +91,53 @@ void print_stdout(const std::string& text) {
   std::fflush(stdout);
 }
 
-// Text for stdout, written straight into a buffer and printed whenever it passes 64 KiB (the
-// rows of `krige`: the output at 10,000 queries is over a megabyte, and one string would cost its
-// page faults; std::string's appends cost more than the numbers' to_chars). room(n) before writing
-// up to n characters.
+// Text for stdout, written straight into a buffer and printed in pieces of 64 KiB (the rows of
+// `krige`: the output at 10,000 queries is over a megabyte, and one string would cost its page
+// faults; std::string's appends cost more than the numbers' to_chars). room(n) before writing up
+// to n characters.
 class RowWriter {
  public:
   static constexpr std::size_t kChunk = std::size_t{1} << 16;
-  RowWriter() : buf_(2 * kChunk), end_(0) {}
+  RowWriter() : buf_(new char[2 * kChunk]), size_(2 * kChunk), end_(0) {}
   void room(std::size_t n) {
-    if (end_ + n > buf_.size()) {
+    if (end_ + n > size_) {
       flush();
-      if (n > buf_.size()) buf_.resize(n);
+      if (n > size_) buf_.reset(new char[size_ = n]);
     }
   }
   void text(std::string_view t) {
     room(t.size());
-    std::memcpy(buf_.data() + end_, t.data(), t.size());
+    std::memcpy(buf_.get() + end_, t.data(), t.size());
     end_ += t.size();
   }
   void ch(char c) { buf_[end_++] = c; }  // after room()
   void number(double v) {                // after room(kNumber)
     if (v == 0) v = 0;
     end_ = static_cast<std::size_t>(
-        std::to_chars(buf_.data() + end_, buf_.data() + end_ + kNumber, v).ptr - buf_.data());
+        std::to_chars(buf_.get() + end_, buf_.get() + end_ + kNumber, v).ptr - buf_.get());
   }
   void index(Eigen::Index k) {  // after room(kNumber)
     end_ = static_cast<std::size_t>(
-        std::to_chars(buf_.data() + end_, buf_.data() + end_ + kNumber, k).ptr - buf_.data());
+        std::to_chars(buf_.get() + end_, buf_.get() + end_ + kNumber, k).ptr - buf_.get());
   }
-  // Prints what is buffered when it passes kChunk.
+  // Prints the first 64 KiB once there are more and keeps the rest (stdio passes most of a piece
+  // this size straight to the file).
   void maybe_flush() {
-    if (end_ >= kChunk) flush();
+    if (end_ < kChunk) return;
+    std::fwrite(buf_.get(), 1, kChunk, stdout);
+    end_ -= kChunk;
+    std::memmove(buf_.get(), buf_.get() + kChunk, end_);
   }
   void flush() {
-    std::fwrite(buf_.data(), 1, end_, stdout);
+    std::fwrite(buf_.get(), 1, end_, stdout);
     std::fflush(stdout);
     end_ = 0;
   }
   static constexpr std::size_t kNumber = 32;  // the longest shortest double is 24 characters
 
  private:
-  std::vector<char> buf_;
-  std::size_t end_;
+  std::unique_ptr<char[]> buf_;
+  std::size_t size_, end_;
 };
 
 std::vector<double> parse_list(const std::string& text, const std::string& option) {

@@ -60,7 +60,17 @@ NumericTable parse_csv(std::string text_in, const std::string& source) {
   NumericTable t;
   t.text = std::move(text_in);
   const std::string& text = t.text;
-  std::vector<double> values;  // row-major
+  // The numbers go straight into t.data (column-major), sized from the line count after the
+  // header (a bound on the rows) and trimmed to the rows found at the end.
+  Eigen::Index cap = 0;
+  auto put_value = [&](std::size_t row, std::size_t col, double v) {
+    const auto r = static_cast<Eigen::Index>(row);
+    if (r >= cap) {  // not reached: the line count bounds the rows
+      cap = std::max<Eigen::Index>(2 * cap, r + 1);
+      t.data.conservativeResize(cap, t.data.cols());
+    }
+    t.data(r, static_cast<Eigen::Index>(col)) = v;
+  };
   std::size_t nrows = 0;
   long line_no = 0;
   std::size_t pos = 0;
@@ -95,11 +105,14 @@ NumericTable parse_csv(std::string text_in, const std::string& source) {
       t.names = fields;
       have_header = true;
       // Room for every row at once (a query file of 10,000 rows would otherwise grow the
-      // buffers a dozen times, copying them each time).
-      const auto lines = static_cast<std::size_t>(
-          std::count(text.begin() + static_cast<std::ptrdiff_t>(std::min(pos, text.size())),
-                     text.end(), '\n')) + 1;
-      values.reserve(lines * fields.size());
+      // buffers a dozen times, copying them each time): the lines after the header.
+      const std::size_t rest = std::min(pos, text.size());
+      const auto lines =
+          static_cast<std::size_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(rest),
+                                              text.end(), '\n')) +
+          (rest < text.size() && text.back() != '\n' ? 1 : 0);
+      cap = static_cast<Eigen::Index>(lines);
+      t.data.resize(cap, static_cast<Eigen::Index>(fields.size()));
       t.row_spans.reserve(lines);
       continue;
     }
@@ -107,6 +120,24 @@ NumericTable parse_csv(std::string text_in, const std::string& source) {
     const std::size_t ncol = t.names.size();
     std::size_t k = 0, start = 0;
     while (true) {
+      // The common field, a plain number ending at a comma or at the line's end: from_chars
+      // straight on the text gives the double parse_field would (a comma ends any number);
+      // anything else (blanks, quotes, not finite, not a number) takes the general path below.
+      if (k < ncol && start < line.size()) {
+        const char* const b = line.data() + start;
+        const char* const e = line.data() + line.size();
+        if (*b != ' ' && *b != '\t' && *b != '"') {
+          double v = 0;
+          const auto [end, ec] = std::from_chars(b, e, v);
+          if (ec == std::errc() && end != b && (end == e || *end == ',') && std::isfinite(v)) {
+            put_value(nrows, k, v);
+            ++k;
+            if (end == e) break;
+            start = static_cast<std::size_t>(end - line.data()) + 1;
+            continue;
+          }
+        }
+      }
       const std::size_t comma = line.find(',', start);
       const std::string_view f =
           line.substr(start, comma == std::string_view::npos ? line.npos : comma - start);
@@ -128,7 +159,7 @@ NumericTable parse_csv(std::string text_in, const std::string& source) {
           fail(at(source, line_no),
                "not a finite number in column '" + t.names[k] + "': '" + shown + "'");
         }
-        values.push_back(v);
+        put_value(nrows, k, v);
       }
       ++k;
       if (comma == std::string_view::npos) break;
@@ -144,9 +175,8 @@ NumericTable parse_csv(std::string text_in, const std::string& source) {
   if (!have_header)
     fail(source, "empty file: no header and no data", "expected a header line such as c1,c2,value");
   if (nrows == 0) fail(source, "no data rows after the header");
-  const auto ncol = static_cast<Eigen::Index>(t.names.size());
-  t.data = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      values.data(), static_cast<Eigen::Index>(nrows), ncol);
+  if (static_cast<Eigen::Index>(nrows) != t.data.rows())
+    t.data.conservativeResize(static_cast<Eigen::Index>(nrows), t.data.cols());
   return t;
 }
 

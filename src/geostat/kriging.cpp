@@ -363,7 +363,12 @@ void KrigingBatch::run(const Eigen::Ref<const Eigen::MatrixXd>& queries,
     // One vectorized variogram evaluation for the block's distances.
     Eigen::Map<Eigen::ArrayXd> h(dist.data(), n * b);
     sys.model().evaluate(h, h);
-    cf.topLeftCorner(n, b) = 1.0 - dist.leftCols(b).array() * (1.0 / scale);
+    if (fast) {
+      for (Eigen::Index k = 0; k < b; ++k)
+        detail::one_minus_scaled_avx2(dist.col(k).data(), 1.0 / scale, cf.col(k).data(), n);
+    } else {
+      cf.topLeftCorner(n, b) = 1.0 - dist.leftCols(b).array() * (1.0 / scale);
+    }
     const Eigen::Index s4 = (b + 3) / 4 * 4;
     if (fast) {
       cf.middleCols(b, s4 - b).setZero();

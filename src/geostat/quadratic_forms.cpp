@@ -129,6 +129,17 @@ __attribute__((target("avx2"))) std::ptrdiff_t sample_distances_avx2(const doubl
   return first;
 }
 
+// out[i] = 1 - g[i] s, a product then a difference (no FMA in this target: the doubles of the
+// Eigen expression of the fallback).
+__attribute__((target("avx2"))) void one_minus_scaled_avx2(const double* g, double s, double* out,
+                                                           std::ptrdiff_t n) {
+  const std::ptrdiff_t n4 = n - n % 4;
+  const __m256d one = _mm256_set1_pd(1.0), sv = _mm256_set1_pd(s);
+  for (std::ptrdiff_t i = 0; i < n4; i += 4)
+    _mm256_storeu_pd(out + i, _mm256_sub_pd(one, _mm256_mul_pd(_mm256_loadu_pd(g + i), sv)));
+  for (std::ptrdiff_t i = n4; i < n; ++i) out[i] = 1.0 - g[i] * s;
+}
+
 #else
 
 bool quadratic_forms_fast() { return false; }
@@ -140,6 +151,7 @@ std::ptrdiff_t sample_distances_avx2(const double*, std::ptrdiff_t, std::ptrdiff
                                      double*) {
   return -1;
 }
+void one_minus_scaled_avx2(const double*, double, double*, std::ptrdiff_t) {}
 
 #endif
 

@@ -35,4 +35,9 @@ void lower_triangular_norms_avx2(const double* l, const double* sign, std::ptrdi
 std::ptrdiff_t sample_distances_avx2(const double* points, std::ptrdiff_t n, std::ptrdiff_t d,
                                      const double* q, double* h);
 
+// out[i] = 1 - g[i] s for i < n (the product rounded, then the difference: the doubles of the
+// Eigen expression of the fallback). KrigingBatch's covariances from the variogram values. Only
+// when quadratic_forms_fast().
+void one_minus_scaled_avx2(const double* g, double s, double* out, std::ptrdiff_t n);
+
 }  // namespace gmi::geostat::detail
