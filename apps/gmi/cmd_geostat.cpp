@@ -37,9 +37,8 @@ using json = nlohmann::ordered_json;
 // Appends the shortest decimal that reads back to v exactly (-0 as 0).
 void put(std::string& out, double v) {
   if (v == 0) v = 0;
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
+  char buf[gg::kShortestChars];
+  out.append(buf, gg::write_shortest(buf, v));
 }
 
 // True when text holds only digits, signs, points, exponents and commas (a row of plain numbers).
@@ -111,10 +110,9 @@ class RowWriter {
     end_ += t.size();
   }
   void ch(char c) { buf_[end_++] = c; }  // after room()
-  void number(double v) {                // after room(kNumber)
+  void number(double v) {                // after room(kNumber): std::to_chars's characters
     if (v == 0) v = 0;
-    end_ = static_cast<std::size_t>(
-        std::to_chars(buf_.get() + end_, buf_.get() + end_ + kNumber, v).ptr - buf_.get());
+    end_ = static_cast<std::size_t>(gmi::geostat::write_shortest(buf_.get() + end_, v) - buf_.get());
   }
   void index(Eigen::Index k) {  // after room(kNumber)
     end_ = static_cast<std::size_t>(
@@ -133,7 +131,7 @@ class RowWriter {
     std::fflush(stdout);
     end_ = 0;
   }
-  static constexpr std::size_t kNumber = 32;  // the longest shortest double is 24 characters
+  static constexpr std::size_t kNumber = gmi::geostat::kShortestChars;  // 24 at most are used
 
  private:
   std::unique_ptr<char[]> buf_;

@@ -4,7 +4,9 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <set>
 #include <string_view>
 
@@ -55,6 +57,160 @@ bool parse_field(std::string_view f, double& out) {
 }
 
 }  // namespace
+
+namespace shortest_detail {
+
+#ifdef __SIZEOF_INT128__
+__extension__ typedef unsigned __int128 U128;  // GCC and Clang on 64-bit targets
+#endif
+
+// 5^q for q <= 21 (fits in 64 bits: 5^21 < 2^49).
+constexpr std::uint64_t kPow5[22] = {1ull,
+                                     5ull,
+                                     25ull,
+                                     125ull,
+                                     625ull,
+                                     3125ull,
+                                     15625ull,
+                                     78125ull,
+                                     390625ull,
+                                     1953125ull,
+                                     9765625ull,
+                                     48828125ull,
+                                     244140625ull,
+                                     1220703125ull,
+                                     6103515625ull,
+                                     30517578125ull,
+                                     152587890625ull,
+                                     762939453125ull,
+                                     3814697265625ull,
+                                     19073486328125ull,
+                                     95367431640625ull,
+                                     476837158203125ull};
+
+constexpr char kDigitPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+// The fast path of write_shortest; nullptr when v is not in its domain (the caller then uses
+// std::to_chars). The method is Ryu's (Adams 2018) with exact 128-bit integers in place of its
+// tables: the rounding interval of v, scaled by 10^q to integers of 17 to 19 digits, loses
+// trailing digits while two of its integers still differ in them; the last integer left is
+// rounded to nearest (ties to even) inside the interval (bounds included when v's significand
+// is even, as a reader rounds ties to even).
+char* fixed_shortest(char* first, double v) {
+#ifndef __SIZEOF_INT128__
+  (void)first, (void)v;
+  return nullptr;
+#else
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  const double a = std::fabs(v);
+  if (!(a >= 1e-3 && a < 1e15)) return nullptr;  // also NaN
+  const auto ieee_m = bits & ((std::uint64_t{1} << 52) - 1);
+  const auto ieee_e = static_cast<int>((bits >> 52) & 0x7ff);
+  const std::uint64_t m2 = ieee_m | (std::uint64_t{1} << 52);
+  const int u = ieee_e - 1023;  // a in [2^u, 2^(u+1)), u in [-10, 49]
+  if (u >= 0 && (m2 & ((std::uint64_t{1} << (52 - u)) - 1)) == 0) return nullptr;  // an integer
+  const bool accept_bounds = (m2 & 1) == 0;
+  const std::uint64_t mm_shift = ieee_m != 0 ? 1 : 0;  // ieee_e > 1 here
+  // v = mv 2^e, the interval (mm 2^e, mp 2^e) with e = u - 54.
+  const int e = u - 54;
+  // est = floor(u log10 2): floor(log10 a) or one less; q makes v 10^q an integer of 17 to 19
+  // digits (at least 4.5e16: the interval then spans some 8 units or more).
+  const int est = (u * 78913) >> 18;
+  const int q = 17 - est;  // 3 to 21 over the domain
+  const int s = -(q + e);  // 3 to 44: v 10^q = mv 5^q / 2^s
+  const U128 p5 = kPow5[q];
+  const U128 pv = static_cast<U128>(4 * m2) * p5;
+  const U128 pp = pv + 2 * p5;
+  const U128 pm = pv - (1 + mm_shift) * p5;
+  const std::uint64_t mask = (std::uint64_t{1} << s) - 1;
+  std::uint64_t vr = static_cast<std::uint64_t>(pv >> s);
+  std::uint64_t vp = static_cast<std::uint64_t>(pp >> s);
+  std::uint64_t vm = static_cast<std::uint64_t>(pm >> s);
+  const std::uint64_t rr = static_cast<std::uint64_t>(pv) & mask;
+  const std::uint64_t rp = static_cast<std::uint64_t>(pp) & mask;
+  const std::uint64_t rm = static_cast<std::uint64_t>(pm) & mask;
+  // The digit after vr's last one, and whether everything after that is zero.
+  unsigned last = static_cast<unsigned>((rr * 10) >> s);
+  bool vr_zeros = ((rr * 10) & mask) == 0;
+  bool vm_zeros = accept_bounds && rm == 0;  // the lower bound is vm itself and allowed
+  if (!accept_bounds && rp == 0) --vp;       // the upper bound itself is not allowed
+  int removed = 0;
+  // Two digits at a time while that is still allowed (the same steps as one at a time).
+  while (vp / 100 > vm / 100) {
+    vm_zeros = vm_zeros && vm % 100 == 0;
+    const auto two = static_cast<unsigned>(vr % 100);
+    vr_zeros = vr_zeros && last == 0 && two % 10 == 0;
+    last = two / 10;
+    vr /= 100, vp /= 100, vm /= 100, removed += 2;
+  }
+  while (vp / 10 > vm / 10) {
+    vm_zeros = vm_zeros && vm % 10 == 0;
+    vr_zeros = vr_zeros && last == 0;
+    last = static_cast<unsigned>(vr % 10);
+    vr /= 10, vp /= 10, vm /= 10, ++removed;
+  }
+  if (vm_zeros)
+    while (vm % 10 == 0) {
+      vr_zeros = vr_zeros && last == 0;
+      last = static_cast<unsigned>(vr % 10);
+      vr /= 10, vp /= 10, vm /= 10, ++removed;
+    }
+  if (vr_zeros && last == 5 && vr % 2 == 0) last = 4;  // an exact tie: to even
+  const std::uint64_t out =
+      vr + (((vr == vm && (!accept_bounds || !vm_zeros)) || last >= 5) ? 1 : 0);
+  const int k = removed - q;  // |v| ~ out 10^k
+  if (out % 10 == 0 || k >= 0) return nullptr;  // not expected; std::to_chars decides
+  // The digits of out (below 2^64 < 10^20), zero-padded to 20 in three independent pieces.
+  char digits[20];
+  {
+    const std::uint64_t hi = out / 100000000;
+    const auto c0 = static_cast<std::uint32_t>(out - hi * 100000000);
+    const auto c2 = static_cast<std::uint32_t>(hi / 100000000);
+    const auto c1 = static_cast<std::uint32_t>(hi - std::uint64_t{c2} * 100000000);
+    auto put4 = [](char* at, std::uint32_t x) {  // x < 10^4
+      std::memcpy(at, kDigitPairs + 2 * (x / 100), 2);
+      std::memcpy(at + 2, kDigitPairs + 2 * (x % 100), 2);
+    };
+    put4(digits, c2);
+    put4(digits + 4, c1 / 10000);
+    put4(digits + 8, c1 % 10000);
+    put4(digits + 12, c0 / 10000);
+    put4(digits + 16, c0 % 10000);
+  }
+  int lead = 0;  // leading zeros (out > 0)
+  while (digits[lead] == '0') ++lead;
+  const int n = 20 - lead;
+  const char* const sig = digits + lead;
+  char* o = first;
+  if (v < 0) *o++ = '-';
+  const int whole = n + k;  // digits before the point
+  if (whole > 0) {
+    std::memcpy(o, sig, static_cast<std::size_t>(whole));
+    o += whole;
+    *o++ = '.';
+    std::memcpy(o, sig + whole, static_cast<std::size_t>(n - whole));
+    o += n - whole;
+  } else {
+    *o++ = '0';
+    *o++ = '.';
+    for (int z = 0; z < -whole; ++z) *o++ = '0';
+    std::memcpy(o, sig, static_cast<std::size_t>(n));
+    o += n;
+  }
+  return o;
+#endif
+}
+
+}  // namespace shortest_detail
+
+char* write_shortest(char* first, double v) {
+  if (char* end = shortest_detail::fixed_shortest(first, v)) return end;
+  return std::to_chars(first, first + kShortestChars, v).ptr;
+}
 
 NumericTable parse_csv(std::string text_in, const std::string& source) {
   NumericTable t;

@@ -3,6 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <random>
+#include <string>
+
 #include "error_of.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/geostat/csv.hpp"
@@ -91,4 +98,82 @@ TEST(GeostatCsv, QueryOfTheWrongDimension) {
 TEST(GeostatCsv, MissingFile) {
   EXPECT_THAT(error_of([] { gg::read_points_csv(path("no_such_file.csv")); }),
               HasSubstr("no_such_file.csv"));
+}
+
+// A plain number field is read straight from the line (one from_chars); blanks, quotes and a
+// leading '+' take the general path; both give the same doubles, and the table holds exactly the
+// rows found (blank lines, no final newline).
+TEST(GeostatCsv, PlainAndGeneralFieldsReadAlike) {
+  const auto t = gg::parse_csv("a,b,c\n 0.5,\"0.25\",+1e-3\n\n0.5,0.25,0.001\n\n\n-7,8e2,9", "mem");
+  ASSERT_EQ(t.data.rows(), 3);
+  ASSERT_EQ(t.data.cols(), 3);
+  EXPECT_EQ(t.data(0, 0), 0.5);
+  EXPECT_EQ(t.data(0, 1), 0.25);
+  EXPECT_EQ(t.data(0, 2), 0.001);
+  EXPECT_EQ(t.data.row(0), t.data.row(1));
+  EXPECT_EQ(t.data(2, 0), -7.0);
+  EXPECT_EQ(t.data(2, 1), 800.0);
+  EXPECT_EQ(t.data(2, 2), 9.0);
+  EXPECT_EQ(t.row_text(1), "0.5,0.25,0.001");
+  EXPECT_EQ(t.row_text(2), "-7,8e2,9");
+  EXPECT_THAT(error_of([] { gg::parse_csv("a,b\n1,2,\n", "mem"); }),
+              HasSubstr("mem:2: ragged row: 3 fields, the header has 2"));
+  EXPECT_THAT(error_of([] { gg::parse_csv("a,b\n1,inf\n", "mem"); }),
+              HasSubstr("mem:2: not a finite number in column 'b': 'inf'"));
+}
+
+namespace {
+std::string csv_test_shortest(double v) {
+  char buf[gg::kShortestChars];
+  return std::string(buf, gg::write_shortest(buf, v));
+}
+std::string csv_test_to_chars(double v) {
+  char buf[64];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+}  // namespace
+
+// write_shortest prints std::to_chars's characters: a few by hand (its own path: non-integers in
+// [1e-3, 1e15); std::to_chars's: the rest), then 100,000 values of the kinds `gmi geostat`
+// prints and around the edges of its own path (the longer check: bench/geostat/shortest_check).
+TEST(GeostatCsv, WriteShortestIsToCharsExactly) {
+  EXPECT_EQ(csv_test_shortest(0.1), "0.1");
+  EXPECT_EQ(csv_test_shortest(0.3), "0.3");
+  EXPECT_EQ(csv_test_shortest(-0.25), "-0.25");
+  EXPECT_EQ(csv_test_shortest(0.001), "0.001");
+  EXPECT_EQ(csv_test_shortest(123.456), "123.456");
+  EXPECT_EQ(csv_test_shortest(0.1 + 0.2), "0.30000000000000004");
+  EXPECT_EQ(csv_test_shortest(0.05198815355131774), "0.05198815355131774");
+  EXPECT_EQ(csv_test_shortest(1.0 / 3.0), "0.3333333333333333");
+  EXPECT_EQ(csv_test_shortest(5e-4), "5e-04");  // shorter than 0.0005
+  EXPECT_EQ(csv_test_shortest(0.00012345), "0.00012345");  // as long as 1.2345e-04: fixed
+  EXPECT_EQ(csv_test_shortest(1e-7), "1e-07");
+  EXPECT_EQ(csv_test_shortest(100000.0), "1e+05");
+  EXPECT_EQ(csv_test_shortest(999999999999999.9), "999999999999999.9");
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u01(0, 1), wide(-1e4, 1e4);
+  std::uniform_int_distribution<int> exponent(-12, 52);
+  long mismatches = 0;
+  std::string first;
+  auto check = [&](double v) {
+    const std::string a = csv_test_shortest(v), b = csv_test_to_chars(v);
+    if (a != b && mismatches++ == 0) first = a + " vs " + b;
+  };
+  for (int i = 0; i < 12500; ++i) {
+    check(u01(rng));
+    check(wide(rng));
+    std::uint64_t bits = (rng() & ((std::uint64_t{1} << 52) - 1)) |
+                         (static_cast<std::uint64_t>(1023 + exponent(rng)) << 52) |
+                         (rng() & (std::uint64_t{1} << 63));
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    check(v);
+    const double d = static_cast<double>(rng() % 100000) / std::pow(10.0, static_cast<double>(rng() % 9));
+    check(d);
+    check(std::nextafter(d, 0.0));
+    check(std::nextafter(d, 1e300));
+    check(std::ldexp(1.0, exponent(rng)));  // a power of two: the asymmetric interval
+    check(std::nextafter(1e-3, 1.0) * (1 + static_cast<double>(i) * 1e-16));
+  }
+  EXPECT_EQ(mismatches, 0) << "first: " << first;
 }
