@@ -88,6 +88,28 @@ constexpr std::uint64_t kPow5[22] = {1ull,
                                      95367431640625ull,
                                      476837158203125ull};
 
+// 10^i for i <= 19.
+constexpr std::uint64_t kPow10[20] = {1ull,
+                                      10ull,
+                                      100ull,
+                                      1000ull,
+                                      10000ull,
+                                      100000ull,
+                                      1000000ull,
+                                      10000000ull,
+                                      100000000ull,
+                                      1000000000ull,
+                                      10000000000ull,
+                                      100000000000ull,
+                                      1000000000000ull,
+                                      10000000000000ull,
+                                      100000000000000ull,
+                                      1000000000000000ull,
+                                      10000000000000000ull,
+                                      100000000000000000ull,
+                                      1000000000000000000ull,
+                                      10000000000000000000ull};
+
 constexpr char kDigitPairs[] =
     "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
@@ -164,43 +186,53 @@ char* fixed_shortest(char* first, double v) {
       vr + (((vr == vm && (!accept_bounds || !vm_zeros)) || last >= 5) ? 1 : 0);
   const int k = removed - q;  // |v| ~ out 10^k
   if (out % 10 == 0 || k >= 0) return nullptr;  // not expected; std::to_chars decides
-  // The digits of out (below 2^64 < 10^20), zero-padded to 20 in three independent pieces.
-  char digits[20];
-  {
-    const std::uint64_t hi = out / 100000000;
-    const auto c0 = static_cast<std::uint32_t>(out - hi * 100000000);
-    const auto c2 = static_cast<std::uint32_t>(hi / 100000000);
-    const auto c1 = static_cast<std::uint32_t>(hi - std::uint64_t{c2} * 100000000);
-    auto put4 = [](char* at, std::uint32_t x) {  // x < 10^4
-      std::memcpy(at, kDigitPairs + 2 * (x / 100), 2);
-      std::memcpy(at + 2, kDigitPairs + 2 * (x % 100), 2);
-    };
-    put4(digits, c2);
-    put4(digits + 4, c1 / 10000);
-    put4(digits + 8, c1 % 10000);
-    put4(digits + 12, c0 / 10000);
-    put4(digits + 16, c0 % 10000);
-  }
-  int lead = 0;  // leading zeros (out > 0)
-  while (digits[lead] == '0') ++lead;
-  const int n = 20 - lead;
-  const char* const sig = digits + lead;
+  // n = the number of digits of out (out > 0), from its bit length.
+  const int bit_length = 64 - __builtin_clzll(out);
+  const int t = (bit_length * 1233) >> 12;  // floor(log10 out) or one more
+  const int n = t - (out < kPow10[t] ? 1 : 0) + 1;
+  const int whole = n + k;  // digits before the point
+  // The digits go right to left to their place: after "0.0..0" when |v| < 1, else one place
+  // to the right of where they end up, the whole part then moved left over the point's place.
   char* o = first;
   if (v < 0) *o++ = '-';
-  const int whole = n + k;  // digits before the point
-  if (whole > 0) {
-    std::memcpy(o, sig, static_cast<std::size_t>(whole));
-    o += whole;
-    *o++ = '.';
-    std::memcpy(o, sig + whole, static_cast<std::size_t>(n - whole));
-    o += n - whole;
-  } else {
-    *o++ = '0';
-    *o++ = '.';
-    for (int z = 0; z < -whole; ++z) *o++ = '0';
-    std::memcpy(o, sig, static_cast<std::size_t>(n));
-    o += n;
+  char* const d = whole > 0 ? o + 1 : o + 2 - whole;
+  char* const end = d + n;
+  {
+    char* p = end;
+    std::uint64_t x = out;
+    while (x >= 100000000) {  // eight digits at a time, in 32-bit pieces
+      const std::uint64_t hi = x / 100000000;
+      const auto r = static_cast<std::uint32_t>(x - hi * 100000000);
+      x = hi;
+      const std::uint32_t r1 = r / 10000, r0 = r % 10000;
+      p -= 8;
+      std::memcpy(p, kDigitPairs + 2 * (r1 / 100), 2);
+      std::memcpy(p + 2, kDigitPairs + 2 * (r1 % 100), 2);
+      std::memcpy(p + 4, kDigitPairs + 2 * (r0 / 100), 2);
+      std::memcpy(p + 6, kDigitPairs + 2 * (r0 % 100), 2);
+    }
+    auto y = static_cast<std::uint32_t>(x);
+    while (y >= 100) {
+      p -= 2;
+      std::memcpy(p, kDigitPairs + 2 * (y % 100), 2);
+      y /= 100;
+    }
+    if (y >= 10) {
+      p -= 2;
+      std::memcpy(p, kDigitPairs + 2 * y, 2);
+    } else {
+      *--p = static_cast<char>('0' + y);
+    }
   }
+  if (whole > 0) {
+    for (int i = 0; i < whole; ++i) o[i] = o[i + 1];
+    o[whole] = '.';
+  } else {
+    o[0] = '0';
+    o[1] = '.';
+    for (int z = 0; z < -whole; ++z) o[2 + z] = '0';
+  }
+  o = end;
   return o;
 #endif
 }
