@@ -88,6 +88,10 @@ constexpr std::uint64_t kPow5[22] = {1ull,
                                      95367431640625ull,
                                      476837158203125ull};
 
+// 10^(i - 4) for i <= 19, the doubles nearest.
+constexpr double kPow10Double[20] = {1e-4, 1e-3, 1e-2, 1e-1, 1e0,  1e1,  1e2,  1e3,  1e4,  1e5,
+                                     1e6,  1e7,  1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+
 // 10^i for i <= 19.
 constexpr std::uint64_t kPow10[20] = {1ull,
                                       10ull,
@@ -117,7 +121,7 @@ constexpr char kDigitPairs[] =
 
 // The fast path of write_shortest; nullptr when v is not in its domain (the caller then uses
 // std::to_chars). The method is Ryu's (Adams 2018) with exact 128-bit integers in place of its
-// tables: the rounding interval of v, scaled by 10^q to integers of 17 to 19 digits, loses
+// tables: the rounding interval of v, scaled by 10^q to integers of 18 digits, loses
 // trailing digits while two of its integers still differ in them; the last integer left is
 // rounded to nearest (ties to even) inside the interval (bounds included when v's significand
 // is even, as a reader rounds ties to even).
@@ -139,19 +143,26 @@ char* fixed_shortest(char* first, double v) {
   const std::uint64_t mm_shift = ieee_m != 0 ? 1 : 0;  // ieee_e > 1 here
   // v = mv 2^e, the interval (mm 2^e, mp 2^e) with e = u - 54.
   const int e = u - 54;
-  // est = floor(u log10 2): floor(log10 a) or one less; q makes v 10^q an integer of 17 to 19
-  // digits (at least 4.5e16: the interval then spans some 8 units or more).
-  const int est = (u * 78913) >> 18;
-  const int q = 17 - est;  // 3 to 21 over the domain
-  const int s = -(q + e);  // 3 to 44: v 10^q = mv 5^q / 2^s
+  // est = floor(log10 a): floor(u log10 2) or one more, decided against 10^(t + 1) (the doubles
+  // nearest 10^-3, 10^-2, 10^-1 lie above them, so the comparison is exact); q makes v 10^q an
+  // integer of 18 digits (the interval then spans some 8 units or more).
+  const int t = (u * 78913) >> 18;  // -4 to 14
+  const int est = t + (a >= kPow10Double[t + 5] ? 1 : 0);
+  const int q = 17 - est;  // 3 to 20 over the domain
+  const int s = -(q + e);  // 2 to 44: v 10^q = mv 5^q / 2^s
   const U128 p5 = kPow5[q];
   const U128 pv = static_cast<U128>(4 * m2) * p5;
   const U128 pp = pv + 2 * p5;
   const U128 pm = pv - (1 + mm_shift) * p5;
+  // x >> s and the low s bits for 0 < s < 64, the result below 2^64.
+  auto shift = [s](U128 x) {
+    const auto lo = static_cast<std::uint64_t>(x), hi = static_cast<std::uint64_t>(x >> 64);
+    return (hi << (64 - s)) | (lo >> s);
+  };
   const std::uint64_t mask = (std::uint64_t{1} << s) - 1;
-  std::uint64_t vr = static_cast<std::uint64_t>(pv >> s);
-  std::uint64_t vp = static_cast<std::uint64_t>(pp >> s);
-  std::uint64_t vm = static_cast<std::uint64_t>(pm >> s);
+  std::uint64_t vr = shift(pv);
+  std::uint64_t vp = shift(pp);
+  std::uint64_t vm = shift(pm);
   const std::uint64_t rr = static_cast<std::uint64_t>(pv) & mask;
   const std::uint64_t rp = static_cast<std::uint64_t>(pp) & mask;
   const std::uint64_t rm = static_cast<std::uint64_t>(pm) & mask;
@@ -188,8 +199,8 @@ char* fixed_shortest(char* first, double v) {
   if (out % 10 == 0 || k >= 0) return nullptr;  // not expected; std::to_chars decides
   // n = the number of digits of out (out > 0), from its bit length.
   const int bit_length = 64 - __builtin_clzll(out);
-  const int t = (bit_length * 1233) >> 12;  // floor(log10 out) or one more
-  const int n = t - (out < kPow10[t] ? 1 : 0) + 1;
+  const int lg = (bit_length * 1233) >> 12;  // floor(log10 out) or one more
+  const int n = lg - (out < kPow10[lg] ? 1 : 0) + 1;
   const int whole = n + k;  // digits before the point
   // The digits go right to left to their place: after "0.0..0" when |v| < 1, else one place
   // to the right of where they end up, the whole part then moved left over the point's place.
