@@ -2,8 +2,9 @@
 // Parsing, printing and file handling only; the work is in gmi::geostat.
 //
 // Output: plain CSV on stdout (one header line, then rows; read.csv and pandas read it as it is),
-// numbers in the shortest form that reads back to the same double (std::to_chars); the model
-// summary goes to stderr as "# ..." lines. --json prints one JSON document on stdout instead.
+// numbers in the shortest form that reads back to the same double (std::to_chars's characters,
+// written by gg::write_shortest); the model summary goes to stderr as "# ..." lines. --json
+// prints one JSON document on stdout instead.
 
 #include <algorithm>
 #include <charconv>
