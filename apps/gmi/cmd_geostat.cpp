@@ -2,13 +2,15 @@
 // Parsing, printing and file handling only; the work is in gmi::geostat.
 //
 // Output: plain CSV on stdout (one header line, then rows; read.csv and pandas read it as it is),
-// numbers in the shortest form that reads back to the same double (std::to_chars); the model
-// summary goes to stderr as "# ..." lines. --json prints one JSON document on stdout instead.
+// numbers in the shortest form that reads back to the same double (std::to_chars's characters,
+// written by gg::write_shortest); the model summary goes to stderr as "# ..." lines. --json
+// prints one JSON document on stdout instead.
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -36,18 +38,21 @@ using json = nlohmann::ordered_json;
 // Appends the shortest decimal that reads back to v exactly (-0 as 0).
 void put(std::string& out, double v) {
   if (v == 0) v = 0;
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
+  char buf[gg::kShortestChars];
+  out.append(buf, gg::write_shortest(buf, v));
 }
 
 // True when text holds only digits, signs, points, exponents and commas (a row of plain numbers).
+// (No early exit: the compiler vectorizes the loop, which runs on every row of `krige`.)
 bool plain_numbers(std::string_view text) {
-  for (const char ch : text)
-    if (!((ch >= '0' && ch <= '9') || ch == '.' || ch == ',' || ch == '-' || ch == '+' ||
-          ch == 'e' || ch == 'E'))
-      return false;
-  return true;
+  unsigned bad = 0;
+  for (const char c : text) {
+    const auto ch = static_cast<unsigned char>(c);
+    bad |= static_cast<unsigned>(
+        !(static_cast<unsigned char>(ch - '0') <= 9 || ch == '.' || ch == ',' || ch == '-' ||
+          ch == '+' || ch == 'e' || ch == 'E'));
+  }
+  return bad == 0;
 }
 
 // Appends the decimal digits of a non-negative index.
@@ -85,6 +90,54 @@ void print_stdout(const std::string& text) {
   std::fwrite(text.data(), 1, text.size(), stdout);
   std::fflush(stdout);
 }
+
+// Text for stdout, written straight into a buffer and printed in pieces of 64 KiB (the rows of
+// `krige`: the output at 10,000 queries is over a megabyte, and one string would cost its page
+// faults; std::string's appends cost more than the numbers' to_chars). room(n) before writing up
+// to n characters.
+class RowWriter {
+ public:
+  static constexpr std::size_t kChunk = std::size_t{1} << 16;
+  RowWriter() : buf_(new char[2 * kChunk]), size_(2 * kChunk), end_(0) {}
+  void room(std::size_t n) {
+    if (end_ + n > size_) {
+      flush();
+      if (n > size_) buf_.reset(new char[size_ = n]);
+    }
+  }
+  void text(std::string_view t) {
+    room(t.size());
+    std::memcpy(buf_.get() + end_, t.data(), t.size());
+    end_ += t.size();
+  }
+  void ch(char c) { buf_[end_++] = c; }  // after room()
+  void number(double v) {                // after room(kNumber): std::to_chars's characters
+    if (v == 0) v = 0;
+    end_ = static_cast<std::size_t>(gmi::geostat::write_shortest(buf_.get() + end_, v) - buf_.get());
+  }
+  void index(Eigen::Index k) {  // after room(kNumber)
+    end_ = static_cast<std::size_t>(
+        std::to_chars(buf_.get() + end_, buf_.get() + end_ + kNumber, k).ptr - buf_.get());
+  }
+  // Prints the first 64 KiB once there are more and keeps the rest (stdio passes most of a piece
+  // this size straight to the file).
+  void maybe_flush() {
+    if (end_ < kChunk) return;
+    std::fwrite(buf_.get(), 1, kChunk, stdout);
+    end_ -= kChunk;
+    std::memmove(buf_.get(), buf_.get() + kChunk, end_);
+  }
+  void flush() {
+    std::fwrite(buf_.get(), 1, end_, stdout);
+    std::fflush(stdout);
+    end_ = 0;
+  }
+  static constexpr std::size_t kNumber = gmi::geostat::kShortestChars;  // 24 at most are used
+
+ private:
+  std::unique_ptr<char[]> buf_;
+  std::size_t size_, end_;
+};
 
 std::vector<double> parse_list(const std::string& text, const std::string& option) {
   std::vector<double> out;
@@ -385,10 +438,17 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
   check_all_finite(pred_all, var_all);
   // The rows, printed whenever the text passes 64 KiB (the whole output at 10,000 queries is
   // over a megabyte: one buffer would cost its page faults).
-  constexpr std::size_t kChunk = std::size_t{1} << 16;
-  out.reserve(out.size() + 2 * kChunk);
+  constexpr std::size_t kChunk = RowWriter::kChunk;
+  RowWriter rows;  // the CSV output (--json builds its text in `out`)
+  if (c.json) {
+    out.reserve(out.size() + 2 * kChunk);
+  } else {
+    rows.text(out);
+    out.clear();
+  }
   Eigen::MatrixXd sol;
   Eigen::VectorXd trend, pred, sol_var;
+  const double sill = ch.fit.model.sill();
   for (Eigen::Index k0 = 0; k0 < nq; k0 += block) {
     const Eigen::Index b = std::min(block, nq - k0);
     const auto qb = q.middleRows(k0, b);
@@ -408,7 +468,9 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
     }
     for (Eigen::Index j = 0; j < b; ++j) {
       const Eigen::Index k = k0 + j;
-      const double rho = gg::reliability(var[j], ch.fit.model);
+      // gg::reliability(var[j], model), its division by the sill taken here.
+      const double rho =
+          sill > 0 ? gg::reliability(var[j] / sill) : gg::reliability(var[j], ch.fit.model);
       if (c.json) {
         out += k == 0 ? "\n{\"k\":" : ",\n{\"k\":";
         put_index(out, k + 1);
@@ -441,35 +503,45 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
         out += "}";
         continue;
       }
-      put_index(out, k + 1);
       // The coordinates as the query file wrote them when the row is plain numbers (no
       // blanks, quotes or hex), else each in the shortest form: either reads back to the same
       // doubles.
-      if (const std::string_view row = query_table.row_text(k); plain_numbers(row)) {
-        out += ',';
-        out += row;
+      const std::string_view row = query_table.row_text(k);
+      const bool as_written = plain_numbers(row);
+      const std::size_t fields = static_cast<std::size_t>(
+          5 + (as_written ? 0 : d) + (multipliers ? np - n : 0) + (weights ? n : 0));
+      rows.room(row.size() + 1 + fields * (RowWriter::kNumber + 1));
+      rows.index(k + 1);
+      if (as_written) {
+        rows.ch(',');
+        rows.text(row);
       } else {
-        for (Eigen::Index a = 0; a < d; ++a) out += ',', put(out, q(k, a));
+        for (Eigen::Index a = 0; a < d; ++a) rows.ch(','), rows.number(q(k, a));
       }
-      if (!universal) out += ',', put(out, trend[j]);
-      out += ',', put(out, pred[j]);
-      out += ',', put(out, var[j]);
-      out += ',', put(out, rho);
+      if (!universal) rows.ch(','), rows.number(trend[j]);
+      rows.ch(','), rows.number(pred[j]);
+      rows.ch(','), rows.number(var[j]);
+      rows.ch(','), rows.number(rho);
       if (multipliers)
-        for (Eigen::Index a = 0; a < np - n; ++a) out += ',', put(out, mult(a, j));
+        for (Eigen::Index a = 0; a < np - n; ++a) rows.ch(','), rows.number(mult(a, j));
       if (weights)
-        for (Eigen::Index i = 0; i < n; ++i) out += ',', put(out, sol(i, j));
-      out += '\n';
+        for (Eigen::Index i = 0; i < n; ++i) rows.ch(','), rows.number(sol(i, j));
+      rows.ch('\n');
     }
-    if (out.size() >= kChunk) {
+    if (c.json && out.size() >= kChunk) {
       print_stdout(out);
       out.clear();
     }
+    rows.maybe_flush();
     progress.step(static_cast<std::size_t>(k0 + b));
   }
   progress.finish();
-  if (c.json) out += "\n]}\n";
-  print_stdout(out);
+  if (c.json) {
+    out += "\n]}\n";
+    print_stdout(out);
+  } else {
+    rows.flush();
+  }
 }
 
 void run_cv(const Common& c, const ModelChoice& m, const std::string& variant) {

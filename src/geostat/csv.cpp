@@ -4,7 +4,9 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <set>
 #include <string_view>
 
@@ -56,11 +58,218 @@ bool parse_field(std::string_view f, double& out) {
 
 }  // namespace
 
+namespace shortest_detail {
+
+#ifdef __SIZEOF_INT128__
+__extension__ typedef unsigned __int128 U128;  // GCC and Clang on 64-bit targets
+#endif
+
+// 5^q for q <= 21 (fits in 64 bits: 5^21 < 2^49).
+constexpr std::uint64_t kPow5[22] = {1ull,
+                                     5ull,
+                                     25ull,
+                                     125ull,
+                                     625ull,
+                                     3125ull,
+                                     15625ull,
+                                     78125ull,
+                                     390625ull,
+                                     1953125ull,
+                                     9765625ull,
+                                     48828125ull,
+                                     244140625ull,
+                                     1220703125ull,
+                                     6103515625ull,
+                                     30517578125ull,
+                                     152587890625ull,
+                                     762939453125ull,
+                                     3814697265625ull,
+                                     19073486328125ull,
+                                     95367431640625ull,
+                                     476837158203125ull};
+
+// 10^(i - 4) for i <= 19, the doubles nearest.
+constexpr double kPow10Double[20] = {1e-4, 1e-3, 1e-2, 1e-1, 1e0,  1e1,  1e2,  1e3,  1e4,  1e5,
+                                     1e6,  1e7,  1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+
+// 10^i for i <= 19.
+constexpr std::uint64_t kPow10[20] = {1ull,
+                                      10ull,
+                                      100ull,
+                                      1000ull,
+                                      10000ull,
+                                      100000ull,
+                                      1000000ull,
+                                      10000000ull,
+                                      100000000ull,
+                                      1000000000ull,
+                                      10000000000ull,
+                                      100000000000ull,
+                                      1000000000000ull,
+                                      10000000000000ull,
+                                      100000000000000ull,
+                                      1000000000000000ull,
+                                      10000000000000000ull,
+                                      100000000000000000ull,
+                                      1000000000000000000ull,
+                                      10000000000000000000ull};
+
+constexpr char kDigitPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+// The fast path of write_shortest; nullptr when v is not in its domain (the caller then uses
+// std::to_chars). The method is Ryu's (Adams 2018) with exact 128-bit integers in place of its
+// tables: the rounding interval of v, scaled by 10^q to integers of 18 digits, loses
+// trailing digits while two of its integers still differ in them; the last integer left is
+// rounded to nearest (ties to even) inside the interval (bounds included when v's significand
+// is even, as a reader rounds ties to even).
+char* fixed_shortest(char* first, double v) {
+#ifndef __SIZEOF_INT128__
+  (void)first, (void)v;
+  return nullptr;
+#else
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  const double a = std::fabs(v);
+  if (!(a >= 1e-3 && a < 1e15)) return nullptr;  // also NaN
+  const auto ieee_m = bits & ((std::uint64_t{1} << 52) - 1);
+  const auto ieee_e = static_cast<int>((bits >> 52) & 0x7ff);
+  const std::uint64_t m2 = ieee_m | (std::uint64_t{1} << 52);
+  const int u = ieee_e - 1023;  // a in [2^u, 2^(u+1)), u in [-10, 49]
+  if (u >= 0 && (m2 & ((std::uint64_t{1} << (52 - u)) - 1)) == 0) return nullptr;  // an integer
+  const bool accept_bounds = (m2 & 1) == 0;
+  const std::uint64_t mm_shift = ieee_m != 0 ? 1 : 0;  // ieee_e > 1 here
+  // v = mv 2^e, the interval (mm 2^e, mp 2^e) with e = u - 54.
+  const int e = u - 54;
+  // est = floor(log10 a): floor(u log10 2) or one more, decided against 10^(t + 1) (the doubles
+  // nearest 10^-3, 10^-2, 10^-1 lie above them, so the comparison is exact); q makes v 10^q an
+  // integer of 18 digits (the interval then spans some 8 units or more).
+  const int t = (u * 78913) >> 18;  // -4 to 14
+  const int est = t + (a >= kPow10Double[t + 5] ? 1 : 0);
+  const int q = 17 - est;  // 3 to 20 over the domain
+  const int s = -(q + e);  // 2 to 44: v 10^q = mv 5^q / 2^s
+  const U128 p5 = kPow5[q];
+  const U128 pv = static_cast<U128>(4 * m2) * p5;
+  const U128 pp = pv + 2 * p5;
+  const U128 pm = pv - (1 + mm_shift) * p5;
+  // x >> s and the low s bits for 0 < s < 64, the result below 2^64.
+  auto shift = [s](U128 x) {
+    const auto lo = static_cast<std::uint64_t>(x), hi = static_cast<std::uint64_t>(x >> 64);
+    return (hi << (64 - s)) | (lo >> s);
+  };
+  const std::uint64_t mask = (std::uint64_t{1} << s) - 1;
+  std::uint64_t vr = shift(pv);
+  std::uint64_t vp = shift(pp);
+  std::uint64_t vm = shift(pm);
+  const std::uint64_t rr = static_cast<std::uint64_t>(pv) & mask;
+  const std::uint64_t rp = static_cast<std::uint64_t>(pp) & mask;
+  const std::uint64_t rm = static_cast<std::uint64_t>(pm) & mask;
+  // The digit after vr's last one, and whether everything after that is zero.
+  unsigned last = static_cast<unsigned>((rr * 10) >> s);
+  bool vr_zeros = ((rr * 10) & mask) == 0;
+  bool vm_zeros = accept_bounds && rm == 0;  // the lower bound is vm itself and allowed
+  if (!accept_bounds && rp == 0) --vp;       // the upper bound itself is not allowed
+  int removed = 0;
+  // Two digits at a time while that is still allowed (the same steps as one at a time).
+  while (vp / 100 > vm / 100) {
+    vm_zeros = vm_zeros && vm % 100 == 0;
+    const auto two = static_cast<unsigned>(vr % 100);
+    vr_zeros = vr_zeros && last == 0 && two % 10 == 0;
+    last = two / 10;
+    vr /= 100, vp /= 100, vm /= 100, removed += 2;
+  }
+  while (vp / 10 > vm / 10) {
+    vm_zeros = vm_zeros && vm % 10 == 0;
+    vr_zeros = vr_zeros && last == 0;
+    last = static_cast<unsigned>(vr % 10);
+    vr /= 10, vp /= 10, vm /= 10, ++removed;
+  }
+  if (vm_zeros)
+    while (vm % 10 == 0) {
+      vr_zeros = vr_zeros && last == 0;
+      last = static_cast<unsigned>(vr % 10);
+      vr /= 10, vp /= 10, vm /= 10, ++removed;
+    }
+  if (vr_zeros && last == 5 && vr % 2 == 0) last = 4;  // an exact tie: to even
+  const std::uint64_t out =
+      vr + (((vr == vm && (!accept_bounds || !vm_zeros)) || last >= 5) ? 1 : 0);
+  const int k = removed - q;  // |v| ~ out 10^k
+  if (out % 10 == 0 || k >= 0) return nullptr;  // not expected; std::to_chars decides
+  // n = the number of digits of out (out > 0), from its bit length.
+  const int bit_length = 64 - __builtin_clzll(out);
+  const int lg = (bit_length * 1233) >> 12;  // floor(log10 out) or one more
+  const int n = lg - (out < kPow10[lg] ? 1 : 0) + 1;
+  const int whole = n + k;  // digits before the point
+  // The digits go right to left to their place: after "0.0..0" when |v| < 1, else one place
+  // to the right of where they end up, the whole part then moved left over the point's place.
+  char* o = first;
+  if (v < 0) *o++ = '-';
+  char* const d = whole > 0 ? o + 1 : o + 2 - whole;
+  char* const end = d + n;
+  {
+    char* p = end;
+    std::uint64_t x = out;
+    while (x >= 100000000) {  // eight digits at a time, in 32-bit pieces
+      const std::uint64_t hi = x / 100000000;
+      const auto r = static_cast<std::uint32_t>(x - hi * 100000000);
+      x = hi;
+      const std::uint32_t r1 = r / 10000, r0 = r % 10000;
+      p -= 8;
+      std::memcpy(p, kDigitPairs + 2 * (r1 / 100), 2);
+      std::memcpy(p + 2, kDigitPairs + 2 * (r1 % 100), 2);
+      std::memcpy(p + 4, kDigitPairs + 2 * (r0 / 100), 2);
+      std::memcpy(p + 6, kDigitPairs + 2 * (r0 % 100), 2);
+    }
+    auto y = static_cast<std::uint32_t>(x);
+    while (y >= 100) {
+      p -= 2;
+      std::memcpy(p, kDigitPairs + 2 * (y % 100), 2);
+      y /= 100;
+    }
+    if (y >= 10) {
+      p -= 2;
+      std::memcpy(p, kDigitPairs + 2 * y, 2);
+    } else {
+      *--p = static_cast<char>('0' + y);
+    }
+  }
+  if (whole > 0) {
+    for (int i = 0; i < whole; ++i) o[i] = o[i + 1];
+    o[whole] = '.';
+  } else {
+    o[0] = '0';
+    o[1] = '.';
+    for (int z = 0; z < -whole; ++z) o[2 + z] = '0';
+  }
+  o = end;
+  return o;
+#endif
+}
+
+}  // namespace shortest_detail
+
+char* write_shortest(char* first, double v) {
+  if (char* end = shortest_detail::fixed_shortest(first, v)) return end;
+  return std::to_chars(first, first + kShortestChars, v).ptr;
+}
+
 NumericTable parse_csv(std::string text_in, const std::string& source) {
   NumericTable t;
   t.text = std::move(text_in);
   const std::string& text = t.text;
-  std::vector<double> values;  // row-major
+  // The numbers go straight into t.data (column-major), sized from the line count after the
+  // header (a bound on the rows) and trimmed to the rows found at the end.
+  Eigen::Index cap = 0;
+  auto put_value = [&](std::size_t row, std::size_t col, double v) {
+    const auto r = static_cast<Eigen::Index>(row);
+    if (r >= cap) {  // not reached: the line count bounds the rows
+      cap = std::max<Eigen::Index>(2 * cap, r + 1);
+      t.data.conservativeResize(cap, t.data.cols());
+    }
+    t.data(r, static_cast<Eigen::Index>(col)) = v;
+  };
   std::size_t nrows = 0;
   long line_no = 0;
   std::size_t pos = 0;
@@ -94,12 +303,40 @@ NumericTable parse_csv(std::string text_in, const std::string& source) {
       }
       t.names = fields;
       have_header = true;
+      // Room for every row at once (a query file of 10,000 rows would otherwise grow the
+      // buffers a dozen times, copying them each time): the lines after the header.
+      const std::size_t rest = std::min(pos, text.size());
+      const auto lines =
+          static_cast<std::size_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(rest),
+                                              text.end(), '\n')) +
+          (rest < text.size() && text.back() != '\n' ? 1 : 0);
+      cap = static_cast<Eigen::Index>(lines);
+      t.data.resize(cap, static_cast<Eigen::Index>(fields.size()));
+      t.row_spans.reserve(lines);
       continue;
     }
     // Data row: fields straight from the text, no per-field strings.
     const std::size_t ncol = t.names.size();
     std::size_t k = 0, start = 0;
     while (true) {
+      // The common field, a plain number ending at a comma or at the line's end: from_chars
+      // straight on the text gives the double parse_field would (a comma ends any number);
+      // anything else (blanks, quotes, not finite, not a number) takes the general path below.
+      if (k < ncol && start < line.size()) {
+        const char* const b = line.data() + start;
+        const char* const e = line.data() + line.size();
+        if (*b != ' ' && *b != '\t' && *b != '"') {
+          double v = 0;
+          const auto [end, ec] = std::from_chars(b, e, v);
+          if (ec == std::errc() && end != b && (end == e || *end == ',') && std::isfinite(v)) {
+            put_value(nrows, k, v);
+            ++k;
+            if (end == e) break;
+            start = static_cast<std::size_t>(end - line.data()) + 1;
+            continue;
+          }
+        }
+      }
       const std::size_t comma = line.find(',', start);
       const std::string_view f =
           line.substr(start, comma == std::string_view::npos ? line.npos : comma - start);
@@ -121,7 +358,7 @@ NumericTable parse_csv(std::string text_in, const std::string& source) {
           fail(at(source, line_no),
                "not a finite number in column '" + t.names[k] + "': '" + shown + "'");
         }
-        values.push_back(v);
+        put_value(nrows, k, v);
       }
       ++k;
       if (comma == std::string_view::npos) break;
@@ -137,9 +374,8 @@ NumericTable parse_csv(std::string text_in, const std::string& source) {
   if (!have_header)
     fail(source, "empty file: no header and no data", "expected a header line such as c1,c2,value");
   if (nrows == 0) fail(source, "no data rows after the header");
-  const auto ncol = static_cast<Eigen::Index>(t.names.size());
-  t.data = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      values.data(), static_cast<Eigen::Index>(nrows), ncol);
+  if (static_cast<Eigen::Index>(nrows) != t.data.rows())
+    t.data.conservativeResize(static_cast<Eigen::Index>(nrows), t.data.cols());
   return t;
 }
 
