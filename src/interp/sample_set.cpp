@@ -219,41 +219,58 @@ void align_to_reference(const align::PoseFeatures& ref_features, const align::Al
                   " -> " + std::to_string(s.mean_distance_after));
 }
 
+// Pose vectors (PoseLayout) of one aligned clip q (T frames, the reference's timeline) with its
+// warp: row t into values (T x C), its per-pose scalar into scalar (T).
+void clip_pose_vectors(const SampleSet& s, const align::PoseFeatures& ref_features,
+                       const align::AlignSettings& as, const Motion& q, const align::Warp& warp,
+                       const std::string& name, Eigen::MatrixXd& values,
+                       Eigen::VectorXd& scalar) {
+  const Motion& ref = s.clips[s.reference];
+  const int T = ref.frames;
+  const PoseLayout layout = s.layout();
+  values.setZero(T, layout.channels());
+  scalar.setZero(T);
+  const Vec3 up = up_vector(s.skeleton->up());
+  auto ref_global = align::global_transforms(ref, s.body_root);
+  auto states = align::root_states(q, s.body_root);
+  auto g = align::global_transforms(q, s.body_root);
+  auto inc = warp.increments();
+  align::PoseFeatures features(q, as.distance, name);
+  for (int t = 0; t < T; ++t) {
+    auto row = values.row(t);
+    for (int k = 0; k < PoseLayout::kRootChannels; ++k) row[k] = states(t, k);
+    for (std::size_t k = 0; k < s.rotation_joints.size(); ++k) {
+      const int j = s.rotation_joints[k];
+      Quat r, rr;
+      if (j == s.body_root) {
+        r = align::tilt_of(g[t].rotation, up);
+        rr = align::tilt_of(ref_global[t].rotation, up);
+      } else {
+        r = q.rotation(t, j);
+        rr = ref.rotation(t, j);
+      }
+      Vec3 v = log_map(rr.conjugate() * r);
+      row.segment<3>(layout.rotation(static_cast<int>(k))) = v.transpose();
+    }
+    row[layout.timing()] = t == 0 ? 0.0 : inc[t - 1];
+    scalar[t] = align::pose_distance(features, t, ref_features, 0);
+  }
+}
+
 // 6. Pose vectors (PoseLayout) and the per-pose scalar of every sample at every aligned frame.
 void pose_vectors(const align::PoseFeatures& ref_features, const align::AlignSettings& as,
                   SampleSet& s) {
   const int N = s.size();
-  const Motion& ref = s.clips[s.reference];
-  const int T = ref.frames;
-  const PoseLayout layout = s.layout();
-  s.values.assign(T, Eigen::MatrixXd::Zero(N, layout.channels()));
+  const int T = s.clips[s.reference].frames;
+  s.values.assign(T, Eigen::MatrixXd::Zero(N, s.layout().channels()));
   s.pose_scalar.assign(T, Eigen::VectorXd::Zero(N));
-  const Vec3 up = up_vector(s.skeleton->up());
-  auto ref_global = align::global_transforms(ref, s.body_root);
+  Eigen::MatrixXd values;
+  Eigen::VectorXd scalar;
   for (int i = 0; i < N; ++i) {
-    const Motion& q = s.aligned[i];
-    auto states = align::root_states(q, s.body_root);
-    auto g = align::global_transforms(q, s.body_root);
-    auto inc = s.warps[i].increments();
-    align::PoseFeatures features(q, as.distance, s.names[i]);
+    clip_pose_vectors(s, ref_features, as, s.aligned[i], s.warps[i], s.names[i], values, scalar);
     for (int t = 0; t < T; ++t) {
-      auto row = s.values[t].row(i);
-      for (int k = 0; k < PoseLayout::kRootChannels; ++k) row[k] = states(t, k);
-      for (std::size_t k = 0; k < s.rotation_joints.size(); ++k) {
-        const int j = s.rotation_joints[k];
-        Quat r, rr;
-        if (j == s.body_root) {
-          r = align::tilt_of(g[t].rotation, up);
-          rr = align::tilt_of(ref_global[t].rotation, up);
-        } else {
-          r = q.rotation(t, j);
-          rr = ref.rotation(t, j);
-        }
-        Vec3 v = log_map(rr.conjugate() * r);
-        row.segment<3>(layout.rotation(static_cast<int>(k))) = v.transpose();
-      }
-      row[layout.timing()] = t == 0 ? 0.0 : inc[t - 1];
-      s.pose_scalar[t][i] = align::pose_distance(features, t, ref_features, 0);
+      s.values[t].row(i) = values.row(t);
+      s.pose_scalar[t][i] = scalar[t];
     }
   }
 }
@@ -279,6 +296,27 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
   align_to_reference(ref_features, as, s, progress);
   pose_vectors(ref_features, as, s);
   return s;
+}
+
+}  // namespace gmi
+
+namespace gmi {
+
+AlignedClip align_clip(const SampleSet& s, const Motion& clip, const std::string& name) {
+  const std::string& ref_name = s.names[s.reference];
+  align::check_same_skeleton(s.clips[s.reference], clip, ref_name, name);
+  const align::AlignSettings as = align_settings(s.manifest, s);
+  const Motion& ref = s.clips[s.reference];
+  const align::PoseFeatures ref_features(ref, as.distance, ref_name);
+  AlignedClip out;
+  const Motion canonical =
+      align::canonicalize_window(clip, s.body_root, s.manifest.extractor.gait_strides);
+  auto a = align::align(ref_features, ref, canonical, as, ref_name, name);
+  out.aligned = align::resample_along(canonical, a.warp);
+  out.warp = std::move(a.warp);
+  Eigen::VectorXd scalar;
+  clip_pose_vectors(s, ref_features, as, out.aligned, out.warp, name, out.values, scalar);
+  return out;
 }
 
 }  // namespace gmi

@@ -260,3 +260,42 @@ TEST(Aim, GaitWindowsRootDisplacementOnRealWalks) {
   EXPECT_GT(plain, 1e-3);  // there is something to correct
   EXPECT_LT(aimed, 1e-5);  // every target met within the tolerance
 }
+
+// align_clip (sample_set.hpp) aligns one more clip as prepare_samples aligns the samples: a
+// sample's own clip gets that sample's warp and pose vectors back.
+TEST(AlignClip, ASamplesOwnClipGetsItsWarpAndPoseVectorsBack) {
+  const gmi::SampleSet& s = aim_samples();
+  const int i = s.reference == 0 ? 1 : 0;
+  const gmi::AlignedClip a = gmi::align_clip(s, s.clips[i], s.names[i]);
+  ASSERT_EQ(a.values.rows(), s.frames());
+  ASSERT_EQ(a.values.cols(), s.channels());
+  ASSERT_EQ(a.aligned.frames, s.frames());
+  double values = 0, warp = 0;
+  for (int t = 0; t < s.frames(); ++t) {
+    values = std::max(values, (a.values.row(t) - s.values[t].row(i)).cwiseAbs().maxCoeff());
+    warp = std::max(warp, std::abs(a.warp(t) - s.warps[i](t)));
+  }
+  EXPECT_LT(values, 1e-9);
+  EXPECT_LT(warp, 1e-9);
+}
+
+// The noise-free truth of a target, aligned: its last aligned frame is its last frame (the warp
+// keeps the corners), so the decoded pose vectors put the hand on the target; and it differs from
+// the noisy sample at the same control (the noise is what the samples add).
+TEST(AlignClip, TheAlignedTruthEndsOnItsTargetThroughTheSynthesizersDecoding) {
+  const gmi::SampleSet& s = aim_samples();
+  const int i = s.reference == 0 ? 1 : 0;
+  gmi::gen::ReachSettings rs;
+  const Eigen::VectorXd c = s.controls.row(i).transpose();
+  const gmi::Motion truth = gmi::gen::reach_motion(rs, c[0], c[1], std::nullopt);
+  const gmi::AlignedClip a = gmi::align_clip(s, truth, "truth");
+  const int T = s.frames();
+  EXPECT_NEAR(a.warp(T - 1), truth.frames - 1, 1e-9);
+  gmi::Synthesizer syn(per_pose());
+  const gmi::Motion m = syn.synthesize_poses(a.values.transpose());
+  EXPECT_LT(hand_error(m, c), 1e-6);
+  double differs = 0;
+  for (int t = 0; t < T; ++t)
+    differs = std::max(differs, (a.values.row(t) - s.values[t].row(i)).cwiseAbs().maxCoeff());
+  EXPECT_GT(differs, 1e-3);
+}

@@ -51,4 +51,18 @@ struct SampleSet {
 // too few samples for the dimension, a constant control axis, a failed segmentation or alignment.
 SampleSet prepare_samples(const Manifest& manifest, Progress& progress);
 
+// One more clip aligned as prepare_samples aligns the samples (e.g. a ground truth to compare a
+// synthesis with, pose vector by pose vector): canonicalized to its window's control frame
+// (align::canonicalize_window with the manifest's gait strides), DTW-aligned to the reference
+// with the manifest's alignment settings (no keyframes; gait contacts as for the samples),
+// resampled on the reference timeline, and its pose vectors built exactly as SampleSet::values.
+// The clip must already be cut to its window (no gait window is searched). Throws gmi::Error
+// (naming `name`) for another skeleton or a failed alignment.
+struct AlignedClip {
+  Motion aligned;          // T frames, the reference's timeline
+  align::Warp warp;        // reference frame -> clip frame
+  Eigen::MatrixXd values;  // T x C: row t = the pose vector at aligned frame t (layout())
+};
+AlignedClip align_clip(const SampleSet& s, const Motion& clip, const std::string& name = "clip");
+
 }  // namespace gmi
