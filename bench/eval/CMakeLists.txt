@@ -4,3 +4,6 @@ target_link_libraries(gmi_experiment_suggest PRIVATE gmi::options gmi::eval)
 # Issue 10: rho against the error after aiming, and one non-stationary term (not a timing benchmark).
 add_executable(gmi_experiment_aim_rho aim_rho_experiment.cpp)
 target_link_libraries(gmi_experiment_aim_rho PRIVATE gmi::options gmi::eval)
+# Issue 10: the oracle bound of any blend of the samples on the reach demo (not a timing benchmark).
+add_executable(gmi_experiment_oracle_blend oracle_blend_experiment.cpp)
+target_link_libraries(gmi_experiment_oracle_blend PRIVATE gmi::options gmi::eval)

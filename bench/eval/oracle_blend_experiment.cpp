@@ -1,0 +1,389 @@
+// Experiment of issue 10 (not a timing benchmark): what can any blend of the samples reach? An
+// oracle bound for the reach acceptance (per-pose MAX and RMSE <= 0.7x rbf over all targets and in
+// every rho region).
+//
+// Every mode gmi has synthesizes, per aligned frame, an affine combination of the aligned samples'
+// pose vectors (PoseLayout: root state, rotation vectors relative to the reference, timing), decoded
+// by the Synthesizer. The oracle picks those weights knowing the truth: for each target c (the
+// demo's: 16 clips, eval::uniform_controls(per-pose model, 500, seed)) the noise-free clip of the
+// generator (gen::reach_motion without noise) is aligned to the samples' reference as the samples
+// are (interp::align_clip: the same DTW and pose distance), and the weights w (sum 1, any sign)
+// are fitted to its pose vectors, in two metrics:
+//   pose:   linear least squares in the pose vector, the root's floor and height in cm, each
+//           rotation vector (and the heading) in radians times a lever (cm): the largest distance
+//           from the joint to a joint below it in the reference's pose at that frame (the root:
+//           to any joint; at least 5 cm). The timing channel is not fitted (it gets the weights).
+//   joints: nonlinear least squares of the canonical positions of every joint (cm) after
+//           decoding (Gauss-Newton with Levenberg damping from the pose oracle's weights).
+// each per aligned frame (one w per frame, like per-pose) and time-invariant (one w for all
+// frames, least squares over all frames, like rbf and blend-space). The weighted pose vectors go
+// through Synthesizer::synthesize_poses of the per-pose model (warp, decode, placement: the modes'
+// path; the reach family has no foot locking), so only the weights differ from a mode's.
+//
+// Judged as gmi demo judges: the control error ||c - c_hat|| (the family's extractor, turn deg /
+// height cm) and the right hand's 3D distance from the target at the last frame (cm), MAX / RMSE
+// over all targets and within rho >= 0.9 / 0.8 / 0.7 (rho of the demo's per-pose model), beside
+// per-pose and rbf plain and aimed from eval::compare_modes on the same targets (the demo's rows),
+// and Pearson(error, rho) per row. Then where per-pose loses against the joints oracle: the RMS
+// joint position error (cm) per tenth of the aligned timeline and per joint at the last frame.
+//   build/dev/bench/eval/gmi_experiment_oracle_blend [first seed, default 1] [seeds, default 1]
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "gmi/eval/compare.hpp"
+#include "gmi/eval/evaluate.hpp"
+#include "gmi/gen/family.hpp"
+#include "gmi/gen/reach.hpp"
+#include "gmi/interp/aim.hpp"
+#include "gmi/interp/extract.hpp"
+#include "gmi/interp/synthesizer.hpp"
+#include "reach_family.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct OracleJudge {
+  double control = 0, hand = 0;
+};
+
+// Canonical joint positions (joints x 3 flattened, cm) of pose vector q at aligned frame t.
+struct OraclePoser {
+  const gmi::Synthesizer* syn = nullptr;
+  const gmi::Skeleton* skel = nullptr;
+  std::vector<gmi::Vec3> lt, gp;
+  std::vector<gmi::Quat> lr;
+  explicit OraclePoser(const gmi::Synthesizer& s)
+      : syn(&s), skel(s.model().skeleton().get()) {
+    const int J = skel->size();
+    lt.resize(J);
+    gp.resize(J);
+    lr.resize(J);
+  }
+  void positions(int t, const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> out) {
+    syn->aligned_pose(t, q, lt.data(), lr.data());
+    gmi::forward_kinematics(*skel, lt.data(), lr.data(), gp.data());
+    for (int j = 0; j < skel->size(); ++j) out.segment<3>(3 * j) = gp[j];
+  }
+};
+
+// Per-channel weights of the pose metric at frame t (see the header).
+Eigen::VectorXd oracle_channel_weights(const gmi::Model& m, int t) {
+  const gmi::Skeleton& sk = *m.skeleton();
+  const Eigen::MatrixX3d p = gmi::joint_positions(m.reference_motion(), t);
+  const int J = sk.size();
+  auto lever = [&](int j) {
+    double L = 0;
+    for (int d = 0; d < J; ++d) {
+      bool below = j == m.body_root() && d != j;
+      for (int a = sk.parent(d); a >= 0 && !below; a = sk.parent(a)) below = a == j;
+      if (below) L = std::max(L, (p.row(d) - p.row(j)).norm());
+    }
+    return std::max(L, 5.0);
+  };
+  const gmi::PoseLayout layout = m.layout();
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(layout.channels());
+  w[gmi::PoseLayout::kFloor0] = w[gmi::PoseLayout::kFloor1] = w[gmi::PoseLayout::kHeight] = 1;
+  w[gmi::PoseLayout::kHeading] = lever(m.body_root());
+  for (int k = 0; k < layout.rotation_joints(); ++k)
+    w.segment<3>(layout.rotation(k)).setConstant(lever(m.rotation_joints()[k]));
+  return w;  // timing: 0
+}
+
+// Affine least squares: w = e_0 + Z x (Z's columns e_i - e_0) minimizing ||A w - b||.
+Eigen::VectorXd oracle_affine_lsq(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
+  const int N = static_cast<int>(A.cols());
+  Eigen::MatrixXd AZ = A.rightCols(N - 1).colwise() - A.col(0);
+  const Eigen::VectorXd x = AZ.completeOrthogonalDecomposition().solve(b - A.col(0));
+  Eigen::VectorXd w(N);
+  w.tail(N - 1) = x;
+  w[0] = 1 - x.sum();
+  return w;
+}
+
+// Gauss-Newton (Levenberg damping) on joint positions over frames [t0, t1] with one weight vector:
+// residual r(w) = positions(sum_i w_i V_t row i) - target_t for each frame, stacked.
+Eigen::VectorXd oracle_joint_fit(OraclePoser& poser, const std::vector<Eigen::MatrixXd>& V,
+                                 const std::vector<Eigen::VectorXd>& target, int t0, int t1,
+                                 Eigen::VectorXd w) {
+  const int N = static_cast<int>(w.size());
+  const int F = static_cast<int>(target[0].size());
+  const int R = F * (t1 - t0 + 1);
+  Eigen::VectorXd r(R), r2(R), pos(F), q;
+  Eigen::MatrixXd Jm(R, N - 1);
+  auto residual = [&](const Eigen::VectorXd& ww, Eigen::VectorXd& out) {
+    for (int t = t0; t <= t1; ++t) {
+      q = V[t].transpose() * ww;
+      poser.positions(t, q, pos);
+      out.segment(F * (t - t0), F) = pos - target[t];
+    }
+  };
+  residual(w, r);
+  double cost = r.squaredNorm(), lambda = 1e-3;
+  const double h = 1e-6;
+  for (int it = 0; it < 20; ++it) {
+    for (int i = 1; i < N; ++i) {
+      Eigen::VectorXd wi = w;
+      wi[i] += h;
+      wi[0] -= h;
+      residual(wi, r2);
+      Jm.col(i - 1) = (r2 - r) / h;
+    }
+    const Eigen::MatrixXd JtJ = Jm.transpose() * Jm;
+    const Eigen::VectorXd g = Jm.transpose() * r;
+    bool improved = false;
+    for (int tries = 0; tries < 8 && !improved; ++tries) {
+      Eigen::MatrixXd Hm = JtJ;
+      Hm.diagonal().array() += lambda * (JtJ.diagonal().array() + 1e-9);
+      const Eigen::VectorXd dx = -Hm.ldlt().solve(g);
+      Eigen::VectorXd wn = w;
+      wn.tail(N - 1) += dx;
+      wn[0] -= dx.sum();
+      residual(wn, r2);
+      const double c2 = r2.squaredNorm();
+      if (c2 < cost) {
+        improved = true;
+        const bool small = cost - c2 < 1e-10 * cost;
+        w = wn;
+        r = r2;
+        cost = c2;
+        lambda = std::max(lambda / 10, 1e-9);
+        if (small) return w;
+      } else {
+        lambda *= 10;
+      }
+    }
+    if (!improved) break;
+  }
+  return w;
+}
+
+struct OracleRow {
+  std::string name;
+  Eigen::VectorXd control, hand;
+};
+
+std::string oracle_regions(const Eigen::VectorXd& e, const Eigen::VectorXd& rho) {
+  std::string out;
+  for (double th : {0.0, 0.9, 0.8, 0.7}) {
+    double mx = 0, sq = 0;
+    int n = 0;
+    for (Eigen::Index s = 0; s < e.size(); ++s)
+      if (th == 0 || rho[s] >= th) {
+        mx = std::max(mx, e[s]);
+        sq += e[s] * e[s];
+        ++n;
+      }
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " | %6.2f / %5.2f (%3d)", mx, n ? std::sqrt(sq / n) : 0.0, n);
+    out += buf;
+  }
+  return out;
+}
+
+// Ratio row / reference per region: MAX ratio / RMSE ratio.
+std::string oracle_ratios(const Eigen::VectorXd& e, const Eigen::VectorXd& ref,
+                          const Eigen::VectorXd& rho) {
+  std::string out;
+  for (double th : {0.0, 0.9, 0.8, 0.7}) {
+    double mx = 0, sq = 0, mr = 0, sr = 0;
+    for (Eigen::Index s = 0; s < e.size(); ++s)
+      if (th == 0 || rho[s] >= th) {
+        mx = std::max(mx, e[s]);
+        sq += e[s] * e[s];
+        mr = std::max(mr, ref[s]);
+        sr += ref[s] * ref[s];
+      }
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " | %5.2f / %4.2f", mr > 0 ? mx / mr : 0.0,
+                  sr > 0 ? std::sqrt(sq / sr) : 0.0);
+    out += buf;
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int first = argc > 1 ? std::atoi(argv[1]) : 1;
+  const int seeds = argc > 2 ? std::atoi(argv[2]) : 1;
+  for (int seed = first; seed < first + seeds; ++seed) {
+    const fs::path dir =
+        fs::temp_directory_path() / ("gmi_experiment_oracle_blend_" + std::to_string(seed));
+    gmi::gen::ReachSettings rs;
+    rs.samples = 16;
+    rs.seed = static_cast<std::uint64_t>(seed);
+    const gmi::SampleSet samples = gmi::bench::reach_family_samples(dir, rs);
+    gmi::SilentProgress quiet;
+    // The demo's comparison (eval::compare_modes as gmi demo calls it), per-pose and rbf only.
+    gmi::eval::CompareSettings cs;
+    cs.modes = {gmi::Mode::PerPose, gmi::Mode::Rbf};
+    cs.evaluations = 500;
+    cs.seed = rs.seed;
+    cs.per_pose_anisotropy = true;
+    const int hand = samples.skeleton->index(std::string(gmi::gen::reach_hand_joint));
+    cs.accuracy.truth = [&rs, hand](const gmi::Motion& m, const Eigen::VectorXd& c) {
+      const Eigen::MatrixX3d p = gmi::joint_positions(m, m.frames - 1);
+      return (p.row(hand).transpose() - gmi::gen::reach_target(rs.radius, c[0], c[1])).norm();
+    };
+    cs.aim = gmi::interp::AimSettings{};
+    const gmi::eval::Comparison cmp = gmi::eval::compare_modes(samples.manifest, samples, cs, quiet);
+    const auto& model = cmp.models[0];
+    const Eigen::VectorXd& rho = cmp.rho;
+    const int S = static_cast<int>(cmp.controls.rows());
+    const int N = samples.size(), T = samples.frames();
+    const int J = samples.skeleton->size(), F = 3 * J;
+
+    gmi::Synthesizer syn(model);
+    OraclePoser poser(syn);
+    std::vector<Eigen::VectorXd> cw(T);
+    for (int t = 0; t < T; ++t) cw[t] = oracle_channel_weights(*model, t);
+    auto judge = [&](const gmi::Motion& m, const Eigen::VectorXd& c) {
+      OracleJudge e;
+      const Eigen::VectorXd ch = gmi::extract_control(m, model->extractor(), model->body_root());
+      e.control = gmi::interp::control_difference(model->extractor(), ch, c).norm();
+      const gmi::Vec3 p = gmi::joint_positions(m, m.frames - 1).row(hand).transpose();
+      e.hand = (p - gmi::gen::reach_target(rs.radius, c[0], c[1])).norm();
+      return e;
+    };
+
+    enum { kPoseFrame, kPoseStatic, kJointFrame, kJointStatic, kOracles };
+    const char* names[kOracles] = {"oracle pose, per frame", "oracle pose, time-invariant",
+                                   "oracle joints, per frame", "oracle joints, time-invariant"};
+    std::vector<OracleRow> orows(kOracles);
+    for (int k = 0; k < kOracles; ++k) {
+      orows[k].name = names[k];
+      orows[k].control.resize(S);
+      orows[k].hand.resize(S);
+    }
+    Eigen::VectorXd truth_check(S), pp_check(S);
+    // Squared joint errors per frame (all joints) and per joint at the last frame, summed over
+    // targets: per-pose, and the per-frame oracles.
+    Eigen::MatrixXd frame_sq = Eigen::MatrixXd::Zero(T, 3), joint_sq = Eigen::MatrixXd::Zero(J, 3);
+    // The frames' weights' spread: mean over targets of max |w_i| at the last frame.
+    double wmax_pose = 0, wmax_joint = 0;
+    std::vector<Eigen::VectorXd> target(T, Eigen::VectorXd(F));
+    Eigen::MatrixXd P(samples.channels(), T);
+    Eigen::VectorXd pos(F), q(samples.channels());
+    for (int s = 0; s < S; ++s) {
+      const Eigen::VectorXd c = cmp.controls.row(s).transpose();
+      const gmi::Motion truth = gmi::gen::reach_motion(rs, c[0], c[1], std::nullopt);
+      const gmi::AlignedClip a = gmi::align_clip(samples, truth, "truth");
+      for (int t = 0; t < T; ++t) poser.positions(t, a.values.row(t).transpose(), target[t]);
+      truth_check[s] = judge(syn.synthesize_poses(a.values.transpose()), c).hand;
+      // Pose metric, per frame and time-invariant.
+      std::vector<Eigen::VectorXd> wf(T);
+      Eigen::MatrixXd Abig(T * samples.channels(), N);
+      Eigen::VectorXd bbig(T * samples.channels());
+      for (int t = 0; t < T; ++t) {
+        const Eigen::MatrixXd A = cw[t].asDiagonal() * samples.values[t].transpose();
+        const Eigen::VectorXd b = cw[t].asDiagonal() * a.values.row(t).transpose();
+        wf[t] = oracle_affine_lsq(A, b);
+        Abig.middleRows(t * samples.channels(), samples.channels()) = A;
+        bbig.segment(t * samples.channels(), samples.channels()) = b;
+      }
+      const Eigen::VectorXd ws = oracle_affine_lsq(Abig, bbig);
+      // Joints metric from the pose oracle's weights.
+      std::vector<Eigen::VectorXd> wj(T);
+      for (int t = 0; t < T; ++t) wj[t] = oracle_joint_fit(poser, samples.values, target, t, t, wf[t]);
+      const Eigen::VectorXd wjs = oracle_joint_fit(poser, samples.values, target, 0, T - 1, ws);
+      wmax_pose += wf[T - 1].cwiseAbs().maxCoeff() / S;
+      wmax_joint += wj[T - 1].cwiseAbs().maxCoeff() / S;
+      auto run = [&](int k, auto weight_of) {
+        for (int t = 0; t < T; ++t) P.col(t) = samples.values[t].transpose() * weight_of(t);
+        const OracleJudge e = judge(syn.synthesize_poses(P), c);
+        orows[k].control[s] = e.control;
+        orows[k].hand[s] = e.hand;
+      };
+      run(kPoseFrame, [&](int t) { return wf[t]; });
+      run(kPoseStatic, [&](int) { return ws; });
+      run(kJointFrame, [&](int t) { return wj[t]; });
+      run(kJointStatic, [&](int) { return wjs; });
+      // Per-pose's own aligned poses against the truth's, and the per-frame oracles'.
+      syn.set_control(c);
+      for (int t = 0; t < T; ++t) {
+        for (int v = 0; v < 3; ++v) {
+          if (v == 0) syn.pose_vector(t, q);
+          else q = samples.values[t].transpose() * (v == 1 ? wf[t] : wj[t]);
+          poser.positions(t, q, pos);
+          const Eigen::VectorXd d = pos - target[t];
+          frame_sq(t, v) += d.squaredNorm() / J;
+          if (t == T - 1)
+            for (int j = 0; j < J; ++j) joint_sq(j, v) += d.segment<3>(3 * j).squaredNorm();
+        }
+      }
+      pp_check[s] = judge(syn.synthesize(c), c).hand;
+    }
+
+    std::printf("## seed %d: %d samples, %d aligned frames, %d targets\n", seed, N, T, S);
+    std::printf("self-checks: the aligned truth decoded, hand 3D MAX %.2e cm; per-pose re-judged "
+                "here vs compare_modes, max |difference| %.2e cm\n",
+                truth_check.maxCoeff(), [&] {
+                  for (const auto& r : cmp.rows)
+                    if (r.mode == gmi::Mode::PerPose && !r.aimed)
+                      return (pp_check - r.accuracy.truth_errors).cwiseAbs().maxCoeff();
+                  return -1.0;
+                }());
+    std::printf("mean over targets of max |w_i| at the last frame: pose oracle %.2f, joints "
+                "oracle %.2f\n",
+                wmax_pose, wmax_joint);
+    std::vector<OracleRow> rows;
+    const Eigen::VectorXd* rbf_control = nullptr;
+    const Eigen::VectorXd* rbf_hand = nullptr;
+    const Eigen::VectorXd* rbf_control_aim = nullptr;
+    const Eigen::VectorXd* rbf_hand_aim = nullptr;
+    for (const auto& r : cmp.rows) {
+      rows.push_back({std::string(gmi::to_string(r.mode)) + (r.aimed ? " +aim" : ""),
+                      r.accuracy.errors, r.accuracy.truth_errors});
+      if (r.mode == gmi::Mode::Rbf) {
+        (r.aimed ? rbf_control_aim : rbf_control) = &r.accuracy.errors;
+        (r.aimed ? rbf_hand_aim : rbf_hand) = &r.accuracy.truth_errors;
+      }
+    }
+    for (const auto& r : orows) rows.push_back(r);
+    for (int kind = 0; kind < 2; ++kind) {
+      std::printf("\n%s, MAX / RMSE (n) | all | rho >= 0.9 | >= 0.8 | >= 0.7 | Pearson(error, rho)\n",
+                  kind == 0 ? "control error (turn deg, height cm)" : "hand 3D (cm)");
+      for (const auto& r : rows) {
+        const Eigen::VectorXd& e = kind == 0 ? r.control : r.hand;
+        std::printf("%-30s%s | %5.2f\n", r.name.c_str(), oracle_regions(e, rho).c_str(),
+                    gmi::pearson(e, rho));
+      }
+      std::printf("ratio to rbf (plain; +aim rows to rbf +aim), MAX / RMSE | all | >= 0.9 | "
+                  ">= 0.8 | >= 0.7 (acceptance: <= 0.70)\n");
+      for (const auto& r : rows) {
+        const bool aimed = r.name.find("+aim") != std::string::npos;
+        const Eigen::VectorXd& ref = kind == 0 ? *(aimed ? rbf_control_aim : rbf_control)
+                                               : *(aimed ? rbf_hand_aim : rbf_hand);
+        std::printf("%-30s%s\n", r.name.c_str(),
+                    oracle_ratios(kind == 0 ? r.control : r.hand, ref, rho).c_str());
+      }
+    }
+    std::printf("\nRMS joint position error (cm, all joints) over targets, per tenth of the aligned "
+                "timeline: per-pose | oracle pose | oracle joints (per frame)\n");
+    for (int d = 0; d < 10; ++d) {
+      const int a = d * T / 10, b = (d + 1) * T / 10;
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (int t = a; t < b; ++t) sum += frame_sq.row(t).transpose();
+      sum /= static_cast<double>(S) * (b - a);
+      std::printf("  frames %3d-%3d: %6.2f | %6.2f | %6.2f\n", a, b - 1, std::sqrt(sum[0]),
+                  std::sqrt(sum[1]), std::sqrt(sum[2]));
+    }
+    std::printf("RMS position error (cm) per joint at the last frame: per-pose | oracle pose | "
+                "oracle joints\n");
+    for (int j = 0; j < J; ++j)
+      std::printf("  %-14s %6.2f | %6.2f | %6.2f\n", samples.skeleton->joint(j).name.c_str(),
+                  std::sqrt(joint_sq(j, 0) / S), std::sqrt(joint_sq(j, 1) / S),
+                  std::sqrt(joint_sq(j, 2) / S));
+    std::fflush(stdout);
+    fs::remove_all(dir);
+  }
+  return 0;
+}
