@@ -26,7 +26,16 @@
 // per-pose and rbf plain and aimed from eval::compare_modes on the same targets (the demo's rows),
 // and Pearson(error, rho) per row. Then where per-pose loses against the joints oracle: the RMS
 // joint position error (cm) per tenth of the aligned timeline and per joint at the last frame.
+// Also, at the last aligned frame, how the per-frame joints oracle's weights differ from per-pose's
+// effective weights b(c) (the universal kriging weights of its prediction, recovered as the least
+// squares solution of V^T b = per-pose's pose vector, whose residual is printed; Synthesizer::
+// weights is the reliability kernel's ordinary kriging, not these): mean L1 distance, mean sum of
+// negative weights, mean weight on the 4 samples nearest c (normalized control units of the
+// per-pose model).
+// noise scale (default 1, gen::ReachSettings::noise_scale): 0 gives samples that are their own
+// noise-free truths (what the blends lose to the samples' noise).
 //   build/dev/bench/eval/gmi_experiment_oracle_blend [first seed, default 1] [seeds, default 1]
+//       [noise scale, default 1]
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -34,6 +43,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -165,6 +175,89 @@ Eigen::VectorXd oracle_joint_fit(OraclePoser& poser, const std::vector<Eigen::Ma
   return w;
 }
 
+// Euclidean projection onto the simplex {w >= 0, sum w = 1}.
+Eigen::VectorXd oracle_simplex(const Eigen::VectorXd& v) {
+  std::vector<double> u(v.data(), v.data() + v.size());
+  std::sort(u.begin(), u.end(), std::greater<double>());
+  double cum = 0, theta = 0;
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    cum += u[k];
+    const double th = (cum - 1) / static_cast<double>(k + 1);
+    if (u[k] - th > 0) theta = th;
+  }
+  return (v.array() - theta).cwiseMax(0.0).matrix();
+}
+
+// The convex joints oracle: as oracle_joint_fit with w >= 0 (a blend without extrapolation).
+// Projected Gauss-Newton: each step solves the linearized problem on the simplex by accelerated
+// projected gradient (FISTA), then halves the step until the cost falls.
+Eigen::VectorXd oracle_convex_joint_fit(OraclePoser& poser, const std::vector<Eigen::MatrixXd>& V,
+                                        const std::vector<Eigen::VectorXd>& target, int t0, int t1,
+                                        Eigen::VectorXd w) {
+  const int N = static_cast<int>(w.size());
+  const int F = static_cast<int>(target[0].size());
+  const int R = F * (t1 - t0 + 1);
+  w = oracle_simplex(w);
+  Eigen::VectorXd r(R), r2(R), pos(F), q;
+  Eigen::MatrixXd Jm(R, N);
+  auto residual = [&](const Eigen::VectorXd& ww, Eigen::VectorXd& out) {
+    for (int t = t0; t <= t1; ++t) {
+      q = V[t].transpose() * ww;
+      poser.positions(t, q, pos);
+      out.segment(F * (t - t0), F) = pos - target[t];
+    }
+  };
+  residual(w, r);
+  double cost = r.squaredNorm();
+  const double h = 1e-6;
+  for (int it = 0; it < 30; ++it) {
+    for (int i = 0; i < N; ++i) {
+      Eigen::VectorXd wi = w;
+      wi[i] += h;
+      residual(wi, r2);
+      Jm.col(i) = (r2 - r) / h;
+    }
+    const Eigen::MatrixXd H = Jm.transpose() * Jm;
+    const Eigen::VectorXd g0 = Jm.transpose() * r;  // gradient of the model at w, halved
+    // Model: m(x) = ||r + J (x - w)||^2; gradient 2 (H (x - w) + g0).
+    Eigen::VectorXd z = Eigen::VectorXd::Random(N).cwiseAbs();
+    double L = 0;
+    for (int k = 0; k < 30; ++k) {
+      z = H * z;
+      L = z.norm();
+      if (!(L > 0)) break;
+      z /= L;
+    }
+    if (!(L > 0)) break;
+    Eigen::VectorXd x = w, y = w, xprev = w;
+    double tk = 1;
+    for (int k = 0; k < 300; ++k) {
+      xprev = x;
+      x = oracle_simplex(y - (H * (y - w) + g0) / L);
+      const double tn = 0.5 * (1 + std::sqrt(1 + 4 * tk * tk));
+      y = x + ((tk - 1) / tn) * (x - xprev);
+      tk = tn;
+    }
+    double step = 1;
+    bool improved = false;
+    for (int tries = 0; tries < 10 && !improved; ++tries, step /= 2) {
+      const Eigen::VectorXd wn = w + step * (x - w);
+      residual(wn, r2);
+      const double c2 = r2.squaredNorm();
+      if (c2 < cost) {
+        improved = true;
+        const bool small = cost - c2 < 1e-10 * cost;
+        w = wn;
+        r = r2;
+        cost = c2;
+        if (small) return w;
+      }
+    }
+    if (!improved) break;
+  }
+  return w;
+}
+
 struct OracleRow {
   std::string name;
   Eigen::VectorXd control, hand;
@@ -214,12 +307,15 @@ std::string oracle_ratios(const Eigen::VectorXd& e, const Eigen::VectorXd& ref,
 int main(int argc, char** argv) {
   const int first = argc > 1 ? std::atoi(argv[1]) : 1;
   const int seeds = argc > 2 ? std::atoi(argv[2]) : 1;
+  const double noise_scale = argc > 3 ? std::atof(argv[3]) : 1.0;
   for (int seed = first; seed < first + seeds; ++seed) {
     const fs::path dir =
         fs::temp_directory_path() / ("gmi_experiment_oracle_blend_" + std::to_string(seed));
     gmi::gen::ReachSettings rs;
     rs.samples = 16;
     rs.seed = static_cast<std::uint64_t>(seed);
+    rs.noise_scale = noise_scale;
+    rs.noise = noise_scale > 0;
     const gmi::SampleSet samples = gmi::bench::reach_family_samples(dir, rs);
     gmi::SilentProgress quiet;
     // The demo's comparison (eval::compare_modes as gmi demo calls it), per-pose and rbf only.
@@ -242,6 +338,7 @@ int main(int argc, char** argv) {
     const int J = samples.skeleton->size(), F = 3 * J;
 
     gmi::Synthesizer syn(model);
+    gmi::Synthesizer syn_rbf(cmp.models[1]);
     OraclePoser poser(syn);
     std::vector<Eigen::VectorXd> cw(T);
     for (int t = 0; t < T; ++t) cw[t] = oracle_channel_weights(*model, t);
@@ -254,9 +351,11 @@ int main(int argc, char** argv) {
       return e;
     };
 
-    enum { kPoseFrame, kPoseStatic, kJointFrame, kJointStatic, kOracles };
+    enum { kPoseFrame, kPoseStatic, kJointFrame, kJointStatic, kConvexFrame, kConvexStatic,
+           kOracles };
     const char* names[kOracles] = {"oracle pose, per frame", "oracle pose, time-invariant",
-                                   "oracle joints, per frame", "oracle joints, time-invariant"};
+                                   "oracle joints, per frame", "oracle joints, time-invariant",
+                                   "convex joints, per frame", "convex joints, time-invar."};
     std::vector<OracleRow> orows(kOracles);
     for (int k = 0; k < kOracles; ++k) {
       orows[k].name = names[k];
@@ -265,8 +364,16 @@ int main(int argc, char** argv) {
     }
     Eigen::VectorXd truth_check(S), pp_check(S);
     // Squared joint errors per frame (all joints) and per joint at the last frame, summed over
-    // targets: per-pose, and the per-frame oracles.
-    Eigen::MatrixXd frame_sq = Eigen::MatrixXd::Zero(T, 3), joint_sq = Eigen::MatrixXd::Zero(J, 3);
+    // targets: per-pose, the per-frame oracles (pose, joints), rbf, the time-invariant oracles.
+    constexpr int kV = 8;
+    const char* vnames[kV] = {"per-pose", "oracle pose, per frame", "oracle joints, per frame",
+                              "rbf", "oracle pose, time-invariant",
+                              "oracle joints, time-invariant", "convex joints, per frame",
+                              "convex joints, time-invariant"};
+    Eigen::MatrixXd frame_sq = Eigen::MatrixXd::Zero(T, kV), joint_sq = Eigen::MatrixXd::Zero(J, kV);
+    // Weights at the last frame: per-pose's b(c) against the joints oracle's.
+    double b_check = 0, l1 = 0, neg_b = 0, neg_w = 0, near_b = 0, near_w = 0;
+    Eigen::VectorXd b(N);
     // The frames' weights' spread: mean over targets of max |w_i| at the last frame.
     double wmax_pose = 0, wmax_joint = 0;
     std::vector<Eigen::VectorXd> target(T, Eigen::VectorXd(F));
@@ -294,6 +401,11 @@ int main(int argc, char** argv) {
       std::vector<Eigen::VectorXd> wj(T);
       for (int t = 0; t < T; ++t) wj[t] = oracle_joint_fit(poser, samples.values, target, t, t, wf[t]);
       const Eigen::VectorXd wjs = oracle_joint_fit(poser, samples.values, target, 0, T - 1, ws);
+      std::vector<Eigen::VectorXd> wc(T);
+      for (int t = 0; t < T; ++t)
+        wc[t] = oracle_convex_joint_fit(poser, samples.values, target, t, t, wf[t]);
+      const Eigen::VectorXd wcs =
+          oracle_convex_joint_fit(poser, samples.values, target, 0, T - 1, ws);
       wmax_pose += wf[T - 1].cwiseAbs().maxCoeff() / S;
       wmax_joint += wj[T - 1].cwiseAbs().maxCoeff() / S;
       auto run = [&](int k, auto weight_of) {
@@ -306,17 +418,48 @@ int main(int argc, char** argv) {
       run(kPoseStatic, [&](int) { return ws; });
       run(kJointFrame, [&](int t) { return wj[t]; });
       run(kJointStatic, [&](int) { return wjs; });
+      run(kConvexFrame, [&](int t) { return wc[t]; });
+      run(kConvexStatic, [&](int) { return wcs; });
       // Per-pose's own aligned poses against the truth's, and the per-frame oracles'.
       syn.set_control(c);
+      syn_rbf.set_control(c);
       for (int t = 0; t < T; ++t) {
-        for (int v = 0; v < 3; ++v) {
+        for (int v = 0; v < kV; ++v) {
           if (v == 0) syn.pose_vector(t, q);
-          else q = samples.values[t].transpose() * (v == 1 ? wf[t] : wj[t]);
+          else if (v == 3) syn_rbf.pose_vector(t, q);
+          else
+            q = samples.values[t].transpose() *
+                (v == 1   ? wf[t]
+                 : v == 2 ? wj[t]
+                 : v == 4 ? ws
+                 : v == 5 ? wjs
+                 : v == 6 ? wc[t]
+                          : wcs);
           poser.positions(t, q, pos);
           const Eigen::VectorXd d = pos - target[t];
           frame_sq(t, v) += d.squaredNorm() / J;
           if (t == T - 1)
             for (int j = 0; j < J; ++j) joint_sq(j, v) += d.segment<3>(3 * j).squaredNorm();
+        }
+      }
+      {
+        syn.pose_vector(T - 1, q);
+        const Eigen::MatrixXd Vt = samples.values[T - 1].transpose();
+        b = Vt.completeOrthogonalDecomposition().solve(q);
+        b_check = std::max(b_check, (Vt * b - q).cwiseAbs().maxCoeff());
+        const Eigen::VectorXd& w = wj[T - 1];
+        l1 += (w - b).cwiseAbs().sum() / S;
+        neg_b += b.cwiseMin(0.0).sum() / S;
+        neg_w += w.cwiseMin(0.0).sum() / S;
+        Eigen::VectorXd dist(N);
+        for (int i = 0; i < N; ++i)
+          dist[i] = (c.cwiseQuotient(model->scales()) - model->points().row(i).transpose()).norm();
+        std::vector<int> order(N);
+        for (int i = 0; i < N; ++i) order[i] = i;
+        std::sort(order.begin(), order.end(), [&](int x, int y) { return dist[x] < dist[y]; });
+        for (int k = 0; k < 4; ++k) {
+          near_b += b[order[k]] / S;
+          near_w += w[order[k]] / S;
         }
       }
       pp_check[s] = judge(syn.synthesize(c), c).hand;
@@ -334,6 +477,10 @@ int main(int argc, char** argv) {
     std::printf("mean over targets of max |w_i| at the last frame: pose oracle %.2f, joints "
                 "oracle %.2f\n",
                 wmax_pose, wmax_joint);
+    std::printf("last frame, per-pose b(c) against the joints oracle's w (V^T b = per-pose's pose "
+                "vector to %.1e): mean |w - b|_1 %.2f; mean negative mass: b %.3f, w %.3f; mean "
+                "weight on the 4 nearest samples: b %.2f, w %.2f\n",
+                b_check, l1, neg_b, neg_w, near_b, near_w);
     std::vector<OracleRow> rows;
     const Eigen::VectorXd* rbf_control = nullptr;
     const Eigen::VectorXd* rbf_hand = nullptr;
@@ -366,22 +513,27 @@ int main(int argc, char** argv) {
                     oracle_ratios(kind == 0 ? r.control : r.hand, ref, rho).c_str());
       }
     }
-    std::printf("\nRMS joint position error (cm, all joints) over targets, per tenth of the aligned "
-                "timeline: per-pose | oracle pose | oracle joints (per frame)\n");
-    for (int d = 0; d < 10; ++d) {
-      const int a = d * T / 10, b = (d + 1) * T / 10;
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      for (int t = a; t < b; ++t) sum += frame_sq.row(t).transpose();
-      sum /= static_cast<double>(S) * (b - a);
-      std::printf("  frames %3d-%3d: %6.2f | %6.2f | %6.2f\n", a, b - 1, std::sqrt(sum[0]),
-                  std::sqrt(sum[1]), std::sqrt(sum[2]));
+    std::printf("\nRMS joint position error (cm, all joints, aligned poses against the aligned "
+                "truth's) over targets, per tenth of the aligned timeline and over all frames:");
+    for (int v = 0; v < kV; ++v) std::printf("%s %s", v ? " |" : "", vnames[v]);
+    std::printf("\n");
+    for (int d = 0; d <= 10; ++d) {
+      const int a = d < 10 ? d * T / 10 : 0, e = d < 10 ? (d + 1) * T / 10 : T;
+      Eigen::VectorXd sum = Eigen::VectorXd::Zero(kV);
+      for (int t = a; t < e; ++t) sum += frame_sq.row(t).transpose();
+      sum /= static_cast<double>(S) * (e - a);
+      if (d < 10) std::printf("  frames %3d-%3d:", a, e - 1);
+      else std::printf("  all frames:    ");
+      for (int v = 0; v < kV; ++v) std::printf(" %6.2f%s", std::sqrt(sum[v]), v + 1 < kV ? " |" : "\n");
     }
-    std::printf("RMS position error (cm) per joint at the last frame: per-pose | oracle pose | "
-                "oracle joints\n");
-    for (int j = 0; j < J; ++j)
-      std::printf("  %-14s %6.2f | %6.2f | %6.2f\n", samples.skeleton->joint(j).name.c_str(),
-                  std::sqrt(joint_sq(j, 0) / S), std::sqrt(joint_sq(j, 1) / S),
-                  std::sqrt(joint_sq(j, 2) / S));
+    std::printf("RMS position error (cm) per joint at the last frame:");
+    for (int v = 0; v < kV; ++v) std::printf("%s %s", v ? " |" : "", vnames[v]);
+    std::printf("\n");
+    for (int j = 0; j < J; ++j) {
+      std::printf("  %-14s", samples.skeleton->joint(j).name.c_str());
+      for (int v = 0; v < kV; ++v)
+        std::printf(" %6.2f%s", std::sqrt(joint_sq(j, v) / S), v + 1 < kV ? " |" : "\n");
+    }
     std::fflush(stdout);
     fs::remove_all(dir);
   }
