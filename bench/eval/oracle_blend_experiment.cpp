@@ -32,6 +32,10 @@
 // weights is the reliability kernel's ordinary kriging, not these): mean L1 distance, mean sum of
 // negative weights, mean weight on the 4 samples nearest c (normalized control units of the
 // per-pose model).
+// Then how far the weights must move from per-pose's to buy accuracy: at the last frame (the only
+// one both judges see) the joints oracle pulled towards b(c) by mu ||w - b||^2 (mu in cm^2, the
+// other frames per-pose's), hand 3D per region, mean |w - b|_1 and negative mass, for mu from
+// infinity (per-pose itself) down to 0.1.
 // noise scale (default 1, gen::ReachSettings::noise_scale): 0 gives samples that are their own
 // noise-free truths (what the blends lose to the samples' noise).
 //   build/dev/bench/eval/gmi_experiment_oracle_blend [first seed, default 1] [seeds, default 1]
@@ -119,10 +123,12 @@ Eigen::VectorXd oracle_affine_lsq(const Eigen::MatrixXd& A, const Eigen::VectorX
 }
 
 // Gauss-Newton (Levenberg damping) on joint positions over frames [t0, t1] with one weight vector:
-// residual r(w) = positions(sum_i w_i V_t row i) - target_t for each frame, stacked.
+// residual r(w) = positions(sum_i w_i V_t row i) - target_t for each frame, stacked; with a prior,
+// cost ||r||^2 + mu ||w - prior||^2 (mu in cm^2).
 Eigen::VectorXd oracle_joint_fit(OraclePoser& poser, const std::vector<Eigen::MatrixXd>& V,
                                  const std::vector<Eigen::VectorXd>& target, int t0, int t1,
-                                 Eigen::VectorXd w) {
+                                 Eigen::VectorXd w, const Eigen::VectorXd* prior = nullptr,
+                                 double mu = 0) {
   const int N = static_cast<int>(w.size());
   const int F = static_cast<int>(target[0].size());
   const int R = F * (t1 - t0 + 1);
@@ -135,8 +141,11 @@ Eigen::VectorXd oracle_joint_fit(OraclePoser& poser, const std::vector<Eigen::Ma
       out.segment(F * (t - t0), F) = pos - target[t];
     }
   };
+  auto penalty = [&](const Eigen::VectorXd& ww) {
+    return prior ? mu * (ww - *prior).squaredNorm() : 0.0;
+  };
   residual(w, r);
-  double cost = r.squaredNorm(), lambda = 1e-3;
+  double cost = r.squaredNorm() + penalty(w), lambda = 1e-3;
   const double h = 1e-6;
   for (int it = 0; it < 20; ++it) {
     for (int i = 1; i < N; ++i) {
@@ -146,8 +155,14 @@ Eigen::VectorXd oracle_joint_fit(OraclePoser& poser, const std::vector<Eigen::Ma
       residual(wi, r2);
       Jm.col(i - 1) = (r2 - r) / h;
     }
-    const Eigen::MatrixXd JtJ = Jm.transpose() * Jm;
-    const Eigen::VectorXd g = Jm.transpose() * r;
+    Eigen::MatrixXd JtJ = Jm.transpose() * Jm;
+    Eigen::VectorXd g = Jm.transpose() * r;
+    if (prior) {
+      const Eigen::VectorXd d = w - *prior;
+      g += mu * (d.tail(N - 1).array() - d[0]).matrix();
+      JtJ += mu * (Eigen::MatrixXd::Identity(N - 1, N - 1) +
+                   Eigen::MatrixXd::Ones(N - 1, N - 1));
+    }
     bool improved = false;
     for (int tries = 0; tries < 8 && !improved; ++tries) {
       Eigen::MatrixXd Hm = JtJ;
@@ -157,7 +172,7 @@ Eigen::VectorXd oracle_joint_fit(OraclePoser& poser, const std::vector<Eigen::Ma
       wn.tail(N - 1) += dx;
       wn[0] -= dx.sum();
       residual(wn, r2);
-      const double c2 = r2.squaredNorm();
+      const double c2 = r2.squaredNorm() + penalty(wn);
       if (c2 < cost) {
         improved = true;
         const bool small = cost - c2 < 1e-10 * cost;
@@ -363,6 +378,16 @@ int main(int argc, char** argv) {
       orows[k].hand.resize(S);
     }
     Eigen::VectorXd truth_check(S), pp_check(S);
+    const std::vector<double> kMu = {INFINITY, 1e5, 1e4, 1e3, 1e2, 10, 1, 0.1};
+    std::vector<OracleRow> mu_rows(kMu.size());
+    std::vector<double> mu_l1(kMu.size(), 0.0), mu_neg(kMu.size(), 0.0);
+    for (std::size_t k = 0; k < kMu.size(); ++k) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "mu %g cm^2", kMu[k]);
+      mu_rows[k].name = std::isinf(kMu[k]) ? std::string("mu inf (per-pose)") : std::string(buf);
+      mu_rows[k].control.resize(S);
+      mu_rows[k].hand.resize(S);
+    }
     // Squared joint errors per frame (all joints) and per joint at the last frame, summed over
     // targets: per-pose, the per-frame oracles (pose, joints), rbf, the time-invariant oracles.
     constexpr int kV = 8;
@@ -462,6 +487,24 @@ int main(int argc, char** argv) {
           near_w += w[order[k]] / S;
         }
       }
+      {
+        // How far the weights must move from per-pose's: at the last frame (the only one the
+        // judges see), the joints oracle with a pull mu ||w - b||^2 towards per-pose's b(c); the
+        // other frames per-pose's.
+        Eigen::MatrixXd Ppp(samples.channels(), T);
+        for (int t = 0; t < T; ++t) syn.pose_vector(t, Ppp.col(t));
+        for (std::size_t k = 0; k < kMu.size(); ++k) {
+          const Eigen::VectorXd w = std::isinf(kMu[k]) ? b
+                                    : oracle_joint_fit(poser, samples.values, target, T - 1,
+                                                       T - 1, b, &b, kMu[k]);
+          Ppp.col(T - 1) = samples.values[T - 1].transpose() * w;
+          const OracleJudge e = judge(syn.synthesize_poses(Ppp), c);
+          mu_rows[k].control[s] = e.control;
+          mu_rows[k].hand[s] = e.hand;
+          mu_l1[k] += (w - b).cwiseAbs().sum() / S;
+          mu_neg[k] += w.cwiseMin(0.0).sum() / S;
+        }
+      }
       pp_check[s] = judge(syn.synthesize(c), c).hand;
     }
 
@@ -513,6 +556,17 @@ int main(int argc, char** argv) {
                     oracle_ratios(kind == 0 ? r.control : r.hand, ref, rho).c_str());
       }
     }
+    std::printf("\nThe joints oracle at the last frame pulled towards per-pose's b(c) by mu ||w - "
+                "b||^2 (other frames per-pose's). hand 3D MAX / RMSE (n) | all | rho >= 0.9 | "
+                ">= 0.8 | >= 0.7 | Pearson | mean |w - b|_1 | mean negative mass; then the ratio "
+                "to rbf\n");
+    for (std::size_t k = 0; k < kMu.size(); ++k)
+      std::printf("%-20s%s | %5.2f | %5.2f | %6.3f\n", mu_rows[k].name.c_str(),
+                  oracle_regions(mu_rows[k].hand, rho).c_str(), gmi::pearson(mu_rows[k].hand, rho),
+                  mu_l1[k], mu_neg[k]);
+    for (std::size_t k = 0; k < kMu.size(); ++k)
+      std::printf("%-20s%s\n", mu_rows[k].name.c_str(),
+                  oracle_ratios(mu_rows[k].hand, *rbf_hand, rho).c_str());
     std::printf("\nRMS joint position error (cm, all joints, aligned poses against the aligned "
                 "truth's) over targets, per tenth of the aligned timeline and over all frames:");
     for (int v = 0; v < kV; ++v) std::printf("%s %s", v ? " |" : "", vnames[v]);
