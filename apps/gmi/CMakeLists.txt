@@ -25,8 +25,9 @@ add_dependencies(gmi gmi-serve)
 set_target_properties(gmi gmi-serve PROPERTIES GMI_ROLE app)
 # CLI11 is header-only and instantiating it is most of each command file's compile time (a
 # precompiled header does not help: the cost is instantiation, not parsing): compile the command
-# files together, a few per translation unit. Names private to a command file live in its own
-# named namespace or in an anonymous one with names no other command file uses.
-set_target_properties(gmi PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+# files together, all in one translation unit (CLI11 instantiated once, not once a batch). Names
+# private to a command file live in its own named namespace or in an anonymous one with names no
+# other command file uses.
+set_target_properties(gmi PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 # gmi-serve's two files likewise: CLI11 instantiated once, not twice.
 set_target_properties(gmi-serve PROPERTIES UNITY_BUILD ON)
