@@ -5,10 +5,16 @@
 function(gmi_module)
   cmake_parse_arguments(M "" "NAME" "SOURCES;DEPS" ${ARGN})
   add_library(gmi_${M_NAME} STATIC ${M_SOURCES})
+  # A module of 7 sources is one batch, not 6 + a lone file paying the headers again.
+  list(LENGTH M_SOURCES n_sources)
+  set(batch 6)
+  if(n_sources EQUAL 7)
+    set(batch 7)
+  endif()
   # Unity batches of up to 6 sources: each batch parses the headers (Eigen above all) and
   # instantiates the shared templates once, which a fresh build (make test, CI) pays for twice,
   # Release and sanitizer. A module's files therefore keep their file-local names distinct.
-  set_target_properties(gmi_${M_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+  set_target_properties(gmi_${M_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
   add_library(gmi::${M_NAME} ALIAS gmi_${M_NAME})
   target_include_directories(gmi_${M_NAME} PUBLIC ${PROJECT_SOURCE_DIR}/include)
   target_link_libraries(gmi_${M_NAME} PUBLIC gmi::options ${M_DEPS})
