@@ -258,7 +258,10 @@ void register_weights(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "weights",
       "Print the kernel weights b(c) of every sample per aligned frame, and the reliability.\n"
-      "Weights come from the frame's per-pose kriging kernel and sum to 1.\n\n"
+      "Weights come from the frame's per-pose kriging kernel and sum to 1. With the default\n"
+      "two-step pose trend they weigh the samples' residuals r_i from the trend: the\n"
+      "synthesized pose is trend(c) + sum_i b_i r_i, not the blend sum_i b_i q_i of the\n"
+      "samples' poses.\n\n"
       "Example:\n  gmi weights reach.gmi --at 120,90\n  gmi weights reach.gmi --at 120,90 --frame "
       "40 --csv");
   auto model_path = std::make_shared<std::string>();
