@@ -25,7 +25,7 @@ $(ASAN)/CMakeCache.txt: | deps
 # libFuzzer harnesses (fuzz/): a separate clang build, not part of 'make test' (which replays the
 # committed corpus tests/data/fuzz through the ordinary test binaries).
 $(FUZZ)/CMakeCache.txt: | deps
-	@bash scripts/install-deps.sh clang
+	@bash scripts/install-deps.sh clang libclang-rt-14-dev
 	cmake -S . -B $(FUZZ) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
 	  -DGMI_FUZZ=ON -DGMI_BUILD_TESTS=OFF -DGMI_BUILD_BENCH=OFF
 
