@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages gmi needs, only those missing. Safe to run again.
-#   bash scripts/install-deps.sh [extra packages...]   (make fuzz adds clang and libclang-rt-14-dev, whose libFuzzer and sanitizer runtimes clang only recommends)
+#   bash scripts/install-deps.sh [extra packages...]
+# (make fuzz adds clang and libclang-rt-14-dev: clang only recommends its libFuzzer and sanitizer
+# runtimes, and the install below skips recommendations)
 set -euo pipefail
 pkgs=(cmake make g++ ninja-build pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev
       libtomlplusplus-dev libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
