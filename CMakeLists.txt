@@ -32,7 +32,8 @@ endif()
 # The sanitizer build (make asan) is a Debug build (assertions on) optimized at -O1: an
 # unoptimized Eigen runs the tests about 10 times slower, and -O1 keeps ASan's reports exact. Debug
 # information at -g1 (functions, files and lines: all a sanitizer's stack trace shows) compiles
-# about a quarter faster than full -g (builder.cpp: 26.5 s against 36.6 s).
+# about a quarter faster than full -g (builder.cpp: 26.5 s against 36.6 s, GCC). `make test` builds
+# this tree with clang (the Makefile says why); the figures below were measured with GCC.
 #
 # The executables' command files (target property GMI_ROLE app) are compiled at -O0 in the
 # sanitizer build, still instrumented: they parse options, call the library and print, so their
