@@ -24,6 +24,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "gmi/eval/compare.hpp"
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/aim.hpp"
@@ -175,17 +176,10 @@ int main(int argc, char** argv) {
     }
     auto summary = [&](const Eigen::VectorXd& e) {
       std::string out;
-      for (double th : {0.0, 0.9, 0.8, 0.7}) {
-        double mx = 0, sq = 0;
-        int n = 0;
-        for (int s = 0; s < S; ++s)
-          if (th == 0 || rho[s] >= th) {
-            mx = std::max(mx, e[s]);
-            sq += e[s] * e[s];
-            ++n;
-          }
+      for (const gmi::AccuracyRegion& g :
+           gmi::eval::accuracy_regions(e, rho, {0.0, 0.9, 0.8, 0.7})) {
         char buf[64];
-        std::snprintf(buf, sizeof buf, " %.2f/%.2f(%d)", mx, n ? std::sqrt(sq / n) : 0.0, n);
+        std::snprintf(buf, sizeof buf, " %.2f/%.2f(%d)", g.max_error, g.rmse, g.count);
         out += buf;
       }
       return out;

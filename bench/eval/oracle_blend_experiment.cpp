@@ -278,19 +278,14 @@ struct OracleRow {
   Eigen::VectorXd control, hand;
 };
 
+// The regions of the table: all targets, then rho >= 0.9 / 0.8 / 0.7 (eval::accuracy_regions).
+const std::vector<double> kOracleThresholds{0.0, 0.9, 0.8, 0.7};
+
 std::string oracle_regions(const Eigen::VectorXd& e, const Eigen::VectorXd& rho) {
   std::string out;
-  for (double th : {0.0, 0.9, 0.8, 0.7}) {
-    double mx = 0, sq = 0;
-    int n = 0;
-    for (Eigen::Index s = 0; s < e.size(); ++s)
-      if (th == 0 || rho[s] >= th) {
-        mx = std::max(mx, e[s]);
-        sq += e[s] * e[s];
-        ++n;
-      }
+  for (const gmi::AccuracyRegion& g : gmi::eval::accuracy_regions(e, rho, kOracleThresholds)) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, " | %6.2f / %5.2f (%3d)", mx, n ? std::sqrt(sq / n) : 0.0, n);
+    std::snprintf(buf, sizeof buf, " | %6.2f / %5.2f (%3d)", g.max_error, g.rmse, g.count);
     out += buf;
   }
   return out;
@@ -299,19 +294,14 @@ std::string oracle_regions(const Eigen::VectorXd& e, const Eigen::VectorXd& rho)
 // Ratio row / reference per region: MAX ratio / RMSE ratio.
 std::string oracle_ratios(const Eigen::VectorXd& e, const Eigen::VectorXd& ref,
                           const Eigen::VectorXd& rho) {
+  const auto row = gmi::eval::accuracy_regions(e, rho, kOracleThresholds);
+  const auto base = gmi::eval::accuracy_regions(ref, rho, kOracleThresholds);
   std::string out;
-  for (double th : {0.0, 0.9, 0.8, 0.7}) {
-    double mx = 0, sq = 0, mr = 0, sr = 0;
-    for (Eigen::Index s = 0; s < e.size(); ++s)
-      if (th == 0 || rho[s] >= th) {
-        mx = std::max(mx, e[s]);
-        sq += e[s] * e[s];
-        mr = std::max(mr, ref[s]);
-        sr += ref[s] * ref[s];
-      }
+  for (std::size_t k = 0; k < row.size(); ++k) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, " | %5.2f / %4.2f", mr > 0 ? mx / mr : 0.0,
-                  sr > 0 ? std::sqrt(sq / sr) : 0.0);
+    std::snprintf(buf, sizeof buf, " | %5.2f / %4.2f",
+                  base[k].max_error > 0 ? row[k].max_error / base[k].max_error : 0.0,
+                  base[k].rmse > 0 ? row[k].rmse / base[k].rmse : 0.0);
     out += buf;
   }
   return out;
