@@ -448,7 +448,6 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
   }
   Eigen::MatrixXd sol;
   Eigen::VectorXd trend, pred, sol_var;
-  const double sill = ch.fit.model.sill();
   for (Eigen::Index k0 = 0; k0 < nq; k0 += block) {
     const Eigen::Index b = std::min(block, nq - k0);
     const auto qb = q.middleRows(k0, b);
@@ -468,9 +467,7 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
     }
     for (Eigen::Index j = 0; j < b; ++j) {
       const Eigen::Index k = k0 + j;
-      // gg::reliability(var[j], model), its division by the sill taken here.
-      const double rho =
-          sill > 0 ? gg::reliability(var[j] / sill) : gg::reliability(var[j], ch.fit.model);
+      const double rho = gg::reliability(var[j], ch.fit.model);
       if (c.json) {
         out += k == 0 ? "\n{\"k\":" : ",\n{\"k\":";
         put_index(out, k + 1);
