@@ -19,17 +19,20 @@ deps:
 $(RELEASE)/CMakeCache.txt: | deps
 	cmake -S . -B $(RELEASE) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Release
 
+# clang, and its sanitizer and libFuzzer runtimes (which clang only recommends).
+CLANG_PKGS := clang libclang-rt-14-dev
+
 # The sanitizer tree is built with clang: about 30% less compile time than GCC on the Eigen-heavy
 # sources under ASan+UBSan (geostat's first batch 48 s against 73), the same tests passing.
 $(ASAN)/CMakeCache.txt: | deps
-	@bash scripts/install-deps.sh clang libclang-rt-14-dev
+	@bash scripts/install-deps.sh $(CLANG_PKGS)
 	cmake -S . -B $(ASAN) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Debug -DGMI_SANITIZE=ON -DGMI_BUILD_BENCH=OFF \
 	  -DCMAKE_CXX_COMPILER=clang++
 
 # libFuzzer harnesses (fuzz/): a separate clang build, not part of 'make test' (which replays the
 # committed corpus tests/data/fuzz through the ordinary test binaries).
 $(FUZZ)/CMakeCache.txt: | deps
-	@bash scripts/install-deps.sh clang libclang-rt-14-dev
+	@bash scripts/install-deps.sh $(CLANG_PKGS)
 	cmake -S . -B $(FUZZ) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
 	  -DGMI_FUZZ=ON -DGMI_BUILD_TESTS=OFF -DGMI_BUILD_BENCH=OFF
 

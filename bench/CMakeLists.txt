@@ -1,6 +1,6 @@
 # Google Benchmark programs, one per module, and the experiment programs (gmi_experiment_*);
 # bench/run.sh runs the benchmarks (make bench). They are not part of the default build (`make
-# demo`, `make test` do not compile them: a fifth of the Release tree's compile time); the target
+# demo`, `make test` do not compile them: about an eighth of the Release tree's compile time); the target
 # `benches` builds them all: `cmake --build build/release --target benches` (make bench does).
 # bench/common: helpers shared by the programs (the generated reaching family).
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/common)

@@ -5,15 +5,17 @@
 function(gmi_module)
   cmake_parse_arguments(M "" "NAME" "SOURCES;DEPS" ${ARGN})
   add_library(gmi_${M_NAME} STATIC ${M_SOURCES})
-  # A module of 7 sources is one batch, not 6 + a lone file paying the headers again.
+  # Unity batches of 6 sources: each batch parses the headers (Eigen above all) and instantiates
+  # the shared templates once, which a fresh build (make test, CI) pays for twice, Release and
+  # sanitizer. A module's files therefore keep their file-local names distinct. When batches of 6
+  # would leave one file alone in the last batch (7 sources, 13, ...), batches of 7 take it in
+  # instead of a batch paying the headers again for one file.
   list(LENGTH M_SOURCES n_sources)
+  math(EXPR lone "${n_sources} % 6")
   set(batch 6)
-  if(n_sources EQUAL 7)
+  if(n_sources GREATER 6 AND lone EQUAL 1)
     set(batch 7)
   endif()
-  # Unity batches of up to 6 sources: each batch parses the headers (Eigen above all) and
-  # instantiates the shared templates once, which a fresh build (make test, CI) pays for twice,
-  # Release and sanitizer. A module's files therefore keep their file-local names distinct.
   set_target_properties(gmi_${M_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
   add_library(gmi::${M_NAME} ALIAS gmi_${M_NAME})
   target_include_directories(gmi_${M_NAME} PUBLIC ${PROJECT_SOURCE_DIR}/include)
