@@ -16,6 +16,13 @@ target_link_libraries(gmi PRIVATE gmi::options gmi::gmi CLI11::CLI11 nlohmann_js
 # library: the other commands' process start does not load them (cmd_serve.cpp). The page's folder
 # in the build tree (web/CMakeLists.txt).
 target_compile_definitions(gmi PRIVATE GMI_WEB_DIR="${PROJECT_BINARY_DIR}/page")
+# libstdc++ and libgcc linked into gmi (not loaded as shared libraries): with toml++ and qhull
+# also inside (src/interp), a gmi process loads only glibc's libc, libm and libmvec, and its start
+# does not pay libstdc++'s symbol lookups (docs/architecture.md, "Process start"). Not in the
+# sanitizer build, whose runtime expects the shared C++ library.
+if(NOT GMI_SANITIZE AND NOT GMI_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_link_options(gmi PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 add_executable(gmi-serve serve_main.cpp cmd_serve.cpp)
 target_link_libraries(gmi-serve PRIVATE gmi::options gmi::interp gmi::server CLI11::CLI11)
 target_compile_definitions(gmi-serve PRIVATE GMI_SERVE_IN_PROCESS

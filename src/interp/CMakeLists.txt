@@ -1,7 +1,26 @@
 find_package(Threads REQUIRED)  # reliability_grid runs on the machine's cores
+# toml++ (libtomlplusplus-dev ships its headers and a shared library): the Release build compiles
+# its implementation into gmi (toml_impl.cpp) and qhull comes from the package's static reentrant
+# library, two shared libraries fewer for every gmi process to load at start (docs/architecture.md,
+# "Process start"). The sanitizer and fuzz builds link the shared toml++ instead: its code is not
+# ours to instrument, and compiling it there would cost 18 s of the sanitizer tree.
+add_library(gmi_toml INTERFACE)
+if(GMI_SANITIZE OR GMI_FUZZ)
+  target_link_libraries(gmi_toml INTERFACE tomlplusplus::tomlplusplus)
+  set(gmi_toml_impl "")
+else()
+  target_include_directories(gmi_toml SYSTEM INTERFACE
+                             $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_compile_definitions(gmi_toml INTERFACE TOML_HEADER_ONLY=0)
+  set(gmi_toml_impl toml_impl.cpp)
+endif()
 gmi_module(NAME interp
   SOURCES mode.cpp extractor_settings.cpp rbf.cpp manifest.cpp manifest_writer.cpp extract.cpp
           sample_set.cpp pose_kernel.cpp builder.cpp blend_space.cpp model_io.cpp synthesizer.cpp
           length_bound.cpp reliability_grid.cpp kernel_series.cpp aim.cpp
-          frame_variogram.cpp
-  DEPS Threads::Threads gmi::align gmi::geostat tomlplusplus::tomlplusplus Qhull::qhull_r)
+          frame_variogram.cpp ${gmi_toml_impl}
+  DEPS Threads::Threads gmi::align gmi::geostat gmi_toml Qhull::qhullstatic_r)
+if(gmi_toml_impl)  # TOML_IMPLEMENTATION must reach that file only: outside the unity batches
+  set_source_files_properties(toml_impl.cpp TARGET_DIRECTORY gmi_interp
+                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
