@@ -7,3 +7,6 @@ target_link_libraries(gmi_experiment_aim_rho PRIVATE gmi::options gmi::eval)
 # Issue 10: the oracle bound of any blend of the samples on the reach demo (not a timing benchmark).
 add_executable(gmi_experiment_oracle_blend oracle_blend_experiment.cpp)
 target_link_libraries(gmi_experiment_oracle_blend PRIVATE gmi::options gmi::eval)
+# Issue 10: the turn embedded on its circle, (R sin, R cos, height), for the reach demo (not a timing benchmark).
+add_executable(gmi_experiment_embed embed_experiment.cpp)
+target_link_libraries(gmi_experiment_embed PRIVATE gmi::options gmi::eval)
