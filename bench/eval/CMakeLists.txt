@@ -10,3 +10,6 @@ target_link_libraries(gmi_experiment_oracle_blend PRIVATE gmi::options gmi::eval
 # Issue 10: the turn embedded on its circle, (R sin, R cos, height), for the reach demo (not a timing benchmark).
 add_executable(gmi_experiment_embed embed_experiment.cpp)
 target_link_libraries(gmi_experiment_embed PRIVATE gmi::options gmi::eval)
+# Issue 10: the samples blended in global (chain-free) rotation space on the reach demo (not a timing benchmark).
+add_executable(gmi_experiment_global_blend global_blend_experiment.cpp)
+target_link_libraries(gmi_experiment_global_blend PRIVATE gmi::options gmi::eval)
