@@ -35,7 +35,7 @@
 // all joints, canonical positions of the decoded pose against the aligned noise-free truth's
 // (interp::align_clip), local vs global. About 14 s per seed (2 cores, shared).
 // "walk": the walk demo's leave-one-out (26 Bandai walks, per-pose and rbf), local vs global:
-// pose error, foot sliding, displacement error (about 1.5 min).
+// pose error, foot sliding, displacement error (about 6 s).
 //   build/dev/bench/eval/gmi_experiment_global_blend [first seed, default 1] [seeds, default 5]
 //   build/dev/bench/eval/gmi_experiment_global_blend walk
 //       [Bandai folder, default ../shared/data/mocap/bandai-namco-research-motiondataset]
