@@ -13,3 +13,6 @@ target_link_libraries(gmi_experiment_embed PRIVATE gmi::options gmi::eval)
 # Issue 10: the samples blended in global (chain-free) rotation space on the reach demo (not a timing benchmark).
 add_executable(gmi_experiment_global_blend global_blend_experiment.cpp)
 target_link_libraries(gmi_experiment_global_blend PRIVATE gmi::options gmi::eval)
+# Issue 10: the reach demo's kernels judged on every body joint against the noise-free truth (not a timing benchmark).
+add_executable(gmi_experiment_body_truth body_truth_experiment.cpp)
+target_link_libraries(gmi_experiment_body_truth PRIVATE gmi::options gmi::eval)

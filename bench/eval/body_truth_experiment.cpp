@@ -1,0 +1,244 @@
+// Experiment of issue 10 (not a timing benchmark): the reach demo's kernels judged on the whole
+// body against the generator's noise-free truth, not on the right hand alone.
+//
+// For each seed: the demo's reaching family (16 clips) and its comparison (eval::compare_modes as
+// gmi demo calls it: the five modes, per-pose with the constraint's leave-one-out axis scales,
+// 500 targets uniform in the bounds, every mode plain and aimed with interp::AimSettings{}). For
+// each target c the noise-free truth motion gen::reach_motion(settings, c, no noise) (the motion
+// whose hand the demo's hand judge, gen::reach_target, measures), and per row and target:
+//   body:  eval::pose_error(synthesized, truth, body_root): mean over the body joints and the
+//          truth's frames of the joint position error (cm), both motions canonicalized to their
+//          frame-0 heading, the synthesized one resampled uniformly to the truth's length, each
+//          frame's body-root floor position removed (the walk table's measure);
+//   last:  the same at the last frame only;
+//   peak:  the MAX over frames of the per-frame mean joint error;
+//   hand:  the demo's hand judge (3D distance of the right hand from the target, last frame).
+// Tabulated MAX / RMSE over targets, all and within rho >= 0.9 / 0.8 / 0.7 (rho of the per-pose
+// model, eval::accuracy_regions), the ratio to rbf (plain to rbf, +aim to rbf +aim), and
+// Pearson(error, rho). Timing: synthesized frames against the truth's, mean |difference| and mean
+// signed difference (synthesized - truth), frames.
+// Floors: at each sample's own control the body error of the sample clip against its noise-free
+// truth (the sample noise; mean and max over the samples), and each mode's body error there
+// (plain): an interpolating mode reproduces the sample, so it should sit at the floor, not 0.
+// Self-check: the per-frame errors' mean equals eval::pose_error (max |difference| printed).
+//   build/dev/bench/eval/gmi_experiment_body_truth [first seed, default 1] [seeds, default 5]
+//       [targets, default 500]
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gmi/align/facing.hpp"
+#include "gmi/eval/compare.hpp"
+#include "gmi/eval/evaluate.hpp"
+#include "gmi/eval/motion_metrics.hpp"
+#include "gmi/gen/family.hpp"
+#include "gmi/gen/reach.hpp"
+#include "gmi/interp/synthesizer.hpp"
+#include "reach_family.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Per-frame mean body joint error of `synthesized` against `truth` (truth.frames entries): the
+// frames of eval::pose_error (whose value is the mean of these).
+std::vector<double> body_truth_frame_errors(const gmi::Motion& synthesized,
+                                            const gmi::Motion& truth, int body_root) {
+  const gmi::Motion c = gmi::align::canonicalize_window(truth, body_root, 0);
+  const gmi::Motion s =
+      gmi::resample_frames(gmi::align::canonicalize_window(synthesized, body_root, 0), c.frames);
+  const std::vector<int> body = gmi::body_joints(*truth.skeleton, body_root);
+  const gmi::Vec3 up = gmi::up_vector(truth.skeleton->up());
+  const auto J = static_cast<std::size_t>(truth.joints());
+  std::vector<gmi::Vec3> gs(J), gc(J);
+  std::vector<double> out(static_cast<std::size_t>(c.frames));
+  for (int f = 0; f < c.frames; ++f) {
+    gmi::forward_kinematics(*s.skeleton, &s.translations[f * J], &s.rotations[f * J], gs.data());
+    gmi::forward_kinematics(*c.skeleton, &c.translations[f * J], &c.rotations[f * J], gc.data());
+    const gmi::Vec3 rs = gs[static_cast<std::size_t>(body_root)];
+    const gmi::Vec3 rc = gc[static_cast<std::size_t>(body_root)];
+    const gmi::Vec3 fs_ = rs - rs.dot(up) * up, fc = rc - rc.dot(up) * up;
+    double sum = 0;
+    for (int j : body)
+      sum += ((gs[static_cast<std::size_t>(j)] - fs_) - (gc[static_cast<std::size_t>(j)] - fc)).norm();
+    out[static_cast<std::size_t>(f)] = sum / static_cast<double>(body.size());
+  }
+  return out;
+}
+
+const std::vector<double> kBodyThresholds{0.0, 0.9, 0.8, 0.7};
+
+std::string body_regions(const Eigen::VectorXd& e, const Eigen::VectorXd& rho) {
+  std::string out;
+  for (const gmi::AccuracyRegion& g : gmi::eval::accuracy_regions(e, rho, kBodyThresholds)) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " | %6.2f / %5.2f (%3d)", g.max_error, g.rmse, g.count);
+    out += buf;
+  }
+  return out;
+}
+
+std::string body_ratios(const Eigen::VectorXd& e, const Eigen::VectorXd& ref,
+                        const Eigen::VectorXd& rho) {
+  const auto row = gmi::eval::accuracy_regions(e, rho, kBodyThresholds);
+  const auto base = gmi::eval::accuracy_regions(ref, rho, kBodyThresholds);
+  std::string out;
+  for (std::size_t k = 0; k < row.size(); ++k) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " | %5.2f / %4.2f",
+                  base[k].max_error > 0 ? row[k].max_error / base[k].max_error : 0.0,
+                  base[k].rmse > 0 ? row[k].rmse / base[k].rmse : 0.0);
+    out += buf;
+  }
+  return out;
+}
+
+struct BodyRow {
+  std::string name;
+  bool aimed = false;
+  Eigen::VectorXd body, last, peak, hand, timing;  // S each; timing: synthesized - truth frames
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int first = argc > 1 ? std::atoi(argv[1]) : 1;
+  const int seeds = argc > 2 ? std::atoi(argv[2]) : 5;
+  const int targets = argc > 3 ? std::atoi(argv[3]) : 500;
+  for (int seed = first; seed < first + seeds; ++seed) {
+    const fs::path dir =
+        fs::temp_directory_path() / ("gmi_experiment_body_truth_" + std::to_string(seed));
+    gmi::gen::ReachSettings rs;
+    rs.samples = 16;
+    rs.seed = static_cast<std::uint64_t>(seed);
+    const gmi::SampleSet samples = gmi::bench::reach_family_samples(dir, rs);
+    gmi::SilentProgress quiet;
+    const int body_root = samples.body_root;
+    const int hand = samples.skeleton->index(std::string(gmi::gen::reach_hand_joint));
+
+    // The noise-free truth of each target, made once.
+    std::map<std::pair<double, double>, gmi::Motion> truths;
+    auto truth_of = [&](const Eigen::VectorXd& c) -> const gmi::Motion& {
+      const auto key = std::make_pair(c[0], c[1]);
+      auto it = truths.find(key);
+      if (it == truths.end())
+        it = truths.emplace(key, gmi::gen::reach_motion(rs, c[0], c[1], std::nullopt)).first;
+      return it->second;
+    };
+    // Every motion compare_modes judges, in its order (rows, then targets): the body measures.
+    std::vector<double> j_body, j_last, j_peak, j_timing;
+    double check = 0;
+    gmi::eval::CompareSettings cs;
+    cs.modes = gmi::eval::comparison_modes();
+    cs.evaluations = targets;
+    cs.seed = rs.seed;
+    cs.per_pose_anisotropy = true;
+    cs.accuracy.truth = [&](const gmi::Motion& m, const Eigen::VectorXd& c) {
+      const gmi::Motion& truth = truth_of(c);
+      const std::vector<double> f = body_truth_frame_errors(m, truth, body_root);
+      double mean = 0;
+      for (double v : f) mean += v / static_cast<double>(f.size());
+      check = std::max(check, std::abs(mean - gmi::pose_error(m, truth, body_root)));
+      j_body.push_back(mean);
+      j_last.push_back(f.back());
+      j_peak.push_back(*std::max_element(f.begin(), f.end()));
+      j_timing.push_back(m.frames - truth.frames);
+      const Eigen::MatrixX3d p = gmi::joint_positions(m, m.frames - 1);
+      return (p.row(hand).transpose() - gmi::gen::reach_target(rs.radius, c[0], c[1])).norm();
+    };
+    cs.aim = gmi::interp::AimSettings{};
+    const gmi::eval::Comparison cmp = gmi::eval::compare_modes(samples.manifest, samples, cs, quiet);
+    const Eigen::VectorXd& rho = cmp.rho;
+    const int S = static_cast<int>(cmp.controls.rows());
+    std::vector<BodyRow> rows;
+    for (std::size_t k = 0; k < cmp.rows.size(); ++k) {
+      BodyRow r;
+      r.name = std::string(gmi::to_string(cmp.rows[k].mode)) + (cmp.rows[k].aimed ? " +aim" : "");
+      r.aimed = cmp.rows[k].aimed;
+      auto take = [&](const std::vector<double>& v) {
+        return Eigen::Map<const Eigen::VectorXd>(v.data() + k * S, S).eval();
+      };
+      r.body = take(j_body);
+      r.last = take(j_last);
+      r.peak = take(j_peak);
+      r.timing = take(j_timing);
+      r.hand = cmp.rows[k].accuracy.truth_errors;
+      rows.push_back(r);
+    }
+
+    // Floors at the samples' own controls.
+    const int N = samples.size();
+    double floor_mean = 0, floor_max = 0;
+    for (int i = 0; i < N; ++i) {
+      const double e = gmi::pose_error(samples.clips[static_cast<std::size_t>(i)],
+                                       truth_of(samples.controls.row(i).transpose()), body_root);
+      floor_mean += e / N;
+      floor_max = std::max(floor_max, e);
+    }
+    std::printf("## seed %d: %d samples, %d targets\n", seed, N, S);
+    std::printf("self-check: per-frame mean vs eval::pose_error, max |difference| %.2e cm\n",
+                check);
+    std::printf("noise floor (a sample's clip against its own noise-free truth, body mean cm): "
+                "mean %.2f, max %.2f over the %d samples\n",
+                floor_mean, floor_max, N);
+    std::printf("each mode at the samples' own controls (plain), body mean cm, mean over the "
+                "samples (mean |mode - floor|):");
+    for (std::size_t k = 0; k < cmp.models.size(); ++k) {
+      gmi::Synthesizer syn(cmp.models[k]);
+      double mean = 0, dev = 0;
+      for (int i = 0; i < N; ++i) {
+        const Eigen::VectorXd c = samples.controls.row(i).transpose();
+        const gmi::Motion& truth = truth_of(c);
+        const double e = gmi::pose_error(syn.synthesize(c), truth, body_root);
+        const double fl =
+            gmi::pose_error(samples.clips[static_cast<std::size_t>(i)], truth, body_root);
+        mean += e / N;
+        dev += std::abs(e - fl) / N;
+      }
+      std::printf(" %s %.2f (%.3f);", std::string(gmi::to_string(cmp.models[k]->mode())).c_str(), mean, dev);
+    }
+    std::printf("\n");
+
+    const Eigen::VectorXd* rbf_ref[2][4] = {};
+    for (const auto& r : rows)
+      if (r.name.rfind("rbf", 0) == 0) {
+        const int a = r.aimed ? 1 : 0;
+        rbf_ref[a][0] = &r.body;
+        rbf_ref[a][1] = &r.last;
+        rbf_ref[a][2] = &r.peak;
+        rbf_ref[a][3] = &r.hand;
+      }
+    const char* kinds[4] = {"body vs truth, mean over frames (cm)", "body vs truth, last frame (cm)",
+                            "body vs truth, MAX over frames of the frame's mean (cm)",
+                            "hand 3D (the demo's judge, cm)"};
+    for (int kind = 0; kind < 4; ++kind) {
+      auto pick = [&](const BodyRow& r) -> const Eigen::VectorXd& {
+        return kind == 0 ? r.body : kind == 1 ? r.last : kind == 2 ? r.peak : r.hand;
+      };
+      std::printf("\n%s, MAX / RMSE (n) | all | rho >= 0.9 | >= 0.8 | >= 0.7 | Pearson(., rho)\n",
+                  kinds[kind]);
+      for (const auto& r : rows)
+        std::printf("%-18s%s | %5.2f\n", r.name.c_str(), body_regions(pick(r), rho).c_str(),
+                    gmi::pearson(pick(r), rho));
+      std::printf("ratio to rbf (+aim rows to rbf +aim), MAX / RMSE | all | >= 0.9 | >= 0.8 | "
+                  ">= 0.7\n");
+      for (const auto& r : rows)
+        std::printf("%-18s%s\n", r.name.c_str(),
+                    body_ratios(pick(r), *rbf_ref[r.aimed ? 1 : 0][kind], rho).c_str());
+    }
+    std::printf("\ntiming, synthesized - truth frames: mean |.| / mean / MAX |.|\n");
+    for (const auto& r : rows)
+      std::printf("%-18s %6.2f / %6.2f / %4.0f\n", r.name.c_str(), r.timing.cwiseAbs().mean(),
+                  r.timing.mean(), r.timing.cwiseAbs().maxCoeff());
+    std::fflush(stdout);
+    fs::remove_all(dir);
+  }
+  return 0;
+}
