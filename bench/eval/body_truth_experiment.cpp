@@ -20,9 +20,15 @@
 // Floors: at each sample's own control the body error of the sample clip against its noise-free
 // truth (the sample noise; mean and max over the samples), and each mode's body error there
 // (plain): an interpolating mode reproduces the sample, so it should sit at the floor, not 0.
+// Where the body error lives: RMSE over targets of the frame's mean error per tenth of the truth's
+// timeline, and per body joint (its error averaged over the frames), every row.
 // Self-check: the per-frame errors' mean equals eval::pose_error (max |difference| printed).
+// noise scale (gen::ReachSettings::noise_scale, default 1): 0 gives samples that are their own
+// noise-free truths (the body error is then the blend's alone, no noise floor).
+// Closing summary: per seed, per-pose's MAX/RMSE ratios to rbf, trend and blend-space per region,
+// on the body (mean over frames) and the hand, plain and aimed. 5 seeds x 500 targets: ~80 s.
 //   build/dev/bench/eval/gmi_experiment_body_truth [first seed, default 1] [seeds, default 5]
-//       [targets, default 500]
+//       [targets, default 500] [noise scale, default 1]
 
 #include <algorithm>
 #include <cmath>
@@ -48,9 +54,11 @@ namespace fs = std::filesystem;
 namespace {
 
 // Per-frame mean body joint error of `synthesized` against `truth` (truth.frames entries): the
-// frames of eval::pose_error (whose value is the mean of these).
+// frames of eval::pose_error (whose value is the mean of these). With `joints` (skeleton size):
+// each body joint's error averaged over the frames (0 for the others).
 std::vector<double> body_truth_frame_errors(const gmi::Motion& synthesized,
-                                            const gmi::Motion& truth, int body_root) {
+                                            const gmi::Motion& truth, int body_root,
+                                            std::vector<double>* joints = nullptr) {
   const gmi::Motion c = gmi::align::canonicalize_window(truth, body_root, 0);
   const gmi::Motion s =
       gmi::resample_frames(gmi::align::canonicalize_window(synthesized, body_root, 0), c.frames);
@@ -59,6 +67,7 @@ std::vector<double> body_truth_frame_errors(const gmi::Motion& synthesized,
   const auto J = static_cast<std::size_t>(truth.joints());
   std::vector<gmi::Vec3> gs(J), gc(J);
   std::vector<double> out(static_cast<std::size_t>(c.frames));
+  if (joints) joints->assign(J, 0.0);
   for (int f = 0; f < c.frames; ++f) {
     gmi::forward_kinematics(*s.skeleton, &s.translations[f * J], &s.rotations[f * J], gs.data());
     gmi::forward_kinematics(*c.skeleton, &c.translations[f * J], &c.rotations[f * J], gc.data());
@@ -66,8 +75,12 @@ std::vector<double> body_truth_frame_errors(const gmi::Motion& synthesized,
     const gmi::Vec3 rc = gc[static_cast<std::size_t>(body_root)];
     const gmi::Vec3 fs_ = rs - rs.dot(up) * up, fc = rc - rc.dot(up) * up;
     double sum = 0;
-    for (int j : body)
-      sum += ((gs[static_cast<std::size_t>(j)] - fs_) - (gc[static_cast<std::size_t>(j)] - fc)).norm();
+    for (int j : body) {
+      const double e =
+          ((gs[static_cast<std::size_t>(j)] - fs_) - (gc[static_cast<std::size_t>(j)] - fc)).norm();
+      sum += e;
+      if (joints) (*joints)[static_cast<std::size_t>(j)] += e / c.frames;
+    }
     out[static_cast<std::size_t>(f)] = sum / static_cast<double>(body.size());
   }
   return out;
@@ -100,6 +113,21 @@ std::string body_ratios(const Eigen::VectorXd& e, const Eigen::VectorXd& ref,
   return out;
 }
 
+// Per-pose's ratio to another row's errors, region by region: MAX and RMSE.
+struct BodyVs {
+  std::vector<double> max_ratio, rmse_ratio;
+};
+BodyVs body_vs(const Eigen::VectorXd& e, const Eigen::VectorXd& ref, const Eigen::VectorXd& rho) {
+  const auto row = gmi::eval::accuracy_regions(e, rho, kBodyThresholds);
+  const auto base = gmi::eval::accuracy_regions(ref, rho, kBodyThresholds);
+  BodyVs v;
+  for (std::size_t k = 0; k < row.size(); ++k) {
+    v.max_ratio.push_back(base[k].max_error > 0 ? row[k].max_error / base[k].max_error : 0.0);
+    v.rmse_ratio.push_back(base[k].rmse > 0 ? row[k].rmse / base[k].rmse : 0.0);
+  }
+  return v;
+}
+
 struct BodyRow {
   std::string name;
   bool aimed = false;
@@ -112,12 +140,18 @@ int main(int argc, char** argv) {
   const int first = argc > 1 ? std::atoi(argv[1]) : 1;
   const int seeds = argc > 2 ? std::atoi(argv[2]) : 5;
   const int targets = argc > 3 ? std::atoi(argv[3]) : 500;
+  const double noise_scale = argc > 4 ? std::atof(argv[4]) : 1.0;
+  // The closing summary: per seed, kind (body mean, hand 3D) and plain/aimed, per-pose against
+  // rbf, blend-space and trend.
+  std::vector<std::string> summary;
   for (int seed = first; seed < first + seeds; ++seed) {
     const fs::path dir =
         fs::temp_directory_path() / ("gmi_experiment_body_truth_" + std::to_string(seed));
     gmi::gen::ReachSettings rs;
     rs.samples = 16;
     rs.seed = static_cast<std::uint64_t>(seed);
+    rs.noise_scale = noise_scale;
+    rs.noise = noise_scale > 0;
     const gmi::SampleSet samples = gmi::bench::reach_family_samples(dir, rs);
     gmi::SilentProgress quiet;
     const int body_root = samples.body_root;
@@ -134,6 +168,13 @@ int main(int argc, char** argv) {
     };
     // Every motion compare_modes judges, in its order (rows, then targets): the body measures.
     std::vector<double> j_body, j_last, j_peak, j_timing;
+    // Per row: squared frame-mean errors summed over targets per tenth of the truth's timeline,
+    // and squared per-joint (over frames) errors summed over targets.
+    const int rows_expected = 2 * static_cast<int>(gmi::eval::comparison_modes().size());
+    const int J = samples.skeleton->size();
+    Eigen::MatrixXd tenth_sq = Eigen::MatrixXd::Zero(10, rows_expected);
+    Eigen::MatrixXd joint_sq = Eigen::MatrixXd::Zero(J, rows_expected);
+    std::vector<double> per_joint;
     double check = 0;
     gmi::eval::CompareSettings cs;
     cs.modes = gmi::eval::comparison_modes();
@@ -142,7 +183,16 @@ int main(int argc, char** argv) {
     cs.per_pose_anisotropy = true;
     cs.accuracy.truth = [&](const gmi::Motion& m, const Eigen::VectorXd& c) {
       const gmi::Motion& truth = truth_of(c);
-      const std::vector<double> f = body_truth_frame_errors(m, truth, body_root);
+      const std::vector<double> f = body_truth_frame_errors(m, truth, body_root, &per_joint);
+      const int row = static_cast<int>(j_body.size()) / targets;
+      for (int j = 0; j < J; ++j) joint_sq(j, row) += per_joint[j] * per_joint[j];
+      const int F = static_cast<int>(f.size());
+      for (int d = 0; d < 10; ++d) {
+        const int a = d * F / 10, b = std::max(a + 1, (d + 1) * F / 10);
+        double sq = 0;
+        for (int t = a; t < b && t < F; ++t) sq += f[t] * f[t];
+        tenth_sq(d, row) += sq / (b - a);
+      }
       double mean = 0;
       for (double v : f) mean += v / static_cast<double>(f.size());
       check = std::max(check, std::abs(mean - gmi::pose_error(m, truth, body_root)));
@@ -157,6 +207,12 @@ int main(int argc, char** argv) {
     const gmi::eval::Comparison cmp = gmi::eval::compare_modes(samples.manifest, samples, cs, quiet);
     const Eigen::VectorXd& rho = cmp.rho;
     const int S = static_cast<int>(cmp.controls.rows());
+    if (S != targets || j_body.size() != cmp.rows.size() * static_cast<std::size_t>(S) ||
+        static_cast<int>(cmp.rows.size()) > rows_expected) {
+      std::fprintf(stderr, "unexpected judge calls: %zu for %zu rows of %d targets\n",
+                   j_body.size(), cmp.rows.size(), S);
+      return 1;
+    }
     std::vector<BodyRow> rows;
     for (std::size_t k = 0; k < cmp.rows.size(); ++k) {
       BodyRow r;
@@ -175,19 +231,22 @@ int main(int argc, char** argv) {
 
     // Floors at the samples' own controls.
     const int N = samples.size();
-    double floor_mean = 0, floor_max = 0;
+    double floor_mean = 0, floor_max = 0, floor_timing = 0;
     for (int i = 0; i < N; ++i) {
-      const double e = gmi::pose_error(samples.clips[static_cast<std::size_t>(i)],
-                                       truth_of(samples.controls.row(i).transpose()), body_root);
+      const gmi::Motion& clip = samples.clips[static_cast<std::size_t>(i)];
+      const gmi::Motion& truth = truth_of(samples.controls.row(i).transpose());
+      const double e = gmi::pose_error(clip, truth, body_root);
       floor_mean += e / N;
       floor_max = std::max(floor_max, e);
+      floor_timing += std::abs(clip.frames - truth.frames) / static_cast<double>(N);
     }
     std::printf("## seed %d: %d samples, %d targets\n", seed, N, S);
     std::printf("self-check: per-frame mean vs eval::pose_error, max |difference| %.2e cm\n",
                 check);
     std::printf("noise floor (a sample's clip against its own noise-free truth, body mean cm): "
-                "mean %.2f, max %.2f over the %d samples\n",
-                floor_mean, floor_max, N);
+                "mean %.2f, max %.2f over the %d samples; timing: mean |clip - truth| %.2f "
+                "frames\n",
+                floor_mean, floor_max, N, floor_timing);
     std::printf("each mode at the samples' own controls (plain), body mean cm, mean over the "
                 "samples (mean |mode - floor|):");
     for (std::size_t k = 0; k < cmp.models.size(); ++k) {
@@ -233,6 +292,60 @@ int main(int argc, char** argv) {
         std::printf("%-18s%s\n", r.name.c_str(),
                     body_ratios(pick(r), *rbf_ref[r.aimed ? 1 : 0][kind], rho).c_str());
     }
+    for (int kind : {0, 3})
+      for (int aimed = 0; aimed < 2; ++aimed) {
+        const BodyRow* pp = nullptr;
+        std::vector<const BodyRow*> others;
+        for (const auto& r : rows) {
+          if (r.aimed != (aimed == 1)) continue;
+          if (r.name.rfind("per-pose", 0) == 0) pp = &r;
+          else if (r.name.rfind("rbf", 0) == 0 || r.name.rfind("blend-space", 0) == 0 ||
+                   r.name.rfind("trend", 0) == 0)
+            others.push_back(&r);
+        }
+        auto pick = [&](const BodyRow& r) -> const Eigen::VectorXd& {
+          return kind == 0 ? r.body : r.hand;
+        };
+        std::string line = std::to_string(seed) + " | " + (kind == 0 ? "body" : "hand") +
+                           (aimed ? " +aim" : "     ");
+        for (const BodyRow* o : others) {
+          const BodyVs v = body_vs(pick(*pp), pick(*o), rho);
+          bool ahead = true;
+          line += " |";
+          for (std::size_t k = 0; k < v.rmse_ratio.size(); ++k) {
+            if (v.rmse_ratio[k] == 0) {  // an empty region
+              line += " -";
+              continue;
+            }
+            char buf[32];
+            std::snprintf(buf, sizeof buf, " %.2f/%.2f", v.max_ratio[k], v.rmse_ratio[k]);
+            line += buf;
+            ahead = ahead && v.max_ratio[k] < 1 && v.rmse_ratio[k] < 1;
+          }
+          line += ahead ? " (ahead)" : "";
+        }
+        char buf[64];
+        std::snprintf(buf, sizeof buf, " | %.2f, %.2f", gmi::pearson(pick(*pp), rho),
+                      gmi::pearson(pick(*others[0]), rho));
+        line += buf;
+        summary.push_back(line);
+      }
+    std::printf("\nRMSE over targets of the frame's mean body error (cm) per tenth of the truth's "
+                "timeline, then per body joint of its mean over frames:");
+    for (const auto& r : rows) std::printf(" %s |", r.name.c_str());
+    std::printf("\n");
+    for (int d = 0; d < 10; ++d) {
+      std::printf("  tenth %2d      ", d + 1);
+      for (std::size_t k = 0; k < rows.size(); ++k)
+        std::printf(" %6.2f", std::sqrt(tenth_sq(d, static_cast<int>(k)) / S));
+      std::printf("\n");
+    }
+    for (int j : gmi::body_joints(*samples.skeleton, body_root)) {
+      std::printf("  %-14s", samples.skeleton->joint(j).name.c_str());
+      for (std::size_t k = 0; k < rows.size(); ++k)
+        std::printf(" %6.2f", std::sqrt(joint_sq(j, static_cast<int>(k)) / S));
+      std::printf("\n");
+    }
     std::printf("\ntiming, synthesized - truth frames: mean |.| / mean / MAX |.|\n");
     for (const auto& r : rows)
       std::printf("%-18s %6.2f / %6.2f / %4.0f\n", r.name.c_str(), r.timing.cwiseAbs().mean(),
@@ -240,5 +353,10 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     fs::remove_all(dir);
   }
+  std::printf("\n## summary: per-pose over rbf | over blend-space | over trend, MAX/RMSE ratio in "
+              "all, rho >= 0.9, >= 0.8, >= 0.7 ('ahead': every ratio < 1) | Pearson(., rho) of "
+              "per-pose, rbf\nseed | judge");
+  std::printf("\n");
+  for (const auto& line : summary) std::printf("%s\n", line.c_str());
   return 0;
 }
