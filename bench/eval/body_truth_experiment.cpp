@@ -296,13 +296,11 @@ int main(int argc, char** argv) {
       for (int aimed = 0; aimed < 2; ++aimed) {
         const BodyRow* pp = nullptr;
         std::vector<const BodyRow*> others;
-        for (const auto& r : rows) {
-          if (r.aimed != (aimed == 1)) continue;
-          if (r.name.rfind("per-pose", 0) == 0) pp = &r;
-          else if (r.name.rfind("rbf", 0) == 0 || r.name.rfind("blend-space", 0) == 0 ||
-                   r.name.rfind("trend", 0) == 0)
-            others.push_back(&r);
-        }
+        for (const char* want : {"per-pose", "rbf", "trend", "blend-space"})
+          for (const auto& r : rows)
+            if (r.aimed == (aimed == 1) &&
+                r.name.compare(0, r.name.find(' '), want) == 0)
+              (std::string(want) == "per-pose" ? pp : others.emplace_back()) = &r;
         auto pick = [&](const BodyRow& r) -> const Eigen::VectorXd& {
           return kind == 0 ? r.body : r.hand;
         };
@@ -353,9 +351,9 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     fs::remove_all(dir);
   }
-  std::printf("\n## summary: per-pose over rbf | over blend-space | over trend, MAX/RMSE ratio in "
-              "all, rho >= 0.9, >= 0.8, >= 0.7 ('ahead': every ratio < 1) | Pearson(., rho) of "
-              "per-pose, rbf\nseed | judge");
+  std::printf("\n## summary: per-pose over rbf | over trend | over blend-space, MAX/RMSE ratio in "
+              "all, rho >= 0.9, >= 0.8, >= 0.7 (-: an empty region; 'ahead': every ratio of a "
+              "non-empty region < 1) | Pearson(., rho) of per-pose, rbf\nseed | judge");
   std::printf("\n");
   for (const auto& line : summary) std::printf("%s\n", line.c_str());
   return 0;
