@@ -1,5 +1,8 @@
 #include "gmi/core/io.hpp"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
@@ -9,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <random>
 
 #include "gmi/core/error.hpp"
@@ -24,9 +28,9 @@ std::string size_text(std::uintmax_t bytes) {
   return std::to_string(bytes) + " bytes";
 }
 
-}  // namespace
-
-std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
+// read_file's checks: a regular file of at most max_bytes. Returns its size, or nullopt when the
+// size cannot be told (the reader then stops at max_bytes).
+std::optional<std::uintmax_t> checked_input_size(const fs::path& path, std::uintmax_t max_bytes) {
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st)) {
@@ -43,21 +47,71 @@ std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
         path.string(),
         "is " + std::to_string(size) + " bytes, more than gmi reads (" + size_text(max_bytes) + ")",
         "split or shorten the file");
+  if (ec) return std::nullopt;
+  return size;
+}
+
+}  // namespace
+
+std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
+  const std::optional<std::uintmax_t> known = checked_input_size(path, max_bytes);
+  const bool have_size = known.has_value();
+  const std::uintmax_t size = known.value_or(0);
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path.string(), std::string("cannot open for reading: ") + std::strerror(errno));
-  // Read in chunks and stop past max_bytes, so a file that grows while being read is still bounded.
+  // The size the file had, read straight into the string (a read that large bypasses the stream's
+  // buffer: no copy through a chunk); then in chunks whatever follows, stopping past max_bytes, so
+  // a file that grows while being read is still bounded, and one that shrank is cut where it ends.
   std::string text;
-  if (!ec) text.reserve(static_cast<std::size_t>(size));
-  std::array<char, 65536> chunk;
-  while (in) {
-    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
-    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
-    if (text.size() > max_bytes)
-      fail(path.string(), "holds more than gmi reads (" + size_text(max_bytes) + ")",
-           "split or shorten the file");
+  std::size_t have = 0;
+  if (have_size && size > 0) {
+    text.resize(static_cast<std::size_t>(size));
+    in.read(text.data(), static_cast<std::streamsize>(size));
+    have = static_cast<std::size_t>(in.gcount());
+    text.resize(have);
+  }
+  if (have == static_cast<std::size_t>(size) || !have_size) {
+    std::array<char, 4096> chunk;
+    while (in) {
+      in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+      text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+      if (text.size() > max_bytes)
+        fail(path.string(), "holds more than gmi reads (" + size_text(max_bytes) + ")",
+             "split or shorten the file");
+    }
   }
   if (in.bad()) fail(path.string(), "read error");
   return text;
+}
+
+FileBytes::FileBytes(std::string text) : text_(std::move(text)), view_(text_) {}
+
+FileBytes::FileBytes(const fs::path& path, std::uintmax_t max_bytes) {
+  constexpr std::uintmax_t kMapFrom = 64 * 1024;
+  const std::optional<std::uintmax_t> size = checked_input_size(path, max_bytes);
+  if (size && *size >= kMapFrom) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    struct stat st {};
+    // The size of the file opened (not of the path's earlier stat), within the limit.
+    if (fd >= 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0 &&
+        static_cast<std::uintmax_t>(st.st_size) <= max_bytes) {
+      const auto n = static_cast<std::size_t>(st.st_size);
+      void* m = ::mmap(nullptr, n, PROT_READ, MAP_PRIVATE, fd, 0);
+      if (m != MAP_FAILED) {
+        map_ = m;
+        map_size_ = n;
+        view_ = std::string_view(static_cast<const char*>(m), n);
+      }
+    }
+    if (fd >= 0) ::close(fd);
+    if (map_) return;
+  }
+  text_ = read_file(path, max_bytes);
+  view_ = text_;
+}
+
+FileBytes::~FileBytes() {
+  if (map_) ::munmap(map_, map_size_);
 }
 
 namespace {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <set>
 #include <string_view>
 
@@ -255,10 +256,16 @@ char* write_shortest(char* first, double v) {
   return std::to_chars(first, first + kShortestChars, v).ptr;
 }
 
-NumericTable parse_csv(std::string text_in, const std::string& source) {
+NumericTable parse_csv(std::string text, const std::string& source) {
+  return parse_csv(std::make_shared<const FileBytes>(std::move(text)), source);
+}
+
+NumericTable parse_csv(std::shared_ptr<const FileBytes> bytes, const std::string& source) {
   NumericTable t;
-  t.text = std::move(text_in);
-  const std::string& text = t.text;
+  t.bytes = std::move(bytes);
+  const std::string_view text = t.bytes->view();
+  if (text.size() > std::numeric_limits<std::uint32_t>::max())
+    fail(source, "larger than 4 GiB", "split the file");
   // The numbers go straight into t.data (column-major), sized from the line count after the
   // header (a bound on the rows) and trimmed to the rows found at the end.
   Eigen::Index cap = 0;
@@ -276,7 +283,7 @@ NumericTable parse_csv(std::string text_in, const std::string& source) {
   bool have_header = false;
   while (pos <= text.size()) {
     std::size_t nl = text.find('\n', pos);
-    if (nl == std::string::npos) nl = text.size();
+    if (nl == std::string_view::npos) nl = text.size();
     std::string_view line(text.data() + pos, nl - pos);
     pos = nl + 1;
     ++line_no;
@@ -367,8 +374,8 @@ NumericTable parse_csv(std::string text_in, const std::string& source) {
     if (k != ncol)
       fail(at(source, line_no),
            "ragged row: " + std::to_string(k) + " fields, the header has " + std::to_string(ncol));
-    const auto begin = static_cast<std::size_t>(line.data() - text.data());
-    t.row_spans.emplace_back(begin, begin + line.size());
+    const auto begin = static_cast<std::uint32_t>(line.data() - text.data());
+    t.row_spans.emplace_back(begin, begin + static_cast<std::uint32_t>(line.size()));
     ++nrows;
   }
   if (!have_header)
@@ -380,7 +387,7 @@ NumericTable parse_csv(std::string text_in, const std::string& source) {
 }
 
 NumericTable read_csv(const std::filesystem::path& path) {
-  return parse_csv(read_file(path), path.string());
+  return parse_csv(std::make_shared<const FileBytes>(path), path.string());
 }
 
 PointData read_points_csv(const std::filesystem::path& path) {

@@ -43,3 +43,39 @@ TEST(Io, ReadMissingFileNamesIt) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/gmi.bvh"), std::string::npos);
   }
 }
+
+// FileBytes maps a file from 64 KiB up and reads a smaller one: the bytes are read_file's either
+// way, and the refusals are read_file's (the same message).
+TEST(Io, FileBytesMapsLargeFilesAndReadsSmallOnesWithTheSameBytes) {
+  const fs::path dir = fs::temp_directory_path() / "gmi_io_test_bytes";
+  fs::remove_all(dir);
+  std::string big;
+  for (int i = 0; big.size() < 200000; ++i) big += std::to_string(i * 7919 % 100003) + ",0.5\n";
+  gmi::write_file_atomic(dir / "big.csv", std::string_view(big));
+  gmi::write_file_atomic(dir / "small.csv", std::string_view("a,b\n1,2\n"));
+  const gmi::FileBytes mapped(dir / "big.csv");
+  EXPECT_TRUE(mapped.mapped());
+  EXPECT_EQ(mapped.view(), big);
+  const gmi::FileBytes small(dir / "small.csv");
+  EXPECT_FALSE(small.mapped());
+  EXPECT_EQ(small.view(), "a,b\n1,2\n");
+  const gmi::FileBytes memory(std::string("in memory"));
+  EXPECT_EQ(memory.view(), "in memory");
+  // Over the limit: refused as read_file refuses it.
+  std::string from_bytes, from_read;
+  try {
+    gmi::FileBytes over(dir / "big.csv", 100000);
+  } catch (const gmi::Error& e) {
+    from_bytes = e.what();
+  }
+  try {
+    gmi::read_file(dir / "big.csv", 100000);
+  } catch (const gmi::Error& e) {
+    from_read = e.what();
+  }
+  EXPECT_NE(from_bytes.find("more than gmi reads (100000 bytes)"), std::string::npos) << from_bytes;
+  EXPECT_EQ(from_bytes, from_read);
+  EXPECT_THROW({ const gmi::FileBytes folder(dir); }, gmi::Error);
+  EXPECT_THROW({ const gmi::FileBytes missing(dir / "missing.csv"); }, gmi::Error);
+  fs::remove_all(dir);
+}

@@ -28,6 +28,30 @@ inline constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{256} << 20;
 // opened or read, is not a regular file, or is larger.
 std::string read_file(const std::filesystem::path& path, std::uintmax_t max_bytes = kMaxInputBytes);
 
+// A whole regular file's bytes, read-only, with read_file's checks, limit and messages. A file of
+// 64 KiB or more is mapped (mmap): no copy and no fresh memory, the page cache's own pages (a 400
+// KB query file: about 40 us against 350 us read into new memory on the development machine,
+// where a first touch of a page costs some 3.5 us); a smaller one, or one that cannot be
+// mapped, is read (read_file). The bytes are the file's when opened; as with any mapping, a file
+// truncated by another process while it is in use ends this one with SIGBUS.
+class FileBytes {
+ public:
+  explicit FileBytes(const std::filesystem::path& path, std::uintmax_t max_bytes = kMaxInputBytes);
+  // Bytes already in memory (kept as they are).
+  explicit FileBytes(std::string text);
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+  ~FileBytes();
+  std::string_view view() const { return view_; }
+  bool mapped() const { return map_ != nullptr; }
+
+ private:
+  std::string text_;
+  void* map_ = nullptr;
+  std::size_t map_size_ = 0;
+  std::string_view view_;
+};
+
 // Writes `content` to `path` atomically (temporary file in the same folder, then rename).
 // Creates missing parent folders. Throws Error naming the path on failure; the target is untouched
 // and no folder created by this call is left behind.

@@ -5,30 +5,37 @@
 // trailing "\r" is tolerated. Errors name file:line.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include "gmi/core/io.hpp"
 
 namespace gmi::geostat {
 
 struct NumericTable {
   std::vector<std::string> names;  // header names, one per column
   Eigen::MatrixXd data;            // rows x columns
-  // The text parsed, and where each data row stands in it (line end and a trailing "\r" left
-  // out): a command can give a row back exactly as the user wrote it.
-  std::string text;
-  std::vector<std::pair<std::size_t, std::size_t>> row_spans;  // [begin, end) offsets into text
+  // The text parsed (a file's bytes, mapped or read: gmi::FileBytes), and where each data row
+  // stands in it (line end and a trailing "\r" left out): a command can give a row back exactly
+  // as the user wrote it. Offsets fit 32 bits (inputs are at most kMaxInputBytes).
+  std::shared_ptr<const FileBytes> bytes;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> row_spans;  // [begin, end) into the text
   std::string_view row_text(Eigen::Index row) const {
     const auto& [b, e] = row_spans[static_cast<std::size_t>(row)];
-    return std::string_view(text).substr(b, e - b);
+    return bytes->view().substr(b, e - b);
   }
 };
 
-// Parses CSV text; `source` names it in messages (a path). Throws gmi::Error "source:line: ..." for
+// Parses CSV text; `source` names it in messages (a path). The bytes overload keeps `bytes` for
+// row_text; the string one keeps the string. Throws gmi::Error "source:line: ..." for
 // a missing header (first line numeric), empty or repeated names, ragged rows, non-numbers,
 // no data rows.
+NumericTable parse_csv(std::shared_ptr<const FileBytes> bytes, const std::string& source);
 NumericTable parse_csv(std::string text, const std::string& source);
 NumericTable read_csv(const std::filesystem::path& path);
 
