@@ -371,8 +371,8 @@ Document parse(std::string_view text, const std::string& source) {
 }
 
 Document read(const std::filesystem::path& path) {
-  const std::string text = read_file(path);
-  return parse(text, path.string());
+  const FileBytes bytes(path);  // mapped from 64 KiB up: no copy of the text
+  return parse(bytes.view(), path.string());
 }
 
 }  // namespace gmi::bvh
