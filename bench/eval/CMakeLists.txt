@@ -16,3 +16,6 @@ target_link_libraries(gmi_experiment_global_blend PRIVATE gmi::options gmi::eval
 # Issue 10: the reach demo's kernels judged on every body joint against the noise-free truth (not a timing benchmark).
 add_executable(gmi_experiment_body_truth body_truth_experiment.cpp)
 target_link_libraries(gmi_experiment_body_truth PRIVATE gmi::options gmi::eval)
+# Issue 10: blend weights fitted through the decoder to joint positions predicted in position space (not a timing benchmark).
+add_executable(gmi_experiment_position_fit position_fit_experiment.cpp)
+target_link_libraries(gmi_experiment_position_fit PRIVATE gmi::options gmi::eval)
