@@ -27,6 +27,7 @@
 // (eval::pose_error against the noise-free truth, mean over targets, as body_truth_experiment.cpp)
 // and the time per target of each row's plain synthesis (the fit's cost). Self-check: at each
 // sample's control every fit row reproduces the sample (hand against the sample's own).
+// About 60-80 s per seed with the defaults (one core), 6 min for 5 seeds.
 //   build/dev/bench/eval/gmi_experiment_position_fit [first seed, default 1] [seeds, default 5]
 //       [mu list, default 1000,100,10,1,0.1] [fitted last frames, default 1; 0 = all]
 //       [mu of the rows fitted at ALL frames, default 10]
@@ -186,7 +187,7 @@ struct PfitModel {
   gmi::Motion plain(const Eigen::VectorXd& c, const gmi::align::FloorPlacement& start = {}) {
     return syn.synthesize(x_of(c), start);
   }
-  // The fit at c with pull mu; *hand_sq accumulates |sum_i b_i hand_i - P_hat hand| (not used).
+  // The fit at c (turn, height) with pull mu: the mode's pose vectors, the fitted frames' replaced.
   gmi::Motion fit(const Eigen::VectorXd& c, double mu,
                   const gmi::align::FloorPlacement& start = {}) {
     const int T = samples->frames(), C = samples->channels();
