@@ -22,7 +22,7 @@
 // embedded models. Errors per target: the control error ||c - c_hat|| (the demo's; turn deg,
 // height cm) and the right hand's 3D distance from the noise-free target at the last frame (cm),
 // plain and aimed (interp::aim for the demo's models; for the embedded ones the same Broyden
-// iteration in (turn, height), each trial synthesized at e(u), embed_aim below).
+// search in (turn, height) through interp::aim_with, each trial synthesized at e(u), embed_aim).
 // Printed per seed: the leave-one-out scores; a self-check (every model exact at the samples);
 // at the last aligned frame per-pose's effective weights b (V^T b = the predicted pose vector, V
 // the samples' pose vectors): their negative mass and what they do to the samples' hand positions
@@ -133,56 +133,18 @@ struct EmbedJudge {
   }
 };
 
-// interp::aim's iteration (aim.cpp) for a model of the embedded control: u in
+// interp::aim's search (interp::aim_with) for a model of the embedded control: u in
 // (turn, height), each trial synthesized at e(u), c_hat measured with the demo's extractor, the
 // bounds and ranges the demo model's. Returns the kept iterate's motion.
 gmi::Motion embed_aim(gmi::Synthesizer& syn, const EmbedJudge& judge, const Eigen::VectorXd& target,
                       const Embedding& emb, const gmi::interp::AimSettings& settings) {
   const gmi::Model& plain = *judge.plain;
-  Eigen::VectorXd range = plain.upper() - plain.lower();
-  for (int d = 0; d < 2; ++d)
-    if (!(range[d] > 0)) range[d] = 1;
-  const Eigen::VectorXd lo = plain.lower() - settings.max_excess * range;
-  const Eigen::VectorXd hi = plain.upper() + settings.max_excess * range;
-  auto measure = [&](const Eigen::VectorXd& u, gmi::Motion& motion) {
-    motion = syn.synthesize(embed_control(u, emb), settings.start);
-    const Eigen::VectorXd ch =
-        gmi::extract_control(motion, plain.extractor(), plain.body_root(), "aimed motion");
-    return Eigen::VectorXd(
-        gmi::interp::control_difference(plain.extractor(), ch, target).cwiseQuotient(range));
-  };
-  auto small = [&](const Eigen::VectorXd& e) {
-    return e.cwiseAbs().maxCoeff() <= settings.tolerance;
-  };
-  Eigen::VectorXd u = target;
-  gmi::Motion best, motion;
-  Eigen::VectorXd e = measure(u, best);
-  double best_error = e.norm();
-  Eigen::MatrixXd J = Eigen::MatrixXd::Identity(2, 2);
-  int rejected = 0;
-  for (int k = 0; k < settings.max_iterations && !small(e) && rejected < 2; ++k) {
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(J);
-    if (!lu.isInvertible()) break;
-    Eigen::VectorXd step = -lu.solve(e);
-    const Eigen::VectorXd u_next = (u + step.cwiseProduct(range)).cwiseMax(lo).cwiseMin(hi);
-    step = (u_next - u).cwiseQuotient(range);
-    if (step.norm() == 0) break;
-    const Eigen::VectorXd e_next = measure(u_next, motion);
-    const double err = e_next.norm();
-    if (err < best_error) {
-      best_error = err;
-      best = std::move(motion);
-    }
-    J += ((e_next - e) - J * step) * step.transpose() / step.squaredNorm();
-    if (err < (1 - 0.01) * e.norm()) {
-      u = u_next;
-      e = e_next;
-      rejected = 0;
-    } else {
-      ++rejected;
-    }
-  }
-  return best;
+  return gmi::interp::aim_with(
+             [&](const Eigen::VectorXd& u) {
+               return syn.synthesize(embed_control(u, emb), settings.start);
+             },
+             plain.extractor(), plain.body_root(), plain.lower(), plain.upper(), target, settings)
+      .motion;
 }
 
 // Per-pose's effective weights at the last aligned frame for syn's current control: b solving

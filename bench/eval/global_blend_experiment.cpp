@@ -17,8 +17,8 @@
 // pose vector (root state and timing channels: the mode's own prediction) and decodes through
 // Synthesizer::synthesize_poses (warp, foot handling, placement: the modes' path). The local rows
 // are eval::compare_modes' (the demo's, plain and aimed), so they match docs/method.md "Aiming".
-// Aimed global rows: interp::aim's Broyden iteration in (turn, height) around the global
-// synthesis (aim_generic below; run on the local synthesis too as a check against interp::aim).
+// Aimed global rows: interp::aim's Broyden search in (turn, height) around the global
+// synthesis (interp::aim_with; run on the local synthesis too as a check against interp::aim).
 //
 // Printed per seed: self-checks (round trip local -> global -> local; beta's residual; the global
 // blend at each sample's control against the sample; the local prediction through
@@ -209,56 +209,14 @@ struct GlobalAimOutcome {
   double error = 0;  // |e| in units of the ranges of the kept iterate
 };
 
-// interp::aim's iteration (src/interp/aim.cpp) around any synthesis u -> motion.
+// interp::aim's search around any synthesis u -> motion (interp::aim_with), measured with the
+// model's extractor in the model's bounds.
 GlobalAimOutcome aim_generic(const gmi::Model& model,
                              const std::function<gmi::Motion(const Eigen::VectorXd&)>& synth,
                              const Eigen::VectorXd& target, const gmi::interp::AimSettings& settings) {
-  const int D = model.dimension();
-  Eigen::VectorXd range = model.upper() - model.lower();
-  for (int d = 0; d < D; ++d)
-    if (!(range[d] > 0)) range[d] = 1;
-  const Eigen::VectorXd lo = model.lower() - settings.max_excess * range;
-  const Eigen::VectorXd hi = model.upper() + settings.max_excess * range;
-  auto measure = [&](const Eigen::VectorXd& u, gmi::Motion& motion) {
-    motion = synth(u);
-    const Eigen::VectorXd ch =
-        gmi::extract_control(motion, model.extractor(), model.body_root(), "aimed motion");
-    return Eigen::VectorXd(
-        gmi::interp::control_difference(model.extractor(), ch, target).cwiseQuotient(range));
-  };
-  auto small = [&](const Eigen::VectorXd& e) {
-    return e.cwiseAbs().maxCoeff() <= settings.tolerance;
-  };
-  GlobalAimOutcome out;
-  Eigen::VectorXd u = target;
-  Eigen::VectorXd e = measure(u, out.motion);
-  out.error = e.norm();
-  Eigen::MatrixXd J = Eigen::MatrixXd::Identity(D, D);
-  gmi::Motion motion;
-  int rejected = 0;
-  for (int k = 0; k < settings.max_iterations && !small(e) && rejected < 2; ++k) {
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(J);
-    if (!lu.isInvertible()) break;
-    Eigen::VectorXd step = -lu.solve(e);
-    const Eigen::VectorXd u_next = (u + step.cwiseProduct(range)).cwiseMax(lo).cwiseMin(hi);
-    step = (u_next - u).cwiseQuotient(range);
-    if (step.norm() == 0) break;
-    const Eigen::VectorXd e_next = measure(u_next, motion);
-    const double err = e_next.norm();
-    if (err < out.error) {
-      out.error = err;
-      out.motion = std::move(motion);
-    }
-    J += ((e_next - e) - J * step) * step.transpose() / step.squaredNorm();
-    if (err < (1 - 0.01) * e.norm()) {
-      u = u_next;
-      e = e_next;
-      rejected = 0;
-    } else {
-      ++rejected;
-    }
-  }
-  return out;
+  gmi::interp::AimResult r = gmi::interp::aim_with(synth, model.extractor(), model.body_root(),
+                                                   model.lower(), model.upper(), target, settings);
+  return {std::move(r.motion), r.error};
 }
 
 struct GlobalRow {

@@ -34,6 +34,21 @@ AimResult aim(Synthesizer& synth, const Eigen::VectorXd& target, const AimSettin
   std::string why;
   if (!aim_supported(model.extractor(), &why))
     fail("aim (model '" + model.name() + "')", why, "build the model with a measuring extractor");
+  model.check_control(target);  // size and finiteness
+  AimResult out = aim_with(
+      [&](const Eigen::VectorXd& u) { return synth.synthesize(u, settings.start); },
+      model.extractor(), model.body_root(), model.lower(), model.upper(), target, settings);
+  // The synthesizer's control is the last iterate's; leave it at the kept one's.
+  if (out.best != static_cast<int>(out.errors.size()) - 1) synth.set_control(out.control);
+  return out;
+}
+
+AimResult aim_with(const std::function<Motion(const Eigen::VectorXd&)>& synthesize,
+                   const ExtractorSettings& extractor, int body_root, const Eigen::VectorXd& lower,
+                   const Eigen::VectorXd& upper, const Eigen::VectorXd& target,
+                   const AimSettings& settings) {
+  std::string why;
+  if (!aim_supported(extractor, &why)) fail("aim", why, "use a measuring extractor");
   if (settings.max_iterations < 0 || settings.max_iterations > 100)
     fail("aim", "max_iterations " + std::to_string(settings.max_iterations) +
                     " is outside 0..100");
@@ -41,22 +56,25 @@ AimResult aim(Synthesizer& synth, const Eigen::VectorXd& target, const AimSettin
     fail("aim", "tolerance must be a finite number >= 0");
   if (!(settings.max_excess >= 0) || !std::isfinite(settings.max_excess))
     fail("aim", "max_excess must be a finite number >= 0");
-  model.check_control(target);  // size and finiteness
-  const int D = model.dimension();
-  Eigen::VectorXd range = model.upper() - model.lower();
-  for (int d = 0; d < D; ++d)
+  const auto D = target.size();
+  if (D == 0 || lower.size() != D || upper.size() != D)
+    fail("aim", "the target has " + std::to_string(D) + " entries, the bounds " +
+                    std::to_string(lower.size()) + " and " + std::to_string(upper.size()));
+  if (!target.allFinite() || !lower.allFinite() || !upper.allFinite())
+    fail("aim", "the target and the bounds must be finite");
+  Eigen::VectorXd range = upper - lower;
+  for (Eigen::Index d = 0; d < D; ++d)
     if (!(range[d] > 0)) range[d] = 1;
-  const Eigen::VectorXd lo = model.lower() - settings.max_excess * range;
-  const Eigen::VectorXd hi = model.upper() + settings.max_excess * range;
+  const Eigen::VectorXd lo = lower - settings.max_excess * range;
+  const Eigen::VectorXd hi = upper + settings.max_excess * range;
 
   AimResult out;
   // One iterate: synthesize at u, measure, return e in units of the ranges.
   auto measure = [&](const Eigen::VectorXd& u, Motion& motion, Eigen::VectorXd& achieved) {
-    motion = synth.synthesize(u, settings.start);
-    achieved = extract_control(motion, model.extractor(), model.body_root(), "aimed motion");
+    motion = synthesize(u);
+    achieved = extract_control(motion, extractor, body_root, "aimed motion");
     ++out.syntheses;
-    return Eigen::VectorXd(
-        control_difference(model.extractor(), achieved, target).cwiseQuotient(range));
+    return Eigen::VectorXd(control_difference(extractor, achieved, target).cwiseQuotient(range));
   };
   auto small = [&](const Eigen::VectorXd& e) {
     return e.cwiseAbs().maxCoeff() <= settings.tolerance;
@@ -101,8 +119,6 @@ AimResult aim(Synthesizer& synth, const Eigen::VectorXd& target, const AimSettin
       ++rejected;
     }
   }
-  // The synthesizer's control is the last iterate's; leave it at the kept one's.
-  if (out.best != static_cast<int>(out.errors.size()) - 1) synth.set_control(out.control);
   return out;
 }
 

@@ -178,6 +178,35 @@ TEST(Aim, ControlDifferenceWrapsTheTurningAngle) {
               -358, 1e-12);
 }
 
+TEST(Aim, AimWithSearchesAroundAnySynthesis) {
+  const auto model = per_pose();
+  gmi::Synthesizer synth(model);
+  const Eigen::VectorXd c = grid_targets(*model)[5];
+  // Around the model's own synthesis it is aim() itself: the same iterates, the same motion.
+  const gmi::interp::AimResult a = gmi::interp::aim(synth, c);
+  const gmi::interp::AimResult w = gmi::interp::aim_with(
+      [&](const Eigen::VectorXd& u) { return synth.synthesize(u); }, model->extractor(),
+      model->body_root(), model->lower(), model->upper(), c);
+  EXPECT_EQ(w.errors, a.errors);
+  EXPECT_EQ(w.control, a.control);
+  EXPECT_EQ(gmi::joint_positions(w.motion), gmi::joint_positions(a.motion));
+  // Around a synthesis that is off by a fixed control offset (12 deg of turn, 6 cm of height),
+  // the search finds the control that undoes it: the miss falls from about the offset to about
+  // the plain synthesis's own miss, and the control used is about c - offset.
+  const Eigen::Vector2d offset(12.0, 6.0);
+  const gmi::interp::AimResult b = gmi::interp::aim_with(
+      [&](const Eigen::VectorXd& u) { return synth.synthesize(u + offset); }, model->extractor(),
+      model->body_root(), model->lower(), model->upper(), c);
+  const Eigen::VectorXd range = model->upper() - model->lower();
+  EXPECT_GT(b.plain_error, 0.5 * offset.cwiseQuotient(range).norm());
+  EXPECT_LT(b.error, std::max(a.error, 1e-5) * 10);
+  EXPECT_LT((b.control + offset - a.control).cwiseQuotient(range).norm(), 0.01);
+  EXPECT_THROW(gmi::interp::aim_with([&](const Eigen::VectorXd& u) { return synth.synthesize(u); },
+                                     model->extractor(), model->body_root(),
+                                     Eigen::Vector3d(0, 0, 0), model->upper(), c),
+               gmi::Error);
+}
+
 TEST(Aim, RefusesAnExplicitExtractorAndBadSettings) {
   gmi::SampleSet s = aim_samples();
   s.manifest.extractor = gmi::ExtractorSettings{};  // explicit

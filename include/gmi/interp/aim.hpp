@@ -22,6 +22,7 @@
 // in the window's own control frame, so the placement does not change c_hat.
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -64,5 +65,17 @@ Eigen::VectorXd control_difference(const ExtractorSettings& extractor, const Eig
 // the wrong size or not finite, or settings out of range (max_iterations < 0 or > 100, tolerance
 // or max_excess negative or not finite).
 AimResult aim(Synthesizer& synth, const Eigen::VectorXd& target, const AimSettings& settings = {});
+
+// The same search around any way of making a motion for a control vector: `synthesize(u)` returns
+// the motion for control u (axes' units; e.g. a model built on transformed controls, or a
+// synthesis followed by a correction), `extractor` and `body_root` measure it, `lower` and `upper`
+// are the bounds the ranges and max_excess refer to. aim(synth, ...) is this with
+// synth.synthesize(u, settings.start) (settings.start is not used otherwise). Throws as aim does
+// (an explicit extractor, sizes that disagree, a target or bounds not finite, settings out of
+// range).
+AimResult aim_with(const std::function<Motion(const Eigen::VectorXd&)>& synthesize,
+                   const ExtractorSettings& extractor, int body_root, const Eigen::VectorXd& lower,
+                   const Eigen::VectorXd& upper, const Eigen::VectorXd& target,
+                   const AimSettings& settings = {});
 
 }  // namespace gmi::interp
