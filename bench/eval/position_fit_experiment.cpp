@@ -18,8 +18,8 @@
 // Models (seed's demo family, 16 clips): the demo's per-pose (axis factors, p by the constraint's
 // leave-one-out) and rbf; per-pose and rbf built on the embedded control a1:40 (no anisotropy, as
 // embed_experiment.cpp). Rows per model: the mode itself, then the fit for each mu; each plain and
-// aimed (the demo models' own rows: interp::aim; every other row: the same Broyden iteration in
-// (turn, height) around its synthesize-at-c, as embed_aim).
+// aimed (the demo models' own rows: interp::aim; every other row: the same search in (turn,
+// height) around its synthesize-at-c, interp::aim_with, as embed_aim).
 // Judged as gmi demo judges on 500 targets (eval::uniform_controls of the demo's per-pose model):
 // control error (turn deg, height cm) and the right hand's 3D distance from the target at the last
 // frame (cm), MAX / RMSE over all and within rho >= 0.9 / 0.8 / 0.7 (rho of the demo's per-pose
@@ -222,54 +222,14 @@ struct PfitJudge {
   }
 };
 
-// interp::aim's iteration (aim.cpp, as embed_aim) around any synthesize-at-u in (turn, height).
+// interp::aim's search around any synthesize-at-u in (turn, height) (interp::aim_with), measured
+// with the demo's extractor, the bounds the demo per-pose model's.
 gmi::Motion pfit_aim(const std::function<gmi::Motion(const Eigen::VectorXd&)>& synth,
                      const gmi::Model& plain, const Eigen::VectorXd& target,
                      const gmi::interp::AimSettings& settings) {
-  Eigen::VectorXd range = plain.upper() - plain.lower();
-  for (int d = 0; d < 2; ++d)
-    if (!(range[d] > 0)) range[d] = 1;
-  const Eigen::VectorXd lo = plain.lower() - settings.max_excess * range;
-  const Eigen::VectorXd hi = plain.upper() + settings.max_excess * range;
-  auto measure = [&](const Eigen::VectorXd& u, gmi::Motion& motion) {
-    motion = synth(u);
-    const Eigen::VectorXd ch =
-        gmi::extract_control(motion, plain.extractor(), plain.body_root(), "aimed motion");
-    return Eigen::VectorXd(
-        gmi::interp::control_difference(plain.extractor(), ch, target).cwiseQuotient(range));
-  };
-  auto small = [&](const Eigen::VectorXd& e) {
-    return e.cwiseAbs().maxCoeff() <= settings.tolerance;
-  };
-  Eigen::VectorXd u = target;
-  gmi::Motion best, motion;
-  Eigen::VectorXd e = measure(u, best);
-  double best_error = e.norm();
-  Eigen::MatrixXd J = Eigen::MatrixXd::Identity(2, 2);
-  int rejected = 0;
-  for (int k = 0; k < settings.max_iterations && !small(e) && rejected < 2; ++k) {
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(J);
-    if (!lu.isInvertible()) break;
-    Eigen::VectorXd step = -lu.solve(e);
-    const Eigen::VectorXd u_next = (u + step.cwiseProduct(range)).cwiseMax(lo).cwiseMin(hi);
-    step = (u_next - u).cwiseQuotient(range);
-    if (step.norm() == 0) break;
-    const Eigen::VectorXd e_next = measure(u_next, motion);
-    const double err = e_next.norm();
-    if (err < best_error) {
-      best_error = err;
-      best = std::move(motion);
-    }
-    J += ((e_next - e) - J * step) * step.transpose() / step.squaredNorm();
-    if (err < (1 - 0.01) * e.norm()) {
-      u = u_next;
-      e = e_next;
-      rejected = 0;
-    } else {
-      ++rejected;
-    }
-  }
-  return best;
+  return gmi::interp::aim_with(synth, plain.extractor(), plain.body_root(), plain.lower(),
+                               plain.upper(), target, settings)
+      .motion;
 }
 
 struct PfitRow {
