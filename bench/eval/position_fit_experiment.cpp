@@ -25,7 +25,8 @@
 // frame (cm), MAX / RMSE over all and within rho >= 0.9 / 0.8 / 0.7 (rho of the demo's per-pose
 // model), ratio to the demo's rbf (aimed rows: rbf +aim), Pearson(error, rho); the body error
 // (eval::pose_error against the noise-free truth, mean over targets, as body_truth_experiment.cpp)
-// and the time per target of each row's plain synthesis (the fit's cost). Self-check: at each
+// and the time per target of each row's synthesis (the fit's cost); in the summary also the worst
+// ratio and Pearson in the regions of the embedded per-pose model's own rho. Self-check: at each
 // sample's control every fit row reproduces the sample (hand against the sample's own).
 // About 60-80 s per seed with the defaults (one core), 6 min for 5 seeds.
 //   build/dev/bench/eval/gmi_experiment_position_fit [first seed, default 1] [seeds, default 5]
@@ -401,7 +402,7 @@ int main(int argc, char** argv) {
     for (int s = 0; s < S; ++s)
       truths.push_back(gmi::gen::reach_motion(rs, controls(s, 0), controls(s, 1), std::nullopt));
     const int rbf_aim_row = rbf_row + M * (1 + static_cast<int>(mus.size()));
-    Eigen::VectorXd rho(S);
+    Eigen::VectorXd rho(S), rho_e(S);  // the demo per-pose model's; the embedded per-pose's
     // |sum_i b_i hand_i - target| at the last frame (world hands of the samples' clips), per model.
     Eigen::MatrixX3d hands(N, 3);
     for (int i = 0; i < N; ++i) {
@@ -415,6 +416,8 @@ int main(int argc, char** argv) {
         const Eigen::VectorXd c = controls.row(s).transpose();
         rel.set_control(c);
         rho[s] = rel.reliability();
+        models[2]->syn.set_control(pfit_embed(c));
+        rho_e[s] = models[2]->syn.reliability();
         const gmi::Vec3 tgt = gmi::gen::reach_target(rs.radius, c[0], c[1]);
         for (int m = 0; m < M; ++m) {
           PfitModel& pm = *models[m];
@@ -478,8 +481,8 @@ int main(int argc, char** argv) {
     }
     std::printf("\nsummary | hand 3D worst ratio | Pearson(hand, rho) | accepted | body error "
                 "against the noise-free truth, mean / max (cm), ratio of mean to rbf's | ms per "
-                "target (synthesis incl. the fit; aimed: incl. the "
-                "aim)\n");
+                "target (synthesis incl. the fit; aimed: incl. the aim) | with rho of the embedded "
+                "per-pose model: worst ratio, Pearson\n");
     for (const auto& r : rows) {
       const PfitRow& ref = rows[static_cast<std::size_t>(r.aimed ? rbf_aim_row : rbf_row)];
       double worst = 0;
@@ -492,7 +495,10 @@ int main(int argc, char** argv) {
                     r.body.mean() / rows[static_cast<std::size_t>(rbf_row)].body.mean());
       else
         std::printf(" |        -         ");
-      std::printf(" | %7.2f\n", 1e3 * r.seconds / S);
+      double worst_e = 0;
+      pfit_ratios(r.hand, ref.hand, rho_e, &worst_e);
+      std::printf(" | %7.2f | %5.2f, %5.2f\n", 1e3 * r.seconds / S, worst_e,
+                  gmi::pearson(r.hand, rho_e));
     }
     std::printf("seed %d took %.0f s\n", seed,
                 std::chrono::duration<double>(Clock::now() - seed_start).count());
