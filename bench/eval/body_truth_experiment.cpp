@@ -48,6 +48,7 @@
 #include "gmi/gen/reach.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "reach_family.hpp"
+#include "region_table.hpp"
 
 namespace fs = std::filesystem;
 
@@ -84,48 +85,6 @@ std::vector<double> body_truth_frame_errors(const gmi::Motion& synthesized,
     out[static_cast<std::size_t>(f)] = sum / static_cast<double>(body.size());
   }
   return out;
-}
-
-const std::vector<double> kBodyThresholds{0.0, 0.9, 0.8, 0.7};
-
-std::string body_regions(const Eigen::VectorXd& e, const Eigen::VectorXd& rho) {
-  std::string out;
-  for (const gmi::AccuracyRegion& g : gmi::eval::accuracy_regions(e, rho, kBodyThresholds)) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " | %6.2f / %5.2f (%3d)", g.max_error, g.rmse, g.count);
-    out += buf;
-  }
-  return out;
-}
-
-std::string body_ratios(const Eigen::VectorXd& e, const Eigen::VectorXd& ref,
-                        const Eigen::VectorXd& rho) {
-  const auto row = gmi::eval::accuracy_regions(e, rho, kBodyThresholds);
-  const auto base = gmi::eval::accuracy_regions(ref, rho, kBodyThresholds);
-  std::string out;
-  for (std::size_t k = 0; k < row.size(); ++k) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " | %5.2f / %4.2f",
-                  base[k].max_error > 0 ? row[k].max_error / base[k].max_error : 0.0,
-                  base[k].rmse > 0 ? row[k].rmse / base[k].rmse : 0.0);
-    out += buf;
-  }
-  return out;
-}
-
-// Per-pose's ratio to another row's errors, region by region: MAX and RMSE.
-struct BodyVs {
-  std::vector<double> max_ratio, rmse_ratio;
-};
-BodyVs body_vs(const Eigen::VectorXd& e, const Eigen::VectorXd& ref, const Eigen::VectorXd& rho) {
-  const auto row = gmi::eval::accuracy_regions(e, rho, kBodyThresholds);
-  const auto base = gmi::eval::accuracy_regions(ref, rho, kBodyThresholds);
-  BodyVs v;
-  for (std::size_t k = 0; k < row.size(); ++k) {
-    v.max_ratio.push_back(base[k].max_error > 0 ? row[k].max_error / base[k].max_error : 0.0);
-    v.rmse_ratio.push_back(base[k].rmse > 0 ? row[k].rmse / base[k].rmse : 0.0);
-  }
-  return v;
 }
 
 struct BodyRow {
@@ -284,13 +243,14 @@ int main(int argc, char** argv) {
       std::printf("\n%s, MAX / RMSE (n) | all | rho >= 0.9 | >= 0.8 | >= 0.7 | Pearson(., rho)\n",
                   kinds[kind]);
       for (const auto& r : rows)
-        std::printf("%-18s%s | %5.2f\n", r.name.c_str(), body_regions(pick(r), rho).c_str(),
-                    gmi::pearson(pick(r), rho));
+        std::printf("%-18s%s | %5.2f\n", r.name.c_str(),
+                    gmi::bench::region_cells(pick(r), rho).c_str(), gmi::pearson(pick(r), rho));
       std::printf("ratio to rbf (+aim rows to rbf +aim), MAX / RMSE | all | >= 0.9 | >= 0.8 | "
                   ">= 0.7\n");
       for (const auto& r : rows)
-        std::printf("%-18s%s\n", r.name.c_str(),
-                    body_ratios(pick(r), *rbf_ref[r.aimed ? 1 : 0][kind], rho).c_str());
+        std::printf(
+            "%-18s%s\n", r.name.c_str(),
+            gmi::bench::region_ratio_cells(pick(r), *rbf_ref[r.aimed ? 1 : 0][kind], rho).c_str());
     }
     for (int kind : {0, 3})
       for (int aimed = 0; aimed < 2; ++aimed) {
@@ -307,18 +267,18 @@ int main(int argc, char** argv) {
         std::string line = std::to_string(seed) + " | " + (kind == 0 ? "body" : "hand") +
                            (aimed ? " +aim" : "     ");
         for (const BodyRow* o : others) {
-          const BodyVs v = body_vs(pick(*pp), pick(*o), rho);
           bool ahead = true;
           line += " |";
-          for (std::size_t k = 0; k < v.rmse_ratio.size(); ++k) {
-            if (v.rmse_ratio[k] == 0) {  // an empty region
+          for (const gmi::bench::RegionRatio& v :
+               gmi::bench::region_ratios(pick(*pp), pick(*o), rho)) {
+            if (v.count == 0) {  // an empty region
               line += " -";
               continue;
             }
             char buf[32];
-            std::snprintf(buf, sizeof buf, " %.2f/%.2f", v.max_ratio[k], v.rmse_ratio[k]);
+            std::snprintf(buf, sizeof buf, " %.2f/%.2f", v.max, v.rmse);
             line += buf;
-            ahead = ahead && v.max_ratio[k] < 1 && v.rmse_ratio[k] < 1;
+            ahead = ahead && v.max < 1 && v.rmse < 1;
           }
           line += ahead ? " (ahead)" : "";
         }

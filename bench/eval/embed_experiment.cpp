@@ -54,6 +54,7 @@
 #include "gmi/interp/extract.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "reach_family.hpp"
+#include "region_table.hpp"
 
 namespace fs = std::filesystem;
 
@@ -179,41 +180,6 @@ struct EmbedRow {
   int R_index = -1;    // which R (-1: the demo's models)
 };
 
-const std::vector<double> kEmbedThresholds{0.0, 0.9, 0.8, 0.7};
-
-std::string embed_regions(const Eigen::VectorXd& e, const Eigen::VectorXd& rho) {
-  std::string out;
-  for (const gmi::AccuracyRegion& g : gmi::eval::accuracy_regions(e, rho, kEmbedThresholds)) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " | %6.2f / %5.2f (%3d)", g.max_error, g.rmse, g.count);
-    out += buf;
-  }
-  return out;
-}
-
-// Per region MAX ratio / RMSE ratio against ref; *worst = the largest of either over the
-// non-empty regions.
-std::string embed_ratios(const Eigen::VectorXd& e, const Eigen::VectorXd& ref,
-                         const Eigen::VectorXd& rho, double* worst) {
-  const auto row = gmi::eval::accuracy_regions(e, rho, kEmbedThresholds);
-  const auto base = gmi::eval::accuracy_regions(ref, rho, kEmbedThresholds);
-  std::string out;
-  *worst = 0;
-  for (std::size_t k = 0; k < row.size(); ++k) {
-    char buf[64];
-    if (row[k].count == 0) {
-      std::snprintf(buf, sizeof buf, " |     -   /  -  ");
-    } else {
-      const double a = base[k].max_error > 0 ? row[k].max_error / base[k].max_error : 0.0;
-      const double b = base[k].rmse > 0 ? row[k].rmse / base[k].rmse : 0.0;
-      *worst = std::max({*worst, a, b});
-      std::snprintf(buf, sizeof buf, " | %5.2f / %4.2f", a, b);
-    }
-    out += buf;
-  }
-  return out;
-}
-
 // Table of `rows` (those with keep(row)) in the regions of rho: values, then ratios to the demo's
 // rbf and to the embedded rbf, with the worst region's ratio and Pearson(error, rho).
 template <class Keep>
@@ -226,7 +192,7 @@ void embed_table(const char* title, const std::vector<EmbedRow>& rows, const Eig
     for (const auto& r : rows) {
       if (!keep(r)) continue;
       const Eigen::VectorXd& e = kind == 0 ? r.control : r.hand;
-      std::printf("%-28s%s | %5.2f\n", r.name.c_str(), embed_regions(e, rho).c_str(),
+      std::printf("%-28s%s | %5.2f\n", r.name.c_str(), gmi::bench::region_cells(e, rho).c_str(),
                   gmi::pearson(e, rho));
     }
     for (int to = 0; to < 2; ++to) {
@@ -239,8 +205,8 @@ void embed_table(const char* title, const std::vector<EmbedRow>& rows, const Eig
         if (ref < 0) continue;
         const EmbedRow& b = rows[static_cast<std::size_t>(ref)];
         double worst = 0;
-        const std::string s = embed_ratios(kind == 0 ? r.control : r.hand,
-                                           kind == 0 ? b.control : b.hand, rho, &worst);
+        const std::string s = gmi::bench::region_ratio_cells(
+            kind == 0 ? r.control : r.hand, kind == 0 ? b.control : b.hand, rho, &worst);
         std::printf("%-28s%s | %5.2f\n", r.name.c_str(), s.c_str(), worst);
       }
     }
@@ -472,11 +438,13 @@ int main(int argc, char** argv) {
     for (const auto& r : rows) {
       const Eigen::VectorXd own =
           r.R_index < 0 ? rho_plain : Eigen::VectorXd(rho_embed.col(r.R_index));
-      double w1 = 0, w2 = 0, w3 = -1;
-      embed_ratios(r.hand, rows[static_cast<std::size_t>(r.ref_plain)].hand, rho_plain, &w1);
-      embed_ratios(r.hand, rows[static_cast<std::size_t>(r.ref_plain)].hand, own, &w2);
-      if (r.ref_embed >= 0)
-        embed_ratios(r.hand, rows[static_cast<std::size_t>(r.ref_embed)].hand, own, &w3);
+      const Eigen::VectorXd& plain_ref = rows[static_cast<std::size_t>(r.ref_plain)].hand;
+      const double w1 = gmi::bench::worst_region_ratio(r.hand, plain_ref, rho_plain);
+      const double w2 = gmi::bench::worst_region_ratio(r.hand, plain_ref, own);
+      const double w3 = r.ref_embed >= 0
+                            ? gmi::bench::worst_region_ratio(
+                                  r.hand, rows[static_cast<std::size_t>(r.ref_embed)].hand, own)
+                            : -1;
       std::printf("%-28s | %5.2f | %5.2f | %5.2f | %5.2f | %d/%d/%d | %d\n", r.name.c_str(), w1, w2, w3,
                   gmi::pearson(r.hand, own), static_cast<int>((own.array() >= 0.9).count()),
                   static_cast<int>((own.array() >= 0.8).count()),

@@ -53,9 +53,9 @@
 #include "gmi/align/contacts.hpp"
 #include "gmi/eval/compare.hpp"
 #include "gmi/eval/demo.hpp"
+#include "gmi/eval/evaluate.hpp"
 #include "gmi/eval/foot_sliding.hpp"
 #include "gmi/eval/motion_metrics.hpp"
-#include "gmi/eval/evaluate.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/gen/reach.hpp"
 #include "gmi/interp/aim.hpp"
@@ -63,6 +63,7 @@
 #include "gmi/interp/synthesizer.hpp"
 #include "gmi/math/rotation.hpp"
 #include "reach_family.hpp"
+#include "region_table.hpp"
 
 namespace fs = std::filesystem;
 
@@ -225,39 +226,6 @@ struct GlobalRow {
   int ref_local = -1, ref_global = -1;  // the rbf rows (same aimedness) it is compared with
   int misses = -1;                      // aimed rows: targets with |e| > 1e-3 of the ranges
 };
-
-const std::vector<double> kGlobalThresholds{0.0, 0.9, 0.8, 0.7};
-
-std::string global_regions(const Eigen::VectorXd& e, const Eigen::VectorXd& rho) {
-  std::string out;
-  for (const gmi::AccuracyRegion& g : gmi::eval::accuracy_regions(e, rho, kGlobalThresholds)) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " | %6.2f / %5.2f (%3d)", g.max_error, g.rmse, g.count);
-    out += buf;
-  }
-  return out;
-}
-
-std::string global_ratios(const Eigen::VectorXd& e, const Eigen::VectorXd& ref,
-                          const Eigen::VectorXd& rho, double* worst) {
-  const auto row = gmi::eval::accuracy_regions(e, rho, kGlobalThresholds);
-  const auto base = gmi::eval::accuracy_regions(ref, rho, kGlobalThresholds);
-  std::string out;
-  *worst = 0;
-  for (std::size_t k = 0; k < row.size(); ++k) {
-    char buf[64];
-    if (row[k].count == 0) {
-      std::snprintf(buf, sizeof buf, " |    -  /  -  ");
-    } else {
-      const double a = base[k].max_error > 0 ? row[k].max_error / base[k].max_error : 0.0;
-      const double b = base[k].rmse > 0 ? row[k].rmse / base[k].rmse : 0.0;
-      *worst = std::max({*worst, a, b});
-      std::snprintf(buf, sizeof buf, " | %5.2f / %4.2f", a, b);
-    }
-    out += buf;
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -550,8 +518,9 @@ int main(int argc, char** argv) {
                   kind == 0 ? "control error (turn deg, height cm)" : "hand 3D (cm)");
       for (const auto& r : rows) {
         const Eigen::VectorXd& e = kind == 0 ? r.control : r.hand;
-        std::printf("%-26s%s | %5.2f | %s\n", r.name.c_str(), global_regions(e, rho).c_str(),
-                    gmi::pearson(e, rho), r.misses >= 0 ? std::to_string(r.misses).c_str() : "-");
+        std::printf("%-26s%s | %5.2f | %s\n", r.name.c_str(),
+                    gmi::bench::region_cells(e, rho).c_str(), gmi::pearson(e, rho),
+                    r.misses >= 0 ? std::to_string(r.misses).c_str() : "-");
       }
       for (int to = 0; to < 2; ++to) {
         std::printf("ratio to %s, MAX / RMSE | all | >= 0.9 | >= 0.8 | >= 0.7 | worst "
@@ -561,8 +530,8 @@ int main(int argc, char** argv) {
         for (const auto& r : rows) {
           const GlobalRow& b = rows[static_cast<std::size_t>(to == 0 ? r.ref_local : r.ref_global)];
           double worst = 0;
-          const std::string txt = global_ratios(kind == 0 ? r.control : r.hand,
-                                                kind == 0 ? b.control : b.hand, rho, &worst);
+          const std::string txt = gmi::bench::region_ratio_cells(
+              kind == 0 ? r.control : r.hand, kind == 0 ? b.control : b.hand, rho, &worst);
           std::printf("%-26s%s | %5.2f\n", r.name.c_str(), txt.c_str(), worst);
         }
       }

@@ -59,6 +59,7 @@
 #include "gmi/interp/extract.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "reach_family.hpp"
+#include "region_table.hpp"
 
 namespace fs = std::filesystem;
 
@@ -277,35 +278,6 @@ struct OracleRow {
   std::string name;
   Eigen::VectorXd control, hand;
 };
-
-// The regions of the table: all targets, then rho >= 0.9 / 0.8 / 0.7 (eval::accuracy_regions).
-const std::vector<double> kOracleThresholds{0.0, 0.9, 0.8, 0.7};
-
-std::string oracle_regions(const Eigen::VectorXd& e, const Eigen::VectorXd& rho) {
-  std::string out;
-  for (const gmi::AccuracyRegion& g : gmi::eval::accuracy_regions(e, rho, kOracleThresholds)) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " | %6.2f / %5.2f (%3d)", g.max_error, g.rmse, g.count);
-    out += buf;
-  }
-  return out;
-}
-
-// Ratio row / reference per region: MAX ratio / RMSE ratio.
-std::string oracle_ratios(const Eigen::VectorXd& e, const Eigen::VectorXd& ref,
-                          const Eigen::VectorXd& rho) {
-  const auto row = gmi::eval::accuracy_regions(e, rho, kOracleThresholds);
-  const auto base = gmi::eval::accuracy_regions(ref, rho, kOracleThresholds);
-  std::string out;
-  for (std::size_t k = 0; k < row.size(); ++k) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " | %5.2f / %4.2f",
-                  base[k].max_error > 0 ? row[k].max_error / base[k].max_error : 0.0,
-                  base[k].rmse > 0 ? row[k].rmse / base[k].rmse : 0.0);
-    out += buf;
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -533,7 +505,7 @@ int main(int argc, char** argv) {
                   kind == 0 ? "control error (turn deg, height cm)" : "hand 3D (cm)");
       for (const auto& r : rows) {
         const Eigen::VectorXd& e = kind == 0 ? r.control : r.hand;
-        std::printf("%-30s%s | %5.2f\n", r.name.c_str(), oracle_regions(e, rho).c_str(),
+        std::printf("%-30s%s | %5.2f\n", r.name.c_str(), gmi::bench::region_cells(e, rho).c_str(),
                     gmi::pearson(e, rho));
       }
       std::printf("ratio to rbf (plain; +aim rows to rbf +aim), MAX / RMSE | all | >= 0.9 | "
@@ -542,8 +514,9 @@ int main(int argc, char** argv) {
         const bool aimed = r.name.find("+aim") != std::string::npos;
         const Eigen::VectorXd& ref = kind == 0 ? *(aimed ? rbf_control_aim : rbf_control)
                                                : *(aimed ? rbf_hand_aim : rbf_hand);
-        std::printf("%-30s%s\n", r.name.c_str(),
-                    oracle_ratios(kind == 0 ? r.control : r.hand, ref, rho).c_str());
+        std::printf(
+            "%-30s%s\n", r.name.c_str(),
+            gmi::bench::region_ratio_cells(kind == 0 ? r.control : r.hand, ref, rho).c_str());
       }
     }
     std::printf("\nThe joints oracle at the last frame pulled towards per-pose's b(c) by mu ||w - "
@@ -552,11 +525,11 @@ int main(int argc, char** argv) {
                 "to rbf\n");
     for (std::size_t k = 0; k < kMu.size(); ++k)
       std::printf("%-20s%s | %5.2f | %5.2f | %6.3f\n", mu_rows[k].name.c_str(),
-                  oracle_regions(mu_rows[k].hand, rho).c_str(), gmi::pearson(mu_rows[k].hand, rho),
-                  mu_l1[k], mu_neg[k]);
+                  gmi::bench::region_cells(mu_rows[k].hand, rho).c_str(),
+                  gmi::pearson(mu_rows[k].hand, rho), mu_l1[k], mu_neg[k]);
     for (std::size_t k = 0; k < kMu.size(); ++k)
       std::printf("%-20s%s\n", mu_rows[k].name.c_str(),
-                  oracle_ratios(mu_rows[k].hand, *rbf_hand, rho).c_str());
+                  gmi::bench::region_ratio_cells(mu_rows[k].hand, *rbf_hand, rho).c_str());
     std::printf("\nRMS joint position error (cm, all joints, aligned poses against the aligned "
                 "truth's) over targets, per tenth of the aligned timeline and over all frames:");
     for (int v = 0; v < kV; ++v) std::printf("%s %s", v ? " |" : "", vnames[v]);

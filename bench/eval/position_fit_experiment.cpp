@@ -55,6 +55,7 @@
 #include "gmi/interp/extract.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "reach_family.hpp"
+#include "region_table.hpp"
 
 namespace fs = std::filesystem;
 
@@ -242,39 +243,6 @@ struct PfitRow {
   Eigen::VectorXd control, hand, body;
   double seconds = 0;  // plain synthesis time summed over the targets
 };
-
-const std::vector<double> kPfitThresholds{0.0, 0.9, 0.8, 0.7};
-
-std::string pfit_regions(const Eigen::VectorXd& e, const Eigen::VectorXd& rho) {
-  std::string out;
-  for (const gmi::AccuracyRegion& g : gmi::eval::accuracy_regions(e, rho, kPfitThresholds)) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " | %6.2f / %5.2f (%3d)", g.max_error, g.rmse, g.count);
-    out += buf;
-  }
-  return out;
-}
-
-std::string pfit_ratios(const Eigen::VectorXd& e, const Eigen::VectorXd& ref,
-                        const Eigen::VectorXd& rho, double* worst) {
-  const auto row = gmi::eval::accuracy_regions(e, rho, kPfitThresholds);
-  const auto base = gmi::eval::accuracy_regions(ref, rho, kPfitThresholds);
-  std::string out;
-  *worst = 0;
-  for (std::size_t k = 0; k < row.size(); ++k) {
-    char buf[64];
-    if (row[k].count == 0) {
-      std::snprintf(buf, sizeof buf, " |     -   /  -  ");
-    } else {
-      const double a = base[k].max_error > 0 ? row[k].max_error / base[k].max_error : 0.0;
-      const double b = base[k].rmse > 0 ? row[k].rmse / base[k].rmse : 0.0;
-      *worst = std::max({*worst, a, b});
-      std::snprintf(buf, sizeof buf, " | %5.2f / %4.2f", a, b);
-    }
-    out += buf;
-  }
-  return out;
-}
 
 std::vector<double> pfit_parse_list(const char* text) {
   std::vector<double> out;
@@ -466,7 +434,7 @@ int main(int argc, char** argv) {
                   kind == 0 ? "control error (turn deg, height cm)" : "hand 3D (cm)");
       for (const auto& r : rows) {
         const Eigen::VectorXd& e = kind == 0 ? r.control : r.hand;
-        std::printf("%-34s%s | %5.2f\n", r.name.c_str(), pfit_regions(e, rho).c_str(),
+        std::printf("%-34s%s | %5.2f\n", r.name.c_str(), gmi::bench::region_cells(e, rho).c_str(),
                     gmi::pearson(e, rho));
       }
       std::printf("ratio to the demo's rbf (aimed rows: rbf +aim), MAX / RMSE | all | >= 0.9 | "
@@ -474,8 +442,8 @@ int main(int argc, char** argv) {
       for (const auto& r : rows) {
         const PfitRow& ref = rows[static_cast<std::size_t>(r.aimed ? rbf_aim_row : rbf_row)];
         double worst = 0;
-        const std::string txt = pfit_ratios(kind == 0 ? r.control : r.hand,
-                                            kind == 0 ? ref.control : ref.hand, rho, &worst);
+        const std::string txt = gmi::bench::region_ratio_cells(
+            kind == 0 ? r.control : r.hand, kind == 0 ? ref.control : ref.hand, rho, &worst);
         std::printf("%-34s%s | %5.2f\n", r.name.c_str(), txt.c_str(), worst);
       }
     }
@@ -485,8 +453,7 @@ int main(int argc, char** argv) {
                 "per-pose model: worst ratio, Pearson\n");
     for (const auto& r : rows) {
       const PfitRow& ref = rows[static_cast<std::size_t>(r.aimed ? rbf_aim_row : rbf_row)];
-      double worst = 0;
-      pfit_ratios(r.hand, ref.hand, rho, &worst);
+      const double worst = gmi::bench::worst_region_ratio(r.hand, ref.hand, rho);
       const double p = gmi::pearson(r.hand, rho);
       const bool ok = worst <= 0.7 && p <= -0.6;
       std::printf("%-34s | %5.2f | %5.2f | %-3s", r.name.c_str(), worst, p, ok ? "yes" : "no");
@@ -495,8 +462,7 @@ int main(int argc, char** argv) {
                     r.body.mean() / rows[static_cast<std::size_t>(rbf_row)].body.mean());
       else
         std::printf(" |        -         ");
-      double worst_e = 0;
-      pfit_ratios(r.hand, ref.hand, rho_e, &worst_e);
+      const double worst_e = gmi::bench::worst_region_ratio(r.hand, ref.hand, rho_e);
       std::printf(" | %7.2f | %5.2f, %5.2f\n", 1e3 * r.seconds / S, worst_e,
                   gmi::pearson(r.hand, rho_e));
     }
