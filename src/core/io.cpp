@@ -51,10 +51,9 @@ std::optional<std::uintmax_t> checked_input_size(const fs::path& path, std::uint
   return size;
 }
 
-}  // namespace
-
-std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
-  const std::optional<std::uintmax_t> known = checked_input_size(path, max_bytes);
+// read_file after its checks: `known` the size they found (nullopt: not known).
+std::string read_checked(const fs::path& path, std::optional<std::uintmax_t> known,
+                         std::uintmax_t max_bytes) {
   const bool have_size = known.has_value();
   const std::uintmax_t size = known.value_or(0);
   std::ifstream in(path, std::ios::binary);
@@ -84,6 +83,12 @@ std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
   return text;
 }
 
+}  // namespace
+
+std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
+  return read_checked(path, checked_input_size(path, max_bytes), max_bytes);
+}
+
 FileBytes::FileBytes(std::string text) : text_(std::move(text)), view_(text_) {}
 
 FileBytes::FileBytes(const fs::path& path, std::uintmax_t max_bytes) {
@@ -106,7 +111,7 @@ FileBytes::FileBytes(const fs::path& path, std::uintmax_t max_bytes) {
     if (fd >= 0) ::close(fd);
     if (map_) return;
   }
-  text_ = read_file(path, max_bytes);
+  text_ = read_checked(path, size, max_bytes);  // small, or not mappable
   view_ = text_;
 }
 
