@@ -60,6 +60,7 @@
 #include "gmi/interp/synthesizer.hpp"
 #include "reach_family.hpp"
 #include "region_table.hpp"
+#include "weight_fit.hpp"
 
 namespace fs = std::filesystem;
 
@@ -67,26 +68,6 @@ namespace {
 
 struct OracleJudge {
   double control = 0, hand = 0;
-};
-
-// Canonical joint positions (joints x 3 flattened, cm) of pose vector q at aligned frame t.
-struct OraclePoser {
-  const gmi::Synthesizer* syn = nullptr;
-  const gmi::Skeleton* skel = nullptr;
-  std::vector<gmi::Vec3> lt, gp;
-  std::vector<gmi::Quat> lr;
-  explicit OraclePoser(const gmi::Synthesizer& s)
-      : syn(&s), skel(s.model().skeleton().get()) {
-    const int J = skel->size();
-    lt.resize(J);
-    gp.resize(J);
-    lr.resize(J);
-  }
-  void positions(int t, const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> out) {
-    syn->aligned_pose(t, q, lt.data(), lr.data());
-    gmi::forward_kinematics(*skel, lt.data(), lr.data(), gp.data());
-    for (int j = 0; j < skel->size(); ++j) out.segment<3>(3 * j) = gp[j];
-  }
 };
 
 // Per-channel weights of the pose metric at frame t (see the header).
@@ -126,15 +107,13 @@ Eigen::VectorXd oracle_affine_lsq(const Eigen::MatrixXd& A, const Eigen::VectorX
 // Gauss-Newton (Levenberg damping) on joint positions over frames [t0, t1] with one weight vector:
 // residual r(w) = positions(sum_i w_i V_t row i) - target_t for each frame, stacked; with a prior,
 // cost ||r||^2 + mu ||w - prior||^2 (mu in cm^2).
-Eigen::VectorXd oracle_joint_fit(OraclePoser& poser, const std::vector<Eigen::MatrixXd>& V,
+Eigen::VectorXd oracle_joint_fit(gmi::bench::AlignedPoser& poser,
+                                 const std::vector<Eigen::MatrixXd>& V,
                                  const std::vector<Eigen::VectorXd>& target, int t0, int t1,
                                  Eigen::VectorXd w, const Eigen::VectorXd* prior = nullptr,
                                  double mu = 0) {
-  const int N = static_cast<int>(w.size());
   const int F = static_cast<int>(target[0].size());
-  const int R = F * (t1 - t0 + 1);
-  Eigen::VectorXd r(R), r2(R), pos(F), q;
-  Eigen::MatrixXd Jm(R, N - 1);
+  Eigen::VectorXd pos(F), q;
   auto residual = [&](const Eigen::VectorXd& ww, Eigen::VectorXd& out) {
     for (int t = t0; t <= t1; ++t) {
       q = V[t].transpose() * ww;
@@ -142,53 +121,7 @@ Eigen::VectorXd oracle_joint_fit(OraclePoser& poser, const std::vector<Eigen::Ma
       out.segment(F * (t - t0), F) = pos - target[t];
     }
   };
-  auto penalty = [&](const Eigen::VectorXd& ww) {
-    return prior ? mu * (ww - *prior).squaredNorm() : 0.0;
-  };
-  residual(w, r);
-  double cost = r.squaredNorm() + penalty(w), lambda = 1e-3;
-  const double h = 1e-6;
-  for (int it = 0; it < 20; ++it) {
-    for (int i = 1; i < N; ++i) {
-      Eigen::VectorXd wi = w;
-      wi[i] += h;
-      wi[0] -= h;
-      residual(wi, r2);
-      Jm.col(i - 1) = (r2 - r) / h;
-    }
-    Eigen::MatrixXd JtJ = Jm.transpose() * Jm;
-    Eigen::VectorXd g = Jm.transpose() * r;
-    if (prior) {
-      const Eigen::VectorXd d = w - *prior;
-      g += mu * (d.tail(N - 1).array() - d[0]).matrix();
-      JtJ += mu * (Eigen::MatrixXd::Identity(N - 1, N - 1) +
-                   Eigen::MatrixXd::Ones(N - 1, N - 1));
-    }
-    bool improved = false;
-    for (int tries = 0; tries < 8 && !improved; ++tries) {
-      Eigen::MatrixXd Hm = JtJ;
-      Hm.diagonal().array() += lambda * (JtJ.diagonal().array() + 1e-9);
-      const Eigen::VectorXd dx = -Hm.ldlt().solve(g);
-      Eigen::VectorXd wn = w;
-      wn.tail(N - 1) += dx;
-      wn[0] -= dx.sum();
-      residual(wn, r2);
-      const double c2 = r2.squaredNorm() + penalty(wn);
-      if (c2 < cost) {
-        improved = true;
-        const bool small = cost - c2 < 1e-10 * cost;
-        w = wn;
-        r = r2;
-        cost = c2;
-        lambda = std::max(lambda / 10, 1e-9);
-        if (small) return w;
-      } else {
-        lambda *= 10;
-      }
-    }
-    if (!improved) break;
-  }
-  return w;
+  return gmi::bench::fit_blend_weights(residual, F * (t1 - t0 + 1), std::move(w), prior, mu);
 }
 
 // Euclidean projection onto the simplex {w >= 0, sum w = 1}.
@@ -207,7 +140,8 @@ Eigen::VectorXd oracle_simplex(const Eigen::VectorXd& v) {
 // The convex joints oracle: as oracle_joint_fit with w >= 0 (a blend without extrapolation).
 // Projected Gauss-Newton: each step solves the linearized problem on the simplex by accelerated
 // projected gradient (FISTA), then halves the step until the cost falls.
-Eigen::VectorXd oracle_convex_joint_fit(OraclePoser& poser, const std::vector<Eigen::MatrixXd>& V,
+Eigen::VectorXd oracle_convex_joint_fit(gmi::bench::AlignedPoser& poser,
+                                        const std::vector<Eigen::MatrixXd>& V,
                                         const std::vector<Eigen::VectorXd>& target, int t0, int t1,
                                         Eigen::VectorXd w) {
   const int N = static_cast<int>(w.size());
@@ -316,7 +250,7 @@ int main(int argc, char** argv) {
 
     gmi::Synthesizer syn(model);
     gmi::Synthesizer syn_rbf(cmp.models[1]);
-    OraclePoser poser(syn);
+    gmi::bench::AlignedPoser poser(syn);
     std::vector<Eigen::VectorXd> cw(T);
     for (int t = 0; t < T; ++t) cw[t] = oracle_channel_weights(*model, t);
     auto judge = [&](const gmi::Motion& m, const Eigen::VectorXd& c) {

@@ -56,6 +56,7 @@
 #include "gmi/interp/synthesizer.hpp"
 #include "reach_family.hpp"
 #include "region_table.hpp"
+#include "weight_fit.hpp"
 
 namespace fs = std::filesystem;
 
@@ -82,80 +83,18 @@ gmi::SampleSet pfit_embed_samples(const gmi::SampleSet& s) {
   return e;
 }
 
-// Canonical joint positions (joints x 3 flattened, cm) of pose vector q at aligned frame t.
-struct PfitPoser {
-  const gmi::Synthesizer* syn = nullptr;
-  const gmi::Skeleton* skel = nullptr;
-  std::vector<gmi::Vec3> lt, gp;
-  std::vector<gmi::Quat> lr;
-  explicit PfitPoser(const gmi::Synthesizer& s) : syn(&s), skel(s.model().skeleton().get()) {
-    lt.resize(skel->size());
-    gp.resize(skel->size());
-    lr.resize(skel->size());
-  }
-  void positions(int t, const Eigen::Ref<const Eigen::VectorXd>& q,
-                 Eigen::Ref<Eigen::VectorXd> out) {
-    syn->aligned_pose(t, q, lt.data(), lr.data());
-    gmi::forward_kinematics(*skel, lt.data(), lr.data(), gp.data());
-    for (int j = 0; j < skel->size(); ++j) out.segment<3>(3 * j) = gp[j];
-  }
-};
-
 // Gauss-Newton with Levenberg damping at one aligned frame t: minimize
 // ||positions(Vt w) - target||^2 + mu ||w - b||^2 over w with sum w = sum b, started at b
 // (Vt: C x N, the samples' pose vectors as columns).
-Eigen::VectorXd pfit_fit(PfitPoser& poser, int t, const Eigen::MatrixXd& Vt,
+Eigen::VectorXd pfit_fit(gmi::bench::AlignedPoser& poser, int t, const Eigen::MatrixXd& Vt,
                          const Eigen::VectorXd& target, const Eigen::VectorXd& b, double mu) {
-  const int N = static_cast<int>(b.size());
-  const int F = static_cast<int>(target.size());
-  Eigen::VectorXd w = b, r(F), r2(F), q;
-  Eigen::MatrixXd Jm(F, N - 1);
+  Eigen::VectorXd q;
   auto residual = [&](const Eigen::VectorXd& ww, Eigen::VectorXd& out) {
     q = Vt * ww;
     poser.positions(t, q, out);
     out -= target;
   };
-  residual(w, r);
-  double cost = r.squaredNorm(), lambda = 1e-3;
-  const double h = 1e-6;
-  for (int it = 0; it < 20; ++it) {
-    for (int i = 1; i < N; ++i) {
-      Eigen::VectorXd wi = w;
-      wi[i] += h;
-      wi[0] -= h;
-      residual(wi, r2);
-      Jm.col(i - 1) = (r2 - r) / h;
-    }
-    Eigen::MatrixXd JtJ = Jm.transpose() * Jm;
-    Eigen::VectorXd g = Jm.transpose() * r;
-    const Eigen::VectorXd d = w - b;
-    g += mu * (d.tail(N - 1).array() - d[0]).matrix();
-    JtJ += mu * (Eigen::MatrixXd::Identity(N - 1, N - 1) + Eigen::MatrixXd::Ones(N - 1, N - 1));
-    bool improved = false;
-    for (int tries = 0; tries < 8 && !improved; ++tries) {
-      Eigen::MatrixXd Hm = JtJ;
-      Hm.diagonal().array() += lambda * (JtJ.diagonal().array() + 1e-9);
-      const Eigen::VectorXd dx = -Hm.ldlt().solve(g);
-      Eigen::VectorXd wn = w;
-      wn.tail(N - 1) += dx;
-      wn[0] -= dx.sum();
-      residual(wn, r2);
-      const double c2 = r2.squaredNorm() + mu * (wn - b).squaredNorm();
-      if (c2 < cost) {
-        improved = true;
-        const bool small = cost - c2 < 1e-10 * cost;
-        w = wn;
-        r = r2;
-        cost = c2;
-        lambda = std::max(lambda / 10, 1e-9);
-        if (small) return w;
-      } else {
-        lambda *= 10;
-      }
-    }
-    if (!improved) break;
-  }
-  return w;
+  return gmi::bench::fit_blend_weights(residual, target.size(), b, &b, mu);
 }
 
 // One model with what the fit needs: its synthesizer and poser, the samples' pose vectors and
@@ -164,7 +103,7 @@ struct PfitModel {
   std::string name;
   bool embedded = false;
   gmi::Synthesizer syn;
-  PfitPoser poser;
+  gmi::bench::AlignedPoser poser;
   const gmi::SampleSet* samples = nullptr;
   std::vector<int> frames;                     // the fitted aligned frames
   std::vector<Eigen::MatrixXd> Vt, Pos;        // per fitted frame: C x N, F x N
