@@ -63,18 +63,14 @@ std::map<std::string, IndexRow> read_index() {
   return rows;
 }
 
-std::vector<fs::path> mocap_files() {
-  std::vector<fs::path> files;
-  for (const auto& e : fs::recursive_directory_iterator(gmi::test::mocap()))
-    if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  return files;
-}
+
 
 TEST(BvhMocap, EveryFileParsesAndMatchesIndex) {
   const auto index = read_index();
-  const auto files = mocap_files();
-  EXPECT_EQ(files.size(), 72u) << "the README lists 72 BVH files";
+  const auto files = gmi::test::mocap_bvh_files();
+  const std::size_t listed = gmi::test::mocap_readme_total();
+  EXPECT_GE(listed, 112u) << "the README's total fell below the 112 files it listed on 2026-12-24";
+  EXPECT_EQ(files.size(), listed) << "the README lists " << listed << " BVH files";
   EXPECT_EQ(files.size(), index.size());
   for (const auto& path : files) {
     const std::string rel = fs::relative(path, gmi::test::mocap()).generic_string();
@@ -113,7 +109,7 @@ TEST(BvhMocap, KnownLayouts) {
 }
 
 TEST(BvhMocap, RoundTripToPrintedPrecision) {
-  for (const auto& path : mocap_files()) {
+  for (const auto& path : gmi::test::mocap_bvh_files()) {
     SCOPED_TRACE(path.string());
     const auto a = gmi::bvh::read(path);
     const std::string text = gmi::bvh::write(a);

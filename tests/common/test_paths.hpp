@@ -5,9 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace gmi::test {
 
@@ -79,6 +83,27 @@ inline std::filesystem::path shared(const std::string& sub = {}) {
 }
 inline std::filesystem::path mocap(const std::string& sub = {}) {
   return shared("data/mocap/" + sub);
+}
+
+// Every .bvh file under ../shared/data/mocap, sorted.
+inline std::vector<std::filesystem::path> mocap_bvh_files() {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(mocap()))
+    if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// The count the mocap README states in its line "Total: N BVH files, ..." (the data's own
+// account, so that the tests follow it when files are added).
+inline std::size_t mocap_readme_total() {
+  std::ifstream in(mocap("README.md"));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "Total: ";
+  const auto at = text.find(key);
+  if (at == std::string::npos)
+    throw std::runtime_error("shared/data/mocap/README.md has no line 'Total: N BVH files'");
+  return static_cast<std::size_t>(std::stoul(text.substr(at + key.size())));
 }
 
 }  // namespace gmi::test

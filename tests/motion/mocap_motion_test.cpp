@@ -14,14 +14,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<fs::path> mocap_files() {
-  std::vector<fs::path> files;
-  for (const auto& e : fs::recursive_directory_iterator(gmi::test::mocap()))
-    if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 // Largest vertical extent (Y) of the joints over the frames: the skeleton's height in the file's
 // units (a standing frame gives it; crouched frames give less).
 double height(const Eigen::MatrixXd& p) {
@@ -44,8 +36,8 @@ gmi::Motion round_trip(const gmi::Motion& m, const gmi::MotionWriteOptions& opt)
 }
 
 TEST(MotionMocap, RoundTripForwardKinematicsWithinHeightTolerance) {
-  const auto files = mocap_files();
-  ASSERT_EQ(files.size(), 72u);
+  const auto files = gmi::test::mocap_bvh_files();
+  ASSERT_EQ(files.size(), gmi::test::mocap_readme_total()) << "the count the mocap README states";
   for (const auto& path : files) {
     SCOPED_TRACE(path.string());
     const gmi::Motion m = gmi::load_bvh(path);
