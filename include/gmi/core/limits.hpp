@@ -1,7 +1,7 @@
 #pragma once
 // The largest inputs gmi accepts. Every count a user can write (in a file, a manifest or on the
 // command line) is checked against one of these before anything is allocated for it, and refused
-// with a message naming the field. README.md ("Limits") lists them for users.
+// with a message naming the field. docs/limits.md lists them for users.
 
 #include <cstddef>
 #include <cstdint>
