@@ -66,7 +66,7 @@ TEST(BvhWrite, PrecisionIsSignificantDigits) {
 TEST(BvhWrite, InconsistentDocumentIsRefusedAndNothingIsWritten) {
   auto doc = gmi::bvh::read(gmi::test::fixture("bvh/valid_minimal.bvh"));
   doc.frames.conservativeResize(2, 8);  // one column short
-  const fs::path dir = fs::temp_directory_path() / "gmi_bvh_write_test";
+  const fs::path dir = gmi::test::ScratchRoot::path() / "gmi_bvh_write_test";
   fs::remove_all(dir);
   try {
     gmi::bvh::write(doc, dir / "out.bvh");
@@ -83,7 +83,7 @@ TEST(BvhWrite, InconsistentDocumentIsRefusedAndNothingIsWritten) {
 
 TEST(BvhWrite, FileWriteIsAtomicAndReadable) {
   const auto doc = gmi::bvh::read(gmi::test::fixture("bvh/valid_quirks.bvh"));
-  const fs::path dir = fs::temp_directory_path() / "gmi_bvh_write_test2";
+  const fs::path dir = gmi::test::ScratchRoot::path() / "gmi_bvh_write_test2";
   fs::remove_all(dir);
   gmi::bvh::write(doc, dir / "sub" / "out.bvh");
   const auto back = gmi::bvh::read(dir / "sub" / "out.bvh");

@@ -5,11 +5,12 @@
 
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "test_paths.hpp"
 
 namespace fs = std::filesystem;
 
 TEST(Io, AtomicWriteThenRead) {
-  fs::path dir = fs::temp_directory_path() / "gmi_io_test";
+  fs::path dir = gmi::test::ScratchRoot::path() / "gmi_io_test";
   fs::remove_all(dir);
   fs::path file = dir / "sub" / "a.txt";
   gmi::write_file_atomic(file, std::string_view("hello\n"));
@@ -18,7 +19,7 @@ TEST(Io, AtomicWriteThenRead) {
 }
 
 TEST(Io, FailedWriterLeavesNothingAndKeepsOldContent) {
-  fs::path dir = fs::temp_directory_path() / "gmi_io_test2";
+  fs::path dir = gmi::test::ScratchRoot::path() / "gmi_io_test2";
   fs::remove_all(dir);
   fs::path file = dir / "b.txt";
   gmi::write_file_atomic(file, std::string_view("old"));
@@ -47,7 +48,7 @@ TEST(Io, ReadMissingFileNamesIt) {
 // FileBytes maps a file from 64 KiB up and reads a smaller one: the bytes are read_file's either
 // way, and the refusals are read_file's (the same message).
 TEST(Io, FileBytesMapsLargeFilesAndReadsSmallOnesWithTheSameBytes) {
-  const fs::path dir = fs::temp_directory_path() / "gmi_io_test_bytes";
+  const fs::path dir = gmi::test::ScratchRoot::path() / "gmi_io_test_bytes";
   fs::remove_all(dir);
   std::string big;
   for (int i = 0; big.size() < 200000; ++i) big += std::to_string(i * 7919 % 100003) + ",0.5\n";

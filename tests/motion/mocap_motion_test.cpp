@@ -56,7 +56,7 @@ TEST(MotionMocap, RoundTripForwardKinematicsWithinHeightTolerance) {
 
 TEST(MotionMocap, SaveAndLoadThroughAFile) {
   const gmi::Motion m = gmi::load_bvh(gmi::test::mocap("cmu-via-bvh11/131_01.bvh"));
-  const fs::path out = fs::temp_directory_path() / "gmi_motion_mocap_test" / "131_01.bvh";
+  const fs::path out = gmi::test::ScratchRoot::path() / "gmi_motion_mocap_test" / "131_01.bvh";
   gmi::save_bvh(m, out);
   const gmi::Motion back = gmi::load_bvh(out);
   const Eigen::MatrixXd p = gmi::joint_positions(m);

@@ -250,7 +250,7 @@ TEST(Motion, RestPose) {
 
 TEST(Motion, SaveIsAtomicAndLoadNamesTheFile) {
   const gmi::Motion m = parse_motion(kChain);
-  const fs::path dir = fs::temp_directory_path() / "gmi_motion_save_test";
+  const fs::path dir = gmi::test::ScratchRoot::path() / "gmi_motion_save_test";
   fs::remove_all(dir);
   gmi::save_bvh(m, dir / "m.bvh");
   const gmi::Motion back = gmi::load_bvh(dir / "m.bvh");

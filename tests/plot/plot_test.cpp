@@ -12,6 +12,7 @@
 
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "test_paths.hpp"
 
 namespace fs = std::filesystem;
 using gmi::plot::Color;
@@ -75,7 +76,7 @@ std::array<int, 5> box_of(const Image& img, unsigned rgb) {
 }
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gmi_plot_test_" + name);
+  const fs::path d = gmi::test::ScratchRoot::path() / ("gmi_plot_test_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
