@@ -119,10 +119,15 @@ function toScene(p, i, out) {
   return out;
 }
 
-// Bones and joints of one skeleton: a sphere per joint, a cylinder per bone.
+// Bones and joints of one skeleton: a sphere per joint, a cylinder per bone. The joints above the
+// body root (static, e.g. the Bandai clips' joint_Root at the origin) and their bones are not
+// drawn: the body is the body root and below, and a bone from a still root to a walking body
+// would cross the scene.
 class Figure {
-  constructor(parents, size, opacity) {
+  constructor(parents, size, opacity, bodyRoot = 0) {
     this.parents = parents;
+    this.above = parents.map(() => false);
+    for (let j = parents[bodyRoot]; j !== undefined && j >= 0; j = parents[j]) this.above[j] = true;
     this.group = new THREE.Group();
     const transparent = opacity < 1;
     const jointMat = new THREE.MeshStandardMaterial({ color: 0xd9482b, roughness: 0.5, transparent, opacity });
@@ -130,14 +135,15 @@ class Figure {
     const sphere = new THREE.SphereGeometry(size * 0.018, 16, 12);
     const cyl = new THREE.CylinderGeometry(size * 0.011, size * 0.011, 1, 10);
     cyl.translate(0, 0.5, 0);
-    this.joints = parents.map(() => {
+    this.joints = parents.map((p, j) => {
       const m = new THREE.Mesh(sphere, jointMat);
       m.castShadow = !transparent;
+      m.visible = !this.above[j];
       this.group.add(m);
       return m;
     });
     this.bones = parents.map((p) => {
-      if (p < 0) return null;
+      if (p < 0 || this.above[p]) return null;
       const m = new THREE.Mesh(cyl, boneMat);
       m.castShadow = !transparent;
       this.group.add(m);
@@ -152,7 +158,7 @@ class Figure {
       toScene(positions, j, this.a).add(offset);
       this.joints[j].position.copy(this.a);
       const p = this.parents[j];
-      if (p < 0) continue;
+      if (p < 0 || this.above[p]) continue;
       toScene(positions, p, this.b).add(offset);
       const bone = this.bones[j];
       const d = this.a.clone().sub(this.b);
@@ -181,9 +187,10 @@ function buildScene(motion) {
     hi = Math.max(hi, v.y);
   }
   unit = Math.max(hi - lo, 1e-3);
-  figure = new Figure(parents, unit, 1);
+  const bodyRoot = state.model.skeleton.body_root;
+  figure = new Figure(parents, unit, 1, bodyRoot);
   world.add(figure.group);
-  ghostFigure = new Figure(parents, unit, 0.28);
+  ghostFigure = new Figure(parents, unit, 0.28, bodyRoot);
   ghostFigure.group.visible = false;
   world.add(ghostFigure.group);
 

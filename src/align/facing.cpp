@@ -71,7 +71,7 @@ Motion canonicalize_window(const Motion& motion, int joint, int gait_strides) {
   FloorPlacement undo;
   undo.heading = -p0.heading;
   undo.floor = detail::floor_of(-(inv * detail::from_floor(p0.floor, 0.0, upa)), upa);
-  return apply_placement(motion, undo);
+  return apply_placement(motion, undo, joint);
 }
 
 }  // namespace gmi::align

@@ -169,15 +169,39 @@ FloorPlacement placement_at(const Motion& motion, int joint, int frame) {
   return p;
 }
 
-Motion apply_placement(const Motion& motion, const FloorPlacement& placement) {
+Motion apply_placement(const Motion& motion, const FloorPlacement& placement, int joint) {
   Motion out = motion;
   if (out.joints() == 0) return out;
-  const UpAxis upa = motion.skeleton->up();
+  check_joint(motion, joint, "apply_placement");
+  const Skeleton& sk = *motion.skeleton;
+  const UpAxis upa = sk.up();
   const Quat r = yaw(placement.heading, up_vector(upa));
   const Vec3 t = from_floor(placement.floor, 0.0, upa);
-  for (int f = 0; f < out.frames; ++f) {
-    out.translation(f, 0) = r * motion.translation(f, 0) + t;
-    out.rotation(f, 0) = (r * motion.rotation(f, 0)).normalized();
+  // The joints that stay: the ancestors of `joint`. The ones that move: every joint that is not
+  // one of them but whose parent is (or that has no parent); their subtrees follow.
+  const int J = out.joints();
+  std::vector<char> above(static_cast<std::size_t>(J), 0);
+  for (int a = sk.parent(joint); a >= 0; a = sk.parent(a)) above[static_cast<std::size_t>(a)] = 1;
+  for (int j = 0; j < J; ++j) {
+    if (above[static_cast<std::size_t>(j)]) continue;
+    const int p = sk.parent(j);
+    if (p >= 0 && !above[static_cast<std::size_t>(p)]) continue;
+    if (p < 0) {
+      for (int f = 0; f < out.frames; ++f) {
+        out.translation(f, j) = r * motion.translation(f, j) + t;
+        out.rotation(f, j) = (r * motion.rotation(f, j)).normalized();
+      }
+      continue;
+    }
+    const std::vector<int> chain = chain_to(sk, p);
+    for (int f = 0; f < out.frames; ++f) {
+      const RootTransform g = chain_transform(motion, f, chain);
+      const Vec3 gp = g.position + g.rotation * motion.translation(f, j);
+      const Quat gr = (g.rotation * motion.rotation(f, j)).normalized();
+      const Quat inv = g.rotation.conjugate();
+      out.translation(f, j) = inv * (r * gp + t - g.position);
+      out.rotation(f, j) = (inv * (r * gr)).normalized();
+    }
   }
   return out;
 }
@@ -191,7 +215,7 @@ Motion canonicalize(const Motion& motion, int joint) {
   FloorPlacement undo;
   undo.heading = -p0.heading;
   undo.floor = floor_of(-(inv * from_floor(p0.floor, 0.0, upa)), upa);
-  return apply_placement(motion, undo);
+  return apply_placement(motion, undo, joint);
 }
 
 Motion canonicalize(const Motion& motion) {

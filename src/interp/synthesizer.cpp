@@ -50,6 +50,8 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
     slot_lr_[s].resize(joints_);
   }
   decoder_ = PoseDecoder(m.reference_motion(), m.body_root(), m.rotation_joints());
+  for (int a = m.skeleton()->parent(m.body_root()); a >= 0; a = m.skeleton()->parent(a))
+    above_.push_back(a);
   // The samples' own lengths bound every prediction's (length_bound.hpp).
   Eigen::VectorXd lengths(n_);
   for (int i = 0; i < n_; ++i) {
@@ -267,6 +269,8 @@ void Synthesizer::pose_at(int s, Vec3* lt, Quat* lr) {
   const int s1 = cached_slot(t1);
   for (int j = 0; j < joints_; ++j) lt[j] = (1 - w) * slot_lt_[s0][j] + w * slot_lt_[s1][j];
   slerp_batch(slot_lr_[s0].data(), slot_lr_[s1].data(), w, joints_, lr);
+  // The joints above the body root are static: exactly the samples' values, not a blend of them.
+  for (int j : above_) lt[j] = slot_lt_[s0][j], lr[j] = slot_lr_[s0][j];
 }
 
 Motion Synthesizer::synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,
@@ -315,7 +319,7 @@ Motion Synthesizer::render(const align::FloorPlacement& start) {
   const int strides = model_->extractor().gait_strides;
   if (strides > 0) placement.heading -= align::window_heading(out, model_->body_root(), strides);
   if (placement.floor.isZero() && placement.heading == 0) return out;
-  return align::place(out, placement);
+  return align::place(out, placement, model_->body_root());
 }
 
 void Synthesizer::weights(int t, Eigen::Ref<Eigen::VectorXd> b) {

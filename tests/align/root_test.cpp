@@ -89,7 +89,9 @@ TEST(Canonicalize, StartsAtOriginWithZeroHeading) {
 TEST(Canonicalize, PlaceUndoesIt) {
   const Motion& m = bandai("dataset-2_walk-turn-left_normal_020.bvh");
   const int root = body_root(m);
-  const Motion back = place(canonicalize(m), placement_at(m, root, 0));
+  // canonicalize moves the body root (the joints above it stay), so its inverse places the body
+  // root too: every joint comes back, joint_Root included.
+  const Motion back = place(canonicalize(m), placement_at(m, root, 0), root);
   const Eigen::MatrixXd a = joint_positions(m), b = joint_positions(back);
   EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-8);
 }
@@ -103,6 +105,52 @@ TEST(Canonicalize, PlaceAtStartPositionAndHeading) {
   EXPECT_NEAR(s(0, 0), 120.0, 1e-9);
   EXPECT_NEAR(s(0, 1), -35.0, 1e-9);
   EXPECT_NEAR(s(0, 3), 2.0, 1e-9);
+}
+
+// Issue 24: the Bandai clips' joint_Root (above the body root, Hips) is static at zero. A placement
+// with the body root moves the body and leaves the joints above it exactly as the file has them;
+// the body lands where the joint-0 placement put it. Also with a static joint_Root that is not the
+// identity (translated and turned, tilted), where the body root's local transform is solved
+// against it.
+TEST(Canonicalize, JointsAboveTheBodyRootKeepTheFilesValues) {
+  const Motion& raw = bandai("dataset-2_walk_normal_013.bvh");
+  Motion moved = raw;
+  const Quat q0 =
+      Quat(Eigen::AngleAxisd(0.7, up_y())) * Quat(Eigen::AngleAxisd(0.1, Vec3(1, 0, 0)));
+  for (int f = 0; f < moved.frames; ++f) {
+    moved.translation(f, 0) = Vec3(30, 5, -12);
+    moved.rotation(f, 0) = q0;
+  }
+  FloorPlacement start;
+  start.floor = Eigen::Vector2d(220.0, 30.0);
+  start.heading = 2.5;
+  for (const Motion* m : {&raw, static_cast<const Motion*>(&moved)}) {
+    const int br = body_root(*m);
+    ASSERT_EQ(m->skeleton->joint(br).name, "Hips");
+    ASSERT_EQ(m->skeleton->parent(br), 0);
+    const std::vector<int> body = body_joints(*m->skeleton, br);
+    const Motion c = canonicalize(*m, br);
+    for (const Motion& out : {c, place(c, start, br), apply_placement(*m, start, br)}) {
+      for (int f = 0; f < m->frames; ++f) {
+        EXPECT_EQ(out.translation(f, 0), m->translation(f, 0)) << f;
+        EXPECT_EQ(out.rotation(f, 0).coeffs(), m->rotation(f, 0).coeffs()) << f;
+      }
+    }
+    // The body where the rigid (joint 0) placement puts it.
+    const Eigen::MatrixXd a = joint_positions(apply_placement(*m, start, br));
+    const Eigen::MatrixXd b = joint_positions(apply_placement(*m, start, 0));
+    double worst = 0;
+    for (int j : body)
+      worst = std::max(worst, (a.middleCols(3 * j, 3) - b.middleCols(3 * j, 3)).cwiseAbs().maxCoeff());
+    EXPECT_LT(worst, 1e-9);
+    const Eigen::MatrixX4d s = root_states(c, br), s0 = root_states(*m, br);
+    EXPECT_NEAR(s(0, 0), 0.0, 1e-9);
+    EXPECT_NEAR(s(0, 1), 0.0, 1e-9);
+    EXPECT_NEAR(s(0, 3), 0.0, 1e-9);
+    EXPECT_NEAR(s(0, 2), s0(0, 2), 1e-9);
+  }
+  // The joint-0 placement moves joint_Root: what the synthesized motions did before.
+  EXPECT_GT(apply_placement(raw, start, 0).translation(0, 0).norm(), 200.0);
 }
 
 TEST(RootState, SetRootStateRebuildsTheClip) {

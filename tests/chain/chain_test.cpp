@@ -5,7 +5,9 @@
 
 #include <cmath>
 
+#include "gmi/align/facing.hpp"
 #include "gmi/align/root.hpp"
+#include "gmi/bvh/document.hpp"
 #include "gmi/chain/chain.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
@@ -13,6 +15,7 @@
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest_writer.hpp"
 #include "gmi/interp/synthesizer.hpp"
+#include "gmi/motion/bvh_io.hpp"
 #include "test_paths.hpp"
 #include "walk_family.hpp"
 
@@ -84,6 +87,69 @@ TEST_F(Chain, OneSegmentIsTheSegment) {
   const Eigen::MatrixXd a = gmi::joint_positions(chain.motion), b = gmi::joint_positions(seg);
   EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_NEAR(chain.segments[0].rho, synth.reliability(), 1e-12);
+}
+
+// Issue 24: the samples' joint_Root (above the body root, Hips) is static at zero in every clip;
+// synth and chain wrote it moved (e.g. -3.42 0 460.755 0 0 179.961 for --at 220,30). The joints
+// above the body root come out exactly as the samples have them, in the written BVH too, and the
+// placement is on the body root: it starts at the requested floor position and facing heading,
+// and the start moves the body rigidly.
+TEST_F(Chain, JointsAboveTheBodyRootAreTheSamplesOwn) {
+  const int br = model_->body_root();
+  const auto& sk = *model_->skeleton();
+  ASSERT_EQ(sk.joint(br).name, "Hips");
+  ASSERT_EQ(sk.parent(br), 0);
+  const int above_channels = static_cast<int>(sk.joint(0).channels.size());
+  ASSERT_EQ(above_channels, 6);
+  // Every sample's joint_Root channels, as the files have them: one constant row.
+  Eigen::RowVectorXd expected;
+  for (const std::string& name : model_->sample_names()) {
+    const gmi::bvh::Document d = gmi::bvh::read(
+        gmi::test::mocap("bandai-namco-research-motiondataset") / (name + ".bvh"));
+    for (Eigen::Index f = 0; f < d.frames.rows(); ++f) {
+      const Eigen::RowVectorXd row = d.frames.row(f).head(above_channels);
+      if (expected.size() == 0) expected = row;
+      ASSERT_EQ(row, expected) << name << " frame " << f;
+    }
+  }
+  auto check = [&](const gmi::Motion& m, const char* what) {
+    const gmi::bvh::Document d = gmi::bvh::parse(gmi::bvh::write(gmi::motion_to_bvh(m)));
+    for (Eigen::Index f = 0; f < d.frames.rows(); ++f)
+      ASSERT_EQ(Eigen::RowVectorXd(d.frames.row(f).head(above_channels)), expected)
+          << what << " frame " << f;
+  };
+  gmi::Synthesizer synth(model_);
+  const Eigen::Vector2d c(220, 30);
+  gmi::align::FloorPlacement start;
+  start.floor = Eigen::Vector2d(220, 30);
+  start.heading = 0.7;
+  const gmi::Motion at_origin = synth.synthesize(c);
+  const gmi::Motion placed = synth.synthesize(c, start);
+  check(at_origin, "synthesized at the origin");
+  check(placed, "synthesized at 220,30");
+  // The body root starts at the requested place, facing the requested heading.
+  const auto p0 = gmi::align::placement_at(placed, br, 0);
+  EXPECT_NEAR(p0.floor.x(), 220, 1e-9);
+  EXPECT_NEAR(p0.floor.y(), 30, 1e-9);
+  EXPECT_NEAR(gmi::align::window_heading(placed, br, 2), 0.7, 1e-9);
+  // The start moves the body rigidly: placed = yaw(0.7) at_origin + (220, 0, 30), joint by joint.
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::MatrixXd a = gmi::joint_positions(at_origin), b = gmi::joint_positions(placed);
+  double worst = 0;
+  for (int j : gmi::align::body_joints(sk, br))
+    for (int f = 0; f < placed.frames; ++f) {
+      const Eigen::Vector3d pa = a.block<1, 3>(f, 3 * j).transpose();
+      const Eigen::Vector3d pb = b.block<1, 3>(f, 3 * j).transpose();
+      worst = std::max(worst, (r * pa + Eigen::Vector3d(220, 0, 30) - pb).cwiseAbs().maxCoeff());
+    }
+  EXPECT_LT(worst, 1e-6);
+  // A chain: every segment and the chained motion.
+  gmi::chain::ChainSettings s;
+  s.start = start;
+  const auto chain =
+      gmi::chain::chain_walk(model_, displacements({{230, 0}, {220, 40}, {215, -45}}), s);
+  check(chain.motion, "chain");
+  for (const auto& seg : chain.segment_motions) check(seg, "chain segment");
 }
 
 TEST_F(Chain, JoinsAreContinuousInPositionAndVelocity) {

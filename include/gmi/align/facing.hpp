@@ -43,7 +43,8 @@ FloorPlacement window_frame(const Motion& motion, int joint, int gait_strides);
 // The clip moved rigidly so that its control frame is the floor origin with heading 0: the body
 // root starts over the origin (its frame-0 height kept) and, for a gait window, the character
 // faces +forward on average over its first stride (its frame-0 heading is the pelvis swing then).
-// gait_strides = 0 is canonicalize(motion, joint).
+// The joints above the body root `joint` keep their local transforms (apply_placement with the
+// body root). gait_strides = 0 is canonicalize(motion, joint).
 Motion canonicalize_window(const Motion& motion, int joint, int gait_strides);
 
 }  // namespace gmi::align

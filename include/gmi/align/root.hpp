@@ -78,19 +78,26 @@ struct FloorPlacement {
 // The body root's floor position and heading at frame `frame` (default 0): the placement that
 // canonicalize() undoes.
 FloorPlacement placement_at(const Motion& motion, int joint, int frame = 0);
-// Applies a floor placement to the whole clip: the ROOT joint's (joint 0's) local translation and
-// rotation are premultiplied, so every joint moves rigidly. Note: when joint 0 has no position or
-// rotation channels a BVH written from the result cannot hold the change; every BVH the project
-// reads has a 6-channel ROOT.
-Motion apply_placement(const Motion& motion, const FloorPlacement& placement);
-// The clip moved so that the body root (default body_root(motion)) starts over the floor origin
-// with zero heading; its frame-0 height is kept.
+// Applies a floor placement to the whole clip. With `joint` = 0 (the default) the ROOT joint's
+// (joint 0's) local translation and rotation are premultiplied, so every joint moves rigidly.
+// With `joint` the body root, its ancestors (the static joints above the body, such as the Bandai
+// clips' joint_Root) keep their local transforms exactly, and every other joint hanging from
+// them (the body root among them) has its global transform premultiplied instead, solved into its
+// local one against the ancestors' global transform at that frame: the body moves, the joints
+// above it stay as the file has them. Note: a BVH written from the result holds the change only
+// where the moved joints have position and rotation channels (every BVH the project reads has a
+// 6-channel body root).
+Motion apply_placement(const Motion& motion, const FloorPlacement& placement, int joint = 0);
+// The clip moved so that the body root `joint` (default body_root(motion)) starts over the floor
+// origin with zero heading; its frame-0 height is kept. The joints above it are left as they are
+// (apply_placement with the body root).
 Motion canonicalize(const Motion& motion, int joint);
 Motion canonicalize(const Motion& motion);
-// The inverse placement for output: a canonical motion put at a start floor position and heading.
-// Same as apply_placement; named for the use.
-inline Motion place(const Motion& canonical, const FloorPlacement& start) {
-  return apply_placement(canonical, start);
+// The inverse placement for output: a canonical motion put at a start floor position and heading,
+// the joints above the body root `joint` left as they are. Same as apply_placement; named for the
+// use.
+inline Motion place(const Motion& canonical, const FloorPlacement& start, int joint = 0) {
+  return apply_placement(canonical, start, joint);
 }
 
 }  // namespace gmi::align

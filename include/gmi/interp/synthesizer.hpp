@@ -166,6 +166,7 @@ class Synthesizer {
   Eigen::VectorXd dist_;      // |u - u_i| (time-invariant per query), N
   int zero_index_ = -1;       // the sample the query coincides with, or -1
   std::vector<int> feet_;     // foot joints for foot locking (empty: none could be named)
+  std::vector<int> above_;    // the body root's ancestors: copied from the reference, never blended
   bool foot_lock_ = true;
   Eigen::VectorXd rbf_;                   // RBF basis values (time-invariant per query), N + 1
   BlendSpaceWeights blend_space_;         // blend-space mode only
