@@ -325,6 +325,7 @@ void register_model_info(CLI::App& app) {
         j["upper"].push_back(m->upper()[d]);
         j["scales"].push_back(m->scales()[d]);
       }
+      j["manifest_path"] = m->manifest_path();
       for (int i = 0; i < m->samples(); ++i) {
         json s;
         s["name"] = m->sample_names()[i];
@@ -348,6 +349,9 @@ void register_model_info(CLI::App& app) {
         "%d channels\n",
         m->name().c_str(), std::string(to_string(m->mode())).c_str(), m->shape().name().c_str(),
         m->samples(), T, (T - 1) * m->frame_time(), 1 / m->frame_time(), m->channels());
+    if (!m->manifest_path().empty())
+      std::printf("built from %s (its clips' relative paths resolve in that folder)\n",
+                  m->manifest_path().c_str());
     std::printf("control axes: %s\n", axes_text(*m).c_str());
     for (int d = 0; d < m->dimension(); ++d)
       std::printf("  %-10s bounds [%g, %g], scale %g\n", m->axes()[d].c_str(), m->lower()[d],

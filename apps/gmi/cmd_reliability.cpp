@@ -254,8 +254,10 @@ void register_map(CLI::App& app) {
 }
 
 // The manifest a model was built from: --manifest when given (compared with the embedded text: a
-// warning when they differ), else the embedded text, whose relative clip paths then resolve
-// against the current folder.
+// warning when they differ), else the embedded text, whose relative clip paths resolve against
+// the folder the manifest was in when the model was built (Model::manifest_path; messages name
+// that file). A model of format 4 records no folder: its relative paths resolve against the
+// current folder.
 Manifest manifest_of(const Model& model, const std::string& manifest_path) {
   if (!manifest_path.empty()) {
     Manifest m = load_manifest(manifest_path);
@@ -266,7 +268,7 @@ Manifest manifest_of(const Model& model, const std::string& manifest_path) {
                    manifest_path.c_str());
     return m;
   }
-  return parse_manifest(model.manifest_text(), "");
+  return parse_manifest(model.manifest_text(), model.manifest_path());
 }
 
 void register_variogram(CLI::App& app) {
@@ -277,11 +279,13 @@ void register_variogram(CLI::App& app) {
       "of their trend residuals against their distance in the control space), the bin estimates,\n"
       "and the fitted curve (the paper's Fig. 3); the pairs are measured again on the clips, so\n"
       "the manifest's clips must be readable (--manifest MANIFEST, or the paths embedded in the\n"
-      "model when they are absolute). With --over-time: the fitted theta (sill, nugget, range,\n"
+      "model: relative ones resolve against the manifest's folder when the model was built).\n"
+      "With --over-time: the fitted theta (sill, nugget, range,\n"
       "exponent) against the frame (the paper's Fig. 10), from the model alone.\n\n"
       "Examples:\n"
       "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
       "  gmi variogram reach.gmi --manifest fam/reach.toml --frame 40 -o v40.png\n"
+      "  gmi variogram reach.gmi --frame 40 -o v40.png\n"
       "  gmi variogram reach.gmi --over-time -o theta.png\n"
       "  gmi variogram reach.gmi --over-time --csv > theta.csv\n"
       "  gmi variogram reach.gmi --manifest fam/reach.toml --frame 40 --json");
@@ -595,7 +599,8 @@ void register_eval(CLI::App& app) {
       "blend-space) from the same aligned samples and tabulates them at the same targets, rho\n"
       "from the first row's model (the manifest's mode): gmi demo's reaching table for your family.\n"
       "Given a MODEL, --compare rebuilds every mode from its embedded manifest (its clips must be\n"
-      "readable: relative paths resolve against the current folder). With --csv, --compare prints\n"
+      "readable: relative paths resolve against the manifest's folder when the model was built,\n"
+      "recorded in the model). With --csv, --compare prints\n"
       "the table as CSV (mode,rho_min,n,max,rmse,build_ms_per_frame,synth_us_per_frame,\n"
       "pearson_error_rho,p) instead of the targets.\n\n"
       "Examples:\n"

@@ -816,6 +816,8 @@ class ModelBuilder {
     const int D = static_cast<int>(s_.controls.cols());
     m.name_ = s_.manifest.name;
     m.manifest_text_ = s_.manifest.text;
+    if (!s_.manifest.path.empty())
+      m.manifest_path_ = std::filesystem::absolute(s_.manifest.path).lexically_normal().string();
     m.mode_ = settings_.mode;
     m.extractor_ = s_.manifest.extractor;
     m.axes_ = s_.manifest.axes;

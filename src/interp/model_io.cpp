@@ -239,6 +239,7 @@ std::string Model::serialize() const {
     w.f64(f.reliability_sill);
     w.mat(f.k_inverse);
   }
+  w.str(manifest_path_);  // version 5
   std::string payload = std::move(w.bytes());
   std::string out(kMagic, 8);
   std::uint32_t version = kModelFormatVersion;
@@ -261,9 +262,10 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
   std::memcpy(&version, b.data() + 8, 4);
   std::memcpy(&size, b.data() + 12, 8);
   std::memcpy(&sum, b.data() + 20, 8);
-  if (version != kModelFormatVersion)
+  if (version < kOldestModelFormatVersion || version > kModelFormatVersion)
     fail(source,
          "model file format version " + std::to_string(version) + ", this gmi reads " +
+             std::to_string(kOldestModelFormatVersion) + " to " +
              std::to_string(kModelFormatVersion),
          "rebuild the model with this gmi");
   if (b.size() - header != size)
@@ -335,6 +337,7 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
     f.reliability_sill = r.f64();
     f.k_inverse = r.mat();
   }
+  if (version >= 5) m->manifest_path_ = r.str();
   if (!r.at_end()) r.damaged("has trailing bytes");
   // Consistency of shapes: a file that passed the checksum but was written wrongly is still
   // refused.

@@ -74,6 +74,31 @@ if(TARGET gmi)
   gmi_cli_test(NAME cli.variogram.nothing_to_draw ARGS variogram ${_r}/m.gmi -o ${_r}/never.png RC 1
                STDERR_RE "pass --frame F or --over-time" STDERR_ONE_LINE ABSENT ${_r}/never.png
                PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  # Issue 24: without --manifest, the embedded manifest's relative clip paths resolve against the
+  # manifest's folder recorded at build time, not the current folder (the test runs in another:
+  # cli_elsewhere); main said "<manifest>:19: clip 'reach_00': cannot load: <cwd>/reach_00.bvh".
+  set(_elsewhere ${CMAKE_CURRENT_BINARY_DIR}/cli_elsewhere)
+  file(MAKE_DIRECTORY ${_elsewhere})
+  gmi_cli_test(NAME cli.variogram.embedded_manifest_from_another_folder
+               ARGS variogram ${_r}/m.gmi --frame 10 -q --json
+               STDOUT_RE "\"frame\": 10,^^\"pairwise\": true^^\"pairs\": ."
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model WORKING_DIRECTORY ${_elsewhere})
+  # A clip gone since the build: the message names the recorded manifest and the clip's path in
+  # its folder (a family of its own, one clip removed after the build).
+  set(_g ${CMAKE_CURRENT_BINARY_DIR}/cli_paths)
+  gmi_cli_test(NAME cli.paths.family ARGS generate reach --samples 8 --seed 2 -q -o ${_g}/fam
+               CLEAN ${_g} EXISTS ${_g}/fam/reach.toml PROPERTIES FIXTURES_SETUP cli_paths_family)
+  gmi_cli_test(NAME cli.paths.build ARGS build ${_g}/fam/reach.toml -o ${_g}/m.gmi -q
+               EXISTS ${_g}/m.gmi
+               PROPERTIES FIXTURES_REQUIRED cli_paths_family FIXTURES_SETUP cli_paths_model)
+  add_test(NAME cli.paths.remove_clip COMMAND ${CMAKE_COMMAND} -E rm ${_g}/fam/reach_03.bvh)
+  set_tests_properties(cli.paths.remove_clip PROPERTIES LABELS cli
+                       FIXTURES_REQUIRED cli_paths_model FIXTURES_SETUP cli_paths_removed)
+  gmi_cli_test(NAME cli.paths.missing_clip_names_the_manifest
+               ARGS variogram ${_g}/m.gmi --frame 10 -q --json RC 1 STDERR_ONE_LINE STDOUT_EMPTY
+               STDERR_RE "^gmi: error: ${_g}/fam/reach.toml:[0-9]+: clip 'reach_03': cannot load: ${_g}/fam/reach_03.bvh: cannot open"
+               PROPERTIES FIXTURES_REQUIRED cli_paths_removed
+                          WORKING_DIRECTORY ${_elsewhere})
 endif()
 # Greedy reduction, capture suggestions and the reliability figures on a small generated family.
 gmi_test(NAME gmi_reliability_tools_tests SOURCES reliability_tools_test.cpp DEPS gmi::eval gmi::gen LABELS eval)
@@ -111,9 +136,12 @@ if(TARGET gmi)
   gmi_cli_test(NAME cli.eval.compare LABELS slow ARGS eval ${_r}/fam/reach.toml --samples 10 -q --compare
                STDOUT_RE "at 10 random targets, rho from the per-pose model:^^[|] per-pose [|] all [|] 10 [|] [0-9.]+ [|] [0-9.]+ [|]^^[|] per-element [|] all [|] 10 [|]^^[|] rbf [|] all [|] 10 [|]^^[|] trend [|] all [|] 10 [|]^^[|] blend-space [|] all [|] 10 [|]^^Pearson correlation of error with rho: per-pose -?[0-9.]+[;]^^leave-one-out"
                PROPERTIES FIXTURES_REQUIRED cli_rel_family)
-  gmi_cli_test(NAME cli.eval.compare_model_relative_clips ARGS eval ${_r}/m.gmi --samples 10 -q --compare RC 1
-               STDERR_RE "clip 'reach_00': cannot load: [^\n]*reach_00.bvh" STDERR_ONE_LINE
-               PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  # Issue 24: a model's embedded manifest finds its relative clips from any folder (main refused
+  # it: "clip 'reach_00': cannot load: <cwd>/reach_00.bvh"). Label slow: five models, as above.
+  gmi_cli_test(NAME cli.eval.compare_model_relative_clips LABELS slow
+               ARGS eval ${_r}/m.gmi --samples 10 -q --compare
+               STDOUT_RE "at 10 random targets, rho from the per-pose model:^^[|] per-pose [|] all [|] 10 [|]"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model WORKING_DIRECTORY ${_elsewhere})
   gmi_cli_test(NAME cli.eval.manifest ARGS eval ${_r}/fam/reach.toml --samples 10 -q --plots ${_r}/eval
                STDOUT_RE "leave-one-out .p = [^)]+.: body joint error^^[|] reach_07 [|] [0-9.]+ [|]"
                EXISTS ${_r}/eval/loo.png ${_r}/eval/error-vs-rho.png

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -287,6 +288,59 @@ TEST(ModelFile, DamagedWrongAndTruncatedFilesAreRefused) {
   other[8] = 99;  // format version
   EXPECT_THAT(error_of([&] { gmi::Model::deserialize(other, "m.gmi"); }),
               HasSubstr("model file format version 99"));
+}
+
+// Version 5 records the manifest's absolute path (Model::manifest_path, issue 24); a version 4
+// file (the same payload without it) still loads, with an empty path.
+TEST(ModelFile, RecordsTheManifestPathAndReadsVersionFour) {
+  auto model = build(gmi::Mode::PerPose);
+  const fs::path manifest = fs::absolute(family().manifest.path).lexically_normal();
+  EXPECT_EQ(model->manifest_path(), manifest.string());
+  const std::string bytes = model->serialize();
+  EXPECT_EQ(gmi::Model::deserialize(bytes, "m.gmi")->manifest_path(), manifest.string());
+  // The version 4 layout: no trailing path string; header version 4, size and FNV-1a checksum.
+  const std::size_t header = 8 + 4 + 8 + 8;
+  std::string payload = bytes.substr(header);
+  payload.resize(payload.size() - 8 - manifest.string().size());
+  std::uint64_t size = payload.size(), sum = 1469598103934665603ull;
+  for (unsigned char ch : payload) sum = (sum ^ ch) * 1099511628211ull;
+  const std::uint32_t version = 4;
+  std::string old = bytes.substr(0, 8);
+  old.append(reinterpret_cast<const char*>(&version), 4);
+  old.append(reinterpret_cast<const char*>(&size), 8);
+  old.append(reinterpret_cast<const char*>(&sum), 8);
+  old += payload;
+  const auto v4 = gmi::Model::deserialize(old, "old.gmi");
+  EXPECT_EQ(v4->manifest_path(), "");
+  EXPECT_EQ(v4->manifest_text(), model->manifest_text());
+  gmi::Synthesizer a(model), b(v4);
+  const Eigen::Vector2d c(33, 144);
+  EXPECT_EQ((gmi::joint_positions(a.synthesize(c)) - gmi::joint_positions(b.synthesize(c)))
+                .cwiseAbs()
+                .maxCoeff(),
+            0.0);
+  // Version 3 and 6 are refused, naming the versions this gmi reads.
+  for (std::uint32_t v : {3u, 6u}) {
+    std::string other = bytes;
+    std::memcpy(other.data() + 8, &v, 4);
+    EXPECT_THAT(error_of([&] { gmi::Model::deserialize(other, "m.gmi"); }),
+                HasSubstr("model file format version " + std::to_string(v) +
+                          ", this gmi reads 4 to 5"));
+  }
+}
+
+// The embedded manifest resolves its relative clip paths against the recorded folder, from any
+// current folder, and its messages name the recorded manifest.
+TEST(ModelFile, EmbeddedManifestResolvesAgainstItsRecordedFolder) {
+  auto model = build(gmi::Mode::PerPose);
+  const fs::path cwd = fs::current_path();
+  fs::current_path(gmi::test::scratch("interp_elsewhere"));
+  const gmi::Manifest m = gmi::parse_manifest(model->manifest_text(), model->manifest_path());
+  fs::current_path(cwd);
+  ASSERT_EQ(m.clips.size(), family().manifest.clips.size());
+  for (std::size_t i = 0; i < m.clips.size(); ++i)
+    EXPECT_EQ(m.clips[i].file, family().manifest.clips[i].file);
+  EXPECT_EQ(m.path.string(), model->manifest_path());
 }
 
 TEST(ModelFile, DeserializedModelKeepsFramesAndChosenP) {

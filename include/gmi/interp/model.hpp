@@ -61,6 +61,9 @@ class Model {
   // --- provenance and settings
   const std::string& name() const { return name_; }
   const std::string& manifest_text() const { return manifest_text_; }  // embedded for provenance
+  // The manifest's absolute path when the model was built (empty: built from text, or a version
+  // 4 file). The embedded manifest's relative clip paths resolve against its folder.
+  const std::string& manifest_path() const { return manifest_path_; }
   Mode mode() const { return mode_; }
   // How synthesized motions are measured, as the samples were.
   const ExtractorSettings& extractor() const { return extractor_; }
@@ -126,6 +129,7 @@ class Model {
 
   std::string name_;
   std::string manifest_text_;
+  std::string manifest_path_;
   Mode mode_ = Mode::PerPose;
   ExtractorSettings extractor_;
   geostat::VariogramShape shape_;
@@ -148,6 +152,9 @@ class Model {
 
 // Version 4: the alignment settings are no longer stored (nothing reads them at runtime); the
 // exponent is a shape (family, p); blend-space models keep their Delaunay simplices.
-inline constexpr std::uint32_t kModelFormatVersion = 4;
+// Version 5: the manifest's absolute path at build time, at the end of the payload (manifest_path).
+// Version 4 files still load, with an empty manifest path.
+inline constexpr std::uint32_t kModelFormatVersion = 5;
+inline constexpr std::uint32_t kOldestModelFormatVersion = 4;
 
 }  // namespace gmi
