@@ -153,6 +153,12 @@ void register_build(CLI::App& app) {
           std::string(to_string(model->mode())).c_str(), model->shape().name().c_str(), total_s,
           prepare_s, report.p_seconds, report.seconds,
           1000 * report.seconds / std::max(1, model->frames()));
+    if (!*quiet)
+      for (const auto& takes : samples.takes)
+        if (takes.size() > 1)
+          std::printf("  %zu repeated takes (equal control vectors) merged into one sample, "
+                      "their aligned mean: %s\n",
+                      takes.size(), samples.names[&takes - samples.takes.data()].c_str());
   });
 }
 

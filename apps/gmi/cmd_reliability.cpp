@@ -447,11 +447,10 @@ void register_reduce(CLI::App& app) {
     // The reduced manifest: the same settings, only the kept clips, written beside -o.
     Manifest out = m;
     out.clips.clear();
-    for (int k : r.kept) {
-      const std::string& name = samples.names[static_cast<std::size_t>(k)];
-      for (const auto& c : m.clips)
-        if (c.name == name) out.clips.push_back(c);
-    }
+    for (int k : r.kept)  // every take of a kept sample (repeated takes are one sample)
+      for (const std::string& name : samples.takes[static_cast<std::size_t>(k)])
+        for (const auto& c : m.clips)
+          if (c.name == name) out.clips.push_back(c);
     out.path = std::filesystem::absolute(*output);
     char comment[200];
     std::snprintf(comment, sizeof comment, "%zu of the %zu clips of %s kept by gmi reduce --tau %g",

@@ -1,5 +1,6 @@
 #include "gmi/interp/sample_set.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -8,6 +9,7 @@
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/interp/extract.hpp"
+#include "gmi/interp/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
 namespace gmi {
@@ -79,6 +81,7 @@ std::vector<Motion> load_clips(const Manifest& manifest, SampleSet& s, Progress&
     s.keyframes.push_back(std::move(keys));
     raw.push_back(std::move(m));
     s.names.push_back(c.name);
+    s.takes.push_back({c.name});
     progress.step(i + 1);
   }
   s.skeleton = raw[0].skeleton;
@@ -96,9 +99,10 @@ void canonicalize_clips(const std::vector<Motion>& raw, SampleSet& s) {
     s.clips.push_back(align::canonicalize_window(m, s.body_root, gait_strides));
 }
 
-// 3. Control vectors (the manifest's, or measured by its extractor), checked distinct, and the
-// scales per axis.
-void measure_controls(const Manifest& manifest, SampleSet& s) {
+// 3. Control vectors (the manifest's, or measured by its extractor) and the scales per axis (over
+// the distinct control vectors). Returns the groups of clips with equal control vectors (repeated
+// takes, two or more each, manifest order), which merge_takes makes one sample each.
+std::vector<std::vector<int>> measure_controls(const Manifest& manifest, SampleSet& s) {
   const int N = static_cast<int>(manifest.clips.size());
   const int D = manifest.dimension();
   const std::string mwhere = manifest.path.empty() ? "<manifest>" : manifest.path.string();
@@ -113,26 +117,44 @@ void measure_controls(const Manifest& manifest, SampleSet& s) {
               .transpose();
     }
   }
-  for (int i = 0; i < N; ++i)
+  std::vector<std::vector<int>> groups;
+  std::vector<int> distinct;
+  std::vector<char> taken(static_cast<std::size_t>(N), 0);
+  for (int i = 0; i < N; ++i) {
+    if (taken[static_cast<std::size_t>(i)]) continue;
+    distinct.push_back(i);
+    std::vector<int> g{i};
     for (int j = i + 1; j < N; ++j)
-      if ((s.controls.row(i) - s.controls.row(j)).norm() == 0)
-        fail(mwhere,
-             "clips '" + s.names[i] + "' and '" + s.names[j] + "' have the same control vector",
-             "kriging needs distinct control vectors: remove one or change its control");
-  // Scales: manifest, else the sample standard deviation of each axis.
+      if (!taken[static_cast<std::size_t>(j)] && s.controls.row(i) == s.controls.row(j)) {
+        g.push_back(j);
+        taken[static_cast<std::size_t>(j)] = 1;
+      }
+    if (g.size() > 1) groups.push_back(std::move(g));
+  }
+  if (static_cast<int>(distinct.size()) < D + 2)
+    fail(mwhere,
+         std::to_string(distinct.size()) + " distinct control vector(s) among " +
+             std::to_string(N) + " clips for " + std::to_string(D) +
+             " control axes: the linear trend needs at least D + 2 = " + std::to_string(D + 2),
+         "repeated takes (equal control vectors) count once: add samples or remove axes");
+  // Scales: manifest, else the sample standard deviation of each axis over the distinct vectors.
   s.scales.resize(D);
+  const int n = static_cast<int>(distinct.size());
+  Eigen::MatrixXd u(n, D);
+  for (int k = 0; k < n; ++k) u.row(k) = s.controls.row(distinct[static_cast<std::size_t>(k)]);
   for (int d = 0; d < D; ++d) {
     if (!manifest.scales.empty()) {
       s.scales[d] = manifest.scales[d];
       continue;
     }
-    double mean = s.controls.col(d).mean();
-    double var = (s.controls.col(d).array() - mean).square().sum() / std::max(1, N - 1);
+    double mean = u.col(d).mean();
+    double var = (u.col(d).array() - mean).square().sum() / std::max(1, n - 1);
     if (!(var > 0))
       fail(mwhere, "control axis '" + manifest.axes[d] + "' has the same value in every clip",
            "drop the axis or vary it across samples");
     s.scales[d] = std::sqrt(var);
   }
+  return groups;
 }
 
 // 4. The reference (the manifest's, else the sample nearest the centroid in normalized units) and
@@ -275,6 +297,126 @@ void pose_vectors(const align::PoseFeatures& ref_features, const align::AlignSet
   }
 }
 
+// A motion on its own timeline from its aligned frames (T, the reference's timeline) and warp, as
+// the synthesizer plays one (docs/method.md 7): round(A(T-1)) + 1 frames, frame f showing the
+// aligned pose at A^{-1}(f A(T-1) / (frames - 1)), so the first and last are aligned frames 0 and
+// T - 1.
+Motion replay_along(const Motion& aligned, const align::Warp& warp) {
+  const double end = warp.values().back();
+  const int F = std::max(2, static_cast<int>(std::lround(end)) + 1);
+  Motion out = Motion::rest(aligned.skeleton, F, aligned.frame_time);
+  const auto J = static_cast<std::size_t>(aligned.joints());
+  for (int f = 0; f < F; ++f)
+    sample_pose(aligned, warp.inverse(f * end / (F - 1)), &out.translations[f * J],
+                &out.rotations[f * J]);
+  return out;
+}
+
+// 7. Repeated takes (clips with equal control vectors; docs/method.md "Repeated takes") become one
+// sample each: its pose vectors the mean of the takes' at every aligned frame (root state,
+// rotations relative to the reference, time increments: the mean warp), its aligned motion that
+// mean decoded against the reference, its clip the aligned mean replayed along the mean warp. The
+// other takes are dropped. When the reference is among the takes, the aligned mean becomes the
+// reference (on the reference timeline) and every sample's pose vectors are built again against
+// it.
+void merge_takes(const std::vector<std::vector<int>>& groups, const align::AlignSettings& as,
+                 SampleSet& s) {
+  const int T = s.frames();
+  const int C = s.channels();
+  const auto J = static_cast<std::size_t>(s.skeleton->size());
+  const PoseDecoder decoder(s.clips[s.reference], s.body_root, s.rotation_joints);
+  const std::vector<int> ref_keys = s.keyframes[s.reference];
+  std::vector<char> drop(static_cast<std::size_t>(s.size()), 0);
+  std::vector<Eigen::MatrixXd> means;  // per group: T x C, the mean pose vectors
+  bool new_reference = false;
+  for (const auto& g : groups) {
+    const int i0 = g[0];
+    const double n = static_cast<double>(g.size());
+    Eigen::MatrixXd q = Eigen::MatrixXd::Zero(T, C);
+    Motion mean = Motion::rest(s.skeleton, T, s.clips[s.reference].frame_time);
+    std::vector<double> a(static_cast<std::size_t>(T), 0.0);
+    for (int t = 0; t < T; ++t) {
+      for (int k : g) {
+        q.row(t) += s.values[t].row(k) / n;
+        a[t] += s.warps[k].values()[t] / n;
+      }
+      decoder.decode(t, q.row(t).transpose(), &mean.translations[t * J], &mean.rotations[t * J]);
+    }
+    means.push_back(std::move(q));
+    align::Warp warp(std::move(a));
+    bool has_reference = false;
+    std::string name;
+    std::vector<std::string> takes;
+    for (int k : g) {
+      has_reference = has_reference || k == s.reference;
+      name += (name.empty() ? "" : "+") + s.names[k];
+      takes.push_back(s.names[k]);
+      if (k != i0) drop[static_cast<std::size_t>(k)] = 1;
+    }
+    if (has_reference) {
+      s.clips[i0] = mean;
+      s.keyframes[i0] = ref_keys;
+      s.reference = i0;
+      new_reference = true;
+    } else {
+      s.clips[i0] = replay_along(mean, warp);
+      std::vector<int> keys;
+      for (int t : ref_keys) keys.push_back(static_cast<int>(std::lround(warp(t))));
+      s.keyframes[i0] = std::move(keys);
+    }
+    s.aligned[i0] = std::move(mean);
+    s.warps[i0] = std::move(warp);
+    s.names[i0] = name;
+    s.takes[i0] = std::move(takes);
+  }
+  // Drop the other takes (indices shift; the reference's with them).
+  const int N = s.size();
+  std::vector<int> keep, new_index(static_cast<std::size_t>(N), -1);
+  for (int i = 0; i < N; ++i)
+    if (!drop[static_cast<std::size_t>(i)]) {
+      new_index[static_cast<std::size_t>(i)] = static_cast<int>(keep.size());
+      keep.push_back(i);
+    }
+  auto pick = [&](auto& v) {
+    std::remove_reference_t<decltype(v)> out;
+    for (int i : keep) out.push_back(std::move(v[static_cast<std::size_t>(i)]));
+    v = std::move(out);
+  };
+  pick(s.names), pick(s.takes), pick(s.clips), pick(s.keyframes), pick(s.warps), pick(s.aligned);
+  const auto rows = static_cast<Eigen::Index>(keep.size());
+  auto pick_rows = [&](const auto& m) {
+    std::remove_cvref_t<decltype(m)> out(rows, m.cols());
+    for (Eigen::Index k = 0; k < rows; ++k) out.row(k) = m.row(keep[static_cast<std::size_t>(k)]);
+    return out;
+  };
+  s.controls = pick_rows(s.controls);
+  s.reference = new_index[static_cast<std::size_t>(s.reference)];
+  const align::PoseFeatures ref_features(s.clips[s.reference], as.distance, s.names[s.reference]);
+  if (new_reference) {
+    pose_vectors(ref_features, as, s);
+    return;
+  }
+  // The reference stands: the others' pose vectors as they were, the merged ones the exact means
+  // (and their per-pose scalar measured on the aligned mean).
+  for (int t = 0; t < T; ++t) {
+    s.values[t] = pick_rows(s.values[t]);
+    Eigen::VectorXd scalar(rows);
+    for (Eigen::Index k = 0; k < rows; ++k)
+      scalar[k] = s.pose_scalar[t][keep[static_cast<std::size_t>(k)]];
+    s.pose_scalar[t] = std::move(scalar);
+  }
+  Eigen::MatrixXd values;
+  Eigen::VectorXd scalar;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const int k = new_index[static_cast<std::size_t>(groups[g][0])];
+    clip_pose_vectors(s, ref_features, as, s.aligned[k], s.warps[k], s.names[k], values, scalar);
+    for (int t = 0; t < T; ++t) {
+      s.values[t].row(k) = means[g].row(t);
+      s.pose_scalar[t][k] = scalar[t];
+    }
+  }
+}
+
 }  // namespace
 
 SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
@@ -286,7 +428,7 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
   s.manifest.extractor.gait_strides = gait_strides_of(manifest.alignment);
   const std::vector<Motion> raw = load_clips(manifest, s, progress);
   canonicalize_clips(raw, s);
-  measure_controls(manifest, s);
+  const std::vector<std::vector<int>> takes = measure_controls(manifest, s);
   choose_reference(manifest, s);
   const align::AlignSettings as = align_settings(manifest, s);
   const Motion& ref = s.clips[s.reference];
@@ -295,6 +437,7 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
   const align::PoseFeatures ref_features(ref, as.distance, s.names[s.reference]);
   align_to_reference(ref_features, as, s, progress);
   pose_vectors(ref_features, as, s);
+  if (!takes.empty()) merge_takes(takes, as, s);
   return s;
 }
 

@@ -427,7 +427,10 @@ TEST(BadSamples, MixedSkeletonsNameTheFirstDifferingJoint) {
   EXPECT_THAT(e, HasSubstr("Chest"));
 }
 
-TEST(BadSamples, DuplicateControlVectorsNameBothClips) {
+// Equal control vectors are repeated takes, merged into one sample (docs/method.md "Repeated
+// takes"; tests/interp/repeated_takes_test.cpp): they count once toward the trend's D + 2.
+// (Before issue 24 they were refused: "clips 'one' and 'three' have the same control vector".)
+TEST(BadSamples, RepeatedTakesCountOnceTowardTheTrendsSamples) {
   const fs::path a = gmi::test::fixture("interp/stick_a.bvh");
   auto p = write_manifest("dup.toml",
                           "[control]\naxes = [\"a\"]\n"
@@ -441,7 +444,8 @@ TEST(BadSamples, DuplicateControlVectorsNameBothClips) {
                               a.string() + "\"\ncontrol = [1]\n");
   gmi::SilentProgress quiet;
   EXPECT_THAT(error_of([&] { gmi::prepare_samples(gmi::load_manifest(p), quiet); }),
-              HasSubstr("clips 'one' and 'three' have the same control vector"));
+              HasSubstr("dup.toml: 2 distinct control vector(s) among 3 clips for 1 control axes: "
+                        "the linear trend needs at least D + 2 = 3"));
 }
 
 TEST(BadSamples, ConstantAxisIsAnError) {

@@ -21,6 +21,9 @@ struct SampleSet {
   Manifest manifest;
   std::shared_ptr<const Skeleton> skeleton;
   std::vector<std::string> names;  // N
+  // N: the manifest clips of each sample, one name, or the repeated takes (equal control vectors)
+  // merged into it (prepare_samples; its name is theirs joined by '+').
+  std::vector<std::vector<std::string>> takes;
   std::vector<Motion> clips;       // N: canonical, cut to their windows, own timing
   // N: the manifest's keyframes of each clip, frames of clips[i] (shifted by the window's first
   // frame), all of one length K >= 0; DTW maps sample i's k-th onto the reference's k-th.
@@ -46,9 +49,11 @@ struct SampleSet {
   double mean_distance_before = 0, mean_distance_after = 0;
 };
 
-// Prepares the samples of a manifest. Throws gmi::Error naming the manifest line or the clip for a
-// missing or unreadable clip, mixed skeletons, wrong control sizes, duplicate control vectors,
-// too few samples for the dimension, a constant control axis, a failed segmentation or alignment.
+// Prepares the samples of a manifest. Clips with equal control vectors (repeated takes) become one
+// sample, their aligned mean (docs/method.md "Repeated takes"). Throws gmi::Error naming the
+// manifest line or the clip for a missing or unreadable clip, mixed skeletons, wrong control sizes,
+// too few distinct control vectors for the dimension, a constant control axis, a failed
+// segmentation or alignment.
 SampleSet prepare_samples(const Manifest& manifest, Progress& progress);
 
 // One more clip aligned as prepare_samples aligns the samples (e.g. a ground truth to compare a
