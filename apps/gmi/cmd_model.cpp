@@ -156,9 +156,10 @@ void register_build(CLI::App& app) {
     if (!*quiet)
       for (const auto& takes : samples.takes)
         if (takes.size() > 1)
-          std::printf("  %zu repeated takes (equal control vectors) merged into one sample, "
-                      "their aligned mean: %s\n",
-                      takes.size(), samples.names[&takes - samples.takes.data()].c_str());
+          std::printf(
+              "  %zu repeated takes (equal control vectors) merged into one sample, "
+              "their aligned mean: %s\n",
+              takes.size(), samples.names[&takes - samples.takes.data()].c_str());
   });
 }
 

@@ -141,7 +141,8 @@ TEST(Canonicalize, JointsAboveTheBodyRootKeepTheFilesValues) {
     const Eigen::MatrixXd b = joint_positions(apply_placement(*m, start, 0));
     double worst = 0;
     for (int j : body)
-      worst = std::max(worst, (a.middleCols(3 * j, 3) - b.middleCols(3 * j, 3)).cwiseAbs().maxCoeff());
+      worst =
+          std::max(worst, (a.middleCols(3 * j, 3) - b.middleCols(3 * j, 3)).cwiseAbs().maxCoeff());
     EXPECT_LT(worst, 1e-9);
     const Eigen::MatrixX4d s = root_states(c, br), s0 = root_states(*m, br);
     EXPECT_NEAR(s(0, 0), 0.0, 1e-9);

@@ -104,8 +104,8 @@ TEST_F(Chain, JointsAboveTheBodyRootAreTheSamplesOwn) {
   // Every sample's joint_Root channels, as the files have them: one constant row.
   Eigen::RowVectorXd expected;
   for (const std::string& name : model_->sample_names()) {
-    const gmi::bvh::Document d = gmi::bvh::read(
-        gmi::test::mocap("bandai-namco-research-motiondataset") / (name + ".bvh"));
+    const gmi::bvh::Document d =
+        gmi::bvh::read(gmi::test::mocap("bandai-namco-research-motiondataset") / (name + ".bvh"));
     for (Eigen::Index f = 0; f < d.frames.rows(); ++f) {
       const Eigen::RowVectorXd row = d.frames.row(f).head(above_channels);
       if (expected.size() == 0) expected = row;

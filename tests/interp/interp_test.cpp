@@ -323,9 +323,9 @@ TEST(ModelFile, RecordsTheManifestPathAndReadsVersionFour) {
   for (std::uint32_t v : {3u, 6u}) {
     std::string other = bytes;
     std::memcpy(other.data() + 8, &v, 4);
-    EXPECT_THAT(error_of([&] { gmi::Model::deserialize(other, "m.gmi"); }),
-                HasSubstr("model file format version " + std::to_string(v) +
-                          ", this gmi reads 4 to 5"));
+    EXPECT_THAT(
+        error_of([&] { gmi::Model::deserialize(other, "m.gmi"); }),
+        HasSubstr("model file format version " + std::to_string(v) + ", this gmi reads 4 to 5"));
   }
 }
 

@@ -102,7 +102,8 @@ TEST(RepeatedTakes, AreMergedIntoTheirAlignedMean) {
   EXPECT_NEAR(synth.reliability(), 1.0, 1e-9);
   const int br = s.body_root;
   const double d_ab = takes_body_distance(a.clips[ia], a.clips[ib], br);
-  const double d_a = takes_body_distance(m, a.clips[ia], br), d_b = takes_body_distance(m, a.clips[ib], br);
+  const double d_a = takes_body_distance(m, a.clips[ia], br),
+               d_b = takes_body_distance(m, a.clips[ib], br);
   std::printf("body joints: take to take %.2f cm, synthesis to take A %.2f, to take B %.2f\n", d_ab,
               d_a, d_b);
   EXPECT_LT(d_a, 0.6 * d_ab);
