@@ -153,6 +153,13 @@ void register_build(CLI::App& app) {
           std::string(to_string(model->mode())).c_str(), model->shape().name().c_str(), total_s,
           prepare_s, report.p_seconds, report.seconds,
           1000 * report.seconds / std::max(1, model->frames()));
+    if (!*quiet)
+      for (const auto& takes : samples.takes)
+        if (takes.size() > 1)
+          std::printf(
+              "  %zu repeated takes (equal control vectors) merged into one sample, "
+              "their aligned mean: %s\n",
+              takes.size(), samples.names[&takes - samples.takes.data()].c_str());
   });
 }
 
@@ -325,6 +332,7 @@ void register_model_info(CLI::App& app) {
         j["upper"].push_back(m->upper()[d]);
         j["scales"].push_back(m->scales()[d]);
       }
+      j["manifest_path"] = m->manifest_path();
       for (int i = 0; i < m->samples(); ++i) {
         json s;
         s["name"] = m->sample_names()[i];
@@ -348,6 +356,9 @@ void register_model_info(CLI::App& app) {
         "%d channels\n",
         m->name().c_str(), std::string(to_string(m->mode())).c_str(), m->shape().name().c_str(),
         m->samples(), T, (T - 1) * m->frame_time(), 1 / m->frame_time(), m->channels());
+    if (!m->manifest_path().empty())
+      std::printf("built from %s (its clips' relative paths resolve in that folder)\n",
+                  m->manifest_path().c_str());
     std::printf("control axes: %s\n", axes_text(*m).c_str());
     for (int d = 0; d < m->dimension(); ++d)
       std::printf("  %-10s bounds [%g, %g], scale %g\n", m->axes()[d].c_str(), m->lower()[d],
