@@ -59,6 +59,11 @@ json parse_object(std::string_view body, std::initializer_list<std::string_view>
   if (body.size() > limits::kMaxBodyBytes)
     bad("body", "request body of " + std::to_string(body.size()) + " bytes is too large",
         "at most " + std::to_string(limits::kMaxBodyBytes) + " bytes", 413);
+  // nlohmann's parser takes a NUL byte for the end of its input and would accept what follows
+  // unread; JSON has no NUL outside a string, and inside one it must be escaped.
+  if (const std::size_t nul = body.find('\0'); nul != std::string_view::npos)
+    bad("body", "malformed JSON at byte " + std::to_string(nul + 1) + ": a NUL byte",
+        "send one JSON object and nothing after it");
   json j;
   try {
     j = json::parse(body.begin(), body.end());
@@ -289,7 +294,10 @@ Reply StaticFiles::serve(std::string_view target) const {
   if (rel.empty()) rel = "index.html";
   std::error_code ec;
   std::filesystem::path file = std::filesystem::weakly_canonical(root_ / rel, ec);
-  if (ec || !inside(root_, file))
+  // A path that cannot be resolved (a name too long for the file system, a loop of links) names
+  // no file; only one that resolves outside the folder is "outside".
+  if (ec) return error_reply(404, "target", "'" + shown + "' not found");
+  if (!inside(root_, file))
     return error_reply(403, "target", "'" + shown + "' is outside the page's folder");
   if (std::filesystem::is_directory(file, ec)) file /= "index.html";
   if (!std::filesystem::is_regular_file(file, ec))

@@ -203,6 +203,27 @@ TEST(ServerApi, EveryBadBodyIsA4xxNamingItsField) {
                400, "bvh");
 }
 
+// Issue 24, item 14: the JSON is the whole body. nlohmann's parser takes a NUL byte for the end
+// of its input, so a valid object followed by "\0junk" used to be accepted.
+TEST(ServerApi, TheBodyIsOneJsonObjectWithNothingAfterIt) {
+  Service& s = service();
+  const Eigen::VectorXd c = model()->controls().row(0).transpose();
+  const std::string good = control_body(c);
+  ASSERT_EQ(s.handle("POST", "/api/weights", good).status, 200);
+  using namespace std::string_literals;
+  for (const std::string& tail : {"\0junk"s, "\0"s, " \0"s, "\0{}"s, "x"s, "{}"s}) {
+    SCOPED_TRACE(::testing::PrintToString(tail));
+    const Reply r = s.handle("POST", "/api/weights", good + tail);
+    expect_error(r, 400, "body");
+    if (r.status == 400) {
+      EXPECT_NE(body_of(r)["error"]["message"].get<std::string>().find("byte"), std::string::npos);
+    }
+  }
+  expect_error(s.handle("POST", "/api/weights", "\0"s + good), 400, "body");
+  // Whitespace after the object is still fine (JSON allows it).
+  EXPECT_EQ(s.handle("POST", "/api/weights", good + " \r\n\t").status, 200);
+}
+
 TEST(ServerApi, VariogramOfAFrame) {
   const auto& m = *model();
   const Reply r = service().handle("POST", "/api/variogram", "{\"frame\": 12, \"points\": 5}");
@@ -381,6 +402,20 @@ TEST(ServerStatic, RefusesEveryTraversal) {
   const Reply r = s.handle("GET", "/link.txt", "");
   expect_error(r, 403, "target");
   EXPECT_EQ(r.body.find("SECRET"), std::string::npos);
+}
+
+// Issue 24, item 14: a name too long for the file system is a file that is not there (404), not
+// a path outside the page's folder (403, which weakly_canonical's ENAMETOOLONG used to give).
+TEST(ServerStatic, ANameTooLongForTheFileSystemIsNotFound) {
+  PageFolder f;
+  Service s(model(), f.page);
+  for (const std::string& target :
+       {"/" + std::string(300, 'a'), "/sub/" + std::string(1000, 'b') + ".js",
+        "/" + std::string(300, 'c') + "/index.html"}) {
+    SCOPED_TRACE(target.substr(0, 40));
+    expect_error(s.handle("GET", target, ""), 404, "target");
+  }
+  expect_error(s.handle("GET", "/link.txt", ""), 403, "target");  // still the link's answer
 }
 
 TEST(ServerStatic, RootMustBeAFolder) {

@@ -13,8 +13,14 @@ struct HttpSettings {
   std::string host = "127.0.0.1";  // address to listen on (default loopback only)
   int port = 8080;                 // TCP port; 0 = any free port (see HttpServer::port)
   int threads = 8;                 // request worker threads, 1..limits::kMaxThreads (default 8)
-  int read_timeout_s = 5;          // a client that sends nothing for this long is dropped (s)
+  // Deadline of one request (s): its request line, headers and body must all arrive within this
+  // long of the server starting to read it (a client dripping bytes is cut off with 408 all the
+  // same), and a new connection that sends nothing is closed after this long.
+  int read_timeout_s = 5;
   int write_timeout_s = 5;         // a client that reads nothing for this long is dropped (s)
+  // Connections kept open while they wait for a request (new or kept alive; they hold no worker
+  // thread): beyond this many the oldest is closed.
+  int max_idle_connections = 256;
   void validate() const;           // names the bad field
 };
 
