@@ -339,8 +339,8 @@ std::optional<Reply> framing_refusal(const httplib::Request& req, Connection& c)
   if (req.get_header_value("Content-Type").rfind("multipart/", 0) == 0)
     return error_reply(415, "Content-Type", "multipart bodies are not accepted",
                        "send application/json");
-  const bool takes_body = req.method == "POST" || req.method == "PUT" || req.method == "PATCH" ||
-                          req.method == "DELETE";
+  // (httplib skips a DELETE's chunked body, which would then be read as the next request.)
+  const bool takes_body = req.method == "POST" || req.method == "PUT" || req.method == "PATCH";
   if (!takes_body && (chunked || length > 0))
     return error_reply(400, "body", "a " + printable(req.method) + " request carries no body");
   c.in_head = false;

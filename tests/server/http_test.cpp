@@ -1,6 +1,7 @@
 // gmi serve's HTTP layer over a real loopback socket (server/http.hpp): raw request lines reach the
-// service undecoded (traversal refused), httplib's own refusals carry the JSON error body, and a
-// stalled client holds up nobody.
+// service undecoded (traversal refused), httplib's own refusals carry the JSON error body, a
+// stalled, dripping or idle client holds up nobody, and every request's framing is checked before
+// its body is read (issue 24's robustness probe).
 
 #include "gmi/server/http.hpp"
 
@@ -218,7 +219,7 @@ TEST(ServerHttp, TraversalInTheRawRequestLineIsRefused) {
 }
 
 TEST(ServerHttp, OversizedAndMalformedRequestsGetJsonErrors) {
-  RunningServer s(1);  // httplib holds a refused connection until the read timeout
+  RunningServer s(1);
   // A body larger than the limit, announced by its length: refused before it is read.
   const std::string big =
       raw_exchange(s.http->port(),
@@ -461,6 +462,9 @@ TEST(ServerHttp, AmbiguousOrMalformedFramingIsRefusedAtOnce) {
            "\r\n\r\n",
        413, "body"},
       {"GET /api/model HTTP/1.1\r\nHost: x\r\n" + cl + "\r\n" + body, 400, "body"},
+      {"DELETE /api/model HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n" +
+           chunked_body,
+       400, "body"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.request.substr(0, c.request.find("\r\n\r\n")));

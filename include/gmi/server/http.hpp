@@ -1,6 +1,8 @@
 #pragma once
-// The HTTP layer of `gmi serve`: cpp-httplib (Debian's libcpp-httplib) moving requests to
-// Service::handle and its replies back, nothing more. Loopback by default.
+// The HTTP layer of `gmi serve`: cpp-httplib (Debian's libcpp-httplib) parsing requests for
+// Service::handle and writing its replies, over connections the server keeps to its limits (a
+// deadline per request, a bound on idle connections, the framing checked before any body:
+// http.cpp says how). Loopback by default.
 
 #include <memory>
 #include <string>
