@@ -1,6 +1,7 @@
 // gmi map / variogram: where a model can be trusted, as pictures and numbers. Parsing, printing
 // and files only; the work is in gmi::interp (grids, kernels) and gmi::eval (figures).
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -385,8 +386,11 @@ void register_reduce(CLI::App& app) {
       "the reliability rho at its own control vector with the others, drop the sample with the\n"
       "highest rho (the one the others predict best), and repeat until that highest rho falls\n"
       "below --tau; never fewer than D + 2 samples. Prints each step, writes the manifest of the\n"
-      "kept clips, and compares the joint error at the removed samples of the full set (each\n"
-      "left out alone) with the reduced set's. Builds about N^2 / 2 models: minutes for 69.\n\n"
+      "kept clips, and compares the pose error at the removed samples of the full set (each\n"
+      "left out alone) with the reduced set's (pose error: mean position error of the body\n"
+      "joints against the captured clip, both in their facing frame, resampled to its length,\n"
+      "body-root floor position removed; file units, as gmi eval and gmi demo --walk). Builds\n"
+      "about N^2 / 2 models: minutes for 69.\n\n"
       "Examples:\n"
       "  gmi generate reach -q --samples 16 -o fam\n"
       "  gmi reduce fam/reach.toml --tau 0.85 -o fam/reduced.toml\n"
@@ -402,7 +406,9 @@ void register_reduce(CLI::App& app) {
   cmd->add_option("--tau", *tau, "stop when the best candidate's rho is below tau, in (0, 1]")
       ->capture_default_str();
   cmd->add_option("-o,--output", *output, "reduced manifest to write (atomically)")->required();
-  cmd->add_flag("--csv", *csv, "the steps as CSV on stdout: step,removed,rho,remaining");
+  cmd->add_flag("--csv", *csv,
+                "the steps as CSV on stdout: step,removed,rho,remaining,full_pose_error,"
+                "reduced_pose_error");
   cmd->add_flag("-q,--quiet", *quiet, "no progress output");
   cmd->callback([=] {
     eval::ReductionSettings rs;
@@ -416,15 +422,15 @@ void register_reduce(CLI::App& app) {
     const SampleSet samples = prepare_samples(m, progress);
     const auto r = eval::greedy_reduction(samples, BuildSettings::from(m), rs, progress);
     if (*csv) {
-      std::printf("step,removed,rho,remaining,full_error,reduced_error\n");
+      std::printf("step,removed,rho,remaining,full_pose_error,reduced_pose_error\n");
       for (std::size_t k = 0; k < r.steps.size(); ++k)
         std::printf("%zu,%s,%.6f,%d,%.6g,%.6g\n", k + 1, r.steps[k].name.c_str(), r.steps[k].rho,
                     r.steps[k].remaining, r.full_error[k], r.reduced_error[k]);
     } else {
-      std::printf("%4s  %-36s %8s %9s %12s %12s\n", "step", "removed", "rho", "remaining",
-                  "error full", "error reduced");
+      std::printf("%4s  %-36s %8s %9s %16s %18s\n", "step", "removed", "rho", "remaining",
+                  "pose error full", "pose error reduced");
       for (std::size_t k = 0; k < r.steps.size(); ++k)
-        std::printf("%4zu  %-36s %8.4f %9d %12.4g %12.4g\n", k + 1, r.steps[k].name.c_str(),
+        std::printf("%4zu  %-36s %8.4f %9d %16.4g %18.4g\n", k + 1, r.steps[k].name.c_str(),
                     r.steps[k].rho, r.steps[k].remaining, r.full_error[k], r.reduced_error[k]);
       if (r.stopped_at_minimum)
         std::printf("stopped: D + 2 = %zu samples remain\n", r.kept.size());
@@ -435,7 +441,7 @@ void register_reduce(CLI::App& app) {
                   r.p.name().c_str());
       if (!r.steps.empty())
         std::printf(
-            "joint error at the %zu removed samples (file units, mean): full set %.4g, reduced "
+            "pose error at the %zu removed samples (file units, mean): full set %.4g, reduced "
             "set %.4g (%.2fx)\n",
             r.steps.size(), r.mean_full_error, r.mean_reduced_error,
             r.mean_full_error > 0 ? r.mean_reduced_error / r.mean_full_error : 0.0);
@@ -471,8 +477,8 @@ void register_suggest(CLI::App& app) {
       "    of e^2 nu_after / nu, e = |c - c_hat| of the motion synthesized at c, measured with the\n"
       "    family's extractor (the map of 'gmi map --error'); an explicit extractor cannot measure\n"
       "    e and uses expected-error;\n"
-      "  expected-error: the variance weighted by the samples' standardized leave-one-out pose\n"
-      "    errors, spread by the kriging weights;\n"
+      "  expected-error: the variance weighted by the samples' standardized leave-one-out\n"
+      "    kriging residuals (of their pose vectors, in closed form), spread by the kriging weights;\n"
       "  integrated-variance: the lowest mean nu after; min-after: the highest lowest rho after\n"
       "    (ties within 1e-3 to the higher mean); mean-after: the highest mean rho after;\n"
       "  maximin: the farthest from every sample; lowest: the lowest rho now (candidates:\n"
@@ -589,8 +595,14 @@ void register_eval(CLI::App& app) {
       "--samples random control vectors inside the bounds, measure what each motion achieves with\n"
       "the family's extractor, and tabulate MAX / RMSE of ||c - c_hat|| within rho >= 0.9, 0.8,\n"
       "0.7 and over all, with Pearson's correlation of the error with rho. Given a MANIFEST, also\n"
-      "leave-one-out: each sample left out in turn, its body joint error per aligned frame (the\n"
-      "paper's Fig. 6 curves). --plots DIR writes error-vs-rho.png (and loo.png).\n"
+      "leave-one-out: each sample left out in turn, the model of the others synthesized at its\n"
+      "control vector, and its pose error against the captured clip, mean and per frame (the\n"
+      "paper's Fig. 6 curves; the numbers of gmi demo --walk).\n"
+      "  pose error: mean position error of the body joints (the body root and below), both\n"
+      "    motions in their own facing frame, the synthesized one resampled uniformly to the\n"
+      "    captured length, each frame's body-root floor position removed (file units);\n"
+      "  control error: ||c - c_hat||, c_hat measured with the family's extractor (axes' units).\n"
+      "--plots DIR writes error-vs-rho.png (and loo.png).\n"
       "--compare builds every other mode and baseline (per-pose, per-element, rbf, trend,\n"
       "blend-space) from the same aligned samples and tabulates them at the same targets, rho\n"
       "from the first row's model (the manifest's mode): gmi demo's reaching table for your family.\n"
@@ -716,18 +728,20 @@ void register_eval(CLI::App& app) {
            "give the manifest for leave-one-out instead");
     }
     if (is_manifest) {
-      const auto loo = leave_one_out_curves(*samples, BuildSettings::from(*manifest), progress);
+      // The leave-one-out of gmi demo --walk (the same function, the same numbers), without the
+      // foot sliding.
+      const LooResult loo =
+          leave_one_out(*samples, BuildSettings::from(*manifest), {}, {}, progress);
       if (!*csv) {
-        std::printf("\nleave-one-out (p = %s): body joint error, file units\n",
-                    loo.p.name().c_str());
-        std::printf("| sample | mean | max over frames | rho |\n|---|---|---|---|\n");
-        for (int i = 0; i < samples->size(); ++i)
-          std::printf("| %s | %.3f | %.3f | %.3f |\n", loo.names[i].c_str(),
-                      loo.error.row(i).mean(), loo.error.row(i).maxCoeff(), loo.rho[i]);
-        std::printf("mean over samples and frames: %.3f\n", loo.error.mean());
+        std::printf("\nleave-one-out (p = %s): pose error, file units\n", loo.p.name().c_str());
+        std::printf("| sample | pose error | max over frames | rho |\n|---|---|---|---|\n");
+        for (const LooSample& r : loo.samples)
+          std::printf("| %s | %.3f | %.3f | %.3f |\n", r.name.c_str(), r.pose_error,
+                      *std::max_element(r.pose_errors.begin(), r.pose_errors.end()), r.rho);
+        std::printf("mean over samples: %.3f\n", loo.mean_pose_error);
       }
       if (!plots->empty())
-        save_figure(eval::loo_figure(loo, "Leave-one-out error per frame ('" + model->name() +
+        save_figure(eval::loo_figure(loo, "Leave-one-out pose error per frame ('" + model->name() +
                                               "', N = " + std::to_string(samples->size()) + ")"),
                     (std::filesystem::path(*plots) / "loo.png").string(),
                     std::to_string(samples->size()) + " curves");

@@ -43,7 +43,7 @@
 #include "gmi/align/facing.hpp"
 #include "gmi/eval/compare.hpp"
 #include "gmi/eval/evaluate.hpp"
-#include "gmi/eval/motion_metrics.hpp"
+#include "gmi/metrics/motion_metrics.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/gen/reach.hpp"
 #include "gmi/interp/synthesizer.hpp"

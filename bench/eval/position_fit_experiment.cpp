@@ -48,7 +48,7 @@
 
 #include "gmi/eval/compare.hpp"
 #include "gmi/eval/evaluate.hpp"
-#include "gmi/eval/motion_metrics.hpp"
+#include "gmi/metrics/motion_metrics.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/gen/reach.hpp"
 #include "gmi/interp/aim.hpp"

@@ -62,6 +62,22 @@ FloorPlacement window_frame(const Motion& motion, int joint, int gait_strides) {
   return p;
 }
 
+Eigen::Vector2d window_displacement(const Motion& motion, int joint, int gait_strides) {
+  const Skeleton& sk = *motion.skeleton;
+  const Vec3 up = up_vector(sk.up());
+  const Eigen::MatrixX4d states = root_states(motion, joint);
+  const Vec3 fwd = yaw_rotation(window_heading(motion, joint, gait_strides), up) *
+                   forward_vector(sk.up());
+  const Vec3 left = up.cross(fwd);
+  auto floor3 = [&](int f) {
+    // Floor coordinates back to 3D: (x, z) for Y-up, (x, y) for Z-up.
+    return sk.up() == UpAxis::Y ? Vec3(states(f, 0), 0, states(f, 1))
+                                : Vec3(states(f, 0), states(f, 1), 0);
+  };
+  const Vec3 d = floor3(motion.frames - 1) - floor3(0);
+  return Eigen::Vector2d(d.dot(fwd), d.dot(left));
+}
+
 Motion canonicalize_window(const Motion& motion, int joint, int gait_strides) {
   if (motion.frames == 0) return motion;
   const UpAxis upa = motion.skeleton->up();

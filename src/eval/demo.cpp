@@ -234,7 +234,7 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
         "difference| of the body joints' positions, synthesized over captured (1 = as smooth). "
         "Foot sliding: horizontal travel per contact of the part of the foot on the floor "
         "(planted: the toe while it is down, else the ankle) and of the ankle joint alone, which "
-        "rolls with the foot (eval/foot_sliding.hpp). "
+        "rolls with the foot (metrics/foot_sliding.hpp). "
         "Displacement error: ||c - c_hat|| of the root displacement in the facing frame (footprint "
         "error: of the 4D footprints, both feet's landing positions in the second stride, "
         "docs/manifest-reference.toml). Mean pose "

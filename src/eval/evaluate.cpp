@@ -6,7 +6,7 @@
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/eval/compare.hpp"
-#include "gmi/eval/motion_metrics.hpp"
+#include "gmi/metrics/motion_metrics.hpp"
 #include "gmi/gen/random.hpp"
 #include "gmi/interp/aim.hpp"
 #include "gmi/interp/extract.hpp"
@@ -114,38 +114,9 @@ FootSliding captured_sliding(const SampleSet& samples, const std::vector<int>& f
   return total;
 }
 
-double aligned_joint_error(const SampleSet& samples, std::shared_ptr<const Model> model,
-                           int sample) {
-  return aligned_joint_errors(samples, std::move(model), sample).mean();
-}
+namespace {
 
-LooCurves leave_one_out_curves(const SampleSet& samples, BuildSettings settings,
-                               Progress& progress) {
-  LooCurves out;
-  const int N = samples.size();
-  settings.subset.clear();
-  if (settings.variogram.p.is_auto()) settings.variogram.p.fixed = choose_p(samples, settings);
-  out.p = *settings.variogram.p.fixed;
-  out.names = samples.names;
-  out.error.resize(N, samples.frames());
-  out.rho.resize(N);
-  SilentProgress quiet;
-  progress.stage("leave-one-out curves", N);
-  for (int x = 0; x < N; ++x) {
-    settings.subset.clear();
-    for (int i = 0; i < N; ++i)
-      if (i != x) settings.subset.push_back(i);
-    auto model = build_model(samples, settings, quiet);
-    out.error.row(x) = aligned_joint_errors(samples, model, x).transpose();
-    Synthesizer syn(model);
-    syn.set_control(samples.controls.row(x).transpose());
-    out.rho[x] = syn.reliability();
-    progress.step(x + 1);
-  }
-  progress.finish("mean joint error " + std::to_string(out.error.mean()));
-  return out;
-}
-
+// Aligned joint error per aligned frame (model->frames() entries).
 Eigen::VectorXd aligned_joint_errors(const SampleSet& samples, std::shared_ptr<const Model> model,
                                      int sample) {
   const int J = samples.skeleton->size();
@@ -166,30 +137,52 @@ Eigen::VectorXd aligned_joint_errors(const SampleSet& samples, std::shared_ptr<c
   return err / static_cast<double>(body.size());
 }
 
+PoseErrorSettings pose_error_settings(const SampleSet& samples) {
+  PoseErrorSettings pes;
+  pes.gait_strides = gait_strides_of(samples.manifest.alignment);
+  return pes;
+}
+
+}  // namespace
+
+double aligned_joint_error(const SampleSet& samples, std::shared_ptr<const Model> model,
+                           int sample) {
+  return aligned_joint_errors(samples, std::move(model), sample).mean();
+}
+
+double sample_pose_error(const SampleSet& samples, const Motion& synthesized, int sample) {
+  return pose_error(synthesized, samples.clips[static_cast<std::size_t>(sample)],
+                    samples.body_root, pose_error_settings(samples));
+}
+
 LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
                         const std::vector<int>& feet, const FootSlidingSettings& sliding,
-                        Progress& progress) {
+                        Progress& progress, const std::vector<int>& folds) {
   LooResult out;
   out.mode = settings.mode;
   const int N = samples.size();
+  std::vector<int> left_out = folds;
+  if (left_out.empty())
+    for (int i = 0; i < N; ++i) left_out.push_back(i);
+  for (int x : left_out)
+    if (x < 0 || x >= N)
+      fail("leave-one-out", "sample " + std::to_string(x) + " is not one of the " +
+                                std::to_string(N) + " samples");
+  const int F = static_cast<int>(left_out.size());
   SilentProgress quiet;
   if (settings.variogram.p.is_auto()) {
     settings.subset.clear();
     settings.variogram.p.fixed = choose_p(samples, settings);
   }
   out.p = *settings.variogram.p.fixed;
-  const bool measurable = samples.manifest.extractor.kind != ExtractorKind::Explicit;
-  const int J = samples.skeleton->size();
-  std::vector<Vec3> lt(J), gp(J), tp(J);
-  std::vector<Quat> lr(J), gr(J), tr(J);
-  const std::vector<int> body = body_joints(*samples.skeleton, samples.body_root);
-  PoseErrorSettings pes;
-  pes.gait_strides = gait_strides_of(samples.manifest.alignment);
+  const ExtractorKind kind = samples.manifest.extractor.kind;
+  const PoseErrorSettings pes = pose_error_settings(samples);
   FootSliding pooled;
   double build_time = 0, synth_time = 0;
   long build_frames = 0, synth_frames = 0;
-  progress.stage(std::string("leave-one-out, ") + std::string(to_string(settings.mode)), N);
-  for (int x = 0; x < N; ++x) {
+  progress.stage(std::string("leave-one-out, ") + std::string(to_string(settings.mode)), F);
+  for (int k = 0; k < F; ++k) {
+    const int x = left_out[static_cast<std::size_t>(k)];
     settings.subset.clear();
     for (int i = 0; i < N; ++i)
       if (i != x) settings.subset.push_back(i);
@@ -210,10 +203,14 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
     synth_frames += m.frames;
     // The synthesized motion against the captured window, as a viewer would compare them.
     const Motion& captured = samples.clips[x];
-    row.pose_error = pose_error(m, captured, samples.body_root, pes);
+    row.pose_error = sample_pose_error(samples, m, x);
+    row.pose_errors = pose_errors(m, captured, samples.body_root, pes);
     const double captured_jitter = jitter(captured, samples.body_root);
     row.jitter = captured_jitter > 0 ? jitter(m, samples.body_root) / captured_jitter : 0.0;
-    if (measurable) {
+    if (kind == ExtractorKind::RootDisplacement) {
+      row.control_error =
+          displacement_error(m, c, model->body_root(), model->extractor().gait_strides);
+    } else if (kind != ExtractorKind::Explicit) {
       Eigen::VectorXd ch = extract_control(m, model->extractor(), model->body_root(), row.name);
       row.control_error = (ch - c).norm();
     }
@@ -222,14 +219,14 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
       pooled += row.sliding;
     }
     out.samples.push_back(row);
-    progress.step(x + 1);
+    progress.step(k + 1);
   }
   for (auto& s : out.samples) {
-    out.mean_joint_error += s.joint_error / N;
-    out.mean_pose_error += s.pose_error / N;
-    out.mean_jitter += s.jitter / N;
+    out.mean_joint_error += s.joint_error / F;
+    out.mean_pose_error += s.pose_error / F;
+    out.mean_jitter += s.jitter / F;
     out.max_jitter = std::max(out.max_jitter, s.jitter);
-    out.mean_control_error += s.control_error / N;
+    out.mean_control_error += s.control_error / F;
     out.max_control_error = std::max(out.max_control_error, s.control_error);
   }
   out.sliding_per_contact = pooled.per_contact();

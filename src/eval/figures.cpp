@@ -195,26 +195,39 @@ plot::Figure kernel_series_figure(const Model& model, const interp::KernelSeries
   return fig;
 }
 
-plot::Figure loo_figure(const LooCurves& curves, const std::string& title, int width, int height) {
+plot::Figure loo_figure(const LooResult& loo, const std::string& title, int width, int height) {
   plot::Figure fig(width, height);
   plot::Axes& ax = fig.axes();
   ax.set_title(title);
-  ax.set_xlabel("aligned frame");
-  ax.set_ylabel("body joint position error (file units)");
-  const int N = static_cast<int>(curves.error.rows()), T = static_cast<int>(curves.error.cols());
-  std::vector<double> t(static_cast<std::size_t>(T));
-  for (int k = 0; k < T; ++k) t[static_cast<std::size_t>(k)] = k;
+  ax.set_xlabel("time in the captured window (0 = first frame, 1 = last)");
+  ax.set_ylabel("pose error (file units)");
+  const int N = static_cast<int>(loo.samples.size());
+  constexpr int kGrid = 101;
+  std::vector<double> grid(kGrid), mean(kGrid, 0.0);
+  for (int g = 0; g < kGrid; ++g) grid[static_cast<std::size_t>(g)] = g / (kGrid - 1.0);
   for (int i = 0; i < N; ++i) {
+    const std::vector<double>& e = loo.samples[static_cast<std::size_t>(i)].pose_errors;
+    if (e.empty()) continue;
+    const int F = static_cast<int>(e.size());
+    std::vector<double> t(e.size());
+    for (int k = 0; k < F; ++k) t[static_cast<std::size_t>(k)] = F > 1 ? k / (F - 1.0) : 0.0;
     plot::LineOptions o;
     o.width = 1.3;
-    if (N <= 10) o.label = curves.names[static_cast<std::size_t>(i)];
-    const Eigen::VectorXd row = curves.error.row(i).transpose();
-    ax.line(t, std::vector<double>(row.data(), row.data() + row.size()), o);
+    if (N <= 10) o.label = loo.samples[static_cast<std::size_t>(i)].name;
+    ax.line(t, e, o);
+    for (int g = 0; g < kGrid; ++g) {
+      const double x = grid[static_cast<std::size_t>(g)] * (F - 1);
+      const int k = std::min(static_cast<int>(x), std::max(F - 2, 0));
+      const double w = F > 1 ? x - k : 0.0;
+      const double v = F > 1 ? e[static_cast<std::size_t>(k)] * (1 - w) +
+                                   e[static_cast<std::size_t>(k + 1)] * w
+                             : e[0];
+      mean[static_cast<std::size_t>(g)] += v / N;
+    }
   }
-  Eigen::VectorXd mean = curves.error.colwise().mean().transpose();
   plot::LineOptions m = line_of(plot::Color::hex(0x000000), "mean over the samples");
   m.width = 3;
-  ax.line(t, std::vector<double>(mean.data(), mean.data() + mean.size()), m);
+  ax.line(grid, mean, m);
   ax.set_legend_corner(plot::Axes::Corner::TopLeft);
   return fig;
 }

@@ -383,12 +383,17 @@ ReductionResult greedy_reduction(const SampleSet& samples, BuildSettings setting
     reduced.subset = out.kept;
     auto reduced_model = build_model(samples, reduced, quiet);
     progress.stage("errors at the removed samples", static_cast<int>(out.steps.size()));
+    // The pose error (evaluate.hpp sample_pose_error) of a model's motion at sample r's control.
+    auto error_at = [&](std::shared_ptr<const Model> model, int r) {
+      Synthesizer syn(std::move(model));
+      return sample_pose_error(samples, syn.synthesize(samples.controls.row(r).transpose()), r);
+    };
     for (std::size_t k = 0; k < out.steps.size(); ++k) {
       const int r = out.steps[k].removed;
       BuildSettings full = settings;
       full.subset = without(all, r);
-      out.full_error.push_back(aligned_joint_error(samples, build_model(samples, full, quiet), r));
-      out.reduced_error.push_back(aligned_joint_error(samples, reduced_model, r));
+      out.full_error.push_back(error_at(build_model(samples, full, quiet), r));
+      out.reduced_error.push_back(error_at(reduced_model, r));
       progress.step(static_cast<int>(k) + 1);
     }
     const double n = static_cast<double>(out.steps.size());
@@ -396,7 +401,7 @@ ReductionResult greedy_reduction(const SampleSet& samples, BuildSettings setting
       out.mean_full_error += out.full_error[k] / n;
       out.mean_reduced_error += out.reduced_error[k] / n;
     }
-    progress.finish("mean joint error " + std::to_string(out.mean_full_error) + " (full) vs " +
+    progress.finish("mean pose error " + std::to_string(out.mean_full_error) + " (full) vs " +
                     std::to_string(out.mean_reduced_error) + " (reduced)");
   }
   return out;

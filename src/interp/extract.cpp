@@ -16,6 +16,8 @@ Eigen::VectorXd extract_control(const Motion& motion, const ExtractorSettings& s
   const Skeleton& sk = *motion.skeleton;
   const Vec3 up = up_vector(sk.up());
   if (motion.frames < 1) fail(name, "motion has no frames");
+  if (settings.kind == ExtractorKind::RootDisplacement)
+    return align::window_displacement(motion, body_root, gait_strides);
   const auto states = align::root_states(motion, body_root);
   const double h0 = states(0, 3);
   // The control frame: forward axis turned by the window's heading, left = up x forward.
@@ -48,11 +50,8 @@ Eigen::VectorXd extract_control(const Motion& motion, const ExtractorSettings& s
       out << angle, p.row(*j).dot(up);
       return out;
     }
-    case ExtractorKind::RootDisplacement: {
-      Vec3 d = floor3(motion.frames - 1) - floor3(0);
-      out << d.dot(fwd), d.dot(left);
-      return out;
-    }
+    case ExtractorKind::RootDisplacement:  // returned above (align::window_displacement)
+      break;
     case ExtractorKind::HeadingChange:
       out << (states(motion.frames - 1, 3) - h0) * 180.0 / std::numbers::pi;
       return out;

@@ -5,8 +5,6 @@ if(NOT GMI_SANITIZE)
 endif()
 # Ground truth of the demo family against a per-pose synthesis at unseen targets.
 gmi_test(NAME gmi_ground_truth_tests SOURCES ground_truth_test.cpp DEPS gmi::interp gmi::gen LABELS eval)
-# Pose error, jitter and body joints (eval/motion_metrics.hpp) on a real walk and the generator.
-gmi_test(NAME gmi_metrics_tests SOURCES motion_metrics_test.cpp DEPS gmi::eval gmi::gen LABELS eval)
 
 # The reliability tools through the real executable (issue 13): gmi map and gmi variogram on a
 # small generated family, their figures, numbers and errors (exit 1, one line, nothing written).

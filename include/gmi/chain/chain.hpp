@@ -113,7 +113,7 @@ struct ChainReport {
   double mean_path_distance = 0;  // body-root floor positions to the requested polyline
   double max_path_distance = 0;
   int join_contacts = 0;        // foot contact runs overlapping a join
-  double join_sliding = 0;      // their travel per contact, file units (eval/foot_sliding.hpp)
+  double join_sliding = 0;      // their travel per contact, file units (metrics/foot_sliding.hpp)
   double sliding = 0;           // every contact of the chain, per contact
   double segment_sliding = 0;   // the segments synthesized alone, per contact
   // The same of the planted point (the toe while it is in contact, else the ankle).

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "gmi/core/progress.hpp"
-#include "gmi/eval/foot_sliding.hpp"
+#include "gmi/metrics/foot_sliding.hpp"
 #include "gmi/interp/aim.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/model.hpp"
@@ -73,16 +73,21 @@ double pearson(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 
 struct LooSample {
   std::string name;
-  // Mean global position error of the body joints (motion_metrics.hpp) on the aligned timeline,
-  // against the sample's own aligned poses, file units.
+  // Aligned joint error (a diagnostic of the kriging alone, not the pose error): mean global
+  // position error of the body joints on the aligned timeline (before the time warp), against the
+  // sample's own aligned poses, floor position and heading included; file units.
   double joint_error = 0;
-  // pose_error() of the synthesized motion against the captured clip (its canonical window):
-  // body joints, both in their own control frame, resampled to the clip's length, floor position
-  // removed per frame; file units.
+  // THE error of the synthesized motion against the captured clip (its canonical window):
+  // pose_error() (metrics/motion_metrics.hpp): body joints, both in their own facing frame,
+  // resampled uniformly to the clip's length, body-root floor position removed per frame; file
+  // units. `pose_errors` is the same per captured frame (pose_errors()).
   double pose_error = 0;
+  std::vector<double> pose_errors;
   double jitter = 0;         // jitter() of the synthesized motion over the captured clip's
-  double control_error = 0;  // ||c - c_hat|| of the synthesized motion (0 if not measurable);
-                             // for a root-displacement family, in the facing frame
+  // ||c - c_hat|| of the synthesized motion (0 if not measurable); for a root-displacement
+  // family the displacement error (metrics/motion_metrics.hpp displacement_error), in the
+  // facing frame
+  double control_error = 0;
   double rho = 0;            // reliability at c of the model without the sample
   FootSliding sliding;       // of the synthesized motion
 };
@@ -90,7 +95,7 @@ struct LooSample {
 struct LooResult {
   Mode mode = Mode::PerPose;
   geostat::VariogramShape p;  // the exponent every fold used
-  std::vector<LooSample> samples;
+  std::vector<LooSample> samples;  // one per fold, in the order of the folds
   double mean_joint_error = 0;
   double mean_pose_error = 0;
   double mean_jitter = 0;  // mean over the samples of the jitter ratio (1 = as smooth)
@@ -103,33 +108,24 @@ struct LooResult {
   double synth_seconds_per_frame = 0;
 };
 
-// Mean global position error of the body joints (motion_metrics.hpp) of `model` synthesized at
-// sample `sample`'s control vector, on the aligned timeline, against that sample's own aligned
-// poses (file units). The model must share the sample set's skeleton and aligned timeline (built
-// from `samples` or a subset of it).
+// Aligned joint error (LooSample::joint_error) of `model` synthesized at sample `sample`'s control
+// vector, on the aligned timeline, against that sample's own aligned poses (file units). The model
+// must share the sample set's skeleton and aligned timeline (built from `samples` or a subset).
 double aligned_joint_error(const SampleSet& samples, std::shared_ptr<const Model> model,
                            int sample);
-// The same per aligned frame (model->frames() entries): the paper's Fig. 6 curve of one sample.
-Eigen::VectorXd aligned_joint_errors(const SampleSet& samples, std::shared_ptr<const Model> model,
-                                     int sample);
 
-// Leave-one-out curves: for every sample, the model of the others (`settings`, p chosen once on
-// the full set when auto) at its control vector.
-struct LooCurves {
-  geostat::VariogramShape p;
-  std::vector<std::string> names;  // N
-  Eigen::MatrixXd error;           // N x T: aligned_joint_errors per sample
-  Eigen::VectorXd rho;             // N: reliability at the sample of the model without it
-};
-LooCurves leave_one_out_curves(const SampleSet& samples, BuildSettings settings,
-                               Progress& progress);
+// Pose error (LooSample::pose_error) of a motion against sample `sample`'s captured clip (its
+// canonical window), in the facing frame of the family's windows (file units).
+double sample_pose_error(const SampleSet& samples, const Motion& synthesized, int sample);
 
-// Drops each sample in turn, builds from the others (p fixed to `settings.variogram.p`, or chosen
-// once on the full set when auto), synthesizes at its control vector and compares. Feet for foot
-// sliding: `feet` (joint indices); empty = no sliding measured.
+// Leave-one-out (gmi eval and gmi demo --walk alike): drops each sample of `folds` (sample
+// indices; empty = every sample) in turn, builds from the others (p fixed to
+// `settings.variogram.p`, or chosen once on the full set when auto), synthesizes at its control
+// vector and compares with its captured clip. Feet for foot sliding: `feet` (joint indices);
+// empty = no sliding measured. The means are over the folds.
 LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
                         const std::vector<int>& feet, const FootSlidingSettings& sliding,
-                        Progress& progress);
+                        Progress& progress, const std::vector<int>& folds = {});
 
 // The captured samples' own foot sliding (their canonical windows), pooled over all contacts.
 FootSliding captured_sliding(const SampleSet& samples, const std::vector<int>& feet,

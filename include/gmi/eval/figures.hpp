@@ -48,8 +48,11 @@ plot::Figure variogram_figure(const Model& model, const interp::FrameVariogram& 
 plot::Figure kernel_series_figure(const Model& model, const interp::KernelSeries& s,
                                   int width = 900, int height = 640);
 
-// Leave-one-out error per aligned frame, one line per sample (Fig. 6); `title` names the family.
-plot::Figure loo_figure(const LooCurves& curves, const std::string& title, int width = 900,
+// Leave-one-out pose error per captured frame (LooSample::pose_errors), one line per sample
+// (Fig. 6), against the time in the captured window (0 to 1: the windows differ in length), with
+// their mean over the samples on 101 uniform times (each curve interpolated linearly); `title`
+// names the family.
+plot::Figure loo_figure(const LooResult& loo, const std::string& title, int width = 900,
                         int height = 560);
 
 // Control error against rho for S random targets (the accuracy evaluation), one dot per target.

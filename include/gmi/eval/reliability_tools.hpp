@@ -32,9 +32,9 @@ namespace gmi::eval {
 //     the variance drops: a capture goes where the model errs and where it would learn the most.
 //     A model whose extractor is explicit cannot measure e; it uses ExpectedError instead.
 //   ExpectedError: the lowest mean of f(c) nu_after(c) over the bounds, f(c) the samples'
-//     standardized leave-one-out pose errors (loo_error_factors) spread by the squared kriging
-//     weights (error_factor), normalized to mean 1: the variance weighted by where the model's
-//     own leave-one-out says it errs more than its variance predicts.
+//     standardized leave-one-out kriging residuals (loo_error_factors) spread by the squared
+//     kriging weights (error_factor), normalized to mean 1: the variance weighted by where the
+//     model's own leave-one-out says it errs more than its variance predicts.
 //   IntegratedVariance: the lowest mean relative kriging variance nu over the bounds once a sample
 //     is added there (the integrated mean squared error of sequential design).
 //   MinAfter: the lowest rho over the bounds once a sample is added there; ties (within 1e-3) go
@@ -154,7 +154,7 @@ struct ReductionResult {
   double stopped_at_rho = 0;         // the best remaining candidate's rho when it stopped (or 1)
   bool stopped_at_minimum = false;   // stopped because D + 2 samples remained
   std::vector<int> kept;             // sample indices, ascending
-  // Joint error (eval/evaluate.hpp aligned_joint_error, file units) at each removed sample (in
+  // Pose error (eval/evaluate.hpp sample_pose_error, file units) at each removed sample (in
   // removal order): of the full set without that sample (leave-one-out), and of the reduced set.
   std::vector<double> full_error, reduced_error;
   double mean_full_error = 0, mean_reduced_error = 0;

@@ -1,12 +1,15 @@
 #pragma once
-// Motion-against-motion measures used by the evaluation tables and the tests (issue 10):
-// pose error, jitter, body joints, uniform resampling to a window length.
+// Motion-against-motion measures used by the evaluation tables, the chain report and the tests
+// (issue 10): pose error, jitter, displacement error, body joints, uniform resampling to a window
+// length. Pose error is THE error of a motion against a capture: every command that reports one
+// (gmi eval, gmi demo --walk, gmi reduce) reports this (docs/method.md 9).
 //
 // Every measure here looks at the BODY only: the body root (align::body_root, Bandai's Hips) and
 // its descendants. Joints above the body root (Bandai's static joint_Root) are not part of the
 // body: they stay wherever the file put them (the world origin in a capture, the window start in a
 // synthesized clip) and would otherwise dominate a position error by hundreds of centimetres.
 
+#include <Eigen/Core>
 #include <vector>
 
 #include "gmi/align/root.hpp"
@@ -38,10 +41,22 @@ struct PoseErrorSettings {
 // Precondition: both motions share one skeleton topology and have >= 1 frame.
 double pose_error(const Motion& synthesized, const Motion& captured, int body_root,
                   const PoseErrorSettings& settings = {});
+// The same per captured frame (captured.frames entries: the mean over the body joints at that
+// frame): the leave-one-out curves of gmi eval (the paper's Fig. 6). Their mean is pose_error to
+// rounding.
+std::vector<double> pose_errors(const Motion& synthesized, const Motion& captured, int body_root,
+                                const PoseErrorSettings& settings = {});
 
 // Mean |p_j(f + 1) - 2 p_j(f) + p_j(f - 1)| over the body joints j and frames f = 1..frames-2
 // (global positions, file units per frame^2). The tables report the synthesized motion's jitter
 // over the captured one's (1 = as smooth as the capture). 0 for fewer than 3 frames.
 double jitter(const Motion& motion, int body_root);
+
+// Displacement error: |d - target| (file units), d the body root's floor displacement from the
+// first frame to the last in the motion's own control frame, (forward, left)
+// (align::window_displacement, what the root-displacement extractor measures); gait_strides as
+// in PoseErrorSettings.
+double displacement_error(const Motion& motion, const Eigen::Vector2d& target, int body_root,
+                          int gait_strides);
 
 }  // namespace gmi

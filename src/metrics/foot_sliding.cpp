@@ -1,4 +1,4 @@
-#include "gmi/eval/foot_sliding.hpp"
+#include "gmi/metrics/foot_sliding.hpp"
 
 #include <cmath>
 

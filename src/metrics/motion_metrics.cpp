@@ -1,4 +1,4 @@
-#include "gmi/eval/motion_metrics.hpp"
+#include "gmi/metrics/motion_metrics.hpp"
 
 #include <cmath>
 
@@ -38,10 +38,9 @@ std::vector<Vec3> floor_relative_positions(const Motion& m, int body_root,
   return out;
 }
 
-}  // namespace
-
-double pose_error(const Motion& synthesized, const Motion& captured, int body_root,
-                  const PoseErrorSettings& settings) {
+// Per body joint and captured frame, |synthesized - captured| of pose_error's positions.
+std::vector<double> joint_distances(const Motion& synthesized, const Motion& captured,
+                                    int body_root, const PoseErrorSettings& settings) {
   if (synthesized.frames < 1 || captured.frames < 1)
     fail("pose_error", "both motions need at least one frame");
   const Motion c = align::canonicalize_window(captured, body_root, settings.gait_strides);
@@ -50,9 +49,35 @@ double pose_error(const Motion& synthesized, const Motion& captured, int body_ro
   const std::vector<int> body = body_joints(*captured.skeleton, body_root);
   const auto ps = floor_relative_positions(s, body_root, body);
   const auto pc = floor_relative_positions(c, body_root, body);
+  std::vector<double> d(pc.size());
+  for (std::size_t k = 0; k < pc.size(); ++k) d[k] = (ps[k] - pc[k]).norm();
+  return d;
+}
+
+}  // namespace
+
+double pose_error(const Motion& synthesized, const Motion& captured, int body_root,
+                  const PoseErrorSettings& settings) {
+  const std::vector<double> d = joint_distances(synthesized, captured, body_root, settings);
   double sum = 0;
-  for (std::size_t k = 0; k < pc.size(); ++k) sum += (ps[k] - pc[k]).norm();
-  return sum / static_cast<double>(pc.size());
+  for (double v : d) sum += v;
+  return sum / static_cast<double>(d.size());
+}
+
+std::vector<double> pose_errors(const Motion& synthesized, const Motion& captured, int body_root,
+                                const PoseErrorSettings& settings) {
+  const std::vector<double> d = joint_distances(synthesized, captured, body_root, settings);
+  const std::size_t B = d.size() / static_cast<std::size_t>(captured.frames);
+  std::vector<double> out(static_cast<std::size_t>(captured.frames), 0.0);
+  for (std::size_t k = 0; k < d.size(); ++k) out[k / B] += d[k];
+  for (double& v : out) v /= static_cast<double>(B);
+  return out;
+}
+
+double displacement_error(const Motion& motion, const Eigen::Vector2d& target, int body_root,
+                          int gait_strides) {
+  if (motion.frames < 1) fail("displacement_error", "the motion has no frames");
+  return (align::window_displacement(motion, body_root, gait_strides) - target).norm();
 }
 
 double jitter(const Motion& motion, int body_root) {

@@ -1,4 +1,4 @@
-// Pose error and jitter (eval/motion_metrics.hpp): analytic cases on a real Bandai walk, and the
+// Pose error and jitter (metrics/motion_metrics.hpp): analytic cases on a real Bandai walk, and the
 // jitter of synthesized motions at the samples against the samples' own.
 
 #include <gtest/gtest.h>
@@ -8,8 +8,8 @@
 
 #include "gmi/align/contacts.hpp"
 #include "gmi/align/facing.hpp"
-#include "gmi/eval/foot_sliding.hpp"
-#include "gmi/eval/motion_metrics.hpp"
+#include "gmi/metrics/foot_sliding.hpp"
+#include "gmi/metrics/motion_metrics.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/gen/reach.hpp"
 #include "gmi/interp/builder.hpp"
