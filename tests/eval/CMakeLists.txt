@@ -113,7 +113,25 @@ if(TARGET gmi)
                STDERR_RE "clip 'reach_00': cannot load: [^\n]*reach_00.bvh" STDERR_ONE_LINE
                PROPERTIES FIXTURES_REQUIRED cli_rel_model)
   gmi_cli_test(NAME cli.eval.manifest ARGS eval ${_r}/fam/reach.toml --samples 10 -q --plots ${_r}/eval
-               STDOUT_RE "leave-one-out .p = [^)]+.: body joint error^^[|] reach_07 [|] [0-9.]+ [|]"
+               STDOUT_RE "leave-one-out .p = [^)]+.: pose error^^[|] reach_07 [|] [0-9.]+ [|]"
                EXISTS ${_r}/eval/loo.png ${_r}/eval/error-vs-rho.png
                PROPERTIES FIXTURES_REQUIRED cli_rel_family)
+endif()
+
+# Issue 32: gmi demo --walk and gmi eval on the manifest it writes print one pose error, the mean
+# over the 26 walks (2.17292 cm: the demo's 2.17, eval's 2.173), and eval the per-walk figure of
+# tests/eval/walk_test.cpp (Walk.GmiEvalAndGmiDemoWalkGiveALeftOutWalkOnePoseError). Release
+# only (label slow): the per-pose leave-one-out of 26 real walks, twice.
+if(TARGET gmi)
+  set(_w ${CMAKE_CURRENT_BINARY_DIR}/cli_walk)
+  gmi_cli_test(NAME cli.demo.walk_pose_error LABELS slow
+               ARGS demo --walk --modes per-pose -q -o ${_w}
+                    --data ${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset
+               STDOUT_RE "[|] mode [|] pose error cm [|]^^[|] per-pose [|] 2[.]17 [|]"
+               CLEAN ${_w} EXISTS ${_w}/walk.toml ${_w}/table.csv
+               PROPERTIES FIXTURES_SETUP cli_walk_demo)
+  gmi_cli_test(NAME cli.eval.walk_pose_error LABELS slow
+               ARGS eval ${_w}/walk.toml --samples 1 -q
+               STDOUT_RE "leave-one-out .p = 0[.]5.: pose error, file units^^[|] dataset-2_walk-turn-left_normal_012 [|] 1[.]259 [|]^^mean over samples: 2[.]173\n"
+               PROPERTIES FIXTURES_REQUIRED cli_walk_demo)
 endif()

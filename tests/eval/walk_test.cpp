@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <numeric>
 
 #include "gmi/align/contacts.hpp"
 #include "gmi/align/facing.hpp"
@@ -13,6 +15,7 @@
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/interp/extract.hpp"
 #include "gmi/interp/synthesizer.hpp"
+#include "gmi/metrics/motion_metrics.hpp"
 #include "test_paths.hpp"
 
 namespace {
@@ -63,8 +66,10 @@ TEST(Walk, LeaveOneOutPerPoseBeatsRbfAndHitsTheDisplacement) {
   bs.mode = gmi::Mode::Rbf;
   auto rbf = gmi::leave_one_out(s, bs, feet(), fss, quiet);
   const auto captured = gmi::captured_sliding(s, feet(), fss);
-  std::printf("LOO mean joint error: per-pose %.3f cm, rbf %.3f cm\n", pose.mean_joint_error,
-              rbf.mean_joint_error);
+  std::printf("LOO mean pose error: per-pose %.3f cm, rbf %.3f cm\n", pose.mean_pose_error,
+              rbf.mean_pose_error);
+  std::printf("LOO mean aligned joint error: per-pose %.3f cm, rbf %.3f cm\n",
+              pose.mean_joint_error, rbf.mean_joint_error);
   std::printf("displacement error max: per-pose %.3f cm, rbf %.3f cm\n", pose.max_control_error,
               rbf.max_control_error);
   std::printf("foot sliding per contact: captured %.3f cm, per-pose %.3f cm, rbf %.3f cm\n",
@@ -72,6 +77,7 @@ TEST(Walk, LeaveOneOutPerPoseBeatsRbfAndHitsTheDisplacement) {
   std::printf("planted point: captured %.3f cm, per-pose %.3f cm, rbf %.3f cm\n",
               captured.planted_per_contact(), pose.planted_sliding_per_contact,
               rbf.planted_sliding_per_contact);
+  EXPECT_LT(pose.mean_pose_error, rbf.mean_pose_error);
   EXPECT_LT(pose.mean_joint_error, rbf.mean_joint_error);
   EXPECT_LT(pose.max_control_error, 2.0)
       << "every synthesized motion within 2 cm of its displacement";
@@ -111,4 +117,47 @@ TEST(Walk, StartHeadingIsTheFacingHeadingOfTheSynthesizedWalk) {
   const Eigen::VectorXd b =
       gmi::extract_control(origin, model->extractor(), model->body_root(), "origin");
   EXPECT_LT((a - b).norm(), 1e-9);
+}
+
+TEST(Walk, GmiEvalAndGmiDemoWalkGiveALeftOutWalkOnePoseError) {
+  // Issue 32: gmi eval MANIFEST printed the aligned joint error (global positions on the aligned
+  // timeline: 4.105 cm mean over the 26 walks) where gmi demo --walk printed the pose error (2.17
+  // cm). Both now run leave_one_out: gmi eval with the manifest's settings and no feet, gmi demo
+  // --walk with the mode set and both feet for the sliding. One left-out walk, both ways, and the
+  // pose error computed here from its definition.
+  const auto& s = walks();
+  const std::string name = "dataset-2_walk-turn-left_normal_012";
+  const int x = static_cast<int>(std::find(s.names.begin(), s.names.end(), name) - s.names.begin());
+  ASSERT_LT(x, s.size());
+  gmi::SilentProgress quiet;
+  const gmi::LooResult eval =
+      gmi::leave_one_out(s, gmi::BuildSettings::from(s.manifest), {}, {}, quiet, {x});
+  gmi::BuildSettings bs = gmi::BuildSettings::from(s.manifest);
+  bs.mode = gmi::Mode::PerPose;
+  const gmi::LooResult demo = gmi::leave_one_out(s, bs, feet(), {}, quiet, {x});
+  ASSERT_EQ(eval.samples.size(), 1u);
+  ASSERT_EQ(demo.samples.size(), 1u);
+  const gmi::LooSample& e = eval.samples[0];
+  std::printf("%s: pose error %.6f cm (demo %.6f), aligned joint error %.6f cm\n", name.c_str(),
+              e.pose_error, demo.samples[0].pose_error, e.joint_error);
+  EXPECT_EQ(e.name, name);
+  EXPECT_EQ(e.pose_error, demo.samples[0].pose_error);
+  EXPECT_EQ(eval.mean_pose_error, e.pose_error);
+  // The definition: the model of the other 25 (p as chosen on all 26) at the walk's control, its
+  // motion against the captured window, both in their facing frame of two strides.
+  bs.variogram.p.fixed = eval.p;
+  for (int i = 0; i < s.size(); ++i)
+    if (i != x) bs.subset.push_back(i);
+  const gmi::Motion m =
+      gmi::Synthesizer(gmi::build_model(s, bs, quiet)).synthesize(s.controls.row(x).transpose());
+  gmi::PoseErrorSettings two_strides;
+  two_strides.gait_strides = 2;
+  EXPECT_EQ(gmi::pose_error(m, s.clips[x], s.body_root, two_strides), e.pose_error);
+  ASSERT_EQ(static_cast<int>(e.pose_errors.size()), s.clips[x].frames);
+  EXPECT_NEAR(std::accumulate(e.pose_errors.begin(), e.pose_errors.end(), 0.0) /
+                  static_cast<double>(e.pose_errors.size()),
+              e.pose_error, 1e-12);
+  // The figures measured on the walks (gmi eval prints 1.259, and 2.319 before issue 32).
+  EXPECT_NEAR(e.pose_error, 1.259, 5e-4);
+  EXPECT_NEAR(e.joint_error, 2.319, 5e-4);
 }

@@ -1,8 +1,9 @@
-// Pose error and jitter (metrics/motion_metrics.hpp): analytic cases on a real Bandai walk, and the
-// jitter of synthesized motions at the samples against the samples' own.
+// Pose error, jitter and displacement error (metrics/motion_metrics.hpp): analytic cases on a real
+// Bandai walk, and the jitter of synthesized motions at the samples against the samples' own.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -73,6 +74,49 @@ TEST(PoseError, ZeroAgainstItselfAndTheOffsetAgainstAnOffsetCopy) {
     far.translation(f, b) -= far.rotation(f, root).conjugate() * gmi::Vec3(460, 0, 0);
   }
   EXPECT_NEAR(gmi::pose_error(far, w, b, gait), 0.0, 1e-9);
+}
+
+TEST(PoseError, PerFrameErrorsAreTheFramesOfTheMean) {
+  const gmi::Motion& w = walk_window();
+  const int b = hips(w);
+  gmi::PoseErrorSettings gait;
+  gait.gait_strides = 2;
+  // Every body joint 5 cm higher: 5 cm at every captured frame.
+  gmi::Motion up = w;
+  for (int f = 0; f < up.frames; ++f) up.translation(f, b).y() += 5.0;
+  const std::vector<double> flat = gmi::pose_errors(up, w, b, gait);
+  ASSERT_EQ(static_cast<int>(flat.size()), w.frames);
+  for (double e : flat) EXPECT_NEAR(e, 5.0, 1e-9);
+  // A motion of another length: one error per captured frame, whose mean is pose_error.
+  const gmi::Motion longer = gmi::resample_frames(w, (w.frames - 1) * 3 / 2 + 1);
+  const std::vector<double> e = gmi::pose_errors(longer, w, b, gait);
+  ASSERT_EQ(static_cast<int>(e.size()), w.frames);
+  double mean = 0;
+  for (double v : e) mean += v / static_cast<double>(e.size());
+  EXPECT_NEAR(mean, gmi::pose_error(longer, w, b, gait), 1e-12);
+  // The resampling keeps the first and last frames: there only the facing heading measured on
+  // the resampled motion differs (5e-4 cm measured), between them the interpolation (0.05 cm
+  // mean).
+  EXPECT_LT(e.front(), 0.002);
+  EXPECT_LT(e.back(), 0.002);
+  EXPECT_GT(*std::max_element(e.begin(), e.end()), 0.05);
+}
+
+TEST(DisplacementError, TheFloorDisplacementInTheWalksOwnFacingFrame) {
+  const gmi::Motion& w = walk_window();
+  const int b = hips(w);
+  const Eigen::Vector2d d = gmi::align::window_displacement(w, b, 2);
+  std::printf("walk_normal_007, two strides: displacement (%.3f, %.3f) cm\n", d.x(), d.y());
+  // Two strides of a straight walk: well over a metre forward, nearly nothing to the side.
+  EXPECT_GT(d.x(), 100.0);
+  EXPECT_LT(std::abs(d.y()), 0.05 * d.x());
+  EXPECT_NEAR(gmi::displacement_error(w, d, b, 2), 0.0, 1e-12);
+  EXPECT_NEAR(gmi::displacement_error(w, d + Eigen::Vector2d(3, -4), b, 2), 5.0, 1e-9);
+  // Placed elsewhere and turned: the same displacement in its own facing frame.
+  gmi::align::FloorPlacement p;
+  p.floor = Eigen::Vector2d(250, -120);
+  p.heading = 1.1;
+  EXPECT_NEAR(gmi::displacement_error(gmi::align::place(w, p), d, b, 2), 0.0, 1e-9);
 }
 
 TEST(PoseError, SynthesizedLengthIsResampledToTheCapturedWindow) {
