@@ -1,7 +1,7 @@
 #pragma once
 // The control frame of a window (docs/facing-frame.md): the floor position and heading every
 // window-relative quantity is expressed in (canonicalization, the root-displacement extractor,
-// `gmi synth --heading`, the pose error of gmi::eval).
+// `gmi synth --heading`, the pose error of gmi::metrics).
 //
 // For a gait window (K strides from a touchdown, both ends in the same phase) the heading is the
 // FACING heading: the direction of the body root's floor travel over the window's first stride,

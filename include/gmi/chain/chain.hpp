@@ -121,7 +121,7 @@ struct ChainReport {
   double join_planted_sliding = 0;
   double planted_sliding = 0;
   double segment_planted_sliding = 0;
-  double join_jitter = 0;       // eval's jitter over the join frames
+  double join_jitter = 0;       // jitter() (metrics) over the join frames
   double segment_jitter = 0;    // mean jitter of the segments alone
   double reference_jitter = 0;  // jitter of the model's reference (a captured window)
 };
