@@ -34,7 +34,8 @@ void register_demo(CLI::App& app) {
       "Examples:\n  gmi demo\n  gmi demo --out /tmp/demo --evaluations 2000\n"
       "  gmi demo --out /tmp/demo-sph --p sph\n  gmi demo --out /tmp/demo-iso --isotropic\n"
       "  gmi demo --out /tmp/demo-plain --no-aim\n"
-      "  gmi demo --walk --data ../shared/data/mocap/bandai-namco-research-motiondataset");
+      "  gmi demo --walk --data ../shared/data/mocap/bandai-namco-research-motiondataset\n"
+      "  gmi eval out/demo-walk/walk.toml --samples 100");
   auto out = std::make_shared<std::string>();
   auto samples = std::make_shared<int>(16);
   auto seed = std::make_shared<std::uint64_t>(1);
