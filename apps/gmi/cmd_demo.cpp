@@ -19,12 +19,23 @@ void register_demo(CLI::App& app) {
       "trend and blend-space models, synthesize 500 random targets and tabulate the\n"
       "hand-target error within reliability regions (the paper's Table 1), each mode plain and\n"
       "aimed ('+aim'), with the hand's 3D distance from the noise-free truth. With --walk, run\n"
-      "leave-one-out on the 26 real Bandai walking clips instead (joint error, displacement\n"
-      "error, foot sliding).\n\n"
+      "leave-one-out on the 26 real Bandai walking clips instead, each mode's means over the\n"
+      "clips (each left out, the model of the others synthesized at its control vector):\n"
+      "  pose error: mean position error of the body joints against the captured clip, both in\n"
+      "    their facing frame, resampled to its length, body-root floor position removed (cm;\n"
+      "    per clip: gmi eval out/demo-walk/walk.toml);\n"
+      "  jitter: mean |second difference| of the body joints' positions, over the capture's;\n"
+      "  displacement error: ||c - c_hat|| of the body root's floor displacement in the facing\n"
+      "    frame (footprint error with --footprints: of both feet's landing positions);\n"
+      "  foot sliding: horizontal travel per contact of the planted point (the toe while it is\n"
+      "    down, else the ankle) and of the ankle;\n"
+      "  aligned_joint_error_cm (CSV only): the body joints' global position error on the\n"
+      "    aligned timeline, before the time warp, against the clip's aligned poses.\n\n"
       "Examples:\n  gmi demo\n  gmi demo --out /tmp/demo --evaluations 2000\n"
       "  gmi demo --out /tmp/demo-sph --p sph\n  gmi demo --out /tmp/demo-iso --isotropic\n"
       "  gmi demo --out /tmp/demo-plain --no-aim\n"
-      "  gmi demo --walk --data ../shared/data/mocap/bandai-namco-research-motiondataset");
+      "  gmi demo --walk --data ../shared/data/mocap/bandai-namco-research-motiondataset\n"
+      "  gmi eval out/demo-walk/walk.toml --samples 100");
   auto out = std::make_shared<std::string>();
   auto samples = std::make_shared<int>(16);
   auto seed = std::make_shared<std::uint64_t>(1);
