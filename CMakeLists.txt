@@ -1,5 +1,12 @@
 cmake_minimum_required(VERSION 3.25)
-project(gmi VERSION 0.1.0 DESCRIPTION "Geostatistical motion interpolation" LANGUAGES CXX)
+# C: the C ABI's example and its header checks (examples/, tests/capi). A tree configured with
+# clang++ and no C compiler (as the Makefile's sanitizer tree was) gets clang, so that the C
+# example and libgmi.so share one sanitizer runtime.
+if(NOT CMAKE_C_COMPILER AND NOT DEFINED ENV{CC} AND CMAKE_CXX_COMPILER MATCHES "clang\\+\\+")
+  string(REGEX REPLACE "clang\\+\\+" "clang" CMAKE_C_COMPILER "${CMAKE_CXX_COMPILER}")
+endif()
+project(gmi VERSION 0.1.0 DESCRIPTION "Geostatistical motion interpolation" LANGUAGES C CXX)
+include(GNUInstallDirs)
 
 option(GMI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GMI_BUILD_TESTS "Build the GoogleTest suites" ON)
@@ -67,6 +74,17 @@ if(GMI_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
+# The C ABI's example, against this tree's libgmi.so (tests/runtime runs it; it also builds on its
+# own against an installed gmi).
+add_subdirectory(examples)
+if(GMI_SANITIZE)
+  target_compile_options(gmi_example_synth PRIVATE -fsanitize=address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(gmi_example_synth PRIVATE -fsanitize=address,undefined)
+  # Linked by the C++ driver: the sanitizers' C++ runtime, which libgmi.so's instrumented C++ needs.
+  set_target_properties(gmi_example_synth PROPERTIES LINKER_LANGUAGE CXX)
+endif()
+
 if(GMI_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -78,6 +96,9 @@ if(GMI_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# make install (cmake --install): the CLI, libgmi.so, gmi.h, the CMake package and pkg-config file.
+include(cmake/GmiInstall.cmake)
 
 # The page of gmi serve and its browser tests (web/CMakeLists.txt; needs node and npm).
 add_subdirectory(web)

@@ -9,7 +9,7 @@ FUZZ_SECONDS ?= 60
 GMI     := $(RELEASE)/apps/gmi/gmi
 CMAKE_GEN := $(shell command -v ninja >/dev/null 2>&1 && echo "-G Ninja")
 
-.PHONY: all deps release asan demo test test-release test-asan bench fuzz fuzz-build format clean serve
+.PHONY: all deps release asan demo test test-release test-asan bench fuzz fuzz-build format clean serve install
 
 all: release
 
@@ -27,7 +27,7 @@ CLANG_PKGS := clang libclang-rt-14-dev
 $(ASAN)/CMakeCache.txt: | deps
 	@bash scripts/install-deps.sh $(CLANG_PKGS)
 	cmake -S . -B $(ASAN) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Debug -DGMI_SANITIZE=ON -DGMI_BUILD_BENCH=OFF \
-	  -DCMAKE_CXX_COMPILER=clang++
+	  -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang
 
 # libFuzzer harnesses (fuzz/): a separate clang build, not part of 'make test' (which replays the
 # committed corpus tests/data/fuzz through the ordinary test binaries).
@@ -76,6 +76,12 @@ fuzz-build: deps $(FUZZ)/CMakeCache.txt
 # Runs each harness FUZZ_SECONDS (default 60); crashes land in build/fuzz/crashes/<reader>/.
 fuzz: fuzz-build
 	bash fuzz/run.sh $(FUZZ) $(FUZZ_SECONDS)
+
+# The CLI, libgmi.so (the C ABI), gmi/gmi.h, the CMake package and gmi.pc under PREFIX
+# (docs/c-api.md): make install PREFIX=$$HOME/.local
+PREFIX ?= /usr/local
+install: release
+	cmake --install $(RELEASE) --prefix $(PREFIX)
 
 # The benchmark and experiment programs are outside the default build (bench/CMakeLists.txt).
 bench: release

@@ -17,6 +17,25 @@ foreach(module core math bvh motion align geostat interp gen eval plot chain)
   endif()
 endforeach()
 
+# The runtime's floor (src/interp/CMakeLists.txt): its link interface, followed to the bottom,
+# names only gmi's runtime modules, Eigen and threads. Checked here, at configure time, so that a
+# dependency added to the runtime (toml++, qhull, Cairo, cpp-httplib, nlohmann, an offline module)
+# stops the build; tests/runtime links a program against gmi::runtime alone.
+gmi_link_closure(gmi_runtime runtime_links)
+set(runtime_allowed gmi_runtime gmi_options gmi_core gmi_math gmi_bvh gmi_motion gmi_align
+                    gmi_geostat Eigen3::Eigen Threads::Threads)
+foreach(item IN LISTS runtime_links)
+  if(NOT item IN_LIST runtime_allowed)
+    message(FATAL_ERROR "gmi::runtime links ${item}: the runtime depends on Eigen and the "
+                        "standard library only (src/interp/CMakeLists.txt); allowed: ${runtime_allowed}")
+  endif()
+endforeach()
+list(JOIN runtime_links ", " runtime_links_text)
+message(STATUS "gmi::runtime's link closure: ${runtime_links_text}")
+
+# libgmi.so, the C ABI on the runtime (include/gmi/gmi.h).
+add_subdirectory(capi)
+
 # gmi serve's library (request handlers and HTTP layer; uses interp). Not part of gmi::gmi: only
 # gmi-serve (the process gmi serve execs, apps/gmi) and its tests link it (gmi::server).
 add_subdirectory(server)

@@ -12,5 +12,8 @@ foreach(module core math bvh motion align geostat interp gen eval plot chain cli
   endif()
 endforeach()
 
+# The runtime's floor and the C ABI (libgmi.so, the example, the installed tree).
+add_subdirectory(runtime)
+
 # gmi serve (its module is outside gmi::gmi; src/CMakeLists.txt).
 add_subdirectory(server)

@@ -9,3 +9,6 @@ target_link_libraries(gmi_bench_aim PRIVATE gmi::options gmi::interp gmi::gen be
 # Issue 11: the closed-form leave-one-out's choices against the fold-by-fold ones (not timed).
 add_executable(gmi_experiment_loo_choice loo_choice_experiment.cpp)
 target_link_libraries(gmi_experiment_loo_choice PRIVATE gmi::options gmi::interp gmi::gen)
+# The C ABI's synthesis (libgmi.so) beside the C++ Synthesizer's, per output frame (issue 25).
+add_executable(gmi_bench_capi capi_bench.cpp)
+target_link_libraries(gmi_bench_capi PRIVATE gmi::options gmi::interp gmi::gen gmi_c benchmark::benchmark)

@@ -14,12 +14,23 @@ else()
   target_compile_definitions(gmi_toml INTERFACE TOML_HEADER_ONLY=0)
   set(gmi_toml_impl toml_impl.cpp)
 endif()
+# gmi::runtime: what a program needs to use a built model, and nothing more: loading it, synthesis
+# (pose decoding, foot locking, placement), weights and reliability, aiming with the model's own
+# extractor; writing BVH comes with motion. Eigen and the standard library only (with core, math,
+# bvh, motion, align and geostat below it): no toml++, qhull, Cairo, cpp-httplib or nlohmann. The
+# offline side (gmi::interp below, gen, eval, plot, chain, server, the CLI) depends on it, never
+# the reverse; the C ABI (src/capi, libgmi.so) is built on it alone. tests/runtime checks its link
+# interface and that each of its public headers compiles on its own (docs/architecture.md).
+gmi_module(NAME runtime
+  SOURCES mode.cpp extractor_settings.cpp rbf.cpp extract.cpp blend_space.cpp model_io.cpp
+          synthesizer.cpp length_bound.cpp reliability_grid.cpp kernel_series.cpp aim.cpp
+  DEPS Threads::Threads gmi::align gmi::geostat)
+# gmi::interp: the offline side of the interpolator (manifests, samples, the builder, the
+# blend-space triangulation with qhull, per-frame variograms) on the runtime.
 gmi_module(NAME interp
-  SOURCES mode.cpp extractor_settings.cpp rbf.cpp manifest.cpp manifest_writer.cpp extract.cpp
-          sample_set.cpp pose_kernel.cpp builder.cpp blend_space.cpp model_io.cpp synthesizer.cpp
-          length_bound.cpp reliability_grid.cpp kernel_series.cpp aim.cpp
-          frame_variogram.cpp ${gmi_toml_impl}
-  DEPS Threads::Threads gmi::align gmi::geostat gmi_toml Qhull::qhullstatic_r)
+  SOURCES manifest.cpp manifest_writer.cpp sample_set.cpp pose_kernel.cpp builder.cpp
+          delaunay.cpp frame_variogram.cpp ${gmi_toml_impl}
+  DEPS gmi::runtime gmi_toml Qhull::qhullstatic_r)
 if(gmi_toml_impl)  # TOML_IMPLEMENTATION must reach that file only: outside the unity batches
   set_source_files_properties(toml_impl.cpp TARGET_DIRECTORY gmi_interp
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -16,6 +16,7 @@
 #include "gmi/geostat/trend.hpp"
 #include "gmi/geostat/variogram.hpp"
 #include "gmi/interp/blend_space.hpp"
+#include "gmi/interp/delaunay.hpp"
 #include "gmi/interp/extract.hpp"
 #include "gmi/interp/pose_kernel.hpp"
 #include "gmi/interp/rbf.hpp"

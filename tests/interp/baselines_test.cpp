@@ -11,6 +11,7 @@
 #include "gmi/gen/family.hpp"
 #include "gmi/gen/reach.hpp"
 #include "gmi/interp/blend_space.hpp"
+#include "gmi/interp/delaunay.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "reach_family.hpp"

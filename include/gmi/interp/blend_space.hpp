@@ -10,19 +10,12 @@
 
 namespace gmi {
 
-// Delaunay simplices of N points in R^D (`u`: N x D, one row per point), D + 1 point indices per
-// simplex, flattened (size S * (D + 1)). D >= 2: qhull (libqhull_r, options "d Qbb Qt Qz";
-// simplices of zero volume, which Qt can leave on cospherical input such as a grid, are dropped).
-// D = 1: consecutive points in sorted order. Throws gmi::Error when the points span less than D
-// dimensions (qhull's message in the hint) or N < D + 1.
-std::vector<int> delaunay_simplices(const Eigen::Ref<const Eigen::MatrixXd>& u);
-
 // Barycentric weights over fixed simplices; precomputes each simplex's inverse edge matrix, so a
 // query costs no allocation.
 class BlendSpaceWeights {
  public:
   BlendSpaceWeights() = default;
-  // u: N x D points; simplices: as delaunay_simplices returns.
+  // u: N x D points; simplices: as delaunay_simplices returns (interp/delaunay.hpp, offline).
   BlendSpaceWeights(const Eigen::Ref<const Eigen::MatrixXd>& u, const std::vector<int>& simplices);
 
   int points() const { return static_cast<int>(u_.rows()); }

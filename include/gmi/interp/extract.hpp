@@ -5,7 +5,9 @@
 
 #include <Eigen/Core>
 
-#include "gmi/interp/manifest.hpp"
+#include <string>
+
+#include "gmi/interp/extractor_settings.hpp"
 #include "gmi/motion/motion.hpp"
 
 namespace gmi {
@@ -21,11 +23,5 @@ namespace gmi {
 // gmi::Error (naming `name`) for the explicit extractor, a missing joint or a frame out of range.
 Eigen::VectorXd extract_control(const Motion& motion, const ExtractorSettings& settings,
                                 int body_root, const std::string& name = "<motion>");
-
-// The gait_strides argument for a family with these alignment settings: strides when the clips
-// are gait windows, else 0.
-inline int gait_strides_of(const AlignmentSettings& alignment) {
-  return alignment.gait ? alignment.strides : 0;
-}
 
 }  // namespace gmi

@@ -27,6 +27,12 @@ struct AlignmentSettings {
   double contact_speed = 30.0;  // ... and slower than this horizontally, file units per second
 };
 
+// The gait_strides argument of extract_control (ExtractorSettings::gait_strides) for a family with
+// these alignment settings: strides when the clips are gait windows, else 0.
+inline int gait_strides_of(const AlignmentSettings& alignment) {
+  return alignment.gait ? alignment.strides : 0;
+}
+
 struct VariogramOptions {
   int bins = 10;  // N_I, >= 2
   // The variogram exponent: fixed, or auto (leave-one-out among p_candidates). Manifest key `p`:

@@ -1,0 +1,96 @@
+#include "gmi/interp/delaunay.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <string>
+
+#include "gmi/core/error.hpp"
+
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
+namespace gmi {
+
+namespace {
+
+// Reads what qhull wrote to its error stream (first line), for the hint of a gmi::Error.
+std::string first_line(FILE* f) {
+  if (!f) return {};
+  std::rewind(f);
+  char buf[512] = {0};
+  if (!std::fgets(buf, sizeof buf, f)) return {};
+  std::string s(buf);
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  return s;
+}
+
+double simplex_volume_factor(const Eigen::Ref<const Eigen::MatrixXd>& u, const int* idx, int D) {
+  Eigen::MatrixXd e(D, D);
+  for (int k = 0; k < D; ++k) e.col(k) = (u.row(idx[k + 1]) - u.row(idx[0])).transpose();
+  return std::abs(e.determinant());
+}
+
+}  // namespace
+
+std::vector<int> delaunay_simplices(const Eigen::Ref<const Eigen::MatrixXd>& u) {
+  const int N = static_cast<int>(u.rows()), D = static_cast<int>(u.cols());
+  if (D < 1 || N < D + 1)
+    fail("blend-space", std::to_string(N) + " control vectors in " + std::to_string(D) +
+                            " dimensions: a triangulation needs at least D + 1");
+  std::vector<int> out;
+  if (D == 1) {
+    std::vector<int> order(static_cast<std::size_t>(N));
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return u(a, 0) < u(b, 0); });
+    for (int k = 0; k + 1 < N; ++k) {
+      if (u(order[k + 1], 0) == u(order[k], 0)) continue;
+      out.push_back(order[k]);
+      out.push_back(order[k + 1]);
+    }
+    return out;
+  }
+  std::vector<coordT> pts(static_cast<std::size_t>(N) * D);
+  for (int i = 0; i < N; ++i)
+    for (int d = 0; d < D; ++d) pts[static_cast<std::size_t>(i) * D + d] = u(i, d);
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  FILE* err = std::tmpfile();
+  qh_zero(qh, err);
+  char options[] = "qhull d Qbb Qt Qz";
+  const int exitcode = qh_new_qhull(qh, D, N, pts.data(), False, options, nullptr, err);
+  std::string message;
+  if (exitcode == 0) {
+    // Scale for the zero-volume test: the bounding box of the points.
+    const double extent = (u.colwise().maxCoeff() - u.colwise().minCoeff()).maxCoeff();
+    const double tiny = 1e-12 * std::pow(extent, D);
+    facetT* facet;
+    vertexT *vertex, **vertexp;
+    FORALLfacets {
+      if (facet->upperdelaunay) continue;
+      std::vector<int> idx;
+      FOREACHvertex_(facet->vertices) idx.push_back(qh_pointid(qh, vertex->point));
+      if (static_cast<int>(idx.size()) != D + 1) continue;
+      bool real = std::all_of(idx.begin(), idx.end(), [&](int i) { return i >= 0 && i < N; });
+      if (!real || simplex_volume_factor(u, idx.data(), D) <= tiny) continue;
+      out.insert(out.end(), idx.begin(), idx.end());
+    }
+  } else {
+    message = first_line(err);
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong = 0, totlong = 0;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  if (err) std::fclose(err);
+  if (exitcode != 0 || out.empty())
+    fail("blend-space",
+         "cannot triangulate the " + std::to_string(N) + " control vectors (do they span all " +
+             std::to_string(D) + " axes?)",
+         message.empty() ? "vary the samples along every control axis" : "qhull: " + message);
+  return out;
+}
+
+}  // namespace gmi

@@ -1,0 +1,90 @@
+# The runtime's floor (gmi::runtime, src/interp/CMakeLists.txt) and the C ABI on it (libgmi.so).
+
+# The runtime's public headers: every header of the modules below interp, and interp's runtime
+# ones (docs/architecture.md). Each compiles on its own (one generated translation unit per header,
+# included twice; no precompiled header), and includes only headers of this set
+# (runtime.header_layering). The C header compiles as C99 and as C++.
+set(runtime_interp_headers mode extractor_settings pose_layout rbf model blend_space synthesizer
+    length_bound extract aim reliability_grid kernel_series)
+set(runtime_headers "")
+foreach(module core math bvh motion align geostat)
+  file(GLOB hs RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/gmi/${module}/*.hpp)
+  list(APPEND runtime_headers ${hs})
+endforeach()
+foreach(h IN LISTS runtime_interp_headers)
+  list(APPEND runtime_headers gmi/interp/${h}.hpp)
+endforeach()
+set(header_tus "")
+foreach(h IN LISTS runtime_headers)
+  string(REPLACE "/" "_" stem "${h}")
+  set(tu ${CMAKE_CURRENT_BINARY_DIR}/headers/${stem}.cpp)
+  file(CONFIGURE OUTPUT ${tu} CONTENT "#include \"${h}\"\n#include \"${h}\"\n")
+  list(APPEND header_tus ${tu})
+endforeach()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/headers/gmi_h.c CONTENT "#include \"gmi/gmi.h\"\n#include \"gmi/gmi.h\"\n")
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/headers/gmi_h.cpp CONTENT "#include \"gmi/gmi.h\"\n#include \"gmi/gmi.h\"\n")
+add_library(gmi_runtime_headers OBJECT ${header_tus} ${CMAKE_CURRENT_BINARY_DIR}/headers/gmi_h.c
+            ${CMAKE_CURRENT_BINARY_DIR}/headers/gmi_h.cpp)
+target_link_libraries(gmi_runtime_headers PRIVATE gmi::runtime)
+set_target_properties(gmi_runtime_headers PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                      C_EXTENSIONS OFF UNITY_BUILD OFF)
+target_compile_options(gmi_runtime_headers PRIVATE $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Werror -pedantic-errors>)
+
+list(JOIN runtime_headers "^^" runtime_headers_arg)
+add_test(NAME runtime.header_layering
+         COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include
+                 "-DHEADERS=${runtime_headers_arg}" -P ${CMAKE_CURRENT_SOURCE_DIR}/header_layering.cmake)
+set_tests_properties(runtime.header_layering PROPERTIES LABELS runtime)
+
+# libgmi.so exports the C ABI's gmi_* functions and nothing else, and holds nothing of the
+# offline side's libraries (toml++, qhull, Cairo, cpp-httplib, nlohmann, CLI11).
+add_test(NAME runtime.capi_symbols
+         COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:gmi_c> -DHEADER=${PROJECT_SOURCE_DIR}/include/gmi/gmi.h
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/capi_symbols.cmake)
+set_tests_properties(runtime.capi_symbols PROPERTIES LABELS runtime)
+
+if(TARGET gmi)
+  set(_d ${CMAKE_CURRENT_BINARY_DIR}/work)
+  gmi_cli_test(NAME cli.runtime.generate ARGS generate reach --samples 8 --seed 2 -q -o ${_d}/fam
+               CLEAN ${_d} EXISTS ${_d}/fam/reach.toml
+               PROPERTIES FIXTURES_SETUP runtime_family)
+  gmi_cli_test(NAME cli.runtime.build ARGS build ${_d}/fam/reach.toml -o ${_d}/m.gmi -q
+               EXISTS ${_d}/m.gmi
+               PROPERTIES FIXTURES_REQUIRED runtime_family FIXTURES_SETUP runtime_model)
+  gmi_cli_test(NAME cli.runtime.synth ARGS synth ${_d}/m.gmi --at 130,70 --start 50,-20 --heading 30
+               -o ${_d}/cli/s.bvh EXISTS ${_d}/cli/s.bvh
+               PROPERTIES FIXTURES_REQUIRED runtime_model FIXTURES_SETUP runtime_cli_synth)
+
+  # The example, built in this tree: its motion is gmi synth's, byte for byte, and so is its rho.
+  add_test(NAME runtime.example
+           COMMAND ${CMAKE_COMMAND} -DGMI=$<TARGET_FILE:gmi> -DEXAMPLE=$<TARGET_FILE:gmi_example_synth>
+                   -DMODEL=${_d}/m.gmi -DOUT=${_d}/example -P ${CMAKE_CURRENT_SOURCE_DIR}/run_example.cmake)
+  set_tests_properties(runtime.example PROPERTIES LABELS runtime FIXTURES_REQUIRED runtime_model)
+
+  # make install into a prefix inside this tree, then the example compiled against the installed
+  # tree alone (cc + pkg-config, and CMake's find_package), run with the installed gmi beside it.
+  set(sanitize_flags "")
+  if(GMI_SANITIZE)
+    set(sanitize_flags "-fsanitize=address,undefined -fno-omit-frame-pointer")
+  endif()
+  add_test(NAME runtime.install
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${_d}/prefix
+                   -DCC=${CMAKE_C_COMPILER} -DCXX=${CMAKE_CXX_COMPILER} "-DFLAGS=${sanitize_flags}"
+                   -DSOURCE=${PROJECT_SOURCE_DIR}/examples -DMODEL=${_d}/m.gmi -DWORK=${_d}/installed
+                   -DVERSION=${PROJECT_VERSION} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+                   -DGENERATOR=${CMAKE_GENERATOR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+  set_tests_properties(runtime.install PROPERTIES LABELS runtime
+                       FIXTURES_REQUIRED runtime_model FIXTURES_SETUP runtime_installed)
+
+  # The runtime alone: this binary links gmi::runtime and libgmi.so, not gmi::interp (no
+  # builder, no manifest, no toml++ or qhull); it reads the model and motions the steps above wrote.
+  gmi_test(NAME gmi_runtime_tests SOURCES runtime_test.cpp capi_test.cpp
+           DEPS gmi::runtime gmi_c LABELS runtime)
+  add_dependencies(gmi_runtime_tests gmi_runtime_headers)
+  target_compile_definitions(gmi_runtime_tests PRIVATE GMI_RUNTIME_WORK="${_d}"
+                             GMI_EXE="$<TARGET_FILE:gmi>"
+                             GMI_TEST_VERSION="${PROJECT_VERSION}")
+  set_tests_properties(gmi_runtime_tests PROPERTIES
+                       FIXTURES_REQUIRED "runtime_model;runtime_cli_synth;runtime_installed")
+endif()

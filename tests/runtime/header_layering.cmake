@@ -1,0 +1,20 @@
+# The runtime's public headers include only each other (and system headers): no manifest, builder,
+# sample set, eval, gen, plot, chain or server header reaches a program that uses the runtime.
+# -DINCLUDE_DIR=<include root> -DHEADERS=<h1^^h2^^...> (paths relative to the root).
+string(REPLACE "^^" ";" headers "${HEADERS}")
+set(bad "")
+foreach(h IN LISTS headers)
+  file(STRINGS ${INCLUDE_DIR}/${h} lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"gmi/")
+  foreach(line IN LISTS lines)
+    string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*\"([^\"]+)\".*" "\\1" included "${line}")
+    if(NOT included IN_LIST headers)
+      list(APPEND bad "${h} includes ${included}")
+    endif()
+  endforeach()
+endforeach()
+list(LENGTH headers n)
+if(bad)
+  list(JOIN bad "; " text)
+  message(FATAL_ERROR "runtime headers including headers outside the runtime: ${text}")
+endif()
+message(STATUS "${n} runtime headers, each including only runtime headers")
