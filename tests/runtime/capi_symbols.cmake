@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.25)
 # libgmi.so's dynamic symbol table exports exactly the functions gmi.h declares (GMI_API), and the
 # library holds no symbol of the offline side's libraries. -DLIB=<libgmi.so> -DHEADER=<gmi.h>
 find_program(NM nm REQUIRED)

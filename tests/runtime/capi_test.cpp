@@ -308,15 +308,19 @@ TEST(CApi, ErrorsAreCodesAndOneLineMessages) {
   std::vector<double> w(8);
   EXPECT_EQ(gmi_synth_weights(cs.s, c, gmi_model_aligned_frames(cm.m), w.data()),
             GMI_ERROR_ARGUMENT);
-  EXPECT_EQ(gmi_write_bvh(cm.m, "/nonexistent-dir/x.bvh", 0, rot.data(), nullptr),
-            GMI_ERROR_ARGUMENT);
+  EXPECT_EQ(gmi_write_bvh(cm.m, "x.bvh", 0, rot.data(), nullptr), GMI_ERROR_ARGUMENT);
   rot.assign(rot.size(), 0.0);  // zero quaternions
   EXPECT_EQ(gmi_write_bvh(cm.m, "x.bvh", 1, rot.data(), nullptr), GMI_ERROR_ARGUMENT);
   EXPECT_NE(std::string(gmi_last_error()).find("not a unit quaternion"), std::string::npos);
   for (std::size_t i = 3; i < rot.size(); i += 4) rot[i] = 1;
-  EXPECT_EQ(gmi_write_bvh(cm.m, "/nonexistent-dir/x.bvh", 1, rot.data(), nullptr), GMI_ERROR_IO);
-  EXPECT_NE(std::string(gmi_last_error()).find("/nonexistent-dir/x.bvh"), std::string::npos)
+  // A folder that cannot be made: under a regular file.
+  const auto blocker = gmi::test::scratch("capi_err") / "a_file";
+  std::ofstream(blocker) << "x";
+  const auto unwritable = blocker / "x.bvh";
+  EXPECT_EQ(gmi_write_bvh(cm.m, unwritable.c_str(), 1, rot.data(), nullptr), GMI_ERROR_IO);
+  EXPECT_NE(std::string(gmi_last_error()).find("a_file/x.bvh"), std::string::npos)
       << gmi_last_error();
+  EXPECT_FALSE(std::filesystem::exists(unwritable));
 }
 
 // The message is per thread: a failure on one thread leaves another's message as it was.

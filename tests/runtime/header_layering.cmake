@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.25)
 # The runtime's public headers include only each other (and system headers): no manifest, builder,
 # sample set, eval, gen, plot, chain or server header reaches a program that uses the runtime.
 # -DINCLUDE_DIR=<include root> -DHEADERS=<h1^^h2^^...> (paths relative to the root).

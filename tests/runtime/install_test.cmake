@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.25)
 # make install into PREFIX (cmake --install), then the C example built against the installed tree
 # alone, twice: with the C compiler and pkg-config, and as a CMake project with find_package(gmi);
 # each run beside the installed gmi (run_example.cmake: the same motion and rho). The cc-built

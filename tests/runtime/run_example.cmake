@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.25)
 # Runs the C example and gmi synth on one model and control, and checks that they agree: the
 # example's motion.bvh (written through the C ABI from its own buffers) is gmi synth's file byte
 # for byte, and its rho line is gmi synth's. Included by install_test.cmake for the installed tree.
