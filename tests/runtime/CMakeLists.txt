@@ -63,13 +63,22 @@ if(TARGET gmi)
 
   # make install into a prefix inside this tree, then the example compiled against the installed
   # tree alone (cc + pkg-config, and CMake's find_package), run with the installed gmi beside it.
+  # In the sanitizer tree the example is instrumented too; a C program linked by clang gets the
+  # sanitizers' C runtime only, and libgmi.so's instrumented C++ needs their C++ part as well.
   set(sanitize_flags "")
+  set(sanitize_link "")
+  set(sanitize_libs "")
   if(GMI_SANITIZE)
     set(sanitize_flags "-fsanitize=address,undefined -fno-omit-frame-pointer")
+    if(CMAKE_C_COMPILER_ID STREQUAL "Clang")
+      set(sanitize_link "-fsanitize-link-c++-runtime")
+      set(sanitize_libs "-lstdc++")
+    endif()
   endif()
   add_test(NAME runtime.install
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${_d}/prefix
-                   -DCC=${CMAKE_C_COMPILER} -DCXX=${CMAKE_CXX_COMPILER} "-DFLAGS=${sanitize_flags}"
+                   -DCC=${CMAKE_C_COMPILER} "-DFLAGS=${sanitize_flags}"
+                   "-DLINK_FLAGS=${sanitize_link}" "-DLINK_LIBS=${sanitize_libs}"
                    -DSOURCE=${PROJECT_SOURCE_DIR}/examples -DMODEL=${_d}/m.gmi -DWORK=${_d}/installed
                    -DVERSION=${PROJECT_VERSION} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
                    -DGENERATOR=${CMAKE_GENERATOR}

@@ -3,8 +3,8 @@ cmake_minimum_required(VERSION 3.25)
 # alone, twice: with the C compiler and pkg-config, and as a CMake project with find_package(gmi);
 # each run beside the installed gmi (run_example.cmake: the same motion and rho). The cc-built
 # example's output stays in WORK/pkgconfig for gmi_runtime_tests (InstalledExample).
-# -DBUILD_DIR -DPREFIX -DCC -DCXX -DFLAGS -DSOURCE (examples/) -DMODEL -DWORK -DVERSION -DLIBDIR
-# -DGENERATOR
+# -DBUILD_DIR -DPREFIX -DCC -DFLAGS (compile and link) -DLINK_FLAGS -DLINK_LIBS (the sanitizer
+# tree's) -DSOURCE (examples/) -DMODEL -DWORK -DVERSION -DLIBDIR -DGENERATOR
 file(REMOVE_RECURSE ${PREFIX} ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX}
@@ -43,18 +43,16 @@ if(NOT pc_version STREQUAL VERSION)
 endif()
 separate_arguments(pc_args UNIX_COMMAND "${pc}")
 separate_arguments(flag_args UNIX_COMMAND "${FLAGS}")
-set(link_driver ${CC})
-if(FLAGS)  # the sanitizers' C++ runtime, which libgmi.so's instrumented C++ needs
-  set(link_driver ${CXX})
-endif()
+separate_arguments(link_args UNIX_COMMAND "${LINK_FLAGS}")
+separate_arguments(lib_args UNIX_COMMAND "${LINK_LIBS}")
 execute_process(COMMAND ${CC} -std=c99 -Wall -Wextra -Wpedantic -Werror ${flag_args}
                         -c ${SOURCE}/synth.c -o ${WORK}/synth.o ${pc_args}
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "compiling the example against the installed gmi failed: ${err}")
 endif()
-execute_process(COMMAND ${link_driver} ${flag_args} ${WORK}/synth.o -o ${WORK}/synth_pc ${pc_args}
-                        -Wl,-rpath,${PREFIX}/${LIBDIR}
+execute_process(COMMAND ${CC} ${flag_args} ${link_args} ${WORK}/synth.o -o ${WORK}/synth_pc
+                        ${pc_args} -Wl,-rpath,${PREFIX}/${LIBDIR} ${lib_args}
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "linking the example against the installed gmi failed: ${err}")
@@ -72,7 +70,8 @@ include(${CMAKE_CURRENT_LIST_DIR}/run_example.cmake)
 # 2. CMake: find_package(gmi) in the example's own project.
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE} -B ${WORK}/cmake-build -G ${GENERATOR}
                         -DCMAKE_PREFIX_PATH=${PREFIX} -DCMAKE_C_COMPILER=${CC}
-                        "-DCMAKE_C_FLAGS=${FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${FLAGS}"
+                        "-DCMAKE_C_FLAGS=${FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${FLAGS} ${LINK_FLAGS}"
+                        "-DCMAKE_C_STANDARD_LIBRARIES=${LINK_LIBS}"
                 OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "configuring the example with find_package(gmi) failed: ${out}${err}")
