@@ -67,18 +67,17 @@ if(TARGET gmi)
   # sanitizers' C runtime only, and libgmi.so's instrumented C++ needs their C++ part as well.
   set(sanitize_flags "")
   set(sanitize_link "")
-  set(sanitize_libs "")
   if(GMI_SANITIZE)
     set(sanitize_flags "-fsanitize=address,undefined -fno-omit-frame-pointer")
     if(CMAKE_C_COMPILER_ID STREQUAL "Clang")
-      set(sanitize_link "-fsanitize-link-c++-runtime")
-      set(sanitize_libs "-lstdc++")
+      set(sanitize_link
+          "-fsanitize-link-c++-runtime -Wl,--push-state,--no-as-needed -lstdc++ -Wl,--pop-state")
     endif()
   endif()
   add_test(NAME runtime.install
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${_d}/prefix
                    -DCC=${CMAKE_C_COMPILER} "-DFLAGS=${sanitize_flags}"
-                   "-DLINK_FLAGS=${sanitize_link}" "-DLINK_LIBS=${sanitize_libs}"
+                   "-DLINK_FLAGS=${sanitize_link}"
                    -DSOURCE=${PROJECT_SOURCE_DIR}/examples -DMODEL=${_d}/m.gmi -DWORK=${_d}/installed
                    -DVERSION=${PROJECT_VERSION} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
                    -DGENERATOR=${CMAKE_GENERATOR}

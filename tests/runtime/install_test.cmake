@@ -3,8 +3,8 @@ cmake_minimum_required(VERSION 3.25)
 # alone, twice: with the C compiler and pkg-config, and as a CMake project with find_package(gmi);
 # each run beside the installed gmi (run_example.cmake: the same motion and rho). The cc-built
 # example's output stays in WORK/pkgconfig for gmi_runtime_tests (InstalledExample).
-# -DBUILD_DIR -DPREFIX -DCC -DFLAGS (compile and link) -DLINK_FLAGS -DLINK_LIBS (the sanitizer
-# tree's) -DSOURCE (examples/) -DMODEL -DWORK -DVERSION -DLIBDIR -DGENERATOR
+# -DBUILD_DIR -DPREFIX -DCC -DFLAGS (compile and link) -DLINK_FLAGS (the sanitizer tree's: their
+# C++ runtime) -DSOURCE (examples/) -DMODEL -DWORK -DVERSION -DLIBDIR -DGENERATOR
 file(REMOVE_RECURSE ${PREFIX} ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX}
@@ -31,9 +31,11 @@ endif()
 # 1. cc + pkg-config, nothing from the build tree or the source tree but the example's source.
 find_program(PKG_CONFIG pkg-config REQUIRED)
 set(ENV{PKG_CONFIG_PATH} ${PREFIX}/${LIBDIR}/pkgconfig)
-execute_process(COMMAND ${PKG_CONFIG} --cflags --libs gmi OUTPUT_VARIABLE pc RESULT_VARIABLE rc
+execute_process(COMMAND ${PKG_CONFIG} --cflags gmi OUTPUT_VARIABLE pc_cflags RESULT_VARIABLE rc
                 OUTPUT_STRIP_TRAILING_WHITESPACE)
-if(NOT rc EQUAL 0)
+execute_process(COMMAND ${PKG_CONFIG} --libs gmi OUTPUT_VARIABLE pc_libs RESULT_VARIABLE rc2
+                OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT rc EQUAL 0 OR NOT rc2 EQUAL 0)
   message(FATAL_ERROR "pkg-config gmi failed")
 endif()
 execute_process(COMMAND ${PKG_CONFIG} --modversion gmi OUTPUT_VARIABLE pc_version
@@ -41,18 +43,18 @@ execute_process(COMMAND ${PKG_CONFIG} --modversion gmi OUTPUT_VARIABLE pc_versio
 if(NOT pc_version STREQUAL VERSION)
   message(FATAL_ERROR "pkg-config gmi says version ${pc_version}, not ${VERSION}")
 endif()
-separate_arguments(pc_args UNIX_COMMAND "${pc}")
+separate_arguments(pc_cflag_args UNIX_COMMAND "${pc_cflags}")
+separate_arguments(pc_lib_args UNIX_COMMAND "${pc_libs}")
 separate_arguments(flag_args UNIX_COMMAND "${FLAGS}")
 separate_arguments(link_args UNIX_COMMAND "${LINK_FLAGS}")
-separate_arguments(lib_args UNIX_COMMAND "${LINK_LIBS}")
 execute_process(COMMAND ${CC} -std=c99 -Wall -Wextra -Wpedantic -Werror ${flag_args}
-                        -c ${SOURCE}/synth.c -o ${WORK}/synth.o ${pc_args}
+                        ${pc_cflag_args} -c ${SOURCE}/synth.c -o ${WORK}/synth.o
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "compiling the example against the installed gmi failed: ${err}")
 endif()
 execute_process(COMMAND ${CC} ${flag_args} ${link_args} ${WORK}/synth.o -o ${WORK}/synth_pc
-                        ${pc_args} -Wl,-rpath,${PREFIX}/${LIBDIR} ${lib_args}
+                        ${pc_lib_args} -Wl,-rpath,${PREFIX}/${LIBDIR}
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "linking the example against the installed gmi failed: ${err}")
@@ -71,7 +73,6 @@ include(${CMAKE_CURRENT_LIST_DIR}/run_example.cmake)
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE} -B ${WORK}/cmake-build -G ${GENERATOR}
                         -DCMAKE_PREFIX_PATH=${PREFIX} -DCMAKE_C_COMPILER=${CC}
                         "-DCMAKE_C_FLAGS=${FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${FLAGS} ${LINK_FLAGS}"
-                        "-DCMAKE_C_STANDARD_LIBRARIES=${LINK_LIBS}"
                 OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "configuring the example with find_package(gmi) failed: ${out}${err}")
