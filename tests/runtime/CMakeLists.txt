@@ -91,7 +91,6 @@ if(TARGET gmi)
            DEPS gmi::runtime gmi_c LABELS runtime)
   add_dependencies(gmi_runtime_tests gmi_runtime_headers)
   target_compile_definitions(gmi_runtime_tests PRIVATE GMI_RUNTIME_WORK="${_d}"
-                             GMI_EXE="$<TARGET_FILE:gmi>"
                              GMI_TEST_VERSION="${PROJECT_VERSION}")
   set_tests_properties(gmi_runtime_tests PROPERTIES
                        FIXTURES_REQUIRED "runtime_model;runtime_cli_synth;runtime_installed")

@@ -207,8 +207,9 @@ TEST(CApi, MotionIsGmiSynths) {
   EXPECT_GT(largest, 10.0);
 }
 
-// The example built against the installed tree (runtime.install) printed gmi_synth_rho's value and
-// wrote the C ABI's positions: the same numbers here, to the 17 digits it printed.
+// The example built against the installed tree (runtime.install; its BVH and rho were checked
+// against the installed gmi synth there) wrote the C ABI's positions: the same numbers here, to
+// the 17 digits it printed.
 TEST(CApi, InstalledExampleWroteTheMotion) {
   const auto dir = kCapiWork / "installed" / "pkgconfig" / "example";
   ASSERT_TRUE(std::filesystem::exists(dir / "positions.csv"))
