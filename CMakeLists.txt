@@ -4,6 +4,7 @@ project(gmi VERSION 0.1.0 DESCRIPTION "Geostatistical motion interpolation" LANG
 option(GMI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GMI_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GMI_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(GMI_BUILD_EXPERIMENTS "Configure the experiment programs (target experiments; experiments/README.md)" ON)
 option(GMI_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; see 'make fuzz')" OFF)
 option(GMI_PCH "A precompiled header (GoogleTest, Eigen) for the test binaries (faster builds)" ON)
 
@@ -77,6 +78,11 @@ endif()
 if(GMI_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+
+# The experiment programs: outside every default target (experiments/CMakeLists.txt).
+if(GMI_BUILD_EXPERIMENTS)
+  add_subdirectory(experiments)
 endif()
 
 # The page of gmi serve and its browser tests (web/CMakeLists.txt; needs node and npm).

@@ -9,7 +9,7 @@ FUZZ_SECONDS ?= 60
 GMI     := $(RELEASE)/apps/gmi/gmi
 CMAKE_GEN := $(shell command -v ninja >/dev/null 2>&1 && echo "-G Ninja")
 
-.PHONY: all deps release asan demo test test-release test-asan bench fuzz fuzz-build format clean serve
+.PHONY: all deps release asan demo test test-release test-asan bench experiments fuzz fuzz-build format clean serve
 
 all: release
 
@@ -77,13 +77,17 @@ fuzz-build: deps $(FUZZ)/CMakeCache.txt
 fuzz: fuzz-build
 	bash fuzz/run.sh $(FUZZ) $(FUZZ_SECONDS)
 
-# The benchmark and experiment programs are outside the default build (bench/CMakeLists.txt).
+# The benchmark programs are outside the default build (bench/CMakeLists.txt).
 bench: release
 	cmake --build $(RELEASE) -j $(JOBS) --target benches
 	bash bench/run.sh $(RELEASE)
 
+# The experiment programs: built here only, never run (experiments/README.md says how to run each).
+experiments: release
+	cmake --build $(RELEASE) -j $(JOBS) --target experiments
+
 format:
-	find include src apps tests bench -name '*.hpp' -o -name '*.cpp' | xargs clang-format -i
+	find include src apps tests bench experiments -name '*.hpp' -o -name '*.cpp' | xargs clang-format -i
 
 clean:
 	rm -rf build

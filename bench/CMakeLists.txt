@@ -1,8 +1,9 @@
-# Google Benchmark programs, one per module, and the experiment programs (gmi_experiment_*);
-# bench/run.sh runs the benchmarks (make bench). They are not part of the default build (`make
-# demo`, `make test` do not compile them: about an eighth of the Release tree's compile time); the target
-# `benches` builds them all: `cmake --build build/release --target benches` (make bench does).
-# bench/common: helpers shared by the programs (the generated reaching family).
+# Google Benchmark programs, one per module; bench/run.sh runs them (make bench). They are not
+# part of the default build (`make demo`, `make test` do not compile them); the target `benches`
+# builds them all: `cmake --build build/release --target benches` (make bench does). The
+# experiment programs are in experiments/ (experiments/README.md).
+# bench/common: helpers shared by the programs (the generated reaching family; the experiments
+# use it too).
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/common)
 add_custom_target(benches)
 foreach(module bvh motion align geostat interp gen eval)

@@ -6,6 +6,3 @@ target_link_libraries(gmi_bench_reliability_grid PRIVATE gmi::options gmi::inter
 # Aiming (constraint correction at synthesis) against one plain synthesis, per motion (issue 10).
 add_executable(gmi_bench_aim aim_bench.cpp)
 target_link_libraries(gmi_bench_aim PRIVATE gmi::options gmi::interp gmi::gen benchmark::benchmark)
-# Issue 11: the closed-form leave-one-out's choices against the fold-by-fold ones (not timed).
-add_executable(gmi_experiment_loo_choice loo_choice_experiment.cpp)
-target_link_libraries(gmi_experiment_loo_choice PRIVATE gmi::options gmi::interp gmi::gen)

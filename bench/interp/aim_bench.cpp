@@ -18,7 +18,7 @@
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/extract.hpp"
 #include "gmi/interp/synthesizer.hpp"
-#include "reach_family.hpp"
+#include "reach_samples.hpp"
 
 namespace {
 

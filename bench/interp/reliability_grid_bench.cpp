@@ -16,7 +16,7 @@
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/reliability_grid.hpp"
 #include "gmi/interp/synthesizer.hpp"
-#include "reach_family.hpp"
+#include "reach_samples.hpp"
 
 namespace {
 

@@ -135,7 +135,7 @@ std::string csv_test_to_chars(double v) {
 
 // write_shortest prints std::to_chars's characters: a few by hand (its own path: non-integers in
 // [1e-3, 1e15); std::to_chars's: the rest), then 100,000 values of the kinds `gmi geostat`
-// prints and around the edges of its own path (the longer check: bench/geostat/shortest_check).
+// prints and around the edges of its own path (the longer check: experiments/shortest_check).
 TEST(GeostatCsv, WriteShortestIsToCharsExactly) {
   EXPECT_EQ(csv_test_shortest(0.1), "0.1");
   EXPECT_EQ(csv_test_shortest(0.3), "0.3");

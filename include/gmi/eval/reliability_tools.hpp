@@ -44,7 +44,7 @@ namespace gmi::eval {
 //     only where the samples are.
 //   Lowest: the lowest rho now (where the model knows least; wave-1 behaviour). Cheapest, but a
 //     corner of the bounds is often lowest while helping few targets.
-// On the demo's reaching family (bench/eval/suggest_experiment.cpp, docs/method.md 8), over
+// On the demo's reaching family (experiments/suggest, docs/method.md 8), over
 // seeds 1-24 only ControlError lowered the rebuilt model's control RMSE more than a capture at a
 // random point did (on 21 of the 24 seeds); the variance-only criteria (MinAfter, Lowest,
 // Maximin) raise the lowest rho of the held kernels the most, and no criterion reliably raises

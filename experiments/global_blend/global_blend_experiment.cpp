@@ -36,8 +36,8 @@
 // (interp::align_clip), local vs global. About 14 s per seed (2 cores, shared).
 // "walk": the walk demo's leave-one-out (26 Bandai walks, per-pose and rbf), local vs global:
 // pose error, foot sliding, displacement error (about 6 s).
-//   build/dev/bench/eval/gmi_experiment_global_blend [first seed, default 1] [seeds, default 5]
-//   build/dev/bench/eval/gmi_experiment_global_blend walk
+//   build/release/experiments/global_blend/gmi_experiment_global_blend [first seed, default 1] [seeds, default 5]
+//   build/release/experiments/global_blend/gmi_experiment_global_blend walk
 //       [Bandai folder, default ../shared/data/mocap/bandai-namco-research-motiondataset]
 
 #include <Eigen/Dense>

@@ -16,7 +16,7 @@
 // per-pose model's rho >= 0.9 / 0.8 / 0.7; the RMSE of the targets turned 160 deg or more ("behind
 // the body"); the hand's 3D RMSE against the noise-free truth (gen::reach_target); and per-pose's
 // worst region ratio against that row.
-//   build/release/bench/eval/gmi_experiment_rbf_support [first seed, default 1] [seeds, default 5]
+//   build/release/experiments/rbf_support/gmi_experiment_rbf_support [first seed, default 1] [seeds, default 5]
 
 #include <cmath>
 #include <cstdio>

@@ -1,32 +1,21 @@
 #pragma once
-// A generated reaching family for the benchmarks and experiments: gen::write_reach_family into
-// dir (emptied first), loaded and prepared (aligned samples; the manifest is the SampleSet's).
-// The folder stays (callers that only need the samples remove it).
-// Also the experiments' shared pieces: the demo's family for a seed, and the demo's judges of a
-// synthesized reach (the control error and the hand's 3D error against the noise-free target).
+// The experiments' shared pieces of the reaching family: the demo's family for a seed, and the
+// demo's judges of a synthesized reach (the control error and the hand's 3D error against the
+// noise-free target). The family is prepared by the benchmarks' helper (bench/common).
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
 
-#include "gmi/core/progress.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/gen/reach.hpp"
 #include "gmi/interp/aim.hpp"
 #include "gmi/interp/extract.hpp"
-#include "gmi/interp/manifest.hpp"
 #include "gmi/interp/model.hpp"
 #include "gmi/interp/sample_set.hpp"
+#include "reach_samples.hpp"
 
 namespace gmi::bench {
-
-inline SampleSet reach_family_samples(const std::filesystem::path& dir,
-                                      const gen::ReachSettings& settings) {
-  std::filesystem::remove_all(dir);
-  const auto family = gen::write_reach_family(dir, settings);
-  SilentProgress quiet;
-  return prepare_samples(load_manifest(family.manifest), quiet);
-}
 
 // `gmi demo`'s reaching family for an experiment's seed: 16 clips, the generator's noise times
 // noise_scale (0: every clip its noise-free truth), written to the temporary folder

@@ -16,9 +16,9 @@
 // range theta2 over the frames: a refit that lengthens the range raises rho everywhere), then per
 // arm the mean gain over the base model with its standard error, the mean difference from the
 // random arm's gain with its standard error, and on how many seeds the arm beat random. Not a
-// timing benchmark (run.sh skips it). docs/method.md 8 quotes seeds 1-12 (chosen on), 13-24
+// timing benchmark. docs/method.md 8 quotes seeds 1-12 (chosen on), 13-24
 // (held out) and 25-48.
-//   build/release/bench/eval/gmi_experiment_suggest [seeds, default 4] [first seed, default 1]
+//   build/release/experiments/suggest/gmi_experiment_suggest [seeds, default 4] [first seed, default 1]
 // With KEEP set in the environment the families, the added clips and the arms' manifests stay in
 // $TMPDIR/gmi_experiment_suggest/<seed>/ (e.g. for `gmi map --error` on an arm's model).
 

@@ -32,7 +32,7 @@
 // same embedding's rbf (aimed rows to the aimed rbf), Pearson(error, rho); a summary of the worst
 // region's hand 3D ratio per row; where aiming does not converge.
 // About 12 s per seed for 7 embeddings (2 cores, shared).
-//   build/dev/bench/eval/gmi_experiment_embed [first seed, default 1] [seeds, default 5]
+//   build/release/experiments/embed/gmi_experiment_embed [first seed, default 1] [seeds, default 5]
 //       [embeddings, default c20,c40,c80] [aim trials, default 4]
 
 #include <Eigen/Dense>

@@ -38,7 +38,7 @@
 // infinity (per-pose itself) down to 0.1.
 // noise scale (default 1, gen::ReachSettings::noise_scale): 0 gives samples that are their own
 // noise-free truths (what the blends lose to the samples' noise).
-//   build/dev/bench/eval/gmi_experiment_oracle_blend [first seed, default 1] [seeds, default 1]
+//   build/release/experiments/oracle_blend/gmi_experiment_oracle_blend [first seed, default 1] [seeds, default 1]
 //       [noise scale, default 1]
 
 #include <Eigen/Dense>

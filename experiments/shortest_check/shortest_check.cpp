@@ -3,7 +3,7 @@
 // gmi prints, random bits within and around its own path's domain and over all doubles, short
 // decimals and their neighbours, powers of two and the domain's edges; then both functions'
 // time per number on values like a kriging variance. Exit status 1 on any mismatch.
-//   build/dev/bench/geostat/gmi_shortest_check [RUNS]
+//   build/release/experiments/shortest_check/gmi_shortest_check [RUNS]
 
 #include <algorithm>
 #include <charconv>

@@ -27,7 +27,7 @@
 // noise-free truths (the body error is then the blend's alone, no noise floor).
 // Closing summary: per seed, per-pose's MAX/RMSE ratios to rbf, trend and blend-space per region,
 // on the body (mean over frames) and the hand, plain and aimed. 5 seeds x 500 targets: ~80 s.
-//   build/dev/bench/eval/gmi_experiment_body_truth [first seed, default 1] [seeds, default 5]
+//   build/release/experiments/body_truth/gmi_experiment_body_truth [first seed, default 1] [seeds, default 5]
 //       [targets, default 500] [noise scale, default 1]
 
 #include <algorithm>

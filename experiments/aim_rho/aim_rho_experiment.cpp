@@ -17,7 +17,7 @@
 // (rho is) and continuous. Then the per-pose kernel chosen for aimed use (BuildSettings::aim_loo)
 // against the demo's, both aimed, and rbf aimed: the hand's 3D error over all targets and within
 // the rho regions (MAX/RMSE(count)).
-//   build/dev/bench/eval/gmi_experiment_aim_rho [first seed, default 1] [seeds, default 5]
+//   build/release/experiments/aim_rho/gmi_experiment_aim_rho [first seed, default 1] [seeds, default 5]
 
 #include <cstdio>
 #include <cmath>

@@ -8,7 +8,7 @@
 //   reach-iso S: the same, isotropic only
 //   carry S: the carrying family (40 clips, seed S): pose trend "auto" and p
 //   manifest PATH: any manifest (e.g. the walks of `gmi demo --walk`), its own settings
-//   build/dev/bench/interp/gmi_experiment_loo_choice reach 1 reach 2 reach 3 carry 1
+//   build/release/experiments/loo_choice/gmi_experiment_loo_choice reach 1 reach 2 reach 3 carry 1
 //       manifest /tmp/walk/walk.toml   (one command line)
 
 #include <chrono>

@@ -17,7 +17,7 @@
 // With a PNG path, draws the left foot of the first walk seen from the side (ankle and toe: floor
 // travel along the walk against height, zoomed on its contact in the middle of the window) for the
 // capture, the raw blend and the locked motion.
-//   build/release/bench/eval/gmi_experiment_foot_contact [data folder, default
+//   build/release/experiments/foot_contact/gmi_experiment_foot_contact [data folder, default
 //   ../shared/data/mocap/bandai-namco-research-motiondataset] [figure.png]
 
 #include <algorithm>

@@ -29,7 +29,7 @@
 // ratio and Pearson in the regions of the embedded per-pose model's own rho. Self-check: at each
 // sample's control every fit row reproduces the sample (hand against the sample's own).
 // About 60-80 s per seed with the defaults (one core), 6 min for 5 seeds.
-//   build/dev/bench/eval/gmi_experiment_position_fit [first seed, default 1] [seeds, default 5]
+//   build/release/experiments/position_fit/gmi_experiment_position_fit [first seed, default 1] [seeds, default 5]
 //       [mu list, default 1000,100,10,1,0.1] [fitted last frames, default 1; 0 = all]
 //       [mu of the rows fitted at ALL frames, default 10]
 
