@@ -14,9 +14,10 @@
 //   s(c)^2 = sum_i w_i(c) e_i^2 / sum_i w_i(c),  w_i = max(0, b_i(c)) at the last aligned frame,
 // e_i = the error of the same kind at sample i of the model built without it (leave-one-out,
 // axis factors and p held at the full model's), s_bar^2 = mean e_i^2. rho_loo is 1 at a sample
-// (rho is) and continuous. Then the per-pose kernel chosen for aimed use (BuildSettings::aim_loo)
-// against the demo's, both aimed, and rbf aimed: the hand's 3D error over all targets and within
-// the rho regions (MAX/RMSE(count)).
+// (rho is) and continuous. Then the demo's per-pose kernel and rbf, both aimed: the hand's 3D
+// error over all targets and within the rho regions (MAX/RMSE(count)). (The kernel chosen on
+// aimed leave-one-out motions, BuildSettings::aim_loo, was measured here until it left the
+// builder: experiments/aim_rho/README.md gives the commit.)
 //   build/release/experiments/aim_rho/gmi_experiment_aim_rho [first seed, default 1] [seeds, default 5]
 
 #include <cstdio>
@@ -151,21 +152,15 @@ int main(int argc, char** argv) {
                 gmi::pearson(ec, rho), gmi::pearson(eh, rho), gmi::pearson(ea, rho),
                 gmi::pearson(ec, rl_control), gmi::pearson(eh, rl_hand),
                 gmi::pearson(ea, rl_aimed), regions(rho).c_str(), regions(rl_aimed).c_str());
-    // The kernel chosen for aimed use (BuildSettings::aim_loo) against the demo's, both aimed,
-    // and rbf aimed: hand 3D MAX / RMSE over all targets and within the rho regions (of the
-    // demo's per-pose model).
-    gmi::BuildSettings for_aim = bs;
-    for_aim.aim_loo = true;
-    gmi::BuildReport rep_aim;
-    const auto model_aim = gmi::build_model(samples, for_aim, quiet, &rep_aim);
+    // The demo's per-pose kernel and rbf, both aimed: hand 3D MAX / RMSE over all targets and
+    // within the rho regions (of the demo's per-pose model).
     gmi::BuildSettings rbf = gmi::BuildSettings::from(samples.manifest);
     rbf.mode = gmi::Mode::Rbf;
     const auto model_rbf = gmi::build_model(samples, rbf, quiet);
-    Eigen::VectorXd e_aimloo(S), e_rbf(S);
-    gmi::Synthesizer syn_aim(model_aim), syn_rbf(model_rbf);
+    Eigen::VectorXd e_rbf(S);
+    gmi::Synthesizer syn_rbf(model_rbf);
     for (int s = 0; s < S; ++s) {
       const Eigen::VectorXd c = controls.row(s).transpose();
-      e_aimloo[s] = judge(*model_aim, gmi::interp::aim(syn_aim, c).motion, c, rs.radius).hand;
       e_rbf[s] = judge(*model_rbf, gmi::interp::aim(syn_rbf, c).motion, c, rs.radius).hand;
     }
     auto summary = [&](const Eigen::VectorXd& e) {
@@ -181,19 +176,7 @@ int main(int argc, char** argv) {
     std::printf("  hand 3D aimed, all / rho >= 0.9 / 0.8 / 0.7: per-pose (p %s, factor %.2f)%s\n",
                 rep.shape.name().c_str(), rep.axis_factors.empty() ? 1.0 : rep.axis_factors[0],
                 summary(ea).c_str());
-    std::printf("  per-pose chosen for aiming (p %s, factor %.2f)%s\n", rep_aim.shape.name().c_str(),
-                rep_aim.axis_factors.empty() ? 1.0 : rep_aim.axis_factors[0],
-                summary(e_aimloo).c_str());
     std::printf("  rbf%s\n", summary(e_rbf).c_str());
-    std::printf("  Pearson(aimed hand 3D, rho) of the kernel chosen for aiming: %.2f\n",
-                gmi::pearson(e_aimloo, [&] {
-                  Eigen::VectorXd r(S);
-                  for (int s = 0; s < S; ++s) {
-                    syn_aim.set_control(controls.row(s).transpose());
-                    r[s] = syn_aim.reliability();
-                  }
-                  return r;
-                }()));
     std::fflush(stdout);
     fs::remove_all(dir);
   }

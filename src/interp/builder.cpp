@@ -9,7 +9,6 @@
 
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
-#include "gmi/interp/aim.hpp"
 #include "gmi/geostat/cv.hpp"
 #include "gmi/geostat/fit.hpp"
 #include "gmi/geostat/kriging.hpp"
@@ -274,7 +273,7 @@ double constraint_loo_error(const Subset& sub, BuildSettings settings,
       sse += builder_keyframe_error(s, syn, c, sub.rows[x]);
       continue;
     }
-    const Motion m = settings.aim_loo ? interp::aim(syn, c).motion : syn.synthesize(c);
+    const Motion m = syn.synthesize(c);
     sse += (constraint_point(m, s.manifest.extractor, s.body_root) -
             constraint_point(s.clips[sub.rows[x]], s.manifest.extractor, s.body_root))
                .squaredNorm();
@@ -306,7 +305,7 @@ geostat::LooSystem factor(const Eigen::MatrixXd& u, VariogramModel model) {
 bool applies(const BuildSettings& settings, int samples) {
   const bool closed = settings.loo_method == LooMethod::ClosedForm ||
                       (settings.loo_method == LooMethod::Auto && samples >= kLooClosedFormMinSamples);
-  return closed && !settings.aim_loo && settings.mode == Mode::PerPose &&
+  return closed && settings.mode == Mode::PerPose &&
          settings.pairwise_kernel && settings.root_kernel == RootKernel::Pose &&
          settings.timing_on_pose;
 }
@@ -489,10 +488,6 @@ geostat::VariogramShape choose_p_pairwise(const Subset& sub, const BuildSettings
   const int N = sub.size();
   const auto& candidates = settings.variogram.p_candidates;
   std::vector<bool> inside(N, true);
-  if (settings.loo_inside_only) {
-    inside = inside_hull_of_others(sub.u);
-    if (std::count(inside.begin(), inside.end(), true) < 3) inside.assign(N, true);
-  }
   std::vector<int> folds;
   for (int k = 0; k < N; ++k)
     if (inside[k]) folds.push_back(k);
@@ -597,11 +592,6 @@ geostat::VariogramShape choose_p(const Subset& sub, const BuildSettings& setting
   const int T = sub.samples.frames();
   const PoseLayout layout = sub.samples.layout();
   int rep = settings.variogram.representative_frame;
-  if (rep >= T)
-    fail(sub.samples.manifest.path.string(),
-         "[variogram] representative_frame = " + std::to_string(rep) +
-             " is not an aligned frame (the model has " + std::to_string(T) + ")",
-         "use 0 to " + std::to_string(T - 1) + ", or leave it out");
   if (rep < 0) {
     double best = -1;
     for (int t = 0; t < T; ++t) {
@@ -659,7 +649,6 @@ std::vector<Eigen::MatrixXd> loo_pose_vectors(const SampleSet& samples,
                                               const geostat::VariogramShape& shape) {
   BuildSettings all = settings;
   all.loo_method = LooMethod::ClosedForm;
-  all.aim_loo = false;
   if (!builder_loo::applies(all, samples.size()))
     fail("leave-one-out pose vectors",
          "need the per-pose mode with the pairwise kernel, the root and dA on the pose kernel");

@@ -35,8 +35,9 @@ enum class RootKernel { Pose, PerElement };
 //     e.g. a root displacement the linear trend reproduces exactly), Positions decides.
 //   Positions: leave-one-out (trend refitted per fold) of the body joint positions at every frame
 //     with the candidate's pairwise kernels.
-//   PoseChannels (wave 1): the summed leave-one-out error of every rotation channel at the
-//     representative frame, blended with the kernel fitted to the pose-distance scalar.
+//   PoseChannels (the criterion of the other modes and of the scalar kernel): the summed
+//     leave-one-out error of every rotation channel at the representative frame, blended with the
+//     kernel fitted to the pose-distance scalar.
 //   Scalar: the leave-one-out error of the pose-distance scalar itself (docs/method.md 5 read
 //   literally).
 enum class PCriterion { PoseChannels, Scalar, Positions, Control };
@@ -96,14 +97,8 @@ struct BuildSettings {
   // measurable constraint or the scores cannot tell the choices apart (within 1%). Manifest
   // `[variogram] pose_trend = "auto"`. Default false.
   bool choose_pose_trend = false;
-  // Choosing p: score only the samples inside the convex hull of the others (default false: all).
-  bool loo_inside_only = false;
-  // Choosing p and the axis factors by the constraint's leave-one-out: aim each left-out motion
-  // (interp/aim.hpp, default settings) before scoring it, so that the kernel is chosen for aimed
-  // use (docs/method.md "Aiming"). About 4x the syntheses of the choice. Default false.
-  bool aim_loo = false;
   // How the constraint's leave-one-out that chooses p, the axis factors and the pose trend is
-  // computed (docs/method.md "Choosing p", LooMethod). aim_loo, RootKernel::PerElement and
+  // computed (docs/method.md "Choosing p", LooMethod). RootKernel::PerElement and
   // timing_on_pose = false always go fold by fold.
   LooMethod loo_method = LooMethod::Auto;
   // Experiments and tests (per-pose mode, pairwise kernel): use these kernels, one per aligned

@@ -94,9 +94,4 @@ double loo_feature_error(const Eigen::Ref<const Eigen::MatrixXd>& u,
                          const std::vector<PoseKernel>& kernels,
                          const std::vector<bool>& include = {}, bool fold_by_fold = false);
 
-// Whether each row of u (N x D) lies inside the convex hull of the other rows (distance to it below
-// `tolerance` times the largest pairwise distance), by Frank-Wolfe iterations on the distance.
-std::vector<bool> inside_hull_of_others(const Eigen::Ref<const Eigen::MatrixXd>& u,
-                                        double tolerance = 1e-3);
-
 }  // namespace gmi
