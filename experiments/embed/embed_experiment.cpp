@@ -65,8 +65,8 @@ namespace {
 // the angle too (joint rotations about the vertical axis are linear in it). A column's scale does
 // not change the least-squares drift, only the distances: "a35:1" (A 35, R 1) has the drift of
 // (turn, sin, cos, height) and nearly the plain (turn, height) distances. trend: the pose
-// channels' trend of the per-pose model (two-step, universal, constant). Written "c40", "a40"
-// (A = R), "a35:1", with a suffix "u" (universal) or "o" (constant: ordinary kriging).
+// channels' trend of the per-pose model (two-step, constant). Written "c40", "a40"
+// (A = R), "a35:1", with a suffix "o" (constant: ordinary kriging).
 struct Embedding {
   std::string label;
   char kind = 'c';
@@ -87,10 +87,7 @@ Embedding embed_parse(const std::string& text) {
     e.R = std::stod(text.substr(k + 1), &used);
     k += 1 + used;
   }
-  if (k < text.size()) {
-    if (text[k] == 'u') e.trend = gmi::PoseTrend::Universal;
-    else if (text[k] == 'o') e.trend = gmi::PoseTrend::Constant;
-  }
+  if (k < text.size() && text[k] == 'o') e.trend = gmi::PoseTrend::Constant;
   return e;
 }
 

@@ -29,9 +29,7 @@ namespace fs = std::filesystem;
 namespace {
 
 const char* trend_name(gmi::PoseTrend t) {
-  return t == gmi::PoseTrend::Constant ? "constant"
-         : t == gmi::PoseTrend::Universal ? "universal"
-                                          : "two-step";
+  return t == gmi::PoseTrend::Constant ? "constant" : "two-step";
 }
 
 std::string factors(const std::vector<double>& f) {

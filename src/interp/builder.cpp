@@ -33,7 +33,6 @@ BuildSettings BuildSettings::from(const Manifest& manifest) {
   s.pose_kernel.nugget = v.nugget;
   s.pose_kernel.bins = v.bins;
   s.anisotropy = v.anisotropy;
-  if (v.pose_trend == "universal") s.pose_trend = PoseTrend::Universal;
   if (v.pose_trend == "constant") s.pose_trend = PoseTrend::Constant;
   s.choose_pose_trend = v.pose_trend == "auto";
   if (v.p_criterion == "positions") s.p_criterion = PCriterion::Positions;
@@ -358,7 +357,6 @@ class Engine {
     // A trend that reproduces the channels exactly stays the model's (and every fold's) estimate.
     if (!residuals_zero(design.residuals(values), values, settings.exact_tolerance)) {
       if (settings.pose_trend == PoseTrend::Constant) variant = geostat::LooVariant::ordinary;
-      if (settings.pose_trend == PoseTrend::Universal) variant = geostat::LooVariant::universal;
     }
     return values - factor(u, kernel).errors(values, variant);
   }
@@ -897,16 +895,6 @@ class ModelBuilder {
           // Ordinary kriging of the values: no trend, the constant mean in the system's border.
           g.trend.setZero();
           g.alpha = rel.dual(values.middleCols(first, count));
-        } else if (settings_.pose_trend == PoseTrend::Universal) {
-          // The drift in the system: alpha = K_U^-1 [v; 0] = [a; beta], prediction
-          // gamma*(u) . a + [1 u] . beta; beta is stored as the trend, a with a zero border row.
-          geostat::KrigingSettings ks;
-          ks.form = geostat::KrigingForm::universal;
-          const geostat::KrigingSystem uk(cx.u, rel.model(), ks);
-          const Eigen::MatrixXd full = uk.dual(values.middleCols(first, count));
-          g.trend = full.bottomRows(D + 1);
-          g.alpha = Eigen::MatrixXd::Zero(N + 1, count);
-          g.alpha.topRows(N) = full.topRows(N);
         } else {
           g.alpha = rel.dual(resid.middleCols(first, count));
         }

@@ -275,9 +275,9 @@ void read_variogram(const Reader& r, const toml::table& root, VariogramOptions& 
     v.anisotropy = *a->value<bool>();
   }
   if (auto pt = r.string(*vg, "pose_trend")) {
-    if (*pt != "two-step" && *pt != "universal" && *pt != "constant" && *pt != "auto")
+    if (*pt != "two-step" && *pt != "constant" && *pt != "auto")
       fail(r.where(*vg, "pose_trend"),
-           "'pose_trend' must be \"two-step\", \"universal\", \"constant\" or \"auto\"");
+           "'pose_trend' must be \"two-step\", \"constant\" or \"auto\"");
     v.pose_trend = *pt == "two-step" ? "" : *pt;
   }
 }

@@ -49,8 +49,7 @@ TEST(ClosedLoo, PoseVectorsEqualTheFoldModelsWithTheKernelsHeldFixed) {
   const gmi::SampleSet& s = cloo_samples();
   const int N = s.size(), T = s.frames(), C = s.channels();
   gmi::SilentProgress quiet;
-  for (gmi::PoseTrend trend :
-       {gmi::PoseTrend::TwoStep, gmi::PoseTrend::Constant, gmi::PoseTrend::Universal}) {
+  for (gmi::PoseTrend trend : {gmi::PoseTrend::TwoStep, gmi::PoseTrend::Constant}) {
     SCOPED_TRACE(static_cast<int>(trend));
     gmi::BuildSettings bs = cloo_settings(1.5);
     bs.pose_trend = trend;

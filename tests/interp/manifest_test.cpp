@@ -171,19 +171,23 @@ TEST(Manifest, AnisotropyKey) {
 }
 
 TEST(Manifest, PoseTrendKey) {
-  for (const char* v : {"two-step", "universal", "constant", "auto"}) {
+  for (const char* v : {"two-step", "constant", "auto"}) {
     auto m = gmi::parse_manifest(std::string(kHead) + "[variogram]\npose_trend = \"" + v + "\"\n" +
                                      clips(4),
                                  "/tmp/m.toml");
     EXPECT_EQ(m.variogram.pose_trend, std::string(v) == "two-step" ? "" : v);
     const gmi::BuildSettings s = gmi::BuildSettings::from(m);
     EXPECT_EQ(s.choose_pose_trend, std::string(v) == "auto");
-    EXPECT_EQ(s.pose_trend, std::string(v) == "universal"  ? gmi::PoseTrend::Universal
-                            : std::string(v) == "constant" ? gmi::PoseTrend::Constant
-                                                           : gmi::PoseTrend::TwoStep);
+    EXPECT_EQ(s.pose_trend, std::string(v) == "constant" ? gmi::PoseTrend::Constant
+                                                         : gmi::PoseTrend::TwoStep);
   }
   EXPECT_THAT(parse_error(std::string(kHead) + "[variogram]\npose_trend = \"linear\"\n" + clips(4)),
               HasSubstr("/tmp/m.toml:4: 'pose_trend' must be \"two-step\""));
+  // The textbook universal form left the builder (issue 25): a manifest naming it is told which
+  // values are accepted.
+  EXPECT_THAT(
+      parse_error(std::string(kHead) + "[variogram]\npose_trend = \"universal\"\n" + clips(4)),
+      HasSubstr("/tmp/m.toml:4: 'pose_trend' must be \"two-step\", \"constant\" or \"auto\""));
 }
 
 TEST(Manifest, KeyframesPerClip) {

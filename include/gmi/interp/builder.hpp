@@ -44,11 +44,9 @@ enum class PCriterion { PoseChannels, Scalar, Positions, Control };
 // per-pose mode: how the pose kernel's channels treat the linear trend in u.
 //   TwoStep (the paper's, default): the trend fitted by least squares, its residuals kriged with
 //     weights that sum to 1 (docs/method.md 5).
-//   Universal: the textbook form, the linear drift inside the kriging system (weights that also
-//     reproduce linear functions of u; the drift estimated by generalized least squares).
 //   Constant: ordinary kriging of the values themselves (a constant unknown mean, no trend); the
 //     pairwise kernel's variogram is then that of the values, not of trend residuals.
-enum class PoseTrend { TwoStep, Universal, Constant };
+enum class PoseTrend { TwoStep, Constant };
 
 // How the constraint's leave-one-out is computed (docs/method.md "Choosing p").
 //   ClosedForm: per candidate one model's kernels, fitted on all N samples, held fixed across the
@@ -149,8 +147,8 @@ geostat::VariogramShape choose_p(const SampleSet& samples, const BuildSettings& 
 // the per-pose model with the pairwise kernel of `shape` on settings.subset (or all samples), with
 // the settings' axis factors and pose trend. Per aligned frame t an N x C matrix whose row k is
 // the pose vector predicted at sample k's control by the other N - 1 with the kernels fitted on
-// all N held fixed (settings.pose_kernels when given), the trend refitted per fold (two-step),
-// absent (constant) or in the system (universal): what building each fold with those kernels and
+// all N held fixed (settings.pose_kernels when given), the trend refitted per fold (two-step) or
+// absent (constant): what building each fold with those kernels and
 // synthesizing its pose vectors gives, to rounding. Per-pose mode with the root and dA on the
 // pose kernel only; throws gmi::Error otherwise.
 std::vector<Eigen::MatrixXd> loo_pose_vectors(const SampleSet& samples,

@@ -46,7 +46,7 @@ struct VariogramOptions {
   // constraint (BuildSettings::anisotropy; default false: N x 30 builds instead of N x 5).
   bool anisotropy = false;
   // per-pose, pairwise kernel: the trend of the pose channels, "" or "two-step" (default),
-  // "universal", "constant" (ordinary kriging of the channels), or "auto" (two-step or constant,
+  // "constant" (ordinary kriging of the channels), or "auto" (two-step or constant,
   // chosen with p by the constraint's leave-one-out; BuildSettings::choose_pose_trend).
   std::string pose_trend;
 };
