@@ -11,6 +11,7 @@ include(GNUInstallDirs)
 option(GMI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GMI_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GMI_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(GMI_BUILD_EXPERIMENTS "Configure the experiment programs (target experiments; experiments/README.md)" ON)
 option(GMI_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; see 'make fuzz')" OFF)
 option(GMI_PCH "A precompiled header (GoogleTest, Eigen) for the test binaries (faster builds)" ON)
 
@@ -99,6 +100,11 @@ endif()
 
 # make install (cmake --install): the CLI, libgmi.so, gmi.h, the CMake package and pkg-config file.
 include(cmake/GmiInstall.cmake)
+
+# The experiment programs: outside every default target (experiments/CMakeLists.txt).
+if(GMI_BUILD_EXPERIMENTS)
+  add_subdirectory(experiments)
+endif()
 
 # The page of gmi serve and its browser tests (web/CMakeLists.txt; needs node and npm).
 add_subdirectory(web)

@@ -35,19 +35,18 @@ enum class RootKernel { Pose, PerElement };
 //     e.g. a root displacement the linear trend reproduces exactly), Positions decides.
 //   Positions: leave-one-out (trend refitted per fold) of the body joint positions at every frame
 //     with the candidate's pairwise kernels.
-//   PoseChannels (wave 1): the summed leave-one-out error of every rotation channel at the
-//     representative frame, blended with the kernel fitted to the pose-distance scalar.
+//   PoseChannels (the criterion of the other modes and of the scalar kernel): the summed
+//     leave-one-out error of every rotation channel at the representative frame, blended with the
+//     kernel fitted to the pose-distance scalar.
 //   Scalar: the leave-one-out error of the pose-distance scalar itself (docs/method.md 5 read
 //   literally).
 enum class PCriterion { PoseChannels, Scalar, Positions, Control };
 // per-pose mode: how the pose kernel's channels treat the linear trend in u.
 //   TwoStep (the paper's, default): the trend fitted by least squares, its residuals kriged with
 //     weights that sum to 1 (docs/method.md 5).
-//   Universal: the textbook form, the linear drift inside the kriging system (weights that also
-//     reproduce linear functions of u; the drift estimated by generalized least squares).
 //   Constant: ordinary kriging of the values themselves (a constant unknown mean, no trend); the
 //     pairwise kernel's variogram is then that of the values, not of trend residuals.
-enum class PoseTrend { TwoStep, Universal, Constant };
+enum class PoseTrend { TwoStep, Constant };
 
 // How the constraint's leave-one-out is computed (docs/method.md "Choosing p").
 //   ClosedForm: per candidate one model's kernels, fitted on all N samples, held fixed across the
@@ -96,14 +95,8 @@ struct BuildSettings {
   // measurable constraint or the scores cannot tell the choices apart (within 1%). Manifest
   // `[variogram] pose_trend = "auto"`. Default false.
   bool choose_pose_trend = false;
-  // Choosing p: score only the samples inside the convex hull of the others (default false: all).
-  bool loo_inside_only = false;
-  // Choosing p and the axis factors by the constraint's leave-one-out: aim each left-out motion
-  // (interp/aim.hpp, default settings) before scoring it, so that the kernel is chosen for aimed
-  // use (docs/method.md "Aiming"). About 4x the syntheses of the choice. Default false.
-  bool aim_loo = false;
   // How the constraint's leave-one-out that chooses p, the axis factors and the pose trend is
-  // computed (docs/method.md "Choosing p", LooMethod). aim_loo, RootKernel::PerElement and
+  // computed (docs/method.md "Choosing p", LooMethod). RootKernel::PerElement and
   // timing_on_pose = false always go fold by fold.
   LooMethod loo_method = LooMethod::Auto;
   // Experiments and tests (per-pose mode, pairwise kernel): use these kernels, one per aligned
@@ -154,8 +147,8 @@ geostat::VariogramShape choose_p(const SampleSet& samples, const BuildSettings& 
 // the per-pose model with the pairwise kernel of `shape` on settings.subset (or all samples), with
 // the settings' axis factors and pose trend. Per aligned frame t an N x C matrix whose row k is
 // the pose vector predicted at sample k's control by the other N - 1 with the kernels fitted on
-// all N held fixed (settings.pose_kernels when given), the trend refitted per fold (two-step),
-// absent (constant) or in the system (universal): what building each fold with those kernels and
+// all N held fixed (settings.pose_kernels when given), the trend refitted per fold (two-step) or
+// absent (constant): what building each fold with those kernels and
 // synthesizing its pose vectors gives, to rounding. Per-pose mode with the root and dA on the
 // pose kernel only; throws gmi::Error otherwise.
 std::vector<Eigen::MatrixXd> loo_pose_vectors(const SampleSet& samples,

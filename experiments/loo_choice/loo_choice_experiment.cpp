@@ -8,7 +8,7 @@
 //   reach-iso S: the same, isotropic only
 //   carry S: the carrying family (40 clips, seed S): pose trend "auto" and p
 //   manifest PATH: any manifest (e.g. the walks of `gmi demo --walk`), its own settings
-//   build/dev/bench/interp/gmi_experiment_loo_choice reach 1 reach 2 reach 3 carry 1
+//   build/release/experiments/loo_choice/gmi_experiment_loo_choice reach 1 reach 2 reach 3 carry 1
 //       manifest /tmp/walk/walk.toml   (one command line)
 
 #include <chrono>
@@ -29,9 +29,7 @@ namespace fs = std::filesystem;
 namespace {
 
 const char* trend_name(gmi::PoseTrend t) {
-  return t == gmi::PoseTrend::Constant ? "constant"
-         : t == gmi::PoseTrend::Universal ? "universal"
-                                          : "two-step";
+  return t == gmi::PoseTrend::Constant ? "constant" : "two-step";
 }
 
 std::string factors(const std::vector<double>& f) {
