@@ -3,11 +3,14 @@
 // alike); a file from a big-endian machine is refused by the magic/version check.
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
+#include <utility>
 
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/core/limits.hpp"
 #include "gmi/interp/model.hpp"
 
 namespace gmi {
@@ -63,6 +66,19 @@ class ModelWriter {
   std::string buf_;
 };
 
+// The largest magnitude of a number the loader accepts where synthesis multiplies and sums it
+// (offsets, translations, kernel coefficients, trends, K^-1, the samples' normalized controls): the
+// product of two such numbers, summed over a thousand terms, is still finite. A built model's
+// numbers are many orders of magnitude smaller.
+constexpr double kMaxMagnitude = 1e150;
+
+// Shortest text that reads back as the same double ("-0", "1e+308", "0.1").
+std::string num(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
 class ModelReader {
  public:
   ModelReader(const std::string& bytes, std::size_t begin, std::string source)
@@ -76,10 +92,15 @@ class ModelReader {
     return v;
   }
   int i32() { return pod<std::int32_t>(); }
+  // The part of the model being read, prefixed to the field in messages ("frame 3, kernel group
+  // 0, "); empty outside the per-frame models.
+  void at(std::string where) { where_ = std::move(where); }
   // Every number a model holds is finite: a NaN or inf would flow into every synthesized frame.
-  double f64() {
+  // `field` names it in the message; `cap` bounds its magnitude (0: no bound).
+  double f64(const char* field, double cap = kMaxMagnitude) {
     const double v = pod<double>();
-    if (!std::isfinite(v)) damaged("holds a non-finite number");
+    if (!std::isfinite(v)) damaged("holds a non-finite number (" + where_ + field + ")");
+    if (cap > 0 && std::abs(v) > cap) too_large(field, v);
     return v;
   }
   std::uint64_t count(std::uint64_t limit = 1ull << 32) {
@@ -106,8 +127,9 @@ class ModelReader {
   }
   // rows x cols doubles; 0 rows or 0 columns is an empty matrix (no bytes follow). Each side is
   // at most kMaxSide (no model matrix is larger: N + 1 <= 1001 rows, 5 + 3 x joints columns), so an
-  // empty 0 x 2^40 matrix cannot make a loop over its columns either.
-  Eigen::MatrixXd mat() {
+  // empty 0 x 2^40 matrix cannot make a loop over its columns either. Every entry finite and, when
+  // `cap` > 0, at most `cap` in magnitude.
+  Eigen::MatrixXd mat(const char* field, double cap = kMaxMagnitude) {
     constexpr std::int64_t kMaxSide = std::int64_t{1} << 24;
     const auto r = pod<std::int64_t>(), c = pod<std::int64_t>();
     const std::uint64_t left = (b_.size() - pos_) / sizeof(double);
@@ -118,28 +140,59 @@ class ModelReader {
     if (m.size() == 0) return m;
     std::memcpy(m.data(), b_.data() + pos_, sizeof(double) * static_cast<std::size_t>(m.size()));
     pos_ += sizeof(double) * static_cast<std::size_t>(m.size());
-    if (!m.allFinite()) damaged("holds a non-finite number");
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      for (Eigen::Index i = 0; i < m.rows(); ++i) {
+        const double v = m(i, j);
+        if (std::isfinite(v) && (cap <= 0 || std::abs(v) <= cap)) continue;
+        const std::string entry = std::string(field) + " (row " + std::to_string(i) + ", column " +
+                                  std::to_string(j) + ")";
+        if (!std::isfinite(v)) damaged("holds a non-finite number (" + where_ + entry + ")");
+        too_large(entry, v);
+      }
     return m;
   }
-  Eigen::VectorXd vec() {
-    Eigen::MatrixXd m = mat();
+  Eigen::VectorXd vec(const char* field, double cap = kMaxMagnitude) {
+    Eigen::MatrixXd m = mat(field, cap);
     if (m.cols() != 1 && m.size() != 0) damaged("holds a matrix where a vector belongs");
     return Eigen::Map<Eigen::VectorXd>(m.data(), m.size());
   }
-  Vec3 v3() {
-    double x = f64(), y = f64(), z = f64();
+  Vec3 v3(const char* field) {
+    double x = f64(field), y = f64(field), z = f64(field);
     return {x, y, z};
   }
-  Quat q() {
-    double w = f64(), x = f64(), y = f64(), z = f64();
+  // A rotation: unit to 1e-6 (the writer stores unit quaternions; a zero one would normalize to
+  // NaN).
+  Quat q(const char* field) {
+    double w = f64(field), x = f64(field), y = f64(field), z = f64(field);
+    const double norm = std::sqrt(w * w + x * x + y * y + z * z);
+    if (!(std::abs(norm - 1) <= 1e-6))
+      invalid(field, "is a quaternion of norm " + num(norm) + ", not a unit rotation");
     return Quat(w, x, y, z);
   }
-  geostat::VariogramModel vario() {
+  // A variogram as the model stores it: nugget and partial sill >= 0, range in
+  // [1/kMaxMagnitude, kMaxMagnitude], a stable exponent in (0, 2]; scaled to unit sill
+  // (theta0 + theta1 at most 1 + the builder's regularizing nugget; > 0 when `positive_sill`,
+  // as the reliability kernel divides by it).
+  geostat::VariogramModel vario(const std::string& name, bool positive_sill) {
     geostat::VariogramModel m;
     int t = i32();
     if (t < 0 || t > 2) damaged("holds an unknown variogram type");
     m.type = static_cast<geostat::ModelType>(t);
-    m.p = f64(), m.theta0 = f64(), m.theta1 = f64(), m.theta2 = f64();
+    const std::string p = name + " p", t0 = name + " theta0", t1 = name + " theta1",
+                      t2 = name + " theta2";
+    m.p = f64(p.c_str()), m.theta0 = f64(t0.c_str()), m.theta1 = f64(t1.c_str());
+    m.theta2 = f64(t2.c_str());
+    if (m.type == geostat::ModelType::stable && !(m.p > 0 && m.p <= 2))
+      invalid(p, "= " + num(m.p) + ", the stable exponent must be in (0, 2]");
+    if (!(m.theta0 >= 0)) invalid(t0, "(nugget) = " + num(m.theta0) + ", must be >= 0");
+    if (!(m.theta1 >= 0)) invalid(t1, "(partial sill) = " + num(m.theta1) + ", must be >= 0");
+    if (std::signbit(m.theta2) || !(m.theta2 >= 1 / kMaxMagnitude))
+      invalid(t2, "(range) = " + num(m.theta2) + ", must be > 0 (at least 1e-150)");
+    const double sill = m.theta0 + m.theta1;
+    if (sill > 1.01)
+      invalid(name, "sill theta0 + theta1 = " + num(sill) + ", the model stores unit sills");
+    if (positive_sill && !(sill > 0))
+      invalid(name, "sill theta0 + theta1 = " + num(sill) + ", must be > 0");
     return m;
   }
   bool at_end() const { return pos_ == b_.size(); }
@@ -147,11 +200,21 @@ class ModelReader {
     fail(source_, "damaged model file: its content " + what,
          "rebuild it with 'gmi build MANIFEST.toml -o MODEL.gmi'");
   }
+  // A field read whole but out of its range: "damaged model file: frame 3, kernel group 0, variogram
+  // theta2 (range) = -0, must be > 0".
+  [[noreturn]] void invalid(const std::string& field, const std::string& what) const {
+    fail(source_, "damaged model file: " + where_ + field + " " + what,
+         "rebuild it with 'gmi build MANIFEST.toml -o MODEL.gmi'");
+  }
 
  private:
+  [[noreturn]] void too_large(const std::string& field, double v) const {
+    invalid(field, "= " + num(v) + ", beyond the 1e150 in magnitude that synthesis can compute with");
+  }
   const std::string& b_;
   std::size_t pos_;
   std::string source_;
+  std::string where_;
 };
 
 void write_skeleton(ModelWriter& w, const Skeleton& s) {
@@ -172,7 +235,9 @@ void write_skeleton(ModelWriter& w, const Skeleton& s) {
 }
 
 std::shared_ptr<const Skeleton> read_skeleton(ModelReader& r) {
-  UpAxis up = r.i32() == 0 ? UpAxis::Y : UpAxis::Z;
+  const int up_code = r.i32();
+  if (up_code != 0 && up_code != 1) r.invalid("skeleton up axis", "code " + std::to_string(up_code) + ", not 0 (Y) or 1 (Z)");
+  const UpAxis up = up_code == 0 ? UpAxis::Y : UpAxis::Z;
   int n = r.i32();
   if (n <= 0 || n > 100000) r.damaged("holds an impossible joint count");
   std::vector<SkeletonJoint> joints(n);
@@ -182,9 +247,9 @@ std::shared_ptr<const Skeleton> read_skeleton(ModelReader& r) {
     j.parent = r.i32();
     if (j.parent >= i || j.parent < -1 || (i > 0 && j.parent < 0))
       r.damaged("holds an invalid joint parent");
-    j.offset = r.v3();
+    j.offset = r.v3("skeleton joint offset");
     j.has_end_site = r.i32() != 0;
-    j.end_site = r.v3();
+    j.end_site = r.v3("skeleton end site");
     int nc = r.i32();
     if (nc < 0 || nc > 6) r.damaged("holds an invalid channel count");
     for (int c = 0; c < nc; ++c) {
@@ -198,7 +263,11 @@ std::shared_ptr<const Skeleton> read_skeleton(ModelReader& r) {
     if (o < 0 || o > 5) r.damaged("holds an invalid rotation order");
     j.rotation_order = static_cast<EulerOrder>(o);
   }
-  return std::make_shared<const Skeleton>(std::move(joints), up);
+  try {
+    return std::make_shared<const Skeleton>(std::move(joints), up);
+  } catch (const Error& e) {
+    r.invalid("skeleton", std::string("is invalid: ") + e.what());
+  }
 }
 
 }  // namespace
@@ -291,62 +360,98 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
   const int shape_type = r.i32();
   if (shape_type < 0 || shape_type > 1) r.damaged("holds an unknown variogram shape");
   m->shape_.type = static_cast<geostat::ModelType>(shape_type);
-  m->shape_.p = r.f64();
+  m->shape_.p = r.f64("variogram shape p");
   try {
     m->shape_.validate();
   } catch (const Error&) {
     r.damaged("holds an invalid variogram exponent");
   }
   m->axes_ = r.strings(), m->units_ = r.strings(), m->sample_names_ = r.strings();
-  m->controls_ = r.mat(), m->scales_ = r.vec(), m->lower_ = r.vec(), m->upper_ = r.vec();
-  m->rbf_radius_ = r.vec();
+  // Controls, scales and bounds are in the axes' own units (any finite number); their quotients,
+  // the normalized controls, are bounded below.
+  m->controls_ = r.mat("controls", 0), m->scales_ = r.vec("scales", 0);
+  m->lower_ = r.vec("lower bounds", 0), m->upper_ = r.vec("upper bounds", 0);
+  m->rbf_radius_ = r.vec("rbf radius");
   m->blend_simplices_ = r.ints();
   m->reference_ = r.i32();
   m->skeleton_ = read_skeleton(r);
   m->body_root_ = r.i32();
   m->rotation_joints_ = r.ints();
-  m->frame_time_ = r.f64();
+  m->frame_time_ = r.f64("frame time");
   Motion& ref = m->reference_motion_;
   ref.skeleton = m->skeleton_;
   ref.frames = r.i32();
-  ref.frame_time = r.f64();
+  ref.frame_time = r.f64("reference motion frame time");
   const int J = m->skeleton_->size();
   if (ref.frames < 1 || static_cast<std::uint64_t>(ref.frames) * J * 56 > b.size())
     r.damaged("holds an impossible frame count");
   ref.translations.resize(static_cast<std::size_t>(ref.frames) * J);
   ref.rotations.resize(ref.translations.size());
-  for (auto& t : ref.translations) t = r.v3();
-  for (auto& q : ref.rotations) q = r.q();
+  for (auto& t : ref.translations) t = r.v3("reference motion translation");
+  for (auto& q : ref.rotations) q = r.q("reference motion rotation");
   auto nf = r.count();
   m->frame_models_.resize(nf);
-  for (auto& f : m->frame_models_) {
+  for (std::size_t t = 0; t < nf; ++t) {
+    FrameModel& f = m->frame_models_[t];
+    const std::string frame = "frame " + std::to_string(t) + ", ";
     f.groups.resize(r.count(1 << 20));
-    for (auto& g : f.groups) {
+    for (std::size_t k = 0; k < f.groups.size(); ++k) {
+      KernelGroup& g = f.groups[k];
+      r.at(frame + "kernel group " + std::to_string(k) + ", ");
       int kind = r.i32();
       if (kind < 0 || kind > 2) r.damaged("holds an unknown kernel kind");
       g.kind = static_cast<KernelGroup::Kind>(kind);
       g.first_channel = r.i32(), g.channels = r.i32();
-      g.variogram = r.vario();
-      g.sill = r.f64();
-      g.trend = r.mat(), g.alpha = r.mat();
+      g.variogram = r.vario("variogram", false);
+      g.sill = r.f64("sill");
+      if (!(g.sill >= 0)) r.invalid("sill", "= " + num(g.sill) + ", must be >= 0");
+      g.trend = r.mat("trend"), g.alpha = r.mat("dual coefficients");
       g.trend_exact = r.i32() != 0;
     }
-    f.reliability_variogram = r.vario();
-    f.reliability_sill = r.f64();
-    f.k_inverse = r.mat();
+    r.at(frame);
+    f.reliability_variogram = r.vario("reliability variogram", true);
+    f.reliability_sill = r.f64("reliability sill");
+    if (!(f.reliability_sill >= 0))
+      r.invalid("reliability sill", "= " + num(f.reliability_sill) + ", must be >= 0");
+    f.k_inverse = r.mat("reliability K^-1");
   }
+  r.at("");
   if (!r.at_end()) r.damaged("has trailing bytes");
   // Consistency of shapes: a file that passed the checksum but was written wrongly is still
   // refused.
   const int N = m->samples(), D = m->dimension(), C = m->channels();
   if (N < 1 || D < 1 || m->scales_.size() != D || m->lower_.size() != D || m->upper_.size() != D ||
+      static_cast<int>(m->axes_.size()) != D || static_cast<int>(m->units_.size()) != D ||
       static_cast<int>(m->sample_names_.size()) != N || m->frames() != ref.frames ||
       m->rbf_radius_.size() != N || m->reference_ < 0 || m->reference_ >= N || m->body_root_ < 0 ||
       m->body_root_ >= J)
     r.damaged("is inconsistent (sizes disagree)");
-  if (!(m->frame_time_ > 0) || !(ref.frame_time > 0) || m->frames() < 2 ||
-      (m->scales_.array() <= 0).any() || (m->upper_.array() < m->lower_.array()).any())
-    r.damaged("is inconsistent (frame time, scales or bounds)");
+  if (m->frames() < 2) r.damaged("is inconsistent (fewer than 2 frames)");
+  // Ranges, each refused by name.
+  for (const auto& [name, value] : {std::pair{"frame time", m->frame_time_},
+                                    std::pair{"reference motion frame time", ref.frame_time}})
+    if (!(value >= limits::kMinFrameTime && value <= limits::kMaxFrameTime))
+      r.invalid(name, "= " + num(value) + " s, outside [1e-05, 60] s");
+  for (int d = 0; d < D; ++d) {
+    const std::string axis = "axis '" + printable(m->axes_[d]) + "'";
+    if (!(m->scales_[d] > 0)) r.invalid(axis + " scale", "= " + num(m->scales_[d]) + ", must be > 0");
+    if (!(m->lower_[d] <= m->upper_[d]))
+      r.invalid(axis + " bounds", "[" + num(m->lower_[d]) + ", " + num(m->upper_[d]) +
+                                     "] have the lower above the upper");
+    for (int i = 0; i < N; ++i) {
+      const double c = m->controls_(i, d), u = c / m->scales_[d];
+      if (!(c >= m->lower_[d] && c <= m->upper_[d]))
+        r.invalid("sample " + std::to_string(i) + " control on " + axis,
+                  "= " + num(c) + ", outside the model's bounds [" + num(m->lower_[d]) + ", " +
+                      num(m->upper_[d]) + "]");
+      if (!(std::abs(u) <= kMaxMagnitude))
+        r.invalid("sample " + std::to_string(i) + " control on " + axis,
+                  "= " + num(c) + " is " + num(u) + " scales from 0, beyond the 1e150 that distances can be computed with");
+    }
+  }
+  for (int i = 0; i < N; ++i)
+    if (!(m->rbf_radius_[i] >= 0))
+      r.invalid("rbf radius of sample " + std::to_string(i), "= " + num(m->rbf_radius_[i]) + ", must be >= 0");
   for (int j : m->rotation_joints_)
     if (j < 0 || j >= J) r.damaged("is inconsistent (rotation joints)");
   {

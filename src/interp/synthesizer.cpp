@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 #include "gmi/align/contacts.hpp"
 #include "gmi/align/facing.hpp"
 #include "gmi/align/foot_lock.hpp"
 #include "gmi/core/error.hpp"
+#include "gmi/core/limits.hpp"
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/interp/length_bound.hpp"
 #include "gmi/interp/rbf.hpp"
@@ -18,6 +21,16 @@ namespace {
 // Smallest aligned-time increment a prediction may give (sample frames per reference frame): the
 // warp must stay strictly increasing.
 constexpr double kMinIncrement = 0.05;
+
+std::string short_number(double v) {
+  std::ostringstream os;
+  os << std::setprecision(6) << v;
+  return os.str();
+}
+
+[[noreturn]] void fault(const std::string& where, const std::string& what, const std::string& hint) {
+  throw ModelFault(format_error(where, what, hint));
+}
 }  // namespace
 
 Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(model)) {
@@ -55,6 +68,13 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
   for (int i = 0; i < n_; ++i) {
     set_control(m.controls().row(i).transpose());
     lengths[i] = a_[m.frames() - 1];
+    // A sample's own predicted length is at most a clip's (a model that loads can still hold
+    // timing coefficients whose products overflow).
+    if (!(lengths[i] <= static_cast<double>(limits::kMaxFrames)))
+      fault("model '" + printable(m.name()) + "'",
+           "predicts " + short_number(lengths[i]) + " frames for its own sample '" +
+               printable(m.sample_names()[static_cast<std::size_t>(i)]) + "'",
+           "the model's timing coefficients are damaged; rebuild it");
   }
   length_bound_ = length_bound(lengths);
   set_control(m.controls().row(m.reference()).transpose());
@@ -96,7 +116,17 @@ void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) {
     predict(t, tc, 1, q_.segment(tc, 1));
     a_[t] = a_[t - 1] + std::max(q_[tc], kMinIncrement);
   }
+  check_timeline();
   finish_timeline();
+}
+
+void Synthesizer::check_timeline() const {
+  // A NaN increment propagates to the end, an overflow makes it inf: one test covers both.
+  const int T = model_->frames();
+  if (!std::isfinite(a_[T - 1]))
+    fault("model '" + printable(model_->name()) + "'",
+         "its timing prediction at this control is not a finite number",
+         "the model's timing coefficients are damaged; rebuild it");
 }
 
 void Synthesizer::finish_timeline() {
@@ -288,6 +318,11 @@ Motion Synthesizer::synthesize_poses(const Eigen::Ref<const Eigen::MatrixXd>& po
   const int tc = m.layout().timing();
   a_[0] = 0;
   for (int t = 1; t < T; ++t) a_[t] = a_[t - 1] + std::max(given_(tc, t), kMinIncrement);
+  if (!std::isfinite(a_[T - 1])) {
+    use_given_ = false;
+    set_control(Eigen::VectorXd(c_));
+    fail("pose vectors", "their timing channel does not sum to a finite length");
+  }
   finish_timeline();
   Motion out;
   try {
@@ -307,6 +342,17 @@ Motion Synthesizer::render(const align::FloorPlacement& start) {
   for (int s = 0; s < output_frames_; ++s)
     pose_at(s, &out.translations[static_cast<std::size_t>(s) * joints_],
             &out.rotations[static_cast<std::size_t>(s) * joints_]);
+  // Every number of the output finite: the one guarantee that no writer (BVH, JSON) sees a NaN or
+  // inf, whatever the model's coefficients (each finite, their sums may overflow).
+  for (int s = 0; s < output_frames_; ++s)
+    for (int j = 0; j < joints_; ++j) {
+      const std::size_t i = static_cast<std::size_t>(s) * joints_ + j;
+      if (!out.translations[i].allFinite() || !out.rotations[i].coeffs().allFinite())
+        fault("model '" + printable(model_->name()) + "'",
+             "synthesized a non-finite pose at this control (frame " + std::to_string(s) +
+                 ", joint '" + printable(model_->skeleton()->joint(j).name) + "')",
+             "its predictions overflow this far outside its samples, or the model is damaged");
+    }
   if (foot_lock()) align::lock_feet(out, feet_);
   // Canonical frame 0 has the body root over the origin; its control frame's heading is zero for
   // the samples and close to it for a blend of them. Gait models: the facing heading measured on

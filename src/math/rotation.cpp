@@ -189,7 +189,10 @@ Vec3 log_map_near(const Quat& q, const Vec3& hint) {
 }
 
 Quat exp_map(const Vec3& v) {
-  const double angle = v.norm();
+  double angle = v.norm();
+  // A finite vector beyond 1e154 overflows the squared norm; its angle is still finite, and so is
+  // the rotation (a prediction far outside the samples).
+  if (std::isinf(angle) && v.allFinite()) angle = v.stableNorm();
   if (angle < 1e-8) {
     // sin(x/2)/x ~ 1/2 - x^2/48, cos(x/2) ~ 1 - x^2/8.
     const double a2 = angle * angle;

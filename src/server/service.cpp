@@ -314,6 +314,9 @@ Service::Service(std::shared_ptr<const Model> model,
                  std::optional<std::filesystem::path> static_root)
     : model_(std::move(model)), pool_(model_) {
   if (static_root) static_.emplace(*static_root);
+  // One synthesizer made now: a model whose own samples cannot be synthesized (ModelFault) is
+  // refused before the server listens, and the first request does not pay for it.
+  { auto warm = pool_.acquire(); }
   const Model& m = *model_;
   json j;
   j["name"] = m.name();
@@ -405,6 +408,8 @@ Reply Service::handle(std::string_view method, std::string_view target, std::str
     return static_->serve(target);
   } catch (const BadRequest& e) {
     return error_reply(e.status, e.field, e.message, e.hint);
+  } catch (const ModelFault& e) {
+    return error_reply(500, "model", e.what());
   } catch (const Error& e) {
     return error_reply(400, "request", e.what());
   } catch (const std::bad_alloc&) {
@@ -433,6 +438,9 @@ Reply Service::synthesize(std::string_view body) {
     out["joints"] = motion.joints();
     out["length_clamped"] = s->length_clamped();
     const Eigen::MatrixXd p = joint_positions(motion);  // frames x 3J
+    if (!p.allFinite())  // never a 200 with null positions
+      return error_reply(500, "model", "the synthesized joint positions are not finite numbers",
+                         "the model's coefficients overflow at this control; rebuild it");
     json positions = json::array();
     for (Eigen::Index f = 0; f < p.rows(); ++f) {
       json row = json::array();
@@ -460,6 +468,8 @@ Reply Service::synthesize(std::string_view body) {
     return json_reply(out);
   } catch (const BadRequest& e) {
     return error_reply(e.status, e.field, e.message, e.hint);
+  } catch (const ModelFault& e) {
+    return error_reply(500, "model", e.what());
   } catch (const Error& e) {
     return error_reply(400, "control", e.what());
   }
@@ -479,6 +489,8 @@ Reply Service::weights(std::string_view body) {
     return json_reply(out);
   } catch (const BadRequest& e) {
     return error_reply(e.status, e.field, e.message, e.hint);
+  } catch (const ModelFault& e) {
+    return error_reply(500, "model", e.what());
   } catch (const Error& e) {
     return error_reply(400, "control", e.what());
   }

@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "feed.hpp"
+#include "model_bytes.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/core/progress.hpp"
@@ -247,6 +248,159 @@ TEST(HostileModel, EmptyMatrixIsReadWithoutTouchingNullAndRefused) {
               HasSubstr("m.gmi: damaged model file: its content holds an impossible matrix size"));
 }
 
+// Found by the robustness probe (issue 24, item 10): a checksum-valid model with one bad variogram
+// value (a pose group's theta2 = -0, or theta0 = 1e308 and theta1 = -1e308) loaded; synth then read
+// a_[-1] from a NaN timing curve (ASan), Release wrote "frame 0 holds a non-finite number", and gmi
+// serve answered 200 with every position null. Each class of field, damaged alone, is refused on
+// load by its name.
+TEST(HostileModel, OneBadParameterWithAValidChecksumIsRefusedByName) {
+  using namespace gmi::test;
+  const auto& model = *sticks().model;
+  const std::string payload = model.serialize().substr(kModelHeaderBytes);
+  const LastFrameBytes last = last_frame_bytes(model, payload.size());
+  const int T = model.frames();
+  const gmi::FrameModel& f = model.frame(T - 1);
+  // The offsets are those of the fields (the layout helper agrees with the writer).
+  ASSERT_EQ(double_at(payload, last.reliability_sill), f.reliability_sill);
+  ASSERT_EQ(double_at(payload, last.reliability_variogram + kVarioTheta2),
+            f.reliability_variogram.theta2);
+  std::size_t pose = f.groups.size();  // the pose group: the one kriged over several channels
+  for (std::size_t k = 0; k < f.groups.size(); ++k) {
+    ASSERT_EQ(double_at(payload, last.groups[k].variogram + kVarioTheta2),
+              f.groups[k].variogram.theta2);
+    ASSERT_EQ(double_at(payload, last.groups[k].sill), f.groups[k].sill);
+    ASSERT_EQ(double_at(payload, last.groups[k].trend), f.groups[k].trend(0, 0));
+    ASSERT_EQ(double_at(payload, last.groups[k].alpha), f.groups[k].alpha(0, 0));
+    if (f.groups[k].channels > 1 && f.groups[k].kind == gmi::KernelGroup::Kind::Kriging) pose = k;
+  }
+  ASSERT_LT(pose, f.groups.size());
+  const auto load = [](const std::string& p) {
+    return error_of([&] { gmi::Model::deserialize(gmi::fuzz::framed_model(p), "m.gmi"); });
+  };
+  const GroupBytes& g = last.groups[pose];
+  const std::string group =
+      "m.gmi: damaged model file: frame " + std::to_string(T - 1) + ", kernel group " +
+      std::to_string(pose) + ", ";
+  const std::string frame = "m.gmi: damaged model file: frame " + std::to_string(T - 1) + ", ";
+  // Variogram parameters: signs, zero range, magnitude, unit sill.
+  EXPECT_THAT(load(with_double(payload, g.variogram + kVarioTheta2, -0.0)),
+              HasSubstr(group + "variogram theta2 (range) = -0, must be > 0"));
+  EXPECT_THAT(load(with_double(payload, g.variogram + kVarioTheta2, 0.0)),
+              HasSubstr(group + "variogram theta2 (range) = 0, must be > 0"));
+  EXPECT_THAT(load(with_double(payload, g.variogram + kVarioTheta0, 1e308)),
+              HasSubstr(group + "variogram theta0 = 1e+308, beyond the 1e150"));
+  EXPECT_THAT(load(with_double(payload, g.variogram + kVarioTheta1, -1e308)),
+              HasSubstr(group + "variogram theta1 = -1e+308, beyond the 1e150"));
+  EXPECT_THAT(load(with_double(payload, g.variogram + kVarioTheta1, -0.5)),
+              HasSubstr(group + "variogram theta1 (partial sill) = -0.5, must be >= 0"));
+  EXPECT_THAT(load(with_double(payload, g.variogram + kVarioTheta0, -1e-300)),
+              HasSubstr(group + "variogram theta0 (nugget) = -1e-300, must be >= 0"));
+  EXPECT_THAT(load(with_double(payload, g.variogram + kVarioTheta0, 3.0)),
+              HasSubstr(group + "variogram sill theta0 + theta1 = "));
+  EXPECT_THAT(load(with_double(payload, g.sill, -2.0)),
+              HasSubstr(group + "sill = -2, must be >= 0"));
+  // The reliability kernel is divided by its sill: a zero one is refused.
+  EXPECT_THAT(load(with_double(with_double(payload, last.reliability_variogram + kVarioTheta0, 0),
+                               last.reliability_variogram + kVarioTheta1, 0)),
+              HasSubstr(frame + "reliability variogram sill theta0 + theta1 = 0, must be > 0"));
+  EXPECT_THAT(load(with_double(payload, last.reliability_sill, -1.0)),
+              HasSubstr(frame + "reliability sill = -1, must be >= 0"));
+  if (f.reliability_variogram.type == gmi::geostat::ModelType::stable)
+    EXPECT_THAT(load(with_double(payload, last.reliability_variogram + kVarioP, 2.5)),
+                HasSubstr(frame + "reliability variogram p = 2.5, the stable exponent must be in "
+                                  "(0, 2]"));
+  // Trend, dual coefficients and K^-1: finite and within what synthesis can multiply.
+  EXPECT_THAT(load(with_double(payload, g.trend, 1e200)),
+              HasSubstr(group + "trend (row 0, column 0) = 1e+200, beyond the 1e150"));
+  EXPECT_THAT(load(with_double(payload, g.alpha, std::nan(""))),
+              HasSubstr("m.gmi: damaged model file: its content holds a non-finite number (frame " +
+                        std::to_string(T - 1) + ", kernel group " + std::to_string(pose) +
+                        ", dual coefficients (row 0, column 0))"));
+  EXPECT_THAT(load(with_double(payload, last.k_inverse, -1e151)),
+              HasSubstr(frame + "reliability K^-1 (row 0, column 0) = -1e+151"));
+
+  // The control space (after the sample names "s0".."s4"): controls 5 x 1, scales, lower, upper,
+  // RBF radii, each a matrix of a 16-byte size and its doubles.
+  const std::string last_name = std::string("\x02\0\0\0\0\0\0\0s4", 10);
+  const std::size_t controls = payload.find(last_name) + last_name.size() + 16;
+  const std::size_t scale = controls + 5 * 8 + 16, lower = scale + 8 + 16, upper = lower + 8 + 16,
+                    radius = upper + 8 + 16;
+  ASSERT_EQ(double_at(payload, controls + 4 * 8), 40.0);
+  ASSERT_EQ(double_at(payload, scale), model.scales()[0]);
+  ASSERT_EQ(double_at(payload, lower), 0.0);
+  ASSERT_EQ(double_at(payload, upper), 40.0);
+  ASSERT_EQ(double_at(payload, radius), model.rbf_radius()[0]);
+  const std::string head = "m.gmi: damaged model file: ";
+  EXPECT_THAT(load(with_double(payload, scale, 0.0)),
+              HasSubstr(head + "axis 'a' scale = 0, must be > 0"));
+  EXPECT_THAT(load(with_double(payload, scale, 1e-300)),
+              HasSubstr(head + "sample 1 control on axis 'a' = 10 is 9.999999999999999e+300 "
+                               "scales from 0, beyond the 1e150"));
+  EXPECT_THAT(load(with_double(payload, lower, 50.0)),
+              HasSubstr(head + "axis 'a' bounds [50, 40] have the lower above the upper"));
+  EXPECT_THAT(load(with_double(payload, upper, 30.0)),
+              HasSubstr(head + "sample 4 control on axis 'a' = 40, outside the model's bounds "
+                               "[0, 30]"));
+  EXPECT_THAT(load(with_double(payload, radius, -1.0)),
+              HasSubstr(head + "rbf radius of sample 0 = -1, must be >= 0"));
+
+  // The skeleton: joint Spine's offset (0, 10, 0) follows its name and parent.
+  const std::string spine = std::string("\x05\0\0\0\0\0\0\0Spine", 13);
+  const std::size_t offset = payload.find(spine) + spine.size() + 4;
+  ASSERT_EQ(double_at(payload, offset + 8), 10.0);
+  EXPECT_THAT(load(with_double(payload, offset + 8, -1e300)),
+              HasSubstr(head + "skeleton joint offset = -1e+300, beyond the 1e150"));
+  // Frame times: the model's, then (after the reference's frame count) the reference motion's;
+  // then the reference's translations and rotations.
+  const std::size_t frame_time = offset + 24 + 4 + 24 + 4 + 3 * 4 + 4 + 4 + 4 + 8 +
+                                 4 * model.rotation_joints().size() + 4;
+  ASSERT_EQ(double_at(payload, frame_time), model.frame_time());
+  const std::size_t ref_time = frame_time + 8 + 4;
+  ASSERT_EQ(double_at(payload, ref_time), model.reference_motion().frame_time);
+  EXPECT_THAT(load(with_double(payload, frame_time, 0.0)),
+              HasSubstr(head + "frame time = 0 s, outside [1e-05, 60] s"));
+  EXPECT_THAT(load(with_double(payload, ref_time, 1e6)),
+              HasSubstr(head + "reference motion frame time = 1e+06 s, outside [1e-05, 60] s"));
+  const std::size_t rotations =
+      ref_time + 8 + 24 * model.reference_motion().translations.size();
+  ASSERT_EQ(double_at(payload, rotations), model.reference_motion().rotations[0].w());
+  std::string zero_rotation = payload;
+  for (int k = 0; k < 4; ++k) zero_rotation = with_double(zero_rotation, rotations + 8 * k, 0.0);
+  EXPECT_THAT(load(zero_rotation),
+              HasSubstr(head + "reference motion rotation is a quaternion of norm 0, not a unit "
+                               "rotation"));
+  // Untouched, it loads.
+  EXPECT_EQ(load(payload), "no error");
+}
+
+// A model whose every number is in range can still overflow in synthesis: a timing trend of 1e150
+// (under the loader's bound) predicts 1e150 frames for the model's own samples. The synthesizer
+// refuses such a model when it is made (ModelFault: gmi serve refuses it before listening), never
+// indexing a NaN or inf timeline.
+TEST(HostileModel, TimingThatOverflowsIsAModelFaultNotANanMotion) {
+  using namespace gmi::test;
+  const auto& model = *sticks().model;
+  const std::string payload = model.serialize().substr(kModelHeaderBytes);
+  const LastFrameBytes last = last_frame_bytes(model, payload.size());
+  const gmi::FrameModel& f = model.frame(model.frames() - 1);
+  const int timing = model.layout().timing();
+  std::size_t k = 0;
+  while (f.groups[k].first_channel + f.groups[k].channels <= timing) ++k;
+  const int column = timing - f.groups[k].first_channel;
+  const std::size_t at = last.groups[k].trend + static_cast<std::size_t>(column) *
+                                                    (model.dimension() + 1) * 8;
+  ASSERT_EQ(double_at(payload, at), f.groups[k].trend(0, column));
+  const auto damaged =
+      gmi::Model::deserialize(gmi::fuzz::framed_model(with_double(payload, at, 1e150)), "m.gmi");
+  try {
+    gmi::Synthesizer s(damaged);
+    ADD_FAILURE() << "a model predicting 1e150 frames was accepted";
+  } catch (const gmi::ModelFault& e) {
+    EXPECT_THAT(std::string(e.what()),
+                HasSubstr("model 'sticks': predicts 1e+150 frames for its own sample 's0'"));
+  }
+}
+
 // --- Synthesis far outside the samples -----------------------------------------------------------
 
 TEST(HostileSynth, ExtrapolatedLengthIsClampedAndSaysSo) {
@@ -266,5 +420,6 @@ TEST(HostileSynth, ExtrapolatedLengthIsClampedAndSaysSo) {
     const gmi::Motion m = synth.synthesize(Eigen::VectorXd::Constant(1, a));
     EXPECT_EQ(m.frames, synth.output_frames());
     for (const auto& t : m.translations) ASSERT_TRUE(t.allFinite()) << a;
+    for (const auto& q : m.rotations) ASSERT_TRUE(q.coeffs().allFinite()) << a;
   }
 }

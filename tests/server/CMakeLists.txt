@@ -2,6 +2,8 @@
 # loopback socket (http_test). A small built model (6 and 8 reaching clips) per binary.
 gmi_test(NAME gmi_server_tests SOURCES service_test.cpp http_test.cpp
   DEPS gmi::server gmi::gen LABELS server)
+# fuzz/feed.hpp: framed_model, to damage one number of a model and keep its checksum valid.
+target_include_directories(gmi_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 
 # gmi serve's refusals through the real executable (none of them starts a server).
 if(TARGET gmi)

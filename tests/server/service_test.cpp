@@ -17,7 +17,9 @@
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
+#include "feed.hpp"
 #include "gmi/server/limits.hpp"
+#include "model_bytes.hpp"
 #include "reach_family.hpp"
 #include "test_paths.hpp"
 
@@ -381,6 +383,36 @@ TEST(ServerStatic, RefusesEveryTraversal) {
   const Reply r = s.handle("GET", "/link.txt", "");
   expect_error(r, 403, "target");
   EXPECT_EQ(r.body.find("SECRET"), std::string::npos);
+}
+
+// Issue 24, item 10: a damaged model answered /api/synthesize with 200 and every position null. A
+// model with a bad parameter does not load (tests/interp/hostile_test.cpp); one whose numbers are
+// each in range but whose timing overflows (a timing trend of 1e150) is refused when the service
+// is made, before any request: gmi serve never listens with it.
+TEST(ServerApi, AModelWhoseTimingOverflowsIsRefusedBeforeServing) {
+  using namespace gmi::test;
+  const gmi::Model& m = *model();
+  const std::string payload = m.serialize().substr(kModelHeaderBytes);
+  const LastFrameBytes last = last_frame_bytes(m, payload.size());
+  const gmi::FrameModel& f = m.frame(m.frames() - 1);
+  const int timing = m.layout().timing();
+  std::size_t k = 0;
+  while (f.groups[k].first_channel + f.groups[k].channels <= timing) ++k;
+  const std::size_t at =
+      last.groups[k].trend +
+      static_cast<std::size_t>(timing - f.groups[k].first_channel) * (m.dimension() + 1) * 8;
+  ASSERT_EQ(double_at(payload, at), f.groups[k].trend(0, timing - f.groups[k].first_channel));
+  auto damaged =
+      gmi::Model::deserialize(gmi::fuzz::framed_model(with_double(payload, at, 1e150)), "m.gmi");
+  EXPECT_THROW(Service{damaged}, gmi::ModelFault);
+  // A theta2 of -0 in the last frame's pose group does not even load.
+  std::size_t pose = 0;
+  while (f.groups[pose].channels == 1) ++pose;
+  EXPECT_THROW(gmi::Model::deserialize(
+                   gmi::fuzz::framed_model(with_double(
+                       payload, last.groups[pose].variogram + kVarioTheta2, -0.0)),
+                   "m.gmi"),
+               gmi::Error);
 }
 
 TEST(ServerStatic, RootMustBeAFolder) {

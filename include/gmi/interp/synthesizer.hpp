@@ -18,11 +18,20 @@
 #include <vector>
 
 #include "gmi/align/root.hpp"
+#include "gmi/core/error.hpp"
 #include "gmi/interp/blend_space.hpp"
 #include "gmi/interp/length_bound.hpp"
 #include "gmi/interp/model.hpp"
 
 namespace gmi {
+
+// What a Synthesizer throws when the model itself, not the caller's control, fails: a timeline or
+// a pose that is not finite (a model that loaded but whose coefficients overflow). gmi serve
+// answers it with 500, not 400.
+class ModelFault : public Error {
+ public:
+  using Error::Error;
+};
 
 // The canonical pose a pose vector stands for at an aligned frame (pose_layout.hpp): the
 // reference's pose with the rotation channels applied and the body root placed from the root
@@ -155,6 +164,8 @@ class Synthesizer {
   void predict(int t, int first, int count, Eigen::Ref<Eigen::VectorXd> out);
   // After a_ holds A(t): the length bound, the output frame count and scale; drops cached poses.
   void finish_timeline();
+  // Throws gmi::Error when the timeline A(t) is not finite (a damaged model's overflow).
+  void check_timeline() const;
   // The output motion of the current timeline and poses, placed at start (synthesize's tail).
   Motion render(const align::FloorPlacement& start);
   int cached_slot(int t);

@@ -1,0 +1,73 @@
+#pragma once
+// Where a model file's last aligned frame keeps its numbers, for tests that damage one value and
+// keep the checksum valid (fuzz/feed.hpp's framed_model recomputes it over the payload). Mirrors
+// the layout Model::serialize writes (src/interp/model_io.cpp): the per-frame models are the
+// payload's tail, so the last frame's fields are found from the payload's end. Offsets are into
+// the payload (the model file without its 28-byte header).
+
+#include <cstddef>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "gmi/interp/model.hpp"
+
+namespace gmi::test {
+
+inline constexpr std::size_t kModelHeaderBytes = 28;
+
+// Within a variogram (its offset is that of its i32 type): the four doubles that follow.
+inline constexpr std::size_t kVarioP = 4, kVarioTheta0 = 12, kVarioTheta1 = 20, kVarioTheta2 = 28;
+
+struct GroupBytes {
+  std::size_t variogram;  // the group's variogram (type)
+  std::size_t sill;       // its fitted sill
+  std::size_t trend;      // the trend's first entry (column-major, (D + 1) x channels)
+  std::size_t alpha;      // the dual coefficients' first entry ((N + 1) x channels)
+};
+
+struct LastFrameBytes {
+  std::vector<GroupBytes> groups;
+  std::size_t reliability_variogram;
+  std::size_t reliability_sill;
+  std::size_t k_inverse;  // its first entry
+};
+
+inline LastFrameBytes last_frame_bytes(const Model& m, std::size_t payload_size) {
+  const std::size_t N = static_cast<std::size_t>(m.samples());
+  const std::size_t D = static_cast<std::size_t>(m.dimension());
+  const FrameModel& f = m.frame(m.frames() - 1);
+  LastFrameBytes b;
+  b.k_inverse = payload_size - (N + 1) * (N + 1) * 8;
+  b.reliability_sill = b.k_inverse - 16 - 8;
+  b.reliability_variogram = b.reliability_sill - 36;
+  b.groups.resize(f.groups.size());
+  std::size_t end = b.reliability_variogram;  // the groups end here
+  for (std::size_t k = f.groups.size(); k-- > 0;) {
+    const std::size_t ch = static_cast<std::size_t>(f.groups[k].channels);
+    // kind, first channel, channels; variogram; sill; trend; alpha; trend_exact
+    const std::size_t size = 12 + 36 + 8 + (16 + (D + 1) * ch * 8) + (16 + (N + 1) * ch * 8) + 4;
+    const std::size_t start = end - size;
+    GroupBytes& g = b.groups[k];
+    g.variogram = start + 12;
+    g.sill = g.variogram + 36;
+    g.trend = g.sill + 8 + 16;
+    g.alpha = g.trend + (D + 1) * ch * 8 + 16;
+    end = start;
+  }
+  return b;
+}
+
+// The payload with the double at `at` replaced by v.
+inline std::string with_double(std::string payload, std::size_t at, double v) {
+  std::memcpy(payload.data() + at, &v, 8);
+  return payload;
+}
+
+inline double double_at(const std::string& payload, std::size_t at) {
+  double v;
+  std::memcpy(&v, payload.data() + at, 8);
+  return v;
+}
+
+}  // namespace gmi::test
