@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <utility>
 
 #include "commands.hpp"
 #include "gmi/chain/chain.hpp"
@@ -74,12 +75,37 @@ void register_chain(CLI::App& app) {
                   "body root's track and the footprints");
   cmd->callback([=] {
     check_output_is_not_input(*output, {*model_path, *path_file});
+    // Every input checked before the walk is synthesized: outputs that are inputs or one another
+    // (--track naming -o's file was silently overwritten), the start, and options the path's
+    // form does not take.
+    if (!track->empty())
+      check_output_is_not_input(*track, {*model_path, *path_file, *output}, "--track");
+    if (!plot_file->empty())
+      check_output_is_not_input(*plot_file, {*model_path, *path_file, *output}, "--plot");
+    const auto same_file = [](const std::string& a, const std::string& b) {
+      std::error_code ec1, ec2;
+      const auto ca = std::filesystem::weakly_canonical(a, ec1);
+      const auto cb = std::filesystem::weakly_canonical(b, ec2);
+      return !ec1 && !ec2 && ca == cb;
+    };
+    for (const auto& [option, file] : {std::pair{"--track", *track}, std::pair{"--plot", *plot_file}})
+      if (!file.empty() && same_file(file, *output))
+        fail(option, "names the file of -o (" + file + "); the walk's BVH would replace it",
+             "give each output its own file");
+    if (!track->empty() && !plot_file->empty() && same_file(*track, *plot_file))
+      fail("--track", "names the file of --plot (" + *track + "); one would replace the other",
+           "give each output its own file");
     auto model = Model::load(*model_path);
     chain::Path path = chain::load_path(*path_file);
+    if (*segments != 0 && path.kind == chain::Path::Kind::Displacements)
+      fail("--segments", *path_file + " is a displacement list: it walks one segment per row",
+           "drop --segments, or give an 'x,z' polyline to cut into that many segments");
     chain::ChainSettings s;
     if (!start->empty()) {
       Eigen::VectorXd p = parse_vector(*start, "--start");
       if (p.size() != 2) fail("--start", "needs two floor coordinates, e.g. 100,0");
+      if (!(p.cwiseAbs().maxCoeff() <= chain::kMaxPathCoordinate))
+        fail("--start", "'" + *start + "' is beyond +-1e9, the largest floor coordinate a chain walks");
       s.start.floor = p;
     }
     s.start.heading = *heading * std::numbers::pi / 180.0;
@@ -91,12 +117,8 @@ void register_chain(CLI::App& app) {
     chain::ChainResult r = chain::chain_walk(model, path, s);
     for (const auto& w : r.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const chain::ChainReport rep = chain::report(r, *model);
-    if (!track->empty()) {
-      check_output_is_not_input(*track, {*model_path, *path_file, *output});
-      write_file_atomic(*track, chain::track_csv(r, *model));
-    }
+    if (!track->empty()) write_file_atomic(*track, chain::track_csv(r, *model));
     if (!plot_file->empty()) {
-      check_output_is_not_input(*plot_file, {*model_path, *path_file, *output});
       chain::save_plot(r, *model, *plot_file,
                        "gmi chain: " + std::filesystem::path(*path_file).filename().string() +
                            ", " + std::to_string(r.segments.size()) + " segments");

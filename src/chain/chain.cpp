@@ -11,6 +11,7 @@
 #include "gmi/align/foot_lock.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/core/limits.hpp"
 #include "gmi/eval/foot_sliding.hpp"
 #include "gmi/eval/motion_metrics.hpp"
 #include "gmi/interp/extract.hpp"
@@ -28,6 +29,14 @@ std::string trim(std::string s) {
   return s.substr(a, b - a + 1);
 }
 
+// Six significant digits ("1e+300", "230"): numbers in messages.
+std::string short_number(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
 bool parse_number(const std::string& text, double& out) {
   const std::string t = trim(text);
   const auto r = std::from_chars(t.data(), t.data() + t.size(), out);
@@ -42,6 +51,7 @@ Path parse_path(const std::string& text, const std::string& source) {
   std::string line;
   int number = 0;
   bool header = false;
+  std::string second = "left";  // the header's second name (left, z or y)
   while (std::getline(in, line)) {
     ++number;
     const std::string where = source + ":" + std::to_string(number);
@@ -61,16 +71,26 @@ Path parse_path(const std::string& text, const std::string& source) {
         fail(where, "unknown header '" + printable(line) + "'",
              "the first line is 'forward,left' (two-stride displacements) or 'x,z' / 'x,y' (a "
              "floor polyline)");
+      second = b;
       header = true;
       continue;
     }
     Eigen::Vector2d row;
     if (!parse_number(a, row[0]) || !parse_number(b, row[1]))
       fail(where, "expected two finite numbers, got '" + printable(line) + "'");
+    const bool disp = path.kind == Path::Kind::Displacements;
+    for (int k = 0; k < 2; ++k)
+      if (!(std::abs(row[k]) <= kMaxPathCoordinate))
+        fail(where,
+             "'" + (k == 0 ? std::string(disp ? "forward" : "x") : second) +
+                 "' = " + short_number(row[k]) + " is beyond +-1e9, the largest " +
+                 (disp ? "displacement" : "floor coordinate") + " a chain walks",
+             "give the path in its model's units");
     path.rows.push_back(row);
   }
   if (!header) fail(source, "no header line", "start with 'forward,left' or 'x,z'");
   if (path.rows.empty()) fail(source, "the path has no rows");
+  path.source = source;
   return path;
 }
 
@@ -244,6 +264,43 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
     min_d = std::min(min_d, d);
   }
 
+  // What the path asks for, checked before anything is synthesized (a path 0,0 -> 0,1e9 or a
+  // million rows ran 30 s and exhausted 8 GB before "out of memory"): its rows and start within
+  // kMaxPathCoordinate, and the frames of the walk and of its segments (kept for the report)
+  // within the Limits. A segment has about the model's T aligned frames; the walk (K - 1) n + 1
+  // strides of (T - 1) / K frames.
+  const std::string where = path.source.empty() ? std::string("chain") : path.source;
+  for (std::size_t k = 0; k < path.rows.size(); ++k)
+    if (!(path.rows[k].cwiseAbs().maxCoeff() <= kMaxPathCoordinate))
+      fail(where, "row " + std::to_string(k + 1) + " holds " +
+                      short_number(path.rows[k].cwiseAbs().maxCoeff()) +
+                      ", beyond +-1e9, the largest number a chain walks");
+  if (!(settings.start.floor.size() == 0 ||
+        settings.start.floor.cwiseAbs().maxCoeff() <= kMaxPathCoordinate) ||
+      !std::isfinite(settings.start.heading))
+    fail("chain start", "beyond +-1e9 or not finite");
+  double segments_needed = static_cast<double>(path.rows.size());
+  if (path.kind == Path::Kind::Polyline) {
+    segments_needed = settings.segments;
+    if (settings.segments == 0)
+      segments_needed = std::max(
+          1.0, std::round((Polyline(path.rows).length() / (mean_d / K) - 1) / (K - 1)));
+  }
+  {
+    const double T = m.frames(), J = m.skeleton()->size();
+    const double walk = ((K - 1) * segments_needed + 1) * (T - 1) / K + 1;
+    const double held = walk + segments_needed * T;
+    if (!(held <= static_cast<double>(limits::kMaxFrames)) ||
+        !(held * J <= static_cast<double>(limits::kMaxJointFrames)))
+      fail(where,
+           "the path needs " + short_number(segments_needed) + " two-stride segments, a walk of " +
+               short_number(walk) + " frames (" + short_number(held) + " with its segments) of " +
+               short_number(J) + " joints: more than gmi holds in memory",
+           "at most " + std::to_string(limits::kMaxJointFrames) +
+               " joint poses (frames x joints) and " + std::to_string(limits::kMaxFrames) +
+               " frames (README, Limits): walk a shorter path or fewer segments");
+  }
+
   // The samples' bounds widened, axis by axis, to include what the path itself asks: a
   // closed-loop correction stays inside them.
   auto keep_in_bounds = [&](const Eigen::Vector2d& c, const Eigen::Vector2d& asked, bool& cut) {
@@ -316,9 +373,7 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
            "the path has fewer than two distinct points: it cannot be cut into "
            "two-stride targets");
     const double length = line.length();
-    int n = settings.segments;
-    if (n == 0)
-      n = std::max(1, static_cast<int>(std::lround((length / (mean_d / K) - 1) / (K - 1))));
+    const int n = static_cast<int>(segments_needed);  // bounded by the check above
     const double stride = length / ((K - 1) * n + 1);
     if (K * stride < 0.5 * min_d) {
       char buf[320];

@@ -13,6 +13,7 @@
 
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/core/limits.hpp"
 
 namespace gmi::geostat {
 
@@ -390,6 +391,30 @@ NumericTable read_csv(const std::filesystem::path& path) {
   return parse_csv(std::make_shared<const FileBytes>(path), path.string());
 }
 
+namespace {
+
+// Distances are taken of the coordinates (the first `columns` columns): each within
+// limits::kMaxCoordinate, so that squared differences summed stay finite (coordinates near 1e300
+// gave an inf/inf bin index and a crash). Names the file, line and column.
+void check_coordinates(const NumericTable& t, Eigen::Index columns, const std::string& source) {
+  for (Eigen::Index c = 0; c < columns; ++c)
+    for (Eigen::Index r = 0; r < t.data.rows(); ++r) {
+      const double v = t.data(r, c);
+      if (std::abs(v) <= limits::kMaxCoordinate) continue;
+      const std::string_view text = t.bytes->view();
+      const auto begin = t.row_spans[static_cast<std::size_t>(r)].first;
+      const long line = 1 + static_cast<long>(std::count(text.begin(), text.begin() + begin, '\n'));
+      char buf[kShortestChars];
+      const std::string shown(buf, write_shortest(buf, v));
+      fail(at(source, line),
+           "column '" + t.names[static_cast<std::size_t>(c)] + "' = " + shown +
+               ": coordinates must be within +-1e150 (distances are squared)",
+           "rescale the coordinates (divide every coordinate column by the same constant)");
+    }
+}
+
+}  // namespace
+
 PointData read_points_csv(const std::filesystem::path& path) {
   NumericTable t = read_csv(path);
   if (t.names.size() < 2)
@@ -397,6 +422,7 @@ PointData read_points_csv(const std::filesystem::path& path) {
                                    std::to_string(t.names.size()));
   PointData p;
   const Eigen::Index d = t.data.cols() - 1;
+  check_coordinates(t, d, path.string());
   p.points = t.data.leftCols(d);
   p.values = t.data.col(d);
   p.names = std::move(t.names);
@@ -414,6 +440,7 @@ NumericTable read_queries_table(const std::filesystem::path& path, Eigen::Index 
          "wrong header: " + std::to_string(t.data.cols()) +
              " columns, the points have D = " + std::to_string(expected_dim),
          "a query file has the coordinate columns c1..cD only, no value");
+  check_coordinates(t, t.data.cols(), path.string());
   return t;
 }
 

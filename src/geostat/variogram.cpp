@@ -58,6 +58,12 @@ PairBinning::PairBinning(const Eigen::Ref<const Eigen::MatrixXd>& points,
   for (Eigen::Index i = 0; i < n_; ++i)
     for (Eigen::Index j = i + 1; j < n_; ++j) {
       h[k] = distance(points.row(i), points.row(j));
+      if (!std::isfinite(h[k]))
+        fail("variogram",
+             "the distance between points " + std::to_string(i + 1) + " and " +
+                 std::to_string(j + 1) + " overflows a double (coordinates up to " +
+                 sci(points.cwiseAbs().maxCoeff()) + ")",
+             "rescale the coordinates (within +-1e150)");
       h_max_ = std::max(h_max_, h[k]);
       ++k;
     }
@@ -73,7 +79,7 @@ PairBinning::PairBinning(const Eigen::Ref<const Eigen::MatrixXd>& points,
         continue;
       }
       const double u = std::ceil(h[k] / h_step_);
-      if (u < 1 || u > nb) continue;
+      if (!(u >= 1 && u <= nb)) continue;  // NaN-safe: the cast below needs a bin in 1..nb
       const auto b = static_cast<std::size_t>(u) - 1;
       per_bin[b].push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j)});
       mean_distance_[static_cast<Eigen::Index>(b)] += h[k];

@@ -70,7 +70,7 @@ class ModelWriter {
 // (offsets, translations, kernel coefficients, trends, K^-1, the samples' normalized controls): the
 // product of two such numbers, summed over a thousand terms, is still finite. A built model's
 // numbers are many orders of magnitude smaller.
-constexpr double kMaxMagnitude = 1e150;
+constexpr double kMaxMagnitude = limits::kMaxCoordinate;
 
 // Shortest text that reads back as the same double ("-0", "1e+308", "0.1").
 std::string num(double v) {
@@ -444,9 +444,12 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
         r.invalid("sample " + std::to_string(i) + " control on " + axis,
                   "= " + num(c) + ", outside the model's bounds [" + num(m->lower_[d]) + ", " +
                       num(m->upper_[d]) + "]");
-      if (!(std::abs(u) <= kMaxMagnitude))
+      // The build refuses controls beyond 1e150 of the manifest's scales; the model's scales may
+      // be those times an axis factor (anisotropy), hence the margin.
+      if (!(std::abs(u) <= 100 * kMaxMagnitude))
         r.invalid("sample " + std::to_string(i) + " control on " + axis,
-                  "= " + num(c) + " is " + num(u) + " scales from 0, beyond the 1e150 that distances can be computed with");
+                  "= " + num(c) + " is " + num(u) +
+                      " scales from 0, beyond the 1e152 that distances can be computed with");
     }
   }
   for (int i = 0; i < N; ++i)

@@ -1,12 +1,15 @@
 #include "gmi/interp/sample_set.hpp"
 
 #include <cmath>
+#include <iomanip>
 #include <set>
+#include <sstream>
 
 #include "gmi/align/align.hpp"
 #include "gmi/align/facing.hpp"
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
+#include "gmi/core/limits.hpp"
 #include "gmi/interp/extract.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
@@ -132,6 +135,33 @@ void measure_controls(const Manifest& manifest, SampleSet& s) {
       fail(mwhere, "control axis '" + manifest.axes[d] + "' has the same value in every clip",
            "drop the axis or vary it across samples");
     s.scales[d] = std::sqrt(var);
+  }
+}
+
+// 3b. Distances are taken of the normalized controls c / scale: each finite scale and every
+// normalized control within limits::kMaxCoordinate, so that no squared distance overflows (controls
+// times 1e298 with scales = [1, 1] crashed the build).
+void check_normalized_controls(const Manifest& manifest, const SampleSet& s) {
+  const std::string mwhere = manifest.path.empty() ? "<manifest>" : manifest.path.string();
+  const auto text = [](double v) {
+    std::ostringstream os;
+    os << std::setprecision(6) << v;
+    return os.str();
+  };
+  for (Eigen::Index d = 0; d < s.controls.cols(); ++d) {
+    const std::string axis = "control axis '" + manifest.axes[static_cast<std::size_t>(d)] + "'";
+    if (!(std::isfinite(s.scales[d]) && s.scales[d] > 0))
+      fail(mwhere, axis + ": its scale (the samples' standard deviation) overflows a double",
+           "give the controls in a smaller unit, or set [control] scales");
+    for (Eigen::Index i = 0; i < s.controls.rows(); ++i) {
+      const double c = s.controls(i, d), u = c / s.scales[d];
+      if (!(std::abs(u) <= limits::kMaxCoordinate))
+        fail(clip_where(manifest, manifest.clips[static_cast<std::size_t>(i)]),
+             axis + " = " + text(c) + " is " + text(std::abs(u)) + " times its scale " +
+                 text(s.scales[d]) + "; distances are computed up to " +
+                 text(limits::kMaxCoordinate) + " scales",
+             "give the controls in a smaller unit, or a larger [control] scales entry");
+    }
   }
 }
 
@@ -287,6 +317,7 @@ SampleSet prepare_samples(const Manifest& manifest, Progress& progress) {
   const std::vector<Motion> raw = load_clips(manifest, s, progress);
   canonicalize_clips(raw, s);
   measure_controls(manifest, s);
+  check_normalized_controls(manifest, s);
   choose_reference(manifest, s);
   const align::AlignSettings as = align_settings(manifest, s);
   const Motion& ref = s.clips[s.reference];

@@ -14,6 +14,37 @@ if(TARGET gmi)
                RC 1 STDERR_ONE_LINE STDOUT_EMPTY ABSENT ${_o}
                STDERR_RE "gmi: error: chain: model 'reach' is not a gait model"
                PROPERTIES FIXTURES_REQUIRED cli_interp_model)
+  # Issue 24, item 15: inputs refused before the model is walked (any model: these come first),
+  # one line naming the option or the CSV line, nothing written. --track naming -o's or --plot's
+  # file was silently overwritten; --segments with a displacement list silently ignored; a 1e300
+  # row or --start 1e308,1e308 ended in "bvh write: frame 0 holds a non-finite number".
+  set(_data ${PROJECT_SOURCE_DIR}/tests/data/chain)
+  gmi_cli_test(NAME cli.chain.track_is_output
+               ARGS chain^^${_m}^^--path^^${_data}/turns.csv^^-o^^${_o}^^--track^^${_o}
+               RC 1 STDERR_ONE_LINE STDOUT_EMPTY ABSENT ${_o}
+               STDERR_RE "^gmi: error: --track: names the file of -o [(][^\n]*never[.]bvh[)]"
+               PROPERTIES FIXTURES_REQUIRED cli_interp_model)
+  set(_t ${CMAKE_CURRENT_BINARY_DIR}/never-track.svg)
+  gmi_cli_test(NAME cli.chain.track_is_plot
+               ARGS chain^^${_m}^^--path^^${_data}/turns.csv^^-o^^${_o}^^--track^^${_t}^^--plot^^${_t}
+               RC 1 STDERR_ONE_LINE STDOUT_EMPTY ABSENT ${_o} ${_t}
+               STDERR_RE "^gmi: error: --track: names the file of --plot"
+               PROPERTIES FIXTURES_REQUIRED cli_interp_model)
+  gmi_cli_test(NAME cli.chain.segments_with_displacements
+               ARGS chain^^${_m}^^--path^^${_data}/turns.csv^^-o^^${_o}^^--segments^^8
+               RC 1 STDERR_ONE_LINE STDOUT_EMPTY ABSENT ${_o}
+               STDERR_RE "^gmi: error: --segments: [^\n]*turns[.]csv is a displacement list: it walks one segment per row"
+               PROPERTIES FIXTURES_REQUIRED cli_interp_model)
+  gmi_cli_test(NAME cli.chain.start_beyond_range
+               ARGS chain^^${_m}^^--path^^${_data}/turns.csv^^-o^^${_o}^^--start^^1e308,1e308
+               RC 1 STDERR_ONE_LINE STDOUT_EMPTY ABSENT ${_o}
+               STDERR_RE "^gmi: error: --start: '1e308,1e308' is beyond [+]-1e9"
+               PROPERTIES FIXTURES_REQUIRED cli_interp_model)
+  gmi_cli_test(NAME cli.chain.row_beyond_range
+               ARGS chain^^${_m}^^--path^^${_data}/huge-row.csv^^-o^^${_o}
+               RC 1 STDERR_ONE_LINE STDOUT_EMPTY ABSENT ${_o}
+               STDERR_RE "^gmi: error: [^\n]*huge-row[.]csv:4: 'forward' = 1e[+]300 is beyond [+]-1e9"
+               PROPERTIES FIXTURES_REQUIRED cli_interp_model)
 endif()
 # The picture test draws text through Cairo: fontconfig's process-wide cache is not freed at exit.
 set_tests_properties(gmi_chain_tests PROPERTIES ENVIRONMENT

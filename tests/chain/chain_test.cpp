@@ -260,6 +260,43 @@ TEST_F(Chain, ExtrapolatedSegmentsWarnOrAreRefused) {
   EXPECT_THROW(gmi::chain::chain_walk(model_, path, s), gmi::Error);
 }
 
+// Issue 24, item 15: a path 0,0 -> 0,1e9 or a million rows ran 30 s and exhausted 8 GB before
+// "out of memory"; a 1e300 row printed a 300-digit warning and then "bvh write: frame 0 holds a
+// non-finite number" without naming the CSV. Now each is refused, naming the path's file, before
+// any segment is synthesized.
+TEST_F(Chain, PathsBeyondTheLimitsAreRefusedBeforeAnyWork) {
+  auto message = [&](gmi::chain::Path p, const gmi::chain::ChainSettings& s = {}) {
+    p.source = "p.csv";
+    try {
+      gmi::chain::chain_walk(model_, p, s);
+    } catch (const gmi::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // 1e9 cm at the samples' strides: millions of segments, far beyond 2^24 joint poses.
+  const std::string polyline_error = message(polyline({{0, 0}, {0, 1e9}}));
+  EXPECT_NE(polyline_error.find("p.csv: the path needs "), std::string::npos) << polyline_error;
+  EXPECT_NE(polyline_error.find("two-stride segments, a walk of "), std::string::npos);
+  EXPECT_NE(polyline_error.find("more than gmi holds in memory"), std::string::npos);
+  const std::string rows_error =
+      message(displacements(std::vector<Eigen::Vector2d>(1000000, Eigen::Vector2d(230, 0))));
+  EXPECT_NE(rows_error.find("p.csv: the path needs 1e+06 two-stride segments"), std::string::npos)
+      << rows_error;
+  // 30 rows fit (the walk and its segments are far below the limits).
+  const auto path_30 = displacements(std::vector<Eigen::Vector2d>(30, Eigen::Vector2d(230, 0)));
+  gmi::chain::ChainSettings open;
+  open.closed_loop = false;
+  EXPECT_EQ(message(path_30, open), "no error");
+  // Rows and start beyond 1e9 (a Path built in code; the CSV reader names the line itself).
+  EXPECT_NE(message(displacements({{230, 0}, {1e300, 0}})).find("p.csv: row 2 holds 1e+300"),
+            std::string::npos);
+  gmi::chain::ChainSettings far;
+  far.start.floor = Eigen::Vector2d(1e308, 1e308);
+  EXPECT_NE(message(displacements({{230, 0}}), far).find("chain start: beyond +-1e9"),
+            std::string::npos);
+}
+
 TEST(ChainPath, CsvFormsAndErrors) {
   auto d = gmi::chain::parse_path("# turns\nforward,left\n230,0\n 220 , 30\n", "p.csv");
   EXPECT_EQ(d.kind, gmi::chain::Path::Kind::Displacements);
@@ -281,6 +318,14 @@ TEST(ChainPath, CsvFormsAndErrors) {
   EXPECT_NE(what("forward,left\n1,2,3\n").find("p.csv:2: expected two comma-separated"),
             std::string::npos);
   EXPECT_NE(what("forward,left\n").find("no rows"), std::string::npos);
+  // Issue 24, item 15: numbers beyond 1e9 are refused by line and column.
+  EXPECT_NE(what("forward,left\n230,0\n1e300,0\n")
+                .find("p.csv:3: 'forward' = 1e+300 is beyond +-1e9, the largest displacement"),
+            std::string::npos);
+  EXPECT_NE(what("x,z\n0,0\n0,-2e9\n")
+                .find("p.csv:3: 'z' = -2e+09 is beyond +-1e9, the largest floor coordinate"),
+            std::string::npos);
+  EXPECT_EQ(gmi::chain::parse_path("forward,left\n230,0\n", "p.csv").source, "p.csv");
 }
 
 }  // namespace

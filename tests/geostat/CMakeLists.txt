@@ -73,6 +73,16 @@ if(TARGET gmi)
   gmi_cli_test(NAME geostat_cli_huge_values LABELS geostat RC 1
                ARGS geostat variogram ${geodata}/huge_values.csv
                OUTPUT_RE "^gmi: error: variogram: the semivariance of bin [0-9]+ overflows a double")
+  # Issue 24, item 9: coordinates near 1e300 crashed variogram, fit and cv (exit 139); refused
+  # naming the file, line and column. Within +-1e150 they work.
+  foreach(cmd variogram fit cv)
+    gmi_cli_test(NAME geostat_cli_coordinates_1e300_${cmd} LABELS geostat RC 1 STDERR_ONE_LINE
+                 STDOUT_EMPTY ARGS geostat ${cmd} ${geodata}/coords_1e300.csv
+                 STDERR_RE "^gmi: error: [^\n]*coords_1e300[.]csv:2: column 'x' = 1e[+]300: coordinates must be within [+]-1e150")
+  endforeach()
+  gmi_cli_test(NAME geostat_cli_coordinates_1e149 LABELS geostat RC 0
+               ARGS geostat fit ${geodata}/coords_1e149.csv --p 1.5
+               OUTPUT_RE "^model,p,theta0,theta1,theta2,cressie_objective\nStb1[.]5,1[.]5,")
   gmi_cli_test(NAME geostat_cli_shifted_square LABELS geostat RC 0
                ARGS geostat fit ${geodata}/shifted_1e8.csv --p 1.5
                OUTPUT_RE "^model,p,theta0,theta1,theta2,cressie_objective\n")

@@ -103,3 +103,20 @@ TEST(GeostatHostile, BinsAreBounded) {
   EXPECT_THAT(error_of([&] { s.validate(); }), HasSubstr("must be between 1 and 10000"));
   EXPECT_THAT(error_of([&] { gg::PairBinning(hostile_grid(3), s); }), HasSubstr("bins"));
 }
+
+// Issue 24, item 9: coordinates near 1e300 made every squared distance inf, the bin index
+// ceil(inf / inf) NaN, and its cast to an index wrote outside the bins (exit 139). The library
+// refuses a distance that overflows; the CSV reader refuses such coordinates by file, line and
+// column first (tests/geostat/CMakeLists.txt, geostat_cli_coordinates_1e300).
+TEST(GeostatHostile, ADistanceBeyondTheDoubleRangeIsRefusedNotBinned) {
+  const Eigen::MatrixXd p = 1e200 * hostile_grid(3);
+  const Eigen::VectorXd r = (3 * hostile_grid(3).col(0).array()).sin();
+  EXPECT_THAT(error_of([&] { gg::empirical_variogram(p, r); }),
+              HasSubstr("variogram: the distance between points 1 and 2 overflows a double "
+                        "(coordinates up to 8e+199)"));
+  // 1e150 is fine: the same variogram as the unit grid's, the distances scaled by 1e150.
+  const gg::EmpiricalVariogram unit = gg::empirical_variogram(hostile_grid(3), r);
+  const gg::EmpiricalVariogram big = gg::empirical_variogram(1e150 * hostile_grid(3), r);
+  EXPECT_NEAR(big.h_max / 1e150, unit.h_max, 1e-12 * unit.h_max);
+  EXPECT_EQ(big.count, unit.count);
+}

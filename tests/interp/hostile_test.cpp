@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <iomanip>
+#include <sstream>
 
 #include "feed.hpp"
 #include "model_bytes.hpp"
@@ -198,6 +200,34 @@ TEST(HostileManifest, TooManyClipsAreRefused) {
               HasSubstr("/tmp/m.toml:3: 1001 clips; gmi builds models of at most 1000 samples"));
 }
 
+// Issue 24, item 9: controls times 1e298 with scales = [1] crashed gmi build (exit 139: squared
+// distances inf, a NaN bin index). Refused by the clip's line, naming the axis and its scale; so is
+// a default scale (the standard deviation) that overflows.
+TEST(HostileManifest, ControlsBeyondTheRangeOfDistancesAreRefusedByClip) {
+  const auto& f = sticks();
+  const auto prepare_error = [&](const std::string& head, double factor) {
+    std::string m = head;
+    for (int i = 0; i < 5; ++i) {
+      std::ostringstream c;
+      c << std::setprecision(17) << factor * i;
+      m += "[[clip]]\nfile = \"s" + std::to_string(i) + ".bvh\"\ncontrol = [" + c.str() + "]\n";
+    }
+    gmi::write_file_atomic(f.dir / "big.toml", m);
+    gmi::SilentProgress quiet;
+    return error_of([&] { gmi::prepare_samples(gmi::load_manifest(f.dir / "big.toml"), quiet); });
+  };
+  // Lines 1-4 the head; clip 1 at line 8.
+  EXPECT_THAT(prepare_error("name = \"big\"\n[control]\naxes = [\"a\"]\nscales = [1]\n", 1e298),
+              HasSubstr("big.toml:8: clip 's1': control axis 'a' = 1e+298 is 1e+298 times its "
+                        "scale 1; distances are computed up to 1e+150 scales"));
+  EXPECT_THAT(prepare_error("name = \"big\"\n[control]\naxes = [\"a\"]\n", 1e300),
+              HasSubstr("big.toml: control axis 'a': its scale (the samples' standard deviation) "
+                        "overflows a double"));
+  // Within range, the same clips prepare.
+  EXPECT_EQ(prepare_error("name = \"big\"\n[control]\naxes = [\"a\"]\nscales = [1]\n", 1e140),
+            "no error");
+}
+
 // --- Model files ---------------------------------------------------------------------------------
 
 TEST(HostileModel, NonFiniteNumberIsRefusedOnLoad) {
@@ -335,7 +365,7 @@ TEST(HostileModel, OneBadParameterWithAValidChecksumIsRefusedByName) {
               HasSubstr(head + "axis 'a' scale = 0, must be > 0"));
   EXPECT_THAT(load(with_double(payload, scale, 1e-300)),
               HasSubstr(head + "sample 1 control on axis 'a' = 10 is 9.999999999999999e+300 "
-                               "scales from 0, beyond the 1e150"));
+                               "scales from 0, beyond the 1e152"));
   EXPECT_THAT(load(with_double(payload, lower, 50.0)),
               HasSubstr(head + "axis 'a' bounds [50, 40] have the lower above the upper"));
   EXPECT_THAT(load(with_double(payload, upper, 30.0)),

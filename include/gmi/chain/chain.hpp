@@ -45,12 +45,18 @@ struct Path {
   // Displacements: (forward, left) per segment, the model's control units (cm). Polyline: floor
   // points, (x, z) for a Y-up skeleton, (x, y) for Z-up, file units.
   std::vector<Eigen::Vector2d> rows;
+  std::string source;  // the file it was read from, for messages ("" when built in code)
 };
+
+// The largest magnitude of a path's number (a displacement or a floor coordinate) and of a start
+// position: 1e9 (10,000 km in centimetres). Beyond, a walk cannot be synthesized (its frames are
+// bounded by the Limits long before) and its numbers do not print as numbers.
+inline constexpr double kMaxPathCoordinate = 1e9;
 
 // CSV text: '#' comments and blank lines skipped; the first other line is the header,
 // `forward,left` for displacements or `x,z` / `x,y` for a polyline; then one row of two finite
-// numbers per line. Throws gmi::Error naming `source`:line for anything else, and for an empty
-// list.
+// numbers within +-kMaxPathCoordinate per line. Throws gmi::Error naming `source`:line for
+// anything else, and for an empty list.
 Path parse_path(const std::string& text, const std::string& source);
 Path load_path(const std::filesystem::path& file);
 
@@ -101,7 +107,10 @@ struct ChainResult {
 };
 
 // The chained walk along `path`. Throws gmi::Error when the model is not a gait model of K >= 2
-// strides with two control axes, when a polyline cannot be cut into two-stride targets (fewer than
+// strides with two control axes, when the walk would need more frames than the Limits allow
+// (checked before anything is synthesized: about ((K - 1) n + 1) (T - 1) / K frames for n
+// segments of the model's T aligned frames, with the n segments kept beside it), when a row or
+// the start lies beyond kMaxPathCoordinate, when a polyline cannot be cut into two-stride targets (fewer than
 // two distinct points, or a path so short, or so many segments, that a target would be nearer than
 // half the shortest sample displacement), and with settings.strict for an extrapolated segment.
 ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,

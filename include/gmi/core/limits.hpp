@@ -25,6 +25,10 @@ inline constexpr long kMaxBins = 1000;
 inline constexpr long kMaxGridCells = 4'000'000;
 // DTW max_run (L): the path's state (2L+1 values) is stored in one signed byte per cell.
 inline constexpr long kMaxRun = 63;
+// Largest magnitude of a coordinate that distances are taken of (a normalized control c / scale, a
+// geostat CSV coordinate), and of any number a model file holds where synthesis multiplies it:
+// squared and summed over a thousand terms it stays finite.
+inline constexpr double kMaxCoordinate = 1e150;
 // DTW predecessor table, bytes (ref frames x sample frames x (2L+1)).
 inline constexpr std::uint64_t kMaxDtwBytes = std::uint64_t{1} << 31;
 
