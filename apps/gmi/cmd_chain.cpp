@@ -88,7 +88,8 @@ void register_chain(CLI::App& app) {
       const auto cb = std::filesystem::weakly_canonical(b, ec2);
       return !ec1 && !ec2 && ca == cb;
     };
-    for (const auto& [option, file] : {std::pair{"--track", *track}, std::pair{"--plot", *plot_file}})
+    for (const auto& [option, file] :
+         {std::pair{"--track", *track}, std::pair{"--plot", *plot_file}})
       if (!file.empty() && same_file(file, *output))
         fail(option, "names the file of -o (" + file + "); the walk's BVH would replace it",
              "give each output its own file");
@@ -105,7 +106,8 @@ void register_chain(CLI::App& app) {
       Eigen::VectorXd p = parse_vector(*start, "--start");
       if (p.size() != 2) fail("--start", "needs two floor coordinates, e.g. 100,0");
       if (!(p.cwiseAbs().maxCoeff() <= chain::kMaxPathCoordinate))
-        fail("--start", "'" + *start + "' is beyond +-1e9, the largest floor coordinate a chain walks");
+        fail("--start",
+             "'" + *start + "' is beyond +-1e9, the largest floor coordinate a chain walks");
       s.start.floor = p;
     }
     s.start.heading = *heading * std::numbers::pi / 180.0;

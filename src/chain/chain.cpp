@@ -283,8 +283,8 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
   if (path.kind == Path::Kind::Polyline) {
     segments_needed = settings.segments;
     if (settings.segments == 0)
-      segments_needed = std::max(
-          1.0, std::round((Polyline(path.rows).length() / (mean_d / K) - 1) / (K - 1)));
+      segments_needed =
+          std::max(1.0, std::round((Polyline(path.rows).length() / (mean_d / K) - 1) / (K - 1)));
   }
   {
     const double T = m.frames(), J = m.skeleton()->size();

@@ -200,8 +200,8 @@ class ModelReader {
     fail(source_, "damaged model file: its content " + what,
          "rebuild it with 'gmi build MANIFEST.toml -o MODEL.gmi'");
   }
-  // A field read whole but out of its range: "damaged model file: frame 3, kernel group 0, variogram
-  // theta2 (range) = -0, must be > 0".
+  // A field read whole but out of its range: "damaged model file: frame 3, kernel group 0,
+  // variogram theta2 (range) = -0, must be > 0".
   [[noreturn]] void invalid(const std::string& field, const std::string& what) const {
     fail(source_, "damaged model file: " + where_ + field + " " + what,
          "rebuild it with 'gmi build MANIFEST.toml -o MODEL.gmi'");
@@ -209,7 +209,8 @@ class ModelReader {
 
  private:
   [[noreturn]] void too_large(const std::string& field, double v) const {
-    invalid(field, "= " + num(v) + ", beyond the 1e150 in magnitude that synthesis can compute with");
+    invalid(field,
+            "= " + num(v) + ", beyond the 1e150 in magnitude that synthesis can compute with");
   }
   const std::string& b_;
   std::size_t pos_;
@@ -236,7 +237,8 @@ void write_skeleton(ModelWriter& w, const Skeleton& s) {
 
 std::shared_ptr<const Skeleton> read_skeleton(ModelReader& r) {
   const int up_code = r.i32();
-  if (up_code != 0 && up_code != 1) r.invalid("skeleton up axis", "code " + std::to_string(up_code) + ", not 0 (Y) or 1 (Z)");
+  if (up_code != 0 && up_code != 1)
+    r.invalid("skeleton up axis", "code " + std::to_string(up_code) + ", not 0 (Y) or 1 (Z)");
   const UpAxis up = up_code == 0 ? UpAxis::Y : UpAxis::Z;
   int n = r.i32();
   if (n <= 0 || n > 100000) r.damaged("holds an impossible joint count");
@@ -434,10 +436,11 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
       r.invalid(name, "= " + num(value) + " s, outside [1e-05, 60] s");
   for (int d = 0; d < D; ++d) {
     const std::string axis = "axis '" + printable(m->axes_[d]) + "'";
-    if (!(m->scales_[d] > 0)) r.invalid(axis + " scale", "= " + num(m->scales_[d]) + ", must be > 0");
+    if (!(m->scales_[d] > 0))
+      r.invalid(axis + " scale", "= " + num(m->scales_[d]) + ", must be > 0");
     if (!(m->lower_[d] <= m->upper_[d]))
       r.invalid(axis + " bounds", "[" + num(m->lower_[d]) + ", " + num(m->upper_[d]) +
-                                     "] have the lower above the upper");
+                                      "] have the lower above the upper");
     for (int i = 0; i < N; ++i) {
       const double c = m->controls_(i, d), u = c / m->scales_[d];
       if (!(c >= m->lower_[d] && c <= m->upper_[d]))
@@ -454,7 +457,8 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
   }
   for (int i = 0; i < N; ++i)
     if (!(m->rbf_radius_[i] >= 0))
-      r.invalid("rbf radius of sample " + std::to_string(i), "= " + num(m->rbf_radius_[i]) + ", must be >= 0");
+      r.invalid("rbf radius of sample " + std::to_string(i),
+                "= " + num(m->rbf_radius_[i]) + ", must be >= 0");
   for (int j : m->rotation_joints_)
     if (j < 0 || j >= J) r.damaged("is inconsistent (rotation joints)");
   {

@@ -28,7 +28,8 @@ std::string short_number(double v) {
   return os.str();
 }
 
-[[noreturn]] void fault(const std::string& where, const std::string& what, const std::string& hint) {
+[[noreturn]] void fault(const std::string& where, const std::string& what,
+                        const std::string& hint) {
   throw ModelFault(format_error(where, what, hint));
 }
 }  // namespace
@@ -72,9 +73,9 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
     // timing coefficients whose products overflow).
     if (!(lengths[i] <= static_cast<double>(limits::kMaxFrames)))
       fault("model '" + printable(m.name()) + "'",
-           "predicts " + short_number(lengths[i]) + " frames for its own sample '" +
-               printable(m.sample_names()[static_cast<std::size_t>(i)]) + "'",
-           "the model's timing coefficients are damaged; rebuild it");
+            "predicts " + short_number(lengths[i]) + " frames for its own sample '" +
+                printable(m.sample_names()[static_cast<std::size_t>(i)]) + "'",
+            "the model's timing coefficients are damaged; rebuild it");
   }
   length_bound_ = length_bound(lengths);
   set_control(m.controls().row(m.reference()).transpose());
@@ -125,8 +126,8 @@ void Synthesizer::check_timeline() const {
   const int T = model_->frames();
   if (!std::isfinite(a_[T - 1]))
     fault("model '" + printable(model_->name()) + "'",
-         "its timing prediction at this control is not a finite number",
-         "the model's timing coefficients are damaged; rebuild it");
+          "its timing prediction at this control is not a finite number",
+          "the model's timing coefficients are damaged; rebuild it");
 }
 
 void Synthesizer::finish_timeline() {
@@ -349,9 +350,9 @@ Motion Synthesizer::render(const align::FloorPlacement& start) {
       const std::size_t i = static_cast<std::size_t>(s) * joints_ + j;
       if (!out.translations[i].allFinite() || !out.rotations[i].coeffs().allFinite())
         fault("model '" + printable(model_->name()) + "'",
-             "synthesized a non-finite pose at this control (frame " + std::to_string(s) +
-                 ", joint '" + printable(model_->skeleton()->joint(j).name) + "')",
-             "its predictions overflow this far outside its samples, or the model is damaged");
+              "synthesized a non-finite pose at this control (frame " + std::to_string(s) +
+                  ", joint '" + printable(model_->skeleton()->joint(j).name) + "')",
+              "its predictions overflow this far outside its samples, or the model is damaged");
     }
   if (foot_lock()) align::lock_feet(out, feet_);
   // Canonical frame 0 has the body root over the origin; its control frame's heading is zero for

@@ -438,7 +438,8 @@ Reply Service::synthesize(std::string_view body) {
     out["joints"] = motion.joints();
     out["length_clamped"] = s->length_clamped();
     const Eigen::MatrixXd p = joint_positions(motion);  // frames x 3J
-    if (!p.allFinite())  // never a 200 with null positions
+    // Never a 200 with null positions.
+    if (!p.allFinite())
       return error_reply(500, "model", "the synthesized joint positions are not finite numbers",
                          "the model's coefficients overflow at this control; rebuild it");
     json positions = json::array();

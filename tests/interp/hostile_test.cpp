@@ -13,13 +13,13 @@
 #include <sstream>
 
 #include "feed.hpp"
-#include "model_bytes.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/core/progress.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/interp/synthesizer.hpp"
+#include "model_bytes.hpp"
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
@@ -308,9 +308,8 @@ TEST(HostileModel, OneBadParameterWithAValidChecksumIsRefusedByName) {
     return error_of([&] { gmi::Model::deserialize(gmi::fuzz::framed_model(p), "m.gmi"); });
   };
   const GroupBytes& g = last.groups[pose];
-  const std::string group =
-      "m.gmi: damaged model file: frame " + std::to_string(T - 1) + ", kernel group " +
-      std::to_string(pose) + ", ";
+  const std::string group = "m.gmi: damaged model file: frame " + std::to_string(T - 1) +
+                            ", kernel group " + std::to_string(pose) + ", ";
   const std::string frame = "m.gmi: damaged model file: frame " + std::to_string(T - 1) + ", ";
   // Variogram parameters: signs, zero range, magnitude, unit sill.
   EXPECT_THAT(load(with_double(payload, g.variogram + kVarioTheta2, -0.0)),
@@ -382,8 +381,8 @@ TEST(HostileModel, OneBadParameterWithAValidChecksumIsRefusedByName) {
               HasSubstr(head + "skeleton joint offset = -1e+300, beyond the 1e150"));
   // Frame times: the model's, then (after the reference's frame count) the reference motion's;
   // then the reference's translations and rotations.
-  const std::size_t frame_time = offset + 24 + 4 + 24 + 4 + 3 * 4 + 4 + 4 + 4 + 8 +
-                                 4 * model.rotation_joints().size() + 4;
+  const std::size_t frame_time =
+      offset + 24 + 4 + 24 + 4 + 3 * 4 + 4 + 4 + 4 + 8 + 4 * model.rotation_joints().size() + 4;
   ASSERT_EQ(double_at(payload, frame_time), model.frame_time());
   const std::size_t ref_time = frame_time + 8 + 4;
   ASSERT_EQ(double_at(payload, ref_time), model.reference_motion().frame_time);
@@ -391,8 +390,7 @@ TEST(HostileModel, OneBadParameterWithAValidChecksumIsRefusedByName) {
               HasSubstr(head + "frame time = 0 s, outside [1e-05, 60] s"));
   EXPECT_THAT(load(with_double(payload, ref_time, 1e6)),
               HasSubstr(head + "reference motion frame time = 1e+06 s, outside [1e-05, 60] s"));
-  const std::size_t rotations =
-      ref_time + 8 + 24 * model.reference_motion().translations.size();
+  const std::size_t rotations = ref_time + 8 + 24 * model.reference_motion().translations.size();
   ASSERT_EQ(double_at(payload, rotations), model.reference_motion().rotations[0].w());
   std::string zero_rotation = payload;
   for (int k = 0; k < 4; ++k) zero_rotation = with_double(zero_rotation, rotations + 8 * k, 0.0);
@@ -417,8 +415,8 @@ TEST(HostileModel, TimingThatOverflowsIsAModelFaultNotANanMotion) {
   std::size_t k = 0;
   while (f.groups[k].first_channel + f.groups[k].channels <= timing) ++k;
   const int column = timing - f.groups[k].first_channel;
-  const std::size_t at = last.groups[k].trend + static_cast<std::size_t>(column) *
-                                                    (model.dimension() + 1) * 8;
+  const std::size_t at =
+      last.groups[k].trend + static_cast<std::size_t>(column) * (model.dimension() + 1) * 8;
   ASSERT_EQ(double_at(payload, at), f.groups[k].trend(0, column));
   const auto damaged =
       gmi::Model::deserialize(gmi::fuzz::framed_model(with_double(payload, at, 1e150)), "m.gmi");

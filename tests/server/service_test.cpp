@@ -12,12 +12,12 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "feed.hpp"
 #include "gmi/bvh/document.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
-#include "feed.hpp"
 #include "gmi/server/limits.hpp"
 #include "model_bytes.hpp"
 #include "reach_family.hpp"
@@ -408,11 +408,11 @@ TEST(ServerApi, AModelWhoseTimingOverflowsIsRefusedBeforeServing) {
   // A theta2 of -0 in the last frame's pose group does not even load.
   std::size_t pose = 0;
   while (f.groups[pose].channels == 1) ++pose;
-  EXPECT_THROW(gmi::Model::deserialize(
-                   gmi::fuzz::framed_model(with_double(
-                       payload, last.groups[pose].variogram + kVarioTheta2, -0.0)),
-                   "m.gmi"),
-               gmi::Error);
+  EXPECT_THROW(
+      gmi::Model::deserialize(gmi::fuzz::framed_model(with_double(
+                                  payload, last.groups[pose].variogram + kVarioTheta2, -0.0)),
+                              "m.gmi"),
+      gmi::Error);
 }
 
 TEST(ServerStatic, RootMustBeAFolder) {

@@ -110,9 +110,10 @@ struct ChainResult {
 // strides with two control axes, when the walk would need more frames than the Limits allow
 // (checked before anything is synthesized: about ((K - 1) n + 1) (T - 1) / K frames for n
 // segments of the model's T aligned frames, with the n segments kept beside it), when a row or
-// the start lies beyond kMaxPathCoordinate, when a polyline cannot be cut into two-stride targets (fewer than
-// two distinct points, or a path so short, or so many segments, that a target would be nearer than
-// half the shortest sample displacement), and with settings.strict for an extrapolated segment.
+// the start lies beyond kMaxPathCoordinate, when a polyline cannot be cut into two-stride targets
+// (fewer than two distinct points, or a path so short, or so many segments, that a target would be
+// nearer than half the shortest sample displacement), and with settings.strict for an extrapolated
+// segment.
 ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
                        const ChainSettings& settings = {});
 
