@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "gmi/align/align.hpp"
 #include "gmi/align/contacts.hpp"
+#include "gmi/align/facing.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/core/limits.hpp"
@@ -184,7 +185,11 @@ void register_segment_command(CLI::App& app) {
   c->footer(
       "The window starts at the first touchdown of the chosen foot after the body root moves\n"
       "faster than --start-speed, and ends at the K-th following touchdown of the same foot\n"
-      "(inclusive), so both ends are in the same phase. --frames A:B cuts an explicit range.\n\n"
+      "(inclusive), so both ends are in the same phase. A stride under 0.6 x the clip's median\n"
+      "stride is a contact fragment and is merged; no window spans a stride over 1.6 x the\n"
+      "median (a missed contact or a pause): each is a warning naming the clip. Prints the\n"
+      "window, its strides and the body root's displacement in the window's facing frame.\n"
+      "--frames A:B cuts an explicit range.\n\n"
       "Example:\n"
       "  gmi segment walk.bvh --foot left --strides 2 -o walk_2strides.bvh\n"
       "  gmi segment walk.bvh --frames 10:76 -o walk_cut.bvh");
@@ -220,6 +225,11 @@ void register_segment_command(CLI::App& app) {
         fail("--frames " + *frames,
              "expected FIRST:LAST with 0 <= FIRST < LAST <= " + std::to_string(m.frames - 1));
       first = a, last = b;
+      const Eigen::Vector2d disp = align::window_displacement(slice(m, first, last + 1),
+                                                              align::body_root(m), *strides);
+      std::printf("window [%d, %d] (%d frames); body root displacement fwd %.1f, left %.1f units"
+                  " (facing frame of %d strides)\n",
+                  first, last, last - first + 1, disp.x(), disp.y(), *strides);
     } else {
       const int f = align::resolve_foot(*m.skeleton, foot_joint->empty() ? *foot : *foot_joint);
       align::SegmentSettings st;
@@ -228,9 +238,19 @@ void register_segment_command(CLI::App& app) {
       st.contacts = co->settings();
       print_contacts(m, feet_of(m, {}, *clip), st.contacts, false);
       const align::GaitWindow w = align::find_gait_window(m, f, st, *clip);
+      for (const std::string& note : w.notes) std::fprintf(stderr, "warning: %s\n", note.c_str());
       std::printf("moving from frame %d; window [%d, %d] (%d frames, %d strides of %s)\n",
                   w.moving_frame, w.first, w.last, w.frames(), *strides,
                   m.skeleton->joint(f).name.c_str());
+      std::string lengths;
+      for (int d : w.strides) lengths += (lengths.empty() ? "" : ", ") + std::to_string(d);
+      const Eigen::Vector2d disp =
+          align::window_displacement(align::cut(m, w), align::body_root(m), *strides);
+      std::printf("strides %s frames (clip median %s); body root displacement fwd %.1f, left %.1f"
+                  " units (facing frame)\n",
+                  lengths.c_str(),
+                  w.median_stride > 0 ? std::to_string(w.median_stride).c_str() : "n/a",
+                  disp.x(), disp.y());
       first = w.first, last = w.last;
     }
     if (!out->empty()) {

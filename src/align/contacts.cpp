@@ -203,6 +203,73 @@ void SegmentSettings::validate(const std::string& where) const {
   contacts.validate(where + ": contacts");
 }
 
+namespace {
+
+int median_of(std::vector<int> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2] + 1) / 2;
+}
+
+// Merges the contact fragments of w.contacts (stride shorter than kShortStride x the clip's
+// median stride, the touchdowns over the whole clip), one at a time, shortest stride first, until
+// none is left; sets w.median_stride (of the strides as they were detected) and w.notes.
+void merge_fragments(GaitWindow& w, const std::string& name) {
+  std::vector<ContactRun>& runs = w.contacts;
+  auto touchdown_runs = [&] {
+    std::vector<std::size_t> idx;
+    for (std::size_t r = 0; r < runs.size(); ++r)
+      if (runs[r].start > 0) idx.push_back(r);
+    return idx;
+  };
+  std::vector<std::size_t> td = touchdown_runs();
+  if (td.size() < 4) return;  // fewer than 3 strides: nothing to judge them against
+  std::vector<int> lengths;
+  for (std::size_t k = 0; k + 1 < td.size(); ++k)
+    lengths.push_back(runs[td[k + 1]].start - runs[td[k]].start);
+  const int m = median_of(lengths);
+  w.median_stride = m;
+  const double too_short = kShortStride * m;
+  for (;;) {
+    td = touchdown_runs();
+    // The shortest stride; done when it is plausible.
+    std::size_t k_best = td.size();
+    int shortest = 0;
+    for (std::size_t k = 1; k < td.size(); ++k) {
+      const int d = runs[td[k]].start - runs[td[k - 1]].start;
+      if (d < too_short && (k_best == td.size() || d < shortest)) k_best = k, shortest = d;
+    }
+    if (k_best == td.size()) return;
+    const std::size_t k = k_best;  // the stride td[k - 1] -> td[k]
+    auto start = [&](std::size_t i) { return runs[td[i]].start; };
+    // Dropping the later touchdown joins its run to the earlier one: the stride becomes
+    // start(k - 1) -> start(k + 1). Dropping the earlier one removes its run: start(k - 2) ->
+    // start(k). The one nearer the median wins (a missing neighbour loses).
+    const double miss_later =
+        k + 1 < td.size() ? std::abs(start(k + 1) - start(k - 1) - m) : INFINITY;
+    const double miss_earlier = k >= 2 ? std::abs(start(k) - start(k - 2) - m) : INFINITY;
+    const ContactRun a = runs[td[k - 1]], b = runs[td[k]];
+    char what[200];
+    if (miss_later <= miss_earlier) {
+      runs[td[k - 1]].end = b.end;
+      runs.erase(runs.begin() + static_cast<std::ptrdiff_t>(td[k]));
+      std::snprintf(what, sizeof what, "contact [%d, %d) joined to [%d, %d)", b.start, b.end,
+                    a.start, a.end);
+    } else {
+      runs.erase(runs.begin() + static_cast<std::ptrdiff_t>(td[k - 1]));
+      std::snprintf(what, sizeof what, "contact [%d, %d) dropped before [%d, %d)", a.start, a.end,
+                    b.start, b.end);
+    }
+    w.notes.push_back(name + ": stride " + std::to_string(a.start) + " -> " +
+                      std::to_string(b.start) + " (" + std::to_string(shortest) +
+                      " frames) is under " + num(kShortStride) +
+                      " x the clip's median stride (" + std::to_string(m) +
+                      " frames), a contact fragment: " + what);
+  }
+}
+
+}  // namespace
+
 GaitWindow find_gait_window(const Motion& motion, int foot, const SegmentSettings& settings,
                             const std::string& name) {
   settings.validate(name + ": segment");
@@ -234,9 +301,34 @@ GaitWindow find_gait_window(const Motion& motion, int foot, const SegmentSetting
     fail(name,
          "no contact found for foot '" + foot_name + "' (" + thresholds(settings.contacts) + ")",
          "check the foot joint (--foot-joint) or loosen the thresholds");
+  merge_fragments(w, name);
   std::vector<int> starts;
   for (int s : contact_starts(w.contacts))
     if (s >= w.moving_frame) starts.push_back(s);
+  const int K = settings.strides;
+  if (static_cast<int>(starts.size()) >= K + 1 && w.median_stride > 0) {
+    // The first K consecutive strides none of which is implausibly long.
+    const double too_long = kLongStride * w.median_stride;
+    std::size_t first = 0;
+    for (std::size_t k = 0; k + 1 < starts.size() && k < first + K; ++k)
+      if (starts[k + 1] - starts[k] > too_long) {
+        w.notes.push_back(name + ": foot '" + foot_name + "' stride " + std::to_string(starts[k]) +
+                          " -> " + std::to_string(starts[k + 1]) + " (" +
+                          std::to_string(starts[k + 1] - starts[k]) +
+                          " frames) is over " + num(kLongStride) + " x the clip's median stride (" +
+                          std::to_string(w.median_stride) + " frames): the window starts after it");
+        first = k + 1;
+      }
+    if (first + K >= starts.size())
+      fail(name,
+           "no " + std::to_string(K) + " consecutive plausible strides of foot '" + foot_name +
+               "' after the body starts moving at frame " + std::to_string(w.moving_frame) +
+               " (median stride " + std::to_string(w.median_stride) + " frames; strides over " +
+               num(kLongStride) + " x it are skipped)",
+           "give an explicit frame range, or check the contact thresholds (" +
+               thresholds(settings.contacts) + ")");
+    starts.erase(starts.begin(), starts.begin() + static_cast<std::ptrdiff_t>(first));
+  }
   if (static_cast<int>(starts.size()) < settings.strides + 1)
     fail(name,
          "only " + std::to_string(starts.size()) + " touchdowns of foot '" + foot_name +
@@ -246,6 +338,7 @@ GaitWindow find_gait_window(const Motion& motion, int foot, const SegmentSetting
          "use fewer strides or an explicit frame range");
   w.first = starts[0];
   w.last = starts[settings.strides];
+  for (int k = 0; k < settings.strides; ++k) w.strides.push_back(starts[k + 1] - starts[k]);
   return w;
 }
 

@@ -62,6 +62,19 @@ FloorPlacement window_frame(const Motion& motion, int joint, int gait_strides) {
   return p;
 }
 
+Eigen::Vector2d window_displacement(const Motion& motion, int joint, int gait_strides) {
+  if (motion.frames < 2) return Eigen::Vector2d::Zero();
+  const Eigen::MatrixX4d s = root_states(motion, joint);
+  const double h = window_heading(motion, joint, gait_strides);
+  const UpAxis upa = motion.skeleton->up();
+  const Vec3 up = up_vector(upa);
+  const Vec3 fwd = yaw_rotation(h, up) * forward_vector(upa);
+  const Vec3 left = up.cross(fwd);
+  const Eigen::Index T = s.rows() - 1;
+  const Vec3 d = detail::from_floor(Eigen::Vector2d(s(T, 0) - s(0, 0), s(T, 1) - s(0, 1)), 0.0, upa);
+  return {d.dot(fwd), d.dot(left)};
+}
+
 Motion canonicalize_window(const Motion& motion, int joint, int gait_strides) {
   if (motion.frames == 0) return motion;
   const UpAxis upa = motion.skeleton->up();

@@ -66,6 +66,7 @@ std::vector<Motion> load_clips(const Manifest& manifest, SampleSet& s, Progress&
       int foot = align::resolve_foot(
           *m.skeleton, foot_name.empty() ? manifest.alignment.segment_foot : foot_name);
       auto w = align::find_gait_window(m, foot, seg, c.name);
+      for (const std::string& note : w.notes) progress.warn(note);
       m = align::cut(m, w);
     }
     std::vector<int> keys;

@@ -3,9 +3,11 @@
 #include <gmock/gmock.h>
 
 #include <algorithm>
+#include <tuple>
 
 #include "align_test_util.hpp"
 #include "gmi/align/contacts.hpp"
+#include "gmi/align/facing.hpp"
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
 
@@ -148,6 +150,105 @@ TEST(Segment, WindowStartsAtALeftTouchdownAndSpansTwoStrides) {
   EXPECT_NEAR(w.frames(), 67, 5);
   const Motion c = cut(m, w);
   EXPECT_EQ(c.frames, w.frames());
+}
+
+// Issue 24: Bandai's walk_active_001 has a contact run of Foot_L split by a 3-frame gap, [46, 54)
+// and [57, 60); counted as a touchdown it made an 11-frame stride and cut the window at [17, 57],
+// whose forward displacement was 198.9 cm against 253 and 263 for the style's two other takes.
+// The fragment is joined to its contact (a note names the clip) and the window spans two real
+// strides.
+TEST(Segment, ContactFragmentIsMergedNotCountedAsAStride) {
+  const Motion& m = bandai("dataset-2_walk_active_001.bvh");
+  const int left = resolve_foot(*m.skeleton, "left");
+  const GaitWindow w = find_gait_window(m, left, {}, "dataset-2_walk_active_001.bvh");
+  EXPECT_EQ(w.first, 17);
+  EXPECT_EQ(w.last, 77);
+  EXPECT_EQ(w.strides, (std::vector<int>{29, 31}));
+  EXPECT_EQ(w.median_stride, 30);
+  ASSERT_EQ(w.notes.size(), 1u);
+  EXPECT_THAT(w.notes[0], AllOf(HasSubstr("dataset-2_walk_active_001.bvh"),
+                                HasSubstr("stride 46 -> 57 (11 frames)"),
+                                HasSubstr("contact [57, 60) joined to [46, 54)")));
+  const auto starts = contact_starts(w.contacts);
+  EXPECT_EQ(std::count(starts.begin(), starts.end(), 57), 0);
+  const Eigen::Vector2d d = window_displacement(cut(m, w), body_root(m), 2);
+  EXPECT_NEAR(d.x(), 298.5, 0.5);  // was 198.9 over [17, 57]
+  EXPECT_NEAR(d.y(), -7.2, 0.5);
+  // The other two takes of the style were and stay regular: no note, their windows as before.
+  for (const auto& [file, first, last] :
+       std::vector<std::tuple<std::string, int, int>>{{"dataset-2_walk_active_002.bvh", 2, 62},
+                                                      {"dataset-2_walk_active_003.bvh", 6, 66}}) {
+    const Motion& o = bandai(file);
+    const GaitWindow ow = find_gait_window(o, resolve_foot(*o.skeleton, "left"), {}, file);
+    EXPECT_TRUE(ow.notes.empty()) << file;
+    EXPECT_EQ(ow.first, first) << file;
+    EXPECT_EQ(ow.last, last) << file;
+  }
+}
+
+// The 26 walks of the demo's family (group A) have no implausible stride: segmentation leaves
+// them as they were (gmi demo --walk's table does not move).
+TEST(Segment, GroupAWalksHaveNoImplausibleStride) {
+  for (const std::string& file : gmi::test::group_a()) {
+    const Motion& m = bandai(file);
+    const GaitWindow w = find_gait_window(m, resolve_foot(*m.skeleton, "left"), {}, file);
+    EXPECT_TRUE(w.notes.empty()) << file << ": " << (w.notes.empty() ? "" : w.notes[0]);
+    for (int d : w.strides)
+      if (w.median_stride > 0) {
+        EXPECT_GE(d, kShortStride * w.median_stride) << file;
+        EXPECT_LE(d, kLongStride * w.median_stride) << file;
+      }
+  }
+}
+
+// A walk along x at 100 cm/s whose foot stays put on the floor at (0, h, 0): contact runs where
+// h = 0 (10 frames each, from each given touchdown frame, or 3 frames for a fragment).
+Motion gait_track(int frames, const std::vector<std::pair<int, int>>& runs) {
+  std::vector<SkeletonJoint> js(2);
+  js[0].name = "Root";
+  js[1].name = "Foot_L";
+  js[1].parent = 0;
+  Motion m = Motion::rest(std::make_shared<const Skeleton>(js), frames, 1.0 / 30);
+  for (int f = 0; f < frames; ++f) {
+    const double x = 100.0 * f / 30;
+    m.translation(f, 0) = Vec3(x, 90, 0);
+    double h = 20;
+    for (const auto& [start, length] : runs)
+      if (f >= start && f < start + length) h = 0;
+    m.translation(f, 1) = Vec3(-x, h - 90, 0);
+  }
+  return m;
+}
+
+TEST(Segment, FragmentBeforeAContactIsDroppedAndALongStrideIsSkipped) {
+  // Touchdowns 10, 40, 62 (a 3-frame fragment), 70, 100, 130: the shortest stride 62 -> 70 goes by
+  // dropping the fragment (40 -> 70 is 30 frames, the median; joining 70 to it would make 62 ->
+  // 100, 38); then 10 -> 40 -> 70 is the window.
+  const Motion a = gait_track(150, {{10, 10}, {40, 10}, {62, 3}, {70, 10}, {100, 10}, {130, 10}});
+  const GaitWindow wa = find_gait_window(a, 1, {}, "fragment.bvh");
+  EXPECT_EQ(wa.first, 10);
+  EXPECT_EQ(wa.last, 70);
+  ASSERT_EQ(wa.notes.size(), 1u);
+  EXPECT_THAT(wa.notes[0], AllOf(HasSubstr("fragment.bvh"),
+                                 HasSubstr("contact [62, 65) dropped before [70, 80)")));
+  // Touchdowns 10, 70 (a contact missed), 100, 130, 160, 190: strides 60, 30, 30, 30, 30; the
+  // first is over 1.6 x the median 30, so the window starts after it.
+  const Motion b = gait_track(210, {{10, 10}, {70, 10}, {100, 10}, {130, 10}, {160, 10}, {190, 10}});
+  const GaitWindow wb = find_gait_window(b, 1, {}, "missed.bvh");
+  EXPECT_EQ(wb.first, 70);
+  EXPECT_EQ(wb.last, 130);
+  ASSERT_EQ(wb.notes.size(), 1u);
+  EXPECT_THAT(wb.notes[0], AllOf(HasSubstr("missed.bvh"), HasSubstr("stride 10 -> 70 (60 frames)"),
+                                 HasSubstr("the window starts after it")));
+  // Strides 30, 30, 60, 30, 30, 60, 30, 30 (median 30): every 3 consecutive ones hold a long one,
+  // so 3 strides are refused, naming the clip.
+  const Motion c = gait_track(330, {{10, 10}, {40, 10}, {70, 10}, {130, 10}, {160, 10}, {190, 10},
+                                    {250, 10}, {280, 10}, {310, 10}});
+  SegmentSettings three;
+  three.strides = 3;
+  EXPECT_THAT([&] { find_gait_window(c, 1, three, "gappy.bvh"); },
+              ::testing::ThrowsMessage<Error>(AllOf(
+                  HasSubstr("gappy.bvh"), HasSubstr("no 3 consecutive plausible strides"))));
 }
 
 TEST(Segment, NoContactNamesTheFootAndThresholds) {

@@ -54,6 +54,16 @@ std::optional<FootJoints> guess_feet(const Skeleton& skeleton);
 // skeleton's candidate joints when nothing matches.
 int resolve_foot(const Skeleton& skeleton, const std::string& foot_or_joint);
 
+// Stride plausibility (docs/method.md 9, "Implausible strides"): a stride of the segment foot (one
+// touchdown to the next) is judged against the median m of the clip's own strides (when the clip
+// has at least 3). Shorter than kShortStride x m: a contact run split by a gap the contact
+// detection did not close, so one of its two touchdowns is a fragment; the touchdown whose removal
+// leaves the stride nearer m goes (a fragment after a contact is joined to it, one before a
+// contact is dropped). Longer than kLongStride x m: a missed contact or a pause; no window spans
+// it. Each is a note naming the clip (GaitWindow::notes).
+inline constexpr double kShortStride = 0.6;
+inline constexpr double kLongStride = 1.6;
+
 struct SegmentSettings {
   int strides = 2;  // K: gait cycles in the window (default 2)
   double start_speed =
@@ -68,14 +78,20 @@ struct GaitWindow {
   int first = 0;
   int last = 0;
   int moving_frame = 0;              // first frame with body-root speed > start_speed
-  std::vector<ContactRun> contacts;  // of the chosen foot, whole clip
+  std::vector<ContactRun> contacts;  // of the chosen foot, whole clip, fragments merged
+  std::vector<int> strides;          // the window's stride lengths, frames (K of them)
+  int median_stride = 0;             // of the clip's own strides (0: fewer than 3 strides)
+  // What segmentation changed or skipped, one sentence each naming the clip (merged fragments,
+  // implausibly long strides the window avoided); empty for a regular gait.
+  std::vector<std::string> notes;
   int frames() const { return last - first + 1; }
 };
 
 // The window starting at the first touchdown of `foot` at or after the body starts moving and
-// ending at the strides-th following touchdown. Throws gmi::Error naming the clip, the foot joint
-// and the thresholds when the foot has no contact, when the body never reaches start_speed, or when
-// fewer than strides + 1 touchdowns follow.
+// ending at the strides-th following touchdown, after the implausible strides (above) are merged,
+// and starting later when a long stride would fall inside. Throws gmi::Error naming the clip, the
+// foot joint and the thresholds when the foot has no contact, when the body never reaches
+// start_speed, or when fewer than strides + 1 touchdowns follow (or no K plausible strides do).
 GaitWindow find_gait_window(const Motion& motion, int foot, const SegmentSettings& settings = {},
                             const std::string& name = "<clip>");
 // slice(motion, window.first, window.last + 1).

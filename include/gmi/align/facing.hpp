@@ -40,6 +40,10 @@ double window_heading(const Motion& motion, int joint, int gait_strides);
 // The window's control frame: the body root's frame-0 floor position and window_heading().
 FloorPlacement window_frame(const Motion& motion, int joint, int gait_strides);
 
+// The body root's floor displacement from the first to the last frame in the window's control
+// frame: (forward, left), file units (what the root-displacement extractor measures).
+Eigen::Vector2d window_displacement(const Motion& motion, int joint, int gait_strides);
+
 // The clip moved rigidly so that its control frame is the floor origin with heading 0: the body
 // root starts over the origin (its frame-0 height kept) and, for a gait window, the character
 // faces +forward on average over its first stride (its frame-0 heading is the pelvis swing then).
