@@ -66,6 +66,107 @@ void check_figure_path(const std::string& path, const std::vector<std::filesyste
   check_output_is_not_input(path, inputs);
 }
 
+// The legend text of the control-error overlay: "control error ||c - c_hat|| cm (orange, thin to
+// thick: 2, 4, 8)"; the units once when every axis has the same, else all in order.
+std::string error_overlay_label(const Model& model, const std::vector<double>& levels,
+                                const char* how) {
+  std::string unit = model.units().empty() ? "" : model.units()[0];
+  bool same = true;
+  for (const auto& u : model.units()) same = same && u == unit;
+  if (!same) {
+    unit.clear();
+    for (const auto& u : model.units()) unit += (unit.empty() ? "" : ", ") + u;
+    unit = "(" + unit + ")";
+  }
+  std::string ls;
+  for (double l : levels) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", l);
+    ls += (ls.empty() ? "" : ", ") + std::string(b);
+  }
+  return "control error ||c - c_hat|| " + (unit.empty() ? "" : unit + " ") + "(" + how + ": " +
+         ls + ")";
+}
+
+// gmi map on a one-axis model: rho along the axis (a line plot), --error's control error below.
+void map_one_axis(std::shared_ptr<const Model> model, const std::string& axes, bool fixed,
+                  const std::string& yrange, const std::string& xrange, int resolution,
+                  bool error, int error_resolution, std::vector<double> levels,
+                  const std::string& labels, bool csv, const std::string& output, bool quiet) {
+  if (!axes.empty()) parse_axis(*model, axes, "--axes");  // its one axis, by index or name
+  if (fixed) fail("--fix", "the model has one axis: nothing to hold fixed");
+  if (!yrange.empty())
+    fail("--y-range", "the model has one axis: its map is a line with rho on y");
+  double lo = 0, hi = 0;
+  {
+    const double r = model->upper()[0] - model->lower()[0];
+    lo = model->lower()[0] - 0.04 * r;
+    hi = model->upper()[0] + 0.04 * r;
+  }
+  if (!xrange.empty()) {
+    const Eigen::VectorXd v = parse_vector(xrange, "--x-range");
+    if (v.size() != 2 || !(v[0] < v[1]))
+      fail("--x-range", "needs LO,HI with LO < HI, got '" + xrange + "'");
+    lo = v[0];
+    hi = v[1];
+  }
+  auto along = [&](int n) {
+    Eigen::MatrixXd c(n, 1);
+    for (int k = 0; k < n; ++k) c(k, 0) = lo + (hi - lo) * k / (n - 1.0);
+    return c;
+  };
+  const Eigen::MatrixXd c = along(resolution);
+  Synthesizer syn(model);
+  Eigen::VectorXd rho(c.rows());
+  syn.reliabilities(c, rho);
+  // The figure's line also passes through the samples inside the range (rho = 1 there), so that
+  // a short-ranged kernel's peaks are not missed between two points.
+  std::vector<double> lx(c.data(), c.data() + c.rows());
+  for (int i = 0; i < model->samples(); ++i)
+    if (model->controls()(i, 0) > lo && model->controls()(i, 0) < hi)
+      lx.push_back(model->controls()(i, 0));
+  std::sort(lx.begin(), lx.end());
+  const Eigen::MatrixXd line_c = Eigen::Map<const Eigen::VectorXd>(lx.data(), static_cast<Eigen::Index>(lx.size()));
+  Eigen::VectorXd line_rho(line_c.rows());
+  syn.reliabilities(line_c, line_rho);
+  Eigen::MatrixXd ce;
+  Eigen::VectorXd err;
+  if (error) {
+    ce = along(error_resolution);
+    TerminalProgress progress(quiet);
+    err = control_accuracy(model, ce, Eigen::VectorXd::Zero(ce.rows()), {0.0}, progress).errors;
+    if (levels.empty()) levels = eval::error_levels(err);
+  }
+  const std::string& name = model->axes()[0];
+  if (csv) {
+    std::printf("%s,rho\n", name.c_str());
+    for (Eigen::Index k = 0; k < c.rows(); ++k) std::printf("%.9g,%.6f\n", c(k, 0), rho[k]);
+    if (error) {
+      std::printf("%s,error\n", name.c_str());
+      for (Eigen::Index k = 0; k < ce.rows(); ++k) std::printf("%.9g,%.6g\n", ce(k, 0), err[k]);
+    }
+  }
+  if (output.empty()) return;
+  eval::MapFigureSettings fs;
+  fs.label_samples = labels == "auto" ? -1 : (labels == "on" ? 1 : 0);
+  if (error) {
+    fs.overlay_levels = levels;
+    fs.overlay_label = error_overlay_label(*model, levels, "dashed levels");
+  }
+  char what[160];
+  std::snprintf(what, sizeof what, "%lld points along %s, rho from %.3f to %.3f",
+                static_cast<long long>(c.rows()), name.c_str(), rho.minCoeff(), rho.maxCoeff());
+  if (error) {
+    const std::size_t n = std::strlen(what);
+    std::snprintf(what + n, sizeof what - n, "; control error from %.3g to %.3g", err.minCoeff(),
+                  err.maxCoeff());
+  }
+  save_figure(eval::map_line_figure(*model, line_c.col(0), line_rho,
+                                    error ? Eigen::VectorXd(ce.col(0)) : Eigen::VectorXd(), err,
+                                    fs),
+              output, what);
+}
+
 void register_map(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "map",
@@ -85,7 +186,10 @@ void register_map(CLI::App& app) {
       "  gmi map reach.gmi --error --error-levels 2,4,8 --error-resolution 40 -o map-error.png\n"
       "  gmi map reach.gmi --axes height,turn --resolution 100 -o map.svg\n"
       "  gmi map reach.gmi --resolution 50 --csv > map.csv\n"
-      "  gmi map model3d.gmi --axes 0,1 --fix 2=0.5 -o slice.png");
+      "  gmi map model3d.gmi --axes 0,1 --fix 2=0.5 -o slice.png\n"
+      "A one-axis model's map is a line: rho along its axis (--resolution points), the samples\n"
+      "on it, and with --error the control error along the axis in a panel below:\n"
+      "  gmi map speed.gmi -o speed-map.png");
   auto model_path = std::make_shared<std::string>();
   auto axes = std::make_shared<std::string>("0,1");
   auto fix = std::make_shared<std::vector<std::string>>();
@@ -112,8 +216,11 @@ void register_map(CLI::App& app) {
                   "contour levels of --error in the axes' units, e.g. 2,4,8 (default: the error's "
                   "50th, 75th and 90th percentiles, two significant digits)");
   cmd->add_flag("-q,--quiet", *quiet, "no progress output (--error)");
-  cmd->add_option("--axes", *axes, "the two axes drawn, x then y: indices or names")
-      ->capture_default_str();
+  auto* axes_option =
+      cmd->add_option("--axes", *axes,
+                      "the two axes drawn, x then y: indices or names (a one-axis model: its "
+                      "axis, drawn as a line)")
+          ->capture_default_str();
   cmd->add_option("--fix", *fix,
                   "AXIS=VALUE: hold another axis at VALUE (axes' units); repeat for each axis")
       ->take_all();
@@ -151,6 +258,12 @@ void register_map(CLI::App& app) {
     if (*error && model->extractor().kind == ExtractorKind::Explicit)
       fail("--error", "the model's extractor is explicit: no control error to measure",
            "give the family an extractor (docs/manifest-reference.toml), or drop --error");
+    if (model->dimension() == 1) {
+      map_one_axis(model, axes_option->count() > 0 ? *axes : std::string(), !fix->empty(),
+                   *yrange, *xrange, *resolution, *error, *error_resolution, levels, *labels,
+                   *csv, *output, *quiet);
+      return;
+    }
     interp::GridSpec spec;
     const Eigen::VectorXd none;
     {
@@ -221,23 +334,7 @@ void register_map(CLI::App& app) {
     if (errors) {
       fs.overlay = errors->error;
       fs.overlay_levels = levels;
-      // One unit when every axis has it, else the axes' units in order ("deg, cm").
-      std::string unit = model->units().empty() ? "" : model->units()[0];
-      bool same = true;
-      for (const auto& u : model->units()) same = same && u == unit;
-      if (!same) {
-        unit.clear();
-        for (const auto& u : model->units()) unit += (unit.empty() ? "" : ", ") + u;
-        unit = "(" + unit + ")";
-      }
-      std::string ls;
-      for (double l : levels) {
-        char b[32];
-        std::snprintf(b, sizeof b, "%g", l);
-        ls += (ls.empty() ? "" : ", ") + std::string(b);
-      }
-      fs.overlay_label = "control error ||c - c_hat|| " + (unit.empty() ? "" : unit + " ") +
-                         "(orange, thin to thick: " + ls + ")";
+      fs.overlay_label = error_overlay_label(*model, levels, "orange, thin to thick");
     }
     if (!output->empty()) {
       char what[160];
@@ -461,9 +558,12 @@ void register_reduce(CLI::App& app) {
 void register_suggest(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "suggest",
-      "Where to capture next: control vectors inside the samples' bounds, each at least\n"
-      "--separation from every sample and from the others (default: half the samples' mean\n"
-      "nearest-neighbour distance, in normalized units), best first. Each candidate of a 24^D\n"
+      "Where to capture next: control vectors near the samples, best first. Candidates lie in\n"
+      "the samples' convex hull grown by the separation (every face pushed out by it: a corner of\n"
+      "the bounds box that no sample came near is left out), each at least --separation from\n"
+      "every sample and from the others (default: half the samples' mean nearest-neighbour\n"
+      "distance, in normalized units). When the criterion gives several candidates the best\n"
+      "score, a note says so and they come farthest from the samples first. Each candidate of a 24^D\n"
       "grid (1024 uniform points when larger) is scored by what one more sample there would do\n"
       "over a 20^D grid of the bounds (the same cap), with the model's kernels held fixed (the\n"
       "kriging variance's own drop, nu -> nu_after):\n"
@@ -524,8 +624,40 @@ void register_suggest(CLI::App& app) {
     ss.resolution = *resolution;
     ss.criterion = eval::parse_criterion(*criterion);
     const bool after = ss.criterion != eval::SuggestCriterion::Lowest;
-    const auto list = eval::suggest_captures(*model, ss);
+    const eval::SuggestResult result = eval::suggest(*model, ss);
+    const auto& list = result.suggestions;
     const int D = model->dimension();
+    // A ranking that cannot separate its candidates says so (stderr, so that --csv and --json
+    // stay parseable; in JSON too).
+    std::string tie_note;
+    if (result.tied > 1) {
+      char b[400];
+      if (result.tied == result.candidates)
+        std::snprintf(b, sizeof b,
+                      "the criterion %s gives all %d candidates the same score: it cannot "
+                      "separate them (the order is the farthest from the samples first)",
+                      criterion->c_str(), result.candidates);
+      else
+        std::snprintf(b, sizeof b,
+                      "%d of the %d candidates tie for the best %s score: the ranking cannot "
+                      "separate them (among them, the farthest from the samples first)",
+                      result.tied, result.candidates, criterion->c_str());
+      tie_note = b;
+      std::fprintf(stderr, "note: %s\n", tie_note.c_str());
+    }
+    if (result.min_after_flat && result.candidates > 1) {
+      char b[300];
+      std::snprintf(b, sizeof b,
+                    "no candidate raises the lowest rho after above another's (%.4f for all %d): "
+                    "min-after cannot separate them and ranks by the mean rho after",
+                    list.empty() ? 0.0 : list[0].min_after, result.candidates);
+      tie_note += (tie_note.empty() ? "" : "; ") + std::string(b);
+      std::fprintf(stderr, "note: %s\n", b);
+    }
+    if (!result.hull)
+      std::fprintf(stderr,
+                   "note: the samples span fewer than %d dimensions: candidates cover the bounds\n",
+                   D);
     if (*as_json) {
       json j = json::array();
       for (const auto& s : list) {
@@ -542,9 +674,12 @@ void register_suggest(CLI::App& app) {
         }
         j.push_back(e);
       }
-      std::cout << json{{"axes", model->axes()}, {"criterion", *criterion}, {"suggestions", j}}
-                       .dump(2)
-                << "\n";
+      json top{{"axes", model->axes()}, {"criterion", *criterion}, {"suggestions", j}};
+      top["candidates"] = result.candidates;
+      top["outside_hull"] = result.outside_hull;
+      top["tied"] = result.tied;
+      if (!tie_note.empty()) top["note"] = tie_note;
+      std::cout << top.dump(2) << "\n";
       return;
     }
     if (*csv) {
@@ -579,6 +714,8 @@ void register_suggest(CLI::App& app) {
     if (static_cast<int>(list.size()) < *count)
       std::printf("(only %zu candidates are far enough from the samples and each other)\n",
                   list.size());
+    std::printf("(%d candidates near the samples' hull; %d grid points beyond it left out)\n",
+                result.candidates, result.outside_hull);
   });
 }
 

@@ -107,6 +107,69 @@ plot::Figure map_figure(const Model& model, const interp::ReliabilityGrid& grid,
   return fig;
 }
 
+plot::Figure map_line_figure(const Model& model, const Eigen::VectorXd& xs,
+                             const Eigen::VectorXd& rho, const Eigen::VectorXd& error_xs,
+                             const Eigen::VectorXd& error, const MapFigureSettings& settings) {
+  const bool with_error = error.size() > 0 && error.size() == error_xs.size();
+  plot::Figure fig(settings.width, with_error ? settings.height : settings.height * 2 / 3,
+                   with_error ? 2 : 1, 1);
+  plot::Axes& ax = fig.axes(0, 0);
+  ax.set_xlabel(axis_label(model, 0));
+  ax.set_ylabel("reliability rho");
+  ax.set_ylim(0, 1.05);
+  ax.set_xlim(xs[0], xs[xs.size() - 1]);
+  for (double l : settings.rho_levels) {
+    plot::LineOptions lo;
+    lo.color = plot::Color{0, 0, 0, 0.35};
+    lo.width = 1;
+    lo.dashed = true;
+    ax.line(std::vector<double>{xs[0], xs[xs.size() - 1]}, std::vector<double>{l, l}, lo);
+  }
+  plot::LineOptions line;
+  line.color = plot::viridis(0.35);
+  line.width = 2.2;
+  ax.line(xs, rho, line);
+  std::vector<double> sx, sy;
+  std::vector<std::string> names;
+  for (int i = 0; i < model.samples(); ++i) {
+    sx.push_back(model.controls()(i, 0));
+    sy.push_back(1.0);  // rho is 1 at a sample
+    names.push_back(model.sample_names()[static_cast<std::size_t>(i)]);
+  }
+  plot::ScatterOptions so;
+  so.color = plot::Color::hex(0xffffff);
+  so.edge = plot::Color::hex(0x000000);
+  so.radius = 4;
+  const bool label =
+      settings.label_samples < 0 ? model.samples() <= 40 : settings.label_samples > 0;
+  if (label) so.labels = names;
+  ax.scatter(sx, sy, so);
+  ax.set_legend(false);  // the title names the dots
+  ax.set_title("Reliability of '" + model.name() + "' (" + std::string(to_string(model.mode())) +
+               ", N = " + std::to_string(model.samples()) +
+               "): rho along the axis, dots the samples (rho = 1)");
+  if (with_error) {
+    plot::Axes& e = fig.axes(1, 0);
+    e.set_title(settings.overlay_label.empty() ? "control error" : settings.overlay_label);
+    e.set_xlabel(axis_label(model, 0));
+    e.set_ylabel("control error ||c - c_hat||");
+    e.set_xlim(xs[0], xs[xs.size() - 1]);
+    plot::LineOptions el;
+    el.color = plot::Color::hex(0xff5533);
+    el.markers = true;
+    e.line(error_xs, error, el);
+    for (double l : settings.overlay_levels) {
+      plot::LineOptions lo;
+      lo.color = plot::Color{1.0, 0.33, 0.2, 0.5};
+      lo.width = 1;
+      lo.dashed = true;
+      e.line(std::vector<double>{xs[0], xs[xs.size() - 1]}, std::vector<double>{l, l}, lo);
+    }
+    e.set_legend(false);
+  }
+  return fig;
+}
+
 plot::Figure variogram_figure(const Model& model, const interp::FrameVariogram& v, int width,
                               int height) {
   plot::Figure fig(width, height);

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include "gmi/core/error.hpp"
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/geostat/kriging.hpp"
+#include "gmi/interp/blend_space.hpp"
 #include "gmi/interp/synthesizer.hpp"
 
 namespace gmi::eval {
@@ -138,8 +140,9 @@ Eigen::VectorXd error_factor(Synthesizer& syn, const Eigen::VectorXd& z,
   return f;
 }
 
-std::vector<Suggestion> suggest_captures(const Model& model, const SuggestSettings& s) {
+SuggestResult suggest(const Model& model, const SuggestSettings& s) {
   s.validate();
+  SuggestResult result;
   const bool after = s.criterion != SuggestCriterion::Lowest;
   const Eigen::MatrixXd cand =
       after ? suggest_grid(model, s.after_candidates, 1024, 1024, s.seed)
@@ -176,10 +179,25 @@ std::vector<Suggestion> suggest_captures(const Model& model, const SuggestSettin
       distance[k] = std::min(distance[k], (u.row(i) - uk).norm());
   }
 
-  // Scores of the candidates far enough from the samples.
+  // The samples' convex hull (normalized units), every face pushed out by the separation: a
+  // candidate farther outside is a control no capture of the family came near (a corner of the
+  // bounds box, say). Samples spanning fewer than D dimensions have no hull: the bounds alone.
+  std::optional<ConvexHull> hull;
+  try {
+    hull.emplace(convex_hull(u));
+  } catch (const Error&) {
+    result.hull = false;
+  }
+  // Scores of the candidates near the hull and far enough from the samples.
   std::vector<Eigen::Index> order;
-  for (Eigen::Index k = 0; k < cand.rows(); ++k)
+  for (Eigen::Index k = 0; k < cand.rows(); ++k) {
+    if (hull && hull->outside(cand.row(k).cwiseQuotient(scales.transpose()).transpose()) > sep) {
+      ++result.outside_hull;
+      continue;
+    }
     if (distance[k] >= sep) order.push_back(k);
+  }
+  result.candidates = static_cast<int>(order.size());
   Eigen::VectorXd min_after = Eigen::VectorXd::Constant(cand.rows(), NAN);
   Eigen::VectorXd mean_after = min_after, nu_after = min_after, error_after = min_after;
   Eigen::VectorXd loo_after = min_after;
@@ -232,7 +250,47 @@ std::vector<Suggestion> suggest_captures(const Model& model, const SuggestSettin
   // MinAfter: the lowest rho after in bands of 1e-3 (a comparator with a tolerance would not be
   // transitive), the mean after within a band.
   auto band = [&](Eigen::Index k) { return std::floor(min_after[k] / 1e-3); };
+  // The criterion's score, lower is better (MinAfter: the mean after within the best band).
+  auto score = [&](Eigen::Index k) {
+    switch (criterion) {
+      case SuggestCriterion::Lowest: return rho[k];
+      case SuggestCriterion::MeanAfter: return -mean_after[k];
+      case SuggestCriterion::IntegratedVariance: return nu_after[k];
+      case SuggestCriterion::ExpectedError: return loo_after[k];
+      case SuggestCriterion::ControlError: return error_after[k];
+      case SuggestCriterion::Maximin: return -distance[k];
+      case SuggestCriterion::MinAfter: return -mean_after[k];
+    }
+    return 0.0;
+  };
+  // Ties with the best: candidates whose score is the best's within 1e-9 of the largest score's
+  // magnitude (MinAfter: in the best band too). The ranking cannot tell them apart, so they come
+  // first, farthest from the samples first, and the result says how many there are.
+  std::vector<char> tied(static_cast<std::size_t>(cand.rows()), 0);
+  if (!order.empty()) {
+    double best = INFINITY, big = 0, best_band = -INFINITY;
+    for (Eigen::Index k : order) best_band = std::max(best_band, band(k));
+    if (criterion == SuggestCriterion::MinAfter) {
+      result.min_after_flat = true;
+      for (Eigen::Index k : order) result.min_after_flat = result.min_after_flat && band(k) == best_band;
+    }
+    for (Eigen::Index k : order) {
+      big = std::max(big, std::abs(score(k)));
+      if (criterion != SuggestCriterion::MinAfter || band(k) == best_band)
+        best = std::min(best, score(k));
+    }
+    const double tol = 1e-9 * big;
+    for (Eigen::Index k : order)
+      if ((criterion != SuggestCriterion::MinAfter || band(k) == best_band) &&
+          score(k) <= best + tol) {
+        tied[static_cast<std::size_t>(k)] = 1;
+        ++result.tied;
+      }
+  }
   std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
+    const char ta = tied[static_cast<std::size_t>(a)], tb = tied[static_cast<std::size_t>(b)];
+    if (ta != tb) return ta > tb;
+    if (ta) return distance[a] > distance[b];
     switch (criterion) {
       case SuggestCriterion::Lowest:
         return rho[a] < rho[b];
@@ -252,7 +310,7 @@ std::vector<Suggestion> suggest_captures(const Model& model, const SuggestSettin
     }
     return false;
   });
-  std::vector<Suggestion> out;
+  std::vector<Suggestion>& out = result.suggestions;
   std::vector<Eigen::RowVectorXd> taken;
   for (Eigen::Index k : order) {
     if (static_cast<int>(out.size()) >= s.count) break;
@@ -265,7 +323,11 @@ std::vector<Suggestion> suggest_captures(const Model& model, const SuggestSettin
     out.push_back({cand.row(k).transpose(), rho[k], min_after[k], mean_after[k], nu_after[k],
                    error_after[k], loo_after[k], distance[k]});
   }
-  return out;
+  return result;
+}
+
+std::vector<Suggestion> suggest_captures(const Model& model, const SuggestSettings& settings) {
+  return suggest(model, settings).suggestions;
 }
 
 ErrorGrid control_error_grid(std::shared_ptr<const Model> model, const interp::GridSpec& spec,

@@ -93,6 +93,64 @@ std::vector<int> delaunay_simplices(const Eigen::Ref<const Eigen::MatrixXd>& u) 
   return out;
 }
 
+ConvexHull convex_hull(const Eigen::Ref<const Eigen::MatrixXd>& u) {
+  const int N = static_cast<int>(u.rows()), D = static_cast<int>(u.cols());
+  if (D < 1 || N < D + 1)
+    fail("convex hull", std::to_string(N) + " control vectors in " + std::to_string(D) +
+                            " dimensions: a hull needs at least D + 1");
+  ConvexHull h;
+  if (D == 1) {
+    const double lo = u.col(0).minCoeff(), hi = u.col(0).maxCoeff();
+    if (!(hi > lo)) fail("convex hull", "every control vector has the same value");
+    h.normals.resize(2, 1);
+    h.normals << 1, -1;
+    h.offsets.resize(2);
+    h.offsets << -hi, lo;
+    return h;
+  }
+  std::vector<coordT> pts(static_cast<std::size_t>(N) * D);
+  for (int i = 0; i < N; ++i)
+    for (int d = 0; d < D; ++d) pts[static_cast<std::size_t>(i) * D + d] = u(i, d);
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  FILE* err = std::tmpfile();
+  qh_zero(qh, err);
+  char options[] = "qhull Qt";
+  const int exitcode = qh_new_qhull(qh, D, N, pts.data(), False, options, nullptr, err);
+  std::string message;
+  std::vector<double> rows, offsets;
+  if (exitcode == 0) {
+    facetT* facet;
+    FORALLfacets {
+      for (int d = 0; d < D; ++d) rows.push_back(facet->normal[d]);
+      offsets.push_back(facet->offset);
+    }
+  } else {
+    message = first_line(err);
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong = 0, totlong = 0;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  if (err) std::fclose(err);
+  if (exitcode != 0 || offsets.empty())
+    fail("convex hull",
+         "cannot find the hull of the " + std::to_string(N) + " control vectors (do they span all " +
+             std::to_string(D) + " axes?)",
+         message.empty() ? "vary the samples along every control axis" : "qhull: " + message);
+  const Eigen::Index F = static_cast<Eigen::Index>(offsets.size());
+  h.normals.resize(F, D);
+  h.offsets.resize(F);
+  for (Eigen::Index f = 0; f < F; ++f) {
+    for (int d = 0; d < D; ++d) h.normals(f, d) = rows[static_cast<std::size_t>(f * D + d)];
+    h.offsets[f] = offsets[static_cast<std::size_t>(f)];
+  }
+  return h;
+}
+
+double ConvexHull::outside(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  return (normals * q + offsets).maxCoeff();
+}
+
 BlendSpaceWeights::BlendSpaceWeights(const Eigen::Ref<const Eigen::MatrixXd>& u,
                                      const std::vector<int>& simplices)
     : d_(static_cast<int>(u.cols())), u_(u), index_(simplices) {

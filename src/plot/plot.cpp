@@ -138,6 +138,52 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
   return out;
 }
 
+std::vector<std::optional<LabelBox>> place_labels(
+    const std::vector<std::pair<double, double>>& points,
+    const std::vector<std::pair<double, double>>& sizes, double radius, const LabelBox& area,
+    double gap) {
+  const std::size_t n = std::min(points.size(), sizes.size());
+  std::vector<std::optional<LabelBox>> out(n);
+  std::vector<LabelBox> placed;
+  auto overlap = [](const LabelBox& a, const LabelBox& b) {
+    return a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height &&
+           b.y < a.y + a.height;
+  };
+  // A dot and a box overlap when the box's nearest point to the centre is within the radius.
+  auto hits_dot = [&](const LabelBox& b, double cx, double cy) {
+    const double nx = std::clamp(cx, b.x, b.x + b.width), ny = std::clamp(cy, b.y, b.y + b.height);
+    return (nx - cx) * (nx - cx) + (ny - cy) * (ny - cy) < radius * radius;
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto [px, py] = points[k];
+    const auto [w, h] = sizes[k];
+    if (!std::isfinite(px) || !std::isfinite(py)) continue;
+    const double r = radius + gap, d = (radius + gap) * 0.7071;
+    const LabelBox places[8] = {
+        {px + r, py - 0.5 * h, w, h},         {px - r - w, py - 0.5 * h, w, h},
+        {px - 0.5 * w, py - r - h, w, h},     {px - 0.5 * w, py + r, w, h},
+        {px + d, py - d - h, w, h},           {px + d, py + d, w, h},
+        {px - d - w, py - d - h, w, h},       {px - d - w, py + d, w, h}};
+    for (const LabelBox& b : places) {
+      if (b.x < area.x || b.y < area.y || b.x + b.width > area.x + area.width ||
+          b.y + b.height > area.y + area.height)
+        continue;
+      bool free = true;
+      for (const LabelBox& o : placed)
+        if (free && overlap(b, o)) free = false;
+      for (std::size_t q = 0; free && q < points.size(); ++q)
+        if (std::isfinite(points[q].first) && std::isfinite(points[q].second) &&
+            hits_dot(b, points[q].first, points[q].second))
+          free = false;
+      if (!free) continue;
+      placed.push_back(b);
+      out[k] = b;
+      break;
+    }
+  }
+  return out;
+}
+
 std::string tick_label(double value, double step) {
   if (!std::isfinite(value)) return "";
   char buf[64];

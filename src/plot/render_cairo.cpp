@@ -331,19 +331,28 @@ void render_axes(cairo_t* cr, const std::string& title, const std::string& xlabe
         cairo_set_line_width(cr, 1);
         cairo_stroke(cr);
       }
-      for (std::size_t k = 0; k < l.scatter.labels.size() && k < l.x.size(); ++k) {
-        if (!std::isfinite(l.x[k]) || !std::isfinite(l.y[k])) continue;
-        // Right of the dot, or left of it where the plot area ends; kept inside vertically.
+      // Labels placed around their dots without overlapping one another or any dot of the
+      // layer; those with no free place are left out (plot::place_labels).
+      const std::size_t nl = std::min(l.scatter.labels.size(), l.x.size());
+      std::vector<std::pair<double, double>> at(l.x.size()), sizes(nl);
+      for (std::size_t k = 0; k < l.x.size(); ++k)
+        at[k] = std::isfinite(l.x[k]) && std::isfinite(l.y[k])
+                    ? std::pair{f.px(l.x[k]), f.py(l.y[k])}
+                    : std::pair{kNaN, kNaN};
+      for (std::size_t k = 0; k < nl; ++k) {
         const auto sz = measure(cr, l.scatter.labels[k], l.scatter.label_size);
-        double x = f.px(l.x[k]) + l.scatter.radius + 3;
-        if (x + sz.width > f.left + f.width) x = f.px(l.x[k]) - l.scatter.radius - 3 - sz.width;
-        const double y = std::clamp(f.py(l.y[k]), f.top + 0.5 * sz.height + 1,
-                                    f.top + f.height - 0.5 * sz.height - 1);
+        sizes[k] = {sz.width + 2, sz.height};
+      }
+      const auto boxes = place_labels(at, sizes, l.scatter.radius + 0.5,
+                                      {f.left + 1, f.top + 1, f.width - 2, f.height - 2});
+      for (std::size_t k = 0; k < boxes.size(); ++k) {
+        if (!boxes[k]) continue;
+        const LabelBox& b = *boxes[k];
         // A faint halo keeps the label readable on any background.
         cairo_set_source_rgba(cr, 1, 1, 1, 0.6);
-        cairo_rectangle(cr, x - 1, y - 0.5 * sz.height, sz.width + 2, sz.height);
+        cairo_rectangle(cr, b.x, b.y, b.width, b.height);
         cairo_fill(cr);
-        text(cr, l.scatter.labels[k], x, y, l.scatter.label_size, 0, 0.5);
+        text(cr, l.scatter.labels[k], b.x + 1, b.y + 0.5 * b.height, l.scatter.label_size, 0, 0.5);
       }
     }
   }

@@ -318,7 +318,13 @@ Service::Service(std::shared_ptr<const Model> model,
   json j;
   j["name"] = m.name();
   j["mode"] = std::string(to_string(m.mode()));
-  j["p"] = m.shape().name();
+  // The stable exponent as a number; a spherical model has no exponent: null, and "shape" says so.
+  const bool spherical = m.shape().type == geostat::ModelType::spherical;
+  j["shape"] = spherical ? "spherical" : "stable";
+  if (spherical)
+    j["p"] = nullptr;
+  else
+    j["p"] = m.shape().p;
   j["samples"] = m.samples();
   j["dimension"] = m.dimension();
   j["frames"] = m.frames();

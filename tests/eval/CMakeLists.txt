@@ -53,6 +53,21 @@ if(TARGET gmi)
   gmi_cli_test(NAME cli.map.bad_range ARGS map ${_r}/m.gmi --x-range 5,1 -o ${_r}/never.png RC 1
                STDERR_RE "--x-range: needs LO,HI with LO < HI" STDERR_ONE_LINE
                ABSENT ${_r}/never.png PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  # A one-axis model (issue 24: no --axes given used to fail with "'1' is not an axis"): rho along
+  # the axis as a line; 1 at each of the four sticks' controls 0, 10, 20, 30.
+  set(_s ${CMAKE_CURRENT_BINARY_DIR}/cli_one_axis)
+  gmi_cli_test(NAME cli.map.one_axis_build
+               ARGS build ${PROJECT_SOURCE_DIR}/tests/data/interp/sticks/sticks.toml -q -o ${_s}/sticks.gmi
+               CLEAN ${_s} EXISTS ${_s}/sticks.gmi PROPERTIES FIXTURES_SETUP cli_one_axis)
+  gmi_cli_test(NAME cli.map.one_axis ARGS map ${_s}/sticks.gmi -o ${_s}/line.png
+               STDERR_RE "wrote [^\n]*line.png: 200 points along a, rho from 0\\.[0-9]+ to 0\\.[0-9]+"
+               EXISTS ${_s}/line.png PROPERTIES FIXTURES_REQUIRED cli_one_axis)
+  gmi_cli_test(NAME cli.map.one_axis_csv ARGS map ${_s}/sticks.gmi --axes a --x-range 0,30 --resolution 4 --csv
+               STDOUT_RE "^a,rho\n0,1\\.000000\n10,1\\.000000\n20,1\\.000000\n30,1\\.000000\n$"
+               PROPERTIES FIXTURES_REQUIRED cli_one_axis)
+  gmi_cli_test(NAME cli.map.one_axis_fix ARGS map ${_s}/sticks.gmi --fix 0=1 -o ${_s}/never.png RC 1
+               STDERR_RE "^gmi: error: --fix: the model has one axis: nothing to hold fixed" STDERR_ONE_LINE
+               ABSENT ${_s}/never.png PROPERTIES FIXTURES_REQUIRED cli_one_axis)
   gmi_cli_test(NAME cli.variogram.help ARGS variogram --help
                STDOUT_RE "Examples:^^gmi variogram reach.gmi --manifest fam/reach.toml --frame 40 -o v40.png^^--over-time")
   gmi_cli_test(NAME cli.variogram.frame
@@ -93,6 +108,9 @@ if(TARGET gmi)
                PROPERTIES FIXTURES_REQUIRED cli_rel_model)
   gmi_cli_test(NAME cli.suggest.lowest ARGS suggest ${_r}/m.gmi --count 3 --criterion lowest --csv
                STDOUT_RE "^rank,turn,height,rho\n1,[0-9.e+-]+,[0-9.e+-]+,[01]\\.[0-9]+\n2,[^\n]*\n3,"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.suggest.table ARGS suggest ${_r}/m.gmi --count 2
+               STDOUT_RE "^rank +turn \\[deg\\] +height \\[cm\\] +rho +min after^^[(][0-9]+ candidates near the samples' hull[;] [0-9]+ grid points beyond it left out[)]"
                PROPERTIES FIXTURES_REQUIRED cli_rel_model)
   gmi_cli_test(NAME cli.suggest.bad_count ARGS suggest ${_r}/m.gmi --count 0 RC 1
                STDERR_RE "suggest count: 0[;] need 1 to 1000" STDERR_ONE_LINE

@@ -15,6 +15,7 @@
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/geostat/kriging.hpp"
+#include "gmi/interp/blend_space.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "test_paths.hpp"
 
@@ -182,6 +183,89 @@ TEST(Suggest, InsideTheBoundsLowestFirstAndApart) {
               HasSubstr("suggest count: 0"));
 }
 
+
+// Issue 24: candidates stay near the samples' hull (grown by the separation), and a criterion
+// that gives many candidates the best score says so. Brute force over the same 40 x 40 grid of
+// the bounds with criterion Lowest: the grid points beyond the grown hull, the candidates (near
+// it and far enough from the samples), the lowest rho, how many tie with it and the farthest of
+// those from the samples.
+namespace rt_suggest {
+struct Brute {
+  int beyond = 0, near = 0, tied = 0;
+  double lowest = INFINITY, farthest_tied = 0;
+};
+Brute lowest_by_brute_force(std::shared_ptr<const gmi::Model> m) {
+  const gmi::Model& model = *m;
+  const gmi::ConvexHull hull = gmi::convex_hull(model.points());
+  const double sep = default_separation(model);
+  gmi::Synthesizer syn(m);
+  Brute out;
+  std::vector<std::pair<double, double>> scored;  // (rho, distance)
+  for (int b = 0; b < 40; ++b)
+    for (int a = 0; a < 40; ++a) {
+      Eigen::Vector2d c;
+      for (int d = 0; d < 2; ++d)
+        c[d] = model.lower()[d] + (model.upper()[d] - model.lower()[d]) * (d ? b : a) / 39.0;
+      if (hull.outside(c.cwiseQuotient(model.scales())) > sep) {
+        ++out.beyond;
+        continue;
+      }
+      const double dist = nearest_sample(model, c);
+      if (dist < sep) continue;
+      ++out.near;
+      syn.set_control(c);
+      scored.push_back({syn.reliability(), dist});
+      out.lowest = std::min(out.lowest, scored.back().first);
+    }
+  double big = 0;
+  for (const auto& [rho, d] : scored) big = std::max(big, std::abs(rho));
+  for (const auto& [rho, d] : scored)
+    if (rho <= out.lowest + 1e-9 * big) ++out.tied, out.farthest_tied = std::max(out.farthest_tied, d);
+  return out;
+}
+}  // namespace rt_suggest
+
+TEST(Suggest, CandidatesStayNearTheHullAndTiesAreSaid) {
+  gmi::eval::SuggestSettings s;
+  s.criterion = gmi::eval::SuggestCriterion::Lowest;
+  s.count = 3;
+  s.resolution = 40;
+  // The family without its sample nearest the bounds' (lower, lower) corner (the 8 samples reach
+  // every corner of their box): corners of the new bounds that no sample came near.
+  const Fixture& fx = fixture();
+  int corner = 0;
+  for (int i = 1; i < fx.samples.controls.rows(); ++i)
+    if (fx.model->points().row(i).sum() < fx.model->points().row(corner).sum()) corner = i;
+  gmi::BuildSettings bs = fx.settings;
+  for (int i = 0; i < fx.samples.controls.rows(); ++i)
+    if (i != corner) bs.subset.push_back(i);
+  gmi::SilentProgress quiet;
+  const std::shared_ptr<const gmi::Model> seven = gmi::build_model(fx.samples, bs, quiet);
+  const gmi::eval::SuggestResult r7 = gmi::eval::suggest(*seven, s);
+  const rt_suggest::Brute b7 = rt_suggest::lowest_by_brute_force(seven);
+  EXPECT_TRUE(r7.hull);
+  EXPECT_GT(b7.beyond, 0);
+  EXPECT_EQ(r7.outside_hull, b7.beyond);
+  EXPECT_EQ(r7.candidates, b7.near);
+  ASSERT_FALSE(r7.suggestions.empty());
+  EXPECT_NEAR(r7.suggestions[0].rho, b7.lowest, 1e-12);
+  const gmi::ConvexHull hull = gmi::convex_hull(seven->points());
+  const double sep = rt_suggest::default_separation(*seven);
+  for (const auto& g : r7.suggestions)
+    EXPECT_LE(hull.outside(g.control.cwiseQuotient(seven->scales())), sep);
+
+  // The 8-sample model's rho is 0 (saturated) over part of the bounds: Lowest ties there.
+  const gmi::eval::SuggestResult r = gmi::eval::suggest(*fx.model, s);
+  const rt_suggest::Brute b = rt_suggest::lowest_by_brute_force(fx.model);
+  ASSERT_EQ(r.suggestions.size(), 3u);
+  EXPECT_EQ(r.candidates, b.near);
+  EXPECT_EQ(r.tied, b.tied);
+  EXPECT_GT(b.tied, 3);
+  EXPECT_NEAR(b.lowest, 0, 1e-12);
+  EXPECT_NEAR(r.suggestions[0].distance, b.farthest_tied, 1e-12);
+  for (const auto& g : r.suggestions) EXPECT_NEAR(g.rho, 0, 1e-12);
+  EXPECT_GE(r.suggestions[0].distance, r.suggestions[1].distance);
+}
 
 // min-after: the candidate whose addition (kernels held) leaves the highest lowest rho over the
 // evaluation grid, by brute force over the same candidates with reliabilities_after.

@@ -113,6 +113,47 @@ TEST(BlendSpace, CollinearControlsAreAnError) {
   }
 }
 
+// The hull's half-spaces (what gmi suggest keeps its candidates near): the unit square's four
+// sides; random points in 3D inside exactly where the Delaunay simplices (another qhull run)
+// contain them; 1D the two ends; points spanning fewer than D dimensions are an error.
+TEST(ConvexHull, HalfSpacesAgreeWithTheTriangulation) {
+  const Eigen::MatrixXd sq = square_with_centre();  // corners (0,0) .. (1,1) and the centre
+  const gmi::ConvexHull h = gmi::convex_hull(sq);
+  ASSERT_EQ(h.offsets.size(), 4);
+  EXPECT_NEAR(h.outside(Eigen::Vector2d(0.5, 0.5)), -0.5, 1e-12);
+  EXPECT_NEAR(h.outside(Eigen::Vector2d(1.25, 0.5)), 0.25, 1e-12);
+  EXPECT_NEAR(h.outside(Eigen::Vector2d(-0.1, 1.3)), 0.3, 1e-12);  // the larger of 0.1 and 0.3
+  for (Eigen::Index f = 0; f < h.normals.rows(); ++f) EXPECT_NEAR(h.normals.row(f).norm(), 1, 1e-12);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(0, 1);
+  Eigen::MatrixXd u(12, 3);
+  for (Eigen::Index i = 0; i < u.size(); ++i) u.data()[i] = U(rng);
+  const gmi::ConvexHull h3 = gmi::convex_hull(u);
+  for (int i = 0; i < 12; ++i) EXPECT_LE(h3.outside(u.row(i).transpose()), 1e-12) << i;
+  gmi::BlendSpaceWeights bw(u, gmi::delaunay_simplices(u));
+  Eigen::VectorXd w(12);
+  int inside = 0;
+  for (int k = 0; k < 400; ++k) {
+    const Eigen::Vector3d q(U(rng), U(rng), U(rng));
+    const double out = h3.outside(q);
+    if (std::abs(out) < 1e-9) continue;  // on a face: either answer
+    const bool in_simplex = bw.weights(q, w) >= 0;
+    EXPECT_EQ(in_simplex, out < 0) << q.transpose() << " outside by " << out;
+    inside += in_simplex;
+  }
+  EXPECT_GT(inside, 10);
+  EXPECT_LT(inside, 390);
+  Eigen::MatrixXd line(3, 1);
+  line << 2, -1, 5;
+  const gmi::ConvexHull h1 = gmi::convex_hull(line);
+  EXPECT_DOUBLE_EQ(h1.outside(Eigen::VectorXd::Constant(1, 0)), -1);
+  EXPECT_DOUBLE_EQ(h1.outside(Eigen::VectorXd::Constant(1, 7)), 2);
+  EXPECT_DOUBLE_EQ(h1.outside(Eigen::VectorXd::Constant(1, -3)), 2);
+  Eigen::MatrixXd flat(4, 2);
+  flat << 0, 0, 1, 1, 2, 2, 3, 3;
+  EXPECT_THROW(gmi::convex_hull(flat), gmi::Error);
+}
+
 TEST(BlendSpaceMode, BlendsTheSamplesPoseVectorsWithBarycentricWeights) {
   auto model = build_baseline_model(gmi::Mode::BlendSpace);
   const auto& s = samples();

@@ -4,6 +4,7 @@
 #include <cairo.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -203,4 +204,54 @@ TEST(PlotFigure, SaveIsAtomicAndChecksTheExtension) {
   for (const auto& e : fs::recursive_directory_iterator(dir)) files += e.is_regular_file();
   EXPECT_EQ(files, 3);
   fs::remove_all(dir);
+}
+
+// Issue 24: gmi map's sample labels overlapped into mush at 30 samples. place_labels puts each
+// label around its dot where it overlaps no other label and no dot, inside the area, and leaves
+// out what does not fit.
+TEST(PlotLabels, PlacedWithoutOverlapOrThinned) {
+  std::vector<std::pair<double, double>> pts, sizes;
+  for (int k = 0; k < 30; ++k) {  // a crowd: 30 dots within 90 x 60 pixels
+    pts.push_back({100 + 15.0 * (k % 7), 100 + 12.0 * (k / 7)});
+    sizes.push_back({70, 12});
+  }
+  pts.push_back({400, 300});  // alone
+  sizes.push_back({70, 12});
+  pts.push_back({495, 200});  // at the area's right edge: its label goes left
+  sizes.push_back({70, 12});
+  const gmi::plot::LabelBox area{0, 0, 500, 400};
+  const double radius = 4.5;
+  const auto boxes = gmi::plot::place_labels(pts, sizes, radius, area);
+  ASSERT_EQ(boxes.size(), pts.size());
+  int placed = 0;
+  for (std::size_t a = 0; a < boxes.size(); ++a) {
+    if (!boxes[a]) continue;
+    ++placed;
+    const auto& b = *boxes[a];
+    EXPECT_GE(b.x, area.x);
+    EXPECT_GE(b.y, area.y);
+    EXPECT_LE(b.x + b.width, area.x + area.width);
+    EXPECT_LE(b.y + b.height, area.y + area.height);
+    for (std::size_t c = a + 1; c < boxes.size(); ++c)
+      if (boxes[c]) {
+        const auto& o = *boxes[c];
+        EXPECT_FALSE(b.x < o.x + o.width && o.x < b.x + b.width && b.y < o.y + o.height &&
+                     o.y < b.y + b.height)
+            << a << " overlaps " << c;
+      }
+    for (const auto& [px, py] : pts) {
+      const double nx = std::clamp(px, b.x, b.x + b.width), ny = std::clamp(py, b.y, b.y + b.height);
+      EXPECT_GE(std::hypot(nx - px, ny - py), radius) << "label " << a << " covers a dot";
+    }
+    // Next to its own dot: within the radius, the gap and the label's size.
+    EXPECT_LT(std::abs(b.x + 0.5 * b.width - pts[a].first), 0.5 * b.width + radius + 4);
+    EXPECT_LT(std::abs(b.y + 0.5 * b.height - pts[a].second), 0.5 * b.height + radius + 4);
+  }
+  EXPECT_LT(placed, 32);  // the crowd is thinned
+  EXPECT_GT(placed, 6);
+  ASSERT_TRUE(boxes[30]);
+  EXPECT_DOUBLE_EQ(boxes[30]->x, 400 + radius + 3);  // right of its dot, vertically centred
+  EXPECT_DOUBLE_EQ(boxes[30]->y, 300 - 6);
+  ASSERT_TRUE(boxes[31]);
+  EXPECT_DOUBLE_EQ(boxes[31]->x, 495 - radius - 3 - 70);
 }

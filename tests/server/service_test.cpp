@@ -88,6 +88,10 @@ TEST(ServerApi, ModelSummaryNamesAxesBoundsAndSamples) {
   EXPECT_EQ(j["skeleton"]["joints"].size(), static_cast<std::size_t>(m.skeleton()->size()));
   EXPECT_EQ(j["skeleton"]["body_root"], m.body_root());
   EXPECT_EQ(j["skeleton"]["up"], "y");
+  // p is a number (the model's stable exponent), not its text "1.5".
+  ASSERT_TRUE(j["p"].is_number()) << j["p"].dump();
+  EXPECT_DOUBLE_EQ(j["p"].get<double>(), 1.5);
+  EXPECT_EQ(j["shape"], "stable");
   // HEAD is GET without a body (the HTTP layer drops it).
   EXPECT_EQ(service().handle("HEAD", "/api/model", "").status, 200);
 }

@@ -37,6 +37,14 @@ struct MapFigureSettings {
 plot::Figure map_figure(const Model& model, const interp::ReliabilityGrid& grid,
                         const MapFigureSettings& settings = {});
 
+// A one-axis model's map (gmi map on D = 1): rho along the axis as a line (0 to 1) over `xs`
+// (axes' units), the rho levels as dotted guides, the samples as dots on the line, labelled as
+// map_figure does; with `error` (the control error at `error_xs`, both empty for none) a second
+// panel below it with the control error along the same axis, `settings.overlay_label` its title.
+plot::Figure map_line_figure(const Model& model, const Eigen::VectorXd& xs,
+                             const Eigen::VectorXd& rho, const Eigen::VectorXd& error_xs,
+                             const Eigen::VectorXd& error, const MapFigureSettings& settings = {});
+
 // The experimental variogram of one frame (Fig. 3): the pair cloud (grey dots), this frame's bin
 // estimates, the estimate the fit saw (pooled over frames), and the fitted model's curve; x in
 // normalized control units, y in the pose distance's units squared.

@@ -111,10 +111,29 @@ Eigen::VectorXd loo_error_factors(const Model& model);
 Eigen::VectorXd error_factor(Synthesizer& syn, const Eigen::VectorXd& z,
                              const Eigen::Ref<const Eigen::MatrixXd>& controls);
 
-// The best candidates inside the model's bounds by `criterion` (best first; Lowest: lowest rho
-// first), each at least `separation` from every sample and from every earlier suggestion. Fewer
-// than `count` when the candidates run out. Each suggestion is scored alone (the second is the
-// best candidate far enough from the first, not the best given the first).
+// The candidates: the grid points of the bounds (above) that lie in the samples' convex hull
+// (normalized units u = c / scales) grown by the separation (every face pushed out by it), and at
+// least the separation from every sample. A corner of the bounds box that no sample came near is
+// not a candidate. Samples that span fewer than D dimensions have no hull: the bounds alone.
+struct SuggestResult {
+  std::vector<Suggestion> suggestions;
+  int candidates = 0;    // scored: near the hull and far enough from the samples
+  int outside_hull = 0;  // grid points dropped for lying beyond the grown hull
+  bool hull = true;      // false: the samples span fewer than D dimensions (no hull used)
+  // Candidates whose score equals the best one's (within 1e-9 of the largest score's magnitude;
+  // MinAfter: in the best band, the mean after equal). The ranking cannot tell them apart: they
+  // come first, farthest from the samples first. tied == candidates > 1: it separates none.
+  int tied = 0;
+  // MinAfter: every candidate leaves the same lowest rho after (one band): the mean after ranks.
+  bool min_after_flat = false;
+};
+
+// The best candidates by `criterion` (best first; Lowest: lowest rho first; ties with the best as
+// SuggestResult::tied says), each at least `separation` from every sample and from every earlier
+// suggestion. Fewer than `count` when the candidates run out. Each suggestion is scored alone
+// (the second is the best candidate far enough from the first, not the best given the first).
+SuggestResult suggest(const Model& model, const SuggestSettings& settings);
+// suggest(model, settings).suggestions.
 std::vector<Suggestion> suggest_captures(const Model& model, const SuggestSettings& settings);
 
 // --- the control error over a map's slice (gmi map --error)

@@ -17,6 +17,19 @@ namespace gmi {
 // dimensions (qhull's message in the hint) or N < D + 1.
 std::vector<int> delaunay_simplices(const Eigen::Ref<const Eigen::MatrixXd>& u);
 
+// The convex hull of N points in R^D as half-spaces: row f of `normals` (unit length) and
+// offsets[f] give the facet's plane, n . x + offset <= 0 inside. outside(q) is the largest signed
+// distance of q to the planes: <= 0 inside the hull, and q lies in the hull grown by pushing
+// every facet out by m exactly when outside(q) <= m. D >= 2: qhull's convex hull ("Qt"); D = 1:
+// the two ends. Throws gmi::Error, as delaunay_simplices, when the points span less than D
+// dimensions.
+struct ConvexHull {
+  Eigen::MatrixXd normals;  // F x D
+  Eigen::VectorXd offsets;  // F
+  double outside(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+};
+ConvexHull convex_hull(const Eigen::Ref<const Eigen::MatrixXd>& u);
+
 // Barycentric weights over fixed simplices; precomputes each simplex's inverse edge matrix, so a
 // query costs no allocation.
 class BlendSpaceWeights {

@@ -53,6 +53,21 @@ std::vector<double> nice_ticks(double lo, double hi, int target = 6);
 // Text for a tick value given the step between ticks: as many decimals as the step needs, no "-0".
 std::string tick_label(double value, double step);
 
+// Where point labels go (the renderer's scatter labels; pixels, y down). Label k, of size
+// sizes[k] (width, height), belongs to the dot of radius `radius` at points[k]. Each label, in
+// order, takes the first of eight places around its dot (right, left, above, below, then the four
+// diagonals, `gap` pixels from the dot) that lies inside `area` and overlaps neither a label
+// placed before it nor any dot (its own included); a label with no such place is left out, so
+// that crowded dots are thinned instead of drawn into one another. Returns, per label, its box's
+// top-left corner, or nullopt when it is left out.
+struct LabelBox {
+  double x = 0, y = 0, width = 0, height = 0;
+};
+std::vector<std::optional<LabelBox>> place_labels(const std::vector<std::pair<double, double>>& points,
+                                                  const std::vector<std::pair<double, double>>& sizes,
+                                                  double radius, const LabelBox& area,
+                                                  double gap = 3);
+
 // The rectangle a grid of cells covers, in data units (cell edges, not centres).
 struct Extent {
   double x_min = 0, x_max = 1, y_min = 0, y_max = 1;
