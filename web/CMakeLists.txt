@@ -76,7 +76,8 @@ if(GMI_CHROMIUM)
   add_test(NAME web.e2e
     COMMAND ${GMI_NODE} ${_node}/tests/e2e.mjs --gmi $<TARGET_FILE:gmi> --model ${_d}/reach.gmi
             --page ${_page} --chromium ${GMI_CHROMIUM} --out ${PROJECT_BINARY_DIR}/web-artifacts
-            --latency-moves 5)
+            --latency-moves 5
+            --walk-data ${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset)
   set_tests_properties(web.e2e PROPERTIES LABELS web FIXTURES_REQUIRED web_model TIMEOUT 120)
 endif()
 # Many concurrent synthesize requests for a few seconds: zero errors, p50/p99 printed.

@@ -1,7 +1,9 @@
 // The page of `gmi serve` (docs/serve.md): a synthesized motion drawn as bones and joints on a floor
 // with shadows, played back; one slider per control axis and a 2D pad over the reliability map
 // that re-synthesize live; the kernel weights per sample, rho with a warning colour, the nearest
-// sample's motion faded beside it, and a BVH download. Talks only to the JSON API of the server
+// sample's motion overlaid translucent on it, a marker where the control asks the motion to go
+// (the reach target, the walk's end point), a camera that follows the body root, and a BVH
+// download. Talks only to the JSON API of the server
 // that served it. window.gmi exposes the state for the browser tests (web/tests/e2e.mjs).
 
 import * as THREE from 'three';
@@ -96,6 +98,8 @@ scene.add(world);
 let floor = null, grid = null;
 let figure = null, ghostFigure = null;
 let pathLine = null;
+let targetMarker = null;  // where the control asks the motion to go (reply.target), or hidden
+const followPrev = new THREE.Vector3();  // the body root's floor point the camera last followed
 const contactGroup = new THREE.Group();
 world.add(contactGroup);
 let unit = 100;  // the character's height in model units, set from the first motion
@@ -166,8 +170,62 @@ class Figure {
 
 const ZERO = new THREE.Vector3();
 
+// The nearest sample is overlaid on the synthesized motion: both start on the same floor origin
+// and heading (the model's canonical frame), so the translucent ghost shows where they differ.
 function ghostOffset() {
-  return new THREE.Vector3(-0.9 * unit, 0, 0);
+  return ZERO;
+}
+
+// The camera, its orbit target and the sun move with the body root's floor point, so a walking
+// character stays in view; the user's orbit (the camera's offset from the target) is kept.
+function follow(frame) {
+  const m = state.motion;
+  if (!m) return;
+  const r = toScene(m.positions[frame], state.model.skeleton.body_root, new THREE.Vector3());
+  const dx = r.x - followPrev.x, dz = r.z - followPrev.z;
+  if (dx === 0 && dz === 0) return;
+  for (const v of [camera.position, controls.target, sun.position, sun.target.position]) {
+    v.x += dx;
+    v.z += dz;
+  }
+  followPrev.set(r.x, 0, r.z);
+  controls.update();
+}
+
+// A ring on the floor and a sphere on a thin post at reply.target (model coordinates).
+function buildTargetMarker() {
+  const g = new THREE.Group();
+  const mat = new THREE.MeshBasicMaterial({ color: 0xe8331c });
+  const ball = new THREE.Mesh(new THREE.SphereGeometry(unit * 0.025, 16, 12), mat);
+  ball.name = 'ball';
+  const ring = new THREE.Mesh(new THREE.RingGeometry(unit * 0.04, unit * 0.055, 32),
+    new THREE.MeshBasicMaterial({ color: 0xe8331c, side: THREE.DoubleSide }));
+  ring.rotation.x = -Math.PI / 2;
+  ring.name = 'ring';
+  const post = new THREE.Mesh(new THREE.CylinderGeometry(unit * 0.003, unit * 0.003, 1, 6),
+    new THREE.MeshBasicMaterial({ color: 0xe8331c, transparent: true, opacity: 0.5 }));
+  post.name = 'post';
+  g.add(ball, ring, post);
+  g.visible = false;
+  return g;
+}
+
+function placeTarget(reply) {
+  if (!targetMarker) return;
+  const t = reply.target;
+  if (!t) { targetMarker.visible = false; return; }
+  const p = toScene(t, 0, new THREE.Vector3());
+  const ball = targetMarker.getObjectByName('ball');
+  const ring = targetMarker.getObjectByName('ring');
+  const post = targetMarker.getObjectByName('post');
+  ball.position.copy(p);
+  ring.position.set(p.x, unit * 0.004, p.z);
+  const h = Math.max(p.y, 1e-6);
+  post.scale.set(1, h, 1);
+  post.position.set(p.x, h / 2, p.z);
+  ball.visible = p.y > unit * 0.03;  // a floor target (a walk's end point) is the ring alone
+  post.visible = ball.visible;
+  targetMarker.visible = true;
 }
 
 function buildScene(motion) {
@@ -186,6 +244,8 @@ function buildScene(motion) {
   ghostFigure = new Figure(parents, unit, 0.28);
   ghostFigure.group.visible = false;
   world.add(ghostFigure.group);
+  targetMarker = buildTargetMarker();
+  world.add(targetMarker);
 
   const extent = unit * 12;
   floor = new THREE.Mesh(new THREE.PlaneGeometry(extent, extent),
@@ -205,6 +265,7 @@ function buildScene(motion) {
   camera.far = unit * 100;
   camera.updateProjectionMatrix();
   controls.update();
+  followPrev.set(root.x, 0, root.z);
   sun.position.set(root.x + unit, lo + 3 * unit, root.z + 1.5 * unit);
   sun.target.position.set(root.x, lo, root.z);
   const sc = sun.shadow.camera;
@@ -275,6 +336,7 @@ function showFrame(f) {
   if (!m) return;
   state.frame = Math.max(0, Math.min(m.frames - 1, f));
   figure.pose(m.positions[state.frame], ZERO);
+  follow(state.frame);
   const g = state.ghost.motion;
   if (g && $('ghost').checked) {
     const gf = Math.round(state.frame * (g.frames - 1) / Math.max(1, m.frames - 1));
@@ -357,6 +419,7 @@ function applyMotion(reply) {
   state.motion = reply;
   if (first) buildScene(reply);
   buildPathAndContacts(reply);
+  placeTarget(reply);
   $('scrub').max = String(reply.frames - 1);
   showRho(reply.rho);
   // Same phase of the new motion (lengths differ between control vectors).
@@ -383,7 +446,7 @@ function showLatency() {
   $('latency').textContent = `input → pose ${l[l.length - 1].toFixed(1)} ms (median ${med.toFixed(1)} of ${l.length})`;
 }
 
-// The sample with the largest mean weight, its own motion drawn faded beside the synthesized one.
+// The sample with the largest mean weight, its own motion overlaid translucent on the synthesized one.
 function updateGhost() {
   if (!$('ghost').checked || !state.motion) {
     showFrame(state.frame);
@@ -676,7 +739,7 @@ async function start() {
   state.model = m;
   $('model-name').textContent = m.name;
   $('model-info').textContent =
-    `${m.samples} samples · ${m.dimension} axes · ${m.mode}, p = ${m.p} · ${Math.round(1 / m.frame_time)} fps`;
+    `${m.samples} samples · ${m.dimension} axes · ${m.mode}, p = ${m.p === null ? 'sph' : m.p} · ${Math.round(1 / m.frame_time)} fps`;
   // Start at the middle of the bounds.
   state.control = m.lower.map((lo, d) => 0.5 * (lo + m.upper[d]));
   buildSliders();
@@ -715,9 +778,39 @@ function drawnPose() {
   return out;
 }
 
+// The ghost's joint positions drawn now, in model coordinates (as drawnPose).
+function ghostPose() {
+  const out = [];
+  for (const m of ghostFigure && ghostFigure.group.visible ? ghostFigure.joints : []) {
+    const p = m.position;
+    if (state.model.skeleton.up === 'z') out.push(p.x, -p.z, p.y);
+    else out.push(p.x, p.y, p.z);
+  }
+  return out;
+}
+
+// Where joint `joint` of the frame shown lands in the view: normalized device coordinates, x and y
+// in [-1, 1] inside the canvas.
+function projectJoint(joint) {
+  const v = toScene(state.motion.positions[state.frame], joint, new THREE.Vector3());
+  v.project(camera);
+  return [v.x, v.y];
+}
+
+// The target marker (model coordinates) when shown, else null.
+function markedTarget() {
+  if (!targetMarker || !targetMarker.visible) return null;
+  const ring = targetMarker.getObjectByName('ring'), ball = targetMarker.getObjectByName('ball');
+  const p = ball.visible ? ball.position : new THREE.Vector3(ring.position.x, 0, ring.position.z);
+  return state.model.skeleton.up === 'z' ? [p.x, -p.z, p.y] : [p.x, p.y, p.z];
+}
+
 // Hooks for the browser tests.
 window.gmi = {
   drawnPose,
+  ghostPose,
+  projectJoint,
+  markedTarget,
   state,
   ready: start(),
   padToControl,

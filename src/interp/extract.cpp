@@ -94,4 +94,31 @@ Eigen::VectorXd extract_control(const Motion& motion, const ExtractorSettings& s
   return out;
 }
 
+std::optional<Vec3> control_target(const Motion& motion, const ExtractorSettings& settings,
+                                   int body_root, const Eigen::VectorXd& control) {
+  const bool reach = settings.kind == ExtractorKind::EndEffector;
+  if (!(reach || settings.kind == ExtractorKind::RootDisplacement) || motion.frames < 1 ||
+      control.size() != 2)
+    return std::nullopt;
+  const Skeleton& sk = *motion.skeleton;
+  const Vec3 up = up_vector(sk.up());
+  const auto states = align::root_states(motion, body_root);
+  const double heading = settings.gait_strides > 0
+                             ? align::window_heading(motion, body_root, settings.gait_strides)
+                             : states(0, 3);
+  const Vec3 fwd = yaw_rotation(heading, up) * forward_vector(sk.up());
+  const Vec3 left = up.cross(fwd);
+  const Vec3 root0 = joint_positions(motion, 0).row(body_root).transpose();
+  const Vec3 floor0 = root0 - root0.dot(up) * up;
+  if (!reach) return floor0 + control[0] * fwd + control[1] * left;
+  auto j = sk.find(settings.joint);
+  const int f = settings.frame < 0 ? motion.frames + settings.frame : settings.frame;
+  if (!j || f < 0 || f >= motion.frames) return std::nullopt;
+  const Vec3 hand = joint_positions(motion, f).row(*j).transpose();
+  const Vec3 d = hand - root0;
+  const double r = (d - d.dot(up) * up).norm();
+  const double t = control[0] * std::numbers::pi / 180.0;
+  return floor0 + r * (std::cos(t) * fwd + std::sin(t) * left) + control[1] * up;
+}
+
 }  // namespace gmi

@@ -2,6 +2,8 @@
 
 #include "gmi/server/service.hpp"
 
+#include "gmi/interp/extract.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -13,6 +15,7 @@
 #include "gmi/bvh/document.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/interp/extract.hpp"
 #include "gmi/interp/kernel_series.hpp"
 #include "gmi/interp/reliability_grid.hpp"
 #include "gmi/motion/bvh_io.hpp"
@@ -461,6 +464,12 @@ Reply Service::synthesize(std::string_view body) {
       }
     }
     out["contacts"] = std::move(contacts);
+    // Where the control asks the motion to go (a reach's target, a walk's end point), for the
+    // page's marker; null when the extractor names no place.
+    if (const auto t = control_target(motion, model_->extractor(), model_->body_root(), c))
+      out["target"] = {rounded((*t)[0], 1e-3), rounded((*t)[1], 1e-3), rounded((*t)[2], 1e-3)};
+    else
+      out["target"] = nullptr;
     add_weights(*s, out);
     if (want_bvh) out["bvh"] = bvh::write(motion_to_bvh(motion));
     return json_reply(out);

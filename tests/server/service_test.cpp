@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -110,6 +112,31 @@ TEST(ServerApi, SynthesizeAtASampleGivesRhoOneAndOneHotWeights) {
     }
     EXPECT_EQ(j["rho_per_frame"].size(), static_cast<std::size_t>(m.frames()));
   }
+}
+
+// Issue 24: the page marks the reach target. The reply's target is the point at the control's
+// turn and height, at the horizontal distance from the body root's frame-0 position that the hand
+// reaches at the measured frame: measured like the end-effector extractor measures (turn from +Z
+// toward +X, height up), it gives the control back.
+TEST(ServerApi, SynthesizeGivesTheTargetTheControlAsksFor) {
+  const auto& m = *model();
+  ASSERT_EQ(m.extractor().kind, gmi::ExtractorKind::EndEffector);
+  const Eigen::Vector2d c(100, 60);
+  const json j = body_of(service().handle("POST", "/api/synthesize", control_body(c)));
+  ASSERT_TRUE(j["target"].is_array()) << j["target"].dump();
+  const Eigen::Vector3d t(j["target"][0].get<double>(), j["target"][1].get<double>(),
+                          j["target"][2].get<double>());
+  const int root = m.body_root(), hand = *m.skeleton()->find(m.extractor().joint);
+  const int last = j["frames"].get<int>() - 1;
+  auto at = [&](int f, int joint) {
+    return Eigen::Vector3d(j["positions"][f][3 * joint].get<double>(),
+                           j["positions"][f][3 * joint + 1].get<double>(),
+                           j["positions"][f][3 * joint + 2].get<double>());
+  };
+  const Eigen::Vector3d d = t - at(0, root), h = at(last, hand) - at(0, root);
+  EXPECT_NEAR(std::atan2(d.x(), d.z()) * 180 / std::numbers::pi, 100, 0.01);
+  EXPECT_NEAR(t.y(), 60, 2e-3);
+  EXPECT_NEAR(std::hypot(d.x(), d.z()), std::hypot(h.x(), h.z()), 2e-3);
 }
 
 TEST(ServerApi, SynthesizePositionsAreTheSynthesizersForwardKinematics) {

@@ -2,12 +2,16 @@
 // headless (--headless --no-sandbox --disable-gpu, a fresh user-data dir) against `gmi serve` on a
 // free loopback port. Moves a slider and drags on the pad and checks that the drawn pose and rho
 // are the API's for the page's control vector; downloads the BVH and parses it; measures the
-// input-to-pose latency (performance.now from the input event to the new pose rendered); saves a
-// screenshot. Exit 0 when every check holds.
+// input-to-pose latency (performance.now from the input event to the new pose rendered); checks the
+// reach target's marker, the nearest sample overlaid, that the page asks for nothing the server
+// does not have (no favicon 404); with --walk-data, builds a small walking model from six Bandai
+// walks there and checks that the camera keeps the walking body root in view at every frame;
+// saves screenshots. Exit 0 when every check holds.
 //   node e2e.mjs --gmi GMI --model M.gmi --page DIR --chromium /usr/bin/chromium --out DIR
-//                [--screenshot FILE] [--latency-moves 30] [--latency-playing 1]
+//                [--screenshot FILE] [--latency-moves 30] [--latency-playing 1] [--walk-data DIR]
 import { chromium } from 'playwright-core';
-import { mkdtempSync, mkdirSync, readFileSync, rmSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, mkdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { parseArgs, startServer, percentile, post } from './common.mjs';
@@ -54,11 +58,15 @@ try {
   const pageErrors = [];
   page.on('pageerror', (e) => pageErrors.push(String(e)));
   page.on('console', (m) => { if (m.type() === 'error') pageErrors.push(m.text()); });
+  // Every answer the page got: none may be an error (a missing favicon was a 404 on every load).
+  const failed = [];
+  page.on('response', (r) => { if (r.status() >= 400) failed.push(`${r.status()} ${r.url()}`); });
   // Nothing but the server: any other request (a CDN) is refused and counted.
   const foreign = [];
+  const allowed = [server.url];  // the servers this test started
   await page.route('**/*', (route) => {
     const u = route.request().url();
-    if (u.startsWith(server.url) || u.startsWith('blob:') || u.startsWith('data:')) return route.continue();
+    if (allowed.some((a) => u.startsWith(a)) || u.startsWith('blob:') || u.startsWith('data:')) return route.continue();
     foreign.push(u);
     return route.abort();
   });
@@ -67,6 +75,7 @@ try {
   await page.evaluate(() => window.gmi.ready);
   const model = await page.evaluate(() => window.gmi.state.model);
   check(model && model.samples > 0, 'page loaded the model', `${model.samples} samples, axes ${model.axes.join(', ')}`);
+  check(typeof model.p === 'number' && model.p > 0 && model.p <= 2, 'the API gives p as a number', JSON.stringify(model.p));
   const webgl = await page.evaluate(() => !!document.querySelector('#view canvas').getContext('webgl2'));
   check(webgl, 'WebGL canvas');
   // Paused at 80% of the motion (the reach is under way; frame 0 is the same standing pose for
@@ -96,7 +105,21 @@ try {
   }
 
   const start = await snapshot();
-  await agreesWithApi('start', start);
+  const startApi = await agreesWithApi('start', start);
+
+  // The reach target's marker: where the API says the control asks the hand to go; measured like
+  // the end-effector extractor (turn from +Z toward +X about the body root's frame-0 position,
+  // height up) it is the control.
+  const marked = await page.evaluate(() => window.gmi.markedTarget());
+  const tApi = startApi.target;
+  check(Array.isArray(tApi) && marked && marked.every((x, k) => near(x, tApi[k], 1e-6)),
+    'the reach target is marked where the API says', JSON.stringify(marked));
+  if (Array.isArray(tApi)) {
+    const root0 = startApi.positions[0].slice(3 * model.skeleton.body_root, 3 * model.skeleton.body_root + 3);
+    const turn = Math.atan2(tApi[0] - root0[0], tApi[2] - root0[2]) * 180 / Math.PI;
+    check(near(turn, start.control[0], 0.05) && near(tApi[1], start.control[1], 2e-3),
+      'the target is at the control\'s turn and height', `turn ${turn.toFixed(3)} vs ${start.control[0]}, height ${tApi[1]} vs ${start.control[1]}`);
+  }
 
   // A slider: the first axis to 15% of its range.
   const target = model.lower[0] + 0.15 * (model.upper[0] - model.lower[0]);
@@ -166,6 +189,18 @@ try {
   await page.waitForFunction(() => window.gmi.state.ghost.motion !== null);
   const ghost = await page.evaluate(() => window.gmi.state.ghost.sample);
   check(ghost >= 0, 'nearest sample drawn faded', model.sample_list[ghost]?.name);
+  // Overlaid, not beside: the ghost's joints are the sample's own motion as the API gives it, on
+  // the same floor origin as the synthesized one.
+  const ghostNow = await page.evaluate(() => {
+    const s = window.gmi.state, g = s.ghost.motion;
+    return { pose: window.gmi.ghostPose(), frame: Math.round(s.frame * (g.frames - 1) / Math.max(1, s.motion.frames - 1)) };
+  });
+  const ghostApi = await post(server.url + 'api/synthesize', { control: model.sample_list[ghost].control });
+  let ghostWorst = 0;
+  for (let k = 0; k < ghostNow.pose.length; ++k)
+    ghostWorst = Math.max(ghostWorst, Math.abs(ghostNow.pose[k] - ghostApi.json.positions[ghostNow.frame][k]));
+  check(ghostNow.pose.length > 0 && ghostWorst < 1e-3, 'the nearest sample is overlaid on the synthesized motion',
+    `largest joint difference from the sample's own motion ${ghostWorst.toExponential(2)}`);
 
   // Input-to-pose latency: discrete pad clicks along a diagonal, each waited for; with playback
   // paused (the pose is drawn once per input) and playing (rendering at the motion's frame rate
@@ -199,6 +234,50 @@ try {
   await page.screenshot({ path: shot });
   console.log(`screenshot: ${shot}`);
   check(pageErrors.length === 0, 'no errors in the page', pageErrors.join(' | '));
+  check(failed.length === 0, 'no request of the page failed (favicon included)', failed.join(' '));
+
+  // A walking model: the camera follows the body root, which stays in view at every frame.
+  if (args['walk-data']) {
+    const dir = path.join(args.out, 'walk');
+    mkdirSync(dir, { recursive: true });
+    const takes = ['walk_normal_007', 'walk_normal_013', 'walk_normal_017', 'walk-turn-left_normal_006',
+      'walk-turn-right_normal_013', 'walk-turn-left_normal_024'];
+    let toml = 'name = "walk"\n[control]\naxes = ["forward", "left"]\nunits = ["cm", "cm"]\n' +
+      'extractor = "root-displacement"\n[alignment]\ngait = true\n[variogram]\np = "1.5"\n';
+    for (const t of takes) toml += `[[clip]]\nname = "${t}"\nfile = ${JSON.stringify(path.resolve(args['walk-data'], `dataset-2_${t}.bvh`))}\n`;
+    writeFileSync(path.join(dir, 'walk.toml'), toml);
+    execFileSync(args.gmi, ['build', path.join(dir, 'walk.toml'), '-q', '-o', path.join(dir, 'walk.gmi')]);
+    const walkServer = await startServer(args.gmi, path.join(dir, 'walk.gmi'), ['--static', args.page]);
+    allowed.push(walkServer.url);
+    try {
+      await page.goto(walkServer.url);
+      await page.evaluate(() => window.gmi.ready);
+      const frames = await page.evaluate(() => { window.gmi.setPlaying(false); return window.gmi.state.motion.frames; });
+      // Every third frame in order and the last (one evaluate: no round trip per frame; each
+      // frame drawn costs the software renderer, which the checks after it would wait for).
+      const { out, worst } = await page.evaluate((n) => {
+        let out = -1, worst = 0;
+        for (let f = 0; f < n; f = f + 3 < n || f === n - 1 ? f + 3 : n - 1) {
+          window.gmi.showFrame(f);
+          const [x, y] = window.gmi.projectJoint(window.gmi.state.model.skeleton.body_root);
+          worst = Math.max(worst, Math.abs(x), Math.abs(y));
+          if (out < 0 && (Math.abs(x) > 0.9 || Math.abs(y) > 0.9)) out = f;
+        }
+        return { out, worst };
+      }, frames);
+      check(out < 0, 'the camera keeps the walking body root in view', `${frames} frames, largest |NDC| ${worst.toFixed(3)}${out >= 0 ? `, out of view from frame ${out}` : ''}`);
+      const w = await page.evaluate(() => ({ marked: window.gmi.markedTarget(), target: window.gmi.state.motion.target }));
+      check(w.target && w.marked && near(w.marked[0], w.target[0], 1e-6) && near(w.marked[2], w.target[2], 1e-6),
+        'the walk\'s end point is marked', JSON.stringify(w.marked));
+      await page.evaluate(() => window.gmi.showFrame(Math.floor(window.gmi.state.motion.frames * 0.8)));
+      const walkShot = path.join(args.out, 'gmi-serve-walk.png');
+      await page.screenshot({ path: walkShot });
+      console.log(`screenshot: ${walkShot}`);
+    } finally {
+      await walkServer.stop();
+    }
+    check(failed.length === 0 && pageErrors.length === 0, 'the walking page: no failed request, no error', failed.concat(pageErrors).join(' '));
+  }
   check(foreign.length === 0, 'nothing requested outside the server', foreign.join(' '));
 } catch (e) {
   check(false, 'browser test ran to the end', e.stack || String(e));

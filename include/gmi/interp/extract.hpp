@@ -4,6 +4,7 @@
 // definitions.
 
 #include <Eigen/Core>
+#include <optional>
 
 #include "gmi/interp/manifest.hpp"
 #include "gmi/motion/motion.hpp"
@@ -21,6 +22,15 @@ namespace gmi {
 // gmi::Error (naming `name`) for the explicit extractor, a missing joint or a frame out of range.
 Eigen::VectorXd extract_control(const Motion& motion, const ExtractorSettings& settings,
                                 int body_root, const std::string& name = "<motion>");
+
+// Where `control` asks the motion to go, as a point in the motion's coordinates (what the page of
+// gmi serve marks), for the extractors that name a place: end-effector, the point at the control's
+// turn and height at the horizontal distance from the body root's frame-0 position that the
+// motion's joint reaches at the measured frame (extract_control of a motion whose joint is there
+// gives `control` back); root-displacement, the floor point (forward, left) from the body root's
+// frame-0 floor position in the window's control frame. nullopt for the other extractors.
+std::optional<Vec3> control_target(const Motion& motion, const ExtractorSettings& settings,
+                                   int body_root, const Eigen::VectorXd& control);
 
 // The gait_strides argument for a family with these alignment settings: strides when the clips
 // are gait windows, else 0.
