@@ -234,7 +234,11 @@ try {
   await page.screenshot({ path: shot });
   console.log(`screenshot: ${shot}`);
   check(pageErrors.length === 0, 'no errors in the page', pageErrors.join(' | '));
-  check(failed.length === 0, 'no request of the page failed (favicon included)', failed.join(' '));
+  check(failed.length === 0, 'no request of the page failed', failed.join(' '));
+  // Headless chromium fetches no favicon, but a browser does, from /favicon.ico unless the page
+  // names one: the page names an icon that needs no request.
+  const icon = await page.evaluate(() => { const l = document.querySelector('link[rel~="icon"]'); return l ? l.href : null; });
+  check(typeof icon === 'string' && icon.startsWith('data:'), 'the page names an icon that needs no request (no /favicon.ico 404)', String(icon));
 
   // A walking model: the camera follows the body root, which stays in view at every frame.
   if (args['walk-data']) {
