@@ -1,8 +1,8 @@
 #pragma once
 // Where a model file's last aligned frame keeps its numbers, for tests that damage one value and
 // keep the checksum valid (fuzz/feed.hpp's framed_model recomputes it over the payload). Mirrors
-// the layout Model::serialize writes (src/interp/model_io.cpp): the per-frame models are the
-// payload's tail, so the last frame's fields are found from the payload's end. Offsets are into
+// the layout Model::serialize writes (src/interp/model_io.cpp): the per-frame models come last but
+// for the manifest's path, so the last frame's fields are found from the payload's end. Offsets are into
 // the payload (the model file without its 28-byte header).
 
 #include <cstddef>
@@ -38,7 +38,9 @@ inline LastFrameBytes last_frame_bytes(const Model& m, std::size_t payload_size)
   const std::size_t D = static_cast<std::size_t>(m.dimension());
   const FrameModel& f = m.frame(m.frames() - 1);
   LastFrameBytes b;
-  b.k_inverse = payload_size - (N + 1) * (N + 1) * 8;
+  // After the frames (version 5): the manifest's path, a u64 length and its bytes.
+  const std::size_t frames_end = payload_size - 8 - m.manifest_path().size();
+  b.k_inverse = frames_end - (N + 1) * (N + 1) * 8;
   b.reliability_sill = b.k_inverse - 16 - 8;
   b.reliability_variogram = b.reliability_sill - 36;
   b.groups.resize(f.groups.size());
