@@ -22,21 +22,44 @@ namespace gmi::cli {
 namespace {
 
 struct ContactOptions {
-  double height = 8.0, speed = 30.0;
+  double height = 0, speed = 0;
+  CLI::Option *height_opt = nullptr, *speed_opt = nullptr;
   void add(CLI::App* c) {
-    c->add_option("--contact-height", height,
-                  "Contact: height above the foot's lowest in the clip, file units")
-        ->capture_default_str();
-    c->add_option("--contact-speed", speed, "Contact: horizontal speed below, file units/s")
-        ->capture_default_str();
+    height_opt = c->add_option("--contact-height", height,
+                               "Contact: height above the foot's lowest in the clip, file units "
+                               "(default: 8 times the body scale, 8 cm on the Bandai skeleton)")
+                     ->check(CLI::PositiveNumber);
+    speed_opt = c->add_option("--contact-speed", speed,
+                              "Contact: horizontal speed below, file units/s (default: 30 times "
+                              "the body scale, 30 cm/s on the Bandai skeleton)")
+                    ->check(CLI::PositiveNumber);
   }
   align::ContactSettings settings() const {
     align::ContactSettings s;
-    s.height = height;
-    s.speed = speed;
+    if (height_opt->count()) s.height = height;
+    if (speed_opt->count()) s.speed = speed;
     return s;
   }
 };
+
+constexpr const char* kBodyScaleHelp =
+    "Lengths: the defaults of the contact thresholds follow the body's size, so they fit any\n"
+    "file's units: 8 (height) and 30 (speed per second) times the body scale, the skeleton's\n"
+    "leg length (hip to ankle along the bones) over the Bandai skeleton's 86.9 cm: 8 cm and\n"
+    "30 cm/s on the Bandai clips, 1.5 units and 5.7 units/s on the CMU clips (leg 16.4 units).\n"
+    "A threshold given is in file units.\n";
+
+// "thresholds: height 1.51 units, speed 5.66 units/s (body scale 0.189: leg 16.4 units)".
+std::string thresholds_line(const Motion& m, const align::ContactSettings& cs) {
+  const align::ContactSettings r = cs.resolved(*m.skeleton);
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "thresholds: height %.3g units, speed %.3g units/s (body scale %.3g: leg %.3g "
+                "units)",
+                *r.height, *r.speed, align::body_scale(*m.skeleton),
+                align::leg_length(*m.skeleton));
+  return buf;
+}
 
 // Foot joints to use: --foot-joint names, else the left and right feet guessed from the names.
 std::vector<int> feet_of(const Motion& m, const std::vector<std::string>& names,
@@ -158,9 +181,11 @@ void register_contacts_command(CLI::App& app) {
       "Contact runs are [start, end) frame ranges. A frame is a contact frame when the foot joint\n"
       "is within --contact-height of its lowest height in the clip and slower than\n"
       "--contact-speed horizontally (hysteresis 0.25, gaps <= 2 frames closed, runs < 3 "
-      "dropped).\n\n"
-      "Example:\n"
+      "dropped).\n"
+      + std::string(kBodyScaleHelp) +
+      "\nExample:\n"
       "  gmi contacts walk.bvh --csv > contacts.csv\n"
+      "  gmi contacts ../shared/data/mocap/cmu-via-bvh11/131_01.bvh\n"
       "  gmi contacts walk.bvh --foot-joint Toes_L --foot-joint Toes_R");
   auto clip = std::make_shared<std::string>();
   auto csv = std::make_shared<bool>(false);
@@ -174,7 +199,9 @@ void register_contacts_command(CLI::App& app) {
   c->callback([=] {
     const Motion m = load_bvh(*clip);
     const auto feet = feet_of(m, *foot_joints, *clip);
-    if (!*csv) std::printf("%s: %d frames at %.4g fps\n", clip->c_str(), m.frames, m.fps());
+    if (!*csv)
+      std::printf("%s: %d frames at %.4g fps; %s\n", clip->c_str(), m.frames, m.fps(),
+                  thresholds_line(m, co->settings()).c_str());
     print_contacts(m, feet, co->settings(), *csv);
   });
 }
@@ -184,7 +211,9 @@ void register_segment_command(CLI::App& app) {
   c->footer(
       "The window starts at the first touchdown of the chosen foot after the body root moves\n"
       "faster than --start-speed, and ends at the K-th following touchdown of the same foot\n"
-      "(inclusive), so both ends are in the same phase. --frames A:B cuts an explicit range.\n\n"
+      "(inclusive), so both ends are in the same phase. --frames A:B cuts an explicit range.\n"
+      + std::string(kBodyScaleHelp) +
+      "The start speed's default is 40 times the body scale (40 cm/s on the Bandai skeleton).\n\n"
       "Example:\n"
       "  gmi segment walk.bvh --foot left --strides 2 -o walk_2strides.bvh\n"
       "  gmi segment walk.bvh --frames 10:76 -o walk_cut.bvh");
@@ -193,7 +222,7 @@ void register_segment_command(CLI::App& app) {
   auto foot = std::make_shared<std::string>("left");
   auto foot_joint = std::make_shared<std::string>();
   auto strides = std::make_shared<int>(2);
-  auto start_speed = std::make_shared<double>(40.0);
+  auto start_speed = std::make_shared<double>(0.0);
   auto frames = std::make_shared<std::string>();
   auto co = std::make_shared<ContactOptions>();
   c->add_option("CLIP.bvh", *clip, "Gait clip")->required()->check(CLI::ExistingFile);
@@ -204,8 +233,11 @@ void register_segment_command(CLI::App& app) {
   c->add_option("--strides", *strides, "Gait cycles in the window (K)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  c->add_option("--start-speed", *start_speed, "Body-root speed that marks moving, units/s")
-      ->capture_default_str();
+  auto* start_speed_opt =
+      c->add_option("--start-speed", *start_speed,
+                    "Body-root speed that marks moving, file units/s (default: 40 times the body "
+                    "scale, 40 cm/s on the Bandai skeleton)")
+          ->check(CLI::NonNegativeNumber);
   c->add_option("--frames", *frames, "Explicit range FIRST:LAST (inclusive) instead of detection");
   co->add(c);
   c->callback([=] {
@@ -224,7 +256,7 @@ void register_segment_command(CLI::App& app) {
       const int f = align::resolve_foot(*m.skeleton, foot_joint->empty() ? *foot : *foot_joint);
       align::SegmentSettings st;
       st.strides = *strides;
-      st.start_speed = *start_speed;
+      if (start_speed_opt->count()) st.start_speed = *start_speed;
       st.contacts = co->settings();
       print_contacts(m, feet_of(m, {}, *clip), st.contacts, false);
       const align::GaitWindow w = align::find_gait_window(m, f, st, *clip);

@@ -3,6 +3,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -173,6 +174,7 @@ struct ConvertArgs {
   double fps = 0;
   std::string frames;
   int precision = 6;
+  double scale = 1.0;
 };
 
 void run_convert(const ConvertArgs& a) {
@@ -192,11 +194,44 @@ void run_convert(const ConvertArgs& a) {
   MotionWriteOptions opt;
   if (!a.rotation_order.empty()) opt.rotation_order = parse_euler_order(a.rotation_order);
   opt.precision = a.precision;
+  opt.scale = a.scale;
   save_bvh(m, a.out, opt);
   std::cout << "wrote " << a.out << ": " << m.frames << " frames at " << fmt(m.fps()) << " fps\n";
 }
 
 }  // namespace
+
+CLI::Option* add_scale_option(CLI::App* cmd, double& scale) {
+  return cmd
+      ->add_option("--scale", scale,
+                   "multiply every length written (OFFSETs, end sites, position channels; never "
+                   "rotations) by F: the output's units. gmi keeps the clips' own units, which "
+                   "it does not know (the Bandai clips are in cm: --scale 0.01 writes metres, "
+                   "--scale 10 millimetres, --scale 0.3937 inches)")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            double x = 0;
+            const auto r = std::from_chars(v.data(), v.data() + v.size(), x);
+            if (r.ec == std::errc() && r.ptr == v.data() + v.size() && x > 0 && std::isfinite(x))
+              return std::string();
+            return "expected a finite number > 0, got '" + v + "'";
+          },
+          "F>0"))
+      ->capture_default_str();
+}
+
+CLI::Validator seed_check() {
+  return CLI::Validator(
+      [](std::string& v) {
+        std::uint64_t x = 0;
+        const auto r = std::from_chars(v.data(), v.data() + v.size(), x);
+        if (!v.empty() && r.ec == std::errc() && r.ptr == v.data() + v.size())
+          return std::string();
+        return "expected a whole number from 0 to 18446744073709551615 (2^64 - 1), got '" + v +
+               "'";
+      },
+      "SEED");
+}
 
 void register_info_convert(CLI::App& app) {
   {
@@ -249,9 +284,11 @@ void register_info_convert(CLI::App& app) {
     cmd->add_option("--precision", a->precision, "Significant digits of every number written")
         ->check(CLI::Range(1, 17))
         ->capture_default_str();
+    add_scale_option(cmd, a->scale);
     cmd->footer(
         "Example:\n"
-        "  gmi convert 131_01.bvh out.bvh --rotation-order ZXY --fps 30 --frames 100:400");
+        "  gmi convert 131_01.bvh out.bvh --rotation-order ZXY --fps 30 --frames 100:400\n"
+        "  gmi convert walk.bvh walk_m.bvh --scale 0.01   # centimetres to metres");
     cmd->callback([a] { run_convert(*a); });
   }
 }

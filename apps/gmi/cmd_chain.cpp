@@ -29,7 +29,8 @@ void register_chain(CLI::App& app) {
       "from its target; for the whole the end error, the foot sliding and jitter at the joins\n"
       "and the distance from the path.\n\n"
       "Examples:\n  gmi chain walk.gmi --path turns.csv -o walk.bvh\n"
-      "  gmi chain walk.gmi --path curve.csv -o curve.bvh --segments 8 --strict");
+      "  gmi chain walk.gmi --path curve.csv -o curve.bvh --segments 8 --strict\n"
+      "  gmi chain walk.gmi --path turns.csv -o walk_m.bvh --scale 0.01  # cm model, metres out");
   auto model_path = std::make_shared<std::string>();
   auto path_file = std::make_shared<std::string>();
   auto output = std::make_shared<std::string>();
@@ -42,6 +43,7 @@ void register_chain(CLI::App& app) {
   auto open_loop = std::make_shared<bool>(false);
   auto track = std::make_shared<std::string>();
   auto plot_file = std::make_shared<std::string>();
+  auto scale = std::make_shared<double>(1.0);
   cmd->add_option("MODEL", *model_path, "gait model file from 'gmi build'")
       ->required()
       ->check(CLI::ExistingFile);
@@ -72,6 +74,7 @@ void register_chain(CLI::App& app) {
   cmd->add_option("--plot", *plot_file,
                   "also draw a top view (PNG or SVG by the extension): the requested path, the "
                   "body root's track and the footprints");
+  add_scale_option(cmd, *scale);
   cmd->callback([=] {
     check_output_is_not_input(*output, {*model_path, *path_file});
     auto model = Model::load(*model_path);
@@ -101,7 +104,9 @@ void register_chain(CLI::App& app) {
                        "gmi chain: " + std::filesystem::path(*path_file).filename().string() +
                            ", " + std::to_string(r.segments.size()) + " segments");
     }
-    save_bvh(r.motion, *output);
+    MotionWriteOptions wo;
+    wo.scale = *scale;  // the BVH only: the report, --track and --plot keep the model's units
+    save_bvh(r.motion, *output, wo);
     std::printf(
         "segment     path (fwd, left)   requested (fwd, left)    achieved (fwd, left)   miss  "
         "  rho frames  end-target\n");

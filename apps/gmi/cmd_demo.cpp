@@ -44,7 +44,9 @@ void register_demo(CLI::App& app) {
   cmd->add_option("--samples", *samples, "reaching clips to generate")
       ->capture_default_str()
       ->check(CLI::Range(5, 400));
-  cmd->add_option("--seed", *seed, "family and evaluation seed")->capture_default_str();
+  cmd->add_option("--seed", *seed, "family and evaluation seed")
+      ->check(seed_check())
+      ->capture_default_str();
   cmd->add_option("--evaluations", *evaluations, "random control vectors S")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));

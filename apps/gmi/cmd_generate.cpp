@@ -78,6 +78,7 @@ void register_generate(CLI::App& app) {
       ->check(CLI::IsMember({"scattered", "grid", "random"}))
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed of the layout and of every clip's noise")
+      ->check(seed_check())
       ->capture_default_str();
   cmd->add_flag("--no-noise", a->no_noise, "Write noise-free clips (the ground truth)");
   cmd->add_option("--noise-scale", a->noise_scale, "Multiplies every noise amplitude")
@@ -105,10 +106,13 @@ void register_generate(CLI::App& app) {
       "one BVH per sample and the manifest <dir>/carry.toml (explicit controls, and per clip\n"
       "keyframes = [pick frame, put frame] that DTW maps onto the reference's).");
   carry->add_option("-o,--output", ca->output, "Output folder (created when missing)")->required();
-  carry->add_option("--samples", ca->samples, "Number of clips (the 16 corners first)")
-      ->check(CLI::Range(6, 1000))
+  carry->add_option("--samples", ca->samples,
+                    "Number of clips (the 16 corners first; at least 7, which p = auto's "
+                    "leave-one-out needs)")
+      ->check(CLI::Range(7, 1000))
       ->capture_default_str();
   carry->add_option("--seed", ca->seed, "Seed of the layout and of every clip's noise")
+      ->check(seed_check())
       ->capture_default_str();
   carry->add_flag("--no-noise", ca->no_noise, "Write noise-free clips (the ground truth)");
   carry->add_option("--noise-scale", ca->noise_scale, "Multiplies every noise amplitude")

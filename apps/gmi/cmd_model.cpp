@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -129,6 +130,7 @@ void register_build(CLI::App& app) {
   cmd->callback([=] {
     TerminalProgress progress(*quiet);
     Manifest m = load_manifest(*manifest);
+    for (const std::string& w : m.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     std::vector<std::filesystem::path> inputs{*manifest};
     for (const auto& c : m.clips) inputs.push_back(c.file);
     check_output_is_not_input(*output, inputs);
@@ -168,7 +170,8 @@ void register_synth(CLI::App& app) {
       "motion whose c_hat is nearest c; refused for an explicit extractor.\n\n"
       "Example:\n  gmi synth reach.gmi --at 120,90 -o reach-120-90.bvh\n"
       "  gmi synth reach.gmi --at 120,90 --aim -o reach-120-90-aimed.bvh\n"
-      "  gmi synth walk.gmi --at 230,-40 --start 100,0 --heading 90 -o turn.bvh");
+      "  gmi synth walk.gmi --at 230,-40 --start 100,0 --heading 90 -o turn.bvh\n"
+      "  gmi synth walk.gmi --at 230,-40 --scale 0.01 -o turn_m.bvh  # cm clips, metres out");
   auto model_path = std::make_shared<std::string>();
   auto at = std::make_shared<std::string>();
   auto start = std::make_shared<std::string>();
@@ -176,11 +179,13 @@ void register_synth(CLI::App& app) {
   auto output = std::make_shared<std::string>();
   auto allow = std::make_shared<bool>(false);
   auto margin = std::make_shared<double>(0.05);
+  auto scale = std::make_shared<double>(1.0);
   cmd->add_option("MODEL", *model_path, "model file from 'gmi build'")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--at", *at, "control vector in the manifest's units, comma-separated")
       ->required();
+  add_scale_option(cmd, *scale);
   cmd->add_option("-o,--output", *output, "BVH file to write (atomically)")->required();
   cmd->add_option("--start", *start, "start floor position of the body root, e.g. 100,0");
   cmd->add_option(
@@ -247,7 +252,9 @@ void register_synth(CLI::App& app) {
                    "warning: the predicted length (%.4g frames) is outside 1/3 to 3 times the "
                    "samples' lengths: clamped to %d frames\n",
                    synth.predicted_length() + 1, motion.frames);
-    save_bvh(motion, *output);
+    MotionWriteOptions wo;
+    wo.scale = *scale;
+    save_bvh(motion, *output, wo);
     std::printf("wrote %s: %d frames at %g fps, reliability rho = %.4f\n", output->c_str(),
                 motion.frames, motion.fps(), synth.reliability());
     if (!aimed.empty()) std::printf("%s", aimed.c_str());
@@ -271,7 +278,7 @@ void register_weights(CLI::App& app) {
   cmd->add_option("MODEL", *model_path, "model file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--at", *at, "control vector, comma-separated")->required();
   cmd->add_option("--frame", *frame, "only this aligned frame (default: every frame)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, std::numeric_limits<int>::max()));
   cmd->add_flag("--csv", *csv, "CSV: frame,rho_t,<one column per sample>");
   cmd->callback([=] {
     auto model = Model::load(*model_path);

@@ -179,6 +179,9 @@ void register_map(CLI::App& app) {
       const Eigen::VectorXd v = parse_vector(text, what);
       if (v.size() != 2 || !(v[0] < v[1]))
         fail(what, "needs LO,HI with LO < HI, got '" + text + "'");
+      if (!std::isfinite(v[1] - v[0]))
+        fail(what, "'" + text + "' is too wide: HI - LO overflows",
+             "give a range narrower than 1.7e308");
       lo = v[0];
       hi = v[1];
     };
@@ -619,7 +622,9 @@ void register_eval(CLI::App& app) {
   cmd->add_option("--samples", *count, "random control vectors S")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
-  cmd->add_option("--seed", *seed, "seed of the random control vectors")->capture_default_str();
+  cmd->add_option("--seed", *seed, "seed of the random control vectors")
+      ->check(seed_check())
+      ->capture_default_str();
   cmd->add_option("--plots", *plots, "folder for the figures (created)");
   cmd->add_flag("--csv", *csv, "per target CSV on stdout: <axes>,<achieved axes>,error,rho");
   cmd->add_flag("-q,--quiet", *quiet, "no progress output");

@@ -34,4 +34,13 @@ inline constexpr const char* kShapeChoiceHelp =
     "stable exponent in (0, 2] such as 0.5, 1, 1.5, 2";
 CLI::Validator shape_choice_check();
 
+// --scale F of every command that writes BVH (synth, chain, convert): multiplies every length
+// written (OFFSETs, end sites, position channels; never rotations). Finite and > 0, else a
+// usage error.
+CLI::Option* add_scale_option(CLI::App* cmd, double& scale);
+
+// --seed: a whole number 0 to 2^64 - 1 in decimal digits. CLI11 alone turns -1, 2^64 and 1e23
+// into 2^64 - 1; this refuses them (usage error).
+CLI::Validator seed_check();
+
 }  // namespace gmi::cli

@@ -19,9 +19,10 @@ std::string num(double v) {
   return buf;
 }
 
+// `s` resolved (height and speed set).
 std::string thresholds(const ContactSettings& s) {
-  return "height within " + num(s.height) + " units of its lowest, horizontal speed below " +
-         num(s.speed) + " units/s, hysteresis " + num(s.hysteresis) + ", min " +
+  return "height within " + num(*s.height) + " units of its lowest, horizontal speed below " +
+         num(*s.speed) + " units/s, hysteresis " + num(s.hysteresis) + ", min " +
          std::to_string(s.min_frames) + " frames";
 }
 
@@ -94,11 +95,46 @@ int foot_rank(const std::string& name) {
 
 }  // namespace
 
+double leg_length(const Skeleton& skeleton) {
+  const auto feet = guess_feet(skeleton);
+  if (!feet) return 0;
+  std::vector<int> children(static_cast<std::size_t>(skeleton.size()), 0);
+  for (int j = 0; j < skeleton.size(); ++j)
+    if (skeleton.parent(j) >= 0) ++children[static_cast<std::size_t>(skeleton.parent(j))];
+  double sum = 0;
+  for (int j : {feet->left, feet->right})
+    while (true) {
+      sum += skeleton.joint(j).offset.norm();
+      const int p = skeleton.parent(j);
+      if (p < 0 || children[static_cast<std::size_t>(p)] > 1) break;
+      j = p;
+    }
+  return sum / 2;
+}
+
+double body_scale(const Skeleton& skeleton) {
+  const double leg = leg_length(skeleton);
+  return leg > 0 && std::isfinite(leg) ? leg / kReferenceLegLength : 1.0;
+}
+
+ContactSettings ContactSettings::resolved(const Skeleton& skeleton) const {
+  ContactSettings r = *this;
+  if (!r.height || !r.speed) {
+    const double k = body_scale(skeleton);
+    if (!r.height) r.height = 8.0 * k;
+    if (!r.speed) r.speed = 30.0 * k;
+  }
+  return r;
+}
+
 void ContactSettings::validate(const std::string& where) const {
-  if (!(height > 0) || !std::isfinite(height))
-    fail(where, "height = " + num(height) + " is invalid", "use > 0 (default 8 cm)");
-  if (!(speed > 0) || !std::isfinite(speed))
-    fail(where, "speed = " + num(speed) + " is invalid", "use > 0 (default 30 cm/s)");
+  if (height && (!(*height > 0) || !std::isfinite(*height)))
+    fail(where, "height = " + num(*height) + " is invalid",
+         "use > 0, file units (default 8 times the body scale: 8 cm on the Bandai skeleton)");
+  if (speed && (!(*speed > 0) || !std::isfinite(*speed)))
+    fail(where, "speed = " + num(*speed) + " is invalid",
+         "use > 0, file units per second (default 30 times the body scale: 30 cm/s on the Bandai "
+         "skeleton)");
   if (!(hysteresis >= 0) || !std::isfinite(hysteresis))
     fail(where, "hysteresis = " + num(hysteresis) + " is invalid", "use >= 0 (default 0.25)");
   if (max_gap < 0) fail(where, "max_gap = " + std::to_string(max_gap) + " is invalid", "use >= 0");
@@ -112,14 +148,15 @@ std::vector<ContactRun> detect_contacts(const Motion& motion, int foot,
   if (!motion.skeleton || foot < 0 || foot >= motion.joints())
     fail("contacts", "foot joint index " + std::to_string(foot) + " out of range");
   if (motion.frames == 0) return {};
+  const ContactSettings s = settings.resolved(*motion.skeleton);
   const UpAxis up = motion.skeleton->up();
   const std::vector<Vec3> p = track(motion, foot);
   const std::vector<double> v = floor_speeds(p, up, motion.frame_time);
   double lowest = std::numeric_limits<double>::infinity();
   for (const Vec3& x : p) lowest = std::min(lowest, detail::height_of(x, up));
 
-  const double h_in = settings.height, v_in = settings.speed;
-  const double h_stay = h_in * (1 + settings.hysteresis), v_stay = v_in * (1 + settings.hysteresis);
+  const double h_in = *s.height, v_in = *s.speed;
+  const double h_stay = h_in * (1 + s.hysteresis), v_stay = v_in * (1 + s.hysteresis);
   std::vector<ContactRun> runs;
   bool in = false;
   for (int f = 0; f < motion.frames; ++f) {
@@ -178,7 +215,8 @@ std::optional<FootJoints> guess_feet(const Skeleton& skeleton) {
   return f;
 }
 
-int resolve_foot(const Skeleton& skeleton, const std::string& foot_or_joint) {
+int resolve_foot(const Skeleton& skeleton, const std::string& foot_or_joint,
+                 const std::string& how_to_name) {
   const std::string k = lower(foot_or_joint);
   const bool left = k == "left" || k == "l", right = k == "right" || k == "r";
   if (left || right) {
@@ -188,7 +226,7 @@ int resolve_foot(const Skeleton& skeleton, const std::string& foot_or_joint) {
       for (const auto& j : skeleton.joints()) names += (names.empty() ? "" : ", ") + j.name;
       fail("foot '" + foot_or_joint + "'",
            "cannot guess the left and right foot joints from the joint names",
-           "name the joint (--foot-joint); joints: " + names);
+           "name the joint (" + how_to_name + "); joints: " + names);
     }
     return left ? feet->left : feet->right;
   }
@@ -198,8 +236,10 @@ int resolve_foot(const Skeleton& skeleton, const std::string& foot_or_joint) {
 void SegmentSettings::validate(const std::string& where) const {
   if (strides < 1)
     fail(where, "strides = " + std::to_string(strides) + " is invalid", "use >= 1 (default 2)");
-  if (!(start_speed >= 0) || !std::isfinite(start_speed))
-    fail(where, "start_speed = " + num(start_speed) + " is invalid", "use >= 0 (default 40 cm/s)");
+  if (start_speed && (!(*start_speed >= 0) || !std::isfinite(*start_speed)))
+    fail(where, "start_speed = " + num(*start_speed) + " is invalid",
+         "use >= 0, file units per second (default 40 times the body scale: 40 cm/s on the Bandai "
+         "skeleton)");
   contacts.validate(where + ": contacts");
 }
 
@@ -212,28 +252,32 @@ GaitWindow find_gait_window(const Motion& motion, int foot, const SegmentSetting
   if (motion.frames < 3)
     fail(name, "clip too short to segment: " + std::to_string(motion.frames) + " frames");
 
+  const ContactSettings contacts = settings.contacts.resolved(*motion.skeleton);
+  const double start_speed =
+      settings.start_speed.value_or(40.0 * body_scale(*motion.skeleton));
   GaitWindow w;
   const int root = body_root(motion);
   const std::vector<Vec3> rp = track(motion, root);
   const std::vector<double> rv = floor_speeds(rp, motion.skeleton->up(), motion.frame_time);
   w.moving_frame = -1;
   for (int f = 0; f < motion.frames; ++f)
-    if (rv[f] > settings.start_speed) {
+    if (rv[f] > start_speed) {
       w.moving_frame = f;
       break;
     }
   if (w.moving_frame < 0)
     fail(name,
          "the body root '" + motion.skeleton->joint(root).name + "' never moves faster than " +
-             num(settings.start_speed) + " units/s (fastest " +
+             num(start_speed) + " units/s (fastest " +
              num(*std::max_element(rv.begin(), rv.end())) + ")",
          "lower start_speed or give an explicit frame range");
 
-  w.contacts = detect_contacts(motion, foot, settings.contacts);
+  w.contacts = detect_contacts(motion, foot, contacts);
   if (w.contacts.empty())
     fail(name,
-         "no contact found for foot '" + foot_name + "' (" + thresholds(settings.contacts) + ")",
-         "check the foot joint (--foot-joint) or loosen the thresholds");
+         "no contact found for foot '" + foot_name + "' (" + thresholds(contacts) + ")",
+         "check the foot joint (" + settings.foot_hint + ") or loosen the thresholds (" +
+             settings.thresholds_hint + ")");
   std::vector<int> starts;
   for (int s : contact_starts(w.contacts))
     if (s >= w.moving_frame) starts.push_back(s);
@@ -242,7 +286,7 @@ GaitWindow find_gait_window(const Motion& motion, int foot, const SegmentSetting
          "only " + std::to_string(starts.size()) + " touchdowns of foot '" + foot_name +
              "' after the body starts moving at frame " + std::to_string(w.moving_frame) +
              ", need " + std::to_string(settings.strides + 1) + " for " +
-             std::to_string(settings.strides) + " strides (" + thresholds(settings.contacts) + ")",
+             std::to_string(settings.strides) + " strides (" + thresholds(contacts) + ")",
          "use fewer strides or an explicit frame range");
   w.first = starts[0];
   w.last = starts[settings.strides];

@@ -238,7 +238,7 @@ Warp::Warp(std::vector<double> values) : values_(std::move(values)) {
   for (std::size_t t = 1; t < values_.size(); ++t)
     if (!(values_[t] > values_[t - 1]))
       fail("warp", "not strictly increasing at frame " + std::to_string(t) + ": " +
-                       std::to_string(values_[t - 1]) + " then " + std::to_string(values_[t]));
+                       shortest(values_[t - 1]) + " then " + shortest(values_[t]));
 }
 
 Warp Warp::from_path(const WarpPath& path, int ref_frames, int sample_frames,

@@ -367,6 +367,7 @@ class Parser {
 }  // namespace
 
 Document parse(std::string_view text, const std::string& source) {
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // a UTF-8 byte order mark
   return Parser(text, source).run();
 }
 

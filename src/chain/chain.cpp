@@ -38,7 +38,8 @@ bool parse_number(const std::string& text, double& out) {
 
 Path parse_path(const std::string& text, const std::string& source) {
   Path path;
-  std::istringstream in(text);
+  // A UTF-8 byte order mark (spreadsheets write one) is skipped.
+  std::istringstream in(text.starts_with("\xEF\xBB\xBF") ? text.substr(3) : text);
   std::string line;
   int number = 0;
   bool header = false;

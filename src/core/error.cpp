@@ -1,5 +1,8 @@
 #include "gmi/core/error.hpp"
 
+#include <charconv>
+#include <cmath>
+
 namespace gmi {
 
 std::string format_error(const std::string& where, const std::string& what,
@@ -10,6 +13,14 @@ std::string format_error(const std::string& where, const std::string& what,
   m.append(what);
   if (!hint.empty()) m.append(" (hint: ").append(hint).append(")");
   return m;
+}
+
+std::string shortest(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 void fail(const std::string& where, const std::string& what, const std::string& hint) {

@@ -39,6 +39,9 @@ FootSliding sliding(const Motion& motion, const std::vector<int>& feet,
   const Eigen::MatrixXd p = joint_positions(motion);
   const Vec3 up = up_vector(motion.skeleton->up());
   const double dt = motion.frame_time;
+  const double scale = align::body_scale(*motion.skeleton);
+  const double max_height = settings.height.value_or(8.0 * scale);
+  const double max_speed = settings.speed.value_or(30.0 * scale);
   auto pos = [&](int f, int j) { return Vec3(p.block<1, 3>(f, 3 * j).transpose()); };
   auto horizontal = [&](const Vec3& v) { return Vec3(v - v.dot(up) * up); };
   auto step = [&](int g, int j) { return horizontal(pos(g, j) - pos(g - 1, j)).norm(); };
@@ -49,7 +52,7 @@ FootSliding sliding(const Motion& motion, const std::vector<int>& feet,
     for (int f = 0; f < F; ++f) {
       const int a = std::max(0, f - 1), b = std::min(F - 1, f + 1);
       const double speed = horizontal(pos(b, j) - pos(a, j)).norm() / ((b - a) * dt);
-      contact[f] = pos(f, j).dot(up) <= lowest + settings.height && speed < settings.speed;
+      contact[f] = pos(f, j).dot(up) <= lowest + max_height && speed < max_speed;
     }
     return contact;
   };

@@ -17,7 +17,10 @@ void SuggestSettings::validate() const {
     fail("suggest resolution", std::to_string(resolution) + "; need 2 to 2000");
   if (random_candidates < 1 || random_candidates > 1'000'000)
     fail("suggest random_candidates", std::to_string(random_candidates) + "; need 1 to 1000000");
-  if (!std::isfinite(separation)) fail("suggest separation", "is not finite");
+  if (!(separation >= 0) || !std::isfinite(separation))
+    fail("suggest separation", shortest(separation) + " is invalid",
+         "use a distance >= 0 in normalized control units (0: half the samples' mean "
+         "nearest-neighbour distance)");
   if (after_candidates < 2 || after_candidates > 1000)
     fail("suggest after_candidates", std::to_string(after_candidates) + "; need 2 to 1000");
   if (after_points < 2 || after_points > 1000)
@@ -26,7 +29,7 @@ void SuggestSettings::validate() const {
 
 void ReductionSettings::validate() const {
   if (!(tau > 0 && tau <= 1))
-    fail("tau", std::to_string(tau) + " is outside (0, 1]",
+    fail("tau", shortest(tau) + " is outside (0, 1]",
          "rho is between 0 and 1; the paper uses 0.85");
 }
 
@@ -350,7 +353,7 @@ ReductionResult greedy_reduction(const SampleSet& samples, BuildSettings setting
   out.p = *settings.variogram.p.fixed;
   std::vector<int> current(static_cast<std::size_t>(N));
   std::iota(current.begin(), current.end(), 0);
-  progress.stage("greedy reduction at tau = " + std::to_string(reduction.tau), N - (D + 2));
+  progress.stage("greedy reduction at tau = " + shortest(reduction.tau), N - (D + 2));
   out.stopped_at_rho = 1;
   while (true) {
     if (static_cast<int>(current.size()) <= D + 2) {

@@ -26,7 +26,9 @@ void CarrySettings::validate() const {
     v << value;
     fail("carry settings", field + " = " + v.str() + " is out of range", "allowed: " + allowed);
   };
-  if (samples < 6 || samples > 1000) bad("samples", samples, "6..1000");
+  // 7: the manifest's p = auto is chosen by leave-one-out, whose folds need D + 2 = 6 samples.
+  if (samples < 7 || samples > 1000)
+    bad("samples", samples, "7..1000 (p = auto's leave-one-out folds need D + 2 = 6 of them)");
   if (!(noise_scale >= 0 && noise_scale <= 10)) bad("noise_scale", noise_scale, "[0, 10]");
   if (!(radius >= 30 && radius <= 50)) bad("radius", radius, "[30, 50] cm");
   if (!(width >= 20 && width <= 40)) bad("width", width, "[20, 40] cm");
@@ -298,8 +300,14 @@ Eigen::MatrixXd carry_layout(const CarrySettings& settings) {
   const int n = settings.samples;
   Eigen::MatrixXd unit(n, 4);
   const int fixed = std::min(n, 16);
-  for (int i = 0; i < fixed; ++i)
-    for (int d = 0; d < 4; ++d) unit(i, d) = (i >> d) & 1;
+  // Fewer than 16 clips: the corners in an order whose every prefix of 6 or more spans the box
+  // (the origin, the four unit corners, the far corner, then the rest), so no axis keeps one value
+  // and every leave-one-out fold has a full-rank trend; 16 or more: binary order.
+  static constexpr int kSpanning[16] = {0, 1, 2, 4, 8, 15, 3, 12, 5, 10, 6, 9, 7, 11, 13, 14};
+  for (int i = 0; i < fixed; ++i) {
+    const int corner = n < 16 ? kSpanning[i] : i;
+    for (int d = 0; d < 4; ++d) unit(i, d) = (corner >> d) & 1;
+  }
   SplitMix64 rng{settings.seed};
   for (int i = fixed; i < n; ++i) {
     double best = -1;

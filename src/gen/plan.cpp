@@ -88,7 +88,7 @@ Plan plan_reach(const Skeleton& sk, double radius, double turn_deg, double heigh
     }
     if (hi < 0)
       fail("reach_motion",
-           "target (turn " + std::to_string(turn_deg) + " deg, height " + std::to_string(height) +
+           "target (turn " + shortest(turn_deg) + " deg, height " + shortest(height) +
                " cm) is out of the body's reach",
            "keep turn in [-60, 240], height in [0, 200] and radius in [30, 45]");
     for (int it = 0; it < 40; ++it) {

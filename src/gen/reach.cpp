@@ -77,14 +77,28 @@ Motion reach_motion(const ReachSettings& settings, double turn_deg, double heigh
   settings.validate();
   if (!(turn_deg >= -60 && turn_deg <= 240 && height_cm >= 0 && height_cm <= 200))
     fail("reach_motion",
-         "target (turn " + std::to_string(turn_deg) + " deg, height " + std::to_string(height_cm) +
+         "target (turn " + shortest(turn_deg) + " deg, height " + shortest(height_cm) +
              " cm) is outside the generator's range",
          "turn in [-60, 240] deg, height in [0, 200] cm");
   const std::shared_ptr<const Skeleton> skp = reach_skeleton();
   const Skeleton& sk = *skp;
   const Performance perf =
       noise_seed ? draw_performance(*noise_seed, settings.noise_scale) : Performance{};
-  const Plan plan = plan_reach(sk, settings.radius, turn_deg, height_cm, perf);
+  const Plan plan = [&] {
+    try {
+      return plan_reach(sk, settings.radius, turn_deg, height_cm, perf);
+    } catch (const Error&) {
+      // Inside the range the noise-free body reaches every target; a larger noise (its lean,
+      // hips drop, arm swing) can take the target out of reach.
+      if (!noise_seed || !(settings.noise_scale > 1)) throw;
+      fail("reach_motion",
+           "target (turn " + shortest(turn_deg) + " deg, height " + shortest(height_cm) +
+               " cm), inside the generator's range, is out of the body's reach with this clip's "
+               "noise at noise scale " +
+               shortest(settings.noise_scale),
+           "lower --noise-scale: the noise's amplitudes are designed for 1");
+    }
+  }();
 
   // Duration from the hand's travel.
   std::vector<Vec3> lt(sk.size()), gp(sk.size());

@@ -263,7 +263,8 @@ NumericTable parse_csv(std::string text, const std::string& source) {
 NumericTable parse_csv(std::shared_ptr<const FileBytes> bytes, const std::string& source) {
   NumericTable t;
   t.bytes = std::move(bytes);
-  const std::string_view text = t.bytes->view();
+  std::string_view text = t.bytes->view();
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // a UTF-8 byte order mark
   if (text.size() > std::numeric_limits<std::uint32_t>::max())
     fail(source, "larger than 4 GiB", "split the file");
   // The numbers go straight into t.data (column-major), sized from the line count after the
@@ -374,7 +375,7 @@ NumericTable parse_csv(std::shared_ptr<const FileBytes> bytes, const std::string
     if (k != ncol)
       fail(at(source, line_no),
            "ragged row: " + std::to_string(k) + " fields, the header has " + std::to_string(ncol));
-    const auto begin = static_cast<std::uint32_t>(line.data() - text.data());
+    const auto begin = static_cast<std::uint32_t>(line.data() - t.bytes->view().data());
     t.row_spans.emplace_back(begin, begin + static_cast<std::uint32_t>(line.size()));
     ++nrows;
   }

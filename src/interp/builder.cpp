@@ -181,7 +181,7 @@ std::vector<int> subset_rows(const SampleSet& s, const BuildSettings& settings) 
          std::to_string(N) + " samples for " + std::to_string(D) +
              " control axes: need at least D + 2 = " + std::to_string(D + 2));
   if (!(settings.rbf_support > 0 && std::isfinite(settings.rbf_support)))
-    fail("build settings", "rbf_support = " + std::to_string(settings.rbf_support),
+    fail("build settings", "rbf_support = " + shortest(settings.rbf_support),
          "a positive multiple of the distance to the nearest other sample (gmi's 2)");
   return rows;
 }
@@ -578,6 +578,15 @@ geostat::VariogramShape choose_p(const Subset& sub, const BuildSettings& setting
                                  BuildReport* report = nullptr,
                                  builder_loo::Engine* engine = nullptr) {
   if (settings.variogram.p.fixed) return *settings.variogram.p.fixed;
+  // Leave-one-out builds every fold from N - 1 samples, which need D + 2 of their own.
+  const int N = sub.size(), D = static_cast<int>(sub.u.cols());
+  if (N - 1 < D + 2)
+    fail(sub.samples.manifest.path.string(),
+         "p = auto is chosen by leave-one-out, whose folds are built from N - 1 = " +
+             std::to_string(N - 1) + " of the " + std::to_string(N) + " samples; " +
+             std::to_string(D) + " control axes need at least D + 2 = " + std::to_string(D + 2),
+         "give at least D + 3 = " + std::to_string(D + 3) +
+             " clips, or fix the exponent ([variogram] p = 1.5, or --p 1.5)");
   if (settings.variogram.representative_frame >= sub.samples.frames())
     fail(sub.samples.manifest.path.string(),
          "[variogram] representative_frame = " +

@@ -224,12 +224,13 @@ void read_alignment(const Reader& r, const toml::table& root, AlignmentSettings&
   if (a.segment_foot != "left" && a.segment_foot != "right")
     fail(r.where(*al, "segment_foot"), "'segment_foot' must be \"left\" or \"right\"");
   a.strides = r.integer(*al, "strides", 1, kMaxStrides, a.strides);
-  a.contact_height = r.positive(*al, "contact_height", a.contact_height);
-  a.contact_speed = r.positive(*al, "contact_speed", a.contact_speed);
+  if (al->get("contact_height")) a.contact_height = r.positive(*al, "contact_height", 0);
+  if (al->get("contact_speed")) a.contact_speed = r.positive(*al, "contact_speed", 0);
 }
 
 // [variogram]: bins, p, representative_frame, p_criterion, kernel, pool, nugget, anisotropy.
-void read_variogram(const Reader& r, const toml::table& root, VariogramOptions& v) {
+void read_variogram(const Reader& r, const toml::table& root, VariogramOptions& v,
+                    std::vector<std::string>& warnings) {
   const toml::table* vg = r.table(root, "variogram");
   if (!vg) return;
   r.only_keys(*vg,
@@ -279,6 +280,16 @@ void read_variogram(const Reader& r, const toml::table& root, VariogramOptions& 
       fail(r.where(*vg, "pose_trend"),
            "'pose_trend' must be \"two-step\", \"universal\", \"constant\" or \"auto\"");
     v.pose_trend = *pt == "two-step" ? "" : *pt;
+  }
+  if (v.scalar_kernel) {
+    if (v.anisotropy)
+      warnings.push_back(r.where(*vg, "anisotropy") +
+                           ": 'anisotropy' has no effect with kernel = \"scalar\" (it chooses "
+                           "the pairwise kernel's axis scales)");
+    if (vg->get("pose_trend"))
+      warnings.push_back(r.where(*vg, "pose_trend") +
+                           ": 'pose_trend' has no effect with kernel = \"scalar\" (it is the "
+                           "pairwise kernel's trend of the pose channels)");
   }
 }
 
@@ -386,7 +397,7 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
   read_top_level(r, root, source, m);
   read_control(r, root, m);
   read_alignment(r, root, m.alignment);
-  read_variogram(r, root, m.variogram);
+  read_variogram(r, root, m.variogram, m.warnings);
   read_clips(r, root, source, m);
   m.validate();
   return m;

@@ -57,8 +57,8 @@ toml::table alignment_table(const AlignmentSettings& a) {
   if (a.foot_right != def.foot_right) t.insert("foot_right", a.foot_right);
   if (a.segment_foot != def.segment_foot) t.insert("segment_foot", a.segment_foot);
   if (a.strides != def.strides) t.insert("strides", a.strides);
-  if (a.contact_height != def.contact_height) t.insert("contact_height", a.contact_height);
-  if (a.contact_speed != def.contact_speed) t.insert("contact_speed", a.contact_speed);
+  if (a.contact_height) t.insert("contact_height", *a.contact_height);
+  if (a.contact_speed) t.insert("contact_speed", *a.contact_speed);
   return t;
 }
 

@@ -33,6 +33,10 @@ void resolve_range(double& lo, double& hi, double bound_lo, double bound_hi, con
     fail(std::string("grid ") + lo_name + ", " + hi_name,
          "the range [" + num(lo) + ", " + num(hi) + "] is empty",
          "give lo < hi (the model's samples all share this axis's value: set the range)");
+  if (!std::isfinite(hi - lo))
+    fail(std::string("grid ") + lo_name + ", " + hi_name,
+         "the range [" + num(lo) + ", " + num(hi) + "] is too wide: its width overflows",
+         "give a range narrower than 1.7e308");
 }
 
 }  // namespace

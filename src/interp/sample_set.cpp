@@ -63,9 +63,12 @@ std::vector<Motion> load_clips(const Manifest& manifest, SampleSet& s, Progress&
       const std::string& foot_name = manifest.alignment.segment_foot == "left"
                                          ? manifest.alignment.foot_left
                                          : manifest.alignment.foot_right;
+      seg.foot_hint = "[alignment] foot_left, foot_right";
+      seg.thresholds_hint = "[alignment] contact_height, contact_speed";
       int foot = align::resolve_foot(
-          *m.skeleton, foot_name.empty() ? manifest.alignment.segment_foot : foot_name);
-      auto w = align::find_gait_window(m, foot, seg, c.name);
+          *m.skeleton, foot_name.empty() ? manifest.alignment.segment_foot : foot_name,
+          seg.foot_hint);
+      auto w = align::find_gait_window(m, foot, seg, clip_where(manifest, c));
       m = align::cut(m, w);
     }
     std::vector<int> keys;
@@ -133,6 +136,17 @@ void measure_controls(const Manifest& manifest, SampleSet& s) {
            "drop the axis or vary it across samples");
     s.scales[d] = std::sqrt(var);
   }
+  // A tiny scale (say 1e-308) overflows the normalized control u = c / scale: named here, not as a
+  // geostat failure further on.
+  for (int i = 0; i < N; ++i)
+    for (int d = 0; d < D; ++d)
+      if (!std::isfinite(s.controls(i, d) / s.scales[d]))
+        fail(mwhere,
+             "[control] scales: clip '" + s.names[i] + "': control / scale = " +
+                 shortest(s.controls(i, d)) + " / " + shortest(s.scales[d]) +
+                 " overflows on axis '" + manifest.axes[d] + "'",
+             "give scales near the axes' spread, or leave 'scales' out (the samples' standard "
+             "deviations)");
 }
 
 // 4. The reference (the manifest's, else the sample nearest the centroid in normalized units) and
@@ -166,11 +180,13 @@ align::AlignSettings align_settings(const Manifest& manifest, const SampleSet& s
   as.distance.window = manifest.alignment.window;
   as.dtw.max_run = manifest.alignment.max_run;
   if (manifest.alignment.gait) {
+    const std::string keys = "[alignment] foot_left, foot_right";
     int l = align::resolve_foot(
-        *s.skeleton, manifest.alignment.foot_left.empty() ? "left" : manifest.alignment.foot_left);
-    int r = align::resolve_foot(*s.skeleton, manifest.alignment.foot_right.empty()
-                                                 ? "right"
-                                                 : manifest.alignment.foot_right);
+        *s.skeleton, manifest.alignment.foot_left.empty() ? "left" : manifest.alignment.foot_left,
+        keys);
+    int r = align::resolve_foot(
+        *s.skeleton, manifest.alignment.foot_right.empty() ? "right" : manifest.alignment.foot_right,
+        keys);
     as.contact_feet = {l, r};
     as.contacts.height = manifest.alignment.contact_height;
     as.contacts.speed = manifest.alignment.contact_speed;

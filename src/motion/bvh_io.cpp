@@ -1,6 +1,7 @@
 #include "gmi/motion/bvh_io.hpp"
 
 #include <array>
+#include <cmath>
 
 #include "gmi/core/error.hpp"
 
@@ -89,6 +90,10 @@ Motion motion_from_bvh(const bvh::Document& doc, UpAxis up) {
 
 bvh::Document motion_to_bvh(const Motion& motion, const MotionWriteOptions& options) {
   if (!motion.skeleton) fail("motion_to_bvh", "motion has no skeleton");
+  if (!(options.scale > 0) || !std::isfinite(options.scale))
+    fail("motion_to_bvh", "scale " + shortest(options.scale) + " is invalid",
+         "use a finite number > 0");
+  const double scale = options.scale;
   const Skeleton& sk = *motion.skeleton;
   const int n = sk.size();
   bvh::Document doc;
@@ -100,9 +105,9 @@ bvh::Document motion_to_bvh(const Motion& motion, const MotionWriteOptions& opti
     bvh::Joint bj;
     bj.name = sj.name;
     bj.parent = sj.parent;
-    bj.offset = sj.offset;
+    bj.offset = sj.offset * scale;
     bj.has_end_site = sj.has_end_site;
-    bj.end_site = sj.end_site;
+    bj.end_site = sj.end_site * scale;
     orders[static_cast<std::size_t>(j)] = sj.rotation_order;
     if (options.rotation_order && sj.has_rotation) {
       orders[static_cast<std::size_t>(j)] = *options.rotation_order;
@@ -133,7 +138,7 @@ bvh::Document motion_to_bvh(const Motion& motion, const MotionWriteOptions& opti
         const int axis = bvh::channel_axis(c);
         double v = 0;
         if (bvh::is_position(c)) {
-          v = t[axis];
+          v = t[axis] * scale;
         } else {
           for (int i = 0; i < 3; ++i)
             if (euler_axis(order, i) == axis) v = angles[i];

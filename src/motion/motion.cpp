@@ -129,7 +129,7 @@ void sample_pose(const Motion& motion, double t, Vec3* local_t, Quat* local_r) {
 
 Motion resample(const Motion& motion, double new_frame_time) {
   if (!(new_frame_time >= limits::kMinFrameTime && new_frame_time <= limits::kMaxFrameTime))
-    fail("resample", "new frame time " + std::to_string(new_frame_time) + " s",
+    fail("resample", "new frame time " + shortest(new_frame_time) + " s",
          "a positive number of seconds, 0.00001 to 60 (100000 fps to one frame a minute)");
   if (motion.frames <= 0) fail("resample", "motion has no frames");
   const double ratio = motion.frame_time / new_frame_time;

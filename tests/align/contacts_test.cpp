@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 
 #include <algorithm>
+#include <iomanip>
 
 #include "align_test_util.hpp"
 #include "gmi/align/contacts.hpp"
@@ -181,6 +182,109 @@ TEST(Segment, InvalidSettingsNameTheField) {
   s.strides = 2;
   s.contacts.height = -1;
   EXPECT_THAT([&] { s.validate(); }, ::testing::ThrowsMessage<Error>(HasSubstr("height = -1")));
+}
+
+
+// The contact thresholds' defaults follow the body's size (body_scale, docs/method.md 4): the
+// Bandai skeleton is the reference, exactly (its clips keep 8 cm and 30 cm/s to the bit); the CMU
+// skeletons are in units of 5.64 cm (and one copy in metres).
+TEST(BodyScale, BandaiIsTheReferenceExactly) {
+  for (const std::string& f : gmi::test::group_a()) {
+    SCOPED_TRACE(f);
+    const Skeleton& s = *bandai(f).skeleton;
+    // Foot_L (40.9854) + LowerLeg_L (39.0811) + UpperLeg_L (6.83086, the hip offset): Hips has
+    // three children, so the leg stops there.
+    EXPECT_NEAR(leg_length(s), 6.83086 + 39.0811 + 40.9854, 1e-4);
+    EXPECT_EQ(leg_length(s), kReferenceLegLength) << std::setprecision(17) << leg_length(s);
+    EXPECT_EQ(body_scale(s), 1.0);
+    const ContactSettings r = ContactSettings{}.resolved(s);
+    EXPECT_EQ(*r.height, 8.0);
+    EXPECT_EQ(*r.speed, 30.0);
+  }
+  ContactSettings given;
+  given.height = 5;
+  EXPECT_EQ(*given.resolved(*bandai("dataset-2_walk_normal_001.bvh").skeleton).height, 5.0)
+      << "a threshold given is in file units";
+  EXPECT_EQ(body_scale(*named({"Hips", "Spine", "Head"})), 1.0) << "no feet: file units";
+}
+
+TEST(BodyScale, CmuSkeletonsInTheirUnitsAndInMetres) {
+  const Motion cmu = load_bvh(gmi::test::mocap("cmu-via-bvh11/131_01.bvh"));
+  const Motion metres = load_bvh(gmi::test::mocap("cmu-via-bvh11/scaled_131_01.bvh"));
+  const Motion assimp = load_bvh(gmi::test::mocap("cmu-via-assimp/01_01.bvh"));
+  // LeftAnkle 6.92269 + LeftKnee 7.28989 + LeftHip 2.18388 + LHipJoint 0, and the right leg's
+  // 6.97181 + 7.20892 + 2.14764: 16.3624 units.
+  EXPECT_NEAR(leg_length(*cmu.skeleton), 16.36242, 1e-4);
+  EXPECT_NEAR(leg_length(*metres.skeleton), 0.923561, 1e-5);
+  EXPECT_NEAR(leg_length(*assimp.skeleton), 17.18478, 1e-4);
+  // In metres: the leg over the CMU units' is the files' own scale (README: 1 unit = 5.644 cm).
+  EXPECT_NEAR(leg_length(*metres.skeleton) / leg_length(*cmu.skeleton), 0.05644, 2e-5);
+  EXPECT_NEAR(*ContactSettings{}.resolved(*cmu.skeleton).height, 8 * 16.36242 / 86.897373, 1e-4);
+}
+
+// Runs of a clip's feet as text, ends clamped to `frames` (for comparing two copies of a clip).
+std::string runs_of(const Motion& m, int frames) {
+  const auto feet = *guess_feet(*m.skeleton);
+  std::string t;
+  for (int f : {feet.left, feet.right}) {
+    for (const ContactRun& r : detect_contacts(m, f))
+      t += "[" + std::to_string(r.start) + "," + std::to_string(std::min(r.end, frames)) + ")";
+    t += "; ";
+  }
+  return t;
+}
+
+// CMU 131_01 "Start Walk Stop" at 120 fps (units of 5.64 cm). With the thresholds in file units as
+// gmi had them (8 units = 45 cm, 30 units/s = 1.7 m/s) the left ankle's runs merged steps, up to
+// [225, 510): 2.4 s; with the body-scaled defaults no stance inside the clip lasts more than 0.75 s
+// (the Bandai walks' stances: 8 to 25 frames at 30 fps, at most 0.83 s). The copy in metres gave
+// one run of the whole clip per foot; now exactly the runs of the CMU units (it has one more frame).
+TEST(Contacts, CmuWalkStancesLikeTheBandaiWalksInAnyUnits) {
+  const Motion m = load_bvh(gmi::test::mocap("cmu-via-bvh11/131_01.bvh"));
+  const auto feet = *guess_feet(*m.skeleton);
+  ContactSettings file_units;
+  file_units.height = 8;
+  file_units.speed = 30;
+  int longest_before = 0;
+  for (const ContactRun& r : detect_contacts(m, feet.left, file_units))
+    longest_before = std::max(longest_before, r.start > 0 && r.end < m.frames ? r.length() : 0);
+  EXPECT_EQ(longest_before, 285);
+  for (int f : {feet.left, feet.right}) {
+    const auto runs = detect_contacts(m, f);
+    ASSERT_GE(runs.size(), 7u);
+    for (const ContactRun& r : runs)
+      if (r.start > 0 && r.end < m.frames) {
+        EXPECT_LE(r.length(), 90) << r.start;  // 0.75 s
+      }
+  }
+  const Motion metres = load_bvh(gmi::test::mocap("cmu-via-bvh11/scaled_131_01.bvh"));
+  ASSERT_EQ(metres.frames, m.frames + 1);
+  EXPECT_EQ(runs_of(metres, m.frames), runs_of(m, m.frames));
+  const auto whole = detect_contacts(metres, feet.left, file_units);
+  ASSERT_EQ(whole.size(), 1u);
+  EXPECT_EQ(whole[0].length(), metres.frames) << "8 file units in metres: always in contact";
+}
+
+// CMU 01_01, ten two-footed hops (the mocap README's flight phases start at frames about 226, 428,
+// 595, 783, 1284, 1547, 1776, 2214, 2431, 2632): with the body-scaled defaults each foot's contact
+// ends within 10 frames before each of them; in file units two hops merged into [2, 438).
+TEST(Contacts, CmuHopsTakeOffWhereTheReadmeSays) {
+  const Motion m = load_bvh(gmi::test::mocap("cmu-via-assimp/01_01.bvh"));
+  const auto feet = *guess_feet(*m.skeleton);
+  for (int f : {feet.left, feet.right}) {
+    SCOPED_TRACE(m.skeleton->joint(f).name);
+    const auto runs = detect_contacts(m, f);
+    for (int flight : {226, 428, 595, 783, 1284, 1547, 1776, 2214, 2431, 2632}) {
+      const bool ends_there = std::any_of(runs.begin(), runs.end(), [&](const ContactRun& r) {
+        return r.end <= flight && r.end >= flight - 10;
+      });
+      EXPECT_TRUE(ends_there) << flight;
+    }
+  }
+  ContactSettings file_units;
+  file_units.height = 8;
+  file_units.speed = 30;
+  EXPECT_EQ(detect_contacts(m, feet.left, file_units)[0].end, 438);
 }
 
 }  // namespace

@@ -41,6 +41,18 @@ TEST(BvhParse, MinimalFileExactContent) {
   EXPECT_FALSE(doc.find("chest"));
 }
 
+// A UTF-8 byte order mark was refused as "found 'HIERARCHY'" (the mark invisible): skipped.
+TEST(BvhParse, ByteOrderMarkIsSkipped) {
+  const auto doc = gmi::bvh::parse(
+      "\xEF\xBB\xBFHIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposition Yposition "
+      "Zposition\n  End Site\n  {\n    OFFSET 0 1 0\n  }\n}\nMOTION\nFrames: 1\nFrame Time: "
+      "0.5\n1 2 3\n",
+      "bom.bvh");
+  ASSERT_EQ(doc.joints.size(), 1u);
+  EXPECT_EQ(doc.joints[0].name, "Hips");
+  EXPECT_EQ(doc.frames(0, 2), 3.0);
+}
+
 TEST(BvhParse, RealToolQuirks) {
   // CRLF/LF mix, tabs, trailing blanks, blank lines, scientific notation, '+' and '.5' numbers,
   // a joint name with a space, a joint without channels, two rotation channels, positions

@@ -260,6 +260,15 @@ TEST_F(Chain, ExtrapolatedSegmentsWarnOrAreRefused) {
   EXPECT_THROW(gmi::chain::chain_walk(model_, path, s), gmi::Error);
 }
 
+// A UTF-8 byte order mark (spreadsheets write one) was refused with "unknown header 'x,z'", the
+// mark invisible in the message: it is skipped.
+TEST(ChainPath, ByteOrderMarkIsSkipped) {
+  const auto l = gmi::chain::parse_path("\xEF\xBB\xBFx,z\n0,0\n0,300\n", "p.csv");
+  EXPECT_EQ(l.kind, gmi::chain::Path::Kind::Polyline);
+  ASSERT_EQ(l.rows.size(), 2u);
+  EXPECT_EQ(l.rows[1], Eigen::Vector2d(0, 300));
+}
+
 TEST(ChainPath, CsvFormsAndErrors) {
   auto d = gmi::chain::parse_path("# turns\nforward,left\n230,0\n 220 , 30\n", "p.csv");
   EXPECT_EQ(d.kind, gmi::chain::Path::Kind::Displacements);

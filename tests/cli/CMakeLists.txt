@@ -52,3 +52,4 @@ gmi_cli_test(NAME cli.convert.bad_range ARGS convert^^${cmu}^^${GMI_CLI_OUT}/nev
 gmi_cli_test(NAME cli.convert.bad_input_writes_nothing ARGS convert^^${GMI_BVH_FIXTURES}/err_nan.bvh^^${GMI_CLI_OUT}/never.bvh RC 1
              STDERR_RE "^gmi: error: [^\n]*err_nan.bvh:19: found 'nan'" STDERR_ONE_LINE STDOUT_EMPTY ABSENT ${GMI_CLI_OUT}/never.bvh)
 include(${CMAKE_CURRENT_SOURCE_DIR}/hostile.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/units_and_messages.cmake)

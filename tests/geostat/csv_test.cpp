@@ -44,6 +44,17 @@ TEST(GeostatCsv, ReadsReprNumbersExactly) {
   EXPECT_EQ(t.data(0, 1), 0.2839208214328035);
 }
 
+// A UTF-8 byte order mark before the header is skipped (it made the first column's name
+// "\xEF\xBB\xBFa"); row_text still gives the rows back as written.
+TEST(GeostatCsv, ByteOrderMarkIsSkipped) {
+  const auto t = gg::parse_csv("\xEF\xBB\xBFa,b\n1.5,2\n3,4\n", "mem");
+  ASSERT_EQ(t.names.size(), 2u);
+  EXPECT_EQ(t.names[0], "a");
+  EXPECT_EQ(t.data(1, 0), 3.0);
+  EXPECT_EQ(t.row_text(0), "1.5,2");
+  EXPECT_EQ(t.row_text(1), "3,4");
+}
+
 TEST(GeostatCsv, RaggedRow) {
   EXPECT_THAT(error_of([] { gg::read_points_csv(path("ragged.csv")); }),
               HasSubstr("ragged.csv:4: ragged row: 2 fields, the header has 3"));

@@ -17,6 +17,7 @@
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/interp/synthesizer.hpp"
+#include "test_paths.hpp"
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
@@ -177,6 +178,44 @@ TEST(HostileManifest, ContactThresholdsNameTheirKey) {
               HasSubstr("/tmp/m.toml:16: 'contact_height' must be a finite number"));
   EXPECT_THAT(manifest_error(with("[alignment]\ncontact_speed = -1\n")),
               HasSubstr("/tmp/m.toml:16: 'contact_speed' must be > 0"));
+}
+
+// The pairwise kernel's keys with the scalar kernel built without a word: a warning naming the
+// file, the line and the key.
+TEST(HostileManifest, PairwiseKeysWithTheScalarKernelWarn) {
+  const gmi::Manifest m = gmi::parse_manifest(
+      with("[variogram]\nkernel = \"scalar\"\nanisotropy = true\npose_trend = \"universal\"\n"),
+      "/tmp/m.toml");
+  ASSERT_EQ(m.warnings.size(), 2u);
+  EXPECT_THAT(m.warnings[0],
+              HasSubstr("/tmp/m.toml:17: 'anisotropy' has no effect with kernel = \"scalar\""));
+  EXPECT_THAT(m.warnings[1],
+              HasSubstr("/tmp/m.toml:18: 'pose_trend' has no effect with kernel = \"scalar\""));
+  EXPECT_TRUE(gmi::parse_manifest(with("[variogram]\nanisotropy = true\npose_trend = \"auto\"\n"),
+                                  "/tmp/m.toml")
+                  .warnings.empty());
+}
+
+// A gait manifest whose segmentation finds no contact: the hint named the CLI's --foot-joint; it
+// names the manifest's keys, and the error the manifest's line of the clip.
+TEST(HostileManifest, GaitContactHintNamesTheManifestKeys) {
+  std::string text =
+      "[control]\naxes = [\"a\"]\n[alignment]\ngait = true\nfoot_left = \"Head\"\n";  // 1-5
+  int k = 0;
+  for (const char* t : {"001", "004", "007"})
+    text += "[[clip]]\nfile = \"" +
+            gmi::test::mocap(std::string("bandai-namco-research-motiondataset/dataset-2_walk_normal_") +
+                             t + ".bvh")
+                .string() +
+            "\"\ncontrol = [" + std::to_string(k++) + "]\n";
+  gmi::SilentProgress quiet;
+  const std::string e =
+      error_of([&] { gmi::prepare_samples(gmi::parse_manifest(text, "/tmp/m.toml"), quiet); });
+  EXPECT_THAT(e, HasSubstr("/tmp/m.toml:6: clip 'dataset-2_walk_normal_001': no contact found for "
+                           "foot 'Head'"));
+  EXPECT_THAT(e, HasSubstr("[alignment] foot_left, foot_right"));
+  EXPECT_THAT(e, HasSubstr("[alignment] contact_height, contact_speed"));
+  EXPECT_THAT(e, ::testing::Not(HasSubstr("--")));
 }
 
 TEST(HostileManifest, RepresentativeFrameIsBounded) {

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
+#include "gmi/core/error.hpp"
 #include "gmi/motion/bvh_io.hpp"
 #include "test_paths.hpp"
 
@@ -148,3 +150,41 @@ TEST(MotionMocap, ResampleCmuTo30FpsMatchesEveryFourthFrame) {
 }
 
 }  // namespace
+
+// MotionWriteOptions::scale (gmi synth, chain, convert --scale): every translation written is
+// multiplied (OFFSETs, end sites, position channels), rotations never. By 2 the joint positions
+// read back are exactly twice the unscaled ones (both written with 17 digits: the same rotation
+// text, and scaling by 2 commutes with every rounding); by 0.01 (cm to m) within rounding.
+TEST(MotionMocap, WriteScaleMultipliesEveryTranslationAndNoRotation) {
+  const gmi::Motion m = gmi::load_bvh(
+      gmi::test::mocap("bandai-namco-research-motiondataset/dataset-2_walk_normal_001.bvh"));
+  gmi::MotionWriteOptions plain;
+  plain.precision = 17;
+  const gmi::Motion a = round_trip(m, plain);
+  const Eigen::MatrixXd pa = gmi::joint_positions(a);
+  for (double scale : {2.0, 0.01}) {
+    SCOPED_TRACE(scale);
+    gmi::MotionWriteOptions scaled = plain;
+    scaled.scale = scale;
+    const gmi::bvh::Document da = gmi::motion_to_bvh(m, plain), db = gmi::motion_to_bvh(m, scaled);
+    for (std::size_t j = 0; j < da.joints.size(); ++j) {
+      EXPECT_EQ(db.joints[j].offset, da.joints[j].offset * scale) << da.joints[j].name;
+      EXPECT_EQ(db.joints[j].end_site, da.joints[j].end_site * scale) << da.joints[j].name;
+      for (std::size_t k = 0; k < da.joints[j].channels.size(); ++k) {
+        const Eigen::Index c = da.joints[j].first_channel + static_cast<Eigen::Index>(k);
+        const double factor = gmi::bvh::is_position(da.joints[j].channels[k]) ? scale : 1.0;
+        EXPECT_EQ(db.frames.col(c), da.frames.col(c) * factor) << da.joints[j].name << " " << k;
+      }
+    }
+    const Eigen::MatrixXd pb = gmi::joint_positions(round_trip(m, scaled));
+    if (scale == 2.0)
+      EXPECT_EQ(pb, pa * 2.0);
+    else
+      EXPECT_LT((pb - pa * scale).cwiseAbs().maxCoeff(), 1e-12 * pa.cwiseAbs().maxCoeff());
+  }
+  gmi::MotionWriteOptions bad;
+  for (double s : {0.0, -1.0, double(INFINITY), double(NAN)}) {
+    bad.scale = s;
+    EXPECT_THROW(gmi::motion_to_bvh(m, bad), gmi::Error) << s;
+  }
+}

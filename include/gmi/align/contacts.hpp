@@ -6,6 +6,12 @@
 // clip ends). Hysteresis: a contact starts on a frame meeting both thresholds and continues while
 // the looser thresholds height * (1 + hysteresis) and speed * (1 + hysteresis) hold; runs separated
 // by at most `max_gap` frames are merged, runs shorter than `min_frames` dropped.
+//
+// Lengths: a threshold given is in file units; the defaults follow the body's size, so that they
+// fit any file's units: 8 (height), 30 (speed per second) and 40 (segmentation's start speed per
+// second) times body_scale(skeleton), the skeleton's leg length over the Bandai skeleton's (86.9,
+// in its centimetres): 8 cm, 30 cm/s and 40 cm/s on the Bandai clips, 1.5, 5.7 and 7.6 units on
+// the CMU clips (leg 16.4 units of 5.64 cm), 0.08 m, 0.29 m/s, 0.39 m/s on CMU in metres.
 
 #include <optional>
 #include <string>
@@ -16,14 +22,30 @@
 
 namespace gmi::align {
 
+// The Bandai skeleton's leg length (its file units, cm): body_scale's reference.
+inline constexpr double kReferenceLegLength = 86.897373287840708;
+
+// A leg's length from the skeleton's bones alone (no frame): the summed OFFSET lengths of the foot
+// joint and its ancestors up to the joint the leg branches from (the first ancestor with more than
+// one child joint: Hips, pelvis), i.e. hip to ankle; the mean over the left and right feet guessed
+// from the joint names (guess_feet). 0 when the feet cannot be guessed.
+double leg_length(const Skeleton& skeleton);
+// leg_length / kReferenceLegLength: 1 on the Bandai skeleton (exactly), about 0.19 on the CMU
+// skeletons in their own units; 1 when the feet cannot be guessed (the defaults in file units).
+double body_scale(const Skeleton& skeleton);
+
 struct ContactSettings {
-  double height = 8.0;  // above the joint's lowest height in the clip, file units (default 8 cm)
-  double speed = 30.0;  // horizontal speed, file units per second (default 30 cm/s)
+  // Thresholds in file units; unset (the default): 8 and 30 times body_scale(skeleton) (8 cm and
+  // 30 cm/s on the Bandai skeleton).
+  std::optional<double> height;  // above the joint's lowest height in the clip
+  std::optional<double> speed;   // horizontal speed, per second
   double hysteresis =
       0.25;            // relative loosening of both thresholds inside a contact (default 0.25)
   int max_gap = 2;     // frames: shorter gaps between two runs are closed (default 2)
   int min_frames = 3;  // frames: shorter runs are dropped (default 3)
   void validate(const std::string& where = "contacts") const;  // names the bad field
+  // The same settings with height and speed in the skeleton's file units (defaults filled in).
+  ContactSettings resolved(const Skeleton& skeleton) const;
 };
 
 // A contact run: frames [start, end).
@@ -51,14 +73,21 @@ struct FootJoints {
 };
 std::optional<FootJoints> guess_feet(const Skeleton& skeleton);
 // "left"/"right"/"l"/"r" -> the guessed foot, or else a joint name; throws gmi::Error naming the
-// skeleton's candidate joints when nothing matches.
-int resolve_foot(const Skeleton& skeleton, const std::string& foot_or_joint);
+// skeleton's candidate joints when nothing matches, and `how_to_name` (where the caller's user
+// names a foot joint: a CLI option or manifest keys) in the hint.
+int resolve_foot(const Skeleton& skeleton, const std::string& foot_or_joint,
+                 const std::string& how_to_name = "--foot-joint");
 
 struct SegmentSettings {
   int strides = 2;  // K: gait cycles in the window (default 2)
-  double start_speed =
-      40.0;                  // body-root horizontal speed that marks "moving", units/s (default 40)
+  // Body-root horizontal speed that marks "moving", file units per second; unset (the default):
+  // 40 times body_scale(skeleton) (40 cm/s on the Bandai skeleton).
+  std::optional<double> start_speed;
   ContactSettings contacts;  // contact detection for the chosen foot
+  // Where the caller's user sets the foot joint and the thresholds, for the hints of errors: the
+  // CLI's options (default) or a manifest's keys.
+  std::string foot_hint = "--foot-joint";
+  std::string thresholds_hint = "--contact-height, --contact-speed";
   void validate(const std::string& where = "segment") const;
 };
 

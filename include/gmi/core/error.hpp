@@ -26,6 +26,11 @@ std::string format_error(const std::string& where, const std::string& what,
 // other byte as it is.
 std::string printable(std::string_view s);
 
+// The shortest text that reads back as exactly `v` (std::to_chars): 1.0000001 stays 1.0000001,
+// 1e-7 is "1e-07", 1 is "1"; "inf", "-inf", "nan" for the non-finite. For numbers in messages,
+// where "%f" would print 1.000000 or 0.000000 and hide the value.
+std::string shortest(double v);
+
 // "file:line" for messages; line <= 0 gives just the file.
 std::string at(const std::string& file, long line = 0);
 

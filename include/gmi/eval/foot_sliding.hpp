@@ -14,6 +14,7 @@
 // toe's while the toe is in contact, else the ankle's (align::lock_feet holds the same point).
 // A foot without a toe: the planted figure is the joint's own.
 
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -22,8 +23,10 @@
 namespace gmi {
 
 struct FootSlidingSettings {
-  double height = 8.0;  // file units above the joint's lowest height (default 8 cm)
-  double speed = 30.0;  // file units per second, horizontal (default 30 cm/s)
+  // File units above the joint's lowest height, and per second horizontally; unset (the default):
+  // 8 and 30 times align::body_scale(skeleton), 8 cm and 30 cm/s on the Bandai skeleton.
+  std::optional<double> height;
+  std::optional<double> speed;
   int min_frames = 2;   // shorter runs are not contacts (default 2 frames)
 };
 

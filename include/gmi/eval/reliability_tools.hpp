@@ -79,7 +79,7 @@ struct SuggestSettings {
   int random_candidates = 50'000;
   std::uint64_t seed = 1;
   // Smallest distance between two suggestions, and between a suggestion and a sample, in
-  // normalized control units (u = c / scales); <= 0 = half the samples' mean nearest-neighbour
+  // normalized control units (u = c / scales), >= 0; 0 = half the samples' mean nearest-neighbour
   // distance (a gap between two samples has its centre about that far from both) from the
   // samples, and the larger of that and a sixth of the bounds' diagonal between suggestions.
   double separation = 0;

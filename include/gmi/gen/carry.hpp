@@ -39,7 +39,7 @@
 namespace gmi::gen {
 
 struct CarrySettings {
-  int samples = 40;  // clips, 6..1000 (the 16 corners of the box first, then maximin points)
+  int samples = 40;  // clips, 7..1000 (the 16 corners of the box first, then maximin points)
   std::uint64_t seed = 1;
   bool noise = true;
   double noise_scale = 1.0;  // >= 0

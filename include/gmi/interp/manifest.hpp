@@ -23,8 +23,11 @@ struct AlignmentSettings {
   std::string foot_right;
   std::string segment_foot = "left";  // "left" or "right"
   int strides = 2;                    // gait window length, strides (>= 1)
-  double contact_height = 8.0;  // contact: within this height of the joint's lowest, file units
-  double contact_speed = 30.0;  // ... and slower than this horizontally, file units per second
+  // Contact: within this height of the joint's lowest (file units) and slower than this
+  // horizontally (file units per second); unset: 8 and 30 times the body scale (8 cm and 30 cm/s
+  // on the Bandai skeleton, align::ContactSettings).
+  std::optional<double> contact_height;
+  std::optional<double> contact_speed;
 };
 
 struct VariogramOptions {
@@ -67,6 +70,9 @@ struct ManifestClip {
 struct Manifest {
   std::filesystem::path path;  // the manifest file ("" when parsed from a string)
   std::string text;            // the manifest's text, embedded in models for provenance
+  // Keys that are read but have no effect with the other settings ("file:line: ..."), for the
+  // commands to print as warnings.
+  std::vector<std::string> warnings;
   std::string name;
   UpAxis up = UpAxis::Y;
   Mode mode = Mode::PerPose;

@@ -20,6 +20,9 @@ struct MotionWriteOptions {
   // joint is then written as its position channels (original order) + 3 rotation channels.
   std::optional<EulerOrder> rotation_order;
   int precision = 6;  // significant digits of every number written (1..17)
+  // Multiplies every length written: OFFSETs, end sites and position channels (never rotations),
+  // e.g. 0.01 for centimetre clips written in metres. Finite and > 0 (else gmi::Error).
+  double scale = 1.0;
 };
 // Writes the motion with its skeleton's channel layout (or the forced rotation order). Euler angles
 // are continuous over time: frame 0 uses quat_to_euler, later frames quat_to_euler_near the
