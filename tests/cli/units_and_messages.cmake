@@ -26,7 +26,7 @@ gmi_cli_test(NAME cli.units.help ARGS chain --help STDOUT_RE "--scale^^never rot
 gmi_cli_test(NAME cli.units.contacts_bandai ARGS contacts ${bandai}
              STDOUT_RE "thresholds: height 8 units, speed 30 units/s \\(body scale 1: leg 86.9 units\\)")
 gmi_cli_test(NAME cli.units.contacts_cmu ARGS contacts ${cmu}
-             STDOUT_RE "thresholds: height 1.51 units, speed 5.65 units/s \\(body scale 0.188: leg 16.4 units\\)^^LeftAnkle +[0-9] contacts: \\[0,[0-9]+\\) \\[[0-9]+,[0-9]+\\) \\[[0-9]+,[0-9]+\\)")
+             STDOUT_RE "thresholds: height 1.51 units, speed 5.65 units/s \\(body scale 0.188: leg 16.4 units\\)^^LeftAnkle +12 contacts: .34,90. .124,210. ^^RightAnkle +7 contacts: .0,127. .232,293. ")
 gmi_cli_test(NAME cli.units.contacts_cmu_metres ARGS contacts ${cmu_m}
              STDOUT_RE "thresholds: height 0.085 units, speed 0.319 units/s \\(body scale 0.0106: leg 0.924 units\\)")
 
@@ -52,7 +52,7 @@ gmi_cli_test(NAME cli.msg.reach_noise ARGS generate reach --noise-scale 8 -q -o 
              STDERR_RE "inside the generator's range, is out of the body's reach with this clip's noise at noise scale 8 [(]hint: lower --noise-scale")
 # Shortest round-trip numbers instead of %f.
 gmi_cli_test(NAME cli.msg.tau ARGS reduce ${_m} --tau 1.0000001 -o ${GMI_CLI_OUT}/never_r.toml
-             RC 1 STDERR_ONE_LINE STDERR_RE "tau: 1.0000001 is outside \\(0, 1\\]"
+             RC 1 STDERR_ONE_LINE STDERR_RE "tau: 1.0000001 is outside .0, 1. "
              ABSENT ${GMI_CLI_OUT}/never_r.toml PROPERTIES FIXTURES_REQUIRED cli_interp_model)
 gmi_cli_test(NAME cli.msg.frame_time ARGS convert ${cmu} ${GMI_CLI_OUT}/never_f.bvh --fps 1e7
              RC 1 STDERR_ONE_LINE STDERR_RE "new frame time 1e-07 s"
@@ -62,7 +62,7 @@ gmi_cli_test(NAME cli.msg.map_range ARGS map ${_m} --x-range -1e308,1e308 --csv
              STDERR_RE "--x-range: '-1e308,1e308' is too wide: HI - LO overflows"
              PROPERTIES FIXTURES_REQUIRED cli_interp_model)
 gmi_cli_test(NAME cli.msg.weights_frame ARGS weights ${_m} --at 100,80 --frame -1
-             RC 2 STDERR_ONE_LINE STDERR_RE "--frame: Value -1 not in range 0 to 2147483647\n"
+             RC 2 STDERR_ONE_LINE STDERR_RE "--frame: Value -1 not in range 0 to 2147483647 "
              PROPERTIES FIXTURES_REQUIRED cli_interp_model)
 foreach(_seed -1 18446744073709551616 1e23)
   gmi_cli_test(NAME cli.msg.seed_${_seed} ARGS generate reach --seed ${_seed} -o ${_u}/seed

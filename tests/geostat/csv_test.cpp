@@ -47,7 +47,7 @@ TEST(GeostatCsv, ReadsReprNumbersExactly) {
 // A UTF-8 byte order mark before the header is skipped (it made the first column's name
 // "\xEF\xBB\xBFa"); row_text still gives the rows back as written.
 TEST(GeostatCsv, ByteOrderMarkIsSkipped) {
-  const auto t = gg::parse_csv("\xEF\xBB\xBFa,b\n1.5,2\n3,4\n", "mem");
+  const auto t = gg::parse_csv("\xEF\xBB\xBF" "a,b\n1.5,2\n3,4\n", "mem");
   ASSERT_EQ(t.names.size(), 2u);
   EXPECT_EQ(t.names[0], "a");
   EXPECT_EQ(t.data(1, 0), 3.0);

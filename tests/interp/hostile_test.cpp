@@ -202,7 +202,7 @@ TEST(HostileManifest, GaitContactHintNamesTheManifestKeys) {
   std::string text =
       "[control]\naxes = [\"a\"]\n[alignment]\ngait = true\nfoot_left = \"Head\"\n";  // 1-5
   int k = 0;
-  for (const char* t : {"001", "004", "007"})
+  for (const char* t : {"007", "013", "017"})
     text += "[[clip]]\nfile = \"" +
             gmi::test::mocap(std::string("bandai-namco-research-motiondataset/dataset-2_walk_normal_") +
                              t + ".bvh")
@@ -211,7 +211,7 @@ TEST(HostileManifest, GaitContactHintNamesTheManifestKeys) {
   gmi::SilentProgress quiet;
   const std::string e =
       error_of([&] { gmi::prepare_samples(gmi::parse_manifest(text, "/tmp/m.toml"), quiet); });
-  EXPECT_THAT(e, HasSubstr("/tmp/m.toml:6: clip 'dataset-2_walk_normal_001': no contact found for "
+  EXPECT_THAT(e, HasSubstr("/tmp/m.toml:6: clip 'dataset-2_walk_normal_007': no contact found for "
                            "foot 'Head'"));
   EXPECT_THAT(e, HasSubstr("[alignment] foot_left, foot_right"));
   EXPECT_THAT(e, HasSubstr("[alignment] contact_height, contact_speed"));
