@@ -46,7 +46,7 @@ constexpr const char* kBodyScaleHelp =
     "Lengths: the defaults of the contact thresholds follow the body's size, so they fit any\n"
     "file's units: 8 (height) and 30 (speed per second) times the body scale, the skeleton's\n"
     "leg length (hip to ankle along the bones) over the Bandai skeleton's 86.9 cm: 8 cm and\n"
-    "30 cm/s on the Bandai clips, 1.5 units and 5.7 units/s on the CMU clips (leg 16.4 units).\n"
+    "30 cm/s on the Bandai clips, 1.51 units and 5.65 units/s on the CMU clips (leg 16.4 units).\n"
     "A threshold given is in file units.\n";
 
 // "thresholds: height 1.51 units, speed 5.66 units/s (body scale 0.189: leg 16.4 units)".

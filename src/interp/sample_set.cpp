@@ -184,9 +184,8 @@ align::AlignSettings align_settings(const Manifest& manifest, const SampleSet& s
     int l = align::resolve_foot(
         *s.skeleton, manifest.alignment.foot_left.empty() ? "left" : manifest.alignment.foot_left,
         keys);
-    int r = align::resolve_foot(
-        *s.skeleton, manifest.alignment.foot_right.empty() ? "right" : manifest.alignment.foot_right,
-        keys);
+    const std::string& right = manifest.alignment.foot_right;
+    int r = align::resolve_foot(*s.skeleton, right.empty() ? "right" : right, keys);
     as.contact_feet = {l, r};
     as.contacts.height = manifest.alignment.contact_height;
     as.contacts.speed = manifest.alignment.contact_speed;

@@ -238,7 +238,7 @@ std::string runs_of(const Motion& m, int frames) {
 // gmi had them (8 units = 45 cm, 30 units/s = 1.7 m/s) the left ankle's runs merged steps, up to
 // [225, 510): 2.4 s; with the body-scaled defaults no stance inside the clip lasts more than 0.75 s
 // (the Bandai walks' stances: 8 to 25 frames at 30 fps, at most 0.83 s). The copy in metres gave
-// one run of the whole clip per foot; now exactly the runs of the CMU units (it has one more frame).
+// one run of the whole clip per foot; now exactly the runs in CMU units (it has one more frame).
 TEST(Contacts, CmuWalkStancesLikeTheBandaiWalksInAnyUnits) {
   const Motion m = load_bvh(gmi::test::mocap("cmu-via-bvh11/131_01.bvh"));
   const auto feet = *guess_feet(*m.skeleton);

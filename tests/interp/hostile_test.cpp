@@ -201,12 +201,10 @@ TEST(HostileManifest, PairwiseKeysWithTheScalarKernelWarn) {
 TEST(HostileManifest, GaitContactHintNamesTheManifestKeys) {
   std::string text =
       "[control]\naxes = [\"a\"]\n[alignment]\ngait = true\nfoot_left = \"Head\"\n";  // 1-5
+  const std::string walks = "bandai-namco-research-motiondataset/dataset-2_walk_normal_";
   int k = 0;
   for (const char* t : {"007", "013", "017"})
-    text += "[[clip]]\nfile = \"" +
-            gmi::test::mocap(std::string("bandai-namco-research-motiondataset/dataset-2_walk_normal_") +
-                             t + ".bvh")
-                .string() +
+    text += "[[clip]]\nfile = \"" + gmi::test::mocap(walks + t + ".bvh").string() +
             "\"\ncontrol = [" + std::to_string(k++) + "]\n";
   gmi::SilentProgress quiet;
   const std::string e =

@@ -126,7 +126,7 @@ TEST(Keyframes, PoseTrendChosenByTheKeyframeLeaveOneOut) {
 
 TEST(Keyframes, TheCarryingFamilyWritesThemUnlessAsked) {
   gmi::gen::CarrySettings s;
-  s.samples = 6;
+  s.samples = 7;  // the smallest family (p = auto's leave-one-out needs 7)
   const auto with = gmi::gen::write_carry_family(gmi::test::scratch("carry-with"), s);
   const gmi::Manifest a = gmi::load_manifest(with.manifest);
   for (std::size_t i = 0; i < a.clips.size(); ++i)

@@ -10,8 +10,9 @@
 // Lengths: a threshold given is in file units; the defaults follow the body's size, so that they
 // fit any file's units: 8 (height), 30 (speed per second) and 40 (segmentation's start speed per
 // second) times body_scale(skeleton), the skeleton's leg length over the Bandai skeleton's (86.9,
-// in its centimetres): 8 cm, 30 cm/s and 40 cm/s on the Bandai clips, 1.5, 5.7 and 7.6 units on
-// the CMU clips (leg 16.4 units of 5.64 cm), 0.08 m, 0.29 m/s, 0.39 m/s on CMU in metres.
+// in its centimetres): 8 cm, 30 cm/s and 40 cm/s on the Bandai clips, 1.51, 5.65 and 7.53 units
+// on the CMU clips (leg 16.4 units of 5.64 cm), 0.085 m, 0.32 m/s and 0.43 m/s on the CMU clip in
+// metres (its leg is 92 cm).
 
 #include <optional>
 #include <string>
