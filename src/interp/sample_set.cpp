@@ -68,9 +68,12 @@ std::vector<Motion> load_clips(const Manifest& manifest, SampleSet& s, Progress&
       const std::string& foot_name = manifest.alignment.segment_foot == "left"
                                          ? manifest.alignment.foot_left
                                          : manifest.alignment.foot_right;
+      seg.foot_hint = "[alignment] foot_left, foot_right";
+      seg.thresholds_hint = "[alignment] contact_height, contact_speed";
       int foot = align::resolve_foot(
-          *m.skeleton, foot_name.empty() ? manifest.alignment.segment_foot : foot_name);
-      auto w = align::find_gait_window(m, foot, seg, c.name);
+          *m.skeleton, foot_name.empty() ? manifest.alignment.segment_foot : foot_name,
+          seg.foot_hint);
+      auto w = align::find_gait_window(m, foot, seg, clip_where(manifest, c));
       for (const std::string& note : w.notes) progress.warn(note);
       m = align::cut(m, w);
     }
@@ -219,11 +222,12 @@ align::AlignSettings align_settings(const Manifest& manifest, const SampleSet& s
   as.distance.window = manifest.alignment.window;
   as.dtw.max_run = manifest.alignment.max_run;
   if (manifest.alignment.gait) {
+    const std::string keys = "[alignment] foot_left, foot_right";
     int l = align::resolve_foot(
-        *s.skeleton, manifest.alignment.foot_left.empty() ? "left" : manifest.alignment.foot_left);
-    int r = align::resolve_foot(*s.skeleton, manifest.alignment.foot_right.empty()
-                                                 ? "right"
-                                                 : manifest.alignment.foot_right);
+        *s.skeleton, manifest.alignment.foot_left.empty() ? "left" : manifest.alignment.foot_left,
+        keys);
+    const std::string& right = manifest.alignment.foot_right;
+    int r = align::resolve_foot(*s.skeleton, right.empty() ? "right" : right, keys);
     as.contact_feet = {l, r};
     as.contacts.height = manifest.alignment.contact_height;
     as.contacts.speed = manifest.alignment.contact_speed;
