@@ -83,5 +83,5 @@ foreach(_k 0 1 2 3)
 endforeach()
 gmi_cli_test(NAME cli.msg.scales_overflow ARGS build ${_scales_toml} -o ${_u}/scales.gmi -q
              RC 1 STDERR_ONE_LINE ABSENT ${_u}/scales.gmi
-             STDERR_RE "units_scales.toml: \\[control\\] scales: clip 'reach_01': control / scale = 10 / 1e-308 overflows on axis 'height'"
+             STDERR_RE "units_scales.toml:[0-9]+: clip 'reach_01': control axis 'height' = 10 is inf times its scale 1e-308.*\\[control\\] scales"
              PROPERTIES FIXTURES_REQUIRED cli_units_reach4)

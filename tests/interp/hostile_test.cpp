@@ -187,7 +187,7 @@ TEST(HostileManifest, ContactThresholdsNameTheirKey) {
 // file, the line and the key.
 TEST(HostileManifest, PairwiseKeysWithTheScalarKernelWarn) {
   const gmi::Manifest m = gmi::parse_manifest(
-      with("[variogram]\nkernel = \"scalar\"\nanisotropy = true\npose_trend = \"universal\"\n"),
+      with("[variogram]\nkernel = \"scalar\"\nanisotropy = true\npose_trend = \"constant\"\n"),
       "/tmp/m.toml");
   ASSERT_EQ(m.warnings.size(), 2u);
   EXPECT_THAT(m.warnings[0],
@@ -373,10 +373,11 @@ TEST(HostileModel, OneBadParameterWithAValidChecksumIsRefusedByName) {
               HasSubstr(frame + "reliability variogram sill theta0 + theta1 = 0, must be > 0"));
   EXPECT_THAT(load(with_double(payload, last.reliability_sill, -1.0)),
               HasSubstr(frame + "reliability sill = -1, must be >= 0"));
-  if (f.reliability_variogram.type == gmi::geostat::ModelType::stable)
+  if (f.reliability_variogram.type == gmi::geostat::ModelType::stable) {
     EXPECT_THAT(load(with_double(payload, last.reliability_variogram + kVarioP, 2.5)),
                 HasSubstr(frame + "reliability variogram p = 2.5, the stable exponent must be in "
                                   "(0, 2]"));
+  }
   // Trend, dual coefficients and K^-1: finite and within what synthesis can multiply.
   EXPECT_THAT(load(with_double(payload, g.trend, 1e200)),
               HasSubstr(group + "trend (row 0, column 0) = 1e+200, beyond the 1e150"));
