@@ -7,10 +7,11 @@ set(cmu_m ${GMI_MOCAP}/cmu-via-bvh11/scaled_131_01.bvh)
 
 # --scale multiplies every length written (tests/motion's WriteScale test checks forward
 # kinematics exactly): the Bandai walk written in metres stands 1.6 m tall, not 160.
-gmi_cli_test(NAME cli.units.convert_scale ARGS convert ${bandai} ${_u}/walk_m.bvh --scale 0.01
-             CLEAN ${_u} STDOUT_RE "wrote [^\n]*walk_m.bvh: 273 frames at 30 fps"
-             EXISTS ${_u}/walk_m.bvh PROPERTIES FIXTURES_SETUP cli_units_walk_m)
-gmi_cli_test(NAME cli.units.convert_scale_info ARGS info ${_u}/walk_m.bvh
+# (Each test cleans only its own folder: ctest runs the tests of this file in parallel.)
+gmi_cli_test(NAME cli.units.convert_scale ARGS convert ${bandai} ${_u}/walk_m/walk_m.bvh --scale 0.01
+             CLEAN ${_u}/walk_m STDOUT_RE "wrote [^\n]*walk_m.bvh: 273 frames at 30 fps"
+             EXISTS ${_u}/walk_m/walk_m.bvh PROPERTIES FIXTURES_SETUP cli_units_walk_m)
+gmi_cli_test(NAME cli.units.convert_scale_info ARGS info ${_u}/walk_m/walk_m.bvh
              STDOUT_RE "size \\([0-9.]+, 1\\.[0-9]+, [0-9.]+\\)"
              PROPERTIES FIXTURES_REQUIRED cli_units_walk_m)
 gmi_cli_test(NAME cli.units.convert_bad_scale ARGS convert ${bandai} ${GMI_CLI_OUT}/never_s.bvh --scale 0
