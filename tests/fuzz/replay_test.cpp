@@ -56,6 +56,21 @@ TEST(FuzzCorpus, Manifest) {
 TEST(FuzzCorpus, Model) {
   replay("model", gmi::fuzz::feed_model, 1);
 }
+
+// The model seeds (sticks*.payload: a 5-clip stick family built per-pose, per-element and rbf)
+// must load with today's format, or the fuzzer starts from bytes the loader refuses at once and
+// never reaches its checks of every parameter. Made with `gmi build` from the family of
+// tests/interp/hostile_test.cpp's sticks(), the 28-byte file header cut off.
+TEST(FuzzCorpus, ModelSeedsLoad) {
+  int seeds = 0;
+  for (const auto& f : corpus("model")) {
+    if (f.filename().string().rfind("sticks", 0) != 0) continue;
+    SCOPED_TRACE(f.string());
+    ++seeds;
+    EXPECT_NO_THROW((void)gmi::Model::deserialize(gmi::fuzz::framed_model(bytes_of(f)), "seed.gmi"));
+  }
+  EXPECT_EQ(seeds, 3);
+}
 TEST(FuzzCorpus, Csv) {
   replay("csv", gmi::fuzz::feed_csv, 10);
 }
