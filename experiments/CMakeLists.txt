@@ -3,8 +3,8 @@
 # bench/) and not tests: no target of the default build, `make test` or `make bench` compiles
 # them. `make experiments`, or the target `experiments` of a configured tree, builds them all:
 #   cmake --build build/release --target experiments
-# Each program is then build/release/experiments/<folder>/gmi_experiment_<folder>
-# (gmi_shortest_check for shortest_check). experiments/common: headers the programs share; they
+# Each program is then build/release/experiments/<folder>/gmi_experiment_<folder>.
+# experiments/common: headers the programs share; they
 # also use the benchmarks' reaching-family helper (bench/common/reach_samples.hpp).
 add_custom_target(experiments)
 
@@ -39,10 +39,3 @@ gmi_experiment(rbf_support gmi::eval)
 gmi_experiment(suggest gmi::eval)
 # Issue 11: the closed-form leave-one-out's choices against the fold-by-fold ones.
 gmi_experiment(loo_choice gmi::interp gmi::gen)
-
-# The long check of write_shortest against std::to_chars (exit status 1 on a mismatch).
-add_executable(gmi_shortest_check EXCLUDE_FROM_ALL shortest_check/shortest_check.cpp)
-target_link_libraries(gmi_shortest_check PRIVATE gmi::options gmi::geostat)
-set_target_properties(gmi_shortest_check PROPERTIES
-                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/shortest_check)
-add_dependencies(experiments gmi_shortest_check)

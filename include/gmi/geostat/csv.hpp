@@ -52,10 +52,8 @@ Eigen::MatrixXd read_queries_csv(const std::filesystem::path& path, Eigen::Index
 // The same, with the rows' text (NumericTable::row_text).
 NumericTable read_queries_table(const std::filesystem::path& path, Eigen::Index expected_dim = 0);
 
-// Writes the shortest decimal that reads back to v, the very characters of
-// std::to_chars(first, first + kShortestChars, v), at first and returns their end. Non-integers
-// of magnitude in [1e-3, 1e15) (always printed in fixed notation) by exact integer arithmetic,
-// about twice as fast; anything else by std::to_chars itself. `gmi geostat` prints with it.
+// Writes the shortest decimal that reads back to v (std::to_chars) at first and returns its end.
+// `gmi geostat` prints with it.
 inline constexpr int kShortestChars = 32;
 char* write_shortest(char* first, double v);
 
