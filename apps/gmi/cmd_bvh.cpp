@@ -21,6 +21,20 @@
 namespace gmi::cli {
 namespace {
 
+// One finite number > 0, nothing else ("nan", "inf", "2x" and "0" refused): `expected` names it
+// in the message, `name` in the help.
+CLI::Validator positive_number(std::string expected, std::string name) {
+  return CLI::Validator(
+      [expected](std::string& v) {
+        double x = 0;
+        const auto r = std::from_chars(v.data(), v.data() + v.size(), x);
+        if (r.ec == std::errc() && r.ptr == v.data() + v.size() && x > 0 && std::isfinite(x))
+          return std::string();
+        return "expected " + expected + ", got '" + v + "'";
+      },
+      std::move(name));
+}
+
 using json = nlohmann::ordered_json;
 
 struct Summary {
@@ -208,15 +222,7 @@ CLI::Option* add_scale_option(CLI::App* cmd, double& scale) {
                    "rotations) by F: the output's units. gmi keeps the clips' own units, which "
                    "it does not know (the Bandai clips are in cm: --scale 0.01 writes metres, "
                    "--scale 10 millimetres, --scale 0.3937 inches)")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            double x = 0;
-            const auto r = std::from_chars(v.data(), v.data() + v.size(), x);
-            if (r.ec == std::errc() && r.ptr == v.data() + v.size() && x > 0 && std::isfinite(x))
-              return std::string();
-            return "expected a finite number > 0, got '" + v + "'";
-          },
-          "F>0"))
+      ->check(positive_number("a finite number > 0", "F>0"))
       ->capture_default_str();
 }
 
@@ -268,15 +274,7 @@ void register_info_convert(CLI::App& app) {
         ->check(CLI::IsMember({"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"}));
     cmd->add_option("--fps", a->fps,
                     "Output frame rate in frames per second (default: the input's)")
-        ->check(CLI::Validator(
-            [](std::string& v) {
-              double x = 0;
-              const auto r = std::from_chars(v.data(), v.data() + v.size(), x);
-              if (r.ec == std::errc() && r.ptr == v.data() + v.size() && x > 0 && std::isfinite(x))
-                return std::string();
-              return "expected a positive number of frames per second, got '" + v + "'";
-            },
-            "FPS>0"));
+        ->check(positive_number("a positive number of frames per second", "FPS>0"));
     cmd->add_option(
         "--frames", a->frames,
         "Frames A:B of the input to keep, 0-based, B exclusive; A: or :B for open ends.\n"

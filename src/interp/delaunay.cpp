@@ -28,6 +28,40 @@ std::string first_line(FILE* f) {
   return s;
 }
 
+// One run of qhull over the rows of u with `options` (qhull's command line), its memory freed when
+// the run goes out of scope. qh() is the handle qhull's iteration macros read (as `qh`); message()
+// the first line qhull wrote to its error stream when the run failed.
+class QhullRun {
+ public:
+  QhullRun(const Eigen::Ref<const Eigen::MatrixXd>& u, std::string options)
+      : points_(static_cast<std::size_t>(u.size())), err_(std::tmpfile()) {
+    const int N = static_cast<int>(u.rows()), D = static_cast<int>(u.cols());
+    for (int i = 0; i < N; ++i)
+      for (int d = 0; d < D; ++d) points_[static_cast<std::size_t>(i) * D + d] = u(i, d);
+    qh_zero(&qh_, err_);
+    ok_ = qh_new_qhull(&qh_, D, N, points_.data(), False, options.data(), nullptr, err_) == 0;
+    if (!ok_) message_ = first_line(err_);
+  }
+  QhullRun(const QhullRun&) = delete;
+  QhullRun& operator=(const QhullRun&) = delete;
+  ~QhullRun() {
+    qh_freeqhull(&qh_, !qh_ALL);
+    int curlong = 0, totlong = 0;
+    qh_memfreeshort(&qh_, &curlong, &totlong);
+    if (err_) std::fclose(err_);
+  }
+  qhT* qh() { return &qh_; }
+  bool ok() const { return ok_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::vector<coordT> points_;  // qhull keeps a pointer to them
+  FILE* err_;
+  qhT qh_;
+  bool ok_ = false;
+  std::string message_;
+};
+
 double simplex_volume_factor(const Eigen::Ref<const Eigen::MatrixXd>& u, const int* idx, int D) {
   Eigen::MatrixXd e(D, D);
   for (int k = 0; k < D; ++k) e.col(k) = (u.row(idx[k + 1]) - u.row(idx[0])).transpose();
@@ -53,17 +87,9 @@ std::vector<int> delaunay_simplices(const Eigen::Ref<const Eigen::MatrixXd>& u) 
     }
     return out;
   }
-  std::vector<coordT> pts(static_cast<std::size_t>(N) * D);
-  for (int i = 0; i < N; ++i)
-    for (int d = 0; d < D; ++d) pts[static_cast<std::size_t>(i) * D + d] = u(i, d);
-  qhT qh_storage;
-  qhT* qh = &qh_storage;
-  FILE* err = std::tmpfile();
-  qh_zero(qh, err);
-  char options[] = "qhull d Qbb Qt Qz";
-  const int exitcode = qh_new_qhull(qh, D, N, pts.data(), False, options, nullptr, err);
-  std::string message;
-  if (exitcode == 0) {
+  QhullRun run(u, "qhull d Qbb Qt Qz");
+  if (run.ok()) {
+    qhT* qh = run.qh();
     // Scale for the zero-volume test: the bounding box of the points.
     const double extent = (u.colwise().maxCoeff() - u.colwise().minCoeff()).maxCoeff();
     const double tiny = 1e-12 * std::pow(extent, D);
@@ -78,18 +104,13 @@ std::vector<int> delaunay_simplices(const Eigen::Ref<const Eigen::MatrixXd>& u) 
       if (!real || simplex_volume_factor(u, idx.data(), D) <= tiny) continue;
       out.insert(out.end(), idx.begin(), idx.end());
     }
-  } else {
-    message = first_line(err);
   }
-  qh_freeqhull(qh, !qh_ALL);
-  int curlong = 0, totlong = 0;
-  qh_memfreeshort(qh, &curlong, &totlong);
-  if (err) std::fclose(err);
-  if (exitcode != 0 || out.empty())
+  if (!run.ok() || out.empty())
     fail("blend-space",
          "cannot triangulate the " + std::to_string(N) + " control vectors (do they span all " +
              std::to_string(D) + " axes?)",
-         message.empty() ? "vary the samples along every control axis" : "qhull: " + message);
+         run.message().empty() ? "vary the samples along every control axis"
+                                : "qhull: " + run.message());
   return out;
 }
 
@@ -108,35 +129,22 @@ ConvexHull convex_hull(const Eigen::Ref<const Eigen::MatrixXd>& u) {
     h.offsets << -hi, lo;
     return h;
   }
-  std::vector<coordT> pts(static_cast<std::size_t>(N) * D);
-  for (int i = 0; i < N; ++i)
-    for (int d = 0; d < D; ++d) pts[static_cast<std::size_t>(i) * D + d] = u(i, d);
-  qhT qh_storage;
-  qhT* qh = &qh_storage;
-  FILE* err = std::tmpfile();
-  qh_zero(qh, err);
-  char options[] = "qhull Qt";
-  const int exitcode = qh_new_qhull(qh, D, N, pts.data(), False, options, nullptr, err);
-  std::string message;
+  QhullRun run(u, "qhull Qt");
   std::vector<double> rows, offsets;
-  if (exitcode == 0) {
+  if (run.ok()) {
+    qhT* qh = run.qh();
     facetT* facet;
     FORALLfacets {
       for (int d = 0; d < D; ++d) rows.push_back(facet->normal[d]);
       offsets.push_back(facet->offset);
     }
-  } else {
-    message = first_line(err);
   }
-  qh_freeqhull(qh, !qh_ALL);
-  int curlong = 0, totlong = 0;
-  qh_memfreeshort(qh, &curlong, &totlong);
-  if (err) std::fclose(err);
-  if (exitcode != 0 || offsets.empty())
+  if (!run.ok() || offsets.empty())
     fail("convex hull",
          "cannot find the hull of the " + std::to_string(N) + " control vectors (do they span all " +
              std::to_string(D) + " axes?)",
-         message.empty() ? "vary the samples along every control axis" : "qhull: " + message);
+         run.message().empty() ? "vary the samples along every control axis"
+                                : "qhull: " + run.message());
   const Eigen::Index F = static_cast<Eigen::Index>(offsets.size());
   h.normals.resize(F, D);
   h.offsets.resize(F);
