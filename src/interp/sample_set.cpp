@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <set>
-#include <sstream>
 
 #include "gmi/align/align.hpp"
 #include "gmi/align/facing.hpp"
@@ -169,11 +167,6 @@ std::vector<std::vector<int>> measure_controls(const Manifest& manifest, SampleS
 // times 1e298 with scales = [1, 1] crashed the build).
 void check_normalized_controls(const Manifest& manifest, const SampleSet& s) {
   const std::string mwhere = manifest.path.empty() ? "<manifest>" : manifest.path.string();
-  const auto text = [](double v) {
-    std::ostringstream os;
-    os << std::setprecision(6) << v;
-    return os.str();
-  };
   for (Eigen::Index d = 0; d < s.controls.cols(); ++d) {
     const std::string axis = "control axis '" + manifest.axes[static_cast<std::size_t>(d)] + "'";
     if (!(std::isfinite(s.scales[d]) && s.scales[d] > 0))
@@ -183,9 +176,9 @@ void check_normalized_controls(const Manifest& manifest, const SampleSet& s) {
       const double c = s.controls(i, d), u = c / s.scales[d];
       if (!(std::abs(u) <= limits::kMaxCoordinate))
         fail(clip_where(manifest, manifest.clips[static_cast<std::size_t>(i)]),
-             axis + " = " + text(c) + " is " + text(std::abs(u)) + " times its scale " +
-                 text(s.scales[d]) + "; distances are computed up to " +
-                 text(limits::kMaxCoordinate) + " scales",
+             axis + " = " + shortest(c) + " is " + shortest(std::abs(u)) + " times its scale " +
+                 shortest(s.scales[d]) + "; distances are computed up to " +
+                 shortest(limits::kMaxCoordinate) + " scales",
              "give the controls in a smaller unit, or a larger [control] scales entry");
     }
   }

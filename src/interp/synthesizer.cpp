@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
-#include <sstream>
 
 #include "gmi/align/contacts.hpp"
 #include "gmi/align/facing.hpp"
@@ -21,12 +19,6 @@ namespace {
 // Smallest aligned-time increment a prediction may give (sample frames per reference frame): the
 // warp must stay strictly increasing.
 constexpr double kMinIncrement = 0.05;
-
-std::string short_number(double v) {
-  std::ostringstream os;
-  os << std::setprecision(6) << v;
-  return os.str();
-}
 
 [[noreturn]] void fault(const std::string& where, const std::string& what,
                         const std::string& hint) {
@@ -75,7 +67,7 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
     // timing coefficients whose products overflow).
     if (!(lengths[i] <= static_cast<double>(limits::kMaxFrames)))
       fault("model '" + printable(m.name()) + "'",
-            "predicts " + short_number(lengths[i]) + " frames for its own sample '" +
+            "predicts " + shortest(lengths[i]) + " frames for its own sample '" +
                 printable(m.sample_names()[static_cast<std::size_t>(i)]) + "'",
             "the model's timing coefficients are damaged; rebuild it");
   }
