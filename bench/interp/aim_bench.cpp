@@ -13,7 +13,6 @@
 #include <map>
 
 #include "gmi/gen/family.hpp"
-#include "gmi/gen/random.hpp"
 #include "gmi/interp/aim.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/extract.hpp"
@@ -39,22 +38,10 @@ std::shared_ptr<const gmi::Model> aim_bench_model(gmi::Mode mode) {
   return m;
 }
 
-std::vector<Eigen::VectorXd> aim_bench_targets(const gmi::Model& m) {
-  gmi::gen::SplitMix64 rng{7};
-  std::vector<Eigen::VectorXd> out;
-  for (int k = 0; k < 64; ++k) {
-    Eigen::VectorXd c(m.dimension());
-    for (int d = 0; d < m.dimension(); ++d)
-      c[d] = m.lower()[d] + rng.uniform() * (m.upper()[d] - m.lower()[d]);
-    out.push_back(c);
-  }
-  return out;
-}
-
 void BM_PlainMotion(benchmark::State& state, gmi::Mode mode) {
   auto model = aim_bench_model(mode);
   gmi::Synthesizer syn(model);
-  const auto targets = aim_bench_targets(*model);
+  const auto targets = gmi::bench::random_controls(*model);
   std::size_t k = 0;
   for (auto _ : state) {
     const gmi::Motion m = syn.synthesize(targets[k]);
@@ -68,7 +55,7 @@ void BM_PlainMotion(benchmark::State& state, gmi::Mode mode) {
 void BM_AimedMotion(benchmark::State& state, gmi::Mode mode) {
   auto model = aim_bench_model(mode);
   gmi::Synthesizer syn(model);
-  const auto targets = aim_bench_targets(*model);
+  const auto targets = gmi::bench::random_controls(*model);
   std::size_t k = 0;
   double motions = 0, queries = 0;
   for (auto _ : state) {

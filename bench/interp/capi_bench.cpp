@@ -14,11 +14,10 @@
 #include <memory>
 #include <vector>
 
-#include "gmi/gen/random.hpp"
 #include "gmi/gmi.h"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/synthesizer.hpp"
-#include "reach_family.hpp"
+#include "reach_samples.hpp"
 
 namespace {
 
@@ -35,18 +34,6 @@ std::shared_ptr<const gmi::Model> capi_bench_model() {
   return model;
 }
 
-std::vector<Eigen::VectorXd> capi_bench_controls(const gmi::Model& m) {
-  gmi::gen::SplitMix64 rng{7};
-  std::vector<Eigen::VectorXd> out;
-  for (int k = 0; k < 64; ++k) {
-    Eigen::VectorXd c(m.dimension());
-    for (int d = 0; d < m.dimension(); ++d)
-      c[d] = m.lower()[d] + rng.uniform() * (m.upper()[d] - m.lower()[d]);
-    out.push_back(c);
-  }
-  return out;
-}
-
 void per_frame_counter(benchmark::State& state, long frames) {
   state.counters["per_frame"] = benchmark::Counter(
       static_cast<double>(frames), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -55,7 +42,7 @@ void per_frame_counter(benchmark::State& state, long frames) {
 void BM_MotionCpp(benchmark::State& state) {
   auto model = capi_bench_model();
   gmi::Synthesizer syn(model);
-  const auto controls = capi_bench_controls(*model);
+  const auto controls = gmi::bench::random_controls(*model);
   std::size_t k = 0;
   long frames = 0;
   for (auto _ : state) {
@@ -77,7 +64,7 @@ void BM_MotionCapi(benchmark::State& state, bool positions) {
     state.SkipWithError(gmi_last_error());
     return;
   }
-  const auto controls = capi_bench_controls(*model);
+  const auto controls = gmi::bench::random_controls(*model);
   const int J = gmi_model_joints(cm);
   int capacity = 0;
   for (const auto& c : controls) {
