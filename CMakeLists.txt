@@ -75,6 +75,36 @@ if(GMI_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
+# The Python package gmi (python/, docs/python.md): on by default when pybind11 and the Python
+# headers are found; off by default in the sanitizer and fuzz trees (an instrumented extension
+# needs the sanitizer runtime preloaded into the interpreter). Debian's interpreter
+# (/usr/bin/python3, which has Debian's numpy, pytest and dask) is preferred over another python3
+# first on PATH; -DPython3_EXECUTABLE=... chooses another.
+if(GMI_SANITIZE OR GMI_FUZZ)
+  set(gmi_python_default OFF)
+else()
+  set(gmi_python_default ON)
+endif()
+option(GMI_PYTHON "Build the Python package gmi (pybind11) when pybind11 is found" ${gmi_python_default})
+if(GMI_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter of gmi's package")
+  endif()
+  find_package(Python3 3.9 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    message(STATUS "gmi's Python package: Python ${Python3_VERSION} (${Python3_EXECUTABLE}), "
+                   "pybind11 ${pybind11_VERSION}")
+    add_subdirectory(python)
+  else()
+    message(STATUS "gmi's Python package is not built: needs Python's headers and pybind11 "
+                   "(Debian: python3-dev python3-pybind11)")
+  endif()
+endif()
+
 # The C ABI's example, against this tree's libgmi.so (tests/runtime runs it; it also builds on its
 # own against an installed gmi).
 add_subdirectory(examples)

@@ -15,5 +15,10 @@ endforeach()
 # The runtime's floor and the C ABI (libgmi.so, the example, the installed tree).
 add_subdirectory(runtime)
 
+# The Python package (python/; pytest), when it is built.
+if(TARGET gmi_python)
+  add_subdirectory(python)
+endif()
+
 # gmi serve (its module is outside gmi::gmi; src/CMakeLists.txt).
 add_subdirectory(server)

@@ -178,12 +178,14 @@ void register_synth(CLI::App& app) {
       "Example:\n  gmi synth reach.gmi --at 120,90 -o reach-120-90.bvh\n"
       "  gmi synth reach.gmi --at 120,90 --aim -o reach-120-90-aimed.bvh\n"
       "  gmi synth walk.gmi --at 230,-40 --start 100,0 --heading 90 -o turn.bvh\n"
-      "  gmi synth walk.gmi --at 230,-40 --scale 0.01 -o turn_m.bvh  # cm clips, metres out");
+      "  gmi synth walk.gmi --at 230,-40 --scale 0.01 -o turn_m.bvh  # cm clips, metres out\n"
+      "  gmi synth reach.gmi --at 120,90 -o r.bvh --positions r.csv  # and every joint's position");
   auto model_path = std::make_shared<std::string>();
   auto at = std::make_shared<std::string>();
   auto start = std::make_shared<std::string>();
   auto heading = std::make_shared<double>(0);
   auto output = std::make_shared<std::string>();
+  auto positions = std::make_shared<std::string>();
   auto allow = std::make_shared<bool>(false);
   auto margin = std::make_shared<double>(0.05);
   auto scale = std::make_shared<double>(1.0);
@@ -194,6 +196,9 @@ void register_synth(CLI::App& app) {
       ->required();
   add_scale_option(cmd, *scale);
   cmd->add_option("-o,--output", *output, "BVH file to write (atomically)")->required();
+  cmd->add_option("--positions", *positions,
+                  "also write every joint's global position per frame as CSV (frame,joint,x,y,z; "
+                  "17 significant digits, times --scale; atomically)");
   cmd->add_option("--start", *start, "start floor position of the body root, e.g. 100,0");
   cmd->add_option(
          "--heading", *heading,
@@ -223,6 +228,12 @@ void register_synth(CLI::App& app) {
       ->capture_default_str();
   cmd->callback([=] {
     check_output_is_not_input(*output, {*model_path});
+    if (!positions->empty()) {
+      check_output_is_not_input(*positions, {*model_path});
+      if (std::filesystem::path(*positions).lexically_normal() ==
+          std::filesystem::path(*output).lexically_normal())
+        fail("--positions", "is the same file as --output", "name another file");
+    }
     auto model = Model::load(*model_path);
     Eigen::VectorXd c = parse_vector(*at, "--at");
     check_at(*model, c, *allow, *margin);
@@ -262,6 +273,19 @@ void register_synth(CLI::App& app) {
     MotionWriteOptions wo;
     wo.scale = *scale;
     save_bvh(motion, *output, wo);
+    if (!positions->empty()) {
+      const Eigen::MatrixXd p = joint_positions(motion);
+      std::string csv = "frame,joint,x,y,z\n";
+      char line[160];
+      for (int f = 0; f < motion.frames; ++f)
+        for (int j = 0; j < motion.joints(); ++j) {
+          csv += std::to_string(f) + "," + motion.skeleton->joint(j).name;
+          std::snprintf(line, sizeof line, ",%.17g,%.17g,%.17g\n", p(f, 3 * j) * *scale,
+                        p(f, 3 * j + 1) * *scale, p(f, 3 * j + 2) * *scale);
+          csv += line;
+        }
+      write_file_atomic(*positions, csv);
+    }
     std::printf("wrote %s: %d frames at %g fps, reliability rho = %.4f\n", output->c_str(),
                 motion.frames, motion.fps(), synth.reliability());
     if (!aimed.empty()) std::printf("%s", aimed.c_str());

@@ -25,12 +25,19 @@ gmi_module(NAME runtime
   SOURCES mode.cpp extractor_settings.cpp rbf.cpp extract.cpp blend_space.cpp model_io.cpp
           synthesizer.cpp length_bound.cpp reliability_grid.cpp kernel_series.cpp aim.cpp
   DEPS Threads::Threads gmi::align gmi::geostat)
+# qhull for the blend-space triangulation: the package's static reentrant library, except in a
+# shared module (the Python extension, python/CMakeLists.txt, sets the target property
+# GMI_SHARED_QHULL), which needs position-independent code that Debian's static library is not:
+# there the shared libqhull_r.
+add_library(gmi_qhull INTERFACE)
+target_link_libraries(gmi_qhull INTERFACE
+  "$<IF:$<BOOL:$<TARGET_PROPERTY:GMI_SHARED_QHULL>>,Qhull::qhull_r,Qhull::qhullstatic_r>")
 # gmi::interp: the offline side of the interpolator (manifests, samples, the builder, the
 # blend-space triangulation with qhull, per-frame variograms) on the runtime.
 gmi_module(NAME interp
   SOURCES manifest.cpp manifest_writer.cpp sample_set.cpp pose_kernel.cpp builder.cpp
           delaunay.cpp frame_variogram.cpp ${gmi_toml_impl}
-  DEPS gmi::runtime gmi_toml Qhull::qhullstatic_r)
+  DEPS gmi::runtime gmi_toml gmi_qhull)
 if(gmi_toml_impl)  # TOML_IMPLEMENTATION must reach that file only: outside the unity batches
   set_source_files_properties(toml_impl.cpp TARGET_DIRECTORY gmi_interp
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
