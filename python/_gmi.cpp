@@ -348,12 +348,14 @@ Batch synthesize_many(const PyModel& self, const py::object& controls, bool posi
   std::vector<std::string> errors(S);
   // Every row's size, finiteness and bounds first: nothing is synthesized for a bad batch.
   for (std::size_t i = 0; i < S; ++i) {
+    const std::string where = "controls row " + std::to_string(i);
     try {
-      check_bounds(m, C.row(static_cast<Eigen::Index>(i)).transpose(), o,
-                   "controls row " + std::to_string(i));
+      check_bounds(m, C.row(static_cast<Eigen::Index>(i)).transpose(), o, where);
     } catch (const Error& e) {
-      if (on_error == "raise") throw;
-      errors[i] = e.what();
+      std::string msg = e.what();
+      if (msg.rfind(where + ":", 0) != 0) msg = where + ": " + msg;
+      if (on_error == "raise") throw Error(msg);
+      errors[i] = msg;
     }
   }
   // Files: explicit paths or folder/name.format(i).

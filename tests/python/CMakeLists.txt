@@ -3,7 +3,7 @@
 # model of tests/runtime (cli.runtime.build) and the gmi executable for the CLI's side, and build
 # their own small models with gmi.build. The Dask test starts a LocalCluster of 2 worker processes.
 add_test(NAME python.pytest
-         COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
+         COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider --durations=8 ${CMAKE_CURRENT_SOURCE_DIR}
                  --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp)
 set_tests_properties(python.pytest PROPERTIES
   LABELS python
