@@ -8,6 +8,10 @@ pkgs=(cmake make g++ ninja-build pkg-config libeigen3-dev libcli11-dev nlohmann-
       libtomlplusplus-dev libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
       libcpp-httplib-dev libqhull-dev
       fonts-dejavu-core  # plot text (gmi::plot asks fontconfig for DejaVu Sans)
+      # the Python package gmi (python/, docs/python.md): pybind11 and Python's headers to build
+      # it; numpy, pytest, dask and distributed (gmi.dask) for it and its tests; venv to install it
+      python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-dask
+      python3-distributed python3-venv
       "$@")
 # The page of gmi serve and its browser tests: chromium (driven headless by Playwright), and node
 # with npm for `npm ci` in web/ (three.js, playwright-core). A node already installed from
