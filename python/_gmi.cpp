@@ -17,10 +17,12 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <numbers>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -277,8 +279,51 @@ PyMotion synthesize_one(Synthesizer& synth, const Eigen::VectorXd& c, const Synt
 
 // ---------------------------------------------------------------- model
 
+// Synthesizers over one model, kept between calls: constructing one costs about as much as
+// synthesizing a motion (its workspace and the decoded reference), which a loop of
+// model.synthesize(c) or many small synthesize_many tasks would otherwise pay every time. A
+// synthesizer is lent to one caller (thread) at a time; every call sets what it uses (control,
+// foot locking).
+class SynthPool {
+ public:
+  explicit SynthPool(std::shared_ptr<const Model> model) : model_(std::move(model)) {}
+  struct Lease {
+    SynthPool* pool;
+    std::unique_ptr<Synthesizer> synth;
+    Lease(SynthPool* p, std::unique_ptr<Synthesizer> s) : pool(p), synth(std::move(s)) {}
+    Lease(Lease&&) = default;
+    ~Lease() {
+      if (synth) pool->give_back(std::move(synth));
+    }
+    Synthesizer& operator*() { return *synth; }
+  };
+  Lease take() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!free_.empty()) {
+        auto s = std::move(free_.back());
+        free_.pop_back();
+        return Lease(this, std::move(s));
+      }
+    }
+    return Lease(this, std::make_unique<Synthesizer>(model_));
+  }
+
+ private:
+  void give_back(std::unique_ptr<Synthesizer> s) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(std::move(s));
+  }
+  std::shared_ptr<const Model> model_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<Synthesizer>> free_;
+};
+
 struct PyModel {
+  explicit PyModel(std::shared_ptr<const Model> m)
+      : model(std::move(m)), pool(std::make_shared<SynthPool>(model)) {}
   std::shared_ptr<const Model> model;
+  std::shared_ptr<SynthPool> pool;
   const Model& m() const { return *model; }
 };
 
@@ -296,29 +341,35 @@ int thread_count(const py::object& threads, std::size_t work) {
 // Runs job(synth, i) for i in [0, count) on `threads` threads, one Synthesizer each; a failing
 // item's message goes to errors[i] (the others go on). GIL released by the caller.
 template <typename Job>
-void run_parallel(const std::shared_ptr<const Model>& model, std::size_t count, int threads,
-                  std::vector<std::string>& errors, Job job) {
+void run_parallel(SynthPool& pool, std::size_t count, int threads, std::vector<std::string>& errors,
+                  Job job) {
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
-    std::unique_ptr<Synthesizer> synth;
+    std::optional<SynthPool::Lease> synth;
     try {
-      synth = std::make_unique<Synthesizer>(model);
+      synth.emplace(pool.take());
     } catch (const std::exception& e) {
       for (std::size_t i; (i = next++) < count;) errors[i] = e.what();
       return;
     }
     for (std::size_t i; (i = next++) < count;) {
       try {
-        job(*synth, i);
+        job(**synth, i);
       } catch (const std::exception& e) {
         errors[i] = e.what();
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  std::vector<std::thread> others;
+  for (int t = 1; t < threads; ++t) {
+    try {
+      others.emplace_back(worker);
+    } catch (const std::system_error&) {
+      break;  // no more threads: the ones started do the work
+    }
+  }
   worker();
-  for (auto& t : pool) t.join();
+  for (auto& t : others) t.join();
 }
 
 struct Batch {
@@ -409,7 +460,7 @@ Batch synthesize_many(const PyModel& self, const py::object& controls, bool posi
     MotionWriteOptions wo;
     wo.scale = scale;
     py::gil_scoped_release release;
-    run_parallel(self.model, S, threads, errors, [&](Synthesizer& synth, std::size_t i) {
+    run_parallel(*self.pool, S, threads, errors, [&](Synthesizer& synth, std::size_t i) {
       if (!errors[i].empty()) return;
       PyMotion pm = synthesize_one(synth, row(i), o);
       save_bvh(pm.motion, files[i], wo);
@@ -421,7 +472,7 @@ Batch synthesize_many(const PyModel& self, const py::object& controls, bool posi
     std::vector<PyMotion> aimed(o.aim >= 0 ? S : 0);
     {
       py::gil_scoped_release release;
-      run_parallel(self.model, S, threads, errors, [&](Synthesizer& synth, std::size_t i) {
+      run_parallel(*self.pool, S, threads, errors, [&](Synthesizer& synth, std::size_t i) {
         if (!errors[i].empty()) return;
         if (o.aim >= 0) {
           aimed[i] = synthesize_one(synth, row(i), o);
@@ -447,7 +498,7 @@ Batch synthesize_many(const PyModel& self, const py::object& controls, bool posi
     make(translations, b.translations, 3, pt);
     const std::size_t per = static_cast<std::size_t>(F) * J;
     py::gil_scoped_release release;
-    run_parallel(self.model, S, threads, errors, [&](Synthesizer& synth, std::size_t i) {
+    run_parallel(*self.pool, S, threads, errors, [&](Synthesizer& synth, std::size_t i) {
       if (!errors[i].empty()) return;
       PyMotion pm = o.aim >= 0 ? std::move(aimed[i]) : synthesize_one(synth, row(i), o);
       if (pm.motion.frames != frames[i])  // cannot happen: the same control, the same timeline
@@ -795,7 +846,8 @@ PYBIND11_MODULE(_gmi, mod) {
       .def_property_readonly("manifest_text", [](const PyModel& s) { return s.m().manifest_text(); })
       .def("frame_count", [](const PyModel& s, const py::object& c) {
         Eigen::VectorXd v = control_of(c, s.m().dimension(), "c");
-        Synthesizer synth(s.model);
+        auto lease = s.pool->take();
+        Synthesizer& synth = *lease;
         synth.set_control(v);
         return synth.output_frames();
       }, py::arg("c"), "Frames of the (unaimed) motion for c, shape (D,).")
@@ -806,8 +858,8 @@ PYBIND11_MODULE(_gmi, mod) {
         const SynthOptions o = synth_options(aim, start, heading, foot_lock, margin, allow_extrapolation);
         check_bounds(s.m(), v, o, "c");
         py::gil_scoped_release release;
-        Synthesizer synth(s.model);
-        return synthesize_one(synth, v, o);
+        auto lease = s.pool->take();
+        return synthesize_one(*lease, v, o);
       }, py::arg("c"), py::arg("aim") = false, py::arg("start") = py::none(),
          py::arg("heading") = 0.0, py::arg("foot_lock") = true, py::arg("margin") = 0.05,
          py::arg("allow_extrapolation") = false,
@@ -836,7 +888,8 @@ PYBIND11_MODULE(_gmi, mod) {
       .def("weights", [](const PyModel& s, const py::object& c, const py::object& frame) {
         Eigen::VectorXd v = control_of(c, s.m().dimension(), "c");
         s.m().check_control(v);
-        Synthesizer synth(s.model);
+        auto lease = s.pool->take();
+        Synthesizer& synth = *lease;
         synth.set_control(v);
         const int N = s.m().samples(), T = s.m().frames();
         Eigen::VectorXd b(N);
@@ -861,7 +914,8 @@ PYBIND11_MODULE(_gmi, mod) {
         Array a = Array::ensure(C);
         if (a && a.ndim() == 1) {
           Eigen::VectorXd v = control_of(C, s.m().dimension(), "c");
-          Synthesizer synth(s.model);
+          auto lease = s.pool->take();
+          Synthesizer& synth = *lease;
           synth.set_control(v);
           return py::object(py::float_(synth.reliability()));
         }
@@ -870,8 +924,8 @@ PYBIND11_MODULE(_gmi, mod) {
         Eigen::VectorXd out(m.rows());
         {
           py::gil_scoped_release release;
-          Synthesizer synth(s.model);
-          synth.reliabilities(m, out);
+          auto lease = s.pool->take();
+          (*lease).reliabilities(m, out);
         }
         return py::object(vector_array(out));
       }, py::arg("controls"),
@@ -879,7 +933,8 @@ PYBIND11_MODULE(_gmi, mod) {
          "controls of shape (S, D) (batched, GIL released).")
       .def("reliability_per_frame", [](const PyModel& s, const py::object& c) {
         Eigen::VectorXd v = control_of(c, s.m().dimension(), "c");
-        Synthesizer synth(s.model);
+        auto lease = s.pool->take();
+        Synthesizer& synth = *lease;
         synth.set_control(v);
         Eigen::VectorXd out(s.m().frames());
         synth.reliability_per_frame(out);
