@@ -91,11 +91,16 @@ def bench_many(name, path, gmi_exe, work, count, cli_count):
     return rows
 
 
-def worker_cpu(client):
+def worker_cpus(client):
+    """CPU seconds (user + system) of each worker process so far."""
     def cpu():
         r = resource.getrusage(resource.RUSAGE_SELF)
         return r.ru_utime + r.ru_stime
-    return sum(client.run(cpu).values())
+    return client.run(cpu)
+
+
+def cpu_since(before, after):
+    return {k: after[k] - before.get(k, 0) for k in after}
 
 
 def bench_dask(path, work, count):
@@ -109,18 +114,29 @@ def bench_dask(path, work, count):
         client = Client(cluster)
         try:
             folder = os.path.join(work, "dask-{}".format(workers))
+            # Warm-up: every worker imports gmi and loads the model.
             gmi.dask.synthesize(path, C[:4 * workers], folder=folder, chunk=1, client=client)
-            cpu0 = worker_cpu(client)
+            cpu0 = worker_cpus(client)
             r = gmi.dask.synthesize(path, C, folder=folder, client=client)
-            cpu = worker_cpu(client) - cpu0
+            cpu = cpu_since(cpu0, worker_cpus(client))
             assert not r.failed, r.errors
-            rows[workers] = {"wall": r.seconds, "worker_cpu": cpu, "tasks": r.tasks}
+            rows[workers] = {"wall": r.seconds, "worker_cpu": sum(cpu.values()),
+                             "busiest_worker_cpu": max(cpu.values()), "tasks": r.tasks}
             if workers == 1:
+                # The scheduler's cost per task: chunk = 1 against the default chunks, in wall
+                # seconds and in CPU seconds of the client (which runs the LocalCluster's
+                # scheduler) and the worker.
                 n = min(count, 200)
-                t_default = gmi.dask.synthesize(path, C[:n], folder=folder, client=client)
-                t_one = gmi.dask.synthesize(path, C[:n], folder=folder, chunk=1, client=client)
-                rows["overhead_per_task"] = ((t_one.seconds - t_default.seconds) /
-                                             (t_one.tasks - t_default.tasks))
+                runs = []
+                for chunk in (None, 1):
+                    c0, w0 = time.process_time(), worker_cpus(client)
+                    t = gmi.dask.synthesize(path, C[:n], folder=folder, chunk=chunk,
+                                            client=client)
+                    runs.append((t.seconds, time.process_time() - c0 +
+                                 sum(cpu_since(w0, worker_cpus(client)).values()), t.tasks))
+                extra = runs[1][2] - runs[0][2]
+                rows["overhead_per_task"] = (runs[1][0] - runs[0][0]) / extra
+                rows["overhead_cpu_per_task"] = (runs[1][1] - runs[0][1]) / extra
                 rows["overhead_items"] = n
         finally:
             client.close()
@@ -135,34 +151,43 @@ def main():
     ap.add_argument("--work", default="out/bench-python")
     ap.add_argument("--count", type=int, default=400, help="motions per synthesize_many run")
     ap.add_argument("--cli-count", type=int, default=40, help="gmi synth runs per model")
-    ap.add_argument("--dask-count", type=int, default=1200, help="motions per Dask run (reach)")
+    ap.add_argument("--dask-count", type=int, default=3000, help="motions per Dask run (reach)")
+    ap.add_argument("--only", choices=["many", "dask"], help="run one part only")
     args = ap.parse_args()
     os.makedirs(args.work, exist_ok=True)
     load0 = os.getloadavg()[0]
     paths = models(args.gmi, args.data, args.work)
     rows = []
-    for name in ("walk", "reach"):
+    for name in ("walk", "reach") if args.only != "dask" else ():
         rows += bench_many(name, paths[name], args.gmi, args.work, args.count, args.cli_count)
-    print("| model | N | path | threads | motions | wall s | CPU s | motions/s (wall) | "
-          "motions/s per core (CPU) | mean frames |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    if rows:
+        print("| model | N | path | threads | motions | wall s | CPU s | motions/s (wall) | "
+              "motions/s per core (CPU) | mean frames |")
+        print("|---|---|---|---|---|---|---|---|---|---|")
     for name, n, what, threads, count, wall, cpu, frames in rows:
         print("| {} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.0f} | {:.0f} | {:.0f} |".format(
             name, n, what, threads, count, wall, cpu, count / wall, count / cpu, frames))
-    dask = bench_dask(paths["reach"], args.work, args.dask_count)
-    print()
-    print("| Dask workers | motions | tasks | wall s | motions/s | workers' CPU s |")
-    print("|---|---|---|---|---|---|")
-    for w in (1, 2):
-        d = dask[w]
-        print("| {} | {} | {} | {:.2f} | {:.0f} | {:.2f} |".format(
-            w, args.dask_count, d["tasks"], d["wall"], args.dask_count / d["wall"],
-            d["worker_cpu"]))
-    print()
-    print("Dask speed-up 2 workers / 1: {:.2f}x (wall); scheduler overhead {:.2f} ms per task "
-          "(chunk=1 against the default chunks, {} items, 1 worker)".format(
-              dask[1]["wall"] / dask[2]["wall"], 1000 * dask["overhead_per_task"],
-              dask["overhead_items"]))
+    dask = {}
+    if args.only != "many":
+        dask = bench_dask(paths["reach"], args.work, args.dask_count)
+        print()
+        print("| Dask workers | motions | tasks | wall s | motions/s | workers' CPU s | "
+              "busiest worker's CPU s |")
+        print("|---|---|---|---|---|---|---|")
+        for w in (1, 2):
+            d = dask[w]
+            print("| {} | {} | {} | {:.2f} | {:.0f} | {:.2f} | {:.2f} |".format(
+                w, args.dask_count, d["tasks"], d["wall"], args.dask_count / d["wall"],
+                d["worker_cpu"], d["busiest_worker_cpu"]))
+        print()
+        print("Dask speed-up 2 workers / 1: {:.2f}x wall; {:.2f}x of the busiest worker's CPU "
+              "(the wall speed-up when each worker has a core)".format(
+                  dask[1]["wall"] / dask[2]["wall"],
+                  dask[1]["busiest_worker_cpu"] / dask[2]["busiest_worker_cpu"]))
+        print("scheduler overhead per task: {:.2f} ms wall, {:.2f} ms CPU (client, scheduler "
+              "and worker; chunk=1 against the default chunks, {} items, 1 worker)".format(
+                  1000 * dask["overhead_per_task"], 1000 * dask["overhead_cpu_per_task"],
+                  dask["overhead_items"]))
     print("load average: {:.2f} at the start, {:.2f} at the end ({} cores)".format(
         load0, os.getloadavg()[0], os.cpu_count()))
     with open(os.path.join(args.work, "python_bench.json"), "w") as f:

@@ -591,7 +591,8 @@ PyModel build(const std::filesystem::path& manifest_path, const py::kwargs& sett
     model = build_model(samples, bs, progress);
     if (output) model->save(*output);
   }
-  for (const auto& w : warnings) PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1);
+  for (const auto& w : warnings)
+    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) < 0) throw py::error_already_set();
   return PyModel{model};
 }
 
@@ -919,7 +920,7 @@ PYBIND11_MODULE(_gmi, mod) {
           synth.set_control(v);
           return py::object(py::float_(synth.reliability()));
         }
-        if (a) PyErr_Clear();
+        if (!a) PyErr_Clear();
         Eigen::MatrixXd m = controls_of(C, s.m().dimension(), "controls");
         Eigen::VectorXd out(m.rows());
         {

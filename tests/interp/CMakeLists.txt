@@ -40,6 +40,17 @@ if(TARGET gmi)
                STDOUT_RE "reliability rho = 0\\.[0-9]+\naimed: [1-4] motions synthesized, kept #[0-3]; control used [-0-9.e]+,[-0-9.e]+, achieved [-0-9.e]+,[-0-9.e]+ \\(miss [-0-9.e]+ of the axes' ranges; plain [-0-9.e]+\\)"
                EXISTS ${_d}/s_aim.bvh
                PROPERTIES FIXTURES_REQUIRED cli_interp_model)
+  # --positions: every joint's global position, frame by frame (tests/python compares them with
+  # the Python package's to 1e-9 cm); refused when it names the BVH output itself, nothing written.
+  gmi_cli_test(NAME cli.interp.synth_positions ARGS synth ${_d}/m.gmi --at 100,80 -o ${_d}/sp.bvh
+               --positions ${_d}/sp.csv
+               EXISTS ${_d}/sp.bvh ${_d}/sp.csv
+               PROPERTIES FIXTURES_REQUIRED cli_interp_model)
+  gmi_cli_test(NAME cli.interp.synth_positions_is_output ARGS synth ${_d}/m.gmi --at 100,80
+               -o ${_d}/spo.bvh --positions ${_d}/spo.bvh
+               RC 1 STDERR_ONE_LINE ABSENT ${_d}/spo.bvh
+               STDERR_RE "gmi: error: --positions: is the same file as --output"
+               PROPERTIES FIXTURES_REQUIRED cli_interp_model)
   gmi_cli_test(NAME cli.interp.synth_info ARGS info ${_d}/s.bvh
                PROPERTIES FIXTURES_REQUIRED cli_interp_synth)
   gmi_cli_test(NAME cli.interp.weights ARGS weights ${_d}/m.gmi --at 100,80 --frame 10 --csv
