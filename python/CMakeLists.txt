@@ -5,8 +5,11 @@
 # the interpreter it was built for); a plain install leaves it out (EXCLUDE_FROM_ALL).
 pybind11_add_module(gmi_python MODULE NO_EXTRAS _gmi.cpp)
 target_link_libraries(gmi_python PRIVATE gmi::options gmi::interp)
-# Only PyInit__gmi is exported: the static libraries' C++ stays inside the module.
-target_link_options(gmi_python PRIVATE -Wl,--exclude-libs,ALL)
+# Only PyInit__gmi is exported: the static libraries' C++ and the standard library's templates
+# (which its headers mark visible) stay inside the module, so it loads beside any other extension.
+target_link_options(gmi_python PRIVATE -Wl,--exclude-libs,ALL
+                    -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/_gmi.map)
+set_target_properties(gmi_python PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/_gmi.map)
 set(gmi_python_dir ${PROJECT_BINARY_DIR}/python/gmi)
 set_target_properties(gmi_python PROPERTIES OUTPUT_NAME _gmi LIBRARY_OUTPUT_DIRECTORY ${gmi_python_dir}
                       UNITY_BUILD OFF GMI_SHARED_QHULL ON)
