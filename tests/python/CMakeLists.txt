@@ -8,7 +8,7 @@ add_test(NAME python.pytest
 set_tests_properties(python.pytest PROPERTIES
   LABELS python
   FIXTURES_REQUIRED runtime_model
-  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GMI_EXE=$<TARGET_FILE:gmi>;GMI_MODEL=${PROJECT_BINARY_DIR}/tests/runtime/work/m.gmi;GMI_FAMILY=${PROJECT_BINARY_DIR}/tests/runtime/work/fam/reach.toml;GMI_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GMI_EXE=$<TARGET_FILE:gmi>;GMI_MODEL=${PROJECT_BINARY_DIR}/tests/runtime/work/m.gmi;GMI_FAMILY=${PROJECT_BINARY_DIR}/tests/runtime/work/fam/reach.toml;GMI_SOURCE_DIR=${PROJECT_SOURCE_DIR};GMI_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared;PYTHONDONTWRITEBYTECODE=1")
 
 # Installing into a virtual environment as docs/python.md says, and a plain install leaving the
 # package out.

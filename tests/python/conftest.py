@@ -37,6 +37,37 @@ def source_dir():
 
 
 @pytest.fixture(scope="session")
+def shared_dir():
+    return env_path("GMI_SHARED_DIR")
+
+
+# Eight of the Bandai walks (straight, turning left and right): a gait model (two strides from a
+# left-foot contact, the root's floor displacement as control), whose synthesis locks the feet.
+WALKS = ["walk_normal_001", "walk_normal_013", "walk-turn-left_normal_001",
+         "walk-turn-left_normal_018", "walk-turn-left_normal_033", "walk-turn-right_normal_001",
+         "walk-turn-right_normal_013", "walk-turn-right_normal_033"]
+
+
+@pytest.fixture(scope="session")
+def walk_model_path(shared_dir, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("walk")
+    data = os.path.join(shared_dir, "data", "mocap", "bandai-namco-research-motiondataset")
+    text = ('mode = "per-pose"\nname = "walk8"\nup = "Y"\n[alignment]\ngait = true\n'
+            '[control]\naxes = ["forward", "left"]\nextractor = "root-displacement"\n'
+            'units = ["cm", "cm"]\n')
+    for w in WALKS:
+        path = os.path.join(data, "dataset-2_{}.bvh".format(w))
+        if not os.path.exists(path):
+            pytest.fail("{} is missing: the tests need ../shared beside the repository".format(path))
+        text += '[[clip]]\nfile = "{}"\nname = "{}"\n'.format(path, w)
+    manifest = folder / "walk.toml"
+    manifest.write_text(text)
+    out = folder / "walk.gmi"
+    gmi.build(manifest, output=out)
+    return str(out)
+
+
+@pytest.fixture(scope="session")
 def model(model_path):
     return gmi.Model.load(model_path)
 

@@ -72,6 +72,33 @@ def test_same_motion_as_gmi_synth(model, model_path, exe, tmp_path, aim):
         np.testing.assert_array_equal(motion.control_used, [130, 70])
 
 
+def test_gait_motion_is_gmi_synths(walk_model_path, exe, tmp_path):
+    """A walk model of 8 real Bandai walks: foot locking and the facing placement as gmi synth."""
+    walk = gmi.Model.load(walk_model_path)
+    assert walk.samples == 8 and walk.axes == ["forward", "left"]
+    c = (walk.lower + walk.upper) / 2
+    at = ",".join(repr(float(x)) for x in c)
+    cli_bvh, cli_csv = tmp_path / "walk.bvh", tmp_path / "walk.csv"
+    run_cli(exe, "synth", walk_model_path, "--at", at, "--start", "100,0", "--heading", "90",
+            "-o", cli_bvh, "--positions", cli_csv)
+    m = walk.synthesize(c, start=(100, 0), heading=90)
+    assert np.max(np.abs(m.positions - read_positions_csv(cli_csv, walk.joints))) <= 1e-9
+    m.save(tmp_path / "py.bvh")
+    assert (tmp_path / "py.bvh").read_bytes() == cli_bvh.read_bytes()
+    # The body root is Hips below the static joint_Root; joint 0 keeps the file's values.
+    assert walk.skeleton.names[0] == "joint_Root" and walk.skeleton.names[m.body_root] == "Hips"
+    np.testing.assert_array_equal(m.root_translation, np.repeat(m.root_translation[:1],
+                                                                m.frames, axis=0))
+    # Two strides from a left-foot contact: each foot is down, and lifts, on some frames.
+    assert m.contact_joints == ["Foot_L", "Foot_R"]
+    for k in (0, 1):
+        assert 0 < m.contacts[:, k].sum() < m.frames
+    assert m.contacts[0, 0]
+    unlocked = walk.synthesize(c, start=(100, 0), heading=90, foot_lock=False)
+    assert unlocked.frames == m.frames
+    assert np.max(np.abs(unlocked.positions - m.positions)) > 0.01
+
+
 def test_motion_shapes_and_dtypes(model):
     m = model.synthesize([100, 50])
     F, J, T = m.frames, model.joints, model.aligned_frames
