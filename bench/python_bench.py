@@ -6,10 +6,11 @@
      N = 69 (the procedural reach), into arrays and into BVH files, on 1 and 2 threads; against
      the CLI run once per motion (`gmi synth MODEL --at c -o f.bvh`: process start, model load,
      synthesis, BVH write), its CPU seconds from the children's rusage.
-  2. gmi.dask on a LocalCluster of 1 and of 2 worker processes (1 thread each): the wall time of
-     the same motions into BVH files, after a warm-up that loads the model on every worker, and
-     the workers' CPU seconds; the scheduler's per-task overhead from chunk = 1 against the
-     default chunks on 1 worker.
+  2. gmi.dask on a LocalCluster of 1 and of 2 worker processes (1 thread each), both started
+     first and the runs alternating between them (--repeat times): the wall time of the same
+     motions into BVH files, after a warm-up that loads the model on every worker, and the
+     workers' CPU seconds; the scheduler's per-task overhead from chunk = 1 against the default
+     chunks on 1 worker.
 
 Run from the repository (Release tree built):
   PYTHONPATH=build/release/python /usr/bin/python3 bench/python_bench.py \\
@@ -103,45 +104,53 @@ def cpu_since(before, after):
     return {k: after[k] - before.get(k, 0) for k in after}
 
 
-def bench_dask(path, work, count):
+def bench_dask(path, work, count, repeat):
+    """LocalClusters of 1 and 2 workers side by side, runs alternating between them `repeat`
+    times (so that both see the same load), then the scheduler's overhead per task."""
     from distributed import Client, LocalCluster
     model = gmi.Model.load(path)
     C = controls(model, count, seed=2)
-    rows = {}
-    for workers in (1, 2):
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
-        client = Client(cluster)
-        try:
-            folder = os.path.join(work, "dask-{}".format(workers))
+    clusters = {}
+    try:
+        for workers in (1, 2):
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   dashboard_address=":0")
+            clusters[workers] = (cluster, Client(cluster))
+        folder = {w: os.path.join(work, "dask-{}".format(w)) for w in (1, 2)}
+        for w, (_, client) in clusters.items():
             # Warm-up: every worker imports gmi and loads the model.
-            gmi.dask.synthesize(path, C[:4 * workers], folder=folder, chunk=1, client=client)
-            cpu0 = worker_cpus(client)
-            r = gmi.dask.synthesize(path, C, folder=folder, client=client)
-            cpu = cpu_since(cpu0, worker_cpus(client))
-            assert not r.failed, r.errors
-            rows[workers] = {"wall": r.seconds, "worker_cpu": sum(cpu.values()),
-                             "busiest_worker_cpu": max(cpu.values()), "tasks": r.tasks}
-            if workers == 1:
-                # The scheduler's cost per task: chunk = 1 against the default chunks, in wall
-                # seconds and in CPU seconds of the client (which runs the LocalCluster's
-                # scheduler) and the worker.
-                n = min(count, 200)
-                runs = []
-                for chunk in (None, 1):
-                    c0, w0 = time.process_time(), worker_cpus(client)
-                    t = gmi.dask.synthesize(path, C[:n], folder=folder, chunk=chunk,
-                                            client=client)
-                    runs.append((t.seconds, time.process_time() - c0 +
-                                 sum(cpu_since(w0, worker_cpus(client)).values()), t.tasks))
-                extra = runs[1][2] - runs[0][2]
-                rows["overhead_per_task"] = (runs[1][0] - runs[0][0]) / extra
-                rows["overhead_cpu_per_task"] = (runs[1][1] - runs[0][1]) / extra
-                rows["overhead_items"] = n
-        finally:
+            gmi.dask.synthesize(path, C[:4 * w], folder=folder[w], chunk=1, client=client)
+        runs = {1: [], 2: []}
+        for _ in range(repeat):
+            for w, (_, client) in clusters.items():
+                cpu0 = worker_cpus(client)
+                r = gmi.dask.synthesize(path, C, folder=folder[w], client=client)
+                cpu = cpu_since(cpu0, worker_cpus(client))
+                assert not r.failed, r.errors
+                runs[w].append({"wall": r.seconds, "worker_cpu": sum(cpu.values()),
+                                "busiest_worker_cpu": max(cpu.values()), "tasks": r.tasks,
+                                "load": os.getloadavg()[0]})
+        rows = {"runs": runs}
+        # The scheduler's cost per task: chunk = 1 against the default chunks on 1 worker, in wall
+        # seconds and in CPU seconds of the client (which runs the LocalCluster's scheduler) and
+        # the worker.
+        client = clusters[1][1]
+        n = min(count, 200)
+        cost = []
+        for chunk in (None, 1):
+            c0, w0 = time.process_time(), worker_cpus(client)
+            t = gmi.dask.synthesize(path, C[:n], folder=folder[1], chunk=chunk, client=client)
+            cost.append((t.seconds, time.process_time() - c0 +
+                         sum(cpu_since(w0, worker_cpus(client)).values()), t.tasks))
+        extra = cost[1][2] - cost[0][2]
+        rows["overhead_per_task"] = (cost[1][0] - cost[0][0]) / extra
+        rows["overhead_cpu_per_task"] = (cost[1][1] - cost[0][1]) / extra
+        rows["overhead_items"] = n
+        return rows
+    finally:
+        for cluster, client in clusters.values():
             client.close()
             cluster.close()
-    return rows
 
 
 def main():
@@ -152,6 +161,7 @@ def main():
     ap.add_argument("--count", type=int, default=400, help="motions per synthesize_many run")
     ap.add_argument("--cli-count", type=int, default=40, help="gmi synth runs per model")
     ap.add_argument("--dask-count", type=int, default=3000, help="motions per Dask run (reach)")
+    ap.add_argument("--repeat", type=int, default=3, help="Dask runs per cluster, alternating (3)")
     ap.add_argument("--only", choices=["many", "dask"], help="run one part only")
     args = ap.parse_args()
     os.makedirs(args.work, exist_ok=True)
@@ -169,21 +179,22 @@ def main():
             name, n, what, threads, count, wall, cpu, count / wall, count / cpu, frames))
     dask = {}
     if args.only != "many":
-        dask = bench_dask(paths["reach"], args.work, args.dask_count)
+        dask = bench_dask(paths["reach"], args.work, args.dask_count, args.repeat)
         print()
-        print("| Dask workers | motions | tasks | wall s | motions/s | workers' CPU s | "
-              "busiest worker's CPU s |")
-        print("|---|---|---|---|---|---|---|")
-        for w in (1, 2):
-            d = dask[w]
-            print("| {} | {} | {} | {:.2f} | {:.0f} | {:.2f} | {:.2f} |".format(
-                w, args.dask_count, d["tasks"], d["wall"], args.dask_count / d["wall"],
-                d["worker_cpu"], d["busiest_worker_cpu"]))
+        print("| run | Dask workers | motions | tasks | wall s | motions/s | workers' CPU s | "
+              "busiest worker's CPU s | load average |")
+        print("|---|---|---|---|---|---|---|---|---|")
+        ratios = []
+        for k in range(args.repeat):
+            for w in (1, 2):
+                d = dask["runs"][w][k]
+                print("| {} | {} | {} | {} | {:.2f} | {:.0f} | {:.2f} | {:.2f} | {:.1f} |".format(
+                    k + 1, w, args.dask_count, d["tasks"], d["wall"], args.dask_count / d["wall"],
+                    d["worker_cpu"], d["busiest_worker_cpu"], d["load"]))
+            ratios.append(dask["runs"][1][k]["wall"] / dask["runs"][2][k]["wall"])
         print()
-        print("Dask speed-up 2 workers / 1: {:.2f}x wall; {:.2f}x of the busiest worker's CPU "
-              "(the wall speed-up when each worker has a core)".format(
-                  dask[1]["wall"] / dask[2]["wall"],
-                  dask[1]["busiest_worker_cpu"] / dask[2]["busiest_worker_cpu"]))
+        print("Dask speed-up 2 workers / 1 (wall, per run): {}; median {:.2f}x".format(
+            ", ".join("{:.2f}x".format(r) for r in ratios), float(np.median(ratios))))
         print("scheduler overhead per task: {:.2f} ms wall, {:.2f} ms CPU (client, scheduler "
               "and worker; chunk=1 against the default chunks, {} items, 1 worker)".format(
                   1000 * dask["overhead_per_task"], 1000 * dask["overhead_cpu_per_task"],
@@ -191,7 +202,7 @@ def main():
     print("load average: {:.2f} at the start, {:.2f} at the end ({} cores)".format(
         load0, os.getloadavg()[0], os.cpu_count()))
     with open(os.path.join(args.work, "python_bench.json"), "w") as f:
-        json.dump({"rows": rows, "dask": {str(k): v for k, v in dask.items()}}, f, indent=1)
+        json.dump({"rows": rows, "dask": dask}, f, indent=1, default=str)
 
 
 if __name__ == "__main__":

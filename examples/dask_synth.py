@@ -60,7 +60,7 @@ def main(argv=None):
         cluster = None
     else:
         cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
+                               dashboard_address=":0")
         client = Client(cluster)
     try:
         print("{}: {} control vectors on {} worker threads".format(
