@@ -8,6 +8,7 @@
 #include "gmi/core/error.hpp"
 #include "gmi/core/progress.hpp"
 #include "gmi/eval/demo.hpp"
+#include "gmi/eval/steer_eval.hpp"
 
 namespace gmi::cli {
 
@@ -62,6 +63,10 @@ void register_demo(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
   cmd->add_flag("--walk", *walk, "leave-one-out on the real walking family instead");
+  auto steer = std::make_shared<bool>(false);
+  cmd->add_flag("--steer", *steer,
+                "the live controller (gmi steer) on the walking family: six player scripts, "
+                "beside gmi chain and a blend-space controller (docs/steer.md)");
   cmd->add_option("--data", *data, "folder with the Bandai walking clips (for --walk)")
       ->capture_default_str();
   auto isotropic = std::make_shared<bool>(false);
@@ -99,6 +104,16 @@ void register_demo(CLI::App& app) {
       auto r = eval::run_carry_demo(s, progress);
       std::printf("\n%s\ntable: %s and %s\nmanifest: %s\n", r.table.c_str(), r.table_md.c_str(),
                   r.table_csv.c_str(), r.manifest.c_str());
+      return;
+    }
+    if (*steer) {
+      eval::SteerEvalSettings s;
+      s.data = *data;
+      s.out = out->empty() ? std::filesystem::path("out/demo-steer") : std::filesystem::path(*out);
+      if (!std::filesystem::is_directory(s.data))
+        fail(s.data.string(), "no such folder", "pass --data DIR with the Bandai walking clips");
+      auto r = eval::run_steer_eval(s, progress);
+      std::printf("\n%s\ntable: %s\n", r.table.c_str(), (s.out / "steer.md").c_str());
       return;
     }
     if (*walk) {

@@ -1,0 +1,317 @@
+#include "gmi/eval/steer_eval.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "gmi/align/contacts.hpp"
+#include "gmi/align/root.hpp"
+#include "gmi/chain/chain.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
+#include "gmi/eval/demo.hpp"
+#include "gmi/eval/evaluate.hpp"
+#include "gmi/interp/builder.hpp"
+#include "gmi/interp/manifest.hpp"
+#include "gmi/interp/sample_set.hpp"
+#include "gmi/metrics/foot_sliding.hpp"
+
+namespace gmi::eval {
+
+namespace steer_eval_detail {
+
+std::string sfmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  const auto k = static_cast<std::size_t>(std::clamp(q * (v.size() - 1), 0.0, v.size() - 1.0));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+double wrap(double a) {
+  a = std::fmod(a + M_PI, 2 * M_PI);
+  if (a < 0) a += 2 * M_PI;
+  return a - M_PI;
+}
+
+}  // namespace steer_eval_detail
+
+using steer_eval_detail::sfmt;
+using steer_eval_detail::percentile;
+
+SteerRun run_steer(std::shared_ptr<const Model> model, const SteerSettings& settings,
+                   const std::vector<SteerInput>& script, double seconds) {
+  const Model& m = *model;
+  const double dt = m.frame_time();
+  const int frames = static_cast<int>(std::round(seconds / dt)) + 1;
+  SteerRun run;
+  std::size_t next = 0;
+  auto control_at = [&](double t) {
+    while (next + 1 < script.size() && script[next + 1].time <= t + 1e-9) ++next;
+    return script.empty() ? SteerControl::axes(0, 0) : script[next].control;
+  };
+  Steer steer(model, settings, control_at(0));
+  const int J = m.skeleton()->size();
+  run.motion = Motion::rest(m.skeleton(), frames, dt);
+  long windows = 0;
+  for (int f = 0; f < frames; ++f) {
+    const SteerFrame& fr = f == 0 ? steer.frame() : steer.advance(dt, control_at(f * dt));
+    std::copy(fr.translations, fr.translations + J,
+              run.motion.translations.begin() + static_cast<long>(f) * J);
+    std::copy(fr.rotations, fr.rotations + J,
+              run.motion.rotations.begin() + static_cast<long>(f) * J);
+    if (fr.windows != windows) {
+      run.switches.push_back(f);
+      run.window_controls.push_back(steer.window_control());
+      run.window_rho.push_back(steer.window_rho());
+      windows = fr.windows;
+    }
+    run.rho.push_back(fr.rho);
+    run.clamped.push_back(fr.clamped ? 1 : 0);
+  }
+  return run;
+}
+
+std::vector<double> joint_accelerations(const Motion& motion, int body_root) {
+  const auto body = align::body_joints(*motion.skeleton, body_root);
+  const Eigen::MatrixXd p = joint_positions(motion);
+  std::vector<double> out;
+  for (int f = 1; f + 1 < motion.frames; ++f)
+    for (int j : body)
+      out.push_back((p.block<1, 3>(f + 1, 3 * j) - 2 * p.block<1, 3>(f, 3 * j) +
+                     p.block<1, 3>(f - 1, 3 * j))
+                        .norm());
+  return out;
+}
+
+SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
+  SteerEvalResult out;
+  const auto manifest_path = s.out / "walk.toml";
+  write_file_atomic(manifest_path, walk_manifest_text(s.data, false));
+  const Manifest manifest = load_manifest(manifest_path);
+  const SampleSet samples = prepare_samples(manifest, progress);
+  BuildSettings bs = BuildSettings::from(manifest);
+  const auto model = build_model(samples, bs, progress);
+  bs.mode = Mode::BlendSpace;
+  const auto blend = build_model(samples, bs, progress);
+  const Model& m = *model;
+  const int br = m.body_root();
+  const std::vector<int> feet{align::resolve_foot(*m.skeleton(), "left"),
+                              align::resolve_foot(*m.skeleton(), "right")};
+  const FootSlidingSettings fss;
+  const FootSliding cap = captured_sliding(samples, feet, fss);
+  out.captured_planted = cap.planted_per_contact();
+  out.captured_ankle = cap.per_contact();
+  std::vector<double> cap_acc;
+  for (const Motion& c : samples.clips) {
+    const auto a = joint_accelerations(c, br);
+    cap_acc.insert(cap_acc.end(), a.begin(), a.end());
+  }
+  out.captured_p99 = percentile(cap_acc, 0.99);
+  out.captured_max = cap_acc.empty() ? 0 : *std::max_element(cap_acc.begin(), cap_acc.end());
+
+  // The samples' mean speed and stride.
+  const int K = m.extractor().gait_strides;
+  double mean_d = 0, mean_f = 0, upper_left = m.upper()[1], lower_left = m.lower()[1];
+  for (int i = 0; i < m.samples(); ++i) {
+    mean_d += m.controls().row(i).norm() / m.samples();
+    mean_f += m.controls()(i, 0) / m.samples();
+  }
+  const double window_s = (m.frames() - 1) * m.frame_time();
+  const double speed = mean_d / window_s, stride_s = window_s / K, stride_len = mean_d / K;
+  const double T = s.seconds;
+
+  struct Script {
+    std::string name;
+    std::vector<SteerInput> inputs;
+    enum class Response { None, Heading, Target, Follow } response = Response::None;
+    double change = 0, heading = 0;
+    Eigen::Vector2d target{0, 0};
+  };
+  std::vector<Script> scripts;
+  {
+    Script a{"straight ahead", {{0, SteerControl::heading_speed(0, speed)}}};
+    scripts.push_back(a);
+    Script b{"gentle curve (11.5 deg/s)", {}};
+    for (double t = 0; t <= T; t += 0.1)
+      b.inputs.push_back({t, SteerControl::heading_speed(0.2 * t, speed)});
+    scripts.push_back(b);
+    Script c{"sudden 90-degree turn", {{0, SteerControl::heading_speed(0, speed)},
+                                       {6, SteerControl::heading_speed(M_PI / 2, speed)}}};
+    c.response = Script::Response::Heading;
+    c.change = 6;
+    c.heading = M_PI / 2;
+    scripts.push_back(c);
+    Script d{"zig-zag, reversing every stride", {}};
+    int k = 0;
+    for (double t = 0; t <= T; t += stride_s, ++k)
+      d.inputs.push_back({t, SteerControl::axes(mean_f, (k % 2 ? 0.8 * lower_left : 0.8 * upper_left))});
+    scripts.push_back(d);
+    Script e{"target jumping every 0.5 s", {}};
+    std::uint64_t x = 12345;
+    auto rnd = [&]() {  // deterministic LCG in [0, 1)
+      x = x * 6364136223846793005ull + 1442695040888963407ull;
+      return static_cast<double>(x >> 11) / 9007199254740992.0;
+    };
+    for (double t = 0; t < T / 2; t += 0.5)
+      e.inputs.push_back({t, SteerControl::target(300 + 300 * rnd(), -300 + 600 * rnd())});
+    e.response = Script::Response::Target;
+    e.change = e.inputs.back().time;
+    e.target = Eigen::Vector2d(e.inputs.back().control.a, e.inputs.back().control.b);
+    scripts.push_back(e);
+    Script f{"pointer circling (r 250 cm, 10 s a turn)", {}};
+    for (double t = 0; t <= T; t += m.frame_time())
+      f.inputs.push_back({t, SteerControl::target(400 + 250 * std::cos(2 * M_PI * t / 10),
+                                                  250 * std::sin(2 * M_PI * t / 10))});
+    f.response = Script::Response::Follow;
+    scripts.push_back(f);
+  }
+
+  auto measure = [&](const std::string& script, const std::string& method, const Motion& motion,
+                     const std::vector<std::pair<int, int>>& switch_frames,
+                     const std::vector<double>& rho, double clamped) {
+    SteerRow r;
+    r.script = script;
+    r.method = method;
+    const FootSliding fs = foot_sliding(motion, feet, fss);
+    r.planted = fs.planted_per_contact();
+    r.ankle = fs.per_contact();
+    r.contacts = fs.planted_contacts;
+    const auto acc = joint_accelerations(motion, br);
+    r.p99 = percentile(acc, 0.99);
+    const std::size_t nb = align::body_joints(*motion.skeleton, br).size();
+    for (const auto& [a, b] : switch_frames)
+      for (int f = std::max(1, a - 2); f <= std::min(motion.frames - 2, b + 2); ++f)
+        for (std::size_t j = 0; j < nb; ++j)
+          r.switch_max = std::max(r.switch_max, acc[static_cast<std::size_t>(f - 1) * nb + j]);
+    r.overall_max = acc.empty() ? 0 : *std::max_element(acc.begin(), acc.end());
+    double sum = 0;
+    r.rho_min = 1;
+    for (double v : rho) sum += v, r.rho_min = std::min(r.rho_min, v);
+    r.rho_mean = rho.empty() ? 0 : sum / rho.size();
+    r.clamped = clamped;
+    return r;
+  };
+  auto response = [&](const Script& sc, const Motion& motion) {
+    const auto st = align::root_states(motion, br);
+    const double ft = motion.frame_time;
+    const int P = static_cast<int>(std::round(stride_s / ft));
+    if (sc.response == Script::Response::Heading) {
+      const int f0 = static_cast<int>(std::round(sc.change / ft));
+      for (int f = std::max(f0, P); f < motion.frames; ++f) {
+        const Eigen::Vector2d d(st(f, 0) - st(f - P, 0), st(f, 1) - st(f - P, 1));
+        // Travel heading over the last stride (Y-up: floor (x, z), heading from +z toward +x).
+        const Vec3 v = motion.skeleton->up() == UpAxis::Y ? Vec3(d[0], 0, d[1]) : Vec3(d[0], d[1], 0);
+        const Vec3 up = up_vector(motion.skeleton->up()), fw = forward_vector(motion.skeleton->up());
+        const double h = std::atan2(v.dot(up.cross(fw)), v.dot(fw));
+        if (std::abs(steer_eval_detail::wrap(h - sc.heading)) < 10 * M_PI / 180) return (f - f0) * ft / stride_s;
+      }
+      return -1.0;
+    }
+    if (sc.response == Script::Response::Target) {
+      double best = INFINITY;
+      for (int f = static_cast<int>(sc.change / ft); f < motion.frames; ++f)
+        best = std::min(best, std::hypot(st(f, 0) - sc.target[0], st(f, 1) - sc.target[1]));
+      return best;
+    }
+    if (sc.response == Script::Response::Follow) {  // mean distance from the pointer, 2nd half
+      double sum = 0;
+      int n = 0;
+      for (int f = motion.frames / 2; f < motion.frames; ++f, ++n) {
+        const double t = f * ft;
+        sum += std::hypot(st(f, 0) - (400 + 250 * std::cos(2 * M_PI * t / 10)),
+                          st(f, 1) - 250 * std::sin(2 * M_PI * t / 10));
+      }
+      return n ? sum / n : -1.0;
+    }
+    return -1.0;
+  };
+
+  for (const Script& sc : scripts) {
+    progress.stage("steer: " + sc.name, 0);
+    struct Method {
+      std::string name;
+      std::shared_ptr<const Model> model;
+      SteerSwitch policy;
+    };
+    const Method methods[] = {{"steer (next stride)", model, SteerSwitch::NextStride},
+                              {"steer (re-synthesize)", model, SteerSwitch::Resynthesize},
+                              {"blend space (next stride)", blend, SteerSwitch::NextStride}};
+    Motion walked;
+    for (const Method& me : methods) {
+      SteerSettings ss;
+      ss.policy = me.policy;
+      const SteerRun run = run_steer(me.model, ss, sc.inputs, T);
+      std::vector<std::pair<int, int>> sw;
+      for (int f : run.switches) sw.emplace_back(f, f);
+      double cl = 0;
+      for (char c : run.clamped) cl += c;
+      SteerRow row = measure(sc.name, me.name, run.motion, sw, run.rho, cl / run.clamped.size());
+      row.response = response(sc, run.motion);
+      out.rows.push_back(row);
+      if (walked.frames == 0) walked = run.motion;
+    }
+    // gmi chain on the path the controller walked (its body root's floor track).
+    const auto st = align::root_states(walked, br);
+    chain::Path path;
+    path.kind = chain::Path::Kind::Polyline;
+    for (int f = 0; f < walked.frames; f += 5) path.rows.emplace_back(st(f, 0), st(f, 1));
+    try {
+      const chain::ChainResult ch = chain::chain_walk(model, path);
+      std::vector<double> rho;
+      for (const auto& seg : ch.segments) rho.push_back(seg.rho);
+      double cl = 0;
+      for (const auto& seg : ch.segments) cl += seg.clamped || seg.extrapolated;
+      SteerRow row = measure(sc.name, "gmi chain (same path)", ch.motion, ch.joins, rho,
+                             cl / std::max<std::size_t>(1, ch.segments.size()));
+      row.response = response(sc, ch.motion);
+      out.rows.push_back(row);
+    } catch (const Error& e) {
+      SteerRow row;
+      row.script = sc.name;
+      row.method = std::string("gmi chain: ") + e.what();
+      out.rows.push_back(row);
+    }
+    progress.finish();
+  }
+
+  std::ostringstream md;
+  md << "| script | method | sliding cm/contact: planted / ankle | joint accel. p99 (/ captured) | "
+        "largest at a switch (/ captured largest) | response | rho mean / min | clamped |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+  md << "| captured windows (26) | - | " << sfmt("%.2f", out.captured_planted) << " / "
+     << sfmt("%.2f", out.captured_ankle) << " | " << sfmt("%.3f", out.captured_p99) << " | "
+     << sfmt("%.3f", out.captured_max) << " | - | 1 / 1 | - |\n";
+  for (const SteerRow& r : out.rows) {
+    std::string resp = "-";
+    if (r.response >= 0) {
+      if (r.script.find("90") != std::string::npos) resp = sfmt("%.2f strides", r.response);
+      else if (r.script.find("jumping") != std::string::npos) resp = sfmt("%.1f cm closest", r.response);
+      else if (r.script.find("circling") != std::string::npos) resp = sfmt("%.0f cm mean lag", r.response);
+    } else if (r.script.find("90") != std::string::npos) {
+      resp = "not reached";
+    }
+    md << "| " << r.script << " | " << r.method << " | " << sfmt("%.2f", r.planted) << " / "
+       << sfmt("%.2f", r.ankle) << " (" << r.contacts << ") | " << sfmt("%.3f", r.p99) << " ("
+       << sfmt("%.2f", r.p99 / out.captured_p99) << ") | " << sfmt("%.3f", r.switch_max) << " ("
+       << sfmt("%.2f", r.switch_max / out.captured_max) << ") | " << resp << " | "
+       << sfmt("%.3f", r.rho_mean) << " / " << sfmt("%.3f", r.rho_min) << " | "
+       << sfmt("%.0f%%", 100 * r.clamped) << " |\n";
+  }
+  md << "\nStride " << sfmt("%.1f", stride_len) << " cm, " << sfmt("%.2f", stride_s)
+     << " s; speed " << sfmt("%.1f", speed) << " cm/s (the samples' mean); " << sfmt("%.0f", T)
+     << " s per script at the model's " << sfmt("%.0f", 1 / m.frame_time())
+     << " fps; accelerations: |second difference| of every body joint's position (toes "
+        "included), cm per frame^2.\n";
+  out.table = md.str();
+  write_file_atomic(s.out / "steer.md", out.table);
+  return out;
+}
+
+}  // namespace gmi::eval

@@ -1,0 +1,503 @@
+#include "gmi/interp/steer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "gmi/align/contacts.hpp"
+#include "gmi/align/facing.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/math/rotation.hpp"
+
+namespace gmi {
+
+namespace steer_detail {
+
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3 - 2 * x);
+}
+
+double wrap(double a) {
+  a = std::fmod(a + M_PI, 2 * M_PI);
+  if (a < 0) a += 2 * M_PI;
+  return a - M_PI;
+}
+
+Quat angle_axis(double angle, const Vec3& axis) {
+  return Quat(Eigen::AngleAxisd(angle, axis));
+}
+
+double safe_acos(double x) { return std::acos(std::clamp(x, -1.0, 1.0)); }
+
+[[noreturn]] void steer_fault(const std::string& where, const std::string& what,
+                        const std::string& hint) {
+  throw ModelFault(format_error(where, what, hint));
+}
+
+}  // namespace steer_detail
+
+using namespace steer_detail;
+
+struct Steer::Window {
+  explicit Window(std::shared_ptr<const Model> m) : synth(std::move(m)), c(2) {}
+  Synthesizer synth;
+  Eigen::VectorXd c;  // the control synthesized (axes' units)
+  double L = 1, P = 1;  // output frames - 1, frames per stride
+  double heading = 0;   // placement: canonical -> world yaw
+  Eigen::Vector2d shift{0, 0};
+  align::FloorPlacement frame;  // its control frame in the world
+  double rho = 1;
+  bool clamped = false, extrapolated = false;
+  int cache_t[2] = {-1, -1};
+  int next = 0;
+  std::vector<Vec3> clt[2];
+  std::vector<Quat> clr[2];
+};
+
+Steer::Steer(std::shared_ptr<const Model> model, const SteerSettings& settings,
+             const SteerControl& control)
+    : model_(std::move(model)), settings_(settings) {
+  if (!model_) fail("steer", "no model");
+  const Model& m = *model_;
+  K_ = m.extractor().gait_strides;
+  if (K_ < 2)
+    fail("steer", "model '" + printable(m.name()) + "' has no gait windows",
+         "steer a model built with [alignment] gait = true and strides >= 2 (gmi demo --walk's "
+         "walk.toml)");
+  if (m.dimension() != 2 || m.extractor().kind != ExtractorKind::RootDisplacement)
+    fail("steer",
+         "model '" + printable(m.name()) +
+             "' is not controlled by its two-stride root displacement (forward, left)",
+         "steer a walk model with extractor = \"root-displacement\"");
+  if (!(settings_.extrapolation >= 0 && settings_.extrapolation <= 10))
+    fail("steer settings", "extrapolation must be within 0..10 of an axis's range");
+  if (!(settings_.fade > 0 && settings_.fade <= 1))
+    fail("steer settings", "fade must be within (0, 1] strides");
+  if (!(settings_.resynthesize_threshold >= 0 && std::isfinite(settings_.resynthesize_threshold)))
+    fail("steer settings", "resynthesize_threshold must be finite and >= 0");
+  if (!(settings_.lock_release >= 0 && settings_.lock_release <= 10))
+    fail("steer settings", "lock_release must be within 0..10 s");
+  J_ = m.skeleton()->size();
+  body_root_ = m.body_root();
+  up_ = up_vector(m.skeleton()->up());
+  fwd_ = forward_vector(m.skeleton()->up());
+  left_ = up_.cross(fwd_);
+  for (int i = 0; i < m.samples(); ++i) {
+    mean_d_ += m.controls().row(i).norm() / m.samples();
+    mean_c_ += m.controls().row(i).transpose().head<2>() / m.samples();
+  }
+
+  const auto J = static_cast<std::size_t>(J_);
+  for (auto* v : {&lt_, &lt_b_, &lt_c_, &gp_, &gp_out_}) v->assign(J, Vec3(0, 0, 0));
+  for (auto* v : {&lr_, &lr_b_, &lr_c_, &gr_}) v->assign(J, Quat::Identity());
+  for (int k = 0; k < 3; ++k) {
+    auto w = std::make_unique<Window>(model_);
+    for (int s = 0; s < 2; ++s) w->clt[s].assign(J, Vec3(0, 0, 0)), w->clr[s].assign(J, Quat::Identity());
+    windows_.push_back(std::move(w));
+  }
+  // The static transform above the body root (the reference's frame 0, as Synthesizer copies it).
+  sample_pose(m.reference_motion(), 0, lt_.data(), lr_.data());
+  forward_kinematics(*m.skeleton(), lt_.data(), lr_.data(), gp_.data(), gr_.data());
+  const int parent = m.skeleton()->parent(body_root_);
+  if (parent >= 0) parent_r_ = gr_[static_cast<std::size_t>(parent)], parent_t_ = gp_[static_cast<std::size_t>(parent)];
+
+  if (settings_.foot_lock)
+    if (auto f = align::guess_feet(*m.skeleton())) {
+      const align::ContactSettings cs = align::ContactSettings{}.resolved(*m.skeleton());
+      contact_height_ = *cs.height;
+      contact_speed_ = *cs.speed;
+      hysteresis_ = cs.hysteresis;
+      const Motion& ref = m.reference_motion();
+      const Eigen::MatrixXd p = joint_positions(ref);
+      lock_ = true;
+      for (int side = 0; side < 2; ++side) {
+        Foot& foot = feet_[static_cast<std::size_t>(side)];
+        foot.ankle = side == 0 ? f->left : f->right;
+        foot.knee = m.skeleton()->parent(foot.ankle);
+        foot.hip = foot.knee >= 0 ? m.skeleton()->parent(foot.knee) : -1;
+        foot.toe = align::toe_of(*m.skeleton(), foot.ankle);
+        if (foot.hip < 0) lock_ = false;
+        foot.ankle_low = foot.toe_low = INFINITY;
+        for (int fr = 0; fr < ref.frames; ++fr) {
+          foot.ankle_low = std::min(foot.ankle_low, p.block<1, 3>(fr, 3 * foot.ankle).dot(up_.transpose()));
+          if (foot.toe >= 0)
+            foot.toe_low = std::min(foot.toe_low, p.block<1, 3>(fr, 3 * foot.toe).dot(up_.transpose()));
+        }
+      }
+    }
+  frame_.joints = J_;
+  frame_.rotations = lr_.data();
+  frame_.translations = lt_.data();
+  frame_.positions = settings_.positions ? gp_out_.data() : nullptr;
+  reset(settings_.start, control);
+}
+
+Steer::~Steer() = default;
+
+Eigen::Vector2d Steer::floor_of(const Vec3& p) const {
+  return model_->skeleton()->up() == UpAxis::Y ? Eigen::Vector2d(p.x(), p.z())
+                                               : Eigen::Vector2d(p.x(), p.y());
+}
+Vec3 Steer::to3(const Eigen::Vector2d& f) const {
+  return model_->skeleton()->up() == UpAxis::Y ? Vec3(f[0], 0, f[1]) : Vec3(f[0], f[1], 0);
+}
+double Steer::floor_heading(const Eigen::Vector2d& d) const {
+  const Vec3 v = to3(d);
+  return std::atan2(v.dot(left_), v.dot(fwd_));
+}
+
+void Steer::check(const SteerControl& c) const {
+  if (!std::isfinite(c.a) || !std::isfinite(c.b)) {
+    const char* names[3][2] = {{"forward", "left"}, {"heading", "speed"}, {"target x", "target y"}};
+    const auto k = static_cast<int>(c.kind);
+    fail("steer control",
+         std::string(names[k][0]) + " = " + shortest(c.a) + ", " + names[k][1] + " = " +
+             shortest(c.b) + " is not finite",
+         "pass finite numbers; the controller kept its state");
+  }
+  if (std::abs(c.a) > 1e9 || std::abs(c.b) > 1e9)
+    fail("steer control", "beyond +-1e9", "the controller kept its state");
+}
+
+Eigen::Vector2d Steer::map_control(const SteerControl& control, const align::FloorPlacement& f,
+                                   bool* clamped, bool* extrapolated) const {
+  const Model& m = *model_;
+  Eigen::Vector2d c(0, 0);
+  switch (control.kind) {
+    case SteerControl::Kind::Axes:
+      c = Eigen::Vector2d(control.a, control.b);
+      if (c.isZero()) c = mean_c_;
+      break;
+    case SteerControl::Kind::HeadingSpeed: {
+      // The window turns by twice its chord's angle (a circular arc): half the requested turn.
+      const double psi = wrap(control.a - f.heading) / 2;
+      // Two strides at the requested speed, for the reference's window duration.
+      const double d = std::abs(control.b) * (m.frames() - 1) * m.frame_time();
+      c = d * Eigen::Vector2d(std::cos(psi), std::sin(psi));
+      break;
+    }
+    case SteerControl::Kind::Target: {
+      const Vec3 d3 = to3(Eigen::Vector2d(control.a, control.b) - f.floor);
+      const Quat q = yaw_rotation(f.heading, up_);
+      const Eigen::Vector2d local(d3.dot(q * fwd_), d3.dot(q * left_));
+      if (local.norm() <= mean_d_) {
+        c = local;  // the window ends at the target
+      } else {      // far: head for it at the samples' mean displacement
+        const double psi = std::atan2(local[1], local[0]) / 2;
+        c = mean_d_ * Eigen::Vector2d(std::cos(psi), std::sin(psi));
+      }
+      break;
+    }
+  }
+  bool cut = false, out = false;
+  for (int d = 0; d < 2; ++d) {
+    const double lo = m.lower()[d], hi = m.upper()[d];
+    const double widen = settings_.extrapolate ? settings_.extrapolation * (hi - lo) : 0;
+    const double v = std::clamp(c[d], lo - widen, hi + widen);
+    if (std::abs(v - c[d]) > 1e-9) cut = true;
+    if (v < lo - 1e-9 || v > hi + 1e-9) out = true;
+    c[d] = v;
+  }
+  if (clamped) *clamped = cut;
+  if (extrapolated) *extrapolated = out;
+  return c;
+}
+
+void Steer::start_window(Window& w, const Eigen::Vector2d& c, const align::FloorPlacement& f) {
+  w.c = c;
+  w.synth.set_control(w.c);
+  w.cache_t[0] = w.cache_t[1] = -1;
+  w.L = std::max(1, w.synth.output_frames() - 1);
+  w.P = w.L / K_;
+  w.frame = f;
+  w.heading = 0;
+  w.shift.setZero();
+  // Its canonical facing heading (align/facing.hpp): the body root's travel over the first stride.
+  const Vec3 p0 = body_root_at(w, 0), p1 = body_root_at(w, 1);
+  const Eigen::Vector2d d = floor_of(p1) - floor_of(p0);
+  double h0 = 0;
+  if (d.norm() > align::kMinTravel * std::abs(p0.dot(up_))) {
+    h0 = floor_heading(d);
+  } else {
+    sample(w, 0, lt_c_.data(), lr_c_.data());
+    h0 = align::heading_of(parent_r_ * lr_c_[static_cast<std::size_t>(body_root_)], up_);
+  }
+  w.heading = f.heading - h0;
+  const Vec3 r0 = yaw_rotation(w.heading, up_) * p0;
+  w.shift = f.floor - floor_of(r0);
+  w.rho = w.synth.reliability();
+}
+
+void Steer::sample(Window& w, double u, Vec3* lt, Quat* lr) {
+  const int T = model_->frames();
+  const double t = w.synth.aligned_time(std::clamp(u * w.P, 0.0, w.L));
+  const int t0 = std::clamp(static_cast<int>(std::floor(t)), 0, T - 1);
+  const int t1 = std::min(t0 + 1, T - 1);
+  const double a = t - t0;
+  auto slot = [&](int tt) {
+    for (int s = 0; s < 2; ++s)
+      if (w.cache_t[s] == tt) {
+        w.next = 1 - s;  // the other slot is the one to reuse: t0 survives t1's fill
+        return s;
+      }
+    const int s = w.next;
+    w.next = 1 - w.next;
+    w.synth.aligned_pose(tt, w.clt[s].data(), w.clr[s].data());
+    w.cache_t[s] = tt;
+    return s;
+  };
+  const int s0 = slot(t0);
+  const int s1 = t1 != t0 && a > 1e-12 ? slot(t1) : s0;
+  const auto br = static_cast<std::size_t>(body_root_);
+  for (std::size_t j = 0; j < static_cast<std::size_t>(J_); ++j) {
+    lt[j] = (1 - a) * w.clt[s0][j] + a * w.clt[s1][j];
+    lr[j] = s0 == s1 ? w.clr[s0][j] : slerp(w.clr[s0][j], w.clr[s1][j], a);
+  }
+  // Placement of the body root (its parent is static): world = yaw * canonical + shift.
+  const Quat yaw = yaw_rotation(w.heading, up_);
+  const Quat gr = yaw * (parent_r_ * lr[br]);
+  const Vec3 gp = yaw * (parent_r_ * lt[br] + parent_t_) + to3(w.shift);
+  lr[br] = (parent_r_.conjugate() * gr).normalized();
+  lt[br] = parent_r_.conjugate() * (gp - parent_t_);
+}
+
+Vec3 Steer::body_root_at(Window& w, double u) {
+  sample(w, u, lt_c_.data(), lr_c_.data());
+  return parent_r_ * lt_c_[static_cast<std::size_t>(body_root_)] + parent_t_;
+}
+
+align::FloorPlacement Steer::last_stride_frame(Window& w) {
+  const Vec3 pa = body_root_at(w, K_ - 1), pb = body_root_at(w, K_);
+  align::FloorPlacement f;
+  f.floor = floor_of(pa);
+  const Eigen::Vector2d d = floor_of(pb) - f.floor;
+  if (d.norm() > align::kMinTravel * std::abs(pa.dot(up_))) {
+    f.heading = floor_heading(d);
+  } else {
+    sample(w, K_ - 1, lt_c_.data(), lr_c_.data());
+    f.heading = align::heading_of(parent_r_ * lr_c_[static_cast<std::size_t>(body_root_)], up_);
+  }
+  return f;
+}
+
+void Steer::reset(const align::FloorPlacement& start, const SteerControl& control) {
+  check(control);
+  if (!start.floor.allFinite() || !std::isfinite(start.heading) ||
+      start.floor.cwiseAbs().maxCoeff() > 1e9)
+    fail("steer start", "not finite or beyond +-1e9");
+  older_ = -1, fading_ = -1, newest_ = 0;
+  u_ = 0, fade_v_ = 1, time_ = 0;
+  Window& w = *windows_[0];
+  bool cut = false, out = false;
+  start_window(w, map_control(control, start, &cut, &out), start);
+  w.clamped = cut, w.extrapolated = out;
+  for (Foot& f : feet_) {
+    f.ankle_down = f.toe_down = false;
+    f.planted = 0;
+    f.offset.setZero();
+    f.release.setZero();
+    f.released = 1e9;
+    f.has_prev = false;
+  }
+  frame_.windows = 1;
+  frame_.switched = true;
+  compose();
+  lock_feet(0);
+}
+
+const align::FloorPlacement& Steer::window_frame() const { return windows_[static_cast<std::size_t>(newest_)]->frame; }
+Eigen::Vector2d Steer::window_control() const {
+  const Window& w = *windows_[static_cast<std::size_t>(newest_)];
+  return {w.c[0], w.c[1]};
+}
+double Steer::window_rho() const { return windows_[static_cast<std::size_t>(newest_)]->rho; }
+
+const SteerFrame& Steer::advance(double dt, const SteerControl& control) {
+  check(control);
+  if (!(dt >= 0 && dt <= 10)) fail("steer advance", "dt = " + shortest(dt) + " s is not within 0..10");
+  frame_.switched = false;
+  const Model& m = *model_;
+  const double ft = m.frame_time();
+  double left = dt / ft;  // model frames to go
+  const double range0 = m.upper()[0] - m.lower()[0], range1 = m.upper()[1] - m.lower()[1];
+  while (left > 0) {
+    const double step = std::min(left, 1.0);
+    left -= step;
+    Window& n = *windows_[static_cast<std::size_t>(newest_)];
+    double pn = n.P;
+    if (fading_ >= 0) pn = (1 - fade_v_) * windows_[static_cast<std::size_t>(fading_)]->P + fade_v_ * n.P;
+    double rate = 1 / pn;
+    if (older_ >= 0) {
+      const double w = smoothstep(u_);
+      rate = (1 - w) / windows_[static_cast<std::size_t>(older_)]->P + w / pn;
+    }
+    u_ += step * rate;
+    if (fading_ >= 0) {
+      fade_v_ += step / (settings_.fade * pn);
+      if (fade_v_ >= 1) fade_v_ = 1, fading_ = -1;
+    }
+    if (older_ >= 0 && u_ >= 1) older_ = -1;  // the blend is over
+    if (u_ >= K_ - 1) {
+      // A stride completed: the newest window's last stride begins; the next window starts there
+      // for the control of this moment.
+      if (fading_ >= 0) fading_ = -1, fade_v_ = 1;
+      const int next = (newest_ + 1) % 3;
+      Window& w = *windows_[static_cast<std::size_t>(next)];
+      const align::FloorPlacement f = last_stride_frame(n);
+      bool cut = false, out = false;
+      start_window(w, map_control(control, f, &cut, &out), f);
+      w.clamped = cut, w.extrapolated = out;
+      older_ = newest_;
+      newest_ = next;
+      u_ -= K_ - 1;
+      ++frame_.windows;
+      frame_.switched = true;
+    } else if (settings_.policy == SteerSwitch::Resynthesize && fading_ < 0) {
+      // A new control in mid-stride: the incoming window again for it, in the same frame and
+      // phase, cross-faded in.
+      bool cut = false, out = false;
+      const Eigen::Vector2d c = map_control(control, n.frame, &cut, &out);
+      if (std::abs(c[0] - n.c[0]) > settings_.resynthesize_threshold * range0 ||
+          std::abs(c[1] - n.c[1]) > settings_.resynthesize_threshold * range1) {
+        int spare = 0;
+        while (spare == newest_ || spare == older_) ++spare;
+        Window& w = *windows_[static_cast<std::size_t>(spare)];
+        start_window(w, c, n.frame);
+        w.clamped = cut, w.extrapolated = out;
+        fading_ = newest_;
+        newest_ = spare;
+        fade_v_ = 0;
+        ++frame_.windows;
+        frame_.switched = true;
+      }
+    }
+  }
+  time_ += dt;
+  compose();
+  lock_feet(dt);
+  return frame_;
+}
+
+void Steer::compose() {
+  const auto J = static_cast<std::size_t>(J_);
+  Window& n = *windows_[static_cast<std::size_t>(newest_)];
+  sample(n, u_, lt_.data(), lr_.data());
+  double rho = n.rho;
+  if (fading_ >= 0) {
+    Window& o = *windows_[static_cast<std::size_t>(fading_)];
+    sample(o, u_, lt_b_.data(), lr_b_.data());
+    const double v = smoothstep(fade_v_);
+    for (std::size_t j = 0; j < J; ++j) {
+      lt_[j] = (1 - v) * lt_b_[j] + v * lt_[j];
+      lr_[j] = slerp(lr_b_[j], lr_[j], v);
+    }
+    rho = (1 - v) * o.rho + v * rho;
+  }
+  if (older_ >= 0) {
+    Window& o = *windows_[static_cast<std::size_t>(older_)];
+    sample(o, u_ + K_ - 1, lt_b_.data(), lr_b_.data());
+    const double w = smoothstep(u_);
+    for (std::size_t j = 0; j < J; ++j) {
+      lt_[j] = (1 - w) * lt_b_[j] + w * lt_[j];
+      lr_[j] = slerp(lr_b_[j], lr_[j], w);
+    }
+    rho = (1 - w) * o.rho + w * rho;
+  }
+  for (std::size_t j = 0; j < J; ++j)
+    if (!lt_[j].allFinite() || !lr_[j].coeffs().allFinite())
+      steer_fault("model '" + printable(model_->name()) + "'",
+            "synthesized a non-finite pose while steering (joint '" +
+                printable(model_->skeleton()->joint(static_cast<int>(j)).name) + "')",
+            "its predictions overflow this far outside its samples, or the model is damaged");
+  frame_.rho = rho;
+  frame_.time = time_;
+  frame_.phase = u_;
+  frame_.blending = older_ >= 0;
+  frame_.clamped = n.clamped;
+  frame_.extrapolated = n.extrapolated;
+}
+
+void Steer::lock_feet(double dt) {
+  const Skeleton& sk = *model_->skeleton();
+  const auto br = static_cast<std::size_t>(body_root_);
+  forward_kinematics(sk, lt_.data(), lr_.data(), gp_.data(), gr_.data());
+  frame_.contact[0] = frame_.contact[1] = false;
+  if (lock_) {
+    bool moved = false;
+    for (int side = 0; side < 2; ++side) {
+      Foot& f = feet_[static_cast<std::size_t>(side)];
+      const Vec3 pa = gp_[static_cast<std::size_t>(f.ankle)];
+      const Vec3 pt = f.toe >= 0 ? gp_[static_cast<std::size_t>(f.toe)] : pa;
+      if (dt > 0 && f.has_prev) {
+        auto down = [&](const Vec3& p, const Vec3& prev, double low, bool was) {
+          const double loose = was ? 1 + hysteresis_ : 1.0;
+          const double h = p.dot(up_) - low;
+          const double v = (floor_of(p) - floor_of(prev)).norm() / dt;
+          return h < contact_height_ * loose && v < contact_speed_ * loose;
+        };
+        f.ankle_down = down(pa, f.prev_ankle, f.ankle_low, f.ankle_down);
+        f.toe_down = f.toe >= 0 && down(pt, f.prev_toe, f.toe_low, f.toe_down);
+      }
+      f.prev_ankle = pa, f.prev_toe = pt, f.has_prev = true;
+      // The part on the floor: the toe while it is down (the foot pivots on it), else the ankle.
+      const int planted = f.toe_down ? 2 : (f.ankle_down ? 1 : 0);
+      const Eigen::Vector2d raw = floor_of(planted == 2 ? pt : pa);
+      if (planted != 0) {
+        // A new hold starts where the (locked) point is now: nothing jumps.
+        if (planted != f.planted) f.lock = raw + f.offset;
+        f.offset = f.lock - raw;
+        f.released = 0;
+      } else {
+        if (f.planted != 0) f.release = f.offset, f.released = 0;
+        f.released += dt;
+        const double k = settings_.lock_release > 0 ? f.released / settings_.lock_release : 1;
+        f.offset = (1 - smoothstep(k)) * f.release;
+      }
+      f.planted = planted;
+      frame_.contact[side] = planted != 0;
+      if (f.offset.squaredNorm() < 1e-18) continue;
+      // Two-bone IK: the ankle to its raw position moved by the floor offset.
+      const auto a = static_cast<std::size_t>(f.hip), b = static_cast<std::size_t>(f.knee),
+                 c = static_cast<std::size_t>(f.ankle);
+      const Vec3 goal = pa + to3(f.offset);
+      const Vec3 A = gp_[a], B = gp_[b], C = gp_[c];
+      const double lab = (B - A).norm(), lcb = (B - C).norm();
+      // A soft limit on the leg's extension (align/foot_lock.hpp's): beyond 0.97 of the leg (or
+      // the blend's own stretch, when longer) the reach is approached exponentially, up to half
+      // the room left, so a hold the hip cannot reach does not snap the knee straight.
+      double lat = std::max((goal - A).norm(), std::abs(lab - lcb) + 1e-6);
+      const double soft = std::max(0.97 * (lab + lcb), std::min((C - A).norm(), 0.999 * (lab + lcb)));
+      const double room = 0.5 * (lab + lcb - soft);
+      if (lat > soft) lat = room > 0 ? soft + room * (1 - std::exp(-(lat - soft) / room)) : soft;
+      const double ac_ab_0 = safe_acos((C - A).normalized().dot((B - A).normalized()));
+      const double ba_bc_0 = safe_acos((A - B).normalized().dot((C - B).normalized()));
+      const double ac_at_0 = safe_acos((C - A).normalized().dot((goal - A).normalized()));
+      const double ac_ab_1 = safe_acos((lcb * lcb - lab * lab - lat * lat) / (-2 * lab * lat));
+      const double ba_bc_1 = safe_acos((lat * lat - lab * lab - lcb * lcb) / (-2 * lab * lcb));
+      Vec3 axis0 = (C - A).cross(B - A);
+      if (axis0.norm() < 1e-9) axis0 = gr_[b] * Vec3(1, 0, 0);
+      axis0.normalize();
+      Vec3 axis1 = (C - A).cross(goal - A);
+      const Quat foot_gr = gr_[c];
+      Quat ra = angle_axis(ac_ab_1 - ac_ab_0, gr_[a].conjugate() * axis0);
+      if (axis1.norm() > 1e-12) ra = ra * angle_axis(ac_at_0, gr_[a].conjugate() * axis1.normalized());
+      const Quat rb = angle_axis(ba_bc_1 - ba_bc_0, gr_[b].conjugate() * axis0);
+      lr_[a] = (lr_[a] * ra).normalized();
+      lr_[b] = (lr_[b] * rb).normalized();
+      // The foot keeps its global orientation.
+      const int pa_j = sk.parent(f.hip);
+      const Quat hip_parent = pa_j >= 0 ? gr_[static_cast<std::size_t>(pa_j)] : Quat::Identity();
+      const Quat knee_g = hip_parent * lr_[a] * lr_[b];
+      lr_[c] = (knee_g.conjugate() * foot_gr).normalized();
+      moved = true;
+    }
+    if (moved && settings_.positions)
+      forward_kinematics(sk, lt_.data(), lr_.data(), gp_.data(), gr_.data());
+  }
+  if (settings_.positions) std::copy(gp_.begin(), gp_.end(), gp_out_.begin());
+  frame_.root_position = parent_r_ * lt_[br] + parent_t_;
+  frame_.root_rotation = (parent_r_ * lr_[br]).normalized();
+}
+
+}  // namespace gmi
