@@ -128,6 +128,60 @@ GMI_API gmi_status gmi_synth_rho(gmi_synth* synth, const double* control, double
 GMI_API gmi_status gmi_synth_weights(gmi_synth* synth, const double* control, int frame,
                                      double* weights);
 
+/* ---- steering (live control of a gait model, docs/steer.md) ---- */
+
+/* A steering controller: a character walking a gait model (one built with gait windows, e.g. the
+ * walk model of `gmi demo --walk`) under a control that may change every frame. One per character
+ * and thread; gmi_steer_advance allocates nothing. */
+typedef struct gmi_steer gmi_steer;
+
+/* What a control's two numbers (a, b) mean. */
+typedef enum gmi_steer_kind {
+  GMI_STEER_AXES = 0,          /* the model's axes: the two-stride displacement (forward, left) */
+  GMI_STEER_HEADING_SPEED = 1, /* a: heading in degrees about the up axis (world), b: speed in
+                                  file units per second */
+  GMI_STEER_TARGET = 2         /* a floor point to walk to (x, z for Y-up skeletons; x, y Z-up) */
+} gmi_steer_kind;
+
+/* Options of gmi_steer_create (or-ed). */
+#define GMI_STEER_RESYNTHESIZE 1u /* a new control at once (the incoming window re-synthesized,
+                                     phase held), not at the next stride boundary (default) */
+#define GMI_STEER_NO_FOOT_LOCK 2u /* the raw blend: planted feet not held */
+#define GMI_STEER_EXTRAPOLATE 4u  /* controls out to 25% of an axis's range beyond the samples'
+                                     bounds, instead of clamped to them */
+
+/* Flags of a frame (gmi_steer_advance's *flags). */
+#define GMI_STEER_FLAG_CLAMPED 1u       /* the newest window's control was cut back to the bounds */
+#define GMI_STEER_FLAG_EXTRAPOLATED 2u  /* ... or lies outside them (GMI_STEER_EXTRAPOLATE) */
+#define GMI_STEER_FLAG_SWITCHED 4u      /* a window was synthesized during this call */
+#define GMI_STEER_FLAG_BLENDING 8u      /* two windows are blended (their shared stride) */
+#define GMI_STEER_FLAG_LEFT_CONTACT 16u /* the left foot is planted (held) */
+#define GMI_STEER_FLAG_RIGHT_CONTACT 32u
+
+/* A controller over `model` starting at the floor point (start_x, start_y) facing heading_degrees,
+ * under the control (kind, a, b) for its first window; GMI_ERROR_MODEL for a model without gait
+ * windows (the message names it). */
+GMI_API gmi_status gmi_steer_create(const gmi_model* model, double start_x, double start_y,
+                                    double heading_degrees, unsigned options, int kind, double a,
+                                    double b, gmi_steer** out);
+GMI_API void gmi_steer_free(gmi_steer* steer);
+/* Starts over at a floor point and heading with a control. */
+GMI_API gmi_status gmi_steer_reset(gmi_steer* steer, double start_x, double start_y,
+                                   double heading_degrees, int kind, double a, double b);
+/* Advances by dt seconds (0..10) under the control (kind, a, b). *rho (may be NULL) receives the
+ * reliability of the blended windows, *flags (may be NULL) GMI_STEER_FLAG_*. A control or dt that
+ * is not finite is GMI_ERROR_ARGUMENT and changes nothing. */
+GMI_API gmi_status gmi_steer_advance(gmi_steer* steer, double dt, int kind, double a, double b,
+                                     double* rho, unsigned* flags);
+/* The current pose: rotations (joints * 4, local quaternions x, y, z, w; may be NULL),
+ * translations (joints * 3, local; may be NULL), positions (joints * 3, global; may be NULL) and
+ * root (7: the body root's global position x, y, z and rotation x, y, z, w; may be NULL). */
+GMI_API gmi_status gmi_steer_pose(gmi_steer* steer, double* rotations, double* translations,
+                                  double* positions, double* root);
+/* Seconds since the start, and the newest window's control (2 entries, the axes' units). */
+GMI_API double gmi_steer_time(const gmi_steer* steer);
+GMI_API gmi_status gmi_steer_window_control(const gmi_steer* steer, double* control);
+
 /* Writes a motion of `frames` frames (buffers as gmi_synthesize's; translations NULL: every joint
  * at its rest offset) as BVH with the model's skeleton and channel layout, atomically. */
 GMI_API gmi_status gmi_write_bvh(const gmi_model* model, const char* path, int frames,

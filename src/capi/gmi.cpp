@@ -15,6 +15,7 @@
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/interp/model.hpp"
+#include "gmi/interp/steer.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
@@ -28,6 +29,19 @@ struct gmi_synth {
   gmi::align::FloorPlacement start;
   double margin = 0.05;
   explicit gmi_synth(std::shared_ptr<const gmi::Model> m) : model(m), synth(std::move(m)) {}
+};
+
+struct gmi_steer {
+  std::shared_ptr<const gmi::Model> model;
+  gmi::Steer steer;
+  std::vector<gmi::Vec3> gp;
+  std::vector<gmi::Quat> gr;
+  gmi_steer(std::shared_ptr<const gmi::Model> m, const gmi::SteerSettings& s,
+            const gmi::SteerControl& c)
+      : model(m), steer(std::move(m), s, c) {
+    gp.resize(static_cast<std::size_t>(model->skeleton()->size()));
+    gr.resize(gp.size());
+  }
 };
 
 namespace {
@@ -441,3 +455,142 @@ gmi_status gmi_write_bvh(const gmi_model* model, const char* path, int frames,
 }
 
 }  // extern "C"
+
+namespace {
+
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
+// The C control as the runtime's, or false (and the message) for an unknown kind.
+bool steer_control(const char* function, int kind, double a, double b, gmi::SteerControl& out) {
+  switch (kind) {
+    case GMI_STEER_AXES:
+      out = gmi::SteerControl::axes(a, b);
+      return true;
+    case GMI_STEER_HEADING_SPEED:
+      out = gmi::SteerControl::heading_speed(std::isfinite(a) ? std::remainder(a, 360.0) * kDegree : a, b);
+      return true;
+    case GMI_STEER_TARGET:
+      out = gmi::SteerControl::target(a, b);
+      return true;
+    default:
+      failure(GMI_ERROR_ARGUMENT, std::string(function) + ": control kind " + std::to_string(kind) +
+                                      " is not GMI_STEER_AXES, _HEADING_SPEED or _TARGET");
+      return false;
+  }
+}
+
+bool steer_start(const char* function, double x, double y, double heading_degrees,
+                 gmi::align::FloorPlacement& out) {
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(heading_degrees)) {
+    failure(GMI_ERROR_ARGUMENT, std::string(function) + ": the start is not finite");
+    return false;
+  }
+  out.floor = Eigen::Vector2d(x, y);
+  out.heading = std::remainder(heading_degrees, 360.0) * kDegree;
+  return true;
+}
+
+}  // namespace
+
+gmi_status gmi_steer_create(const gmi_model* model, double start_x, double start_y,
+                            double heading_degrees, unsigned options, int kind, double a, double b,
+                            gmi_steer** out) {
+  if (!model || !model->model) return null_argument("gmi_steer_create", "model");
+  if (!out) return null_argument("gmi_steer_create", "out");
+  gmi::SteerSettings s;
+  gmi::SteerControl c;
+  if (!steer_start("gmi_steer_create", start_x, start_y, heading_degrees, s.start) ||
+      !steer_control("gmi_steer_create", kind, a, b, c))
+    return GMI_ERROR_ARGUMENT;
+  if (options & ~7u)
+    return failure(GMI_ERROR_ARGUMENT, "gmi_steer_create: unknown option bits " +
+                                           std::to_string(options & ~7u));
+  s.policy = options & GMI_STEER_RESYNTHESIZE ? gmi::SteerSwitch::Resynthesize
+                                              : gmi::SteerSwitch::NextStride;
+  s.foot_lock = !(options & GMI_STEER_NO_FOOT_LOCK);
+  s.extrapolate = options & GMI_STEER_EXTRAPOLATE;
+  if (!std::isfinite(a) || !std::isfinite(b))
+    return failure(GMI_ERROR_ARGUMENT, "gmi_steer_create: the control is not finite");
+  return guarded("gmi_steer_create", GMI_ERROR_MODEL, [&] {
+    *out = new gmi_steer(model->model, s, c);
+    return GMI_OK;
+  });
+}
+
+void gmi_steer_free(gmi_steer* steer) { delete steer; }
+
+gmi_status gmi_steer_reset(gmi_steer* steer, double start_x, double start_y,
+                           double heading_degrees, int kind, double a, double b) {
+  if (!steer) return null_argument("gmi_steer_reset", "steer");
+  gmi::align::FloorPlacement start;
+  gmi::SteerControl c;
+  if (!steer_start("gmi_steer_reset", start_x, start_y, heading_degrees, start) ||
+      !steer_control("gmi_steer_reset", kind, a, b, c))
+    return GMI_ERROR_ARGUMENT;
+  return guarded("gmi_steer_reset", GMI_ERROR_ARGUMENT, [&] {
+    steer->steer.reset(start, c);
+    return GMI_OK;
+  });
+}
+
+gmi_status gmi_steer_advance(gmi_steer* steer, double dt, int kind, double a, double b,
+                             double* rho, unsigned* flags) {
+  if (!steer) return null_argument("gmi_steer_advance", "steer");
+  gmi::SteerControl c;
+  if (!steer_control("gmi_steer_advance", kind, a, b, c)) return GMI_ERROR_ARGUMENT;
+  return guarded("gmi_steer_advance", GMI_ERROR_ARGUMENT, [&] {
+    const gmi::SteerFrame& f = steer->steer.advance(dt, c);
+    if (rho) *rho = f.rho;
+    if (flags)
+      *flags = (f.clamped ? GMI_STEER_FLAG_CLAMPED : 0u) |
+               (f.extrapolated ? GMI_STEER_FLAG_EXTRAPOLATED : 0u) |
+               (f.switched ? GMI_STEER_FLAG_SWITCHED : 0u) |
+               (f.blending ? GMI_STEER_FLAG_BLENDING : 0u) |
+               (f.contact[0] ? GMI_STEER_FLAG_LEFT_CONTACT : 0u) |
+               (f.contact[1] ? GMI_STEER_FLAG_RIGHT_CONTACT : 0u);
+    return GMI_OK;
+  });
+}
+
+gmi_status gmi_steer_pose(gmi_steer* steer, double* rotations, double* translations,
+                          double* positions, double* root) {
+  if (!steer) return null_argument("gmi_steer_pose", "steer");
+  const gmi::SteerFrame& f = steer->steer.frame();
+  for (int j = 0; j < f.joints; ++j) {
+    if (rotations) {
+      const gmi::Quat& q = f.rotations[j];
+      double* r = rotations + 4 * j;
+      r[0] = q.x(), r[1] = q.y(), r[2] = q.z(), r[3] = q.w();
+    }
+    if (translations)
+      for (int k = 0; k < 3; ++k) translations[3 * j + k] = f.translations[j][k];
+  }
+  if (positions) {
+    gmi::forward_kinematics(*steer->model->skeleton(), f.translations, f.rotations,
+                            steer->gp.data(), steer->gr.data());
+    for (int j = 0; j < f.joints; ++j)
+      for (int k = 0; k < 3; ++k) positions[3 * j + k] = steer->gp[static_cast<std::size_t>(j)][k];
+  }
+  if (root) {
+    for (int k = 0; k < 3; ++k) root[k] = f.root_position[k];
+    root[3] = f.root_rotation.x(), root[4] = f.root_rotation.y(), root[5] = f.root_rotation.z(),
+    root[6] = f.root_rotation.w();
+  }
+  return GMI_OK;
+}
+
+double gmi_steer_time(const gmi_steer* steer) {
+  if (!steer) {
+    failure(GMI_ERROR_ARGUMENT, "gmi_steer_time: steer is NULL");
+    return -1;
+  }
+  return steer->steer.frame().time;
+}
+
+gmi_status gmi_steer_window_control(const gmi_steer* steer, double* control) {
+  if (!steer) return null_argument("gmi_steer_window_control", "steer");
+  if (!control) return null_argument("gmi_steer_window_control", "control");
+  const Eigen::Vector2d c = steer->steer.window_control();
+  control[0] = c[0], control[1] = c[1];
+  return GMI_OK;
+}

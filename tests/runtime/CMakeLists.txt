@@ -5,7 +5,7 @@
 # included twice; no precompiled header), and includes only headers of this set
 # (runtime.header_layering). The C header compiles as C99 and as C++.
 set(runtime_interp_headers mode extractor_settings pose_layout rbf model blend_space synthesizer
-    length_bound extract aim reliability_grid kernel_series)
+    length_bound extract aim reliability_grid kernel_series steer)
 set(runtime_headers "")
 foreach(module core math bvh motion align geostat)
   file(GLOB hs RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/gmi/${module}/*.hpp)
@@ -54,6 +54,28 @@ if(TARGET gmi)
   gmi_cli_test(NAME cli.runtime.synth ARGS synth ${_d}/m.gmi --at 130,70 --start 50,-20 --heading 30
                -o ${_d}/cli/s.bvh EXISTS ${_d}/cli/s.bvh
                PROPERTIES FIXTURES_REQUIRED runtime_model FIXTURES_SETUP runtime_cli_synth)
+
+  # A walk model of 9 Bandai walks (../shared) for the steering controller's C test and gmi
+  # steer's CLI tests (tests/steer).
+  set(_bandai ${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset)
+  set(_walk_clips "")
+  foreach(c walk_normal_001 walk_normal_007 walk_normal_022 walk-turn-left_normal_001
+            walk-turn-left_normal_006 walk-turn-left_normal_018 walk-turn-right_normal_001
+            walk-turn-right_normal_021 walk-turn-right_normal_010)
+    string(APPEND _walk_clips "\n[[clip]]\nname = \"${c}\"\nfile = \"${_bandai}/dataset-2_${c}.bvh\"\n")
+  endforeach()
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/walk9.toml CONTENT
+       "name = \"walk9\"\nmode = \"per-pose\"\n\n[alignment]\ngait = true\n\n[control]\naxes = [\"forward\", \"left\"]\nunits = [\"cm\", \"cm\"]\nextractor = \"root-displacement\"\n${_walk_clips}")
+  gmi_cli_test(NAME cli.runtime.build_walk ARGS build ${CMAKE_CURRENT_BINARY_DIR}/walk9.toml -o ${_d}/walk9.gmi -q
+               EXISTS ${_d}/walk9.gmi
+               PROPERTIES FIXTURES_REQUIRED runtime_family FIXTURES_SETUP runtime_walk_model)
+  # The steering controller through the C ABI, from C.
+  add_executable(gmi_steer_c_test steer_c_test.c)
+  target_link_libraries(gmi_steer_c_test PRIVATE gmi_c m)
+  set_target_properties(gmi_steer_c_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+  add_test(NAME runtime.steer_c COMMAND gmi_steer_c_test ${_d}/walk9.gmi ${_d}/m.gmi)
+  set_tests_properties(runtime.steer_c PROPERTIES LABELS runtime
+                       FIXTURES_REQUIRED "runtime_model;runtime_walk_model")
 
   # The example, built in this tree: its motion is gmi synth's, byte for byte, and so is its rho.
   add_test(NAME runtime.example
