@@ -22,6 +22,7 @@ void register_align(CLI::App& app);  // gmi align, contacts, segment     (cmd_al
 void register_reliability(CLI::App& app);
 void register_serve(CLI::App& app);  // gmi serve                        (cmd_serve.cpp)
 void register_chain(CLI::App& app);  // gmi chain                        (cmd_chain.cpp)
+void register_steer(CLI::App& app);  // gmi steer                        (cmd_steer.cpp)
 
 // "210,40" -> (210, 40); throws gmi::Error naming `what` for anything else.
 Eigen::VectorXd parse_vector(const std::string& text, const std::string& what);

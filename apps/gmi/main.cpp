@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
       {{"map", "variogram", "eval", "reduce", "suggest"}, gmi::cli::register_reliability},
       {{"serve"}, gmi::cli::register_serve},
       {{"chain"}, gmi::cli::register_chain},
+      {{"steer"}, gmi::cli::register_steer},
   };
   const Family* only = nullptr;
   if (argc > 1)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <charconv>
 #include <cstdio>
 #include <sstream>
 
@@ -13,6 +14,9 @@
 #include "gmi/eval/demo.hpp"
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/interp/builder.hpp"
+#include "gmi/interp/extract.hpp"
+#include "gmi/metrics/motion_metrics.hpp"
+#include "gmi/interp/synthesizer.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/interp/sample_set.hpp"
 #include "gmi/metrics/foot_sliding.hpp"
@@ -46,9 +50,9 @@ using steer_eval_detail::sfmt;
 using steer_eval_detail::percentile;
 
 SteerRun run_steer(std::shared_ptr<const Model> model, const SteerSettings& settings,
-                   const std::vector<SteerInput>& script, double seconds) {
+                   const std::vector<SteerInput>& script, double seconds, double fps) {
   const Model& m = *model;
-  const double dt = m.frame_time();
+  const double dt = fps > 0 ? 1 / fps : m.frame_time();
   const int frames = static_cast<int>(std::round(seconds / dt)) + 1;
   SteerRun run;
   std::size_t next = 0;
@@ -70,6 +74,9 @@ SteerRun run_steer(std::shared_ptr<const Model> model, const SteerSettings& sett
       run.switches.push_back(f);
       run.window_controls.push_back(steer.window_control());
       run.window_rho.push_back(steer.window_rho());
+      run.window_frames.push_back(steer.window_frame());
+      run.window_clamped.push_back(fr.clamped);
+      run.window_extrapolated.push_back(fr.extrapolated);
       windows = fr.windows;
     }
     run.rho.push_back(fr.rho);
@@ -312,6 +319,167 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
   out.table = md.str();
   write_file_atomic(s.out / "steer.md", out.table);
   return out;
+}
+
+
+std::vector<SteerInput> parse_steer_script(const std::string& text, const std::string& source) {
+  std::vector<SteerInput> out;
+  auto trim = [](std::string t) {
+    const auto a = t.find_first_not_of(" \t\r");
+    if (a == std::string::npos) return std::string();
+    return t.substr(a, t.find_last_not_of(" \t\r") - a + 1);
+  };
+  std::istringstream in(text.starts_with("\xEF\xBB\xBF") ? text.substr(3) : text);
+  std::string line;
+  int number = 0;
+  bool header = false;
+  SteerControl::Kind kind = SteerControl::Kind::Axes;
+  std::string names[3];
+  while (std::getline(in, line)) {
+    ++number;
+    const std::string where = source + ":" + std::to_string(number);
+    line = trim(line);
+    if (line.empty() || line[0] == '#') continue;
+    std::string f[3];
+    std::size_t at = 0;
+    int n = 0;
+    for (; n < 4; ++n) {
+      const auto comma = line.find(',', at);
+      if (n < 3) f[n] = trim(line.substr(at, comma == std::string::npos ? comma : comma - at));
+      if (comma == std::string::npos) break;
+      at = comma + 1;
+    }
+    if (n != 2)
+      fail(where, "expected three comma-separated fields, got '" + printable(line) + "'",
+           "rows are 'time,forward,left', 'time,heading,speed' or 'time,x,z'");
+    if (!header) {
+      if (f[0] == "time" && f[1] == "forward" && f[2] == "left")
+        kind = SteerControl::Kind::Axes;
+      else if (f[0] == "time" && f[1] == "heading" && f[2] == "speed")
+        kind = SteerControl::Kind::HeadingSpeed;
+      else if (f[0] == "time" && f[1] == "x" && (f[2] == "z" || f[2] == "y"))
+        kind = SteerControl::Kind::Target;
+      else
+        fail(where, "unknown header '" + printable(line) + "'",
+             "the first line is 'time,forward,left' (the model's axes), 'time,heading,speed' "
+             "(degrees, units per second) or 'time,x,z' / 'time,x,y' (a floor target)");
+      for (int k = 0; k < 3; ++k) names[k] = f[k];
+      header = true;
+      continue;
+    }
+    double v[3];
+    for (int k = 0; k < 3; ++k) {
+      const auto r = std::from_chars(f[k].data(), f[k].data() + f[k].size(), v[k]);
+      if (f[k].empty() || r.ec != std::errc() || r.ptr != f[k].data() + f[k].size() ||
+          !std::isfinite(v[k]))
+        fail(where, "'" + names[k] + "' is not a finite number: '" + printable(f[k]) + "'");
+      if (std::abs(v[k]) > 1e9) fail(where, "'" + names[k] + "' = " + shortest(v[k]) + " is beyond +-1e9");
+    }
+    if (v[0] < 0) fail(where, "time " + shortest(v[0]) + " is negative");
+    if (!out.empty() && v[0] < out.back().time)
+      fail(where, "time " + shortest(v[0]) + " is before the previous row's " +
+                      shortest(out.back().time), "rows are in time order");
+    SteerInput row;
+    row.time = v[0];
+    row.control.kind = kind;
+    row.control.a = kind == SteerControl::Kind::HeadingSpeed ? v[1] * M_PI / 180 : v[1];
+    row.control.b = v[2];
+    out.push_back(row);
+  }
+  if (!header) fail(source, "no header line", "start with 'time,forward,left', 'time,heading,speed' or 'time,x,z'");
+  if (out.empty()) fail(source, "the script has no rows");
+  return out;
+}
+
+SteerReport steer_script(std::shared_ptr<const Model> model, const SteerSettings& settings,
+                         const std::vector<SteerInput>& script, double seconds, double fps) {
+  const Model& m = *model;
+  SteerReport r;
+  r.run = run_steer(model, settings, script, seconds, fps);
+  const Motion& mo = r.run.motion;
+  const int br = m.body_root();
+  const double dt = mo.frame_time;
+  Synthesizer synth(model);
+  std::size_t next = 0;
+  for (std::size_t w = 0; w < r.run.switches.size(); ++w) {
+    SteerWindowReport wr;
+    wr.time = r.run.switches[w] * dt;
+    while (next + 1 < script.size() && script[next + 1].time <= wr.time + 1e-9) ++next;
+    wr.input = script[next].control;
+    wr.requested = r.run.window_controls[w];
+    wr.rho = r.run.window_rho[w];
+    wr.clamped = r.run.window_clamped[w];
+    wr.extrapolated = r.run.window_extrapolated[w];
+    const Motion seg = synth.synthesize(wr.requested, r.run.window_frames[w]);
+    wr.frames = seg.frames;
+    wr.achieved = extract_control(seg, m.extractor(), br, "window");
+    if (wr.input.kind == SteerControl::Kind::Target) {
+      const auto st = align::root_states(seg, br);
+      wr.target_distance = std::hypot(st(seg.frames - 1, 0) - wr.input.a, st(seg.frames - 1, 1) - wr.input.b);
+    }
+    r.windows.push_back(wr);
+  }
+  if (auto feet = align::guess_feet(*m.skeleton())) {
+    const FootSliding fs = foot_sliding(mo, {feet->left, feet->right});
+    r.planted = fs.planted_per_contact();
+    r.ankle = fs.per_contact();
+    r.contacts = fs.planted_contacts;
+  }
+  r.jitter = jitter(mo, br);
+  double frames = 0, jsum = 0;
+  for (int f : r.run.switches) {
+    const int lo = std::max(0, f - 2), hi = std::min(mo.frames, f + 3);
+    if (hi - lo < 3) continue;
+    jsum += (hi - lo - 2) * jitter(slice(mo, lo, hi), br);
+    frames += hi - lo - 2;
+  }
+  r.switch_jitter = frames > 0 ? jsum / frames : 0;
+  r.reference_jitter = jitter(m.reference_motion(), br);
+  const auto acc = joint_accelerations(mo, br);
+  r.p99 = percentile(acc, 0.99);
+  r.largest = acc.empty() ? 0 : *std::max_element(acc.begin(), acc.end());
+  double sum = 0;
+  for (double v : r.run.rho) sum += v, r.rho_min = std::min(r.rho_min, v);
+  r.rho_mean = r.run.rho.empty() ? 0 : sum / r.run.rho.size();
+  double cl = 0;
+  for (char c : r.run.clamped) cl += c;
+  r.clamped = r.run.clamped.empty() ? 0 : cl / r.run.clamped.size();
+  // The requested path: the targets in turn, or the headings walked at their speeds.
+  const UpAxis up = m.skeleton()->up();
+  const Vec3 upv = up_vector(up), fw = forward_vector(up), left = upv.cross(fw);
+  Eigen::Vector2d p = settings.start.floor;
+  r.requested.push_back(p);
+  for (std::size_t k = 0; k < script.size(); ++k) {
+    const SteerControl& c = script[k].control;
+    const double t1 = k + 1 < script.size() ? script[k + 1].time : seconds;
+    if (c.kind == SteerControl::Kind::Target) {
+      r.requested.emplace_back(c.a, c.b);
+    } else if (c.kind == SteerControl::Kind::HeadingSpeed) {
+      const Vec3 d = yaw_rotation(c.a, upv) * fw;
+      const Eigen::Vector2d d2 = up == UpAxis::Y ? Eigen::Vector2d(d.x(), d.z()) : Eigen::Vector2d(d.x(), d.y());
+      p += std::max(0.0, std::min(t1, seconds) - script[k].time) * std::abs(c.b) * d2;
+      r.requested.push_back(p);
+    }
+  }
+  (void)left;
+  if (r.requested.size() < 2) {  // axes: the body root's own track
+    r.requested.clear();
+    const auto st = align::root_states(mo, br);
+    for (int f = 0; f < mo.frames; f += 5) r.requested.emplace_back(st(f, 0), st(f, 1));
+  }
+  return r;
+}
+
+void save_steer_plot(const SteerReport& report, const Model& model,
+                     const std::filesystem::path& file, const std::string& title) {
+  chain::ChainResult c;
+  c.motion = report.run.motion;
+  c.requested = report.requested;
+  // Each blend spans the stride after its window starts (the marker is its middle).
+  const double stride = (model.frames() - 1.0) / model.extractor().gait_strides *
+                        model.frame_time() / report.run.motion.frame_time;
+  for (int f : report.run.switches) c.joins.emplace_back(f, f + static_cast<int>(stride));
+  chain::save_plot(c, model, file, title);
 }
 
 }  // namespace gmi::eval

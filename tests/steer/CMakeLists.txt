@@ -5,3 +5,47 @@
 gmi_test(NAME gmi_steer_tests SOURCES steer_test.cpp DEPS gmi::interp gmi::metrics LABELS steer)
 gmi_test(NAME gmi_steer_alloc_tests SOURCES steer_alloc_test.cpp DEPS gmi::interp LABELS steer
          ALLOC_COUNTER)
+
+# gmi steer through the executable, on the 9-walk model tests/runtime builds (runtime_walk_model)
+# with the example scripts of examples/steer (its --help's examples): the per-window report, the
+# BVH and the picture; a model without gait windows (the reaching model) and bad scripts refused
+# with one line, nothing written.
+if(TARGET gmi)
+  set(_w ${PROJECT_BINARY_DIR}/tests/runtime/work)
+  set(_o ${CMAKE_CURRENT_BINARY_DIR}/cli)
+  set(_ex ${PROJECT_SOURCE_DIR}/examples/steer)
+  gmi_cli_test(NAME cli.steer.help ARGS steer^^--help
+               STDOUT_RE "Steer a character live^^Examples:^^gmi steer walk.gmi --script examples/steer/turn.csv -o turn.bvh")
+  gmi_cli_test(NAME cli.steer.turn
+               ARGS steer^^${_w}/walk9.gmi^^--script^^${_ex}/turn.csv^^-o^^${_o}/turn.bvh^^--plot^^${_o}/turn.png
+               CLEAN ${_o}
+               STDOUT_RE "input \\(heading\\)^^\n +1 +0\\.00 +0\\.0 +100\\.0 ^^ 90\\.0 +100\\.0 [^\n]*clamped\n^^foot sliding per contact: planted point \\(toe, else ankle\\) 0\\.[0-9]+, ankle [0-9.]+ \\([0-9]+ contacts\\)\njitter: at the switches [0-9.]+^^rho per frame: mean 0\\.[0-9]+, min [0-9.]+. clamped [0-9]+% of the frames\nwrote [^\n]*turn.bvh: 241 frames at 30 fps, [0-9]+ windows"
+               EXISTS ${_o}/turn.bvh ${_o}/turn.png
+               PROPERTIES FIXTURES_REQUIRED runtime_walk_model FIXTURES_SETUP steer_cli)
+  gmi_cli_test(NAME cli.steer.targets_60fps
+               ARGS steer^^${_w}/walk9.gmi^^--script^^${_ex}/targets.csv^^-o^^${_o}/targets.bvh^^--fps^^60
+               STDOUT_RE "input \\(target\\)[^$]*wrote [^\n]*targets.bvh: 601 frames at 60 fps"
+               EXISTS ${_o}/targets.bvh
+               PROPERTIES FIXTURES_REQUIRED steer_cli)
+  gmi_cli_test(NAME cli.steer.zigzag_resynthesize
+               ARGS steer^^${_w}/walk9.gmi^^--script^^${_ex}/zigzag.csv^^-o^^${_o}/zigzag.bvh^^--resynthesize
+               STDOUT_RE "input \\(axes\\)[^$]*wrote [^\n]*zigzag.bvh: [0-9]+ frames at 30 fps"
+               EXISTS ${_o}/zigzag.bvh
+               PROPERTIES FIXTURES_REQUIRED steer_cli)
+  gmi_cli_test(NAME cli.steer.not_gait
+               ARGS steer^^${_w}/m.gmi^^--script^^${_ex}/turn.csv^^-o^^${_o}/never.bvh
+               RC 1 STDERR_ONE_LINE STDOUT_EMPTY ABSENT ${_o}/never.bvh
+               STDERR_RE "^gmi: error: steer: model 'reach' has no gait windows"
+               PROPERTIES FIXTURES_REQUIRED runtime_model)
+  set_tests_properties(cli.steer.not_gait PROPERTIES FIXTURES_REQUIRED "runtime_model;steer_cli")
+  gmi_cli_test(NAME cli.steer.script_backwards
+               ARGS steer^^${_w}/walk9.gmi^^--script^^${PROJECT_SOURCE_DIR}/tests/data/steer/backwards.csv^^-o^^${_o}/never.bvh
+               RC 1 STDERR_ONE_LINE STDOUT_EMPTY ABSENT ${_o}/never.bvh
+               STDERR_RE "^gmi: error: [^\n]*backwards[.]csv:4: time 1 is before the previous row's 2"
+               PROPERTIES FIXTURES_REQUIRED steer_cli)
+  gmi_cli_test(NAME cli.steer.script_nan
+               ARGS steer^^${_w}/walk9.gmi^^--script^^${PROJECT_SOURCE_DIR}/tests/data/steer/nan.csv^^-o^^${_o}/never.bvh
+               RC 1 STDERR_ONE_LINE STDOUT_EMPTY ABSENT ${_o}/never.bvh
+               STDERR_RE "^gmi: error: [^\n]*nan[.]csv:3: 'x' is not a finite number: 'nan'"
+               PROPERTIES FIXTURES_REQUIRED steer_cli)
+endif()

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "gmi/align/root.hpp"
 #include "gmi/core/progress.hpp"
 #include "gmi/interp/model.hpp"
 #include "gmi/interp/steer.hpp"
@@ -34,9 +35,47 @@ struct SteerRun {
   std::vector<char> clamped;
   std::vector<Eigen::Vector2d> window_controls;  // per window synthesized
   std::vector<double> window_rho;
+  std::vector<align::FloorPlacement> window_frames;
+  std::vector<char> window_clamped, window_extrapolated;
 };
 SteerRun run_steer(std::shared_ptr<const Model> model, const SteerSettings& settings,
-                   const std::vector<SteerInput>& script, double seconds);
+                   const std::vector<SteerInput>& script, double seconds, double fps = 0);
+
+// A script of timed inputs (gmi steer --script): CSV, '#' comments and blank lines skipped; the
+// header is `time,forward,left` (the model's axes), `time,heading,speed` (degrees, file units per
+// second) or `time,x,z` / `time,x,y` (a floor target); then rows of three finite numbers, times
+// non-decreasing from 0, every number within +-1e9. Throws gmi::Error naming source:line.
+std::vector<SteerInput> parse_steer_script(const std::string& text, const std::string& source);
+
+// What gmi steer reports per window (as gmi chain per segment) and for the whole walk.
+struct SteerWindowReport {
+  double time = 0;                    // when it was synthesized, seconds
+  SteerControl input;                 // the script's control then
+  Eigen::Vector2d requested{0, 0};    // the control it was synthesized for (mapped, clamped)
+  Eigen::Vector2d achieved{0, 0};     // the model's extractor on the window synthesized alone
+  double rho = 0;
+  int frames = 0;                     // the window's own frames
+  bool clamped = false, extrapolated = false;
+  double target_distance = -1;        // target scripts: the window's end from the target
+};
+struct SteerReport {
+  std::vector<SteerWindowReport> windows;
+  SteerRun run;
+  double planted = 0, ankle = 0;  // foot sliding per contact
+  int contacts = 0;
+  double jitter = 0, switch_jitter = 0, reference_jitter = 0;  // metrics' jitter()
+  double p99 = 0, largest = 0;                                 // joint accelerations
+  double rho_mean = 0, rho_min = 1, clamped = 0;
+  std::vector<Eigen::Vector2d> requested;  // the path the script asks for (targets, or headings
+                                           // integrated at their speed), floor points
+};
+// Runs a script at `fps` (0: the model's rate) for `seconds` and measures it.
+SteerReport steer_script(std::shared_ptr<const Model> model, const SteerSettings& settings,
+                         const std::vector<SteerInput>& script, double seconds, double fps = 0);
+// A top view of the walk (PNG or SVG by the extension): the requested path, the body root's
+// track, the footprints and the window switches.
+void save_steer_plot(const SteerReport& report, const Model& model,
+                     const std::filesystem::path& file, const std::string& title);
 
 // Per-frame, per-joint |second difference| of the body joints' global positions (toes included),
 // file units per frame^2: frames-2 rows of body joints, flattened.
