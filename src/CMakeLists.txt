@@ -1,7 +1,7 @@
 # Modules in dependency order: core -> math -> bvh -> motion -> align -> metrics (measures of
 # motions); geostat (core only); interp uses align and geostat; gen (procedural example families)
-# uses interp; eval uses gen, interp and metrics. chain (footstep chains of a gait model) uses
-# interp's runtime and metrics, not eval.
+# uses interp; eval uses gen, interp, metrics and chain (the steering evaluation compares gmi
+# chain). chain (footstep chains of a gait model) uses interp's runtime and metrics, not eval.
 # Each module's own CMakeLists.txt declares its target.
 foreach(module core math bvh motion align metrics geostat interp gen eval plot chain)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)

@@ -1,0 +1,115 @@
+// The live steering controller (gmi::Steer, issue 26): advance() per character per frame at 60 fps
+// on the 26-walk model (N = 26, the walk model gmi demo --walk builds), its median and 99th
+// percentile over every frame of the run (a window is synthesized once per stride, about one
+// frame in 67), and a crowd of 1,000 characters advanced on one core (frames per second). The
+// control swings every frame (a heading sweeping +-90 degrees, a target circling).
+// Data: ../shared/data/mocap (the Bandai walks). Run: build/release/bench/interp/gmi_bench_steer
+
+#include <benchmark/benchmark.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "gmi/core/io.hpp"
+#include "gmi/core/progress.hpp"
+#include "gmi/eval/demo.hpp"
+#include "gmi/interp/builder.hpp"
+#include "gmi/interp/manifest.hpp"
+#include "gmi/interp/sample_set.hpp"
+#include "gmi/interp/steer.hpp"
+
+namespace {
+
+// This thread's CPU time, microseconds: per-call figures that the machine's other load does not
+// inflate (a wall clock would count the time the thread waited for a core).
+double thread_cpu_us() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e6 + t.tv_nsec * 1e-3;
+}
+
+std::shared_ptr<const gmi::Model> walk_model() {
+  static const std::shared_ptr<const gmi::Model> model = [] {
+    const auto dir = std::filesystem::temp_directory_path() / "gmi_bench_steer";
+    std::filesystem::create_directories(dir);
+    const auto manifest = dir / "walk.toml";
+    gmi::write_file_atomic(manifest, gmi::eval::walk_manifest_text(
+                                         std::filesystem::path(GMI_MOCAP_DIR) /
+                                         "bandai-namco-research-motiondataset"));
+    gmi::SilentProgress quiet;
+    const gmi::Manifest m = gmi::load_manifest(manifest);
+    const gmi::SampleSet samples = gmi::prepare_samples(m, quiet);
+    auto model = gmi::build_model(samples, gmi::BuildSettings::from(m), quiet);
+    std::filesystem::remove_all(dir);
+    return model;
+  }();
+  return model;
+}
+
+gmi::SteerControl swinging(int f, int who) {
+  const double t = f / 60.0 + 0.37 * who;
+  if (who % 2) return gmi::SteerControl::heading_speed(1.57 * std::sin(0.8 * t), 100);
+  return gmi::SteerControl::target(500 * std::cos(0.3 * t), 500 * std::sin(0.3 * t));
+}
+
+// One character at 60 fps: each iteration one advance, timed alone (thread CPU time, including
+// the clock's own ~0.1 us); median and p99 as counters.
+void BM_SteerAdvance(benchmark::State& state) {
+  const auto model = walk_model();
+  gmi::SteerSettings s;
+  s.policy = state.range(0) ? gmi::SteerSwitch::Resynthesize : gmi::SteerSwitch::NextStride;
+  gmi::Steer steer(model, s);
+  std::vector<double> us;
+  us.reserve(1 << 22);
+  int f = 0;
+  for (auto _ : state) {
+    const auto c = swinging(f, 1);
+    const double a = thread_cpu_us();
+    const gmi::SteerFrame& fr = steer.advance(1.0 / 60, c);
+    const double b = thread_cpu_us();
+    benchmark::DoNotOptimize(fr.rotations);
+    if (us.size() < us.capacity()) us.push_back(b - a);
+    ++f;
+  }
+  std::sort(us.begin(), us.end());
+  if (!us.empty()) {
+    state.counters["median_us"] = us[us.size() / 2];
+    state.counters["p99_us"] = us[static_cast<std::size_t>(0.99 * (us.size() - 1))];
+    state.counters["max_us"] = us.back();
+  }
+  state.counters["N"] = model->samples();
+}
+BENCHMARK(BM_SteerAdvance)->Arg(0)->Arg(1)->ArgName("resynthesize")->Unit(benchmark::kMicrosecond)->MinTime(2);
+
+// 1,000 characters on one core: each iteration advances all of them by one 60 fps frame.
+void BM_SteerCrowd(benchmark::State& state) {
+  const auto model = walk_model();
+  const int n = static_cast<int>(state.range(0));
+  std::vector<std::unique_ptr<gmi::Steer>> crowd;
+  for (int i = 0; i < n; ++i) {
+    gmi::SteerSettings s;
+    s.start.floor = Eigen::Vector2d(300.0 * (i % 40), 300.0 * (i / 40));
+    crowd.push_back(std::make_unique<gmi::Steer>(model, s, swinging(0, i)));
+    // Spread the characters' stride phases, as a crowd's would be.
+    for (int k = 0; k < i % 67; ++k) crowd.back()->advance(1.0 / 60, swinging(k, i));
+  }
+  int f = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < n; ++i) benchmark::DoNotOptimize(crowd[static_cast<std::size_t>(i)]->advance(1.0 / 60, swinging(f, i)).rho);
+    ++f;
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                             benchmark::Counter::kIsRate);
+  state.counters["us_per_character"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * n,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert, benchmark::Counter::OneK::kIs1000);
+}
+BENCHMARK(BM_SteerCrowd)->Arg(1000)->ArgName("characters")->Unit(benchmark::kMillisecond)->MinTime(2);
+
+}  // namespace
+
+BENCHMARK_MAIN();
