@@ -73,6 +73,13 @@ if(TARGET gmi)
   add_executable(gmi_steer_c_test steer_c_test.c)
   target_link_libraries(gmi_steer_c_test PRIVATE gmi_c m)
   set_target_properties(gmi_steer_c_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+  target_compile_options(gmi_steer_c_test PRIVATE -Wall -Wextra -Wpedantic)
+  if(GMI_SANITIZE)  # as the example (CMakeLists.txt): instrumented, linked by the C++ driver
+    target_compile_options(gmi_steer_c_test PRIVATE -fsanitize=address,undefined
+                           -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    target_link_options(gmi_steer_c_test PRIVATE -fsanitize=address,undefined)
+    set_target_properties(gmi_steer_c_test PROPERTIES LINKER_LANGUAGE CXX)
+  endif()
   add_test(NAME runtime.steer_c COMMAND gmi_steer_c_test ${_d}/walk9.gmi ${_d}/m.gmi)
   set_tests_properties(runtime.steer_c PROPERTIES LABELS runtime
                        FIXTURES_REQUIRED "runtime_model;runtime_walk_model")

@@ -281,7 +281,7 @@ TEST(Steer, ModelWithoutGaitWindowsIsRefusedByName) {
   s.manifest.units = {"", ""};
   std::vector<gmi::SkeletonJoint> js(joints);
   for (int j = 0; j < joints; ++j) {
-    js[j].name = "j" + std::to_string(j);
+    js[j].name = std::to_string(j).insert(0, 1, 'j');
     js[j].parent = j - 1;
     js[j].offset = gmi::Vec3(0, j ? 5 : 0, 0);
     js[j].has_rotation = true;
@@ -291,7 +291,7 @@ TEST(Steer, ModelWithoutGaitWindowsIsRefusedByName) {
   s.controls.resize(n, 2);
   for (int i = 0; i < n; ++i) s.controls.row(i) << 50.0 * (i % 3) + std::sin(i), 40.0 * (i / 3);
   s.scales = Eigen::Vector2d(40, 40);
-  for (int i = 0; i < n; ++i) s.names.push_back("s" + std::to_string(i));
+  for (int i = 0; i < n; ++i) s.names.push_back(std::to_string(i).insert(0, 1, 's'));
   s.body_root = 0;
   for (int j = 0; j < joints; ++j) s.rotation_joints.push_back(j);
   s.clips.push_back(gmi::Motion::rest(s.skeleton, frames, 1.0 / 30));
