@@ -57,9 +57,9 @@ void register_steer(CLI::App& app) {
                   "also draw a top view (PNG or SVG by the extension): the requested path, the "
                   "body root's track, the footprints and the middle of every blend");
   cmd->add_option("--start", *start, "start floor position, e.g. 100,0 (default 0,0)");
-  cmd->add_option("--heading", *heading, "start heading, degrees")->check(CLI::Range(-360.0, 360.0));
-  cmd->add_option("--duration", *duration,
-                  "seconds to walk (default: the last row's time + 4 s)")
+  cmd->add_option("--heading", *heading, "start heading, degrees")
+      ->check(CLI::Range(-360.0, 360.0));
+  cmd->add_option("--duration", *duration, "seconds to walk (default: the last row's time + 4 s)")
       ->check(CLI::Range(0.0, 3600.0));
   cmd->add_option("--fps", *fps, "frames per second of the game loop (default: the model's)")
       ->check(CLI::Range(1.0, 1000.0));
@@ -79,8 +79,10 @@ void register_steer(CLI::App& app) {
       std::error_code e1, e2;
       if (!plot_file->empty() &&
           std::filesystem::weakly_canonical(*plot_file, e1) ==
-              std::filesystem::weakly_canonical(*output, e2) && !e1 && !e2)
-        fail("--plot", "names the file of -o (" + *plot_file + ")", "give each output its own file");
+              std::filesystem::weakly_canonical(*output, e2) &&
+          !e1 && !e2)
+        fail("--plot", "names the file of -o (" + *plot_file + ")",
+             "give each output its own file");
     }
     const auto script = eval::parse_steer_script(read_file(*script_file), *script_file);
     SteerSettings s;
@@ -98,13 +100,15 @@ void register_steer(CLI::App& app) {
     auto model = Model::load(*model_path);
     const double rate = *fps > 0 ? *fps : 1 / model->frame_time();
     if (seconds * rate > 1e6)
-      fail("--duration", "a walk of " + shortest(std::round(seconds * rate)) +
-                             " frames is more than gmi steer records (1e6)",
+      fail("--duration",
+           "a walk of " + shortest(std::round(seconds * rate)) +
+               " frames is more than gmi steer records (1e6)",
            "walk a shorter script or at a lower --fps");
     const eval::SteerReport r = eval::steer_script(model, s, script, seconds, rate);
     if (!plot_file->empty())
-      eval::save_steer_plot(r, *model, *plot_file,
-                            "gmi steer: " + std::filesystem::path(*script_file).filename().string());
+      eval::save_steer_plot(
+          r, *model, *plot_file,
+          "gmi steer: " + std::filesystem::path(*script_file).filename().string());
     MotionWriteOptions wo;
     wo.scale = *scale;
     save_bvh(r.run.motion, *output, wo);
@@ -115,7 +119,9 @@ void register_steer(CLI::App& app) {
         kinds[static_cast<int>(script.front().control.kind)]);
     for (std::size_t k = 0; k < r.windows.size(); ++k) {
       const auto& w = r.windows[k];
-      const double a = w.input.kind == SteerControl::Kind::HeadingSpeed ? w.input.a * 180 / std::numbers::pi : w.input.a;
+      const double a = w.input.kind == SteerControl::Kind::HeadingSpeed
+                           ? w.input.a * 180 / std::numbers::pi
+                           : w.input.a;
       char end[32] = "-";
       if (w.target_distance >= 0) std::snprintf(end, sizeof end, "%.1f", w.target_distance);
       std::printf("%6zu %6.2f %9.1f %9.1f %11.1f %11.1f %11.1f %11.1f %6.2f %6.3f %6d %11s%s%s\n",

@@ -37,9 +37,9 @@ std::shared_ptr<const gmi::Model> walk_model() {
     const auto dir = std::filesystem::temp_directory_path() / "gmi_bench_steer";
     std::filesystem::create_directories(dir);
     const auto manifest = dir / "walk.toml";
-    gmi::write_file_atomic(manifest, gmi::eval::walk_manifest_text(
-                                         std::filesystem::path(GMI_MOCAP_DIR) /
-                                         "bandai-namco-research-motiondataset"));
+    gmi::write_file_atomic(manifest,
+                           gmi::eval::walk_manifest_text(std::filesystem::path(GMI_MOCAP_DIR) /
+                                                         "bandai-namco-research-motiondataset"));
     gmi::SilentProgress quiet;
     const gmi::Manifest m = gmi::load_manifest(manifest);
     const gmi::SampleSet samples = gmi::prepare_samples(m, quiet);
@@ -83,7 +83,12 @@ void BM_SteerAdvance(benchmark::State& state) {
   }
   state.counters["N"] = model->samples();
 }
-BENCHMARK(BM_SteerAdvance)->Arg(0)->Arg(1)->ArgName("resynthesize")->Unit(benchmark::kMicrosecond)->MinTime(2);
+BENCHMARK(BM_SteerAdvance)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("resynthesize")
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(2);
 
 // 1,000 characters on one core: each iteration advances all of them by one 60 fps frame.
 void BM_SteerCrowd(benchmark::State& state) {
@@ -99,16 +104,22 @@ void BM_SteerCrowd(benchmark::State& state) {
   }
   int f = 0;
   for (auto _ : state) {
-    for (int i = 0; i < n; ++i) benchmark::DoNotOptimize(crowd[static_cast<std::size_t>(i)]->advance(1.0 / 60, swinging(f, i)).rho);
+    for (int i = 0; i < n; ++i)
+      benchmark::DoNotOptimize(
+          crowd[static_cast<std::size_t>(i)]->advance(1.0 / 60, swinging(f, i)).rho);
     ++f;
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                             benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["us_per_character"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * n,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert, benchmark::Counter::OneK::kIs1000);
 }
-BENCHMARK(BM_SteerCrowd)->Arg(1000)->ArgName("characters")->Unit(benchmark::kMillisecond)->MinTime(2);
+BENCHMARK(BM_SteerCrowd)
+    ->Arg(1000)
+    ->ArgName("characters")
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2);
 
 }  // namespace
 

@@ -1,8 +1,8 @@
 #include "gmi/eval/steer_eval.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -15,11 +15,11 @@
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/extract.hpp"
-#include "gmi/metrics/motion_metrics.hpp"
-#include "gmi/interp/synthesizer.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/interp/sample_set.hpp"
+#include "gmi/interp/synthesizer.hpp"
 #include "gmi/metrics/foot_sliding.hpp"
+#include "gmi/metrics/motion_metrics.hpp"
 
 namespace gmi::eval {
 
@@ -46,8 +46,8 @@ double wrap(double a) {
 
 }  // namespace steer_eval_detail
 
-using steer_eval_detail::sfmt;
 using steer_eval_detail::percentile;
+using steer_eval_detail::sfmt;
 
 SteerRun run_steer(std::shared_ptr<const Model> model, const SteerSettings& settings,
                    const std::vector<SteerInput>& script, double seconds, double fps) {
@@ -91,9 +91,9 @@ std::vector<double> joint_accelerations(const Motion& motion, int body_root) {
   std::vector<double> out;
   for (int f = 1; f + 1 < motion.frames; ++f)
     for (int j : body)
-      out.push_back((p.block<1, 3>(f + 1, 3 * j) - 2 * p.block<1, 3>(f, 3 * j) +
-                     p.block<1, 3>(f - 1, 3 * j))
-                        .norm());
+      out.push_back(
+          (p.block<1, 3>(f + 1, 3 * j) - 2 * p.block<1, 3>(f, 3 * j) + p.block<1, 3>(f - 1, 3 * j))
+              .norm());
   return out;
 }
 
@@ -149,8 +149,9 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
     for (double t = 0; t <= T; t += 0.1)
       b.inputs.push_back({t, SteerControl::heading_speed(0.2 * t, speed)});
     scripts.push_back(b);
-    Script c{"sudden 90-degree turn", {{0, SteerControl::heading_speed(0, speed)},
-                                       {6, SteerControl::heading_speed(M_PI / 2, speed)}}};
+    Script c{"sudden 90-degree turn",
+             {{0, SteerControl::heading_speed(0, speed)},
+              {6, SteerControl::heading_speed(M_PI / 2, speed)}}};
     c.response = Script::Response::Heading;
     c.change = 6;
     c.heading = M_PI / 2;
@@ -158,7 +159,8 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
     Script d{"zig-zag, reversing every stride", {}};
     int k = 0;
     for (double t = 0; t <= T; t += stride_s, ++k)
-      d.inputs.push_back({t, SteerControl::axes(mean_f, (k % 2 ? 0.8 * lower_left : 0.8 * upper_left))});
+      d.inputs.push_back(
+          {t, SteerControl::axes(mean_f, (k % 2 ? 0.8 * lower_left : 0.8 * upper_left))});
     scripts.push_back(d);
     Script e{"target jumping every 0.5 s", {}};
     std::uint64_t x = 12345;
@@ -214,10 +216,13 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
       for (int f = std::max(f0, P); f < motion.frames; ++f) {
         const Eigen::Vector2d d(st(f, 0) - st(f - P, 0), st(f, 1) - st(f - P, 1));
         // Travel heading over the last stride (Y-up: floor (x, z), heading from +z toward +x).
-        const Vec3 v = motion.skeleton->up() == UpAxis::Y ? Vec3(d[0], 0, d[1]) : Vec3(d[0], d[1], 0);
-        const Vec3 up = up_vector(motion.skeleton->up()), fw = forward_vector(motion.skeleton->up());
+        const Vec3 v =
+            motion.skeleton->up() == UpAxis::Y ? Vec3(d[0], 0, d[1]) : Vec3(d[0], d[1], 0);
+        const Vec3 up = up_vector(motion.skeleton->up()),
+                   fw = forward_vector(motion.skeleton->up());
         const double h = std::atan2(v.dot(up.cross(fw)), v.dot(fw));
-        if (std::abs(steer_eval_detail::wrap(h - sc.heading)) < 10 * M_PI / 180) return (f - f0) * ft / stride_s;
+        if (std::abs(steer_eval_detail::wrap(h - sc.heading)) < 10 * M_PI / 180)
+          return (f - f0) * ft / stride_s;
       }
       return -1.0;
     }
@@ -298,9 +303,12 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
   for (const SteerRow& r : out.rows) {
     std::string resp = "-";
     if (r.response >= 0) {
-      if (r.script.find("90") != std::string::npos) resp = sfmt("%.2f strides", r.response);
-      else if (r.script.find("jumping") != std::string::npos) resp = sfmt("%.1f cm closest", r.response);
-      else if (r.script.find("circling") != std::string::npos) resp = sfmt("%.0f cm mean lag", r.response);
+      if (r.script.find("90") != std::string::npos)
+        resp = sfmt("%.2f strides", r.response);
+      else if (r.script.find("jumping") != std::string::npos)
+        resp = sfmt("%.1f cm closest", r.response);
+      else if (r.script.find("circling") != std::string::npos)
+        resp = sfmt("%.0f cm mean lag", r.response);
     } else if (r.script.find("90") != std::string::npos) {
       resp = "not reached";
     }
@@ -311,8 +319,8 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
        << sfmt("%.3f", r.rho_mean) << " / " << sfmt("%.3f", r.rho_min) << " | "
        << sfmt("%.0f%%", 100 * r.clamped) << " |\n";
   }
-  md << "\nStride " << sfmt("%.1f", stride_len) << " cm, " << sfmt("%.2f", stride_s)
-     << " s; speed " << sfmt("%.1f", speed) << " cm/s (the samples' mean); " << sfmt("%.0f", T)
+  md << "\nStride " << sfmt("%.1f", stride_len) << " cm, " << sfmt("%.2f", stride_s) << " s; speed "
+     << sfmt("%.1f", speed) << " cm/s (the samples' mean); " << sfmt("%.0f", T)
      << " s per script at the model's " << sfmt("%.0f", 1 / m.frame_time())
      << " fps; accelerations: |second difference| of every body joint's position (toes "
         "included), cm per frame^2.\n";
@@ -320,7 +328,6 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
   write_file_atomic(s.out / "steer.md", out.table);
   return out;
 }
-
 
 std::vector<SteerInput> parse_steer_script(const std::string& text, const std::string& source) {
   std::vector<SteerInput> out;
@@ -373,12 +380,14 @@ std::vector<SteerInput> parse_steer_script(const std::string& text, const std::s
       if (f[k].empty() || r.ec != std::errc() || r.ptr != f[k].data() + f[k].size() ||
           !std::isfinite(v[k]))
         fail(where, "'" + names[k] + "' is not a finite number: '" + printable(f[k]) + "'");
-      if (std::abs(v[k]) > 1e9) fail(where, "'" + names[k] + "' = " + shortest(v[k]) + " is beyond +-1e9");
+      if (std::abs(v[k]) > 1e9)
+        fail(where, "'" + names[k] + "' = " + shortest(v[k]) + " is beyond +-1e9");
     }
     if (v[0] < 0) fail(where, "time " + shortest(v[0]) + " is negative");
     if (!out.empty() && v[0] < out.back().time)
-      fail(where, "time " + shortest(v[0]) + " is before the previous row's " +
-                      shortest(out.back().time), "rows are in time order");
+      fail(where,
+           "time " + shortest(v[0]) + " is before the previous row's " + shortest(out.back().time),
+           "rows are in time order");
     SteerInput row;
     row.time = v[0];
     row.control.kind = kind;
@@ -386,7 +395,9 @@ std::vector<SteerInput> parse_steer_script(const std::string& text, const std::s
     row.control.b = v[2];
     out.push_back(row);
   }
-  if (!header) fail(source, "no header line", "start with 'time,forward,left', 'time,heading,speed' or 'time,x,z'");
+  if (!header)
+    fail(source, "no header line",
+         "start with 'time,forward,left', 'time,heading,speed' or 'time,x,z'");
   if (out.empty()) fail(source, "the script has no rows");
   return out;
 }
@@ -415,7 +426,8 @@ SteerReport steer_script(std::shared_ptr<const Model> model, const SteerSettings
     wr.achieved = extract_control(seg, m.extractor(), br, "window");
     if (wr.input.kind == SteerControl::Kind::Target) {
       const auto st = align::root_states(seg, br);
-      wr.target_distance = std::hypot(st(seg.frames - 1, 0) - wr.input.a, st(seg.frames - 1, 1) - wr.input.b);
+      wr.target_distance =
+          std::hypot(st(seg.frames - 1, 0) - wr.input.a, st(seg.frames - 1, 1) - wr.input.b);
     }
     r.windows.push_back(wr);
   }
@@ -456,7 +468,8 @@ SteerReport steer_script(std::shared_ptr<const Model> model, const SteerSettings
       r.requested.emplace_back(c.a, c.b);
     } else if (c.kind == SteerControl::Kind::HeadingSpeed) {
       const Vec3 d = yaw_rotation(c.a, upv) * fw;
-      const Eigen::Vector2d d2 = up == UpAxis::Y ? Eigen::Vector2d(d.x(), d.z()) : Eigen::Vector2d(d.x(), d.y());
+      const Eigen::Vector2d d2 =
+          up == UpAxis::Y ? Eigen::Vector2d(d.x(), d.z()) : Eigen::Vector2d(d.x(), d.y());
       p += std::max(0.0, std::min(t1, seconds) - script[k].time) * std::abs(c.b) * d2;
       r.requested.push_back(p);
     }

@@ -28,10 +28,12 @@ Quat angle_axis(double angle, const Vec3& axis) {
   return Quat(Eigen::AngleAxisd(angle, axis));
 }
 
-double safe_acos(double x) { return std::acos(std::clamp(x, -1.0, 1.0)); }
+double safe_acos(double x) {
+  return std::acos(std::clamp(x, -1.0, 1.0));
+}
 
 [[noreturn]] void steer_fault(const std::string& where, const std::string& what,
-                        const std::string& hint) {
+                              const std::string& hint) {
   throw ModelFault(format_error(where, what, hint));
 }
 
@@ -42,7 +44,7 @@ using namespace steer_detail;
 struct Steer::Window {
   explicit Window(std::shared_ptr<const Model> m) : synth(std::move(m)), c(2) {}
   Synthesizer synth;
-  Eigen::VectorXd c;  // the control synthesized (axes' units)
+  Eigen::VectorXd c;    // the control synthesized (axes' units)
   double L = 1, P = 1;  // output frames - 1, frames per stride
   double heading = 0;   // placement: canonical -> world yaw
   Eigen::Vector2d shift{0, 0};
@@ -93,14 +95,17 @@ Steer::Steer(std::shared_ptr<const Model> model, const SteerSettings& settings,
   for (auto* v : {&lr_, &lr_b_, &lr_c_, &gr_}) v->assign(J, Quat::Identity());
   for (int k = 0; k < 3; ++k) {
     auto w = std::make_unique<Window>(model_);
-    for (int s = 0; s < 2; ++s) w->clt[s].assign(J, Vec3(0, 0, 0)), w->clr[s].assign(J, Quat::Identity());
+    for (int s = 0; s < 2; ++s)
+      w->clt[s].assign(J, Vec3(0, 0, 0)), w->clr[s].assign(J, Quat::Identity());
     windows_.push_back(std::move(w));
   }
   // The static transform above the body root (the reference's frame 0, as Synthesizer copies it).
   sample_pose(m.reference_motion(), 0, lt_.data(), lr_.data());
   forward_kinematics(*m.skeleton(), lt_.data(), lr_.data(), gp_.data(), gr_.data());
   const int parent = m.skeleton()->parent(body_root_);
-  if (parent >= 0) parent_r_ = gr_[static_cast<std::size_t>(parent)], parent_t_ = gp_[static_cast<std::size_t>(parent)];
+  if (parent >= 0)
+    parent_r_ = gr_[static_cast<std::size_t>(parent)],
+    parent_t_ = gp_[static_cast<std::size_t>(parent)];
 
   if (settings_.foot_lock)
     if (auto f = align::guess_feet(*m.skeleton())) {
@@ -120,9 +125,11 @@ Steer::Steer(std::shared_ptr<const Model> model, const SteerSettings& settings,
         if (foot.hip < 0) lock_ = false;
         foot.ankle_low = foot.toe_low = INFINITY;
         for (int fr = 0; fr < ref.frames; ++fr) {
-          foot.ankle_low = std::min(foot.ankle_low, p.block<1, 3>(fr, 3 * foot.ankle).dot(up_.transpose()));
+          foot.ankle_low =
+              std::min(foot.ankle_low, p.block<1, 3>(fr, 3 * foot.ankle).dot(up_.transpose()));
           if (foot.toe >= 0)
-            foot.toe_low = std::min(foot.toe_low, p.block<1, 3>(fr, 3 * foot.toe).dot(up_.transpose()));
+            foot.toe_low =
+                std::min(foot.toe_low, p.block<1, 3>(fr, 3 * foot.toe).dot(up_.transpose()));
         }
       }
     }
@@ -306,16 +313,21 @@ void Steer::reset(const align::FloorPlacement& start, const SteerControl& contro
   lock_feet(0);
 }
 
-const align::FloorPlacement& Steer::window_frame() const { return windows_[static_cast<std::size_t>(newest_)]->frame; }
+const align::FloorPlacement& Steer::window_frame() const {
+  return windows_[static_cast<std::size_t>(newest_)]->frame;
+}
 Eigen::Vector2d Steer::window_control() const {
   const Window& w = *windows_[static_cast<std::size_t>(newest_)];
   return {w.c[0], w.c[1]};
 }
-double Steer::window_rho() const { return windows_[static_cast<std::size_t>(newest_)]->rho; }
+double Steer::window_rho() const {
+  return windows_[static_cast<std::size_t>(newest_)]->rho;
+}
 
 const SteerFrame& Steer::advance(double dt, const SteerControl& control) {
   check(control);
-  if (!(dt >= 0 && dt <= 10)) fail("steer advance", "dt = " + shortest(dt) + " s is not within 0..10");
+  if (!(dt >= 0 && dt <= 10))
+    fail("steer advance", "dt = " + shortest(dt) + " s is not within 0..10");
   frame_.switched = false;
   const Model& m = *model_;
   const double ft = m.frame_time();
@@ -326,7 +338,8 @@ const SteerFrame& Steer::advance(double dt, const SteerControl& control) {
     left -= step;
     Window& n = *windows_[static_cast<std::size_t>(newest_)];
     double pn = n.P;
-    if (fading_ >= 0) pn = (1 - fade_v_) * windows_[static_cast<std::size_t>(fading_)]->P + fade_v_ * n.P;
+    if (fading_ >= 0)
+      pn = (1 - fade_v_) * windows_[static_cast<std::size_t>(fading_)]->P + fade_v_ * n.P;
     double rate = 1 / pn;
     if (older_ >= 0) {
       const double w = smoothstep(u_);
@@ -407,9 +420,9 @@ void Steer::compose() {
   for (std::size_t j = 0; j < J; ++j)
     if (!lt_[j].allFinite() || !lr_[j].coeffs().allFinite())
       steer_fault("model '" + printable(model_->name()) + "'",
-            "synthesized a non-finite pose while steering (joint '" +
-                printable(model_->skeleton()->joint(static_cast<int>(j)).name) + "')",
-            "its predictions overflow this far outside its samples, or the model is damaged");
+                  "synthesized a non-finite pose while steering (joint '" +
+                      printable(model_->skeleton()->joint(static_cast<int>(j)).name) + "')",
+                  "its predictions overflow this far outside its samples, or the model is damaged");
   frame_.rho = rho;
   frame_.time = time_;
   frame_.phase = u_;
@@ -467,7 +480,8 @@ void Steer::lock_feet(double dt) {
       // the blend's own stretch, when longer) the reach is approached exponentially, up to half
       // the room left, so a hold the hip cannot reach does not snap the knee straight.
       double lat = std::max((goal - A).norm(), std::abs(lab - lcb) + 1e-6);
-      const double soft = std::max(0.97 * (lab + lcb), std::min((C - A).norm(), 0.999 * (lab + lcb)));
+      const double soft =
+          std::max(0.97 * (lab + lcb), std::min((C - A).norm(), 0.999 * (lab + lcb)));
       const double room = 0.5 * (lab + lcb - soft);
       if (lat > soft) lat = room > 0 ? soft + room * (1 - std::exp(-(lat - soft) / room)) : soft;
       const double ac_ab_0 = safe_acos((C - A).normalized().dot((B - A).normalized()));
@@ -481,7 +495,8 @@ void Steer::lock_feet(double dt) {
       Vec3 axis1 = (C - A).cross(goal - A);
       const Quat foot_gr = gr_[c];
       Quat ra = angle_axis(ac_ab_1 - ac_ab_0, gr_[a].conjugate() * axis0);
-      if (axis1.norm() > 1e-12) ra = ra * angle_axis(ac_at_0, gr_[a].conjugate() * axis1.normalized());
+      if (axis1.norm() > 1e-12)
+        ra = ra * angle_axis(ac_at_0, gr_[a].conjugate() * axis1.normalized());
       const Quat rb = angle_axis(ba_bc_1 - ba_bc_0, gr_[b].conjugate() * axis0);
       lr_[a] = (lr_[a] * ra).normalized();
       lr_[b] = (lr_[b] * rb).normalized();

@@ -11,14 +11,14 @@
 #include "gmi/gmi.h"
 
 static int failures = 0;
-#define CHECK(cond, ...)                                  \
-  do {                                                    \
-    if (!(cond)) {                                        \
-      ++failures;                                         \
+#define CHECK(cond, ...)                                                 \
+  do {                                                                   \
+    if (!(cond)) {                                                       \
+      ++failures;                                                        \
       fprintf(stderr, "%s:%d: failed: %s: ", __FILE__, __LINE__, #cond); \
-      fprintf(stderr, __VA_ARGS__);                       \
-      fprintf(stderr, "\n");                              \
-    }                                                     \
+      fprintf(stderr, __VA_ARGS__);                                      \
+      fprintf(stderr, "\n");                                             \
+    }                                                                    \
   } while (0)
 
 int main(int argc, char** argv) {
@@ -55,9 +55,11 @@ int main(int argc, char** argv) {
     double rho = -1;
     unsigned flags = 0;
     CHECK(gmi_steer_advance(a, 1.0 / 60, GMI_STEER_HEADING_SPEED, heading, 100, &rho, &flags) ==
-              GMI_OK, "%s", gmi_last_error());
-    CHECK(gmi_steer_advance(b, 1.0 / 60, GMI_STEER_HEADING_SPEED, heading, 100, NULL, NULL) ==
-              GMI_OK, "%s", gmi_last_error());
+              GMI_OK,
+          "%s", gmi_last_error());
+    CHECK(
+        gmi_steer_advance(b, 1.0 / 60, GMI_STEER_HEADING_SPEED, heading, 100, NULL, NULL) == GMI_OK,
+        "%s", gmi_last_error());
     CHECK(rho >= 0 && rho <= 1, "rho %g", rho);
     if (rho < rho_min) rho_min = rho;
     if (flags & GMI_STEER_FLAG_SWITCHED) ++switches;
@@ -85,8 +87,8 @@ int main(int argc, char** argv) {
 
   /* A non-finite control: refused, nothing changed. */
   gmi_steer_pose(a, rot_a, NULL, NULL, NULL);
-  CHECK(gmi_steer_advance(a, 1.0 / 60, GMI_STEER_TARGET, NAN, 0, NULL, NULL) ==
-            GMI_ERROR_ARGUMENT, "NaN accepted");
+  CHECK(gmi_steer_advance(a, 1.0 / 60, GMI_STEER_TARGET, NAN, 0, NULL, NULL) == GMI_ERROR_ARGUMENT,
+        "NaN accepted");
   CHECK(strstr(gmi_last_error(), "is not finite") != NULL, "message: %s", gmi_last_error());
   CHECK(gmi_steer_advance(a, INFINITY, GMI_STEER_AXES, 200, 0, NULL, NULL) == GMI_ERROR_ARGUMENT,
         "dt = inf accepted");
@@ -119,7 +121,7 @@ int main(int argc, char** argv) {
   free(rot_a);
   free(rot_b);
   free(pos);
-  printf("steer C ABI: %d windows in 10 s, walked %.1f cm, rho min %.3f, %d failure(s)\n",
-         switches, walked, rho_min, failures);
+  printf("steer C ABI: %d windows in 10 s, walked %.1f cm, rho min %.3f, %d failure(s)\n", switches,
+         walked, rho_min, failures);
   return failures ? 1 : 0;
 }

@@ -49,3 +49,13 @@ if(TARGET gmi)
                STDERR_RE "^gmi: error: [^\n]*nan[.]csv:3: 'x' is not a finite number: 'nan'"
                PROPERTIES FIXTURES_REQUIRED steer_cli)
 endif()
+
+# The evaluation on the 26 walks (docs/results.md, "Steering live"): the table's captured row and
+# a row of every method for the six scripts (about 2 s).
+if(TARGET gmi)
+  gmi_cli_test(NAME cli.steer.demo
+               ARGS demo^^--steer^^-q^^--data^^${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset^^-o^^${CMAKE_CURRENT_BINARY_DIR}/demo
+               CLEAN ${CMAKE_CURRENT_BINARY_DIR}/demo
+               STDOUT_RE "\\| captured windows \\(26\\) \\| - \\| 1\\.55 / 1\\.98 \\|^^\\| straight ahead \\| steer \\(next stride\\) \\|^^\\| pointer circling [^\n]*\\| gmi chain \\(same path\\) \\|^^\\| sudden 90-degree turn \\| blend space \\(next stride\\) [^\n]* strides \\|"
+               EXISTS ${CMAKE_CURRENT_BINARY_DIR}/demo/steer.md)
+endif()

@@ -35,7 +35,8 @@ gmi::Motion steer_record(gmi::Steer& steer, int frames, double dt, Control contr
     const gmi::SteerFrame& fr = f == 0 ? steer.frame() : steer.advance(dt, control(f));
     std::copy(fr.translations, fr.translations + J, out.translations.begin() + long(f) * J);
     std::copy(fr.rotations, fr.rotations + J, out.rotations.begin() + long(f) * J);
-    if (windows && fr.windows != seen) windows->push_back(steer.window_control()), seen = fr.windows;
+    if (windows && fr.windows != seen)
+      windows->push_back(steer.window_control()), seen = fr.windows;
   }
   return out;
 }
@@ -47,9 +48,9 @@ std::vector<double> steer_accelerations(const gmi::Motion& motion, int body_root
   std::vector<double> out;
   for (int f = 1; f + 1 < motion.frames; ++f)
     for (int j : body)
-      out.push_back((p.block<1, 3>(f + 1, 3 * j) - 2 * p.block<1, 3>(f, 3 * j) +
-                     p.block<1, 3>(f - 1, 3 * j))
-                        .norm());
+      out.push_back(
+          (p.block<1, 3>(f + 1, 3 * j) - 2 * p.block<1, 3>(f, 3 * j) + p.block<1, 3>(f - 1, 3 * j))
+              .norm());
   return out;
 }
 
@@ -77,7 +78,8 @@ TEST(Steer, StartsAtItsStartFacingItsHeading) {
   s.start.heading = 0.7;
   gmi::Steer steer(walk.model, s, SteerControl::axes(230, 0));
   const double dt = walk.model->frame_time();
-  const gmi::Motion m = steer_record(steer, 120, dt, [](int) { return SteerControl::axes(230, 0); });
+  const gmi::Motion m =
+      steer_record(steer, 120, dt, [](int) { return SteerControl::axes(230, 0); });
   const auto st = gmi::align::root_states(m, walk.model->body_root());
   EXPECT_NEAR(st(0, 0), 120, 1e-9);
   EXPECT_NEAR(st(0, 1), -40, 1e-9);
@@ -155,8 +157,10 @@ TEST(Steer, ControlChangedEveryFrameForAMinuteStaysFiniteInBoundsWithoutPops) {
   // The thresholds: p99 at most 1.2 times the captured walks', no frame above their
   // largest (measured on this model: p99 2.65 against 2.92, largest 4.89 against 5.01 cm per
   // frame^2; before the pose cache kept t0 through t1's fill, the switches reached 10).
-  std::printf("a minute of swinging controls: acceleration p99 %.3f (captured %.3f), largest %.3f "
-              "(captured %.3f)\n", p99, cap_p99, largest, cap_max);
+  std::printf(
+      "a minute of swinging controls: acceleration p99 %.3f (captured %.3f), largest %.3f "
+      "(captured %.3f)\n",
+      p99, cap_p99, largest, cap_max);
   EXPECT_LE(p99, 1.2 * cap_p99) << "captured p99 " << cap_p99;
   EXPECT_LE(largest, cap_max) << "captured largest " << cap_max;
 }
@@ -212,9 +216,8 @@ TEST(Steer, TurnsToANewHeadingAndReachesATarget) {
   {
     const Eigen::Vector2d target(350, 500);  // x (left), z (ahead)
     gmi::Steer steer(walk.model, {}, SteerControl::target(target[0], target[1]));
-    const gmi::Motion mo = steer_record(steer, 10 * stride, dt, [&](int) {
-      return SteerControl::target(target[0], target[1]);
-    });
+    const gmi::Motion mo = steer_record(
+        steer, 10 * stride, dt, [&](int) { return SteerControl::target(target[0], target[1]); });
     const auto st = gmi::align::root_states(mo, m.body_root());
     double closest = 1e9;
     for (int f = 0; f < mo.frames; ++f)
@@ -250,25 +253,29 @@ TEST(Steer, NonFiniteControlsAreRefusedAndTheStateKept) {
   const auto& walk = gmi::test::steer_walk();
   gmi::Steer a(walk.model), b(walk.model);
   for (int f = 0; f < 50; ++f)
-    a.advance(1.0 / 60, SteerControl::axes(220, 30)), b.advance(1.0 / 60, SteerControl::axes(220, 30));
+    a.advance(1.0 / 60, SteerControl::axes(220, 30)),
+        b.advance(1.0 / 60, SteerControl::axes(220, 30));
   const double nan = std::nan(""), inf = INFINITY;
-  for (const SteerControl& bad :
-       {SteerControl::axes(nan, 0), SteerControl::heading_speed(0, inf),
-        SteerControl::target(-inf, 3)}) {
+  for (const SteerControl& bad : {SteerControl::axes(nan, 0), SteerControl::heading_speed(0, inf),
+                                  SteerControl::target(-inf, 3)}) {
     const std::string e = gmi::test::error_of([&] { a.advance(1.0 / 60, bad); });
     EXPECT_NE(e.find("steer control"), std::string::npos) << e;
     EXPECT_NE(e.find("is not finite"), std::string::npos) << e;
   }
-  EXPECT_NE(gmi::test::error_of([&] { a.advance(nan, SteerControl::axes(220, 30)); }).find("dt = nan"),
-            std::string::npos);
-  EXPECT_NE(gmi::test::error_of([&] { a.advance(-1, SteerControl::axes(220, 30)); }).find("not within 0..10"),
+  EXPECT_NE(
+      gmi::test::error_of([&] { a.advance(nan, SteerControl::axes(220, 30)); }).find("dt = nan"),
+      std::string::npos);
+  EXPECT_NE(gmi::test::error_of([&] {
+              a.advance(-1, SteerControl::axes(220, 30));
+            }).find("not within 0..10"),
             std::string::npos);
   // The refused calls changed nothing: a walks on exactly as b, which never saw them.
   for (int f = 0; f < 100; ++f) {
     const gmi::SteerFrame& fa = a.advance(1.0 / 60, SteerControl::axes(220, 30));
     const gmi::SteerFrame& fb = b.advance(1.0 / 60, SteerControl::axes(220, 30));
     ASSERT_EQ(fa.time, fb.time);
-    for (int j = 0; j < fa.joints; ++j) ASSERT_EQ(fa.rotations[j].coeffs(), fb.rotations[j].coeffs());
+    for (int j = 0; j < fa.joints; ++j)
+      ASSERT_EQ(fa.rotations[j].coeffs(), fb.rotations[j].coeffs());
   }
 }
 

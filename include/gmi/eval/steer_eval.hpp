@@ -49,14 +49,14 @@ std::vector<SteerInput> parse_steer_script(const std::string& text, const std::s
 
 // What gmi steer reports per window (as gmi chain per segment) and for the whole walk.
 struct SteerWindowReport {
-  double time = 0;                    // when it was synthesized, seconds
-  SteerControl input;                 // the script's control then
-  Eigen::Vector2d requested{0, 0};    // the control it was synthesized for (mapped, clamped)
-  Eigen::Vector2d achieved{0, 0};     // the model's extractor on the window synthesized alone
+  double time = 0;                  // when it was synthesized, seconds
+  SteerControl input;               // the script's control then
+  Eigen::Vector2d requested{0, 0};  // the control it was synthesized for (mapped, clamped)
+  Eigen::Vector2d achieved{0, 0};   // the model's extractor on the window synthesized alone
   double rho = 0;
-  int frames = 0;                     // the window's own frames
+  int frames = 0;  // the window's own frames
   bool clamped = false, extrapolated = false;
-  double target_distance = -1;        // target scripts: the window's end from the target
+  double target_distance = -1;  // target scripts: the window's end from the target
 };
 struct SteerReport {
   std::vector<SteerWindowReport> windows;

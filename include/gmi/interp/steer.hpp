@@ -73,20 +73,20 @@ struct SteerSettings {
 // What advance() returns: views into the controller's buffers, valid until its next call.
 struct SteerFrame {
   int joints = 0;
-  const Quat* rotations = nullptr;    // local rotations, joints entries
-  const Vec3* translations = nullptr; // local translations, joints entries
-  const Vec3* positions = nullptr;    // global positions (SteerSettings::positions), else null
-  Vec3 root_position{0, 0, 0};        // the body root's global transform
+  const Quat* rotations = nullptr;     // local rotations, joints entries
+  const Vec3* translations = nullptr;  // local translations, joints entries
+  const Vec3* positions = nullptr;     // global positions (SteerSettings::positions), else null
+  Vec3 root_position{0, 0, 0};         // the body root's global transform
   Quat root_rotation = Quat::Identity();
-  bool contact[2] = {false, false};   // left, right foot planted (foot locking on)
-  double rho = 1;                     // the blended windows' reliability
-  double time = 0;                    // seconds since reset
-  double phase = 0;                   // gait phase of the newest window, strides (0..K)
-  bool blending = false;              // two windows blended (the overlap)
-  bool switched = false;              // a window was synthesized during this call
-  bool clamped = false;               // the newest window's mapped control was clamped
-  bool extrapolated = false;          // ... or lies outside the bounds (extrapolate)
-  long windows = 0;                   // windows synthesized since reset
+  bool contact[2] = {false, false};  // left, right foot planted (foot locking on)
+  double rho = 1;                    // the blended windows' reliability
+  double time = 0;                   // seconds since reset
+  double phase = 0;                  // gait phase of the newest window, strides (0..K)
+  bool blending = false;             // two windows blended (the overlap)
+  bool switched = false;             // a window was synthesized during this call
+  bool clamped = false;              // the newest window's mapped control was clamped
+  bool extrapolated = false;         // ... or lies outside the bounds (extrapolate)
+  long windows = 0;                  // windows synthesized since reset
 };
 
 class Steer {
@@ -139,8 +139,8 @@ class Steer {
   Vec3 up_, fwd_, left_;
   Quat parent_r_ = Quat::Identity();  // global transform of the body root's parent (static)
   Vec3 parent_t_{0, 0, 0};
-  double mean_d_ = 0;  // the samples' mean window displacement
-  Eigen::Vector2d mean_c_{0, 0};  // and mean control
+  double mean_d_ = 0;                             // the samples' mean window displacement
+  Eigen::Vector2d mean_c_{0, 0};                  // and mean control
   std::vector<std::unique_ptr<Window>> windows_;  // 3 slots
   int older_ = -1, newest_ = 0, fading_ = -1;     // slot indices (-1: none)
   double u_ = 0;                                  // phase of the newest window, strides
@@ -154,11 +154,11 @@ class Steer {
     int ankle = -1, toe = -1, knee = -1, hip = -1;
     double ankle_low = 0, toe_low = 0;  // lowest heights in the reference
     bool ankle_down = false, toe_down = false;
-    int planted = 0;                    // 0 none, 1 ankle, 2 toe
-    Eigen::Vector2d lock{0, 0};         // floor point the planted point is held at
-    Eigen::Vector2d offset{0, 0};       // applied floor offset of the ankle
-    Eigen::Vector2d release{0, 0};      // offset when released
-    double released = 1e9;              // seconds since release
+    int planted = 0;                // 0 none, 1 ankle, 2 toe
+    Eigen::Vector2d lock{0, 0};     // floor point the planted point is held at
+    Eigen::Vector2d offset{0, 0};   // applied floor offset of the ankle
+    Eigen::Vector2d release{0, 0};  // offset when released
+    double released = 1e9;          // seconds since release
     Vec3 prev_ankle{0, 0, 0}, prev_toe{0, 0, 0};
     bool has_prev = false;
   };
