@@ -31,7 +31,8 @@ void register_steer(CLI::App& app) {
       "  gmi steer walk.gmi --script examples/steer/turn.csv -o turn.bvh\n"
       "  gmi steer walk.gmi --script examples/steer/targets.csv -o targets.bvh --plot top.png\n"
       "  gmi steer walk.gmi --script examples/steer/zigzag.csv -o zigzag.bvh --fps 60\n"
-      "(walk.gmi: gmi demo --walk writes out/demo-walk/walk.toml; gmi build it.)");
+      "walk.gmi: gmi demo --walk --modes per-pose writes out/demo-walk/walk.toml, then\n"
+      "  gmi build out/demo-walk/walk.toml -o walk.gmi");
   auto model_path = std::make_shared<std::string>();
   auto script_file = std::make_shared<std::string>();
   auto output = std::make_shared<std::string>();
