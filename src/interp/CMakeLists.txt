@@ -23,7 +23,7 @@ endif()
 # interface and that each of its public headers compiles on its own (docs/architecture.md).
 gmi_module(NAME runtime
   SOURCES mode.cpp extractor_settings.cpp rbf.cpp extract.cpp blend_space.cpp model_io.cpp
-          synthesizer.cpp length_bound.cpp reliability_grid.cpp kernel_series.cpp aim.cpp
+          synthesizer.cpp length_bound.cpp reliability_grid.cpp kernel_series.cpp aim.cpp steer.cpp
   DEPS Threads::Threads gmi::align gmi::geostat)
 # qhull for the blend-space triangulation: the package's static reentrant library, except in a
 # shared module (the Python extension, python/CMakeLists.txt, sets the target property
