@@ -39,3 +39,5 @@ gmi_experiment(rbf_support gmi::eval)
 gmi_experiment(suggest gmi::eval)
 # Issue 11: the closed-form leave-one-out's choices against the fold-by-fold ones.
 gmi_experiment(loo_choice gmi::interp gmi::gen)
+# Issue 31: the expected error's definitions against rho, reaching demo and walks.
+gmi_experiment(expected_error gmi::eval)

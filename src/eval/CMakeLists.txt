@@ -1,2 +1,3 @@
 gmi_module(NAME eval SOURCES evaluate.cpp demo.cpp figures.cpp reliability_tools.cpp compare.cpp
+  calibration.cpp
   DEPS gmi::motion gmi::metrics gmi::interp gmi::gen gmi::plot)

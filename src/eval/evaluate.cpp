@@ -196,6 +196,7 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
     LooSample row;
     row.name = samples.names[x];
     row.rho = syn.reliability();
+    row.expected = ErrorModel(model).at(syn, c);
     row.joint_error = aligned_joint_error(samples, model, x);
     auto t0 = Clock::now();
     Motion m = syn.synthesize(c);

@@ -24,6 +24,7 @@ endif()
 gmi_module(NAME runtime
   SOURCES mode.cpp extractor_settings.cpp rbf.cpp extract.cpp blend_space.cpp model_io.cpp
           synthesizer.cpp length_bound.cpp reliability_grid.cpp kernel_series.cpp aim.cpp
+          expected_error.cpp
   DEPS Threads::Threads gmi::align gmi::geostat)
 # gmi::interp: the offline side of the interpolator (manifests, samples, the builder, the
 # blend-space triangulation with qhull, per-frame variograms) on the runtime.

@@ -13,6 +13,7 @@
 #include "gmi/metrics/foot_sliding.hpp"
 #include "gmi/interp/aim.hpp"
 #include "gmi/interp/builder.hpp"
+#include "gmi/interp/expected_error.hpp"
 #include "gmi/interp/model.hpp"
 #include "gmi/interp/sample_set.hpp"
 
@@ -89,6 +90,9 @@ struct LooSample {
   // facing frame
   double control_error = 0;
   double rho = 0;            // reliability at c of the model without the sample
+  // The expected error at c of the model without the sample (interp/expected_error.hpp, calibrated
+  // on that model's own samples): pose (against pose_error) and control (against control_error).
+  ExpectedError expected;
   FootSliding sliding;       // of the synthesized motion
 };
 

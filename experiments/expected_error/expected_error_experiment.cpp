@@ -1,0 +1,180 @@
+// Experiment of issue 31 (not a timing benchmark): which definition of the expected error
+// (interp/expected_error.hpp, ErrorMethod) ranks the errors and covers them with its 80% intervals,
+// against rho as a predictor.
+//
+// Reaching: for each seed the demo's family (16 clips) and its per-pose model as gmi demo builds
+// it (axis factors and p by the constraint's leave-one-out), 500 targets uniform in the bounds
+// (eval::uniform_controls, the demo's); actual error: the right hand's 3D distance at the last frame
+// from the noise-free target (the demo's judge); predicted: each method's expected effector error
+// and its 80% interval, and 1 - rho.
+// Walks: the 26 Bandai walks (gmi demo --walk's manifest), each left out in turn, the model built
+// from the other 25 (p chosen once on the 26, as eval::leave_one_out does), its motion at the
+// left-out control compared with the capture: pose error (gmi::pose_error) and displacement error;
+// predicted: each method's expected pose and control error of the fold's model at that control.
+//   build/release/experiments/expected_error/gmi_experiment_expected_error WALK_DATA [first seed] [seeds] [exponent, default 2]
+// WALK_DATA: the folder of the Bandai clips (../shared/data/mocap/bandai-namco-research-motiondataset);
+// "-" skips the walks.
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "gmi/core/io.hpp"
+#include "gmi/eval/calibration.hpp"
+#include "gmi/eval/demo.hpp"
+#include "gmi/eval/evaluate.hpp"
+#include "gmi/interp/expected_error.hpp"
+#include "gmi/interp/manifest.hpp"
+#include "gmi/interp/synthesizer.hpp"
+#include "gmi/metrics/motion_metrics.hpp"
+#include "reach_family.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr gmi::ErrorMethod kMethods[] = {gmi::ErrorMethod::Scaled, gmi::ErrorMethod::Conformal,
+                                         gmi::ErrorMethod::Field, gmi::ErrorMethod::FieldConformal,
+                                         gmi::ErrorMethod::Auto};
+double g_exponent = gmi::kDefaultErrorExponent;  // ErrorModel's exponent (the program's last argument)
+
+struct Column {
+  Eigen::VectorXd e, lo, hi;
+  explicit Column(int n) : e(n), lo(n), hi(n) {}
+  void set(int k, const gmi::ErrorInterval& i) {
+    e[k] = i.expected;
+    lo[k] = i.lower;
+    hi[k] = i.upper;
+  }
+};
+
+void print_row(const char* what, const std::vector<Column>& cols, const Eigen::VectorXd& actual,
+               const Eigen::VectorXd& rho) {
+  std::printf("%s | rho: Spearman %.2f", what,
+              gmi::eval::error_calibration(cols[0].e, cols[0].lo, cols[0].hi, actual, rho)
+                  .spearman_rho);
+  for (std::size_t m = 0; m < cols.size(); ++m) {
+    const auto c = gmi::eval::error_calibration(cols[m].e, cols[m].lo, cols[m].hi, actual);
+    std::printf(" | %s: Spearman %.2f, coverage %.1f%%, mean %.2f (actual %.2f)",
+                gmi::error_method_name(kMethods[m]), c.spearman, 100 * c.coverage,
+                c.mean_expected, c.mean_actual);
+  }
+  std::printf("\n");
+  std::fflush(stdout);
+}
+
+void reach(int seed) {
+  const gmi::bench::ReachFamily family =
+      gmi::bench::demo_reach_family("gmi_experiment_expected_error", seed);
+  gmi::SilentProgress quiet;
+  gmi::BuildSettings bs = gmi::BuildSettings::from(family.samples.manifest);
+  bs.anisotropy = true;
+  const auto model = gmi::build_model(family.samples, bs, quiet);
+  std::vector<gmi::ErrorModel> ems;
+  for (gmi::ErrorMethod m : kMethods) ems.emplace_back(model, 0.8, m, g_exponent);
+  const Eigen::MatrixXd controls = gmi::uniform_controls(*model, 500, family.settings.seed);
+  const int S = static_cast<int>(controls.rows());
+  const gmi::bench::ReachJudge judge(*model, family.settings.radius);
+  gmi::Synthesizer syn(model);
+  Eigen::VectorXd actual(S), rho(S);
+  std::vector<Column> cols(std::size(kMethods), Column(S));
+  for (int s = 0; s < S; ++s) {
+    const Eigen::VectorXd c = controls.row(s).transpose();
+    const gmi::Motion m = syn.synthesize(c);
+    actual[s] = judge.hand_error(m, c);
+    rho[s] = syn.reliability();
+    for (std::size_t k = 0; k < ems.size(); ++k) cols[k].set(s, ems[k].estimate(syn).control);
+  }
+  if (std::getenv("GMI_EXPERIMENT_DETAIL")) {
+    const gmi::ErrorModel& em = ems.back();
+    const auto& cs = em.control_samples();
+    for (int i = 0; i < cs.error.size(); ++i)
+      std::printf("  sample %d: loo error %.2f sd %.2f ratio %.2f field %.2f\n", i, cs.error[i],
+                  cs.sd[i], cs.error[i] / cs.sd[i], cs.field[i]);
+    std::vector<double> q;
+    int below = 0, above = 0;
+    for (int s = 0; s < S; ++s) {
+      q.push_back(actual[s] / cols.back().e[s]);
+      below += actual[s] < cols.back().lo[s];
+      above += actual[s] > cols.back().hi[s];
+    }
+    std::sort(q.begin(), q.end());
+    {
+      // The log-log slope of the actual error on the kriging standard deviation s(c) at the
+      // targets (a diagnostic against the ground truth: scaled's expected error is m s^k).
+      gmi::Synthesizer d(model);
+      double sx = 0, sy = 0, sxx = 0, sxy = 0, smin = 1e300, smax = 0;
+      int n = 0;
+      for (int s = 0; s < S; ++s) {
+        const gmi::ExpectedError e = ems[0].at(d, controls.row(s).transpose());
+        const double sd = e.control.expected;
+        if (!(sd > 0) || !(actual[s] > 0)) continue;
+        smin = std::min(smin, sd); smax = std::max(smax, sd);
+        const double x = std::log(sd) / g_exponent, y = std::log(actual[s]);
+        sx += x; sy += y; sxx += x * x; sxy += x * y; ++n;
+      }
+      std::printf("  targets: scaled expected %.2f..%.2f, log-log slope on s %.2f\n", smin, smax,
+                  (n * sxy - sx * sy) / (n * sxx - sx * sx));
+    }
+    std::printf("  actual / expected: 10%% %.2f 50%% %.2f 90%%  %.2f; below %d above %d\n",
+                q[S / 10], q[S / 2], q[9 * S / 10], below, above);
+  }
+  const std::string what = "reach seed " + std::to_string(seed) + " hand 3D";
+  print_row(what.c_str(), cols, actual, rho);
+  fs::remove_all(family.dir);
+}
+
+void walks(const fs::path& data) {
+  const fs::path dir = fs::temp_directory_path() / "gmi_experiment_expected_error_walk";
+  fs::create_directories(dir);
+  const fs::path manifest_path = dir / "walk.toml";
+  gmi::write_file_atomic(manifest_path, gmi::eval::walk_manifest_text(data));
+  gmi::SilentProgress quiet;
+  const gmi::Manifest manifest = gmi::load_manifest(manifest_path);
+  const gmi::SampleSet samples = gmi::prepare_samples(manifest, quiet);
+  gmi::BuildSettings bs = gmi::BuildSettings::from(manifest);
+  bs.variogram.p.fixed = gmi::choose_p(samples, bs);
+  const int N = samples.size();
+  Eigen::VectorXd pose(N), control(N), rho(N);
+  std::vector<Column> pcols(std::size(kMethods), Column(N)), ccols(std::size(kMethods), Column(N));
+  for (int x = 0; x < N; ++x) {
+    bs.subset.clear();
+    for (int i = 0; i < N; ++i)
+      if (i != x) bs.subset.push_back(i);
+    const auto model = gmi::build_model(samples, bs, quiet);
+    gmi::Synthesizer syn(model);
+    const Eigen::VectorXd c = samples.controls.row(x).transpose();
+    const gmi::Motion m = syn.synthesize(c);
+    pose[x] = gmi::sample_pose_error(samples, m, x);
+    control[x] = gmi::displacement_error(m, c, model->body_root(), model->extractor().gait_strides);
+    syn.set_control(c);
+    rho[x] = syn.reliability();
+    for (std::size_t k = 0; k < std::size(kMethods); ++k) {
+      const gmi::ExpectedError e = gmi::ErrorModel(model, 0.8, kMethods[k], g_exponent).estimate(syn);
+      pcols[k].set(x, e.pose);
+      ccols[k].set(x, e.control);
+    }
+  }
+  print_row("walks LOO pose error", pcols, pose, rho);
+  print_row("walks LOO displacement error", ccols, control, rho);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s WALK_DATA|- [first seed] [seeds] [exponent]\n", argv[0]);
+    return 2;
+  }
+  const int first = argc > 2 ? std::atoi(argv[2]) : 1;
+  const int seeds = argc > 3 ? std::atoi(argv[3]) : 5;
+  if (argc > 4) g_exponent = std::atof(argv[4]);
+  std::printf("exponent %.2f\n", g_exponent);
+  for (int seed = first; seed < first + seeds; ++seed) reach(seed);
+  if (std::string(argv[1]) != "-") walks(argv[1]);
+  return 0;
+}

@@ -1,0 +1,128 @@
+#pragma once
+// The expected error of a synthesized motion, in the model's units, with an interval
+// (docs/method.md, "Expected error"): calibrated on the samples themselves by the closed-form
+// leave-one-out (kernels and trend held as the model has them), no ground truth. Built on the
+// Model's stored kriging data (dual coefficients, the reliability kernel's inverse) and the
+// Synthesizer's public members (pose vectors, weights, nu), so it needs nothing stored beyond
+// what a version-5 model holds: computing it costs N syntheses and N x T decoded poses, done
+// once per ErrorModel (a few milliseconds at N = 26, tens at N = 69).
+//
+// Two measures:
+//   pose: the mean position error of the body joints against a capture at that control, per
+//     aligned frame with each pose's body-root floor position removed, averaged over the frames
+//     (the aligned-timeline form of gmi::pose_error; file units).
+//   control (a model with an extractor): for an end effector the 3D distance of the effector at its
+//     frame from where a capture puts it (file units); otherwise ||c - c_hat|| in the axes' units
+//     (the root displacement's floor distance, the footprints' ...), as gmi eval reports it.
+
+#include <Eigen/Core>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gmi/interp/model.hpp"
+#include "gmi/interp/synthesizer.hpp"
+
+namespace gmi {
+
+// How the leave-one-out residuals become an expected error and an interval at c. With s(c) the
+// kriging standard deviation at c (pose: sqrt(mean_t sill_t nu_t(c)); an end effector: at its
+// frame) and r_i = e_i / s_i the samples' standardized leave-one-out errors (e_i the leave-one-out
+// error, s_i the kriging standard deviation at sample i without it):
+//   Scaled: expected mean(r) s(c); interval s(c) (mean(r) -/+ z sd(r)), z the normal quantile.
+//   Conformal: expected mean(r) s(c); interval s(c) [q_lo(r), q_hi(r)], conformal (jackknife+)
+//     quantiles of the r_i (conformal_quantile).
+//   Field: the ratio field g(c) = sum_i beta_i(c) r_i, beta_i proportional to sum_t b_ti(c)^2 (the
+//     squared kriging weights), so that where the samples' leave-one-out errs more than its
+//     variance says the expected error rises; expected g(c) s(c); interval g(c) s(c) (mean(w) -/+ z
+//     sd(w)), w_i = r_i / g_-i(u_i) (g without sample i, from its leave-one-out weights).
+//   FieldConformal: expected g(c) s(c); interval g(c) s(c) [q_lo(w), q_hi(w)].
+//   Auto (the default): Conformal for the pose, FieldConformal for the control.
+// In every method s(c) enters as s(c)^k and r_i = e_i / s_i^k, k the exponent (default 2: the
+// error grows as the kriging variance). Measured on the reaching demo and the walks
+// (experiments/expected_error, docs/method.md "Expected error").
+enum class ErrorMethod { Scaled, Conformal, Field, FieldConformal, Auto };
+inline constexpr ErrorMethod kDefaultErrorMethod = ErrorMethod::Auto;
+inline constexpr double kDefaultErrorExponent = 2;
+// "scaled", "conformal", "field", "field-conformal", "auto".
+const char* error_method_name(ErrorMethod m);
+
+struct ErrorInterval {
+  double expected = std::numeric_limits<double>::quiet_NaN();
+  double lower = std::numeric_limits<double>::quiet_NaN();
+  double upper = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct ExpectedError {
+  ErrorInterval pose;
+  ErrorInterval control;  // NaN without an extractor
+};
+
+// The split-conformal quantile of `values` at `level` in (0, 1): the k-th smallest with k =
+// ceil(level (n + 1)) for level >= 1/2 and floor(level (n + 1)) below, clamped to 1..n (with n
+// exchangeable values, a new one falls at or below the upper quantile, at or above the lower one,
+// with probability at least level, resp. 1 - level, when k stays inside 1..n). Throws gmi::Error
+// for an empty vector or a level outside (0, 1).
+double conformal_quantile(std::vector<double> values, double level);
+
+// The closed-form leave-one-out of one measure at the samples.
+struct ErrorSamples {
+  Eigen::VectorXd error;  // N: e_i, the leave-one-out error (the measure's units)
+  Eigen::VectorXd sd;     // N: s_i, the kriging standard deviation at sample i without it
+  Eigen::VectorXd field;  // N: g_-i(u_i), the ratio field at sample i without it
+};
+
+class ErrorModel {
+ public:
+  // Calibrates on the model's samples (closed form). coverage: the interval's, in (0, 1).
+  // A model without kriging (rbf, blend-space, trend) has none: available() is false and every
+  // estimate NaN. Throws gmi::Error for a coverage outside (0, 1).
+  // exponent: k of the power law e = r s^k (1: the error proportional to the kriging standard
+  // deviation; 2: to the variance), > 0.
+  explicit ErrorModel(std::shared_ptr<const Model> model, double coverage = 0.8,
+                      ErrorMethod method = kDefaultErrorMethod,
+                      double exponent = kDefaultErrorExponent);
+
+  bool available() const { return available_; }
+  bool has_control() const { return has_control_; }
+  // What the control error measures: "effector position" (an end effector's 3D distance, file
+  // units) or "control" (||c - c_hat||, the axes' units); empty without an extractor.
+  const std::string& control_measure() const { return control_measure_; }
+  double coverage() const { return coverage_; }
+  double exponent() const { return exponent_; }
+  ErrorMethod method() const { return method_; }
+  const ErrorSamples& pose_samples() const { return pose_; }
+  const ErrorSamples& control_samples() const { return control_; }
+
+  // At syn's current control (after syn.set_control); syn must be over the same model. Reads
+  // syn's weights and nu (changes nothing else).
+  ExpectedError estimate(Synthesizer& syn) const;
+  // set_control(c), then estimate.
+  ExpectedError at(Synthesizer& syn, const Eigen::Ref<const Eigen::VectorXd>& c) const;
+
+ private:
+  struct Scale {
+    double mean = 0, sd = 0, lo = 0, hi = 0;  // of r (Scaled, Conformal) or w (Field...)
+  };
+  static ErrorInterval interval(ErrorMethod method, double coverage, double s, double g,
+                                const Scale& scale);
+  ErrorMethod pose_method() const;
+  ErrorMethod control_method() const;
+  void calibrate(const ErrorSamples& e, const std::vector<Eigen::MatrixXd>& loo_weights,
+                 Eigen::VectorXd& ratio, Eigen::VectorXd& field, Scale& plain, Scale& fielded);
+
+  std::shared_ptr<const Model> model_;
+  double coverage_ = 0.8;
+  double exponent_ = 1;
+  ErrorMethod method_ = kDefaultErrorMethod;
+  bool available_ = false;
+  bool has_control_ = false;
+  std::string control_measure_;
+  int control_frame_ = -1;  // aligned frame of the control's sd; -1: RMS over the frames
+  ErrorSamples pose_, control_;
+  Eigen::VectorXd pose_ratio_, control_ratio_;  // r_i
+  Scale pose_plain_, pose_field_, control_plain_, control_field_;
+};
+
+}  // namespace gmi

@@ -1,0 +1,337 @@
+#include "gmi/interp/expected_error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "gmi/align/root.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/interp/aim.hpp"
+#include "gmi/interp/extract.hpp"
+
+namespace gmi {
+
+namespace {
+
+// The standard normal quantile at p in (0, 1) (Acklam's rational approximation, refined by one
+// Halley step: about 1e-15 relative).
+double normal_quantile(double p) {
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+                             1.383577518672690e+02, -3.066479806614716e+01, 2.506628277459239e+00};
+  static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                             6.680131188771972e+01, -1.328068155288572e+01};
+  static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                             -2.549732539343734e+00, 4.374664141464968e+00, 2.938163982698783e+00};
+  static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+                             3.754408661907416e+00};
+  double x;
+  if (p < 0.02425) {
+    const double q = std::sqrt(-2 * std::log(p));
+    x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
+  } else if (p > 1 - 0.02425) {
+    const double q = std::sqrt(-2 * std::log(1 - p));
+    x = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
+  } else {
+    const double q = p - 0.5, r = q * q;
+    x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
+  }
+  const double e = 0.5 * std::erfc(-x / std::sqrt(2.0)) - p;
+  const double u = e * std::sqrt(2 * M_PI) * std::exp(x * x / 2);
+  return x - u / (1 + x * u / 2);
+}
+
+// Body joints' global positions of a decoded pose, each less the body root's floor position.
+void floor_relative(const Skeleton& sk, int body_root, const std::vector<int>& body,
+                    const std::vector<Vec3>& global, std::vector<Vec3>& out) {
+  const Vec3 up = up_vector(sk.up());
+  const Vec3 root = global[static_cast<std::size_t>(body_root)];
+  const Vec3 floor = root - root.dot(up) * up;
+  out.resize(body.size());
+  for (std::size_t k = 0; k < body.size(); ++k)
+    out[k] = global[static_cast<std::size_t>(body[k])] - floor;
+}
+
+}  // namespace
+
+const char* error_method_name(ErrorMethod m) {
+  switch (m) {
+    case ErrorMethod::Scaled: return "scaled";
+    case ErrorMethod::Conformal: return "conformal";
+    case ErrorMethod::Field: return "field";
+    case ErrorMethod::FieldConformal: return "field-conformal";
+    case ErrorMethod::Auto: return "auto";
+  }
+  return "?";
+}
+
+double conformal_quantile(std::vector<double> values, double level) {
+  if (values.empty()) fail("conformal quantile", "has no values");
+  if (!(level > 0 && level < 1))
+    fail("conformal quantile level", shortest(level) + " is outside (0, 1)");
+  std::sort(values.begin(), values.end());
+  const double n = static_cast<double>(values.size());
+  // A hair of tolerance so that level (n + 1) = 8 exactly is not taken as 8.000000000000002.
+  const double pos = level * (n + 1);
+  long k = level >= 0.5 ? static_cast<long>(std::ceil(pos - 1e-9))
+                        : static_cast<long>(std::floor(pos + 1e-9));
+  k = std::clamp(k, 1L, static_cast<long>(values.size()));
+  return values[static_cast<std::size_t>(k - 1)];
+}
+
+ErrorModel::ErrorModel(std::shared_ptr<const Model> model, double coverage, ErrorMethod method,
+                       double exponent)
+    : model_(std::move(model)), coverage_(coverage), exponent_(exponent), method_(method) {
+  if (!(exponent > 0 && exponent <= 4))
+    fail("expected error exponent", shortest(exponent) + " is outside (0, 4]");
+  if (!(coverage > 0 && coverage < 1))
+    fail("expected error coverage", shortest(coverage) + " is outside (0, 1)",
+         "use e.g. 0.8 for an 80% interval");
+  const Model& m = *model_;
+  const int N = m.samples(), T = m.frames(), C = m.channels();
+  const Mode mode = m.mode();
+  if (mode != Mode::PerPose && mode != Mode::PerElement) return;
+  if (N < 3 || T < 1) return;
+
+  // The samples' pose vectors as the model reproduces them (exactly, at their controls), and the
+  // closed-form leave-one-out ones: per kriging group e_i = alpha_i / (K^-1)_ii (Dubrule), the
+  // error of predicting sample i from the others with the kernel and the trend held.
+  Synthesizer syn(model_);
+  syn.set_foot_lock(false);
+  std::vector<Eigen::MatrixXd> own(static_cast<std::size_t>(T), Eigen::MatrixXd(C, N));
+  std::vector<Eigen::MatrixXd> loo = own;
+  Eigen::VectorXd q(C);
+  for (int i = 0; i < N; ++i) {
+    syn.set_control(m.controls().row(i).transpose());
+    for (int t = 0; t < T; ++t) {
+      syn.pose_vector(t, q);
+      own[static_cast<std::size_t>(t)].col(i) = q;
+    }
+  }
+  const Eigen::MatrixXd& u = m.points();
+  Eigen::MatrixXd dist(N, N);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) dist(i, j) = (u.row(i) - u.row(j)).norm();
+  Eigen::ArrayXd column(N);
+  // Leave-one-out weights of the reliability kernel per frame: w_-i,j = -K^-1_ij / K^-1_ii (j != i).
+  std::vector<Eigen::MatrixXd> loo_weights(static_cast<std::size_t>(T));
+  Eigen::VectorXd pose_var = Eigen::VectorXd::Zero(N);
+  Eigen::VectorXd frame_var_at(N);  // the control frame's
+  const ExtractorSettings& ex = m.extractor();
+  has_control_ = ex.kind != ExtractorKind::Explicit;
+  std::optional<int> effector;
+  if (ex.kind == ExtractorKind::EndEffector) effector = m.skeleton()->find(ex.joint);
+  if (effector && ex.gait_strides == 0 && (ex.frame == 0 || ex.frame == -1))
+    control_frame_ = ex.frame == 0 ? 0 : T - 1;
+  for (int t = 0; t < T; ++t) {
+    const FrameModel& fm = m.frame(t);
+    const Eigen::MatrixXd& kinv = fm.k_inverse;
+    Eigen::MatrixXd& lt = loo[static_cast<std::size_t>(t)];
+    lt = own[static_cast<std::size_t>(t)];
+    for (const KernelGroup& g : fm.groups) {
+      if (g.kind != KernelGroup::Kind::Kriging || g.trend_exact) continue;
+      const Eigen::MatrixXd* inv = &kinv;
+      Eigen::MatrixXd group_inv;
+      if (!(g.variogram == fm.reliability_variogram)) {
+        Eigen::MatrixXd k(N + 1, N + 1);
+        for (int j = 0; j < N; ++j) {
+          g.variogram.evaluate(dist.col(j).array(), column);
+          k.col(j).head(N) = column.matrix();
+        }
+        k.row(N).setOnes();
+        k.col(N).setOnes();
+        k(N, N) = 0;
+        group_inv = k.inverse();
+        inv = &group_inv;
+      }
+      for (int i = 0; i < N; ++i) {
+        const double d = (*inv)(i, i);
+        if (!(std::abs(d) > 0) || !std::isfinite(d)) continue;
+        lt.block(g.first_channel, i, g.channels, 1) -= g.alpha.row(i).transpose() / d;
+      }
+    }
+    Eigen::MatrixXd& w = loo_weights[static_cast<std::size_t>(t)];
+    w.resize(N, N);
+    const double unit = fm.reliability_variogram.sill();
+    for (int i = 0; i < N; ++i) {
+      const double d = kinv(i, i);
+      const double var = std::abs(d) > 0 ? fm.reliability_sill / (std::abs(d) * unit) : 0;
+      pose_var[i] += var / T;
+      if (t == control_frame_) frame_var_at[i] = var;
+      for (int j = 0; j < N; ++j) w(i, j) = j == i || !(std::abs(d) > 0) ? 0 : -kinv(i, j) / d;
+    }
+  }
+
+  // Pose error per sample: body joints, floor position removed, averaged over joints and frames.
+  const Skeleton& sk = *m.skeleton();
+  const auto J = static_cast<std::size_t>(sk.size());
+  const std::vector<int> body = align::body_joints(sk, m.body_root());
+  std::vector<Vec3> lt_a(J), lt_b(J), gp_a(J), gp_b(J), fa, fb;
+  std::vector<Quat> lr_a(J), lr_b(J);
+  pose_.error = Eigen::VectorXd::Zero(N);
+  pose_.sd = pose_var.cwiseSqrt();
+  control_.error = Eigen::VectorXd::Zero(N);
+  control_.sd = control_frame_ >= 0 ? frame_var_at.cwiseSqrt() : pose_.sd;
+  for (int i = 0; i < N; ++i) {
+    for (int t = 0; t < T; ++t) {
+      syn.aligned_pose(t, own[static_cast<std::size_t>(t)].col(i), lt_a.data(), lr_a.data());
+      syn.aligned_pose(t, loo[static_cast<std::size_t>(t)].col(i), lt_b.data(), lr_b.data());
+      forward_kinematics(sk, lt_a.data(), lr_a.data(), gp_a.data());
+      forward_kinematics(sk, lt_b.data(), lr_b.data(), gp_b.data());
+      floor_relative(sk, m.body_root(), body, gp_a, fa);
+      floor_relative(sk, m.body_root(), body, gp_b, fb);
+      double sum = 0;
+      for (std::size_t k = 0; k < body.size(); ++k) sum += (fa[k] - fb[k]).norm();
+      pose_.error[i] += sum / static_cast<double>(body.size()) / T;
+      if (t == control_frame_)
+        control_.error[i] = (gp_a[static_cast<std::size_t>(*effector)] -
+                             gp_b[static_cast<std::size_t>(*effector)])
+                                .norm();
+    }
+  }
+  if (has_control_ && control_frame_ < 0) {
+    // The whole motion of the leave-one-out pose vectors (timeline, resampling, foot locking),
+    // measured as the model's motion at the sample's control is.
+    syn.set_foot_lock(true);
+    Eigen::MatrixXd poses(C, T);
+    for (int i = 0; i < N; ++i) {
+      for (int t = 0; t < T; ++t) poses.col(t) = loo[static_cast<std::size_t>(t)].col(i);
+      const Motion held = syn.synthesize_poses(poses);
+      const Motion at = syn.synthesize(m.controls().row(i).transpose());
+      if (effector) {
+        const int f_held = ex.frame < 0 ? held.frames + ex.frame : ex.frame;
+        const int f_at = ex.frame < 0 ? at.frames + ex.frame : ex.frame;
+        if (f_held < 0 || f_held >= held.frames || f_at < 0 || f_at >= at.frames) continue;
+        control_.error[i] = (joint_positions(held, f_held).row(*effector) -
+                             joint_positions(at, f_at).row(*effector))
+                                .norm();
+      } else {
+        const Eigen::VectorXd a = extract_control(held, ex, m.body_root(), "leave-one-out");
+        const Eigen::VectorXd b = extract_control(at, ex, m.body_root(), "leave-one-out");
+        control_.error[i] = interp::control_difference(ex, a, b).norm();
+      }
+    }
+  }
+  control_measure_ = !has_control_ ? "" : effector ? "effector position" : "control";
+  calibrate(pose_, loo_weights, pose_ratio_, pose_.field, pose_plain_, pose_field_);
+  if (has_control_)
+    calibrate(control_, loo_weights, control_ratio_, control_.field, control_plain_,
+              control_field_);
+  available_ = true;
+}
+
+void ErrorModel::calibrate(const ErrorSamples& e, const std::vector<Eigen::MatrixXd>& loo_weights,
+                           Eigen::VectorXd& ratio, Eigen::VectorXd& field, Scale& plain,
+                           Scale& fielded) {
+  const Eigen::Index N = e.error.size();
+  ratio.resize(N);
+  for (Eigen::Index i = 0; i < N; ++i) ratio[i] = e.sd[i] > 0 ? e.error[i] / std::pow(e.sd[i], exponent_) : 0;
+  // g_-i(u_i): the ratio field of the other samples at sample i, spread by their squared
+  // leave-one-out weights summed over the frames.
+  Eigen::MatrixXd beta = Eigen::MatrixXd::Zero(N, N);
+  for (const Eigen::MatrixXd& w : loo_weights) beta += w.cwiseAbs2();
+  field.resize(N);
+  for (Eigen::Index i = 0; i < N; ++i) {
+    const double s = beta.row(i).sum();
+    field[i] = s > 0 ? beta.row(i).dot(ratio) / s : ratio.mean();
+  }
+  const double lo = (1 - coverage_) / 2, hi = 1 - lo;
+  auto scale = [&](const Eigen::VectorXd& v) {
+    Scale s;
+    s.mean = v.mean();
+    s.sd = N > 1 ? std::sqrt((v.array() - s.mean).square().sum() / static_cast<double>(N - 1)) : 0;
+    std::vector<double> values(v.data(), v.data() + v.size());
+    s.lo = conformal_quantile(values, lo);
+    s.hi = conformal_quantile(values, hi);
+    return s;
+  };
+  plain = scale(ratio);
+  Eigen::VectorXd w(N);
+  for (Eigen::Index i = 0; i < N; ++i) w[i] = field[i] > 0 ? ratio[i] / field[i] : 0;
+  fielded = scale(w);
+}
+
+ErrorMethod ErrorModel::pose_method() const {
+  return method_ == ErrorMethod::Auto ? ErrorMethod::Conformal : method_;
+}
+
+ErrorMethod ErrorModel::control_method() const {
+  return method_ == ErrorMethod::Auto ? ErrorMethod::FieldConformal : method_;
+}
+
+ErrorInterval ErrorModel::interval(ErrorMethod method, double coverage, double s, double g,
+                                   const Scale& sc) {
+  ErrorInterval out;
+  const double lo = (1 - coverage) / 2;
+  const double z = normal_quantile(1 - lo);
+  switch (method) {
+    case ErrorMethod::Scaled:
+      out.expected = sc.mean * s;
+      out.lower = std::max(0.0, (sc.mean - z * sc.sd) * s);
+      out.upper = (sc.mean + z * sc.sd) * s;
+      break;
+    case ErrorMethod::Conformal:
+      out.expected = sc.mean * s;
+      out.lower = sc.lo * s;
+      out.upper = sc.hi * s;
+      break;
+    case ErrorMethod::Field:
+      out.expected = g * s;
+      out.lower = std::max(0.0, (sc.mean - z * sc.sd) * g * s);
+      out.upper = (sc.mean + z * sc.sd) * g * s;
+      break;
+    case ErrorMethod::FieldConformal:
+      out.expected = g * s;
+      out.lower = sc.lo * g * s;
+      out.upper = sc.hi * g * s;
+      break;
+    case ErrorMethod::Auto: break;  // resolved by pose_method, control_method
+  }
+  return out;
+}
+
+ExpectedError ErrorModel::estimate(Synthesizer& syn) const {
+  ExpectedError out;
+  if (!available_) return out;
+  const Model& m = *model_;
+  const int N = m.samples(), T = m.frames();
+  double pose_var = 0, frame_var = 0;
+  Eigen::VectorXd b(N), beta = Eigen::VectorXd::Zero(N);
+  auto fielded = [](ErrorMethod m) {
+    return m == ErrorMethod::Field || m == ErrorMethod::FieldConformal;
+  };
+  const bool pose_field = fielded(pose_method());
+  const bool control_field = has_control_ && fielded(control_method());
+  const bool field = pose_field || control_field;
+  for (int t = 0; t < T; ++t) {
+    const double v = syn.nu(t) * m.frame(t).reliability_sill;
+    pose_var += v / T;
+    if (t == control_frame_) frame_var = v;
+    if (field) {
+      syn.weights(t, b);
+      beta += b.cwiseAbs2();
+    }
+  }
+  double g_pose = 0, g_control = 0;
+  if (field) {
+    const double s = beta.sum();
+    g_pose = s > 0 ? beta.dot(pose_ratio_) / s : pose_ratio_.mean();
+    if (has_control_) g_control = s > 0 ? beta.dot(control_ratio_) / s : control_ratio_.mean();
+  }
+  out.pose = interval(pose_method(), coverage_, std::pow(pose_var, exponent_ / 2), g_pose,
+                      pose_field ? pose_field_ : pose_plain_);
+  if (has_control_)
+    out.control = interval(control_method(), coverage_,
+                           std::pow(control_frame_ >= 0 ? frame_var : pose_var, exponent_ / 2),
+                           g_control, control_field ? control_field_ : control_plain_);
+  return out;
+}
+
+ExpectedError ErrorModel::at(Synthesizer& syn, const Eigen::Ref<const Eigen::VectorXd>& c) const {
+  syn.set_control(c);
+  return estimate(syn);
+}
+
+}  // namespace gmi
