@@ -10,6 +10,7 @@ add_executable(gmi
   cmd_reliability.cpp
   cmd_serve.cpp
   cmd_chain.cpp
+  expected_error_text.cpp
 )
 target_link_libraries(gmi PRIVATE gmi::options gmi::gmi CLI11::CLI11 nlohmann_json::nlohmann_json)
 # gmi serve execs gmi-serve (next to gmi), which alone links the server library and its HTTP

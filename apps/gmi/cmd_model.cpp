@@ -13,6 +13,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "expected_error_text.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/core/progress.hpp"
@@ -165,6 +166,16 @@ void register_build(CLI::App& app) {
   });
 }
 
+// gmi synth's expected-error line at the target c (of the plain blend when the motion was aimed).
+void print_synth_expected_error(std::shared_ptr<const Model> model, Synthesizer& synth,
+                                const Eigen::VectorXd& c, bool aimed) {
+  const ErrorModel em(std::move(model));
+  synth.set_control(c);
+  std::string line = expected_error_line(em, synth);
+  if (aimed) line.insert(std::string("expected error").size(), " of the plain blend at the target");
+  std::printf("%s", line.c_str());
+}
+
 void register_synth(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "synth",
@@ -265,6 +276,7 @@ void register_synth(CLI::App& app) {
     std::printf("wrote %s: %d frames at %g fps, reliability rho = %.4f\n", output->c_str(),
                 motion.frames, motion.fps(), synth.reliability());
     if (!aimed.empty()) std::printf("%s", aimed.c_str());
+    print_synth_expected_error(model, synth, c, !aimed.empty());
   });
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "expected_error_text.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/core/progress.hpp"
@@ -885,6 +886,7 @@ void register_eval(CLI::App& app) {
           std::printf("| %s | %.3f | %.3f | %.3f |\n", r.name.c_str(), r.pose_error,
                       *std::max_element(r.pose_errors.begin(), r.pose_errors.end()), r.rho);
         std::printf("mean over samples: %.3f\n", loo.mean_pose_error);
+        std::printf("%s", loo_calibration_text(loo).c_str());
       }
       if (!plots->empty())
         save_figure(eval::loo_figure(loo, "Leave-one-out pose error per frame ('" + model->name() +

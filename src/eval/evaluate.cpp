@@ -196,7 +196,8 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
     LooSample row;
     row.name = samples.names[x];
     row.rho = syn.reliability();
-    row.expected = ErrorModel(model).at(syn, c);
+    const ErrorModel em(model);
+    row.expected = em.at(syn, c);
     row.joint_error = aligned_joint_error(samples, model, x);
     auto t0 = Clock::now();
     Motion m = syn.synthesize(c);
@@ -215,6 +216,16 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
       Eigen::VectorXd ch = extract_control(m, model->extractor(), model->body_root(), row.name);
       row.control_error = (ch - c).norm();
     }
+    if (kind != ExtractorKind::Explicit) row.constraint_error = row.control_error;
+    if (const ExtractorSettings& e = model->extractor(); kind == ExtractorKind::EndEffector) {
+      const auto j = model->skeleton()->find(e.joint);
+      const int fs = e.frame < 0 ? m.frames + e.frame : e.frame;
+      const int fc = e.frame < 0 ? captured.frames + e.frame : e.frame;
+      if (j && fs >= 0 && fs < m.frames && fc >= 0 && fc < captured.frames)
+        row.constraint_error =
+            (joint_positions(m, fs).row(*j) - joint_positions(captured, fc).row(*j)).norm();
+    }
+    if (out.constraint_measure.empty()) out.constraint_measure = em.control_measure();
     if (!feet.empty()) {
       row.sliding = foot_sliding(m, feet, sliding);
       pooled += row.sliding;

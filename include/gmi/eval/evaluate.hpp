@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -93,6 +94,9 @@ struct LooSample {
   // The expected error at c of the model without the sample (interp/expected_error.hpp, calibrated
   // on that model's own samples): pose (against pose_error) and control (against control_error).
   ExpectedError expected;
+  // What expected.control predicts, measured: an end effector's 3D distance at its frame from the
+  // captured clip's (file units), else control_error; NaN without an extractor.
+  double constraint_error = std::numeric_limits<double>::quiet_NaN();
   FootSliding sliding;       // of the synthesized motion
 };
 
@@ -100,6 +104,7 @@ struct LooResult {
   Mode mode = Mode::PerPose;
   geostat::VariogramShape p;  // the exponent every fold used
   std::vector<LooSample> samples;  // one per fold, in the order of the folds
+  std::string constraint_measure;  // what constraint_error measures (ErrorModel::control_measure)
   double mean_joint_error = 0;
   double mean_pose_error = 0;
   double mean_jitter = 0;  // mean over the samples of the jitter ratio (1 = as smooth)

@@ -45,6 +45,7 @@ namespace gmi {
 enum class ErrorMethod { Scaled, Conformal, Field, FieldConformal, Auto };
 inline constexpr ErrorMethod kDefaultErrorMethod = ErrorMethod::Auto;
 inline constexpr double kDefaultErrorExponent = 2;
+inline constexpr double kDefaultErrorCoverage = 0.8;
 // "scaled", "conformal", "field", "field-conformal", "auto".
 const char* error_method_name(ErrorMethod m);
 
@@ -80,7 +81,7 @@ class ErrorModel {
   // estimate NaN. Throws gmi::Error for a coverage outside (0, 1).
   // exponent: k of the power law e = r s^k (1: the error proportional to the kriging standard
   // deviation; 2: to the variance), > 0.
-  explicit ErrorModel(std::shared_ptr<const Model> model, double coverage = 0.8,
+  explicit ErrorModel(std::shared_ptr<const Model> model, double coverage = kDefaultErrorCoverage,
                       ErrorMethod method = kDefaultErrorMethod,
                       double exponent = kDefaultErrorExponent);
 

@@ -1,0 +1,72 @@
+#include "expected_error_text.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace gmi::cli {
+
+namespace {
+
+std::string fmt_interval(const char* what, const ErrorInterval& e, double coverage,
+                         const char* units) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s %.3g (%.0f%% interval %.3g to %.3g, %s)", what, e.expected,
+                100 * coverage, e.lower, e.upper, units);
+  return buf;
+}
+
+std::string calibration_line(const char* what, const eval::ErrorCalibration& c, double coverage,
+                             bool with_rho) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "expected %s error: Spearman %.2f with the measured one, %.0f%% intervals cover "
+                "%.0f%% of the %d samples (mean expected %.3g, measured %.3g)",
+                what, c.spearman, 100 * coverage, 100 * c.coverage, c.count, c.mean_expected,
+                c.mean_actual);
+  std::string out = buf;
+  if (with_rho) {
+    std::snprintf(buf, sizeof buf, "; rho: Spearman %.2f", c.spearman_rho);
+    out += buf;
+  }
+  return out + "\n";
+}
+
+}  // namespace
+
+std::string expected_error_line(const ErrorModel& em, Synthesizer& syn) {
+  if (!em.available())
+    return "expected error: none (a " + std::string(to_string(syn.model().mode())) +
+           " model has no kriging to calibrate on)\n";
+  const ExpectedError e = em.estimate(syn);
+  std::string out = "expected error: " + fmt_interval("pose", e.pose, em.coverage(), "file units");
+  if (em.has_control())
+    out += ", " + fmt_interval(em.control_measure().c_str(), e.control, em.coverage(),
+                               em.control_measure() == "control" ? "axes' units" : "file units");
+  return out + "\n";
+}
+
+std::string loo_calibration_text(const LooResult& loo) {
+  const Eigen::Index F = static_cast<Eigen::Index>(loo.samples.size());
+  Eigen::VectorXd e(F), lo(F), hi(F), a(F), rho(F), ce(F), clo(F), chi(F), ca(F);
+  for (Eigen::Index k = 0; k < F; ++k) {
+    const LooSample& s = loo.samples[static_cast<std::size_t>(k)];
+    e[k] = s.expected.pose.expected;
+    lo[k] = s.expected.pose.lower;
+    hi[k] = s.expected.pose.upper;
+    a[k] = s.pose_error;
+    rho[k] = s.rho;
+    ce[k] = s.expected.control.expected;
+    clo[k] = s.expected.control.lower;
+    chi[k] = s.expected.control.upper;
+    ca[k] = s.constraint_error;
+  }
+  const auto pose = eval::error_calibration(e, lo, hi, a, rho);
+  if (pose.count == 0) return "expected error: none (the mode has no kriging to calibrate on)\n";
+  std::string out = calibration_line("pose", pose, kDefaultErrorCoverage, true);
+  const auto control = eval::error_calibration(ce, clo, chi, ca, rho);
+  if (control.count > 0)
+    out += calibration_line(loo.constraint_measure.c_str(), control, kDefaultErrorCoverage, true);
+  return out;
+}
+
+}  // namespace gmi::cli
