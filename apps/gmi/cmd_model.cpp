@@ -181,7 +181,11 @@ void register_synth(CLI::App& app) {
       "synth",
       "Synthesize a motion for a control vector and write it as BVH (the samples' skeleton and\n"
       "channel layout). Prints the motion's reliability rho (1 at a sample, toward 0 where the\n"
-      "samples say little).\n\n"
+      "samples say little), and its expected error with an 80% interval, in the clips' units: the\n"
+      "pose (mean body-joint position error against a capture at that control) and, with an\n"
+      "extractor, the control (an end effector's 3D distance from where a capture puts it, else\n"
+      "||c - c_hat||), calibrated on the samples' own leave-one-out (docs/method.md \"Expected\n"
+      "error\").\n\n"
       "With --aim, the motion is aimed (docs/method.md \"Aiming\"): its achieved control c_hat\n"
       "is measured with the model's extractor and the motion re-synthesized at a corrected\n"
       "control (c + (c - c_hat), then secant steps) up to N times (default 4), keeping the\n"

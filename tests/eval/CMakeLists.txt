@@ -5,6 +5,10 @@ if(NOT GMI_SANITIZE)
 endif()
 # Ground truth of the demo family against a per-pose synthesis at unseen targets.
 gmi_test(NAME gmi_ground_truth_tests SOURCES ground_truth_test.cpp DEPS gmi::interp gmi::gen LABELS eval)
+# The expected error (issue 31): the conformal quantile, Spearman, the closed-form leave-one-out
+# deviation against an explicit solve, and the intervals against the reaching family's truth.
+gmi_test(NAME gmi_expected_error_tests SOURCES expected_error_test.cpp DEPS gmi::eval gmi::gen
+         LABELS eval)
 
 # The reliability tools through the real executable (issue 13): gmi map and gmi variogram on a
 # small generated family, their figures, numbers and errors (exit 1, one line, nothing written).
@@ -17,6 +21,16 @@ if(TARGET gmi)
   gmi_cli_test(NAME cli.reliability.build ARGS build ${_r}/fam/reach.toml -o ${_r}/m.gmi -q
                EXISTS ${_r}/m.gmi
                PROPERTIES FIXTURES_REQUIRED cli_rel_family FIXTURES_SETUP cli_rel_model)
+  # The expected error (issue 31): printed by gmi synth, calibrated by gmi eval's leave-one-out.
+  gmi_cli_test(NAME cli.synth.expected_error ARGS synth ${_r}/m.gmi --at 100,100 -o ${_r}/e.bvh
+               STDOUT_RE "expected error: pose [0-9.e+-]+ \\(80% interval [0-9.e+-]+ to [0-9.e+-]+, file units\\), effector position [0-9.e+-]+ \\(80% interval"
+               EXISTS ${_r}/e.bvh PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.synth.expected_error_at_sample ARGS synth ${_r}/m.gmi --at 0,200 -o ${_r}/s.bvh
+               STDOUT_RE "rho = 1\\.0000\nexpected error: pose 0 \\(80% interval 0 to 0"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.eval.expected_error ARGS eval ${_r}/fam/reach.toml --samples 5 -q
+               STDOUT_RE "expected pose error: Spearman -?[0-9.]+ with the measured one, 80% intervals cover [0-9]+% of the 8 samples[^\n]*; rho: Spearman -?[0-9.]+\nexpected effector position error: Spearman"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_family)
   gmi_cli_test(NAME cli.map.help ARGS map --help
                STDOUT_RE "Example[s]*:^^gmi map reach.gmi -o map.png^^--fix^^--csv")
   gmi_cli_test(NAME cli.map.png ARGS map ${_r}/m.gmi --resolution 40 -o ${_r}/map.png

@@ -1,0 +1,160 @@
+// The expected error (interp/expected_error.hpp, docs/method.md "Expected error"): the conformal
+// quantile and Spearman's correlation on analytic cases, the leave-one-out kriging deviation
+// against an explicit solve without the sample, and the calibration against the reaching
+// family's ground truth.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+#include "gmi/core/error.hpp"
+#include "gmi/eval/calibration.hpp"
+#include "gmi/eval/evaluate.hpp"
+#include "gmi/gen/family.hpp"
+#include "gmi/interp/builder.hpp"
+#include "gmi/interp/expected_error.hpp"
+#include "gmi/interp/synthesizer.hpp"
+#include "test_paths.hpp"
+
+namespace {
+
+std::shared_ptr<const gmi::Model> reach_model(const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path dir = gmi::test::scratch(name);
+  fs::remove_all(dir);
+  gmi::gen::ReachSettings rs;  // the demo's family: 16 scattered samples, seed 1
+  auto family = gmi::gen::write_reach_family(dir, rs);
+  gmi::SilentProgress quiet;
+  gmi::Manifest manifest = gmi::load_manifest(family.manifest);
+  return gmi::build_model(gmi::prepare_samples(manifest, quiet),
+                          gmi::BuildSettings::from(manifest), quiet);
+}
+
+}  // namespace
+
+TEST(ExpectedError, ConformalQuantileIsTheOrderStatistic) {
+  const std::vector<double> v{5, 3, 9, 1, 7, 2, 8, 4, 6};  // 1..9, n = 9
+  // k = ceil(level (n + 1)) at and above one half, floor below.
+  EXPECT_EQ(gmi::conformal_quantile(v, 0.9), 9);
+  EXPECT_EQ(gmi::conformal_quantile(v, 0.8), 8);
+  EXPECT_EQ(gmi::conformal_quantile(v, 0.75), 8);  // 7.5 -> 8
+  EXPECT_EQ(gmi::conformal_quantile(v, 0.5), 5);
+  EXPECT_EQ(gmi::conformal_quantile(v, 0.1), 1);
+  EXPECT_EQ(gmi::conformal_quantile(v, 0.25), 2);  // 2.5 -> 2
+  // Beyond the sample: clamped to its extremes.
+  EXPECT_EQ(gmi::conformal_quantile({4, 1, 3}, 0.9), 4);
+  EXPECT_EQ(gmi::conformal_quantile({4, 1, 3}, 0.1), 1);
+  EXPECT_THROW(gmi::conformal_quantile({}, 0.5), gmi::Error);
+  EXPECT_THROW(gmi::conformal_quantile(v, 1.0), gmi::Error);
+  EXPECT_THROW(gmi::conformal_quantile(v, 0.0), gmi::Error);
+}
+
+TEST(ExpectedError, SpearmanRanksWithTies) {
+  Eigen::VectorXd a(4), b(4), c(4);
+  a << 1, 2, 2, 3;
+  b << 1, 2, 3, 4;
+  c << 10, 1, 0.5, 0.1;
+  // Ranks of a: 1, 2.5, 2.5, 4; Pearson with 1..4 is 4.5 / sqrt(4.5 * 5).
+  EXPECT_NEAR(gmi::eval::spearman(a, b), 4.5 / std::sqrt(22.5), 1e-12);
+  EXPECT_NEAR(gmi::eval::spearman(b.array().exp().matrix(), b), 1.0, 1e-12);
+  EXPECT_NEAR(gmi::eval::spearman(c, b), -1.0, 1e-12);
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(4, 1.5), hi = Eigen::VectorXd::Constant(4, 3.5);
+  const auto cal = gmi::eval::error_calibration(b, lo, hi, b);
+  EXPECT_EQ(cal.count, 4);
+  EXPECT_DOUBLE_EQ(cal.coverage, 0.5);  // 2 and 3 inside [1.5, 3.5]
+  EXPECT_DOUBLE_EQ(cal.spearman, 1.0);
+}
+
+// The leave-one-out kriging deviation s_i of the closed form equals the kriging variance at u_i of
+// the N - 1 system without sample i, solved explicitly, frame by frame; at a sample the expected
+// error and its interval are 0 (kriging is exact there).
+TEST(ExpectedError, LeaveOneOutDeviationEqualsTheExplicitSolve) {
+  const auto model = reach_model("expected_error_sd");
+  const gmi::ErrorModel em(model);
+  ASSERT_TRUE(em.available());
+  ASSERT_TRUE(em.has_control());
+  EXPECT_EQ(em.control_measure(), "effector position");
+  const int N = model->samples(), T = model->frames();
+  const Eigen::MatrixXd& u = model->points();
+  for (int i : {0, 5, 11}) {
+    double var = 0;
+    for (int t = 0; t < T; ++t) {
+      const gmi::FrameModel& fm = model->frame(t);
+      Eigen::MatrixXd k(N, N);  // the bordered system of the other N - 1
+      Eigen::VectorXd rhs(N);
+      int r = 0;
+      for (int a = 0; a < N; ++a) {
+        if (a == i) continue;
+        int c = 0;
+        for (int b = 0; b < N; ++b) {
+          if (b == i) continue;
+          k(r, c++) = fm.reliability_variogram.evaluate((u.row(a) - u.row(b)).norm());
+        }
+        k(r, N - 1) = 1;
+        rhs[r] = fm.reliability_variogram.evaluate((u.row(a) - u.row(i)).norm());
+        ++r;
+      }
+      k.row(N - 1).setOnes();
+      k(N - 1, N - 1) = 0;
+      rhs[N - 1] = 1;
+      const Eigen::VectorXd w = k.partialPivLu().solve(rhs);
+      const double nu = w.dot(rhs) / fm.reliability_variogram.sill();
+      var += fm.reliability_sill * nu / T;
+    }
+    EXPECT_NEAR(em.pose_samples().sd[i], std::sqrt(var), 1e-7 * std::sqrt(var)) << "sample " << i;
+  }
+  gmi::Synthesizer syn(model);
+  const gmi::ExpectedError at = em.at(syn, model->controls().row(3).transpose());
+  EXPECT_EQ(at.pose.expected, 0);
+  EXPECT_EQ(at.pose.upper, 0);
+  EXPECT_EQ(at.control.expected, 0);
+  // Between samples it is positive and inside its interval.
+  const gmi::ExpectedError mid =
+      em.at(syn, (0.5 * (model->controls().row(3) + model->controls().row(4))).transpose());
+  EXPECT_GT(mid.pose.expected, 0);
+  EXPECT_LE(mid.pose.lower, mid.pose.expected);
+  EXPECT_GE(mid.pose.upper, mid.pose.expected);
+  EXPECT_GT(mid.control.upper, mid.control.lower);
+  EXPECT_THROW(gmi::ErrorModel(model, 1.0), gmi::Error);
+}
+
+// Calibration against the ground truth of the reaching family (seed 1, 16 clips): at 200 random
+// targets the expected hand error ranks the hand's actual distance from the noise-free target
+// better than rho does, and its 80% intervals cover about 80% of the targets. Measured: Spearman
+// 0.470 (rho 0.252), coverage 0.760, mean expected 4.28 cm against 4.57 actual
+// (experiments/expected_error measures the same on seeds 1-5 at 500 targets, demo kernels).
+TEST(ExpectedError, IntervalsCoverTheGroundTruthOfTheReachingFamily) {
+  const auto model = reach_model("expected_error_truth");
+  const gmi::ErrorModel em(model);
+  gmi::Synthesizer syn(model);
+  const int hand = model->skeleton()->index(std::string(gmi::gen::reach_hand_joint));
+  const Eigen::MatrixXd controls = gmi::uniform_controls(*model, 200, 1);
+  const Eigen::Index S = controls.rows();
+  Eigen::VectorXd e(S), lo(S), hi(S), actual(S), rho(S);
+  const gmi::gen::ReachSettings rs;
+  for (Eigen::Index s = 0; s < S; ++s) {
+    const Eigen::VectorXd c = controls.row(s).transpose();
+    const gmi::Motion m = syn.synthesize(c);
+    actual[s] = (gmi::joint_positions(m, m.frames - 1).row(hand).transpose() -
+                 gmi::gen::reach_target(rs.radius, c[0], c[1]))
+                    .norm();
+    rho[s] = syn.reliability();
+    const gmi::ExpectedError x = em.estimate(syn);
+    e[s] = x.control.expected;
+    lo[s] = x.control.lower;
+    hi[s] = x.control.upper;
+  }
+  const auto cal = gmi::eval::error_calibration(e, lo, hi, actual, rho);
+  std::printf("seed 1, 200 targets: Spearman %.3f (rho %.3f), coverage %.3f, mean %.2f / %.2f\n",
+              cal.spearman, cal.spearman_rho, cal.coverage, cal.mean_expected, cal.mean_actual);
+  EXPECT_GT(cal.coverage, 0.7);
+  EXPECT_LT(cal.coverage, 0.9);
+  EXPECT_GT(cal.spearman, 0.4);
+  EXPECT_GT(cal.spearman, cal.spearman_rho);
+  // The scale is the error's: the mean expected error within a factor 1.5 of the mean actual one.
+  EXPECT_LT(cal.mean_expected / cal.mean_actual, 1.5);
+  EXPECT_GT(cal.mean_expected / cal.mean_actual, 1 / 1.5);
+}
