@@ -6,6 +6,9 @@
 #include <vector>
 
 #include "gmi/eval/evaluate.hpp"
+#include "gmi/interp/expected_error.hpp"
+#include "gmi/interp/synthesizer.hpp"
+#include <cstdio>
 
 namespace gmi::eval {
 
@@ -58,6 +61,32 @@ ErrorCalibration error_calibration(const Eigen::VectorXd& expected, const Eigen:
   out.mean_actual = a.mean();
   if (rho.size() == expected.size()) out.spearman_rho = spearman(r, a);
   return out;
+}
+
+std::string expected_error_note(std::shared_ptr<const Model> model, const Eigen::MatrixXd& controls,
+                                const Eigen::VectorXd& actual, const std::string& what) {
+  const ErrorModel em(model);
+  if (!em.available() || !em.has_control() || actual.size() != controls.rows()) return "";
+  Synthesizer syn(model);
+  const Eigen::Index S = controls.rows();
+  Eigen::VectorXd e(S), lo(S), hi(S), rho(S);
+  for (Eigen::Index s = 0; s < S; ++s) {
+    const ExpectedError x = em.at(syn, controls.row(s).transpose());
+    e[s] = x.control.expected;
+    lo[s] = x.control.lower;
+    hi[s] = x.control.upper;
+    rho[s] = syn.reliability();
+  }
+  const ErrorCalibration c = error_calibration(e, lo, hi, actual, rho);
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "Expected %s error of the %s model (docs/method.md \"Expected error\"): Spearman "
+                "%.2f with the %s (rho: %.2f), its %.0f%% intervals cover %.1f%% of the %d targets, "
+                "mean %.2f against %.2f measured.\n",
+                em.control_measure().c_str(), std::string(to_string(model->mode())).c_str(),
+                c.spearman, what.c_str(), c.spearman_rho, 100 * em.coverage(), 100 * c.coverage,
+                c.count, c.mean_expected, c.mean_actual);
+  return buf;
 }
 
 }  // namespace gmi::eval

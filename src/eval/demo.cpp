@@ -1,4 +1,5 @@
 #include "gmi/eval/demo.hpp"
+#include "gmi/eval/calibration.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -105,6 +106,12 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
         "\"Aiming\"): re-synthesized at a corrected control until c_hat stops approaching c; "
         "us/target: wall time per target including measuring, (motions synthesized per target).\n"
      << comparison_notes_md(out.rows, true);
+  // The per-pose model's expected hand error against the truth (docs/method.md "Expected error").
+  for (const ModeRow& row : out.rows)
+    for (const auto& model : models)
+      if (row.mode == Mode::PerPose && !row.aimed && model->mode() == Mode::PerPose)
+        md << "\n" << expected_error_note(model, cmp.controls, row.accuracy.truth_errors,
+                                           "hand 3D error");
   const std::string csv = comparison_table_csv(out.rows, true);
   out.table = md.str();
   out.table_md = s.out / "table.md";

@@ -3,6 +3,10 @@
 // (gmi eval, the expected-error experiment): the rank correlation and the intervals' coverage.
 
 #include <Eigen/Core>
+#include <memory>
+#include <string>
+
+#include "gmi/interp/model.hpp"
 
 namespace gmi::eval {
 
@@ -23,5 +27,12 @@ struct ErrorCalibration {
 ErrorCalibration error_calibration(const Eigen::VectorXd& expected, const Eigen::VectorXd& lower,
                                    const Eigen::VectorXd& upper, const Eigen::VectorXd& actual,
                                    const Eigen::VectorXd& rho = {});
+
+// The expected error of `model` (its default ErrorModel) at each row of `controls` against
+// `actual` (the per-target errors of the same measure, e.g. the reaching demo's hand 3D error
+// against the noise-free truth), a markdown paragraph: Spearman, coverage, rho's Spearman. Empty
+// when the model has no expected control error.
+std::string expected_error_note(std::shared_ptr<const Model> model, const Eigen::MatrixXd& controls,
+                                const Eigen::VectorXd& actual, const std::string& what);
 
 }  // namespace gmi::eval
