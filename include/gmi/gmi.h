@@ -124,6 +124,14 @@ GMI_API gmi_status gmi_synthesize(gmi_synth* synth, const double* control, int c
  * and per aligned frame (gmi_model_aligned_frames entries; may be NULL). */
 GMI_API gmi_status gmi_synth_rho(gmi_synth* synth, const double* control, double* rho,
                                  double* rho_per_frame);
+/* The expected error of the motion for `control` and its 80% interval (docs/method.md "Expected
+ * error"), as `gmi synth` prints it: pose[3] = expected, lower, upper of the mean body-joint
+ * position error (file units); control[3] (may be NULL) the same for the control (an end
+ * effector's 3D distance, file units, else ||c - c_hat|| in the axes' units), NaN when the model
+ * has no extractor. All NaN for a model without kriging (rbf, blend-space, trend). The first call
+ * calibrates on the model's samples (milliseconds), later calls reuse it. */
+GMI_API gmi_status gmi_synth_expected_error(gmi_synth* synth, const double* control, double* pose,
+                                            double* control_error);
 /* The kernel weights of the N samples at aligned frame `frame` for `control` (they sum to 1). */
 GMI_API gmi_status gmi_synth_weights(gmi_synth* synth, const double* control, int frame,
                                      double* weights);

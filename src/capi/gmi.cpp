@@ -9,11 +9,13 @@
 #include <filesystem>
 #include <memory>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/interp/expected_error.hpp"
 #include "gmi/interp/model.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
@@ -25,6 +27,7 @@ struct gmi_model {
 struct gmi_synth {
   std::shared_ptr<const gmi::Model> model;
   gmi::Synthesizer synth;
+  std::optional<gmi::ErrorModel> errors;  // calibrated on the first gmi_synth_expected_error
   gmi::align::FloorPlacement start;
   double margin = 0.05;
   explicit gmi_synth(std::shared_ptr<const gmi::Model> m) : model(m), synth(std::move(m)) {}
@@ -377,6 +380,31 @@ gmi_status gmi_synth_rho(gmi_synth* synth, const double* control, double* rho,
     *rho = synth->synth.reliability();
     if (rho_per_frame)
       synth->synth.reliability_per_frame(Eigen::Map<Eigen::VectorXd>(rho_per_frame, m.frames()));
+    return GMI_OK;
+  });
+}
+
+gmi_status gmi_synth_expected_error(gmi_synth* synth, const double* control, double* pose,
+                                    double* control_error) {
+  if (!synth) return null_argument("gmi_synth_expected_error", "synth");
+  if (!control) return null_argument("gmi_synth_expected_error", "control");
+  if (!pose) return null_argument("gmi_synth_expected_error", "pose");
+  return guarded("gmi_synth_expected_error", GMI_ERROR_ARGUMENT, [&] {
+    bool extrapolated = false;
+    if (gmi_status s = check_control(synth, control, "gmi_synth_expected_error", &extrapolated))
+      return s;
+    if (!synth->errors) synth->errors.emplace(synth->model);
+    const gmi::Model& m = *synth->model;
+    const gmi::ExpectedError e = synth->errors->at(
+        synth->synth, Eigen::Map<const Eigen::VectorXd>(control, m.dimension()));
+    pose[0] = e.pose.expected;
+    pose[1] = e.pose.lower;
+    pose[2] = e.pose.upper;
+    if (control_error) {
+      control_error[0] = e.control.expected;
+      control_error[1] = e.control.lower;
+      control_error[2] = e.control.upper;
+    }
     return GMI_OK;
   });
 }

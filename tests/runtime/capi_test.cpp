@@ -13,6 +13,7 @@
 
 #include "gmi/core/io.hpp"
 #include "gmi/gmi.h"
+#include "gmi/interp/expected_error.hpp"
 #include "gmi/interp/model.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
@@ -165,6 +166,21 @@ TEST(CApi, MotionIsTheSynthesizers) {
   }
   EXPECT_NEAR(sum, 1.0, 1e-12);
 
+  // The expected error: ErrorModel's (the C++ API) at the same control; 0 at a sample.
+  double pose[3], ctrl[3];
+  ASSERT_EQ(gmi_synth_expected_error(cs.s, c, pose, ctrl), GMI_OK);
+  const gmi::ErrorModel em(model);
+  const gmi::ExpectedError e = em.at(synth, Eigen::Map<const Eigen::VectorXd>(c, 2));
+  EXPECT_EQ(pose[0], e.pose.expected);
+  EXPECT_EQ(pose[1], e.pose.lower);
+  EXPECT_EQ(pose[2], e.pose.upper);
+  EXPECT_EQ(ctrl[0], e.control.expected);
+  EXPECT_EQ(ctrl[2], e.control.upper);
+  EXPECT_GT(pose[0], 0.0);
+  EXPECT_LE(pose[1], pose[0]);
+  EXPECT_GE(pose[2], pose[0]);
+  EXPECT_EQ(gmi_synth_expected_error(cs.s, c, nullptr, ctrl), GMI_ERROR_ARGUMENT);
+
   // At a sample: rho 1 and the sample's weight 1.
   double at[2];
   ASSERT_EQ(gmi_model_sample_control(cm.m, 5, at), GMI_OK);
@@ -172,6 +188,9 @@ TEST(CApi, MotionIsTheSynthesizers) {
   EXPECT_NEAR(rho, 1.0, 1e-9);
   ASSERT_EQ(gmi_synth_weights(cs.s, at, 0, w.data()), GMI_OK);
   EXPECT_NEAR(w[5], 1.0, 1e-9);
+  ASSERT_EQ(gmi_synth_expected_error(cs.s, at, pose, nullptr), GMI_OK);
+  EXPECT_EQ(pose[0], 0.0);
+  EXPECT_EQ(pose[2], 0.0);
 }
 
 // The motion through the C ABI, written with gmi_write_bvh, is the file gmi synth wrote (the
