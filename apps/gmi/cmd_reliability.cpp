@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -484,6 +485,15 @@ void register_variogram(CLI::App& app) {
   });
 }
 
+// gmi reduce --max-error's extra column of a step ("" without --max-error).
+std::string expected_column(const eval::ReductionStep& step, const eval::ReductionSettings& rs,
+                            const char* format) {
+  if (!(rs.max_error > 0)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, step.expected_error);
+  return buf;
+}
+
 void register_reduce(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "reduce",
@@ -495,10 +505,14 @@ void register_reduce(CLI::App& app) {
       "left out alone) with the reduced set's (pose error: mean position error of the body\n"
       "joints against the captured clip, both in their facing frame, resampled to its length,\n"
       "body-root floor position removed; file units, as gmi eval and gmi demo --walk). Builds\n"
-      "about N^2 / 2 models: minutes for 69.\n\n"
+      "about N^2 / 2 models: minutes for 69.\n"
+      "With --max-error E, in the clips' units instead: drop the sample whose expected pose error\n"
+      "at its own control (of the model without it; docs/method.md \"Expected error\") is lowest,\n"
+      "while that stays at or below E.\n\n"
       "Examples:\n"
       "  gmi generate reach -q --samples 16 -o fam\n"
       "  gmi reduce fam/reach.toml --tau 0.85 -o fam/reduced.toml\n"
+      "  gmi reduce fam/reach.toml --max-error 5 -o fam/reduced.toml\n"
       "  gmi reduce fam/reach.toml --tau 0.8 -o fam/reduced.toml --csv");
   auto manifest = std::make_shared<std::string>();
   auto tau = std::make_shared<double>(0.85);
@@ -508,8 +522,22 @@ void register_reduce(CLI::App& app) {
   cmd->add_option("MANIFEST", *manifest, "manifest (TOML) of the family")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--tau", *tau, "stop when the best candidate's rho is below tau, in (0, 1]")
-      ->capture_default_str();
+  auto* tau_option =
+      cmd->add_option("--tau", *tau, "stop when the best candidate's rho is below tau, in (0, 1]")
+          ->capture_default_str();
+  auto max_error = std::make_shared<double>(0);
+  cmd->add_option("--max-error", *max_error,
+                  "reduce by the expected pose error instead: stop when the best candidate's is "
+                  "above E (file units, > 0)")
+      ->check(finite_number())
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            return std::strtod(v.c_str(), nullptr) > 0
+                       ? std::string()
+                       : "expected an error > 0 in the clips' units, got '" + v + "'";
+          },
+          "E"))
+      ->excludes(tau_option);
   cmd->add_option("-o,--output", *output, "reduced manifest to write (atomically)")->required();
   cmd->add_flag("--csv", *csv,
                 "the steps as CSV on stdout: step,removed,rho,remaining,full_pose_error,"
@@ -518,6 +546,7 @@ void register_reduce(CLI::App& app) {
   cmd->callback([=] {
     eval::ReductionSettings rs;
     rs.tau = *tau;
+    rs.max_error = *max_error;
     rs.validate();
     Manifest m = load_manifest(*manifest);
     std::vector<std::filesystem::path> inputs{*manifest};
@@ -527,18 +556,25 @@ void register_reduce(CLI::App& app) {
     const SampleSet samples = prepare_samples(m, progress);
     const auto r = eval::greedy_reduction(samples, BuildSettings::from(m), rs, progress);
     if (*csv) {
-      std::printf("step,removed,rho,remaining,full_pose_error,reduced_pose_error\n");
+      std::printf("step,removed,rho,remaining,full_pose_error,reduced_pose_error%s\n",
+                  rs.max_error > 0 ? ",expected_pose_error" : "");
       for (std::size_t k = 0; k < r.steps.size(); ++k)
-        std::printf("%zu,%s,%.6f,%d,%.6g,%.6g\n", k + 1, r.steps[k].name.c_str(), r.steps[k].rho,
-                    r.steps[k].remaining, r.full_error[k], r.reduced_error[k]);
+        std::printf("%zu,%s,%.6f,%d,%.6g,%.6g%s\n", k + 1, r.steps[k].name.c_str(), r.steps[k].rho,
+                    r.steps[k].remaining, r.full_error[k], r.reduced_error[k],
+                    expected_column(r.steps[k], rs, ",%.6g").c_str());
     } else {
-      std::printf("%4s  %-36s %8s %9s %16s %18s\n", "step", "removed", "rho", "remaining",
-                  "pose error full", "pose error reduced");
+      std::printf("%4s  %-36s %8s %9s %16s %18s%s\n", "step", "removed", "rho", "remaining",
+                  "pose error full", "pose error reduced",
+                  rs.max_error > 0 ? "   expected error" : "");
       for (std::size_t k = 0; k < r.steps.size(); ++k)
-        std::printf("%4zu  %-36s %8.4f %9d %16.4g %18.4g\n", k + 1, r.steps[k].name.c_str(),
-                    r.steps[k].rho, r.steps[k].remaining, r.full_error[k], r.reduced_error[k]);
+        std::printf("%4zu  %-36s %8.4f %9d %16.4g %18.4g%s\n", k + 1, r.steps[k].name.c_str(),
+                    r.steps[k].rho, r.steps[k].remaining, r.full_error[k], r.reduced_error[k],
+                    expected_column(r.steps[k], rs, " %16.4g").c_str());
       if (r.stopped_at_minimum)
         std::printf("stopped: D + 2 = %zu samples remain\n", r.kept.size());
+      else if (rs.max_error > 0)
+        std::printf("stopped: the best remaining candidate's expected pose error %.4g > %g\n",
+                    r.stopped_at_error, rs.max_error);
       else
         std::printf("stopped: the best remaining candidate has rho = %.4f < tau = %g\n",
                     r.stopped_at_rho, *tau);

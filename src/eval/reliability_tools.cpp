@@ -10,6 +10,7 @@
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/interp/blend_space.hpp"
 #include "gmi/interp/delaunay.hpp"
+#include "gmi/interp/expected_error.hpp"
 #include "gmi/interp/synthesizer.hpp"
 
 namespace gmi::eval {
@@ -34,6 +35,9 @@ void ReductionSettings::validate() const {
   if (!(tau > 0 && tau <= 1))
     fail("tau", shortest(tau) + " is outside (0, 1]",
          "rho is between 0 and 1; the paper uses 0.85");
+  if (!(max_error >= 0) || !std::isfinite(max_error))
+    fail("max error", shortest(max_error) + " is invalid",
+         "use an expected pose error in the clips' units, > 0 (0: reduce by tau)");
 }
 
 namespace {
@@ -384,13 +388,15 @@ std::vector<double> error_levels(const Eigen::MatrixXd& error) {
 namespace {
 // rho at sample x's control vector of the model built from `rows` (which leave x out).
 double rho_without(const SampleSet& samples, BuildSettings settings, const std::vector<int>& rows,
-                   int x) {
+                   int x, double* expected_error = nullptr) {
   SilentProgress quiet;
   settings.subset = rows;
   auto model = build_model(samples, settings, quiet);
   Synthesizer syn(model);
   syn.set_control(samples.controls.row(x).transpose());
-  return syn.reliability();
+  const double rho = syn.reliability();
+  if (expected_error) *expected_error = ErrorModel(model).estimate(syn).pose.expected;
+  return rho;
 }
 
 std::vector<int> without(const std::vector<int>& rows, int x) {
@@ -416,7 +422,10 @@ ReductionResult greedy_reduction(const SampleSet& samples, BuildSettings setting
   out.p = *settings.variogram.p.fixed;
   std::vector<int> current(static_cast<std::size_t>(N));
   std::iota(current.begin(), current.end(), 0);
-  progress.stage("greedy reduction at tau = " + shortest(reduction.tau), N - (D + 2));
+  progress.stage(reduction.max_error > 0
+                     ? "greedy reduction at expected error " + shortest(reduction.max_error)
+                     : "greedy reduction at tau = " + shortest(reduction.tau),
+                 N - (D + 2));
   out.stopped_at_rho = 1;
   while (true) {
     if (static_cast<int>(current.size()) <= D + 2) {
@@ -424,18 +433,24 @@ ReductionResult greedy_reduction(const SampleSet& samples, BuildSettings setting
       break;
     }
     int best = -1;
-    double best_rho = -1;
+    double best_rho = -1, best_error = std::numeric_limits<double>::infinity();
+    const bool by_error = reduction.max_error > 0;
     for (int x : current) {
-      const double r = rho_without(samples, settings, without(current, x), x);
-      if (r > best_rho) best_rho = r, best = x;
+      double e = 0;
+      const double r = rho_without(samples, settings, without(current, x), x, by_error ? &e : nullptr);
+      // By error: the lowest expected error (a model without kriging has none: never removed).
+      if (by_error ? std::isfinite(e) && e < best_error : r > best_rho)
+        best_rho = r, best_error = e, best = x;
     }
-    if (best_rho < reduction.tau) {
+    if (by_error ? !(best_error <= reduction.max_error) : best_rho < reduction.tau) {
       out.stopped_at_rho = best_rho;
+      out.stopped_at_error = best_error;
       break;
     }
     current = without(current, best);
     out.steps.push_back({best, samples.names[static_cast<std::size_t>(best)], best_rho,
-                         static_cast<int>(current.size())});
+                         static_cast<int>(current.size()),
+                         by_error ? best_error : std::numeric_limits<double>::quiet_NaN()});
     progress.step(static_cast<int>(out.steps.size()));
   }
   out.kept = current;

@@ -31,6 +31,18 @@ if(TARGET gmi)
   gmi_cli_test(NAME cli.eval.expected_error ARGS eval ${_r}/fam/reach.toml --samples 5 -q
                STDOUT_RE "expected pose error: Spearman -?[0-9.]+ with the measured one, 80% intervals cover [0-9]+% of the 8 samples[^\n]*; rho: Spearman -?[0-9.]+\nexpected effector position error: Spearman"
                PROPERTIES FIXTURES_REQUIRED cli_rel_family)
+  gmi_cli_test(NAME cli.reduce.max_error ARGS reduce ${_r}/fam/reach.toml --max-error 1e9 -q -o ${_r}/red.toml
+               STDOUT_RE "expected error\n   1  [^\n]+ [0-9.e+-]+\n^^stopped: D \\+ 2 = 4 samples remain"
+               EXISTS ${_r}/red.toml PROPERTIES FIXTURES_REQUIRED cli_rel_family)
+  gmi_cli_test(NAME cli.reduce.max_error_tight ARGS reduce ${_r}/fam/reach.toml --max-error 1e-9 -q -o ${_r}/red0.toml
+               STDOUT_RE "stopped: the best remaining candidate's expected pose error [0-9.e+-]+ > 1e-09\nkept 8 of 8"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_family)
+  gmi_cli_test(NAME cli.reduce.max_error_bad ARGS reduce ${_r}/fam/reach.toml --max-error 0 -q -o ${_r}/never.toml
+               RC 2 ABSENT ${_r}/never.toml STDERR_RE "--max-error: expected an error > 0 in the clips' units, got '0'"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_family)
+  gmi_cli_test(NAME cli.reduce.max_error_and_tau ARGS reduce ${_r}/fam/reach.toml --max-error 2 --tau 0.8 -q -o ${_r}/never.toml
+               RC 2 ABSENT ${_r}/never.toml STDERR_RE "--tau excludes --max-error"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_family)
   gmi_cli_test(NAME cli.map.help ARGS map --help
                STDOUT_RE "Example[s]*:^^gmi map reach.gmi -o map.png^^--fix^^--csv")
   gmi_cli_test(NAME cli.map.png ARGS map ${_r}/m.gmi --resolution 40 -o ${_r}/map.png

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -157,6 +158,10 @@ std::vector<double> error_levels(const Eigen::MatrixXd& error);
 
 struct ReductionSettings {
   double tau = 0.85;      // stop when the best candidate's rho falls below this, in (0, 1]
+  // > 0: reduce in the clips' units instead (gmi reduce --max-error): remove the candidate whose
+  // expected pose error (interp/expected_error.hpp) at its own control, of the model without it,
+  // is lowest, while that stays at or below max_error (file units); tau is then not used.
+  double max_error = 0;
   void validate() const;  // throws gmi::Error naming the field
 };
 
@@ -165,12 +170,16 @@ struct ReductionStep {
   std::string name;
   double rho = 0;     // rho at its own control vector of the model without it
   int remaining = 0;  // samples left after removing it
+  // The expected pose error there (file units; ReductionSettings::max_error > 0 only, else NaN).
+  double expected_error = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ReductionResult {
   geostat::VariogramShape p;         // the exponent every model used (chosen once on the full set)
   std::vector<ReductionStep> steps;  // in order of removal
   double stopped_at_rho = 0;         // the best remaining candidate's rho when it stopped (or 1)
+  // max_error > 0: the best remaining candidate's expected pose error when it stopped (or 0).
+  double stopped_at_error = 0;
   bool stopped_at_minimum = false;   // stopped because D + 2 samples remained
   std::vector<int> kept;             // sample indices, ascending
   // Pose error (eval/evaluate.hpp sample_pose_error, file units) at each removed sample (in
