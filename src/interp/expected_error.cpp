@@ -238,11 +238,21 @@ void ErrorModel::calibrate(const ErrorSamples& e, const std::vector<Eigen::Matri
     field[i] = s > 0 ? beta.row(i).dot(ratio) / s : ratio.mean();
   }
   const double lo = (1 - coverage_) / 2, hi = 1 - lo;
+  // Over the finite values only (a damaged model's overflow gives NaN estimates, never a sort of
+  // NaNs).
   auto scale = [&](const Eigen::VectorXd& v) {
     Scale s;
-    s.mean = v.mean();
-    s.sd = N > 1 ? std::sqrt((v.array() - s.mean).square().sum() / static_cast<double>(N - 1)) : 0;
-    std::vector<double> values(v.data(), v.data() + v.size());
+    std::vector<double> values;
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+      if (std::isfinite(v[i])) values.push_back(v[i]);
+    if (values.empty()) {
+      s.mean = s.sd = s.lo = s.hi = std::numeric_limits<double>::quiet_NaN();
+      return s;
+    }
+    const double n = static_cast<double>(values.size());
+    for (double x : values) s.mean += x / n;
+    for (double x : values) s.sd += (x - s.mean) * (x - s.mean);
+    s.sd = values.size() > 1 ? std::sqrt(s.sd / (n - 1)) : 0;
     s.lo = conformal_quantile(values, lo);
     s.hi = conformal_quantile(values, hi);
     return s;
