@@ -181,10 +181,14 @@ void register_map(CLI::App& app) {
       "--error overlays dashed orange contours (thin to thick as the level rises) of the control\n"
       "error ||c - c_hat||: a motion is synthesized at each cell of a coarser grid\n"
       "(--error-resolution) and measured with the family's extractor (in the axes' units; a\n"
-      "family with an explicit extractor has none).\n\n"
+      "family with an explicit extractor has none).\n"
+      "--expected-error draws the expected error instead of rho (docs/method.md \"Expected\n"
+      "error\"): the control's with an extractor, else the pose's, in the clips' units; white\n"
+      "lines at its 50th, 75th and 90th percentiles (two-axis maps).\n\n"
       "Examples:\n"
       "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
       "  gmi map reach.gmi -o map.png\n"
+      "  gmi map reach.gmi --expected-error -o expected.png\n"
       "  gmi map reach.gmi --error -o map-error.png\n"
       "  gmi map reach.gmi --error --error-levels 2,4,8 --error-resolution 40 -o map-error.png\n"
       "  gmi map reach.gmi --axes height,turn --resolution 100 -o map.svg\n"
@@ -219,6 +223,9 @@ void register_map(CLI::App& app) {
                   "contour levels of --error in the axes' units, e.g. 2,4,8 (default: the error's "
                   "50th, 75th and 90th percentiles, two significant digits)");
   cmd->add_flag("-q,--quiet", *quiet, "no progress output (--error)");
+  auto expected = std::make_shared<bool>(false);
+  cmd->add_flag("--expected-error", *expected,
+                "draw the expected error (in the clips' units) instead of rho");
   auto* axes_option =
       cmd->add_option("--axes", *axes,
                       "the two axes drawn, x then y: indices or names (a one-axis model: its "
@@ -261,6 +268,8 @@ void register_map(CLI::App& app) {
     if (*error && model->extractor().kind == ExtractorKind::Explicit)
       fail("--error", "the model's extractor is explicit: no control error to measure",
            "give the family an extractor (docs/manifest-reference.toml), or drop --error");
+    if (model->dimension() == 1 && *expected)
+      fail("--expected-error", "draws two-axis maps; this model has one axis");
     if (model->dimension() == 1) {
       map_one_axis(model, axes_option->count() > 0 ? *axes : std::string(), !fix->empty(),
                    *yrange, *xrange, *resolution, *error, *error_resolution, levels, *labels,
@@ -312,7 +321,9 @@ void register_map(CLI::App& app) {
     range(*xrange, "--x-range", spec.x_min, spec.x_max);
     range(*yrange, "--y-range", spec.y_min, spec.y_max);
     spec.nx = spec.ny = *resolution;
-    const auto grid = interp::reliability_grid(*model, spec);
+    auto grid = interp::reliability_grid(*model, spec);
+    eval::MapFigureSettings fs;
+    const std::string value = *expected ? expected_error_map(model, grid, fs) : "rho";
     std::optional<eval::ErrorGrid> errors;
     if (*error) {
       interp::GridSpec es = grid.spec;
@@ -322,8 +333,8 @@ void register_map(CLI::App& app) {
       if (levels.empty()) levels = eval::error_levels(errors->error);
     }
     if (*csv) {
-      std::printf("%s,%s,rho\n", model->axes()[spec.axis_x].c_str(),
-                  model->axes()[spec.axis_y].c_str());
+      std::printf("%s,%s,%s\n", model->axes()[spec.axis_x].c_str(),
+                  model->axes()[spec.axis_y].c_str(), value.c_str());
       for (int j = 0; j < spec.ny; ++j)
         for (int i = 0; i < spec.nx; ++i)
           std::printf("%.9g,%.9g,%.6f\n", grid.xs[i], grid.ys[j], grid.rho(j, i));
@@ -335,7 +346,6 @@ void register_map(CLI::App& app) {
             std::printf("%.9g,%.9g,%.6g\n", errors->xs[i], errors->ys[j], errors->error(j, i));
       }
     }
-    eval::MapFigureSettings fs;
     fs.label_samples = *labels == "auto" ? -1 : (*labels == "on" ? 1 : 0);
     if (errors) {
       fs.overlay = errors->error;
@@ -344,8 +354,8 @@ void register_map(CLI::App& app) {
     }
     if (!output->empty()) {
       char what[160];
-      std::snprintf(what, sizeof what, "%d x %d cells, rho from %.3f to %.3f", spec.nx, spec.ny,
-                    grid.rho.minCoeff(), grid.rho.maxCoeff());
+      std::snprintf(what, sizeof what, "%d x %d cells, %s from %.3f to %.3f", spec.nx, spec.ny,
+                    value.c_str(), grid.rho.minCoeff(), grid.rho.maxCoeff());
       if (errors) {
         const std::size_t n = std::strlen(what);
         std::snprintf(what + n, sizeof what - n, "; control error from %.3g to %.3g",

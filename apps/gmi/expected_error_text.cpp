@@ -1,7 +1,11 @@
 #include "expected_error_text.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+
+#include "gmi/core/error.hpp"
+#include "gmi/eval/reliability_tools.hpp"
 
 namespace gmi::cli {
 
@@ -67,6 +71,31 @@ std::string loo_calibration_text(const LooResult& loo) {
   if (control.count > 0)
     out += calibration_line(loo.constraint_measure.c_str(), control, kDefaultErrorCoverage, true);
   return out;
+}
+
+std::string expected_error_map(std::shared_ptr<const Model> model, interp::ReliabilityGrid& grid,
+                               eval::MapFigureSettings& fs) {
+  const ErrorModel em(model);
+  if (!em.available())
+    fail("--expected-error", "a " + std::string(to_string(model->mode())) +
+                                 " model has no expected error (no kriging to calibrate on)");
+  Synthesizer syn(model);
+  Eigen::VectorXd c = grid.spec.fixed;
+  for (Eigen::Index j = 0; j < grid.ys.size(); ++j)
+    for (Eigen::Index i = 0; i < grid.xs.size(); ++i) {
+      c[grid.spec.axis_x] = grid.xs[i];
+      c[grid.spec.axis_y] = grid.ys[j];
+      const ExpectedError e = em.at(syn, c);
+      grid.rho(j, i) = em.has_control() ? e.control.expected : e.pose.expected;
+    }
+  const std::string measure = em.has_control() ? em.control_measure() : "pose";
+  const bool axes_units = em.has_control() && measure == "control";
+  fs.value_title = "Expected " + measure + " error";
+  fs.value_label = "expected " + measure + " error, " +
+                   (axes_units ? "axes' units" : "file units");
+  fs.value_max = std::max(grid.rho.maxCoeff(), 1e-300);
+  fs.rho_levels = eval::error_levels(grid.rho);
+  return "expected_error";
 }
 
 }  // namespace gmi::cli

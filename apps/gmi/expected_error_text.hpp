@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "gmi/eval/calibration.hpp"
+#include "gmi/eval/figures.hpp"
+#include "gmi/interp/reliability_grid.hpp"
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/interp/expected_error.hpp"
 
@@ -18,5 +20,13 @@ std::string expected_error_line(const ErrorModel& em, Synthesizer& syn);
 // gmi eval's leave-one-out calibration: Spearman of the expected errors with the measured ones
 // and the share of the measured errors inside the intervals, beside rho's Spearman.
 std::string loo_calibration_text(const LooResult& loo);
+
+// gmi map --expected-error: the grid's values replaced by the expected error at each cell (the
+// control's when the model has an extractor, else the pose's; file or axes' units) and the
+// figure's settings made to draw them (colour bar from 0 to the largest, white contours at the
+// 50th, 75th and 90th percentiles). Returns the CSV column's name. Throws gmi::Error for a model
+// without an expected error (rbf, blend-space, trend).
+std::string expected_error_map(std::shared_ptr<const Model> model, interp::ReliabilityGrid& grid,
+                               eval::MapFigureSettings& fs);
 
 }  // namespace gmi::cli

@@ -39,18 +39,20 @@ plot::Figure map_figure(const Model& model, const interp::ReliabilityGrid& grid,
     if (d != s.axis_x && d != s.axis_y)
       fixed += (fixed.empty() ? ", " : " ") + model.axes()[d] + " = " + num(s.fixed[d]);
   plot::Axes& ax = fig.axes();
-  ax.set_title("Reliability of '" + model.name() + "' (" + std::string(to_string(model.mode())) +
+  ax.set_title((settings.value_title.empty() ? std::string("Reliability") : settings.value_title) +
+               " of '" + model.name() + "' (" + std::string(to_string(model.mode())) +
                ", N = " + std::to_string(model.samples()) + fixed + ")");
   ax.set_xlabel(axis_label(model, s.axis_x));
   ax.set_ylabel(axis_label(model, s.axis_y));
   ax.set_grid(false);
   plot::HeatmapOptions h;
   h.z_min = 0;
-  h.z_max = 1;
+  h.z_max = settings.value_label.empty() ? 1.0 : settings.value_max;
   std::string levels;
   for (double l : settings.rho_levels) levels += (levels.empty() ? "" : ", ") + num(l);
   h.colorbar_label =
-      "reliability rho" + (levels.empty() ? std::string() : " (white lines at " + levels + ")");
+      (settings.value_label.empty() ? std::string("reliability rho") : settings.value_label) +
+      (levels.empty() ? std::string() : " (white lines at " + levels + ")");
   const plot::Extent extent{s.x_min, s.x_max, s.y_min, s.y_max};
   ax.heatmap(grid.rho, extent, h);
   if (!settings.rho_levels.empty()) {
@@ -145,7 +147,8 @@ plot::Figure map_line_figure(const Model& model, const Eigen::VectorXd& xs,
   if (label) so.labels = names;
   ax.scatter(sx, sy, so);
   ax.set_legend(false);  // the title names the dots
-  ax.set_title("Reliability of '" + model.name() + "' (" + std::string(to_string(model.mode())) +
+  ax.set_title((settings.value_title.empty() ? std::string("Reliability") : settings.value_title) +
+               " of '" + model.name() + "' (" + std::string(to_string(model.mode())) +
                ", N = " + std::to_string(model.samples()) +
                "): rho along the axis, dots the samples (rho = 1)");
   if (with_error) {

@@ -43,6 +43,12 @@ if(TARGET gmi)
   gmi_cli_test(NAME cli.reduce.max_error_and_tau ARGS reduce ${_r}/fam/reach.toml --max-error 2 --tau 0.8 -q -o ${_r}/never.toml
                RC 2 ABSENT ${_r}/never.toml STDERR_RE "--tau excludes --max-error"
                PROPERTIES FIXTURES_REQUIRED cli_rel_family)
+  gmi_cli_test(NAME cli.map.expected_error ARGS map ${_r}/m.gmi --expected-error --resolution 30 -o ${_r}/expected.png
+               STDERR_RE "wrote [^\n]*expected.png: 30 x 30 cells, expected_error from [0-9.]+ to [0-9.]+"
+               EXISTS ${_r}/expected.png PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.map.expected_error_csv ARGS map ${_r}/m.gmi --expected-error --resolution 5 --x-range 0,220 --y-range 0,200 --csv
+               STDOUT_RE "^turn,height,expected_error\n22,20,[0-9.]+\n66,20,"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model)
   gmi_cli_test(NAME cli.map.help ARGS map --help
                STDOUT_RE "Example[s]*:^^gmi map reach.gmi -o map.png^^--fix^^--csv")
   gmi_cli_test(NAME cli.map.png ARGS map ${_r}/m.gmi --resolution 40 -o ${_r}/map.png

@@ -29,6 +29,11 @@ struct MapFigureSettings {
   Eigen::MatrixXd overlay;
   std::vector<double> overlay_levels;
   std::string overlay_label;  // legend entry of the overlay
+  // What the heatmap shows (gmi map --expected-error): empty = rho (0 to 1, "Reliability"); else
+  // the grid's values from 0 to value_max under this colour-bar label and title word, and
+  // rho_levels are contours of those values.
+  std::string value_label, value_title;
+  double value_max = 1;
 };
 
 // rho over the slice (viridis, 0 to 1, colour bar), the samples as dots (hollow when their
