@@ -646,7 +646,11 @@ void register_suggest(CLI::App& app) {
       "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
       "  gmi suggest reach.gmi --count 5\n"
       "  gmi suggest reach.gmi --count 3 --criterion min-after --json\n"
-      "  gmi suggest reach.gmi --criterion lowest --resolution 100 --csv");
+      "  gmi suggest reach.gmi --criterion lowest --resolution 100 --csv\n"
+      "error-after ranks by the expected error in the clips' units (docs/method.md \"Expected\n"
+      "error\"): the lowest mean expected error over the bounds once a sample is added there\n"
+      "(the control's with an extractor, else the pose's; column 'expected after'):\n"
+      "  gmi suggest reach.gmi --criterion error-after --count 3");
   auto model_path = std::make_shared<std::string>();
   auto count = std::make_shared<int>(5);
   auto separation = std::make_shared<double>(0);
@@ -660,9 +664,9 @@ void register_suggest(CLI::App& app) {
   cmd->add_option("--count", *count, "suggestions, 1 to 1000")->capture_default_str();
   cmd->add_option("--criterion", *criterion,
                   "control-error, expected-error, integrated-variance, min-after, mean-after, "
-                  "maximin or lowest (see above)")
+                  "maximin, lowest or error-after (see above)")
       ->check(CLI::IsMember({"control-error", "expected-error", "integrated-variance", "min-after",
-                             "mean-after", "maximin", "lowest"}))
+                             "mean-after", "maximin", "lowest", "error-after"}))
       ->capture_default_str();
   cmd->add_option("--separation", *separation,
                   "smallest distance between suggestions and samples, normalized control units "
@@ -729,6 +733,7 @@ void register_suggest(CLI::App& app) {
           e["nu_after"] = s.nu_after;
           if (std::isfinite(s.error_after)) e["error_after"] = s.error_after;
           e["loo_after"] = s.loo_after;
+          if (std::isfinite(s.expected_after)) e["expected_after"] = s.expected_after;
           e["distance"] = s.distance;
         }
         j.push_back(e);
@@ -744,8 +749,10 @@ void register_suggest(CLI::App& app) {
     if (*csv) {
       std::printf("rank");
       for (int d = 0; d < D; ++d) std::printf(",%s", model->axes()[d].c_str());
-      std::printf(after ? ",rho,min_after,mean_after,nu_after,error_after,loo_after,distance\n"
-                        : ",rho\n");
+      const bool by_expected = ss.criterion == eval::SuggestCriterion::ErrorAfter;
+      std::printf(after ? ",rho,min_after,mean_after,nu_after,error_after,loo_after,distance%s\n"
+                        : ",rho\n",
+                  by_expected ? ",expected_after" : "");
       for (std::size_t k = 0; k < list.size(); ++k) {
         std::printf("%zu", k + 1);
         for (int d = 0; d < D; ++d) std::printf(",%.6g", list[k].control[d]);
@@ -753,14 +760,16 @@ void register_suggest(CLI::App& app) {
         if (after)
           std::printf(",%.6f,%.6f,%.6g,%.6g,%.6g,%.6g", list[k].min_after, list[k].mean_after,
                       list[k].nu_after, list[k].error_after, list[k].loo_after, list[k].distance);
+        if (by_expected) std::printf(",%.6g", list[k].expected_after);
         std::printf("\n");
       }
       return;
     }
     std::printf("%4s", "rank");
     for (int d = 0; d < D; ++d) std::printf(" %12s", eval::axis_label(*model, d).c_str());
-    std::printf(after ? " %8s %10s %10s %11s\n" : " %8s\n", "rho", "min after", "mean after",
-                "error after");
+    const bool by_expected = ss.criterion == eval::SuggestCriterion::ErrorAfter;
+    std::printf(after ? " %8s %10s %10s %11s%s\n" : " %8s\n", "rho", "min after", "mean after",
+                "error after", by_expected ? " expected after" : "");
     for (std::size_t k = 0; k < list.size(); ++k) {
       std::printf("%4zu", k + 1);
       for (int d = 0; d < D; ++d) std::printf(" %12.4g", list[k].control[d]);
@@ -768,6 +777,7 @@ void register_suggest(CLI::App& app) {
       if (after)
         std::printf(" %10.4f %10.4f %11.4g", list[k].min_after, list[k].mean_after,
                     list[k].error_after);
+      if (by_expected) std::printf(" %14.4g", list[k].expected_after);
       std::printf("\n");
     }
     if (static_cast<int>(list.size()) < *count)

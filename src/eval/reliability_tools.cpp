@@ -74,6 +74,7 @@ const char* criterion_name(SuggestCriterion c) {
     case SuggestCriterion::MeanAfter: return "mean-after";
     case SuggestCriterion::Maximin: return "maximin";
     case SuggestCriterion::Lowest: return "lowest";
+    case SuggestCriterion::ErrorAfter: return "error-after";
   }
   return "?";
 }
@@ -82,10 +83,11 @@ SuggestCriterion parse_criterion(const std::string& name) {
   for (auto c : {SuggestCriterion::ControlError, SuggestCriterion::ExpectedError,
                  SuggestCriterion::IntegratedVariance,
                  SuggestCriterion::MinAfter, SuggestCriterion::MeanAfter, SuggestCriterion::Maximin,
-                 SuggestCriterion::Lowest})
+                 SuggestCriterion::Lowest, SuggestCriterion::ErrorAfter})
     if (name == criterion_name(c)) return c;
   fail("suggest criterion '" + name + "'", "is not one of the criteria",
-       "control-error, expected-error, integrated-variance, min-after, mean-after, maximin or lowest");
+       "control-error, expected-error, integrated-variance, min-after, mean-after, maximin, "
+       "lowest or error-after");
 }
 
 Eigen::VectorXd loo_error_factors(const Model& model) {
@@ -208,7 +210,7 @@ SuggestResult suggest(const Model& model, const SuggestSettings& s) {
   result.candidates = static_cast<int>(order.size());
   Eigen::VectorXd min_after = Eigen::VectorXd::Constant(cand.rows(), NAN);
   Eigen::VectorXd mean_after = min_after, nu_after = min_after, error_after = min_after;
-  Eigen::VectorXd loo_after = min_after;
+  Eigen::VectorXd loo_after = min_after, expected_after = min_after;
   const bool measured = model.extractor().kind != ExtractorKind::Explicit;
   // ControlError without a measurable control error: ExpectedError.
   const SuggestCriterion criterion = s.criterion == SuggestCriterion::ControlError && !measured
@@ -238,6 +240,19 @@ SuggestResult suggest(const Model& model, const SuggestSettings& s) {
       for (Eigen::Index q = 0; q < points.rows(); ++q)
         g[q] = now(q, 0) > 1e-12 ? acc.errors[q] * acc.errors[q] / now(q, 0) : 0.0;
     }
+    // ErrorAfter's: the expected error now over nu now (0 on a sample), as g above.
+    Eigen::VectorXd h;
+    if (criterion == SuggestCriterion::ErrorAfter) {
+      const ErrorModel em(borrowed);
+      Eigen::MatrixXd now(points.rows(), 1);
+      syn.nus_after(points, model.controls().row(0), now);
+      h = Eigen::VectorXd::Zero(points.rows());
+      for (Eigen::Index q = 0; q < points.rows(); ++q) {
+        const ExpectedError x = em.at(syn, points.row(q).transpose());
+        const double v = em.has_control() ? x.control.expected : x.pose.expected;
+        h[q] = now(q, 0) > 1e-12 && std::isfinite(v) ? v / now(q, 0) : 0.0;
+      }
+    }
     const double n = static_cast<double>(points.rows());
     for (std::size_t e = 0; e < order.size(); ++e) {
       const auto col = nu.col(static_cast<Eigen::Index>(e));
@@ -253,6 +268,7 @@ SuggestResult suggest(const Model& model, const SuggestSettings& s) {
       nu_after[k] = col.mean();
       loo_after[k] = col.dot(f) / n;
       if (measured) error_after[k] = std::sqrt(col.dot(g) / n);
+      if (h.size() > 0) expected_after[k] = col.dot(h) / n;
     }
   }
   // MinAfter: the lowest rho after in bands of 1e-3 (a comparator with a tolerance would not be
@@ -268,6 +284,7 @@ SuggestResult suggest(const Model& model, const SuggestSettings& s) {
       case SuggestCriterion::ControlError: return error_after[k];
       case SuggestCriterion::Maximin: return -distance[k];
       case SuggestCriterion::MinAfter: return -mean_after[k];
+      case SuggestCriterion::ErrorAfter: return expected_after[k];
     }
     return 0.0;
   };
@@ -315,6 +332,8 @@ SuggestResult suggest(const Model& model, const SuggestSettings& s) {
       case SuggestCriterion::MinAfter:
         if (band(a) != band(b)) return band(a) > band(b);
         return mean_after[a] > mean_after[b];
+      case SuggestCriterion::ErrorAfter:
+        return expected_after[a] < expected_after[b];
     }
     return false;
   });
@@ -329,7 +348,7 @@ SuggestResult suggest(const Model& model, const SuggestSettings& s) {
     if (!far) continue;
     taken.push_back(uk);
     out.push_back({cand.row(k).transpose(), rho[k], min_after[k], mean_after[k], nu_after[k],
-                   error_after[k], loo_after[k], distance[k]});
+                   error_after[k], loo_after[k], distance[k], expected_after[k]});
   }
   return result;
 }

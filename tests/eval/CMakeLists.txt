@@ -49,6 +49,9 @@ if(TARGET gmi)
   gmi_cli_test(NAME cli.map.expected_error_csv ARGS map ${_r}/m.gmi --expected-error --resolution 5 --x-range 0,220 --y-range 0,200 --csv
                STDOUT_RE "^turn,height,expected_error\n22,20,[0-9.]+\n66,20,"
                PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  gmi_cli_test(NAME cli.suggest.error_after ARGS suggest ${_r}/m.gmi --criterion error-after --count 2 --csv
+               STDOUT_RE "^rank,turn,height,rho,min_after,mean_after,nu_after,error_after,loo_after,distance,expected_after\n1,[^\n]*,[0-9.e+-]+\n2,"
+               PROPERTIES FIXTURES_REQUIRED cli_rel_model)
   gmi_cli_test(NAME cli.map.help ARGS map --help
                STDOUT_RE "Example[s]*:^^gmi map reach.gmi -o map.png^^--fix^^--csv")
   gmi_cli_test(NAME cli.map.png ARGS map ${_r}/m.gmi --resolution 40 -o ${_r}/map.png

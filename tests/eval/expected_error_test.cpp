@@ -13,6 +13,7 @@
 #include "gmi/core/error.hpp"
 #include "gmi/eval/calibration.hpp"
 #include "gmi/eval/evaluate.hpp"
+#include "gmi/eval/reliability_tools.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/expected_error.hpp"
@@ -157,4 +158,35 @@ TEST(ExpectedError, IntervalsCoverTheGroundTruthOfTheReachingFamily) {
   // The scale is the error's: the mean expected error within a factor 1.5 of the mean actual one.
   EXPECT_LT(cal.mean_expected / cal.mean_actual, 1.5);
   EXPECT_GT(cal.mean_expected / cal.mean_actual, 1 / 1.5);
+}
+
+// gmi suggest --criterion error-after: the suggestions come in the order of their mean expected
+// error after, and a sample added anywhere lowers the mean expected error (the variance falls
+// everywhere with one more sample, and the expected error with it).
+TEST(ExpectedError, SuggestRanksByTheExpectedErrorAfter) {
+  const auto model = reach_model("expected_error_suggest");
+  gmi::eval::SuggestSettings ss;
+  ss.criterion = gmi::eval::parse_criterion("error-after");
+  ss.count = 3;
+  ss.after_candidates = 12;
+  ss.after_points = 12;
+  const auto list = gmi::eval::suggest_captures(*model, ss);
+  ASSERT_EQ(list.size(), 3u);
+  // The mean expected error now over the same evaluation grid (12 x 12 of the bounds).
+  const gmi::ErrorModel em(model);
+  gmi::Synthesizer syn(model);
+  double now = 0;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j) {
+      Eigen::Vector2d c;
+      c[0] = model->lower()[0] + (model->upper()[0] - model->lower()[0]) * i / 11.0;
+      c[1] = model->lower()[1] + (model->upper()[1] - model->lower()[1]) * j / 11.0;
+      now += em.at(syn, c).control.expected / 144;
+    }
+  EXPECT_LE(list[0].expected_after, list[1].expected_after);
+  EXPECT_LE(list[1].expected_after, list[2].expected_after);
+  EXPECT_LT(list[2].expected_after, now);
+  EXPECT_GT(list[0].expected_after, 0.5 * now);  // one sample of 17 does not halve it
+  std::printf("mean expected error now %.3f, after the suggestions %.3f, %.3f, %.3f\n", now,
+              list[0].expected_after, list[1].expected_after, list[2].expected_after);
 }

@@ -45,6 +45,10 @@ namespace gmi::eval {
 //     only where the samples are.
 //   Lowest: the lowest rho now (where the model knows least; wave-1 behaviour). Cheapest, but a
 //     corner of the bounds is often lowest while helping few targets.
+//   ErrorAfter: the lowest mean expected error over the bounds once a sample is added there, in
+//     the clips' units (interp/expected_error.hpp: the control's with an extractor, else the
+//     pose's): E(c) nu_after(c) / nu(c) averaged over the evaluation points (the expected error
+//     grows as the variance, ErrorModel's exponent 2, and falls with it).
 // On the demo's reaching family (experiments/suggest, docs/method.md 8), over
 // seeds 1-24 only ControlError lowered the rebuilt model's control RMSE more than a capture at a
 // random point did (on 21 of the 24 seeds); the variance-only criteria (MinAfter, Lowest,
@@ -57,12 +61,13 @@ enum class SuggestCriterion {
   MinAfter,
   MeanAfter,
   Maximin,
-  Lowest
+  Lowest,
+  ErrorAfter
 };
 
 // The criterion's name on the command line ("control-error", "expected-error",
-// "integrated-variance", "min-after", "mean-after", "maximin", "lowest") and back; parse throws
-// gmi::Error listing the names.
+// "integrated-variance", "min-after", "mean-after", "maximin", "lowest", "error-after") and back;
+// parse throws gmi::Error listing the names.
 const char* criterion_name(SuggestCriterion c);
 SuggestCriterion parse_criterion(const std::string& name);
 
@@ -96,6 +101,9 @@ struct Suggestion {
   // All NaN for Lowest.
   double min_after = 0, mean_after = 0, nu_after = 0, error_after = 0, loo_after = 0;
   double distance = 0;  // to the nearest sample, normalized control units
+  // ErrorAfter's mean expected error after (the clips' units; NaN for the other criteria and for a
+  // model without an expected error).
+  double expected_after = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Per sample i, its standardized leave-one-out error: with the kernels held, the residual of
