@@ -13,6 +13,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "expected_error_text.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/core/progress.hpp"
@@ -165,12 +166,26 @@ void register_build(CLI::App& app) {
   });
 }
 
+// gmi synth's expected-error line at the target c (of the plain blend when the motion was aimed).
+void print_synth_expected_error(std::shared_ptr<const Model> model, Synthesizer& synth,
+                                const Eigen::VectorXd& c, bool aimed) {
+  const ErrorModel em(std::move(model));
+  synth.set_control(c);
+  std::string line = expected_error_line(em, synth);
+  if (aimed) line.insert(std::string("expected error").size(), " of the plain blend at the target");
+  std::printf("%s", line.c_str());
+}
+
 void register_synth(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "synth",
       "Synthesize a motion for a control vector and write it as BVH (the samples' skeleton and\n"
       "channel layout). Prints the motion's reliability rho (1 at a sample, toward 0 where the\n"
-      "samples say little).\n\n"
+      "samples say little), and its expected error with an 80% interval, in the clips' units: the\n"
+      "pose (mean body-joint position error against a capture at that control) and, with an\n"
+      "extractor, the control (an end effector's 3D distance from where a capture puts it, else\n"
+      "||c - c_hat||), calibrated on the samples' own leave-one-out (docs/method.md \"Expected\n"
+      "error\").\n\n"
       "With --aim, the motion is aimed (docs/method.md \"Aiming\"): its achieved control c_hat\n"
       "is measured with the model's extractor and the motion re-synthesized at a corrected\n"
       "control (c + (c - c_hat), then secant steps) up to N times (default 4), keeping the\n"
@@ -289,6 +304,7 @@ void register_synth(CLI::App& app) {
     std::printf("wrote %s: %d frames at %g fps, reliability rho = %.4f\n", output->c_str(),
                 motion.frames, motion.fps(), synth.reliability());
     if (!aimed.empty()) std::printf("%s", aimed.c_str());
+    print_synth_expected_error(model, synth, c, !aimed.empty());
   });
 }
 

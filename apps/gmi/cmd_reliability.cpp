@@ -6,12 +6,14 @@
 #include <cmath>
 #include <cstring>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
 #include "commands.hpp"
+#include "expected_error_text.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/core/progress.hpp"
@@ -179,10 +181,14 @@ void register_map(CLI::App& app) {
       "--error overlays dashed orange contours (thin to thick as the level rises) of the control\n"
       "error ||c - c_hat||: a motion is synthesized at each cell of a coarser grid\n"
       "(--error-resolution) and measured with the family's extractor (in the axes' units; a\n"
-      "family with an explicit extractor has none).\n\n"
+      "family with an explicit extractor has none).\n"
+      "--expected-error draws the expected error instead of rho (docs/method.md \"Expected\n"
+      "error\"): the control's with an extractor, else the pose's, in the clips' units; white\n"
+      "lines at its 50th, 75th and 90th percentiles (two-axis maps).\n\n"
       "Examples:\n"
       "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
       "  gmi map reach.gmi -o map.png\n"
+      "  gmi map reach.gmi --expected-error -o expected.png\n"
       "  gmi map reach.gmi --error -o map-error.png\n"
       "  gmi map reach.gmi --error --error-levels 2,4,8 --error-resolution 40 -o map-error.png\n"
       "  gmi map reach.gmi --axes height,turn --resolution 100 -o map.svg\n"
@@ -217,6 +223,9 @@ void register_map(CLI::App& app) {
                   "contour levels of --error in the axes' units, e.g. 2,4,8 (default: the error's "
                   "50th, 75th and 90th percentiles, two significant digits)");
   cmd->add_flag("-q,--quiet", *quiet, "no progress output (--error)");
+  auto expected = std::make_shared<bool>(false);
+  cmd->add_flag("--expected-error", *expected,
+                "draw the expected error (in the clips' units) instead of rho");
   auto* axes_option =
       cmd->add_option("--axes", *axes,
                       "the two axes drawn, x then y: indices or names (a one-axis model: its "
@@ -259,6 +268,8 @@ void register_map(CLI::App& app) {
     if (*error && model->extractor().kind == ExtractorKind::Explicit)
       fail("--error", "the model's extractor is explicit: no control error to measure",
            "give the family an extractor (docs/manifest-reference.toml), or drop --error");
+    if (model->dimension() == 1 && *expected)
+      fail("--expected-error", "draws two-axis maps; this model has one axis");
     if (model->dimension() == 1) {
       map_one_axis(model, axes_option->count() > 0 ? *axes : std::string(), !fix->empty(),
                    *yrange, *xrange, *resolution, *error, *error_resolution, levels, *labels,
@@ -310,7 +321,9 @@ void register_map(CLI::App& app) {
     range(*xrange, "--x-range", spec.x_min, spec.x_max);
     range(*yrange, "--y-range", spec.y_min, spec.y_max);
     spec.nx = spec.ny = *resolution;
-    const auto grid = interp::reliability_grid(*model, spec);
+    auto grid = interp::reliability_grid(*model, spec);
+    eval::MapFigureSettings fs;
+    const std::string value = *expected ? expected_error_map(model, grid, fs) : "rho";
     std::optional<eval::ErrorGrid> errors;
     if (*error) {
       interp::GridSpec es = grid.spec;
@@ -320,8 +333,8 @@ void register_map(CLI::App& app) {
       if (levels.empty()) levels = eval::error_levels(errors->error);
     }
     if (*csv) {
-      std::printf("%s,%s,rho\n", model->axes()[spec.axis_x].c_str(),
-                  model->axes()[spec.axis_y].c_str());
+      std::printf("%s,%s,%s\n", model->axes()[spec.axis_x].c_str(),
+                  model->axes()[spec.axis_y].c_str(), value.c_str());
       for (int j = 0; j < spec.ny; ++j)
         for (int i = 0; i < spec.nx; ++i)
           std::printf("%.9g,%.9g,%.6f\n", grid.xs[i], grid.ys[j], grid.rho(j, i));
@@ -333,7 +346,6 @@ void register_map(CLI::App& app) {
             std::printf("%.9g,%.9g,%.6g\n", errors->xs[i], errors->ys[j], errors->error(j, i));
       }
     }
-    eval::MapFigureSettings fs;
     fs.label_samples = *labels == "auto" ? -1 : (*labels == "on" ? 1 : 0);
     if (errors) {
       fs.overlay = errors->error;
@@ -342,8 +354,8 @@ void register_map(CLI::App& app) {
     }
     if (!output->empty()) {
       char what[160];
-      std::snprintf(what, sizeof what, "%d x %d cells, rho from %.3f to %.3f", spec.nx, spec.ny,
-                    grid.rho.minCoeff(), grid.rho.maxCoeff());
+      std::snprintf(what, sizeof what, "%d x %d cells, %s from %.3f to %.3f", spec.nx, spec.ny,
+                    value.c_str(), grid.rho.minCoeff(), grid.rho.maxCoeff());
       if (errors) {
         const std::size_t n = std::strlen(what);
         std::snprintf(what + n, sizeof what - n, "; control error from %.3g to %.3g",
@@ -483,6 +495,15 @@ void register_variogram(CLI::App& app) {
   });
 }
 
+// gmi reduce --max-error's extra column of a step ("" without --max-error).
+std::string expected_column(const eval::ReductionStep& step, const eval::ReductionSettings& rs,
+                            const char* format) {
+  if (!(rs.max_error > 0)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, step.expected_error);
+  return buf;
+}
+
 void register_reduce(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "reduce",
@@ -494,10 +515,14 @@ void register_reduce(CLI::App& app) {
       "left out alone) with the reduced set's (pose error: mean position error of the body\n"
       "joints against the captured clip, both in their facing frame, resampled to its length,\n"
       "body-root floor position removed; file units, as gmi eval and gmi demo --walk). Builds\n"
-      "about N^2 / 2 models: minutes for 69.\n\n"
+      "about N^2 / 2 models: minutes for 69.\n"
+      "With --max-error E, in the clips' units instead: drop the sample whose expected pose error\n"
+      "at its own control (of the model without it; docs/method.md \"Expected error\") is lowest,\n"
+      "while that stays at or below E.\n\n"
       "Examples:\n"
       "  gmi generate reach -q --samples 16 -o fam\n"
       "  gmi reduce fam/reach.toml --tau 0.85 -o fam/reduced.toml\n"
+      "  gmi reduce fam/reach.toml --max-error 5 -o fam/reduced.toml\n"
       "  gmi reduce fam/reach.toml --tau 0.8 -o fam/reduced.toml --csv");
   auto manifest = std::make_shared<std::string>();
   auto tau = std::make_shared<double>(0.85);
@@ -507,8 +532,22 @@ void register_reduce(CLI::App& app) {
   cmd->add_option("MANIFEST", *manifest, "manifest (TOML) of the family")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--tau", *tau, "stop when the best candidate's rho is below tau, in (0, 1]")
-      ->capture_default_str();
+  auto* tau_option =
+      cmd->add_option("--tau", *tau, "stop when the best candidate's rho is below tau, in (0, 1]")
+          ->capture_default_str();
+  auto max_error = std::make_shared<double>(0);
+  cmd->add_option("--max-error", *max_error,
+                  "reduce by the expected pose error instead: stop when the best candidate's is "
+                  "above E (file units, > 0)")
+      ->check(finite_number())
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            return std::strtod(v.c_str(), nullptr) > 0
+                       ? std::string()
+                       : "expected an error > 0 in the clips' units, got '" + v + "'";
+          },
+          "E"))
+      ->excludes(tau_option);
   cmd->add_option("-o,--output", *output, "reduced manifest to write (atomically)")->required();
   cmd->add_flag("--csv", *csv,
                 "the steps as CSV on stdout: step,removed,rho,remaining,full_pose_error,"
@@ -517,6 +556,7 @@ void register_reduce(CLI::App& app) {
   cmd->callback([=] {
     eval::ReductionSettings rs;
     rs.tau = *tau;
+    rs.max_error = *max_error;
     rs.validate();
     Manifest m = load_manifest(*manifest);
     std::vector<std::filesystem::path> inputs{*manifest};
@@ -526,18 +566,25 @@ void register_reduce(CLI::App& app) {
     const SampleSet samples = prepare_samples(m, progress);
     const auto r = eval::greedy_reduction(samples, BuildSettings::from(m), rs, progress);
     if (*csv) {
-      std::printf("step,removed,rho,remaining,full_pose_error,reduced_pose_error\n");
+      std::printf("step,removed,rho,remaining,full_pose_error,reduced_pose_error%s\n",
+                  rs.max_error > 0 ? ",expected_pose_error" : "");
       for (std::size_t k = 0; k < r.steps.size(); ++k)
-        std::printf("%zu,%s,%.6f,%d,%.6g,%.6g\n", k + 1, r.steps[k].name.c_str(), r.steps[k].rho,
-                    r.steps[k].remaining, r.full_error[k], r.reduced_error[k]);
+        std::printf("%zu,%s,%.6f,%d,%.6g,%.6g%s\n", k + 1, r.steps[k].name.c_str(), r.steps[k].rho,
+                    r.steps[k].remaining, r.full_error[k], r.reduced_error[k],
+                    expected_column(r.steps[k], rs, ",%.6g").c_str());
     } else {
-      std::printf("%4s  %-36s %8s %9s %16s %18s\n", "step", "removed", "rho", "remaining",
-                  "pose error full", "pose error reduced");
+      std::printf("%4s  %-36s %8s %9s %16s %18s%s\n", "step", "removed", "rho", "remaining",
+                  "pose error full", "pose error reduced",
+                  rs.max_error > 0 ? "   expected error" : "");
       for (std::size_t k = 0; k < r.steps.size(); ++k)
-        std::printf("%4zu  %-36s %8.4f %9d %16.4g %18.4g\n", k + 1, r.steps[k].name.c_str(),
-                    r.steps[k].rho, r.steps[k].remaining, r.full_error[k], r.reduced_error[k]);
+        std::printf("%4zu  %-36s %8.4f %9d %16.4g %18.4g%s\n", k + 1, r.steps[k].name.c_str(),
+                    r.steps[k].rho, r.steps[k].remaining, r.full_error[k], r.reduced_error[k],
+                    expected_column(r.steps[k], rs, " %16.4g").c_str());
       if (r.stopped_at_minimum)
         std::printf("stopped: D + 2 = %zu samples remain\n", r.kept.size());
+      else if (rs.max_error > 0)
+        std::printf("stopped: the best remaining candidate's expected pose error %.4g > %g\n",
+                    r.stopped_at_error, rs.max_error);
       else
         std::printf("stopped: the best remaining candidate has rho = %.4f < tau = %g\n",
                     r.stopped_at_rho, *tau);
@@ -599,7 +646,11 @@ void register_suggest(CLI::App& app) {
       "  gmi generate reach -q -o fam && gmi build fam/reach.toml -q -o reach.gmi\n"
       "  gmi suggest reach.gmi --count 5\n"
       "  gmi suggest reach.gmi --count 3 --criterion min-after --json\n"
-      "  gmi suggest reach.gmi --criterion lowest --resolution 100 --csv");
+      "  gmi suggest reach.gmi --criterion lowest --resolution 100 --csv\n"
+      "error-after ranks by the expected error in the clips' units (docs/method.md \"Expected\n"
+      "error\"): the lowest mean expected error over the bounds once a sample is added there\n"
+      "(the control's with an extractor, else the pose's; column 'expected after'):\n"
+      "  gmi suggest reach.gmi --criterion error-after --count 3");
   auto model_path = std::make_shared<std::string>();
   auto count = std::make_shared<int>(5);
   auto separation = std::make_shared<double>(0);
@@ -613,9 +664,9 @@ void register_suggest(CLI::App& app) {
   cmd->add_option("--count", *count, "suggestions, 1 to 1000")->capture_default_str();
   cmd->add_option("--criterion", *criterion,
                   "control-error, expected-error, integrated-variance, min-after, mean-after, "
-                  "maximin or lowest (see above)")
+                  "maximin, lowest or error-after (see above)")
       ->check(CLI::IsMember({"control-error", "expected-error", "integrated-variance", "min-after",
-                             "mean-after", "maximin", "lowest"}))
+                             "mean-after", "maximin", "lowest", "error-after"}))
       ->capture_default_str();
   cmd->add_option("--separation", *separation,
                   "smallest distance between suggestions and samples, normalized control units "
@@ -682,6 +733,7 @@ void register_suggest(CLI::App& app) {
           e["nu_after"] = s.nu_after;
           if (std::isfinite(s.error_after)) e["error_after"] = s.error_after;
           e["loo_after"] = s.loo_after;
+          if (std::isfinite(s.expected_after)) e["expected_after"] = s.expected_after;
           e["distance"] = s.distance;
         }
         j.push_back(e);
@@ -697,8 +749,10 @@ void register_suggest(CLI::App& app) {
     if (*csv) {
       std::printf("rank");
       for (int d = 0; d < D; ++d) std::printf(",%s", model->axes()[d].c_str());
-      std::printf(after ? ",rho,min_after,mean_after,nu_after,error_after,loo_after,distance\n"
-                        : ",rho\n");
+      const bool by_expected = ss.criterion == eval::SuggestCriterion::ErrorAfter;
+      std::printf(after ? ",rho,min_after,mean_after,nu_after,error_after,loo_after,distance%s\n"
+                        : ",rho\n",
+                  by_expected ? ",expected_after" : "");
       for (std::size_t k = 0; k < list.size(); ++k) {
         std::printf("%zu", k + 1);
         for (int d = 0; d < D; ++d) std::printf(",%.6g", list[k].control[d]);
@@ -706,14 +760,16 @@ void register_suggest(CLI::App& app) {
         if (after)
           std::printf(",%.6f,%.6f,%.6g,%.6g,%.6g,%.6g", list[k].min_after, list[k].mean_after,
                       list[k].nu_after, list[k].error_after, list[k].loo_after, list[k].distance);
+        if (by_expected) std::printf(",%.6g", list[k].expected_after);
         std::printf("\n");
       }
       return;
     }
     std::printf("%4s", "rank");
     for (int d = 0; d < D; ++d) std::printf(" %12s", eval::axis_label(*model, d).c_str());
-    std::printf(after ? " %8s %10s %10s %11s\n" : " %8s\n", "rho", "min after", "mean after",
-                "error after");
+    const bool by_expected = ss.criterion == eval::SuggestCriterion::ErrorAfter;
+    std::printf(after ? " %8s %10s %10s %11s%s\n" : " %8s\n", "rho", "min after", "mean after",
+                "error after", by_expected ? " expected after" : "");
     for (std::size_t k = 0; k < list.size(); ++k) {
       std::printf("%4zu", k + 1);
       for (int d = 0; d < D; ++d) std::printf(" %12.4g", list[k].control[d]);
@@ -721,6 +777,7 @@ void register_suggest(CLI::App& app) {
       if (after)
         std::printf(" %10.4f %10.4f %11.4g", list[k].min_after, list[k].mean_after,
                     list[k].error_after);
+      if (by_expected) std::printf(" %14.4g", list[k].expected_after);
       std::printf("\n");
     }
     if (static_cast<int>(list.size()) < *count)
@@ -745,6 +802,9 @@ void register_eval(CLI::App& app) {
       "    motions in their own facing frame, the synthesized one resampled uniformly to the\n"
       "    captured length, each frame's body-root floor position removed (file units);\n"
       "  control error: ||c - c_hat||, c_hat measured with the family's extractor (axes' units).\n"
+      "With a MANIFEST it also says how well the expected error (gmi synth's, docs/method.md\n"
+      "\"Expected error\") of each left-out model predicts the errors measured: Spearman, and the\n"
+      "share of them inside its 80% intervals, beside rho's Spearman.\n"
       "--plots DIR writes error-vs-rho.png (and loo.png).\n"
       "--compare builds every other mode and baseline (per-pose, per-element, rbf, trend,\n"
       "blend-space) from the same aligned samples and tabulates them at the same targets, rho\n"
@@ -885,6 +945,7 @@ void register_eval(CLI::App& app) {
           std::printf("| %s | %.3f | %.3f | %.3f |\n", r.name.c_str(), r.pose_error,
                       *std::max_element(r.pose_errors.begin(), r.pose_errors.end()), r.rho);
         std::printf("mean over samples: %.3f\n", loo.mean_pose_error);
+        std::printf("%s", loo_calibration_text(loo).c_str());
       }
       if (!plots->empty())
         save_figure(eval::loo_figure(loo, "Leave-one-out pose error per frame ('" + model->name() +

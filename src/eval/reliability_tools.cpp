@@ -10,6 +10,7 @@
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/interp/blend_space.hpp"
 #include "gmi/interp/delaunay.hpp"
+#include "gmi/interp/expected_error.hpp"
 #include "gmi/interp/synthesizer.hpp"
 
 namespace gmi::eval {
@@ -34,6 +35,9 @@ void ReductionSettings::validate() const {
   if (!(tau > 0 && tau <= 1))
     fail("tau", shortest(tau) + " is outside (0, 1]",
          "rho is between 0 and 1; the paper uses 0.85");
+  if (!(max_error >= 0) || !std::isfinite(max_error))
+    fail("max error", shortest(max_error) + " is invalid",
+         "use an expected pose error in the clips' units, > 0 (0: reduce by tau)");
 }
 
 namespace {
@@ -70,6 +74,7 @@ const char* criterion_name(SuggestCriterion c) {
     case SuggestCriterion::MeanAfter: return "mean-after";
     case SuggestCriterion::Maximin: return "maximin";
     case SuggestCriterion::Lowest: return "lowest";
+    case SuggestCriterion::ErrorAfter: return "error-after";
   }
   return "?";
 }
@@ -78,10 +83,11 @@ SuggestCriterion parse_criterion(const std::string& name) {
   for (auto c : {SuggestCriterion::ControlError, SuggestCriterion::ExpectedError,
                  SuggestCriterion::IntegratedVariance,
                  SuggestCriterion::MinAfter, SuggestCriterion::MeanAfter, SuggestCriterion::Maximin,
-                 SuggestCriterion::Lowest})
+                 SuggestCriterion::Lowest, SuggestCriterion::ErrorAfter})
     if (name == criterion_name(c)) return c;
   fail("suggest criterion '" + name + "'", "is not one of the criteria",
-       "control-error, expected-error, integrated-variance, min-after, mean-after, maximin or lowest");
+       "control-error, expected-error, integrated-variance, min-after, mean-after, maximin, "
+       "lowest or error-after");
 }
 
 Eigen::VectorXd loo_error_factors(const Model& model) {
@@ -204,7 +210,7 @@ SuggestResult suggest(const Model& model, const SuggestSettings& s) {
   result.candidates = static_cast<int>(order.size());
   Eigen::VectorXd min_after = Eigen::VectorXd::Constant(cand.rows(), NAN);
   Eigen::VectorXd mean_after = min_after, nu_after = min_after, error_after = min_after;
-  Eigen::VectorXd loo_after = min_after;
+  Eigen::VectorXd loo_after = min_after, expected_after = min_after;
   const bool measured = model.extractor().kind != ExtractorKind::Explicit;
   // ControlError without a measurable control error: ExpectedError.
   const SuggestCriterion criterion = s.criterion == SuggestCriterion::ControlError && !measured
@@ -234,6 +240,19 @@ SuggestResult suggest(const Model& model, const SuggestSettings& s) {
       for (Eigen::Index q = 0; q < points.rows(); ++q)
         g[q] = now(q, 0) > 1e-12 ? acc.errors[q] * acc.errors[q] / now(q, 0) : 0.0;
     }
+    // ErrorAfter's: the expected error now over nu now (0 on a sample), as g above.
+    Eigen::VectorXd h;
+    if (criterion == SuggestCriterion::ErrorAfter) {
+      const ErrorModel em(borrowed);
+      Eigen::MatrixXd now(points.rows(), 1);
+      syn.nus_after(points, model.controls().row(0), now);
+      h = Eigen::VectorXd::Zero(points.rows());
+      for (Eigen::Index q = 0; q < points.rows(); ++q) {
+        const ExpectedError x = em.at(syn, points.row(q).transpose());
+        const double v = em.has_control() ? x.control.expected : x.pose.expected;
+        h[q] = now(q, 0) > 1e-12 && std::isfinite(v) ? v / now(q, 0) : 0.0;
+      }
+    }
     const double n = static_cast<double>(points.rows());
     for (std::size_t e = 0; e < order.size(); ++e) {
       const auto col = nu.col(static_cast<Eigen::Index>(e));
@@ -249,6 +268,7 @@ SuggestResult suggest(const Model& model, const SuggestSettings& s) {
       nu_after[k] = col.mean();
       loo_after[k] = col.dot(f) / n;
       if (measured) error_after[k] = std::sqrt(col.dot(g) / n);
+      if (h.size() > 0) expected_after[k] = col.dot(h) / n;
     }
   }
   // MinAfter: the lowest rho after in bands of 1e-3 (a comparator with a tolerance would not be
@@ -264,6 +284,7 @@ SuggestResult suggest(const Model& model, const SuggestSettings& s) {
       case SuggestCriterion::ControlError: return error_after[k];
       case SuggestCriterion::Maximin: return -distance[k];
       case SuggestCriterion::MinAfter: return -mean_after[k];
+      case SuggestCriterion::ErrorAfter: return expected_after[k];
     }
     return 0.0;
   };
@@ -311,6 +332,8 @@ SuggestResult suggest(const Model& model, const SuggestSettings& s) {
       case SuggestCriterion::MinAfter:
         if (band(a) != band(b)) return band(a) > band(b);
         return mean_after[a] > mean_after[b];
+      case SuggestCriterion::ErrorAfter:
+        return expected_after[a] < expected_after[b];
     }
     return false;
   });
@@ -325,7 +348,7 @@ SuggestResult suggest(const Model& model, const SuggestSettings& s) {
     if (!far) continue;
     taken.push_back(uk);
     out.push_back({cand.row(k).transpose(), rho[k], min_after[k], mean_after[k], nu_after[k],
-                   error_after[k], loo_after[k], distance[k]});
+                   error_after[k], loo_after[k], distance[k], expected_after[k]});
   }
   return result;
 }
@@ -384,13 +407,15 @@ std::vector<double> error_levels(const Eigen::MatrixXd& error) {
 namespace {
 // rho at sample x's control vector of the model built from `rows` (which leave x out).
 double rho_without(const SampleSet& samples, BuildSettings settings, const std::vector<int>& rows,
-                   int x) {
+                   int x, double* expected_error = nullptr) {
   SilentProgress quiet;
   settings.subset = rows;
   auto model = build_model(samples, settings, quiet);
   Synthesizer syn(model);
   syn.set_control(samples.controls.row(x).transpose());
-  return syn.reliability();
+  const double rho = syn.reliability();
+  if (expected_error) *expected_error = ErrorModel(model).estimate(syn).pose.expected;
+  return rho;
 }
 
 std::vector<int> without(const std::vector<int>& rows, int x) {
@@ -416,7 +441,10 @@ ReductionResult greedy_reduction(const SampleSet& samples, BuildSettings setting
   out.p = *settings.variogram.p.fixed;
   std::vector<int> current(static_cast<std::size_t>(N));
   std::iota(current.begin(), current.end(), 0);
-  progress.stage("greedy reduction at tau = " + shortest(reduction.tau), N - (D + 2));
+  progress.stage(reduction.max_error > 0
+                     ? "greedy reduction at expected error " + shortest(reduction.max_error)
+                     : "greedy reduction at tau = " + shortest(reduction.tau),
+                 N - (D + 2));
   out.stopped_at_rho = 1;
   while (true) {
     if (static_cast<int>(current.size()) <= D + 2) {
@@ -424,18 +452,24 @@ ReductionResult greedy_reduction(const SampleSet& samples, BuildSettings setting
       break;
     }
     int best = -1;
-    double best_rho = -1;
+    double best_rho = -1, best_error = std::numeric_limits<double>::infinity();
+    const bool by_error = reduction.max_error > 0;
     for (int x : current) {
-      const double r = rho_without(samples, settings, without(current, x), x);
-      if (r > best_rho) best_rho = r, best = x;
+      double e = 0;
+      const double r = rho_without(samples, settings, without(current, x), x, by_error ? &e : nullptr);
+      // By error: the lowest expected error (a model without kriging has none: never removed).
+      if (by_error ? std::isfinite(e) && e < best_error : r > best_rho)
+        best_rho = r, best_error = e, best = x;
     }
-    if (best_rho < reduction.tau) {
+    if (by_error ? !(best_error <= reduction.max_error) : best_rho < reduction.tau) {
       out.stopped_at_rho = best_rho;
+      out.stopped_at_error = best_error;
       break;
     }
     current = without(current, best);
     out.steps.push_back({best, samples.names[static_cast<std::size_t>(best)], best_rho,
-                         static_cast<int>(current.size())});
+                         static_cast<int>(current.size()),
+                         by_error ? best_error : std::numeric_limits<double>::quiet_NaN()});
     progress.step(static_cast<int>(out.steps.size()));
   }
   out.kept = current;

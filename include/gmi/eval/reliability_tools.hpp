@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -44,6 +45,10 @@ namespace gmi::eval {
 //     only where the samples are.
 //   Lowest: the lowest rho now (where the model knows least; wave-1 behaviour). Cheapest, but a
 //     corner of the bounds is often lowest while helping few targets.
+//   ErrorAfter: the lowest mean expected error over the bounds once a sample is added there, in
+//     the clips' units (interp/expected_error.hpp: the control's with an extractor, else the
+//     pose's): E(c) nu_after(c) / nu(c) averaged over the evaluation points (the expected error
+//     grows as the variance, ErrorModel's exponent 2, and falls with it).
 // On the demo's reaching family (experiments/suggest, docs/method.md 8), over
 // seeds 1-24 only ControlError lowered the rebuilt model's control RMSE more than a capture at a
 // random point did (on 21 of the 24 seeds); the variance-only criteria (MinAfter, Lowest,
@@ -56,12 +61,13 @@ enum class SuggestCriterion {
   MinAfter,
   MeanAfter,
   Maximin,
-  Lowest
+  Lowest,
+  ErrorAfter
 };
 
 // The criterion's name on the command line ("control-error", "expected-error",
-// "integrated-variance", "min-after", "mean-after", "maximin", "lowest") and back; parse throws
-// gmi::Error listing the names.
+// "integrated-variance", "min-after", "mean-after", "maximin", "lowest", "error-after") and back;
+// parse throws gmi::Error listing the names.
 const char* criterion_name(SuggestCriterion c);
 SuggestCriterion parse_criterion(const std::string& name);
 
@@ -95,6 +101,9 @@ struct Suggestion {
   // All NaN for Lowest.
   double min_after = 0, mean_after = 0, nu_after = 0, error_after = 0, loo_after = 0;
   double distance = 0;  // to the nearest sample, normalized control units
+  // ErrorAfter's mean expected error after (the clips' units; NaN for the other criteria and for a
+  // model without an expected error).
+  double expected_after = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Per sample i, its standardized leave-one-out error: with the kernels held, the residual of
@@ -157,6 +166,10 @@ std::vector<double> error_levels(const Eigen::MatrixXd& error);
 
 struct ReductionSettings {
   double tau = 0.85;      // stop when the best candidate's rho falls below this, in (0, 1]
+  // > 0: reduce in the clips' units instead (gmi reduce --max-error): remove the candidate whose
+  // expected pose error (interp/expected_error.hpp) at its own control, of the model without it,
+  // is lowest, while that stays at or below max_error (file units); tau is then not used.
+  double max_error = 0;
   void validate() const;  // throws gmi::Error naming the field
 };
 
@@ -165,12 +178,16 @@ struct ReductionStep {
   std::string name;
   double rho = 0;     // rho at its own control vector of the model without it
   int remaining = 0;  // samples left after removing it
+  // The expected pose error there (file units; ReductionSettings::max_error > 0 only, else NaN).
+  double expected_error = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ReductionResult {
   geostat::VariogramShape p;         // the exponent every model used (chosen once on the full set)
   std::vector<ReductionStep> steps;  // in order of removal
   double stopped_at_rho = 0;         // the best remaining candidate's rho when it stopped (or 1)
+  // max_error > 0: the best remaining candidate's expected pose error when it stopped (or 0).
+  double stopped_at_error = 0;
   bool stopped_at_minimum = false;   // stopped because D + 2 samples remained
   std::vector<int> kept;             // sample indices, ascending
   // Pose error (eval/evaluate.hpp sample_pose_error, file units) at each removed sample (in
