@@ -4,9 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
-#include <initializer_list>
 #include <string>
-#include <string_view>
 
 #include "commands.hpp"
 #include "exit_codes.hpp"
@@ -21,41 +19,15 @@ int main(int argc, char** argv) {
       "Help on one command:  gmi <command> --help"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "gmi 0.1.0");
-  // The command families and the commands each registers (commands.hpp). Building every
-  // family's options costs about a twentieth of a short command's time (`gmi geostat krige` on
-  // 10,000 queries): when the first word names a command, only its family is registered; if the
-  // family turns out not to hold it (a command added without this table), the others follow.
-  // Anything else (options, help, an unknown word) registers every family.
-  struct Family {
-    std::initializer_list<std::string_view> commands;
-    void (*add)(CLI::App&);
-  };
-  const Family families[] = {
-      {{"info", "convert"}, gmi::cli::register_info_convert},
-      {{"generate"}, gmi::cli::register_generate},
-      {{"geostat"}, gmi::cli::register_geostat},
-      {{"build", "synth", "weights", "model"}, gmi::cli::register_model},
-      {{"demo"}, gmi::cli::register_demo},
-      {{"align", "contacts", "segment"}, gmi::cli::register_align},
-      {{"map", "variogram", "eval", "reduce", "suggest"}, gmi::cli::register_reliability},
-      {{"serve"}, gmi::cli::register_serve},
-      {{"chain"}, gmi::cli::register_chain},
-  };
-  const Family* only = nullptr;
-  if (argc > 1)
-    for (const Family& f : families)
-      for (const std::string_view c : f.commands)
-        if (c == argv[1]) only = &f;
-  if (only) {
-    only->add(app);
-    bool held = false;
-    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
-      held = held || sub->check_name(argv[1]);
-    for (const Family& f : families)
-      if (!held && &f != only) f.add(app);
-  } else {
-    for (const Family& f : families) f.add(app);
-  }
+  gmi::cli::register_info_convert(app);
+  gmi::cli::register_generate(app);
+  gmi::cli::register_geostat(app);
+  gmi::cli::register_model(app);
+  gmi::cli::register_demo(app);
+  gmi::cli::register_align(app);
+  gmi::cli::register_reliability(app);
+  gmi::cli::register_serve(app);
+  gmi::cli::register_chain(app);
   // An unknown first word is named, with the list of commands (CLI11 would only say that a
   // subcommand is required).
   if (argc > 1 && argv[1][0] != '-') {
