@@ -1,12 +1,10 @@
-# make install PREFIX=... (cmake --install <tree> --prefix <dir>): the CLI (gmi, gmi-serve, which
-# gmi serve execs from beside it, and the figure renderer libgmi_plot_cairo.so, which the plot
-# module loads from beside the executable), libgmi.so (the C ABI), include/gmi/gmi.h, a CMake
+# make install PREFIX=... (cmake --install <tree> --prefix <dir>): the CLI (gmi and gmi-serve, which
+# gmi serve execs from beside it), libgmi.so (the C ABI), include/gmi/gmi.h, a CMake
 # package (find_package(gmi) -> gmi::gmi_c) and a pkg-config file (gmi.pc). The static C++
 # libraries are not installed: the C ABI is the installed interface (docs/c-api.md).
 include(CMakePackageConfigHelpers)
 
 install(TARGETS gmi gmi-serve RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS gmi_plot_cairo LIBRARY DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS gmi_c EXPORT gmiTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,9 +1,6 @@
-// gmi::plot: figures as data (panels, layers, ticks, colours) and their files; the drawing is in
-// render_cairo.cpp, a module loaded on the first render (dlopen), so that Cairo is not loaded
-// by every gmi command.
+// gmi::plot: figures as data (panels, layers, ticks, colours) and their files; the drawing
+// (Figure::png, Figure::svg) is in render_cairo.cpp.
 #include "gmi/plot/plot.hpp"
-
-#include <dlfcn.h>
 
 #include <algorithm>
 #include <array>
@@ -312,55 +309,6 @@ Axes& Figure::axes(int row, int col) {
                             std::to_string(cols_));
   return axes_[static_cast<std::size_t>(row * cols_ + col)];
 }
-
-namespace {
-
-using RenderFn = int (*)(const Figure*, int, std::string*, std::string*);
-
-// The renderer module: at the path the build wrote it to (GMI_PLOT_RENDERER), else next to the
-// running executable. Looked up once per process.
-RenderFn renderer() {
-  static const std::pair<RenderFn, std::string> loaded = []() -> std::pair<RenderFn, std::string> {
-    std::vector<std::string> tried;
-    std::string why;
-    std::vector<std::string> paths;
-#ifdef GMI_PLOT_RENDERER
-    paths.emplace_back(GMI_PLOT_RENDERER);
-#endif
-    std::error_code ec;
-    const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
-    if (!ec) paths.push_back((self.parent_path() / "libgmi_plot_cairo.so").string());
-    for (const auto& path : paths) {
-      void* lib = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-      if (!lib) {
-        const char* e = dlerror();
-        why += (why.empty() ? "" : "; ") + std::string(e ? e : path);
-        continue;
-      }
-      if (auto* fn = reinterpret_cast<RenderFn>(dlsym(lib, "gmi_plot_render_v1")))
-        return {fn, ""};
-      why += (why.empty() ? "" : "; ") + path + ": no gmi_plot_render_v1";
-    }
-    return {nullptr, why};
-  }();
-  if (!loaded.first)
-    fail("plot", "cannot load the figure renderer libgmi_plot_cairo.so (" + loaded.second + ")",
-         "build it with the rest of gmi (make release); it must stay where the build put it or "
-         "sit next to the gmi executable");
-  return loaded.first;
-}
-
-std::string render_with_module(const Figure& figure, int format) {
-  std::string out, error;
-  if (!renderer()(&figure, format, &out, &error)) fail("plot", error);
-  return out;
-}
-
-}  // namespace
-
-std::string Figure::png() const { return render_with_module(*this, 0); }
-
-std::string Figure::svg() const { return render_with_module(*this, 1); }
 
 void Figure::save(const std::filesystem::path& path) const {
   std::string ext = path.extension().string();

@@ -1,7 +1,6 @@
-// gmi::plot renderer (the module libgmi_plot_cairo.so, loaded by plot.cpp on the first render):
-// one drawing routine over a cairo_t, run on an image surface for PNG and on an SVG surface for
-// SVG. Only this file includes Cairo and fontconfig, so that a gmi process that draws nothing
-// never loads them (about 20 shared libraries, 1.3 ms of every command's start).
+// gmi::plot's drawing (Renderer, declared in plot.hpp as a friend of Figure and Axes): one drawing
+// routine over a cairo_t, run on an image surface for PNG and on an SVG surface for SVG. Only this
+// file includes Cairo and fontconfig.
 #include <cairo-svg.h>
 #include <cairo.h>
 #include <fontconfig/fontconfig.h>
@@ -574,20 +573,8 @@ std::string Renderer::svg(const Figure& fig) {
   return out;
 }
 
-}  // namespace gmi::plot
+std::string Figure::png() const { return Renderer::png(*this); }
 
-// The module's one entry point (plot.cpp dlopens this library and looks it up): renders `figure`
-// as PNG (format 0) or SVG (1) into *out; on failure returns 0 with the message in *error. No
-// exception crosses the module's boundary.
-extern "C" __attribute__((visibility("default"))) int gmi_plot_render_v1(
-    const gmi::plot::Figure* figure, int format, std::string* out, std::string* error) {
-  try {
-    *out = format == 0 ? gmi::plot::Renderer::png(*figure) : gmi::plot::Renderer::svg(*figure);
-    return 1;
-  } catch (const std::exception& e) {
-    *error = e.what();
-  } catch (...) {
-    *error = "unknown error";
-  }
-  return 0;
-}
+std::string Figure::svg() const { return Renderer::svg(*this); }
+
+}  // namespace gmi::plot

@@ -14,7 +14,7 @@ if(NOT rc EQUAL 0)
 endif()
 string(REGEX MATCH "^([0-9]+)\\.([0-9]+)" m "${VERSION}")
 set(soname libgmi.so.${CMAKE_MATCH_1}.${CMAKE_MATCH_2})
-foreach(f bin/gmi bin/gmi-serve bin/libgmi_plot_cairo.so ${LIBDIR}/libgmi.so ${LIBDIR}/${soname}
+foreach(f bin/gmi bin/gmi-serve ${LIBDIR}/libgmi.so ${LIBDIR}/${soname}
           ${LIBDIR}/libgmi.so.${VERSION} include/gmi/gmi.h ${LIBDIR}/cmake/gmi/gmiConfig.cmake
           ${LIBDIR}/cmake/gmi/gmiConfigVersion.cmake ${LIBDIR}/cmake/gmi/gmiTargets.cmake
           ${LIBDIR}/pkgconfig/gmi.pc)
