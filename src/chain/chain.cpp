@@ -237,11 +237,7 @@ std::vector<Eigen::Vector2d> planned_path(const std::vector<Eigen::Vector2d>& co
   return pts;
 }
 
-}  // namespace
-
-ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
-                       const ChainSettings& settings) {
-  const Model& m = *model;
+void check_chain_model(const Model& m) {
   const int K = m.extractor().gait_strides;
   if (K < 2 || m.dimension() != 2)
     fail("chain", "model '" + m.name() + "' is not a gait model of two-stride windows",
@@ -250,26 +246,31 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
   if (m.extractor().kind != ExtractorKind::RootDisplacement)
     fail("chain", "model '" + m.name() + "' is not controlled by its root displacement",
          "chain a walk model with extractor = \"root-displacement\"");
-  if (settings.segments < 0) fail("chain", "the number of segments is negative");
-  const Floor floor(m.skeleton()->up());
-  const int body_root = m.body_root();
-  Synthesizer synth(model);
-  synth.set_foot_lock(settings.foot_lock);
+}
 
-  ChainResult out;
-  // The samples' two-stride distances: the scale of a segment.
-  double mean_d = 0, min_d = INFINITY;
+// The samples' two-stride distances: the scale of a segment.
+struct SampleDistances {
+  double mean = 0, min = INFINITY;
+};
+
+SampleDistances sample_distances(const Model& m) {
+  SampleDistances out;
   for (int i = 0; i < m.samples(); ++i) {
     const double d = m.controls().row(i).norm();
-    mean_d += d / m.samples();
-    min_d = std::min(min_d, d);
+    out.mean += d / m.samples();
+    out.min = std::min(out.min, d);
   }
+  return out;
+}
 
-  // What the path asks for, checked before anything is synthesized (a path 0,0 -> 0,1e9 or a
-  // million rows ran 30 s and exhausted 8 GB before "out of memory"): its rows and start within
-  // kMaxPathCoordinate, and the frames of the walk and of its segments (kept for the report)
-  // within the Limits. A segment has about the model's T aligned frames; the walk (K - 1) n + 1
-  // strides of (T - 1) / K frames.
+// What the path asks for, checked before anything is synthesized (a path 0,0 -> 0,1e9 or a
+// million rows ran 30 s and exhausted 8 GB before "out of memory"): its rows and start within
+// kMaxPathCoordinate, and the frames of the walk and of its segments (kept for the report)
+// within the Limits. A segment has about the model's T aligned frames; the walk (K - 1) n + 1
+// strides of (T - 1) / K frames. Returns the number of segments the path needs.
+double checked_segments(const Model& m, const Path& path, const ChainSettings& settings,
+                        double mean_d) {
+  const int K = m.extractor().gait_strides;
   const std::string where = path.source.empty() ? std::string("chain") : path.source;
   for (std::size_t k = 0; k < path.rows.size(); ++k)
     if (!(path.rows[k].cwiseAbs().maxCoeff() <= kMaxPathCoordinate))
@@ -287,34 +288,46 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
       segments_needed =
           std::max(1.0, std::round((Polyline(path.rows).length() / (mean_d / K) - 1) / (K - 1)));
   }
-  {
-    const double T = m.frames(), J = m.skeleton()->size();
-    const double walk = ((K - 1) * segments_needed + 1) * (T - 1) / K + 1;
-    const double held = walk + segments_needed * T;
-    if (!(held <= static_cast<double>(limits::kMaxFrames)) ||
-        !(held * J <= static_cast<double>(limits::kMaxJointFrames)))
-      fail(where,
-           "the path needs " + short_number(segments_needed) + " two-stride segments, a walk of " +
-               short_number(walk) + " frames (" + short_number(held) + " with its segments) of " +
-               short_number(J) + " joints: more than gmi holds in memory",
-           "at most " + std::to_string(limits::kMaxJointFrames) +
-               " joint poses (frames x joints) and " + std::to_string(limits::kMaxFrames) +
-               " frames (README, Limits): walk a shorter path or fewer segments");
-  }
+  const double T = m.frames(), J = m.skeleton()->size();
+  const double walk = ((K - 1) * segments_needed + 1) * (T - 1) / K + 1;
+  const double held = walk + segments_needed * T;
+  if (!(held <= static_cast<double>(limits::kMaxFrames)) ||
+      !(held * J <= static_cast<double>(limits::kMaxJointFrames)))
+    fail(where,
+         "the path needs " + short_number(segments_needed) + " two-stride segments, a walk of " +
+             short_number(walk) + " frames (" + short_number(held) + " with its segments) of " +
+             short_number(J) + " joints: more than gmi holds in memory",
+         "at most " + std::to_string(limits::kMaxJointFrames) +
+             " joint poses (frames x joints) and " + std::to_string(limits::kMaxFrames) +
+             " frames (README, Limits): walk a shorter path or fewer segments");
+  return segments_needed;
+}
+
+// Synthesizes the chain's segments one after the other into out.segments, out.segment_motions
+// and out.warnings.
+struct SegmentMaker {
+  const Model& m;
+  const ChainSettings& settings;
+  const Floor& floor;
+  int K, body_root;
+  Synthesizer& synth;
+  ChainResult& out;
 
   // The samples' bounds widened, axis by axis, to include what the path itself asks: a
   // closed-loop correction stays inside them.
-  auto keep_in_bounds = [&](const Eigen::Vector2d& c, const Eigen::Vector2d& asked, bool& cut) {
-    Eigen::Vector2d out = c;
+  Eigen::Vector2d keep_in_bounds(const Eigen::Vector2d& c, const Eigen::Vector2d& asked,
+                                 bool& cut) const {
+    Eigen::Vector2d kept = c;
     for (int d = 0; d < 2; ++d) {
       const double lo = std::min(m.lower()[d], asked[d]), hi = std::max(m.upper()[d], asked[d]);
-      out[d] = std::clamp(c[d], lo, hi);
+      kept[d] = std::clamp(c[d], lo, hi);
     }
-    cut = (out - c).norm() > 1e-9;
-    return out;
-  };
-  auto add_segment = [&](const Eigen::Vector2d& c, const Eigen::Vector2d& asked, bool cut,
-                         const Eigen::Vector2d& target, const align::FloorPlacement& start) {
+    cut = (kept - c).norm() > 1e-9;
+    return kept;
+  }
+
+  void add(const Eigen::Vector2d& c, const Eigen::Vector2d& asked, bool cut,
+           const Eigen::Vector2d& target, const align::FloorPlacement& start) {
     SegmentReport r;
     r.control = c;
     r.path_control = asked;
@@ -343,142 +356,187 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
     e.at(seg, seg.frames - 1);
     r.end = floor.of(e.gp[static_cast<std::size_t>(body_root)]);
     out.segments.push_back(r);
-  };
-  auto next_frame = [&]() {
+  }
+
+  // Where the next segment starts: the last one's last stride.
+  align::FloorPlacement next_frame() const {
     const Motion& last = out.segment_motions.back();
     const double L = last.frames - 1;
     return last_stride_frame(last, body_root, L - L / K, floor);
-  };
+  }
+};
 
-  if (path.kind == Path::Kind::Displacements) {
-    std::vector<Eigen::Vector2d> ends;
-    out.requested = planned_path(path.rows, K, settings.start, floor, &ends);
-    align::FloorPlacement f = settings.start;
-    for (std::size_t k = 0; k < path.rows.size(); ++k) {
-      const Eigen::Vector2d& row = path.rows[k];
-      if (k == 0 || !settings.closed_loop) {  // the first segment starts on the plan
-        if (k > 0) f = next_frame();
-        add_segment(row, row, false, k == 0 ? ends[k] : f.floor + floor.world(f.heading, row), f);
-        continue;
-      }
-      // Closed loop: from where the chain is, the displacement to the planned window end.
-      f = next_frame();
-      bool cut = false;
-      const Eigen::Vector2d c = keep_in_bounds(floor.local(f.heading, ends[k] - f.floor), row, cut);
-      add_segment(c, row, cut, ends[k], f);
+void walk_displacements(SegmentMaker& seg, const Path& path) {
+  std::vector<Eigen::Vector2d> ends;
+  seg.out.requested = planned_path(path.rows, seg.K, seg.settings.start, seg.floor, &ends);
+  align::FloorPlacement f = seg.settings.start;
+  for (std::size_t k = 0; k < path.rows.size(); ++k) {
+    const Eigen::Vector2d& row = path.rows[k];
+    if (k == 0 || !seg.settings.closed_loop) {  // the first segment starts on the plan
+      if (k > 0) f = seg.next_frame();
+      seg.add(row, row, false, k == 0 ? ends[k] : f.floor + seg.floor.world(f.heading, row), f);
+      continue;
     }
-  } else {
-    const Polyline line(path.rows);
-    if (line.p.size() < 2)
-      fail("chain",
-           "the path has fewer than two distinct points: it cannot be cut into "
-           "two-stride targets");
-    const double length = line.length();
-    const int n = static_cast<int>(segments_needed);  // bounded by the check above
-    const double stride = length / ((K - 1) * n + 1);
-    if (K * stride < 0.5 * min_d) {
-      char buf[320];
-      std::snprintf(buf, sizeof buf,
-                    "the path (%.1f long) cannot be cut into %d two-stride targets: each would be "
-                    "%.1f long, under half the shortest sample displacement (%.1f)",
-                    length, n, K * stride, min_d);
-      fail("chain", buf,
-           n > 1 ? "use fewer segments or a longer path" : "give a path at least that long");
+    // Closed loop: from where the chain is, the displacement to the planned window end.
+    f = seg.next_frame();
+    bool cut = false;
+    const Eigen::Vector2d c =
+        seg.keep_in_bounds(seg.floor.local(f.heading, ends[k] - f.floor), row, cut);
+    seg.add(c, row, cut, ends[k], f);
+  }
+}
+
+void walk_polyline(SegmentMaker& seg, const Path& path, double segments_needed, double min_d) {
+  const int K = seg.K;
+  const Polyline line(path.rows);
+  if (line.p.size() < 2)
+    fail("chain",
+         "the path has fewer than two distinct points: it cannot be cut into "
+         "two-stride targets");
+  const double length = line.length();
+  const int n = static_cast<int>(segments_needed);  // bounded by checked_segments
+  const double stride = length / ((K - 1) * n + 1);
+  if (K * stride < 0.5 * min_d) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "the path (%.1f long) cannot be cut into %d two-stride targets: each would be "
+                  "%.1f long, under half the shortest sample displacement (%.1f)",
+                  length, n, K * stride, min_d);
+    fail("chain", buf,
+         n > 1 ? "use fewer segments or a longer path" : "give a path at least that long");
+  }
+  align::FloorPlacement f;
+  f.floor = line.at(0);
+  f.heading = seg.floor.heading(line.at(stride) - f.floor);
+  double a = 0;
+  for (int k = 0; k < n; ++k) {
+    if (k > 0) {
+      f = seg.next_frame();
+      a = line.project(f.floor, a, a + 3 * K * stride);
     }
-    align::FloorPlacement f;
-    f.floor = line.at(0);
-    f.heading = floor.heading(line.at(stride) - f.floor);
-    double a = 0;
-    for (int k = 0; k < n; ++k) {
-      if (k > 0) {
-        f = next_frame();
-        a = line.project(f.floor, a, a + 3 * K * stride);
-      }
-      const int remaining = (n - k) * (K - 1) + 1;  // strides still to walk
-      const double target = std::min(length, a + K * (length - a) / remaining);
-      const Eigen::Vector2d c = floor.local(f.heading, line.at(target) - f.floor);
-      add_segment(c, c, false, line.at(target), f);
-    }
-    out.requested = line.p;
+    const int remaining = (n - k) * (K - 1) + 1;  // strides still to walk
+    const double target = std::min(length, a + K * (length - a) / remaining);
+    const Eigen::Vector2d c = seg.floor.local(f.heading, line.at(target) - f.floor);
+    seg.add(c, c, false, line.at(target), f);
+  }
+  seg.out.requested = line.p;
+}
+
+// The chained motion's poses, appended frame by frame: a segment's pose, or two segments' blended
+// with weight w. Joints above the body root keep segment 0's frame-0 transforms; the body root is
+// set in their frame from its global transform.
+class ChainedPoses {
+ public:
+  ChainedPoses(const std::vector<Motion>& segments, const Model& m)
+      : segments_(segments), J_(static_cast<std::size_t>(m.skeleton()->size())),
+        br_(static_cast<std::size_t>(m.body_root())), above_(J_, false) {
+    ancestors_.at(segments.front(), 0);
+    const int parent = m.skeleton()->parent(m.body_root());
+    parent_r_ = parent >= 0 ? ancestors_.gr[static_cast<std::size_t>(parent)] : Quat::Identity();
+    parent_t_ = parent >= 0 ? ancestors_.gp[static_cast<std::size_t>(parent)] : Vec3(0, 0, 0);
+    for (int j = parent; j >= 0; j = m.skeleton()->parent(j))
+      above_[static_cast<std::size_t>(j)] = true;
   }
 
-  // The chained timeline (chain.hpp): pure frames of a segment at rate 1, one blend per overlap.
-  const int N = static_cast<int>(out.segment_motions.size());
-  const auto J = static_cast<std::size_t>(m.skeleton()->size());
-  const Motion& first = out.segment_motions.front();
-  // Joints above the body root keep segment 0's frame-0 transforms; the body root is set in
-  // their frame from its global transform.
-  Pose ancestors;
-  ancestors.at(first, 0);
-  const std::size_t br = static_cast<std::size_t>(body_root);
-  const int parent = m.skeleton()->parent(body_root);
-  const Quat parent_r =
-      parent >= 0 ? ancestors.gr[static_cast<std::size_t>(parent)] : Quat::Identity();
-  const Vec3 parent_t =
-      parent >= 0 ? ancestors.gp[static_cast<std::size_t>(parent)] : Vec3(0, 0, 0);
-  std::vector<bool> above(J, false);
-  for (int j = parent; j >= 0; j = m.skeleton()->parent(j))
-    above[static_cast<std::size_t>(j)] = true;
+  // Segment ka at time ta, blended with segment kb at tb by w when kb >= 0.
+  void emit(int ka, double ta, int kb, double tb, double w) {
+    a_.at(segments_[static_cast<std::size_t>(ka)], ta);
+    if (kb >= 0) b_.at(segments_[static_cast<std::size_t>(kb)], tb);
+    Vec3 gp = a_.gp[br_];
+    Quat gr = a_.gr[br_];
+    if (kb >= 0) {
+      gp = (1 - w) * a_.gp[br_] + w * b_.gp[br_];
+      gr = slerp(a_.gr[br_], b_.gr[br_], w);
+    }
+    for (std::size_t j = 0; j < J_; ++j) {
+      if (above_[j]) {
+        lts.push_back(ancestors_.lt[j]);
+        lrs.push_back(ancestors_.lr[j]);
+      } else if (j == br_) {
+        lts.push_back(parent_r_.conjugate() * (gp - parent_t_));
+        lrs.push_back((parent_r_.conjugate() * gr).normalized());
+      } else if (kb >= 0) {
+        lts.push_back((1 - w) * a_.lt[j] + w * b_.lt[j]);
+        lrs.push_back(slerp(a_.lr[j], b_.lr[j], w));
+      } else {
+        lts.push_back(a_.lt[j]);
+        lrs.push_back(a_.lr[j]);
+      }
+    }
+    ++count;
+  }
 
   std::vector<Vec3> lts;
   std::vector<Quat> lrs;
-  Pose a, b;
-  auto emit = [&](int ka, double ta, int kb, double tb, double w) {
-    a.at(out.segment_motions[static_cast<std::size_t>(ka)], ta);
-    if (kb >= 0) b.at(out.segment_motions[static_cast<std::size_t>(kb)], tb);
-    Vec3 gp = a.gp[br];
-    Quat gr = a.gr[br];
-    if (kb >= 0) {
-      gp = (1 - w) * a.gp[br] + w * b.gp[br];
-      gr = slerp(a.gr[br], b.gr[br], w);
-    }
-    for (std::size_t j = 0; j < J; ++j) {
-      if (above[j]) {
-        lts.push_back(ancestors.lt[j]);
-        lrs.push_back(ancestors.lr[j]);
-      } else if (j == br) {
-        lts.push_back(parent_r.conjugate() * (gp - parent_t));
-        lrs.push_back((parent_r.conjugate() * gr).normalized());
-      } else if (kb >= 0) {
-        lts.push_back((1 - w) * a.lt[j] + w * b.lt[j]);
-        lrs.push_back(slerp(a.lr[j], b.lr[j], w));
-      } else {
-        lts.push_back(a.lt[j]);
-        lrs.push_back(a.lr[j]);
-      }
-    }
-  };
+  int count = 0;
+
+ private:
+  const std::vector<Motion>& segments_;
+  std::size_t J_, br_;
+  std::vector<bool> above_;
+  Pose ancestors_, a_, b_;
+  Quat parent_r_;
+  Vec3 parent_t_;
+};
+
+// The chained timeline (chain.hpp): pure frames of a segment at rate 1, one blend per overlap.
+// Writes out.motion and out.joins.
+void join_segments(ChainResult& out, const Model& m, int K) {
+  const int N = static_cast<int>(out.segment_motions.size());
+  ChainedPoses poses(out.segment_motions, m);
   auto frames_of = [&](int k) { return out.segment_motions[static_cast<std::size_t>(k)].frames; };
   int k = 0;
   double t = 0;  // time in segment k, its frames
-  int count = 0;
   for (;;) {
     const double L = frames_of(k) - 1;
     const double P = L / K;
     if (k == N - 1) {
-      for (; t <= L - 0.5; t += 1) emit(k, t, -1, 0, 0), ++count;
-      emit(k, L, -1, 0, 0), ++count;
+      for (; t <= L - 0.5; t += 1) poses.emit(k, t, -1, 0, 0);
+      poses.emit(k, L, -1, 0, 0);
       break;
     }
     const double e = L - P;  // start of the last stride
-    for (; t < e; t += 1) emit(k, t, -1, 0, 0), ++count;
+    for (; t < e; t += 1) poses.emit(k, t, -1, 0, 0);
     const double Pn = static_cast<double>(frames_of(k + 1) - 1) / K;
     double phase = (t - e) / P;
-    const int join_first = count;
+    const int join_first = poses.count;
     while (phase < 1) {
       const double w = phase * phase * (3 - 2 * phase);
-      emit(k, e + phase * P, k + 1, phase * Pn, w), ++count;
+      poses.emit(k, e + phase * P, k + 1, phase * Pn, w);
       phase += (1 - w) / P + w / Pn;
     }
-    out.joins.emplace_back(join_first, count);
+    out.joins.emplace_back(join_first, poses.count);
     t = Pn + (phase - 1) * Pn;
     ++k;
   }
-  check_motion_size("chain", count, m.skeleton()->size());
-  out.motion = Motion::rest(m.skeleton(), count, m.frame_time());
-  out.motion.translations = std::move(lts);
-  out.motion.rotations = std::move(lrs);
-  if (settings.foot_lock && N > 1)
+  check_motion_size("chain", poses.count, m.skeleton()->size());
+  out.motion = Motion::rest(m.skeleton(), poses.count, m.frame_time());
+  out.motion.translations = std::move(poses.lts);
+  out.motion.rotations = std::move(poses.lrs);
+}
+
+}  // namespace
+
+ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
+                       const ChainSettings& settings) {
+  const Model& m = *model;
+  check_chain_model(m);
+  const int K = m.extractor().gait_strides;
+  if (settings.segments < 0) fail("chain", "the number of segments is negative");
+  const Floor floor(m.skeleton()->up());
+  Synthesizer synth(model);
+  synth.set_foot_lock(settings.foot_lock);
+
+  ChainResult out;
+  const SampleDistances dist = sample_distances(m);
+  const double segments_needed = checked_segments(m, path, settings, dist.mean);
+  SegmentMaker seg{m, settings, floor, K, m.body_root(), synth, out};
+  if (path.kind == Path::Kind::Displacements)
+    walk_displacements(seg, path);
+  else
+    walk_polyline(seg, path, segments_needed, dist.min);
+  join_segments(out, m, K);
+  if (settings.foot_lock && out.segment_motions.size() > 1)
     if (auto feet = align::guess_feet(*m.skeleton()))
       align::lock_feet(out.motion, {feet->left, feet->right});
   return out;
