@@ -381,6 +381,135 @@ void run_fit(const Common& c, const ModelChoice& m) {
   print_stdout(out);
 }
 
+// What krige prints per query, and how: the system, the options, the query table.
+struct KrigeOutput {
+  const gg::KrigingSystem& sys;
+  const gg::VariogramModel& model;
+  const gg::NumericTable& queries;
+  bool universal, multipliers, weights;
+  Eigen::Index n() const { return sys.size(); }
+  Eigen::Index drift() const { return sys.drift_terms(); }
+};
+
+// The --json document up to its query array (reopened for the rows).
+std::string json_head(const char* form, const Chosen& ch, const gg::KrigingSystem& sys) {
+  json head;
+  head["form"] = form;
+  head["model"] = model_json(ch.fit);
+  head["rcond"] = sys.rcond();
+  std::string h = head.dump();
+  h.pop_back();  // reopen the object for the query array
+  return h + ",\"queries\":[";
+}
+
+std::string csv_header(const KrigeOutput& o) {
+  std::string out = "k";
+  for (Eigen::Index a = 0; a < o.queries.data.cols(); ++a) out += ",c" + std::to_string(a + 1);
+  out += o.universal ? "" : ",trend";
+  out += ",prediction,variance,reliability";
+  if (o.multipliers)
+    for (Eigen::Index a = 0; a < o.drift(); ++a) out += ",lagrange" + std::to_string(a);
+  if (o.weights)
+    for (Eigen::Index i = 0; i < o.n(); ++i) out += ",w" + std::to_string(i + 1);
+  out += "\n";
+  return out;
+}
+
+// One block of queries from k0: its trend, prediction and weights (the solution's first n rows,
+// when asked for) by j in the block; every query's variance and multipliers by k.
+struct KrigeBlock {
+  Eigen::Index k0;
+  const Eigen::VectorXd& trend;
+  const Eigen::VectorXd& pred;
+  const Eigen::VectorXd& var_all;
+  const Eigen::MatrixXd& mult_all;
+  const Eigen::MatrixXd& sol;
+};
+
+// Query k0 + j as one JSON object on its own line.
+void json_row(std::string& out, const KrigeOutput& o, const KrigeBlock& r, Eigen::Index j) {
+  const Eigen::Index k = r.k0 + j, d = o.queries.data.cols();
+  const double rho = gg::reliability(r.var_all[k], o.model);
+  out += k == 0 ? "\n{\"k\":" : ",\n{\"k\":";
+  put_index(out, k + 1);
+  out += ",\"c\":[";
+  for (Eigen::Index a = 0; a < d; ++a) {
+    if (a) out += ',';
+    put(out, o.queries.data(k, a));
+  }
+  out += "]";
+  if (!o.universal) out += ",\"trend\":", put(out, r.trend[j]);
+  out += ",\"prediction\":", put(out, r.pred[j]);
+  out += ",\"variance\":", put(out, r.var_all[k]);
+  out += ",\"reliability\":", put(out, rho);
+  if (o.multipliers) {
+    out += ",\"lagrange\":[";
+    for (Eigen::Index a = 0; a < o.drift(); ++a) {
+      if (a) out += ',';
+      put(out, r.mult_all(a, k));
+    }
+    out += "]";
+  }
+  if (o.weights) {
+    out += ",\"weights\":[";
+    for (Eigen::Index i = 0; i < o.n(); ++i) {
+      if (i) out += ',';
+      put(out, r.sol(i, j));
+    }
+    out += "]";
+  }
+  out += "}";
+}
+
+// Query k0 + j as one CSV row.
+void csv_row(RowWriter& rows, const KrigeOutput& o, const KrigeBlock& r, Eigen::Index j) {
+  const Eigen::Index k = r.k0 + j, d = o.queries.data.cols(), n = o.n();
+  const double rho = gg::reliability(r.var_all[k], o.model);
+  // The coordinates as the query file wrote them when the row is plain numbers (no blanks,
+  // quotes or hex), else each in the shortest form: either reads back to the same doubles.
+  const std::string_view row = o.queries.row_text(k);
+  const bool as_written = plain_numbers(row);
+  const std::size_t fields = static_cast<std::size_t>(
+      5 + (as_written ? 0 : d) + (o.multipliers ? o.drift() : 0) + (o.weights ? n : 0));
+  rows.room(row.size() + 1 + fields * (RowWriter::kNumber + 1));
+  rows.index(k + 1);
+  if (as_written) {
+    rows.ch(',');
+    rows.text(row);
+  } else {
+    for (Eigen::Index a = 0; a < d; ++a) rows.ch(','), rows.number(o.queries.data(k, a));
+  }
+  if (!o.universal) rows.ch(','), rows.number(r.trend[j]);
+  rows.ch(','), rows.number(r.pred[j]);
+  rows.ch(','), rows.number(r.var_all[k]);
+  rows.ch(','), rows.number(rho);
+  if (o.multipliers)
+    for (Eigen::Index a = 0; a < o.drift(); ++a) rows.ch(','), rows.number(r.mult_all(a, k));
+  if (o.weights)
+    for (Eigen::Index i = 0; i < n; ++i) rows.ch(','), rows.number(r.sol(i, j));
+  rows.ch('\n');
+}
+
+// Queries [k0, k0 + b): the trend (two-step; else zero), the prediction with it, and the weights
+// when asked for (sol, sol_var).
+void solve_block(const KrigeOutput& o, const Eigen::MatrixXd& coef, Eigen::Index k0,
+                 Eigen::Index b, const Eigen::VectorXd& pred_all, Eigen::VectorXd& trend,
+                 Eigen::VectorXd& pred, Eigen::MatrixXd& sol, Eigen::VectorXd& sol_var) {
+  const auto qb = o.queries.data.middleRows(k0, b);
+  pred = pred_all.segment(k0, b);
+  if (o.weights) {
+    sol.resize(o.n() + o.drift(), b);
+    sol_var.resize(b);
+    o.sys.solve_batch(qb, sol, sol_var);
+  }
+  trend.setZero(b);
+  if (!o.universal) {
+    trend = qb * coef.bottomRows(o.queries.data.cols()).col(0);
+    trend.array() += coef(0, 0);
+    pred += trend;
+  }
+}
+
 void run_krige(const Common& c, const ModelChoice& m, const std::string& query_path, bool universal,
                bool multipliers, bool weights) {
   const Prepared p = prepare(c);
@@ -392,32 +521,13 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
   ks.form = universal ? gg::KrigingForm::universal : gg::KrigingForm::ordinary;
   const gg::KrigingSystem sys(p.data.points, ch.fit.model, ks);
   const Eigen::VectorXd v = universal ? p.data.values : Eigen::VectorXd(p.resid.col(0));
-  const Eigen::Index n = sys.size(), np = n + sys.drift_terms(), nq = q.rows(), d = q.cols();
+  const Eigen::Index n = sys.size(), np = n + sys.drift_terms(), nq = q.rows();
   const char* form = universal ? "universal" : "two-step";
   std::fprintf(stderr, "# %s kriging, %s, rcond=%s\n", form, model_text(ch.fit.model).c_str(),
                num(sys.rcond()).c_str());
   multipliers = multipliers || weights;  // the weights come with the rest of the solution
+  const KrigeOutput o{sys, ch.fit.model, query_table, universal, multipliers, weights};
 
-  std::string out;
-  if (c.json) {
-    json head;
-    head["form"] = form;
-    head["model"] = model_json(ch.fit);
-    head["rcond"] = sys.rcond();
-    std::string h = head.dump();
-    h.pop_back();  // reopen the object for the query array
-    out = h + ",\"queries\":[";
-  } else {
-    out = "k";
-    for (Eigen::Index a = 0; a < d; ++a) out += ",c" + std::to_string(a + 1);
-    out += universal ? "" : ",trend";
-    out += ",prediction,variance,reliability";
-    if (multipliers)
-      for (Eigen::Index a = 0; a < sys.drift_terms(); ++a) out += ",lagrange" + std::to_string(a);
-    if (weights)
-      for (Eigen::Index i = 0; i < n; ++i) out += ",w" + std::to_string(i + 1);
-    out += "\n";
-  }
   // Predictions and variances of every query first (gg::KrigingBatch: the covariance form, one
   // triangular product a query, no solve), all checked before anything is printed; the weights,
   // when asked for, from one LU solve with a block of right-hand sides, the block's buffers
@@ -437,93 +547,28 @@ void run_krige(const Common& c, const ModelChoice& m, const std::string& query_p
   batch.run(q, pred_all, var_all, mult_all);
   check_all_finite(pred_all, var_all);
   // The rows, printed whenever the text passes 64 KiB (the whole output at 10,000 queries is
-  // over a megabyte: one buffer would cost its page faults).
+  // over a megabyte: one buffer would cost its page faults). --json builds its text in `out`,
+  // CSV in `rows`.
   constexpr std::size_t kChunk = RowWriter::kChunk;
-  RowWriter rows;  // the CSV output (--json builds its text in `out`)
+  RowWriter rows;
+  std::string out;
   if (c.json) {
+    out = json_head(form, ch, sys);
     out.reserve(out.size() + 2 * kChunk);
   } else {
-    rows.text(out);
-    out.clear();
+    rows.text(csv_header(o));
   }
   Eigen::MatrixXd sol;
   Eigen::VectorXd trend, pred, sol_var;
   for (Eigen::Index k0 = 0; k0 < nq; k0 += block) {
     const Eigen::Index b = std::min(block, nq - k0);
-    const auto qb = q.middleRows(k0, b);
-    pred = pred_all.segment(k0, b);
-    const auto var = var_all.segment(k0, b);
-    const auto mult = mult_all.middleCols(multipliers ? k0 : 0, multipliers ? b : 0);
-    if (weights) {
-      sol.resize(np, b);
-      sol_var.resize(b);
-      sys.solve_batch(qb, sol, sol_var);
-    }
-    trend.setZero(b);
-    if (!universal) {
-      trend = qb * p.coef.bottomRows(d).col(0);
-      trend.array() += p.coef(0, 0);
-      pred += trend;
-    }
+    solve_block(o, p.coef, k0, b, pred_all, trend, pred, sol, sol_var);
+    const KrigeBlock r{k0, trend, pred, var_all, mult_all, sol};
     for (Eigen::Index j = 0; j < b; ++j) {
-      const Eigen::Index k = k0 + j;
-      const double rho = gg::reliability(var[j], ch.fit.model);
-      if (c.json) {
-        out += k == 0 ? "\n{\"k\":" : ",\n{\"k\":";
-        put_index(out, k + 1);
-        out += ",\"c\":[";
-        for (Eigen::Index a = 0; a < d; ++a) {
-          if (a) out += ',';
-          put(out, q(k, a));
-        }
-        out += "]";
-        if (!universal) out += ",\"trend\":", put(out, trend[j]);
-        out += ",\"prediction\":", put(out, pred[j]);
-        out += ",\"variance\":", put(out, var[j]);
-        out += ",\"reliability\":", put(out, rho);
-        if (multipliers) {
-          out += ",\"lagrange\":[";
-          for (Eigen::Index a = 0; a < np - n; ++a) {
-            if (a) out += ',';
-            put(out, mult(a, j));
-          }
-          out += "]";
-        }
-        if (weights) {
-          out += ",\"weights\":[";
-          for (Eigen::Index i = 0; i < n; ++i) {
-            if (i) out += ',';
-            put(out, sol(i, j));
-          }
-          out += "]";
-        }
-        out += "}";
-        continue;
-      }
-      // The coordinates as the query file wrote them when the row is plain numbers (no
-      // blanks, quotes or hex), else each in the shortest form: either reads back to the same
-      // doubles.
-      const std::string_view row = query_table.row_text(k);
-      const bool as_written = plain_numbers(row);
-      const std::size_t fields = static_cast<std::size_t>(
-          5 + (as_written ? 0 : d) + (multipliers ? np - n : 0) + (weights ? n : 0));
-      rows.room(row.size() + 1 + fields * (RowWriter::kNumber + 1));
-      rows.index(k + 1);
-      if (as_written) {
-        rows.ch(',');
-        rows.text(row);
-      } else {
-        for (Eigen::Index a = 0; a < d; ++a) rows.ch(','), rows.number(q(k, a));
-      }
-      if (!universal) rows.ch(','), rows.number(trend[j]);
-      rows.ch(','), rows.number(pred[j]);
-      rows.ch(','), rows.number(var[j]);
-      rows.ch(','), rows.number(rho);
-      if (multipliers)
-        for (Eigen::Index a = 0; a < np - n; ++a) rows.ch(','), rows.number(mult(a, j));
-      if (weights)
-        for (Eigen::Index i = 0; i < n; ++i) rows.ch(','), rows.number(sol(i, j));
-      rows.ch('\n');
+      if (c.json)
+        json_row(out, o, r, j);
+      else
+        csv_row(rows, o, r, j);
     }
     if (c.json && out.size() >= kChunk) {
       print_stdout(out);
