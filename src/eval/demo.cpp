@@ -253,19 +253,14 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
 
 namespace gmi::eval {
 
-CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
-  CarryDemoResult out;
-  gen::CarrySettings cs;
-  cs.samples = s.samples;
-  cs.seed = s.seed;
-  cs.keyframes = s.keyframes;
-  progress.stage("generating the carrying family", 0);
-  const gen::CarryFamily family = gen::write_carry_family(s.out / "carry", cs);
-  progress.finish(std::to_string(family.names.size()) + " clips in " + (s.out / "carry").string());
-  out.manifest = family.manifest;
-  const Manifest manifest = load_manifest(family.manifest);
-  const SampleSet samples = prepare_samples(manifest, progress);
+namespace {
 
+// The comparison modes' models of the carrying samples, each with its row's build report.
+std::vector<std::shared_ptr<const Model>> build_carry_models(const CarryDemoSettings& s,
+                                                             const Manifest& manifest,
+                                                             const SampleSet& samples,
+                                                             Progress& progress,
+                                                             std::vector<CarryModeRow>& rows) {
   std::vector<std::shared_ptr<const Model>> models;
   for (Mode mode : comparison_modes()) {
     BuildSettings bs = BuildSettings::from(manifest);
@@ -281,16 +276,21 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
     row.p = rep.shape;
     row.pose_trend = rep.pose_trend;
     row.trend_scores = rep.trend_scores;
-    out.rows.push_back(row);
+    rows.push_back(row);
   }
-  const Model& m0 = *models[0];
+  return models;
+}
+
+// The reference's pick and put frames, and the samples' own pick and put frames on the aligned
+// timeline (the cause of a blurred pick: a sample whose pick lands off the reference's
+// contributes another phase there).
+void carry_keyframes(const gen::CarryFamily& family, const Model& m0, const SampleSet& samples,
+                     CarryDemoResult& out) {
   const auto ref = std::find(family.names.begin(), family.names.end(),
                              m0.sample_names()[static_cast<std::size_t>(m0.reference())]);
   const auto ref_index = static_cast<std::size_t>(ref - family.names.begin());
   out.pick_frame = family.pick_frames[ref_index];
   out.put_frame = family.put_frames[ref_index];
-  // The samples' own pick and put frames on the aligned timeline (the cause of a blurred pick:
-  // a sample whose pick lands off the reference's contributes another phase there).
   for (int i = 0; i < samples.size(); ++i) {
     const auto f = std::find(family.names.begin(), family.names.end(),
                              samples.names[static_cast<std::size_t>(i)]);
@@ -299,44 +299,60 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
     out.pick_offsets.push_back(w.inverse(family.pick_frames[fi]) - out.pick_frame);
     out.put_offsets.push_back(w.inverse(family.put_frames[fi]) - out.put_frame);
   }
-  const int T = m0.frames();
-  const Eigen::MatrixXd controls = uniform_controls(m0, s.evaluations, s.seed);
-  const Eigen::VectorXd rho = reliabilities(models[0], controls);
+}
+
+// One mode's errors at the controls: both hands at the pick and at the put (the last frame of
+// m0, the per-pose model) against the ground-truth grips (row's maxima, RMSEs, regions and
+// Pearson with rho).
+void score_carry_mode(const std::shared_ptr<const Model>& model, const Model& m0,
+                      const gen::CarrySettings& cs, const Eigen::MatrixXd& controls,
+                      const Eigen::VectorXd& rho, const std::vector<double>& thresholds,
+                      int pick_frame, CarryModeRow& row) {
   const Skeleton& sk = *m0.skeleton();
+  const int T = m0.frames();
   const int left = sk.index("LeftHand"), right = sk.index("RightHand");
   const auto J = static_cast<std::size_t>(sk.size());
   std::vector<Vec3> lt(J), gp(J);
   std::vector<Quat> lr(J);
-  for (std::size_t k = 0; k < models.size(); ++k) {
-    Synthesizer synth(models[k]);
-    Eigen::VectorXd errors(controls.rows());
-    double pick_sse = 0, put_sse = 0;
-    for (int q = 0; q < controls.rows(); ++q) {
-      const Eigen::Vector4d c = controls.row(q).transpose();
-      synth.set_control(c);
-      const gen::CarryTargets g = gen::carry_targets(cs, c);
-      double sse = 0;
-      synth.aligned_pose(out.pick_frame, lt.data(), lr.data());
-      forward_kinematics(sk, lt.data(), lr.data(), gp.data());
-      sse += (gp[left] - g.pick_left).squaredNorm() + (gp[right] - g.pick_right).squaredNorm();
-      pick_sse += sse;
-      out.rows[k].pick_max = std::max(out.rows[k].pick_max, std::sqrt(sse / 2));
-      synth.aligned_pose(T - 1, lt.data(), lr.data());
-      forward_kinematics(sk, lt.data(), lr.data(), gp.data());
-      const double put =
-          (gp[left] - g.put_left).squaredNorm() + (gp[right] - g.put_right).squaredNorm();
-      put_sse += put;
-      out.rows[k].put_max = std::max(out.rows[k].put_max, std::sqrt(put / 2));
-      sse += put;
-      errors[q] = std::sqrt(sse / 4);
-    }
-    CarryModeRow& row = out.rows[k];
-    row.pearson = pearson(errors, rho);
-    row.pick_rmse = std::sqrt(pick_sse / (2.0 * static_cast<double>(controls.rows())));
-    row.put_rmse = std::sqrt(put_sse / (2.0 * static_cast<double>(controls.rows())));
-    row.regions = accuracy_regions(errors, rho, s.thresholds);
+  Synthesizer synth(model);
+  Eigen::VectorXd errors(controls.rows());
+  double pick_sse = 0, put_sse = 0;
+  for (int q = 0; q < controls.rows(); ++q) {
+    const Eigen::Vector4d c = controls.row(q).transpose();
+    synth.set_control(c);
+    const gen::CarryTargets g = gen::carry_targets(cs, c);
+    double sse = 0;
+    synth.aligned_pose(pick_frame, lt.data(), lr.data());
+    forward_kinematics(sk, lt.data(), lr.data(), gp.data());
+    sse += (gp[left] - g.pick_left).squaredNorm() + (gp[right] - g.pick_right).squaredNorm();
+    pick_sse += sse;
+    row.pick_max = std::max(row.pick_max, std::sqrt(sse / 2));
+    synth.aligned_pose(T - 1, lt.data(), lr.data());
+    forward_kinematics(sk, lt.data(), lr.data(), gp.data());
+    const double put =
+        (gp[left] - g.put_left).squaredNorm() + (gp[right] - g.put_right).squaredNorm();
+    put_sse += put;
+    row.put_max = std::max(row.put_max, std::sqrt(put / 2));
+    sse += put;
+    errors[q] = std::sqrt(sse / 4);
   }
-  std::ostringstream md, csv;
+  row.pearson = pearson(errors, rho);
+  row.pick_rmse = std::sqrt(pick_sse / (2.0 * static_cast<double>(controls.rows())));
+  row.put_rmse = std::sqrt(put_sse / (2.0 * static_cast<double>(controls.rows())));
+  row.regions = accuracy_regions(errors, rho, thresholds);
+}
+
+// "mean / max" of the offsets' magnitudes.
+std::string carry_offsets(const std::vector<double>& v) {
+  double sum = 0, worst = 0;
+  for (double x : v) sum += std::abs(x), worst = std::max(worst, std::abs(x));
+  return fmt("%.2f", v.empty() ? 0.0 : sum / static_cast<double>(v.size())) + " / " +
+         fmt("%.2f", worst);
+}
+
+// The rows of the table (Markdown) and of its CSV.
+void carry_table_rows(const CarryDemoResult& out, std::ostringstream& md,
+                      std::ostringstream& csv) {
   md << "| mode | region | n | MAX cm | RMSE cm | Pearson(error, rho) | MAX at pick / put cm "
         "(all) | RMSE at pick / put cm (all) |\n|---|---|---|---|---|---|---|---|\n";
   csv << "mode,rho_min,n,max_cm,rmse_cm,pearson_error_rho,p\n";
@@ -352,25 +368,24 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
           << fmt("%.6g", g.max_error) << "," << fmt("%.6g", g.rmse) << ","
           << fmt("%.6g", row.pearson) << "," << row.p.name() << "\n";
     }
+}
+
+// The notes under the table: the errors, the alignment, the per-pose model's choices.
+void carry_table_notes(const CarryDemoSettings& s, const CarryDemoResult& out, int samples,
+                       int max_run, std::ostringstream& md) {
   md << "\nErrors: per target, the root mean square over both hands (wrists) at the pick (aligned "
         "frame "
      << out.pick_frame
      << ") and at the put (the last frame) of their distance from the ground-truth "
         "grips, cm; "
-     << s.evaluations << " control vectors uniform in the bounds of " << samples.size()
+     << s.evaluations << " control vectors uniform in the bounds of " << samples
      << " clips; rho from the per-pose model.\n";
-  auto offsets = [](const std::vector<double>& v) {
-    double sum = 0, worst = 0;
-    for (double x : v) sum += std::abs(x), worst = std::max(worst, std::abs(x));
-    return fmt("%.2f", v.empty() ? 0.0 : sum / static_cast<double>(v.size())) + " / " +
-           fmt("%.2f", worst);
-  };
   md << "\nAlignment (" << (s.keyframes ? "DTW through the clips' pick and put keyframes"
                                          : "DTW on the pose distance alone, max_run = " +
-                                               std::to_string(manifest.alignment.max_run))
+                                               std::to_string(max_run))
      << "): the samples' own pick and put frames land on the aligned timeline at mean / max "
-     << offsets(out.pick_offsets) << " frames from the reference's pick (" << out.pick_frame
-     << ") and " << offsets(out.put_offsets) << " from its put (" << out.put_frame << ").\n";
+     << carry_offsets(out.pick_offsets) << " frames from the reference's pick (" << out.pick_frame
+     << ") and " << carry_offsets(out.put_offsets) << " from its put (" << out.put_frame << ").\n";
   const CarryModeRow& pp = out.rows.front();  // per-pose
   md << "\nPer-pose model: pose trend " << (pp.pose_trend == PoseTrend::Constant ? "constant" : "two-step")
      << ", p = " << pp.p.name();
@@ -387,6 +402,33 @@ CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
     md << ")";
   }
   md << ".\n";
+}
+
+}  // namespace
+
+CarryDemoResult run_carry_demo(const CarryDemoSettings& s, Progress& progress) {
+  CarryDemoResult out;
+  gen::CarrySettings cs;
+  cs.samples = s.samples;
+  cs.seed = s.seed;
+  cs.keyframes = s.keyframes;
+  progress.stage("generating the carrying family", 0);
+  const gen::CarryFamily family = gen::write_carry_family(s.out / "carry", cs);
+  progress.finish(std::to_string(family.names.size()) + " clips in " + (s.out / "carry").string());
+  out.manifest = family.manifest;
+  const Manifest manifest = load_manifest(family.manifest);
+  const SampleSet samples = prepare_samples(manifest, progress);
+
+  const auto models = build_carry_models(s, manifest, samples, progress, out.rows);
+  carry_keyframes(family, *models[0], samples, out);
+  const Eigen::MatrixXd controls = uniform_controls(*models[0], s.evaluations, s.seed);
+  const Eigen::VectorXd rho = reliabilities(models[0], controls);
+  for (std::size_t k = 0; k < models.size(); ++k)
+    score_carry_mode(models[k], *models[0], cs, controls, rho, s.thresholds, out.pick_frame,
+                     out.rows[k]);
+  std::ostringstream md, csv;
+  carry_table_rows(out, md, csv);
+  carry_table_notes(s, out, samples.size(), manifest.alignment.max_run, md);
   out.table = md.str();
   out.table_md = s.out / "table.md";
   out.table_csv = s.out / "table.csv";
