@@ -61,14 +61,13 @@ void DtwSettings::validate(int ref_frames, int sample_frames) const {
   }
 }
 
-WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& settings,
-             const std::string& where) {
-  const int Tr = static_cast<int>(cost.rows()), Ts = static_cast<int>(cost.cols());
-  settings.validate(Tr, Ts);
-  const int L = settings.max_run;
+namespace {
 
-  // Keyframes: the path runs from (0, 0) through every interior keyframe to (Tr - 1, Ts - 1); each
-  // segment between consecutive keyframes must be reachable with runs of at most L steps.
+// Keyframes: the path runs from (0, 0) through every interior keyframe to (Tr - 1, Ts - 1); each
+// segment between consecutive keyframes must be reachable with runs of at most L steps.
+std::vector<Keyframe> path_keys(const DtwSettings& settings, int Tr, int Ts,
+                                const std::string& where) {
+  const int L = settings.max_run;
   std::vector<Keyframe> keys{{0, 0}};
   for (const Keyframe& k : settings.keyframes)
     if (k != Keyframe{0, 0} && k != Keyframe{Tr - 1, Ts - 1}) keys.push_back(k);
@@ -82,118 +81,158 @@ WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& s
                ? "the clips' lengths (" + std::to_string(Tr) + " and " + std::to_string(Ts) +
                      " frames) differ too much; cut them to comparable windows or raise max_run"
                : "drop or move that keyframe, or raise max_run");
-  // Interior keyframes only (the start and end cells are on every path). A monotone path passes
-  // (kr, ks) iff it visits no cell with i < kr, j > ks or with i > kr, j < ks, and takes neither
-  // diagonal step (kr-1, ks) -> (kr, ks+1) nor (kr, ks-1) -> (kr+1, ks), which jump past it.
-  std::vector<int> lo(Tr, 0), hi(Tr, Ts - 1);
-  std::vector<std::vector<int>> no_diagonal_into(Tr);
-  for (std::size_t n = 1; n + 1 < keys.size(); ++n) {
-    const auto [kr, ks] = keys[n];
-    for (int i = 0; i < kr; ++i) hi[i] = std::min(hi[i], ks);
-    for (int i = kr + 1; i < Tr; ++i) lo[i] = std::max(lo[i], ks);
-    no_diagonal_into[kr].push_back(ks + 1);
-    if (kr + 1 < Tr) no_diagonal_into[kr + 1].push_back(ks);
+  return keys;
+}
+
+// The cells a path through the keyframes may visit: row i's columns lo[i]..hi[i], and the
+// diagonal steps it may not take. Interior keyframes only (the start and end cells are on every
+// path). A monotone path passes (kr, ks) iff it visits no cell with i < kr, j > ks or with
+// i > kr, j < ks, and takes neither diagonal step (kr-1, ks) -> (kr, ks+1) nor
+// (kr, ks-1) -> (kr+1, ks), which jump past it.
+struct Corridor {
+  std::vector<int> lo, hi;
+  std::vector<std::vector<int>> no_diagonal_into;
+
+  Corridor(const std::vector<Keyframe>& keys, int Tr, int Ts)
+      : lo(Tr, 0), hi(Tr, Ts - 1), no_diagonal_into(Tr) {
+    for (std::size_t n = 1; n + 1 < keys.size(); ++n) {
+      const auto [kr, ks] = keys[n];
+      for (int i = 0; i < kr; ++i) hi[i] = std::min(hi[i], ks);
+      for (int i = kr + 1; i < Tr; ++i) lo[i] = std::max(lo[i], ks);
+      no_diagonal_into[kr].push_back(ks + 1);
+      if (kr + 1 < Tr) no_diagonal_into[kr + 1].push_back(ks);
+    }
   }
-  auto diagonal_allowed = [&](int i, int j) {
+  bool diagonal_allowed(int i, int j) const {
     const auto& v = no_diagonal_into[i];
     return std::find(v.begin(), v.end(), j) == v.end();
-  };
+  }
+};
 
-  // States: 0 = arrived diagonally (or start), 1..L = r horizontal steps in a row,
-  // L+1..2L = r vertical steps in a row.
-  const int S = 2 * L + 1;
-  const std::size_t N = static_cast<std::size_t>(Tr) * Ts * S;
-  // Accumulated costs of the current and the previous row only; predecessors for every cell (one
-  // byte per state), so memory is Tr x Ts x (2L+1) bytes.
-  std::vector<double> D(static_cast<std::size_t>(2) * Ts * S, kInf);
-  std::vector<std::int8_t> from(N, -1);
-  auto at = [&](int i, int j, int s) { return (static_cast<std::size_t>(i) * Ts + j) * S + s; };
-  auto row = [&](int i, int j, int s) {
+// The dynamic programme. States: 0 = arrived diagonally (or start), 1..L = r horizontal steps in
+// a row, L+1..2L = r vertical steps in a row. Accumulated costs of the current and the previous
+// row only; predecessors for every cell (one byte per state), so memory is Tr x Ts x (2L+1)
+// bytes.
+struct DtwTable {
+  int Tr, Ts, L, S;
+  std::vector<double> D;
+  std::vector<std::int8_t> from;
+
+  DtwTable(int tr, int ts, int l)
+      : Tr(tr), Ts(ts), L(l), S(2 * l + 1),
+        D(static_cast<std::size_t>(2) * ts * (2 * l + 1), kInf),
+        from(static_cast<std::size_t>(tr) * ts * (2 * l + 1), -1) {}
+  std::size_t at(int i, int j, int s) const {
+    return (static_cast<std::size_t>(i) * Ts + j) * S + s;
+  }
+  std::size_t row(int i, int j, int s) const {
     return (static_cast<std::size_t>(i & 1) * Ts + j) * S + s;
-  };
+  }
 
-  for (int i = 0; i < Tr; ++i) {
-    std::fill(
-        D.begin() + static_cast<std::ptrdiff_t>(row(i, 0, 0)),
-        D.begin() + static_cast<std::ptrdiff_t>(row(i, 0, 0) + static_cast<std::size_t>(Ts) * S),
-        kInf);
-    for (int j = lo[i]; j <= hi[i]; ++j) {
-      const double c = cost(i, j);
-      if (i == 0 && j == 0) {
-        D[row(0, 0, 0)] = c;
-        continue;
+  // Cell (i, j) of cost c from its three neighbours (the diagonal one when allowed).
+  void relax(int i, int j, double c, bool diagonal) {
+    if (i > 0 && j > 0 && diagonal) {  // diagonal from any state
+      double best = kInf;
+      int arg = -1;
+      for (int s = 0; s < S; ++s) {
+        const double v = D[row(i - 1, j - 1, s)];
+        if (v < best) best = v, arg = s;
       }
-      if (i > 0 && j > 0 && diagonal_allowed(i, j)) {  // diagonal from any state
-        double best = kInf;
-        int arg = -1;
-        for (int s = 0; s < S; ++s) {
-          const double v = D[row(i - 1, j - 1, s)];
-          if (v < best) best = v, arg = s;
-        }
-        if (arg >= 0) D[row(i, j, 0)] = best + c, from[at(i, j, 0)] = static_cast<std::int8_t>(arg);
+      if (arg >= 0) D[row(i, j, 0)] = best + c, from[at(i, j, 0)] = static_cast<std::int8_t>(arg);
+    }
+    if (i > 0) {  // horizontal: from (i-1, j)
+      double best = D[row(i - 1, j, 0)];
+      int arg = best < kInf ? 0 : -1;
+      for (int s = L + 1; s < S; ++s) {
+        const double v = D[row(i - 1, j, s)];
+        if (v < best) best = v, arg = s;
       }
-      if (i > 0) {  // horizontal: from (i-1, j)
-        double best = D[row(i - 1, j, 0)];
-        int arg = best < kInf ? 0 : -1;
-        for (int s = L + 1; s < S; ++s) {
-          const double v = D[row(i - 1, j, s)];
-          if (v < best) best = v, arg = s;
-        }
-        if (arg >= 0) D[row(i, j, 1)] = best + c, from[at(i, j, 1)] = static_cast<std::int8_t>(arg);
-        for (int r = 2; r <= L; ++r) {
-          const double v = D[row(i - 1, j, r - 1)];
-          if (v < kInf)
-            D[row(i, j, r)] = v + c, from[at(i, j, r)] = static_cast<std::int8_t>(r - 1);
-        }
+      if (arg >= 0) D[row(i, j, 1)] = best + c, from[at(i, j, 1)] = static_cast<std::int8_t>(arg);
+      for (int r = 2; r <= L; ++r) {
+        const double v = D[row(i - 1, j, r - 1)];
+        if (v < kInf) D[row(i, j, r)] = v + c, from[at(i, j, r)] = static_cast<std::int8_t>(r - 1);
       }
-      if (j > 0) {  // vertical: from (i, j-1)
-        double best = D[row(i, j - 1, 0)];
-        int arg = best < kInf ? 0 : -1;
-        for (int s = 1; s <= L; ++s) {
-          const double v = D[row(i, j - 1, s)];
-          if (v < best) best = v, arg = s;
-        }
-        if (arg >= 0)
-          D[row(i, j, L + 1)] = best + c, from[at(i, j, L + 1)] = static_cast<std::int8_t>(arg);
-        for (int r = 2; r <= L; ++r) {
-          const double v = D[row(i, j - 1, L + r - 1)];
-          if (v < kInf)
-            D[row(i, j, L + r)] = v + c,
-                            from[at(i, j, L + r)] = static_cast<std::int8_t>(L + r - 1);
-        }
+    }
+    if (j > 0) {  // vertical: from (i, j-1)
+      double best = D[row(i, j - 1, 0)];
+      int arg = best < kInf ? 0 : -1;
+      for (int s = 1; s <= L; ++s) {
+        const double v = D[row(i, j - 1, s)];
+        if (v < best) best = v, arg = s;
+      }
+      if (arg >= 0)
+        D[row(i, j, L + 1)] = best + c, from[at(i, j, L + 1)] = static_cast<std::int8_t>(arg);
+      for (int r = 2; r <= L; ++r) {
+        const double v = D[row(i, j - 1, L + r - 1)];
+        if (v < kInf)
+          D[row(i, j, L + r)] = v + c, from[at(i, j, L + r)] = static_cast<std::int8_t>(L + r - 1);
       }
     }
   }
 
+  void fill(const Eigen::Ref<const Eigen::MatrixXd>& cost, const Corridor& corridor) {
+    for (int i = 0; i < Tr; ++i) {
+      std::fill(
+          D.begin() + static_cast<std::ptrdiff_t>(row(i, 0, 0)),
+          D.begin() + static_cast<std::ptrdiff_t>(row(i, 0, 0) + static_cast<std::size_t>(Ts) * S),
+          kInf);
+      for (int j = corridor.lo[i]; j <= corridor.hi[i]; ++j) {
+        const double c = cost(i, j);
+        if (i == 0 && j == 0) {
+          D[row(0, 0, 0)] = c;
+          continue;
+        }
+        relax(i, j, c, i > 0 && j > 0 && corridor.diagonal_allowed(i, j));
+      }
+    }
+  }
+
+  // The cheapest path ending in `state` at the last cell, from the predecessors.
+  WarpPath path(int state, double cost) const {
+    WarpPath out;
+    out.cost = cost;
+    int i = Tr - 1, j = Ts - 1;
+    while (true) {
+      out.cells.push_back({i, j});
+      if (i == 0 && j == 0) break;
+      const int prev = from[at(i, j, state)];
+      assert(prev >= 0);
+      if (state == 0)
+        --i, --j;
+      else if (state <= L)
+        --i;
+      else
+        --j;
+      state = prev;
+    }
+    std::reverse(out.cells.begin(), out.cells.end());
+    return out;
+  }
+};
+
+}  // namespace
+
+WarpPath dtw(const Eigen::Ref<const Eigen::MatrixXd>& cost, const DtwSettings& settings,
+             const std::string& where) {
+  const int Tr = static_cast<int>(cost.rows()), Ts = static_cast<int>(cost.cols());
+  settings.validate(Tr, Ts);
+  const int L = settings.max_run;
+  const Corridor corridor(path_keys(settings, Tr, Ts, where), Tr, Ts);
+  DtwTable table(Tr, Ts, L);
+  table.fill(cost, corridor);
+
   double best = kInf;
   int state = -1;
-  for (int s = 0; s < S; ++s)
-    if (D[row(Tr - 1, Ts - 1, s)] < best) best = D[row(Tr - 1, Ts - 1, s)], state = s;
+  for (int s = 0; s < table.S; ++s)
+    if (table.D[table.row(Tr - 1, Ts - 1, s)] < best)
+      best = table.D[table.row(Tr - 1, Ts - 1, s)], state = s;
   if (state < 0 || !std::isfinite(best))
     fail(where,
          "no warp path satisfies the constraints (" + std::to_string(Tr) + " x " +
              std::to_string(Ts) + " frames, max_run " + std::to_string(L) + ", " +
              std::to_string(settings.keyframes.size()) + " keyframes)",
          "check the cost matrix is finite, and the keyframes' spacing");
-
-  WarpPath path;
-  path.cost = best;
-  int i = Tr - 1, j = Ts - 1;
-  while (true) {
-    path.cells.push_back({i, j});
-    if (i == 0 && j == 0) break;
-    const int prev = from[at(i, j, state)];
-    assert(prev >= 0);
-    if (state == 0)
-      --i, --j;
-    else if (state <= L)
-      --i;
-    else
-      --j;
-    state = prev;
-  }
-  std::reverse(path.cells.begin(), path.cells.end());
-  return path;
+  return table.path(state, best);
 }
 
 bool check_path(const WarpPath& path, int ref_frames, int sample_frames,
