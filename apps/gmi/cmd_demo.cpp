@@ -11,6 +11,66 @@
 
 namespace gmi::cli {
 
+namespace demo_cmd {
+
+// gmi demo's options.
+struct Options {
+  std::string out, data = "../shared/data/mocap/bandai-namco-research-motiondataset", p = "auto";
+  int samples = 16, evaluations = 500;
+  std::uint64_t seed = 1;
+  bool walk = false, quiet = false, footprints = false, carry = false, isotropic = false,
+       no_aim = false, no_keyframes = false;
+  std::vector<std::string> modes;
+};
+
+// samples_given: --samples was on the command line (the carrying family's default is 40).
+void run_carry(const Options& o, bool samples_given, Progress& progress) {
+  eval::CarryDemoSettings s;
+  if (!o.out.empty()) s.out = o.out;
+  s.samples = samples_given ? o.samples : 40;
+  s.seed = o.seed;
+  s.evaluations = o.evaluations;
+  s.keyframes = !o.no_keyframes;
+  s.p = geostat::ShapeChoice::parse(o.p, "--p");
+  s.anisotropy = !o.isotropic;
+  auto r = eval::run_carry_demo(s, progress);
+  std::printf("\n%s\ntable: %s and %s\nmanifest: %s\n", r.table.c_str(), r.table_md.c_str(),
+              r.table_csv.c_str(), r.manifest.c_str());
+}
+
+void run_walk(const Options& o, Progress& progress) {
+  eval::WalkDemoSettings s;
+  s.data = o.data;
+  s.footprints = o.footprints;
+  for (const auto& name : o.modes) s.modes.push_back(*parse_mode(name));
+  if (!o.out.empty()) s.out = o.out;
+  if (!std::filesystem::is_directory(s.data))
+    fail(s.data.string(), "no such folder", "pass --data DIR with the Bandai walking clips");
+  auto r = eval::run_walk_demo(s, progress);
+  std::printf("\n%s\ntable: %s and %s\nmanifest: %s\n", r.table.c_str(), r.table_md.c_str(),
+              r.table_csv.c_str(), r.manifest.c_str());
+}
+
+void run_reach(const Options& o, Progress& progress) {
+  eval::ReachDemoSettings s;
+  if (!o.out.empty()) s.out = o.out;
+  s.samples = o.samples;
+  s.seed = o.seed;
+  s.evaluations = o.evaluations;
+  s.p = geostat::ShapeChoice::parse(o.p, "--p");
+  s.anisotropy = !o.isotropic;
+  if (o.no_aim) s.aim.reset();
+  auto r = eval::run_reach_demo(s, progress);
+  std::printf("\n%s\n", r.table.c_str());
+  std::printf(
+      "clips and manifest: %s\nmodels: %s\nsynthesized motions (%zu BVH): %s\n"
+      "table: %s and %s\n",
+      r.manifest.c_str(), (s.out / "models").c_str(), r.synthesized.size(),
+      (s.out / "synth").c_str(), r.table_md.c_str(), r.table_csv.c_str());
+}
+
+}  // namespace demo_cmd
+
 void register_demo(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "demo",
@@ -36,99 +96,49 @@ void register_demo(CLI::App& app) {
       "  gmi demo --out /tmp/demo-plain --no-aim\n"
       "  gmi demo --walk --data ../shared/data/mocap/bandai-namco-research-motiondataset\n"
       "  gmi eval out/demo-walk/walk.toml --samples 100");
-  auto out = std::make_shared<std::string>();
-  auto samples = std::make_shared<int>(16);
-  auto seed = std::make_shared<std::uint64_t>(1);
-  auto evaluations = std::make_shared<int>(500);
-  auto walk = std::make_shared<bool>(false);
-  auto data =
-      std::make_shared<std::string>("../shared/data/mocap/bandai-namco-research-motiondataset");
-  auto quiet = std::make_shared<bool>(false);
-  auto footprints = std::make_shared<bool>(false);
-  auto carry = std::make_shared<bool>(false);
-  auto modes = std::make_shared<std::vector<std::string>>();
-  auto p = std::make_shared<std::string>("auto");
-  cmd->add_option("--p", *p, std::string("reaching models' ") + kShapeChoiceHelp)
+  auto o = std::make_shared<demo_cmd::Options>();
+  cmd->add_option("--p", o->p, std::string("reaching models' ") + kShapeChoiceHelp)
       ->capture_default_str()
       ->check(shape_choice_check());
-  cmd->add_option("-o,--out", *out, "output folder (default out/demo, out/demo-walk with --walk)");
-  cmd->add_option("--samples", *samples, "reaching clips to generate")
+  cmd->add_option("-o,--out", o->out, "output folder (default out/demo, out/demo-walk with --walk)");
+  cmd->add_option("--samples", o->samples, "reaching clips to generate")
       ->capture_default_str()
       ->check(CLI::Range(5, 400));
-  cmd->add_option("--seed", *seed, "family and evaluation seed")
+  cmd->add_option("--seed", o->seed, "family and evaluation seed")
       ->check(seed_check())
       ->capture_default_str();
-  cmd->add_option("--evaluations", *evaluations, "random control vectors S")
+  cmd->add_option("--evaluations", o->evaluations, "random control vectors S")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
-  cmd->add_flag("--walk", *walk, "leave-one-out on the real walking family instead");
-  cmd->add_option("--data", *data, "folder with the Bandai walking clips (for --walk)")
+  cmd->add_flag("--walk", o->walk, "leave-one-out on the real walking family instead");
+  cmd->add_option("--data", o->data, "folder with the Bandai walking clips (for --walk)")
       ->capture_default_str();
-  auto isotropic = std::make_shared<bool>(false);
-  cmd->add_flag("--isotropic", *isotropic,
+  cmd->add_flag("--isotropic", o->isotropic,
                 "reaching per-pose model: keep the samples' standard deviations as distance "
                 "scales (no leave-one-out choice of the axis scales)");
-  auto no_aim = std::make_shared<bool>(false);
-  cmd->add_flag("--no-aim", *no_aim,
+  cmd->add_flag("--no-aim", o->no_aim,
                 "reaching family: only the plain rows (by default every mode is tabulated plain and "
                 "aimed by constraint correction, '+aim', docs/method.md \"Aiming\")");
-  cmd->add_flag("-q,--quiet", *quiet, "no progress output");
-  cmd->add_flag("--carry", *carry,
+  cmd->add_flag("-q,--quiet", o->quiet, "no progress output");
+  cmd->add_flag("--carry", o->carry,
                 "the carrying family instead (4D: pick and put positions; --samples default 40)");
-  auto no_keyframes = std::make_shared<bool>(false);
-  cmd->add_flag("--no-keyframes", *no_keyframes,
+  cmd->add_flag("--no-keyframes", o->no_keyframes,
                 "with --carry: no per-clip pick/put keyframes (DTW on the pose distance alone, "
                 "max_run = 1; the family's first version)");
-  cmd->add_flag("--footprints", *footprints,
+  cmd->add_flag("--footprints", o->footprints,
                 "with --walk: control = both feet's landing positions in the second stride (4D, "
                 "extractor \"footprints\") instead of the root displacement");
-  cmd->add_option("--modes", *modes, "with --walk: the modes to tabulate (default all five)")
+  cmd->add_option("--modes", o->modes, "with --walk: the modes to tabulate (default all five)")
       ->check(CLI::IsMember({"per-pose", "per-element", "rbf", "trend", "blend-space"}))
       ->delimiter(',');
-  cmd->callback([=] {
-    TerminalProgress progress(*quiet);
-    if (*carry) {
-      eval::CarryDemoSettings s;
-      if (!out->empty()) s.out = *out;
-      s.samples = cmd->count("--samples") ? *samples : 40;
-      s.seed = *seed;
-      s.evaluations = *evaluations;
-      s.keyframes = !*no_keyframes;
-      s.p = geostat::ShapeChoice::parse(*p, "--p");
-      s.anisotropy = !*isotropic;
-      auto r = eval::run_carry_demo(s, progress);
-      std::printf("\n%s\ntable: %s and %s\nmanifest: %s\n", r.table.c_str(), r.table_md.c_str(),
-                  r.table_csv.c_str(), r.manifest.c_str());
-      return;
-    }
-    if (*walk) {
-      eval::WalkDemoSettings s;
-      s.data = *data;
-      s.footprints = *footprints;
-      for (const auto& name : *modes) s.modes.push_back(*parse_mode(name));
-      if (!out->empty()) s.out = *out;
-      if (!std::filesystem::is_directory(s.data))
-        fail(s.data.string(), "no such folder", "pass --data DIR with the Bandai walking clips");
-      auto r = eval::run_walk_demo(s, progress);
-      std::printf("\n%s\ntable: %s and %s\nmanifest: %s\n", r.table.c_str(), r.table_md.c_str(),
-                  r.table_csv.c_str(), r.manifest.c_str());
-      return;
-    }
-    eval::ReachDemoSettings s;
-    if (!out->empty()) s.out = *out;
-    s.samples = *samples;
-    s.seed = *seed;
-    s.evaluations = *evaluations;
-    s.p = geostat::ShapeChoice::parse(*p, "--p");
-    s.anisotropy = !*isotropic;
-    if (*no_aim) s.aim.reset();
-    auto r = eval::run_reach_demo(s, progress);
-    std::printf("\n%s\n", r.table.c_str());
-    std::printf(
-        "clips and manifest: %s\nmodels: %s\nsynthesized motions (%zu BVH): %s\n"
-        "table: %s and %s\n",
-        r.manifest.c_str(), (s.out / "models").c_str(), r.synthesized.size(),
-        (s.out / "synth").c_str(), r.table_md.c_str(), r.table_csv.c_str());
+  cmd->callback([o, cmd] {
+    TerminalProgress progress(o->quiet);
+    if (o->carry)
+      demo_cmd::run_carry(*o, cmd->count("--samples") > 0, progress);
+    else if (o->walk)
+      demo_cmd::run_walk(*o, progress);
+    else
+      demo_cmd::run_reach(*o, progress);
   });
 }
 
