@@ -68,70 +68,77 @@ NumericTable parse_csv(std::string text, const std::string& source) {
   return parse_csv(std::make_shared<const FileBytes>(std::move(text)), source);
 }
 
-NumericTable parse_csv(std::shared_ptr<const FileBytes> bytes, const std::string& source) {
-  NumericTable t;
-  t.bytes = std::move(bytes);
-  std::string_view text = t.bytes->view();
-  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // a UTF-8 byte order mark
-  if (text.size() > std::numeric_limits<std::uint32_t>::max())
-    fail(source, "larger than 4 GiB", "split the file");
-  // The numbers go straight into t.data (column-major), sized from the line count after the
-  // header (a bound on the rows) and trimmed to the rows found at the end.
+namespace {
+
+// Fills a NumericTable line by line: the header, then the data rows, whose numbers go straight
+// into t.data (column-major), sized from the line count after the header (a bound on the rows)
+// and trimmed to the rows found at the end.
+struct CsvReader {
+  NumericTable& t;
+  const std::string& source;
   Eigen::Index cap = 0;
-  auto put_value = [&](std::size_t row, std::size_t col, double v) {
+  std::size_t nrows = 0;
+
+  void put_value(std::size_t row, std::size_t col, double v) {
     const auto r = static_cast<Eigen::Index>(row);
     if (r >= cap) {  // not reached: the line count bounds the rows
       cap = std::max<Eigen::Index>(2 * cap, r + 1);
       t.data.conservativeResize(cap, t.data.cols());
     }
     t.data(r, static_cast<Eigen::Index>(col)) = v;
-  };
-  std::size_t nrows = 0;
-  long line_no = 0;
-  std::size_t pos = 0;
-  bool have_header = false;
-  while (pos <= text.size()) {
-    std::size_t nl = text.find('\n', pos);
-    if (nl == std::string_view::npos) nl = text.size();
-    std::string_view line(text.data() + pos, nl - pos);
-    pos = nl + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.find_first_not_of(" \t") == std::string_view::npos) {
-      if (pos > text.size()) break;
-      continue;
+  }
+
+  // The header line; `rest` is where the text after it starts.
+  void header(std::string_view line, long line_no, std::string_view text, std::size_t rest) {
+    const std::vector<std::string> fields = split(line);
+    double dummy;
+    bool all_numeric = true;
+    for (const auto& f : fields) all_numeric = all_numeric && parse_number(f, dummy);
+    if (all_numeric)
+      fail(at(source, line_no), "missing header: the first line holds numbers, not column names",
+           "add a header line such as c1,c2,value");
+    std::set<std::string> seen;
+    for (std::size_t k = 0; k < fields.size(); ++k) {
+      if (fields[k].empty())
+        fail(at(source, line_no),
+             "empty column name in header (column " + std::to_string(k + 1) + ")");
+      if (!seen.insert(fields[k]).second)
+        fail(at(source, line_no), "repeated column name '" + fields[k] + "' in header");
     }
-    if (!have_header) {
-      const std::vector<std::string> fields = split(line);
-      double dummy;
-      bool all_numeric = true;
-      for (const auto& f : fields) all_numeric = all_numeric && parse_number(f, dummy);
-      if (all_numeric)
-        fail(at(source, line_no), "missing header: the first line holds numbers, not column names",
-             "add a header line such as c1,c2,value");
-      std::set<std::string> seen;
-      for (std::size_t k = 0; k < fields.size(); ++k) {
-        if (fields[k].empty())
-          fail(at(source, line_no),
-               "empty column name in header (column " + std::to_string(k + 1) + ")");
-        if (!seen.insert(fields[k]).second)
-          fail(at(source, line_no), "repeated column name '" + fields[k] + "' in header");
-      }
-      t.names = fields;
-      have_header = true;
-      // Room for every row at once (a query file of 10,000 rows would otherwise grow the
-      // buffers a dozen times, copying them each time): the lines after the header.
-      const std::size_t rest = std::min(pos, text.size());
-      const auto lines =
-          static_cast<std::size_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(rest),
-                                              text.end(), '\n')) +
-          (rest < text.size() && text.back() != '\n' ? 1 : 0);
-      cap = static_cast<Eigen::Index>(lines);
-      t.data.resize(cap, static_cast<Eigen::Index>(fields.size()));
-      t.row_spans.reserve(lines);
-      continue;
-    }
-    // Data row: fields straight from the text, no per-field strings.
+    t.names = fields;
+    // Room for every row at once (a query file of 10,000 rows would otherwise grow the
+    // buffers a dozen times, copying them each time): the lines after the header.
+    rest = std::min(rest, text.size());
+    const auto lines =
+        static_cast<std::size_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(rest),
+                                            text.end(), '\n')) +
+        (rest < text.size() && text.back() != '\n' ? 1 : 0);
+    cap = static_cast<Eigen::Index>(lines);
+    t.data.resize(cap, static_cast<Eigen::Index>(fields.size()));
+    t.row_spans.reserve(lines);
+  }
+
+  // Field f (column k) of a data row is not a finite number: a ragged row is reported as such,
+  // before any bad number in it.
+  [[noreturn]] void bad_field(std::string_view line, std::string_view f, std::size_t k,
+                              long line_no) const {
+    std::string shown(f);
+    while (!shown.empty() && (shown.front() == ' ' || shown.front() == '\t')) shown.erase(0, 1);
+    while (!shown.empty() && (shown.back() == ' ' || shown.back() == '\t')) shown.pop_back();
+    if (shown.size() >= 2 && shown.front() == '"' && shown.back() == '"')
+      shown = shown.substr(1, shown.size() - 2);
+    const std::size_t ncol = t.names.size();
+    const std::size_t nfields =
+        static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+    if (nfields != ncol)
+      fail(at(source, line_no), "ragged row: " + std::to_string(nfields) +
+                                    " fields, the header has " + std::to_string(ncol));
+    fail(at(source, line_no),
+         "not a finite number in column '" + t.names[k] + "': '" + shown + "'");
+  }
+
+  // A data row: fields straight from the text, no per-field strings.
+  void row(std::string_view line, long line_no) {
     const std::size_t ncol = t.names.size();
     std::size_t k = 0, start = 0;
     while (true) {
@@ -158,22 +165,7 @@ NumericTable parse_csv(std::shared_ptr<const FileBytes> bytes, const std::string
           line.substr(start, comma == std::string_view::npos ? line.npos : comma - start);
       if (k < ncol) {
         double v = 0;
-        if (!parse_field(f, v)) {
-          std::string shown(f);
-          while (!shown.empty() && (shown.front() == ' ' || shown.front() == '\t'))
-            shown.erase(0, 1);
-          while (!shown.empty() && (shown.back() == ' ' || shown.back() == '\t')) shown.pop_back();
-          if (shown.size() >= 2 && shown.front() == '"' && shown.back() == '"')
-            shown = shown.substr(1, shown.size() - 2);
-          // A ragged row is reported as such, before any bad number in it.
-          const std::size_t nfields =
-              static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
-          if (nfields != ncol)
-            fail(at(source, line_no), "ragged row: " + std::to_string(nfields) +
-                                          " fields, the header has " + std::to_string(ncol));
-          fail(at(source, line_no),
-               "not a finite number in column '" + t.names[k] + "': '" + shown + "'");
-        }
+        if (!parse_field(f, v)) bad_field(line, f, k, line_no);
         put_value(nrows, k, v);
       }
       ++k;
@@ -187,11 +179,44 @@ NumericTable parse_csv(std::shared_ptr<const FileBytes> bytes, const std::string
     t.row_spans.emplace_back(begin, begin + static_cast<std::uint32_t>(line.size()));
     ++nrows;
   }
+};
+
+}  // namespace
+
+NumericTable parse_csv(std::shared_ptr<const FileBytes> bytes, const std::string& source) {
+  NumericTable t;
+  t.bytes = std::move(bytes);
+  std::string_view text = t.bytes->view();
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // a UTF-8 byte order mark
+  if (text.size() > std::numeric_limits<std::uint32_t>::max())
+    fail(source, "larger than 4 GiB", "split the file");
+  CsvReader reader{t, source};
+  long line_no = 0;
+  std::size_t pos = 0;
+  bool have_header = false;
+  while (pos <= text.size()) {
+    std::size_t nl = text.find('\n', pos);
+    if (nl == std::string_view::npos) nl = text.size();
+    std::string_view line(text.data() + pos, nl - pos);
+    pos = nl + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.find_first_not_of(" \t") == std::string_view::npos) {
+      if (pos > text.size()) break;
+      continue;
+    }
+    if (!have_header) {
+      reader.header(line, line_no, text, pos);
+      have_header = true;
+      continue;
+    }
+    reader.row(line, line_no);
+  }
   if (!have_header)
     fail(source, "empty file: no header and no data", "expected a header line such as c1,c2,value");
-  if (nrows == 0) fail(source, "no data rows after the header");
-  if (static_cast<Eigen::Index>(nrows) != t.data.rows())
-    t.data.conservativeResize(static_cast<Eigen::Index>(nrows), t.data.cols());
+  if (reader.nrows == 0) fail(source, "no data rows after the header");
+  if (static_cast<Eigen::Index>(reader.nrows) != t.data.rows())
+    t.data.conservativeResize(static_cast<Eigen::Index>(reader.nrows), t.data.cols());
   return t;
 }
 
