@@ -72,35 +72,31 @@ Vec3 reach_target(double radius, double turn_deg, double height_cm) {
   return Vec3(radius * std::sin(a), height_cm, radius * std::cos(a));
 }
 
-Motion reach_motion(const ReachSettings& settings, double turn_deg, double height_cm,
-                    std::optional<std::uint64_t> noise_seed) {
-  settings.validate();
-  if (!(turn_deg >= -60 && turn_deg <= 240 && height_cm >= 0 && height_cm <= 200))
+namespace {
+
+// The body's plan for the target; with noise, a target the noisy body cannot reach is named.
+Plan planned_reach(const Skeleton& sk, const ReachSettings& settings, double turn_deg,
+                   double height_cm, const Performance& perf,
+                   std::optional<std::uint64_t> noise_seed) {
+  try {
+    return plan_reach(sk, settings.radius, turn_deg, height_cm, perf);
+  } catch (const Error&) {
+    // Inside the range the noise-free body reaches every target; a larger noise (its lean,
+    // hips drop, arm swing) can take the target out of reach.
+    if (!noise_seed || !(settings.noise_scale > 1)) throw;
     fail("reach_motion",
          "target (turn " + shortest(turn_deg) + " deg, height " + shortest(height_cm) +
-             " cm) is outside the generator's range",
-         "turn in [-60, 240] deg, height in [0, 200] cm");
-  const std::shared_ptr<const Skeleton> skp = reach_skeleton();
-  const Skeleton& sk = *skp;
-  const Performance perf =
-      noise_seed ? draw_performance(*noise_seed, settings.noise_scale) : Performance{};
-  const Plan plan = [&] {
-    try {
-      return plan_reach(sk, settings.radius, turn_deg, height_cm, perf);
-    } catch (const Error&) {
-      // Inside the range the noise-free body reaches every target; a larger noise (its lean,
-      // hips drop, arm swing) can take the target out of reach.
-      if (!noise_seed || !(settings.noise_scale > 1)) throw;
-      fail("reach_motion",
-           "target (turn " + shortest(turn_deg) + " deg, height " + shortest(height_cm) +
-               " cm), inside the generator's range, is out of the body's reach with this clip's "
-               "noise at noise scale " +
-               shortest(settings.noise_scale),
-           "lower --noise-scale: the noise's amplitudes are designed for 1");
-    }
-  }();
+             " cm), inside the generator's range, is out of the body's reach with this clip's "
+             "noise at noise scale " +
+             shortest(settings.noise_scale),
+         "lower --noise-scale: the noise's amplitudes are designed for 1");
+  }
+}
 
-  // Duration from the hand's travel.
+// Frames of the move, from the hand's travel: the straight line to the target plus the arc the
+// body's turn adds (the chest's yaw times kTurnArm).
+int move_frames(const Skeleton& sk, const ReachSettings& settings, const Plan& plan,
+                const Performance& perf, double turn_deg, double height_cm) {
   std::vector<Vec3> lt(sk.size()), gp(sk.size());
   std::vector<Quat> lr(sk.size(), Quat::Identity());
   for (int j = 0; j < sk.size(); ++j) lt[j] = sk.joint(j).offset;
@@ -109,32 +105,32 @@ Motion reach_motion(const ReachSettings& settings, double turn_deg, double heigh
   build_body(sk, plan.start, lt.data(), lr.data());
   const Vec3 hand_start = global_position(sk, lt.data(), lr.data(), kRHand, gp);
   const Vec3 target = reach_target(settings.radius, turn_deg, height_cm);
-  // The hand's travel: the straight line to the target plus the arc the body's turn adds (the
-  // chest's yaw times kTurnArm).
   const double chest_yaw = plan.final.pelvis_yaw + plan.final.spine_yaw;
   const double distance = (target - hand_start).norm() + kTurnArm * std::abs(chest_yaw);
-  const int move = std::max(
+  return std::max(
       10, static_cast<int>(std::lround(settings.base_frames + settings.frames_per_cm * distance)) +
               perf.move_frames);
-  const int hold = std::max(3, settings.hold_frames + perf.hold_frames);
-  const int frames = move + 1 + hold;  // frame 0 is the start pose, frame `move` the arrival
+}
 
-  Motion m = Motion::rest(skp, frames, settings.frame_time);
-  // Stepping turn of the feet: `pairs` steps of each foot, alternating (the leading foot first),
-  // each turning the foot by feet / pairs about the start root's vertical axis, in [0.05, 0.95]
-  // of the move.
-  const double feet = plan.final.feet[0].yaw;
-  const int pairs = std::max(1, static_cast<int>(std::ceil(std::abs(feet) / (80 * kDeg))));
-  const double per_step = feet / pairs;
-  const double step_width = 0.9 / (2 * pairs);
-  const double lift_height = 4.0 * (1 - std::exp(-std::abs(per_step) / (15 * kDeg)));
-  const int leading = feet >= 0 ? 0 : 1;  // turning left (toward +X): the left foot leads
-  const auto& w = perf.wobble;
-  for (int f = 0; f < frames; ++f) {
-    const double u = std::min(1.0, static_cast<double>(f) / move);
-    const double s_body = min_jerk(std::pow(u, perf.body_exponent));
-    const double s_arm = min_jerk(std::pow(u, perf.arm_exponent));
-    BodyState b = lerp(plan.start, plan.final, s_body);
+// Stepping turn of the feet: `pairs` steps of each foot, alternating (the leading foot first),
+// each turning the foot by feet / pairs about the start root's vertical axis, in [0.05, 0.95]
+// of the move.
+struct FootSteps {
+  double feet;  // the feet's final yaw
+  int pairs;
+  double per_step, step_width, lift_height;
+  int leading;  // turning left (toward +X): the left foot (0) leads
+
+  explicit FootSteps(const Plan& plan)
+      : feet(plan.final.feet[0].yaw),
+        pairs(std::max(1, static_cast<int>(std::ceil(std::abs(feet) / (80 * kDeg))))),
+        per_step(feet / pairs),
+        step_width(0.9 / (2 * pairs)),
+        lift_height(4.0 * (1 - std::exp(-std::abs(per_step) / (15 * kDeg)))),
+        leading(feet >= 0 ? 0 : 1) {}
+
+  // Both feet of b at move fraction u.
+  void apply(BodyState& b, const Plan& plan, double u) const {
     for (int k = 0; k < 2; ++k) {
       double turned = 0, lift = 0;
       for (int i = 0; i < pairs; ++i) {
@@ -147,36 +143,81 @@ Motion reach_motion(const ReachSettings& settings, double turn_deg, double heigh
       b.feet[k].yaw = turned;
       b.feet[k].lift = lift_height * lift * lift;
     }
-    // The pelvis follows the feet while they step (its twist over them is interpolated above).
-    const double feet_mean = 0.5 * (b.feet[0].yaw + b.feet[1].yaw);
-    const double twist_final = plan.final.pelvis_yaw - feet;
-    b.pelvis_yaw = feet_mean + s_body * twist_final;
-    b.spine_yaw = s_body * plan.final.spine_yaw;
-    b.pelvis_yaw += w[kWPelvisYaw](u);
-    b.pelvis_bend += w[kWPelvisPitch](u);
-    b.pelvis_side += w[kWPelvisRoll](u);
-    b.hips += Vec3(w[kWHipsX](u), w[kWHipsY](u), w[kWHipsZ](u));
-    b.spine_yaw += w[kWSpineYaw](u);
-    b.spine_bend += w[kWSpinePitch](u);
-    b.spine_side += w[kWSpineRoll](u);
-    b.neck_yaw += w[kWNeckYaw](u);
-    b.neck_pitch += w[kWNeckPitch](u);
-    b.clav_elevation += w[kWClav](u);
-    b.left_arm_down += w[kWLeftDown](u);
-    b.left_arm_forward += w[kWLeftForward](u);
-    b.left_elbow += w[kWLeftElbow](u);
+  }
+};
 
+// The body at move fraction u: interpolated from the plan's start to its final state, the feet
+// stepping, the pelvis following them, and the performance's wobble added.
+BodyState body_at(const Plan& plan, const Performance& perf, const FootSteps& steps, double u,
+                  double s_body) {
+  BodyState b = lerp(plan.start, plan.final, s_body);
+  steps.apply(b, plan, u);
+  // The pelvis follows the feet while they step (its twist over them is interpolated above).
+  const double feet_mean = 0.5 * (b.feet[0].yaw + b.feet[1].yaw);
+  const double twist_final = plan.final.pelvis_yaw - steps.feet;
+  b.pelvis_yaw = feet_mean + s_body * twist_final;
+  b.spine_yaw = s_body * plan.final.spine_yaw;
+  const auto& w = perf.wobble;
+  b.pelvis_yaw += w[kWPelvisYaw](u);
+  b.pelvis_bend += w[kWPelvisPitch](u);
+  b.pelvis_side += w[kWPelvisRoll](u);
+  b.hips += Vec3(w[kWHipsX](u), w[kWHipsY](u), w[kWHipsZ](u));
+  b.spine_yaw += w[kWSpineYaw](u);
+  b.spine_bend += w[kWSpinePitch](u);
+  b.spine_side += w[kWSpineRoll](u);
+  b.neck_yaw += w[kWNeckYaw](u);
+  b.neck_pitch += w[kWNeckPitch](u);
+  b.clav_elevation += w[kWClav](u);
+  b.left_arm_down += w[kWLeftDown](u);
+  b.left_arm_forward += w[kWLeftForward](u);
+  b.left_elbow += w[kWLeftElbow](u);
+  return b;
+}
+
+// The reaching arm's rotations at arm progress s_arm, with the wobble at u.
+void set_reaching_arm(Quat* r, const Plan& plan, const Performance& perf, double u,
+                      double s_arm) {
+  const auto& w = perf.wobble;
+  r[kRArm] = (slerp(plan.arm_start.upper, plan.arm_final.upper, s_arm) * rot_x(w[kWArmX](u)) *
+              rot_y(w[kWArmY](u)) * rot_z(w[kWArmZ](u)))
+                 .normalized();
+  r[kRForeArm] = (slerp(plan.arm_start.fore, plan.arm_final.fore, s_arm) * rot_y(w[kWElbow](u)))
+                     .normalized();
+  r[kRHand] = (slerp(plan.arm_start.hand, plan.arm_final.hand, s_arm) * rot_x(w[kWHandX](u)) *
+               rot_z(w[kWHandZ](u)))
+                  .normalized();
+}
+
+}  // namespace
+
+Motion reach_motion(const ReachSettings& settings, double turn_deg, double height_cm,
+                    std::optional<std::uint64_t> noise_seed) {
+  settings.validate();
+  if (!(turn_deg >= -60 && turn_deg <= 240 && height_cm >= 0 && height_cm <= 200))
+    fail("reach_motion",
+         "target (turn " + shortest(turn_deg) + " deg, height " + shortest(height_cm) +
+             " cm) is outside the generator's range",
+         "turn in [-60, 240] deg, height in [0, 200] cm");
+  const std::shared_ptr<const Skeleton> skp = reach_skeleton();
+  const Skeleton& sk = *skp;
+  const Performance perf =
+      noise_seed ? draw_performance(*noise_seed, settings.noise_scale) : Performance{};
+  const Plan plan = planned_reach(sk, settings, turn_deg, height_cm, perf, noise_seed);
+  const int move = move_frames(sk, settings, plan, perf, turn_deg, height_cm);
+  const int hold = std::max(3, settings.hold_frames + perf.hold_frames);
+  const int frames = move + 1 + hold;  // frame 0 is the start pose, frame `move` the arrival
+
+  Motion m = Motion::rest(skp, frames, settings.frame_time);
+  const FootSteps steps(plan);
+  for (int f = 0; f < frames; ++f) {
+    const double u = std::min(1.0, static_cast<double>(f) / move);
+    const double s_body = min_jerk(std::pow(u, perf.body_exponent));
+    const double s_arm = min_jerk(std::pow(u, perf.arm_exponent));
+    const BodyState b = body_at(plan, perf, steps, u, s_body);
     Vec3* t = &m.translation(f, 0);
     Quat* r = &m.rotation(f, 0);
     build_body(sk, b, t, r);
-    r[kRArm] = (slerp(plan.arm_start.upper, plan.arm_final.upper, s_arm) * rot_x(w[kWArmX](u)) *
-                rot_y(w[kWArmY](u)) * rot_z(w[kWArmZ](u)))
-                   .normalized();
-    r[kRForeArm] = (slerp(plan.arm_start.fore, plan.arm_final.fore, s_arm) * rot_y(w[kWElbow](u)))
-                       .normalized();
-    r[kRHand] = (slerp(plan.arm_start.hand, plan.arm_final.hand, s_arm) * rot_x(w[kWHandX](u)) *
-                 rot_z(w[kWHandZ](u)))
-                    .normalized();
+    set_reaching_arm(r, plan, perf, u, s_arm);
   }
   return m;
 }
