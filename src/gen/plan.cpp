@@ -16,21 +16,10 @@ double feet_turn(double chest) {
   return chest - twist * std::tanh(chest / twist);
 }
 
-}  // namespace
-
-Plan plan_reach(const Skeleton& sk, double radius, double turn_deg, double height,
-                const Performance& perf) {
-  Plan plan;
-  plan.start = standing_state();
-  plan.arm_start = {kRightArmHanging, kRightElbowHanging, Quat::Identity()};
-
-  const Vec3 target = reach_target(radius, turn_deg, height);
-  const double turn = turn_deg * kDeg;
-  const double low = std::pow(clamp01((90 - height) / 90), 1.5);  // 1 at the floor, 0 above 90
-  const double high = smoothstep((height - 130) / 70);            // 0 below 130, 1 at 200
-
-  BodyState& b = plan.final;
-  b = plan.start;
+// The final posture's turn, bend, tiptoe, hips and free arm for the target (the lean and the
+// head come after): `low` 1 at the floor, 0 above 90 cm; `high` 0 below 130 cm, 1 at 200.
+void final_posture(BodyState& b, const BodyState& start, double turn, double low, double high,
+                   const Performance& perf) {
   // Where the target sits relative to the chest's forward axis: a little right of it for low
   // targets, on the right side (the right shoulder toward it) for high ones.
   const double relative = (-20 - 55 * high) * kDeg;
@@ -41,7 +30,7 @@ Plan plan_reach(const Skeleton& sk, double radius, double turn_deg, double heigh
   b.spine_yaw = chest - b.pelvis_yaw;
   // Feet: rotated about the vertical axis through the start root by `feet`.
   for (int k = 0; k < 2; ++k) {
-    b.feet[k].toe = rot_y(feet) * plan.start.feet[k].toe;
+    b.feet[k].toe = rot_y(feet) * start.feet[k].toe;
     b.feet[k].yaw = feet;
     b.feet[k].tiptoe = std::max(0.0, 35 * kDeg * high + perf.tiptoe * high);
   }
@@ -60,15 +49,13 @@ Plan plan_reach(const Skeleton& sk, double radius, double turn_deg, double heigh
   b.left_arm_down = (80 - 25 * high - 10 * low) * kDeg + perf.left_arm;
   b.left_arm_forward = 20 * kDeg * low;
   b.left_elbow = (15 + 20 * low) * kDeg;
+}
 
-  std::vector<Vec3> lt(sk.size()), gp(sk.size());
-  std::vector<Quat> lr(sk.size(), Quat::Identity()), gr(sk.size());
-  for (int j = 0; j < sk.size(); ++j) lt[j] = sk.joint(j).offset;
-  lr[kRArm] = kRightArmHanging;
-  lr[kRForeArm] = kRightElbowHanging;
-
-  // Lean of the spine toward the target (more bend about bend_axis) when the shoulder is too
-  // far: the smallest extra bend that brings it within 97% of the arm's length.
+// Lean of the spine toward the target (more bend about bend_axis) when the shoulder is too far:
+// the smallest extra bend that brings it within 97% of the arm's length. Leaves lt, lr built for
+// the leaning body.
+void lean_toward(const Skeleton& sk, BodyState& b, const Vec3& target, std::vector<Vec3>& lt,
+                 std::vector<Quat>& lr, std::vector<Vec3>& gp, double turn_deg, double height) {
   const double reach = 0.97 * (kUpperArm + kForeArm);
   const double designed_bend = b.spine_bend;
   auto shoulder_distance = [&](double lean) {
@@ -76,36 +63,36 @@ Plan plan_reach(const Skeleton& sk, double radius, double turn_deg, double heigh
     build_body(sk, b, lt.data(), lr.data());
     return (global_position(sk, lt.data(), lr.data(), kRArm, gp) - target).norm();
   };
-  if (shoulder_distance(0) > reach) {
-    const double step = 2 * kDeg, max_lean = 80 * kDeg;
-    double lo = 0, hi = -1;
-    for (double a = step; a <= max_lean + 1e-12; a += step) {
-      if (shoulder_distance(a) <= reach) {
-        hi = a;
-        break;
-      }
-      lo = a;
-    }
-    if (hi < 0)
-      fail("reach_motion",
-           "target (turn " + shortest(turn_deg) + " deg, height " + shortest(height) +
-               " cm) is out of the body's reach",
-           "keep turn in [-60, 240], height in [0, 200] and radius in [30, 45]");
-    for (int it = 0; it < 40; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (shoulder_distance(mid) <= reach ? hi : lo) = mid;
-    }
-    shoulder_distance(hi);
-  } else {
+  if (shoulder_distance(0) <= reach) {
     shoulder_distance(0);
+    return;
   }
-  // Head: look toward the target (the trunk's bend already tilts it).
-  b.neck_pitch = std::atan2(155 - height, radius + 10) - (b.pelvis_bend + b.spine_bend) * 0.8 +
-                 perf.head_pitch;
-  b.neck_pitch = std::clamp(b.neck_pitch, -40 * kDeg, 50 * kDeg);
-  build_body(sk, b, lt.data(), lr.data());
+  const double step = 2 * kDeg, max_lean = 80 * kDeg;
+  double lo = 0, hi = -1;
+  for (double a = step; a <= max_lean + 1e-12; a += step) {
+    if (shoulder_distance(a) <= reach) {
+      hi = a;
+      break;
+    }
+    lo = a;
+  }
+  if (hi < 0)
+    fail("reach_motion",
+         "target (turn " + shortest(turn_deg) + " deg, height " + shortest(height) +
+             " cm) is out of the body's reach",
+         "keep turn in [-60, 240], height in [0, 200] and radius in [30, 45]");
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (shoulder_distance(mid) <= reach ? hi : lo) = mid;
+  }
+  shoulder_distance(hi);
+}
 
-  // Right arm: two-bone IK from the shoulder to the target, the elbow down, out and back.
+// Right arm: two-bone IK from the shoulder to the target, the elbow down, out and back.
+RightArmPose reaching_arm(const Skeleton& sk, const std::vector<Vec3>& lt, const std::vector<Quat>& lr,
+                     const Vec3& target, double low, const Performance& perf) {
+  std::vector<Vec3> gp(sk.size());
+  std::vector<Quat> gr(sk.size());
   forward_kinematics(sk, lt.data(), lr.data(), gp.data(), gr.data());
   const Quat chest_r = gr[kSpine2];
   const Vec3 right = chest_r * Vec3(-1, 0, 0), forward = chest_r * Vec3::UnitZ();
@@ -121,9 +108,42 @@ Plan plan_reach(const Skeleton& sk, double radius, double turn_deg, double heigh
   };
   const Quat upper_g = arm_frame(ik.mid - shoulder);
   const Quat fore_g = arm_frame(ik.end - ik.mid);
-  plan.arm_final.upper = gr[kRShoulder].conjugate() * upper_g;
-  plan.arm_final.fore = upper_g.conjugate() * fore_g;
-  plan.arm_final.hand = rot_z(-15 * kDeg * low);
+  RightArmPose arm;
+  arm.upper = gr[kRShoulder].conjugate() * upper_g;
+  arm.fore = upper_g.conjugate() * fore_g;
+  arm.hand = rot_z(-15 * kDeg * low);
+  return arm;
+}
+
+}  // namespace
+
+Plan plan_reach(const Skeleton& sk, double radius, double turn_deg, double height,
+                const Performance& perf) {
+  Plan plan;
+  plan.start = standing_state();
+  plan.arm_start = {kRightArmHanging, kRightElbowHanging, Quat::Identity()};
+
+  const Vec3 target = reach_target(radius, turn_deg, height);
+  const double turn = turn_deg * kDeg;
+  const double low = std::pow(clamp01((90 - height) / 90), 1.5);  // 1 at the floor, 0 above 90
+  const double high = smoothstep((height - 130) / 70);            // 0 below 130, 1 at 200
+
+  BodyState& b = plan.final;
+  b = plan.start;
+  final_posture(b, plan.start, turn, low, high, perf);
+
+  std::vector<Vec3> lt(sk.size()), gp(sk.size());
+  std::vector<Quat> lr(sk.size(), Quat::Identity());
+  for (int j = 0; j < sk.size(); ++j) lt[j] = sk.joint(j).offset;
+  lr[kRArm] = kRightArmHanging;
+  lr[kRForeArm] = kRightElbowHanging;
+  lean_toward(sk, b, target, lt, lr, gp, turn_deg, height);
+  // Head: look toward the target (the trunk's bend already tilts it).
+  b.neck_pitch = std::atan2(155 - height, radius + 10) - (b.pelvis_bend + b.spine_bend) * 0.8 +
+                 perf.head_pitch;
+  b.neck_pitch = std::clamp(b.neck_pitch, -40 * kDeg, 50 * kDeg);
+  build_body(sk, b, lt.data(), lr.data());
+  plan.arm_final = reaching_arm(sk, lt, lr, target, low, perf);
   return plan;
 }
 
