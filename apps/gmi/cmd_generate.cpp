@@ -54,12 +54,30 @@ void run_generate_reach(const GenerateArgs& a) {
                 a.samples, family.clips.size());
 }
 
-}  // namespace
+void run_generate_carry(const GenerateArgs& a) {
+  gen::CarrySettings s;
+  s.samples = a.samples;
+  s.seed = a.seed;
+  s.noise = !a.no_noise;
+  s.noise_scale = a.noise_scale;
+  s.keyframes = !a.no_keyframes;
+  s.validate();
+  const gen::CarryFamily family = gen::write_carry_family(a.output, s);
+  if (!a.quiet) {
+    std::printf("%-10s %9s %11s %8s %10s %10s %9s\n", "clip", "pick_turn", "pick_height",
+                "put_turn", "put_height", "pick_frame", "put_frame");
+    for (std::size_t i = 0; i < family.names.size(); ++i) {
+      const auto r = family.controls.row(static_cast<Eigen::Index>(i));
+      std::printf("%-10s %9.2f %11.2f %8.2f %10.2f %10d %9d\n", family.names[i].c_str(), r[0],
+                  r[1], r[2], r[3], family.pick_frames[i], family.put_frames[i]);
+    }
+  }
+  std::printf("wrote %zu clips (seed %llu, %s) and the manifest %s\n", family.names.size(),
+              static_cast<unsigned long long>(s.seed), s.noise ? "with noise" : "noise-free",
+              family.manifest.string().c_str());
+}
 
-void register_generate(CLI::App& app) {
-  auto* gen = app.add_subcommand(
-      "generate", "Generate a procedural example motion family with known ground truth");
-  gen->require_subcommand(1);
+void add_reach_command(CLI::App* gen) {
   auto a = std::make_shared<GenerateArgs>();
   auto* cmd = gen->add_subcommand(
       "reach",
@@ -93,8 +111,9 @@ void register_generate(CLI::App& app) {
       "  gmi generate reach --samples 16 --layout scattered --seed 1 -o out/reach/\n"
       "  gmi build out/reach/reach.toml -o reach.gmi\n");
   cmd->callback([a] { run_generate_reach(*a); });
+}
 
-  // gmi generate carry
+void add_carry_command(CLI::App* gen) {
   auto ca = std::make_shared<GenerateArgs>();
   ca->samples = 40;
   auto* carry = gen->add_subcommand(
@@ -124,28 +143,17 @@ void register_generate(CLI::App& app) {
   carry->footer(
       "Example:\n  gmi generate carry --samples 40 -o out/carry/\n"
       "  gmi build out/carry/carry.toml -o carry.gmi\n");
-  carry->callback([ca] {
-    gen::CarrySettings s;
-    s.samples = ca->samples;
-    s.seed = ca->seed;
-    s.noise = !ca->no_noise;
-    s.noise_scale = ca->noise_scale;
-    s.keyframes = !ca->no_keyframes;
-    s.validate();
-    const gen::CarryFamily family = gen::write_carry_family(ca->output, s);
-    if (!ca->quiet) {
-      std::printf("%-10s %9s %11s %8s %10s %10s %9s\n", "clip", "pick_turn", "pick_height",
-                  "put_turn", "put_height", "pick_frame", "put_frame");
-      for (std::size_t i = 0; i < family.names.size(); ++i) {
-        const auto r = family.controls.row(static_cast<Eigen::Index>(i));
-        std::printf("%-10s %9.2f %11.2f %8.2f %10.2f %10d %9d\n", family.names[i].c_str(), r[0],
-                    r[1], r[2], r[3], family.pick_frames[i], family.put_frames[i]);
-      }
-    }
-    std::printf("wrote %zu clips (seed %llu, %s) and the manifest %s\n", family.names.size(),
-                static_cast<unsigned long long>(s.seed), s.noise ? "with noise" : "noise-free",
-                family.manifest.string().c_str());
-  });
+  carry->callback([ca] { run_generate_carry(*ca); });
+}
+
+}  // namespace
+
+void register_generate(CLI::App& app) {
+  auto* gen = app.add_subcommand(
+      "generate", "Generate a procedural example motion family with known ground truth");
+  gen->require_subcommand(1);
+  add_reach_command(gen);
+  add_carry_command(gen);
 }
 
 }  // namespace gmi::cli
