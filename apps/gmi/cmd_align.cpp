@@ -207,6 +207,66 @@ void register_contacts_command(CLI::App& app) {
   });
 }
 
+// gmi segment's options.
+struct SegmentArgs {
+  std::string clip, out, foot = "left", foot_joint, frames;
+  int strides = 2;
+  double start_speed = 0.0;
+  bool start_speed_given = false;  // --start-speed on the command line
+  ContactOptions co;
+};
+
+// --frames FIRST:LAST: the explicit window, checked against the clip; prints its displacement.
+std::pair<int, int> explicit_window(const Motion& m, const SegmentArgs& a) {
+  const auto colon = a.frames.find(':');
+  int first = -1, last = -1;
+  if (colon == std::string::npos || std::sscanf(a.frames.c_str(), "%d:%d", &first, &last) != 2 ||
+      first < 0 || last <= first || last >= m.frames)
+    fail("--frames " + a.frames,
+         "expected FIRST:LAST with 0 <= FIRST < LAST <= " + std::to_string(m.frames - 1));
+  const Eigen::Vector2d disp =
+      align::window_displacement(slice(m, first, last + 1), align::body_root(m), a.strides);
+  std::printf("window [%d, %d] (%d frames); body root displacement fwd %.1f, left %.1f units"
+              " (facing frame of %d strides)\n",
+              first, last, last - first + 1, disp.x(), disp.y(), a.strides);
+  return {first, last};
+}
+
+// The gait window of K strides from a touchdown of the chosen foot; prints the contacts, the
+// window, its strides and its displacement.
+std::pair<int, int> detected_window(const Motion& m, const SegmentArgs& a) {
+  const int f = align::resolve_foot(*m.skeleton, a.foot_joint.empty() ? a.foot : a.foot_joint);
+  align::SegmentSettings st;
+  st.strides = a.strides;
+  if (a.start_speed_given) st.start_speed = a.start_speed;
+  st.contacts = a.co.settings();
+  print_contacts(m, feet_of(m, {}, a.clip), st.contacts, false);
+  const align::GaitWindow w = align::find_gait_window(m, f, st, a.clip);
+  for (const std::string& note : w.notes) std::fprintf(stderr, "warning: %s\n", note.c_str());
+  std::printf("moving from frame %d; window [%d, %d] (%d frames, %d strides of %s)\n",
+              w.moving_frame, w.first, w.last, w.frames(), a.strides,
+              m.skeleton->joint(f).name.c_str());
+  std::string lengths;
+  for (int d : w.strides) lengths += (lengths.empty() ? "" : ", ") + std::to_string(d);
+  const Eigen::Vector2d disp =
+      align::window_displacement(align::cut(m, w), align::body_root(m), a.strides);
+  std::printf("strides %s frames (clip median %s); body root displacement fwd %.1f, left %.1f"
+              " units (facing frame)\n",
+              lengths.c_str(), w.median_stride > 0 ? std::to_string(w.median_stride).c_str() : "n/a",
+              disp.x(), disp.y());
+  return {w.first, w.last};
+}
+
+void run_segment(const SegmentArgs& a) {
+  if (!a.out.empty()) check_output_is_not_input(a.out, {a.clip});
+  const Motion m = load_bvh(a.clip);
+  const auto [first, last] = a.frames.empty() ? detected_window(m, a) : explicit_window(m, a);
+  if (!a.out.empty()) {
+    save_bvh(slice(m, first, last + 1), a.out);
+    std::printf("wrote %s (frames %d..%d)\n", a.out.c_str(), first, last);
+  }
+}
+
 void register_segment_command(CLI::App& app) {
   auto* c = app.add_subcommand("segment", "Cut a gait clip to K strides starting at a touchdown");
   c->footer(
@@ -222,73 +282,26 @@ void register_segment_command(CLI::App& app) {
       "Example:\n"
       "  gmi segment walk.bvh --foot left --strides 2 -o walk_2strides.bvh\n"
       "  gmi segment walk.bvh --frames 10:76 -o walk_cut.bvh");
-  auto clip = std::make_shared<std::string>();
-  auto out = std::make_shared<std::string>();
-  auto foot = std::make_shared<std::string>("left");
-  auto foot_joint = std::make_shared<std::string>();
-  auto strides = std::make_shared<int>(2);
-  auto start_speed = std::make_shared<double>(0.0);
-  auto frames = std::make_shared<std::string>();
-  auto co = std::make_shared<ContactOptions>();
-  c->add_option("CLIP.bvh", *clip, "Gait clip")->required()->check(CLI::ExistingFile);
-  c->add_option("-o,--output", *out, "Write the window (BVH)");
-  c->add_option("--foot", *foot, "left or right (feet guessed from joint names)")
+  auto a = std::make_shared<SegmentArgs>();
+  c->add_option("CLIP.bvh", a->clip, "Gait clip")->required()->check(CLI::ExistingFile);
+  c->add_option("-o,--output", a->out, "Write the window (BVH)");
+  c->add_option("--foot", a->foot, "left or right (feet guessed from joint names)")
       ->capture_default_str();
-  c->add_option("--foot-joint", *foot_joint, "Foot joint name (overrides --foot)");
-  c->add_option("--strides", *strides, "Gait cycles in the window (K)")
+  c->add_option("--foot-joint", a->foot_joint, "Foot joint name (overrides --foot)");
+  c->add_option("--strides", a->strides, "Gait cycles in the window (K)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   auto* start_speed_opt =
-      c->add_option("--start-speed", *start_speed,
+      c->add_option("--start-speed", a->start_speed,
                     "Body-root speed that marks moving, file units/s (default: 40 times the body "
                     "scale, 40 cm/s on the Bandai skeleton)")
           ->check(CLI::NonNegativeNumber);
-  c->add_option("--frames", *frames, "Explicit range FIRST:LAST (inclusive) instead of detection");
-  co->add(c);
-  c->callback([=] {
-    if (!out->empty()) check_output_is_not_input(*out, {*clip});
-    const Motion m = load_bvh(*clip);
-    int first = 0, last = 0;
-    if (!frames->empty()) {
-      const auto colon = frames->find(':');
-      int a = -1, b = -1;
-      if (colon == std::string::npos || std::sscanf(frames->c_str(), "%d:%d", &a, &b) != 2 ||
-          a < 0 || b <= a || b >= m.frames)
-        fail("--frames " + *frames,
-             "expected FIRST:LAST with 0 <= FIRST < LAST <= " + std::to_string(m.frames - 1));
-      first = a, last = b;
-      const Eigen::Vector2d disp = align::window_displacement(slice(m, first, last + 1),
-                                                              align::body_root(m), *strides);
-      std::printf("window [%d, %d] (%d frames); body root displacement fwd %.1f, left %.1f units"
-                  " (facing frame of %d strides)\n",
-                  first, last, last - first + 1, disp.x(), disp.y(), *strides);
-    } else {
-      const int f = align::resolve_foot(*m.skeleton, foot_joint->empty() ? *foot : *foot_joint);
-      align::SegmentSettings st;
-      st.strides = *strides;
-      if (start_speed_opt->count()) st.start_speed = *start_speed;
-      st.contacts = co->settings();
-      print_contacts(m, feet_of(m, {}, *clip), st.contacts, false);
-      const align::GaitWindow w = align::find_gait_window(m, f, st, *clip);
-      for (const std::string& note : w.notes) std::fprintf(stderr, "warning: %s\n", note.c_str());
-      std::printf("moving from frame %d; window [%d, %d] (%d frames, %d strides of %s)\n",
-                  w.moving_frame, w.first, w.last, w.frames(), *strides,
-                  m.skeleton->joint(f).name.c_str());
-      std::string lengths;
-      for (int d : w.strides) lengths += (lengths.empty() ? "" : ", ") + std::to_string(d);
-      const Eigen::Vector2d disp =
-          align::window_displacement(align::cut(m, w), align::body_root(m), *strides);
-      std::printf("strides %s frames (clip median %s); body root displacement fwd %.1f, left %.1f"
-                  " units (facing frame)\n",
-                  lengths.c_str(),
-                  w.median_stride > 0 ? std::to_string(w.median_stride).c_str() : "n/a",
-                  disp.x(), disp.y());
-      first = w.first, last = w.last;
-    }
-    if (!out->empty()) {
-      save_bvh(slice(m, first, last + 1), *out);
-      std::printf("wrote %s (frames %d..%d)\n", out->c_str(), first, last);
-    }
+  c->add_option("--frames", a->frames,
+                "Explicit range FIRST:LAST (inclusive) instead of detection");
+  a->co.add(c);
+  c->callback([a, start_speed_opt] {
+    a->start_speed_given = start_speed_opt->count() > 0;
+    run_segment(*a);
   });
 }
 
