@@ -28,6 +28,63 @@ std::string fmt(const char* f, double v) {
 
 }  // namespace
 
+namespace {
+
+// A few synthesized motions to look at, each mode's (and aimed, unless aiming is off): the
+// centre of the range and two unseen corners. Returns the files written.
+std::vector<fs::path> write_reach_examples(const std::vector<std::shared_ptr<const Model>>& models,
+                                           const ReachDemoSettings& s) {
+  std::vector<fs::path> written;
+  const Model& m0 = *models[0];
+  std::vector<Eigen::Vector2d> show = {0.5 * (m0.lower() + m0.upper()),
+                                       Eigen::Vector2d(0.25 * m0.upper()[0], 0.75 * m0.upper()[1]),
+                                       Eigen::Vector2d(0.8 * m0.upper()[0], 0.3 * m0.upper()[1])};
+  for (auto& c : show) {
+    for (std::size_t k = 0; k < models.size(); ++k) {
+      Synthesizer sk(models[k]);
+      Motion motion = sk.synthesize(c);
+      fs::path file = s.out / "synth" /
+                      ("reach-" + std::string(to_string(models[k]->mode())) + "-" +
+                       fmt("%.0f", c[0]) + "-" + fmt("%.0f", c[1]) + ".bvh");
+      save_bvh(motion, file);
+      written.push_back(file);
+      if (s.aim) {
+        fs::path aimed = file;
+        aimed.replace_extension(".aim.bvh");
+        save_bvh(interp::aim(sk, c, *s.aim).motion, aimed);
+        written.push_back(aimed);
+      }
+    }
+  }
+  return written;
+}
+
+// The table (markdown and CSV) of out.rows, kept in out and written to the output folder.
+void write_reach_table(const ReachDemoSettings& s, const gen::ReachSettings& rs,
+                       ReachDemoResult& out) {
+  std::ostringstream md;
+  md << comparison_table_md(out.rows, true);
+  md << "\nErrors are ||c - c_hat|| in control units (turn deg, height cm) of the right hand at "
+        "the "
+        "last frame, over "
+     << s.evaluations << " control vectors uniform in the bounds; rho from the per-pose model. "
+     << "Hand 3D: distance of the right hand at the last frame from the noise-free truth "
+        "(the target point, radius "
+     << fmt("%g", rs.radius)
+     << " cm), cm. +aim: the motion aimed by constraint correction (docs/method.md "
+        "\"Aiming\"): re-synthesized at a corrected control until c_hat stops approaching c; "
+        "us/target: wall time per target including measuring, (motions synthesized per target).\n"
+     << comparison_notes_md(out.rows, true);
+  const std::string csv = comparison_table_csv(out.rows, true);
+  out.table = md.str();
+  out.table_md = s.out / "table.md";
+  out.table_csv = s.out / "table.csv";
+  write_file_atomic(out.table_md, out.table);
+  write_file_atomic(out.table_csv, csv);
+}
+
+}  // namespace
+
 ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
   ReachDemoResult out;
   gen::ReachSettings rs;
@@ -66,51 +123,8 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
   Comparison cmp = compare_modes(manifest, samples, cs, progress);
   out.rows = cmp.rows;
   out.rho = cmp.rho;
-  const std::vector<std::shared_ptr<const Model>>& models = cmp.models;
-
-  // A few synthesized motions to look at: the centre of the range and two unseen corners.
-  const Model& m0 = *models[0];
-  std::vector<Eigen::Vector2d> show = {0.5 * (m0.lower() + m0.upper()),
-                                       Eigen::Vector2d(0.25 * m0.upper()[0], 0.75 * m0.upper()[1]),
-                                       Eigen::Vector2d(0.8 * m0.upper()[0], 0.3 * m0.upper()[1])};
-  for (auto& c : show) {
-    for (std::size_t k = 0; k < models.size(); ++k) {
-      Synthesizer sk(models[k]);
-      Motion motion = sk.synthesize(c);
-      fs::path file = s.out / "synth" /
-                      ("reach-" + std::string(to_string(models[k]->mode())) + "-" +
-                       fmt("%.0f", c[0]) + "-" + fmt("%.0f", c[1]) + ".bvh");
-      save_bvh(motion, file);
-      out.synthesized.push_back(file);
-      if (s.aim) {
-        fs::path aimed = file;
-        aimed.replace_extension(".aim.bvh");
-        save_bvh(interp::aim(sk, c, *s.aim).motion, aimed);
-        out.synthesized.push_back(aimed);
-      }
-    }
-  }
-
-  // The table (markdown and CSV).
-  std::ostringstream md;
-  md << comparison_table_md(out.rows, true);
-  md << "\nErrors are ||c - c_hat|| in control units (turn deg, height cm) of the right hand at "
-        "the "
-        "last frame, over "
-     << s.evaluations << " control vectors uniform in the bounds; rho from the per-pose model. "
-     << "Hand 3D: distance of the right hand at the last frame from the noise-free truth "
-        "(the target point, radius "
-     << fmt("%g", rs.radius)
-     << " cm), cm. +aim: the motion aimed by constraint correction (docs/method.md "
-        "\"Aiming\"): re-synthesized at a corrected control until c_hat stops approaching c; "
-        "us/target: wall time per target including measuring, (motions synthesized per target).\n"
-     << comparison_notes_md(out.rows, true);
-  const std::string csv = comparison_table_csv(out.rows, true);
-  out.table = md.str();
-  out.table_md = s.out / "table.md";
-  out.table_csv = s.out / "table.csv";
-  write_file_atomic(out.table_md, out.table);
-  write_file_atomic(out.table_csv, csv);
+  out.synthesized = write_reach_examples(cmp.models, s);
+  write_reach_table(s, rs, out);
   return out;
 }
 
