@@ -202,6 +202,62 @@ void add_wobble(BodyState& b, const Performance& perf, double u) {
   b.neck_pitch += w[kWNeckPitch](u);
 }
 
+// Every joint's local rotations with the arms hanging at the start (build_body's left arm, the
+// reach family's right arm) and gripping at the pick (IK on the pick posture).
+struct CarryArms {
+  std::vector<Quat> hanging, gripping;
+};
+
+CarryArms carry_arms(const Skeleton& sk, const BodyState& start, const BodyState& pick,
+                     const Grip& g0, const Performance& perf) {
+  std::vector<Vec3> lt(sk.size()), gp(sk.size());
+  std::vector<Quat> lr(sk.size(), Quat::Identity());
+  for (int j = 0; j < sk.size(); ++j) lt[j] = sk.joint(j).offset;
+  lr[kRArm] = kRightArmHanging;
+  lr[kRForeArm] = kRightElbowHanging;
+  build_body(sk, start, lt.data(), lr.data());
+  CarryArms out;
+  out.hanging = lr;
+  forward_kinematics(sk, lt.data(), lr.data(), gp.data());
+  build_body(sk, pick, lt.data(), lr.data());
+  solve_arms(sk, g0.left, g0.right, perf.swivel, lt.data(), lr.data());
+  out.gripping = lr;
+  return out;
+}
+
+// An approach frame at move progress u: the body from the start to the pick posture, the arms
+// blended from hanging to the grip.
+void approach_pose(const Skeleton& sk, const BodyState& start, const BodyState& pick,
+                   const CarryArms& arms, const Performance& perf, double u, Vec3* t, Quat* r) {
+  const double s = min_jerk(std::pow(u, perf.body_exponent));
+  BodyState b = lerp(start, pick, s);
+  step_feet(b, 0, pick.feet[0].yaw, u);
+  const double feet_mean = 0.5 * (b.feet[0].yaw + b.feet[1].yaw);
+  b.pelvis_yaw = feet_mean + s * (pick.pelvis_yaw - pick.feet[0].yaw);
+  b.spine_yaw = s * pick.spine_yaw;
+  add_wobble(b, perf, u);
+  build_body(sk, b, t, r);
+  const double sa = min_jerk(std::pow(u, perf.arm_exponent));
+  for (int j : {kLArm, kLForeArm, kLHand, kRArm, kRForeArm, kRHand})
+    r[j] = slerp(arms.hanging[j], arms.gripping[j], sa).normalized();
+}
+
+// The body during the transport at move progress u, from the pick to the put posture; s: the
+// progress of the object's centre.
+BodyState transport_body(const BodyState& pick, const BodyState& put, const Performance& perf,
+                         double u, double& s) {
+  s = min_jerk(std::pow(u, perf.body_exponent));
+  BodyState b = lerp(pick, put, s);
+  step_feet(b, pick.feet[0].yaw, put.feet[0].yaw, u);
+  const double feet_mean = 0.5 * (b.feet[0].yaw + b.feet[1].yaw);
+  const double twist0 = pick.pelvis_yaw - pick.feet[0].yaw;
+  const double twist1 = put.pelvis_yaw - put.feet[0].yaw;
+  b.pelvis_yaw = feet_mean + twist0 + s * (twist1 - twist0);
+  b.spine_yaw = pick.spine_yaw + s * (put.spine_yaw - pick.spine_yaw);
+  add_wobble(b, perf, u);
+  return b;
+}
+
 }  // namespace
 
 CarryTargets carry_targets(const CarrySettings& s, const Eigen::Vector4d& c) {
@@ -227,19 +283,7 @@ CarryMotion carry_motion(const CarrySettings& settings, const Eigen::Vector4d& c
   const BodyState put = posture(sk, settings, c[2], c[3], perf);
   const Grip g0 = grip(settings, c[0], c[1]), g1 = grip(settings, c[2], c[3]);
 
-  // The arms at the start (hanging; build_body's left arm, the reach family's right arm) and at
-  // the pick (IK on the pick posture).
-  std::vector<Vec3> lt(sk.size()), gp(sk.size());
-  std::vector<Quat> lr(sk.size(), Quat::Identity());
-  for (int j = 0; j < sk.size(); ++j) lt[j] = sk.joint(j).offset;
-  lr[kRArm] = kRightArmHanging;
-  lr[kRForeArm] = kRightElbowHanging;
-  build_body(sk, start, lt.data(), lr.data());
-  const std::vector<Quat> hanging = lr;
-  forward_kinematics(sk, lt.data(), lr.data(), gp.data());
-  build_body(sk, pick, lt.data(), lr.data());
-  solve_arms(sk, g0.left, g0.right, perf.swivel, lt.data(), lr.data());
-  const std::vector<Quat> gripping = lr;
+  const CarryArms arms = carry_arms(sk, start, pick, g0, perf);
 
   // One timeline for every clip (carry.hpp): the pick and the put are at the same frames.
   const int move1 = settings.move_frames, move2 = settings.move_frames;
@@ -257,33 +301,14 @@ CarryMotion carry_motion(const CarrySettings& settings, const Eigen::Vector4d& c
     Vec3* t = &m.translation(f, 0);
     Quat* r = &m.rotation(f, 0);
     if (f <= move1) {  // approach: arms blended from hanging to the grip
-      const double u = static_cast<double>(f) / move1;
-      const double s = min_jerk(std::pow(u, perf.body_exponent));
-      BodyState b = lerp(start, pick, s);
-      step_feet(b, 0, pick.feet[0].yaw, u);
-      const double feet_mean = 0.5 * (b.feet[0].yaw + b.feet[1].yaw);
-      b.pelvis_yaw = feet_mean + s * (pick.pelvis_yaw - pick.feet[0].yaw);
-      b.spine_yaw = s * pick.spine_yaw;
-      add_wobble(b, perf, u);
-      build_body(sk, b, t, r);
-      const double sa = min_jerk(std::pow(u, perf.arm_exponent));
-      for (int j : {kLArm, kLForeArm, kLHand, kRArm, kRForeArm, kRHand})
-        r[j] = slerp(hanging[j], gripping[j], sa).normalized();
+      approach_pose(sk, start, pick, arms, perf, static_cast<double>(f) / move1, t, r);
       continue;
     }
     BodyState b = pick;
     Grip g = g0;
     if (f > grip_end && f <= put_at) {  // transport: the object's centre from pick to put
-      const double u = static_cast<double>(f - grip_end) / move2;
-      const double s = min_jerk(std::pow(u, perf.body_exponent));
-      b = lerp(pick, put, s);
-      step_feet(b, pick.feet[0].yaw, put.feet[0].yaw, u);
-      const double feet_mean = 0.5 * (b.feet[0].yaw + b.feet[1].yaw);
-      const double twist0 = pick.pelvis_yaw - pick.feet[0].yaw;
-      const double twist1 = put.pelvis_yaw - put.feet[0].yaw;
-      b.pelvis_yaw = feet_mean + twist0 + s * (twist1 - twist0);
-      b.spine_yaw = pick.spine_yaw + s * (put.spine_yaw - pick.spine_yaw);
-      add_wobble(b, perf, u);
+      double s = 0;
+      b = transport_body(pick, put, perf, static_cast<double>(f - grip_end) / move2, s);
       g = grip(settings, c[0] + s * (c[2] - c[0]), c[1] + s * (c[3] - c[1]));
     } else if (f > put_at) {
       b = put;
