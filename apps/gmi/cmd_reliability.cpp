@@ -372,6 +372,99 @@ Manifest manifest_of(const Model& model, const std::string& manifest_path) {
   return parse_manifest(model.manifest_text(), model.manifest_path());
 }
 
+namespace variogram_cmd {
+
+// gmi variogram's options.
+struct Options {
+  std::string model_path, manifest, output;
+  int frame = -1;
+  bool over_time = false, csv = false, as_json = false, quiet = false;
+};
+
+// --over-time's numbers: the fitted theta against the frame.
+void print_series(const Model& model, const interp::KernelSeries& s, const Options& o) {
+  if (o.csv) {
+    std::printf("frame,theta0,theta1,theta2,p,sill\n");
+    for (int t = 0; t < model.frames(); ++t)
+      std::printf("%d,%.9g,%.9g,%.9g,%g,%.9g\n", t, s.theta0[t], s.theta1[t], s.theta2[t], s.p[t],
+                  s.sill[t]);
+  } else if (o.as_json) {
+    json j;
+    j["family"] = s.family;
+    for (int t = 0; t < model.frames(); ++t)
+      j["frames"].push_back({{"frame", t},
+                             {"theta0", s.theta0[t]},
+                             {"theta1", s.theta1[t]},
+                             {"theta2", s.theta2[t]},
+                             {"p", s.p[t]},
+                             {"sill", s.sill[t]}});
+    std::cout << j.dump(2) << "\n";
+  }
+}
+
+// --frame's numbers: the pairs, the bins and what the kernel was fitted to.
+void print_frame(const Model& model, const interp::FrameVariogram& v, const Options& o) {
+  if (o.csv) {
+    std::printf("kind,i,j,h,gamma,count\n");
+    for (Eigen::Index k = 0; k < v.pair_h.size(); ++k)
+      std::printf("pair,%s,%s,%.9g,%.9g,\n", model.sample_names()[v.pair_i[k]].c_str(),
+                  model.sample_names()[v.pair_j[k]].c_str(), v.pair_h[k], v.pair_gamma[k]);
+    for (Eigen::Index b = 0; b < v.bin_center.size(); ++b)
+      std::printf("bin,,,%.9g,%.9g,%g\n", v.bin_center[b], v.bin_gamma[b], v.bin_count[b]);
+    for (Eigen::Index b = 0; b < v.bin_center.size(); ++b)
+      std::printf("fitted_to,,,%.9g,%.9g,%g\n", v.bin_center[b], v.fitted_to[b], v.bin_count[b]);
+  } else if (o.as_json) {
+    json j;
+    j["frame"] = v.frame;
+    j["pairwise"] = v.pairwise;
+    j["h_max"] = v.h_max;
+    j["model"] = {{"name", v.fitted.name()},
+                  {"theta0", v.fitted.theta0},
+                  {"theta1", v.fitted.theta1},
+                  {"theta2", v.fitted.theta2}};
+    for (Eigen::Index b = 0; b < v.bin_center.size(); ++b)
+      j["bins"].push_back({{"h", v.bin_center[b]},
+                           {"count", v.bin_count[b]},
+                           {"gamma", v.bin_gamma[b]},
+                           {"fitted_to", v.fitted_to[b]}});
+    for (Eigen::Index k = 0; k < v.pair_h.size(); ++k)
+      j["pairs"].push_back({{"i", model.sample_names()[v.pair_i[k]]},
+                            {"j", model.sample_names()[v.pair_j[k]]},
+                            {"h", v.pair_h[k]},
+                            {"gamma", v.pair_gamma[k]}});
+    std::cout << j.dump(2) << "\n";
+  }
+}
+
+void run(const Options& o) {
+  if (o.frame < 0 && !o.over_time)
+    fail("gmi variogram", "choose what to draw", "pass --frame F or --over-time");
+  if (o.output.empty() && !o.csv && !o.as_json)
+    fail("gmi variogram", "nothing to write", "pass -o FIGURE.png, --csv or --json");
+  if (o.csv && o.as_json) fail("gmi variogram", "--csv and --json: choose one");
+  std::vector<std::filesystem::path> inputs{o.model_path};
+  if (!o.manifest.empty()) inputs.push_back(o.manifest);
+  check_figure_path(o.output, inputs);
+  auto model = Model::load(o.model_path);
+  if (o.over_time) {
+    const auto s = interp::kernel_series(*model);
+    print_series(*model, s, o);
+    save_figure(eval::kernel_series_figure(*model, s), o.output,
+                std::to_string(model->frames()) + " frames");
+    return;
+  }
+  interp::check_frame(*model, o.frame);
+  TerminalProgress progress(o.quiet);
+  const Manifest m = manifest_of(*model, o.manifest);
+  const SampleSet samples = prepare_samples(m, progress);
+  const auto v = interp::frame_variogram(samples, *model, o.frame);
+  print_frame(*model, v, o);
+  save_figure(eval::variogram_figure(*model, v), o.output,
+              std::to_string(v.pair_h.size()) + " pairs at frame " + std::to_string(v.frame));
+}
+
+}  // namespace variogram_cmd
+
 void register_variogram(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "variogram",
@@ -390,97 +483,20 @@ void register_variogram(CLI::App& app) {
       "  gmi variogram reach.gmi --over-time -o theta.png\n"
       "  gmi variogram reach.gmi --over-time --csv > theta.csv\n"
       "  gmi variogram reach.gmi --manifest fam/reach.toml --frame 40 --json");
-  auto model_path = std::make_shared<std::string>();
-  auto manifest = std::make_shared<std::string>();
-  auto frame = std::make_shared<int>(-1);
-  auto over_time = std::make_shared<bool>(false);
-  auto output = std::make_shared<std::string>();
-  auto csv = std::make_shared<bool>(false);
-  auto as_json = std::make_shared<bool>(false);
-  auto quiet = std::make_shared<bool>(false);
-  cmd->add_option("MODEL", *model_path, "model file from 'gmi build'")
+  auto v = std::make_shared<variogram_cmd::Options>();
+  cmd->add_option("MODEL", v->model_path, "model file from 'gmi build'")
       ->required()
       ->check(CLI::ExistingFile);
-  auto* f = cmd->add_option("--frame", *frame, "aligned frame of the experimental variogram");
-  auto* o = cmd->add_flag("--over-time", *over_time, "theta against the frame instead");
+  auto* f = cmd->add_option("--frame", v->frame, "aligned frame of the experimental variogram");
+  auto* o = cmd->add_flag("--over-time", v->over_time, "theta against the frame instead");
   f->excludes(o);
-  cmd->add_option("--manifest", *manifest, "the model's manifest (its clips give the pairs)")
+  cmd->add_option("--manifest", v->manifest, "the model's manifest (its clips give the pairs)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", *output, "figure to write: .png or .svg (atomically)");
-  cmd->add_flag("--csv", *csv, "numbers as CSV on stdout");
-  cmd->add_flag("--json", *as_json, "numbers as JSON on stdout");
-  cmd->add_flag("-q,--quiet", *quiet, "no progress output");
-  cmd->callback([=] {
-    if (*frame < 0 && !*over_time)
-      fail("gmi variogram", "choose what to draw", "pass --frame F or --over-time");
-    if (output->empty() && !*csv && !*as_json)
-      fail("gmi variogram", "nothing to write", "pass -o FIGURE.png, --csv or --json");
-    if (*csv && *as_json) fail("gmi variogram", "--csv and --json: choose one");
-    std::vector<std::filesystem::path> inputs{*model_path};
-    if (!manifest->empty()) inputs.push_back(*manifest);
-    check_figure_path(*output, inputs);
-    auto model = Model::load(*model_path);
-    if (*over_time) {
-      const auto s = interp::kernel_series(*model);
-      if (*csv) {
-        std::printf("frame,theta0,theta1,theta2,p,sill\n");
-        for (int t = 0; t < model->frames(); ++t)
-          std::printf("%d,%.9g,%.9g,%.9g,%g,%.9g\n", t, s.theta0[t], s.theta1[t], s.theta2[t],
-                      s.p[t], s.sill[t]);
-      } else if (*as_json) {
-        json j;
-        j["family"] = s.family;
-        for (int t = 0; t < model->frames(); ++t)
-          j["frames"].push_back({{"frame", t},
-                                 {"theta0", s.theta0[t]},
-                                 {"theta1", s.theta1[t]},
-                                 {"theta2", s.theta2[t]},
-                                 {"p", s.p[t]},
-                                 {"sill", s.sill[t]}});
-        std::cout << j.dump(2) << "\n";
-      }
-      save_figure(eval::kernel_series_figure(*model, s), *output,
-                  std::to_string(model->frames()) + " frames");
-      return;
-    }
-    interp::check_frame(*model, *frame);
-    TerminalProgress progress(*quiet);
-    const Manifest m = manifest_of(*model, *manifest);
-    const SampleSet samples = prepare_samples(m, progress);
-    const auto v = interp::frame_variogram(samples, *model, *frame);
-    if (*csv) {
-      std::printf("kind,i,j,h,gamma,count\n");
-      for (Eigen::Index k = 0; k < v.pair_h.size(); ++k)
-        std::printf("pair,%s,%s,%.9g,%.9g,\n", model->sample_names()[v.pair_i[k]].c_str(),
-                    model->sample_names()[v.pair_j[k]].c_str(), v.pair_h[k], v.pair_gamma[k]);
-      for (Eigen::Index b = 0; b < v.bin_center.size(); ++b)
-        std::printf("bin,,,%.9g,%.9g,%g\n", v.bin_center[b], v.bin_gamma[b], v.bin_count[b]);
-      for (Eigen::Index b = 0; b < v.bin_center.size(); ++b)
-        std::printf("fitted_to,,,%.9g,%.9g,%g\n", v.bin_center[b], v.fitted_to[b], v.bin_count[b]);
-    } else if (*as_json) {
-      json j;
-      j["frame"] = v.frame;
-      j["pairwise"] = v.pairwise;
-      j["h_max"] = v.h_max;
-      j["model"] = {{"name", v.fitted.name()},
-                    {"theta0", v.fitted.theta0},
-                    {"theta1", v.fitted.theta1},
-                    {"theta2", v.fitted.theta2}};
-      for (Eigen::Index b = 0; b < v.bin_center.size(); ++b)
-        j["bins"].push_back({{"h", v.bin_center[b]},
-                             {"count", v.bin_count[b]},
-                             {"gamma", v.bin_gamma[b]},
-                             {"fitted_to", v.fitted_to[b]}});
-      for (Eigen::Index k = 0; k < v.pair_h.size(); ++k)
-        j["pairs"].push_back({{"i", model->sample_names()[v.pair_i[k]]},
-                              {"j", model->sample_names()[v.pair_j[k]]},
-                              {"h", v.pair_h[k]},
-                              {"gamma", v.pair_gamma[k]}});
-      std::cout << j.dump(2) << "\n";
-    }
-    save_figure(eval::variogram_figure(*model, v), *output,
-                std::to_string(v.pair_h.size()) + " pairs at frame " + std::to_string(v.frame));
-  });
+  cmd->add_option("-o,--output", v->output, "figure to write: .png or .svg (atomically)");
+  cmd->add_flag("--csv", v->csv, "numbers as CSV on stdout");
+  cmd->add_flag("--json", v->as_json, "numbers as JSON on stdout");
+  cmd->add_flag("-q,--quiet", v->quiet, "no progress output");
+  cmd->callback([v] { variogram_cmd::run(*v); });
 }
 
 void register_reduce(CLI::App& app) {
