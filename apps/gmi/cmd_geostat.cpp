@@ -426,7 +426,9 @@ struct KrigeBlock {
   const Eigen::MatrixXd& sol;
 };
 
-// Query k0 + j as one JSON object on its own line.
+// Query k0 + j as one JSON object on its own line. Written by hand, not with nlohmann (as the
+// rest of gmi's JSON): nlohmann made `krige --json` on 10,000 queries 2.0x (a query at a time)
+// to 3.3x (one document) slower, and 3.2x to 4.5x with --weights (docs/architecture.md).
 void json_row(std::string& out, const KrigeOutput& o, const KrigeBlock& r, Eigen::Index j) {
   const Eigen::Index k = r.k0 + j, d = o.queries.data.cols();
   const double rho = gg::reliability(r.var_all[k], o.model);
