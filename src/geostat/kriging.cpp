@@ -10,14 +10,10 @@
 #include <vector>
 
 #include "gmi/core/error.hpp"
+#include "gmi/geostat/factored_kriging.hpp"
 #include "gmi/geostat/quadratic_forms.hpp"
 
 namespace gmi::geostat {
-
-namespace {
-
-
-}  // namespace
 
 void check_distinct(const Eigen::Ref<const Eigen::MatrixXd>& points, const char* where) {
   const Eigen::Index n = points.rows();
@@ -259,44 +255,15 @@ void KrigingSystem::variance_batch(const Eigen::Ref<const Eigen::MatrixXd>& quer
 KrigingBatch::KrigingBatch(const KrigingSystem& system,
                            const Eigen::Ref<const Eigen::VectorXd>& values)
     : system_(system), values_(values) {
-  const Eigen::Index n = system.size(), p = system.drift_terms(), d = system.dim(), m = n + p;
+  const Eigen::Index n = system.size();
   if (values.size() != n)
     fail("kriging batch",
          "expected " + std::to_string(n) + " values, got " + std::to_string(values.size()));
-  if (system.model().type == ModelType::linear) return;  // no sill: the LU path
-  // The covariance form of the scaled system: Cs = 1 - Gamma / sill (ones on the diagonal).
-  const Eigen::MatrixXd cs = 1.0 - system.matrix().topLeftCorner(n, n).array();
-  const Eigen::LLT<Eigen::MatrixXd> llt(cs);
-  if (llt.info() != Eigen::Success) return;  // numerically not positive definite: the LU path
-  const Eigen::MatrixXd linv = llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n));
-  const auto lower = linv.triangularView<Eigen::Lower>();
-  Eigen::MatrixXd f(n, p);
-  f.col(0).setOnes();
-  if (p > 1) f.rightCols(d) = system.points();
-  const Eigen::MatrixXd g = lower * f;                       // L^-1 F
-  const Eigen::LLT<Eigen::MatrixXd> q(g.transpose() * g);  // Q = F^T Cs^-1 F = Lq Lq^T
-  if (q.info() != Eigen::Success) return;
-  const Eigen::MatrixXd lq_inv = q.matrixL().solve(Eigen::MatrixXd::Identity(p, p));
-  const Eigen::MatrixXd h = g.transpose() * lower;  // F^T Cs^-1, P x N
-  // T [c; f] = [v; z]: v = L^-1 c, z = Lq^-1 (f - F^T Cs^-1 c); the variance is
-  // sill (1 - |v|^2 + |z|^2), the multipliers sill Lq^-T z.
-  m8_ = (m + 7) / 8 * 8;
-  t_ = Eigen::MatrixXd::Zero(m8_, m8_);
-  t_.topLeftCorner(n, n) = lower;
-  t_.block(n, 0, p, n) = -lq_inv * h;
-  t_.block(n, n, p, p) = lq_inv.triangularView<Eigen::Lower>();
-  sign_ = Eigen::VectorXd::Zero(m8_);
-  sign_.head(n).setConstant(-1);
-  sign_.segment(n, p).setConstant(1);
-  lq_inv_t_ = lq_inv.transpose();
-  // The dual coefficients [a; beta]: beta the generalized least-squares drift, a = Cs^-1 (v - F
-  // beta); the kriged part of a prediction is [c; f] . [a; beta].
-  const Eigen::VectorXd u = lower * values;
-  const Eigen::VectorXd beta = q.solve(g.transpose() * u);
-  dual_.resize(m);
-  dual_.head(n) = lower.transpose() * (u - g * beta);
-  dual_.tail(p) = beta;
-  covariance_form_ = true;
+  if (auto fk = FactoredKriging::covariance(system)) {
+    dual_ = fk->dual(values_);
+    factored_ = std::make_shared<const FactoredKriging>(std::move(*fk));
+    covariance_form_ = true;
+  }
 }
 
 void KrigingBatch::run(const Eigen::Ref<const Eigen::MatrixXd>& queries,
@@ -327,17 +294,14 @@ void KrigingBatch::run(const Eigen::Ref<const Eigen::MatrixXd>& queries,
     }
     return;
   }
-  // Blocks of 32 queries: the block's buffers (N x 32 distances, m8 x 32 vectors) stay in the
+  // Blocks of 32 queries: the block's buffers (N x 32 distances, (N + P) x 32 vectors) stay in the
   // first-level cache.
   constexpr Eigen::Index kBlock = 32;
+  const FactoredKriging& fk = *factored_;
   const bool fast = detail::quadratic_forms_fast();
-  const double scale = sys.sill_scale();
   const Eigen::MatrixXd& pts = sys.points();
-  // cf = [1 - gamma* / sill; f(query)] of every query of a block, one padded column each (zero
-  // beyond m and, for the AVX2 kernel's groups of four, beyond the block's last query).
-  Eigen::MatrixXd dist(n, kBlock), cf = Eigen::MatrixXd::Zero(m8_, kBlock), y, z;
-  Eigen::VectorXd norms(kBlock);
-  std::vector<Eigen::Index> on_sample(kBlock);
+  Eigen::MatrixXd dist(n, kBlock);
+  FactoredKrigingBlock block;
   std::vector<double> qk(static_cast<std::size_t>(d));
   for (Eigen::Index first = 0; first < nq; first += kBlock) {
     const Eigen::Index b = std::min(kBlock, nq - first);
@@ -346,54 +310,21 @@ void KrigingBatch::run(const Eigen::Ref<const Eigen::MatrixXd>& queries,
       if (fast) {
         // The distances in one AVX2 pass (the same doubles as the expression below).
         for (Eigen::Index a = 0; a < d; ++a) qk[static_cast<std::size_t>(a)] = queries(first + k, a);
-        on_sample[static_cast<std::size_t>(k)] =
-            detail::sample_distances_avx2(pts.data(), n, d, qk.data(), col.data());
+        detail::sample_distances_avx2(pts.data(), n, d, qk.data(), col.data());
       } else {
         col = (pts.col(0).array() - queries(first + k, 0)).square().matrix();
         for (Eigen::Index a = 1; a < d; ++a)
           col.array() += (pts.col(a).array() - queries(first + k, a)).square();
-        Eigen::Index i_min = -1;
-        if (col.minCoeff() == 0) col.minCoeff(&i_min);
-        on_sample[static_cast<std::size_t>(k)] = i_min;
         col = col.cwiseSqrt();
       }
-      cf(n, k) = 1;
-      if (p > 1) cf.col(k).segment(n + 1, d) = queries.row(first + k).transpose();
     }
-    // One vectorized variogram evaluation for the block's distances.
-    Eigen::Map<Eigen::ArrayXd> h(dist.data(), n * b);
-    sys.model().evaluate(h, h);
-    if (fast) {
-      for (Eigen::Index k = 0; k < b; ++k)
-        detail::one_minus_scaled_avx2(dist.col(k).data(), 1.0 / scale, cf.col(k).data(), n);
-    } else {
-      cf.topLeftCorner(n, b) = 1.0 - dist.leftCols(b).array() * (1.0 / scale);
-    }
-    const Eigen::Index s4 = (b + 3) / 4 * 4;
-    if (fast) {
-      cf.middleCols(b, s4 - b).setZero();
-      detail::lower_triangular_norms_avx2(t_.data(), sign_.data(), m8_, cf.data(), s4,
-                                          norms.data());
-    } else {
-      y.noalias() = t_.topLeftCorner(m, m).triangularView<Eigen::Lower>() * cf.topLeftCorner(m, b);
-      norms.head(b) = (y.array().square().colwise() * sign_.head(m).array()).colwise().sum().transpose();
-    }
+    const auto qb = queries.middleRows(first, b);
+    fk.variances(dist.leftCols(b), qb, variance.segment(first, b), block);
     for (Eigen::Index k = 0; k < b; ++k) {
-      const Eigen::Index at = on_sample[static_cast<std::size_t>(k)];
-      if (at >= 0) {
-        prediction[first + k] = values_[at];
-        variance[first + k] = 0;
-      } else {
-        prediction[first + k] = dual_.dot(cf.col(k).head(m));
-        variance[first + k] = scale * (1.0 + norms[k]);
-      }
+      const Eigen::Index at = block.on_sample[static_cast<std::size_t>(k)];
+      prediction[first + k] = at >= 0 ? values_[at] : dual_.dot(block.kernels.col(k).head(m));
     }
-    if (want_mult) {
-      z.noalias() = t_.block(n, 0, p, m) * cf.topLeftCorner(m, b);
-      multipliers.middleCols(first, b).noalias() = scale * lq_inv_t_ * z;
-      for (Eigen::Index k = 0; k < b; ++k)
-        if (on_sample[static_cast<std::size_t>(k)] >= 0) multipliers.col(first + k).setZero();
-    }
+    if (want_mult) fk.multipliers(block, b, multipliers.middleCols(first, b));
   }
 }
 

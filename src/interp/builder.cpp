@@ -881,6 +881,7 @@ class ModelBuilder {
     fm.reliability_variogram = rel.model();
     fm.reliability_sill = pairwise ? pose_kernels_[t].sill : rel_model.sill();
     fm.k_inverse = rel.inverse();
+    fm.reliability_kriging = geostat::FactoredKriging(rel);
 
     switch (settings_.mode) {
       case Mode::PerPose: {

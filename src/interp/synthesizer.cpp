@@ -11,7 +11,6 @@
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/interp/length_bound.hpp"
 #include "gmi/interp/rbf.hpp"
-#include "gmi/geostat/quadratic_forms.hpp"
 
 namespace gmi {
 
@@ -362,9 +361,8 @@ Motion Synthesizer::render(const align::FloorPlacement& start) {
 }
 
 void Synthesizer::weights(int t, Eigen::Ref<Eigen::VectorXd> b) {
-  const FrameModel& fm = model_->frame(t);
   const Eigen::Map<const Eigen::VectorXd> k(reliability_kernel(t), n_ + 1);
-  tmp_.noalias() = fm.k_inverse * k;
+  model_->frame(t).reliability_kriging.solve(k, tmp_);
   b = tmp_.head(n_);
 }
 
@@ -374,14 +372,12 @@ double Synthesizer::variance(int t) {
 }
 
 double Synthesizer::nu(int t) {
-  // At a sample kriging is exact and the variance is 0 (the product below would leave ~1e-16 of
-  // cancellation, which the square root in rho would show as 1e-8).
+  // At a sample kriging is exact and the variance is 0.
   if (zero_index_ >= 0) return 0;
-  // The reliability kernel is scaled to unit sill: [k; 1] . K^-1 [k; 1] is sigma^2 / sill.
+  // The reliability kernel is scaled to unit sill: its kriging variance is sigma^2 / sill.
   const FrameModel& fm = model_->frame(t);
   const Eigen::Map<const Eigen::VectorXd> k(reliability_kernel(t), n_ + 1);
-  tmp_.noalias() = fm.k_inverse * k;
-  return std::max(0.0, tmp_.dot(k)) / fm.reliability_variogram.sill();
+  return fm.reliability_kriging.variance(k, tmp_) / fm.reliability_variogram.sill();
 }
 
 void Synthesizer::reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out) {
@@ -445,8 +441,9 @@ void Synthesizer::query_distances(const Eigen::Ref<const Eigen::MatrixXd>& contr
 
 void Synthesizer::reliabilities(const Eigen::Ref<const Eigen::MatrixXd>& controls,
                                 Eigen::Ref<Eigen::VectorXd> out) {
-  // The same arithmetic as set_control's distances, nu(t) and reliability(), a batch of queries
-  // at a time (tests/interp/reliability_grid_test.cpp checks they agree): keep them in step.
+  // set_control's distances, nu(t) and reliability() a batch of queries at a time, each frame's
+  // variances from its factored kriging system (tests/interp/reliability_grid_test.cpp checks
+  // they agree).
   const Model& m = *model_;
   check_queries(controls, "control vectors", "control vector");
   if (out.size() != controls.rows())
@@ -454,55 +451,23 @@ void Synthesizer::reliabilities(const Eigen::Ref<const Eigen::MatrixXd>& control
                               std::to_string(controls.rows()) + " control vectors");
   const int T = m.frames();
   constexpr Eigen::Index kBatch = 128;
-  // With AVX2 and FMA: the full forms k^T K^-1 k four queries at a time in padded buffers
-  // (quadratic_forms.hpp); else Eigen's product with the strictly upper part, in SSE2.
-  const bool fast = geostat::detail::quadratic_forms_fast();
-  const Eigen::Index n1 = n_ + 1, n1p = (n1 + 7) / 8 * 8;
-  Eigen::MatrixXd dist, k, ak, mpad;
-  Eigen::VectorXd forms;
-  if (fast) {
-    mpad = Eigen::MatrixXd::Zero(n1p, n1p);
-    k = Eigen::MatrixXd::Zero(n1p, kBatch);
-    forms.resize(kBatch);
-  }
+  Eigen::MatrixXd dist;
+  const Eigen::MatrixXd none;  // the ordinary form reads no query coordinates
+  Eigen::VectorXd frame_var(kBatch);
+  geostat::FactoredKrigingBlock block;
   Eigen::ArrayXd var;
   std::vector<char> on_sample;
   for (Eigen::Index first = 0; first < controls.rows(); first += kBatch) {
     const Eigen::Index S = std::min(kBatch, controls.rows() - first);
     query_distances(controls, first, S, dist, on_sample);
-    if (!fast) {
-      k.resize(n1, S);
-      ak.resize(n1, S);
-    }
     var = Eigen::ArrayXd::Zero(S);
     double sill = 0;
     for (int t = 0; t < T; ++t) {
       const FrameModel& fm = m.frame(t);
-      // [gamma_t(|u - u_i|); 1] for every query of the batch, one column each.
-      for (Eigen::Index q = 0; q < S; ++q) {
-        fm.reliability_variogram.evaluate(dist.col(q).array(), k.col(q).head(n_).array());
-        k(n_, q) = 1;
-      }
+      auto v = frame_var.head(S);
+      fm.reliability_kriging.variances(dist, none, v, block);
       const double vs = fm.reliability_variogram.sill();
-      if (fast) {
-        // Columns S..S4 hold an earlier batch's kernels: finite, their forms unused.
-        mpad.topLeftCorner(n1, n1) = fm.k_inverse;
-        const Eigen::Index s4 = (S + 3) / 4 * 4;
-        geostat::detail::quadratic_forms_avx2(mpad.data(), n1p, k.data(), s4, forms.data());
-      } else {
-        // k^T K^-1 k with K^-1 symmetric: twice the strictly upper part plus the diagonal, half
-        // the multiplications of the full product.
-        ak.noalias() = fm.k_inverse.triangularView<Eigen::StrictlyUpper>() * k;
-        const auto& diag = fm.k_inverse.diagonal().array();
-        forms.resize(S);
-        for (Eigen::Index q = 0; q < S; ++q)
-          forms[q] = 2 * ak.col(q).dot(k.col(q)) + (diag * k.col(q).array().square()).sum();
-      }
-      for (Eigen::Index q = 0; q < S; ++q) {
-        const double nu =
-            on_sample[static_cast<std::size_t>(q)] ? 0.0 : std::max(0.0, forms[q]) / vs;
-        var[q] += fm.reliability_sill * nu;
-      }
+      for (Eigen::Index q = 0; q < S; ++q) var[q] += fm.reliability_sill * (v[q] / vs);
       sill += fm.reliability_sill;
     }
     for (Eigen::Index q = 0; q < S; ++q)
@@ -527,10 +492,9 @@ void Synthesizer::reliabilities_after(const Eigen::Ref<const Eigen::MatrixXd>& c
 void Synthesizer::nus_after(const Eigen::Ref<const Eigen::MatrixXd>& controls,
                             const Eigen::Ref<const Eigen::MatrixXd>& extras,
                             Eigen::Ref<Eigen::MatrixXd> out) {
-  // Per frame, the kriging error covariance cov_t(c, x) = k_c^T K^-1 k_x - gamma_t(|u_c - u_x|)
-  // (the bordered system's variogram form: cov_t(c, c) is nu(t)'s numerator), and the variance
-  // with x as one more datum, sigma2_t(c) - cov_t(c, x)^2 / sigma2_t(x) (conditioning, exact
-  // for kriging when the kernel is held fixed); then rho as reliability() forms it.
+  // Per frame, the variance with x as one more datum (geostat::FactoredKriging::variances_after:
+  // conditioning, exact for kriging when the kernel is held fixed), in units of the frame's sill;
+  // then summed over the frames as reliability() sums them.
   const Model& m = *model_;
   check_queries(controls, "control vectors", "control vector");
   check_queries(extras, "added control vectors", "added control vector");
@@ -553,35 +517,14 @@ void Synthesizer::nus_after(const Eigen::Ref<const Eigen::MatrixXd>& controls,
       dist_cx(q, e) = std::sqrt(s);
     }
   const int T = m.frames();
-  Eigen::MatrixXd kc(n_ + 1, S), kx(n_ + 1, E), wc(n_ + 1, S), wx(n_ + 1, E), cov(S, E), g(S, E);
-  Eigen::ArrayXd sc(S), sx(E);
+  const Eigen::MatrixXd none;  // the ordinary form reads no query coordinates
+  Eigen::MatrixXd after(S, E);
   Eigen::ArrayXXd var = Eigen::ArrayXXd::Zero(S, E);
   double sill = 0;
   for (int t = 0; t < T; ++t) {
     const FrameModel& fm = m.frame(t);
-    const geostat::VariogramModel& v = fm.reliability_variogram;
-    for (Eigen::Index q = 0; q < S; ++q) v.evaluate(dist_c.col(q).array(), kc.col(q).head(n_).array());
-    for (Eigen::Index e = 0; e < E; ++e) v.evaluate(dist_x.col(e).array(), kx.col(e).head(n_).array());
-    kc.row(n_).setOnes();
-    kx.row(n_).setOnes();
-    v.evaluate(Eigen::Map<const Eigen::ArrayXd>(dist_cx.data(), dist_cx.size()),
-               Eigen::Map<Eigen::ArrayXd>(g.data(), g.size()));
-    wc.noalias() = fm.k_inverse * kc;
-    wx.noalias() = fm.k_inverse * kx;
-    cov.noalias() = kc.transpose() * wx;
-    cov -= g;
-    // sigma2_t / sill at the queries and the added points: 0 on a sample (exact kriging).
-    for (Eigen::Index q = 0; q < S; ++q)
-      sc[q] = on_c[static_cast<std::size_t>(q)] ? 0.0 : std::max(0.0, wc.col(q).dot(kc.col(q)));
-    for (Eigen::Index e = 0; e < E; ++e)
-      sx[e] = on_x[static_cast<std::size_t>(e)] ? 0.0 : std::max(0.0, wx.col(e).dot(kx.col(e)));
-    const double scale = fm.reliability_sill / v.sill();
-    for (Eigen::Index e = 0; e < E; ++e)
-      for (Eigen::Index q = 0; q < S; ++q) {
-        double s2 = sc[q];
-        if (sx[e] > 0) s2 = std::max(0.0, s2 - cov(q, e) * cov(q, e) / sx[e]);
-        var(q, e) += scale * s2;
-      }
+    fm.reliability_kriging.variances_after(dist_c, dist_x, dist_cx, none, none, after);
+    var += (fm.reliability_sill / fm.reliability_variogram.sill()) * after.array();
     sill += fm.reliability_sill;
   }
   for (Eigen::Index e = 0; e < E; ++e)

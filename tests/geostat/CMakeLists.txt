@@ -1,12 +1,12 @@
 gmi_test(NAME gmi_geostat_tests
   SOURCES oracle_test.cpp properties_test.cpp degenerate_test.cpp csv_test.cpp loo_test.cpp hostile_test.cpp
-          batch_test.cpp
+          batch_test.cpp factored_kriging_test.cpp
   DEPS gmi::geostat nlohmann_json::nlohmann_json
   LABELS geostat)
 # The batch kriging again on the baseline instruction set (GMI_NO_AVX2: the fallbacks of the AVX2
 # kernels, src/geostat/quadratic_forms.cpp and vector_exp.cpp).
 add_test(NAME gmi_geostat_tests_no_avx2
-         COMMAND gmi_geostat_tests --gtest_color=no --gtest_filter=KrigingBatch*:GeostatOracle.TwoStepAndUniversalKrigingAtQueries)
+         COMMAND gmi_geostat_tests --gtest_color=no --gtest_filter=KrigingBatch*:FactoredKriging*:GeostatOracle.TwoStepAndUniversalKrigingAtQueries)
 set_tests_properties(gmi_geostat_tests_no_avx2 PROPERTIES LABELS geostat ENVIRONMENT GMI_NO_AVX2=1)
 
 # The CLI through CTest: results on an oracle case and the error messages for bad input. The

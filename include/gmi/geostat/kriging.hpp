@@ -25,6 +25,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <memory>
 
 #include "gmi/geostat/model.hpp"
 
@@ -40,6 +41,7 @@ struct KrigingSettings {
 };
 
 class KrigingSystem;
+class FactoredKriging;
 
 // Scratch for solving for weights at one query; sized for one system (N + P).
 struct KrigingWorkspace {
@@ -158,18 +160,14 @@ class KrigingSystem {
 
 // Many queries against one system and one channel of values (the `gmi geostat krige` path),
 // without a solve of the bordered system per query. For a bounded model (spherical, stable) it
-// takes the covariance form of the same system, as gstat does: Cs = 1 - Gamma / sill = L L^T
-// (Cholesky, once), and per query, with c = 1 - gamma* / sill and f = f(query),
-//   variance / sill = 1 - |L^-1 c|^2 + w^T Q^-1 w,   w = f - F^T Cs^-1 c,   Q = F^T Cs^-1 F,
-//   multipliers = sill Q^-1 w,   prediction = c . a + f . beta   (beta = Q^-1 F^T Cs^-1 v, the
-// generalized least-squares drift; a = Cs^-1 (v - F beta)),
-// computed as one lower-triangular product T [c; f] = [L^-1 c; Lq^-1 w] (Q = Lq Lq^T) and its
-// signed squared norm: (N + P)^2 / 2 multiply-adds a query, four queries at a time in AVX2 with
-// FMA (quadratic_forms.hpp), a quarter of the work of the LU's two triangular solves. The linear model (no sill), or a covariance matrix that is numerically not
-// positive definite, takes the bordered system's LU (solve_batch). A query that coincides with
-// a sample (distance exactly 0) gets the system's exact solution there: the sample's value,
-// variance 0, multipliers 0. The numbers agree with solve()/variance() to rounding (a few 1e-15
-// of the sill; tests/geostat), not bit for bit.
+// takes the covariance form of the same system (FactoredKriging::covariance, factored_kriging.hpp),
+// as gstat does: per query one lower-triangular product and its signed squared norm, four
+// queries at a time in AVX2 with FMA, a quarter of the work of the LU's two triangular solves;
+// the prediction is [c; f] . [a; beta] (FactoredKriging::dual). The linear model (no sill), or a
+// covariance matrix that is numerically not positive definite, takes the bordered system's LU
+// (solve_batch). A query that coincides with a sample (distance exactly 0) gets the system's
+// exact solution there: the sample's value, variance 0, multipliers 0. The numbers agree with
+// solve()/variance() to rounding (a few 1e-15 of the sill; tests/geostat), not bit for bit.
 class KrigingBatch {
  public:
   // values: N entries as for KrigingSystem::dual(). The system must outlive the batch.
@@ -186,11 +184,8 @@ class KrigingBatch {
   const KrigingSystem& system_;
   Eigen::VectorXd values_;
   bool covariance_form_ = false;
-  Eigen::Index m8_ = 0;        // N + P rounded up to a multiple of 8
-  Eigen::MatrixXd t_;          // T, m8 x m8 lower triangular: T [c; f] = [L^-1 c; z]
-  Eigen::VectorXd sign_;       // -1 on the first N rows, +1 on the next P, 0 beyond
-  Eigen::MatrixXd lq_inv_t_;   // Lq^-T, P x P: multipliers = sill Lq^-T z
-  Eigen::VectorXd dual_;       // [a; beta], N + P
+  std::shared_ptr<const FactoredKriging> factored_;  // the covariance form, when it has one
+  Eigen::VectorXd dual_;                             // [a; beta], N + P
 };
 
 // The reliability of a normalized kriging variance nu = sigma^2 / sill: rho = 1 - min(1,

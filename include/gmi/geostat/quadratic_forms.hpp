@@ -1,8 +1,8 @@
 #pragma once
 // Quadratic forms k_q^T M k_q of many kernel vectors at once, M = K^-1 of a kriging system: the
-// kriging variances of a query batch (geostat::KrigingBatch, `gmi geostat krige`) and of
-// Synthesizer::reliabilities (the inner loop of a reliability map). A detail shared by the two
-// modules, not an API.
+// kernels of geostat::FactoredKriging::variances (the kriging variances of a query batch: the
+// reliability map, `gmi geostat krige` through KrigingBatch). Internal to geostat: no other module
+// calls them.
 
 #include <cstddef>
 

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "gmi/geostat/factored_kriging.hpp"
 #include "gmi/geostat/model.hpp"
 #include "gmi/interp/extractor_settings.hpp"
 #include "gmi/interp/mode.hpp"
@@ -51,7 +52,11 @@ struct FrameModel {
   // Scaled to unit sill like KernelGroup::variogram (so the variance is nu_t); fitted sill below.
   geostat::VariogramModel reliability_variogram;
   double reliability_sill = 1;
-  Eigen::MatrixXd k_inverse;
+  Eigen::MatrixXd k_inverse;  // as stored in the model file
+  // The same system as one factored object (geostat/factored_kriging.hpp), made from the above
+  // when the model is built or loaded: the weights, variances and variances after a sample is
+  // added that the synthesizer and the reliability tools ask for.
+  geostat::FactoredKriging reliability_kriging;
 };
 
 class ModelBuilder;  // the builder's assembler (builder.cpp): the one writer besides the loader
@@ -124,7 +129,8 @@ class Model {
  private:
   friend class ModelBuilder;
   Model() = default;
-  // Derives what is computed once from the stored fields (points_); called by both writers.
+  // Derives what is computed once from the stored fields (points_, each frame's
+  // reliability_kriging); called by both writers.
   void finish();
 
   std::string name_;
