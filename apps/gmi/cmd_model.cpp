@@ -234,10 +234,12 @@ void register_synth(CLI::App& app) {
     }
     // Reduced to (-180, 180] first (exactly), so a huge heading such as 1e308 stays finite.
     place.heading = std::remainder(*heading, 360.0) * std::numbers::pi / 180.0;
-    Synthesizer synth(model);
     Motion motion;
     std::string aimed;
+    double rho = 1, predicted_length = 0;
+    bool clamped = false;
     if (cmd->count("--aim")) {
+      Synthesizer synth(model);
       interp::AimSettings as;
       as.start = place;
       if (!aim->empty()) as.max_iterations = std::stoi(*aim);
@@ -251,19 +253,31 @@ void register_synth(CLI::App& app) {
       for (int d = 0; d < a.achieved.size(); ++d) os << (d ? "," : " ") << a.achieved[d];
       os << " (miss " << a.error << " of the axes' ranges; plain " << a.plain_error << ")\n";
       aimed = os.str();
+      rho = synth.reliability();
+      predicted_length = synth.predicted_length();
+      clamped = synth.length_clamped();
     } else {
-      motion = synth.synthesize(c, place);
+      // One synthesis job: the motion, its rho and its length flags in one result.
+      SynthesisWorkspace ws(*model);
+      SynthesisSettings job;
+      job.start = place;
+      SynthesisResult r;
+      synthesize(*model, c, job, ws, r);
+      motion = std::move(r.motion);
+      rho = r.rho;
+      predicted_length = r.predicted_length;
+      clamped = r.length_clamped;
     }
-    if (synth.length_clamped())
+    if (clamped)
       std::fprintf(stderr,
                    "warning: the predicted length (%.4g frames) is outside 1/3 to 3 times the "
                    "samples' lengths: clamped to %d frames\n",
-                   synth.predicted_length() + 1, motion.frames);
+                   predicted_length + 1, motion.frames);
     MotionWriteOptions wo;
     wo.scale = *scale;
     save_bvh(motion, *output, wo);
     std::printf("wrote %s: %d frames at %g fps, reliability rho = %.4f\n", output->c_str(),
-                motion.frames, motion.fps(), synth.reliability());
+                motion.frames, motion.fps(), rho);
     if (!aimed.empty()) std::printf("%s", aimed.c_str());
   });
 }

@@ -253,8 +253,11 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
   if (settings.segments < 0) fail("chain", "the number of segments is negative");
   const Floor floor(m.skeleton()->up());
   const int body_root = m.body_root();
-  Synthesizer synth(model);
-  synth.set_foot_lock(settings.foot_lock);
+  // One synthesis job per segment, one workspace for all of them.
+  SynthesisWorkspace ws(m);
+  SynthesisSettings job;
+  job.foot_lock = settings.foot_lock;
+  SynthesisResult segment;
 
   ChainResult out;
   // The samples' two-stride distances: the scale of a segment.
@@ -334,9 +337,11 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
         fail("chain", buf, "follow a gentler path, or drop --strict to extrapolate");
       out.warnings.push_back(buf);
     }
-    out.segment_motions.push_back(synth.synthesize(r.control, start));
+    job.start = start;
+    synthesize(m, r.control, job, ws, segment);
+    out.segment_motions.push_back(std::move(segment.motion));
     const Motion& seg = out.segment_motions.back();
-    r.rho = synth.reliability();
+    r.rho = segment.rho;
     r.frames = seg.frames;
     r.achieved = extract_control(seg, m.extractor(), body_root, "segment");
     Pose e;

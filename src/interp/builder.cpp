@@ -733,6 +733,7 @@ class ModelBuilder {
       progress_.warn(std::to_string(report_.nugget_retries) +
                      " kriging system(s) were numerically singular: regularized with a nugget of "
                      "1e-6 of the sill");
+    m_->finish();  // the frames' factored systems and the length bound
     if (report_out) *report_out = report_;
     return m_;
   }

@@ -490,10 +490,12 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
 
 void Model::finish() {
   points_ = controls_.array().rowwise() / scales_.transpose().array();
+  if (frame_models_.empty()) return;  // the builder's first call, before the frames
   for (FrameModel& f : frame_models_)
     if (f.reliability_kriging.size() == 0)  // loaded (the builder factors its own)
       f.reliability_kriging = geostat::FactoredKriging(points_, f.reliability_variogram,
                                                      geostat::KrigingForm::ordinary, f.k_inverse);
+  derive_length_bound();
 }
 
 void Model::save(const std::filesystem::path& path) const {

@@ -10,6 +10,7 @@
 #include "gmi/core/limits.hpp"
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/interp/length_bound.hpp"
+#include "gmi/interp/pose_layout.hpp"
 #include "gmi/interp/rbf.hpp"
 
 namespace gmi {
@@ -25,8 +26,10 @@ constexpr double kMinIncrement = 0.05;
 }
 }  // namespace
 
-Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(model)) {
-  const Model& m = *model_;
+SynthesisWorkspace::SynthesisWorkspace(const Model& m) : model_(&m) {
+  // A model whose own samples' timelines overflow is refused before any synthesis (its fault was
+  // found when it was built or loaded: Model::length_fault).
+  if (!m.length_fault().empty()) throw ModelFault(m.length_fault());
   n_ = m.samples();
   d_ = m.dimension();
   c_count_ = m.channels();
@@ -47,7 +50,7 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
   k_ = Eigen::VectorXd::Ones(n_ + 1);
   tmp_ = Eigen::VectorXd::Zero(n_ + 1);
   q_ = Eigen::VectorXd::Zero(c_count_);
-  a_ = Eigen::VectorXd::Zero(m.frames());
+  timeline_.a = Eigen::VectorXd::Zero(m.frames());
   rel_k_ = Eigen::MatrixXd::Zero(n_ + 1, m.frames());
   rel_stamp_.assign(static_cast<std::size_t>(m.frames()), 0);
   for (int s = 0; s < 2; ++s) {
@@ -57,24 +60,46 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model) : model_(std::move(
   decoder_ = PoseDecoder(m.reference_motion(), m.body_root(), m.rotation_joints());
   for (int a = m.skeleton()->parent(m.body_root()); a >= 0; a = m.skeleton()->parent(a))
     above_.push_back(a);
-  // The samples' own lengths bound every prediction's (length_bound.hpp).
-  Eigen::VectorXd lengths(n_);
-  for (int i = 0; i < n_; ++i) {
-    set_control(m.controls().row(i).transpose());
-    lengths[i] = a_[m.frames() - 1];
-    // A sample's own predicted length is at most a clip's (a model that loads can still hold
-    // timing coefficients whose products overflow).
-    if (!(lengths[i] <= static_cast<double>(limits::kMaxFrames)))
-      fault("model '" + printable(m.name()) + "'",
-            "predicts " + shortest(lengths[i]) + " frames for its own sample '" +
-                printable(m.sample_names()[static_cast<std::size_t>(i)]) + "'",
-            "the model's timing coefficients are damaged; rebuild it");
-  }
-  length_bound_ = length_bound(lengths);
-  set_control(m.controls().row(m.reference()).transpose());
 }
 
-void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) {
+void Model::derive_length_bound() {
+  // The samples' own lengths bound every prediction's (length_bound.hpp): one timeline per
+  // sample, predicted as a synthesis predicts it (no bound yet).
+  length_bound_ = LengthBound{};
+  length_fault_.clear();
+  const int N = samples();
+  Eigen::VectorXd lengths(N);
+  try {
+    SynthesisWorkspace ws(*this);
+    for (int i = 0; i < N; ++i) {
+      ws.prepare(controls_.row(i).transpose());
+      lengths[i] = ws.timeline_.predicted_length;
+      // A sample's own predicted length is at most a clip's (a model that loads can still hold
+      // timing coefficients whose products overflow).
+      if (!(lengths[i] <= static_cast<double>(limits::kMaxFrames))) {
+        length_fault_ = format_error(
+            "model '" + printable(name_) + "'",
+            "predicts " + shortest(lengths[i]) + " frames for its own sample '" +
+                printable(sample_names_[static_cast<std::size_t>(i)]) + "'",
+            "the model's timing coefficients are damaged; rebuild it");
+        return;
+      }
+    }
+  } catch (const Error& e) {  // ModelFault: a timeline that is not finite
+    length_fault_ = e.what();
+    return;
+  }
+  length_bound_ = gmi::length_bound(lengths);
+}
+
+Synthesizer::Synthesizer(std::shared_ptr<const Model> model)
+    : model_(std::move(model)), ws_(*model_) {
+  set_control(model_->controls().row(model_->reference()).transpose());
+}
+
+void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) { ws_.prepare(c); }
+
+void SynthesisWorkspace::prepare(const Eigen::Ref<const Eigen::VectorXd>& c) {
   const Model& m = *model_;
   if (c.size() != d_)
     fail("control vector", "has " + std::to_string(c.size()) + " value(s), the model has " +
@@ -105,41 +130,46 @@ void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) {
   // Timing: A(0) = 0, A(t) = A(t-1) + max(dA(t), kMinIncrement).
   const int T = m.frames();
   const int tc = m.layout().timing();
-  a_[0] = 0;
+  Eigen::VectorXd& a = timeline_.a;
+  a[0] = 0;
   for (int t = 1; t < T; ++t) {
     predict(t, tc, 1, q_.segment(tc, 1));
-    a_[t] = a_[t - 1] + std::max(q_[tc], kMinIncrement);
+    a[t] = a[t - 1] + std::max(q_[tc], kMinIncrement);
   }
   check_timeline();
-  finish_timeline();
+  finish_timeline(timeline_);
+  slot_t_[0] = slot_t_[1] = -1;  // the control's poses changed
 }
 
-void Synthesizer::check_timeline() const {
+void SynthesisWorkspace::check_timeline() const {
   // A NaN increment propagates to the end, an overflow makes it inf: one test covers both.
   const int T = model_->frames();
-  if (!std::isfinite(a_[T - 1]))
+  if (!std::isfinite(timeline_.a[T - 1]))
     fault("model '" + printable(model_->name()) + "'",
           "its timing prediction at this control is not a finite number",
           "the model's timing coefficients are damaged; rebuild it");
 }
 
-void Synthesizer::finish_timeline() {
+void SynthesisWorkspace::finish_timeline(Timeline& tl) const {
   const int T = model_->frames();
-  predicted_length_ = a_[T - 1];
-  length_clamped_ = clamp_length(a_, length_bound_);
+  Eigen::VectorXd& a_ = tl.a;
+  tl.predicted_length = a_[T - 1];
+  tl.length_clamped = clamp_length(a_, model_->length_bound());
   // The output has round(A(T-1)) + 1 frames and its last frame shows aligned frame T-1 exactly:
   // output frame s is at warped time s * A(T-1) / (frames - 1), a uniform stretch of less than half
   // a frame over the motion. Dropping the fractional last frame instead would lose up to a frame
   // of travel (4 cm of a 1.2 m/s walk at 30 fps), so spatial constraints at the end would be
   // missed.
-  output_frames_ = std::max(2, static_cast<int>(std::lround(a_[T - 1])) + 1);
-  output_scale_ = a_[T - 1] / (output_frames_ - 1);
-  slot_t_[0] = slot_t_[1] = -1;
+  tl.output_frames = std::max(2, static_cast<int>(std::lround(a_[T - 1])) + 1);
+  tl.output_scale = a_[T - 1] / (tl.output_frames - 1);
 }
 
-double Synthesizer::aligned_time(double s) const {
+double Synthesizer::aligned_time(double s) const { return ws_.aligned_time(ws_.timeline_, s); }
+
+double SynthesisWorkspace::aligned_time(const Timeline& tl, double s) const {
+  const Eigen::VectorXd& a_ = tl.a;
   const int T = static_cast<int>(a_.size());
-  s *= output_scale_;
+  s *= tl.output_scale;
   if (s <= 0) return 0;
   if (s >= a_[T - 1]) return T - 1;
   const double* begin = a_.data();
@@ -149,14 +179,14 @@ double Synthesizer::aligned_time(double s) const {
   return t0 + (s - a_[t0]) / (a_[t1] - a_[t0]);
 }
 
-void Synthesizer::kernel(const geostat::VariogramModel& v, double* k) const {
+void SynthesisWorkspace::kernel(const geostat::VariogramModel& v, double* k) const {
   // The per-frame cost of a blend is dominated by these N model evaluations (geostat's one
   // vectorized evaluation over the query's cached distances; gamma(0) = 0 on a sample).
   v.evaluate(dist_.array(), Eigen::Map<Eigen::ArrayXd>(k, n_));
   k[n_] = 1;
 }
 
-const double* Synthesizer::reliability_kernel(int t) {
+const double* SynthesisWorkspace::reliability_kernel(int t) {
   double* k = rel_k_.col(t).data();
   if (rel_stamp_[static_cast<std::size_t>(t)] != stamp_) {
     kernel(model_->frame(t).reliability_variogram, k);
@@ -165,7 +195,7 @@ const double* Synthesizer::reliability_kernel(int t) {
   return k;
 }
 
-const double* Synthesizer::kernel(const KernelGroup& g, int t) {
+const double* SynthesisWorkspace::kernel(const KernelGroup& g, int t) {
   // Blend and RBF: entry N is 0 (alpha's last row is zero there; the product stays exact).
   if (g.kind == KernelGroup::Kind::Blend) return blend_.data();
   if (g.kind == KernelGroup::Kind::Rbf) return rbf_.data();
@@ -174,7 +204,7 @@ const double* Synthesizer::kernel(const KernelGroup& g, int t) {
   return k_.data();
 }
 
-void Synthesizer::predict(int t, int first, int count, Eigen::Ref<Eigen::VectorXd> out) {
+void SynthesisWorkspace::predict(int t, int first, int count, Eigen::Ref<Eigen::VectorXd> out) {
   const FrameModel& fm = model_->frame(t);
   const int last = first + count;
   for (const KernelGroup& g : fm.groups) {
@@ -201,18 +231,20 @@ void Synthesizer::predict(int t, int first, int count, Eigen::Ref<Eigen::VectorX
 }
 
 void Synthesizer::pose_vector(int t, Eigen::Ref<Eigen::VectorXd> out) {
-  predict(t, 0, c_count_, out);
+  ws_.predict(t, 0, ws_.c_count_, out);
 }
 
-void Synthesizer::aligned_pose(int t, Vec3* lt, Quat* lr) {
-  if (use_given_) return aligned_pose(t, given_.col(t), lt, lr);
-  pose_vector(t, q_);
-  aligned_pose(t, q_, lt, lr);
+void Synthesizer::aligned_pose(int t, Vec3* lt, Quat* lr) { ws_.aligned_pose(t, nullptr, lt, lr); }
+
+void SynthesisWorkspace::aligned_pose(int t, const Eigen::MatrixXd* given, Vec3* lt, Quat* lr) {
+  if (given) return decoder_.decode(t, given->col(t), lt, lr);
+  predict(t, 0, c_count_, q_);
+  decoder_.decode(t, q_, lt, lr);
 }
 
 void Synthesizer::aligned_pose(int t, const Eigen::Ref<const Eigen::VectorXd>& q, Vec3* lt,
                                Quat* lr) const {
-  decoder_.decode(t, q, lt, lr);
+  ws_.decoder_.decode(t, q, lt, lr);
 }
 
 PoseDecoder::PoseDecoder(const Motion& reference, int body_root, std::vector<int> rotation_joints)
@@ -266,101 +298,139 @@ void PoseDecoder::decode(int t, const Eigen::Ref<const Eigen::VectorXd>& q, Vec3
   lt[body_root] = inv * (global_p - above_t_);
 }
 
-int Synthesizer::cached_slot(int t) {
+int SynthesisWorkspace::cached_slot(int t, const Eigen::MatrixXd* given) {
   for (int s = 0; s < 2; ++s)
     if (slot_t_[s] == t) return s;
   const int s = next_slot_;
   next_slot_ = 1 - next_slot_;
-  aligned_pose(t, slot_lt_[s].data(), slot_lr_[s].data());
+  aligned_pose(t, given, slot_lt_[s].data(), slot_lr_[s].data());
   slot_t_[s] = t;
   return s;
 }
 
 void Synthesizer::pose_at(int s, Vec3* lt, Quat* lr) {
+  ws_.pose_at(ws_.timeline_, nullptr, s, lt, lr);
+}
+
+void SynthesisWorkspace::pose_at(const Timeline& tl, const Eigen::MatrixXd* given, int s, Vec3* lt,
+                                 Quat* lr) {
   const int T = model_->frames();
-  const double t = aligned_time(s);
+  const double t = aligned_time(tl, s);
   int t0 = std::clamp(static_cast<int>(std::floor(t)), 0, T - 1);
   int t1 = std::min(t0 + 1, T - 1);
   const double w = t - t0;
-  const int s0 = cached_slot(t0);
+  const int s0 = cached_slot(t0, given);
   if (w <= 1e-12 || t1 == t0) {
     std::copy(slot_lt_[s0].begin(), slot_lt_[s0].end(), lt);
     std::copy(slot_lr_[s0].begin(), slot_lr_[s0].end(), lr);
     return;
   }
-  const int s1 = cached_slot(t1);
+  const int s1 = cached_slot(t1, given);
   for (int j = 0; j < joints_; ++j) lt[j] = (1 - w) * slot_lt_[s0][j] + w * slot_lt_[s1][j];
   slerp_batch(slot_lr_[s0].data(), slot_lr_[s1].data(), w, joints_, lr);
   // The joints above the body root are static: exactly the samples' values, not a blend of them.
   for (int j : above_) lt[j] = slot_lt_[s0][j], lr[j] = slot_lr_[s0][j];
 }
 
+void synthesize(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& control,
+                const SynthesisSettings& settings, SynthesisWorkspace& ws, SynthesisResult& out) {
+  if (&model != ws.model_)
+    fail("synthesis", "the workspace was made for model '" + printable(ws.model_->name()) +
+                          "', not for '" + printable(model.name()) + "'",
+         "make one SynthesisWorkspace per model");
+  ws.prepare(control);
+  out.extrapolation = model.check_control(control);
+  out.extrapolated = out.extrapolation > 0;
+  out.predicted_length = ws.timeline_.predicted_length;
+  out.length_clamped = ws.timeline_.length_clamped;
+  out.motion = ws.render(ws.timeline_, nullptr, settings.start, settings.foot_lock);
+  const int T = model.frames();
+  if (settings.reliability) {
+    out.rho_per_frame.resize(T);
+    for (int t = 0; t < T; ++t) out.rho_per_frame[t] = geostat::reliability(ws.nu(t));
+    out.rho = ws.reliability();
+  } else {
+    out.rho = 1;
+    out.rho_per_frame.resize(0);
+  }
+  if (settings.weights) {
+    out.weights.resize(model.samples(), T);
+    for (int t = 0; t < T; ++t) ws.weights(t, out.weights.col(t));
+  } else {
+    out.weights.resize(0, 0);
+  }
+}
+
 Motion Synthesizer::synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,
                                const align::FloorPlacement& start) {
   set_control(c);
-  return render(start);
+  return ws_.render(ws_.timeline_, nullptr, start, foot_lock_);
 }
 
 Motion Synthesizer::synthesize_poses(const Eigen::Ref<const Eigen::MatrixXd>& poses,
                                      const align::FloorPlacement& start) {
+  // Its own timeline beside the control's, which stays as it was.
   const Model& m = *model_;
   const int T = m.frames();
-  if (poses.rows() != c_count_ || poses.cols() != T)
+  if (poses.rows() != m.channels() || poses.cols() != T)
     fail("pose vectors", "are " + std::to_string(poses.rows()) + " x " +
                              std::to_string(poses.cols()) + ", the model needs " +
-                             std::to_string(c_count_) + " x " + std::to_string(T));
-  given_ = poses;
-  use_given_ = true;
+                             std::to_string(m.channels()) + " x " + std::to_string(T));
+  const Eigen::MatrixXd given = poses;
+  SynthesisWorkspace::Timeline tl;
+  tl.a.resize(T);
   const int tc = m.layout().timing();
-  a_[0] = 0;
-  for (int t = 1; t < T; ++t) a_[t] = a_[t - 1] + std::max(given_(tc, t), kMinIncrement);
-  if (!std::isfinite(a_[T - 1])) {
-    use_given_ = false;
-    set_control(Eigen::VectorXd(c_));
+  tl.a[0] = 0;
+  for (int t = 1; t < T; ++t) tl.a[t] = tl.a[t - 1] + std::max(given(tc, t), kMinIncrement);
+  if (!std::isfinite(tl.a[T - 1]))
     fail("pose vectors", "their timing channel does not sum to a finite length");
-  }
-  finish_timeline();
-  Motion out;
-  try {
-    out = render(start);
-  } catch (...) {
-    use_given_ = false;
-    set_control(Eigen::VectorXd(c_));
-    throw;
-  }
-  use_given_ = false;
-  set_control(Eigen::VectorXd(c_));  // the control's timeline and poses again
-  return out;
+  ws_.finish_timeline(tl);
+  return ws_.render(tl, &given, start, foot_lock_);
 }
 
-Motion Synthesizer::render(const align::FloorPlacement& start) {
-  Motion out = Motion::rest(model_->skeleton(), output_frames_, model_->frame_time());
-  for (int s = 0; s < output_frames_; ++s)
-    pose_at(s, &out.translations[static_cast<std::size_t>(s) * joints_],
+Motion SynthesisWorkspace::render(const Timeline& tl, const Eigen::MatrixXd* given,
+                                  const align::FloorPlacement& start, bool foot_lock) {
+  // The cached poses are the control's: none of them when rendering given poses, none of those
+  // left behind.
+  if (given) slot_t_[0] = slot_t_[1] = -1;
+  struct DropGiven {
+    SynthesisWorkspace& ws;
+    bool on;
+    ~DropGiven() {
+      if (on) ws.slot_t_[0] = ws.slot_t_[1] = -1;
+    }
+  } drop{*this, given != nullptr};
+  const Model& m = *model_;
+  const int frames = tl.output_frames;
+  Motion out = Motion::rest(m.skeleton(), frames, m.frame_time());
+  for (int s = 0; s < frames; ++s)
+    pose_at(tl, given, s, &out.translations[static_cast<std::size_t>(s) * joints_],
             &out.rotations[static_cast<std::size_t>(s) * joints_]);
   // Every number of the output finite: the one guarantee that no writer (BVH, JSON) sees a NaN or
   // inf, whatever the model's coefficients (each finite, their sums may overflow).
-  for (int s = 0; s < output_frames_; ++s)
+  for (int s = 0; s < frames; ++s)
     for (int j = 0; j < joints_; ++j) {
       const std::size_t i = static_cast<std::size_t>(s) * joints_ + j;
       if (!out.translations[i].allFinite() || !out.rotations[i].coeffs().allFinite())
-        fault("model '" + printable(model_->name()) + "'",
+        fault("model '" + printable(m.name()) + "'",
               "synthesized a non-finite pose at this control (frame " + std::to_string(s) +
-                  ", joint '" + printable(model_->skeleton()->joint(j).name) + "')",
+                  ", joint '" + printable(m.skeleton()->joint(j).name) + "')",
               "its predictions overflow this far outside its samples, or the model is damaged");
     }
-  if (foot_lock()) align::lock_feet(out, feet_);
+  if (foot_lock && !feet_.empty()) align::lock_feet(out, feet_);
   // Canonical frame 0 has the body root over the origin; its control frame's heading is zero for
   // the samples and close to it for a blend of them. Gait models: the facing heading measured on
   // the motion itself (align/facing.hpp) is made exactly start.heading.
   align::FloorPlacement placement = start;
-  const int strides = model_->extractor().gait_strides;
-  if (strides > 0) placement.heading -= align::window_heading(out, model_->body_root(), strides);
+  const int strides = m.extractor().gait_strides;
+  if (strides > 0) placement.heading -= align::window_heading(out, m.body_root(), strides);
   if (placement.floor.isZero() && placement.heading == 0) return out;
-  return align::place(out, placement, model_->body_root());
+  return align::place(out, placement, m.body_root());
 }
 
-void Synthesizer::weights(int t, Eigen::Ref<Eigen::VectorXd> b) {
+void Synthesizer::weights(int t, Eigen::Ref<Eigen::VectorXd> b) { ws_.weights(t, b); }
+
+void SynthesisWorkspace::weights(int t, Eigen::Ref<Eigen::VectorXd> b) {
   const Eigen::Map<const Eigen::VectorXd> k(reliability_kernel(t), n_ + 1);
   model_->frame(t).reliability_kriging.solve(k, tmp_);
   b = tmp_.head(n_);
@@ -371,7 +441,9 @@ double Synthesizer::variance(int t) {
   return nu(t) * fm.reliability_sill;
 }
 
-double Synthesizer::nu(int t) {
+double Synthesizer::nu(int t) { return ws_.nu(t); }
+
+double SynthesisWorkspace::nu(int t) {
   // At a sample kriging is exact and the variance is 0.
   if (zero_index_ >= 0) return 0;
   // The reliability kernel is scaled to unit sill: its kriging variance is sigma^2 / sill.
@@ -382,10 +454,12 @@ double Synthesizer::nu(int t) {
 
 void Synthesizer::reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out) {
   const int T = model_->frames();
-  for (int t = 0; t < T; ++t) out[t] = geostat::reliability(nu(t));
+  for (int t = 0; t < T; ++t) out[t] = geostat::reliability(ws_.nu(t));
 }
 
-double Synthesizer::reliability() {
+double Synthesizer::reliability() { return ws_.reliability(); }
+
+double SynthesisWorkspace::reliability() {
   // The motion's relative variance: sum_t sigma_t^2 / sum_t sill_t (docs/method.md,
   // "Reliability"), so that frames where every sample agrees (small sill) weigh little.
   const int T = model_->frames();
@@ -401,6 +475,7 @@ double Synthesizer::reliability() {
 void Synthesizer::check_queries(const Eigen::Ref<const Eigen::MatrixXd>& controls,
                                 const char* what, const char* one) const {
   const Model& m = *model_;
+  const int d_ = m.dimension();
   if (controls.cols() != d_)
     fail(what, "have " + std::to_string(controls.cols()) + " value(s) each, the model has " +
                    std::to_string(d_) + " axes");
@@ -415,6 +490,8 @@ void Synthesizer::query_distances(const Eigen::Ref<const Eigen::MatrixXd>& contr
                                   std::vector<char>& on_sample) const {
   // set_control's distances |u - u_i| (u = c / scales), one column per query.
   const Model& m = *model_;
+  const int n_ = ws_.n_, d_ = ws_.d_;
+  const Eigen::MatrixXd& points_t_ = ws_.points_t_;
   dist.resize(n_, count);
   on_sample.assign(static_cast<std::size_t>(count), 0);
   double u[16];
@@ -510,7 +587,7 @@ void Synthesizer::nus_after(const Eigen::Ref<const Eigen::MatrixXd>& controls,
   for (Eigen::Index e = 0; e < E; ++e)
     for (Eigen::Index q = 0; q < S; ++q) {
       double s = 0;
-      for (int d = 0; d < d_; ++d) {
+      for (int d = 0; d < m.dimension(); ++d) {
         const double a = controls(q, d) / m.scales()[d] - extras(e, d) / m.scales()[d];
         s += a * a;
       }

@@ -476,3 +476,127 @@ TEST(Extract, EndEffectorMeasuresTheGeneratorsTargets) {
     EXPECT_NEAR(c[1], s.controls(i, 1), 1.0) << s.names[i];  // cm
   }
 }
+
+// --- Synthesis as a job (synthesizer.hpp: gmi::synthesize) --------------------------------------
+
+namespace {
+// Every number of two motions equal.
+void expect_same_motion(const gmi::Motion& a, const gmi::Motion& b) {
+  ASSERT_EQ(a.frames, b.frames);
+  ASSERT_EQ(a.translations.size(), b.translations.size());
+  for (std::size_t i = 0; i < a.translations.size(); ++i) {
+    EXPECT_EQ(a.translations[i], b.translations[i]) << "entry " << i;
+    EXPECT_EQ(a.rotations[i].coeffs(), b.rotations[i].coeffs()) << "entry " << i;
+  }
+}
+}  // namespace
+
+// The job's one result is what the Synthesizer's methods give one by one: the motion, rho overall
+// and per frame, the length and the extrapolation, the weights.
+TEST(SynthesisJob, ResultIsWhatTheSynthesizerGives) {
+  auto model = build(gmi::Mode::PerPose);
+  const Eigen::Vector2d c(77, 123);
+  gmi::SynthesisWorkspace ws(*model);
+  gmi::SynthesisSettings settings;
+  settings.weights = true;
+  settings.start.floor = Eigen::Vector2d(1, 2);
+  settings.start.heading = 0.5;
+  gmi::SynthesisResult r;
+  gmi::synthesize(*model, c, settings, ws, r);
+  gmi::Synthesizer syn(model);
+  const gmi::Motion m = syn.synthesize(c, settings.start);
+  expect_same_motion(r.motion, m);
+  EXPECT_EQ(r.rho, syn.reliability());
+  Eigen::VectorXd per_frame(model->frames()), b(model->samples());
+  syn.reliability_per_frame(per_frame);
+  EXPECT_EQ(r.rho_per_frame, per_frame);
+  EXPECT_EQ(r.predicted_length, syn.predicted_length());
+  EXPECT_EQ(r.length_clamped, syn.length_clamped());
+  EXPECT_EQ(r.extrapolation, model->check_control(c));
+  EXPECT_FALSE(r.extrapolated);
+  ASSERT_EQ(r.weights.rows(), model->samples());
+  ASSERT_EQ(r.weights.cols(), model->frames());
+  for (int t = 0; t < model->frames(); t += 5) {
+    syn.weights(t, b);
+    EXPECT_EQ(r.weights.col(t), b) << "frame " << t;
+  }
+  // Far outside the bounds: extrapolated, the length clamped into the model's bound.
+  gmi::synthesize(*model, Eigen::Vector2d(1e7, 1e7), settings, ws, r);
+  EXPECT_TRUE(r.extrapolated);
+  EXPECT_GT(r.extrapolation, 1000);
+  EXPECT_TRUE(r.length_clamped);
+  EXPECT_LE(r.motion.frames, std::lround(model->length_bound().upper) + 1);
+}
+
+// Nothing observable is carried from one job to the next: a reused workspace gives, bit for bit,
+// what a fresh one gives, whatever ran in it before (another control, a streamed pose, given
+// poses through the Synthesizer on the same engine).
+TEST(SynthesisJob, NothingIsCarriedBetweenCalls) {
+  auto model = build(gmi::Mode::PerPose);
+  const Eigen::Vector2d c1(77, 123), c2(150, 40);
+  gmi::SynthesisSettings settings;
+  settings.weights = true;
+  gmi::SynthesisWorkspace fresh(*model), reused(*model);
+  gmi::SynthesisResult first, again, other;
+  gmi::synthesize(*model, c1, settings, fresh, first);
+  gmi::synthesize(*model, c2, settings, reused, other);
+  gmi::synthesize(*model, c1, settings, reused, again);
+  expect_same_motion(again.motion, first.motion);
+  EXPECT_EQ(again.rho, first.rho);
+  EXPECT_EQ(again.rho_per_frame, first.rho_per_frame);
+  EXPECT_EQ(again.weights, first.weights);
+  EXPECT_NE(other.rho, first.rho);
+  // Without reliability or weights asked, they are left empty, the motion the same.
+  settings.reliability = false;
+  settings.weights = false;
+  gmi::synthesize(*model, c1, settings, reused, again);
+  expect_same_motion(again.motion, first.motion);
+  EXPECT_EQ(again.rho, 1.0);
+  EXPECT_EQ(again.rho_per_frame.size(), 0);
+  EXPECT_EQ(again.weights.size(), 0);
+  // synthesize_poses leaves the Synthesizer's control, its timeline and its streamed poses as
+  // they were.
+  gmi::Synthesizer syn(model);
+  syn.set_foot_lock(false);
+  const gmi::Motion before = syn.synthesize(c1);
+  const int J = model->skeleton()->size();
+  std::vector<gmi::Vec3> lt(J), lt2(J);
+  std::vector<gmi::Quat> lr(J), lr2(J);
+  syn.pose_at(3, lt.data(), lr.data());
+  Eigen::MatrixXd poses(model->channels(), model->frames());
+  gmi::Synthesizer at_sample(model);
+  at_sample.set_control(model->controls().row(1).transpose());
+  for (int t = 0; t < model->frames(); ++t) at_sample.pose_vector(t, poses.col(t));
+  (void)syn.synthesize_poses(poses);
+  EXPECT_EQ(syn.control(), Eigen::VectorXd(c1));
+  EXPECT_EQ(syn.output_frames(), before.frames);
+  syn.pose_at(3, lt2.data(), lr2.data());
+  for (int j = 0; j < J; ++j) {
+    EXPECT_EQ(lt2[j], lt[j]);
+    EXPECT_EQ(lr2[j].coeffs(), lr[j].coeffs());
+  }
+  // A workspace belongs to its model.
+  auto other_model = build(gmi::Mode::Rbf);
+  EXPECT_THAT(error_of([&] { gmi::synthesize(*other_model, c1, settings, reused, again); }),
+              HasSubstr("the workspace was made for model"));
+}
+
+// The length bound is the model's, derived once when it is built or loaded: the samples' own
+// predicted lengths, within 1/3 to 3 times (length_bound.hpp), the same after a round trip.
+TEST(SynthesisJob, TheLengthBoundIsTheModelsFromItsSamplesLengths) {
+  auto model = build(gmi::Mode::PerPose);
+  gmi::Synthesizer syn(model);
+  double lo = INFINITY, hi = 0;
+  for (int i = 0; i < model->samples(); ++i) {
+    syn.set_control(model->controls().row(i).transpose());
+    EXPECT_FALSE(syn.length_clamped());
+    lo = std::min(lo, syn.predicted_length());
+    hi = std::max(hi, syn.predicted_length());
+  }
+  EXPECT_TRUE(model->length_fault().empty());
+  EXPECT_EQ(model->length_bound().lower, lo / gmi::kLengthFactor);
+  EXPECT_EQ(model->length_bound().upper, hi * gmi::kLengthFactor);
+  const auto loaded = gmi::Model::deserialize(model->serialize(), "m.gmi");
+  EXPECT_EQ(loaded->length_bound().lower, model->length_bound().lower);
+  EXPECT_EQ(loaded->length_bound().upper, model->length_bound().upper);
+}

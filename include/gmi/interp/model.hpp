@@ -18,6 +18,7 @@
 #include "gmi/geostat/factored_kriging.hpp"
 #include "gmi/geostat/model.hpp"
 #include "gmi/interp/extractor_settings.hpp"
+#include "gmi/interp/length_bound.hpp"
 #include "gmi/interp/mode.hpp"
 #include "gmi/interp/pose_layout.hpp"
 #include "gmi/motion/motion.hpp"
@@ -111,6 +112,13 @@ class Model {
   PoseLayout layout() const { return PoseLayout(static_cast<int>(rotation_joints_.size())); }
   int channels() const { return layout().channels(); }
 
+  // The bound on a synthesized motion's length (length_bound.hpp), from the samples' own predicted
+  // lengths, derived once when the model is built or loaded.
+  const LengthBound& length_bound() const { return length_bound_; }
+  // Empty, or the one-line message of why the model's own samples cannot be synthesized (a timing
+  // prediction that overflows: the model loads, and synthesis refuses it with ModelFault).
+  const std::string& length_fault() const { return length_fault_; }
+
   // Throws gmi::Error when c has the wrong size or is not finite. Returns the largest excess
   // outside the bounds relative to the axis's range (0 inside).
   double check_control(const Eigen::Ref<const Eigen::VectorXd>& c) const;
@@ -132,6 +140,9 @@ class Model {
   // Derives what is computed once from the stored fields (points_, each frame's
   // reliability_kriging); called by both writers.
   void finish();
+  // The samples' own timelines, predicted as synthesis predicts them: length_bound_ or
+  // length_fault_ (synthesizer.cpp).
+  void derive_length_bound();
 
   std::string name_;
   std::string manifest_text_;
@@ -154,6 +165,8 @@ class Model {
   double frame_time_ = 1.0 / 30.0;
   Motion reference_motion_;
   std::vector<FrameModel> frame_models_;
+  LengthBound length_bound_;
+  std::string length_fault_;
 };
 
 // Version 4: the alignment settings are no longer stored (nothing reads them at runtime); the

@@ -1,9 +1,18 @@
 #pragma once
-// Synthesizer: a per-caller workspace over a shared, immutable Model (pinocchio's Model/Data
-// split). It owns every scratch buffer, so once constructed a frame costs no allocation
-// (tests/interp/synth_alloc_test.cpp checks set_control, pose_vector, pose_at, weights, nu and the
-// reliability under Eigen's malloc guard); use one Synthesizer per thread. docs/method.md 7
-// (synthesis), 8 and 10 (reliability).
+// Synthesis as a job (docs/method.md 7, synthesis; 8 and 10, reliability):
+//   gmi::synthesize(model, control, settings, workspace, result)
+// takes its inputs explicitly (the immutable Model, the control vector, SynthesisSettings) and
+// writes one SynthesisResult (the motion, rho overall and per frame, the length and extrapolation
+// flags, the weights on request); the SynthesisWorkspace is scratch only, reusable from call to
+// call (one per thread, pinocchio's Model/Data split), and nothing observable is carried from one
+// call to the next. The length bound (length_bound.hpp) is the model's, derived once when it is
+// built or loaded (Model::length_bound).
+//
+// Synthesizer: the same engine as a stateful object (set_control, then per-frame questions:
+// pose_at for streaming, weights, nu, the batched reliabilities for maps), for the tools and the
+// server. Once constructed a frame costs no allocation (tests/interp/synth_alloc_test.cpp checks
+// set_control, pose_vector, pose_at, weights, nu and the reliability under Eigen's malloc guard);
+// use one Synthesizer per thread.
 //
 // Two timelines: aligned frames t = 0..model.frames()-1 (the reference's), and output frames
 // s = 0..output_frames()-1 at the reference frame rate, where output frame s shows the pose at
@@ -57,6 +66,125 @@ class PoseDecoder {
   Vec3 above_t_{0, 0, 0};
 };
 
+// What a synthesis job is asked for besides the control vector.
+struct SynthesisSettings {
+  // Where the motion starts: the body root's floor position at frame 0 and the heading of its
+  // control frame (Synthesizer::synthesize). Default the origin, heading 0.
+  align::FloorPlacement start;
+  // Gait models: lock the feet during their contacts (align/foot_lock.hpp) when the skeleton's
+  // feet can be named. Off gives the raw blend.
+  bool foot_lock = true;
+  // Fill SynthesisResult::rho and rho_per_frame (a kriging variance per frame: about as much work
+  // as the frame's pose when N is large).
+  bool reliability = true;
+  // Fill SynthesisResult::weights.
+  bool weights = false;
+};
+
+// Everything one synthesis job answers.
+struct SynthesisResult {
+  Motion motion;  // placed at settings.start; output_frames frames at the model's frame rate
+  // rho of the whole motion and per aligned frame (T entries) (settings.reliability; else 1 and
+  // empty).
+  double rho = 1;
+  Eigen::VectorXd rho_per_frame;
+  // A(T-1) as predicted (sample frames), and whether it was outside the model's length bound so
+  // that the warp was rescaled into it.
+  double predicted_length = 0;
+  bool length_clamped = false;
+  // The control's largest excess outside the samples' bounds relative to the axis's range
+  // (Model::check_control; 0 inside), and whether it is outside at all (extrapolation).
+  double extrapolation = 0;
+  bool extrapolated = false;
+  // Kernel weights b(c) per aligned frame, N x T (settings.weights; else 0 x 0).
+  Eigen::MatrixXd weights;
+};
+
+// Scratch of synthesis jobs for one model (the model must outlive it): distances, kernel vectors,
+// the timeline, two cached aligned poses. Made once, reused by every job; its contents between
+// calls are never observable in a result.
+class SynthesisWorkspace {
+ public:
+  // Throws ModelFault when the model's own samples cannot be synthesized (Model::length_fault).
+  explicit SynthesisWorkspace(const Model& model);
+  const Model& model() const { return *model_; }
+
+ private:
+  friend class Synthesizer;
+  friend class Model;
+  friend void synthesize(const Model&, const Eigen::Ref<const Eigen::VectorXd>&,
+                         const SynthesisSettings&, SynthesisWorkspace&, SynthesisResult&);
+  // A(t) and what follows from it: the output length and the warp's scale.
+  struct Timeline {
+    Eigen::VectorXd a;  // A(t), T entries
+    int output_frames = 0;
+    double predicted_length = 0;  // A(T-1) before clamping
+    bool length_clamped = false;
+    double output_scale = 1;  // warped time per output frame, A(T-1) / (output_frames - 1)
+  };
+
+  // The control's distances, kernels and timeline (Synthesizer::set_control).
+  void prepare(const Eigen::Ref<const Eigen::VectorXd>& c);
+  // After tl.a holds A(t): the length bound, the output frame count and scale.
+  void finish_timeline(Timeline& tl) const;
+  // Throws ModelFault when the timeline A(t) is not finite (a damaged model's overflow).
+  void check_timeline() const;
+  double aligned_time(const Timeline& tl, double s) const;
+  // The kernel vector of group g at aligned frame t (N + 1 entries): the query's cached blend or
+  // RBF basis, the frame's cached reliability kernel when g blends with it (the per-pose group),
+  // else g's own kernel evaluated into k_.
+  const double* kernel(const KernelGroup& g, int t);
+  void kernel(const geostat::VariogramModel& v, double* k) const;  // k: N + 1 entries, k[N] = 1
+  // The reliability kernel [gamma_t(|u - u_i|); 1] of frame t, evaluated once per query: the
+  // timing predictions of prepare, the pose of every frame, weights and nu share it.
+  const double* reliability_kernel(int t);
+  void predict(int t, int first, int count, Eigen::Ref<Eigen::VectorXd> out);
+  // The pose at aligned frame t: the control's prediction, or column t of `given`.
+  void aligned_pose(int t, const Eigen::MatrixXd* given, Vec3* local_t, Quat* local_r);
+  int cached_slot(int t, const Eigen::MatrixXd* given);
+  void pose_at(const Timeline& tl, const Eigen::MatrixXd* given, int s, Vec3* local_t,
+               Quat* local_r);
+  // The output motion of timeline tl and the control's poses (given == nullptr) or the given
+  // ones, placed at start. Leaves no cached pose behind.
+  Motion render(const Timeline& tl, const Eigen::MatrixXd* given, const align::FloorPlacement& start,
+                bool foot_lock);
+  void weights(int t, Eigen::Ref<Eigen::VectorXd> b);
+  double nu(int t);
+  double reliability();
+  bool can_lock_feet() const { return !feet_.empty(); }
+
+  const Model* model_ = nullptr;
+  int n_ = 0, d_ = 0, c_count_ = 0, joints_ = 0;
+  Eigen::VectorXd c_, u1_;    // control; [1; u]
+  Eigen::MatrixXd points_t_;  // D x N: the model's u_i, one column per sample
+  Eigen::VectorXd dist_;      // |u - u_i| (time-invariant per query), N
+  int zero_index_ = -1;       // the sample the query coincides with, or -1
+  std::vector<int> feet_;     // foot joints for foot locking (empty: none could be named)
+  std::vector<int> above_;    // the body root's ancestors: copied from the reference, never blended
+  Eigen::VectorXd rbf_;                   // RBF basis values (time-invariant per query), N + 1
+  BlendSpaceWeights blend_space_;         // blend-space mode only
+  Eigen::VectorXd blend_;                 // blend-space weights (time-invariant per query), N + 1
+  Eigen::VectorXd k_, tmp_, q_;           // kernel vector (N + 1), scratch (N + 1), pose vector (C)
+  Eigen::MatrixXd rel_k_;                 // (N + 1) x T: reliability kernels of the current query
+  std::vector<std::uint32_t> rel_stamp_;  // T: query stamp of each column of rel_k_
+  std::uint32_t stamp_ = 0;               // the current query's stamp (prepare)
+  Timeline timeline_;                     // the control's
+  PoseDecoder decoder_;                   // the reference's poses, derived once
+  // Two cached aligned poses for pose_at (of the control's poses; render drops them).
+  int slot_t_[2] = {-1, -1};
+  int next_slot_ = 0;
+  std::vector<Vec3> slot_lt_[2];
+  std::vector<Quat> slot_lr_[2];
+};
+
+// One synthesis job: the motion for `control` (D entries, axes' units; gmi::Error for a wrong size
+// or a non-finite value, ModelFault when the model fails) with what settings ask for, into
+// `result` (its buffers reused). `workspace` must have been made for `model`. Allocates the
+// motion's frames.
+void synthesize(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& control,
+                const SynthesisSettings& settings, SynthesisWorkspace& workspace,
+                SynthesisResult& result);
+
 class Synthesizer {
  public:
   explicit Synthesizer(std::shared_ptr<const Model> model);
@@ -67,18 +195,18 @@ class Synthesizer {
   // frame. Throws gmi::Error for a wrong size or non-finite value (no bounds check: see
   // Model::check_control). No allocation.
   void set_control(const Eigen::Ref<const Eigen::VectorXd>& c);
-  const Eigen::VectorXd& control() const { return c_; }
+  const Eigen::VectorXd& control() const { return ws_.c_; }
 
   // Output length and the warp, after set_control.
-  int output_frames() const { return output_frames_; }
+  int output_frames() const { return ws_.timeline_.output_frames; }
   // A(t) for aligned frame t (sample frames), and the aligned time (fractional t) of output frame
   // s.
-  double warp(int t) const { return a_[t]; }
+  double warp(int t) const { return ws_.timeline_.a[t]; }
   double aligned_time(double s) const;
-  // A(T-1) as predicted by the last set_control, and whether it was outside the bound of
-  // length_bound.hpp (1/3 to 3 times the samples' lengths), so that the warp was rescaled into it.
-  double predicted_length() const { return predicted_length_; }
-  bool length_clamped() const { return length_clamped_; }
+  // A(T-1) as predicted by the last set_control, and whether it was outside the model's bound
+  // (length_bound.hpp: 1/3 to 3 times the samples' lengths), so that the warp was rescaled into it.
+  double predicted_length() const { return ws_.timeline_.predicted_length; }
+  bool length_clamped() const { return ws_.timeline_.length_clamped; }
 
   // Pose vector at aligned frame t (model.channels() entries; model.layout()).
   void pose_vector(int t, Eigen::Ref<Eigen::VectorXd> out);
@@ -108,7 +236,7 @@ class Synthesizer {
                           const align::FloorPlacement& start = {});
   // Foot locking in synthesize: on by default; off gives the raw blend.
   void set_foot_lock(bool on) { foot_lock_ = on; }
-  bool foot_lock() const { return foot_lock_ && !feet_.empty(); }
+  bool foot_lock() const { return foot_lock_ && ws_.can_lock_feet(); }
 
   // Kernel weights b(c) at aligned frame t (N entries) from the frame's reliability kernel (the
   // per-pose kernel). Sum to 1.
@@ -153,54 +281,10 @@ class Synthesizer {
   void query_distances(const Eigen::Ref<const Eigen::MatrixXd>& controls, Eigen::Index first,
                        Eigen::Index count, Eigen::MatrixXd& dist,
                        std::vector<char>& on_sample) const;
-  // The kernel vector of group g at aligned frame t (N + 1 entries): the query's cached blend or
-  // RBF basis, the frame's cached reliability kernel when g blends with it (the per-pose group),
-  // else g's own kernel evaluated into k_.
-  const double* kernel(const KernelGroup& g, int t);
-  void kernel(const geostat::VariogramModel& v, double* k) const;  // k: N + 1 entries, k[N] = 1
-  // The reliability kernel [gamma_t(|u - u_i|); 1] of frame t, evaluated once per query: the
-  // timing predictions of set_control, the pose of every frame, weights and nu share it.
-  const double* reliability_kernel(int t);
-  void predict(int t, int first, int count, Eigen::Ref<Eigen::VectorXd> out);
-  // After a_ holds A(t): the length bound, the output frame count and scale; drops cached poses.
-  void finish_timeline();
-  // Throws gmi::Error when the timeline A(t) is not finite (a damaged model's overflow).
-  void check_timeline() const;
-  // The output motion of the current timeline and poses, placed at start (synthesize's tail).
-  Motion render(const align::FloorPlacement& start);
-  int cached_slot(int t);
 
   std::shared_ptr<const Model> model_;
-  int n_ = 0, d_ = 0, c_count_ = 0, joints_ = 0;
-  Eigen::VectorXd c_, u1_;    // control; [1; u]
-  Eigen::MatrixXd points_t_;  // D x N: the model's u_i, one column per sample
-  Eigen::VectorXd dist_;      // |u - u_i| (time-invariant per query), N
-  int zero_index_ = -1;       // the sample the query coincides with, or -1
-  std::vector<int> feet_;     // foot joints for foot locking (empty: none could be named)
-  std::vector<int> above_;    // the body root's ancestors: copied from the reference, never blended
+  SynthesisWorkspace ws_;  // the engine, holding the current control's state
   bool foot_lock_ = true;
-  Eigen::VectorXd rbf_;                   // RBF basis values (time-invariant per query), N + 1
-  BlendSpaceWeights blend_space_;         // blend-space mode only
-  Eigen::VectorXd blend_;                 // blend-space weights (time-invariant per query), N + 1
-  Eigen::VectorXd k_, tmp_, q_;           // kernel vector (N + 1), scratch (N + 1), pose vector (C)
-  Eigen::MatrixXd rel_k_;                 // (N + 1) x T: reliability kernels of the current query
-  std::vector<std::uint32_t> rel_stamp_;  // T: query stamp of each column of rel_k_
-  std::uint32_t stamp_ = 0;               // the current query's stamp (set_control)
-  Eigen::VectorXd a_;                     // A(t), T entries
-  int output_frames_ = 0;
-  LengthBound length_bound_;     // from the samples' lengths (set in the constructor)
-  double predicted_length_ = 0;  // A(T-1) before clamping
-  bool length_clamped_ = false;
-  double output_scale_ = 1;  // warped time per output frame, A(T-1) / (output_frames - 1)
-  PoseDecoder decoder_;  // the reference's poses, derived once
-  // synthesize_poses: the given pose vectors (C x T) that aligned_pose reads while it runs.
-  Eigen::MatrixXd given_;
-  bool use_given_ = false;
-  // Two cached aligned poses for pose_at.
-  int slot_t_[2] = {-1, -1};
-  int next_slot_ = 0;
-  std::vector<Vec3> slot_lt_[2];
-  std::vector<Quat> slot_lr_[2];
 };
 
 }  // namespace gmi
