@@ -310,8 +310,10 @@ struct SegmentMaker {
   const ChainSettings& settings;
   const Floor& floor;
   int K, body_root;
-  Synthesizer& synth;
+  SynthesisWorkspace& ws;  // one synthesis job per segment, one workspace for all of them
   ChainResult& out;
+  SynthesisSettings job{};
+  SynthesisResult segment{};
 
   // The samples' bounds widened, axis by axis, to include what the path itself asks: a
   // closed-loop correction stays inside them.
@@ -347,9 +349,11 @@ struct SegmentMaker {
         fail("chain", buf, "follow a gentler path, or drop --strict to extrapolate");
       out.warnings.push_back(buf);
     }
-    out.segment_motions.push_back(synth.synthesize(r.control, start));
+    job.start = start;
+    synthesize(m, r.control, job, ws, segment);
+    out.segment_motions.push_back(std::move(segment.motion));
     const Motion& seg = out.segment_motions.back();
-    r.rho = synth.reliability();
+    r.rho = segment.rho;
     r.frames = seg.frames;
     r.achieved = extract_control(seg, m.extractor(), body_root, "segment");
     Pose e;
@@ -524,13 +528,13 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
   const int K = m.extractor().gait_strides;
   if (settings.segments < 0) fail("chain", "the number of segments is negative");
   const Floor floor(m.skeleton()->up());
-  Synthesizer synth(model);
-  synth.set_foot_lock(settings.foot_lock);
+  SynthesisWorkspace ws(m);
 
   ChainResult out;
   const SampleDistances dist = sample_distances(m);
   const double segments_needed = checked_segments(m, path, settings, dist.mean);
-  SegmentMaker seg{m, settings, floor, K, m.body_root(), synth, out};
+  SegmentMaker seg{m, settings, floor, K, m.body_root(), ws, out};
+  seg.job.foot_lock = settings.foot_lock;
   if (path.kind == Path::Kind::Displacements)
     walk_displacements(seg, path);
   else
