@@ -30,12 +30,20 @@ void register_demo(CLI::App& app) {
       "  foot sliding: horizontal travel per contact of the planted point (the toe while it is\n"
       "    down, else the ankle) and of the ankle;\n"
       "  aligned_joint_error_cm (CSV only): the body joints' global position error on the\n"
-      "    aligned timeline, before the time warp, against the clip's aligned poses.\n\n"
+      "    aligned timeline, before the time warp, against the clip's aligned poses.\n"
+      "With --walk --style, the same over 74 walks of three styles (24 exhausted, 26 normal, 24\n"
+      "active) with control (forward, left, energy): forward and left measured, energy declared\n"
+      "per group of clips (exhausted 0, normal 0.5, active 1; the manifest it writes shows how),\n"
+      "per style and overall; then the normal clips synthesized from a model of the other two\n"
+      "styles only, and energies 0, 0.25, 0.5, 0.75, 1 at one displacement with their step\n"
+      "length, cadence and trunk inclination beside the captured styles' (a figure, styles.png).\n\n"
       "Examples:\n  gmi demo\n  gmi demo --out /tmp/demo --evaluations 2000\n"
       "  gmi demo --out /tmp/demo-sph --p sph\n  gmi demo --out /tmp/demo-iso --isotropic\n"
       "  gmi demo --out /tmp/demo-plain --no-aim\n"
       "  gmi demo --walk --data ../shared/data/mocap/bandai-namco-research-motiondataset\n"
-      "  gmi eval out/demo-walk/walk.toml --samples 100");
+      "  gmi eval out/demo-walk/walk.toml --samples 100\n"
+      "  gmi demo --walk --style --out /tmp/style --plot /tmp/style/styles.svg\n"
+      "  gmi demo --walk --style --per-style 6 --modes per-pose,rbf --out /tmp/style-small");
   auto out = std::make_shared<std::string>();
   auto samples = std::make_shared<int>(16);
   auto seed = std::make_shared<std::uint64_t>(1);
@@ -82,6 +90,33 @@ void register_demo(CLI::App& app) {
   cmd->add_flag("--footprints", *footprints,
                 "with --walk: control = both feet's landing positions in the second stride (4D, "
                 "extractor \"footprints\") instead of the root displacement");
+  auto style = std::make_shared<bool>(false);
+  CLI::Option* style_opt =
+      cmd->add_flag("--style", *style,
+                    "with --walk: the style family (forward, left, energy) of 74 walks in three "
+                    "styles, per style and overall, the middle style from the other two, and the "
+                    "in-between styles")
+          ->needs(cmd->get_option("--walk"))
+          ->excludes(cmd->get_option("--footprints"));
+  auto per_style = std::make_shared<int>(0);
+  cmd->add_option("--per-style", *per_style,
+                  "with --walk --style: this many clips of each style, spread over its list (a "
+                  "reduced run; default 0 = all)")
+      ->check(CLI::Range(0, 26))
+      ->needs(style_opt);
+  auto at = std::make_shared<std::vector<double>>(std::vector<double>{210, 0});
+  cmd->add_option("--at", *at,
+                  "with --walk --style: forward,left (cm) of the in-between styles")
+      ->delimiter(',')
+      ->expected(2)
+      ->check(CLI::Range(-1e6, 1e6))
+      ->needs(style_opt)
+      ->capture_default_str();
+  auto plot = std::make_shared<std::string>();
+  cmd->add_option("--plot", *plot,
+                  "with --walk --style: write the in-between styles' figure here (.png or .svg; "
+                  "default OUT/styles.png)")
+      ->needs(style_opt);
   cmd->add_option("--modes", *modes, "with --walk: the modes to tabulate (default all five)")
       ->check(CLI::IsMember({"per-pose", "per-element", "rbf", "trend", "blend-space"}))
       ->delimiter(',');
@@ -99,6 +134,22 @@ void register_demo(CLI::App& app) {
       auto r = eval::run_carry_demo(s, progress);
       std::printf("\n%s\ntable: %s and %s\nmanifest: %s\n", r.table.c_str(), r.table_md.c_str(),
                   r.table_csv.c_str(), r.manifest.c_str());
+      return;
+    }
+    if (*walk && *style) {
+      eval::WalkStyleSettings s;
+      s.data = *data;
+      s.per_style = *per_style;
+      s.at = Eigen::Vector2d((*at)[0], (*at)[1]);
+      s.figure = *plot;
+      for (const auto& name : *modes) s.modes.push_back(*parse_mode(name));
+      s.out = out->empty() ? std::filesystem::path("out/demo-walk-style") : std::filesystem::path(*out);
+      if (!std::filesystem::is_directory(s.data))
+        fail(s.data.string(), "no such folder", "pass --data DIR with the Bandai walking clips");
+      auto r = eval::run_walk_style_demo(s, progress);
+      std::printf("\n%s\ntable: %s\nmanifest: %s\nmodel: %s\nfigure: %s\n", r.table.c_str(),
+                  r.table_md.c_str(), r.manifest.c_str(), (s.out / "walk-style.gmi").c_str(),
+                  r.figure.c_str());
       return;
     }
     if (*walk) {

@@ -79,6 +79,9 @@ std::string axes_text(const Model& m) {
   for (int d = 0; d < m.dimension(); ++d) {
     s += (d ? ", " : "") + m.axes()[d];
     if (!m.units()[d].empty()) s += " [" + m.units()[d] + "]";
+    // The extractor measures the first axes; those after them were declared per clip.
+    if (m.extractor().kind != ExtractorKind::Explicit && d >= m.extractor().dimension())
+      s += " (declared)";
   }
   return s;
 }

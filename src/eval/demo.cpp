@@ -115,32 +115,6 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
 }
 
 std::string walk_manifest_text(const fs::path& data, bool footprints) {
-  static const char* kClips[] = {"dataset-2_walk_normal_001",
-                                 "dataset-2_walk_normal_004",
-                                 "dataset-2_walk_normal_007",
-                                 "dataset-2_walk_normal_013",
-                                 "dataset-2_walk_normal_017",
-                                 "dataset-2_walk_normal_022",
-                                 "dataset-2_walk-turn-left_normal_001",
-                                 "dataset-2_walk-turn-left_normal_006",
-                                 "dataset-2_walk-turn-left_normal_012",
-                                 "dataset-2_walk-turn-left_normal_013",
-                                 "dataset-2_walk-turn-left_normal_018",
-                                 "dataset-2_walk-turn-left_normal_020",
-                                 "dataset-2_walk-turn-left_normal_024",
-                                 "dataset-2_walk-turn-left_normal_031",
-                                 "dataset-2_walk-turn-left_normal_033",
-                                 "dataset-2_walk-turn-left_normal_034",
-                                 "dataset-2_walk-turn-right_normal_001",
-                                 "dataset-2_walk-turn-right_normal_005",
-                                 "dataset-2_walk-turn-right_normal_009",
-                                 "dataset-2_walk-turn-right_normal_010",
-                                 "dataset-2_walk-turn-right_normal_013",
-                                 "dataset-2_walk-turn-right_normal_021",
-                                 "dataset-2_walk-turn-right_normal_025",
-                                 "dataset-2_walk-turn-right_normal_026",
-                                 "dataset-2_walk-turn-right_normal_033",
-                                 "dataset-2_walk-turn-right_normal_034"};
   Manifest m;
   m.name = "walk";
   m.mode = Mode::PerPose;
@@ -154,10 +128,10 @@ std::string walk_manifest_text(const fs::path& data, bool footprints) {
     m.extractor.kind = ExtractorKind::Footprints;
   }
   m.alignment.gait = true;
-  for (const char* c : kClips) {
-    fs::path f = fs::absolute(data / (std::string(c) + ".bvh"));
+  for (const std::string& c : walk_normal_clips()) {
+    fs::path f = fs::absolute(data / (c + ".bvh"));
     if (!fs::exists(f))
-      fail(data.string(), "walking clip " + std::string(c) + ".bvh is missing",
+      fail(data.string(), "walking clip " + c + ".bvh is missing",
            "pass --data with the Bandai Namco Research Motion Dataset clips");
     ManifestClip clip;
     clip.name = c;

@@ -84,7 +84,11 @@ AccuracyResult control_accuracy(std::shared_ptr<const Model> model, const Eigen:
       m = syn.synthesize(c);
       synth_time += seconds_since(t0);
       frames += m.frames;
-      ch = extract_control(m, model->extractor(), model->body_root(), "synthesized");
+      // The measured axes' c_hat, then the declared axes' requested values (nothing measures them).
+      ch = c;
+      const Eigen::VectorXd measured =
+          extract_control(m, model->extractor(), model->body_root(), "synthesized");
+      ch.head(measured.size()) = measured;
       query_time += seconds_since(t0);
       ++syntheses;
       r.used.row(s) = c.transpose();
@@ -157,17 +161,21 @@ double sample_pose_error(const SampleSet& samples, const Motion& synthesized, in
 
 LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
                         const std::vector<int>& feet, const FootSlidingSettings& sliding,
-                        Progress& progress, const std::vector<int>& folds) {
+                        Progress& progress, const std::vector<int>& folds,
+                        const std::vector<int>& train) {
   LooResult out;
   out.mode = settings.mode;
   const int N = samples.size();
   std::vector<int> left_out = folds;
   if (left_out.empty())
     for (int i = 0; i < N; ++i) left_out.push_back(i);
-  for (int x : left_out)
-    if (x < 0 || x >= N)
-      fail("leave-one-out", "sample " + std::to_string(x) + " is not one of the " +
-                                std::to_string(N) + " samples");
+  for (const std::vector<int>* list : {static_cast<const std::vector<int>*>(&left_out), &train})
+    for (int x : *list)
+      if (x < 0 || x >= N)
+        fail("leave-one-out", "sample " + std::to_string(x) + " is not one of the " +
+                                  std::to_string(N) + " samples");
+  std::vector<char> in_train(static_cast<std::size_t>(N), train.empty() ? 1 : 0);
+  for (int i : train) in_train[static_cast<std::size_t>(i)] = 1;
   const int F = static_cast<int>(left_out.size());
   SilentProgress quiet;
   if (settings.variogram.p.is_auto()) {
@@ -181,15 +189,20 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
   double build_time = 0, synth_time = 0;
   long build_frames = 0, synth_frames = 0;
   progress.stage(std::string("leave-one-out, ") + std::string(to_string(settings.mode)), F);
+  settings.subset.clear();
+  std::shared_ptr<const Model> model;  // the last fold's, kept while the next is built alike
   for (int k = 0; k < F; ++k) {
     const int x = left_out[static_cast<std::size_t>(k)];
-    settings.subset.clear();
+    std::vector<int> subset;
     for (int i = 0; i < N; ++i)
-      if (i != x) settings.subset.push_back(i);
-    BuildReport rep;
-    auto model = build_model(samples, settings, quiet, &rep);
-    build_time += rep.seconds;
-    build_frames += model->frames();
+      if (i != x && in_train[static_cast<std::size_t>(i)]) subset.push_back(i);
+    if (!model || subset != settings.subset) {
+      settings.subset = std::move(subset);
+      BuildReport rep;
+      model = build_model(samples, settings, quiet, &rep);
+      build_time += rep.seconds;
+      build_frames += model->frames();
+    }
     Synthesizer syn(model);
     const Eigen::VectorXd c = samples.controls.row(x).transpose();
     syn.set_control(c);
@@ -208,11 +221,11 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
     const double captured_jitter = jitter(captured, samples.body_root);
     row.jitter = captured_jitter > 0 ? jitter(m, samples.body_root) / captured_jitter : 0.0;
     if (kind == ExtractorKind::RootDisplacement) {
-      row.control_error =
-          displacement_error(m, c, model->body_root(), model->extractor().gait_strides);
+      row.control_error = displacement_error(m, c.head<2>(), model->body_root(),
+                                             model->extractor().gait_strides);
     } else if (kind != ExtractorKind::Explicit) {
       Eigen::VectorXd ch = extract_control(m, model->extractor(), model->body_root(), row.name);
-      row.control_error = (ch - c).norm();
+      row.control_error = (ch - c.head(ch.size())).norm();  // the measured axes
     }
     if (!feet.empty()) {
       row.sliding = foot_sliding(m, feet, sliding);

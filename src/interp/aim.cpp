@@ -1,6 +1,7 @@
 #include "gmi/interp/aim.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 #include "gmi/core/error.hpp"
@@ -21,7 +22,8 @@ bool aim_supported(const ExtractorSettings& extractor, std::string* why) {
 
 Eigen::VectorXd control_difference(const ExtractorSettings& extractor, const Eigen::VectorXd& c_hat,
                                    const Eigen::VectorXd& c) {
-  Eigen::VectorXd e = c_hat - c;
+  // A model with declared axes (after the measured ones) measures only the first c_hat.size().
+  Eigen::VectorXd e = c_hat - c.head(std::min(c_hat.size(), c.size()));
   // The end-effector's turning angle is wrapped into [-90, 270): a target near the seam may be
   // achieved on the other side of it.
   if (extractor.kind == ExtractorKind::EndEffector && e.size() > 0)
@@ -68,13 +70,20 @@ AimResult aim_with(const std::function<Motion(const Eigen::VectorXd&)>& synthesi
   const Eigen::VectorXd lo = lower - settings.max_excess * range;
   const Eigen::VectorXd hi = upper + settings.max_excess * range;
 
+  // The measured axes: the extractor's first K of the D (the declared axes after them, such as a
+  // style, are kept at the target's values: nothing measures them).
+  const Eigen::Index K = std::min<Eigen::Index>(D, extractor.dimension());
   AimResult out;
-  // One iterate: synthesize at u, measure, return e in units of the ranges.
+  // One iterate: synthesize at u, measure, return e (K entries) in units of the ranges; achieved
+  // is the measured axes' c_hat, then the declared axes' values of u.
   auto measure = [&](const Eigen::VectorXd& u, Motion& motion, Eigen::VectorXd& achieved) {
     motion = synthesize(u);
-    achieved = extract_control(motion, extractor, body_root, "aimed motion");
+    const Eigen::VectorXd measured = extract_control(motion, extractor, body_root, "aimed motion");
+    achieved = u;
+    achieved.head(K) = measured.head(K);
     ++out.syntheses;
-    return Eigen::VectorXd(control_difference(extractor, achieved, target).cwiseQuotient(range));
+    return Eigen::VectorXd(control_difference(extractor, measured.head(K), target)
+                               .cwiseQuotient(range.head(K)));
   };
   auto small = [&](const Eigen::VectorXd& e) {
     return e.cwiseAbs().maxCoeff() <= settings.tolerance;
@@ -89,16 +98,18 @@ AimResult aim_with(const std::function<Motion(const Eigen::VectorXd&)>& synthesi
   // (the plain correction), then the rank-one secant update of every trial. A trial that does not
   // shrink |e| by 1% is rejected (the next trial starts from the same control with the updated
   // J, which has learned from it); two rejections in a row end the search.
-  Eigen::MatrixXd J = Eigen::MatrixXd::Identity(D, D);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Identity(K, K);
   Motion motion;
   Eigen::VectorXd achieved;
   int rejected = 0;
   for (int k = 0; k < settings.max_iterations && !small(e) && rejected < 2; ++k) {
     Eigen::FullPivLU<Eigen::MatrixXd> lu(J);
     if (!lu.isInvertible()) break;
-    Eigen::VectorXd step = -lu.solve(e);  // in units of the ranges
-    Eigen::VectorXd u_next = (u + step.cwiseProduct(range)).cwiseMax(lo).cwiseMin(hi);
-    step = (u_next - u).cwiseQuotient(range);
+    Eigen::VectorXd step = -lu.solve(e);  // in units of the ranges (the measured axes)
+    Eigen::VectorXd u_next = u;
+    u_next.head(K) =
+        (u.head(K) + step.cwiseProduct(range.head(K))).cwiseMax(lo.head(K)).cwiseMin(hi.head(K));
+    step = (u_next.head(K) - u.head(K)).cwiseQuotient(range.head(K));
     if (step.norm() == 0) break;  // clamped in place: nothing more to try
     Eigen::VectorXd e_next = measure(u_next, motion, achieved);
     const double err = e_next.norm();

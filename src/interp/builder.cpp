@@ -522,47 +522,72 @@ geostat::VariogramShape choose_p_pairwise(const Subset& sub, const BuildSettings
 }
 
 // Anisotropy (docs/method.md "Anisotropy"): axis factors and shape chosen together by the
-// constraint's leave-one-out. Axes 0..D-2 are searched one at a time (coordinate descent, one
-// pass) among settings.anisotropy_candidates, every shape candidate (or the fixed one) for each;
-// the last axis keeps its factor (scaling every axis alike only rescales the range, which the
-// kernel fit absorbs). Returns nullopt when the scores cannot tell the choices apart (within 1%,
-// as for p alone).
+// constraint's leave-one-out. Every axis but one is searched, one at a time (coordinate descent,
+// one pass) among settings.anisotropy_candidates, every shape candidate (or the fixed one) for
+// each; the one kept at its factor (scaling every axis alike only rescales the range, which the
+// kernel fit absorbs) is the last axis, or with declared axes (a style) the last measured one, so
+// that a declared axis's scale is searched. Returns nullopt when the scores cannot tell the
+// choices apart (within 1%, as for p alone); with declared axes the search then runs again on
+// the body joint positions' leave-one-out (the criterion p falls back to), since the constraint
+// (the extractor's measure) says nothing of an axis it does not measure.
 struct AnisotropyChoice {
   std::vector<double> factors;
   geostat::VariogramShape shape;
   double score = 0;
+  std::string criterion = "constraint";
 };
 std::optional<AnisotropyChoice> choose_anisotropy(const Subset& sub, BuildSettings settings,
                                                   builder_loo::Engine& engine,
                                                   BuildReport& report) {
   const int D = static_cast<int>(sub.samples.controls.cols());
+  const int measured = sub.samples.manifest.measured();
+  const bool declared = measured < D;
+  const int keep = declared && measured >= 1 ? measured - 1 : D - 1;
   settings.anisotropy = false;
-  std::vector<double> factors =
+  const std::vector<double> start =
       settings.axis_factors.empty() ? std::vector<double>(D, 1.0) : settings.axis_factors;
   std::vector<geostat::VariogramShape> shapes = settings.variogram.p_candidates;
   if (settings.variogram.p.fixed) shapes = {*settings.variogram.p.fixed};
   std::vector<int> folds(sub.size());
   for (int k = 0; k < sub.size(); ++k) folds[k] = k;
-  AnisotropyChoice best;
-  best.score = std::numeric_limits<double>::infinity();
-  double worst = 0;
-  for (int d = 0; d + 1 < D; ++d) {
-    std::vector<double> chosen = factors;
-    for (double f : settings.anisotropy_candidates) {
-      std::vector<double> trial = factors;
-      trial[static_cast<std::size_t>(d)] *= f;
-      settings.axis_factors = trial;
-      for (const geostat::VariogramShape& shape : shapes) {
-        const double score = constraint_loo(engine, sub, settings, folds, shape);
-        report.anisotropy_scores.emplace_back(trial, shape, score);
-        worst = std::max(worst, score);
-        if (score < best.score) best = {trial, shape, score}, chosen = trial;
+  // The body joint positions' leave-one-out of one trial (choose_p_pairwise's fallback).
+  auto positions = [&](const BuildSettings& trial, const geostat::VariogramShape& shape) {
+    const Eigen::MatrixXd u = engine.controls(trial);
+    PoseKernelSettings pk = trial.pose_kernel;
+    if (trial.pose_trend == PoseTrend::Constant) pk.detrend = false;
+    const auto& v = engine.variograms(sub, u, trial.axis_factors, pk);
+    return loo_feature_error(u, engine.features(sub), fit_pose_kernels(v, shape, pk), {},
+                             trial.loo_method == LooMethod::FoldByFold);
+  };
+  for (const std::string criterion : {"constraint", "positions"}) {
+    if (criterion == "positions" && !declared) break;
+    std::vector<double> factors = start;
+    AnisotropyChoice best;
+    best.criterion = criterion;
+    best.score = std::numeric_limits<double>::infinity();
+    double worst = 0;
+    for (int d = 0; d < D; ++d) {
+      if (d == keep) continue;
+      std::vector<double> chosen = factors;
+      for (double f : settings.anisotropy_candidates) {
+        std::vector<double> trial = factors;
+        trial[static_cast<std::size_t>(d)] *= f;
+        settings.axis_factors = trial;
+        for (const geostat::VariogramShape& shape : shapes) {
+          const double score = criterion == "constraint"
+                                   ? constraint_loo(engine, sub, settings, folds, shape)
+                                   : positions(settings, shape);
+          report.anisotropy_scores.emplace_back(trial, shape, score);
+          worst = std::max(worst, score);
+          if (score < best.score) best.factors = trial, best.shape = shape, best.score = score,
+                                  chosen = trial;
+        }
       }
+      factors = chosen;
     }
-    factors = chosen;
+    if (worst > 1.01 * best.score + 1e-6 * sub.samples.scales.mean()) return best;
   }
-  if (!(worst > 1.01 * best.score + 1e-6 * sub.samples.scales.mean())) return std::nullopt;
-  return best;
+  return std::nullopt;
 }
 
 // The shape: fixed, or chosen by leave-one-out (PCriterion; the wave-1 criteria at the
@@ -758,7 +783,7 @@ class ModelBuilder {
     settings_.axis_factors = c->factors;
     settings_.variogram.p.fixed = c->shape;
     report_.anisotropy_score = c->score;
-    report_.p_criterion = "constraint (with the axis scales)";
+    report_.p_criterion = c->criterion + " (with the axis scales)";
     std::string text;
     for (double f : c->factors) text += (text.empty() ? "" : ", ") + std::to_string(f);
     progress_.finish("axis factors " + text + ", p = " + c->shape.name());

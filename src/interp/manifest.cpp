@@ -2,6 +2,9 @@
 
 #include <toml++/toml.h>
 
+#include <fnmatch.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <set>
@@ -165,11 +168,64 @@ void read_top_level(const Reader& r, const toml::table& root, const fs::path& so
   m.reference = r.string(root, "reference").value_or("");
 }
 
+// [control] declared: the axes given per clip or per [[group]] instead of measured; they must be
+// the last axes of 'axes', in order.
+void read_declared_axes(const Reader& r, const toml::table& control, Manifest& m) {
+  auto declared = r.strings(control, "declared");
+  if (!declared) return;
+  const std::string where = r.where(control, "declared");
+  std::set<std::string> seen;
+  for (const std::string& d : *declared) {
+    if (std::find(m.axes.begin(), m.axes.end(), d) == m.axes.end())
+      fail(where, "declared axis '" + printable(d) + "' is not one of 'axes'",
+           "list it in [control] axes too (the declared axes come last)");
+    if (!seen.insert(d).second) fail(where, "declared axis '" + printable(d) + "' is listed twice");
+  }
+  const std::size_t k = declared->size(), D = m.axes.size();
+  if (!std::equal(declared->begin(), declared->end(), m.axes.begin() + static_cast<long>(D - k)))
+    fail(where, "the declared axes must be the last " + std::to_string(k) + " of 'axes', in order",
+         "put the measured axes first, e.g. axes = [\"forward\", \"left\", \"energy\"] with "
+         "declared = [\"energy\"]");
+  m.declared = *declared;
+}
+
+// A `declared = { axis = value, ... }` table of a [[clip]] or [[group]] (`what` names it).
+std::vector<std::pair<std::string, double>> read_declared_values(const Reader& r,
+                                                                 const toml::node& node,
+                                                                 const Manifest& m,
+                                                                 const std::string& what) {
+  auto* t = node.as_table();
+  if (!t)
+    fail(r.where(node), what + ": 'declared' must be a table of axis = number",
+         "e.g. declared = { energy = 0.5 }");
+  std::vector<std::pair<std::string, double>> out;
+  for (auto&& [k, v] : *t) {
+    const std::string key(k.str());
+    if (std::find(m.declared.begin(), m.declared.end(), key) == m.declared.end())
+      fail(r.where(v), what + ": '" + printable(key) + "' is not a declared axis",
+           m.declared.empty() ? std::string("list it in [control] declared")
+                              : "declared axes: " + [&] {
+                                  std::string list;
+                                  for (const auto& d : m.declared)
+                                    list += (list.empty() ? "" : ", ") + d;
+                                  return list;
+                                }());
+    if (!(v.is_integer() || v.is_floating_point()))
+      fail(r.where(v), what + ": declared '" + key + "' must be a number");
+    const double x = *v.value<double>();
+    if (!std::isfinite(x))
+      fail(r.where(v), what + ": declared '" + key + "' must be a finite number, not nan or inf");
+    out.emplace_back(key, x);
+  }
+  return out;
+}
+
 // [control]: axes, units, scales, extractor, joint, frame.
 void read_control(const Reader& r, const toml::table& root, Manifest& m) {
   const toml::table* control = r.table(root, "control");
   if (!control) fail(at(r.file(), 1), "missing [control] table", "it must list the axes");
-  r.only_keys(*control, {"axes", "units", "scales", "extractor", "joint", "frame"}, "[control]");
+  r.only_keys(*control, {"axes", "units", "scales", "extractor", "joint", "frame", "declared"},
+              "[control]");
   auto axes = r.strings(*control, "axes");
   if (!axes || axes->empty())
     fail(r.where(*control, "axes"), "[control] needs 'axes', a non-empty list of axis names");
@@ -198,12 +254,23 @@ void read_control(const Reader& r, const toml::table& root, Manifest& m) {
   m.extractor.frame = r.integer(*control, "frame", -1, limits::kMaxFrames - 1, -1);
   if (m.extractor.kind == ExtractorKind::EndEffector && m.extractor.joint.empty())
     fail(r.where(*control, "extractor"), "the end-effector extractor needs 'joint'");
+  read_declared_axes(r, *control, m);
   if (m.extractor.kind != ExtractorKind::Explicit &&
-      m.extractor.dimension() != static_cast<int>(m.axes.size()))
-    fail(r.where(*control, "extractor"),
-         "extractor \"" + std::string(to_string(m.extractor.kind)) + "\" measures " +
-             std::to_string(m.extractor.dimension()) + " value(s) but 'axes' has " +
-             std::to_string(m.axes.size()));
+      m.extractor.dimension() != m.measured()) {
+    const std::string measures = "extractor \"" + std::string(to_string(m.extractor.kind)) +
+                                 "\" measures " + std::to_string(m.extractor.dimension()) +
+                                 " value(s) but 'axes' has " + std::to_string(m.axes.size());
+    if (m.declared.empty())
+      fail(r.where(*control, "extractor"), measures,
+           m.extractor.dimension() < m.dimension()
+               ? "list the axes it does not measure, the last ones, in [control] declared "
+                 "(their values per [[clip]] or [[group]])"
+               : "");
+    fail(r.where(*control, "declared"),
+         measures + ", " + std::to_string(m.declared.size()) + " of them declared",
+         "the extractor measures the first " + std::to_string(m.extractor.dimension()) +
+             " axes; declare exactly the axes after them");
+  }
 }
 
 // [alignment]: DTW and gait settings.
@@ -298,7 +365,7 @@ ManifestClip read_clip(const Reader& r, const toml::node& node, const fs::path& 
                        const Manifest& m, std::set<std::string>& names) {
   auto* t = node.as_table();
   if (!t) fail(r.where(node), "each [[clip]] must be a table");
-  r.only_keys(*t, {"name", "file", "control", "frames", "keyframes"}, "[[clip]]");
+  r.only_keys(*t, {"name", "file", "control", "frames", "keyframes", "declared"}, "[[clip]]");
   ManifestClip c;
   c.line = static_cast<int>(t->source().begin.line);
   auto file = r.string(*t, "file");
@@ -312,9 +379,15 @@ ManifestClip read_clip(const Reader& r, const toml::node& node, const fs::path& 
                                        std::to_string(ctl->size()) + " values but there are " +
                                        std::to_string(m.axes.size()) + " axes");
     c.control = *ctl;
-  } else if (m.extractor.kind == ExtractorKind::Explicit) {
+  } else if (m.extractor.kind == ExtractorKind::Explicit && m.measured() > 0) {
     fail(r.where(node), "clip '" + c.name + "' has no 'control'",
          "give control = [...] or set [control] extractor to measure it");
+  }
+  if (auto* dn = t->get("declared")) {
+    c.declared = read_declared_values(r, *dn, m, "clip '" + c.name + "'");
+    if (c.control)
+      fail(r.where(*dn), "clip '" + c.name + "' gives both 'control' (every axis) and 'declared'",
+           "drop one of them");
   }
   if (auto* fr = t->get("frames")) {
     const std::string what = "clip '" + c.name + "': 'frames'";
@@ -376,6 +449,86 @@ void read_clips(const Reader& r, const toml::table& root, const fs::path& source
     fail(r.where(root, "reference"), "reference clip '" + m.reference + "' is not a [[clip]] name");
 }
 
+// [[group]] array: declared values for every clip whose name matches one of its patterns.
+void read_groups(const Reader& r, const toml::table& root, Manifest& m) {
+  auto* groups_node = root.get("group");
+  if (!groups_node) return;
+  auto* groups = groups_node->as_array();
+  if (!groups) fail(r.where(*groups_node), "'group' must be an array of tables ([[group]])");
+  for (auto& node : *groups) {
+    auto* t = node.as_table();
+    if (!t) fail(r.where(node), "each [[group]] must be a table");
+    r.only_keys(*t, {"clips", "declared"}, "[[group]]");
+    ManifestGroup g;
+    g.line = static_cast<int>(t->source().begin.line);
+    if (m.declared.empty())
+      fail(r.where(node), "[[group]] without declared axes",
+           "list the axes that groups give in [control] declared");
+    auto* cn = t->get("clips");
+    if (!cn) fail(r.where(node), "[[group]] without 'clips'", "clips = [\"name or pattern\", ...]");
+    if (auto one = cn->value<std::string>()) {
+      g.clips.push_back(*one);
+    } else {
+      auto many = r.strings(*t, "clips");
+      g.clips = *many;
+    }
+    if (g.clips.empty()) fail(r.where(*cn), "[[group]] 'clips' is empty");
+    for (const std::string& pattern : g.clips) {
+      bool any = false;
+      for (const ManifestClip& c : m.clips)
+        any = any || fnmatch(pattern.c_str(), c.name.c_str(), 0) == 0;
+      if (!any)
+        fail(r.where(*cn), "[[group]] clips pattern '" + printable(pattern) + "' matches no clip",
+             "patterns match [[clip]] names (default: the file's stem) with *, ? and [...]");
+    }
+    auto* dn = t->get("declared");
+    if (!dn) fail(r.where(node), "[[group]] without 'declared'", "e.g. declared = { energy = 0 }");
+    g.declared = read_declared_values(r, *dn, m, "[[group]]");
+    if (g.declared.empty()) fail(r.where(*dn), "[[group]] 'declared' is empty");
+    m.groups.push_back(std::move(g));
+  }
+}
+
+// Every clip without `control` gets one value per declared axis: its own, else its one matching
+// [[group]]'s; a clip with `control` gets none from a group.
+void resolve_declared(const Reader& r, Manifest& m) {
+  for (ManifestClip& c : m.clips) {
+    const std::string where = at(r.file(), c.line);
+    for (const std::string& axis : m.declared) {
+      std::optional<double> value;
+      for (const auto& [k, v] : c.declared)
+        if (k == axis) value = v;
+      const ManifestGroup* from = nullptr;
+      for (const ManifestGroup& g : m.groups) {
+        bool matches = false;
+        for (const std::string& pattern : g.clips)
+          matches = matches || fnmatch(pattern.c_str(), c.name.c_str(), 0) == 0;
+        if (!matches) continue;
+        bool gives = false;
+        for (const auto& [k, v] : g.declared) gives = gives || k == axis;
+        if (!gives) continue;
+        if (c.control)
+          fail(where, "clip '" + c.name + "' gives 'control' (every axis), and the [[group]] at " +
+                          at(r.file(), g.line) + " declares '" + axis + "' for it",
+               "give the clip one of them: drop its 'control' or keep it out of the group");
+        if (from && !value)
+          fail(where, "clip '" + c.name + "' gets declared '" + axis + "' from two [[group]]s, " +
+                          at(r.file(), from->line) + " and " + at(r.file(), g.line),
+               "make the groups' patterns disjoint, or give the clip its own declared value");
+        if (!from) from = &g;
+      }
+      if (c.control) continue;
+      if (!value && from)
+        for (const auto& [k, v] : from->declared)
+          if (k == axis) value = v;
+      if (!value)
+        fail(where, "clip '" + c.name + "' has no value for declared axis '" + axis + "'",
+             "give it declared = { " + axis + " = ... } or a [[group]] whose clips match it");
+      c.declared_values.push_back(*value);
+    }
+  }
+}
+
 }  // namespace
 
 Manifest parse_manifest(const std::string& text, const fs::path& source) {
@@ -392,13 +545,15 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
   }
   r.only_keys(root,
               {"name", "up", "mode", "root_kernel", "reference", "control", "alignment",
-               "variogram", "clip"},
+               "variogram", "clip", "group"},
               "the manifest");
   read_top_level(r, root, source, m);
   read_control(r, root, m);
   read_alignment(r, root, m.alignment);
   read_variogram(r, root, m.variogram, m.warnings);
   read_clips(r, root, source, m);
+  read_groups(r, root, m);
+  resolve_declared(r, m);
   m.validate();
   return m;
 }

@@ -39,6 +39,7 @@ toml::table control_table(const Manifest& m) {
   for (const std::string& u : m.units) any_unit = any_unit || !u.empty();
   if (any_unit) t.insert("units", strings(m.units));
   if (!m.scales.empty()) t.insert("scales", numbers(m.scales));
+  if (!m.declared.empty()) t.insert("declared", strings(m.declared));
   const ExtractorSettings def;
   if (m.extractor.kind != def.kind) t.insert("extractor", std::string(to_string(m.extractor.kind)));
   const bool end_effector = m.extractor.kind == ExtractorKind::EndEffector;
@@ -82,6 +83,14 @@ toml::table variogram_table(const VariogramOptions& v) {
   return t;
 }
 
+// `declared = { axis = value, ... }`, inline.
+toml::table declared_table(const std::vector<std::pair<std::string, double>>& values) {
+  toml::table t;
+  for (const auto& [axis, v] : values) t.insert(axis, v);
+  t.is_inline(true);
+  return t;
+}
+
 toml::table clip_table(const ManifestClip& c, const fs::path& manifest_path) {
   toml::table t;
   t.insert("name", c.name);
@@ -93,6 +102,7 @@ toml::table clip_table(const ManifestClip& c, const fs::path& manifest_path) {
     for (int f : c.keyframes) k.push_back(f);
     t.insert("keyframes", k);
   }
+  if (!c.declared.empty()) t.insert("declared", declared_table(c.declared));
   return t;
 }
 
@@ -111,6 +121,16 @@ std::string manifest_text(const Manifest& m, std::string_view comment) {
   toml::array clips;
   for (const ManifestClip& c : m.clips) clips.push_back(clip_table(c, m.path));
   root.insert("clip", std::move(clips));
+  if (!m.groups.empty()) {
+    toml::array groups;
+    for (const ManifestGroup& g : m.groups) {
+      toml::table t;
+      t.insert("clips", strings(g.clips));
+      t.insert("declared", declared_table(g.declared));
+      groups.push_back(std::move(t));
+    }
+    root.insert("group", std::move(groups));
+  }
 
   std::ostringstream o;
   if (!comment.empty()) {

@@ -432,6 +432,9 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
       m->body_root_ >= J)
     r.damaged("is inconsistent (sizes disagree)");
   if (m->frames() < 2) r.damaged("is inconsistent (fewer than 2 frames)");
+  // The extractor measures the first dimension() axes; any after them are declared.
+  if (m->extractor_.dimension() > D)
+    r.damaged("is inconsistent (the extractor measures more values than the model has axes)");
   // Ranges, each refused by name.
   for (const auto& [name, value] : {std::pair{"frame time", m->frame_time_},
                                     std::pair{"reference motion frame time", ref.frame_time}})

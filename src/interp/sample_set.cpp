@@ -117,9 +117,14 @@ std::vector<std::vector<int>> measure_controls(const Manifest& manifest, SampleS
     if (c.control) {
       for (int d = 0; d < D; ++d) s.controls(i, d) = (*c.control)[d];
     } else {
-      s.controls.row(i) =
-          extract_control(s.clips[i], s.manifest.extractor, s.body_root, clip_where(manifest, c))
-              .transpose();
+      // The measured axes first (the extractor's), then the declared ones (docs/method.md 1).
+      const int k = manifest.measured();
+      if (k > 0)
+        s.controls.row(i).head(k) =
+            extract_control(s.clips[i], s.manifest.extractor, s.body_root, clip_where(manifest, c))
+                .transpose();
+      for (int d = k; d < D; ++d)
+        s.controls(i, d) = c.declared_values[static_cast<std::size_t>(d - k)];
     }
   }
   std::vector<std::vector<int>> groups;

@@ -1,7 +1,7 @@
 gmi_test(NAME gmi_interp_tests SOURCES manifest_test.cpp manifest_writer_test.cpp interp_test.cpp
   kernel_test.cpp baselines_test.cpp reliability_tools_test.cpp footprints_test.cpp
-  keyframes_test.cpp aim_test.cpp closed_loo_test.cpp repeated_takes_test.cpp
-  DEPS gmi::interp gmi::gen LABELS interp)
+  keyframes_test.cpp aim_test.cpp closed_loo_test.cpp repeated_takes_test.cpp declared_axes_test.cpp
+  DEPS gmi::interp gmi::gen gmi::metrics LABELS interp)
 # The reliability tests again on the baseline instruction set: GMI_NO_AVX2 keeps the fallbacks of
 # the AVX2 kernels (src/geostat/quadratic_forms.cpp, src/geostat/vector_exp.cpp).
 add_test(NAME gmi_interp_tests_no_avx2

@@ -71,6 +71,77 @@ struct WalkDemoResult {
 std::string walk_manifest_text(const std::filesystem::path& data, bool footprints = false);
 WalkDemoResult run_walk_demo(const WalkDemoSettings& settings, Progress& progress);
 
+// --- The style axis (gmi demo --walk --style): the walks of three styles of one actor, control
+// (forward, left, energy): forward and left measured by the root-displacement extractor, energy
+// declared per group of clips (exhausted 0, normal 0.5, active 1).
+struct WalkStyleSettings {
+  std::filesystem::path data;  // folder with the Bandai walking clips
+  std::filesystem::path out = "out/demo-walk-style";
+  std::vector<Mode> modes;  // modes to tabulate; empty = all five
+  // 0: every clip of each style (26 normal, 24 active, 24 exhausted); else this many of each
+  // style, spread evenly over its list (a reduced run).
+  int per_style = 0;
+  // Where the in-between energies are synthesized (forward, left, file units) and which.
+  Eigen::Vector2d at{210, 0};
+  std::vector<double> energies{0, 0.25, 0.5, 0.75, 1};
+  std::filesystem::path figure;  // the in-between styles' figure; "" = out / "styles.png"
+};
+
+// Means of leave-one-out folds (one style's or all).
+struct StyleLooRow {
+  Mode mode = Mode::PerPose;
+  std::string style;  // "exhausted", "normal", "active" or "all"
+  int clips = 0;
+  double pose_error = 0, jitter_mean = 0, jitter_max = 0;
+  double displacement_mean = 0, displacement_max = 0;
+  FootSliding sliding;   // the synthesized motions', pooled
+  FootSliding captured;  // the captured clips' own, pooled
+};
+
+// Gait measures of one motion (a two-stride window).
+struct GaitMeasures {
+  double step_length = 0;  // mean of its 4 steps: the left foot's travel from its first to its
+                           // last touchdown along the body root's travel, over 4 (file units)
+  double cadence = 0;      // steps per minute: the window's 4 steps over its duration
+  double trunk = 0;        // mean trunk inclination, degrees forward of vertical (body root to
+                           // Neck, in the direction of travel)
+  std::vector<double> trunk_curve;  // the inclination at 50 points of normalized time
+};
+
+struct StyleLevel {
+  std::string name;  // "energy 0.25" or the captured style's name
+  double energy = 0;
+  bool captured = false;
+  int clips = 1;        // captured: how many clips are averaged
+  GaitMeasures gait;    // synthesized at WalkStyleSettings::at, or the captured clips' mean
+  Eigen::Vector2d displacement{0, 0};  // achieved (synthesized) or the clips' mean (captured)
+};
+
+struct WalkStyleResult {
+  std::vector<StyleLooRow> loo;         // per mode: all, exhausted, normal, active
+  std::vector<StyleLooRow> middle;      // per mode: the normal clips from the other two styles
+  std::vector<double> axis_factors;     // the per-pose model's (forward, left, energy)
+  geostat::VariogramShape p;            // the per-pose model's
+  std::string factor_criterion;         // what chose them (BuildReport::p_criterion)
+  std::vector<StyleLevel> levels;       // the synthesized energies, then the captured styles
+  std::filesystem::path table_md, manifest, figure;
+  std::string table;
+};
+
+// The 26 normal walks of gmi demo --walk (dataset-2 walk, walk-turn-left, walk-turn-right).
+std::vector<std::string> walk_normal_clips();
+
+// The measures of a two-stride window of the left foot (touchdown to touchdown) whose body root
+// is `body_root`, left foot `left`, trunk up to `neck`.
+GaitMeasures gait_measures(const Motion& motion, int body_root, int left, int neck);
+
+// The manifest of the style family (the 26 normal walks of walk_manifest_text, the 3 straight
+// and 21 turning walks of each of active and exhausted; energy declared per [[group]]; the
+// per-pose model's axis scales chosen by leave-one-out, [variogram] anisotropy = true).
+// per_style as in WalkStyleSettings.
+std::string walk_style_manifest_text(const std::filesystem::path& data, int per_style = 0);
+WalkStyleResult run_walk_style_demo(const WalkStyleSettings& settings, Progress& progress);
+
 }  // namespace gmi::eval
 
 namespace gmi::eval {

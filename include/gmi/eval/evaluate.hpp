@@ -122,10 +122,14 @@ double sample_pose_error(const SampleSet& samples, const Motion& synthesized, in
 // indices; empty = every sample) in turn, builds from the others (p fixed to
 // `settings.variogram.p`, or chosen once on the full set when auto), synthesizes at its control
 // vector and compares with its captured clip. Feet for foot sliding: `feet` (joint indices);
-// empty = no sliding measured. The means are over the folds.
+// empty = no sliding measured. The means are over the folds. `train` (sample indices; empty =
+// every sample): the samples each fold's model is built from, the left-out one taken away, so
+// that a group of samples can be predicted from the others only (gmi demo --walk --style: the
+// middle style from the two others; one model serves every fold it is the same for).
 LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
                         const std::vector<int>& feet, const FootSlidingSettings& sliding,
-                        Progress& progress, const std::vector<int>& folds = {});
+                        Progress& progress, const std::vector<int>& folds = {},
+                        const std::vector<int>& train = {});
 
 // The captured samples' own foot sliding (their canonical windows), pooled over all contacts.
 FootSliding captured_sliding(const SampleSet& samples, const std::vector<int>& feet,

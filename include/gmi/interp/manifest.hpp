@@ -70,7 +70,21 @@ struct ManifestClip {
   // Either every clip has the same number of them or none has; not with alignment.gait (whose
   // foot contacts are its keyframes). Empty: none.
   std::vector<int> keyframes;
+  // Declared axes (Manifest::declared): the clip's own values, `declared = { energy = 0.5 }`
+  // (axis name, value), as written; and `declared_values`, one per Manifest::declared axis in its
+  // order, from the clip's own values or its [[group]]s (resolved by the reader; empty when the
+  // clip gives `control`).
+  std::vector<std::pair<std::string, double>> declared;
+  std::vector<double> declared_values;
   int line = 0;                                // manifest line of this [[clip]], for messages
+};
+
+// A [[group]]: values of declared axes for every clip whose name matches one of `clips` (names or
+// glob patterns with *, ? and [...], matched as fnmatch does).
+struct ManifestGroup {
+  std::vector<std::string> clips;
+  std::vector<std::pair<std::string, double>> declared;  // (axis name, value), as written
+  int line = 0;                                          // manifest line of this [[group]]
 };
 
 struct Manifest {
@@ -87,12 +101,19 @@ struct Manifest {
   std::vector<std::string> axes;
   std::vector<std::string> units;  // same size as axes ("" when not given)
   std::vector<double> scales;      // empty = sample standard deviations
+  // Axes declared per clip or per group of clips, not measured (a style such as energy): the
+  // last declared.size() axes, in the order of `axes`. The extractor measures the axes before
+  // them (its dimension() of them; none for the explicit extractor).
+  std::vector<std::string> declared;
+  std::vector<ManifestGroup> groups;
   ExtractorSettings extractor;
   AlignmentSettings alignment;
   VariogramOptions variogram;
   std::vector<ManifestClip> clips;
 
   int dimension() const { return static_cast<int>(axes.size()); }
+  // The axes the extractor measures: the first dimension() - declared.size().
+  int measured() const { return dimension() - static_cast<int>(declared.size()); }
   // Checks the settings; throws gmi::Error naming the bad field.
   void validate() const;
 };

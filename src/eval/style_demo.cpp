@@ -1,0 +1,498 @@
+// gmi demo --walk --style: the walks of three styles with a declared energy axis beside the
+// measured root displacement (docs/results.md, "A style axis").
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+
+#include "gmi/align/contacts.hpp"
+#include "gmi/align/facing.hpp"
+#include "gmi/align/root.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/core/io.hpp"
+#include "gmi/eval/demo.hpp"
+#include "gmi/interp/manifest_writer.hpp"
+#include "gmi/interp/synthesizer.hpp"
+#include "gmi/metrics/motion_metrics.hpp"
+#include "gmi/motion/bvh_io.hpp"
+#include "gmi/plot/plot.hpp"
+
+namespace gmi::eval {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string sfmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+constexpr const char* kStyles[] = {"exhausted", "normal", "active"};
+constexpr double kEnergy[] = {0, 0.5, 1};
+
+// 0, 1, 2 for exhausted, normal, active by the declared energy.
+int style_index(double energy) { return energy < 0.25 ? 0 : energy < 0.75 ? 1 : 2; }
+
+std::string take(int k) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "%03d", k);
+  return buf;
+}
+
+// The clips of one style: the 26 normal walks of gmi demo --walk; for active and exhausted the 3
+// straight walks, walk-turn-left 001-011 and walk-turn-right 001-010 (the mocap README's groups C
+// and E).
+std::vector<std::string> style_clips(const std::string& style) {
+  if (style == "normal") return walk_normal_clips();
+  std::vector<std::string> out;
+  for (int k = 1; k <= 3; ++k) out.push_back("dataset-2_walk_" + style + "_" + take(k));
+  for (int k = 1; k <= 11; ++k) out.push_back("dataset-2_walk-turn-left_" + style + "_" + take(k));
+  for (int k = 1; k <= 10; ++k) out.push_back("dataset-2_walk-turn-right_" + style + "_" + take(k));
+  return out;
+}
+
+// n of the list, spread evenly over it (all when n is 0 or not smaller).
+std::vector<std::string> spread(const std::vector<std::string>& v, int n) {
+  if (n <= 0 || n >= static_cast<int>(v.size())) return v;
+  std::vector<std::string> out;
+  for (int i = 0; i < n; ++i) out.push_back(v[static_cast<std::size_t>(i) * v.size() / n]);
+  return out;
+}
+
+// Summary of a set of motions made for captured samples (one style's, or all).
+struct Measured {
+  double pose = 0, jitter_sum = 0, jitter_max = 0, disp_sum = 0, disp_max = 0;
+  int n = 0;
+  FootSliding sliding, captured;
+  void add(double pose_error, double jitter_ratio, double displacement, const FootSliding& synth,
+           const FootSliding& capture) {
+    pose += pose_error;
+    jitter_sum += jitter_ratio;
+    jitter_max = std::max(jitter_max, jitter_ratio);
+    disp_sum += displacement;
+    disp_max = std::max(disp_max, displacement);
+    sliding += synth;
+    captured += capture;
+    ++n;
+  }
+  StyleLooRow row(Mode mode, const std::string& style) const {
+    StyleLooRow r;
+    r.mode = mode;
+    r.style = style;
+    r.clips = n;
+    if (n) {
+      r.pose_error = pose / n;
+      r.jitter_mean = jitter_sum / n;
+      r.displacement_mean = disp_sum / n;
+    }
+    r.jitter_max = jitter_max;
+    r.displacement_max = disp_max;
+    r.sliding = sliding;
+    r.captured = captured;
+    return r;
+  }
+};
+
+Vec3 joint_at(const Eigen::MatrixXd& p, int frame, int joint) {
+  return p.block<1, 3>(frame, 3 * joint).transpose();
+}
+
+}  // namespace
+
+std::vector<std::string> walk_normal_clips() {
+  return {"dataset-2_walk_normal_001",           "dataset-2_walk_normal_004",
+          "dataset-2_walk_normal_007",           "dataset-2_walk_normal_013",
+          "dataset-2_walk_normal_017",           "dataset-2_walk_normal_022",
+          "dataset-2_walk-turn-left_normal_001",  "dataset-2_walk-turn-left_normal_006",
+          "dataset-2_walk-turn-left_normal_012",  "dataset-2_walk-turn-left_normal_013",
+          "dataset-2_walk-turn-left_normal_018",  "dataset-2_walk-turn-left_normal_020",
+          "dataset-2_walk-turn-left_normal_024",  "dataset-2_walk-turn-left_normal_031",
+          "dataset-2_walk-turn-left_normal_033",  "dataset-2_walk-turn-left_normal_034",
+          "dataset-2_walk-turn-right_normal_001", "dataset-2_walk-turn-right_normal_005",
+          "dataset-2_walk-turn-right_normal_009", "dataset-2_walk-turn-right_normal_010",
+          "dataset-2_walk-turn-right_normal_013", "dataset-2_walk-turn-right_normal_021",
+          "dataset-2_walk-turn-right_normal_025", "dataset-2_walk-turn-right_normal_026",
+          "dataset-2_walk-turn-right_normal_033", "dataset-2_walk-turn-right_normal_034"};
+}
+
+std::string walk_style_manifest_text(const fs::path& data, int per_style) {
+  Manifest m;
+  m.name = "walk-style";
+  m.mode = Mode::PerPose;
+  m.axes = {"forward", "left", "energy"};
+  m.units = {"cm", "cm", ""};
+  m.declared = {"energy"};
+  m.extractor.kind = ExtractorKind::RootDisplacement;
+  m.alignment.gait = true;
+  m.variogram.anisotropy = true;
+  for (int k = 0; k < 3; ++k) {
+    for (const std::string& c : spread(style_clips(kStyles[k]), per_style)) {
+      fs::path f = fs::absolute(data / (c + ".bvh"));
+      if (!fs::exists(f))
+        fail(data.string(), "walking clip " + c + ".bvh is missing",
+             "pass --data with the Bandai Namco Research Motion Dataset clips");
+      ManifestClip clip;
+      clip.name = c;
+      clip.file = f;
+      m.clips.push_back(std::move(clip));
+    }
+    ManifestGroup g;
+    g.clips = {std::string("*_") + kStyles[k] + "_*"};
+    g.declared = {{"energy", kEnergy[k]}};
+    m.groups.push_back(std::move(g));
+  }
+  return manifest_text(
+      m,
+      "Walks of three styles of the Bandai Namco Research Motion Dataset (CC BY-NC 4.0): two\n"
+      "strides from a left-foot contact; control = forward, left (the root's floor displacement,\n"
+      "measured) and energy (declared per group of clips: exhausted 0, normal 0.5, active 1).");
+}
+
+GaitMeasures gait_measures(const Motion& m, int body_root, int left, int neck) {
+  const Skeleton& sk = *m.skeleton;
+  const Vec3 up = up_vector(sk.up());
+  const Eigen::MatrixXd p = joint_positions(m);
+  const int last = m.frames - 1;
+  auto flat = [&](const Vec3& v) { return Vec3(v - v.dot(up) * up); };
+  GaitMeasures g;
+  if (last < 2) return g;
+  // The window is two strides of the left foot, touchdown to touchdown: 4 steps. Their mean
+  // length is the left foot's travel from its first to its last touchdown along the body root's
+  // travel, over 4 (contact detection on the fast walks misses touchdowns, so no step is timed).
+  const Vec3 travel = flat(joint_at(p, last, body_root) - joint_at(p, 0, body_root));
+  if (travel.norm() > 0)
+    g.step_length = flat(joint_at(p, last, left) - joint_at(p, 0, left)).dot(travel.normalized()) / 4;
+  g.cadence = 60.0 * 4.0 / (last * m.frame_time);
+  // Trunk: body root to neck, forward of vertical in the direction of travel (+-5 frames).
+  std::vector<double> incl(static_cast<std::size_t>(m.frames));
+  for (int f = 0; f <= last; ++f) {
+    Vec3 dir = flat(joint_at(p, std::min(last, f + 5), body_root) -
+                    joint_at(p, std::max(0, f - 5), body_root));
+    if (dir.norm() > 0) dir.normalize();
+    const Vec3 v = joint_at(p, f, neck) - joint_at(p, f, body_root);
+    incl[static_cast<std::size_t>(f)] = std::atan2(v.dot(dir), v.dot(up)) * 180 / std::numbers::pi;
+    g.trunk += incl[static_cast<std::size_t>(f)] / m.frames;
+  }
+  for (int k = 0; k < 50; ++k) {
+    const double x = last * k / 49.0;
+    const int a = std::min(last - 1, static_cast<int>(x));
+    const double w = x - a;
+    g.trunk_curve.push_back((1 - w) * incl[static_cast<std::size_t>(a)] +
+                            w * incl[static_cast<std::size_t>(a + 1)]);
+  }
+  return g;
+}
+
+namespace {
+
+// Side view of a walk: snapshots of the body at five phases of the window, forward along its
+// displacement, height up.
+void draw_walk(plot::Axes& ax, const Motion& m, int body_root, const plot::Color& color) {
+  const Skeleton& sk = *m.skeleton;
+  const Vec3 up = up_vector(sk.up());
+  const Eigen::MatrixXd p = joint_positions(m);
+  const int last = m.frames - 1;
+  const Vec3 r0 = joint_at(p, 0, body_root);
+  Vec3 fwd = joint_at(p, last, body_root) - r0;
+  fwd -= fwd.dot(up) * up;
+  if (fwd.norm() > 0) fwd.normalize();
+  const std::vector<int> body = align::body_joints(sk, body_root);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int k = 0; k <= 4; ++k) {
+    const int f = (last * k) / 4;
+    std::vector<double> x, y;
+    for (int j : body) {
+      const int parent = sk.parent(j);
+      if (std::find(body.begin(), body.end(), parent) == body.end()) continue;
+      for (int q : {parent, j}) {
+        const Vec3 v = joint_at(p, f, q) - r0;
+        x.push_back(v.dot(fwd));
+        y.push_back(joint_at(p, f, q).dot(up));
+      }
+      x.push_back(nan);
+      y.push_back(nan);
+    }
+    plot::LineOptions lo;
+    lo.color = color;
+    lo.width = 1.6;
+    ax.line(x, y, lo);
+  }
+  ax.set_xlim(-60, 300);
+  ax.set_ylim(-10, 190);
+  ax.set_equal_aspect();
+  ax.set_xlabel("forward cm");
+  ax.set_ylabel("height cm");
+}
+
+}  // namespace
+
+WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progress) {
+  WalkStyleResult out;
+  out.manifest = s.out / "walk-style.toml";
+  write_file_atomic(out.manifest, walk_style_manifest_text(s.data, s.per_style));
+  const Manifest manifest = load_manifest(out.manifest);
+  for (const std::string& w : manifest.warnings) progress.warn(w);
+  const SampleSet samples = prepare_samples(manifest, progress);
+  const int N = samples.size();
+  const Skeleton& sk = *samples.skeleton;
+  const int left = align::resolve_foot(sk, "left");
+  const int right = align::resolve_foot(sk, "right");
+  const std::vector<int> feet{left, right};
+  const auto neck = sk.find("Neck");
+  if (!neck) fail(out.manifest.string(), "the clips' skeleton has no joint 'Neck'");
+  const int root = samples.body_root;
+  FootSlidingSettings fss;
+  std::vector<int> style(static_cast<std::size_t>(N));
+  std::vector<int> by_style[3];
+  for (int i = 0; i < N; ++i) {
+    style[static_cast<std::size_t>(i)] = style_index(samples.controls(i, 2));
+    by_style[style[static_cast<std::size_t>(i)]].push_back(i);
+  }
+  for (int k = 0; k < 3; ++k)
+    if (by_style[k].size() < 2)
+      fail(out.manifest.string(), std::string("fewer than 2 clips of style ") + kStyles[k]);
+  std::vector<FootSliding> captured(static_cast<std::size_t>(N));
+  for (int i = 0; i < N; ++i)
+    captured[static_cast<std::size_t>(i)] =
+        foot_sliding(samples.clips[static_cast<std::size_t>(i)], feet, fss);
+
+  // The per-pose model of every sample: its axis scales and p chosen by leave-one-out
+  // ([variogram] anisotropy = true in the manifest), then held for the folds as p is.
+  BuildSettings full = BuildSettings::from(manifest);
+  full.mode = Mode::PerPose;
+  BuildReport report;
+  const std::shared_ptr<const Model> model = build_model(samples, full, progress, &report);
+  model->save(s.out / "walk-style.gmi");
+  out.axis_factors = report.axis_factors;
+  out.p = report.shape;
+  out.factor_criterion = report.p_criterion;
+
+  // The extremes alone: a sample set of the exhausted and active clips (aligned among
+  // themselves), for the middle style's prediction.
+  Manifest extremes = manifest;
+  extremes.clips.clear();
+  for (std::size_t c = 0; c < manifest.clips.size(); ++c)
+    if (style_index(manifest.clips[c].declared_values.at(0)) != 1)
+      extremes.clips.push_back(manifest.clips[c]);
+  extremes.groups.clear();
+  const SampleSet ext_samples = prepare_samples(extremes, progress);
+
+  const std::vector<Mode> modes = s.modes.empty() ? comparison_modes() : s.modes;
+  for (Mode mode : modes) {
+    BuildSettings bs = BuildSettings::from(manifest);
+    bs.mode = mode;
+    bs.anisotropy = false;  // the baselines keep the samples' standard deviations
+    if (mode == Mode::PerPose) {
+      bs.axis_factors = report.axis_factors;
+      bs.variogram.p.fixed = report.shape;
+    }
+    const LooResult loo = leave_one_out(samples, bs, feet, fss, progress);
+    Measured all, per[3];
+    for (int i = 0; i < N; ++i) {
+      const LooSample& r = loo.samples[static_cast<std::size_t>(i)];
+      for (Measured* m : {&all, &per[style[static_cast<std::size_t>(i)]]})
+        m->add(r.pose_error, r.jitter, r.control_error, r.sliding,
+               captured[static_cast<std::size_t>(i)]);
+    }
+    out.loo.push_back(all.row(mode, "all"));
+    for (int k = 0; k < 3; ++k) out.loo.push_back(per[k].row(mode, kStyles[k]));
+
+    // The normal clips from a model of the other two styles only (its own choices by
+    // leave-one-out on them, as a user building that manifest would get).
+    BuildSettings es = BuildSettings::from(extremes);
+    es.mode = mode;
+    if (mode != Mode::PerPose) es.anisotropy = false;
+    progress.stage(std::string("normal from exhausted and active, ") +
+                       std::string(to_string(mode)),
+                   0);
+    SilentProgress quiet;
+    Synthesizer syn(build_model(ext_samples, es, quiet));
+    Measured middle;
+    for (int x : by_style[1]) {
+      const Eigen::VectorXd c = samples.controls.row(x).transpose();
+      const Motion m = syn.synthesize(c);
+      const Motion& truth = samples.clips[static_cast<std::size_t>(x)];
+      const double cj = jitter(truth, root);
+      middle.add(sample_pose_error(samples, m, x), cj > 0 ? jitter(m, root) / cj : 0,
+                 displacement_error(m, c.head<2>(), root, samples.manifest.extractor.gait_strides),
+                 foot_sliding(m, feet, fss), captured[static_cast<std::size_t>(x)]);
+    }
+    out.middle.push_back(middle.row(mode, "normal"));
+    progress.finish("pose error " + sfmt("%.2f", out.middle.back().pose_error));
+  }
+
+  // In-between styles at one displacement, beside the captured styles' clips nearest to it.
+  Synthesizer syn(model);
+  std::vector<Motion> shown;
+  for (double e : s.energies) {
+    Eigen::Vector3d c(s.at[0], s.at[1], e);
+    Motion m = syn.synthesize(c);
+    StyleLevel l;
+    l.name = "energy " + sfmt("%g", e);
+    l.energy = e;
+    l.gait = gait_measures(m, root, left, *neck);
+    l.displacement = align::window_displacement(m, root, samples.manifest.extractor.gait_strides);
+    out.levels.push_back(l);
+    save_bvh(m, s.out / "styles" / ("energy-" + sfmt("%g", e) + ".bvh"));
+    shown.push_back(std::move(m));
+  }
+  constexpr int kNearest = 5;
+  std::vector<int> nearest_clip(3);
+  for (int k = 0; k < 3; ++k) {
+    std::vector<std::pair<double, int>> d;
+    for (int i : by_style[k])
+      d.emplace_back((samples.controls.row(i).head<2>().transpose() - s.at).norm(), i);
+    std::sort(d.begin(), d.end());
+    d.resize(std::min<std::size_t>(d.size(), kNearest));
+    nearest_clip[static_cast<std::size_t>(k)] = d.front().second;
+    StyleLevel l;
+    l.name = std::string("captured ") + kStyles[k];
+    l.energy = kEnergy[k];
+    l.captured = true;
+    l.clips = static_cast<int>(d.size());
+    l.gait.trunk_curve.assign(50, 0.0);
+    for (const auto& [dist, i] : d) {
+      const GaitMeasures g =
+          gait_measures(samples.clips[static_cast<std::size_t>(i)], root, left, *neck);
+      const double w = 1.0 / l.clips;
+      l.gait.step_length += w * g.step_length;
+      l.gait.cadence += w * g.cadence;
+      l.gait.trunk += w * g.trunk;
+      for (int t = 0; t < 50; ++t) l.gait.trunk_curve[t] += w * g.trunk_curve[t];
+      l.displacement += w * samples.controls.row(i).head<2>().transpose();
+    }
+    out.levels.push_back(l);
+  }
+
+  // The figure: the synthesized energies (top row) and the captured clip of each style nearest
+  // the displacement (bottom row), with the measures against the energy.
+  out.figure = s.figure.empty() ? s.out / "styles.png" : s.figure;
+  {
+    plot::Figure fig(2100, 760, 2, 6);
+    fig.set_title("In-between styles: the 3D walk model (forward, left, energy) at forward " +
+                  sfmt("%g", s.at[0]) + " cm, left " + sfmt("%g", s.at[1]) +
+                  " cm; captured clips below");
+    const std::size_t E = s.energies.size();
+    for (std::size_t k = 0; k < std::min<std::size_t>(E, 5); ++k) {
+      plot::Axes& ax = fig.axes(0, static_cast<int>(k));
+      draw_walk(ax, shown[k], root, plot::viridis(0.85 * s.energies[k]));
+      ax.set_title("synthesized, energy " + sfmt("%g", s.energies[k]));
+    }
+    plot::Axes& tc = fig.axes(0, 5);
+    std::vector<double> t(50);
+    for (int k = 0; k < 50; ++k) t[static_cast<std::size_t>(k)] = k / 49.0;
+    for (const StyleLevel& l : out.levels) {
+      plot::LineOptions lo;
+      lo.color = plot::viridis(0.85 * l.energy);
+      lo.dashed = l.captured;
+      tc.line(t, l.gait.trunk_curve, lo);
+    }
+    tc.set_title("trunk inclination (dashed: captured)");
+    tc.set_xlabel("normalized time");
+    tc.set_ylabel("deg forward");
+    for (int k = 0; k < 3; ++k) {
+      plot::Axes& ax = fig.axes(1, k);
+      const int i = nearest_clip[static_cast<std::size_t>(k)];
+      draw_walk(ax, samples.clips[static_cast<std::size_t>(i)], root,
+                plot::viridis(0.85 * kEnergy[k]));
+      ax.set_title(std::string("captured ") + kStyles[k] + ": " +
+                   sfmt("%.0f", samples.controls(i, 0)) + ", " +
+                   sfmt("%.0f", samples.controls(i, 1)) + " cm");
+    }
+    struct Panel {
+      const char* title;
+      const char* unit;
+      double GaitMeasures::*field;
+    };
+    const Panel panels[] = {{"step length", "cm", &GaitMeasures::step_length},
+                            {"cadence", "steps/min", &GaitMeasures::cadence},
+                            {"mean trunk inclination", "deg forward", &GaitMeasures::trunk}};
+    for (int k = 0; k < 3; ++k) {
+      plot::Axes& ax = fig.axes(1, 3 + k);
+      std::vector<double> xe, ye, xc, yc;
+      for (const StyleLevel& l : out.levels)
+        (l.captured ? xc : xe).push_back(l.energy),
+            (l.captured ? yc : ye).push_back(l.gait.*panels[k].field);
+      plot::LineOptions lo;
+      lo.label = "synthesized";
+      lo.markers = true;
+      ax.line(xe, ye, lo);
+      plot::ScatterOptions so;
+      so.label = "captured (5 nearest clips)";
+      so.radius = 5;
+      ax.scatter(xc, yc, so);
+      ax.set_title(panels[k].title);
+      ax.set_xlabel("energy");
+      ax.set_ylabel(panels[k].unit);
+    }
+    fig.save(out.figure);
+  }
+
+  // The tables.
+  std::ostringstream md;
+  md << "| mode | style | clips | pose error cm | jitter / capture's (mean / max) | displacement "
+        "error cm (mean / max) | foot sliding cm/contact: planted / ankle | captured clips: "
+        "planted / ankle |\n|---|---|---|---|---|---|---|---|\n";
+  auto row_md = [&](const StyleLooRow& r) {
+    md << "| " << to_string(r.mode) << " | " << r.style << " | " << r.clips << " | "
+       << sfmt("%.2f", r.pose_error) << " | " << sfmt("%.2f", r.jitter_mean) << " / "
+       << sfmt("%.2f", r.jitter_max) << " | " << sfmt("%.2f", r.displacement_mean) << " / "
+       << sfmt("%.2f", r.displacement_max) << " | " << sfmt("%.2f", r.sliding.planted_per_contact())
+       << " / " << sfmt("%.2f", r.sliding.per_contact()) << " | "
+       << sfmt("%.2f", r.captured.planted_per_contact()) << " / "
+       << sfmt("%.2f", r.captured.per_contact()) << " |\n";
+  };
+  for (const StyleLooRow& r : out.loo) row_md(r);
+  std::string factors;
+  for (double f : out.axis_factors) factors += (factors.empty() ? "" : ", ") + sfmt("%g", f);
+  md << "\nLeave-one-out over " << N << " clips (" << by_style[0].size() << " exhausted, "
+     << by_style[1].size() << " normal, " << by_style[2].size()
+     << " active), control (forward, left, energy): each clip dropped, the model rebuilt from the "
+        "others, synthesized at its control and compared with the captured window (columns as "
+        "in gmi demo --walk). Per-pose axis factors (forward, left, energy) "
+     << factors << " times the samples' standard deviations ("
+     << sfmt("%.3g", samples.scales[0]) << " cm, " << sfmt("%.3g", samples.scales[1]) << " cm, "
+     << sfmt("%.3g", samples.scales[2]) << "), p = " << out.p.name() << ", chosen on all clips by "
+     << out.factor_criterion << "; the baselines keep the standard deviations.\n\n";
+  md << "The normal clips from the exhausted and active clips only (a model of those "
+     << ext_samples.size() << ", its own choices by leave-one-out):\n\n"
+     << "| mode | normal from the extremes: pose error cm | leave-one-out with all three styles "
+        "cm | ratio | jitter (mean / max) | displacement cm (mean / max) | sliding planted / ankle "
+        "|\n|---|---|---|---|---|---|---|\n";
+  for (std::size_t k = 0; k < out.middle.size(); ++k) {
+    const StyleLooRow& m = out.middle[k];
+    const StyleLooRow& l = out.loo[4 * k + 2];  // the normal row of the same mode
+    md << "| " << to_string(m.mode) << " | " << sfmt("%.2f", m.pose_error) << " | "
+       << sfmt("%.2f", l.pose_error) << " | " << sfmt("%.2f", m.pose_error / l.pose_error)
+       << " | " << sfmt("%.2f", m.jitter_mean) << " / " << sfmt("%.2f", m.jitter_max) << " | "
+       << sfmt("%.2f", m.displacement_mean) << " / " << sfmt("%.2f", m.displacement_max) << " | "
+       << sfmt("%.2f", m.sliding.planted_per_contact()) << " / "
+       << sfmt("%.2f", m.sliding.per_contact()) << " |\n";
+  }
+  md << "\nIn-between styles (per-pose, at forward " << sfmt("%g", s.at[0]) << ", left "
+     << sfmt("%g", s.at[1]) << " cm), beside each captured style's " << kNearest
+     << " clips nearest that displacement:\n\n"
+     << "| motion | displacement cm | step length cm | cadence steps/min | trunk inclination deg "
+        "|\n|---|---|---|---|---|\n";
+  for (const StyleLevel& l : out.levels)
+    md << "| " << l.name << (l.captured ? " (" + std::to_string(l.clips) + " clips, mean)" : "")
+       << " | " << sfmt("%.1f", l.displacement[0]) << ", " << sfmt("%.1f", l.displacement[1])
+       << " | " << sfmt("%.1f", l.gait.step_length) << " | " << sfmt("%.1f", l.gait.cadence)
+       << " | " << sfmt("%.1f", l.gait.trunk) << " |\n";
+  md << "\nStep length: the mean of the window's 4 steps (two strides from a left touchdown to "
+        "the left touchdown that ends it): the left foot's travel along the body root's over 4, "
+        "so at one displacement it is about a quarter of it whatever the energy; cadence: the 4 "
+        "steps over the window's duration; trunk inclination: body "
+        "root to Neck, forward of vertical in the direction of travel, mean over the window. "
+        "Figure: "
+     << out.figure.string() << ".\n";
+  out.table = md.str();
+  out.table_md = s.out / "table.md";
+  write_file_atomic(out.table_md, out.table);
+  return out;
+}
+
+}  // namespace gmi::eval
