@@ -181,3 +181,24 @@ if(TARGET gmi)
                STDOUT_RE "leave-one-out .p = 0[.]5.: pose error, file units^^[|] dataset-2_walk-turn-left_normal_012 [|] 1[.]259 [|]^^mean over samples: 2[.]173\n"
                PROPERTIES FIXTURES_REQUIRED cli_walk_demo)
 endif()
+
+# Issue 30: the style axis. gmi demo --walk --style on a reduced subset (4 walks of each style:
+# forward and left measured, energy declared per group), per style and overall, the normal walks
+# from the other two styles, the in-between energies at forward 210, left 0 cm and the figure; the
+# full run (74 walks) is docs/results.md's. Its options need --walk and --style (usage errors).
+if(TARGET gmi)
+  set(_st ${CMAKE_CURRENT_BINARY_DIR}/cli_style)
+  gmi_cli_test(NAME cli.demo.walk_style
+               ARGS demo --walk --style --per-style 4 --modes per-pose -q -o ${_st}
+                    --data ${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset
+               STDOUT_RE "[|] per-pose [|] all [|] 12 [|] [0-9.]+ [|]^^[|] per-pose [|] exhausted [|] 4 [|]^^[|] per-pose [|] normal [|] 4 [|]^^[|] per-pose [|] active [|] 4 [|]^^Per-pose axis factors .forward, left, energy.^^The normal clips from the exhausted and active clips only .a model of those 8^^[|] energy 0[.]25 [|] 210[.][0-9], -?0[.][0-9] [|]^^[|] captured active .4 clips, mean. [|]"
+               CLEAN ${_st}
+               EXISTS ${_st}/walk-style.toml ${_st}/walk-style.gmi ${_st}/table.md ${_st}/styles.png
+                      ${_st}/styles/energy-0.75.bvh)
+  gmi_cli_test(NAME cli.demo.style_needs_walk ARGS demo --style RC 2 STDERR_ONE_LINE
+               STDERR_RE "--style requires --walk")
+  gmi_cli_test(NAME cli.demo.per_style_needs_style ARGS demo --walk --per-style 3 RC 2
+               STDERR_ONE_LINE STDERR_RE "--per-style requires --style")
+  gmi_cli_test(NAME cli.demo.style_not_footprints ARGS demo --walk --style --footprints RC 2
+               STDERR_ONE_LINE STDERR_RE "--footprints excludes --style")
+endif()

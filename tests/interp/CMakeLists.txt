@@ -25,6 +25,20 @@ if(TARGET gmi)
                EXISTS ${_d}/m.gmi
                PROPERTIES FIXTURES_REQUIRED cli_interp_family FIXTURES_SETUP cli_interp_model)
   # Without -q: the summary line and where the time went.
+  # Issue 30: the manifest reference's example of a declared axis runs: 9 real walks, forward
+  # and left measured, energy declared per [[group]]; gmi model marks the declared axis, and an
+  # aimed synthesis between the styles keeps energy at 0.25.
+  set(_we ${PROJECT_SOURCE_DIR}/examples/walk-energy.toml)
+  gmi_cli_test(NAME cli.interp.declared_build ARGS build ${_we} -o ${_d}/energy.gmi -q
+               EXISTS ${_d}/energy.gmi
+               PROPERTIES FIXTURES_REQUIRED cli_interp_family FIXTURES_SETUP cli_interp_energy)
+  gmi_cli_test(NAME cli.interp.declared_model ARGS model ${_d}/energy.gmi
+               STDOUT_RE "control axes: forward .cm., left .cm., energy .declared.^^  energy +bounds .0, 1., scale 0[.]433"
+               PROPERTIES FIXTURES_REQUIRED cli_interp_energy)
+  gmi_cli_test(NAME cli.interp.declared_aim ARGS synth ${_d}/energy.gmi --at 210,0,0.25 --aim
+                    -o ${_d}/tired.bvh
+               STDOUT_RE "achieved 210,[-0-9.e]+,0[.]25 "
+               EXISTS ${_d}/tired.bvh PROPERTIES FIXTURES_REQUIRED cli_interp_energy)
   gmi_cli_test(NAME cli.interp.build_timing ARGS build ${_d}/fam/reach.toml -o ${_d}/m15.gmi --p 1.5
                STDOUT_RE "wrote [^\n]*m15.gmi: 8 samples, [0-9]+ frames, [0-9]+ channels, mode per-pose, p = 1.5\n  [0-9.]+ s in all: reading and aligning [0-9.]+ s, choosing p 0\\.00 s, kernels [0-9.]+ s \\([0-9.]+ ms per frame\\)"
                EXISTS ${_d}/m15.gmi
