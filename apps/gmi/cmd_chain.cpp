@@ -136,11 +136,16 @@ void register_chain(CLI::App& app) {
         "  rho frames  end-target\n");
     for (std::size_t k = 0; k < r.segments.size(); ++k) {
       const auto& g = r.segments[k];
-      std::printf("%7zu %9.1f %9.1f %11.1f %11.1f %11.1f %11.1f %6.2f %6.3f %6d %11.2f%s%s\n",
+      // A model's declared axes (a style) after the displacement: their values per segment.
+      std::string declared;
+      for (Eigen::Index d = 2; d < g.control.size(); ++d)
+        declared += "  " + model->axes()[static_cast<std::size_t>(d)] + " " +
+                    gmi::shortest(g.control[d]);
+      std::printf("%7zu %9.1f %9.1f %11.1f %11.1f %11.1f %11.1f %6.2f %6.3f %6d %11.2f%s%s%s\n",
                   k + 1, g.path_control[0], g.path_control[1], g.control[0], g.control[1],
-                  g.achieved[0], g.achieved[1], (g.achieved - g.control).norm(), g.rho, g.frames,
-                  (g.end - g.target).norm(), g.clamped ? "  clamped" : "",
-                  g.extrapolated ? "  extrapolated" : "");
+                  g.achieved[0], g.achieved[1], (g.achieved - g.control.head(2)).norm(), g.rho,
+                  g.frames, (g.end - g.target).norm(), g.clamped ? "  clamped" : "",
+                  g.extrapolated ? "  extrapolated" : "", declared.c_str());
     }
     std::printf(
         "path: %.1f long; end %.2f from the requested end (%.2f per 1000); distance from the "

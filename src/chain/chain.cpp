@@ -58,11 +58,23 @@ Path parse_path(const std::string& text, const std::string& source) {
     const std::string where = source + ":" + std::to_string(number);
     line = trim(line);
     if (line.empty() || line[0] == '#') continue;
-    const auto comma = line.find(',');
-    if (comma == std::string::npos || line.find(',', comma + 1) != std::string::npos)
-      fail(where, "expected two comma-separated fields, got '" + printable(line) + "'",
-           "rows are 'forward,left' displacements or 'x,z' floor points");
-    const std::string a = trim(line.substr(0, comma)), b = trim(line.substr(comma + 1));
+    std::vector<std::string> fields;
+    for (std::size_t from = 0;;) {
+      const auto comma = line.find(',', from);
+      fields.push_back(trim(line.substr(from, comma == std::string::npos ? comma : comma - from)));
+      if (comma == std::string::npos) break;
+      from = comma + 1;
+    }
+    const std::size_t want = 2 + path.declared.size();
+    if (fields.size() < 2 || (header && fields.size() != want))
+      fail(where,
+           want == 2 ? "expected two comma-separated fields, got '" + printable(line) + "'"
+                     : "expected " + std::to_string(want) +
+                           " comma-separated fields (as the header), got '" + printable(line) +
+                           "'",
+           "rows are 'forward,left' displacements or 'x,z' floor points, then the values of the "
+           "header's declared axes");
+    const std::string a = fields[0], b = fields[1];
     if (!header) {
       if (a == "forward" && b == "left")
         path.kind = Path::Kind::Displacements;
@@ -71,7 +83,15 @@ Path parse_path(const std::string& text, const std::string& source) {
       else
         fail(where, "unknown header '" + printable(line) + "'",
              "the first line is 'forward,left' (two-stride displacements) or 'x,z' / 'x,y' (a "
-             "floor polyline)");
+             "floor polyline), then any declared axes of the model (e.g. forward,left,energy)");
+      for (std::size_t k = 2; k < fields.size(); ++k) {
+        if (fields[k].empty() ||
+            std::find(fields.begin(), fields.begin() + static_cast<long>(k), fields[k]) !=
+                fields.begin() + static_cast<long>(k))
+          fail(where, "header column " + std::to_string(k + 1) + " '" + printable(fields[k]) +
+                          "' must name a declared axis once");
+        path.declared.push_back(fields[k]);
+      }
       second = b;
       header = true;
       continue;
@@ -79,6 +99,11 @@ Path parse_path(const std::string& text, const std::string& source) {
     Eigen::Vector2d row;
     if (!parse_number(a, row[0]) || !parse_number(b, row[1]))
       fail(where, "expected two finite numbers, got '" + printable(line) + "'");
+    Eigen::VectorXd values(static_cast<Eigen::Index>(path.declared.size()));
+    for (std::size_t k = 0; k < path.declared.size(); ++k)
+      if (!parse_number(fields[2 + k], values[static_cast<Eigen::Index>(k)]))
+        fail(where, "'" + path.declared[k] + "' must be a finite number, got '" +
+                        printable(fields[2 + k]) + "'");
     const bool disp = path.kind == Path::Kind::Displacements;
     for (int k = 0; k < 2; ++k)
       if (!(std::abs(row[k]) <= kMaxPathCoordinate))
@@ -88,6 +113,7 @@ Path parse_path(const std::string& text, const std::string& source) {
                  (disp ? "displacement" : "floor coordinate") + " a chain walks",
              "give the path in its model's units");
     path.rows.push_back(row);
+    path.values.push_back(values);
   }
   if (!header) fail(source, "no header line", "start with 'forward,left' or 'x,z'");
   if (path.rows.empty()) fail(source, "the path has no rows");
@@ -243,13 +269,41 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
                        const ChainSettings& settings) {
   const Model& m = *model;
   const int K = m.extractor().gait_strides;
-  if (K < 2 || m.dimension() != 2)
+  if (K < 2 || m.dimension() < 2)
     fail("chain", "model '" + m.name() + "' is not a gait model of two-stride windows",
          "chain a model built with [alignment] gait = true, strides >= 2 and two control axes "
          "(forward, left)");
   if (m.extractor().kind != ExtractorKind::RootDisplacement)
     fail("chain", "model '" + m.name() + "' is not controlled by its root displacement",
          "chain a walk model with extractor = \"root-displacement\"");
+  // Axes after (forward, left) are declared (a style): the path gives them per row.
+  const int extra = m.dimension() - 2;
+  {
+    const std::string where = path.source.empty() ? std::string("chain") : path.source;
+    std::string names;
+    for (int d = 2; d < m.dimension(); ++d) names += (names.empty() ? "" : ",") + m.axes()[d];
+    if (static_cast<int>(path.declared.size()) != extra)
+      fail(where,
+           "the path gives " + std::to_string(path.declared.size()) +
+               " declared value(s) per row, model '" + m.name() + "' has " +
+               std::to_string(extra) + " declared axis/axes" +
+               (extra ? " (" + names + ")" : std::string()),
+           extra ? "add the columns to the header: forward,left," + names + " (or x,z," + names +
+                       ")"
+                 : std::string("a path of two columns"));
+    for (int d = 0; d < extra; ++d)
+      if (path.declared[static_cast<std::size_t>(d)] != m.axes()[static_cast<std::size_t>(2 + d)])
+        fail(where, "header column " + std::to_string(d + 3) + " '" +
+                        path.declared[static_cast<std::size_t>(d)] + "' is not the model's axis '" +
+                        m.axes()[static_cast<std::size_t>(2 + d)] + "'",
+             "name the model's declared axes in order: " + names);
+    if (!(path.values.size() == path.rows.size() || (extra == 0 && path.values.empty())))
+      fail(where, "the path's declared values are not one per row");
+  }
+  // One (possibly empty) vector of declared values per row (a path built in code may leave them
+  // out when it has none).
+  std::vector<Eigen::VectorXd> values = path.values;
+  if (values.empty()) values.assign(path.rows.size(), Eigen::VectorXd());
   if (settings.segments < 0) fail("chain", "the number of segments is negative");
   const Floor floor(m.skeleton()->up());
   const int body_root = m.body_root();
@@ -260,7 +314,7 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
   // The samples' two-stride distances: the scale of a segment.
   double mean_d = 0, min_d = INFINITY;
   for (int i = 0; i < m.samples(); ++i) {
-    const double d = m.controls().row(i).norm();
+    const double d = m.controls().row(i).head<2>().norm();
     mean_d += d / m.samples();
     min_d = std::min(min_d, d);
   }
@@ -314,10 +368,13 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
     return out;
   };
   auto add_segment = [&](const Eigen::Vector2d& c, const Eigen::Vector2d& asked, bool cut,
-                         const Eigen::Vector2d& target, const align::FloorPlacement& start) {
+                         const Eigen::Vector2d& target, const align::FloorPlacement& start,
+                         const Eigen::VectorXd& declared) {
     SegmentReport r;
-    r.control = c;
-    r.path_control = asked;
+    r.control.resize(2 + extra);
+    r.control << c, declared;
+    r.path_control.resize(2 + extra);
+    r.path_control << asked, declared;
     r.clamped = cut;
     r.target = target;
     r.start = start;
@@ -358,14 +415,15 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
       const Eigen::Vector2d& row = path.rows[k];
       if (k == 0 || !settings.closed_loop) {  // the first segment starts on the plan
         if (k > 0) f = next_frame();
-        add_segment(row, row, false, k == 0 ? ends[k] : f.floor + floor.world(f.heading, row), f);
+        add_segment(row, row, false, k == 0 ? ends[k] : f.floor + floor.world(f.heading, row), f,
+                    values[k]);
         continue;
       }
       // Closed loop: from where the chain is, the displacement to the planned window end.
       f = next_frame();
       bool cut = false;
       const Eigen::Vector2d c = keep_in_bounds(floor.local(f.heading, ends[k] - f.floor), row, cut);
-      add_segment(c, row, cut, ends[k], f);
+      add_segment(c, row, cut, ends[k], f, values[k]);
     }
   } else {
     const Polyline line(path.rows);
@@ -385,6 +443,19 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
       fail("chain", buf,
            n > 1 ? "use fewer segments or a longer path" : "give a path at least that long");
     }
+    // The declared values at arc length a of the path as given (its points, repeats included).
+    std::vector<double> arc(path.rows.size(), 0.0);
+    for (std::size_t i = 1; i < path.rows.size(); ++i)
+      arc[i] = arc[i - 1] + (path.rows[i] - path.rows[i - 1]).norm();
+    auto values_at = [&](double a) -> Eigen::VectorXd {
+      if (extra == 0 || a <= 0) return values.front();
+      for (std::size_t i = 1; i < arc.size(); ++i)
+        if (a <= arc[i] && arc[i] > arc[i - 1]) {
+          const double w = (a - arc[i - 1]) / (arc[i] - arc[i - 1]);
+          return (1 - w) * values[i - 1] + w * values[i];
+        }
+      return values.back();
+    };
     align::FloorPlacement f;
     f.floor = line.at(0);
     f.heading = floor.heading(line.at(stride) - f.floor);
@@ -397,7 +468,7 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
       const int remaining = (n - k) * (K - 1) + 1;  // strides still to walk
       const double target = std::min(length, a + K * (length - a) / remaining);
       const Eigen::Vector2d c = floor.local(f.heading, line.at(target) - f.floor);
-      add_segment(c, c, false, line.at(target), f);
+      add_segment(c, c, false, line.at(target), f, values_at(target));
     }
     out.requested = line.p;
   }

@@ -269,6 +269,24 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
   out.axis_factors = report.axis_factors;
   out.p = report.shape;
   out.factor_criterion = report.p_criterion;
+  // The search's scores at the chosen p: each axis's factors with the others at their choice
+  // (forward first, then energy; left keeps 1).
+  for (int axis : {0, 2}) {
+    std::string text;
+    for (const auto& [f, shape, score] : report.anisotropy_scores) {
+      if (shape.name() != report.shape.name()) continue;
+      bool others = true;
+      for (int d = 0; d < 3; ++d)
+        if (d != axis)
+          others = others && f[static_cast<std::size_t>(d)] ==
+                                 (axis == 0 && d == 2 ? 1.0 : report.axis_factors[d]);
+      if (others)
+        text += (text.empty() ? "" : ", ") + sfmt("x%g", f[static_cast<std::size_t>(axis)]) + " " +
+                sfmt("%.3f", score);
+    }
+    out.factor_scores += std::string(out.factor_scores.empty() ? "" : "; ") +
+                         (axis == 0 ? "forward " : "energy ") + text;
+  }
 
   // The extremes alone: a sample set of the exhausted and active clips (aligned among
   // themselves), for the middle style's prediction.
@@ -456,7 +474,10 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
      << factors << " times the samples' standard deviations ("
      << sfmt("%.3g", samples.scales[0]) << " cm, " << sfmt("%.3g", samples.scales[1]) << " cm, "
      << sfmt("%.3g", samples.scales[2]) << "), p = " << out.p.name() << ", chosen on all clips by "
-     << out.factor_criterion << "; the baselines keep the standard deviations.\n\n";
+     << out.factor_criterion << " (leave-one-out "
+     << (out.factor_criterion.starts_with("constraint") ? "displacement" : "body joint positions'")
+     << " error, cm, at p = " << out.p.name()
+     << ": " << out.factor_scores << "); the baselines keep the standard deviations.\n\n";
   md << "The normal clips from the exhausted and active clips only (a model of those "
      << ext_samples.size() << ", its own choices by leave-one-out):\n\n"
      << "| mode | normal from the extremes: pose error cm | leave-one-out with all three styles "

@@ -404,3 +404,101 @@ TEST(ChainPath, CsvFormsAndErrors) {
 }
 
 }  // namespace
+
+// Issue 30: a walk that tires. A model of 9 Bandai walks of three styles (forward, left measured;
+// energy declared per group: exhausted 0, normal 0.5, active 1), chained along a path whose
+// third column is the energy of each segment: every segment is synthesized at its row's energy,
+// the tired segments take longer, and the chain still ends where it is asked.
+TEST(ChainStyle, EnergyChangesAlongThePath) {
+  const gmi::Manifest flat = gmi::test::bandai_walk_manifest(
+      "chain_style", "flat",
+      {"dataset-2_walk_exhausted_001", "dataset-2_walk-turn-left_exhausted_005",
+       "dataset-2_walk-turn-right_exhausted_009", "dataset-2_walk_normal_004",
+       "dataset-2_walk-turn-left_normal_033", "dataset-2_walk-turn-right_normal_001",
+       "dataset-2_walk_active_003", "dataset-2_walk-turn-left_active_006",
+       "dataset-2_walk-turn-right_active_002"});
+  gmi::Manifest m = flat;
+  m.name = "styles";
+  m.axes.push_back("energy");
+  m.units.push_back("");
+  m.declared = {"energy"};
+  const char* styles[] = {"exhausted", "normal", "active"};
+  for (int k = 0; k < 3; ++k) {
+    gmi::ManifestGroup g;
+    g.clips = {std::string("*_") + styles[k] + "_*"};
+    g.declared = {{"energy", 0.5 * k}};
+    m.groups.push_back(g);
+  }
+  m.path = gmi::test::scratch("chain_style") / "styles.toml";
+  gmi::write_manifest(m);
+  const gmi::Manifest loaded = gmi::load_manifest(m.path);
+  gmi::SilentProgress quiet;
+  gmi::BuildSettings bs = gmi::BuildSettings::from(loaded);
+  bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.0);
+  const auto model = gmi::build_model(gmi::prepare_samples(loaded, quiet), bs, quiet);
+
+  const gmi::chain::Path tiring = gmi::chain::parse_path(
+      "forward,left,energy\n220,0,1\n215,0,0.75\n210,0,0.5\n205,0,0.25\n200,0,0\n", "tire.csv");
+  ASSERT_EQ(tiring.declared, std::vector<std::string>{"energy"});
+  const auto chain = gmi::chain::chain_walk(model, tiring);
+  ASSERT_EQ(chain.segments.size(), 5u);
+  // The same path at a constant energy 1, for comparison.
+  const auto brisk = gmi::chain::chain_walk(
+      model, gmi::chain::parse_path(
+                 "forward,left,energy\n220,0,1\n215,0,1\n210,0,1\n205,0,1\n200,0,1\n", "b.csv"));
+  gmi::Synthesizer syn(model);
+  for (std::size_t k = 0; k < 5; ++k) {
+    const auto& g = chain.segments[k];
+    ASSERT_EQ(g.control.size(), 3);
+    EXPECT_EQ(g.control[2], 1 - 0.25 * static_cast<double>(k));
+    EXPECT_EQ(g.path_control[2], g.control[2]);
+    // Each segment is the model's motion at its control (forward, left from the closed loop).
+    const gmi::Motion alone = syn.synthesize(g.control, g.start);
+    ASSERT_EQ(alone.frames, g.frames);
+    const auto& seg = chain.segment_motions[k];
+    EXPECT_LT((alone.translations.back() - seg.translations.back()).norm(), 1e-9) << k;
+    // Its achieved displacement is what it was asked (the measured axes; 0.1-1.1 cm measured).
+    EXPECT_LT((g.achieved - g.control.head(2)).norm(), 2.0) << k;
+  }
+  // The tiring walk slows down: from energy 0.5 on its segments take longer than the brisk
+  // chain's at the same displacements (measured 59, 59, 62 frames against 54, 54, 54).
+  for (std::size_t k = 2; k < 5; ++k)
+    EXPECT_GT(chain.segments[k].frames, brisk.segments[k].frames + 2) << k;
+  EXPECT_EQ(chain.segments[0].frames, brisk.segments[0].frames);
+
+  // A polyline carries the energy at its points; each segment takes it at its target.
+  const auto line = gmi::chain::chain_walk(
+      model, gmi::chain::parse_path("x,z,energy\n0,0,1\n0,800,0\n", "line.csv"));
+  ASSERT_GE(line.segments.size(), 3u);
+  for (std::size_t k = 1; k < line.segments.size(); ++k)
+    EXPECT_LT(line.segments[k].control[2], line.segments[k - 1].control[2]) << k;
+  EXPECT_GT(line.segments.front().control[2], 0.5);
+  EXPECT_EQ(line.segments.back().control[2], 0);
+
+  auto what = [&](const std::string& text) {
+    try {
+      gmi::chain::chain_walk(model, gmi::chain::parse_path(text, "p.csv"));
+    } catch (const gmi::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(what("forward,left\n220,0\n")
+                .find("p.csv: the path gives 0 declared value(s) per row, model 'styles' has 1 "
+                      "declared axis/axes (energy) (hint: add the columns to the header: "
+                      "forward,left,energy"),
+            std::string::npos)
+      << what("forward,left\n220,0\n");
+  EXPECT_NE(what("forward,left,mood\n220,0,1\n")
+                .find("p.csv: header column 3 'mood' is not the model's axis 'energy'"),
+            std::string::npos);
+  EXPECT_NE(what("forward,left,energy\n220,0\n")
+                .find("p.csv:2: expected 3 comma-separated fields (as the header), got '220,0'"),
+            std::string::npos);
+  EXPECT_NE(what("forward,left,energy\n220,0,high\n")
+                .find("p.csv:2: 'energy' must be a finite number, got 'high'"),
+            std::string::npos);
+  EXPECT_NE(what("forward,left,energy,energy\n220,0,1,1\n")
+                .find("p.csv:1: header column 4 'energy' must name a declared axis once"),
+            std::string::npos);
+}

@@ -45,6 +45,13 @@ struct Path {
   // Displacements: (forward, left) per segment, the model's control units (cm). Polyline: floor
   // points, (x, z) for a Y-up skeleton, (x, y) for Z-up, file units.
   std::vector<Eigen::Vector2d> rows;
+  // Declared axes (a style such as energy) given along the way: the header's columns after the
+  // first two name them (the model's declared axes, in order: `forward,left,energy`,
+  // `x,z,energy`), and every row gives their values, `values[k]` for `rows[k]`. A displacement
+  // row's segment is synthesized at its values; a polyline's segment at the values interpolated
+  // (by arc length) at its target point. Empty for a two-column path.
+  std::vector<std::string> declared;
+  std::vector<Eigen::VectorXd> values;
   std::string source;  // the file it was read from, for messages ("" when built in code)
 };
 
@@ -54,8 +61,9 @@ struct Path {
 inline constexpr double kMaxPathCoordinate = 1e9;
 
 // CSV text: '#' comments and blank lines skipped; the first other line is the header,
-// `forward,left` for displacements or `x,z` / `x,y` for a polyline; then one row of two finite
-// numbers within +-kMaxPathCoordinate per line. Throws gmi::Error naming `source`:line for
+// `forward,left` for displacements or `x,z` / `x,y` for a polyline, optionally followed by the
+// names of declared axes (Path::declared); then one row per line of as many finite numbers, the
+// first two within +-kMaxPathCoordinate. Throws gmi::Error naming `source`:line for
 // anything else, and for an empty list.
 Path parse_path(const std::string& text, const std::string& source);
 Path load_path(const std::filesystem::path& file);
@@ -79,7 +87,7 @@ struct ChainSettings {
 };
 
 struct SegmentReport {
-  Eigen::VectorXd control;      // (forward, left) requested of the model for the segment
+  Eigen::VectorXd control;      // (forward, left[, declared values]) requested of the model
   // What the path asked of the segment: its row for a displacement list; for a polyline the
   // same as control. The closed-loop request differs from the row by the correction, kept
   // inside the samples' bounds on every axis (or no further out than the row itself).

@@ -123,6 +123,7 @@ struct WalkStyleResult {
   std::vector<double> axis_factors;     // the per-pose model's (forward, left, energy)
   geostat::VariogramShape p;            // the per-pose model's
   std::string factor_criterion;         // what chose them (BuildReport::p_criterion)
+  std::string factor_scores;            // the search's scores at that p, per searched axis
   std::vector<StyleLevel> levels;       // the synthesized energies, then the captured styles
   std::filesystem::path table_md, manifest, figure;
   std::string table;
