@@ -273,16 +273,19 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
   // (forward first, then energy; left keeps 1).
   for (int axis : {0, 2}) {
     std::string text;
+    std::vector<double> listed;
     for (const auto& [f, shape, score] : report.anisotropy_scores) {
       if (shape.name() != report.shape.name()) continue;
+      const double factor = f[static_cast<std::size_t>(axis)];
+      if (std::find(listed.begin(), listed.end(), factor) != listed.end()) continue;
       bool others = true;
       for (int d = 0; d < 3; ++d)
         if (d != axis)
           others = others && f[static_cast<std::size_t>(d)] ==
                                  (axis == 0 && d == 2 ? 1.0 : report.axis_factors[d]);
-      if (others)
-        text += (text.empty() ? "" : ", ") + sfmt("x%g", f[static_cast<std::size_t>(axis)]) + " " +
-                sfmt("%.3f", score);
+      if (!others) continue;
+      listed.push_back(factor);
+      text += (text.empty() ? "" : ", ") + sfmt("x%g", factor) + " " + sfmt("%.3f", score);
     }
     out.factor_scores += std::string(out.factor_scores.empty() ? "" : "; ") +
                          (axis == 0 ? "forward " : "energy ") + text;

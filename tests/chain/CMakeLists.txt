@@ -14,6 +14,25 @@ if(TARGET gmi)
                RC 1 STDERR_ONE_LINE STDOUT_EMPTY ABSENT ${_o}
                STDERR_RE "gmi: error: chain: model 'reach' is not a gait model"
                PROPERTIES FIXTURES_REQUIRED cli_interp_model)
+  # Issue 30: a walk that tires, on the 9-walk model of examples/walk-energy.toml (forward, left
+  # measured, energy declared; tests/interp's CLI fixture): each segment's energy printed as the
+  # path gives it; a two-column path on that model refused with one line.
+  set(_e ${PROJECT_BINARY_DIR}/tests/interp/cli_interp/energy.gmi)
+  set(_tire ${CMAKE_CURRENT_BINARY_DIR}/tire)
+  gmi_cli_test(NAME cli.chain.style_along_the_way
+               ARGS chain^^${_e}^^--path^^${PROJECT_SOURCE_DIR}/tests/data/chain/tiring.csv^^-o^^${_tire}/tire.bvh
+               CLEAN ${_tire} EXISTS ${_tire}/tire.bvh
+               STDOUT_RE "  1 +230[.]0 +0[.]0 [^
+]*  energy 1
+^^  6 +205[.]0 +0[.]0 [^
+]*  energy 0
+"
+               PROPERTIES FIXTURES_REQUIRED cli_interp_energy)
+  gmi_cli_test(NAME cli.chain.style_columns_missing
+               ARGS chain^^${_e}^^--path^^${PROJECT_SOURCE_DIR}/tests/data/chain/turns.csv^^-o^^${_o}
+               RC 1 STDERR_ONE_LINE STDOUT_EMPTY ABSENT ${_o}
+               STDERR_RE "turns[.]csv: the path gives 0 declared value[(]s[)] per row, model 'walk-energy' has 1 declared axis/axes [(]energy[)]"
+               PROPERTIES FIXTURES_REQUIRED cli_interp_energy)
   # Issue 24, item 15: inputs refused before the model is walked (any model: these come first),
   # one line naming the option or the CSV line, nothing written. --track naming -o's or --plot's
   # file was silently overwritten; --segments with a displacement list silently ignored; a 1e300
