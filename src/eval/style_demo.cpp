@@ -34,7 +34,9 @@ constexpr const char* kStyles[] = {"exhausted", "normal", "active"};
 constexpr double kEnergy[] = {0, 0.5, 1};
 
 // 0, 1, 2 for exhausted, normal, active by the declared energy.
-int style_index(double energy) { return energy < 0.25 ? 0 : energy < 0.75 ? 1 : 2; }
+int style_index(double energy) {
+  return energy < 0.25 ? 0 : energy < 0.75 ? 1 : 2;
+}
 
 std::string take(int k) {
   char buf[8];
@@ -103,19 +105,32 @@ Vec3 joint_at(const Eigen::MatrixXd& p, int frame, int joint) {
 }  // namespace
 
 std::vector<std::string> walk_normal_clips() {
-  return {"dataset-2_walk_normal_001",           "dataset-2_walk_normal_004",
-          "dataset-2_walk_normal_007",           "dataset-2_walk_normal_013",
-          "dataset-2_walk_normal_017",           "dataset-2_walk_normal_022",
-          "dataset-2_walk-turn-left_normal_001",  "dataset-2_walk-turn-left_normal_006",
-          "dataset-2_walk-turn-left_normal_012",  "dataset-2_walk-turn-left_normal_013",
-          "dataset-2_walk-turn-left_normal_018",  "dataset-2_walk-turn-left_normal_020",
-          "dataset-2_walk-turn-left_normal_024",  "dataset-2_walk-turn-left_normal_031",
-          "dataset-2_walk-turn-left_normal_033",  "dataset-2_walk-turn-left_normal_034",
-          "dataset-2_walk-turn-right_normal_001", "dataset-2_walk-turn-right_normal_005",
-          "dataset-2_walk-turn-right_normal_009", "dataset-2_walk-turn-right_normal_010",
-          "dataset-2_walk-turn-right_normal_013", "dataset-2_walk-turn-right_normal_021",
-          "dataset-2_walk-turn-right_normal_025", "dataset-2_walk-turn-right_normal_026",
-          "dataset-2_walk-turn-right_normal_033", "dataset-2_walk-turn-right_normal_034"};
+  return {"dataset-2_walk_normal_001",
+          "dataset-2_walk_normal_004",
+          "dataset-2_walk_normal_007",
+          "dataset-2_walk_normal_013",
+          "dataset-2_walk_normal_017",
+          "dataset-2_walk_normal_022",
+          "dataset-2_walk-turn-left_normal_001",
+          "dataset-2_walk-turn-left_normal_006",
+          "dataset-2_walk-turn-left_normal_012",
+          "dataset-2_walk-turn-left_normal_013",
+          "dataset-2_walk-turn-left_normal_018",
+          "dataset-2_walk-turn-left_normal_020",
+          "dataset-2_walk-turn-left_normal_024",
+          "dataset-2_walk-turn-left_normal_031",
+          "dataset-2_walk-turn-left_normal_033",
+          "dataset-2_walk-turn-left_normal_034",
+          "dataset-2_walk-turn-right_normal_001",
+          "dataset-2_walk-turn-right_normal_005",
+          "dataset-2_walk-turn-right_normal_009",
+          "dataset-2_walk-turn-right_normal_010",
+          "dataset-2_walk-turn-right_normal_013",
+          "dataset-2_walk-turn-right_normal_021",
+          "dataset-2_walk-turn-right_normal_025",
+          "dataset-2_walk-turn-right_normal_026",
+          "dataset-2_walk-turn-right_normal_033",
+          "dataset-2_walk-turn-right_normal_034"};
 }
 
 std::string walk_style_manifest_text(const fs::path& data, int per_style) {
@@ -164,7 +179,8 @@ GaitMeasures gait_measures(const Motion& m, int body_root, int left, int neck) {
   // travel, over 4 (contact detection on the fast walks misses touchdowns, so no step is timed).
   const Vec3 travel = flat(joint_at(p, last, body_root) - joint_at(p, 0, body_root));
   if (travel.norm() > 0)
-    g.step_length = flat(joint_at(p, last, left) - joint_at(p, 0, left)).dot(travel.normalized()) / 4;
+    g.step_length =
+        flat(joint_at(p, last, left) - joint_at(p, 0, left)).dot(travel.normalized()) / 4;
   g.cadence = 60.0 * 4.0 / (last * m.frame_time);
   // Trunk: body root to neck, forward of vertical in the direction of travel (+-5 frames).
   std::vector<double> incl(static_cast<std::size_t>(m.frames));
@@ -326,8 +342,7 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
     BuildSettings es = BuildSettings::from(extremes);
     es.mode = mode;
     if (mode != Mode::PerPose) es.anisotropy = false;
-    progress.stage(std::string("normal from exhausted and active, ") +
-                       std::string(to_string(mode)),
+    progress.stage(std::string("normal from exhausted and active, ") + std::string(to_string(mode)),
                    0);
     SilentProgress quiet;
     Synthesizer syn(build_model(ext_samples, es, quiet));
@@ -474,13 +489,13 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
      << " active), control (forward, left, energy): each clip dropped, the model rebuilt from the "
         "others, synthesized at its control and compared with the captured window (columns as "
         "in gmi demo --walk). Per-pose axis factors (forward, left, energy) "
-     << factors << " times the samples' standard deviations ("
-     << sfmt("%.3g", samples.scales[0]) << " cm, " << sfmt("%.3g", samples.scales[1]) << " cm, "
-     << sfmt("%.3g", samples.scales[2]) << "), p = " << out.p.name() << ", chosen on all clips by "
-     << out.factor_criterion << " (leave-one-out "
+     << factors << " times the samples' standard deviations (" << sfmt("%.3g", samples.scales[0])
+     << " cm, " << sfmt("%.3g", samples.scales[1]) << " cm, " << sfmt("%.3g", samples.scales[2])
+     << "), p = " << out.p.name() << ", chosen on all clips by " << out.factor_criterion
+     << " (leave-one-out "
      << (out.factor_criterion.starts_with("constraint") ? "displacement" : "body joint positions'")
-     << " error, cm, at p = " << out.p.name()
-     << ": " << out.factor_scores << "); the baselines keep the standard deviations.\n\n";
+     << " error, cm, at p = " << out.p.name() << ": " << out.factor_scores
+     << "); the baselines keep the standard deviations.\n\n";
   md << "The normal clips from the exhausted and active clips only (a model of those "
      << ext_samples.size() << ", its own choices by leave-one-out):\n\n"
      << "| mode | normal from the extremes: pose error cm | leave-one-out with all three styles "
@@ -490,8 +505,8 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
     const StyleLooRow& m = out.middle[k];
     const StyleLooRow& l = out.loo[4 * k + 2];  // the normal row of the same mode
     md << "| " << to_string(m.mode) << " | " << sfmt("%.2f", m.pose_error) << " | "
-       << sfmt("%.2f", l.pose_error) << " | " << sfmt("%.2f", m.pose_error / l.pose_error)
-       << " | " << sfmt("%.2f", m.jitter_mean) << " / " << sfmt("%.2f", m.jitter_max) << " | "
+       << sfmt("%.2f", l.pose_error) << " | " << sfmt("%.2f", m.pose_error / l.pose_error) << " | "
+       << sfmt("%.2f", m.jitter_mean) << " / " << sfmt("%.2f", m.jitter_max) << " | "
        << sfmt("%.2f", m.displacement_mean) << " / " << sfmt("%.2f", m.displacement_max) << " | "
        << sfmt("%.2f", m.sliding.planted_per_contact()) << " / "
        << sfmt("%.2f", m.sliding.per_contact()) << " |\n";

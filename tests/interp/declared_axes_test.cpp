@@ -37,8 +37,8 @@ const char* kDeclaredHead =
 std::string walk_clips(int n, const std::string& style) {
   std::string s;
   for (int i = 0; i < n; ++i)
-    s += "[[clip]]\nname = \"w_" + style + "_" + std::to_string(i) + "\"\nfile = \"w" +
-         style + std::to_string(i) + ".bvh\"\n";
+    s += "[[clip]]\nname = \"w_" + style + "_" + std::to_string(i) + "\"\nfile = \"w" + style +
+         std::to_string(i) + ".bvh\"\n";
   return s;
 }
 
@@ -121,20 +121,21 @@ TEST(DeclaredAxes, EveryMistakeNamesFileLineAndField) {
                              "[[group]]\nclips = [\"w_a_1\"]\ndeclared = { energy = 1 }\n"),
               HasSubstr("/tmp/m.toml:9: clip 'w_a_1' gets declared 'energy' from two [[group]]s, "
                         "/tmp/m.toml:21 and /tmp/m.toml:24"));
-  EXPECT_THAT(declared_error(std::string(kDeclaredHead) + walk_clips(5, "a") +
-                             "[[clip]]\nname = \"w_c\"\nfile = \"c.bvh\"\ncontrol = [1, 2, 3]\n" +
-                             groups),
-              HasSubstr("/tmp/m.toml:21: clip 'w_c' gives 'control' (every axis), and the "
-                        "[[group]] at /tmp/m.toml:25 declares 'energy' for it"));
+  EXPECT_THAT(
+      declared_error(std::string(kDeclaredHead) + walk_clips(5, "a") +
+                     "[[clip]]\nname = \"w_c\"\nfile = \"c.bvh\"\ncontrol = [1, 2, 3]\n" + groups),
+      HasSubstr("/tmp/m.toml:21: clip 'w_c' gives 'control' (every axis), and the "
+                "[[group]] at /tmp/m.toml:25 declares 'energy' for it"));
   EXPECT_THAT(declared_error(std::string(kDeclaredHead) + walk_clips(5, "a") +
                              "[[clip]]\nfile = \"c.bvh\"\ncontrol = [1, 2, 3]\n"
                              "declared = { energy = 1 }\n"),
               HasSubstr("/tmp/m.toml:24: clip 'c' gives both 'control' (every axis) and "
                         "'declared'"));
-  EXPECT_THAT(declared_error("[control]\naxes = [\"a\", \"b\"]\nextractor = "
-                             "\"root-displacement\"\n" +
-                             walk_clips(4, "a") + "[[group]]\nclips = \"w_*\"\ndeclared = { a = 1 }\n"),
-              HasSubstr("/tmp/m.toml:16: [[group]] without declared axes"));
+  EXPECT_THAT(
+      declared_error("[control]\naxes = [\"a\", \"b\"]\nextractor = "
+                     "\"root-displacement\"\n" +
+                     walk_clips(4, "a") + "[[group]]\nclips = \"w_*\"\ndeclared = { a = 1 }\n"),
+      HasSubstr("/tmp/m.toml:16: [[group]] without declared axes"));
   EXPECT_THAT(declared_error(std::string(kDeclaredHead) + walk_clips(5, "a") +
                              "[[group]]\ndeclared = { energy = 1 }\n"),
               HasSubstr("/tmp/m.toml:21: [[group]] without 'clips'"));
@@ -161,12 +162,15 @@ TEST(DeclaredAxes, ExplicitFamiliesMayDeclareEveryAxis) {
 // 2D walk manifest measures, it reproduces its samples, and aiming corrects the measured axes
 // while the declared one stays as asked.
 TEST(DeclaredAxes, RealWalksOfThreeStylesBuildA3DModel) {
-  const std::vector<std::string> clips = {
-      "dataset-2_walk_exhausted_001",          "dataset-2_walk-turn-left_exhausted_005",
-      "dataset-2_walk-turn-right_exhausted_009", "dataset-2_walk_normal_004",
-      "dataset-2_walk-turn-left_normal_033",     "dataset-2_walk-turn-right_normal_001",
-      "dataset-2_walk_active_003",               "dataset-2_walk-turn-left_active_006",
-      "dataset-2_walk-turn-right_active_002"};
+  const std::vector<std::string> clips = {"dataset-2_walk_exhausted_001",
+                                          "dataset-2_walk-turn-left_exhausted_005",
+                                          "dataset-2_walk-turn-right_exhausted_009",
+                                          "dataset-2_walk_normal_004",
+                                          "dataset-2_walk-turn-left_normal_033",
+                                          "dataset-2_walk-turn-right_normal_001",
+                                          "dataset-2_walk_active_003",
+                                          "dataset-2_walk-turn-left_active_006",
+                                          "dataset-2_walk-turn-right_active_002"};
   const gmi::Manifest flat = gmi::test::bandai_walk_manifest("declared_walks", "flat", clips);
   gmi::Manifest m = flat;
   m.name = "styles";
@@ -190,8 +194,7 @@ TEST(DeclaredAxes, RealWalksOfThreeStylesBuildA3DModel) {
   ASSERT_EQ(samples.controls.cols(), 3);
   for (int i = 0; i < 9; ++i) {
     EXPECT_EQ(samples.controls(i, 2), 0.5 * (i / 3)) << samples.names[i];
-    EXPECT_NEAR((samples.controls.row(i).head<2>() - flat_samples.controls.row(i)).norm(), 0,
-                1e-9);
+    EXPECT_NEAR((samples.controls.row(i).head<2>() - flat_samples.controls.row(i)).norm(), 0, 1e-9);
   }
   gmi::BuildSettings bs = gmi::BuildSettings::from(loaded);
   bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.0);
@@ -211,9 +214,9 @@ TEST(DeclaredAxes, RealWalksOfThreeStylesBuildA3DModel) {
   const int x = 4;  // dataset-2_walk-turn-left_normal_033: forward 192, left 103 cm
   const Eigen::VectorXd c = samples.controls.row(x).transpose();
   const gmi::Motion at_sample = syn.synthesize(c);
-  EXPECT_LT(gmi::pose_error(at_sample, samples.clips[x], samples.body_root,
-                            gmi::PoseErrorSettings{2}),
-            0.5);
+  EXPECT_LT(
+      gmi::pose_error(at_sample, samples.clips[x], samples.body_root, gmi::PoseErrorSettings{2}),
+      0.5);
   EXPECT_LT(gmi::displacement_error(at_sample, c.head<2>(), samples.body_root, 2), 1.0);
   // Aimed between the styles: the measured axes corrected, energy kept.
   const Eigen::Vector3d target(210, 0, 0.25);
@@ -222,8 +225,7 @@ TEST(DeclaredAxes, RealWalksOfThreeStylesBuildA3DModel) {
   EXPECT_EQ(a.control[2], 0.25);
   EXPECT_EQ(a.achieved[2], 0.25);
   EXPECT_LE(a.error, a.plain_error);
-  EXPECT_NEAR((gmi::align::window_displacement(a.motion, samples.body_root, 2) -
-               target.head<2>())
-                  .norm(),
-              0, 0.5);
+  EXPECT_NEAR(
+      (gmi::align::window_displacement(a.motion, samples.body_root, 2) - target.head<2>()).norm(),
+      0, 0.5);
 }
