@@ -139,8 +139,8 @@ void register_chain(CLI::App& app) {
       // A model's declared axes (a style) after the displacement: their values per segment.
       std::string declared;
       for (Eigen::Index d = 2; d < g.control.size(); ++d)
-        declared += "  " + model->axes()[static_cast<std::size_t>(d)] + " " +
-                    gmi::shortest(g.control[d]);
+        declared +=
+            "  " + model->axes()[static_cast<std::size_t>(d)] + " " + gmi::shortest(g.control[d]);
       std::printf("%7zu %9.1f %9.1f %11.1f %11.1f %11.1f %11.1f %6.2f %6.3f %6d %11.2f%s%s%s\n",
                   k + 1, g.path_control[0], g.path_control[1], g.control[0], g.control[1],
                   g.achieved[0], g.achieved[1], (g.achieved - g.control.head(2)).norm(), g.rho,

@@ -36,7 +36,8 @@ void register_demo(CLI::App& app) {
       "per group of clips (exhausted 0, normal 0.5, active 1; the manifest it writes shows how),\n"
       "per style and overall; then the normal clips synthesized from a model of the other two\n"
       "styles only, and energies 0, 0.25, 0.5, 0.75, 1 at one displacement with their step\n"
-      "length, cadence and trunk inclination beside the captured styles' (a figure, styles.png).\n\n"
+      "length, cadence and trunk inclination beside the captured styles' (a figure, "
+      "styles.png).\n\n"
       "Examples:\n  gmi demo\n  gmi demo --out /tmp/demo --evaluations 2000\n"
       "  gmi demo --out /tmp/demo-sph --p sph\n  gmi demo --out /tmp/demo-iso --isotropic\n"
       "  gmi demo --out /tmp/demo-plain --no-aim\n"
@@ -105,8 +106,7 @@ void register_demo(CLI::App& app) {
       ->check(CLI::Range(0, 26))
       ->needs(style_opt);
   auto at = std::make_shared<std::vector<double>>(std::vector<double>{210, 0});
-  cmd->add_option("--at", *at,
-                  "with --walk --style: forward,left (cm) of the in-between styles")
+  cmd->add_option("--at", *at, "with --walk --style: forward,left (cm) of the in-between styles")
       ->delimiter(',')
       ->expected(2)
       ->check(CLI::Range(-1e6, 1e6))
@@ -143,7 +143,8 @@ void register_demo(CLI::App& app) {
       s.at = Eigen::Vector2d((*at)[0], (*at)[1]);
       s.figure = *plot;
       for (const auto& name : *modes) s.modes.push_back(*parse_mode(name));
-      s.out = out->empty() ? std::filesystem::path("out/demo-walk-style") : std::filesystem::path(*out);
+      s.out =
+          out->empty() ? std::filesystem::path("out/demo-walk-style") : std::filesystem::path(*out);
       if (!std::filesystem::is_directory(s.data))
         fail(s.data.string(), "no such folder", "pass --data DIR with the Bandai walking clips");
       auto r = eval::run_walk_style_demo(s, progress);

@@ -70,8 +70,7 @@ Path parse_path(const std::string& text, const std::string& source) {
       fail(where,
            want == 2 ? "expected two comma-separated fields, got '" + printable(line) + "'"
                      : "expected " + std::to_string(want) +
-                           " comma-separated fields (as the header), got '" + printable(line) +
-                           "'",
+                           " comma-separated fields (as the header), got '" + printable(line) + "'",
            "rows are 'forward,left' displacements or 'x,z' floor points, then the values of the "
            "header's declared axes");
     const std::string a = fields[0], b = fields[1];
@@ -85,9 +84,8 @@ Path parse_path(const std::string& text, const std::string& source) {
              "the first line is 'forward,left' (two-stride displacements) or 'x,z' / 'x,y' (a "
              "floor polyline), then any declared axes of the model (e.g. forward,left,energy)");
       for (std::size_t k = 2; k < fields.size(); ++k) {
-        if (fields[k].empty() ||
-            std::find(fields.begin(), fields.begin() + static_cast<long>(k), fields[k]) !=
-                fields.begin() + static_cast<long>(k))
+        if (fields[k].empty() || std::find(fields.begin(), fields.begin() + static_cast<long>(k),
+                                           fields[k]) != fields.begin() + static_cast<long>(k))
           fail(where, "header column " + std::to_string(k + 1) + " '" + printable(fields[k]) +
                           "' must name a declared axis once");
         path.declared.push_back(fields[k]);
@@ -285,17 +283,17 @@ ChainResult chain_walk(std::shared_ptr<const Model> model, const Path& path,
     if (static_cast<int>(path.declared.size()) != extra)
       fail(where,
            "the path gives " + std::to_string(path.declared.size()) +
-               " declared value(s) per row, model '" + m.name() + "' has " +
-               std::to_string(extra) + " declared axis/axes" +
-               (extra ? " (" + names + ")" : std::string()),
-           extra ? "add the columns to the header: forward,left," + names + " (or x,z," + names +
-                       ")"
-                 : std::string("a path of two columns"));
+               " declared value(s) per row, model '" + m.name() + "' has " + std::to_string(extra) +
+               " declared axis/axes" + (extra ? " (" + names + ")" : std::string()),
+           extra
+               ? "add the columns to the header: forward,left," + names + " (or x,z," + names + ")"
+               : std::string("a path of two columns"));
     for (int d = 0; d < extra; ++d)
       if (path.declared[static_cast<std::size_t>(d)] != m.axes()[static_cast<std::size_t>(2 + d)])
-        fail(where, "header column " + std::to_string(d + 3) + " '" +
-                        path.declared[static_cast<std::size_t>(d)] + "' is not the model's axis '" +
-                        m.axes()[static_cast<std::size_t>(2 + d)] + "'",
+        fail(where,
+             "header column " + std::to_string(d + 3) + " '" +
+                 path.declared[static_cast<std::size_t>(d)] + "' is not the model's axis '" +
+                 m.axes()[static_cast<std::size_t>(2 + d)] + "'",
              "name the model's declared axes in order: " + names);
     if (!(path.values.size() == path.rows.size() || (extra == 0 && path.values.empty())))
       fail(where, "the path's declared values are not one per row");

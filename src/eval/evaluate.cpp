@@ -221,8 +221,8 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
     const double captured_jitter = jitter(captured, samples.body_root);
     row.jitter = captured_jitter > 0 ? jitter(m, samples.body_root) / captured_jitter : 0.0;
     if (kind == ExtractorKind::RootDisplacement) {
-      row.control_error = displacement_error(m, c.head<2>(), model->body_root(),
-                                             model->extractor().gait_strides);
+      row.control_error =
+          displacement_error(m, c.head<2>(), model->body_root(), model->extractor().gait_strides);
     } else if (kind != ExtractorKind::Explicit) {
       Eigen::VectorXd ch = extract_control(m, model->extractor(), model->body_root(), row.name);
       row.control_error = (ch - c.head(ch.size())).norm();  // the measured axes

@@ -82,8 +82,8 @@ AimResult aim_with(const std::function<Motion(const Eigen::VectorXd&)>& synthesi
     achieved = u;
     achieved.head(K) = measured.head(K);
     ++out.syntheses;
-    return Eigen::VectorXd(control_difference(extractor, measured.head(K), target)
-                               .cwiseQuotient(range.head(K)));
+    return Eigen::VectorXd(
+        control_difference(extractor, measured.head(K), target).cwiseQuotient(range.head(K)));
   };
   auto small = [&](const Eigen::VectorXd& e) {
     return e.cwiseAbs().maxCoeff() <= settings.tolerance;

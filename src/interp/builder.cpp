@@ -579,8 +579,8 @@ std::optional<AnisotropyChoice> choose_anisotropy(const Subset& sub, BuildSettin
                                    : positions(settings, shape);
           report.anisotropy_scores.emplace_back(trial, shape, score);
           worst = std::max(worst, score);
-          if (score < best.score) best.factors = trial, best.shape = shape, best.score = score,
-                                  chosen = trial;
+          if (score < best.score)
+            best.factors = trial, best.shape = shape, best.score = score, chosen = trial;
         }
       }
       factors = chosen;

@@ -202,14 +202,15 @@ std::vector<std::pair<std::string, double>> read_declared_values(const Reader& r
   for (auto&& [k, v] : *t) {
     const std::string key(k.str());
     if (std::find(m.declared.begin(), m.declared.end(), key) == m.declared.end())
-      fail(r.where(v), what + ": '" + printable(key) + "' is not a declared axis",
-           m.declared.empty() ? std::string("list it in [control] declared")
-                              : "declared axes: " + [&] {
-                                  std::string list;
-                                  for (const auto& d : m.declared)
-                                    list += (list.empty() ? "" : ", ") + d;
-                                  return list;
-                                }());
+      fail(
+          r.where(v), what + ": '" + printable(key) + "' is not a declared axis",
+          m.declared.empty() ? std::string("list it in [control] declared")
+                             : "declared axes: " + [&] {
+                                 std::string list;
+                                 for (const auto& d : m.declared)
+                                   list += (list.empty() ? "" : ", ") + d;
+                                 return list;
+                               }());
     if (!(v.is_integer() || v.is_floating_point()))
       fail(r.where(v), what + ": declared '" + key + "' must be a number");
     const double x = *v.value<double>();
@@ -255,8 +256,7 @@ void read_control(const Reader& r, const toml::table& root, Manifest& m) {
   if (m.extractor.kind == ExtractorKind::EndEffector && m.extractor.joint.empty())
     fail(r.where(*control, "extractor"), "the end-effector extractor needs 'joint'");
   read_declared_axes(r, *control, m);
-  if (m.extractor.kind != ExtractorKind::Explicit &&
-      m.extractor.dimension() != m.measured()) {
+  if (m.extractor.kind != ExtractorKind::Explicit && m.extractor.dimension() != m.measured()) {
     const std::string measures = "extractor \"" + std::string(to_string(m.extractor.kind)) +
                                  "\" measures " + std::to_string(m.extractor.dimension()) +
                                  " value(s) but 'axes' has " + std::to_string(m.axes.size());
@@ -508,12 +508,14 @@ void resolve_declared(const Reader& r, Manifest& m) {
         for (const auto& [k, v] : g.declared) gives = gives || k == axis;
         if (!gives) continue;
         if (c.control)
-          fail(where, "clip '" + c.name + "' gives 'control' (every axis), and the [[group]] at " +
-                          at(r.file(), g.line) + " declares '" + axis + "' for it",
+          fail(where,
+               "clip '" + c.name + "' gives 'control' (every axis), and the [[group]] at " +
+                   at(r.file(), g.line) + " declares '" + axis + "' for it",
                "give the clip one of them: drop its 'control' or keep it out of the group");
         if (from && !value)
-          fail(where, "clip '" + c.name + "' gets declared '" + axis + "' from two [[group]]s, " +
-                          at(r.file(), from->line) + " and " + at(r.file(), g.line),
+          fail(where,
+               "clip '" + c.name + "' gets declared '" + axis + "' from two [[group]]s, " +
+                   at(r.file(), from->line) + " and " + at(r.file(), g.line),
                "make the groups' patterns disjoint, or give the clip its own declared value");
         if (!from) from = &g;
       }

@@ -87,7 +87,7 @@ struct ChainSettings {
 };
 
 struct SegmentReport {
-  Eigen::VectorXd control;      // (forward, left[, declared values]) requested of the model
+  Eigen::VectorXd control;  // (forward, left[, declared values]) requested of the model
   // What the path asked of the segment: its row for a displacement list; for a polyline the
   // same as control. The closed-loop request differs from the row by the correction, kept
   // inside the samples' bounds on every axis (or no further out than the row itself).

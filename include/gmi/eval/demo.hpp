@@ -112,19 +112,19 @@ struct StyleLevel {
   std::string name;  // "energy 0.25" or the captured style's name
   double energy = 0;
   bool captured = false;
-  int clips = 1;        // captured: how many clips are averaged
-  GaitMeasures gait;    // synthesized at WalkStyleSettings::at, or the captured clips' mean
+  int clips = 1;      // captured: how many clips are averaged
+  GaitMeasures gait;  // synthesized at WalkStyleSettings::at, or the captured clips' mean
   Eigen::Vector2d displacement{0, 0};  // achieved (synthesized) or the clips' mean (captured)
 };
 
 struct WalkStyleResult {
-  std::vector<StyleLooRow> loo;         // per mode: all, exhausted, normal, active
-  std::vector<StyleLooRow> middle;      // per mode: the normal clips from the other two styles
-  std::vector<double> axis_factors;     // the per-pose model's (forward, left, energy)
-  geostat::VariogramShape p;            // the per-pose model's
-  std::string factor_criterion;         // what chose them (BuildReport::p_criterion)
-  std::string factor_scores;            // the search's scores at that p, per searched axis
-  std::vector<StyleLevel> levels;       // the synthesized energies, then the captured styles
+  std::vector<StyleLooRow> loo;      // per mode: all, exhausted, normal, active
+  std::vector<StyleLooRow> middle;   // per mode: the normal clips from the other two styles
+  std::vector<double> axis_factors;  // the per-pose model's (forward, left, energy)
+  geostat::VariogramShape p;         // the per-pose model's
+  std::string factor_criterion;      // what chose them (BuildReport::p_criterion)
+  std::string factor_scores;         // the search's scores at that p, per searched axis
+  std::vector<StyleLevel> levels;    // the synthesized energies, then the captured styles
   std::filesystem::path table_md, manifest, figure;
   std::string table;
 };
