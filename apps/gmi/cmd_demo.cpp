@@ -19,6 +19,10 @@ struct Options {
   std::string out, data = "../shared/data/mocap/bandai-namco-research-motiondataset", p = "auto";
   int samples = 16, evaluations = 500;
   std::uint64_t seed = 1;
+  int per_style = 0;
+  std::vector<double> at{210, 0};
+  std::string plot;
+  bool style = false;
   bool walk = false, steer = false, quiet = false, footprints = false, carry = false, isotropic = false,
        no_aim = false, no_keyframes = false;
   std::vector<std::string> modes;
@@ -50,6 +54,22 @@ void run_walk(const Options& o, Progress& progress) {
   auto r = eval::run_walk_demo(s, progress);
   std::printf("\n%s\ntable: %s and %s\nmanifest: %s\n", r.table.c_str(), r.table_md.c_str(),
               r.table_csv.c_str(), r.manifest.c_str());
+}
+
+void run_walk_style(const Options& o, Progress& progress) {
+  eval::WalkStyleSettings s;
+  s.data = o.data;
+  s.per_style = o.per_style;
+  s.at = Eigen::Vector2d(o.at[0], o.at[1]);
+  s.figure = o.plot;
+  for (const auto& name : o.modes) s.modes.push_back(*parse_mode(name));
+  s.out = o.out.empty() ? std::filesystem::path("out/demo-walk-style") : std::filesystem::path(o.out);
+  if (!std::filesystem::is_directory(s.data))
+    fail(s.data.string(), "no such folder", "pass --data DIR with the Bandai walking clips");
+  auto r = eval::run_walk_style_demo(s, progress);
+  std::printf("\n%s\ntable: %s\nmanifest: %s\nmodel: %s\nfigure: %s\n", r.table.c_str(),
+              r.table_md.c_str(), r.manifest.c_str(), (s.out / "walk-style.gmi").c_str(),
+              r.figure.c_str());
 }
 
 void run_steer(const Options& o, Progress& progress) {
@@ -101,12 +121,21 @@ void register_demo(CLI::App& app) {
       "  foot sliding: horizontal travel per contact of the planted point (the toe while it is\n"
       "    down, else the ankle) and of the ankle;\n"
       "  aligned_joint_error_cm (CSV only): the body joints' global position error on the\n"
-      "    aligned timeline, before the time warp, against the clip's aligned poses.\n\n"
+      "    aligned timeline, before the time warp, against the clip's aligned poses.\n"
+      "With --walk --style, the same over 74 walks of three styles (24 exhausted, 26 normal, 24\n"
+      "active) with control (forward, left, energy): forward and left measured, energy declared\n"
+      "per group of clips (exhausted 0, normal 0.5, active 1; the manifest it writes shows how),\n"
+      "per style and overall; then the normal clips synthesized from a model of the other two\n"
+      "styles only, and energies 0, 0.25, 0.5, 0.75, 1 at one displacement with their step\n"
+      "length, cadence and trunk inclination beside the captured styles' (a figure, "
+      "styles.png).\n\n"
       "Examples:\n  gmi demo\n  gmi demo --out /tmp/demo --evaluations 2000\n"
       "  gmi demo --out /tmp/demo-sph --p sph\n  gmi demo --out /tmp/demo-iso --isotropic\n"
       "  gmi demo --out /tmp/demo-plain --no-aim\n"
       "  gmi demo --walk --data ../shared/data/mocap/bandai-namco-research-motiondataset\n"
-      "  gmi eval out/demo-walk/walk.toml --samples 100");
+      "  gmi eval out/demo-walk/walk.toml --samples 100\n"
+      "  gmi demo --walk --style --out /tmp/style --plot /tmp/style/styles.svg\n"
+      "  gmi demo --walk --style --per-style 6 --modes per-pose,rbf --out /tmp/style-small");
   auto o = std::make_shared<demo_cmd::Options>();
   cmd->add_option("--p", o->p, std::string("reaching models' ") + kShapeChoiceHelp)
       ->capture_default_str()
@@ -142,6 +171,28 @@ void register_demo(CLI::App& app) {
   cmd->add_flag("--footprints", o->footprints,
                 "with --walk: control = both feet's landing positions in the second stride (4D, "
                 "extractor \"footprints\") instead of the root displacement");
+  CLI::Option* style_opt =
+      cmd->add_flag("--style", o->style,
+                    "with --walk: the style family (forward, left, energy) of 74 walks in three "
+                    "styles, per style and overall, the middle style from the other two, and the "
+                    "in-between styles")
+          ->needs(cmd->get_option("--walk"))
+          ->excludes(cmd->get_option("--footprints"));
+  cmd->add_option("--per-style", o->per_style,
+                  "with --walk --style: this many clips of each style, spread over its list (a "
+                  "reduced run; default 0 = all)")
+      ->check(CLI::Range(0, 26))
+      ->needs(style_opt);
+  cmd->add_option("--at", o->at, "with --walk --style: forward,left (cm) of the in-between styles")
+      ->delimiter(',')
+      ->expected(2)
+      ->check(CLI::Range(-1e6, 1e6))
+      ->needs(style_opt)
+      ->capture_default_str();
+  cmd->add_option("--plot", o->plot,
+                  "with --walk --style: write the in-between styles' figure here (.png or .svg; "
+                  "default OUT/styles.png)")
+      ->needs(style_opt);
   cmd->add_option("--modes", o->modes, "with --walk: the modes to tabulate (default all five)")
       ->check(CLI::IsMember({"per-pose", "per-element", "rbf", "trend", "blend-space"}))
       ->delimiter(',');
@@ -151,6 +202,8 @@ void register_demo(CLI::App& app) {
       demo_cmd::run_carry(*o, cmd->count("--samples") > 0, progress);
     else if (o->steer)
       demo_cmd::run_steer(*o, progress);
+    else if (o->walk && o->style)
+      demo_cmd::run_walk_style(*o, progress);
     else if (o->walk)
       demo_cmd::run_walk(*o, progress);
     else
