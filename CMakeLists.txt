@@ -19,13 +19,21 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(CLI11 REQUIRED)
-find_package(nlohmann_json 3.10 REQUIRED)
-find_package(tomlplusplus REQUIRED)
-find_package(Qhull CONFIG REQUIRED)  # libqhull-dev: reentrant libqhull_r (blend-space Delaunay)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# The WebAssembly build (emcmake; `make wasm`, web/wasm/CMakeLists.txt): the runtime and the
+# page's binding only, with Eigen's headers from the host (header-only, no compiled code).
+if(EMSCRIPTEN)
+  find_path(GMI_EIGEN_INCLUDE Eigen/Core PATHS /usr/include/eigen3 NO_CMAKE_FIND_ROOT_PATH REQUIRED)
+  add_library(Eigen3::Eigen INTERFACE IMPORTED)
+  target_include_directories(Eigen3::Eigen SYSTEM INTERFACE ${GMI_EIGEN_INCLUDE})
+else()
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  find_package(tomlplusplus REQUIRED)
+  find_package(Qhull CONFIG REQUIRED)  # libqhull-dev: reentrant libqhull_r (blend-space Delaunay)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+endif()
 
 # Compile options every gmi target shares (a target, not global flags).
 add_library(gmi_options INTERFACE)
@@ -68,6 +76,11 @@ if(GMI_FUZZ)
 endif()
 
 include(cmake/GmiModule.cmake)
+
+if(EMSCRIPTEN)
+  add_subdirectory(web/wasm)
+  return()
+endif()
 
 add_subdirectory(src)
 add_subdirectory(apps/gmi)

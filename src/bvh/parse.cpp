@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "gmi/bvh/document.hpp"
+#include "gmi/core/charconv.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/core/limits.hpp"
@@ -119,7 +120,7 @@ class Parser {
   static bool parse_double(const char* b, const char* e, double& v) {
     if (b != e && *b == '+') ++b;
     if (b == e) return false;
-    const auto r = std::from_chars(b, e, v);
+    const auto r = gmi::from_chars(b, e, v);
     if (r.ec == std::errc::result_out_of_range) {
       v = INFINITY;  // reported as not finite
       return r.ptr == e;

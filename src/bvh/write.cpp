@@ -1,9 +1,9 @@
-#include <charconv>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "gmi/bvh/document.hpp"
+#include "gmi/core/charconv.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 
@@ -13,14 +13,12 @@ namespace {
 void append_number(std::string& out, double v, int precision) {
   if (v == 0) v = 0;  // no "-0"
   char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, precision);
-  out.append(buf, r.ptr);
+  out.append(buf, to_chars_general(buf, buf + sizeof buf, v, precision));
 }
 
 void append_shortest(std::string& out, double v) {
   char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
+  out.append(buf, to_chars_shortest(buf, buf + sizeof buf, v));
 }
 
 struct Writer {

@@ -1,1 +1,1 @@
-gmi_module(NAME core SOURCES error.cpp io.cpp progress.cpp)
+gmi_module(NAME core SOURCES error.cpp io.cpp progress.cpp charconv.cpp)

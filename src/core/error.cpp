@@ -1,7 +1,8 @@
 #include "gmi/core/error.hpp"
 
-#include <charconv>
 #include <cmath>
+
+#include "gmi/core/charconv.hpp"
 
 namespace gmi {
 
@@ -19,8 +20,7 @@ std::string shortest(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
+  return std::string(buf, to_chars_shortest(buf, buf + sizeof buf, v));
 }
 
 void fail(const std::string& where, const std::string& what, const std::string& hint) {

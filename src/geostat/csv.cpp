@@ -11,6 +11,7 @@
 #include <set>
 #include <string_view>
 
+#include "gmi/core/charconv.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/core/limits.hpp"
@@ -53,7 +54,7 @@ bool parse_field(std::string_view f, double& out) {
   while (!f.empty() && (f.front() == ' ' || f.front() == '\t')) f.remove_prefix(1);
   while (!f.empty() && (f.back() == ' ' || f.back() == '\t')) f.remove_suffix(1);
   if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = f.substr(1, f.size() - 2);
-  const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), out);
+  const auto [end, ec] = gmi::from_chars(f.data(), f.data() + f.size(), out);
   if (ec == std::errc() && end == f.data() + f.size()) return std::isfinite(out);
   return parse_number(std::string(f), out);
 }
@@ -61,7 +62,7 @@ bool parse_field(std::string_view f, double& out) {
 }  // namespace
 
 char* write_shortest(char* first, double v) {
-  return std::to_chars(first, first + kShortestChars, v).ptr;
+  return to_chars_shortest(first, first + kShortestChars, v);
 }
 
 NumericTable parse_csv(std::string text, const std::string& source) {
@@ -143,7 +144,7 @@ NumericTable parse_csv(std::shared_ptr<const FileBytes> bytes, const std::string
         const char* const e = line.data() + line.size();
         if (*b != ' ' && *b != '\t' && *b != '"') {
           double v = 0;
-          const auto [end, ec] = std::from_chars(b, e, v);
+          const auto [end, ec] = gmi::from_chars(b, e, v);
           if (ec == std::errc() && end != b && (end == e || *end == ',') && std::isfinite(v)) {
             put_value(nrows, k, v);
             ++k;

@@ -25,6 +25,9 @@ gmi_module(NAME runtime
   SOURCES mode.cpp extractor_settings.cpp rbf.cpp extract.cpp blend_space.cpp model_io.cpp
           synthesizer.cpp length_bound.cpp reliability_grid.cpp kernel_series.cpp aim.cpp
   DEPS Threads::Threads gmi::align gmi::geostat)
+if(EMSCRIPTEN)  # the WebAssembly build (web/wasm) has the runtime only
+  return()
+endif()
 # gmi::interp: the offline side of the interpolator (manifests, samples, the builder, the
 # blend-space triangulation with qhull, per-frame variograms) on the runtime.
 gmi_module(NAME interp

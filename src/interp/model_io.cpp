@@ -8,6 +8,7 @@
 #include <cstring>
 #include <utility>
 
+#include "gmi/core/charconv.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/core/limits.hpp"
@@ -75,8 +76,7 @@ constexpr double kMaxMagnitude = limits::kMaxCoordinate;
 // Shortest text that reads back as the same double ("-0", "1e+308", "0.1").
 std::string num(double v) {
   char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
+  return std::string(buf, to_chars_shortest(buf, buf + sizeof buf, v));
 }
 
 class ModelReader {

@@ -1,0 +1,294 @@
+// The page's runtime (docs/serve.md, "The page"): gmi::runtime compiled to WebAssembly, bound to
+// JavaScript with embind. One Runtime holds a model (loaded from the file's bytes) and a
+// Synthesizer; synthesize() fills flat buffers (joint positions, local rotations, the root's
+// translation, weights, rho per frame, the aligned frame of each output frame, foot contacts) that
+// the page reads as typed arrays over the module's memory, never as JSON. No exception crosses
+// into JavaScript: every call that can fail returns its one-line message ("" on success).
+
+#include <emscripten/bind.h>
+#include <emscripten/val.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <memory>
+#include <new>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gmi/align/contacts.hpp"
+#include "gmi/bvh/document.hpp"
+#include "gmi/core/error.hpp"
+#include "gmi/interp/extract.hpp"
+#include "gmi/interp/model.hpp"
+#include "gmi/interp/reliability_grid.hpp"
+#include "gmi/interp/synthesizer.hpp"
+#include "gmi/motion/bvh_io.hpp"
+
+namespace {
+
+using emscripten::val;
+
+// As gmi serve's API (server/limits.hpp, which the runtime does not link): a control may lie 5%
+// of an axis's range outside the samples' bounds.
+constexpr double kBoundsMargin = 0.05;
+
+template <class T>
+val view(const std::vector<T>& v) {
+  return val(emscripten::typed_memory_view(v.size(), v.data()));
+}
+
+val strings(const std::vector<std::string>& v) {
+  val a = val::array();
+  for (const auto& s : v) a.call<void>("push", s);
+  return a;
+}
+
+val numbers(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  val a = val::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.call<void>("push", v[i]);
+  return a;
+}
+
+// Runs `body`, turning every exception into its message ("" when none).
+template <class Body>
+std::string guarded(Body&& body) {
+  try {
+    body();
+    return {};
+  } catch (const std::bad_alloc&) {
+    return "out of memory";
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "unknown error";
+  }
+}
+
+class Runtime {
+ public:
+  // Loads a model from the bytes of its file (`source` names it in messages).
+  std::string open(const std::string& bytes, const std::string& source) {
+    return guarded([&] {
+      auto model = gmi::Model::deserialize(bytes, source);
+      auto synth = std::make_unique<gmi::Synthesizer>(model);  // ModelFault here, not later
+      model_ = std::move(model);
+      synth_ = std::move(synth);
+      frames_ = 0;
+      motion_.reset();
+    });
+  }
+
+  // The model's description (the fields of gmi serve's GET /api/model): read once per model.
+  val info() const {
+    val j = val::object();
+    if (!model_) return val::null();
+    const gmi::Model& m = *model_;
+    j.set("name", m.name());
+    j.set("mode", std::string(gmi::to_string(m.mode())));
+    const bool spherical = m.shape().type == gmi::geostat::ModelType::spherical;
+    j.set("shape", spherical ? "spherical" : "stable");
+    j.set("p", spherical ? val::null() : val(m.shape().p));
+    j.set("samples", m.samples());
+    j.set("dimension", m.dimension());
+    j.set("frames", m.frames());
+    j.set("frame_time", m.frame_time());
+    j.set("axes", strings(m.axes()));
+    j.set("units", strings(m.units()));
+    j.set("lower", numbers(m.lower()));
+    j.set("upper", numbers(m.upper()));
+    j.set("scales", numbers(m.scales()));
+    j.set("reference", m.reference());
+    val samples = val::array();
+    for (int i = 0; i < m.samples(); ++i) {
+      val s = val::object();
+      s.set("name", m.sample_names()[static_cast<std::size_t>(i)]);
+      s.set("control", numbers(m.controls().row(i).transpose()));
+      samples.call<void>("push", s);
+    }
+    j.set("sample_list", samples);
+    const gmi::Skeleton& sk = *m.skeleton();
+    val joints = val::array();
+    for (int i = 0; i < sk.size(); ++i) {
+      val jo = val::object();
+      jo.set("name", sk.joint(i).name);
+      jo.set("parent", sk.parent(i));
+      joints.call<void>("push", jo);
+    }
+    val skel = val::object();
+    skel.set("joints", joints);
+    skel.set("body_root", m.body_root());
+    skel.set("up", sk.up() == gmi::UpAxis::Y ? "y" : "z");
+    if (auto feet = gmi::align::guess_feet(sk)) {
+      val f = val::object();
+      f.set("left", feet->left);
+      f.set("right", feet->right);
+      skel.set("feet", f);
+    } else {
+      skel.set("feet", val::null());
+    }
+    j.set("skeleton", skel);
+    return j;
+  }
+
+  // Synthesizes the motion for `control` (D numbers) into the buffers below.
+  std::string synthesize(const val& control) {
+    return guarded([&] {
+      const Eigen::VectorXd c = checked(control);
+      gmi::Motion motion = synth_->synthesize(c);
+      const int F = motion.frames, J = motion.joints(), T = model_->frames(),
+                N = model_->samples();
+      const Eigen::MatrixXd p = gmi::joint_positions(motion);  // F x 3J, row-major order below
+      if (!p.allFinite())
+        throw gmi::Error("model: the synthesized joint positions are not finite numbers (the "
+                         "model's coefficients overflow at this control; rebuild it)");
+      positions_.resize(static_cast<std::size_t>(F) * 3 * J);
+      for (int f = 0; f < F; ++f)
+        for (int k = 0; k < 3 * J; ++k) positions_[static_cast<std::size_t>(f) * 3 * J + k] = p(f, k);
+      rotations_.resize(static_cast<std::size_t>(F) * 4 * J);
+      root_.resize(static_cast<std::size_t>(F) * 3);
+      for (int f = 0; f < F; ++f) {
+        for (int j = 0; j < J; ++j) {
+          const gmi::Quat& q = motion.rotation(f, j);
+          double* r = &rotations_[(static_cast<std::size_t>(f) * J + j) * 4];
+          r[0] = q.x(), r[1] = q.y(), r[2] = q.z(), r[3] = q.w();
+        }
+        const gmi::Vec3& t = motion.translation(f, 0);
+        for (int a = 0; a < 3; ++a) root_[static_cast<std::size_t>(f) * 3 + a] = t[a];
+      }
+      aligned_.resize(static_cast<std::size_t>(F));
+      for (int f = 0; f < F; ++f)
+        aligned_[static_cast<std::size_t>(f)] =
+            std::clamp(static_cast<int>(std::lround(synth_->aligned_time(f))), 0, T - 1);
+      for (auto& runs : contacts_) runs.clear();
+      contact_joint_[0] = contact_joint_[1] = -1;
+      if (auto feet = gmi::align::guess_feet(*motion.skeleton)) {
+        contact_joint_[0] = feet->left;
+        contact_joint_[1] = feet->right;
+        for (int side = 0; side < 2; ++side)
+          for (const auto& run : gmi::align::detect_contacts(motion, contact_joint_[side])) {
+            contacts_[side].push_back(run.start);
+            contacts_[side].push_back(run.end);
+          }
+      }
+      target_.clear();
+      if (const auto t = gmi::control_target(motion, model_->extractor(), model_->body_root(), c))
+        target_ = {(*t)[0], (*t)[1], (*t)[2]};
+      rho_ = synth_->reliability();
+      rho_per_frame_.resize(static_cast<std::size_t>(T));
+      synth_->reliability_per_frame(
+          Eigen::Map<Eigen::VectorXd>(rho_per_frame_.data(), T));
+      weights_.resize(static_cast<std::size_t>(T) * N);
+      for (int t = 0; t < T; ++t)
+        synth_->weights(t, Eigen::Map<Eigen::VectorXd>(&weights_[static_cast<std::size_t>(t) * N], N));
+      length_clamped_ = synth_->length_clamped();
+      frames_ = F;
+      motion_ = std::move(motion);
+    });
+  }
+
+  // The last synthesized motion as BVH text (the samples' skeleton and channel layout).
+  std::string bvh() const {
+    return motion_ ? gmi::bvh::write(gmi::motion_to_bvh(*motion_)) : std::string();
+  }
+
+  // rho over a 64 x 64-style grid of two axes (gmi::interp::reliability_grid; here on one thread:
+  // the module is built without pthreads).
+  std::string grid(int axis_x, int axis_y, const val& fixed, int nx, int ny) {
+    return guarded([&] {
+      if (!model_) throw gmi::Error("no model is open");
+      gmi::interp::GridSpec spec;
+      spec.axis_x = axis_x;
+      spec.axis_y = axis_y;
+      spec.nx = nx;
+      spec.ny = ny;
+      spec.fixed = vector_of(fixed);
+      const gmi::interp::ReliabilityGrid g = gmi::interp::reliability_grid(*model_, spec);
+      grid_xs_.assign(g.xs.data(), g.xs.data() + g.xs.size());
+      grid_ys_.assign(g.ys.data(), g.ys.data() + g.ys.size());
+      grid_rho_.resize(static_cast<std::size_t>(g.rho.size()));
+      for (Eigen::Index j = 0; j < g.rho.rows(); ++j)
+        for (Eigen::Index i = 0; i < g.rho.cols(); ++i)
+          grid_rho_[static_cast<std::size_t>(j * g.rho.cols() + i)] = g.rho(j, i);
+    });
+  }
+
+  int frames() const { return frames_; }
+  int joints() const { return model_ ? model_->skeleton()->size() : 0; }
+  double rho() const { return rho_; }
+  bool length_clamped() const { return length_clamped_; }
+  double excess() const { return excess_; }
+  int contact_joint(int side) const { return contact_joint_[side & 1]; }
+  // Views over the module's memory: valid until the next call into the module (copy them).
+  val positions() const { return view(positions_); }  // frames x joints x 3, global, file units
+  val rotations() const { return view(rotations_); }  // frames x joints x 4, local (x, y, z, w)
+  val root() const { return view(root_); }            // frames x 3, the root's local translation
+  val aligned_frame() const { return view(aligned_); }      // frames
+  val rho_per_frame() const { return view(rho_per_frame_); }  // aligned frames
+  val weights() const { return view(weights_); }  // aligned frames x samples
+  val contacts(int side) const { return view(contacts_[side & 1]); }  // [start, end) pairs
+  val target() const { return view(target_); }  // 3 numbers, or none
+  val grid_xs() const { return view(grid_xs_); }
+  val grid_ys() const { return view(grid_ys_); }
+  val grid_rho() const { return view(grid_rho_); }  // ny x nx
+
+ private:
+  Eigen::VectorXd vector_of(const val& a) const {
+    const std::vector<double> v = emscripten::vecFromJSArray<double>(a);
+    return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+  }
+  // The control as the API checks it: D finite numbers, at most 5% of a range outside the bounds.
+  Eigen::VectorXd checked(const val& control) {
+    if (!model_) throw gmi::Error("no model is open");
+    const Eigen::VectorXd c = vector_of(control);
+    const double excess = model_->check_control(c);
+    if (excess > kBoundsMargin)
+      throw gmi::Error("control: outside the samples' bounds by " + std::to_string(excess * 100) +
+                       "% of an axis's range (at most 5%)");
+    excess_ = excess;
+    return c;
+  }
+
+  std::shared_ptr<const gmi::Model> model_;
+  std::unique_ptr<gmi::Synthesizer> synth_;
+  std::optional<gmi::Motion> motion_;
+  int frames_ = 0;
+  double rho_ = 0, excess_ = 0;
+  bool length_clamped_ = false;
+  std::vector<double> positions_, rotations_, root_, rho_per_frame_, weights_, target_;
+  std::vector<int> aligned_;
+  std::vector<int> contacts_[2];
+  int contact_joint_[2] = {-1, -1};
+  std::vector<double> grid_xs_, grid_ys_, grid_rho_;
+};
+
+}  // namespace
+
+EMSCRIPTEN_BINDINGS(gmi_runtime) {
+  emscripten::class_<Runtime>("Runtime")
+      .constructor<>()
+      .function("open", &Runtime::open)
+      .function("info", &Runtime::info)
+      .function("synthesize", &Runtime::synthesize)
+      .function("bvh", &Runtime::bvh)
+      .function("grid", &Runtime::grid)
+      .function("frames", &Runtime::frames)
+      .function("joints", &Runtime::joints)
+      .function("rho", &Runtime::rho)
+      .function("lengthClamped", &Runtime::length_clamped)
+      .function("excess", &Runtime::excess)
+      .function("contactJoint", &Runtime::contact_joint)
+      .function("positions", &Runtime::positions)
+      .function("rotations", &Runtime::rotations)
+      .function("root", &Runtime::root)
+      .function("alignedFrame", &Runtime::aligned_frame)
+      .function("rhoPerFrame", &Runtime::rho_per_frame)
+      .function("weights", &Runtime::weights)
+      .function("contacts", &Runtime::contacts)
+      .function("target", &Runtime::target)
+      .function("gridXs", &Runtime::grid_xs)
+      .function("gridYs", &Runtime::grid_ys)
+      .function("gridRho", &Runtime::grid_rho);
+}
