@@ -5,11 +5,13 @@ JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
 RELEASE := build/release
 ASAN    := build/asan
 FUZZ    := build/fuzz
+WASM    := build/wasm
+PAGE    := out/page
 FUZZ_SECONDS ?= 60
 GMI     := $(RELEASE)/apps/gmi/gmi
 CMAKE_GEN := $(shell command -v ninja >/dev/null 2>&1 && echo "-G Ninja")
 
-.PHONY: all deps release asan demo test test-release test-asan bench experiments fuzz fuzz-build format clean serve install
+.PHONY: all deps release asan wasm page demo test test-release test-asan bench experiments fuzz fuzz-build format clean serve install
 
 all: release
 
@@ -36,7 +38,19 @@ $(FUZZ)/CMakeCache.txt: | deps
 	cmake -S . -B $(FUZZ) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
 	  -DGMI_FUZZ=ON -DGMI_BUILD_TESTS=OFF -DGMI_BUILD_BENCH=OFF
 
-release: deps $(RELEASE)/CMakeCache.txt
+# gmi's runtime in WebAssembly for the page (web/wasm): its own emscripten tree. Debian's package
+# ships its system libraries prebuilt (a frozen cache), so nothing is compiled on first use.
+# Emscripten's JavaScript tools need Debian's node modules (acorn), which a node installed from
+# elsewhere does not look for.
+EMENV := NODE_PATH=/usr/share/nodejs$${NODE_PATH:+:$$NODE_PATH}
+$(WASM)/CMakeCache.txt: | deps
+	$(EMENV) emcmake cmake -S . -B $(WASM) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Release
+
+wasm: deps $(WASM)/CMakeCache.txt
+	$(EMENV) cmake --build $(WASM) -j $(JOBS)
+
+# The Release tree copies the WebAssembly runtime into its page (web/CMakeLists.txt).
+release: deps wasm $(RELEASE)/CMakeCache.txt
 	cmake --build $(RELEASE) -j $(JOBS)
 
 asan: deps $(ASAN)/CMakeCache.txt
@@ -55,6 +69,18 @@ $(SERVE)/reach.gmi: | release
 
 serve: release $(SERVE)/reach.gmi
 	$(GMI) serve $(SERVE)/reach.gmi --port $(PORT)
+
+# The page without a server: out/page/ (the page, its WebAssembly runtime, three.js, and the demo
+# model of make serve at api/model.gmi), for any static file server, e.g.
+#   make page && python3 -m http.server -d out/page 8000
+page: release $(SERVE)/reach.gmi
+	rm -rf $(PAGE).tmp
+	mkdir -p $(PAGE).tmp/api
+	cp -R $(RELEASE)/page/. $(PAGE).tmp/
+	cp $(SERVE)/reach.gmi $(PAGE).tmp/api/model.gmi
+	rm -rf $(PAGE)
+	mv $(PAGE).tmp $(PAGE)
+	@echo "gmi: the page is in $(PAGE)/ (serve it with any static file server)"
 
 test-release: release
 	ctest --test-dir $(RELEASE) --output-on-failure -j $(JOBS)

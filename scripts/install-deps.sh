@@ -13,6 +13,9 @@ pkgs=(cmake make g++ ninja-build pkg-config libeigen3-dev libcli11-dev nlohmann-
 # with npm for `npm ci` in web/ (three.js, playwright-core). A node already installed from
 # elsewhere (its own npm included) is used as it is.
 pkgs+=(chromium)
+# The page's runtime in WebAssembly (make wasm): Debian's emscripten (with its clang, lld, binaryen
+# and prebuilt system libraries).
+pkgs+=(emscripten)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

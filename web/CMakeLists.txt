@@ -27,7 +27,7 @@ add_custom_command(OUTPUT ${_stamp}
   COMMENT "npm ci (three.js, playwright-core) for the page of gmi serve")
 
 set(_outputs)
-foreach(f index.html app.js style.css)
+foreach(f index.html app.js runtime.js grid_worker.js style.css)
   add_custom_command(OUTPUT ${_page}/${f}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${f} ${_page}/${f}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
@@ -46,6 +46,17 @@ foreach(pair "build/three.module.js:vendor/three.module.js" "build/three.core.js
     DEPENDS ${_stamp})
   list(APPEND _outputs ${_page}/${to})
 endforeach()
+# gmi's runtime in WebAssembly (web/wasm), built by `make wasm` into its own emscripten tree
+# (build/wasm) before this one: copied beside the page, which imports it.
+set(GMI_WASM_DIR "${PROJECT_SOURCE_DIR}/build/wasm/page" CACHE PATH
+    "Where the WebAssembly runtime (gmi_runtime.mjs, .wasm) is built (make wasm)")
+foreach(f gmi_runtime.mjs gmi_runtime.wasm)
+  add_custom_command(OUTPUT ${_page}/${f}
+    COMMAND ${CMAKE_COMMAND} -E copy ${GMI_WASM_DIR}/${f} ${_page}/${f}
+    DEPENDS ${GMI_WASM_DIR}/${f}
+    COMMENT "The page's WebAssembly runtime (${f}, from make wasm)")
+  list(APPEND _outputs ${_page}/${f})
+endforeach()
 foreach(f e2e.mjs load.mjs common.mjs)
   add_custom_command(OUTPUT ${_node}/tests/${f}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/tests/${f} ${_node}/tests/${f}
@@ -63,6 +74,10 @@ if(NOT GMI_CHROMIUM)
   message(WARNING "gmi: chromium not found: the browser tests of gmi serve are not registered (scripts/install-deps.sh installs it)")
 endif()
 
+# The native runtime's motions for the browser test's random controls, which the page's must equal.
+add_executable(gmi_page_reference tests/page_reference.cpp)
+target_link_libraries(gmi_page_reference PRIVATE gmi::runtime)
+
 # A small model for the page (12 reaching clips; builds in about a second).
 set(_d ${CMAKE_CURRENT_BINARY_DIR}/test_model)
 gmi_cli_test(NAME web.model.generate LABELS web ARGS generate reach --samples 12 --seed 1 -q -o ${_d}/fam
@@ -76,6 +91,7 @@ if(GMI_CHROMIUM)
   add_test(NAME web.e2e
     COMMAND ${GMI_NODE} ${_node}/tests/e2e.mjs --gmi $<TARGET_FILE:gmi> --model ${_d}/reach.gmi
             --page ${_page} --chromium ${GMI_CHROMIUM} --out ${PROJECT_BINARY_DIR}/web-artifacts
+            --reference $<TARGET_FILE:gmi_page_reference> --controls 20
             --latency-moves 5
             --walk-data ${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset)
   set_tests_properties(web.e2e PROPERTIES LABELS web FIXTURES_REQUIRED web_model TIMEOUT 120)

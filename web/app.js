@@ -3,31 +3,17 @@
 // that re-synthesize live; the kernel weights per sample, rho with a warning colour, the nearest
 // sample's motion overlaid translucent on it, a marker where the control asks the motion to go
 // (the reach target, the walk's end point), a camera that follows the body root, and a BVH
-// download. Talks only to the JSON API of the server
-// that served it. window.gmi exposes the state for the browser tests (web/tests/e2e.mjs).
+// download. Everything is computed in the page, by gmi's runtime compiled to WebAssembly
+// (runtime.js): the model is the file at ?model=URL, one opened or dropped on the page, or else
+// api/model.gmi (gmi serve's model; `make page` puts the demo model there), so the page needs no
+// server beyond one that hands out its files. window.gmi exposes the state for the browser tests
+// (web/tests/e2e.mjs).
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { Runtime } from './runtime.js';
 
-// ---------------------------------------------------------------- API
-
-class ApiError extends Error {
-  constructor(status, error) {
-    super(`${error.field}: ${error.message}`);
-    this.status = status;
-    this.error = error;
-  }
-}
-
-async function api(path, body) {
-  const init = body === undefined ? {} : {
-    method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body),
-  };
-  const res = await fetch(path, init);
-  const json = await res.json();
-  if (!res.ok) throw new ApiError(res.status, json.error);
-  return json;
-}
+let runtime = null;  // the WebAssembly runtime (one model open at a time)
 
 // ---------------------------------------------------------------- state
 
@@ -37,19 +23,21 @@ const RHO_GOOD = 0.8, RHO_FAIR = 0.5;
 const state = {
   model: null,
   control: [],          // current control vector, axes' units
-  motion: null,         // last /api/synthesize reply
+  motion: null,         // the motion shown (Runtime.synthesize)
   frame: 0,             // output frame shown
   time: 0,              // playback clock, seconds
   playing: true,
   speed: 1,
   padAxes: [0, 1],
-  grid: null,           // last /api/grid reply
+  grid: null,           // the reliability map (Runtime.grid)
   latencies: [],        // ms from an input event to its pose rendered
   inputs: 0,            // slider and pad inputs
-  superseded: 0,        // inputs replaced by a newer one before their request was sent
-  fetchMs: [],          // ms of each synthesize request (fetch and JSON parse)
+  superseded: 0,        // inputs replaced by a newer one within the same displayed frame
+  synthMs: [],          // ms of each synthesis (the WebAssembly call and copying its arrays out)
   renderMs: 0,          // ms of the last render call
-  requests: 0,
+  gridMs: 0,            // ms of the last reliability map
+  requests: 0,          // syntheses made for inputs
+  source: '',           // where the model came from (a URL or a file name)
   ghost: { sample: -1, motion: null },
 };
 
@@ -283,6 +271,15 @@ function buildScene(motion) {
   sc.updateProjectionMatrix();
 }
 
+// Everything buildScene added, removed (another model was opened).
+function clearScene() {
+  for (const o of [figure && figure.group, ghostFigure && ghostFigure.group, targetMarker, floor, grid, pathLine]) {
+    if (o) world.remove(o);
+  }
+  figure = ghostFigure = targetMarker = floor = grid = pathLine = null;
+  contactGroup.clear();
+}
+
 function niceStep(x) {
   const p = Math.pow(10, Math.floor(Math.log10(x)));
   const m = x / p;
@@ -367,6 +364,13 @@ let lastTick = performance.now();
 function tick(now) {
   const dt = Math.min(0.1, (now - lastTick) / 1000);
   lastTick = now;
+  posedThisFrame = false;
+  if (pending) {
+    const p = pending;
+    pending = null;
+    posedThisFrame = true;
+    pose(p.control, p.t0);
+  }
   const m = state.motion;
   if (m && state.playing) {
     state.time += dt * state.speed;
@@ -386,38 +390,39 @@ function setPlaying(on) {
 
 // ---------------------------------------------------------------- synthesis
 
-let inFlight = false;
-let pending = null;  // {control, t0}: the newest input while a request was in flight
+// Pose changes are coalesced to one per displayed frame: the first input of a frame is
+// synthesized and drawn at once (a few milliseconds in WebAssembly), any later one in the same
+// frame waits for the next animation frame, where only the newest is synthesized.
+let posedThisFrame = false;
+let pending = null;  // {control, t0}: the newest input waiting for the next frame
 
-// Re-synthesizes for `control`; t0 = the input event's performance.now(). One request in flight at
-// a time; inputs arriving meanwhile collapse into the newest.
+// Re-synthesizes for `control`; t0 = the input event's time stamp (performance.now() clock).
 function synthesize(control, t0) {
-  if (inFlight) {
+  if (posedThisFrame) {
     if (pending) state.superseded++;
     pending = { control: control.slice(), t0 };
     return;
   }
-  inFlight = true;
+  posedThisFrame = true;
+  pose(control, t0);
+}
+
+function pose(control, t0) {
   state.requests++;
-  const tf = performance.now();
-  api('/api/synthesize', { control })
-    .then((reply) => {
-      state.fetchMs.push(performance.now() - tf);
-      applyMotion(reply);
-      showError(null);
-      state.latencies.push(performance.now() - t0);
-      showLatency();
-      updateGhost();
-    })
-    .catch(showError)
-    .finally(() => {
-      inFlight = false;
-      if (pending) {
-        const p = pending;
-        pending = null;
-        synthesize(p.control, p.t0);
-      }
-    });
+  const ts = performance.now();
+  let motion;
+  try {
+    motion = runtime.synthesize(control);
+  } catch (e) {
+    showError(e);
+    return;
+  }
+  state.synthMs.push(performance.now() - ts);
+  applyMotion(motion);
+  showError(null);
+  state.latencies.push(performance.now() - t0);
+  showLatency();
+  updateGhost();
 }
 
 function applyMotion(reply) {
@@ -471,11 +476,12 @@ function updateGhost() {
     showFrame(state.frame);
     return;
   }
-  const c = state.model.sample_list[best].control;
-  api('/api/synthesize', { control: c }).then((reply) => {
-    state.ghost = { sample: best, motion: reply };
-    showFrame(state.frame);
-  }).catch(showError);
+  try {
+    state.ghost = { sample: best, motion: runtime.synthesize(state.model.sample_list[best].control) };
+  } catch (e) {
+    showError(e);
+  }
+  showFrame(state.frame);
 }
 
 // ---------------------------------------------------------------- sliders
@@ -584,20 +590,48 @@ function buildMapImage(g) {
   mapImage = c;
 }
 
-async function loadGrid() {
+// The map is computed in a worker (grid_worker.js, its own runtime and copy of the model), so
+// that it never holds up input or playback: one grid in flight at a time, a request arriving
+// meanwhile is sent when it comes back (with the control of that moment).
+let gridWorker = null;
+let gridId = 0, gridBusy = false, gridWanted = false;
+
+function startGridWorker() {
+  gridWorker = new Worker(new URL('./grid_worker.js', import.meta.url), { type: 'module' });
+  gridWorker.onmessage = (ev) => {
+    const g = ev.data;
+    gridBusy = false;
+    if (g.id === gridId) {
+      if (g.error) {
+        state.grid = null;
+        mapImage = null;
+        showError(new Error(g.error));
+      } else {
+        const nx = g.xs.length;
+        const rho = [];
+        for (let j = 0; j < g.ys.length; ++j) rho.push(g.rho.subarray(j * nx, (j + 1) * nx));
+        state.gridMs = g.ms;
+        state.grid = { axis_x: g.axisX, axis_y: g.axisY, xs: g.xs, ys: g.ys, fixed: g.fixed, rhoFlat: g.rho, rho };
+        buildMapImage(state.grid);
+      }
+      drawPad();
+    }
+    if (gridWanted) loadGrid();
+  };
+  gridWorker.onerror = (e) => showError(new Error(`reliability map: ${e.message}`));
+}
+
+function loadGrid() {
   const m = state.model;
-  if (m.dimension < 2) return;
-  const [ax, ay] = state.padAxes;
-  try {
-    const g = await api('/api/grid', { axis_x: ax, axis_y: ay, fixed: state.control, nx: 64, ny: 64 });
-    state.grid = g;
-    buildMapImage(g);
-  } catch (e) {
-    state.grid = null;
-    mapImage = null;
-    showError(e);
+  if (!m || m.dimension < 2) return;
+  if (gridBusy) {
+    gridWanted = true;
+    return;
   }
-  drawPad();
+  gridBusy = true;
+  gridWanted = false;
+  const [ax, ay] = state.padAxes;
+  gridWorker.postMessage({ id: ++gridId, axisX: ax, axisY: ay, fixed: state.control.slice(), nx: 64, ny: 64 });
 }
 
 function drawPad() {
@@ -668,8 +702,9 @@ pad.addEventListener('pointerup', (ev) => {
 
 function buildPadAxes() {
   const m = state.model;
+  $('pad-wrap').hidden = m.dimension < 2;
+  $('pad-axis-pick').hidden = true;
   if (m.dimension < 2) {
-    $('pad-wrap').hidden = true;
     $('pad-axes').textContent = '(needs two axes)';
     return;
   }
@@ -680,14 +715,14 @@ function buildPadAxes() {
     const sel = $(id);
     sel.innerHTML = m.axes.map((a, d) => `<option value="${d}">${escapeHtml(a)}</option>`).join('');
     sel.value = String(state.padAxes[k]);
-    sel.addEventListener('change', () => {
+    sel.onchange = () => {
       const other = state.padAxes[1 - k];
       const d = Number(sel.value);
       if (d === other) { sel.value = String(state.padAxes[k]); return; }
       state.padAxes[k] = d;
       $('pad-axes').textContent = `${m.axes[state.padAxes[0]]} × ${m.axes[state.padAxes[1]]}`;
       loadGrid();
-    });
+    };
   }
 }
 
@@ -723,10 +758,9 @@ function drawWeights() {
 
 // ---------------------------------------------------------------- BVH download
 
-async function downloadBvh() {
+function downloadBvh() {
   try {
-    const reply = await api('/api/synthesize', { control: state.control, bvh: true });
-    const blob = new Blob([reply.bvh], { type: 'text/plain' });
+    const blob = new Blob([runtime.bvh(state.control)], { type: 'text/plain' });
     const a = document.createElement('a');
     a.href = URL.createObjectURL(blob);
     a.download = `${state.model.name}-${state.control.map((x) => x.toFixed(1)).join('_')}.bvh`;
@@ -741,9 +775,26 @@ async function downloadBvh() {
 
 // ---------------------------------------------------------------- start
 
-async function start() {
-  const m = await api('/api/model');
+// Opens a model from its file's bytes: the page starts over on it (sliders, pad, map, motion).
+// A file the runtime refuses leaves the open model as it was, with the loader's message shown.
+function openModel(bytes, source) {
+  let m;
+  try {
+    m = runtime.open(bytes, source);
+  } catch (e) {
+    showError(e);
+    return false;
+  }
+  gridWorker.postMessage({ open: bytes, source }, [bytes.buffer]);  // the runtime holds its copy
   state.model = m;
+  state.source = source;
+  state.motion = null;
+  state.ghost = { sample: -1, motion: null };
+  state.grid = null;
+  mapImage = null;
+  state.padAxes = [0, 1];
+  pending = null;
+  clearScene();
   $('model-name').textContent = m.name;
   $('model-info').textContent =
     `${m.samples} samples · ${m.dimension} axes · ${m.mode}, p = ${m.p === null ? 'sph' : m.p} · ${Math.round(1 / m.frame_time)} fps`;
@@ -751,6 +802,27 @@ async function start() {
   state.control = m.lower.map((lo, d) => 0.5 * (lo + m.upper[d]));
   buildSliders();
   buildPadAxes();
+  loadGrid();
+  pose(state.control, performance.now());
+  state.latencies.length = 0;  // the first pose (scene built) is not an input's latency
+  state.synthMs.length = 0;
+  showError(null);
+  return true;
+}
+
+async function fetchModel(url) {
+  const res = await fetch(url);
+  if (!res.ok) throw new Error(`${url}: ${res.status} ${res.statusText}`);
+  return new Uint8Array(await res.arrayBuffer());
+}
+
+async function openFile(file) {
+  if (file) openModel(new Uint8Array(await file.arrayBuffer()), file.name);
+}
+
+async function start() {
+  runtime = await Runtime.create();
+  startGridWorker();
   $('play').addEventListener('click', () => setPlaying(!state.playing));
   $('scrub').addEventListener('input', () => {
     setPlaying(false);
@@ -759,18 +831,22 @@ async function start() {
   $('speed').addEventListener('change', () => { state.speed = Number($('speed').value); });
   $('ghost').addEventListener('change', updateGhost);
   $('download').addEventListener('click', downloadBvh);
-  resize();
-  const gridDone = loadGrid();
-  await new Promise((resolve) => {
-    const t0 = performance.now();
-    api('/api/synthesize', { control: state.control }).then((reply) => {
-      applyMotion(reply);
-      state.latencies.length = 0;  // the first pose (scene built) is not an input's latency
-      resolve();
-      void t0;
-    }).catch((e) => { showError(e); resolve(); });
+  // Another model: the file picker, or a file dropped anywhere on the page.
+  $('open').addEventListener('change', () => openFile($('open').files[0]));
+  document.addEventListener('dragover', (ev) => { ev.preventDefault(); document.body.classList.add('dropping'); });
+  document.addEventListener('dragleave', () => document.body.classList.remove('dropping'));
+  document.addEventListener('drop', (ev) => {
+    ev.preventDefault();
+    document.body.classList.remove('dropping');
+    openFile(ev.dataTransfer && ev.dataTransfer.files[0]);
   });
-  await gridDone;
+  resize();
+  const url = new URLSearchParams(location.search).get('model') || 'api/model.gmi';
+  try {
+    openModel(await fetchModel(url), url);
+  } catch (e) {
+    showError(e);
+  }
   requestAnimationFrame(tick);
 }
 
@@ -824,6 +900,9 @@ window.gmi = {
   controlToPad,
   setPlaying,
   showFrame,
-  idle: () => !inFlight && !pending,
+  idle: () => !pending && !gridBusy,
+  openModel,
+  synthesize: (control) => runtime.synthesize(control),
+  runtime: () => runtime,
   software,
 };

@@ -32,6 +32,7 @@ char* general_by_printf(char* first, char* last, double v, int precision) {
 // The fewest significant digits that read back as v (printf's %.*e rounds correctly, so the first
 // precision that round-trips gives the digits the shortest round-trip algorithm picks), written in
 // fixed or scientific notation, whichever is shorter (fixed on a tie), as std::to_chars does.
+// (An integer's exact value at the round-trip digits' length is libstdc++'s fixed form too.)
 char* shortest_by_printf(char* first, char* last, double v) {
   if (std::isnan(v)) return copy_out(first, last, std::signbit(v) ? "-nan" : "nan");
   if (std::isinf(v)) return copy_out(first, last, v < 0 ? "-inf" : "inf");
@@ -52,7 +53,11 @@ char* shortest_by_printf(char* first, char* last, double v) {
   const int p = static_cast<int>(digits.size());
   std::string fixed = negative ? "-" : "";
   if (exponent >= p - 1) {
-    fixed += digits + std::string(static_cast<std::size_t>(exponent - (p - 1)), '0');
+    // An integer: std::to_chars writes its exact value (123456789012345683968, not
+    // 123456789012345680000), the same length as the digits and zeros.
+    char whole[400];
+    std::snprintf(whole, sizeof whole, "%.0f", v);
+    fixed = whole;
   } else if (exponent >= 0) {
     fixed += digits.substr(0, static_cast<std::size_t>(exponent) + 1) + "." +
              digits.substr(static_cast<std::size_t>(exponent) + 1);

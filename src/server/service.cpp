@@ -188,6 +188,7 @@ std::string mime_type(const std::filesystem::path& p) {
   if (e == ".svg") return "image/svg+xml";
   if (e == ".ico") return "image/x-icon";
   if (e == ".txt") return "text/plain; charset=utf-8";
+  if (e == ".wasm") return "application/wasm";  // the page's runtime (compiled while it streams)
   return "application/octet-stream";
 }
 
@@ -376,11 +377,19 @@ Service::Service(std::shared_ptr<const Model> model,
                  {"bounds_margin", limits::kBoundsMargin},
                  {"max_extrapolation", limits::kMaxExtrapolation}};
   summary_ = j.dump(-1, ' ', false, json::error_handler_t::replace);
+  model_bytes_ = m.serialize();
 }
 
 Reply Service::model_summary() const {
   Reply r;
   r.body = summary_;
+  return r;
+}
+
+Reply Service::model_file() const {
+  Reply r;
+  r.content_type = "application/octet-stream";
+  r.body = model_bytes_;
   return r;
 }
 
@@ -395,6 +404,7 @@ Reply Service::handle(std::string_view method, std::string_view target, std::str
         std::string_view path, method;
       };
       static constexpr Route routes[] = {{"/api/model", "GET"},
+                                         {"/api/model.gmi", "GET"},
                                          {"/api/synthesize", "POST"},
                                          {"/api/weights", "POST"},
                                          {"/api/grid", "POST"},
@@ -409,13 +419,15 @@ Reply Service::handle(std::string_view method, std::string_view target, std::str
           return e;
         }
         if (path == "/api/model") return model_summary();
+        if (path == "/api/model.gmi") return model_file();
         if (path == "/api/synthesize") return synthesize(body);
         if (path == "/api/weights") return weights(body);
         if (path == "/api/grid") return grid(body);
         return variogram(body);
       }
       return error_reply(404, "target", "no API route '" + printable(path.substr(0, 200)) + "'",
-                         "routes: /api/model, /api/synthesize, /api/weights, /api/grid, "
+                         "routes: /api/model, /api/model.gmi, /api/synthesize, /api/weights, "
+                         "/api/grid, "
                          "/api/variogram");
     }
     if (method != "GET" && method != "HEAD")

@@ -100,6 +100,21 @@ TEST(ServerApi, ModelSummaryNamesAxesBoundsAndSamples) {
   EXPECT_EQ(service().handle("HEAD", "/api/model", "").status, 200);
 }
 
+// GET /api/model.gmi: the model's file, which loads back as the same model (the page's runtime
+// opens it); any other method is refused.
+TEST(ServerApi, ModelFileLoadsBackAsTheServedModel) {
+  const auto& m = *model();
+  const Reply r = service().handle("GET", "/api/model.gmi", "");
+  ASSERT_EQ(r.status, 200);
+  EXPECT_EQ(r.content_type, "application/octet-stream");
+  const auto back = gmi::Model::deserialize(r.body, "api/model.gmi");
+  EXPECT_EQ(back->samples(), m.samples());
+  EXPECT_EQ(back->frames(), m.frames());
+  EXPECT_EQ(back->controls(), m.controls());
+  EXPECT_EQ(back->serialize(), m.serialize());
+  expect_error(service().handle("POST", "/api/model.gmi", ""), 405, "method");
+}
+
 TEST(ServerApi, SynthesizeAtASampleGivesRhoOneAndOneHotWeights) {
   const auto& m = *model();
   for (int i : {0, 5}) {

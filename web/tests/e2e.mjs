@@ -1,6 +1,11 @@
-// The page of gmi serve in a real browser: Playwright (playwright-core) driving Debian's chromium
-// headless (--headless --no-sandbox --disable-gpu, a fresh user-data dir) against `gmi serve` on a
-// free loopback port. Moves a slider and drags on the pad and checks that the drawn pose and rho
+// The page in a real browser: Playwright (playwright-core) driving Debian's chromium headless
+// (--headless --no-sandbox --disable-gpu, a fresh user-data dir). First with no gmi serve at all,
+// the page on a plain static file server (as `make page` writes it, the model at api/model.gmi):
+// its WebAssembly runtime's motions for --controls random controls equal the native runtime's
+// (--reference, web/tests/page_reference.cpp: joint positions within 1e-4, rho within 1e-9), and
+// ?model=URL, the file picker and a dropped file open other models; it prints the page weight and
+// the WebAssembly synthesis time per frame. Then against `gmi serve` on a free loopback port.
+// Moves a slider and drags on the pad and checks that the drawn pose and rho
 // are the API's for the page's control vector; downloads the BVH and parses it; measures the
 // input-to-pose latency (performance.now from the input event to the new pose rendered); checks the
 // reach target's marker, the nearest sample overlaid, that the page asks for nothing the server
@@ -8,15 +13,16 @@
 // walks there and checks that the camera keeps the walking body root in view at every frame;
 // saves screenshots. Exit 0 when every check holds.
 //   node e2e.mjs --gmi GMI --model M.gmi --page DIR --chromium /usr/bin/chromium --out DIR
+//                --reference gmi_page_reference [--controls 20]
 //                [--screenshot FILE] [--latency-moves 30] [--latency-playing 1] [--walk-data DIR]
 import { chromium } from 'playwright-core';
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, mkdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { copyFileSync, cpSync, mkdtempSync, mkdirSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
-import { parseArgs, startServer, percentile, post } from './common.mjs';
+import { parseArgs, startServer, startStatic, percentile, post } from './common.mjs';
 
-const args = parseArgs(process.argv.slice(2), ['gmi', 'model', 'page', 'chromium', 'out']);
+const args = parseArgs(process.argv.slice(2), ['gmi', 'model', 'page', 'chromium', 'out', 'reference']);
 mkdirSync(args.out, { recursive: true });
 const moves = Number(args['latency-moves'] ?? 30);
 
@@ -45,7 +51,31 @@ function parseBvh(text) {
   return { joints, channels, frames, frameTime, rows };
 }
 
-const server = await startServer(args.gmi, args.model, ['--static', args.page]);
+// The page as `make page` writes it, on a plain static server: the page's folder with the model
+// at api/model.gmi, and a second, smaller model beside it for ?model= and the dropped file.
+const staticDir = mkdtempSync(path.join(tmpdir(), 'gmi-e2e-static-'));
+cpSync(args.page, staticDir, { recursive: true });
+mkdirSync(path.join(staticDir, 'api'), { recursive: true });
+copyFileSync(args.model, path.join(staticDir, 'api', 'model.gmi'));
+const small = path.join(args.out, 'small');
+execFileSync(args.gmi, ['generate', 'reach', '--samples', '6', '--seed', '2', '-q', '-o', path.join(small, 'fam')]);
+execFileSync(args.gmi, ['build', path.join(small, 'fam', 'reach.toml'), '-q', '-o', path.join(staticDir, 'other.gmi')]);
+const staticServer = await startStatic(staticDir);
+
+// Page weight: the module and the scripts the page loads.
+function pageWeight(dir) {
+  let total = 0;
+  const parts = {};
+  for (const f of ['gmi_runtime.wasm', 'gmi_runtime.mjs', 'app.js', 'runtime.js', 'index.html', 'style.css',
+    'vendor/three.module.js', 'vendor/three.core.js', 'vendor/addons/controls/OrbitControls.js']) {
+    const n = statSync(path.join(dir, f)).size;
+    parts[f] = n;
+    total += n;
+  }
+  return { total, parts };
+}
+
+let server = null;
 const userData = mkdtempSync(path.join(tmpdir(), 'gmi-e2e-chromium-'));
 let context;
 try {
@@ -63,7 +93,7 @@ try {
   page.on('response', (r) => { if (r.status() >= 400) failed.push(`${r.status()} ${r.url()}`); });
   // Nothing but the server: any other request (a CDN) is refused and counted.
   const foreign = [];
-  const allowed = [server.url];  // the servers this test started
+  const allowed = [staticServer.url];  // the servers this test started
   await page.route('**/*', (route) => {
     const u = route.request().url();
     if (allowed.some((a) => u.startsWith(a)) || u.startsWith('blob:') || u.startsWith('data:')) return route.continue();
@@ -71,6 +101,80 @@ try {
     return route.abort();
   });
 
+  // ---- No gmi serve: the page on a static file server.
+  await page.goto(staticServer.url);
+  await page.evaluate(() => window.gmi.ready);
+  const sm = await page.evaluate(() => ({ model: window.gmi.state.model, source: window.gmi.state.source, motion: !!window.gmi.state.motion }));
+  check(sm.model && sm.source === 'api/model.gmi' && sm.motion, 'without a server: the page opens api/model.gmi and synthesizes',
+    sm.model ? `${sm.model.samples} samples from ${sm.source}` : 'no model');
+  const weight = pageWeight(args.page);
+  console.log(`page weight: ${(weight.total / 1024).toFixed(0)} KiB (` +
+    Object.entries(weight.parts).map(([f, n]) => `${f} ${(n / 1024).toFixed(1)}`).join(', ') + ')');
+
+  // Random controls within the bounds (a fixed seed): the page's motion is the native runtime's.
+  const nControls = Number(args.controls ?? 20);
+  let seed = 27;
+  const random = () => { seed = (seed * 1103515245 + 12345) % 2147483648; return seed / 2147483648; };
+  const controls = [];
+  for (let k = 0; k < nControls; ++k) controls.push(sm.model.lower.map((lo, d) => lo + random() * (sm.model.upper[d] - lo)));
+  const paged = await page.evaluate((cs) => cs.map((c) => {
+    const m = window.gmi.synthesize(c);
+    return { frames: m.frames, rho: m.rho, positions: Array.from(m.positionsFlat) };
+  }), controls);
+  const native = execFileSync(args.reference, [args.model], { maxBuffer: 1 << 28, input: controls.map((c) => c.map((x) => x.toPrecision(17)).join(',')).join('\n') + '\n' })
+    .toString().trim().split('\n').map((l) => l.split(' ').map(Number));
+  let worstP = 0, worstRho = 0, sameFrames = native.length === controls.length;
+  for (let k = 0; k < controls.length && sameFrames; ++k) {
+    const [frames, rho, ...pos] = native[k];
+    if (frames !== paged[k].frames || pos.length !== paged[k].positions.length) { sameFrames = false; break; }
+    worstRho = Math.max(worstRho, Math.abs(rho - paged[k].rho));
+    for (let i = 0; i < pos.length; ++i) worstP = Math.max(worstP, Math.abs(pos[i] - paged[k].positions[i]));
+  }
+  check(sameFrames && worstP <= 1e-4 && worstRho <= 1e-9, `the page's motion is the native runtime's for ${controls.length} random controls`,
+    `largest joint difference ${worstP.toExponential(2)}, rho ${worstRho.toExponential(2)}`);
+
+  // The WebAssembly synthesis time per frame (the whole motion, weights and rho, copied out).
+  const timing = await page.evaluate((cs) => {
+    let frames = 0;
+    const t0 = performance.now();
+    for (let r = 0; r < 10; ++r) for (const c of cs) frames += window.gmi.synthesize(c).frames;
+    const ms = performance.now() - t0;
+    return { ms, frames, motions: 10 * cs.length };
+  }, controls);
+  console.log(`WebAssembly synthesis: ${(timing.ms / timing.motions).toFixed(3)} ms per motion, ` +
+    `${(1000 * timing.ms / timing.frames).toFixed(2)} us per frame (${timing.motions} motions, N = ${sm.model.samples})`);
+
+  // ?model=URL, the file picker, a dropped file; a file that is no model leaves the open one.
+  await page.goto(staticServer.url + '?model=other.gmi');
+  await page.evaluate(() => window.gmi.ready);
+  const other = await page.evaluate(() => ({ samples: window.gmi.state.model.samples, source: window.gmi.state.source }));
+  check(other.samples === 6 && other.source === 'other.gmi', '?model=URL opens that model', JSON.stringify(other));
+  await page.setInputFiles('#open', args.model);
+  await page.waitForFunction(() => window.gmi.state.source === 'reach.gmi');
+  const picked = await page.evaluate(() => ({ samples: window.gmi.state.model.samples, frames: window.gmi.state.motion.frames }));
+  check(picked.samples === sm.model.samples && picked.frames > 0, 'the file picker opens a model', JSON.stringify(picked));
+  await page.evaluate(async () => {
+    const bytes = await (await fetch('other.gmi')).arrayBuffer();
+    const dt = new DataTransfer();
+    dt.items.add(new File([bytes], 'dropped.gmi'));
+    document.body.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  });
+  await page.waitForFunction(() => window.gmi.state.source === 'dropped.gmi');
+  const dropped = await page.evaluate(() => window.gmi.state.model.samples);
+  check(dropped === 6, 'a model dropped on the page opens', `${dropped} samples`);
+  await page.setInputFiles('#open', { name: 'not-a-model.gmi', mimeType: 'application/octet-stream', buffer: Buffer.from('GMIMODEL but not one') });
+  await page.waitForFunction(() => !document.getElementById('error').hidden);
+  const refused = await page.evaluate(() => ({ error: document.getElementById('error').textContent, samples: window.gmi.state.model.samples, source: window.gmi.state.source }));
+  check(refused.samples === 6 && refused.source === 'dropped.gmi' && refused.error.startsWith('not-a-model.gmi: '),
+    'a file that is no model is refused with its message, the open model kept', refused.error);
+  check(pageErrors.length === 0 && failed.length === 0, 'without a server: no error in the page, no failed request',
+    pageErrors.concat(failed).join(' | '));
+  pageErrors.length = 0;
+  await staticServer.close();
+
+  // ---- gmi serve: the same page, the served model from api/model.gmi.
+  server = await startServer(args.gmi, args.model, ['--static', args.page]);
+  allowed.push(server.url);
   await page.goto(server.url);
   await page.evaluate(() => window.gmi.ready);
   const model = await page.evaluate(() => window.gmi.state.model);
@@ -94,7 +198,8 @@ try {
   async function agreesWithApi(label, snap) {
     const r = await post(server.url + 'api/synthesize', { control: snap.control });
     check(r.status === 200, `${label}: API answers for the page's control`, JSON.stringify(snap.control));
-    check(near(snap.rho, r.json.rho, 1e-12) && snap.rhoText === r.json.rho.toFixed(3), `${label}: rho is the API's`,
+    // The page computes rho itself (WebAssembly): the native runtime's within 1e-9.
+    check(near(snap.rho, r.json.rho, 1e-9) && snap.rhoText === r.json.rho.toFixed(3), `${label}: rho is the API's`,
       `${snap.rhoText} vs ${r.json.rho}`);
     const api = r.json.positions[snap.frame];
     let worst = 0;
@@ -112,7 +217,8 @@ try {
   // height up) it is the control.
   const marked = await page.evaluate(() => window.gmi.markedTarget());
   const tApi = startApi.target;
-  check(Array.isArray(tApi) && marked && marked.every((x, k) => near(x, tApi[k], 1e-6)),
+  // The page computes the target itself; the API's is rounded to 1e-3.
+  check(Array.isArray(tApi) && marked && marked.every((x, k) => near(x, tApi[k], 5e-4 + 1e-9)),
     'the reach target is marked where the API says', JSON.stringify(marked));
   if (Array.isArray(tApi)) {
     const root0 = startApi.positions[0].slice(3 * model.skeleton.body_root, 3 * model.skeleton.body_root + 3);
@@ -156,8 +262,15 @@ try {
 
   // The reliability map under the pad: rho at the samples is 1 (bright), the map is not flat.
   const map = await page.evaluate(() => window.gmi.state.grid && {
-    min: Math.min(...window.gmi.state.grid.rho.flat()), max: Math.max(...window.gmi.state.grid.rho.flat()) });
-  check(map && map.max > map.min && map.max <= 1 && map.min >= 0, 'reliability map drawn', map ? `rho ${map.min.toFixed(3)}..${map.max.toFixed(3)}` : 'none');
+    min: Math.min(...window.gmi.state.grid.rhoFlat), max: Math.max(...window.gmi.state.grid.rhoFlat),
+    rho: Array.from(window.gmi.state.grid.rhoFlat), fixed: Array.from(window.gmi.state.grid.fixed ?? []), ms: window.gmi.state.gridMs });
+  check(map && map.max > map.min && map.max <= 1 && map.min >= 0, 'reliability map drawn', map ? `rho ${map.min.toFixed(3)}..${map.max.toFixed(3)}, ${map.ms.toFixed(1)} ms` : 'none');
+  if (map) {  // the page's map (WebAssembly, one thread) is the API's (rounded to 1e-4 there)
+    const g = await post(server.url + 'api/grid', { axis_x: 0, axis_y: 1, fixed: map.fixed, nx: 64, ny: 64 });
+    let worst = 0;
+    g.json.rho.flat().forEach((x, k) => { worst = Math.max(worst, Math.abs(x - map.rho[k])); });
+    check(g.status === 200 && map.rho.length === 64 * 64 && worst <= 5e-5 + 1e-9, 'the reliability map is the API\'s', `largest rho difference ${worst.toExponential(2)}`);
+  }
 
   // Low rho is flagged: far outside the samples (extrapolation allowed through the API only) is
   // not reachable from the page; the warning level follows rho's thresholds.
@@ -211,18 +324,18 @@ try {
     await page.evaluate((on) => {
       const s = window.gmi.state;
       window.gmi.setPlaying(on);
-      s.latencies.length = 0; s.fetchMs.length = 0; s.superseded = 0; s.inputs = 0;
+      s.latencies.length = 0; s.synthMs.length = 0; s.superseded = 0; s.inputs = 0;
     }, playing);
     for (let k = 0; k < moves; ++k) {
       const f = (k + 0.5) / moves;
       await page.mouse.click(box.x + (0.1 + 0.8 * f) * box.width, box.y + (0.15 + 0.7 * ((k * 7) % moves) / moves) * box.height);
       await waitIdle();
     }
-    const st = await page.evaluate(() => { const s = window.gmi.state; return { lat: s.latencies.slice(), fetch: s.fetchMs.slice(), superseded: s.superseded, render: s.renderMs, inputs: s.inputs }; });
-    const lat = st.lat.sort((a, b) => a - b), fetchMs = st.fetch.sort((a, b) => a - b);
+    const st = await page.evaluate(() => { const s = window.gmi.state; return { lat: s.latencies.slice(), synth: s.synthMs.slice(), superseded: s.superseded, render: s.renderMs, inputs: s.inputs }; });
+    const lat = st.lat.sort((a, b) => a - b), synthMs = st.synth.sort((a, b) => a - b);
     console.log(`latency input->pose (ms), ${lat.length} pad inputs, N = ${model.samples}, playback ${playing ? 'on ' : 'off'}: ` +
       `p50 ${percentile(lat, 0.5).toFixed(1)}, p90 ${percentile(lat, 0.9).toFixed(1)}, max ${lat[lat.length - 1].toFixed(1)}; ` +
-      `fetch+parse p50 ${percentile(fetchMs, 0.5).toFixed(1)}; last render call ${st.render.toFixed(1)}`);
+      `synthesis p50 ${percentile(synthMs, 0.5).toFixed(2)}; last render call ${st.render.toFixed(1)}`);
     check(st.inputs === moves && lat.length + st.superseded === moves, `every pad input produced a pose or was superseded (playback ${playing ? 'on' : 'off'})`,
       `${lat.length} poses, ${st.superseded} superseded, ${st.inputs} inputs seen of ${moves} clicks`);
   }
@@ -288,8 +401,14 @@ try {
 } finally {
   if (context) await context.close();
   rmSync(userData, { recursive: true, force: true });
-  const code = await server.stop();
-  check(code === 0, 'gmi serve stops on SIGINT with exit code 0', String(code));
+  rmSync(staticDir, { recursive: true, force: true });
+  await staticServer.close().catch(() => {});
+  if (server) {
+    const code = await server.stop();
+    check(code === 0, 'gmi serve stops on SIGINT with exit code 0', String(code));
+  } else {
+    check(false, 'gmi serve started');
+  }
 }
 console.log(failures ? `${failures} check(s) failed` : 'all checks passed');
 process.exit(failures ? 1 : 0);

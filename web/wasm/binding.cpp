@@ -216,6 +216,7 @@ class Runtime {
   }
 
   int frames() const { return frames_; }
+  double frame_time() const { return motion_ ? motion_->frame_time : 0.0; }
   int joints() const { return model_ ? model_->skeleton()->size() : 0; }
   double rho() const { return rho_; }
   bool length_clamped() const { return length_clamped_; }
@@ -275,6 +276,7 @@ EMSCRIPTEN_BINDINGS(gmi_runtime) {
       .function("bvh", &Runtime::bvh)
       .function("grid", &Runtime::grid)
       .function("frames", &Runtime::frames)
+      .function("frameTime", &Runtime::frame_time)
       .function("joints", &Runtime::joints)
       .function("rho", &Runtime::rho)
       .function("lengthClamped", &Runtime::length_clamped)

@@ -112,6 +112,8 @@ class Service {
   // The handlers behind the routes (public for tests). Each takes the request body and returns a
   // reply; a bad request is a 4xx reply, not an exception.
   Reply model_summary() const;
+  // The model's file (Model::serialize), which the page loads into its WebAssembly runtime.
+  Reply model_file() const;
   Reply synthesize(std::string_view body);
   Reply weights(std::string_view body);
   Reply grid(std::string_view body) const;
@@ -124,7 +126,8 @@ class Service {
   std::shared_ptr<const Model> model_;
   SynthesizerPool pool_;
   std::optional<StaticFiles> static_;
-  std::string summary_;  // the model summary's JSON, made once
+  std::string summary_;      // the model summary's JSON, made once
+  std::string model_bytes_;  // the model's file, made once
 };
 
 // The JSON error body for `status`: {"error": {"field": ..., "message": ..., "hint": ...}}.
