@@ -34,6 +34,7 @@ const state = {
   inputs: 0,            // slider and pad inputs
   superseded: 0,        // inputs replaced by a newer one within the same displayed frame
   synthMs: [],          // ms of each synthesis (the WebAssembly call and copying its arrays out)
+  dispatchMs: [],       // ms from an input event's time stamp to the page's handler seeing it
   renderMs: 0,          // ms of the last render call
   gridMs: 0,            // ms of the last reliability map
   requests: 0,          // syntheses made for inputs
@@ -365,12 +366,7 @@ function tick(now) {
   const dt = Math.min(0.1, (now - lastTick) / 1000);
   lastTick = now;
   posedThisFrame = false;
-  if (pending) {
-    const p = pending;
-    pending = null;
-    posedThisFrame = true;
-    pose(p.control, p.t0);
-  }
+  if (pending) posePending();
   const m = state.motion;
   if (m && state.playing) {
     state.time += dt * state.speed;
@@ -392,23 +388,41 @@ function setPlaying(on) {
 
 // Pose changes are coalesced to one per displayed frame: the first input of a frame is
 // synthesized and drawn at once (a few milliseconds in WebAssembly), any later one in the same
-// frame waits for the next animation frame, where only the newest is synthesized.
+// frame waits for the next animation frame, where only the newest is synthesized. When frames
+// come late (a software renderer under load), a frame interval (1/60 s) after the last pose
+// counts as the next frame, so a slow display does not hold input back.
+const FRAME_MS = 1000 / 60;
 let posedThisFrame = false;
+let posedAt = -Infinity;  // performance.now() of the last pose
 let pending = null;  // {control, t0}: the newest input waiting for the next frame
+let pendingTimer = 0;
 
 // Re-synthesizes for `control`; t0 = the input event's time stamp (performance.now() clock).
 function synthesize(control, t0) {
-  if (posedThisFrame) {
+  state.dispatchMs.push(performance.now() - t0);
+  if (posedThisFrame && performance.now() - posedAt < FRAME_MS) {
     if (pending) state.superseded++;
     pending = { control: control.slice(), t0 };
+    if (!pendingTimer) pendingTimer = setTimeout(posePending, Math.max(0, posedAt + FRAME_MS - performance.now()));
     return;
   }
   posedThisFrame = true;
   pose(control, t0);
 }
 
+function posePending() {
+  if (pendingTimer) clearTimeout(pendingTimer);
+  pendingTimer = 0;
+  if (!pending) return;
+  const p = pending;
+  pending = null;
+  posedThisFrame = true;
+  pose(p.control, p.t0);
+}
+
 function pose(control, t0) {
   state.requests++;
+  posedAt = performance.now();
   const ts = performance.now();
   let motion;
   try {
@@ -422,13 +436,13 @@ function pose(control, t0) {
   showError(null);
   state.latencies.push(performance.now() - t0);
   showLatency();
-  updateGhost();
 }
 
 function applyMotion(reply) {
   const first = !state.motion;
   const phase = first ? 0 : state.frame / Math.max(1, state.motion.frames - 1);
   state.motion = reply;
+  refreshGhost();
   if (first) buildScene(reply);
   buildPathAndContacts(reply);
   placeTarget(reply);
@@ -460,10 +474,14 @@ function showLatency() {
 
 // The sample with the largest mean weight, its own motion overlaid translucent on the synthesized one.
 function updateGhost() {
-  if (!$('ghost').checked || !state.motion) {
-    showFrame(state.frame);
-    return;
-  }
+  refreshGhost();
+  showFrame(state.frame);
+}
+
+// The ghost's motion for the motion shown (synthesized when its nearest sample changed); drawn by
+// the next showFrame.
+function refreshGhost() {
+  if (!$('ghost').checked || !state.motion) return;
   const w = state.motion.weights;
   const n = state.model.samples;
   let best = 0, bestW = -Infinity;
@@ -472,16 +490,12 @@ function updateGhost() {
     for (const row of w) s += row[i];
     if (s > bestW) { bestW = s; best = i; }
   }
-  if (best === state.ghost.sample && state.ghost.motion) {
-    showFrame(state.frame);
-    return;
-  }
+  if (best === state.ghost.sample && state.ghost.motion) return;
   try {
     state.ghost = { sample: best, motion: runtime.synthesize(state.model.sample_list[best].control) };
   } catch (e) {
     showError(e);
   }
-  showFrame(state.frame);
 }
 
 // ---------------------------------------------------------------- sliders

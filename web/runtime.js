@@ -67,12 +67,16 @@ export class Runtime {
       contacts,
       target: target.length === 3 ? Array.from(target) : null,
       rho: rt.rho(),
-      rho_per_frame: rt.rhoPerFrame().slice(),
       weightsFlat: weights,               // aligned frames x samples
       weights: rows(weights, N, T),
       length_clamped: rt.lengthClamped(),
       excess: rt.excess(),
     };
+  }
+
+  // rho per aligned frame of the last motion synthesized.
+  rhoPerFrame() {
+    return this.rt.rhoPerFrame().slice();
   }
 
   // BVH text of the motion for `control` (the samples' skeleton and channel layout).

@@ -324,18 +324,18 @@ try {
     await page.evaluate((on) => {
       const s = window.gmi.state;
       window.gmi.setPlaying(on);
-      s.latencies.length = 0; s.synthMs.length = 0; s.superseded = 0; s.inputs = 0;
+      s.latencies.length = 0; s.synthMs.length = 0; s.dispatchMs.length = 0; s.superseded = 0; s.inputs = 0;
     }, playing);
     for (let k = 0; k < moves; ++k) {
       const f = (k + 0.5) / moves;
       await page.mouse.click(box.x + (0.1 + 0.8 * f) * box.width, box.y + (0.15 + 0.7 * ((k * 7) % moves) / moves) * box.height);
       await waitIdle();
     }
-    const st = await page.evaluate(() => { const s = window.gmi.state; return { lat: s.latencies.slice(), synth: s.synthMs.slice(), superseded: s.superseded, render: s.renderMs, inputs: s.inputs }; });
-    const lat = st.lat.sort((a, b) => a - b), synthMs = st.synth.sort((a, b) => a - b);
+    const st = await page.evaluate(() => { const s = window.gmi.state; return { lat: s.latencies.slice(), synth: s.synthMs.slice(), dispatch: s.dispatchMs.slice(), superseded: s.superseded, render: s.renderMs, inputs: s.inputs }; });
+    const lat = st.lat.sort((a, b) => a - b), synthMs = st.synth.sort((a, b) => a - b), dispatch = st.dispatch.sort((a, b) => a - b);
     console.log(`latency input->pose (ms), ${lat.length} pad inputs, N = ${model.samples}, playback ${playing ? 'on ' : 'off'}: ` +
       `p50 ${percentile(lat, 0.5).toFixed(1)}, p90 ${percentile(lat, 0.9).toFixed(1)}, max ${lat[lat.length - 1].toFixed(1)}; ` +
-      `synthesis p50 ${percentile(synthMs, 0.5).toFixed(2)}; last render call ${st.render.toFixed(1)}`);
+      `synthesis p50 ${percentile(synthMs, 0.5).toFixed(2)}; event to handler p50 ${percentile(dispatch, 0.5).toFixed(1)}; last render call ${st.render.toFixed(1)}`);
     check(st.inputs === moves && lat.length + st.superseded === moves, `every pad input produced a pose or was superseded (playback ${playing ? 'on' : 'off'})`,
       `${lat.length} poses, ${st.superseded} superseded, ${st.inputs} inputs seen of ${moves} clicks`);
   }

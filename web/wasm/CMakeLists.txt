@@ -8,11 +8,8 @@
 # -fexceptions, Emscripten's JavaScript-based exception handling; the prebuilt system libraries of
 # Debian's emscripten package include its libc++/libc++abi "-except" builds, so no system library is
 # compiled on first use (the package's cache is frozen).
-option(GMI_WASM_EXCEPTIONS "catch C++ exceptions in the WebAssembly build" ON)
-if(GMI_WASM_EXCEPTIONS)
-  target_compile_options(gmi_options INTERFACE -fexceptions)
-  target_link_options(gmi_options INTERFACE -fexceptions)
-endif()
+target_compile_options(gmi_options INTERFACE -fexceptions)
+target_link_options(gmi_options INTERFACE -fexceptions)
 
 foreach(module core math bvh motion align geostat interp)
   add_subdirectory(${PROJECT_SOURCE_DIR}/src/${module} ${PROJECT_BINARY_DIR}/src/${module})

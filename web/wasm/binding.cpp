@@ -1,7 +1,7 @@
 // The page's runtime (docs/serve.md, "The page"): gmi::runtime compiled to WebAssembly, bound to
 // JavaScript with embind. One Runtime holds a model (loaded from the file's bytes) and a
 // Synthesizer; synthesize() fills flat buffers (joint positions, local rotations, the root's
-// translation, weights, rho per frame, the aligned frame of each output frame, foot contacts) that
+// translation, weights, the aligned frame of each output frame, foot contacts) that
 // the page reads as typed arrays over the module's memory, never as JSON. No exception crosses
 // into JavaScript: every call that can fail returns its one-line message ("" on success).
 
@@ -176,10 +176,8 @@ class Runtime {
       target_.clear();
       if (const auto t = gmi::control_target(motion, model_->extractor(), model_->body_root(), c))
         target_ = {(*t)[0], (*t)[1], (*t)[2]};
+      // rho of the whole motion; rho per frame (another T kriging products) only when asked.
       rho_ = synth_->reliability();
-      rho_per_frame_.resize(static_cast<std::size_t>(T));
-      synth_->reliability_per_frame(
-          Eigen::Map<Eigen::VectorXd>(rho_per_frame_.data(), T));
       weights_.resize(static_cast<std::size_t>(T) * N);
       for (int t = 0; t < T; ++t)
         synth_->weights(t, Eigen::Map<Eigen::VectorXd>(&weights_[static_cast<std::size_t>(t) * N], N));
@@ -227,7 +225,14 @@ class Runtime {
   val rotations() const { return view(rotations_); }  // frames x joints x 4, local (x, y, z, w)
   val root() const { return view(root_); }            // frames x 3, the root's local translation
   val aligned_frame() const { return view(aligned_); }      // frames
-  val rho_per_frame() const { return view(rho_per_frame_); }  // aligned frames
+  // rho per aligned frame of the last synthesized control (computed on this call).
+  val rho_per_frame() {
+    rho_per_frame_.resize(model_ ? static_cast<std::size_t>(model_->frames()) : 0);
+    if (synth_ && frames_ > 0)
+      synth_->reliability_per_frame(
+          Eigen::Map<Eigen::VectorXd>(rho_per_frame_.data(), model_->frames()));
+    return view(rho_per_frame_);
+  }
   val weights() const { return view(weights_); }  // aligned frames x samples
   val contacts(int side) const { return view(contacts_[side & 1]); }  // [start, end) pairs
   val target() const { return view(target_); }  // 3 numbers, or none
