@@ -94,7 +94,7 @@ if(GMI_CHROMIUM)
             --reference $<TARGET_FILE:gmi_page_reference> --controls 20
             --latency-moves 5
             --walk-data ${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset)
-  set_tests_properties(web.e2e PROPERTIES LABELS web FIXTURES_REQUIRED web_model TIMEOUT 120)
+  set_tests_properties(web.e2e PROPERTIES LABELS web FIXTURES_REQUIRED web_model TIMEOUT 240)
 endif()
 # Many concurrent synthesize requests for a few seconds: zero errors, p50/p99 printed.
 add_test(NAME web.load

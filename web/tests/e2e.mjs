@@ -66,7 +66,7 @@ const staticServer = await startStatic(staticDir);
 function pageWeight(dir) {
   let total = 0;
   const parts = {};
-  for (const f of ['gmi_runtime.wasm', 'gmi_runtime.mjs', 'app.js', 'runtime.js', 'index.html', 'style.css',
+  for (const f of ['gmi_runtime.wasm', 'gmi_runtime.mjs', 'app.js', 'runtime.js', 'grid_worker.js', 'index.html', 'style.css',
     'vendor/three.module.js', 'vendor/three.core.js', 'vendor/addons/controls/OrbitControls.js']) {
     const n = statSync(path.join(dir, f)).size;
     parts[f] = n;
@@ -104,6 +104,8 @@ try {
   // ---- No gmi serve: the page on a static file server.
   await page.goto(staticServer.url);
   await page.evaluate(() => window.gmi.ready);
+  // Paused: software WebGL playing back holds the page's thread (and so every check) up.
+  await page.evaluate(() => window.gmi.setPlaying(false));
   const sm = await page.evaluate(() => ({ model: window.gmi.state.model, source: window.gmi.state.source, motion: !!window.gmi.state.motion }));
   check(sm.model && sm.source === 'api/model.gmi' && sm.motion, 'without a server: the page opens api/model.gmi and synthesizes',
     sm.model ? `${sm.model.samples} samples from ${sm.source}` : 'no model');
@@ -143,10 +145,13 @@ try {
   }, controls);
   console.log(`WebAssembly synthesis: ${(timing.ms / timing.motions).toFixed(3)} ms per motion, ` +
     `${(1000 * timing.ms / timing.frames).toFixed(2)} us per frame (${timing.motions} motions, N = ${sm.model.samples})`);
+  process.stdout.write(execFileSync(args.reference, ['--time', args.model],
+    { input: controls.map((c) => c.map((x) => x.toPrecision(17)).join(',')).join('\n') + '\n' }));
 
   // ?model=URL, the file picker, a dropped file; a file that is no model leaves the open one.
   await page.goto(staticServer.url + '?model=other.gmi');
   await page.evaluate(() => window.gmi.ready);
+  await page.evaluate(() => window.gmi.setPlaying(false));
   const other = await page.evaluate(() => ({ samples: window.gmi.state.model.samples, source: window.gmi.state.source }));
   check(other.samples === 6 && other.source === 'other.gmi', '?model=URL opens that model', JSON.stringify(other));
   await page.setInputFiles('#open', args.model);
