@@ -26,6 +26,9 @@ gmi_module(NAME runtime
           synthesizer.cpp length_bound.cpp reliability_grid.cpp kernel_series.cpp aim.cpp steer.cpp
           expected_error.cpp
   DEPS Threads::Threads gmi::align gmi::geostat)
+if(EMSCRIPTEN)  # the WebAssembly build (web/wasm) has the runtime only
+  return()
+endif()
 # qhull for the blend-space triangulation: the package's static reentrant library, except in a
 # shared module (the Python extension, python/CMakeLists.txt, sets the target property
 # GMI_SHARED_QHULL), which needs position-independent code that Debian's static library is not:
