@@ -13,8 +13,8 @@
 #include "gmi/core/error.hpp"
 #include "gmi/geostat/csv.hpp"
 #include "gmi/interp/manifest.hpp"
-#include "gmi/interp/model.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/model.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
 namespace gmi::fuzz {
@@ -46,7 +46,7 @@ inline void feed_manifest(std::string_view bytes) {
 // `bytes`, so that the deserializer itself is reached, not only the checksum test. A model that
 // loads is synthesized at its reference sample.
 inline std::string framed_model(std::string_view payload) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a, as in model_io.cpp
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a, as in runtime/model.cpp
   for (unsigned char c : payload) {
     h ^= c;
     h *= 1099511628211ull;

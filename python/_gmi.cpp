@@ -30,12 +30,12 @@
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/progress.hpp"
-#include "gmi/interp/aim.hpp"
+#include "gmi/runtime/aim.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/frame_variogram.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/interp/sample_set.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
 namespace py = pybind11;

@@ -1,9 +1,10 @@
 # Modules in dependency order: core -> math -> bvh -> motion -> align -> metrics (measures of
-# motions); geostat (core only); interp uses align and geostat; gen (procedural example families)
+# motions); geostat (core only); runtime (using a built model) uses align and geostat; interp (the
+# offline side: manifests, samples, the builder) uses runtime; gen (procedural example families)
 # uses interp; eval uses gen, interp, metrics and chain (the steering evaluation compares gmi
 # chain). chain (footstep chains of a gait model) uses interp's runtime and metrics, not eval.
 # Each module's own CMakeLists.txt declares its target.
-foreach(module core math bvh motion align metrics geostat interp gen eval plot chain)
+foreach(module core math bvh motion align metrics geostat runtime interp gen eval plot chain)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
@@ -12,13 +13,13 @@ endforeach()
 # libgmi: the one library the CLI, the server, the tests and the benchmarks use.
 add_library(gmi_all INTERFACE)
 add_library(gmi::gmi ALIAS gmi_all)
-foreach(module core math bvh motion align metrics geostat interp gen eval plot chain)
+foreach(module core math bvh motion align metrics geostat runtime interp gen eval plot chain)
   if(TARGET gmi_${module})
     target_link_libraries(gmi_all INTERFACE gmi::${module})
   endif()
 endforeach()
 
-# The runtime's floor (src/interp/CMakeLists.txt): its link interface, followed to the bottom,
+# The runtime's floor (src/runtime/CMakeLists.txt): its link interface, followed to the bottom,
 # names only gmi's runtime modules, Eigen and threads. Checked here, at configure time, so that a
 # dependency added to the runtime (toml++, qhull, Cairo, cpp-httplib, nlohmann, an offline module)
 # stops the build; tests/runtime links a program against gmi::runtime alone.
@@ -28,7 +29,7 @@ set(runtime_allowed gmi_runtime gmi_options gmi_core gmi_math gmi_bvh gmi_motion
 foreach(item IN LISTS runtime_links)
   if(NOT item IN_LIST runtime_allowed)
     message(FATAL_ERROR "gmi::runtime links ${item}: the runtime depends on Eigen and the "
-                        "standard library only (src/interp/CMakeLists.txt); allowed: ${runtime_allowed}")
+                        "standard library only (src/runtime/CMakeLists.txt); allowed: ${runtime_allowed}")
   endif()
 endforeach()
 list(JOIN runtime_links ", " runtime_links_text)

@@ -19,8 +19,8 @@
 #include "gmi/core/progress.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
-#include "gmi/interp/aim.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/aim.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
 namespace gmi::cli {

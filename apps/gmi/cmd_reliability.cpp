@@ -23,11 +23,11 @@
 #include "gmi/eval/reliability_tools.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/frame_variogram.hpp"
-#include "gmi/interp/kernel_series.hpp"
+#include "gmi/runtime/kernel_series.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/interp/manifest_writer.hpp"
-#include "gmi/interp/reliability_grid.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/reliability_grid.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 
 namespace gmi::cli {
 

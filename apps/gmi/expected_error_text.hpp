@@ -7,9 +7,9 @@
 
 #include "gmi/eval/calibration.hpp"
 #include "gmi/eval/figures.hpp"
-#include "gmi/interp/reliability_grid.hpp"
+#include "gmi/runtime/reliability_grid.hpp"
 #include "gmi/eval/evaluate.hpp"
-#include "gmi/interp/expected_error.hpp"
+#include "gmi/runtime/expected_error.hpp"
 
 namespace gmi::cli {
 

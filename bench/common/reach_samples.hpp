@@ -12,7 +12,7 @@
 #include "gmi/gen/random.hpp"
 #include "gmi/gen/reach.hpp"
 #include "gmi/interp/manifest.hpp"
-#include "gmi/interp/model.hpp"
+#include "gmi/runtime/model.hpp"
 #include "gmi/interp/sample_set.hpp"
 
 namespace gmi::bench {

@@ -1,4 +1,4 @@
-// Cost of aiming (interp/aim.hpp) against one plain synthesis, per motion, on the generated
+// Cost of aiming (runtime/aim.hpp) against one plain synthesis, per motion, on the generated
 // reaching family of `gmi demo` (16 samples, seed 1): plain = synthesize + measure c_hat with the
 // model's extractor (what a user who checks the result pays); aimed = interp::aim with the default
 // settings (up to 4 corrections; the counter "motions" is the mean number synthesized). Targets
@@ -13,10 +13,10 @@
 #include <map>
 
 #include "gmi/gen/family.hpp"
-#include "gmi/interp/aim.hpp"
+#include "gmi/runtime/aim.hpp"
 #include "gmi/interp/builder.hpp"
-#include "gmi/interp/extract.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/extract.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "reach_samples.hpp"
 
 namespace {

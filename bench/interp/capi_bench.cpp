@@ -16,7 +16,7 @@
 
 #include "gmi/gmi.h"
 #include "gmi/interp/builder.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "reach_samples.hpp"
 
 namespace {

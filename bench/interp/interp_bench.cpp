@@ -17,7 +17,7 @@
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "reach_samples.hpp"
 
 namespace {

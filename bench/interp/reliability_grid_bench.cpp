@@ -14,8 +14,8 @@
 
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/builder.hpp"
-#include "gmi/interp/reliability_grid.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/reliability_grid.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "reach_samples.hpp"
 
 namespace {

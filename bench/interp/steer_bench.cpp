@@ -20,7 +20,7 @@
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/interp/sample_set.hpp"
-#include "gmi/interp/steer.hpp"
+#include "gmi/runtime/steer.hpp"
 
 namespace {
 

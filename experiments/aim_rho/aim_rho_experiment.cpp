@@ -28,9 +28,9 @@
 #include "gmi/eval/compare.hpp"
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/gen/family.hpp"
-#include "gmi/interp/aim.hpp"
-#include "gmi/interp/extract.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/aim.hpp"
+#include "gmi/runtime/extract.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "reach_family.hpp"
 
 namespace fs = std::filesystem;

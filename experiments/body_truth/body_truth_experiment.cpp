@@ -46,7 +46,7 @@
 #include "gmi/metrics/motion_metrics.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/gen/reach.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "reach_family.hpp"
 #include "region_table.hpp"
 

@@ -9,9 +9,9 @@
 
 #include "gmi/gen/family.hpp"
 #include "gmi/gen/reach.hpp"
-#include "gmi/interp/aim.hpp"
-#include "gmi/interp/extract.hpp"
-#include "gmi/interp/model.hpp"
+#include "gmi/runtime/aim.hpp"
+#include "gmi/runtime/extract.hpp"
+#include "gmi/runtime/model.hpp"
 #include "gmi/interp/sample_set.hpp"
 #include "reach_samples.hpp"
 

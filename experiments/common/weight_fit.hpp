@@ -7,7 +7,7 @@
 #include <functional>
 #include <vector>
 
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/motion.hpp"
 
 namespace gmi::bench {

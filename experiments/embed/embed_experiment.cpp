@@ -50,9 +50,9 @@
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/gen/reach.hpp"
-#include "gmi/interp/aim.hpp"
-#include "gmi/interp/extract.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/aim.hpp"
+#include "gmi/runtime/extract.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "reach_family.hpp"
 #include "region_table.hpp"
 

@@ -1,5 +1,5 @@
 // Experiment of issue 31 (not a timing benchmark): which definition of the expected error
-// (interp/expected_error.hpp, ErrorMethod) ranks the errors and covers them with its 80% intervals,
+// (runtime/expected_error.hpp, ErrorMethod) ranks the errors and covers them with its 80% intervals,
 // against rho as a predictor.
 //
 // Reaching: for each seed the demo's family (16 clips) and its per-pose model as gmi demo builds
@@ -26,9 +26,9 @@
 #include "gmi/eval/calibration.hpp"
 #include "gmi/eval/demo.hpp"
 #include "gmi/eval/evaluate.hpp"
-#include "gmi/interp/expected_error.hpp"
+#include "gmi/runtime/expected_error.hpp"
 #include "gmi/interp/manifest.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/metrics/motion_metrics.hpp"
 #include "reach_family.hpp"
 

@@ -26,8 +26,8 @@
 #include "gmi/eval/compare.hpp"
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/gen/family.hpp"
-#include "gmi/interp/extract.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/extract.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "reach_family.hpp"
 #include "region_table.hpp"
 

@@ -34,9 +34,9 @@
 #include "gmi/eval/reliability_tools.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/manifest_writer.hpp"
-#include "gmi/interp/kernel_series.hpp"
-#include "gmi/interp/reliability_grid.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/kernel_series.hpp"
+#include "gmi/runtime/reliability_grid.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
 namespace fs = std::filesystem;

@@ -15,10 +15,10 @@
 
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
-#include "gmi/interp/expected_error.hpp"
-#include "gmi/interp/model.hpp"
-#include "gmi/interp/steer.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/expected_error.hpp"
+#include "gmi/runtime/model.hpp"
+#include "gmi/runtime/steer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
 struct gmi_model {

@@ -14,8 +14,8 @@
 #include "gmi/core/limits.hpp"
 #include "gmi/metrics/foot_sliding.hpp"
 #include "gmi/metrics/motion_metrics.hpp"
-#include "gmi/interp/extract.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/extract.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/plot/plot.hpp"
 
 namespace gmi::chain {

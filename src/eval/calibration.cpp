@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "gmi/eval/evaluate.hpp"
-#include "gmi/interp/expected_error.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/expected_error.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include <cstdio>
 
 namespace gmi::eval {

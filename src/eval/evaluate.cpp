@@ -8,9 +8,9 @@
 #include "gmi/eval/compare.hpp"
 #include "gmi/metrics/motion_metrics.hpp"
 #include "gmi/gen/random.hpp"
-#include "gmi/interp/aim.hpp"
-#include "gmi/interp/extract.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/aim.hpp"
+#include "gmi/runtime/extract.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 
 namespace gmi {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "gmi/interp/mode.hpp"
+#include "gmi/runtime/mode.hpp"
 
 namespace gmi::eval {
 

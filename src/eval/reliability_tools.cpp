@@ -8,10 +8,10 @@
 #include "gmi/core/error.hpp"
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/geostat/kriging.hpp"
-#include "gmi/interp/blend_space.hpp"
+#include "gmi/runtime/blend_space.hpp"
 #include "gmi/interp/delaunay.hpp"
-#include "gmi/interp/expected_error.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/expected_error.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 
 namespace gmi::eval {
 

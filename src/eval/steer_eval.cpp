@@ -14,10 +14,10 @@
 #include "gmi/eval/demo.hpp"
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/interp/builder.hpp"
-#include "gmi/interp/extract.hpp"
+#include "gmi/runtime/extract.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/interp/sample_set.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/metrics/foot_sliding.hpp"
 #include "gmi/metrics/motion_metrics.hpp"
 

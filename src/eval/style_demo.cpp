@@ -14,7 +14,7 @@
 #include "gmi/core/io.hpp"
 #include "gmi/eval/demo.hpp"
 #include "gmi/interp/manifest_writer.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/metrics/motion_metrics.hpp"
 #include "gmi/motion/bvh_io.hpp"
 #include "gmi/plot/plot.hpp"

@@ -1,4 +1,3 @@
-find_package(Threads REQUIRED)  # reliability_grid runs on the machine's cores
 # toml++ (libtomlplusplus-dev ships its headers and a shared library): the Release build compiles
 # its implementation into gmi (toml_impl.cpp) and qhull comes from the package's static reentrant
 # library, two shared libraries fewer for every gmi process to load at start (docs/architecture.md,
@@ -14,21 +13,6 @@ else()
   target_compile_definitions(gmi_toml INTERFACE TOML_HEADER_ONLY=0)
   set(gmi_toml_impl toml_impl.cpp)
 endif()
-# gmi::runtime: what a program needs to use a built model, and nothing more: loading it, synthesis
-# (pose decoding, foot locking, placement), weights and reliability, aiming with the model's own
-# extractor; writing BVH comes with motion. Eigen and the standard library only (with core, math,
-# bvh, motion, align and geostat below it): no toml++, qhull, Cairo, cpp-httplib or nlohmann. The
-# offline side (gmi::interp below, gen, eval, plot, chain, server, the CLI) depends on it, never
-# the reverse; the C ABI (src/capi, libgmi.so) is built on it alone. tests/runtime checks its link
-# interface and that each of its public headers compiles on its own (docs/architecture.md).
-gmi_module(NAME runtime
-  SOURCES mode.cpp extractor_settings.cpp rbf.cpp extract.cpp blend_space.cpp model_io.cpp
-          synthesizer.cpp length_bound.cpp reliability_grid.cpp kernel_series.cpp aim.cpp steer.cpp
-          expected_error.cpp
-  DEPS Threads::Threads gmi::align gmi::geostat)
-if(EMSCRIPTEN)  # the WebAssembly build (web/wasm) has the runtime only
-  return()
-endif()
 # qhull for the blend-space triangulation: the package's static reentrant library, except in a
 # shared module (the Python extension, python/CMakeLists.txt, sets the target property
 # GMI_SHARED_QHULL), which needs position-independent code that Debian's static library is not:
@@ -37,7 +21,7 @@ add_library(gmi_qhull INTERFACE)
 target_link_libraries(gmi_qhull INTERFACE
   "$<IF:$<BOOL:$<TARGET_PROPERTY:GMI_SHARED_QHULL>>,Qhull::qhull_r,Qhull::qhullstatic_r>")
 # gmi::interp: the offline side of the interpolator (manifests, samples, the builder, the
-# blend-space triangulation with qhull, per-frame variograms) on the runtime.
+# blend-space triangulation with qhull, per-frame variograms) on the runtime (src/runtime).
 gmi_module(NAME interp
   SOURCES manifest.cpp manifest_writer.cpp sample_set.cpp pose_kernel.cpp builder.cpp
           delaunay.cpp frame_variogram.cpp ${gmi_toml_impl}

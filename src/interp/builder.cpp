@@ -14,12 +14,12 @@
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/geostat/trend.hpp"
 #include "gmi/geostat/variogram.hpp"
-#include "gmi/interp/blend_space.hpp"
+#include "gmi/runtime/blend_space.hpp"
 #include "gmi/interp/delaunay.hpp"
-#include "gmi/interp/extract.hpp"
+#include "gmi/runtime/extract.hpp"
 #include "gmi/interp/pose_kernel.hpp"
-#include "gmi/interp/rbf.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/rbf.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 
 namespace gmi {
 

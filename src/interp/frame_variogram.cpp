@@ -7,7 +7,7 @@
 #include "gmi/core/error.hpp"
 #include "gmi/geostat/trend.hpp"
 #include "gmi/geostat/variogram.hpp"
-#include "gmi/interp/kernel_series.hpp"
+#include "gmi/runtime/kernel_series.hpp"
 
 namespace gmi::interp {
 

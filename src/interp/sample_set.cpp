@@ -9,8 +9,8 @@
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/limits.hpp"
-#include "gmi/interp/extract.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/extract.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
 namespace gmi {

@@ -2,7 +2,7 @@
 
 #include "gmi/server/service.hpp"
 
-#include "gmi/interp/extract.hpp"
+#include "gmi/runtime/extract.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,9 +15,9 @@
 #include "gmi/bvh/document.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
-#include "gmi/interp/extract.hpp"
-#include "gmi/interp/kernel_series.hpp"
-#include "gmi/interp/reliability_grid.hpp"
+#include "gmi/runtime/extract.hpp"
+#include "gmi/runtime/kernel_series.hpp"
+#include "gmi/runtime/reliability_grid.hpp"
 #include "gmi/motion/bvh_io.hpp"
 #include "gmi/server/limits.hpp"
 
@@ -540,7 +540,7 @@ Reply Service::variogram(std::string_view body) const {
     const int t = static_cast<int>(integer(j, "frame", 0, 0, m.frames() - 1));
     const int points = static_cast<int>(integer(j, "points", 64, 2, 1000));
     // The fitted reliability (per-pose) kernel of frame t as the model stores it
-    // (interp/kernel_series.hpp): theta in the pose distance's units squared, h in normalized
+    // (runtime/kernel_series.hpp): theta in the pose distance's units squared, h in normalized
     // control units; its curve out to the largest sample pair distance.
     const interp::KernelSeries k = interp::kernel_series(m);
     double h_max = 0;

@@ -14,7 +14,7 @@
 #include "gmi/core/progress.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest_writer.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 #include "test_paths.hpp"
 #include "walk_family.hpp"

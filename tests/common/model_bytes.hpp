@@ -1,7 +1,7 @@
 #pragma once
 // Where a model file's last aligned frame keeps its numbers, for tests that damage one value and
 // keep the checksum valid (fuzz/feed.hpp's framed_model recomputes it over the payload). Mirrors
-// the layout Model::serialize writes (src/interp/model_io.cpp): the per-frame models come last but
+// the layout Model::serialize writes (src/runtime/model.cpp): the per-frame models come last but
 // for the manifest's path, so the last frame's fields are found from the payload's end. Offsets are into
 // the payload (the model file without its 28-byte header).
 
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "gmi/interp/model.hpp"
+#include "gmi/runtime/model.hpp"
 
 namespace gmi::test {
 

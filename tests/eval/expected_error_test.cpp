@@ -1,4 +1,4 @@
-// The expected error (interp/expected_error.hpp, docs/method.md "Expected error"): the conformal
+// The expected error (runtime/expected_error.hpp, docs/method.md "Expected error"): the conformal
 // quantile and Spearman's correlation on analytic cases, the leave-one-out kriging deviation
 // against an explicit solve without the sample, and the calibration against the reaching
 // family's ground truth.
@@ -16,8 +16,8 @@
 #include "gmi/eval/reliability_tools.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/builder.hpp"
-#include "gmi/interp/expected_error.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/expected_error.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "test_paths.hpp"
 
 namespace {

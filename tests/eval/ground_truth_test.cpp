@@ -7,7 +7,7 @@
 
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/builder.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "test_paths.hpp"
 
 TEST(GroundTruth, PerPoseSynthesisAtUnseenTargetsIsNearTheNoiseFreeMotion) {

@@ -15,9 +15,9 @@
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/geostat/kriging.hpp"
-#include "gmi/interp/blend_space.hpp"
+#include "gmi/runtime/blend_space.hpp"
 #include "gmi/interp/delaunay.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "test_paths.hpp"
 
 namespace fs = std::filesystem;

@@ -13,8 +13,8 @@
 #include "gmi/core/io.hpp"
 #include "gmi/eval/demo.hpp"
 #include "gmi/eval/evaluate.hpp"
-#include "gmi/interp/extract.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/extract.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/metrics/motion_metrics.hpp"
 #include "test_paths.hpp"
 

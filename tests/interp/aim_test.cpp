@@ -1,4 +1,4 @@
-// Constraint correction at synthesis (interp/aim.hpp) on the reaching family, whose ground truth
+// Constraint correction at synthesis (runtime/aim.hpp) on the reaching family, whose ground truth
 // is known: aiming reduces the control error, is exact at a sample, keeps the best iterate, and is
 // refused for an extractor that measures nothing.
 
@@ -12,11 +12,11 @@
 #include "gmi/core/io.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/gen/reach.hpp"
-#include "gmi/interp/aim.hpp"
+#include "gmi/runtime/aim.hpp"
 #include "gmi/interp/builder.hpp"
-#include "gmi/interp/extract.hpp"
+#include "gmi/runtime/extract.hpp"
 #include "gmi/interp/manifest_writer.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "reach_family.hpp"
 #include "test_paths.hpp"
 #include "walk_family.hpp"

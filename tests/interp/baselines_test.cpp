@@ -10,10 +10,10 @@
 #include "gmi/core/error.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/gen/reach.hpp"
-#include "gmi/interp/blend_space.hpp"
+#include "gmi/runtime/blend_space.hpp"
 #include "gmi/interp/delaunay.hpp"
 #include "gmi/interp/builder.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "reach_family.hpp"
 #include "test_paths.hpp"
 

@@ -11,7 +11,7 @@
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/pose_kernel.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "reach_family.hpp"
 #include "test_paths.hpp"
 

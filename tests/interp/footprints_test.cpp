@@ -7,7 +7,7 @@
 #include "gmi/align/facing.hpp"
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
-#include "gmi/interp/extract.hpp"
+#include "gmi/runtime/extract.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/motion/bvh_io.hpp"
 #include "test_paths.hpp"

@@ -18,7 +18,7 @@
 #include "gmi/core/progress.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "model_bytes.hpp"
 #include "test_paths.hpp"
 

@@ -16,8 +16,8 @@
 #include "gmi/core/io.hpp"
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/builder.hpp"
-#include "gmi/interp/extract.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/extract.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 #include "test_paths.hpp"
 

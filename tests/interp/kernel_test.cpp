@@ -13,7 +13,7 @@
 #include "gmi/gen/reach.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/pose_kernel.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "reach_family.hpp"
 #include "test_paths.hpp"
 

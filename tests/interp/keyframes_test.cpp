@@ -12,7 +12,7 @@
 #include "gmi/gen/carry.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest_writer.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "test_paths.hpp"
 
 namespace {

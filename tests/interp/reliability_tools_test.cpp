@@ -15,9 +15,9 @@
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/frame_variogram.hpp"
-#include "gmi/interp/kernel_series.hpp"
-#include "gmi/interp/reliability_grid.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/kernel_series.hpp"
+#include "gmi/runtime/reliability_grid.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "test_paths.hpp"
 
 namespace fs = std::filesystem;

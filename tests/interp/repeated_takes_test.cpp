@@ -12,7 +12,7 @@
 #include "gmi/align/root.hpp"
 #include "gmi/core/progress.hpp"
 #include "gmi/interp/builder.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "walk_family.hpp"
 
 namespace {

@@ -11,7 +11,7 @@
 
 #include "alloc_counter.hpp"
 #include "gmi/interp/builder.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 
 namespace {
 

@@ -14,7 +14,7 @@
 #include "gmi/gen/family.hpp"
 #include "gmi/gen/reach.hpp"
 #include "gmi/interp/builder.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 #include "reach_family.hpp"
 #include "test_paths.hpp"

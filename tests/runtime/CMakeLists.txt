@@ -1,18 +1,13 @@
-# The runtime's floor (gmi::runtime, src/interp/CMakeLists.txt) and the C ABI on it (libgmi.so).
+# The runtime's floor (gmi::runtime, src/runtime/CMakeLists.txt) and the C ABI on it (libgmi.so).
 
-# The runtime's public headers: every header of the modules below interp, and interp's runtime
-# ones (docs/architecture.md). Each compiles on its own (one generated translation unit per header,
-# included twice; no precompiled header), and includes only headers of this set
+# The runtime's public headers: every header of the modules below it and its own
+# (include/gmi/runtime; docs/architecture.md). Each compiles on its own (one generated translation
+# unit per header, included twice; no precompiled header), and includes only headers of this set
 # (runtime.header_layering). The C header compiles as C99 and as C++.
-set(runtime_interp_headers mode extractor_settings pose_layout rbf model blend_space synthesizer
-    length_bound extract aim reliability_grid kernel_series steer)
 set(runtime_headers "")
-foreach(module core math bvh motion align geostat)
+foreach(module core math bvh motion align geostat runtime)
   file(GLOB hs RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/gmi/${module}/*.hpp)
   list(APPEND runtime_headers ${hs})
-endforeach()
-foreach(h IN LISTS runtime_interp_headers)
-  list(APPEND runtime_headers gmi/interp/${h}.hpp)
 endforeach()
 set(header_tus "")
 foreach(h IN LISTS runtime_headers)

@@ -13,9 +13,9 @@
 
 #include "gmi/core/io.hpp"
 #include "gmi/gmi.h"
-#include "gmi/interp/expected_error.hpp"
-#include "gmi/interp/model.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/expected_error.hpp"
+#include "gmi/runtime/model.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 #include "test_paths.hpp"
 

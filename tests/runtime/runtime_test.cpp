@@ -7,8 +7,8 @@
 #include <numbers>
 
 #include "gmi/core/io.hpp"
-#include "gmi/interp/model.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/model.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 #include "test_paths.hpp"
 

@@ -1,4 +1,4 @@
-# The live steering controller (gmi::Steer, interp/steer.hpp) on a model of 9 real Bandai walks:
+# The live steering controller (gmi::Steer, runtime/steer.hpp) on a model of 9 real Bandai walks:
 # determinism, a minute of controls changed every frame (finite, in bounds, no pops), planted
 # feet, response, the bounds, refused inputs and models. The allocation count of advance() is its
 # own binary (the counter replaces malloc: left out of sanitizer builds).

@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "alloc_counter.hpp"
-#include "gmi/interp/steer.hpp"
+#include "gmi/runtime/steer.hpp"
 #include "steer_fixture.hpp"
 
 namespace {

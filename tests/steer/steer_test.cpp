@@ -1,4 +1,4 @@
-// gmi::Steer (interp/steer.hpp) on a model of 9 real Bandai walks: where it starts, determinism,
+// gmi::Steer (runtime/steer.hpp) on a model of 9 real Bandai walks: where it starts, determinism,
 // a minute of a control changed every frame (finite, in bounds, no pops against the captured
 // windows' own accelerations), planted feet across switches, heading and target response, the
 // bounds' clamp and the extrapolation flag, non-finite controls refused with the state kept, and a
@@ -15,7 +15,7 @@
 #include "gmi/align/contacts.hpp"
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
-#include "gmi/interp/steer.hpp"
+#include "gmi/runtime/steer.hpp"
 #include "gmi/metrics/foot_sliding.hpp"
 #include "steer_fixture.hpp"
 

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "gmi/interp/model.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/model.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/motion.hpp"
 
 int main(int argc, char** argv) {

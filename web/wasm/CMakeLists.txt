@@ -11,7 +11,7 @@
 target_compile_options(gmi_options INTERFACE -fexceptions)
 target_link_options(gmi_options INTERFACE -fexceptions)
 
-foreach(module core math bvh motion align geostat interp)
+foreach(module core math bvh motion align geostat runtime)
   add_subdirectory(${PROJECT_SOURCE_DIR}/src/${module} ${PROJECT_BINARY_DIR}/src/${module})
 endforeach()
 

@@ -21,10 +21,10 @@
 #include "gmi/align/contacts.hpp"
 #include "gmi/bvh/document.hpp"
 #include "gmi/core/error.hpp"
-#include "gmi/interp/extract.hpp"
-#include "gmi/interp/model.hpp"
-#include "gmi/interp/reliability_grid.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/extract.hpp"
+#include "gmi/runtime/model.hpp"
+#include "gmi/runtime/reliability_grid.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
 namespace {

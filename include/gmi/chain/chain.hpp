@@ -34,7 +34,7 @@
 #include <vector>
 
 #include "gmi/align/root.hpp"
-#include "gmi/interp/model.hpp"
+#include "gmi/runtime/model.hpp"
 #include "gmi/motion/motion.hpp"
 
 namespace gmi::chain {

@@ -1,12 +1,12 @@
 #pragma once
-// How well an expected error (interp/expected_error.hpp) predicts the errors actually measured
+// How well an expected error (runtime/expected_error.hpp) predicts the errors actually measured
 // (gmi eval, the expected-error experiment): the rank correlation and the intervals' coverage.
 
 #include <Eigen/Core>
 #include <memory>
 #include <string>
 
-#include "gmi/interp/model.hpp"
+#include "gmi/runtime/model.hpp"
 
 namespace gmi::eval {
 

@@ -13,7 +13,7 @@
 
 #include "gmi/core/progress.hpp"
 #include "gmi/eval/evaluate.hpp"
-#include "gmi/interp/aim.hpp"
+#include "gmi/runtime/aim.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/interp/sample_set.hpp"
@@ -48,7 +48,7 @@ struct CompareSettings {
   // A ground-truth judge for every row (AccuracyOptions::truth; gmi demo: the hand's 3D distance
   // from the generated family's noise-free target); its `aim` is not used.
   AccuracyOptions accuracy;
-  // Also every mode aimed (interp/aim.hpp) with these settings: rows after the plain ones,
+  // Also every mode aimed (runtime/aim.hpp) with these settings: rows after the plain ones,
   // ModeRow::aimed; nullopt = plain rows only.
   std::optional<interp::AimSettings> aim;
 };

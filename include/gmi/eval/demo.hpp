@@ -26,7 +26,7 @@ struct ReachDemoSettings {
   // per-pose: choose the axis scales with p by the constraint's leave-one-out
   // (BuildSettings::anisotropy). Default true.
   bool anisotropy = true;
-  // Also tabulate every mode aimed (interp/aim.hpp) with these settings; nullopt = plain rows only.
+  // Also tabulate every mode aimed (runtime/aim.hpp) with these settings; nullopt = plain rows only.
   std::optional<interp::AimSettings> aim = interp::AimSettings{};
 };
 

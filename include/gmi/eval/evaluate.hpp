@@ -12,10 +12,10 @@
 
 #include "gmi/core/progress.hpp"
 #include "gmi/metrics/foot_sliding.hpp"
-#include "gmi/interp/aim.hpp"
+#include "gmi/runtime/aim.hpp"
 #include "gmi/interp/builder.hpp"
-#include "gmi/interp/expected_error.hpp"
-#include "gmi/interp/model.hpp"
+#include "gmi/runtime/expected_error.hpp"
+#include "gmi/runtime/model.hpp"
 #include "gmi/interp/sample_set.hpp"
 
 namespace gmi {
@@ -55,7 +55,7 @@ struct AccuracyResult {
 };
 
 struct AccuracyOptions {
-  // Aim every query (interp/aim.hpp) instead of synthesizing it once.
+  // Aim every query (runtime/aim.hpp) instead of synthesizing it once.
   std::optional<interp::AimSettings> aim;
   // A ground-truth judge: the error of the motion made for query `target` (e.g. the 3D distance
   // of the hand from the noise-free truth of a generated family); empty = none.
@@ -91,7 +91,7 @@ struct LooSample {
   // facing frame
   double control_error = 0;
   double rho = 0;            // reliability at c of the model without the sample
-  // The expected error at c of the model without the sample (interp/expected_error.hpp, calibrated
+  // The expected error at c of the model without the sample (runtime/expected_error.hpp, calibrated
   // on that model's own samples): pose (against pose_error) and control (against control_error).
   ExpectedError expected;
   // What expected.control predicts, measured: an end effector's 3D distance at its frame from the

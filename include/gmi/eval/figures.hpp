@@ -6,9 +6,9 @@
 
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/interp/frame_variogram.hpp"
-#include "gmi/interp/kernel_series.hpp"
-#include "gmi/interp/model.hpp"
-#include "gmi/interp/reliability_grid.hpp"
+#include "gmi/runtime/kernel_series.hpp"
+#include "gmi/runtime/model.hpp"
+#include "gmi/runtime/reliability_grid.hpp"
 #include "gmi/plot/plot.hpp"
 
 namespace gmi::eval {

@@ -12,10 +12,10 @@
 
 #include "gmi/core/progress.hpp"
 #include "gmi/interp/builder.hpp"
-#include "gmi/interp/model.hpp"
-#include "gmi/interp/reliability_grid.hpp"
+#include "gmi/runtime/model.hpp"
+#include "gmi/runtime/reliability_grid.hpp"
 #include "gmi/interp/sample_set.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 
 namespace gmi::eval {
 
@@ -46,7 +46,7 @@ namespace gmi::eval {
 //   Lowest: the lowest rho now (where the model knows least; wave-1 behaviour). Cheapest, but a
 //     corner of the bounds is often lowest while helping few targets.
 //   ErrorAfter: the lowest mean expected error over the bounds once a sample is added there, in
-//     the clips' units (interp/expected_error.hpp: the control's with an extractor, else the
+//     the clips' units (runtime/expected_error.hpp: the control's with an extractor, else the
 //     pose's): E(c) nu_after(c) / nu(c) averaged over the evaluation points (the expected error
 //     grows as the variance, ErrorModel's exponent 2, and falls with it).
 // On the demo's reaching family (experiments/suggest, docs/method.md 8), over
@@ -167,7 +167,7 @@ std::vector<double> error_levels(const Eigen::MatrixXd& error);
 struct ReductionSettings {
   double tau = 0.85;      // stop when the best candidate's rho falls below this, in (0, 1]
   // > 0: reduce in the clips' units instead (gmi reduce --max-error): remove the candidate whose
-  // expected pose error (interp/expected_error.hpp) at its own control, of the model without it,
+  // expected pose error (runtime/expected_error.hpp) at its own control, of the model without it,
   // is lowest, while that stays at or below max_error (file units); tau is then not used.
   double max_error = 0;
   void validate() const;  // throws gmi::Error naming the field

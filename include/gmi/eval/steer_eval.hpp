@@ -1,5 +1,5 @@
 #pragma once
-// The live controller (interp/steer.hpp) measured on the player's scripts (docs/steer.md):
+// The live controller (runtime/steer.hpp) measured on the player's scripts (docs/steer.md):
 // straight ahead, a gentle curve, a sudden 90-degree turn, a zig-zag reversing every stride, a
 // target point jumping every half second, the pointer circling. Each script is run by the
 // controller (both switching policies), by a blend-space model's controller (the engines' method
@@ -13,8 +13,8 @@
 
 #include "gmi/align/root.hpp"
 #include "gmi/core/progress.hpp"
-#include "gmi/interp/model.hpp"
-#include "gmi/interp/steer.hpp"
+#include "gmi/runtime/model.hpp"
+#include "gmi/runtime/steer.hpp"
 #include "gmi/motion/motion.hpp"
 
 namespace gmi::eval {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "gmi/core/progress.hpp"
-#include "gmi/interp/model.hpp"
+#include "gmi/runtime/model.hpp"
 #include "gmi/interp/pose_kernel.hpp"
 #include "gmi/interp/sample_set.hpp"
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "gmi/geostat/model.hpp"
-#include "gmi/interp/model.hpp"
+#include "gmi/runtime/model.hpp"
 #include "gmi/interp/sample_set.hpp"
 
 namespace gmi::interp {

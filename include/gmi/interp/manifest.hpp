@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "gmi/geostat/model.hpp"
-#include "gmi/interp/extractor_settings.hpp"
-#include "gmi/interp/mode.hpp"
+#include "gmi/runtime/extractor_settings.hpp"
+#include "gmi/runtime/mode.hpp"
 #include "gmi/motion/skeleton.hpp"
 
 namespace gmi {

@@ -12,7 +12,7 @@
 #include "gmi/align/dtw.hpp"
 #include "gmi/core/progress.hpp"
 #include "gmi/interp/manifest.hpp"
-#include "gmi/interp/pose_layout.hpp"
+#include "gmi/runtime/pose_layout.hpp"
 #include "gmi/motion/motion.hpp"
 
 namespace gmi {

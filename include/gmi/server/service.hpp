@@ -34,8 +34,8 @@
 #include <string_view>
 #include <vector>
 
-#include "gmi/interp/model.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/model.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 
 namespace gmi::server {
 

@@ -17,10 +17,10 @@
 
 #include "gmi/geostat/factored_kriging.hpp"
 #include "gmi/geostat/model.hpp"
-#include "gmi/interp/extractor_settings.hpp"
-#include "gmi/interp/length_bound.hpp"
-#include "gmi/interp/mode.hpp"
-#include "gmi/interp/pose_layout.hpp"
+#include "gmi/runtime/extractor_settings.hpp"
+#include "gmi/runtime/length_bound.hpp"
+#include "gmi/runtime/mode.hpp"
+#include "gmi/runtime/pose_layout.hpp"
 #include "gmi/motion/motion.hpp"
 
 namespace gmi {
@@ -90,7 +90,7 @@ class Model {
   const Eigen::VectorXd& rbf_radius() const { return rbf_radius_; }
   int reference() const { return reference_; }  // index of the reference sample
   // blend-space mode: Delaunay simplices of the normalized controls, D + 1 sample indices each,
-  // flattened (interp/blend_space.hpp); empty in the other modes.
+  // flattened (runtime/blend_space.hpp); empty in the other modes.
   const std::vector<int>& blend_simplices() const { return blend_simplices_; }
 
   // --- skeleton and reference motion

@@ -1,4 +1,4 @@
-#include "gmi/interp/blend_space.hpp"
+#include "gmi/runtime/blend_space.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>

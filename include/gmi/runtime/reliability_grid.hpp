@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <limits>
 
-#include "gmi/interp/model.hpp"
+#include "gmi/runtime/model.hpp"
 
 namespace gmi::interp {
 

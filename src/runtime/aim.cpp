@@ -1,11 +1,11 @@
-#include "gmi/interp/aim.hpp"
+#include "gmi/runtime/aim.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
 #include "gmi/core/error.hpp"
-#include "gmi/interp/extract.hpp"
+#include "gmi/runtime/extract.hpp"
 
 namespace gmi::interp {
 

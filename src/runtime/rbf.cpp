@@ -1,4 +1,4 @@
-#include "gmi/interp/rbf.hpp"
+#include "gmi/runtime/rbf.hpp"
 
 namespace gmi {
 

@@ -1,4 +1,4 @@
-#include "gmi/interp/length_bound.hpp"
+#include "gmi/runtime/length_bound.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "gmi/interp/steer.hpp"
+#include "gmi/runtime/steer.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -12,7 +12,7 @@
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/core/limits.hpp"
-#include "gmi/interp/model.hpp"
+#include "gmi/runtime/model.hpp"
 
 namespace gmi {
 namespace {

@@ -27,7 +27,7 @@
 #include <vector>
 
 #include "gmi/align/root.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 
 namespace gmi::interp {
 

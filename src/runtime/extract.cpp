@@ -1,4 +1,4 @@
-#include "gmi/interp/extract.hpp"
+#include "gmi/runtime/extract.hpp"
 
 #include <cmath>
 #include <numbers>

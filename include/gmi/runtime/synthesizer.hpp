@@ -28,9 +28,9 @@
 
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
-#include "gmi/interp/blend_space.hpp"
-#include "gmi/interp/length_bound.hpp"
-#include "gmi/interp/model.hpp"
+#include "gmi/runtime/blend_space.hpp"
+#include "gmi/runtime/length_bound.hpp"
+#include "gmi/runtime/model.hpp"
 
 namespace gmi {
 

@@ -1,4 +1,4 @@
-#include "gmi/interp/reliability_grid.hpp"
+#include "gmi/runtime/reliability_grid.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 
 #include "gmi/core/error.hpp"
 #include "gmi/core/limits.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 
 namespace gmi::interp {
 

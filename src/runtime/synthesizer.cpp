@@ -1,4 +1,4 @@
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +9,9 @@
 #include "gmi/core/error.hpp"
 #include "gmi/core/limits.hpp"
 #include "gmi/geostat/kriging.hpp"
-#include "gmi/interp/length_bound.hpp"
-#include "gmi/interp/pose_layout.hpp"
-#include "gmi/interp/rbf.hpp"
+#include "gmi/runtime/length_bound.hpp"
+#include "gmi/runtime/pose_layout.hpp"
+#include "gmi/runtime/rbf.hpp"
 
 namespace gmi {
 

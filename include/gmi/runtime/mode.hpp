@@ -7,7 +7,7 @@
 //   Trend: the linear trend alone (a baseline).
 //   BlendSpace: what engine blend spaces do (a baseline): barycentric weights of the Delaunay
 //     simplex of the query in the scaled control space, the nearest sample outside the hull
-//     (interp/blend_space.hpp).
+//     (runtime/blend_space.hpp).
 //   PerPose: the pose kernel blends the time increment dA too by default (BuildSettings).
 
 #include <optional>

@@ -1,4 +1,4 @@
-#include "gmi/interp/expected_error.hpp"
+#include "gmi/runtime/expected_error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
-#include "gmi/interp/aim.hpp"
-#include "gmi/interp/extract.hpp"
+#include "gmi/runtime/aim.hpp"
+#include "gmi/runtime/extract.hpp"
 
 namespace gmi {
 

@@ -25,8 +25,8 @@
 #include <vector>
 
 #include "gmi/align/root.hpp"
-#include "gmi/interp/model.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/model.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 
 namespace gmi {
 

@@ -1,4 +1,4 @@
-#include "gmi/interp/extractor_settings.hpp"
+#include "gmi/runtime/extractor_settings.hpp"
 
 namespace gmi {
 

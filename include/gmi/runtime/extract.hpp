@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "gmi/interp/extractor_settings.hpp"
+#include "gmi/runtime/extractor_settings.hpp"
 #include "gmi/motion/motion.hpp"
 
 namespace gmi {

@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "gmi/interp/model.hpp"
-#include "gmi/interp/synthesizer.hpp"
+#include "gmi/runtime/model.hpp"
+#include "gmi/runtime/synthesizer.hpp"
 
 namespace gmi {
 

@@ -1,4 +1,4 @@
-#include "gmi/interp/mode.hpp"
+#include "gmi/runtime/mode.hpp"
 
 namespace gmi {
 

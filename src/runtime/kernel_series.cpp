@@ -1,4 +1,4 @@
-#include "gmi/interp/kernel_series.hpp"
+#include "gmi/runtime/kernel_series.hpp"
 
 #include "gmi/core/error.hpp"
 
