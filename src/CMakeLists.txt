@@ -3,7 +3,7 @@
 # uses interp; eval uses gen, interp and metrics. chain (footstep chains of a gait model) uses
 # interp's runtime and metrics, not eval.
 # Each module's own CMakeLists.txt declares its target.
-foreach(module core math bvh motion align metrics geostat interp gen eval plot chain)
+foreach(module core math bvh motion gltf align metrics geostat interp gen eval plot chain)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
@@ -12,7 +12,7 @@ endforeach()
 # libgmi: the one library the CLI, the server, the tests and the benchmarks use.
 add_library(gmi_all INTERFACE)
 add_library(gmi::gmi ALIAS gmi_all)
-foreach(module core math bvh motion align metrics geostat interp gen eval plot chain)
+foreach(module core math bvh motion gltf align metrics geostat interp gen eval plot chain)
   if(TARGET gmi_${module})
     target_link_libraries(gmi_all INTERFACE gmi::${module})
   endif()

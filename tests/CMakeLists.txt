@@ -6,7 +6,7 @@ target_compile_definitions(gmi_test_common INTERFACE
   GMI_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   GMI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
-foreach(module core math bvh motion align metrics geostat interp gen eval plot chain cli)
+foreach(module core math bvh motion gltf align metrics geostat interp gen eval plot chain cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

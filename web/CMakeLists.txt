@@ -24,7 +24,7 @@ add_custom_command(OUTPUT ${_stamp}
   COMMAND ${GMI_NPM} ci --no-audit --no-fund --loglevel=error
   WORKING_DIRECTORY ${_node}
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json
-  COMMENT "npm ci (three.js, playwright-core) for the page of gmi serve")
+  COMMENT "npm ci (three.js, playwright-core, gltf-validator) for the page of gmi serve and the glTF tests")
 
 set(_outputs)
 foreach(f index.html app.js style.css)
@@ -46,7 +46,7 @@ foreach(pair "build/three.module.js:vendor/three.module.js" "build/three.core.js
     DEPENDS ${_stamp})
   list(APPEND _outputs ${_page}/${to})
 endforeach()
-foreach(f e2e.mjs load.mjs common.mjs)
+foreach(f e2e.mjs load.mjs common.mjs gltf_check.mjs)
   add_custom_command(OUTPUT ${_node}/tests/${f}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/tests/${f} ${_node}/tests/${f}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/${f} ${_stamp})

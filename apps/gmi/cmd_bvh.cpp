@@ -16,6 +16,8 @@
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/gltf/gltf.hpp"
+#include "gmi/gltf/motion_file.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
 namespace gmi::cli {
@@ -94,7 +96,96 @@ json vec_json(const Eigen::Vector3d& v) {
   return json::array({v[0], v[1], v[2]});
 }
 
-void run_info(const std::string& file, bool as_json, const std::string& up_text) {
+// gmi info on a .glb / .gltf: the file's objects and animations, then the chosen animation as
+// the motion gmi reads (its joints, frames and travel, in metres, Y up).
+void run_info_gltf(const std::string& file, bool as_json, const std::string& animation) {
+  const gltf::FileInfo fi = gltf::info(file);
+  gltf::ReadOptions ro;
+  ro.animation = animation;
+  if (animation.empty() && fi.animations.size() > 1) ro.animation = "0";
+  std::optional<gltf::Clip> clip;
+  if (!fi.animations.empty()) clip = gltf::read(file, ro);
+  if (as_json) {
+    json j;
+    j["file"] = file;
+    j["format"] = "glTF 2.0";
+    j["generator"] = fi.generator;
+    j["nodes"] = fi.nodes;
+    j["meshes"] = fi.meshes;
+    j["materials"] = fi.materials;
+    j["skins"] = json::array();
+    for (int n : fi.skin_joints) j["skins"].push_back({{"joints", n}});
+    j["animations"] = json::array();
+    for (const auto& a : fi.animations)
+      j["animations"].push_back({{"name", a.name},
+                                 {"channels", a.channels},
+                                 {"keys", a.keys},
+                                 {"duration", a.duration},
+                                 {"uniform_keys", a.uniform},
+                                 {"interpolations", a.interpolations}});
+    if (clip) {
+      const Motion& m = clip->motion;
+      const Summary s = summarize(m);
+      json mj;
+      mj["animation"] = clip->animation;
+      mj["joint_count"] = m.joints();
+      mj["frames"] = m.frames;
+      mj["frame_time"] = m.frame_time;
+      mj["fps"] = m.fps();
+      mj["bounding_box"] = {{"min", vec_json(s.box_min)}, {"max", vec_json(s.box_max)}};
+      mj["root_travel"] = {{"joint", m.skeleton->joint(s.travel_joint).name},
+                           {"floor_path_length", s.floor_path},
+                           {"displacement", vec_json(s.displacement)}};
+      mj["character"] = clip->character != nullptr;
+      json joints = json::array();
+      for (const auto& sj : m.skeleton->joints())
+        joints.push_back({{"name", sj.name},
+                          {"parent", sj.parent < 0 ? json(nullptr)
+                                                   : json(m.skeleton->joint(sj.parent).name)},
+                          {"offset", vec_json(sj.offset)}});
+      mj["joints"] = std::move(joints);
+      j["motion"] = std::move(mj);
+    }
+    std::cout << j.dump(2, ' ', false, json::error_handler_t::replace) << "\n";
+    return;
+  }
+  std::cout << "file:        " << file << " (glTF 2.0"
+            << (fi.generator.empty() ? "" : ", written by " + printable(fi.generator)) << ")\n"
+            << "contents:    " << fi.nodes << " nodes, " << fi.meshes << " meshes, " << fi.skins
+            << " skins, " << fi.materials << " materials\n";
+  for (std::size_t i = 0; i < fi.skin_joints.size(); ++i)
+    std::cout << "skin " << i << ":      " << fi.skin_joints[i] << " joints\n";
+  for (std::size_t i = 0; i < fi.animations.size(); ++i) {
+    const auto& a = fi.animations[i];
+    std::string in;
+    for (const auto& x : a.interpolations) in += (in.empty() ? "" : ", ") + x;
+    std::cout << "animation " << i << ": '" << printable(a.name) << "', " << a.channels
+              << " channels, up to " << a.keys << " keys over " << fmt(a.duration) << " s ("
+              << (a.uniform ? "uniform" : "non-uniform") << " keys; " << in << ")\n";
+  }
+  if (!clip) return;
+  const Motion& m = clip->motion;
+  const Summary s = summarize(m);
+  std::cout << "as read:     animation '" << printable(clip->animation) << "': " << m.joints()
+            << " joints, " << m.frames << " frames at " << fmt(m.fps()) << " fps"
+            << (clip->character ? ", with its character (skinned mesh)" : "") << "\n"
+            << "bounding box of all joints over all frames (metres, Y up):\n"
+            << "             min " << fmt3(s.box_min) << "  max " << fmt3(s.box_max) << "\n"
+            << "root travel: joint " << m.skeleton->joint(s.travel_joint).name
+            << ", path on the floor " << fmt(s.floor_path) << "\n"
+            << "hierarchy:\n";
+  std::vector<int> depth(static_cast<std::size_t>(m.joints()), 0);
+  for (int i = 0; i < m.joints(); ++i) {
+    const auto& sj = m.skeleton->joint(i);
+    if (sj.parent >= 0) depth[static_cast<std::size_t>(i)] = depth[static_cast<std::size_t>(sj.parent)] + 1;
+    std::cout << "  " << std::string(static_cast<std::size_t>(2 * depth[static_cast<std::size_t>(i)]), ' ')
+              << sj.name << (sj.has_end_site ? "  (end site)" : "") << "\n";
+  }
+}
+
+void run_info(const std::string& file, bool as_json, const std::string& up_text,
+              const std::string& animation) {
+  if (gltf::is_gltf_path(file)) return run_info_gltf(file, as_json, animation);
   const UpAxis up = up_text == "Z" ? UpAxis::Z : UpAxis::Y;
   const bvh::Document doc = bvh::read(file);
   const Motion m = motion_from_bvh(doc, up);
@@ -189,11 +280,26 @@ struct ConvertArgs {
   std::string frames;
   int precision = 6;
   double scale = 1.0;
+  std::string animation;
 };
 
 void run_convert(const ConvertArgs& a) {
   check_output_is_not_input(a.out, {a.in}, "output");
-  Motion m = load_bvh(a.in);
+  const bool from_gltf = gltf::is_gltf_path(a.in);
+  if (!from_gltf && !a.animation.empty())
+    fail("--animation", "applies to a .glb or .gltf input; " + a.in + " is read as BVH");
+  std::shared_ptr<const gltf::Character> character;
+  Motion m;
+  if (from_gltf) {
+    gltf::ReadOptions ro;
+    ro.animation = a.animation;
+    ro.fps = a.fps;  // the keys sampled at the stated rate directly
+    gltf::Clip clip = gltf::read(a.in, ro);
+    m = std::move(clip.motion);
+    character = std::move(clip.character);
+  } else {
+    m = load_bvh(a.in);
+  }
   if (!a.frames.empty()) {
     auto [first, last] = parse_range(a.frames);
     if (last < 0) last = m.frames;
@@ -204,12 +310,14 @@ void run_convert(const ConvertArgs& a) {
            "0 <= A < B <= " + std::to_string(m.frames) + ", B exclusive");
     m = slice(m, first, last);
   }
-  if (a.fps > 0) m = resample(m, 1.0 / a.fps);
+  if (a.fps > 0 && !from_gltf) m = resample(m, 1.0 / a.fps);
   MotionWriteOptions opt;
   if (!a.rotation_order.empty()) opt.rotation_order = parse_euler_order(a.rotation_order);
   opt.precision = a.precision;
   opt.scale = a.scale;
-  save_bvh(m, a.out, opt);
+  // A glTF written from a skinned glTF carries its character (at the lengths it was read in).
+  if (character && a.scale != 1.0) character = nullptr;
+  save_motion(m, a.out, opt, character);
   std::cout << "wrote " << a.out << ": " << m.frames << " frames at " << fmt(m.fps()) << " fps\n";
 }
 
@@ -221,7 +329,8 @@ CLI::Option* add_scale_option(CLI::App* cmd, double& scale) {
                    "multiply every length written (OFFSETs, end sites, position channels; never "
                    "rotations) by F: the output's units. gmi keeps the clips' own units, which "
                    "it does not know (the Bandai clips are in cm: --scale 0.01 writes metres, "
-                   "--scale 10 millimetres, --scale 0.3937 inches)")
+                   "--scale 10 millimetres, --scale 0.3937 inches). A .glb/.gltf output is metres: F is "
+                   "then the metres per unit (0.01 for the Bandai clips)")
       ->check(positive_number("a finite number > 0", "F>0"))
       ->capture_default_str();
 }
@@ -244,11 +353,16 @@ void register_info_convert(CLI::App& app) {
     auto* cmd = app.add_subcommand(
         "info",
         "Describe a BVH file: joint tree, channels, frames, frame rate, duration,\n"
-        "bounding box of the motion and how far the root travels.");
+        "bounding box of the motion and how far the root travels. On a .glb or .gltf file:\n"
+        "its nodes, meshes, skins and animations, then the animation as gmi reads it\n"
+        "(docs/gltf.md).");
     auto file = std::make_shared<std::string>();
     auto as_json = std::make_shared<bool>(false);
     auto up = std::make_shared<std::string>("Y");
-    cmd->add_option("file", *file, "BVH file to describe")->required();
+    auto animation = std::make_shared<std::string>();
+    cmd->add_option("file", *file, "BVH, .glb or .gltf file to describe")->required();
+    cmd->add_option("--animation", *animation,
+                    "glTF: the animation to read, by name or index (default: the only one, or 0)");
     cmd->add_flag("--json", *as_json, "Print one JSON object instead of text (for scripts)");
     cmd->add_option("--up", *up, "Up axis of the file: Y (BVH convention) or Z")
         ->check(CLI::IsMember({"Y", "Z"}))
@@ -256,18 +370,26 @@ void register_info_convert(CLI::App& app) {
     cmd->footer(
         "Example:\n"
         "  gmi info ../shared/data/mocap/cmu-via-bvh11/131_01.bvh\n"
-        "  gmi info walk.bvh --json | jq .frames");
-    cmd->callback([file, as_json, up] { run_info(*file, *as_json, *up); });
+        "  gmi info walk.bvh --json | jq .frames\n"
+        "  gmi info tests/data/gltf/blender_armature.glb");
+    cmd->callback([file, as_json, up, animation] { run_info(*file, *as_json, *up, *animation); });
   }
   {
     auto* cmd = app.add_subcommand(
         "convert",
         "Rewrite a BVH file, optionally in another Euler rotation order, at another\n"
         "frame rate (rotations slerped, positions interpolated linearly) and/or\n"
-        "for a range of frames. The output is written atomically.");
+        "for a range of frames. The output is written atomically.\n"
+        "glTF 2.0 both ways, by the extensions (.glb, .gltf; docs/gltf.md): a glTF input's\n"
+        "animation is read in metres and Y up (sampled at its keys' rate, or --fps); a glTF\n"
+        "output is in metres, so --scale gives the metres per unit of a BVH input (0.01 for\n"
+        "centimetres), and a BVH output from glTF takes --scale 100 for centimetres.");
     auto a = std::make_shared<ConvertArgs>();
-    cmd->add_option("input", a->in, "BVH file to read")->required();
-    cmd->add_option("output", a->out, "BVH file to write (replaced atomically)")->required();
+    cmd->add_option("input", a->in, "BVH, .glb or .gltf file to read")->required();
+    cmd->add_option("output", a->out, "BVH, .glb or .gltf file to write (replaced atomically)")
+        ->required();
+    cmd->add_option("--animation", a->animation,
+                    "glTF input: the animation to read, by name or index (default: the only one)");
     cmd->add_option(
            "--rotation-order", a->rotation_order,
            "Euler order of every rotated joint in the output (default: the input's own, per joint)")
@@ -286,7 +408,9 @@ void register_info_convert(CLI::App& app) {
     cmd->footer(
         "Example:\n"
         "  gmi convert 131_01.bvh out.bvh --rotation-order ZXY --fps 30 --frames 100:400\n"
-        "  gmi convert walk.bvh walk_m.bvh --scale 0.01   # centimetres to metres");
+        "  gmi convert walk.bvh walk_m.bvh --scale 0.01   # centimetres to metres\n"
+        "  gmi convert walk.bvh walk.glb --scale 0.01     # cm BVH to glTF (metres)\n"
+        "  gmi convert walk.glb walk.bvh --scale 100      # and back, in cm");
     cmd->callback([a] { run_convert(*a); });
   }
 }

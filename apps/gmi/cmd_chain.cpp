@@ -11,6 +11,7 @@
 #include "gmi/chain/chain.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/gltf/motion_file.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
 namespace gmi::cli {
@@ -51,7 +52,7 @@ void register_chain(CLI::App& app) {
   cmd->add_option("--path", *path_file, "path CSV: 'forward,left' or 'x,z' header, then rows")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", *output, "BVH file to write (atomically)")->required();
+  cmd->add_option("-o,--output", *output, "BVH, .glb or .gltf file to write (atomically; glTF: --scale is metres per unit)")->required();
   cmd->add_option("--start", *start,
                   "displacement paths: the first segment's start floor position, e.g. 100,0");
   cmd->add_option("--heading", *heading, "displacement paths: start heading, degrees")
@@ -130,7 +131,7 @@ void register_chain(CLI::App& app) {
     }
     MotionWriteOptions wo;
     wo.scale = *scale;  // the BVH only: the report, --track and --plot keep the model's units
-    save_bvh(r.motion, *output, wo);
+    save_motion(r.motion, *output, wo);
     std::printf(
         "segment     path (fwd, left)   requested (fwd, left)    achieved (fwd, left)   miss  "
         "  rho frames  end-target\n");

@@ -20,6 +20,7 @@
 #include "gmi/interp/manifest.hpp"
 #include "gmi/interp/aim.hpp"
 #include "gmi/interp/synthesizer.hpp"
+#include "gmi/gltf/motion_file.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
 namespace gmi::cli {
@@ -193,7 +194,7 @@ void register_synth(CLI::App& app) {
   cmd->add_option("--at", *at, "control vector in the manifest's units, comma-separated")
       ->required();
   add_scale_option(cmd, *scale);
-  cmd->add_option("-o,--output", *output, "BVH file to write (atomically)")->required();
+  cmd->add_option("-o,--output", *output, "BVH, .glb or .gltf file to write (atomically; glTF: --scale is metres per unit)")->required();
   cmd->add_option("--start", *start, "start floor position of the body root, e.g. 100,0");
   cmd->add_option(
          "--heading", *heading,
@@ -261,7 +262,7 @@ void register_synth(CLI::App& app) {
                    synth.predicted_length() + 1, motion.frames);
     MotionWriteOptions wo;
     wo.scale = *scale;
-    save_bvh(motion, *output, wo);
+    save_motion(motion, *output, wo);
     std::printf("wrote %s: %d frames at %g fps, reliability rho = %.4f\n", output->c_str(),
                 motion.frames, motion.fps(), synth.reliability());
     if (!aimed.empty()) std::printf("%s", aimed.c_str());
