@@ -36,13 +36,24 @@ NodeRun run_node(const std::string& args) {
   return r;
 }
 
-// Writes `m` as FILE.glb and FILE.gltf, runs the validator and the three.js position check on
-// both, and returns three.js' largest error relative to the body height.
-void check_with_clients(const gmi::Motion& m, double scale, const std::string& name,
-                        const gmi::gltf::WriteOptions* custom = nullptr) {
+// The files of this binary: each case writes FILE.glb and FILE.gltf and the expected positions;
+// the clients run once over all of them (node and the validator start once: about 1 s each).
+struct Case {
+  std::string name;
+  double height = 0;
+};
+std::vector<Case>& cases() {
+  static std::vector<Case> c;
+  return c;
+}
+nlohmann::json& jobs() {
+  static nlohmann::json j = nlohmann::json::array();
+  return j;
+}
+
+void add_case(const gmi::Motion& m, double scale, const std::string& name) {
   const auto dir = gmi::test::scratch("gltf_clients");
   gmi::gltf::WriteOptions wo;
-  if (custom) wo = *custom;
   wo.scale = scale;
   const Eigen::MatrixXd p = gmi::test::gltf_space_positions(m, scale);
   nlohmann::json e;
@@ -53,8 +64,7 @@ void check_with_clients(const gmi::Motion& m, double scale, const std::string& n
   for (const auto& j : m.skeleton->joints()) e["joints"].push_back(j.name);
   e["positions"] = nlohmann::json::array();
   for (int f = 0; f < m.frames; ++f) {
-    std::vector<double> row(p.row(f).data(), p.row(f).data() + 0);
-    row.assign(static_cast<std::size_t>(p.cols()), 0);
+    std::vector<double> row(static_cast<std::size_t>(p.cols()));
     for (int c = 0; c < p.cols(); ++c) row[static_cast<std::size_t>(c)] = p(f, c);
     e["positions"].push_back(row);
   }
@@ -63,46 +73,47 @@ void check_with_clients(const gmi::Motion& m, double scale, const std::string& n
   for (const char* ext : {".glb", ".gltf"}) {
     const auto file = dir / (name + ext);
     gmi::gltf::save(m, file, wo);
-    const NodeRun v = run_node("validate " + file.string());
-    EXPECT_EQ(v.rc, 0) << v.out;
-    const auto report = nlohmann::json::parse(v.out.substr(0, v.out.find('\n')), nullptr, false);
-    ASSERT_FALSE(report.is_discarded()) << v.out;
-    EXPECT_EQ(report["errors"], 0) << v.out;
-    EXPECT_EQ(report["warnings"], 0) << v.out;
-    const NodeRun t = run_node("positions " + file.string() + " " + expected.string());
-    EXPECT_EQ(t.rc, 0) << t.out;
-    const auto r = nlohmann::json::parse(t.out.substr(0, t.out.find('\n')), nullptr, false);
-    ASSERT_FALSE(r.is_discarded()) << t.out;
-    EXPECT_LE(r["relative"].get<double>(), 1e-5) << t.out;
-    EXPECT_GT(r["height"].get<double>(), 0) << t.out;
-    EXPECT_EQ(r["skinned_meshes"], 1) << "three.js should find the body mesh: " << t.out;
-    std::printf("%s%s: validator %d errors %d warnings; three.js max error %.3g m = %.3g of the height\n",
-                name.c_str(), ext, report["errors"].get<int>(), report["warnings"].get<int>(),
-                r["max_error"].get<double>(), r["relative"].get<double>());
+    jobs().push_back({{"file", file.string()}, {"expected", expected.string()}});
   }
+  cases().push_back({name, e["height"].get<double>()});
 }
 
-TEST(GltfClients, BandaiWalkInCentimetres) {
+TEST(GltfClients, CapturedClips) {
   const gmi::Motion m = gmi::load_bvh(
       gmi::test::mocap("bandai-namco-research-motiondataset/dataset-1_walk_normal_001.bvh"));
-  check_with_clients(m, 0.01, "bandai_walk");
+  add_case(m, 0.01, "bandai_walk");  // centimetres
+  const gmi::Motion cmu = gmi::load_bvh(gmi::test::mocap("cmu-via-bvh11/131_01.bvh"));
+  // bvh11's CMU conversions are in the CMU's own unit (0.45 inch, 0.056444 m per the CMU notes).
+  add_case(gmi::slice(cmu, 0, std::min(cmu.frames, 240)), 0.056444, "cmu_131_01");
 }
 
-TEST(GltfClients, CmuClip) {
-  const gmi::Motion m = gmi::load_bvh(gmi::test::mocap("cmu-via-bvh11/131_01.bvh"));
-  check_with_clients(gmi::slice(m, 0, std::min(m.frames, 240)), 0.056444, "cmu_131_01");
+// The Bandai walk stood up along Z: (x, y, z) -> (x, -z, y), rotations conjugated (+90 degrees
+// about X), skeleton Z up.
+gmi::Motion z_up_of(const gmi::Motion& y) {
+  const gmi::Quat c(Eigen::AngleAxisd(M_PI / 2, gmi::Vec3::UnitX()));
+  auto turn = [](const gmi::Vec3& v) { return gmi::Vec3(v.x(), -v.z(), v.y()); };
+  std::vector<gmi::SkeletonJoint> joints = y.skeleton->joints();
+  for (auto& j : joints) {
+    j.offset = turn(j.offset);
+    j.end_site = turn(j.end_site);
+  }
+  gmi::Motion z = y;
+  z.skeleton = std::make_shared<const gmi::Skeleton>(std::move(joints), gmi::UpAxis::Z);
+  for (auto& t : z.translations) t = turn(t);
+  for (auto& q : z.rotations) q = (c * q * c.conjugate()).normalized();
+  return z;
 }
 
 TEST(GltfClients, ZUpMotionIsTurnedYUp) {
-  const gmi::Motion y = gmi::load_bvh(
-      gmi::test::mocap("bandai-namco-research-motiondataset/dataset-1_walk_normal_001.bvh"));
-  // The same clip read as Z up: its joints' positions keep their numbers, the writer turns them.
-  const gmi::Motion z = gmi::load_bvh(
-      gmi::test::mocap("bandai-namco-research-motiondataset/dataset-1_walk_normal_001.bvh"),
-      gmi::UpAxis::Z);
-  ASSERT_EQ(z.skeleton->up(), gmi::UpAxis::Z);
-  check_with_clients(gmi::slice(z, 0, 60), 0.01, "zup_walk");
-  (void)y;
+  const gmi::Motion y = gmi::slice(gmi::load_bvh(gmi::test::mocap(
+      "bandai-namco-research-motiondataset/dataset-1_walk_normal_001.bvh")), 0, 60);
+  const gmi::Motion z = z_up_of(y);
+  // The Z-up motion's positions are the Y-up clip's turned; written as glTF they are the Y-up
+  // clip's again (the writer's turn, checked here against the clip itself, and by three.js).
+  const Eigen::MatrixXd py = gmi::joint_positions(y) * 0.01,
+                        pz = gmi::test::gltf_space_positions(z, 0.01);
+  EXPECT_LT(gmi::test::max_joint_distance(py, pz), 1e-9);
+  add_case(z, 0.01, "zup_walk");
 }
 
 TEST(GltfClients, SynthesizedReach) {
@@ -113,7 +124,41 @@ TEST(GltfClients, SynthesizedReach) {
   const Eigen::VectorXd c = (model->lower() + model->upper()) / 2;
   const gmi::Motion m = synth.synthesize(c);
   ASSERT_GT(m.frames, 10);
-  check_with_clients(m, 0.01, "synth_reach");
+  add_case(m, 0.01, "synth_reach");
+}
+
+// Runs after the tests above (GoogleTest keeps a file's order): the validator and three.js on
+// every file they wrote.
+TEST(GltfClients, ValidatorAndThreeJs) {
+  ASSERT_EQ(cases().size(), 4u) << "the writing tests above must run first (no --gtest_filter)";
+  const auto list = gmi::test::scratch("gltf_clients") / "jobs.json";
+  std::ofstream(list) << jobs().dump();
+  const NodeRun r = run_node("batch " + list.string());
+  EXPECT_EQ(r.rc, 0) << r.out;
+  std::size_t validated = 0, positioned = 0;
+  std::size_t at = 0;
+  while (at < r.out.size()) {
+    const std::size_t nl = r.out.find('\n', at);
+    const std::string line = r.out.substr(at, nl == std::string::npos ? std::string::npos : nl - at);
+    at = nl == std::string::npos ? r.out.size() : nl + 1;
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << line << "\n" << r.out;
+    if (j.contains("errors")) {
+      ++validated;
+      EXPECT_EQ(j["errors"], 0) << line;
+      EXPECT_EQ(j["warnings"], 0) << line;
+    } else {
+      ++positioned;
+      EXPECT_LE(j["relative"].get<double>(), 1e-5) << line;
+      EXPECT_GT(j["height"].get<double>(), 0.5) << line;  // metres: a body, not a point
+      EXPECT_EQ(j["skinned_meshes"], 1) << "three.js should find the body mesh: " << line;
+      std::printf("%s: three.js max error %.3g m = %.3g of the height\n",
+                  j["file"].get<std::string>().c_str(), j["max_error"].get<double>(),
+                  j["relative"].get<double>());
+    }
+  }
+  EXPECT_EQ(validated, jobs().size());
+  EXPECT_EQ(positioned, jobs().size());
 }
 
 }  // namespace

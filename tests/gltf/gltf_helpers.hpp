@@ -23,15 +23,14 @@ inline Eigen::MatrixXd gltf_space_positions(const Motion& m, double scale) {
   return p;
 }
 
-// The body height: the largest extent of the first frame's joints along any axis.
-inline double body_height(const Eigen::MatrixXd& p) {
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
-  for (int j = 0; 3 * j < p.cols(); ++j)
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], p(0, 3 * j + k));
-      hi[k] = std::max(hi[k], p(0, 3 * j + k));
-    }
-  return (hi - lo).maxCoeff();
+// The body height: the extent of the first frame's joints along the up axis (1 = Y, 2 = Z).
+inline double body_height(const Eigen::MatrixXd& p, int up = 1) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (int j = 0; 3 * j < p.cols(); ++j) {
+    lo = std::min(lo, p(0, 3 * j + up));
+    hi = std::max(hi, p(0, 3 * j + up));
+  }
+  return hi - lo;
 }
 
 // Largest distance between the same joint of the same frame, over every joint and frame.

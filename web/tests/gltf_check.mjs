@@ -9,11 +9,22 @@
 //     [[x, y, z, x, y, z, ...] per frame], "height"}) the world position of each named node is
 //     compared with gmi's forward kinematics. Prints {"max_error", "height", "relative"} and
 //     exits 1 when max_error > 1e-5 * height.
+//   node gltf_check.mjs batch JOBS.json
+//     both on every {"file", "expected"} of JOBS.json (one process for many files).
 import fs from 'node:fs';
 import path from 'node:path';
 import * as validator from 'gltf-validator';
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+
+// three.js' FileLoader (used by GLTFLoader for a .gltf's data URI buffer) reports progress with
+// the browser's ProgressEvent, which node does not have.
+globalThis.ProgressEvent ??= class ProgressEvent extends Event {
+  constructor(type, init = {}) {
+    super(type);
+    Object.assign(this, init);
+  }
+};
 
 async function validate(files) {
   let bad = 0;
@@ -52,7 +63,11 @@ async function positions(file, expectedFile) {
   }
   if (gltf.animations.length < 1) throw new Error(`${file}: three.js found no animation`);
   const mixer = new THREE.AnimationMixer(gltf.scene);
-  mixer.clipAction(gltf.animations[0]).play();
+  // Played once and held at the end: a looping action wraps the last frame's time to the first.
+  const action = mixer.clipAction(gltf.animations[0]);
+  action.setLoop(THREE.LoopOnce, 1);
+  action.clampWhenFinished = true;
+  action.play();
   let maxError = 0;
   const v = new THREE.Vector3();
   for (let f = 0; f < expected.frames; f++) {
@@ -72,9 +87,21 @@ async function positions(file, expectedFile) {
   return relative <= 1e-5 ? 0 : 1;
 }
 
+// Both checks on many files in one process (node and the validator start once):
+// JOBS.json = [{"file", "expected"?}, ...]; prints the lines of validate and positions.
+async function batch(jobsFile) {
+  let rc = 0;
+  for (const job of JSON.parse(fs.readFileSync(jobsFile, 'utf8'))) {
+    rc |= await validate([job.file]);
+    if (job.expected) rc |= await positions(job.file, job.expected);
+  }
+  return rc;
+}
+
 const [mode, ...args] = process.argv.slice(2);
 let rc = 2;
 if (mode === 'validate' && args.length) rc = await validate(args);
 else if (mode === 'positions' && args.length === 2) rc = await positions(args[0], args[1]);
-else console.error('usage: gltf_check.mjs validate FILE... | positions FILE EXPECTED.json');
+else if (mode === 'batch' && args.length === 1) rc = await batch(args[0]);
+else console.error('usage: gltf_check.mjs validate FILE... | positions FILE EXPECTED.json | batch JOBS.json');
 process.exit(rc);
