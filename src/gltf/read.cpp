@@ -564,7 +564,8 @@ Clip parse(std::string_view bytes, const std::string& source,
   const double duration = t1 - t0;
   if (opt.fps > 0) {
     frame_time = 1.0 / opt.fps;
-    frames_d = std::floor(duration * opt.fps + 1e-6) + 1;
+    // Key times are 32-bit floats: a duration within 1/1000 of a frame of whole frames is whole.
+    frames_d = std::floor(duration * opt.fps + 1e-3) + 1;
   } else if (duration > 0 && std::isfinite(dt_min)) {
     frames_d = std::round(duration / dt_min) + 1;
     frame_time = frames_d > 1 ? duration / (frames_d - 1) : dt_min;

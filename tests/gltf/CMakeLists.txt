@@ -8,9 +8,54 @@ gmi_test(NAME gmi_gltf_tests SOURCES gltf_test.cpp DEPS gmi::gltf nlohmann_json:
 if(NOT GMI_SANITIZE)
   find_program(GMI_NODE_FOR_TESTS node REQUIRED)
   gmi_test(NAME gmi_gltf_client_tests SOURCES client_test.cpp
-           DEPS gmi::gltf gmi::interp gmi::gen nlohmann_json::nlohmann_json LABELS gltf)
+           DEPS gmi::gltf gmi::interp gmi::gen gmi::chain nlohmann_json::nlohmann_json LABELS gltf)
   target_compile_definitions(gmi_gltf_client_tests PRIVATE
     GMI_NODE="${GMI_NODE_FOR_TESTS}"
     GMI_GLTF_CHECK="${PROJECT_BINARY_DIR}/web/node/tests/gltf_check.mjs")
   add_dependencies(gmi_gltf_client_tests gmi_web)
+endif()
+
+# The commands: convert both ways, info, synth to .glb; what they write validated by Khronos'
+# validator (0 errors, 0 warnings); bad files refused with one line.
+if(TARGET gmi)
+  set(_g ${CMAKE_CURRENT_BINARY_DIR}/cli_gltf)
+  set(_bandai ${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset/dataset-2_walk_normal_001.bvh)
+  gmi_cli_test(NAME cli.gltf.convert_to_glb ARGS convert ${_bandai} ${_g}/walk.glb --scale 0.01
+               CLEAN ${_g} STDOUT_RE "wrote [^\n]*walk.glb: 273 frames at 30 fps" EXISTS ${_g}/walk.glb
+               LABELS gltf PROPERTIES FIXTURES_SETUP cli_gltf_walk)
+  gmi_cli_test(NAME cli.gltf.convert_to_gltf ARGS convert ${_bandai} ${_g}/walk.gltf --scale 0.01 --frames 0:40
+               STDOUT_RE "wrote [^\n]*walk.gltf: 40 frames" EXISTS ${_g}/walk.gltf
+               LABELS gltf PROPERTIES FIXTURES_REQUIRED cli_gltf_walk FIXTURES_SETUP cli_gltf_files)
+  gmi_cli_test(NAME cli.gltf.convert_back ARGS convert ${_g}/walk.glb ${_g}/back.bvh --scale 100
+               STDOUT_RE "wrote [^\n]*back.bvh: 273 frames at 30 fps" EXISTS ${_g}/back.bvh
+               LABELS gltf PROPERTIES FIXTURES_REQUIRED cli_gltf_walk FIXTURES_SETUP cli_gltf_files)
+  gmi_cli_test(NAME cli.gltf.convert_glb_to_glb ARGS convert ${_g}/walk.glb ${_g}/walk30.glb --fps 15
+               STDOUT_RE "wrote [^\n]*walk30.glb: 137 frames at 15 fps" EXISTS ${_g}/walk30.glb
+               LABELS gltf PROPERTIES FIXTURES_REQUIRED cli_gltf_walk FIXTURES_SETUP cli_gltf_files)
+  gmi_cli_test(NAME cli.gltf.info ARGS info ${_g}/walk.glb
+               STDOUT_RE "glTF 2.0, written by gmi^^1 skins^^animation 0: 'gmi', 44 channels, up to 273 keys^^22 joints, 273 frames at 30 fps^^  joint_Root\n    Hips"
+               LABELS gltf PROPERTIES FIXTURES_REQUIRED cli_gltf_walk)
+  gmi_cli_test(NAME cli.gltf.info_json ARGS info ${_g}/walk.glb --json
+               STDOUT_RE "\"format\": \"glTF 2.0\"^^\"frames\": 273"
+               LABELS gltf PROPERTIES FIXTURES_REQUIRED cli_gltf_walk)
+  gmi_cli_test(NAME cli.gltf.synth ARGS synth ${PROJECT_BINARY_DIR}/tests/interp/cli_interp/m.gmi
+                    --at 100,80 --scale 0.01 -o ${_g}_synth/synth.glb
+               CLEAN ${_g}_synth STDOUT_RE "wrote [^\n]*synth.glb" EXISTS ${_g}_synth/synth.glb
+               LABELS gltf PROPERTIES FIXTURES_REQUIRED cli_interp_model FIXTURES_SETUP cli_gltf_synth)
+  gmi_cli_test(NAME cli.gltf.animation_on_bvh ARGS convert ${_bandai} ${_g}/never.bvh --animation 1
+               RC 1 STDERR_ONE_LINE STDERR_RE "--animation: applies to a .glb or .gltf input"
+               ABSENT ${_g}/never.bvh LABELS gltf)
+  gmi_cli_test(NAME cli.gltf.truncated ARGS info ${PROJECT_SOURCE_DIR}/tests/data/gltf/bad/truncated.glb
+               RC 1 STDERR_ONE_LINE STDERR_RE "truncated.glb: GLB header says [0-9]+ bytes, the file has [0-9]+"
+               LABELS gltf)
+  gmi_cli_test(NAME cli.gltf.outside_folder ARGS convert ${PROJECT_SOURCE_DIR}/tests/data/gltf/bad/outside.gltf ${_g}/never2.bvh
+               RC 1 STDERR_ONE_LINE STDERR_RE "outside.gltf: buffer uri names '[^']*', outside the glTF file's folder"
+               ABSENT ${_g}/never2.bvh LABELS gltf)
+  if(NOT GMI_SANITIZE)
+    add_test(NAME cli.gltf.validator
+             COMMAND ${GMI_NODE_FOR_TESTS} ${PROJECT_BINARY_DIR}/web/node/tests/gltf_check.mjs validate
+                     ${_g}/walk.glb ${_g}/walk.gltf ${_g}/walk30.glb ${_g}_synth/synth.glb)
+    set_tests_properties(cli.gltf.validator PROPERTIES LABELS "cli;gltf"
+                         FIXTURES_REQUIRED "cli_gltf_walk;cli_gltf_files;cli_gltf_synth")
+  endif()
 endif()

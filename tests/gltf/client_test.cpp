@@ -15,7 +15,9 @@
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
+#include "gmi/chain/chain.hpp"
 #include "reach_family.hpp"
+#include "walk_family.hpp"
 #include "test_paths.hpp"
 
 namespace {
@@ -127,10 +129,27 @@ TEST(GltfClients, SynthesizedReach) {
   add_case(m, 0.01, "synth_reach");
 }
 
+TEST(GltfClients, ChainedWalk) {
+  const gmi::Manifest loaded = gmi::test::bandai_walk_manifest(
+      "gltf_walk", "walk5",
+      {"dataset-2_walk_normal_001", "dataset-2_walk_normal_007",
+       "dataset-2_walk-turn-left_normal_001", "dataset-2_walk-turn-right_normal_001",
+       "dataset-2_walk-turn-right_normal_010"});
+  gmi::SilentProgress quiet;
+  const auto model = gmi::build_model(gmi::prepare_samples(loaded, quiet),
+                                      gmi::BuildSettings::from(loaded), quiet);
+  gmi::chain::Path path;
+  path.kind = gmi::chain::Path::Kind::Displacements;
+  path.rows = {{230, 0}, {220, 30}};
+  const gmi::Motion m = gmi::chain::chain_walk(model, path).motion;
+  ASSERT_GT(m.frames, 60);
+  add_case(m, 0.01, "chain_walk");
+}
+
 // Runs after the tests above (GoogleTest keeps a file's order): the validator and three.js on
 // every file they wrote.
 TEST(GltfClients, ValidatorAndThreeJs) {
-  ASSERT_EQ(cases().size(), 4u) << "the writing tests above must run first (no --gtest_filter)";
+  ASSERT_EQ(cases().size(), 5u) << "the writing tests above must run first (no --gtest_filter)";
   const auto list = gmi::test::scratch("gltf_clients") / "jobs.json";
   std::ofstream(list) << jobs().dump();
   const NodeRun r = run_node("batch " + list.string());
