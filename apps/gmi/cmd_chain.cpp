@@ -130,7 +130,9 @@ void register_chain(CLI::App& app) {
                            ", " + std::to_string(r.segments.size()) + " segments");
     }
     MotionWriteOptions wo;
-    wo.scale = *scale;  // the BVH only: the report, --track and --plot keep the model's units
+    // The motion file only: the report, --track and --plot keep the model's units.
+    wo.scale = output_scale(model->manifest_text(), model->manifest_path(), *output,
+                            cmd->count("--scale") > 0, *scale);
     save_motion(r.motion, *output, wo);
     std::printf(
         "segment     path (fwd, left)   requested (fwd, left)    achieved (fwd, left)   miss  "

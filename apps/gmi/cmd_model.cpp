@@ -261,7 +261,8 @@ void register_synth(CLI::App& app) {
                    "samples' lengths: clamped to %d frames\n",
                    synth.predicted_length() + 1, motion.frames);
     MotionWriteOptions wo;
-    wo.scale = *scale;
+    wo.scale = output_scale(model->manifest_text(), model->manifest_path(), *output,
+                            cmd->count("--scale") > 0, *scale);
     save_motion(motion, *output, wo);
     std::printf("wrote %s: %d frames at %g fps, reliability rho = %.4f\n", output->c_str(),
                 motion.frames, motion.fps(), synth.reliability());
@@ -389,6 +390,16 @@ void register_model_info(CLI::App& app) {
 }
 
 }  // namespace
+
+double output_scale(const std::string& manifest_text, const std::string& manifest_path,
+                    const std::string& output, bool scale_given, double scale) {
+  if (scale_given || !gltf::is_gltf_path(output)) return scale;
+  try {
+    return 1.0 / units_per_metre(parse_manifest(manifest_text, manifest_path).length_unit);
+  } catch (const Error&) {
+    return scale;  // a model whose embedded manifest no longer parses: its lengths as metres
+  }
+}
 
 void register_model(CLI::App& app) {
   register_build(app);

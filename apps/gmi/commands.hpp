@@ -39,6 +39,12 @@ CLI::Validator shape_choice_check();
 // usage error.
 CLI::Option* add_scale_option(CLI::App* cmd, double& scale);
 
+// The --scale of a command writing a model's motion: as given, or for a .glb / .gltf output
+// without --scale, the metres per unit of the manifest's `length_unit` (0.01 for "cm"; 1 when it
+// says none), so that the glTF is in metres (docs/gltf.md).
+double output_scale(const std::string& manifest_text, const std::string& manifest_path,
+                    const std::string& output, bool scale_given, double scale);
+
 // --seed: a whole number 0 to 2^64 - 1 in decimal digits. CLI11 alone turns -1, 2^64 and 1e23
 // into 2^64 - 1; this refuses them (usage error).
 CLI::Validator seed_check();

@@ -30,7 +30,7 @@ gmi_module(NAME runtime
 gmi_module(NAME interp
   SOURCES manifest.cpp manifest_writer.cpp sample_set.cpp pose_kernel.cpp builder.cpp
           delaunay.cpp frame_variogram.cpp ${gmi_toml_impl}
-  DEPS gmi::runtime gmi_toml Qhull::qhullstatic_r)
+  DEPS gmi::runtime gmi::gltf gmi_toml Qhull::qhullstatic_r)
 if(gmi_toml_impl)  # TOML_IMPLEMENTATION must reach that file only: outside the unity batches
   set_source_files_properties(toml_impl.cpp TARGET_DIRECTORY gmi_interp
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

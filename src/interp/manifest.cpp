@@ -10,8 +10,17 @@
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/core/limits.hpp"
+#include "gmi/gltf/gltf.hpp"
 
 namespace gmi {
+
+double units_per_metre(const std::string& u) {
+  if (u == "cm") return 100;
+  if (u == "mm") return 1000;
+  if (u == "in") return 1 / 0.0254;
+  if (u == "ft") return 1 / 0.3048;
+  return 1;
+}
 namespace fs = std::filesystem;
 
 namespace {
@@ -149,6 +158,12 @@ void read_top_level(const Reader& r, const toml::table& root, const fs::path& so
       m.up = UpAxis::Z;
     else
       fail(r.where(root, "up"), "'up' must be \"Y\" or \"Z\", not \"" + *up + "\"");
+  }
+  if (auto unit = r.string(root, "length_unit")) {
+    if (*unit != "m" && *unit != "cm" && *unit != "mm" && *unit != "in" && *unit != "ft")
+      fail(r.where(root, "length_unit"),
+           "'length_unit' must be \"m\", \"cm\", \"mm\", \"in\" or \"ft\", not \"" + *unit + "\"");
+    m.length_unit = *unit;
   }
   if (auto mode = r.string(root, "mode")) {
     auto parsed = parse_mode(*mode);
@@ -298,13 +313,23 @@ ManifestClip read_clip(const Reader& r, const toml::node& node, const fs::path& 
                        const Manifest& m, std::set<std::string>& names) {
   auto* t = node.as_table();
   if (!t) fail(r.where(node), "each [[clip]] must be a table");
-  r.only_keys(*t, {"name", "file", "control", "frames", "keyframes"}, "[[clip]]");
+  r.only_keys(*t, {"name", "file", "control", "frames", "keyframes", "animation"}, "[[clip]]");
   ManifestClip c;
   c.line = static_cast<int>(t->source().begin.line);
   auto file = r.string(*t, "file");
   if (!file || file->empty()) fail(r.where(node), "[[clip]] without 'file'");
   c.file = fs::path(*file).is_absolute() ? fs::path(*file) : folder / *file;
   c.name = r.string(*t, "name").value_or(fs::path(*file).stem().string());
+  if (auto* an = t->get("animation")) {
+    if (auto name = an->value<std::string>())
+      c.animation = *name;
+    else if (auto index = an->value<std::int64_t>(); index && *index >= 0 && *index < 1000000)
+      c.animation = std::to_string(*index);
+    else
+      fail(r.where(*an), "clip '" + c.name + "': 'animation' must be a name (string) or an index >= 0");
+    if (!gltf::is_gltf_path(c.file))
+      fail(r.where(*an), "clip '" + c.name + "': 'animation' applies to a .glb or .gltf file");
+  }
   if (!names.insert(c.name).second) fail(r.where(node), "duplicate clip name '" + c.name + "'");
   if (auto ctl = r.numbers(*t, "control")) {
     if (ctl->size() != m.axes.size())
@@ -391,8 +416,8 @@ Manifest parse_manifest(const std::string& text, const fs::path& source) {
          std::string("not valid TOML: ") + std::string(e.description()));
   }
   r.only_keys(root,
-              {"name", "up", "mode", "root_kernel", "reference", "control", "alignment",
-               "variogram", "clip"},
+              {"name", "up", "length_unit", "mode", "root_kernel", "reference", "control",
+               "alignment", "variogram", "clip"},
               "the manifest");
   read_top_level(r, root, source, m);
   read_control(r, root, m);

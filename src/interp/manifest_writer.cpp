@@ -93,6 +93,7 @@ toml::table clip_table(const ManifestClip& c, const fs::path& manifest_path) {
     for (int f : c.keyframes) k.push_back(f);
     t.insert("keyframes", k);
   }
+  if (!c.animation.empty()) t.insert("animation", c.animation);
   return t;
 }
 
@@ -102,6 +103,7 @@ std::string manifest_text(const Manifest& m, std::string_view comment) {
   toml::table root;
   root.insert("name", m.name);
   root.insert("up", m.up == UpAxis::Z ? "Z" : "Y");
+  if (!m.length_unit.empty()) root.insert("length_unit", m.length_unit);
   root.insert("mode", std::string(to_string(m.mode)));
   if (m.root_per_element) root.insert("root_kernel", "per-element");
   if (!m.reference.empty()) root.insert("reference", m.reference);

@@ -9,6 +9,7 @@
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/limits.hpp"
+#include "gmi/gltf/gltf.hpp"
 #include "gmi/interp/extract.hpp"
 #include "gmi/interp/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
@@ -39,7 +40,15 @@ std::vector<Motion> load_clips(const Manifest& manifest, SampleSet& s, Progress&
     const auto& c = manifest.clips[i];
     Motion m;
     try {
-      m = load_bvh(c.file, manifest.up);
+      if (gltf::is_gltf_path(c.file)) {
+        gltf::ReadOptions ro;
+        ro.animation = c.animation;
+        ro.scale = units_per_metre(manifest.length_unit);
+        ro.up = manifest.up;
+        m = gltf::read(c.file, ro).motion;
+      } else {
+        m = load_bvh(c.file, manifest.up);
+      }
     } catch (const Error& e) {
       fail(clip_where(manifest, c), std::string("cannot load: ") + e.what());
     }

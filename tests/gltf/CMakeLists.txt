@@ -1,5 +1,5 @@
 # gmi::gltf (docs/gltf.md): round trips on every shared clip, the reader's rules, bad files.
-gmi_test(NAME gmi_gltf_tests SOURCES gltf_test.cpp DEPS gmi::gltf nlohmann_json::nlohmann_json
+gmi_test(NAME gmi_gltf_tests SOURCES gltf_test.cpp model_test.cpp DEPS gmi::gltf gmi::interp nlohmann_json::nlohmann_json
          LABELS gltf)
 # Real clients on the files gmi writes: Khronos' glTF-Validator and three.js' GLTFLoader in node
 # (npm packages of web/package.json, installed by web/CMakeLists.txt's npm ci). The Release tree

@@ -70,6 +70,8 @@ struct ManifestClip {
   // Either every clip has the same number of them or none has; not with alignment.gait (whose
   // foot contacts are its keyframes). Empty: none.
   std::vector<int> keyframes;
+  // A .glb / .gltf clip's animation, by name or index ("" = the file's only one; docs/gltf.md).
+  std::string animation;
   int line = 0;                                // manifest line of this [[clip]], for messages
 };
 
@@ -81,6 +83,10 @@ struct Manifest {
   std::vector<std::string> warnings;
   std::string name;
   UpAxis up = UpAxis::Y;
+  // `length_unit`: the unit of the clips' lengths ("m", "cm", "mm", "in", "ft"; "" = not said).
+  // glTF clips (metres) are read in it, and glTF outputs of the model are written from it, so
+  // that BVH and glTF samples give the same controls in the same units (docs/gltf.md).
+  std::string length_unit;
   Mode mode = Mode::PerPose;
   bool root_per_element = false;  // per-pose: krige root variables per-element (the paper's)
   std::string reference;          // "" = nearest the centroid
@@ -99,6 +105,8 @@ struct Manifest {
 
 // Parses manifest text; `source` is its path (for messages and for resolving clip paths).
 Manifest parse_manifest(const std::string& text, const std::filesystem::path& source);
+// Units of `length_unit` in one metre (100 for "cm"); 1 for "" (not said: glTF clips stay metres).
+double units_per_metre(const std::string& length_unit);
 Manifest load_manifest(const std::filesystem::path& path);
 
 }  // namespace gmi
