@@ -71,7 +71,7 @@ test:
 	$(MAKE) --no-print-directory test-release test-asan
 
 fuzz-build: deps $(FUZZ)/CMakeCache.txt
-	cmake --build $(FUZZ) -j $(JOBS) --target fuzz_bvh fuzz_manifest fuzz_model fuzz_csv
+	cmake --build $(FUZZ) -j $(JOBS) --target fuzz_bvh fuzz_manifest fuzz_model fuzz_csv fuzz_gltf
 
 # Runs each harness FUZZ_SECONDS (default 60); crashes land in build/fuzz/crashes/<reader>/.
 fuzz: fuzz-build

@@ -12,6 +12,7 @@
 #include "gmi/bvh/document.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/geostat/csv.hpp"
+#include "gmi/gltf/gltf.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/interp/model.hpp"
 #include "gmi/interp/synthesizer.hpp"
@@ -30,6 +31,23 @@ inline void feed_bvh(std::string_view bytes) {
   try {
     const Motion m = motion_from_bvh(doc, UpAxis::Y);
     (void)bvh::write(motion_to_bvh(m));
+  } catch (const Error&) {
+  }
+}
+
+// A .glb or .gltf (no folder: external buffers are refused) -> Motion -> GLB bytes, which must
+// read again.
+inline void feed_gltf(std::string_view bytes) {
+  gltf::Clip clip;
+  try {
+    clip = gltf::parse(bytes, "fuzz.glb", {});
+  } catch (const Error&) {
+    return;
+  }
+  try {
+    gltf::WriteOptions wo;
+    wo.character = clip.character;
+    (void)gltf::parse(gltf::write(clip.motion, true, wo), "fuzz-again.glb", {});
   } catch (const Error&) {
   }
 }

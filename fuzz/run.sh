@@ -9,7 +9,7 @@ build=$1
 seconds=$2
 shift 2
 readers=("$@")
-[ ${#readers[@]} -eq 0 ] && readers=(bvh manifest model csv)
+[ ${#readers[@]} -eq 0 ] && readers=(bvh manifest model csv gltf)
 here=$(cd "$(dirname "$0")" && pwd)
 status=0
 for r in "${readers[@]}"; do

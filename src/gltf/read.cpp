@@ -648,6 +648,7 @@ Clip parse(std::string_view bytes, const std::string& source,
   Clip clip;
   clip.animation = anim.name.empty() ? "animation " + std::to_string(ai) : anim.name;
   clip.animation_index = ai;
+  clip.start_time = t0;
   clip.motion = std::move(m);
   if (skin >= 0 && !g.meshes.empty()) {
     auto ch = std::make_shared<Character>();

@@ -350,6 +350,28 @@ tinygltf::Model on_character(const Motion& m, const Character& ch, Tracks k) {
     node.scale.clear();
   }
   add_animation(g, b, m, k, ch.joint_node);
+  // A skinned mesh's node is placed at the scene's root without a transform of its own (the spec
+  // ignores both for skinned meshes; Blender exports it under the armature, which the validator
+  // warns about). Nodes with children stay where they are.
+  std::vector<int> parent(g.nodes.size(), -1);
+  for (std::size_t i = 0; i < g.nodes.size(); ++i)
+    for (int c : g.nodes[i].children) parent[static_cast<std::size_t>(c)] = static_cast<int>(i);
+  for (std::size_t i = 0; i < g.nodes.size(); ++i) {
+    auto& node = g.nodes[i];
+    if (node.skin < 0 || node.mesh < 0 || !node.children.empty()) continue;
+    node.translation.clear();
+    node.rotation.clear();
+    node.scale.clear();
+    node.matrix.clear();
+    const int p = parent[i];
+    if (p < 0) continue;
+    auto& siblings = g.nodes[static_cast<std::size_t>(p)].children;
+    siblings.erase(std::remove(siblings.begin(), siblings.end(), static_cast<int>(i)), siblings.end());
+    if (g.scenes.empty()) g.scenes.emplace_back();
+    const int scene = g.defaultScene >= 0 && static_cast<std::size_t>(g.defaultScene) < g.scenes.size()
+                          ? g.defaultScene : 0;
+    g.scenes[static_cast<std::size_t>(scene)].nodes.push_back(static_cast<int>(i));
+  }
   return g;
 }
 

@@ -53,6 +53,9 @@ TEST(FuzzCorpus, Bvh) {
 TEST(FuzzCorpus, Manifest) {
   replay("manifest", gmi::fuzz::feed_manifest, 3);
 }
+TEST(FuzzCorpus, Gltf) {
+  replay("gltf", gmi::fuzz::feed_gltf, 8);
+}
 TEST(FuzzCorpus, Model) {
   replay("model", gmi::fuzz::feed_model, 1);
 }

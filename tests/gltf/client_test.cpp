@@ -53,13 +53,14 @@ nlohmann::json& jobs() {
   return j;
 }
 
-void add_case(const gmi::Motion& m, double scale, const std::string& name) {
+// The expected world positions of `m`'s joints (gmi's forward kinematics, glTF space).
+std::filesystem::path expected_positions(const gmi::Motion& m, double scale, const std::string& name,
+                                         double start_time = 0) {
   const auto dir = gmi::test::scratch("gltf_clients");
-  gmi::gltf::WriteOptions wo;
-  wo.scale = scale;
   const Eigen::MatrixXd p = gmi::test::gltf_space_positions(m, scale);
   nlohmann::json e;
   e["frame_time"] = m.frame_time;
+  e["start_time"] = start_time;
   e["frames"] = m.frames;
   e["height"] = gmi::test::body_height(p);
   e["joints"] = nlohmann::json::array();
@@ -72,12 +73,20 @@ void add_case(const gmi::Motion& m, double scale, const std::string& name) {
   }
   const auto expected = dir / (name + ".json");
   std::ofstream(expected) << e.dump();
+  cases().push_back({name, e["height"].get<double>()});
+  return expected;
+}
+
+void add_case(const gmi::Motion& m, double scale, const std::string& name) {
+  const auto dir = gmi::test::scratch("gltf_clients");
+  gmi::gltf::WriteOptions wo;
+  wo.scale = scale;
+  const auto expected = expected_positions(m, scale, name);
   for (const char* ext : {".glb", ".gltf"}) {
     const auto file = dir / (name + ext);
     gmi::gltf::save(m, file, wo);
-    jobs().push_back({{"file", file.string()}, {"expected", expected.string()}});
+    jobs().push_back({{"file", file.string()}, {"expected", expected.string()}, {"skinned", 1}});
   }
-  cases().push_back({name, e["height"].get<double>()});
 }
 
 TEST(GltfClients, CapturedClips) {
@@ -146,10 +155,41 @@ TEST(GltfClients, ChainedWalk) {
   add_case(m, 0.01, "chain_walk");
 }
 
+// Files written by other tools (tests/data/gltf, with the scripts that made them): three.js' world
+// positions of their bones equal gmi's reading of them; the skinned ones, written back by gmi with
+// their character, keep their mesh, skin and material and move the same (validated, as every
+// file gmi writes).
+TEST(GltfClients, ThirdPartyFilesAndTheirCharacters) {
+  const auto dir = gmi::test::scratch("gltf_clients");
+  for (const auto& [name, skinned] : {std::pair{"blender_armature", 0}, std::pair{"blender_skinned", 1},
+                                       std::pair{"three_skinned", 1}}) {
+    const auto source = gmi::test::fixture(std::string("gltf/") + name + ".glb");
+    const gmi::gltf::Clip clip = gmi::gltf::read(source);
+    EXPECT_EQ(clip.character != nullptr, skinned == 1) << name;
+    const auto expected = expected_positions(clip.motion, 1.0, name, clip.start_time);
+    jobs().push_back({{"file", source.string()}, {"expected", expected.string()},
+                      {"skinned", skinned}, {"validate", false}});
+    gmi::gltf::WriteOptions wo;
+    wo.character = clip.character;
+    const auto out = dir / (std::string(name) + "_by_gmi.glb");
+    gmi::gltf::save(clip.motion, out, wo);
+    const gmi::gltf::FileInfo fi = gmi::gltf::info(out);
+    EXPECT_EQ(fi.generator, "gmi");
+    EXPECT_EQ(fi.animations.size(), 1u);
+    EXPECT_EQ(fi.meshes, 1) << name << ": the character's mesh, or gmi's body without one";
+    EXPECT_EQ(fi.materials, 1) << name;
+    EXPECT_EQ(fi.skins, 1) << name;
+    // gmi's keys start at 0: the same positions, without the source's start time.
+    jobs().push_back({{"file", out.string()},
+                      {"expected", expected_positions(clip.motion, 1.0, std::string(name) + "_by_gmi").string()},
+                      {"skinned", 1}});
+  }
+}
+
 // Runs after the tests above (GoogleTest keeps a file's order): the validator and three.js on
 // every file they wrote.
 TEST(GltfClients, ValidatorAndThreeJs) {
-  ASSERT_EQ(cases().size(), 5u) << "the writing tests above must run first (no --gtest_filter)";
+  ASSERT_EQ(cases().size(), 11u) << "the writing tests above must run first (no --gtest_filter)";
   const auto list = gmi::test::scratch("gltf_clients") / "jobs.json";
   std::ofstream(list) << jobs().dump();
   const NodeRun r = run_node("batch " + list.string());
@@ -170,13 +210,15 @@ TEST(GltfClients, ValidatorAndThreeJs) {
       ++positioned;
       EXPECT_LE(j["relative"].get<double>(), 1e-5) << line;
       EXPECT_GT(j["height"].get<double>(), 0.5) << line;  // metres: a body, not a point
-      EXPECT_EQ(j["skinned_meshes"], 1) << "three.js should find the body mesh: " << line;
+      EXPECT_EQ(j["skinned_meshes"], j["skinned"]) << "three.js' skinned meshes: " << line;
       std::printf("%s: three.js max error %.3g m = %.3g of the height\n",
                   j["file"].get<std::string>().c_str(), j["max_error"].get<double>(),
                   j["relative"].get<double>());
     }
   }
-  EXPECT_EQ(validated, jobs().size());
+  std::size_t to_validate = 0;
+  for (const auto& job : jobs()) to_validate += job.value("validate", true) ? 1 : 0;
+  EXPECT_EQ(validated, to_validate);
   EXPECT_EQ(positioned, jobs().size());
 }
 

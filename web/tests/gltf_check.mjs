@@ -5,7 +5,7 @@
 //     a warning.
 //   node gltf_check.mjs positions FILE EXPECTED.json
 //     three.js' GLTFLoader loads FILE, an AnimationMixer plays its first animation, and at every
-//     frame time of EXPECTED ({"frame_time", "frames", "joints": [node names], "positions":
+//     frame time of EXPECTED ({"start_time", "frame_time", "frames", "joints": [node names], "positions":
 //     [[x, y, z, x, y, z, ...] per frame], "height"}) the world position of each named node is
 //     compared with gmi's forward kinematics. Prints {"max_error", "height", "relative"} and
 //     exits 1 when max_error > 1e-5 * height.
@@ -48,7 +48,7 @@ async function validate(files) {
   return bad ? 1 : 0;
 }
 
-async function positions(file, expectedFile) {
+async function positions(file, expectedFile, skinnedExpected) {
   const expected = JSON.parse(fs.readFileSync(expectedFile, 'utf8'));
   const data = fs.readFileSync(file);
   const buffer = data.buffer.slice(data.byteOffset, data.byteOffset + data.byteLength);
@@ -71,7 +71,7 @@ async function positions(file, expectedFile) {
   let maxError = 0;
   const v = new THREE.Vector3();
   for (let f = 0; f < expected.frames; f++) {
-    mixer.setTime(f * expected.frame_time);
+    mixer.setTime((expected.start_time ?? 0) + f * expected.frame_time);
     gltf.scene.updateMatrixWorld(true);
     const row = expected.positions[f];
     objects.forEach((o, j) => {
@@ -83,8 +83,9 @@ async function positions(file, expectedFile) {
   let skinned = 0;
   gltf.scene.traverse((o) => { if (o.isSkinnedMesh) skinned++; });
   const relative = maxError / expected.height;
-  console.log(JSON.stringify({ file, max_error: maxError, height: expected.height, relative, skinned_meshes: skinned }));
-  return relative <= 1e-5 ? 0 : 1;
+  console.log(JSON.stringify({ file, max_error: maxError, height: expected.height, relative,
+                               skinned_meshes: skinned, skinned: skinnedExpected ?? null }));
+  return relative <= 1e-5 && (skinnedExpected === undefined || skinned === skinnedExpected) ? 0 : 1;
 }
 
 // Both checks on many files in one process (node and the validator start once):
@@ -92,8 +93,8 @@ async function positions(file, expectedFile) {
 async function batch(jobsFile) {
   let rc = 0;
   for (const job of JSON.parse(fs.readFileSync(jobsFile, 'utf8'))) {
-    rc |= await validate([job.file]);
-    if (job.expected) rc |= await positions(job.file, job.expected);
+    if (job.validate ?? true) rc |= await validate([job.file]);
+    if (job.expected) rc |= await positions(job.file, job.expected, job.skinned);
   }
   return rc;
 }

@@ -41,6 +41,9 @@ struct Clip {
   Motion motion;
   std::string animation;  // the animation's name (or "animation N" when it has none)
   int animation_index = 0;
+  // The animation's first key time, seconds: frame 0 of the motion (Blender's frame 1 at 24 fps
+  // is 1/24 s). Written back, the motion's keys start at 0.
+  double start_time = 0;
   std::shared_ptr<const Character> character;  // null when the file has no skinned mesh
 };
 
