@@ -7,10 +7,11 @@ set -euo pipefail
 pkgs=(cmake make g++ ninja-build pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev
       libtomlplusplus-dev libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
       libcpp-httplib-dev libqhull-dev
+      libtinygltf-dev  # glTF 2.0 in and out (gmi::gltf; its implementation is compiled with nlohmann-json)
       fonts-dejavu-core  # plot text (gmi::plot asks fontconfig for DejaVu Sans)
       "$@")
 # The page of gmi serve and its browser tests: chromium (driven headless by Playwright), and node
-# with npm for `npm ci` in web/ (three.js, playwright-core). A node already installed from
+# with npm for `npm ci` in web/ (three.js, playwright-core, gltf-validator). A node already installed from
 # elsewhere (its own npm included) is used as it is.
 pkgs+=(chromium)
 missing=()

@@ -311,3 +311,13 @@ TEST(GltfBadFiles, BufferOutsideTheFilesFolder) {
 }
 
 }  // namespace
+// The character a clip holds goes with its last clip (nothing else keeps it).
+TEST(GltfReader, CharacterGoesWithItsClip) {
+  std::weak_ptr<const gmi::gltf::Character> w;
+  {
+    const auto c = gmi::gltf::read(gmi::test::fixture("gltf/three_skinned.glb"));
+    w = c.character;
+    EXPECT_FALSE(w.expired());
+  }
+  EXPECT_TRUE(w.expired()) << w.use_count();
+}
