@@ -133,7 +133,8 @@ void register_chain(CLI::App& app) {
     // The motion file only: the report, --track and --plot keep the model's units.
     wo.scale = output_scale(model->manifest_text(), model->manifest_path(), *output,
                             cmd->count("--scale") > 0, *scale);
-    save_motion(r.motion, *output, wo);
+    save_motion(r.motion, *output, wo,
+                output_character(model->manifest_text(), model->manifest_path(), *output));
     std::printf(
         "segment     path (fwd, left)   requested (fwd, left)    achieved (fwd, left)   miss  "
         "  rho frames  end-target\n");

@@ -263,7 +263,8 @@ void register_synth(CLI::App& app) {
     MotionWriteOptions wo;
     wo.scale = output_scale(model->manifest_text(), model->manifest_path(), *output,
                             cmd->count("--scale") > 0, *scale);
-    save_motion(motion, *output, wo);
+    save_motion(motion, *output, wo,
+                output_character(model->manifest_text(), model->manifest_path(), *output));
     std::printf("wrote %s: %d frames at %g fps, reliability rho = %.4f\n", output->c_str(),
                 motion.frames, motion.fps(), synth.reliability());
     if (!aimed.empty()) std::printf("%s", aimed.c_str());
@@ -390,6 +391,17 @@ void register_model_info(CLI::App& app) {
 }
 
 }  // namespace
+
+std::shared_ptr<const gltf::Character> output_character(const std::string& manifest_text,
+                                                        const std::string& manifest_path,
+                                                        const std::string& output) {
+  if (!gltf::is_gltf_path(output)) return nullptr;
+  try {
+    return samples_character(parse_manifest(manifest_text, manifest_path));
+  } catch (const Error&) {
+    return nullptr;  // the generated body instead
+  }
+}
 
 double output_scale(const std::string& manifest_text, const std::string& manifest_path,
                     const std::string& output, bool scale_given, double scale) {

@@ -4,7 +4,10 @@
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <memory>
 #include <string>
+
+#include "gmi/gltf/gltf.hpp"
 
 namespace gmi::cli {
 
@@ -44,6 +47,12 @@ CLI::Option* add_scale_option(CLI::App* cmd, double& scale);
 // says none), so that the glTF is in metres (docs/gltf.md).
 double output_scale(const std::string& manifest_text, const std::string& manifest_path,
                     const std::string& output, bool scale_given, double scale);
+
+// For a .glb / .gltf output: the character of the model's glTF samples (their first skinned
+// clip, read again through the embedded manifest), else null (docs/gltf.md).
+std::shared_ptr<const gltf::Character> output_character(const std::string& manifest_text,
+                                                        const std::string& manifest_path,
+                                                        const std::string& output);
 
 // --seed: a whole number 0 to 2^64 - 1 in decimal digits. CLI11 alone turns -1, 2^64 and 1e23
 // into 2^64 - 1; this refuses them (usage error).

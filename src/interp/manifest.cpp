@@ -14,6 +14,21 @@
 
 namespace gmi {
 
+std::shared_ptr<const gltf::Character> samples_character(const Manifest& m) {
+  for (const auto& c : m.clips) {
+    if (!gltf::is_gltf_path(c.file)) continue;
+    try {
+      gltf::ReadOptions ro;
+      ro.animation = c.animation;
+      ro.scale = units_per_metre(m.length_unit);
+      ro.up = m.up;
+      if (auto clip = gltf::read(c.file, ro); clip.character) return clip.character;
+    } catch (const Error&) {
+    }
+  }
+  return nullptr;
+}
+
 double units_per_metre(const std::string& u) {
   if (u == "cm") return 100;
   if (u == "mm") return 1000;

@@ -57,6 +57,21 @@ TEST(GltfModel, GltfClipsBuildTheModelOfTheirBvh) {
     std::printf("at (%g, %g): %d frames, the glTF-built model's motion within %.3g of the height\n",
                 c.x(), c.y(), a.frames, rel);
   }
+  // Its glTF outputs carry the samples' character (here the body gmi wrote into them: 1 mesh,
+  // 1 skin, 1 material, on the samples' joint nodes) and move as the motion does.
+  const auto character = gmi::samples_character(loaded);
+  ASSERT_NE(character, nullptr);
+  EXPECT_EQ(gmi::samples_character(bvh), nullptr);
+  const gmi::Motion a = yg.synthesize(Eigen::Vector2d(225, 0));
+  wo.character = character;
+  const std::string out = gmi::gltf::write(a, true, wo);
+  gmi::gltf::ReadOptions ro;
+  ro.scale = 100;
+  const gmi::gltf::Clip back = gmi::gltf::parse(out, "synth.glb", {}, ro);
+  EXPECT_NE(back.character, nullptr);
+  const Eigen::MatrixXd pa = gmi::joint_positions(a);
+  EXPECT_LE(gmi::test::max_joint_distance(pa, gmi::joint_positions(back.motion)) /
+                gmi::test::body_height(pa), 1e-5);
 }
 
 }  // namespace

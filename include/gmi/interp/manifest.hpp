@@ -10,6 +10,7 @@
 
 #include "gmi/geostat/model.hpp"
 #include "gmi/interp/extractor_settings.hpp"
+#include "gmi/gltf/gltf.hpp"
 #include "gmi/interp/mode.hpp"
 #include "gmi/motion/skeleton.hpp"
 
@@ -105,6 +106,11 @@ struct Manifest {
 
 // Parses manifest text; `source` is its path (for messages and for resolving clip paths).
 Manifest parse_manifest(const std::string& text, const std::filesystem::path& source);
+// The character of the manifest's samples: of its first .glb / .gltf clip with a skinned mesh
+// (read in the manifest's units and up axis), for glTF outputs of the model to carry
+// (docs/gltf.md); null when no clip has one. Clips that cannot be read are skipped.
+std::shared_ptr<const gltf::Character> samples_character(const Manifest& manifest);
+
 // Units of `length_unit` in one metre (100 for "cm"); 1 for "" (not said: glTF clips stay metres).
 double units_per_metre(const std::string& length_unit);
 Manifest load_manifest(const std::filesystem::path& path);
