@@ -7,6 +7,7 @@ set -euo pipefail
 pkgs=(cmake make g++ ninja-build pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev
       libtomlplusplus-dev libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
       libcpp-httplib-dev libqhull-dev
+      libtinygltf-dev  # glTF 2.0 in and out (gmi::gltf; its implementation is compiled with nlohmann-json)
       fonts-dejavu-core  # plot text (gmi::plot asks fontconfig for DejaVu Sans)
       # the Python package gmi (python/, docs/python.md): pybind11 and Python's headers to build
       # it; numpy, pytest, dask and distributed (gmi.dask) for it and its tests; venv to install it
@@ -14,7 +15,7 @@ pkgs=(cmake make g++ ninja-build pkg-config libeigen3-dev libcli11-dev nlohmann-
       python3-distributed python3-venv
       "$@")
 # The page of gmi serve and its browser tests: chromium (driven headless by Playwright), and node
-# with npm for `npm ci` in web/ (three.js, playwright-core). A node already installed from
+# with npm for `npm ci` in web/ (three.js, playwright-core, gltf-validator). A node already installed from
 # elsewhere (its own npm included) is used as it is.
 pkgs+=(chromium)
 # The page's runtime in WebAssembly (make wasm): Debian's emscripten (with its clang, lld, binaryen

@@ -11,6 +11,7 @@
 #include "gmi/chain/chain.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/gltf/motion_file.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
 namespace gmi::cli {
@@ -22,7 +23,7 @@ struct Options {
   std::string model_path, path_file, output, start, track, plot_file;
   double heading = 0, margin = 0.05, scale = 1.0;
   int segments = 0;
-  bool strict = false, no_lock = false, open_loop = false;
+  bool strict = false, no_lock = false, open_loop = false, scale_given = false;
 };
 
 // Every output checked before the walk is synthesized: outputs that are inputs or one another
@@ -127,8 +128,11 @@ void run(const Options& o) {
                          ", " + std::to_string(r.segments.size()) + " segments");
   }
   MotionWriteOptions wo;
-  wo.scale = o.scale;  // the BVH only: the report, --track and --plot keep the model's units
-  save_bvh(r.motion, o.output, wo);
+  // The motion file only: the report, --track and --plot keep the model's units.
+  wo.scale = output_scale(model->manifest_text(), model->manifest_path(), o.output, o.scale_given,
+                          o.scale);
+  save_motion(r.motion, o.output, wo,
+              output_character(model->manifest_text(), model->manifest_path(), o.output));
   print_report(*model, r, rep, o.output);
 }
 
@@ -158,7 +162,7 @@ void register_chain(CLI::App& app) {
   cmd->add_option("--path", o->path_file, "path CSV: 'forward,left' or 'x,z' header, then rows")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", o->output, "BVH file to write (atomically)")->required();
+  cmd->add_option("-o,--output", o->output, "BVH, .glb or .gltf file to write (atomically; glTF: --scale is metres per unit)")->required();
   cmd->add_option("--start", o->start,
                   "displacement paths: the first segment's start floor position, e.g. 100,0");
   cmd->add_option("--heading", o->heading, "displacement paths: start heading, degrees")
@@ -183,7 +187,10 @@ void register_chain(CLI::App& app) {
                   "also draw a top view (PNG or SVG by the extension): the requested path, the "
                   "body root's track and the footprints");
   add_scale_option(cmd, o->scale);
-  cmd->callback([o] { chain_cmd::run(*o); });
+  cmd->callback([o, cmd] {
+    o->scale_given = cmd->count("--scale") > 0;
+    chain_cmd::run(*o);
+  });
 }
 
 }  // namespace gmi::cli

@@ -21,6 +21,7 @@
 #include "gmi/interp/manifest.hpp"
 #include "gmi/runtime/aim.hpp"
 #include "gmi/runtime/synthesizer.hpp"
+#include "gmi/gltf/motion_file.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
 namespace gmi::cli {
@@ -213,7 +214,7 @@ void register_synth(CLI::App& app) {
   cmd->add_option("--at", *at, "control vector in the manifest's units, comma-separated")
       ->required();
   add_scale_option(cmd, *scale);
-  cmd->add_option("-o,--output", *output, "BVH file to write (atomically)")->required();
+  cmd->add_option("-o,--output", *output, "BVH, .glb or .gltf file to write (atomically; glTF: --scale is metres per unit)")->required();
   cmd->add_option("--positions", *positions,
                   "also write every joint's global position per frame as CSV (frame,joint,x,y,z; "
                   "17 significant digits, times --scale; atomically)");
@@ -303,8 +304,10 @@ void register_synth(CLI::App& app) {
                    "samples' lengths: clamped to %d frames\n",
                    predicted_length + 1, motion.frames);
     MotionWriteOptions wo;
-    wo.scale = *scale;
-    save_bvh(motion, *output, wo);
+    wo.scale = output_scale(model->manifest_text(), model->manifest_path(), *output,
+                            cmd->count("--scale") > 0, *scale);
+    save_motion(motion, *output, wo,
+                output_character(model->manifest_text(), model->manifest_path(), *output));
     if (!positions->empty()) {
       const Eigen::MatrixXd p = joint_positions(motion);
       std::string csv = "frame,joint,x,y,z\n";
@@ -445,6 +448,27 @@ void register_model_info(CLI::App& app) {
 }
 
 }  // namespace
+
+std::shared_ptr<const gltf::Character> output_character(const std::string& manifest_text,
+                                                        const std::string& manifest_path,
+                                                        const std::string& output) {
+  if (!gltf::is_gltf_path(output)) return nullptr;
+  try {
+    return samples_character(parse_manifest(manifest_text, manifest_path));
+  } catch (const Error&) {
+    return nullptr;  // the generated body instead
+  }
+}
+
+double output_scale(const std::string& manifest_text, const std::string& manifest_path,
+                    const std::string& output, bool scale_given, double scale) {
+  if (scale_given || !gltf::is_gltf_path(output)) return scale;
+  try {
+    return 1.0 / units_per_metre(parse_manifest(manifest_text, manifest_path).length_unit);
+  } catch (const Error&) {
+    return scale;  // a model whose embedded manifest no longer parses: its lengths as metres
+  }
+}
 
 void register_model(CLI::App& app) {
   register_build(app);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gmi/geostat/model.hpp"
+#include "gmi/gltf/gltf.hpp"
 #include "gmi/runtime/extractor_settings.hpp"
 #include "gmi/runtime/mode.hpp"
 #include "gmi/motion/skeleton.hpp"
@@ -76,6 +77,8 @@ struct ManifestClip {
   // clip gives `control`).
   std::vector<std::pair<std::string, double>> declared;
   std::vector<double> declared_values;
+  // A .glb / .gltf clip's animation, by name or index ("" = the file's only one; docs/gltf.md).
+  std::string animation;
   int line = 0;                                // manifest line of this [[clip]], for messages
 };
 
@@ -95,6 +98,10 @@ struct Manifest {
   std::vector<std::string> warnings;
   std::string name;
   UpAxis up = UpAxis::Y;
+  // `length_unit`: the unit of the clips' lengths ("m", "cm", "mm", "in", "ft"; "" = not said).
+  // glTF clips (metres) are read in it, and glTF outputs of the model are written from it, so
+  // that BVH and glTF samples give the same controls in the same units (docs/gltf.md).
+  std::string length_unit;
   Mode mode = Mode::PerPose;
   bool root_per_element = false;  // per-pose: krige root variables per-element (the paper's)
   std::string reference;          // "" = nearest the centroid
@@ -120,6 +127,13 @@ struct Manifest {
 
 // Parses manifest text; `source` is its path (for messages and for resolving clip paths).
 Manifest parse_manifest(const std::string& text, const std::filesystem::path& source);
+// The character of the manifest's samples: of its first .glb / .gltf clip with a skinned mesh
+// (read in the manifest's units and up axis), for glTF outputs of the model to carry
+// (docs/gltf.md); null when no clip has one. Clips that cannot be read are skipped.
+std::shared_ptr<const gltf::Character> samples_character(const Manifest& manifest);
+
+// Units of `length_unit` in one metre (100 for "cm"); 1 for "" (not said: glTF clips stay metres).
+double units_per_metre(const std::string& length_unit);
 Manifest load_manifest(const std::filesystem::path& path);
 
 }  // namespace gmi
