@@ -171,9 +171,10 @@ void register_build(CLI::App& app) {
 }
 
 // gmi synth's expected-error line at the target c (of the plain blend when the motion was aimed).
-void print_synth_expected_error(std::shared_ptr<const Model> model, Synthesizer& synth,
+void print_synth_expected_error(const std::shared_ptr<const Model>& model,
                                 const Eigen::VectorXd& c, bool aimed) {
-  const ErrorModel em(std::move(model));
+  const ErrorModel em(model);
+  Synthesizer synth(model);
   synth.set_control(c);
   std::string line = expected_error_line(em, synth);
   if (aimed) line.insert(std::string("expected error").size(), " of the plain blend at the target");
@@ -324,7 +325,7 @@ void register_synth(CLI::App& app) {
     std::printf("wrote %s: %d frames at %g fps, reliability rho = %.4f\n", output->c_str(),
                 motion.frames, motion.fps(), rho);
     if (!aimed.empty()) std::printf("%s", aimed.c_str());
-    print_synth_expected_error(model, synth, c, !aimed.empty());
+    print_synth_expected_error(model, c, !aimed.empty());
   });
 }
 
