@@ -7,6 +7,7 @@
 
 #include "gmi/core/error.hpp"
 #include "gmi/eval/evaluate.hpp"
+#include "gmi/geostat/factored_kriging.hpp"
 #include "gmi/geostat/kriging.hpp"
 #include "gmi/runtime/blend_space.hpp"
 #include "gmi/interp/delaunay.hpp"
@@ -98,7 +99,6 @@ Eigen::VectorXd loo_error_factors(const Model& model) {
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) dist(i, j) = (u.row(i) - u.row(j)).norm();
   Eigen::MatrixXd own(N + 1, N + 1);
-  Eigen::ArrayXd column(N);
   int frames = 0;
   for (int t = 0; t < model.frames(); ++t) {
     const FrameModel& fm = model.frame(t);
@@ -108,15 +108,7 @@ Eigen::VectorXd loo_error_factors(const Model& model) {
       const Eigen::MatrixXd* inv = &fm.k_inverse;
       if (!(g.variogram == fm.reliability_variogram)) {
         // The group's own bordered system [gamma(|u_i - u_j|) 1; 1^T 0], as alpha solves it.
-        Eigen::MatrixXd k(N + 1, N + 1);
-        for (int j = 0; j < N; ++j) {
-          g.variogram.evaluate(dist.col(j).array(), column);
-          k.col(j).head(N) = column.matrix();
-        }
-        k.row(N).setOnes();
-        k.col(N).setOnes();
-        k(N, N) = 0;
-        own = k.inverse();
+        own = geostat::bordered_inverse(g.variogram, dist);
         inv = &own;
       }
       for (int i = 0; i < N; ++i) {

@@ -316,4 +316,19 @@ void FactoredKriging::variances_after(const Eigen::Ref<const Eigen::MatrixXd>& h
     }
 }
 
+Eigen::MatrixXd bordered_inverse(const VariogramModel& model,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& distances) {
+  const Eigen::Index n = distances.rows();
+  Eigen::MatrixXd k(n + 1, n + 1);
+  Eigen::ArrayXd column(n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    model.evaluate(distances.col(j).array(), column);
+    k.col(j).head(n) = column.matrix();
+  }
+  k.row(n).setOnes();
+  k.col(n).setOnes();
+  k(n, n) = 0;
+  return k.inverse();
+}
+
 }  // namespace gmi::geostat

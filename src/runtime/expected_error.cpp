@@ -6,6 +6,7 @@
 
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
+#include "gmi/geostat/factored_kriging.hpp"
 #include "gmi/runtime/aim.hpp"
 #include "gmi/runtime/extract.hpp"
 
@@ -114,7 +115,6 @@ ErrorModel::ErrorModel(std::shared_ptr<const Model> model, double coverage, Erro
   Eigen::MatrixXd dist(N, N);
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) dist(i, j) = (u.row(i) - u.row(j)).norm();
-  Eigen::ArrayXd column(N);
   // Leave-one-out weights of the reliability kernel per frame: w_-i,j = -K^-1_ij / K^-1_ii (j != i).
   std::vector<Eigen::MatrixXd> loo_weights(static_cast<std::size_t>(T));
   Eigen::VectorXd pose_var = Eigen::VectorXd::Zero(N);
@@ -135,15 +135,7 @@ ErrorModel::ErrorModel(std::shared_ptr<const Model> model, double coverage, Erro
       const Eigen::MatrixXd* inv = &kinv;
       Eigen::MatrixXd group_inv;
       if (!(g.variogram == fm.reliability_variogram)) {
-        Eigen::MatrixXd k(N + 1, N + 1);
-        for (int j = 0; j < N; ++j) {
-          g.variogram.evaluate(dist.col(j).array(), column);
-          k.col(j).head(N) = column.matrix();
-        }
-        k.row(N).setOnes();
-        k.col(N).setOnes();
-        k(N, N) = 0;
-        group_inv = k.inverse();
+        group_inv = geostat::bordered_inverse(g.variogram, dist);
         inv = &group_inv;
       }
       for (int i = 0; i < N; ++i) {

@@ -250,3 +250,22 @@ TEST(FactoredKriging, FromAStoredInverseAndRefusals) {
   EXPECT_THROW(a.multipliers(block, 6, mult), gmi::Error);
   EXPECT_THROW(a.variances(h.topRows(9), q, va, block), gmi::Error);
 }
+
+// The unscaled bordered inverse of two samples h apart under the linear variogram gamma(h) = h:
+// K = [[0, h, 1], [h, 0, 1], [1, 1, 0]] has the inverse [[-1/2h, 1/2h, 1/2], [1/2h, -1/2h, 1/2],
+// [1/2, 1/2, -h/2]] (checked by hand: K times it is the identity).
+TEST(FactoredKriging, BorderedInverseOfTwoSamplesUnderTheLinearVariogram) {
+  gg::VariogramModel lin;
+  lin.type = gg::ModelType::linear;
+  lin.theta0 = 0;
+  lin.theta1 = 1;
+  lin.theta2 = 1;
+  const double h = 2.5;
+  Eigen::MatrixXd d(2, 2);
+  d << 0, h, h, 0;
+  const Eigen::MatrixXd inv = gg::bordered_inverse(lin, d);
+  Eigen::MatrixXd want(3, 3);
+  want << -1 / (2 * h), 1 / (2 * h), 0.5, 1 / (2 * h), -1 / (2 * h), 0.5, 0.5, 0.5, -h / 2;
+  ASSERT_EQ(inv.rows(), 3);
+  EXPECT_LT((inv - want).cwiseAbs().maxCoeff(), 1e-14);
+}

@@ -137,4 +137,12 @@ class FactoredKriging {
   Eigen::MatrixXd lq_inv_t_;  // covariance: Lq^-T, P x P (multipliers = s Lq^-T z)
 };
 
+// The inverse of the ordinary bordered system [[gamma(d_ij), 1], [1^T, 0]] ((N + 1) x (N + 1)) of
+// a variogram over the samples' pairwise distances d (N x N), unscaled: what a gmi kernel group's
+// dual coefficients alpha solve, when its variogram is not the frame's stored one. Its diagonal
+// gives the closed-form leave-one-out residuals alpha_i / (K^-1)_ii (the expected error's
+// calibration, the suggest criterion's error factors).
+Eigen::MatrixXd bordered_inverse(const VariogramModel& model,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& distances);
+
 }  // namespace gmi::geostat
