@@ -220,10 +220,11 @@ endif()
 # Issue 30: the style axis. gmi demo --walk --style on a reduced subset (4 walks of each style:
 # forward and left measured, energy declared per group), per style and overall, the normal walks
 # from the other two styles, the in-between energies at forward 210, left 0 cm and the figure; the
-# full run (74 walks) is docs/results.md's. Its options need --walk and --style (usage errors).
+# full run (74 walks) is docs/results.md's. Release only (label slow): 5 s there, 67 s under
+# ASan+UBSan. Its options need --walk and --style (usage errors).
 if(TARGET gmi)
   set(_st ${CMAKE_CURRENT_BINARY_DIR}/cli_style)
-  gmi_cli_test(NAME cli.demo.walk_style
+  gmi_cli_test(NAME cli.demo.walk_style LABELS slow
                ARGS demo --walk --style --per-style 4 --modes per-pose -q -o ${_st}
                     --data ${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset
                STDOUT_RE "[|] per-pose [|] all [|] 12 [|] [0-9.]+ [|]^^[|] per-pose [|] exhausted [|] 4 [|]^^[|] per-pose [|] normal [|] 4 [|]^^[|] per-pose [|] active [|] 4 [|]^^Per-pose axis factors .forward, left, energy.^^The normal clips from the exhausted and active clips only .a model of those 8^^[|] energy 0[.]25 [|] 210[.][0-9], -?0[.][0-9] [|]^^[|] captured active .4 clips, mean. [|]"
