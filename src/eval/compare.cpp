@@ -6,24 +6,20 @@
 #include <sstream>
 
 #include "gmi/core/error.hpp"
+#include "fmt.hpp"
 
 namespace gmi::eval {
 
 namespace {
 
-std::string compare_fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 std::string compare_region_name(double threshold) {
-  return threshold > 0 ? "rho >= " + compare_fmt("%.1f", threshold) : "all";
+  return threshold > 0 ? "rho >= " + detail::fmt("%.1f", threshold) : "all";
 }
 
 // Two decimals, or two significant digits below 0.1 (aimed control errors are ~1e-3).
 std::string compare_fmt_small(double v) {
-  return compare_fmt(v >= 0.1 || v == 0 ? "%.2f" : "%.2g", v);
+  return detail::fmt(v >= 0.1 || v == 0 ? "%.2f" : "%.2g", v);
 }
 
 std::string compare_row_name(const ModeRow& row) {
@@ -126,13 +122,13 @@ std::string comparison_table_md(const std::vector<ModeRow>& rows, bool truth) {
          << g.count << " | " << compare_fmt_small(g.max_error) << " | "
          << compare_fmt_small(g.rmse) << " | ";
       if (truth)
-        md << compare_fmt("%.2f", g.truth_max) << " | " << compare_fmt("%.2f", g.truth_rmse)
+        md << detail::fmt("%.2f", g.truth_max) << " | " << detail::fmt("%.2f", g.truth_rmse)
            << " | ";
-      md << compare_fmt("%.2f", row.build_ms_per_frame) << " | "
+      md << detail::fmt("%.2f", row.build_ms_per_frame) << " | "
          << (row.aimed ? std::string("-")
-                       : compare_fmt("%.1f", 1e6 * row.accuracy.synth_seconds_per_frame))
-         << " | " << compare_fmt("%.0f", 1e6 * row.accuracy.seconds_per_query) << " ("
-         << compare_fmt("%.2f", row.accuracy.mean_syntheses) << ") |\n";
+                       : detail::fmt("%.1f", 1e6 * row.accuracy.synth_seconds_per_frame))
+         << " | " << detail::fmt("%.0f", 1e6 * row.accuracy.seconds_per_query) << " ("
+         << detail::fmt("%.2f", row.accuracy.mean_syntheses) << ") |\n";
     }
   return md.str();
 }
@@ -145,17 +141,17 @@ std::string comparison_table_csv(const std::vector<ModeRow>& rows, bool truth) {
   for (const auto& row : rows)
     for (const auto& g : row.accuracy.regions) {
       csv << to_string(row.mode) << "," << (row.aimed ? 1 : 0) << "," << g.threshold << ","
-          << g.count << "," << compare_fmt("%.6g", g.max_error) << ","
-          << compare_fmt("%.6g", g.rmse) << ","
-          << (truth ? compare_fmt("%.6g", g.truth_max) : std::string()) << ","
-          << (truth ? compare_fmt("%.6g", g.truth_rmse) : std::string()) << ","
-          << compare_fmt("%.6g", row.build_ms_per_frame) << ","
+          << g.count << "," << detail::fmt("%.6g", g.max_error) << ","
+          << detail::fmt("%.6g", g.rmse) << ","
+          << (truth ? detail::fmt("%.6g", g.truth_max) : std::string()) << ","
+          << (truth ? detail::fmt("%.6g", g.truth_rmse) : std::string()) << ","
+          << detail::fmt("%.6g", row.build_ms_per_frame) << ","
           << (row.aimed ? std::string()  // aimed: see us_per_target
-                        : compare_fmt("%.6g", 1e6 * row.accuracy.synth_seconds_per_frame))
-          << "," << compare_fmt("%.6g", 1e6 * row.accuracy.seconds_per_query) << ","
-          << compare_fmt("%.6g", row.accuracy.mean_syntheses) << ","
-          << compare_fmt("%.6g", row.accuracy.pearson) << ","
-          << (truth ? compare_fmt("%.6g", row.accuracy.truth_pearson) : std::string()) << ","
+                        : detail::fmt("%.6g", 1e6 * row.accuracy.synth_seconds_per_frame))
+          << "," << detail::fmt("%.6g", 1e6 * row.accuracy.seconds_per_query) << ","
+          << detail::fmt("%.6g", row.accuracy.mean_syntheses) << ","
+          << detail::fmt("%.6g", row.accuracy.pearson) << ","
+          << (truth ? detail::fmt("%.6g", row.accuracy.truth_pearson) : std::string()) << ","
           << row.p.name() << "\n";
     }
   return csv.str();
@@ -171,7 +167,7 @@ std::string comparison_notes_md(const std::vector<ModeRow>& rows, bool truth) {
       continue;
     }
     md << " " << to_string(row.mode) << " p = " << row.p.name() << ", factors";
-    for (double f : row.axis_factors) md << " " << compare_fmt("%.2f", f);
+    for (double f : row.axis_factors) md << " " << detail::fmt("%.2f", f);
     md << ";";
   }
   if (any_aimed) {
@@ -182,8 +178,8 @@ std::string comparison_notes_md(const std::vector<ModeRow>& rows, bool truth) {
   md << (truth ? "\nPearson correlation of error with rho (control error, hand 3D error):"
                : "\nPearson correlation of error with rho:");
   for (const auto& row : rows) {
-    md << " " << compare_row_name(row) << " " << compare_fmt("%.2f", row.accuracy.pearson);
-    if (truth) md << ", " << compare_fmt("%.2f", row.accuracy.truth_pearson);
+    md << " " << compare_row_name(row) << " " << detail::fmt("%.2f", row.accuracy.pearson);
+    if (truth) md << ", " << detail::fmt("%.2f", row.accuracy.truth_pearson);
     md << ";";
   }
   md << "\n";

@@ -15,19 +15,10 @@
 #include "gmi/interp/manifest_writer.hpp"
 #include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
+#include "fmt.hpp"
 
 namespace gmi::eval {
 namespace fs = std::filesystem;
-
-namespace {
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-}  // namespace
 
 namespace {
 
@@ -46,7 +37,7 @@ std::vector<fs::path> write_reach_examples(const std::vector<std::shared_ptr<con
       Motion motion = sk.synthesize(c);
       fs::path file = s.out / "synth" /
                       ("reach-" + std::string(to_string(models[k]->mode())) + "-" +
-                       fmt("%.0f", c[0]) + "-" + fmt("%.0f", c[1]) + ".bvh");
+                       detail::fmt("%.0f", c[0]) + "-" + detail::fmt("%.0f", c[1]) + ".bvh");
       save_bvh(motion, file);
       written.push_back(file);
       if (s.aim) {
@@ -71,7 +62,7 @@ void write_reach_table(const ReachDemoSettings& s, const gen::ReachSettings& rs,
      << s.evaluations << " control vectors uniform in the bounds; rho from the per-pose model. "
      << "Hand 3D: distance of the right hand at the last frame from the noise-free truth "
         "(the target point, radius "
-     << fmt("%g", rs.radius)
+     << detail::fmt("%g", rs.radius)
      << " cm), cm. +aim: the motion aimed by constraint correction (docs/method.md "
         "\"Aiming\"): re-synthesized at a corrected control until c_hat stops approaching c; "
         "us/target: wall time per target including measuring, (motions synthesized per target).\n"
@@ -202,14 +193,14 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
          "aligned_joint_error_cm,build_ms_per_frame,synth_us_per_frame,p\n";
   for (auto& r : out.rows) {
     const auto& l = r.loo;
-    md << "| " << to_string(l.mode) << " | " << fmt("%.2f", l.mean_pose_error) << " | "
-       << fmt("%.2f", l.mean_jitter) << " / " << fmt("%.2f", l.max_jitter) << " | "
-       << fmt("%.2f", l.mean_control_error) << " / " << fmt("%.2f", l.max_control_error) << " | "
-       << fmt("%.2f", l.planted_sliding_per_contact) << " / " << fmt("%.2f", l.sliding_per_contact)
-       << " | " << fmt("%.2f", out.captured.planted_per_contact()) << " / "
-       << fmt("%.2f", out.captured.per_contact()) << " | "
-       << fmt("%.2f", 1000 * l.build_seconds_per_frame) << " | "
-       << fmt("%.1f", 1e6 * l.synth_seconds_per_frame) << " |\n";
+    md << "| " << to_string(l.mode) << " | " << detail::fmt("%.2f", l.mean_pose_error) << " | "
+       << detail::fmt("%.2f", l.mean_jitter) << " / " << detail::fmt("%.2f", l.max_jitter) << " | "
+       << detail::fmt("%.2f", l.mean_control_error) << " / " << detail::fmt("%.2f", l.max_control_error) << " | "
+       << detail::fmt("%.2f", l.planted_sliding_per_contact) << " / " << detail::fmt("%.2f", l.sliding_per_contact)
+       << " | " << detail::fmt("%.2f", out.captured.planted_per_contact()) << " / "
+       << detail::fmt("%.2f", out.captured.per_contact()) << " | "
+       << detail::fmt("%.2f", 1000 * l.build_seconds_per_frame) << " | "
+       << detail::fmt("%.1f", 1e6 * l.synth_seconds_per_frame) << " |\n";
     csv << to_string(l.mode) << "," << l.mean_pose_error << "," << l.mean_jitter << ","
         << l.max_jitter << "," << l.mean_control_error << "," << l.max_control_error << ","
         << l.sliding_per_contact << "," << out.captured.per_contact() << ","
@@ -234,7 +225,7 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& s, Progress& progress) {
         "error: of the 4D footprints, both feet's landing positions in the second stride, "
         "docs/manifest-reference.toml). Mean pose "
         "distance per frame to the reference: "
-     << fmt("%.1f", out.distance_before) << " (uniform time) -> " << fmt("%.1f", out.distance_after)
+     << detail::fmt("%.1f", out.distance_before) << " (uniform time) -> " << detail::fmt("%.1f", out.distance_after)
      << " (DTW) cm^2.\n";
   out.table = md.str();
   out.table_md = s.out / "table.md";
@@ -341,8 +332,8 @@ void score_carry_mode(const std::shared_ptr<const Model>& model, const Model& m0
 std::string carry_offsets(const std::vector<double>& v) {
   double sum = 0, worst = 0;
   for (double x : v) sum += std::abs(x), worst = std::max(worst, std::abs(x));
-  return fmt("%.2f", v.empty() ? 0.0 : sum / static_cast<double>(v.size())) + " / " +
-         fmt("%.2f", worst);
+  return detail::fmt("%.2f", v.empty() ? 0.0 : sum / static_cast<double>(v.size())) + " / " +
+         detail::fmt("%.2f", worst);
 }
 
 // The rows of the table (Markdown) and of its CSV.
@@ -353,15 +344,15 @@ void carry_table_rows(const CarryDemoResult& out, std::ostringstream& md,
   csv << "mode,rho_min,n,max_cm,rmse_cm,pearson_error_rho,p\n";
   for (const auto& row : out.rows)
     for (const auto& g : row.regions) {
-      std::string region = g.threshold > 0 ? "rho >= " + fmt("%.1f", g.threshold) : "all";
+      std::string region = g.threshold > 0 ? "rho >= " + detail::fmt("%.1f", g.threshold) : "all";
       md << "| " << to_string(row.mode) << " | " << region << " | " << g.count << " | "
-         << fmt("%.2f", g.max_error) << " | " << fmt("%.2f", g.rmse) << " | "
-         << fmt("%.2f", row.pearson) << " | " << fmt("%.2f", row.pick_max) << " / "
-         << fmt("%.2f", row.put_max) << " | " << fmt("%.2f", row.pick_rmse) << " / "
-         << fmt("%.2f", row.put_rmse) << " |\n";
+         << detail::fmt("%.2f", g.max_error) << " | " << detail::fmt("%.2f", g.rmse) << " | "
+         << detail::fmt("%.2f", row.pearson) << " | " << detail::fmt("%.2f", row.pick_max) << " / "
+         << detail::fmt("%.2f", row.put_max) << " | " << detail::fmt("%.2f", row.pick_rmse) << " / "
+         << detail::fmt("%.2f", row.put_rmse) << " |\n";
       csv << to_string(row.mode) << "," << g.threshold << "," << g.count << ","
-          << fmt("%.6g", g.max_error) << "," << fmt("%.6g", g.rmse) << ","
-          << fmt("%.6g", row.pearson) << "," << row.p.name() << "\n";
+          << detail::fmt("%.6g", g.max_error) << "," << detail::fmt("%.6g", g.rmse) << ","
+          << detail::fmt("%.6g", row.pearson) << "," << row.p.name() << "\n";
     }
 }
 
@@ -391,7 +382,7 @@ void carry_table_notes(const CarryDemoSettings& s, const CarryDemoResult& out, i
       std::string at;
       for (const auto& [tt, sh, sc] : pp.trend_scores)
         if (tt == t && sc < best) best = sc, at = sh.name();
-      md << (t == PoseTrend::TwoStep ? "two-step best " : "; constant best ") << fmt("%.2f", best)
+      md << (t == PoseTrend::TwoStep ? "two-step best " : "; constant best ") << detail::fmt("%.2f", best)
          << " at p = " << at;
     }
     md << ")";

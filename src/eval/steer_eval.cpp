@@ -20,16 +20,12 @@
 #include "gmi/runtime/synthesizer.hpp"
 #include "gmi/metrics/foot_sliding.hpp"
 #include "gmi/metrics/motion_metrics.hpp"
+#include "fmt.hpp"
 
 namespace gmi::eval {
 
 namespace steer_eval_detail {
 
-std::string sfmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -47,7 +43,6 @@ double wrap(double a) {
 }  // namespace steer_eval_detail
 
 using steer_eval_detail::percentile;
-using steer_eval_detail::sfmt;
 
 SteerRun run_steer(std::shared_ptr<const Model> model, const SteerSettings& settings,
                    const std::vector<SteerInput>& script, double seconds, double fps) {
@@ -83,18 +78,6 @@ SteerRun run_steer(std::shared_ptr<const Model> model, const SteerSettings& sett
     run.clamped.push_back(fr.clamped ? 1 : 0);
   }
   return run;
-}
-
-std::vector<double> joint_accelerations(const Motion& motion, int body_root) {
-  const auto body = align::body_joints(*motion.skeleton, body_root);
-  const Eigen::MatrixXd p = joint_positions(motion);
-  std::vector<double> out;
-  for (int f = 1; f + 1 < motion.frames; ++f)
-    for (int j : body)
-      out.push_back(
-          (p.block<1, 3>(f + 1, 3 * j) - 2 * p.block<1, 3>(f, 3 * j) + p.block<1, 3>(f - 1, 3 * j))
-              .norm());
-  return out;
 }
 
 SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
@@ -297,31 +280,31 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
   md << "| script | method | sliding cm/contact: planted / ankle | joint accel. p99 (/ captured) | "
         "largest at a switch (/ captured largest) | response | rho mean / min | clamped |\n"
         "|---|---|---|---|---|---|---|---|\n";
-  md << "| captured windows (26) | - | " << sfmt("%.2f", out.captured_planted) << " / "
-     << sfmt("%.2f", out.captured_ankle) << " | " << sfmt("%.3f", out.captured_p99) << " | "
-     << sfmt("%.3f", out.captured_max) << " | - | 1 / 1 | - |\n";
+  md << "| captured windows (26) | - | " << detail::fmt("%.2f", out.captured_planted) << " / "
+     << detail::fmt("%.2f", out.captured_ankle) << " | " << detail::fmt("%.3f", out.captured_p99) << " | "
+     << detail::fmt("%.3f", out.captured_max) << " | - | 1 / 1 | - |\n";
   for (const SteerRow& r : out.rows) {
     std::string resp = "-";
     if (r.response >= 0) {
       if (r.script.find("90") != std::string::npos)
-        resp = sfmt("%.2f strides", r.response);
+        resp = detail::fmt("%.2f strides", r.response);
       else if (r.script.find("jumping") != std::string::npos)
-        resp = sfmt("%.1f cm closest", r.response);
+        resp = detail::fmt("%.1f cm closest", r.response);
       else if (r.script.find("circling") != std::string::npos)
-        resp = sfmt("%.0f cm mean lag", r.response);
+        resp = detail::fmt("%.0f cm mean lag", r.response);
     } else if (r.script.find("90") != std::string::npos) {
       resp = "not reached";
     }
-    md << "| " << r.script << " | " << r.method << " | " << sfmt("%.2f", r.planted) << " / "
-       << sfmt("%.2f", r.ankle) << " (" << r.contacts << ") | " << sfmt("%.3f", r.p99) << " ("
-       << sfmt("%.2f", r.p99 / out.captured_p99) << ") | " << sfmt("%.3f", r.switch_max) << " ("
-       << sfmt("%.2f", r.switch_max / out.captured_max) << ") | " << resp << " | "
-       << sfmt("%.3f", r.rho_mean) << " / " << sfmt("%.3f", r.rho_min) << " | "
-       << sfmt("%.0f%%", 100 * r.clamped) << " |\n";
+    md << "| " << r.script << " | " << r.method << " | " << detail::fmt("%.2f", r.planted) << " / "
+       << detail::fmt("%.2f", r.ankle) << " (" << r.contacts << ") | " << detail::fmt("%.3f", r.p99) << " ("
+       << detail::fmt("%.2f", r.p99 / out.captured_p99) << ") | " << detail::fmt("%.3f", r.switch_max) << " ("
+       << detail::fmt("%.2f", r.switch_max / out.captured_max) << ") | " << resp << " | "
+       << detail::fmt("%.3f", r.rho_mean) << " / " << detail::fmt("%.3f", r.rho_min) << " | "
+       << detail::fmt("%.0f%%", 100 * r.clamped) << " |\n";
   }
-  md << "\nStride " << sfmt("%.1f", stride_len) << " cm, " << sfmt("%.2f", stride_s) << " s; speed "
-     << sfmt("%.1f", speed) << " cm/s (the samples' mean); " << sfmt("%.0f", T)
-     << " s per script at the model's " << sfmt("%.0f", 1 / m.frame_time())
+  md << "\nStride " << detail::fmt("%.1f", stride_len) << " cm, " << detail::fmt("%.2f", stride_s) << " s; speed "
+     << detail::fmt("%.1f", speed) << " cm/s (the samples' mean); " << detail::fmt("%.0f", T)
+     << " s per script at the model's " << detail::fmt("%.0f", 1 / m.frame_time())
      << " fps; accelerations: |second difference| of every body joint's position (toes "
         "included), cm per frame^2.\n";
   out.table = md.str();

@@ -18,17 +18,13 @@
 #include "gmi/metrics/motion_metrics.hpp"
 #include "gmi/motion/bvh_io.hpp"
 #include "gmi/plot/plot.hpp"
+#include "fmt.hpp"
 
 namespace gmi::eval {
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string sfmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 constexpr const char* kStyles[] = {"exhausted", "normal", "active"};
 constexpr double kEnergy[] = {0, 0.5, 1};
@@ -301,7 +297,7 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
                                  (axis == 0 && d == 2 ? 1.0 : report.axis_factors[d]);
       if (!others) continue;
       listed.push_back(factor);
-      text += (text.empty() ? "" : ", ") + sfmt("x%g", factor) + " " + sfmt("%.3f", score);
+      text += (text.empty() ? "" : ", ") + detail::fmt("x%g", factor) + " " + detail::fmt("%.3f", score);
     }
     out.factor_scores += std::string(out.factor_scores.empty() ? "" : "; ") +
                          (axis == 0 ? "forward " : "energy ") + text;
@@ -357,7 +353,7 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
                  foot_sliding(m, feet, fss), captured[static_cast<std::size_t>(x)]);
     }
     out.middle.push_back(middle.row(mode, "normal"));
-    progress.finish("pose error " + sfmt("%.2f", out.middle.back().pose_error));
+    progress.finish("pose error " + detail::fmt("%.2f", out.middle.back().pose_error));
   }
 
   // In-between styles at one displacement, beside the captured styles' clips nearest to it.
@@ -367,12 +363,12 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
     Eigen::Vector3d c(s.at[0], s.at[1], e);
     Motion m = syn.synthesize(c);
     StyleLevel l;
-    l.name = "energy " + sfmt("%g", e);
+    l.name = "energy " + detail::fmt("%g", e);
     l.energy = e;
     l.gait = gait_measures(m, root, left, *neck);
     l.displacement = align::window_displacement(m, root, samples.manifest.extractor.gait_strides);
     out.levels.push_back(l);
-    save_bvh(m, s.out / "styles" / ("energy-" + sfmt("%g", e) + ".bvh"));
+    save_bvh(m, s.out / "styles" / ("energy-" + detail::fmt("%g", e) + ".bvh"));
     shown.push_back(std::move(m));
   }
   constexpr int kNearest = 5;
@@ -409,13 +405,13 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
   {
     plot::Figure fig(2100, 760, 2, 6);
     fig.set_title("In-between styles: the 3D walk model (forward, left, energy) at forward " +
-                  sfmt("%g", s.at[0]) + " cm, left " + sfmt("%g", s.at[1]) +
+                  detail::fmt("%g", s.at[0]) + " cm, left " + detail::fmt("%g", s.at[1]) +
                   " cm; captured clips below");
     const std::size_t E = s.energies.size();
     for (std::size_t k = 0; k < std::min<std::size_t>(E, 5); ++k) {
       plot::Axes& ax = fig.axes(0, static_cast<int>(k));
       draw_walk(ax, shown[k], root, plot::viridis(0.85 * s.energies[k]));
-      ax.set_title("synthesized, energy " + sfmt("%g", s.energies[k]));
+      ax.set_title("synthesized, energy " + detail::fmt("%g", s.energies[k]));
     }
     plot::Axes& tc = fig.axes(0, 5);
     std::vector<double> t(50);
@@ -435,8 +431,8 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
       draw_walk(ax, samples.clips[static_cast<std::size_t>(i)], root,
                 plot::viridis(0.85 * kEnergy[k]));
       ax.set_title(std::string("captured ") + kStyles[k] + ": " +
-                   sfmt("%.0f", samples.controls(i, 0)) + ", " +
-                   sfmt("%.0f", samples.controls(i, 1)) + " cm");
+                   detail::fmt("%.0f", samples.controls(i, 0)) + ", " +
+                   detail::fmt("%.0f", samples.controls(i, 1)) + " cm");
     }
     struct Panel {
       const char* title;
@@ -474,23 +470,23 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
         "planted / ankle |\n|---|---|---|---|---|---|---|---|\n";
   auto row_md = [&](const StyleLooRow& r) {
     md << "| " << to_string(r.mode) << " | " << r.style << " | " << r.clips << " | "
-       << sfmt("%.2f", r.pose_error) << " | " << sfmt("%.2f", r.jitter_mean) << " / "
-       << sfmt("%.2f", r.jitter_max) << " | " << sfmt("%.2f", r.displacement_mean) << " / "
-       << sfmt("%.2f", r.displacement_max) << " | " << sfmt("%.2f", r.sliding.planted_per_contact())
-       << " / " << sfmt("%.2f", r.sliding.per_contact()) << " | "
-       << sfmt("%.2f", r.captured.planted_per_contact()) << " / "
-       << sfmt("%.2f", r.captured.per_contact()) << " |\n";
+       << detail::fmt("%.2f", r.pose_error) << " | " << detail::fmt("%.2f", r.jitter_mean) << " / "
+       << detail::fmt("%.2f", r.jitter_max) << " | " << detail::fmt("%.2f", r.displacement_mean) << " / "
+       << detail::fmt("%.2f", r.displacement_max) << " | " << detail::fmt("%.2f", r.sliding.planted_per_contact())
+       << " / " << detail::fmt("%.2f", r.sliding.per_contact()) << " | "
+       << detail::fmt("%.2f", r.captured.planted_per_contact()) << " / "
+       << detail::fmt("%.2f", r.captured.per_contact()) << " |\n";
   };
   for (const StyleLooRow& r : out.loo) row_md(r);
   std::string factors;
-  for (double f : out.axis_factors) factors += (factors.empty() ? "" : ", ") + sfmt("%g", f);
+  for (double f : out.axis_factors) factors += (factors.empty() ? "" : ", ") + detail::fmt("%g", f);
   md << "\nLeave-one-out over " << N << " clips (" << by_style[0].size() << " exhausted, "
      << by_style[1].size() << " normal, " << by_style[2].size()
      << " active), control (forward, left, energy): each clip dropped, the model rebuilt from the "
         "others, synthesized at its control and compared with the captured window (columns as "
         "in gmi demo --walk). Per-pose axis factors (forward, left, energy) "
-     << factors << " times the samples' standard deviations (" << sfmt("%.3g", samples.scales[0])
-     << " cm, " << sfmt("%.3g", samples.scales[1]) << " cm, " << sfmt("%.3g", samples.scales[2])
+     << factors << " times the samples' standard deviations (" << detail::fmt("%.3g", samples.scales[0])
+     << " cm, " << detail::fmt("%.3g", samples.scales[1]) << " cm, " << detail::fmt("%.3g", samples.scales[2])
      << "), p = " << out.p.name() << ", chosen on all clips by " << out.factor_criterion
      << " (leave-one-out "
      << (out.factor_criterion.starts_with("constraint") ? "displacement" : "body joint positions'")
@@ -504,23 +500,23 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
   for (std::size_t k = 0; k < out.middle.size(); ++k) {
     const StyleLooRow& m = out.middle[k];
     const StyleLooRow& l = out.loo[4 * k + 2];  // the normal row of the same mode
-    md << "| " << to_string(m.mode) << " | " << sfmt("%.2f", m.pose_error) << " | "
-       << sfmt("%.2f", l.pose_error) << " | " << sfmt("%.2f", m.pose_error / l.pose_error) << " | "
-       << sfmt("%.2f", m.jitter_mean) << " / " << sfmt("%.2f", m.jitter_max) << " | "
-       << sfmt("%.2f", m.displacement_mean) << " / " << sfmt("%.2f", m.displacement_max) << " | "
-       << sfmt("%.2f", m.sliding.planted_per_contact()) << " / "
-       << sfmt("%.2f", m.sliding.per_contact()) << " |\n";
+    md << "| " << to_string(m.mode) << " | " << detail::fmt("%.2f", m.pose_error) << " | "
+       << detail::fmt("%.2f", l.pose_error) << " | " << detail::fmt("%.2f", m.pose_error / l.pose_error) << " | "
+       << detail::fmt("%.2f", m.jitter_mean) << " / " << detail::fmt("%.2f", m.jitter_max) << " | "
+       << detail::fmt("%.2f", m.displacement_mean) << " / " << detail::fmt("%.2f", m.displacement_max) << " | "
+       << detail::fmt("%.2f", m.sliding.planted_per_contact()) << " / "
+       << detail::fmt("%.2f", m.sliding.per_contact()) << " |\n";
   }
-  md << "\nIn-between styles (per-pose, at forward " << sfmt("%g", s.at[0]) << ", left "
-     << sfmt("%g", s.at[1]) << " cm), beside each captured style's " << kNearest
+  md << "\nIn-between styles (per-pose, at forward " << detail::fmt("%g", s.at[0]) << ", left "
+     << detail::fmt("%g", s.at[1]) << " cm), beside each captured style's " << kNearest
      << " clips nearest that displacement:\n\n"
      << "| motion | displacement cm | step length cm | cadence steps/min | trunk inclination deg "
         "|\n|---|---|---|---|---|\n";
   for (const StyleLevel& l : out.levels)
     md << "| " << l.name << (l.captured ? " (" + std::to_string(l.clips) + " clips, mean)" : "")
-       << " | " << sfmt("%.1f", l.displacement[0]) << ", " << sfmt("%.1f", l.displacement[1])
-       << " | " << sfmt("%.1f", l.gait.step_length) << " | " << sfmt("%.1f", l.gait.cadence)
-       << " | " << sfmt("%.1f", l.gait.trunk) << " |\n";
+       << " | " << detail::fmt("%.1f", l.displacement[0]) << ", " << detail::fmt("%.1f", l.displacement[1])
+       << " | " << detail::fmt("%.1f", l.gait.step_length) << " | " << detail::fmt("%.1f", l.gait.cadence)
+       << " | " << detail::fmt("%.1f", l.gait.trunk) << " |\n";
   md << "\nStep length: the mean of the window's 4 steps (two strides from a left touchdown to "
         "the left touchdown that ends it): the left foot's travel along the body root's over 4, "
         "so at one displacement it is about a quarter of it whatever the energy; cadence: the 4 "

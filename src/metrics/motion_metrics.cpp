@@ -80,8 +80,9 @@ double displacement_error(const Motion& motion, const Eigen::Vector2d& target, i
   return (align::window_displacement(motion, body_root, gait_strides) - target).norm();
 }
 
-double jitter(const Motion& motion, int body_root) {
-  if (motion.frames < 3) return 0;
+std::vector<double> joint_accelerations(const Motion& motion, int body_root) {
+  std::vector<double> out;
+  if (motion.frames < 3) return out;
   const std::vector<int> body = body_joints(*motion.skeleton, body_root);
   const auto J = static_cast<std::size_t>(motion.joints());
   std::vector<Vec3> g(J);
@@ -92,12 +93,20 @@ double jitter(const Motion& motion, int body_root) {
     for (std::size_t k = 0; k < body.size(); ++k)
       p[f * body.size() + k] = g[static_cast<std::size_t>(body[k])];
   }
-  double sum = 0;
   const std::size_t B = body.size();
+  out.reserve(static_cast<std::size_t>(motion.frames - 2) * B);
   for (int f = 1; f + 1 < motion.frames; ++f)
     for (std::size_t k = 0; k < B; ++k)
-      sum += (p[(f + 1) * B + k] - 2 * p[f * B + k] + p[(f - 1) * B + k]).norm();
-  return sum / (static_cast<double>(motion.frames - 2) * static_cast<double>(B));
+      out.push_back((p[(f + 1) * B + k] - 2 * p[f * B + k] + p[(f - 1) * B + k]).norm());
+  return out;
+}
+
+double jitter(const Motion& motion, int body_root) {
+  if (motion.frames < 3) return 0;
+  double sum = 0;
+  for (const double a : joint_accelerations(motion, body_root)) sum += a;
+  return sum / (static_cast<double>(motion.frames - 2) *
+                static_cast<double>(body_joints(*motion.skeleton, body_root).size()));
 }
 
 }  // namespace gmi

@@ -77,10 +77,6 @@ SteerReport steer_script(std::shared_ptr<const Model> model, const SteerSettings
 void save_steer_plot(const SteerReport& report, const Model& model,
                      const std::filesystem::path& file, const std::string& title);
 
-// Per-frame, per-joint |second difference| of the body joints' global positions (toes included),
-// file units per frame^2: frames-2 rows of body joints, flattened.
-std::vector<double> joint_accelerations(const Motion& motion, int body_root);
-
 struct SteerRow {
   std::string script, method;
   double planted = 0, ankle = 0;  // foot sliding per contact (planted point, ankle)

@@ -52,6 +52,11 @@ std::vector<double> pose_errors(const Motion& synthesized, const Motion& capture
 // over the captured one's (1 = as smooth as the capture). 0 for fewer than 3 frames.
 double jitter(const Motion& motion, int body_root);
 
+// The terms jitter averages: |p_j(f + 1) - 2 p_j(f) + p_j(f - 1)| for f = 1..frames-2 (outer) and
+// the body joints j (inner), toes included; empty for fewer than 3 frames. The steering
+// evaluation takes their 99th percentile and largest value.
+std::vector<double> joint_accelerations(const Motion& motion, int body_root);
+
 // Displacement error: |d - target| (file units), d the body root's floor displacement from the
 // first frame to the last in the motion's own control frame, (forward, left)
 // (align::window_displacement, what the root-displacement extractor measures); gait_strides as
