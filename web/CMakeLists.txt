@@ -27,7 +27,7 @@ add_custom_command(OUTPUT ${_stamp}
   COMMENT "npm ci (three.js, playwright-core, gltf-validator) for the page of gmi serve and the glTF tests")
 
 set(_outputs)
-foreach(f index.html app.js runtime.js grid_worker.js style.css)
+foreach(f index.html app.js runtime.js walk.js grid_worker.js style.css)
   add_custom_command(OUTPUT ${_page}/${f}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${f} ${_page}/${f}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
@@ -77,6 +77,9 @@ endif()
 # The native runtime's motions for the browser test's random controls, which the page's must equal.
 add_executable(gmi_page_reference tests/page_reference.cpp)
 target_link_libraries(gmi_page_reference PRIVATE gmi::runtime)
+# The native steering controller for the browser test's walk, which the page's walk mode must equal.
+add_executable(gmi_steer_reference tests/steer_reference.cpp)
+target_link_libraries(gmi_steer_reference PRIVATE gmi::runtime)
 
 # A small model for the page (12 reaching clips; builds in about a second).
 set(_d ${CMAKE_CURRENT_BINARY_DIR}/test_model)
@@ -92,6 +95,7 @@ if(GMI_CHROMIUM)
     COMMAND ${GMI_NODE} ${_node}/tests/e2e.mjs --gmi $<TARGET_FILE:gmi> --model ${_d}/reach.gmi
             --page ${_page} --chromium ${GMI_CHROMIUM} --out ${PROJECT_BINARY_DIR}/web-artifacts
             --reference $<TARGET_FILE:gmi_page_reference> --controls 20
+            --steer-reference $<TARGET_FILE:gmi_steer_reference>
             --latency-moves 5
             --walk-data ${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset)
   set_tests_properties(web.e2e PROPERTIES LABELS web FIXTURES_REQUIRED web_model TIMEOUT 240)

@@ -12,6 +12,7 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { Runtime } from './runtime.js';
+import { WalkController, WALK_MAX_DT, floorPoint, buildWalkMarker, Trail } from './walk.js';
 
 let runtime = null;  // the WebAssembly runtime (one model open at a time)
 
@@ -178,7 +179,11 @@ function ghostOffset() {
 function follow(frame) {
   const m = state.motion;
   if (!m) return;
-  const r = toScene(m.positions[frame], state.model.skeleton.body_root, new THREE.Vector3());
+  followScene(toScene(m.positions[frame], state.model.skeleton.body_root, new THREE.Vector3()));
+}
+
+// The camera, its orbit target and the sun moved with the floor point of `r` (scene coordinates).
+function followScene(r) {
   const dx = r.x - followPrev.x, dz = r.z - followPrev.z;
   if (dx === 0 && dz === 0) return;
   for (const v of [camera.position, controls.target, sun.position, sun.target.position]) {
@@ -279,6 +284,7 @@ function clearScene() {
   for (const o of [figure && figure.group, ghostFigure && ghostFigure.group, targetMarker, floor, grid, pathLine]) {
     if (o) world.remove(o);
   }
+  clearWalkScene();
   figure = ghostFigure = targetMarker = floor = grid = pathLine = null;
   contactGroup.clear();
 }
@@ -368,6 +374,11 @@ function tick(now) {
   const dt = Math.min(0.1, (now - lastTick) / 1000);
   lastTick = now;
   posedThisFrame = false;
+  if (walk.active) {
+    walkFrame(now);
+    requestAnimationFrame(tick);
+    return;
+  }
   if (pending) posePending();
   const m = state.motion;
   if (m && state.playing) {
@@ -507,6 +518,7 @@ function buildSliders() {
   const box = $('sliders');
   box.innerHTML = '';
   m.axes.forEach((name, d) => {
+    if (declaredAxis(d)) return;  // a style: its own slider (buildStyleSliders)
     const row = document.createElement('label');
     row.className = 'slider';
     const unitText = m.units[d] ? ` [${m.units[d]}]` : '';
@@ -725,11 +737,12 @@ function buildPadAxes() {
     return;
   }
   $('pad-axes').textContent = `${m.axes[state.padAxes[0]]} × ${m.axes[state.padAxes[1]]}`;
-  if (m.dimension === 2) return;
+  const choices = padChoices();
+  if (choices.length === 2) return;
   $('pad-axis-pick').hidden = false;
   for (const [k, id] of [[0, 'pad-x'], [1, 'pad-y']]) {
     const sel = $(id);
-    sel.innerHTML = m.axes.map((a, d) => `<option value="${d}">${escapeHtml(a)}</option>`).join('');
+    sel.innerHTML = choices.map((d) => `<option value="${d}">${escapeHtml(m.axes[d])}</option>`).join('');
     sel.value = String(state.padAxes[k]);
     sel.onchange = () => {
       const other = state.padAxes[1 - k];
@@ -789,6 +802,303 @@ function downloadBvh() {
   }
 }
 
+// ---------------------------------------------------------------- style sliders
+
+// The axes after the measured ones are declared per clip (a style such as energy,
+// examples/walk-energy.toml): each gets its own slider with its bounds and unit; the Control
+// sliders and the pad keep the measured axes.
+function declaredAxis(d) {
+  const m = state.model;
+  return !!m && d >= m.measured_axes;
+}
+
+function declaredValues() {
+  return state.control.filter((_, d) => declaredAxis(d));
+}
+
+// The axes the pad may show: the measured ones when the model has declared axes (and two measured).
+function padChoices() {
+  const m = state.model;
+  const n = m.measured_axes >= 2 && m.measured_axes < m.dimension ? m.measured_axes : m.dimension;
+  return [...Array(n).keys()];
+}
+
+function buildStyleSliders() {
+  const m = state.model;
+  const box = $('style-sliders');
+  box.innerHTML = '';
+  let shown = 0;
+  m.axes.forEach((name, d) => {
+    if (!declaredAxis(d)) return;
+    shown++;
+    const row = document.createElement('label');
+    row.className = 'slider';
+    const unitText = m.units[d] ? ` ${m.units[d]}` : '';
+    row.innerHTML = `<span>${escapeHtml(name)}</span><input type="range" data-axis="${d}"><output></output>`;
+    const input = row.querySelector('input');
+    const lo = m.lower[d], hi = m.upper[d];
+    input.min = String(lo);
+    input.max = String(hi);
+    input.step = String((hi - lo) / 500 || 1);
+    input.value = String(state.control[d]);
+    row.querySelector('output').textContent = fmt(state.control[d]);
+    const bounds = document.createElement('div');
+    bounds.className = 'bounds dim';
+    bounds.innerHTML = `<span>${escapeHtml(fmt(lo) + unitText)}</span><span>${escapeHtml(fmt(hi) + unitText)}</span>`;
+    input.addEventListener('input', (ev) => {
+      state.inputs++;
+      const t0 = ev.timeStamp || performance.now();
+      state.control[d] = Number(input.value);
+      row.querySelector('output').textContent = fmt(state.control[d]);
+      if (walk.active) {  // the synthesis view catches up when the walk ends
+        walk.dirty = true;
+        walk.ctl.setDeclared(declaredValues());
+        return;
+      }
+      synthesize(state.control, t0);
+      drawPad();
+    });
+    input.addEventListener('change', () => loadGrid());  // the map's slice moved
+    box.append(row, bounds);
+  });
+  $('style-box').hidden = shown === 0;
+}
+
+// ---------------------------------------------------------------- walk mode
+
+// A gait model (gait windows of K >= 2 strides) can be walked live: gmi::Steer in the page's
+// runtime (walk.js) advanced once per displayed frame (dt = the frame's time, at most
+// WALK_MAX_DT) toward the floor point under the pointer (hovered, or clicked), drawn as it goes,
+// with rho and the clamped flag per frame and the camera following the body root. Leaving walk
+// mode shows the synthesized motion again.
+const walk = {
+  active: false,
+  ctl: null,         // WalkController (walk.js), made when walk mode is first entered
+  view: null,        // the synthesis view's camera when the walk began (restored when it ends)
+  target: null,      // [x, y]: floor point in model coordinates, or null (straight on)
+  frame: null,       // the last frame (WalkController.frame)
+  frames: 0,         // advances since the walk started
+  at: 0,             // time stamp of the last advance (ms, performance.now's clock)
+  dirty: false,      // a style slider moved while walking: re-synthesize when the walk ends
+  marker: null,      // the target's marker, the body root's trail (scene objects)
+  trail: null,
+  record: false,     // tests: keep every frame's positions, rho and flag in `trace`
+  trace: [],
+};
+
+function buildWalkBox() {
+  const m = state.model;
+  $('walk-box').hidden = !(m.gait_strides >= 2);
+  $('walk').checked = false;
+  $('walk-status').textContent = '';
+}
+
+// Model floor point (x, y) <-> scene (x, 0, z).
+function floorToScene(x, y, out = new THREE.Vector3()) {
+  return state.model.skeleton.up === 'z' ? out.set(x, 0, -y) : out.set(x, 0, y);
+}
+function sceneToFloor(v) {
+  return state.model.skeleton.up === 'z' ? [v.x, -v.z] : [v.x, v.z];
+}
+
+// Where a model floor point lands in the page (client pixels), for the browser tests.
+function floorToClient(x, y) {
+  const v = floorToScene(x, y).project(camera);
+  const r = renderer.domElement.getBoundingClientRect();
+  return [r.left + (v.x + 1) / 2 * r.width, r.top + (1 - v.y) / 2 * r.height, v.x, v.y];
+}
+
+function ensureWalkScene() {
+  if (walk.marker) return;
+  walk.marker = buildWalkMarker(unit);
+  walk.trail = new Trail(1800, unit * 0.002);
+  world.add(walk.marker, walk.trail.line);
+}
+
+function clearWalkScene() {
+  if (walk.marker) world.remove(walk.marker, walk.trail.line);
+  walk.marker = walk.trail = null;
+}
+
+// Another model is opening: the walk ends and its controller (over the old model) goes.
+function closeWalk() {
+  walk.active = false;
+  walk.dirty = false;
+  document.body.classList.remove('walking');
+  $('walk-hud').hidden = true;
+  if (walk.ctl) walk.ctl.dispose();
+  walk.ctl = null;
+}
+
+// Why the open model cannot be walked ('' when it can): the controller's own message.
+function walkRefusal() {
+  const c = new WalkController(runtime);
+  const error = c.start(0, 0, 0);
+  c.dispose();
+  return error;
+}
+
+// Enters or leaves walk mode; false (and the controller's message shown) when the model cannot
+// be steered.
+function setWalking(on) {
+  on = !!on;
+  if (on === walk.active || !state.motion) return walk.active === on;
+  if (on) {
+    if (!walk.ctl) walk.ctl = new WalkController(runtime);
+    // The walk starts as the motion shown: at its floor origin and heading 0 (the model's
+    // canonical frame), its first window for the control's measured axes.
+    const error = walk.ctl.start(0, 0, 0, [state.control[0], state.control[1]]);
+    if (error) {
+      showError(new Error(error));
+      $('walk').checked = false;
+      $('walk-status').textContent = 'cannot walk this model';
+      return false;
+    }
+    showError(null);
+    walk.ctl.setDeclared(declaredValues());
+    walk.active = true;
+    walk.target = null;
+    walk.frames = 0;
+    walk.trace = [];
+    ensureWalkScene();
+    walk.trail.clear();
+    walk.trail.line.visible = true;
+    walk.marker.visible = false;
+    for (const o of [pathLine, targetMarker, ghostFigure && ghostFigure.group, contactGroup]) if (o) o.visible = false;
+    for (const input of document.querySelectorAll('#sliders input')) input.disabled = true;
+    walk.view = { camera: camera.position.clone(), target: controls.target.clone(), follow: followPrev.clone(),
+      sun: sun.position.clone(), sunTarget: sun.target.position.clone() };
+    chaseCamera();
+    document.body.classList.add('walking');
+    $('walk-hud').hidden = false;
+    walk.frame = walk.ctl.frame();
+    walk.at = performance.now();
+    drawWalkPose(walk.frame);
+    showWalkStatus();
+    render();
+  } else {
+    walk.active = false;
+    document.body.classList.remove('walking');
+    $('walk-hud').hidden = true;
+    walk.marker.visible = false;
+    walk.trail.line.visible = false;
+    for (const input of document.querySelectorAll('#sliders input')) input.disabled = false;
+    camera.position.copy(walk.view.camera);  // the view of the synthesized motion, as it was
+    controls.target.copy(walk.view.target);
+    followPrev.copy(walk.view.follow);
+    sun.position.copy(walk.view.sun);
+    sun.target.position.copy(walk.view.sunTarget);
+    controls.update();
+    floorUnder(0, 0);
+    if (pathLine) pathLine.visible = true;
+    contactGroup.visible = true;
+    if (walk.dirty) {  // a style moved while walking: the motion for the control now
+      walk.dirty = false;
+      try {
+        applyMotion(runtime.synthesize(state.control));
+      } catch (e) {
+        showError(e);
+      }
+    }
+    placeTarget(state.motion);
+    showRho(state.motion.rho);
+    $('walk-status').textContent = '';
+    showFrame(state.frame);
+  }
+  $('walk').checked = walk.active;
+  return true;
+}
+
+// The walk's camera: behind the start and above it, looking the way the character faces, so that
+// the floor it walks toward is in view (the orbit can be changed; the camera then follows it).
+function chaseCamera() {
+  const b = state.model.skeleton.body_root;
+  const r = toScene(walk.ctl.frame().positions, b, new THREE.Vector3());
+  const ahead = floorToScene(0, 1);  // heading 0: the model's forward on the floor
+  const lo = 0;
+  controls.target.set(r.x + ahead.x * 1.2 * unit, lo + 0.35 * unit, r.z + ahead.z * 1.2 * unit);
+  camera.position.set(r.x - ahead.x * 2.4 * unit + 0.5 * unit, lo + 1.7 * unit, r.z - ahead.z * 2.4 * unit);
+  controls.update();
+  followPrev.set(r.x, 0, r.z);
+  sun.position.set(r.x + unit, lo + 3 * unit, r.z + 1.5 * unit);
+  sun.target.position.set(r.x, lo, r.z);
+}
+
+// One displayed frame of the walk (`now`: the animation frame's time stamp): one advance of the
+// time since the last one.
+function walkFrame(now) {
+  const dt = Math.min(WALK_MAX_DT, Math.max(0, (now - walk.at) / 1000));
+  walk.at = now;
+  let f;
+  try {
+    f = walk.ctl.advance(dt, walk.target);
+  } catch (e) {
+    showError(e);
+    setWalking(false);
+    return;
+  }
+  walk.frame = f;
+  walk.frames++;
+  if (walk.record) walk.trace.push({ positions: f.positions, rho: f.rho, clamped: f.clamped, time: f.time, at: performance.now() });
+  drawWalkPose(f);
+  showWalkStatus();
+  render();
+}
+
+// The walking pose drawn, the camera on its body root, the root's trail extended, the floor
+// under it (a walk goes anywhere; the floor and its grid move in whole grid steps, so the lines
+// stay where they are on the ground).
+function drawWalkPose(f) {
+  figure.pose(f.positions, ZERO);
+  const r = toScene(f.positions, state.model.skeleton.body_root, new THREE.Vector3());
+  followScene(r);
+  walk.trail.push(r.x, r.z);
+  floorUnder(r.x, r.z);
+}
+
+function floorUnder(x, z) {
+  const step = niceStep(unit / 4);
+  const sx = step * Math.round(x / step), sz = step * Math.round(z / step);
+  floor.position.x = grid.position.x = sx;
+  floor.position.z = grid.position.z = sz;
+}
+
+function showWalkStatus() {
+  const f = walk.frame;
+  showRho(f.rho);
+  const b = state.model.skeleton.body_root;
+  const at = sceneToFloor(toScene(f.positions, b, new THREE.Vector3()));
+  const unitText = state.model.units[0] || '';
+  const to = walk.target ? ` · ${fmt(Math.hypot(walk.target[0] - at[0], walk.target[1] - at[1]))} ${unitText} to go` : ' · straight on';
+  $('walk-status').innerHTML = `rho ${f.rho.toFixed(3)} · ${f.time.toFixed(1)} s · window ${f.windows}${escapeHtml(to)}` +
+    (f.clamped ? ' · <span class="clamped">clamped to the samples\' bounds</span>' : '');
+}
+
+function setWalkTarget(p) {
+  walk.target = p;
+  floorToScene(p[0], p[1], walk.marker.position);
+  walk.marker.visible = true;
+}
+
+// The pointer on the floor sets the target: hovering (no button down), or a click that is not
+// the end of an orbit drag.
+function startWalkInput() {
+  const el = renderer.domElement;
+  const aim = (ev) => {
+    if (!walk.active) return;
+    const r = el.getBoundingClientRect();
+    const p = floorPoint(camera, (ev.clientX - r.left) / r.width * 2 - 1, 1 - (ev.clientY - r.top) / r.height * 2);
+    if (p) setWalkTarget(sceneToFloor(p));
+  };
+  let down = null;
+  el.addEventListener('pointerdown', (ev) => { down = [ev.clientX, ev.clientY]; });
+  el.addEventListener('pointermove', (ev) => { if (ev.buttons === 0) aim(ev); });
+  el.addEventListener('click', (ev) => {
+    if (!down || Math.hypot(ev.clientX - down[0], ev.clientY - down[1]) < 5) aim(ev);
+  });
+  $('walk').addEventListener('change', () => setWalking($('walk').checked));
+}
+
 // ---------------------------------------------------------------- start
 
 // Opens a model from its file's bytes: the page starts over on it (sliders, pad, map, motion).
@@ -810,6 +1120,7 @@ function openModel(bytes, source) {
   mapImage = null;
   state.padAxes = [0, 1];
   pending = null;
+  closeWalk();
   clearScene();
   $('model-name').textContent = m.name;
   $('model-info').textContent =
@@ -817,6 +1128,8 @@ function openModel(bytes, source) {
   // Start at the middle of the bounds.
   state.control = m.lower.map((lo, d) => 0.5 * (lo + m.upper[d]));
   buildSliders();
+  buildStyleSliders();
+  buildWalkBox();
   buildPadAxes();
   loadGrid();
   pose(state.control, performance.now());
@@ -847,6 +1160,7 @@ async function start() {
   $('speed').addEventListener('change', () => { state.speed = Number($('speed').value); });
   $('ghost').addEventListener('change', updateGhost);
   $('download').addEventListener('click', downloadBvh);
+  startWalkInput();
   // Another model: the file picker, or a file dropped anywhere on the page.
   $('open').addEventListener('change', () => openFile($('open').files[0]));
   document.addEventListener('dragover', (ev) => { ev.preventDefault(); document.body.classList.add('dropping'); });
@@ -921,4 +1235,10 @@ window.gmi = {
   synthesize: (control) => runtime.synthesize(control),
   runtime: () => runtime,
   software,
+  walk: {
+    state: walk,
+    setWalking,
+    floorToClient,
+    refusal: walkRefusal,
+  },
 };

@@ -24,6 +24,7 @@ export class Runtime {
   }
 
   constructor(module) {
+    this.module = module;  // its classes: the walk mode's controller (walk.js) is one
     this.rt = new module.Runtime();
     this.model = null;
   }

@@ -66,13 +66,170 @@ const staticServer = await startStatic(staticDir);
 function pageWeight(dir) {
   let total = 0;
   const parts = {};
-  for (const f of ['gmi_runtime.wasm', 'gmi_runtime.mjs', 'app.js', 'runtime.js', 'grid_worker.js', 'index.html', 'style.css',
+  for (const f of ['gmi_runtime.wasm', 'gmi_runtime.mjs', 'app.js', 'runtime.js', 'walk.js', 'grid_worker.js', 'index.html', 'style.css',
     'vendor/three.module.js', 'vendor/three.core.js', 'vendor/addons/controls/OrbitControls.js']) {
     const n = statSync(path.join(dir, f)).size;
     parts[f] = n;
     total += n;
   }
   return { total, parts };
+}
+
+// Walk mode (issue 26) on the six-walk model: the pointer over a floor point ahead sets the
+// target; the page's controller (gmi::Steer in WebAssembly, one advance per displayed frame)
+// walks the body root to within a stride of it within a few seconds of page time; every frame's
+// pose is finite and its rho in [0, 1]; the figure drawn is the controller's pose; and the same
+// inputs (the page's log of dt and target per frame) through the native controller
+// (--steer-reference, web/tests/steer_reference.cpp) give the same joint positions (1e-4).
+// Leaving walk mode shows the synthesized motion again.
+async function walkMode(page, modelPath) {
+  const m = await page.evaluate(() => window.gmi.state.model);
+  const offered = await page.isVisible('#walk');
+  check(offered && m.gait_strides >= 2, 'a gait model offers walk mode', `gait windows of ${m.gait_strides} strides`);
+  if (!offered) return;
+  // One stride: the samples' mean two-stride displacement over the strides.
+  const stride = m.sample_list.reduce((s, x) => s + Math.hypot(x.control[0], x.control[1]), 0) / m.samples / m.gait_strides;
+  const b = m.skeleton.body_root, zUp = m.skeleton.up === 'z';
+  const floorOf = (p) => zUp ? [p[3 * b], p[3 * b + 1]] : [p[3 * b], p[3 * b + 2]];
+  const wall0 = performance.now();
+  await page.evaluate(() => { window.gmi.walk.state.record = true; });
+  await page.locator('#walk').check({ force: true });  // force: no wait for two steady frames
+  await page.waitForFunction(() => window.gmi.walk.state.active);
+  // 3.9 m ahead of the body root, 12 degrees to the left (the walk starts facing the model's
+  // forward, +z, and left is +x for a Y-up skeleton): the six walks veer left only, by at most
+  // 28 cm over two strides. The camera follows the walk: the point is aimed at from the frame now.
+  const [aim, [cx, cy, nx, ny]] = await page.evaluate(([dx, dy]) => {
+    const s = window.gmi.state, b = s.model.skeleton.body_root, p = window.gmi.walk.state.frame.positions;
+    const at = s.model.skeleton.up === 'z' ? [p[3 * b], p[3 * b + 1]] : [p[3 * b], p[3 * b + 2]];
+    const aim = [at[0] + dx, at[1] + dy];
+    return [aim, window.gmi.walk.floorToClient(...aim)];
+  }, [80, 380]);
+  check(Math.abs(nx) < 0.9 && Math.abs(ny) < 0.9, 'walk mode: the floor ahead is in view', `the aimed point at NDC ${nx.toFixed(2)}, ${ny.toFixed(2)}`);
+  await page.mouse.move(cx, cy);
+  const set = await page.evaluate(() => {
+    const w = window.gmi.walk.state;
+    return { target: w.target, marker: w.marker.visible ? [w.marker.position.x, w.marker.position.z] : null, steps: w.ctl.log.length - 1,
+      time: w.frame.time };
+  });
+  const target = set.target;
+  // The camera moves with the walk while the pointer does (up to a frame: half a second of walking).
+  check(target && Math.hypot(target[0] - aim[0], target[1] - aim[1]) < 0.6 * stride && set.marker &&
+    near(set.marker[0], target[0], 1e-6) && near(set.marker[1], zUp ? -target[1] : target[1], 1e-6),
+  'the pointer on the floor sets the walk target, marked', JSON.stringify(set));
+  if (!target) return;
+  await page.waitForFunction((t) => window.gmi.walk.state.frame.time >= t, set.time + 3, { timeout: 90000 });
+  const run = await page.evaluate(() => {
+    const w = window.gmi.walk.state;
+    const b = w.frame.positions;
+    return {
+      log: w.ctl.logText(), steps: w.ctl.log.length - 1,
+      trace: w.trace.map((t) => ({ p: Array.from(t.positions), rho: t.rho, clamped: t.clamped, time: t.time, at: t.at })),
+      drawn: window.gmi.drawnPose(), last: Array.from(b), rhoText: document.getElementById('rho').textContent, rho: w.frame.rho,
+      root: window.gmi.walk.floorToClient(...(window.gmi.state.model.skeleton.up === 'z' ? [b[3 * window.gmi.state.model.skeleton.body_root], b[3 * window.gmi.state.model.skeleton.body_root + 1]]
+        : [b[3 * window.gmi.state.model.skeleton.body_root], b[3 * window.gmi.state.model.skeleton.body_root + 2]])),
+    };
+  });
+  const wallMs = performance.now() - wall0;
+  const T = run.trace;
+  const finite = T.every((t) => t.p.every(Number.isFinite) && Number.isFinite(t.rho));
+  const rhoOk = T.every((t) => t.rho >= 0 && t.rho <= 1);
+  const rhos = T.map((t) => t.rho);
+  check(T.length === run.steps && finite && rhoOk, 'walk mode: every frame\'s pose is finite and its rho within [0, 1]',
+    `${T.length} frames, ${T[T.length - 1].time.toFixed(2)} s of page time in ${(wallMs / 1000).toFixed(1)} s, rho ${Math.min(...rhos).toFixed(3)}..${Math.max(...rhos).toFixed(3)}, ` +
+    `clamped on ${T.filter((t) => t.clamped).length} frames`);
+  // From the frame the target was set: the distance falls to within one stride.
+  const k0 = run.log.trim().split('\n').slice(1).findIndex((l) => l.startsWith('t '));  // frames walked straight on before
+  const t0 = k0 > 0 ? T[k0 - 1].time : 0;
+  const d = T.slice(k0).map((t) => { const f = floorOf(t.p); return { d: Math.hypot(f[0] - target[0], f[1] - target[1]), time: t.time - t0 }; });
+  const start = k0 > 0 ? Math.hypot(...floorOf(T[k0 - 1].p).map((x, i) => x - target[i])) : Math.hypot(target[0], target[1]);
+  const reached = k0 >= 0 ? d.find((x) => x.d <= stride) : null;
+  const closest = d.reduce((a, x) => (x.d < a.d ? x : a), { d: Infinity, time: 0 });
+  check(start > 2 * stride && reached && reached.time <= 3, 'walk mode: the body root approaches the pointer\'s target (within a stride in 3 s of page time)',
+    `from ${start.toFixed(0)} cm, within a stride (${stride.toFixed(0)} cm) after ${reached ? reached.time.toFixed(2) : '-'} s, closest ${closest.d.toFixed(1)} cm at ${closest.time.toFixed(2)} s`);
+  check(Math.abs(run.root[2]) < 0.9 && Math.abs(run.root[3]) < 0.9, 'walk mode: the camera follows the body root', `its floor point at NDC ${run.root[2].toFixed(2)}, ${run.root[3].toFixed(2)}`);
+  let drawnWorst = 0;
+  for (let k = 0; k < run.last.length; ++k) drawnWorst = Math.max(drawnWorst, Math.abs(run.last[k] - run.drawn[k]));
+  check(run.drawn.length === run.last.length && drawnWorst < 1e-9 && run.rhoText === run.rho.toFixed(3),
+    'walk mode: the figure drawn is the controller\'s pose, its rho shown', `largest joint difference ${drawnWorst.toExponential(2)}, rho ${run.rhoText}`);
+  const gaps = T.slice(1).map((t, k) => t.at - T[k].at).sort((x, y) => x - y);
+  console.log(`walk mode: ${T.length} advances, frame interval p50 ${percentile(gaps, 0.5).toFixed(0)} ms, p90 ${percentile(gaps, 0.9).toFixed(0)} ms`);
+  // The native controller over the same inputs.
+  if (args['steer-reference']) {
+    const native = execFileSync(args['steer-reference'], [modelPath], { input: run.log, maxBuffer: 1 << 26 })
+      .toString().trim().split('\n').map((l) => l.split(' ').map(Number));
+    let worst = 0, worstRho = 0, flags = 0, same = native.length === T.length;
+    for (let k = 0; k < T.length && same; ++k) {
+      const [rho, clamped, ...p] = native[k];
+      if (p.length !== T[k].p.length) { same = false; break; }
+      worstRho = Math.max(worstRho, Math.abs(rho - T[k].rho));
+      if ((clamped === 1) !== T[k].clamped) flags++;
+      for (let i = 0; i < p.length; ++i) worst = Math.max(worst, Math.abs(p[i] - T[k].p[i]));
+    }
+    check(same && worst <= 1e-4 && worstRho <= 1e-9 && flags === 0, 'walk mode: the page\'s controller is the native one for the same dt and targets',
+      `${native.length} frames, largest joint difference ${worst.toExponential(2)} cm, rho ${worstRho.toExponential(2)}, clamped flags differing ${flags}`);
+  }
+  // Leaving walk mode: the synthesized motion again, with its playbar.
+  await page.locator('#walk').uncheck({ force: true });
+  const back = await page.evaluate(() => {
+    const s = window.gmi.state;
+    return { walking: window.gmi.walk.state.active || document.body.classList.contains('walking'), bar: !!document.getElementById('playbar').offsetParent,
+      drawn: window.gmi.drawnPose(), shown: Array.from(s.motion.positions[s.frame]), rhoText: document.getElementById('rho').textContent, rho: s.motion.rho };
+  });
+  let backWorst = 0;
+  for (let k = 0; k < back.shown.length; ++k) backWorst = Math.max(backWorst, Math.abs(back.shown[k] - back.drawn[k]));
+  check(!back.walking && back.bar && backWorst < 1e-9 && back.rhoText === back.rho.toFixed(3), 'leaving walk mode shows the synthesized motion again',
+    `largest joint difference from the motion's frame ${backWorst.toExponential(2)}`);
+}
+
+// The style slider (issue 30) on a 3-axis model built here: three normal and three active walks,
+// forward and left measured, energy declared per group (0.5, 1), as examples/walk-energy.toml.
+// It shows one style slider with the axis's bounds (the control sliders and the pad keep forward
+// and left); moving it changes the motion, which is the native synthesis at the page's control.
+async function styleSlider(page, dir) {
+  const takes = ['walk_normal_007', 'walk-turn-left_normal_006', 'walk-turn-left_normal_024', 'walk_active_003',
+    'walk-turn-left_active_006', 'walk-turn-left_active_002'];
+  let toml = 'name = "walk-energy"\n[control]\naxes = ["forward", "left", "energy"]\nunits = ["cm", "cm", ""]\n' +
+    'extractor = "root-displacement"\ndeclared = ["energy"]\n[alignment]\ngait = true\n[variogram]\np = "1.5"\n';
+  for (const t of takes) toml += `[[clip]]\nname = "${t}"\nfile = ${JSON.stringify(path.resolve(args['walk-data'], `dataset-2_${t}.bvh`))}\n`;
+  toml += '[[group]]\nclips = ["*_normal_*"]\ndeclared = { energy = 0.5 }\n[[group]]\nclips = ["*_active_*"]\ndeclared = { energy = 1 }\n';
+  writeFileSync(path.join(dir, 'walk-energy.toml'), toml);
+  const modelPath = path.join(dir, 'walk-energy.gmi');
+  execFileSync(args.gmi, ['build', path.join(dir, 'walk-energy.toml'), '-q', '-o', modelPath]);
+  await page.setInputFiles('#open', modelPath);
+  await page.waitForFunction(() => window.gmi.state.source === 'walk-energy.gmi');
+  await page.evaluate(() => window.gmi.showFrame(Math.floor(window.gmi.state.motion.frames / 2)));
+  const st = await page.evaluate(() => ({
+    style: [...document.querySelectorAll('#style-sliders input')].map((i) => ({ axis: Number(i.dataset.axis), min: Number(i.min), max: Number(i.max),
+      label: i.parentElement.querySelector('span').textContent })),
+    bounds: [...document.querySelectorAll('#style-sliders .bounds span')].map((e) => e.textContent),
+    measured: [...document.querySelectorAll('#sliders input')].map((i) => Number(i.dataset.axis)),
+    shown: !document.getElementById('style-box').hidden, pad: document.getElementById('pad-axes').textContent,
+    picker: !document.getElementById('pad-axis-pick').hidden, model: window.gmi.state.model, drawn: window.gmi.drawnPose(),
+  }));
+  const m = st.model, s0 = st.style[0];
+  check(m.dimension === 3 && m.measured_axes === 2 && st.shown && st.style.length === 1 && s0.axis === 2 && s0.label === 'energy' &&
+    s0.min === m.lower[2] && s0.max === m.upper[2] && st.bounds.length === 2,
+  'a model with a declared axis shows one style slider with its bounds', JSON.stringify({ style: st.style, bounds: st.bounds }));
+  check(st.measured.join() === '0,1' && st.pad === 'forward × left' && !st.picker, 'the control sliders and the pad keep the measured axes',
+    `sliders ${st.measured.join()}, pad ${st.pad}`);
+  if (st.style.length !== 1) return;
+  const value = m.lower[2] + 0.8 * (m.upper[2] - m.lower[2]);
+  await page.locator('#style-sliders input').fill(String(value));
+  await page.waitForFunction(() => window.gmi.idle());
+  const after = await page.evaluate(() => {
+    const s = window.gmi.state;
+    return { control: s.control.slice(), drawn: window.gmi.drawnPose(), frames: s.motion.frames, rho: s.motion.rho, positions: Array.from(s.motion.positionsFlat) };
+  });
+  let moved = 0;
+  for (let k = 0; k < st.drawn.length; ++k) moved = Math.max(moved, Math.abs(st.drawn[k] - after.drawn[k]));
+  check(near(after.control[2], value, (m.upper[2] - m.lower[2]) / 500) && moved > 1, 'the style slider sets energy and changes the motion',
+    `energy ${after.control[2].toFixed(3)}, largest joint move ${moved.toFixed(2)} cm`);
+  const [frames, rho, ...native] = execFileSync(args.reference, [modelPath], { input: after.control.map((x) => x.toPrecision(17)).join(',') + '\n', maxBuffer: 1 << 26 })
+    .toString().trim().split(' ').map(Number);
+  let worst = 0;
+  for (let k = 0; k < native.length; ++k) worst = Math.max(worst, Math.abs(native[k] - after.positions[k]));
+  check(frames === after.frames && native.length === after.positions.length && worst <= 1e-4 && Math.abs(rho - after.rho) <= 1e-9,
+    'the styled motion is the native synthesis at the page\'s control', `largest joint difference ${worst.toExponential(2)}, rho ${after.rho.toFixed(4)}`);
 }
 
 let server = null;
@@ -109,6 +266,10 @@ try {
   const sm = await page.evaluate(() => ({ model: window.gmi.state.model, source: window.gmi.state.source, motion: !!window.gmi.state.motion }));
   check(sm.model && sm.source === 'api/model.gmi' && sm.motion, 'without a server: the page opens api/model.gmi and synthesizes',
     sm.model ? `${sm.model.samples} samples from ${sm.source}` : 'no model');
+  // A model without gait windows (the reach): no walk mode offered, and the controller refuses it by name.
+  const noWalk = await page.evaluate(() => ({ hidden: document.getElementById('walk-box').hidden, message: window.gmi.walk.refusal() }));
+  check(noWalk.hidden && noWalk.message.startsWith(`steer: model '${sm.model.name}' has no gait windows`),
+    'a model without gait windows offers no walk mode; the controller refuses it by name', noWalk.message);
   const weight = pageWeight(args.page);
   console.log(`page weight: ${(weight.total / 1024).toFixed(0)} KiB (` +
     Object.entries(weight.parts).map(([f, n]) => `${f} ${(n / 1024).toFixed(1)}`).join(', ') + ')');
@@ -395,6 +556,8 @@ try {
       const walkShot = path.join(args.out, 'gmi-serve-walk.png');
       await page.screenshot({ path: walkShot });
       console.log(`screenshot: ${walkShot}`);
+      await walkMode(page, path.join(dir, 'walk.gmi'));
+      await styleSlider(page, dir);
     } finally {
       await walkServer.stop();
     }

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <exception>
 #include <memory>
@@ -24,6 +25,7 @@
 #include "gmi/runtime/extract.hpp"
 #include "gmi/runtime/model.hpp"
 #include "gmi/runtime/reliability_grid.hpp"
+#include "gmi/runtime/steer.hpp"
 #include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
@@ -101,6 +103,12 @@ class Runtime {
     j.set("upper", numbers(m.upper()));
     j.set("scales", numbers(m.scales()));
     j.set("reference", m.reference());
+    // Gait windows of K strides (K >= 2: the walk mode can steer it), and how many of the first
+    // axes the extractor measures (the axes after them are declared per clip, such as a style).
+    j.set("gait_strides", m.extractor().gait_strides);
+    j.set("measured_axes", m.extractor().kind == gmi::ExtractorKind::Explicit
+                               ? m.dimension()
+                               : std::min(m.dimension(), m.extractor().dimension()));
     val samples = val::array();
     for (int i = 0; i < m.samples(); ++i) {
       val s = val::object();
@@ -239,6 +247,8 @@ class Runtime {
   val grid_xs() const { return view(grid_xs_); }
   val grid_ys() const { return view(grid_ys_); }
   val grid_rho() const { return view(grid_rho_); }  // ny x nx
+  // The open model (null when none): the walk mode's controller is created over it.
+  const std::shared_ptr<const gmi::Model>& model() const { return model_; }
 
  private:
   Eigen::VectorXd vector_of(const val& a) const {
@@ -270,7 +280,122 @@ class Runtime {
   std::vector<double> grid_xs_, grid_ys_, grid_rho_;
 };
 
+// The page's walk mode (docs/serve.md, "Walk mode"): gmi::Steer, the live steering controller
+// (docs/steer.md), over the model a Runtime has open. One advance per displayed frame; the pose
+// (global joint positions, local rotations, the body root's global transform) and the frame's
+// scalars are read as typed arrays over buffers sized once at create(), so advancing allocates
+// nothing on the module's heap. Every call that can fail returns its one-line message ("" on
+// success), as Runtime's do; a failed call keeps the state as it was.
+class Walk {
+ public:
+  // Creates the controller over `rt`'s model, starting at the floor point (x, y) (x, z for a
+  // Y-up skeleton) facing `heading` (radians, counter-clockwise from above; 0 is the model's
+  // forward), its first window for the axes (forward, left) (0, 0: the samples' mean
+  // displacement). Refused by name for a model without gait windows ("steer: model 'reach' has
+  // no gait windows").
+  std::string create(const Runtime& rt, double x, double y, double heading, double forward,
+                     double left) {
+    return guarded([&] {
+      if (!rt.model()) throw gmi::Error("no model is open");
+      gmi::SteerSettings s;
+      s.positions = true;
+      s.start = start_of(x, y, heading);
+      auto steer =
+          std::make_unique<gmi::Steer>(rt.model(), s, gmi::SteerControl::axes(forward, left));
+      const auto J = static_cast<std::size_t>(steer->frame().joints);
+      positions_.assign(3 * J, 0.0);
+      rotations_.assign(4 * J, 0.0);
+      steer_ = std::move(steer);
+      copy_frame();
+    });
+  }
+  // Starts over at (x, y) facing `heading`, the first window for the axes (forward, left).
+  std::string reset(double x, double y, double heading, double forward, double left) {
+    return guarded([&] {
+      if (!steer_) throw gmi::Error("walk: no controller (create it first)");
+      steer_->reset(start_of(x, y, heading), gmi::SteerControl::axes(forward, left));
+      copy_frame();
+    });
+  }
+  // One step of dt seconds (0..10) toward the floor point (x, y), under a heading (radians) and a
+  // speed (file units per second), or under the model's axes (forward, left; 0, 0 the mean).
+  std::string advance_target(double dt, double x, double y) {
+    return advance(dt, gmi::SteerControl::target(x, y));
+  }
+  std::string advance_heading_speed(double dt, double heading, double speed) {
+    return advance(dt, gmi::SteerControl::heading_speed(heading, speed));
+  }
+  std::string advance_axes(double dt, double forward, double left) {
+    return advance(dt, gmi::SteerControl::axes(forward, left));
+  }
+
+  int joints() const { return steer_ ? steer_->frame().joints : 0; }
+  // Views over the module's memory, valid until the next call into the module.
+  val positions() const { return view(positions_); }  // joints x 3, global, file units
+  val rotations() const { return view(rotations_); }  // joints x 4, local (x, y, z, w)
+  val root() const { return val(emscripten::typed_memory_view(root_.size(), root_.data())); }
+  // The frame's 12 scalars, in this order: rho, time (s since reset), phase (strides), the flags
+  // clamped, extrapolated, switched, blending, left contact, right contact (0 or 1), the windows
+  // synthesized since reset, and the newest window's control (forward, left; axes' units).
+  val frame() const { return val(emscripten::typed_memory_view(frame_.size(), frame_.data())); }
+
+ private:
+  static gmi::align::FloorPlacement start_of(double x, double y, double heading) {
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(heading))
+      throw gmi::Error("walk: the start is not finite");
+    gmi::align::FloorPlacement p;
+    p.floor = Eigen::Vector2d(x, y);
+    p.heading = std::remainder(heading, 2 * M_PI);
+    return p;
+  }
+  std::string advance(double dt, const gmi::SteerControl& c) {
+    return guarded([&] {
+      if (!steer_) throw gmi::Error("walk: no controller (create it first)");
+      steer_->advance(dt, c);
+      copy_frame();
+    });
+  }
+  void copy_frame() {
+    const gmi::SteerFrame& f = steer_->frame();
+    for (int j = 0; j < f.joints; ++j) {
+      const auto k = static_cast<std::size_t>(j);
+      for (int a = 0; a < 3; ++a) positions_[3 * k + a] = f.positions[j][a];
+      const gmi::Quat& q = f.rotations[j];
+      rotations_[4 * k] = q.x(), rotations_[4 * k + 1] = q.y(), rotations_[4 * k + 2] = q.z(),
+      rotations_[4 * k + 3] = q.w();
+    }
+    for (int a = 0; a < 3; ++a) root_[static_cast<std::size_t>(a)] = f.root_position[a];
+    root_[3] = f.root_rotation.x(), root_[4] = f.root_rotation.y(), root_[5] = f.root_rotation.z(),
+    root_[6] = f.root_rotation.w();
+    const Eigen::Vector2d wc = steer_->window_control();
+    frame_ = {f.rho,          f.time,          f.phase,
+              f.clamped ? 1.0 : 0.0, f.extrapolated ? 1.0 : 0.0, f.switched ? 1.0 : 0.0,
+              f.blending ? 1.0 : 0.0, f.contact[0] ? 1.0 : 0.0, f.contact[1] ? 1.0 : 0.0,
+              static_cast<double>(f.windows), wc[0], wc[1]};
+  }
+
+  std::unique_ptr<gmi::Steer> steer_;
+  std::vector<double> positions_, rotations_;
+  std::array<double, 7> root_{};  // position x y z, rotation x y z w
+  std::array<double, 12> frame_{};
+};
+
 }  // namespace
+
+EMSCRIPTEN_BINDINGS(gmi_walk) {
+  emscripten::class_<Walk>("Walk")
+      .constructor<>()
+      .function("create", &Walk::create)
+      .function("reset", &Walk::reset)
+      .function("advanceTarget", &Walk::advance_target)
+      .function("advanceHeadingSpeed", &Walk::advance_heading_speed)
+      .function("advanceAxes", &Walk::advance_axes)
+      .function("joints", &Walk::joints)
+      .function("positions", &Walk::positions)
+      .function("rotations", &Walk::rotations)
+      .function("root", &Walk::root)
+      .function("frame", &Walk::frame);
+}
 
 EMSCRIPTEN_BINDINGS(gmi_runtime) {
   emscripten::class_<Runtime>("Runtime")
