@@ -94,7 +94,6 @@ async function walkMode(page, modelPath) {
   const wall0 = performance.now();
   await page.evaluate(() => { window.gmi.walk.state.record = true; });
   await page.locator('#walk').check({ force: true });  // force: no wait for two steady frames
-  await page.waitForFunction(() => window.gmi.walk.state.active);
   // 3.9 m ahead of the body root, 12 degrees to the left (the walk starts facing the model's
   // forward, +z, and left is +x for a Y-up skeleton): the six walks veer left only, by at most
   // 28 cm over two strides. The camera follows the walk: the point is aimed at from the frame now.
@@ -169,7 +168,8 @@ async function walkMode(page, modelPath) {
       `${native.length} frames, largest joint difference ${worst.toExponential(2)} cm, rho ${worstRho.toExponential(2)}, clamped flags differing ${flags}`);
   }
   // Leaving walk mode: the synthesized motion again, with its playbar.
-  await page.locator('#walk').uncheck({ force: true });
+  // (The checkbox clicked in the page: Playwright's uncheck waits for frames, a second each here.)
+  await page.evaluate(() => document.getElementById('walk').click());
   const back = await page.evaluate(() => {
     const s = window.gmi.state;
     return { walking: window.gmi.walk.state.active || document.body.classList.contains('walking'), bar: !!document.getElementById('playbar').offsetParent,
@@ -179,6 +179,23 @@ async function walkMode(page, modelPath) {
   for (let k = 0; k < back.shown.length; ++k) backWorst = Math.max(backWorst, Math.abs(back.shown[k] - back.drawn[k]));
   check(!back.walking && back.bar && backWorst < 1e-9 && back.rhoText === back.rho.toFixed(3), 'leaving walk mode shows the synthesized motion again',
     `largest joint difference from the motion's frame ${backWorst.toExponential(2)}`);
+  // The binding's heading-and-speed control; a control that is not finite is refused with the
+  // controller's message and the state kept.
+  const hs = await page.evaluate(() => {
+    const w = window.gmi.walk.state.ctl.w, t0 = w.frame()[1];
+    const refused = w.advanceHeadingSpeed(0.1, NaN, 100), t1 = w.frame()[1];
+    const ok = w.advanceHeadingSpeed(0.1, 0.5, 120), t2 = w.frame()[1];
+    return { refused, ok, t0, t1, t2, finite: Array.from(w.positions()).every(Number.isFinite) };
+  });
+  // The advance's cost in the page (printed, not asserted): 240 steps of 1/60 s toward a point.
+  const cost = await page.evaluate(() => {
+    const w = window.gmi.walk.state.ctl.w, t = performance.now();
+    for (let k = 0; k < 240; ++k) w.advanceTarget(1 / 60, 300 * Math.cos(k / 40), 300 * Math.sin(k / 40));
+    return (performance.now() - t) / 240;
+  });
+  console.log(`walk advance in WebAssembly: ${(1000 * cost).toFixed(1)} us per advance (240 advances at 60 fps, a target circling)`);
+  check(hs.refused.includes('not finite') && hs.t1 === hs.t0 && hs.ok === '' && near(hs.t2 - hs.t0, 0.1, 1e-9) && hs.finite,
+    'the walk controller takes a heading and speed, and refuses a NaN control with its message, the state kept', hs.refused);
 }
 
 // The style slider (issue 30) on a 3-axis model built here: three normal and three active walks,

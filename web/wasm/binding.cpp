@@ -361,16 +361,16 @@ class Walk {
       const auto k = static_cast<std::size_t>(j);
       for (int a = 0; a < 3; ++a) positions_[3 * k + a] = f.positions[j][a];
       const gmi::Quat& q = f.rotations[j];
-      rotations_[4 * k] = q.x(), rotations_[4 * k + 1] = q.y(), rotations_[4 * k + 2] = q.z(),
-      rotations_[4 * k + 3] = q.w();
+      double* r = &rotations_[4 * k];
+      r[0] = q.x(), r[1] = q.y(), r[2] = q.z(), r[3] = q.w();
     }
     for (int a = 0; a < 3; ++a) root_[static_cast<std::size_t>(a)] = f.root_position[a];
     root_[3] = f.root_rotation.x(), root_[4] = f.root_rotation.y(), root_[5] = f.root_rotation.z(),
     root_[6] = f.root_rotation.w();
     const Eigen::Vector2d wc = steer_->window_control();
-    frame_ = {f.rho,          f.time,          f.phase,
-              f.clamped ? 1.0 : 0.0, f.extrapolated ? 1.0 : 0.0, f.switched ? 1.0 : 0.0,
-              f.blending ? 1.0 : 0.0, f.contact[0] ? 1.0 : 0.0, f.contact[1] ? 1.0 : 0.0,
+    const auto flag = [](bool on) { return on ? 1.0 : 0.0; };
+    frame_ = {f.rho, f.time, f.phase, flag(f.clamped), flag(f.extrapolated), flag(f.switched),
+              flag(f.blending), flag(f.contact[0]), flag(f.contact[1]),
               static_cast<double>(f.windows), wc[0], wc[1]};
   }
 
