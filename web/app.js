@@ -951,7 +951,7 @@ function setWalking(on) {
     if (error) {
       showError(new Error(error));
       $('walk').checked = false;
-      $('walk-status').textContent = 'cannot walk this model';
+      $('walk-status').textContent = error;  // by the toggle, and in the error box
       return false;
     }
     showError(null);
