@@ -3,7 +3,8 @@
 // that re-synthesize live; the kernel weights per sample, rho with a warning colour, the nearest
 // sample's motion overlaid translucent on it, a marker where the control asks the motion to go
 // (the reach target, the walk's end point), a camera that follows the body root, and a BVH
-// download. Everything is computed in the page, by gmi's runtime compiled to WebAssembly
+// download; a slider per declared axis (a style); for a gait model, a walk mode (walk.js: the
+// live steering controller walking toward the pointer on the floor). Everything is computed in the page, by gmi's runtime compiled to WebAssembly
 // (runtime.js): the model is the file at ?model=URL, one opened or dropped on the page, or else
 // api/model.gmi (gmi serve's model; `make page` puts the demo model there), so the page needs no
 // server beyond one that hands out its files. window.gmi exposes the state for the browser tests

@@ -51,8 +51,8 @@ export class WalkController {
   // on at the samples' mean displacement when there is none. Returns the frame (frame()) or
   // throws the controller's message (the state is kept).
   advance(dt, target) {
-    const error = target ? this.w.advanceTarget(dt, target[0], target[1]) : this.w.advanceAxes(dt, 0, 0);
-    if (error) throw new Error(`walk: ${error}`);
+    const ok = target ? this.w.advanceTarget(dt, target[0], target[1]) : this.w.advanceAxes(dt, 0, 0);
+    if (!ok) throw new Error(`walk: ${this.w.message()}`);
     if (this.log.length < LOG_CAP) this.log.push(target ? ['t', dt, target[0], target[1]] : ['a', dt, 0, 0]);
     else this.logFull = true;
     return this.frame();

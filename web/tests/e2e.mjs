@@ -10,10 +10,13 @@
 // input-to-pose latency (performance.now from the input event to the new pose rendered); checks the
 // reach target's marker, the nearest sample overlaid, that the page asks for nothing the server
 // does not have (no favicon 404); with --walk-data, builds a small walking model from six Bandai
-// walks there and checks that the camera keeps the walking body root in view at every frame;
-// saves screenshots. Exit 0 when every check holds.
+// walks there and checks that the camera keeps the walking body root in view at every frame,
+// then its walk mode (the pointer's floor point reached; the page's controller equal to the
+// native one, --steer-reference, web/tests/steer_reference.cpp) and, on a 3-axis model with a
+// declared energy axis built there, the style slider; saves screenshots. Exit 0 when every
+// check holds.
 //   node e2e.mjs --gmi GMI --model M.gmi --page DIR --chromium /usr/bin/chromium --out DIR
-//                --reference gmi_page_reference [--controls 20]
+//                --reference gmi_page_reference [--steer-reference gmi_steer_reference] [--controls 20]
 //                [--screenshot FILE] [--latency-moves 30] [--latency-playing 1] [--walk-data DIR]
 import { chromium } from 'playwright-core';
 import { execFileSync } from 'node:child_process';
@@ -183,9 +186,9 @@ async function walkMode(page, modelPath) {
   // controller's message and the state kept.
   const hs = await page.evaluate(() => {
     const w = window.gmi.walk.state.ctl.w, t0 = w.frame()[1];
-    const refused = w.advanceHeadingSpeed(0.1, NaN, 100), t1 = w.frame()[1];
+    const nan = w.advanceHeadingSpeed(0.1, NaN, 100), refused = w.message(), t1 = w.frame()[1];
     const ok = w.advanceHeadingSpeed(0.1, 0.5, 120), t2 = w.frame()[1];
-    return { refused, ok, t0, t1, t2, finite: Array.from(w.positions()).every(Number.isFinite) };
+    return { nan, refused, ok, after: w.message(), t0, t1, t2, finite: Array.from(w.positions()).every(Number.isFinite) };
   });
   // The advance's cost in the page (printed, not asserted): 240 steps of 1/60 s toward a point.
   const cost = await page.evaluate(() => {
@@ -194,7 +197,8 @@ async function walkMode(page, modelPath) {
     return (performance.now() - t) / 240;
   });
   console.log(`walk advance in WebAssembly: ${(1000 * cost).toFixed(1)} us per advance (240 advances at 60 fps, a target circling)`);
-  check(hs.refused.includes('not finite') && hs.t1 === hs.t0 && hs.ok === '' && near(hs.t2 - hs.t0, 0.1, 1e-9) && hs.finite,
+  check(hs.nan === false && hs.refused.includes('not finite') && hs.t1 === hs.t0 && hs.ok === true && hs.after === '' &&
+    near(hs.t2 - hs.t0, 0.1, 1e-9) && hs.finite,
     'the walk controller takes a heading and speed, and refuses a NaN control with its message, the state kept', hs.refused);
 }
 

@@ -283,9 +283,11 @@ class Runtime {
 // The page's walk mode (docs/serve.md, "Walk mode"): gmi::Steer, the live steering controller
 // (docs/steer.md), over the model a Runtime has open. One advance per displayed frame; the pose
 // (global joint positions, local rotations, the body root's global transform) and the frame's
-// scalars are read as typed arrays over buffers sized once at create(), so advancing allocates
-// nothing on the module's heap. Every call that can fail returns its one-line message ("" on
-// success), as Runtime's do; a failed call keeps the state as it was.
+// scalars are read as typed arrays over buffers sized once at create(). create() and reset()
+// return their one-line message ("" on success), as Runtime's calls do; an advance returns true,
+// or false with the message in message() (a bool crosses into JavaScript without the string a
+// message would cost, so advancing allocates nothing on the module's heap). A failed call keeps
+// the state as it was.
 class Walk {
  public:
   // Creates the controller over `rt`'s model, starting at the floor point (x, y) (x, z for a
@@ -319,15 +321,17 @@ class Walk {
   }
   // One step of dt seconds (0..10) toward the floor point (x, y), under a heading (radians) and a
   // speed (file units per second), or under the model's axes (forward, left; 0, 0 the mean).
-  std::string advance_target(double dt, double x, double y) {
+  bool advance_target(double dt, double x, double y) {
     return advance(dt, gmi::SteerControl::target(x, y));
   }
-  std::string advance_heading_speed(double dt, double heading, double speed) {
+  bool advance_heading_speed(double dt, double heading, double speed) {
     return advance(dt, gmi::SteerControl::heading_speed(heading, speed));
   }
-  std::string advance_axes(double dt, double forward, double left) {
+  bool advance_axes(double dt, double forward, double left) {
     return advance(dt, gmi::SteerControl::axes(forward, left));
   }
+  // Why the last advance failed ("" after one that did not).
+  std::string message() const { return message_; }
 
   int joints() const { return steer_ ? steer_->frame().joints : 0; }
   // Views over the module's memory, valid until the next call into the module.
@@ -348,12 +352,13 @@ class Walk {
     p.heading = std::remainder(heading, 2 * M_PI);
     return p;
   }
-  std::string advance(double dt, const gmi::SteerControl& c) {
-    return guarded([&] {
+  bool advance(double dt, const gmi::SteerControl& c) {
+    message_ = guarded([&] {  // "" on success: no allocation
       if (!steer_) throw gmi::Error("walk: no controller (create it first)");
       steer_->advance(dt, c);
       copy_frame();
     });
+    return message_.empty();
   }
   void copy_frame() {
     const gmi::SteerFrame& f = steer_->frame();
@@ -375,6 +380,7 @@ class Walk {
   }
 
   std::unique_ptr<gmi::Steer> steer_;
+  std::string message_;
   std::vector<double> positions_, rotations_;
   std::array<double, 7> root_{};  // position x y z, rotation x y z w
   std::array<double, 12> frame_{};
@@ -390,6 +396,7 @@ EMSCRIPTEN_BINDINGS(gmi_walk) {
       .function("advanceTarget", &Walk::advance_target)
       .function("advanceHeadingSpeed", &Walk::advance_heading_speed)
       .function("advanceAxes", &Walk::advance_axes)
+      .function("message", &Walk::message)
       .function("joints", &Walk::joints)
       .function("positions", &Walk::positions)
       .function("rotations", &Walk::rotations)
