@@ -190,6 +190,24 @@ async function walkMode(page, modelPath) {
     const ok = w.advanceHeadingSpeed(0.1, 0.5, 120), t2 = w.frame()[1];
     return { nan, refused, ok, after: w.message(), t0, t1, t2, finite: Array.from(w.positions()).every(Number.isFinite) };
   });
+  // Starting over (the binding's reset, as entering walk mode again does) is a fresh controller:
+  // the same poses, bit for bit, over 30 steps toward a point.
+  const again = await page.evaluate(() => {
+    const rt = window.gmi.runtime(), c = window.gmi.state.control, ctl = window.gmi.walk.state.ctl;
+    const fresh = new rt.module.Walk();
+    const made = fresh.create(rt.rt, 0, 0, 0, c[0], c[1]), reset = ctl.start(0, 0, 0, [c[0], c[1]]);
+    let differ = 0;
+    for (let k = 0; k <= 30; ++k) {
+      const a = ctl.w.positions(), b = fresh.positions();
+      for (let i = 0; i < a.length; ++i) if (a[i] !== b[i]) differ++;
+      ctl.w.advanceTarget(1 / 30, 100, 300);
+      fresh.advanceTarget(1 / 30, 100, 300);
+    }
+    fresh.delete();
+    return { made, reset, differ, log: ctl.log.length };
+  });
+  check(again.made === '' && again.reset === '' && again.differ === 0 && again.log === 1,
+    'walk mode started over is a fresh controller (the same poses bit for bit)', JSON.stringify(again));
   // The advance's cost in the page (printed, not asserted): 240 steps of 1/60 s toward a point.
   const cost = await page.evaluate(() => {
     const w = window.gmi.walk.state.ctl.w, t = performance.now();
