@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "gmi/core/error.hpp"
@@ -20,7 +22,8 @@ void register_steer(CLI::App& app) {
       "Steer a character live with a gait model (docs/steer.md): the controller a game calls\n"
       "every frame, run over a script of timed inputs. Each row holds from its time on: the\n"
       "model's own axes ('time,forward,left': the two-stride displacement), a heading in degrees\n"
-      "and a speed ('time,heading,speed'), or a floor point to walk to ('time,x,z'). At every\n"
+      "and a speed ('time,heading,speed'), or a floor point to walk to ('time,x,z'), then\n"
+      "optionally the model's declared axes (a style: 'time,heading,speed,energy'). At every\n"
       "completed stride the next two-stride window is synthesized for the input of that moment\n"
       "and blended in phase over the stride the two share, the planted foot held. Prints per\n"
       "window the input, the control requested of the model (clamped to the samples' bounds\n"
@@ -31,8 +34,11 @@ void register_steer(CLI::App& app) {
       "  gmi steer walk.gmi --script examples/steer/turn.csv -o turn.bvh\n"
       "  gmi steer walk.gmi --script examples/steer/targets.csv -o targets.bvh --plot top.png\n"
       "  gmi steer walk.gmi --script examples/steer/zigzag.csv -o zigzag.bvh --fps 60\n"
+      "  gmi steer energy.gmi --script examples/steer/tiring.csv -o tiring.bvh\n"
       "walk.gmi: gmi demo --walk --modes per-pose writes out/demo-walk/walk.toml, then\n"
-      "  gmi build out/demo-walk/walk.toml -o walk.gmi");
+      "  gmi build out/demo-walk/walk.toml -o walk.gmi\n"
+      "energy.gmi (forward, left and a declared energy): gmi build examples/walk-energy.toml -o "
+      "energy.gmi");
   auto model_path = std::make_shared<std::string>();
   auto script_file = std::make_shared<std::string>();
   auto output = std::make_shared<std::string>();
@@ -85,7 +91,12 @@ void register_steer(CLI::App& app) {
         fail("--plot", "names the file of -o (" + *plot_file + ")",
              "give each output its own file");
     }
-    const auto script = eval::parse_steer_script(read_file(*script_file), *script_file);
+    auto model = Model::load(*model_path);
+    // Declared axes (a style such as energy, after the two displacement axes): optional columns.
+    const std::vector<std::string> declared(model->axes().begin() + std::min(2, model->dimension()),
+                                            model->axes().end());
+    const auto script =
+        eval::parse_steer_script(read_file(*script_file), *script_file, declared);
     SteerSettings s;
     if (!start->empty()) {
       Eigen::VectorXd p = parse_vector(*start, "--start");
@@ -98,7 +109,6 @@ void register_steer(CLI::App& app) {
     s.foot_lock = !*no_lock;
     s.extrapolate = *extrapolate;
     const double seconds = *duration > 0 ? *duration : script.back().time + 4;
-    auto model = Model::load(*model_path);
     const double rate = *fps > 0 ? *fps : 1 / model->frame_time();
     if (seconds * rate > 1e6)
       fail("--duration",
@@ -125,10 +135,14 @@ void register_steer(CLI::App& app) {
                            : w.input.a;
       char end[32] = "-";
       if (w.target_distance >= 0) std::snprintf(end, sizeof end, "%.1f", w.target_distance);
-      std::printf("%6zu %6.2f %9.1f %9.1f %11.1f %11.1f %11.1f %11.1f %6.2f %6.3f %6d %11s%s%s\n",
+      std::string style;  // the declared axes' values the window was synthesized for
+      for (Eigen::Index d = 0; d < w.declared.size(); ++d)
+        style += "  " + declared[static_cast<std::size_t>(d)] + " " +
+                 shortest(std::round(w.declared[d] * 1000) / 1000);
+      std::printf("%6zu %6.2f %9.1f %9.1f %11.1f %11.1f %11.1f %11.1f %6.2f %6.3f %6d %11s%s%s%s\n",
                   k + 1, w.time, a, w.input.b, w.requested[0], w.requested[1], w.achieved[0],
                   w.achieved[1], (w.achieved - w.requested).norm(), w.rho, w.frames, end,
-                  w.clamped ? "  clamped" : "", w.extrapolated ? "  extrapolated" : "");
+                  style.c_str(), w.clamped ? "  clamped" : "", w.extrapolated ? "  extrapolated" : "");
     }
     std::printf(
         "foot sliding per contact: planted point (toe, else ankle) %.2f, ankle %.2f (%d "

@@ -1,7 +1,7 @@
 // The live steering controller (gmi::Steer, issue 26): advance() per character per frame at 60 fps
 // on the 26-walk model (N = 26, the walk model gmi demo --walk builds), its median and 99th
 // percentile over every frame of the run (a window is synthesized once per stride, about one
-// frame in 67), and a crowd of 1,000 characters advanced on one core (frames per second). The
+// frame in 67, spread over the quarter stride before its boundary: SteerSettings::prepare), and a crowd of 1,000 characters advanced on one core (frames per second). The
 // control swings every frame (a heading sweeping +-90 degrees, a target circling).
 // Data: ../shared/data/mocap (the Bandai walks). Run: build/release/bench/interp/gmi_bench_steer
 
@@ -78,10 +78,21 @@ void BM_SteerAdvance(benchmark::State& state) {
   std::sort(us.begin(), us.end());
   if (!us.empty()) {
     state.counters["median_us"] = us[us.size() / 2];
+    state.counters["p90_us"] = us[static_cast<std::size_t>(0.90 * (us.size() - 1))];
+    state.counters["p95_us"] = us[static_cast<std::size_t>(0.95 * (us.size() - 1))];
     state.counters["p99_us"] = us[static_cast<std::size_t>(0.99 * (us.size() - 1))];
     state.counters["max_us"] = us.back();
   }
   state.counters["N"] = model->samples();
+  // The clock's own cost (two reads with nothing between them, median of 10,000): part of every
+  // figure above.
+  std::vector<double> clock(10000);
+  for (double& c : clock) {
+    const double a = thread_cpu_us();
+    c = thread_cpu_us() - a;
+  }
+  std::sort(clock.begin(), clock.end());
+  state.counters["clock_us"] = clock[clock.size() / 2];
 }
 BENCHMARK(BM_SteerAdvance)
     ->Arg(0)

@@ -189,6 +189,13 @@ GMI_API gmi_status gmi_steer_pose(gmi_steer* steer, double* rotations, double* t
 /* Seconds since the start, and the newest window's control (2 entries, the axes' units). */
 GMI_API double gmi_steer_time(const gmi_steer* steer);
 GMI_API gmi_status gmi_steer_window_control(const gmi_steer* steer, double* control);
+/* The declared axes' values (the model's axes after its two displacement axes, such as a style's
+ * energy: `count` of them, in the model's axis order; gmi_model_dimension - 2) for every window
+ * synthesized from now on (the samples' mean until then). Clamped to the samples' bounds
+ * (GMI_STEER_FLAG_CLAMPED) unless GMI_STEER_EXTRAPOLATE. A value that is not finite or a count
+ * other than the model's declared axes is GMI_ERROR_ARGUMENT (the message names the axis) and
+ * changes nothing. No allocation. */
+GMI_API gmi_status gmi_steer_set_declared(gmi_steer* steer, const double* values, int count);
 
 /* Writes a motion of `frames` frames (buffers as gmi_synthesize's; translations NULL: every joint
  * at its rest offset) as BVH with the model's skeleton and channel layout, atomically. */

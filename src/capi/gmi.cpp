@@ -615,6 +615,16 @@ double gmi_steer_time(const gmi_steer* steer) {
   return steer->steer.frame().time;
 }
 
+gmi_status gmi_steer_set_declared(gmi_steer* steer, const double* values, int count) {
+  if (!steer) return null_argument("gmi_steer_set_declared", "steer");
+  if (!values && count > 0) return null_argument("gmi_steer_set_declared", "values");
+  return guarded("gmi_steer_set_declared", GMI_ERROR_ARGUMENT, [&] {
+    if (count < 0) gmi::fail("gmi_steer_set_declared", "count " + std::to_string(count) + " is negative");
+    steer->steer.set_declared(std::span<const double>(values, static_cast<std::size_t>(count)));
+    return GMI_OK;
+  });
+}
+
 gmi_status gmi_steer_window_control(const gmi_steer* steer, double* control) {
   if (!steer) return null_argument("gmi_steer_window_control", "steer");
   if (!control) return null_argument("gmi_steer_window_control", "control");

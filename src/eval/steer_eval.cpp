@@ -56,11 +56,23 @@ SteerRun run_steer(std::shared_ptr<const Model> model, const SteerSettings& sett
     return script.empty() ? SteerControl::axes(0, 0) : script[next].control;
   };
   Steer steer(model, settings, control_at(0));
+  // The declared axes of the row in force, set when they change (the first window again with
+  // the first row's).
+  std::size_t declared_row = 0;
+  if (!script.empty() && !script[0].declared.empty()) {
+    steer.set_declared(script[0].declared);
+    steer.reset(settings.start, control_at(0));
+  }
   const int J = m.skeleton()->size();
   run.motion = Motion::rest(m.skeleton(), frames, dt);
   long windows = 0;
   for (int f = 0; f < frames; ++f) {
-    const SteerFrame& fr = f == 0 ? steer.frame() : steer.advance(dt, control_at(f * dt));
+    const SteerControl c = control_at(f * dt);
+    if (f > 0 && next != declared_row && !script[next].declared.empty() &&
+        script[next].declared != script[declared_row].declared)
+      steer.set_declared(script[next].declared);
+    declared_row = next;
+    const SteerFrame& fr = f == 0 ? steer.frame() : steer.advance(dt, c);
     std::copy(fr.translations, fr.translations + J,
               run.motion.translations.begin() + static_cast<long>(f) * J);
     std::copy(fr.rotations, fr.rotations + J,
@@ -68,6 +80,7 @@ SteerRun run_steer(std::shared_ptr<const Model> model, const SteerSettings& sett
     if (fr.windows != windows) {
       run.switches.push_back(f);
       run.window_controls.push_back(steer.window_control());
+      run.window_axes.push_back(steer.window_axes());
       run.window_rho.push_back(steer.window_rho());
       run.window_frames.push_back(steer.window_frame());
       run.window_clamped.push_back(fr.clamped);
@@ -312,7 +325,8 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
   return out;
 }
 
-std::vector<SteerInput> parse_steer_script(const std::string& text, const std::string& source) {
+std::vector<SteerInput> parse_steer_script(const std::string& text, const std::string& source,
+                                           const std::vector<std::string>& declared_axes) {
   std::vector<SteerInput> out;
   auto trim = [](std::string t) {
     const auto a = t.find_first_not_of(" \t\r");
@@ -324,41 +338,59 @@ std::vector<SteerInput> parse_steer_script(const std::string& text, const std::s
   int number = 0;
   bool header = false;
   SteerControl::Kind kind = SteerControl::Kind::Axes;
-  std::string names[3];
+  std::vector<std::string> names;
+  std::string declared_list;
+  for (const std::string& a : declared_axes) declared_list += (declared_list.empty() ? "" : ",") + a;
+  const std::size_t width = 3 + declared_axes.size();
+  const std::string rows_are =
+      "rows are 'time,forward,left', 'time,heading,speed' or 'time,x,z'" +
+      (declared_list.empty() ? std::string() : ", optionally followed by " + declared_list);
   while (std::getline(in, line)) {
     ++number;
     const std::string where = source + ":" + std::to_string(number);
     line = trim(line);
     if (line.empty() || line[0] == '#') continue;
-    std::string f[3];
-    std::size_t at = 0;
-    int n = 0;
-    for (; n < 4; ++n) {
+    std::vector<std::string> f;
+    for (std::size_t at = 0;;) {
       const auto comma = line.find(',', at);
-      if (n < 3) f[n] = trim(line.substr(at, comma == std::string::npos ? comma : comma - at));
-      if (comma == std::string::npos) break;
+      f.push_back(trim(line.substr(at, comma == std::string::npos ? comma : comma - at)));
+      if (comma == std::string::npos || f.size() > width) break;
       at = comma + 1;
     }
-    if (n != 2)
-      fail(where, "expected three comma-separated fields, got '" + printable(line) + "'",
-           "rows are 'time,forward,left', 'time,heading,speed' or 'time,x,z'");
     if (!header) {
-      if (f[0] == "time" && f[1] == "forward" && f[2] == "left")
+      if (f.size() >= 3 && f[0] == "time" && f[1] == "forward" && f[2] == "left")
         kind = SteerControl::Kind::Axes;
-      else if (f[0] == "time" && f[1] == "heading" && f[2] == "speed")
+      else if (f.size() >= 3 && f[0] == "time" && f[1] == "heading" && f[2] == "speed")
         kind = SteerControl::Kind::HeadingSpeed;
-      else if (f[0] == "time" && f[1] == "x" && (f[2] == "z" || f[2] == "y"))
+      else if (f.size() >= 3 && f[0] == "time" && f[1] == "x" && (f[2] == "z" || f[2] == "y"))
         kind = SteerControl::Kind::Target;
       else
         fail(where, "unknown header '" + printable(line) + "'",
              "the first line is 'time,forward,left' (the model's axes), 'time,heading,speed' "
-             "(degrees, units per second) or 'time,x,z' / 'time,x,y' (a floor target)");
-      for (int k = 0; k < 3; ++k) names[k] = f[k];
+             "(degrees, units per second) or 'time,x,z' / 'time,x,y' (a floor target)" +
+                 (declared_list.empty() ? std::string()
+                                        : ", then the declared axes " + declared_list));
+      if (f.size() > 3) {
+        const std::vector<std::string> extra(f.begin() + 3, f.end());
+        if (extra != declared_axes)
+          fail(where,
+               "columns after the first three must be the model's declared axes" +
+                   (declared_list.empty() ? std::string(" (it declares none)")
+                                          : " (" + declared_list + ")") +
+                   ", got '" + printable(line) + "'",
+               "name every declared axis, in the model's order, or none");
+      }
+      names = f;
       header = true;
       continue;
     }
-    double v[3];
-    for (int k = 0; k < 3; ++k) {
+    if (f.size() != names.size())
+      fail(where,
+           "expected " + std::to_string(names.size()) + " comma-separated fields, got '" +
+               printable(line) + "'",
+           rows_are);
+    std::vector<double> v(f.size());
+    for (std::size_t k = 0; k < f.size(); ++k) {
       const auto r = std::from_chars(f[k].data(), f[k].data() + f[k].size(), v[k]);
       if (f[k].empty() || r.ec != std::errc() || r.ptr != f[k].data() + f[k].size() ||
           !std::isfinite(v[k]))
@@ -376,6 +408,7 @@ std::vector<SteerInput> parse_steer_script(const std::string& text, const std::s
     row.control.kind = kind;
     row.control.a = kind == SteerControl::Kind::HeadingSpeed ? v[1] * M_PI / 180 : v[1];
     row.control.b = v[2];
+    row.declared.assign(v.begin() + 3, v.end());
     out.push_back(row);
   }
   if (!header)
@@ -404,7 +437,8 @@ SteerReport steer_script(std::shared_ptr<const Model> model, const SteerSettings
     wr.rho = r.run.window_rho[w];
     wr.clamped = r.run.window_clamped[w];
     wr.extrapolated = r.run.window_extrapolated[w];
-    const Motion seg = synth.synthesize(wr.requested, r.run.window_frames[w]);
+    const Motion seg = synth.synthesize(r.run.window_axes[w], r.run.window_frames[w]);
+    wr.declared = r.run.window_axes[w].tail(m.dimension() - 2);
     wr.frames = seg.frames;
     wr.achieved = extract_control(seg, m.extractor(), br, "window");
     if (wr.input.kind == SteerControl::Kind::Target) {

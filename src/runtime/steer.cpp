@@ -8,6 +8,7 @@
 #include "gmi/align/facing.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/math/rotation.hpp"
+#include "gmi/runtime/pose_layout.hpp"
 
 namespace gmi {
 
@@ -42,9 +43,9 @@ double safe_acos(double x) {
 using namespace steer_detail;
 
 struct Steer::Window {
-  explicit Window(std::shared_ptr<const Model> m) : synth(std::move(m)), c(2) {}
+  explicit Window(const std::shared_ptr<const Model>& m) : synth(m), c(m->dimension()) {}
   Synthesizer synth;
-  Eigen::VectorXd c;    // the control synthesized (axes' units)
+  Eigen::VectorXd c;    // the control synthesized (axes' units, every axis)
   double L = 1, P = 1;  // output frames - 1, frames per stride
   double heading = 0;   // placement: canonical -> world yaw
   Eigen::Vector2d shift{0, 0};
@@ -67,11 +68,12 @@ Steer::Steer(std::shared_ptr<const Model> model, const SteerSettings& settings,
     fail("steer", "model '" + printable(m.name()) + "' has no gait windows",
          "steer a model built with [alignment] gait = true and strides >= 2 (gmi demo --walk's "
          "walk.toml)");
-  if (m.dimension() != 2 || m.extractor().kind != ExtractorKind::RootDisplacement)
+  if (m.dimension() < 2 || m.extractor().kind != ExtractorKind::RootDisplacement)
     fail("steer",
          "model '" + printable(m.name()) +
              "' is not controlled by its two-stride root displacement (forward, left)",
-         "steer a walk model with extractor = \"root-displacement\"");
+         "steer a walk model with extractor = \"root-displacement\" (declared axes, such as a "
+         "style, may follow it)");
   if (!(settings_.extrapolation >= 0 && settings_.extrapolation <= 10))
     fail("steer settings", "extrapolation must be within 0..10 of an axis's range");
   if (!(settings_.fade > 0 && settings_.fade <= 1))
@@ -80,15 +82,20 @@ Steer::Steer(std::shared_ptr<const Model> model, const SteerSettings& settings,
     fail("steer settings", "resynthesize_threshold must be finite and >= 0");
   if (!(settings_.lock_release >= 0 && settings_.lock_release <= 10))
     fail("steer settings", "lock_release must be within 0..10 s");
+  if (!(settings_.prepare >= 0 && settings_.prepare < 1))
+    fail("steer settings", "prepare must be within [0, 1) strides");
   J_ = m.skeleton()->size();
   body_root_ = m.body_root();
   up_ = up_vector(m.skeleton()->up());
   fwd_ = forward_vector(m.skeleton()->up());
   left_ = up_.cross(fwd_);
+  declared_ = Eigen::VectorXd::Zero(m.dimension() - 2);
   for (int i = 0; i < m.samples(); ++i) {
-    mean_d_ += m.controls().row(i).norm() / m.samples();
+    mean_d_ += m.controls().row(i).head<2>().norm() / m.samples();
     mean_c_ += m.controls().row(i).transpose().head<2>() / m.samples();
+    declared_ += m.controls().row(i).transpose().tail(m.dimension() - 2) / m.samples();
   }
+  root_q_ = Eigen::VectorXd::Zero(3);
 
   const auto J = static_cast<std::size_t>(J_);
   for (auto* v : {&lt_, &lt_b_, &lt_c_, &gp_, &gp_out_}) v->assign(J, Vec3(0, 0, 0));
@@ -211,10 +218,20 @@ Eigen::Vector2d Steer::map_control(const SteerControl& control, const align::Flo
   return c;
 }
 
+void Steer::full_control(const Eigen::Vector2d& c, Eigen::VectorXd& out) const {
+  out.head<2>() = c;
+  out.tail(declared_.size()) = declared_;
+}
+
 void Steer::start_window(Window& w, const Eigen::Vector2d& c, const align::FloorPlacement& f) {
-  w.c = c;
+  full_control(c, w.c);
   w.synth.set_control(w.c);
   w.cache_t[0] = w.cache_t[1] = -1;
+  place_window(w, f);
+  w.rho = w.synth.reliability();
+}
+
+void Steer::place_window(Window& w, const align::FloorPlacement& f) {
   w.L = std::max(1, w.synth.output_frames() - 1);
   w.P = w.L / K_;
   w.frame = f;
@@ -233,7 +250,6 @@ void Steer::start_window(Window& w, const Eigen::Vector2d& c, const align::Floor
   w.heading = f.heading - h0;
   const Vec3 r0 = yaw_rotation(w.heading, up_) * p0;
   w.shift = f.floor - floor_of(r0);
-  w.rho = w.synth.reliability();
 }
 
 void Steer::sample(Window& w, double u, Vec3* lt, Quat* lr) {
@@ -257,10 +273,12 @@ void Steer::sample(Window& w, double u, Vec3* lt, Quat* lr) {
   const int s0 = slot(t0);
   const int s1 = t1 != t0 && a > 1e-12 ? slot(t1) : s0;
   const auto br = static_cast<std::size_t>(body_root_);
-  for (std::size_t j = 0; j < static_cast<std::size_t>(J_); ++j) {
+  for (std::size_t j = 0; j < static_cast<std::size_t>(J_); ++j)
     lt[j] = (1 - a) * w.clt[s0][j] + a * w.clt[s1][j];
-    lr[j] = s0 == s1 ? w.clr[s0][j] : slerp(w.clr[s0][j], w.clr[s1][j], a);
-  }
+  if (s0 == s1)
+    std::copy(w.clr[s0].begin(), w.clr[s0].end(), lr);
+  else
+    slerp_batch(w.clr[s0].data(), w.clr[s1].data(), a, J_, lr);
   // Placement of the body root (its parent is static): world = yaw * canonical + shift.
   const Quat yaw = yaw_rotation(w.heading, up_);
   const Quat gr = yaw * (parent_r_ * lr[br]);
@@ -270,8 +288,22 @@ void Steer::sample(Window& w, double u, Vec3* lt, Quat* lr) {
 }
 
 Vec3 Steer::body_root_at(Window& w, double u) {
-  sample(w, u, lt_c_.data(), lr_c_.data());
-  return parent_r_ * lt_c_[static_cast<std::size_t>(body_root_)] + parent_t_;
+  // The body root's global position from the root state's floor and height channels alone (the
+  // pose vector's first three), at the two aligned frames around u, placed as sample places it.
+  const int T = model_->frames();
+  const double t = w.synth.aligned_time(std::clamp(u * w.P, 0.0, w.L));
+  const int t0 = std::clamp(static_cast<int>(std::floor(t)), 0, T - 1);
+  const int t1 = std::min(t0 + 1, T - 1);
+  const double a = t - t0;
+  auto at = [&](int tt) {
+    w.synth.pose_channels(tt, PoseLayout::kFloor0, 3, root_q_);
+    const double f0 = root_q_[PoseLayout::kFloor0], f1 = root_q_[PoseLayout::kFloor1];
+    const double h = root_q_[PoseLayout::kHeight];
+    return model_->skeleton()->up() == UpAxis::Y ? Vec3(f0, h, f1) : Vec3(f0, f1, h);
+  };
+  Vec3 p = at(t0);
+  if (t1 != t0 && a > 1e-12) p = (1 - a) * p + a * at(t1);
+  return yaw_rotation(w.heading, up_) * p + to3(w.shift);
 }
 
 align::FloorPlacement Steer::last_stride_frame(Window& w) {
@@ -295,10 +327,11 @@ void Steer::reset(const align::FloorPlacement& start, const SteerControl& contro
     fail("steer start", "not finite or beyond +-1e9");
   older_ = -1, fading_ = -1, newest_ = 0;
   u_ = 0, fade_v_ = 1, time_ = 0;
+  job_.active = false;
   Window& w = *windows_[0];
   bool cut = false, out = false;
   start_window(w, map_control(control, start, &cut, &out), start);
-  w.clamped = cut, w.extrapolated = out;
+  w.clamped = cut || declared_clamped_, w.extrapolated = out || declared_extrapolated_;
   for (Foot& f : feet_) {
     f.ankle_down = f.toe_down = false;
     f.planted = 0;
@@ -320,6 +353,39 @@ Eigen::Vector2d Steer::window_control() const {
   const Window& w = *windows_[static_cast<std::size_t>(newest_)];
   return {w.c[0], w.c[1]};
 }
+const Eigen::VectorXd& Steer::window_axes() const {
+  return windows_[static_cast<std::size_t>(newest_)]->c;
+}
+
+void Steer::set_declared(std::span<const double> values) {
+  const Model& m = *model_;
+  const auto n = static_cast<std::size_t>(declared_.size());
+  if (values.size() != n) {
+    std::string names;
+    for (int d = 2; d < m.dimension(); ++d) names += (d > 2 ? ", " : "") + m.axes()[d];
+    fail("steer declared axes",
+         std::to_string(values.size()) + " value(s) given, the model '" + printable(m.name()) +
+             "' declares " + std::to_string(n) + (n ? " (" + names + ")" : std::string()),
+         "the controller kept its state");
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    if (!std::isfinite(values[k]))
+      fail("steer declared axes",
+           "axis '" + printable(m.axes()[k + 2]) + "' = " + shortest(values[k]) + " is not finite",
+           "pass finite numbers; the controller kept its state");
+  bool cut = false, out = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    const int d = static_cast<int>(k) + 2;
+    const double lo = m.lower()[d], hi = m.upper()[d];
+    const double widen = settings_.extrapolate ? settings_.extrapolation * (hi - lo) : 0;
+    const double v = std::clamp(values[k], lo - widen, hi + widen);
+    if (std::abs(v - values[k]) > 1e-9 * std::max(1.0, hi - lo)) cut = true;
+    if (v < lo - 1e-9 * std::max(1.0, hi - lo) || v > hi + 1e-9 * std::max(1.0, hi - lo)) out = true;
+    declared_[static_cast<Eigen::Index>(k)] = v;
+  }
+  declared_clamped_ = cut, declared_extrapolated_ = out;
+}
+
 double Steer::window_rho() const {
   return windows_[static_cast<std::size_t>(newest_)]->rho;
 }
@@ -351,21 +417,21 @@ const SteerFrame& Steer::advance(double dt, const SteerControl& control) {
       if (fade_v_ >= 1) fade_v_ = 1, fading_ = -1;
     }
     if (older_ >= 0 && u_ >= 1) older_ = -1;  // the blend is over
+    // NextStride: the next window's control is taken `prepare` strides before the boundary and its
+    // synthesis spread over the steps until then, in proportion to the phase gone.
+    if (!job_.active && settings_.policy == SteerSwitch::NextStride && settings_.prepare > 0 &&
+        u_ >= K_ - 1 - settings_.prepare)
+      begin_job(control);
     if (u_ >= K_ - 1) {
       // A stride completed: the newest window's last stride begins; the next window starts there
-      // for the control of this moment.
+      // (for the control taken `prepare` strides ago, or of this moment).
       if (fading_ >= 0) fading_ = -1, fade_v_ = 1;
-      const int next = (newest_ + 1) % 3;
-      Window& w = *windows_[static_cast<std::size_t>(next)];
-      const align::FloorPlacement f = last_stride_frame(n);
-      bool cut = false, out = false;
-      start_window(w, map_control(control, f, &cut, &out), f);
-      w.clamped = cut, w.extrapolated = out;
-      older_ = newest_;
-      newest_ = next;
-      u_ -= K_ - 1;
-      ++frame_.windows;
-      frame_.switched = true;
+      if (!job_.active) begin_job(control);
+      finish_job();
+    } else if (job_.active) {
+      const double span = K_ - 1 - job_.take_u;
+      const double gone = span > 1e-9 ? std::clamp((u_ - job_.take_u) / span, 0.0, 1.0) : 1.0;
+      work_job(static_cast<int>(std::ceil(gone * job_units())));
     } else if (settings_.policy == SteerSwitch::Resynthesize && fading_ < 0) {
       // A new control in mid-stride: the incoming window again for it, in the same frame and
       // phase, cross-faded in.
@@ -392,6 +458,72 @@ const SteerFrame& Steer::advance(double dt, const SteerControl& control) {
   return frame_;
 }
 
+int Steer::job_units() const { return 2 * model_->frames() - 1 + 2 * kPoseUnits; }
+
+void Steer::begin_job(const SteerControl& control) {
+  Window& n = *windows_[static_cast<std::size_t>(newest_)];
+  job_.slot = (newest_ + 1) % 3;  // neither the newest nor the older (NextStride never fades)
+  Window& w = *windows_[static_cast<std::size_t>(job_.slot)];
+  job_.frame = last_stride_frame(n);
+  bool cut = false, out = false;
+  full_control(map_control(control, job_.frame, &cut, &out), w.c);
+  job_.clamped = cut || declared_clamped_;
+  job_.extrapolated = out || declared_extrapolated_;
+  w.synth.begin_control(w.c);
+  w.cache_t[0] = w.cache_t[1] = -1;
+  job_.take_u = u_;
+  job_.done = 0;
+  job_.var = job_.sill = 0;
+  job_.active = true;
+}
+
+void Steer::work_job(int units) {
+  // Units 0..T-2: the timing of aligned frames 1..T-1, then the timeline finished; units
+  // T-1..2T-2: the reliability of aligned frames 0..T-1; the last two (kPoseUnits, each worth
+  // several frames): its aligned poses 0 and 1 into its cache, the first it shows.
+  const int T = model_->frames();
+  units = std::min(units, job_units());
+  if (units <= job_.done) return;
+  Window& w = *windows_[static_cast<std::size_t>(job_.slot)];
+  Synthesizer& s = w.synth;
+  if (job_.done < T - 1) {
+    const int to = std::min(units, T - 1);
+    s.control_timing(job_.done + 1, to - job_.done);
+    job_.done = to;
+    if (job_.done == T - 1) s.finish_control();
+  }
+  if (units > job_.done && job_.done < 2 * T - 1) {
+    const int to = std::min(units, 2 * T - 1);
+    s.reliability_sums(job_.done - (T - 1), to - job_.done, job_.var, job_.sill);
+    job_.done = to;
+  }
+  // The poses: one per kPoseUnits units.
+  const int base = 2 * T - 1;
+  for (int k = 0; k < 2; ++k)
+    if (units >= base + (k + 1) * kPoseUnits && job_.done < base + (k + 1) * kPoseUnits) {
+      const int slot = w.next;
+      w.next = 1 - w.next;
+      s.aligned_pose(k, w.clt[slot].data(), w.clr[slot].data());
+      w.cache_t[slot] = k;
+      job_.done = base + (k + 1) * kPoseUnits;
+    }
+  job_.done = std::max(job_.done, units);
+}
+
+void Steer::finish_job() {
+  work_job(job_units());
+  Window& w = *windows_[static_cast<std::size_t>(job_.slot)];
+  place_window(w, job_.frame);
+  w.rho = Synthesizer::reliability_of(job_.var, job_.sill);
+  w.clamped = job_.clamped, w.extrapolated = job_.extrapolated;
+  job_.active = false;
+  older_ = newest_;
+  newest_ = job_.slot;
+  u_ -= K_ - 1;
+  ++frame_.windows;
+  frame_.switched = true;
+}
+
 void Steer::compose() {
   const auto J = static_cast<std::size_t>(J_);
   Window& n = *windows_[static_cast<std::size_t>(newest_)];
@@ -401,20 +533,16 @@ void Steer::compose() {
     Window& o = *windows_[static_cast<std::size_t>(fading_)];
     sample(o, u_, lt_b_.data(), lr_b_.data());
     const double v = smoothstep(fade_v_);
-    for (std::size_t j = 0; j < J; ++j) {
-      lt_[j] = (1 - v) * lt_b_[j] + v * lt_[j];
-      lr_[j] = slerp(lr_b_[j], lr_[j], v);
-    }
+    for (std::size_t j = 0; j < J; ++j) lt_[j] = (1 - v) * lt_b_[j] + v * lt_[j];
+    slerp_batch(lr_b_.data(), lr_.data(), v, J_, lr_.data());
     rho = (1 - v) * o.rho + v * rho;
   }
   if (older_ >= 0) {
     Window& o = *windows_[static_cast<std::size_t>(older_)];
     sample(o, u_ + K_ - 1, lt_b_.data(), lr_b_.data());
     const double w = smoothstep(u_);
-    for (std::size_t j = 0; j < J; ++j) {
-      lt_[j] = (1 - w) * lt_b_[j] + w * lt_[j];
-      lr_[j] = slerp(lr_b_[j], lr_[j], w);
-    }
+    for (std::size_t j = 0; j < J; ++j) lt_[j] = (1 - w) * lt_b_[j] + w * lt_[j];
+    slerp_batch(lr_b_.data(), lr_.data(), w, J_, lr_.data());
     rho = (1 - w) * o.rho + w * rho;
   }
   for (std::size_t j = 0; j < J; ++j)

@@ -99,7 +99,17 @@ Synthesizer::Synthesizer(std::shared_ptr<const Model> model)
 
 void Synthesizer::set_control(const Eigen::Ref<const Eigen::VectorXd>& c) { ws_.prepare(c); }
 
+void Synthesizer::begin_control(const Eigen::Ref<const Eigen::VectorXd>& c) { ws_.begin(c); }
+void Synthesizer::control_timing(int first, int count) { ws_.timing(first, count); }
+void Synthesizer::finish_control() { ws_.finish(); }
+
 void SynthesisWorkspace::prepare(const Eigen::Ref<const Eigen::VectorXd>& c) {
+  begin(c);
+  timing(1, model_->frames() - 1);
+  finish();
+}
+
+void SynthesisWorkspace::begin(const Eigen::Ref<const Eigen::VectorXd>& c) {
   const Model& m = *model_;
   if (c.size() != d_)
     fail("control vector", "has " + std::to_string(c.size()) + " value(s), the model has " +
@@ -127,15 +137,21 @@ void SynthesisWorkspace::prepare(const Eigen::Ref<const Eigen::VectorXd>& c) {
     rbf_[i] = rbf_basis(dist_[i], m.rbf_radius()[i]);
   }
   if (m.mode() == Mode::BlendSpace) blend_space_.weights(u1_.tail(d_), blend_.head(n_));
+  timeline_.a[0] = 0;
+}
+
+void SynthesisWorkspace::timing(int first, int count) {
   // Timing: A(0) = 0, A(t) = A(t-1) + max(dA(t), kMinIncrement).
-  const int T = m.frames();
-  const int tc = m.layout().timing();
+  const int tc = model_->layout().timing();
   Eigen::VectorXd& a = timeline_.a;
-  a[0] = 0;
-  for (int t = 1; t < T; ++t) {
+  const int last = std::min(first + count, model_->frames());
+  for (int t = std::max(1, first); t < last; ++t) {
     predict(t, tc, 1, q_.segment(tc, 1));
     a[t] = a[t - 1] + std::max(q_[tc], kMinIncrement);
   }
+}
+
+void SynthesisWorkspace::finish() {
   check_timeline();
   finish_timeline(timeline_);
   slot_t_[0] = slot_t_[1] = -1;  // the control's poses changed
@@ -232,6 +248,10 @@ void SynthesisWorkspace::predict(int t, int first, int count, Eigen::Ref<Eigen::
 
 void Synthesizer::pose_vector(int t, Eigen::Ref<Eigen::VectorXd> out) {
   ws_.predict(t, 0, ws_.c_count_, out);
+}
+
+void Synthesizer::pose_channels(int t, int first, int count, Eigen::Ref<Eigen::VectorXd> out) {
+  ws_.predict(t, first, count, out);
 }
 
 void Synthesizer::aligned_pose(int t, Vec3* lt, Quat* lr) { ws_.aligned_pose(t, nullptr, lt, lr); }
@@ -459,17 +479,29 @@ void Synthesizer::reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out) {
 
 double Synthesizer::reliability() { return ws_.reliability(); }
 
-double SynthesisWorkspace::reliability() {
-  // The motion's relative variance: sum_t sigma_t^2 / sum_t sill_t (docs/method.md,
-  // "Reliability"), so that frames where every sample agrees (small sill) weigh little.
-  const int T = model_->frames();
-  double var = 0, sill = 0;
-  for (int t = 0; t < T; ++t) {
+void Synthesizer::reliability_sums(int first, int count, double& var, double& sill) {
+  ws_.reliability_sums(first, count, var, sill);
+}
+
+double Synthesizer::reliability_of(double var, double sill) {
+  return sill > 0 ? geostat::reliability(var / sill) : 1.0;
+}
+
+void SynthesisWorkspace::reliability_sums(int first, int count, double& var, double& sill) {
+  const int last = std::min(first + count, model_->frames());
+  for (int t = std::max(0, first); t < last; ++t) {
     const double s = model_->frame(t).reliability_sill;
     var += s * nu(t);
     sill += s;
   }
-  return sill > 0 ? geostat::reliability(var / sill) : 1.0;
+}
+
+double SynthesisWorkspace::reliability() {
+  // The motion's relative variance: sum_t sigma_t^2 / sum_t sill_t (docs/method.md,
+  // "Reliability"), so that frames where every sample agrees (small sill) weigh little.
+  double var = 0, sill = 0;
+  reliability_sums(0, model_->frames(), var, sill);
+  return Synthesizer::reliability_of(var, sill);
 }
 
 void Synthesizer::check_queries(const Eigen::Ref<const Eigen::MatrixXd>& controls,

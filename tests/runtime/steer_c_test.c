@@ -94,6 +94,15 @@ int main(int argc, char** argv) {
         "dt = inf accepted");
   CHECK(gmi_steer_advance(a, 1.0 / 60, 7, 200, 0, NULL, NULL) == GMI_ERROR_ARGUMENT,
         "kind 7 accepted");
+  /* Declared axes: this model has none (forward, left only): zero values are accepted, one is
+   * refused with the count named. */
+  const double energy = 0.5;
+  CHECK(gmi_steer_set_declared(a, NULL, 0) == GMI_OK, "%s", gmi_last_error());
+  CHECK(gmi_steer_set_declared(a, &energy, 1) == GMI_ERROR_ARGUMENT, "a declared value accepted");
+  CHECK(strstr(gmi_last_error(), "1 value(s) given") != NULL &&
+            strstr(gmi_last_error(), "declares 0") != NULL,
+        "message: %s", gmi_last_error());
+  CHECK(gmi_steer_set_declared(a, &energy, -1) == GMI_ERROR_ARGUMENT, "count -1 accepted");
   gmi_steer_pose(a, rot_b, NULL, NULL, NULL);
   CHECK(memcmp(rot_a, rot_b, (size_t)joints * 4 * sizeof(double)) == 0, "pose changed");
   CHECK(fabs(gmi_steer_time(a) - 10) < 1e-9, "time changed: %g", gmi_steer_time(a));

@@ -42,4 +42,26 @@ TEST(SteerAlloc, AdvanceAllocatesNothing) {
   }
 }
 
+TEST(SteerAlloc, SettingDeclaredAxesAllocatesNothing) {
+  // The 3-axis model (forward, left, a declared energy): the energy set every frame, a walk that
+  // tires and recovers, windows synthesized with it.
+  const auto& walk = gmi::test::steer_style_walk();
+  gmi::Steer steer(walk.model);
+  long windows = 0;
+  double sum = 0;
+  {
+    gmi::test::CountAllocations guard;
+    for (int f = 0; f < 1800; ++f) {
+      const double e = 0.5 + 0.5 * std::cos(f / 300.0);
+      steer.set_declared(std::span<const double>(&e, 1));
+      const gmi::SteerFrame& fr = steer.advance(1.0 / 60, gmi::SteerControl::heading_speed(0, 100));
+      sum += fr.rotations[0].w() + steer.window_axes()[2];
+      windows = fr.windows;
+    }
+    EXPECT_EQ(guard.count(), 0);
+  }
+  EXPECT_GT(windows, 20);
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
 }  // namespace

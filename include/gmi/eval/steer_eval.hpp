@@ -23,6 +23,9 @@ namespace gmi::eval {
 struct SteerInput {
   double time = 0;
   SteerControl control;
+  // The declared axes' values (Steer::set_declared), when the script has their columns; empty:
+  // the controller's own (the samples' mean).
+  std::vector<double> declared;
 };
 
 // Runs a controller at the model's frame rate for `seconds` under `script` (sorted by time) and
@@ -34,6 +37,7 @@ struct SteerRun {
   std::vector<double> rho;
   std::vector<char> clamped;
   std::vector<Eigen::Vector2d> window_controls;  // per window synthesized
+  std::vector<Eigen::VectorXd> window_axes;      // ... every axis (declared ones after them)
   std::vector<double> window_rho;
   std::vector<align::FloorPlacement> window_frames;
   std::vector<char> window_clamped, window_extrapolated;
@@ -44,8 +48,12 @@ SteerRun run_steer(std::shared_ptr<const Model> model, const SteerSettings& sett
 // A script of timed inputs (gmi steer --script): CSV, '#' comments and blank lines skipped; the
 // header is `time,forward,left` (the model's axes), `time,heading,speed` (degrees, file units per
 // second) or `time,x,z` / `time,x,y` (a floor target); then rows of three finite numbers, times
-// non-decreasing from 0, every number within +-1e9. Throws gmi::Error naming source:line.
-std::vector<SteerInput> parse_steer_script(const std::string& text, const std::string& source);
+// non-decreasing from 0, every number within +-1e9. After the three, the header may name the
+// model's declared axes (`declared_axes`, all of them in the model's order, e.g.
+// `time,heading,speed,energy`), whose values each row then sets (Steer::set_declared). Throws
+// gmi::Error naming source:line.
+std::vector<SteerInput> parse_steer_script(const std::string& text, const std::string& source,
+                                           const std::vector<std::string>& declared_axes = {});
 
 // What gmi steer reports per window (as gmi chain per segment) and for the whole walk.
 struct SteerWindowReport {
@@ -53,6 +61,7 @@ struct SteerWindowReport {
   SteerControl input;               // the script's control then
   Eigen::Vector2d requested{0, 0};  // the control it was synthesized for (mapped, clamped)
   Eigen::Vector2d achieved{0, 0};   // the model's extractor on the window synthesized alone
+  Eigen::VectorXd declared;         // its declared axes' values (empty: none)
   double rho = 0;
   int frames = 0;  // the window's own frames
   bool clamped = false, extrapolated = false;

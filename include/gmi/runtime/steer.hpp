@@ -17,11 +17,20 @@
 // cannot make the motion jitter), or at once by re-synthesizing the incoming window with its phase
 // held and cross-fading to it (SteerSwitch::Resynthesize); docs/steer.md has both measured.
 //
+// Declared axes: a model whose axes are the two-axis root displacement followed by declared ones
+// (a style such as energy, docs/manifest-reference.toml) is steered with the declared axes' values
+// set by set_declared (the samples' mean until then), used by every window synthesized from then on.
+//
+// Cost: the next window's synthesis is spread over the frames before its stride boundary (its
+// control is taken SteerSettings::prepare strides before the boundary; a piece of its timeline and
+// reliability per advance), so no single advance synthesizes a whole window.
+//
 // Once constructed, advance() allocates nothing (tests/interp/steer_test.cpp counts) and is
 // deterministic for the same inputs. One Steer per character and thread.
 
 #include <array>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "gmi/align/root.hpp"
@@ -68,6 +77,10 @@ struct SteerSettings {
   // frames, the knee's acceleration at a release reached 1.8 times the captured walks' largest
   // on the jumping-target script; docs/steer.md).
   double lock_release = 0.3;
+  // NextStride: the next window's control is taken this many strides before its stride boundary
+  // and its synthesis spread over the advances until then (0: all of it at the boundary, in one
+  // advance). Within [0, 1). Resynthesize synthesizes at the boundary.
+  double prepare = 0.25;
 };
 
 // What advance() returns: views into the controller's buffers, valid until its next call.
@@ -114,7 +127,19 @@ class Steer {
   // The newest window: its control frame, control (axes' units), rho.
   const align::FloorPlacement& window_frame() const;
   Eigen::Vector2d window_control() const;
+  // ... all its axes (the two displacement axes, then the declared ones).
+  const Eigen::VectorXd& window_axes() const;
   double window_rho() const;
+
+  // The declared axes (the model's axes after the two displacement axes; none for a 2-axis
+  // model): their values for every window synthesized from now on, in the model's axis order.
+  // Clamped to the samples' bounds (the window flagged clamped) unless extrapolating (then up to
+  // `extrapolation` of the axis's range beyond them, flagged extrapolated). Throws gmi::Error naming
+  // the axis for a non-finite value, or for a count other than declared_count(); the state is then
+  // kept. No allocation.
+  void set_declared(std::span<const double> values);
+  int declared_count() const { return static_cast<int>(declared_.size()); }
+  const Eigen::VectorXd& declared() const { return declared_; }
   // Maps a control onto the axes from a window frame (what a window synthesized there would be
   // asked); *clamped / *extrapolated receive the flags (may be null). No allocation.
   Eigen::Vector2d map_control(const SteerControl& control, const align::FloorPlacement& frame,
@@ -124,6 +149,14 @@ class Steer {
   struct Window;
   void check(const SteerControl& control) const;
   void start_window(Window& w, const Eigen::Vector2d& c, const align::FloorPlacement& f);
+  void place_window(Window& w, const align::FloorPlacement& f);
+  void full_control(const Eigen::Vector2d& c, Eigen::VectorXd& out) const;
+  // The next window's synthesis, spread over the advances before its stride boundary.
+  void begin_job(const SteerControl& control);
+  void work_job(int units);
+  int job_units() const;
+  static constexpr int kPoseUnits = 6;  // an aligned pose costs about six frames' timing
+  void finish_job();
   void sample(Window& w, double u, Vec3* lt, Quat* lr);
   Vec3 body_root_at(Window& w, double u);
   align::FloorPlacement last_stride_frame(Window& w);
@@ -141,6 +174,19 @@ class Steer {
   Vec3 parent_t_{0, 0, 0};
   double mean_d_ = 0;                             // the samples' mean window displacement
   Eigen::Vector2d mean_c_{0, 0};                  // and mean control
+  Eigen::VectorXd declared_;                      // the declared axes' values (clamped)
+  bool declared_clamped_ = false, declared_extrapolated_ = false;
+  Eigen::VectorXd root_q_;                        // scratch: a root state's channels
+  struct Job {
+    bool active = false;
+    int slot = 0;        // the window slot being synthesized
+    double take_u = 0;   // the phase its control was taken at
+    int done = 0;        // work units done: timing of frames 1..T-1, then T reliability frames
+    double var = 0, sill = 0;
+    align::FloorPlacement frame;
+    bool clamped = false, extrapolated = false;
+  };
+  Job job_;
   std::vector<std::unique_ptr<Window>> windows_;  // 3 slots
   int older_ = -1, newest_ = 0, fading_ = -1;     // slot indices (-1: none)
   double u_ = 0;                                  // phase of the newest window, strides

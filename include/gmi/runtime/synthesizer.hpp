@@ -123,8 +123,13 @@ class SynthesisWorkspace {
     double output_scale = 1;  // warped time per output frame, A(T-1) / (output_frames - 1)
   };
 
-  // The control's distances, kernels and timeline (Synthesizer::set_control).
+  // The control's distances, kernels and timeline (Synthesizer::set_control): begin (the
+  // distances), timing (aligned frames first..first+count-1 of the timeline, in order), finish.
   void prepare(const Eigen::Ref<const Eigen::VectorXd>& c);
+  void begin(const Eigen::Ref<const Eigen::VectorXd>& c);
+  void timing(int first, int count);
+  void finish();
+  void reliability_sums(int first, int count, double& var, double& sill);
   // After tl.a holds A(t): the length bound, the output frame count and scale.
   void finish_timeline(Timeline& tl) const;
   // Throws ModelFault when the timeline A(t) is not finite (a damaged model's overflow).
@@ -196,6 +201,15 @@ class Synthesizer {
   // Model::check_control). No allocation.
   void set_control(const Eigen::Ref<const Eigen::VectorXd>& c);
   const Eigen::VectorXd& control() const { return ws_.c_; }
+  // set_control in pieces, so that a caller can spread it over several calls (gmi::Steer does, one
+  // piece per frame): begin_control(c) (the distances to the samples; the same errors as
+  // set_control), then control_timing(first, count) for aligned frames 1..frames()-1 in order, in
+  // any number of consecutive pieces, then finish_control() (the output length; ModelFault as
+  // set_control). The three together give exactly set_control(c); nothing else may be asked of the
+  // Synthesizer in between. No allocation.
+  void begin_control(const Eigen::Ref<const Eigen::VectorXd>& c);
+  void control_timing(int first, int count);
+  void finish_control();
 
   // Output length and the warp, after set_control.
   int output_frames() const { return ws_.timeline_.output_frames; }
@@ -210,6 +224,8 @@ class Synthesizer {
 
   // Pose vector at aligned frame t (model.channels() entries; model.layout()).
   void pose_vector(int t, Eigen::Ref<Eigen::VectorXd> out);
+  // Channels first..first+count-1 of it (count entries), e.g. the root state alone. No allocation.
+  void pose_channels(int t, int first, int count, Eigen::Ref<Eigen::VectorXd> out);
   // Local transforms (joints entries each) of the canonical pose at aligned frame t.
   void aligned_pose(int t, Vec3* local_t, Quat* local_r);
   // The same for a given pose vector q (model.channels() entries) at aligned frame t: the pose
@@ -248,6 +264,10 @@ class Synthesizer {
   // rho(c) = 1 - min(1, sqrt(sum_t sill_t nu_t / sum_t sill_t)) (docs/method.md 10), and per frame
   // 1 - min(1, sqrt(nu_t)).
   double reliability();
+  // reliability() in pieces: adds frames first..first+count-1's sill_t nu_t to var and sill_t to
+  // sill; reliability_of(var, sill) over all frames in order is reliability(), bit for bit.
+  void reliability_sums(int first, int count, double& var, double& sill);
+  static double reliability_of(double var, double sill);
   void reliability_per_frame(Eigen::Ref<Eigen::VectorXd> out);
   // rho(c) for each row of `controls` (S x D, axes' units) into `out` (S): the values
   // set_control(row) then reliability() give, computed a batch of queries at a time so that each
