@@ -338,6 +338,7 @@ void Steer::reset(const align::FloorPlacement& start, const SteerControl& contro
     f.offset.setZero();
     f.release.setZero();
     f.released = 1e9;
+    f.yaw_offset = f.yaw_release = 0, f.yaw_released = 1e9, f.yaw_held = false;
     f.has_prev = false;
   }
   frame_.windows = 1;
@@ -597,11 +598,28 @@ void Steer::lock_feet(double dt) {
       }
       f.planted = planted;
       frame_.contact[side] = planted != 0;
-      if (f.offset.squaredNorm() < 1e-18) continue;
-      // Two-bone IK: the ankle to its raw position moved by the floor offset.
-      const auto a = static_cast<std::size_t>(f.hip), b = static_cast<std::size_t>(f.knee),
-                 c = static_cast<std::size_t>(f.ankle);
-      const Vec3 goal = pa + to3(f.offset);
+      // While the whole foot is down (toe and ankle), its yaw is held too, so that a turning blend
+      // does not swing the ankle around the planted toe; eased out as the offset when the ankle
+      // lifts.
+      const auto c = static_cast<std::size_t>(f.ankle);
+      const double raw_yaw = align::heading_of(gr_[c], up_);
+      if (f.toe_down && f.ankle_down) {
+        if (!f.yaw_held) f.yaw_hold = raw_yaw + f.yaw_offset, f.yaw_held = true;
+        f.yaw_offset = wrap(f.yaw_hold - raw_yaw);
+        f.yaw_released = 0;
+      } else {
+        if (f.yaw_held) f.yaw_release = f.yaw_offset, f.yaw_released = 0, f.yaw_held = false;
+        f.yaw_released += dt;
+        const double k = settings_.lock_release > 0 ? f.yaw_released / settings_.lock_release : 1;
+        f.yaw_offset = (1 - smoothstep(k)) * f.yaw_release;
+      }
+      if (f.offset.squaredNorm() < 1e-18 && std::abs(f.yaw_offset) < 1e-12) continue;
+      // Two-bone IK: the ankle to its raw position moved by the floor offset, turned by the yaw
+      // offset about the planted point.
+      const auto a = static_cast<std::size_t>(f.hip), b = static_cast<std::size_t>(f.knee);
+      const Quat yaw_q = angle_axis(f.yaw_offset, up_);
+      const Vec3 pivot = planted == 2 ? pt : pa;
+      const Vec3 goal = pivot + to3(f.offset) + yaw_q * (pa - pivot);
       const Vec3 A = gp_[a], B = gp_[b], C = gp_[c];
       const double lab = (B - A).norm(), lcb = (B - C).norm();
       // A soft limit on the leg's extension (align/foot_lock.hpp's): beyond 0.97 of the leg (or
@@ -621,7 +639,7 @@ void Steer::lock_feet(double dt) {
       if (axis0.norm() < 1e-9) axis0 = gr_[b] * Vec3(1, 0, 0);
       axis0.normalize();
       Vec3 axis1 = (C - A).cross(goal - A);
-      const Quat foot_gr = gr_[c];
+      const Quat foot_gr = yaw_q * gr_[c];
       Quat ra = angle_axis(ac_ab_1 - ac_ab_0, gr_[a].conjugate() * axis0);
       if (axis1.norm() > 1e-12)
         ra = ra * angle_axis(ac_at_0, gr_[a].conjugate() * axis1.normalized());

@@ -48,6 +48,25 @@ if(TARGET gmi)
                RC 1 STDERR_ONE_LINE STDOUT_EMPTY ABSENT ${_o}/never.bvh
                STDERR_RE "^gmi: error: [^\n]*nan[.]csv:3: 'x' is not a finite number: 'nan'"
                PROPERTIES FIXTURES_REQUIRED steer_cli)
+  # A walk that tires (issue 30): the 9-walk model with a declared energy axis of
+  # examples/walk-energy.toml, steered by examples/steer/tiring.csv (energy 1 -> 0): every window
+  # reports its energy; the 2-axis model refuses the energy column by name.
+  set(_e ${CMAKE_CURRENT_BINARY_DIR}/cli-energy)
+  gmi_cli_test(NAME cli.steer.energy_model
+               ARGS build^^${PROJECT_SOURCE_DIR}/examples/walk-energy.toml^^-o^^${_e}/energy.gmi^^-q
+               CLEAN ${_e}
+               EXISTS ${_e}/energy.gmi
+               PROPERTIES FIXTURES_SETUP steer_energy)
+  gmi_cli_test(NAME cli.steer.tiring
+               ARGS steer^^${_e}/energy.gmi^^--script^^${_ex}/tiring.csv^^-o^^${_e}/tiring.bvh^^--duration^^16
+               STDOUT_RE "input \\(heading\\)^^\n +1 +0\\.00 [^\n]*  energy 1\n^^  energy 0\\.5\n^^  energy 0\n[^$]*wrote [^\n]*tiring.bvh: 481 frames at 30 fps"
+               EXISTS ${_e}/tiring.bvh
+               PROPERTIES FIXTURES_REQUIRED steer_energy)
+  gmi_cli_test(NAME cli.steer.script_declared_unknown
+               ARGS steer^^${_w}/walk9.gmi^^--script^^${_ex}/tiring.csv^^-o^^${_o}/never.bvh
+               RC 1 STDERR_ONE_LINE STDOUT_EMPTY ABSENT ${_o}/never.bvh
+               STDERR_RE "^gmi: error: [^\n]*tiring[.]csv:5: columns after the first three must be the model's declared axes \\(it declares none\\)"
+               PROPERTIES FIXTURES_REQUIRED steer_cli)
 endif()
 
 # The evaluation on the 26 walks (docs/results.md, "Steering live"): the table's captured row and

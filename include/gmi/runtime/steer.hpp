@@ -205,6 +205,9 @@ class Steer {
     Eigen::Vector2d offset{0, 0};   // applied floor offset of the ankle
     Eigen::Vector2d release{0, 0};  // offset when released
     double released = 1e9;          // seconds since release
+    double yaw_hold = 0, yaw_offset = 0, yaw_release = 0;  // the whole foot's held yaw
+    double yaw_released = 1e9;
+    bool yaw_held = false;
     Vec3 prev_ankle{0, 0, 0}, prev_toe{0, 0, 0};
     bool has_prev = false;
   };
