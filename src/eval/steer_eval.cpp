@@ -247,14 +247,19 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
       std::string name;
       std::shared_ptr<const Model> model;
       SteerSwitch policy;
+      bool extrapolate = false;
     };
-    const Method methods[] = {{"steer (next stride)", model, SteerSwitch::NextStride},
-                              {"steer (re-synthesize)", model, SteerSwitch::Resynthesize},
-                              {"blend space (next stride)", blend, SteerSwitch::NextStride}};
+    std::vector<Method> methods = {{"steer (next stride)", model, SteerSwitch::NextStride},
+                                   {"steer (re-synthesize)", model, SteerSwitch::Resynthesize},
+                                   {"blend space (next stride)", blend, SteerSwitch::NextStride}};
+    // The turn is bounded by the samples' chord (docs/steer.md): what extrapolating buys.
+    if (sc.response == Script::Response::Heading)
+      methods.push_back({"steer (next stride, extrapolate)", model, SteerSwitch::NextStride, true});
     Motion walked;
     for (const Method& me : methods) {
       SteerSettings ss;
       ss.policy = me.policy;
+      ss.extrapolate = me.extrapolate;
       const SteerRun run = run_steer(me.model, ss, sc.inputs, T);
       std::vector<std::pair<int, int>> sw;
       for (int f : run.switches) sw.emplace_back(f, f);
