@@ -71,13 +71,15 @@ serve: release $(SERVE)/reach.gmi
 	$(GMI) serve $(SERVE)/reach.gmi --port $(PORT)
 
 # The page without a server: out/page/ (the page, its WebAssembly runtime, three.js, and the demo
-# model of make serve at api/model.gmi), for any static file server, e.g.
+# model of make serve at api/model.gmi with its character at api/character.glb), for any static
+# file server, e.g.
 #   make page && python3 -m http.server -d out/page 8000
 page: release $(SERVE)/reach.gmi
 	rm -rf $(PAGE).tmp
 	mkdir -p $(PAGE).tmp/api
 	cp -R $(RELEASE)/page/. $(PAGE).tmp/
 	cp $(SERVE)/reach.gmi $(PAGE).tmp/api/model.gmi
+	$(GMI) character $(SERVE)/reach.gmi -o $(PAGE).tmp/api/character.glb
 	rm -rf $(PAGE)
 	mv $(PAGE).tmp $(PAGE)
 	@echo "gmi: the page is in $(PAGE)/ (serve it with any static file server)"

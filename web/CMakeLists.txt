@@ -27,16 +27,20 @@ add_custom_command(OUTPUT ${_stamp}
   COMMENT "npm ci (three.js, playwright-core, gltf-validator) for the page of gmi serve and the glTF tests")
 
 set(_outputs)
-foreach(f index.html app.js runtime.js grid_worker.js style.css)
+foreach(f index.html app.js runtime.js character.js grid_worker.js style.css)
   add_custom_command(OUTPUT ${_page}/${f}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${f} ${_page}/${f}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
   list(APPEND _outputs ${_page}/${f})
 endforeach()
-# three.js: the module build and the orbit controls (imported through the page's import map).
+# three.js: the module build, the orbit controls, and the glTF loader with the two utilities it
+# imports (the character, web/character.js), imported through the page's import map.
 set(_three ${_node}/node_modules/three)
 foreach(pair "build/three.module.js:vendor/three.module.js" "build/three.core.js:vendor/three.core.js"
              "examples/jsm/controls/OrbitControls.js:vendor/addons/controls/OrbitControls.js"
+             "examples/jsm/loaders/GLTFLoader.js:vendor/addons/loaders/GLTFLoader.js"
+             "examples/jsm/utils/BufferGeometryUtils.js:vendor/addons/utils/BufferGeometryUtils.js"
+             "examples/jsm/utils/SkeletonUtils.js:vendor/addons/utils/SkeletonUtils.js"
              "LICENSE:vendor/three.LICENSE")
   string(REPLACE ":" ";" pair ${pair})
   list(GET pair 0 from)
@@ -93,7 +97,8 @@ if(GMI_CHROMIUM)
             --page ${_page} --chromium ${GMI_CHROMIUM} --out ${PROJECT_BINARY_DIR}/web-artifacts
             --reference $<TARGET_FILE:gmi_page_reference> --controls 20
             --latency-moves 5
-            --walk-data ${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset)
+            --walk-data ${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset
+            --gltf-fixtures ${PROJECT_SOURCE_DIR}/tests/data/gltf)
   set_tests_properties(web.e2e PROPERTIES LABELS web FIXTURES_REQUIRED web_model TIMEOUT 240)
 endif()
 # Many concurrent synthesize requests for a few seconds: zero errors, p50/p99 printed.

@@ -3,7 +3,8 @@
 // that re-synthesize live; the kernel weights per sample, rho with a warning colour, the nearest
 // sample's motion overlaid translucent on it, a marker where the control asks the motion to go
 // (the reach target, the walk's end point), a camera that follows the body root, and a BVH
-// download. Everything is computed in the page, by gmi's runtime compiled to WebAssembly
+// download; the model's character (web/character.js: its skinned mesh, api/character.glb or
+// ?character=URL or a .glb picked or dropped) drawn on the same pose, the skeleton otherwise. Everything is computed in the page, by gmi's runtime compiled to WebAssembly
 // (runtime.js): the model is the file at ?model=URL, one opened or dropped on the page, or else
 // api/model.gmi (gmi serve's model; `make page` puts the demo model there), so the page needs no
 // server beyond one that hands out its files. window.gmi exposes the state for the browser tests
@@ -12,6 +13,7 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { Runtime } from './runtime.js';
+import { loadCharacter } from './character.js';
 
 let runtime = null;  // the WebAssembly runtime (one model open at a time)
 
@@ -343,6 +345,7 @@ function showFrame(f) {
   if (!m) return;
   state.frame = Math.max(0, Math.min(m.frames - 1, f));
   figure.pose(m.positions[state.frame], ZERO);
+  if (character) character.pose(m, state.frame);
   follow(state.frame);
   const g = state.ghost.motion;
   if (g && $('ghost').checked) {
@@ -811,6 +814,7 @@ function openModel(bytes, source) {
   state.padAxes = [0, 1];
   pending = null;
   clearScene();
+  dropCharacter();
   $('model-name').textContent = m.name;
   $('model-info').textContent =
     `${m.samples} samples · ${m.dimension} axes · ${m.mode}, p = ${m.p === null ? 'sph' : m.p} · ${Math.round(1 / m.frame_time)} fps`;
@@ -823,6 +827,8 @@ function openModel(bytes, source) {
   state.latencies.length = 0;  // the first pose (scene built) is not an input's latency
   state.synthMs.length = 0;
   showError(null);
+  // The character of the model before, matched again to this one (kept when its joints fit).
+  if (characterFile) useCharacter(characterFile.bytes, characterFile.source, false);
   return true;
 }
 
@@ -833,7 +839,75 @@ async function fetchModel(url) {
 }
 
 async function openFile(file) {
-  if (file) openModel(new Uint8Array(await file.arrayBuffer()), file.name);
+  if (file && /\.(glb|gltf)$/i.test(file.name)) await useCharacter(await file.arrayBuffer(), file.name, true);
+  else if (file) openModel(new Uint8Array(await file.arrayBuffer()), file.name);
+}
+
+// ---------------------------------------------------------------- character (web/character.js)
+
+let character = null;      // the character drawn (Character), or null: the skeleton alone
+let characterFile = null;  // {bytes, source} of the character accepted last, matched again to a new model
+state.characterNote = '';   // what the page says of the character (or why there is none)
+
+// The skeleton when there is no character or it is asked for; the character's mesh when asked for.
+function applyDrawToggles() {
+  $('draw-toggles').hidden = !character;
+  if (figure) figure.group.visible = !character || $('show-skeleton').checked;
+  if (character) character.group.visible = $('show-mesh').checked;
+  $('character-note').textContent = state.characterNote;
+}
+
+function dropCharacter() {
+  if (character) world.remove(character.group);
+  character = null;
+  applyDrawToggles();
+}
+
+// Loads a character from a glTF file's bytes for the open model. `explicit` (asked for: a URL
+// given, a file picked or dropped): a file that cannot be used is refused with its one-line
+// message and whatever was drawn stays; otherwise (api/character.glb, or the character of the
+// model before) the skeleton is drawn.
+async function useCharacter(bytes, source, explicit) {
+  const model = state.model;
+  if (!model || !state.motion) return false;
+  let ch;
+  try {
+    ch = await loadCharacter(bytes, source, model, state.motion);
+  } catch (e) {
+    if (explicit) showError(e);
+    else state.characterNote = `no character (${e.message})`;
+    applyDrawToggles();
+    return false;
+  }
+  if (state.model !== model) return false;  // another model was opened meanwhile
+  dropCharacter();
+  character = ch;
+  characterFile = { bytes, source };
+  world.add(ch.group);
+  state.characterNote = `character ${source}: ${ch.matched} of ${model.skeleton.joints.length} joints` +
+    (ch.unmatched.length ? ` (not in it: ${ch.unmatched.slice(0, 4).join(', ')}${ch.unmatched.length > 4 ? ', ...' : ''})` : '') +
+    `, ${+ch.unitsPerMetre.toPrecision(6)} model units per metre`;
+  applyDrawToggles();
+  showFrame(state.frame);
+  if (explicit) showError(null);
+  return true;
+}
+
+// The character at ?character=URL (refused with a message when it cannot be fetched or used),
+// else api/character.glb (gmi serve's; make page writes one): none there, the skeleton is drawn.
+async function fetchCharacter() {
+  const asked = new URLSearchParams(location.search).get('character');
+  const url = asked || 'api/character.glb';
+  try {
+    const res = await fetch(url);
+    if (!res.ok) throw new Error(`${url}: ${res.status} ${res.statusText}`.trim());
+    return await useCharacter(await res.arrayBuffer(), url, !!asked);
+  } catch (e) {
+    if (asked) showError(e);
+    else state.characterNote = `no character (${e.message})`;
+    applyDrawToggles();
+    return false;
+  }
 }
 
 async function start() {
@@ -849,6 +923,9 @@ async function start() {
   $('download').addEventListener('click', downloadBvh);
   // Another model: the file picker, or a file dropped anywhere on the page.
   $('open').addEventListener('change', () => openFile($('open').files[0]));
+  $('open-character').addEventListener('change', () => openFile($('open-character').files[0]));
+  $('show-mesh').addEventListener('change', () => { applyDrawToggles(); render(); });
+  $('show-skeleton').addEventListener('change', () => { applyDrawToggles(); render(); });
   document.addEventListener('dragover', (ev) => { ev.preventDefault(); document.body.classList.add('dropping'); });
   document.addEventListener('dragleave', () => document.body.classList.remove('dropping'));
   document.addEventListener('drop', (ev) => {
@@ -863,6 +940,7 @@ async function start() {
   } catch (e) {
     showError(e);
   }
+  if (state.model) await fetchCharacter();
   requestAnimationFrame(tick);
 }
 
@@ -904,8 +982,21 @@ function markedTarget() {
   return state.model.skeleton.up === 'z' ? [p.x, -p.z, p.y] : [p.x, p.y, p.z];
 }
 
+// The character's matched nodes' world positions (model coordinates, NaN for a joint without
+// one) and what it is, or null without a character.
+function characterPose() {
+  if (!character) return null;
+  return { source: character.source, matched: character.matched, unmatched: character.unmatched,
+    unitsPerMetre: character.unitsPerMetre, materials: [...character.materials],
+    visible: character.group.visible, skeletonVisible: !!figure && figure.group.visible,
+    positions: character.jointPositions() };
+}
+
 // Hooks for the browser tests.
 window.gmi = {
+  characterPose,
+  useCharacter,
+  skeletonVisible: () => !!figure && figure.group.visible,
   drawnPose,
   ghostPose,
   projectJoint,

@@ -63,6 +63,7 @@ export class Runtime {
       positions: rows(positions, 3 * J, F),
       rotations: rt.rotations().slice(),  // frames x joints x 4, local quaternions (x, y, z, w)
       root: rt.root().slice(),            // frames x 3, the root's local translation
+      translations: rt.translations().slice(),  // frames x joints x 3, local translations
       aligned_frame: rt.alignedFrame().slice(),
       contacts,
       target: target.length === 3 ? Array.from(target) : null,

@@ -1,6 +1,7 @@
 // gmi build / synth / weights / model: the interpolator's commands. Parsing, printing and files
 // only; the work is in gmi::interp.
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <chrono>
@@ -18,6 +19,7 @@
 #include "gmi/core/io.hpp"
 #include "gmi/core/progress.hpp"
 #include "gmi/interp/builder.hpp"
+#include "gmi/interp/character.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/runtime/aim.hpp"
 #include "gmi/runtime/synthesizer.hpp"
@@ -471,11 +473,62 @@ double output_scale(const std::string& manifest_text, const std::string& manifes
   }
 }
 
+namespace {
+
+void register_character(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "character",
+      "Write the model's character as glTF (docs/gltf.md, \"The model's character\"): the\n"
+      "samples' skinned mesh when the model was built from skinned glTF clips (re-read from\n"
+      "them), else a generated body (a box along every bone) skinned to the model's skeleton;\n"
+      "in the rest pose, without an animation, in metres (the manifest's length_unit). The page\n"
+      "of gmi serve draws it (gmi serve hands it out at /api/character.glb; make page writes it\n"
+      "to api/character.glb beside the model).\n\n"
+      "Example:\n  gmi character reach.gmi -o character.glb\n"
+      "  gmi character reach.gmi -o character.glb --scale 0.01   # its cm as metres\n"
+      "  gmi character walk.gmi -o walk-character.gltf");
+  auto model_path = std::make_shared<std::string>();
+  auto output = std::make_shared<std::string>();
+  auto scale = std::make_shared<double>(0);
+  cmd->add_option("MODEL", *model_path, "model file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", *output, ".glb (binary) or .gltf file to write (atomically)")
+      ->required();
+  cmd->add_option("--scale", *scale,
+                  "metres per model unit of the generated body (default: the manifest's "
+                  "length_unit, else 1); the samples' skinned mesh keeps its own file's metres")
+      ->check(finite_number())
+      ->check(CLI::PositiveNumber);
+  cmd->callback([=] {
+    if (!gltf::is_gltf_path(*output))
+      fail("--output", "'" + *output + "' is not a .glb or .gltf file", "name it character.glb");
+    check_output_is_not_input(*output, {*model_path});
+    auto model = Model::load(*model_path);
+    const std::filesystem::path out(*output);
+    std::string ext = out.extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    ModelCharacter ch;
+    try {
+      ch = model_character(*model, ext != ".gltf", *scale);
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      if (what.rfind("glTF output", 0) == 0) throw Error(*model_path + what.substr(11));
+      throw;
+    }
+    write_file_atomic(out, ch.glb);
+    std::printf("wrote %s: %s, %d joints, rest pose, %g metres per model unit\n", output->c_str(),
+                ch.samples_mesh ? "the samples' skinned mesh" : "the generated body",
+                model->skeleton()->size(), ch.metres_per_unit);
+  });
+}
+
+}  // namespace
+
 void register_model(CLI::App& app) {
   register_build(app);
   register_synth(app);
   register_weights(app);
   register_model_info(app);
+  register_character(app);
 }
 
 }  // namespace gmi::cli

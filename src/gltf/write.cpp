@@ -312,10 +312,10 @@ tinygltf::Model fresh_model(const Motion& m, const ToGltf& to, std::vector<int>&
   return g;
 }
 
-// The character's file with the motion as its one animation: the joints' tracks in the file's
-// own frame (the folded transform above the root taken back out of the root).
-tinygltf::Model on_character(const Motion& m, const Character& ch, Tracks k) {
-  const Skeleton& s = *m.skeleton;
+void meshes_to_root(tinygltf::Model& g);
+
+// The character's joints are the skeleton's, by name and in order.
+void check_joints(const Skeleton& s, const Character& ch) {
   const int n = s.size();
   if (n != static_cast<int>(ch.names.size()))
     fail("glTF output", "the motion has " + std::to_string(n) + " joints, its character " +
@@ -324,6 +324,14 @@ tinygltf::Model on_character(const Motion& m, const Character& ch, Tracks k) {
     if (s.joint(j).name != ch.names[static_cast<std::size_t>(j)])
       fail("glTF output", "joint " + std::to_string(j) + " is '" + s.joint(j).name +
                               "', its character's '" + ch.names[static_cast<std::size_t>(j)] + "'");
+}
+
+// The character's file with the motion as its one animation: the joints' tracks in the file's
+// own frame (the folded transform above the root taken back out of the root).
+tinygltf::Model on_character(const Motion& m, const Character& ch, Tracks k) {
+  const Skeleton& s = *m.skeleton;
+  const int n = s.size();
+  check_joints(s, ch);
   const Eigen::Matrix4d above_inv = ch.above.inverse();
   const Mat3 a = above_inv.block<3, 3>(0, 0);
   const double sa = std::cbrt(a.determinant());
@@ -350,9 +358,14 @@ tinygltf::Model on_character(const Motion& m, const Character& ch, Tracks k) {
     node.scale.clear();
   }
   add_animation(g, b, m, k, ch.joint_node);
-  // A skinned mesh's node is placed at the scene's root without a transform of its own (the spec
-  // ignores both for skinned meshes; Blender exports it under the armature, which the validator
-  // warns about). Nodes with children stay where they are.
+  meshes_to_root(g);
+  return g;
+}
+
+// A skinned mesh's node is placed at the scene's root without a transform of its own (the spec
+// ignores both for skinned meshes; Blender exports it under the armature, which the validator
+// warns about). Nodes with children stay where they are.
+void meshes_to_root(tinygltf::Model& g) {
   std::vector<int> parent(g.nodes.size(), -1);
   for (std::size_t i = 0; i < g.nodes.size(); ++i)
     for (int c : g.nodes[i].children) parent[static_cast<std::size_t>(c)] = static_cast<int>(i);
@@ -372,7 +385,14 @@ tinygltf::Model on_character(const Motion& m, const Character& ch, Tracks k) {
                           ? g.defaultScene : 0;
     g.scenes[static_cast<std::size_t>(scene)].nodes.push_back(static_cast<int>(i));
   }
-  return g;
+}
+
+std::string bytes_of(tinygltf::Model& g, bool binary) {
+  tinygltf::TinyGLTF io;
+  std::ostringstream out;
+  if (!io.WriteGltfSceneToStream(&g, out, /*prettyPrint=*/!binary, binary))
+    fail("glTF output", "tinygltf could not write the file");
+  return out.str();
 }
 
 }  // namespace
@@ -394,11 +414,30 @@ std::string write(const Motion& m, bool binary, const WriteOptions& options) {
     add_animation(g, b, m, k, joint_node);
     if (options.body_mesh) add_body(g, b, *m.skeleton, to, joint_node);
   }
-  tinygltf::TinyGLTF io;
-  std::ostringstream out;
-  if (!io.WriteGltfSceneToStream(&g, out, /*prettyPrint=*/!binary, binary))
-    fail("glTF output", "tinygltf could not write the file");
-  return out.str();
+  return bytes_of(g, binary);
+}
+
+std::string write_character(const Skeleton& s, bool binary, const WriteOptions& options) {
+  if (s.size() == 0) fail("glTF output", "the skeleton has no joints");
+  if (!(options.scale > 0) || !std::isfinite(options.scale))
+    fail("glTF output", "scale " + shortest(options.scale) + " must be finite and > 0");
+  tinygltf::Model g;
+  if (options.character) {
+    check_joints(s, *options.character);
+    g = options.character->model;  // read without its animations: the file's rest pose
+    g.asset.generator = "gmi";
+    meshes_to_root(g);
+  } else {
+    // One frame at rest: the joints at their offsets, identity rotations (the body's bind pose).
+    const Motion rest = Motion::rest(std::make_shared<const Skeleton>(s), 1, 1.0 / 30);
+    const ToGltf to{options.scale, s.up() == UpAxis::Z};
+    std::vector<int> joint_node;
+    g = fresh_model(rest, to, joint_node);
+    Buffers b(g, 0);
+    if (!add_body(g, b, s, to, joint_node))
+      fail("glTF output", "the skeleton has no bone of positive length to put a body on");
+  }
+  return bytes_of(g, binary);
 }
 
 void save(const Motion& motion, const std::filesystem::path& path, const WriteOptions& options) {

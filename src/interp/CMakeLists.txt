@@ -23,7 +23,7 @@ target_link_libraries(gmi_qhull INTERFACE
 # gmi::interp: the offline side of the interpolator (manifests, samples, the builder, the
 # blend-space triangulation with qhull, per-frame variograms) on the runtime (src/runtime).
 gmi_module(NAME interp
-  SOURCES manifest.cpp manifest_writer.cpp sample_set.cpp pose_kernel.cpp builder.cpp
+  SOURCES manifest.cpp manifest_writer.cpp sample_set.cpp pose_kernel.cpp builder.cpp character.cpp
           delaunay.cpp frame_variogram.cpp ${gmi_toml_impl}
   DEPS gmi::runtime gmi::gltf gmi_toml gmi_qhull)
 if(gmi_toml_impl)  # TOML_IMPLEMENTATION must reach that file only: outside the unity batches

@@ -15,6 +15,7 @@
 #include "gmi/bvh/document.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
+#include "gmi/interp/character.hpp"
 #include "gmi/runtime/extract.hpp"
 #include "gmi/runtime/kernel_series.hpp"
 #include "gmi/runtime/reliability_grid.hpp"
@@ -378,6 +379,13 @@ Service::Service(std::shared_ptr<const Model> model,
                  {"max_extrapolation", limits::kMaxExtrapolation}};
   summary_ = j.dump(-1, ' ', false, json::error_handler_t::replace);
   model_bytes_ = m.serialize();
+  // The model's character, made once (the samples' skinned mesh re-read from their glTF files, or
+  // the generated body); a skeleton without a bone to put a body on has none (404).
+  try {
+    character_ = model_character(m).glb;
+  } catch (const Error& e) {
+    character_error_ = e.what();
+  }
 }
 
 Reply Service::model_summary() const {
@@ -393,6 +401,16 @@ Reply Service::model_file() const {
   return r;
 }
 
+Reply Service::character_file() const {
+  if (character_.empty())
+    return error_reply(404, "character", "the model has no character: " + character_error_,
+                       "the page draws its skeleton");
+  Reply r;
+  r.content_type = "model/gltf-binary";
+  r.body = character_;
+  return r;
+}
+
 Reply Service::handle(std::string_view method, std::string_view target, std::string_view body) {
   try {
     if (target.size() > limits::kMaxTargetBytes)
@@ -405,6 +423,7 @@ Reply Service::handle(std::string_view method, std::string_view target, std::str
       };
       static constexpr Route routes[] = {{"/api/model", "GET"},
                                          {"/api/model.gmi", "GET"},
+                                         {"/api/character.glb", "GET"},
                                          {"/api/synthesize", "POST"},
                                          {"/api/weights", "POST"},
                                          {"/api/grid", "POST"},
@@ -420,13 +439,15 @@ Reply Service::handle(std::string_view method, std::string_view target, std::str
         }
         if (path == "/api/model") return model_summary();
         if (path == "/api/model.gmi") return model_file();
+        if (path == "/api/character.glb") return character_file();
         if (path == "/api/synthesize") return synthesize(body);
         if (path == "/api/weights") return weights(body);
         if (path == "/api/grid") return grid(body);
         return variogram(body);
       }
       return error_reply(404, "target", "no API route '" + printable(path.substr(0, 200)) + "'",
-                         "routes: /api/model, /api/model.gmi, /api/synthesize, /api/weights, "
+                         "routes: /api/model, /api/model.gmi, /api/character.glb, /api/synthesize, "
+                         "/api/weights, "
                          "/api/grid, "
                          "/api/variogram");
     }

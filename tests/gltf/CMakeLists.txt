@@ -51,11 +51,32 @@ if(TARGET gmi)
   gmi_cli_test(NAME cli.gltf.outside_folder ARGS convert ${PROJECT_SOURCE_DIR}/tests/data/gltf/bad/outside.gltf ${_g}/never2.bvh
                RC 1 STDERR_ONE_LINE STDERR_RE "outside.gltf: buffer uri names '[^']*', outside the glTF file's folder"
                ABSENT ${_g}/never2.bvh LABELS gltf)
+  # gmi character: the generated body of a BVH model, Blender's mesh of a model built from its
+  # skinned fixture (tests/data/gltf/skinned_model.toml, cm), and a refusal.
+  set(_c ${CMAKE_CURRENT_BINARY_DIR}/cli_character)
+  gmi_cli_test(NAME cli.gltf.character ARGS character ${PROJECT_BINARY_DIR}/tests/interp/cli_interp/m.gmi
+                    -o ${_c}/body.glb --scale 0.01
+               CLEAN ${_c} STDOUT_RE "wrote [^\n]*body.glb: the generated body, 22 joints, rest pose, 0.01 metres per model unit"
+               EXISTS ${_c}/body.glb
+               LABELS gltf PROPERTIES FIXTURES_REQUIRED cli_interp_model FIXTURES_SETUP cli_gltf_character)
+  gmi_cli_test(NAME cli.gltf.character_model ARGS build ${PROJECT_SOURCE_DIR}/tests/data/gltf/skinned_model.toml
+                    -q -o ${_c}_skinned/skinned.gmi
+               CLEAN ${_c}_skinned EXISTS ${_c}_skinned/skinned.gmi
+               LABELS gltf PROPERTIES FIXTURES_SETUP cli_gltf_skinned_model)
+  gmi_cli_test(NAME cli.gltf.character_skinned ARGS character ${_c}_skinned/skinned.gmi -o ${_c}_skinned/skinned.gltf
+               STDOUT_RE "wrote [^\n]*skinned.gltf: the samples' skinned mesh, 4 joints, rest pose, 0.01 metres per model unit"
+               EXISTS ${_c}_skinned/skinned.gltf
+               LABELS gltf PROPERTIES FIXTURES_REQUIRED cli_gltf_skinned_model FIXTURES_SETUP cli_gltf_character)
+  gmi_cli_test(NAME cli.gltf.character_not_gltf ARGS character ${PROJECT_BINARY_DIR}/tests/interp/cli_interp/m.gmi
+                    -o ${_c}_never/body.bvh
+               RC 1 STDERR_ONE_LINE STDERR_RE "--output: '[^']*body.bvh' is not a .glb or .gltf file"
+               ABSENT ${_c}_never/body.bvh LABELS gltf PROPERTIES FIXTURES_REQUIRED cli_interp_model)
   if(NOT GMI_SANITIZE)
     add_test(NAME cli.gltf.validator
              COMMAND ${GMI_NODE_FOR_TESTS} ${PROJECT_BINARY_DIR}/web/node/tests/gltf_check.mjs validate
-                     ${_g}/walk.glb ${_g}/walk.gltf ${_g}/walk30.glb ${_g}_synth/synth.glb)
+                     ${_g}/walk.glb ${_g}/walk.gltf ${_g}/walk30.glb ${_g}_synth/synth.glb
+                     ${_c}/body.glb ${_c}_skinned/skinned.gltf)
     set_tests_properties(cli.gltf.validator PROPERTIES LABELS "cli;gltf"
-                         FIXTURES_REQUIRED "cli_gltf_walk;cli_gltf_files;cli_gltf_synth")
+                         FIXTURES_REQUIRED "cli_gltf_walk;cli_gltf_files;cli_gltf_synth;cli_gltf_character")
   endif()
 endif()

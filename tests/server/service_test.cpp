@@ -18,6 +18,8 @@
 #include "gmi/bvh/document.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/gen/family.hpp"
+#include "gmi/gltf/gltf.hpp"
+#include "gmi/interp/character.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/server/limits.hpp"
@@ -113,6 +115,28 @@ TEST(ServerApi, ModelFileLoadsBackAsTheServedModel) {
   EXPECT_EQ(back->controls(), m.controls());
   EXPECT_EQ(back->serialize(), m.serialize());
   expect_error(service().handle("POST", "/api/model.gmi", ""), 405, "method");
+}
+
+// GET /api/character.glb: the model's character (here the generated body of the reaching
+// family's BVH skeleton), a GLB with one skin over every joint, one mesh, no animation; the bytes
+// of gmi::model_character (what `gmi character` writes).
+TEST(ServerApi, CharacterIsTheModelsSkinnedBody) {
+  const auto& m = *model();
+  const Reply r = service().handle("GET", "/api/character.glb", "");
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.content_type, "model/gltf-binary");
+  EXPECT_EQ(r.body, gmi::model_character(m).glb);
+  ASSERT_GT(r.body.size(), 12u);
+  EXPECT_EQ(r.body.substr(0, 4), "glTF");
+  const auto file = gmi::test::scratch("server_character") / "character.glb";
+  std::ofstream(file, std::ios::binary) << r.body;
+  const gmi::gltf::FileInfo fi = gmi::gltf::info(file);
+  EXPECT_EQ(fi.generator, "gmi");
+  EXPECT_EQ(fi.meshes, 1);
+  ASSERT_EQ(fi.skins, 1);
+  EXPECT_EQ(fi.skin_joints[0], m.skeleton()->size());
+  EXPECT_TRUE(fi.animations.empty());
+  expect_error(service().handle("POST", "/api/character.glb", ""), 405, "method");
 }
 
 TEST(ServerApi, SynthesizeAtASampleGivesRhoOneAndOneHotWeights) {

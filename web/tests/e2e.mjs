@@ -15,6 +15,12 @@
 //   node e2e.mjs --gmi GMI --model M.gmi --page DIR --chromium /usr/bin/chromium --out DIR
 //                --reference gmi_page_reference [--controls 20]
 //                [--screenshot FILE] [--latency-moves 30] [--latency-playing 1] [--walk-data DIR]
+//                [--gltf-fixtures DIR] [--character-screenshot FILE]
+// The character (web/character.js): the page draws api/character.glb (`gmi character`'s file in
+// the static folder, gmi serve's own), its bones where the runtime's forward kinematics puts the
+// joints (1e-5 of the body height), visible in the screenshot; ?character= a missing file keeps
+// the skeleton, a bad .glb is refused with one line; with --gltf-fixtures, a model built from
+// Blender's skinned fixture (tests/data/gltf/skinned_model.toml, cm) draws Blender's mesh.
 import { chromium } from 'playwright-core';
 import { execFileSync } from 'node:child_process';
 import { copyFileSync, cpSync, mkdtempSync, mkdirSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
@@ -34,6 +40,67 @@ function check(ok, what, detail = '') {
   if (!ok) failures++;
 }
 const near = (a, b, tol) => Math.abs(a - b) <= tol;
+
+// The character's bones against the runtime's joints at `frames` (fractions of the motion): the
+// largest distance over the matched joints, relative to the body height (the up extent of the
+// joints at frame 0), and how many joints have a node.
+async function characterAgrees(page, fractions) {
+  return page.evaluate((fr) => {
+    const s = window.gmi.state, m = s.motion, J = m.joints, up = s.model.skeleton.up === 'z' ? 2 : 1;
+    let lo = Infinity, hi = -Infinity;
+    for (let j = 0; j < J; ++j) { lo = Math.min(lo, m.positions[0][3 * j + up]); hi = Math.max(hi, m.positions[0][3 * j + up]); }
+    let worst = 0, matched = 0;
+    for (const x of fr) {
+      const f = Math.round(x * (m.frames - 1));
+      window.gmi.showFrame(f);
+      const c = window.gmi.characterPose();
+      matched = c.matched;
+      for (let k = 0; k < 3 * J; ++k)
+        if (!Number.isNaN(c.positions[k])) worst = Math.max(worst, Math.abs(c.positions[k] - m.positions[f][k]));
+    }
+    return { worst, height: hi - lo, relative: worst / (hi - lo), matched, joints: J };
+  }, fractions);
+}
+
+// The character's pixels: two screenshots of the joints' box on the canvas, the skeleton hidden,
+// with the mesh and without; the share of pixels that differ (more than 24 in a channel).
+async function meshPixels(page, file) {
+  const box = await page.evaluate(() => {
+    const s = window.gmi.state, J = s.motion.joints, r = document.querySelector('#view canvas').getBoundingClientRect();
+    let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
+    for (let j = 0; j < J; ++j) {
+      const [x, y] = window.gmi.projectJoint(j);
+      const px = r.left + (x + 1) / 2 * r.width, py = r.top + (1 - y) / 2 * r.height;
+      x0 = Math.min(x0, px); x1 = Math.max(x1, px); y0 = Math.min(y0, py); y1 = Math.max(y1, py);
+    }
+    const m = 0.1 * Math.max(x1 - x0, y1 - y0);
+    x0 = Math.max(r.left, x0 - m); y0 = Math.max(r.top, y0 - m);
+    x1 = Math.min(r.right, x1 + m); y1 = Math.min(r.bottom, y1 + m);
+    return { x: Math.floor(x0), y: Math.floor(y0), width: Math.ceil(x1 - x0), height: Math.ceil(y1 - y0) };
+  });
+  await page.locator('#show-skeleton').uncheck();
+  await page.locator('#show-mesh').check();
+  if (file) await page.screenshot({ path: file });
+  const on = await page.screenshot({ clip: box });
+  await page.locator('#show-mesh').uncheck();
+  const off = await page.screenshot({ clip: box });
+  await page.locator('#show-mesh').check();
+  const share = await page.evaluate(async ([a, b]) => {
+    const pixels = async (b64) => {
+      const img = await createImageBitmap(await (await fetch('data:image/png;base64,' + b64)).blob());
+      const c = new OffscreenCanvas(img.width, img.height);
+      const ctx = c.getContext('2d');
+      ctx.drawImage(img, 0, 0);
+      return ctx.getImageData(0, 0, img.width, img.height).data;
+    };
+    const pa = await pixels(a), pb = await pixels(b);
+    let differ = 0;
+    for (let i = 0; i < pa.length; i += 4)
+      if (Math.abs(pa[i] - pb[i]) > 24 || Math.abs(pa[i + 1] - pb[i + 1]) > 24 || Math.abs(pa[i + 2] - pb[i + 2]) > 24) differ++;
+    return differ / (pa.length / 4);
+  }, [on.toString('base64'), off.toString('base64')]);
+  return { share, box };
+}
 
 // A minimal BVH reader: the channel count from the hierarchy, then the frame table.
 function parseBvh(text) {
@@ -60,14 +127,25 @@ copyFileSync(args.model, path.join(staticDir, 'api', 'model.gmi'));
 const small = path.join(args.out, 'small');
 execFileSync(args.gmi, ['generate', 'reach', '--samples', '6', '--seed', '2', '-q', '-o', path.join(small, 'fam')]);
 execFileSync(args.gmi, ['build', path.join(small, 'fam', 'reach.toml'), '-q', '-o', path.join(staticDir, 'other.gmi')]);
+// The model's character where `make page` writes it, a file that is no glTF, and with
+// --gltf-fixtures a model on Blender's skinned fixture with its character and three.js' leg
+// (whose bones are no joint of the reaching model).
+execFileSync(args.gmi, ['character', args.model, '-o', path.join(staticDir, 'api', 'character.glb')]);
+writeFileSync(path.join(staticDir, 'bad.glb'), Buffer.concat([Buffer.from('glTF'), Buffer.alloc(60, 7)]));
+if (args['gltf-fixtures']) {
+  execFileSync(args.gmi, ['build', path.join(args['gltf-fixtures'], 'skinned_model.toml'), '-q', '-o', path.join(staticDir, 'skinned.gmi')]);
+  execFileSync(args.gmi, ['character', path.join(staticDir, 'skinned.gmi'), '-o', path.join(staticDir, 'skinned.glb')]);
+  copyFileSync(path.join(args['gltf-fixtures'], 'three_skinned.glb'), path.join(staticDir, 'leg.glb'));
+}
 const staticServer = await startStatic(staticDir);
 
 // Page weight: the module and the scripts the page loads.
 function pageWeight(dir) {
   let total = 0;
   const parts = {};
-  for (const f of ['gmi_runtime.wasm', 'gmi_runtime.mjs', 'app.js', 'runtime.js', 'grid_worker.js', 'index.html', 'style.css',
-    'vendor/three.module.js', 'vendor/three.core.js', 'vendor/addons/controls/OrbitControls.js']) {
+  for (const f of ['gmi_runtime.wasm', 'gmi_runtime.mjs', 'app.js', 'runtime.js', 'character.js', 'grid_worker.js', 'index.html', 'style.css',
+    'vendor/three.module.js', 'vendor/three.core.js', 'vendor/addons/controls/OrbitControls.js',
+    'vendor/addons/loaders/GLTFLoader.js', 'vendor/addons/utils/BufferGeometryUtils.js', 'vendor/addons/utils/SkeletonUtils.js']) {
     const n = statSync(path.join(dir, f)).size;
     parts[f] = n;
     total += n;
@@ -148,12 +226,61 @@ try {
   process.stdout.write(execFileSync(args.reference, ['--time', args.model],
     { input: controls.map((c) => c.map((x) => x.toPrecision(17)).join(',')).join('\n') + '\n' }));
 
+  // The character: api/character.glb (gmi character's file, the generated body), drawn on the
+  // runtime's pose, visible; the skeleton still there behind a toggle.
+  const ch = await page.evaluate(() => window.gmi.characterPose());
+  check(ch && ch.source === 'api/character.glb' && ch.matched === sm.model.skeleton.joints.length && ch.visible && !ch.skeletonVisible,
+    'without a server: the page draws api/character.glb, every joint matched, the skeleton hidden',
+    ch ? `${ch.matched} of ${sm.model.skeleton.joints.length} joints, ${ch.unitsPerMetre} units per metre, materials ${ch.materials}` : 'no character');
+  const chAgree = await characterAgrees(page, [0, 0.5, 0.8, 1]);
+  check(chAgree.relative <= 1e-5, 'the character\'s bones are the runtime\'s joints (4 frames)',
+    `largest distance ${chAgree.worst.toExponential(2)} = ${chAgree.relative.toExponential(2)} of the body height`);
+  const px = await meshPixels(page, null);
+  check(px.share >= 0.05, 'the character\'s mesh is drawn where its joints are',
+    `${(100 * px.share).toFixed(1)}% of the ${px.box.width} x ${px.box.height} px around the joints change with the mesh`);
+  await page.locator('#show-skeleton').check();
+  const both = await page.evaluate(() => window.gmi.characterPose());
+  check(both.visible && both.skeletonVisible, 'the skeleton toggle draws the skeleton with the mesh');
+
+  // A .glb that is no glTF, and one whose bones are no joint of the model: refused with one line,
+  // the character drawn stays and the page keeps synthesizing.
+  for (const [file, expect] of [['bad.glb', 'bad.glb: not a glTF character: '], ...(args['gltf-fixtures'] ? [['leg.glb', 'leg.glb: none of its skin\'s bones is named like a joint of the model']] : [])]) {
+    await page.evaluate(async (f) => {
+      const bytes = await (await fetch(f)).arrayBuffer();
+      const dt = new DataTransfer();
+      dt.items.add(new File([bytes], f));
+      document.body.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }, file);
+    await page.waitForFunction(() => !document.getElementById('error').hidden);
+    const bad = await page.evaluate(() => ({ error: document.getElementById('error').textContent, ch: window.gmi.characterPose() }));
+    check(bad.error.startsWith(expect) && !bad.error.includes('\n') && bad.ch && bad.ch.source === 'api/character.glb',
+      `a dropped ${file} is refused with one line, the character kept`, bad.error);
+  }
+  const before = await page.evaluate(() => window.gmi.state.requests);
+  await page.locator('#sliders input[data-axis="0"]').fill(String(sm.model.lower[0] + 0.3 * (sm.model.upper[0] - sm.model.lower[0])));
+  await page.waitForFunction(() => window.gmi.idle());
+  const after = await page.evaluate(() => ({ requests: window.gmi.state.requests, error: !document.getElementById('error').hidden }));
+  const afterAgree = await characterAgrees(page, [0.8]);
+  check(after.requests > before && !after.error && afterAgree.relative <= 1e-5, 'after a refused .glb the page synthesizes and the character follows',
+    `${after.requests - before} syntheses, bones ${afterAgree.relative.toExponential(2)} of the height`);
+
   // ?model=URL, the file picker, a dropped file; a file that is no model leaves the open one.
-  await page.goto(staticServer.url + '?model=other.gmi');
+  // With ?character= a file that is not there: one line, the skeleton drawn.
+  await page.goto(staticServer.url + '?model=other.gmi&character=missing.glb');
   await page.evaluate(() => window.gmi.ready);
   await page.evaluate(() => window.gmi.setPlaying(false));
   const other = await page.evaluate(() => ({ samples: window.gmi.state.model.samples, source: window.gmi.state.source }));
   check(other.samples === 6 && other.source === 'other.gmi', '?model=URL opens that model', JSON.stringify(other));
+  const missing = await page.evaluate(() => ({ error: document.getElementById('error').textContent, ch: window.gmi.characterPose(),
+    skeleton: window.gmi.skeletonVisible(), motion: !!window.gmi.state.motion }));
+  check(missing.error.startsWith('missing.glb: 404') && !missing.ch && missing.skeleton && missing.motion,
+    '?character= a missing file: one line, the skeleton drawn', missing.error);
+  // The one failed request and the browser's line about it are this check's own.
+  const f404 = failed.indexOf(`404 ${staticServer.url}missing.glb`);
+  const e404 = pageErrors.findIndex((e) => e.includes('status of 404'));
+  check(f404 >= 0 && e404 >= 0, 'the missing character was asked for (404)', failed.concat(pageErrors).join(' | '));
+  if (f404 >= 0) failed.splice(f404, 1);
+  if (e404 >= 0) pageErrors.splice(e404, 1);
   await page.setInputFiles('#open', args.model);
   await page.waitForFunction(() => window.gmi.state.source === 'reach.gmi');
   const picked = await page.evaluate(() => ({ samples: window.gmi.state.model.samples, frames: window.gmi.state.motion.frames }));
@@ -172,6 +299,31 @@ try {
   const refused = await page.evaluate(() => ({ error: document.getElementById('error').textContent, samples: window.gmi.state.model.samples, source: window.gmi.state.source }));
   check(refused.samples === 6 && refused.source === 'dropped.gmi' && refused.error.startsWith('not-a-model.gmi: '),
     'a file that is no model is refused with its message, the open model kept', refused.error);
+  // A model on Blender's skinned fixture (cm; its glTF in metres), dropped, then its character
+  // (gmi character's file) dropped: Blender's mesh, 100 model units per metre, on the runtime's
+  // joints.
+  if (args['gltf-fixtures']) {
+    for (const f of ['skinned.gmi', 'skinned.glb']) {
+      await page.evaluate(async (name) => {
+        const bytes = await (await fetch(name)).arrayBuffer();
+        const dt = new DataTransfer();
+        dt.items.add(new File([bytes], name));
+        document.body.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+      }, f);
+      await page.waitForFunction((name) => window.gmi.state.source === name || window.gmi.characterPose()?.source === name, f);
+    }
+    const sk = await page.evaluate(() => window.gmi.characterPose());
+    check(sk && sk.matched === 4 && sk.materials.includes('Skin') && near(sk.unitsPerMetre, 100, 1e-4),
+      'the skinned fixture\'s model draws Blender\'s mesh (material Skin), at 100 cm per metre',
+      sk ? `${sk.matched} joints, materials ${sk.materials}, ${sk.unitsPerMetre} units per metre` : 'no character');
+    const skAgree = await characterAgrees(page, [0, 0.25, 0.5, 0.75, 1]);
+    check(skAgree.relative <= 1e-5, 'Blender\'s bones are the runtime\'s joints (5 frames)',
+      `largest distance ${skAgree.worst.toExponential(2)} cm = ${skAgree.relative.toExponential(2)} of the body height`);
+    await page.evaluate(() => window.gmi.showFrame(Math.round(0.5 * (window.gmi.state.motion.frames - 1))));
+    const skPx = await meshPixels(page, args['character-screenshot'] ?? path.join(args.out, 'character-blender.png'));
+    check(skPx.share >= 0.05, 'Blender\'s mesh is drawn where its joints are',
+      `${(100 * skPx.share).toFixed(1)}% of the ${skPx.box.width} x ${skPx.box.height} px around the joints change with the mesh`);
+  }
   check(pageErrors.length === 0 && failed.length === 0, 'without a server: no error in the page, no failed request',
     pageErrors.concat(failed).join(' | '));
   pageErrors.length = 0;
@@ -185,6 +337,13 @@ try {
   const model = await page.evaluate(() => window.gmi.state.model);
   check(model && model.samples > 0, 'page loaded the model', `${model.samples} samples, axes ${model.axes.join(', ')}`);
   check(typeof model.p === 'number' && model.p > 0 && model.p <= 2, 'the API gives p as a number', JSON.stringify(model.p));
+  // gmi serve's character: the bytes `gmi character` writes, drawn on the runtime's joints.
+  const served = Buffer.from(await (await fetch(server.url + 'api/character.glb')).arrayBuffer());
+  check(served.equals(readFileSync(path.join(staticDir, 'api', 'character.glb'))), 'gmi serve\'s api/character.glb is gmi character\'s file', `${served.length} bytes`);
+  const sch = await page.evaluate(() => window.gmi.characterPose());
+  const schAgree = await characterAgrees(page, [0.8]);
+  check(sch && sch.source === 'api/character.glb' && sch.matched === model.skeleton.joints.length && schAgree.relative <= 1e-5,
+    'under gmi serve the page draws its character on the runtime\'s joints', `${schAgree.relative.toExponential(2)} of the height`);
   const webgl = await page.evaluate(() => !!document.querySelector('#view canvas').getContext('webgl2'));
   check(webgl, 'WebGL canvas');
   // Paused at 80% of the motion (the reach is under way; frame 0 is the same standing pose for
@@ -387,6 +546,10 @@ try {
         }
         return { out, worst };
       }, frames);
+      const wch = await page.evaluate(() => window.gmi.characterPose());
+      const wAgree = await characterAgrees(page, [0, 0.3, 0.6, 1]);
+      check(wch && wch.matched === wAgree.joints && wAgree.relative <= 1e-5, 'the Bandai walk\'s generated body: every joint, on the runtime\'s joints (4 frames)',
+        `${wch ? wch.matched : 0} of ${wAgree.joints} joints, largest distance ${wAgree.worst.toExponential(2)} = ${wAgree.relative.toExponential(2)} of the body height`);
       check(out < 0, 'the camera keeps the walking body root in view', `${frames} frames, largest |NDC| ${worst.toFixed(3)}${out >= 0 ? `, out of view from frame ${out}` : ''}`);
       const w = await page.evaluate(() => ({ marked: window.gmi.markedTarget(), target: window.gmi.state.motion.target }));
       check(w.target && w.marked && near(w.marked[0], w.target[0], 1e-6) && near(w.marked[2], w.target[2], 1e-6),

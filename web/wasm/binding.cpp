@@ -224,6 +224,15 @@ class Runtime {
   val positions() const { return view(positions_); }  // frames x joints x 3, global, file units
   val rotations() const { return view(rotations_); }  // frames x joints x 4, local (x, y, z, w)
   val root() const { return view(root_); }            // frames x 3, the root's local translation
+  // Every joint's local translation of the last motion (frames x joints x 3, file units), filled
+  // on this call: the page's character drives its bones with them (web/character.js).
+  val translations() {
+    const std::size_t n = motion_ ? motion_->translations.size() : 0;
+    translations_.resize(3 * n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a) translations_[3 * i + a] = motion_->translations[i][a];
+    return view(translations_);
+  }
   val aligned_frame() const { return view(aligned_); }      // frames
   // rho per aligned frame of the last synthesized control (computed on this call).
   val rho_per_frame() {
@@ -264,6 +273,7 @@ class Runtime {
   double rho_ = 0, excess_ = 0;
   bool length_clamped_ = false;
   std::vector<double> positions_, rotations_, root_, rho_per_frame_, weights_, target_;
+  std::vector<double> translations_;
   std::vector<int> aligned_;
   std::vector<int> contacts_[2];
   int contact_joint_[2] = {-1, -1};
@@ -290,6 +300,7 @@ EMSCRIPTEN_BINDINGS(gmi_runtime) {
       .function("positions", &Runtime::positions)
       .function("rotations", &Runtime::rotations)
       .function("root", &Runtime::root)
+      .function("translations", &Runtime::translations)
       .function("alignedFrame", &Runtime::aligned_frame)
       .function("rhoPerFrame", &Runtime::rho_per_frame)
       .function("weights", &Runtime::weights)

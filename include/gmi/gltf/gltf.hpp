@@ -89,4 +89,12 @@ std::string write(const Motion& motion, bool binary, const WriteOptions& options
 void save(const Motion& motion, const std::filesystem::path& path,
           const WriteOptions& options = {});
 
+// The character alone, in its rest pose and without an animation (docs/gltf.md, "The model's
+// character"): options.character's file as it was read (its nodes' own transforms, the skinned
+// mesh nodes moved to the scene's root as write() does) when its joints are the skeleton's, else
+// the skeleton's nodes at their offsets with identity rotations and the generated body skinned to
+// them, lengths times options.scale. Throws gmi::Error ("glTF output: ...") when the skeleton has
+// no bone of positive length to put a body on.
+std::string write_character(const Skeleton& skeleton, bool binary, const WriteOptions& options = {});
+
 }  // namespace gmi::gltf

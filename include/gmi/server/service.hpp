@@ -5,6 +5,7 @@
 // Service::handle.
 //
 // Routes (docs/serve.md has every field):
+//   GET  /api/character.glb  the model's character (GLB: skinned mesh or generated body)
 //   GET  /api/model       the model summary: axes, units, bounds, samples and their control
 //   vectors,
 //                         mode, frame rate, skeleton (names, parents, body root, feet)
@@ -114,6 +115,9 @@ class Service {
   Reply model_summary() const;
   // The model's file (Model::serialize), which the page loads into its WebAssembly runtime.
   Reply model_file() const;
+  // The model's character as a GLB (gmi::model_character: the samples' skinned mesh or the
+  // generated body, rest pose, metres), which the page draws; 404 when it has none.
+  Reply character_file() const;
   Reply synthesize(std::string_view body);
   Reply weights(std::string_view body);
   Reply grid(std::string_view body) const;
@@ -128,6 +132,8 @@ class Service {
   std::optional<StaticFiles> static_;
   std::string summary_;      // the model summary's JSON, made once
   std::string model_bytes_;  // the model's file, made once
+  std::string character_;    // the model's character (GLB), made once; empty when it has none
+  std::string character_error_;  // why it has none
 };
 
 // The JSON error body for `status`: {"error": {"field": ..., "message": ..., "hint": ...}}.
