@@ -73,14 +73,21 @@ export class Character {
       throw new Error(`${source}: none of its skin's bones is named like a joint of the model ` +
         `(the model's joints: ${names.slice(0, 6).join(', ')}${names.length > 6 ? ', ...' : ''})`);
     this.skinnedMeshes = skinned;
-    // Units per metre: the model's bone lengths (frame 0's local translations of the joints below
-    // a matched parent) over the file's (its nodes' rest world positions).
-    const T = motion.translations;
+    // Units per metre: the model's bone lengths (the local translations of the joints below a
+    // matched parent that stay the same over the motion: bones, not a moving body root) over the
+    // file's (its nodes' rest world positions).
+    const T = motion.translations, J = names.length;
+    const fixed = (j) => {
+      for (let f = 1; f < motion.frames; ++f)
+        for (let c = 0; c < 3; ++c)
+          if (Math.abs(T[3 * (f * J + j) + c] - T[3 * j + c]) > 1e-9 * (1 + Math.abs(T[3 * j + c]))) return false;
+      return true;
+    };
     const a = new THREE.Vector3(), b = new THREE.Vector3();
     let modelLength = 0, fileLength = 0;
     for (let j = 0; j < names.length; ++j) {
       const p = this.parents[j];
-      if (p < 0 || !this.jointNode[j] || !this.jointNode[p]) continue;
+      if (p < 0 || !this.jointNode[j] || !this.jointNode[p] || !fixed(j)) continue;
       modelLength += Math.hypot(T[3 * j], T[3 * j + 1], T[3 * j + 2]);
       this.jointNode[j].object.getWorldPosition(a);
       this.jointNode[p].object.getWorldPosition(b);

@@ -188,8 +188,11 @@ void add_box(const Vec3& a, const Vec3& b, double w, int bone, std::vector<float
 // bone (joint to child joint, joint to end site) skinned to the joint it hangs from. Returns
 // false when the skeleton has no bone of positive length.
 bool add_body(tinygltf::Model& g, Buffers& b, const Skeleton& s, const ToGltf& to,
-              const std::vector<int>& joint_node) {
+              const std::vector<int>& joint_node, int body_root = 0) {
   const int n = s.size();
+  std::vector<bool> above(static_cast<std::size_t>(n), false);  // the body root's ancestors
+  if (body_root > 0 && body_root < n)
+    for (int j = s.parent(body_root); j >= 0; j = s.parent(j)) above[static_cast<std::size_t>(j)] = true;
   std::vector<Vec3> rest(static_cast<std::size_t>(n));
   for (int j = 0; j < n; ++j)
     rest[static_cast<std::size_t>(j)] =
@@ -197,7 +200,8 @@ bool add_body(tinygltf::Model& g, Buffers& b, const Skeleton& s, const ToGltf& t
         (s.parent(j) >= 0 ? rest[static_cast<std::size_t>(s.parent(j))] : Vec3::Zero());
   std::vector<std::pair<Vec3, std::pair<Vec3, int>>> bones;  // (from, (to, joint))
   for (int j = 0; j < n; ++j) {
-    if (s.parent(j) >= 0)
+    if (above[static_cast<std::size_t>(j)]) continue;  // no box hangs from it
+    if (s.parent(j) >= 0 && !above[static_cast<std::size_t>(s.parent(j))])
       bones.push_back({rest[static_cast<std::size_t>(s.parent(j))],
                        {rest[static_cast<std::size_t>(j)], s.parent(j)}});
     if (s.joint(j).has_end_site)
@@ -434,7 +438,7 @@ std::string write_character(const Skeleton& s, bool binary, const WriteOptions& 
     std::vector<int> joint_node;
     g = fresh_model(rest, to, joint_node);
     Buffers b(g, 0);
-    if (!add_body(g, b, s, to, joint_node))
+    if (!add_body(g, b, s, to, joint_node, options.body_root))
       fail("glTF output", "the skeleton has no bone of positive length to put a body on");
   }
   return bytes_of(g, binary);

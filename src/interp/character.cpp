@@ -9,6 +9,7 @@ namespace gmi {
 ModelCharacter model_character(const Model& model, bool binary, double scale) {
   ModelCharacter out;
   gltf::WriteOptions wo;
+  wo.body_root = model.body_root();  // no box from a static root to the body
   try {
     const Manifest m = parse_manifest(model.manifest_text(), model.manifest_path());
     wo.scale = 1.0 / units_per_metre(m.length_unit);

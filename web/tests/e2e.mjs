@@ -235,9 +235,7 @@ try {
   const chAgree = await characterAgrees(page, [0, 0.5, 0.8, 1]);
   check(chAgree.relative <= 1e-5, 'the character\'s bones are the runtime\'s joints (4 frames)',
     `largest distance ${chAgree.worst.toExponential(2)} = ${chAgree.relative.toExponential(2)} of the body height`);
-  const px = await meshPixels(page, null);
-  check(px.share >= 0.05, 'the character\'s mesh is drawn where its joints are',
-    `${(100 * px.share).toFixed(1)}% of the ${px.box.width} x ${px.box.height} px around the joints change with the mesh`);
+  // (Its pixels are measured on Blender's mesh below: two screenshots cost 4 s here.)
   await page.locator('#show-skeleton').check();
   const both = await page.evaluate(() => window.gmi.characterPose());
   check(both.visible && both.skeletonVisible, 'the skeleton toggle draws the skeleton with the mesh');
@@ -320,7 +318,7 @@ try {
     check(skAgree.relative <= 1e-5, 'Blender\'s bones are the runtime\'s joints (5 frames)',
       `largest distance ${skAgree.worst.toExponential(2)} cm = ${skAgree.relative.toExponential(2)} of the body height`);
     await page.evaluate(() => window.gmi.showFrame(Math.round(0.5 * (window.gmi.state.motion.frames - 1))));
-    const skPx = await meshPixels(page, args['character-screenshot'] ?? path.join(args.out, 'character-blender.png'));
+    const skPx = await meshPixels(page, args['character-screenshot']);
     check(skPx.share >= 0.05, 'Blender\'s mesh is drawn where its joints are',
       `${(100 * skPx.share).toFixed(1)}% of the ${skPx.box.width} x ${skPx.box.height} px around the joints change with the mesh`);
   }

@@ -81,6 +81,9 @@ struct WriteOptions {
   // materials instead of the generated body, when its skeleton has the motion's joints.
   std::shared_ptr<const Character> character;
   bool body_mesh = true;  // the generated body (boxes per bone) when there is no character
+  // The generated body's boxes start at this joint: bones hanging from a joint above it (its
+  // ancestors: a static root such as the Bandai clips' joint_Root) get none. 0 = every bone.
+  int body_root = 0;
 };
 
 // The motion as glTF 2.0 bytes: binary (GLB) or JSON with the buffer embedded as a data URI.
