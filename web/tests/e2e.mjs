@@ -235,10 +235,8 @@ try {
   const chAgree = await characterAgrees(page, [0, 0.5, 0.8, 1]);
   check(chAgree.relative <= 1e-5, 'the character\'s bones are the runtime\'s joints (4 frames)',
     `largest distance ${chAgree.worst.toExponential(2)} = ${chAgree.relative.toExponential(2)} of the body height`);
-  // (Its pixels are measured on Blender's mesh below: two screenshots cost 4 s here.)
-  await page.locator('#show-skeleton').check();
-  const both = await page.evaluate(() => window.gmi.characterPose());
-  check(both.visible && both.skeletonVisible, 'the skeleton toggle draws the skeleton with the mesh');
+  // (Its pixels and the skeleton toggle are checked on Blender's mesh below: each screenshot or
+  // click costs the software renderer a second or two.)
 
   // A .glb that is no glTF, and one whose bones are no joint of the model: refused with one line,
   // the character drawn stays and the page keeps synthesizing.
@@ -321,6 +319,9 @@ try {
     const skPx = await meshPixels(page, args['character-screenshot']);
     check(skPx.share >= 0.05, 'Blender\'s mesh is drawn where its joints are',
       `${(100 * skPx.share).toFixed(1)}% of the ${skPx.box.width} x ${skPx.box.height} px around the joints change with the mesh`);
+    await page.locator('#show-skeleton').check();
+    const both = await page.evaluate(() => window.gmi.characterPose());
+    check(both.visible && both.skeletonVisible, 'the skeleton toggle draws the skeleton with the mesh');
   }
   check(pageErrors.length === 0 && failed.length === 0, 'without a server: no error in the page, no failed request',
     pageErrors.concat(failed).join(' | '));
