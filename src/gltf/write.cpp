@@ -416,7 +416,7 @@ std::string write(const Motion& m, bool binary, const WriteOptions& options) {
     g = fresh_model(m, to, joint_node);
     Buffers b(g, 0);
     add_animation(g, b, m, k, joint_node);
-    if (options.body_mesh) add_body(g, b, *m.skeleton, to, joint_node);
+    if (options.body_mesh) add_body(g, b, *m.skeleton, to, joint_node, options.body_root);
   }
   return bytes_of(g, binary);
 }
