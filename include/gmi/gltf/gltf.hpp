@@ -81,6 +81,9 @@ struct WriteOptions {
   // materials instead of the generated body, when its skeleton has the motion's joints.
   std::shared_ptr<const Character> character;
   bool body_mesh = true;  // the generated body (boxes per bone) when there is no character
+  // The generated body's boxes start at this joint: bones hanging from a joint above it (its
+  // ancestors: a static root such as the Bandai clips' joint_Root) get none. 0 = every bone.
+  int body_root = 0;
 };
 
 // The motion as glTF 2.0 bytes: binary (GLB) or JSON with the buffer embedded as a data URI.
@@ -88,5 +91,13 @@ std::string write(const Motion& motion, bool binary, const WriteOptions& options
 // By the extension: .glb binary, .gltf JSON. Atomic (temporary file, then rename).
 void save(const Motion& motion, const std::filesystem::path& path,
           const WriteOptions& options = {});
+
+// The character alone, in its rest pose and without an animation (docs/gltf.md, "The model's
+// character"): options.character's file as it was read (its nodes' own transforms, the skinned
+// mesh nodes moved to the scene's root as write() does) when its joints are the skeleton's, else
+// the skeleton's nodes at their offsets with identity rotations and the generated body skinned to
+// them, lengths times options.scale. Throws gmi::Error ("glTF output: ...") when the skeleton has
+// no bone of positive length to put a body on.
+std::string write_character(const Skeleton& skeleton, bool binary, const WriteOptions& options = {});
 
 }  // namespace gmi::gltf
