@@ -170,13 +170,10 @@ void register_build(CLI::App& app) {
   });
 }
 
-// gmi synth's expected-error line at the target c (of the plain blend when the motion was aimed).
-void print_synth_expected_error(const std::shared_ptr<const Model>& model,
-                                const Eigen::VectorXd& c, bool aimed) {
-  const ErrorModel em(model);
-  Synthesizer synth(model);
-  synth.set_control(c);
-  std::string line = expected_error_line(em, synth);
+// gmi synth's expected-error line for the estimate e (of the plain blend at the target when the
+// motion was aimed).
+void print_synth_expected_error(const Model& model, const ExpectedError& e, bool aimed) {
+  std::string line = expected_error_line(model.error_model(), e, model.mode());
   if (aimed) line.insert(std::string("expected error").size(), " of the plain blend at the target");
   std::printf("%s", line.c_str());
 }
@@ -269,6 +266,7 @@ void register_synth(CLI::App& app) {
     std::string aimed;
     double rho = 1, predicted_length = 0;
     bool clamped = false;
+    ExpectedError expected;
     if (cmd->count("--aim")) {
       Synthesizer synth(model);
       interp::AimSettings as;
@@ -287,17 +285,22 @@ void register_synth(CLI::App& app) {
       rho = synth.reliability();
       predicted_length = synth.predicted_length();
       clamped = synth.length_clamped();
+      // The aimed motion's control is the corrected one; the expected error is the target's.
+      expected = model->error_model().at(synth, c);
     } else {
-      // One synthesis job: the motion, its rho and its length flags in one result.
+      // One synthesis job: the motion, its rho, its expected error and its length flags in one
+      // result.
       SynthesisWorkspace ws(*model);
       SynthesisSettings job;
       job.start = place;
+      job.expected_error = true;
       SynthesisResult r;
       synthesize(*model, c, job, ws, r);
       motion = std::move(r.motion);
       rho = r.rho;
       predicted_length = r.predicted_length;
       clamped = r.length_clamped;
+      expected = r.expected_error;
     }
     if (clamped)
       std::fprintf(stderr,
@@ -325,7 +328,7 @@ void register_synth(CLI::App& app) {
     std::printf("wrote %s: %d frames at %g fps, reliability rho = %.4f\n", output->c_str(),
                 motion.frames, motion.fps(), rho);
     if (!aimed.empty()) std::printf("%s", aimed.c_str());
-    print_synth_expected_error(model, c, !aimed.empty());
+    print_synth_expected_error(*model, expected, !aimed.empty());
   });
 }
 

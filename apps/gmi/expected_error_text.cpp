@@ -37,11 +37,10 @@ std::string calibration_line(const char* what, const eval::ErrorCalibration& c, 
 
 }  // namespace
 
-std::string expected_error_line(const ErrorModel& em, Synthesizer& syn) {
+std::string expected_error_line(const ErrorModel& em, const ExpectedError& e, Mode mode) {
   if (!em.available())
-    return "expected error: none (a " + std::string(to_string(syn.model().mode())) +
+    return "expected error: none (a " + std::string(to_string(mode)) +
            " model has no kriging to calibrate on)\n";
-  const ExpectedError e = em.estimate(syn);
   std::string out = "expected error: " + fmt_interval("pose", e.pose, em.coverage(), "file units");
   if (em.has_control())
     out += ", " + fmt_interval(em.control_measure().c_str(), e.control, em.coverage(),
@@ -75,7 +74,7 @@ std::string loo_calibration_text(const LooResult& loo) {
 
 std::string expected_error_map(std::shared_ptr<const Model> model, interp::ReliabilityGrid& grid,
                                eval::MapFigureSettings& fs) {
-  const ErrorModel em(model);
+  const ErrorModel& em = model->error_model();
   if (!em.available())
     fail("--expected-error", "a " + std::string(to_string(model->mode())) +
                                  " model has no expected error (no kriging to calibrate on)");

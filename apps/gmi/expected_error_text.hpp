@@ -14,8 +14,9 @@
 namespace gmi::cli {
 
 // "expected error: pose 1.87 (80% interval 0.52 to 3.91, file units), control ..." for the
-// synthesizer's current control, or a line saying why there is none (rbf, blend-space, trend).
-std::string expected_error_line(const ErrorModel& em, Synthesizer& syn);
+// estimate e of em (a synthesis job's SynthesisResult::expected_error, or em.estimate), or a line
+// saying why there is none (rbf, blend-space, trend).
+std::string expected_error_line(const ErrorModel& em, const ExpectedError& e, Mode mode);
 
 // gmi eval's leave-one-out calibration: Spearman of the expected errors with the measured ones
 // and the share of the measured errors inside the intervals, beside rho's Spearman.

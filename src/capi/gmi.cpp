@@ -28,7 +28,6 @@ struct gmi_model {
 struct gmi_synth {
   std::shared_ptr<const gmi::Model> model;
   gmi::Synthesizer synth;
-  std::optional<gmi::ErrorModel> errors;  // calibrated on the first gmi_synth_expected_error
   gmi::align::FloorPlacement start;
   double margin = 0.05;
   explicit gmi_synth(std::shared_ptr<const gmi::Model> m) : model(m), synth(std::move(m)) {}
@@ -407,9 +406,9 @@ gmi_status gmi_synth_expected_error(gmi_synth* synth, const double* control, dou
     bool extrapolated = false;
     if (gmi_status s = check_control(synth, control, "gmi_synth_expected_error", &extrapolated))
       return s;
-    if (!synth->errors) synth->errors.emplace(synth->model);
+    // The model's ErrorModel: calibrated on the first call of any handle over the model.
     const gmi::Model& m = *synth->model;
-    const gmi::ExpectedError e = synth->errors->at(
+    const gmi::ExpectedError e = m.error_model().at(
         synth->synth, Eigen::Map<const Eigen::VectorXd>(control, m.dimension()));
     pose[0] = e.pose.expected;
     pose[1] = e.pose.lower;

@@ -65,7 +65,7 @@ ErrorCalibration error_calibration(const Eigen::VectorXd& expected, const Eigen:
 
 std::string expected_error_note(std::shared_ptr<const Model> model, const Eigen::MatrixXd& controls,
                                 const Eigen::VectorXd& actual, const std::string& what) {
-  const ErrorModel em(model);
+  const ErrorModel& em = model->error_model();
   if (!em.available() || !em.has_control() || actual.size() != controls.rows()) return "";
   Synthesizer syn(model);
   const Eigen::Index S = controls.rows();

@@ -209,8 +209,7 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
     LooSample row;
     row.name = samples.names[x];
     row.rho = syn.reliability();
-    const ErrorModel em(model);
-    row.expected = em.at(syn, c);
+    row.expected = model->error_model().at(syn, c);
     row.joint_error = aligned_joint_error(samples, model, x);
     auto t0 = Clock::now();
     Motion m = syn.synthesize(c);
@@ -238,7 +237,7 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
         row.constraint_error =
             (joint_positions(m, fs).row(*j) - joint_positions(captured, fc).row(*j)).norm();
     }
-    if (out.constraint_measure.empty()) out.constraint_measure = em.control_measure();
+    if (out.constraint_measure.empty()) out.constraint_measure = model->error_model().control_measure();
     if (!feet.empty()) {
       row.sliding = foot_sliding(m, feet, sliding);
       pooled += row.sliding;

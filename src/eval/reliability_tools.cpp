@@ -235,7 +235,7 @@ SuggestResult suggest(const Model& model, const SuggestSettings& s) {
     // ErrorAfter's: the expected error now over nu now (0 on a sample), as g above.
     Eigen::VectorXd h;
     if (criterion == SuggestCriterion::ErrorAfter) {
-      const ErrorModel em(borrowed);
+      const ErrorModel& em = model.error_model();
       Eigen::MatrixXd now(points.rows(), 1);
       syn.nus_after(points, model.controls().row(0), now);
       h = Eigen::VectorXd::Zero(points.rows());
@@ -406,7 +406,7 @@ double rho_without(const SampleSet& samples, BuildSettings settings, const std::
   Synthesizer syn(model);
   syn.set_control(samples.controls.row(x).transpose());
   const double rho = syn.reliability();
-  if (expected_error) *expected_error = ErrorModel(model).estimate(syn).pose.expected;
+  if (expected_error) *expected_error = model->error_model().estimate(syn).pose.expected;
   return rho;
 }
 

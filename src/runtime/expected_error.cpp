@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <optional>
 
 #include "gmi/align/root.hpp"
@@ -294,25 +295,33 @@ ErrorInterval ErrorModel::interval(ErrorMethod method, double coverage, double s
   return out;
 }
 
-ExpectedError ErrorModel::estimate(Synthesizer& syn) const {
+ExpectedError ErrorModel::estimate(Synthesizer& syn) const { return estimate(syn.ws_); }
+
+ExpectedError ErrorModel::estimate(SynthesisWorkspace& ws) const {
   ExpectedError out;
+  if (&ws.model() != model_.get())
+    fail("expected error", "the synthesizer is over model '" + printable(ws.model().name()) +
+                               "', not over this ErrorModel's '" + printable(model_->name()) + "'",
+         "estimate with a synthesizer of the same model");
   if (!available_) return out;
   const Model& m = *model_;
-  const int N = m.samples(), T = m.frames();
+  const int T = m.frames();
   double pose_var = 0, frame_var = 0;
-  Eigen::VectorXd b(N), beta = Eigen::VectorXd::Zero(N);
   auto fielded = [](ErrorMethod m) {
     return m == ErrorMethod::Field || m == ErrorMethod::FieldConformal;
   };
   const bool pose_field = fielded(pose_method());
   const bool control_field = has_control_ && fielded(control_method());
   const bool field = pose_field || control_field;
+  Eigen::VectorXd& b = ws.err_b_;
+  Eigen::VectorXd& beta = ws.err_beta_;
+  if (field) beta.setZero();
   for (int t = 0; t < T; ++t) {
-    const double v = syn.nu(t) * m.frame(t).reliability_sill;
+    const double v = ws.nu(t) * m.frame(t).reliability_sill;
     pose_var += v / T;
     if (t == control_frame_) frame_var = v;
     if (field) {
-      syn.weights(t, b);
+      ws.weights(t, b);
       beta += b.cwiseAbs2();
     }
   }
@@ -334,6 +343,29 @@ ExpectedError ErrorModel::estimate(Synthesizer& syn) const {
 ExpectedError ErrorModel::at(Synthesizer& syn, const Eigen::Ref<const Eigen::VectorXd>& c) const {
   syn.set_control(c);
   return estimate(syn);
+}
+
+namespace detail {
+
+struct LazyErrorModel {
+  std::once_flag once;
+  std::unique_ptr<const ErrorModel> model;
+};
+
+std::shared_ptr<LazyErrorModel> new_lazy_error_model() {
+  return std::make_shared<LazyErrorModel>();
+}
+
+}  // namespace detail
+
+const ErrorModel& Model::error_model() const {
+  detail::LazyErrorModel& lazy = *lazy_errors_;
+  // Not owning: the ErrorModel lives inside this model (an owning pointer would be a cycle).
+  std::call_once(lazy.once, [&] {
+    lazy.model = std::make_unique<const ErrorModel>(
+        std::shared_ptr<const Model>(this, [](const Model*) {}));
+  });
+  return *lazy.model;
 }
 
 }  // namespace gmi

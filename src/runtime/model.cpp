@@ -493,6 +493,7 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
 
 void Model::finish() {
   points_ = controls_.array().rowwise() / scales_.transpose().array();
+  lazy_errors_ = detail::new_lazy_error_model();
   if (frame_models_.empty()) return;  // the builder's first call, before the frames
   for (FrameModel& f : frame_models_)
     if (f.reliability_kriging.size() == 0)  // loaded (the builder factors its own)

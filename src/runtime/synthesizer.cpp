@@ -9,6 +9,7 @@
 #include "gmi/core/error.hpp"
 #include "gmi/core/limits.hpp"
 #include "gmi/geostat/kriging.hpp"
+#include "gmi/runtime/expected_error.hpp"
 #include "gmi/runtime/length_bound.hpp"
 #include "gmi/runtime/pose_layout.hpp"
 #include "gmi/runtime/rbf.hpp"
@@ -50,6 +51,8 @@ SynthesisWorkspace::SynthesisWorkspace(const Model& m) : model_(&m) {
   k_ = Eigen::VectorXd::Ones(n_ + 1);
   tmp_ = Eigen::VectorXd::Zero(n_ + 1);
   q_ = Eigen::VectorXd::Zero(c_count_);
+  err_b_ = Eigen::VectorXd::Zero(n_);
+  err_beta_ = Eigen::VectorXd::Zero(n_);
   timeline_.a = Eigen::VectorXd::Zero(m.frames());
   rel_k_ = Eigen::MatrixXd::Zero(n_ + 1, m.frames());
   rel_stamp_.assign(static_cast<std::size_t>(m.frames()), 0);
@@ -359,6 +362,7 @@ void synthesize(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& con
   } else {
     out.weights.resize(0, 0);
   }
+  out.expected_error = settings.expected_error ? model.error_model().estimate(ws) : ExpectedError{};
 }
 
 Motion Synthesizer::synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,

@@ -11,6 +11,7 @@
 
 #include "alloc_counter.hpp"
 #include "gmi/interp/builder.hpp"
+#include "gmi/runtime/expected_error.hpp"
 #include "gmi/runtime/synthesizer.hpp"
 
 namespace {
@@ -104,6 +105,11 @@ TEST_P(SynthesizerNoAlloc, PerFramePathAllocatesNothing) {
   double rho = -1, rho_on = -1, nu = -1, var = -1;
   int frames_between = 0;
   long allocations = -1;
+  // The expected error (calibrated before the guard): the model's, and the residual field's
+  // (which asks the weights of every frame).
+  const gmi::ErrorModel& em = model->error_model();
+  const gmi::ErrorModel field(model, 0.8, gmi::ErrorMethod::Field);
+  gmi::ExpectedError e_model, e_field;
   {
     gmi::test::CountAllocations guard;
     syn.set_control(between);
@@ -116,6 +122,8 @@ TEST_P(SynthesizerNoAlloc, PerFramePathAllocatesNothing) {
     rho = syn.reliability();
     syn.reliability_per_frame(rho_t);
     for (int t = 0; t < T; ++t) nu_t[t] = syn.nu(t);
+    e_model = em.estimate(syn);
+    e_field = field.estimate(syn);
     // Exactly on a sample: gamma(0) = 0 there, the prediction is the sample's own pose vector.
     syn.set_control(on_sample);
     syn.pose_vector(T / 2, q_on);
@@ -125,6 +133,15 @@ TEST_P(SynthesizerNoAlloc, PerFramePathAllocatesNothing) {
   }
   EXPECT_EQ(allocations, 0);
   EXPECT_GT(frames_between, 1);
+  // Between samples a kriging model expects an error > 0 inside its interval (rbf: none).
+  if (em.available()) {
+    EXPECT_GT(e_model.pose.expected, 0);
+    EXPECT_LE(e_model.pose.lower, e_model.pose.expected);
+    EXPECT_GE(e_model.pose.upper, e_model.pose.expected);
+    EXPECT_GT(e_field.pose.expected, 0);
+  } else {
+    EXPECT_TRUE(std::isnan(e_model.pose.expected));
+  }
   EXPECT_NEAR(b.sum(), 1.0, 1e-12);
   EXPECT_GT(nu, 0);
   EXPECT_NEAR(var, nu * model->frame(T / 2).reliability_sill, 1e-12 * var);

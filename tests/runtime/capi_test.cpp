@@ -180,6 +180,29 @@ TEST(CApi, MotionIsTheSynthesizers) {
   EXPECT_LE(pose[1], pose[0]);
   EXPECT_GE(pose[2], pose[0]);
   EXPECT_EQ(gmi_synth_expected_error(cs.s, c, nullptr, ctrl), GMI_ERROR_ARGUMENT);
+  // One computation: a synthesis job asked for the expected error gives the same numbers, from
+  // the model's one ErrorModel (Model::error_model); not asked, NaN.
+  {
+    gmi::SynthesisWorkspace ws(*model);
+    gmi::SynthesisSettings job;
+    job.expected_error = true;
+    gmi::SynthesisResult r;
+    gmi::synthesize(*model, Eigen::Map<const Eigen::VectorXd>(c, 2), job, ws, r);
+    EXPECT_EQ(r.expected_error.pose.expected, pose[0]);
+    EXPECT_EQ(r.expected_error.pose.lower, pose[1]);
+    EXPECT_EQ(r.expected_error.pose.upper, pose[2]);
+    EXPECT_EQ(r.expected_error.control.expected, ctrl[0]);
+    EXPECT_EQ(r.expected_error.control.lower, ctrl[1]);
+    EXPECT_EQ(r.expected_error.control.upper, ctrl[2]);
+    job.expected_error = false;
+    gmi::synthesize(*model, Eigen::Map<const Eigen::VectorXd>(c, 2), job, ws, r);
+    EXPECT_TRUE(std::isnan(r.expected_error.pose.expected));
+    EXPECT_TRUE(std::isnan(r.expected_error.control.upper));
+    // A synthesizer of another model is refused, not read.
+    auto other = gmi::Model::load(kCapiWork / "m.gmi");
+    gmi::Synthesizer theirs(other);
+    EXPECT_THROW(model->error_model().estimate(theirs), gmi::Error);
+  }
 
   // At a sample: rho 1 and the sample's weight 1.
   double at[2];
@@ -196,6 +219,22 @@ TEST(CApi, MotionIsTheSynthesizers) {
 // The motion through the C ABI, written with gmi_write_bvh, is the file gmi synth wrote (the
 // same control and placement: cli.runtime.synth), byte for byte; its positions are that file's
 // forward kinematics to the file's 6 significant digits.
+// Model::error_model is made once per model, whichever thread asks first: every thread gets the
+// same object, calibrated as a fresh ErrorModel is.
+TEST(CApi, ErrorModelIsMadeOncePerModel) {
+  auto model = gmi::Model::load(kCapiWork / "m.gmi");
+  std::vector<const gmi::ErrorModel*> seen(4, nullptr);
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k < seen.size(); ++k)
+    threads.emplace_back([&, k] { seen[k] = &model->error_model(); });
+  for (auto& t : threads) t.join();
+  for (const auto* p : seen) EXPECT_EQ(p, seen[0]);
+  const gmi::ErrorModel fresh(model);
+  ASSERT_TRUE(seen[0]->available());
+  EXPECT_EQ(seen[0]->pose_samples().error, fresh.pose_samples().error);
+  EXPECT_EQ(seen[0]->control_samples().sd, fresh.control_samples().sd);
+}
+
 TEST(CApi, MotionIsGmiSynths) {
   CModel cm;
   CSynth cs(cm.m);

@@ -49,16 +49,8 @@ inline constexpr double kDefaultErrorCoverage = 0.8;
 // "scaled", "conformal", "field", "field-conformal", "auto".
 const char* error_method_name(ErrorMethod m);
 
-struct ErrorInterval {
-  double expected = std::numeric_limits<double>::quiet_NaN();
-  double lower = std::numeric_limits<double>::quiet_NaN();
-  double upper = std::numeric_limits<double>::quiet_NaN();
-};
-
-struct ExpectedError {
-  ErrorInterval pose;
-  ErrorInterval control;  // NaN without an extractor
-};
+// ErrorInterval and ExpectedError, what an estimate answers, are in synthesizer.hpp (a synthesis
+// job's result carries one).
 
 // The split-conformal quantile of `values` at `level` in (0, 1): the k-th smallest with k =
 // ceil(level (n + 1)) for level >= 1/2 and floor(level (n + 1)) below, clamped to 1..n (with n
@@ -76,7 +68,8 @@ struct ErrorSamples {
 
 class ErrorModel {
  public:
-  // Calibrates on the model's samples (closed form). coverage: the interval's, in (0, 1).
+  // Calibrates on the model's samples (closed form). coverage: the interval's, in (0, 1). The
+  // default one of a model is Model::error_model(), made once and kept with it.
   // A model without kriging (rbf, blend-space, trend) has none: available() is false and every
   // estimate NaN. Throws gmi::Error for a coverage outside (0, 1).
   // exponent: k of the power law e = r s^k (1: the error proportional to the kriging standard
@@ -96,9 +89,12 @@ class ErrorModel {
   const ErrorSamples& pose_samples() const { return pose_; }
   const ErrorSamples& control_samples() const { return control_; }
 
-  // At syn's current control (after syn.set_control); syn must be over the same model. Reads
-  // syn's weights and nu (changes nothing else).
+  // At syn's current control (after syn.set_control); syn must be over the same model (else
+  // gmi::Error). Reads syn's weights and nu (changes nothing else). No allocation.
   ExpectedError estimate(Synthesizer& syn) const;
+  // The same at the control of the workspace's last synthesis job (gmi::synthesize, which calls
+  // it when SynthesisSettings::expected_error is set). No allocation.
+  ExpectedError estimate(SynthesisWorkspace& ws) const;
   // set_control(c), then estimate.
   ExpectedError at(Synthesizer& syn, const Eigen::Ref<const Eigen::VectorXd>& c) const;
 

@@ -61,6 +61,11 @@ struct FrameModel {
 };
 
 class ModelBuilder;  // the builder's assembler (builder.cpp): the one writer besides the loader
+class ErrorModel;    // expected_error.hpp
+namespace detail {
+struct LazyErrorModel;  // expected_error.cpp: a once flag and the ErrorModel it makes
+std::shared_ptr<LazyErrorModel> new_lazy_error_model();
+}  // namespace detail
 
 class Model {
  public:
@@ -119,6 +124,12 @@ class Model {
   // prediction that overflows: the model loads, and synthesis refuses it with ModelFault).
   const std::string& length_fault() const { return length_fault_; }
 
+  // The expected error's calibration (expected_error.hpp: ErrorModel with the default coverage,
+  // method and exponent), made on the first call (N syntheses and N x T decoded poses; safe from
+  // any number of threads at once: one of them makes it, the others wait) and kept with the model.
+  // What SynthesisSettings::expected_error, gmi synth, the C ABI, Python and the page read.
+  const ErrorModel& error_model() const;
+
   // Throws gmi::Error when c has the wrong size or is not finite. Returns the largest excess
   // outside the bounds relative to the axis's range (0 inside).
   double check_control(const Eigen::Ref<const Eigen::VectorXd>& c) const;
@@ -167,6 +178,8 @@ class Model {
   std::vector<FrameModel> frame_models_;
   LengthBound length_bound_;
   std::string length_fault_;
+  // error_model()'s, made by finish() (shared_ptr: the type is complete in expected_error.cpp only).
+  std::shared_ptr<detail::LazyErrorModel> lazy_errors_;
 };
 
 // Version 4: the alignment settings are no longer stored (nothing reads them at runtime); the

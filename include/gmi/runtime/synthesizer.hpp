@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -66,6 +67,19 @@ class PoseDecoder {
   Vec3 above_t_{0, 0, 0};
 };
 
+// An expected error and its interval in the model's units (expected_error.hpp, ErrorModel;
+// docs/method.md "Expected error"). NaN when there is none.
+struct ErrorInterval {
+  double expected = std::numeric_limits<double>::quiet_NaN();
+  double lower = std::numeric_limits<double>::quiet_NaN();
+  double upper = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct ExpectedError {
+  ErrorInterval pose;
+  ErrorInterval control;  // NaN without an extractor
+};
+
 // What a synthesis job is asked for besides the control vector.
 struct SynthesisSettings {
   // Where the motion starts: the body root's floor position at frame 0 and the heading of its
@@ -79,6 +93,10 @@ struct SynthesisSettings {
   bool reliability = true;
   // Fill SynthesisResult::weights.
   bool weights = false;
+  // Fill SynthesisResult::expected_error from the model's ErrorModel (Model::error_model: the
+  // calibration is made once per model, on first use; then a job costs T kriging variances more,
+  // and T weights when the control's estimate uses the residual field; no allocation).
+  bool expected_error = false;
 };
 
 // Everything one synthesis job answers.
@@ -98,6 +116,9 @@ struct SynthesisResult {
   bool extrapolated = false;
   // Kernel weights b(c) per aligned frame, N x T (settings.weights; else 0 x 0).
   Eigen::MatrixXd weights;
+  // The expected error at the control and its interval (settings.expected_error and a model with
+  // kriging, Model::error_model().available(); else NaN).
+  ExpectedError expected_error;
 };
 
 // Scratch of synthesis jobs for one model (the model must outlive it): distances, kernel vectors,
@@ -112,6 +133,7 @@ class SynthesisWorkspace {
  private:
   friend class Synthesizer;
   friend class Model;
+  friend class ErrorModel;
   friend void synthesize(const Model&, const Eigen::Ref<const Eigen::VectorXd>&,
                          const SynthesisSettings&, SynthesisWorkspace&, SynthesisResult&);
   // A(t) and what follows from it: the output length and the warp's scale.
@@ -175,6 +197,7 @@ class SynthesisWorkspace {
   int next_slot_ = 0;
   std::vector<Vec3> slot_lt_[2];
   std::vector<Quat> slot_lr_[2];
+  Eigen::VectorXd err_b_, err_beta_;  // N each: the expected error's weights (ErrorModel)
 };
 
 // One synthesis job: the motion for `control` (D entries, axes' units; gmi::Error for a wrong size
@@ -282,6 +305,7 @@ class Synthesizer {
                        Eigen::Index count, Eigen::MatrixXd& dist,
                        std::vector<char>& on_sample) const;
 
+  friend class ErrorModel;
   std::shared_ptr<const Model> model_;
   SynthesisWorkspace ws_;  // the engine, holding the current control's state
   bool foot_lock_ = true;
