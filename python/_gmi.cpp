@@ -35,6 +35,7 @@
 #include "gmi/interp/frame_variogram.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/interp/sample_set.hpp"
+#include "gmi/runtime/expected_error.hpp"
 #include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/bvh_io.hpp"
 
@@ -130,7 +131,13 @@ struct PyMotion {
   Eigen::VectorXd rho_per_frame;
   Eigen::VectorXd control, control_used;
   bool length_clamped = false;
+  // The expected error at the control asked for (runtime/expected_error.hpp): expected, lower,
+  // upper of the pose and of the control (NaN without kriging, without an extractor, from BVH).
+  Eigen::Vector3d expected_pose = Eigen::Vector3d::Constant(kNaN);
+  Eigen::Vector3d expected_control = Eigen::Vector3d::Constant(kNaN);
 };
+
+Eigen::Vector3d interval_of(const ErrorInterval& e) { return {e.expected, e.lower, e.upper}; }
 
 PyMotion from_bvh_motion(Motion m) {
   PyMotion out;
@@ -274,6 +281,11 @@ PyMotion synthesize_one(Synthesizer& synth, const Eigen::VectorXd& c, const Synt
   out.rho_per_frame.resize(synth.model().frames());
   synth.reliability_per_frame(out.rho_per_frame);
   out.body_root = synth.model().body_root();
+  // The model's one ErrorModel (made on the first call); aimed: at the target, as gmi synth.
+  const ErrorModel& em = synth.model().error_model();
+  const ExpectedError e = o.aim >= 0 ? em.at(synth, c) : em.estimate(synth);
+  out.expected_pose = interval_of(e.pose);
+  out.expected_control = interval_of(e.control);
   return out;
 }
 
@@ -375,7 +387,7 @@ void run_parallel(SynthPool& pool, std::size_t count, int threads, std::vector<s
 struct Batch {
   py::object positions = py::none(), rotations = py::none(), translations = py::none();
   py::array_t<int> frames;
-  py::array_t<double> rho, rho_per_frame, control_used;
+  py::array_t<double> rho, rho_per_frame, control_used, expected_pose, expected_control;
   py::array_t<bool> length_clamped;
   py::object paths = py::none();
   py::list errors;
@@ -434,6 +446,12 @@ Batch synthesize_many(const PyModel& self, const py::object& controls, bool posi
   b.rho_per_frame = new_array({static_cast<py::ssize_t>(S), T});
   b.control_used = new_array({static_cast<py::ssize_t>(S), D});
   b.length_clamped = new_array<bool>({static_cast<py::ssize_t>(S)});
+  b.expected_pose = new_array({static_cast<py::ssize_t>(S), 3});
+  b.expected_control = new_array({static_cast<py::ssize_t>(S), 3});
+  double* xp = b.expected_pose.mutable_data();
+  double* xc = b.expected_control.mutable_data();
+  std::fill(xp, xp + 3 * S, kNaN);
+  std::fill(xc, xc + 3 * S, kNaN);
   int* frames = b.frames.mutable_data();
   double* rho = b.rho.mutable_data();
   double* rho_t = b.rho_per_frame.mutable_data();
@@ -451,6 +469,8 @@ Batch synthesize_many(const PyModel& self, const py::object& controls, bool posi
     std::copy(pm.rho_per_frame.data(), pm.rho_per_frame.data() + T, rho_t + i * T);
     std::copy(pm.control_used.data(), pm.control_used.data() + D, used + i * D);
     clamped[i] = pm.length_clamped;
+    std::copy(pm.expected_pose.data(), pm.expected_pose.data() + 3, xp + 3 * i);
+    std::copy(pm.expected_control.data(), pm.expected_control.data() + 3, xc + 3 * i);
   };
   auto row = [&](std::size_t i) -> Eigen::VectorXd {
     return C.row(static_cast<Eigen::Index>(i)).transpose();
@@ -521,6 +541,8 @@ Batch synthesize_many(const PyModel& self, const py::object& controls, bool posi
       first = std::min(first, i);
       frames[i] = 0;
       rho[i] = kNaN;
+      std::fill(xp + 3 * i, xp + 3 * i + 3, kNaN);
+      std::fill(xc + 3 * i, xc + 3 * i + 3, kNaN);
     }
   }
   if (first < S && on_error == "raise") {
@@ -702,6 +724,15 @@ PYBIND11_MODULE(_gmi, mod) {
                              "The control vector synthesized (aim: the corrected one), shape (D,).")
       .def_property_readonly("length_clamped", [](const PyMotion& m) { return m.length_clamped; },
                              "Whether the predicted length was clamped to 1/3..3 times the samples'.")
+      .def_property_readonly("expected_pose_error", [](const PyMotion& m) { return vector_array(m.expected_pose); },
+                             "The expected pose error at the control asked for and its 80% interval,\n"
+                             "(expected, lower, upper) in file units, as gmi synth prints it: the mean\n"
+                             "body-joint position error against a capture at that control (docs/method.md\n"
+                             "\"Expected error\"). NaN without kriging (rbf, blend-space, trend) or from BVH.")
+      .def_property_readonly("expected_control_error", [](const PyMotion& m) { return vector_array(m.expected_control); },
+                             "The expected control error and its 80% interval, (expected, lower, upper):\n"
+                             "an end effector's 3D distance (file units) or ||c - c_hat|| (axes' units),\n"
+                             "as Model.control_error_measure says. NaN without an extractor.")
       .def_property_readonly("contacts", [](const PyMotion& m) { return contacts_of(m.motion); },
                              "Foot contact frames, shape (F, 2) bool (left, right foot: "
                              "contact_joints), detected on the motion (8 cm, 30 cm/s on the "
@@ -739,7 +770,8 @@ PYBIND11_MODULE(_gmi, mod) {
                                         copy_rotations(m.motion, a.mutable_data()); return a; }(),
                                   m.body_root, m.rho, vector_array(m.rho_per_frame),
                                   vector_array(m.control), vector_array(m.control_used),
-                                  m.length_clamped);
+                                  m.length_clamped, vector_array(m.expected_pose),
+                                  vector_array(m.expected_control));
           },
           [](const py::tuple& t) {
             PyMotion m;
@@ -764,6 +796,11 @@ PYBIND11_MODULE(_gmi, mod) {
             m.control = vec(t[8]);
             m.control_used = vec(t[9]);
             m.length_clamped = t[10].cast<bool>();
+            if (t.size() >= 13) {  // pickled before the expected error: NaN
+              const Eigen::VectorXd p = vec(t[11]), q = vec(t[12]);
+              if (p.size() == 3) m.expected_pose = p;
+              if (q.size() == 3) m.expected_control = q;
+            }
             return m;
           }));
 
@@ -781,6 +818,12 @@ PYBIND11_MODULE(_gmi, mod) {
       .def_readonly("rho_per_frame", &Batch::rho_per_frame, "Reliability per aligned frame, shape (S, T).")
       .def_readonly("control_used", &Batch::control_used, "The controls synthesized (aim: corrected), shape (S, D).")
       .def_readonly("length_clamped", &Batch::length_clamped, "shape (S,) bool.")
+      .def_readonly("expected_pose_error", &Batch::expected_pose,
+                    "Each motion's expected pose error and 80% interval, shape (S, 3): expected,\n"
+                    "lower, upper (Motion.expected_pose_error; NaN: failed or no kriging).")
+      .def_readonly("expected_control_error", &Batch::expected_control,
+                    "Each motion's expected control error and 80% interval, shape (S, 3)\n"
+                    "(Motion.expected_control_error; NaN without an extractor).")
       .def_readonly("paths", &Batch::paths, "The BVH files written (S str), or None for arrays.")
       .def_readonly("errors", &Batch::errors,
                     "Per row None or gmi's one-line message (errors='keep').")
@@ -818,6 +861,11 @@ PYBIND11_MODULE(_gmi, mod) {
                              "D axis units ('' when not given).")
       .def_property_readonly("dimension", [](const PyModel& s) { return s.m().dimension(); }, "D.")
       .def_property_readonly("samples", [](const PyModel& s) { return s.m().samples(); }, "N.")
+      .def_property_readonly("control_error_measure", [](const PyModel& s) {
+        py::gil_scoped_release release;  // the first call calibrates the expected error
+        return s.m().error_model().control_measure();
+      }, "What Motion.expected_control_error measures: 'effector position' (file units),\n"
+         "'control' (||c - c_hat||, the axes' units) or '' (no extractor, or no kriging).")
       .def_property_readonly("sample_names", [](const PyModel& s) { return s.m().sample_names(); },
                              "N sample names.")
       .def_property_readonly("controls", [](const PyModel& s) { return matrix_array(s.m().controls()); },
@@ -869,7 +917,8 @@ PYBIND11_MODULE(_gmi, mod) {
          "floor position at frame 0, shape (2,); heading: degrees about the up axis; margin: the\n"
          "fraction of each axis's range c may be outside the bounds (else gmi.Error, unless\n"
          "allow_extrapolation). Returns a gmi.Motion: positions (F, J, 3), rotations (F, J, 4),\n"
-         "root_translation (F, 3), rho, rho_per_frame (T,), contacts (F, 2).")
+         "root_translation (F, 3), rho, rho_per_frame (T,), contacts (F, 2), expected_pose_error\n"
+         "and expected_control_error (3,): the expected error and its 80% interval.")
       .def("synthesize_many", &synthesize_many, py::arg("controls"), py::kw_only(),
            py::arg("positions") = true, py::arg("rotations") = true,
            py::arg("translations") = false, py::arg("folder") = py::none(),
@@ -881,7 +930,8 @@ PYBIND11_MODULE(_gmi, mod) {
            "Motions for S control vectors, controls shape (S, D), on `threads` C++ threads (None:\n"
            "one per core) with the GIL released. Into arrays allocated once (gmi.Batch:\n"
            "positions (S, F, J, 3), rotations (S, F, J, 4), translations (S, F, J, 3) when asked,\n"
-           "frames (S,), rho (S,), rho_per_frame (S, T); F the longest motion, NaN past each\n"
+           "frames (S,), rho (S,), rho_per_frame (S, T), expected_pose_error and\n"
+           "expected_control_error (S, 3); F the longest motion, NaN past each\n"
            "motion's end), or with folder= (files folder/name.format(i)) or paths= (S paths) into\n"
            "BVH files, written atomically (batch.paths). errors='raise' (default): gmi.Error for\n"
            "the first failing row after all are done; 'keep': batch.errors per row, the others\n"

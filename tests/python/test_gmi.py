@@ -2,6 +2,7 @@
 
 import os
 import pickle
+import re
 import threading
 
 import numpy as np
@@ -132,6 +133,60 @@ def test_read_bvh(model, tmp_path):
     assert np.isnan(back.rho) and back.rho_per_frame.shape == (0,)
     m.save(path, scale=0.01)
     assert np.max(np.abs(gmi.read_bvh(path).positions - m.positions * 0.01)) < 1e-5
+
+
+EXPECTED_LINE = re.compile(
+    r"expected error(?: of the plain blend at the target)?: pose (\S+) \(80% interval (\S+) to "
+    r"(\S+), file units\), (effector position|control) (\S+) \(80% interval (\S+) to (\S+), "
+    r"(file units|axes' units)\)")
+
+
+def g3(values):
+    return ["{:.3g}".format(v) for v in values]
+
+
+@pytest.mark.parametrize("aim", [False, True])
+def test_expected_error_is_gmi_synths(model, model_path, exe, tmp_path, aim):
+    """Motion.expected_pose_error / expected_control_error are the figures gmi synth prints
+    (expected, 80% interval; aimed: of the plain blend at the target), to its 3 digits."""
+    out, _ = run_cli(exe, "synth", model_path, "--at", "130,70", "-o", tmp_path / "e.bvh",
+                     *(["--aim"] if aim else []))
+    found = EXPECTED_LINE.search(out)
+    assert found, out
+    m = model.synthesize([130, 70], aim=aim)
+    assert m.expected_pose_error.shape == (3,) and m.expected_control_error.shape == (3,)
+    assert g3(m.expected_pose_error) == list(found.group(1, 2, 3))
+    assert found.group(4) == model.control_error_measure == "effector position"
+    assert g3(m.expected_control_error) == list(found.group(5, 6, 7))
+    lo, e, hi = m.expected_pose_error[1], m.expected_pose_error[0], m.expected_pose_error[2]
+    assert 0 < lo <= e <= hi
+    # At a sample the model reproduces it: 0, and the interval too.
+    np.testing.assert_array_equal(model.synthesize(model.controls[2]).expected_pose_error, 0)
+    # The batch carries the same numbers, row by row.
+    C = np.array([[130, 70], model.controls[2], [60, 120]], dtype=float)
+    b = model.synthesize_many(C, threads=2, aim=aim)
+    assert b.expected_pose_error.shape == (3, 3) and b.expected_control_error.shape == (3, 3)
+    np.testing.assert_array_equal(b.expected_pose_error[0], m.expected_pose_error)
+    np.testing.assert_array_equal(b.expected_control_error[0], m.expected_control_error)
+    np.testing.assert_array_equal(b.expected_pose_error[2],
+                                  model.synthesize(C[2], aim=aim).expected_pose_error)
+    back = pickle.loads(pickle.dumps(m))
+    np.testing.assert_array_equal(back.expected_control_error, m.expected_control_error)
+
+
+def test_expected_error_of_a_walk_is_gmi_synths(walk_model_path, exe, tmp_path):
+    """A gait model's control error is ||c - c_hat|| of the displacement, in the axes' units."""
+    walk = gmi.Model.load(walk_model_path)
+    c = (walk.lower + walk.upper) / 2
+    at = ",".join(repr(float(x)) for x in c)
+    out, _ = run_cli(exe, "synth", walk_model_path, "--at", at, "-o", tmp_path / "w.bvh")
+    found = EXPECTED_LINE.search(out)
+    assert found and found.group(4) == walk.control_error_measure == "control", out
+    assert found.group(8) == "axes' units"
+    m = walk.synthesize(c)
+    assert g3(m.expected_pose_error) == list(found.group(1, 2, 3))
+    assert g3(m.expected_control_error) == list(found.group(5, 6, 7))
+    assert m.expected_pose_error[0] > 0 and m.expected_control_error[0] > 0
 
 
 def test_synthesize_many_is_synthesize(model):
