@@ -450,6 +450,7 @@ function applyMotion(reply) {
   placeTarget(reply);
   $('scrub').max = String(reply.frames - 1);
   showRho(reply.rho);
+  showExpectedError(reply.expected);
   // Same phase of the new motion (lengths differ between control vectors).
   const f = Math.round(phase * (reply.frames - 1));
   state.time = f * reply.frame_time;
@@ -465,6 +466,23 @@ function showRho(rho) {
   $('rho-note').textContent = level === 'good' ? 'the samples around this control agree'
     : level === 'fair' ? 'few samples near this control: check the motion'
       : 'low: far from the samples, the blend is a guess';
+}
+
+// The expected error beside rho (docs/method.md "Expected error"): the pose's, in the clips'
+// units, with its interval; the control's on the note line when the model has an extractor.
+function showExpectedError(x) {
+  const el = $('expected-error'), note = $('expected-note');
+  if (!x) {
+    el.textContent = 'none';
+    note.textContent = 'no kriging to calibrate on (this mode)';
+    return;
+  }
+  const g = (v) => Number(v.toPrecision(3)).toString();
+  const pct = Math.round(100 * x.coverage);
+  el.textContent = `${g(x.pose[0])} (${pct}%: ${g(x.pose[1])}–${g(x.pose[2])})`;
+  note.textContent = 'pose, file units' + (x.control
+    ? `; ${x.measure} ${g(x.control[0])} (${g(x.control[1])}–${g(x.control[2])}, ` +
+      `${x.measure === 'control' ? "axes' units" : 'file units'})` : '');
 }
 
 function showLatency() {

@@ -41,6 +41,7 @@ export class Runtime {
     const rt = this.rt, m = this.model;
     const error = rt.synthesize(control);
     if (error) throw new Error(error);
+    const expected = rt.expectedError();  // at this control: before anything synthesizes again
     const F = rt.frames(), J = rt.joints(), T = m.frames, N = m.samples;
     const positions = rt.positions().slice();  // copies: the views die with the next call
     const weights = rt.weights().slice();
@@ -71,6 +72,7 @@ export class Runtime {
       weights: rows(weights, N, T),
       length_clamped: rt.lengthClamped(),
       excess: rt.excess(),
+      expected,  // {pose: [e, lo, hi], control, measure, coverage} or null (binding.cpp)
     };
   }
 

@@ -135,6 +135,24 @@ try {
   check(sameFrames && worstP <= 1e-4 && worstRho <= 1e-9, `the page's motion is the native runtime's for ${controls.length} random controls`,
     `largest joint difference ${worstP.toExponential(2)}, rho ${worstRho.toExponential(2)}`);
 
+  // The expected error beside rho: the page's (WebAssembly, the model's ErrorModel) is the native
+  // runtime's for the same controls, and the panel shows the last one.
+  const pagedExpected = await page.evaluate((cs) => cs.map((c) => {
+    const x = window.gmi.synthesize(c).expected;
+    return x ? [...x.pose, ...(x.control ?? [NaN, NaN, NaN])] : null;
+  }), controls);
+  const nativeExpected = execFileSync(args.reference, ['--expected', args.model], { input: controls.map((c) => c.map((x) => x.toPrecision(17)).join(',')).join('\n') + '\n' })
+    .toString().trim().split('\n').map((l) => l.split(' ').map(Number));
+  let worstExpected = 0, expectedOk = nativeExpected.length === controls.length && pagedExpected.every((x) => x && x.length === 6);
+  for (let k = 0; k < controls.length && expectedOk; ++k)
+    for (let i = 0; i < 6; ++i) {
+      const a = nativeExpected[k][i], b = pagedExpected[k][i];
+      if (Number.isNaN(a) !== Number.isNaN(b) || (i === 0 && !(a > 0))) expectedOk = false;
+      else if (!Number.isNaN(a)) worstExpected = Math.max(worstExpected, Math.abs(a - b) / Math.max(1e-300, Math.abs(a)));
+    }
+  check(expectedOk && worstExpected <= 1e-9, `the page's expected error is the native runtime's for ${controls.length} random controls`,
+    `largest relative difference ${worstExpected.toExponential(2)}`);
+
   // The WebAssembly synthesis time per frame (the whole motion, weights and rho, copied out).
   const timing = await page.evaluate((cs) => {
     let frames = 0;
@@ -239,6 +257,11 @@ try {
   const slid = await snapshot();
   check(near(slid.control[0], target, (model.upper[0] - model.lower[0]) / 500), 'slider sets the control', `${slid.control[0]}`);
   check(slid.rho !== start.rho, 'rho changes with the slider', `${start.rho.toFixed(4)} -> ${slid.rho.toFixed(4)}`);
+  // The expected error beside rho: the panel shows the motion's pose figure, and it moves too.
+  const shown = await page.evaluate(() => ({ text: document.getElementById('expected-error').textContent,
+    pose: window.gmi.state.motion.expected?.pose }));
+  check(shown.pose && shown.text.startsWith(Number(shown.pose[0].toPrecision(3)).toString() + ' (80%: '),
+    'the panel shows the expected error', JSON.stringify(shown));
   let moved = 0;
   for (let k = 0; k < start.drawn.length; ++k) moved = Math.max(moved, Math.abs(start.drawn[k] - slid.drawn[k]));
   check(moved > 1, 'the pose changes with the slider', `largest joint move ${moved.toFixed(2)}`);

@@ -4,8 +4,10 @@
 // count, rho, then every frame's global joint positions (frame-major, x y z per joint), all
 // with 17 significant digits. With --time, instead: the time of what the page's runtime does per
 // control (the motion, its joint positions, the weights at every aligned frame, rho), 10 rounds
-// over the controls, as "native synthesis: X ms per motion, Y us per frame".
-//   gmi_page_reference [--time] MODEL.gmi < controls.txt
+// over the controls, as "native synthesis: X ms per motion, Y us per frame". With --expected,
+// instead: one line per control of the expected error (the model's ErrorModel at it): the pose's
+// expected, lower, upper, then the control's (nan without an extractor), 17 significant digits.
+//   gmi_page_reference [--time | --expected] MODEL.gmi < controls.txt
 #include <Eigen/Core>
 #include <chrono>
 #include <cstdio>
@@ -15,14 +17,16 @@
 #include <string>
 #include <vector>
 
+#include "gmi/runtime/expected_error.hpp"
 #include "gmi/runtime/model.hpp"
 #include "gmi/runtime/synthesizer.hpp"
 #include "gmi/motion/motion.hpp"
 
 int main(int argc, char** argv) {
   const bool timing = argc == 3 && std::strcmp(argv[1], "--time") == 0;
-  if (argc != 2 && !timing) {
-    std::fprintf(stderr, "usage: gmi_page_reference [--time] MODEL.gmi < controls\n");
+  const bool expected = argc == 3 && std::strcmp(argv[1], "--expected") == 0;
+  if (argc != 2 && !timing && !expected) {
+    std::fprintf(stderr, "usage: gmi_page_reference [--time | --expected] MODEL.gmi < controls\n");
     return 2;
   }
   try {
@@ -56,6 +60,14 @@ int main(int argc, char** argv) {
       const double motions = 10.0 * static_cast<double>(controls.size());
       std::printf("native synthesis: %.3f ms per motion, %.2f us per frame (%.0f motions, N = %d)\n",
                   ms / motions, 1000 * ms / static_cast<double>(frames), motions, model->samples());
+      return 0;
+    }
+    if (expected) {
+      for (const Eigen::VectorXd& c : controls) {
+        const gmi::ExpectedError e = model->error_model().at(synth, c);
+        std::printf("%.17g %.17g %.17g %.17g %.17g %.17g\n", e.pose.expected, e.pose.lower,
+                    e.pose.upper, e.control.expected, e.control.lower, e.control.upper);
+      }
       return 0;
     }
     for (const Eigen::VectorXd& c : controls) {

@@ -21,6 +21,7 @@
 #include "gmi/align/contacts.hpp"
 #include "gmi/bvh/document.hpp"
 #include "gmi/core/error.hpp"
+#include "gmi/runtime/expected_error.hpp"
 #include "gmi/runtime/extract.hpp"
 #include "gmi/runtime/model.hpp"
 #include "gmi/runtime/reliability_grid.hpp"
@@ -233,6 +234,34 @@ class Runtime {
           Eigen::Map<Eigen::VectorXd>(rho_per_frame_.data(), model_->frames()));
     return view(rho_per_frame_);
   }
+  // The expected error at the last synthesized control (runtime/expected_error.hpp, the model's
+  // one ErrorModel: the first call calibrates it, N syntheses): {pose: [expected, lower, upper],
+  // control: [...] or null, measure, coverage}, in file units (a control measure of "control":
+  // the axes' units); null before a motion, without kriging (rbf, blend-space, trend) or when the
+  // estimate fails. Call it right after synthesize (another synthesize moves the control).
+  val expected_error() {
+    if (!model_ || !synth_ || frames_ == 0) return val::null();
+    const gmi::ErrorModel* em = nullptr;
+    gmi::ExpectedError e;
+    const std::string error = guarded([&] {
+      em = &model_->error_model();
+      if (em->available()) e = em->estimate(*synth_);
+    });
+    if (!error.empty() || !em || !em->available()) return val::null();
+    auto triple = [](const gmi::ErrorInterval& i) {
+      val a = val::array();
+      a.call<void>("push", i.expected);
+      a.call<void>("push", i.lower);
+      a.call<void>("push", i.upper);
+      return a;
+    };
+    val j = val::object();
+    j.set("pose", triple(e.pose));
+    j.set("control", em->has_control() ? triple(e.control) : val::null());
+    j.set("measure", em->control_measure());
+    j.set("coverage", em->coverage());
+    return j;
+  }
   val weights() const { return view(weights_); }  // aligned frames x samples
   val contacts(int side) const { return view(contacts_[side & 1]); }  // [start, end) pairs
   val target() const { return view(target_); }  // 3 numbers, or none
@@ -293,6 +322,7 @@ EMSCRIPTEN_BINDINGS(gmi_runtime) {
       .function("alignedFrame", &Runtime::aligned_frame)
       .function("rhoPerFrame", &Runtime::rho_per_frame)
       .function("weights", &Runtime::weights)
+      .function("expectedError", &Runtime::expected_error)
       .function("contacts", &Runtime::contacts)
       .function("target", &Runtime::target)
       .function("gridXs", &Runtime::grid_xs)
