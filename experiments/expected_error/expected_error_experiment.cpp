@@ -11,7 +11,7 @@
 // from the other 25 (p chosen once on the 26, as eval::leave_one_out does), its motion at the
 // left-out control compared with the capture: pose error (gmi::pose_error) and displacement error;
 // predicted: each method's expected pose and control error of the fold's model at that control.
-//   build/release/experiments/expected_error/gmi_experiment_expected_error WALK_DATA [first seed] [seeds] [exponent, default 2]
+//   build/release/experiments/expected_error/gmi_experiment_expected_error WALK_DATA [first seed] [seeds] [exponent, default 2] [conformal|empirical|interpolated]
 // WALK_DATA: the folder of the Bandai clips (../shared/data/mocap/bandai-namco-research-motiondataset);
 // "-" skips the walks.
 
@@ -39,7 +39,9 @@ namespace {
 constexpr gmi::ErrorMethod kMethods[] = {gmi::ErrorMethod::Scaled, gmi::ErrorMethod::Conformal,
                                          gmi::ErrorMethod::Field, gmi::ErrorMethod::FieldConformal,
                                          gmi::ErrorMethod::Auto};
-double g_exponent = gmi::kDefaultErrorExponent;  // ErrorModel's exponent (the program's last argument)
+double g_exponent = gmi::kDefaultErrorExponent;  // ErrorModel's exponent (the 4th argument)
+// The intervals' quantiles (the 5th argument: conformal, the default, empirical or interpolated).
+gmi::ErrorQuantiles g_quantiles = gmi::kDefaultErrorQuantiles;
 
 struct Column {
   Eigen::VectorXd e, lo, hi;
@@ -74,7 +76,7 @@ void reach(int seed) {
   bs.anisotropy = true;
   const auto model = gmi::build_model(family.samples, bs, quiet);
   std::vector<gmi::ErrorModel> ems;
-  for (gmi::ErrorMethod m : kMethods) ems.emplace_back(model, 0.8, m, g_exponent);
+  for (gmi::ErrorMethod m : kMethods) ems.emplace_back(model, 0.8, m, g_exponent, g_quantiles);
   const Eigen::MatrixXd controls = gmi::uniform_controls(*model, 500, family.settings.seed);
   const int S = static_cast<int>(controls.rows());
   const gmi::bench::ReachJudge judge(*model, family.settings.radius);
@@ -153,7 +155,7 @@ void walks(const fs::path& data) {
     syn.set_control(c);
     rho[x] = syn.reliability();
     for (std::size_t k = 0; k < std::size(kMethods); ++k) {
-      const gmi::ExpectedError e = gmi::ErrorModel(model, 0.8, kMethods[k], g_exponent).estimate(syn);
+      const gmi::ExpectedError e = gmi::ErrorModel(model, 0.8, kMethods[k], g_exponent, g_quantiles).estimate(syn);
       pcols[k].set(x, e.pose);
       ccols[k].set(x, e.control);
     }
@@ -167,12 +169,23 @@ void walks(const fs::path& data) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s WALK_DATA|- [first seed] [seeds] [exponent]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s WALK_DATA|- [first seed] [seeds] [exponent] [conformal|empirical|interpolated]\n", argv[0]);
     return 2;
   }
   const int first = argc > 2 ? std::atoi(argv[2]) : 1;
   const int seeds = argc > 3 ? std::atoi(argv[3]) : 5;
   if (argc > 4) g_exponent = std::atof(argv[4]);
+  if (argc > 5) {
+    const std::string q = argv[5];
+    if (q != "conformal" && q != "empirical" && q != "interpolated") {
+      std::fprintf(stderr, "quantiles: conformal, empirical or interpolated, not '%s'\n", q.c_str());
+      return 2;
+    }
+    g_quantiles = q == "empirical"      ? gmi::ErrorQuantiles::Empirical
+                  : q == "interpolated" ? gmi::ErrorQuantiles::Interpolated
+                                        : gmi::ErrorQuantiles::Conformal;
+    std::printf("%s quantiles\n", q.c_str());
+  }
   std::printf("exponent %.2f\n", g_exponent);
   for (int seed = first; seed < first + seeds; ++seed) reach(seed);
   if (std::string(argv[1]) != "-") walks(argv[1]);

@@ -83,9 +83,36 @@ double conformal_quantile(std::vector<double> values, double level) {
   return values[static_cast<std::size_t>(k - 1)];
 }
 
+double empirical_quantile(std::vector<double> values, double level) {
+  if (values.empty()) fail("empirical quantile", "has no values");
+  if (!(level >= 0 && level <= 1))
+    fail("empirical quantile level", shortest(level) + " is outside [0, 1]");
+  std::sort(values.begin(), values.end());
+  const double h = (static_cast<double>(values.size()) - 1) * level;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+double interpolated_quantile(std::vector<double> values, double level) {
+  if (values.empty()) fail("interpolated quantile", "has no values");
+  if (!(level >= 0 && level <= 1))
+    fail("interpolated quantile level", shortest(level) + " is outside [0, 1]");
+  std::sort(values.begin(), values.end());
+  const double n = static_cast<double>(values.size());
+  const double h = std::clamp(level * (n + 1), 1.0, n) - 1;  // 0-based
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
 ErrorModel::ErrorModel(std::shared_ptr<const Model> model, double coverage, ErrorMethod method,
-                       double exponent)
-    : model_(std::move(model)), coverage_(coverage), exponent_(exponent), method_(method) {
+                       double exponent, ErrorQuantiles quantiles)
+    : model_(std::move(model)),
+      coverage_(coverage),
+      exponent_(exponent),
+      method_(method),
+      quantiles_(quantiles) {
   if (!(exponent > 0 && exponent <= 4))
     fail("expected error exponent", shortest(exponent) + " is outside (0, 4]");
   if (!(coverage > 0 && coverage < 1))
@@ -246,8 +273,16 @@ void ErrorModel::calibrate(const ErrorSamples& e, const std::vector<Eigen::Matri
     for (double x : values) s.mean += x / n;
     for (double x : values) s.sd += (x - s.mean) * (x - s.mean);
     s.sd = values.size() > 1 ? std::sqrt(s.sd / (n - 1)) : 0;
-    s.lo = conformal_quantile(values, lo);
-    s.hi = conformal_quantile(values, hi);
+    auto quantile = [&](double level) {
+      switch (quantiles_) {
+        case ErrorQuantiles::Empirical: return empirical_quantile(values, level);
+        case ErrorQuantiles::Interpolated: return interpolated_quantile(values, level);
+        case ErrorQuantiles::Conformal: break;
+      }
+      return conformal_quantile(values, level);
+    };
+    s.lo = quantile(lo);
+    s.hi = quantile(hi);
     return s;
   };
   plain = scale(ratio);

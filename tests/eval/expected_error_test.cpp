@@ -53,6 +53,27 @@ TEST(ExpectedError, ConformalQuantileIsTheOrderStatistic) {
   EXPECT_THROW(gmi::conformal_quantile(v, 0.0), gmi::Error);
 }
 
+// The two other quantile forms the experiment measured (experiments/expected_error):
+// type 7 at (n - 1) level and type 6 at the conformal position level (n + 1), both interpolated.
+TEST(ExpectedError, InterpolatedQuantilesAreTypes7And6) {
+  const std::vector<double> v{5, 3, 9, 1, 7, 2, 8, 4, 6};  // 1..9, n = 9
+  EXPECT_DOUBLE_EQ(gmi::empirical_quantile(v, 0.9), 8.2);  // 1 + 8 * 0.9
+  EXPECT_DOUBLE_EQ(gmi::empirical_quantile(v, 0.1), 1.8);
+  EXPECT_DOUBLE_EQ(gmi::empirical_quantile(v, 0.5), 5);
+  EXPECT_DOUBLE_EQ(gmi::empirical_quantile(v, 1.0), 9);
+  EXPECT_DOUBLE_EQ(gmi::interpolated_quantile(v, 0.9), 9);    // position 9 of 9
+  EXPECT_DOUBLE_EQ(gmi::interpolated_quantile(v, 0.75), 7.5);  // position 7.5
+  EXPECT_DOUBLE_EQ(gmi::interpolated_quantile(v, 0.1), 1);     // position 1
+  EXPECT_DOUBLE_EQ(gmi::interpolated_quantile(v, 0.05), 1);    // 0.5: clamped to 1
+  // With 16 values the 90% one is 15.3 of 16: below the largest, which conformal takes.
+  std::vector<double> w(16);
+  for (int k = 0; k < 16; ++k) w[static_cast<std::size_t>(k)] = k + 1;
+  EXPECT_NEAR(gmi::interpolated_quantile(w, 0.9), 15.3, 1e-12);
+  EXPECT_EQ(gmi::conformal_quantile(w, 0.9), 16);
+  EXPECT_THROW(gmi::empirical_quantile({}, 0.5), gmi::Error);
+  EXPECT_THROW(gmi::interpolated_quantile(v, 1.5), gmi::Error);
+}
+
 TEST(ExpectedError, SpearmanRanksWithTies) {
   Eigen::VectorXd a(4), b(4), c(4);
   a << 1, 2, 2, 3;

@@ -49,6 +49,14 @@ inline constexpr double kDefaultErrorCoverage = 0.8;
 // "scaled", "conformal", "field", "field-conformal", "auto".
 const char* error_method_name(ErrorMethod m);
 
+// The quantiles of the conformal methods' intervals: Conformal, the split-conformal order
+// statistics (conformal_quantile: with 16 samples the 90% one is the largest ratio); Empirical,
+// the linearly interpolated sample quantiles (empirical_quantile: Hyndman and Fan's type 7);
+// Interpolated, the conformal position level (n + 1) interpolated between the order statistics
+// (interpolated_quantile: type 6).
+enum class ErrorQuantiles { Conformal, Empirical, Interpolated };
+inline constexpr ErrorQuantiles kDefaultErrorQuantiles = ErrorQuantiles::Conformal;
+
 // ErrorInterval and ExpectedError, what an estimate answers, are in synthesizer.hpp (a synthesis
 // job's result carries one).
 
@@ -58,6 +66,12 @@ const char* error_method_name(ErrorMethod m);
 // with probability at least level, resp. 1 - level, when k stays inside 1..n). Throws gmi::Error
 // for an empty vector or a level outside (0, 1).
 double conformal_quantile(std::vector<double> values, double level);
+// The sample quantile at level in [0, 1], interpolated linearly between the order statistics at
+// (n - 1) level (type 7, R's default). Same errors as conformal_quantile.
+double empirical_quantile(std::vector<double> values, double level);
+// The quantile at the conformal position level (n + 1) (1-based, clamped to 1..n), interpolated
+// linearly between the order statistics around it (type 6). Same errors.
+double interpolated_quantile(std::vector<double> values, double level);
 
 // The closed-form leave-one-out of one measure at the samples.
 struct ErrorSamples {
@@ -76,7 +90,8 @@ class ErrorModel {
   // deviation; 2: to the variance), > 0.
   explicit ErrorModel(std::shared_ptr<const Model> model, double coverage = kDefaultErrorCoverage,
                       ErrorMethod method = kDefaultErrorMethod,
-                      double exponent = kDefaultErrorExponent);
+                      double exponent = kDefaultErrorExponent,
+                      ErrorQuantiles quantiles = kDefaultErrorQuantiles);
 
   bool available() const { return available_; }
   bool has_control() const { return has_control_; }
@@ -113,6 +128,7 @@ class ErrorModel {
   double coverage_ = 0.8;
   double exponent_ = 1;
   ErrorMethod method_ = kDefaultErrorMethod;
+  ErrorQuantiles quantiles_ = kDefaultErrorQuantiles;
   bool available_ = false;
   bool has_control_ = false;
   std::string control_measure_;
