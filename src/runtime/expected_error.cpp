@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <optional>
 
 #include "gmi/align/root.hpp"
@@ -82,9 +83,36 @@ double conformal_quantile(std::vector<double> values, double level) {
   return values[static_cast<std::size_t>(k - 1)];
 }
 
+double empirical_quantile(std::vector<double> values, double level) {
+  if (values.empty()) fail("empirical quantile", "has no values");
+  if (!(level >= 0 && level <= 1))
+    fail("empirical quantile level", shortest(level) + " is outside [0, 1]");
+  std::sort(values.begin(), values.end());
+  const double h = (static_cast<double>(values.size()) - 1) * level;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+double interpolated_quantile(std::vector<double> values, double level) {
+  if (values.empty()) fail("interpolated quantile", "has no values");
+  if (!(level >= 0 && level <= 1))
+    fail("interpolated quantile level", shortest(level) + " is outside [0, 1]");
+  std::sort(values.begin(), values.end());
+  const double n = static_cast<double>(values.size());
+  const double h = std::clamp(level * (n + 1), 1.0, n) - 1;  // 0-based
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
 ErrorModel::ErrorModel(std::shared_ptr<const Model> model, double coverage, ErrorMethod method,
-                       double exponent)
-    : model_(std::move(model)), coverage_(coverage), exponent_(exponent), method_(method) {
+                       double exponent, ErrorQuantiles quantiles)
+    : model_(std::move(model)),
+      coverage_(coverage),
+      exponent_(exponent),
+      method_(method),
+      quantiles_(quantiles) {
   if (!(exponent > 0 && exponent <= 4))
     fail("expected error exponent", shortest(exponent) + " is outside (0, 4]");
   if (!(coverage > 0 && coverage < 1))
@@ -245,8 +273,16 @@ void ErrorModel::calibrate(const ErrorSamples& e, const std::vector<Eigen::Matri
     for (double x : values) s.mean += x / n;
     for (double x : values) s.sd += (x - s.mean) * (x - s.mean);
     s.sd = values.size() > 1 ? std::sqrt(s.sd / (n - 1)) : 0;
-    s.lo = conformal_quantile(values, lo);
-    s.hi = conformal_quantile(values, hi);
+    auto quantile = [&](double level) {
+      switch (quantiles_) {
+        case ErrorQuantiles::Empirical: return empirical_quantile(values, level);
+        case ErrorQuantiles::Interpolated: return interpolated_quantile(values, level);
+        case ErrorQuantiles::Conformal: break;
+      }
+      return conformal_quantile(values, level);
+    };
+    s.lo = quantile(lo);
+    s.hi = quantile(hi);
     return s;
   };
   plain = scale(ratio);
@@ -294,25 +330,33 @@ ErrorInterval ErrorModel::interval(ErrorMethod method, double coverage, double s
   return out;
 }
 
-ExpectedError ErrorModel::estimate(Synthesizer& syn) const {
+ExpectedError ErrorModel::estimate(Synthesizer& syn) const { return estimate(syn.ws_); }
+
+ExpectedError ErrorModel::estimate(SynthesisWorkspace& ws) const {
   ExpectedError out;
+  if (&ws.model() != model_.get())
+    fail("expected error", "the synthesizer is over model '" + printable(ws.model().name()) +
+                               "', not over this ErrorModel's '" + printable(model_->name()) + "'",
+         "estimate with a synthesizer of the same model");
   if (!available_) return out;
   const Model& m = *model_;
-  const int N = m.samples(), T = m.frames();
+  const int T = m.frames();
   double pose_var = 0, frame_var = 0;
-  Eigen::VectorXd b(N), beta = Eigen::VectorXd::Zero(N);
   auto fielded = [](ErrorMethod m) {
     return m == ErrorMethod::Field || m == ErrorMethod::FieldConformal;
   };
   const bool pose_field = fielded(pose_method());
   const bool control_field = has_control_ && fielded(control_method());
   const bool field = pose_field || control_field;
+  Eigen::VectorXd& b = ws.err_b_;
+  Eigen::VectorXd& beta = ws.err_beta_;
+  if (field) beta.setZero();
   for (int t = 0; t < T; ++t) {
-    const double v = syn.nu(t) * m.frame(t).reliability_sill;
+    const double v = ws.nu(t) * m.frame(t).reliability_sill;
     pose_var += v / T;
     if (t == control_frame_) frame_var = v;
     if (field) {
-      syn.weights(t, b);
+      ws.weights(t, b);
       beta += b.cwiseAbs2();
     }
   }
@@ -334,6 +378,29 @@ ExpectedError ErrorModel::estimate(Synthesizer& syn) const {
 ExpectedError ErrorModel::at(Synthesizer& syn, const Eigen::Ref<const Eigen::VectorXd>& c) const {
   syn.set_control(c);
   return estimate(syn);
+}
+
+namespace detail {
+
+struct LazyErrorModel {
+  std::once_flag once;
+  std::unique_ptr<const ErrorModel> model;
+};
+
+std::shared_ptr<LazyErrorModel> new_lazy_error_model() {
+  return std::make_shared<LazyErrorModel>();
+}
+
+}  // namespace detail
+
+const ErrorModel& Model::error_model() const {
+  detail::LazyErrorModel& lazy = *lazy_errors_;
+  // Not owning: the ErrorModel lives inside this model (an owning pointer would be a cycle).
+  std::call_once(lazy.once, [&] {
+    lazy.model = std::make_unique<const ErrorModel>(
+        std::shared_ptr<const Model>(this, [](const Model*) {}));
+  });
+  return *lazy.model;
 }
 
 }  // namespace gmi

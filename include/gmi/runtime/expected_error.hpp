@@ -49,16 +49,16 @@ inline constexpr double kDefaultErrorCoverage = 0.8;
 // "scaled", "conformal", "field", "field-conformal", "auto".
 const char* error_method_name(ErrorMethod m);
 
-struct ErrorInterval {
-  double expected = std::numeric_limits<double>::quiet_NaN();
-  double lower = std::numeric_limits<double>::quiet_NaN();
-  double upper = std::numeric_limits<double>::quiet_NaN();
-};
+// The quantiles of the conformal methods' intervals: Conformal, the split-conformal order
+// statistics (conformal_quantile: with 16 samples the 90% one is the largest ratio); Empirical,
+// the linearly interpolated sample quantiles (empirical_quantile: Hyndman and Fan's type 7);
+// Interpolated, the conformal position level (n + 1) interpolated between the order statistics
+// (interpolated_quantile: type 6).
+enum class ErrorQuantiles { Conformal, Empirical, Interpolated };
+inline constexpr ErrorQuantiles kDefaultErrorQuantiles = ErrorQuantiles::Conformal;
 
-struct ExpectedError {
-  ErrorInterval pose;
-  ErrorInterval control;  // NaN without an extractor
-};
+// ErrorInterval and ExpectedError, what an estimate answers, are in synthesizer.hpp (a synthesis
+// job's result carries one).
 
 // The split-conformal quantile of `values` at `level` in (0, 1): the k-th smallest with k =
 // ceil(level (n + 1)) for level >= 1/2 and floor(level (n + 1)) below, clamped to 1..n (with n
@@ -66,6 +66,12 @@ struct ExpectedError {
 // with probability at least level, resp. 1 - level, when k stays inside 1..n). Throws gmi::Error
 // for an empty vector or a level outside (0, 1).
 double conformal_quantile(std::vector<double> values, double level);
+// The sample quantile at level in [0, 1], interpolated linearly between the order statistics at
+// (n - 1) level (type 7, R's default). Same errors as conformal_quantile.
+double empirical_quantile(std::vector<double> values, double level);
+// The quantile at the conformal position level (n + 1) (1-based, clamped to 1..n), interpolated
+// linearly between the order statistics around it (type 6). Same errors.
+double interpolated_quantile(std::vector<double> values, double level);
 
 // The closed-form leave-one-out of one measure at the samples.
 struct ErrorSamples {
@@ -76,14 +82,16 @@ struct ErrorSamples {
 
 class ErrorModel {
  public:
-  // Calibrates on the model's samples (closed form). coverage: the interval's, in (0, 1).
+  // Calibrates on the model's samples (closed form). coverage: the interval's, in (0, 1). The
+  // default one of a model is Model::error_model(), made once and kept with it.
   // A model without kriging (rbf, blend-space, trend) has none: available() is false and every
   // estimate NaN. Throws gmi::Error for a coverage outside (0, 1).
   // exponent: k of the power law e = r s^k (1: the error proportional to the kriging standard
   // deviation; 2: to the variance), > 0.
   explicit ErrorModel(std::shared_ptr<const Model> model, double coverage = kDefaultErrorCoverage,
                       ErrorMethod method = kDefaultErrorMethod,
-                      double exponent = kDefaultErrorExponent);
+                      double exponent = kDefaultErrorExponent,
+                      ErrorQuantiles quantiles = kDefaultErrorQuantiles);
 
   bool available() const { return available_; }
   bool has_control() const { return has_control_; }
@@ -96,9 +104,12 @@ class ErrorModel {
   const ErrorSamples& pose_samples() const { return pose_; }
   const ErrorSamples& control_samples() const { return control_; }
 
-  // At syn's current control (after syn.set_control); syn must be over the same model. Reads
-  // syn's weights and nu (changes nothing else).
+  // At syn's current control (after syn.set_control); syn must be over the same model (else
+  // gmi::Error). Reads syn's weights and nu (changes nothing else). No allocation.
   ExpectedError estimate(Synthesizer& syn) const;
+  // The same at the control of the workspace's last synthesis job (gmi::synthesize, which calls
+  // it when SynthesisSettings::expected_error is set). No allocation.
+  ExpectedError estimate(SynthesisWorkspace& ws) const;
   // set_control(c), then estimate.
   ExpectedError at(Synthesizer& syn, const Eigen::Ref<const Eigen::VectorXd>& c) const;
 
@@ -117,6 +128,7 @@ class ErrorModel {
   double coverage_ = 0.8;
   double exponent_ = 1;
   ErrorMethod method_ = kDefaultErrorMethod;
+  ErrorQuantiles quantiles_ = kDefaultErrorQuantiles;
   bool available_ = false;
   bool has_control_ = false;
   std::string control_measure_;
