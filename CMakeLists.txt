@@ -10,6 +10,7 @@ include(GNUInstallDirs)
 
 option(GMI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GMI_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(GMI_UNIT_TESTS "Build the unit-test binaries (off: only the CLI, page, Python, client and allocation tests; cmake/GmiModule.cmake)" ON)
 option(GMI_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GMI_BUILD_EXPERIMENTS "Configure the experiment programs (target experiments; experiments/README.md)" ON)
 option(GMI_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; see 'make fuzz')" OFF)

@@ -18,8 +18,12 @@ all: release
 deps:
 	@bash scripts/install-deps.sh
 
+# The unit tests run in the sanitizer tree (below); the Release tree builds the product and runs
+# the tests of what it ships: the CLI, the page, Python, the glTF clients and the allocation
+# counts (GMI_UNIT_TESTS, cmake/GmiModule.cmake). Compiling the unit tests a second time, with GCC
+# at -O3, was about 290 s of CPU of a fresh make test (docs/results.md, "Build and test time").
 $(RELEASE)/CMakeCache.txt: | deps
-	cmake -S . -B $(RELEASE) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(RELEASE) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Release -DGMI_UNIT_TESTS=OFF
 
 # clang, and its sanitizer and libFuzzer runtimes (which clang only recommends).
 CLANG_PKGS := clang libclang-rt-14-dev

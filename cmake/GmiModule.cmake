@@ -23,7 +23,8 @@ function(gmi_module)
   set_target_properties(gmi_${M_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# gmi_test(NAME <name> SOURCES <files...> DEPS <targets...> [LABELS <labels...>] [ALLOC_COUNTER])
+# gmi_test(NAME <name> SOURCES <files...> DEPS <targets...> [LABELS <labels...>] [ALLOC_COUNTER]
+#          [CLIENT])
 # One GoogleTest executable, registered as ONE CTest test that runs the whole binary in one
 # process: suite-level fixtures (a generated family, a built model) are built once per binary, not
 # once per test. `ctest --output-on-failure` prints the binary's output, whose end lists every
@@ -39,8 +40,17 @@ endfunction()
 # ALLOC_COUNTER: the binary counts heap allocations (tests/common/alloc_counter.hpp): the counter's
 # malloc replacement is compiled in (outside the unity source), and the binary is left out of a
 # sanitizer build, whose runtime replaces malloc itself.
+#
+# GMI_UNIT_TESTS OFF (the Makefile's Release tree): the unit-test binaries are left out, except
+# the ALLOC_COUNTER ones (which a sanitizer build cannot run) and the CLIENT ones (real clients,
+# node's three.js and Khronos' validator, on the files gmi writes, which the sanitizer tree does
+# not install); `make test` runs every other unit test in the ASan+UBSan tree, and the Release
+# tree runs the CLI, page, Python and client tests on the Release build.
 function(gmi_test)
-  cmake_parse_arguments(T "ALLOC_COUNTER" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "ALLOC_COUNTER;CLIENT" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT GMI_UNIT_TESTS AND NOT T_ALLOC_COUNTER AND NOT T_CLIENT)
+    return()
+  endif()
   if(T_ALLOC_COUNTER)
     if(GMI_SANITIZE)
       return()

@@ -875,7 +875,11 @@ function buildStyleSliders() {
       row.querySelector('output').textContent = fmt(state.control[d]);
       if (walk.active) {  // the synthesis view catches up when the walk ends
         walk.dirty = true;
-        walk.ctl.setDeclared(declaredValues());
+        try {
+          walk.ctl.setDeclared(declaredValues());
+        } catch (e) {
+          showError(e);
+        }
         return;
       }
       synthesize(state.control, t0);
@@ -978,7 +982,11 @@ function setWalking(on) {
       return false;
     }
     showError(null);
-    walk.ctl.setDeclared(declaredValues());
+    try {
+      walk.ctl.setDeclared(declaredValues());
+    } catch (e) {
+      showError(e);
+    }
     walk.active = true;
     walk.target = null;
     walk.frames = 0;
@@ -1073,6 +1081,7 @@ function walkFrame(now) {
 // stay where they are on the ground).
 function drawWalkPose(f) {
   figure.pose(f.positions, ZERO);
+  if (character) character.pose(f, 0);
   const r = toScene(f.positions, state.model.skeleton.body_root, new THREE.Vector3());
   followScene(r);
   walk.trail.push(r.x, r.z);

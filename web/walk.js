@@ -20,7 +20,7 @@ export class WalkController {
   constructor(runtime) {
     this.runtime = runtime;
     this.w = null;        // the module's Walk, created at the first start
-    this.log = [];        // ['start', x, y, heading, forward, left], then [kind, dt, a, b] per step ('t', 'a')
+    this.log = [];        // ['start', x, y, heading, forward, left], then [kind, dt, a, b] per step ('t', 'a'), ['d', values...] for the declared axes
     this.logFull = false;
     this.declared = [];   // the declared axes' values (the style sliders), see setDeclared
   }
@@ -67,6 +67,7 @@ export class WalkController {
     return {
       positions: w.positions().slice(),
       rotations: w.rotations().slice(),
+      translations: w.translations().slice(),
       rootPosition: [root[0], root[1], root[2]],
       rootRotation: [root[3], root[4], root[5], root[6]],
       rho: s[0], time: s[1], phase: s[2],
@@ -78,10 +79,15 @@ export class WalkController {
   }
 
   // The declared axes' values (a style such as energy, set by the page's style sliders) for the
-  // walking controller: the one place the page passes them on. gmi::Steer steers the two
-  // measured axes only for now; its declared axes (Steer::set_declared) take these values.
+  // walking controller: the one place the page passes them on (gmi::Steer::set_declared: the
+  // windows synthesized from now on take them). Throws the controller's message.
   setDeclared(values) {
     this.declared = Array.from(values);
+    if (!this.w || this.declared.length === 0) return;
+    const error = this.w.setDeclared(this.declared);
+    if (error) throw new Error(`walk: ${error}`);
+    if (this.log.length < LOG_CAP) this.log.push(['d', ...this.declared]);
+    else this.logFull = true;
   }
 
   // The log as the native reference reads it, one step a line.

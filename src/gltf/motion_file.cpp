@@ -1,5 +1,7 @@
 #include "gmi/gltf/motion_file.hpp"
 
+#include "gmi/align/root.hpp"
+
 namespace gmi {
 
 void save_motion(const Motion& motion, const std::filesystem::path& path,
@@ -12,6 +14,8 @@ void save_motion(const Motion& motion, const std::filesystem::path& path,
   gltf::WriteOptions g;
   g.scale = options.scale;
   g.character = std::move(character);
+  // The generated body covers the body (no box from a static root down to it, as gmi character).
+  g.body_root = align::body_root(motion);
   gltf::save(motion, path, g);
 }
 

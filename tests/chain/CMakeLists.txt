@@ -66,5 +66,7 @@ if(TARGET gmi)
                PROPERTIES FIXTURES_REQUIRED cli_interp_model)
 endif()
 # The picture test draws text through Cairo: fontconfig's process-wide cache is not freed at exit.
-set_tests_properties(gmi_chain_tests PROPERTIES ENVIRONMENT
-                     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+if(TARGET gmi_chain_tests)
+  set_tests_properties(gmi_chain_tests PROPERTIES ENVIRONMENT
+                       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+endif()

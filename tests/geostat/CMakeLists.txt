@@ -5,9 +5,11 @@ gmi_test(NAME gmi_geostat_tests
   LABELS geostat)
 # The batch kriging again on the baseline instruction set (GMI_NO_AVX2: the fallbacks of the AVX2
 # kernels, src/geostat/quadratic_forms.cpp and vector_exp.cpp).
-add_test(NAME gmi_geostat_tests_no_avx2
-         COMMAND gmi_geostat_tests --gtest_color=no --gtest_filter=KrigingBatch*:FactoredKriging*:GeostatOracle.TwoStepAndUniversalKrigingAtQueries)
-set_tests_properties(gmi_geostat_tests_no_avx2 PROPERTIES LABELS geostat ENVIRONMENT GMI_NO_AVX2=1)
+if(TARGET gmi_geostat_tests)
+  add_test(NAME gmi_geostat_tests_no_avx2
+           COMMAND gmi_geostat_tests --gtest_color=no --gtest_filter=KrigingBatch*:FactoredKriging*:GeostatOracle.TwoStepAndUniversalKrigingAtQueries)
+  set_tests_properties(gmi_geostat_tests_no_avx2 PROPERTIES LABELS geostat ENVIRONMENT GMI_NO_AVX2=1)
+endif()
 
 # The CLI through CTest: results on an oracle case and the error messages for bad input. The
 # regex comes last: an unbalanced "[" in it would swallow the arguments after it.

@@ -8,7 +8,7 @@ gmi_test(NAME gmi_gltf_tests SOURCES gltf_test.cpp model_test.cpp DEPS gmi::gltf
 if(NOT GMI_SANITIZE)
   find_program(GMI_NODE_FOR_TESTS node REQUIRED)
   gmi_test(NAME gmi_gltf_client_tests SOURCES client_test.cpp
-           DEPS gmi::gltf gmi::interp gmi::gen gmi::chain nlohmann_json::nlohmann_json LABELS gltf)
+           DEPS gmi::gltf gmi::interp gmi::gen gmi::chain nlohmann_json::nlohmann_json LABELS gltf CLIENT)
   target_compile_definitions(gmi_gltf_client_tests PRIVATE
     GMI_NODE="${GMI_NODE_FOR_TESTS}"
     GMI_GLTF_CHECK="${PROJECT_BINARY_DIR}/web/node/tests/gltf_check.mjs")

@@ -4,15 +4,19 @@ gmi_test(NAME gmi_interp_tests SOURCES manifest_test.cpp manifest_writer_test.cp
   DEPS gmi::interp gmi::gen gmi::metrics LABELS interp)
 # The reliability tests again on the baseline instruction set: GMI_NO_AVX2 keeps the fallbacks of
 # the AVX2 kernels (src/geostat/quadratic_forms.cpp, src/geostat/vector_exp.cpp).
-add_test(NAME gmi_interp_tests_no_avx2
-         COMMAND gmi_interp_tests --gtest_color=no --gtest_filter=Reliabilit*)
-set_tests_properties(gmi_interp_tests_no_avx2 PROPERTIES LABELS interp ENVIRONMENT GMI_NO_AVX2=1)
+if(TARGET gmi_interp_tests)
+  add_test(NAME gmi_interp_tests_no_avx2
+           COMMAND gmi_interp_tests --gtest_color=no --gtest_filter=Reliabilit*)
+  set_tests_properties(gmi_interp_tests_no_avx2 PROPERTIES LABELS interp ENVIRONMENT GMI_NO_AVX2=1)
+endif()
 
 # Hostile input (manifests, model files, extrapolation) and the fuzz corpus replayed through the
 # readers (tests/data/fuzz/<reader>/: every file must be read or refused with gmi::Error).
 gmi_test(NAME gmi_hostile_tests SOURCES hostile_test.cpp ../fuzz/replay_test.cpp
   DEPS gmi::interp LABELS interp)
-target_include_directories(gmi_hostile_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+if(TARGET gmi_hostile_tests)
+  target_include_directories(gmi_hostile_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+endif()
 
 # The interpolator's commands through the real executable: build, model, synth, weights, and their
 # errors (out of bounds, wrong dimension, damaged model file), each with its exit code and message.

@@ -18,12 +18,15 @@ foreach(h IN LISTS runtime_headers)
 endforeach()
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/headers/gmi_h.c CONTENT "#include \"gmi/gmi.h\"\n#include \"gmi/gmi.h\"\n")
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/headers/gmi_h.cpp CONTENT "#include \"gmi/gmi.h\"\n#include \"gmi/gmi.h\"\n")
-add_library(gmi_runtime_headers OBJECT ${header_tus} ${CMAKE_CURRENT_BINARY_DIR}/headers/gmi_h.c
-            ${CMAKE_CURRENT_BINARY_DIR}/headers/gmi_h.cpp)
-target_link_libraries(gmi_runtime_headers PRIVATE gmi::runtime)
-set_target_properties(gmi_runtime_headers PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
-                      C_EXTENSIONS OFF UNITY_BUILD OFF)
-target_compile_options(gmi_runtime_headers PRIVATE $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Werror -pedantic-errors>)
+# Compiled in one tree only (the one with the unit tests: cmake/GmiModule.cmake, GMI_UNIT_TESTS).
+if(GMI_UNIT_TESTS)
+  add_library(gmi_runtime_headers OBJECT ${header_tus} ${CMAKE_CURRENT_BINARY_DIR}/headers/gmi_h.c
+              ${CMAKE_CURRENT_BINARY_DIR}/headers/gmi_h.cpp)
+  target_link_libraries(gmi_runtime_headers PRIVATE gmi::runtime)
+  set_target_properties(gmi_runtime_headers PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                        C_EXTENSIONS OFF UNITY_BUILD OFF)
+  target_compile_options(gmi_runtime_headers PRIVATE $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Werror -pedantic-errors>)
+endif()
 
 list(JOIN runtime_headers "^^" runtime_headers_arg)
 add_test(NAME runtime.header_layering
@@ -113,9 +116,11 @@ if(TARGET gmi)
   # builder, no manifest, no toml++ or qhull); it reads the model and motions the steps above wrote.
   gmi_test(NAME gmi_runtime_tests SOURCES runtime_test.cpp capi_test.cpp
            DEPS gmi::runtime gmi_c LABELS runtime)
-  add_dependencies(gmi_runtime_tests gmi_runtime_headers)
-  target_compile_definitions(gmi_runtime_tests PRIVATE GMI_RUNTIME_WORK="${_d}"
-                             GMI_TEST_VERSION="${PROJECT_VERSION}")
-  set_tests_properties(gmi_runtime_tests PROPERTIES
-                       FIXTURES_REQUIRED "runtime_model;runtime_cli_synth;runtime_installed")
+  if(TARGET gmi_runtime_tests)
+    add_dependencies(gmi_runtime_tests gmi_runtime_headers)
+    target_compile_definitions(gmi_runtime_tests PRIVATE GMI_RUNTIME_WORK="${_d}"
+                               GMI_TEST_VERSION="${PROJECT_VERSION}")
+    set_tests_properties(gmi_runtime_tests PROPERTIES
+                         FIXTURES_REQUIRED "runtime_model;runtime_cli_synth;runtime_installed")
+  endif()
 endif()

@@ -3,7 +3,9 @@
 gmi_test(NAME gmi_server_tests SOURCES service_test.cpp http_test.cpp
   DEPS gmi::server gmi::gen LABELS server)
 # fuzz/feed.hpp: framed_model, to damage one number of a model and keep its checksum valid.
-target_include_directories(gmi_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+if(TARGET gmi_server_tests)
+  target_include_directories(gmi_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+endif()
 
 # gmi serve's refusals through the real executable (none of them starts a server).
 if(TARGET gmi)

@@ -347,6 +347,51 @@ async function styleSlider(page, dir) {
   for (let k = 0; k < native.length; ++k) worst = Math.max(worst, Math.abs(native[k] - after.positions[k]));
   check(frames === after.frames && native.length === after.positions.length && worst <= 1e-4 && Math.abs(rho - after.rho) <= 1e-9,
     'the styled motion is the native synthesis at the page\'s control', `largest joint difference ${worst.toExponential(2)}, rho ${after.rho.toFixed(4)}`);
+  // Walking with a style: the toggle is offered for the 3-axis model; the binding's controller
+  // takes the declared energy (Steer::set_declared); two walks at the two styles' energies part;
+  // each is the native controller's for the same log (--steer-reference).
+  const offered = await page.isVisible('#walk');
+  const walks = await page.evaluate(([lo, hi]) => {
+    const rt = window.gmi.runtime(), c = window.gmi.state.control;
+    const out = [];
+    for (const e of [lo, hi]) {
+      const w = new rt.module.Walk();
+      const made = w.create(rt.rt, 0, 0, 0, c[0], c[1]);
+      const declared = made === '' ? w.setDeclared([e]) : made;
+      const log = [`start 0 0 0 ${c[0].toPrecision(17)} ${c[1].toPrecision(17)}`, `d ${e.toPrecision(17)}`];
+      const p = [];
+      let ok = made === '' && declared === '';
+      for (let k = 0; ok && k < 90; ++k) {
+        ok = w.advanceTarget(1 / 30, 60, 600);
+        log.push(`t ${(1 / 30).toPrecision(17)} 60 600`);
+        p.push(Array.from(w.positions()));
+      }
+      w.delete();
+      out.push({ made, declared, ok, log: log.join('\n') + '\n', p });
+    }
+    return out;
+  }, [m.lower[2], m.upper[2]]);
+  let part = 0;
+  if (walks[0].ok && walks[1].ok) {
+    for (let k = 0; k < walks[0].p.length; ++k)
+      for (let i = 0; i < walks[0].p[k].length; ++i) part = Math.max(part, Math.abs(walks[0].p[k][i] - walks[1].p[k][i]));
+  }
+  check(offered && walks.every((w) => w.ok) && part > 1, 'a model with a declared style walks, the energy changing the walk',
+    `${walks.map((w) => w.made || w.declared || 'ok').join(', ')}; the two styles' walks part by up to ${part.toFixed(1)} cm over 3 s`);
+  if (args['steer-reference'] && walks.every((w) => w.ok)) {
+    let worst2 = 0, same = true;
+    for (const w of walks) {
+      const native = execFileSync(args['steer-reference'], [modelPath], { input: w.log, maxBuffer: 1 << 26 })
+        .toString().trim().split('\n').map((l) => l.split(' ').map(Number));
+      same = same && native.length === w.p.length;
+      for (let k = 0; same && k < native.length; ++k) {
+        const [, , ...q] = native[k];
+        for (let i = 0; i < q.length; ++i) worst2 = Math.max(worst2, Math.abs(q[i] - w.p[k][i]));
+      }
+    }
+    check(same && worst2 <= 1e-4, 'the styled walk is the native controller\'s with the same declared energy',
+      `largest joint difference ${worst2.toExponential(2)} cm`);
+  }
 }
 
 let server = null;

@@ -6,6 +6,7 @@
 //   t DT X Y              advance DT seconds toward the floor point (X, Y)
 //   h DT HEADING SPEED    advance under a heading (radians) and a speed (file units per second)
 //   a DT FORWARD LEFT     advance under the model's axes
+//   d V...                the declared axes' values (Steer::set_declared) from now on
 // and writes one line per step: rho, the clamped flag (0/1), then every joint's global position
 // (x y z per joint), all with 17 significant digits. The settings are the page's: the defaults,
 // positions on.
@@ -16,6 +17,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "gmi/runtime/model.hpp"
 #include "gmi/runtime/steer.hpp"
@@ -35,6 +37,17 @@ int main(int argc, char** argv) {
       if (line.empty()) continue;
       std::stringstream ss(line);
       std::string kind;
+      if (line.rfind("d ", 0) == 0) {
+        ss >> kind;
+        std::vector<double> v;
+        for (double x; ss >> x;) v.push_back(x);
+        if (!steer) {
+          std::fprintf(stderr, "gmi_steer_reference: stdin:%d: declared values before 'start'\n", n);
+          return 1;
+        }
+        steer->set_declared(v);
+        continue;
+      }
       double a = 0, b = 0, c = 0, d = 0, e = 0;
       if (!(ss >> kind >> a >> b >> c) || (kind == "start" && !(ss >> d >> e))) {
         std::fprintf(stderr, "gmi_steer_reference: stdin:%d: expected a kind and its numbers\n", n);

@@ -346,6 +346,7 @@ class Walk {
       const auto J = static_cast<std::size_t>(steer->frame().joints);
       positions_.assign(3 * J, 0.0);
       rotations_.assign(4 * J, 0.0);
+      translations_.assign(3 * J, 0.0);
       steer_ = std::move(steer);
       copy_frame();
     });
@@ -376,6 +377,17 @@ class Walk {
   // Views over the module's memory, valid until the next call into the module.
   val positions() const { return view(positions_); }  // joints x 3, global, file units
   val rotations() const { return view(rotations_); }  // joints x 4, local (x, y, z, w)
+  val translations() const { return view(translations_); }  // joints x 3, local, file units
+  // The declared axes' values (a style such as energy) for the windows synthesized from now on
+  // (gmi::Steer::set_declared: clamped to the samples' bounds, flagged). "" or the message (a
+  // wrong count, a value that is not finite; the state is kept).
+  std::string set_declared(const val& values) {
+    return guarded([&] {
+      if (!steer_) throw gmi::Error("walk: no controller (create it first)");
+      declared_ = emscripten::vecFromJSArray<double>(values);
+      steer_->set_declared(declared_);
+    });
+  }
   val root() const { return val(emscripten::typed_memory_view(root_.size(), root_.data())); }
   // The frame's 12 scalars, in this order: rho, time (s since reset), phase (strides), the flags
   // clamped, extrapolated, switched, blending, left contact, right contact (0 or 1), the windows
@@ -407,6 +419,7 @@ class Walk {
       const gmi::Quat& q = f.rotations[j];
       double* r = &rotations_[4 * k];
       r[0] = q.x(), r[1] = q.y(), r[2] = q.z(), r[3] = q.w();
+      for (int a = 0; a < 3; ++a) translations_[3 * k + a] = f.translations[j][a];
     }
     for (int a = 0; a < 3; ++a) root_[static_cast<std::size_t>(a)] = f.root_position[a];
     root_[3] = f.root_rotation.x(), root_[4] = f.root_rotation.y(), root_[5] = f.root_rotation.z(),
@@ -420,7 +433,7 @@ class Walk {
 
   std::unique_ptr<gmi::Steer> steer_;
   std::string message_;
-  std::vector<double> positions_, rotations_;
+  std::vector<double> positions_, rotations_, translations_, declared_;
   std::array<double, 7> root_{};  // position x y z, rotation x y z w
   std::array<double, 12> frame_{};
 };
@@ -440,6 +453,8 @@ EMSCRIPTEN_BINDINGS(gmi_walk) {
       .function("positions", &Walk::positions)
       .function("rotations", &Walk::rotations)
       .function("root", &Walk::root)
+      .function("translations", &Walk::translations)
+      .function("setDeclared", &Walk::set_declared)
       .function("frame", &Walk::frame);
 }
 
