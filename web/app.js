@@ -67,7 +67,9 @@ const software = softwareGl();
 const renderer = new THREE.WebGLRenderer({ antialias: !software, preserveDrawingBuffer: false });
 renderer.setPixelRatio(software ? 1 : (window.devicePixelRatio || 1));
 renderer.shadowMap.enabled = true;
-renderer.shadowMap.type = software ? THREE.PCFShadowMap : THREE.PCFSoftShadowMap;
+// Software WebGL: hard-edged shadows (one shadow map tap per pixel) and a Lambert floor (below):
+// a presented frame of N = 69's scene 241 ms against 467 to 661 at load 14 (experiments/page_latency).
+renderer.shadowMap.type = software ? THREE.BasicShadowMap : THREE.PCFSoftShadowMap;
 view.appendChild(renderer.domElement);
 
 const scene = new THREE.Scene();
@@ -247,7 +249,8 @@ function buildScene(motion) {
 
   const extent = unit * 12;
   floor = new THREE.Mesh(new THREE.PlaneGeometry(extent, extent),
-    new THREE.MeshStandardMaterial({ color: 0xf4f5f7, roughness: 0.95 }));
+    software ? new THREE.MeshLambertMaterial({ color: 0xf4f5f7 })
+      : new THREE.MeshStandardMaterial({ color: 0xf4f5f7, roughness: 0.95 }));
   floor.rotation.x = -Math.PI / 2;
   floor.receiveShadow = true;
   world.add(floor);
@@ -330,10 +333,25 @@ function buildPathAndContacts(motion) {
   }
 }
 
+// The scene is drawn at most once per animation frame (tick), however many changes came in it: a
+// frame drawn twice costs the GPU twice and shows only the last (software WebGL: each draw is
+// hundreds of milliseconds of the page's thread, docs/serve.md).
+let needsRender = false;
+const undrawn = [];  // input time stamps of the poses set but not drawn yet
 function render() {
+  needsRender = true;
+}
+
+function draw() {
+  needsRender = false;
   const t0 = performance.now();
   renderer.render(scene, camera);
-  state.renderMs = performance.now() - t0;
+  const now = performance.now();
+  state.renderMs = now - t0;
+  if (!undrawn.length) return;
+  for (const t of undrawn) state.latencies.push(now - t);
+  undrawn.length = 0;
+  showLatency();
 }
 
 // ---------------------------------------------------------------- playback
@@ -377,6 +395,7 @@ function tick(now) {
     const f = Math.floor(state.time / m.frame_time);
     if (f !== state.frame) showFrame(f);
   }
+  if (needsRender) draw();
   requestAnimationFrame(tick);
 }
 
@@ -436,8 +455,7 @@ function pose(control, t0) {
   state.synthMs.push(performance.now() - ts);
   applyMotion(motion);
   showError(null);
-  state.latencies.push(performance.now() - t0);
-  showLatency();
+  undrawn.push(t0);  // its latency ends when the next animation frame draws it
 }
 
 function applyMotion(reply) {
@@ -821,6 +839,7 @@ function openModel(bytes, source) {
   loadGrid();
   pose(state.control, performance.now());
   state.latencies.length = 0;  // the first pose (scene built) is not an input's latency
+  undrawn.length = 0;
   state.synthMs.length = 0;
   showError(null);
   return true;
@@ -916,7 +935,7 @@ window.gmi = {
   controlToPad,
   setPlaying,
   showFrame,
-  idle: () => !pending && !gridBusy,
+  idle: () => !pending && !gridBusy && !undrawn.length,
   openModel,
   synthesize: (control) => runtime.synthesize(control),
   runtime: () => runtime,

@@ -330,13 +330,40 @@ try {
       const s = window.gmi.state;
       window.gmi.setPlaying(on);
       s.latencies.length = 0; s.synthMs.length = 0; s.dispatchMs.length = 0; s.superseded = 0; s.inputs = 0;
+      // Chromium's own timing: each pointerdown's Event Timing entry (input delay to its handler,
+      // and its duration to the next paint after it, 8 ms resolution, reported from 16 ms), the
+      // main thread's long tasks (over 50 ms) and the animation frames' spacing.
+      for (const o of window.__perfObservers ?? []) o.disconnect();
+      const perf = window.__perf = { events: [], longTasks: [], frames: [] };
+      const ev = new PerformanceObserver((l) => {
+        for (const e of l.getEntries()) if (e.name === 'pointerdown') perf.events.push([e.processingStart - e.startTime, e.duration]);
+      });
+      ev.observe({ type: 'event', durationThreshold: 16 });
+      const lt = new PerformanceObserver((l) => { for (const e of l.getEntries()) perf.longTasks.push(e.duration); });
+      lt.observe({ type: 'longtask' });
+      window.__perfObservers = [ev, lt];
+      let last = performance.now();
+      const frame = (now) => { perf.frames.push(now - last); last = now; if (window.__perf === perf) requestAnimationFrame(frame); };
+      requestAnimationFrame(frame);
     }, playing);
     for (let k = 0; k < moves; ++k) {
       const f = (k + 0.5) / moves;
       await page.mouse.click(box.x + (0.1 + 0.8 * f) * box.width, box.y + (0.15 + 0.7 * ((k * 7) % moves) / moves) * box.height);
       await waitIdle();
     }
-    const st = await page.evaluate(() => { const s = window.gmi.state; return { lat: s.latencies.slice(), synth: s.synthMs.slice(), dispatch: s.dispatchMs.slice(), superseded: s.superseded, render: s.renderMs, inputs: s.inputs }; });
+    const st = await page.evaluate(() => {
+      const s = window.gmi.state, perf = window.__perf;
+      window.__perf = null;
+      return { lat: s.latencies.slice(), synth: s.synthMs.slice(), dispatch: s.dispatchMs.slice(), superseded: s.superseded, render: s.renderMs, inputs: s.inputs, perf };
+    });
+    const sorted = (a) => a.slice().sort((x, y) => x - y);
+    const delay = sorted(st.perf.events.map((e) => e[0])), shown = sorted(st.perf.events.map((e) => e[1]));
+    const frameGaps = sorted(st.perf.frames), longTasks = sorted(st.perf.longTasks);
+    const fmt1 = (a, p) => (a.length ? percentile(a, p).toFixed(1) : '-');
+    console.log(`chromium timing, playback ${playing ? 'on ' : 'off'}: ${st.perf.events.length} of ${moves} pointerdowns took 16 ms or more to the next paint ` +
+      `(input delay p50 ${fmt1(delay, 0.5)}, event to next paint p50 ${fmt1(shown, 0.5)}, p90 ${fmt1(shown, 0.9)}); ` +
+      `animation frames ${frameGaps.length}, interval p50 ${fmt1(frameGaps, 0.5)}, p90 ${fmt1(frameGaps, 0.9)}; ` +
+      `long tasks ${longTasks.length}, p50 ${fmt1(longTasks, 0.5)}, max ${longTasks.length ? longTasks[longTasks.length - 1].toFixed(0) : '-'}`);
     const lat = st.lat.sort((a, b) => a - b), synthMs = st.synth.sort((a, b) => a - b), dispatch = st.dispatch.sort((a, b) => a - b);
     console.log(`latency input->pose (ms), ${lat.length} pad inputs, N = ${model.samples}, playback ${playing ? 'on ' : 'off'}: ` +
       `p50 ${percentile(lat, 0.5).toFixed(1)}, p90 ${percentile(lat, 0.9).toFixed(1)}, max ${lat[lat.length - 1].toFixed(1)}; ` +
