@@ -3,7 +3,8 @@
 # builds them all: `cmake --build build/release --target benches` (make bench does). The
 # experiment programs are in experiments/ (experiments/README.md).
 # bench/common: helpers shared by the programs (the generated reaching family; the experiments
-# use it too).
+# use it too). bench/wasm: a node script, no program, timing the page's WebAssembly synthesis
+# against the native runtime's (docs/serve.md, "Measured").
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/common)
 add_custom_target(benches)
 foreach(module bvh motion align geostat interp gen eval)

@@ -8,6 +8,9 @@
 # -fexceptions, Emscripten's JavaScript-based exception handling; the prebuilt system libraries of
 # Debian's emscripten package include its libc++/libc++abi "-except" builds, so no system library is
 # compiled on first use (the package's cache is frozen).
+#
+# Optimization: CMake's Release flags (-O3, compile and link). -O2, -flto, -msimd128 (Eigen 3.4 stays
+# scalar) and no exception handling at all were measured no faster (experiments/wasm_speed).
 target_compile_options(gmi_options INTERFACE -fexceptions)
 target_link_options(gmi_options INTERFACE -fexceptions)
 
