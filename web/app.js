@@ -36,6 +36,7 @@ const state = {
   synthMs: [],          // ms of each synthesis (the WebAssembly call and copying its arrays out)
   dispatchMs: [],       // ms from an input event's time stamp to the page's handler seeing it
   renderMs: 0,          // ms of the last render call
+  draws: 0,             // scenes drawn (at most one per animation frame)
   gridMs: 0,            // ms of the last reliability map
   requests: 0,          // syntheses made for inputs
   source: '',           // where the model came from (a URL or a file name)
@@ -344,6 +345,7 @@ function render() {
 
 function draw() {
   needsRender = false;
+  state.draws++;
   const t0 = performance.now();
   renderer.render(scene, camera);
   const now = performance.now();

@@ -334,7 +334,7 @@ try {
       // and its duration to the next paint after it, 8 ms resolution, reported from 16 ms), the
       // main thread's long tasks (over 50 ms) and the animation frames' spacing.
       for (const o of window.__perfObservers ?? []) o.disconnect();
-      const perf = window.__perf = { events: [], longTasks: [], frames: [] };
+      const perf = window.__perf = { events: [], longTasks: [], frames: [], draws: s.draws };
       const ev = new PerformanceObserver((l) => {
         for (const e of l.getEntries()) if (e.name === 'pointerdown') perf.events.push([e.processingStart - e.startTime, e.duration]);
       });
@@ -354,6 +354,7 @@ try {
     const st = await page.evaluate(() => {
       const s = window.gmi.state, perf = window.__perf;
       window.__perf = null;
+      perf.draws = s.draws - perf.draws;
       return { lat: s.latencies.slice(), synth: s.synthMs.slice(), dispatch: s.dispatchMs.slice(), superseded: s.superseded, render: s.renderMs, inputs: s.inputs, perf };
     });
     const sorted = (a) => a.slice().sort((x, y) => x - y);
@@ -368,6 +369,9 @@ try {
     console.log(`latency input->pose (ms), ${lat.length} pad inputs, N = ${model.samples}, playback ${playing ? 'on ' : 'off'}: ` +
       `p50 ${percentile(lat, 0.5).toFixed(1)}, p90 ${percentile(lat, 0.9).toFixed(1)}, max ${lat[lat.length - 1].toFixed(1)}; ` +
       `synthesis p50 ${percentile(synthMs, 0.5).toFixed(2)}; event to handler p50 ${percentile(dispatch, 0.5).toFixed(1)}; last render call ${st.render.toFixed(1)}`);
+    // Playing, an input's pose and the playback frame of the same animation frame are one draw, not two.
+    if (playing) check(st.perf.draws <= st.perf.frames.length + 1, 'the scene is drawn at most once per animation frame while playing',
+      `${st.perf.draws} draws in ${st.perf.frames.length} animation frames, ${lat.length} poses`);
     check(st.inputs === moves && lat.length + st.superseded === moves, `every pad input produced a pose or was superseded (playback ${playing ? 'on' : 'off'})`,
       `${lat.length} poses, ${st.superseded} superseded, ${st.inputs} inputs seen of ${moves} clicks`);
   }
@@ -404,16 +408,20 @@ try {
       const frames = await page.evaluate(() => { window.gmi.setPlaying(false); return window.gmi.state.motion.frames; });
       // Every third frame in order and the last (one evaluate: no round trip per frame; each
       // frame drawn costs the software renderer, which the checks after it would wait for).
-      const { out, worst } = await page.evaluate((n) => {
-        let out = -1, worst = 0;
+      const { out, worst, draws, shown } = await page.evaluate((n) => {
+        let out = -1, worst = 0, shown = 0;
+        const draws0 = window.gmi.state.draws;
         for (let f = 0; f < n; f = f + 3 < n || f === n - 1 ? f + 3 : n - 1) {
           window.gmi.showFrame(f);
           const [x, y] = window.gmi.projectJoint(window.gmi.state.model.skeleton.body_root);
           worst = Math.max(worst, Math.abs(x), Math.abs(y));
           if (out < 0 && (Math.abs(x) > 0.9 || Math.abs(y) > 0.9)) out = f;
+          shown++;
         }
-        return { out, worst };
+        return { out, worst, draws: window.gmi.state.draws - draws0, shown };
       }, frames);
+      // The frames shown in one task are drawn by the next animation frame, once: none here.
+      check(draws === 0, 'showing frames draws nothing until the next animation frame', `${draws} draws for ${shown} frames shown in one task`);
       check(out < 0, 'the camera keeps the walking body root in view', `${frames} frames, largest |NDC| ${worst.toFixed(3)}${out >= 0 ? `, out of view from frame ${out}` : ''}`);
       const w = await page.evaluate(() => ({ marked: window.gmi.markedTarget(), target: window.gmi.state.motion.target }));
       check(w.target && w.marked && near(w.marked[0], w.target[0], 1e-6) && near(w.marked[2], w.target[2], 1e-6),
