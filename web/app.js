@@ -410,7 +410,7 @@ function setPlaying(on) {
 // ---------------------------------------------------------------- synthesis
 
 // Pose changes are coalesced to one per displayed frame: the first input of a frame is
-// synthesized and drawn at once (a few milliseconds in WebAssembly), any later one in the same
+// synthesized at once (a few milliseconds in WebAssembly; drawn by the next animation frame), any later one in the same
 // frame waits for the next animation frame, where only the newest is synthesized. When frames
 // come late (a software renderer under load), a frame interval (1/60 s) after the last pose
 // counts as the next frame, so a slow display does not hold input back.
