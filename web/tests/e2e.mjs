@@ -756,17 +756,48 @@ try {
       const s = window.gmi.state;
       window.gmi.setPlaying(on);
       s.latencies.length = 0; s.synthMs.length = 0; s.dispatchMs.length = 0; s.superseded = 0; s.inputs = 0;
+      // Chromium's own timing: each pointerdown's Event Timing entry (input delay to its handler,
+      // and its duration to the next paint after it, 8 ms resolution, reported from 16 ms), the
+      // main thread's long tasks (over 50 ms) and the animation frames' spacing.
+      for (const o of window.__perfObservers ?? []) o.disconnect();
+      const perf = window.__perf = { events: [], longTasks: [], frames: [], draws: s.draws };
+      const ev = new PerformanceObserver((l) => {
+        for (const e of l.getEntries()) if (e.name === 'pointerdown') perf.events.push([e.processingStart - e.startTime, e.duration]);
+      });
+      ev.observe({ type: 'event', durationThreshold: 16 });
+      const lt = new PerformanceObserver((l) => { for (const e of l.getEntries()) perf.longTasks.push(e.duration); });
+      lt.observe({ type: 'longtask' });
+      window.__perfObservers = [ev, lt];
+      let last = performance.now();
+      const frame = (now) => { perf.frames.push(now - last); last = now; if (window.__perf === perf) requestAnimationFrame(frame); };
+      requestAnimationFrame(frame);
     }, playing);
     for (let k = 0; k < moves; ++k) {
       const f = (k + 0.5) / moves;
       await page.mouse.click(box.x + (0.1 + 0.8 * f) * box.width, box.y + (0.15 + 0.7 * ((k * 7) % moves) / moves) * box.height);
       await waitIdle();
     }
-    const st = await page.evaluate(() => { const s = window.gmi.state; return { lat: s.latencies.slice(), synth: s.synthMs.slice(), dispatch: s.dispatchMs.slice(), superseded: s.superseded, render: s.renderMs, inputs: s.inputs }; });
+    const st = await page.evaluate(() => {
+      const s = window.gmi.state, perf = window.__perf;
+      window.__perf = null;
+      perf.draws = s.draws - perf.draws;
+      return { lat: s.latencies.slice(), synth: s.synthMs.slice(), dispatch: s.dispatchMs.slice(), superseded: s.superseded, render: s.renderMs, inputs: s.inputs, perf };
+    });
+    const sorted = (a) => a.slice().sort((x, y) => x - y);
+    const delay = sorted(st.perf.events.map((e) => e[0])), shown = sorted(st.perf.events.map((e) => e[1]));
+    const frameGaps = sorted(st.perf.frames), longTasks = sorted(st.perf.longTasks);
+    const fmt1 = (a, p) => (a.length ? percentile(a, p).toFixed(1) : '-');
+    console.log(`chromium timing, playback ${playing ? 'on ' : 'off'}: ${st.perf.events.length} of ${moves} pointerdowns took 16 ms or more to the next paint ` +
+      `(input delay p50 ${fmt1(delay, 0.5)}, event to next paint p50 ${fmt1(shown, 0.5)}, p90 ${fmt1(shown, 0.9)}); ` +
+      `animation frames ${frameGaps.length}, interval p50 ${fmt1(frameGaps, 0.5)}, p90 ${fmt1(frameGaps, 0.9)}; ` +
+      `long tasks ${longTasks.length}, p50 ${fmt1(longTasks, 0.5)}, max ${longTasks.length ? longTasks[longTasks.length - 1].toFixed(0) : '-'}`);
     const lat = st.lat.sort((a, b) => a - b), synthMs = st.synth.sort((a, b) => a - b), dispatch = st.dispatch.sort((a, b) => a - b);
     console.log(`latency input->pose (ms), ${lat.length} pad inputs, N = ${model.samples}, playback ${playing ? 'on ' : 'off'}: ` +
       `p50 ${percentile(lat, 0.5).toFixed(1)}, p90 ${percentile(lat, 0.9).toFixed(1)}, max ${lat[lat.length - 1].toFixed(1)}; ` +
       `synthesis p50 ${percentile(synthMs, 0.5).toFixed(2)}; event to handler p50 ${percentile(dispatch, 0.5).toFixed(1)}; last render call ${st.render.toFixed(1)}`);
+    // Playing, an input's pose and the playback frame of the same animation frame are one draw, not two.
+    if (playing) check(st.perf.draws <= st.perf.frames.length + 1, 'the scene is drawn at most once per animation frame while playing',
+      `${st.perf.draws} draws in ${st.perf.frames.length} animation frames, ${lat.length} poses`);
     check(st.inputs === moves && lat.length + st.superseded === moves, `every pad input produced a pose or was superseded (playback ${playing ? 'on' : 'off'})`,
       `${lat.length} poses, ${st.superseded} superseded, ${st.inputs} inputs seen of ${moves} clicks`);
   }
@@ -803,16 +834,20 @@ try {
       const frames = await page.evaluate(() => { window.gmi.setPlaying(false); return window.gmi.state.motion.frames; });
       // Every third frame in order and the last (one evaluate: no round trip per frame; each
       // frame drawn costs the software renderer, which the checks after it would wait for).
-      const { out, worst } = await page.evaluate((n) => {
-        let out = -1, worst = 0;
+      const { out, worst, draws, shown } = await page.evaluate((n) => {
+        let out = -1, worst = 0, shown = 0;
+        const draws0 = window.gmi.state.draws;
         for (let f = 0; f < n; f = f + 3 < n || f === n - 1 ? f + 3 : n - 1) {
           window.gmi.showFrame(f);
           const [x, y] = window.gmi.projectJoint(window.gmi.state.model.skeleton.body_root);
           worst = Math.max(worst, Math.abs(x), Math.abs(y));
           if (out < 0 && (Math.abs(x) > 0.9 || Math.abs(y) > 0.9)) out = f;
+          shown++;
         }
-        return { out, worst };
+        return { out, worst, draws: window.gmi.state.draws - draws0, shown };
       }, frames);
+      // The frames shown in one task are drawn by the next animation frame, once: none here.
+      check(draws === 0, 'showing frames draws nothing until the next animation frame', `${draws} draws for ${shown} frames shown in one task`);
       const wch = await page.evaluate(() => window.gmi.characterPose());
       const wAgree = await characterAgrees(page, [0, 0.3, 0.6, 1]);
       check(wch && wch.matched === wAgree.joints && wAgree.relative <= 1e-5, 'the Bandai walk\'s generated body: every joint, on the runtime\'s joints (4 frames)',
