@@ -401,6 +401,7 @@ function tick(now) {
   posedThisFrame = false;
   if (walk.active) {
     walkFrame(now);
+    if (needsRender) draw();
     requestAnimationFrame(tick);
     return;
   }

@@ -126,9 +126,40 @@ ReachDemoResult run_reach_demo(const ReachDemoSettings& s, Progress& progress) {
   return out;
 }
 
+// The 26 "normal" walks of the Bandai Namco Research Motion Dataset (gmi demo --walk).
+std::vector<std::string> walk_normal_clips() {
+  return {"dataset-2_walk_normal_001",
+          "dataset-2_walk_normal_004",
+          "dataset-2_walk_normal_007",
+          "dataset-2_walk_normal_013",
+          "dataset-2_walk_normal_017",
+          "dataset-2_walk_normal_022",
+          "dataset-2_walk-turn-left_normal_001",
+          "dataset-2_walk-turn-left_normal_006",
+          "dataset-2_walk-turn-left_normal_012",
+          "dataset-2_walk-turn-left_normal_013",
+          "dataset-2_walk-turn-left_normal_018",
+          "dataset-2_walk-turn-left_normal_020",
+          "dataset-2_walk-turn-left_normal_024",
+          "dataset-2_walk-turn-left_normal_031",
+          "dataset-2_walk-turn-left_normal_033",
+          "dataset-2_walk-turn-left_normal_034",
+          "dataset-2_walk-turn-right_normal_001",
+          "dataset-2_walk-turn-right_normal_005",
+          "dataset-2_walk-turn-right_normal_009",
+          "dataset-2_walk-turn-right_normal_010",
+          "dataset-2_walk-turn-right_normal_013",
+          "dataset-2_walk-turn-right_normal_021",
+          "dataset-2_walk-turn-right_normal_025",
+          "dataset-2_walk-turn-right_normal_026",
+          "dataset-2_walk-turn-right_normal_033",
+          "dataset-2_walk-turn-right_normal_034"};
+}
+
 std::string walk_manifest_text(const fs::path& data, bool footprints) {
   Manifest m;
   m.name = "walk";
+  m.length_unit = "cm";  // the Bandai clips' centimetres: glTF outputs in metres without --scale
   m.mode = Mode::PerPose;
   m.axes = {"forward", "left"};
   m.units = {"cm", "cm"};

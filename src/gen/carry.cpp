@@ -365,6 +365,7 @@ CarryFamily write_carry_family(const std::filesystem::path& dir, const CarrySett
   CarryFamily family;
   family.controls = carry_layout(settings);
   Manifest m;
+  m.length_unit = "cm";  // glTF outputs of the model in metres without --scale
   m.path = dir / (settings.name + ".toml");
   m.name = settings.name;
   m.mode = Mode::PerPose;

@@ -131,6 +131,7 @@ Manifest reach_manifest(const std::filesystem::path& dir, const ReachSettings& s
   m.path = dir / (settings.name + ".toml");
   m.name = settings.name;
   m.up = UpAxis::Y;
+  m.length_unit = "cm";  // glTF outputs of the model in metres without --scale
   m.mode = Mode::PerPose;
   m.axes = {"turn", "height"};
   m.units = {"deg", "cm"};

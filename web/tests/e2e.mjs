@@ -173,6 +173,7 @@ async function walkMode(page, modelPath) {
   const b = m.skeleton.body_root, zUp = m.skeleton.up === 'z';
   const floorOf = (p) => zUp ? [p[3 * b], p[3 * b + 1]] : [p[3 * b], p[3 * b + 2]];
   const wall0 = performance.now();
+  const walkDraws0 = await page.evaluate(() => window.gmi.state.draws);
   await page.evaluate(() => { window.gmi.walk.state.record = true; });
   await page.locator('#walk').check({ force: true });  // force: no wait for two steady frames
   // 3.9 m ahead of the body root, 12 degrees to the left (the walk starts facing the model's
@@ -205,6 +206,7 @@ async function walkMode(page, modelPath) {
       log: w.ctl.logText(), steps: w.ctl.log.length - 1,
       trace: w.trace.map((t) => ({ p: Array.from(t.positions), rho: t.rho, clamped: t.clamped, time: t.time, at: t.at })),
       drawn: window.gmi.drawnPose(), last: Array.from(b), rhoText: document.getElementById('rho').textContent, rho: w.frame.rho,
+      draws: window.gmi.state.draws,
       root: window.gmi.walk.floorToClient(...(window.gmi.state.model.skeleton.up === 'z' ? [b[3 * window.gmi.state.model.skeleton.body_root], b[3 * window.gmi.state.model.skeleton.body_root + 1]]
         : [b[3 * window.gmi.state.model.skeleton.body_root], b[3 * window.gmi.state.model.skeleton.body_root + 2]])),
     };
@@ -231,6 +233,8 @@ async function walkMode(page, modelPath) {
   for (let k = 0; k < run.last.length; ++k) drawnWorst = Math.max(drawnWorst, Math.abs(run.last[k] - run.drawn[k]));
   check(run.drawn.length === run.last.length && drawnWorst < 1e-9 && run.rhoText === run.rho.toFixed(3),
     'walk mode: the figure drawn is the controller\'s pose, its rho shown', `largest joint difference ${drawnWorst.toExponential(2)}, rho ${run.rhoText}`);
+  // Every walk frame is drawn (once per animation frame, as the synthesis view's).
+  check(run.draws - walkDraws0 >= T.length - 1, 'walk mode: every advance is drawn', `${run.draws - walkDraws0} draws for ${T.length} advances`);
   const gaps = T.slice(1).map((t, k) => t.at - T[k].at).sort((x, y) => x - y);
   console.log(`walk mode: ${T.length} advances, frame interval p50 ${percentile(gaps, 0.5).toFixed(0)} ms, p90 ${percentile(gaps, 0.9).toFixed(0)} ms`);
   // The native controller over the same inputs.

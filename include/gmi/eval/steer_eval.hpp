@@ -25,7 +25,7 @@ struct SteerInput {
   SteerControl control;
   // The declared axes' values (Steer::set_declared), when the script has their columns; empty:
   // the controller's own (the samples' mean).
-  std::vector<double> declared;
+  std::vector<double> declared = {};
 };
 
 // Runs a controller at the model's frame rate for `seconds` under `script` (sorted by time) and
