@@ -951,6 +951,7 @@ function sceneToFloor(v) {
 
 // Where a model floor point lands in the page (client pixels), for the browser tests.
 function floorToClient(x, y) {
+  camera.updateMatrixWorld();  // the camera as moved since the last draw (drawn once a frame)
   const v = floorToScene(x, y).project(camera);
   const r = renderer.domElement.getBoundingClientRect();
   return [r.left + (v.x + 1) / 2 * r.width, r.top + (1 - v.y) / 2 * r.height, v.x, v.y];
@@ -1335,6 +1336,7 @@ function ghostPose() {
 // in [-1, 1] inside the canvas.
 function projectJoint(joint) {
   const v = toScene(state.motion.positions[state.frame], joint, new THREE.Vector3());
+  camera.updateMatrixWorld();
   v.project(camera);
   return [v.x, v.y];
 }

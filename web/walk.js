@@ -106,6 +106,9 @@ export class WalkController {
 const floorPlane = new THREE.Plane(new THREE.Vector3(0, 1, 0), 0);
 const raycaster = new THREE.Raycaster();
 export function floorPoint(camera, ndcX, ndcY) {
+  // The camera as it is now: it may have moved (chasing the walk) since the frame was drawn
+  // (the scene is drawn once per animation frame), and three updates its matrices at a draw.
+  camera.updateMatrixWorld();
   raycaster.setFromCamera(new THREE.Vector2(ndcX, ndcY), camera);
   const hit = new THREE.Vector3();
   return raycaster.ray.intersectPlane(floorPlane, hit) ? hit : null;
