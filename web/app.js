@@ -520,6 +520,7 @@ function showExpectedError(x) {
   note.textContent = 'pose, file units' + (x.control
     ? `; ${x.measure} ${g(x.control[0])} (${g(x.control[1])}–${g(x.control[2])}, ` +
       `${x.measure === 'control' ? "axes' units" : 'file units'})` : '');
+  note.title = note.textContent;  // in full, should the note's two lines cut it
 }
 
 function showLatency() {
