@@ -558,24 +558,30 @@ function refreshGhost() {
 
 // ---------------------------------------------------------------- sliders
 
+
+// One slider of axis d (a label with its range input and value), over the axis's bounds at the
+// control's value.
+function axisSlider(m, d, labelHtml) {
+  const row = document.createElement('label');
+  row.className = 'slider';
+  row.innerHTML = `<span>${labelHtml}</span><input type="range" data-axis="${d}"><output></output>`;
+  const input = row.querySelector('input');
+  const lo = m.lower[d], hi = m.upper[d];
+  input.min = String(lo);
+  input.max = String(hi);
+  input.step = String((hi - lo) / 500 || 1);
+  input.value = String(state.control[d]);
+  row.querySelector('output').textContent = fmt(state.control[d]);
+  return { row, input };
+}
 function buildSliders() {
   const m = state.model;
   const box = $('sliders');
   box.innerHTML = '';
   m.axes.forEach((name, d) => {
     if (declaredAxis(d)) return;  // a style: its own slider (buildStyleSliders)
-    const row = document.createElement('label');
-    row.className = 'slider';
     const unitText = m.units[d] ? ` [${m.units[d]}]` : '';
-    row.innerHTML = `<span>${escapeHtml(name)}${escapeHtml(unitText)}</span>` +
-      `<input type="range" data-axis="${d}"><output></output>`;
-    const input = row.querySelector('input');
-    const lo = m.lower[d], hi = m.upper[d];
-    input.min = String(lo);
-    input.max = String(hi);
-    input.step = String((hi - lo) / 500 || 1);
-    input.value = String(state.control[d]);
-    row.querySelector('output').textContent = fmt(state.control[d]);
+    const { row, input } = axisSlider(m, d, escapeHtml(name) + escapeHtml(unitText));
     input.addEventListener('input', (ev) => {
       state.inputs++;
       const t0 = ev.timeStamp || performance.now();
@@ -876,17 +882,9 @@ function buildStyleSliders() {
   m.axes.forEach((name, d) => {
     if (!declaredAxis(d)) return;
     shown++;
-    const row = document.createElement('label');
-    row.className = 'slider';
     const unitText = m.units[d] ? ` ${m.units[d]}` : '';
-    row.innerHTML = `<span>${escapeHtml(name)}</span><input type="range" data-axis="${d}"><output></output>`;
-    const input = row.querySelector('input');
+    const { row, input } = axisSlider(m, d, escapeHtml(name));
     const lo = m.lower[d], hi = m.upper[d];
-    input.min = String(lo);
-    input.max = String(hi);
-    input.step = String((hi - lo) / 500 || 1);
-    input.value = String(state.control[d]);
-    row.querySelector('output').textContent = fmt(state.control[d]);
     const bounds = document.createElement('div');
     bounds.className = 'bounds dim';
     bounds.innerHTML = `<span>${escapeHtml(fmt(lo) + unitText)}</span><span>${escapeHtml(fmt(hi) + unitText)}</span>`;
