@@ -193,7 +193,7 @@ void register_demo(CLI::App& app) {
                   "with --walk --style: write the in-between styles' figure here (.png or .svg; "
                   "default OUT/styles.png)")
       ->needs(style_opt);
-  cmd->add_option("--modes", o->modes, "with --walk: the modes to tabulate (default all five)")
+  cmd->add_option("--modes", o->modes, "with --walk: the modes to tabulate (default all five; with --style all but per-element, whose leave-one-out of 74 walks takes about 20 minutes)")
       ->check(CLI::IsMember({"per-pose", "per-element", "rbf", "trend", "blend-space"}))
       ->delimiter(',');
   cmd->callback([o, cmd] {

@@ -285,7 +285,12 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
   extremes.groups.clear();
   const SampleSet ext_samples = prepare_samples(extremes, progress);
 
-  const std::vector<Mode> modes = s.modes.empty() ? comparison_modes() : s.modes;
+  // By default every mode but per-element, whose 74 leave-one-out models take about 20 minutes of
+  // one core (docs/results.md); --modes per-element asks for it.
+  const std::vector<Mode> modes =
+      s.modes.empty()
+          ? std::vector<Mode>{Mode::PerPose, Mode::Rbf, Mode::Trend, Mode::BlendSpace}
+          : s.modes;
   for (Mode mode : modes) {
     BuildSettings bs = BuildSettings::from(manifest);
     bs.mode = mode;

@@ -231,6 +231,13 @@ if(TARGET gmi)
                CLEAN ${_st}
                EXISTS ${_st}/walk-style.toml ${_st}/walk-style.gmi ${_st}/table.md ${_st}/styles.png
                       ${_st}/styles/energy-0.75.bvh)
+  # Without --modes: every mode but per-element (its 74-walk leave-one-out takes about 20 min),
+  # per-pose's rows followed by rbf's.
+  gmi_cli_test(NAME cli.demo.walk_style_default_modes LABELS slow
+               ARGS demo --walk --style --per-style 3 -q -o ${_st}-default
+                    --data ${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset
+               STDOUT_RE "[|] per-pose [|] active [|] 3 [|][^\n]*\n[|] rbf [|] all [|] 9 [|]^^[|] trend [|] all [|] 9 [|]^^[|] blend-space [|] all [|] 9 [|]"
+               CLEAN ${_st}-default)
   gmi_cli_test(NAME cli.demo.style_needs_walk ARGS demo --style RC 2 STDERR_ONE_LINE
                STDERR_RE "--style requires --walk")
   gmi_cli_test(NAME cli.demo.per_style_needs_style ARGS demo --walk --per-style 3 RC 2

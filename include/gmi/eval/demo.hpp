@@ -77,7 +77,7 @@ WalkDemoResult run_walk_demo(const WalkDemoSettings& settings, Progress& progres
 struct WalkStyleSettings {
   std::filesystem::path data;  // folder with the Bandai walking clips
   std::filesystem::path out = "out/demo-walk-style";
-  std::vector<Mode> modes;  // modes to tabulate; empty = all five
+  std::vector<Mode> modes;  // modes to tabulate; empty = all but per-element (slow here)
   // 0: every clip of each style (26 normal, 24 active, 24 exhausted); else this many of each
   // style, spread evenly over its list (a reduced run).
   int per_style = 0;
