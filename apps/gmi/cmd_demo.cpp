@@ -63,7 +63,7 @@ void run_walk_style(const Options& o, Progress& progress) {
   s.at = Eigen::Vector2d(o.at[0], o.at[1]);
   s.figure = o.plot;
   for (const auto& name : o.modes) s.modes.push_back(*parse_mode(name));
-  s.out = o.out.empty() ? std::filesystem::path("out/demo-walk-style") : std::filesystem::path(o.out);
+  if (!o.out.empty()) s.out = o.out;
   if (!std::filesystem::is_directory(s.data))
     fail(s.data.string(), "no such folder", "pass --data DIR with the Bandai walking clips");
   auto r = eval::run_walk_style_demo(s, progress);

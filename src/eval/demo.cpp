@@ -156,6 +156,17 @@ std::vector<std::string> walk_normal_clips() {
           "dataset-2_walk-turn-right_normal_034"};
 }
 
+ManifestClip walk_clip(const fs::path& data, const std::string& name) {
+  fs::path f = fs::absolute(data / (name + ".bvh"));
+  if (!fs::exists(f))
+    fail(data.string(), "walking clip " + name + ".bvh is missing",
+         "pass --data with the Bandai Namco Research Motion Dataset clips");
+  ManifestClip clip;
+  clip.name = name;
+  clip.file = f;
+  return clip;
+}
+
 std::string walk_manifest_text(const fs::path& data, bool footprints) {
   Manifest m;
   m.name = "walk";
@@ -171,16 +182,7 @@ std::string walk_manifest_text(const fs::path& data, bool footprints) {
     m.extractor.kind = ExtractorKind::Footprints;
   }
   m.alignment.gait = true;
-  for (const std::string& c : walk_normal_clips()) {
-    fs::path f = fs::absolute(data / (c + ".bvh"));
-    if (!fs::exists(f))
-      fail(data.string(), "walking clip " + c + ".bvh is missing",
-           "pass --data with the Bandai Namco Research Motion Dataset clips");
-    ManifestClip clip;
-    clip.name = c;
-    clip.file = f;
-    m.clips.push_back(std::move(clip));
-  }
+  for (const std::string& c : walk_normal_clips()) m.clips.push_back(walk_clip(data, c));
   return manifest_text(
       m, footprints ? "The 26 'normal' walks of the Bandai Namco Research Motion Dataset (CC BY-NC "
                       "4.0):\ntwo strides from a left-foot contact, control = where the left and "

@@ -112,16 +112,8 @@ std::string walk_style_manifest_text(const fs::path& data, int per_style) {
   m.alignment.gait = true;
   m.variogram.anisotropy = true;
   for (int k = 0; k < 3; ++k) {
-    for (const std::string& c : spread(style_clips(kStyles[k]), per_style)) {
-      fs::path f = fs::absolute(data / (c + ".bvh"));
-      if (!fs::exists(f))
-        fail(data.string(), "walking clip " + c + ".bvh is missing",
-             "pass --data with the Bandai Namco Research Motion Dataset clips");
-      ManifestClip clip;
-      clip.name = c;
-      clip.file = f;
-      m.clips.push_back(std::move(clip));
-    }
+    for (const std::string& c : spread(style_clips(kStyles[k]), per_style))
+      m.clips.push_back(walk_clip(data, c));
     ManifestGroup g;
     g.clips = {std::string("*_") + kStyles[k] + "_*"};
     g.declared = {{"energy", kEnergy[k]}};

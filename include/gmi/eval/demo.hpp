@@ -132,6 +132,10 @@ struct WalkStyleResult {
 // The 26 normal walks of gmi demo --walk (dataset-2 walk, walk-turn-left, walk-turn-right).
 std::vector<std::string> walk_normal_clips();
 
+// The Bandai clip `name` (without .bvh) in the folder `data`, as a manifest clip with its absolute
+// path; fails naming `data` when the file is missing.
+ManifestClip walk_clip(const std::filesystem::path& data, const std::string& name);
+
 // The measures of a two-stride window of the left foot (touchdown to touchdown) whose body root
 // is `body_root`, left foot `left`, trunk up to `neck`.
 GaitMeasures gait_measures(const Motion& motion, int body_root, int left, int neck);
