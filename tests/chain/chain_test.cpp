@@ -417,21 +417,7 @@ TEST(ChainStyle, EnergyChangesAlongThePath) {
        "dataset-2_walk-turn-left_normal_033", "dataset-2_walk-turn-right_normal_001",
        "dataset-2_walk_active_003", "dataset-2_walk-turn-left_active_006",
        "dataset-2_walk-turn-right_active_002"});
-  gmi::Manifest m = flat;
-  m.name = "styles";
-  m.axes.push_back("energy");
-  m.units.push_back("");
-  m.declared = {"energy"};
-  const char* styles[] = {"exhausted", "normal", "active"};
-  for (int k = 0; k < 3; ++k) {
-    gmi::ManifestGroup g;
-    g.clips = {std::string("*_") + styles[k] + "_*"};
-    g.declared = {{"energy", 0.5 * k}};
-    m.groups.push_back(g);
-  }
-  m.path = gmi::test::scratch("chain_style") / "styles.toml";
-  gmi::write_manifest(m);
-  const gmi::Manifest loaded = gmi::load_manifest(m.path);
+  const gmi::Manifest loaded = gmi::test::with_energy_by_style(flat, "chain_style");
   gmi::SilentProgress quiet;
   gmi::BuildSettings bs = gmi::BuildSettings::from(loaded);
   bs.variogram.p.fixed = gmi::geostat::VariogramShape::stable(1.0);

@@ -34,4 +34,25 @@ inline Manifest bandai_walk_manifest(const std::string& folder, const std::strin
   return load_manifest(path);
 }
 
+// `flat` (forward, left) with a third axis, energy, declared per style group of clips: exhausted
+// 0, normal 0.5, active 1 (the clips' names say the style). Written as scratch(folder)/styles.toml
+// and loaded back.
+inline Manifest with_energy_by_style(const Manifest& flat, const std::string& folder) {
+  Manifest m = flat;
+  m.name = "styles";
+  m.axes.push_back("energy");
+  m.units.push_back("");
+  m.declared = {"energy"};
+  const char* styles[] = {"exhausted", "normal", "active"};
+  for (int k = 0; k < 3; ++k) {
+    ManifestGroup g;
+    g.clips = {std::string("*_") + styles[k] + "_*"};
+    g.declared = {{"energy", 0.5 * k}};
+    m.groups.push_back(g);
+  }
+  m.path = scratch(folder) / "styles.toml";
+  write_manifest(m);
+  return load_manifest(m.path);
+}
+
 }  // namespace gmi::test

@@ -172,21 +172,7 @@ TEST(DeclaredAxes, RealWalksOfThreeStylesBuildA3DModel) {
                                           "dataset-2_walk-turn-left_active_006",
                                           "dataset-2_walk-turn-right_active_002"};
   const gmi::Manifest flat = gmi::test::bandai_walk_manifest("declared_walks", "flat", clips);
-  gmi::Manifest m = flat;
-  m.name = "styles";
-  m.axes.push_back("energy");
-  m.units.push_back("");
-  m.declared = {"energy"};
-  const char* styles[] = {"exhausted", "normal", "active"};
-  for (int k = 0; k < 3; ++k) {
-    gmi::ManifestGroup g;
-    g.clips = {std::string("*_") + styles[k] + "_*"};
-    g.declared = {{"energy", 0.5 * k}};
-    m.groups.push_back(g);
-  }
-  m.path = gmi::test::scratch("declared_walks") / "styles.toml";
-  gmi::write_manifest(m);
-  const gmi::Manifest loaded = gmi::load_manifest(m.path);
+  const gmi::Manifest loaded = gmi::test::with_energy_by_style(flat, "declared_walks");
   gmi::SilentProgress quiet;
   const gmi::SampleSet flat_samples = gmi::prepare_samples(flat, quiet);
   const gmi::SampleSet samples = gmi::prepare_samples(loaded, quiet);
