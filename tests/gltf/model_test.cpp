@@ -47,7 +47,7 @@ TEST(GltfModel, GltfClipsBuildTheModelOfTheirBvh) {
   const auto mb = gmi::build_model(sb, gmi::BuildSettings::from(bvh), quiet);
   const auto mg = gmi::build_model(sg, gmi::BuildSettings::from(loaded), quiet);
   gmi::Synthesizer yb(mb), yg(mg);
-  for (const Eigen::Vector2d c : {Eigen::Vector2d(225, 0), Eigen::Vector2d(220, 35)}) {
+  for (const Eigen::Vector2d& c : {Eigen::Vector2d(225, 0), Eigen::Vector2d(220, 35)}) {
     const gmi::Motion a = yb.synthesize(c), b = yg.synthesize(c);
     ASSERT_EQ(a.frames, b.frames);
     const Eigen::MatrixXd pa = gmi::joint_positions(a);
