@@ -273,19 +273,24 @@ def synthesize(model, controls, *, folder=None, store=None, arrays=False, client
     return result
 
 
+def _padded(have, key, S, rows):
+    """The parts' `key` arrays (motions x frames x J x W) as one (S, F, J, W) array, padded with
+    NaN to the longest motion, each part's motions at the rows rows(part) gives."""
+    F = max(p[key].shape[1] for p in have)
+    J, W = have[0][key].shape[2:]
+    out = np.full((S, F, J, W), np.nan)
+    for p in have:
+        out[rows(p), :p[key].shape[1]] = p[key]
+    return out
+
+
 def _assemble(result, parts, S):
     """Pads the chunks' arrays to the longest motion and stacks them in row order."""
     for key in ("positions", "rotations", "translations"):
         have = [p for p in parts if key in p]
-        if not have:
-            continue
-        F = max(p[key].shape[1] for p in have)
-        J, W = have[0][key].shape[2:]
-        out = np.full((S, F, J, W), np.nan)
-        for p in have:
-            a = p[key]
-            out[p["offset"]:p["offset"] + a.shape[0], :a.shape[1]] = a
-        setattr(result, key, out)
+        if have:
+            setattr(result, key, _padded(
+                have, key, S, lambda p: slice(p["offset"], p["offset"] + p[key].shape[0])))
 
 
 def load_store(store):
@@ -305,13 +310,6 @@ def load_store(store):
     S = len(order)
     for key in ("positions", "rotations", "translations"):
         have = [p for p in parts if key in p and len(p["index"])]
-        if not have:
-            continue
-        F = max(p[key].shape[1] for p in have)
-        J, W = have[0][key].shape[2:]
-        a = np.full((S, F, J, W), np.nan)
-        for p in have:
-            rows = np.searchsorted(out["index"], p["index"])
-            a[rows, :p[key].shape[1]] = p[key]
-        out[key] = a
+        if have:
+            out[key] = _padded(have, key, S, lambda p: np.searchsorted(out["index"], p["index"]))
     return out
