@@ -175,7 +175,7 @@ void register_build(CLI::App& app) {
 // gmi synth's expected-error line for the estimate e (of the plain blend at the target when the
 // motion was aimed).
 void print_synth_expected_error(const Model& model, const ExpectedError& e, bool aimed) {
-  std::string line = expected_error_line(model.error_model(), e, model.mode());
+  std::string line = expected_error_line(model.error_model(), e, model.mode(), length_units(model));
   if (aimed) line.insert(std::string("expected error").size(), " of the plain blend at the target");
   std::printf("%s", line.c_str());
 }

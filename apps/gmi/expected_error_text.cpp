@@ -6,6 +6,7 @@
 
 #include "gmi/core/error.hpp"
 #include "gmi/eval/reliability_tools.hpp"
+#include "gmi/interp/manifest.hpp"
 
 namespace gmi::cli {
 
@@ -37,14 +38,25 @@ std::string calibration_line(const char* what, const eval::ErrorCalibration& c, 
 
 }  // namespace
 
-std::string expected_error_line(const ErrorModel& em, const ExpectedError& e, Mode mode) {
+std::string length_units(const Model& model) {
+  try {
+    const std::string unit =
+        parse_manifest(model.manifest_text(), model.manifest_path()).length_unit;
+    return unit.empty() ? "file units" : unit;
+  } catch (const Error&) {
+    return "file units";
+  }
+}
+
+std::string expected_error_line(const ErrorModel& em, const ExpectedError& e, Mode mode,
+                                const std::string& units) {
   if (!em.available())
     return "expected error: none (a " + std::string(to_string(mode)) +
            " model has no kriging to calibrate on)\n";
-  std::string out = "expected error: " + fmt_interval("pose", e.pose, em.coverage(), "file units");
+  std::string out = "expected error: " + fmt_interval("pose", e.pose, em.coverage(), units.c_str());
   if (em.has_control())
     out += ", " + fmt_interval(em.control_measure().c_str(), e.control, em.coverage(),
-                               em.control_measure() == "control" ? "axes' units" : "file units");
+                               em.control_measure() == "control" ? "axes' units" : units.c_str());
   return out + "\n";
 }
 

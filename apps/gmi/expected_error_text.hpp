@@ -13,10 +13,15 @@
 
 namespace gmi::cli {
 
-// "expected error: pose 1.87 (80% interval 0.52 to 3.91, file units), control ..." for the
-// estimate e of em (a synthesis job's SynthesisResult::expected_error, or em.estimate), or a line
-// saying why there is none (rbf, blend-space, trend).
-std::string expected_error_line(const ErrorModel& em, const ExpectedError& e, Mode mode);
+// "expected error: pose 1.87 (80% interval 0.52 to 3.91, cm), control ..." for the estimate e of
+// em (a synthesis job's SynthesisResult::expected_error, or em.estimate), or a line saying why
+// there is none (rbf, blend-space, trend). `units`: the clips' length unit as length_units() says.
+std::string expected_error_line(const ErrorModel& em, const ExpectedError& e, Mode mode,
+                                const std::string& units);
+
+// The model's length unit for printed lengths: its manifest's `length_unit` ("cm"), or "file
+// units" when the manifest says none (or no longer parses).
+std::string length_units(const Model& model);
 
 // gmi eval's leave-one-out calibration: Spearman of the expected errors with the measured ones
 // and the share of the measured errors inside the intervals, beside rho's Spearman.
