@@ -41,3 +41,5 @@ gmi_experiment(suggest gmi::eval)
 gmi_experiment(loo_choice gmi::interp gmi::gen)
 # Issue 31: the expected error's definitions against rho, reaching demo and walks.
 gmi_experiment(expected_error gmi::eval)
+# Issue 30: the style axis's misses: the oracle blend of the extremes, cadence, the ankle.
+gmi_experiment(style_axis gmi::eval gmi::plot)

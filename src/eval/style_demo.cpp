@@ -13,6 +13,7 @@
 #include "gmi/core/error.hpp"
 #include "gmi/core/io.hpp"
 #include "gmi/eval/demo.hpp"
+#include "gmi/gen/random.hpp"
 #include "gmi/interp/manifest_writer.hpp"
 #include "gmi/runtime/synthesizer.hpp"
 #include "gmi/metrics/motion_metrics.hpp"
@@ -126,7 +127,7 @@ std::string walk_style_manifest_text(const fs::path& data, int per_style) {
       "measured) and energy (declared per group of clips: exhausted 0, normal 0.5, active 1).");
 }
 
-GaitMeasures gait_measures(const Motion& m, int body_root, int left, int neck) {
+GaitMeasures gait_measures(const Motion& m, int body_root, int left, int neck, double duration) {
   const Skeleton& sk = *m.skeleton;
   const Vec3 up = up_vector(sk.up());
   const Eigen::MatrixXd p = joint_positions(m);
@@ -141,7 +142,7 @@ GaitMeasures gait_measures(const Motion& m, int body_root, int left, int neck) {
   if (travel.norm() > 0)
     g.step_length =
         flat(joint_at(p, last, left) - joint_at(p, 0, left)).dot(travel.normalized()) / 4;
-  g.cadence = 60.0 * 4.0 / (last * m.frame_time);
+  g.cadence = 60.0 * 4.0 / (duration > 0 ? duration : last * m.frame_time);
   // Trunk: body root to neck, forward of vertical in the direction of travel (+-5 frames).
   std::vector<double> incl(static_cast<std::size_t>(m.frames));
   for (int f = 0; f <= last; ++f) {
@@ -325,7 +326,14 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
     progress.finish("pose error " + detail::fmt("%.2f", out.middle.back().pose_error));
   }
 
-  // In-between styles at one displacement, beside the captured styles' clips nearest to it.
+  // In-between styles at one displacement, beside each captured style at that displacement (its
+  // own model) and the captured styles' clips nearest to it. The synthesized cadence comes from
+  // the predicted length A(T-1), which the window's whole frames round: one frame is about 1.6
+  // steps/min at 210 cm, five times the captured exhausted and normal walks' difference there.
+  auto synthesized_gait = [&](Synthesizer& sy, const Motion& m) {
+    return gait_measures(m, root, left, *neck,
+                         sy.length_clamped() ? 0.0 : sy.predicted_length() * m.frame_time);
+  };
   Synthesizer syn(model);
   std::vector<Motion> shown;
   for (double e : s.energies) {
@@ -334,11 +342,77 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
     StyleLevel l;
     l.name = "energy " + detail::fmt("%g", e);
     l.energy = e;
-    l.gait = gait_measures(m, root, left, *neck);
+    l.gait = synthesized_gait(syn, m);
     l.displacement = align::window_displacement(m, root, samples.manifest.extractor.gait_strides);
     out.levels.push_back(l);
     save_bvh(m, s.out / "styles" / ("energy-" + detail::fmt("%g", e) + ".bvh"));
     shown.push_back(std::move(m));
+  }
+  if (!shown.empty()) {
+    const Motion& mid = shown[shown.size() / 2];
+    const double n = mid.frames - 1;
+    out.cadence_per_frame = n > 1 ? 240.0 / mid.frame_time * (1 / (n - 1) - 1 / n) : 0;
+  }
+  // Each style's own model: a manifest of its clips alone, forward and left (its own alignment
+  // and choices by leave-one-out, as a user building it would get), at the same displacement;
+  // from kOwnModelClips clips of the style (a reduced run's styles may give fewer distinct
+  // samples than a 2D model needs).
+  constexpr int kOwnModelClips = 6;
+  for (int k = 0; k < 3; ++k) {
+    if (static_cast<int>(by_style[k].size()) < kOwnModelClips) continue;
+    Manifest one = manifest;
+    one.name = std::string("walk-") + kStyles[k];
+    one.clips.clear();
+    for (const ManifestClip& c : manifest.clips)
+      if (style_index(c.declared_values.at(0)) == k) {
+        one.clips.push_back(c);
+        one.clips.back().declared.clear();
+        one.clips.back().declared_values.clear();
+      }
+    one.groups.clear();
+    one.declared.clear();
+    one.axes = {"forward", "left"};
+    one.units = {"cm", "cm"};
+    progress.stage(std::string(kStyles[k]) + "'s own model at the displacement", 0);
+    SilentProgress quiet;
+    const SampleSet os = prepare_samples(one, quiet);
+    BuildSettings ob = BuildSettings::from(one);
+    ob.mode = Mode::PerPose;
+    Synthesizer osyn(build_model(os, ob, quiet));
+    const Motion m = osyn.synthesize(s.at);
+    StyleLevel l;
+    l.name = std::string(kStyles[k]) + "'s own model";
+    l.energy = kEnergy[k];
+    l.own_model = true;
+    l.clips = os.size();
+    l.gait = synthesized_gait(osyn, m);
+    l.displacement = align::window_displacement(m, root, samples.manifest.extractor.gait_strides);
+    out.levels.push_back(l);
+    progress.finish("cadence " + detail::fmt("%.1f", l.gait.cadence));
+  }
+  // Each style's cadence over all its clips: mean, sd, a bootstrap interval of the mean.
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double> v;
+    for (int i : by_style[k])
+      v.push_back(gait_measures(samples.clips[static_cast<std::size_t>(i)], root, left, *neck).cadence);
+    CadenceSpread c;
+    c.style = kStyles[k];
+    c.clips = static_cast<int>(v.size());
+    for (double x : v) c.mean += x / c.clips;
+    for (double x : v) c.sd += (x - c.mean) * (x - c.mean);
+    c.sd = c.clips > 1 ? std::sqrt(c.sd / (c.clips - 1)) : 0;
+    gen::SplitMix64 rng{static_cast<std::uint64_t>(30 + k)};
+    std::vector<double> means;
+    for (int b = 0; b < 2000; ++b) {
+      double sum = 0;
+      for (int q = 0; q < c.clips; ++q)
+        sum += v[static_cast<std::size_t>(rng.uniform() * c.clips)];
+      means.push_back(sum / c.clips);
+    }
+    std::sort(means.begin(), means.end());
+    c.lo = means[50];
+    c.hi = means[1949];
+    out.cadence.push_back(c);
   }
   constexpr int kNearest = 5;
   std::vector<int> nearest_clip(3);
@@ -386,6 +460,7 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
     std::vector<double> t(50);
     for (int k = 0; k < 50; ++k) t[static_cast<std::size_t>(k)] = k / 49.0;
     for (const StyleLevel& l : out.levels) {
+      if (l.own_model) continue;
       plot::LineOptions lo;
       lo.color = plot::viridis(0.85 * l.energy);
       lo.dashed = l.captured;
@@ -413,14 +488,21 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
                             {"mean trunk inclination", "deg forward", &GaitMeasures::trunk}};
     for (int k = 0; k < 3; ++k) {
       plot::Axes& ax = fig.axes(1, 3 + k);
-      std::vector<double> xe, ye, xc, yc;
-      for (const StyleLevel& l : out.levels)
-        (l.captured ? xc : xe).push_back(l.energy),
-            (l.captured ? yc : ye).push_back(l.gait.*panels[k].field);
+      std::vector<double> xe, ye, xc, yc, xo, yo;
+      for (const StyleLevel& l : out.levels) {
+        auto& x = l.own_model ? xo : l.captured ? xc : xe;
+        auto& y = l.own_model ? yo : l.captured ? yc : ye;
+        x.push_back(l.energy);
+        y.push_back(l.gait.*panels[k].field);
+      }
       plot::LineOptions lo;
       lo.label = "synthesized";
       lo.markers = true;
       ax.line(xe, ye, lo);
+      plot::ScatterOptions oo;
+      oo.label = "each style's own model";
+      oo.radius = 5;
+      ax.scatter(xo, yo, oo);
       plot::ScatterOptions so;
       so.label = "captured (5 nearest clips)";
       so.radius = 5;
@@ -477,15 +559,31 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
        << detail::fmt("%.2f", m.sliding.per_contact()) << " |\n";
   }
   md << "\nIn-between styles (per-pose, at forward " << detail::fmt("%g", s.at[0]) << ", left "
-     << detail::fmt("%g", s.at[1]) << " cm), beside each captured style's " << kNearest
-     << " clips nearest that displacement:\n\n"
+     << detail::fmt("%g", s.at[1]) << " cm), beside each captured style at that displacement (a "
+        "model of its clips alone) and each style's "
+     << kNearest << " clips nearest that displacement:\n\n"
      << "| motion | displacement cm | step length cm | cadence steps/min | trunk inclination deg "
         "|\n|---|---|---|---|---|\n";
   for (const StyleLevel& l : out.levels)
-    md << "| " << l.name << (l.captured ? " (" + std::to_string(l.clips) + " clips, mean)" : "")
+    md << "| " << l.name
+       << (l.own_model  ? " (" + std::to_string(l.clips) + " clips)"
+           : l.captured ? " (" + std::to_string(l.clips) + " clips, mean)"
+                        : "")
        << " | " << detail::fmt("%.1f", l.displacement[0]) << ", " << detail::fmt("%.1f", l.displacement[1])
        << " | " << detail::fmt("%.1f", l.gait.step_length) << " | " << detail::fmt("%.1f", l.gait.cadence)
        << " | " << detail::fmt("%.1f", l.gait.trunk) << " |\n";
+  md << "\nCadence over all the clips of each style, mean (sd) [bootstrap 95% interval of the "
+        "mean]:";
+  for (const CadenceSpread& c : out.cadence)
+    md << " " << c.style << " " << detail::fmt("%.1f", c.mean) << " (" << detail::fmt("%.1f", c.sd)
+       << ") [" << detail::fmt("%.1f", c.lo) << ", " << detail::fmt("%.1f", c.hi) << "]"
+       << (&c == &out.cadence.back() ? "." : ";");
+  if (std::none_of(out.levels.begin(), out.levels.end(), [](const StyleLevel& l) { return l.own_model; }))
+    md << " (No style's own model: they need " << kOwnModelClips << " clips of a style.)";
+  md << " One frame more or less of a window this long changes its cadence by "
+     << detail::fmt("%.1f", out.cadence_per_frame)
+     << " steps/min; the synthesized rows' cadence is the 4 steps over the predicted length "
+        "A(T-1), which the window's whole frames round.\n";
   md << "\nStep length: the mean of the window's 4 steps (two strides from a left touchdown to "
         "the left touchdown that ends it): the left foot's travel along the body root's over 4, "
         "so at one displacement it is about a quarter of it whatever the energy; cadence: the 4 "

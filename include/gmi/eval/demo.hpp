@@ -102,19 +102,33 @@ struct StyleLooRow {
 struct GaitMeasures {
   double step_length = 0;  // mean of its 4 steps: the left foot's travel from its first to its
                            // last touchdown along the body root's travel, over 4 (file units)
-  double cadence = 0;      // steps per minute: the window's 4 steps over its duration
+  double cadence = 0;      // steps per minute: the window's 4 steps over its duration (the
+                           // frames', or the duration gait_measures is given)
   double trunk = 0;        // mean trunk inclination, degrees forward of vertical (body root to
                            // Neck, in the direction of travel)
   std::vector<double> trunk_curve;  // the inclination at 50 points of normalized time
 };
 
 struct StyleLevel {
-  std::string name;  // "energy 0.25" or the captured style's name
+  std::string name;  // "energy 0.25", "exhausted's own model" or the captured style's name
   double energy = 0;
   bool captured = false;
-  int clips = 1;      // captured: how many clips are averaged
-  GaitMeasures gait;  // synthesized at WalkStyleSettings::at, or the captured clips' mean
+  // A captured style at the same displacement: synthesized at WalkStyleSettings::at by a model
+  // of that style's clips alone (forward, left; its own alignment and choices).
+  bool own_model = false;
+  int clips = 1;      // captured: how many clips are averaged; own model: its clips
+  // Synthesized at WalkStyleSettings::at (the cadence from the predicted length A(T-1), not the
+  // whole frames of the window), or the captured clips' mean
+  GaitMeasures gait;
   Eigen::Vector2d displacement{0, 0};  // achieved (synthesized) or the clips' mean (captured)
+};
+
+// One captured style's cadence over all its clips (steps per minute).
+struct CadenceSpread {
+  std::string style;
+  int clips = 0;
+  double mean = 0, sd = 0;
+  double lo = 0, hi = 0;  // bootstrap 95% interval of the mean (2000 resamples, percentiles)
 };
 
 struct WalkStyleResult {
@@ -124,7 +138,11 @@ struct WalkStyleResult {
   geostat::VariogramShape p;         // the per-pose model's
   std::string factor_criterion;      // what chose them (BuildReport::p_criterion)
   std::string factor_scores;         // the search's scores at that p, per searched axis
-  std::vector<StyleLevel> levels;    // the synthesized energies, then the captured styles
+  // The synthesized energies, then each style's own model, then the captured styles' clips
+  std::vector<StyleLevel> levels;
+  std::vector<CadenceSpread> cadence;  // per captured style (exhausted, normal, active)
+  // What one frame more or less of the window changes the cadence by at energy 0.5's length
+  double cadence_per_frame = 0;
   std::filesystem::path table_md, manifest, figure;
   std::string table;
 };
@@ -137,8 +155,11 @@ std::vector<std::string> walk_normal_clips();
 ManifestClip walk_clip(const std::filesystem::path& data, const std::string& name);
 
 // The measures of a two-stride window of the left foot (touchdown to touchdown) whose body root
-// is `body_root`, left foot `left`, trunk up to `neck`.
-GaitMeasures gait_measures(const Motion& motion, int body_root, int left, int neck);
+// is `body_root`, left foot `left`, trunk up to `neck`. duration > 0 (seconds): the window's
+// duration for the cadence, e.g. a synthesized motion's predicted length (Synthesizer::
+// predicted_length() frames), which its whole frames round; else (frames - 1) * frame_time.
+GaitMeasures gait_measures(const Motion& motion, int body_root, int left, int neck,
+                           double duration = 0);
 
 // The manifest of the style family (the 26 normal walks of walk_manifest_text, the 3 straight
 // and 21 turning walks of each of active and exhausted; energy declared per [[group]]; the
