@@ -86,9 +86,19 @@ Eigen::VectorXd simplex(const Eigen::VectorXd& v) {
 // Convex weights (>= 0, sum 1) over the rows `rows` of the pose vectors, fitted to the target
 // joint positions of frames [t0, t1]: projected Gauss-Newton, each step's linearized problem
 // solved on the simplex by FISTA, then halved until the cost falls (experiments/oracle_blend).
+// floor_root >= 0: every joint's position taken relative to that joint's floor position (as the
+// judge's pose error removes the body root's floor position); the target must be too.
+void remove_floor(Eigen::Ref<Eigen::VectorXd> pos, int floor_root, const gmi::Vec3& up) {
+  if (floor_root < 0) return;
+  gmi::Vec3 r = pos.segment<3>(3 * floor_root);
+  r -= r.dot(up) * up;
+  for (Eigen::Index j = 0; j < pos.size() / 3; ++j) pos.segment<3>(3 * j) -= r;
+}
 Eigen::VectorXd convex_fit(gmi::bench::AlignedPoser& poser, const SampleSet& s,
                            const std::vector<int>& rows,
-                           const std::vector<Eigen::VectorXd>& target, int t0, int t1) {
+                           const std::vector<Eigen::VectorXd>& target, int t0, int t1,
+                           int floor_root = -1) {
+  const gmi::Vec3 up = gmi::up_vector(s.skeleton->up());
   const int N = static_cast<int>(rows.size());
   const int F = static_cast<int>(target[0].size());
   const int R = F * (t1 - t0 + 1);
@@ -105,6 +115,7 @@ Eigen::VectorXd convex_fit(gmi::bench::AlignedPoser& poser, const SampleSet& s,
     for (int t = t0; t <= t1; ++t) {
       q = V[static_cast<std::size_t>(t - t0)].transpose() * ww;
       poser.positions(t, q, pos);
+      remove_floor(pos, floor_root, up);
       out.segment(F * (t - t0), F) = pos - target[t];
     }
   };
@@ -348,9 +359,10 @@ int main(int argc, char** argv) {
     gmi::bench::AlignedPoser poser(syn);
     const int F = 3 * sk.size();
     std::vector<Eigen::VectorXd> target(static_cast<std::size_t>(T), Eigen::VectorXd(F));
-    enum { kSelf, kExtFrame, kExtStatic, kExtAffine, kNormFrame, kAllFrame, kK };
+    enum { kSelf, kExtFrame, kExtFloor, kExtStatic, kExtAffine, kNormFrame, kAllFrame, kK };
     const char* names[kK] = {"the captured walk's own pose vectors decoded",
                              "convex oracle over the 48 extremes, per frame",
+                             "the same, fitted with the body root's floor position removed",
                              "convex oracle over the 48 extremes, time-invariant",
                              "affine oracle (any sign) over the 48 extremes, per frame",
                              "convex oracle over the 25 other normal walks, per frame",
@@ -398,6 +410,15 @@ int main(int argc, char** argv) {
         }
         err[kExtAffine].push_back(judge([&](int t) -> const Eigen::VectorXd& { return wa[static_cast<std::size_t>(t)]; }, extremes));
       }
+      {
+        const gmi::Vec3 up = gmi::up_vector(sk.up());
+        std::vector<Eigen::VectorXd> tf = target;
+        for (Eigen::VectorXd& v : tf) remove_floor(v, root, up);
+        std::vector<Eigen::VectorXd> wr(static_cast<std::size_t>(T));
+        for (int t = 0; t < T; ++t)
+          wr[static_cast<std::size_t>(t)] = convex_fit(poser, s, extremes, tf, t, t, root);
+        err[kExtFloor].push_back(judge([&](int t) -> const Eigen::VectorXd& { return wr[static_cast<std::size_t>(t)]; }, extremes));
+      }
       const Eigen::VectorXd ws = convex_fit(poser, s, extremes, target, 0, T - 1);
       double ams = 0;
       for (std::size_t k = 0; k < extremes.size(); ++k)
@@ -431,8 +452,9 @@ int main(int argc, char** argv) {
                   *std::max_element(err[k].begin(), err[k].end()));
     std::printf("  %-58s %.2f\n", "per-pose leave-one-out, all three styles present",
                 loo.mean_pose_error);
-    std::printf("  1.5 x that: %.2f; the extremes' per-frame oracle is %.2f x it\n",
-                1.5 * loo.mean_pose_error, mean(err[kExtFrame]) / loo.mean_pose_error);
+    std::printf("  1.5 x that: %.2f; the extremes' best oracle (%.2f) is %.2f x it\n",
+                1.5 * loo.mean_pose_error, std::min(mean(err[kExtFrame]), mean(err[kExtFloor])),
+                std::min(mean(err[kExtFrame]), mean(err[kExtFloor])) / loo.mean_pose_error);
     std::printf("  the extremes' oracle weights: mass on the active walks %.2f per frame (min "
                 "%.2f, max %.2f), %.2f time-invariant; all-73 oracle's mass on normal walks %.2f\n",
                 mean(active_mass), *std::min_element(active_mass.begin(), active_mass.end()),

@@ -7,6 +7,8 @@ endif()
 gmi_test(NAME gmi_ground_truth_tests SOURCES ground_truth_test.cpp DEPS gmi::interp gmi::gen LABELS eval)
 # The expected error (issue 31): the conformal quantile, Spearman, the closed-form leave-one-out
 # deviation against an explicit solve, and the intervals against the reaching family's truth.
+# Issue 30: the style demo's gait measures on a real walk (one BVH of ../shared).
+gmi_test(NAME gmi_style_tests SOURCES style_test.cpp DEPS gmi::eval LABELS eval)
 gmi_test(NAME gmi_expected_error_tests SOURCES expected_error_test.cpp DEPS gmi::eval gmi::gen
          LABELS eval)
 
@@ -217,17 +219,18 @@ if(TARGET gmi)
                PROPERTIES FIXTURES_REQUIRED cli_walk_demo)
 endif()
 
-# Issue 30: the style axis. gmi demo --walk --style on a reduced subset (4 walks of each style:
+# Issue 30: the style axis. gmi demo --walk --style on a reduced subset (6 walks of each style:
 # forward and left measured, energy declared per group), per style and overall, the normal walks
-# from the other two styles, the in-between energies at forward 210, left 0 cm and the figure; the
-# full run (74 walks) is docs/results.md's. Release only (label slow): 5 s there, 67 s under
-# ASan+UBSan. Its options need --walk and --style (usage errors).
+# from the other two styles, the in-between energies at forward 210, left 0 cm beside each style's
+# own model there (a model of its 6 walks alone, forward and left) and the 5 walks nearest, each
+# style's cadence spread and the figure; the full run (74 walks) is docs/results.md's. Release
+# only (label slow): 10 s there. Its options need --walk and --style (usage errors).
 if(TARGET gmi)
   set(_st ${CMAKE_CURRENT_BINARY_DIR}/cli_style)
   gmi_cli_test(NAME cli.demo.walk_style LABELS slow
-               ARGS demo --walk --style --per-style 4 --modes per-pose -q -o ${_st}
+               ARGS demo --walk --style --per-style 6 --modes per-pose -q -o ${_st}
                     --data ${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset
-               STDOUT_RE "[|] per-pose [|] all [|] 12 [|] [0-9.]+ [|]^^[|] per-pose [|] exhausted [|] 4 [|]^^[|] per-pose [|] normal [|] 4 [|]^^[|] per-pose [|] active [|] 4 [|]^^Per-pose axis factors .forward, left, energy.^^The normal clips from the exhausted and active clips only .a model of those 8^^[|] energy 0[.]25 [|] 210[.][0-9], -?0[.][0-9] [|]^^[|] captured active .4 clips, mean. [|]"
+               STDOUT_RE "[|] per-pose [|] all [|] 18 [|] [0-9.]+ [|]^^[|] per-pose [|] exhausted [|] 6 [|]^^[|] per-pose [|] normal [|] 6 [|]^^[|] per-pose [|] active [|] 6 [|]^^Per-pose axis factors .forward, left, energy.^^The normal clips from the exhausted and active clips only .a model of those 12^^[|] energy 0[.]25 [|] 210[.][0-9], -?[01][.][0-9] [|]^^[|] exhausted's own model .6 clips. [|] 210[.][0-9], -?[01][.][0-9] [|]^^[|] normal's own model .6 clips. [|] 210[.][0-9], -?[01][.][0-9] [|]^^[|] active's own model .6 clips. [|] 210[.][0-9], -?[01][.][0-9] [|]^^[|] captured active .5 clips, mean. [|]^^Cadence over all the clips of each style, mean .sd. .bootstrap 95% interval of the mean.: exhausted [0-9.]+ .[0-9.]+. .[0-9.]+, [0-9.]+.; normal"
                CLEAN ${_st}
                EXISTS ${_st}/walk-style.toml ${_st}/walk-style.gmi ${_st}/table.md ${_st}/styles.png
                       ${_st}/styles/energy-0.75.bvh)
