@@ -5,10 +5,10 @@ if(NOT GMI_SANITIZE)
 endif()
 # Ground truth of the demo family against a per-pose synthesis at unseen targets.
 gmi_test(NAME gmi_ground_truth_tests SOURCES ground_truth_test.cpp DEPS gmi::interp gmi::gen LABELS eval)
-# The expected error (issue 31): the conformal quantile, Spearman, the closed-form leave-one-out
-# deviation against an explicit solve, and the intervals against the reaching family's truth.
 # Issue 30: the style demo's gait measures on a real walk (one BVH of ../shared).
 gmi_test(NAME gmi_style_tests SOURCES style_test.cpp DEPS gmi::eval LABELS eval)
+# The expected error (issue 31): the conformal quantile, Spearman, the closed-form leave-one-out
+# deviation against an explicit solve, and the intervals against the reaching family's truth.
 gmi_test(NAME gmi_expected_error_tests SOURCES expected_error_test.cpp DEPS gmi::eval gmi::gen
          LABELS eval)
 
@@ -224,7 +224,7 @@ endif()
 # from the other two styles, the in-between energies at forward 210, left 0 cm beside each style's
 # own model there (a model of its 6 walks alone, forward and left) and the 5 walks nearest, each
 # style's cadence spread and the figure; the full run (74 walks) is docs/results.md's. Release
-# only (label slow): 10 s there. Its options need --walk and --style (usage errors).
+# only (label slow): 14 s there. Its options need --walk and --style (usage errors).
 if(TARGET gmi)
   set(_st ${CMAKE_CURRENT_BINARY_DIR}/cli_style)
   gmi_cli_test(NAME cli.demo.walk_style LABELS slow
