@@ -16,6 +16,7 @@
 // "-" skips the walks.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -26,6 +27,7 @@
 #include "gmi/eval/calibration.hpp"
 #include "gmi/eval/demo.hpp"
 #include "gmi/eval/evaluate.hpp"
+#include "gmi/gen/random.hpp"
 #include "gmi/runtime/expected_error.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/runtime/synthesizer.hpp"
@@ -165,6 +167,125 @@ void walks(const fs::path& data) {
   fs::remove_all(dir);
 }
 
+
+// The statistical bound on the coverage target (Round 3, item 1): with n exchangeable ratios
+// (the left-out samples' and a target's), the coverage of an interval [q_lo, q_hi] built from the
+// n, conditional on them, is the probability mass between q_lo and q_hi, random through the n.
+// For order statistics of ranks i < j it is U_(j) - U_(i) ~ Beta(j - i, n + 1 - j + i) exactly
+// (distribution-free); the interpolated rules are simulated (uniform and exponential ratios).
+// Printed per rule: the mean coverage, the 5% and 95% quantiles, P(one seed's coverage in
+// [lo, hi]) without and with the binomial noise of 500 targets, P(all five seeds), and P(the
+// coverage pooled over 5 and over 10 seeds in [lo, hi]).
+
+// P(X <= x) for X ~ Beta(a, b), a and b positive integers: P(Binomial(a + b - 1, x) >= a).
+double beta_cdf(int a, int b, double x) {
+  const int m = a + b - 1;
+  double sum = 0;
+  for (int k = a; k <= m; ++k) {
+    double logc = std::lgamma(m + 1.0) - std::lgamma(k + 1.0) - std::lgamma(m - k + 1.0);
+    sum += std::exp(logc + k * std::log(x) + (m - k) * std::log1p(-x));
+  }
+  return sum;
+}
+
+// The quantile at a 1-based fractional rank h (clamped to 1..n) of sorted values, linearly
+// interpolated.
+double at_rank(const std::vector<double>& v, double h) {
+  h = std::clamp(h, 1.0, static_cast<double>(v.size())) - 1;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+int coverage_bound(int n, int folds, double level, double lo_target, double hi_target) {
+  const double tail = (1 - level) / 2;
+  struct Rule {
+    std::string name;
+    double lo_rank, hi_rank;  // 1-based fractional ranks among n
+  };
+  const double N = n;
+  std::vector<Rule> rules = {
+      {"conformal (kept): ranks floor/ceil of level (n+1)", std::max(1.0, std::floor(tail * (N + 1) + 1e-9)),
+       std::min(N, std::ceil((1 - tail) * (N + 1) - 1e-9))},
+      {"interpolated (type 6)", tail * (N + 1), (1 - tail) * (N + 1)},
+      {"empirical (type 7)", 1 + tail * (N - 1), 1 + (1 - tail) * (N - 1)},
+  };
+  // The valid conformal intervals of total miscoverage <= 1 - level: j - i >= level (n + 1).
+  const int width = static_cast<int>(std::ceil(level * (N + 1) - 1e-9));
+  for (int i = 1; i + width <= n; ++i)
+    rules.push_back({"ranks " + std::to_string(i) + ".." + std::to_string(i + width), double(i),
+                     double(i + width)});
+  std::printf("coverage bound: n = %d exchangeable ratios, %.0f%% interval, target %.0f-%.0f%%\n",
+              n, 100 * level, 100 * lo_target, 100 * hi_target);
+  std::printf("rule | law | mean | 5%%..95%% | P(one seed) | P(one seed, 500 targets) | P(5 of 5) | "
+              "P(pooled 5) | P(pooled 10) | P(%d folds of one target each)\n", folds);
+  constexpr int kDraws = 200000, kTargets = 500;
+  for (const Rule& r : rules) {
+    const bool integral = r.lo_rank == std::floor(r.lo_rank) && r.hi_rank == std::floor(r.hi_rank);
+    for (int law = 0; law < (integral ? 1 : 2); ++law) {
+      gmi::gen::SplitMix64 rng{20261224};
+      std::vector<double> cov(kDraws), v(static_cast<std::size_t>(n));
+      for (int d = 0; d < kDraws; ++d) {
+        for (double& x : v) x = law == 0 ? rng.uniform() : -std::log1p(-rng.uniform());
+        std::sort(v.begin(), v.end());
+        const double a = at_rank(v, r.lo_rank), b = at_rank(v, r.hi_rank);
+        cov[static_cast<std::size_t>(d)] = law == 0 ? b - a : std::exp(-a) - std::exp(-b);
+      }
+      // With the 500 targets' own binomial noise (the first 20000 draws).
+      int in_binomial = 0;
+      const int kNoisy = 20000;
+      for (int d = 0; d < kNoisy; ++d) {
+        int k = 0;
+        for (int t = 0; t < kTargets; ++t) k += rng.uniform() < cov[static_cast<std::size_t>(d)];
+        const double c = static_cast<double>(k) / kTargets;
+        in_binomial += c >= lo_target && c <= hi_target;
+      }
+      auto inside = [&](double c) { return c >= lo_target && c <= hi_target; };
+      double one, mean = 0;
+      if (integral) {
+        const int a = static_cast<int>(r.hi_rank - r.lo_rank), b = n + 1 - a;
+        one = beta_cdf(a, b, hi_target) - beta_cdf(a, b, lo_target);
+        mean = static_cast<double>(a) / (n + 1);
+      } else {
+        int k = 0;
+        for (double c : cov) k += inside(c), mean += c / kDraws;
+        one = static_cast<double>(k) / kDraws;
+      }
+      auto pooled = [&](int seeds) {
+        int k = 0, groups = kDraws / seeds;
+        for (int g = 0; g < groups; ++g) {
+          double m = 0;
+          for (int s = 0; s < seeds; ++s) m += cov[static_cast<std::size_t>(g * seeds + s)] / seeds;
+          k += inside(m);
+        }
+        return static_cast<double>(k) / groups;
+      };
+      // Leave-one-out folds (the walks): each fold its own n ratios and one target, the
+      // coverage the share of the folds' targets inside their intervals.
+      auto fold_share = [&]() {
+        int k = 0, groups = kDraws / folds;
+        for (int g = 0; g < groups; ++g) {
+          int hits = 0;
+          for (int f = 0; f < folds; ++f)
+            hits += rng.uniform() < cov[static_cast<std::size_t>(g * folds + f)];
+          k += inside(static_cast<double>(hits) / folds);
+        }
+        return static_cast<double>(k) / groups;
+      };
+      std::vector<double> sorted = cov;
+      std::sort(sorted.begin(), sorted.end());
+      std::printf("%s (ranks %.1f..%.1f) | %s | %.1f%% | %.1f..%.1f%% | %.3f | %.3f | %.3f | %.3f | "
+                  "%.3f | %.3f\n",
+                  r.name.c_str(), r.lo_rank, r.hi_rank,
+                  integral ? "exact Beta" : law == 0 ? "uniform" : "exponential", 100 * mean,
+                  100 * sorted[kDraws / 20], 100 * sorted[kDraws - kDraws / 20], one,
+                  static_cast<double>(in_binomial) / kNoisy, std::pow(one, 5), pooled(5),
+                  pooled(10), fold_share());
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -172,6 +293,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s WALK_DATA|- [first seed] [seeds] [exponent] [conformal|empirical|interpolated]\n", argv[0]);
     return 2;
   }
+  if (std::string(argv[1]) == "bound")
+    return coverage_bound(argc > 2 ? std::atoi(argv[2]) : 16, argc > 3 ? std::atoi(argv[3]) : 26,
+                          0.8, 0.7, 0.9);
   const int first = argc > 2 ? std::atoi(argv[2]) : 1;
   const int seeds = argc > 3 ? std::atoi(argv[3]) : 5;
   if (argc > 4) g_exponent = std::atof(argv[4]);
