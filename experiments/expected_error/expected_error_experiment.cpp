@@ -11,7 +11,7 @@
 // from the other 25 (p chosen once on the 26, as eval::leave_one_out does), its motion at the
 // left-out control compared with the capture: pose error (gmi::pose_error) and displacement error;
 // predicted: each method's expected pose and control error of the fold's model at that control.
-//   build/release/experiments/expected_error/gmi_experiment_expected_error WALK_DATA [first seed] [seeds] [exponent, default 2] [conformal|empirical|interpolated]
+//   build/release/experiments/expected_error/gmi_experiment_expected_error WALK_DATA [first seed] [seeds] [exponent, default 2] [total|conformal|empirical|interpolated]
 // WALK_DATA: the folder of the Bandai clips (../shared/data/mocap/bandai-namco-research-motiondataset);
 // "-" skips the walks.
 
@@ -28,6 +28,9 @@
 #include "gmi/eval/demo.hpp"
 #include "gmi/eval/evaluate.hpp"
 #include "gmi/gen/random.hpp"
+#include "gmi/geostat/factored_kriging.hpp"
+#include "gmi/geostat/fit.hpp"
+#include "gmi/geostat/variogram.hpp"
 #include "gmi/runtime/expected_error.hpp"
 #include "gmi/interp/manifest.hpp"
 #include "gmi/runtime/synthesizer.hpp"
@@ -40,7 +43,7 @@ namespace {
 
 constexpr gmi::ErrorMethod kMethods[] = {gmi::ErrorMethod::Scaled, gmi::ErrorMethod::Conformal,
                                          gmi::ErrorMethod::Field, gmi::ErrorMethod::FieldConformal,
-                                         gmi::ErrorMethod::Auto};
+                                         gmi::ErrorMethod::FieldFitted, gmi::ErrorMethod::Auto};
 double g_exponent = gmi::kDefaultErrorExponent;  // ErrorModel's exponent (the 4th argument)
 // The intervals' quantiles (the 5th argument: conformal, the default, empirical or interpolated).
 gmi::ErrorQuantiles g_quantiles = gmi::kDefaultErrorQuantiles;
@@ -168,6 +171,335 @@ void walks(const fs::path& data) {
 }
 
 
+// Round 3 candidates (item 2), computed here from the ErrorModel's own leave-one-out errors and
+// deviations and the model's kriging data, so that each can be scored before one goes into the
+// runtime. Per model: Calib; per target: At.
+struct Calib {
+  Eigen::VectorXd e, s;     // leave-one-out errors and deviations of the measure
+  Eigen::MatrixXd sq, sqf;  // N x N: sum over frames of the squared loo weights (sqf: control frame)
+  Eigen::MatrixXd ab;       // sum over frames of |loo weights|
+  Eigen::MatrixXd dist;     // kernel-space distances between the samples
+  Eigen::MatrixXd points;
+};
+struct At {
+  double s = 0;  // s(c)
+  Eigen::VectorXd sq, sqf, ab;
+};
+
+int control_frame_of(const gmi::Model& m) {
+  const gmi::ExtractorSettings& ex = m.extractor();
+  if (ex.kind == gmi::ExtractorKind::EndEffector && ex.gait_strides == 0 &&
+      (ex.frame == 0 || ex.frame == -1))
+    return ex.frame == 0 ? 0 : m.frames() - 1;
+  return -1;
+}
+
+Calib make_calib(const gmi::Model& m, const gmi::ErrorSamples& es, int frame) {
+  const int N = m.samples(), T = m.frames();
+  Calib c;
+  c.e = es.error;
+  c.s = es.sd;
+  c.sq = c.sqf = c.ab = Eigen::MatrixXd::Zero(N, N);
+  for (int t = 0; t < T; ++t) {
+    const Eigen::MatrixXd& kinv = m.frame(t).k_inverse;
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) {
+        if (j == i) continue;
+        const double w = -kinv(i, j) / kinv(i, i);
+        c.sq(i, j) += w * w;
+        c.ab(i, j) += std::abs(w);
+        if (t == frame) c.sqf(i, j) = w * w;
+      }
+  }
+  c.points = m.points();
+  c.dist.resize(N, N);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) c.dist(i, j) = (c.points.row(i) - c.points.row(j)).norm();
+  return c;
+}
+
+At make_at(gmi::Synthesizer& syn, const gmi::Model& m, int frame) {
+  const int N = m.samples(), T = m.frames();
+  At a;
+  a.sq = a.sqf = a.ab = Eigen::VectorXd::Zero(N);
+  Eigen::VectorXd b(N);
+  double var = 0;
+  for (int t = 0; t < T; ++t) {
+    const double v = syn.nu(t) * m.frame(t).reliability_sill;
+    if (frame < 0) var += v / T;
+    else if (t == frame) var = v;
+    syn.weights(t, b);
+    a.sq += b.cwiseAbs2();
+    a.ab += b.cwiseAbs();
+    if (t == frame) a.sqf = b.cwiseAbs2();
+  }
+  a.s = std::sqrt(std::max(0.0, var));
+  return a;
+}
+
+// A candidate: calibrate(Calib) once, then estimate(At).
+struct Candidate {
+  std::string name;
+  double k = 2;
+  int weights = 0;       // 0: none (the plain mean), 1: squared, 2: squared at the control frame, 3: |b|, 4: kriged log ratio
+  double lambda = 1;     // field blend exponent; < 0: chosen by the samples' leave-one-out
+  bool fit_k = false;    // k: log-log slope of e_i on s_i, clamped to [1, 3]
+  int narrow = 0;  // 0: the conformal quantiles; else the narrowest valid interval (below)
+  // calibrated
+  double k_used = 2, lam_used = 1, mean = 0, lo = 0, hi = 0;
+  Eigen::VectorXd r, logr;
+  Eigen::MatrixXd kinv;  // kriged log ratio: bordered inverse of its variogram
+  gmi::geostat::VariogramModel vg;
+  const Calib* cal = nullptr;
+
+  static double slope(const Calib& c) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (int i = 0; i < c.e.size(); ++i) {
+      if (!(c.e[i] > 0) || !(c.s[i] > 0)) continue;
+      const double x = std::log(c.s[i]), y = std::log(c.e[i]);
+      sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
+    }
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  }
+  const Eigen::MatrixXd& loo_matrix() const {
+    return weights == 1 ? cal->sq : weights == 2 ? cal->sqf : cal->ab;
+  }
+  // g from weights v (over the samples) of the ratios, with the blend exponent.
+  double field(const Eigen::VectorXd& v, double lam, double mean_r) const {
+    const double s = v.sum();
+    const double g = s > 0 ? v.dot(r) / s : mean_r;
+    return std::pow(g, lam) * std::pow(mean_r, 1 - lam);
+  }
+  void calibrate(const Calib& c) {
+    cal = &c;
+    const int N = static_cast<int>(c.e.size());
+    k_used = fit_k ? std::clamp(slope(c), 1.0, 3.0) : k;
+    r.resize(N);
+    for (int i = 0; i < N; ++i) r[i] = c.s[i] > 0 ? c.e[i] / std::pow(c.s[i], k_used) : 0;
+    mean = r.mean();
+    Eigen::VectorXd g_loo(N);
+    if (weights == 0) {
+      for (int i = 0; i < N; ++i) g_loo[i] = (mean * N - r[i]) / (N - 1);
+    } else if (weights == 4) {
+      logr = r.array().max(1e-12).log().matrix();
+      gmi::geostat::VariogramSettings vs;
+      const auto ev = gmi::geostat::empirical_variogram(c.points, logr, vs);
+      vg = gmi::geostat::fit_variogram(ev, gmi::geostat::ModelType::stable, 1.5).model;
+      kinv = gmi::geostat::bordered_inverse(vg, c.dist);
+      // Closed-form leave-one-out of ordinary kriging: y_i - alpha_i / Kinv_ii.
+      Eigen::VectorXd y(N + 1);
+      y.head(N) = logr;
+      y[N] = 0;
+      const Eigen::VectorXd alpha = kinv * y;
+      for (int i = 0; i < N; ++i) g_loo[i] = std::exp(logr[i] - alpha[i] / kinv(i, i));
+    } else {
+      const Eigen::MatrixXd& W = loo_matrix();
+      auto loo_field = [&](double lam) {
+        Eigen::VectorXd g(N);
+        for (int i = 0; i < N; ++i) {
+          const double mean_i = (mean * N - r[i]) / (N - 1);
+          g[i] = field(W.row(i).transpose(), lam, mean_i);
+        }
+        return g;
+      };
+      lam_used = lambda;
+      if (lambda < 0) {
+        // The blend exponent minimizing the samples' leave-one-out log error.
+        double best = 1e300;
+        for (double l = 0; l <= 1.0001; l += 0.125) {
+          const Eigen::VectorXd g = loo_field(l);
+          double q = 0;
+          for (int i = 0; i < N; ++i)
+            if (r[i] > 0 && g[i] > 0) q += std::pow(std::log(r[i] / g[i]), 2);
+          if (q < best) best = q, lam_used = l;
+        }
+      }
+      g_loo = loo_field(lam_used);
+    }
+    std::vector<double> w;
+    for (int i = 0; i < N; ++i)
+      if (g_loo[i] > 0 && std::isfinite(r[i] / g_loo[i])) w.push_back(r[i] / g_loo[i]);
+    lo = gmi::conformal_quantile(w, 0.1);
+    hi = gmi::conformal_quantile(w, 0.9);
+    if (narrow != 0) {
+      // The narrowest valid split-conformal interval of total coverage >= 0.8: ranks i and
+      // i + m, m = ceil(0.8 (n + 1)), the n + 1 - m excluded ranks split as evenly as they go
+      // (narrow > 0: the odd one below, < 0: above).
+      std::sort(w.begin(), w.end());
+      const int n = static_cast<int>(w.size());
+      const int m = static_cast<int>(std::ceil(0.8 * (n + 1) - 1e-9)), out = n + 1 - m;
+      const int i = std::clamp(narrow > 0 ? (out + 1) / 2 : out / 2, 1, n);
+      lo = w[static_cast<std::size_t>(i - 1)];
+      hi = w[static_cast<std::size_t>(std::min(n, i + m) - 1)];
+    }
+  }
+  gmi::ErrorInterval estimate(const At& a) const {
+    double g = mean;
+    if (weights == 4) {
+      const int N = static_cast<int>(r.size());
+      Eigen::VectorXd rhs(N + 1);
+      // Not available at a target without its point: estimate_at must be given the point.
+      (void)rhs;
+      g = g_at;
+    } else if (weights > 0) {
+      g = field(weights == 1 ? a.sq : weights == 2 ? a.sqf : a.ab, lam_used, mean);
+    }
+    const double sk = std::pow(a.s, k_used);
+    gmi::ErrorInterval out;
+    out.expected = g * sk;
+    out.lower = lo * g * sk;
+    out.upper = hi * g * sk;
+    return out;
+  }
+  // kriged log ratio at point u (kernel space)
+  mutable double g_at = 0;
+  void at_point(const Eigen::RowVectorXd& u) const {
+    if (weights != 4) return;
+    const int N = static_cast<int>(r.size());
+    Eigen::VectorXd rhs(N + 1);
+    for (int i = 0; i < N; ++i) rhs[i] = vg.evaluate((cal->points.row(i) - u).norm());
+    rhs[N] = 1;
+    const Eigen::VectorXd lam = kinv * rhs;
+    g_at = std::exp(lam.head(N).dot(logr));
+  }
+};
+
+std::vector<Candidate> candidates() {
+  std::vector<Candidate> c;
+  auto add = [&](std::string name, double k, int weights, double lambda, bool fit_k) {
+    Candidate x;
+    x.name = std::move(name);
+    x.k = k, x.weights = weights, x.lambda = lambda, x.fit_k = fit_k;
+    c.push_back(x);
+  };
+  add("plain k2 (conformal)", 2, 0, 1, false);
+  add("field k2 (kept)", 2, 1, 1, false);
+  add("plain fitted-k", 2, 0, 1, true);
+  add("field fitted-k", 2, 1, 1, true);
+  add("field k2 control frame", 2, 2, 1, false);
+  add("field k2 |b|", 2, 3, 1, false);
+  add("kriged log ratio k2", 2, 4, 1, false);
+  add("field^lambda k2 (loo)", 2, 1, -1, false);
+  add("field^lambda fitted-k", 2, 1, -1, true);
+  add("field |b| fitted-k", 2, 3, 1, true);
+  add("field |b| k3", 3, 3, 1, false);
+  add("field^lambda |b| fitted-k", 2, 3, -1, true);
+  add("field fitted-k, narrow up", 2, 1, 1, true);
+  c.back().narrow = 1;
+  add("field fitted-k, narrow down", 2, 1, 1, true);
+  c.back().narrow = -1;
+  add("plain k2, narrow up", 2, 0, 1, false);
+  c.back().narrow = 1;
+  add("plain k2, narrow down", 2, 0, 1, false);
+  c.back().narrow = -1;
+  add("field k3", 3, 1, 1, false);
+  add("field k1.5", 1.5, 1, 1, false);
+  return c;
+}
+
+void print_candidates(const char* what, const std::vector<Candidate>& cands,
+                      const std::vector<Column>& cols, const Eigen::VectorXd& actual,
+                      const Eigen::VectorXd& rho) {
+  std::printf("%s | rho %.2f\n", what,
+              gmi::eval::error_calibration(cols[0].e, cols[0].lo, cols[0].hi, actual, rho)
+                  .spearman_rho);
+  for (std::size_t m = 0; m < cols.size(); ++m) {
+    const auto c = gmi::eval::error_calibration(cols[m].e, cols[m].lo, cols[m].hi, actual);
+    std::printf("  %-26s Spearman %.2f coverage %5.1f%% mean %.2f (actual %.2f) k %.2f lambda %.3f\n",
+                cands[m].name.c_str(), c.spearman, 100 * c.coverage, c.mean_expected,
+                c.mean_actual, cands[m].k_used, cands[m].lam_used);
+  }
+  std::fflush(stdout);
+}
+
+void reach_candidates(int seed) {
+  const gmi::bench::ReachFamily family =
+      gmi::bench::demo_reach_family("gmi_experiment_expected_error", seed);
+  gmi::SilentProgress quiet;
+  gmi::BuildSettings bs = gmi::BuildSettings::from(family.samples.manifest);
+  bs.anisotropy = true;
+  const auto model = gmi::build_model(family.samples, bs, quiet);
+  const gmi::ErrorModel em(model);
+  const int frame = control_frame_of(*model);
+  const Calib cal = make_calib(*model, em.control_samples(), frame);
+  std::vector<Candidate> cands = candidates();
+  for (Candidate& c : cands) c.calibrate(cal);
+  const Eigen::MatrixXd controls = gmi::uniform_controls(*model, 500, family.settings.seed);
+  const int S = static_cast<int>(controls.rows());
+  const gmi::bench::ReachJudge judge(*model, family.settings.radius);
+  gmi::Synthesizer syn(model);
+  Eigen::VectorXd actual(S), rho(S);
+  std::vector<Column> cols(cands.size(), Column(S));
+  for (int s = 0; s < S; ++s) {
+    const Eigen::VectorXd c = controls.row(s).transpose();
+    const gmi::Motion m = syn.synthesize(c);
+    actual[s] = judge.hand_error(m, c);
+    rho[s] = syn.reliability();
+    const At a = make_at(syn, *model, frame);
+    const Eigen::RowVectorXd u = c.cwiseQuotient(model->scales()).transpose();
+    for (std::size_t k = 0; k < cands.size(); ++k) {
+      cands[k].at_point(u);
+      cols[k].set(s, cands[k].estimate(a));
+    }
+  }
+  const std::string what = "reach seed " + std::to_string(seed) + " hand 3D";
+  print_candidates(what.c_str(), cands, cols, actual, rho);
+  fs::remove_all(family.dir);
+}
+
+void walk_candidates(const fs::path& data) {
+  const fs::path dir = fs::temp_directory_path() / "gmi_experiment_expected_error_walk_candidates";
+  fs::create_directories(dir);
+  const fs::path manifest_path = dir / "walk.toml";
+  gmi::write_file_atomic(manifest_path, gmi::eval::walk_manifest_text(data));
+  gmi::SilentProgress quiet;
+  const gmi::Manifest manifest = gmi::load_manifest(manifest_path);
+  const gmi::SampleSet samples = gmi::prepare_samples(manifest, quiet);
+  gmi::BuildSettings bs = gmi::BuildSettings::from(manifest);
+  bs.variogram.p.fixed = gmi::choose_p(samples, bs);
+  const int N = samples.size();
+  const std::vector<Candidate> proto = candidates();
+  Eigen::VectorXd pose(N), control(N), rho(N);
+  std::vector<Column> pcols(proto.size(), Column(N)), ccols(proto.size(), Column(N));
+  std::vector<Candidate> pk = proto, ck = proto;
+  for (int x = 0; x < N; ++x) {
+    bs.subset.clear();
+    for (int i = 0; i < N; ++i)
+      if (i != x) bs.subset.push_back(i);
+    const auto model = gmi::build_model(samples, bs, quiet);
+    gmi::Synthesizer syn(model);
+    const Eigen::VectorXd c = samples.controls.row(x).transpose();
+    const gmi::Motion m = syn.synthesize(c);
+    pose[x] = gmi::sample_pose_error(samples, m, x);
+    control[x] = gmi::displacement_error(m, c, model->body_root(), model->extractor().gait_strides);
+    syn.set_control(c);
+    rho[x] = syn.reliability();
+    const gmi::ErrorModel em(model);
+    const int frame = control_frame_of(*model);
+    const Calib pcal = make_calib(*model, em.pose_samples(), -1);
+    const Calib ccal = make_calib(*model, em.control_samples(), frame);
+    const At pa = make_at(syn, *model, -1), ca = make_at(syn, *model, frame);
+    const Eigen::RowVectorXd u = c.cwiseQuotient(model->scales()).transpose();
+    for (std::size_t k = 0; k < proto.size(); ++k) {
+      Candidate p = proto[k], q = proto[k];
+      p.calibrate(pcal);
+      q.calibrate(ccal);
+      p.at_point(u);
+      q.at_point(u);
+      pcols[k].set(x, p.estimate(pa));
+      ccols[k].set(x, q.estimate(ca));
+      pk[k].k_used += (p.k_used - pk[k].k_used) / (x + 1);  // running means for the print
+      ck[k].k_used += (q.k_used - ck[k].k_used) / (x + 1);
+      pk[k].lam_used += (p.lam_used - pk[k].lam_used) / (x + 1);
+      ck[k].lam_used += (q.lam_used - ck[k].lam_used) / (x + 1);
+    }
+  }
+  print_candidates("walks LOO pose error", pk, pcols, pose, rho);
+  print_candidates("walks LOO displacement error", ck, ccols, control, rho);
+  fs::remove_all(dir);
+}
+
 // The statistical bound on the coverage target (Round 3, item 1): with n exchangeable ratios
 // (the left-out samples' and a target's), the coverage of an interval [q_lo, q_hi] built from the
 // n, conditional on them, is the probability mass between q_lo and q_hi, random through the n.
@@ -290,23 +622,32 @@ int coverage_bound(int n, int folds, double level, double lo_target, double hi_t
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s WALK_DATA|- [first seed] [seeds] [exponent] [conformal|empirical|interpolated]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s WALK_DATA|- [first seed] [seeds] [exponent] [total|conformal|empirical|interpolated]\n"
+                 "       %s bound [n] [folds]\n       %s candidates WALK_DATA|- [first seed] [seeds]\n", argv[0], argv[0], argv[0]);
     return 2;
   }
   if (std::string(argv[1]) == "bound")
     return coverage_bound(argc > 2 ? std::atoi(argv[2]) : 16, argc > 3 ? std::atoi(argv[3]) : 26,
                           0.8, 0.7, 0.9);
+  if (std::string(argv[1]) == "candidates") {
+    const int first = argc > 3 ? std::atoi(argv[3]) : 1, seeds = argc > 4 ? std::atoi(argv[4]) : 5;
+    for (int seed = first; seed < first + seeds; ++seed) reach_candidates(seed);
+    if (argc > 2 && std::string(argv[2]) != "-") walk_candidates(argv[2]);
+    return 0;
+  }
   const int first = argc > 2 ? std::atoi(argv[2]) : 1;
   const int seeds = argc > 3 ? std::atoi(argv[3]) : 5;
   if (argc > 4) g_exponent = std::atof(argv[4]);
   if (argc > 5) {
     const std::string q = argv[5];
-    if (q != "conformal" && q != "empirical" && q != "interpolated") {
-      std::fprintf(stderr, "quantiles: conformal, empirical or interpolated, not '%s'\n", q.c_str());
+    if (q != "conformal" && q != "empirical" && q != "interpolated" && q != "total") {
+      std::fprintf(stderr, "quantiles: total, conformal, empirical or interpolated, not '%s'\n",
+                   q.c_str());
       return 2;
     }
     g_quantiles = q == "empirical"      ? gmi::ErrorQuantiles::Empirical
                   : q == "interpolated" ? gmi::ErrorQuantiles::Interpolated
+                  : q == "total"        ? gmi::ErrorQuantiles::Total
                                         : gmi::ErrorQuantiles::Conformal;
     std::printf("%s quantiles\n", q.c_str());
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <mutex>
 #include <optional>
+#include <tuple>
 
 #include "gmi/align/root.hpp"
 #include "gmi/core/error.hpp"
@@ -64,9 +65,38 @@ const char* error_method_name(ErrorMethod m) {
     case ErrorMethod::Conformal: return "conformal";
     case ErrorMethod::Field: return "field";
     case ErrorMethod::FieldConformal: return "field-conformal";
+    case ErrorMethod::FieldFitted: return "field-fitted";
     case ErrorMethod::Auto: return "auto";
   }
   return "?";
+}
+
+double fitted_error_exponent(const Eigen::Ref<const Eigen::VectorXd>& e,
+                             const Eigen::Ref<const Eigen::VectorXd>& s, double fallback) {
+  if (e.size() != s.size())
+    fail("fitted error exponent", std::to_string(e.size()) + " errors and " +
+                                      std::to_string(s.size()) + " deviations");
+  double sx = 0, sy = 0;
+  int n = 0;
+  for (Eigen::Index i = 0; i < e.size(); ++i)
+    if (e[i] > 0 && s[i] > 0 && std::isfinite(e[i]) && std::isfinite(s[i])) {
+      sx += std::log(s[i]);
+      sy += std::log(e[i]);
+      ++n;
+    }
+  if (n < 3) return fallback;
+  const double mx = sx / n, my = sy / n;
+  double sxx = 0, sxy = 0;
+  for (Eigen::Index i = 0; i < e.size(); ++i)
+    if (e[i] > 0 && s[i] > 0 && std::isfinite(e[i]) && std::isfinite(s[i])) {
+      const double x = std::log(s[i]) - mx, y = std::log(e[i]) - my;
+      sxx += x * x;
+      sxy += x * y;
+    }
+  if (!(sxx > 1e-24 * n)) return fallback;
+  const double k = sxy / sxx;
+  if (!std::isfinite(k)) return fallback;
+  return std::clamp(k, kMinFittedErrorExponent, kMaxFittedErrorExponent);
 }
 
 double conformal_quantile(std::vector<double> values, double level) {
@@ -81,6 +111,18 @@ double conformal_quantile(std::vector<double> values, double level) {
                         : static_cast<long>(std::floor(pos + 1e-9));
   k = std::clamp(k, 1L, static_cast<long>(values.size()));
   return values[static_cast<std::size_t>(k - 1)];
+}
+
+std::pair<double, double> conformal_interval(std::vector<double> values, double coverage) {
+  if (values.empty()) fail("conformal interval", "has no values");
+  if (!(coverage > 0 && coverage < 1))
+    fail("conformal interval coverage", shortest(coverage) + " is outside (0, 1)");
+  std::sort(values.begin(), values.end());
+  const long n = static_cast<long>(values.size());
+  const long m = static_cast<long>(std::ceil(coverage * static_cast<double>(n + 1) - 1e-9));
+  const long i = std::clamp((n + 1 - m) / 2, 1L, n);
+  const long j = std::clamp(i + m, i, n);
+  return {values[static_cast<std::size_t>(i - 1)], values[static_cast<std::size_t>(j - 1)]};
 }
 
 double empirical_quantile(std::vector<double> values, double level) {
@@ -111,6 +153,8 @@ ErrorModel::ErrorModel(std::shared_ptr<const Model> model, double coverage, Erro
     : model_(std::move(model)),
       coverage_(coverage),
       exponent_(exponent),
+      pose_exponent_(exponent),
+      control_exponent_(exponent),
       method_(method),
       quantiles_(quantiles) {
   if (!(exponent > 0 && exponent <= 4))
@@ -235,19 +279,27 @@ ErrorModel::ErrorModel(std::shared_ptr<const Model> model, double coverage, Erro
     }
   }
   control_measure_ = !has_control_ ? "" : effector ? "effector position" : "control";
-  calibrate(pose_, loo_weights, pose_ratio_, pose_.field, pose_plain_, pose_field_);
+  pose_exponent_ = pose_method() == ErrorMethod::FieldFitted
+                       ? fitted_error_exponent(pose_.error, pose_.sd, exponent_)
+                       : exponent_;
+  control_exponent_ = control_method() == ErrorMethod::FieldFitted && has_control_
+                          ? fitted_error_exponent(control_.error, control_.sd, exponent_)
+                          : exponent_;
+  calibrate(pose_, loo_weights, pose_exponent_, pose_ratio_, pose_.field, pose_plain_,
+            pose_field_);
   if (has_control_)
-    calibrate(control_, loo_weights, control_ratio_, control_.field, control_plain_,
-              control_field_);
+    calibrate(control_, loo_weights, control_exponent_, control_ratio_, control_.field,
+              control_plain_, control_field_);
   available_ = true;
 }
 
 void ErrorModel::calibrate(const ErrorSamples& e, const std::vector<Eigen::MatrixXd>& loo_weights,
-                           Eigen::VectorXd& ratio, Eigen::VectorXd& field, Scale& plain,
-                           Scale& fielded) {
+                           double exponent, Eigen::VectorXd& ratio, Eigen::VectorXd& field,
+                           Scale& plain, Scale& fielded) {
   const Eigen::Index N = e.error.size();
   ratio.resize(N);
-  for (Eigen::Index i = 0; i < N; ++i) ratio[i] = e.sd[i] > 0 ? e.error[i] / std::pow(e.sd[i], exponent_) : 0;
+  for (Eigen::Index i = 0; i < N; ++i)
+    ratio[i] = e.sd[i] > 0 ? e.error[i] / std::pow(e.sd[i], exponent) : 0;
   // g_-i(u_i): the ratio field of the other samples at sample i, spread by their squared
   // leave-one-out weights summed over the frames.
   Eigen::MatrixXd beta = Eigen::MatrixXd::Zero(N, N);
@@ -277,12 +329,17 @@ void ErrorModel::calibrate(const ErrorSamples& e, const std::vector<Eigen::Matri
       switch (quantiles_) {
         case ErrorQuantiles::Empirical: return empirical_quantile(values, level);
         case ErrorQuantiles::Interpolated: return interpolated_quantile(values, level);
-        case ErrorQuantiles::Conformal: break;
+        case ErrorQuantiles::Conformal:
+        case ErrorQuantiles::Total: break;
       }
       return conformal_quantile(values, level);
     };
-    s.lo = quantile(lo);
-    s.hi = quantile(hi);
+    if (quantiles_ == ErrorQuantiles::Total) {
+      std::tie(s.lo, s.hi) = conformal_interval(values, coverage_);
+    } else {
+      s.lo = quantile(lo);
+      s.hi = quantile(hi);
+    }
     return s;
   };
   plain = scale(ratio);
@@ -296,7 +353,7 @@ ErrorMethod ErrorModel::pose_method() const {
 }
 
 ErrorMethod ErrorModel::control_method() const {
-  return method_ == ErrorMethod::Auto ? ErrorMethod::FieldConformal : method_;
+  return method_ == ErrorMethod::Auto ? ErrorMethod::FieldFitted : method_;
 }
 
 ErrorInterval ErrorModel::interval(ErrorMethod method, double coverage, double s, double g,
@@ -321,6 +378,7 @@ ErrorInterval ErrorModel::interval(ErrorMethod method, double coverage, double s
       out.upper = (sc.mean + z * sc.sd) * g * s;
       break;
     case ErrorMethod::FieldConformal:
+    case ErrorMethod::FieldFitted:
       out.expected = g * s;
       out.lower = sc.lo * g * s;
       out.upper = sc.hi * g * s;
@@ -343,7 +401,8 @@ ExpectedError ErrorModel::estimate(SynthesisWorkspace& ws) const {
   const int T = m.frames();
   double pose_var = 0, frame_var = 0;
   auto fielded = [](ErrorMethod m) {
-    return m == ErrorMethod::Field || m == ErrorMethod::FieldConformal;
+    return m == ErrorMethod::Field || m == ErrorMethod::FieldConformal ||
+           m == ErrorMethod::FieldFitted;
   };
   const bool pose_field = fielded(pose_method());
   const bool control_field = has_control_ && fielded(control_method());
@@ -366,11 +425,12 @@ ExpectedError ErrorModel::estimate(SynthesisWorkspace& ws) const {
     g_pose = s > 0 ? beta.dot(pose_ratio_) / s : pose_ratio_.mean();
     if (has_control_) g_control = s > 0 ? beta.dot(control_ratio_) / s : control_ratio_.mean();
   }
-  out.pose = interval(pose_method(), coverage_, std::pow(pose_var, exponent_ / 2), g_pose,
+  out.pose = interval(pose_method(), coverage_, std::pow(pose_var, pose_exponent_ / 2), g_pose,
                       pose_field ? pose_field_ : pose_plain_);
   if (has_control_)
     out.control = interval(control_method(), coverage_,
-                           std::pow(control_frame_ >= 0 ? frame_var : pose_var, exponent_ / 2),
+                           std::pow(control_frame_ >= 0 ? frame_var : pose_var,
+                                    control_exponent_ / 2),
                            g_control, control_field ? control_field_ : control_plain_);
   return out;
 }

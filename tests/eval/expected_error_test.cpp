@@ -211,3 +211,54 @@ TEST(ExpectedError, SuggestRanksByTheExpectedErrorAfter) {
   std::printf("mean expected error now %.3f, after the suggestions %.3f, %.3f, %.3f\n", now,
               list[0].expected_after, list[1].expected_after, list[2].expected_after);
 }
+
+// The fitted exponent of FieldFitted (Auto's control): the least-squares log-log slope of the
+// leave-one-out errors on the deviations, exact on a power law, clamped to [1, 3], the fallback
+// when there is no slope.
+TEST(ExpectedError, FittedExponentIsTheLogLogSlope) {
+  Eigen::VectorXd s(6), e(6);
+  s << 0.5, 1, 2, 3, 5, 8;
+  for (int i = 0; i < 6; ++i) e[i] = 0.7 * std::pow(s[i], 2.4);
+  EXPECT_NEAR(gmi::fitted_error_exponent(e, s, 2), 2.4, 1e-12);
+  for (int i = 0; i < 6; ++i) e[i] = 0.7 * std::pow(s[i], 5.0);
+  EXPECT_EQ(gmi::fitted_error_exponent(e, s, 2), gmi::kMaxFittedErrorExponent);
+  for (int i = 0; i < 6; ++i) e[i] = 0.7 * std::pow(s[i], 0.3);
+  EXPECT_EQ(gmi::fitted_error_exponent(e, s, 2), gmi::kMinFittedErrorExponent);
+  // Samples with a zero error or deviation do not count: two left is no slope.
+  Eigen::VectorXd e2(4), s2(4);
+  e2 << 1, 0, 2, 3;
+  s2 << 1, 2, 0, 3;
+  EXPECT_EQ(gmi::fitted_error_exponent(e2, s2, 1.5), 1.5);
+  e2 << 1, 2, 3, 4;
+  s2 << 2, 2, 2, 2;  // equal deviations
+  EXPECT_EQ(gmi::fitted_error_exponent(e2, s2, 1.5), 1.5);
+  EXPECT_THROW(gmi::fitted_error_exponent(e2, s, 2), gmi::Error);
+}
+
+// Auto is the conformal power law of exponent 2 for the pose and, for the control, the residual
+// field with conformal intervals at the exponent fitted to the control's own leave-one-out: the
+// same estimate as FieldConformal given that exponent.
+TEST(ExpectedError, AutoFitsTheControlExponent) {
+  const auto model = reach_model("expected_error_fitted");
+  const gmi::ErrorModel em(model);
+  const auto& cs = em.control_samples();
+  const double k = gmi::fitted_error_exponent(cs.error, cs.sd, gmi::kDefaultErrorExponent);
+  EXPECT_EQ(em.control_exponent(), k);
+  EXPECT_EQ(em.pose_exponent(), gmi::kDefaultErrorExponent);
+  EXPECT_GE(k, gmi::kMinFittedErrorExponent);
+  EXPECT_LE(k, gmi::kMaxFittedErrorExponent);
+  EXPECT_NE(k, gmi::kDefaultErrorExponent);  // the fit moves it on this family
+  const gmi::ErrorModel field(model, 0.8, gmi::ErrorMethod::FieldConformal, k);
+  const gmi::ErrorModel pose(model, 0.8, gmi::ErrorMethod::Conformal);
+  gmi::Synthesizer syn(model);
+  const Eigen::MatrixXd controls = gmi::uniform_controls(*model, 5, 3);
+  for (Eigen::Index s = 0; s < controls.rows(); ++s) {
+    const Eigen::VectorXd c = controls.row(s).transpose();
+    const gmi::ExpectedError a = em.at(syn, c), f = field.at(syn, c), p = pose.at(syn, c);
+    EXPECT_NEAR(a.control.expected, f.control.expected, 1e-12 * f.control.expected);
+    EXPECT_NEAR(a.control.upper, f.control.upper, 1e-12 * f.control.upper);
+    EXPECT_EQ(a.pose.expected, p.pose.expected);
+    EXPECT_GT(a.control.expected, 0);
+  }
+  std::printf("fitted control exponent %.3f\n", k);
+}

@@ -19,6 +19,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gmi/runtime/model.hpp"
@@ -38,24 +39,31 @@ namespace gmi {
 //     variance says the expected error rises; expected g(c) s(c); interval g(c) s(c) (mean(w) -/+ z
 //     sd(w)), w_i = r_i / g_-i(u_i) (g without sample i, from its leave-one-out weights).
 //   FieldConformal: expected g(c) s(c); interval g(c) s(c) [q_lo(w), q_hi(w)].
-//   Auto (the default): Conformal for the pose, FieldConformal for the control.
+//   FieldFitted: FieldConformal with the exponent k fitted to the measure's own samples:
+//     fitted_error_exponent(e, s), the log-log slope of the e_i on the s_i clamped to
+//     [kMinFittedErrorExponent, kMaxFittedErrorExponent] (the exponent argument is its fallback).
+//   Auto (the default): Conformal for the pose, FieldFitted for the control.
 // In every method s(c) enters as s(c)^k and r_i = e_i / s_i^k, k the exponent (default 2: the
-// error grows as the kriging variance). Measured on the reaching demo and the walks
-// (experiments/expected_error, docs/method.md "Expected error").
-enum class ErrorMethod { Scaled, Conformal, Field, FieldConformal, Auto };
+// error grows as the kriging variance; FieldFitted: the fitted one). Measured on the reaching
+// demo and the walks (experiments/expected_error, docs/method.md "Expected error").
+enum class ErrorMethod { Scaled, Conformal, Field, FieldConformal, FieldFitted, Auto };
 inline constexpr ErrorMethod kDefaultErrorMethod = ErrorMethod::Auto;
 inline constexpr double kDefaultErrorExponent = 2;
 inline constexpr double kDefaultErrorCoverage = 0.8;
-// "scaled", "conformal", "field", "field-conformal", "auto".
+inline constexpr double kMinFittedErrorExponent = 1;
+inline constexpr double kMaxFittedErrorExponent = 3;
+// "scaled", "conformal", "field", "field-conformal", "field-fitted", "auto".
 const char* error_method_name(ErrorMethod m);
 
 // The quantiles of the conformal methods' intervals: Conformal, the split-conformal order
 // statistics (conformal_quantile: with 16 samples the 90% one is the largest ratio); Empirical,
 // the linearly interpolated sample quantiles (empirical_quantile: Hyndman and Fan's type 7);
 // Interpolated, the conformal position level (n + 1) interpolated between the order statistics
-// (interpolated_quantile: type 6).
-enum class ErrorQuantiles { Conformal, Empirical, Interpolated };
-inline constexpr ErrorQuantiles kDefaultErrorQuantiles = ErrorQuantiles::Conformal;
+// (interpolated_quantile: type 6); Total (the default), the split-conformal interval of total
+// coverage level (conformal_interval: with 16 samples at 80% the smallest to the second largest
+// ratio, where Conformal's per-tail rule takes the largest and covers 15/17 = 88% on average).
+enum class ErrorQuantiles { Conformal, Empirical, Interpolated, Total };
+inline constexpr ErrorQuantiles kDefaultErrorQuantiles = ErrorQuantiles::Total;
 
 // ErrorInterval and ExpectedError, what an estimate answers, are in synthesizer.hpp (a synthesis
 // job's result carries one).
@@ -66,12 +74,26 @@ inline constexpr ErrorQuantiles kDefaultErrorQuantiles = ErrorQuantiles::Conform
 // with probability at least level, resp. 1 - level, when k stays inside 1..n). Throws gmi::Error
 // for an empty vector or a level outside (0, 1).
 double conformal_quantile(std::vector<double> values, double level);
+// The split-conformal interval of total coverage `coverage` in (0, 1): the i-th and (i + m)-th
+// smallest of the n values, m = ceil(coverage (n + 1)) ranks apart (with n exchangeable values a
+// new one falls between them with probability m / (n + 1) >= coverage), the n + 1 - m ranks left
+// out split between the tails with the odd one at the top: i = max(1, floor((n + 1 - m) / 2)),
+// i + m clamped to n (too few values: the smallest to the largest). Same errors as
+// conformal_quantile.
+std::pair<double, double> conformal_interval(std::vector<double> values, double coverage);
 // The sample quantile at level in [0, 1], interpolated linearly between the order statistics at
 // (n - 1) level (type 7, R's default). Same errors as conformal_quantile.
 double empirical_quantile(std::vector<double> values, double level);
 // The quantile at the conformal position level (n + 1) (1-based, clamped to 1..n), interpolated
 // linearly between the order statistics around it (type 6). Same errors.
 double interpolated_quantile(std::vector<double> values, double level);
+
+// The exponent k of e = r s^k fitted to a measure's leave-one-out: the least-squares slope of
+// log e_i on log s_i over the samples with e_i > 0 and s_i > 0, clamped to
+// [kMinFittedErrorExponent, kMaxFittedErrorExponent]; `fallback` when fewer than 3 samples count
+// or their s_i are all equal (no slope). e and s of the same size (else gmi::Error).
+double fitted_error_exponent(const Eigen::Ref<const Eigen::VectorXd>& e,
+                             const Eigen::Ref<const Eigen::VectorXd>& s, double fallback);
 
 // The closed-form leave-one-out of one measure at the samples.
 struct ErrorSamples {
@@ -87,7 +109,8 @@ class ErrorModel {
   // A model without kriging (rbf, blend-space, trend) has none: available() is false and every
   // estimate NaN. Throws gmi::Error for a coverage outside (0, 1).
   // exponent: k of the power law e = r s^k (1: the error proportional to the kriging standard
-  // deviation; 2: to the variance), > 0.
+  // deviation; 2: to the variance), > 0; FieldFitted (Auto's control) fits its own and falls
+  // back to this one.
   explicit ErrorModel(std::shared_ptr<const Model> model, double coverage = kDefaultErrorCoverage,
                       ErrorMethod method = kDefaultErrorMethod,
                       double exponent = kDefaultErrorExponent,
@@ -100,6 +123,10 @@ class ErrorModel {
   const std::string& control_measure() const { return control_measure_; }
   double coverage() const { return coverage_; }
   double exponent() const { return exponent_; }
+  // The exponent k each measure uses: exponent(), or the fitted one where its method is
+  // FieldFitted (Auto: the control's).
+  double pose_exponent() const { return pose_exponent_; }
+  double control_exponent() const { return control_exponent_; }
   ErrorMethod method() const { return method_; }
   const ErrorSamples& pose_samples() const { return pose_; }
   const ErrorSamples& control_samples() const { return control_; }
@@ -122,11 +149,13 @@ class ErrorModel {
   ErrorMethod pose_method() const;
   ErrorMethod control_method() const;
   void calibrate(const ErrorSamples& e, const std::vector<Eigen::MatrixXd>& loo_weights,
-                 Eigen::VectorXd& ratio, Eigen::VectorXd& field, Scale& plain, Scale& fielded);
+                 double exponent, Eigen::VectorXd& ratio, Eigen::VectorXd& field, Scale& plain,
+                 Scale& fielded);
 
   std::shared_ptr<const Model> model_;
   double coverage_ = 0.8;
   double exponent_ = 1;
+  double pose_exponent_ = 1, control_exponent_ = 1;
   ErrorMethod method_ = kDefaultErrorMethod;
   ErrorQuantiles quantiles_ = kDefaultErrorQuantiles;
   bool available_ = false;
