@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <utility>
 #include <vector>
 
 #include "gmi/core/error.hpp"
@@ -51,6 +52,24 @@ TEST(ExpectedError, ConformalQuantileIsTheOrderStatistic) {
   EXPECT_THROW(gmi::conformal_quantile({}, 0.5), gmi::Error);
   EXPECT_THROW(gmi::conformal_quantile(v, 1.0), gmi::Error);
   EXPECT_THROW(gmi::conformal_quantile(v, 0.0), gmi::Error);
+}
+
+// The split-conformal interval of total coverage (the default intervals): ranks i and
+// i + ceil(coverage (n + 1)), the ranks left out split with the odd one at the top.
+TEST(ExpectedError, ConformalIntervalHasTheTotalCoverage) {
+  std::vector<double> v16(16), v25(25);
+  for (int k = 0; k < 16; ++k) v16[static_cast<std::size_t>(15 - k)] = k + 1;  // 16..1
+  for (int k = 0; k < 25; ++k) v25[static_cast<std::size_t>(k)] = k + 1;
+  // 16 at 80%: m = 14 ranks apart, 3 left out: 1 below, 2 above.
+  EXPECT_EQ(gmi::conformal_interval(v16, 0.8), std::make_pair(1.0, 15.0));
+  // 25 at 80%: m = 21, 5 left out: 2 below (ranks 1), 3 above.
+  EXPECT_EQ(gmi::conformal_interval(v25, 0.8), std::make_pair(2.0, 23.0));
+  const std::vector<double> v{5, 3, 9, 1, 7, 2, 8, 4, 6};  // 1..9
+  EXPECT_EQ(gmi::conformal_interval(v, 0.5), std::make_pair(2.0, 7.0));  // m = 5, 5 left out
+  EXPECT_EQ(gmi::conformal_interval(v, 0.8), std::make_pair(1.0, 9.0));  // m = 8
+  EXPECT_EQ(gmi::conformal_interval({4, 1, 3}, 0.8), std::make_pair(1.0, 4.0));  // too few
+  EXPECT_THROW(gmi::conformal_interval({}, 0.8), gmi::Error);
+  EXPECT_THROW(gmi::conformal_interval(v, 1.0), gmi::Error);
 }
 
 // The two other quantile forms the experiment measured (experiments/expected_error):
@@ -146,7 +165,8 @@ TEST(ExpectedError, LeaveOneOutDeviationEqualsTheExplicitSolve) {
 // Calibration against the ground truth of the reaching family (seed 1, 16 clips): at 200 random
 // targets the expected hand error ranks the hand's actual distance from the noise-free target
 // better than rho does, and its 80% intervals cover about 80% of the targets. Measured: Spearman
-// 0.470 (rho 0.252), coverage 0.760, mean expected 4.28 cm against 4.57 actual
+// 0.462 (rho 0.252), coverage 0.780, mean expected 5.02 cm against 4.57 actual (Round 2's
+// definition: 0.470, 0.760, 4.28)
 // (experiments/expected_error measures the same on seeds 1-5 at 500 targets, demo kernels).
 TEST(ExpectedError, IntervalsCoverTheGroundTruthOfTheReachingFamily) {
   const auto model = reach_model("expected_error_truth");
@@ -260,5 +280,18 @@ TEST(ExpectedError, AutoFitsTheControlExponent) {
     EXPECT_EQ(a.pose.expected, p.pose.expected);
     EXPECT_GT(a.control.expected, 0);
   }
+  // The pose's interval is the total-coverage one of its ratios r_i = e_i / s_i^2, scaled as the
+  // expected error mean(r) s^2 is.
+  const auto& ps = em.pose_samples();
+  std::vector<double> r;
+  double mean = 0;
+  for (Eigen::Index i = 0; i < ps.error.size(); ++i) {
+    r.push_back(ps.error[i] / (ps.sd[i] * ps.sd[i]));
+    mean += r.back() / static_cast<double>(ps.error.size());
+  }
+  const auto [lo, hi] = gmi::conformal_interval(r, 0.8);
+  const gmi::ExpectedError a = em.at(syn, controls.row(0).transpose());
+  EXPECT_NEAR(a.pose.upper / a.pose.expected, hi / mean, 1e-9 * hi / mean);
+  EXPECT_NEAR(a.pose.lower / a.pose.expected, lo / mean, 1e-9 * hi / mean);
   std::printf("fitted control exponent %.3f\n", k);
 }
