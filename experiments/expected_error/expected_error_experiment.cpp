@@ -167,6 +167,19 @@ void walks(const fs::path& data) {
   }
   print_row("walks LOO pose error", pcols, pose, rho);
   print_row("walks LOO displacement error", ccols, control, rho);
+  {
+    // Round 3, item 3: the pose error of the model of all 26 at each sample's own control
+    // against that sample's capture (the reproduction floor: 0 on the aligned timeline, where the
+    // calibration measures; not 0 through the time warp, foot lock and facing frames).
+    bs.subset.clear();
+    const auto model = gmi::build_model(samples, bs, quiet);
+    gmi::Synthesizer syn(model);
+    double floor_sum = 0;
+    for (int i = 0; i < N; ++i)
+      floor_sum += gmi::sample_pose_error(samples, syn.synthesize(samples.controls.row(i).transpose()), i);
+    std::printf("walks reproduction floor: mean pose error of the full model at its own samples %.3f\n",
+                floor_sum / N);
+  }
   fs::remove_all(dir);
 }
 

@@ -33,7 +33,8 @@ namespace gmi {
 // error, s_i the kriging standard deviation at sample i without it):
 //   Scaled: expected mean(r) s(c); interval s(c) (mean(r) -/+ z sd(r)), z the normal quantile.
 //   Conformal: expected mean(r) s(c); interval s(c) [q_lo(r), q_hi(r)], conformal (jackknife+)
-//     quantiles of the r_i (conformal_quantile).
+//     bounds of the r_i (ErrorQuantiles below: by default conformal_interval, the split-conformal
+//     interval of total coverage).
 //   Field: the ratio field g(c) = sum_i beta_i(c) r_i, beta_i proportional to sum_t b_ti(c)^2 (the
 //     squared kriging weights), so that where the samples' leave-one-out errs more than its
 //     variance says the expected error rises; expected g(c) s(c); interval g(c) s(c) (mean(w) -/+ z
