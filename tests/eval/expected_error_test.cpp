@@ -35,6 +35,12 @@ std::shared_ptr<const gmi::Model> reach_model(const std::string& name) {
                           gmi::BuildSettings::from(manifest), quiet);
 }
 
+// One reaching model shared by the tests that only read it (built once per process).
+std::shared_ptr<const gmi::Model> shared_reach_model() {
+  static const std::shared_ptr<const gmi::Model> model = reach_model("expected_error_shared");
+  return model;
+}
+
 }  // namespace
 
 TEST(ExpectedError, ConformalQuantileIsTheOrderStatistic) {
@@ -113,7 +119,7 @@ TEST(ExpectedError, SpearmanRanksWithTies) {
 // the N - 1 system without sample i, solved explicitly, frame by frame; at a sample the expected
 // error and its interval are 0 (kriging is exact there).
 TEST(ExpectedError, LeaveOneOutDeviationEqualsTheExplicitSolve) {
-  const auto model = reach_model("expected_error_sd");
+  const auto model = shared_reach_model();
   const gmi::ErrorModel em(model);
   ASSERT_TRUE(em.available());
   ASSERT_TRUE(em.has_control());
@@ -259,7 +265,7 @@ TEST(ExpectedError, FittedExponentIsTheLogLogSlope) {
 // field with conformal intervals at the exponent fitted to the control's own leave-one-out: the
 // same estimate as FieldConformal given that exponent.
 TEST(ExpectedError, AutoFitsTheControlExponent) {
-  const auto model = reach_model("expected_error_fitted");
+  const auto model = shared_reach_model();
   const gmi::ErrorModel em(model);
   const auto& cs = em.control_samples();
   const double k = gmi::fitted_error_exponent(cs.error, cs.sd, gmi::kDefaultErrorExponent);
