@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <utility>
 #include <vector>
 
 #include "gmi/core/error.hpp"
@@ -34,6 +35,12 @@ std::shared_ptr<const gmi::Model> reach_model(const std::string& name) {
                           gmi::BuildSettings::from(manifest), quiet);
 }
 
+// One reaching model shared by the tests that only read it (built once per process).
+std::shared_ptr<const gmi::Model> shared_reach_model() {
+  static const std::shared_ptr<const gmi::Model> model = reach_model("expected_error_shared");
+  return model;
+}
+
 }  // namespace
 
 TEST(ExpectedError, ConformalQuantileIsTheOrderStatistic) {
@@ -51,6 +58,24 @@ TEST(ExpectedError, ConformalQuantileIsTheOrderStatistic) {
   EXPECT_THROW(gmi::conformal_quantile({}, 0.5), gmi::Error);
   EXPECT_THROW(gmi::conformal_quantile(v, 1.0), gmi::Error);
   EXPECT_THROW(gmi::conformal_quantile(v, 0.0), gmi::Error);
+}
+
+// The split-conformal interval of total coverage (the default intervals): ranks i and
+// i + ceil(coverage (n + 1)), the ranks left out split with the odd one at the top.
+TEST(ExpectedError, ConformalIntervalHasTheTotalCoverage) {
+  std::vector<double> v16(16), v25(25);
+  for (int k = 0; k < 16; ++k) v16[static_cast<std::size_t>(15 - k)] = k + 1;  // 16..1
+  for (int k = 0; k < 25; ++k) v25[static_cast<std::size_t>(k)] = k + 1;
+  // 16 at 80%: m = 14 ranks apart, 3 left out: 1 below, 2 above.
+  EXPECT_EQ(gmi::conformal_interval(v16, 0.8), std::make_pair(1.0, 15.0));
+  // 25 at 80%: m = 21, 5 left out: 2 below (ranks 1), 3 above.
+  EXPECT_EQ(gmi::conformal_interval(v25, 0.8), std::make_pair(2.0, 23.0));
+  const std::vector<double> v{5, 3, 9, 1, 7, 2, 8, 4, 6};  // 1..9
+  EXPECT_EQ(gmi::conformal_interval(v, 0.5), std::make_pair(2.0, 7.0));  // m = 5, 5 left out
+  EXPECT_EQ(gmi::conformal_interval(v, 0.8), std::make_pair(1.0, 9.0));  // m = 8
+  EXPECT_EQ(gmi::conformal_interval({4, 1, 3}, 0.8), std::make_pair(1.0, 4.0));  // too few
+  EXPECT_THROW(gmi::conformal_interval({}, 0.8), gmi::Error);
+  EXPECT_THROW(gmi::conformal_interval(v, 1.0), gmi::Error);
 }
 
 // The two other quantile forms the experiment measured (experiments/expected_error):
@@ -94,7 +119,7 @@ TEST(ExpectedError, SpearmanRanksWithTies) {
 // the N - 1 system without sample i, solved explicitly, frame by frame; at a sample the expected
 // error and its interval are 0 (kriging is exact there).
 TEST(ExpectedError, LeaveOneOutDeviationEqualsTheExplicitSolve) {
-  const auto model = reach_model("expected_error_sd");
+  const auto model = shared_reach_model();
   const gmi::ErrorModel em(model);
   ASSERT_TRUE(em.available());
   ASSERT_TRUE(em.has_control());
@@ -146,7 +171,8 @@ TEST(ExpectedError, LeaveOneOutDeviationEqualsTheExplicitSolve) {
 // Calibration against the ground truth of the reaching family (seed 1, 16 clips): at 200 random
 // targets the expected hand error ranks the hand's actual distance from the noise-free target
 // better than rho does, and its 80% intervals cover about 80% of the targets. Measured: Spearman
-// 0.470 (rho 0.252), coverage 0.760, mean expected 4.28 cm against 4.57 actual
+// 0.462 (rho 0.252), coverage 0.780, mean expected 5.02 cm against 4.57 actual (Round 2's
+// definition: 0.470, 0.760, 4.28)
 // (experiments/expected_error measures the same on seeds 1-5 at 500 targets, demo kernels).
 TEST(ExpectedError, IntervalsCoverTheGroundTruthOfTheReachingFamily) {
   const auto model = reach_model("expected_error_truth");
@@ -210,4 +236,68 @@ TEST(ExpectedError, SuggestRanksByTheExpectedErrorAfter) {
   EXPECT_GT(list[0].expected_after, 0.5 * now);  // one sample of 17 does not halve it
   std::printf("mean expected error now %.3f, after the suggestions %.3f, %.3f, %.3f\n", now,
               list[0].expected_after, list[1].expected_after, list[2].expected_after);
+}
+
+// The fitted exponent of FieldFitted (Auto's control): the least-squares log-log slope of the
+// leave-one-out errors on the deviations, exact on a power law, clamped to [1, 3], the fallback
+// when there is no slope.
+TEST(ExpectedError, FittedExponentIsTheLogLogSlope) {
+  Eigen::VectorXd s(6), e(6);
+  s << 0.5, 1, 2, 3, 5, 8;
+  for (int i = 0; i < 6; ++i) e[i] = 0.7 * std::pow(s[i], 2.4);
+  EXPECT_NEAR(gmi::fitted_error_exponent(e, s, 2), 2.4, 1e-12);
+  for (int i = 0; i < 6; ++i) e[i] = 0.7 * std::pow(s[i], 5.0);
+  EXPECT_EQ(gmi::fitted_error_exponent(e, s, 2), gmi::kMaxFittedErrorExponent);
+  for (int i = 0; i < 6; ++i) e[i] = 0.7 * std::pow(s[i], 0.3);
+  EXPECT_EQ(gmi::fitted_error_exponent(e, s, 2), gmi::kMinFittedErrorExponent);
+  // Samples with a zero error or deviation do not count: two left is no slope.
+  Eigen::VectorXd e2(4), s2(4);
+  e2 << 1, 0, 2, 3;
+  s2 << 1, 2, 0, 3;
+  EXPECT_EQ(gmi::fitted_error_exponent(e2, s2, 1.5), 1.5);
+  e2 << 1, 2, 3, 4;
+  s2 << 2, 2, 2, 2;  // equal deviations
+  EXPECT_EQ(gmi::fitted_error_exponent(e2, s2, 1.5), 1.5);
+  EXPECT_THROW(gmi::fitted_error_exponent(e2, s, 2), gmi::Error);
+}
+
+// Auto is the conformal power law of exponent 2 for the pose and, for the control, the residual
+// field with conformal intervals at the exponent fitted to the control's own leave-one-out: the
+// same estimate as FieldConformal given that exponent.
+TEST(ExpectedError, AutoFitsTheControlExponent) {
+  const auto model = shared_reach_model();
+  const gmi::ErrorModel em(model);
+  const auto& cs = em.control_samples();
+  const double k = gmi::fitted_error_exponent(cs.error, cs.sd, gmi::kDefaultErrorExponent);
+  EXPECT_EQ(em.control_exponent(), k);
+  EXPECT_EQ(em.pose_exponent(), gmi::kDefaultErrorExponent);
+  EXPECT_GE(k, gmi::kMinFittedErrorExponent);
+  EXPECT_LE(k, gmi::kMaxFittedErrorExponent);
+  EXPECT_NE(k, gmi::kDefaultErrorExponent);  // the fit moves it on this family
+  const gmi::ErrorModel field(model, 0.8, gmi::ErrorMethod::FieldConformal, k);
+  const gmi::ErrorModel pose(model, 0.8, gmi::ErrorMethod::Conformal);
+  gmi::Synthesizer syn(model);
+  const Eigen::MatrixXd controls = gmi::uniform_controls(*model, 5, 3);
+  for (Eigen::Index s = 0; s < controls.rows(); ++s) {
+    const Eigen::VectorXd c = controls.row(s).transpose();
+    const gmi::ExpectedError a = em.at(syn, c), f = field.at(syn, c), p = pose.at(syn, c);
+    EXPECT_NEAR(a.control.expected, f.control.expected, 1e-12 * f.control.expected);
+    EXPECT_NEAR(a.control.upper, f.control.upper, 1e-12 * f.control.upper);
+    EXPECT_EQ(a.pose.expected, p.pose.expected);
+    EXPECT_GT(a.control.expected, 0);
+  }
+  // The pose's interval is the total-coverage one of its ratios r_i = e_i / s_i^2, scaled as the
+  // expected error mean(r) s^2 is.
+  const auto& ps = em.pose_samples();
+  std::vector<double> r;
+  double mean = 0;
+  for (Eigen::Index i = 0; i < ps.error.size(); ++i) {
+    r.push_back(ps.error[i] / (ps.sd[i] * ps.sd[i]));
+    mean += r.back() / static_cast<double>(ps.error.size());
+  }
+  const auto [lo, hi] = gmi::conformal_interval(r, 0.8);
+  const gmi::ExpectedError a = em.at(syn, controls.row(0).transpose());
+  EXPECT_NEAR(a.pose.upper / a.pose.expected, hi / mean, 1e-9 * hi / mean);
+  EXPECT_NEAR(a.pose.lower / a.pose.expected, lo / mean, 1e-9 * hi / mean);
+  std::printf("fitted control exponent %.3f\n", k);
 }
