@@ -34,6 +34,7 @@ void register_steer(CLI::App& app) {
       "  gmi steer walk.gmi --script examples/steer/turn.csv -o turn.bvh\n"
       "  gmi steer walk.gmi --script examples/steer/targets.csv -o targets.bvh --plot top.png\n"
       "  gmi steer walk.gmi --script examples/steer/zigzag.csv -o zigzag.bvh --fps 60\n"
+      "  gmi steer walk.gmi --script examples/steer/turn.csv -o slow.bvh --warp 0\n"
       "  gmi steer energy.gmi --script examples/steer/tiring.csv -o tiring.bvh\n"
       "walk.gmi: gmi demo --walk --modes per-pose writes out/demo-walk/walk.toml, then\n"
       "  gmi build out/demo-walk/walk.toml -o walk.gmi\n"
@@ -51,6 +52,7 @@ void register_steer(CLI::App& app) {
   auto no_lock = std::make_shared<bool>(false);
   auto extrapolate = std::make_shared<bool>(false);
   auto scale = std::make_shared<double>(1.0);
+  auto warp = std::make_shared<double>(SteerSettings{}.warp);
   cmd->add_option("MODEL", *model_path, "gait model file from 'gmi build'")
       ->required()
       ->check(CLI::ExistingFile);
@@ -77,6 +79,11 @@ void register_steer(CLI::App& app) {
   cmd->add_flag("--extrapolate", *extrapolate,
                 "allow controls up to 25% of an axis's range beyond the samples' bounds (else "
                 "clamped to them)");
+  cmd->add_option("--warp", *warp,
+                  "orientation warp: a heading or target asked beyond what the next window turns "
+                  "is turned by rotating the body about the planted foot, at most this many "
+                  "degrees per stride (default 75; 0: off, the turn left to the windows alone)")
+      ->check(CLI::Range(0.0, 180.0));
   add_scale_option(cmd, *scale);
   cmd->callback([=] {
     check_output_is_not_input(*output, {*model_path, *script_file});
@@ -108,6 +115,7 @@ void register_steer(CLI::App& app) {
     s.policy = *resynthesize ? SteerSwitch::Resynthesize : SteerSwitch::NextStride;
     s.foot_lock = !*no_lock;
     s.extrapolate = *extrapolate;
+    s.warp = *warp;
     const double seconds = *duration > 0 ? *duration : script.back().time + 4;
     const double rate = *fps > 0 ? *fps : 1 / model->frame_time();
     if (seconds * rate > 1e6)

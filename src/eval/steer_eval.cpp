@@ -248,18 +248,24 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
       std::shared_ptr<const Model> model;
       SteerSwitch policy;
       bool extrapolate = false;
+      bool warp = true;  // the orientation warp (SteerSettings::warp, on by default)
     };
     std::vector<Method> methods = {{"steer (next stride)", model, SteerSwitch::NextStride},
                                    {"steer (re-synthesize)", model, SteerSwitch::Resynthesize},
                                    {"blend space (next stride)", blend, SteerSwitch::NextStride}};
     // The turn is bounded by the samples' chord (docs/steer.md): what extrapolating buys.
-    if (sc.response == Script::Response::Heading)
+    if (sc.response == Script::Response::Heading) {
       methods.push_back({"steer (next stride, extrapolate)", model, SteerSwitch::NextStride, true});
+      // ... and what the orientation warp buys (docs/steer.md, "Turning faster").
+      methods.push_back(
+          {"steer (next stride, no warp)", model, SteerSwitch::NextStride, false, false});
+    }
     Motion walked;
     for (const Method& me : methods) {
       SteerSettings ss;
       ss.policy = me.policy;
       ss.extrapolate = me.extrapolate;
+      if (!me.warp) ss.warp = 0;
       const SteerRun run = run_steer(me.model, ss, sc.inputs, T);
       std::vector<std::pair<int, int>> sw;
       for (int f : run.switches) sw.emplace_back(f, f);

@@ -84,6 +84,12 @@ Steer::Steer(std::shared_ptr<const Model> model, const SteerSettings& settings,
     fail("steer settings", "lock_release must be within 0..10 s");
   if (!(settings_.prepare >= 0 && settings_.prepare < 1))
     fail("steer settings", "prepare must be within [0, 1) strides");
+  if (!(settings_.warp >= 0 && settings_.warp <= 180))
+    fail("steer settings", "warp must be within 0..180 degrees per stride");
+  if (!(settings_.warp_beyond >= 0 && settings_.warp_beyond <= 180))
+    fail("steer settings", "warp_beyond must be within 0..180 degrees");
+  if (!(settings_.warp_slew > 0 && settings_.warp_slew <= 10))
+    fail("steer settings", "warp_slew must be within (0, 10] strides");
   J_ = m.skeleton()->size();
   body_root_ = m.body_root();
   up_ = up_vector(m.skeleton()->up());
@@ -327,6 +333,9 @@ void Steer::reset(const align::FloorPlacement& start, const SteerControl& contro
     fail("steer start", "not finite or beyond +-1e9");
   older_ = -1, fading_ = -1, newest_ = 0;
   u_ = 0, fade_v_ = 1, time_ = 0;
+  warp_ = 0, warp_rate_ = 0, warp_budget_ = 0;
+  warp_t_.setZero();
+  pivot_set_ = false;
   job_.active = false;
   Window& w = *windows_[0];
   bool cut = false, out = false;
@@ -340,15 +349,25 @@ void Steer::reset(const align::FloorPlacement& start, const SteerControl& contro
     f.released = 1e9;
     f.yaw_offset = f.yaw_release = 0, f.yaw_released = 1e9, f.yaw_held = false;
     f.has_prev = false;
+    f.planted_at = 0;
   }
   frame_.windows = 1;
   frame_.switched = true;
   compose();
+  warp_pose();
   lock_feet(0);
 }
 
-const align::FloorPlacement& Steer::window_frame() const {
-  return windows_[static_cast<std::size_t>(newest_)]->frame;
+align::FloorPlacement Steer::window_frame() const {
+  return warped(windows_[static_cast<std::size_t>(newest_)]->frame);
+}
+
+align::FloorPlacement Steer::warped(const align::FloorPlacement& f) const {
+  if (warp_ == 0 && warp_t_.isZero()) return f;
+  align::FloorPlacement out;
+  out.floor = floor_of(yaw_rotation(warp_, up_) * to3(f.floor)) + warp_t_;
+  out.heading = wrap(f.heading + warp_);
+  return out;
 }
 Eigen::Vector2d Steer::window_control() const {
   const Window& w = *windows_[static_cast<std::size_t>(newest_)];
@@ -400,10 +419,30 @@ const SteerFrame& Steer::advance(double dt, const SteerControl& control) {
   const double ft = m.frame_time();
   double left = dt / ft;  // model frames to go
   const double range0 = m.upper()[0] - m.lower()[0], range1 = m.upper()[1] - m.lower()[1];
+  // Orientation warp: a turn asked beyond what the next window takes is budgeted to the warp.
+  plan_warp(control);
   while (left > 0) {
     const double step = std::min(left, 1.0);
     left -= step;
     Window& n = *windows_[static_cast<std::size_t>(newest_)];
+    if (settings_.warp > 0) {
+      // The budget spent at up to `warp` degrees per stride, the rate changing by at most that
+      // over `warp_slew` strides, slowing down as the budget runs out.
+      const double most = settings_.warp * M_PI / 180 / n.P;  // radians per model frame
+      const double slew = most / (settings_.warp_slew * n.P);
+      const double stop = std::sqrt(2 * slew * std::abs(warp_budget_));  // can still stop
+      const double want = std::copysign(std::min(most, stop), warp_budget_);
+      warp_rate_ += std::clamp(want - warp_rate_, -slew * step, slew * step);
+      double turn = warp_rate_ * step;
+      if (turn * warp_budget_ > 0 && std::abs(turn) > std::abs(warp_budget_)) turn = warp_budget_;
+      if (turn != 0) {
+        // Turned about the pivot (the planted foot): the pivot stays where it is.
+        const Vec3 c = to3(pivot_);
+        warp_t_ = floor_of(yaw_rotation(turn, up_) * (to3(warp_t_) - c) + c);
+        warp_ += turn;
+        warp_budget_ -= turn;
+      }
+    }
     double pn = n.P;
     if (fading_ >= 0)
       pn = (1 - fade_v_) * windows_[static_cast<std::size_t>(fading_)]->P + fade_v_ * n.P;
@@ -437,7 +476,7 @@ const SteerFrame& Steer::advance(double dt, const SteerControl& control) {
       // A new control in mid-stride: the incoming window again for it, in the same frame and
       // phase, cross-faded in.
       bool cut = false, out = false;
-      const Eigen::Vector2d c = map_control(control, n.frame, &cut, &out);
+      const Eigen::Vector2d c = map_control(control, planned(n.frame), &cut, &out);
       if (std::abs(c[0] - n.c[0]) > settings_.resynthesize_threshold * range0 ||
           std::abs(c[1] - n.c[1]) > settings_.resynthesize_threshold * range1) {
         int spare = 0;
@@ -455,8 +494,58 @@ const SteerFrame& Steer::advance(double dt, const SteerControl& control) {
   }
   time_ += dt;
   compose();
+  warp_pose();
   lock_feet(dt);
   return frame_;
+}
+
+void Steer::plan_warp(const SteerControl& control) {
+  if (settings_.warp <= 0) return;
+  if (control.kind == SteerControl::Kind::Axes) {  // the model's own axes: walked as asked
+    warp_budget_ = 0;
+    return;
+  }
+  // Where the walk is headed: the next window's control frame (the newest window's last stride),
+  // or, when its control is taken, that window's own last stride (a window on a circular arc
+  // turning twice its chord's angle psi: psi (2K - 1) / K beyond its frame), in the world.
+  Window& n = *windows_[static_cast<std::size_t>(newest_)];
+  align::FloorPlacement end;
+  if (job_.active) {
+    const Window& w = *windows_[static_cast<std::size_t>(job_.slot)];
+    end = warped(job_.frame);
+    end.heading += std::atan2(w.c[1], w.c[0]) * (2 * K_ - 1) / K_;
+  } else {
+    end = warped(last_stride_frame(n));
+  }
+  double want = 0;
+  if (control.kind == SteerControl::Kind::HeadingSpeed) {
+    want = control.a;
+  } else {
+    // A target near enough for a window to end at is the windows' to reach.
+    const Eigen::Vector2d d = Eigen::Vector2d(control.a, control.b) - end.floor;
+    if (d.norm() <= mean_d_) return;
+    want = floor_heading(d);
+  }
+  const double rest = wrap(want - (end.heading + warp_budget_));
+  const double take = settings_.warp_beyond * M_PI / 180;
+  if (std::abs(rest) > take) warp_budget_ += std::copysign(std::abs(rest) - take, rest);
+}
+
+align::FloorPlacement Steer::planned(const align::FloorPlacement& f) const {
+  align::FloorPlacement out = warped(f);
+  out.heading = wrap(out.heading + warp_budget_);
+  return out;
+}
+
+void Steer::warp_pose() {
+  frame_.warp = warp_;
+  if (warp_ == 0 && warp_t_.isZero()) return;
+  const auto br = static_cast<std::size_t>(body_root_);
+  const Quat yaw = yaw_rotation(warp_, up_);
+  const Quat gr = yaw * (parent_r_ * lr_[br]);
+  const Vec3 gp = yaw * (parent_r_ * lt_[br] + parent_t_) + to3(warp_t_);
+  lr_[br] = (parent_r_.conjugate() * gr).normalized();
+  lt_[br] = parent_r_.conjugate() * (gp - parent_t_);
 }
 
 int Steer::job_units() const { return 2 * model_->frames() - 1 + 2 * kPoseUnits; }
@@ -467,7 +556,7 @@ void Steer::begin_job(const SteerControl& control) {
   Window& w = *windows_[static_cast<std::size_t>(job_.slot)];
   job_.frame = last_stride_frame(n);
   bool cut = false, out = false;
-  full_control(map_control(control, job_.frame, &cut, &out), w.c);
+  full_control(map_control(control, planned(job_.frame), &cut, &out), w.c);
   job_.clamped = cut || declared_clamped_;
   job_.extrapolated = out || declared_extrapolated_;
   w.synth.begin_control(w.c);
@@ -587,6 +676,7 @@ void Steer::lock_feet(double dt) {
       const Eigen::Vector2d raw = floor_of(planted == 2 ? pt : pa);
       if (planted != 0) {
         // A new hold starts where the (locked) point is now: nothing jumps.
+        if (f.planted == 0) f.planted_at = time_;
         if (planted != f.planted) f.lock = raw + f.offset;
         f.offset = f.lock - raw;
         f.released = 0;
@@ -656,6 +746,17 @@ void Steer::lock_feet(double dt) {
     if (moved && settings_.positions)
       forward_kinematics(sk, lt_.data(), lr_.data(), gp_.data(), gr_.data());
   }
+  // The warp's pivot: the hold of the foot planted last (eased toward it, so that the body's
+  // turning velocity does not jump when the next foot lands), else the body root.
+  Eigen::Vector2d pivot = floor_of(gp_[br]);
+  const Foot* last = nullptr;
+  for (const Foot& f : feet_)
+    if (lock_ && f.planted != 0 && (!last || f.planted_at > last->planted_at)) last = &f;
+  if (last) pivot = last->lock;
+  if (!pivot_set_)
+    pivot_ = pivot, pivot_set_ = true;
+  else
+    pivot_ += std::min(1.0, dt / 0.15) * (pivot - pivot_);
   if (settings_.positions) std::copy(gp_.begin(), gp_.end(), gp_out_.begin());
   frame_.root_position = parent_r_ * lt_[br] + parent_t_;
   frame_.root_rotation = (parent_r_ * lr_[br]).normalized();

@@ -228,6 +228,71 @@ TEST(Steer, TurnsToANewHeadingAndReachesATarget) {
   }
 }
 
+// Strides from `change` until the body root's travel over the last stride is within 10 degrees
+// of `heading` (docs/results.md's response), -1 if never.
+double strides_to_heading(const gmi::Motion& mo, int body_root, int change, int stride,
+                          double heading) {
+  const auto st = gmi::align::root_states(mo, body_root);
+  for (int f = std::max(change, stride); f < mo.frames; ++f) {
+    const double h = std::atan2(st(f, 0) - st(f - stride, 0), st(f, 1) - st(f - stride, 1));
+    if (std::abs(std::remainder(h - heading, 2 * M_PI)) < 10 * M_PI / 180)
+      return double(f - change) / stride;
+  }
+  return -1;
+}
+
+TEST(Steer, WarpTurnsNinetyDegreesWithinTwoStridesOnThePlantedFoot) {
+  // A sudden 90-degree turn: the samples' windows turn at most a chord's angle per stride, so
+  // without the orientation warp it takes more than two strides; with it (the default), within
+  // two, the body turned about the planted foot, which slides no more than the captured walks'.
+  const auto& walk = gmi::test::steer_walk();
+  const gmi::Model& m = *walk.model;
+  const double dt = m.frame_time();
+  const int stride = static_cast<int>(std::round((m.frames() - 1) / 2.0));
+  const auto feet = gmi::align::guess_feet(*m.skeleton());
+  ASSERT_TRUE(feet);
+  const std::vector<int> f{feet->left, feet->right};
+  gmi::FootSliding captured;
+  for (const gmi::Motion& c : walk.samples.clips) captured += gmi::foot_sliding(c, f);
+  const int change = 4 * stride + stride / 2;
+  auto turn = [&](int fr) { return SteerControl::heading_speed(fr < change ? 0 : M_PI / 2, 100); };
+  gmi::SteerSettings off;
+  off.warp = 0;
+  gmi::Steer plain(walk.model, off, turn(0));
+  const gmi::Motion a = steer_record(plain, 10 * stride, dt, turn);
+  gmi::Steer warped(walk.model, {}, turn(0));
+  double most = 0, prev = 0;  // the warp's largest turn in one frame
+  const int J = m.skeleton()->size();
+  gmi::Motion b = gmi::Motion::rest(m.skeleton(), 10 * stride, dt);
+  for (int fr = 0; fr < b.frames; ++fr) {
+    const gmi::SteerFrame& x = fr == 0 ? warped.frame() : warped.advance(dt, turn(fr));
+    std::copy(x.translations, x.translations + J, b.translations.begin() + long(fr) * J);
+    std::copy(x.rotations, x.rotations + J, b.rotations.begin() + long(fr) * J);
+    most = std::max(most, std::abs(x.warp - prev)), prev = x.warp;
+  }
+  const double ra = strides_to_heading(a, m.body_root(), change, stride, M_PI / 2);
+  const double rb = strides_to_heading(b, m.body_root(), change, stride, M_PI / 2);
+  const gmi::FootSliding sb = gmi::foot_sliding(b, f);
+  std::printf("90-degree turn: %.2f strides without the warp, %.2f with (warp %.1f degrees, at "
+              "most %.2f a frame); planted sliding %.3f cm/contact (captured %.3f)\n",
+              ra, rb, prev * 180 / M_PI, most * 180 / M_PI, sb.planted_per_contact(),
+              captured.planted_per_contact());
+  ASSERT_GT(ra, 0);
+  ASSERT_GT(rb, 0);
+  EXPECT_GT(ra, 2);
+  EXPECT_LE(rb, 2);
+  EXPECT_GT(prev, 30 * M_PI / 180);  // the warp turned the body
+  EXPECT_LT(prev, 90 * M_PI / 180);  // ... never beyond the turn asked
+  const double per_frame = warped.settings().warp * M_PI / 180 / (0.5 * (m.frames() - 1));
+  EXPECT_LE(most, 1.2 * per_frame);  // its rate limit (strides of the slowest window vary)
+  ASSERT_GT(sb.planted_contacts, 10);
+  EXPECT_LE(sb.planted_per_contact(), captured.planted_per_contact());
+  // Axes are walked as asked: no warp.
+  gmi::Steer axes(walk.model, {}, SteerControl::axes(220, m.upper()[1]));
+  for (int fr = 0; fr < 4 * stride; ++fr) axes.advance(dt, SteerControl::axes(220, m.upper()[1]));
+  EXPECT_EQ(axes.frame().warp, 0);
+}
+
 TEST(Steer, ClampsToTheBoundsWithAFlagAndExtrapolatesOnlyWhenAsked) {
   const auto& walk = gmi::test::steer_walk();
   const gmi::Model& m = *walk.model;

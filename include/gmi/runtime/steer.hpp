@@ -81,6 +81,14 @@ struct SteerSettings {
   // and its synthesis spread over the advances until then (0: all of it at the boundary, in one
   // advance). Within [0, 1). Resynthesize synthesizes at the boundary.
   double prepare = 0.25;
+  // Orientation warping (heading and target controls): of a turn asked, the next window takes up
+  // to `warp_beyond` degrees; the rest is turned by the warp, the whole body turned beyond what
+  // the blend gives, at most `warp` degrees per stride (its rate changing by that over
+  // `warp_slew` strides), pivoting about the planted foot so that it does not slide
+  // (docs/steer.md, "Turning faster"). warp 0: off.
+  double warp = 75;
+  double warp_beyond = 10;
+  double warp_slew = 0.25;
 };
 
 // What advance() returns: views into the controller's buffers, valid until its next call.
@@ -100,6 +108,7 @@ struct SteerFrame {
   bool clamped = false;              // the newest window's mapped control was clamped
   bool extrapolated = false;         // ... or lies outside the bounds (extrapolate)
   long windows = 0;                  // windows synthesized since reset
+  double warp = 0;                   // the yaw the warp has added since reset, radians
 };
 
 class Steer {
@@ -124,8 +133,9 @@ class Steer {
 
   const Model& model() const { return *model_; }
   const SteerSettings& settings() const { return settings_; }
-  // The newest window: its control frame, control (axes' units), rho.
-  const align::FloorPlacement& window_frame() const;
+  // The newest window: its control frame (in the world: the orientation warp applied), control
+  // (axes' units), rho.
+  align::FloorPlacement window_frame() const;
   Eigen::Vector2d window_control() const;
   // ... all its axes (the two displacement axes, then the declared ones).
   const Eigen::VectorXd& window_axes() const;
@@ -161,6 +171,10 @@ class Steer {
   Vec3 body_root_at(Window& w, double u);
   align::FloorPlacement last_stride_frame(Window& w);
   void compose();
+  void warp_pose();
+  void plan_warp(const SteerControl& control);
+  align::FloorPlacement warped(const align::FloorPlacement& f) const;
+  align::FloorPlacement planned(const align::FloorPlacement& f) const;
   void lock_feet(double dt);
   Eigen::Vector2d floor_of(const Vec3& p) const;
   Vec3 to3(const Eigen::Vector2d& f) const;
@@ -192,6 +206,11 @@ class Steer {
   double u_ = 0;                                  // phase of the newest window, strides
   double fade_v_ = 1;                             // cross-fade weight of the newest (Resynthesize)
   double time_ = 0;
+  // Orientation warp: world = yaw(warp_) * blended + warp_t_ (floor), turned about pivot_.
+  double warp_ = 0, warp_rate_ = 0;  // radians, radians per model frame
+  double warp_budget_ = 0;           // the warp still to turn, radians
+  Eigen::Vector2d warp_t_{0, 0}, pivot_{0, 0};
+  bool pivot_set_ = false;
   // Output and scratch poses (joints entries).
   std::vector<Vec3> lt_, lt_b_, lt_c_, gp_, gp_out_;
   std::vector<Quat> lr_, lr_b_, lr_c_, gr_;
@@ -210,6 +229,7 @@ class Steer {
     bool yaw_held = false;
     Vec3 prev_ankle{0, 0, 0}, prev_toe{0, 0, 0};
     bool has_prev = false;
+    double planted_at = 0;  // when its current contact began (seconds since reset)
   };
   std::array<Foot, 2> feet_;
   bool lock_ = false;
