@@ -41,3 +41,5 @@ gmi_experiment(suggest gmi::eval)
 gmi_experiment(loo_choice gmi::interp gmi::gen)
 # Issue 31: the expected error's definitions against rho, reaching demo and walks.
 gmi_experiment(expected_error gmi::eval)
+# Issue 26: the steering controller's orientation warp against the 90-degree turn's response.
+gmi_experiment(steer_warp gmi::eval)

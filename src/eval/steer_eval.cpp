@@ -262,7 +262,7 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
     }
     Motion walked;
     for (const Method& me : methods) {
-      SteerSettings ss;
+      SteerSettings ss = s.steer;
       ss.policy = me.policy;
       ss.extrapolate = me.extrapolate;
       if (!me.warp) ss.warp = 0;

@@ -54,6 +54,8 @@ struct Steer::Window {
   bool clamped = false, extrapolated = false;
   int cache_t[2] = {-1, -1};
   int next = 0;
+  bool has_end = false;       // end: its last stride's frame (Steer::last_stride_frame), cached
+  align::FloorPlacement end;
   std::vector<Vec3> clt[2];
   std::vector<Quat> clr[2];
 };
@@ -240,6 +242,7 @@ void Steer::start_window(Window& w, const Eigen::Vector2d& c, const align::Floor
 void Steer::place_window(Window& w, const align::FloorPlacement& f) {
   w.L = std::max(1, w.synth.output_frames() - 1);
   w.P = w.L / K_;
+  w.has_end = false;
   w.frame = f;
   w.heading = 0;
   w.shift.setZero();
@@ -313,6 +316,7 @@ Vec3 Steer::body_root_at(Window& w, double u) {
 }
 
 align::FloorPlacement Steer::last_stride_frame(Window& w) {
+  if (w.has_end) return w.end;
   const Vec3 pa = body_root_at(w, K_ - 1), pb = body_root_at(w, K_);
   align::FloorPlacement f;
   f.floor = floor_of(pa);
@@ -323,6 +327,7 @@ align::FloorPlacement Steer::last_stride_frame(Window& w) {
     sample(w, K_ - 1, lt_c_.data(), lr_c_.data());
     f.heading = align::heading_of(parent_r_ * lr_c_[static_cast<std::size_t>(body_root_)], up_);
   }
+  w.end = f, w.has_end = true;
   return f;
 }
 
@@ -561,6 +566,7 @@ void Steer::begin_job(const SteerControl& control) {
   job_.extrapolated = out || declared_extrapolated_;
   w.synth.begin_control(w.c);
   w.cache_t[0] = w.cache_t[1] = -1;
+  w.has_end = false;
   job_.take_u = u_;
   job_.done = 0;
   job_.var = job_.sill = 0;

@@ -108,6 +108,9 @@ struct SteerEvalSettings {
   std::filesystem::path data;  // the Bandai walking clips
   std::filesystem::path out = "out/demo-steer";
   double seconds = 20;
+  // Every method's controller settings, before each method sets its own policy, extrapolation
+  // and (the "no warp" row) warp: the defaults, or an experiment's (experiments/steer_warp).
+  SteerSettings steer = {};
 };
 
 SteerEvalResult run_steer_eval(const SteerEvalSettings& settings, Progress& progress);
