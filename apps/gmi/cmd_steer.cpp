@@ -82,7 +82,7 @@ void register_steer(CLI::App& app) {
   cmd->add_option("--warp", *warp,
                   "orientation warp: a heading or target asked beyond what the next window turns "
                   "is turned by rotating the body about the planted foot, at most this many "
-                  "degrees per stride (default 75; 0: off, the turn left to the windows alone)")
+                  "degrees per stride (default 90; 0: off, the turn left to the windows alone)")
       ->check(CLI::Range(0.0, 180.0));
   add_scale_option(cmd, *scale);
   cmd->callback([=] {

@@ -63,29 +63,36 @@ int main(int argc, char** argv) {
   fs::create_directories(s.out);
   gmi::SilentProgress quiet;
   std::printf(
-      "| warp deg/stride, beyond deg, slew strides | 90-degree turn, strides | planted / "
+      "| warp deg/stride, beyond deg, slew strides, pivot s | 90-degree turn, strides | planted / "
       "captured (worst script) | ankle / captured | p99 / captured | largest near a switch / "
       "captured largest |\n|---|---|---|---|---|---|\n");
   struct Setting {
-    double warp, beyond, slew;
+    double warp, beyond, slew, pivot;
   };
+  const gmi::SteerSettings d;
+  // The defaults (d), their neighbours, and a pivot left lagging for a second (it swings the body
+  // sideways about where the feet were, which the foot lock's IK hides).
   const std::vector<Setting> settings = {
-      {0, 10, 0.25},  {30, 30, 0.25}, {45, 30, 0.25}, {60, 30, 0.25}, {60, 15, 0.25},
-      {75, 20, 0.25}, {75, 15, 0.25}, {75, 10, 0.1},  {75, 10, 0.25}, {90, 10, 0.25},
-      {90, 10, 0.1}};
+      {0, 10, 0.25, 0.18},  {30, 30, 0.25, 0.18}, {45, 30, 0.25, 0.18}, {60, 30, 0.25, 0.18},
+      {60, 15, 0.25, 0.18}, {75, 20, 0.25, 0.18}, {75, 15, 0.25, 0.18}, {75, 10, 0.25, 0.15},
+      {75, 10, 0.25, 0.18}, {90, 10, 0.25, 0.12}, {90, 10, 0.25, 0.15},
+      {d.warp, d.warp_beyond, d.warp_slew, d.warp_pivot},
+      {90, 10, 0.25, 0.22}, {90, 10, 0.1, 0.18},  {90, 20, 0.25, 0.18}, {120, 10, 0.25, 0.18},
+      {90, 10, 0.25, 1.0}};
   for (const Setting& x : settings) {
     s.steer = {};
     s.steer.warp = x.warp, s.steer.warp_beyond = x.beyond, s.steer.warp_slew = x.slew;
+    s.steer.warp_pivot = x.pivot;
     const auto r = gmi::eval::run_steer_eval(s, quiet);
-    char label[96];
-    std::snprintf(label, sizeof label, "%s%.0f, %.0f, %.2f", x.warp == 0 ? "off: " : "", x.warp,
-                  x.beyond, x.slew);
+    const bool is_default = x.warp == d.warp && x.beyond == d.warp_beyond &&
+                            x.slew == d.warp_slew && x.pivot == d.warp_pivot;
+    char label[128];
+    std::snprintf(label, sizeof label, "%s%.0f, %.0f, %.2f, %.2f%s", x.warp == 0 ? "off: " : "",
+                  x.warp, x.beyond, x.slew, x.pivot, is_default ? " (default)" : "");
     row(label, r, "steer (next stride)");
-    if (x.warp == 75 && x.beyond == 10 && x.slew == 0.25) {
-      std::snprintf(label, sizeof label, "%.0f, %.0f, %.2f, re-synthesize", x.warp, x.beyond,
-                    x.slew);
-      row(label, r, "steer (re-synthesize)");
-      row("75, 10, 0.25, blend space", r, "blend space (next stride)");
+    if (is_default) {
+      row("the default, re-synthesize", r, "steer (re-synthesize)");
+      row("the default, blend space", r, "blend space (next stride)");
     }
   }
   fs::remove_all(s.out);

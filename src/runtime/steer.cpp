@@ -92,6 +92,8 @@ Steer::Steer(std::shared_ptr<const Model> model, const SteerSettings& settings,
     fail("steer settings", "warp_beyond must be within 0..180 degrees");
   if (!(settings_.warp_slew > 0 && settings_.warp_slew <= 10))
     fail("steer settings", "warp_slew must be within (0, 10] strides");
+  if (!(settings_.warp_pivot >= 0 && settings_.warp_pivot <= 10))
+    fail("steer settings", "warp_pivot must be within 0..10 s");
   J_ = m.skeleton()->size();
   body_root_ = m.body_root();
   up_ = up_vector(m.skeleton()->up());
@@ -446,6 +448,7 @@ const SteerFrame& Steer::advance(double dt, const SteerControl& control) {
         warp_t_ = floor_of(yaw_rotation(turn, up_) * (to3(warp_t_) - c) + c);
         warp_ += turn;
         warp_budget_ -= turn;
+
       }
     }
     double pn = n.P;
@@ -752,8 +755,10 @@ void Steer::lock_feet(double dt) {
     if (moved && settings_.positions)
       forward_kinematics(sk, lt_.data(), lr_.data(), gp_.data(), gr_.data());
   }
-  // The warp's pivot: the hold of the foot planted last (eased toward it, so that the body's
-  // turning velocity does not jump when the next foot lands), else the body root.
+  // The warp's pivot: the hold of the foot planted last, else the body root; eased toward it over
+  // `warp_pivot` seconds, as the centre of pressure passes from the trailing foot to the leading
+  // one over the double support, so that the body's turning velocity does not jump when the next
+  // foot lands.
   Eigen::Vector2d pivot = floor_of(gp_[br]);
   const Foot* last = nullptr;
   for (const Foot& f : feet_)
@@ -762,7 +767,8 @@ void Steer::lock_feet(double dt) {
   if (!pivot_set_)
     pivot_ = pivot, pivot_set_ = true;
   else
-    pivot_ += std::min(1.0, dt / 0.15) * (pivot - pivot_);
+    pivot_ += (settings_.warp_pivot > 0 ? 1 - std::exp(-dt / settings_.warp_pivot) : 1.0) *
+              (pivot - pivot_);
   if (settings_.positions) std::copy(gp_.begin(), gp_.end(), gp_out_.begin());
   frame_.root_position = parent_r_ * lt_[br] + parent_t_;
   frame_.root_rotation = (parent_r_ * lr_[br]).normalized();

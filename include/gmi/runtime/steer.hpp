@@ -86,9 +86,11 @@ struct SteerSettings {
   // the blend gives, at most `warp` degrees per stride (its rate changing by that over
   // `warp_slew` strides), pivoting about the planted foot so that it does not slide
   // (docs/steer.md, "Turning faster"). warp 0: off.
-  double warp = 75;
+  double warp = 90;
   double warp_beyond = 10;
   double warp_slew = 0.25;
+  // ... the pivot eased from foot to foot over this many seconds (the double support's time).
+  double warp_pivot = 0.18;
 };
 
 // What advance() returns: views into the controller's buffers, valid until its next call.
