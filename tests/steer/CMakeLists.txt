@@ -16,12 +16,21 @@ if(TARGET gmi)
   set(_ex ${PROJECT_SOURCE_DIR}/examples/steer)
   gmi_cli_test(NAME cli.steer.help ARGS steer^^--help
                STDOUT_RE "Steer a character live^^Examples:^^gmi steer walk.gmi --script examples/steer/turn.csv -o turn.bvh")
+  # Without the orientation warp (--warp 0, the --help's example), the turn's windows are asked for
+  # the samples' bound and clamped to it; with it (the default, cli.steer.turn_warp), the window
+  # after the request is asked for a small turn (the 10 degrees the windows take) and the warp
+  # turns the rest.
   gmi_cli_test(NAME cli.steer.turn
-               ARGS steer^^${_w}/walk9.gmi^^--script^^${_ex}/turn.csv^^-o^^${_o}/turn.bvh^^--plot^^${_o}/turn.png
+               ARGS steer^^${_w}/walk9.gmi^^--script^^${_ex}/turn.csv^^-o^^${_o}/turn.bvh^^--plot^^${_o}/turn.png^^--warp^^0
                CLEAN ${_o}
                STDOUT_RE "input \\(heading\\)^^\n +1 +0\\.00 +0\\.0 +100\\.0 ^^ 90\\.0 +100\\.0 [^\n]*clamped\n^^foot sliding per contact: planted point \\(toe, else ankle\\) 0\\.[0-9]+, ankle [0-9.]+ \\([0-9]+ contacts\\)\njitter: at the switches [0-9.]+^^rho per frame: mean 0\\.[0-9]+, min [0-9.]+. clamped [0-9]+% of the frames\nwrote [^\n]*turn.bvh: 241 frames at 30 fps, [0-9]+ windows"
                EXISTS ${_o}/turn.bvh ${_o}/turn.png
                PROPERTIES FIXTURES_REQUIRED runtime_walk_model FIXTURES_SETUP steer_cli)
+  gmi_cli_test(NAME cli.steer.turn_warp
+               ARGS steer^^${_w}/walk9.gmi^^--script^^${_ex}/turn.csv^^-o^^${_o}/turn_warp.bvh
+               STDOUT_RE "\n +5 +4\\.50 +90\\.0 +100\\.0 +2[0-9][0-9]\\.[0-9] +-?[0-9]?[0-9]\\.[0-9] [^\n]*-\n^^wrote [^\n]*turn_warp.bvh: 241 frames at 30 fps"
+               EXISTS ${_o}/turn_warp.bvh
+               PROPERTIES FIXTURES_REQUIRED steer_cli)
   gmi_cli_test(NAME cli.steer.targets_60fps
                ARGS steer^^${_w}/walk9.gmi^^--script^^${_ex}/targets.csv^^-o^^${_o}/targets.bvh^^--fps^^60
                STDOUT_RE "input \\(target\\)[^$]*wrote [^\n]*targets.bvh: 601 frames at 60 fps"
