@@ -89,6 +89,7 @@ SteerRun run_steer(std::shared_ptr<const Model> model, const SteerSettings& sett
     }
     run.rho.push_back(fr.rho);
     run.clamped.push_back(fr.clamped ? 1 : 0);
+    run.warp.push_back(fr.warp);
   }
   return run;
 }
@@ -273,6 +274,9 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
       for (char c : run.clamped) cl += c;
       SteerRow row = measure(sc.name, me.name, run.motion, sw, run.rho, cl / run.clamped.size());
       row.response = response(sc, run.motion);
+      row.warp = 0;
+      for (std::size_t f = 1; f < run.warp.size(); ++f)
+        row.warp += std::abs(run.warp[f] - run.warp[f - 1]) * 180 / M_PI;
       out.rows.push_back(row);
       if (walked.frames == 0) walked = run.motion;
     }
@@ -302,11 +306,12 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
 
   std::ostringstream md;
   md << "| script | method | sliding cm/contact: planted / ankle | joint accel. p99 (/ captured) | "
-        "largest at a switch (/ captured largest) | response | rho mean / min | clamped |\n"
-        "|---|---|---|---|---|---|---|---|\n";
+        "largest at a switch (/ captured largest) | response | warp, deg | rho mean / min | "
+        "clamped |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
   md << "| captured windows (26) | - | " << detail::fmt("%.2f", out.captured_planted) << " / "
      << detail::fmt("%.2f", out.captured_ankle) << " | " << detail::fmt("%.3f", out.captured_p99) << " | "
-     << detail::fmt("%.3f", out.captured_max) << " | - | 1 / 1 | - |\n";
+     << detail::fmt("%.3f", out.captured_max) << " | - | - | 1 / 1 | - |\n";
   for (const SteerRow& r : out.rows) {
     std::string resp = "-";
     if (r.response >= 0) {
@@ -323,6 +328,7 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
        << detail::fmt("%.2f", r.ankle) << " (" << r.contacts << ") | " << detail::fmt("%.3f", r.p99) << " ("
        << detail::fmt("%.2f", r.p99 / out.captured_p99) << ") | " << detail::fmt("%.3f", r.switch_max) << " ("
        << detail::fmt("%.2f", r.switch_max / out.captured_max) << ") | " << resp << " | "
+       << (r.warp >= 0 ? detail::fmt("%.0f", r.warp) : std::string("-")) << " | "
        << detail::fmt("%.3f", r.rho_mean) << " / " << detail::fmt("%.3f", r.rho_min) << " | "
        << detail::fmt("%.0f%%", 100 * r.clamped) << " |\n";
   }
@@ -330,7 +336,8 @@ SteerEvalResult run_steer_eval(const SteerEvalSettings& s, Progress& progress) {
      << detail::fmt("%.1f", speed) << " cm/s (the samples' mean); " << detail::fmt("%.0f", T)
      << " s per script at the model's " << detail::fmt("%.0f", 1 / m.frame_time())
      << " fps; accelerations: |second difference| of every body joint's position (toes "
-        "included), cm per frame^2.\n";
+        "included), cm per frame^2; warp: the degrees the orientation warp turned the body over "
+        "the script, both ways.\n";
   out.table = md.str();
   write_file_atomic(s.out / "steer.md", out.table);
   return out;

@@ -79,11 +79,13 @@ if(TARGET gmi)
 endif()
 
 # The evaluation on the 26 walks (docs/results.md, "Steering live"): the table's captured row and
-# a row of every method for the six scripts (about 2 s).
+# a row of every method for the six scripts (about 2 s); the controller (next stride, the
+# orientation warp on) takes the 90-degree turn within two strides (3.31 without the warp, whose
+# row is there too).
 if(TARGET gmi)
   gmi_cli_test(NAME cli.steer.demo
                ARGS demo^^--steer^^-q^^--data^^${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset^^-o^^${CMAKE_CURRENT_BINARY_DIR}/demo
                CLEAN ${CMAKE_CURRENT_BINARY_DIR}/demo
-               STDOUT_RE "\\| captured windows \\(26\\) \\| - \\| 1\\.55 / 1\\.98 \\|^^\\| straight ahead \\| steer \\(next stride\\) \\|^^\\| pointer circling [^\n]*\\| gmi chain \\(same path\\) \\|^^\\| sudden 90-degree turn \\| blend space \\(next stride\\) [^\n]* strides \\|"
+               STDOUT_RE "\\| captured windows \\(26\\) \\| - \\| 1\\.55 / 1\\.98 \\|^^\\| straight ahead \\| steer \\(next stride\\) \\|^^\\| pointer circling [^\n]*\\| gmi chain \\(same path\\) \\|^^\\| sudden 90-degree turn \\| blend space \\(next stride\\) [^\n]* strides \\|^^\\| sudden 90-degree turn \\| steer \\(next stride\\) \\|[^\n]*\\| [01]\\.[0-9][0-9] strides \\|^^\\| sudden 90-degree turn \\| steer \\(next stride, no warp\\) \\|[^\n]*\\| [3-9]\\.[0-9][0-9] strides \\|"
                EXISTS ${CMAKE_CURRENT_BINARY_DIR}/demo/steer.md)
 endif()

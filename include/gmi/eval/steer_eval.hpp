@@ -36,6 +36,7 @@ struct SteerRun {
   std::vector<int> switches;
   std::vector<double> rho;
   std::vector<char> clamped;
+  std::vector<double> warp;  // per frame: the yaw the orientation warp has added (SteerFrame::warp)
   std::vector<Eigen::Vector2d> window_controls;  // per window synthesized
   std::vector<Eigen::VectorXd> window_axes;      // ... every axis (declared ones after them)
   std::vector<double> window_rho;
@@ -96,6 +97,7 @@ struct SteerRow {
   double response = -1;    // strides to a new heading (turn scripts), or cm from the target
   double rho_mean = 0, rho_min = 0;
   double clamped = 0;  // fraction of frames clamped
+  double warp = -1;    // degrees the orientation warp turned the body, both ways (-1: not steer)
 };
 
 struct SteerEvalResult {
