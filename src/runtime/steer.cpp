@@ -48,6 +48,7 @@ struct Steer::Window {
   Eigen::VectorXd c;    // the control synthesized (axes' units, every axis)
   double L = 1, P = 1;  // output frames - 1, frames per stride
   double heading = 0;   // placement: canonical -> world yaw
+  Quat yaw = Quat::Identity();  // ... as a rotation (yaw_rotation(heading), kept with it)
   Eigen::Vector2d shift{0, 0};
   align::FloorPlacement frame;  // its control frame in the world
   double rho = 1;
@@ -247,6 +248,7 @@ void Steer::place_window(Window& w, const align::FloorPlacement& f) {
   w.has_end = false;
   w.frame = f;
   w.heading = 0;
+  w.yaw = yaw_rotation(0, up_);
   w.shift.setZero();
   // Its canonical facing heading (align/facing.hpp): the body root's travel over the first stride.
   const Vec3 p0 = body_root_at(w, 0), p1 = body_root_at(w, 1);
@@ -259,7 +261,8 @@ void Steer::place_window(Window& w, const align::FloorPlacement& f) {
     h0 = align::heading_of(parent_r_ * lr_c_[static_cast<std::size_t>(body_root_)], up_);
   }
   w.heading = f.heading - h0;
-  const Vec3 r0 = yaw_rotation(w.heading, up_) * p0;
+  w.yaw = yaw_rotation(w.heading, up_);
+  const Vec3 r0 = w.yaw * p0;
   w.shift = f.floor - floor_of(r0);
 }
 
@@ -291,7 +294,7 @@ void Steer::sample(Window& w, double u, Vec3* lt, Quat* lr) {
   else
     slerp_batch(w.clr[s0].data(), w.clr[s1].data(), a, J_, lr);
   // Placement of the body root (its parent is static): world = yaw * canonical + shift.
-  const Quat yaw = yaw_rotation(w.heading, up_);
+  const Quat& yaw = w.yaw;
   const Quat gr = yaw * (parent_r_ * lr[br]);
   const Vec3 gp = yaw * (parent_r_ * lt[br] + parent_t_) + to3(w.shift);
   lr[br] = (parent_r_.conjugate() * gr).normalized();
@@ -314,7 +317,7 @@ Vec3 Steer::body_root_at(Window& w, double u) {
   };
   Vec3 p = at(t0);
   if (t1 != t0 && a > 1e-12) p = (1 - a) * p + a * at(t1);
-  return yaw_rotation(w.heading, up_) * p + to3(w.shift);
+  return w.yaw * p + to3(w.shift);
 }
 
 align::FloorPlacement Steer::last_stride_frame(Window& w) {
