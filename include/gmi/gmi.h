@@ -157,6 +157,8 @@ typedef enum gmi_steer_kind {
 #define GMI_STEER_NO_FOOT_LOCK 2u /* the raw blend: planted feet not held */
 #define GMI_STEER_EXTRAPOLATE 4u  /* controls out to 25% of an axis's range beyond the samples'
                                      bounds, instead of clamped to them */
+#define GMI_STEER_NO_WARP 8u      /* no orientation warp: a heading or target turned toward by the
+                                     windows alone (docs/steer.md, "Turning faster") */
 
 /* Flags of a frame (gmi_steer_advance's *flags). */
 #define GMI_STEER_FLAG_CLAMPED 1u       /* the newest window's control was cut back to the bounds */

@@ -529,13 +529,14 @@ gmi_status gmi_steer_create(const gmi_model* model, double start_x, double start
   if (!steer_start("gmi_steer_create", start_x, start_y, heading_degrees, s.start) ||
       !steer_control("gmi_steer_create", kind, a, b, c))
     return GMI_ERROR_ARGUMENT;
-  if (options & ~7u)
+  if (options & ~15u)
     return failure(GMI_ERROR_ARGUMENT, "gmi_steer_create: unknown option bits " +
-                                           std::to_string(options & ~7u));
+                                           std::to_string(options & ~15u));
   s.policy = options & GMI_STEER_RESYNTHESIZE ? gmi::SteerSwitch::Resynthesize
                                               : gmi::SteerSwitch::NextStride;
   s.foot_lock = !(options & GMI_STEER_NO_FOOT_LOCK);
   s.extrapolate = options & GMI_STEER_EXTRAPOLATE;
+  if (options & GMI_STEER_NO_WARP) s.warp = 0;
   if (!std::isfinite(a) || !std::isfinite(b))
     return failure(GMI_ERROR_ARGUMENT, "gmi_steer_create: the control is not finite");
   return guarded("gmi_steer_create", GMI_ERROR_MODEL, [&] {

@@ -1,7 +1,8 @@
 /* The steering controller through the C ABI, as a C program (the lead runs it under ASan too):
  * a walk model steered for ten seconds at 60 fps under a swinging heading, two controllers under
  * the same inputs giving the same poses bit for bit, a non-finite control refused with the state
- * kept, reset, and a model without gait windows refused by name.
+ * kept, reset, a 90-degree turn with and without the orientation warp, and a model without gait
+ * windows refused by name.
  * Usage: steer_c_test WALK_MODEL REACH_MODEL */
 #include <math.h>
 #include <stdio.h>
@@ -114,6 +115,42 @@ int main(int argc, char** argv) {
   gmi_steer_window_control(a, c);
   gmi_model_bounds(walk, NULL, upper);
   CHECK(c[0] == upper[0], "control %g, upper bound %g", c[0], upper[0]);
+
+  /* A sudden 90-degree turn at 60 fps: with the orientation warp (the default) the travel over
+   * the last stride is within 10 degrees of it 2 s after the request (about 1.8 strides); with
+   * GMI_STEER_NO_WARP, not yet (the windows turn at most 31.6 degrees per stride). Unknown option
+   * bits are refused. */
+  {
+    gmi_steer* s[2] = {NULL, NULL};
+    CHECK(gmi_steer_create(walk, 0, 0, 0, 0, GMI_STEER_HEADING_SPEED, 0, 100, &s[0]) == GMI_OK,
+          "%s", gmi_last_error());
+    CHECK(gmi_steer_create(walk, 0, 0, 0, GMI_STEER_NO_WARP, GMI_STEER_HEADING_SPEED, 0, 100,
+                           &s[1]) == GMI_OK,
+          "%s", gmi_last_error());
+    if (!s[0] || !s[1]) return 1;
+    double error[2];
+    for (int k = 0; k < 2; ++k) {
+      static double x[301], z[301];
+      for (int f = 0; f <= 300; ++f) {
+        if (f > 0)
+          CHECK(gmi_steer_advance(s[k], 1.0 / 60, GMI_STEER_HEADING_SPEED, f <= 180 ? 0 : 90, 100,
+                                  NULL, NULL) == GMI_OK,
+                "%s", gmi_last_error());
+        gmi_steer_pose(s[k], NULL, NULL, NULL, root);
+        x[f] = root[0], z[f] = root[2];
+      }
+      const double h = atan2(x[300] - x[234], z[300] - z[234]) * 180 / 3.14159265358979323846;
+      error[k] = fabs(h - 90);
+      gmi_steer_free(s[k]);
+    }
+    printf("90-degree turn, 2 s after the request: %.1f degrees off with the warp, %.1f without\n",
+           error[0], error[1]);
+    CHECK(error[0] < 10, "with the warp, %g degrees off 2 s after the request", error[0]);
+    CHECK(error[1] > 10, "without the warp, %g degrees off (it turned as fast)", error[1]);
+    gmi_steer* bad = NULL;
+    CHECK(gmi_steer_create(walk, 0, 0, 0, 16u, GMI_STEER_AXES, 0, 0, &bad) == GMI_ERROR_ARGUMENT,
+          "option bit 16 accepted");
+  }
 
   /* A model without gait windows. */
   gmi_steer* r = NULL;
