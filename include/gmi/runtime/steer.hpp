@@ -17,6 +17,10 @@
 // cannot make the motion jitter), or at once by re-synthesizing the incoming window with its phase
 // held and cross-fading to it (SteerSwitch::Resynthesize); docs/steer.md has both measured.
 //
+// Orientation warp: a heading (or a far target) asked beyond what the next window turns is turned
+// by rotating the whole body about the planted foot, rate-limited (SteerSettings::warp), so that a
+// sudden turn does not wait for the windows, which the samples limit to a chord's angle per stride.
+//
 // Declared axes: a model whose axes are the two-axis root displacement followed by declared ones
 // (a style such as energy, docs/manifest-reference.toml) is steered with the declared axes' values
 // set by set_declared (the samples' mean until then), used by every window synthesized from then on.
