@@ -37,9 +37,9 @@ gmi_experiment(position_fit gmi::eval)
 gmi_experiment(rbf_support gmi::eval)
 # Issue 13: the suggest criteria against a random capture.
 gmi_experiment(suggest gmi::eval)
+# Issue 26: the steering controller's orientation warp against the 90-degree turn's response.
+gmi_experiment(steer_warp gmi::eval)
 # Issue 11: the closed-form leave-one-out's choices against the fold-by-fold ones.
 gmi_experiment(loo_choice gmi::interp gmi::gen)
 # Issue 31: the expected error's definitions against rho, reaching demo and walks.
 gmi_experiment(expected_error gmi::eval)
-# Issue 26: the steering controller's orientation warp against the 90-degree turn's response.
-gmi_experiment(steer_warp gmi::eval)
