@@ -36,6 +36,7 @@ struct SteerRun {
   std::vector<int> switches;
   std::vector<double> rho;
   std::vector<char> clamped;
+  std::vector<double> warp;  // per frame: the yaw the orientation warp has added (SteerFrame::warp)
   std::vector<Eigen::Vector2d> window_controls;  // per window synthesized
   std::vector<Eigen::VectorXd> window_axes;      // ... every axis (declared ones after them)
   std::vector<double> window_rho;
@@ -96,6 +97,7 @@ struct SteerRow {
   double response = -1;    // strides to a new heading (turn scripts), or cm from the target
   double rho_mean = 0, rho_min = 0;
   double clamped = 0;  // fraction of frames clamped
+  double warp = -1;    // degrees the orientation warp turned the body, both ways (-1: not steer)
 };
 
 struct SteerEvalResult {
@@ -108,6 +110,9 @@ struct SteerEvalSettings {
   std::filesystem::path data;  // the Bandai walking clips
   std::filesystem::path out = "out/demo-steer";
   double seconds = 20;
+  // Every method's controller settings, before each method sets its own policy, extrapolation
+  // and (the "no warp" row) warp: the defaults, or an experiment's (experiments/steer_warp).
+  SteerSettings steer = {};
 };
 
 SteerEvalResult run_steer_eval(const SteerEvalSettings& settings, Progress& progress);
