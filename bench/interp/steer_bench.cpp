@@ -32,6 +32,15 @@ double thread_cpu_us() {
   return t.tv_sec * 1e6 + t.tv_nsec * 1e-3;
 }
 
+// The monotonic wall clock, microseconds: read without a system call (vDSO), so its own cost is
+// about 0.03 us against the thread CPU clock's 1.2 us on this machine; on a quiet machine the
+// figure of the advance itself. Under load it counts the time the thread waited for a core.
+double wall_us() {
+  timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return t.tv_sec * 1e6 + t.tv_nsec * 1e-3;
+}
+
 std::shared_ptr<const gmi::Model> walk_model() {
   static const std::shared_ptr<const gmi::Model> model = [] {
     const auto dir = std::filesystem::temp_directory_path() / "gmi_bench_steer";
@@ -57,20 +66,22 @@ gmi::SteerControl swinging(int f, int who) {
 }
 
 // One character at 60 fps: each iteration one advance, timed alone (thread CPU time, including
-// the clock's own ~0.1 us); median and p99 as counters.
+// the clock's own cost, clock_us; with wall:1 the monotonic wall clock instead); median and p99
+// as counters.
 void BM_SteerAdvance(benchmark::State& state) {
   const auto model = walk_model();
   gmi::SteerSettings s;
   s.policy = state.range(0) ? gmi::SteerSwitch::Resynthesize : gmi::SteerSwitch::NextStride;
+  double (*const now)() = state.range(1) ? wall_us : thread_cpu_us;
   gmi::Steer steer(model, s);
   std::vector<double> us;
   us.reserve(1 << 22);
   int f = 0;
   for (auto _ : state) {
     const auto c = swinging(f, 1);
-    const double a = thread_cpu_us();
+    const double a = now();
     const gmi::SteerFrame& fr = steer.advance(1.0 / 60, c);
-    const double b = thread_cpu_us();
+    const double b = now();
     benchmark::DoNotOptimize(fr.rotations);
     if (us.size() < us.capacity()) us.push_back(b - a);
     ++f;
@@ -88,16 +99,17 @@ void BM_SteerAdvance(benchmark::State& state) {
   // figure above.
   std::vector<double> clock(10000);
   for (double& c : clock) {
-    const double a = thread_cpu_us();
-    c = thread_cpu_us() - a;
+    const double a = now();
+    c = now() - a;
   }
   std::sort(clock.begin(), clock.end());
   state.counters["clock_us"] = clock[clock.size() / 2];
 }
 BENCHMARK(BM_SteerAdvance)
-    ->Arg(0)
-    ->Arg(1)
-    ->ArgName("resynthesize")
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->ArgNames({"resynthesize", "wall"})
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(2);
 
@@ -114,11 +126,23 @@ void BM_SteerCrowd(benchmark::State& state) {
     for (int k = 0; k < i % 67; ++k) crowd.back()->advance(1.0 / 60, swinging(k, i));
   }
   int f = 0;
+  std::vector<double> frame_us;  // each crowd frame's thread CPU time
+  frame_us.reserve(1 << 16);
   for (auto _ : state) {
+    const double a = thread_cpu_us();
     for (int i = 0; i < n; ++i)
       benchmark::DoNotOptimize(
           crowd[static_cast<std::size_t>(i)]->advance(1.0 / 60, swinging(f, i)).rho);
+    if (frame_us.size() < frame_us.capacity()) frame_us.push_back(thread_cpu_us() - a);
     ++f;
+  }
+  // A game's frame pays for all its characters at once: the crowd frame's median and p99, per
+  // character (the clock's 1.2 us spread over the 1,000).
+  std::sort(frame_us.begin(), frame_us.end());
+  if (!frame_us.empty()) {
+    state.counters["frame_median_us_per_character"] = frame_us[frame_us.size() / 2] / n;
+    state.counters["frame_p99_us_per_character"] =
+        frame_us[static_cast<std::size_t>(0.99 * (frame_us.size() - 1))] / n;
   }
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
