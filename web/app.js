@@ -72,9 +72,9 @@ const software = softwareGl();
 // per frame (software WebGL: input to pose p50 24 ms against 56 with it, N = 12).
 const renderer = new THREE.WebGLRenderer({ antialias: !software, preserveDrawingBuffer: false });
 renderer.setPixelRatio(software ? 1 : (window.devicePixelRatio || 1));
-renderer.shadowMap.enabled = true;
-// Software WebGL: hard-edged shadows (one shadow map tap per pixel) and a Lambert floor (below):
-// a presented frame of N = 69's scene 241 ms against 467 to 661 at load 14 (experiments/page_latency).
+// Software WebGL draws no shadow map: the floor's shadows are planar projections, hard-edged like
+// the one-tap shadow map it drew before, on a floor of one colour (below, experiments/page_latency).
+renderer.shadowMap.enabled = !software;
 renderer.shadowMap.type = software ? THREE.BasicShadowMap : THREE.PCFSoftShadowMap;
 view.appendChild(renderer.domElement);
 
@@ -85,11 +85,57 @@ const controls = new OrbitControls(camera, renderer.domElement);
 controls.enableDamping = false;
 controls.addEventListener('change', () => render());
 
-scene.add(new THREE.HemisphereLight(0xffffff, 0x8d8d8d, 1.6));
+const hemi = new THREE.HemisphereLight(0xffffff, 0x8d8d8d, 1.6);
+scene.add(hemi);
 const sun = new THREE.DirectionalLight(0xffffff, 2.2);
 sun.castShadow = true;
 sun.shadow.mapSize.set(software ? 1024 : 2048, software ? 1024 : 2048);
 scene.add(sun, sun.target);
+
+// Planar shadows (software WebGL, issue 27): the floor is flat and the sun directional, so a
+// caster's shadow is its own mesh projected along the sun onto the floor (y = 0), drawn in the
+// floor's shadowed colour. It is the same hard-edged shadow as the one-tap shadow map's, without
+// the shadow map's pass and without a shadow map lookup at every floor pixel, which were most of a
+// frame's SwiftShader time while playing (experiments/page_latency). The floor is then one colour
+// where lit (a Lambert plane under these lights is uniform), drawn unlit in that colour.
+const FLOOR_ALBEDO = 0xf4f5f7;
+const planarShadows = software;
+const sunDir = new THREE.Vector3(0, 1, 0);  // toward the sun, scene axes
+const shadowMaterial = new THREE.MeshBasicMaterial({
+  polygonOffset: true, polygonOffsetFactor: -1, polygonOffsetUnits: -1,  // over the coplanar floor
+});
+shadowMaterial.onBeforeCompile = (shader) => {
+  shader.uniforms.sunDir = { value: sunDir };
+  shader.vertexShader = 'uniform vec3 sunDir;\n' + shader.vertexShader.replace('#include <project_vertex>', `
+    vec4 wp = modelMatrix * vec4(transformed, 1.0);
+    wp.xz -= sunDir.xz * (max(wp.y, 0.0) / sunDir.y);
+    wp.y = 0.0;
+    vec4 mvPosition = viewMatrix * wp;
+    gl_Position = projectionMatrix * mvPosition;`);
+};
+
+// The floor's Lambert colours under the hemisphere light and the sun (three's Lambert: albedo / pi
+// times the irradiance; the sun's part is what a shadow takes away), linear; sets sunDir.
+function floorColours() {
+  sunDir.copy(sun.position).sub(sun.target.position).normalize();
+  const albedo = new THREE.Color(FLOOR_ALBEDO);
+  const w = 0.5 * hemi.position.clone().normalize().y + 0.5;
+  const sky = hemi.groundColor.clone().lerp(hemi.color, w).multiplyScalar(hemi.intensity);
+  const shadowed = albedo.clone().multiply(sky).multiplyScalar(1 / Math.PI);
+  const direct = albedo.clone().multiply(sun.color).multiplyScalar(sun.intensity * Math.max(0, sunDir.y) / Math.PI);
+  return { lit: shadowed.clone().add(direct), shadowed };
+}
+
+// A child of `mesh` that draws its planar shadow (it moves, poses and hides with the mesh).
+function addPlanarShadow(mesh) {
+  if (!planarShadows || !mesh.castShadow) return;
+  const s = mesh.isSkinnedMesh ? new THREE.SkinnedMesh(mesh.geometry, shadowMaterial)
+    : new THREE.Mesh(mesh.geometry, shadowMaterial);
+  if (mesh.isSkinnedMesh) s.bind(mesh.skeleton, mesh.bindMatrix);
+  s.name = 'planar-shadow';
+  s.frustumCulled = false;  // its bounds are the caster's, not the shadow's on the floor
+  mesh.add(s);
+}
 
 const world = new THREE.Group();  // everything in the model's units, Y up
 scene.add(world);
@@ -142,6 +188,7 @@ class Figure {
       const m = new THREE.Mesh(sphere, jointMat);
       m.castShadow = !transparent;
       m.visible = !this.above[j];
+      addPlanarShadow(m);
       this.group.add(m);
       return m;
     });
@@ -149,6 +196,7 @@ class Figure {
       if (p < 0 || this.above[p]) return null;
       const m = new THREE.Mesh(cyl, boneMat);
       m.castShadow = !transparent;
+      addPlanarShadow(m);
       this.group.add(m);
       return m;
     });
@@ -259,8 +307,8 @@ function buildScene(motion) {
 
   const extent = unit * 12;
   floor = new THREE.Mesh(new THREE.PlaneGeometry(extent, extent),
-    software ? new THREE.MeshLambertMaterial({ color: 0xf4f5f7 })
-      : new THREE.MeshStandardMaterial({ color: 0xf4f5f7, roughness: 0.95 }));
+    software ? new THREE.MeshBasicMaterial()  // its Lambert colour, set below (planar shadows)
+      : new THREE.MeshStandardMaterial({ color: FLOOR_ALBEDO, roughness: 0.95 }));
   floor.rotation.x = -Math.PI / 2;
   floor.receiveShadow = true;
   world.add(floor);
@@ -285,6 +333,11 @@ function buildScene(motion) {
   sc.near = unit * 0.1;
   sc.far = unit * 8;
   sc.updateProjectionMatrix();
+  if (planarShadows) {
+    const c = floorColours();
+    floor.material.color.copy(c.lit);
+    shadowMaterial.color.copy(c.shadowed);
+  }
 }
 
 // Everything buildScene added, removed (another model was opened).
@@ -1248,6 +1301,9 @@ async function useCharacter(bytes, source, explicit) {
   character = ch;
   characterFile = { bytes, source };
   world.add(ch.group);
+  const casters = [];
+  ch.group.traverse((o) => { if (o.isMesh) casters.push(o); });
+  for (const o of casters) addPlanarShadow(o);
   state.characterNote = `character ${source}: ${ch.matched} of ${model.skeleton.joints.length} joints` +
     (ch.unmatched.length ? ` (not in it: ${ch.unmatched.slice(0, 4).join(', ')}${ch.unmatched.length > 4 ? ', ...' : ''})` : '') +
     `, ${+ch.unitsPerMetre.toPrecision(6)} model units per metre`;
