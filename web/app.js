@@ -602,12 +602,26 @@ function refreshGhost() {
     if (s > bestW) { bestW = s; best = i; }
   }
   if (best === state.ghost.sample && state.ghost.motion) return;
+  // A sample's own motion is the same for its model every time: kept (ghostMotions, up to
+  // GHOST_CACHE of them), so an input whose nearest sample was seen before synthesizes once.
+  const cached = ghostMotions.get(best);
+  if (cached && cached.model === state.model) {
+    ghostMotions.delete(best);
+    ghostMotions.set(best, cached);  // the newest last
+    state.ghost = { sample: best, motion: cached.motion };
+    return;
+  }
   try {
     state.ghost = { sample: best, motion: runtime.synthesize(state.model.sample_list[best].control) };
+    ghostMotions.delete(best);
+    ghostMotions.set(best, { model: state.model, motion: state.ghost.motion });
+    if (ghostMotions.size > GHOST_CACHE) ghostMotions.delete(ghostMotions.keys().next().value);
   } catch (e) {
     showError(e);
   }
 }
+const GHOST_CACHE = 64;
+const ghostMotions = new Map();  // sample index -> {model, motion}, the least recently used first
 
 // ---------------------------------------------------------------- sliders
 
@@ -1222,6 +1236,7 @@ function openModel(bytes, source) {
   state.source = source;
   state.motion = null;
   state.ghost = { sample: -1, motion: null };
+  ghostMotions.clear();
   state.grid = null;
   mapImage = null;
   state.padAxes = [0, 1];
