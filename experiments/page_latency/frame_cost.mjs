@@ -7,7 +7,8 @@
 // load) and the CPU time per frame of chromium's processes (/proc; the GPU process is SwiftShader's
 // work, which moves less with the load). app.js is served with its three.js objects exposed (a
 // copy; the page itself exposes none). Variants, joined with '+': base, noshadow (no shadow map),
-// pr0.5, pr0.6, pr0.75 (pixel ratio), basicfloor, nofloor, nogrid, nocharacter, noghost,
+// basicshadow (the one-tap shadow map), pr0.5 (or half), pr0.6, pr0.75 (pixel ratio), basicfloor,
+// lambertfloor, lambertall (every standard material as Lambert), nofloor, nogrid, nocharacter, noghost,
 // nofigure, nothing (an empty scene: the clear, the read-back and the compositing), play. It needs
 // the build's node_modules: copy it beside them (build/release/web/node/) and run it there:
 //   VARIANTS=base,noghost,nofloor GHOST=1 node build/release/web/node/frame_cost.mjs PAGE_DIR MODEL.gmi [CHARACTER.glb]
@@ -81,8 +82,24 @@ for (const v of (process.env.VARIANTS ?? 'base,noghost,nofloor,pr0.75,nothing,ba
       t.renderer.shadowMap.enabled = false; all((m) => { m.needsUpdate = true; });
       undo.push(() => { t.renderer.shadowMap.enabled = s; all((m) => { m.needsUpdate = true; }); });
     }
+    if (has('basicshadow')) {
+      const s = t.renderer.shadowMap.type;
+      t.renderer.shadowMap.type = t.THREE.BasicShadowMap; all((m) => { m.needsUpdate = true; });
+      undo.push(() => { t.renderer.shadowMap.type = s; all((m) => { m.needsUpdate = true; }); });
+    }
+    if (has('lambertall')) {
+      const swapped = [];
+      t.scene.traverse((o) => {
+        if (!o.isMesh || !o.material.isMeshStandardMaterial) return;
+        swapped.push([o, o.material]);
+        o.material = new t.THREE.MeshLambertMaterial({ color: o.material.color, transparent: o.material.transparent, opacity: o.material.opacity });
+      });
+      undo.push(() => { for (const [o, m] of swapped) o.material = m; });
+    }
+    if (has('half')) { const s = t.renderer.getPixelRatio(); t.renderer.setPixelRatio(0.5); undo.push(() => t.renderer.setPixelRatio(s)); }
     for (const pr of [0.5, 0.6, 0.75]) if (has('pr' + pr)) { const s = t.renderer.getPixelRatio(); t.renderer.setPixelRatio(pr); undo.push(() => t.renderer.setPixelRatio(s)); }
     if (has('basicfloor')) { const m = t.floor.material; t.floor.material = new t.THREE.MeshBasicMaterial({ color: 0xf4f5f7 }); undo.push(() => { t.floor.material = m; }); }
+    if (has('lambertfloor')) { const m = t.floor.material; t.floor.material = new t.THREE.MeshLambertMaterial({ color: 0xf4f5f7 }); undo.push(() => { t.floor.material = m; }); }
     if (has('nofloor')) hide(t.floor);
     if (has('nogrid')) hide(t.grid);
     if (has('nocharacter')) hide(t.character && t.character.group);
