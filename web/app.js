@@ -60,7 +60,7 @@ function showError(e) {
 
 const view = $('view');
 // A software WebGL (SwiftShader: headless browsers, machines without a GPU) renders on the CPU
-// that also parses the replies: there the page draws at pixel ratio 1 with a smaller shadow map.
+// that also parses the replies: there the page draws at pixel ratio 1 with planar shadows (below).
 function softwareGl() {
   const gl = document.createElement('canvas').getContext('webgl2');
   const info = gl && gl.getExtension('WEBGL_debug_renderer_info');
@@ -124,6 +124,25 @@ function floorColours() {
   const shadowed = albedo.clone().multiply(sky).multiplyScalar(1 / Math.PI);
   const direct = albedo.clone().multiply(sun.color).multiplyScalar(sun.intensity * Math.max(0, sunDir.y) / Math.PI);
   return { lit: shadowed.clone().add(direct), shadowed };
+}
+
+// For the browser test: with `on`, the scene drawn the way planar shadows replace (a Lambert floor
+// receiving the one-tap shadow map of the casters, no planar shadow); without, the page's own.
+// Returns the floor's lit and shadowed colours (sRGB hex), or null when the page draws no planar
+// shadows (a GPU).
+let flatFloorMaterial = null, lambertFloorMaterial = null;
+function shadowMapReference(on) {
+  if (!planarShadows || !floor) return null;
+  if (!flatFloorMaterial) flatFloorMaterial = floor.material;
+  if (!lambertFloorMaterial) lambertFloorMaterial = new THREE.MeshLambertMaterial({ color: FLOOR_ALBEDO });
+  floor.material = on ? lambertFloorMaterial : flatFloorMaterial;
+  renderer.shadowMap.enabled = on;
+  scene.traverse((o) => {
+    if (o.name === 'planar-shadow') o.visible = !on;
+    if (o.material) for (const m of [].concat(o.material)) m.needsUpdate = true;
+  });
+  render();
+  return { lit: flatFloorMaterial.color.getHex(), shadowed: shadowMaterial.color.getHex() };
 }
 
 // A child of `mesh` that draws its planar shadow (it moves, poses and hides with the mesh).
@@ -347,6 +366,7 @@ function clearScene() {
   }
   clearWalkScene();
   figure = ghostFigure = targetMarker = floor = grid = pathLine = null;
+  flatFloorMaterial = null;
   contactGroup.clear();
 }
 
@@ -1449,6 +1469,7 @@ window.gmi = {
   synthesize: (control) => runtime.synthesize(control),
   runtime: () => runtime,
   software,
+  shadowMapReference,
   walk: {
     state: walk,
     setWalking,

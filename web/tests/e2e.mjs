@@ -616,6 +616,40 @@ try {
   // every control). A new motion keeps the phase.
   await page.evaluate(() => { window.gmi.setPlaying(false); window.gmi.showFrame(Math.round(0.8 * (window.gmi.state.motion.frames - 1))); });
 
+  // Software WebGL's planar shadows (docs/serve.md): the canvas as the page draws it equals the
+  // scene drawn the way they replace (a Lambert floor receiving the one-tap shadow map) but for the
+  // shadows' edges, and the shadows are there (the floor's shadowed colour on the canvas).
+  if (await page.evaluate(() => window.gmi.software)) {
+    const clip = await page.evaluate(() => { const r = document.querySelector('#view canvas').getBoundingClientRect(); return { x: r.left, y: r.top, width: r.width, height: Math.min(r.height, 720) }; });
+    const shot = async () => { await page.waitForFunction(() => window.gmi.idle() && window.gmi.state.draws > 0); await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)))); return (await page.screenshot({ clip })).toString('base64'); };
+    const colours = await page.evaluate(() => window.gmi.shadowMapReference(true));
+    const reference = await shot();
+    await page.evaluate(() => window.gmi.shadowMapReference(false));
+    const planar = await shot();
+    const px = await page.evaluate(async ([a, b, c]) => {
+      const pixels = async (b64) => {
+        const img = await createImageBitmap(await (await fetch('data:image/png;base64,' + b64)).blob());
+        const ctx = new OffscreenCanvas(img.width, img.height).getContext('2d');
+        ctx.drawImage(img, 0, 0);
+        return ctx.getImageData(0, 0, img.width, img.height).data;
+      };
+      const pa = await pixels(a), pb = await pixels(b);
+      const is = (p, i, hex) => Math.abs(p[i] - (hex >> 16)) <= 2 && Math.abs(p[i + 1] - ((hex >> 8) & 255)) <= 2 && Math.abs(p[i + 2] - (hex & 255)) <= 2;
+      let differ = 0, shadowRef = 0, shadowPlanar = 0, litRef = 0, litPlanar = 0;
+      for (let i = 0; i < pa.length; i += 4) {
+        if (Math.abs(pa[i] - pb[i]) > 24 || Math.abs(pa[i + 1] - pb[i + 1]) > 24 || Math.abs(pa[i + 2] - pb[i + 2]) > 24) differ++;
+        shadowRef += is(pa, i, c.shadowed); shadowPlanar += is(pb, i, c.shadowed);
+        litRef += is(pa, i, c.lit); litPlanar += is(pb, i, c.lit);
+      }
+      return { pixels: pa.length / 4, differ, shadowRef, shadowPlanar, litRef, litPlanar };
+    }, [reference, planar, colours]);
+    check(px.shadowRef > 200 && px.litRef > px.pixels / 4 && px.differ <= 0.15 * px.shadowRef &&
+      Math.abs(px.shadowPlanar - px.shadowRef) <= 0.15 * px.shadowRef && Math.abs(px.litPlanar - px.litRef) <= 0.15 * px.shadowRef,
+    'software WebGL: the planar shadows draw what the shadow map drew but for its edges',
+      `${px.differ} of ${px.pixels} canvas pixels differ; shadowed floor ${px.shadowPlanar} px (shadow map ${px.shadowRef}), ` +
+      `lit floor ${px.litPlanar} (${px.litRef}); colours #${colours.lit.toString(16)}, #${colours.shadowed.toString(16)}`);
+  }
+
   // The pose drawn (joint spheres, scene coordinates) and the page's state.
   const snapshot = () => page.evaluate(() => {
     const s = window.gmi.state;
