@@ -619,7 +619,10 @@ try {
   // Software WebGL's planar shadows (docs/serve.md): the canvas as the page draws it equals the
   // scene drawn the way they replace (a Lambert floor receiving the one-tap shadow map) but for the
   // shadows' edges, and the shadows are there (the floor's shadowed colour on the canvas).
-  if (await page.evaluate(() => window.gmi.software)) {
+  const planarHook = await page.evaluate(() => window.gmi.software && typeof window.gmi.shadowMapReference === 'function');
+  if (!planarHook && await page.evaluate(() => window.gmi.software))
+    check(false, 'software WebGL: the page draws planar shadows', 'it has no shadowMapReference hook (a page from before them)');
+  if (planarHook) {
     const clip = await page.evaluate(() => { const r = document.querySelector('#view canvas').getBoundingClientRect(); return { x: r.left, y: r.top, width: r.width, height: Math.min(r.height, 720) }; });
     const shot = async () => { await page.waitForFunction(() => window.gmi.idle() && window.gmi.state.draws > 0); await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)))); return (await page.screenshot({ clip })).toString('base64'); };
     const colours = await page.evaluate(() => window.gmi.shadowMapReference(true));
