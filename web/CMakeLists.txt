@@ -103,7 +103,10 @@ if(GMI_CHROMIUM)
             --latency-moves 5
             --walk-data ${PROJECT_SOURCE_DIR}/../shared/data/mocap/bandai-namco-research-motiondataset
             --gltf-fixtures ${PROJECT_SOURCE_DIR}/tests/data/gltf)
-  set_tests_properties(web.e2e PROPERTIES LABELS web FIXTURES_REQUIRED web_model TIMEOUT 240)
+  # The Release tree's longest test (about 20 s of its 30 at -j 2): COST starts it first on a fresh
+  # tree, which has no timings of its own yet (ctest then runs in declaration order, and this
+  # entry, near the end, ran last and alone: 31.6 s of tests against 28.0 with the timings).
+  set_tests_properties(web.e2e PROPERTIES LABELS web FIXTURES_REQUIRED web_model TIMEOUT 240 COST 1000)
 endif()
 # Many concurrent synthesize requests for a few seconds: zero errors, p50/p99 printed.
 add_test(NAME web.load
