@@ -137,8 +137,8 @@ def test_read_bvh(model, tmp_path):
 
 EXPECTED_LINE = re.compile(
     r"expected error(?: of the plain blend at the target)?: pose (\S+) \(80% interval (\S+) to "
-    r"(\S+), file units\), (effector position|control) (\S+) \(80% interval (\S+) to (\S+), "
-    r"(file units|axes' units)\)")
+    r"(\S+), ([^)]+)\), (effector position|control) (\S+) \(80% interval (\S+) to (\S+), "
+    r"([^)]+)\)")
 
 
 def g3(values):
@@ -156,8 +156,10 @@ def test_expected_error_is_gmi_synths(model, model_path, exe, tmp_path, aim):
     m = model.synthesize([130, 70], aim=aim)
     assert m.expected_pose_error.shape == (3,) and m.expected_control_error.shape == (3,)
     assert g3(m.expected_pose_error) == list(found.group(1, 2, 3))
-    assert found.group(4) == model.control_error_measure == "effector position"
-    assert g3(m.expected_control_error) == list(found.group(5, 6, 7))
+    assert found.group(4) == "cm"  # the generator's manifest says length_unit = "cm"
+    assert found.group(5) == model.control_error_measure == "effector position"
+    assert g3(m.expected_control_error) == list(found.group(6, 7, 8))
+    assert found.group(9) == "cm"
     lo, e, hi = m.expected_pose_error[1], m.expected_pose_error[0], m.expected_pose_error[2]
     assert 0 < lo <= e <= hi
     # At a sample the model reproduces it: 0, and the interval too.
@@ -181,11 +183,11 @@ def test_expected_error_of_a_walk_is_gmi_synths(walk_model_path, exe, tmp_path):
     at = ",".join(repr(float(x)) for x in c)
     out, _ = run_cli(exe, "synth", walk_model_path, "--at", at, "-o", tmp_path / "w.bvh")
     found = EXPECTED_LINE.search(out)
-    assert found and found.group(4) == walk.control_error_measure == "control", out
-    assert found.group(8) == "axes' units"
+    assert found and found.group(5) == walk.control_error_measure == "control", out
+    assert found.group(9) == "axes' units"
     m = walk.synthesize(c)
     assert g3(m.expected_pose_error) == list(found.group(1, 2, 3))
-    assert g3(m.expected_control_error) == list(found.group(5, 6, 7))
+    assert g3(m.expected_control_error) == list(found.group(6, 7, 8))
     assert m.expected_pose_error[0] > 0 and m.expected_control_error[0] > 0
 
 
