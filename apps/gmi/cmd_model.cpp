@@ -1,7 +1,6 @@
 // gmi build / synth / weights / model: the interpolator's commands. Parsing, printing and files
 // only; the work is in gmi::interp.
 
-#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <chrono>
@@ -507,11 +506,9 @@ void register_character(CLI::App& app) {
     check_output_is_not_input(*output, {*model_path});
     auto model = Model::load(*model_path);
     const std::filesystem::path out(*output);
-    std::string ext = out.extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     ModelCharacter ch;
     try {
-      ch = model_character(*model, ext != ".gltf", *scale);
+      ch = model_character(*model, !gltf::is_gltf_json_path(out), *scale);
     } catch (const Error& e) {
       const std::string what = e.what();
       if (what.rfind("glTF output", 0) == 0) throw Error(*model_path + what.substr(11));

@@ -445,15 +445,8 @@ std::string write_character(const Skeleton& s, bool binary, const WriteOptions& 
 }
 
 void save(const Motion& motion, const std::filesystem::path& path, const WriteOptions& options) {
-  const std::string ext = path.extension().string();
-  bool binary = true;
-  if (ext.size() == 5) {
-    std::string e = ext;
-    for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    binary = e != ".gltf";
-  }
   try {
-    write_file_atomic(path, write(motion, binary, options));
+    write_file_atomic(path, write(motion, !is_gltf_json_path(path), options));
   } catch (const Error& e) {
     const std::string what = e.what();
     if (what.rfind("glTF output", 0) == 0) throw Error(path.string() + what.substr(11));
@@ -461,10 +454,21 @@ void save(const Motion& motion, const std::filesystem::path& path, const WriteOp
   }
 }
 
-bool is_gltf_path(const std::filesystem::path& path) {
+namespace {
+
+std::string lower_extension(const std::filesystem::path& path) {
   std::string e = path.extension().string();
   for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+}  // namespace
+
+bool is_gltf_path(const std::filesystem::path& path) {
+  const std::string e = lower_extension(path);
   return e == ".glb" || e == ".gltf";
 }
+
+bool is_gltf_json_path(const std::filesystem::path& path) { return lower_extension(path) == ".gltf"; }
 
 }  // namespace gmi::gltf

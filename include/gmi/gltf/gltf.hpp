@@ -18,6 +18,9 @@ namespace gmi::gltf {
 
 // True when the path ends in .glb or .gltf (ASCII case-insensitive).
 bool is_gltf_path(const std::filesystem::path& path);
+// True when the path ends in .gltf (ASCII case-insensitive): glTF written as JSON; any other
+// name is written binary (GLB), as save() does.
+bool is_gltf_json_path(const std::filesystem::path& path);
 
 // The character of a skinned source file: its meshes, skins, materials, textures and the nodes
 // that carry them, kept so that a motion written on the same skeleton plays on it. Opaque; made by
