@@ -465,14 +465,21 @@ std::shared_ptr<const gltf::Character> output_character(const std::string& manif
   }
 }
 
+std::optional<std::string> embedded_length_unit(const std::string& manifest_text,
+                                                const std::string& manifest_path) {
+  try {
+    return parse_manifest(manifest_text, manifest_path).length_unit;
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+}
+
 double output_scale(const std::string& manifest_text, const std::string& manifest_path,
                     const std::string& output, bool scale_given, double scale) {
   if (scale_given || !gltf::is_gltf_path(output)) return scale;
-  try {
-    return 1.0 / units_per_metre(parse_manifest(manifest_text, manifest_path).length_unit);
-  } catch (const Error&) {
-    return scale;  // a model whose embedded manifest no longer parses: its lengths as metres
-  }
+  const auto unit = embedded_length_unit(manifest_text, manifest_path);
+  // A model whose embedded manifest no longer parses: its lengths as metres.
+  return unit ? 1.0 / units_per_metre(*unit) : scale;
 }
 
 namespace {

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "gmi/gltf/gltf.hpp"
@@ -48,6 +49,11 @@ CLI::Option* add_scale_option(CLI::App* cmd, double& scale);
 // says none), so that the glTF is in metres (docs/gltf.md).
 double output_scale(const std::string& manifest_text, const std::string& manifest_path,
                     const std::string& output, bool scale_given, double scale);
+
+// The embedded manifest's `length_unit` ("" when it says none), or nullopt when the manifest no
+// longer parses.
+std::optional<std::string> embedded_length_unit(const std::string& manifest_text,
+                                                const std::string& manifest_path);
 
 // For a .glb / .gltf output: the character of the model's glTF samples (their first skinned
 // clip, read again through the embedded manifest), else null (docs/gltf.md).

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "commands.hpp"
 #include "gmi/core/error.hpp"
 #include "gmi/eval/reliability_tools.hpp"
-#include "gmi/interp/manifest.hpp"
 
 namespace gmi::cli {
 
@@ -39,13 +39,8 @@ std::string calibration_line(const char* what, const eval::ErrorCalibration& c, 
 }  // namespace
 
 std::string length_units(const Model& model) {
-  try {
-    const std::string unit =
-        parse_manifest(model.manifest_text(), model.manifest_path()).length_unit;
-    return unit.empty() ? "file units" : unit;
-  } catch (const Error&) {
-    return "file units";
-  }
+  const auto unit = embedded_length_unit(model.manifest_text(), model.manifest_path());
+  return unit && !unit->empty() ? *unit : "file units";
 }
 
 std::string expected_error_line(const ErrorModel& em, const ExpectedError& e, Mode mode,
