@@ -124,19 +124,6 @@ Eigen::VectorXd oracle_joint_fit(gmi::bench::AlignedPoser& poser,
   return gmi::bench::fit_blend_weights(residual, F * (t1 - t0 + 1), std::move(w), prior, mu);
 }
 
-// Euclidean projection onto the simplex {w >= 0, sum w = 1}.
-Eigen::VectorXd oracle_simplex(const Eigen::VectorXd& v) {
-  std::vector<double> u(v.data(), v.data() + v.size());
-  std::sort(u.begin(), u.end(), std::greater<double>());
-  double cum = 0, theta = 0;
-  for (std::size_t k = 0; k < u.size(); ++k) {
-    cum += u[k];
-    const double th = (cum - 1) / static_cast<double>(k + 1);
-    if (u[k] - th > 0) theta = th;
-  }
-  return (v.array() - theta).cwiseMax(0.0).matrix();
-}
-
 // The convex joints oracle: as oracle_joint_fit with w >= 0 (a blend without extrapolation).
 // Projected Gauss-Newton: each step solves the linearized problem on the simplex by accelerated
 // projected gradient (FISTA), then halves the step until the cost falls.
@@ -144,12 +131,9 @@ Eigen::VectorXd oracle_convex_joint_fit(gmi::bench::AlignedPoser& poser,
                                         const std::vector<Eigen::MatrixXd>& V,
                                         const std::vector<Eigen::VectorXd>& target, int t0, int t1,
                                         Eigen::VectorXd w) {
-  const int N = static_cast<int>(w.size());
   const int F = static_cast<int>(target[0].size());
-  const int R = F * (t1 - t0 + 1);
-  w = oracle_simplex(w);
-  Eigen::VectorXd r(R), r2(R), pos(F), q;
-  Eigen::MatrixXd Jm(R, N);
+  w = gmi::bench::simplex_projection(w);
+  Eigen::VectorXd pos(F), q;
   auto residual = [&](const Eigen::VectorXd& ww, Eigen::VectorXd& out) {
     for (int t = t0; t <= t1; ++t) {
       q = V[t].transpose() * ww;
@@ -157,55 +141,7 @@ Eigen::VectorXd oracle_convex_joint_fit(gmi::bench::AlignedPoser& poser,
       out.segment(F * (t - t0), F) = pos - target[t];
     }
   };
-  residual(w, r);
-  double cost = r.squaredNorm();
-  const double h = 1e-6;
-  for (int it = 0; it < 30; ++it) {
-    for (int i = 0; i < N; ++i) {
-      Eigen::VectorXd wi = w;
-      wi[i] += h;
-      residual(wi, r2);
-      Jm.col(i) = (r2 - r) / h;
-    }
-    const Eigen::MatrixXd H = Jm.transpose() * Jm;
-    const Eigen::VectorXd g0 = Jm.transpose() * r;  // gradient of the model at w, halved
-    // Model: m(x) = ||r + J (x - w)||^2; gradient 2 (H (x - w) + g0).
-    Eigen::VectorXd z = Eigen::VectorXd::Random(N).cwiseAbs();
-    double L = 0;
-    for (int k = 0; k < 30; ++k) {
-      z = H * z;
-      L = z.norm();
-      if (!(L > 0)) break;
-      z /= L;
-    }
-    if (!(L > 0)) break;
-    Eigen::VectorXd x = w, y = w, xprev = w;
-    double tk = 1;
-    for (int k = 0; k < 300; ++k) {
-      xprev = x;
-      x = oracle_simplex(y - (H * (y - w) + g0) / L);
-      const double tn = 0.5 * (1 + std::sqrt(1 + 4 * tk * tk));
-      y = x + ((tk - 1) / tn) * (x - xprev);
-      tk = tn;
-    }
-    double step = 1;
-    bool improved = false;
-    for (int tries = 0; tries < 10 && !improved; ++tries, step /= 2) {
-      const Eigen::VectorXd wn = w + step * (x - w);
-      residual(wn, r2);
-      const double c2 = r2.squaredNorm();
-      if (c2 < cost) {
-        improved = true;
-        const bool small = cost - c2 < 1e-10 * cost;
-        w = wn;
-        r = r2;
-        cost = c2;
-        if (small) return w;
-      }
-    }
-    if (!improved) break;
-  }
-  return w;
+  return gmi::bench::fit_convex_weights(residual, F * (t1 - t0 + 1), std::move(w));
 }
 
 struct OracleRow {

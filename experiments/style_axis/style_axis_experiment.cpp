@@ -70,30 +70,19 @@ constexpr const char* kStyle[] = {"exhausted", "normal", "active"};
 
 int style_of(double energy) { return energy < 0.25 ? 0 : energy < 0.75 ? 1 : 2; }
 
-// Euclidean projection onto the simplex {w >= 0, sum w = 1}.
-Eigen::VectorXd simplex(const Eigen::VectorXd& v) {
-  std::vector<double> u(v.data(), v.data() + v.size());
-  std::sort(u.begin(), u.end(), std::greater<double>());
-  double cum = 0, theta = 0;
-  for (std::size_t k = 0; k < u.size(); ++k) {
-    cum += u[k];
-    const double th = (cum - 1) / static_cast<double>(k + 1);
-    if (u[k] - th > 0) theta = th;
-  }
-  return (v.array() - theta).cwiseMax(0.0).matrix();
-}
-
-// Convex weights (>= 0, sum 1) over the rows `rows` of the pose vectors, fitted to the target
-// joint positions of frames [t0, t1]: projected Gauss-Newton, each step's linearized problem
-// solved on the simplex by FISTA, then halved until the cost falls (experiments/oracle_blend).
-// floor_root >= 0: every joint's position taken relative to that joint's floor position (as the
-// judge's pose error removes the body root's floor position); the target must be too.
+// Every joint's position taken relative to joint floor_root's floor position (as the judge's
+// pose error removes the body root's floor position); floor_root < 0: unchanged.
 void remove_floor(Eigen::Ref<Eigen::VectorXd> pos, int floor_root, const gmi::Vec3& up) {
   if (floor_root < 0) return;
   gmi::Vec3 r = pos.segment<3>(3 * floor_root);
   r -= r.dot(up) * up;
   for (Eigen::Index j = 0; j < pos.size() / 3; ++j) pos.segment<3>(3 * j) -= r;
 }
+
+// Convex weights (>= 0, sum 1) over the rows `rows` of the pose vectors, fitted to the target
+// joint positions of frames [t0, t1] (gmi::bench::fit_convex_weights, with this experiment's
+// settings). floor_root >= 0: positions relative to that joint's floor position (remove_floor);
+// the target must be too.
 Eigen::VectorXd convex_fit(gmi::bench::AlignedPoser& poser, const SampleSet& s,
                            const std::vector<int>& rows,
                            const std::vector<Eigen::VectorXd>& target, int t0, int t1,
@@ -108,9 +97,7 @@ Eigen::VectorXd convex_fit(gmi::bench::AlignedPoser& poser, const SampleSet& s,
     v.resize(N, s.channels());
     for (int i = 0; i < N; ++i) v.row(i) = s.values[t].row(rows[i]);
   }
-  Eigen::VectorXd w = Eigen::VectorXd::Constant(N, 1.0 / N);
-  Eigen::VectorXd r(R), r2(R), pos(F), q;
-  Eigen::MatrixXd Jm(R, N);
+  Eigen::VectorXd pos(F), q;
   auto residual = [&](const Eigen::VectorXd& ww, Eigen::VectorXd& out) {
     for (int t = t0; t <= t1; ++t) {
       q = V[static_cast<std::size_t>(t - t0)].transpose() * ww;
@@ -119,47 +106,12 @@ Eigen::VectorXd convex_fit(gmi::bench::AlignedPoser& poser, const SampleSet& s,
       out.segment(F * (t - t0), F) = pos - target[t];
     }
   };
-  residual(w, r);
-  double cost = r.squaredNorm();
-  const double h = 1e-6;
-  for (int it = 0; it < 25; ++it) {
-    for (int i = 0; i < N; ++i) {
-      Eigen::VectorXd wi = w;
-      wi[i] += h;
-      residual(wi, r2);
-      Jm.col(i) = (r2 - r) / h;
-    }
-    const Eigen::MatrixXd H = Jm.transpose() * Jm;
-    const Eigen::VectorXd g0 = Jm.transpose() * r;
-    const double L = H.selfadjointView<Eigen::Lower>().eigenvalues().maxCoeff();
-    if (!(L > 0)) break;
-    Eigen::VectorXd x = w, y = w, xprev = w;
-    double tk = 1;
-    for (int k = 0; k < 200; ++k) {
-      xprev = x;
-      x = simplex(y - (H * (y - w) + g0) / L);
-      const double tn = 0.5 * (1 + std::sqrt(1 + 4 * tk * tk));
-      y = x + ((tk - 1) / tn) * (x - xprev);
-      tk = tn;
-    }
-    double step = 1;
-    bool improved = false;
-    for (int tries = 0; tries < 10 && !improved; ++tries, step /= 2) {
-      const Eigen::VectorXd wn = w + step * (x - w);
-      residual(wn, r2);
-      const double c2 = r2.squaredNorm();
-      if (c2 < cost) {
-        improved = true;
-        const bool small = cost - c2 < 1e-8 * cost;
-        w = wn;
-        r = r2;
-        cost = c2;
-        if (small) return w;
-      }
-    }
-    if (!improved) break;
-  }
-  return w;
+  gmi::bench::ConvexFitSettings fit;
+  fit.steps = 25;
+  fit.fista = 200;
+  fit.tolerance = 1e-8;
+  fit.power_iteration = false;
+  return gmi::bench::fit_convex_weights(residual, R, Eigen::VectorXd::Constant(N, 1.0 / N), fit);
 }
 
 double mean(const std::vector<double>& v) {
