@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -134,31 +135,69 @@ void reach(int seed) {
   fs::remove_all(family.dir);
 }
 
-void walks(const fs::path& data) {
-  const fs::path dir = fs::temp_directory_path() / "gmi_experiment_expected_error_walk";
-  fs::create_directories(dir);
-  const fs::path manifest_path = dir / "walk.toml";
+// The Bandai walks as both walk modes read them: written as a manifest into a scratch folder
+// (removed by the caller), prepared once, p chosen on all of them.
+struct Walks {
+  fs::path dir;
+  gmi::SampleSet samples;
+  gmi::BuildSettings bs;
+};
+
+Walks read_walks(const fs::path& data, const char* scratch) {
+  Walks w;
+  w.dir = fs::temp_directory_path() / scratch;
+  fs::create_directories(w.dir);
+  const fs::path manifest_path = w.dir / "walk.toml";
   gmi::write_file_atomic(manifest_path, gmi::eval::walk_manifest_text(data));
   gmi::SilentProgress quiet;
   const gmi::Manifest manifest = gmi::load_manifest(manifest_path);
-  const gmi::SampleSet samples = gmi::prepare_samples(manifest, quiet);
-  gmi::BuildSettings bs = gmi::BuildSettings::from(manifest);
-  bs.variogram.p.fixed = gmi::choose_p(samples, bs);
+  w.samples = gmi::prepare_samples(manifest, quiet);
+  w.bs = gmi::BuildSettings::from(manifest);
+  w.bs.variogram.p.fixed = gmi::choose_p(w.samples, w.bs);
+  return w;
+}
+
+// Walk x left out: the model of the others, its synthesizer set at x's control, and what the
+// left-out capture measures of the motion synthesized there.
+struct Fold {
+  std::shared_ptr<const gmi::Model> model;
+  std::unique_ptr<gmi::Synthesizer> syn;
+  Eigen::VectorXd c;
+  double pose = 0, control = 0, rho = 0;
+};
+
+Fold leave_out(const Walks& w, int x) {
+  gmi::BuildSettings bs = w.bs;
+  bs.subset.clear();
+  for (int i = 0; i < w.samples.size(); ++i)
+    if (i != x) bs.subset.push_back(i);
+  gmi::SilentProgress quiet;
+  Fold f;
+  f.model = gmi::build_model(w.samples, bs, quiet);
+  f.syn = std::make_unique<gmi::Synthesizer>(f.model);
+  f.c = w.samples.controls.row(x).transpose();
+  const gmi::Motion m = f.syn->synthesize(f.c);
+  f.pose = gmi::sample_pose_error(w.samples, m, x);
+  f.control =
+      gmi::displacement_error(m, f.c, f.model->body_root(), f.model->extractor().gait_strides);
+  f.syn->set_control(f.c);
+  f.rho = f.syn->reliability();
+  return f;
+}
+
+void walks(const fs::path& data) {
+  const Walks w = read_walks(data, "gmi_experiment_expected_error_walk");
+  const gmi::SampleSet& samples = w.samples;
   const int N = samples.size();
   Eigen::VectorXd pose(N), control(N), rho(N);
   std::vector<Column> pcols(std::size(kMethods), Column(N)), ccols(std::size(kMethods), Column(N));
   for (int x = 0; x < N; ++x) {
-    bs.subset.clear();
-    for (int i = 0; i < N; ++i)
-      if (i != x) bs.subset.push_back(i);
-    const auto model = gmi::build_model(samples, bs, quiet);
-    gmi::Synthesizer syn(model);
-    const Eigen::VectorXd c = samples.controls.row(x).transpose();
-    const gmi::Motion m = syn.synthesize(c);
-    pose[x] = gmi::sample_pose_error(samples, m, x);
-    control[x] = gmi::displacement_error(m, c, model->body_root(), model->extractor().gait_strides);
-    syn.set_control(c);
-    rho[x] = syn.reliability();
+    const Fold f = leave_out(w, x);
+    const auto& model = f.model;
+    gmi::Synthesizer& syn = *f.syn;
+    pose[x] = f.pose;
+    control[x] = f.control;
+    rho[x] = f.rho;
     for (std::size_t k = 0; k < std::size(kMethods); ++k) {
       const gmi::ExpectedError e = gmi::ErrorModel(model, 0.8, kMethods[k], g_exponent, g_quantiles).estimate(syn);
       pcols[k].set(x, e.pose);
@@ -171,8 +210,8 @@ void walks(const fs::path& data) {
     // Round 3, item 3: the pose error of the model of all 26 at each sample's own control
     // against that sample's capture (the reproduction floor: 0 on the aligned timeline, where the
     // calibration measures; not 0 through the time warp, foot lock and facing frames).
-    bs.subset.clear();
-    const auto model = gmi::build_model(samples, bs, quiet);
+    gmi::SilentProgress quiet;
+    const auto model = gmi::build_model(samples, w.bs, quiet);
     gmi::Synthesizer syn(model);
     double floor_sum = 0;
     for (int i = 0; i < N; ++i)
@@ -180,7 +219,7 @@ void walks(const fs::path& data) {
     std::printf("walks reproduction floor: mean pose error of the full model at its own samples %.3f\n",
                 floor_sum / N);
   }
-  fs::remove_all(dir);
+  fs::remove_all(w.dir);
 }
 
 
@@ -462,32 +501,20 @@ void reach_candidates(int seed) {
 }
 
 void walk_candidates(const fs::path& data) {
-  const fs::path dir = fs::temp_directory_path() / "gmi_experiment_expected_error_walk_candidates";
-  fs::create_directories(dir);
-  const fs::path manifest_path = dir / "walk.toml";
-  gmi::write_file_atomic(manifest_path, gmi::eval::walk_manifest_text(data));
-  gmi::SilentProgress quiet;
-  const gmi::Manifest manifest = gmi::load_manifest(manifest_path);
-  const gmi::SampleSet samples = gmi::prepare_samples(manifest, quiet);
-  gmi::BuildSettings bs = gmi::BuildSettings::from(manifest);
-  bs.variogram.p.fixed = gmi::choose_p(samples, bs);
-  const int N = samples.size();
+  const Walks w = read_walks(data, "gmi_experiment_expected_error_walk_candidates");
+  const int N = w.samples.size();
   const std::vector<Candidate> proto = candidates();
   Eigen::VectorXd pose(N), control(N), rho(N);
   std::vector<Column> pcols(proto.size(), Column(N)), ccols(proto.size(), Column(N));
   std::vector<Candidate> pk = proto, ck = proto;
   for (int x = 0; x < N; ++x) {
-    bs.subset.clear();
-    for (int i = 0; i < N; ++i)
-      if (i != x) bs.subset.push_back(i);
-    const auto model = gmi::build_model(samples, bs, quiet);
-    gmi::Synthesizer syn(model);
-    const Eigen::VectorXd c = samples.controls.row(x).transpose();
-    const gmi::Motion m = syn.synthesize(c);
-    pose[x] = gmi::sample_pose_error(samples, m, x);
-    control[x] = gmi::displacement_error(m, c, model->body_root(), model->extractor().gait_strides);
-    syn.set_control(c);
-    rho[x] = syn.reliability();
+    const Fold f = leave_out(w, x);
+    const auto& model = f.model;
+    gmi::Synthesizer& syn = *f.syn;
+    const Eigen::VectorXd& c = f.c;
+    pose[x] = f.pose;
+    control[x] = f.control;
+    rho[x] = f.rho;
     const gmi::ErrorModel em(model);
     const int frame = control_frame_of(*model);
     const Calib pcal = make_calib(*model, em.pose_samples(), -1);
@@ -510,7 +537,7 @@ void walk_candidates(const fs::path& data) {
   }
   print_candidates("walks LOO pose error", pk, pcols, pose, rho);
   print_candidates("walks LOO displacement error", ck, ccols, control, rho);
-  fs::remove_all(dir);
+  fs::remove_all(w.dir);
 }
 
 // The statistical bound on the coverage target (Round 3, item 1): with n exchangeable ratios
