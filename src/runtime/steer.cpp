@@ -266,12 +266,22 @@ void Steer::place_window(Window& w, const align::FloorPlacement& f) {
   w.shift = f.floor - floor_of(r0);
 }
 
-void Steer::sample(Window& w, double u, Vec3* lt, Quat* lr) {
+// The aligned frames t0 <= t1 around a window's phase u and the weight a of t1 (its output time
+// u * P, through the window's time warp).
+struct Steer::Bracket {
+  int t0, t1;
+  double a;
+};
+
+Steer::Bracket Steer::bracket(const Window& w, double u) const {
   const int T = model_->frames();
   const double t = w.synth.aligned_time(std::clamp(u * w.P, 0.0, w.L));
   const int t0 = std::clamp(static_cast<int>(std::floor(t)), 0, T - 1);
-  const int t1 = std::min(t0 + 1, T - 1);
-  const double a = t - t0;
+  return {t0, std::min(t0 + 1, T - 1), t - t0};
+}
+
+void Steer::sample(Window& w, double u, Vec3* lt, Quat* lr) {
+  const auto [t0, t1, a] = bracket(w, u);
   auto slot = [&](int tt) {
     for (int s = 0; s < 2; ++s)
       if (w.cache_t[s] == tt) {
@@ -304,11 +314,7 @@ void Steer::sample(Window& w, double u, Vec3* lt, Quat* lr) {
 Vec3 Steer::body_root_at(Window& w, double u) {
   // The body root's global position from the root state's floor and height channels alone (the
   // pose vector's first three), at the two aligned frames around u, placed as sample places it.
-  const int T = model_->frames();
-  const double t = w.synth.aligned_time(std::clamp(u * w.P, 0.0, w.L));
-  const int t0 = std::clamp(static_cast<int>(std::floor(t)), 0, T - 1);
-  const int t1 = std::min(t0 + 1, T - 1);
-  const double a = t - t0;
+  const auto [t0, t1, a] = bracket(w, u);
   auto at = [&](int tt) {
     w.synth.pose_channels(tt, PoseLayout::kFloor0, 3, root_q_);
     const double f0 = root_q_[PoseLayout::kFloor0], f1 = root_q_[PoseLayout::kFloor1];

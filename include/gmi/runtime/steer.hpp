@@ -173,6 +173,8 @@ class Steer {
   int job_units() const;
   static constexpr int kPoseUnits = 6;  // an aligned pose costs about six frames' timing
   void finish_job();
+  struct Bracket;
+  Bracket bracket(const Window& w, double u) const;
   void sample(Window& w, double u, Vec3* lt, Quat* lr);
   Vec3 body_root_at(Window& w, double u);
   align::FloorPlacement last_stride_frame(Window& w);
