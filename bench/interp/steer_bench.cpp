@@ -65,17 +65,27 @@ gmi::SteerControl swinging(int f, int who) {
   return gmi::SteerControl::target(500 * std::cos(0.3 * t), 500 * std::sin(0.3 * t));
 }
 
+double percentile(const std::vector<double>& sorted, double p) {
+  return sorted[static_cast<std::size_t>(p * static_cast<double>(sorted.size() - 1))];
+}
+
 // One character at 60 fps: each iteration one advance, timed alone (thread CPU time, including
-// the clock's own cost, clock_us; with wall:1 the monotonic wall clock instead); median and p99
-// as counters.
+// the clock's own cost, clock_us; with wall:1 the monotonic wall clock instead), the next window
+// prepared over prepare_pct percent of a stride (SteerSettings::prepare, default 25); median and
+// p99 as counters, and the p99 of the frames that carry a share of the next window's synthesis
+// (the last prepare strides before a boundary) and of the others.
 void BM_SteerAdvance(benchmark::State& state) {
   const auto model = walk_model();
   gmi::SteerSettings s;
   s.policy = state.range(0) ? gmi::SteerSwitch::Resynthesize : gmi::SteerSwitch::NextStride;
   double (*const now)() = state.range(1) ? wall_us : thread_cpu_us;
+  s.prepare = state.range(2) / 100.0;
+  const double share_from = model->extractor().gait_strides - 1 - s.prepare;
   gmi::Steer steer(model, s);
-  std::vector<double> us;
+  std::vector<double> us, share, plain;
   us.reserve(1 << 22);
+  share.reserve(1 << 21);
+  plain.reserve(1 << 22);
   int f = 0;
   for (auto _ : state) {
     const auto c = swinging(f, 1);
@@ -83,17 +93,24 @@ void BM_SteerAdvance(benchmark::State& state) {
     const gmi::SteerFrame& fr = steer.advance(1.0 / 60, c);
     const double b = now();
     benchmark::DoNotOptimize(fr.rotations);
-    if (us.size() < us.capacity()) us.push_back(b - a);
+    if (us.size() < us.capacity()) {
+      us.push_back(b - a);
+      auto& kind = !fr.switched && fr.phase >= share_from ? share : plain;
+      if (kind.size() < kind.capacity()) kind.push_back(b - a);
+    }
     ++f;
   }
-  std::sort(us.begin(), us.end());
+  for (auto* v : {&us, &share, &plain}) std::sort(v->begin(), v->end());
   if (!us.empty()) {
-    state.counters["median_us"] = us[us.size() / 2];
-    state.counters["p90_us"] = us[static_cast<std::size_t>(0.90 * (us.size() - 1))];
-    state.counters["p95_us"] = us[static_cast<std::size_t>(0.95 * (us.size() - 1))];
-    state.counters["p99_us"] = us[static_cast<std::size_t>(0.99 * (us.size() - 1))];
+    state.counters["median_us"] = percentile(us, 0.5);
+    state.counters["p90_us"] = percentile(us, 0.90);
+    state.counters["p95_us"] = percentile(us, 0.95);
+    state.counters["p99_us"] = percentile(us, 0.99);
     state.counters["max_us"] = us.back();
   }
+  if (!share.empty() && s.policy == gmi::SteerSwitch::NextStride)
+    state.counters["p99_us_share"] = percentile(share, 0.99);
+  if (!plain.empty()) state.counters["p99_us_plain"] = percentile(plain, 0.99);
   state.counters["N"] = model->samples();
   // The clock's own cost (two reads with nothing between them, median of 10,000): part of every
   // figure above.
@@ -106,10 +123,11 @@ void BM_SteerAdvance(benchmark::State& state) {
   state.counters["clock_us"] = clock[clock.size() / 2];
 }
 BENCHMARK(BM_SteerAdvance)
-    ->Args({0, 0})
-    ->Args({0, 1})
-    ->Args({1, 0})
-    ->ArgNames({"resynthesize", "wall"})
+    ->Args({0, 0, 25})
+    ->Args({0, 1, 25})
+    ->Args({0, 1, 50})
+    ->Args({1, 0, 25})
+    ->ArgNames({"resynthesize", "wall", "prepare_pct"})
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(2);
 
