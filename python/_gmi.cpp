@@ -281,9 +281,11 @@ PyMotion synthesize_one(Synthesizer& synth, const Eigen::VectorXd& c, const Synt
   out.rho_per_frame.resize(synth.model().frames());
   synth.reliability_per_frame(out.rho_per_frame);
   out.body_root = synth.model().body_root();
-  // The model's one ErrorModel (made on the first call); aimed: at the target, as gmi synth.
+  // The model's one ErrorModel (made on the first call); aimed: at the target, as gmi synth; the
+  // control's seen part measured on the motion.
   const ErrorModel& em = synth.model().error_model();
-  const ExpectedError e = o.aim >= 0 ? em.at(synth, c) : em.estimate(synth);
+  if (o.aim >= 0) synth.set_control(c);
+  const ExpectedError e = em.estimate(synth, out.motion);
   out.expected_pose = interval_of(e.pose);
   out.expected_control = interval_of(e.control);
   return out;

@@ -579,7 +579,8 @@ function showRho(rho) {
 }
 
 // The expected error beside rho (docs/method.md "Expected error"): the pose's, in the clips'
-// units, with its interval; the control's on the note line when the model has an extractor.
+// units, with its interval; the control's on the note line when the model has an extractor (its
+// part the extractor sees measured on the motion: all of it but an end effector's reach).
 function showExpectedError(x) {
   const el = $('expected-error'), note = $('expected-note');
   if (!x) {
@@ -590,9 +591,14 @@ function showExpectedError(x) {
   const g = (v) => Number(v.toPrecision(3)).toString();
   const pct = Math.round(100 * x.coverage);
   el.textContent = `${g(x.pose[0])} (${pct}%: ${g(x.pose[1])}–${g(x.pose[2])})`;
-  note.textContent = 'pose, file units' + (x.control
-    ? `; ${x.measure} ${g(x.control[0])} (${g(x.control[1])}–${g(x.control[2])}, ` +
-      `${x.measure === 'control' ? "axes' units" : 'file units'})` : '');
+  const units = x.measure === 'control' ? "axes' units" : 'file units';
+  let control = '';
+  if (x.control && x.measured_whole && x.measured !== null)
+    control = `; ${x.measure} ${g(x.measured)} (measured, ${units})`;
+  else if (x.control)
+    control = `; ${x.measure} ${g(x.control[0])} (${g(x.control[1])}–${g(x.control[2])}, ${units}` +
+      (x.measured !== null ? `; miss ${g(x.measured)} measured)` : ')');
+  note.textContent = 'pose, file units' + control;
   note.title = note.textContent;  // in full, should the note's two lines cut it
 }
 

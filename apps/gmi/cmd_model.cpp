@@ -188,7 +188,10 @@ void register_synth(CLI::App& app) {
       "pose (mean body-joint position error against a capture at that control) and, with an\n"
       "extractor, the control (an end effector's 3D distance from where a capture puts it, else\n"
       "||c - c_hat||), calibrated on the samples' own leave-one-out (docs/method.md \"Expected\n"
-      "error\").\n\n"
+      "error\"). What the extractor sees of the control error is measured on the motion, not\n"
+      "expected: an end effector's miss of the turn and height asked for is printed as\n"
+      "\"measured miss\" and its 3D error adds the reach the samples leave open; a displacement,\n"
+      "heading, speed or footprints control is measured whole (\"measured on the motion\").\n\n"
       "With --aim, the motion is aimed (docs/method.md \"Aiming\"): its achieved control c_hat\n"
       "is measured with the model's extractor and the motion re-synthesized at a corrected\n"
       "control (c + (c - c_hat), then secant steps) up to N times (default 4), keeping the\n"
@@ -286,8 +289,10 @@ void register_synth(CLI::App& app) {
       rho = synth.reliability();
       predicted_length = synth.predicted_length();
       clamped = synth.length_clamped();
-      // The aimed motion's control is the corrected one; the expected error is the target's.
-      expected = model->error_model().at(synth, c);
+      // The aimed motion's control is the corrected one; the expected error is the target's (the
+      // weights there), the control's seen part measured on the aimed motion.
+      synth.set_control(c);
+      expected = model->error_model().estimate(synth, motion);
     } else {
       // One synthesis job: the motion, its rho, its expected error and its length flags in one
       // result.

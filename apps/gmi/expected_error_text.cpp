@@ -49,9 +49,21 @@ std::string expected_error_line(const ErrorModel& em, const ExpectedError& e, Mo
     return "expected error: none (a " + std::string(to_string(mode)) +
            " model has no kriging to calibrate on)\n";
   std::string out = "expected error: " + fmt_interval("pose", e.pose, em.coverage(), units.c_str());
-  if (em.has_control())
-    out += ", " + fmt_interval(em.control_measure().c_str(), e.control, em.coverage(),
-                               em.control_measure() == "control" ? "axes' units" : units.c_str());
+  if (!em.has_control()) return out + "\n";
+  const char* control_units = em.control_measure() == "control" ? "axes' units" : units.c_str();
+  char buf[160];
+  if (!std::isfinite(e.control_measured)) {
+    out += ", " + fmt_interval(em.control_measure().c_str(), e.control, em.coverage(), control_units);
+  } else if (!em.has_unseen_control()) {
+    // The extractor sees the whole control: measured, nothing expected.
+    std::snprintf(buf, sizeof buf, ", %s %.3g (measured on the motion, %s)",
+                  em.control_measure().c_str(), e.control_measured, control_units);
+    out += buf;
+  } else {
+    out += ", " + fmt_interval(em.control_measure().c_str(), e.control, em.coverage(), control_units);
+    std::snprintf(buf, sizeof buf, ", measured miss %.3g", e.control_measured);
+    out += buf;
+  }
   return out + "\n";
 }
 
@@ -74,8 +86,16 @@ std::string loo_calibration_text(const LooResult& loo) {
   if (pose.count == 0) return "expected error: none (the mode has no kriging to calibrate on)\n";
   std::string out = calibration_line("pose", pose, kDefaultErrorCoverage, true);
   const auto control = eval::error_calibration(ce, clo, chi, ca, rho);
-  if (control.count > 0)
+  if (control.count > 0 && loo.constraint_measured) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "%s error: measured on each motion (the extractor sees the whole control), mean "
+                  "%.3g\n",
+                  loo.constraint_measure.c_str(), control.mean_actual);
+    out += buf;
+  } else if (control.count > 0) {
     out += calibration_line(loo.constraint_measure.c_str(), control, kDefaultErrorCoverage, true);
+  }
   return out;
 }
 
@@ -91,7 +111,8 @@ std::string expected_error_map(std::shared_ptr<const Model> model, interp::Relia
     for (Eigen::Index i = 0; i < grid.xs.size(); ++i) {
       c[grid.spec.axis_x] = grid.xs[i];
       c[grid.spec.axis_y] = grid.ys[j];
-      const ExpectedError e = em.at(syn, c);
+      // The control's with its seen part measured on the cell's motion, as gmi synth prints it.
+      const ExpectedError e = em.has_control() ? em.measured_at(syn, c) : em.at(syn, c);
       grid.rho(j, i) = em.has_control() ? e.control.expected : e.pose.expected;
     }
   const std::string measure = em.has_control() ? em.control_measure() : "pose";

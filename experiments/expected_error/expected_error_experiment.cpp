@@ -67,8 +67,8 @@ void print_row(const char* what, const std::vector<Column>& cols, const Eigen::V
   for (std::size_t m = 0; m < cols.size(); ++m) {
     const auto c = gmi::eval::error_calibration(cols[m].e, cols[m].lo, cols[m].hi, actual);
     std::printf(" | %s: Spearman %.2f, coverage %.1f%%, mean %.2f (actual %.2f)",
-                gmi::error_method_name(kMethods[m]), c.spearman, 100 * c.coverage,
-                c.mean_expected, c.mean_actual);
+                m < std::size(kMethods) ? gmi::error_method_name(kMethods[m]) : "auto measured",
+                c.spearman, 100 * c.coverage, c.mean_expected, c.mean_actual);
   }
   std::printf("\n");
   std::fflush(stdout);
@@ -88,13 +88,15 @@ void reach(int seed) {
   const gmi::bench::ReachJudge judge(*model, family.settings.radius);
   gmi::Synthesizer syn(model);
   Eigen::VectorXd actual(S), rho(S);
-  std::vector<Column> cols(std::size(kMethods), Column(S));
+  // The methods' predictions from the weights, then (Round 4) auto with the motion measured.
+  std::vector<Column> cols(std::size(kMethods) + 1, Column(S));
   for (int s = 0; s < S; ++s) {
     const Eigen::VectorXd c = controls.row(s).transpose();
     const gmi::Motion m = syn.synthesize(c);
     actual[s] = judge.hand_error(m, c);
     rho[s] = syn.reliability();
     for (std::size_t k = 0; k < ems.size(); ++k) cols[k].set(s, ems[k].estimate(syn).control);
+    cols.back().set(s, ems.back().estimate(syn, m).control);
   }
   if (std::getenv("GMI_EXPERIMENT_DETAIL")) {
     const gmi::ErrorModel& em = ems.back();
@@ -163,6 +165,7 @@ struct Fold {
   std::shared_ptr<const gmi::Model> model;
   std::unique_ptr<gmi::Synthesizer> syn;
   Eigen::VectorXd c;
+  gmi::Motion motion;  // the fold's motion at c
   double pose = 0, control = 0, rho = 0;
 };
 
@@ -182,6 +185,7 @@ Fold leave_out(const Walks& w, int x) {
       gmi::displacement_error(m, f.c, f.model->body_root(), f.model->extractor().gait_strides);
   f.syn->set_control(f.c);
   f.rho = f.syn->reliability();
+  f.motion = m;
   return f;
 }
 
@@ -190,7 +194,8 @@ void walks(const fs::path& data) {
   const gmi::SampleSet& samples = w.samples;
   const int N = samples.size();
   Eigen::VectorXd pose(N), control(N), rho(N);
-  std::vector<Column> pcols(std::size(kMethods), Column(N)), ccols(std::size(kMethods), Column(N));
+  std::vector<Column> pcols(std::size(kMethods) + 1, Column(N)),
+      ccols(std::size(kMethods) + 1, Column(N));
   for (int x = 0; x < N; ++x) {
     const Fold f = leave_out(w, x);
     const auto& model = f.model;
@@ -203,6 +208,9 @@ void walks(const fs::path& data) {
       pcols[k].set(x, e.pose);
       ccols[k].set(x, e.control);
     }
+    const gmi::ExpectedError e = model->error_model().estimate(syn, f.motion);
+    pcols.back().set(x, e.pose);
+    ccols.back().set(x, e.control);
   }
   print_row("walks LOO pose error", pcols, pose, rho);
   print_row("walks LOO displacement error", ccols, control, rho);
@@ -500,6 +508,109 @@ void reach_candidates(int seed) {
   fs::remove_all(family.dir);
 }
 
+// Round 4: the control's seen part measured on the motion (ErrorModel::measured_control_error:
+// the hand's distance from the control's turn and height at the reach it has), the unseen part
+// (the reach) expected by a candidate calibrated on the samples' own unseen part
+// (ErrorModel::unseen_samples), combined as sqrt(miss^2 + x^2) (the interval the same way). Beside
+// them: the miss alone, Round 3's prediction (no motion), the miss combined with Round 3's
+// prediction of the whole error (the seen part counted twice), the runtime's kept definition
+// (ErrorModel::estimate with the motion, which the "control's k" candidate must reproduce), and
+// the distance from the target at the samples' kriged reach (exact when every sample reaches
+// the same distance, as the generator's do).
+void reach_measured(int seed) {
+  const gmi::bench::ReachFamily family =
+      gmi::bench::demo_reach_family("gmi_experiment_expected_error", seed);
+  gmi::SilentProgress quiet;
+  gmi::BuildSettings bs = gmi::BuildSettings::from(family.samples.manifest);
+  bs.anisotropy = true;
+  const auto model = gmi::build_model(family.samples, bs, quiet);
+  const gmi::ErrorModel& em = model->error_model();
+  const int frame = control_frame_of(*model);
+  const Calib unseen = make_calib(*model, em.unseen_samples(), frame);
+  std::vector<Candidate> cands;
+  auto add = [&](std::string name, double k, int weights, bool fit_k) {
+    Candidate x;
+    x.name = std::move(name);
+    x.k = k, x.weights = weights, x.fit_k = fit_k, x.narrow = -1;  // the runtime's Total rule
+    cands.push_back(x);
+  };
+  add("field, the control's k", em.control_exponent(), 1, false);  // the kept one
+  add("field, own fitted k", 2, 1, true);
+  add("field k2", 2, 1, false);
+  add("field k3", 3, 1, false);
+  add("plain k2", 2, 0, false);
+  for (Candidate& c : cands) c.calibrate(unseen);
+  const char* fixed[] = {"miss alone", "Round 3 (no motion)", "miss + Round 3",
+                         "kept (runtime)", "kriged reach"};
+  const std::size_t F = std::size(fixed);
+  const Eigen::MatrixXd controls = gmi::uniform_controls(*model, 500, family.settings.seed);
+  const int S = static_cast<int>(controls.rows());
+  const gmi::bench::ReachJudge judge(*model, family.settings.radius);
+  gmi::Synthesizer syn(model);
+  // The samples' reaches (their horizontal distance from the body root at the measured frame).
+  const int N = model->samples();
+  Eigen::VectorXd reach(N);
+  for (int i = 0; i < N; ++i) {
+    const Eigen::VectorXd ci = model->controls().row(i).transpose();
+    const auto t = gmi::control_target(syn.synthesize(ci), model->extractor(), model->body_root(), ci);
+    reach[i] = std::hypot((*t)[0], (*t)[2]);
+  }
+  Eigen::VectorXd actual(S), rho(S), b(N);
+  std::vector<Column> cols(F + cands.size(), Column(S));
+  double worst = 0;  // the kept candidate against the runtime
+  for (int s = 0; s < S; ++s) {
+    const Eigen::VectorXd c = controls.row(s).transpose();
+    const gmi::Motion m = syn.synthesize(c);
+    actual[s] = judge.hand_error(m, c);
+    rho[s] = syn.reliability();
+    const double miss = em.measured_control_error(m, c);
+    auto with = [miss](double x) { return std::sqrt(miss * miss + x * x); };
+    auto combined = [&](const gmi::ErrorInterval& x) {
+      gmi::ErrorInterval o;
+      o.expected = with(x.expected);
+      o.lower = with(x.lower);
+      o.upper = with(x.upper);
+      return o;
+    };
+    gmi::ErrorInterval alone;
+    alone.expected = alone.lower = alone.upper = miss;
+    cols[0].set(s, alone);
+    const gmi::ErrorInterval r3 = em.estimate(syn).control;
+    cols[1].set(s, r3);
+    cols[2].set(s, combined(r3));
+    const gmi::ErrorInterval kept = em.estimate(syn, m).control;
+    cols[3].set(s, kept);
+    syn.weights(model->frames() - 1, b);
+    const double r = b.dot(reach);
+    const gmi::Vec3 p = gmi::joint_positions(m, m.frames - 1).row(judge.hand).transpose();
+    gmi::Vec3 target = *gmi::control_target(m, model->extractor(), model->body_root(), c);
+    const double h = std::hypot(target[0], target[2]);
+    target[0] *= r / h;
+    target[2] *= r / h;
+    gmi::ErrorInterval kr;
+    kr.expected = kr.lower = kr.upper = (p - target).norm();
+    cols[4].set(s, kr);
+    const At a = make_at(syn, *model, frame);
+    for (std::size_t k = 0; k < cands.size(); ++k) {
+      const gmi::ErrorInterval x = combined(cands[k].estimate(a));
+      cols[F + k].set(s, x);
+      if (k == 0) worst = std::max(worst, std::abs(x.upper - kept.upper) + std::abs(x.expected - kept.expected));
+    }
+  }
+  std::printf("reach seed %d hand 3D | rho %.2f | unseen k: own fit %.2f, the control's %.2f | "
+              "samples' reach %.2f..%.2f | kept candidate vs runtime %.1e\n",
+              seed, gmi::eval::error_calibration(cols[0].e, cols[0].lo, cols[0].hi, actual, rho).spearman_rho,
+              cands[1].k_used, em.control_exponent(), reach.minCoeff(), reach.maxCoeff(), worst);
+  for (std::size_t m = 0; m < cols.size(); ++m) {
+    const auto c = gmi::eval::error_calibration(cols[m].e, cols[m].lo, cols[m].hi, actual);
+    std::printf("  %-34s Spearman %.2f coverage %5.1f%% mean %.2f (actual %.2f)\n",
+                m < F ? fixed[m] : ("miss + unseen, " + cands[m - F].name).c_str(), c.spearman,
+                100 * c.coverage, c.mean_expected, c.mean_actual);
+  }
+  std::fflush(stdout);
+  fs::remove_all(family.dir);
+}
+
 void walk_candidates(const fs::path& data) {
   const Walks w = read_walks(data, "gmi_experiment_expected_error_walk_candidates");
   const int N = w.samples.size();
@@ -663,12 +774,18 @@ int coverage_bound(int n, int folds, double level, double lo_target, double hi_t
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr, "usage: %s WALK_DATA|- [first seed] [seeds] [exponent] [total|conformal|empirical|interpolated]\n"
-                 "       %s bound [n] [folds]\n       %s candidates WALK_DATA|- [first seed] [seeds]\n", argv[0], argv[0], argv[0]);
+                 "       %s bound [n] [folds]\n       %s candidates WALK_DATA|- [first seed] [seeds]\n"
+                 "       %s measured [first seed] [seeds]\n", argv[0], argv[0], argv[0], argv[0]);
     return 2;
   }
   if (std::string(argv[1]) == "bound")
     return coverage_bound(argc > 2 ? std::atoi(argv[2]) : 16, argc > 3 ? std::atoi(argv[3]) : 26,
                           0.8, 0.7, 0.9);
+  if (std::string(argv[1]) == "measured") {
+    const int first = argc > 2 ? std::atoi(argv[2]) : 1, seeds = argc > 3 ? std::atoi(argv[3]) : 10;
+    for (int seed = first; seed < first + seeds; ++seed) reach_measured(seed);
+    return 0;
+  }
   if (std::string(argv[1]) == "candidates") {
     const int first = argc > 3 ? std::atoi(argv[3]) : 1, seeds = argc > 4 ? std::atoi(argv[4]) : 5;
     for (int seed = first; seed < first + seeds; ++seed) reach_candidates(seed);

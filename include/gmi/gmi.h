@@ -128,8 +128,11 @@ GMI_API gmi_status gmi_synth_rho(gmi_synth* synth, const double* control, double
  * error"), as `gmi synth` prints it: pose[3] = expected, lower, upper of the mean body-joint
  * position error (file units); control[3] (may be NULL) the same for the control (an end
  * effector's 3D distance, file units, else ||c - c_hat|| in the axes' units), NaN when the model
- * has no extractor. All NaN for a model without kriging (rbf, blend-space, trend). The first call
- * calibrates on the model's samples (milliseconds), later calls reuse it. */
+ * has no extractor: the part the extractor sees is measured on the motion for `control`, which
+ * this call synthesizes (an end effector's reach, which it does not see, is expected; every other
+ * extractor sees the whole control, and the three values are its measured error). All NaN for a
+ * model without kriging (rbf, blend-space, trend). The first call calibrates on the model's
+ * samples (milliseconds), later calls reuse it. */
 GMI_API gmi_status gmi_synth_expected_error(gmi_synth* synth, const double* control, double* pose,
                                             double* control_error);
 /* The kernel weights of the N samples at aligned frame `frame` for `control` (they sum to 1). */

@@ -408,7 +408,9 @@ gmi_status gmi_synth_expected_error(gmi_synth* synth, const double* control, dou
       return s;
     // The model's ErrorModel: calibrated on the first call of any handle over the model.
     const gmi::Model& m = *synth->model;
-    const gmi::ExpectedError e = m.error_model().at(
+    // The control's seen part measured on the motion at `control` (synthesized here, placed at
+    // the origin).
+    const gmi::ExpectedError e = m.error_model().measured_at(
         synth->synth, Eigen::Map<const Eigen::VectorXd>(control, m.dimension()));
     pose[0] = e.pose.expected;
     pose[1] = e.pose.lower;

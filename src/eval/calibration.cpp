@@ -71,7 +71,8 @@ std::string expected_error_note(std::shared_ptr<const Model> model, const Eigen:
   const Eigen::Index S = controls.rows();
   Eigen::VectorXd e(S), lo(S), hi(S), rho(S);
   for (Eigen::Index s = 0; s < S; ++s) {
-    const ExpectedError x = em.at(syn, controls.row(s).transpose());
+    // The control's seen part measured on the motion, as gmi synth prints it.
+    const ExpectedError x = em.measured_at(syn, controls.row(s).transpose());
     e[s] = x.control.expected;
     lo[s] = x.control.lower;
     hi[s] = x.control.upper;

@@ -209,12 +209,14 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
     LooSample row;
     row.name = samples.names[x];
     row.rho = syn.reliability();
-    row.expected = model->error_model().at(syn, c);
     row.joint_error = aligned_joint_error(samples, model, x);
     auto t0 = Clock::now();
     Motion m = syn.synthesize(c);
     synth_time += seconds_since(t0);
     synth_frames += m.frames;
+    // The fold model's expected error at the left-out control, its control's seen part measured
+    // on the motion (as gmi synth prints it).
+    row.expected = model->error_model().estimate(syn, m);
     // The synthesized motion against the captured window, as a viewer would compare them.
     const Motion& captured = samples.clips[x];
     row.pose_error = sample_pose_error(samples, m, x);
@@ -237,7 +239,11 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
         row.constraint_error =
             (joint_positions(m, fs).row(*j) - joint_positions(captured, fc).row(*j)).norm();
     }
-    if (out.constraint_measure.empty()) out.constraint_measure = model->error_model().control_measure();
+    if (out.constraint_measure.empty()) {
+      const ErrorModel& em = model->error_model();
+      out.constraint_measure = em.control_measure();
+      out.constraint_measured = em.available() && em.has_control() && !em.has_unseen_control();
+    }
     if (!feet.empty()) {
       row.sliding = foot_sliding(m, feet, sliding);
       pooled += row.sliding;

@@ -255,15 +255,31 @@ ErrorModel::ErrorModel(std::shared_ptr<const Model> model, double coverage, Erro
                                 .norm();
     }
   }
-  if (has_control_ && control_frame_ < 0) {
+  if (effector) {
+    effector_ = *effector;
+    has_unseen_ = true;
+    unseen_.error = Eigen::VectorXd::Zero(N);
+    unseen_.sd = control_.sd;
+  }
+  if (has_control_ && (control_frame_ < 0 || effector)) {
     // The whole motion of the leave-one-out pose vectors (timeline, resampling, foot locking),
-    // measured as the model's motion at the sample's control is.
+    // measured as the model's motion at the sample's control is; for an end effector also the
+    // part of the error its extractor does not see: the distance between where the two motions
+    // put the control's target (control_target: the control's turn and height at each one's
+    // reach).
     syn.set_foot_lock(true);
     Eigen::MatrixXd poses(C, T);
     for (int i = 0; i < N; ++i) {
       for (int t = 0; t < T; ++t) poses.col(t) = loo[static_cast<std::size_t>(t)].col(i);
       const Motion held = syn.synthesize_poses(poses);
-      const Motion at = syn.synthesize(m.controls().row(i).transpose());
+      const Eigen::VectorXd ci = m.controls().row(i).transpose();
+      const Motion at = syn.synthesize(ci);
+      if (effector) {
+        const std::optional<Vec3> a = control_target(held, ex, m.body_root(), ci);
+        const std::optional<Vec3> b = control_target(at, ex, m.body_root(), ci);
+        if (a && b) unseen_.error[i] = (*a - *b).norm();
+      }
+      if (control_frame_ >= 0) continue;
       if (effector) {
         const int f_held = ex.frame < 0 ? held.frames + ex.frame : ex.frame;
         const int f_at = ex.frame < 0 ? at.frames + ex.frame : ex.frame;
@@ -285,8 +301,15 @@ ErrorModel::ErrorModel(std::shared_ptr<const Model> model, double coverage, Erro
   control_exponent_ = control_method() == ErrorMethod::FieldFitted && has_control_
                           ? fitted_error_exponent(control_.error, control_.sd, exponent_)
                           : exponent_;
+  // The unseen part takes the whole control error's exponent: its own slope, fitted to the few
+  // u_i (the left-out edge samples' reach dominates them), swings from the lower clamp to the
+  // upper one between families (experiments/expected_error, Round 4).
+  unseen_exponent_ = control_exponent_;
   calibrate(pose_, loo_weights, pose_exponent_, pose_ratio_, pose_.field, pose_plain_,
             pose_field_);
+  if (has_unseen_)
+    calibrate(unseen_, loo_weights, unseen_exponent_, unseen_ratio_, unseen_.field, unseen_plain_,
+              unseen_field_);
   if (has_control_)
     calibrate(control_, loo_weights, control_exponent_, control_ratio_, control_.field,
               control_plain_, control_field_);
@@ -388,9 +411,46 @@ ErrorInterval ErrorModel::interval(ErrorMethod method, double coverage, double s
   return out;
 }
 
-ExpectedError ErrorModel::estimate(Synthesizer& syn) const { return estimate(syn.ws_); }
+ExpectedError ErrorModel::estimate(Synthesizer& syn) const { return estimate(syn.ws_, nullptr); }
 
-ExpectedError ErrorModel::estimate(SynthesisWorkspace& ws) const {
+ExpectedError ErrorModel::estimate(SynthesisWorkspace& ws) const { return estimate(ws, nullptr); }
+
+ExpectedError ErrorModel::estimate(Synthesizer& syn, const Motion& motion) const {
+  return estimate(syn.ws_, &motion);
+}
+
+ExpectedError ErrorModel::estimate(SynthesisWorkspace& ws, const Motion& motion) const {
+  return estimate(ws, &motion);
+}
+
+double ErrorModel::measured_control_error(const Motion& motion,
+                                          const Eigen::Ref<const Eigen::VectorXd>& c) const {
+  if (!has_control_) return std::numeric_limits<double>::quiet_NaN();
+  const Model& m = *model_;
+  const ExtractorSettings& ex = m.extractor();
+  const Eigen::VectorXd cv = c;
+  if (effector_ >= 0) {
+    const int f = ex.frame < 0 ? motion.frames + ex.frame : ex.frame;
+    if (f < 0 || f >= motion.frames)
+      fail("measured control error", "the motion has " + std::to_string(motion.frames) +
+                                         " frames, the extractor measures frame " +
+                                         std::to_string(ex.frame));
+    const std::optional<Vec3> target = control_target(motion, ex, m.body_root(), cv);
+    if (!target) return std::numeric_limits<double>::quiet_NaN();
+    const Vec3 p = joint_positions(motion, f).row(effector_).transpose();
+    return (p - *target).norm();
+  }
+  const Eigen::VectorXd achieved = extract_control(motion, ex, m.body_root(), "synthesized motion");
+  return interp::control_difference(ex, achieved, cv).norm();
+}
+
+ExpectedError ErrorModel::measured_at(Synthesizer& syn,
+                                      const Eigen::Ref<const Eigen::VectorXd>& c) const {
+  const Motion motion = syn.synthesize(c);
+  return estimate(syn, motion);
+}
+
+ExpectedError ErrorModel::estimate(SynthesisWorkspace& ws, const Motion* motion) const {
   ExpectedError out;
   if (&ws.model() != model_.get())
     fail("expected error", "the synthesizer is over model '" + printable(ws.model().name()) +
@@ -419,19 +479,36 @@ ExpectedError ErrorModel::estimate(SynthesisWorkspace& ws) const {
       beta += b.cwiseAbs2();
     }
   }
-  double g_pose = 0, g_control = 0;
+  double g_pose = 0, g_control = 0, g_unseen = 0;
   if (field) {
     const double s = beta.sum();
     g_pose = s > 0 ? beta.dot(pose_ratio_) / s : pose_ratio_.mean();
     if (has_control_) g_control = s > 0 ? beta.dot(control_ratio_) / s : control_ratio_.mean();
+    if (has_unseen_) g_unseen = s > 0 ? beta.dot(unseen_ratio_) / s : unseen_ratio_.mean();
   }
   out.pose = interval(pose_method(), coverage_, std::pow(pose_var, pose_exponent_ / 2), g_pose,
                       pose_field ? pose_field_ : pose_plain_);
-  if (has_control_)
-    out.control = interval(control_method(), coverage_,
-                           std::pow(control_frame_ >= 0 ? frame_var : pose_var,
-                                    control_exponent_ / 2),
+  if (!has_control_) return out;
+  const double control_var = control_frame_ >= 0 ? frame_var : pose_var;
+  if (!motion) {
+    out.control = interval(control_method(), coverage_, std::pow(control_var, control_exponent_ / 2),
                            g_control, control_field ? control_field_ : control_plain_);
+    return out;
+  }
+  // The seen part measured on the motion, the unseen one expected.
+  const double seen = measured_control_error(*motion, ws.c_);
+  out.control_measured = seen;
+  if (!has_unseen_) {
+    out.control.expected = out.control.lower = out.control.upper = seen;
+    return out;
+  }
+  const ErrorInterval x =
+      interval(control_method(), coverage_, std::pow(control_var, unseen_exponent_ / 2), g_unseen,
+               control_field ? unseen_field_ : unseen_plain_);
+  auto with_seen = [seen](double v) { return std::sqrt(seen * seen + v * v); };
+  out.control.expected = with_seen(x.expected);
+  out.control.lower = with_seen(x.lower);
+  out.control.upper = with_seen(x.upper);
   return out;
 }
 

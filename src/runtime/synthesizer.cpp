@@ -382,7 +382,8 @@ void synthesize(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& con
   } else {
     out.weights.resize(0, 0);
   }
-  out.expected_error = settings.expected_error ? model.error_model().estimate(ws) : ExpectedError{};
+  out.expected_error =
+      settings.expected_error ? model.error_model().estimate(ws, out.motion) : ExpectedError{};
 }
 
 Motion Synthesizer::synthesize(const Eigen::Ref<const Eigen::VectorXd>& c,

@@ -25,7 +25,7 @@ if(TARGET gmi)
                PROPERTIES FIXTURES_REQUIRED cli_rel_family FIXTURES_SETUP cli_rel_model)
   # The expected error (issue 31): printed by gmi synth, calibrated by gmi eval's leave-one-out.
   gmi_cli_test(NAME cli.synth.expected_error ARGS synth ${_r}/m.gmi --at 100,100 -o ${_r}/e.bvh
-               STDOUT_RE "expected error: pose [0-9.e+-]+ \\(80% interval [0-9.e+-]+ to [0-9.e+-]+, cm\\), effector position [0-9.e+-]+ \\(80% interval"
+               STDOUT_RE "expected error: pose [0-9.e+-]+ \\(80% interval [0-9.e+-]+ to [0-9.e+-]+, cm\\), effector position [0-9.e+-]+ \\(80% interval [0-9.e+-]+ to [0-9.e+-]+, cm\\), measured miss [0-9.e+-]+\n"
                EXISTS ${_r}/e.bvh PROPERTIES FIXTURES_REQUIRED cli_rel_model)
   gmi_cli_test(NAME cli.synth.expected_error_at_sample ARGS synth ${_r}/m.gmi --at 0,200 -o ${_r}/s.bvh
                STDOUT_RE "rho = 1\\.0000\nexpected error: pose 0 \\(80% interval 0 to 0"

@@ -18,6 +18,7 @@
 #include "gmi/gen/family.hpp"
 #include "gmi/interp/builder.hpp"
 #include "gmi/runtime/expected_error.hpp"
+#include "gmi/runtime/extract.hpp"
 #include "gmi/runtime/synthesizer.hpp"
 #include "test_paths.hpp"
 
@@ -170,9 +171,10 @@ TEST(ExpectedError, LeaveOneOutDeviationEqualsTheExplicitSolve) {
 
 // Calibration against the ground truth of the reaching family (seed 1, 16 clips): at 200 random
 // targets the expected hand error ranks the hand's actual distance from the noise-free target
-// better than rho does, and its 80% intervals cover about 80% of the targets. Measured: Spearman
-// 0.462 (rho 0.252), coverage 0.780, mean expected 5.02 cm against 4.57 actual (Round 2's
-// definition: 0.470, 0.760, 4.28)
+// better than rho does, and its 80% intervals cover about 80% of the targets. Measured: from the
+// weights alone Spearman 0.462 (rho 0.252), coverage 0.740, mean expected 5.02 cm against 4.57
+// actual (Round 2's definition: 0.470, 0.760, 4.28); with the motion (the turn and height
+// measured on it, Round 4) Spearman 0.787, coverage 0.750, mean 5.22
 // (experiments/expected_error measures the same on seeds 1-5 at 500 targets, demo kernels).
 TEST(ExpectedError, IntervalsCoverTheGroundTruthOfTheReachingFamily) {
   const auto model = reach_model("expected_error_truth");
@@ -181,7 +183,7 @@ TEST(ExpectedError, IntervalsCoverTheGroundTruthOfTheReachingFamily) {
   const int hand = model->skeleton()->index(std::string(gmi::gen::reach_hand_joint));
   const Eigen::MatrixXd controls = gmi::uniform_controls(*model, 200, 1);
   const Eigen::Index S = controls.rows();
-  Eigen::VectorXd e(S), lo(S), hi(S), actual(S), rho(S);
+  Eigen::VectorXd e(S), lo(S), hi(S), actual(S), rho(S), me(S), mlo(S), mhi(S);
   const gmi::gen::ReachSettings rs;
   for (Eigen::Index s = 0; s < S; ++s) {
     const Eigen::VectorXd c = controls.row(s).transpose();
@@ -194,6 +196,10 @@ TEST(ExpectedError, IntervalsCoverTheGroundTruthOfTheReachingFamily) {
     e[s] = x.control.expected;
     lo[s] = x.control.lower;
     hi[s] = x.control.upper;
+    const gmi::ExpectedError y = em.estimate(syn, m);
+    me[s] = y.control.expected;
+    mlo[s] = y.control.lower;
+    mhi[s] = y.control.upper;
   }
   const auto cal = gmi::eval::error_calibration(e, lo, hi, actual, rho);
   std::printf("seed 1, 200 targets: Spearman %.3f (rho %.3f), coverage %.3f, mean %.2f / %.2f\n",
@@ -205,6 +211,65 @@ TEST(ExpectedError, IntervalsCoverTheGroundTruthOfTheReachingFamily) {
   // The scale is the error's: the mean expected error within a factor 1.5 of the mean actual one.
   EXPECT_LT(cal.mean_expected / cal.mean_actual, 1.5);
   EXPECT_GT(cal.mean_expected / cal.mean_actual, 1 / 1.5);
+  // With the motion (what gmi synth prints): the turn and height measured on it, the reach
+  // expected. It ranks as the issue asks (Spearman at least 0.6) and better than the prediction
+  // from the weights alone, and still covers.
+  const auto with_motion = gmi::eval::error_calibration(me, mlo, mhi, actual, rho);
+  std::printf("with the motion: Spearman %.3f, coverage %.3f, mean %.2f / %.2f\n",
+              with_motion.spearman, with_motion.coverage, with_motion.mean_expected,
+              with_motion.mean_actual);
+  EXPECT_GT(with_motion.spearman, 0.6);
+  EXPECT_GT(with_motion.spearman, cal.spearman);
+  EXPECT_GT(with_motion.coverage, 0.7);
+  EXPECT_LT(with_motion.coverage, 0.9);
+  EXPECT_LT(with_motion.mean_expected / with_motion.mean_actual, 1.5);
+  EXPECT_GT(with_motion.mean_expected / with_motion.mean_actual, 1 / 1.5);
+}
+
+// The control's seen part measured on the motion (ErrorModel::measured_control_error): for the
+// reaching family's end effector, the hand's distance from the control's turn and height at the
+// reach it has. Analytic: 0 at the control the motion achieves, the height's offset when only
+// the height moves, the chord 2 r sin(d / 2) of the reach r when only the turn moves by d. The
+// estimate with the motion carries it and adds the unseen reach: sqrt(m^2 + x^2) >= m.
+TEST(ExpectedError, MeasuredControlErrorIsTheMotionsMiss) {
+  const auto model = shared_reach_model();
+  const gmi::ErrorModel& em = model->error_model();
+  ASSERT_TRUE(em.has_unseen_control());
+  gmi::Synthesizer syn(model);
+  const Eigen::Vector2d c(130, 70);
+  const gmi::Motion m = syn.synthesize(c);
+  const Eigen::VectorXd achieved =
+      gmi::extract_control(m, model->extractor(), model->body_root());
+  EXPECT_NEAR(em.measured_control_error(m, achieved), 0, 1e-9);
+  const int hand = model->skeleton()->index(std::string(gmi::gen::reach_hand_joint));
+  const gmi::Vec3 p = gmi::joint_positions(m, m.frames - 1).row(hand).transpose();
+  const gmi::Vec3 root = gmi::joint_positions(m, 0).row(model->body_root()).transpose();
+  const double r = std::hypot(p.x() - root.x(), p.z() - root.z());
+  Eigen::VectorXd higher = achieved;
+  higher[1] += 3;
+  EXPECT_NEAR(em.measured_control_error(m, higher), 3, 1e-9);
+  Eigen::VectorXd turned = achieved;
+  turned[0] += 10;
+  EXPECT_NEAR(em.measured_control_error(m, turned), 2 * r * std::sin(5 * M_PI / 180), 1e-9 * r);
+  // The estimate with the motion at c: its miss, inside an interval that adds the reach.
+  syn.set_control(c);
+  const gmi::ExpectedError e = em.estimate(syn, m);
+  const double miss = em.measured_control_error(m, c);
+  EXPECT_GT(miss, 0.1);  // the plain blend misses its target by more than a millimetre
+  EXPECT_EQ(e.control_measured, miss);
+  EXPECT_GE(e.control.lower, miss);
+  EXPECT_LE(e.control.lower, e.control.expected);
+  EXPECT_LE(e.control.expected, e.control.upper);
+  EXPECT_GT(e.control.upper, miss);
+  // The pose is the prediction's, and without the motion nothing is measured.
+  const gmi::ExpectedError w = em.estimate(syn);
+  EXPECT_EQ(w.pose.expected, e.pose.expected);
+  EXPECT_TRUE(std::isnan(w.control_measured));
+  // At a sample: the motion reproduces it and nothing is expected; the miss is the resampled
+  // last frame's (measured 1e-4 cm: a micrometre).
+  const gmi::ExpectedError at = em.measured_at(syn, model->controls().row(3).transpose());
+  EXPECT_NEAR(at.control_measured, 0, 1e-3);
+  EXPECT_EQ(at.control.upper, at.control_measured);
 }
 
 // gmi suggest --criterion error-after: the suggestions come in the order of their mean expected

@@ -141,6 +141,11 @@ EXPECTED_LINE = re.compile(
     r"([^)]+)\)")
 
 
+MEASURED_LINE = re.compile(
+    r"expected error: pose (\S+) \(80% interval (\S+) to (\S+), ([^)]+)\), (control) (\S+) "
+    r"\(measured on the motion, axes' units\)")
+
+
 def g3(values):
     return ["{:.3g}".format(v) for v in values]
 
@@ -153,6 +158,10 @@ def test_expected_error_is_gmi_synths(model, model_path, exe, tmp_path, aim):
                      *(["--aim"] if aim else []))
     found = EXPECTED_LINE.search(out)
     assert found, out
+    # The end effector's turn and height are measured on the motion: its miss, printed beside the
+    # expected 3D error (which adds the reach, the part the extractor does not see).
+    miss = re.search(r", measured miss (\S+)\n", out)
+    assert miss and float(miss.group(1)) <= float(found.group(6)), out
     m = model.synthesize([130, 70], aim=aim)
     assert m.expected_pose_error.shape == (3,) and m.expected_control_error.shape == (3,)
     assert g3(m.expected_pose_error) == list(found.group(1, 2, 3))
@@ -182,12 +191,13 @@ def test_expected_error_of_a_walk_is_gmi_synths(walk_model_path, exe, tmp_path):
     c = (walk.lower + walk.upper) / 2
     at = ",".join(repr(float(x)) for x in c)
     out, _ = run_cli(exe, "synth", walk_model_path, "--at", at, "-o", tmp_path / "w.bvh")
-    found = EXPECTED_LINE.search(out)
+    # The displacement's extractor sees the whole control: its error is measured on the motion,
+    # the three figures one.
+    found = MEASURED_LINE.search(out)
     assert found and found.group(5) == walk.control_error_measure == "control", out
-    assert found.group(9) == "axes' units"
     m = walk.synthesize(c)
     assert g3(m.expected_pose_error) == list(found.group(1, 2, 3))
-    assert g3(m.expected_control_error) == list(found.group(6, 7, 8))
+    assert g3(m.expected_control_error) == [found.group(6)] * 3
     assert m.expected_pose_error[0] > 0 and m.expected_control_error[0] > 0
 
 

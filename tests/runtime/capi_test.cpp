@@ -166,11 +166,16 @@ TEST(CApi, MotionIsTheSynthesizers) {
   }
   EXPECT_NEAR(sum, 1.0, 1e-12);
 
-  // The expected error: ErrorModel's (the C++ API) at the same control; 0 at a sample.
+  // The expected error: ErrorModel's (the C++ API) at the same control, the control's seen part
+  // measured on the motion there; 0 at a sample.
   double pose[3], ctrl[3];
   ASSERT_EQ(gmi_synth_expected_error(cs.s, c, pose, ctrl), GMI_OK);
   const gmi::ErrorModel em(model);
-  const gmi::ExpectedError e = em.at(synth, Eigen::Map<const Eigen::VectorXd>(c, 2));
+  const gmi::ExpectedError e = em.measured_at(synth, Eigen::Map<const Eigen::VectorXd>(c, 2));
+  ASSERT_TRUE(std::isfinite(e.control_measured));
+  EXPECT_GT(e.control_measured, 0.0);
+  EXPECT_GE(ctrl[0], e.control_measured);  // the unseen part only adds to it
+  EXPECT_EQ(ctrl[1], e.control.lower);
   EXPECT_EQ(pose[0], e.pose.expected);
   EXPECT_EQ(pose[1], e.pose.lower);
   EXPECT_EQ(pose[2], e.pose.upper);

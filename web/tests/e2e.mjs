@@ -470,15 +470,19 @@ try {
   }), controls);
   const nativeExpected = execFileSync(args.reference, ['--expected', args.model], { input: controls.map((c) => c.map((x) => x.toPrecision(17)).join(',')).join('\n') + '\n' })
     .toString().trim().split('\n').map((l) => l.split(' ').map(Number));
-  let worstExpected = 0, expectedOk = nativeExpected.length === controls.length && pagedExpected.every((x) => x && x.length === 6);
+  let worstExpected = 0, worstControl = 0, expectedOk = nativeExpected.length === controls.length && pagedExpected.every((x) => x && x.length === 6);
   for (let k = 0; k < controls.length && expectedOk; ++k)
     for (let i = 0; i < 6; ++i) {
       const a = nativeExpected[k][i], b = pagedExpected[k][i];
       if (Number.isNaN(a) !== Number.isNaN(b) || (i === 0 && !(a > 0))) expectedOk = false;
-      else if (!Number.isNaN(a)) worstExpected = Math.max(worstExpected, Math.abs(a - b) / Math.max(1e-300, Math.abs(a)));
+      else if (!Number.isNaN(a) && i < 3) worstExpected = Math.max(worstExpected, Math.abs(a - b) / Math.max(1e-300, Math.abs(a)));
+      else if (!Number.isNaN(a)) worstControl = Math.max(worstControl, Math.abs(a - b));
     }
-  check(expectedOk && worstExpected <= 1e-9, `the page's expected error is the native runtime's for ${controls.length} random controls`,
-    `largest relative difference ${worstExpected.toExponential(2)}`);
+  // The pose's from the weights alone: to 1e-9 of itself. The control's has its seen part
+  // measured on the motion, which the page has to the joints' 1e-4 above: within twice that
+  // (the effector's distance from a target that moves with it).
+  check(expectedOk && worstExpected <= 1e-9 && worstControl <= 2e-4, `the page's expected error is the native runtime's for ${controls.length} random controls`,
+    `largest relative difference of the pose's ${worstExpected.toExponential(2)}, of the control's (measured on the motion) ${worstControl.toExponential(2)} file units`);
 
   // The WebAssembly synthesis time per frame (the whole motion, weights and rho, copied out).
   const timing = await page.evaluate((cs) => {
@@ -703,9 +707,16 @@ try {
   check(slid.rho !== start.rho, 'rho changes with the slider', `${start.rho.toFixed(4)} -> ${slid.rho.toFixed(4)}`);
   // The expected error beside rho: the panel shows the motion's pose figure, and it moves too.
   const shown = await page.evaluate(() => ({ text: document.getElementById('expected-error').textContent,
-    pose: window.gmi.state.motion.expected?.pose }));
+    note: document.getElementById('expected-note').textContent,
+    pose: window.gmi.state.motion.expected?.pose, measured: window.gmi.state.motion.expected?.measured,
+    whole: window.gmi.state.motion.expected?.measured_whole }));
   check(shown.pose && shown.text.startsWith(Number(shown.pose[0].toPrecision(3)).toString() + ' (80%: '),
     'the panel shows the expected error', JSON.stringify(shown));
+  // With an extractor, the note carries the control's miss measured on the motion.
+  if (model.measured_axes > 0)
+    check(typeof shown.measured === 'number' && shown.measured >= 0 &&
+      shown.note.includes((shown.whole ? '' : 'miss ') + Number(shown.measured.toPrecision(3)).toString()),
+    'the panel shows the control miss measured on the motion', JSON.stringify(shown));
   let moved = 0;
   for (let k = 0; k < start.drawn.length; ++k) moved = Math.max(moved, Math.abs(start.drawn[k] - slid.drawn[k]));
   check(moved > 1, 'the pose changes with the slider', `largest joint move ${moved.toFixed(2)}`);

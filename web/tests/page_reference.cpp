@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
     }
     if (expected) {
       for (const Eigen::VectorXd& c : controls) {
-        const gmi::ExpectedError e = model->error_model().at(synth, c);
+        const gmi::ExpectedError e = model->error_model().measured_at(synth, c);
         std::printf("%.17g %.17g %.17g %.17g %.17g %.17g\n", e.pose.expected, e.pose.lower,
                     e.pose.upper, e.control.expected, e.control.lower, e.control.upper);
       }

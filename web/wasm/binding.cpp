@@ -262,7 +262,7 @@ class Runtime {
     gmi::ExpectedError e;
     const std::string error = guarded([&] {
       em = &model_->error_model();
-      if (em->available()) e = em->estimate(*synth_);
+      if (em->available()) e = motion_ ? em->estimate(*synth_, *motion_) : em->estimate(*synth_);
     });
     if (!error.empty() || !em || !em->available()) return val::null();
     auto triple = [](const gmi::ErrorInterval& i) {
@@ -276,6 +276,10 @@ class Runtime {
     j.set("pose", triple(e.pose));
     j.set("control", em->has_control() ? triple(e.control) : val::null());
     j.set("measure", em->control_measure());
+    // The control error's part measured on the motion (null: none), and whether that is all of
+    // it (the extractor sees the whole control).
+    j.set("measured", std::isfinite(e.control_measured) ? val(e.control_measured) : val::null());
+    j.set("measured_whole", em->has_control() && !em->has_unseen_control());
     j.set("coverage", em->coverage());
     return j;
   }

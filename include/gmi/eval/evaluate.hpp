@@ -105,6 +105,9 @@ struct LooResult {
   geostat::VariogramShape p;  // the exponent every fold used
   std::vector<LooSample> samples;  // one per fold, in the order of the folds
   std::string constraint_measure;  // what constraint_error measures (ErrorModel::control_measure)
+  // Whether the extractor sees the whole control error (every extractor but an end effector's):
+  // then each sample's expected control error is its motion's measured one, not a prediction.
+  bool constraint_measured = false;
   double mean_joint_error = 0;
   double mean_pose_error = 0;
   double mean_jitter = 0;  // mean over the samples of the jitter ratio (1 = as smooth)

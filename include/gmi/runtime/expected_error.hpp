@@ -4,8 +4,9 @@
 // leave-one-out (kernels and trend held as the model has them), no ground truth. Built on the
 // Model's stored kriging data (dual coefficients, the reliability kernel's inverse) and the
 // Synthesizer's public members (pose vectors, weights, nu), so it needs nothing stored beyond
-// what a version-5 model holds: computing it costs N syntheses and N x T decoded poses, done
-// once per ErrorModel (a few milliseconds at N = 26, tens at N = 69).
+// what a version-5 model holds: computing it costs 2N syntheses (the left-out motions and the
+// model's own at the samples) and N x T decoded poses, done once per ErrorModel (a few
+// milliseconds at N = 26, tens at N = 69).
 //
 // Two measures:
 //   pose: the mean position error of the body joints against a capture at that control, per
@@ -14,6 +15,15 @@
 //   control (a model with an extractor): for an end effector the 3D distance of the effector at its
 //     frame from where a capture puts it (file units); otherwise ||c - c_hat|| in the axes' units
 //     (the root displacement's floor distance, the footprints' ...), as gmi eval reports it.
+//     Given the motion (estimate(ws, motion)), the part of it that the extractor sees is measured
+//     on the motion instead of expected: m, the motion's miss of the control asked for (for an end
+//     effector its distance from control_target, the control's turn and height at the reach the
+//     motion has). What the extractor does not see is expected as below, calibrated on the
+//     samples' own unseen part u_i (an end effector's: the distance between where the left-out
+//     motion and the sample put the control's target, i.e. their reaches); the control's
+//     expected error is then sqrt(m^2 + x^2) for x the unseen part's expected error, its interval
+//     sqrt(m^2 + lower^2) .. sqrt(m^2 + upper^2). Every other extractor sees its whole control:
+//     the control error is m, measured (expected = lower = upper = m).
 
 #include <Eigen/Core>
 #include <limits>
@@ -133,13 +143,32 @@ class ErrorModel {
   const ErrorSamples& control_samples() const { return control_; }
 
   // At syn's current control (after syn.set_control); syn must be over the same model (else
-  // gmi::Error). Reads syn's weights and nu (changes nothing else). No allocation.
+  // gmi::Error). Reads syn's weights and nu (changes nothing else). No allocation. A prediction
+  // from the weights alone: control_measured is NaN.
   ExpectedError estimate(Synthesizer& syn) const;
-  // The same at the control of the workspace's last synthesis job (gmi::synthesize, which calls
-  // it when SynthesisSettings::expected_error is set). No allocation.
+  // The same at the control of the workspace's last synthesis job. No allocation.
   ExpectedError estimate(SynthesisWorkspace& ws) const;
-  // set_control(c), then estimate.
+  // The same with the control's seen part measured on `motion`, the motion synthesized at the
+  // current control (any placement; gmi::synthesize calls it when
+  // SynthesisSettings::expected_error is set): control_measured, and the control's expected
+  // error and interval as the header's comment says. Allocates (the measurement).
+  ExpectedError estimate(Synthesizer& syn, const Motion& motion) const;
+  ExpectedError estimate(SynthesisWorkspace& ws, const Motion& motion) const;
+  // set_control(c), then estimate (from the weights alone).
   ExpectedError at(Synthesizer& syn, const Eigen::Ref<const Eigen::VectorXd>& c) const;
+  // set_control(c), synthesize (syn's foot lock, placed at the origin), then estimate with that
+  // motion.
+  ExpectedError measured_at(Synthesizer& syn, const Eigen::Ref<const Eigen::VectorXd>& c) const;
+  // The control error of `motion` that the model's extractor sees, against the control c asked
+  // for (the header's m): an end effector's distance from control_target, else
+  // ||control_difference(c_hat, c)||. NaN without an extractor.
+  double measured_control_error(const Motion& motion,
+                                const Eigen::Ref<const Eigen::VectorXd>& c) const;
+  // Whether the control has a part the extractor does not see (an end effector's reach), and
+  // the samples' leave-one-out of that part (error u_i, the control's s_i, its field).
+  bool has_unseen_control() const { return has_unseen_; }
+  const ErrorSamples& unseen_samples() const { return unseen_; }
+  double unseen_exponent() const { return unseen_exponent_; }
 
  private:
   struct Scale {
@@ -149,6 +178,7 @@ class ErrorModel {
                                 const Scale& scale);
   ErrorMethod pose_method() const;
   ErrorMethod control_method() const;
+  ExpectedError estimate(SynthesisWorkspace& ws, const Motion* motion) const;
   void calibrate(const ErrorSamples& e, const std::vector<Eigen::MatrixXd>& loo_weights,
                  double exponent, Eigen::VectorXd& ratio, Eigen::VectorXd& field, Scale& plain,
                  Scale& fielded);
@@ -163,9 +193,12 @@ class ErrorModel {
   bool has_control_ = false;
   std::string control_measure_;
   int control_frame_ = -1;  // aligned frame of the control's sd; -1: RMS over the frames
-  ErrorSamples pose_, control_;
-  Eigen::VectorXd pose_ratio_, control_ratio_;  // r_i
-  Scale pose_plain_, pose_field_, control_plain_, control_field_;
+  int effector_ = -1;  // the end effector's joint, -1: none
+  bool has_unseen_ = false;
+  double unseen_exponent_ = 1;
+  ErrorSamples pose_, control_, unseen_;
+  Eigen::VectorXd pose_ratio_, control_ratio_, unseen_ratio_;  // r_i
+  Scale pose_plain_, pose_field_, control_plain_, control_field_, unseen_plain_, unseen_field_;
 };
 
 }  // namespace gmi

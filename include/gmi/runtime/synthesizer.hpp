@@ -78,6 +78,13 @@ struct ErrorInterval {
 struct ExpectedError {
   ErrorInterval pose;
   ErrorInterval control;  // NaN without an extractor
+  // The part of the control error measured on the motion itself (ErrorModel::estimate with the
+  // motion): how far the motion's achieved control is from the one asked for, for an end
+  // effector the effector's distance from the control's target at the distance it reaches
+  // (control_target); control then adds the expected part the extractor cannot see (an end
+  // effector's reach), and is this value when it sees the whole control. NaN when no motion was
+  // measured (a prediction from the weights alone) or without an extractor.
+  double control_measured = std::numeric_limits<double>::quiet_NaN();
 };
 
 // What a synthesis job is asked for besides the control vector.
@@ -95,7 +102,8 @@ struct SynthesisSettings {
   bool weights = false;
   // Fill SynthesisResult::expected_error from the model's ErrorModel (Model::error_model: the
   // calibration is made once per model, on first use; then a job costs T kriging variances more,
-  // and T weights when the control's estimate uses the residual field; no allocation).
+  // T weights when the control's estimate uses the residual field, and one measurement of the
+  // motion's achieved control: ErrorModel::estimate with the motion).
   bool expected_error = false;
 };
 
