@@ -74,13 +74,26 @@ void print_row(const char* what, const std::vector<Column>& cols, const Eigen::V
   std::fflush(stdout);
 }
 
-void reach(int seed) {
-  const gmi::bench::ReachFamily family =
-      gmi::bench::demo_reach_family("gmi_experiment_expected_error", seed);
+// The demo's reaching family for a seed (16 clips, written to a temporary folder the caller
+// removes) and its per-pose model as gmi demo builds it (axis factors on).
+struct ReachCase {
+  gmi::bench::ReachFamily family;
+  std::shared_ptr<const gmi::Model> model;
+};
+ReachCase reach_case(int seed) {
+  ReachCase rc;
+  rc.family = gmi::bench::demo_reach_family("gmi_experiment_expected_error", seed);
   gmi::SilentProgress quiet;
-  gmi::BuildSettings bs = gmi::BuildSettings::from(family.samples.manifest);
+  gmi::BuildSettings bs = gmi::BuildSettings::from(rc.family.samples.manifest);
   bs.anisotropy = true;
-  const auto model = gmi::build_model(family.samples, bs, quiet);
+  rc.model = gmi::build_model(rc.family.samples, bs, quiet);
+  return rc;
+}
+
+void reach(int seed) {
+  const ReachCase rc = reach_case(seed);
+  const gmi::bench::ReachFamily& family = rc.family;
+  const auto& model = rc.model;
   std::vector<gmi::ErrorModel> ems;
   for (gmi::ErrorMethod m : kMethods) ems.emplace_back(model, 0.8, m, g_exponent, g_quantiles);
   const Eigen::MatrixXd controls = gmi::uniform_controls(*model, 500, family.settings.seed);
@@ -474,12 +487,9 @@ void print_candidates(const char* what, const std::vector<Candidate>& cands,
 }
 
 void reach_candidates(int seed) {
-  const gmi::bench::ReachFamily family =
-      gmi::bench::demo_reach_family("gmi_experiment_expected_error", seed);
-  gmi::SilentProgress quiet;
-  gmi::BuildSettings bs = gmi::BuildSettings::from(family.samples.manifest);
-  bs.anisotropy = true;
-  const auto model = gmi::build_model(family.samples, bs, quiet);
+  const ReachCase rc = reach_case(seed);
+  const gmi::bench::ReachFamily& family = rc.family;
+  const auto& model = rc.model;
   const gmi::ErrorModel em(model);
   const int frame = control_frame_of(*model);
   const Calib cal = make_calib(*model, em.control_samples(), frame);
@@ -518,12 +528,9 @@ void reach_candidates(int seed) {
 // the distance from the target at the samples' kriged reach (exact when every sample reaches
 // the same distance, as the generator's do).
 void reach_measured(int seed) {
-  const gmi::bench::ReachFamily family =
-      gmi::bench::demo_reach_family("gmi_experiment_expected_error", seed);
-  gmi::SilentProgress quiet;
-  gmi::BuildSettings bs = gmi::BuildSettings::from(family.samples.manifest);
-  bs.anisotropy = true;
-  const auto model = gmi::build_model(family.samples, bs, quiet);
+  const ReachCase rc = reach_case(seed);
+  const gmi::bench::ReachFamily& family = rc.family;
+  const auto& model = rc.model;
   const gmi::ErrorModel& em = model->error_model();
   const int frame = control_frame_of(*model);
   const Calib unseen = make_calib(*model, em.unseen_samples(), frame);
