@@ -119,7 +119,7 @@ std::string expected_error_map(std::shared_ptr<const Model> model, interp::Relia
   const bool axes_units = em.has_control() && measure == "control";
   fs.value_title = "Expected " + measure + " error";
   fs.value_label = "expected " + measure + " error, " +
-                   (axes_units ? "axes' units" : "file units");
+                   (axes_units ? std::string("axes' units") : length_units(*model));
   fs.value_max = std::max(grid.rho.maxCoeff(), 1e-300);
   fs.rho_levels = eval::error_levels(grid.rho);
   return "expected_error";

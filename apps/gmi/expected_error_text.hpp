@@ -28,9 +28,9 @@ std::string length_units(const Model& model);
 std::string loo_calibration_text(const LooResult& loo);
 
 // gmi map --expected-error: the grid's values replaced by the expected error at each cell (the
-// control's when the model has an extractor, else the pose's; file or axes' units) and the
-// figure's settings made to draw them (colour bar from 0 to the largest, white contours at the
-// 50th, 75th and 90th percentiles). Returns the CSV column's name. Throws gmi::Error for a model
+// control's when the model has an extractor, its seen part measured on the cell's motion, else
+// the pose's; in length_units or the axes' units) and the figure's settings made to draw them
+// (colour bar from 0 to the largest, white contours at the 50th, 75th and 90th percentiles). Returns the CSV column's name. Throws gmi::Error for a model
 // without an expected error (rbf, blend-space, trend).
 std::string expected_error_map(std::shared_ptr<const Model> model, interp::ReliabilityGrid& grid,
                                eval::MapFigureSettings& fs);
