@@ -870,6 +870,11 @@ PYBIND11_MODULE(_gmi, mod) {
          "'control' (||c - c_hat||, the axes' units) or '' (no extractor, or no kriging).")
       .def_property_readonly("sample_names", [](const PyModel& s) { return s.m().sample_names(); },
                              "N sample names.")
+      .def_property_readonly("reproduction_errors",
+                             [](const PyModel& s) { return vector_array(s.m().reproduction_errors()); },
+                             "The pose error of the model's own motion at each sample's control against\n"
+                             "that capture, shape (N,), file units: what the expected pose error adds\n"
+                             "(empty: a model file from before, or no kriging).")
       .def_property_readonly("controls", [](const PyModel& s) { return matrix_array(s.m().controls()); },
                              "The samples' control vectors, shape (N, D), axes' units.")
       .def_property_readonly("lower", [](const PyModel& s) { return vector_array(s.m().lower()); },

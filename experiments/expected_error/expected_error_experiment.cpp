@@ -237,8 +237,9 @@ void walks(const fs::path& data) {
     double floor_sum = 0;
     for (int i = 0; i < N; ++i)
       floor_sum += gmi::sample_pose_error(samples, syn.synthesize(samples.controls.row(i).transpose()), i);
-    std::printf("walks reproduction floor: mean pose error of the full model at its own samples %.3f\n",
-                floor_sum / N);
+    std::printf("walks reproduction floor: mean pose error of the full model at its own samples %.3f "
+                "(Round 4: the model's stored reproduction errors, mean %.3f)\n",
+                floor_sum / N, model->reproduction_errors().mean());
   }
   fs::remove_all(w.dir);
 }

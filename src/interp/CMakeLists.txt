@@ -25,7 +25,7 @@ target_link_libraries(gmi_qhull INTERFACE
 gmi_module(NAME interp
   SOURCES manifest.cpp manifest_writer.cpp sample_set.cpp pose_kernel.cpp builder.cpp character.cpp
           delaunay.cpp frame_variogram.cpp ${gmi_toml_impl}
-  DEPS gmi::runtime gmi::gltf gmi_toml gmi_qhull)
+  DEPS gmi::runtime gmi::metrics gmi::gltf gmi_toml gmi_qhull)
 if(gmi_toml_impl)  # TOML_IMPLEMENTATION must reach that file only: outside the unity batches
   set_source_files_properties(toml_impl.cpp TARGET_DIRECTORY gmi_interp
                               PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -20,6 +20,7 @@
 #include "gmi/interp/pose_kernel.hpp"
 #include "gmi/runtime/rbf.hpp"
 #include "gmi/runtime/synthesizer.hpp"
+#include "gmi/metrics/motion_metrics.hpp"
 
 namespace gmi {
 
@@ -262,6 +263,7 @@ double constraint_loo_error(const Subset& sub, BuildSettings settings,
   SilentProgress quiet;
   const SampleSet& s = sub.samples;
   settings.variogram.p.fixed = shape;
+  settings.reproduction_errors = false;  // models of one fold, thrown away
   double sse = 0;
   for (int x : folds) {
     settings.subset.clear();
@@ -372,6 +374,7 @@ class Engine {
       d.loo_method = LooMethod::FoldByFold;
       d.variogram.p.fixed = shape;
       d.subset = rows_;
+      d.reproduction_errors = false;
       SilentProgress quiet;
       decoder_.emplace(build_model(s_, d, quiet));
     }
@@ -759,11 +762,39 @@ class ModelBuilder {
                      " kriging system(s) were numerically singular: regularized with a nugget of "
                      "1e-6 of the sill");
     m_->finish();  // the frames' factored systems and the length bound
+    measure_reproduction();
     if (report_out) *report_out = report_;
     return m_;
   }
 
  private:
+  // Model::reproduction_errors: the pose error of the model's own motion at each sample's
+  // control (foot lock on, as gmi synth synthesizes) against that sample's capture, for the modes
+  // with an expected error. Left empty when the samples cannot be synthesized (the model's
+  // length fault, which synthesis reports).
+  // Sample sets made in memory without their captures (or with clips of another skeleton) have
+  // nothing to measure against: left empty too.
+  void measure_reproduction() {
+    if (!settings_.reproduction_errors) return;
+    if (m_->mode_ != Mode::PerPose && m_->mode_ != Mode::PerElement) return;
+    if (!m_->length_fault_.empty()) return;
+    const int N = static_cast<int>(rows_.size());
+    for (int j = 0; j < N; ++j) {
+      const auto i = static_cast<std::size_t>(rows_[j]);
+      if (i >= s_.clips.size() || s_.clips[i].frames < 1 || !s_.clips[i].skeleton ||
+          s_.clips[i].joints() != m_->skeleton_->size())
+        return;
+    }
+    Synthesizer syn(m_);
+    PoseErrorSettings pes;
+    pes.gait_strides = gait_strides_of(s_.manifest.alignment);
+    Eigen::VectorXd e(N);
+    for (int j = 0; j < N; ++j)
+      e[j] = pose_error(syn.synthesize(m_->controls_.row(j).transpose()),
+                        s_.clips[static_cast<std::size_t>(rows_[j])], s_.body_root, pes);
+    m_->reproduction_errors_ = std::move(e);
+  }
+
   // settings_.anisotropy: the axis factors and (when auto) the shape by the constraint's
   // leave-one-out, for per-pose models with the pairwise kernel and a measurable constraint.
   void choose_axis_factors() {

@@ -167,6 +167,7 @@ ErrorModel::ErrorModel(std::shared_ptr<const Model> model, double coverage, Erro
   const Mode mode = m.mode();
   if (mode != Mode::PerPose && mode != Mode::PerElement) return;
   if (N < 3 || T < 1) return;
+  if (m.reproduction_errors().size() == N) floor_ = m.reproduction_errors();
 
   // The samples' pose vectors as the model reproduces them (exactly, at their controls), and the
   // closed-form leave-one-out ones: per kriging group e_i = alpha_i / (K^-1)_ii (Dubrule), the
@@ -466,7 +467,7 @@ ExpectedError ErrorModel::estimate(SynthesisWorkspace& ws, const Motion* motion)
   };
   const bool pose_field = fielded(pose_method());
   const bool control_field = has_control_ && fielded(control_method());
-  const bool field = pose_field || control_field;
+  const bool field = pose_field || control_field || floor_.size() > 0;
   Eigen::VectorXd& b = ws.err_b_;
   Eigen::VectorXd& beta = ws.err_beta_;
   if (field) beta.setZero();
@@ -479,15 +480,19 @@ ExpectedError ErrorModel::estimate(SynthesisWorkspace& ws, const Motion* motion)
       beta += b.cwiseAbs2();
     }
   }
-  double g_pose = 0, g_control = 0, g_unseen = 0;
+  double g_pose = 0, g_control = 0, g_unseen = 0, floor = 0;
   if (field) {
     const double s = beta.sum();
+    if (floor_.size() > 0) floor = s > 0 ? beta.dot(floor_) / s : floor_.mean();
     g_pose = s > 0 ? beta.dot(pose_ratio_) / s : pose_ratio_.mean();
     if (has_control_) g_control = s > 0 ? beta.dot(control_ratio_) / s : control_ratio_.mean();
     if (has_unseen_) g_unseen = s > 0 ? beta.dot(unseen_ratio_) / s : unseen_ratio_.mean();
   }
   out.pose = interval(pose_method(), coverage_, std::pow(pose_var, pose_exponent_ / 2), g_pose,
                       pose_field ? pose_field_ : pose_plain_);
+  out.pose.expected += floor;
+  out.pose.lower += floor;
+  out.pose.upper += floor;
   if (!has_control_) return out;
   const double control_var = control_frame_ >= 0 ? frame_var : pose_var;
   if (!motion) {

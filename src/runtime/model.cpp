@@ -311,6 +311,7 @@ std::string Model::serialize() const {
     w.mat(f.k_inverse);
   }
   w.str(manifest_path_);  // version 5
+  w.vec(reproduction_errors_);  // version 6 (empty: not measured)
   std::string payload = std::move(w.bytes());
   std::string out(kMagic, 8);
   std::uint32_t version = kModelFormatVersion;
@@ -421,6 +422,7 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
   }
   r.at("");
   if (version >= 5) m->manifest_path_ = r.str();
+  if (version >= 6) m->reproduction_errors_ = r.vec("reproduction errors");
   if (!r.at_end()) r.damaged("has trailing bytes");
   // Consistency of shapes: a file that passed the checksum but was written wrongly is still
   // refused.
@@ -432,6 +434,14 @@ std::shared_ptr<const Model> Model::deserialize(const std::string& b, const std:
       m->body_root_ >= J)
     r.damaged("is inconsistent (sizes disagree)");
   if (m->frames() < 2) r.damaged("is inconsistent (fewer than 2 frames)");
+  if (m->reproduction_errors_.size() != 0 && m->reproduction_errors_.size() != N)
+    r.damaged("is inconsistent (reproduction errors for " +
+              std::to_string(m->reproduction_errors_.size()) + " of " + std::to_string(N) +
+              " samples)");
+  for (Eigen::Index i = 0; i < m->reproduction_errors_.size(); ++i)
+    if (!(m->reproduction_errors_[i] >= 0))
+      r.invalid("reproduction error of sample " + std::to_string(i),
+                "= " + num(m->reproduction_errors_[i]) + ", must be >= 0");
   // The extractor measures the first dimension() axes; any after them are declared.
   if (m->extractor_.dimension() > D)
     r.damaged("is inconsistent (the extractor measures more values than the model has axes)");

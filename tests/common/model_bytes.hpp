@@ -2,7 +2,8 @@
 // Where a model file's last aligned frame keeps its numbers, for tests that damage one value and
 // keep the checksum valid (fuzz/feed.hpp's framed_model recomputes it over the payload). Mirrors
 // the layout Model::serialize writes (src/runtime/model.cpp): the per-frame models come last but
-// for the manifest's path, so the last frame's fields are found from the payload's end. Offsets are into
+// for the manifest's path and the reproduction errors, so the last frame's fields are found from
+// the payload's end. Offsets are into
 // the payload (the model file without its 28-byte header).
 
 #include <cstddef>
@@ -33,13 +34,19 @@ struct LastFrameBytes {
   std::size_t k_inverse;  // its first entry
 };
 
+// The bytes after the frames: the manifest's path (version 5: a u64 length and its bytes) and
+// the reproduction errors (version 6: an N x 1 or 0 x 1 matrix, two i64 sizes and its doubles).
+inline std::size_t model_tail_bytes(const Model& m) {
+  return 8 + m.manifest_path().size() + 16 +
+         8 * static_cast<std::size_t>(m.reproduction_errors().size());
+}
+
 inline LastFrameBytes last_frame_bytes(const Model& m, std::size_t payload_size) {
   const std::size_t N = static_cast<std::size_t>(m.samples());
   const std::size_t D = static_cast<std::size_t>(m.dimension());
   const FrameModel& f = m.frame(m.frames() - 1);
   LastFrameBytes b;
-  // After the frames (version 5): the manifest's path, a u64 length and its bytes.
-  const std::size_t frames_end = payload_size - 8 - m.manifest_path().size();
+  const std::size_t frames_end = payload_size - model_tail_bytes(m);
   b.k_inverse = frames_end - (N + 1) * (N + 1) * 8;
   b.reliability_sill = b.k_inverse - 16 - 8;
   b.reliability_variogram = b.reliability_sill - 36;

@@ -27,8 +27,9 @@ if(TARGET gmi)
   gmi_cli_test(NAME cli.synth.expected_error ARGS synth ${_r}/m.gmi --at 100,100 -o ${_r}/e.bvh
                STDOUT_RE "expected error: pose [0-9.e+-]+ \\(80% interval [0-9.e+-]+ to [0-9.e+-]+, cm\\), effector position [0-9.e+-]+ \\(80% interval [0-9.e+-]+ to [0-9.e+-]+, cm\\), measured miss [0-9.e+-]+\n"
                EXISTS ${_r}/e.bvh PROPERTIES FIXTURES_REQUIRED cli_rel_model)
+  # At a sample: the model's measured reproduction error of it (under 0.01 cm on this family).
   gmi_cli_test(NAME cli.synth.expected_error_at_sample ARGS synth ${_r}/m.gmi --at 0,200 -o ${_r}/s.bvh
-               STDOUT_RE "rho = 1\\.0000\nexpected error: pose 0 \\(80% interval 0 to 0"
+               STDOUT_RE "rho = 1\\.0000\nexpected error: pose 0\\.00[0-9]+ \\(80% interval 0\\.00[0-9]+ to 0\\.00[0-9]+, cm\\)"
                PROPERTIES FIXTURES_REQUIRED cli_rel_model)
   gmi_cli_test(NAME cli.eval.expected_error ARGS eval ${_r}/fam/reach.toml --samples 5 -q
                STDOUT_RE "expected pose error: Spearman -?[0-9.]+ with the measured one, 80% intervals cover [0-9]+% of the 8 samples[^\n]*; rho: Spearman -?[0-9.]+\nexpected effector position error: Spearman"

@@ -155,9 +155,13 @@ TEST(ExpectedError, LeaveOneOutDeviationEqualsTheExplicitSolve) {
     EXPECT_NEAR(em.pose_samples().sd[i], std::sqrt(var), 1e-7 * std::sqrt(var)) << "sample " << i;
   }
   gmi::Synthesizer syn(model);
+  // At a sample the kriging variance is 0: the pose's expected error and its interval are the
+  // model's measured reproduction error of that sample (its field is that sample's there).
   const gmi::ExpectedError at = em.at(syn, model->controls().row(3).transpose());
-  EXPECT_EQ(at.pose.expected, 0);
-  EXPECT_EQ(at.pose.upper, 0);
+  ASSERT_EQ(model->reproduction_errors().size(), model->samples());
+  EXPECT_NEAR(at.pose.expected, model->reproduction_errors()[3], 1e-12);
+  EXPECT_NEAR(at.pose.upper, model->reproduction_errors()[3], 1e-12);
+  EXPECT_NEAR(at.pose.lower, model->reproduction_errors()[3], 1e-12);
   EXPECT_EQ(at.control.expected, 0);
   // Between samples it is positive and inside its interval.
   const gmi::ExpectedError mid =
@@ -361,8 +365,11 @@ TEST(ExpectedError, AutoFitsTheControlExponent) {
     mean += r.back() / static_cast<double>(ps.error.size());
   }
   const auto [lo, hi] = gmi::conformal_interval(r, 0.8);
+  // The reproduction errors' field f(c) is added to all three (Model::reproduction_errors):
+  // e = mean s^2 + f, so the ratios of the differences are the ratios' own.
   const gmi::ExpectedError a = em.at(syn, controls.row(0).transpose());
-  EXPECT_NEAR(a.pose.upper / a.pose.expected, hi / mean, 1e-9 * hi / mean);
-  EXPECT_NEAR(a.pose.lower / a.pose.expected, lo / mean, 1e-9 * hi / mean);
+  const double width = a.pose.upper - a.pose.lower, above = a.pose.expected - a.pose.lower;
+  EXPECT_NEAR(width / above, (hi - lo) / (mean - lo), 1e-9 * (hi - lo) / (mean - lo));
+  EXPECT_GT(a.pose.lower, 0);
   std::printf("fitted control exponent %.3f\n", k);
 }

@@ -61,9 +61,10 @@ TEST(FuzzCorpus, Model) {
 }
 
 // The model seeds (sticks*.payload: a 5-clip stick family built per-pose, per-element and rbf)
-// must load with today's format, or the fuzzer starts from bytes the loader refuses at once and
-// never reaches its checks of every parameter. Made with `gmi build` from the family of
-// tests/interp/hostile_test.cpp's sticks(), the 28-byte file header cut off.
+// must load with today's format (version 6: rebuilt when the format changes), or the fuzzer
+// starts from bytes the loader refuses at once and never reaches its checks of every parameter.
+// Made with `gmi build` from the family of tests/interp/hostile_test.cpp's sticks(), the 28-byte
+// file header cut off.
 TEST(FuzzCorpus, ModelSeedsLoad) {
   int seeds = 0;
   for (const auto& f : corpus("model")) {

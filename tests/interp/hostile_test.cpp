@@ -272,9 +272,9 @@ TEST(HostileModel, NonFiniteNumberIsRefusedOnLoad) {
   const std::string bytes = sticks().model->serialize();
   std::string payload = bytes.substr(28);
   const double nan = std::nan("");
-  // The last entry of the last K^-1, before the manifest path (u64 length, then its bytes).
-  const std::size_t path_bytes = 8 + sticks().model->manifest_path().size();
-  std::memcpy(payload.data() + payload.size() - path_bytes - 8, &nan, 8);
+  // The last entry of the last K^-1, before the manifest path and the reproduction errors.
+  const std::size_t tail = gmi::test::model_tail_bytes(*sticks().model);
+  std::memcpy(payload.data() + payload.size() - tail - 8, &nan, 8);
   EXPECT_THAT(error_of([&] { gmi::Model::deserialize(gmi::fuzz::framed_model(payload), "m.gmi"); }),
               HasSubstr("m.gmi: damaged model file: its content holds a non-finite number"));
   EXPECT_NO_THROW(gmi::Model::deserialize(gmi::fuzz::framed_model(bytes.substr(28)), "m.gmi"));

@@ -292,25 +292,38 @@ TEST(ModelFile, DamagedWrongAndTruncatedFilesAreRefused) {
 
 // Version 5 records the manifest's absolute path (Model::manifest_path, issue 24); a version 4
 // file (the same payload without it) still loads, with an empty path.
-TEST(ModelFile, RecordsTheManifestPathAndReadsVersionFour) {
+TEST(ModelFile, RecordsTheManifestPathAndReadsVersionsFourAndFive) {
   auto model = build(gmi::Mode::PerPose);
   const fs::path manifest = fs::absolute(family().manifest.path).lexically_normal();
   EXPECT_EQ(model->manifest_path(), manifest.string());
+  // Version 6: the samples' reproduction errors, measured by the builder, read back.
+  const int N = model->samples();
+  ASSERT_EQ(model->reproduction_errors().size(), N);
+  EXPECT_GT(model->reproduction_errors().minCoeff(), 0.0);
   const std::string bytes = model->serialize();
-  EXPECT_EQ(gmi::Model::deserialize(bytes, "m.gmi")->manifest_path(), manifest.string());
-  // The version 4 layout: no trailing path string; header version 4, size and FNV-1a checksum.
+  const auto v6 = gmi::Model::deserialize(bytes, "m.gmi");
+  EXPECT_EQ(v6->manifest_path(), manifest.string());
+  EXPECT_EQ(v6->reproduction_errors(), model->reproduction_errors());
+  // The older layouts: version 5 without the trailing reproduction errors (two sizes and N
+  // doubles), version 4 without the manifest path string either.
   const std::size_t header = 8 + 4 + 8 + 8;
-  std::string payload = bytes.substr(header);
-  payload.resize(payload.size() - 8 - manifest.string().size());
-  std::uint64_t size = payload.size(), sum = 1469598103934665603ull;
-  for (unsigned char ch : payload) sum = (sum ^ ch) * 1099511628211ull;
-  const std::uint32_t version = 4;
-  std::string old = bytes.substr(0, 8);
-  old.append(reinterpret_cast<const char*>(&version), 4);
-  old.append(reinterpret_cast<const char*>(&size), 8);
-  old.append(reinterpret_cast<const char*>(&sum), 8);
-  old += payload;
-  const auto v4 = gmi::Model::deserialize(old, "old.gmi");
+  auto older = [&](std::uint32_t version, std::size_t drop) {
+    std::string payload = bytes.substr(header);
+    payload.resize(payload.size() - drop);
+    std::uint64_t size = payload.size(), sum = 1469598103934665603ull;
+    for (unsigned char ch : payload) sum = (sum ^ ch) * 1099511628211ull;
+    std::string old = bytes.substr(0, 8);
+    old.append(reinterpret_cast<const char*>(&version), 4);
+    old.append(reinterpret_cast<const char*>(&size), 8);
+    old.append(reinterpret_cast<const char*>(&sum), 8);
+    return old + payload;
+  };
+  const std::size_t errors = 8 + 8 + 8 * static_cast<std::size_t>(N);
+  const auto v5 = gmi::Model::deserialize(older(5, errors), "v5.gmi");
+  EXPECT_EQ(v5->manifest_path(), manifest.string());
+  EXPECT_EQ(v5->reproduction_errors().size(), 0);
+  const auto v4 =
+      gmi::Model::deserialize(older(4, errors + 8 + manifest.string().size()), "old.gmi");
   EXPECT_EQ(v4->manifest_path(), "");
   EXPECT_EQ(v4->manifest_text(), model->manifest_text());
   gmi::Synthesizer a(model), b(v4);
@@ -319,13 +332,13 @@ TEST(ModelFile, RecordsTheManifestPathAndReadsVersionFour) {
                 .cwiseAbs()
                 .maxCoeff(),
             0.0);
-  // Version 3 and 6 are refused, naming the versions this gmi reads.
-  for (std::uint32_t v : {3u, 6u}) {
+  // Version 3 and 7 are refused, naming the versions this gmi reads.
+  for (std::uint32_t v : {3u, 7u}) {
     std::string other = bytes;
     std::memcpy(other.data() + 8, &v, 4);
     EXPECT_THAT(
         error_of([&] { gmi::Model::deserialize(other, "m.gmi"); }),
-        HasSubstr("model file format version " + std::to_string(v) + ", this gmi reads 4 to 5"));
+        HasSubstr("model file format version " + std::to_string(v) + ", this gmi reads 4 to 6"));
   }
 }
 

@@ -171,8 +171,12 @@ def test_expected_error_is_gmi_synths(model, model_path, exe, tmp_path, aim):
     assert found.group(9) == "cm"
     lo, e, hi = m.expected_pose_error[1], m.expected_pose_error[0], m.expected_pose_error[2]
     assert 0 < lo <= e <= hi
-    # At a sample the model reproduces it: 0, and the interval too.
-    np.testing.assert_array_equal(model.synthesize(model.controls[2]).expected_pose_error, 0)
+    # At a sample the kriging reproduces its aligned poses: what is left is the model's measured
+    # reproduction error of that sample (time warp, resampling, foot lock), the interval with it.
+    assert model.reproduction_errors.shape == (model.samples,)
+    assert 0 < model.reproduction_errors[2] < 1
+    np.testing.assert_allclose(model.synthesize(model.controls[2]).expected_pose_error,
+                               model.reproduction_errors[2], rtol=1e-12)
     # The batch carries the same numbers, row by row.
     C = np.array([[130, 70], model.controls[2], [60, 120]], dtype=float)
     b = model.synthesize_many(C, threads=2, aim=aim)

@@ -216,9 +216,13 @@ TEST(CApi, MotionIsTheSynthesizers) {
   EXPECT_NEAR(rho, 1.0, 1e-9);
   ASSERT_EQ(gmi_synth_weights(cs.s, at, 0, w.data()), GMI_OK);
   EXPECT_NEAR(w[5], 1.0, 1e-9);
+  // Its expected pose error is the model's measured reproduction error of that sample, the
+  // interval too (the kriging variance is 0 there).
   ASSERT_EQ(gmi_synth_expected_error(cs.s, at, pose, nullptr), GMI_OK);
-  EXPECT_EQ(pose[0], 0.0);
-  EXPECT_EQ(pose[2], 0.0);
+  ASSERT_EQ(model->reproduction_errors().size(), model->samples());
+  EXPECT_NEAR(pose[0], model->reproduction_errors()[5], 1e-12);
+  EXPECT_NEAR(pose[2], model->reproduction_errors()[5], 1e-12);
+  EXPECT_GT(pose[0], 0.0);
 }
 
 // The motion through the C ABI, written with gmi_write_bvh, is the file gmi synth wrote (the

@@ -67,6 +67,10 @@ struct BuildSettings {
   std::vector<int> subset;
   // Relative threshold under which a channel's residuals count as zero (the trend is exact).
   double exact_tolerance = 1e-12;
+  // Measure Model::reproduction_errors (N syntheses and pose errors against the captures, for the
+  // expected pose error). The builder's own throwaway models (the fold-by-fold leave-one-out of
+  // the choice of p, the decoder) leave it off.
+  bool reproduction_errors = true;
   // per-pose mode: the kernel of the four root variables.
   RootKernel root_kernel = RootKernel::Pose;
   // How p is chosen when it is auto.

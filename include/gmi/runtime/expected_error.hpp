@@ -4,14 +4,19 @@
 // leave-one-out (kernels and trend held as the model has them), no ground truth. Built on the
 // Model's stored kriging data (dual coefficients, the reliability kernel's inverse) and the
 // Synthesizer's public members (pose vectors, weights, nu), so it needs nothing stored beyond
-// what a version-5 model holds: computing it costs 2N syntheses (the left-out motions and the
+// what a version-5 model holds (version 6 adds the reproduction errors): computing it costs 2N syntheses (the left-out motions and the
 // model's own at the samples) and N x T decoded poses, done once per ErrorModel (a few
 // milliseconds at N = 26, tens at N = 69).
 //
 // Two measures:
 //   pose: the mean position error of the body joints against a capture at that control, per
 //     aligned frame with each pose's body-root floor position removed, averaged over the frames
-//     (the aligned-timeline form of gmi::pose_error; file units).
+//     (the aligned-timeline form of gmi::pose_error; file units). A model that holds its
+//     reproduction errors (Model::reproduction_errors, version 6: gmi::pose_error of its own
+//     motion at each sample against the capture) adds their field f(c) = sum_i beta_i f_i (the
+//     squared kriging weights' beta below; f_i at sample i) to the expected error and both ends
+//     of the interval: the stages the aligned form does not see (time warp, resampling, foot
+//     lock, facing frames).
 //   control (a model with an extractor): for an end effector the 3D distance of the effector at its
 //     frame from where a capture puts it (file units); otherwise ||c - c_hat|| in the axes' units
 //     (the root displacement's floor distance, the footprints' ...), as gmi eval reports it.
@@ -194,6 +199,7 @@ class ErrorModel {
   std::string control_measure_;
   int control_frame_ = -1;  // aligned frame of the control's sd; -1: RMS over the frames
   int effector_ = -1;  // the end effector's joint, -1: none
+  Eigen::VectorXd floor_;  // the model's reproduction errors (empty: none)
   bool has_unseen_ = false;
   double unseen_exponent_ = 1;
   ErrorSamples pose_, control_, unseen_;

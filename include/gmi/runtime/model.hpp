@@ -75,6 +75,12 @@ class Model {
   // The manifest's absolute path when the model was built (empty: built from text, or a version
   // 4 file). The embedded manifest's relative clip paths resolve against its folder.
   const std::string& manifest_path() const { return manifest_path_; }
+  // The pose error (gmi::pose_error, file units) of the model's own motion at each sample's
+  // control against that sample's capture, N entries: what the time warp, resampling, foot lock
+  // and facing frames add to the exactly reproduced aligned poses, measured by the builder, which
+  // has the captures (version 6). Empty for an older file or a mode without kriging. The expected
+  // pose error adds it (expected_error.hpp).
+  const Eigen::VectorXd& reproduction_errors() const { return reproduction_errors_; }
   Mode mode() const { return mode_; }
   // How synthesized motions are measured, as the samples were.
   const ExtractorSettings& extractor() const { return extractor_; }
@@ -158,6 +164,7 @@ class Model {
   std::string name_;
   std::string manifest_text_;
   std::string manifest_path_;
+  Eigen::VectorXd reproduction_errors_;
   Mode mode_ = Mode::PerPose;
   ExtractorSettings extractor_;
   geostat::VariogramShape shape_;
@@ -186,7 +193,7 @@ class Model {
 // exponent is a shape (family, p); blend-space models keep their Delaunay simplices.
 // Version 5: the manifest's absolute path at build time, at the end of the payload (manifest_path).
 // Version 4 files still load, with an empty manifest path.
-inline constexpr std::uint32_t kModelFormatVersion = 5;
+inline constexpr std::uint32_t kModelFormatVersion = 6;
 inline constexpr std::uint32_t kOldestModelFormatVersion = 4;
 
 }  // namespace gmi
