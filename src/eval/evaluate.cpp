@@ -231,14 +231,9 @@ LooResult leave_one_out(const SampleSet& samples, BuildSettings settings,
       row.control_error = (ch - c.head(ch.size())).norm();  // the measured axes
     }
     if (kind != ExtractorKind::Explicit) row.constraint_error = row.control_error;
-    if (const ExtractorSettings& e = model->extractor(); kind == ExtractorKind::EndEffector) {
-      const auto j = model->skeleton()->find(e.joint);
-      const int fs = e.frame < 0 ? m.frames + e.frame : e.frame;
-      const int fc = e.frame < 0 ? captured.frames + e.frame : e.frame;
-      if (j && fs >= 0 && fs < m.frames && fc >= 0 && fc < captured.frames)
-        row.constraint_error =
-            (joint_positions(m, fs).row(*j) - joint_positions(captured, fc).row(*j)).norm();
-    }
+    const auto synthesized_at = effector_position(m, model->extractor());
+    const auto captured_at = effector_position(captured, model->extractor());
+    if (synthesized_at && captured_at) row.constraint_error = (*synthesized_at - *captured_at).norm();
     if (out.constraint_measure.empty()) {
       const ErrorModel& em = model->error_model();
       out.constraint_measure = em.control_measure();

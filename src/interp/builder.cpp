@@ -216,12 +216,7 @@ Eigen::MatrixXd normalized_controls(const SampleSet& s, const std::vector<int>& 
 // effector's turning angle and height leave its distance from the vertical axis free, so its 3D
 // position is the stricter judge.
 Eigen::VectorXd constraint_point(const Motion& m, const ExtractorSettings& e, int body_root) {
-  if (e.kind == ExtractorKind::EndEffector) {
-    if (auto j = m.skeleton->find(e.joint)) {
-      const int f = e.frame < 0 ? m.frames + e.frame : e.frame;
-      if (f >= 0 && f < m.frames) return joint_positions(m, f).row(*j).transpose();
-    }
-  }
+  if (const std::optional<Vec3> p = effector_position(m, e)) return *p;
   return extract_control(m, e, body_root, "leave-one-out");
 }
 

@@ -257,7 +257,6 @@ ErrorModel::ErrorModel(std::shared_ptr<const Model> model, double coverage, Erro
     }
   }
   if (effector) {
-    effector_ = *effector;
     has_unseen_ = true;
     unseen_.error = Eigen::VectorXd::Zero(N);
     unseen_.sd = control_.sd;
@@ -282,12 +281,8 @@ ErrorModel::ErrorModel(std::shared_ptr<const Model> model, double coverage, Erro
       }
       if (control_frame_ >= 0) continue;
       if (effector) {
-        const int f_held = ex.frame < 0 ? held.frames + ex.frame : ex.frame;
-        const int f_at = ex.frame < 0 ? at.frames + ex.frame : ex.frame;
-        if (f_held < 0 || f_held >= held.frames || f_at < 0 || f_at >= at.frames) continue;
-        control_.error[i] = (joint_positions(held, f_held).row(*effector) -
-                             joint_positions(at, f_at).row(*effector))
-                                .norm();
+        const std::optional<Vec3> a = effector_position(held, ex), b = effector_position(at, ex);
+        if (a && b) control_.error[i] = (*a - *b).norm();
       } else {
         const Eigen::VectorXd a = extract_control(held, ex, m.body_root(), "leave-one-out");
         const Eigen::VectorXd b = extract_control(at, ex, m.body_root(), "leave-one-out");
@@ -430,16 +425,15 @@ double ErrorModel::measured_control_error(const Motion& motion,
   const Model& m = *model_;
   const ExtractorSettings& ex = m.extractor();
   const Eigen::VectorXd cv = c;
-  if (effector_ >= 0) {
-    const int f = ex.frame < 0 ? motion.frames + ex.frame : ex.frame;
-    if (f < 0 || f >= motion.frames)
+  if (has_unseen_) {  // an end effector
+    const std::optional<Vec3> p = effector_position(motion, ex);
+    if (!p)
       fail("measured control error", "the motion has " + std::to_string(motion.frames) +
                                          " frames, the extractor measures frame " +
                                          std::to_string(ex.frame));
     const std::optional<Vec3> target = control_target(motion, ex, m.body_root(), cv);
     if (!target) return std::numeric_limits<double>::quiet_NaN();
-    const Vec3 p = joint_positions(motion, f).row(effector_).transpose();
-    return (p - *target).norm();
+    return (*p - *target).norm();
   }
   const Eigen::VectorXd achieved = extract_control(motion, ex, m.body_root(), "synthesized motion");
   return interp::control_difference(ex, achieved, cv).norm();

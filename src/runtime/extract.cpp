@@ -93,6 +93,14 @@ Eigen::VectorXd extract_control(const Motion& motion, const ExtractorSettings& s
   return out;
 }
 
+std::optional<Vec3> effector_position(const Motion& motion, const ExtractorSettings& settings) {
+  if (settings.kind != ExtractorKind::EndEffector || !motion.skeleton) return std::nullopt;
+  const auto j = motion.skeleton->find(settings.joint);
+  const int f = settings.frame < 0 ? motion.frames + settings.frame : settings.frame;
+  if (!j || f < 0 || f >= motion.frames) return std::nullopt;
+  return Vec3(joint_positions(motion, f).row(*j).transpose());
+}
+
 std::optional<Vec3> control_target(const Motion& motion, const ExtractorSettings& settings,
                                    int body_root, const Eigen::VectorXd& control) {
   const bool reach = settings.kind == ExtractorKind::EndEffector;
@@ -110,11 +118,9 @@ std::optional<Vec3> control_target(const Motion& motion, const ExtractorSettings
   const Vec3 root0 = joint_positions(motion, 0).row(body_root).transpose();
   const Vec3 floor0 = root0 - root0.dot(up) * up;
   if (!reach) return floor0 + control[0] * fwd + control[1] * left;
-  auto j = sk.find(settings.joint);
-  const int f = settings.frame < 0 ? motion.frames + settings.frame : settings.frame;
-  if (!j || f < 0 || f >= motion.frames) return std::nullopt;
-  const Vec3 hand = joint_positions(motion, f).row(*j).transpose();
-  const Vec3 d = hand - root0;
+  const std::optional<Vec3> hand = effector_position(motion, settings);
+  if (!hand) return std::nullopt;
+  const Vec3 d = *hand - root0;
   const double r = (d - d.dot(up) * up).norm();
   const double t = control[0] * std::numbers::pi / 180.0;
   return floor0 + r * (std::cos(t) * fwd + std::sin(t) * left) + control[1] * up;

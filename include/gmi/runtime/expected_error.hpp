@@ -198,9 +198,8 @@ class ErrorModel {
   bool has_control_ = false;
   std::string control_measure_;
   int control_frame_ = -1;  // aligned frame of the control's sd; -1: RMS over the frames
-  int effector_ = -1;  // the end effector's joint, -1: none
   Eigen::VectorXd floor_;  // the model's reproduction errors (empty: none)
-  bool has_unseen_ = false;
+  bool has_unseen_ = false;  // an end effector (its reach is unseen)
   double unseen_exponent_ = 1;
   ErrorSamples pose_, control_, unseen_;
   Eigen::VectorXd pose_ratio_, control_ratio_, unseen_ratio_;  // r_i

@@ -25,6 +25,11 @@ namespace gmi {
 Eigen::VectorXd extract_control(const Motion& motion, const ExtractorSettings& settings,
                                 int body_root, const std::string& name = "<motion>");
 
+// An end-effector extractor's joint at the frame it measures (settings.frame; -1 the last), as a
+// point in the motion's coordinates; nullopt for another extractor, a joint the motion's skeleton
+// lacks or a frame outside the motion.
+std::optional<Vec3> effector_position(const Motion& motion, const ExtractorSettings& settings);
+
 // Where `control` asks the motion to go, as a point in the motion's coordinates (what the page of
 // gmi serve marks), for the extractors that name a place: end-effector, the point at the control's
 // turn and height at the horizontal distance from the body root's frame-0 position that the
