@@ -68,7 +68,6 @@ namespace {
 
 constexpr const char* kStyle[] = {"exhausted", "normal", "active"};
 
-int style_of(double energy) { return energy < 0.25 ? 0 : energy < 0.75 ? 1 : 2; }
 
 // Every joint's position taken relative to joint floor_root's floor position (as the judge's
 // pose error removes the body root's floor position); floor_root < 0: unchanged.
@@ -270,7 +269,7 @@ int main(int argc, char** argv) {
   const int neck = *sk.find("Neck");
   std::vector<int> style(static_cast<std::size_t>(N)), by[3], extremes, normal;
   for (int i = 0; i < N; ++i) {
-    style[static_cast<std::size_t>(i)] = style_of(s.controls(i, 2));
+    style[static_cast<std::size_t>(i)] = gmi::eval::style_index(s.controls(i, 2));
     by[style[static_cast<std::size_t>(i)]].push_back(i);
     (style[static_cast<std::size_t>(i)] == 1 ? normal : extremes).push_back(i);
   }
@@ -336,14 +335,19 @@ int main(int argc, char** argv) {
       for (int t = 0; t < T; ++t) P.col(t) = s.values[t].row(x).transpose();
       err[kSelf].push_back(gmi::sample_pose_error(s, syn.synthesize_poses(P), x));
       std::vector<Eigen::VectorXd> wf(static_cast<std::size_t>(T));
-      double am = 0;
-      for (int t = 0; t < T; ++t) {
-        wf[static_cast<std::size_t>(t)] = convex_fit(poser, s, extremes, target, t, t);
-        for (std::size_t k = 0; k < extremes.size(); ++k)
-          if (style[static_cast<std::size_t>(extremes[k])] == 2)
-            am += wf[static_cast<std::size_t>(t)][static_cast<Eigen::Index>(k)] / T;
-      }
-      active_mass.push_back(am);
+      // wf: the per-frame convex oracle over `rows`; returns the mean weight it puts on the walks
+      // of style `of_style` (-1: none).
+      auto fit_frames = [&](const std::vector<int>& rows, int of_style) {
+        double mass = 0;
+        for (int t = 0; t < T; ++t) {
+          wf[static_cast<std::size_t>(t)] = convex_fit(poser, s, rows, target, t, t);
+          for (std::size_t k = 0; k < rows.size(); ++k)
+            if (style[static_cast<std::size_t>(rows[k])] == of_style)
+              mass += wf[static_cast<std::size_t>(t)][static_cast<Eigen::Index>(k)] / T;
+        }
+        return mass;
+      };
+      active_mass.push_back(fit_frames(extremes, 2));
       err[kExtFrame].push_back(judge([&](int t) -> const Eigen::VectorXd& { return wf[static_cast<std::size_t>(t)]; }, extremes));
       {
         // Any sign, sum 1 (extrapolation allowed): Gauss-Newton from the convex weights.
@@ -382,17 +386,9 @@ int main(int argc, char** argv) {
         if (i != x) others_normal.push_back(i);
       for (int i = 0; i < N; ++i)
         if (i != x) others.push_back(i);
-      for (int t = 0; t < T; ++t)
-        wf[static_cast<std::size_t>(t)] = convex_fit(poser, s, others_normal, target, t, t);
+      fit_frames(others_normal, -1);
       err[kNormFrame].push_back(judge([&](int t) -> const Eigen::VectorXd& { return wf[static_cast<std::size_t>(t)]; }, others_normal));
-      double nm = 0;
-      for (int t = 0; t < T; ++t) {
-        wf[static_cast<std::size_t>(t)] = convex_fit(poser, s, others, target, t, t);
-        for (std::size_t k = 0; k < others.size(); ++k)
-          if (style[static_cast<std::size_t>(others[k])] == 1)
-            nm += wf[static_cast<std::size_t>(t)][static_cast<Eigen::Index>(k)] / T;
-      }
-      normal_mass_all.push_back(nm);
+      normal_mass_all.push_back(fit_frames(others, 1));
       err[kAllFrame].push_back(judge([&](int t) -> const Eigen::VectorXd& { return wf[static_cast<std::size_t>(t)]; }, others));
       std::fflush(stdout);
     }
@@ -417,7 +413,7 @@ int main(int argc, char** argv) {
     gmi::Manifest ext = manifest;
     ext.clips.clear();
     for (const auto& c : manifest.clips)
-      if (style_of(c.declared_values.at(0)) != 1) ext.clips.push_back(c);
+      if (gmi::eval::style_index(c.declared_values.at(0)) != 1) ext.clips.push_back(c);
     ext.groups.clear();
     const SampleSet es = gmi::prepare_samples(ext, quiet);
     gmi::BuildSettings eb = gmi::BuildSettings::from(ext);
@@ -495,7 +491,7 @@ int main(int argc, char** argv) {
     double worst[3] = {0, 0, 0};
     for (std::size_t c = 0; c < manifest.clips.size(); ++c) {
       const Motion m = gmi::load_bvh(manifest.clips[c].file);
-      const int k = style_of(manifest.clips[c].declared_values.at(0));
+      const int k = gmi::eval::style_index(manifest.clips[c].declared_values.at(0));
       // Below the Hips (the Root's offset is 0, the Hips' is where the take starts: its channels
       // override it).
       for (int j = 2; j < m.skeleton->size(); ++j)
@@ -543,18 +539,7 @@ int main(int argc, char** argv) {
                 "(210, 0): cadence of the window (whole frames) | step length | trunk | jackknife se of the "
                 "cadence from the predicted length\n");
     for (int k = 0; k < 3; ++k) {
-      gmi::Manifest one = manifest;
-      one.clips.clear();
-      for (const auto& c : manifest.clips)
-        if (style_of(c.declared_values.at(0)) == k) {
-          one.clips.push_back(c);
-          one.clips.back().declared_values.clear();
-          one.clips.back().declared.clear();
-        }
-      one.groups.clear();
-      one.declared.clear();
-      one.axes = {"forward", "left"};
-      one.units = {"cm", "cm"};
+      const gmi::Manifest one = gmi::eval::one_style_manifest(manifest, k);
       const SampleSet os = gmi::prepare_samples(one, quiet);
       gmi::BuildSettings ob = gmi::BuildSettings::from(one);
       ob.mode = gmi::Mode::PerPose;

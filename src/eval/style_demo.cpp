@@ -30,11 +30,6 @@ namespace {
 constexpr const char* kStyles[] = {"exhausted", "normal", "active"};
 constexpr double kEnergy[] = {0, 0.5, 1};
 
-// 0, 1, 2 for exhausted, normal, active by the declared energy.
-int style_index(double energy) {
-  return energy < 0.25 ? 0 : energy < 0.75 ? 1 : 2;
-}
-
 std::string take(int k) {
   char buf[8];
   std::snprintf(buf, sizeof buf, "%03d", k);
@@ -100,6 +95,25 @@ Vec3 joint_at(const Eigen::MatrixXd& p, int frame, int joint) {
 }
 
 }  // namespace
+
+int style_index(double energy) { return energy < 0.25 ? 0 : energy < 0.75 ? 1 : 2; }
+
+Manifest one_style_manifest(const Manifest& styled, int style) {
+  Manifest one = styled;
+  one.name = std::string("walk-") + kStyles[style];
+  one.clips.clear();
+  for (const ManifestClip& c : styled.clips)
+    if (style_index(c.declared_values.at(0)) == style) {
+      one.clips.push_back(c);
+      one.clips.back().declared.clear();
+      one.clips.back().declared_values.clear();
+    }
+  one.groups.clear();
+  one.declared.clear();
+  one.axes = {"forward", "left"};
+  one.units = {"cm", "cm"};
+  return one;
+}
 
 std::string walk_style_manifest_text(const fs::path& data, int per_style) {
   Manifest m;
@@ -360,19 +374,7 @@ WalkStyleResult run_walk_style_demo(const WalkStyleSettings& s, Progress& progre
   constexpr int kOwnModelClips = 6;
   for (int k = 0; k < 3; ++k) {
     if (static_cast<int>(by_style[k].size()) < kOwnModelClips) continue;
-    Manifest one = manifest;
-    one.name = std::string("walk-") + kStyles[k];
-    one.clips.clear();
-    for (const ManifestClip& c : manifest.clips)
-      if (style_index(c.declared_values.at(0)) == k) {
-        one.clips.push_back(c);
-        one.clips.back().declared.clear();
-        one.clips.back().declared_values.clear();
-      }
-    one.groups.clear();
-    one.declared.clear();
-    one.axes = {"forward", "left"};
-    one.units = {"cm", "cm"};
+    const Manifest one = one_style_manifest(manifest, k);
     progress.stage(std::string(kStyles[k]) + "'s own model at the displacement", 0);
     SilentProgress quiet;
     const SampleSet os = prepare_samples(one, quiet);

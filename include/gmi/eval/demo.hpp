@@ -87,6 +87,14 @@ struct WalkStyleSettings {
   std::filesystem::path figure;  // the in-between styles' figure; "" = out / "styles.png"
 };
 
+// A walk's style by its declared energy: 0, 1, 2 for exhausted (below 0.25), normal (below 0.75)
+// and active.
+int style_index(double energy);
+// The walks of one style (style_index of each clip's first declared value) as a manifest of the
+// measured axes alone (forward, left, cm; the declared axis, its values and groups dropped),
+// named "walk-" and the style's name: a style's own model.
+Manifest one_style_manifest(const Manifest& styled, int style);
+
 // Means of leave-one-out folds (one style's or all).
 struct StyleLooRow {
   Mode mode = Mode::PerPose;
